@@ -1,0 +1,1 @@
+//! Sampled-data simulator (in progress).
