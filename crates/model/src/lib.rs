@@ -27,7 +27,7 @@ mod error;
 pub mod math;
 mod params;
 #[cfg(feature = "serde")]
-mod serde_array;
+pub mod serde_array;
 mod two_link;
 
 pub use chain::{ChainPositions, PlanarChain};
