@@ -1,0 +1,266 @@
+//! `--set KEY=VALUE` overrides applied to a scenario's TOML tree before it is validated.
+//!
+//! A key is a dotted path: `sim.duration`, `robot.masses[0]`, `controllers[1].wnn.dilation`.
+//! Inside an array of tables whose entries carry a `label`, a segment may name the entry by its
+//! label (`controllers.nftsmc-wnn.eps`), and `*` applies the rest of the path to every entry
+//! (`controllers.*.reaching.eps=1`). Missing table keys are created, so a default that a file
+//! leaves out can still be set. The value is read as a TOML value (`1e-3`, `[1, 2]`, `true`,
+//! `"text"`); anything that is not valid TOML is taken as a plain string (`rk4`).
+
+use anyhow::{Result, anyhow, bail};
+use toml::{Table, Value};
+
+/// One parsed override: the key path as typed and the value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Override {
+    /// The key path as the user typed it.
+    pub key: String,
+    /// The parsed value.
+    pub value: Value,
+}
+
+/// A step of a key path.
+#[derive(Clone, Debug, PartialEq)]
+enum Segment {
+    Key(String),
+    Index(usize),
+}
+
+/// Parses `KEY=VALUE`.
+pub fn parse_override(text: &str) -> Result<Override> {
+    let (key, raw) = text
+        .split_once('=')
+        .ok_or_else(|| anyhow!("--set `{text}`: expected KEY=VALUE, e.g. sim.duration=5"))?;
+    let key = key.trim();
+    if key.is_empty() {
+        bail!("--set `{text}`: the key before `=` is empty");
+    }
+    parse_path(key)?;
+    Ok(Override {
+        key: key.to_string(),
+        value: parse_value(raw.trim()),
+    })
+}
+
+/// Reads a value as TOML, falling back to a plain string.
+pub fn parse_value(raw: &str) -> Value {
+    toml::from_str::<Table>(&format!("v = {raw}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| Value::String(raw.to_string()))
+}
+
+fn parse_path(key: &str) -> Result<Vec<Segment>> {
+    let mut out = Vec::new();
+    for part in key.split('.') {
+        let (name, mut rest) = match part.find('[') {
+            Some(i) => (&part[..i], &part[i..]),
+            None => (part, ""),
+        };
+        if name.is_empty() && out.is_empty() {
+            bail!("key `{key}`: a path starts with a name, e.g. sim.dt");
+        }
+        if !name.is_empty() {
+            out.push(Segment::Key(name.to_string()));
+        }
+        while !rest.is_empty() {
+            let close = rest
+                .find(']')
+                .filter(|_| rest.starts_with('['))
+                .ok_or_else(|| anyhow!("key `{key}`: malformed index in `{part}`"))?;
+            let index: usize = rest[1..close]
+                .parse()
+                .map_err(|_| anyhow!("key `{key}`: `{}` is not an index", &rest[1..close]))?;
+            out.push(Segment::Index(index));
+            rest = &rest[close + 1..];
+        }
+    }
+    Ok(out)
+}
+
+fn kind_of(v: &Value) -> &'static str {
+    match v {
+        Value::String(_) => "a string",
+        Value::Integer(_) => "an integer",
+        Value::Float(_) => "a number",
+        Value::Boolean(_) => "a boolean",
+        Value::Datetime(_) => "a date",
+        Value::Array(_) => "a list",
+        Value::Table(_) => "a table",
+    }
+}
+
+fn describe(path: &[Segment]) -> String {
+    let mut s = String::new();
+    for seg in path {
+        match seg {
+            Segment::Key(k) => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(k);
+            }
+            Segment::Index(i) => s.push_str(&format!("[{i}]")),
+        }
+    }
+    s
+}
+
+fn set_in(target: &mut Value, path: &[Segment], done: &[Segment], value: &Value) -> Result<()> {
+    let Some((head, rest)) = path.split_first() else {
+        *target = value.clone();
+        return Ok(());
+    };
+    let mut here = done.to_vec();
+    here.push(head.clone());
+    match (target, head) {
+        (Value::Table(table), Segment::Key(k)) => {
+            let child = table.entry(k.clone()).or_insert_with(|| {
+                if rest.is_empty() {
+                    value.clone()
+                } else {
+                    Value::Table(Table::new())
+                }
+            });
+            set_in(child, rest, &here, value)
+        }
+        (Value::Array(items), Segment::Index(i)) => {
+            let len = items.len();
+            let child = items.get_mut(*i).ok_or_else(|| {
+                anyhow!(
+                    "key `{}`: index {i} is out of range (`{}` has {len} entries)",
+                    describe(&here),
+                    describe(done)
+                )
+            })?;
+            set_in(child, rest, &here, value)
+        }
+        (Value::Array(items), Segment::Key(k)) if k == "*" => {
+            for (i, item) in items.iter_mut().enumerate() {
+                let mut at = done.to_vec();
+                at.push(Segment::Index(i));
+                set_in(item, rest, &at, value)?;
+            }
+            Ok(())
+        }
+        (Value::Array(items), Segment::Key(label)) => {
+            let labels: Vec<String> = items
+                .iter()
+                .filter_map(|v| v.get("label").and_then(Value::as_str).map(str::to_string))
+                .collect();
+            let position = items
+                .iter()
+                .position(|v| v.get("label").and_then(Value::as_str) == Some(label.as_str()))
+                .ok_or_else(|| {
+                    anyhow!(
+                        "key `{}`: no entry of `{}` is labelled `{label}` (labels: {})",
+                        describe(&here),
+                        describe(done),
+                        if labels.is_empty() { "none".to_string() } else { labels.join(", ") }
+                    )
+                })?;
+            let mut at = done.to_vec();
+            at.push(Segment::Index(position));
+            set_in(&mut items[position], rest, &at, value)
+        }
+        (other, Segment::Index(_)) => bail!(
+            "key `{}`: `{}` is {}, not a list",
+            describe(&here),
+            describe(done),
+            kind_of(other)
+        ),
+        (other, Segment::Key(_)) => bail!(
+            "key `{}`: `{}` is {}, not a table",
+            describe(&here),
+            describe(done),
+            kind_of(other)
+        ),
+    }
+}
+
+/// Applies one override to a scenario tree.
+pub fn apply(tree: &mut Table, item: &Override) -> Result<()> {
+    let path = parse_path(&item.key)?;
+    let mut root = Value::Table(std::mem::take(tree));
+    let result = set_in(&mut root, &path, &[], &item.value);
+    if let Value::Table(t) = root {
+        *tree = t;
+    }
+    result
+}
+
+/// Applies overrides in order.
+pub fn apply_all(tree: &mut Table, items: &[Override]) -> Result<()> {
+    items.iter().try_for_each(|o| apply(tree, o))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tree() -> Table {
+        toml::from_str(
+            r#"
+            [sim]
+            duration = 20.0
+            [robot]
+            masses = [40.0, 4.0, 3.0]
+            [[controllers]]
+            label = "nftsmc"
+            kind = "nftsmc"
+            [[controllers]]
+            label = "nftsmc-wnn"
+            kind = "nftsmc_wnn"
+            wnn = { dilation = 2.0 }
+            "#,
+        )
+        .unwrap()
+    }
+
+    fn set(t: &mut Table, s: &str) -> Result<()> {
+        apply(t, &parse_override(s)?)
+    }
+
+    #[test]
+    fn sets_scalars_lists_and_new_keys() {
+        let mut t = tree();
+        set(&mut t, "sim.duration=5").unwrap();
+        assert_eq!(t["sim"]["duration"].as_integer(), Some(5));
+        set(&mut t, "robot.masses[1]=4.5").unwrap();
+        assert_eq!(t["robot"]["masses"][1].as_float(), Some(4.5));
+        set(&mut t, "sim.integrator=dopri5").unwrap();
+        assert_eq!(t["sim"]["integrator"].as_str(), Some("dopri5"));
+        set(&mut t, "metrics.window=[5, 20]").unwrap();
+        assert_eq!(t["metrics"]["window"].as_array().unwrap().len(), 2);
+    }
+
+    #[test]
+    fn selects_entries_by_index_label_and_wildcard() {
+        let mut t = tree();
+        set(&mut t, "controllers[1].wnn.dilation=3").unwrap();
+        assert_eq!(t["controllers"][1]["wnn"]["dilation"].as_integer(), Some(3));
+        set(&mut t, "controllers.nftsmc-wnn.wnn.learning_rate=0.02").unwrap();
+        assert_eq!(
+            t["controllers"][1]["wnn"]["learning_rate"].as_float(),
+            Some(0.02)
+        );
+        set(&mut t, "controllers.*.reaching.eps=1.5").unwrap();
+        for i in 0..2 {
+            assert_eq!(t["controllers"][i]["reaching"]["eps"].as_float(), Some(1.5));
+        }
+    }
+
+    #[test]
+    fn explains_bad_keys() {
+        let mut t = tree();
+        let e = set(&mut t, "controllers.nope.eps=1").unwrap_err().to_string();
+        assert!(e.contains("labelled `nope`") && e.contains("nftsmc-wnn"), "{e}");
+        let e = set(&mut t, "sim.duration.x=1").unwrap_err().to_string();
+        assert!(e.contains("`sim.duration` is an integer") || e.contains("is a number"), "{e}");
+        let e = set(&mut t, "robot.masses[7]=1").unwrap_err().to_string();
+        assert!(e.contains("out of range"), "{e}");
+        assert!(parse_override("sim.duration").is_err());
+        assert!(parse_override("=3").is_err());
+        assert!(parse_override("a[x]=3").is_err());
+    }
+}
