@@ -22,7 +22,9 @@ pub struct ControlInput<const N: usize> {
 
 /// Internal signals of a controller after its latest update, for recording and plots.
 ///
-/// `None` means the controller has no such signal. Fixed size: reading it never allocates.
+/// `None` means the controller has no such signal (or has not run since construction or
+/// [`Controller::reset`]). `s`, `rho_hat`, `n_hat` and `disturbance_estimate` are the values the
+/// latest torque was computed from. Fixed size: reading it never allocates.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Signals<const N: usize> {
     /// Sliding variable `s` per coordinate (units of the surface, rad for NFTSM).
@@ -33,8 +35,12 @@ pub struct Signals<const N: usize> {
     pub n_hat: Option<Vector<N>>,
     /// Observer estimate of the lumped uncertainty `Gamma_hat` (rad/s²).
     pub disturbance_estimate: Option<Vector<N>>,
-    /// A summary of each coordinate's network weights: their Euclidean norm.
+    /// A summary of each coordinate's network weights: their Euclidean norm (rad/s²), after the
+    /// latest adaptive step.
     pub weight_norm: Option<Vector<N>>,
+    /// Internal state of the reaching law, if it has one: the super-twisting integral `z`
+    /// (rad/s²), after the latest step.
+    pub reaching_state: Option<Vector<N>>,
     /// How many times a singular term was guarded (classic TSMC's `|e|^(q/p-1) edot`), in total.
     pub singular_guard_hits: u64,
     /// How many torque components were clipped by torque limits, in total.

@@ -8,9 +8,73 @@
 //! reference and the controller's own nominal model, it writes the torque into a caller buffer
 //! and advances its adaptive states by forward Euler over the control period. The crate is
 //! `no_std` without the `std` feature and never allocates after construction.
+//!
+//! ## Pieces
+//!
+//! Controllers are compositions ([`SlidingModeController`]) of:
+//! - a sliding [`Surface`]: [`Linear`], classic [`Tsm`], [`FastTsm`], [`Ntsm`] (Feng–Yu–Man) and
+//!   the paper's [`Nftsm`] (eq. 13), each with its analytic derivative terms ([`SurfaceTerms`]);
+//! - a [`ReachingLaw`]: [`ConstantRate`], [`ConstantPlusProportional`] (the paper's),
+//!   [`ExponentialRate`], [`PowerRate`], [`SuperTwisting`], each with a [`BoundaryLayer`];
+//! - an [`UncertaintyBound`] (`rho`): [`StateBound`], [`WaveletNetwork`], [`RbfNetwork`], [`NoBound`];
+//! - a [`GainSource`] (`N`): [`FixedGain`], [`AdaptiveGain`], [`NoGain`];
+//! - a [`DisturbanceObserver`]: [`LumpedObserver`], [`NoObserver`].
+//!
+//! The named controllers are aliases of compositions ([`Nftsmc`], [`NftsmcWnn`], [`NftsmcRbf`],
+//! [`NftsmcDo`], [`Hosmc`], [`Tsmc`], [`FastTsmc`], [`NonsingularTsmc`]) plus
+//! [`ComputedTorquePd`]; [`AnyController`] builds any of them from a [`ControllerConfig`], whose
+//! defaults are the paper's values.
+//!
+//! ## Numerical safety
+//!
+//! Fractional powers always go through `|x|`. The classic TSM singular term is guarded and
+//! counted ([`Signals::singular_guard_hits`]). Non-finite inputs, a non-finite torque or a
+//! non-finite adaptive state give a [`ControlError`], never a torque; the state is then unchanged.
 #![cfg_attr(not(feature = "std"), no_std)]
 
-mod interface;
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!(
+    "spacearm-control needs either the `std` or the `libm` feature for its math functions"
+);
 
+mod config;
+mod context;
+mod controllers;
+mod error;
+mod estimator;
+mod interface;
+mod list;
+mod network;
+mod pd;
+mod reaching;
+mod sliding_mode;
+mod surface;
+
+pub use config::{
+    ComputedTorquePdConfig, ControllerConfig, FastTsmcConfig, HosmcConfig, NftsmcConfig,
+    NftsmcDoConfig, NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig, ProportionalReaching,
+    TsmcConfig,
+};
+pub use context::StepContext;
+pub use controllers::{
+    AnyController, FastTsmc, Hosmc, Nftsmc, NftsmcDo, NftsmcRbf, NftsmcWnn, NonsingularTsmc, Tsmc,
+};
+pub use error::{ConfigError, ConfigPath, ConfigRule, ConfigValue};
+pub use estimator::{
+    AdaptiveGain, DisturbanceObserver, FixedGain, GainSource, LumpedObserver, NoBound, NoGain,
+    NoObserver, ObserverParams, StateBound, UncertaintyBound,
+};
 pub use interface::{ControlError, ControlInput, Controller, Signals};
+pub use list::{CentreLevels, MAX_COORDINATES, MAX_LEVELS, PerCoordinate};
+pub use network::{
+    Factors, Gaussian, MAX_NODES, MexicanHat, NETWORK_INPUTS, NetworkParams, ProductNetwork,
+    RbfNetwork, Wavelet, WaveletNetwork,
+};
+pub use pd::{ComputedTorquePd, PdGains};
+pub use reaching::{
+    BoundaryKind, BoundaryLayer, ConstantPlusProportional, ConstantRate, ExponentialRate,
+    PowerRate, ReachingLaw, SuperTwisting, SuperTwistingParams,
+};
+pub use sliding_mode::SlidingModeController;
 pub use spacearm_model::{Dynamics, Matrix, Vector};
+pub use surface::{FastTsm, Linear, Nftsm, Ntsm, Surface, SurfaceTerms, Tsm};

@@ -1,0 +1,342 @@
+//! Configuration errors: which key, what value, what rule (no_std, no allocation).
+//!
+//! Paths are relative to one controller's table in a scenario file (`"wnn.dilation"`,
+//! `"surface.g2"`, `"torque_limit[2]"`); a caller that nests the table prefixes its own path with
+//! [`ConfigError::with_prefix`].
+
+use core::fmt;
+
+/// Where a configuration value lives, relative to the controller's table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ConfigPath {
+    /// The sub-table, e.g. `"surface"`, `"reaching.boundary"`, or `""` for a top-level key.
+    pub section: &'static str,
+    /// The key inside the sub-table, e.g. `"g2"`.
+    pub field: &'static str,
+    /// The element of a list-valued key (per-coordinate values, centre levels), if any.
+    pub index: Option<usize>,
+}
+
+impl ConfigPath {
+    /// A path `section.field` (or just `field` when `section` is empty).
+    pub const fn new(section: &'static str, field: &'static str) -> Self {
+        Self {
+            section,
+            field,
+            index: None,
+        }
+    }
+
+    /// The same path pointing at element `index` of the list.
+    pub const fn at(self, index: usize) -> Self {
+        Self {
+            index: Some(index),
+            ..self
+        }
+    }
+}
+
+impl fmt::Display for ConfigPath {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if !self.section.is_empty() {
+            write!(f, "{}.", self.section)?;
+        }
+        f.write_str(self.field)?;
+        if let Some(i) = self.index {
+            write!(f, "[{i}]")?;
+        }
+        Ok(())
+    }
+}
+
+/// The offending value of a [`ConfigError`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ConfigValue {
+    /// A number.
+    Number(f64),
+    /// A count, e.g. the length of a list.
+    Count(usize),
+    /// A short text, e.g. `"missing"`.
+    Text(&'static str),
+}
+
+impl fmt::Display for ConfigValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ConfigValue::Number(v) => write!(f, "{v}"),
+            ConfigValue::Count(n) => write!(f, "{n} values"),
+            ConfigValue::Text(t) => f.write_str(t),
+        }
+    }
+}
+
+/// The rule a configuration value broke, printed after "expected".
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ConfigRule {
+    /// A finite number (not NaN or ±inf).
+    Finite,
+    /// Strictly positive and finite.
+    Positive,
+    /// Zero or positive, finite.
+    NonNegative,
+    /// In the open interval `(lo, hi)`.
+    Open {
+        /// Lower end (excluded).
+        lo: f64,
+        /// Upper end (excluded).
+        hi: f64,
+    },
+    /// In the half-open interval `(lo, hi]`.
+    OpenClosed {
+        /// Lower end (excluded).
+        lo: f64,
+        /// Upper end (included).
+        hi: f64,
+    },
+    /// Strictly greater than another key's value.
+    Greater {
+        /// The other key, e.g. `"g2"`.
+        other: &'static str,
+        /// Its value.
+        bound: f64,
+    },
+    /// Greater than or equal to another key's value.
+    AtLeast {
+        /// The other key, e.g. `"weight_min"`.
+        other: &'static str,
+        /// Its value.
+        bound: f64,
+    },
+    /// At most another key's value.
+    AtMost {
+        /// The other key, e.g. `"weight_max"`.
+        other: &'static str,
+        /// Its value.
+        bound: f64,
+    },
+    /// A per-coordinate list: one value (broadcast) or exactly one per coordinate.
+    PerCoordinateLength {
+        /// The number of coordinates of the robot.
+        coordinates: usize,
+    },
+    /// A list of between `min` and `max` values.
+    Length {
+        /// Fewest values allowed.
+        min: usize,
+        /// Most values allowed (the fixed capacity).
+        max: usize,
+    },
+    /// A list whose values strictly increase.
+    StrictlyIncreasing,
+}
+
+impl fmt::Display for ConfigRule {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ConfigRule::Finite => f.write_str("a finite number"),
+            ConfigRule::Positive => f.write_str("positive"),
+            ConfigRule::NonNegative => f.write_str("non-negative"),
+            ConfigRule::Open { lo, hi } => write!(f, "in ({lo}, {hi})"),
+            ConfigRule::OpenClosed { lo, hi } => write!(f, "in ({lo}, {hi}]"),
+            ConfigRule::Greater { other, bound } => write!(f, "> {other} (= {bound})"),
+            ConfigRule::AtLeast { other, bound } => write!(f, ">= {other} (= {bound})"),
+            ConfigRule::AtMost { other, bound } => write!(f, "<= {other} (= {bound})"),
+            ConfigRule::PerCoordinateLength { coordinates } => {
+                write!(f, "1 value or {coordinates} values (one per coordinate)")
+            }
+            ConfigRule::Length { min, max } => write!(f, "{min} to {max} values"),
+            ConfigRule::StrictlyIncreasing => f.write_str("strictly increasing values"),
+        }
+    }
+}
+
+/// A controller configuration value that failed validation.
+///
+/// Displays as `` `<path>` = <value>: expected <rule> ``, e.g.
+/// `` `surface.g2` = 2.5: expected in (1, 2) ``.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConfigError {
+    /// Where the value lives, relative to the controller's table.
+    pub path: ConfigPath,
+    /// The offending value.
+    pub value: ConfigValue,
+    /// What was expected.
+    pub rule: ConfigRule,
+}
+
+impl ConfigError {
+    /// A new error for a number at `section.field`.
+    pub const fn number(
+        section: &'static str,
+        field: &'static str,
+        value: f64,
+        rule: ConfigRule,
+    ) -> Self {
+        Self {
+            path: ConfigPath::new(section, field),
+            value: ConfigValue::Number(value),
+            rule,
+        }
+    }
+
+    /// The same error with element `index` of a list-valued key.
+    pub const fn at(self, index: usize) -> Self {
+        Self {
+            path: self.path.at(index),
+            ..self
+        }
+    }
+
+    /// Displays the error with `prefix` before the path, e.g. `"controllers[2]."`.
+    pub fn with_prefix<'a>(&'a self, prefix: &'a str) -> impl fmt::Display + 'a {
+        Prefixed {
+            error: self,
+            prefix,
+        }
+    }
+}
+
+struct Prefixed<'a> {
+    error: &'a ConfigError,
+    prefix: &'a str,
+}
+
+impl fmt::Display for Prefixed<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let e = self.error;
+        write!(
+            f,
+            "`{}{}` = {}: expected {}",
+            self.prefix, e.path, e.value, e.rule
+        )
+    }
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.with_prefix("").fmt(f)
+    }
+}
+
+impl core::error::Error for ConfigError {}
+
+/// Validation helpers for one sub-table: each returns an error naming `section.field`.
+#[derive(Clone, Copy)]
+pub(crate) struct Check(pub(crate) &'static str);
+
+impl Check {
+    pub(crate) fn finite(self, field: &'static str, v: f64) -> Result<(), ConfigError> {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(ConfigError::number(self.0, field, v, ConfigRule::Finite))
+        }
+    }
+
+    pub(crate) fn positive(self, field: &'static str, v: f64) -> Result<(), ConfigError> {
+        self.finite(field, v)?;
+        if v > 0.0 {
+            Ok(())
+        } else {
+            Err(ConfigError::number(self.0, field, v, ConfigRule::Positive))
+        }
+    }
+
+    pub(crate) fn non_negative(self, field: &'static str, v: f64) -> Result<(), ConfigError> {
+        self.finite(field, v)?;
+        if v >= 0.0 {
+            Ok(())
+        } else {
+            Err(ConfigError::number(
+                self.0,
+                field,
+                v,
+                ConfigRule::NonNegative,
+            ))
+        }
+    }
+
+    pub(crate) fn open(
+        self,
+        field: &'static str,
+        v: f64,
+        lo: f64,
+        hi: f64,
+    ) -> Result<(), ConfigError> {
+        self.finite(field, v)?;
+        if v > lo && v < hi {
+            Ok(())
+        } else {
+            Err(ConfigError::number(
+                self.0,
+                field,
+                v,
+                ConfigRule::Open { lo, hi },
+            ))
+        }
+    }
+
+    pub(crate) fn open_closed(
+        self,
+        field: &'static str,
+        v: f64,
+        lo: f64,
+        hi: f64,
+    ) -> Result<(), ConfigError> {
+        self.finite(field, v)?;
+        if v > lo && v <= hi {
+            Ok(())
+        } else {
+            Err(ConfigError::number(
+                self.0,
+                field,
+                v,
+                ConfigRule::OpenClosed { lo, hi },
+            ))
+        }
+    }
+
+    pub(crate) fn greater(
+        self,
+        field: &'static str,
+        v: f64,
+        other: &'static str,
+        bound: f64,
+    ) -> Result<(), ConfigError> {
+        self.finite(field, v)?;
+        if v > bound {
+            Ok(())
+        } else {
+            Err(ConfigError::number(
+                self.0,
+                field,
+                v,
+                ConfigRule::Greater { other, bound },
+            ))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn display_names_path_value_and_rule() {
+        let e = ConfigError::number("surface", "g2", 2.5, ConfigRule::Open { lo: 1.0, hi: 2.0 });
+        assert_eq!(e.to_string(), "`surface.g2` = 2.5: expected in (1, 2)");
+        let e = ConfigError::number("", "torque_limit", -1.0, ConfigRule::Positive).at(2);
+        assert_eq!(e.to_string(), "`torque_limit[2]` = -1: expected positive");
+        assert_eq!(
+            e.with_prefix("controllers[0].").to_string(),
+            "`controllers[0].torque_limit[2]` = -1: expected positive"
+        );
+        let e = Check("surface").greater("g1", 1.5, "g2", 5.0 / 3.0);
+        assert_eq!(
+            e.unwrap_err().to_string(),
+            "`surface.g1` = 1.5: expected > g2 (= 1.6666666666666667)"
+        );
+    }
+}

@@ -1,0 +1,109 @@
+//! The computed-torque PD baseline (SPEC §3): `tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot`.
+
+use crate::error::ConfigError;
+use crate::interface::{ControlError, ControlInput, Controller, Signals};
+use crate::list::PerCoordinate;
+use crate::sliding_mode::{check_sample, finish_torque};
+use spacearm_model::{Dynamics, Matrix, Vector};
+
+#[cfg(feature = "serde")]
+use serde::{Deserialize, Serialize};
+
+/// PD gains of the computed-torque baseline (the `gains` table).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct PdGains {
+    /// Stiffness `Kp` (1/s²), positive: one value or one per coordinate. Default 25.
+    pub kp: PerCoordinate,
+    /// Damping `Kd` (1/s), positive: one value or one per coordinate. Default 10.
+    pub kd: PerCoordinate,
+}
+
+impl Default for PdGains {
+    /// `Kp = 25 /s²`, `Kd = 10 /s` **[choice]**: with the exact model every coordinate's error
+    /// obeys `eddot + 10 edot + 25 e = 0`, critically damped at 5 rad/s, so an initial error of
+    /// 1.8 rad falls below 1e-3 rad in about 2 s, comparable with the NFTSMC of Case 1.
+    fn default() -> Self {
+        Self {
+            kp: PerCoordinate::splat(25.0),
+            kd: PerCoordinate::splat(10.0),
+        }
+    }
+}
+
+impl PdGains {
+    /// Checks the gains (paths under `gains`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.kp.check_each("gains", "kp", true)?;
+        self.kd.check_each("gains", "kd", true)
+    }
+}
+
+/// Computed-torque PD control with the nominal model (SPEC §3's baseline). Never allocates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ComputedTorquePd<const N: usize> {
+    kp: [f64; N],
+    kd: [f64; N],
+    torque_limit: Option<[f64; N]>,
+    torque_clips: u64,
+}
+
+impl<const N: usize> ComputedTorquePd<N> {
+    /// The scenario-file kind.
+    pub const KIND: &'static str = "computed_torque_pd";
+
+    /// Validates and resolves the gains; `torque_limit[i]` (N·m) bounds `|tau_i|`.
+    pub fn new(gains: &PdGains, torque_limit: Option<[f64; N]>) -> Result<Self, ConfigError> {
+        gains.validate()?;
+        Ok(Self {
+            kp: gains.kp.resolve::<N>("gains", "kp")?,
+            kd: gains.kd.resolve::<N>("gains", "kd")?,
+            torque_limit,
+            torque_clips: 0,
+        })
+    }
+
+    /// The controller's kind, `"computed_torque_pd"`.
+    pub fn name(&self) -> &'static str {
+        Self::KIND
+    }
+}
+
+impl<const N: usize> Controller<N> for ComputedTorquePd<N> {
+    fn update(
+        &mut self,
+        input: &ControlInput<N>,
+        nominal: &dyn Dynamics<N>,
+        period: f64,
+        tau: &mut Vector<N>,
+    ) -> Result<(), ControlError> {
+        check_sample(input, period)?;
+        let mut d0 = Matrix::<N>::zeros();
+        let mut h0 = Matrix::<N>::zeros();
+        nominal.mass_and_coriolis(&input.q, &input.qdot, &mut d0, &mut h0);
+        let v = Vector::<N>::from_fn(|i, _| {
+            let e = input.q[i] - input.q_d[i];
+            let edot = input.qdot[i] - input.qdot_d[i];
+            input.qddot_d[i] - self.kd[i] * edot - self.kp[i] * e
+        });
+        let mut out = d0 * v + h0 * input.qdot;
+        self.torque_clips += finish_torque(&mut out, &self.torque_limit)?;
+        *tau = out;
+        Ok(())
+    }
+
+    fn signals(&self) -> Signals<N> {
+        Signals {
+            torque_clips: self.torque_clips,
+            ..Signals::default()
+        }
+    }
+
+    fn reset(&mut self) {
+        self.torque_clips = 0;
+    }
+}

@@ -1,0 +1,283 @@
+//! The sliding-mode controller, composed from a surface, a reaching law, an uncertainty bound, a
+//! proportional gain and a disturbance observer (SPEC §3; paper eq. 22, 24).
+//!
+//! ```text
+//! e = q - q_d,  edot = qdot - qdot_d,  s = sigma(e, edot)               (surface)
+//! v = qddot_d + eq_accel(e, edot) + r(s; rho, N) - Gamma_hat             (acceleration demand)
+//! tau = D0(q) v + H0(q, qdot) qdot                                       (N·m)
+//! ```
+//!
+//! With the NFTSM surface and `r = -(rho + eps) sign(s) - N s` this is exactly the paper's law
+//!
+//! ```text
+//! tau = D0 [ qddot_d - (1/(b2 g2)) (1 + b1 g1 |e|^(g1-1)) sig(edot)^(2-g2)
+//!            - (rho + eps) sign(s) - N s ] + H0 qdot,
+//! ```
+//!
+//! and with the exact model the closed loop obeys `sdot = b2 g2 |edot|^(g2-1) r` (eq. 24).
+
+use crate::context::StepContext;
+use crate::estimator::{DisturbanceObserver, GainSource, UncertaintyBound};
+use crate::interface::{ControlError, ControlInput, Controller, Signals};
+use crate::reaching::ReachingLaw;
+use crate::surface::Surface;
+use spacearm_model::{Dynamics, Matrix, Vector};
+
+/// Checks the period and every input of one sample.
+pub(crate) fn check_sample<const N: usize>(
+    input: &ControlInput<N>,
+    period: f64,
+) -> Result<(), ControlError> {
+    if !(period.is_finite() && period > 0.0) {
+        return Err(ControlError::InvalidPeriod(period));
+    }
+    if !input.t.is_finite() {
+        return Err(ControlError::NonFiniteInput {
+            field: "t",
+            index: 0,
+            value: input.t,
+        });
+    }
+    for (field, v) in [
+        ("q", &input.q),
+        ("qdot", &input.qdot),
+        ("q_d", &input.q_d),
+        ("qdot_d", &input.qdot_d),
+        ("qddot_d", &input.qddot_d),
+    ] {
+        if let Some(index) = v.iter().position(|x| !x.is_finite()) {
+            return Err(ControlError::NonFiniteInput {
+                field,
+                index,
+                value: v[index],
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks the torque is finite, then clips it to `limit` (if any); returns the clip count.
+pub(crate) fn finish_torque<const N: usize>(
+    tau: &mut Vector<N>,
+    limit: &Option<[f64; N]>,
+) -> Result<u64, ControlError> {
+    if let Some(index) = tau.iter().position(|x| !x.is_finite()) {
+        return Err(ControlError::NonFiniteOutput {
+            field: "tau",
+            index,
+        });
+    }
+    let mut clips = 0;
+    if let Some(limit) = limit {
+        for (t, &m) in tau.iter_mut().zip(limit) {
+            if t.abs() > m {
+                *t = t.clamp(-m, m);
+                clips += 1;
+            }
+        }
+    }
+    Ok(clips)
+}
+
+/// The signals of the latest sample (what the torque was computed from).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Latest<const N: usize> {
+    s: Vector<N>,
+    rho: Vector<N>,
+    gain: Vector<N>,
+    gamma_hat: Vector<N>,
+}
+
+/// A sliding-mode controller composed of a surface `S`, a reaching law `R`, an uncertainty bound
+/// `B`, a proportional gain `G` and a disturbance observer `O` (see the module docs for the law).
+///
+/// Per sample it computes the torque from the current adaptive states, then advances those states
+/// by forward Euler over the control period; the torque applied (after the optional per-coordinate
+/// limit) is what the observer sees. It never allocates. The named controllers
+/// ([`crate::Nftsmc`], [`crate::NftsmcWnn`], …) are aliases of this type.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlidingModeController<const N: usize, S, R, B, G, O> {
+    name: &'static str,
+    surface: S,
+    reaching: R,
+    bound: B,
+    gain: G,
+    observer: O,
+    torque_limit: Option<[f64; N]>,
+    latest: Option<Latest<N>>,
+    singular_guard_hits: u64,
+    torque_clips: u64,
+}
+
+impl<const N: usize, S, R, B, G, O> SlidingModeController<N, S, R, B, G, O>
+where
+    S: Surface,
+    R: ReachingLaw<N>,
+    B: UncertaintyBound<N>,
+    G: GainSource<N>,
+    O: DisturbanceObserver<N>,
+{
+    /// Composes a controller from its pieces. `name` is reported by
+    /// [`SlidingModeController::name`]; `torque_limit[i]` (N·m, positive) bounds `|tau_i|`.
+    pub fn from_parts(
+        name: &'static str,
+        surface: S,
+        reaching: R,
+        bound: B,
+        gain: G,
+        observer: O,
+        torque_limit: Option<[f64; N]>,
+    ) -> Self {
+        const { assert!(N >= 1, "a controller needs at least one coordinate") };
+        Self {
+            name,
+            surface,
+            reaching,
+            bound,
+            gain,
+            observer,
+            torque_limit,
+            latest: None,
+            singular_guard_hits: 0,
+            torque_clips: 0,
+        }
+    }
+
+    /// The controller's kind, e.g. `"nftsmc_wnn"` (the scenario-file `kind`).
+    pub fn name(&self) -> &'static str {
+        self.name
+    }
+
+    /// The sliding surface.
+    pub fn surface(&self) -> &S {
+        &self.surface
+    }
+
+    /// The reaching law.
+    pub fn reaching(&self) -> &R {
+        &self.reaching
+    }
+
+    /// The uncertainty bound (e.g. the wavelet network, for its weights).
+    pub fn bound(&self) -> &B {
+        &self.bound
+    }
+
+    /// The proportional gain source.
+    pub fn gain(&self) -> &G {
+        &self.gain
+    }
+
+    /// The disturbance observer.
+    pub fn observer(&self) -> &O {
+        &self.observer
+    }
+
+    /// The per-coordinate torque limits (N·m), if any.
+    pub fn torque_limit(&self) -> Option<&[f64; N]> {
+        self.torque_limit.as_ref()
+    }
+}
+
+impl<const N: usize, S, R, B, G, O> Controller<N> for SlidingModeController<N, S, R, B, G, O>
+where
+    S: Surface,
+    R: ReachingLaw<N>,
+    B: UncertaintyBound<N>,
+    G: GainSource<N>,
+    O: DisturbanceObserver<N>,
+{
+    fn update(
+        &mut self,
+        input: &ControlInput<N>,
+        nominal: &dyn Dynamics<N>,
+        period: f64,
+        tau: &mut Vector<N>,
+    ) -> Result<(), ControlError> {
+        check_sample(input, period)?;
+        let mut d0 = Matrix::<N>::zeros();
+        let mut h0 = Matrix::<N>::zeros();
+        nominal.mass_and_coriolis(&input.q, &input.qdot, &mut d0, &mut h0);
+
+        let e = input.q - input.q_d;
+        let edot = input.qdot - input.qdot_d;
+        let mut s = Vector::<N>::zeros();
+        let mut ds_dedot = Vector::<N>::zeros();
+        let mut rho = Vector::<N>::zeros();
+        let mut gain = Vector::<N>::zeros();
+        let mut gamma_hat = Vector::<N>::zeros();
+        let mut v = Vector::<N>::zeros();
+        let mut guards = 0;
+        for i in 0..N {
+            let terms = self.surface.eval(e[i], edot[i]);
+            guards += u64::from(terms.guarded);
+            s[i] = terms.s;
+            ds_dedot[i] = terms.ds_dedot;
+            rho[i] = self.bound.bound(i, e[i], edot[i], terms.s);
+            gain[i] = self.gain.gain(i);
+            gamma_hat[i] = self.observer.estimate(i, input.qdot[i]);
+            let r = self.reaching.accel(i, terms.s, rho[i], gain[i]);
+            v[i] = input.qddot_d[i] + terms.eq_accel + r - gamma_hat[i];
+        }
+        let mut out = d0 * v + h0 * input.qdot;
+        let clips = finish_torque(&mut out, &self.torque_limit)?;
+
+        let ctx = StepContext {
+            e: &e,
+            edot: &edot,
+            s: &s,
+            ds_dedot: &ds_dedot,
+            qdot: &input.qdot,
+            d0: &d0,
+            h0: &h0,
+            tau: &out,
+            period,
+        };
+        self.bound.prepare(&ctx)?;
+        self.gain.prepare(&ctx)?;
+        self.reaching.prepare(&ctx)?;
+        self.observer.prepare(&ctx)?;
+        self.bound.commit();
+        self.gain.commit();
+        self.reaching.commit();
+        self.observer.commit();
+
+        self.singular_guard_hits += guards;
+        self.torque_clips += clips;
+        self.latest = Some(Latest {
+            s,
+            rho,
+            gain,
+            gamma_hat,
+        });
+        *tau = out;
+        Ok(())
+    }
+
+    fn signals(&self) -> Signals<N> {
+        let mut out = Signals {
+            singular_guard_hits: self.singular_guard_hits,
+            torque_clips: self.torque_clips,
+            weight_norm: self.bound.weight_norms(),
+            reaching_state: self.reaching.state(),
+            ..Signals::default()
+        };
+        if let Some(l) = &self.latest {
+            out.s = Some(l.s);
+            out.rho_hat = self.bound.reports().then_some(l.rho);
+            out.n_hat = self.gain.reports().then_some(l.gain);
+            out.disturbance_estimate = self.observer.reports().then_some(l.gamma_hat);
+        }
+        out
+    }
+
+    fn reset(&mut self) {
+        self.reaching.reset();
+        self.bound.reset();
+        self.gain.reset();
+        self.observer.reset();
+        self.latest = None;
+        self.singular_guard_hits = 0;
+        self.torque_clips = 0;
+    }
+}

@@ -1,0 +1,465 @@
+//! Sliding surfaces `s = sigma(e, edot)` per coordinate, with their analytic derivative terms
+//! (SPEC §3; paper eq. 13–16).
+//!
+//! Every surface here is a function of one coordinate's error `e = q - q_d` (rad) and its rate
+//! `edot` (rad/s). Along any motion
+//!
+//! ```text
+//! sdot = drift + ds_dedot * eddot,    drift = (∂s/∂e) edot,    ds_dedot = ∂s/∂edot >= 0,
+//! ```
+//!
+//! and the *equivalent acceleration* `eq_accel` is the value of `eddot` that makes `sdot = 0`,
+//! written analytically so that it stays finite where `ds_dedot = 0` (nonsingular surfaces).
+//! A controller then asks for `eddot = eq_accel + r` with `r` from a reaching law, so that
+//! `sdot = ds_dedot * (r + Gamma)` under a lumped uncertainty `Gamma` (paper eq. 24).
+//!
+//! Fractional powers always go through `|x|` ([`spacearm_model::math::sig`]).
+
+use crate::error::{Check, ConfigError};
+use spacearm_model::math::{powf, sign};
+
+/// The terms of a sliding surface at one state of one coordinate.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SurfaceTerms {
+    /// The sliding variable `s` (the surface's unit: rad for `e`-led surfaces, rad/s for
+    /// `edot`-led ones).
+    pub s: f64,
+    /// `(∂s/∂e) edot`: the part of `sdot` that does not depend on `eddot` (unit of `s` per s).
+    pub drift: f64,
+    /// `∂s/∂edot >= 0`: how strongly `eddot` drives `sdot` (unit of `s` per rad/s). For the NFTSM
+    /// surface this is the paper's `b2 g2 |edot|^(g2-1)`; the adaptive laws use it as their drive.
+    pub ds_dedot: f64,
+    /// The equivalent acceleration (rad/s²): `drift + ds_dedot * eq_accel = 0`.
+    pub eq_accel: f64,
+    /// Whether a singular term was guarded at this state (classic and fast TSM near `e = 0`).
+    pub guarded: bool,
+}
+
+/// A sliding surface, the same law on every coordinate.
+pub trait Surface {
+    /// Evaluates the surface and its derivative terms at error `e` (rad), rate `edot` (rad/s).
+    fn eval(&self, e: f64, edot: f64) -> SurfaceTerms;
+}
+
+#[cfg(feature = "serde")]
+use serde::{Deserialize, Serialize};
+
+/// Linear surface `s = edot + lambda e` (rad/s): asymptotic convergence with time constant
+/// `1/lambda` on the surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct Linear {
+    /// Slope `lambda` (1/s), positive; typical 1–20.
+    pub lambda: f64,
+}
+
+impl Default for Linear {
+    fn default() -> Self {
+        Self { lambda: 1.0 }
+    }
+}
+
+impl Linear {
+    /// Checks the parameters (paths under `surface`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        Check("surface").positive("lambda", self.lambda)
+    }
+}
+
+impl Surface for Linear {
+    fn eval(&self, e: f64, edot: f64) -> SurfaceTerms {
+        SurfaceTerms {
+            s: edot + self.lambda * e,
+            drift: self.lambda * edot,
+            ds_dedot: 1.0,
+            eq_accel: -self.lambda * edot,
+            guarded: false,
+        }
+    }
+}
+
+/// `beta r max(|e|, e_min)^(r-1)`: the classic TSM's singular gain with `0 < r < 1`, guarded.
+///
+/// Returns the gain and whether the guard changed it (only counted when `edot != 0`, i.e. when
+/// the singular term `|e|^(r-1) edot` would have been evaluated at a non-zero rate).
+#[inline]
+fn guarded_terminal_gain(beta: f64, r: f64, e_min: f64, e: f64, edot: f64) -> (f64, bool) {
+    let ae = e.abs();
+    let guarded = ae < e_min && edot != 0.0;
+    (beta * r * powf(ae.max(e_min), r - 1.0), guarded)
+}
+
+/// Classic terminal sliding surface (TSM) `s = edot + beta sig(e)^r`, `r = q/p` in `(0, 1)`
+/// (rad/s; SPEC §3, paper's introduction).
+///
+/// Its equivalent control contains `beta r |e|^(r-1) edot`, which is unbounded as `e -> 0` with
+/// `edot != 0` (the TSM singularity). Here `|e|` is floored at `singularity_threshold` inside that
+/// term; every guarded evaluation is flagged in [`SurfaceTerms::guarded`] and counted by the
+/// controller ([`crate::Signals::singular_guard_hits`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct Tsm {
+    /// Gain `beta` (rad^(1-r)/s), positive; typical 0.5–5.
+    pub beta: f64,
+    /// Exponent `r = q/p` in `(0, 1)` (with odd `q < p` in the classic papers); typical 0.5–0.8.
+    pub exponent: f64,
+    /// Floor `e_min` (rad) on `|e|` inside the singular term, positive; typical 1e-6–1e-3.
+    pub singularity_threshold: f64,
+}
+
+impl Default for Tsm {
+    /// `beta = 1`, `r = 3/5` (the reciprocal of Case 1's `p/q = 5/3`), `e_min = 1e-4 rad`
+    /// **[choice]**.
+    fn default() -> Self {
+        Self {
+            beta: 1.0,
+            exponent: 3.0 / 5.0,
+            singularity_threshold: 1e-4,
+        }
+    }
+}
+
+impl Tsm {
+    /// Checks the parameters (paths under `surface`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let c = Check("surface");
+        c.positive("beta", self.beta)?;
+        c.open("exponent", self.exponent, 0.0, 1.0)?;
+        c.positive("singularity_threshold", self.singularity_threshold)
+    }
+}
+
+impl Surface for Tsm {
+    fn eval(&self, e: f64, edot: f64) -> SurfaceTerms {
+        let r = self.exponent;
+        // sig(e)^r = |e|^r sign(e)
+        let s = edot + self.beta * powf(e.abs(), r) * sign(e);
+        let (k, guarded) = guarded_terminal_gain(self.beta, r, self.singularity_threshold, e, edot);
+        let drift = k * edot;
+        SurfaceTerms {
+            s,
+            drift,
+            ds_dedot: 1.0,
+            eq_accel: -drift,
+            guarded,
+        }
+    }
+}
+
+/// Fast terminal sliding surface (FTSM) `s = edot + alpha e + beta sig(e)^r`, `0 < r < 1`
+/// (rad/s; SPEC §3). The linear term speeds up convergence far from the origin; the singular
+/// term is guarded exactly as in [`Tsm`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct FastTsm {
+    /// Linear gain `alpha` (1/s), positive; typical 0.5–10.
+    pub alpha: f64,
+    /// Terminal gain `beta` (rad^(1-r)/s), positive; typical 0.5–5.
+    pub beta: f64,
+    /// Exponent `r = q/p` in `(0, 1)`; typical 0.5–0.8.
+    pub exponent: f64,
+    /// Floor `e_min` (rad) on `|e|` inside the singular term, positive; typical 1e-6–1e-3.
+    pub singularity_threshold: f64,
+}
+
+impl Default for FastTsm {
+    /// `alpha = 1`, `beta = 1`, `r = 3/5`, `e_min = 1e-4 rad` **[choice]**.
+    fn default() -> Self {
+        Self {
+            alpha: 1.0,
+            beta: 1.0,
+            exponent: 3.0 / 5.0,
+            singularity_threshold: 1e-4,
+        }
+    }
+}
+
+impl FastTsm {
+    /// Checks the parameters (paths under `surface`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let c = Check("surface");
+        c.positive("alpha", self.alpha)?;
+        c.positive("beta", self.beta)?;
+        c.open("exponent", self.exponent, 0.0, 1.0)?;
+        c.positive("singularity_threshold", self.singularity_threshold)
+    }
+}
+
+impl Surface for FastTsm {
+    fn eval(&self, e: f64, edot: f64) -> SurfaceTerms {
+        let r = self.exponent;
+        let s = edot + self.alpha * e + self.beta * powf(e.abs(), r) * sign(e);
+        let (k, guarded) = guarded_terminal_gain(self.beta, r, self.singularity_threshold, e, edot);
+        let drift = (self.alpha + k) * edot;
+        SurfaceTerms {
+            s,
+            drift,
+            ds_dedot: 1.0,
+            eq_accel: -drift,
+            guarded,
+        }
+    }
+}
+
+/// Nonsingular terminal sliding surface (NTSM, Feng–Yu–Man 2002)
+/// `s = e + (1/beta) sig(edot)^r`, `r = p/q` in `(1, 2)` (rad; SPEC §3).
+///
+/// `ds_dedot = (r/beta) |edot|^(r-1)` and `eq_accel = -beta (1/r) sig(edot)^(2-r)`: both have
+/// non-negative exponents, so nothing is singular.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct Ntsm {
+    /// Gain `beta` (rad^(r-1)/s^r, so that `s` is in rad), positive; typical 0.5–5.
+    pub beta: f64,
+    /// Exponent `r = p/q` in `(1, 2)`; typical 1.2–1.8.
+    pub exponent: f64,
+}
+
+impl Default for Ntsm {
+    /// Case 1's TSMC: `beta = 1`, `p/q = 5/3` (SPEC §3 **[choice]**).
+    fn default() -> Self {
+        Self {
+            beta: 1.0,
+            exponent: 5.0 / 3.0,
+        }
+    }
+}
+
+impl Ntsm {
+    /// Checks the parameters (paths under `surface`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let c = Check("surface");
+        c.positive("beta", self.beta)?;
+        c.open("exponent", self.exponent, 1.0, 2.0)
+    }
+}
+
+impl Surface for Ntsm {
+    fn eval(&self, e: f64, edot: f64) -> SurfaceTerms {
+        let r = self.exponent;
+        let ad = edot.abs();
+        let pd = powf(ad, r - 1.0); // |edot|^(r-1)
+        SurfaceTerms {
+            s: e + pd * edot / self.beta, // (1/beta) |edot|^r sign(edot)
+            drift: edot,
+            ds_dedot: r * pd / self.beta,
+            eq_accel: -self.beta / r * powf(ad, 2.0 - r) * sign(edot),
+            guarded: false,
+        }
+    }
+}
+
+/// The paper's nonsingular fast terminal sliding surface (NFTSM, eq. 13)
+/// `s = e + b1 sig(e)^g1 + b2 sig(edot)^g2`, `1 < g2 < 2`, `g1 > g2` (rad; SPEC §3).
+///
+/// Derivative terms (eq. 14, 16): `drift = (1 + b1 g1 |e|^(g1-1)) edot`,
+/// `ds_dedot = b2 g2 |edot|^(g2-1)`, and
+/// `eq_accel = -(1/(b2 g2)) (1 + b1 g1 |e|^(g1-1)) sig(edot)^(2-g2)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct Nftsm {
+    /// Gain `b1` of the fast term `sig(e)^g1` (rad^(1-g1)), positive; paper 1, typical 0.5–2.
+    pub b1: f64,
+    /// Gain `b2` of the rate term `sig(edot)^g2` (rad^(1-g2) s^g2), positive; paper 1, typical 0.5–2.
+    pub b2: f64,
+    /// Exponent `g1 > g2` of the fast term; paper 2.
+    pub g1: f64,
+    /// Exponent `g2` in `(1, 2)` of the rate term; paper 5/3, typical 1.3–1.9.
+    pub g2: f64,
+}
+
+impl Default for Nftsm {
+    /// The paper's values: `b1 = b2 = 1`, `g1 = 2`, `g2 = 5/3` (SPEC §3).
+    fn default() -> Self {
+        Self {
+            b1: 1.0,
+            b2: 1.0,
+            g1: 2.0,
+            g2: 5.0 / 3.0,
+        }
+    }
+}
+
+impl Nftsm {
+    /// Checks the parameters (paths under `surface`): `b1, b2 > 0`, `g2` in `(1, 2)`, `g1 > g2`.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let c = Check("surface");
+        c.positive("b1", self.b1)?;
+        c.positive("b2", self.b2)?;
+        c.open("g2", self.g2, 1.0, 2.0)?;
+        c.greater("g1", self.g1, "g2", self.g2)
+    }
+}
+
+impl Surface for Nftsm {
+    #[inline]
+    fn eval(&self, e: f64, edot: f64) -> SurfaceTerms {
+        let (ae, ad) = (e.abs(), edot.abs());
+        // Three fractional powers; sig(x)^a is rebuilt from them as |x|^(a-1) x.
+        let pe = powf(ae, self.g1 - 1.0); // |e|^(g1-1)
+        let pd = powf(ad, self.g2 - 1.0); // |edot|^(g2-1)
+        let pq = powf(ad, 2.0 - self.g2); // |edot|^(2-g2)
+        let b2g2 = self.b2 * self.g2;
+        let lead = 1.0 + self.b1 * self.g1 * pe;
+        SurfaceTerms {
+            s: e + self.b1 * pe * e + self.b2 * pd * edot,
+            drift: lead * edot,
+            ds_dedot: b2g2 * pd,
+            eq_accel: -lead * pq * sign(edot) / b2g2,
+            guarded: false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Hand-computed values. Where a power is not exact, it is written out in the comment.
+    use super::*;
+    use approx::assert_relative_eq;
+
+    const EPS: f64 = 1e-14;
+
+    #[test]
+    fn linear_by_hand() {
+        // lambda = 2, e = 0.5, edot = -3: s = -3 + 1 = -2, drift = 2 * -3 = -6, eq = 6.
+        let t = Linear { lambda: 2.0 }.eval(0.5, -3.0);
+        assert_eq!(
+            (t.s, t.drift, t.ds_dedot, t.eq_accel),
+            (-2.0, -6.0, 1.0, 6.0)
+        );
+    }
+
+    #[test]
+    fn nftsm_by_hand() {
+        // Paper surface b1 = b2 = 1, g1 = 2, g2 = 5/3 at e = -0.5, edot = 8:
+        //   sig(e)^2 = -0.25; |8|^(2/3) = 4, so sig(edot)^(5/3) = 4 * 8 = 32, |8|^(1/3) = 2.
+        //   s = -0.5 - 0.25 + 32 = 31.25
+        //   drift = (1 + 2 * 0.5) * 8 = 16
+        //   ds_dedot = (5/3) * 4 = 20/3
+        //   eq = -(1/(5/3)) * 2 * 2 = -12/5 = -2.4;  check: 16 + (20/3)(-2.4) = 0.
+        let t = Nftsm::default().eval(-0.5, 8.0);
+        assert_relative_eq!(t.s, 31.25, epsilon = EPS);
+        assert_relative_eq!(t.drift, 16.0, epsilon = EPS);
+        assert_relative_eq!(t.ds_dedot, 20.0 / 3.0, epsilon = EPS);
+        assert_relative_eq!(t.eq_accel, -2.4, epsilon = EPS);
+        // At edot = 0 the surface is nonsingular: eq = 0, ds_dedot = 0.
+        let t = Nftsm::default().eval(1.0, 0.0);
+        assert_eq!((t.s, t.drift, t.ds_dedot, t.eq_accel), (2.0, 0.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn ntsm_by_hand() {
+        // beta = 2, r = 3/2 at e = 1, edot = -4: |edot|^(1/2) = 2, sig(edot)^(3/2) = -8.
+        //   s = 1 + (1/2)(-8) = -3;  drift = -4;  ds_dedot = (3/2)(2)/2 = 1.5
+        //   eq = -2 (2/3) sig(-4)^(1/2) = -(4/3)(-2) = 8/3;  check: -4 + 1.5 * 8/3 = 0.
+        let t = Ntsm {
+            beta: 2.0,
+            exponent: 1.5,
+        }
+        .eval(1.0, -4.0);
+        assert_relative_eq!(t.s, -3.0, epsilon = EPS);
+        assert_relative_eq!(t.drift, -4.0, epsilon = EPS);
+        assert_relative_eq!(t.ds_dedot, 1.5, epsilon = EPS);
+        assert_relative_eq!(t.eq_accel, 8.0 / 3.0, epsilon = EPS);
+    }
+
+    #[test]
+    fn tsm_by_hand_and_guarded() {
+        // beta = 3, r = 1/2 at e = 4, edot = 1: sig(4)^(1/2) = 2, s = 1 + 6 = 7;
+        //   drift = 3 (1/2) 4^(-1/2) * 1 = 0.75, eq = -0.75.
+        let surf = Tsm {
+            beta: 3.0,
+            exponent: 0.5,
+            singularity_threshold: 1e-4,
+        };
+        let t = surf.eval(4.0, 1.0);
+        assert_relative_eq!(t.s, 7.0, epsilon = EPS);
+        assert_relative_eq!(t.drift, 0.75, epsilon = EPS);
+        assert_relative_eq!(t.eq_accel, -0.75, epsilon = EPS);
+        assert!(!t.guarded);
+        // At e = 0, edot = 1 the raw term is infinite; guarded: 3 (1/2) (1e-4)^(-1/2) = 150.
+        let t = surf.eval(0.0, 1.0);
+        assert!(t.guarded);
+        assert_relative_eq!(t.drift, 150.0, epsilon = 1e-10);
+        assert!(t.eq_accel.is_finite());
+        // e = 0, edot = 0 is not a guard hit (the term is 0 * finite).
+        assert!(!surf.eval(0.0, 0.0).guarded);
+    }
+
+    #[test]
+    fn fast_tsm_by_hand() {
+        // alpha = 2, beta = 3, r = 1/2 at e = -4, edot = 2: s = 2 - 8 - 6 = -12;
+        //   drift = (2 + 3 (1/2) 4^(-1/2)) * 2 = (2 + 0.75) * 2 = 5.5.
+        let t = FastTsm {
+            alpha: 2.0,
+            beta: 3.0,
+            exponent: 0.5,
+            singularity_threshold: 1e-4,
+        }
+        .eval(-4.0, 2.0);
+        assert_relative_eq!(t.s, -12.0, epsilon = EPS);
+        assert_relative_eq!(t.drift, 5.5, epsilon = EPS);
+        assert_relative_eq!(t.eq_accel, -5.5, epsilon = EPS);
+    }
+
+    #[test]
+    fn equivalent_acceleration_cancels_drift() {
+        let surfaces: [&dyn Surface; 5] = [
+            &Linear::default(),
+            &Tsm::default(),
+            &FastTsm::default(),
+            &Ntsm::default(),
+            &Nftsm::default(),
+        ];
+        for surf in surfaces {
+            for &(e, edot) in &[(0.3, -0.7), (-1.8, 0.2), (2.0, 3.0), (-0.01, -0.05)] {
+                let t = surf.eval(e, edot);
+                assert_relative_eq!(
+                    t.drift + t.ds_dedot * t.eq_accel,
+                    0.0,
+                    epsilon = 1e-12 * (1.0 + t.drift.abs())
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn validation_names_fields() {
+        let mut n = Nftsm::default();
+        n.g2 = 2.5;
+        assert_eq!(
+            n.validate().unwrap_err().to_string(),
+            "`surface.g2` = 2.5: expected in (1, 2)"
+        );
+        n.g2 = 1.5;
+        n.g1 = 1.2;
+        assert_eq!(
+            n.validate().unwrap_err().to_string(),
+            "`surface.g1` = 1.2: expected > g2 (= 1.5)"
+        );
+        assert!(Tsm::default().validate().is_ok());
+        assert!(FastTsm::default().validate().is_ok());
+        assert!(Ntsm::default().validate().is_ok());
+        assert!(Linear::default().validate().is_ok());
+    }
+}
