@@ -5,3 +5,4 @@
 
 pub mod overrides;
 pub mod plots;
+pub mod sweep_plan;
