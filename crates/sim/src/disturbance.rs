@@ -1,0 +1,344 @@
+//! External disturbance torques `tau_d(t)` (SPEC §2), evaluated at the integrator's stage times.
+//!
+//! A scenario lists [`DisturbanceTerm`]s that are summed; validation compiles them into a
+//! [`DisturbanceModel`] that evaluates without allocating.
+
+use crate::trajectory::SinusoidSum;
+use crate::values::{InvalidValue, NumberOrList, finite, format_number, positive};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use spacearm_model::Vector;
+use std::f64::consts::PI;
+
+/// A disturbance source: adds nothing by itself, writes `tau_d(t)` (N·m).
+pub trait Disturbance<const N: usize> {
+    /// Writes the disturbance torque at time `t` (s) into `out` (N·m), overwriting it.
+    fn torque(&self, t: f64, out: &mut Vector<N>);
+}
+
+/// No disturbance: `tau_d = 0`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NoDisturbance;
+
+impl<const N: usize> Disturbance<N> for NoDisturbance {
+    #[inline]
+    fn torque(&self, _t: f64, out: &mut Vector<N>) {
+        out.fill(0.0);
+    }
+}
+
+impl<const N: usize, F: Fn(f64) -> Vector<N>> Disturbance<N> for F {
+    #[inline]
+    fn torque(&self, t: f64, out: &mut Vector<N>) {
+        *out = self(t);
+    }
+}
+
+/// The paper's disturbance (SPEC §2), `w = 200 pi t`:
+/// `tau_d = [0.5 sin t + 0.5 sin w, 0.5 cos t - 0.5 sin w, 0.5 cos t - 0.5 cos w]` (N·m).
+#[inline]
+pub fn paper_disturbance(t: f64) -> [f64; 3] {
+    let (s, c) = t.sin_cos();
+    let (sw, cw) = (200.0 * PI * t).sin_cos();
+    [0.5 * s + 0.5 * sw, 0.5 * c - 0.5 * sw, 0.5 * c - 0.5 * cw]
+}
+
+/// One summed term of a scenario's `disturbance` list.
+///
+/// ```toml
+/// [[disturbance]]
+/// kind = "paper"                                  # SPEC §2, needs a 3-body robot
+///
+/// [[disturbance]]
+/// kind = "sinusoids"                              # one sum per coordinate
+/// coordinates = [{ offset = 0.1, terms = [{ omega = 2.0, sin = 0.3 }] }, {}, {}]
+///
+/// [[disturbance]]
+/// kind = "step"                                   # value from `time` on
+/// time = 5.0
+/// value = [0.0, 1.0, 0.0]                         # or one number for every coordinate
+///
+/// [[disturbance]]
+/// kind = "noise"                                  # seeded band-limited noise
+/// seed = 7
+/// std = 0.2                                       # N·m, per coordinate or one number
+/// bandwidth = 20.0                                # Hz
+/// components = 32
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DisturbanceTerm {
+    /// The paper's `tau_d` (SPEC §2); only for a base plus two links.
+    Paper,
+    /// One [`SinusoidSum`] per coordinate (N·m).
+    Sinusoids {
+        /// One sum per coordinate, base first.
+        coordinates: Vec<SinusoidSum>,
+    },
+    /// `value` (N·m) from `time` (s) on, zero before.
+    Step {
+        /// Switching time (s).
+        time: f64,
+        /// Step height per coordinate (N·m).
+        value: NumberOrList,
+    },
+    /// Band-limited Gaussian-like noise: per coordinate, `components` cosines with frequencies
+    /// stratified uniformly over `(0, bandwidth]` Hz and random phases, scaled so the standard
+    /// deviation is `std`. Smooth, defined at every time (so adaptive steps see the same signal),
+    /// and the same `seed` gives the same signal on every platform (ChaCha8).
+    Noise {
+        /// Seed of the random frequencies and phases.
+        seed: u64,
+        /// Standard deviation per coordinate (N·m).
+        std: NumberOrList,
+        /// Highest frequency (Hz).
+        bandwidth: f64,
+        /// Cosines per coordinate (more: closer to Gaussian, slower).
+        #[serde(default = "default_components")]
+        components: usize,
+    },
+}
+
+fn default_components() -> usize {
+    32
+}
+
+/// A compiled, validated term.
+#[derive(Clone, Debug, PartialEq)]
+enum Compiled {
+    Paper,
+    Sinusoids(Vec<SinusoidSum>),
+    Step {
+        time: f64,
+        value: Vec<f64>,
+    },
+    /// Per coordinate: `(omega rad/s, phase rad, amplitude N·m)`.
+    Noise(Vec<Vec<(f64, f64, f64)>>),
+}
+
+/// The summed, validated disturbance of a scenario; evaluates on any `N` it was validated for.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct DisturbanceModel {
+    terms: Vec<Compiled>,
+}
+
+impl DisturbanceModel {
+    /// Validates the terms for a robot with `n` coordinates and compiles them. `path` is the key
+    /// of the list (`disturbance`).
+    pub fn compile(terms: &[DisturbanceTerm], n: usize, path: &str) -> Result<Self, InvalidValue> {
+        let mut out = Vec::with_capacity(terms.len());
+        for (k, term) in terms.iter().enumerate() {
+            let at = format!("{path}[{k}]");
+            out.push(match term {
+                DisturbanceTerm::Paper => {
+                    if n != 3 {
+                        return Err(InvalidValue::new(
+                            format!("{at}.kind"),
+                            "\"paper\"",
+                            format!("a robot with 3 bodies (the paper's disturbance has 3 components; this robot has {n})"),
+                        ));
+                    }
+                    Compiled::Paper
+                }
+                DisturbanceTerm::Sinusoids { coordinates } => {
+                    if coordinates.len() != n {
+                        return Err(InvalidValue::new(
+                            format!("{at}.coordinates"),
+                            format!("{} entries", coordinates.len()),
+                            format!("{n} entries (one sum per coordinate, base first)"),
+                        ));
+                    }
+                    for (i, sum) in coordinates.iter().enumerate() {
+                        sum.validate(&format!("{at}.coordinates[{i}]"))?;
+                    }
+                    Compiled::Sinusoids(coordinates.clone())
+                }
+                DisturbanceTerm::Step { time, value } => {
+                    let time = finite(*time, &format!("{at}.time"))?;
+                    let value = value.resolve(
+                        n,
+                        &format!("{at}.value"),
+                        "a finite number (N·m)",
+                        f64::is_finite,
+                    )?;
+                    Compiled::Step { time, value }
+                }
+                DisturbanceTerm::Noise {
+                    seed,
+                    std,
+                    bandwidth,
+                    components,
+                } => {
+                    let std = std.resolve(
+                        n,
+                        &format!("{at}.std"),
+                        "a non-negative finite number (N·m)",
+                        |v| v.is_finite() && v >= 0.0,
+                    )?;
+                    let bandwidth = positive(*bandwidth, &format!("{at}.bandwidth"), " (Hz)")?;
+                    if *components == 0 || *components > 4096 {
+                        return Err(InvalidValue::new(
+                            format!("{at}.components"),
+                            components.to_string(),
+                            "an integer in 1..=4096",
+                        ));
+                    }
+                    Compiled::Noise(noise_components(*seed, &std, bandwidth, *components))
+                }
+            });
+        }
+        Ok(Self { terms: out })
+    }
+
+    /// True when no term is present (`tau_d = 0`).
+    pub fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+}
+
+/// Draws the frequencies and phases of seeded noise.
+fn noise_components(
+    seed: u64,
+    std: &[f64],
+    bandwidth: f64,
+    components: usize,
+) -> Vec<Vec<(f64, f64, f64)>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let amplitude_scale = (2.0 / components as f64).sqrt();
+    std.iter()
+        .map(|&sigma| {
+            (0..components)
+                .map(|j| {
+                    let u: f64 = rng.random();
+                    let phase: f64 = rng.random::<f64>() * 2.0 * PI;
+                    // Stratified: one frequency in each of `components` equal bands.
+                    let f_hz = bandwidth * (j as f64 + u) / components as f64;
+                    (2.0 * PI * f_hz, phase, sigma * amplitude_scale)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+impl<const N: usize> Disturbance<N> for DisturbanceModel {
+    #[inline]
+    fn torque(&self, t: f64, out: &mut Vector<N>) {
+        out.fill(0.0);
+        for term in &self.terms {
+            match term {
+                Compiled::Paper => {
+                    let d = paper_disturbance(t);
+                    for (slot, v) in out.iter_mut().zip(d) {
+                        *slot += v;
+                    }
+                }
+                Compiled::Sinusoids(sums) => {
+                    for (slot, sum) in out.iter_mut().zip(sums) {
+                        *slot += sum.value(t);
+                    }
+                }
+                Compiled::Step { time, value } => {
+                    if t >= *time {
+                        for (slot, v) in out.iter_mut().zip(value) {
+                            *slot += v;
+                        }
+                    }
+                }
+                Compiled::Noise(per_coordinate) => {
+                    for (slot, comps) in out.iter_mut().zip(per_coordinate) {
+                        *slot += comps
+                            .iter()
+                            .map(|&(w, phase, a)| a * (w * t + phase).cos())
+                            .sum::<f64>();
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl DisturbanceTerm {
+    /// A one-line description, for listings.
+    pub fn describe(&self) -> String {
+        match self {
+            DisturbanceTerm::Paper => "paper tau_d (SPEC §2)".into(),
+            DisturbanceTerm::Sinusoids { .. } => "sums of sinusoids".into(),
+            DisturbanceTerm::Step { time, .. } => format!("step at {} s", format_number(*time)),
+            DisturbanceTerm::Noise {
+                seed, bandwidth, ..
+            } => format!("noise (seed {seed}, {} Hz)", format_number(*bandwidth)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn eval(model: &DisturbanceModel, t: f64) -> Vector<3> {
+        let mut v = Vector::<3>::zeros();
+        model.torque(t, &mut v);
+        v
+    }
+
+    #[test]
+    fn paper_terms_match_spec() {
+        let m = DisturbanceModel::compile(&[DisturbanceTerm::Paper], 3, "disturbance").unwrap();
+        let t = 0.123;
+        let w = 200.0 * PI * t;
+        let v = eval(&m, t);
+        assert_eq!(v[0], 0.5 * t.sin() + 0.5 * w.sin());
+        assert_eq!(v[1], 0.5 * t.cos() - 0.5 * w.sin());
+        assert_eq!(v[2], 0.5 * t.cos() - 0.5 * w.cos());
+        let err =
+            DisturbanceModel::compile(&[DisturbanceTerm::Paper], 4, "disturbance").unwrap_err();
+        assert_eq!(err.path, "disturbance[0].kind");
+    }
+
+    #[test]
+    fn steps_and_sums_add_up() {
+        let terms = [
+            DisturbanceTerm::Step {
+                time: 1.0,
+                value: NumberOrList::List(vec![1.0, 2.0, 3.0]),
+            },
+            DisturbanceTerm::Sinusoids {
+                coordinates: vec![
+                    SinusoidSum::new(0.5, vec![]),
+                    SinusoidSum::default(),
+                    SinusoidSum::default(),
+                ],
+            },
+        ];
+        let m = DisturbanceModel::compile(&terms, 3, "disturbance").unwrap();
+        assert_eq!(eval(&m, 0.5), Vector::<3>::new(0.5, 0.0, 0.0));
+        assert_eq!(eval(&m, 1.0), Vector::<3>::new(1.5, 2.0, 3.0));
+    }
+
+    #[test]
+    fn seeded_noise_is_reproducible_and_has_its_std() {
+        let term = |seed| DisturbanceTerm::Noise {
+            seed,
+            std: NumberOrList::Number(0.3),
+            bandwidth: 50.0,
+            components: 64,
+        };
+        let a = DisturbanceModel::compile(&[term(11)], 3, "d").unwrap();
+        let b = DisturbanceModel::compile(&[term(11)], 3, "d").unwrap();
+        let c = DisturbanceModel::compile(&[term(12)], 3, "d").unwrap();
+        let mut sum2 = 0.0;
+        let samples = 20_000;
+        for k in 0..samples {
+            let t = k as f64 * 1e-2;
+            let (va, vb, vc) = (eval(&a, t), eval(&b, t), eval(&c, t));
+            assert_eq!(va, vb, "same seed, same signal");
+            if k == 7 {
+                assert_ne!(va, vc, "another seed, another signal");
+            }
+            sum2 += va[1] * va[1];
+        }
+        let std = (sum2 / samples as f64).sqrt();
+        assert!((std - 0.3).abs() < 0.03, "sample std {std}");
+    }
+}

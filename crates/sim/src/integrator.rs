@@ -1,0 +1,350 @@
+//! Fixed-step RK4 and adaptive Dormand–Prince 5(4) on one zero-order-hold interval (SPEC §4).
+//!
+//! Both advance the state from one control sample to the next with the control torque held
+//! constant; neither ever steps over a sample instant. They work in place on a caller-owned
+//! [`State`] and never allocate.
+
+use crate::plant::Plant;
+use serde::{Deserialize, Serialize};
+use spacearm_model::{ModelError, Vector};
+
+/// The plant state `(q, qdot)` (rad, rad/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State<const N: usize> {
+    /// Coordinates `q` (rad).
+    pub q: Vector<N>,
+    /// Rates `qdot` (rad/s).
+    pub qdot: Vector<N>,
+}
+
+impl<const N: usize> State<N> {
+    /// A state from coordinates and rates.
+    pub fn new(q: Vector<N>, qdot: Vector<N>) -> Self {
+        Self { q, qdot }
+    }
+}
+
+/// Which integrator advances the plant between control samples.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Integrator {
+    /// Classic fourth-order Runge–Kutta with the fixed step `dt`.
+    Rk4,
+    /// Dormand–Prince 5(4) with error control, restarted at every sample (its first step in each
+    /// sample is the last accepted step size of the previous one, never more than `dt`, so a
+    /// step never crosses a sample instant).
+    Dopri5(DopriSettings),
+}
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Integrator::Rk4
+    }
+}
+
+/// Tolerances and limits of [`Integrator::Dopri5`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DopriSettings {
+    /// Relative tolerance (dimensionless), typically 1e-6 … 1e-12.
+    pub rtol: f64,
+    /// Absolute tolerance (rad and rad/s), typically 1e-8 … 1e-14.
+    pub atol: f64,
+    /// Smallest step before the run stops with an error (s).
+    pub h_min: f64,
+    /// Most accepted plus rejected steps within one control period.
+    pub max_steps_per_sample: u32,
+}
+
+impl Default for DopriSettings {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-8,
+            atol: 1e-10,
+            h_min: 1e-12,
+            max_steps_per_sample: 100_000,
+        }
+    }
+}
+
+/// Counters of integrator work, for reports and benchmarks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct IntegratorStats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected adaptive steps.
+    pub rejected: u64,
+    /// Right-hand-side (plant acceleration) evaluations.
+    pub evaluations: u64,
+}
+
+/// Why an integration step failed.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StepError {
+    /// The plant could not be evaluated at stage time `t`.
+    #[error("plant evaluation failed at t = {t} s: {source}")]
+    Model {
+        /// Stage time (s).
+        t: f64,
+        /// The model's error.
+        source: ModelError,
+    },
+    /// The adaptive step fell below `h_min`.
+    #[error("adaptive step size {h:e} s fell below h_min at t = {t} s")]
+    StepTooSmall {
+        /// Time (s).
+        t: f64,
+        /// The step size (s).
+        h: f64,
+    },
+    /// The adaptive integrator needed more steps than allowed in one control period.
+    #[error("more than {max} adaptive steps in the control period starting at t = {t} s")]
+    TooManySteps {
+        /// Start of the control period (s).
+        t: f64,
+        /// The limit.
+        max: u32,
+    },
+}
+
+#[inline]
+fn rhs<const N: usize, P: Plant<N>>(
+    plant: &P,
+    t: f64,
+    x: &State<N>,
+    tau: &Vector<N>,
+    stats: &mut IntegratorStats,
+) -> Result<State<N>, StepError> {
+    let mut a = Vector::<N>::zeros();
+    stats.evaluations += 1;
+    plant
+        .acceleration(t, &x.q, &x.qdot, tau, &mut a)
+        .map_err(|source| StepError::Model { t, source })?;
+    Ok(State { q: x.qdot, qdot: a })
+}
+
+#[inline]
+fn axpy<const N: usize>(x: &State<N>, terms: &[(f64, &State<N>)]) -> State<N> {
+    let mut out = *x;
+    for &(c, k) in terms {
+        out.q += c * k.q;
+        out.qdot += c * k.qdot;
+    }
+    out
+}
+
+/// One classic RK4 step of size `h` from time `t`, torque `tau` held (SPEC §4).
+#[inline]
+pub fn rk4_step<const N: usize, P: Plant<N>>(
+    plant: &P,
+    t: f64,
+    h: f64,
+    tau: &Vector<N>,
+    x: &mut State<N>,
+    stats: &mut IntegratorStats,
+) -> Result<(), StepError> {
+    let half = 0.5 * h;
+    let k1 = rhs(plant, t, x, tau, stats)?;
+    let k2 = rhs(plant, t + half, &axpy(x, &[(half, &k1)]), tau, stats)?;
+    let k3 = rhs(plant, t + half, &axpy(x, &[(half, &k2)]), tau, stats)?;
+    let k4 = rhs(plant, t + h, &axpy(x, &[(h, &k3)]), tau, stats)?;
+    let sixth = h / 6.0;
+    *x = axpy(
+        x,
+        &[
+            (sixth, &k1),
+            (2.0 * sixth, &k2),
+            (2.0 * sixth, &k3),
+            (sixth, &k4),
+        ],
+    );
+    stats.steps += 1;
+    Ok(())
+}
+
+// Dormand–Prince 5(4) tableau (Hairer, Nørsett, Wanner, Table II.5.2).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const B1: f64 = 35.0 / 384.0;
+const B3: f64 = 500.0 / 1113.0;
+const B4: f64 = 125.0 / 192.0;
+const B5: f64 = -2187.0 / 6784.0;
+const B6: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+
+/// Integrates from `t0` to `t1` with Dormand–Prince 5(4), torque `tau` held, step control on
+/// the mixed error norm `rms(err_i / (atol + rtol max(|x_i|, |x_new_i|)))`.
+///
+/// `h` is the proposed first step (updated to the proposal for the next interval); steps are
+/// never larger than `h_max` and the last one lands exactly on `t1`. `after_step` sees every
+/// accepted state and may stop the integration.
+#[allow(clippy::too_many_arguments)]
+pub fn dopri5_interval<const N: usize, P: Plant<N>, E>(
+    plant: &P,
+    t0: f64,
+    t1: f64,
+    tau: &Vector<N>,
+    x: &mut State<N>,
+    h: &mut f64,
+    h_max: f64,
+    settings: &DopriSettings,
+    stats: &mut IntegratorStats,
+    mut after_step: impl FnMut(f64, &State<N>) -> Result<(), E>,
+) -> Result<(), E>
+where
+    E: From<StepError>,
+{
+    let mut t = t0;
+    let mut k1 = rhs(plant, t, x, tau, stats)?;
+    let mut tries = 0u32;
+    let span = t1 - t0;
+    while t < t1 {
+        tries += 1;
+        if tries > settings.max_steps_per_sample {
+            return Err(StepError::TooManySteps {
+                t: t0,
+                max: settings.max_steps_per_sample,
+            }
+            .into());
+        }
+        let mut step = h.min(h_max);
+        let last = t + step >= t1 - 1e-12 * span;
+        if last {
+            step = t1 - t;
+        }
+        let hs = step;
+        let k2 = rhs(plant, t + C2 * hs, &axpy(x, &[(hs * A21, &k1)]), tau, stats)?;
+        let k3 = rhs(
+            plant,
+            t + C3 * hs,
+            &axpy(x, &[(hs * A31, &k1), (hs * A32, &k2)]),
+            tau,
+            stats,
+        )?;
+        let k4 = rhs(
+            plant,
+            t + C4 * hs,
+            &axpy(x, &[(hs * A41, &k1), (hs * A42, &k2), (hs * A43, &k3)]),
+            tau,
+            stats,
+        )?;
+        let k5 = rhs(
+            plant,
+            t + C5 * hs,
+            &axpy(
+                x,
+                &[
+                    (hs * A51, &k1),
+                    (hs * A52, &k2),
+                    (hs * A53, &k3),
+                    (hs * A54, &k4),
+                ],
+            ),
+            tau,
+            stats,
+        )?;
+        let k6 = rhs(
+            plant,
+            t + hs,
+            &axpy(
+                x,
+                &[
+                    (hs * A61, &k1),
+                    (hs * A62, &k2),
+                    (hs * A63, &k3),
+                    (hs * A64, &k4),
+                    (hs * A65, &k5),
+                ],
+            ),
+            tau,
+            stats,
+        )?;
+        let x_new = axpy(
+            x,
+            &[
+                (hs * B1, &k1),
+                (hs * B3, &k3),
+                (hs * B4, &k4),
+                (hs * B5, &k5),
+                (hs * B6, &k6),
+            ],
+        );
+        let t_new = if last { t1 } else { t + hs };
+        let k7 = rhs(plant, t_new, &x_new, tau, stats)?;
+        let err = axpy(
+            &State::new(Vector::zeros(), Vector::zeros()),
+            &[
+                (hs * E1, &k1),
+                (hs * E3, &k3),
+                (hs * E4, &k4),
+                (hs * E5, &k5),
+                (hs * E6, &k6),
+                (hs * E7, &k7),
+            ],
+        );
+        let mut sum = 0.0;
+        for (e, (a, b)) in err.q.iter().chain(err.qdot.iter()).zip(
+            x.q.iter()
+                .chain(x.qdot.iter())
+                .zip(x_new.q.iter().chain(x_new.qdot.iter())),
+        ) {
+            let scale = settings.atol + settings.rtol * a.abs().max(b.abs());
+            sum += (e / scale) * (e / scale);
+        }
+        let norm = (sum / (2 * N) as f64).sqrt();
+        if norm <= 1.0 {
+            *x = x_new;
+            t = t_new;
+            k1 = k7; // first-same-as-last within the sample
+            stats.steps += 1;
+            after_step(t, x)?;
+            let factor = if norm == 0.0 {
+                5.0
+            } else {
+                (0.9 * norm.powf(-0.2)).clamp(0.2, 5.0)
+            };
+            // A clipped last step says nothing about the natural size: keep the larger one.
+            *h = if last {
+                h.max(hs * factor)
+            } else {
+                hs * factor
+            }
+            .min(h_max);
+        } else {
+            stats.rejected += 1;
+            let factor = if norm.is_finite() {
+                (0.9 * norm.powf(-0.2)).clamp(0.2, 1.0)
+            } else {
+                0.2
+            };
+            *h = hs * factor;
+            if *h < settings.h_min {
+                return Err(StepError::StepTooSmall { t, h: *h }.into());
+            }
+        }
+    }
+    Ok(())
+}

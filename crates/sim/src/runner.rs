@@ -1,0 +1,610 @@
+//! The sampled-data runner (SPEC §4): the controller sampled every `Tc` with zero-order hold,
+//! the plant integrated between samples, observers watching from outside.
+//!
+//! The split follows argmin's solver/observer design: [`Simulation::step`] advances one control
+//! sample at a time and returns the [`Sample`] it produced; [`Simulation::run`] loops and hands
+//! every sample to the [`Observer`]s (recorders, metrics, streaming writers). Stopping is data:
+//! a [`StopError`] says when, which coordinate and which value, and whatever the observers
+//! recorded until then stays theirs.
+
+use crate::integrator::{
+    DopriSettings, Integrator, IntegratorStats, State, StepError, dopri5_interval, rk4_step,
+};
+use crate::plant::Plant;
+use crate::trajectory::ReferenceSignal;
+use serde::Serialize;
+use spacearm_control::{ControlError, ControlInput, Controller, Signals};
+use spacearm_model::{Dynamics, Vector};
+use std::fmt;
+
+/// Relative tolerance for "`Tc` is a whole multiple of `dt`" and "`T` a whole multiple of `Tc`".
+pub const MULTIPLE_TOLERANCE: f64 = 1e-9;
+
+/// Returns `round(a / b)` if `a` is a whole multiple (at least 1) of `b` within
+/// [`MULTIPLE_TOLERANCE`], else `None`.
+pub fn whole_multiple(a: f64, b: f64) -> Option<u64> {
+    if !(a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0) {
+        return None;
+    }
+    let ratio = a / b;
+    let rounded = ratio.round();
+    if rounded >= 1.0 && (ratio - rounded).abs() <= MULTIPLE_TOLERANCE * rounded && rounded < 1e15 {
+        Some(rounded as u64)
+    } else {
+        None
+    }
+}
+
+/// A state quantity named in stop errors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    /// Coordinates `q` (rad).
+    Q,
+    /// Rates `qdot` (rad/s).
+    Qdot,
+    /// Control torque `tau` (N·m).
+    Tau,
+}
+
+impl fmt::Display for Quantity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Quantity::Q => "q",
+            Quantity::Qdot => "qdot",
+            Quantity::Tau => "tau",
+        })
+    }
+}
+
+/// Why a run stopped before its end time. Every variant carries the simulated time (s).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StopError {
+    /// A state or torque component stopped being a finite number.
+    #[error("stopped at t = {t} s: {quantity}[{coordinate}] = {value} is not finite")]
+    NonFinite {
+        /// Time (s).
+        t: f64,
+        /// Which quantity.
+        quantity: Quantity,
+        /// Coordinate index (0 is the base).
+        coordinate: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A state component left its configured bound `|x_i| <= bound`.
+    #[error(
+        "stopped at t = {t} s: |{quantity}[{coordinate}]| = |{value}| exceeds the bound {bound}"
+    )]
+    OutOfBounds {
+        /// Time (s).
+        t: f64,
+        /// Which quantity.
+        quantity: Quantity,
+        /// Coordinate index.
+        coordinate: usize,
+        /// The value.
+        value: f64,
+        /// The bound.
+        bound: f64,
+    },
+    /// The controller failed.
+    #[error("stopped at t = {t} s: controller error: {source}")]
+    Controller {
+        /// Sample time (s).
+        t: f64,
+        /// The controller's error.
+        source: ControlError,
+    },
+    /// The integrator or the plant model failed.
+    #[error("stopped at t = {t} s: {source}")]
+    Integrator {
+        /// Time of the sample whose interval failed (s).
+        t: f64,
+        /// The integrator's error.
+        source: StepError,
+    },
+    /// An observer (recorder, writer) failed.
+    #[error("stopped at t = {t} s: observer failed: {message}")]
+    Observer {
+        /// Sample time (s).
+        t: f64,
+        /// What went wrong.
+        message: String,
+    },
+    /// The run could not be set up (should not happen for a validated scenario).
+    #[error("could not set up the run: {message}")]
+    Setup {
+        /// What went wrong.
+        message: String,
+    },
+}
+
+impl StopError {
+    /// The simulated time at which the run stopped (s); 0 for setup failures.
+    pub fn time(&self) -> f64 {
+        match self {
+            StopError::NonFinite { t, .. }
+            | StopError::OutOfBounds { t, .. }
+            | StopError::Controller { t, .. }
+            | StopError::Integrator { t, .. }
+            | StopError::Observer { t, .. } => *t,
+            StopError::Setup { .. } => 0.0,
+        }
+    }
+}
+
+/// An observer's failure; it stops the run.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct ObserverError(pub String);
+
+/// Timing and limits of one sampled-data run, validated on construction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimSettings<const N: usize> {
+    duration: f64,
+    dt: f64,
+    control_period: f64,
+    substeps: u64,
+    samples: u64,
+    integrator: Integrator,
+    /// Optional bounds `|q_i| <= q_bound_i` (rad); leaving them stops the run.
+    pub q_bound: Option<Vector<N>>,
+    /// Optional bounds `|qdot_i| <= qdot_bound_i` (rad/s).
+    pub qdot_bound: Option<Vector<N>>,
+    /// Optional actuator limits `|tau_i| <= torque_limit_i` (N·m) applied to the controller's
+    /// output before it is held.
+    pub torque_limit: Option<Vector<N>>,
+}
+
+/// A timing rule broken by [`SimSettings::new`].
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SettingsError {
+    /// A duration or step was not a positive finite number.
+    #[error("{name} = {value}: expected a positive finite number (s)")]
+    NotPositive {
+        /// `duration`, `dt` or `control_period`.
+        name: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// `control_period` is not a whole multiple of `dt`.
+    #[error("control_period = {control_period}: expected a whole multiple of dt = {dt}")]
+    PeriodNotMultipleOfStep {
+        /// `Tc` (s).
+        control_period: f64,
+        /// `dt` (s).
+        dt: f64,
+    },
+    /// `duration` is not a whole multiple of `control_period`.
+    #[error(
+        "duration = {duration}: expected a whole multiple of control_period = {control_period}"
+    )]
+    DurationNotMultipleOfPeriod {
+        /// `T` (s).
+        duration: f64,
+        /// `Tc` (s).
+        control_period: f64,
+    },
+    /// A DoPri setting is out of range.
+    #[error("dopri5.{name} = {value}: expected {expected}")]
+    Dopri {
+        /// Setting name.
+        name: &'static str,
+        /// The value.
+        value: f64,
+        /// The rule.
+        expected: &'static str,
+    },
+}
+
+impl<const N: usize> SimSettings<N> {
+    /// Checks and builds the settings: `duration`, `dt`, `control_period` positive and finite,
+    /// `control_period` a whole multiple of `dt` and `duration` of `control_period` (relative
+    /// tolerance [`MULTIPLE_TOLERANCE`]). Bounds and torque limits start off.
+    pub fn new(
+        duration: f64,
+        dt: f64,
+        control_period: f64,
+        integrator: Integrator,
+    ) -> Result<Self, SettingsError> {
+        for (name, value) in [
+            ("duration", duration),
+            ("dt", dt),
+            ("control_period", control_period),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(SettingsError::NotPositive { name, value });
+            }
+        }
+        let substeps = whole_multiple(control_period, dt)
+            .ok_or(SettingsError::PeriodNotMultipleOfStep { control_period, dt })?;
+        let samples = whole_multiple(duration, control_period).ok_or(
+            SettingsError::DurationNotMultipleOfPeriod {
+                duration,
+                control_period,
+            },
+        )?;
+        if let Integrator::Dopri5(d) = &integrator {
+            check_dopri(d)?;
+        }
+        Ok(Self {
+            duration,
+            dt,
+            control_period,
+            substeps,
+            samples,
+            integrator,
+            q_bound: None,
+            qdot_bound: None,
+            torque_limit: None,
+        })
+    }
+
+    /// End time `T` (s).
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+    /// Integrator step `dt` (s); for DoPri the largest step.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// Control period `Tc` (s).
+    pub fn control_period(&self) -> f64 {
+        self.control_period
+    }
+    /// RK4 steps per control period, `Tc / dt`.
+    pub fn substeps(&self) -> u64 {
+        self.substeps
+    }
+    /// Control periods in the run, `T / Tc`; samples are taken at `k Tc` for `k = 0..=samples`.
+    pub fn periods(&self) -> u64 {
+        self.samples
+    }
+    /// The integrator.
+    pub fn integrator(&self) -> &Integrator {
+        &self.integrator
+    }
+    /// Time of sample `k`: `k Tc` (s), computed without accumulating round-off.
+    #[inline]
+    pub fn sample_time(&self, k: u64) -> f64 {
+        k as f64 * self.control_period
+    }
+}
+
+/// Checks DoPri tolerances: positive finite `rtol`, `atol`, `h_min`, at least one step.
+pub fn check_dopri(d: &DopriSettings) -> Result<(), SettingsError> {
+    for (name, value) in [("rtol", d.rtol), ("atol", d.atol), ("h_min", d.h_min)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(SettingsError::Dopri {
+                name,
+                value,
+                expected: "a positive finite number",
+            });
+        }
+    }
+    if d.max_steps_per_sample == 0 {
+        return Err(SettingsError::Dopri {
+            name: "max_steps_per_sample",
+            value: 0.0,
+            expected: "at least 1",
+        });
+    }
+    Ok(())
+}
+
+/// What observers see at every control sample `t_k = k Tc`.
+///
+/// For `k < K` the torque is the one the controller just computed, held over `[t_k, t_k + Tc)`.
+/// The final sample (`is_final`, `t = T`) repeats the last held torque and signals: no new
+/// control is computed, and nothing is applied after it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample<const N: usize> {
+    /// Sample index `k`.
+    pub index: u64,
+    /// Time `t_k` (s).
+    pub t: f64,
+    /// Control period `Tc` (s).
+    pub period: f64,
+    /// Measured coordinates (rad).
+    pub q: Vector<N>,
+    /// Measured rates (rad/s).
+    pub qdot: Vector<N>,
+    /// Reference `q_d` (rad).
+    pub q_d: Vector<N>,
+    /// Reference rate (rad/s).
+    pub qdot_d: Vector<N>,
+    /// Reference acceleration (rad/s²).
+    pub qddot_d: Vector<N>,
+    /// Tracking error `e = q - q_d` (rad).
+    pub e: Vector<N>,
+    /// Rate error `edot = qdot - qdot_d` (rad/s).
+    pub edot: Vector<N>,
+    /// The held torque (N·m), after actuator limits.
+    pub tau: Vector<N>,
+    /// The controller's internal signals after this sample's update.
+    pub signals: Signals<N>,
+    /// True for the last sample, at `t = T`.
+    pub is_final: bool,
+}
+
+/// Watches a run sample by sample (recording, metrics, streaming). Called once per control
+/// sample, in order, from the thread that runs the simulation.
+pub trait Observer<const N: usize> {
+    /// Sees one sample; an error stops the run.
+    fn observe(&mut self, sample: &Sample<N>) -> Result<(), ObserverError>;
+}
+
+/// Summary of a finished (or stopped) run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct RunStats {
+    /// Control samples produced (including the final one).
+    pub samples: u64,
+    /// Time of the last sample produced (s).
+    pub last_time: f64,
+    /// Integrator work.
+    pub integrator: IntegratorStats,
+}
+
+/// A sampled-data simulation in progress (SPEC §4).
+///
+/// Generic over the plant, the controller and the reference so that every RK4 stage and every
+/// control sample is a direct call; the controller sees its nominal model as `&dyn Dynamics`.
+/// Nothing is allocated after construction.
+pub struct Simulation<'a, const N: usize, P, C, R> {
+    plant: &'a P,
+    nominal: &'a dyn Dynamics<N>,
+    controller: &'a mut C,
+    reference: &'a R,
+    settings: SimSettings<N>,
+    state: State<N>,
+    /// Index of the next sample to produce.
+    k: u64,
+    sample: Sample<N>,
+    /// Whether the interval after `sample` still has to be integrated.
+    pending: bool,
+    dopri_h: f64,
+    stats: IntegratorStats,
+}
+
+impl<'a, const N: usize, P, C, R> Simulation<'a, N, P, C, R>
+where
+    P: Plant<N>,
+    C: Controller<N>,
+    R: ReferenceSignal<N>,
+{
+    /// Sets up a run from `initial` at `t = 0`. The controller is used as it is (call `reset`
+    /// first to rerun one).
+    pub fn new(
+        plant: &'a P,
+        nominal: &'a dyn Dynamics<N>,
+        controller: &'a mut C,
+        reference: &'a R,
+        initial: State<N>,
+        settings: SimSettings<N>,
+    ) -> Self {
+        let zero = Vector::<N>::zeros();
+        let dopri_h = settings.dt;
+        Self {
+            plant,
+            nominal,
+            controller,
+            reference,
+            settings,
+            state: initial,
+            k: 0,
+            sample: Sample {
+                index: 0,
+                t: 0.0,
+                period: 0.0,
+                q: zero,
+                qdot: zero,
+                q_d: zero,
+                qdot_d: zero,
+                qddot_d: zero,
+                e: zero,
+                edot: zero,
+                tau: zero,
+                signals: Signals::default(),
+                is_final: false,
+            },
+            pending: false,
+            dopri_h,
+            stats: IntegratorStats::default(),
+        }
+    }
+
+    /// The settings of this run.
+    pub fn settings(&self) -> &SimSettings<N> {
+        &self.settings
+    }
+
+    /// The current plant state.
+    pub fn state(&self) -> &State<N> {
+        &self.state
+    }
+
+    /// Integrator work so far.
+    pub fn stats(&self) -> IntegratorStats {
+        self.stats
+    }
+
+    /// Advances to the next control sample and returns it; `Ok(None)` once the final sample
+    /// (at `t = T`) has been returned. The interval after a sample is integrated at the next
+    /// call, so observers always see a sample before its interval can fail.
+    pub fn step(&mut self) -> Result<Option<&Sample<N>>, StopError> {
+        if self.pending {
+            self.integrate_interval()?;
+            self.pending = false;
+        }
+        let periods = self.settings.samples;
+        if self.k > periods {
+            return Ok(None);
+        }
+        let k = self.k;
+        let t = self.settings.sample_time(k);
+        let is_final = k == periods;
+        check_state(t, &self.state, &self.settings)?;
+        let s = &mut self.sample;
+        s.index = k;
+        s.t = t;
+        s.period = self.settings.control_period;
+        s.q = self.state.q;
+        s.qdot = self.state.qdot;
+        s.is_final = is_final;
+        self.reference
+            .evaluate(t, &mut s.q_d, &mut s.qdot_d, &mut s.qddot_d);
+        s.e = s.q - s.q_d;
+        s.edot = s.qdot - s.qdot_d;
+        if !is_final {
+            let input = ControlInput {
+                t,
+                q: s.q,
+                qdot: s.qdot,
+                q_d: s.q_d,
+                qdot_d: s.qdot_d,
+                qddot_d: s.qddot_d,
+            };
+            let mut tau = s.tau;
+            self.controller
+                .update(&input, self.nominal, self.settings.control_period, &mut tau)
+                .map_err(|source| StopError::Controller { t, source })?;
+            if let Some(limit) = &self.settings.torque_limit {
+                for i in 0..N {
+                    tau[i] = tau[i].clamp(-limit[i], limit[i]);
+                }
+            }
+            if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
+                return Err(StopError::NonFinite {
+                    t,
+                    quantity: Quantity::Tau,
+                    coordinate: i,
+                    value: tau[i],
+                });
+            }
+            s.tau = tau;
+            s.signals = self.controller.signals();
+            self.pending = true;
+        }
+        self.k += 1;
+        Ok(Some(&self.sample))
+    }
+
+    /// Integrates the plant over `[t_k, t_k + Tc)` with the held torque.
+    fn integrate_interval(&mut self) -> Result<(), StopError> {
+        let k = self.sample.index;
+        let t0 = self.settings.sample_time(k);
+        let tau = self.sample.tau;
+        let settings = &self.settings;
+        match settings.integrator {
+            Integrator::Rk4 => {
+                let dt = settings.dt;
+                for j in 0..settings.substeps {
+                    // Stage times from the sample time, never accumulated.
+                    let t = t0 + j as f64 * dt;
+                    rk4_step(self.plant, t, dt, &tau, &mut self.state, &mut self.stats)
+                        .map_err(|source| StopError::Integrator { t: t0, source })?;
+                    check_state(t + dt, &self.state, settings)?;
+                }
+            }
+            Integrator::Dopri5(d) => {
+                let t1 = settings.sample_time(k + 1);
+                dopri5_interval(
+                    self.plant,
+                    t0,
+                    t1,
+                    &tau,
+                    &mut self.state,
+                    &mut self.dopri_h,
+                    settings.dt,
+                    &d,
+                    &mut self.stats,
+                    |t, x| check_state(t, x, settings).map_err(IntervalError::Stop),
+                )
+                .map_err(|e: IntervalError| match e {
+                    IntervalError::Step(source) => StopError::Integrator { t: t0, source },
+                    IntervalError::Stop(stop) => stop,
+                })?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs to the end (or the first error), handing every sample to every observer in order.
+    ///
+    /// On error the observers keep what they saw; the error says when and why.
+    pub fn run(&mut self, observers: &mut [&mut dyn Observer<N>]) -> Result<RunStats, StopError> {
+        let mut samples = 0;
+        let mut last_time = 0.0;
+        loop {
+            let sample = match self.step()? {
+                Some(sample) => sample,
+                None => break,
+            };
+            samples += 1;
+            last_time = sample.t;
+            for observer in observers.iter_mut() {
+                observer.observe(sample).map_err(|e| StopError::Observer {
+                    t: sample.t,
+                    message: e.0,
+                })?;
+            }
+        }
+        Ok(RunStats {
+            samples,
+            last_time,
+            integrator: self.stats,
+        })
+    }
+}
+
+/// Internal error of the DoPri interval: the integrator's own or a state check's.
+enum IntervalError {
+    Step(StepError),
+    Stop(StopError),
+}
+
+impl From<StepError> for IntervalError {
+    fn from(e: StepError) -> Self {
+        IntervalError::Step(e)
+    }
+}
+
+/// Non-finite and bound checks on a state at time `t`.
+#[inline]
+fn check_state<const N: usize>(
+    t: f64,
+    x: &State<N>,
+    settings: &SimSettings<N>,
+) -> Result<(), StopError> {
+    for (quantity, v, bound) in [
+        (Quantity::Q, &x.q, &settings.q_bound),
+        (Quantity::Qdot, &x.qdot, &settings.qdot_bound),
+    ] {
+        for i in 0..N {
+            let value = v[i];
+            if !value.is_finite() {
+                return Err(StopError::NonFinite {
+                    t,
+                    quantity,
+                    coordinate: i,
+                    value,
+                });
+            }
+            if let Some(b) = bound {
+                if value.abs() > b[i] {
+                    return Err(StopError::OutOfBounds {
+                        t,
+                        quantity,
+                        coordinate: i,
+                        value,
+                        bound: b[i],
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,464 @@
+//! Reference trajectories with analytic first and second derivatives (SPEC §2).
+//!
+//! One [`Trajectory`] per coordinate; a [`Reference`] holds one per coordinate and evaluates
+//! `q_d`, `qdot_d`, `qddot_d` without allocating. The default is the paper's trajectory
+//! ([`Reference::paper`]).
+
+use crate::values::{InvalidValue, finite, format_number};
+use serde::{Deserialize, Serialize};
+use spacearm_model::Vector;
+
+/// A value with its first and second time derivatives: `(x, xdot, xddot)`.
+pub type Jet = (f64, f64, f64);
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// One harmonic `sin * sin(omega t) + cos * cos(omega t)`.
+///
+/// In TOML: `{ omega = 1.3, sin = 3.0 }` is `3 sin(1.3 t)`; `{ omega = 0.7, cos = 2.0 }` is
+/// `2 cos(0.7 t)`. Any phase is a combination of the two coefficients.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sinusoid {
+    /// Angular frequency `omega` (rad/s).
+    pub omega: f64,
+    /// Coefficient of `sin(omega t)` (units of the signal).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub sin: f64,
+    /// Coefficient of `cos(omega t)` (units of the signal).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub cos: f64,
+}
+
+impl Sinusoid {
+    /// `a sin(omega t)`.
+    pub fn sin(amplitude: f64, omega: f64) -> Self {
+        Self {
+            omega,
+            sin: amplitude,
+            cos: 0.0,
+        }
+    }
+
+    /// `a cos(omega t)`.
+    pub fn cos(amplitude: f64, omega: f64) -> Self {
+        Self {
+            omega,
+            sin: 0.0,
+            cos: amplitude,
+        }
+    }
+
+    #[inline]
+    fn jet(&self, t: f64) -> Jet {
+        let (s, c) = (self.omega * t).sin_cos();
+        let w = self.omega;
+        let x = self.sin * s + self.cos * c;
+        let xd = w * (self.sin * c - self.cos * s);
+        (x, xd, -w * w * x)
+    }
+
+    fn validate(&self, path: &str) -> Result<(), InvalidValue> {
+        finite(self.omega, &format!("{path}.omega"))?;
+        finite(self.sin, &format!("{path}.sin"))?;
+        finite(self.cos, &format!("{path}.cos"))?;
+        Ok(())
+    }
+}
+
+/// A constant plus a sum of harmonics: `offset + sum_k (a_k sin(w_k t) + b_k cos(w_k t))`.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinusoidSum {
+    /// Constant part (units of the signal).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub offset: f64,
+    /// The harmonics.
+    #[serde(default)]
+    pub terms: Vec<Sinusoid>,
+}
+
+impl SinusoidSum {
+    /// A sum with the given offset and terms.
+    pub fn new(offset: f64, terms: Vec<Sinusoid>) -> Self {
+        Self { offset, terms }
+    }
+
+    /// The value at `t` (s).
+    #[inline]
+    pub fn value(&self, t: f64) -> f64 {
+        self.offset
+            + self
+                .terms
+                .iter()
+                .map(|h| {
+                    let (s, c) = (h.omega * t).sin_cos();
+                    h.sin * s + h.cos * c
+                })
+                .sum::<f64>()
+    }
+
+    /// Value and first two derivatives at `t` (s).
+    pub fn jet(&self, t: f64) -> Jet {
+        let mut out = (self.offset, 0.0, 0.0);
+        for h in &self.terms {
+            let (x, xd, xdd) = h.jet(t);
+            out.0 += x;
+            out.1 += xd;
+            out.2 += xdd;
+        }
+        out
+    }
+
+    /// Checks every number is finite; `path` names this sum for errors.
+    pub fn validate(&self, path: &str) -> Result<(), InvalidValue> {
+        finite(self.offset, &format!("{path}.offset"))?;
+        for (k, h) in self.terms.iter().enumerate() {
+            h.validate(&format!("{path}.terms[{k}]"))?;
+        }
+        Ok(())
+    }
+}
+
+/// One decaying exponential `c e^(-lambda t)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExpTerm {
+    /// Coefficient `c` (rad).
+    pub c: f64,
+    /// Rate `lambda` (1/s); positive decays.
+    pub lambda: f64,
+}
+
+/// One segment of a [`Trajectory::Piecewise`]: from `start` (s) on, `trajectory` evaluated at the
+/// local time `t - start`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Piece {
+    /// Time the segment begins (s); the first piece starts at 0, starts strictly increase.
+    pub start: f64,
+    /// The segment's trajectory, in local time `t - start`.
+    pub trajectory: Trajectory,
+}
+
+/// A scalar reference trajectory with analytic derivatives (rad, rad/s, rad/s²).
+///
+/// TOML forms (`kind` selects the variant):
+///
+/// ```toml
+/// { kind = "constant", value = 0.5 }
+/// { kind = "exponentials", constant = 1.25, terms = [{ c = -1.4, lambda = 1.0 }, { c = 0.35, lambda = 4.0 }] }
+/// { kind = "sinusoids", offset = 0.1, terms = [{ omega = 1.0, sin = 0.2 }] }
+/// { kind = "polynomial", coefficients = [0.0, 0.0, 0.3, -0.1] }   # 0.3 t^2 - 0.1 t^3
+/// { kind = "piecewise", pieces = [{ start = 0.0, trajectory = { kind = "constant", value = 0.0 } }, ...] }
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Trajectory {
+    /// `q_d(t) = value`.
+    Constant {
+        /// The constant (rad).
+        value: f64,
+    },
+    /// `q_d(t) = constant + sum_k c_k e^(-lambda_k t)` (the paper's form, SPEC §2).
+    Exponentials {
+        /// The constant part (rad): the limit for positive rates.
+        constant: f64,
+        /// The exponential terms.
+        #[serde(default)]
+        terms: Vec<ExpTerm>,
+    },
+    /// `q_d(t) = offset + sum_k (a_k sin(w_k t) + b_k cos(w_k t))`.
+    Sinusoids(SinusoidSum),
+    /// `q_d(t) = sum_k coefficients[k] t^k`.
+    Polynomial {
+        /// Coefficients in increasing powers of t (rad/s^k).
+        coefficients: Vec<f64>,
+    },
+    /// Segments, each from its `start` time on, each in its own local time.
+    Piecewise {
+        /// The segments, in increasing `start` order; the first starts at 0.
+        pieces: Vec<Piece>,
+    },
+}
+
+impl Trajectory {
+    /// Value, first and second derivative at time `t` (s). Allocation-free.
+    pub fn jet(&self, t: f64) -> Jet {
+        match self {
+            Trajectory::Constant { value } => (*value, 0.0, 0.0),
+            Trajectory::Exponentials { constant, terms } => {
+                let mut out = (*constant, 0.0, 0.0);
+                for term in terms {
+                    let x = term.c * (-term.lambda * t).exp();
+                    out.0 += x;
+                    out.1 -= term.lambda * x;
+                    out.2 += term.lambda * term.lambda * x;
+                }
+                out
+            }
+            Trajectory::Sinusoids(sum) => sum.jet(t),
+            Trajectory::Polynomial { coefficients } => {
+                // Horner for p, p', p'' together.
+                let (mut p, mut dp, mut ddp) = (0.0, 0.0, 0.0);
+                for &c in coefficients.iter().rev() {
+                    ddp = ddp * t + 2.0 * dp;
+                    dp = dp * t + p;
+                    p = p * t + c;
+                }
+                (p, dp, ddp)
+            }
+            Trajectory::Piecewise { pieces } => {
+                let index = pieces
+                    .iter()
+                    .rposition(|piece| piece.start <= t)
+                    .unwrap_or(0);
+                match pieces.get(index) {
+                    Some(piece) => piece.trajectory.jet(t - piece.start),
+                    None => (0.0, 0.0, 0.0),
+                }
+            }
+        }
+    }
+
+    /// Checks the trajectory: finite numbers, piecewise starts at 0 and strictly increasing.
+    pub fn validate(&self, path: &str) -> Result<(), InvalidValue> {
+        match self {
+            Trajectory::Constant { value } => {
+                finite(*value, &format!("{path}.value"))?;
+            }
+            Trajectory::Exponentials { constant, terms } => {
+                finite(*constant, &format!("{path}.constant"))?;
+                for (k, term) in terms.iter().enumerate() {
+                    finite(term.c, &format!("{path}.terms[{k}].c"))?;
+                    finite(term.lambda, &format!("{path}.terms[{k}].lambda"))?;
+                }
+            }
+            Trajectory::Sinusoids(sum) => sum.validate(path)?,
+            Trajectory::Polynomial { coefficients } => {
+                for (k, &c) in coefficients.iter().enumerate() {
+                    finite(c, &format!("{path}.coefficients[{k}]"))?;
+                }
+            }
+            Trajectory::Piecewise { pieces } => {
+                if pieces.is_empty() {
+                    return Err(InvalidValue::new(
+                        format!("{path}.pieces"),
+                        "[]",
+                        "at least one piece",
+                    ));
+                }
+                let mut previous = f64::NEG_INFINITY;
+                for (k, piece) in pieces.iter().enumerate() {
+                    let at = format!("{path}.pieces[{k}]");
+                    finite(piece.start, &format!("{at}.start"))?;
+                    if k == 0 && piece.start != 0.0 {
+                        return Err(InvalidValue::new(
+                            format!("{at}.start"),
+                            format_number(piece.start),
+                            "0 (the first piece starts the run)",
+                        ));
+                    }
+                    if piece.start <= previous {
+                        return Err(InvalidValue::new(
+                            format!("{at}.start"),
+                            format_number(piece.start),
+                            format!("a start after the previous piece's ({previous})"),
+                        ));
+                    }
+                    previous = piece.start;
+                    piece.trajectory.validate(&format!("{at}.trajectory"))?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// `constant + sum c_k e^(-lambda_k t)` from `(c, lambda)` pairs.
+    pub fn exponentials(constant: f64, terms: &[(f64, f64)]) -> Self {
+        Trajectory::Exponentials {
+            constant,
+            terms: terms
+                .iter()
+                .map(|&(c, lambda)| ExpTerm { c, lambda })
+                .collect(),
+        }
+    }
+}
+
+/// Something that gives the reference `q_d`, `qdot_d`, `qddot_d` at any time.
+pub trait ReferenceSignal<const N: usize> {
+    /// Writes the reference at `t` (s) into the three buffers (rad, rad/s, rad/s²).
+    fn evaluate(
+        &self,
+        t: f64,
+        q_d: &mut Vector<N>,
+        qdot_d: &mut Vector<N>,
+        qddot_d: &mut Vector<N>,
+    );
+}
+
+/// One trajectory per coordinate. Evaluation writes only the first `N` coordinates and never
+/// allocates; a `Reference` built by scenario validation has exactly `N` entries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reference {
+    coordinates: Vec<Trajectory>,
+}
+
+impl Reference {
+    /// A reference from one trajectory per coordinate (base first).
+    pub fn new(coordinates: Vec<Trajectory>) -> Self {
+        Self { coordinates }
+    }
+
+    /// The trajectories, base first.
+    pub fn coordinates(&self) -> &[Trajectory] {
+        &self.coordinates
+    }
+
+    /// The paper's trajectory (SPEC §2; signs are SPEC's choice, every `qdot_d(0) = 0`):
+    /// `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t`, `q_d1 = 27/20 - e^-t + 1/4 e^-4t`,
+    /// `q_d2 = -11/20 + e^-t - 1/4 e^-4t`.
+    pub fn paper() -> Self {
+        Self::new(paper_trajectories())
+    }
+}
+
+/// The paper's three trajectories (see [`Reference::paper`]).
+pub fn paper_trajectories() -> Vec<Trajectory> {
+    vec![
+        Trajectory::exponentials(5.0 / 4.0, &[(-7.0 / 5.0, 1.0), (7.0 / 20.0, 4.0)]),
+        Trajectory::exponentials(27.0 / 20.0, &[(-1.0, 1.0), (1.0 / 4.0, 4.0)]),
+        Trajectory::exponentials(-11.0 / 20.0, &[(1.0, 1.0), (-1.0 / 4.0, 4.0)]),
+    ]
+}
+
+impl<const N: usize> ReferenceSignal<N> for Reference {
+    fn evaluate(
+        &self,
+        t: f64,
+        q_d: &mut Vector<N>,
+        qdot_d: &mut Vector<N>,
+        qddot_d: &mut Vector<N>,
+    ) {
+        for (i, trajectory) in self.coordinates.iter().take(N).enumerate() {
+            let (x, xd, xdd) = trajectory.jet(t);
+            q_d[i] = x;
+            qdot_d[i] = xd;
+            qddot_d[i] = xdd;
+        }
+    }
+}
+
+impl<const N: usize, F: Fn(f64) -> [Jet; N]> ReferenceSignal<N> for F {
+    fn evaluate(
+        &self,
+        t: f64,
+        q_d: &mut Vector<N>,
+        qdot_d: &mut Vector<N>,
+        qddot_d: &mut Vector<N>,
+    ) {
+        for (i, (x, xd, xdd)) in self(t).into_iter().enumerate() {
+            q_d[i] = x;
+            qdot_d[i] = xd;
+            qddot_d[i] = xdd;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Central differences of the value and the first derivative agree with the analytic ones.
+    fn check_derivatives(tr: &Trajectory, t: f64) {
+        let h = 1e-5;
+        let (x, xd, xdd) = tr.jet(t);
+        let (xp, xdp, _) = tr.jet(t + h);
+        let (xm, xdm, _) = tr.jet(t - h);
+        let scale = 1.0 + x.abs() + xd.abs() + xdd.abs();
+        assert!(
+            ((xp - xm) / (2.0 * h) - xd).abs() < 1e-7 * scale,
+            "{tr:?} at {t}"
+        );
+        assert!(
+            ((xdp - xdm) / (2.0 * h) - xdd).abs() < 1e-7 * scale,
+            "{tr:?} at {t}"
+        );
+    }
+
+    #[test]
+    fn paper_reference_starts_at_rest_and_matches_spec_values() {
+        let r = Reference::paper();
+        let (mut q, mut qd, mut qdd) = (Vector::<3>::zeros(), Vector::zeros(), Vector::zeros());
+        r.evaluate(0.0, &mut q, &mut qd, &mut qdd);
+        assert!((q[0] - (1.25 - 1.4 + 0.35)).abs() < 1e-15);
+        assert!((q[1] - (1.35 - 1.0 + 0.25)).abs() < 1e-15);
+        assert!((q[2] - (-0.55 + 1.0 - 0.25)).abs() < 1e-15);
+        for i in 0..3 {
+            assert!(qd[i].abs() < 1e-15, "qdot_d({i}) at 0 = {}", qd[i]);
+        }
+        for tr in r.coordinates() {
+            for t in [0.3, 1.0, 4.0] {
+                check_derivatives(tr, t);
+            }
+        }
+    }
+
+    #[test]
+    fn every_kind_has_consistent_derivatives() {
+        let kinds = [
+            Trajectory::Constant { value: 0.3 },
+            Trajectory::Sinusoids(SinusoidSum::new(
+                0.2,
+                vec![Sinusoid::sin(0.5, 1.3), Sinusoid::cos(-0.2, 2.0)],
+            )),
+            Trajectory::Polynomial {
+                coefficients: vec![0.1, -0.2, 0.3, -0.05],
+            },
+            Trajectory::Piecewise {
+                pieces: vec![
+                    Piece {
+                        start: 0.0,
+                        trajectory: Trajectory::Constant { value: 1.0 },
+                    },
+                    Piece {
+                        start: 2.0,
+                        trajectory: Trajectory::Polynomial {
+                            coefficients: vec![1.0, 0.0, 0.5],
+                        },
+                    },
+                ],
+            },
+        ];
+        for tr in &kinds {
+            tr.validate("reference").unwrap();
+            for t in [0.5, 1.7, 3.1] {
+                check_derivatives(tr, t);
+            }
+        }
+        // Piecewise evaluates each piece in local time.
+        let (x, xd, xdd) = kinds[3].jet(3.0);
+        assert_eq!((x, xd, xdd), (1.5, 1.0, 1.0));
+    }
+
+    #[test]
+    fn piecewise_rules_are_checked() {
+        let bad = Trajectory::Piecewise {
+            pieces: vec![
+                Piece {
+                    start: 0.0,
+                    trajectory: Trajectory::Constant { value: 1.0 },
+                },
+                Piece {
+                    start: 0.0,
+                    trajectory: Trajectory::Constant { value: 2.0 },
+                },
+            ],
+        };
+        let err = bad.validate("reference.coordinates[1]").unwrap_err();
+        assert_eq!(err.path, "reference.coordinates[1].pieces[1].start");
+    }
+}

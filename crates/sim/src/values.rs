@@ -1,0 +1,168 @@
+//! Small value types shared by scenario sections: per-coordinate numbers and validation errors.
+
+use serde::{Deserialize, Serialize};
+use spacearm_model::Vector;
+
+/// A per-coordinate quantity in a scenario file: one number for every coordinate, or a list
+/// with exactly one entry per coordinate (base first).
+///
+/// In TOML: `q = 2.0` or `q = [1.5, 2.0, 2.5]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum NumberOrList {
+    /// The same value for every coordinate.
+    Number(f64),
+    /// One value per coordinate, base first.
+    List(Vec<f64>),
+}
+
+impl Default for NumberOrList {
+    fn default() -> Self {
+        NumberOrList::Number(0.0)
+    }
+}
+
+impl From<f64> for NumberOrList {
+    fn from(v: f64) -> Self {
+        NumberOrList::Number(v)
+    }
+}
+
+impl From<Vec<f64>> for NumberOrList {
+    fn from(v: Vec<f64>) -> Self {
+        NumberOrList::List(v)
+    }
+}
+
+impl<const K: usize> From<[f64; K]> for NumberOrList {
+    fn from(v: [f64; K]) -> Self {
+        NumberOrList::List(v.to_vec())
+    }
+}
+
+impl NumberOrList {
+    /// Expands to exactly `n` values, checking the list length and that every entry satisfies
+    /// `rule` (described by `expected` in the error). `path` names the key for errors.
+    pub fn resolve(
+        &self,
+        n: usize,
+        path: &str,
+        expected: &str,
+        rule: impl Fn(f64) -> bool,
+    ) -> Result<Vec<f64>, InvalidValue> {
+        let values = match self {
+            NumberOrList::Number(v) => vec![*v; n],
+            NumberOrList::List(list) => {
+                if list.len() != n {
+                    return Err(InvalidValue::new(
+                        path,
+                        format_list(list),
+                        format!(
+                            "a single number or a list of {n} numbers (one per coordinate, base first)"
+                        ),
+                    ));
+                }
+                list.clone()
+            }
+        };
+        for (i, &v) in values.iter().enumerate() {
+            if !rule(v) {
+                let at = match self {
+                    NumberOrList::Number(_) => path.to_string(),
+                    NumberOrList::List(_) => format!("{path}[{i}]"),
+                };
+                return Err(InvalidValue::new(at, format_number(v), expected));
+            }
+        }
+        Ok(values)
+    }
+}
+
+/// A scenario value that broke a rule: the key path (`controllers[1].wnn.dilation`), the value
+/// as written, and what was expected.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{path} = {value}: expected {expected}")]
+pub struct InvalidValue {
+    /// Key path from the top of the scenario, e.g. `sim.control_period` or `robot.masses[2]`.
+    pub path: String,
+    /// The offending value, formatted as in the file.
+    pub value: String,
+    /// The rule it broke, in words.
+    pub expected: String,
+}
+
+impl InvalidValue {
+    /// Builds the error.
+    pub fn new(
+        path: impl Into<String>,
+        value: impl Into<String>,
+        expected: impl Into<String>,
+    ) -> Self {
+        Self {
+            path: path.into(),
+            value: value.into(),
+            expected: expected.into(),
+        }
+    }
+
+    /// The same error with `prefix.` put in front of its path.
+    pub fn prefixed(mut self, prefix: &str) -> Self {
+        self.path = if self.path.is_empty() {
+            prefix.to_string()
+        } else if self.path.starts_with('[') {
+            format!("{prefix}{}", self.path)
+        } else {
+            format!("{prefix}.{}", self.path)
+        };
+        self
+    }
+}
+
+/// Formats a number as TOML would show it.
+pub(crate) fn format_number(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf".into() } else { "-inf".into() }
+    } else {
+        format!("{v}")
+    }
+}
+
+/// Formats a list of numbers as TOML would show it.
+pub(crate) fn format_list(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|&x| format_number(x)).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// Checks that `v` is finite, else an error at `path`.
+pub(crate) fn finite(v: f64, path: &str) -> Result<f64, InvalidValue> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(InvalidValue::new(path, format_number(v), "a finite number"))
+    }
+}
+
+/// Checks that `v` is finite and strictly positive.
+pub(crate) fn positive(v: f64, path: &str, unit: &str) -> Result<f64, InvalidValue> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(InvalidValue::new(
+            path,
+            format_number(v),
+            format!("a positive finite number{unit}"),
+        ))
+    }
+}
+
+/// Copies a slice of exactly `N` values into a vector.
+pub(crate) fn to_vector<const N: usize>(values: &[f64]) -> Vector<N> {
+    debug_assert_eq!(values.len(), N);
+    let mut v = Vector::<N>::zeros();
+    for (slot, &x) in v.iter_mut().zip(values) {
+        *slot = x;
+    }
+    v
+}

@@ -1,0 +1,118 @@
+//! The torque is held constant within each control period, and the plant is evaluated at the
+//! integrator's own stage times (SPEC §4).
+//!
+//! A logging plant and a logging observer write into one shared event list: after the sample
+//! at `t_k`, every stage evaluation until the next sample must use exactly the torque that
+//! sample holds, at a time inside `[t_k, t_k + Tc]`.
+
+mod common;
+
+use common::{TestPd, paper_plant};
+use spacearm_control::Vector;
+use spacearm_model::ModelError;
+use spacearm_sim::runner::ObserverError;
+use spacearm_sim::{
+    DopriSettings, Integrator, Observer, Plant, Reference, Sample, SimSettings, Simulation, State,
+};
+use std::cell::RefCell;
+
+#[derive(Clone, Copy, Debug)]
+enum Event {
+    Sample { t: f64, tau: Vector<3> },
+    Stage { t: f64, tau: Vector<3> },
+}
+
+struct LoggingPlant<'a, P> {
+    inner: P,
+    log: &'a RefCell<Vec<Event>>,
+}
+
+impl<P: Plant<3>> Plant<3> for LoggingPlant<'_, P> {
+    fn acceleration(
+        &self,
+        t: f64,
+        q: &Vector<3>,
+        qdot: &Vector<3>,
+        tau: &Vector<3>,
+        qddot: &mut Vector<3>,
+    ) -> Result<(), ModelError> {
+        self.log.borrow_mut().push(Event::Stage { t, tau: *tau });
+        self.inner.acceleration(t, q, qdot, tau, qddot)
+    }
+}
+
+struct LoggingObserver<'a> {
+    log: &'a RefCell<Vec<Event>>,
+}
+
+impl Observer<3> for LoggingObserver<'_> {
+    fn observe(&mut self, s: &Sample<3>) -> Result<(), ObserverError> {
+        self.log
+            .borrow_mut()
+            .push(Event::Sample { t: s.t, tau: s.tau });
+        Ok(())
+    }
+}
+
+fn check(integrator: Integrator, dt: f64, tc: f64) {
+    let log = RefCell::new(Vec::new());
+    let plant = LoggingPlant {
+        inner: paper_plant(),
+        log: &log,
+    };
+    let nominal = paper_plant().model;
+    let mut pd = TestPd {
+        kp: 25.0,
+        kd: 10.0,
+        poison_at: None,
+    };
+    let reference = Reference::paper();
+    let settings = SimSettings::new(0.5, dt, tc, integrator).unwrap();
+    let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
+    let mut sim = Simulation::new(&plant, &nominal, &mut pd, &reference, initial, settings);
+    let mut observer = LoggingObserver { log: &log };
+    sim.run(&mut [&mut observer]).unwrap();
+    let log = log.into_inner();
+
+    let mut current: Option<(f64, Vector<3>)> = None;
+    let (mut samples, mut stages, mut interior) = (0, 0, 0);
+    let mut torques = Vec::new();
+    for event in &log {
+        match *event {
+            Event::Sample { t, tau } => {
+                samples += 1;
+                torques.push(tau);
+                current = Some((t, tau));
+            }
+            Event::Stage { t, tau } => {
+                stages += 1;
+                let (tk, held) = current.expect("a stage before the first sample");
+                assert_eq!(tau, held, "stage at t = {t} after the sample at {tk}");
+                assert!(
+                    t >= tk && t <= tk + tc * (1.0 + 1e-12),
+                    "stage t = {t}, sample {tk}"
+                );
+                if t > tk && t < tk + tc {
+                    interior += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(samples, 51);
+    assert!(stages >= 4 * 50, "{stages} stage evaluations");
+    assert!(interior > 0, "stages inside the intervals");
+    assert!(
+        torques.windows(2).any(|p| p[0] != p[1]),
+        "a feedback run changes its torque between samples"
+    );
+}
+
+#[test]
+fn rk4_holds_the_torque_within_each_sample() {
+    check(Integrator::Rk4, 2.5e-3, 1e-2);
+}
+
+#[test]
+fn dopri5_holds_the_torque_within_each_sample() {
+    check(Integrator::Dopri5(DopriSettings::default()), 1e-2, 1e-2);
+}
