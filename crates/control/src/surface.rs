@@ -111,18 +111,21 @@ pub struct Tsm {
     pub beta: f64,
     /// Exponent `r = q/p` in `(0, 1)` (with odd `q < p` in the classic papers); typical 0.5–0.8.
     pub exponent: f64,
-    /// Floor `e_min` (rad) on `|e|` inside the singular term, positive; typical 1e-6–1e-3.
+    /// Floor `e_min` (rad) on `|e|` inside the singular term, positive; typical 1e-8–1e-4.
     pub singularity_threshold: f64,
 }
 
 impl Default for Tsm {
-    /// `beta = 1`, `r = 3/5` (the reciprocal of Case 1's `p/q = 5/3`), `e_min = 1e-4 rad`
-    /// **[choice]**.
+    /// `beta = 1`, `r = 3/5` (the reciprocal of Case 1's `p/q = 5/3`), `e_min = 1e-6 rad`
+    /// **[choice]**: far below the 1e-3 rad convergence threshold, and it caps the singular gain
+    /// at `beta r e_min^(r-1) ≈ 151 /s`, so the sampled loop stays well damped for `Tc <= 1e-3 s`.
+    /// (The sliding precision at `Tc = 1e-4 s` is about 1e-7 rad, so in steady state the guard is
+    /// active and counted on most samples.)
     fn default() -> Self {
         Self {
             beta: 1.0,
             exponent: 3.0 / 5.0,
-            singularity_threshold: 1e-4,
+            singularity_threshold: 1e-6,
         }
     }
 }
@@ -170,18 +173,18 @@ pub struct FastTsm {
     pub beta: f64,
     /// Exponent `r = q/p` in `(0, 1)`; typical 0.5–0.8.
     pub exponent: f64,
-    /// Floor `e_min` (rad) on `|e|` inside the singular term, positive; typical 1e-6–1e-3.
+    /// Floor `e_min` (rad) on `|e|` inside the singular term, positive; typical 1e-8–1e-4.
     pub singularity_threshold: f64,
 }
 
 impl Default for FastTsm {
-    /// `alpha = 1`, `beta = 1`, `r = 3/5`, `e_min = 1e-4 rad` **[choice]**.
+    /// `alpha = 1`, `beta = 1`, `r = 3/5`, `e_min = 1e-6 rad` **[choice]**, as for [`Tsm`].
     fn default() -> Self {
         Self {
             alpha: 1.0,
             beta: 1.0,
             exponent: 3.0 / 5.0,
-            singularity_threshold: 1e-4,
+            singularity_threshold: 1e-6,
         }
     }
 }

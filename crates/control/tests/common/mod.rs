@@ -1,0 +1,141 @@
+//! Shared test harness: the paper's robot, SPEC §2's reference and a minimal sampled-data RK4
+//! loop (the simulator crate is separate; these tests must not depend on it).
+#![allow(dead_code)]
+
+use spacearm_control::{ControlError, ControlInput, Controller};
+use spacearm_model::{ChainParams, Dynamics, TwoLinkClosedForm, Vector, forward_dynamics};
+
+/// The paper's robot (Table 1), closed form.
+pub fn paper_robot() -> TwoLinkClosedForm {
+    TwoLinkClosedForm::new(ChainParams::paper())
+}
+
+/// SPEC §2 reference `q_d(t)` and its first two derivatives:
+/// `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t`, `q_d1 = 27/20 - e^-t + 1/4 e^-4t`,
+/// `q_d2 = -11/20 + e^-t - 1/4 e^-4t`.
+pub fn reference(t: f64) -> (Vector<3>, Vector<3>, Vector<3>) {
+    let (a, b) = ((-t).exp(), (-4.0 * t).exp());
+    // Each q_d = c0 + c1 e^-t + c4 e^-4t.
+    let coeffs = [(1.25, -1.4, 0.35), (1.35, -1.0, 0.25), (-0.55, 1.0, -0.25)];
+    let mut q = Vector::<3>::zeros();
+    let mut qd = Vector::<3>::zeros();
+    let mut qdd = Vector::<3>::zeros();
+    for (i, (c0, c1, c4)) in coeffs.into_iter().enumerate() {
+        q[i] = c0 + c1 * a + c4 * b;
+        qd[i] = -c1 * a - 4.0 * c4 * b;
+        qdd[i] = c1 * a + 16.0 * c4 * b;
+    }
+    (q, qd, qdd)
+}
+
+/// SPEC §2 external disturbance `tau_d(t)` (N·m), `w = 200 pi t`.
+pub fn disturbance(t: f64) -> Vector<3> {
+    let w = 200.0 * core::f64::consts::PI * t;
+    Vector::<3>::new(
+        0.5 * t.sin() + 0.5 * w.sin(),
+        0.5 * t.cos() - 0.5 * w.sin(),
+        0.5 * t.cos() - 0.5 * w.cos(),
+    )
+}
+
+/// Options of one closed-loop run.
+pub struct Run<'a> {
+    /// Initial coordinates (rad); SPEC: [2, 2, 2].
+    pub q0: Vector<3>,
+    /// Final time (s).
+    pub t_end: f64,
+    /// Control period Tc = RK4 step (s).
+    pub period: f64,
+    /// The controller's nominal model.
+    pub nominal: &'a dyn Dynamics<3>,
+    /// Whether SPEC's external disturbance acts on the plant.
+    pub disturbance: bool,
+}
+
+/// What a run measured.
+pub struct Outcome {
+    /// Per coordinate: the last sample time at which `|e_i| > delta` (0 if never).
+    pub last_above: [f64; 3],
+    /// Largest `|e_i|` over `t >= 5 s`.
+    pub max_after_5s: [f64; 3],
+    /// Largest `|tau_i|` over the run (N·m).
+    pub peak_torque: [f64; 3],
+    /// Number of samples.
+    pub samples: usize,
+}
+
+/// Runs `controller` on the paper's robot from rest at `q0`: zero-order-hold torque, one RK4 step
+/// per control period, the controller's adaptive states advanced inside `update`.
+pub fn run<C: Controller<3> + ?Sized>(
+    controller: &mut C,
+    opts: &Run<'_>,
+    mut observe: impl FnMut(f64, &Vector<3>, &Vector<3>, &C),
+) -> Result<Outcome, ControlError> {
+    let plant = paper_robot();
+    let delta = 1e-3;
+    let mut q = opts.q0;
+    let mut qdot = Vector::<3>::zeros();
+    let mut tau = Vector::<3>::zeros();
+    let mut out = Outcome {
+        last_above: [0.0; 3],
+        max_after_5s: [0.0; 3],
+        peak_torque: [0.0; 3],
+        samples: 0,
+    };
+    let h = opts.period;
+    let steps = (opts.t_end / h).round() as usize;
+    let accel = |t: f64, q: &Vector<3>, qd: &Vector<3>, tau: &Vector<3>| {
+        let mut total = *tau;
+        if opts.disturbance {
+            total += disturbance(t);
+        }
+        let mut a = Vector::<3>::zeros();
+        forward_dynamics(&plant, q, qd, &total, &mut a).expect("plant dynamics");
+        a
+    };
+    for k in 0..=steps {
+        let t = k as f64 * h;
+        let (q_d, qdot_d, qddot_d) = reference(t);
+        let e = q - q_d;
+        for i in 0..3 {
+            if e[i].abs() > delta {
+                out.last_above[i] = t;
+            }
+            if t >= 5.0 {
+                out.max_after_5s[i] = out.max_after_5s[i].max(e[i].abs());
+            }
+        }
+        if k == steps {
+            break;
+        }
+        let input = ControlInput {
+            t,
+            q,
+            qdot,
+            q_d,
+            qdot_d,
+            qddot_d,
+        };
+        controller.update(&input, opts.nominal, h, &mut tau)?;
+        for i in 0..3 {
+            out.peak_torque[i] = out.peak_torque[i].max(tau[i].abs());
+        }
+        observe(t, &e, &tau, controller);
+        // RK4 on (q, qdot) with tau held.
+        let k1v = accel(t, &q, &qdot, &tau);
+        let k1x = qdot;
+        let (q2, v2) = (q + 0.5 * h * k1x, qdot + 0.5 * h * k1v);
+        let k2v = accel(t + 0.5 * h, &q2, &v2, &tau);
+        let k2x = v2;
+        let (q3, v3) = (q + 0.5 * h * k2x, qdot + 0.5 * h * k2v);
+        let k3v = accel(t + 0.5 * h, &q3, &v3, &tau);
+        let k3x = v3;
+        let (q4, v4) = (q + h * k3x, qdot + h * k3v);
+        let k4v = accel(t + h, &q4, &v4, &tau);
+        let k4x = v4;
+        q += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        qdot += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        out.samples += 1;
+    }
+    Ok(out)
+}

@@ -1,0 +1,109 @@
+//! A counting global allocator proves that `Controller::update` (and `signals`, `reset`) never
+//! touch the heap, for every controller, including error paths.
+//!
+//! Only allocations made on the test's own thread while counting is switched on are counted, so
+//! the harness's threads cannot interfere.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use spacearm_control::{AnyController, ControlInput, Controller, ControllerConfig};
+use spacearm_model::{ChainParams, ScaledModel, TwoLinkClosedForm, Vector};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn note() {
+    if COUNTING.with(|c| c.get()) {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
+#[allow(unsafe_code)] // a global allocator is unsafe by definition; this one only counts
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note();
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Counts heap allocations made by `f` on this thread.
+fn allocations_in(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
+    f();
+    COUNTING.with(|c| c.set(false));
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn control_update_never_allocates() {
+    // The counter works.
+    assert_eq!(
+        allocations_in(|| drop(std::hint::black_box(vec![1u8; 16]))),
+        1
+    );
+
+    let nominal = ScaledModel {
+        model: TwoLinkClosedForm::new(ChainParams::paper()),
+        kappa: 0.8,
+    };
+    let limited = {
+        let mut c = ControllerConfig::default_for("nftsmc_do").unwrap();
+        if let ControllerConfig::NftsmcDo(ref mut c) = c {
+            c.torque_limit = Some(50.0.into());
+        }
+        c
+    };
+    let configs = ControllerConfig::KINDS
+        .iter()
+        .map(|k| ControllerConfig::default_for(k).unwrap())
+        .chain([limited]);
+    for config in configs {
+        let mut controller = AnyController::<3>::new(&config).unwrap();
+        let mut tau = Vector::<3>::zeros();
+        let mut input = ControlInput {
+            t: 0.0,
+            q: Vector::<3>::new(2.0, 2.0, 2.0),
+            qdot: Vector::zeros(),
+            q_d: Vector::<3>::new(0.2, 0.6, 0.2),
+            qdot_d: Vector::zeros(),
+            qddot_d: Vector::zeros(),
+        };
+        let n = allocations_in(|| {
+            for k in 0..2000 {
+                input.t = k as f64 * 1e-4;
+                input.qdot = Vector::<3>::new(0.3, -0.2, 0.1) * input.t.sin();
+                controller.update(&input, &nominal, 1e-4, &mut tau).unwrap();
+                std::hint::black_box(controller.signals());
+            }
+            // Error paths do not allocate either.
+            let mut bad = input;
+            bad.qdot[1] = f64::NAN;
+            assert!(controller.update(&bad, &nominal, 1e-4, &mut tau).is_err());
+            assert!(controller.update(&input, &nominal, 0.0, &mut tau).is_err());
+            controller.reset();
+        });
+        assert_eq!(n, 0, "{} allocated {n} times", config.kind());
+    }
+}
