@@ -19,7 +19,9 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
-compile_error!("spacearm-model needs either the `std` or the `libm` feature for its math functions");
+compile_error!(
+    "spacearm-model needs either the `std` or the `libm` feature for its math functions"
+);
 
 mod chain;
 mod dynamics;

@@ -85,7 +85,7 @@ pub fn tanh(x: f64) -> f64 {
 /// `x^a` for `x >= 0`. Callers pass `|x|`; a negative `x` is a logic error (checked in debug).
 #[inline]
 pub fn powf(x: f64, a: f64) -> f64 {
-    debug_assert!(!(x < 0.0), "powf of a negative base {x}");
+    debug_assert!(x >= 0.0 || x.is_nan(), "powf of a negative base {x}");
     #[cfg(feature = "std")]
     {
         x.powf(a)

@@ -61,7 +61,12 @@ impl<const N: usize> ChainParams<N> {
         lengths: [f64; N],
         com_offsets: [f64; N],
     ) -> Result<Self, ParamError> {
-        const { assert!(N >= 2, "a chain needs a base and at least one link (N >= 2)") };
+        const {
+            assert!(
+                N >= 2,
+                "a chain needs a base and at least one link (N >= 2)"
+            )
+        };
         let fail = |field, index, value, rule| ParamError {
             field,
             index,
@@ -96,7 +101,12 @@ impl<const N: usize> ChainParams<N> {
         }
         for i in 1..N {
             if !(0.0..=lengths[i]).contains(&com_offsets[i]) {
-                return Err(fail("com_offsets", i, com_offsets[i], ParamRule::WithinLink));
+                return Err(fail(
+                    "com_offsets",
+                    i,
+                    com_offsets[i],
+                    ParamRule::WithinLink,
+                ));
             }
         }
         Ok(Self {

@@ -25,7 +25,10 @@ impl<'de, const N: usize> Visitor<'de> for ArrayVisitor<N> {
     type Value = [f64; N];
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "a list of exactly {N} numbers (one per body, base first)")
+        write!(
+            f,
+            "a list of exactly {N} numbers (one per body, base first)"
+        )
     }
 
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[f64; N], A::Error> {

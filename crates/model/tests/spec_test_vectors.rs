@@ -30,7 +30,11 @@ const CASES: [Case; 3] = [
             [4.603003245283735, 3.4826850811683654, 2.202127659574468],
         ],
         h: [
-            [-0.2125909143171361, -0.6498211173507388, -0.6048932596074454],
+            [
+                -0.2125909143171361,
+                -0.6498211173507388,
+                -0.6048932596074454,
+            ],
             [0.23916878793079, -0.19806141510281267, -0.23767369812337522],
             [0.22322206376259765, 0.03961228302056253, 0.0],
         ],
@@ -52,10 +56,7 @@ const CASES: [Case; 3] = [
 ];
 
 fn assert_matrix_close(label: &str, got: &Matrix<3>, want: &[[f64; 3]; 3]) {
-    let scale = want
-        .iter()
-        .flatten()
-        .fold(1.0_f64, |m, v| m.max(v.abs()));
+    let scale = want.iter().flatten().fold(1.0_f64, |m, v| m.max(v.abs()));
     for i in 0..3 {
         for j in 0..3 {
             let err = (got[(i, j)] - want[i][j]).abs();
@@ -83,7 +84,10 @@ fn check(model: &dyn Dynamics<3>, name: &str) {
         let (mut d2, mut h2) = (Matrix::<3>::zeros(), Matrix::<3>::zeros());
         model.mass_and_coriolis(&q, &qdot, &mut d2, &mut h2);
         assert_eq!(d, d2, "{name}: mass_and_coriolis must match mass_matrix");
-        assert_eq!(h, h2, "{name}: mass_and_coriolis must match coriolis_matrix");
+        assert_eq!(
+            h, h2,
+            "{name}: mass_and_coriolis must match coriolis_matrix"
+        );
     }
 }
 
@@ -94,5 +98,8 @@ fn general_chain_matches_spec_vectors() {
 
 #[test]
 fn closed_form_matches_spec_vectors() {
-    check(&TwoLinkClosedForm::new(ChainParams::paper()), "TwoLinkClosedForm");
+    check(
+        &TwoLinkClosedForm::new(ChainParams::paper()),
+        "TwoLinkClosedForm",
+    );
 }
