@@ -218,6 +218,13 @@ where
             gamma_hat[i] = self.observer.estimate(i, input.qdot[i]);
             let r = self.reaching.accel(i, terms.s, rho[i], gain[i]);
             v[i] = input.qddot_d[i] + terms.eq_accel + r - gamma_hat[i];
+            // Extreme (finite) inputs can overflow a signal even when the torque stays finite:
+            // report it rather than record an infinite `s` or `rho`.
+            for (field, x) in [("s", s[i]), ("rho_hat", rho[i]), ("observer", gamma_hat[i])] {
+                if !x.is_finite() {
+                    return Err(ControlError::NonFiniteOutput { field, index: i });
+                }
+            }
         }
         let mut out = d0 * v + h0 * input.qdot;
         let clips = finish_torque(&mut out, &self.torque_limit)?;

@@ -448,8 +448,10 @@ mod tests {
 
     #[test]
     fn validation_names_fields() {
-        let mut n = Nftsm::default();
-        n.g2 = 2.5;
+        let mut n = Nftsm {
+            g2: 2.5,
+            ..Nftsm::default()
+        };
         assert_eq!(
             n.validate().unwrap_err().to_string(),
             "`surface.g2` = 2.5: expected in (1, 2)"

@@ -30,8 +30,8 @@ fn unit_rate_sample() -> ControlInput<3> {
 #[test]
 fn wnn_step_matches_spec_by_hand() {
     // Tc = 0.01, nW = 0.01: the step on node j is Tc nW (5/3) |s| omega_j = (1/6000) omega_j.
-    //   node 13, centre (0, 0, 0):  z = (0, 0.5, 0.5), omega = 0.5625 e^-0.25 = 0.43807544047766522
-    //   node 26, centre (1, 1, 1):  z = (-0.5, 0, 0),  omega = 0.75 e^-0.125 = 0.66187267693844658
+    //   node 13, centre (0, 0, 0):  z = (0, 0.5, 0.5), omega = 0.5625 e^-0.25 = 0.4380754404776652
+    //   node 26, centre (1, 1, 1):  z = (-0.5, 0, 0),  omega = 0.75 e^-0.125 = 0.6618726769384466
     //   node 0, centre (-1, -1, -1): z = (0.5, 1, 1),   omega = 0 (f(1) = 0)
     // N_hat: 20 + Tc nN (5/3) s^2 = 20 + 1/6000.
     let plant = paper_robot();
@@ -42,8 +42,8 @@ fn wnn_step_matches_spec_by_hand() {
     for (i, w0) in [0.1, 0.2, 0.5].into_iter().enumerate() {
         let w = c.bound().weights(i);
         assert_eq!(w.len(), 27);
-        assert_relative_eq!(w[13], w0 + 0.43807544047766522 / 6000.0, epsilon = 1e-15);
-        assert_relative_eq!(w[26], w0 + 0.66187267693844658 / 6000.0, epsilon = 1e-15);
+        assert_relative_eq!(w[13], w0 + 0.4380754404776652 / 6000.0, epsilon = 1e-15);
+        assert_relative_eq!(w[26], w0 + 0.6618726769384466 / 6000.0, epsilon = 1e-15);
         assert_eq!(w[0], w0);
         assert_relative_eq!(c.signals().n_hat.unwrap()[i], 20.0, epsilon = 0.0);
         assert_relative_eq!(c.gain().value()[i], 20.0 + 1.0 / 6000.0, epsilon = 1e-13);
@@ -66,7 +66,7 @@ fn wnn_step_matches_spec_by_hand() {
 
 #[test]
 fn rbf_step_matches_spec_by_hand() {
-    // Gaussian node 13: omega = exp(-(0 + 0.25 + 0.25) / 2) = e^-0.25 = 0.77880078307140487;
+    // Gaussian node 13: omega = exp(-(0 + 0.25 + 0.25) / 2) = e^-0.25 = 0.7788007830714049;
     // node 0, centre (-1, -1, -1): |x - c|^2 = 1 + 4 + 4 = 9, omega = e^-(9/8) = 0.32465246735834974.
     let plant = paper_robot();
     let mut c = NftsmcRbf::<3>::from_config(&NftsmcRbfConfig::default()).unwrap();
@@ -74,7 +74,7 @@ fn rbf_step_matches_spec_by_hand() {
     c.update(&unit_rate_sample(), &plant, 0.01, &mut tau)
         .unwrap();
     let w = c.bound().weights(0);
-    assert_relative_eq!(w[13], 0.1 + 0.77880078307140487 / 6000.0, epsilon = 1e-15);
+    assert_relative_eq!(w[13], 0.1 + 0.7788007830714049 / 6000.0, epsilon = 1e-15);
     assert_relative_eq!(w[0], 0.1 + 0.32465246735834974 / 6000.0, epsilon = 1e-15);
 }
 

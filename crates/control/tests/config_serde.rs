@@ -1,0 +1,202 @@
+//! Scenario-file configuration (feature `serde`): `kind`-tagged tables with paper defaults,
+//! per-coordinate values as a number or a list, unknown keys rejected, round trips through TOML
+//! and JSON, and validation errors that name the key relative to the controller table.
+#![cfg(feature = "serde")]
+
+use spacearm_control::{
+    AnyController, BoundaryKind, ControllerConfig, NftsmcWnnConfig, PerCoordinate,
+};
+
+fn parse(text: &str) -> Result<ControllerConfig, toml::de::Error> {
+    toml::from_str(text)
+}
+
+#[test]
+fn kind_alone_gives_the_paper_configuration() {
+    for kind in ControllerConfig::KINDS {
+        let parsed = parse(&format!("kind = \"{kind}\"")).unwrap();
+        assert_eq!(
+            parsed,
+            ControllerConfig::default_for(kind).unwrap(),
+            "{kind}"
+        );
+        assert_eq!(parsed.kind(), kind);
+        parsed.validate().unwrap();
+        AnyController::<3>::new(&parsed).unwrap();
+    }
+    assert_eq!(
+        parse("kind = \"nftsmc_wnn\"").unwrap(),
+        ControllerConfig::NftsmcWnn(NftsmcWnnConfig::default())
+    );
+}
+
+#[test]
+fn a_full_table_reads_as_documented() {
+    let c = parse(
+        r#"
+        kind = "nftsmc_wnn"
+        surface = { b1 = 1.0, b2 = 1.0, g1 = 2, g2 = 1.6666666666666667 }
+        reaching = { eps = 0.5, boundary = { kind = "sat", phi = 0.01 } }
+        wnn = { centres = [-1, 0, 1], dilation = 2, learning_rate = 0.01,
+                initial_weights = [0.1, 0.2, 0.5], n_hat_initial = 20, n_learning_rate = 0.01,
+                leakage = 0.0, weight_max = 50.0 }
+        torque_limit = [500, 200, 100]
+        "#,
+    )
+    .unwrap();
+    let ControllerConfig::NftsmcWnn(w) = &c else {
+        panic!("{c:?}")
+    };
+    assert_eq!(w.reaching.boundary.kind, BoundaryKind::Sat);
+    assert_eq!(w.reaching.boundary.phi, 0.01);
+    assert_eq!(w.wnn.weight_max, Some(50.0));
+    assert_eq!(w.wnn.weight_min, None);
+    assert_eq!(w.wnn.n_hat_initial, PerCoordinate::splat(20.0));
+    assert_eq!(
+        w.torque_limit,
+        Some(PerCoordinate::from_slice(&[500.0, 200.0, 100.0]).unwrap())
+    );
+    let built = AnyController::<3>::new(&c).unwrap();
+    assert_eq!(built.kind(), "nftsmc_wnn");
+}
+
+#[test]
+fn every_default_round_trips_through_toml_and_json() {
+    for kind in ControllerConfig::KINDS {
+        let c = ControllerConfig::default_for(kind).unwrap();
+        let text = toml::to_string(&c).unwrap();
+        assert!(text.contains(&format!("kind = \"{kind}\"")), "{text}");
+        assert_eq!(parse(&text).unwrap(), c, "{text}");
+        let json = serde_json::to_string(&c).unwrap();
+        assert_eq!(
+            serde_json::from_str::<ControllerConfig>(&json).unwrap(),
+            c,
+            "{json}"
+        );
+    }
+    // A broadcast value serializes back as a single number, a list as a list.
+    let text = toml::to_string(&ControllerConfig::default_for("nftsmc_wnn").unwrap()).unwrap();
+    assert!(text.contains("n_hat_initial = 20.0"), "{text}");
+    assert!(text.contains("initial_weights = [0.1, 0.2, 0.5]"), "{text}");
+    assert!(
+        !text.contains("weight_max"),
+        "absent options are omitted: {text}"
+    );
+}
+
+#[test]
+fn per_coordinate_values_read_as_number_or_list() {
+    let one: ControllerConfig =
+        parse("kind = \"computed_torque_pd\"\ngains = { kp = 16 }").unwrap();
+    let many: ControllerConfig =
+        parse("kind = \"computed_torque_pd\"\ngains = { kp = [16, 25, 36], kd = 8.5 }").unwrap();
+    let ControllerConfig::ComputedTorquePd(one) = one else {
+        panic!()
+    };
+    let ControllerConfig::ComputedTorquePd(many) = many else {
+        panic!()
+    };
+    assert_eq!(one.gains.kp.resolve::<3>("gains", "kp").unwrap(), [16.0; 3]);
+    assert_eq!(
+        many.gains.kp.resolve::<3>("gains", "kp").unwrap(),
+        [16.0, 25.0, 36.0]
+    );
+    assert_eq!(many.gains.kd, PerCoordinate::splat(8.5));
+    assert!(parse("kind = \"computed_torque_pd\"\ngains = { kp = [] }").is_err());
+    assert!(parse("kind = \"computed_torque_pd\"\ngains = { kp = [1,2,3,4,5,6,7,8,9] }").is_err());
+}
+
+#[test]
+fn unknown_keys_and_kinds_are_rejected() {
+    let err = parse("kind = \"nftsmc\"\nsurface = { b3 = 1 }").unwrap_err();
+    assert!(err.to_string().contains("b3"), "{err}");
+    let err = parse("kind = \"nftsmc\"\nsurfaces = { b1 = 1 }").unwrap_err();
+    assert!(err.to_string().contains("surfaces"), "{err}");
+    let err = parse("kind = \"nftsmc_wnn\"\nwnn = { dilatation = 2 }").unwrap_err();
+    assert!(err.to_string().contains("dilatation"), "{err}");
+    let err = parse("kind = \"smc\"").unwrap_err();
+    assert!(err.to_string().contains("smc"), "{err}");
+    assert!(parse("kind = \"nftsmc\"\nreaching = { boundary = { kind = \"square\" } }").is_err());
+}
+
+#[test]
+fn validation_errors_name_the_key_the_value_and_the_rule() {
+    let cases = [
+        (
+            "kind = \"nftsmc\"\nsurface = { g2 = 2.5 }",
+            "`surface.g2` = 2.5: expected in (1, 2)",
+        ),
+        (
+            "kind = \"nftsmc\"\nsurface = { g1 = 1.5 }",
+            "`surface.g1` = 1.5: expected > g2 (= 1.6666666666666667)",
+        ),
+        (
+            "kind = \"nftsmc_wnn\"\nwnn = { dilation = -2 }",
+            "`wnn.dilation` = -2: expected positive",
+        ),
+        (
+            "kind = \"nftsmc_rbf\"\nrbf = { centres = [0, 1, 1] }",
+            "`rbf.centres[2]` = 1: expected strictly increasing values",
+        ),
+        (
+            "kind = \"nftsmc_wnn\"\nwnn = { weight_min = 1, weight_max = 0 }",
+            "`wnn.weight_max` = 0: expected >= weight_min (= 1)",
+        ),
+        (
+            "kind = \"nftsmc\"\nreaching = { boundary = { kind = \"tanh\", phi = -0.1 } }",
+            "`reaching.boundary.phi` = -0.1: expected non-negative",
+        ),
+        (
+            "kind = \"hosmc\"\nreaching = { k2 = 0 }",
+            "`reaching.k2` = 0: expected positive",
+        ),
+        (
+            "kind = \"nftsmc_do\"\nobserver = { gain = [50, -1, 50] }",
+            "`observer.gain[1]` = -1: expected positive",
+        ),
+        (
+            "kind = \"tsmc\"\nsurface = { exponent = 1.2 }",
+            "`surface.exponent` = 1.2: expected in (0, 1)",
+        ),
+        (
+            "kind = \"nftsmc\"\ntorque_limit = 0",
+            "`torque_limit[0]` = 0: expected positive",
+        ),
+        (
+            "kind = \"nftsmc\"\nbound = { a1 = -2.2 }",
+            "`bound.a1` = -2.2: expected non-negative",
+        ),
+    ];
+    for (text, message) in cases {
+        let c = parse(text).unwrap();
+        let err = c.validate().unwrap_err();
+        assert_eq!(err.to_string(), message, "{text}");
+        assert_eq!(AnyController::<3>::new(&c).unwrap_err(), err);
+    }
+    // Robot-size errors come from building, with the same path convention.
+    let c = parse("kind = \"computed_torque_pd\"\ngains = { kp = [1, 2] }").unwrap();
+    c.validate().unwrap();
+    let err = AnyController::<3>::new(&c).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "`gains.kp` = 2 values: expected 1 value or 3 values (one per coordinate)"
+    );
+    assert_eq!(
+        err.with_prefix("controllers[1].").to_string(),
+        "`controllers[1].gains.kp` = 2 values: expected 1 value or 3 values (one per coordinate)"
+    );
+    // The paper's three initial weights do not fit a 4-coordinate robot: the error says where.
+    let err = AnyController::<4>::new(&ControllerConfig::default()).unwrap_err();
+    assert_eq!(err.path.to_string(), "wnn.initial_weights");
+}
+
+#[test]
+#[ignore = "prints the default tables"]
+fn print_defaults() {
+    for kind in ControllerConfig::KINDS {
+        println!(
+            "---\n{}",
+            toml::to_string(&ControllerConfig::default_for(kind).unwrap()).unwrap()
+        );
+    }
+}
