@@ -142,7 +142,7 @@ config_struct!(
 );
 
 config_struct!(
-    /// `kind = "nftsmc_rbf"`: NFTSMC-WNN with the Gaussian RBF basis (ref. [35], Case 4).
+    /// `kind = "nftsmc_rbf"`: NFTSMC-WNN with the Gaussian RBF basis (ref. \[35\], Case 4).
     NftsmcRbfConfig {
         /// The NFTSM surface (eq. 13).
         surface: Nftsm,

@@ -64,7 +64,7 @@ impl<const N: usize> UncertaintyBound<N> for NoBound {
 }
 
 /// The state-dependent bound of Assumption 2, `rho = a0 + a1 |e| + a2 |edot|` elementwise
-/// (SPEC §3 **[choice]**), in rad/s².
+/// (SPEC §3 **\[choice\]**), in rad/s².
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -306,7 +306,7 @@ pub struct ObserverParams {
 }
 
 impl Default for ObserverParams {
-    /// `L = 50 I` (SPEC §3 **[choice]**).
+    /// `L = 50 I` (SPEC §3 **\[choice\]**).
     fn default() -> Self {
         Self {
             gain: PerCoordinate::splat(50.0),

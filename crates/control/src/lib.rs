@@ -25,6 +25,31 @@
 //! [`ComputedTorquePd`]; [`AnyController`] builds any of them from a [`ControllerConfig`], whose
 //! defaults are the paper's values.
 //!
+//! ## Example
+//!
+//! ```
+//! use spacearm_control::{AnyController, ControlInput, Controller, ControllerConfig};
+//! use spacearm_model::{ChainParams, ScaledModel, TwoLinkClosedForm, Vector};
+//!
+//! // The paper's proposed controller with every SPEC §3 default, for the 3-coordinate robot.
+//! let mut controller = AnyController::<3>::new(&ControllerConfig::default())?;
+//! // Its own nominal model: D0 = 0.8 D, H0 = 0.8 H (Cases 3–4).
+//! let nominal = ScaledModel { model: TwoLinkClosedForm::new(ChainParams::paper()), kappa: 0.8 };
+//! let input = ControlInput {
+//!     t: 0.0,
+//!     q: Vector::<3>::new(2.0, 2.0, 2.0),
+//!     qdot: Vector::<3>::zeros(),
+//!     q_d: Vector::<3>::new(0.2, 0.6, 0.2),
+//!     qdot_d: Vector::<3>::zeros(),
+//!     qddot_d: Vector::<3>::zeros(),
+//! };
+//! let mut tau = Vector::<3>::zeros();
+//! controller.update(&input, &nominal, 1e-4, &mut tau)?; // torque (N·m), then one Euler step
+//! let signals = controller.signals(); // s, rho_hat, N_hat, weight norms: no allocation
+//! assert!(tau.iter().all(|t| t.is_finite()) && signals.rho_hat.is_some());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! ## Numerical safety
 //!
 //! Fractional powers always go through `|x|`. The classic TSM singular term is guarded and

@@ -229,6 +229,49 @@ impl NetworkParams {
 /// One coordinate's 1-D factors `f((x_k - c_l) / b)`, `[input][level]`.
 pub type Factors = [[f64; MAX_LEVELS]; NETWORK_INPUTS];
 
+/// The scalars of the weight adaptation law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Adaptation {
+    learning_rate: f64,
+    leakage: f64,
+    weight_min: f64,
+    weight_max: f64,
+}
+
+/// One forward-Euler step of one coordinate's weights `w` into `out` (first `l^3` nodes), from
+/// the factors `f` and the drive `ds_dedot |s|`, leaking toward `init`, then projected. Returns
+/// whether every new weight is finite.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn euler_step(
+    law: &Adaptation,
+    l: usize,
+    init: f64,
+    w: &[f64; MAX_NODES],
+    f: &Factors,
+    drive: f64,
+    period: f64,
+    out: &mut [f64; MAX_NODES],
+) -> bool {
+    let gain = period * law.learning_rate * drive;
+    let pull = period * law.leakage;
+    let (lo, hi) = (law.weight_min, law.weight_max);
+    let mut finite = gain.is_finite();
+    let mut j = 0;
+    for &f0 in &f[0][..l] {
+        for &f1 in &f[1][..l] {
+            let g01 = gain * f0 * f1;
+            for &f2 in &f[2][..l] {
+                let v = (w[j] + g01 * f2 - pull * (w[j] - init)).clamp(lo, hi);
+                finite &= v.is_finite();
+                out[j] = v;
+                j += 1;
+            }
+        }
+    }
+    finite
+}
+
 /// An adaptive product-basis network per coordinate, estimating `rho_hat_i` (rad/s²).
 ///
 /// Use [`WaveletNetwork`] (Mexican hat, the paper's WNN) or [`RbfNetwork`] (Gaussian). The
@@ -238,10 +281,7 @@ pub type Factors = [[f64; MAX_LEVELS]; NETWORK_INPUTS];
 pub struct ProductNetwork<const N: usize, F: Wavelet> {
     levels: CentreLevels,
     inv_dilation: f64,
-    learning_rate: f64,
-    leakage: f64,
-    weight_min: f64,
-    weight_max: f64,
+    law: Adaptation,
     initial: [f64; N],
     /// Two weight buffers `[buffer][coordinate][node]`; `active` is current.
     weights: [[[f64; MAX_NODES]; N]; 2],
@@ -254,7 +294,7 @@ pub struct ProductNetwork<const N: usize, F: Wavelet> {
 /// The paper's wavelet neural network (Mexican-hat product basis).
 pub type WaveletNetwork<const N: usize> = ProductNetwork<N, MexicanHat>;
 
-/// The Gaussian RBF network with the WNN's structure (ref. [35], Case 4).
+/// The Gaussian RBF network with the WNN's structure (ref. \[35\], Case 4).
 pub type RbfNetwork<const N: usize> = ProductNetwork<N, Gaussian>;
 
 impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
@@ -277,10 +317,12 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
         let mut net = Self {
             levels: params.centres,
             inv_dilation: 1.0 / params.dilation,
-            learning_rate: params.learning_rate,
-            leakage: params.leakage,
-            weight_min,
-            weight_max,
+            law: Adaptation {
+                learning_rate: params.learning_rate,
+                leakage: params.leakage,
+                weight_min,
+                weight_max,
+            },
             initial,
             weights: [[[0.0; MAX_NODES]; N]; 2],
             active: 0,
@@ -383,39 +425,6 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
         sqrt(self.weights(i).iter().map(|w| w * w).sum())
     }
 
-    /// One forward-Euler step of coordinate `i`'s weights into `out`, from factors `f` and the
-    /// drive `ds_dedot |s|`; returns whether every new weight is finite.
-    #[inline]
-    fn next_weights(
-        &self,
-        i: usize,
-        f: &Factors,
-        drive: f64,
-        period: f64,
-        out: &mut [f64; MAX_NODES],
-    ) -> bool {
-        let l = self.levels.len();
-        let w = &self.weights[self.active][i];
-        let gain = period * self.learning_rate * drive;
-        let pull = period * self.leakage;
-        let init = self.initial[i];
-        let mut finite = gain.is_finite();
-        let mut j = 0;
-        for &f0 in &f[0][..l] {
-            for &f1 in &f[1][..l] {
-                let g01 = gain * f0 * f1;
-                for &f2 in &f[2][..l] {
-                    let v = w[j] + g01 * f2 - pull * (w[j] - init);
-                    let v = v.clamp(self.weight_min, self.weight_max);
-                    finite &= v.is_finite();
-                    out[j] = v;
-                    j += 1;
-                }
-            }
-        }
-        finite
-    }
-
     /// A stand-alone adaptive step for coordinate `i`:
     /// `psi += period (nW drive omega(x) - sigma (psi - psi(0)))`, then projection, where
     /// `drive = ds_dedot |s|` (for NFTSM `b2 g2 |edot|^(g2-1) |s|`).
@@ -423,9 +432,19 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// The controllers use the equivalent two-phase [`UncertaintyBound::prepare`]/`commit`.
     pub fn step(&mut self, i: usize, x: [f64; NETWORK_INPUTS], drive: f64, period: f64) {
         let f = self.factors(x);
-        let mut next = [0.0; MAX_NODES];
-        self.next_weights(i, &f, drive, period, &mut next);
-        self.weights[self.active][i] = next;
+        let w = &mut self.weights[self.active][i];
+        let current = *w;
+        let l = self.levels.len();
+        euler_step(
+            &self.law,
+            l,
+            self.initial[i],
+            &current,
+            &f,
+            drive,
+            period,
+            w,
+        );
     }
 }
 
@@ -436,17 +455,23 @@ impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
     }
 
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
-        let next_index = 1 - self.active;
+        // Write the next weights straight into the inactive buffer (no copies).
+        let l = self.levels.len();
+        let [first, second] = &mut self.weights;
+        let (current, next) = if self.active == 0 {
+            (&*first, second)
+        } else {
+            (&*second, first)
+        };
         for i in 0..N {
             let drive = ctx.ds_dedot[i] * ctx.s[i].abs();
-            let mut next = self.weights[next_index][i];
-            if !self.next_weights(i, &self.factors[i], drive, ctx.period, &mut next) {
+            let (w, f, init) = (&current[i], &self.factors[i], self.initial[i]);
+            if !euler_step(&self.law, l, init, w, f, drive, ctx.period, &mut next[i]) {
                 return Err(ControlError::NonFiniteOutput {
                     field: "weights",
                     index: i,
                 });
             }
-            self.weights[next_index][i] = next;
         }
         Ok(())
     }

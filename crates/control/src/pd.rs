@@ -24,7 +24,7 @@ pub struct PdGains {
 }
 
 impl Default for PdGains {
-    /// `Kp = 25 /s²`, `Kd = 10 /s` **[choice]**: with the exact model every coordinate's error
+    /// `Kp = 25 /s²`, `Kd = 10 /s` **\[choice\]**: with the exact model every coordinate's error
     /// obeys `eddot + 10 edot + 25 e = 0`, critically damped at 5 rad/s, so an initial error of
     /// 1.8 rad falls below 1e-3 rad in about 2 s, comparable with the NFTSMC of Case 1.
     fn default() -> Self {

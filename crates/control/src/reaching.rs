@@ -226,7 +226,7 @@ pub struct ExponentialRate {
 }
 
 impl Default for ExponentialRate {
-    /// `eps = 0.5`, `delta0 = 0.2`, `alpha = 10`, `p = 1` **[choice]**.
+    /// `eps = 0.5`, `delta0 = 0.2`, `alpha = 10`, `p = 1` **\[choice\]**.
     fn default() -> Self {
         Self {
             eps: 0.5,
@@ -276,7 +276,7 @@ pub struct PowerRate {
 }
 
 impl Default for PowerRate {
-    /// `k = 5`, `alpha = 0.5` **[choice]**.
+    /// `k = 5`, `alpha = 0.5` **\[choice\]**.
     fn default() -> Self {
         Self {
             k: 5.0,
@@ -321,7 +321,7 @@ pub struct SuperTwistingParams {
 }
 
 impl Default for SuperTwistingParams {
-    /// `k1 = 10`, `k2 = 20`, pure sign (SPEC §3 **[choice]**).
+    /// `k1 = 10`, `k2 = 20`, pure sign (SPEC §3 **\[choice\]**).
     fn default() -> Self {
         Self {
             k1: 10.0,

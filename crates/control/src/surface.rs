@@ -117,7 +117,7 @@ pub struct Tsm {
 
 impl Default for Tsm {
     /// `beta = 1`, `r = 3/5` (the reciprocal of Case 1's `p/q = 5/3`), `e_min = 1e-6 rad`
-    /// **[choice]**: far below the 1e-3 rad convergence threshold, and it caps the singular gain
+    /// **\[choice\]**: far below the 1e-3 rad convergence threshold, and it caps the singular gain
     /// at `beta r e_min^(r-1) ≈ 151 /s`, so the sampled loop stays well damped for `Tc <= 1e-3 s`.
     /// (The sliding precision at `Tc = 1e-4 s` is about 1e-7 rad, so in steady state the guard is
     /// active and counted on most samples.)
@@ -178,7 +178,7 @@ pub struct FastTsm {
 }
 
 impl Default for FastTsm {
-    /// `alpha = 1`, `beta = 1`, `r = 3/5`, `e_min = 1e-6 rad` **[choice]**, as for [`Tsm`].
+    /// `alpha = 1`, `beta = 1`, `r = 3/5`, `e_min = 1e-6 rad` **\[choice\]**, as for [`Tsm`].
     fn default() -> Self {
         Self {
             alpha: 1.0,
@@ -235,7 +235,7 @@ pub struct Ntsm {
 }
 
 impl Default for Ntsm {
-    /// Case 1's TSMC: `beta = 1`, `p/q = 5/3` (SPEC §3 **[choice]**).
+    /// Case 1's TSMC: `beta = 1`, `p/q = 5/3` (SPEC §3 **\[choice\]**).
     fn default() -> Self {
         Self {
             beta: 1.0,
