@@ -67,7 +67,7 @@ pub fn paper_disturbance(t: f64) -> [f64; 3] {
 /// components = 32
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(from = "TermRepr", into = "TermRepr")]
 pub enum DisturbanceTerm {
     /// The paper's `tau_d` (SPEC §2); only for a base plus two links.
     Paper,
@@ -94,10 +94,73 @@ pub enum DisturbanceTerm {
         std: NumberOrList,
         /// Highest frequency (Hz).
         bandwidth: f64,
-        /// Cosines per coordinate (more: closer to Gaussian, slower).
+        /// Cosines per coordinate (more: closer to Gaussian, slower); default 32.
+        components: usize,
+    },
+}
+
+/// The file form of [`DisturbanceTerm`] (unit variant as an empty struct, so that unknown
+/// keys next to `kind = "paper"` are rejected).
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum TermRepr {
+    Paper {},
+    Sinusoids {
+        coordinates: Vec<SinusoidSum>,
+    },
+    Step {
+        time: f64,
+        value: NumberOrList,
+    },
+    Noise {
+        seed: u64,
+        std: NumberOrList,
+        bandwidth: f64,
         #[serde(default = "default_components")]
         components: usize,
     },
+}
+
+impl From<TermRepr> for DisturbanceTerm {
+    fn from(r: TermRepr) -> Self {
+        match r {
+            TermRepr::Paper {} => DisturbanceTerm::Paper,
+            TermRepr::Sinusoids { coordinates } => DisturbanceTerm::Sinusoids { coordinates },
+            TermRepr::Step { time, value } => DisturbanceTerm::Step { time, value },
+            TermRepr::Noise {
+                seed,
+                std,
+                bandwidth,
+                components,
+            } => DisturbanceTerm::Noise {
+                seed,
+                std,
+                bandwidth,
+                components,
+            },
+        }
+    }
+}
+
+impl From<DisturbanceTerm> for TermRepr {
+    fn from(t: DisturbanceTerm) -> Self {
+        match t {
+            DisturbanceTerm::Paper => TermRepr::Paper {},
+            DisturbanceTerm::Sinusoids { coordinates } => TermRepr::Sinusoids { coordinates },
+            DisturbanceTerm::Step { time, value } => TermRepr::Step { time, value },
+            DisturbanceTerm::Noise {
+                seed,
+                std,
+                bandwidth,
+                components,
+            } => TermRepr::Noise {
+                seed,
+                std,
+                bandwidth,
+                components,
+            },
+        }
+    }
 }
 
 fn default_components() -> usize {

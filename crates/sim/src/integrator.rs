@@ -25,10 +25,11 @@ impl<const N: usize> State<N> {
 }
 
 /// Which integrator advances the plant between control samples.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(from = "IntegratorRepr", into = "IntegratorRepr")]
 pub enum Integrator {
     /// Classic fourth-order Runge–Kutta with the fixed step `dt`.
+    #[default]
     Rk4,
     /// Dormand–Prince 5(4) with error control, restarted at every sample (its first step in each
     /// sample is the last accepted step size of the previous one, never more than `dt`, so a
@@ -36,9 +37,30 @@ pub enum Integrator {
     Dopri5(DopriSettings),
 }
 
-impl Default for Integrator {
-    fn default() -> Self {
-        Integrator::Rk4
+/// The file form of [`Integrator`]: the unit variant as an empty struct so that unknown keys
+/// next to `kind = "rk4"` are rejected (serde ignores them for unit variants).
+#[derive(Clone, Copy, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum IntegratorRepr {
+    Rk4 {},
+    Dopri5(DopriSettings),
+}
+
+impl From<IntegratorRepr> for Integrator {
+    fn from(r: IntegratorRepr) -> Self {
+        match r {
+            IntegratorRepr::Rk4 {} => Integrator::Rk4,
+            IntegratorRepr::Dopri5(d) => Integrator::Dopri5(d),
+        }
+    }
+}
+
+impl From<Integrator> for IntegratorRepr {
+    fn from(i: Integrator) -> Self {
+        match i {
+            Integrator::Rk4 => IntegratorRepr::Rk4 {},
+            Integrator::Dopri5(d) => IntegratorRepr::Dopri5(d),
+        }
     }
 }
 

@@ -31,3 +31,14 @@ pub use record::{Column, CsvStream, Recorder, TimeSeries};
 pub use runner::{Observer, Sample, SimSettings, Simulation, StopError};
 pub use trajectory::{Reference, ReferenceSignal, Sinusoid, SinusoidSum, Trajectory};
 pub use values::{InvalidValue, NumberOrList};
+pub mod output;
+pub mod presets;
+pub mod run;
+pub mod scenario;
+
+pub use output::{OutputError, write_results};
+pub use run::{RunOutcome, ScenarioOutcome, run_controller, run_scenario};
+pub use scenario::{
+    CheckedScenario, ControllerEntry, ControllerSpec, InitialState, NominalSpec, ReferenceSpec,
+    RobotSpec, Scenario, ScenarioError,
+};

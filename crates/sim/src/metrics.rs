@@ -117,7 +117,7 @@ impl CoordinateAccumulator {
         }
         // Convergence.
         let a = e.abs();
-        if !(a <= self.settings.delta) {
+        if a.is_nan() || a > self.settings.delta {
             self.violating = true;
             self.last_violation = Some((t, a));
             self.crossing = None;
@@ -161,7 +161,7 @@ impl CoordinateAccumulator {
         let (wa, wb) = (self.settings.window_start, self.settings.window_end);
         let a = t0.max(wa);
         let b = t1.min(wb);
-        if !(b > a) || !(t1 > t0) {
+        if b <= a || t1 <= t0 || b.is_nan() || a.is_nan() {
             return;
         }
         let at = |t: f64| e0 + (e1 - e0) * (t - t0) / (t1 - t0);

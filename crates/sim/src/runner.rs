@@ -346,6 +346,8 @@ pub struct RunStats {
     pub last_time: f64,
     /// Integrator work.
     pub integrator: IntegratorStats,
+    /// Torque components clipped by the simulation's actuator limits (`sim.torque_limit`).
+    pub actuator_clips: u64,
 }
 
 /// A sampled-data simulation in progress (SPEC §4).
@@ -367,6 +369,7 @@ pub struct Simulation<'a, const N: usize, P, C, R> {
     pending: bool,
     dopri_h: f64,
     stats: IntegratorStats,
+    clips: u64,
 }
 
 impl<'a, const N: usize, P, C, R> Simulation<'a, N, P, C, R>
@@ -413,6 +416,7 @@ where
             pending: false,
             dopri_h,
             stats: IntegratorStats::default(),
+            clips: 0,
         }
     }
 
@@ -429,6 +433,16 @@ where
     /// Integrator work so far.
     pub fn stats(&self) -> IntegratorStats {
         self.stats
+    }
+
+    /// Samples produced so far, the last sample's time, the integrator work and actuator clips.
+    pub fn run_stats(&self) -> RunStats {
+        RunStats {
+            samples: self.k,
+            last_time: if self.k == 0 { 0.0 } else { self.sample.t },
+            integrator: self.stats,
+            actuator_clips: self.clips,
+        }
     }
 
     /// Advances to the next control sample and returns it; `Ok(None)` once the final sample
@@ -473,7 +487,11 @@ where
                 .map_err(|source| StopError::Controller { t, source })?;
             if let Some(limit) = &self.settings.torque_limit {
                 for i in 0..N {
-                    tau[i] = tau[i].clamp(-limit[i], limit[i]);
+                    let clipped = tau[i].clamp(-limit[i], limit[i]);
+                    if clipped != tau[i] {
+                        self.clips += 1;
+                    }
+                    tau[i] = clipped;
                 }
             }
             if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
@@ -536,15 +554,7 @@ where
     ///
     /// On error the observers keep what they saw; the error says when and why.
     pub fn run(&mut self, observers: &mut [&mut dyn Observer<N>]) -> Result<RunStats, StopError> {
-        let mut samples = 0;
-        let mut last_time = 0.0;
-        loop {
-            let sample = match self.step()? {
-                Some(sample) => sample,
-                None => break,
-            };
-            samples += 1;
-            last_time = sample.t;
+        while let Some(sample) = self.step()? {
             for observer in observers.iter_mut() {
                 observer.observe(sample).map_err(|e| StopError::Observer {
                     t: sample.t,
@@ -552,11 +562,7 @@ where
                 })?;
             }
         }
-        Ok(RunStats {
-            samples,
-            last_time,
-            integrator: self.stats,
-        })
+        Ok(self.run_stats())
     }
 }
 

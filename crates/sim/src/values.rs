@@ -7,13 +7,45 @@ use spacearm_model::Vector;
 /// with exactly one entry per coordinate (base first).
 ///
 /// In TOML: `q = 2.0` or `q = [1.5, 2.0, 2.5]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum NumberOrList {
     /// The same value for every coordinate.
     Number(f64),
     /// One value per coordinate, base first.
     List(Vec<f64>),
+}
+
+impl<'de> Deserialize<'de> for NumberOrList {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = NumberOrList;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a number or a list of numbers (one per coordinate, base first)")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<NumberOrList, E> {
+                Ok(NumberOrList::Number(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<NumberOrList, E> {
+                Ok(NumberOrList::Number(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<NumberOrList, E> {
+                Ok(NumberOrList::Number(v as f64))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<NumberOrList, A::Error> {
+                let mut out = Vec::new();
+                while let Some(v) = seq.next_element::<f64>()? {
+                    out.push(v);
+                }
+                Ok(NumberOrList::List(out))
+            }
+        }
+        deserializer.deserialize_any(V)
+    }
 }
 
 impl Default for NumberOrList {

@@ -1,0 +1,248 @@
+//! The paper's study (SPEC §6) as ready-made [`Scenario`]s, plus an open-loop run.
+//!
+//! Every preset uses the paper's robot and reference, `T = 20 s`, `dt = Tc = 1e-4 s`, RK4,
+//! `record.every = 10`, `delta = 1e-3 rad` and the window `[5 s, T]` unless stated. Each
+//! serializes to TOML that [`Scenario::from_toml_str`] reads back equal, so the CLI can print a
+//! preset as a file that `run` accepts unchanged.
+//!
+//! Case 2 is one scenario with three entries that override the initial state
+//! (`[[controllers]] initial = { q = 1.5 }`), so its three runs share every other setting and
+//! land side by side in one result directory.
+
+use crate::disturbance::DisturbanceTerm;
+use crate::open_loop::OpenLoopConfig;
+use crate::scenario::{
+    ControllerEntry, ControllerSpec, InitialState, NominalSpec, Scenario, SimSpec,
+};
+use crate::trajectory::{Sinusoid, SinusoidSum};
+use crate::values::NumberOrList;
+use spacearm_control::{
+    ControllerConfig, HosmcConfig, NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig, NftsmcWnnConfig,
+    NonsingularTsmcConfig, PerCoordinate,
+};
+
+/// A preset's name and one-line description.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PresetInfo {
+    /// Name, as passed to [`preset`].
+    pub name: &'static str,
+    /// One line on what it reproduces.
+    pub description: &'static str,
+}
+
+/// Every preset, in the paper's order.
+pub const PRESETS: [PresetInfo; 7] = [
+    PresetInfo {
+        name: "case1",
+        description: "Case 1 (Figs. 4-5, Table 2): no uncertainty, no disturbance; NFTSMC vs TSMC",
+    },
+    PresetInfo {
+        name: "case1-hosmc",
+        description: "Case 1 (Fig. 6, Table 3): NFTSMC's constant-plus-proportional reaching law vs HOSMC",
+    },
+    PresetInfo {
+        name: "case1-params",
+        description: "Case 1 (Fig. 3): NFTSMC with the paper's parameters vs g2 = 1.3/1.9, N = 5/50, b1 = b2 = 0.5/2",
+    },
+    PresetInfo {
+        name: "case2",
+        description: "Case 2 (Figs. 7-8): NFTSMC from q(0) = 1.5, 2 and 2.5 rad in every coordinate",
+    },
+    PresetInfo {
+        name: "case3",
+        description: "Case 3 (Figs. 9-13, Tables 4, 7, 8): kappa = 0.8 and tau_d; NFTSMC vs NFTSMC-WNN",
+    },
+    PresetInfo {
+        name: "case4",
+        description: "Case 4 (Figs. 14-16, Tables 6-8): kappa = 0.8 and tau_d; NFTSMC-WNN vs NFTSMC-RBF vs NFTSMC-DO",
+    },
+    PresetInfo {
+        name: "open-loop",
+        description: "Open loop, 10 s: tau = [3 sin 1.3t, 2 cos 0.7t, 0.5 - 1.5 sin 2.1t] N·m from q(0) = [0.3, 0.5, -0.4]",
+    },
+];
+
+/// The preset of this name, or `None`.
+pub fn preset(name: &str) -> Option<Scenario> {
+    Some(match name {
+        "case1" => case1(),
+        "case1-hosmc" => case1_hosmc(),
+        "case1-params" => case1_params(),
+        "case2" => case2(),
+        "case3" => case3(),
+        "case4" => case4(),
+        "open-loop" => open_loop(),
+        _ => return None,
+    })
+}
+
+/// Every preset as `(info, scenario)`.
+pub fn all() -> Vec<(PresetInfo, Scenario)> {
+    PRESETS
+        .iter()
+        .map(|info| {
+            (
+                *info,
+                preset(info.name).expect("every listed preset exists"),
+            )
+        })
+        .collect()
+}
+
+fn base(name: &str) -> Scenario {
+    let info = PRESETS
+        .iter()
+        .find(|p| p.name == name)
+        .expect("a listed preset");
+    Scenario {
+        name: name.to_string(),
+        description: info.description.to_string(),
+        ..Scenario::default()
+    }
+}
+
+fn entry(label: &str, config: ControllerConfig) -> ControllerEntry {
+    ControllerEntry::feedback(label, config)
+}
+
+fn nftsmc() -> ControllerConfig {
+    ControllerConfig::Nftsmc(NftsmcConfig::default())
+}
+
+fn with_uncertainty(mut s: Scenario) -> Scenario {
+    s.nominal = NominalSpec::Scaled { kappa: 0.8 };
+    s.disturbance = vec![DisturbanceTerm::Paper];
+    s
+}
+
+/// Case 1: NFTSMC vs Case 1's TSMC (the nonsingular TSMC, SPEC §3).
+pub fn case1() -> Scenario {
+    let mut s = base("case1");
+    s.controllers = vec![
+        entry("NFTSMC", nftsmc()),
+        entry(
+            "TSMC",
+            ControllerConfig::NonsingularTsmc(NonsingularTsmcConfig::default()),
+        ),
+    ];
+    s
+}
+
+/// Case 1, Fig. 6: NFTSMC vs HOSMC.
+pub fn case1_hosmc() -> Scenario {
+    let mut s = base("case1-hosmc");
+    s.controllers = vec![
+        entry("NFTSMC", nftsmc()),
+        entry("HOSMC", ControllerConfig::Hosmc(HosmcConfig::default())),
+    ];
+    s
+}
+
+/// Case 1, Fig. 3: one parameter changed at a time (SPEC §6 choice).
+pub fn case1_params() -> Scenario {
+    let mut s = base("case1-params");
+    let variant = |f: &dyn Fn(&mut NftsmcConfig)| {
+        let mut c = NftsmcConfig::default();
+        f(&mut c);
+        ControllerConfig::Nftsmc(c)
+    };
+    s.controllers = vec![
+        entry("paper", nftsmc()),
+        entry("g2=1.3", variant(&|c| c.surface.g2 = 1.3)),
+        entry("g2=1.9", variant(&|c| c.surface.g2 = 1.9)),
+        entry(
+            "N=5",
+            variant(&|c| c.reaching.n_gain = PerCoordinate::splat(5.0)),
+        ),
+        entry(
+            "N=50",
+            variant(&|c| c.reaching.n_gain = PerCoordinate::splat(50.0)),
+        ),
+        entry(
+            "b1=b2=0.5",
+            variant(&|c| {
+                c.surface.b1 = 0.5;
+                c.surface.b2 = 0.5;
+            }),
+        ),
+        entry(
+            "b1=b2=2",
+            variant(&|c| {
+                c.surface.b1 = 2.0;
+                c.surface.b2 = 2.0;
+            }),
+        ),
+    ];
+    s
+}
+
+/// Case 2: NFTSMC from three initial states, as three entries with `initial` overrides.
+pub fn case2() -> Scenario {
+    let mut s = base("case2");
+    s.controllers = [1.5, 2.0, 2.5]
+        .iter()
+        .map(|&q| ControllerEntry {
+            label: format!("q0={q}"),
+            initial: Some(InitialState::uniform(q)),
+            controller: ControllerSpec::Feedback(nftsmc()),
+        })
+        .collect();
+    s
+}
+
+/// Case 3: `kappa = 0.8`, `tau_d`; NFTSMC vs NFTSMC-WNN.
+pub fn case3() -> Scenario {
+    let mut s = with_uncertainty(base("case3"));
+    s.controllers = vec![
+        entry("NFTSMC", nftsmc()),
+        entry(
+            "NFTSMC-WNN",
+            ControllerConfig::NftsmcWnn(NftsmcWnnConfig::default()),
+        ),
+    ];
+    s
+}
+
+/// Case 4: as Case 3; NFTSMC-WNN vs NFTSMC-RBF vs NFTSMC-DO.
+pub fn case4() -> Scenario {
+    let mut s = with_uncertainty(base("case4"));
+    s.controllers = vec![
+        entry(
+            "NFTSMC-WNN",
+            ControllerConfig::NftsmcWnn(NftsmcWnnConfig::default()),
+        ),
+        entry(
+            "NFTSMC-RBF",
+            ControllerConfig::NftsmcRbf(NftsmcRbfConfig::default()),
+        ),
+        entry(
+            "NFTSMC-DO",
+            ControllerConfig::NftsmcDo(NftsmcDoConfig::default()),
+        ),
+    ];
+    s
+}
+
+/// Open loop: the paper's robot driven by smooth torques, no feedback, no disturbance.
+pub fn open_loop() -> Scenario {
+    let mut s = base("open-loop");
+    s.initial = InitialState {
+        q: NumberOrList::List(vec![0.3, 0.5, -0.4]),
+        qdot: NumberOrList::Number(0.0),
+    };
+    s.sim = SimSpec {
+        duration: 10.0,
+        ..SimSpec::default()
+    };
+    s.controllers = vec![ControllerEntry::new(
+        "open-loop",
+        ControllerSpec::OpenLoop(OpenLoopConfig {
+            torque: vec![
+                SinusoidSum::new(0.0, vec![Sinusoid::sin(3.0, 1.3)]),
+                SinusoidSum::new(0.0, vec![Sinusoid::cos(2.0, 0.7)]),
+                SinusoidSum::new(0.5, vec![Sinusoid::sin(-1.5, 2.1)]),
+            ],
+        }),
+    )];
+    s
+}

@@ -1,0 +1,251 @@
+//! Scenario files: presets round-trip through TOML, tiny files work, unknown keys are rejected,
+//! and validation errors name the key path, the value and the rule.
+
+use spacearm_sim::presets::{self, PRESETS};
+use spacearm_sim::scenario::folder_name;
+use spacearm_sim::{ControllerSpec, Scenario, ScenarioError};
+
+fn parse(text: &str) -> Result<Scenario, ScenarioError> {
+    Scenario::from_toml_str(text)
+}
+
+fn invalid(text: &str) -> spacearm_sim::InvalidValue {
+    parse(text)
+        .unwrap_or_else(|e| panic!("parse failed: {e}\n{text}"))
+        .validate()
+        .expect_err("validation should fail")
+}
+
+#[test]
+fn every_preset_round_trips_through_toml_and_validates() {
+    for (info, scenario) in presets::all() {
+        let text = scenario.to_toml_string().unwrap();
+        let back = parse(&text).unwrap_or_else(|e| panic!("{}: {e}\n{text}", info.name));
+        assert_eq!(
+            back, scenario,
+            "{} changed through TOML:\n{text}",
+            info.name
+        );
+        let checked = scenario
+            .validate()
+            .unwrap_or_else(|e| panic!("{}: {e}", info.name));
+        assert_eq!(checked.name(), info.name);
+        // Printing the parsed copy again gives the same text.
+        assert_eq!(back.to_toml_string().unwrap(), text);
+    }
+    assert_eq!(PRESETS.len(), 7);
+    assert!(presets::preset("nope").is_none());
+}
+
+#[test]
+fn an_empty_file_is_the_papers_setup_with_nftsmc_wnn() {
+    let s = parse("").unwrap();
+    let c = s.validate().unwrap();
+    assert_eq!(c.n(), 3);
+    assert_eq!(c.controllers().len(), 1);
+    assert_eq!(c.controllers()[0].controller.kind(), "nftsmc_wnn");
+    assert_eq!(c.controllers()[0].q0, vec![2.0; 3]);
+    assert_eq!(c.sim().duration, 20.0);
+    assert_eq!(c.metrics().window_start, 5.0);
+    assert_eq!(c.metrics().window_end, 20.0);
+    assert_eq!(c.record_every(), 10);
+}
+
+#[test]
+fn a_tiny_file_reads_well() {
+    let s = parse(
+        r#"
+        name = "tiny"
+        nominal = { kind = "scaled", kappa = 0.8 }
+        disturbance = [{ kind = "paper" }]
+        sim = { duration = 2.0, dt = 5e-4, control_period = 1e-3 }
+        [[controllers]]
+        kind = "nftsmc"
+        [[controllers]]
+        label = "open"
+        kind = "open_loop"
+        torque = [{ offset = 1.0 }, {}, { terms = [{ omega = 2.0, sin = 0.5 }] }]
+        "#,
+    )
+    .unwrap();
+    let c = s.validate().unwrap();
+    assert_eq!(
+        c.controllers()[0].label,
+        "nftsmc",
+        "a missing label defaults to the kind"
+    );
+    assert!(matches!(
+        c.controllers()[1].controller,
+        ControllerSpec::OpenLoop(_)
+    ));
+    assert_eq!(c.nominal().kappa, 0.8);
+    assert_eq!(c.metrics().window_start, 0.0, "short runs use [0, T]");
+}
+
+#[test]
+fn unknown_keys_are_rejected_everywhere() {
+    for (text, key) in [
+        ("colour = 1", "colour"),
+        ("[robot]\nmass = [1, 2, 3]", "mass"),
+        ("[sim]\nstep = 1e-4", "step"),
+        (
+            "[sim]\nintegrator = { kind = \"dopri5\", rtl = 1e-6 }",
+            "rtl",
+        ),
+        (
+            "[nominal]\nkind = \"scaled\"\nkappa = 0.8\nkapa = 1",
+            "kapa",
+        ),
+        ("[metrics]\nthreshold = 1e-3", "threshold"),
+        (
+            "[sim]\nintegrator = { kind = \"rk4\", rtol = 1e-6 }",
+            "rtol",
+        ),
+        ("[nominal]\nkind = \"exact\"\nkappa = 0.8", "kappa"),
+        (
+            "[reference]\nkind = \"paper\"\ncoordinates = []",
+            "coordinates",
+        ),
+        ("[[disturbance]]\nkind = \"paper\"\nscale = 2", "scale"),
+        ("[record]\nevry = 2", "evry"),
+        ("[initial]\nqd = 1", "qd"),
+        (
+            "[[disturbance]]\nkind = \"step\"\ntime = 1\nvalue = 1\nwidth = 2",
+            "width",
+        ),
+        (
+            "[[controllers]]\nkind = \"nftsmc_wnn\"\nwnn = { dilaton = 2 }",
+            "dilaton",
+        ),
+        ("[[controllers]]\nkind = \"nftsmc\"\ngain = 3", "gain"),
+        (
+            "[[controllers]]\nkind = \"open_loop\"\ntorque = []\nextra = 1",
+            "extra",
+        ),
+        (
+            "[reference]\nkind = \"custom\"\ncoordinates = [{ kind = \"constant\", value = 1, slope = 2 }, { kind = \"constant\", value = 1 }, { kind = \"constant\", value = 1 }]",
+            "slope",
+        ),
+    ] {
+        let err = parse(text).expect_err(text).to_string();
+        assert!(
+            err.contains(key),
+            "error for `{text}` does not name `{key}`: {err}"
+        );
+    }
+    let err = parse("[[controllers]]\nkind = \"pid\"")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("pid") && err.contains("nftsmc_wnn"), "{err}");
+}
+
+#[test]
+fn validation_errors_name_path_value_and_rule() {
+    let e = invalid(
+        "[[controllers]]\nkind = \"nftsmc\"\n[[controllers]]\nlabel = \"w\"\nkind = \"nftsmc_wnn\"\nwnn = { dilation = -2 }",
+    );
+    assert_eq!(e.path, "controllers[1].wnn.dilation");
+    assert_eq!(e.value, "-2");
+    assert!(
+        e.to_string()
+            .contains("controllers[1].wnn.dilation = -2: expected"),
+        "{e}"
+    );
+
+    let e = invalid("[sim]\ndt = 1e-4\ncontrol_period = 1.5e-4");
+    assert_eq!(e.path, "sim.control_period");
+    assert!(e.expected.contains("whole multiple"), "{e}");
+
+    let e = invalid("[sim]\ndt = -1");
+    assert_eq!(e.path, "sim.dt");
+
+    let e = invalid("[sim]\nduration = 0");
+    assert_eq!(e.path, "sim.duration");
+
+    let e = invalid("[initial]\nq = [1, 2]");
+    assert_eq!(e.path, "initial.q");
+    assert!(e.expected.contains("3 numbers"), "{e}");
+
+    let e = invalid("[initial]\nqdot = [0, nan, 0]");
+    assert_eq!(e.path, "initial.qdot[1]");
+
+    let e = invalid(
+        "[[controllers]]\nlabel = \"A\"\nkind = \"nftsmc\"\n[[controllers]]\nlabel = \"A\"\nkind = \"tsmc\"",
+    );
+    assert_eq!(e.path, "controllers[1].label");
+    assert!(e.expected.contains("unique"), "{e}");
+
+    let e = invalid(
+        "[[controllers]]\nlabel = \"a b\"\nkind = \"nftsmc\"\n[[controllers]]\nlabel = \"A_B\"\nkind = \"tsmc\"",
+    );
+    assert!(e.expected.contains("folder"), "{e}");
+
+    let e = invalid("[[controllers]]\nlabel = \" \"\nkind = \"nftsmc\"");
+    assert_eq!(e.path, "controllers[0].label");
+
+    let e = invalid("[metrics]\nwindow = [5, 30]");
+    assert_eq!(e.path, "metrics.window");
+
+    let e = invalid("[record]\nevery = 0");
+    assert_eq!(e.path, "record.every");
+
+    let e = invalid(
+        "[robot]\nmasses = [40, 4]\ninertias = [1, 1, 1]\nlengths = [1, 1]\ncom_offsets = [0, 0.5]",
+    );
+    assert_eq!(e.path, "robot.inertias");
+
+    let e = invalid("[robot]\npreset = \"paper\"\nmasses = [40, -4, 3]");
+    assert_eq!(e.path, "robot.masses[1]");
+
+    let e = invalid("[nominal]\nkind = \"perturbed\"\nmass_error = [0, -1.5, 0]");
+    assert_eq!(e.path, "nominal.mass_error[1]");
+
+    let e = invalid("[nominal]\nkind = \"scaled\"\nkappa = 0");
+    assert_eq!(e.path, "nominal.kappa");
+
+    let e = invalid("[[controllers]]\nkind = \"nftsmc\"\ntorque_limit = [1, 2]");
+    assert!(e.path.starts_with("controllers[0].torque_limit"), "{e}");
+
+    let e = invalid("[[controllers]]\nkind = \"open_loop\"\ntorque = [{}, {}]");
+    assert_eq!(e.path, "controllers[0].torque");
+
+    let e = invalid("[[disturbance]]\nkind = \"noise\"\nseed = 1\nstd = 0.1\nbandwidth = 0");
+    assert_eq!(e.path, "disturbance[0].bandwidth");
+
+    let e = invalid("[sim]\nintegrator = { kind = \"dopri5\", rtol = -1 }");
+    assert_eq!(e.path, "sim.integrator.rtol");
+
+    let e = invalid("[sim]\nbounds = { q = [1, 0, 1] }");
+    assert_eq!(e.path, "sim.bounds.q[1]");
+}
+
+#[test]
+fn robots_of_other_sizes_need_their_own_reference() {
+    let four = r#"
+        [robot]
+        masses = [40, 4, 3, 2]
+        inertias = [16.67, 1.5, 1.5, 1]
+        lengths = [1, 1, 1, 0.8]
+        com_offsets = [0, 0.5, 0.5, 0.4]
+        [[controllers]]
+        kind = "nftsmc"
+    "#;
+    let e = invalid(four);
+    assert_eq!(e.path, "reference.kind");
+    let with_reference = format!(
+        "{four}\n[reference]\nkind = \"custom\"\ncoordinates = [{{ kind = \"constant\", value = 0 }}, {{ kind = \"constant\", value = 0.5 }}, {{ kind = \"polynomial\", coefficients = [0, 0.1] }}, {{ kind = \"sinusoids\", terms = [{{ omega = 1, sin = 0.1 }}] }}]"
+    );
+    let c = parse(&with_reference).unwrap().validate().unwrap();
+    assert_eq!(c.n(), 4);
+}
+
+#[test]
+fn folder_names_are_safe() {
+    assert_eq!(folder_name("NFTSMC-WNN"), "NFTSMC-WNN");
+    assert_eq!(folder_name("q0 = 1.5"), "q0_=_1.5");
+    assert_eq!(folder_name("../etc/passwd"), "_._etc_passwd");
+    assert_eq!(folder_name(".hidden"), "_hidden");
+    assert_eq!(folder_name("κ=0.8"), "_=0.8");
+    assert_eq!(folder_name(""), "run");
+    assert_eq!(folder_name(&"x".repeat(100)).len(), 64);
+}
