@@ -164,8 +164,12 @@ impl CoordinateAccumulator {
         if b <= a || t1 <= t0 || b.is_nan() || a.is_nan() {
             return;
         }
-        let at = |t: f64| e0 + (e1 - e0) * (t - t0) / (t1 - t0);
-        let (ea, eb) = (at(a), at(b));
+        let (ea, eb) = if a == t0 && b == t1 {
+            (e0, e1)
+        } else {
+            let at = |t: f64| e0 + (e1 - e0) * (t - t0) / (t1 - t0);
+            (at(a), at(b))
+        };
         let h = b - a;
         self.covered += h;
         self.int_e += 0.5 * (ea + eb) * h;
@@ -269,6 +273,10 @@ impl<const N: usize> MetricsObserver<N> {
 }
 
 impl<const N: usize> Observer<N> for MetricsObserver<N> {
+    fn needs_signals(&self, _index: u64, _is_final: bool) -> bool {
+        false
+    }
+
     #[inline]
     fn observe(&mut self, s: &Sample<N>) -> Result<(), ObserverError> {
         self.end_time = s.t;

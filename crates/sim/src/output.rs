@@ -69,8 +69,16 @@ pub enum OutputError {
         source: csv::Error,
     },
     /// The target exists and does not look like a result directory.
-    #[error("refusing to replace {}: it exists and is not a spacearm result directory (no summary.csv)", .0.display())]
-    NotAResultDirectory(PathBuf),
+    #[error("refusing to replace {}: it exists and is not a spacearm result directory (no {marker})", dir.display())]
+    NotAResultDirectory {
+        /// The target directory.
+        dir: PathBuf,
+        /// The file whose presence would mark it as an earlier result.
+        marker: String,
+    },
+    /// A writer of extra files (plots, reports) failed.
+    #[error("{0}")]
+    Extra(String),
 }
 
 fn io<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> OutputError + 'a {
@@ -83,7 +91,32 @@ fn io<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -
 
 /// Writes every result file of `outcome` into `dir`, atomically (see the module docs).
 pub fn write_results(outcome: &ScenarioOutcome, dir: impl AsRef<Path>) -> Result<(), OutputError> {
-    let dir = dir.as_ref();
+    write_results_with(outcome, dir, |_| Ok(()))
+}
+
+/// As [`write_results`], then lets `extra` add files (plots, say) to the staged directory
+/// before it is moved into place; if `extra` fails, nothing is moved.
+pub fn write_results_with(
+    outcome: &ScenarioOutcome,
+    dir: impl AsRef<Path>,
+    extra: impl FnOnce(&Path) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
+) -> Result<(), OutputError> {
+    write_dir_atomically(dir.as_ref(), "summary.csv", |staged| {
+        write_tree(outcome, staged)?;
+        extra(staged)
+    })
+}
+
+/// Fills a fresh temporary directory next to `dir` with `fill`, then renames it to `dir`.
+///
+/// An existing `dir` is replaced only if it is empty or holds `marker` (the file that marks
+/// an earlier result of the same kind, e.g. `summary.csv`); otherwise nothing is written.
+/// On any error the temporary directory is removed and `dir` is left as it was.
+pub fn write_dir_atomically(
+    dir: &Path,
+    marker: &str,
+    fill: impl FnOnce(&Path) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
+) -> Result<(), OutputError> {
     let parent = match dir.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
@@ -94,20 +127,26 @@ pub fn write_results(outcome: &ScenarioOutcome, dir: impl AsRef<Path>) -> Result
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "results".into());
     if dir.exists() {
-        let is_result = dir.join("summary.csv").is_file();
+        let is_result = dir.join(marker).is_file();
         let empty = fs::read_dir(dir)
             .map_err(io("reading", dir))?
             .next()
             .is_none();
         if !is_result && !empty {
-            return Err(OutputError::NotAResultDirectory(dir.to_path_buf()));
+            return Err(OutputError::NotAResultDirectory {
+                dir: dir.to_path_buf(),
+                marker: marker.to_string(),
+            });
         }
     }
     let tmp = tempfile::Builder::new()
         .prefix(&format!(".{base}.partial-"))
         .tempdir_in(&parent)
         .map_err(io("creating a temporary directory in", &parent))?;
-    write_tree(outcome, tmp.path())?;
+    fill(tmp.path()).map_err(|e| match e.downcast::<OutputError>() {
+        Ok(e) => *e,
+        Err(e) => OutputError::Extra(e.to_string()),
+    })?;
     // Complete: move into place. The temporary directory is removed on any error above.
     let staged = tmp.keep();
     let result = replace_dir(&staged, dir, &parent, &base);
@@ -228,11 +267,32 @@ fn write_parquet(
             parquet::file::metadata::KeyValue::new("label".into(), run.label.clone()),
         ]))
         .build();
+    write_batch(&batch, path, props)
+}
+
+fn write_batch(
+    batch: &RecordBatch,
+    path: &Path,
+    props: WriterProperties,
+) -> Result<(), OutputError> {
+    let pq = |source| OutputError::Parquet {
+        path: path.to_path_buf(),
+        source,
+    };
     let file = File::create(path).map_err(io("creating", path))?;
-    let mut writer = ArrowWriter::try_new(file, schema, Some(props)).map_err(pq)?;
-    writer.write(&batch).map_err(pq)?;
+    let mut writer = ArrowWriter::try_new(file, batch.schema(), Some(props)).map_err(pq)?;
+    writer.write(batch).map_err(pq)?;
     let file = writer.into_inner().map_err(pq)?;
     file.sync_all().map_err(io("syncing", path))
+}
+
+/// Writes any Arrow record batch as a zstd-compressed Parquet file (sweep tables, say).
+pub fn write_record_batch(batch: &RecordBatch, path: &Path) -> Result<(), OutputError> {
+    let props = WriterProperties::builder()
+        .set_compression(Compression::ZSTD(ZstdLevel::default()))
+        .set_created_by("spacearm".to_string())
+        .build();
+    write_batch(batch, path, props)
 }
 
 /// The stop error as data in `metrics.json`.

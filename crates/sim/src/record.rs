@@ -3,7 +3,7 @@
 //! Columns, in order (`i` the coordinate, base 0): `t`, `q{i}`, `qdot{i}`, `qd{i}`,
 //! `qdot_d{i}`, `e{i}`, `edot{i}`, `s{i}`, `tau{i}`, then the controller's estimator signals
 //! when it has them: `rho_hat{i}`, `N_hat{i}`, `Gamma_hat{i}` (disturbance estimate),
-//! `w_norm{i}` (network weight norm). `s{i}` is always present (NaN for a controller without a
+//! `w_norm{i}` (network weight norm), `z{i}` (reaching-law state, the super-twisting integral). `s{i}` is always present (NaN for a controller without a
 //! sliding variable, such as open loop). The column set is fixed by the first sample.
 
 use crate::runner::{Observer, ObserverError, Sample};
@@ -59,6 +59,7 @@ pub struct Layout {
     n_hat: bool,
     gamma_hat: bool,
     w_norm: bool,
+    z: bool,
 }
 
 #[inline]
@@ -75,6 +76,14 @@ pub fn write_number(out: &mut impl std::fmt::Write, v: f64) -> std::fmt::Result 
     } else {
         write!(out, "{v:e}")
     }
+}
+
+/// [`write_number`] into a new string.
+pub fn format_number(v: f64) -> String {
+    let mut s = String::new();
+    // Writing into a String cannot fail.
+    let _ = write_number(&mut s, v);
+    s
 }
 
 /// [`write_number`] for byte writers.
@@ -96,6 +105,7 @@ impl Layout {
             n_hat: signals.n_hat.is_some(),
             gamma_hat: signals.disturbance_estimate.is_some(),
             w_norm: signals.weight_norm.is_some(),
+            z: signals.reaching_state.is_some(),
         }
     }
 
@@ -122,6 +132,9 @@ impl Layout {
         if self.w_norm {
             group("w_norm");
         }
+        if self.z {
+            group("z");
+        }
         names
     }
 
@@ -131,7 +144,8 @@ impl Layout {
             * (8 + self.rho_hat as usize
                 + self.n_hat as usize
                 + self.gamma_hat as usize
-                + self.w_norm as usize)
+                + self.w_norm as usize
+                + self.z as usize)
     }
 
     /// Calls `put` with every value of the row for `sample`, in column order.
@@ -156,6 +170,7 @@ impl Layout {
             (self.n_hat, &sig.n_hat),
             (self.gamma_hat, &sig.disturbance_estimate),
             (self.w_norm, &sig.weight_norm),
+            (self.z, &sig.reaching_state),
         ] {
             if on {
                 (0..N).for_each(|i| put(nan_or(v, i)));
@@ -206,6 +221,10 @@ impl Recorder {
 }
 
 impl<const N: usize> Observer<N> for Recorder {
+    fn needs_signals(&self, index: u64, is_final: bool) -> bool {
+        index % self.every == 0 || is_final
+    }
+
     fn observe(&mut self, sample: &Sample<N>) -> Result<(), ObserverError> {
         if !is_recorded(sample, self.every) {
             return Ok(());
@@ -263,6 +282,10 @@ impl<W: Write> CsvStream<W> {
 }
 
 impl<const N: usize, W: Write> Observer<N> for CsvStream<W> {
+    fn needs_signals(&self, index: u64, is_final: bool) -> bool {
+        index % self.every == 0 || is_final
+    }
+
     fn observe(&mut self, sample: &Sample<N>) -> Result<(), ObserverError> {
         if !is_recorded(sample, self.every) {
             return Ok(());

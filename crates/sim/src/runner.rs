@@ -324,7 +324,8 @@ pub struct Sample<const N: usize> {
     pub edot: Vector<N>,
     /// The held torque (N·m), after actuator limits.
     pub tau: Vector<N>,
-    /// The controller's internal signals after this sample's update.
+    /// The controller's internal signals after this sample's update (refreshed only when an
+    /// observer [needs them](Observer::needs_signals) at this sample).
     pub signals: Signals<N>,
     /// True for the last sample, at `t = T`.
     pub is_final: bool,
@@ -335,6 +336,15 @@ pub struct Sample<const N: usize> {
 pub trait Observer<const N: usize> {
     /// Sees one sample; an error stops the run.
     fn observe(&mut self, sample: &Sample<N>) -> Result<(), ObserverError>;
+
+    /// Whether this observer reads [`Sample::signals`] at sample `index` (`is_final` for the
+    /// last one). The runner only asks the controller for its signals when some observer does
+    /// (they can be costly, e.g. network weight norms); otherwise the sample carries the
+    /// signals of an earlier sample. Default: always.
+    fn needs_signals(&self, index: u64, is_final: bool) -> bool {
+        let _ = (index, is_final);
+        true
+    }
 }
 
 /// Summary of a finished (or stopped) run.
@@ -449,6 +459,11 @@ where
     /// (at `t = T`) has been returned. The interval after a sample is integrated at the next
     /// call, so observers always see a sample before its interval can fail.
     pub fn step(&mut self) -> Result<Option<&Sample<N>>, StopError> {
+        self.step_with(true)
+    }
+
+    /// [`step`](Self::step), reading the controller's signals only if `signals` is true.
+    pub fn step_with(&mut self, signals: bool) -> Result<Option<&Sample<N>>, StopError> {
         if self.pending {
             self.integrate_interval()?;
             self.pending = false;
@@ -503,8 +518,11 @@ where
                 });
             }
             s.tau = tau;
-            s.signals = self.controller.signals();
             self.pending = true;
+        }
+        if signals {
+            // After the update; at the final sample, the signals of the last update.
+            s.signals = self.controller.signals();
         }
         self.k += 1;
         Ok(Some(&self.sample))
@@ -554,7 +572,13 @@ where
     ///
     /// On error the observers keep what they saw; the error says when and why.
     pub fn run(&mut self, observers: &mut [&mut dyn Observer<N>]) -> Result<RunStats, StopError> {
-        while let Some(sample) = self.step()? {
+        loop {
+            let k = self.k;
+            let is_final = k == self.settings.samples;
+            let signals = observers.iter().any(|o| o.needs_signals(k, is_final));
+            let Some(sample) = self.step_with(signals)? else {
+                break;
+            };
             for observer in observers.iter_mut() {
                 observer.observe(sample).map_err(|e| StopError::Observer {
                     t: sample.t,
