@@ -3,42 +3,72 @@
 //! Sampled-data simulation of free-floating space manipulators (SPEC §4), the paper's scenarios
 //! (SPEC §6), performance metrics (SPEC §5) and result files.
 //!
-//! The pieces, in the order data flows:
+//! ## From a scenario to files
 //!
+//! ```
+//! use spacearm_sim::{presets, run_scenario, write_results};
+//!
+//! let mut scenario = presets::case3();        // or Scenario::from_toml_str(..) / Scenario::load(..)
+//! scenario.sim.duration = 0.5;                // any field can be changed in Rust
+//! scenario.metrics.window = Some([0.0, 0.5]);
+//! let checked = scenario.validate()?;         // the one place rules are checked
+//! let outcome = run_scenario(&checked);       // one run per controller, in parallel
+//! let wnn = outcome.run("NFTSMC-WNN").unwrap();
+//! assert!(wnn.stop.is_none());
+//! let q0 = wnn.series.column("q0").unwrap();  // plain column vectors
+//! assert_eq!(q0.len(), 5000 / 10 + 1);
+//! println!("{:?}", wnn.metrics.coordinates[0].rmse);
+//! let dir = tempfile::tempdir()?;
+//! write_results(&outcome, dir.path().join("case3"))?; // CSV, Parquet, JSON, atomically
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! ## The pieces, in the order data flows
+//!
+//! - [`scenario`]: the [`Scenario`] file format (TOML), validated into a [`CheckedScenario`];
+//!   [`presets`] holds every case of the paper;
 //! - [`trajectory`]: reference trajectories with analytic derivatives ([`Reference::paper`]);
 //! - [`disturbance`]: `tau_d(t)`: the paper's, sinusoids, steps, seeded band-limited noise;
 //! - [`plant`]: the plant the integrators see (exact model plus disturbance);
 //! - [`integrator`]: fixed-step RK4 and adaptive Dormand–Prince 5(4) on one hold interval;
 //! - [`runner`]: the sampled-data loop, stepping one control sample at a time while
-//!   [`Observer`]s watch; stops are data ([`StopError`]);
-//! - [`record`] and [`metrics`]: observers that record column vectors and compute SPEC §5.
+//!   [`Observer`]s watch (argmin's solver/observer split); stops are data ([`StopError`]);
+//! - [`record`] and [`metrics`]: observers that record column vectors and compute SPEC §5;
+//! - [`run`]: [`run_scenario`], which dispatches the runtime robot size once to a runner
+//!   generic over `N` and runs the controllers in parallel, deterministically;
+//! - [`output`]: [`write_results`] (CSV, Parquet, JSON; atomic).
+//!
+//! The step loop allocates nothing and calls the plant, the integrator and the controller
+//! without dynamic dispatch (the controller sees its nominal model as `&dyn Dynamics`).
 pub mod disturbance;
 pub mod integrator;
 pub mod metrics;
 pub mod open_loop;
+pub mod output;
 pub mod plant;
+pub mod presets;
 pub mod record;
+pub mod run;
 pub mod runner;
+pub mod scenario;
 pub mod trajectory;
 pub mod values;
 
 pub use disturbance::{Disturbance, DisturbanceModel, DisturbanceTerm, NoDisturbance};
 pub use integrator::{DopriSettings, Integrator, IntegratorStats, State};
-pub use metrics::{CoordinateMetrics, Improvement, MetricSettings, Metrics, MetricsObserver};
+pub use metrics::{
+    CoordinateMetrics, Improvement, MetricImprovements, MetricSettings, Metrics, MetricsObserver,
+    improvement,
+};
 pub use open_loop::{OpenLoop, OpenLoopConfig};
+pub use output::{OutputError, write_results};
 pub use plant::{DisturbedPlant, ModelFromParams, Plant};
 pub use record::{Column, CsvStream, Recorder, TimeSeries};
-pub use runner::{Observer, Sample, SimSettings, Simulation, StopError};
-pub use trajectory::{Reference, ReferenceSignal, Sinusoid, SinusoidSum, Trajectory};
-pub use values::{InvalidValue, NumberOrList};
-pub mod output;
-pub mod presets;
-pub mod run;
-pub mod scenario;
-
-pub use output::{OutputError, write_results};
-pub use run::{RunOutcome, ScenarioOutcome, run_controller, run_scenario};
+pub use run::{RunOutcome, ScenarioOutcome, SimController, run_controller, run_scenario};
+pub use runner::{Observer, RunStats, Sample, SimSettings, Simulation, StopError};
 pub use scenario::{
     CheckedScenario, ControllerEntry, ControllerSpec, InitialState, NominalSpec, ReferenceSpec,
     RobotSpec, Scenario, ScenarioError,
 };
+pub use trajectory::{Reference, ReferenceSignal, Sinusoid, SinusoidSum, Trajectory};
+pub use values::{InvalidValue, NumberOrList};

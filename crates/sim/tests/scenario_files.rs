@@ -249,3 +249,21 @@ fn folder_names_are_safe() {
     assert_eq!(folder_name(""), "run");
     assert_eq!(folder_name(&"x".repeat(100)).len(), 64);
 }
+
+#[test]
+fn a_perturbed_nominal_model_scales_masses_inertias_and_lengths() {
+    let c = parse(
+        "[nominal]\nkind = \"perturbed\"\nmass_error = [0.1, -0.5, 0]\ninertia_error = 0.2\nlength_error = [0, 0.1, -0.2]",
+    )
+    .unwrap()
+    .validate()
+    .unwrap();
+    let p = &c.nominal().params;
+    assert_eq!(c.nominal().kappa, 1.0);
+    assert_eq!(p.masses, vec![44.0, 2.0, 3.0]);
+    assert_eq!(p.inertias[0], 16.67 * 1.2);
+    assert_eq!(p.lengths, vec![1.0, 1.1, 0.8]);
+    assert_eq!(p.com_offsets, vec![0.0, 0.5 * 1.1, 0.5 * 0.8]);
+    // The plant keeps the true parameters.
+    assert_eq!(c.robot().masses, vec![40.0, 4.0, 3.0]);
+}
