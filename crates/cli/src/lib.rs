@@ -1,8 +1,16 @@
 //! # spacearm-cli
 //!
-//! The library behind the `spacearm` binary: scenario overrides, plots, sweeps and reports.
-//! The binary (`src/main.rs`) is a thin shell around these calls.
+//! The library behind the `spacearm` binary: scenario sources and `--set` overrides, the
+//! standard figures, sweeps and the subcommands. The binary (`src/main.rs`) only parses
+//! arguments and maps errors to exit codes (2 for bad input, 1 for failed runs).
 
+pub mod args;
+pub mod commands;
+pub mod error;
+pub mod figures;
 pub mod overrides;
 pub mod plots;
+pub mod show;
+pub mod source;
+pub mod sweep;
 pub mod sweep_plan;

@@ -1,6 +1,26 @@
-//! The `spacearm` command (in progress).
+//! The `spacearm` command: a thin shell over `spacearm_cli`.
 
-fn main() {
-    eprintln!("spacearm: no commands yet; see README.md");
-    std::process::exit(2);
+use std::process::ExitCode;
+
+use clap::Parser;
+use spacearm_cli::args::{Cli, Command};
+use spacearm_cli::{commands, error};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let mut stdout = std::io::stdout().lock();
+    let result = match &cli.command {
+        Command::Run(args) => commands::run(args, &mut stdout),
+        Command::Presets => commands::presets_list(&mut stdout),
+        Command::Show(args) => commands::show(args, &mut stdout),
+        Command::Check(args) => commands::check(args, &mut stdout),
+        Command::Sweep(args) => commands::sweep(args, &mut stdout),
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("spacearm: {e:#}");
+            ExitCode::from(error::exit_code(&e))
+        }
+    }
 }

@@ -156,7 +156,11 @@ fn set_in(target: &mut Value, path: &[Segment], done: &[Segment], value: &Value)
                         "key `{}`: no entry of `{}` is labelled `{label}` (labels: {})",
                         describe(&here),
                         describe(done),
-                        if labels.is_empty() { "none".to_string() } else { labels.join(", ") }
+                        if labels.is_empty() {
+                            "none".to_string()
+                        } else {
+                            labels.join(", ")
+                        }
                     )
                 })?;
             let mut at = done.to_vec();
@@ -253,10 +257,18 @@ mod tests {
     #[test]
     fn explains_bad_keys() {
         let mut t = tree();
-        let e = set(&mut t, "controllers.nope.eps=1").unwrap_err().to_string();
-        assert!(e.contains("labelled `nope`") && e.contains("nftsmc-wnn"), "{e}");
+        let e = set(&mut t, "controllers.nope.eps=1")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("labelled `nope`") && e.contains("nftsmc-wnn"),
+            "{e}"
+        );
         let e = set(&mut t, "sim.duration.x=1").unwrap_err().to_string();
-        assert!(e.contains("`sim.duration` is an integer") || e.contains("is a number"), "{e}");
+        assert!(
+            e.contains("`sim.duration` is an integer") || e.contains("is a number"),
+            "{e}"
+        );
         let e = set(&mut t, "robot.masses[7]=1").unwrap_err().to_string();
         assert!(e.contains("out of range"), "{e}");
         assert!(parse_override("sim.duration").is_err());

@@ -111,7 +111,11 @@ pub fn decimate(t: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
                 imax = i;
             }
         }
-        let (first, second) = if imin <= imax { (imin, imax) } else { (imax, imin) };
+        let (first, second) = if imin <= imax {
+            (imin, imax)
+        } else {
+            (imax, imin)
+        };
         out.push((t[first], y[first]));
         if second != first {
             out.push((t[second], y[second]));
@@ -121,6 +125,27 @@ pub fn decimate(t: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
         out.push((t[n - 1], y[n - 1]));
     }
     out
+}
+
+/// A short tick label: powers of ten on log axes, up to four significant digits otherwise.
+fn tick_label(v: f64, log: bool) -> String {
+    if log {
+        return format!("{v:.0e}");
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{v:.2e}");
+    }
+    let decimals = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+    let text = format!("{v:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
 }
 
 fn y_range(figure: &Figure, panel: &Panel) -> (f64, f64) {
@@ -136,7 +161,11 @@ fn y_range(figure: &Figure, panel: &Panel) -> (f64, f64) {
         }
     }
     if !lo.is_finite() || !hi.is_finite() {
-        return if figure.log_y { (1e-12, 1.0) } else { (-1.0, 1.0) };
+        return if figure.log_y {
+            (1e-12, 1.0)
+        } else {
+            (-1.0, 1.0)
+        };
     }
     if figure.log_y {
         let lo = lo.max(hi * 1e-14).max(f64::MIN_POSITIVE);
@@ -180,6 +209,7 @@ where
     let mut builder = ChartBuilder::on(area);
     builder
         .margin(8)
+        .margin_right(24)
         .x_label_area_size(if last { 38 } else { 22 })
         .y_label_area_size(78);
     if let Some(c) = caption {
@@ -188,8 +218,13 @@ where
     macro_rules! body {
         ($chart:expr, $clamp:expr) => {{
             let mut chart = $chart;
+            let log_y = figure.log_y;
+            let y_ticks = move |v: &f64| tick_label(*v, log_y);
+            let x_ticks = |v: &f64| tick_label(*v, false);
             let mut mesh = chart.configure_mesh();
             mesh.y_desc(panel.y_label.as_str())
+                .y_label_formatter(&y_ticks)
+                .x_label_formatter(&x_ticks)
                 .label_style((FAMILY, 13))
                 .axis_desc_style((FAMILY, 14))
                 .light_line_style(RGBColor(235, 235, 235))
@@ -271,6 +306,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(tick_label(0.9999999999, true), "1e0");
+        assert_eq!(tick_label(1e-6, true), "1e-6");
+        assert_eq!(tick_label(0.5, false), "0.5");
+        assert_eq!(tick_label(20.0, false), "20");
+        assert_eq!(tick_label(-1500.0, false), "-1500");
+        assert_eq!(tick_label(1.25, false), "1.25");
+        assert_eq!(tick_label(0.0, false), "0");
+    }
+
+    #[test]
     fn decimation_keeps_extremes_and_ends() {
         let t: Vec<f64> = (0..10_000).map(|i| i as f64 * 1e-3).collect();
         let mut y: Vec<f64> = t.iter().map(|t| t.sin()).collect();
@@ -312,6 +358,10 @@ mod tests {
         render(&fig, &png, ImageFormat::Png).unwrap();
         let bytes = std::fs::read(&png).unwrap();
         assert_eq!(&bytes[1..4], b"PNG");
-        assert!(bytes.len() > 5000, "PNG has content ({} bytes)", bytes.len());
+        assert!(
+            bytes.len() > 5000,
+            "PNG has content ({} bytes)",
+            bytes.len()
+        );
     }
 }

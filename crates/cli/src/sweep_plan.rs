@@ -171,9 +171,8 @@ impl Range {
                 let f = i as f64 / n;
                 match self.scale {
                     Scale::Linear => self.start + f * (self.stop - self.start),
-                    Scale::Log => {
-                        10f64.powf(self.start.log10() + f * (self.stop.log10() - self.start.log10()))
-                    }
+                    Scale::Log => 10f64
+                        .powf(self.start.log10() + f * (self.stop.log10() - self.start.log10())),
                 }
             })
             .collect())
@@ -183,7 +182,9 @@ impl Range {
 impl Distribution {
     fn check(&self, key: &str) -> Result<()> {
         let ok = match *self {
-            Distribution::Uniform { low, high } => low.is_finite() && high.is_finite() && low < high,
+            Distribution::Uniform { low, high } => {
+                low.is_finite() && high.is_finite() && low < high
+            }
             Distribution::LogUniform { low, high } => {
                 low.is_finite() && high.is_finite() && 0.0 < low && low < high
             }
@@ -202,7 +203,9 @@ impl Distribution {
 
     fn sample(&self, rng: &mut ChaCha8Rng) -> Value {
         match *self {
-            Distribution::Uniform { low, high } => Value::Float(low + rng.random::<f64>() * (high - low)),
+            Distribution::Uniform { low, high } => {
+                Value::Float(low + rng.random::<f64>() * (high - low))
+            }
             Distribution::LogUniform { low, high } => {
                 let (a, b) = (low.log10(), high.log10());
                 Value::Float(10f64.powf(a + rng.random::<f64>() * (b - a)))
@@ -224,7 +227,9 @@ impl Parameter {
         match (&self.values, &self.range) {
             (Some(v), None) if !v.is_empty() => Ok(Some(v.clone())),
             (Some(_), None) => bail!("parameters `{}`: values is empty", self.key),
-            (None, Some(r)) => Ok(Some(r.points(&self.key)?.into_iter().map(Value::Float).collect())),
+            (None, Some(r)) => Ok(Some(
+                r.points(&self.key)?.into_iter().map(Value::Float).collect(),
+            )),
             (None, None) => Ok(None),
             (Some(_), Some(_)) => unreachable!("checked by validate"),
         }
@@ -246,7 +251,11 @@ impl SweepSpec {
         for p in &self.parameters {
             crate::overrides::parse_override(&format!("{}=0", p.key))
                 .with_context(|| format!("parameters: key `{}`", p.key))?;
-            let sources = [p.values.is_some(), p.range.is_some(), p.distribution.is_some()];
+            let sources = [
+                p.values.is_some(),
+                p.range.is_some(),
+                p.distribution.is_some(),
+            ];
             if sources.iter().filter(|&&s| s).count() != 1 {
                 bail!(
                     "parameters `{}`: give exactly one of values, range or distribution",
@@ -311,7 +320,9 @@ impl SweepSpec {
                             picks[a] = rest % axis.len();
                             rest /= axis.len();
                         }
-                        for (p, (axis, &pick)) in self.parameters.iter().zip(axes.iter().zip(&picks)) {
+                        for (p, (axis, &pick)) in
+                            self.parameters.iter().zip(axes.iter().zip(&picks))
+                        {
                             swept.push(Override {
                                 key: p.key.clone(),
                                 value: axis[pick].clone(),
@@ -323,8 +334,11 @@ impl SweepSpec {
             }
             SweepMode::MonteCarlo => {
                 let runs = self.runs.unwrap_or(0);
-                let choices: Vec<Option<Vec<Value>>> =
-                    self.parameters.iter().map(Parameter::choices).collect::<Result<_>>()?;
+                let choices: Vec<Option<Vec<Value>>> = self
+                    .parameters
+                    .iter()
+                    .map(Parameter::choices)
+                    .collect::<Result<_>>()?;
                 Ok((0..runs)
                     .map(|index| {
                         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
@@ -396,7 +410,10 @@ mod tests {
         let a = SweepSpec::from_toml(text).unwrap().plan().unwrap();
         let b = SweepSpec::from_toml(text).unwrap().plan().unwrap();
         assert_eq!(a, b);
-        let kappas: Vec<f64> = a.iter().map(|r| r.swept[0].value.as_float().unwrap()).collect();
+        let kappas: Vec<f64> = a
+            .iter()
+            .map(|r| r.swept[0].value.as_float().unwrap())
+            .collect();
         assert!(kappas.iter().all(|k| (0.6..1.0).contains(k)));
         let mean = kappas.iter().sum::<f64>() / 50.0;
         assert!((mean - 0.8).abs() < 0.05, "mean {mean}");
@@ -412,8 +429,14 @@ mod tests {
     fn rejects_malformed_sweeps() {
         for (text, needle) in [
             ("scenario = \"x\"", "at least one"),
-            ("scenario = \"x\"\n[[parameters]]\nkey = \"a\"", "exactly one"),
-            ("scenario = \"x\"\n[[parameters]]\nkey = \"a\"\nvalues = []", "empty"),
+            (
+                "scenario = \"x\"\n[[parameters]]\nkey = \"a\"",
+                "exactly one",
+            ),
+            (
+                "scenario = \"x\"\n[[parameters]]\nkey = \"a\"\nvalues = []",
+                "empty",
+            ),
             (
                 "scenario = \"x\"\n[[parameters]]\nkey = \"a\"\ndistribution = { kind = \"uniform\", low = 1, high = 2 }",
                 "monte_carlo",
@@ -429,7 +452,10 @@ mod tests {
             ("scenario = \"x\"\nbogus = 1", "bogus"),
         ] {
             let e = format!("{:#}", SweepSpec::from_toml(text).unwrap_err());
-            assert!(e.contains(needle), "`{text}` gave `{e}`, expected `{needle}`");
+            assert!(
+                e.contains(needle),
+                "`{text}` gave `{e}`, expected `{needle}`"
+            );
         }
     }
 }

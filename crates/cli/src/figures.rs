@@ -1,0 +1,193 @@
+//! The standard figures of a scenario outcome: tracking, errors (linear and log), torques,
+//! sliding variables and adaptive parameters, one panel per coordinate, one colour per controller.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
+
+use crate::plots::{Figure, ImageFormat, Line, Panel, render};
+
+/// One figure to draw: file stem, title, the column prefix and unit, and its options.
+struct Spec {
+    stem: &'static str,
+    title: &'static str,
+    prefix: &'static str,
+    unit: &'static str,
+    log_abs: bool,
+    with_reference: bool,
+}
+
+const SPECS: [Spec; 9] = [
+    Spec {
+        stem: "tracking",
+        title: "Tracking: q and the reference q_d",
+        prefix: "q",
+        unit: "rad",
+        log_abs: false,
+        with_reference: true,
+    },
+    Spec {
+        stem: "error",
+        title: "Tracking error e = q - q_d",
+        prefix: "e",
+        unit: "rad",
+        log_abs: false,
+        with_reference: false,
+    },
+    Spec {
+        stem: "error_log",
+        title: "Tracking error |e| (log scale)",
+        prefix: "e",
+        unit: "rad",
+        log_abs: true,
+        with_reference: false,
+    },
+    Spec {
+        stem: "torque",
+        title: "Control torque tau",
+        prefix: "tau",
+        unit: "N·m",
+        log_abs: false,
+        with_reference: false,
+    },
+    Spec {
+        stem: "sliding",
+        title: "Sliding variable s",
+        prefix: "s",
+        unit: "",
+        log_abs: false,
+        with_reference: false,
+    },
+    Spec {
+        stem: "rho_hat",
+        title: "Estimated uncertainty bound rho_hat",
+        prefix: "rho_hat",
+        unit: "rad/s²",
+        log_abs: false,
+        with_reference: false,
+    },
+    Spec {
+        stem: "n_hat",
+        title: "Adaptive gain N_hat",
+        prefix: "N_hat",
+        unit: "1/s²",
+        log_abs: false,
+        with_reference: false,
+    },
+    Spec {
+        stem: "observer",
+        title: "Observer estimate Gamma_hat",
+        prefix: "Gamma_hat",
+        unit: "rad/s²",
+        log_abs: false,
+        with_reference: false,
+    },
+    Spec {
+        stem: "weights",
+        title: "Network weight norm |psi_hat|",
+        prefix: "w_norm",
+        unit: "",
+        log_abs: false,
+        with_reference: false,
+    },
+];
+
+fn label(prefix: &str, i: usize, unit: &str) -> String {
+    if unit.is_empty() {
+        format!("{prefix}{i}")
+    } else {
+        format!("{prefix}{i} ({unit})")
+    }
+}
+
+/// Draws every standard figure that has data into `dir`; returns the files written.
+pub fn write_figures(
+    outcome: &ScenarioOutcome,
+    dir: &Path,
+    format: ImageFormat,
+) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    for spec in &SPECS {
+        // |e| needs owned data; keep it alive for the figure.
+        let mut abs_store: Vec<Vec<Vec<f64>>> = Vec::new();
+        if spec.log_abs {
+            for run in &outcome.runs {
+                abs_store.push(
+                    (0..outcome.n)
+                        .map(|i| {
+                            run.series
+                                .column(&format!("{}{i}", spec.prefix))
+                                .map(|c| c.iter().map(|v| v.abs()).collect())
+                                .unwrap_or_default()
+                        })
+                        .collect(),
+                );
+            }
+        }
+        let mut panels = Vec::new();
+        for i in 0..outcome.n {
+            let name = format!("{}{i}", spec.prefix);
+            let mut lines = Vec::new();
+            for (r, run) in outcome.runs.iter().enumerate() {
+                let (Some(t), Some(y)) = (run.series.column("t"), run.series.column(&name)) else {
+                    continue;
+                };
+                let y = if spec.log_abs {
+                    abs_store[r][i].as_slice()
+                } else {
+                    y
+                };
+                lines.push(Line {
+                    label: run.label.clone(),
+                    t,
+                    y,
+                    colour: r,
+                    dashed: false,
+                });
+            }
+            if lines.is_empty() {
+                continue;
+            }
+            if spec.with_reference {
+                if let Some(run) = outcome
+                    .runs
+                    .iter()
+                    .find(|r| r.series.column(&format!("qd{i}")).is_some())
+                {
+                    lines.push(Line {
+                        label: "reference".into(),
+                        t: run.series.column("t").unwrap_or_default(),
+                        y: run.series.column(&format!("qd{i}")).unwrap_or_default(),
+                        colour: 6,
+                        dashed: true,
+                    });
+                }
+            }
+            panels.push(Panel {
+                y_label: label(spec.prefix, i, spec.unit),
+                lines,
+            });
+        }
+        if panels.is_empty() {
+            continue;
+        }
+        let figure = Figure {
+            title: format!("{} — {}", outcome.name, spec.title),
+            panels,
+            log_y: spec.log_abs,
+        };
+        let path = dir.join(format!("{}.{}", spec.stem, format.extension()));
+        render(&figure, &path, format)?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// A one-line status of a run for the terminal.
+pub fn run_status(run: &RunOutcome) -> String {
+    match &run.stop {
+        None => "completed".to_string(),
+        Some(e) => format!("STOPPED: {e}"),
+    }
+}
