@@ -63,6 +63,29 @@ fn main() {
                 );
             }
         }
+        let first = &outcome.runs[0];
+        for other in &outcome.runs[1..] {
+            let imp = first.metrics.improvement_over(&other.metrics);
+            let f = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2}%"));
+            println!(
+                "  {} over {}: convergence per joint [{}] mean {} | of totals: conv {} mean-err {} rmse {} iae {} itae {} energy {} smooth {}",
+                first.label,
+                other.label,
+                imp.coordinates
+                    .iter()
+                    .map(|c| f(c.convergence_time))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                f(imp.overall.convergence_time),
+                f(imp.of_totals.convergence_time),
+                f(imp.of_totals.mean_error),
+                f(imp.of_totals.rmse),
+                f(imp.of_totals.iae),
+                f(imp.of_totals.itae),
+                f(imp.of_totals.energy),
+                f(imp.of_totals.smoothness),
+            );
+        }
         if let Some(dir) = &out {
             let target = std::path::Path::new(dir).join(&name);
             write_results(&outcome, &target).expect("write results");

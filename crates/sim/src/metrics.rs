@@ -328,6 +328,10 @@ pub struct Improvement {
     /// The mean of the per-coordinate improvements (the paper's "overall improvement" in
     /// Tables 2, 4 and 6 is this mean); `None` where any coordinate's is missing.
     pub overall: MetricImprovements,
+    /// The improvement of the metric summed over coordinates (the convention of the paper's
+    /// Tables 7 and 8 and its abstract; for the signed mean error, of `|sum of means|`);
+    /// `None` where any coordinate's value is missing.
+    pub of_totals: MetricImprovements,
 }
 
 impl CoordinateMetrics {
@@ -383,9 +387,34 @@ impl Metrics {
             peak_torque: mean(|c| c.peak_torque),
             torque_variation: mean(|c| c.torque_variation),
         };
+        let total = |m: &Metrics, f: fn(&CoordinateMetrics) -> Option<f64>| -> Option<f64> {
+            let mut sum = 0.0;
+            for c in &m.coordinates {
+                sum += f(c)?;
+            }
+            (!m.coordinates.is_empty()).then_some(sum)
+        };
+        let of = |f: fn(&CoordinateMetrics) -> Option<f64>| {
+            improvement(total(self, f), total(baseline, f))
+        };
+        let of_totals = MetricImprovements {
+            convergence_time: of(|c| c.convergence_time),
+            mean_error: improvement(
+                total(self, |c| c.mean_error).map(f64::abs),
+                total(baseline, |c| c.mean_error).map(f64::abs),
+            ),
+            rmse: of(|c| c.rmse),
+            iae: of(|c| c.iae),
+            itae: of(|c| c.itae),
+            energy: of(|c| Some(c.energy)),
+            smoothness: of(|c| Some(c.smoothness)),
+            peak_torque: of(|c| Some(c.peak_torque)),
+            torque_variation: of(|c| Some(c.torque_variation)),
+        };
         Improvement {
             coordinates,
             overall,
+            of_totals,
         }
     }
 }

@@ -68,6 +68,7 @@ impl<const N: usize, M: Dynamics<N>, D: Disturbance<N>> Plant<N> for DisturbedPl
 /// Solves `D x = b` in place for a symmetric positive definite `D` (reads the lower triangle)
 /// by Cholesky, `D = L L^T`. Fails, leaving `b` unspecified, if a pivot is not positive.
 #[inline]
+#[allow(clippy::needless_range_loop)] // index form mirrors the textbook algorithm, N is tiny
 pub fn solve_spd<const N: usize>(d: &Matrix<N>, b: &mut Vector<N>) -> Result<(), ModelError> {
     let mut l = [[0.0f64; N]; N];
     let mut inv_diag = [0.0f64; N];

@@ -77,6 +77,36 @@ fn is_default<T: Default + PartialEq>(v: &T) -> bool {
 }
 
 /// A whole experiment, as written in a scenario file (see the [module docs](self)).
+///
+/// Built in Rust from the defaults (the paper's robot, reference and initial state):
+///
+/// ```
+/// use spacearm_control::{ControllerConfig, NftsmcConfig};
+/// use spacearm_sim::scenario::{ControllerEntry, NominalSpec, Scenario, SimSpec};
+/// use spacearm_sim::{DisturbanceTerm, NumberOrList};
+///
+/// let scenario = Scenario {
+///     name: "kappa-0.9".into(),
+///     nominal: NominalSpec::Scaled { kappa: 0.9 },
+///     disturbance: vec![
+///         DisturbanceTerm::Paper,
+///         DisturbanceTerm::Step { time: 1.0, value: NumberOrList::List(vec![0.0, 0.5, 0.0]) },
+///     ],
+///     sim: SimSpec { duration: 2.0, ..SimSpec::default() },
+///     metrics: spacearm_sim::scenario::MetricsSpec { delta: 1e-3, window: Some([1.0, 2.0]) },
+///     controllers: vec![
+///         ControllerEntry::feedback("NFTSMC", ControllerConfig::Nftsmc(NftsmcConfig::default())),
+///         ControllerEntry::feedback("NFTSMC-WNN", ControllerConfig::default()),
+///     ],
+///     ..Scenario::default()
+/// };
+/// let checked = scenario.validate()?;
+/// assert_eq!(checked.n(), 3);
+/// // The same scenario as a file that `Scenario::from_toml_str` reads back equal:
+/// let text = scenario.to_toml_string()?;
+/// assert_eq!(Scenario::from_toml_str(&text)?, scenario);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {

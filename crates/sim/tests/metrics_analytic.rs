@@ -153,4 +153,10 @@ fn improvement_is_relative_to_the_baseline_in_percent() {
         34.65,
         max_relative = 1e-3
     );
+    // Summed over the joints instead: (10.2 - 6.6) / 10.2.
+    assert_relative_eq!(
+        imp.of_totals.convergence_time.unwrap(),
+        35.294117647058826,
+        max_relative = 1e-12
+    );
 }
