@@ -102,7 +102,12 @@ pub enum DisturbanceTerm {
 /// The file form of [`DisturbanceTerm`] (unit variant as an empty struct, so that unknown
 /// keys next to `kind = "paper"` are rejected).
 #[derive(Clone, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename = "disturbance term",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
 enum TermRepr {
     Paper {},
     Sinusoids {

@@ -25,8 +25,10 @@ impl<const N: usize> State<N> {
 }
 
 /// Which integrator advances the plant between control samples.
-#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
-#[serde(from = "IntegratorRepr", into = "IntegratorRepr")]
+///
+/// In a scenario file: `integrator = "rk4"` (the default), `integrator = "dopri5"` (default
+/// tolerances) or a table `integrator = { kind = "dopri5", rtol = 1e-9, atol = 1e-12 }`.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum Integrator {
     /// Classic fourth-order Runge–Kutta with the fixed step `dt`.
     #[default]
@@ -37,30 +39,60 @@ pub enum Integrator {
     Dopri5(DopriSettings),
 }
 
-/// The file form of [`Integrator`]: the unit variant as an empty struct so that unknown keys
+/// The table form of [`Integrator`]: the unit variant as an empty struct so that unknown keys
 /// next to `kind = "rk4"` are rejected (serde ignores them for unit variants).
 #[derive(Clone, Copy, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-enum IntegratorRepr {
+#[serde(
+    tag = "kind",
+    rename = "integrator",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
+enum IntegratorTable {
     Rk4 {},
     Dopri5(DopriSettings),
 }
 
-impl From<IntegratorRepr> for Integrator {
-    fn from(r: IntegratorRepr) -> Self {
-        match r {
-            IntegratorRepr::Rk4 {} => Integrator::Rk4,
-            IntegratorRepr::Dopri5(d) => Integrator::Dopri5(d),
+impl Serialize for Integrator {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Integrator::Rk4 => serializer.serialize_str("rk4"),
+            Integrator::Dopri5(d) => IntegratorTable::Dopri5(*d).serialize(serializer),
         }
     }
 }
 
-impl From<Integrator> for IntegratorRepr {
-    fn from(i: Integrator) -> Self {
-        match i {
-            Integrator::Rk4 => IntegratorRepr::Rk4 {},
-            Integrator::Dopri5(d) => IntegratorRepr::Dopri5(d),
+impl<'de> Deserialize<'de> for Integrator {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Integrator;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(
+                    r#""rk4", "dopri5" or a table { kind = "dopri5", rtol = .., atol = .. }"#,
+                )
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Integrator, E> {
+                match v {
+                    "rk4" => Ok(Integrator::Rk4),
+                    "dopri5" => Ok(Integrator::Dopri5(DopriSettings::default())),
+                    other => Err(E::unknown_variant(other, &["rk4", "dopri5"])),
+                }
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<Integrator, A::Error> {
+                let table = IntegratorTable::deserialize(
+                    serde::de::value::MapAccessDeserializer::new(map),
+                )?;
+                Ok(match table {
+                    IntegratorTable::Rk4 {} => Integrator::Rk4,
+                    IntegratorTable::Dopri5(d) => Integrator::Dopri5(d),
+                })
+            }
         }
+        deserializer.deserialize_any(V)
     }
 }
 

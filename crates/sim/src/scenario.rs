@@ -31,7 +31,7 @@
 //! duration = 20.0             # s
 //! dt = 1e-4                   # s, integrator step (DoPri: largest step)
 //! control_period = 1e-4       # s, a whole multiple of dt
-//! integrator = { kind = "rk4" }   # or { kind = "dopri5", rtol = 1e-8, atol = 1e-10 }
+//! integrator = "rk4"          # or "dopri5", or { kind = "dopri5", rtol = 1e-8, atol = 1e-10 }
 //!
 //! [metrics]
 //! delta = 1e-3                # rad
@@ -414,7 +414,12 @@ pub enum NominalSpec {
 /// The file form of [`NominalSpec`] (unit variant as an empty struct, so that unknown keys next
 /// to `kind = "exact"` are rejected).
 #[derive(Clone, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename = "nominal model",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
 enum NominalRepr {
     Exact {},
     Scaled {
@@ -540,7 +545,12 @@ pub enum ReferenceSpec {
 /// The file form of [`ReferenceSpec`] (unit variant as an empty struct, so that unknown keys
 /// next to `kind = "paper"` are rejected).
 #[derive(Clone, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename = "reference",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
 enum ReferenceRepr {
     Paper {},
     Custom { coordinates: Vec<Trajectory> },
@@ -672,7 +682,7 @@ pub struct SimSpec {
     /// Control period `Tc` (s), a whole multiple of `dt`; default 1e-4.
     #[serde(default = "default_step")]
     pub control_period: f64,
-    /// The integrator: `{ kind = "rk4" }` (default) or `{ kind = "dopri5", rtol, atol, h_min,
+    /// The integrator: `"rk4"` (default), `"dopri5"`, or `{ kind = "dopri5", rtol, atol, h_min,
     /// max_steps_per_sample }`.
     #[serde(default)]
     pub integrator: Integrator,

@@ -267,3 +267,36 @@ fn a_perturbed_nominal_model_scales_masses_inertias_and_lengths() {
     // The plant keeps the true parameters.
     assert_eq!(c.robot().masses, vec![40.0, 4.0, 3.0]);
 }
+
+#[test]
+fn the_integrator_reads_as_a_name_or_a_table() {
+    use spacearm_sim::{DopriSettings, Integrator};
+    let s = parse("[sim]\nintegrator = \"dopri5\"").unwrap();
+    assert_eq!(
+        s.sim.integrator,
+        Integrator::Dopri5(DopriSettings::default())
+    );
+    let s = parse("[sim]\nintegrator = { kind = \"dopri5\", rtol = 1e-9 }").unwrap();
+    match s.sim.integrator {
+        Integrator::Dopri5(d) => {
+            assert_eq!((d.rtol, d.atol), (1e-9, DopriSettings::default().atol))
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(
+        parse("[sim]\nintegrator = { kind = \"rk4\" }")
+            .unwrap()
+            .sim
+            .integrator,
+        Integrator::Rk4
+    );
+    let err = parse("[sim]\nintegrator = \"euler\"")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("euler") && err.contains("rk4"), "{err}");
+    // Type errors inside a controller table name the key.
+    let err = parse("[[controllers]]\nkind = \"nftsmc\"\nreaching = { eps = \"big\" }")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("nftsmc") && err.contains("big"), "{err}");
+}
