@@ -1,0 +1,344 @@
+//! Malformed scenarios and arguments: each exits with status 2, names the offending key, and
+//! leaves `--out` untouched.
+
+mod common;
+
+use common::{spacearm, stderr};
+
+/// A valid minimal scenario that each case breaks in one place.
+const BASE: &str = r#"
+name = "bad-input"
+[sim]
+duration = 0.01
+dt = 1e-4
+control_period = 1e-4
+[[controllers]]
+label = "wnn"
+kind = "nftsmc_wnn"
+"#;
+
+/// (what is wrong, scenario text, a word the message must contain).
+fn cases() -> Vec<(&'static str, String, &'static str)> {
+    let with = |extra: &str| format!("{BASE}{extra}");
+    let replace = |from: &str, to: &str| BASE.replace(from, to);
+    vec![
+        ("TOML syntax", "name = \n".into(), "name"),
+        (
+            "unknown top-level key",
+            format!("bogus_key = 1\n{BASE}"),
+            "bogus_key",
+        ),
+        (
+            "unknown sim key",
+            replace("dt = 1e-4", "dt = 1e-4\ndtt = 1"),
+            "dtt",
+        ),
+        ("negative dt", replace("dt = 1e-4", "dt = -1e-4"), "sim.dt"),
+        ("zero dt", replace("dt = 1e-4", "dt = 0.0"), "sim.dt"),
+        (
+            "period not a multiple",
+            replace("control_period = 1e-4", "control_period = 1.5e-4"),
+            "sim.control_period",
+        ),
+        (
+            "negative duration",
+            replace("duration = 0.01", "duration = -5.0"),
+            "sim.duration",
+        ),
+        (
+            "NaN duration",
+            replace("duration = 0.01", "duration = nan"),
+            "sim.duration",
+        ),
+        (
+            "duration as text",
+            replace("duration = 0.01", "duration = \"long\""),
+            "duration",
+        ),
+        (
+            "negative mass",
+            with(
+                "[robot]\nmasses = [-40.0, 4.0, 3.0]\ninertias = [16.67, 1.5, 1.5]\nlengths = [1.0, 1.0, 1.0]\ncom_offsets = [0.0, 0.5, 0.5]\n",
+            ),
+            "robot.masses",
+        ),
+        (
+            "zero inertia",
+            with(
+                "[robot]\nmasses = [40.0, 4.0, 3.0]\ninertias = [16.67, 0.0, 1.5]\nlengths = [1.0, 1.0, 1.0]\ncom_offsets = [0.0, 0.5, 0.5]\n",
+            ),
+            "robot.inertias",
+        ),
+        (
+            "CoM beyond its link",
+            with(
+                "[robot]\nmasses = [40.0, 4.0, 3.0]\ninertias = [16.67, 1.5, 1.5]\nlengths = [1.0, 1.0, 1.0]\ncom_offsets = [0.0, 1.5, 0.5]\n",
+            ),
+            "robot.com_offsets",
+        ),
+        (
+            "list lengths disagree",
+            with(
+                "[robot]\nmasses = [40.0, 4.0]\ninertias = [16.67, 1.5, 1.5]\nlengths = [1.0, 1.0, 1.0]\ncom_offsets = [0.0, 0.5, 0.5]\n",
+            ),
+            "robot",
+        ),
+        (
+            "unknown robot preset",
+            with("[robot]\npreset = \"hubble\"\n"),
+            "hubble",
+        ),
+        (
+            "negative kappa",
+            with("[nominal]\nkind = \"scaled\"\nkappa = -0.8\n"),
+            "nominal.kappa",
+        ),
+        (
+            "unknown nominal kind",
+            with("[nominal]\nkind = \"guessed\"\n"),
+            "guessed",
+        ),
+        (
+            "initial q wrong length",
+            with("[initial]\nq = [1.0, 2.0]\n"),
+            "initial.q",
+        ),
+        (
+            "initial qdot infinite",
+            with("[initial]\nqdot = inf\n"),
+            "initial.qdot",
+        ),
+        (
+            "metrics delta zero",
+            with("[metrics]\ndelta = 0.0\n"),
+            "metrics.delta",
+        ),
+        (
+            "metrics window beyond the run",
+            with("[metrics]\nwindow = [0.0, 50.0]\n"),
+            "metrics.window",
+        ),
+        (
+            "record every zero",
+            with("[record]\nevery = 0\n"),
+            "record.every",
+        ),
+        (
+            "unknown integrator",
+            replace(
+                "control_period = 1e-4",
+                "control_period = 1e-4\nintegrator = { kind = \"euler\" }",
+            ),
+            "euler",
+        ),
+        (
+            "negative tolerance",
+            replace(
+                "control_period = 1e-4",
+                "control_period = 1e-4\nintegrator = { kind = \"dopri5\", rtol = -1e-9 }",
+            ),
+            "rtol",
+        ),
+        (
+            "negative noise std",
+            with("[[disturbance]]\nkind = \"noise\"\nseed = 1\nstd = -0.5\nbandwidth = 10.0\n"),
+            "std",
+        ),
+        (
+            "unknown disturbance",
+            with("[[disturbance]]\nkind = \"solar_storm\"\n"),
+            "solar_storm",
+        ),
+        (
+            "unknown controller kind",
+            replace("kind = \"nftsmc_wnn\"", "kind = \"pid_plus\""),
+            "pid_plus",
+        ),
+        (
+            "g2 above 2",
+            with("[controllers.surface]\ng2 = 2.5\n"),
+            "controllers[0].surface.g2",
+        ),
+        (
+            "g2 at 1",
+            with("[controllers.surface]\ng2 = 1.0\n"),
+            "controllers[0].surface.g2",
+        ),
+        (
+            "g1 below g2",
+            with("[controllers.surface]\ng1 = 1.5\n"),
+            "controllers[0].surface.g1",
+        ),
+        (
+            "negative dilation",
+            with("[controllers.wnn]\ndilation = -2.0\n"),
+            "controllers[0].wnn.dilation",
+        ),
+        (
+            "NaN learning rate",
+            with("[controllers.wnn]\nlearning_rate = nan\n"),
+            "controllers[0].wnn.learning_rate",
+        ),
+        (
+            "negative eps",
+            with("[controllers.reaching]\neps = -1.0\n"),
+            "controllers[0].reaching.eps",
+        ),
+        (
+            "unknown controller key",
+            with("[controllers.wnn]\nwidth = 3.0\n"),
+            "width",
+        ),
+        (
+            "duplicate labels",
+            with("[[controllers]]\nlabel = \"wnn\"\nkind = \"nftsmc\"\n"),
+            "label",
+        ),
+        (
+            "empty label",
+            replace("label = \"wnn\"", "label = \"\""),
+            "label",
+        ),
+        (
+            "empty controller list",
+            format!(
+                "controllers = []\n{}",
+                BASE.split("[[controllers]]").next().unwrap()
+            ),
+            "controllers",
+        ),
+        (
+            "negative torque limit",
+            with("torque_limit = -5.0\n"),
+            "torque_limit",
+        ),
+    ]
+}
+
+#[test]
+fn malformed_scenarios_exit_2_and_name_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = cases();
+    assert!(cases.len() >= 30);
+    let mut failures = Vec::new();
+    for (i, (what, text, needle)) in cases.iter().enumerate() {
+        let file = dir.path().join(format!("case{i}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out_dir = dir.path().join(format!("out{i}"));
+        let out = spacearm(&[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+            "-q",
+        ]);
+        let message = stderr(&out);
+        if out.status.code() != Some(2) {
+            failures.push(format!(
+                "{what}: exit {:?}, stderr: {message}",
+                out.status.code()
+            ));
+        } else if !message.contains(needle) {
+            failures.push(format!(
+                "{what}: message does not name `{needle}`: {message}"
+            ));
+        } else if message.lines().filter(|l| !l.trim().is_empty()).count() > 8 {
+            failures.push(format!("{what}: message is not short: {message}"));
+        }
+        if out_dir.exists() {
+            failures.push(format!("{what}: --out was created"));
+        }
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(
+        leftovers.is_empty(),
+        "temporary folders left behind: {leftovers:?}"
+    );
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn bad_arguments_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("out");
+    let o = out_dir.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["run", "case9", "--out", o], "case9"),
+        (
+            vec!["run", "case3", "--out", o, "--set", "sim.duration"],
+            "KEY=VALUE",
+        ),
+        (
+            vec![
+                "run",
+                "case3",
+                "--out",
+                o,
+                "--set",
+                "controllers.nope.reaching.eps=1",
+            ],
+            "nope",
+        ),
+        (
+            vec!["run", "case3", "--out", o, "--set", "sim.duration.x=1"],
+            "sim.duration",
+        ),
+        (
+            vec!["run", "case3", "--out", o, "--set", "sim.dt=-1"],
+            "sim.dt",
+        ),
+        (
+            vec![
+                "run",
+                "case3",
+                "--out",
+                o,
+                "--set",
+                "controllers[1].wnn.dilation=0",
+            ],
+            "controllers[1].wnn.dilation",
+        ),
+        (vec!["run", "case3"], "--out"),
+        (vec!["frobnicate"], "frobnicate"),
+    ] {
+        let out = spacearm(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
+        assert!(!out_dir.exists(), "{args:?} created --out");
+    }
+}
+
+#[test]
+fn an_existing_foreign_directory_is_not_replaced() {
+    let dir = tempfile::tempdir().unwrap();
+    let precious = dir.path().join("precious.txt");
+    std::fs::write(&precious, "keep me").unwrap();
+    let out = spacearm(&[
+        "run",
+        "case3",
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--set",
+        "sim.duration=0.01",
+        "--no-plots",
+        "-q",
+    ]);
+    assert_ne!(out.status.code(), Some(0));
+    assert!(
+        stderr(&out).contains("refusing to replace"),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(std::fs::read_to_string(&precious).unwrap(), "keep me");
+}

@@ -1,0 +1,136 @@
+//! A seeded Monte Carlo sweep gives the same table twice, whatever the thread count, and a
+//! failed run is recorded rather than fatal.
+
+mod common;
+
+use common::{spacearm, stderr};
+
+const SWEEP: &str = r#"
+scenario = "case3"
+mode = "monte_carlo"
+runs = 20
+seed = 11
+
+[set]
+"sim.duration" = 0.2
+"metrics.window" = [0.0, 0.2]
+"record.every" = 100
+
+[[parameters]]
+key = "nominal.kappa"
+distribution = { kind = "uniform", low = 0.6, high = 1.0 }
+
+[[parameters]]
+key = "controllers.*.reaching.eps"
+values = [0.1, 0.5, 1.0]
+"#;
+
+#[test]
+fn twenty_seeded_runs_give_the_same_table_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sweep.toml");
+    std::fs::write(&file, SWEEP).unwrap();
+    let a = dir.path().join("a");
+    let b = dir.path().join("b");
+    let ra = spacearm(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        a.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "-q",
+    ]);
+    let rb = spacearm(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+        "--jobs",
+        "1",
+        "-q",
+    ]);
+    assert!(ra.status.success(), "{}", stderr(&ra));
+    assert!(rb.status.success(), "{}", stderr(&rb));
+    let table = std::fs::read_to_string(a.join("runs.csv")).unwrap();
+    assert_eq!(table, std::fs::read_to_string(b.join("runs.csv")).unwrap());
+    assert_eq!(
+        std::fs::read(a.join("runs.parquet")).unwrap(),
+        std::fs::read(b.join("runs.parquet")).unwrap()
+    );
+    assert_eq!(
+        std::fs::read(a.join("summary.csv")).unwrap(),
+        std::fs::read(b.join("summary.csv")).unwrap()
+    );
+    let lines: Vec<&str> = table.lines().collect();
+    assert_eq!(lines.len(), 21, "header + 20 runs");
+    assert!(lines[0].starts_with("run,status,error,nominal.kappa,controllers.*.reaching.eps,"));
+    assert!(lines[0].contains("NFTSMC-WNN.rmse2"));
+    assert!(lines[1..].iter().all(|l| l.contains(",ok,")), "{table}");
+    let kappas: std::collections::BTreeSet<&str> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').nth(3).unwrap())
+        .collect();
+    assert_eq!(kappas.len(), 20, "every run draws its own kappa");
+}
+
+#[test]
+fn invalid_draws_are_recorded_not_fatal() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sweep.toml");
+    std::fs::write(
+        &file,
+        r#"
+scenario = "case3"
+[set]
+"sim.duration" = 0.05
+"metrics.window" = [0.0, 0.05]
+[[parameters]]
+key = "controllers.NFTSMC-WNN.wnn.dilation"
+values = [2.0, -1.0]
+"#,
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let r = spacearm(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let table = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let rows: Vec<&str> = table.lines().skip(1).collect();
+    assert!(rows[0].starts_with("0,ok,"), "{table}");
+    assert!(
+        rows[1].starts_with("1,invalid,") && rows[1].contains("dilation"),
+        "{table}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["ok"], 1);
+    assert_eq!(summary["failures"][0]["run"], 1);
+}
+
+#[test]
+fn a_bad_sweep_file_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sweep.toml");
+    std::fs::write(
+        &file,
+        "scenario = \"case3\"\n[[parameters]]\nkey = \"controllers.nope.eps\"\nvalues = [1]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let r = spacearm(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(stderr(&r).contains("nope"));
+    assert!(!out.exists());
+}
