@@ -40,7 +40,7 @@ pub struct ScenarioArgs {
     /// A preset name (see `spacearm presets`) or a scenario TOML file.
     pub scenario: String,
     /// Override a scenario value by key path, e.g. `--set sim.duration=5`,
-    /// `--set controllers.nftsmc-wnn.wnn.learning_rate=0.02`, `--set controllers.*.reaching.eps=1`.
+    /// `--set controllers.NFTSMC-WNN.wnn.learning_rate=0.02`, `--set controllers.*.reaching.eps=1`.
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
     pub overrides: Vec<Override>,
 }

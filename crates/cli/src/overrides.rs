@@ -2,7 +2,7 @@
 //!
 //! A key is a dotted path: `sim.duration`, `robot.masses[0]`, `controllers[1].wnn.dilation`.
 //! Inside an array of tables whose entries carry a `label`, a segment may name the entry by its
-//! label (`controllers.nftsmc-wnn.eps`), and `*` applies the rest of the path to every entry
+//! label (`controllers.NFTSMC-WNN.reaching.eps`; case-insensitive when unambiguous), and `*` applies the rest of the path to every entry
 //! (`controllers.*.reaching.eps=1`). Missing table keys are created, so a default that a file
 //! leaves out can still be set. The value is read as a TOML value (`1e-3`, `[1, 2]`, `true`,
 //! `"text"`); anything that is not valid TOML is taken as a plain string (`rk4`).
@@ -148,9 +148,20 @@ fn set_in(target: &mut Value, path: &[Segment], done: &[Segment], value: &Value)
                 .iter()
                 .filter_map(|v| v.get("label").and_then(Value::as_str).map(str::to_string))
                 .collect();
-            let position = items
+            let label_of = |v: &Value| v.get("label").and_then(Value::as_str).map(str::to_string);
+            // An exact label wins; otherwise a case-insensitive match if it is unique.
+            let exact = items
                 .iter()
-                .position(|v| v.get("label").and_then(Value::as_str) == Some(label.as_str()))
+                .position(|v| label_of(v).as_deref() == Some(label.as_str()));
+            let folded: Vec<usize> = (0..items.len())
+                .filter(|&i| label_of(&items[i]).is_some_and(|l| l.eq_ignore_ascii_case(label)))
+                .collect();
+            let position = exact
+                .or(if folded.len() == 1 {
+                    Some(folded[0])
+                } else {
+                    None
+                })
                 .ok_or_else(|| {
                     anyhow!(
                         "key `{}`: no entry of `{}` is labelled `{label}` (labels: {})",
@@ -248,6 +259,8 @@ mod tests {
             t["controllers"][1]["wnn"]["learning_rate"].as_float(),
             Some(0.02)
         );
+        set(&mut t, "controllers.NFTSMC-wnn.wnn.dilation=4").unwrap();
+        assert_eq!(t["controllers"][1]["wnn"]["dilation"].as_integer(), Some(4));
         set(&mut t, "controllers.*.reaching.eps=1.5").unwrap();
         for i in 0..2 {
             assert_eq!(t["controllers"][i]["reaching"]["eps"].as_float(), Some(1.5));
