@@ -32,6 +32,9 @@ pub enum Command {
     Check(ShowArgs),
     /// Run a grid or seeded Monte Carlo sweep over scenario keys.
     Sweep(SweepArgs),
+    /// Reproduce the paper: run every case of SPEC §6 and write an HTML report (index.html),
+    /// report.md, CSV tables, figures and every case's result folder to --out.
+    Reproduce(ReproduceArgs),
 }
 
 /// Options shared by commands that read a scenario.
@@ -88,6 +91,27 @@ pub struct SweepArgs {
     #[arg(long, short)]
     pub jobs: Option<usize>,
     /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// `spacearm reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Report directory (replaced atomically if it holds an earlier report).
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// Override every case's duration (s), for quick checks; the steady-state metric window
+    /// becomes [min(5, T/4), T].
+    #[arg(long, value_name = "SECONDS")]
+    pub duration: Option<f64>,
+    /// Worker threads (default: all cores).
+    #[arg(long, short)]
+    pub jobs: Option<usize>,
+    /// Skip the sensitivity grid (integration step, eps, boundary layer, kappa).
+    #[arg(long)]
+    pub no_sensitivity: bool,
+    /// Print only errors.
     #[arg(long, short)]
     pub quiet: bool,
 }

@@ -8,7 +8,7 @@ use spacearm_sim::output::write_results_with;
 use spacearm_sim::presets;
 use spacearm_sim::run::{ScenarioOutcome, run_scenario};
 
-use crate::args::{RunArgs, ShowArgs, SweepArgs};
+use crate::args::{ReproduceArgs, RunArgs, ShowArgs, SweepArgs};
 use crate::error::EXIT_FAILURE;
 use crate::figures::{run_status, write_figures};
 use crate::plots::ImageFormat;
@@ -194,4 +194,15 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
         }
     }
     Ok(0)
+}
+
+/// `spacearm reproduce`.
+pub fn reproduce(args: &ReproduceArgs, out: &mut impl Write) -> Result<u8> {
+    let options = crate::report::Options {
+        duration: args.duration,
+        jobs: args.jobs,
+        no_sensitivity: args.no_sensitivity,
+        quiet: args.quiet,
+    };
+    crate::report::reproduce(&args.out, &options, out)
 }

@@ -26,8 +26,11 @@ use crate::overrides::apply_all;
 use crate::source::{check_tree, scenario_tree};
 use crate::sweep_plan::{RunPlan, SweepSpec};
 
+/// Reads one metric of one coordinate.
+pub type MetricGetter = fn(&CoordinateMetrics) -> Option<f64>;
+
 /// The metrics tabulated per controller and coordinate, as (column stem, getter).
-pub const METRICS: [(&str, fn(&CoordinateMetrics) -> Option<f64>); 9] = [
+pub const METRICS: [(&str, MetricGetter); 9] = [
     ("convergence_time", |m| m.convergence_time),
     ("mean_error", |m| m.mean_error),
     ("rmse", |m| m.rmse),
@@ -110,7 +113,7 @@ pub fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
     }
 }
 
-fn summarise(column: &str, values: &mut Vec<f64>) -> ColumnSummary {
+fn summarise(column: &str, values: &mut [f64]) -> ColumnSummary {
     values.sort_by(f64::total_cmp);
     let n = values.len();
     let mean = (n > 0).then(|| values.iter().sum::<f64>() / n as f64);
@@ -202,18 +205,44 @@ pub fn run_sweep(file: &Path, jobs: Option<usize>, progress: bool) -> Result<Swe
         .map_err(|e| InputError::new(format!("could not read {}: {e}", file.display())))?;
     let spec = SweepSpec::from_toml(&text)
         .map_err(|e| InputError::new(format!("{}: {e:#}", file.display())))?;
-    let mut base = base_tree(&spec, file)?;
+    let base = base_tree(&spec, file)?;
+    run_sweep_spec(&spec, base, jobs, progress).map_err(|e| e.context(file.display().to_string()))
+}
+
+/// Runs an in-memory sweep over `base` (a scenario TOML tree, e.g. from
+/// [`scenario_tree`]): applies the spec's fixed `[set]` overrides, plans it and runs it on
+/// `jobs` threads. `spec.scenario` is used only to name the scenario in messages.
+pub fn run_sweep_spec(
+    spec: &SweepSpec,
+    mut base: Table,
+    jobs: Option<usize>,
+    progress: bool,
+) -> Result<SweepResult> {
     apply_all(&mut base, &spec.fixed_overrides())
-        .map_err(|e| InputError::new(format!("{}: [set]: {e:#}", file.display())))?;
-    let checked = check_tree(base.clone(), &spec.scenario)?;
-    let plan = spec
-        .plan()
-        .map_err(|e| InputError::new(format!("{}: {e:#}", file.display())))?;
-    // A key that cannot be applied is a mistake in the file, not a failed run: check them all.
+        .map_err(|e| InputError::new(format!("[set]: {e:#}")))?;
+    let plan = spec.plan().map_err(|e| InputError::new(format!("{e:#}")))?;
+    let keys = spec.parameters.iter().map(|p| p.key.clone()).collect();
+    run_sweep_plans(&base, &spec.scenario, keys, &plan, jobs, progress)
+}
+
+/// Runs planned runs over `base`: `keys` names the swept keys, and every plan's `swept`
+/// overrides must list exactly those keys in that order (a one-factor-at-a-time study whose
+/// levels change two keys together, say `sim.dt` and `sim.control_period`, builds its plans
+/// by hand and comes here).
+pub fn run_sweep_plans(
+    base: &Table,
+    origin: &str,
+    keys: Vec<String>,
+    plan: &[RunPlan],
+    jobs: Option<usize>,
+    progress: bool,
+) -> Result<SweepResult> {
+    let checked = check_tree(base.clone(), origin)?;
+    // A key that cannot be applied is a mistake in the sweep, not a failed run: check them all.
     if let Some(first) = plan.first() {
         let mut probe = base.clone();
         apply_all(&mut probe, &first.swept)
-            .map_err(|e| InputError::new(format!("{}: parameters: {e:#}", file.display())))?;
+            .map_err(|e| InputError::new(format!("{origin}: parameters: {e:#}")))?;
     }
     let labels: Vec<String> = checked
         .controllers()
@@ -244,7 +273,7 @@ pub fn run_sweep(file: &Path, jobs: Option<usize>, progress: bool) -> Result<Swe
     let rows: Vec<RunRow> = pool.install(|| {
         plan.par_iter()
             .progress_with(bar.clone())
-            .map(|p| run_one(&base, p, &labels, n))
+            .map(|p| run_one(base, p, &labels, n))
             .collect()
     });
     bar.finish_and_clear();
@@ -261,7 +290,7 @@ pub fn run_sweep(file: &Path, jobs: Option<usize>, progress: bool) -> Result<Swe
         })
         .collect();
     Ok(SweepResult {
-        keys: spec.parameters.iter().map(|p| p.key.clone()).collect(),
+        keys,
         metric_columns,
         rows,
         summary,

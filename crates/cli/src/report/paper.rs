@@ -1,0 +1,321 @@
+//! The paper's published numbers (Mei et al. 2026, Aerospace 13(4) 334), as data.
+//!
+//! Every value is copied from the paper's Tables 2, 3, 4, 6, 7 and 8 (numbers survived the text
+//! extraction; exponents were rebuilt from the `× 10−k` notation). Signs in Table 7 are as
+//! extracted: a leading `−` survived for some entries, but the extraction lost other minus signs
+//! elsewhere in the paper, so a positive sign there is not certain (marked in the report). Two
+//! ITAE entries of NFTSMC-RBF are negative in the extracted table, which an integral of
+//! `t |e|` cannot be.
+
+use super::metric::Metric;
+
+/// How the paper turns per-coordinate improvements into one "overall" figure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Overall {
+    /// The mean of the per-coordinate improvements (Tables 2, 3, 4, 6: e.g. Table 4's 20.74 % is
+    /// the mean of 18.64, 25.00 and 18.59 %).
+    MeanOfCoordinates,
+    /// The improvement of the metric summed over the coordinates (Tables 7, 8 and the abstract:
+    /// e.g. Table 8's energy 77.36 % is (31.11 − 7.044) / 31.11).
+    OfTotals,
+}
+
+/// A controller column of a paper table and the run of ours that stands for it.
+#[derive(Clone, Copy, Debug)]
+pub struct Column {
+    /// The paper's name for it.
+    pub paper: &'static str,
+    /// Our preset that runs it.
+    pub preset: &'static str,
+    /// The controller's label in that preset.
+    pub label: &'static str,
+}
+
+/// An improvement percentage printed in the paper, of the first column over `baseline`.
+#[derive(Clone, Copy, Debug)]
+pub struct Printed {
+    /// The metric.
+    pub metric: Metric,
+    /// Index of the baseline column.
+    pub baseline: usize,
+    /// Per-coordinate percentages, if printed.
+    pub per_coordinate: Option<[f64; 3]>,
+    /// The overall percentage and how the paper forms it.
+    pub overall: Option<(f64, Overall)>,
+    /// Where the claim is also stated (abstract, text), for the verdict table.
+    pub source: &'static str,
+}
+
+/// One of the paper's result tables.
+#[derive(Clone, Copy, Debug)]
+pub struct PaperTable {
+    /// Table number in the paper.
+    pub number: u8,
+    /// The paper's title of the table.
+    pub title: &'static str,
+    /// The controllers compared; the first is the one the paper promotes.
+    pub columns: &'static [Column],
+    /// The metrics tabulated.
+    pub metrics: &'static [Metric],
+    /// `values[metric][column][coordinate]`, in the metric's unit.
+    pub values: &'static [&'static [[f64; 3]]],
+    /// The improvement percentages printed in the table and the text.
+    pub printed: &'static [Printed],
+}
+
+const NFTSMC1: Column = Column {
+    paper: "NFTSMC",
+    preset: "case1",
+    label: "NFTSMC",
+};
+const TSMC: Column = Column {
+    paper: "TSMC",
+    preset: "case1",
+    label: "TSMC",
+};
+const PROPOSED_H: Column = Column {
+    paper: "Proposed (constant-rate reaching)",
+    preset: "case1-hosmc",
+    label: "NFTSMC",
+};
+const HOSMC: Column = Column {
+    paper: "HOSMC",
+    preset: "case1-hosmc",
+    label: "HOSMC",
+};
+const WNN3: Column = Column {
+    paper: "Proposed (NFTSMC-WNN)",
+    preset: "case3",
+    label: "NFTSMC-WNN",
+};
+const NFTSMC3: Column = Column {
+    paper: "NFTSMC",
+    preset: "case3",
+    label: "NFTSMC",
+};
+const WNN4: Column = Column {
+    paper: "Proposed (NFTSMC-WNN)",
+    preset: "case4",
+    label: "NFTSMC-WNN",
+};
+const RBF4: Column = Column {
+    paper: "NFTSMC-RBF",
+    preset: "case4",
+    label: "NFTSMC-RBF",
+};
+
+/// Tables 2, 3, 4, 6, 7 and 8 of the paper.
+pub const TABLES: [PaperTable; 6] = [
+    // Table 2. Comparison of convergence time between TSMC and the NFTSMC (Case 1).
+    PaperTable {
+        number: 2,
+        title: "Comparison of convergence time between TSMC and the NFTSMC",
+        columns: &[NFTSMC1, TSMC],
+        metrics: &[Metric::ConvergenceTime],
+        values: &[&[[2.7, 1.8, 2.1], [3.6, 3.7, 2.9]]],
+        printed: &[Printed {
+            metric: Metric::ConvergenceTime,
+            baseline: 1,
+            per_coordinate: Some([25.0, 51.35, 27.59]),
+            overall: Some((34.65, Overall::MeanOfCoordinates)),
+            source: "Table 2; §5.1 text",
+        }],
+    },
+    // Table 3. Tracking performance comparisons with Higher-Order Sliding Mode Controller.
+    // Printed q0 convergence percentage −4.65 % does not follow from 2.58 vs 2.67 s (−3.49 %).
+    PaperTable {
+        number: 3,
+        title: "Tracking performance comparisons with Higher-Order Sliding Mode Controller",
+        columns: &[PROPOSED_H, HOSMC],
+        metrics: &[Metric::ConvergenceTime, Metric::MeanError],
+        values: &[
+            &[[2.67, 1.76, 2.09], [2.58, 1.8, 2.02]],
+            &[
+                [2.4272e-5, 2.038e-5, 1.8721e-5],
+                [4.1325e-4, 9.7804e-4, 1.0822e-3],
+            ],
+        ],
+        printed: &[
+            Printed {
+                metric: Metric::ConvergenceTime,
+                baseline: 1,
+                per_coordinate: Some([-4.65, 2.22, -3.47]),
+                overall: Some((-1.97, Overall::MeanOfCoordinates)),
+                source: "Table 3; §5.1 text (\"slight delay of 1.97 %\")",
+            },
+            Printed {
+                metric: Metric::MeanError,
+                baseline: 1,
+                per_coordinate: Some([94.13, 97.92, 98.27]),
+                overall: Some((96.77, Overall::MeanOfCoordinates)),
+                source: "Table 3; §5.1 text (\"96.77 % in tracking accuracy\")",
+            },
+        ],
+    },
+    // Table 4. Controller performance comparison (Case 3).
+    PaperTable {
+        number: 4,
+        title: "Controller performance comparison (convergence time)",
+        columns: &[WNN3, NFTSMC3],
+        metrics: &[Metric::ConvergenceTime],
+        values: &[&[[1.92, 1.59, 2.54], [2.36, 2.12, 3.12]]],
+        printed: &[Printed {
+            metric: Metric::ConvergenceTime,
+            baseline: 1,
+            per_coordinate: Some([18.64, 25.00, 18.59]),
+            overall: Some((20.74, Overall::MeanOfCoordinates)),
+            source: "Table 4; abstract (\"reduces the convergence time by 20.74 %\")",
+        }],
+    },
+    // Table 6. Comparison of convergence time between NFTSMC-RBF and the proposed control (Case 4).
+    PaperTable {
+        number: 6,
+        title: "Comparison of convergence time between NFTSMC-RBF and the proposed control",
+        columns: &[WNN4, RBF4],
+        metrics: &[Metric::ConvergenceTime],
+        values: &[&[[2.75, 1.74, 1.9], [2.78, 1.76, 1.97]]],
+        printed: &[Printed {
+            metric: Metric::ConvergenceTime,
+            baseline: 1,
+            per_coordinate: Some([1.08, 1.13, 3.55]),
+            overall: Some((1.92, Overall::MeanOfCoordinates)),
+            source: "Table 6; §5.4 text",
+        }],
+    },
+    // Table 7. Tracking performance comparison (Cases 3 and 4; window 5-20 s [choice]).
+    PaperTable {
+        number: 7,
+        title: "Tracking performance comparison",
+        columns: &[WNN3, NFTSMC3, RBF4],
+        metrics: &[Metric::MeanError, Metric::Rmse, Metric::Iae, Metric::Itae],
+        values: &[
+            &[
+                [8.2062e-7, 1.0888e-5, -6.0091e-5],
+                [2.8777e-6, 2.2947e-6, -1.3698e-4],
+                [-3.6183e-6, -7.8962e-6, 1.1156e-5],
+            ],
+            &[
+                [1.8188e-5, 1.8890e-5, 1.4855e-4],
+                [3.0297e-5, 3.1501e-5, 2.2757e-4],
+                [2.0336e-4, 2.2915e-4, 3.3738e-4],
+            ],
+            &[
+                [1.5479e-4, 1.5757e-4, 1.3584e-3],
+                [2.6152e-4, 2.6901e-4, 1.8349e-3],
+                [1.6964e-3, 1.8708e-3, 2.8204e-3],
+            ],
+            &[
+                [7.7746e-4, 8.0826e-4, 7.2543e-3],
+                [1.3019e-3, 1.3594e-3, 1.0077e-2],
+                [8.4812e-3, -9.4175e-3, -2.5112e-2],
+            ],
+        ],
+        printed: &[
+            Printed {
+                metric: Metric::MeanError,
+                baseline: 1,
+                per_coordinate: None,
+                overall: Some((63.29, Overall::OfTotals)),
+                source: "§5.4 text; abstract",
+            },
+            Printed {
+                metric: Metric::Rmse,
+                baseline: 1,
+                per_coordinate: None,
+                overall: Some((35.85, Overall::OfTotals)),
+                source: "§5.4 text; abstract",
+            },
+            Printed {
+                metric: Metric::Iae,
+                baseline: 1,
+                per_coordinate: None,
+                overall: Some((29.37, Overall::OfTotals)),
+                source: "§5.4 text; abstract",
+            },
+            Printed {
+                metric: Metric::Itae,
+                baseline: 1,
+                per_coordinate: None,
+                overall: Some((93.06, Overall::OfTotals)),
+                source: "§5.4 text; abstract",
+            },
+            Printed {
+                metric: Metric::MeanError,
+                baseline: 2,
+                per_coordinate: None,
+                overall: Some((87.75, Overall::OfTotals)),
+                source: "§5.4 text",
+            },
+            Printed {
+                metric: Metric::Rmse,
+                baseline: 2,
+                per_coordinate: None,
+                overall: Some((81.66, Overall::OfTotals)),
+                source: "§5.4 text",
+            },
+            Printed {
+                metric: Metric::Iae,
+                baseline: 2,
+                per_coordinate: None,
+                overall: Some((80.25, Overall::OfTotals)),
+                source: "§5.4 text",
+            },
+            Printed {
+                metric: Metric::Itae,
+                baseline: 2,
+                per_coordinate: None,
+                overall: Some((73.54, Overall::OfTotals)),
+                source: "§5.4 text",
+            },
+        ],
+    },
+    // Table 8. Energy consumption and control smoothness (Cases 3 and 4).
+    PaperTable {
+        number: 8,
+        title: "Energy consumption and control smoothness",
+        columns: &[WNN3, NFTSMC3, RBF4],
+        metrics: &[Metric::Energy, Metric::Smoothness],
+        values: &[
+            &[
+                [0.1810, 2.5895, 4.2739],
+                [18.16, 6.2756, 6.6744],
+                [4.1797, 2.4821, 3.3465],
+            ],
+            &[
+                [3.16107e7, 3.04162e6, 3.16409e5],
+                [2.3633e8, 3.15032e7, 1.82690e6],
+                [2.58678e9, 3.96135e8, 4.89273e7],
+            ],
+        ],
+        printed: &[
+            Printed {
+                metric: Metric::Energy,
+                baseline: 1,
+                per_coordinate: None,
+                overall: Some((77.36, Overall::OfTotals)),
+                source: "§5.4 text; the abstract attributes it to RBFNN",
+            },
+            Printed {
+                metric: Metric::Smoothness,
+                baseline: 1,
+                per_coordinate: None,
+                overall: Some((87.03, Overall::OfTotals)),
+                source: "§5.4 text; the abstract attributes it to RBFNN",
+            },
+            Printed {
+                metric: Metric::Energy,
+                baseline: 2,
+                per_coordinate: None,
+                overall: Some((29.61, Overall::OfTotals)),
+                source: "§5.4 text",
+            },
+            Printed {
+                metric: Metric::Smoothness,
+                baseline: 2,
+                per_coordinate: None,
+                overall: Some((98.85, Overall::OfTotals)),
+                source: "§5.4 text",
+            },
+        ],
+    },
+];

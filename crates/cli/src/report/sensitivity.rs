@@ -1,0 +1,322 @@
+//! One-factor-at-a-time sensitivity of the WNN's advantage in Case 3, through the sweep
+//! machinery: integration step, switching gain eps, boundary layer and nominal-model kappa.
+
+use anyhow::Result;
+use toml::{Table, Value};
+
+use crate::overrides::Override;
+use crate::sweep::{SweepResult, run_sweep_plans};
+use crate::sweep_plan::RunPlan;
+
+use super::compare::TextTable;
+use super::metric::{Metric, percent};
+use super::paper::Overall;
+
+/// One factor: its name, the keys it changes together, and its levels (one value per key).
+#[derive(Clone, Debug)]
+pub struct Factor {
+    /// Short name, also the folder under `sensitivity/`.
+    pub name: &'static str,
+    /// Axis label.
+    pub axis: &'static str,
+    /// The keys set at every level.
+    pub keys: Vec<&'static str>,
+    /// The levels: a display label and one value per key.
+    pub levels: Vec<(String, Vec<Value>)>,
+}
+
+/// The default grid: dt ∈ {1e-4, 5e-4, 1e-3} (control period = dt), eps ∈ {0.1, 0.5, 2},
+/// boundary layer phi ∈ {0 (sign), 0.01, 0.1} (sat), kappa ∈ {0.6, 0.8, 1.0}.
+pub fn default_factors() -> Vec<Factor> {
+    let f = Value::Float;
+    let s = |x: &str| Value::String(x.into());
+    vec![
+        Factor {
+            name: "dt",
+            axis: "integration step dt = control period (s)",
+            keys: vec!["sim.dt", "sim.control_period"],
+            levels: [1e-4, 5e-4, 1e-3]
+                .iter()
+                .map(|&v| (format!("{v:e}"), vec![f(v), f(v)]))
+                .collect(),
+        },
+        Factor {
+            name: "eps",
+            axis: "switching gain eps",
+            keys: vec!["controllers.*.reaching.eps"],
+            levels: [0.1, 0.5, 2.0]
+                .iter()
+                .map(|&v| (format!("{v}"), vec![f(v)]))
+                .collect(),
+        },
+        Factor {
+            name: "boundary",
+            axis: "boundary layer phi (0 = sign)",
+            keys: vec![
+                "controllers.*.reaching.boundary.kind",
+                "controllers.*.reaching.boundary.phi",
+            ],
+            levels: vec![
+                ("0 (sign)".into(), vec![s("sign"), f(0.0)]),
+                ("0.01 (sat)".into(), vec![s("sat"), f(0.01)]),
+                ("0.1 (sat)".into(), vec![s("sat"), f(0.1)]),
+            ],
+        },
+        Factor {
+            name: "kappa",
+            axis: "nominal model kappa (D0 = kappa D)",
+            keys: vec!["nominal.kappa"],
+            levels: [0.6, 0.8, 1.0]
+                .iter()
+                .map(|&v| (format!("{v}"), vec![f(v)]))
+                .collect(),
+        },
+    ]
+}
+
+/// The result of one factor.
+#[derive(Clone, Debug)]
+pub struct FactorResult {
+    /// The factor.
+    pub factor: Factor,
+    /// The sweep's table.
+    pub sweep: SweepResult,
+    /// Per level: improvement of NFTSMC-WNN over NFTSMC in convergence time (mean of per-joint %).
+    pub convergence: Vec<Option<f64>>,
+    /// Per level: improvement in RMSE (of the sum over joints, Table 7's way).
+    pub rmse: Vec<Option<f64>>,
+    /// Per level: max convergence time of NFTSMC and NFTSMC-WNN (s).
+    pub tc: Vec<(Option<f64>, Option<f64>)>,
+}
+
+fn column(sweep: &SweepResult, row: usize, name: &str) -> Option<f64> {
+    let c = sweep.metric_columns.iter().position(|n| n == name)?;
+    sweep.rows.get(row)?.metrics[c]
+}
+
+fn values(sweep: &SweepResult, row: usize, label: &str, stem: &str) -> Vec<Option<f64>> {
+    (0..3)
+        .map(|i| column(sweep, row, &format!("{label}.{stem}{i}")))
+        .collect()
+}
+
+/// Runs every factor over `base` (the Case 3 tree, duration already set) on `jobs` threads.
+pub fn run(base: &Table, factors: Vec<Factor>, jobs: Option<usize>) -> Result<Vec<FactorResult>> {
+    let mut out = Vec::new();
+    for factor in factors {
+        let plans: Vec<RunPlan> = factor
+            .levels
+            .iter()
+            .enumerate()
+            .map(|(index, (_, vals))| RunPlan {
+                index,
+                swept: factor
+                    .keys
+                    .iter()
+                    .zip(vals)
+                    .map(|(k, v)| Override {
+                        key: (*k).to_string(),
+                        value: v.clone(),
+                    })
+                    .collect(),
+            })
+            .collect();
+        let keys = factor.keys.iter().map(|k| (*k).to_string()).collect();
+        let sweep = run_sweep_plans(base, "case3", keys, &plans, jobs, false)?;
+        let mut convergence = Vec::new();
+        let mut rmse = Vec::new();
+        let mut tc = Vec::new();
+        for r in 0..plans.len() {
+            let wnn_t = values(&sweep, r, "NFTSMC-WNN", "convergence_time");
+            let nft_t = values(&sweep, r, "NFTSMC", "convergence_time");
+            convergence.push(super::metric::overall(
+                Metric::ConvergenceTime,
+                Overall::MeanOfCoordinates,
+                &wnn_t,
+                &nft_t,
+            ));
+            rmse.push(super::metric::overall(
+                Metric::Rmse,
+                Overall::OfTotals,
+                &values(&sweep, r, "NFTSMC-WNN", "rmse"),
+                &values(&sweep, r, "NFTSMC", "rmse"),
+            ));
+            let max = |v: &[Option<f64>]| -> Option<f64> {
+                v.iter()
+                    .copied()
+                    .try_fold(0.0f64, |a, b| b.map(|b| a.max(b)))
+            };
+            tc.push((max(&nft_t), max(&wnn_t)));
+        }
+        out.push(FactorResult {
+            factor,
+            sweep,
+            convergence,
+            rmse,
+            tc,
+        });
+    }
+    Ok(out)
+}
+
+/// All factors in one table.
+pub fn table(results: &[FactorResult]) -> TextTable {
+    let mut rows = Vec::new();
+    for r in results {
+        for (l, (label, _)) in r.factor.levels.iter().enumerate() {
+            let status = r.sweep.rows.get(l).map_or("missing", |row| row.status);
+            let tc = r.tc[l];
+            rows.push(vec![
+                r.factor.name.to_string(),
+                label.clone(),
+                status.to_string(),
+                Metric::ConvergenceTime.format(tc.0),
+                Metric::ConvergenceTime.format(tc.1),
+                percent(r.convergence[l]),
+                percent(r.rmse[l]),
+            ]);
+        }
+    }
+    TextTable {
+        id: "sensitivity".into(),
+        title: "Sensitivity of the WNN's advantage (Case 3, one factor at a time)".into(),
+        note: "Improvement of NFTSMC-WNN over NFTSMC: convergence time as the mean of per-joint % \
+               (Table 4's way), RMSE of the sum over joints (Table 7's way). Positive: the WNN is better."
+            .into(),
+        header: vec![
+            "factor".into(),
+            "level".into(),
+            "status".into(),
+            "max t_c NFTSMC (s)".into(),
+            "max t_c NFTSMC-WNN (s)".into(),
+            "t_c improvement".into(),
+            "RMSE improvement".into(),
+        ],
+        rows,
+    }
+}
+
+fn esc(s: &str) -> String {
+    super::render::escape(s)
+}
+
+/// A small SVG line chart of the two improvements against the factor's levels.
+pub fn chart(r: &FactorResult) -> String {
+    let (w, h) = (440.0, 280.0);
+    let (left, right, top, bottom) = (62.0, 16.0, 34.0, 58.0);
+    let n = r.factor.levels.len();
+    let series: [(&str, &Vec<Option<f64>>, &str); 2] = [
+        ("convergence time", &r.convergence, "#0072b2"),
+        ("RMSE", &r.rmse, "#d55e00"),
+    ];
+    let finite: Vec<f64> = series
+        .iter()
+        .flat_map(|s| s.1.iter().flatten().copied())
+        .filter(|v| v.is_finite())
+        .collect();
+    let mut lo = finite.iter().copied().fold(0.0f64, f64::min);
+    let mut hi = finite.iter().copied().fold(0.0f64, f64::max);
+    if hi - lo < 1.0 {
+        lo -= 0.5;
+        hi += 0.5;
+    }
+    let pad = (hi - lo) * 0.08;
+    lo -= pad;
+    hi += pad;
+    let x = |i: usize| left + (w - left - right) * (i as f64 + 0.5) / n.max(1) as f64;
+    let y = |v: f64| top + (h - top - bottom) * (hi - v) / (hi - lo);
+    let mut s = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, sans-serif" font-size="12">"#
+    );
+    s.push_str(&format!(r#"<rect width="{w}" height="{h}" fill="white"/>"#));
+    s.push_str(&format!(
+        r#"<text x="{}" y="18" text-anchor="middle" font-size="13" font-weight="bold">WNN advantage vs {}</text>"#,
+        w / 2.0,
+        esc(r.factor.name)
+    ));
+    // y grid and ticks
+    let step = nice_step((hi - lo) / 5.0);
+    let mut t = (lo / step).ceil() * step;
+    while t <= hi {
+        let yy = y(t);
+        s.push_str(&format!(
+            r##"<line x1="{left}" x2="{}" y1="{yy:.1}" y2="{yy:.1}" stroke="{}" stroke-width="1"/><text x="{}" y="{:.1}" text-anchor="end">{}</text>"##,
+            w - right,
+            if t.abs() < step * 1e-6 { "#888" } else { "#e6e6e6" },
+            left - 6.0,
+            yy + 4.0,
+            trim(t)
+        ));
+        t += step;
+    }
+    s.push_str(&format!(
+        r#"<text transform="translate(16 {:.1}) rotate(-90)" text-anchor="middle">improvement (%)</text>"#,
+        top + (h - top - bottom) / 2.0
+    ));
+    for (i, (label, _)) in r.factor.levels.iter().enumerate() {
+        s.push_str(&format!(
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+            x(i),
+            h - bottom + 18.0,
+            esc(label)
+        ));
+    }
+    s.push_str(&format!(
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
+        left + (w - left - right) / 2.0,
+        h - bottom + 38.0,
+        esc(r.factor.axis)
+    ));
+    for (k, (name, vals, colour)) in series.iter().enumerate() {
+        let pts: Vec<String> = vals
+            .iter()
+            .enumerate()
+            .filter_map(|(i, v)| {
+                v.filter(|v| v.is_finite())
+                    .map(|v| format!("{:.1},{:.1}", x(i), y(v)))
+            })
+            .collect();
+        if pts.len() > 1 {
+            s.push_str(&format!(
+                r#"<polyline fill="none" stroke="{colour}" stroke-width="2" points="{}"/>"#,
+                pts.join(" ")
+            ));
+        }
+        for p in &pts {
+            let (px, py) = p.split_once(',').unwrap_or(("0", "0"));
+            s.push_str(&format!(
+                r#"<circle cx="{px}" cy="{py}" r="3.5" fill="{colour}"/>"#
+            ));
+        }
+        let lx = left + 8.0 + k as f64 * 170.0;
+        s.push_str(&format!(
+            r#"<line x1="{lx}" x2="{}" y1="{}" y2="{}" stroke="{colour}" stroke-width="2"/><text x="{}" y="{}">{name}</text>"#,
+            lx + 18.0,
+            h - 8.0,
+            h - 8.0,
+            lx + 24.0,
+            h - 4.0
+        ));
+    }
+    s.push_str("</svg>");
+    s
+}
+
+fn nice_step(raw: f64) -> f64 {
+    let p = 10f64.powf(raw.abs().max(1e-9).log10().floor());
+    let m = raw / p;
+    p * if m < 1.5 {
+        1.0
+    } else if m < 3.5 {
+        2.0
+    } else if m < 7.5 {
+        5.0
+    } else {
+        10.0
+    }
+}
+
+fn trim(v: f64) -> String {
+    let t = format!("{v:.2}");
+    t.trim_end_matches('0').trim_end_matches('.').to_string()
+}

@@ -1,0 +1,195 @@
+//! The report renders in a real browser: headless Chromium loads `index.html` from disk (no
+//! server, no network), the page's own self-check finds every figure drawn with a nonzero size
+//! and no script or console errors, and a screenshot of the top is not blank.
+//!
+//! Skips (and passes) when no Chromium is installed, unless `SPACEARM_REQUIRE_BROWSER=1`, in
+//! which case a missing browser fails the test. Run locally with `scripts/browser-check.sh`.
+//! `SPACEARM_CHROMIUM` names the browser binary (default: the first of `chromium`,
+//! `chromium-browser`, `google-chrome` on `PATH`). The screenshot is kept at
+//! `target/report-browser/screenshot.png` for a human to look at.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use common::{spacearm, stderr};
+
+fn required() -> bool {
+    std::env::var("SPACEARM_REQUIRE_BROWSER").is_ok_and(|v| v == "1")
+}
+
+fn on_path(name: &str) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|d| d.join(name))
+        .find(|p| p.is_file())
+}
+
+fn chromium() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("SPACEARM_CHROMIUM") {
+        return Some(PathBuf::from(p));
+    }
+    ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .find_map(|n| on_path(n))
+}
+
+/// Headless Chromium with everything that phones home switched off, a fresh profile, and a
+/// time limit.
+fn browse(browser: &Path, profile: &Path, extra: &[&str], url: &str) -> Output {
+    let mut cmd = if on_path("timeout").is_some() {
+        let mut c = Command::new("timeout");
+        c.arg("120").arg(browser);
+        c
+    } else {
+        Command::new(browser)
+    };
+    cmd.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--no-default-browser-check",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--disable-extensions",
+        "--disable-default-apps",
+        "--metrics-recording-only",
+        "--hide-scrollbars",
+        "--enable-logging=stderr",
+        "--v=0",
+    ])
+    .arg(format!("--user-data-dir={}", profile.display()))
+    .args(extra)
+    .arg(url);
+    cmd.output().expect("the browser starts")
+}
+
+#[test]
+fn report_renders_in_headless_chromium() {
+    let Some(browser) = chromium() else {
+        if required() {
+            panic!("SPACEARM_REQUIRE_BROWSER=1 but no chromium on PATH (apt-get install chromium)");
+        }
+        eprintln!(
+            "SKIPPED report_browser: no chromium found (install Debian's `chromium`, or set \
+             SPACEARM_CHROMIUM); set SPACEARM_REQUIRE_BROWSER=1 to make this a failure"
+        );
+        return;
+    };
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("report");
+    let out = spacearm(&[
+        "reproduce",
+        "--out",
+        &dir.to_string_lossy(),
+        "--duration",
+        "1",
+        "-q",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let index = dir.join("index.html").canonicalize().unwrap();
+    let url = format!("file://{}", index.display());
+
+    // 1. The DOM after load: the page's self-check and any console errors.
+    let profile = root.path().join("profile-dom");
+    let dom = browse(&browser, &profile, &["--dump-dom"], &url);
+    let html = String::from_utf8_lossy(&dom.stdout);
+    let log = String::from_utf8_lossy(&dom.stderr);
+    assert!(dom.status.success(), "chromium --dump-dom failed:\n{log}");
+    let start = html
+        .find("spacearm-selfcheck=")
+        .unwrap_or_else(|| panic!("no self-check result in the DOM; stderr:\n{log}"));
+    let json = &html[start + "spacearm-selfcheck=".len()..];
+    let json = &json[..json.find('<').unwrap_or(json.len())];
+    let json = json
+        .replace("&quot;", "\"")
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&amp;", "&");
+    let status: serde_json::Value =
+        serde_json::from_str(&json).unwrap_or_else(|e| panic!("self-check `{json}`: {e}"));
+    eprintln!("self-check: {status}");
+    assert_eq!(
+        status["figures"], 18,
+        "14 paper figures + 4 sensitivity charts"
+    );
+    assert_eq!(
+        status["unrendered"],
+        serde_json::json!([]),
+        "every figure has a size"
+    );
+    assert_eq!(status["errors"], serde_json::json!([]), "no script errors");
+    assert!(
+        status["tables"].as_u64().unwrap_or(0) >= 13,
+        "tables: {status}"
+    );
+    assert!(html.contains("data-selfcheck=\"ok\""));
+    let console_errors: Vec<&str> = log
+        .lines()
+        .filter(|l| l.contains("CONSOLE") || l.contains("Uncaught"))
+        .filter(|l| l.contains("Uncaught") || l.contains("rror"))
+        .collect();
+    assert!(
+        console_errors.is_empty(),
+        "console errors:\n{}",
+        console_errors.join("\n")
+    );
+    assert!(
+        !log.contains("net::ERR_FILE_NOT_FOUND"),
+        "a resource is missing:\n{log}"
+    );
+
+    // 2. A screenshot of the top of the page, not blank.
+    let keep = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .parent()
+        .map_or_else(|| root.path().to_path_buf(), |t| t.join("report-browser"));
+    std::fs::create_dir_all(&keep).unwrap();
+    let shot = keep.join("screenshot.png");
+    let _ = std::fs::remove_file(&shot);
+    let profile = root.path().join("profile-shot");
+    let s = browse(
+        &browser,
+        &profile,
+        &[
+            &format!("--screenshot={}", shot.display()),
+            "--window-size=1280,2000",
+        ],
+        &url,
+    );
+    assert!(
+        s.status.success(),
+        "screenshot failed:\n{}",
+        String::from_utf8_lossy(&s.stderr)
+    );
+    let bytes = std::fs::read(&shot).expect("the screenshot was written");
+    assert_eq!(&bytes[1..4], b"PNG");
+    assert!(
+        bytes.len() > 30_000,
+        "a blank page compresses to almost nothing: {} bytes",
+        bytes.len()
+    );
+    match on_path("identify") {
+        Some(identify) => {
+            let o = Command::new(identify)
+                .args(["-format", "%k %w %h"])
+                .arg(&shot)
+                .output()
+                .expect("identify runs");
+            let text = String::from_utf8_lossy(&o.stdout);
+            let parts: Vec<u64> = text
+                .split_whitespace()
+                .filter_map(|p| p.parse().ok())
+                .collect();
+            assert_eq!(parts.len(), 3, "identify: {text}");
+            assert!(parts[0] > 50, "only {} colours: blank screenshot", parts[0]);
+            assert_eq!((parts[1], parts[2]), (1280, 2000));
+        }
+        None if required() => panic!("SPACEARM_REQUIRE_BROWSER=1 needs ImageMagick's `identify`"),
+        None => eprintln!("no `identify` (ImageMagick): checked the screenshot's size only"),
+    }
+    eprintln!("screenshot: {}", shot.display());
+}
