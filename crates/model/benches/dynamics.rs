@@ -1,6 +1,6 @@
 //! Criterion benchmarks of the plant model: `D(q)` and `H(q, qdot)` for the general chain
 //! (`N = 3`, the paper's robot, and `N = 6`) and the `N = 3` closed form, both matrices together,
-//! and forward dynamics.
+//! forward dynamics, and the SPD solve inside it (`LDLᵀ` against nalgebra's Cholesky).
 //!
 //! Run with `cargo bench -p spacearm-model` (about 40 s); filter with e.g.
 //! `cargo bench -p spacearm-model -- forward_dynamics`. For repeatable numbers on a noisy machine
@@ -12,6 +12,7 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use spacearm_model::{
     ChainParams, Dynamics, Matrix, PlanarChain, TwoLinkClosedForm, Vector, forward_dynamics,
+    solve_spd,
 };
 
 /// A five-link arm on a heavy base (`N = 6`), arbitrary but physical.
@@ -75,11 +76,37 @@ fn model_group<const N: usize, M: Dynamics<N>>(c: &mut Criterion, name: &str, mo
     group.finish();
 }
 
+/// The SPD solve inside forward dynamics: the crate's `LDLᵀ` against nalgebra's Cholesky.
+fn solve_group<const N: usize, M: Dynamics<N>>(c: &mut Criterion, name: &str, model: &M) {
+    let (q, _) = state::<N>();
+    let mut d = Matrix::<N>::zeros();
+    model.mass_matrix(&q, &mut d);
+    let rhs = Vector::<N>::from_fn(|i, _| 1.0 - 0.3 * i as f64);
+    let mut group = c.benchmark_group(name);
+    group.bench_function("ldlt", |b| {
+        b.iter(|| {
+            let mut x = black_box(rhs);
+            solve_spd(black_box(&d), &mut x).expect("SPD");
+            x
+        })
+    });
+    group.bench_function("nalgebra_cholesky", |b| {
+        b.iter(|| {
+            let mut x = black_box(rhs);
+            black_box(d).cholesky().expect("SPD").solve_mut(&mut x);
+            x
+        })
+    });
+    group.finish();
+}
+
 fn dynamics(c: &mut Criterion) {
     let paper = ChainParams::paper();
     model_group(c, "closed_form_n3", &TwoLinkClosedForm::new(paper));
     model_group(c, "chain_n3", &PlanarChain::new(paper));
     model_group(c, "chain_n6", &PlanarChain::new(six_body_params()));
+    solve_group(c, "spd_solve_n3", &TwoLinkClosedForm::new(paper));
+    solve_group(c, "spd_solve_n6", &PlanarChain::new(six_body_params()));
 }
 
 criterion_group! {

@@ -139,48 +139,79 @@ impl<const N: usize> PlanarChain<N> {
         (d * qdot)[0]
     }
 
-    /// `out = A^T x A`: `out_ij = sum_{k>=i} sum_{l>=j} x_kl` by suffix sums, O(N²).
-    fn congruence_with_ones(x: &mut Matrix<N>, out: &mut Matrix<N>) {
+    /// `out = A^T x A`: `out_ij = sum_{k>=i} sum_{l>=j} x_kl` by suffix sums in place, O(N²).
+    fn congruence_with_ones(x: &Matrix<N>, out: &mut Matrix<N>) {
+        out.copy_from(x);
         for j in 0..N {
             for k in (0..N - 1).rev() {
-                x[(k, j)] += x[(k + 1, j)];
+                out[(k, j)] += out[(k + 1, j)];
             }
         }
         for i in 0..N {
             for l in (0..N - 1).rev() {
-                x[(i, l)] += x[(i, l + 1)];
+                out[(i, l)] += out[(i, l + 1)];
             }
         }
-        out.copy_from(x);
+    }
+
+    /// `P_kl = W_kl cos(phi_k - phi_l) + delta_kl I_k` from the unit vectors (symmetric: each
+    /// cosine once).
+    fn absolute_inertia(&self, u: &[(f64, f64); N]) -> Matrix<N> {
+        let inertias = self.params.inertias();
+        let mut p = Matrix::<N>::zeros();
+        for k in 0..N {
+            p[(k, k)] = self.coupling[(k, k)] + inertias[k];
+            for l in k + 1..N {
+                let cos_kl = u[k].1 * u[l].1 + u[k].0 * u[l].0;
+                let v = self.coupling[(k, l)] * cos_kl;
+                p[(k, l)] = v;
+                p[(l, k)] = v;
+            }
+        }
+        p
+    }
+
+    /// `X = S diag(A qdot)`, `S_kl = W_kl sin(phi_k - phi_l)` (antisymmetric: each sine once).
+    fn absolute_coriolis(&self, u: &[(f64, f64); N], qdot: &Vector<N>) -> Matrix<N> {
+        let mut phidot = [0.0; N];
+        let mut sum = 0.0;
+        for (p, &v) in phidot.iter_mut().zip(qdot.iter()) {
+            sum += v;
+            *p = sum;
+        }
+        let mut x = Matrix::<N>::zeros();
+        for k in 0..N {
+            for l in k + 1..N {
+                let s_kl = self.coupling[(k, l)] * (u[k].0 * u[l].1 - u[k].1 * u[l].0);
+                x[(k, l)] = s_kl * phidot[l];
+                x[(l, k)] = -s_kl * phidot[k];
+            }
+        }
+        x
     }
 }
 
 impl<const N: usize> Dynamics<N> for PlanarChain<N> {
     fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
         let u = Self::unit_vectors(q);
-        let inertias = self.params.inertias();
-        let mut p = Matrix::<N>::zeros();
-        for k in 0..N {
-            for l in 0..N {
-                let cos_kl = u[k].1 * u[l].1 + u[k].0 * u[l].0;
-                p[(k, l)] = self.coupling[(k, l)] * cos_kl;
-            }
-            p[(k, k)] += inertias[k];
-        }
-        Self::congruence_with_ones(&mut p, d);
+        Self::congruence_with_ones(&self.absolute_inertia(&u), d);
     }
 
     fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
         let u = Self::unit_vectors(q);
-        let mut x = Matrix::<N>::zeros();
-        let mut phidot = 0.0;
-        for l in 0..N {
-            phidot += qdot[l];
-            for k in 0..N {
-                let sin_kl = u[k].0 * u[l].1 - u[k].1 * u[l].0;
-                x[(k, l)] = self.coupling[(k, l)] * sin_kl * phidot;
-            }
-        }
-        Self::congruence_with_ones(&mut x, h);
+        Self::congruence_with_ones(&self.absolute_coriolis(&u, qdot), h);
+    }
+
+    /// Both matrices from one set of unit vectors (`N` `sin_cos` calls instead of `2N`).
+    fn mass_and_coriolis(
+        &self,
+        q: &Vector<N>,
+        qdot: &Vector<N>,
+        d: &mut Matrix<N>,
+        h: &mut Matrix<N>,
+    ) {
+        let u = Self::unit_vectors(q);
+        Self::congruence_with_ones(&self.absolute_inertia(&u), d);
+        Self::congruence_with_ones(&self.absolute_coriolis(&u, qdot), h);
     }
 }

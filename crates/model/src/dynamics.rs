@@ -55,7 +55,8 @@ fn check_finite<const N: usize>(v: &Vector<N>) -> Result<(), ModelError> {
     }
 }
 
-/// Forward dynamics: writes `qddot = D^-1 (tau - H qdot)` (rad/s²) by a Cholesky solve.
+/// Forward dynamics: writes `qddot = D^-1 (tau - H qdot)` (rad/s²) by an `LDLᵀ` solve
+/// ([`solve_spd`]).
 ///
 /// `tau` is the total generalized torque (N·m), control plus disturbance. Fails on non-finite
 /// inputs or an inertia matrix that is not numerically positive definite; `qddot` is then left
@@ -74,9 +75,57 @@ pub fn forward_dynamics<const N: usize, M: Dynamics<N> + ?Sized>(
     let mut h = Matrix::<N>::zeros();
     model.mass_and_coriolis(q, qdot, &mut d, &mut h);
     let mut rhs = tau - h * qdot;
-    let chol = d.cholesky().ok_or(ModelError::NotPositiveDefinite)?;
-    chol.solve_mut(&mut rhs);
+    solve_spd(&d, &mut rhs)?;
     *qddot = rhs;
+    Ok(())
+}
+
+/// Solves `a x = b` in place (`b` becomes `x`) for a symmetric positive definite `a`, by an
+/// `LDLᵀ` factorisation on the stack: no square roots, no allocation, and only the lower
+/// triangle of `a` is read.
+///
+/// Fails with [`ModelError::NotPositiveDefinite`] when a pivot is not positive (or is NaN),
+/// leaving `b` unchanged. (For the small matrices here this is about twice as fast as nalgebra's
+/// generic Cholesky and agrees with it to round-off; see `crates/model/benches`.)
+pub fn solve_spd<const N: usize>(a: &Matrix<N>, b: &mut Vector<N>) -> Result<(), ModelError> {
+    // a = L D Lᵀ with L unit lower triangular: `l[i][k]` (k < i) and `ld[i][k] = l[i][k] d[k]`.
+    let mut l = [[0.0; N]; N];
+    let mut ld = [[0.0; N]; N];
+    let mut inv_d = [0.0; N];
+    for j in 0..N {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= l[j][k] * ld[j][k];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return Err(ModelError::NotPositiveDefinite);
+        }
+        inv_d[j] = 1.0 / d;
+        for i in j + 1..N {
+            let mut c = a[(i, j)];
+            for k in 0..j {
+                c -= l[i][k] * ld[j][k];
+            }
+            ld[i][j] = c;
+            l[i][j] = c * inv_d[j];
+        }
+    }
+    // L y = b, then D z = y, then Lᵀ x = z.
+    let mut x = *b;
+    for i in 0..N {
+        for k in 0..i {
+            x[i] -= l[i][k] * x[k];
+        }
+    }
+    for i in 0..N {
+        x[i] *= inv_d[i];
+    }
+    for i in (0..N).rev() {
+        for k in i + 1..N {
+            x[i] -= l[k][i] * x[k];
+        }
+    }
+    *b = x;
     Ok(())
 }
 
@@ -119,5 +168,69 @@ impl<const N: usize, M: Dynamics<N>> Dynamics<N> for ScaledModel<M> {
         self.model.mass_and_coriolis(q, qdot, d, h);
         *d *= self.kappa;
         *h *= self.kappa;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A random-looking SPD matrix `B Bᵀ + shift I` from a fixed recurrence.
+    fn spd<const N: usize>(seed: u64, shift: f64) -> Matrix<N> {
+        let mut state = seed;
+        let b = Matrix::<N>::from_fn(|_, _| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        });
+        b * b.transpose() + shift * Matrix::<N>::identity()
+    }
+
+    fn agrees_with_nalgebra<const N: usize>() {
+        for seed in 0..200 {
+            let a = spd::<N>(seed, 0.05 + (seed % 7) as f64);
+            let rhs = Vector::<N>::from_fn(|i, _| {
+                (i as f64 + 1.0) * if seed % 2 == 0 { 1.0 } else { -0.7 }
+            });
+            let mut ours = rhs;
+            solve_spd(&a, &mut ours).unwrap();
+            let reference = a.cholesky().unwrap().solve(&rhs);
+            // Both are backward stable, so they agree to about cond(a) eps; by construction
+            // (entries of B within ±0.5, shift >= 0.05) cond(a) <= 20 N^2 + 1 < 1e3.
+            let err = (ours - reference).norm() / reference.norm();
+            assert!(err <= 1e3 * f64::EPSILON, "N = {N}, seed {seed}: {err:e}");
+            // And the residual is round-off small.
+            assert!((a * ours - rhs).norm() <= 1e-13 * a.norm() * ours.norm() + 1e-13 * rhs.norm());
+        }
+    }
+
+    #[test]
+    fn ldlt_solve_agrees_with_nalgebra_cholesky() {
+        agrees_with_nalgebra::<1>();
+        agrees_with_nalgebra::<3>();
+        agrees_with_nalgebra::<6>();
+    }
+
+    #[test]
+    fn ldlt_solve_rejects_indefinite_and_nan_leaving_b_unchanged() {
+        let b0 = Vector::<3>::new(1.0, 2.0, 3.0);
+        let indefinite = Matrix::<3>::new(2.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0);
+        let singular = Matrix::<3>::new(1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        let mut nan = Matrix::<3>::identity();
+        nan[(2, 2)] = f64::NAN;
+        for a in [indefinite, singular, nan] {
+            let mut b = b0;
+            assert_eq!(solve_spd(&a, &mut b), Err(ModelError::NotPositiveDefinite));
+            assert_eq!(b, b0);
+        }
+        // Exact on a diagonal matrix.
+        let mut b = b0;
+        solve_spd(
+            &Matrix::<3>::from_diagonal(&Vector::<3>::new(2.0, 4.0, 8.0)),
+            &mut b,
+        )
+        .unwrap();
+        assert_eq!(b, Vector::<3>::new(0.5, 0.5, 0.375));
     }
 }

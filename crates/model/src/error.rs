@@ -67,7 +67,8 @@ pub enum ModelError {
         /// The offending value.
         value: f64,
     },
-    /// The inertia matrix was not numerically positive definite (Cholesky failed).
+    /// The inertia matrix was not numerically positive definite (a pivot of its `LDLᵀ`
+    /// factorisation was not positive).
     NotPositiveDefinite,
 }
 

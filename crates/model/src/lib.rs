@@ -12,7 +12,8 @@
 //!   Coriolis/centrifugal matrix `H(q, qdot)`, positions, energy and angular momentum.
 //! - [`TwoLinkClosedForm`]: the fixed-size fast path for `N = 3` using SPEC §1's closed form.
 //! - [`Dynamics`]: what a controller or simulator needs from a model; [`forward_dynamics`]
-//!   solves `D qddot = tau + tau_d - H qdot` by Cholesky into a caller buffer.
+//!   solves `D qddot = tau + tau_d - H qdot` by an `LDLᵀ` factorisation ([`solve_spd`]) into a
+//!   caller buffer.
 //! - [`ScaledModel`]: the paper's nominal model `D0 = kappa D`, `H0 = kappa H`.
 //!
 //! The crate is `no_std` without the `std` feature (enable `libm` then) and never allocates.
@@ -33,7 +34,7 @@ pub mod serde_array;
 mod two_link;
 
 pub use chain::{ChainPositions, PlanarChain};
-pub use dynamics::{Dynamics, ScaledModel, forward_dynamics, kinetic_energy};
+pub use dynamics::{Dynamics, ScaledModel, forward_dynamics, kinetic_energy, solve_spd};
 pub use error::{ModelError, ParamError, ParamRule};
 pub use params::ChainParams;
 pub use two_link::TwoLinkClosedForm;

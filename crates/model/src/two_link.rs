@@ -73,18 +73,25 @@ impl TwoLinkClosedForm {
     }
 }
 
+/// `(sin, cos)` of `q1`, `q2` and `q1 + q2`: two `sin_cos` calls, the third pair by the angle
+/// addition formulas (round-off level, like `sin_cos(q1 + q2)` itself, whose argument is rounded).
+#[inline]
+fn joint_trig(q: &Vector<3>) -> [(f64, f64); 3] {
+    let (s1, c1) = sin_cos(q[1]);
+    let (s2, c2) = sin_cos(q[2]);
+    [(s1, c1), (s2, c2), (s1 * c2 + c1 * s2, c1 * c2 - s1 * s2)]
+}
+
 impl Dynamics<3> for TwoLinkClosedForm {
+    // All three entry points use the same `joint_trig`, so that the separate matrices equal the
+    // fused ones bit for bit (tested). Alone, three `cos` (or `sin`) calls would be ~10% cheaper.
     fn mass_matrix(&self, q: &Vector<3>, d: &mut Matrix<3>) {
-        let (_, c1) = sin_cos(q[1]);
-        let (_, c2) = sin_cos(q[2]);
-        let (_, c12) = sin_cos(q[1] + q[2]);
+        let [(_, c1), (_, c2), (_, c12)] = joint_trig(q);
         self.fill_mass(c1, c2, c12, d);
     }
 
     fn coriolis_matrix(&self, q: &Vector<3>, qdot: &Vector<3>, h: &mut Matrix<3>) {
-        let (s1, _) = sin_cos(q[1]);
-        let (s2, _) = sin_cos(q[2]);
-        let (s12, _) = sin_cos(q[1] + q[2]);
+        let [(s1, _), (s2, _), (s12, _)] = joint_trig(q);
         self.fill_coriolis(s1, s2, s12, qdot, h);
     }
 
@@ -95,9 +102,7 @@ impl Dynamics<3> for TwoLinkClosedForm {
         d: &mut Matrix<3>,
         h: &mut Matrix<3>,
     ) {
-        let (s1, c1) = sin_cos(q[1]);
-        let (s2, c2) = sin_cos(q[2]);
-        let (s12, c12) = sin_cos(q[1] + q[2]);
+        let [(s1, c1), (s2, c2), (s12, c12)] = joint_trig(q);
         self.fill_mass(c1, c2, c12, d);
         self.fill_coriolis(s1, s2, s12, qdot, h);
     }
