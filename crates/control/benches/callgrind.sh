@@ -27,12 +27,12 @@ trap 'rm -rf "$out"' EXIT
 count() { # file -> "Ir name=calls name=calls ..." (libm entry points only)
     awk '
         /^totals:/ || /^summary:/ { ir = $2 }
-        /^cfn=/ {
-            # "cfn=(id) name" defines an id; "cfn=(id)" reuses it.
+        /^c?fn=/ {
+            # "fn=(id) name" or "cfn=(id) name" defines an id; "cfn=(id)" reuses it.
             match($0, /\(([0-9]+)\)/); id = substr($0, RSTART + 1, RLENGTH - 2)
             rest = substr($0, RSTART + RLENGTH + 1)
             if (rest != "") names[id] = rest
-            callee = names[id]
+            if ($0 ~ /^cfn=/) callee = names[id]
         }
         /^calls=/ { split($0, a, /[= ]/); calls[callee] += a[2] }
         END {

@@ -18,7 +18,7 @@ use crate::error::{Check, ConfigError};
 use crate::interface::ControlError;
 use crate::list::PerCoordinate;
 use crate::network::{NetworkParams, check_bounds, resolve_within};
-use spacearm_model::Vector;
+use spacearm_model::{Vector, solve_spd};
 
 #[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
@@ -329,7 +329,8 @@ impl ObserverParams {
 ///
 /// so that `d/dt Gamma_hat = L (Gamma - Gamma_hat)` for `qddot = D0^-1 (tau - H0 qdot) + Gamma`.
 /// `Gamma_hat(0) = 0`, i.e. `z` starts at `-L qdot` of the first sample. `tau` is the applied
-/// (possibly clipped) torque; `D0^-1` is applied by a Cholesky solve, never an inverse.
+/// (possibly clipped) torque; `D0^-1` is applied by an `LDLᵀ` solve
+/// ([`spacearm_model::solve_spd`]), never an inverse.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LumpedObserver<const N: usize> {
     gain: [f64; N],
@@ -362,13 +363,9 @@ impl<const N: usize> DisturbanceObserver<N> for LumpedObserver<N> {
     }
 
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
-        let chol = ctx
-            .d0
-            .cholesky()
-            .ok_or(ControlError::NominalNotPositiveDefinite)?;
         // a_nom = D0^-1 (tau - H0 qdot)
         let mut a_nom = ctx.tau - ctx.h0 * ctx.qdot;
-        chol.solve_mut(&mut a_nom);
+        solve_spd(ctx.d0, &mut a_nom).map_err(|_| ControlError::NominalNotPositiveDefinite)?;
         for i in 0..N {
             let l = self.gain[i];
             let qd = ctx.qdot[i];

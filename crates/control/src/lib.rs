@@ -102,4 +102,4 @@ pub use reaching::{
 };
 pub use sliding_mode::SlidingModeController;
 pub use spacearm_model::{Dynamics, Matrix, Vector};
-pub use surface::{FastTsm, Linear, Nftsm, Ntsm, Surface, SurfaceTerms, Tsm};
+pub use surface::{FastTsm, Linear, Nftsm, Ntsm, Surface, SurfacePowers, SurfaceTerms, Tsm};

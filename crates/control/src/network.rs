@@ -19,6 +19,23 @@
 //! level on `e`, `l1` on `edot`, `l2` on `s`. Because the basis is a product, only the `3 L`
 //! one-dimensional factors are evaluated (9 for the paper's grid), never `3 L^3`.
 //!
+//! Both mother functions are a prefactor times the Gaussian `g(z) = exp(-z^2/2)`, and on an evenly
+//! spaced grid (`c_l = c_0 + l h`, so `z_l = z_m - (l - m) delta` with `delta = h/b`, `m` the
+//! middle level) the Gaussians share their exponentials:
+//!
+//! ```text
+//! g(z_(m+j+1)) = g(z_(m+j)) r_j,   r_0 = exp(delta z_m - delta^2/2),    r_(j+1) = r_j q,
+//! g(z_(m-j-1)) = g(z_(m-j)) s_j,   s_0 = exp(-delta z_m - delta^2/2) = q / r_0,   s_(j+1) = s_j q,
+//! q = exp(-delta^2)  (a constant),
+//! ```
+//!
+//! and a node's product of three Gaussians needs `exp(-(z_0m^2 + z_1m^2 + z_2m^2)/2)` only once.
+//! So one coordinate costs 4 `exp` (the common one and one `r_0` per input) instead of `3 L` (9),
+//! for any `L`. Node values agree with the direct form to a few ulps times `1 + |z|^2` (tested;
+//! the direct form's own rounding is of that order too); the direct form is kept for irregular
+//! grids and, as a guard, for inputs more than 16 dilations from a centre (where the factors are
+//! below 1e-55 and a ratio could overflow).
+//!
 //! Weights live in a fixed-capacity array ([`MAX_NODES`] per coordinate): no allocation, ever.
 
 use crate::context::StepContext;
@@ -43,8 +60,17 @@ pub const MAX_NODES: usize = MAX_LEVELS * MAX_LEVELS * MAX_LEVELS;
 pub trait Wavelet: Copy + Default + core::fmt::Debug + PartialEq {
     /// Short name, e.g. `"mexican_hat"`.
     const NAME: &'static str;
+    /// Whether `f(z) = prefactor(z) exp(-z^2/2)` for every `z`. Then a network on an evenly
+    /// spaced grid shares exponentials between levels and inputs (module docs). Default `false`.
+    const GAUSSIAN_ENVELOPE: bool = false;
     /// `f(z)`, dimensionless.
     fn eval(z: f64) -> f64;
+    /// The `p(z)` of `f(z) = p(z) exp(-z^2/2)`; only called when
+    /// [`Wavelet::GAUSSIAN_ENVELOPE`] is `true`.
+    fn prefactor(z: f64) -> f64 {
+        let _ = z;
+        1.0
+    }
 }
 
 /// The Mexican hat `f(z) = (1 - z^2) exp(-z^2 / 2)` (paper eq. 20), the WNN's mother wavelet.
@@ -53,10 +79,15 @@ pub struct MexicanHat;
 
 impl Wavelet for MexicanHat {
     const NAME: &'static str = "mexican_hat";
+    const GAUSSIAN_ENVELOPE: bool = true;
     #[inline]
     fn eval(z: f64) -> f64 {
         let z2 = z * z;
         (1.0 - z2) * exp(-0.5 * z2)
+    }
+    #[inline]
+    fn prefactor(z: f64) -> f64 {
+        1.0 - z * z
     }
 }
 
@@ -67,6 +98,7 @@ pub struct Gaussian;
 
 impl Wavelet for Gaussian {
     const NAME: &'static str = "gaussian";
+    const GAUSSIAN_ENVELOPE: bool = true;
     #[inline]
     fn eval(z: f64) -> f64 {
         exp(-0.5 * z * z)
@@ -229,6 +261,53 @@ impl NetworkParams {
 /// One coordinate's 1-D factors `f((x_k - c_l) / b)`, `[input][level]`.
 pub type Factors = [[f64; MAX_LEVELS]; NETWORK_INPUTS];
 
+/// Beyond this many dilations from a centre the shared form falls back to the direct one.
+/// With every `|z| <= 16`, each 1-D Gaussian is at least `exp(-128)`, the common factor at least
+/// `exp(-384)` and each product of ratios (a quotient of two Gaussians) at most `exp(128)`, so
+/// nothing overflows or becomes subnormal on the way.
+const SHARED_RANGE: f64 = 16.0;
+
+/// An evenly spaced centre grid in units of the dilation, for the shared exponentials.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct EvenGrid {
+    /// `delta = h / b`, the level spacing in units of the dilation.
+    delta: f64,
+    /// `delta^2 / 2`.
+    half_delta_sq: f64,
+    /// `q = exp(-delta^2)`, the constant ratio between successive ratios.
+    ratio_step: f64,
+}
+
+impl EvenGrid {
+    /// The grid of `centres` if they are evenly spaced (to 4 ulps of their magnitude).
+    fn detect(centres: &[f64], inv_dilation: f64) -> Option<Self> {
+        let l = centres.len();
+        if l < 2 {
+            // One level: no ratios, only the shared exponential.
+            return Some(Self {
+                delta: 0.0,
+                half_delta_sq: 0.0,
+                ratio_step: 1.0,
+            });
+        }
+        let (first, last) = (centres[0], centres[l - 1]);
+        let h = (last - first) / (l - 1) as f64;
+        let scale = first.abs().max(last.abs());
+        let even = centres
+            .iter()
+            .enumerate()
+            .all(|(m, &c)| (first + m as f64 * h - c).abs() <= 4.0 * f64::EPSILON * scale);
+        even.then(|| {
+            let delta = h * inv_dilation;
+            Self {
+                delta,
+                half_delta_sq: 0.5 * delta * delta,
+                ratio_step: exp(-delta * delta),
+            }
+        })
+    }
+}
+
 /// The scalars of the weight adaptation law.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Adaptation {
@@ -238,36 +317,60 @@ struct Adaptation {
     weight_max: f64,
 }
 
-/// One forward-Euler step of one coordinate's weights `w` into `out` (first `l^3` nodes), from
-/// the factors `f` and the drive `ds_dedot |s|`, leaking toward `init`, then projected. Returns
-/// whether every new weight is finite.
-#[inline]
-#[allow(clippy::too_many_arguments)]
+/// Calls `f(l)` with `l` a literal for each possible number of levels (1 to [`MAX_LEVELS`]), so
+/// that once `f` is inlined every loop over levels or nodes has a compile-time trip count and is
+/// unrolled (about 15% fewer instructions per WNN update than a run-time `l`; callgrind).
+#[inline(always)]
+fn with_constant_levels<R>(l: usize, mut f: impl FnMut(usize) -> R) -> R {
+    debug_assert!((1..=MAX_LEVELS).contains(&l));
+    match l {
+        1 => f(1),
+        2 => f(2),
+        3 => f(3),
+        4 => f(4),
+        _ => f(MAX_LEVELS),
+    }
+}
+
+/// The node values `out[j] = f[0][l0] f[1][l1] f[2][l2]` (node order in the module docs) of
+/// factors `f` on `l` levels, into `out[..l^3]`.
+#[inline(always)]
+fn fill_basis(l: usize, f: &Factors, out: &mut [f64]) {
+    // Rows of `l` consecutive nodes share (l0, l1); iterators, so no bounds checks.
+    let mut rows = out[..l * l * l].chunks_exact_mut(l);
+    for &f0 in &f[0][..l] {
+        for (&f1, row) in f[1][..l].iter().zip(rows.by_ref()) {
+            let f01 = f0 * f1;
+            for (o, &f2) in row.iter_mut().zip(&f[2][..l]) {
+                *o = f01 * f2;
+            }
+        }
+    }
+}
+
+/// One forward-Euler step of one coordinate's weights `w` into `out` (the first `omega.len()`
+/// nodes), from the node values `omega` and the drive `ds_dedot |s|`, leaking toward `init`, then
+/// projected. Returns whether every new weight is finite.
+///
+/// One flat pass over the nodes, so that the compiler vectorises it.
+#[inline(always)]
 fn euler_step(
     law: &Adaptation,
-    l: usize,
     init: f64,
-    w: &[f64; MAX_NODES],
-    f: &Factors,
+    w: &[f64],
+    omega: &[f64],
     drive: f64,
     period: f64,
-    out: &mut [f64; MAX_NODES],
+    out: &mut [f64],
 ) -> bool {
     let gain = period * law.learning_rate * drive;
     let pull = period * law.leakage;
     let (lo, hi) = (law.weight_min, law.weight_max);
     let mut finite = gain.is_finite();
-    let mut j = 0;
-    for &f0 in &f[0][..l] {
-        for &f1 in &f[1][..l] {
-            let g01 = gain * f0 * f1;
-            for &f2 in &f[2][..l] {
-                let v = (w[j] + g01 * f2 - pull * (w[j] - init)).clamp(lo, hi);
-                finite &= v.is_finite();
-                out[j] = v;
-                j += 1;
-            }
-        }
+    for ((next, &wj), &oj) in out.iter_mut().zip(w).zip(omega) {
+        let v = (wj + gain * oj - pull * (wj - init)).clamp(lo, hi);
+        finite &= v.is_finite();
+        *next = v;
     }
     finite
 }
@@ -281,13 +384,16 @@ fn euler_step(
 pub struct ProductNetwork<const N: usize, F: Wavelet> {
     levels: CentreLevels,
     inv_dilation: f64,
+    /// `Some` when the factors can share exponentials (Gaussian envelope, even grid).
+    shared: Option<EvenGrid>,
     law: Adaptation,
     initial: [f64; N],
     /// Two weight buffers `[buffer][coordinate][node]`; `active` is current.
     weights: [[[f64; MAX_NODES]; N]; 2],
     active: usize,
-    /// The factors of the latest [`ProductNetwork::estimate`] per coordinate (scratch).
-    factors: [Factors; N],
+    /// The node values `omega(x)` of the latest [`ProductNetwork::estimate`] per coordinate
+    /// (scratch for the adaptive step).
+    omega: [[f64; MAX_NODES]; N],
     basis: PhantomData<F>,
 }
 
@@ -314,9 +420,16 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
             ("weight_min", weight_min),
             ("weight_max", weight_max),
         )?;
+        let inv_dilation = 1.0 / params.dilation;
+        let shared = if F::GAUSSIAN_ENVELOPE {
+            EvenGrid::detect(params.centres.as_slice(), inv_dilation)
+        } else {
+            None
+        };
         let mut net = Self {
             levels: params.centres,
-            inv_dilation: 1.0 / params.dilation,
+            inv_dilation,
+            shared,
             law: Adaptation {
                 learning_rate: params.learning_rate,
                 leakage: params.leakage,
@@ -326,7 +439,7 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
             initial,
             weights: [[[0.0; MAX_NODES]; N]; 2],
             active: 0,
-            factors: [[[0.0; MAX_LEVELS]; NETWORK_INPUTS]; N],
+            omega: [[0.0; MAX_NODES]; N],
             basis: PhantomData,
         };
         net.reset_weights();
@@ -365,37 +478,91 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
         out
     }
 
+    /// Factors whose products are the node values: `omega_j(x) = f[0][l0] f[1][l1] f[2][l2]`.
+    ///
+    /// With shared exponentials (module docs) row `k` holds `p(z_kl) exp((z_km^2 - z_kl^2)/2)`
+    /// (`m` the middle level) and row 0 also carries the common `exp(-(z_0m^2 + z_1m^2 + z_2m^2)/2)`,
+    /// so the rows are not the 1-D factors themselves ([`ProductNetwork::factors`] gives those); otherwise they are the 1-D
+    /// factors.
+    pub fn node_factors(&self, x: [f64; NETWORK_INPUTS]) -> Factors {
+        with_constant_levels(self.levels.len(), |l| self.node_factors_on(l, x))
+    }
+
+    /// [`ProductNetwork::node_factors`] for `l` = the number of levels.
+    #[inline(always)]
+    fn node_factors_on(&self, l: usize, x: [f64; NETWORK_INPUTS]) -> Factors {
+        let Some(grid) = self.shared else {
+            return self.factors(x);
+        };
+        let centres = &self.levels.as_slice()[..l];
+        let mut z = [[0.0; MAX_LEVELS]; NETWORK_INPUTS];
+        // Reference level: the middle one, so that the shared exponents stay small.
+        let m = (l - 1) / 2;
+        let mut envelope = 0.0;
+        for (row, &xk) in z.iter_mut().zip(&x) {
+            for (zl, &c) in row.iter_mut().zip(centres) {
+                *zl = (xk - c) * self.inv_dilation;
+            }
+            // z is monotone in the level: the ends bound every level.
+            let near = |z: f64| z.abs() <= SHARED_RANGE; // false for NaN
+            if !(near(row[0]) && near(row[l - 1])) {
+                return self.factors(x); // far from every centre (or NaN): direct form
+            }
+            envelope += row[m] * row[m];
+        }
+        let q = grid.ratio_step;
+        let mut out = [[0.0; MAX_LEVELS]; NETWORK_INPUTS];
+        for (row, zk) in out.iter_mut().zip(&z) {
+            row[m] = F::prefactor(zk[m]);
+            if l == 1 {
+                continue;
+            }
+            // Upwards: g_(m+j+1) = g_(m+j) r_j, r_0 = exp(delta z_m - delta^2/2), r_(j+1) = r_j q.
+            let up = exp(grid.delta * zk[m] - grid.half_delta_sq);
+            let (mut ratio, mut gaussian) = (up, 1.0);
+            for level in m + 1..l {
+                gaussian *= ratio;
+                ratio *= q;
+                row[level] = F::prefactor(zk[level]) * gaussian;
+            }
+            // Downwards: g_(m-j-1) = g_(m-j) s_j, s_0 = exp(-delta z_m - delta^2/2) = q / r_0.
+            if m > 0 {
+                let (mut ratio, mut gaussian) = (q / up, 1.0);
+                for level in (0..m).rev() {
+                    gaussian *= ratio;
+                    ratio *= q;
+                    row[level] = F::prefactor(zk[level]) * gaussian;
+                }
+            }
+        }
+        let common = exp(-0.5 * envelope);
+        for f in &mut out[0][..l] {
+            *f *= common;
+        }
+        out
+    }
+
     /// Writes the node values `omega_j(x)` into `out[..nodes()]` (node order in the module docs).
     ///
     /// # Panics
     /// If `out` is shorter than [`ProductNetwork::nodes`].
     pub fn basis(&self, x: [f64; NETWORK_INPUTS], out: &mut [f64]) {
-        let f = self.factors(x);
-        let l = self.levels.len();
-        let mut j = 0;
-        for &f0 in &f[0][..l] {
-            for &f1 in &f[1][..l] {
-                for &f2 in &f[2][..l] {
-                    out[j] = f0 * f1 * f2;
-                    j += 1;
-                }
-            }
-        }
+        fill_basis(self.levels.len(), &self.factors(x), out);
     }
 
     /// `psi^T omega` for the given weights and factors, sharing the factor products.
-    #[inline]
+    #[inline(always)]
     fn dot(l: usize, w: &[f64; MAX_NODES], f: &Factors) -> f64 {
+        // Weight rows of `l` consecutive nodes share (l0, l1); iterators, so no bounds checks.
+        let mut rows = w[..l * l * l].chunks_exact(l);
         let mut total = 0.0;
-        let mut j = 0;
         for &f0 in &f[0][..l] {
             let mut inner0 = 0.0;
-            for &f1 in &f[1][..l] {
-                let mut inner1 = 0.0;
-                for &f2 in &f[2][..l] {
-                    inner1 += w[j] * f2;
-                    j += 1;
-                }
+            for (&f1, row) in f[1][..l].iter().zip(rows.by_ref()) {
+                let inner1 = row
+                    .iter()
+                    .zip(&f[2][..l])
+                    .fold(0.0, |sum, (w, f2)| sum + w * f2);
                 inner0 += f1 * inner1;
             }
             total += f0 * inner0;
@@ -407,12 +574,11 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// `x = (e, edot, s)`; remembers the basis for the next adaptive step.
     #[inline]
     pub fn estimate(&mut self, i: usize, x: [f64; NETWORK_INPUTS]) -> f64 {
-        self.factors[i] = self.factors(x);
-        Self::dot(
-            self.levels.len(),
-            &self.weights[self.active][i],
-            &self.factors[i],
-        )
+        with_constant_levels(self.levels.len(), |l| {
+            let f = self.node_factors_on(l, x);
+            fill_basis(l, &f, &mut self.omega[i]);
+            Self::dot(l, &self.weights[self.active][i], &f)
+        })
     }
 
     /// The current weights of coordinate `i` (rad/s²), `nodes()` of them.
@@ -431,19 +597,21 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     ///
     /// The controllers use the equivalent two-phase [`UncertaintyBound::prepare`]/`commit`.
     pub fn step(&mut self, i: usize, x: [f64; NETWORK_INPUTS], drive: f64, period: f64) {
-        let f = self.factors(x);
+        let nodes = self.nodes();
+        let mut omega = [0.0; MAX_NODES];
+        fill_basis(self.levels.len(), &self.node_factors(x), &mut omega);
         let w = &mut self.weights[self.active][i];
         let current = *w;
-        let l = self.levels.len();
+        let (law, init) = (&self.law, self.initial[i]);
+        let omega = &omega[..nodes];
         euler_step(
-            &self.law,
-            l,
-            self.initial[i],
-            &current,
-            &f,
+            law,
+            init,
+            &current[..nodes],
+            omega,
             drive,
             period,
-            w,
+            &mut w[..nodes],
         );
     }
 }
@@ -456,24 +624,28 @@ impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
 
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
         // Write the next weights straight into the inactive buffer (no copies).
-        let l = self.levels.len();
         let [first, second] = &mut self.weights;
         let (current, next) = if self.active == 0 {
             (&*first, second)
         } else {
             (&*second, first)
         };
-        for i in 0..N {
-            let drive = ctx.ds_dedot[i] * ctx.s[i].abs();
-            let (w, f, init) = (&current[i], &self.factors[i], self.initial[i]);
-            if !euler_step(&self.law, l, init, w, f, drive, ctx.period, &mut next[i]) {
-                return Err(ControlError::NonFiniteOutput {
-                    field: "weights",
-                    index: i,
-                });
+        let (law, initial, omega) = (&self.law, &self.initial, &self.omega);
+        with_constant_levels(self.levels.len(), |l| {
+            let nodes = l * l * l;
+            for i in 0..N {
+                let drive = ctx.ds_dedot[i] * ctx.s[i].abs();
+                let (w, om) = (&current[i][..nodes], &omega[i][..nodes]);
+                let out = &mut next[i][..nodes];
+                if !euler_step(law, initial[i], w, om, drive, ctx.period, out) {
+                    return Err(ControlError::NonFiniteOutput {
+                        field: "weights",
+                        index: i,
+                    });
+                }
             }
-        }
-        Ok(())
+            Ok(())
+        })
     }
 
     fn commit(&mut self) {
@@ -541,6 +713,119 @@ mod tests {
         for (i, w0) in [0.1, 0.2, 0.5].into_iter().enumerate() {
             let direct: f64 = omega.iter().map(|o| w0 * o).sum();
             assert_relative_eq!(net.estimate(i, x), direct, epsilon = 1e-14);
+        }
+    }
+
+    /// Node values from [`ProductNetwork::node_factors`] against the direct products of
+    /// [`ProductNetwork::factors`], over a grid of inputs; returns the worst relative difference
+    /// in units of `(1 + |z|^2) eps`, `|z|^2` summed over the three inputs at the node.
+    fn shared_vs_direct<F: Wavelet>(params: &NetworkParams) -> f64 {
+        let net = ProductNetwork::<3, F>::new(params, "wnn").unwrap();
+        let (c, b) = (net.levels().to_vec(), params.dilation);
+        let l = c.len();
+        let mut worst: f64 = 0.0;
+        let values: Vec<f64> = (-60..=60).map(|k| k as f64 * 0.37 + 0.011).collect();
+        for &x0 in &values {
+            for &x1 in values.iter().step_by(7) {
+                for &x2 in values.iter().step_by(11) {
+                    let x = [x0, x1, x2];
+                    let (shared, direct) = (net.node_factors(x), net.factors(x));
+                    let mut j = [0usize; 3];
+                    for _ in 0..l * l * l {
+                        let node = |f: &Factors| f[0][j[0]] * f[1][j[1]] * f[2][j[2]];
+                        let (a, d) = (node(&shared), node(&direct));
+                        let z2: f64 = (0..3).map(|k| ((x[k] - c[j[k]]) / b).powi(2)).sum();
+                        if a != d {
+                            let err = (a - d).abs() / d.abs().max(1e-300);
+                            worst = worst.max(err / ((1.0 + z2) * f64::EPSILON));
+                        }
+                        // next node (l0, l1, l2) in order
+                        for k in (0..3).rev() {
+                            j[k] += 1;
+                            if j[k] < l {
+                                break;
+                            }
+                            j[k] = 0;
+                        }
+                    }
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn shared_exponentials_agree_with_the_direct_form() {
+        let paper = NetworkParams::default();
+        let five = NetworkParams {
+            centres: CentreLevels::from_slice(&[-2.0, -1.0, 0.0, 1.0, 2.0]).unwrap(),
+            dilation: 0.8,
+            ..paper
+        };
+        let one = NetworkParams {
+            centres: CentreLevels::from_slice(&[0.5]).unwrap(),
+            ..paper
+        };
+        let offset = NetworkParams {
+            centres: CentreLevels::from_slice(&[0.1, 0.35, 0.6, 0.85]).unwrap(),
+            dilation: 0.3,
+            ..paper
+        };
+        for params in [paper, five, one, offset] {
+            for worst in [
+                shared_vs_direct::<MexicanHat>(&params),
+                shared_vs_direct::<Gaussian>(&params),
+            ] {
+                assert!(
+                    worst <= 8.0,
+                    "{:?}: {worst} (1 + |z|^2) eps",
+                    params.centres
+                );
+            }
+        }
+        // The paper's operating range (|x| <= 2, so |z|^2 <= 3 * 2.25): within 1e-14 relative.
+        let net = WaveletNetwork::<3>::new(&paper, "wnn").unwrap();
+        for x in [
+            [0.3, -0.7, 1.1],
+            [-2.0, 2.0, 0.0],
+            [1.0, 1.0, 1.0],
+            [1e-9, -1e-9, 0.0],
+        ] {
+            let a = net.node_factors(x);
+            let (mut oa, mut od) = ([0.0; 27], [0.0; 27]);
+            net.basis(x, &mut od); // direct
+            let mut j = 0;
+            for &f0 in &a[0][..3] {
+                for &f1 in &a[1][..3] {
+                    for &f2 in &a[2][..3] {
+                        oa[j] = f0 * f1 * f2;
+                        j += 1;
+                    }
+                }
+            }
+            for (p, q) in oa.iter().zip(&od) {
+                assert!(
+                    (p - q).abs() <= 1e-14 * q.abs(),
+                    "x = {x:?}: {p:e} vs {q:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn irregular_grids_and_far_inputs_use_the_direct_form() {
+        let irregular = NetworkParams {
+            centres: CentreLevels::from_slice(&[-1.0, 0.3, 1.0]).unwrap(),
+            ..NetworkParams::default()
+        };
+        let net = WaveletNetwork::<3>::new(&irregular, "wnn").unwrap();
+        let x = [0.3, -0.7, 1.1];
+        assert_eq!(net.node_factors(x), net.factors(x));
+        // Far from every centre (|z| > 16) and non-finite inputs: the direct form, exactly.
+        let net = WaveletNetwork::<3>::new(&NetworkParams::default(), "wnn").unwrap();
+        for x in [[40.0, 0.0, 0.0], [0.0, -1e6, 0.0], [0.0, 0.0, f64::NAN]] {
+            let (a, d) = (net.node_factors(x), net.factors(x));
+            assert_eq!(format!("{a:?}"), format!("{d:?}"), "x = {x:?}");
         }
     }
 

@@ -20,7 +20,7 @@ use crate::context::StepContext;
 use crate::estimator::{DisturbanceObserver, GainSource, UncertaintyBound};
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
 use crate::reaching::ReachingLaw;
-use crate::surface::Surface;
+use crate::surface::{Surface, SurfacePowers};
 use spacearm_model::{Dynamics, Matrix, Vector};
 
 /// Checks the period and every input of one sample.
@@ -99,6 +99,8 @@ struct Latest<const N: usize> {
 pub struct SlidingModeController<const N: usize, S, R, B, G, O> {
     name: &'static str,
     surface: S,
+    /// The surface's exponents, classified once ([`Surface::powers`]).
+    powers: SurfacePowers,
     reaching: R,
     bound: B,
     gain: G,
@@ -131,6 +133,7 @@ where
         const { assert!(N >= 1, "a controller needs at least one coordinate") };
         Self {
             name,
+            powers: surface.powers(),
             surface,
             reaching,
             bound,
@@ -209,7 +212,7 @@ where
         let mut v = Vector::<N>::zeros();
         let mut guards = 0;
         for i in 0..N {
-            let terms = self.surface.eval(e[i], edot[i]);
+            let terms = self.surface.eval_with(&self.powers, e[i], edot[i]);
             guards += u64::from(terms.guarded);
             s[i] = terms.s;
             ds_dedot[i] = terms.ds_dedot;

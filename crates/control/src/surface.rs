@@ -13,10 +13,13 @@
 //! A controller then asks for `eddot = eq_accel + r` with `r` from a reaching law, so that
 //! `sdot = ds_dedot * (r + Gamma)` under a lumped uncertainty `Gamma` (paper eq. 24).
 //!
-//! Fractional powers always go through `|x|` ([`spacearm_model::math::sig`]).
+//! Fractional powers always go through `|x|`. Each surface names its exponents once
+//! ([`Surface::powers`]); a controller classifies them at construction ([`Exponent`]), so that
+//! the paper's `|e|^(g1-1) = |e|` (`g1 = 2`) and `|edot|^(2/3)`, `|edot|^(1/3)` (`g2 = 5/3`) cost a
+//! product and one `cbrt` instead of three general `powf` per coordinate.
 
 use crate::error::{Check, ConfigError};
-use spacearm_model::math::{powf, sign};
+use spacearm_model::math::{Exponent, sign};
 
 /// The terms of a sliding surface at one state of one coordinate.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -35,10 +38,28 @@ pub struct SurfaceTerms {
     pub guarded: bool,
 }
 
+/// The exponents a surface raises `|e|` or `|edot|` to, classified once; unused slots are
+/// [`Exponent::ONE`]. See [`Surface::powers`].
+pub type SurfacePowers = [Exponent; 3];
+
 /// A sliding surface, the same law on every coordinate.
 pub trait Surface {
     /// Evaluates the surface and its derivative terms at error `e` (rad), rate `edot` (rad/s).
     fn eval(&self, e: f64, edot: f64) -> SurfaceTerms;
+
+    /// The surface's exponents, classified ([`Exponent::new`]); a controller calls this once at
+    /// construction and passes the result to every [`Surface::eval_with`]. The default (no
+    /// powers) suits surfaces without fractional powers.
+    fn powers(&self) -> SurfacePowers {
+        [Exponent::ONE; 3]
+    }
+
+    /// [`Surface::eval`] with the exponents precomputed by [`Surface::powers`] of this same
+    /// surface: the per-sample path. The default ignores them and calls `eval`.
+    fn eval_with(&self, powers: &SurfacePowers, e: f64, edot: f64) -> SurfaceTerms {
+        let _ = powers;
+        self.eval(e, edot)
+    }
 }
 
 #[cfg(feature = "serde")]
@@ -86,11 +107,19 @@ impl Surface for Linear {
 ///
 /// Returns the gain and whether the guard changed it (only counted when `edot != 0`, i.e. when
 /// the singular term `|e|^(r-1) edot` would have been evaluated at a non-zero rate).
+/// `r_minus_one` is the exponent `r - 1`.
 #[inline]
-fn guarded_terminal_gain(beta: f64, r: f64, e_min: f64, e: f64, edot: f64) -> (f64, bool) {
+fn guarded_terminal_gain(
+    beta: f64,
+    r: f64,
+    r_minus_one: &Exponent,
+    e_min: f64,
+    e: f64,
+    edot: f64,
+) -> (f64, bool) {
     let ae = e.abs();
     let guarded = ae < e_min && edot != 0.0;
-    (beta * r * powf(ae.max(e_min), r - 1.0), guarded)
+    (beta * r * r_minus_one.pow(ae.max(e_min)), guarded)
 }
 
 /// Classic terminal sliding surface (TSM) `s = edot + beta sig(e)^r`, `r = q/p` in `(0, 1)`
@@ -142,10 +171,22 @@ impl Tsm {
 
 impl Surface for Tsm {
     fn eval(&self, e: f64, edot: f64) -> SurfaceTerms {
+        self.eval_with(&self.powers(), e, edot)
+    }
+
+    /// `[r, r - 1, -]`.
+    fn powers(&self) -> SurfacePowers {
+        let r = self.exponent;
+        [Exponent::new(r), Exponent::new(r - 1.0), Exponent::ONE]
+    }
+
+    #[inline]
+    fn eval_with(&self, p: &SurfacePowers, e: f64, edot: f64) -> SurfaceTerms {
         let r = self.exponent;
         // sig(e)^r = |e|^r sign(e)
-        let s = edot + self.beta * powf(e.abs(), r) * sign(e);
-        let (k, guarded) = guarded_terminal_gain(self.beta, r, self.singularity_threshold, e, edot);
+        let s = edot + self.beta * p[0].pow(e.abs()) * sign(e);
+        let e_min = self.singularity_threshold;
+        let (k, guarded) = guarded_terminal_gain(self.beta, r, &p[1], e_min, e, edot);
         let drift = k * edot;
         SurfaceTerms {
             s,
@@ -202,9 +243,21 @@ impl FastTsm {
 
 impl Surface for FastTsm {
     fn eval(&self, e: f64, edot: f64) -> SurfaceTerms {
+        self.eval_with(&self.powers(), e, edot)
+    }
+
+    /// `[r, r - 1, -]`.
+    fn powers(&self) -> SurfacePowers {
         let r = self.exponent;
-        let s = edot + self.alpha * e + self.beta * powf(e.abs(), r) * sign(e);
-        let (k, guarded) = guarded_terminal_gain(self.beta, r, self.singularity_threshold, e, edot);
+        [Exponent::new(r), Exponent::new(r - 1.0), Exponent::ONE]
+    }
+
+    #[inline]
+    fn eval_with(&self, p: &SurfacePowers, e: f64, edot: f64) -> SurfaceTerms {
+        let r = self.exponent;
+        let s = edot + self.alpha * e + self.beta * p[0].pow(e.abs()) * sign(e);
+        let e_min = self.singularity_threshold;
+        let (k, guarded) = guarded_terminal_gain(self.beta, r, &p[1], e_min, e, edot);
         let drift = (self.alpha + k) * edot;
         SurfaceTerms {
             s,
@@ -255,14 +308,29 @@ impl Ntsm {
 
 impl Surface for Ntsm {
     fn eval(&self, e: f64, edot: f64) -> SurfaceTerms {
+        self.eval_with(&self.powers(), e, edot)
+    }
+
+    /// `[r - 1, 2 - r, -]` (Case 1: `2/3` and `1/3`, one `cbrt`).
+    fn powers(&self) -> SurfacePowers {
+        let r = self.exponent;
+        [
+            Exponent::new(r - 1.0),
+            Exponent::new(2.0 - r),
+            Exponent::ONE,
+        ]
+    }
+
+    #[inline]
+    fn eval_with(&self, p: &SurfacePowers, e: f64, edot: f64) -> SurfaceTerms {
         let r = self.exponent;
         let ad = edot.abs();
-        let pd = powf(ad, r - 1.0); // |edot|^(r-1)
+        let (pd, pq) = p[0].pow_pair(&p[1], ad); // |edot|^(r-1), |edot|^(2-r)
         SurfaceTerms {
             s: e + pd * edot / self.beta, // (1/beta) |edot|^r sign(edot)
             drift: edot,
             ds_dedot: r * pd / self.beta,
-            eq_accel: -self.beta / r * powf(ad, 2.0 - r) * sign(edot),
+            eq_accel: -self.beta / r * pq * sign(edot),
             guarded: false,
         }
     }
@@ -315,13 +383,26 @@ impl Nftsm {
 }
 
 impl Surface for Nftsm {
-    #[inline]
     fn eval(&self, e: f64, edot: f64) -> SurfaceTerms {
+        self.eval_with(&self.powers(), e, edot)
+    }
+
+    /// `[g1 - 1, g2 - 1, 2 - g2]`: for the paper's `g1 = 2`, `g2 = 5/3` that is `1`, `2/3`, `1/3`,
+    /// so one `cbrt` per coordinate and no `powf`.
+    fn powers(&self) -> SurfacePowers {
+        [
+            Exponent::new(self.g1 - 1.0),
+            Exponent::new(self.g2 - 1.0),
+            Exponent::new(2.0 - self.g2),
+        ]
+    }
+
+    #[inline]
+    fn eval_with(&self, p: &SurfacePowers, e: f64, edot: f64) -> SurfaceTerms {
         let (ae, ad) = (e.abs(), edot.abs());
-        // Three fractional powers; sig(x)^a is rebuilt from them as |x|^(a-1) x.
-        let pe = powf(ae, self.g1 - 1.0); // |e|^(g1-1)
-        let pd = powf(ad, self.g2 - 1.0); // |edot|^(g2-1)
-        let pq = powf(ad, 2.0 - self.g2); // |edot|^(2-g2)
+        // Three powers; sig(x)^a is rebuilt from them as |x|^(a-1) x.
+        let pe = p[0].pow(ae); // |e|^(g1-1)
+        let (pd, pq) = p[1].pow_pair(&p[2], ad); // |edot|^(g2-1), |edot|^(2-g2)
         let b2g2 = self.b2 * self.g2;
         let lead = 1.0 + self.b1 * self.g1 * pe;
         SurfaceTerms {
