@@ -87,6 +87,16 @@ pub fn percent_verdict(paper: f64, ours: Option<f64>) -> (Verdict, String) {
             "our metric is missing (a run did not converge within δ or has no window)".into(),
         );
     };
+    if o.abs() < TIE_PERCENT && paper.abs() >= TIE_PERCENT {
+        return (
+            Verdict::Contradicted,
+            format!(
+                "no measurable difference: ours {} (under {TIE_PERCENT} %) vs the paper's {}",
+                percent(Some(o)),
+                percent(Some(paper))
+            ),
+        );
+    }
     if paper.signum() != o.signum() || o == 0.0 {
         return (
             Verdict::Contradicted,
@@ -120,8 +130,8 @@ fn ordering_claim(
     paper_pc: [f64; 3],
     ours_pc: &[Option<f64>],
 ) -> Claim {
-    let a = table.columns[0].paper;
-    let b = table.columns[p.baseline].paper;
+    let a = table.columns[0].label;
+    let b = table.columns[p.baseline].label;
     let better = |v: f64| if v > 0.0 { "better" } else { "worse" };
     let all_better = paper_pc.iter().all(|&v| v > 0.0);
     let statement = if all_better {
@@ -146,7 +156,12 @@ fn ordering_claim(
         .enumerate()
         .map(|(i, v)| match v {
             None => format!("q{i} —"),
-            Some(v) if v.abs() < TIE_PERCENT => format!("q{i} {v:+.2} % (tie)"),
+            Some(v) if v.abs() < TIE_PERCENT => {
+                format!(
+                    "q{i} {:+.2} % (tie)",
+                    if v.abs() < 0.005 { 0.0 } else { *v }
+                )
+            }
             Some(v) => format!("q{i} {v:+.2} %"),
         })
         .collect();
@@ -232,15 +247,15 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
         header: vec![
             "Improvement".into(),
             "Convention".into(),
-            "q0 paper".into(),
-            "q1 paper".into(),
-            "q2 paper".into(),
-            "overall paper (printed)".into(),
-            "overall paper (from its table)".into(),
-            "q0 ours".into(),
-            "q1 ours".into(),
-            "q2 ours".into(),
-            "overall ours".into(),
+            "paper q0".into(),
+            "paper q1".into(),
+            "paper q2".into(),
+            "paper overall (printed)".into(),
+            "paper overall (from its table)".into(),
+            "ours q0".into(),
+            "ours q1".into(),
+            "ours q2".into(),
+            "ours overall".into(),
         ],
         ..TextTable::default()
     };
@@ -268,14 +283,14 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
         };
         let mut row = vec![
             format!(
-                "{} of {} over {}",
+                "{}: {} over {}",
                 p.metric.short(),
-                table.columns[0].paper,
-                table.columns[p.baseline].paper
+                table.columns[0].label,
+                table.columns[p.baseline].label
             ),
             match how {
                 Overall::MeanOfCoordinates => "mean of per-joint %".into(),
-                Overall::OfTotals => "% of the sum over joints".into(),
+                Overall::OfTotals => "of the sums".into(),
             },
         ];
         row.extend(pc_paper);
@@ -298,13 +313,13 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
             claims.push(Claim {
                 source: p.source.to_string(),
                 statement: format!(
-                    "overall {} improvement of {} over {} ({})",
+                    "{} over {}: {} improvement ({})",
+                    table.columns[0].label,
+                    table.columns[p.baseline].label,
                     p.metric.short(),
-                    table.columns[0].paper,
-                    table.columns[p.baseline].paper,
                     match how {
                         Overall::MeanOfCoordinates => "mean of per-joint %",
-                        Overall::OfTotals => "of the sum over joints",
+                        Overall::OfTotals => "of the sums over joints",
                     }
                 ),
                 paper: percent(Some(printed)),

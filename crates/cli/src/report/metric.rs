@@ -103,7 +103,10 @@ pub fn overall(metric: Metric, how: Overall, a: &[Option<f64>], b: &[Option<f64>
 
 /// Formats a percentage.
 pub fn percent(v: Option<f64>) -> String {
-    v.map_or("—".into(), |v| format!("{v:.2} %"))
+    // Print a rounded −0.00 as 0.00.
+    v.map_or("—".into(), |v| {
+        format!("{:.2} %", if v.abs() < 0.005 { 0.0 } else { v })
+    })
 }
 
 #[cfg(test)]

@@ -415,6 +415,93 @@ fn findings(outcomes: &Outcomes, claims: &[Claim]) -> Vec<String> {
     f
 }
 
+/// Case 2's text claim: NFTSMC converges in about 2 s, 1.8 s and 1.83 s from q(0) = 1.5, 2, 2.5.
+fn case2_claim(outcomes: &Outcomes) -> Claim {
+    let paper = [("q0=1.5", 2.0), ("q0=2", 1.8), ("q0=2.5", 1.83)];
+    let ours: Vec<Option<f64>> = paper
+        .iter()
+        .map(|(label, _)| {
+            let run = outcomes.get("case2")?.run(label)?;
+            run.metrics
+                .coordinates
+                .iter()
+                .map(|c| c.convergence_time)
+                .try_fold(0.0f64, |a, b| b.map(|b| a.max(b)))
+        })
+        .collect();
+    let text = |v: &[Option<f64>]| {
+        v.iter()
+            .map(|x| x.map_or("—".into(), |x| format!("{x:.2} s")))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    let (verdict, reason) = if ours.iter().any(Option::is_none) {
+        (
+            Verdict::NotComparable,
+            "a run did not converge within δ".to_string(),
+        )
+    } else {
+        let off: Vec<String> = paper
+            .iter()
+            .zip(&ours)
+            .filter(|((_, p), o)| (o.unwrap_or(f64::INFINITY) - p).abs() > 0.5)
+            .map(|((l, _), _)| l.to_string())
+            .collect();
+        if off.is_empty() {
+            (
+                Verdict::Confirmed,
+                "every run within 0.5 s of the paper's time".to_string(),
+            )
+        } else {
+            (
+                Verdict::Contradicted,
+                format!(
+                    "more than 0.5 s from the paper's time for {}",
+                    off.join(", ")
+                ),
+            )
+        }
+    };
+    Claim {
+        source: "§5.2 text (Figs. 7–8)".into(),
+        statement: "NFTSMC converges from q(0) = 1.5 / 2 / 2.5 rad in about 2 / 1.8 / 1.83 s (slowest joint)".into(),
+        paper: "2 / 1.8 / 1.83 s".into(),
+        ours: text(&ours),
+        verdict,
+        reason,
+    }
+}
+
+/// What the sensitivity grid says, in words.
+fn sensitivity_findings(results: &[sensitivity::FactorResult]) -> Vec<String> {
+    let mut tc_better = Vec::new();
+    let mut rmse_better = Vec::new();
+    for r in results {
+        for (l, (label, _)) in r.factor.levels.iter().enumerate() {
+            let name = format!("{} = {label}", r.factor.name);
+            if r.convergence[l].is_some_and(|v| v >= compare::TIE_PERCENT) {
+                tc_better.push(name.clone());
+            }
+            if r.rmse[l].is_some_and(|v| v > 0.0) {
+                rmse_better.push(name);
+            }
+        }
+    }
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "none of the settings tried".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    vec![format!(
+        "Sensitivity (Case 3, one factor at a time): NFTSMC-WNN converges faster than NFTSMC by at least {} % for {}; its steady-state RMSE is lower for {}.",
+        compare::TIE_PERCENT,
+        list(&tc_better),
+        list(&rmse_better)
+    )]
+}
+
 fn figure_svg(dir: &Path, preset: &str, stem: &str) -> Option<String> {
     std::fs::read_to_string(
         dir.join("cases")
@@ -520,6 +607,7 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
         claims.extend(r.claims.clone());
         rebuilt.push(r);
     }
+    claims.push(case2_claim(&outcomes));
     let stopped: Vec<String> = outcomes
         .values()
         .flat_map(|o| {
@@ -549,6 +637,9 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
         wall_time: wall,
         sections: Vec::new(),
     };
+    if let Some(results) = &sens {
+        report.findings.extend(sensitivity_findings(results));
+    }
     if !stopped.is_empty() {
         report.findings.push(format!(
             "Runs that stopped early (partial records used): {}.",

@@ -52,8 +52,8 @@ fn html_table(t: &TextTable, out: &mut String) {
         out,
         "<div class=\"table\" id=\"{}\"><h3>{}</h3><div class=\"scroll\"><table class=\"t-{}\"><thead><tr>",
         escape(&t.id),
-        escape(&t.id),
-        inline(&t.title)
+        inline(&t.title),
+        escape(&t.id)
     );
     for h in &t.header {
         let _ = write!(out, "<th>{}</th>", inline(h));
@@ -122,21 +122,22 @@ code { font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 0
 .scroll { overflow-x: auto; }
 table { border-collapse: collapse; width: 100%; font-size: 13.5px; }
 th, td { border-bottom: 1px solid var(--line); padding: 5px 8px; text-align: left; vertical-align: top; }
-th { background: var(--bg); font-weight: 600; white-space: nowrap; }
+th { background: var(--bg); font-weight: 600; }
 td.num { font-variant-numeric: tabular-nums; white-space: nowrap; }
 tbody tr:nth-child(even) td { background: #fbfbfc; }
 td.v { font-weight: 700; white-space: nowrap; }
 td.v.ok { color: var(--ok); } td.v.bad { color: var(--bad); } td.v.na { color: var(--na); }
 .note { color: var(--muted); font-size: 13px; margin: 4px 0 0; }
-figure.fig { margin: 22px 0; border: 1px solid var(--line); border-radius: 8px; padding: 10px; }
+figure.fig { margin: 22px auto; max-width: 860px; border: 1px solid var(--line); border-radius: 8px; padding: 10px; }
 figure.fig svg { width: 100%; height: auto; display: block; }
-figure.small { display:inline-block; width: calc(50% - 10px); margin: 8px 4px; vertical-align: top; }
+figure.small { display:inline-block; width: calc(50% - 10px); max-width: none; margin: 8px 4px; vertical-align: top; }
 figcaption { font-size: 13.5px; color: var(--ink); margin-top: 6px; }
 figcaption .cmd { display:block; color: var(--muted); margin-top: 3px; }
 ul.findings li { margin-bottom: 6px; }
 #selfcheck { color: var(--muted); font-size: 11px; white-space: pre-wrap; margin-top: 40px; }
 nav.toc { font-size: 13.5px; color: var(--muted); }
 nav.toc a { color: inherit; margin-right: 12px; }
+table.t-claims { table-layout: fixed; }
 table.t-claims td { white-space: normal; }
 table.t-claims th:nth-child(1) { width: 11%; } table.t-claims th:nth-child(2) { width: 27%; }
 table.t-claims th:nth-child(3) { width: 12%; } table.t-claims th:nth-child(4) { width: 19%; }
