@@ -317,24 +317,9 @@ struct Adaptation {
     weight_max: f64,
 }
 
-/// Calls `f(l)` with `l` a literal for each possible number of levels (1 to [`MAX_LEVELS`]), so
-/// that once `f` is inlined every loop over levels or nodes has a compile-time trip count and is
-/// unrolled (about 15% fewer instructions per WNN update than a run-time `l`; callgrind).
-#[inline(always)]
-fn with_constant_levels<R>(l: usize, mut f: impl FnMut(usize) -> R) -> R {
-    debug_assert!((1..=MAX_LEVELS).contains(&l));
-    match l {
-        1 => f(1),
-        2 => f(2),
-        3 => f(3),
-        4 => f(4),
-        _ => f(MAX_LEVELS),
-    }
-}
-
 /// The node values `out[j] = f[0][l0] f[1][l1] f[2][l2]` (node order in the module docs) of
 /// factors `f` on `l` levels, into `out[..l^3]`.
-#[inline(always)]
+#[inline]
 fn fill_basis(l: usize, f: &Factors, out: &mut [f64]) {
     // Rows of `l` consecutive nodes share (l0, l1); iterators, so no bounds checks.
     let mut rows = out[..l * l * l].chunks_exact_mut(l);
@@ -353,7 +338,7 @@ fn fill_basis(l: usize, f: &Factors, out: &mut [f64]) {
 /// projected. Returns whether every new weight is finite.
 ///
 /// One flat pass over the nodes, so that the compiler vectorises it.
-#[inline(always)]
+#[inline]
 fn euler_step(
     law: &Adaptation,
     init: f64,
@@ -485,11 +470,11 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// so the rows are not the 1-D factors themselves ([`ProductNetwork::factors`] gives those); otherwise they are the 1-D
     /// factors.
     pub fn node_factors(&self, x: [f64; NETWORK_INPUTS]) -> Factors {
-        with_constant_levels(self.levels.len(), |l| self.node_factors_on(l, x))
+        self.node_factors_on(self.levels.len(), x)
     }
 
     /// [`ProductNetwork::node_factors`] for `l` = the number of levels.
-    #[inline(always)]
+    #[inline]
     fn node_factors_on(&self, l: usize, x: [f64; NETWORK_INPUTS]) -> Factors {
         let Some(grid) = self.shared else {
             return self.factors(x);
@@ -551,7 +536,7 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     }
 
     /// `psi^T omega` for the given weights and factors, sharing the factor products.
-    #[inline(always)]
+    #[inline]
     fn dot(l: usize, w: &[f64; MAX_NODES], f: &Factors) -> f64 {
         // Weight rows of `l` consecutive nodes share (l0, l1); iterators, so no bounds checks.
         let mut rows = w[..l * l * l].chunks_exact(l);
@@ -574,11 +559,10 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// `x = (e, edot, s)`; remembers the basis for the next adaptive step.
     #[inline]
     pub fn estimate(&mut self, i: usize, x: [f64; NETWORK_INPUTS]) -> f64 {
-        with_constant_levels(self.levels.len(), |l| {
-            let f = self.node_factors_on(l, x);
-            fill_basis(l, &f, &mut self.omega[i]);
-            Self::dot(l, &self.weights[self.active][i], &f)
-        })
+        let l = self.levels.len();
+        let f = self.node_factors_on(l, x);
+        fill_basis(l, &f, &mut self.omega[i]);
+        Self::dot(l, &self.weights[self.active][i], &f)
     }
 
     /// The current weights of coordinate `i` (rad/s²), `nodes()` of them.
@@ -631,21 +615,19 @@ impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
             (&*second, first)
         };
         let (law, initial, omega) = (&self.law, &self.initial, &self.omega);
-        with_constant_levels(self.levels.len(), |l| {
-            let nodes = l * l * l;
-            for i in 0..N {
-                let drive = ctx.ds_dedot[i] * ctx.s[i].abs();
-                let (w, om) = (&current[i][..nodes], &omega[i][..nodes]);
-                let out = &mut next[i][..nodes];
-                if !euler_step(law, initial[i], w, om, drive, ctx.period, out) {
-                    return Err(ControlError::NonFiniteOutput {
-                        field: "weights",
-                        index: i,
-                    });
-                }
+        let nodes = self.levels.len().pow(3);
+        for i in 0..N {
+            let drive = ctx.ds_dedot[i] * ctx.s[i].abs();
+            let (w, om) = (&current[i][..nodes], &omega[i][..nodes]);
+            let out = &mut next[i][..nodes];
+            if !euler_step(law, initial[i], w, om, drive, ctx.period, out) {
+                return Err(ControlError::NonFiniteOutput {
+                    field: "weights",
+                    index: i,
+                });
             }
-            Ok(())
-        })
+        }
+        Ok(())
     }
 
     fn commit(&mut self) {
