@@ -133,10 +133,9 @@ pub fn write_figures(
                 let (Some(t), Some(y)) = (run.series.column("t"), run.series.column(&name)) else {
                     continue;
                 };
-                let y = if spec.log_abs {
-                    abs_store[r][i].as_slice()
-                } else {
-                    y
+                let y = match abs_store.get(r).and_then(|columns| columns.get(i)) {
+                    Some(abs) if spec.log_abs => abs.as_slice(),
+                    _ => y,
                 };
                 lines.push(Line {
                     label: run.label.clone(),
