@@ -139,9 +139,9 @@ nav.toc { font-size: 13.5px; color: var(--muted); }
 nav.toc a { color: inherit; margin-right: 12px; }
 table.t-claims { table-layout: fixed; }
 table.t-claims td { white-space: normal; }
-table.t-claims th:nth-child(1) { width: 11%; } table.t-claims th:nth-child(2) { width: 27%; }
+table.t-claims th:nth-child(1) { width: 11%; } table.t-claims th:nth-child(2) { width: 25%; }
 table.t-claims th:nth-child(3) { width: 12%; } table.t-claims th:nth-child(4) { width: 19%; }
-table.t-claims th:nth-child(5) { width: 9%; }
+table.t-claims th:nth-child(5) { width: 11%; }
 @media (max-width: 800px) { figure.small { width: 100%; } }
 "#;
 
