@@ -15,12 +15,16 @@
 //! ```
 //!
 //! counts exactly the operation. `crates/control/benches/callgrind.sh` does this for every
-//! operation and prints instructions and libm calls per iteration. Under `cargo bench` (argument
-//! `--bench`) it runs every operation a few times, so that the operations stay in working order.
+//! operation and prints instructions and libm calls per iteration. Run natively, the binary also
+//! prints the thread CPU time per iteration (`cputime.sh` runs every operation so), which unlike
+//! wall time does not grow when other processes compete for the cores. Under `cargo bench`
+//! (argument `--bench`) it runs every operation a few times, so that the operations stay in
+//! working order.
 
 mod common;
 
 use std::hint::black_box;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use common::{Case3, PERIOD};
 use spacearm_control::{Controller, ControllerConfig};
@@ -36,6 +40,27 @@ fn measured(iterations: usize, mut op: impl FnMut()) {
     }
 }
 
+/// Thread CPU time (ns) spent in [`measured`] so far.
+static CPU_NS: AtomicU64 = AtomicU64::new(0);
+
+/// This thread's CPU time (ns) from `/proc/thread-self/schedstat` (Linux; updated at every
+/// scheduler tick, so a run of a second or more is accurate to well under 1%), or 0.
+fn thread_cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse().ok())
+        .unwrap_or(0)
+}
+
+/// [`measured`], with its thread CPU time added to [`CPU_NS`] (read outside `measured`, so that
+/// callgrind does not count the reads). CPU time, unlike wall time, does not grow when other
+/// processes take the core, so it gives usable timings on a busy machine.
+fn timed(iterations: usize, op: impl FnMut()) {
+    let start = thread_cpu_ns();
+    measured(iterations, op);
+    CPU_NS.fetch_add(thread_cpu_ns().saturating_sub(start), Ordering::Relaxed);
+}
+
 /// Samples per pass before a controller's state is restored (as in `controllers.rs`).
 const PASS: usize = 1000;
 
@@ -48,7 +73,7 @@ fn update(kind: &str, iterations: usize) {
     let mut tau = Vector::<3>::zeros();
     // Whole passes only, so that every count covers the same samples.
     for _ in 0..iterations.div_ceil(PASS) {
-        measured(PASS, {
+        timed(PASS, {
             let mut k = 0;
             let controller = &mut controller;
             let (inputs, tau, nominal) = (&inputs, &mut tau, &nominal);
@@ -68,7 +93,7 @@ fn closed_loop_step(kind: &str, iterations: usize) {
     let start = Case3::mid_transient(kind);
     let mut run = start.clone();
     for _ in 0..iterations.div_ceil(PASS) {
-        measured(PASS, || {
+        timed(PASS, || {
             run.step();
             black_box(&run.q);
         });
@@ -82,19 +107,19 @@ fn model<const N: usize, M: Dynamics<N>>(model: &M, function: &str, iterations: 
     let tau = Vector::<N>::from_fn(|i, _| 1.0 - 0.3 * i as f64);
     let (mut d, mut h, mut qddot) = (Matrix::<N>::zeros(), Matrix::<N>::zeros(), qdot);
     match function {
-        "mass_matrix" => measured(iterations, || {
+        "mass_matrix" => timed(iterations, || {
             model.mass_matrix(black_box(&q), &mut d);
             black_box(&d);
         }),
-        "coriolis_matrix" => measured(iterations, || {
+        "coriolis_matrix" => timed(iterations, || {
             model.coriolis_matrix(black_box(&q), black_box(&qdot), &mut h);
             black_box(&h);
         }),
-        "mass_and_coriolis" => measured(iterations, || {
+        "mass_and_coriolis" => timed(iterations, || {
             model.mass_and_coriolis(black_box(&q), black_box(&qdot), &mut d, &mut h);
             black_box((&d, &h));
         }),
-        "forward_dynamics" => measured(iterations, || {
+        "forward_dynamics" => timed(iterations, || {
             forward_dynamics(model, black_box(&q), black_box(&qdot), &tau, &mut qddot)
                 .expect("SPD");
             black_box(&qddot);
@@ -165,12 +190,19 @@ fn main() {
             }
         }
         [op, iterations] if iterations.parse::<usize>().is_ok() => {
-            let iterations = iterations.parse().expect("checked");
+            let iterations: usize = iterations.parse().expect("checked");
             if !run(op, iterations) {
                 eprintln!("unknown operation `{op}`; `--list` names them");
                 std::process::exit(2);
             }
-            println!("{op}: {iterations} iterations");
+            // Controller operations run in whole passes of PASS samples.
+            let done = if op.starts_with("update/") || op.starts_with("closed_loop_step/") {
+                iterations.div_ceil(PASS) * PASS
+            } else {
+                iterations
+            };
+            let cpu = CPU_NS.load(Ordering::Relaxed) as f64 / done as f64;
+            println!("{op}: {done} iterations, {cpu:.1} ns thread CPU time per iteration");
         }
         // `cargo bench` passes `--bench` (and maybe a filter): smoke-run every operation.
         rest if rest.iter().any(|a| a == "--bench") => {
