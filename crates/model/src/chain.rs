@@ -139,19 +139,20 @@ impl<const N: usize> PlanarChain<N> {
         (d * qdot)[0]
     }
 
-    /// `out = A^T x A`: `out_ij = sum_{k>=i} sum_{l>=j} x_kl` by suffix sums in place, O(N²).
-    fn congruence_with_ones(x: &Matrix<N>, out: &mut Matrix<N>) {
-        out.copy_from(x);
+    /// `out = A^T x A`: `out_ij = sum_{k>=i} sum_{l>=j} x_kl` by suffix sums, O(N²). The sums
+    /// run on the local `x` (kept in registers for small `N`), then `out` is written once.
+    fn congruence_with_ones(mut x: Matrix<N>, out: &mut Matrix<N>) {
         for j in 0..N {
             for k in (0..N - 1).rev() {
-                out[(k, j)] += out[(k + 1, j)];
+                x[(k, j)] += x[(k + 1, j)];
             }
         }
         for i in 0..N {
             for l in (0..N - 1).rev() {
-                out[(i, l)] += out[(i, l + 1)];
+                x[(i, l)] += x[(i, l + 1)];
             }
         }
+        *out = x;
     }
 
     /// `P_kl = W_kl cos(phi_k - phi_l) + delta_kl I_k` from the unit vectors (symmetric: each
@@ -171,20 +172,15 @@ impl<const N: usize> PlanarChain<N> {
         p
     }
 
-    /// `X = S diag(A qdot)`, `S_kl = W_kl sin(phi_k - phi_l)` (antisymmetric: each sine once).
+    /// `X = S diag(A qdot)`, `S_kl = W_kl sin(phi_k - phi_l)` (antisymmetric, zero diagonal).
     fn absolute_coriolis(&self, u: &[(f64, f64); N], qdot: &Vector<N>) -> Matrix<N> {
-        let mut phidot = [0.0; N];
-        let mut sum = 0.0;
-        for (p, &v) in phidot.iter_mut().zip(qdot.iter()) {
-            sum += v;
-            *p = sum;
-        }
         let mut x = Matrix::<N>::zeros();
-        for k in 0..N {
-            for l in k + 1..N {
-                let s_kl = self.coupling[(k, l)] * (u[k].0 * u[l].1 - u[k].1 * u[l].0);
-                x[(k, l)] = s_kl * phidot[l];
-                x[(l, k)] = -s_kl * phidot[k];
+        let mut phidot = 0.0;
+        for l in 0..N {
+            phidot += qdot[l];
+            for k in 0..N {
+                let sin_kl = u[k].0 * u[l].1 - u[k].1 * u[l].0;
+                x[(k, l)] = self.coupling[(k, l)] * sin_kl * phidot;
             }
         }
         x
@@ -194,12 +190,12 @@ impl<const N: usize> PlanarChain<N> {
 impl<const N: usize> Dynamics<N> for PlanarChain<N> {
     fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
         let u = Self::unit_vectors(q);
-        Self::congruence_with_ones(&self.absolute_inertia(&u), d);
+        Self::congruence_with_ones(self.absolute_inertia(&u), d);
     }
 
     fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
         let u = Self::unit_vectors(q);
-        Self::congruence_with_ones(&self.absolute_coriolis(&u, qdot), h);
+        Self::congruence_with_ones(self.absolute_coriolis(&u, qdot), h);
     }
 
     /// Both matrices from one set of unit vectors (`N` `sin_cos` calls instead of `2N`).
@@ -211,7 +207,7 @@ impl<const N: usize> Dynamics<N> for PlanarChain<N> {
         h: &mut Matrix<N>,
     ) {
         let u = Self::unit_vectors(q);
-        Self::congruence_with_ones(&self.absolute_inertia(&u), d);
-        Self::congruence_with_ones(&self.absolute_coriolis(&u, qdot), h);
+        Self::congruence_with_ones(self.absolute_inertia(&u), d);
+        Self::congruence_with_ones(self.absolute_coriolis(&u, qdot), h);
     }
 }
