@@ -139,9 +139,8 @@ impl<const N: usize> PlanarChain<N> {
         (d * qdot)[0]
     }
 
-    /// `out = A^T x A`: `out_ij = sum_{k>=i} sum_{l>=j} x_kl` by suffix sums, O(N²). The sums
-    /// run on the local `x` (kept in registers for small `N`), then `out` is written once.
-    fn congruence_with_ones(mut x: Matrix<N>, out: &mut Matrix<N>) {
+    /// `out = A^T x A`: `out_ij = sum_{k>=i} sum_{l>=j} x_kl` by suffix sums in place, O(N²).
+    fn congruence_with_ones(x: &mut Matrix<N>, out: &mut Matrix<N>) {
         for j in 0..N {
             for k in (0..N - 1).rev() {
                 x[(k, j)] += x[(k + 1, j)];
@@ -152,28 +151,25 @@ impl<const N: usize> PlanarChain<N> {
                 x[(i, l)] += x[(i, l + 1)];
             }
         }
-        *out = x;
+        out.copy_from(x);
     }
 
-    /// `P_kl = W_kl cos(phi_k - phi_l) + delta_kl I_k` from the unit vectors (symmetric: each
-    /// cosine once).
-    fn absolute_inertia(&self, u: &[(f64, f64); N]) -> Matrix<N> {
+    /// `D = A^T P A` with `P_kl = W_kl cos(phi_k - phi_l) + delta_kl I_k`, from the unit vectors.
+    fn mass_from(&self, u: &[(f64, f64); N], d: &mut Matrix<N>) {
         let inertias = self.params.inertias();
         let mut p = Matrix::<N>::zeros();
         for k in 0..N {
-            p[(k, k)] = self.coupling[(k, k)] + inertias[k];
-            for l in k + 1..N {
+            for l in 0..N {
                 let cos_kl = u[k].1 * u[l].1 + u[k].0 * u[l].0;
-                let v = self.coupling[(k, l)] * cos_kl;
-                p[(k, l)] = v;
-                p[(l, k)] = v;
+                p[(k, l)] = self.coupling[(k, l)] * cos_kl;
             }
+            p[(k, k)] += inertias[k];
         }
-        p
+        Self::congruence_with_ones(&mut p, d);
     }
 
-    /// `X = S diag(A qdot)`, `S_kl = W_kl sin(phi_k - phi_l)` (antisymmetric, zero diagonal).
-    fn absolute_coriolis(&self, u: &[(f64, f64); N], qdot: &Vector<N>) -> Matrix<N> {
+    /// `H = A^T S diag(A qdot) A` with `S_kl = W_kl sin(phi_k - phi_l)`, from the unit vectors.
+    fn coriolis_from(&self, u: &[(f64, f64); N], qdot: &Vector<N>, h: &mut Matrix<N>) {
         let mut x = Matrix::<N>::zeros();
         let mut phidot = 0.0;
         for l in 0..N {
@@ -183,19 +179,17 @@ impl<const N: usize> PlanarChain<N> {
                 x[(k, l)] = self.coupling[(k, l)] * sin_kl * phidot;
             }
         }
-        x
+        Self::congruence_with_ones(&mut x, h);
     }
 }
 
 impl<const N: usize> Dynamics<N> for PlanarChain<N> {
     fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
-        let u = Self::unit_vectors(q);
-        Self::congruence_with_ones(self.absolute_inertia(&u), d);
+        self.mass_from(&Self::unit_vectors(q), d);
     }
 
     fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
-        let u = Self::unit_vectors(q);
-        Self::congruence_with_ones(self.absolute_coriolis(&u, qdot), h);
+        self.coriolis_from(&Self::unit_vectors(q), qdot, h);
     }
 
     /// Both matrices from one set of unit vectors (`N` `sin_cos` calls instead of `2N`).
@@ -207,7 +201,7 @@ impl<const N: usize> Dynamics<N> for PlanarChain<N> {
         h: &mut Matrix<N>,
     ) {
         let u = Self::unit_vectors(q);
-        Self::congruence_with_ones(self.absolute_inertia(&u), d);
-        Self::congruence_with_ones(self.absolute_coriolis(&u, qdot), h);
+        self.mass_from(&u, d);
+        self.coriolis_from(&u, qdot, h);
     }
 }
