@@ -85,8 +85,9 @@ pub fn forward_dynamics<const N: usize, M: Dynamics<N> + ?Sized>(
 /// triangle of `a` is read.
 ///
 /// Fails with [`ModelError::NotPositiveDefinite`] when a pivot is not positive (or is NaN),
-/// leaving `b` unchanged. (For the small matrices here this is about twice as fast as nalgebra's
-/// generic Cholesky and agrees with it to round-off; see `crates/model/benches`.)
+/// leaving `b` unchanged. For the small matrices here it agrees with nalgebra's generic Cholesky
+/// to round-off (tested) and is several times faster (criterion `spd_solve_*` in
+/// `crates/model/benches`: about 17 ns against 100 ns for `N = 3`, 140 ns against 360 ns for `N = 6`).
 pub fn solve_spd<const N: usize>(a: &Matrix<N>, b: &mut Vector<N>) -> Result<(), ModelError> {
     // a = L D Lᵀ with L unit lower triangular: `l[i][k]` (k < i) and `ld[i][k] = l[i][k] d[k]`.
     let mut l = [[0.0; N]; N];
