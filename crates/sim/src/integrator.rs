@@ -170,10 +170,25 @@ fn rhs<const N: usize, P: Plant<N>>(
     tau: &Vector<N>,
     stats: &mut IntegratorStats,
 ) -> Result<State<N>, StepError> {
+    let mut tau_d = Vector::<N>::zeros();
+    plant.disturbance(t, &mut tau_d);
+    rhs_with(plant, t, x, tau, &tau_d, stats)
+}
+
+/// [`rhs`] with the disturbance torque at `t` already evaluated.
+#[inline]
+fn rhs_with<const N: usize, P: Plant<N>>(
+    plant: &P,
+    t: f64,
+    x: &State<N>,
+    tau: &Vector<N>,
+    tau_d: &Vector<N>,
+    stats: &mut IntegratorStats,
+) -> Result<State<N>, StepError> {
     let mut a = Vector::<N>::zeros();
     stats.evaluations += 1;
     plant
-        .acceleration(t, &x.q, &x.qdot, tau, &mut a)
+        .acceleration_with(t, &x.q, &x.qdot, tau, tau_d, &mut a)
         .map_err(|source| StepError::Model { t, source })?;
     Ok(State { q: x.qdot, qdot: a })
 }
@@ -188,21 +203,68 @@ fn axpy<const N: usize>(x: &State<N>, terms: &[(f64, &State<N>)]) -> State<N> {
     out
 }
 
-/// One classic RK4 step of size `h` from time `t`, torque `tau` held (SPEC §4).
+/// The times of one RK4 step: it starts at `start`, has the size `h` and ends at `end`, which is
+/// `start + h` up to rounding. `end` is passed separately so that it can be computed exactly as
+/// the next step's `start` will be (from the sample time, never accumulated): then the
+/// disturbance evaluated for this step's last stage is the one the next step's first stage needs,
+/// bit for bit, and [`DisturbanceCarry`] hands it over.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepTimes {
+    /// Start time (s).
+    pub start: f64,
+    /// Step size (s).
+    pub h: f64,
+    /// End time (s), `start + h` up to rounding.
+    pub end: f64,
+}
+
+/// The disturbance torque at the end of the last RK4 step, kept for the next step's first stage
+/// (used only when the next step starts at exactly that time).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DisturbanceCarry<const N: usize> {
+    last: Option<(f64, Vector<N>)>,
+}
+
+impl<const N: usize> DisturbanceCarry<N> {
+    /// The disturbance at `t`: the carried value if it was evaluated at exactly `t`, else fresh.
+    #[inline]
+    fn at<P: Plant<N>>(&self, plant: &P, t: f64) -> Vector<N> {
+        match self.last {
+            Some((carried, tau_d)) if carried == t => tau_d,
+            _ => {
+                let mut tau_d = Vector::<N>::zeros();
+                plant.disturbance(t, &mut tau_d);
+                tau_d
+            }
+        }
+    }
+}
+
+/// One classic RK4 step over `times`, torque `tau` held (SPEC §4).
+///
+/// The disturbance is evaluated once per distinct stage time: at the start (or taken from
+/// `carry`), once for the two middle stages, and at the end (kept in `carry`). So a step costs
+/// four model evaluations but only two disturbance evaluations when steps follow each other.
 #[inline]
 pub fn rk4_step<const N: usize, P: Plant<N>>(
     plant: &P,
-    t: f64,
-    h: f64,
+    times: StepTimes,
     tau: &Vector<N>,
     x: &mut State<N>,
     stats: &mut IntegratorStats,
+    carry: &mut DisturbanceCarry<N>,
 ) -> Result<(), StepError> {
+    let StepTimes { start: t, h, end } = times;
     let half = 0.5 * h;
-    let k1 = rhs(plant, t, x, tau, stats)?;
-    let k2 = rhs(plant, t + half, &axpy(x, &[(half, &k1)]), tau, stats)?;
-    let k3 = rhs(plant, t + half, &axpy(x, &[(half, &k2)]), tau, stats)?;
-    let k4 = rhs(plant, t + h, &axpy(x, &[(h, &k3)]), tau, stats)?;
+    let t_mid = t + half;
+    let (d_start, mut d_mid, mut d_end) = (carry.at(plant, t), Vector::zeros(), Vector::zeros());
+    plant.disturbance(t_mid, &mut d_mid);
+    plant.disturbance(end, &mut d_end);
+    let k1 = rhs_with(plant, t, x, tau, &d_start, stats)?;
+    let k2 = rhs_with(plant, t_mid, &axpy(x, &[(half, &k1)]), tau, &d_mid, stats)?;
+    let k3 = rhs_with(plant, t_mid, &axpy(x, &[(half, &k2)]), tau, &d_mid, stats)?;
+    let k4 = rhs_with(plant, end, &axpy(x, &[(h, &k3)]), tau, &d_end, stats)?;
+    carry.last = Some((end, d_end));
     let sixth = h / 6.0;
     *x = axpy(
         x,

@@ -2,17 +2,37 @@
 
 use crate::disturbance::Disturbance;
 use spacearm_model::{
-    ChainParams, Dynamics, Matrix, ModelError, PlanarChain, TwoLinkClosedForm, Vector,
+    ChainParams, Dynamics, Matrix, ModelError, PlanarChain, TwoLinkClosedForm, Vector, solve_spd,
 };
 
 /// The simulated plant: `qddot = f(t, q, qdot, tau)` for the held control torque `tau` (N·m).
 ///
 /// The runner calls this at every integrator stage with the stage time, so time-varying
-/// disturbances are evaluated where the integrator needs them (SPEC §4). Generic (not `dyn`)
-/// so each stage is a direct call.
+/// disturbances are evaluated where the integrator needs them (SPEC §4). The time-dependent part
+/// is split out ([`Plant::disturbance`]) so that an integrator can evaluate it once per distinct
+/// stage time: RK4's two middle stages share a time, and its last stage's time is the next
+/// step's first. Generic (not `dyn`) so each stage is a direct call.
 pub trait Plant<const N: usize> {
-    /// Writes the accelerations (rad/s²) at stage time `t` (s). Fails on a non-finite input or
-    /// an inertia matrix that is not positive definite.
+    /// Writes the external disturbance torque `tau_d(t)` (N·m) at time `t` (s) into `out`. It
+    /// must depend on `t` alone: integrators reuse the value for the same `t`.
+    fn disturbance(&self, t: f64, out: &mut Vector<N>);
+
+    /// Writes the accelerations (rad/s²) under the control torque `tau` plus the disturbance
+    /// torque `tau_d` that [`Plant::disturbance`] gave for the stage time `t` (s). Fails on a
+    /// non-finite input or an inertia matrix that is not positive definite.
+    fn acceleration_with(
+        &self,
+        t: f64,
+        q: &Vector<N>,
+        qdot: &Vector<N>,
+        tau: &Vector<N>,
+        tau_d: &Vector<N>,
+        qddot: &mut Vector<N>,
+    ) -> Result<(), ModelError>;
+
+    /// Writes the accelerations (rad/s²) at stage time `t` (s): the disturbance and
+    /// [`Plant::acceleration_with`] in one call.
+    #[inline]
     fn acceleration(
         &self,
         t: f64,
@@ -20,7 +40,11 @@ pub trait Plant<const N: usize> {
         qdot: &Vector<N>,
         tau: &Vector<N>,
         qddot: &mut Vector<N>,
-    ) -> Result<(), ModelError>;
+    ) -> Result<(), ModelError> {
+        let mut tau_d = Vector::<N>::zeros();
+        self.disturbance(t, &mut tau_d);
+        self.acceleration_with(t, q, qdot, tau, &tau_d, qddot)
+    }
 }
 
 /// A rigid-body model driven by the control torque plus an external disturbance:
@@ -35,16 +59,22 @@ pub struct DisturbedPlant<M, D> {
 
 impl<const N: usize, M: Dynamics<N>, D: Disturbance<N>> Plant<N> for DisturbedPlant<M, D> {
     #[inline]
-    fn acceleration(
+    fn disturbance(&self, t: f64, out: &mut Vector<N>) {
+        self.disturbance.torque(t, out);
+    }
+
+    #[inline]
+    fn acceleration_with(
         &self,
-        t: f64,
+        _t: f64,
         q: &Vector<N>,
         qdot: &Vector<N>,
         tau: &Vector<N>,
+        tau_d: &Vector<N>,
         qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
-        // Same contract as `spacearm_model::forward_dynamics`, with a Cholesky solve written
-        // for small fixed N (about twice as fast at N = 3 as the generic decomposition).
+        // Same contract and arithmetic as `spacearm_model::forward_dynamics`, with the
+        // disturbance passed in rather than evaluated here.
         for v in [q, qdot] {
             if let Some(index) = v.iter().position(|x| !x.is_finite()) {
                 return Err(ModelError::NonFiniteInput {
@@ -53,8 +83,6 @@ impl<const N: usize, M: Dynamics<N>, D: Disturbance<N>> Plant<N> for DisturbedPl
                 });
             }
         }
-        let mut tau_d = Vector::<N>::zeros();
-        self.disturbance.torque(t, &mut tau_d);
         let mut d = Matrix::<N>::zeros();
         let mut h = Matrix::<N>::zeros();
         self.model.mass_and_coriolis(q, qdot, &mut d, &mut h);
@@ -63,48 +91,6 @@ impl<const N: usize, M: Dynamics<N>, D: Disturbance<N>> Plant<N> for DisturbedPl
         *qddot = rhs;
         Ok(())
     }
-}
-
-/// Solves `D x = b` in place for a symmetric positive definite `D` (reads the lower triangle)
-/// by Cholesky, `D = L L^T`. Fails, leaving `b` unspecified, if a pivot is not positive.
-#[inline]
-#[allow(clippy::needless_range_loop)] // index form mirrors the textbook algorithm, N is tiny
-pub fn solve_spd<const N: usize>(d: &Matrix<N>, b: &mut Vector<N>) -> Result<(), ModelError> {
-    let mut l = [[0.0f64; N]; N];
-    let mut inv_diag = [0.0f64; N];
-    for j in 0..N {
-        let mut pivot = d[(j, j)];
-        for k in 0..j {
-            pivot -= l[j][k] * l[j][k];
-        }
-        if pivot.is_nan() || pivot <= 0.0 {
-            return Err(ModelError::NotPositiveDefinite);
-        }
-        let inv = 1.0 / pivot.sqrt();
-        inv_diag[j] = inv;
-        for i in j + 1..N {
-            let mut v = d[(i, j)];
-            for k in 0..j {
-                v -= l[i][k] * l[j][k];
-            }
-            l[i][j] = v * inv;
-        }
-    }
-    for i in 0..N {
-        let mut v = b[i];
-        for k in 0..i {
-            v -= l[i][k] * b[k];
-        }
-        b[i] = v * inv_diag[i];
-    }
-    for i in (0..N).rev() {
-        let mut v = b[i];
-        for k in i + 1..N {
-            v -= l[k][i] * b[k];
-        }
-        b[i] = v * inv_diag[i];
-    }
-    Ok(())
 }
 
 /// A model type that can be built from physical parameters: the plant and the nominal model of
@@ -131,9 +117,8 @@ mod tests {
     use super::*;
     use spacearm_model::forward_dynamics;
 
-    #[test]
-    fn spd_solve_agrees_with_the_model_crates_forward_dynamics() {
-        let chain = PlanarChain::new(
+    fn chain5() -> PlanarChain<5> {
+        PlanarChain::new(
             ChainParams::<5>::new(
                 [40.0, 4.0, 3.0, 2.0, 1.0],
                 [16.67, 1.5, 1.5, 0.8, 0.3],
@@ -141,25 +126,56 @@ mod tests {
                 [0.0, 0.5, 0.5, 0.4, 0.25],
             )
             .unwrap(),
-        );
-        let plant = DisturbedPlant {
-            model: &chain,
-            disturbance: crate::disturbance::NoDisturbance,
-        };
+        )
+    }
+
+    #[test]
+    fn plant_is_the_model_crates_forward_dynamics_under_tau_plus_tau_d() {
+        let chain = chain5();
         let q = Vector::<5>::new(0.3, -1.2, 0.7, 2.0, -0.4);
         let qdot = Vector::<5>::new(0.5, -0.3, 1.1, 0.2, -2.0);
         let tau = Vector::<5>::new(3.0, -1.0, 0.5, 0.2, -0.1);
         let (mut a, mut b) = (Vector::<5>::zeros(), Vector::<5>::zeros());
-        plant.acceleration(0.0, &q, &qdot, &tau, &mut a).unwrap();
+        let quiet = DisturbedPlant {
+            model: &chain,
+            disturbance: crate::disturbance::NoDisturbance,
+        };
+        quiet.acceleration(0.0, &q, &qdot, &tau, &mut a).unwrap();
         forward_dynamics(&chain, &q, &qdot, &tau, &mut b).unwrap();
-        assert!((a - b).amax() < 1e-12 * (1.0 + b.amax()), "{a} vs {b}");
-        let mut not_spd = Matrix::<2>::new(1.0, 2.0, 2.0, 1.0);
-        let mut rhs = Vector::<2>::new(1.0, 1.0);
-        assert_eq!(
-            solve_spd(&not_spd, &mut rhs),
-            Err(ModelError::NotPositiveDefinite)
-        );
-        not_spd[(0, 0)] = f64::NAN;
-        assert!(solve_spd(&not_spd, &mut rhs).is_err());
+        assert_eq!(a, b);
+        // tau_d(t) = (t, -t, 2t, 0, 1): the split and the one-call forms agree bit for bit.
+        let disturbed = DisturbedPlant {
+            model: &chain,
+            disturbance: |t: f64| Vector::<5>::new(t, -t, 2.0 * t, 0.0, 1.0),
+        };
+        let mut tau_d = Vector::<5>::zeros();
+        disturbed.disturbance(0.25, &mut tau_d);
+        assert_eq!(tau_d, Vector::<5>::new(0.25, -0.25, 0.5, 0.0, 1.0));
+        disturbed
+            .acceleration_with(0.25, &q, &qdot, &tau, &tau_d, &mut a)
+            .unwrap();
+        let mut c = Vector::<5>::zeros();
+        disturbed
+            .acceleration(0.25, &q, &qdot, &tau, &mut c)
+            .unwrap();
+        assert_eq!(a, c);
+        forward_dynamics(&chain, &q, &qdot, &(tau + tau_d), &mut b).unwrap();
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn plant_rejects_non_finite_states() {
+        let chain = chain5();
+        let plant = DisturbedPlant {
+            model: &chain,
+            disturbance: crate::disturbance::NoDisturbance,
+        };
+        let mut q = Vector::<5>::zeros();
+        q[3] = f64::NAN;
+        let mut a = Vector::<5>::zeros();
+        let err = plant
+            .acceleration(0.0, &q, &Vector::zeros(), &Vector::zeros(), &mut a)
+            .unwrap_err();
+        assert!(matches!(err, ModelError::NonFiniteInput { index: 3, .. }));
     }
 }

@@ -8,7 +8,8 @@
 //! recorded until then stays theirs.
 
 use crate::integrator::{
-    DopriSettings, Integrator, IntegratorStats, State, StepError, dopri5_interval, rk4_step,
+    DisturbanceCarry, DopriSettings, Integrator, IntegratorStats, State, StepError, StepTimes,
+    dopri5_interval, rk4_step,
 };
 use crate::plant::Plant;
 use crate::trajectory::ReferenceSignal;
@@ -378,6 +379,8 @@ pub struct Simulation<'a, const N: usize, P, C, R> {
     /// Whether the interval after `sample` still has to be integrated.
     pending: bool,
     dopri_h: f64,
+    /// RK4: the disturbance at the end of the last step, for the next step's first stage.
+    carry: DisturbanceCarry<N>,
     stats: IntegratorStats,
     clips: u64,
 }
@@ -425,6 +428,7 @@ where
             },
             pending: false,
             dopri_h,
+            carry: DisturbanceCarry::default(),
             stats: IntegratorStats::default(),
             clips: 0,
         }
@@ -537,12 +541,29 @@ where
         match settings.integrator {
             Integrator::Rk4 => {
                 let dt = settings.dt;
-                for j in 0..settings.substeps {
-                    // Stage times from the sample time, never accumulated.
-                    let t = t0 + j as f64 * dt;
-                    rk4_step(self.plant, t, dt, &tau, &mut self.state, &mut self.stats)
-                        .map_err(|source| StopError::Integrator { t: t0, source })?;
-                    check_state(t + dt, &self.state, settings)?;
+                let substeps = settings.substeps;
+                for j in 0..substeps {
+                    // Step times from the sample time, never accumulated; the last step ends at
+                    // exactly the next sample time.
+                    let times = StepTimes {
+                        start: t0 + j as f64 * dt,
+                        h: dt,
+                        end: if j + 1 == substeps {
+                            settings.sample_time(k + 1)
+                        } else {
+                            t0 + (j + 1) as f64 * dt
+                        },
+                    };
+                    rk4_step(
+                        self.plant,
+                        times,
+                        &tau,
+                        &mut self.state,
+                        &mut self.stats,
+                        &mut self.carry,
+                    )
+                    .map_err(|source| StopError::Integrator { t: t0, source })?;
+                    check_state(times.end, &self.state, settings)?;
                 }
             }
             Integrator::Dopri5(d) => {

@@ -10,9 +10,11 @@ mod common;
 use common::{TestPd, paper_plant};
 use spacearm_control::Vector;
 use spacearm_model::ModelError;
+use spacearm_sim::disturbance::paper_disturbance;
 use spacearm_sim::runner::ObserverError;
 use spacearm_sim::{
-    DopriSettings, Integrator, Observer, Plant, Reference, Sample, SimSettings, Simulation, State,
+    DisturbedPlant, DopriSettings, Integrator, Observer, Plant, Reference, Sample, SimSettings,
+    Simulation, State,
 };
 use std::cell::RefCell;
 
@@ -28,16 +30,25 @@ struct LoggingPlant<'a, P> {
 }
 
 impl<P: Plant<3>> Plant<3> for LoggingPlant<'_, P> {
-    fn acceleration(
+    fn disturbance(&self, t: f64, out: &mut Vector<3>) {
+        self.inner.disturbance(t, out);
+    }
+
+    fn acceleration_with(
         &self,
         t: f64,
         q: &Vector<3>,
         qdot: &Vector<3>,
         tau: &Vector<3>,
+        tau_d: &Vector<3>,
         qddot: &mut Vector<3>,
     ) -> Result<(), ModelError> {
+        // The disturbance handed in must be the plant's at this very stage time.
+        let mut expected = Vector::<3>::zeros();
+        self.inner.disturbance(t, &mut expected);
+        assert_eq!(*tau_d, expected, "disturbance for stage time {t}");
         self.log.borrow_mut().push(Event::Stage { t, tau: *tau });
-        self.inner.acceleration(t, q, qdot, tau, qddot)
+        self.inner.acceleration_with(t, q, qdot, tau, tau_d, qddot)
     }
 }
 
@@ -56,8 +67,12 @@ impl Observer<3> for LoggingObserver<'_> {
 
 fn check(integrator: Integrator, dt: f64, tc: f64) {
     let log = RefCell::new(Vec::new());
+    // The paper's disturbance, so that every stage's disturbance is checked against its time.
     let plant = LoggingPlant {
-        inner: paper_plant(),
+        inner: DisturbedPlant {
+            model: paper_plant().model,
+            disturbance: |t: f64| Vector::<3>::from(paper_disturbance(t)),
+        },
         log: &log,
     };
     let nominal = paper_plant().model;
