@@ -318,26 +318,57 @@ struct Adaptation {
 }
 
 /// The node values `out[j] = f[0][l0] f[1][l1] f[2][l2]` (node order in the module docs) of
-/// factors `f` on `l` levels, into `out[..l^3]`.
+/// factors `f` on `L` levels, into `out[..L^3]`. `L` is a constant so that every loop here has a
+/// known trip count (unrolled, no bounds checks); [`with_levels!`] picks it at run time.
 #[inline]
-fn fill_basis(l: usize, f: &Factors, out: &mut [f64]) {
-    // Rows of `l` consecutive nodes share (l0, l1); iterators, so no bounds checks.
-    let mut rows = out[..l * l * l].chunks_exact_mut(l);
-    for &f0 in &f[0][..l] {
-        for (&f1, row) in f[1][..l].iter().zip(rows.by_ref()) {
+fn fill_basis<const L: usize>(f: &Factors, out: &mut [f64; MAX_NODES]) {
+    let mut j = 0;
+    for &f0 in &f[0][..L] {
+        for &f1 in &f[1][..L] {
             let f01 = f0 * f1;
-            for (o, &f2) in row.iter_mut().zip(&f[2][..l]) {
-                *o = f01 * f2;
+            for &f2 in &f[2][..L] {
+                out[j] = f01 * f2;
+                j += 1;
             }
         }
     }
+}
+
+/// Calls `$body` with the const `$l` bound to the run-time level count `$levels` (1 to
+/// [`MAX_LEVELS`]), so that the node loops are compiled once per grid size.
+macro_rules! with_levels {
+    ($levels:expr, $l:ident => $body:expr) => {
+        match $levels {
+            1 => {
+                const $l: usize = 1;
+                $body
+            }
+            2 => {
+                const $l: usize = 2;
+                $body
+            }
+            3 => {
+                const $l: usize = 3;
+                $body
+            }
+            4 => {
+                const $l: usize = 4;
+                $body
+            }
+            _ => {
+                const $l: usize = MAX_LEVELS;
+                $body
+            }
+        }
+    };
 }
 
 /// One forward-Euler step of one coordinate's weights `w` into `out` (the first `omega.len()`
 /// nodes), from the node values `omega` and the drive `ds_dedot |s|`, leaking toward `init`, then
 /// projected. Returns whether every new weight is finite.
 ///
-/// One flat pass over the nodes, so that the compiler vectorises it.
+/// One flat pass over the nodes, so that the compiler vectorises it; leakage and clamp are only
+/// applied when configured (they are the identity otherwise, but cost four operations a node).
 #[inline]
 fn euler_step(
     law: &Adaptation,
@@ -351,13 +382,20 @@ fn euler_step(
     let gain = period * law.learning_rate * drive;
     let pull = period * law.leakage;
     let (lo, hi) = (law.weight_min, law.weight_max);
-    let mut finite = gain.is_finite();
-    for ((next, &wj), &oj) in out.iter_mut().zip(w).zip(omega) {
-        let v = (wj + gain * oj - pull * (wj - init)).clamp(lo, hi);
-        finite &= v.is_finite();
-        *next = v;
+    let plain = law.leakage == 0.0 && lo == f64::NEG_INFINITY && hi == f64::INFINITY;
+    let nodes = out.iter_mut().zip(w).zip(omega);
+    if plain {
+        // The paper's law: no leakage, no projection (the general form gives the same bits).
+        for ((next, &wj), &oj) in nodes {
+            *next = wj + gain * oj;
+        }
+    } else {
+        for ((next, &wj), &oj) in nodes {
+            *next = (wj + gain * oj - pull * (wj - init)).clamp(lo, hi);
+        }
     }
-    finite
+    // Separate pass: keeps the update loop free of the flag so that it vectorises.
+    gain.is_finite() && out.iter().all(|v| v.is_finite())
 }
 
 /// An adaptive product-basis network per coordinate, estimating `rho_hat_i` (rad/s²).
@@ -470,12 +508,13 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// so the rows are not the 1-D factors themselves ([`ProductNetwork::factors`] gives those); otherwise they are the 1-D
     /// factors.
     pub fn node_factors(&self, x: [f64; NETWORK_INPUTS]) -> Factors {
-        self.node_factors_on(self.levels.len(), x)
+        with_levels!(self.levels.len(), L => self.node_factors_on::<L>(x))
     }
 
-    /// [`ProductNetwork::node_factors`] for `l` = the number of levels.
+    /// [`ProductNetwork::node_factors`] on `L` levels (the number of levels).
     #[inline]
-    fn node_factors_on(&self, l: usize, x: [f64; NETWORK_INPUTS]) -> Factors {
+    fn node_factors_on<const L: usize>(&self, x: [f64; NETWORK_INPUTS]) -> Factors {
+        let l = L;
         let Some(grid) = self.shared else {
             return self.factors(x);
         };
@@ -532,22 +571,27 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// # Panics
     /// If `out` is shorter than [`ProductNetwork::nodes`].
     pub fn basis(&self, x: [f64; NETWORK_INPUTS], out: &mut [f64]) {
-        fill_basis(self.levels.len(), &self.factors(x), out);
+        let mut all = [0.0; MAX_NODES];
+        let f = self.factors(x);
+        with_levels!(self.levels.len(), L => fill_basis::<L>(&f, &mut all));
+        let nodes = self.nodes();
+        out[..nodes].copy_from_slice(&all[..nodes]);
     }
 
-    /// `psi^T omega` for the given weights and factors, sharing the factor products.
+    /// `psi^T omega` for the given weights and factors on `L` levels, sharing the factor
+    /// products.
     #[inline]
-    fn dot(l: usize, w: &[f64; MAX_NODES], f: &Factors) -> f64 {
-        // Weight rows of `l` consecutive nodes share (l0, l1); iterators, so no bounds checks.
-        let mut rows = w[..l * l * l].chunks_exact(l);
+    fn dot<const L: usize>(w: &[f64; MAX_NODES], f: &Factors) -> f64 {
         let mut total = 0.0;
-        for &f0 in &f[0][..l] {
+        let mut j = 0;
+        for &f0 in &f[0][..L] {
             let mut inner0 = 0.0;
-            for (&f1, row) in f[1][..l].iter().zip(rows.by_ref()) {
-                let inner1 = row
-                    .iter()
-                    .zip(&f[2][..l])
-                    .fold(0.0, |sum, (w, f2)| sum + w * f2);
+            for &f1 in &f[1][..L] {
+                let mut inner1 = 0.0;
+                for &f2 in &f[2][..L] {
+                    inner1 += w[j] * f2;
+                    j += 1;
+                }
                 inner0 += f1 * inner1;
             }
             total += f0 * inner0;
@@ -555,14 +599,19 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
         total
     }
 
+    /// [`ProductNetwork::estimate`] on `L` levels.
+    #[inline]
+    fn estimate_on<const L: usize>(&mut self, i: usize, x: [f64; NETWORK_INPUTS]) -> f64 {
+        let f = self.node_factors_on::<L>(x);
+        fill_basis::<L>(&f, &mut self.omega[i]);
+        Self::dot::<L>(&self.weights[self.active][i], &f)
+    }
+
     /// The estimate `rho_hat_i = psi_hat_i^T omega(x)` (rad/s²) for coordinate `i` at input
     /// `x = (e, edot, s)`; remembers the basis for the next adaptive step.
     #[inline]
     pub fn estimate(&mut self, i: usize, x: [f64; NETWORK_INPUTS]) -> f64 {
-        let l = self.levels.len();
-        let f = self.node_factors_on(l, x);
-        fill_basis(l, &f, &mut self.omega[i]);
-        Self::dot(l, &self.weights[self.active][i], &f)
+        with_levels!(self.levels.len(), L => self.estimate_on::<L>(i, x))
     }
 
     /// The current weights of coordinate `i` (rad/s²), `nodes()` of them.
@@ -583,7 +632,8 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     pub fn step(&mut self, i: usize, x: [f64; NETWORK_INPUTS], drive: f64, period: f64) {
         let nodes = self.nodes();
         let mut omega = [0.0; MAX_NODES];
-        fill_basis(self.levels.len(), &self.node_factors(x), &mut omega);
+        let f = self.node_factors(x);
+        with_levels!(self.levels.len(), L => fill_basis::<L>(&f, &mut omega));
         let w = &mut self.weights[self.active][i];
         let current = *w;
         let (law, init) = (&self.law, self.initial[i]);
@@ -600,14 +650,11 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     }
 }
 
-impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
+impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
+    /// [`UncertaintyBound::prepare`] on `L` levels: writes the next weights straight into the
+    /// inactive buffer (no copies).
     #[inline]
-    fn bound(&mut self, i: usize, e: f64, edot: f64, s: f64) -> f64 {
-        self.estimate(i, [e, edot, s])
-    }
-
-    fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
-        // Write the next weights straight into the inactive buffer (no copies).
+    fn prepare_on<const L: usize>(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
         let [first, second] = &mut self.weights;
         let (current, next) = if self.active == 0 {
             (&*first, second)
@@ -615,7 +662,7 @@ impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
             (&*second, first)
         };
         let (law, initial, omega) = (&self.law, &self.initial, &self.omega);
-        let nodes = self.levels.len().pow(3);
+        let nodes = L * L * L;
         for i in 0..N {
             let drive = ctx.ds_dedot[i] * ctx.s[i].abs();
             let (w, om) = (&current[i][..nodes], &omega[i][..nodes]);
@@ -628,6 +675,17 @@ impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
             }
         }
         Ok(())
+    }
+}
+
+impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
+    #[inline]
+    fn bound(&mut self, i: usize, e: f64, edot: f64, s: f64) -> f64 {
+        self.estimate(i, [e, edot, s])
+    }
+
+    fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
+        with_levels!(self.levels.len(), L => self.prepare_on::<L>(ctx))
     }
 
     fn commit(&mut self) {
