@@ -184,15 +184,49 @@ pub enum Trajectory {
     },
 }
 
+/// `e^x` values already computed for one evaluation of a [`Reference`], keyed by their argument:
+/// coordinates that decay at the same rates (the paper's three share `e^-t` and `e^-4t`) then
+/// pay for each exponential once. A pure memo, so every value is the one `exp` would give.
+#[derive(Clone, Copy, Debug, Default)]
+struct ExpMemo {
+    args: [f64; ExpMemo::CAPACITY],
+    values: [f64; ExpMemo::CAPACITY],
+    len: usize,
+}
+
+impl ExpMemo {
+    /// Distinct arguments remembered; later ones are computed every time.
+    const CAPACITY: usize = 4;
+
+    #[inline]
+    fn exp(&mut self, x: f64) -> f64 {
+        if let Some(k) = self.args[..self.len].iter().position(|&a| a == x) {
+            return self.values[k];
+        }
+        let value = x.exp();
+        if self.len < Self::CAPACITY {
+            self.args[self.len] = x;
+            self.values[self.len] = value;
+            self.len += 1;
+        }
+        value
+    }
+}
+
 impl Trajectory {
     /// Value, first and second derivative at time `t` (s). Allocation-free.
     pub fn jet(&self, t: f64) -> Jet {
+        self.jet_with(t, &mut ExpMemo::default())
+    }
+
+    /// [`Trajectory::jet`], taking exponentials from (and adding them to) `memo`.
+    fn jet_with(&self, t: f64, memo: &mut ExpMemo) -> Jet {
         match self {
             Trajectory::Constant { value } => (*value, 0.0, 0.0),
             Trajectory::Exponentials { constant, terms } => {
                 let mut out = (*constant, 0.0, 0.0);
                 for term in terms {
-                    let x = term.c * (-term.lambda * t).exp();
+                    let x = term.c * memo.exp(-term.lambda * t);
                     out.0 += x;
                     out.1 -= term.lambda * x;
                     out.2 += term.lambda * term.lambda * x;
@@ -216,7 +250,7 @@ impl Trajectory {
                     .rposition(|piece| piece.start <= t)
                     .unwrap_or(0);
                 match pieces.get(index) {
-                    Some(piece) => piece.trajectory.jet(t - piece.start),
+                    Some(piece) => piece.trajectory.jet_with(t - piece.start, memo),
                     None => (0.0, 0.0, 0.0),
                 }
             }
@@ -343,8 +377,9 @@ impl<const N: usize> ReferenceSignal<N> for Reference {
         qdot_d: &mut Vector<N>,
         qddot_d: &mut Vector<N>,
     ) {
+        let mut memo = ExpMemo::default();
         for (i, trajectory) in self.coordinates.iter().take(N).enumerate() {
-            let (x, xd, xdd) = trajectory.jet(t);
+            let (x, xd, xdd) = trajectory.jet_with(t, &mut memo);
             q_d[i] = x;
             qdot_d[i] = xd;
             qddot_d[i] = xdd;
@@ -405,6 +440,50 @@ mod tests {
                 check_derivatives(tr, t);
             }
         }
+    }
+
+    #[test]
+    fn shared_exponentials_give_the_per_coordinate_jets_bit_for_bit() {
+        // Six distinct rates (more than the memo holds), repeated across coordinates, and a
+        // piecewise coordinate whose local time differs from the others'.
+        let rates =
+            |k: f64| Trajectory::exponentials(0.1 * k, &[(1.0, 1.0), (-0.5, 4.0), (0.25, 0.5 * k)]);
+        let coordinates = vec![
+            rates(1.0),
+            rates(2.0),
+            rates(3.0),
+            Trajectory::Piecewise {
+                pieces: vec![
+                    Piece {
+                        start: 0.0,
+                        trajectory: rates(4.0),
+                    },
+                    Piece {
+                        start: 0.7,
+                        trajectory: rates(1.0),
+                    },
+                ],
+            },
+            rates(6.0),
+        ];
+        let reference = Reference::new(coordinates.clone());
+        let (mut q, mut qd, mut qdd) = (Vector::<5>::zeros(), Vector::zeros(), Vector::zeros());
+        for t in [0.0, 0.3, 0.7, 1.25, 19.9999] {
+            reference.evaluate(t, &mut q, &mut qd, &mut qdd);
+            for (i, tr) in coordinates.iter().enumerate() {
+                assert_eq!(
+                    (q[i], qd[i], qdd[i]),
+                    tr.jet(t),
+                    "coordinate {i} at t = {t}"
+                );
+            }
+        }
+        // And the memo itself: repeated arguments hit, new ones beyond capacity still compute.
+        let mut memo = ExpMemo::default();
+        for x in [-1.0, -4.0, -1.0, -0.5, -2.0, -3.0, -7.0, -4.0, -7.0] {
+            assert_eq!(memo.exp(x), f64::exp(x));
+        }
+        assert_eq!(memo.len, ExpMemo::CAPACITY);
     }
 
     #[test]
