@@ -1,0 +1,45 @@
+//! Criterion benchmark: whole runs through the simulator, as a user runs them.
+//!
+//! `case3_run/nftsmc_wnn` is the paper's Case 3 with the NFTSMC-WNN controller: the exact plant
+//! with the SPEC §2 disturbance, a nominal model scaled by `kappa = 0.8`, RK4 with
+//! `dt = Tc = 1e-4 s` for 20 s (200 000 closed-loop steps), recording every 10th sample and
+//! computing the SPEC §5 metrics. Single-threaded; the target is at most 100 ms.
+//! `case3_run/nftsmc` is the same run with the model-based controller, for scale.
+//!
+//! Run with `cargo bench -p spacearm-sim --bench runs` (about 30 s).
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use spacearm_sim::{presets, run_controller};
+
+fn case3_runs(c: &mut Criterion) {
+    let scenario = presets::preset("case3")
+        .expect("the case3 preset")
+        .validate()
+        .expect("a valid preset");
+    let mut group = c.benchmark_group("case3_run");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(8));
+    for (index, entry) in scenario.controllers().iter().enumerate() {
+        let steps = run_controller(&scenario, index)
+            .counters
+            .stats
+            .integrator
+            .steps;
+        assert_eq!(steps, 200_000, "Case 3 is 200 000 RK4 steps");
+        group.throughput(Throughput::Elements(steps));
+        group.bench_function(entry.controller.kind(), |b| {
+            b.iter(|| {
+                let run = run_controller(black_box(&scenario), index);
+                assert!(run.completed());
+                black_box(run.metrics)
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, case3_runs);
+criterion_main!(benches);
