@@ -160,8 +160,13 @@ fn run_one(base: &Table, plan: &RunPlan, labels: &[String], n: usize) -> RunRow 
     };
     let mut metrics = empty;
     let mut errors = Vec::new();
-    for (c, entry) in scenario.controllers().iter().enumerate() {
-        let outcome = run_controller(&scenario, c);
+    // The run's controllers are separate tasks too: with two threads and an odd number of runs
+    // left, the last run's controllers still run side by side (results come back in order).
+    let outcomes: Vec<_> = (0..scenario.controllers().len())
+        .into_par_iter()
+        .map(|c| run_controller(&scenario, c))
+        .collect();
+    for (entry, outcome) in scenario.controllers().iter().zip(outcomes) {
         if let Some(stop) = &outcome.stop {
             errors.push(format!("{}: {stop}", entry.label));
         }
