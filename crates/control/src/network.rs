@@ -385,7 +385,8 @@ fn euler_step(
     let plain = law.leakage == 0.0 && lo == f64::NEG_INFINITY && hi == f64::INFINITY;
     let nodes = out.iter_mut().zip(w).zip(omega);
     if plain {
-        // The paper's law: no leakage, no projection (the general form gives the same bits).
+        // The paper's law: no leakage, no projection. The general form gives the same values
+        // (only the sign of an exactly zero weight could differ).
         for ((next, &wj), &oj) in nodes {
             *next = wj + gain * oj;
         }
