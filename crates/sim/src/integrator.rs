@@ -170,9 +170,15 @@ fn rhs<const N: usize, P: Plant<N>>(
     tau: &Vector<N>,
     stats: &mut IntegratorStats,
 ) -> Result<State<N>, StepError> {
+    rhs_with(plant, t, x, tau, &disturbance_at(plant, t), stats)
+}
+
+/// The plant's disturbance torque at `t` (N·m).
+#[inline]
+fn disturbance_at<const N: usize, P: Plant<N>>(plant: &P, t: f64) -> Vector<N> {
     let mut tau_d = Vector::<N>::zeros();
     plant.disturbance(t, &mut tau_d);
-    rhs_with(plant, t, x, tau, &tau_d, stats)
+    tau_d
 }
 
 /// [`rhs`] with the disturbance torque at `t` already evaluated.
@@ -231,11 +237,7 @@ impl<const N: usize> DisturbanceCarry<N> {
     fn at<P: Plant<N>>(&self, plant: &P, t: f64) -> Vector<N> {
         match self.last {
             Some((carried, tau_d)) if carried == t => tau_d,
-            _ => {
-                let mut tau_d = Vector::<N>::zeros();
-                plant.disturbance(t, &mut tau_d);
-                tau_d
-            }
+            _ => disturbance_at(plant, t),
         }
     }
 }
@@ -257,9 +259,9 @@ pub fn rk4_step<const N: usize, P: Plant<N>>(
     let StepTimes { start: t, h, end } = times;
     let half = 0.5 * h;
     let t_mid = t + half;
-    let (d_start, mut d_mid, mut d_end) = (carry.at(plant, t), Vector::zeros(), Vector::zeros());
-    plant.disturbance(t_mid, &mut d_mid);
-    plant.disturbance(end, &mut d_end);
+    let d_start = carry.at(plant, t);
+    let d_mid = disturbance_at(plant, t_mid);
+    let d_end = disturbance_at(plant, end);
     let k1 = rhs_with(plant, t, x, tau, &d_start, stats)?;
     let k2 = rhs_with(plant, t_mid, &axpy(x, &[(half, &k1)]), tau, &d_mid, stats)?;
     let k3 = rhs_with(plant, t_mid, &axpy(x, &[(half, &k2)]), tau, &d_mid, stats)?;
