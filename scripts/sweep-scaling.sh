@@ -4,11 +4,12 @@
 #   scripts/sweep-scaling.sh              # 5 alternating pairs of runs
 #   REPEAT=10 RUNS=32 scripts/sweep-scaling.sh
 #
-# Runs one seeded Monte Carlo sweep (RUNS runs of the paper's Case 3, 5 s each, both controllers)
-# with `--jobs 1` and `--jobs 2`, alternating, REPEAT times each, and prints the best wall time of
-# each, their ratio, and the CPU efficiency user / (jobs * wall) of the best 2-thread run. The
-# criterion bench (`cargo bench -p spacearm-cli --bench sweep`) measures the same throughputs, but
-# one after the other, so on a shared host whose speed drifts within a minute its ratio drifts too.
+# Runs the criterion bench's sweep (crates/cli/benches/sweep-case3.toml: the paper's Case 3, 5 s
+# per run, both controllers; RUNS runs, default 16) with `--jobs 1` and `--jobs 2`, alternating,
+# REPEAT times each, and prints the best wall time of each, their ratio, and the CPU efficiency
+# user / (jobs * wall) of the best 2-thread run. The criterion bench (`cargo bench -p spacearm-cli
+# --bench sweep`) measures the same throughputs, but one after the other, so on a shared host whose
+# speed drifts within a minute its ratio drifts too.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repeat=${REPEAT:-5}
@@ -17,25 +18,8 @@ cargo build --release -q -p spacearm-cli
 bin=$PWD/target/release/spacearm
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cat >"$work/sweep.toml" <<TOML
-scenario = "case3"
-mode = "monte_carlo"
-runs = $runs
-seed = 1
-
-[set]
-"sim.duration" = 5.0
-"metrics.window" = [1.0, 5.0]
-"record.every" = 100
-
-[[parameters]]
-key = "nominal.kappa"
-distribution = { kind = "uniform", low = 0.5, high = 1.0 }
-
-[[parameters]]
-key = "controllers.*.reaching.eps"
-distribution = { kind = "log_uniform", low = 0.1, high = 2.0 }
-TOML
+sweep=crates/cli/benches/sweep-case3.toml
+sed "s/^runs = .*/runs = $runs/" "$sweep" >"$work/sweep.toml"
 
 TIMEFORMAT='%R %U'
 for _ in $(seq "$repeat"); do
