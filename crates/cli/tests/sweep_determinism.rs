@@ -4,6 +4,21 @@
 mod common;
 
 use common::{spacearm, stderr};
+use std::path::Path;
+use std::process::Output;
+
+/// `spacearm sweep FILE --out OUT -q [extra...]`.
+fn sweep(file: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    spacearm(&args)
+}
 
 const SWEEP: &str = r#"
 scenario = "case3"
@@ -32,24 +47,8 @@ fn twenty_seeded_runs_give_the_same_table_twice() {
     std::fs::write(&file, SWEEP).unwrap();
     let a = dir.path().join("a");
     let b = dir.path().join("b");
-    let ra = spacearm(&[
-        "sweep",
-        file.to_str().unwrap(),
-        "--out",
-        a.to_str().unwrap(),
-        "--jobs",
-        "2",
-        "-q",
-    ]);
-    let rb = spacearm(&[
-        "sweep",
-        file.to_str().unwrap(),
-        "--out",
-        b.to_str().unwrap(),
-        "--jobs",
-        "1",
-        "-q",
-    ]);
+    let ra = sweep(&file, &a, &["--jobs", "2"]);
+    let rb = sweep(&file, &b, &["--jobs", "1"]);
     assert!(ra.status.success(), "{}", stderr(&ra));
     assert!(rb.status.success(), "{}", stderr(&rb));
     let table = std::fs::read_to_string(a.join("runs.csv")).unwrap();
@@ -92,13 +91,7 @@ values = [2.0, -1.0]
     )
     .unwrap();
     let out = dir.path().join("out");
-    let r = spacearm(&[
-        "sweep",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    let r = sweep(&file, &out, &[]);
     assert!(r.status.success(), "{}", stderr(&r));
     let table = std::fs::read_to_string(out.join("runs.csv")).unwrap();
     let rows: Vec<&str> = table.lines().skip(1).collect();
@@ -123,13 +116,7 @@ fn a_bad_sweep_file_exits_2() {
     )
     .unwrap();
     let out = dir.path().join("out");
-    let r = spacearm(&[
-        "sweep",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    let r = sweep(&file, &out, &[]);
     assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
     assert!(stderr(&r).contains("nope"));
     assert!(!out.exists());
