@@ -20,36 +20,10 @@ pub const PERIOD: f64 = 1e-4;
 /// about 2–3 s, so at 1 s every coordinate is still moving and every adaptive law is active.
 pub const MID_TRANSIENT: f64 = 1.0;
 
-/// SPEC §2 reference `q_d(t)` and its first two derivatives:
-/// `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t`, `q_d1 = 27/20 - e^-t + 1/4 e^-4t`,
-/// `q_d2 = -11/20 + e^-t - 1/4 e^-4t`.
-#[inline]
-pub fn reference(t: f64) -> (Vector<3>, Vector<3>, Vector<3>) {
-    let (a, b) = ((-t).exp(), (-4.0 * t).exp());
-    let coeffs = [(1.25, -1.4, 0.35), (1.35, -1.0, 0.25), (-0.55, 1.0, -0.25)];
-    let mut q = Vector::<3>::zeros();
-    let mut qd = Vector::<3>::zeros();
-    let mut qdd = Vector::<3>::zeros();
-    for (i, (c0, c1, c4)) in coeffs.into_iter().enumerate() {
-        q[i] = c0 + c1 * a + c4 * b;
-        qd[i] = -c1 * a - 4.0 * c4 * b;
-        qdd[i] = c1 * a + 16.0 * c4 * b;
-    }
-    (q, qd, qdd)
-}
-
-/// SPEC §2 external disturbance `tau_d(t)` (N·m), `w = 200 pi t`.
-#[inline]
-pub fn disturbance(t: f64) -> Vector<3> {
-    let w = 200.0 * core::f64::consts::PI * t;
-    let (st, ct) = t.sin_cos();
-    let (sw, cw) = w.sin_cos();
-    Vector::<3>::new(
-        0.5 * st + 0.5 * sw,
-        0.5 * ct - 0.5 * sw,
-        0.5 * ct - 0.5 * cw,
-    )
-}
+// SPEC §2's reference and disturbance, from the tests' harness (one definition for both).
+#[path = "../../tests/common/mod.rs"]
+mod paper;
+pub use paper::{disturbance, reference};
 
 /// The Case 3 loop: plant state, held torque, controller and both models.
 #[derive(Clone, Debug)]

@@ -13,6 +13,7 @@ pub fn paper_robot() -> TwoLinkClosedForm {
 /// SPEC §2 reference `q_d(t)` and its first two derivatives:
 /// `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t`, `q_d1 = 27/20 - e^-t + 1/4 e^-4t`,
 /// `q_d2 = -11/20 + e^-t - 1/4 e^-4t`.
+#[inline]
 pub fn reference(t: f64) -> (Vector<3>, Vector<3>, Vector<3>) {
     let (a, b) = ((-t).exp(), (-4.0 * t).exp());
     // Each q_d = c0 + c1 e^-t + c4 e^-4t.
@@ -29,12 +30,15 @@ pub fn reference(t: f64) -> (Vector<3>, Vector<3>, Vector<3>) {
 }
 
 /// SPEC §2 external disturbance `tau_d(t)` (N·m), `w = 200 pi t`.
+#[inline]
 pub fn disturbance(t: f64) -> Vector<3> {
     let w = 200.0 * core::f64::consts::PI * t;
+    let (st, ct) = t.sin_cos();
+    let (sw, cw) = w.sin_cos();
     Vector::<3>::new(
-        0.5 * t.sin() + 0.5 * w.sin(),
-        0.5 * t.cos() - 0.5 * w.sin(),
-        0.5 * t.cos() - 0.5 * w.cos(),
+        0.5 * st + 0.5 * sw,
+        0.5 * ct - 0.5 * sw,
+        0.5 * ct - 0.5 * cw,
     )
 }
 
