@@ -4,7 +4,7 @@
 #   scripts/sweep-scaling.sh              # 5 alternating pairs of runs
 #   REPEAT=10 RUNS=32 scripts/sweep-scaling.sh
 #
-# Runs the criterion bench's sweep (crates/cli/benches/sweep-case3.toml: the paper's Case 3, 5 s
+# Runs the criterion bench's sweep (crates/sim/benches/sweep-case3.toml: the paper's Case 3, 5 s
 # per run, both controllers; RUNS runs, default 16) with `--jobs 1` and `--jobs 2`, alternating,
 # REPEAT times each, and prints the best wall time of each, their ratio, and the CPU efficiency
 # user / (jobs * wall) of the best 2-thread run. The criterion bench (`cargo bench -p spacearm-cli
@@ -18,7 +18,7 @@ cargo build --release -q -p spacearm-cli
 bin=$PWD/target/release/spacearm
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-sweep=crates/cli/benches/sweep-case3.toml
+sweep=crates/sim/benches/sweep-case3.toml
 sed "s/^runs = .*/runs = $runs/" "$sweep" >"$work/sweep.toml"
 
 TIMEFORMAT='%R %U'

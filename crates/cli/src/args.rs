@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::overrides::{Override, parse_override};
+use spacearm_sim::overrides::{Override, parse_override};
 
 /// Robust control of free-floating space manipulators: run, compare and sweep controllers.
 #[derive(Debug, Parser)]

@@ -13,8 +13,9 @@ use crate::error::EXIT_FAILURE;
 use crate::figures::{run_status, write_figures};
 use crate::plots::ImageFormat;
 use crate::show::commented_toml;
-use crate::source::load;
-use crate::sweep::{run_sweep, write_sweep};
+use indicatif::{ProgressBar, ProgressStyle};
+use spacearm_sim::source::load;
+use spacearm_sim::sweep::{SweepError, write_sweep};
 
 /// `spacearm presets`.
 pub fn presets_list(out: &mut impl Write) -> Result<u8> {
@@ -176,8 +177,19 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
 /// `spacearm sweep`.
 pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
     let start = Instant::now();
-    let progress = !args.quiet && std::io::stderr().is_terminal();
-    let result = run_sweep(&args.file, args.jobs, progress)?;
+    let bar = if !args.quiet && std::io::stderr().is_terminal() {
+        ProgressBar::new(0).with_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        )
+    } else {
+        ProgressBar::hidden()
+    };
+    let (spec, base) = spacearm_sim::sweep::load_sweep(&args.file)?;
+    bar.set_length(spec.plan().map_or(0, |p| p.len() as u64));
+    let result = spacearm_sim::sweep::run_sweep_spec(&spec, base, args.jobs, &|| bar.inc(1))
+        .map_err(|e| sweep_error(e, &args.file))?;
+    bar.finish_and_clear();
     write_sweep(&result, &args.out)?;
     let ok = result.rows.iter().filter(|r| r.status == "ok").count();
     if !args.quiet {
@@ -194,6 +206,14 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
         }
     }
     Ok(0)
+}
+
+/// A sweep error as an error chain whose bad-input part maps to exit status 2.
+fn sweep_error(e: SweepError, file: &std::path::Path) -> anyhow::Error {
+    match e {
+        SweepError::Input(e) => e.context(file.display()).into(),
+        other => other.into(),
+    }
 }
 
 /// `spacearm reproduce`.

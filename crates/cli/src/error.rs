@@ -1,30 +1,11 @@
 //! Errors the command reports, and the exit codes they map to.
 
-use std::fmt;
-
 /// Exit status for bad input: unreadable or invalid scenario, sweep or arguments.
 pub const EXIT_INPUT: u8 = 2;
 /// Exit status when a run stopped early (diverged, left its bounds) or a file could not be written.
 pub const EXIT_FAILURE: u8 = 1;
 
-/// Bad input: the message names the key path, the value and what was expected.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct InputError(String);
-
-impl InputError {
-    /// Wraps a message.
-    pub fn new(message: impl Into<String>) -> Self {
-        Self(message.into())
-    }
-}
-
-impl fmt::Display for InputError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for InputError {}
+pub use spacearm_sim::InputError;
 
 /// The exit status for an error chain: [`EXIT_INPUT`] if it is bad input, else [`EXIT_FAILURE`].
 pub fn exit_code(error: &anyhow::Error) -> u8 {

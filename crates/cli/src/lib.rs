@@ -1,17 +1,15 @@
 //! # spacearm-cli
 //!
-//! The library behind the `spacearm` binary: scenario sources and `--set` overrides, the
-//! standard figures, sweeps, the reproduction report and the subcommands. The binary (`src/main.rs`) only parses
-//! arguments and maps errors to exit codes (2 for bad input, 1 for failed runs).
+//! The library behind the `spacearm` binary: argument parsing, the standard figures, the
+//! reproduction report, progress and printing. Scenarios, `--set` overrides and sweeps are the sim
+//! crate's (`spacearm_sim::{source, overrides, sweep}`), so Rust and Python callers get the same
+//! behaviour. The binary (`src/main.rs`) only parses arguments and maps errors to exit codes
+//! (2 for bad input, 1 for failed runs).
 
 pub mod args;
 pub mod commands;
 pub mod error;
 pub mod figures;
-pub mod overrides;
 pub mod plots;
 pub mod report;
 pub mod show;
-pub mod source;
-pub mod sweep;
-pub mod sweep_plan;

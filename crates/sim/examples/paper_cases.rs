@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p spacearm-sim --example paper_cases -- case1 case3 case4 [--out DIR]`
 
-use spacearm_sim::{presets, run_scenario, write_results};
+use spacearm_sim::{Metric, presets, run_scenario, write_results};
 use std::time::Instant;
 
 fn main() {
@@ -73,17 +73,17 @@ fn main() {
                 other.label,
                 imp.coordinates
                     .iter()
-                    .map(|c| f(c.convergence_time))
+                    .map(|c| f(c.get(Metric::ConvergenceTime)))
                     .collect::<Vec<_>>()
                     .join(", "),
-                f(imp.overall.convergence_time),
-                f(imp.of_totals.convergence_time),
-                f(imp.of_totals.mean_error),
-                f(imp.of_totals.rmse),
-                f(imp.of_totals.iae),
-                f(imp.of_totals.itae),
-                f(imp.of_totals.energy),
-                f(imp.of_totals.smoothness),
+                f(imp.overall.get(Metric::ConvergenceTime)),
+                f(imp.of_totals.get(Metric::ConvergenceTime)),
+                f(imp.of_totals.get(Metric::MeanError)),
+                f(imp.of_totals.get(Metric::Rmse)),
+                f(imp.of_totals.get(Metric::Iae)),
+                f(imp.of_totals.get(Metric::Itae)),
+                f(imp.of_totals.get(Metric::Energy)),
+                f(imp.of_totals.get(Metric::Smoothness)),
             );
         }
         if let Some(dir) = &out {

@@ -41,29 +41,34 @@
 //! The step loop allocates nothing and calls the plant, the integrator and the controller
 //! without dynamic dispatch (the controller sees its nominal model as `&dyn Dynamics`).
 pub mod disturbance;
+pub mod error;
 pub mod integrator;
 pub mod metrics;
 pub mod open_loop;
 pub mod output;
+pub mod overrides;
 pub mod plant;
 pub mod presets;
 pub mod record;
 pub mod run;
 pub mod runner;
 pub mod scenario;
+pub mod source;
+pub mod sweep;
 pub mod trajectory;
 pub mod values;
 
 pub use disturbance::{Disturbance, DisturbanceModel, DisturbanceTerm, NoDisturbance};
+pub use error::InputError;
 pub use integrator::{DopriSettings, Integrator, IntegratorStats, State};
 pub use metrics::{
-    CoordinateMetrics, Improvement, MetricImprovements, MetricSettings, Metrics, MetricsObserver,
-    improvement,
+    Convention, CoordinateMetrics, Improvement, Metric, MetricImprovements, MetricSettings,
+    Metrics, MetricsObserver, improvement,
 };
 pub use open_loop::{OpenLoop, OpenLoopConfig};
 pub use output::{OutputError, write_results};
 pub use plant::{DisturbedPlant, ModelFromParams, Plant};
-pub use record::{Column, CsvStream, Recorder, TimeSeries};
+pub use record::{Column, CsvStream, Recorder, Signal, TIME_COLUMN, TimeSeries};
 pub use run::{RunOutcome, ScenarioOutcome, SimController, run_controller, run_scenario};
 pub use runner::{Observer, RunStats, Sample, SimSettings, Simulation, StopError};
 pub use scenario::{

@@ -287,6 +287,213 @@ impl<const N: usize> Observer<N> for MetricsObserver<N> {
     }
 }
 
+/// One SPEC §5 metric of a coordinate: the one list that result files, sweeps, the report and
+/// the printed summary all read ([`Metric::ALL`], in file-column order).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Metric {
+    /// Convergence time `t_c` (s): the last entry into `|e| <= delta`.
+    ConvergenceTime,
+    /// Signed mean error over the steady-state window (rad); improvements compare magnitudes.
+    MeanError,
+    /// Root-mean-square error over the window (rad).
+    Rmse,
+    /// Integral of absolute error over the window (rad·s).
+    Iae,
+    /// Integral of time-weighted absolute error over the window (rad·s²).
+    Itae,
+    /// Energy `∫ |tau qdot| dt` over the run (J).
+    Energy,
+    /// Smoothness `∫ (dtau/dt)² dt` over the run (N²·m²/s).
+    Smoothness,
+    /// Peak `|tau|` over the run (N·m).
+    PeakTorque,
+    /// Total variation `sum |Δtau|` over the run (N·m).
+    TorqueVariation,
+}
+
+/// How per-coordinate values become one improvement (SPEC §5): the paper's Tables 2, 3, 4 and 6
+/// average the per-coordinate percentages; Tables 7, 8 and the abstract take the improvement of
+/// the sums over coordinates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Convention {
+    /// The mean of the per-coordinate improvements.
+    MeanOfCoordinates,
+    /// The improvement of the values summed over coordinates.
+    OfTotals,
+}
+
+/// Over which part of the run a metric is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Span {
+    /// The steady-state window `[t_a, t_b]` ([`MetricSettings`]).
+    Window,
+    /// The whole run.
+    WholeRun,
+    /// Defined by the error's last entry into the band (convergence time).
+    Convergence,
+}
+
+impl Metric {
+    /// Every metric, in the order of result-file columns.
+    pub const ALL: [Metric; 9] = [
+        Metric::ConvergenceTime,
+        Metric::MeanError,
+        Metric::Rmse,
+        Metric::Iae,
+        Metric::Itae,
+        Metric::Energy,
+        Metric::Smoothness,
+        Metric::PeakTorque,
+        Metric::TorqueVariation,
+    ];
+
+    /// Column name in result files (`summary.csv`, sweep tables), e.g. `"rmse"`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Metric::ConvergenceTime => "convergence_time",
+            Metric::MeanError => "mean_error",
+            Metric::Rmse => "rmse",
+            Metric::Iae => "iae",
+            Metric::Itae => "itae",
+            Metric::Energy => "energy",
+            Metric::Smoothness => "smoothness",
+            Metric::PeakTorque => "peak_torque",
+            Metric::TorqueVariation => "torque_variation",
+        }
+    }
+
+    /// Unit of the value.
+    pub const fn unit(self) -> &'static str {
+        match self {
+            Metric::ConvergenceTime => "s",
+            Metric::MeanError | Metric::Rmse => "rad",
+            Metric::Iae => "rad·s",
+            Metric::Itae => "rad·s²",
+            Metric::Energy => "J",
+            Metric::Smoothness => "N²m²/s",
+            Metric::PeakTorque | Metric::TorqueVariation => "N·m",
+        }
+    }
+
+    /// Name in prose, e.g. `"RMSE"`, `"convergence time"`.
+    pub const fn title(self) -> &'static str {
+        match self {
+            Metric::ConvergenceTime => "convergence time",
+            Metric::MeanError => "mean error",
+            Metric::Rmse => "RMSE",
+            Metric::Iae => "IAE",
+            Metric::Itae => "ITAE",
+            Metric::Energy => "energy",
+            Metric::Smoothness => "smoothness",
+            Metric::PeakTorque => "peak torque",
+            Metric::TorqueVariation => "torque variation",
+        }
+    }
+
+    /// How it is computed, in one line (SPEC §5).
+    pub const fn definition(self) -> &'static str {
+        match self {
+            Metric::ConvergenceTime => "smallest t_c with |e(t)| <= delta for all t >= t_c",
+            Metric::MeanError => "(1/(t_b - t_a)) ∫ e dt over the window",
+            Metric::Rmse => "sqrt((1/(t_b - t_a)) ∫ e² dt) over the window",
+            Metric::Iae => "∫ |e| dt over the window",
+            Metric::Itae => "∫ t |e| dt over the window",
+            Metric::Energy => "∫ |tau qdot| dt over the run",
+            Metric::Smoothness => "∫ (dtau/dt)² dt over the run (held torque differences)",
+            Metric::PeakTorque => "max |tau| over the run",
+            Metric::TorqueVariation => "sum |Δtau| over the run",
+        }
+    }
+
+    /// Over which part of the run it is computed.
+    pub const fn span(self) -> Span {
+        match self {
+            Metric::ConvergenceTime => Span::Convergence,
+            Metric::MeanError | Metric::Rmse | Metric::Iae | Metric::Itae => Span::Window,
+            _ => Span::WholeRun,
+        }
+    }
+
+    /// The convention of the paper's tables that report this metric: convergence times
+    /// (Tables 2, 4, 6) average the per-coordinate percentages; the error and torque metrics
+    /// (Tables 7, 8) take the improvement of the sums. Table 3 averages per coordinate for its
+    /// mean error too; its table data says so.
+    pub const fn paper_convention(self) -> Convention {
+        match self {
+            Metric::ConvergenceTime => Convention::MeanOfCoordinates,
+            _ => Convention::OfTotals,
+        }
+    }
+
+    /// The metric named `name` in result files.
+    pub fn from_name(name: &str) -> Option<Metric> {
+        Metric::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// This metric's value in `m` (`None`: not available, e.g. not converged).
+    pub fn of(self, m: &CoordinateMetrics) -> Option<f64> {
+        match self {
+            Metric::ConvergenceTime => m.convergence_time,
+            Metric::MeanError => m.mean_error,
+            Metric::Rmse => m.rmse,
+            Metric::Iae => m.iae,
+            Metric::Itae => m.itae,
+            Metric::Energy => Some(m.energy),
+            Metric::Smoothness => Some(m.smoothness),
+            Metric::PeakTorque => Some(m.peak_torque),
+            Metric::TorqueVariation => Some(m.torque_variation),
+        }
+    }
+
+    /// The value improvements compare: the magnitude for the signed mean error (as the paper's
+    /// Table 3 does), the value itself otherwise.
+    fn compared(self, v: Option<f64>) -> Option<f64> {
+        if self == Metric::MeanError {
+            v.map(f64::abs)
+        } else {
+            v
+        }
+    }
+
+    /// Improvement of `value` over `baseline` for one coordinate, in percent (SPEC §5).
+    pub fn improvement(self, value: Option<f64>, baseline: Option<f64>) -> Option<f64> {
+        improvement(self.compared(value), self.compared(baseline))
+    }
+
+    /// One improvement of `values` over `baselines` (one per coordinate each) by `convention`;
+    /// `None` where any value needed is missing. For the signed mean error under
+    /// [`Convention::OfTotals`], the magnitudes of the sums are compared.
+    pub fn overall_improvement(
+        self,
+        convention: Convention,
+        values: &[Option<f64>],
+        baselines: &[Option<f64>],
+    ) -> Option<f64> {
+        if values.is_empty() || values.len() != baselines.len() {
+            return None;
+        }
+        match convention {
+            Convention::MeanOfCoordinates => {
+                let mut sum = 0.0;
+                for (a, b) in values.iter().zip(baselines) {
+                    sum += self.improvement(*a, *b)?;
+                }
+                Some(sum / values.len() as f64)
+            }
+            Convention::OfTotals => {
+                let total = |v: &[Option<f64>]| -> Option<f64> { v.iter().copied().sum() };
+                self.improvement(total(values), total(baselines))
+            }
+        }
+    }
+}
+
+impl core::fmt::Display for Metric {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// Improvement of `value` over `baseline` in percent: `(B - A) / B * 100` (SPEC §5); `None`
 /// when the baseline is zero or either value is missing or not finite.
 pub fn improvement(value: Option<f64>, baseline: Option<f64>) -> Option<f64> {
@@ -295,126 +502,64 @@ pub fn improvement(value: Option<f64>, baseline: Option<f64>) -> Option<f64> {
     (b != 0.0 && r.is_finite()).then_some(r)
 }
 
-/// Percent improvements of one run over a baseline, per metric (positive: better).
-///
-/// For the signed mean error the magnitudes are compared (as in the paper's Table 3).
-#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
-pub struct MetricImprovements {
-    /// Convergence time (%).
-    pub convergence_time: Option<f64>,
-    /// `|mean error|` (%).
-    pub mean_error: Option<f64>,
-    /// RMSE (%).
-    pub rmse: Option<f64>,
-    /// IAE (%).
-    pub iae: Option<f64>,
-    /// ITAE (%).
-    pub itae: Option<f64>,
-    /// Energy (%).
-    pub energy: Option<f64>,
-    /// Smoothness (%).
-    pub smoothness: Option<f64>,
-    /// Peak torque (%).
-    pub peak_torque: Option<f64>,
-    /// Torque total variation (%).
-    pub torque_variation: Option<f64>,
+/// Percent improvements of one run over a baseline, one per [`Metric`] (positive: better).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct MetricImprovements([Option<f64>; Metric::ALL.len()]);
+
+impl MetricImprovements {
+    /// The improvement in `metric` (%).
+    pub fn get(&self, metric: Metric) -> Option<f64> {
+        self.0[metric as usize]
+    }
+
+    fn from_fn(mut f: impl FnMut(Metric) -> Option<f64>) -> Self {
+        Self(Metric::ALL.map(&mut f))
+    }
 }
 
-/// Improvements per coordinate and overall.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// Improvements per coordinate and overall, under both conventions of SPEC §5.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Improvement {
     /// One entry per coordinate.
     pub coordinates: Vec<MetricImprovements>,
-    /// The mean of the per-coordinate improvements (the paper's "overall improvement" in
-    /// Tables 2, 4 and 6 is this mean); `None` where any coordinate's is missing.
+    /// [`Convention::MeanOfCoordinates`] (the paper's Tables 2, 4 and 6); `None` where any
+    /// coordinate's is missing.
     pub overall: MetricImprovements,
-    /// The improvement of the metric summed over coordinates (the convention of the paper's
-    /// Tables 7 and 8 and its abstract; for the signed mean error, of `|sum of means|`);
-    /// `None` where any coordinate's value is missing.
+    /// [`Convention::OfTotals`] (the paper's Tables 7 and 8 and its abstract); `None` where any
+    /// coordinate's value is missing.
     pub of_totals: MetricImprovements,
 }
 
 impl CoordinateMetrics {
     /// Improvements of these metrics over `baseline`'s.
     pub fn improvement_over(&self, baseline: &CoordinateMetrics) -> MetricImprovements {
-        MetricImprovements {
-            convergence_time: improvement(self.convergence_time, baseline.convergence_time),
-            mean_error: improvement(
-                self.mean_error.map(f64::abs),
-                baseline.mean_error.map(f64::abs),
-            ),
-            rmse: improvement(self.rmse, baseline.rmse),
-            iae: improvement(self.iae, baseline.iae),
-            itae: improvement(self.itae, baseline.itae),
-            energy: improvement(Some(self.energy), Some(baseline.energy)),
-            smoothness: improvement(Some(self.smoothness), Some(baseline.smoothness)),
-            peak_torque: improvement(Some(self.peak_torque), Some(baseline.peak_torque)),
-            torque_variation: improvement(
-                Some(self.torque_variation),
-                Some(baseline.torque_variation),
-            ),
-        }
+        MetricImprovements::from_fn(|m| m.improvement(m.of(self), m.of(baseline)))
     }
 }
 
 impl Metrics {
+    /// The values of `metric`, one per coordinate, base first.
+    pub fn values(&self, metric: Metric) -> Vec<Option<f64>> {
+        self.coordinates.iter().map(|c| metric.of(c)).collect()
+    }
+
     /// Improvement of this run over `baseline`, per coordinate and overall (SPEC §5).
     pub fn improvement_over(&self, baseline: &Metrics) -> Improvement {
-        let coordinates: Vec<MetricImprovements> = self
+        let coordinates = self
             .coordinates
             .iter()
             .zip(&baseline.coordinates)
             .map(|(a, b)| a.improvement_over(b))
             .collect();
-        let mean = |f: fn(&MetricImprovements) -> Option<f64>| -> Option<f64> {
-            if coordinates.is_empty() {
-                return None;
-            }
-            let mut sum = 0.0;
-            for c in &coordinates {
-                sum += f(c)?;
-            }
-            Some(sum / coordinates.len() as f64)
-        };
-        let overall = MetricImprovements {
-            convergence_time: mean(|c| c.convergence_time),
-            mean_error: mean(|c| c.mean_error),
-            rmse: mean(|c| c.rmse),
-            iae: mean(|c| c.iae),
-            itae: mean(|c| c.itae),
-            energy: mean(|c| c.energy),
-            smoothness: mean(|c| c.smoothness),
-            peak_torque: mean(|c| c.peak_torque),
-            torque_variation: mean(|c| c.torque_variation),
-        };
-        let total = |m: &Metrics, f: fn(&CoordinateMetrics) -> Option<f64>| -> Option<f64> {
-            let mut sum = 0.0;
-            for c in &m.coordinates {
-                sum += f(c)?;
-            }
-            (!m.coordinates.is_empty()).then_some(sum)
-        };
-        let of = |f: fn(&CoordinateMetrics) -> Option<f64>| {
-            improvement(total(self, f), total(baseline, f))
-        };
-        let of_totals = MetricImprovements {
-            convergence_time: of(|c| c.convergence_time),
-            mean_error: improvement(
-                total(self, |c| c.mean_error).map(f64::abs),
-                total(baseline, |c| c.mean_error).map(f64::abs),
-            ),
-            rmse: of(|c| c.rmse),
-            iae: of(|c| c.iae),
-            itae: of(|c| c.itae),
-            energy: of(|c| Some(c.energy)),
-            smoothness: of(|c| Some(c.smoothness)),
-            peak_torque: of(|c| Some(c.peak_torque)),
-            torque_variation: of(|c| Some(c.torque_variation)),
+        let overall = |convention| {
+            MetricImprovements::from_fn(|m| {
+                m.overall_improvement(convention, &self.values(m), &baseline.values(m))
+            })
         };
         Improvement {
             coordinates,
-            overall,
-            of_totals,
+            overall: overall(Convention::MeanOfCoordinates),
+            of_totals: overall(Convention::OfTotals),
         }
     }
 }

@@ -16,7 +16,7 @@
 //! it looks like a result directory (it holds `summary.csv`) or is empty. Files contain no
 //! timestamps, wall times or paths: the same outcome gives the same bytes.
 
-use crate::metrics::{CoordinateMetrics, MetricSettings};
+use crate::metrics::{CoordinateMetrics, Metric, MetricSettings};
 use crate::record::{TimeSeries, write_number};
 use crate::run::{RunCounters, RunOutcome, ScenarioOutcome};
 use arrow_array::{ArrayRef, Float64Array, RecordBatch};
@@ -353,23 +353,13 @@ fn write_metrics_json(
     finish(out, path)
 }
 
-/// Column names of `summary.csv`.
-pub const SUMMARY_COLUMNS: [&str; 14] = [
-    "label",
-    "controller",
-    "status",
-    "coordinate",
-    "convergence_time",
-    "mean_error",
-    "rmse",
-    "iae",
-    "itae",
-    "energy",
-    "smoothness",
-    "peak_torque",
-    "torque_variation",
-    "end_time",
-];
+/// Column names of `summary.csv`: the run's identity, one column per [`Metric`], the end time.
+pub fn summary_columns() -> Vec<&'static str> {
+    let mut columns = vec!["label", "controller", "status", "coordinate"];
+    columns.extend(Metric::ALL.map(Metric::name));
+    columns.push("end_time");
+    columns
+}
 
 fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputError> {
     let file = File::create(path).map_err(io("creating", path))?;
@@ -380,7 +370,7 @@ fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputErr
     };
     {
         let mut w = csv::WriterBuilder::new().from_writer(&mut out);
-        w.write_record(SUMMARY_COLUMNS).map_err(csv_err)?;
+        w.write_record(summary_columns()).map_err(csv_err)?;
         let num = |v: Option<f64>| -> String {
             let mut s = String::new();
             if let Some(v) = v {
@@ -390,23 +380,15 @@ fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputErr
         };
         for run in &outcome.runs {
             for c in &run.metrics.coordinates {
-                w.write_record([
+                let mut record = vec![
                     run.label.clone(),
                     run.kind.clone(),
                     status(run).to_string(),
                     c.coordinate.to_string(),
-                    num(c.convergence_time),
-                    num(c.mean_error),
-                    num(c.rmse),
-                    num(c.iae),
-                    num(c.itae),
-                    num(Some(c.energy)),
-                    num(Some(c.smoothness)),
-                    num(Some(c.peak_torque)),
-                    num(Some(c.torque_variation)),
-                    num(Some(run.metrics.end_time)),
-                ])
-                .map_err(csv_err)?;
+                ];
+                record.extend(Metric::ALL.map(|m| num(m.of(c))));
+                record.push(num(Some(run.metrics.end_time)));
+                w.write_record(record).map_err(csv_err)?;
             }
         }
         w.flush().map_err(io("writing", path))?;

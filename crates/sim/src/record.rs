@@ -1,14 +1,107 @@
 //! Recording: every k-th sample into preallocated column vectors, or streamed as CSV rows.
 //!
-//! Columns, in order (`i` the coordinate, base 0): `t`, `q{i}`, `qdot{i}`, `qd{i}`,
-//! `qdot_d{i}`, `e{i}`, `edot{i}`, `s{i}`, `tau{i}`, then the controller's estimator signals
-//! when it has them: `rho_hat{i}`, `N_hat{i}`, `Gamma_hat{i}` (disturbance estimate),
-//! `w_norm{i}` (network weight norm), `z{i}` (reaching-law state, the super-twisting integral). `s{i}` is always present (NaN for a controller without a
-//! sliding variable, such as open loop). The column set is fixed by the first sample.
+//! Columns, in order: [`TIME_COLUMN`], then one group per [`Signal`] with one column per
+//! coordinate (`q0`, `q1`, …): the [`Signal::ALWAYS`] groups, then those of
+//! [`Signal::OPTIONAL`] that the controller has. `s{i}` is always present (NaN for a controller
+//! without a sliding variable, such as open loop). The column set is fixed by the first sample.
+//! [`Signal`] is the one list of column names: the recorder writes it and figures read it.
 
 use crate::runner::{Observer, ObserverError, Sample};
-use spacearm_control::Signals;
+use spacearm_control::{Signals, Vector};
 use std::io::Write;
+
+/// Name of the time column (s).
+pub const TIME_COLUMN: &str = "t";
+
+/// A recorded signal: one column per coordinate, named `{prefix}{i}` (`i` from 0, the base).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Signal {
+    /// Measured coordinates `q` (rad).
+    Q,
+    /// Measured rates `qdot` (rad/s).
+    Qdot,
+    /// Reference `q_d` (rad).
+    QDesired,
+    /// Reference rate `qdot_d` (rad/s).
+    QdotDesired,
+    /// Tracking error `e = q - q_d` (rad).
+    Error,
+    /// Error rate `edot` (rad/s).
+    ErrorRate,
+    /// Sliding variable `s` (NaN without one).
+    Sliding,
+    /// Applied torque `tau` (N·m).
+    Torque,
+    /// Uncertainty bound `rho_hat` (or fixed `rho`) (rad/s²).
+    RhoHat,
+    /// Compensation gain `N_hat` (or fixed `N`) (1/s²).
+    NHat,
+    /// Observer estimate `Gamma_hat` of the lumped uncertainty (rad/s²).
+    GammaHat,
+    /// Euclidean norm of each coordinate's network weights (rad/s²).
+    WeightNorm,
+    /// Reaching-law state, the super-twisting integral `z` (rad/s²).
+    ReachingState,
+}
+
+impl Signal {
+    /// The groups every recording has, in column order.
+    pub const ALWAYS: [Signal; 8] = [
+        Signal::Q,
+        Signal::Qdot,
+        Signal::QDesired,
+        Signal::QdotDesired,
+        Signal::Error,
+        Signal::ErrorRate,
+        Signal::Sliding,
+        Signal::Torque,
+    ];
+
+    /// The controller's estimator signals, recorded when it has them, in column order.
+    pub const OPTIONAL: [Signal; 5] = [
+        Signal::RhoHat,
+        Signal::NHat,
+        Signal::GammaHat,
+        Signal::WeightNorm,
+        Signal::ReachingState,
+    ];
+
+    /// Column-name prefix, e.g. `"qdot"`.
+    pub const fn prefix(self) -> &'static str {
+        match self {
+            Signal::Q => "q",
+            Signal::Qdot => "qdot",
+            Signal::QDesired => "qd",
+            Signal::QdotDesired => "qdot_d",
+            Signal::Error => "e",
+            Signal::ErrorRate => "edot",
+            Signal::Sliding => "s",
+            Signal::Torque => "tau",
+            Signal::RhoHat => "rho_hat",
+            Signal::NHat => "N_hat",
+            Signal::GammaHat => "Gamma_hat",
+            Signal::WeightNorm => "w_norm",
+            Signal::ReachingState => "z",
+        }
+    }
+
+    /// The column name of coordinate `i`, e.g. `q0`.
+    pub fn column(self, i: usize) -> String {
+        format!("{}{i}", self.prefix())
+    }
+
+    /// An optional signal's value in `signals` (`None` for the groups every recording has).
+    fn of<const N: usize>(self, signals: &Signals<N>) -> Option<&Option<Vector<N>>> {
+        match self {
+            Signal::RhoHat => Some(&signals.rho_hat),
+            Signal::NHat => Some(&signals.n_hat),
+            Signal::GammaHat => Some(&signals.disturbance_estimate),
+            Signal::WeightNorm => Some(&signals.weight_norm),
+            Signal::ReachingState => Some(&signals.reaching_state),
+            _ => None,
+        }
+    }
+}
 
 /// One named column of a recorded time series.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -45,25 +138,32 @@ impl TimeSeries {
             .map(|c| c.values.as_slice())
     }
 
+    /// The time column (s), if anything was recorded.
+    pub fn time(&self) -> Option<&[f64]> {
+        self.column(TIME_COLUMN)
+    }
+
+    /// The column of `signal` for coordinate `i`, if it was recorded.
+    pub fn signal(&self, signal: Signal, i: usize) -> Option<&[f64]> {
+        self.column(&signal.column(i))
+    }
+
     /// The column names, in order.
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.columns.iter().map(|c| c.name.as_str())
     }
 }
 
-/// Which optional signal groups a recording carries, fixed at the first sample.
+/// Which optional signal groups a recording carries (in [`Signal::OPTIONAL`] order), fixed at
+/// the first sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct Layout {
     n: usize,
-    rho_hat: bool,
-    n_hat: bool,
-    gamma_hat: bool,
-    w_norm: bool,
-    z: bool,
+    optional: [bool; Signal::OPTIONAL.len()],
 }
 
 #[inline]
-fn nan_or<const N: usize>(v: &Option<spacearm_model::Vector<N>>, i: usize) -> f64 {
+fn nan_or<const N: usize>(v: &Option<Vector<N>>, i: usize) -> f64 {
     v.as_ref().map_or(f64::NAN, |v| v[i])
 }
 
@@ -101,78 +201,56 @@ impl Layout {
     pub fn for_signals<const N: usize>(signals: &Signals<N>) -> Self {
         Self {
             n: N,
-            rho_hat: signals.rho_hat.is_some(),
-            n_hat: signals.n_hat.is_some(),
-            gamma_hat: signals.disturbance_estimate.is_some(),
-            w_norm: signals.weight_norm.is_some(),
-            z: signals.reaching_state.is_some(),
+            optional: Signal::OPTIONAL.map(|g| g.of(signals).is_some_and(Option::is_some)),
         }
+    }
+
+    /// The recorded signal groups, in column order.
+    pub fn groups(&self) -> impl Iterator<Item = Signal> + '_ {
+        let optional = Signal::OPTIONAL
+            .into_iter()
+            .zip(self.optional)
+            .filter_map(|(g, on)| on.then_some(g));
+        Signal::ALWAYS.into_iter().chain(optional)
     }
 
     /// Column names in order.
     pub fn names(&self) -> Vec<String> {
-        let mut names = vec!["t".to_string()];
-        let mut group = |prefix: &str| {
-            for i in 0..self.n {
-                names.push(format!("{prefix}{i}"));
-            }
-        };
-        for prefix in ["q", "qdot", "qd", "qdot_d", "e", "edot", "s", "tau"] {
-            group(prefix);
-        }
-        if self.rho_hat {
-            group("rho_hat");
-        }
-        if self.n_hat {
-            group("N_hat");
-        }
-        if self.gamma_hat {
-            group("Gamma_hat");
-        }
-        if self.w_norm {
-            group("w_norm");
-        }
-        if self.z {
-            group("z");
+        let mut names = vec![TIME_COLUMN.to_string()];
+        for group in self.groups() {
+            names.extend((0..self.n).map(|i| group.column(i)));
         }
         names
     }
 
     /// Number of columns.
     pub fn width(&self) -> usize {
-        1 + self.n
-            * (8 + self.rho_hat as usize
-                + self.n_hat as usize
-                + self.gamma_hat as usize
-                + self.w_norm as usize
-                + self.z as usize)
+        1 + self.n * self.groups().count()
     }
 
     /// Calls `put` with every value of the row for `sample`, in column order.
     #[inline]
     pub fn row<const N: usize>(&self, sample: &Sample<N>, mut put: impl FnMut(f64)) {
         put(sample.t);
-        for v in [
-            &sample.q,
-            &sample.qdot,
-            &sample.q_d,
-            &sample.qdot_d,
-            &sample.e,
-            &sample.edot,
-        ] {
-            v.iter().for_each(|&x| put(x));
+        for group in Signal::ALWAYS {
+            let values = match group {
+                Signal::Q => &sample.q,
+                Signal::Qdot => &sample.qdot,
+                Signal::QDesired => &sample.q_d,
+                Signal::QdotDesired => &sample.qdot_d,
+                Signal::Error => &sample.e,
+                Signal::ErrorRate => &sample.edot,
+                Signal::Torque => &sample.tau,
+                _ => {
+                    // The sliding variable, NaN for a controller without one.
+                    (0..N).for_each(|i| put(nan_or(&sample.signals.s, i)));
+                    continue;
+                }
+            };
+            values.iter().for_each(|&x| put(x));
         }
-        (0..N).for_each(|i| put(nan_or(&sample.signals.s, i)));
-        sample.tau.iter().for_each(|&x| put(x));
-        let sig = &sample.signals;
-        for (on, v) in [
-            (self.rho_hat, &sig.rho_hat),
-            (self.n_hat, &sig.n_hat),
-            (self.gamma_hat, &sig.disturbance_estimate),
-            (self.w_norm, &sig.weight_norm),
-            (self.z, &sig.reaching_state),
-        ] {
-            if on {
+        for (group, on) in Signal::OPTIONAL.into_iter().zip(self.optional) {
+            if let (true, Some(v)) = (on, group.of(&sample.signals)) {
                 (0..N).for_each(|i| put(nan_or(v, i)));
             }
         }

@@ -7,7 +7,7 @@
 
 use approx::assert_relative_eq;
 use spacearm_sim::metrics::{coordinate_metrics, improvement};
-use spacearm_sim::{MetricSettings, Metrics};
+use spacearm_sim::{Metric, MetricSettings, Metrics};
 
 fn grid(t_end: f64, h: f64) -> Vec<f64> {
     let n = (t_end / h).round() as usize;
@@ -145,17 +145,17 @@ fn improvement_is_relative_to_the_baseline_in_percent() {
     let tsmc = t([3.6, 3.7, 2.9]);
     let imp = nftsmc.improvement_over(&tsmc);
     assert_relative_eq!(
-        imp.coordinates[1].convergence_time.unwrap(),
+        imp.coordinates[1].get(Metric::ConvergenceTime).unwrap(),
         51.35135135135135
     );
     assert_relative_eq!(
-        imp.overall.convergence_time.unwrap(),
+        imp.overall.get(Metric::ConvergenceTime).unwrap(),
         34.65,
         max_relative = 1e-3
     );
     // Summed over the joints instead: (10.2 - 6.6) / 10.2.
     assert_relative_eq!(
-        imp.of_totals.convergence_time.unwrap(),
+        imp.of_totals.get(Metric::ConvergenceTime).unwrap(),
         35.294117647058826,
         max_relative = 1e-12
     );

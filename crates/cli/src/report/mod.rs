@@ -32,9 +32,9 @@ use toml::Value;
 
 use crate::error::{EXIT_FAILURE, InputError};
 use crate::figures::write_figures;
-use crate::overrides::{Override, apply_all};
 use crate::plots::ImageFormat;
-use crate::source::{check_tree, scenario_tree};
+use spacearm_sim::overrides::{Override, apply_all};
+use spacearm_sim::source::{check_tree, scenario_tree};
 
 use compare::{Claim, Outcomes, TextTable, Verdict};
 
@@ -719,8 +719,11 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
         });
         if let Some(results) = &sens {
             for r in results {
-                crate::sweep::write_sweep(&r.sweep, &dir.join("sensitivity").join(r.factor.name))
-                    .map_err(|e| format!("{e:#}"))?;
+                spacearm_sim::sweep::write_sweep(
+                    &r.sweep,
+                    &dir.join("sensitivity").join(r.factor.name),
+                )
+                .map_err(|e| format!("{e:#}"))?;
                 let svg = sensitivity::chart(r);
                 let file = format!("figures/sensitivity-{}.svg", r.factor.name);
                 std::fs::write(dir.join(&file), &svg)?;

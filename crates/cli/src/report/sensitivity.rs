@@ -4,9 +4,9 @@
 use anyhow::Result;
 use toml::{Table, Value};
 
-use crate::overrides::Override;
-use crate::sweep::{SweepResult, run_sweep_plans};
-use crate::sweep_plan::RunPlan;
+use spacearm_sim::overrides::Override;
+use spacearm_sim::sweep::RunPlan;
+use spacearm_sim::sweep::{SweepResult, run_sweep_plans};
 
 use super::compare::TextTable;
 use super::metric::{Metric, percent};
@@ -122,7 +122,7 @@ pub fn run(base: &Table, factors: Vec<Factor>, jobs: Option<usize>) -> Result<Ve
             })
             .collect();
         let keys = factor.keys.iter().map(|k| (*k).to_string()).collect();
-        let sweep = run_sweep_plans(base, "case3", keys, &plans, jobs, false)?;
+        let sweep = run_sweep_plans(base, "case3", keys, &plans, jobs, &|| {})?;
         let mut convergence = Vec::new();
         let mut rmse = Vec::new();
         let mut tc = Vec::new();

@@ -1,4 +1,6 @@
-//! Running a sweep: every planned run in parallel, failures recorded, tables written atomically.
+//! Sweeps: a sweep file ([`SweepSpec`], in [`plan`]) names a scenario and the keys to vary over a
+//! grid or by seeded Monte Carlo draws; [`run_sweep`] runs every planned run in parallel, records
+//! failures instead of stopping, and [`write_sweep`] writes the tables atomically.
 //!
 //! Output files:
 //! - `runs.csv`, `runs.parquet`: one row per run: `run`, `status` (`ok`, `stopped`, `invalid`),
@@ -8,39 +10,38 @@
 //!   p5, p50, p95, max;
 //! - `summary.json`: the same plus the failures with their errors.
 
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+pub mod plan;
+mod tables;
 
-use anyhow::{Context, Result};
-use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray, UInt64Array};
-use arrow_schema::{DataType, Field, Schema};
-use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
+use std::path::Path;
+
 use rayon::prelude::*;
 use serde::Serialize;
-use spacearm_sim::metrics::CoordinateMetrics;
-use spacearm_sim::run::run_controller;
 use toml::{Table, Value};
 
 use crate::error::InputError;
+use crate::metrics::Metric;
 use crate::overrides::apply_all;
+use crate::run::run_controller;
 use crate::source::{check_tree, scenario_tree};
-use crate::sweep_plan::{RunPlan, SweepSpec};
 
-/// Reads one metric of one coordinate.
-pub type MetricGetter = fn(&CoordinateMetrics) -> Option<f64>;
+pub use plan::{Distribution, Parameter, Range, RunPlan, Scale, SweepMode, SweepSpec};
+pub use tables::{SweepWriteError, write_sweep};
 
-/// The metrics tabulated per controller and coordinate, as (column stem, getter).
-pub const METRICS: [(&str, MetricGetter); 9] = [
-    ("convergence_time", |m| m.convergence_time),
-    ("mean_error", |m| m.mean_error),
-    ("rmse", |m| m.rmse),
-    ("iae", |m| m.iae),
-    ("itae", |m| m.itae),
-    ("energy", |m| Some(m.energy)),
-    ("smoothness", |m| Some(m.smoothness)),
-    ("peak_torque", |m| Some(m.peak_torque)),
-    ("torque_variation", |m| Some(m.torque_variation)),
-];
+/// Why a sweep could not run.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SweepError {
+    /// The sweep file, its scenario or a swept key is invalid (the message names the key).
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The worker threads could not be started.
+    #[error("starting the worker threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+}
+
+/// Called once per finished run, from the worker thread that ran it (for progress bars).
+pub type OnRunDone<'a> = &'a (dyn Fn() + Sync);
 
 /// The result of one run of a sweep.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -135,13 +136,13 @@ fn summarise(column: &str, values: &mut [f64]) -> ColumnSummary {
 
 fn run_one(base: &Table, plan: &RunPlan, labels: &[String], n: usize) -> RunRow {
     let swept: Vec<Value> = plan.swept.iter().map(|o| o.value.clone()).collect();
-    let empty = vec![None; labels.len() * n * METRICS.len()];
+    let empty = vec![None; labels.len() * n * Metric::ALL.len()];
     let mut tree = base.clone();
     if let Err(e) = apply_all(&mut tree, &plan.swept) {
         return RunRow {
             run: plan.index,
             status: "invalid",
-            error: format!("{e:#}"),
+            error: e.to_string(),
             swept,
             metrics: empty,
         };
@@ -179,8 +180,8 @@ fn run_one(base: &Table, plan: &RunPlan, labels: &[String], n: usize) -> RunRow 
             .iter()
             .filter(|cm| cm.coordinate < n)
         {
-            for (m, (_, get)) in METRICS.iter().enumerate() {
-                metrics[(slot * n + cm.coordinate) * METRICS.len() + m] = get(cm);
+            for (m, metric) in Metric::ALL.into_iter().enumerate() {
+                metrics[(slot * n + cm.coordinate) * Metric::ALL.len() + m] = metric.of(cm);
             }
         }
     }
@@ -197,21 +198,33 @@ fn run_one(base: &Table, plan: &RunPlan, labels: &[String], n: usize) -> RunRow 
 fn base_tree(spec: &SweepSpec, sweep_file: &Path) -> Result<Table, InputError> {
     let relative = sweep_file.parent().map(|d| d.join(&spec.scenario));
     match relative {
-        Some(p) if spacearm_sim::presets::preset(&spec.scenario).is_none() && p.exists() => {
+        Some(p) if crate::presets::preset(&spec.scenario).is_none() && p.exists() => {
             scenario_tree(&p.to_string_lossy())
         }
         _ => scenario_tree(&spec.scenario),
     }
 }
 
-/// Plans and runs a sweep file on `jobs` threads (all cores if `None`).
-pub fn run_sweep(file: &Path, jobs: Option<usize>, progress: bool) -> Result<SweepResult> {
+/// Reads a sweep file and resolves its scenario: the spec and the scenario's TOML tree.
+pub fn load_sweep(file: &Path) -> Result<(SweepSpec, Table), InputError> {
     let text = std::fs::read_to_string(file)
         .map_err(|e| InputError::new(format!("could not read {}: {e}", file.display())))?;
-    let spec = SweepSpec::from_toml(&text)
-        .map_err(|e| InputError::new(format!("{}: {e:#}", file.display())))?;
+    let spec = SweepSpec::from_toml(&text).map_err(|e| e.context(file.display().to_string()))?;
     let base = base_tree(&spec, file)?;
-    run_sweep_spec(&spec, base, jobs, progress).map_err(|e| e.context(file.display().to_string()))
+    Ok((spec, base))
+}
+
+/// Plans and runs a sweep file on `jobs` threads (all cores if `None`).
+pub fn run_sweep(
+    file: &Path,
+    jobs: Option<usize>,
+    on_done: OnRunDone<'_>,
+) -> Result<SweepResult, SweepError> {
+    let (spec, base) = load_sweep(file)?;
+    run_sweep_spec(&spec, base, jobs, on_done).map_err(|e| match e {
+        SweepError::Input(e) => SweepError::Input(e.context(file.display())),
+        other => other,
+    })
 }
 
 /// Runs an in-memory sweep over `base` (a scenario TOML tree, e.g. from
@@ -221,13 +234,13 @@ pub fn run_sweep_spec(
     spec: &SweepSpec,
     mut base: Table,
     jobs: Option<usize>,
-    progress: bool,
-) -> Result<SweepResult> {
+    on_done: OnRunDone<'_>,
+) -> Result<SweepResult, SweepError> {
     apply_all(&mut base, &spec.fixed_overrides())
-        .map_err(|e| InputError::new(format!("[set]: {e:#}")))?;
-    let plan = spec.plan().map_err(|e| InputError::new(format!("{e:#}")))?;
+        .map_err(|e| InputError::new(format!("[set]: {e}")))?;
+    let plan = spec.plan()?;
     let keys = spec.parameters.iter().map(|p| p.key.clone()).collect();
-    run_sweep_plans(&base, &spec.scenario, keys, &plan, jobs, progress)
+    run_sweep_plans(&base, &spec.scenario, keys, &plan, jobs, on_done)
 }
 
 /// Runs planned runs over `base`: `keys` names the swept keys, and every plan's `swept`
@@ -240,14 +253,14 @@ pub fn run_sweep_plans(
     keys: Vec<String>,
     plan: &[RunPlan],
     jobs: Option<usize>,
-    progress: bool,
-) -> Result<SweepResult> {
+    on_done: OnRunDone<'_>,
+) -> Result<SweepResult, SweepError> {
     let checked = check_tree(base.clone(), origin)?;
     // A key that cannot be applied is a mistake in the sweep, not a failed run: check them all.
     if let Some(first) = plan.first() {
         let mut probe = base.clone();
         apply_all(&mut probe, &first.swept)
-            .map_err(|e| InputError::new(format!("{origin}: parameters: {e:#}")))?;
+            .map_err(|e| InputError::new(format!("{origin}: parameters: {e}")))?;
     }
     let labels: Vec<String> = checked
         .controllers()
@@ -258,30 +271,23 @@ pub fn run_sweep_plans(
     let mut metric_columns = Vec::new();
     for label in &labels {
         for i in 0..n {
-            for (name, _) in METRICS {
-                metric_columns.push(format!("{label}.{name}{i}"));
+            for metric in Metric::ALL {
+                metric_columns.push(format!("{label}.{}{i}", metric.name()));
             }
         }
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.unwrap_or(0))
-        .build()
-        .context("starting the worker threads")?;
-    let bar = if progress {
-        ProgressBar::new(plan.len() as u64).with_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        )
-    } else {
-        ProgressBar::hidden()
-    };
+        .build()?;
     let rows: Vec<RunRow> = pool.install(|| {
         plan.par_iter()
-            .progress_with(bar.clone())
-            .map(|p| run_one(base, p, &labels, n))
+            .map(|p| {
+                let row = run_one(base, p, &labels, n);
+                on_done();
+                row
+            })
             .collect()
     });
-    bar.finish_and_clear();
     let summary = metric_columns
         .iter()
         .enumerate()
@@ -300,155 +306,6 @@ pub fn run_sweep_plans(
         rows,
         summary,
     })
-}
-
-fn value_text(v: &Value) -> String {
-    match v {
-        Value::String(s) => s.clone(),
-        Value::Float(f) => spacearm_sim::record::format_number(*f),
-        other => other.to_string(),
-    }
-}
-
-fn number(v: Option<f64>) -> String {
-    v.map(spacearm_sim::record::format_number)
-        .unwrap_or_default()
-}
-
-fn write_runs_csv(result: &SweepResult, path: &Path) -> Result<()> {
-    let mut w =
-        csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
-    let mut header = vec!["run".to_string(), "status".into(), "error".into()];
-    header.extend(result.keys.iter().cloned());
-    header.extend(result.metric_columns.iter().cloned());
-    w.write_record(&header)?;
-    for row in &result.rows {
-        let mut rec = vec![
-            row.run.to_string(),
-            row.status.to_string(),
-            row.error.clone(),
-        ];
-        rec.extend(row.swept.iter().map(value_text));
-        rec.extend(row.metrics.iter().map(|v| number(*v)));
-        w.write_record(&rec)?;
-    }
-    w.flush()?;
-    Ok(())
-}
-
-fn write_runs_parquet(result: &SweepResult, path: &Path) -> Result<()> {
-    let mut fields = vec![
-        Field::new("run", DataType::UInt64, false),
-        Field::new("status", DataType::Utf8, false),
-        Field::new("error", DataType::Utf8, false),
-    ];
-    let mut columns: Vec<ArrayRef> = vec![
-        Arc::new(UInt64Array::from_iter_values(
-            result.rows.iter().map(|r| r.run as u64),
-        )),
-        Arc::new(StringArray::from_iter_values(
-            result.rows.iter().map(|r| r.status),
-        )),
-        Arc::new(StringArray::from_iter_values(
-            result.rows.iter().map(|r| r.error.as_str()),
-        )),
-    ];
-    for (k, key) in result.keys.iter().enumerate() {
-        let numeric = result
-            .rows
-            .iter()
-            .all(|r| matches!(r.swept[k], Value::Float(_) | Value::Integer(_)));
-        if numeric {
-            fields.push(Field::new(key, DataType::Float64, false));
-            columns.push(Arc::new(Float64Array::from_iter_values(
-                result.rows.iter().map(|r| match r.swept[k] {
-                    Value::Float(f) => f,
-                    Value::Integer(i) => i as f64,
-                    _ => f64::NAN,
-                }),
-            )));
-        } else {
-            fields.push(Field::new(key, DataType::Utf8, false));
-            columns.push(Arc::new(StringArray::from_iter_values(
-                result.rows.iter().map(|r| value_text(&r.swept[k])),
-            )));
-        }
-    }
-    for (c, name) in result.metric_columns.iter().enumerate() {
-        fields.push(Field::new(name, DataType::Float64, true));
-        columns.push(Arc::new(Float64Array::from(
-            result.rows.iter().map(|r| r.metrics[c]).collect::<Vec<_>>(),
-        )));
-    }
-    let batch = RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?;
-    spacearm_sim::output::write_record_batch(&batch, path)?;
-    Ok(())
-}
-
-fn write_summary(result: &SweepResult, dir: &Path) -> Result<()> {
-    let path = dir.join("summary.csv");
-    let mut w =
-        csv::Writer::from_path(&path).with_context(|| format!("creating {}", path.display()))?;
-    w.write_record([
-        "column", "count", "mean", "std", "min", "p5", "p50", "p95", "max",
-    ])?;
-    for s in &result.summary {
-        w.write_record([
-            s.column.clone(),
-            s.count.to_string(),
-            number(s.mean),
-            number(s.std),
-            number(s.min),
-            number(s.p5),
-            number(s.p50),
-            number(s.p95),
-            number(s.max),
-        ])?;
-    }
-    w.flush()?;
-    #[derive(Serialize)]
-    struct Failure<'a> {
-        run: usize,
-        status: &'a str,
-        error: &'a str,
-    }
-    #[derive(Serialize)]
-    struct Json<'a> {
-        runs: usize,
-        ok: usize,
-        failures: Vec<Failure<'a>>,
-        columns: &'a [ColumnSummary],
-    }
-    let json = Json {
-        runs: result.rows.len(),
-        ok: result.rows.iter().filter(|r| r.status == "ok").count(),
-        failures: result
-            .rows
-            .iter()
-            .filter(|r| r.status != "ok")
-            .map(|r| Failure {
-                run: r.run,
-                status: r.status,
-                error: &r.error,
-            })
-            .collect(),
-        columns: &result.summary,
-    };
-    let path = dir.join("summary.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&json)? + "\n")
-        .with_context(|| format!("writing {}", path.display()))?;
-    Ok(())
-}
-
-/// Writes the sweep's tables into `out`, atomically.
-pub fn write_sweep(result: &SweepResult, out: &Path) -> Result<PathBuf> {
-    spacearm_sim::output::write_dir_atomically(out, "runs.csv", |dir| {
-        write_runs_csv(result, &dir.join("runs.csv"))?;
-        write_runs_parquet(result, &dir.join("runs.parquet"))?;
-        write_summary(result, dir)?;
-        Ok(())
-    })?;
-    Ok(out.to_path_buf())
 }
 
 #[cfg(test)]

@@ -23,13 +23,29 @@
 //! and ranges are drawn from uniformly. Run `k` uses its own random stream (`seed`, stream `k`),
 //! so the table is the same whatever the thread count.
 
-use anyhow::{Context, Result, anyhow, bail};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 use toml::{Table, Value};
 
+use crate::error::InputError;
 use crate::overrides::{Override, parse_value};
+
+type Result<T> = std::result::Result<T, InputError>;
+
+/// `return Err(InputError)` with a formatted message.
+macro_rules! reject {
+    ($($fmt:tt)*) => {
+        return Err(InputError::new(format!($($fmt)*)))
+    };
+}
+
+/// An [`InputError`] with a formatted message.
+macro_rules! input_error {
+    ($($fmt:tt)*) => {
+        InputError::new(format!($($fmt)*))
+    };
+}
 
 /// How the runs of a sweep are chosen.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
@@ -152,7 +168,7 @@ pub const MAX_RUNS: usize = 1_000_000;
 
 impl Range {
     fn points(&self, key: &str) -> Result<Vec<f64>> {
-        let bad = |what: &str| anyhow!("parameters `{key}`: range {what}");
+        let bad = |what: &str| input_error!("parameters `{key}`: range {what}");
         if !self.start.is_finite() || !self.stop.is_finite() {
             return Err(bad("start and stop must be finite numbers"));
         }
@@ -194,7 +210,7 @@ impl Distribution {
         if ok {
             Ok(())
         } else {
-            bail!(
+            reject!(
                 "parameters `{key}`: distribution {self:?} is invalid: expected finite bounds with \
                  low < high (low > 0 for log_uniform) or std >= 0"
             )
@@ -226,7 +242,7 @@ impl Parameter {
     fn choices(&self) -> Result<Option<Vec<Value>>> {
         match (&self.values, &self.range) {
             (Some(v), None) if !v.is_empty() => Ok(Some(v.clone())),
-            (Some(_), None) => bail!("parameters `{}`: values is empty", self.key),
+            (Some(_), None) => reject!("parameters `{}`: values is empty", self.key),
             (None, Some(r)) => Ok(Some(
                 r.points(&self.key)?.into_iter().map(Value::Float).collect(),
             )),
@@ -239,25 +255,26 @@ impl Parameter {
 impl SweepSpec {
     /// Reads and checks a sweep file's text.
     pub fn from_toml(text: &str) -> Result<Self> {
-        let spec: SweepSpec = toml::from_str(text).context("reading the sweep file")?;
+        let spec: SweepSpec = toml::from_str(text)
+            .map_err(|e| InputError::new(format!("reading the sweep file: {e}")))?;
         spec.validate()?;
         Ok(spec)
     }
 
     fn validate(&self) -> Result<()> {
         if self.parameters.is_empty() && self.mode == SweepMode::Grid {
-            bail!("parameters: a grid sweep needs at least one [[parameters]] entry");
+            reject!("parameters: a grid sweep needs at least one [[parameters]] entry");
         }
         for p in &self.parameters {
             crate::overrides::parse_override(&format!("{}=0", p.key))
-                .with_context(|| format!("parameters: key `{}`", p.key))?;
+                .map_err(|e| input_error!("parameters: key `{}`: {e}", p.key))?;
             let sources = [
                 p.values.is_some(),
                 p.range.is_some(),
                 p.distribution.is_some(),
             ];
             if sources.iter().filter(|&&s| s).count() != 1 {
-                bail!(
+                reject!(
                     "parameters `{}`: give exactly one of values, range or distribution",
                     p.key
                 );
@@ -265,7 +282,7 @@ impl SweepSpec {
             if let Some(d) = &p.distribution {
                 d.check(&p.key)?;
                 if self.mode == SweepMode::Grid {
-                    bail!(
+                    reject!(
                         "parameters `{}`: a distribution needs mode = \"monte_carlo\"",
                         p.key
                     );
@@ -274,12 +291,12 @@ impl SweepSpec {
             p.choices()?;
         }
         match (self.mode, self.runs) {
-            (SweepMode::MonteCarlo, None) => bail!("runs: a Monte Carlo sweep needs runs = N"),
-            (SweepMode::MonteCarlo, Some(0)) => bail!("runs = 0: expected at least 1"),
+            (SweepMode::MonteCarlo, None) => reject!("runs: a Monte Carlo sweep needs runs = N"),
+            (SweepMode::MonteCarlo, Some(0)) => reject!("runs = 0: expected at least 1"),
             (SweepMode::MonteCarlo, Some(n)) if n > MAX_RUNS => {
-                bail!("runs = {n}: expected at most {MAX_RUNS}")
+                reject!("runs = {n}: expected at most {MAX_RUNS}")
             }
-            (SweepMode::Grid, Some(_)) => bail!("runs: only a Monte Carlo sweep takes runs"),
+            (SweepMode::Grid, Some(_)) => reject!("runs: only a Monte Carlo sweep takes runs"),
             _ => {}
         }
         Ok(())
@@ -309,7 +326,7 @@ impl SweepSpec {
                     .iter()
                     .try_fold(1usize, |acc, a| acc.checked_mul(a.len()))
                     .filter(|&n| n <= MAX_RUNS)
-                    .ok_or_else(|| anyhow!("the grid has more than {MAX_RUNS} runs"))?;
+                    .ok_or_else(|| input_error!("the grid has more than {MAX_RUNS} runs"))?;
                 Ok((0..total)
                     .map(|index| {
                         let mut rest = index;
@@ -451,7 +468,7 @@ mod tests {
             ),
             ("scenario = \"x\"\nbogus = 1", "bogus"),
         ] {
-            let e = format!("{:#}", SweepSpec::from_toml(text).unwrap_err());
+            let e = SweepSpec::from_toml(text).unwrap_err().to_string();
             assert!(
                 e.contains(needle),
                 "`{text}` gave `{e}`, expected `{needle}`"

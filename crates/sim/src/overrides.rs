@@ -7,8 +7,34 @@
 //! leaves out can still be set. The value is read as a TOML value (`1e-3`, `[1, 2]`, `true`,
 //! `"text"`); anything that is not valid TOML is taken as a plain string (`rk4`).
 
-use anyhow::{Result, anyhow, bail};
 use toml::{Table, Value};
+
+/// An override that could not be parsed or applied; the message names the key path, the value
+/// or entry at fault, and what was expected.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct OverrideError {
+    /// The key path as typed.
+    pub key: String,
+    /// What is wrong, in words (includes the key).
+    pub message: String,
+}
+
+type Result<T> = std::result::Result<T, OverrideError>;
+
+/// `return Err(..)` with a formatted message about `key`.
+macro_rules! fail {
+    ($key:expr, $($fmt:tt)*) => {
+        return Err(OverrideError { key: $key.to_string(), message: format!($($fmt)*) })
+    };
+}
+
+/// An [`OverrideError`] about `key` with a formatted message.
+macro_rules! error {
+    ($key:expr, $($fmt:tt)*) => {
+        OverrideError { key: $key.to_string(), message: format!($($fmt)*) }
+    };
+}
 
 /// One parsed override: the key path as typed and the value.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,12 +54,15 @@ enum Segment {
 
 /// Parses `KEY=VALUE`.
 pub fn parse_override(text: &str) -> Result<Override> {
-    let (key, raw) = text
-        .split_once('=')
-        .ok_or_else(|| anyhow!("--set `{text}`: expected KEY=VALUE, e.g. sim.duration=5"))?;
+    let (key, raw) = text.split_once('=').ok_or_else(|| {
+        error!(
+            text,
+            "--set `{text}`: expected KEY=VALUE, e.g. sim.duration=5"
+        )
+    })?;
     let key = key.trim();
     if key.is_empty() {
-        bail!("--set `{text}`: the key before `=` is empty");
+        fail!(text, "--set `{text}`: the key before `=` is empty");
     }
     parse_path(key)?;
     Ok(Override {
@@ -58,7 +87,7 @@ fn parse_path(key: &str) -> Result<Vec<Segment>> {
             None => (part, ""),
         };
         if name.is_empty() && out.is_empty() {
-            bail!("key `{key}`: a path starts with a name, e.g. sim.dt");
+            fail!(key, "key `{key}`: a path starts with a name, e.g. sim.dt");
         }
         if !name.is_empty() {
             out.push(Segment::Key(name.to_string()));
@@ -67,10 +96,10 @@ fn parse_path(key: &str) -> Result<Vec<Segment>> {
             let close = rest
                 .find(']')
                 .filter(|_| rest.starts_with('['))
-                .ok_or_else(|| anyhow!("key `{key}`: malformed index in `{part}`"))?;
+                .ok_or_else(|| error!(key, "key `{key}`: malformed index in `{part}`"))?;
             let index: usize = rest[1..close]
                 .parse()
-                .map_err(|_| anyhow!("key `{key}`: `{}` is not an index", &rest[1..close]))?;
+                .map_err(|_| error!(key, "key `{key}`: `{}` is not an index", &rest[1..close]))?;
             out.push(Segment::Index(index));
             rest = &rest[close + 1..];
         }
@@ -127,7 +156,8 @@ fn set_in(target: &mut Value, path: &[Segment], done: &[Segment], value: &Value)
         (Value::Array(items), Segment::Index(i)) => {
             let len = items.len();
             let child = items.get_mut(*i).ok_or_else(|| {
-                anyhow!(
+                error!(
+                    describe(&here),
                     "key `{}`: index {i} is out of range (`{}` has {len} entries)",
                     describe(&here),
                     describe(done)
@@ -163,7 +193,8 @@ fn set_in(target: &mut Value, path: &[Segment], done: &[Segment], value: &Value)
                     None
                 })
                 .ok_or_else(|| {
-                    anyhow!(
+                    error!(
+                        describe(&here),
                         "key `{}`: no entry of `{}` is labelled `{label}` (labels: {})",
                         describe(&here),
                         describe(done),
@@ -178,13 +209,15 @@ fn set_in(target: &mut Value, path: &[Segment], done: &[Segment], value: &Value)
             at.push(Segment::Index(position));
             set_in(&mut items[position], rest, &at, value)
         }
-        (other, Segment::Index(_)) => bail!(
+        (other, Segment::Index(_)) => fail!(
+            describe(&here),
             "key `{}`: `{}` is {}, not a list",
             describe(&here),
             describe(done),
             kind_of(other)
         ),
-        (other, Segment::Key(_)) => bail!(
+        (other, Segment::Key(_)) => fail!(
+            describe(&here),
             "key `{}`: `{}` is {}, not a table",
             describe(&here),
             describe(done),

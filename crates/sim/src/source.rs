@@ -5,21 +5,18 @@
 
 use std::path::Path;
 
-use spacearm_sim::presets;
-use spacearm_sim::scenario::{CheckedScenario, Scenario};
 use toml::Table;
 
 use crate::error::InputError;
 use crate::overrides::{Override, apply_all};
+use crate::presets;
+use crate::scenario::{CheckedScenario, Scenario};
 
 /// Reads a preset (by name) or a scenario file into a TOML tree.
 pub fn scenario_tree(source: &str) -> Result<Table, InputError> {
     if let Some(scenario) = presets::preset(source) {
-        let text = scenario
-            .to_toml_string()
-            .map_err(|e| InputError::new(format!("preset `{source}` did not serialise: {e}")))?;
-        return toml::from_str(&text)
-            .map_err(|e| InputError::new(format!("preset `{source}` did not re-read: {e}")));
+        return Table::try_from(&scenario)
+            .map_err(|e| InputError::new(format!("preset `{source}` did not serialise: {e}")));
     }
     let path = Path::new(source);
     if !path.exists() {
@@ -46,6 +43,6 @@ pub fn check_tree(tree: Table, origin: &str) -> Result<CheckedScenario, InputErr
 /// Loads, overrides and validates a scenario.
 pub fn load(source: &str, overrides: &[Override]) -> Result<CheckedScenario, InputError> {
     let mut tree = scenario_tree(source)?;
-    apply_all(&mut tree, overrides).map_err(|e| InputError::new(format!("--set: {e:#}")))?;
+    apply_all(&mut tree, overrides).map_err(|e| InputError::new(format!("--set: {e}")))?;
     check_tree(tree, source)
 }

@@ -6,15 +6,15 @@
 //! issue's target is at least 1.8x); `scripts/sweep-scaling.sh` measures it on the same sweep
 //! with the thread counts alternating.
 //!
-//! Run with `cargo bench -p spacearm-cli --bench sweep` (about two minutes).
+//! Run with `cargo bench -p spacearm-sim --bench sweep` (about two minutes).
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use spacearm_cli::source::scenario_tree;
-use spacearm_cli::sweep::run_sweep_spec;
-use spacearm_cli::sweep_plan::SweepSpec;
+use spacearm_sim::source::scenario_tree;
+use spacearm_sim::sweep::SweepSpec;
+use spacearm_sim::sweep::run_sweep_spec;
 
 /// The sweep, shared with `scripts/sweep-scaling.sh`.
 const SWEEP: &str = include_str!("sweep-case3.toml");
@@ -32,7 +32,7 @@ fn sweep_throughput(c: &mut Criterion) {
             format!("{jobs}_thread{}", if jobs > 1 { "s" } else { "" }),
             |b| {
                 b.iter(|| {
-                    let result = run_sweep_spec(&spec, black_box(base.clone()), Some(jobs), false)
+                    let result = run_sweep_spec(&spec, black_box(base.clone()), Some(jobs), &|| {})
                         .expect("ok");
                     assert_eq!(result.rows.len() as u64, runs);
                     assert!(result.rows.iter().all(|r| r.status == "ok"));
