@@ -86,12 +86,16 @@ fn parse_path(key: &str) -> Result<Vec<Segment>> {
             Some(i) => (&part[..i], &part[i..]),
             None => (part, ""),
         };
-        if name.is_empty() && out.is_empty() {
-            fail!(key, "key `{key}`: a path starts with a name, e.g. sim.dt");
+        if name.is_empty() {
+            if out.is_empty() {
+                fail!(key, "key `{key}`: a path starts with a name, e.g. sim.dt");
+            }
+            fail!(
+                key,
+                "key `{key}`: every `.` must be followed by a name (an empty step, a doubled or trailing `.`, is not a key)"
+            );
         }
-        if !name.is_empty() {
-            out.push(Segment::Key(name.to_string()));
-        }
+        out.push(Segment::Key(name.to_string()));
         while !rest.is_empty() {
             let close = rest
                 .find(']')
@@ -320,5 +324,9 @@ mod tests {
         assert!(parse_override("sim.duration").is_err());
         assert!(parse_override("=3").is_err());
         assert!(parse_override("a[x]=3").is_err());
+        for key in ["sim..duration", "sim.duration.", ".sim", "sim.[0]"] {
+            let e = parse_override(&format!("{key}=1")).unwrap_err().to_string();
+            assert!(e.contains(&format!("key `{key}`")), "{key}: {e}");
+        }
     }
 }

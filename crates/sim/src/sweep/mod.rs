@@ -256,11 +256,24 @@ pub fn run_sweep_plans(
     on_done: OnRunDone<'_>,
 ) -> Result<SweepResult, SweepError> {
     let checked = check_tree(base.clone(), origin)?;
-    // A key that cannot be applied is a mistake in the sweep, not a failed run: check them all.
+    // A key that cannot be applied, or that names no scenario setting (a misspelling such as
+    // `nominal.kapa`), is a mistake in the sweep, not a failed run: check them all on the first
+    // run's values. A value that breaks a rule only fails its own run.
     if let Some(first) = plan.first() {
         let mut probe = base.clone();
         apply_all(&mut probe, &first.swept)
             .map_err(|e| InputError::new(format!("{origin}: parameters: {e}")))?;
+        crate::scenario::Scenario::from_toml_table(probe).map_err(|e| {
+            InputError::new(format!(
+                "{origin}: parameters: the swept keys do not fit the scenario ({}): {e}",
+                first
+                    .swept
+                    .iter()
+                    .map(|o| o.key.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+        })?;
     }
     let labels: Vec<String> = checked
         .controllers()
