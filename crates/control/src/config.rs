@@ -21,7 +21,7 @@
 
 use crate::error::ConfigError;
 use crate::estimator::{ObserverParams, StateBound};
-use crate::list::PerCoordinate;
+use crate::fixed_list::PerCoordinate;
 use crate::network::NetworkParams;
 use crate::pd::PdGains;
 use crate::reaching::{BoundaryLayer, ConstantPlusProportional, ConstantRate, SuperTwistingParams};

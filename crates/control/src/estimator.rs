@@ -9,39 +9,24 @@
 //! | [`GainSource`] `N` | [`NoGain`] | [`FixedGain`] | [`AdaptiveGain`] `N_hat` |
 //! | [`DisturbanceObserver`] `Gamma_hat` | [`NoObserver`] | | [`LumpedObserver`] |
 //!
-//! Adaptive pieces follow a two-phase step: `prepare` computes the next state from a
-//! [`StepContext`] by forward Euler and checks it is finite without changing the current state;
-//! `commit` makes it current. The controller commits only when every piece prepared.
+//! Each slot's trait builds on [`AdaptivePart`], the two-phase step every adaptive piece follows.
 
-use crate::context::StepContext;
+use crate::adaptive::{AdaptivePart, StepContext};
 use crate::error::{Check, ConfigError};
+use crate::fixed_list::PerCoordinate;
 use crate::interface::ControlError;
-use crate::list::PerCoordinate;
 use crate::network::{NetworkParams, check_bounds, resolve_within};
 use spacearm_model::{Vector, solve_spd};
 
 #[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
-/// A source of the uncertainty bound `rho_i` (rad/s²) added to the switching gain.
-pub trait UncertaintyBound<const N: usize> {
+/// A source of the uncertainty bound `rho_i` (rad/s²) added to the switching gain; its
+/// [`AdaptivePart::reports`] tells whether `rho` is recorded ([`crate::Signals::rho_hat`]).
+pub trait UncertaintyBound<const N: usize>: AdaptivePart<N> {
     /// `rho_i` for coordinate `i` at error `e` (rad), rate `edot` (rad/s), sliding variable `s`.
     /// May remember what it needs for the next adaptive step.
     fn bound(&mut self, i: usize, e: f64, edot: f64, s: f64) -> f64;
-
-    /// Computes the next adaptive state without changing the current one.
-    fn prepare(&mut self, _ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
-        Ok(())
-    }
-
-    /// Makes the state from the last successful `prepare` current.
-    fn commit(&mut self) {}
-
-    /// Returns to the initial state.
-    fn reset(&mut self) {}
-
-    /// Whether `rho` is a signal worth recording ([`crate::Signals::rho_hat`]).
-    fn reports(&self) -> bool;
 
     /// Per-coordinate norm of the adaptive weights, if any.
     fn weight_norms(&self) -> Option<Vector<N>> {
@@ -53,13 +38,12 @@ pub trait UncertaintyBound<const N: usize> {
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct NoBound;
 
+impl<const N: usize> AdaptivePart<N> for NoBound {}
+
 impl<const N: usize> UncertaintyBound<N> for NoBound {
     #[inline]
     fn bound(&mut self, _i: usize, _e: f64, _edot: f64, _s: f64) -> f64 {
         0.0
-    }
-    fn reports(&self) -> bool {
-        false
     }
 }
 
@@ -101,47 +85,36 @@ impl StateBound {
     }
 }
 
-impl<const N: usize> UncertaintyBound<N> for StateBound {
-    #[inline]
-    fn bound(&mut self, _i: usize, e: f64, edot: f64, _s: f64) -> f64 {
-        self.a0 + self.a1 * e.abs() + self.a2 * edot.abs()
-    }
+impl<const N: usize> AdaptivePart<N> for StateBound {
     fn reports(&self) -> bool {
         true
     }
 }
 
-/// A source of the proportional reaching gain `N_i` (per unit of `s` per s², for NFTSM 1/s²).
-pub trait GainSource<const N: usize> {
+impl<const N: usize> UncertaintyBound<N> for StateBound {
+    #[inline]
+    fn bound(&mut self, _i: usize, e: f64, edot: f64, _s: f64) -> f64 {
+        self.a0 + self.a1 * e.abs() + self.a2 * edot.abs()
+    }
+}
+
+/// A source of the proportional reaching gain `N_i` (per unit of `s` per s², for NFTSM 1/s²);
+/// its [`AdaptivePart::reports`] tells whether `N` is recorded ([`crate::Signals::n_hat`]).
+pub trait GainSource<const N: usize>: AdaptivePart<N> {
     /// `N_i` for coordinate `i`.
     fn gain(&self, i: usize) -> f64;
-
-    /// Computes the next adaptive state without changing the current one.
-    fn prepare(&mut self, _ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
-        Ok(())
-    }
-
-    /// Makes the state from the last successful `prepare` current.
-    fn commit(&mut self) {}
-
-    /// Returns to the initial state.
-    fn reset(&mut self) {}
-
-    /// Whether `N` is a signal worth recording ([`crate::Signals::n_hat`]).
-    fn reports(&self) -> bool;
 }
 
 /// No proportional gain: `N = 0`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct NoGain;
 
+impl<const N: usize> AdaptivePart<N> for NoGain {}
+
 impl<const N: usize> GainSource<N> for NoGain {
     #[inline]
     fn gain(&self, _i: usize) -> f64 {
         0.0
-    }
-    fn reports(&self) -> bool {
-        false
     }
 }
 
@@ -161,13 +134,16 @@ impl<const N: usize> FixedGain<N> {
     }
 }
 
+impl<const N: usize> AdaptivePart<N> for FixedGain<N> {
+    fn reports(&self) -> bool {
+        true
+    }
+}
+
 impl<const N: usize> GainSource<N> for FixedGain<N> {
     #[inline]
     fn gain(&self, i: usize) -> f64 {
         self.0[i]
-    }
-    fn reports(&self) -> bool {
-        true
     }
 }
 
@@ -226,7 +202,9 @@ impl<const N: usize> GainSource<N> for AdaptiveGain<N> {
     fn gain(&self, i: usize) -> f64 {
         self.value[i]
     }
+}
 
+impl<const N: usize> AdaptivePart<N> for AdaptiveGain<N> {
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
         for i in 0..N {
             let s = ctx.s[i];
@@ -258,37 +236,23 @@ impl<const N: usize> GainSource<N> for AdaptiveGain<N> {
 }
 
 /// A disturbance observer: an estimate `Gamma_hat_i` (rad/s²) of the lumped uncertainty that the
-/// controller subtracts from its acceleration demand.
-pub trait DisturbanceObserver<const N: usize> {
+/// controller subtracts from its acceleration demand; its [`AdaptivePart::reports`] tells
+/// whether the observer exists ([`crate::Signals::disturbance_estimate`]).
+pub trait DisturbanceObserver<const N: usize>: AdaptivePart<N> {
     /// `Gamma_hat_i` at the current sample, given the measured rate `qdot_i` (rad/s).
     fn estimate(&self, i: usize, qdot_i: f64) -> f64;
-
-    /// Computes the next observer state without changing the current one.
-    fn prepare(&mut self, _ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
-        Ok(())
-    }
-
-    /// Makes the state from the last successful `prepare` current.
-    fn commit(&mut self) {}
-
-    /// Returns to the initial state.
-    fn reset(&mut self) {}
-
-    /// Whether the observer exists ([`crate::Signals::disturbance_estimate`]).
-    fn reports(&self) -> bool;
 }
 
 /// No observer: `Gamma_hat = 0`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct NoObserver;
 
+impl<const N: usize> AdaptivePart<N> for NoObserver {}
+
 impl<const N: usize> DisturbanceObserver<N> for NoObserver {
     #[inline]
     fn estimate(&self, _i: usize, _qdot_i: f64) -> f64 {
         0.0
-    }
-    fn reports(&self) -> bool {
-        false
     }
 }
 
@@ -361,7 +325,9 @@ impl<const N: usize> DisturbanceObserver<N> for LumpedObserver<N> {
             0.0
         }
     }
+}
 
+impl<const N: usize> AdaptivePart<N> for LumpedObserver<N> {
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
         // a_nom = D0^-1 (tau - H0 qdot)
         let mut a_nom = ctx.tau - ctx.h0 * ctx.qdot;

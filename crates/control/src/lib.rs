@@ -62,25 +62,25 @@ compile_error!(
     "spacearm-control needs either the `std` or the `libm` feature for its math functions"
 );
 
+mod adaptive;
 mod config;
-mod context;
 mod controllers;
 mod error;
 mod estimator;
+mod fixed_list;
 mod interface;
-mod list;
 mod network;
 mod pd;
 mod reaching;
 mod sliding_mode;
 mod surface;
 
+pub use adaptive::{AdaptivePart, StepContext};
 pub use config::{
     ComputedTorquePdConfig, ControllerConfig, FastTsmcConfig, HosmcConfig, NftsmcConfig,
     NftsmcDoConfig, NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig, ProportionalReaching,
     TsmcConfig,
 };
-pub use context::StepContext;
 pub use controllers::{
     AnyController, FastTsmc, Hosmc, Nftsmc, NftsmcDo, NftsmcRbf, NftsmcWnn, NonsingularTsmc, Tsmc,
 };
@@ -89,8 +89,8 @@ pub use estimator::{
     AdaptiveGain, DisturbanceObserver, FixedGain, GainSource, LumpedObserver, NoBound, NoGain,
     NoObserver, ObserverParams, StateBound, UncertaintyBound,
 };
+pub use fixed_list::{CentreLevels, MAX_COORDINATES, MAX_LEVELS, PerCoordinate};
 pub use interface::{ControlError, ControlInput, Controller, Signals};
-pub use list::{CentreLevels, MAX_COORDINATES, MAX_LEVELS, PerCoordinate};
 pub use network::{
     Factors, Gaussian, MAX_NODES, MexicanHat, NETWORK_INPUTS, NetworkParams, ProductNetwork,
     RbfNetwork, Wavelet, WaveletNetwork,

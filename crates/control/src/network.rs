@@ -38,11 +38,11 @@
 //!
 //! Weights live in a fixed-capacity array ([`MAX_NODES`] per coordinate): no allocation, ever.
 
-use crate::context::StepContext;
+use crate::adaptive::{AdaptivePart, StepContext};
 use crate::error::{Check, ConfigError, ConfigRule};
 use crate::estimator::UncertaintyBound;
+use crate::fixed_list::{CentreLevels, MAX_LEVELS, PerCoordinate};
 use crate::interface::ControlError;
-use crate::list::{CentreLevels, MAX_LEVELS, PerCoordinate};
 use core::marker::PhantomData;
 use spacearm_model::Vector;
 use spacearm_model::math::{exp, sqrt};
@@ -403,7 +403,7 @@ fn euler_step(
 ///
 /// Use [`WaveletNetwork`] (Mexican hat, the paper's WNN) or [`RbfNetwork`] (Gaussian). The
 /// weights are double-buffered so that an adaptive step can be computed, checked and then made
-/// current atomically (see [`UncertaintyBound::prepare`]).
+/// current atomically (see [`AdaptivePart::prepare`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProductNetwork<const N: usize, F: Wavelet> {
     levels: CentreLevels,
@@ -629,7 +629,7 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// `psi += period (nW drive omega(x) - sigma (psi - psi(0)))`, then projection, where
     /// `drive = ds_dedot |s|` (for NFTSM `b2 g2 |edot|^(g2-1) |s|`).
     ///
-    /// The controllers use the equivalent two-phase [`UncertaintyBound::prepare`]/`commit`.
+    /// The controllers use the equivalent two-phase [`AdaptivePart::prepare`]/`commit`.
     pub fn step(&mut self, i: usize, x: [f64; NETWORK_INPUTS], drive: f64, period: f64) {
         let nodes = self.nodes();
         let mut omega = [0.0; MAX_NODES];
@@ -652,7 +652,7 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
 }
 
 impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
-    /// [`UncertaintyBound::prepare`] on `L` levels: writes the next weights straight into the
+    /// [`AdaptivePart::prepare`] on `L` levels: writes the next weights straight into the
     /// inactive buffer (no copies).
     #[inline]
     fn prepare_on<const L: usize>(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
@@ -685,6 +685,12 @@ impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
         self.estimate(i, [e, edot, s])
     }
 
+    fn weight_norms(&self) -> Option<Vector<N>> {
+        Some(Vector::from_fn(|i, _| self.weight_norm(i)))
+    }
+}
+
+impl<const N: usize, F: Wavelet> AdaptivePart<N> for ProductNetwork<N, F> {
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
         with_levels!(self.levels.len(), L => self.prepare_on::<L>(ctx))
     }
@@ -699,10 +705,6 @@ impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
 
     fn reports(&self) -> bool {
         true
-    }
-
-    fn weight_norms(&self) -> Option<Vector<N>> {
-        Some(Vector::from_fn(|i, _| self.weight_norm(i)))
     }
 }
 

@@ -1,8 +1,8 @@
 //! The computed-torque PD baseline (SPEC §3): `tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot`.
 
 use crate::error::ConfigError;
+use crate::fixed_list::PerCoordinate;
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
-use crate::list::PerCoordinate;
 use crate::sliding_mode::{check_sample, finish_torque};
 use spacearm_model::{Dynamics, Matrix, Vector};
 

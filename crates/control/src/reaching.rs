@@ -12,7 +12,7 @@
 //! Every `sign(s)` goes through a [`BoundaryLayer`], which can replace it by `sat(s/phi)` or
 //! `tanh(s/phi)`.
 
-use crate::context::StepContext;
+use crate::adaptive::{AdaptivePart, StepContext};
 use crate::error::{Check, ConfigError};
 use crate::interface::ControlError;
 use spacearm_model::Vector;
@@ -96,23 +96,13 @@ impl BoundaryLayer {
     }
 }
 
-/// A reaching law on `N` coordinates, possibly with internal state (super-twisting).
-pub trait ReachingLaw<const N: usize> {
+/// A reaching law on `N` coordinates, possibly with internal state (super-twisting, advanced
+/// through its [`AdaptivePart`] step).
+pub trait ReachingLaw<const N: usize>: AdaptivePart<N> {
     /// The reaching acceleration `r_i` (rad/s²) at sliding variable `s`, for coordinate `i`,
     /// given the uncertainty bound `rho` (rad/s², added to the switching gain) and the
     /// proportional gain `n_gain` (per unit of `s` per s²; ignored by laws without a `- N s` term).
     fn accel(&self, i: usize, s: f64, rho: f64, n_gain: f64) -> f64;
-
-    /// Computes the next internal state over `ctx.period` without changing the current one.
-    fn prepare(&mut self, _ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
-        Ok(())
-    }
-
-    /// Makes the state computed by the last successful [`ReachingLaw::prepare`] current.
-    fn commit(&mut self) {}
-
-    /// Returns the internal state to its initial value.
-    fn reset(&mut self) {}
 
     /// The internal state, if the law has one (super-twisting's integral term, rad/s²).
     fn state(&self) -> Option<Vector<N>> {
@@ -153,6 +143,8 @@ impl ConstantRate {
     }
 }
 
+impl<const N: usize> AdaptivePart<N> for ConstantRate {}
+
 impl<const N: usize> ReachingLaw<N> for ConstantRate {
     #[inline]
     fn accel(&self, _i: usize, s: f64, rho: f64, _n_gain: f64) -> f64 {
@@ -192,6 +184,8 @@ impl ConstantPlusProportional {
         self.boundary.validate("reaching.boundary")
     }
 }
+
+impl<const N: usize> AdaptivePart<N> for ConstantPlusProportional {}
 
 impl<const N: usize> ReachingLaw<N> for ConstantPlusProportional {
     #[inline]
@@ -250,6 +244,8 @@ impl ExponentialRate {
     }
 }
 
+impl<const N: usize> AdaptivePart<N> for ExponentialRate {}
+
 impl<const N: usize> ReachingLaw<N> for ExponentialRate {
     #[inline]
     fn accel(&self, _i: usize, s: f64, rho: f64, _n_gain: f64) -> f64 {
@@ -295,6 +291,8 @@ impl PowerRate {
         self.boundary.validate("reaching.boundary")
     }
 }
+
+impl<const N: usize> AdaptivePart<N> for PowerRate {}
 
 impl<const N: usize> ReachingLaw<N> for PowerRate {
     #[inline]
@@ -373,6 +371,12 @@ impl<const N: usize> ReachingLaw<N> for SuperTwisting<N> {
         -self.params.k1 * sqrt(s.abs()) * self.params.boundary.switch(s) + self.z[i]
     }
 
+    fn state(&self) -> Option<Vector<N>> {
+        Some(self.z)
+    }
+}
+
+impl<const N: usize> AdaptivePart<N> for SuperTwisting<N> {
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
         for i in 0..N {
             let z = self.z[i] - ctx.period * self.params.k2 * self.params.boundary.switch(ctx.s[i]);
@@ -393,10 +397,6 @@ impl<const N: usize> ReachingLaw<N> for SuperTwisting<N> {
 
     fn reset(&mut self) {
         self.z = Vector::zeros();
-    }
-
-    fn state(&self) -> Option<Vector<N>> {
-        Some(self.z)
     }
 }
 

@@ -16,7 +16,7 @@
 //!
 //! and with the exact model the closed loop obeys `sdot = b2 g2 |edot|^(g2-1) r` (eq. 24).
 
-use crate::context::StepContext;
+use crate::adaptive::StepContext;
 use crate::estimator::{DisturbanceObserver, GainSource, UncertaintyBound};
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
 use crate::reaching::ReachingLaw;
