@@ -25,7 +25,7 @@ const PASS: usize = 1000;
 
 fn updates(c: &mut Criterion) {
     let mut group = c.benchmark_group("update");
-    for kind in ControllerConfig::KINDS {
+    for kind in ControllerConfig::feedback_kinds() {
         let mut run = Case3::mid_transient(kind);
         let start = run.controller.clone();
         let inputs = run.record_inputs(PASS);

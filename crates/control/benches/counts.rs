@@ -143,11 +143,7 @@ fn operations() -> Vec<String> {
         .iter()
         .flat_map(|m| FUNCTIONS.iter().map(move |f| format!("{m}/{f}")))
         .collect();
-    out.extend(
-        ControllerConfig::KINDS
-            .iter()
-            .map(|k| format!("update/{k}")),
-    );
+    out.extend(ControllerConfig::feedback_kinds().map(|k| format!("update/{k}")));
     out.extend(LOOP_KINDS.iter().map(|k| format!("closed_loop_step/{k}")));
     out
 }
@@ -163,16 +159,18 @@ fn six_body_params() -> ChainParams<6> {
     .expect("valid parameters")
 }
 
+fn is_feedback(kind: &str) -> bool {
+    ControllerConfig::feedback_kinds().any(|k| k == kind)
+}
+
 fn run(operation: &str, iterations: usize) -> bool {
     let Some((group, name)) = operation.split_once('/') else {
         return false;
     };
     let paper = ChainParams::paper();
     match group {
-        "update" if ControllerConfig::KINDS.contains(&name) => update(name, iterations),
-        "closed_loop_step" if ControllerConfig::KINDS.contains(&name) => {
-            closed_loop_step(name, iterations)
-        }
+        "update" if is_feedback(name) => update(name, iterations),
+        "closed_loop_step" if is_feedback(name) => closed_loop_step(name, iterations),
         "closed_form_n3" => return model(&TwoLinkClosedForm::new(paper), name, iterations),
         "chain_n3" => return model(&PlanarChain::new(paper), name, iterations),
         "chain_n6" => return model(&PlanarChain::new(six_body_params()), name, iterations),

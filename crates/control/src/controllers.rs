@@ -1,5 +1,5 @@
-//! The named controllers of SPEC §3, each a composition of the pieces, and [`AnyController`],
-//! which builds any of them from a [`ControllerConfig`] at run time.
+//! The named controllers of SPEC §3, each a composition of the pieces, and how each kind's
+//! configuration builds its controller ([`BuildController`]; the registry lists the kinds).
 //!
 //! | kind | surface | reaching law | `rho` | `N` | observer |
 //! |---|---|---|---|---|---|
@@ -8,26 +8,26 @@
 //! | `nftsmc_rbf` | [`Nftsm`] | [`ConstantPlusProportional`] | [`RbfNetwork`] | [`AdaptiveGain`] | – |
 //! | `nftsmc_do` | [`Nftsm`] | [`ConstantPlusProportional`] | – | [`FixedGain`] | [`LumpedObserver`] |
 //! | `hosmc` | [`Nftsm`] | [`SuperTwisting`] | – | – | – |
-//! | `tsmc` | [`Tsm`] | [`ConstantRate`] | [`StateBound`] | – | – |
+//! | `tsmc` | [`FastTsm`] with `alpha = 0` ([`crate::Tsm`]) | [`ConstantRate`] | [`StateBound`] | – | – |
 //! | `fast_tsmc` | [`FastTsm`] | [`ConstantRate`] | [`StateBound`] | – | – |
 //! | `nonsingular_tsmc` | [`Ntsm`] | [`ConstantRate`] | [`StateBound`] | – | – |
 //! | `computed_torque_pd` | [`ComputedTorquePd`] (no surface) | | | | |
+//! | `open_loop` | [`crate::OpenLoop`] (no feedback) | | | | |
 
 use crate::config::{
-    ControllerConfig, FastTsmcConfig, HosmcConfig, NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig,
-    NftsmcWnnConfig, NonsingularTsmcConfig, TsmcConfig, resolve_limit,
+    ComputedTorquePdConfig, FastTsmcConfig, HosmcConfig, NftsmcConfig, NftsmcDoConfig,
+    NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig, TsmcConfig, resolve_limit,
 };
 use crate::error::ConfigError;
 use crate::estimator::{
     AdaptiveGain, FixedGain, LumpedObserver, NoBound, NoGain, NoObserver, StateBound,
 };
-use crate::interface::{ControlError, ControlInput, Controller, Signals};
 use crate::network::{RbfNetwork, WaveletNetwork};
 use crate::pd::ComputedTorquePd;
 use crate::reaching::{ConstantPlusProportional, ConstantRate, SuperTwisting};
+use crate::registry::{BuildController, KindConfig};
 use crate::sliding_mode::SlidingModeController;
-use crate::surface::{FastTsm, Nftsm, Ntsm, Tsm};
-use spacearm_model::{Dynamics, Vector};
+use crate::surface::{FastTsm, Nftsm, Ntsm};
 
 /// Model-based NFTSMC (paper eq. 22): `-(rho + eps) sign(s) - N s` on the NFTSM surface with
 /// `rho = a0 + a1 |e| + a2 |edot|`.
@@ -70,237 +70,152 @@ pub type NftsmcDo<const N: usize> = SlidingModeController<
 pub type Hosmc<const N: usize> =
     SlidingModeController<N, Nftsm, SuperTwisting<N>, NoBound, NoGain, NoObserver>;
 
-/// Classic TSMC: `s = edot + beta sig(e)^(q/p)`, `-(rho + eps) sign(s)`, singular term guarded.
-pub type Tsmc<const N: usize> =
-    SlidingModeController<N, Tsm, ConstantRate, StateBound, NoGain, NoObserver>;
-
 /// Fast TSMC: `s = edot + alpha e + beta sig(e)^(q/p)`, `-(rho + eps) sign(s)`, guarded.
 pub type FastTsmc<const N: usize> =
     SlidingModeController<N, FastTsm, ConstantRate, StateBound, NoGain, NoObserver>;
+
+/// Classic TSMC: `s = edot + beta sig(e)^(q/p)`, `-(rho + eps) sign(s)`, singular term guarded:
+/// the [`FastTsmc`] with `alpha = 0` (built from a [`crate::Tsm`]).
+pub type Tsmc<const N: usize> = FastTsmc<N>;
 
 /// Nonsingular TSMC (Feng–Yu–Man), Case 1's "TSMC": `s = e + (1/beta) sig(edot)^(p/q)`,
 /// `-(rho + eps) sign(s)`.
 pub type NonsingularTsmc<const N: usize> =
     SlidingModeController<N, Ntsm, ConstantRate, StateBound, NoGain, NoObserver>;
 
-impl<const N: usize> Nftsmc<N> {
-    /// Builds the controller from its configuration (validated; robot size checked).
-    pub fn from_config(c: &NftsmcConfig) -> Result<Self, ConfigError> {
-        c.validate()?;
-        Ok(Self::from_parts(
-            "nftsmc",
-            c.surface,
-            c.reaching.law(),
-            c.bound,
-            FixedGain::new(&c.reaching.n_gain, "reaching", "n_gain")?,
+impl<const N: usize> BuildController<N> for NftsmcConfig {
+    type Controller = Nftsmc<N>;
+
+    fn build(&self) -> Result<Nftsmc<N>, ConfigError> {
+        self.validate()?;
+        Ok(Nftsmc::from_parts(
+            self.surface,
+            self.reaching.law(),
+            self.bound,
+            FixedGain::new(&self.reaching.n_gain, "reaching", "n_gain")?,
             NoObserver,
-            resolve_limit(&c.torque_limit)?,
+            resolve_limit(&self.torque_limit)?,
         ))
     }
 }
 
-impl<const N: usize> NftsmcWnn<N> {
-    /// Builds the controller from its configuration (validated; robot size checked).
-    pub fn from_config(c: &NftsmcWnnConfig) -> Result<Self, ConfigError> {
-        c.validate()?;
-        Ok(Self::from_parts(
-            "nftsmc_wnn",
-            c.surface,
-            c.reaching,
-            WaveletNetwork::new(&c.wnn, "wnn")?,
-            AdaptiveGain::from_network_params(&c.wnn, "wnn")?,
+impl<const N: usize> BuildController<N> for NftsmcWnnConfig {
+    type Controller = NftsmcWnn<N>;
+
+    fn build(&self) -> Result<NftsmcWnn<N>, ConfigError> {
+        self.validate()?;
+        Ok(NftsmcWnn::from_parts(
+            self.surface,
+            self.reaching,
+            WaveletNetwork::new(&self.wnn, "wnn")?,
+            AdaptiveGain::from_network_params(&self.wnn, "wnn")?,
             NoObserver,
-            resolve_limit(&c.torque_limit)?,
+            resolve_limit(&self.torque_limit)?,
         ))
     }
 }
 
-impl<const N: usize> NftsmcRbf<N> {
-    /// Builds the controller from its configuration (validated; robot size checked).
-    pub fn from_config(c: &NftsmcRbfConfig) -> Result<Self, ConfigError> {
-        c.validate()?;
-        Ok(Self::from_parts(
-            "nftsmc_rbf",
-            c.surface,
-            c.reaching,
-            RbfNetwork::new(&c.rbf, "rbf")?,
-            AdaptiveGain::from_network_params(&c.rbf, "rbf")?,
+impl<const N: usize> BuildController<N> for NftsmcRbfConfig {
+    type Controller = NftsmcRbf<N>;
+
+    fn build(&self) -> Result<NftsmcRbf<N>, ConfigError> {
+        self.validate()?;
+        Ok(NftsmcRbf::from_parts(
+            self.surface,
+            self.reaching,
+            RbfNetwork::new(&self.rbf, "rbf")?,
+            AdaptiveGain::from_network_params(&self.rbf, "rbf")?,
             NoObserver,
-            resolve_limit(&c.torque_limit)?,
+            resolve_limit(&self.torque_limit)?,
         ))
     }
 }
 
-impl<const N: usize> NftsmcDo<N> {
-    /// Builds the controller from its configuration (validated; robot size checked).
-    pub fn from_config(c: &NftsmcDoConfig) -> Result<Self, ConfigError> {
-        c.validate()?;
-        Ok(Self::from_parts(
-            "nftsmc_do",
-            c.surface,
-            c.reaching.law(),
+impl<const N: usize> BuildController<N> for NftsmcDoConfig {
+    type Controller = NftsmcDo<N>;
+
+    fn build(&self) -> Result<NftsmcDo<N>, ConfigError> {
+        self.validate()?;
+        Ok(NftsmcDo::from_parts(
+            self.surface,
+            self.reaching.law(),
             NoBound,
-            FixedGain::new(&c.reaching.n_gain, "reaching", "n_gain")?,
-            LumpedObserver::new(&c.observer)?,
-            resolve_limit(&c.torque_limit)?,
+            FixedGain::new(&self.reaching.n_gain, "reaching", "n_gain")?,
+            LumpedObserver::new(&self.observer)?,
+            resolve_limit(&self.torque_limit)?,
         ))
     }
 }
 
-impl<const N: usize> Hosmc<N> {
-    /// Builds the controller from its configuration (validated; robot size checked).
-    pub fn from_config(c: &HosmcConfig) -> Result<Self, ConfigError> {
-        c.validate()?;
-        Ok(Self::from_parts(
-            "hosmc",
-            c.surface,
-            SuperTwisting::new(c.reaching)?,
+impl<const N: usize> BuildController<N> for HosmcConfig {
+    type Controller = Hosmc<N>;
+
+    fn build(&self) -> Result<Hosmc<N>, ConfigError> {
+        self.validate()?;
+        Ok(Hosmc::from_parts(
+            self.surface,
+            SuperTwisting::new(self.reaching)?,
             NoBound,
             NoGain,
             NoObserver,
-            resolve_limit(&c.torque_limit)?,
+            resolve_limit(&self.torque_limit)?,
         ))
     }
 }
 
-impl<const N: usize> Tsmc<N> {
-    /// Builds the controller from its configuration (validated; robot size checked).
-    pub fn from_config(c: &TsmcConfig) -> Result<Self, ConfigError> {
-        c.validate()?;
-        Ok(Self::from_parts(
-            "tsmc",
-            c.surface,
-            c.reaching,
-            c.bound,
+impl<const N: usize> BuildController<N> for TsmcConfig {
+    type Controller = Tsmc<N>;
+
+    fn build(&self) -> Result<Tsmc<N>, ConfigError> {
+        self.validate()?;
+        Ok(Tsmc::from_parts(
+            FastTsm::from(self.surface),
+            self.reaching,
+            self.bound,
             NoGain,
             NoObserver,
-            resolve_limit(&c.torque_limit)?,
+            resolve_limit(&self.torque_limit)?,
         ))
     }
 }
 
-impl<const N: usize> FastTsmc<N> {
-    /// Builds the controller from its configuration (validated; robot size checked).
-    pub fn from_config(c: &FastTsmcConfig) -> Result<Self, ConfigError> {
-        c.validate()?;
-        Ok(Self::from_parts(
-            "fast_tsmc",
-            c.surface,
-            c.reaching,
-            c.bound,
+impl<const N: usize> BuildController<N> for FastTsmcConfig {
+    type Controller = FastTsmc<N>;
+
+    fn build(&self) -> Result<FastTsmc<N>, ConfigError> {
+        self.validate()?;
+        Ok(FastTsmc::from_parts(
+            self.surface,
+            self.reaching,
+            self.bound,
             NoGain,
             NoObserver,
-            resolve_limit(&c.torque_limit)?,
+            resolve_limit(&self.torque_limit)?,
         ))
     }
 }
 
-impl<const N: usize> NonsingularTsmc<N> {
-    /// Builds the controller from its configuration (validated; robot size checked).
-    pub fn from_config(c: &NonsingularTsmcConfig) -> Result<Self, ConfigError> {
-        c.validate()?;
-        Ok(Self::from_parts(
-            "nonsingular_tsmc",
-            c.surface,
-            c.reaching,
-            c.bound,
+impl<const N: usize> BuildController<N> for NonsingularTsmcConfig {
+    type Controller = NonsingularTsmc<N>;
+
+    fn build(&self) -> Result<NonsingularTsmc<N>, ConfigError> {
+        self.validate()?;
+        Ok(NonsingularTsmc::from_parts(
+            self.surface,
+            self.reaching,
+            self.bound,
             NoGain,
             NoObserver,
-            resolve_limit(&c.torque_limit)?,
+            resolve_limit(&self.torque_limit)?,
         ))
     }
 }
 
-/// Any of the named controllers, chosen at run time from a [`ControllerConfig`]; no `Box`, no
-/// allocation. Its size is that of the largest variant (the network controllers hold
-/// `2 × N × 125` weights).
-#[derive(Clone, Debug, PartialEq)]
-#[allow(clippy::large_enum_variant)] // no allocation by design: the network weights live inline
-pub enum AnyController<const N: usize> {
-    /// Model-based NFTSMC.
-    Nftsmc(Nftsmc<N>),
-    /// NFTSMC-WNN, the paper's proposed controller.
-    NftsmcWnn(NftsmcWnn<N>),
-    /// NFTSMC-RBF.
-    NftsmcRbf(NftsmcRbf<N>),
-    /// NFTSMC-DO.
-    NftsmcDo(NftsmcDo<N>),
-    /// HOSMC (super-twisting).
-    Hosmc(Hosmc<N>),
-    /// Classic TSMC.
-    Tsmc(Tsmc<N>),
-    /// Fast TSMC.
-    FastTsmc(FastTsmc<N>),
-    /// Nonsingular TSMC.
-    NonsingularTsmc(NonsingularTsmc<N>),
-    /// Computed-torque PD.
-    ComputedTorquePd(ComputedTorquePd<N>),
-}
+impl<const N: usize> BuildController<N> for ComputedTorquePdConfig {
+    type Controller = ComputedTorquePd<N>;
 
-macro_rules! each {
-    ($self:expr, $c:ident => $body:expr) => {
-        match $self {
-            AnyController::Nftsmc($c) => $body,
-            AnyController::NftsmcWnn($c) => $body,
-            AnyController::NftsmcRbf($c) => $body,
-            AnyController::NftsmcDo($c) => $body,
-            AnyController::Hosmc($c) => $body,
-            AnyController::Tsmc($c) => $body,
-            AnyController::FastTsmc($c) => $body,
-            AnyController::NonsingularTsmc($c) => $body,
-            AnyController::ComputedTorquePd($c) => $body,
-        }
-    };
-}
-
-impl<const N: usize> AnyController<N> {
-    /// Validates `config` (paths relative to the controller's table), resolves its per-coordinate
-    /// values for `N` coordinates, and builds the controller.
-    pub fn new(config: &ControllerConfig) -> Result<Self, ConfigError> {
-        Ok(match config {
-            ControllerConfig::Nftsmc(c) => AnyController::Nftsmc(Nftsmc::from_config(c)?),
-            ControllerConfig::NftsmcWnn(c) => AnyController::NftsmcWnn(NftsmcWnn::from_config(c)?),
-            ControllerConfig::NftsmcRbf(c) => AnyController::NftsmcRbf(NftsmcRbf::from_config(c)?),
-            ControllerConfig::NftsmcDo(c) => AnyController::NftsmcDo(NftsmcDo::from_config(c)?),
-            ControllerConfig::Hosmc(c) => AnyController::Hosmc(Hosmc::from_config(c)?),
-            ControllerConfig::Tsmc(c) => AnyController::Tsmc(Tsmc::from_config(c)?),
-            ControllerConfig::FastTsmc(c) => AnyController::FastTsmc(FastTsmc::from_config(c)?),
-            ControllerConfig::NonsingularTsmc(c) => {
-                AnyController::NonsingularTsmc(NonsingularTsmc::from_config(c)?)
-            }
-            ControllerConfig::ComputedTorquePd(c) => {
-                c.validate()?;
-                AnyController::ComputedTorquePd(ComputedTorquePd::new(
-                    &c.gains,
-                    resolve_limit(&c.torque_limit)?,
-                )?)
-            }
-        })
-    }
-
-    /// The controller's kind, e.g. `"nftsmc_wnn"` (the scenario-file `kind`).
-    pub fn kind(&self) -> &'static str {
-        each!(self, c => c.name())
-    }
-}
-
-impl<const N: usize> Controller<N> for AnyController<N> {
-    #[inline]
-    fn update(
-        &mut self,
-        input: &ControlInput<N>,
-        nominal: &dyn Dynamics<N>,
-        period: f64,
-        tau: &mut Vector<N>,
-    ) -> Result<(), ControlError> {
-        each!(self, c => c.update(input, nominal, period, tau))
-    }
-
-    fn signals(&self) -> Signals<N> {
-        each!(self, c => c.signals())
-    }
-
-    fn reset(&mut self) {
-        each!(self, c => c.reset())
+    fn build(&self) -> Result<ComputedTorquePd<N>, ConfigError> {
+        self.validate()?;
+        ComputedTorquePd::new(&self.gains, resolve_limit(&self.torque_limit)?)
     }
 }

@@ -6,44 +6,72 @@
 
 use core::fmt;
 
-/// Where a configuration value lives, relative to the controller's table.
+/// The most keys a [`ConfigPath`] holds (`torque[1].terms[0].omega` has three).
+pub const MAX_PATH_KEYS: usize = 3;
+
+/// Where a configuration value lives, relative to the controller's table: up to
+/// [`MAX_PATH_KEYS`] keys, each optionally followed by a list index, e.g. `surface.g2`,
+/// `torque_limit[2]` or `torque[1].terms[0].omega`. No allocation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ConfigPath {
-    /// The sub-table, e.g. `"surface"`, `"reaching.boundary"`, or `""` for a top-level key.
-    pub section: &'static str,
-    /// The key inside the sub-table, e.g. `"g2"`.
-    pub field: &'static str,
-    /// The element of a list-valued key (per-coordinate values, centre levels), if any.
-    pub index: Option<usize>,
+    keys: [&'static str; MAX_PATH_KEYS],
+    indices: [Option<u16>; MAX_PATH_KEYS],
+    len: u8,
 }
 
 impl ConfigPath {
-    /// A path `section.field` (or just `field` when `section` is empty).
+    const EMPTY: Self = Self {
+        keys: [""; MAX_PATH_KEYS],
+        indices: [None; MAX_PATH_KEYS],
+        len: 0,
+    };
+
+    /// A path `section.field` (or just `field` when `section` is empty). `section` may itself be
+    /// dotted, e.g. `"reaching.boundary"`.
     pub const fn new(section: &'static str, field: &'static str) -> Self {
-        Self {
-            section,
-            field,
-            index: None,
-        }
+        let path = if section.is_empty() {
+            Self::EMPTY
+        } else {
+            Self::EMPTY.key(section)
+        };
+        path.key(field)
     }
 
-    /// The same path pointing at element `index` of the list.
-    pub const fn at(self, index: usize) -> Self {
-        Self {
-            index: Some(index),
-            ..self
+    /// The path with one more key, e.g. `torque[1]` then `offset`. Keys beyond
+    /// [`MAX_PATH_KEYS`] are dropped.
+    pub const fn key(mut self, key: &'static str) -> Self {
+        if (self.len as usize) < MAX_PATH_KEYS {
+            self.keys[self.len as usize] = key;
+            self.len += 1;
         }
+        self
+    }
+
+    /// The same path pointing at element `index` of the list its last key holds.
+    pub const fn at(mut self, index: usize) -> Self {
+        if self.len > 0 {
+            let index = if index > u16::MAX as usize {
+                u16::MAX
+            } else {
+                index as u16
+            };
+            self.indices[self.len as usize - 1] = Some(index);
+        }
+        self
     }
 }
 
 impl fmt::Display for ConfigPath {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if !self.section.is_empty() {
-            write!(f, "{}.", self.section)?;
-        }
-        f.write_str(self.field)?;
-        if let Some(i) = self.index {
-            write!(f, "[{i}]")?;
+        let len = self.len as usize;
+        for (k, (key, index)) in self.keys[..len].iter().zip(&self.indices).enumerate() {
+            if k > 0 {
+                f.write_str(".")?;
+            }
+            f.write_str(key)?;
+            if let Some(i) = index {
+                write!(f, "[{i}]")?;
+            }
         }
         Ok(())
     }
@@ -130,6 +158,11 @@ pub enum ConfigRule {
     },
     /// A list whose values strictly increase.
     StrictlyIncreasing,
+    /// A list with exactly one entry per coordinate (no broadcast).
+    OnePerCoordinate {
+        /// The number of coordinates of the robot.
+        coordinates: usize,
+    },
 }
 
 impl fmt::Display for ConfigRule {
@@ -148,6 +181,9 @@ impl fmt::Display for ConfigRule {
             }
             ConfigRule::Length { min, max } => write!(f, "{min} to {max} values"),
             ConfigRule::StrictlyIncreasing => f.write_str("strictly increasing values"),
+            ConfigRule::OnePerCoordinate { coordinates } => {
+                write!(f, "{coordinates} values (one per coordinate, base first)")
+            }
         }
     }
 }
@@ -167,6 +203,15 @@ pub struct ConfigError {
 }
 
 impl ConfigError {
+    /// A new error for a number at `path`.
+    pub const fn number_at(path: ConfigPath, value: f64, rule: ConfigRule) -> Self {
+        Self {
+            path,
+            value: ConfigValue::Number(value),
+            rule,
+        }
+    }
+
     /// A new error for a number at `section.field`.
     pub const fn number(
         section: &'static str,
@@ -174,11 +219,7 @@ impl ConfigError {
         value: f64,
         rule: ConfigRule,
     ) -> Self {
-        Self {
-            path: ConfigPath::new(section, field),
-            value: ConfigValue::Number(value),
-            rule,
-        }
+        Self::number_at(ConfigPath::new(section, field), value, rule)
     }
 
     /// The same error with element `index` of a list-valued key.
@@ -332,6 +373,16 @@ mod tests {
         assert_eq!(
             e.with_prefix("controllers[0].").to_string(),
             "`controllers[0].torque_limit[2]` = -1: expected positive"
+        );
+        let path = ConfigPath::new("", "torque")
+            .at(1)
+            .key("terms")
+            .at(0)
+            .key("omega");
+        let e = ConfigError::number_at(path, f64::NAN, ConfigRule::Finite);
+        assert_eq!(
+            e.to_string(),
+            "`torque[1].terms[0].omega` = NaN: expected a finite number"
         );
         let e = Check("surface").greater("g1", 1.5, "g2", 5.0 / 3.0);
         assert_eq!(

@@ -1,7 +1,8 @@
 //! Fixed-capacity lists of numbers for configuration: no allocation, robot size known at run time.
 //!
 //! [`PerCoordinate`] holds one value per coordinate (or one value broadcast to all of them);
-//! [`CentreLevels`] holds the 1-D centre grid of the estimator networks.
+//! [`CentreLevels`] holds the 1-D centre grid of the estimator networks; [`BoundedList`] holds up
+//! to a fixed number of items of any kind (the open-loop torque signals and their harmonics).
 
 use crate::error::{ConfigError, ConfigPath, ConfigRule, ConfigValue};
 use core::fmt;
@@ -222,6 +223,133 @@ impl Default for CentreLevels {
     }
 }
 
+/// Up to `CAP` items of a configuration list, in place (no allocation).
+///
+/// A longer list (from a file, or [`BoundedList::from_slice`]) keeps its first `CAP` items and
+/// remembers its real length, so that validation rejects it naming the key
+/// ([`BoundedList::check_capacity`]) instead of failing while the file is read. In a scenario
+/// file it is an array.
+#[derive(Clone, Copy)]
+pub struct BoundedList<T, const CAP: usize> {
+    items: [T; CAP],
+    len: usize,
+}
+
+impl<T: Copy + Default, const CAP: usize> BoundedList<T, CAP> {
+    /// The most items the list holds.
+    pub const CAPACITY: usize = CAP;
+
+    /// A list of `items` (only the first `CAP` are kept; see the type's docs).
+    pub fn from_slice(items: &[T]) -> Self {
+        let mut out = Self::default();
+        for item in items {
+            out.push(*item);
+        }
+        out
+    }
+
+    /// Appends `item` (counted but not kept beyond the capacity).
+    fn push(&mut self, item: T) {
+        if let Some(slot) = self.items.get_mut(self.len) {
+            *slot = item;
+        }
+        self.len += 1;
+    }
+}
+
+impl<T, const CAP: usize> BoundedList<T, CAP> {
+    /// The items held (at most `CAP`).
+    pub fn as_slice(&self) -> &[T] {
+        &self.items[..self.len.min(CAP)]
+    }
+
+    /// How many items were given (more than `CAP` when too many were).
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether the list is empty.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Checks that no more than `CAP` items were given, naming `path` otherwise.
+    pub(crate) fn check_capacity(&self, path: ConfigPath) -> Result<(), ConfigError> {
+        if self.len <= CAP {
+            Ok(())
+        } else {
+            Err(ConfigError {
+                path,
+                value: ConfigValue::Count(self.len),
+                rule: ConfigRule::Length { min: 0, max: CAP },
+            })
+        }
+    }
+}
+
+impl<T: Copy + Default, const CAP: usize> Default for BoundedList<T, CAP> {
+    /// The empty list.
+    fn default() -> Self {
+        Self {
+            items: [T::default(); CAP],
+            len: 0,
+        }
+    }
+}
+
+impl<T: PartialEq, const CAP: usize> PartialEq for BoundedList<T, CAP> {
+    fn eq(&self, other: &Self) -> bool {
+        self.len == other.len && self.as_slice() == other.as_slice()
+    }
+}
+
+impl<T: fmt::Debug, const CAP: usize> fmt::Debug for BoundedList<T, CAP> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_list().entries(self.as_slice()).finish()
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<T: serde::Serialize, const CAP: usize> serde::Serialize for BoundedList<T, CAP> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(self.as_slice())
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de, T, const CAP: usize> serde::Deserialize<'de> for BoundedList<T, CAP>
+where
+    T: serde::Deserialize<'de> + Copy + Default,
+{
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Items<T, const CAP: usize>(core::marker::PhantomData<T>);
+
+        impl<'de, T, const CAP: usize> serde::de::Visitor<'de> for Items<T, CAP>
+        where
+            T: serde::Deserialize<'de> + Copy + Default,
+        {
+            type Value = BoundedList<T, CAP>;
+
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                write!(f, "a list of at most {CAP} items")
+            }
+
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Self::Value, A::Error> {
+                let mut out = BoundedList::default();
+                while let Some(item) = seq.next_element()? {
+                    out.push(item);
+                }
+                Ok(out)
+            }
+        }
+
+        deserializer.deserialize_seq(Items::<T, CAP>(core::marker::PhantomData))
+    }
+}
+
 #[cfg(feature = "serde")]
 mod serde_impl {
     use core::fmt;
@@ -311,6 +439,23 @@ mod tests {
         assert_eq!(
             PerCoordinate::splat(1.0),
             PerCoordinate::from_slice(&[1.0]).unwrap()
+        );
+    }
+
+    #[test]
+    fn bounded_lists_remember_an_excess_for_validation() {
+        let list = BoundedList::<f64, 2>::from_slice(&[1.0, 2.0, 3.0]);
+        assert_eq!((list.as_slice(), list.len()), (&[1.0, 2.0][..], 3));
+        assert_eq!(
+            list.check_capacity(ConfigPath::new("", "terms"))
+                .unwrap_err()
+                .to_string(),
+            "`terms` = 3 values: expected 0 to 2 values"
+        );
+        assert!(
+            BoundedList::<f64, 2>::from_slice(&[1.0])
+                .check_capacity(ConfigPath::new("", "x"))
+                .is_ok()
         );
     }
 

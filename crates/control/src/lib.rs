@@ -2,7 +2,8 @@
 //!
 //! Sliding-mode controllers for free-floating space robots and the estimators that learn their
 //! uncertainty bounds (SPEC §3): the paper's NFTSMC with a wavelet network, its RBF and
-//! disturbance-observer variants, HOSMC, the TSMC family and a computed-torque PD baseline.
+//! disturbance-observer variants, HOSMC, the TSMC family, a computed-torque PD baseline and an
+//! open-loop torque source.
 //!
 //! Every controller implements [`Controller`]: given one sample of the measured state, the
 //! reference and the controller's own nominal model, it writes the torque into a caller buffer
@@ -12,18 +13,31 @@
 //! ## Pieces
 //!
 //! Controllers are compositions ([`SlidingModeController`]) of:
-//! - a sliding [`Surface`]: [`Linear`], classic [`Tsm`], [`FastTsm`], [`Ntsm`] (Feng–Yu–Man) and
-//!   the paper's [`Nftsm`] (eq. 13), each with its analytic derivative terms ([`SurfaceTerms`]);
+//! - a sliding [`Surface`]: [`Linear`], [`FastTsm`] (the classic [`Tsm`] is its `alpha = 0`),
+//!   [`Ntsm`] (Feng–Yu–Man) and the paper's [`Nftsm`] (eq. 13), each with its analytic
+//!   derivative terms ([`SurfaceTerms`]);
 //! - a [`ReachingLaw`]: [`ConstantRate`], [`ConstantPlusProportional`] (the paper's),
 //!   [`ExponentialRate`], [`PowerRate`], [`SuperTwisting`], each with a [`BoundaryLayer`];
 //! - an [`UncertaintyBound`] (`rho`): [`StateBound`], [`WaveletNetwork`], [`RbfNetwork`], [`NoBound`];
 //! - a [`GainSource`] (`N`): [`FixedGain`], [`AdaptiveGain`], [`NoGain`];
 //! - a [`DisturbanceObserver`]: [`LumpedObserver`], [`NoObserver`].
 //!
+//! The adaptive ones among them follow one protocol, [`AdaptivePart`]: `prepare` the next state
+//! from a [`StepContext`], `commit` it when every part prepared, `reset`, and whether the part's
+//! signal is recorded.
+//!
 //! The named controllers are aliases of compositions ([`Nftsmc`], [`NftsmcWnn`], [`NftsmcRbf`],
 //! [`NftsmcDo`], [`Hosmc`], [`Tsmc`], [`FastTsmc`], [`NonsingularTsmc`]) plus
-//! [`ComputedTorquePd`]; [`AnyController`] builds any of them from a [`ControllerConfig`], whose
-//! defaults are the paper's values.
+//! [`ComputedTorquePd`] and [`OpenLoop`].
+//!
+//! ## The registry: one row per kind
+//!
+//! [`registry`] lists every controller kind once: its name in scenario files, its configuration
+//! type and its controller type. From that list it generates [`ControllerConfig`] (any kind's
+//! configuration, `kind`-tagged, defaults the paper's values), [`AnyController`] (any kind's
+//! controller, statically dispatched), the kind names, validation and torque limits. To add a
+//! kind, write its configuration struct, implement [`BuildController`] for it (how it validates
+//! and builds for `N` coordinates), and add its row to [`registry`].
 //!
 //! ## Example
 //!
@@ -70,36 +84,39 @@ mod estimator;
 mod fixed_list;
 mod interface;
 mod network;
+mod open_loop;
 mod pd;
 mod reaching;
+pub mod registry;
 mod sliding_mode;
 mod surface;
 
 pub use adaptive::{AdaptivePart, StepContext};
 pub use config::{
-    ComputedTorquePdConfig, ControllerConfig, FastTsmcConfig, HosmcConfig, NftsmcConfig,
-    NftsmcDoConfig, NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig, ProportionalReaching,
-    TsmcConfig,
+    ComputedTorquePdConfig, FastTsmcConfig, HosmcConfig, NftsmcConfig, NftsmcDoConfig,
+    NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig, ProportionalReaching, TsmcConfig,
 };
 pub use controllers::{
-    AnyController, FastTsmc, Hosmc, Nftsmc, NftsmcDo, NftsmcRbf, NftsmcWnn, NonsingularTsmc, Tsmc,
+    FastTsmc, Hosmc, Nftsmc, NftsmcDo, NftsmcRbf, NftsmcWnn, NonsingularTsmc, Tsmc,
 };
-pub use error::{ConfigError, ConfigPath, ConfigRule, ConfigValue};
+pub use error::{ConfigError, ConfigPath, ConfigRule, ConfigValue, MAX_PATH_KEYS};
 pub use estimator::{
     AdaptiveGain, DisturbanceObserver, FixedGain, GainSource, LumpedObserver, NoBound, NoGain,
     NoObserver, ObserverParams, StateBound, UncertaintyBound,
 };
-pub use fixed_list::{CentreLevels, MAX_COORDINATES, MAX_LEVELS, PerCoordinate};
+pub use fixed_list::{BoundedList, CentreLevels, MAX_COORDINATES, MAX_LEVELS, PerCoordinate};
 pub use interface::{ControlError, ControlInput, Controller, Signals};
 pub use network::{
     Factors, Gaussian, MAX_NODES, MexicanHat, NETWORK_INPUTS, NetworkParams, ProductNetwork,
     RbfNetwork, Wavelet, WaveletNetwork,
 };
+pub use open_loop::{Harmonic, MAX_HARMONICS, OpenLoop, OpenLoopConfig, TorqueSignal};
 pub use pd::{ComputedTorquePd, PdGains};
 pub use reaching::{
     BoundaryKind, BoundaryLayer, ConstantPlusProportional, ConstantRate, ExponentialRate,
     PowerRate, ReachingLaw, SuperTwisting, SuperTwistingParams,
 };
+pub use registry::{AnyController, BuildController, ControllerConfig, KindConfig};
 pub use sliding_mode::SlidingModeController;
 pub use spacearm_model::{Dynamics, Matrix, Vector};
 pub use surface::{FastTsm, Linear, Nftsm, Ntsm, Surface, SurfacePowers, SurfaceTerms, Tsm};

@@ -53,9 +53,6 @@ pub struct ComputedTorquePd<const N: usize> {
 }
 
 impl<const N: usize> ComputedTorquePd<N> {
-    /// The scenario-file kind.
-    pub const KIND: &'static str = "computed_torque_pd";
-
     /// Validates and resolves the gains; `torque_limit[i]` (N·m) bounds `|tau_i|`.
     pub fn new(gains: &PdGains, torque_limit: Option<[f64; N]>) -> Result<Self, ConfigError> {
         gains.validate()?;
@@ -65,11 +62,6 @@ impl<const N: usize> ComputedTorquePd<N> {
             torque_limit,
             torque_clips: 0,
         })
-    }
-
-    /// The controller's kind, `"computed_torque_pd"`.
-    pub fn name(&self) -> &'static str {
-        Self::KIND
     }
 }
 

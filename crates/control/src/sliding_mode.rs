@@ -17,9 +17,11 @@
 //! and with the exact model the closed loop obeys `sdot = b2 g2 |edot|^(g2-1) r` (eq. 24).
 
 use crate::adaptive::StepContext;
+use crate::error::ConfigError;
 use crate::estimator::{DisturbanceObserver, GainSource, UncertaintyBound};
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
 use crate::reaching::ReachingLaw;
+use crate::registry::BuildController;
 use crate::surface::{Surface, SurfacePowers};
 use spacearm_model::{Dynamics, Matrix, Vector};
 
@@ -97,7 +99,6 @@ struct Latest<const N: usize> {
 /// ([`crate::Nftsmc`], [`crate::NftsmcWnn`], …) are aliases of this type.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SlidingModeController<const N: usize, S, R, B, G, O> {
-    name: &'static str,
     surface: S,
     /// The surface's exponents, classified once ([`Surface::powers`]).
     powers: SurfacePowers,
@@ -119,10 +120,8 @@ where
     G: GainSource<N>,
     O: DisturbanceObserver<N>,
 {
-    /// Composes a controller from its pieces. `name` is reported by
-    /// [`SlidingModeController::name`]; `torque_limit[i]` (N·m, positive) bounds `|tau_i|`.
+    /// Composes a controller from its pieces; `torque_limit[i]` (N·m, positive) bounds `|tau_i|`.
     pub fn from_parts(
-        name: &'static str,
         surface: S,
         reaching: R,
         bound: B,
@@ -132,7 +131,6 @@ where
     ) -> Self {
         const { assert!(N >= 1, "a controller needs at least one coordinate") };
         Self {
-            name,
             powers: surface.powers(),
             surface,
             reaching,
@@ -146,9 +144,13 @@ where
         }
     }
 
-    /// The controller's kind, e.g. `"nftsmc_wnn"` (the scenario-file `kind`).
-    pub fn name(&self) -> &'static str {
-        self.name
+    /// Builds the controller from a configuration whose kind builds this composition, e.g.
+    /// `Nftsmc::<3>::from_config(&NftsmcConfig::default())` (see [`BuildController::build`]).
+    pub fn from_config<C>(config: &C) -> Result<Self, ConfigError>
+    where
+        C: BuildController<N, Controller = Self>,
+    {
+        config.build()
     }
 
     /// The sliding surface.

@@ -123,7 +123,8 @@ fn guarded_terminal_gain(
 }
 
 /// Classic terminal sliding surface (TSM) `s = edot + beta sig(e)^r`, `r = q/p` in `(0, 1)`
-/// (rad/s; SPEC §3, paper's introduction).
+/// (rad/s; SPEC §3, paper's introduction): the parameters of the `tsmc` kind's `surface` table.
+/// It is evaluated as the [`FastTsm`] with `alpha = 0` (`FastTsm::from(tsm)`).
 ///
 /// Its equivalent control contains `beta r |e|^(r-1) edot`, which is unbounded as `e -> 0` with
 /// `edot != 0` (the TSM singularity). Here `|e|` is floored at `singularity_threshold` inside that
@@ -169,38 +170,21 @@ impl Tsm {
     }
 }
 
-impl Surface for Tsm {
-    fn eval(&self, e: f64, edot: f64) -> SurfaceTerms {
-        self.eval_with(&self.powers(), e, edot)
-    }
-
-    /// `[r, r - 1, -]`.
-    fn powers(&self) -> SurfacePowers {
-        let r = self.exponent;
-        [Exponent::new(r), Exponent::new(r - 1.0), Exponent::ONE]
-    }
-
-    #[inline]
-    fn eval_with(&self, p: &SurfacePowers, e: f64, edot: f64) -> SurfaceTerms {
-        let r = self.exponent;
-        // sig(e)^r = |e|^r sign(e)
-        let s = edot + self.beta * p[0].pow(e.abs()) * sign(e);
-        let e_min = self.singularity_threshold;
-        let (k, guarded) = guarded_terminal_gain(self.beta, r, &p[1], e_min, e, edot);
-        let drift = k * edot;
-        SurfaceTerms {
-            s,
-            drift,
-            ds_dedot: 1.0,
-            eq_accel: -drift,
-            guarded,
+impl From<Tsm> for FastTsm {
+    /// The classic surface is the fast one without its linear term: `alpha = 0`.
+    fn from(t: Tsm) -> Self {
+        Self {
+            alpha: 0.0,
+            beta: t.beta,
+            exponent: t.exponent,
+            singularity_threshold: t.singularity_threshold,
         }
     }
 }
 
 /// Fast terminal sliding surface (FTSM) `s = edot + alpha e + beta sig(e)^r`, `0 < r < 1`
 /// (rad/s; SPEC §3). The linear term speeds up convergence far from the origin; the singular
-/// term is guarded exactly as in [`Tsm`].
+/// term is guarded (see [`Tsm`]). With `alpha = 0` it is the classic [`Tsm`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -471,11 +455,11 @@ mod tests {
     fn tsm_by_hand_and_guarded() {
         // beta = 3, r = 1/2 at e = 4, edot = 1: sig(4)^(1/2) = 2, s = 1 + 6 = 7;
         //   drift = 3 (1/2) 4^(-1/2) * 1 = 0.75, eq = -0.75.
-        let surf = Tsm {
+        let surf = FastTsm::from(Tsm {
             beta: 3.0,
             exponent: 0.5,
             singularity_threshold: 1e-4,
-        };
+        });
         let t = surf.eval(4.0, 1.0);
         assert_relative_eq!(t.s, 7.0, epsilon = EPS);
         assert_relative_eq!(t.drift, 0.75, epsilon = EPS);
@@ -510,7 +494,7 @@ mod tests {
     fn equivalent_acceleration_cancels_drift() {
         let surfaces: [&dyn Surface; 5] = [
             &Linear::default(),
-            &Tsm::default(),
+            &FastTsm::from(Tsm::default()),
             &FastTsm::default(),
             &Ntsm::default(),
             &Nftsm::default(),

@@ -25,7 +25,7 @@ fn every_controller_converges_within_5_s_and_stays() {
         "controller           t_c (s) per coordinate      max |e| after 5 s (rad)        peak |tau| (N·m)"
     );
     let mut failures = Vec::new();
-    for kind in ControllerConfig::KINDS {
+    for kind in ControllerConfig::feedback_kinds() {
         let config = ControllerConfig::default_for(kind).unwrap();
         let mut controller = AnyController::<3>::new(&config).unwrap();
         assert_eq!(controller.kind(), kind);

@@ -4,7 +4,8 @@
 #![cfg(feature = "serde")]
 
 use spacearm_control::{
-    AnyController, BoundaryKind, ControllerConfig, NftsmcWnnConfig, PerCoordinate,
+    AnyController, BoundaryKind, ControllerConfig, Harmonic, NftsmcWnnConfig, OpenLoopConfig,
+    PerCoordinate, TorqueSignal,
 };
 
 fn parse(text: &str) -> Result<ControllerConfig, toml::de::Error> {
@@ -13,7 +14,7 @@ fn parse(text: &str) -> Result<ControllerConfig, toml::de::Error> {
 
 #[test]
 fn kind_alone_gives_the_paper_configuration() {
-    for kind in ControllerConfig::KINDS {
+    for kind in ControllerConfig::feedback_kinds() {
         let parsed = parse(&format!("kind = \"{kind}\"")).unwrap();
         assert_eq!(
             parsed,
@@ -188,6 +189,40 @@ fn validation_errors_name_the_key_the_value_and_the_rule() {
     // The paper's three initial weights do not fit a 4-coordinate robot: the error says where.
     let err = AnyController::<4>::new(&ControllerConfig::default()).unwrap_err();
     assert_eq!(err.path.to_string(), "wnn.initial_weights");
+}
+
+#[test]
+fn open_loop_is_a_kind_with_one_torque_signal_per_coordinate() {
+    let c = parse(
+        r#"
+        kind = "open_loop"
+        torque = [{ terms = [{ omega = 1.3, sin = 3.0 }] }, {}, { offset = 0.5 }]
+        "#,
+    )
+    .unwrap();
+    let expected = OpenLoopConfig::new(&[
+        TorqueSignal::new(0.0, &[Harmonic::sin(3.0, 1.3)]),
+        TorqueSignal::default(),
+        TorqueSignal::new(0.5, &[]),
+    ]);
+    assert_eq!(c, ControllerConfig::OpenLoop(expected));
+    assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
+    assert_eq!(AnyController::<3>::new(&c).unwrap().kind(), "open_loop");
+    assert_eq!(
+        AnyController::<2>::new(&c).unwrap_err().to_string(),
+        "`torque` = 3 values: expected 2 values (one per coordinate, base first)"
+    );
+    let terms = vec!["{ omega = 1 }"; 9].join(", ");
+    let c = parse(&format!(
+        "kind = \"open_loop\"\ntorque = [{{}}, {{ terms = [{terms}] }}]"
+    ))
+    .unwrap();
+    assert_eq!(
+        c.validate().unwrap_err().to_string(),
+        "`torque[1].terms` = 9 values: expected 0 to 8 values"
+    );
+    assert!(!ControllerConfig::feedback_kinds().any(|k| k == "open_loop"));
+    assert!(ControllerConfig::KINDS.contains(&"open_loop"));
 }
 
 #[test]

@@ -75,8 +75,7 @@ fn control_update_never_allocates() {
         }
         c
     };
-    let configs = ControllerConfig::KINDS
-        .iter()
+    let configs = ControllerConfig::feedback_kinds()
         .map(|k| ControllerConfig::default_for(k).unwrap())
         .chain([limited]);
     for config in configs {

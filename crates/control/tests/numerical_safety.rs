@@ -25,8 +25,7 @@ fn sample() -> ControlInput<3> {
 }
 
 fn all_controllers() -> Vec<AnyController<3>> {
-    ControllerConfig::KINDS
-        .iter()
+    ControllerConfig::feedback_kinds()
         .map(|k| AnyController::new(&ControllerConfig::default_for(k).unwrap()).unwrap())
         .collect()
 }

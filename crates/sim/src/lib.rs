@@ -43,7 +43,6 @@
 pub mod disturbance;
 pub mod integrator;
 pub mod metrics;
-pub mod open_loop;
 pub mod output;
 pub mod plant;
 pub mod presets;
@@ -60,15 +59,14 @@ pub use metrics::{
     CoordinateMetrics, Improvement, MetricImprovements, MetricSettings, Metrics, MetricsObserver,
     improvement,
 };
-pub use open_loop::{OpenLoop, OpenLoopConfig};
 pub use output::{OutputError, write_results};
 pub use plant::{DisturbedPlant, ModelFromParams, Plant};
 pub use record::{Column, CsvStream, Recorder, TimeSeries};
-pub use run::{RunOutcome, ScenarioOutcome, SimController, run_controller, run_scenario};
+pub use run::{RunOutcome, ScenarioOutcome, run_controller, run_scenario};
 pub use runner::{Observer, RunStats, Sample, SimSettings, Simulation, StopError};
 pub use scenario::{
-    CheckedScenario, ControllerEntry, ControllerSpec, InitialState, NominalSpec, ReferenceSpec,
-    RobotSpec, Scenario, ScenarioError,
+    CheckedScenario, ControllerEntry, InitialState, NominalSpec, ReferenceSpec, RobotSpec,
+    Scenario, ScenarioError,
 };
 pub use trajectory::{Reference, ReferenceSignal, Sinusoid, SinusoidSum, Trajectory};
 pub use values::{InvalidValue, NumberOrList};

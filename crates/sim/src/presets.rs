@@ -10,15 +10,11 @@
 //! land side by side in one result directory.
 
 use crate::disturbance::DisturbanceTerm;
-use crate::open_loop::OpenLoopConfig;
-use crate::scenario::{
-    ControllerEntry, ControllerSpec, InitialState, NominalSpec, Scenario, SimSpec,
-};
-use crate::trajectory::{Sinusoid, SinusoidSum};
+use crate::scenario::{ControllerEntry, InitialState, NominalSpec, Scenario, SimSpec};
 use crate::values::NumberOrList;
 use spacearm_control::{
-    ControllerConfig, HosmcConfig, NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig, NftsmcWnnConfig,
-    NonsingularTsmcConfig, PerCoordinate,
+    ControllerConfig, Harmonic, HosmcConfig, NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig,
+    NftsmcWnnConfig, NonsingularTsmcConfig, OpenLoopConfig, PerCoordinate, TorqueSignal,
 };
 
 /// A preset's name and one-line description.
@@ -102,7 +98,7 @@ fn base(name: &str) -> Scenario {
 }
 
 fn entry(label: &str, config: ControllerConfig) -> ControllerEntry {
-    ControllerEntry::feedback(label, config)
+    ControllerEntry::new(label, config)
 }
 
 fn nftsmc() -> ControllerConfig {
@@ -184,7 +180,7 @@ pub fn case2() -> Scenario {
         .map(|&q| ControllerEntry {
             label: format!("q0={q}"),
             initial: Some(InitialState::uniform(q)),
-            controller: ControllerSpec::Feedback(nftsmc()),
+            controller: nftsmc(),
         })
         .collect();
     s
@@ -234,15 +230,13 @@ pub fn open_loop() -> Scenario {
         duration: 10.0,
         ..SimSpec::default()
     };
-    s.controllers = vec![ControllerEntry::new(
+    s.controllers = vec![entry(
         "open-loop",
-        ControllerSpec::OpenLoop(OpenLoopConfig {
-            torque: vec![
-                SinusoidSum::new(0.0, vec![Sinusoid::sin(3.0, 1.3)]),
-                SinusoidSum::new(0.0, vec![Sinusoid::cos(2.0, 0.7)]),
-                SinusoidSum::new(0.5, vec![Sinusoid::sin(-1.5, 2.1)]),
-            ],
-        }),
+        ControllerConfig::OpenLoop(OpenLoopConfig::new(&[
+            TorqueSignal::new(0.0, &[Harmonic::sin(3.0, 1.3)]),
+            TorqueSignal::new(0.0, &[Harmonic::cos(2.0, 0.7)]),
+            TorqueSignal::new(0.5, &[Harmonic::sin(-1.5, 2.1)]),
+        ])),
     )];
     s
 }

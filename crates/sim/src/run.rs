@@ -6,71 +6,16 @@
 
 use crate::integrator::State;
 use crate::metrics::{Metrics, MetricsObserver};
-use crate::open_loop::OpenLoop;
 use crate::plant::{DisturbedPlant, ModelFromParams};
 use crate::record::{Recorder, TimeSeries};
 use crate::runner::{RunStats, SimSettings, Simulation, StopError};
-use crate::scenario::{CheckedController, CheckedScenario, ControllerSpec};
+use crate::scenario::{CheckedController, CheckedScenario};
 use crate::values::to_vector;
 use rayon::prelude::*;
 use serde::Serialize;
-use spacearm_control::{
-    AnyController, ControlError, ControlInput, Controller, Dynamics, Signals, Vector,
-};
+use spacearm_control::{AnyController, Controller};
 use spacearm_model::{PlanarChain, ScaledModel, TwoLinkClosedForm};
 use std::time::{Duration, Instant};
-
-/// A feedback controller or an open-loop source, behind one [`Controller`] (static dispatch).
-#[derive(Clone, Debug)]
-#[allow(clippy::large_enum_variant)] // the network controllers hold their weights inline
-pub enum SimController<const N: usize> {
-    /// A controller from the control crate.
-    Feedback(AnyController<N>),
-    /// An open-loop torque source.
-    OpenLoop(OpenLoop<N>),
-}
-
-impl<const N: usize> SimController<N> {
-    /// Builds the controller of an entry.
-    pub fn new(spec: &ControllerSpec) -> Result<Self, StopError> {
-        match spec {
-            ControllerSpec::Feedback(c) => AnyController::new(c)
-                .map(SimController::Feedback)
-                .map_err(|e| StopError::Setup {
-                    message: e.to_string(),
-                }),
-            ControllerSpec::OpenLoop(c) => Ok(SimController::OpenLoop(OpenLoop::new(c))),
-        }
-    }
-}
-
-impl<const N: usize> Controller<N> for SimController<N> {
-    #[inline]
-    fn update(
-        &mut self,
-        input: &ControlInput<N>,
-        nominal: &dyn Dynamics<N>,
-        period: f64,
-        tau: &mut Vector<N>,
-    ) -> Result<(), ControlError> {
-        match self {
-            SimController::Feedback(c) => c.update(input, nominal, period, tau),
-            SimController::OpenLoop(c) => c.update(input, nominal, period, tau),
-        }
-    }
-    fn signals(&self) -> Signals<N> {
-        match self {
-            SimController::Feedback(c) => c.signals(),
-            SimController::OpenLoop(c) => c.signals(),
-        }
-    }
-    fn reset(&mut self) {
-        match self {
-            SimController::Feedback(c) => c.reset(),
-            SimController::OpenLoop(c) => c.reset(),
-        }
-    }
-}
 
 /// Counters reported with a run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -227,7 +172,7 @@ fn prepare_and_run<const N: usize, M: ModelFromParams<N>>(
         model: M::from_params(nominal_params),
         kappa: scenario.nominal().kappa,
     };
-    let mut controller = SimController::<N>::new(&entry.controller)?;
+    let mut controller = AnyController::<N>::new(&entry.controller).map_err(|e| setup(&e))?;
     let sim = scenario.sim();
     let mut settings =
         SimSettings::<N>::new(sim.duration, sim.dt, sim.control_period, sim.integrator)

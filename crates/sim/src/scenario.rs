@@ -52,13 +52,10 @@
 use crate::disturbance::{DisturbanceModel, DisturbanceTerm};
 use crate::integrator::Integrator;
 use crate::metrics::MetricSettings;
-use crate::open_loop::OpenLoopConfig;
 use crate::runner::{SettingsError, whole_multiple};
 use crate::trajectory::{Reference, Trajectory, paper_trajectories};
 use crate::values::{InvalidValue, NumberOrList, finite, format_list, format_number, positive};
-use serde::de::Error as _;
-use serde::ser::SerializeMap;
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde::{Deserialize, Serialize};
 use spacearm_control::{AnyController, ConfigError, ControllerConfig, MAX_COORDINATES};
 use spacearm_model::{ChainParams, ParamError};
 use std::path::{Path, PathBuf};
@@ -95,8 +92,8 @@ fn is_default<T: Default + PartialEq>(v: &T) -> bool {
 ///     sim: SimSpec { duration: 2.0, ..SimSpec::default() },
 ///     metrics: spacearm_sim::scenario::MetricsSpec { delta: 1e-3, window: Some([1.0, 2.0]) },
 ///     controllers: vec![
-///         ControllerEntry::feedback("NFTSMC", ControllerConfig::Nftsmc(NftsmcConfig::default())),
-///         ControllerEntry::feedback("NFTSMC-WNN", ControllerConfig::default()),
+///         ControllerEntry::new("NFTSMC", ControllerConfig::Nftsmc(NftsmcConfig::default())),
+///         ControllerEntry::new("NFTSMC-WNN", ControllerConfig::default()),
 ///     ],
 ///     ..Scenario::default()
 /// };
@@ -149,7 +146,7 @@ pub struct Scenario {
 fn default_controllers() -> Vec<ControllerEntry> {
     vec![ControllerEntry::new(
         "NFTSMC-WNN",
-        ControllerSpec::Feedback(ControllerConfig::default()),
+        ControllerConfig::default(),
     )]
 }
 
@@ -762,154 +759,85 @@ impl Default for RecordSpec {
     }
 }
 
-/// What drives the plant in one `[[controllers]]` entry.
-#[derive(Clone, Debug, PartialEq)]
-#[allow(clippy::large_enum_variant)] // controller configs are fixed-size by design (no_std crate)
-pub enum ControllerSpec {
-    /// A feedback controller from the control crate (`kind` = `nftsmc`, `nftsmc_wnn`, …).
-    Feedback(ControllerConfig),
-    /// `kind = "open_loop"`: a torque signal, no feedback.
-    OpenLoop(OpenLoopConfig),
-}
-
-impl ControllerSpec {
-    /// The entry's `kind` string.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            ControllerSpec::Feedback(c) => c.kind(),
-            ControllerSpec::OpenLoop(_) => "open_loop",
-        }
-    }
-}
-
 /// One `[[controllers]]` entry: a label, an optional initial-state override, and the
 /// controller's configuration flattened into the same table.
 ///
 /// ```toml
 /// [[controllers]]
 /// label = "q0 = 1.5"                # unique; also names the result folder
-/// kind = "nftsmc"                   # any ControllerConfig kind, or "open_loop"
+/// kind = "nftsmc"                   # any ControllerConfig kind, including "open_loop"
 /// initial = { q = 1.5 }             # optional: overrides the scenario's [initial]
 /// reaching = { eps = 0.5 }          # the controller's own keys (see spacearm-control)
 /// ```
 ///
-/// A missing `label` defaults to the `kind`.
-#[derive(Clone, Debug, PartialEq)]
+/// A missing `label` defaults to the `kind`. Errors in the controller's keys name the entry's
+/// label.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "toml::Table")]
 pub struct ControllerEntry {
     /// The label (unique within the scenario, non-empty).
     pub label: String,
+    /// The controller.
+    #[serde(flatten)]
+    pub controller: ControllerConfig,
     /// Per-controller initial state; `None` uses the scenario's `initial` (Case 2 compares three
     /// initial states as three entries of one scenario).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial: Option<InitialState>,
-    /// The controller.
-    pub controller: ControllerSpec,
 }
 
 impl ControllerEntry {
     /// An entry without an initial-state override.
-    pub fn new(label: impl Into<String>, controller: ControllerSpec) -> Self {
+    pub fn new(label: impl Into<String>, controller: ControllerConfig) -> Self {
         Self {
             label: label.into(),
             initial: None,
             controller,
         }
     }
-
-    /// An entry for a feedback controller.
-    pub fn feedback(label: impl Into<String>, config: ControllerConfig) -> Self {
-        Self::new(label, ControllerSpec::Feedback(config))
-    }
 }
 
-impl Serialize for ControllerEntry {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::Error as _;
-        let table = match &self.controller {
-            ControllerSpec::Feedback(c) => toml::Table::try_from(c),
-            ControllerSpec::OpenLoop(c) => toml::Table::try_from(c).map(|mut t| {
-                t.insert("kind".into(), toml::Value::String("open_loop".into()));
-                t
-            }),
-        }
-        .map_err(S::Error::custom)?;
-        let mut map = serializer.serialize_map(None)?;
-        map.serialize_entry("label", &self.label)?;
-        if let Some(kind) = table.get("kind") {
-            map.serialize_entry("kind", kind)?;
-        }
-        // Plain values first, then tables (TOML prints sub-tables after the keys).
-        let is_table = |v: &toml::Value| {
-            v.is_table()
-                || v.as_array()
-                    .is_some_and(|a| !a.is_empty() && a.iter().all(toml::Value::is_table))
-        };
-        for (k, v) in table.iter().filter(|(k, v)| *k != "kind" && !is_table(v)) {
-            map.serialize_entry(k, v)?;
-        }
-        for (k, v) in table.iter().filter(|(k, v)| *k != "kind" && is_table(v)) {
-            map.serialize_entry(k, v)?;
-        }
-        if let Some(initial) = &self.initial {
-            map.serialize_entry("initial", initial)?;
-        }
-        map.end()
-    }
-}
+impl TryFrom<toml::Table> for ControllerEntry {
+    type Error = String;
 
-impl<'de> Deserialize<'de> for ControllerEntry {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let mut table = toml::Table::deserialize(deserializer)?;
+    /// Reads the label and `initial`, then the controller's own keys, so that every error names
+    /// the entry.
+    fn try_from(mut table: toml::Table) -> Result<Self, String> {
+        let kinds = || ControllerConfig::KINDS.join(", ");
         let kind = match table.get("kind") {
             Some(toml::Value::String(s)) => s.clone(),
             Some(other) => {
-                return Err(D::Error::custom(format!(
-                    "controller `kind` = {other}: expected a string, one of open_loop, {}",
-                    ControllerConfig::KINDS.join(", ")
-                )));
+                return Err(format!(
+                    "controller `kind` = {other}: expected a string, one of {}",
+                    kinds()
+                ));
             }
             None => {
-                return Err(D::Error::custom(format!(
-                    "controller entry without `kind`: expected one of open_loop, {}",
-                    ControllerConfig::KINDS.join(", ")
-                )));
+                return Err(format!(
+                    "controller entry without `kind`: expected one of {}",
+                    kinds()
+                ));
             }
         };
         let label = match table.remove("label") {
             Some(toml::Value::String(s)) => s,
-            Some(other) => {
-                return Err(D::Error::custom(format!(
-                    "controller `label` = {other}: expected a string"
-                )));
-            }
+            Some(other) => return Err(format!("controller `label` = {other}: expected a string")),
             None => kind.clone(),
         };
-        let initial = match table.remove("initial") {
-            Some(v) => Some(
-                v.try_into::<InitialState>()
-                    .map_err(|e| D::Error::custom(format!("controller `{label}`: initial: {e}")))?,
-            ),
-            None => None,
-        };
-        let controller = if kind == "open_loop" {
-            table.remove("kind");
-            ControllerSpec::OpenLoop(
-                toml::Value::Table(table)
-                    .try_into::<OpenLoopConfig>()
-                    .map_err(|e| D::Error::custom(format!("controller `{label}`: {e}")))?,
-            )
-        } else {
-            if !ControllerConfig::KINDS.contains(&kind.as_str()) {
-                return Err(D::Error::custom(format!(
-                    "controller `{label}`: kind = \"{kind}\": expected one of open_loop, {}",
-                    ControllerConfig::KINDS.join(", ")
-                )));
-            }
-            ControllerSpec::Feedback(
-                toml::Value::Table(table)
-                    .try_into::<ControllerConfig>()
-                    .map_err(|e| D::Error::custom(format!("controller `{label}`: {e}")))?,
-            )
-        };
+        if !ControllerConfig::KINDS.contains(&kind.as_str()) {
+            return Err(format!(
+                "controller `{label}`: kind = \"{kind}\": expected one of {}",
+                kinds()
+            ));
+        }
+        let initial = table
+            .remove("initial")
+            .map(toml::Value::try_into::<InitialState>)
+            .transpose()
+            .map_err(|e| format!("controller `{label}`: initial: {e}"))?;
+        let controller = toml::Value::Table(table)
+            .try_into::<ControllerConfig>()
+            .map_err(|e| format!("controller `{label}`: {e}"))?;
         Ok(Self {
             label,
             initial,
@@ -980,7 +908,7 @@ pub struct CheckedController {
     /// The folder name derived from the label ([`folder_name`]).
     pub folder: String,
     /// The controller.
-    pub controller: ControllerSpec,
+    pub controller: ControllerConfig,
     /// Initial coordinates (rad).
     pub q0: Vec<f64>,
     /// Initial rates (rad/s).
@@ -1274,23 +1202,17 @@ fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidValue> {
                 format!("a label other than {RESERVED_FOLDERS:?} (result files)"),
             ));
         }
-        match &entry.controller {
-            ControllerSpec::Feedback(config) => {
-                config.validate().map_err(|e| config_error(i, e))?;
-                macro_rules! sized {
-                    ($($n:literal),*) => {
-                        match n {
-                            $($n => check_sized::<$n>(i, config)?,)*
-                            _ => {}
-                        }
-                    };
+        let config = &entry.controller;
+        config.validate().map_err(|e| config_error(i, e))?;
+        macro_rules! sized {
+            ($($n:literal),*) => {
+                match n {
+                    $($n => check_sized::<$n>(i, config)?,)*
+                    _ => {}
                 }
-                sized!(2, 3, 4, 5, 6, 7, 8);
-            }
-            ControllerSpec::OpenLoop(config) => {
-                config.validate(n).map_err(|e| e.prefixed(&at))?;
-            }
+            };
         }
+        sized!(2, 3, 4, 5, 6, 7, 8);
         let (cq0, cqdot0) = match &entry.initial {
             Some(init) => init.resolve(n, &format!("{at}.initial"))?,
             None => (q0.clone(), qdot0.clone()),

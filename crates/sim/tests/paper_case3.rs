@@ -4,11 +4,11 @@
 mod common;
 
 use common::{KeepAll, TestPd, paper_plant};
-use spacearm_control::Vector;
+use spacearm_control::{ControllerConfig, OpenLoopConfig, TorqueSignal, Vector};
 use spacearm_sim::runner::Quantity;
 use spacearm_sim::{
-    ControllerSpec, Integrator, OpenLoopConfig, Recorder, Reference, Scenario, SimSettings,
-    Simulation, SinusoidSum, State, StopError, presets, run_controller,
+    Integrator, Recorder, Reference, Scenario, SimSettings, Simulation, State, StopError, presets,
+    run_controller,
 };
 
 #[test]
@@ -54,13 +54,11 @@ fn a_diverging_scenario_stops_with_the_error_and_keeps_its_partial_record() {
         q: Some(3.0.into()),
         qdot: None,
     });
-    s.controllers[0].controller = ControllerSpec::OpenLoop(OpenLoopConfig {
-        torque: vec![
-            SinusoidSum::default(),
-            SinusoidSum::default(),
-            SinusoidSum::new(50.0, vec![]),
-        ],
-    });
+    s.controllers[0].controller = ControllerConfig::OpenLoop(OpenLoopConfig::new(&[
+        TorqueSignal::default(),
+        TorqueSignal::default(),
+        TorqueSignal::new(50.0, &[]),
+    ]));
     let checked = s.validate().unwrap();
     let run = run_controller(&checked, 0);
     let stop = run.stop.clone().expect("the run must stop");

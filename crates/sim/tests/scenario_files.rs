@@ -1,9 +1,10 @@
 //! Scenario files: presets round-trip through TOML, tiny files work, unknown keys are rejected,
 //! and validation errors name the key path, the value and the rule.
 
+use spacearm_control::ControllerConfig;
 use spacearm_sim::presets::{self, PRESETS};
 use spacearm_sim::scenario::folder_name;
-use spacearm_sim::{ControllerSpec, Scenario, ScenarioError};
+use spacearm_sim::{Scenario, ScenarioError};
 
 fn parse(text: &str) -> Result<Scenario, ScenarioError> {
     Scenario::from_toml_str(text)
@@ -76,7 +77,7 @@ fn a_tiny_file_reads_well() {
     );
     assert!(matches!(
         c.controllers()[1].controller,
-        ControllerSpec::OpenLoop(_)
+        ControllerConfig::OpenLoop(_)
     ));
     assert_eq!(c.nominal().kappa, 0.8);
     assert_eq!(c.metrics().window_start, 0.0, "short runs use [0, T]");

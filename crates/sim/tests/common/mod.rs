@@ -1,23 +1,24 @@
 //! Shared helpers for the integration tests: the paper robot open loop, a PD controller.
 #![allow(dead_code)]
 
-use spacearm_control::{ControlError, ControlInput, Controller, Dynamics, Signals, Vector};
+use spacearm_control::{
+    ControlError, ControlInput, Controller, Dynamics, Harmonic, OpenLoop, OpenLoopConfig, Signals,
+    TorqueSignal, Vector,
+};
 use spacearm_model::{ChainParams, Matrix, TwoLinkClosedForm};
 use spacearm_sim::trajectory::Jet;
 use spacearm_sim::{
-    DisturbedPlant, Integrator, NoDisturbance, Observer, OpenLoop, OpenLoopConfig, Sample,
-    SimSettings, Simulation, Sinusoid, SinusoidSum, State, StopError,
+    DisturbedPlant, Integrator, NoDisturbance, Observer, Sample, SimSettings, Simulation, State,
+    StopError,
 };
 
 /// The open-loop preset's torque: `[3 sin(1.3 t), 2 cos(0.7 t), -1.5 sin(2.1 t) + 0.5]` N·m.
 pub fn open_loop_config() -> OpenLoopConfig {
-    OpenLoopConfig {
-        torque: vec![
-            SinusoidSum::new(0.0, vec![Sinusoid::sin(3.0, 1.3)]),
-            SinusoidSum::new(0.0, vec![Sinusoid::cos(2.0, 0.7)]),
-            SinusoidSum::new(0.5, vec![Sinusoid::sin(-1.5, 2.1)]),
-        ],
-    }
+    OpenLoopConfig::new(&[
+        TorqueSignal::new(0.0, &[Harmonic::sin(3.0, 1.3)]),
+        TorqueSignal::new(0.0, &[Harmonic::cos(2.0, 0.7)]),
+        TorqueSignal::new(0.5, &[Harmonic::sin(-1.5, 2.1)]),
+    ])
 }
 
 /// The paper robot (closed form) without disturbance.
@@ -46,7 +47,7 @@ pub fn open_loop_final(
     integrator: Integrator,
 ) -> Result<State<3>, StopError> {
     let plant = paper_plant();
-    let mut controller = OpenLoop::<3>::new(&open_loop_config());
+    let mut controller = OpenLoop::<3>::new(&open_loop_config()).unwrap();
     let settings = SimSettings::new(duration, dt, control_period, integrator).unwrap();
     let reference = zero_reference;
     let nominal = plant.model;

@@ -1,0 +1,250 @@
+//! The controller registry: one row per controller kind, from which everything that lists the
+//! kinds is generated.
+//!
+//! A row names the kind as scenario files write it, the enum variant, the configuration type
+//! and the controller type it builds for a robot with `N` coordinates:
+//!
+//! ```text
+//! /// Doc comment of both variants.
+//! "nftsmc" => Nftsmc { config: NftsmcConfig, controller: Nftsmc<N> },
+//! ```
+//!
+//! From the rows, [`controller_registry!`] generates
+//! - [`ControllerConfig`], the `kind`-tagged configuration of any kind (serde: the row's name is
+//!   the `kind`), with [`ControllerConfig::KINDS`], [`ControllerConfig::kind`],
+//!   [`ControllerConfig::default_for`], [`ControllerConfig::validate`],
+//!   [`ControllerConfig::torque_limit`] and [`ControllerConfig::feedback_kinds`];
+//! - [`AnyController`], the runtime enum of every kind's controller, with
+//!   [`AnyController::new`], [`AnyController::kind`] and the [`Controller`] dispatch (a `match`:
+//!   static dispatch, no allocation).
+//!
+//! # Adding a kind
+//!
+//! Write its configuration struct (for a feedback controller, with `config_struct!` in
+//! `config.rs`, which also generates its [`KindConfig`]), implement [`BuildController`] for it
+//! (how it builds and validates for `N` coordinates, usually composing a
+//! [`crate::SlidingModeController`]), and add one row below.
+
+use crate::config::{
+    ComputedTorquePdConfig, FastTsmcConfig, HosmcConfig, NftsmcConfig, NftsmcDoConfig,
+    NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig, TsmcConfig,
+};
+use crate::controllers::{
+    FastTsmc, Hosmc, Nftsmc, NftsmcDo, NftsmcRbf, NftsmcWnn, NonsingularTsmc, Tsmc,
+};
+use crate::error::ConfigError;
+use crate::fixed_list::PerCoordinate;
+use crate::interface::{ControlError, ControlInput, Controller, Signals};
+use crate::open_loop::{OpenLoop, OpenLoopConfig};
+use crate::pd::ComputedTorquePd;
+use spacearm_model::{Dynamics, Vector};
+
+#[cfg(feature = "serde")]
+use serde::{Deserialize, Serialize};
+
+/// What the registry asks of every kind's configuration, whatever the robot size.
+pub trait KindConfig: Default {
+    /// Whether the kind feeds back the measured state (`false` for open loop).
+    const FEEDBACK: bool = true;
+
+    /// Checks every value that does not depend on the robot size; paths are relative to the
+    /// controller's table.
+    fn validate(&self) -> Result<(), ConfigError>;
+
+    /// The configured torque limit, if the kind has one.
+    fn torque_limit(&self) -> Option<&PerCoordinate> {
+        None
+    }
+}
+
+/// How a kind's configuration builds its controller for `N` coordinates.
+pub trait BuildController<const N: usize>: KindConfig {
+    /// The controller it builds.
+    type Controller: Controller<N>;
+
+    /// Validates the configuration ([`KindConfig::validate`]), resolves its per-coordinate values
+    /// for `N` coordinates (errors name the key) and builds the controller.
+    fn build(&self) -> Result<Self::Controller, ConfigError>;
+}
+
+impl KindConfig for OpenLoopConfig {
+    const FEEDBACK: bool = false;
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        OpenLoopConfig::validate(self)
+    }
+}
+
+impl<const N: usize> BuildController<N> for OpenLoopConfig {
+    type Controller = OpenLoop<N>;
+
+    fn build(&self) -> Result<OpenLoop<N>, ConfigError> {
+        OpenLoop::new(self)
+    }
+}
+
+/// Generates [`ControllerConfig`] and [`AnyController`] from the registry's rows (see the
+/// [module docs](self)).
+macro_rules! controller_registry {
+    ($(
+        $(#[$doc:meta])*
+        $kind:literal => $variant:ident { config: $config:ty, controller: $controller:ty $(,)? }
+    ),+ $(,)?) => {
+        /// Every controller kind's configuration; in a scenario file, tagged by `kind`.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[allow(clippy::large_enum_variant)] // fixed capacity by design (no_std, no allocation)
+        #[cfg_attr(
+            feature = "serde",
+            derive(Serialize, Deserialize),
+            serde(tag = "kind")
+        )]
+        pub enum ControllerConfig {
+            $(
+                $(#[$doc])*
+                #[cfg_attr(feature = "serde", serde(rename = $kind))]
+                $variant($config),
+            )+
+        }
+
+        impl ControllerConfig {
+            /// Every `kind` string, in registry order.
+            pub const KINDS: [&'static str; [$($kind),+].len()] = [$($kind),+];
+
+            /// Whether each kind of [`ControllerConfig::KINDS`] is a feedback controller.
+            const FEEDBACK: [bool; [$($kind),+].len()] = [$(<$config as KindConfig>::FEEDBACK),+];
+
+            /// The `kind` strings of the feedback controllers (every kind but open loop).
+            pub fn feedback_kinds() -> impl Iterator<Item = &'static str> {
+                Self::KINDS
+                    .into_iter()
+                    .zip(Self::FEEDBACK)
+                    .filter_map(|(kind, feedback)| feedback.then_some(kind))
+            }
+
+            /// The scenario-file `kind` of this configuration, e.g. `"nftsmc_wnn"`.
+            pub fn kind(&self) -> &'static str {
+                match self {
+                    $(ControllerConfig::$variant(_) => $kind,)+
+                }
+            }
+
+            /// The paper's (SPEC §3) configuration of the controller of this `kind`, or `None`
+            /// for an unknown kind.
+            pub fn default_for(kind: &str) -> Option<Self> {
+                match kind {
+                    $($kind => Some(ControllerConfig::$variant(<$config>::default())),)+
+                    _ => None,
+                }
+            }
+
+            /// Checks every value that does not depend on the robot size; paths are relative to
+            /// the controller's table. [`AnyController::new`] also checks what depends on it.
+            pub fn validate(&self) -> Result<(), ConfigError> {
+                match self {
+                    $(ControllerConfig::$variant(c) => KindConfig::validate(c),)+
+                }
+            }
+
+            /// The configured torque limit, if any.
+            pub fn torque_limit(&self) -> Option<&PerCoordinate> {
+                match self {
+                    $(ControllerConfig::$variant(c) => c.torque_limit(),)+
+                }
+            }
+        }
+
+        /// Any kind's controller, chosen at run time from a [`ControllerConfig`]; no `Box`, no
+        /// allocation, static dispatch. Its size is that of the largest variant (the network
+        /// controllers hold `2 × N × 125` weights).
+        #[derive(Clone, Debug, PartialEq)]
+        #[allow(clippy::large_enum_variant)] // no allocation by design: the weights live inline
+        pub enum AnyController<const N: usize> {
+            $(
+                $(#[$doc])*
+                $variant($controller),
+            )+
+        }
+
+        impl<const N: usize> AnyController<N> {
+            /// Validates `config` (paths relative to the controller's table), resolves its
+            /// per-coordinate values for `N` coordinates, and builds the controller.
+            pub fn new(config: &ControllerConfig) -> Result<Self, ConfigError> {
+                Ok(match config {
+                    $(ControllerConfig::$variant(c) => {
+                        AnyController::$variant(<$config as BuildController<N>>::build(c)?)
+                    })+
+                })
+            }
+
+            /// The controller's kind, e.g. `"nftsmc_wnn"` (the scenario-file `kind`).
+            pub fn kind(&self) -> &'static str {
+                match self {
+                    $(AnyController::$variant(_) => $kind,)+
+                }
+            }
+        }
+
+        impl<const N: usize> Controller<N> for AnyController<N> {
+            #[inline]
+            fn update(
+                &mut self,
+                input: &ControlInput<N>,
+                nominal: &dyn Dynamics<N>,
+                period: f64,
+                tau: &mut Vector<N>,
+            ) -> Result<(), ControlError> {
+                match self {
+                    $(AnyController::$variant(c) => c.update(input, nominal, period, tau),)+
+                }
+            }
+
+            fn signals(&self) -> Signals<N> {
+                match self {
+                    $(AnyController::$variant(c) => c.signals(),)+
+                }
+            }
+
+            fn reset(&mut self) {
+                match self {
+                    $(AnyController::$variant(c) => c.reset(),)+
+                }
+            }
+        }
+    };
+}
+
+controller_registry! {
+    /// `kind = "nftsmc"`: model-based NFTSMC.
+    "nftsmc" => Nftsmc { config: NftsmcConfig, controller: Nftsmc<N> },
+    /// `kind = "nftsmc_wnn"`: the paper's proposed controller.
+    "nftsmc_wnn" => NftsmcWnn { config: NftsmcWnnConfig, controller: NftsmcWnn<N> },
+    /// `kind = "nftsmc_rbf"`: NFTSMC with an RBF network.
+    "nftsmc_rbf" => NftsmcRbf { config: NftsmcRbfConfig, controller: NftsmcRbf<N> },
+    /// `kind = "nftsmc_do"`: NFTSMC with a disturbance observer.
+    "nftsmc_do" => NftsmcDo { config: NftsmcDoConfig, controller: NftsmcDo<N> },
+    /// `kind = "hosmc"`: super-twisting (higher-order) SMC.
+    "hosmc" => Hosmc { config: HosmcConfig, controller: Hosmc<N> },
+    /// `kind = "tsmc"`: classic terminal SMC (singular, guarded).
+    "tsmc" => Tsmc { config: TsmcConfig, controller: Tsmc<N> },
+    /// `kind = "fast_tsmc"`: fast terminal SMC (singular, guarded).
+    "fast_tsmc" => FastTsmc { config: FastTsmcConfig, controller: FastTsmc<N> },
+    /// `kind = "nonsingular_tsmc"`: nonsingular terminal SMC (Case 1's TSMC).
+    "nonsingular_tsmc" => NonsingularTsmc {
+        config: NonsingularTsmcConfig,
+        controller: NonsingularTsmc<N>,
+    },
+    /// `kind = "computed_torque_pd"`: computed-torque PD baseline.
+    "computed_torque_pd" => ComputedTorquePd {
+        config: ComputedTorquePdConfig,
+        controller: ComputedTorquePd<N>,
+    },
+    /// `kind = "open_loop"`: a torque signal per coordinate, no feedback.
+    "open_loop" => OpenLoop { config: OpenLoopConfig, controller: OpenLoop<N> },
+}
+
+impl Default for ControllerConfig {
+    /// The paper's proposed NFTSMC-WNN with every value from SPEC §3.
+    fn default() -> Self {
+        ControllerConfig::NftsmcWnn(NftsmcWnnConfig::default())
+    }
+}
