@@ -25,7 +25,7 @@ use crate::estimator::{ObserverParams, StateBound};
 use crate::fixed_list::PerCoordinate;
 use crate::network::NetworkParams;
 use crate::pd::PdGains;
-use crate::reaching::{BoundaryLayer, ConstantPlusProportional, ConstantRate, SuperTwistingParams};
+use crate::reaching::{BoundaryLayer, ConstantPlusProportional, RateLaw, SuperTwistingParams};
 use crate::registry::KindConfig;
 use crate::surface::{FastTsm, Nftsm, Ntsm, Tsm};
 
@@ -120,7 +120,7 @@ parts_with_their_own_key!(
     Ntsm,
     ProportionalReaching,
     ConstantPlusProportional,
-    ConstantRate,
+    RateLaw,
     SuperTwistingParams,
     StateBound,
     ObserverParams,
@@ -232,12 +232,13 @@ config_struct!(
 
 config_struct!(
     /// `kind = "tsmc"`: classic TSMC `s = edot + beta sig(e)^(q/p)`, `0 < q/p < 1`, with the
-    /// reaching law `-(rho + eps) sign(s)` and a guarded singular term (SPEC §3).
+    /// reaching law `-(rho + eps) sign(s)` (or another [`RateLaw`]) and a guarded singular term
+    /// (SPEC §3).
     TsmcConfig {
         /// The classic TSM surface.
         surface: Tsm,
-        /// `-(rho + eps) sign(s)`.
-        reaching: ConstantRate,
+        /// `-(rho + eps) sign(s)` unless `reaching.kind` chooses another rate.
+        reaching: RateLaw,
         /// `rho = a0 + a1 |e| + a2 |edot|`.
         bound: StateBound,
     }
@@ -245,12 +246,12 @@ config_struct!(
 
 config_struct!(
     /// `kind = "fast_tsmc"`: fast TSMC `s = edot + alpha e + beta sig(e)^(q/p)` with
-    /// `-(rho + eps) sign(s)` and a guarded singular term (SPEC §3).
+    /// `-(rho + eps) sign(s)` (or another [`RateLaw`]) and a guarded singular term (SPEC §3).
     FastTsmcConfig {
         /// The fast TSM surface.
         surface: FastTsm,
-        /// `-(rho + eps) sign(s)`.
-        reaching: ConstantRate,
+        /// `-(rho + eps) sign(s)` unless `reaching.kind` chooses another rate.
+        reaching: RateLaw,
         /// `rho = a0 + a1 |e| + a2 |edot|`.
         bound: StateBound,
     }
@@ -262,8 +263,9 @@ config_struct!(
     NonsingularTsmcConfig {
         /// The NTSM surface (`beta = 1`, `p/q = 5/3`).
         surface: Ntsm,
-        /// `-(rho + eps) sign(s)` (`eps` is SPEC's `eta = 0.5`).
-        reaching: ConstantRate,
+        /// `-(rho + eps) sign(s)` (`eps` is SPEC's `eta = 0.5`) unless `reaching.kind` chooses
+        /// another rate.
+        reaching: RateLaw,
         /// `rho = a0 + a1 |e| + a2 |edot|`.
         bound: StateBound,
     }

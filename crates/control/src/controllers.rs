@@ -8,9 +8,9 @@
 //! | `nftsmc_rbf` | [`Nftsm`] | [`ConstantPlusProportional`] | [`RbfNetwork`] | [`AdaptiveGain`] | – |
 //! | `nftsmc_do` | [`Nftsm`] | [`ConstantPlusProportional`] | – | [`FixedGain`] | [`LumpedObserver`] |
 //! | `hosmc` | [`Nftsm`] | [`SuperTwisting`] | – | – | – |
-//! | `tsmc` | [`FastTsm`] with `alpha = 0` ([`crate::Tsm`]) | [`ConstantRate`] | [`StateBound`] | – | – |
-//! | `fast_tsmc` | [`FastTsm`] | [`ConstantRate`] | [`StateBound`] | – | – |
-//! | `nonsingular_tsmc` | [`Ntsm`] | [`ConstantRate`] | [`StateBound`] | – | – |
+//! | `tsmc` | [`FastTsm`] with `alpha = 0` ([`crate::Tsm`]) | [`RateLaw`] | [`StateBound`] | – | – |
+//! | `fast_tsmc` | [`FastTsm`] | [`RateLaw`] | [`StateBound`] | – | – |
+//! | `nonsingular_tsmc` | [`Ntsm`] | [`RateLaw`] | [`StateBound`] | – | – |
 //! | `computed_torque_pd` | [`ComputedTorquePd`] (no surface) | | | | |
 //! | `open_loop` | [`crate::OpenLoop`] (no feedback) | | | | |
 
@@ -24,7 +24,7 @@ use crate::estimator::{
 };
 use crate::network::{RbfNetwork, WaveletNetwork};
 use crate::pd::ComputedTorquePd;
-use crate::reaching::{ConstantPlusProportional, ConstantRate, SuperTwisting};
+use crate::reaching::{ConstantPlusProportional, RateLaw, SuperTwisting};
 use crate::registry::{BuildController, KindConfig};
 use crate::sliding_mode::SlidingModeController;
 use crate::surface::{FastTsm, Nftsm, Ntsm};
@@ -70,9 +70,10 @@ pub type NftsmcDo<const N: usize> = SlidingModeController<
 pub type Hosmc<const N: usize> =
     SlidingModeController<N, Nftsm, SuperTwisting<N>, NoBound, NoGain, NoObserver>;
 
-/// Fast TSMC: `s = edot + alpha e + beta sig(e)^(q/p)`, `-(rho + eps) sign(s)`, guarded.
+/// Fast TSMC: `s = edot + alpha e + beta sig(e)^(q/p)`, `-(rho + eps) sign(s)` (or another
+/// [`RateLaw`]), singular term guarded.
 pub type FastTsmc<const N: usize> =
-    SlidingModeController<N, FastTsm, ConstantRate, StateBound, NoGain, NoObserver>;
+    SlidingModeController<N, FastTsm, RateLaw, StateBound, NoGain, NoObserver>;
 
 /// Classic TSMC: `s = edot + beta sig(e)^(q/p)`, `-(rho + eps) sign(s)`, singular term guarded:
 /// the [`FastTsmc`] with `alpha = 0` (built from a [`crate::Tsm`]).
@@ -81,7 +82,7 @@ pub type Tsmc<const N: usize> = FastTsmc<N>;
 /// Nonsingular TSMC (Feng–Yu–Man), Case 1's "TSMC": `s = e + (1/beta) sig(edot)^(p/q)`,
 /// `-(rho + eps) sign(s)`.
 pub type NonsingularTsmc<const N: usize> =
-    SlidingModeController<N, Ntsm, ConstantRate, StateBound, NoGain, NoObserver>;
+    SlidingModeController<N, Ntsm, RateLaw, StateBound, NoGain, NoObserver>;
 
 impl<const N: usize> BuildController<N> for NftsmcConfig {
     type Controller = Nftsmc<N>;

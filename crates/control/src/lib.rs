@@ -17,7 +17,8 @@
 //!   [`Ntsm`] (Feng–Yu–Man) and the paper's [`Nftsm`] (eq. 13), each with its analytic
 //!   derivative terms ([`SurfaceTerms`]);
 //! - a [`ReachingLaw`]: [`ConstantRate`], [`ConstantPlusProportional`] (the paper's),
-//!   [`ExponentialRate`], [`PowerRate`], [`SuperTwisting`], each with a [`BoundaryLayer`];
+//!   [`ExponentialRate`], [`PowerRate`] (the TSMC kinds choose one of these three as a
+//!   [`RateLaw`] with `reaching.kind`), [`SuperTwisting`], each with a [`BoundaryLayer`];
 //! - an [`UncertaintyBound`] (`rho`): [`StateBound`], [`WaveletNetwork`], [`RbfNetwork`], [`NoBound`];
 //! - a [`GainSource`] (`N`): [`FixedGain`], [`AdaptiveGain`], [`NoGain`];
 //! - a [`DisturbanceObserver`]: [`LumpedObserver`], [`NoObserver`].
@@ -114,7 +115,7 @@ pub use open_loop::{Harmonic, MAX_HARMONICS, OpenLoop, OpenLoopConfig, TorqueSig
 pub use pd::{ComputedTorquePd, PdGains};
 pub use reaching::{
     BoundaryKind, BoundaryLayer, ConstantPlusProportional, ConstantRate, ExponentialRate,
-    PowerRate, ReachingLaw, SuperTwisting, SuperTwistingParams,
+    PowerRate, RateLaw, ReachingLaw, SuperTwisting, SuperTwistingParams,
 };
 pub use registry::{AnyController, BuildController, ControllerConfig, KindConfig};
 pub use sliding_mode::SlidingModeController;

@@ -301,6 +301,209 @@ impl<const N: usize> ReachingLaw<N> for PowerRate {
     }
 }
 
+/// The reaching law of the TSMC kinds (`tsmc`, `fast_tsmc`, `nonsingular_tsmc`): a constant,
+/// exponential or power rate, chosen by the optional `reaching.kind` (SPEC §3's constant rate
+/// when it is absent).
+///
+/// ```toml
+/// reaching = { eps = 0.5 }                                          # ConstantRate (default)
+/// reaching = { kind = "exponential_rate", eps = 0.5, delta0 = 0.2, alpha = 10, power = 1 }
+/// reaching = { kind = "power_rate", k = 5, alpha = 0.5, boundary = { kind = "tanh", phi = 0.01 } }
+/// ```
+///
+/// The constant rate is written without `kind`, so files and presets from before the choice
+/// existed read and print as they did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(try_from = "rate_file::RateLawFile", into = "rate_file::RateLawFile")
+)]
+pub enum RateLaw {
+    /// `kind = "constant_rate"` (or no `kind`): `r = -(rho + eps) sw(s)`.
+    Constant(ConstantRate),
+    /// `kind = "exponential_rate"`: [`ExponentialRate`].
+    Exponential(ExponentialRate),
+    /// `kind = "power_rate"`: [`PowerRate`].
+    Power(PowerRate),
+}
+
+impl Default for RateLaw {
+    /// SPEC §3's constant rate, `eps = 0.5`, pure sign.
+    fn default() -> Self {
+        RateLaw::Constant(ConstantRate::default())
+    }
+}
+
+impl RateLaw {
+    /// Checks the chosen law's parameters (paths under `reaching`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        match self {
+            RateLaw::Constant(law) => law.validate(),
+            RateLaw::Exponential(law) => law.validate(),
+            RateLaw::Power(law) => law.validate(),
+        }
+    }
+}
+
+impl<const N: usize> AdaptivePart<N> for RateLaw {}
+
+impl<const N: usize> ReachingLaw<N> for RateLaw {
+    #[inline]
+    fn accel(&self, i: usize, s: f64, rho: f64, n_gain: f64) -> f64 {
+        match self {
+            RateLaw::Constant(law) => ReachingLaw::<N>::accel(law, i, s, rho, n_gain),
+            RateLaw::Exponential(law) => ReachingLaw::<N>::accel(law, i, s, rho, n_gain),
+            RateLaw::Power(law) => ReachingLaw::<N>::accel(law, i, s, rho, n_gain),
+        }
+    }
+}
+
+/// The file form of [`RateLaw`]: every key of the three laws, each optional, so that a missing
+/// `kind` means the constant rate; converting checks that only the chosen law's keys are given.
+#[cfg(feature = "serde")]
+mod rate_file {
+    use super::{BoundaryLayer, ConstantRate, ExponentialRate, PowerRate, RateLaw};
+    use core::fmt;
+    use serde::{Deserialize, Serialize};
+
+    #[derive(Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+    #[serde(rename_all = "snake_case")]
+    pub(super) enum RateKind {
+        ConstantRate,
+        ExponentialRate,
+        PowerRate,
+    }
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub(super) struct RateLawFile {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        kind: Option<RateKind>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        eps: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        k: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        delta0: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        alpha: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        power: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        boundary: Option<BoundaryLayer>,
+    }
+
+    /// A key that the chosen reaching law does not have.
+    pub(super) struct ForeignKey {
+        key: &'static str,
+        kind: &'static str,
+        keys: &'static str,
+    }
+
+    impl fmt::Display for ForeignKey {
+        fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(
+                f,
+                "unknown field `{}` for reaching kind \"{}\", expected one of {}",
+                self.key, self.kind, self.keys
+            )
+        }
+    }
+
+    impl TryFrom<RateLawFile> for RateLaw {
+        type Error = ForeignKey;
+
+        fn try_from(file: RateLawFile) -> Result<Self, ForeignKey> {
+            let given = [
+                ("eps", file.eps.is_some()),
+                ("k", file.k.is_some()),
+                ("delta0", file.delta0.is_some()),
+                ("alpha", file.alpha.is_some()),
+                ("power", file.power.is_some()),
+            ];
+            let chosen = file.kind.unwrap_or(RateKind::ConstantRate);
+            let (kind, own, keys): (_, &[&str], _) = match chosen {
+                RateKind::ConstantRate => ("constant_rate", &["eps"], "eps, boundary"),
+                RateKind::ExponentialRate => (
+                    "exponential_rate",
+                    &["eps", "delta0", "alpha", "power"],
+                    "eps, delta0, alpha, power, boundary",
+                ),
+                RateKind::PowerRate => ("power_rate", &["k", "alpha"], "k, alpha, boundary"),
+            };
+            if let Some(&(key, _)) = given.iter().find(|(k, on)| *on && !own.contains(k)) {
+                return Err(ForeignKey { key, kind, keys });
+            }
+            let boundary = file.boundary.unwrap_or(BoundaryLayer::SIGN);
+            Ok(match chosen {
+                RateKind::ConstantRate => {
+                    let d = ConstantRate::default();
+                    RateLaw::Constant(ConstantRate {
+                        eps: file.eps.unwrap_or(d.eps),
+                        boundary,
+                    })
+                }
+                RateKind::ExponentialRate => {
+                    let d = ExponentialRate::default();
+                    RateLaw::Exponential(ExponentialRate {
+                        eps: file.eps.unwrap_or(d.eps),
+                        delta0: file.delta0.unwrap_or(d.delta0),
+                        alpha: file.alpha.unwrap_or(d.alpha),
+                        power: file.power.unwrap_or(d.power),
+                        boundary,
+                    })
+                }
+                RateKind::PowerRate => {
+                    let d = PowerRate::default();
+                    RateLaw::Power(PowerRate {
+                        k: file.k.unwrap_or(d.k),
+                        alpha: file.alpha.unwrap_or(d.alpha),
+                        boundary,
+                    })
+                }
+            })
+        }
+    }
+
+    impl From<RateLaw> for RateLawFile {
+        fn from(law: RateLaw) -> Self {
+            let none = RateLawFile {
+                kind: None,
+                eps: None,
+                k: None,
+                delta0: None,
+                alpha: None,
+                power: None,
+                boundary: None,
+            };
+            match law {
+                RateLaw::Constant(c) => RateLawFile {
+                    eps: Some(c.eps),
+                    boundary: Some(c.boundary),
+                    ..none
+                },
+                RateLaw::Exponential(e) => RateLawFile {
+                    kind: Some(RateKind::ExponentialRate),
+                    eps: Some(e.eps),
+                    delta0: Some(e.delta0),
+                    alpha: Some(e.alpha),
+                    power: Some(e.power),
+                    boundary: Some(e.boundary),
+                    ..none
+                },
+                RateLaw::Power(p) => RateLawFile {
+                    kind: Some(RateKind::PowerRate),
+                    k: Some(p.k),
+                    alpha: Some(p.alpha),
+                    boundary: Some(p.boundary),
+                    ..none
+                },
+            }
+        }
+    }
+}
+
 /// Parameters of the super-twisting law (SPEC §3, HOSMC).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(

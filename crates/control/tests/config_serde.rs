@@ -4,8 +4,8 @@
 #![cfg(feature = "serde")]
 
 use spacearm_control::{
-    AnyController, BoundaryKind, ControllerConfig, Harmonic, NftsmcWnnConfig, OpenLoopConfig,
-    PerCoordinate, TorqueSignal,
+    AnyController, BoundaryKind, ConstantRate, ControllerConfig, ExponentialRate, Harmonic,
+    NftsmcWnnConfig, OpenLoopConfig, PerCoordinate, PowerRate, RateLaw, TorqueSignal,
 };
 
 fn parse(text: &str) -> Result<ControllerConfig, toml::de::Error> {
@@ -189,6 +189,62 @@ fn validation_errors_name_the_key_the_value_and_the_rule() {
     // The paper's three initial weights do not fit a 4-coordinate robot: the error says where.
     let err = AnyController::<4>::new(&ControllerConfig::default()).unwrap_err();
     assert_eq!(err.path.to_string(), "wnn.initial_weights");
+}
+
+#[test]
+fn the_tsmc_kinds_choose_their_rate_law_with_reaching_kind() {
+    // Without `kind`, the constant rate as before, printed without a `kind`.
+    let c = parse("kind = \"tsmc\"\nreaching = { eps = 0.7 }").unwrap();
+    let ControllerConfig::Tsmc(t) = &c else {
+        panic!("{c:?}")
+    };
+    let constant = ConstantRate {
+        eps: 0.7,
+        ..ConstantRate::default()
+    };
+    assert_eq!(t.reaching, RateLaw::Constant(constant));
+    let text = toml::to_string(&c).unwrap();
+    assert!(!text.contains("rate"), "{text}");
+    assert_eq!(parse(&text).unwrap(), c);
+
+    let c = parse("kind = \"fast_tsmc\"\nreaching = { kind = \"exponential_rate\", delta0 = 0.5 }")
+        .unwrap();
+    let ControllerConfig::FastTsmc(f) = &c else {
+        panic!("{c:?}")
+    };
+    let exponential = ExponentialRate {
+        delta0: 0.5,
+        ..ExponentialRate::default()
+    };
+    assert_eq!(f.reaching, RateLaw::Exponential(exponential));
+    assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
+
+    let c = parse(
+        "kind = \"nonsingular_tsmc\"\nreaching = { kind = \"power_rate\", k = 3, alpha = 0.4 }",
+    )
+    .unwrap();
+    let ControllerConfig::NonsingularTsmc(n) = &c else {
+        panic!("{c:?}")
+    };
+    let power = PowerRate {
+        k: 3.0,
+        alpha: 0.4,
+        ..PowerRate::default()
+    };
+    assert_eq!(n.reaching, RateLaw::Power(power));
+    assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
+    AnyController::<3>::new(&c).unwrap();
+
+    // Another law's keys are rejected, naming the key; values are validated under `reaching`.
+    let err = parse("kind = \"tsmc\"\nreaching = { kind = \"power_rate\", eps = 1 }").unwrap_err();
+    assert!(err.to_string().contains("`eps`"), "{err}");
+    let err = parse("kind = \"tsmc\"\nreaching = { k = 1 }").unwrap_err();
+    assert!(err.to_string().contains("`k`"), "{err}");
+    let c = parse("kind = \"tsmc\"\nreaching = { kind = \"power_rate\", alpha = 1.5 }").unwrap();
+    assert_eq!(
+        c.validate().unwrap_err().to_string(),
+        "`reaching.alpha` = 1.5: expected in (0, 1)"
+    );
 }
 
 #[test]
