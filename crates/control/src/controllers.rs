@@ -22,12 +22,13 @@ use crate::error::ConfigError;
 use crate::estimator::{
     AdaptiveGain, FixedGain, LumpedObserver, NoBound, NoGain, NoObserver, StateBound,
 };
+use crate::fixed_list::PerCoordinate;
 use crate::network::{RbfNetwork, WaveletNetwork};
 use crate::pd::ComputedTorquePd;
 use crate::reaching::{ConstantPlusProportional, RateLaw, SuperTwisting};
 use crate::registry::{BuildController, KindConfig};
 use crate::sliding_mode::SlidingModeController;
-use crate::surface::{FastTsm, Nftsm, Ntsm};
+use crate::surface::{FastTsm, Nftsm, Ntsm, Surface};
 
 /// Model-based NFTSMC (paper eq. 22): `-(rho + eps) sign(s) - N s` on the NFTSM surface with
 /// `rho = a0 + a1 |e| + a2 |edot|`.
@@ -164,19 +165,31 @@ impl<const N: usize> BuildController<N> for HosmcConfig {
     }
 }
 
+/// The TSMC family's composition: a surface with a rate law and a state bound, no gain, no
+/// observer.
+fn terminal<const N: usize, S: Surface>(
+    surface: S,
+    reaching: RateLaw,
+    bound: StateBound,
+    torque_limit: &Option<PerCoordinate>,
+) -> Result<SlidingModeController<N, S, RateLaw, StateBound, NoGain, NoObserver>, ConfigError> {
+    Ok(SlidingModeController::from_parts(
+        surface,
+        reaching,
+        bound,
+        NoGain,
+        NoObserver,
+        resolve_limit(torque_limit)?,
+    ))
+}
+
 impl<const N: usize> BuildController<N> for TsmcConfig {
     type Controller = Tsmc<N>;
 
     fn build(&self) -> Result<Tsmc<N>, ConfigError> {
         self.validate()?;
-        Ok(Tsmc::from_parts(
-            FastTsm::from(self.surface),
-            self.reaching,
-            self.bound,
-            NoGain,
-            NoObserver,
-            resolve_limit(&self.torque_limit)?,
-        ))
+        let surface = FastTsm::from(self.surface);
+        terminal(surface, self.reaching, self.bound, &self.torque_limit)
     }
 }
 
@@ -185,14 +198,7 @@ impl<const N: usize> BuildController<N> for FastTsmcConfig {
 
     fn build(&self) -> Result<FastTsmc<N>, ConfigError> {
         self.validate()?;
-        Ok(FastTsmc::from_parts(
-            self.surface,
-            self.reaching,
-            self.bound,
-            NoGain,
-            NoObserver,
-            resolve_limit(&self.torque_limit)?,
-        ))
+        terminal(self.surface, self.reaching, self.bound, &self.torque_limit)
     }
 }
 
@@ -201,14 +207,7 @@ impl<const N: usize> BuildController<N> for NonsingularTsmcConfig {
 
     fn build(&self) -> Result<NonsingularTsmc<N>, ConfigError> {
         self.validate()?;
-        Ok(NonsingularTsmc::from_parts(
-            self.surface,
-            self.reaching,
-            self.bound,
-            NoGain,
-            NoObserver,
-            resolve_limit(&self.torque_limit)?,
-        ))
+        terminal(self.surface, self.reaching, self.bound, &self.torque_limit)
     }
 }
 

@@ -7,6 +7,7 @@
 use crate::error::{ConfigError, ConfigPath, ConfigRule, ConfigValue};
 use crate::fixed_list::{BoundedList, MAX_COORDINATES};
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
+use crate::registry::{BuildController, KindConfig};
 use spacearm_model::math::sin_cos;
 use spacearm_model::{Dynamics, Vector};
 
@@ -157,15 +158,39 @@ impl OpenLoopConfig {
             torque: BoundedList::from_slice(torque),
         }
     }
+}
 
-    /// Checks everything that does not depend on the robot size: capacities and finite numbers.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+impl KindConfig for OpenLoopConfig {
+    const FEEDBACK: bool = false;
+
+    /// Checks what does not depend on the robot size: capacities and finite numbers.
+    fn validate(&self) -> Result<(), ConfigError> {
         let torque = ConfigPath::new("", "torque");
         self.torque.check_capacity(torque)?;
         for (i, signal) in self.torque.as_slice().iter().enumerate() {
             signal.validate(torque.at(i))?;
         }
         Ok(())
+    }
+}
+
+impl<const N: usize> BuildController<N> for OpenLoopConfig {
+    type Controller = OpenLoop<N>;
+
+    /// Validates, then checks there is one signal per coordinate.
+    fn build(&self) -> Result<OpenLoop<N>, ConfigError> {
+        self.validate()?;
+        let given = self.torque.as_slice();
+        if given.len() != N {
+            return Err(ConfigError {
+                path: ConfigPath::new("", "torque"),
+                value: ConfigValue::Count(given.len()),
+                rule: ConfigRule::OnePerCoordinate { coordinates: N },
+            });
+        }
+        Ok(OpenLoop {
+            torque: core::array::from_fn(|i| given[i]),
+        })
     }
 }
 
@@ -176,20 +201,10 @@ pub struct OpenLoop<const N: usize> {
 }
 
 impl<const N: usize> OpenLoop<N> {
-    /// Validates `config` and checks it has one signal per coordinate.
+    /// Builds it from `config` ([`BuildController::build`]: validated, one signal per
+    /// coordinate).
     pub fn new(config: &OpenLoopConfig) -> Result<Self, ConfigError> {
-        config.validate()?;
-        let given = config.torque.as_slice();
-        if given.len() != N {
-            return Err(ConfigError {
-                path: ConfigPath::new("", "torque"),
-                value: ConfigValue::Count(given.len()),
-                rule: ConfigRule::OnePerCoordinate { coordinates: N },
-            });
-        }
-        Ok(Self {
-            torque: core::array::from_fn(|i| given[i]),
-        })
+        config.build()
     }
 }
 

@@ -367,12 +367,15 @@ mod rate_file {
     use core::fmt;
     use serde::{Deserialize, Serialize};
 
+    /// The `kind` values, named like the laws' types.
     #[derive(Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-    #[serde(rename_all = "snake_case")]
     pub(super) enum RateKind {
-        ConstantRate,
-        ExponentialRate,
-        PowerRate,
+        #[serde(rename = "constant_rate")]
+        Constant,
+        #[serde(rename = "exponential_rate")]
+        Exponential,
+        #[serde(rename = "power_rate")]
+        Power,
     }
 
     #[derive(Serialize, Deserialize)]
@@ -422,29 +425,29 @@ mod rate_file {
                 ("alpha", file.alpha.is_some()),
                 ("power", file.power.is_some()),
             ];
-            let chosen = file.kind.unwrap_or(RateKind::ConstantRate);
+            let chosen = file.kind.unwrap_or(RateKind::Constant);
             let (kind, own, keys): (_, &[&str], _) = match chosen {
-                RateKind::ConstantRate => ("constant_rate", &["eps"], "eps, boundary"),
-                RateKind::ExponentialRate => (
+                RateKind::Constant => ("constant_rate", &["eps"], "eps, boundary"),
+                RateKind::Exponential => (
                     "exponential_rate",
                     &["eps", "delta0", "alpha", "power"],
                     "eps, delta0, alpha, power, boundary",
                 ),
-                RateKind::PowerRate => ("power_rate", &["k", "alpha"], "k, alpha, boundary"),
+                RateKind::Power => ("power_rate", &["k", "alpha"], "k, alpha, boundary"),
             };
             if let Some(&(key, _)) = given.iter().find(|(k, on)| *on && !own.contains(k)) {
                 return Err(ForeignKey { key, kind, keys });
             }
             let boundary = file.boundary.unwrap_or(BoundaryLayer::SIGN);
             Ok(match chosen {
-                RateKind::ConstantRate => {
+                RateKind::Constant => {
                     let d = ConstantRate::default();
                     RateLaw::Constant(ConstantRate {
                         eps: file.eps.unwrap_or(d.eps),
                         boundary,
                     })
                 }
-                RateKind::ExponentialRate => {
+                RateKind::Exponential => {
                     let d = ExponentialRate::default();
                     RateLaw::Exponential(ExponentialRate {
                         eps: file.eps.unwrap_or(d.eps),
@@ -454,7 +457,7 @@ mod rate_file {
                         boundary,
                     })
                 }
-                RateKind::PowerRate => {
+                RateKind::Power => {
                     let d = PowerRate::default();
                     RateLaw::Power(PowerRate {
                         k: file.k.unwrap_or(d.k),
@@ -484,7 +487,7 @@ mod rate_file {
                     ..none
                 },
                 RateLaw::Exponential(e) => RateLawFile {
-                    kind: Some(RateKind::ExponentialRate),
+                    kind: Some(RateKind::Exponential),
                     eps: Some(e.eps),
                     delta0: Some(e.delta0),
                     alpha: Some(e.alpha),
@@ -493,7 +496,7 @@ mod rate_file {
                     ..none
                 },
                 RateLaw::Power(p) => RateLawFile {
-                    kind: Some(RateKind::PowerRate),
+                    kind: Some(RateKind::Power),
                     k: Some(p.k),
                     alpha: Some(p.alpha),
                     boundary: Some(p.boundary),

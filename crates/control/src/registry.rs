@@ -9,7 +9,7 @@
 //! "nftsmc" => Nftsmc { config: NftsmcConfig, controller: Nftsmc<N> },
 //! ```
 //!
-//! From the rows, [`controller_registry!`] generates
+//! From the rows, the `controller_registry!` macro generates
 //! - [`ControllerConfig`], the `kind`-tagged configuration of any kind (serde: the row's name is
 //!   the `kind`), with [`ControllerConfig::KINDS`], [`ControllerConfig::kind`],
 //!   [`ControllerConfig::default_for`], [`ControllerConfig::validate`],
@@ -65,22 +65,6 @@ pub trait BuildController<const N: usize>: KindConfig {
     /// Validates the configuration ([`KindConfig::validate`]), resolves its per-coordinate values
     /// for `N` coordinates (errors name the key) and builds the controller.
     fn build(&self) -> Result<Self::Controller, ConfigError>;
-}
-
-impl KindConfig for OpenLoopConfig {
-    const FEEDBACK: bool = false;
-
-    fn validate(&self) -> Result<(), ConfigError> {
-        OpenLoopConfig::validate(self)
-    }
-}
-
-impl<const N: usize> BuildController<N> for OpenLoopConfig {
-    type Controller = OpenLoop<N>;
-
-    fn build(&self) -> Result<OpenLoop<N>, ConfigError> {
-        OpenLoop::new(self)
-    }
 }
 
 /// Generates [`ControllerConfig`] and [`AnyController`] from the registry's rows (see the

@@ -268,7 +268,7 @@ fn open_loop_is_a_kind_with_one_torque_signal_per_coordinate() {
         AnyController::<2>::new(&c).unwrap_err().to_string(),
         "`torque` = 3 values: expected 2 values (one per coordinate, base first)"
     );
-    let terms = vec!["{ omega = 1 }"; 9].join(", ");
+    let terms = ["{ omega = 1 }"; 9].join(", ");
     let c = parse(&format!(
         "kind = \"open_loop\"\ntorque = [{{}}, {{ terms = [{terms}] }}]"
     ))

@@ -8,7 +8,10 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use spacearm_control::{AnyController, ControlInput, Controller, ControllerConfig};
+use spacearm_control::{
+    AnyController, ControlInput, Controller, ControllerConfig, Harmonic, OpenLoopConfig,
+    TorqueSignal,
+};
 use spacearm_model::{ChainParams, ScaledModel, TwoLinkClosedForm, Vector};
 
 struct Counting;
@@ -56,6 +59,18 @@ fn allocations_in(f: impl FnOnce()) -> usize {
     ALLOCATIONS.load(Ordering::SeqCst) - before
 }
 
+/// SPEC §2's first sample: `q = [2, 2, 2]` at rest, `q_d = [0.2, 0.6, 0.2]`.
+fn first_sample() -> ControlInput<3> {
+    ControlInput {
+        t: 0.0,
+        q: Vector::<3>::new(2.0, 2.0, 2.0),
+        qdot: Vector::zeros(),
+        q_d: Vector::<3>::new(0.2, 0.6, 0.2),
+        qdot_d: Vector::zeros(),
+        qddot_d: Vector::zeros(),
+    }
+}
+
 #[test]
 fn control_update_never_allocates() {
     // The counter works.
@@ -81,14 +96,7 @@ fn control_update_never_allocates() {
     for config in configs {
         let mut controller = AnyController::<3>::new(&config).unwrap();
         let mut tau = Vector::<3>::zeros();
-        let mut input = ControlInput {
-            t: 0.0,
-            q: Vector::<3>::new(2.0, 2.0, 2.0),
-            qdot: Vector::zeros(),
-            q_d: Vector::<3>::new(0.2, 0.6, 0.2),
-            qdot_d: Vector::zeros(),
-            qddot_d: Vector::zeros(),
-        };
+        let mut input = first_sample();
         let n = allocations_in(|| {
             for k in 0..2000 {
                 input.t = k as f64 * 1e-4;
@@ -105,4 +113,29 @@ fn control_update_never_allocates() {
         });
         assert_eq!(n, 0, "{} allocated {n} times", config.kind());
     }
+}
+
+#[test]
+fn open_loop_update_never_allocates() {
+    let nominal = TwoLinkClosedForm::new(ChainParams::paper());
+    let signal = TorqueSignal::new(
+        0.5,
+        &[Harmonic::sin(3.0, 1.3); spacearm_control::MAX_HARMONICS],
+    );
+    let config = ControllerConfig::OpenLoop(OpenLoopConfig::new(&[signal; 3]));
+    let mut controller = AnyController::<3>::new(&config).unwrap();
+    let mut tau = Vector::<3>::zeros();
+    let mut input = first_sample();
+    let n = allocations_in(|| {
+        for k in 0..2000 {
+            input.t = k as f64 * 1e-4;
+            controller.update(&input, &nominal, 1e-4, &mut tau).unwrap();
+            std::hint::black_box(controller.signals());
+        }
+        let mut bad = input;
+        bad.t = f64::NAN;
+        assert!(controller.update(&bad, &nominal, 1e-4, &mut tau).is_err());
+        controller.reset();
+    });
+    assert_eq!(n, 0, "open loop allocated {n} times");
 }

@@ -1220,7 +1220,7 @@ fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidValue> {
         controllers.push(CheckedController {
             label: entry.label.clone(),
             folder,
-            controller: entry.controller.clone(),
+            controller: entry.controller,
             q0: cq0,
             qdot0: cqdot0,
         });
