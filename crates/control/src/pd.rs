@@ -1,8 +1,8 @@
 //! The computed-torque PD baseline (SPEC §3): `tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot`.
 
 use crate::error::ConfigError;
+use crate::fixed_list::PerCoordinate;
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
-use crate::list::PerCoordinate;
 use crate::sliding_mode::{check_sample, finish_torque};
 use spacearm_model::{Dynamics, Matrix, Vector};
 
@@ -53,9 +53,6 @@ pub struct ComputedTorquePd<const N: usize> {
 }
 
 impl<const N: usize> ComputedTorquePd<N> {
-    /// The scenario-file kind.
-    pub const KIND: &'static str = "computed_torque_pd";
-
     /// Validates and resolves the gains; `torque_limit[i]` (N·m) bounds `|tau_i|`.
     pub fn new(gains: &PdGains, torque_limit: Option<[f64; N]>) -> Result<Self, ConfigError> {
         gains.validate()?;
@@ -65,11 +62,6 @@ impl<const N: usize> ComputedTorquePd<N> {
             torque_limit,
             torque_clips: 0,
         })
-    }
-
-    /// The controller's kind, `"computed_torque_pd"`.
-    pub fn name(&self) -> &'static str {
-        Self::KIND
     }
 }
 

@@ -12,7 +12,7 @@
 //! Every `sign(s)` goes through a [`BoundaryLayer`], which can replace it by `sat(s/phi)` or
 //! `tanh(s/phi)`.
 
-use crate::context::StepContext;
+use crate::adaptive::{AdaptivePart, StepContext};
 use crate::error::{Check, ConfigError};
 use crate::interface::ControlError;
 use spacearm_model::Vector;
@@ -96,23 +96,13 @@ impl BoundaryLayer {
     }
 }
 
-/// A reaching law on `N` coordinates, possibly with internal state (super-twisting).
-pub trait ReachingLaw<const N: usize> {
+/// A reaching law on `N` coordinates, possibly with internal state (super-twisting, advanced
+/// through its [`AdaptivePart`] step).
+pub trait ReachingLaw<const N: usize>: AdaptivePart<N> {
     /// The reaching acceleration `r_i` (rad/s²) at sliding variable `s`, for coordinate `i`,
     /// given the uncertainty bound `rho` (rad/s², added to the switching gain) and the
     /// proportional gain `n_gain` (per unit of `s` per s²; ignored by laws without a `- N s` term).
     fn accel(&self, i: usize, s: f64, rho: f64, n_gain: f64) -> f64;
-
-    /// Computes the next internal state over `ctx.period` without changing the current one.
-    fn prepare(&mut self, _ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
-        Ok(())
-    }
-
-    /// Makes the state computed by the last successful [`ReachingLaw::prepare`] current.
-    fn commit(&mut self) {}
-
-    /// Returns the internal state to its initial value.
-    fn reset(&mut self) {}
 
     /// The internal state, if the law has one (super-twisting's integral term, rad/s²).
     fn state(&self) -> Option<Vector<N>> {
@@ -153,6 +143,8 @@ impl ConstantRate {
     }
 }
 
+impl<const N: usize> AdaptivePart<N> for ConstantRate {}
+
 impl<const N: usize> ReachingLaw<N> for ConstantRate {
     #[inline]
     fn accel(&self, _i: usize, s: f64, rho: f64, _n_gain: f64) -> f64 {
@@ -192,6 +184,8 @@ impl ConstantPlusProportional {
         self.boundary.validate("reaching.boundary")
     }
 }
+
+impl<const N: usize> AdaptivePart<N> for ConstantPlusProportional {}
 
 impl<const N: usize> ReachingLaw<N> for ConstantPlusProportional {
     #[inline]
@@ -250,6 +244,8 @@ impl ExponentialRate {
     }
 }
 
+impl<const N: usize> AdaptivePart<N> for ExponentialRate {}
+
 impl<const N: usize> ReachingLaw<N> for ExponentialRate {
     #[inline]
     fn accel(&self, _i: usize, s: f64, rho: f64, _n_gain: f64) -> f64 {
@@ -296,10 +292,218 @@ impl PowerRate {
     }
 }
 
+impl<const N: usize> AdaptivePart<N> for PowerRate {}
+
 impl<const N: usize> ReachingLaw<N> for PowerRate {
     #[inline]
     fn accel(&self, _i: usize, s: f64, rho: f64, _n_gain: f64) -> f64 {
         -(rho + self.k) * powf(s.abs(), self.alpha) * self.boundary.switch(s)
+    }
+}
+
+/// The reaching law of the TSMC kinds (`tsmc`, `fast_tsmc`, `nonsingular_tsmc`): a constant,
+/// exponential or power rate, chosen by the optional `reaching.kind` (SPEC §3's constant rate
+/// when it is absent).
+///
+/// ```toml
+/// reaching = { eps = 0.5 }                                          # ConstantRate (default)
+/// reaching = { kind = "exponential_rate", eps = 0.5, delta0 = 0.2, alpha = 10, power = 1 }
+/// reaching = { kind = "power_rate", k = 5, alpha = 0.5, boundary = { kind = "tanh", phi = 0.01 } }
+/// ```
+///
+/// The constant rate is written without `kind`, so files and presets from before the choice
+/// existed read and print as they did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(Serialize, Deserialize),
+    serde(try_from = "rate_file::RateLawFile", into = "rate_file::RateLawFile")
+)]
+pub enum RateLaw {
+    /// `kind = "constant_rate"` (or no `kind`): `r = -(rho + eps) sw(s)`.
+    Constant(ConstantRate),
+    /// `kind = "exponential_rate"`: [`ExponentialRate`].
+    Exponential(ExponentialRate),
+    /// `kind = "power_rate"`: [`PowerRate`].
+    Power(PowerRate),
+}
+
+impl Default for RateLaw {
+    /// SPEC §3's constant rate, `eps = 0.5`, pure sign.
+    fn default() -> Self {
+        RateLaw::Constant(ConstantRate::default())
+    }
+}
+
+impl RateLaw {
+    /// Checks the chosen law's parameters (paths under `reaching`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        match self {
+            RateLaw::Constant(law) => law.validate(),
+            RateLaw::Exponential(law) => law.validate(),
+            RateLaw::Power(law) => law.validate(),
+        }
+    }
+}
+
+impl<const N: usize> AdaptivePart<N> for RateLaw {}
+
+impl<const N: usize> ReachingLaw<N> for RateLaw {
+    #[inline]
+    fn accel(&self, i: usize, s: f64, rho: f64, n_gain: f64) -> f64 {
+        match self {
+            RateLaw::Constant(law) => ReachingLaw::<N>::accel(law, i, s, rho, n_gain),
+            RateLaw::Exponential(law) => ReachingLaw::<N>::accel(law, i, s, rho, n_gain),
+            RateLaw::Power(law) => ReachingLaw::<N>::accel(law, i, s, rho, n_gain),
+        }
+    }
+}
+
+/// The file form of [`RateLaw`]: every key of the three laws, each optional, so that a missing
+/// `kind` means the constant rate; converting checks that only the chosen law's keys are given.
+#[cfg(feature = "serde")]
+mod rate_file {
+    use super::{BoundaryLayer, ConstantRate, ExponentialRate, PowerRate, RateLaw};
+    use core::fmt;
+    use serde::{Deserialize, Serialize};
+
+    /// The `kind` values, named like the laws' types.
+    #[derive(Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+    pub(super) enum RateKind {
+        #[serde(rename = "constant_rate")]
+        Constant,
+        #[serde(rename = "exponential_rate")]
+        Exponential,
+        #[serde(rename = "power_rate")]
+        Power,
+    }
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub(super) struct RateLawFile {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        kind: Option<RateKind>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        eps: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        k: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        delta0: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        alpha: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        power: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        boundary: Option<BoundaryLayer>,
+    }
+
+    /// A key that the chosen reaching law does not have.
+    pub(super) struct ForeignKey {
+        key: &'static str,
+        kind: &'static str,
+        keys: &'static str,
+    }
+
+    impl fmt::Display for ForeignKey {
+        fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(
+                f,
+                "unknown field `{}` for reaching kind \"{}\", expected one of {}",
+                self.key, self.kind, self.keys
+            )
+        }
+    }
+
+    impl TryFrom<RateLawFile> for RateLaw {
+        type Error = ForeignKey;
+
+        fn try_from(file: RateLawFile) -> Result<Self, ForeignKey> {
+            let given = [
+                ("eps", file.eps.is_some()),
+                ("k", file.k.is_some()),
+                ("delta0", file.delta0.is_some()),
+                ("alpha", file.alpha.is_some()),
+                ("power", file.power.is_some()),
+            ];
+            let chosen = file.kind.unwrap_or(RateKind::Constant);
+            let (kind, own, keys): (_, &[&str], _) = match chosen {
+                RateKind::Constant => ("constant_rate", &["eps"], "eps, boundary"),
+                RateKind::Exponential => (
+                    "exponential_rate",
+                    &["eps", "delta0", "alpha", "power"],
+                    "eps, delta0, alpha, power, boundary",
+                ),
+                RateKind::Power => ("power_rate", &["k", "alpha"], "k, alpha, boundary"),
+            };
+            if let Some(&(key, _)) = given.iter().find(|(k, on)| *on && !own.contains(k)) {
+                return Err(ForeignKey { key, kind, keys });
+            }
+            let boundary = file.boundary.unwrap_or(BoundaryLayer::SIGN);
+            Ok(match chosen {
+                RateKind::Constant => {
+                    let d = ConstantRate::default();
+                    RateLaw::Constant(ConstantRate {
+                        eps: file.eps.unwrap_or(d.eps),
+                        boundary,
+                    })
+                }
+                RateKind::Exponential => {
+                    let d = ExponentialRate::default();
+                    RateLaw::Exponential(ExponentialRate {
+                        eps: file.eps.unwrap_or(d.eps),
+                        delta0: file.delta0.unwrap_or(d.delta0),
+                        alpha: file.alpha.unwrap_or(d.alpha),
+                        power: file.power.unwrap_or(d.power),
+                        boundary,
+                    })
+                }
+                RateKind::Power => {
+                    let d = PowerRate::default();
+                    RateLaw::Power(PowerRate {
+                        k: file.k.unwrap_or(d.k),
+                        alpha: file.alpha.unwrap_or(d.alpha),
+                        boundary,
+                    })
+                }
+            })
+        }
+    }
+
+    impl From<RateLaw> for RateLawFile {
+        fn from(law: RateLaw) -> Self {
+            let none = RateLawFile {
+                kind: None,
+                eps: None,
+                k: None,
+                delta0: None,
+                alpha: None,
+                power: None,
+                boundary: None,
+            };
+            match law {
+                RateLaw::Constant(c) => RateLawFile {
+                    eps: Some(c.eps),
+                    boundary: Some(c.boundary),
+                    ..none
+                },
+                RateLaw::Exponential(e) => RateLawFile {
+                    kind: Some(RateKind::Exponential),
+                    eps: Some(e.eps),
+                    delta0: Some(e.delta0),
+                    alpha: Some(e.alpha),
+                    power: Some(e.power),
+                    boundary: Some(e.boundary),
+                    ..none
+                },
+                RateLaw::Power(p) => RateLawFile {
+                    kind: Some(RateKind::Power),
+                    k: Some(p.k),
+                    alpha: Some(p.alpha),
+                    boundary: Some(p.boundary),
+                    ..none
+                },
+            }
+        }
     }
 }
 
@@ -373,6 +577,12 @@ impl<const N: usize> ReachingLaw<N> for SuperTwisting<N> {
         -self.params.k1 * sqrt(s.abs()) * self.params.boundary.switch(s) + self.z[i]
     }
 
+    fn state(&self) -> Option<Vector<N>> {
+        Some(self.z)
+    }
+}
+
+impl<const N: usize> AdaptivePart<N> for SuperTwisting<N> {
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
         for i in 0..N {
             let z = self.z[i] - ctx.period * self.params.k2 * self.params.boundary.switch(ctx.s[i]);
@@ -393,10 +603,6 @@ impl<const N: usize> ReachingLaw<N> for SuperTwisting<N> {
 
     fn reset(&mut self) {
         self.z = Vector::zeros();
-    }
-
-    fn state(&self) -> Option<Vector<N>> {
-        Some(self.z)
     }
 }
 

@@ -4,7 +4,8 @@
 #![cfg(feature = "serde")]
 
 use spacearm_control::{
-    AnyController, BoundaryKind, ControllerConfig, NftsmcWnnConfig, PerCoordinate,
+    AnyController, BoundaryKind, ConstantRate, ControllerConfig, ExponentialRate, Harmonic,
+    NftsmcWnnConfig, OpenLoopConfig, PerCoordinate, PowerRate, RateLaw, TorqueSignal,
 };
 
 fn parse(text: &str) -> Result<ControllerConfig, toml::de::Error> {
@@ -13,7 +14,7 @@ fn parse(text: &str) -> Result<ControllerConfig, toml::de::Error> {
 
 #[test]
 fn kind_alone_gives_the_paper_configuration() {
-    for kind in ControllerConfig::KINDS {
+    for kind in ControllerConfig::feedback_kinds() {
         let parsed = parse(&format!("kind = \"{kind}\"")).unwrap();
         assert_eq!(
             parsed,
@@ -188,6 +189,96 @@ fn validation_errors_name_the_key_the_value_and_the_rule() {
     // The paper's three initial weights do not fit a 4-coordinate robot: the error says where.
     let err = AnyController::<4>::new(&ControllerConfig::default()).unwrap_err();
     assert_eq!(err.path.to_string(), "wnn.initial_weights");
+}
+
+#[test]
+fn the_tsmc_kinds_choose_their_rate_law_with_reaching_kind() {
+    // Without `kind`, the constant rate as before, printed without a `kind`.
+    let c = parse("kind = \"tsmc\"\nreaching = { eps = 0.7 }").unwrap();
+    let ControllerConfig::Tsmc(t) = &c else {
+        panic!("{c:?}")
+    };
+    let constant = ConstantRate {
+        eps: 0.7,
+        ..ConstantRate::default()
+    };
+    assert_eq!(t.reaching, RateLaw::Constant(constant));
+    let text = toml::to_string(&c).unwrap();
+    assert!(!text.contains("rate"), "{text}");
+    assert_eq!(parse(&text).unwrap(), c);
+
+    let c = parse("kind = \"fast_tsmc\"\nreaching = { kind = \"exponential_rate\", delta0 = 0.5 }")
+        .unwrap();
+    let ControllerConfig::FastTsmc(f) = &c else {
+        panic!("{c:?}")
+    };
+    let exponential = ExponentialRate {
+        delta0: 0.5,
+        ..ExponentialRate::default()
+    };
+    assert_eq!(f.reaching, RateLaw::Exponential(exponential));
+    assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
+
+    let c = parse(
+        "kind = \"nonsingular_tsmc\"\nreaching = { kind = \"power_rate\", k = 3, alpha = 0.4 }",
+    )
+    .unwrap();
+    let ControllerConfig::NonsingularTsmc(n) = &c else {
+        panic!("{c:?}")
+    };
+    let power = PowerRate {
+        k: 3.0,
+        alpha: 0.4,
+        ..PowerRate::default()
+    };
+    assert_eq!(n.reaching, RateLaw::Power(power));
+    assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
+    AnyController::<3>::new(&c).unwrap();
+
+    // Another law's keys are rejected, naming the key; values are validated under `reaching`.
+    let err = parse("kind = \"tsmc\"\nreaching = { kind = \"power_rate\", eps = 1 }").unwrap_err();
+    assert!(err.to_string().contains("`eps`"), "{err}");
+    let err = parse("kind = \"tsmc\"\nreaching = { k = 1 }").unwrap_err();
+    assert!(err.to_string().contains("`k`"), "{err}");
+    let c = parse("kind = \"tsmc\"\nreaching = { kind = \"power_rate\", alpha = 1.5 }").unwrap();
+    assert_eq!(
+        c.validate().unwrap_err().to_string(),
+        "`reaching.alpha` = 1.5: expected in (0, 1)"
+    );
+}
+
+#[test]
+fn open_loop_is_a_kind_with_one_torque_signal_per_coordinate() {
+    let c = parse(
+        r#"
+        kind = "open_loop"
+        torque = [{ terms = [{ omega = 1.3, sin = 3.0 }] }, {}, { offset = 0.5 }]
+        "#,
+    )
+    .unwrap();
+    let expected = OpenLoopConfig::new(&[
+        TorqueSignal::new(0.0, &[Harmonic::sin(3.0, 1.3)]),
+        TorqueSignal::default(),
+        TorqueSignal::new(0.5, &[]),
+    ]);
+    assert_eq!(c, ControllerConfig::OpenLoop(expected));
+    assert_eq!(parse(&toml::to_string(&c).unwrap()).unwrap(), c);
+    assert_eq!(AnyController::<3>::new(&c).unwrap().kind(), "open_loop");
+    assert_eq!(
+        AnyController::<2>::new(&c).unwrap_err().to_string(),
+        "`torque` = 3 values: expected 2 values (one per coordinate, base first)"
+    );
+    let terms = ["{ omega = 1 }"; 9].join(", ");
+    let c = parse(&format!(
+        "kind = \"open_loop\"\ntorque = [{{}}, {{ terms = [{terms}] }}]"
+    ))
+    .unwrap();
+    assert_eq!(
+        c.validate().unwrap_err().to_string(),
+        "`torque[1].terms` = 9 values: expected 0 to 8 values"
+    );
+    assert!(!ControllerConfig::feedback_kinds().any(|k| k == "open_loop"));
+    assert!(ControllerConfig::KINDS.contains(&"open_loop"));
 }
 
 #[test]

@@ -44,7 +44,6 @@ pub mod disturbance;
 pub mod error;
 pub mod integrator;
 pub mod metrics;
-pub mod open_loop;
 pub mod output;
 pub mod overrides;
 pub mod plant;
@@ -65,15 +64,14 @@ pub use metrics::{
     Convention, CoordinateMetrics, Improvement, Metric, MetricImprovements, MetricSettings,
     Metrics, MetricsObserver, improvement,
 };
-pub use open_loop::{OpenLoop, OpenLoopConfig};
 pub use output::{OutputError, write_results};
 pub use plant::{DisturbedPlant, ModelFromParams, Plant};
 pub use record::{Column, CsvStream, Recorder, Signal, TIME_COLUMN, TimeSeries};
-pub use run::{RunOutcome, ScenarioOutcome, SimController, run_controller, run_scenario};
+pub use run::{RunOutcome, ScenarioOutcome, run_controller, run_scenario};
 pub use runner::{Observer, RunStats, Sample, SimSettings, Simulation, StopError};
 pub use scenario::{
-    CheckedScenario, ControllerEntry, ControllerSpec, InitialState, NominalSpec, ReferenceSpec,
-    RobotSpec, Scenario, ScenarioError,
+    CheckedScenario, ControllerEntry, InitialState, NominalSpec, ReferenceSpec, RobotSpec,
+    Scenario, ScenarioError,
 };
 pub use trajectory::{Reference, ReferenceSignal, Sinusoid, SinusoidSum, Trajectory};
 pub use values::{InvalidValue, NumberOrList};
