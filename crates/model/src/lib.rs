@@ -36,7 +36,7 @@ mod two_link;
 pub use chain::{ChainPositions, PlanarChain};
 pub use dynamics::{Dynamics, ScaledModel, forward_dynamics, kinetic_energy, solve_spd};
 pub use error::{ModelError, ParamError, ParamRule};
-pub use params::ChainParams;
+pub use params::{ChainParams, check_chain_values};
 pub use two_link::TwoLinkClosedForm;
 
 /// A column vector of `N` generalized quantities (rad, rad/s, N·m, … as documented at each use).

@@ -67,48 +67,7 @@ impl<const N: usize> ChainParams<N> {
                 "a chain needs a base and at least one link (N >= 2)"
             )
         };
-        let fail = |field, index, value, rule| ParamError {
-            field,
-            index,
-            value,
-            rule,
-        };
-        for (field, values) in [
-            ("masses", &masses),
-            ("inertias", &inertias),
-            ("lengths", &lengths),
-            ("com_offsets", &com_offsets),
-        ] {
-            for (i, &v) in values.iter().enumerate() {
-                if !v.is_finite() {
-                    return Err(fail(field, i, v, ParamRule::Finite));
-                }
-            }
-        }
-        for (field, values) in [
-            ("masses", &masses),
-            ("inertias", &inertias),
-            ("lengths", &lengths),
-        ] {
-            for (i, &v) in values.iter().enumerate() {
-                if v <= 0.0 {
-                    return Err(fail(field, i, v, ParamRule::Positive));
-                }
-            }
-        }
-        if com_offsets[0] != 0.0 {
-            return Err(fail("com_offsets", 0, com_offsets[0], ParamRule::Zero));
-        }
-        for i in 1..N {
-            if !(0.0..=lengths[i]).contains(&com_offsets[i]) {
-                return Err(fail(
-                    "com_offsets",
-                    i,
-                    com_offsets[i],
-                    ParamRule::WithinLink,
-                ));
-            }
-        }
+        check_chain_values(&masses, &inertias, &lengths, &com_offsets)?;
         Ok(Self {
             masses,
             inertias,
@@ -171,4 +130,57 @@ impl ChainParams<3> {
         )
         .expect("the paper's parameters are valid")
     }
+}
+
+/// Checks chain parameters given as slices of one length (the rules of [`ChainParams::new`]), for
+/// callers whose robot size is known only at run time.
+pub fn check_chain_values(
+    masses: &[f64],
+    inertias: &[f64],
+    lengths: &[f64],
+    com_offsets: &[f64],
+) -> Result<(), ParamError> {
+    let fail = |field, index, value, rule| ParamError {
+        field,
+        index,
+        value,
+        rule,
+    };
+    for (field, values) in [
+        ("masses", masses),
+        ("inertias", inertias),
+        ("lengths", lengths),
+        ("com_offsets", com_offsets),
+    ] {
+        for (i, &v) in values.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(fail(field, i, v, ParamRule::Finite));
+            }
+        }
+    }
+    for (field, values) in [
+        ("masses", masses),
+        ("inertias", inertias),
+        ("lengths", lengths),
+    ] {
+        for (i, &v) in values.iter().enumerate() {
+            if v <= 0.0 {
+                return Err(fail(field, i, v, ParamRule::Positive));
+            }
+        }
+    }
+    if com_offsets[0] != 0.0 {
+        return Err(fail("com_offsets", 0, com_offsets[0], ParamRule::Zero));
+    }
+    for i in 1..masses.len() {
+        if !(0.0..=lengths[i]).contains(&com_offsets[i]) {
+            return Err(fail(
+                "com_offsets",
+                i,
+                com_offsets[i],
+                ParamRule::WithinLink,
+            ));
+        }
+    }
+    Ok(())
 }

@@ -25,18 +25,25 @@
 //!
 //! ## The pieces, in the order data flows
 //!
-//! - [`scenario`]: the [`Scenario`] file format (TOML), validated into a [`CheckedScenario`];
-//!   [`presets`] holds every case of the paper;
+//! - [`source`] and [`overrides`]: a preset name or a TOML file as a tree, and `--set` key
+//!   paths applied to it (the CLI and the Python package share both);
+//! - [`scenario`]: the [`Scenario`] file format, checked by being built into a
+//!   [`CheckedScenario`] that holds the plant, nominal model, settings and controllers already
+//!   built for the robot's size; [`scenario::sized`] is the one place that size is dispatched
+//!   ([`SizeVisitor`]); [`presets`] holds every case of the paper;
 //! - [`trajectory`]: reference trajectories with analytic derivatives ([`Reference::paper`]);
 //! - [`disturbance`]: `tau_d(t)`: the paper's, sinusoids, steps, seeded band-limited noise;
 //! - [`plant`]: the plant the integrators see (exact model plus disturbance);
 //! - [`integrator`]: fixed-step RK4 and adaptive Dormand–Prince 5(4) on one hold interval;
 //! - [`runner`]: the sampled-data loop, stepping one control sample at a time while
 //!   [`Observer`]s watch (argmin's solver/observer split); stops are data ([`StopError`]);
-//! - [`record`] and [`metrics`]: observers that record column vectors and compute SPEC §5;
-//! - [`run`]: [`run_scenario`], which dispatches the runtime robot size once to a runner
-//!   generic over `N` and runs the controllers in parallel, deterministically;
-//! - [`output`]: [`write_results`] (CSV, Parquet, JSON; atomic).
+//! - [`record`] and [`metrics`]: observers that record the columns of [`Signal`] and compute the
+//!   SPEC §5 metrics of [`Metric`] (the one list every table reads);
+//! - [`run`]: [`run_scenario`] runs the controllers in parallel, deterministically;
+//!   [`run_with`] runs any controller on a scenario's plant;
+//! - [`output`]: [`write_results`] (CSV, Parquet, JSON; atomic) and result folder names;
+//! - [`sweep`]: grid and seeded Monte Carlo sweeps over key paths, and their tables;
+//! - [`error`]: [`InputError`], bad input as one type.
 //!
 //! The step loop allocates nothing and calls the plant, the integrator and the controller
 //! without dynamic dispatch (the controller sees its nominal model as `&dyn Dynamics`).
@@ -67,11 +74,11 @@ pub use metrics::{
 pub use output::{OutputError, write_results};
 pub use plant::{DisturbedPlant, ModelFromParams, Plant};
 pub use record::{Column, CsvStream, Recorder, Signal, TIME_COLUMN, TimeSeries};
-pub use run::{RunOutcome, ScenarioOutcome, run_controller, run_scenario};
+pub use run::{RunIdentity, RunOutcome, ScenarioOutcome, run_controller, run_scenario, run_with};
 pub use runner::{Observer, RunStats, Sample, SimSettings, Simulation, StopError};
 pub use scenario::{
-    CheckedScenario, ControllerEntry, InitialState, NominalSpec, ReferenceSpec, RobotSpec,
-    Scenario, ScenarioError,
+    Built, CheckedScenario, ControllerEntry, InitialState, NominalSpec, ReferenceSpec, RobotSpec,
+    Scenario, ScenarioError, SizeVisitor,
 };
 pub use trajectory::{Reference, ReferenceSignal, Sinusoid, SinusoidSum, Trajectory};
 pub use values::{InvalidValue, NumberOrList};

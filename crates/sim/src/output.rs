@@ -10,7 +10,7 @@
 //! <dir>/<folder>/metrics.json      status, stop error, metric settings, per-coordinate metrics
 //! ```
 //!
-//! `<folder>` is the label made safe ([`crate::scenario::folder_name`]). Everything is first
+//! `<folder>` is the label made safe ([`folder_name`]). Everything is first
 //! written into a temporary directory next to `<dir>` and renamed into place when complete, so
 //! `<dir>` either holds a whole result or is untouched. An existing `<dir>` is replaced only if
 //! it looks like a result directory (it holds `summary.csv`) or is empty. Files contain no
@@ -29,6 +29,34 @@ use std::fs::{self, File};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+/// Names that a result folder may not take (files at the top of a result directory).
+pub const RESERVED_FOLDERS: [&str; 2] = ["summary.csv", "scenario.toml"];
+
+/// The folder name for a label: ASCII letters, digits and `-_.+=` are kept, every other
+/// character (space, `/`, `\`, `:`, non-ASCII, …) becomes `_`; a leading `.` becomes `_` (no
+/// hidden folders, no `..`); at most 64 characters; an empty result is `run`. Two labels whose
+/// folder names are equal ignoring ASCII case are rejected by validation.
+pub fn folder_name(label: &str) -> String {
+    let mut out: String = label
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "-_.+=".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(64)
+        .collect();
+    if out.starts_with('.') {
+        out.replace_range(0..1, "_");
+    }
+    if out.is_empty() {
+        out.push_str("run");
+    }
+    out
+}
 
 /// Why result files could not be written.
 #[derive(Debug, thiserror::Error)]

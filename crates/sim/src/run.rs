@@ -1,20 +1,19 @@
 //! Running a checked scenario: one run per controller, in parallel, deterministic.
 //!
-//! The robot size is known only at run time; [`run_scenario`] dispatches once to a runner
-//! generic over `N` (2 to 8) and the model type (the closed form for `N = 3`, the general chain
-//! otherwise), so the step loop itself is fully monomorphised.
+//! A [`CheckedScenario`] holds its plant, nominal model, settings and controllers already built
+//! for its size ([`crate::scenario::sized`]); running visits them with the size as a constant,
+//! so the step loop is fully monomorphised and a run cannot fail at setup. [`run_with`] runs any
+//! [`Controller`] (a Python one, say) on the same plant, reference, metrics and recording.
 
 use crate::integrator::State;
 use crate::metrics::{Metrics, MetricsObserver};
-use crate::plant::{DisturbedPlant, ModelFromParams};
+use crate::plant::ModelFromParams;
 use crate::record::{Recorder, TimeSeries};
-use crate::runner::{RunStats, SimSettings, Simulation, StopError};
-use crate::scenario::{CheckedController, CheckedScenario};
-use crate::values::to_vector;
+use crate::runner::{RunStats, Simulation, StopError};
+use crate::scenario::{Built, CheckedScenario, SizeVisitor};
 use rayon::prelude::*;
 use serde::Serialize;
-use spacearm_control::{AnyController, Controller};
-use spacearm_model::{PlanarChain, ScaledModel, TwoLinkClosedForm};
+use spacearm_control::Controller;
 use std::time::{Duration, Instant};
 
 /// Counters reported with a run.
@@ -34,7 +33,7 @@ pub struct RunCounters {
 pub struct RunOutcome {
     /// The entry's label.
     pub label: String,
-    /// Folder name for result files (see [`crate::scenario::folder_name`]).
+    /// Folder name for result files (see [`crate::output::folder_name`]).
     pub folder: String,
     /// The controller's kind (`nftsmc_wnn`, `open_loop`, …).
     pub kind: String,
@@ -101,105 +100,71 @@ pub fn run_scenario(scenario: &CheckedScenario) -> ScenarioOutcome {
 /// # Panics
 /// If `index` is out of range.
 pub fn run_controller(scenario: &CheckedScenario, index: usize) -> RunOutcome {
-    let entry = &scenario.controllers()[index];
+    /// Runs one of the scenario's own controllers, from its initial state.
+    struct RunEntry(usize);
+    impl SizeVisitor for RunEntry {
+        type Output = RunOutcome;
+        fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
+            self,
+            scenario: &CheckedScenario,
+            built: &Built<N, M>,
+        ) -> RunOutcome {
+            let entry = &scenario.controllers()[self.0];
+            let prepared = &built.controllers[self.0];
+            let mut controller = prepared.controller.clone();
+            let identity = RunIdentity {
+                label: &entry.label,
+                folder: &entry.folder,
+                kind: entry.controller.kind(),
+            };
+            run_with(scenario, built, identity, &mut controller, prepared.initial)
+        }
+    }
     let start = Instant::now();
-    let mut outcome = match scenario.n() {
-        2 => run_sized::<2, PlanarChain<2>>(scenario, entry),
-        3 => run_sized::<3, TwoLinkClosedForm>(scenario, entry),
-        4 => run_sized::<4, PlanarChain<4>>(scenario, entry),
-        5 => run_sized::<5, PlanarChain<5>>(scenario, entry),
-        6 => run_sized::<6, PlanarChain<6>>(scenario, entry),
-        7 => run_sized::<7, PlanarChain<7>>(scenario, entry),
-        8 => run_sized::<8, PlanarChain<8>>(scenario, entry),
-        n => failed(
-            scenario,
-            entry,
-            StopError::Setup {
-                message: format!("unsupported robot size {n}"),
-            },
-        ),
-    };
+    let mut outcome = scenario.visit(RunEntry(index));
     outcome.wall_time = start.elapsed();
     outcome
 }
 
-fn failed(scenario: &CheckedScenario, entry: &CheckedController, stop: StopError) -> RunOutcome {
-    RunOutcome {
-        label: entry.label.clone(),
-        folder: entry.folder.clone(),
-        kind: entry.controller.kind().to_string(),
-        series: TimeSeries::default(),
-        metrics: Metrics {
-            settings: *scenario.metrics(),
-            end_time: 0.0,
-            coordinates: Vec::new(),
-        },
-        stop: Some(stop),
-        counters: RunCounters::default(),
-        wall_time: Duration::ZERO,
-    }
+/// How a run is named in its outcome and result files.
+#[derive(Clone, Copy, Debug)]
+pub struct RunIdentity<'a> {
+    /// The label (unique within the scenario).
+    pub label: &'a str,
+    /// The result folder's name ([`crate::output::folder_name`] of the label).
+    pub folder: &'a str,
+    /// The controller's kind, e.g. `nftsmc_wnn` (or `python` for a Python controller).
+    pub kind: &'a str,
 }
 
-/// Builds the sized plant, nominal model, controller and settings and runs them.
-fn run_sized<const N: usize, M: ModelFromParams<N>>(
+/// Runs `controller` from `initial` on the scenario's built plant, nominal model and settings,
+/// with its reference, metrics and recording: exactly what a scenario's own entry gets. The
+/// caller may pass any [`Controller`] of the scenario's size (inside a [`SizeVisitor`]).
+pub fn run_with<const N: usize, M: ModelFromParams<N>, C: Controller<N>>(
     scenario: &CheckedScenario,
-    entry: &CheckedController,
+    built: &Built<N, M>,
+    identity: RunIdentity<'_>,
+    controller: &mut C,
+    initial: State<N>,
 ) -> RunOutcome {
-    match prepare_and_run::<N, M>(scenario, entry) {
-        Ok(outcome) => outcome,
-        Err(stop) => failed(scenario, entry, stop),
-    }
-}
-
-fn prepare_and_run<const N: usize, M: ModelFromParams<N>>(
-    scenario: &CheckedScenario,
-    entry: &CheckedController,
-) -> Result<RunOutcome, StopError> {
-    let setup = |e: &dyn std::fmt::Display| StopError::Setup {
-        message: e.to_string(),
-    };
-    let params = scenario.robot().chain::<N>().map_err(|e| setup(&e))?;
-    let nominal_params = scenario
-        .nominal()
-        .params
-        .chain::<N>()
-        .map_err(|e| setup(&e))?;
-    let plant = DisturbedPlant {
-        model: M::from_params(params),
-        disturbance: scenario.disturbance().clone(),
-    };
-    let nominal = ScaledModel {
-        model: M::from_params(nominal_params),
-        kappa: scenario.nominal().kappa,
-    };
-    let mut controller = AnyController::<N>::new(&entry.controller).map_err(|e| setup(&e))?;
-    let sim = scenario.sim();
-    let mut settings =
-        SimSettings::<N>::new(sim.duration, sim.dt, sim.control_period, sim.integrator)
-            .map_err(|e| setup(&e))?;
-    settings.q_bound = sim.q_bound.as_deref().map(to_vector::<N>);
-    settings.qdot_bound = sim.qdot_bound.as_deref().map(to_vector::<N>);
-    settings.torque_limit = sim.torque_limit.as_deref().map(to_vector::<N>);
-    let initial = State::new(to_vector::<N>(&entry.q0), to_vector::<N>(&entry.qdot0));
-    let reference = scenario.reference();
-
+    let settings = built.settings.clone();
     let mut recorder = Recorder::new(scenario.record_every(), settings.periods());
     let mut metrics = MetricsObserver::<N>::new(*scenario.metrics());
     let mut simulation = Simulation::new(
-        &plant,
-        &nominal,
-        &mut controller,
-        reference,
+        &built.plant,
+        &built.nominal,
+        controller,
+        scenario.reference(),
         initial,
         settings,
     );
     let result = simulation.run(&mut [&mut recorder, &mut metrics]);
     let stats = simulation.run_stats();
     let signals = controller.signals();
-    Ok(RunOutcome {
-        label: entry.label.clone(),
-        folder: entry.folder.clone(),
-        kind: entry.controller.kind().to_string(),
+    RunOutcome {
+        label: identity.label.to_string(),
+        folder: identity.folder.to_string(),
+        kind: identity.kind.to_string(),
         series: recorder.into_series(),
         metrics: metrics.metrics(),
         stop: result.err(),
@@ -209,5 +174,5 @@ fn prepare_and_run<const N: usize, M: ModelFromParams<N>>(
             controller_torque_clips: signals.torque_clips,
         },
         wall_time: Duration::ZERO,
-    })
+    }
 }

@@ -114,16 +114,10 @@ pub enum StopError {
         /// What went wrong.
         message: String,
     },
-    /// The run could not be set up (should not happen for a validated scenario).
-    #[error("could not set up the run: {message}")]
-    Setup {
-        /// What went wrong.
-        message: String,
-    },
 }
 
 impl StopError {
-    /// The simulated time at which the run stopped (s); 0 for setup failures.
+    /// The simulated time at which the run stopped (s).
     pub fn time(&self) -> f64 {
         match self {
             StopError::NonFinite { t, .. }
@@ -131,7 +125,6 @@ impl StopError {
             | StopError::Controller { t, .. }
             | StopError::Integrator { t, .. }
             | StopError::Observer { t, .. } => *t,
-            StopError::Setup { .. } => 0.0,
         }
     }
 }

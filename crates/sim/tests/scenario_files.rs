@@ -2,8 +2,8 @@
 //! and validation errors name the key path, the value and the rule.
 
 use spacearm_control::ControllerConfig;
+use spacearm_sim::output::folder_name;
 use spacearm_sim::presets::{self, PRESETS};
-use spacearm_sim::scenario::folder_name;
 use spacearm_sim::{Scenario, ScenarioError};
 
 fn parse(text: &str) -> Result<Scenario, ScenarioError> {

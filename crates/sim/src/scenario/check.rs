@@ -1,0 +1,326 @@
+//! Every rule of a scenario, in one place: [`check_scenario`] turns a [`Scenario`] into a
+//! [`CheckedScenario`] whose parts are built for the robot's size ([`super::sized`]), with errors
+//! that name the key path, the value and the rule ([`InvalidValue`]).
+
+use super::Scenario;
+use super::sized::{Parts, SizeVisitor, SizedScenario};
+use crate::disturbance::DisturbanceModel;
+use crate::integrator::Integrator;
+use crate::metrics::MetricSettings;
+use crate::output::{RESERVED_FOLDERS, folder_name};
+use crate::runner::{SettingsError, whole_multiple};
+use crate::trajectory::Reference;
+use crate::values::{InvalidValue, NumberOrList, finite, format_list, format_number, positive};
+use spacearm_control::{ConfigError, ControllerConfig};
+
+use super::robot::{NominalParams, RobotParams};
+
+/// One checked controller entry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckedController {
+    /// The label.
+    pub label: String,
+    /// The folder name derived from the label ([`folder_name`]).
+    pub folder: String,
+    /// The controller.
+    pub controller: ControllerConfig,
+    /// Initial coordinates (rad).
+    pub q0: Vec<f64>,
+    /// Initial rates (rad/s).
+    pub qdot0: Vec<f64>,
+}
+
+/// Checked simulation settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckedSim {
+    /// `T` (s).
+    pub duration: f64,
+    /// `dt` (s).
+    pub dt: f64,
+    /// `Tc` (s).
+    pub control_period: f64,
+    /// The integrator.
+    pub integrator: Integrator,
+    /// `|q_i|` bounds (rad).
+    pub q_bound: Option<Vec<f64>>,
+    /// `|qdot_i|` bounds (rad/s).
+    pub qdot_bound: Option<Vec<f64>>,
+    /// Actuator limits (N·m).
+    pub torque_limit: Option<Vec<f64>>,
+}
+
+/// A scenario that passed every rule: sizes agree, numbers are finite, timing is consistent,
+/// labels are unique. Build it with [`Scenario::validate`]; run it with
+/// [`crate::run_scenario`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckedScenario {
+    source: Scenario,
+    n: usize,
+    robot: RobotParams,
+    nominal: NominalParams,
+    disturbance: DisturbanceModel,
+    reference: Reference,
+    sim: CheckedSim,
+    metrics: MetricSettings,
+    record_every: u64,
+    controllers: Vec<CheckedController>,
+    sized: SizedScenario,
+}
+
+impl CheckedScenario {
+    /// The scenario it was checked from.
+    pub fn source(&self) -> &Scenario {
+        &self.source
+    }
+    /// Scenario name.
+    pub fn name(&self) -> &str {
+        &self.source.name
+    }
+    /// Number of bodies and coordinates `N`.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+    /// The plant's parameters.
+    pub fn robot(&self) -> &RobotParams {
+        &self.robot
+    }
+    /// The controllers' nominal model.
+    pub fn nominal(&self) -> &NominalParams {
+        &self.nominal
+    }
+    /// The disturbance.
+    pub fn disturbance(&self) -> &DisturbanceModel {
+        &self.disturbance
+    }
+    /// The reference.
+    pub fn reference(&self) -> &Reference {
+        &self.reference
+    }
+    /// Simulation settings.
+    pub fn sim(&self) -> &CheckedSim {
+        &self.sim
+    }
+    /// Metric settings.
+    pub fn metrics(&self) -> &MetricSettings {
+        &self.metrics
+    }
+    /// Record every k-th sample.
+    pub fn record_every(&self) -> u64 {
+        self.record_every
+    }
+    /// The controllers.
+    pub fn controllers(&self) -> &[CheckedController] {
+        &self.controllers
+    }
+    /// Hands the parts built for the robot's size (plant, nominal model, settings,
+    /// controllers) to `visitor`, with the size as a constant: the one dispatch on robot size.
+    pub fn visit<V: SizeVisitor>(&self, visitor: V) -> V::Output {
+        self.sized.visit(self, visitor)
+    }
+}
+
+pub(super) fn config_error(index: usize, e: ConfigError) -> InvalidValue {
+    InvalidValue::new(
+        format!("controllers[{index}].{}", e.path),
+        e.value.to_string(),
+        e.rule.to_string(),
+    )
+}
+
+pub(super) fn settings_error(e: SettingsError) -> InvalidValue {
+    match e {
+        SettingsError::NotPositive { name, value } => InvalidValue::new(
+            format!("sim.{name}"),
+            format_number(value),
+            "a positive finite number (s)",
+        ),
+        SettingsError::PeriodNotMultipleOfStep { control_period, dt } => InvalidValue::new(
+            "sim.control_period",
+            format_number(control_period),
+            format!(
+                "a whole multiple of sim.dt = {} (relative tolerance 1e-9)",
+                format_number(dt)
+            ),
+        ),
+        SettingsError::DurationNotMultipleOfPeriod {
+            duration,
+            control_period,
+        } => InvalidValue::new(
+            "sim.duration",
+            format_number(duration),
+            format!(
+                "a whole multiple of sim.control_period = {} (relative tolerance 1e-9)",
+                format_number(control_period)
+            ),
+        ),
+        SettingsError::Dopri {
+            name,
+            value,
+            expected,
+        } => InvalidValue::new(
+            format!("sim.integrator.{name}"),
+            format_number(value),
+            expected,
+        ),
+    }
+}
+
+pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidValue> {
+    if s.name.trim().is_empty() {
+        return Err(InvalidValue::new("name", "\"\"", "a non-empty name"));
+    }
+    let robot = s.robot.resolve()?;
+    let n = robot.n();
+    let nominal = s.nominal.resolve(&robot)?;
+    let disturbance = DisturbanceModel::compile(&s.disturbance, n, "disturbance")?;
+    let reference = s.reference.resolve(n)?;
+    let (q0, qdot0) = s.initial.resolve(n, "initial")?;
+
+    // Timing: the same rules as the runner's settings, reported with key paths.
+    crate::runner::SimSettings::<1>::new(
+        s.sim.duration,
+        s.sim.dt,
+        s.sim.control_period,
+        s.sim.integrator,
+    )
+    .map_err(settings_error)?;
+    debug_assert!(whole_multiple(s.sim.control_period, s.sim.dt).is_some());
+    let bound = |v: &Option<NumberOrList>, path: &str, unit: &str| {
+        v.as_ref()
+            .map(|b| {
+                b.resolve(n, path, &format!("a positive number{unit}"), |x| {
+                    x > 0.0 && !x.is_nan()
+                })
+            })
+            .transpose()
+    };
+    let (q_bound, qdot_bound) = match &s.sim.bounds {
+        Some(b) => (
+            bound(&b.q, "sim.bounds.q", " (rad)")?,
+            bound(&b.qdot, "sim.bounds.qdot", " (rad/s)")?,
+        ),
+        None => (None, None),
+    };
+    let torque_limit = bound(&s.sim.torque_limit, "sim.torque_limit", " (N·m)")?;
+    let sim = CheckedSim {
+        duration: s.sim.duration,
+        dt: s.sim.dt,
+        control_period: s.sim.control_period,
+        integrator: s.sim.integrator,
+        q_bound,
+        qdot_bound,
+        torque_limit,
+    };
+
+    let delta = positive(s.metrics.delta, "metrics.delta", " (rad)")?;
+    let [ta, tb] = s.metrics.window.unwrap_or_else(|| {
+        let d = MetricSettings::for_duration(s.sim.duration);
+        [d.window_start, d.window_end]
+    });
+    finite(ta, "metrics.window[0]")?;
+    finite(tb, "metrics.window[1]")?;
+    if !(0.0 <= ta && ta < tb && tb <= s.sim.duration * (1.0 + 1e-12)) {
+        return Err(InvalidValue::new(
+            "metrics.window",
+            format_list(&[ta, tb]),
+            format!(
+                "[t_a, t_b] with 0 <= t_a < t_b <= sim.duration = {}",
+                format_number(s.sim.duration)
+            ),
+        ));
+    }
+    let metrics = MetricSettings {
+        delta,
+        window_start: ta,
+        window_end: tb.min(s.sim.duration),
+    };
+    if s.record.every == 0 {
+        return Err(InvalidValue::new("record.every", "0", "an integer >= 1"));
+    }
+
+    if s.controllers.is_empty() {
+        return Err(InvalidValue::new(
+            "controllers",
+            "[]",
+            "at least one [[controllers]] entry",
+        ));
+    }
+    let mut controllers: Vec<CheckedController> = Vec::with_capacity(s.controllers.len());
+    for (i, entry) in s.controllers.iter().enumerate() {
+        let at = format!("controllers[{i}]");
+        if entry.label.trim().is_empty() {
+            return Err(InvalidValue::new(
+                format!("{at}.label"),
+                format!("{:?}", entry.label),
+                "a non-empty label",
+            ));
+        }
+        let folder = folder_name(&entry.label);
+        for (j, other) in controllers.iter().enumerate() {
+            if other.label == entry.label {
+                return Err(InvalidValue::new(
+                    format!("{at}.label"),
+                    format!("{:?}", entry.label),
+                    format!("a unique label (controllers[{j}] has it)"),
+                ));
+            }
+            if other.folder.eq_ignore_ascii_case(&folder) {
+                return Err(InvalidValue::new(
+                    format!("{at}.label"),
+                    format!("{:?}", entry.label),
+                    format!(
+                        "a label whose folder name differs from controllers[{j}]'s ({:?} vs {:?}, ignoring case)",
+                        folder, other.folder
+                    ),
+                ));
+            }
+        }
+        if RESERVED_FOLDERS
+            .iter()
+            .any(|r| r.eq_ignore_ascii_case(&folder))
+        {
+            return Err(InvalidValue::new(
+                format!("{at}.label"),
+                format!("{:?}", entry.label),
+                format!("a label other than {RESERVED_FOLDERS:?} (result files)"),
+            ));
+        }
+        let config = &entry.controller;
+        config.validate().map_err(|e| config_error(i, e))?;
+        let (cq0, cqdot0) = match &entry.initial {
+            Some(init) => init.resolve(n, &format!("{at}.initial"))?,
+            None => (q0.clone(), qdot0.clone()),
+        };
+        controllers.push(CheckedController {
+            label: entry.label.clone(),
+            folder,
+            controller: entry.controller,
+            q0: cq0,
+            qdot0: cqdot0,
+        });
+    }
+
+    let sized = SizedScenario::build(
+        n,
+        &Parts {
+            robot: &robot,
+            nominal: &nominal,
+            disturbance: &disturbance,
+            sim: &sim,
+            controllers: &controllers,
+        },
+    )?;
+    Ok(CheckedScenario {
+        source: s.clone(),
+        n,
+        robot,
+        nominal,
+        disturbance,
+        reference,
+        sim,
+        metrics,
+        record_every: s.record.every,
+        controllers,
+        sized,
+    })
+}

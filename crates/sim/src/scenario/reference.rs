@@ -1,0 +1,148 @@
+//! The `reference` and `initial` tables: what the controllers track and where each run starts.
+
+use crate::trajectory::{Reference, Trajectory, paper_trajectories};
+use crate::values::{InvalidValue, NumberOrList};
+use serde::{Deserialize, Serialize};
+
+/// The `reference` table.
+///
+/// ```toml
+/// [reference]
+/// kind = "custom"
+/// coordinates = [
+///     { kind = "exponentials", constant = 1.25, terms = [{ c = -1.4, lambda = 1.0 }, { c = 0.35, lambda = 4.0 }] },
+///     { kind = "sinusoids", offset = 0.5, terms = [{ omega = 1.0, sin = 0.2 }] },
+///     { kind = "constant", value = 0.0 },
+/// ]
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(from = "ReferenceRepr", into = "ReferenceRepr")]
+pub enum ReferenceSpec {
+    /// The paper's trajectory (SPEC §2), for a base plus two links.
+    #[default]
+    Paper,
+    /// One trajectory per coordinate, base first.
+    Custom {
+        /// The trajectories.
+        coordinates: Vec<Trajectory>,
+    },
+}
+
+/// The file form of [`ReferenceSpec`] (unit variant as an empty struct, so that unknown keys
+/// next to `kind = "paper"` are rejected).
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(
+    tag = "kind",
+    rename = "reference",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
+enum ReferenceRepr {
+    Paper {},
+    Custom { coordinates: Vec<Trajectory> },
+}
+
+impl From<ReferenceRepr> for ReferenceSpec {
+    fn from(r: ReferenceRepr) -> Self {
+        match r {
+            ReferenceRepr::Paper {} => ReferenceSpec::Paper,
+            ReferenceRepr::Custom { coordinates } => ReferenceSpec::Custom { coordinates },
+        }
+    }
+}
+
+impl From<ReferenceSpec> for ReferenceRepr {
+    fn from(r: ReferenceSpec) -> Self {
+        match r {
+            ReferenceSpec::Paper => ReferenceRepr::Paper {},
+            ReferenceSpec::Custom { coordinates } => ReferenceRepr::Custom { coordinates },
+        }
+    }
+}
+
+impl ReferenceSpec {
+    pub(super) fn resolve(&self, n: usize) -> Result<Reference, InvalidValue> {
+        match self {
+            ReferenceSpec::Paper => {
+                if n != 3 {
+                    return Err(InvalidValue::new(
+                        "reference.kind",
+                        "\"paper\"",
+                        format!(
+                            "a robot with 3 bodies (this one has {n}); give kind = \"custom\" with one trajectory per coordinate"
+                        ),
+                    ));
+                }
+                Ok(Reference::new(paper_trajectories()))
+            }
+            ReferenceSpec::Custom { coordinates } => {
+                if coordinates.len() != n {
+                    return Err(InvalidValue::new(
+                        "reference.coordinates",
+                        format!("{} trajectories", coordinates.len()),
+                        format!("{n} trajectories (one per coordinate, base first)"),
+                    ));
+                }
+                for (i, tr) in coordinates.iter().enumerate() {
+                    tr.validate(&format!("reference.coordinates[{i}]"))?;
+                }
+                Ok(Reference::new(coordinates.clone()))
+            }
+        }
+    }
+}
+
+fn default_q0() -> NumberOrList {
+    NumberOrList::Number(2.0)
+}
+
+/// The initial state (SPEC §2: `q(0) = 2 rad` in every coordinate, `qdot(0) = 0`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialState {
+    /// `q(0)` (rad): one number or one per coordinate.
+    #[serde(default = "default_q0")]
+    pub q: NumberOrList,
+    /// `qdot(0)` (rad/s).
+    #[serde(default)]
+    pub qdot: NumberOrList,
+}
+
+impl Default for InitialState {
+    fn default() -> Self {
+        Self {
+            q: default_q0(),
+            qdot: NumberOrList::Number(0.0),
+        }
+    }
+}
+
+impl InitialState {
+    /// `q(0) = q`, `qdot(0) = 0` in every coordinate.
+    pub fn uniform(q: f64) -> Self {
+        Self {
+            q: NumberOrList::Number(q),
+            qdot: NumberOrList::Number(0.0),
+        }
+    }
+
+    pub(super) fn resolve(
+        &self,
+        n: usize,
+        path: &str,
+    ) -> Result<(Vec<f64>, Vec<f64>), InvalidValue> {
+        let q = self.q.resolve(
+            n,
+            &format!("{path}.q"),
+            "a finite number (rad)",
+            f64::is_finite,
+        )?;
+        let qdot = self.qdot.resolve(
+            n,
+            &format!("{path}.qdot"),
+            "a finite number (rad/s)",
+            f64::is_finite,
+        )?;
+        Ok((q, qdot))
+    }
+}

@@ -1,0 +1,352 @@
+//! The `robot` and `nominal` tables: the plant's physical parameters and the controllers' own
+//! model of them (SPEC §1, §2).
+
+use super::{MAX_BODIES, MIN_BODIES, is_default};
+use crate::values::{InvalidValue, NumberOrList, format_list, format_number, positive};
+use serde::{Deserialize, Serialize};
+use spacearm_model::{ChainParams, ParamError, check_chain_values};
+
+/// A named robot parameter set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RobotPreset {
+    /// The paper's Table 1 robot: a base and two links.
+    Paper,
+}
+
+/// The `robot` table: a preset, explicit lists (base first), or a preset with some lists
+/// overridden. With neither, the paper's robot.
+///
+/// ```toml
+/// [robot]
+/// masses = [40.0, 4.0, 3.0]        # kg
+/// inertias = [16.67, 1.5, 1.5]     # kg m^2, about each body's CoM
+/// lengths = [1.0, 1.0, 1.0]        # m: L0 (base CoM to joint 1), L1, L2
+/// com_offsets = [0.0, 0.5, 0.5]    # m: 0 for the base, Lc_i for the links
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// A named parameter set; explicit lists override its entries.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset: Option<RobotPreset>,
+    /// Body masses (kg), base first.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub masses: Option<Vec<f64>>,
+    /// Body inertias about each CoM (kg·m²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertias: Option<Vec<f64>>,
+    /// `L0` then the link lengths (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lengths: Option<Vec<f64>>,
+    /// 0 for the base, then each link's CoM offset from its joint (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub com_offsets: Option<Vec<f64>>,
+}
+
+impl Default for RobotSpec {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+impl RobotSpec {
+    /// The paper's robot (Table 1).
+    pub fn paper() -> Self {
+        Self {
+            preset: Some(RobotPreset::Paper),
+            masses: None,
+            inertias: None,
+            lengths: None,
+            com_offsets: None,
+        }
+    }
+
+    /// A robot from explicit lists (base first).
+    pub fn lists(
+        masses: Vec<f64>,
+        inertias: Vec<f64>,
+        lengths: Vec<f64>,
+        com_offsets: Vec<f64>,
+    ) -> Self {
+        Self {
+            preset: None,
+            masses: Some(masses),
+            inertias: Some(inertias),
+            lengths: Some(lengths),
+            com_offsets: Some(com_offsets),
+        }
+    }
+
+    /// Resolves preset and overrides into checked parameters.
+    pub(super) fn resolve(&self) -> Result<RobotParams, InvalidValue> {
+        let paper = ChainParams::<3>::paper();
+        let none_given = self.masses.is_none()
+            && self.inertias.is_none()
+            && self.lengths.is_none()
+            && self.com_offsets.is_none();
+        let base: Option<[Vec<f64>; 4]> = match (self.preset, none_given) {
+            (Some(RobotPreset::Paper), _) | (None, true) => Some([
+                paper.masses().to_vec(),
+                paper.inertias().to_vec(),
+                paper.lengths().to_vec(),
+                paper.com_offsets().to_vec(),
+            ]),
+            (None, false) => None,
+        };
+        let pick =
+            |i: usize, name: &str, given: &Option<Vec<f64>>| -> Result<Vec<f64>, InvalidValue> {
+                match (given, &base) {
+                    (Some(v), _) => Ok(v.clone()),
+                    (None, Some(b)) => Ok(b[i].clone()),
+                    (None, None) => Err(InvalidValue::new(
+                        format!("robot.{name}"),
+                        "missing",
+                        "a list (one per body, base first) when robot.preset is not given",
+                    )),
+                }
+            };
+        let masses = pick(0, "masses", &self.masses)?;
+        let inertias = pick(1, "inertias", &self.inertias)?;
+        let lengths = pick(2, "lengths", &self.lengths)?;
+        let com_offsets = pick(3, "com_offsets", &self.com_offsets)?;
+        let n = masses.len();
+        if !(MIN_BODIES..=MAX_BODIES).contains(&n) {
+            return Err(InvalidValue::new(
+                "robot.masses",
+                format_list(&masses),
+                format!(
+                    "{MIN_BODIES} to {MAX_BODIES} bodies (a base and 1 to {} links)",
+                    MAX_BODIES - 1
+                ),
+            ));
+        }
+        for (name, list) in [
+            ("inertias", &inertias),
+            ("lengths", &lengths),
+            ("com_offsets", &com_offsets),
+        ] {
+            if list.len() != n {
+                return Err(InvalidValue::new(
+                    format!("robot.{name}"),
+                    format_list(list),
+                    format!("{n} values, like robot.masses (one per body, base first)"),
+                ));
+            }
+        }
+        let params = RobotParams {
+            masses,
+            inertias,
+            lengths,
+            com_offsets,
+        };
+        params.check("robot")?;
+        Ok(params)
+    }
+}
+
+/// Physical parameters of a robot whose size is known at run time (checked).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RobotParams {
+    /// Body masses (kg), base first.
+    pub masses: Vec<f64>,
+    /// Body inertias (kg·m²).
+    pub inertias: Vec<f64>,
+    /// `L0`, then link lengths (m).
+    pub lengths: Vec<f64>,
+    /// 0, then link CoM offsets (m).
+    pub com_offsets: Vec<f64>,
+}
+
+pub(super) fn param_error(prefix: &str, e: ParamError) -> InvalidValue {
+    InvalidValue::new(
+        format!("{prefix}.{}[{}]", e.field, e.index),
+        format_number(e.value),
+        e.rule.expected(),
+    )
+}
+
+impl RobotParams {
+    /// Number of bodies (and coordinates).
+    pub fn n(&self) -> usize {
+        self.masses.len()
+    }
+
+    /// The fixed-size parameters; errors if the size is not `N` or a value is invalid.
+    pub fn chain<const N: usize>(&self) -> Result<ChainParams<N>, ParamError> {
+        let arr = |v: &[f64]| -> [f64; N] {
+            let mut a = [f64::NAN; N];
+            for (slot, &x) in a.iter_mut().zip(v) {
+                *slot = x;
+            }
+            a
+        };
+        if self.n() != N {
+            return Err(ParamError {
+                field: "masses",
+                index: self.n().min(N),
+                value: f64::NAN,
+                rule: spacearm_model::ParamRule::Finite,
+            });
+        }
+        ChainParams::new(
+            arr(&self.masses),
+            arr(&self.inertias),
+            arr(&self.lengths),
+            arr(&self.com_offsets),
+        )
+    }
+
+    fn check(&self, prefix: &str) -> Result<(), InvalidValue> {
+        check_chain_values(
+            &self.masses,
+            &self.inertias,
+            &self.lengths,
+            &self.com_offsets,
+        )
+        .map_err(|e| param_error(prefix, e))
+    }
+}
+
+/// The controllers' nominal model (SPEC §2).
+///
+/// ```toml
+/// [nominal]
+/// kind = "scaled"      # D0 = kappa D, H0 = kappa H (the paper's Cases 3-4: kappa = 0.8)
+/// kappa = 0.8
+///
+/// [nominal]
+/// kind = "perturbed"   # a model of the same robot with parameters off by fractions
+/// mass_error = [0.1, -0.2, 0.05]   # m0_i = (1 + error_i) m_i; one number or one per body
+/// inertia_error = 0.1
+/// length_error = 0.0               # L and Lc scaled together
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(from = "NominalRepr", into = "NominalRepr")]
+pub enum NominalSpec {
+    /// The exact model (Cases 1–2).
+    #[default]
+    Exact,
+    /// `D0 = kappa D`, `H0 = kappa H`.
+    Scaled {
+        /// The scale `kappa` (positive).
+        kappa: f64,
+    },
+    /// The model built from perturbed physical parameters.
+    Perturbed {
+        /// Fractional mass errors (`> -1`); default 0.
+        mass_error: NumberOrList,
+        /// Fractional inertia errors (`> -1`); default 0.
+        inertia_error: NumberOrList,
+        /// Fractional length errors (`> -1`); `L_i` and `Lc_i` are scaled by the same factor;
+        /// default 0.
+        length_error: NumberOrList,
+    },
+}
+
+/// The file form of [`NominalSpec`] (unit variant as an empty struct, so that unknown keys next
+/// to `kind = "exact"` are rejected).
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(
+    tag = "kind",
+    rename = "nominal model",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
+enum NominalRepr {
+    Exact {},
+    Scaled {
+        kappa: f64,
+    },
+    Perturbed {
+        #[serde(default, skip_serializing_if = "is_default")]
+        mass_error: NumberOrList,
+        #[serde(default, skip_serializing_if = "is_default")]
+        inertia_error: NumberOrList,
+        #[serde(default, skip_serializing_if = "is_default")]
+        length_error: NumberOrList,
+    },
+}
+
+impl From<NominalRepr> for NominalSpec {
+    fn from(r: NominalRepr) -> Self {
+        match r {
+            NominalRepr::Exact {} => NominalSpec::Exact,
+            NominalRepr::Scaled { kappa } => NominalSpec::Scaled { kappa },
+            NominalRepr::Perturbed {
+                mass_error,
+                inertia_error,
+                length_error,
+            } => NominalSpec::Perturbed {
+                mass_error,
+                inertia_error,
+                length_error,
+            },
+        }
+    }
+}
+
+impl From<NominalSpec> for NominalRepr {
+    fn from(n: NominalSpec) -> Self {
+        match n {
+            NominalSpec::Exact => NominalRepr::Exact {},
+            NominalSpec::Scaled { kappa } => NominalRepr::Scaled { kappa },
+            NominalSpec::Perturbed {
+                mass_error,
+                inertia_error,
+                length_error,
+            } => NominalRepr::Perturbed {
+                mass_error,
+                inertia_error,
+                length_error,
+            },
+        }
+    }
+}
+
+/// A checked nominal model: parameters and a scale.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NominalParams {
+    /// The nominal model's physical parameters.
+    pub params: RobotParams,
+    /// The scale `kappa` applied to its `D` and `H` (1 unless [`NominalSpec::Scaled`]).
+    pub kappa: f64,
+}
+
+impl NominalSpec {
+    pub(super) fn resolve(&self, robot: &RobotParams) -> Result<NominalParams, InvalidValue> {
+        let n = robot.n();
+        match self {
+            NominalSpec::Exact => Ok(NominalParams {
+                params: robot.clone(),
+                kappa: 1.0,
+            }),
+            NominalSpec::Scaled { kappa } => Ok(NominalParams {
+                params: robot.clone(),
+                kappa: positive(*kappa, "nominal.kappa", "")?,
+            }),
+            NominalSpec::Perturbed {
+                mass_error,
+                inertia_error,
+                length_error,
+            } => {
+                let rule = |v: f64| v.is_finite() && v > -1.0;
+                let expected = "a finite fraction > -1";
+                let me = mass_error.resolve(n, "nominal.mass_error", expected, rule)?;
+                let ie = inertia_error.resolve(n, "nominal.inertia_error", expected, rule)?;
+                let le = length_error.resolve(n, "nominal.length_error", expected, rule)?;
+                let scale = |v: &[f64], e: &[f64]| -> Vec<f64> {
+                    v.iter().zip(e).map(|(x, e)| x * (1.0 + e)).collect()
+                };
+                let params = RobotParams {
+                    masses: scale(&robot.masses, &me),
+                    inertias: scale(&robot.inertias, &ie),
+                    lengths: scale(&robot.lengths, &le),
+                    com_offsets: scale(&robot.com_offsets, &le),
+                };
+                params.check("nominal (perturbed)")?;
+                Ok(NominalParams { params, kappa: 1.0 })
+            }
+        }
+    }
+}
