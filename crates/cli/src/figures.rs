@@ -1,12 +1,14 @@
 //! The standard figures of a scenario outcome: tracking, errors (linear and log), torques,
 //! sliding variables and adaptive parameters, one panel per coordinate, one colour per controller.
+//! [`write_figures`] writes them as files (`spacearm run`); [`figure_svg`] returns one as SVG
+//! text in memory (the report).
 
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
 
-use crate::plots::{Figure, ImageFormat, Line, Panel, render};
+use crate::plots::{Figure, ImageFormat, Line, Panel, render, render_svg};
 
 /// One figure to draw: file stem, title, the column prefix and unit, and its options.
 struct Spec {
@@ -101,6 +103,83 @@ fn label(prefix: &str, i: usize, unit: &str) -> String {
     }
 }
 
+/// Builds the figure of `spec` from `outcome` and hands it to `draw`; `None` when the outcome
+/// has no data for it.
+fn with_figure<R>(
+    outcome: &ScenarioOutcome,
+    spec: &Spec,
+    draw: impl FnOnce(&Figure) -> R,
+) -> Option<R> {
+    // |e| needs owned data; keep it alive for the figure.
+    let mut abs_store: Vec<Vec<Vec<f64>>> = Vec::new();
+    if spec.log_abs {
+        for run in &outcome.runs {
+            abs_store.push(
+                (0..outcome.n)
+                    .map(|i| {
+                        run.series
+                            .column(&format!("{}{i}", spec.prefix))
+                            .map(|c| c.iter().map(|v| v.abs()).collect())
+                            .unwrap_or_default()
+                    })
+                    .collect(),
+            );
+        }
+    }
+    let mut panels = Vec::new();
+    for i in 0..outcome.n {
+        let name = format!("{}{i}", spec.prefix);
+        let mut lines = Vec::new();
+        for (r, run) in outcome.runs.iter().enumerate() {
+            let (Some(t), Some(y)) = (run.series.column("t"), run.series.column(&name)) else {
+                continue;
+            };
+            let y = match abs_store.get(r).and_then(|columns| columns.get(i)) {
+                Some(abs) if spec.log_abs => abs.as_slice(),
+                _ => y,
+            };
+            lines.push(Line {
+                label: run.label.clone(),
+                t,
+                y,
+                colour: r,
+                dashed: false,
+            });
+        }
+        if lines.is_empty() {
+            continue;
+        }
+        if spec.with_reference {
+            if let Some(run) = outcome
+                .runs
+                .iter()
+                .find(|r| r.series.column(&format!("qd{i}")).is_some())
+            {
+                lines.push(Line {
+                    label: "reference".into(),
+                    t: run.series.column("t").unwrap_or_default(),
+                    y: run.series.column(&format!("qd{i}")).unwrap_or_default(),
+                    colour: 6,
+                    dashed: true,
+                });
+            }
+        }
+        panels.push(Panel {
+            y_label: label(spec.prefix, i, spec.unit),
+            lines,
+        });
+    }
+    if panels.is_empty() {
+        return None;
+    }
+    let figure = Figure {
+        title: format!("{} — {}", outcome.name, spec.title),
+        panels,
+        log_y: spec.log_abs,
+    };
+    Some(draw(&figure))
+}
+
 /// Draws every standard figure that has data into `dir`; returns the files written.
 pub fn write_figures(
     outcome: &ScenarioOutcome,
@@ -109,78 +188,22 @@ pub fn write_figures(
 ) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     for spec in &SPECS {
-        // |e| needs owned data; keep it alive for the figure.
-        let mut abs_store: Vec<Vec<Vec<f64>>> = Vec::new();
-        if spec.log_abs {
-            for run in &outcome.runs {
-                abs_store.push(
-                    (0..outcome.n)
-                        .map(|i| {
-                            run.series
-                                .column(&format!("{}{i}", spec.prefix))
-                                .map(|c| c.iter().map(|v| v.abs()).collect())
-                                .unwrap_or_default()
-                        })
-                        .collect(),
-                );
-            }
-        }
-        let mut panels = Vec::new();
-        for i in 0..outcome.n {
-            let name = format!("{}{i}", spec.prefix);
-            let mut lines = Vec::new();
-            for (r, run) in outcome.runs.iter().enumerate() {
-                let (Some(t), Some(y)) = (run.series.column("t"), run.series.column(&name)) else {
-                    continue;
-                };
-                let y = match abs_store.get(r).and_then(|columns| columns.get(i)) {
-                    Some(abs) if spec.log_abs => abs.as_slice(),
-                    _ => y,
-                };
-                lines.push(Line {
-                    label: run.label.clone(),
-                    t,
-                    y,
-                    colour: r,
-                    dashed: false,
-                });
-            }
-            if lines.is_empty() {
-                continue;
-            }
-            if spec.with_reference {
-                if let Some(run) = outcome
-                    .runs
-                    .iter()
-                    .find(|r| r.series.column(&format!("qd{i}")).is_some())
-                {
-                    lines.push(Line {
-                        label: "reference".into(),
-                        t: run.series.column("t").unwrap_or_default(),
-                        y: run.series.column(&format!("qd{i}")).unwrap_or_default(),
-                        colour: 6,
-                        dashed: true,
-                    });
-                }
-            }
-            panels.push(Panel {
-                y_label: label(spec.prefix, i, spec.unit),
-                lines,
-            });
-        }
-        if panels.is_empty() {
-            continue;
-        }
-        let figure = Figure {
-            title: format!("{} — {}", outcome.name, spec.title),
-            panels,
-            log_y: spec.log_abs,
-        };
         let path = dir.join(format!("{}.{}", spec.stem, format.extension()));
-        render(&figure, &path, format)?;
-        written.push(path);
+        if let Some(result) = with_figure(outcome, spec, |figure| render(figure, &path, format)) {
+            result?;
+            written.push(path);
+        }
     }
     Ok(written)
+}
+
+/// The standard figure `stem` (e.g. `"error_log"`) of `outcome` as SVG text, the bytes
+/// [`write_figures`] writes to `<stem>.svg`; `None` for an unknown stem or one without data.
+pub fn figure_svg(outcome: &ScenarioOutcome, stem: &str) -> Result<Option<String>> {
+    let Some(spec) = SPECS.iter().find(|s| s.stem == stem) else {
+        return Ok(None);
+    };
+    with_figure(outcome, spec, render_svg).transpose()
 }
 
 /// A one-line status of a run for the terminal.

@@ -2,7 +2,8 @@
 //!
 //! A [`Figure`] is a column of panels sharing the time axis, one per coordinate, each holding one
 //! line per controller (plus an optional dashed reference). Long series are decimated with a
-//! min/max envelope per pixel column, so chattering torques keep their true extent.
+//! min/max envelope per pixel column, so chattering torques keep their true extent. [`render`]
+//! writes a file; [`render_svg`] returns the same SVG text in memory (the report inlines it).
 
 use std::path::Path;
 
@@ -285,20 +286,40 @@ where
     Ok(())
 }
 
-/// Renders `figure` to `path` in `format` (the caller chooses the file name and extension).
-pub fn render(figure: &Figure, path: &Path, format: ImageFormat) -> Result<()> {
+fn check(figure: &Figure) -> Result<(u32, u32)> {
     if figure.panels.is_empty() {
         bail!("figure '{}' has no panels", figure.title);
     }
-    let height = 60 + 230 * figure.panels.len() as u32;
-    let size = (900, height);
     // Both backends lay text out with the font's metrics, so register it for SVG too.
     register_font();
-    let result = match format {
-        ImageFormat::Svg => draw(SVGBackend::new(path, size).into_drawing_area(), figure),
-        ImageFormat::Png => draw(BitMapBackend::new(path, size).into_drawing_area(), figure),
-    };
-    result.with_context(|| format!("drawing {}", path.display()))
+    Ok((900, 60 + 230 * figure.panels.len() as u32))
+}
+
+/// Renders `figure` as SVG text, in memory (the bytes [`render`] writes for [`ImageFormat::Svg`]).
+pub fn render_svg(figure: &Figure) -> Result<String> {
+    let size = check(figure)?;
+    let mut svg = String::new();
+    draw(
+        SVGBackend::with_string(&mut svg, size).into_drawing_area(),
+        figure,
+    )
+    .with_context(|| format!("drawing '{}'", figure.title))?;
+    Ok(svg)
+}
+
+/// Renders `figure` to `path` in `format` (the caller chooses the file name and extension).
+pub fn render(figure: &Figure, path: &Path, format: ImageFormat) -> Result<()> {
+    match format {
+        ImageFormat::Svg => {
+            let svg = render_svg(figure)?;
+            std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))
+        }
+        ImageFormat::Png => {
+            let size = check(figure)?;
+            draw(BitMapBackend::new(path, size).into_drawing_area(), figure)
+                .with_context(|| format!("drawing {}", path.display()))
+        }
+    }
 }
 
 #[cfg(test)]
@@ -354,6 +375,7 @@ mod tests {
         render(&fig, &svg, ImageFormat::Svg).unwrap();
         let text = std::fs::read_to_string(&svg).unwrap();
         assert!(text.contains("<svg") && text.contains("test figure") && text.contains("NFTSMC"));
+        assert_eq!(render_svg(&fig).unwrap(), text, "in memory = on disk");
         let png = dir.path().join("f.png");
         render(&fig, &png, ImageFormat::Png).unwrap();
         let bytes = std::fs::read(&png).unwrap();
