@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 
 use spacearm_sim::run::ScenarioOutcome;
 
-use super::metric::{Metric, overall, per_coordinate, percent};
+use super::metric::{Metric, improvements, overall, percent};
 use super::paper::{Overall, PaperTable, Printed};
 
 /// A rendered table: a title, a note, a header and rows of text cells.
@@ -269,14 +269,9 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
         let pb = some3(&table.values[k][p.baseline]);
         let oa = &our_values[k][0];
         let ob = &our_values[k][p.baseline];
-        let ours_pc: Vec<Option<f64>> = oa
-            .iter()
-            .zip(ob)
-            .map(|(a, b)| per_coordinate(p.metric, *a, *b))
-            .collect();
         let (printed, how) = p.overall.unwrap_or((f64::NAN, Overall::MeanOfCoordinates));
         let recomputed = overall(p.metric, how, &pa, &pb);
-        let ours_overall = overall(p.metric, how, oa, ob);
+        let (ours_pc, ours_overall) = improvements(p.metric, how, oa, ob);
         let pc_paper: Vec<String> = match p.per_coordinate {
             Some(v) => v.iter().map(|&x| percent(Some(x))).collect(),
             None => vec!["—".into(); 3],

@@ -1,6 +1,7 @@
-//! The metrics the paper tabulates, and the paper's way of turning them into improvements.
+//! The metrics the paper tabulates, and a thin adapter onto sim's improvement rules
+//! ([`spacearm_sim::metrics`]) for per-coordinate values that may be missing.
 
-use spacearm_sim::metrics::{CoordinateMetrics, improvement};
+use spacearm_sim::metrics::{CoordinateMetrics, MetricImprovements, MetricSettings, Metrics};
 
 use super::paper::Overall;
 
@@ -50,17 +51,43 @@ impl Metric {
         }
     }
 
+    /// Where this metric lives: its reader and writer in a coordinate's metrics (a missing value
+    /// of an always-present metric is NaN, which sim's rules treat as missing) and its entry in
+    /// a set of improvements.
+    #[allow(clippy::type_complexity)] // three plain field accessors
+    fn fields(
+        self,
+    ) -> (
+        fn(&CoordinateMetrics) -> Option<f64>,
+        fn(&mut CoordinateMetrics, Option<f64>),
+        fn(&MetricImprovements) -> Option<f64>,
+    ) {
+        match self {
+            Metric::ConvergenceTime => (
+                |m| m.convergence_time,
+                |m, v| m.convergence_time = v,
+                |i| i.convergence_time,
+            ),
+            Metric::MeanError => (|m| m.mean_error, |m, v| m.mean_error = v, |i| i.mean_error),
+            Metric::Rmse => (|m| m.rmse, |m, v| m.rmse = v, |i| i.rmse),
+            Metric::Iae => (|m| m.iae, |m, v| m.iae = v, |i| i.iae),
+            Metric::Itae => (|m| m.itae, |m, v| m.itae = v, |i| i.itae),
+            Metric::Energy => (
+                |m| Some(m.energy),
+                |m, v| m.energy = v.unwrap_or(f64::NAN),
+                |i| i.energy,
+            ),
+            Metric::Smoothness => (
+                |m| Some(m.smoothness),
+                |m, v| m.smoothness = v.unwrap_or(f64::NAN),
+                |i| i.smoothness,
+            ),
+        }
+    }
+
     /// Our value of the metric.
     pub fn get(self, m: &CoordinateMetrics) -> Option<f64> {
-        match self {
-            Metric::ConvergenceTime => m.convergence_time,
-            Metric::MeanError => m.mean_error,
-            Metric::Rmse => m.rmse,
-            Metric::Iae => m.iae,
-            Metric::Itae => m.itae,
-            Metric::Energy => Some(m.energy),
-            Metric::Smoothness => Some(m.smoothness),
-        }
+        (self.fields().0)(m)
     }
 
     /// Formats a value of this metric.
@@ -72,33 +99,64 @@ impl Metric {
             Some(v) => format!("{v:.4e}"),
         }
     }
+
+    /// This metric's entry of a set of improvements.
+    fn of(self, i: &MetricImprovements) -> Option<f64> {
+        (self.fields().2)(i)
+    }
+
+    /// Metrics with only this metric set, one coordinate per value.
+    fn only(self, values: &[Option<f64>]) -> Metrics {
+        let coordinates = values
+            .iter()
+            .enumerate()
+            .map(|(coordinate, &v)| {
+                let mut c = CoordinateMetrics {
+                    coordinate,
+                    convergence_time: None,
+                    mean_error: None,
+                    rmse: None,
+                    iae: None,
+                    itae: None,
+                    energy: f64::NAN,
+                    smoothness: f64::NAN,
+                    peak_torque: f64::NAN,
+                    torque_variation: f64::NAN,
+                };
+                (self.fields().1)(&mut c, v);
+                c
+            })
+            .collect();
+        Metrics {
+            settings: MetricSettings::for_duration(0.0),
+            end_time: 0.0,
+            coordinates,
+        }
+    }
 }
 
-/// Per-coordinate improvement of `a` over baseline `b`, `(B − A)/B · 100 %` (SPEC §5), on
-/// magnitudes for the signed mean error (as the paper's Table 3 does).
-pub fn per_coordinate(metric: Metric, a: Option<f64>, b: Option<f64>) -> Option<f64> {
-    if metric == Metric::MeanError {
-        improvement(a.map(f64::abs), b.map(f64::abs))
-    } else {
-        improvement(a, b)
-    }
+/// Improvements of `a` over baseline `b` (one value per coordinate each) by sim's rules
+/// ([`Metrics::improvement_over`]): per coordinate, and overall the paper's way.
+pub fn improvements(
+    metric: Metric,
+    how: Overall,
+    a: &[Option<f64>],
+    b: &[Option<f64>],
+) -> (Vec<Option<f64>>, Option<f64>) {
+    let i = metric.only(a).improvement_over(&metric.only(b));
+    let overall = match how {
+        Overall::MeanOfCoordinates => &i.overall,
+        Overall::OfTotals => &i.of_totals,
+    };
+    (
+        i.coordinates.iter().map(|c| metric.of(c)).collect(),
+        metric.of(overall),
+    )
 }
 
 /// The overall improvement of `a` over `b` (one value per coordinate each), the paper's way.
 pub fn overall(metric: Metric, how: Overall, a: &[Option<f64>], b: &[Option<f64>]) -> Option<f64> {
-    match how {
-        Overall::MeanOfCoordinates => {
-            let mut sum = 0.0;
-            for (x, y) in a.iter().zip(b) {
-                sum += per_coordinate(metric, *x, *y)?;
-            }
-            (!a.is_empty()).then(|| sum / a.len() as f64)
-        }
-        Overall::OfTotals => {
-            let total = |v: &[Option<f64>]| -> Option<f64> { v.iter().copied().sum() };
-            per_coordinate(metric, total(a), total(b))
-        }
-    }
+    improvements(metric, how, a, b).1
 }
 
 /// Formats a percentage.
