@@ -62,7 +62,7 @@ pub struct Claim {
 }
 
 /// The outcomes of the cases, by preset name.
-pub type Outcomes = BTreeMap<&'static str, ScenarioOutcome>;
+pub type Outcomes<'a> = BTreeMap<&'static str, &'a ScenarioOutcome>;
 
 /// Our value of `metric` for a column of a paper table, per coordinate.
 fn ours(outcomes: &Outcomes, preset: &str, label: &str, metric: Metric) -> Vec<Option<f64>> {

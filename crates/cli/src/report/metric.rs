@@ -203,4 +203,30 @@ mod tests {
             }
         }
     }
+
+    /// The overall figures the report's prose cites are printed with the convention it names
+    /// and follow from the paper's own values.
+    #[test]
+    fn cited_figures_follow_from_the_papers_values() {
+        use crate::report::paper::{CITED_MEAN, CITED_TOTALS, table};
+        for (list, how) in [
+            (&CITED_MEAN[..], Overall::MeanOfCoordinates),
+            (&CITED_TOTALS[..], Overall::OfTotals),
+        ] {
+            for c in list {
+                let (printed, convention) = c.printed().expect("a printed figure");
+                assert_eq!(convention, how, "Table {} {:?}", c.table, c.metric);
+                let t = table(c.table).unwrap();
+                let some = |v: [f64; 3]| v.map(Some).to_vec();
+                let a = some(t.values_of(c.metric, 0).unwrap());
+                let b = some(t.values_of(c.metric, c.baseline).unwrap());
+                let ours = overall(c.metric, how, &a, &b).unwrap();
+                assert!(
+                    (ours - printed).abs() < 0.02,
+                    "Table {}: {ours} vs {printed}",
+                    c.table
+                );
+            }
+        }
+    }
 }

@@ -6,8 +6,243 @@
 //! elsewhere in the paper, so a positive sign there is not certain (marked in the report). Two
 //! ITAE entries of NFTSMC-RBF are negative in the extracted table, which an integral of
 //! `t |e|` cannot be.
+//!
+//! Besides the tables: the citation, the paper's duration, Case 2's convergence times from the
+//! text, the figures and the case and plot of ours that stands for each, and the few other
+//! numbers the report's prose quotes. Nothing outside this module writes a paper number.
 
 use super::metric::Metric;
+
+/// The paper, cited.
+pub const PAPER: &str = "Mei, Zheng, Ai, Xiong, Zhu, Fu: “Adaptive Nonsingular Fast Terminal \
+Sliding Mode Control for Space Robot Based on Wavelet Neural Network Under Lumped \
+Uncertainties”, Aerospace 2026, 13(4), 334. doi:10.3390/aerospace13040334";
+
+/// The paper's duration `T` of every case (s).
+pub const DURATION: f64 = 20.0;
+
+/// The window the paper's text mentions for averages (s).
+pub const AVERAGING_WINDOW: [f64; 2] = [5.0, 20.0];
+
+/// The upper limits the paper's energy formula shows for its integral from 0 (the exponent was
+/// lost in extraction: 2 or 20 s).
+pub const ENERGY_UPPER_LIMITS: [f64; 2] = [2.0, 20.0];
+
+/// The steady-state accuracies the paper discusses for its error figures (powers of ten, rad).
+pub const STEADY_STATE_EXPONENTS: [i32; 2] = [-4, -5];
+
+/// The paper's reference number for Case 1's TSMC.
+pub const TSMC_REFERENCE: u8 = 34;
+
+/// A statement of the paper's text on Case 2 (§5.2, Figs. 7–8): the controller converges from
+/// `q(0) = q0` in every coordinate in about `time` seconds (slowest joint).
+#[derive(Clone, Copy, Debug)]
+pub struct Case2Time {
+    /// The initial angle of every coordinate (rad).
+    pub q0: f64,
+    /// The convergence time the text states (s).
+    pub time: f64,
+}
+
+/// Where the paper states Case 2's convergence times.
+pub const CASE2_SOURCE: &str = "§5.2 text (Figs. 7–8)";
+
+/// The controller of Case 2's statement and our preset that runs it.
+pub const CASE2_COLUMN: Column = Column {
+    paper: "NFTSMC",
+    preset: "case2",
+    label: "NFTSMC",
+};
+
+/// Case 2's convergence times from the text.
+pub const CASE2_TIMES: [Case2Time; 3] = [
+    Case2Time { q0: 1.5, time: 2.0 },
+    Case2Time { q0: 2.0, time: 1.8 },
+    Case2Time {
+        q0: 2.5,
+        time: 1.83,
+    },
+];
+
+/// A paper figure and the case and standard plot of ours that stand for it.
+#[derive(Clone, Copy, Debug)]
+pub struct PaperFigure {
+    /// The figure's number in the paper.
+    pub number: u8,
+    /// The paper's caption (shortened).
+    pub caption: &'static str,
+    /// Our preset that draws it.
+    pub preset: &'static str,
+    /// The standard plot of that preset (`cases/<preset>/plots/<stem>.svg`).
+    pub stem: &'static str,
+}
+
+/// Figs. 3–16 of the paper.
+pub const FIGURES: [PaperFigure; 14] = [
+    PaperFigure {
+        number: 3,
+        caption: "Tracking errors under different parameters",
+        preset: "case1-params",
+        stem: "error",
+    },
+    PaperFigure {
+        number: 4,
+        caption: "Trajectory tracking (NFTSMC vs TSMC)",
+        preset: "case1",
+        stem: "tracking",
+    },
+    PaperFigure {
+        number: 5,
+        caption: "Trajectory tracking errors (NFTSMC vs TSMC)",
+        preset: "case1",
+        stem: "error",
+    },
+    PaperFigure {
+        number: 6,
+        caption: "Tracking error comparisons with Higher-Order Sliding Mode Controller",
+        preset: "case1-hosmc",
+        stem: "error_log",
+    },
+    PaperFigure {
+        number: 7,
+        caption: "Trajectory tracking under different initial states",
+        preset: "case2",
+        stem: "tracking",
+    },
+    PaperFigure {
+        number: 8,
+        caption: "Trajectory tracking errors (different initial states)",
+        preset: "case2",
+        stem: "error",
+    },
+    PaperFigure {
+        number: 9,
+        caption: "Trajectory tracking (NFTSMC vs NFTSMC-WNN)",
+        preset: "case3",
+        stem: "tracking",
+    },
+    PaperFigure {
+        number: 10,
+        caption: "Trajectory tracking errors (NFTSMC vs NFTSMC-WNN)",
+        preset: "case3",
+        stem: "error_log",
+    },
+    PaperFigure {
+        number: 11,
+        caption: "Input torques (NFTSMC vs NFTSMC-WNN)",
+        preset: "case3",
+        stem: "torque",
+    },
+    PaperFigure {
+        number: 12,
+        caption: "The adaptive value of ψ̂ (weight norm per coordinate)",
+        preset: "case3",
+        stem: "weights",
+    },
+    PaperFigure {
+        number: 13,
+        caption: "The adaptive value of N̂",
+        preset: "case3",
+        stem: "n_hat",
+    },
+    PaperFigure {
+        number: 14,
+        caption: "Trajectory tracking (WNN vs RBF vs DO)",
+        preset: "case4",
+        stem: "tracking",
+    },
+    PaperFigure {
+        number: 15,
+        caption: "Trajectory tracking errors (WNN vs RBF vs DO)",
+        preset: "case4",
+        stem: "error_log",
+    },
+    PaperFigure {
+        number: 16,
+        caption: "Input torques (WNN vs RBF vs DO)",
+        preset: "case4",
+        stem: "torque",
+    },
+];
+
+/// A printed overall figure, by table, metric and baseline column.
+#[derive(Clone, Copy, Debug)]
+pub struct Cited {
+    /// The table's number.
+    pub table: u8,
+    /// The metric.
+    pub metric: Metric,
+    /// Index of the baseline column.
+    pub baseline: usize,
+}
+
+/// The printed overall figures the report quotes as reproduced by the mean of per-joint
+/// percentages, from the paper's own values.
+pub const CITED_MEAN: [Cited; 3] = [
+    Cited {
+        table: 2,
+        metric: Metric::ConvergenceTime,
+        baseline: 1,
+    },
+    Cited {
+        table: 4,
+        metric: Metric::ConvergenceTime,
+        baseline: 1,
+    },
+    Cited {
+        table: 6,
+        metric: Metric::ConvergenceTime,
+        baseline: 1,
+    },
+];
+
+/// The printed overall figures the report quotes as reproduced by the improvement of the sums.
+pub const CITED_TOTALS: [Cited; 4] = [
+    Cited {
+        table: 7,
+        metric: Metric::Rmse,
+        baseline: 1,
+    },
+    Cited {
+        table: 7,
+        metric: Metric::Iae,
+        baseline: 1,
+    },
+    Cited {
+        table: 8,
+        metric: Metric::Energy,
+        baseline: 1,
+    },
+    Cited {
+        table: 8,
+        metric: Metric::Smoothness,
+        baseline: 1,
+    },
+];
+
+/// The paper's table of this number.
+pub fn table(number: u8) -> Option<&'static PaperTable> {
+    TABLES.iter().find(|t| t.number == number)
+}
+
+impl Cited {
+    /// The printed overall figure and its convention.
+    pub fn printed(&self) -> Option<(f64, Overall)> {
+        table(self.table)?
+            .printed
+            .iter()
+            .find(|p| p.metric == self.metric && p.baseline == self.baseline)?
+            .overall
+    }
+}
+
+impl PaperTable {
+    /// The paper's values of `metric` for column `column`, per coordinate.
+    pub fn values_of(&self, metric: Metric, column: usize) -> Option<[f64; 3]> {
+        let k = self.metrics.iter().position(|&m| m == metric)?;
+        self.values.get(k)?.get(column).copied()
+    }
+}
 
 /// How the paper turns per-coordinate improvements into one "overall" figure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

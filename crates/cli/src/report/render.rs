@@ -1,9 +1,7 @@
-//! Writing the report: `index.html` (self-contained, inline SVG), `report.md` and CSV tables.
+//! Rendering a [`Report`] as text: the `index.html` page (self-contained, inline SVG) and
+//! `report.md`. Pure; [`super::write`] puts them on disk.
 
 use std::fmt::Write as _;
-use std::path::Path;
-
-use anyhow::{Context, Result};
 
 use super::compare::TextTable;
 use super::{Report, Section};
@@ -33,18 +31,6 @@ fn inline(s: &str) -> String {
         }
     }
     out
-}
-
-/// Writes `t` as CSV.
-pub fn write_csv(t: &TextTable, path: &Path) -> Result<()> {
-    let mut w =
-        csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
-    w.write_record(&t.header)?;
-    for r in &t.rows {
-        w.write_record(r)?;
-    }
-    w.flush()?;
-    Ok(())
 }
 
 fn html_table(t: &TextTable, out: &mut String) {
@@ -206,7 +192,7 @@ pub fn html(report: &Report) -> String {
     let _ = write!(
         o,
         "<header class=\"top\"><h1>Reproducing Mei et al. 2026 with spacearm</h1><p class=\"sub\">{}</p><p class=\"sub\">{}</p></header>",
-        inline(super::PAPER),
+        inline(super::paper::PAPER),
         inline(&report.settings_line())
     );
     o.push_str("<nav class=\"toc\"><a href=\"#summary\">Summary</a><a href=\"#tables\">Tables</a><a href=\"#figures\">Figures</a><a href=\"#sensitivity\">Sensitivity</a><a href=\"#differences\">Where this differs</a><a href=\"#cases\">Cases and files</a></nav>");
@@ -276,7 +262,7 @@ pub fn markdown(report: &Report) -> String {
     let mut o = String::new();
     let (ok, bad, na) = report.verdict_counts();
     let _ = writeln!(o, "# Reproducing Mei et al. 2026 with spacearm\n");
-    let _ = writeln!(o, "{}\n\n{}\n", super::PAPER, report.settings_line());
+    let _ = writeln!(o, "{}\n\n{}\n", super::paper::PAPER, report.settings_line());
     let _ = writeln!(
         o,
         "## Summary: the paper's claims against our runs\n\n**{ok} confirmed, {bad} contradicted, {na} not comparable.**\n"

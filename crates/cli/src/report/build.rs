@@ -1,0 +1,455 @@
+//! The report as a pure function: [`build`] turns the cases' outcomes and the sensitivity
+//! results into a [`Report`] (rebuilt tables, claims and verdicts, findings, figures as SVG text
+//! and the prose about our settings). Nothing here reads or writes files, reads the clock or
+//! logs; [`super::write`] puts the value on disk.
+
+use std::collections::BTreeMap;
+
+use anyhow::Result;
+use spacearm_sim::run::ScenarioOutcome;
+use spacearm_sim::scenario::CheckedScenario;
+
+use super::compare::{self, Claim, Outcomes, Verdict};
+use super::document::{FigureEntry, Report, Section};
+use super::metric::Metric;
+use super::paper::{self, Column};
+use super::sensitivity::{self, FactorResult};
+use super::settings;
+use crate::figures::figure_svg;
+
+/// The preset the sensitivity grid varies.
+pub const SENSITIVITY_PRESET: &str = "case3";
+
+/// One case as it ran: its preset, the checked scenario, the outcome and its wall time.
+#[derive(Clone, Debug)]
+pub struct Case {
+    /// The preset's name.
+    pub preset: &'static str,
+    /// The scenario that ran (with any `--duration` override).
+    pub scenario: CheckedScenario,
+    /// What came out.
+    pub outcome: ScenarioOutcome,
+    /// Wall time of the case (s).
+    pub wall_time: f64,
+}
+
+/// Everything the report is built from.
+#[derive(Clone, Copy, Debug)]
+pub struct Inputs<'a> {
+    /// The cases, in the report's order.
+    pub cases: &'a [Case],
+    /// The sensitivity grid's results, `None` if skipped.
+    pub sensitivity: Option<&'a [FactorResult]>,
+    /// The `--duration` override, if any (for the commands the captions print).
+    pub duration: Option<f64>,
+    /// Wall time of all simulations (s).
+    pub wall_time: f64,
+}
+
+impl Inputs<'_> {
+    /// The outcomes by preset.
+    pub fn outcomes(&self) -> Outcomes<'_> {
+        self.cases
+            .iter()
+            .map(|c| (c.preset, &c.outcome))
+            .collect::<BTreeMap<_, _>>()
+    }
+}
+
+/// Per coordinate: our convergence time of a column's run (empty if the run is missing).
+fn convergence(outcomes: &Outcomes, preset: &str, label: &str) -> Vec<Option<f64>> {
+    outcomes
+        .get(preset)
+        .and_then(|o| o.run(label))
+        .map(|r| {
+            r.metrics
+                .coordinates
+                .iter()
+                .map(|c| c.convergence_time)
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+fn seconds(v: &[Option<f64>]) -> String {
+    v.iter()
+        .map(|x| x.map_or("—".into(), |x| format!("{x:.3}")))
+        .collect::<Vec<_>>()
+        .join(" / ")
+}
+
+fn slashed(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| format!("{x}"))
+        .collect::<Vec<_>>()
+        .join(" / ")
+}
+
+/// Findings stated in words from our runs.
+fn findings(outcomes: &Outcomes, claims: &[Claim]) -> Vec<String> {
+    let count = |v| claims.iter().filter(|c| c.verdict == v).count();
+    let mut f = vec![format!(
+        "Of {} checked claims, our runs confirm {}, contradict {} and cannot compare {}.",
+        claims.len(),
+        count(Verdict::Confirmed),
+        count(Verdict::Contradicted),
+        count(Verdict::NotComparable)
+    )];
+    let ours = |c: &Column| convergence(outcomes, c.preset, c.label);
+    if let Some(t4) = paper::table(4) {
+        let (a, b) = (&t4.columns[0], &t4.columns[1]);
+        let (w, n) = (ours(a), ours(b));
+        let paper_of = |i| t4.values_of(Metric::ConvergenceTime, i).unwrap_or_default();
+        if !w.is_empty() && !n.is_empty() {
+            let faster = w
+                .iter()
+                .zip(&n)
+                .all(|(a, b)| matches!((a, b), (Some(a), Some(b)) if a < b));
+            f.push(format!(
+                "Case 3 (Table 4): {} converges in {} s, {} in {} s (paper: {} s vs {} s). {}",
+                a.label,
+                seconds(&w),
+                b.label,
+                seconds(&n),
+                slashed(&paper_of(0)),
+                slashed(&paper_of(1)),
+                if faster {
+                    "The WNN is faster on every coordinate, as the paper says."
+                } else {
+                    "Under SPEC's readings the WNN does not converge faster than NFTSMC: the paper's central convergence claim is not reproduced."
+                }
+            ));
+        }
+    }
+    if let Some(t2) = paper::table(2) {
+        let column = &t2.columns[0];
+        let c1 = ours(column);
+        let p = t2.values_of(Metric::ConvergenceTime, 0).unwrap_or_default();
+        if let [Some(a), _, Some(c)] = c1.as_slice() {
+            if (a - c).abs() < 1e-3 {
+                f.push(format!(
+                    "Case 1 (Table 2): with the exact model each coordinate's closed loop is decoupled and `e0(0) = e2(0)`, so {}'s q0 and q2 converge at the same time ({a:.4} s and {c:.4} s); the paper's {} s vs {} s pattern cannot be matched under these readings.",
+                    column.label, p[0], p[2]
+                ));
+            } else {
+                f.push(format!(
+                    "Case 1 (Table 2): {} converges in {} s.",
+                    column.label,
+                    seconds(&c1)
+                ));
+            }
+        }
+    }
+    f
+}
+
+/// How far (s) our Case 2 time may be from the paper's and still confirm it.
+const CASE2_TOLERANCE: f64 = 0.5;
+
+/// Case 2's text claim ([`paper::CASE2_TIMES`]): each run, found by its initial state, against
+/// the paper's time (slowest joint).
+fn case2_claim(outcomes: &Outcomes, scenario: Option<&CheckedScenario>) -> Claim {
+    let column = paper::CASE2_COLUMN;
+    let label_for = |q0: f64| -> Option<&str> {
+        scenario?
+            .controllers()
+            .iter()
+            .find(|c| !c.q0.is_empty() && c.q0.iter().all(|&q| q == q0))
+            .map(|c| c.label.as_str())
+    };
+    let runs: Vec<(String, Option<f64>)> = paper::CASE2_TIMES
+        .iter()
+        .map(|p| {
+            let label = label_for(p.q0);
+            let tc = label.and_then(|label| {
+                outcomes
+                    .get(column.preset)?
+                    .run(label)?
+                    .metrics
+                    .coordinates
+                    .iter()
+                    .map(|c| c.convergence_time)
+                    .try_fold(0.0f64, |a, b| b.map(|b| a.max(b)))
+            });
+            (label.map_or(format!("q0={}", p.q0), str::to_string), tc)
+        })
+        .collect();
+    let text = runs
+        .iter()
+        .map(|(_, x)| x.map_or("—".into(), |x| format!("{x:.2} s")))
+        .collect::<Vec<_>>()
+        .join(" / ");
+    let (verdict, reason) = if runs.iter().any(|r| r.1.is_none()) {
+        (
+            Verdict::NotComparable,
+            "a run did not converge within δ".to_string(),
+        )
+    } else {
+        let off: Vec<&str> = paper::CASE2_TIMES
+            .iter()
+            .zip(&runs)
+            .filter(|(p, (_, o))| (o.unwrap_or(f64::INFINITY) - p.time).abs() > CASE2_TOLERANCE)
+            .map(|(_, (label, _))| label.as_str())
+            .collect();
+        if off.is_empty() {
+            (
+                Verdict::Confirmed,
+                format!("every run within {CASE2_TOLERANCE} s of the paper's time"),
+            )
+        } else {
+            (
+                Verdict::Contradicted,
+                format!(
+                    "more than {CASE2_TOLERANCE} s from the paper's time for {}",
+                    off.join(", ")
+                ),
+            )
+        }
+    };
+    let q0: Vec<f64> = paper::CASE2_TIMES.iter().map(|p| p.q0).collect();
+    let times: Vec<f64> = paper::CASE2_TIMES.iter().map(|p| p.time).collect();
+    Claim {
+        source: paper::CASE2_SOURCE.into(),
+        statement: format!(
+            "{} converges from q(0) = {} rad in about {} s (slowest joint)",
+            column.paper,
+            slashed(&q0),
+            slashed(&times)
+        ),
+        paper: format!("{} s", slashed(&times)),
+        ours: text,
+        verdict,
+        reason,
+    }
+}
+
+/// What the sensitivity grid says, in words.
+fn sensitivity_findings(results: &[FactorResult]) -> Vec<String> {
+    let mut tc_better = Vec::new();
+    let mut rmse_better = Vec::new();
+    for r in results {
+        for (l, (label, _)) in r.factor.levels.iter().enumerate() {
+            let name = format!("{} = {label}", r.factor.name);
+            if r.convergence[l].is_some_and(|v| v >= compare::TIE_PERCENT) {
+                tc_better.push(name.clone());
+            }
+            if r.rmse[l].is_some_and(|v| v > 0.0) {
+                rmse_better.push(name);
+            }
+        }
+    }
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "none of the settings tried".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    vec![format!(
+        "Sensitivity (Case 3, one factor at a time): NFTSMC-WNN converges faster than NFTSMC by at least {} % for {}; its steady-state RMSE is lower for {}.",
+        compare::TIE_PERCENT,
+        list(&tc_better),
+        list(&rmse_better)
+    )]
+}
+
+/// `Tables 2, 3, 4 and 6`: the tables whose printed overall figures use `how`.
+fn tables_using(how: paper::Overall) -> String {
+    let numbers: Vec<String> = paper::TABLES
+        .iter()
+        .filter(|t| {
+            t.printed
+                .iter()
+                .any(|p| p.overall.is_some_and(|o| o.1 == how))
+        })
+        .map(|t| t.number.to_string())
+        .collect();
+    match numbers.as_slice() {
+        [one] => format!("Table {one}"),
+        [init @ .., last] => format!("Tables {} and {last}", init.join(", ")),
+        [] => "no table".into(),
+    }
+}
+
+/// `34.65 %, 20.74 % and 1.92 %`.
+fn cited(list: &[paper::Cited], last: &str) -> String {
+    let v: Vec<String> = list
+        .iter()
+        .filter_map(|c| c.printed())
+        .map(|(p, _)| format!("{p:.2} %"))
+        .collect();
+    match v.as_slice() {
+        [init @ .., end] if !init.is_empty() => format!("{}{last}{end}", init.join(", ")),
+        _ => v.join(""),
+    }
+}
+
+fn tables_heading() -> Section {
+    use paper::Overall::{MeanOfCoordinates, OfTotals};
+    Section::Heading {
+        id: "tables",
+        title: "The paper's tables, rebuilt".into(),
+        text: vec![format!(
+            "Each table lists the paper's value beside ours for every joint and controller, then the improvement percentages computed the paper's way: per joint `(B − A)/B · 100 %` (SPEC §5); {} take the mean of the per-joint percentages as \"overall\" (this reproduces the paper's {} from its own values), {} the improvement of the sum over joints (this reproduces {} and the others from its own values). The mean error compares magnitudes. Signs of Table 7's mean errors are as extracted and may have lost a minus sign; two of its ITAE entries are negative, which cannot be.",
+            tables_using(MeanOfCoordinates),
+            cited(&paper::CITED_MEAN, " and "),
+            tables_using(OfTotals),
+            cited(&paper::CITED_TOTALS, ", ")
+        )],
+    }
+}
+
+fn figures(input: &Inputs, outcomes: &Outcomes, sections: &mut Vec<Section>) -> Result<()> {
+    let [hi, lo] = paper::STEADY_STATE_EXPONENTS;
+    sections.push(Section::Heading {
+        id: "figures",
+        title: "Figures matching the paper's Figs. 3–16".into(),
+        text: vec![format!("Each figure is one of the standard plots of a case's result folder (`cases/<preset>/plots/`), drawn from the recorded time series; the caption names the scenario and the command that reproduces it alone. Error figures of Cases 1 (HOSMC), 3 and 4 use a log scale so the steady-state accuracy the paper discusses (10^{hi} vs 10^{lo} rad) is visible.")],
+    });
+    for f in &paper::FIGURES {
+        let Some(outcome) = outcomes.get(f.preset) else {
+            continue;
+        };
+        let Some(svg) = figure_svg(outcome, f.stem)? else {
+            continue;
+        };
+        sections.push(Section::Figure(FigureEntry {
+            id: format!("fig{}", f.number),
+            title: format!("Fig. {} (paper: {}).", f.number, f.caption),
+            caption: format!(
+                "Scenario `{}`: {} Plot `{}` of `cases/{}/plots/`.",
+                f.preset, outcome.description, f.stem, f.preset
+            ),
+            command: format!(
+                "Reproduce alone: `{}`",
+                super::run_command(f.preset, input.duration)
+            ),
+            file: format!("figures/fig{:02}-{}.svg", f.number, f.stem),
+            svg,
+            small: false,
+        }));
+    }
+    Ok(())
+}
+
+fn sensitivity_sections(input: &Inputs, sections: &mut Vec<Section>) {
+    let duration = input
+        .cases
+        .iter()
+        .find(|c| c.preset == SENSITIVITY_PRESET)
+        .map_or(settings::UNSET.into(), |c| {
+            format!("{} s", c.scenario.sim().duration)
+        });
+    sections.push(Section::Heading {
+        id: "sensitivity",
+        title: "Sensitivity: does the WNN's advantage depend on the settings?".into(),
+        text: vec![match input.sensitivity {
+            None => "Skipped (`--no-sensitivity`).".to_string(),
+            Some(_) => format!(
+                "Case 3, both controllers, one factor changed at a time from the preset ({}), run through the sweep machinery (`sensitivity/<factor>/runs.csv`); duration {duration}. Positive values mean NFTSMC-WNN is better than NFTSMC.",
+                settings::sensitivity_baseline(input.cases, SENSITIVITY_PRESET)
+            ),
+        }],
+    });
+    let Some(results) = input.sensitivity else {
+        return;
+    };
+    for r in results {
+        sections.push(Section::Figure(FigureEntry {
+            id: format!("sensitivity-{}", r.factor.name),
+            title: format!("Sensitivity to {}.", r.factor.axis),
+            caption: format!(
+                "Keys: {}.",
+                r.factor
+                    .keys
+                    .iter()
+                    .map(|k| format!("`{k}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            command: format!("Tables: `sensitivity/{}/runs.csv`.", r.factor.name),
+            file: format!("figures/sensitivity-{}.svg", r.factor.name),
+            svg: sensitivity::chart(r),
+            small: true,
+        }));
+    }
+    sections.push(Section::Table(sensitivity::table(results)));
+}
+
+/// Builds the whole report from what ran. Fails only if a figure cannot be drawn.
+pub fn build(input: &Inputs) -> Result<Report> {
+    let outcomes = input.outcomes();
+    let mut claims = Vec::new();
+    let mut sections = vec![tables_heading()];
+    for t in &paper::TABLES {
+        let r = compare::compare_table(t, &outcomes);
+        claims.extend(r.claims);
+        sections.push(Section::Table(r.values));
+        sections.push(Section::Table(r.improvements));
+    }
+    let case2 = input
+        .cases
+        .iter()
+        .find(|c| c.preset == paper::CASE2_COLUMN.preset);
+    claims.push(case2_claim(&outcomes, case2.map(|c| &c.scenario)));
+    let stopped: Vec<String> = input
+        .cases
+        .iter()
+        .flat_map(|c| {
+            c.outcome
+                .runs
+                .iter()
+                .filter(|r| r.stop.is_some())
+                .map(move |r| format!("{}/{}", c.outcome.name, r.label))
+        })
+        .collect();
+    let mut findings = findings(&outcomes, &claims);
+    if let Some(results) = input.sensitivity {
+        findings.extend(sensitivity_findings(results));
+    }
+    if !stopped.is_empty() {
+        findings.push(format!(
+            "Runs that stopped early (partial records used): {}.",
+            stopped.join(", ")
+        ));
+    }
+    figures(input, &outcomes, &mut sections)?;
+    sensitivity_sections(input, &mut sections);
+    sections.push(Section::Heading {
+        id: "differences",
+        title: "Where this differs from the paper".into(),
+        text: vec!["Every choice marked **[choice]** in SPEC.md, and the settings the paper does not state:".into()],
+    });
+    sections.push(Section::List(settings::differences(input.cases)));
+    sections.push(Section::Heading {
+        id: "cases",
+        title: "Cases and files".into(),
+        text: vec!["Each case's complete result folder (scenario.toml, summary.csv, per-controller time series and metrics, plots), as `spacearm run` writes it:".into()],
+    });
+    sections.push(Section::Links(
+        input
+            .cases
+            .iter()
+            .map(|c| {
+                (
+                    format!("cases/{}/", c.preset),
+                    format!("cases/{}/summary.csv", c.preset),
+                    format!(
+                        "{} ({:.2} s wall; `{}`)",
+                        c.outcome.description,
+                        c.wall_time,
+                        super::run_command(c.preset, input.duration)
+                    ),
+                )
+            })
+            .collect(),
+    ));
+    Ok(Report {
+        findings,
+        claims,
+        settings: settings::settings_line(input.cases, input.duration),
+        wall_time: input.wall_time,
+        stopped,
+        sections,
+    })
+}

@@ -1,0 +1,642 @@
+//! Text about our settings, generated from the scenarios that ran (the built-in presets, with
+//! any `--duration` override applied): every number these sentences state is read from a
+//! checked scenario or from its controllers' configurations (as the TOML tables `spacearm show`
+//! prints), so changing a preset changes the report's words. Paper numbers come from
+//! [`super::paper`]. Pure functions of their inputs.
+
+use spacearm_sim::Integrator;
+use spacearm_sim::scenario::{CheckedScenario, ControllerSpec};
+use spacearm_sim::trajectory::Trajectory;
+use toml::{Table, Value};
+
+use super::build::Case;
+use super::paper;
+
+/// What a sentence prints where a preset lacks a value it expects.
+pub const UNSET: &str = "(unset)";
+
+/// A number as Rust prints it: `2`, `0.5`, `1.6666666666666667`.
+fn num(x: f64) -> String {
+    format!("{x}")
+}
+
+/// A number in short scientific form: `1e-4`.
+fn sci(x: f64) -> String {
+    format!("{x:e}")
+}
+
+/// A number as a fraction with a denominator up to 100 when it is one exactly (`5/4`, `7/20`),
+/// else as [`num`].
+fn frac(x: f64) -> String {
+    for d in 1..=100u32 {
+        let n = (x * f64::from(d)).round();
+        if n / f64::from(d) == x && n.abs() < 1e6 {
+            return if d == 1 {
+                num(n)
+            } else {
+                format!("{}/{d}", num(n))
+            };
+        }
+    }
+    num(x)
+}
+
+/// `[2, 2, 2]`.
+fn list(v: &[f64]) -> String {
+    format!(
+        "[{}]",
+        v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", ")
+    )
+}
+
+/// `a`, `a and b`, `a, b and c`.
+fn words(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+/// The values in order of first appearance, once each.
+fn distinct(values: impl IntoIterator<Item = String>) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for v in values {
+        if !out.contains(&v) {
+            out.push(v);
+        }
+    }
+    out
+}
+
+/// A TOML value as text: numbers as [`num`], lists as `[a, b]`.
+fn text(v: Option<&Value>) -> String {
+    match v {
+        Some(Value::Float(x)) => num(*x),
+        Some(Value::Integer(i)) => i.to_string(),
+        Some(Value::String(s)) => s.clone(),
+        Some(Value::Array(a)) => format!(
+            "[{}]",
+            a.iter()
+                .map(|x| text(Some(x)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Some(other) => other.to_string(),
+        None => UNSET.into(),
+    }
+}
+
+/// The value at a dotted `path` of a table.
+fn at<'a>(t: &'a Table, path: &str) -> Option<&'a Value> {
+    let mut parts = path.split('.');
+    let mut v = t.get(parts.next()?)?;
+    for p in parts {
+        v = v.as_table()?.get(p)?;
+    }
+    Some(v)
+}
+
+/// The feedback controllers of a scenario as `(label, kind, configuration table)`.
+fn configs(s: &CheckedScenario) -> Vec<(&str, &'static str, Table)> {
+    s.controllers()
+        .iter()
+        .filter_map(|c| match &c.controller {
+            ControllerSpec::Feedback(config) => Table::try_from(config)
+                .ok()
+                .map(|t| (c.label.as_str(), config.kind(), t)),
+            ControllerSpec::OpenLoop(_) => None,
+        })
+        .collect()
+}
+
+/// The configuration table of the first controller of `kind` in `preset`.
+fn config(cases: &[Case], preset: &str, kind: &str) -> Option<Table> {
+    configs(scenario(cases, preset)?)
+        .into_iter()
+        .find(|(_, k, _)| *k == kind)
+        .map(|(_, _, t)| t)
+}
+
+fn scenario<'a>(cases: &'a [Case], preset: &str) -> Option<&'a CheckedScenario> {
+    cases
+        .iter()
+        .find(|c| c.preset == preset)
+        .map(|c| &c.scenario)
+}
+
+/// The integrator's name in prose.
+fn integrator_name(i: &Integrator) -> &'static str {
+    match i {
+        Integrator::Rk4 => "RK4",
+        Integrator::Dopri5(_) => "Dormand–Prince 5(4)",
+    }
+}
+
+/// The settings line under the report's title: duration, steps and integrator of every case.
+pub fn settings_line(cases: &[Case], duration: Option<f64>) -> String {
+    let sims: Vec<_> = cases.iter().map(|c| c.scenario.sim()).collect();
+    let d = match (duration, cases.first()) {
+        (Some(t), Some(c)) => {
+            let m = c.scenario.metrics();
+            format!(
+                "{t} s (reduced with --duration; metric window [{}, {}] s)",
+                m.window_start, m.window_end
+            )
+        }
+        _ => words(&distinct(sims.iter().map(|s| {
+            if s.duration == paper::DURATION {
+                format!("{} s (the paper's T)", s.duration)
+            } else {
+                format!("{} s", s.duration)
+            }
+        }))),
+    };
+    let steps = words(&distinct(sims.iter().map(|s| {
+        let step = if s.dt == s.control_period {
+            format!("dt = control period = {} s", sci(s.dt))
+        } else {
+            format!(
+                "dt = {} s, control period = {} s",
+                sci(s.dt),
+                sci(s.control_period)
+            )
+        };
+        format!("{step}, {}", integrator_name(&s.integrator))
+    })));
+    format!("Every case of SPEC §6, duration {d}, {steps}.")
+}
+
+/// The `reaching.eps` of every controller of `scenarios` that has one, once each.
+fn eps_values<'a>(scenarios: impl IntoIterator<Item = &'a CheckedScenario>) -> String {
+    let all = scenarios.into_iter().flat_map(|s| {
+        configs(s)
+            .into_iter()
+            .filter_map(|(_, _, t)| at(&t, "reaching.eps").map(|v| text(Some(v))))
+            .collect::<Vec<_>>()
+    });
+    let v = distinct(all);
+    if v.is_empty() {
+        UNSET.into()
+    } else {
+        v.join(" / ")
+    }
+}
+
+/// The preset the sensitivity grid starts from, in words: `dt = 1e-4 s, eps = 0.5, sign,
+/// kappa = 0.8`.
+pub fn sensitivity_baseline(cases: &[Case], preset: &str) -> String {
+    let Some(s) = scenario(cases, preset) else {
+        return UNSET.into();
+    };
+    let boundary = distinct(configs(s).iter().filter_map(|(_, _, t)| {
+        let kind = text(at(t, "reaching.boundary.kind"));
+        let phi = at(t, "reaching.boundary.phi").and_then(Value::as_float);
+        at(t, "reaching.boundary").map(|_| match phi {
+            Some(phi) if kind != "sign" && phi > 0.0 => format!("{kind}, phi = {}", num(phi)),
+            _ => kind,
+        })
+    }));
+    format!(
+        "dt = {} s, eps = {}, {}, kappa = {}",
+        sci(s.sim().dt),
+        eps_values([s]),
+        boundary.join(" / "),
+        num(s.nominal().kappa)
+    )
+}
+
+/// `q_d0 = 5/4 − 7/5 e^−t + 7/20 e^−4t`, or `None` for a trajectory of another form.
+fn trajectory(i: usize, t: &Trajectory) -> Option<String> {
+    let Trajectory::Exponentials { constant, terms } = t else {
+        return None;
+    };
+    let minus = |x: f64| if x < 0.0 { "−" } else { "" };
+    let mut s = format!("q_d{i} = {}{}", minus(*constant), frac(constant.abs()));
+    for term in terms {
+        let sign = if term.c < 0.0 { " − " } else { " + " };
+        let c = term.c.abs();
+        let coef = if c == 1.0 {
+            String::new()
+        } else {
+            format!("{} ", frac(c))
+        };
+        let l = term.lambda;
+        let rate = if l == 1.0 {
+            "−".to_string()
+        } else if l == -1.0 {
+            String::new()
+        } else if l < 0.0 {
+            frac(-l)
+        } else {
+            format!("−{}", frac(l))
+        };
+        s.push_str(&format!("{sign}{coef}e^{rate}t"));
+    }
+    Some(s)
+}
+
+fn reference_sentence(s: &CheckedScenario) -> String {
+    let coordinates = s.reference().coordinates();
+    let formulas: Option<Vec<String>> = coordinates
+        .iter()
+        .enumerate()
+        .map(|(i, t)| trajectory(i, t).map(|f| format!("`{f}`")))
+        .collect();
+    let rest = if coordinates.iter().all(|t| t.jet(0.0).1.abs() < 1e-12) {
+        " (every `qdot_d(0) = 0`)".to_string()
+    } else {
+        format!(
+            " (`qdot_d(0) = {}`)",
+            list(&coordinates.iter().map(|t| t.jet(0.0).1).collect::<Vec<_>>())
+        )
+    };
+    match formulas {
+        Some(f) => format!(
+            "Desired trajectory **[choice]**: the extraction lost its signs; SPEC §2 reads {}{rest}.",
+            f.join(", ")
+        ),
+        None => format!(
+            "Desired trajectory: the scenario's own `[reference]` (not the paper's form){rest}."
+        ),
+    }
+}
+
+fn initial_sentence(first: &CheckedScenario, case2: Option<&CheckedScenario>) -> String {
+    let mut s = match first.controllers().first() {
+        Some(c) => {
+            let qdot = if c.qdot0.iter().all(|&v| v == 0.0) {
+                "0".to_string()
+            } else {
+                list(&c.qdot0)
+            };
+            format!(
+                "Initial state **[choice]**: `q(0) = {} rad`, `qdot(0) = {qdot}`",
+                list(&c.q0)
+            )
+        }
+        None => format!("Initial state **[choice]**: {UNSET}"),
+    };
+    if let Some(case2) = case2 {
+        let uniform: Option<Vec<String>> = case2
+            .controllers()
+            .iter()
+            .map(|c| {
+                let q = *c.q0.first()?;
+                c.q0.iter().all(|&v| v == q).then(|| num(q))
+            })
+            .collect();
+        match uniform {
+            Some(q) => s.push_str(&format!(
+                "; Case 2 uses {} rad in every coordinate",
+                words(&q)
+            )),
+            None => s.push_str(&format!(
+                "; Case 2 uses {}",
+                words(
+                    &case2
+                        .controllers()
+                        .iter()
+                        .map(|c| format!("`q(0) = {}`", list(&c.q0)))
+                        .collect::<Vec<_>>()
+                )
+            )),
+        }
+    }
+    s.push('.');
+    s
+}
+
+/// `[-1, 0, 1]` as `{−1, 0, 1}^3` and its node count.
+fn grid(centres: Option<&Value>) -> (String, String) {
+    let levels: Vec<f64> = centres
+        .and_then(Value::as_array)
+        .map(|a| a.iter().filter_map(Value::as_float).collect())
+        .unwrap_or_default();
+    if levels.is_empty() {
+        return (UNSET.into(), UNSET.into());
+    }
+    let text: Vec<String> = levels.iter().map(|&l| num(l).replace('-', "−")).collect();
+    (
+        format!("{{{}}}^3", text.join(", ")),
+        levels.len().pow(3).to_string(),
+    )
+}
+
+fn wnn_sentence(wnn: Option<&Table>) -> String {
+    let get = |k: &str| wnn.and_then(|t| t.get(k));
+    let (grid, nodes) = grid(get("centres"));
+    let weights = match get("initial_weights") {
+        Some(Value::Array(_)) => format!("`{}_i`", text(get("initial_weights"))),
+        other => format!("`{}`", text(other)),
+    };
+    format!(
+        "WNN **[choice]**: one network per coordinate with input `(e_i, edot_i, s_i)`, {nodes} \
+         nodes on the grid `{grid}`, dilation {}; initial weights {weights} on every node of \
+         coordinate i (**[choice of reading]** of Table 5); `N_hat(0) = {}`, `nN = {}` **[choice]**.",
+        text(get("dilation")),
+        text(get("n_hat_initial")),
+        text(get("n_learning_rate"))
+    )
+}
+
+fn rbf_sentence(wnn: Option<&Table>, rbf: Option<&Table>) -> String {
+    match (wnn, rbf) {
+        (Some(w), Some(r)) if w == r => "NFTSMC-RBF: the same as the WNN with a Gaussian basis, \
+             same centres, width, rates and initial weights."
+            .into(),
+        (_, Some(r)) => format!(
+            "NFTSMC-RBF: the WNN's structure with a Gaussian basis and its own network: {}.",
+            r.iter()
+                .map(|(k, v)| format!("`{k} = {}`", text(Some(v))))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        (_, None) => format!("NFTSMC-RBF: {UNSET}."),
+    }
+}
+
+fn observer_sentence(observer: Option<&Table>) -> String {
+    let gain = match observer.and_then(|t| at(t, "observer.gain")) {
+        Some(Value::Array(_)) => {
+            let v = text(observer.and_then(|t| at(t, "observer.gain")));
+            format!("diag({})", v.trim_start_matches('[').trim_end_matches(']'))
+        }
+        other => format!("{} I", text(other)),
+    };
+    format!(
+        "NFTSMC-DO **[choice]**: Chen-type lumped-uncertainty observer, `L = {gain}`, `Gamma_hat(0) = 0`."
+    )
+}
+
+/// The leaves of a table as `(dotted path, value)`, in key order.
+fn leaves(t: &Table, prefix: &str, out: &mut Vec<(String, Value)>) {
+    for (k, v) in t {
+        let path = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            Value::Table(sub) => leaves(sub, &path, out),
+            _ => out.push((path, v.clone())),
+        }
+    }
+}
+
+/// The short name of a configuration key in prose: its last part, `N` for the gain `n_gain`.
+fn key_name(path: &str) -> &str {
+    match path.rsplit('.').next().unwrap_or(path) {
+        "n_gain" => "N",
+        other => other,
+    }
+}
+
+/// The Fig. 3 variants against the first controller: `` `g2 = 1.3` and `1.9`, `N = 5` and `50` ``.
+fn variants_text(s: Option<&CheckedScenario>) -> String {
+    let Some(s) = s else {
+        return UNSET.into();
+    };
+    let tables = configs(s);
+    let Some((_, _, first)) = tables.first() else {
+        return UNSET.into();
+    };
+    let mut base = Vec::new();
+    leaves(first, "", &mut base);
+    // (changed keys, values in order of the variants)
+    let mut groups: Vec<(String, Vec<String>)> = Vec::new();
+    for (_, _, t) in tables.iter().skip(1) {
+        let mut mine = Vec::new();
+        leaves(t, "", &mut mine);
+        let changed: Vec<(&str, String)> = mine
+            .iter()
+            .filter(|(k, v)| base.iter().find(|(b, _)| b == k).map(|(_, bv)| bv) != Some(v))
+            .map(|(k, v)| (key_name(k), text(Some(v))))
+            .collect();
+        let values = distinct(changed.iter().map(|(_, v)| v.clone()));
+        let (key, value) = match values.as_slice() {
+            [one] => (
+                changed
+                    .iter()
+                    .map(|(k, _)| *k)
+                    .collect::<Vec<_>>()
+                    .join(" = "),
+                one.clone(),
+            ),
+            _ => (
+                changed
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {v}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                String::new(),
+            ),
+        };
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push(value),
+            None => groups.push((key, vec![value])),
+        }
+    }
+    groups
+        .iter()
+        .map(|(key, values)| {
+            let mut items: Vec<String> = values.iter().map(|v| format!("`{v}`")).collect();
+            if let Some(first) = items.first_mut() {
+                *first = if values[0].is_empty() {
+                    format!("`{key}`")
+                } else {
+                    format!("`{key} = {}`", values[0])
+                };
+            }
+            words(&items)
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The SPEC choices and simulation settings that separate our numbers from the paper's.
+pub fn differences(cases: &[Case]) -> Vec<String> {
+    let Some(first) = cases.first().map(|c| &c.scenario) else {
+        return Vec::new();
+    };
+    let get = |t: &Option<Table>, path: &str| text(t.as_ref().and_then(|t| at(t, path)));
+    let wnn = config(cases, "case3", "nftsmc_wnn");
+    let rbf = config(cases, "case4", "nftsmc_rbf");
+    let wnn4 = config(cases, "case4", "nftsmc_wnn");
+    let hosmc = config(cases, "case1-hosmc", "hosmc");
+    let tsmc = config(cases, "case1", "nonsingular_tsmc");
+    let exponent = tsmc
+        .as_ref()
+        .and_then(|t| at(t, "surface.exponent"))
+        .and_then(Value::as_float)
+        .map_or(UNSET.into(), frac);
+    let main = scenario(cases, "case3").unwrap_or(first);
+    let (sim, m) = (main.sim(), main.metrics());
+    let window_end = if m.window_end == sim.duration {
+        "T".to_string()
+    } else {
+        format!("{} s", m.window_end)
+    };
+    let [a, b] = paper::AVERAGING_WINDOW;
+    let [e1, e2] = paper::ENERGY_UPPER_LIMITS;
+    vec![
+        reference_sentence(first),
+        initial_sentence(first, scenario(cases, "case2")),
+        format!(
+            "Uncertainty bound `rho = a0 + a1 |e| + a2 |edot|`, elementwise **[choice]**; switching gain `eps = {}` **[choice]**.",
+            eps_values(cases.iter().map(|c| &c.scenario))
+        ),
+        wnn_sentence(wnn.as_ref().and_then(|t| t.get("wnn")).and_then(Value::as_table)),
+        rbf_sentence(
+            wnn4.as_ref().and_then(|t| t.get("wnn")).and_then(Value::as_table),
+            rbf.as_ref().and_then(|t| t.get("rbf")).and_then(Value::as_table),
+        ),
+        observer_sentence(config(cases, "case4", "nftsmc_do").as_ref()),
+        format!(
+            "HOSMC **[choice]**: super-twisting on the same surface, `k1 = {}`, `k2 = {}`.",
+            get(&hosmc, "reaching.k1"),
+            get(&hosmc, "reaching.k2")
+        ),
+        format!(
+            "Case 1 \"TSMC\" **[choice]**: the nonsingular TSMC of Feng, Yu and Man (2002) with `beta = {}`, `p/q = {exponent}`, `eta = {}`; the paper's ref. [{}] is not specified further.",
+            get(&tsmc, "surface.beta"),
+            get(&tsmc, "reaching.eps"),
+            paper::TSMC_REFERENCE
+        ),
+        format!(
+            "Fig. 3 parameter variants **[choice]**: the paper does not list them; we run the paper's set against {}, one change at a time.",
+            variants_text(scenario(cases, "case1-params"))
+        ),
+        format!(
+            "Steady-state window **[choice]**: `[{} s, {window_end}]` for the mean error, RMSE, IAE and ITAE (the paper's text mentions {a}–{b} s for averages); energy and smoothness over the whole run (the paper's formula shows an integral from 0 to {e1} or {e2}, the exponent being lost).",
+            m.window_start
+        ),
+        format!(
+            "Convergence time: the first `t_c` after which `|e_i| <= delta` for good, `delta = {} rad`; the paper does not state its threshold.",
+            sci(m.delta)
+        ),
+        format!(
+            "Simulation: sampled-data control every `Tc = {} s` with zero-order hold; plant integrated by `{:?}` with step `dt = {} s`; duration {} s; adaptive states by forward Euler at `Tc`; metrics on every control sample, threshold `delta = {} rad`, window `[{}, {}] s`. The paper states none of its step size, solver or thresholds.",
+            sim.control_period, sim.integrator, sim.dt, sim.duration, m.delta, m.window_start, m.window_end
+        ),
+        "Why exact digits cannot match: the paper's step size, solver, sampling, convergence threshold, metric window and several signs and exponents (lost in extraction) are unknown; sliding-mode chattering makes steady-state metrics (RMSE, smoothness) depend strongly on the step size and sampling; and the paper's own tables are not always consistent with its printed percentages (see the \"from its table\" columns).".into(),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::overrides::{Override, apply_all};
+    use crate::report::CASES;
+    use crate::source::{check_tree, scenario_tree};
+    use spacearm_sim::run::ScenarioOutcome;
+
+    /// The report's cases as checked scenarios with empty outcomes, with `overrides(preset)`.
+    fn cases(overrides: impl Fn(&str) -> Vec<Override>) -> Vec<Case> {
+        CASES
+            .iter()
+            .map(|&preset| {
+                let mut tree = scenario_tree(preset).unwrap();
+                apply_all(&mut tree, &overrides(preset)).unwrap();
+                let scenario = check_tree(tree, preset).unwrap();
+                Case {
+                    preset,
+                    outcome: ScenarioOutcome {
+                        name: preset.into(),
+                        description: String::new(),
+                        n: 3,
+                        scenario_toml: String::new(),
+                        runs: Vec::new(),
+                    },
+                    scenario,
+                    wall_time: 0.0,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_value_is_found_in_the_presets() {
+        let cases = cases(|_| Vec::new());
+        let text = differences(&cases).join("\n");
+        assert!(!text.contains(UNSET), "{text}");
+        assert!(!sensitivity_baseline(&cases, "case3").contains(UNSET));
+        assert_eq!(
+            settings_line(&cases, None),
+            "Every case of SPEC §6, duration 20 s (the paper's T), dt = control period = 1e-4 s, RK4."
+        );
+        assert_eq!(
+            sensitivity_baseline(&cases, "case3"),
+            "dt = 1e-4 s, eps = 0.5, sign, kappa = 0.8"
+        );
+        for expected in [
+            "`q(0) = [2, 2, 2] rad`, `qdot(0) = 0`; Case 2 uses 1.5, 2 and 2.5 rad in every coordinate.",
+            "27 nodes on the grid `{−1, 0, 1}^3`, dilation 2; initial weights `[0.1, 0.2, 0.5]_i`",
+            "`N_hat(0) = 20`, `nN = 0.01`",
+            "same centres, width, rates and initial weights.",
+            "`L = 50 I`",
+            "`k1 = 10`, `k2 = 20`",
+            "`beta = 1`, `p/q = 5/3`, `eta = 0.5`",
+            "against `g2 = 1.3` and `1.9`, `N = 5` and `50`, `b1 = b2 = 0.5` and `2`, one change",
+            "`[5 s, T]`",
+            "`delta = 1e-3 rad`",
+        ] {
+            assert!(text.contains(expected), "{expected}\nnot in\n{text}");
+        }
+    }
+
+    #[test]
+    fn the_text_follows_the_presets() {
+        let set = |key: &str, value: Value| Override {
+            key: key.into(),
+            value,
+        };
+        let cases = cases(|preset| match preset {
+            "case3" => vec![set(
+                "controllers.NFTSMC-WNN.wnn.dilation",
+                Value::Float(3.0),
+            )],
+            "case4" => vec![
+                set("controllers.NFTSMC-WNN.wnn.dilation", Value::Float(3.0)),
+                set("controllers.NFTSMC-RBF.rbf.dilation", Value::Float(3.0)),
+                set("controllers.NFTSMC-DO.observer.gain", Value::Float(40.0)),
+            ],
+            _ => vec![set("sim.dt", Value::Float(5e-5))],
+        });
+        let text = differences(&cases).join("\n");
+        assert!(text.contains("dilation 3;"), "{text}");
+        assert!(text.contains("`L = 40 I`"), "{text}");
+        assert!(settings_line(&cases, None).contains("dt = 5e-5 s, control period = 1e-4 s"));
+    }
+
+    #[test]
+    fn fractions_and_numbers() {
+        assert_eq!(frac(5.0 / 4.0), "5/4");
+        assert_eq!(frac(7.0 / 20.0), "7/20");
+        assert_eq!(frac(27.0 / 20.0), "27/20");
+        assert_eq!(frac(5.0 / 3.0), "5/3");
+        assert_eq!(frac(1.0), "1");
+        assert_eq!(sci(1e-4), "1e-4");
+        assert_eq!(num(2.0), "2");
+        assert_eq!(words(&["a".into(), "b".into(), "c".into()]), "a, b and c");
+    }
+
+    #[test]
+    fn the_papers_reference_reads_as_spec_writes_it() {
+        let r = spacearm_sim::Reference::paper();
+        let f: Vec<String> = r
+            .coordinates()
+            .iter()
+            .enumerate()
+            .filter_map(|(i, t)| trajectory(i, t))
+            .collect();
+        assert_eq!(
+            f,
+            [
+                "q_d0 = 5/4 − 7/5 e^−t + 7/20 e^−4t",
+                "q_d1 = 27/20 − e^−t + 1/4 e^−4t",
+                "q_d2 = −11/20 + e^−t − 1/4 e^−4t"
+            ]
+        );
+    }
+}

@@ -1,0 +1,63 @@
+//! Writing a built [`Report`] into its output directory, atomically: `index.html`, `report.md`,
+//! `tables/*.csv` (every table section, plus the claims), `figures/*.svg` (every figure
+//! section's SVG text), `cases/<preset>/` (each case's result folder as `spacearm run` writes it)
+//! and `sensitivity/<factor>/` (the sweep tables). The only I/O of the report.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use spacearm_sim::output::{write_dir_atomically, write_results_with};
+
+use super::build::Inputs;
+use super::compare::TextTable;
+use super::document::{Report, Section};
+use super::render;
+use crate::figures::write_figures;
+use crate::plots::ImageFormat;
+use crate::sweep::write_sweep;
+
+/// Writes `t` as CSV.
+pub fn write_csv(t: &TextTable, path: &Path) -> Result<()> {
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("creating {}", path.display()))?;
+    w.write_record(&t.header)?;
+    for r in &t.rows {
+        w.write_record(r)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// Writes `report`, built from `input`, into `out_dir` (replaced as a whole, or left as it was).
+pub fn write(report: &Report, input: &Inputs, out_dir: &Path) -> Result<()> {
+    write_dir_atomically(out_dir, "index.html", |dir| {
+        let tables = dir.join("tables");
+        std::fs::create_dir_all(&tables)?;
+        std::fs::create_dir_all(dir.join("figures"))?;
+        for case in input.cases {
+            write_results_with(&case.outcome, dir.join("cases").join(case.preset), |d| {
+                let plots = d.join("plots");
+                std::fs::create_dir_all(&plots)?;
+                write_figures(&case.outcome, &plots, ImageFormat::Svg)
+                    .map_err(|e| format!("{e:#}"))?;
+                Ok(())
+            })?;
+        }
+        for r in input.sensitivity.unwrap_or_default() {
+            write_sweep(&r.sweep, &dir.join("sensitivity").join(r.factor.name))
+                .map_err(|e| format!("{e:#}"))?;
+        }
+        write_csv(&report.claims_table(), &tables.join("claims.csv"))?;
+        for section in &report.sections {
+            match section {
+                Section::Table(t) => write_csv(t, &tables.join(format!("{}.csv", t.id)))?,
+                Section::Figure(f) => std::fs::write(dir.join(&f.file), &f.svg)?,
+                _ => {}
+            }
+        }
+        std::fs::write(dir.join("report.md"), render::markdown(report))?;
+        std::fs::write(dir.join("index.html"), render::html(report))?;
+        Ok(())
+    })
+    .with_context(|| format!("writing the report to {}", out_dir.display()))
+}
