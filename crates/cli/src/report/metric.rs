@@ -1,70 +1,46 @@
-//! The metrics the paper tabulates, and the paper's way of turning them into improvements.
+//! The metrics the paper tabulates, as the report names and formats them. The metrics
+//! themselves and both improvement rules are sim's ([`spacearm_sim::metrics::Metric`]); this
+//! module only adds headings and number formats.
 
-use spacearm_sim::metrics::{CoordinateMetrics, improvement};
+use spacearm_sim::metrics::CoordinateMetrics;
+pub use spacearm_sim::metrics::Metric;
 
 use super::paper::Overall;
 
-/// A metric of SPEC §5 that one of the paper's tables reports.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Metric {
-    /// Convergence time `t_c` (s).
-    ConvergenceTime,
-    /// Signed mean error over the window (rad); improvements compare magnitudes.
-    MeanError,
-    /// RMSE over the window (rad).
-    Rmse,
-    /// IAE over the window (rad·s).
-    Iae,
-    /// ITAE over the window (rad·s²).
-    Itae,
-    /// Energy `∫ |tau qdot| dt` (J).
-    Energy,
-    /// Smoothness `∫ (dtau/dt)² dt` (N²·m²/s).
-    Smoothness,
+/// How the report names and prints a [`Metric`].
+pub trait MetricText: Copy {
+    /// Column heading with unit, e.g. `RMSE (rad)`.
+    fn heading(self) -> String;
+    /// Short name in prose, e.g. `convergence time`.
+    fn short(self) -> &'static str;
+    /// Our value of the metric.
+    fn get(self, m: &CoordinateMetrics) -> Option<f64>;
+    /// Formats a value of this metric.
+    fn format(self, v: Option<f64>) -> String;
 }
 
-impl Metric {
-    /// Column heading with unit.
-    pub fn heading(self) -> &'static str {
-        match self {
-            Metric::ConvergenceTime => "Convergence time (s)",
-            Metric::MeanError => "Mean error (rad)",
-            Metric::Rmse => "RMSE (rad)",
-            Metric::Iae => "IAE (rad·s)",
-            Metric::Itae => "ITAE (rad·s²)",
-            Metric::Energy => "Energy (J)",
-            Metric::Smoothness => "Smoothness (N²m²/s)",
-        }
+impl MetricText for Metric {
+    fn heading(self) -> String {
+        let title = self.title();
+        let mut chars = title.chars();
+        let first = chars.next().map(|c| c.to_uppercase().collect::<String>());
+        format!(
+            "{}{} ({})",
+            first.unwrap_or_default(),
+            chars.as_str(),
+            self.unit()
+        )
     }
 
-    /// Short name.
-    pub fn short(self) -> &'static str {
-        match self {
-            Metric::ConvergenceTime => "convergence time",
-            Metric::MeanError => "mean error",
-            Metric::Rmse => "RMSE",
-            Metric::Iae => "IAE",
-            Metric::Itae => "ITAE",
-            Metric::Energy => "energy",
-            Metric::Smoothness => "smoothness",
-        }
+    fn short(self) -> &'static str {
+        self.title()
     }
 
-    /// Our value of the metric.
-    pub fn get(self, m: &CoordinateMetrics) -> Option<f64> {
-        match self {
-            Metric::ConvergenceTime => m.convergence_time,
-            Metric::MeanError => m.mean_error,
-            Metric::Rmse => m.rmse,
-            Metric::Iae => m.iae,
-            Metric::Itae => m.itae,
-            Metric::Energy => Some(m.energy),
-            Metric::Smoothness => Some(m.smoothness),
-        }
+    fn get(self, m: &CoordinateMetrics) -> Option<f64> {
+        self.of(m)
     }
 
-    /// Formats a value of this metric.
-    pub fn format(self, v: Option<f64>) -> String {
+    fn format(self, v: Option<f64>) -> String {
         match v {
             None => "—".into(),
             Some(v) if self == Metric::ConvergenceTime => format!("{v:.3}"),
@@ -74,31 +50,26 @@ impl Metric {
     }
 }
 
-/// Per-coordinate improvement of `a` over baseline `b`, `(B − A)/B · 100 %` (SPEC §5), on
-/// magnitudes for the signed mean error (as the paper's Table 3 does).
-pub fn per_coordinate(metric: Metric, a: Option<f64>, b: Option<f64>) -> Option<f64> {
-    if metric == Metric::MeanError {
-        improvement(a.map(f64::abs), b.map(f64::abs))
-    } else {
-        improvement(a, b)
-    }
+/// Improvements of `a` over baseline `b` (one value per coordinate each) by sim's rules: per
+/// coordinate, and overall by the paper's convention `how`.
+pub fn improvements(
+    metric: Metric,
+    how: Overall,
+    a: &[Option<f64>],
+    b: &[Option<f64>],
+) -> (Vec<Option<f64>>, Option<f64>) {
+    (
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| metric.improvement(*x, *y))
+            .collect(),
+        metric.overall_improvement(how, a, b),
+    )
 }
 
 /// The overall improvement of `a` over `b` (one value per coordinate each), the paper's way.
 pub fn overall(metric: Metric, how: Overall, a: &[Option<f64>], b: &[Option<f64>]) -> Option<f64> {
-    match how {
-        Overall::MeanOfCoordinates => {
-            let mut sum = 0.0;
-            for (x, y) in a.iter().zip(b) {
-                sum += per_coordinate(metric, *x, *y)?;
-            }
-            (!a.is_empty()).then(|| sum / a.len() as f64)
-        }
-        Overall::OfTotals => {
-            let total = |v: &[Option<f64>]| -> Option<f64> { v.iter().copied().sum() };
-            per_coordinate(metric, total(a), total(b))
-        }
-    }
+    metric.overall_improvement(how, a, b)
 }
 
 /// Formats a percentage.
@@ -142,6 +113,32 @@ mod tests {
                         p.metric
                     );
                 }
+            }
+        }
+    }
+
+    /// The overall figures the report's prose cites are printed with the convention it names
+    /// and follow from the paper's own values.
+    #[test]
+    fn cited_figures_follow_from_the_papers_values() {
+        use crate::report::paper::{CITED_MEAN, CITED_TOTALS, table};
+        for (list, how) in [
+            (&CITED_MEAN[..], Overall::MeanOfCoordinates),
+            (&CITED_TOTALS[..], Overall::OfTotals),
+        ] {
+            for c in list {
+                let (printed, convention) = c.printed().expect("a printed figure");
+                assert_eq!(convention, how, "Table {} {:?}", c.table, c.metric);
+                let t = table(c.table).unwrap();
+                let some = |v: [f64; 3]| v.map(Some).to_vec();
+                let a = some(t.values_of(c.metric, 0).unwrap());
+                let b = some(t.values_of(c.metric, c.baseline).unwrap());
+                let ours = overall(c.metric, how, &a, &b).unwrap();
+                assert!(
+                    (ours - printed).abs() < 0.02,
+                    "Table {}: {ours} vs {printed}",
+                    c.table
+                );
             }
         }
     }

@@ -9,7 +9,7 @@ use spacearm_sim::sweep::RunPlan;
 use spacearm_sim::sweep::{SweepResult, run_sweep_plans};
 
 use super::compare::TextTable;
-use super::metric::{Metric, percent};
+use super::metric::{Metric, MetricText, percent};
 use super::paper::Overall;
 
 /// One factor: its name, the keys it changes together, and its levels (one value per key).
