@@ -103,7 +103,7 @@ fn configs(s: &CheckedScenario) -> Vec<(&str, &'static str, Table)> {
         .iter()
         .filter(|c| c.controller.kind() != "open_loop")
         .filter_map(|c| {
-            Table::try_from(&c.controller)
+            Table::try_from(c.controller)
                 .ok()
                 .map(|t| (c.label.as_str(), c.controller.kind(), t))
         })
