@@ -31,6 +31,7 @@ pub mod math;
 mod params;
 #[cfg(feature = "serde")]
 pub mod serde_array;
+pub mod spatial;
 mod two_link;
 
 pub use chain::{ChainPositions, PlanarChain};

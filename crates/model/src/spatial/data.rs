@@ -1,0 +1,483 @@
+//! The workspace of the algorithms ("data" in Pinocchio's model/data split) and the recursions
+//! that fill it: forward kinematics, the composite-rigid-body algorithm (CRBA) for the inertia
+//! matrix, recursive Newton–Euler (RNEA) for the bias forces, the `LLᵀ` factorisation, and the
+//! partial derivatives of the inertia matrix.
+//!
+//! Everything here is expressed in the **base frame** (body 0) at the current instant. Because no
+//! external field acts, the base pose never enters the dynamics, and with all quantities in one
+//! frame the composite inertias are plain sums. (At one instant, base coordinates are a fixed
+//! coordinate change of inertial ones, so spatial identities such as `Ṡ_i = V_i × S_i` hold
+//! unchanged.)
+//!
+//! Velocity coordinates inside this module (`u`): `[v_b (3), ω_b (3), qdot (n)]` with `v_b` the
+//! velocity of the base origin and `ω_b` the angular velocity, both in base coordinates
+//! (Pinocchio's free-flyer convention). The public full-system functions convert to the SPEC's
+//! `[v0 (world), w0 (base), qdot]` (see [`super::floating`]).
+
+use super::algebra::{Force, Motion, Pose, SpatialInertia, Vec3};
+use super::model::SpatialModel;
+use super::{MAX_BODIES, MAX_DOF};
+use crate::error::ModelError;
+
+/// A square matrix of the largest system, used up to the model's size (`6 + n`).
+pub type DofMatrix = [[f64; MAX_DOF]; MAX_DOF];
+
+/// The workspace of every spatial algorithm: fixed size, reused between calls, never allocating.
+/// A `SpatialData` can serve any [`SpatialModel`]; its contents are only meaningful after the
+/// functions that fill them (documented at each use).
+#[derive(Clone, Debug)]
+pub struct SpatialData {
+    /// Pose of each body in the base frame.
+    pub(crate) pose: [Pose; MAX_BODIES],
+    /// Each joint's motion subspace `S_i` in base coordinates (entry 0 unused).
+    pub(crate) axis: [Motion; MAX_BODIES],
+    /// Each body's spatial inertia in base coordinates.
+    pub(crate) inertia: [SpatialInertia; MAX_BODIES],
+    /// Composite inertia of the subtree rooted at each body, base coordinates.
+    pub(crate) composite: [SpatialInertia; MAX_BODIES],
+    /// `F_i = I^c_i S_i`, base coordinates.
+    pub(crate) column: [Force; MAX_BODIES],
+    /// Body twists (base coordinates) from the last [`rnea`].
+    pub(crate) velocity: [Motion; MAX_BODIES],
+    /// Body accelerations, then wrenches (base coordinates), from the last [`rnea`].
+    pub(crate) acceleration: [Motion; MAX_BODIES],
+    pub(crate) force: [Force; MAX_BODIES],
+    /// The inertia matrix `H_u` (velocity coordinates `u`), from [`crba`].
+    pub(crate) mass: DofMatrix,
+    /// The bias or inverse-dynamics forces in `u` coordinates, from [`rnea`].
+    pub(crate) bias: [f64; MAX_DOF],
+    /// Lower-triangular `L` with `H_u = L Lᵀ`, from [`factorize`].
+    pub(crate) factor: DofMatrix,
+}
+
+impl Default for SpatialData {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl SpatialData {
+    /// A zeroed workspace (about 18 KB).
+    pub fn new() -> Self {
+        SpatialData {
+            pose: [Pose::IDENTITY; MAX_BODIES],
+            axis: [Motion::ZERO; MAX_BODIES],
+            inertia: [SpatialInertia::ZERO; MAX_BODIES],
+            composite: [SpatialInertia::ZERO; MAX_BODIES],
+            column: [Force::ZERO; MAX_BODIES],
+            velocity: [Motion::ZERO; MAX_BODIES],
+            acceleration: [Motion::ZERO; MAX_BODIES],
+            force: [Force::ZERO; MAX_BODIES],
+            mass: [[0.0; MAX_DOF]; MAX_DOF],
+            bias: [0.0; MAX_DOF],
+            factor: [[0.0; MAX_DOF]; MAX_DOF],
+        }
+    }
+
+    /// Pose of body `i` in the base frame (after [`kinematics`]).
+    pub fn body_pose(&self, i: usize) -> &Pose {
+        &self.pose[i]
+    }
+
+    /// The inertia matrix `H_u` in base-frame coordinates `u = (v_b, ω_b, qdot)` (after
+    /// [`crba`]; leading `(6 + n)²` block).
+    pub fn inertia_matrix_local(&self) -> &DofMatrix {
+        &self.mass
+    }
+
+    /// The generalized forces in `u` coordinates from the last [`rnea`] (leading `6 + n`).
+    pub fn generalized_forces_local(&self) -> &[f64] {
+        &self.bias
+    }
+
+    /// Composite inertia of the whole system about the base origin, base coordinates
+    /// (after [`crba`]).
+    pub fn system_inertia(&self) -> &SpatialInertia {
+        &self.composite[0]
+    }
+}
+
+/// The velocity index of joint coordinate `k` in `u` (and in the SPEC's full coordinates).
+#[inline]
+pub(crate) fn joint_dof(k: usize) -> usize {
+    6 + k
+}
+
+/// The motion vector of base velocity coordinate `d < 6` in base coordinates: `d < 3` is the
+/// linear velocity along axis `d`, `3 <= d < 6` the angular velocity about axis `d - 3`.
+#[inline]
+pub(crate) fn base_axis(d: usize) -> Motion {
+    let mut e = Vec3::zeros();
+    e[d % 3] = 1.0;
+    if d < 3 {
+        Motion::new(Vec3::zeros(), e)
+    } else {
+        Motion::new(e, Vec3::zeros())
+    }
+}
+
+/// The `u` components of a wrench on the base: `[f; n]`.
+#[inline]
+pub(crate) fn base_components(f: &Force) -> [f64; 6] {
+    [
+        f.linear.x,
+        f.linear.y,
+        f.linear.z,
+        f.angular.x,
+        f.angular.y,
+        f.angular.z,
+    ]
+}
+
+/// Forward kinematics: every body's pose, joint axis and inertia in the base frame, for joint
+/// coordinates `q` (rad or m, indexed by coordinate; `q.len() >= n`).
+pub fn kinematics(model: &SpatialModel, data: &mut SpatialData, q: &[f64]) {
+    let nb = model.n_bodies;
+    data.pose[0] = Pose::IDENTITY;
+    data.inertia[0] = model.bodies[0].inertia;
+    for i in 1..nb {
+        let body = &model.bodies[i];
+        let local = body
+            .placement
+            .compose(&body.joint.displacement(q[body.coordinate]));
+        let pose = data.pose[body.parent].compose(&local);
+        data.axis[i] = pose.act_motion(&body.joint.motion_subspace());
+        data.inertia[i] = body.inertia.act(&pose);
+        data.pose[i] = pose;
+    }
+}
+
+/// The composite-rigid-body algorithm: fills the composite inertias, the columns
+/// `F_i = I^c_i S_i` and the inertia matrix `H_u` (after [`kinematics`]).
+///
+/// `H_u` has the base block `I^c_0`, base-to-joint columns `F_j`, and joint entries
+/// `H_kl = S_k · F_l` when body k is body l or one of its ancestors (zero across branches).
+pub fn crba(model: &SpatialModel, data: &mut SpatialData) {
+    let nb = model.n_bodies;
+    data.composite[..nb].copy_from_slice(&data.inertia[..nb]);
+    for i in (1..nb).rev() {
+        let c = data.composite[i];
+        data.composite[model.bodies[i].parent] += c;
+    }
+    let h = &mut data.mass;
+    // Base block: I^c_0 in u coordinates (linear first).
+    let total = &data.composite[0];
+    for (a, row) in h.iter_mut().enumerate().take(6) {
+        let f = total.mul_motion(&base_axis(a));
+        // Row a of the symmetric block is column a.
+        let col = base_components(&f);
+        row[..6].copy_from_slice(&col);
+    }
+    for j in 1..nb {
+        let f = data.composite[j].mul_motion(&data.axis[j]);
+        data.column[j] = f;
+        let dj = joint_dof(model.bodies[j].coordinate);
+        let col = base_components(&f);
+        for a in 0..6 {
+            h[a][dj] = col[a];
+            h[dj][a] = col[a];
+        }
+        // Walk from j to the base: H_kj = S_k · F_j for every ancestor k (and k = j).
+        let mut k = j;
+        while k != 0 {
+            let dk = joint_dof(model.bodies[k].coordinate);
+            let v = data.axis[k].dot(&f);
+            h[dk][dj] = v;
+            h[dj][dk] = v;
+            k = model.bodies[k].parent;
+        }
+    }
+    // Zero the entries of bodies on different branches.
+    for j in 1..nb {
+        let dj = joint_dof(model.bodies[j].coordinate);
+        for l in 1..nb {
+            if !model.is_ancestor(j, l) && !model.is_ancestor(l, j) {
+                let dl = joint_dof(model.bodies[l].coordinate);
+                h[dj][dl] = 0.0;
+            }
+        }
+    }
+}
+
+/// Recursive Newton–Euler: the generalized forces (`u` coordinates, into `data.bias`) that give
+/// base acceleration `base_acceleration` (base coordinates, `d/dt` of `u`'s base part) and joint
+/// accelerations `qddot` at base twist `base_twist` (base coordinates) and joint rates `qdot`
+/// (after [`kinematics`]). With zero accelerations it is the bias `c(q, u)`.
+///
+/// Forward: `V_i = V_λ + S_i q̇_i`, `a_i = a_λ + S_i q̈_i + V_i × S_i q̇_i`,
+/// `f_i = I_i a_i + V_i ×* I_i V_i`; backward: `τ_i = S_i · f_i`, `f_λ += f_i`.
+pub fn rnea(
+    model: &SpatialModel,
+    data: &mut SpatialData,
+    base_twist: &Motion,
+    qdot: &[f64],
+    base_acceleration: &Motion,
+    qddot: Option<&[f64]>,
+) {
+    let nb = model.n_bodies;
+    data.velocity[0] = *base_twist;
+    data.acceleration[0] = *base_acceleration;
+    let i0 = &data.inertia[0];
+    data.force[0] =
+        i0.mul_motion(base_acceleration) + base_twist.cross_force(&i0.mul_motion(base_twist));
+    for i in 1..nb {
+        let body = &model.bodies[i];
+        let s = data.axis[i];
+        let qd = qdot[body.coordinate];
+        let v = data.velocity[body.parent] + s * qd;
+        let mut a = data.acceleration[body.parent] + v.cross(&s) * qd;
+        if let Some(qdd) = qddot {
+            a += s * qdd[body.coordinate];
+        }
+        let inertia = &data.inertia[i];
+        data.force[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
+        data.velocity[i] = v;
+        data.acceleration[i] = a;
+    }
+    for i in (1..nb).rev() {
+        let body = &model.bodies[i];
+        let f = data.force[i];
+        data.bias[joint_dof(body.coordinate)] = data.axis[i].dot(&f);
+        data.force[body.parent] += f;
+    }
+    data.bias[..6].copy_from_slice(&base_components(&data.force[0]));
+}
+
+/// `L Lᵀ = H_u` (after [`crba`]), into `data.factor` (lower triangle). Fails when `H_u` is not
+/// numerically positive definite. The leading `k × k` block of `L` factors the leading block of
+/// `H_u`, and the trailing block `L₂₂` gives its Schur complement, `L₂₂ L₂₂ᵀ = H₂₂ - H₂₁ H₁₁⁻¹ H₁₂`.
+pub fn factorize(model: &SpatialModel, data: &mut SpatialData) -> Result<(), ModelError> {
+    cholesky(&data.mass, model.dof(), &mut data.factor)
+}
+
+/// `L Lᵀ = a` for the leading `n × n` block.
+pub(crate) fn cholesky(a: &DofMatrix, n: usize, l: &mut DofMatrix) -> Result<(), ModelError> {
+    for j in 0..n {
+        let mut d = a[j][j];
+        for k in 0..j {
+            d -= l[j][k] * l[j][k];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return Err(ModelError::NotPositiveDefinite);
+        }
+        let d = crate::math::sqrt(d);
+        l[j][j] = d;
+        let inv = 1.0 / d;
+        for i in j + 1..n {
+            let mut c = a[i][j];
+            for k in 0..j {
+                c -= l[i][k] * l[j][k];
+            }
+            l[i][j] = c * inv;
+        }
+    }
+    Ok(())
+}
+
+/// Solves `L y = b` for rows `from..to` of `L` (rows `< from` of `b` are already final).
+#[inline]
+pub(crate) fn forward_substitute(l: &DofMatrix, b: &mut [f64], from: usize, to: usize) {
+    for i in from..to {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i][k] * b[k];
+        }
+        b[i] = s / l[i][i];
+    }
+}
+
+/// Solves `Lᵀ x = y` for the leading `n × n` block.
+#[inline]
+pub(crate) fn back_substitute(l: &DofMatrix, b: &mut [f64], n: usize) {
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= l[k][i] * b[k];
+        }
+        b[i] = s / l[i][i];
+    }
+}
+
+/// `∂H_u/∂q_i` for joint coordinate `i` into `out` (after [`crba`]).
+///
+/// Derivation. In base coordinates the base axes are constant and `H_kl = S_k · (I^c_l S_l)`
+/// for `k ≼ l` (k an ancestor of l or equal to it; a base axis is an ancestor of every joint).
+/// Moving joint i (body b) turns every motion axis below it, `∂S_k/∂q_i = S_i × S_k` for
+/// `b ≺ k`, and every inertia below it, `∂I/∂q_i = S_i ×* I - I S_i ×`. For `k ≼ l`:
+/// - `b ≼ k`: everything in `H_kl` turns together: 0;
+/// - `k ≺ b ≼ l`: only `S_k` stays, `∂H_kl = -(S_i × S_k) · F_l`;
+/// - `l ≺ b`: only the subtree of b turns inside `I^c_l`:
+///   `∂H_kl = -(S_i × S_k) · I^c_b S_l - S_k · I^c_b (S_i × S_l)`;
+/// - otherwise (different branches) 0.
+pub fn mass_matrix_derivative(
+    model: &SpatialModel,
+    data: &SpatialData,
+    i: usize,
+    out: &mut DofMatrix,
+) {
+    let n = model.dof();
+    let b = model.body_of[i];
+    let si = data.axis[b];
+    let ib = &data.composite[b];
+    // Per velocity coordinate d: its body, its axis, and S_i × S_d.
+    let mut body = [0usize; MAX_DOF];
+    let mut axes = [Motion::ZERO; MAX_DOF];
+    for (d, (bd, ax)) in body.iter_mut().zip(axes.iter_mut()).enumerate().take(6) {
+        *bd = 0;
+        *ax = base_axis(d);
+    }
+    for j in 1..model.n_bodies {
+        let d = joint_dof(model.bodies[j].coordinate);
+        body[d] = j;
+        axes[d] = data.axis[j];
+    }
+    for row in out.iter_mut().take(n) {
+        row[..n].fill(0.0);
+    }
+    for k in 0..n {
+        let bk = body[k];
+        if model.is_ancestor(b, bk) {
+            // b ≼ k: row and column vanish for every l with k ≼ l; for l ≺ k the entry is
+            // handled from l's side (by symmetry).
+            continue;
+        }
+        let x_k = si.cross(&axes[k]);
+        for l in 0..n {
+            let bl = body[l];
+            // Require k ≼ l (ties between base axes or equal bodies included).
+            if !model.is_ancestor(bk, bl) {
+                continue;
+            }
+            let v = if model.is_ancestor(b, bl) {
+                // k ≺ b ≼ l.
+                let fl = if bl == 0 {
+                    data.composite[0].mul_motion(&axes[l])
+                } else {
+                    data.column[bl]
+                };
+                -x_k.dot(&fl)
+            } else if model.is_ancestor(bl, b) {
+                // l ≺ b.
+                -x_k.dot(&ib.mul_motion(&axes[l]))
+                    - axes[k].dot(&ib.mul_motion(&si.cross(&axes[l])))
+            } else {
+                0.0
+            };
+            out[k][l] = v;
+            out[l][k] = v;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::JointKind;
+    use crate::spatial::algebra::{Mat3, rotation_rpy};
+    use crate::spatial::model::rigid_inertia;
+
+    /// A small tree: base, a two-link arm and a one-link branch, one joint prismatic.
+    fn tree() -> SpatialModel {
+        let i = |m: f64, c: Vec3| {
+            let r = rotation_rpy([0.3 * m, -0.2, 0.7]);
+            let d = Mat3::from_diagonal(&Vec3::new(0.3, 0.4, 0.5)) * m;
+            rigid_inertia(m, c, r * d * r.transpose()).unwrap()
+        };
+        let mut m = SpatialModel::new(i(100.0, Vec3::new(0.1, -0.05, 0.02)));
+        let p = |x: f64, y: f64| Pose::from_xyz_rpy([x, y, 0.3], [0.2, -0.4, 1.1]);
+        let a = Vec3::new(0.3, -0.5, 0.8);
+        m.add_body(
+            0,
+            p(1.0, 0.2),
+            JointKind::Revolute,
+            a,
+            2,
+            i(5.0, Vec3::new(0.3, 0.0, 0.1)),
+        )
+        .unwrap();
+        m.add_body(
+            1,
+            p(0.8, -0.1),
+            JointKind::Prismatic,
+            Vec3::new(1.0, 0.2, 0.0),
+            0,
+            i(3.0, Vec3::new(0.2, 0.1, 0.0)),
+        )
+        .unwrap();
+        m.add_body(
+            0,
+            p(-1.0, 0.4),
+            JointKind::Revolute,
+            Vec3::new(0.0, 1.0, 0.1),
+            1,
+            i(4.0, Vec3::new(-0.2, 0.1, 0.3)),
+        )
+        .unwrap();
+        m.finish().unwrap()
+    }
+
+    /// `H_u = Σ_i J_iᵀ I_i J_i` with each body's Jacobian `J_i` (base coordinates: the base axes
+    /// and the axes of the joints on its path), against the CRBA.
+    #[test]
+    fn crba_equals_the_sum_over_bodies() {
+        let model = tree();
+        let mut data = SpatialData::new();
+        let q = [0.4, -1.1, 2.0];
+        kinematics(&model, &mut data, &q);
+        crba(&model, &mut data);
+        let n = model.dof();
+        let mut brute = [[0.0; MAX_DOF]; MAX_DOF];
+        for i in 0..model.n_bodies {
+            let mut cols = [Motion::ZERO; MAX_DOF];
+            for (d, c) in cols.iter_mut().enumerate().take(6) {
+                *c = base_axis(d);
+            }
+            for j in 1..model.n_bodies {
+                if model.is_ancestor(j, i) {
+                    cols[joint_dof(model.bodies[j].coordinate)] = data.axis[j];
+                }
+            }
+            for a in 0..n {
+                let f = data.inertia[i].mul_motion(&cols[a]);
+                for (b, col) in cols.iter().enumerate().take(n) {
+                    brute[a][b] += col.dot(&f);
+                }
+            }
+        }
+        for a in 0..n {
+            for b in 0..n {
+                assert!((brute[a][b] - data.mass[a][b]).abs() < 1e-12, "{a} {b}");
+            }
+        }
+    }
+
+    /// Inverse dynamics is linear in the accelerations with the CRBA matrix as its slope:
+    /// `rnea(u̇ = e_j) - rnea(0) = H_u e_j`.
+    #[test]
+    fn rnea_slope_is_the_crba_matrix() {
+        let model = tree();
+        let mut data = SpatialData::new();
+        let q = [0.4, -1.1, 2.0];
+        let qd = [0.3, 0.7, -0.5];
+        let twist = Motion::new(Vec3::new(0.1, -0.2, 0.3), Vec3::new(0.5, 0.1, -0.4));
+        kinematics(&model, &mut data, &q);
+        crba(&model, &mut data);
+        rnea(&model, &mut data, &twist, &qd, &Motion::ZERO, None);
+        let bias = data.bias;
+        let n = model.dof();
+        for j in 0..n {
+            let (acc, qdd) = if j < 6 {
+                (base_axis(j), [0.0; 3])
+            } else {
+                let mut e = [0.0; 3];
+                e[j - 6] = 1.0;
+                (Motion::ZERO, e)
+            };
+            rnea(&model, &mut data, &twist, &qd, &acc, Some(&qdd));
+            for i in 0..n {
+                let slope = data.bias[i] - bias[i];
+                assert!((slope - data.mass[i][j]).abs() < 1e-11, "{i} {j}");
+            }
+        }
+    }
+}

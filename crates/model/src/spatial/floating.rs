@@ -1,0 +1,458 @@
+//! The full floating-base system: state, inertia matrix and bias in the SPEC's coordinates,
+//! forward dynamics with an applied base wrench, momentum, energy, centre of mass, and the RK4
+//! step with its quaternion rule.
+//!
+//! **Frames (SPEC §7).** The base pose is its frame's origin `p` (m, world) and the unit
+//! quaternion `Q = (w, x, y, z)` (scalar first) that maps base coordinates to world ones. The
+//! base twist is `v_b = (v0, w0)`: `v0` the velocity of the base frame origin **in the world
+//! frame** (m/s), `w0` the angular velocity **in the base frame** (rad/s), as MuJoCo's free
+//! joint keeps them. The full velocity is `ν = (v0, w0, qdot)` (6 + n), and the full equations
+//! `H(q, R) ν̇ + c(q, R, ν) = Q` use exactly these coordinates, `ν̇` being the plain time
+//! derivative of `ν`. The generalized force `Q = (f_b, n_b, tau)` is a force `f_b` on the base
+//! origin (N, world frame), a torque `n_b` (N·m, base frame) and the joint efforts.
+//!
+//! **Relation to the base-frame coordinates `u = (Rᵀ v0, w0, qdot)` of the recursions.**
+//! `u = P ν` with `P = diag(Rᵀ, 1, 1)`, `u̇ = P ν̇ + Ṗ ν`, `Ṗ ν = (-w0 × Rᵀ v0, 0, 0)`, hence
+//! `H = Pᵀ H_u P` and `c = Pᵀ (c_u + H_u Ṗ ν)`; the last term is the RNEA with base acceleration
+//! `Ṗ ν`.
+//!
+//! **Quaternion rule.** `Q̇ = ½ Q ⊗ (0, w0)`, integrated as four ordinary state components in
+//! every RK4 stage (the stage quaternions are not normalised; the rotation a stage uses is that of
+//! `Q/|Q|`); after each full step `Q ← Q/|Q|`. `Q` and `-Q` are the same attitude.
+
+use nalgebra::SVector;
+
+use super::algebra::{Force, Mat3, Motion, Pose, Vec3};
+use super::data::{
+    DofMatrix, SpatialData, back_substitute, crba, factorize, forward_substitute, joint_dof,
+    kinematics, rnea,
+};
+use super::model::SpatialModel;
+use super::{MAX_DOF, MAX_JOINTS};
+use crate::error::ModelError;
+
+/// A unit quaternion `(w, x, y, z)`, scalar first.
+pub type Quat = [f64; 4];
+
+/// The rotation matrix of `Q / |Q|` (maps base coordinates to world coordinates).
+pub fn quaternion_to_rotation(q: &Quat) -> Mat3 {
+    let n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    let s = 2.0 / n2;
+    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+    Mat3::new(
+        1.0 - s * (y * y + z * z),
+        s * (x * y - w * z),
+        s * (x * z + w * y),
+        s * (x * y + w * z),
+        1.0 - s * (x * x + z * z),
+        s * (y * z - w * x),
+        s * (x * z - w * y),
+        s * (y * z + w * x),
+        1.0 - s * (x * x + y * y),
+    )
+}
+
+/// A unit quaternion for a rotation matrix (Shepperd's method), with `w >= 0`.
+pub fn rotation_to_quaternion(r: &Mat3) -> Quat {
+    let t = r.trace();
+    let q = if t > r[(0, 0)] && t > r[(1, 1)] && t > r[(2, 2)] {
+        let s = 2.0 * crate::math::sqrt(1.0 + t);
+        [
+            0.25 * s,
+            (r[(2, 1)] - r[(1, 2)]) / s,
+            (r[(0, 2)] - r[(2, 0)]) / s,
+            (r[(1, 0)] - r[(0, 1)]) / s,
+        ]
+    } else if r[(0, 0)] >= r[(1, 1)] && r[(0, 0)] >= r[(2, 2)] {
+        let s = 2.0 * crate::math::sqrt(1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)]);
+        [
+            (r[(2, 1)] - r[(1, 2)]) / s,
+            0.25 * s,
+            (r[(0, 1)] + r[(1, 0)]) / s,
+            (r[(0, 2)] + r[(2, 0)]) / s,
+        ]
+    } else if r[(1, 1)] >= r[(2, 2)] {
+        let s = 2.0 * crate::math::sqrt(1.0 + r[(1, 1)] - r[(0, 0)] - r[(2, 2)]);
+        [
+            (r[(0, 2)] - r[(2, 0)]) / s,
+            (r[(0, 1)] + r[(1, 0)]) / s,
+            0.25 * s,
+            (r[(1, 2)] + r[(2, 1)]) / s,
+        ]
+    } else {
+        let s = 2.0 * crate::math::sqrt(1.0 + r[(2, 2)] - r[(0, 0)] - r[(1, 1)]);
+        [
+            (r[(1, 0)] - r[(0, 1)]) / s,
+            (r[(0, 2)] + r[(2, 0)]) / s,
+            (r[(1, 2)] + r[(2, 1)]) / s,
+            0.25 * s,
+        ]
+    };
+    if q[0] < 0.0 {
+        [-q[0], -q[1], -q[2], -q[3]]
+    } else {
+        q
+    }
+}
+
+/// The quaternion rate `½ Q ⊗ (0, ω)` for a body-frame angular velocity `ω` (rad/s).
+#[inline]
+pub fn quaternion_rate(q: &Quat, w: &Vec3) -> Quat {
+    [
+        0.5 * (-q[1] * w.x - q[2] * w.y - q[3] * w.z),
+        0.5 * (q[0] * w.x + q[2] * w.z - q[3] * w.y),
+        0.5 * (q[0] * w.y + q[3] * w.x - q[1] * w.z),
+        0.5 * (q[0] * w.z + q[1] * w.y - q[2] * w.x),
+    ]
+}
+
+/// `Q / |Q|`.
+#[inline]
+pub fn normalize_quaternion(q: &Quat) -> Quat {
+    let n = crate::math::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    [q[0] / n, q[1] / n, q[2] / n, q[3] / n]
+}
+
+/// The state of the full floating system with `N` joint coordinates (see the module docs for
+/// frames).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FloatingState<const N: usize> {
+    /// Base frame origin in the world frame (m).
+    pub position: Vec3,
+    /// World-from-base unit quaternion `(w, x, y, z)`.
+    pub orientation: Quat,
+    /// Joint coordinates (rad or m), in the model's coordinate order.
+    pub q: SVector<f64, N>,
+    /// Velocity of the base frame origin, world frame (m/s).
+    pub linear_velocity: Vec3,
+    /// Angular velocity of the base, base frame (rad/s).
+    pub angular_velocity: Vec3,
+    /// Joint rates (rad/s or m/s).
+    pub qdot: SVector<f64, N>,
+}
+
+impl<const N: usize> FloatingState<N> {
+    /// At rest at the world origin, base frame aligned with the world, joints at `q`.
+    pub fn at_rest(q: SVector<f64, N>) -> Self {
+        FloatingState {
+            position: Vec3::zeros(),
+            orientation: [1.0, 0.0, 0.0, 0.0],
+            q,
+            linear_velocity: Vec3::zeros(),
+            angular_velocity: Vec3::zeros(),
+            qdot: SVector::zeros(),
+        }
+    }
+
+    /// The rotation of the base (base to world coordinates).
+    pub fn rotation(&self) -> Mat3 {
+        quaternion_to_rotation(&self.orientation)
+    }
+
+    /// The base pose in the world.
+    pub fn base_pose(&self) -> Pose {
+        Pose::new(self.rotation(), self.position)
+    }
+
+    /// The base twist in base coordinates, `(w0, Rᵀ v0)` as a [`Motion`].
+    pub fn base_twist_local(&self) -> Motion {
+        Motion::new(
+            self.angular_velocity,
+            self.rotation().transpose() * self.linear_velocity,
+        )
+    }
+}
+
+/// The time derivative of a [`FloatingState`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FloatingRate<const N: usize> {
+    /// `ṗ = v0` (m/s, world).
+    pub position: Vec3,
+    /// `Q̇ = ½ Q ⊗ (0, w0)`.
+    pub orientation: Quat,
+    /// `q̇` (rad/s or m/s).
+    pub q: SVector<f64, N>,
+    /// `v̇0` (m/s², world).
+    pub linear_velocity: Vec3,
+    /// `ẇ0` (rad/s², base frame).
+    pub angular_velocity: Vec3,
+    /// `q̈`.
+    pub qdot: SVector<f64, N>,
+}
+
+/// The efforts on the full system, held over a step: a force on the base origin (N, world
+/// frame), a torque on the base (N·m, base frame) and the joint efforts (N·m or N).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Efforts<const N: usize> {
+    /// Force on the base origin, world frame (N). Zero for a free-floating robot.
+    pub base_force: Vec3,
+    /// Torque on the base, base frame (N·m): zero when free floating, the attitude control
+    /// torque (reaction wheels) in the attitude-controlled mode.
+    pub base_torque: Vec3,
+    /// Joint efforts.
+    pub tau: SVector<f64, N>,
+}
+
+impl<const N: usize> Efforts<N> {
+    /// Joint efforts only (free floating).
+    pub fn joints(tau: SVector<f64, N>) -> Self {
+        Efforts {
+            base_force: Vec3::zeros(),
+            base_torque: Vec3::zeros(),
+            tau,
+        }
+    }
+}
+
+fn check_size<const N: usize>(model: &SpatialModel) {
+    assert!(
+        N == model.joint_count() && N <= MAX_JOINTS,
+        "state has {N} joint coordinates, the model {}",
+        model.joint_count()
+    );
+}
+
+fn check_finite<const N: usize>(s: &FloatingState<N>) -> Result<(), ModelError> {
+    let all = s
+        .position
+        .iter()
+        .chain(s.orientation.iter())
+        .chain(s.q.iter())
+        .chain(s.linear_velocity.iter())
+        .chain(s.angular_velocity.iter())
+        .chain(s.qdot.iter());
+    for (index, &value) in all.enumerate() {
+        if !value.is_finite() {
+            return Err(ModelError::NonFiniteInput { index, value });
+        }
+    }
+    Ok(())
+}
+
+/// The inertia matrix `H` of the full system in `ν = (v0, w0, qdot)` coordinates
+/// ((6 + n)², SI units) into `out` (leading block). Leaves `data` holding the kinematics and CRBA
+/// of `state`.
+pub fn full_mass_matrix<const N: usize>(
+    model: &SpatialModel,
+    data: &mut SpatialData,
+    state: &FloatingState<N>,
+    out: &mut DofMatrix,
+) {
+    check_size::<N>(model);
+    kinematics(model, data, state.q.as_slice());
+    crba(model, data);
+    let r = state.rotation();
+    to_world_coordinates(model, &data.mass, &r, out);
+}
+
+/// `Pᵀ A P` for `P = diag(Rᵀ, 1, 1)`: rotates the first three rows and columns to the world.
+fn to_world_coordinates(model: &SpatialModel, a: &DofMatrix, r: &Mat3, out: &mut DofMatrix) {
+    let n = model.dof();
+    for i in 0..n {
+        out[i][..n].copy_from_slice(&a[i][..n]);
+    }
+    // Rows: out[0..3][j] = R a[0..3][j].
+    for j in 0..n {
+        let v = *r * Vec3::new(a[0][j], a[1][j], a[2][j]);
+        out[0][j] = v.x;
+        out[1][j] = v.y;
+        out[2][j] = v.z;
+    }
+    // Columns: out[i][0..3] = R (row i's first three entries).
+    for row in out.iter_mut().take(n) {
+        let v = *r * Vec3::new(row[0], row[1], row[2]);
+        row[0] = v.x;
+        row[1] = v.y;
+        row[2] = v.z;
+    }
+}
+
+/// Runs kinematics, CRBA and the bias RNEA of `state` in `u` coordinates, with the base
+/// acceleration that makes the bias refer to `ν̇` (see the module docs).
+fn prepare<const N: usize>(model: &SpatialModel, data: &mut SpatialData, state: &FloatingState<N>) {
+    kinematics(model, data, state.q.as_slice());
+    crba(model, data);
+    let twist = state.base_twist_local();
+    let pdot_nu = Motion::new(Vec3::zeros(), -twist.angular.cross(&twist.linear));
+    rnea(model, data, &twist, state.qdot.as_slice(), &pdot_nu, None);
+}
+
+/// The bias `c(q, R, ν)` of the full system in `ν` coordinates (Coriolis, centrifugal and
+/// gyroscopic forces; no gravity) into `out[..6 + n]`.
+pub fn full_bias<const N: usize>(
+    model: &SpatialModel,
+    data: &mut SpatialData,
+    state: &FloatingState<N>,
+    out: &mut [f64],
+) {
+    check_size::<N>(model);
+    prepare(model, data, state);
+    let n = model.dof();
+    out[..n].copy_from_slice(&data.bias[..n]);
+    let f = state.rotation() * Vec3::new(out[0], out[1], out[2]);
+    out[..3].copy_from_slice(f.as_slice());
+}
+
+/// Forward dynamics of the full floating system: the rate of `state` under `efforts`
+/// (`H ν̇ = Q - c`, solved by `LLᵀ`). Fails on a non-finite state or an inertia matrix that is
+/// not positive definite.
+pub fn forward_dynamics_full<const N: usize>(
+    model: &SpatialModel,
+    data: &mut SpatialData,
+    state: &FloatingState<N>,
+    efforts: &Efforts<N>,
+) -> Result<FloatingRate<N>, ModelError> {
+    check_size::<N>(model);
+    check_finite(state)?;
+    prepare(model, data, state);
+    factorize(model, data)?;
+    let n = model.dof();
+    let r = state.rotation();
+    // Right-hand side in u coordinates: Q_u = P⁻ᵀ Q, whose base part is (Rᵀ f_b, n_b).
+    let fb = r.transpose() * efforts.base_force;
+    let mut b = [0.0; MAX_DOF];
+    for a in 0..3 {
+        b[a] = fb[a] - data.bias[a];
+        b[3 + a] = efforts.base_torque[a] - data.bias[3 + a];
+    }
+    for k in 0..N {
+        b[joint_dof(k)] = efforts.tau[k] - data.bias[joint_dof(k)];
+    }
+    forward_substitute(&data.factor, &mut b, 0, n);
+    back_substitute(&data.factor, &mut b, n);
+    // The bias included H_u Ṗ ν, so the solution is P ν̇ itself: v̇0 = R (P ν̇)_lin.
+    let vb_dot = Vec3::new(b[0], b[1], b[2]);
+    Ok(FloatingRate {
+        position: state.linear_velocity,
+        orientation: quaternion_rate(&state.orientation, &state.angular_velocity),
+        q: state.qdot,
+        linear_velocity: r * vb_dot,
+        angular_velocity: Vec3::new(b[3], b[4], b[5]),
+        qdot: SVector::from_fn(|k, _| b[joint_dof(k)]),
+    })
+}
+
+/// `state + h · rate`, component-wise (no normalisation: the quaternion rule of the module docs).
+pub fn advance<const N: usize>(
+    state: &FloatingState<N>,
+    rate: &FloatingRate<N>,
+    h: f64,
+) -> FloatingState<N> {
+    let mut q = state.orientation;
+    for (qi, ri) in q.iter_mut().zip(rate.orientation.iter()) {
+        *qi += h * ri;
+    }
+    FloatingState {
+        position: state.position + rate.position * h,
+        orientation: q,
+        q: state.q + rate.q * h,
+        linear_velocity: state.linear_velocity + rate.linear_velocity * h,
+        angular_velocity: state.angular_velocity + rate.angular_velocity * h,
+        qdot: state.qdot + rate.qdot * h,
+    }
+}
+
+/// One classical RK4 step of length `dt` (s) of the full system with `efforts` held constant,
+/// using the quaternion rule of the module docs (quaternion renormalised at the end).
+pub fn rk4_step<const N: usize>(
+    model: &SpatialModel,
+    data: &mut SpatialData,
+    state: &FloatingState<N>,
+    efforts: &Efforts<N>,
+    dt: f64,
+) -> Result<FloatingState<N>, ModelError> {
+    let k1 = forward_dynamics_full(model, data, state, efforts)?;
+    let k2 = forward_dynamics_full(model, data, &advance(state, &k1, 0.5 * dt), efforts)?;
+    let k3 = forward_dynamics_full(model, data, &advance(state, &k2, 0.5 * dt), efforts)?;
+    let k4 = forward_dynamics_full(model, data, &advance(state, &k3, dt), efforts)?;
+    let mut out = *state;
+    let w = dt / 6.0;
+    out.position += (k1.position + (k2.position + k3.position) * 2.0 + k4.position) * w;
+    for i in 0..4 {
+        out.orientation[i] += w
+            * (k1.orientation[i]
+                + 2.0 * (k2.orientation[i] + k3.orientation[i])
+                + k4.orientation[i]);
+    }
+    out.orientation = normalize_quaternion(&out.orientation);
+    out.q += (k1.q + (k2.q + k3.q) * 2.0 + k4.q) * w;
+    out.linear_velocity +=
+        (k1.linear_velocity + (k2.linear_velocity + k3.linear_velocity) * 2.0 + k4.linear_velocity)
+            * w;
+    out.angular_velocity += (k1.angular_velocity
+        + (k2.angular_velocity + k3.angular_velocity) * 2.0
+        + k4.angular_velocity)
+        * w;
+    out.qdot += (k1.qdot + (k2.qdot + k3.qdot) * 2.0 + k4.qdot) * w;
+    Ok(out)
+}
+
+/// The system's momentum, energy and centre of mass at one state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SystemMomentum {
+    /// Linear momentum, world frame (kg·m/s).
+    pub linear: Vec3,
+    /// Angular momentum about the system centre of mass, world frame (kg·m²/s).
+    pub angular_about_com: Vec3,
+    /// Angular momentum about the world origin, world frame (kg·m²/s).
+    pub angular_about_origin: Vec3,
+    /// System centre of mass, world frame (m).
+    pub com: Vec3,
+    /// Kinetic energy `½ νᵀ H ν` (J).
+    pub kinetic_energy: f64,
+}
+
+/// Momentum, kinetic energy and centre of mass of the full system at `state`.
+pub fn system_momentum<const N: usize>(
+    model: &SpatialModel,
+    data: &mut SpatialData,
+    state: &FloatingState<N>,
+) -> SystemMomentum {
+    check_size::<N>(model);
+    kinematics(model, data, state.q.as_slice());
+    crba(model, data);
+    let twist = state.base_twist_local();
+    let n = model.dof();
+    let mut u = [0.0; MAX_DOF];
+    u[..3].copy_from_slice(twist.linear.as_slice());
+    u[3..6].copy_from_slice(twist.angular.as_slice());
+    u[6..n].copy_from_slice(state.qdot.as_slice());
+    let mut h = [0.0; 6];
+    let mut energy = 0.0;
+    for i in 0..n {
+        let hu: f64 = (0..n).map(|j| data.mass[i][j] * u[j]).sum();
+        energy += 0.5 * u[i] * hu;
+        if i < 6 {
+            h[i] = hu;
+        }
+    }
+    // Base-coordinate momentum about the base origin: linear h[0..3], angular h[3..6].
+    let momentum = Force::new(Vec3::new(h[3], h[4], h[5]), Vec3::new(h[0], h[1], h[2]));
+    let c_local = data.composite[0].com();
+    let r = state.rotation();
+    let linear = r * momentum.linear;
+    let about_com_local = momentum.angular - c_local.cross(&momentum.linear);
+    let com = state.position + r * c_local;
+    SystemMomentum {
+        linear,
+        angular_about_com: r * about_com_local,
+        angular_about_origin: r * momentum.angular + state.position.cross(&linear),
+        com,
+        kinetic_energy: energy,
+    }
+}
+
+/// The pose in the world of frame `frame` of the model (after nothing; runs the kinematics).
+pub fn frame_pose<const N: usize>(
+    model: &SpatialModel,
+    data: &mut SpatialData,
+    state: &FloatingState<N>,
+    frame: usize,
+) -> Pose {
+    check_size::<N>(model);
+    kinematics(model, data, state.q.as_slice());
+    let f = model.frames()[frame];
+    state
+        .base_pose()
+        .compose(&data.pose[f.body].compose(&f.placement))
+}
