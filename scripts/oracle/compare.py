@@ -56,25 +56,31 @@ def quat_rate(q, w):
     )
 
 
+def mujoco_model(urdf):
+    """The URDF in MuJoCo with a free joint added to its root body (the base); gravity,
+    contacts, constraints (joint limits) and springs/dampers off. Compiled in memory: no MJCF is
+    written, so nothing is rounded."""
+    spec = mujoco.MjSpec.from_file(urdf)
+    spec.worldbody.first_body().add_freejoint()
+    spec.option.gravity = [0.0, 0.0, 0.0]
+    spec.option.disableflags |= (
+        mujoco.mjtDisableBit.mjDSBL_CONTACT
+        | mujoco.mjtDisableBit.mjDSBL_LIMIT
+        | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+        | mujoco.mjtDisableBit.mjDSBL_SPRING
+        | mujoco.mjtDisableBit.mjDSBL_DAMPER
+        | mujoco.mjtDisableBit.mjDSBL_GRAVITY
+    )
+    return spec.compile()
+
+
 class MuJoCoOracle:
-    """MuJoCo with a free joint added to the URDF's root body; gravity, contacts, constraints
-    (joint limits) and springs/dampers off."""
+    """MuJoCo (see mujoco_model)."""
 
     name = "mujoco"
 
     def __init__(self, urdf, coordinates):
-        spec = mujoco.MjSpec.from_file(urdf)
-        spec.worldbody.first_body().add_freejoint()
-        spec.option.gravity = [0.0, 0.0, 0.0]
-        spec.option.disableflags |= (
-            mujoco.mjtDisableBit.mjDSBL_CONTACT
-            | mujoco.mjtDisableBit.mjDSBL_LIMIT
-            | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
-            | mujoco.mjtDisableBit.mjDSBL_SPRING
-            | mujoco.mjtDisableBit.mjDSBL_DAMPER
-            | mujoco.mjtDisableBit.mjDSBL_GRAVITY
-        )
-        self.m = spec.compile()
+        self.m = mujoco_model(urdf)
         self.d = mujoco.MjData(self.m)
         self.n = len(coordinates)
         self.qadr = [self.m.joint(c).qposadr[0] for c in coordinates]

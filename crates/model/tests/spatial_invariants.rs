@@ -12,6 +12,7 @@
 //!   (Routh reduction with zero momentum), so its Coriolis forces are the Christoffel ones.
 //! - The same three for the attitude-controlled model in the rotation-vector chart.
 //! - Momentum: with no base wrench the world-frame momentum is constant for any joint torques.
+#![allow(clippy::needless_range_loop)] // matrix and vector entries by index, as in the formulas
 mod spatial_support;
 
 use nalgebra::SVector;

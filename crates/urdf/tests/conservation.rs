@@ -75,9 +75,9 @@ fn run<const N: usize>(
     d
 }
 
-/// RK4 step (s): the energy error of RK4 scales as dt⁴; 1e-3 s left 5e-10 on the dual-arm robot
-/// over 100 s, 5e-4 s leaves a few 1e-11.
-const DT: f64 = 5e-4;
+/// RK4 step (s) of the 100 s runs: RK4's drift scales as dt⁴; on the dual-arm robot 1e-3 s left
+/// 5e-10 and 5e-4 s about 1e-10 (at the bound), 2.5e-4 s leaves about 1e-11.
+const DT: f64 = 2.5e-4;
 
 fn zero_torque<const N: usize>(file: &str) {
     let robot = robot(file);
@@ -105,14 +105,15 @@ fn joint_torques<const N: usize>(file: &str) {
     let mut d0 = Matrix::<N>::zeros();
     ff.mass_matrix(&q0, &mut d0);
     let (w, zeta) = (2.0, 0.7);
-    let d = run::<N>(&robot.model, 20.0, DT, |t, s| {
+    let dt = 5e-4;
+    let d = run::<N>(&robot.model, 20.0, dt, |t, s| {
         SVector::from_fn(|k, _| {
             let q_ref = q0[k] + 0.5 * ((0.5 + 0.1 * k as f64) * t).sin();
             d0[(k, k)] * (w * w * (q_ref - s.q[k]) - 2.0 * zeta * w * s.qdot[k])
         })
     });
     println!(
-        "{file}: 20 s, joint servo torques only, RK4 dt = {DT} s: relative drift linear momentum {:.1e}, angular \
+        "{file}: 20 s, joint servo torques only, RK4 dt = {dt} s: relative drift linear momentum {:.1e}, angular \
          momentum {:.1e}",
         d.linear, d.angular
     );

@@ -99,7 +99,7 @@ fn run(robot_file: &str) {
             "trajectory_velocity",
         ] {
             let err = table[quantity].as_f64().expect("a number");
-            if !(err <= TOLERANCE) {
+            if err.is_nan() || err > TOLERANCE {
                 failures.push(format!("{engine} {quantity}: {err:e}"));
             }
         }

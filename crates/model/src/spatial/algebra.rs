@@ -402,6 +402,19 @@ impl SpatialInertia {
         }
     }
 
+    /// The twist `V` whose momentum is `f`: `I⁻¹ f` by the centre-of-mass split
+    /// `ω = I_c⁻¹ (n - c × f)`, `v = f/m + c × ω` (`I_c` the inertia about the CoM `c`), with a
+    /// 3 × 3 Cholesky; `None` when `m <= 0` or `I_c` is not positive definite.
+    pub fn solve(&self, f: &Force) -> Option<Motion> {
+        if self.mass.is_nan() || self.mass <= 0.0 {
+            return None;
+        }
+        let c = self.first_moment / self.mass;
+        let ic = self.inertia_about_com();
+        let w = ic.cholesky()?.solve(&(f.angular - c.cross(&f.linear)));
+        Some(Motion::new(w, f.linear / self.mass + c.cross(&w)))
+    }
+
     /// The 6 × 6 matrix `[I_o [h]×; [h]×ᵀ m·1]` (angular first); for tests.
     pub fn matrix(&self) -> Matrix6<f64> {
         let mut m = Matrix6::zeros();
@@ -478,6 +491,8 @@ mod tests {
         let i = inertia();
         let m = Motion::new(Vec3::new(0.1, 0.2, -0.3), Vec3::new(1.0, -2.0, 0.5));
         assert!((i.mul_motion(&m).to_vector() - i.matrix() * m.to_vector()).norm() < 1e-13);
+        let back = i.solve(&i.mul_motion(&m)).unwrap();
+        assert!((back - m).to_vector().norm() < 1e-13);
         // I' = ᶜX_Pᵀ I ᶜX_P with ᶜX_P = (ᴾX_C)⁻¹.
         let cxp = x.motion_matrix().try_inverse().unwrap();
         let expected = cxp.transpose() * i.matrix() * cxp;

@@ -14,8 +14,10 @@
 //! (Pinocchio's free-flyer convention). The public full-system functions convert to the SPEC's
 //! `[v0 (world), w0 (base), qdot]` (see [`super::floating`]).
 
+use nalgebra::{Matrix6, Vector6};
+
 use super::algebra::{Force, Motion, Pose, SpatialInertia, Vec3};
-use super::model::SpatialModel;
+use super::model::{JointKind, SpatialModel};
 use super::{MAX_BODIES, MAX_DOF};
 use crate::error::ModelError;
 
@@ -48,6 +50,16 @@ pub struct SpatialData {
     pub(crate) bias: [f64; MAX_DOF],
     /// Lower-triangular `L` with `H_u = L Lᵀ`, from [`factorize`].
     pub(crate) factor: DofMatrix,
+    /// Articulated-body algorithm: articulated inertias and bias forces (base coordinates,
+    /// angular first), `U_i = I^A_i S_i`, `1/D_i` with `D_i = S_iᵀ U_i`, `u_i = τ_i - S_iᵀ p^A_i`, the
+    /// velocity-product accelerations `c_i = V_i × S_i q̇_i` and the body accelerations.
+    pub(crate) articulated: [Matrix6<f64>; MAX_BODIES],
+    pub(crate) articulated_bias: [Vector6<f64>; MAX_BODIES],
+    pub(crate) aba_u: [Vector6<f64>; MAX_BODIES],
+    pub(crate) aba_d: [f64; MAX_BODIES],
+    pub(crate) aba_tau: [f64; MAX_BODIES],
+    pub(crate) aba_c: [Vector6<f64>; MAX_BODIES],
+    pub(crate) aba_acc: [Vector6<f64>; MAX_BODIES],
 }
 
 impl Default for SpatialData {
@@ -57,7 +69,7 @@ impl Default for SpatialData {
 }
 
 impl SpatialData {
-    /// A zeroed workspace (about 18 KB).
+    /// A zeroed workspace (about 25 KB).
     pub fn new() -> Self {
         SpatialData {
             pose: [Pose::IDENTITY; MAX_BODIES],
@@ -71,6 +83,13 @@ impl SpatialData {
             mass: [[0.0; MAX_DOF]; MAX_DOF],
             bias: [0.0; MAX_DOF],
             factor: [[0.0; MAX_DOF]; MAX_DOF],
+            articulated: [Matrix6::zeros(); MAX_BODIES],
+            articulated_bias: [Vector6::zeros(); MAX_BODIES],
+            aba_u: [Vector6::zeros(); MAX_BODIES],
+            aba_d: [0.0; MAX_BODIES],
+            aba_tau: [0.0; MAX_BODIES],
+            aba_c: [Vector6::zeros(); MAX_BODIES],
+            aba_acc: [Vector6::zeros(); MAX_BODIES],
         }
     }
 
@@ -137,12 +156,45 @@ pub fn kinematics(model: &SpatialModel, data: &mut SpatialData, q: &[f64]) {
     data.inertia[0] = model.bodies[0].inertia;
     for i in 1..nb {
         let body = &model.bodies[i];
-        let local = body
-            .placement
-            .compose(&body.joint.displacement(q[body.coordinate]));
+        let qi = q[body.coordinate];
+        // The joint frame in the parent: placement ∘ joint displacement.
+        let local = match body.joint.kind {
+            JointKind::Revolute => {
+                let (s, c) = crate::math::sin_cos(qi);
+                Pose::new(
+                    body.placement.rotation + body.rotation_k * s + body.rotation_k2 * (1.0 - c),
+                    body.placement.translation,
+                )
+            }
+            JointKind::Prismatic => Pose::new(
+                body.placement.rotation,
+                body.placement.translation + body.placement.rotation * (body.joint.axis * qi),
+            ),
+        };
         let pose = data.pose[body.parent].compose(&local);
-        data.axis[i] = pose.act_motion(&body.joint.motion_subspace());
-        data.inertia[i] = body.inertia.act(&pose);
+        let a = pose.rotation * body.joint.axis;
+        data.axis[i] = match body.joint.kind {
+            JointKind::Revolute => Motion::new(a, pose.translation.cross(&a)),
+            JointKind::Prismatic => Motion::new(Vec3::zeros(), a),
+        };
+        // The inertia in base coordinates through its centre of mass:
+        // c' = p + R c, I_o' = R I_c Rᵀ + m (|c'|² 1 - c' c'ᵀ).
+        let m = body.inertia.mass;
+        let c = pose.act_point(&body.com);
+        let ri = pose.rotation * body.inertia_about_com;
+        let mut rot = ri * pose.rotation.transpose();
+        let cc = c.dot(&c);
+        for r in 0..3 {
+            for k in 0..3 {
+                rot[(r, k)] -= m * c[r] * c[k];
+            }
+            rot[(r, r)] += m * cc;
+        }
+        data.inertia[i] = SpatialInertia {
+            mass: m,
+            first_moment: c * m,
+            rotational: rot,
+        };
         data.pose[i] = pose;
     }
 }
@@ -168,6 +220,11 @@ pub fn crba(model: &SpatialModel, data: &mut SpatialData) {
         let col = base_components(&f);
         row[..6].copy_from_slice(&col);
     }
+    // Entries of bodies on different branches stay zero.
+    let dof = model.dof();
+    for row in h.iter_mut().take(dof).skip(6) {
+        row[6..dof].fill(0.0);
+    }
     for j in 1..nb {
         let f = data.composite[j].mul_motion(&data.axis[j]);
         data.column[j] = f;
@@ -185,16 +242,6 @@ pub fn crba(model: &SpatialModel, data: &mut SpatialData) {
             h[dk][dj] = v;
             h[dj][dk] = v;
             k = model.bodies[k].parent;
-        }
-    }
-    // Zero the entries of bodies on different branches.
-    for j in 1..nb {
-        let dj = joint_dof(model.bodies[j].coordinate);
-        for l in 1..nb {
-            if !model.is_ancestor(j, l) && !model.is_ancestor(l, j) {
-                let dl = joint_dof(model.bodies[l].coordinate);
-                h[dj][dl] = 0.0;
-            }
         }
     }
 }
@@ -252,23 +299,23 @@ pub fn factorize(model: &SpatialModel, data: &mut SpatialData) -> Result<(), Mod
 
 /// `L Lᵀ = a` for the leading `n × n` block.
 pub(crate) fn cholesky(a: &DofMatrix, n: usize, l: &mut DofMatrix) -> Result<(), ModelError> {
+    #[inline(always)]
+    fn dot(x: &[f64], y: &[f64]) -> f64 {
+        x.iter().zip(y).map(|(a, b)| a * b).sum()
+    }
     for j in 0..n {
-        let mut d = a[j][j];
-        for k in 0..j {
-            d -= l[j][k] * l[j][k];
-        }
+        let (done, rest) = l.split_at_mut(j + 1);
+        let lj = &mut done[j];
+        let d = a[j][j] - dot(&lj[..j], &lj[..j]);
         if d.is_nan() || d <= 0.0 {
             return Err(ModelError::NotPositiveDefinite);
         }
         let d = crate::math::sqrt(d);
-        l[j][j] = d;
+        lj[j] = d;
         let inv = 1.0 / d;
-        for i in j + 1..n {
-            let mut c = a[i][j];
-            for k in 0..j {
-                c -= l[i][k] * l[j][k];
-            }
-            l[i][j] = c * inv;
+        let lj = &done[j];
+        for (i, li) in rest.iter_mut().take(n - j - 1).enumerate() {
+            li[j] = (a[j + 1 + i][j] - dot(&li[..j], &lj[..j])) * inv;
         }
     }
     Ok(())
@@ -278,11 +325,9 @@ pub(crate) fn cholesky(a: &DofMatrix, n: usize, l: &mut DofMatrix) -> Result<(),
 #[inline]
 pub(crate) fn forward_substitute(l: &DofMatrix, b: &mut [f64], from: usize, to: usize) {
     for i in from..to {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * b[k];
-        }
-        b[i] = s / l[i][i];
+        let (done, rest) = b.split_at_mut(i);
+        let s: f64 = l[i][..i].iter().zip(done.iter()).map(|(x, y)| x * y).sum();
+        rest[0] = (rest[0] - s) / l[i][i];
     }
 }
 
@@ -291,10 +336,139 @@ pub(crate) fn forward_substitute(l: &DofMatrix, b: &mut [f64], from: usize, to: 
 pub(crate) fn back_substitute(l: &DofMatrix, b: &mut [f64], n: usize) {
     for i in (0..n).rev() {
         let mut s = b[i];
-        for k in i + 1..n {
-            s -= l[k][i] * b[k];
+        for (k, row) in l.iter().enumerate().take(n).skip(i + 1) {
+            s -= row[i] * b[k];
         }
         b[i] = s / l[i][i];
+    }
+}
+
+/// The articulated-body algorithm (Featherstone's ABA with a floating base), in base
+/// coordinates: the base acceleration `a_0` (base coordinates, `d/dt` of the base twist's
+/// components) and the joint accelerations (into `qddot`, indexed by coordinate) for base twist
+/// `base_twist`, joint rates `qdot`, joint efforts `tau` and a wrench `base_wrench` on the base
+/// (base coordinates, about the base origin), after [`kinematics`]. O(n); it solves the same
+/// equations as [`crba`] + [`rnea`] + [`factorize`] (tested against them).
+///
+/// With all quantities in one frame no transforms are needed between levels:
+/// backward, `U_i = I^A_i S_i`, `D_i = S_i·U_i`, `u_i = τ_i - S_i·p^A_i`,
+/// `I^A_λ += I^A_i - U_i U_iᵀ/D_i`, `p^A_λ += p^A_i + (I^A_i - U_iU_iᵀ/D_i) c_i + U_i u_i/D_i`
+/// (starting from `I^A_i = I_i`, `p^A_i = V_i ×* I_i V_i`); then `I^A_0 a_0 = f_b - p^A_0`; forward,
+/// `q̈_i = (u_i - U_i·(a_λ + c_i))/D_i`, `a_i = a_λ + c_i + S_i q̈_i`.
+pub fn aba(
+    model: &SpatialModel,
+    data: &mut SpatialData,
+    base_twist: &Motion,
+    qdot: &[f64],
+    tau: &[f64],
+    base_wrench: &Force,
+    qddot: &mut [f64],
+) -> Result<Motion, ModelError> {
+    let nb = model.n_bodies;
+    // Velocities, velocity-product accelerations and bias forces.
+    data.velocity[0] = *base_twist;
+    for i in 0..nb {
+        let v = if i == 0 {
+            *base_twist
+        } else {
+            let body = &model.bodies[i];
+            let s = data.axis[i];
+            let qd = qdot[body.coordinate];
+            let vp = data.velocity[body.parent];
+            data.aba_c[i] = vp.cross(&s).to_vector() * qd;
+            data.aba_tau[i] = tau[body.coordinate];
+            let v = vp + s * qd;
+            data.velocity[i] = v;
+            v
+        };
+        let inertia = &data.inertia[i];
+        write_matrix(inertia, &mut data.articulated[i]);
+        data.articulated_bias[i] = v.cross_force(&inertia.mul_motion(&v)).to_vector();
+    }
+    // Articulated inertias are symmetric: only their lower triangles are kept and read.
+    for i in (1..nb).rev() {
+        let s = data.axis[i].to_vector();
+        let parent = model.bodies[i].parent;
+        let (ia, ip) = pair(&mut data.articulated, i, parent);
+        let u_vec = symmetric_mul(ia, &s);
+        let d = s.dot(&u_vec);
+        let u = data.aba_tau[i] - s.dot(&data.articulated_bias[i]);
+        let inv_d = 1.0 / d;
+        // I^a = I^A - U Uᵀ / D, in place, then added to the parent's.
+        let scaled = u_vec * inv_d;
+        for c in 0..6 {
+            for r in c..6 {
+                let v = ia[(r, c)] - scaled[r] * u_vec[c];
+                ia[(r, c)] = v;
+                ip[(r, c)] += v;
+            }
+        }
+        let pa = data.articulated_bias[i] + symmetric_mul(ia, &data.aba_c[i]) + scaled * u;
+        data.articulated_bias[parent] += pa;
+        data.aba_u[i] = u_vec;
+        data.aba_d[i] = inv_d;
+        data.aba_tau[i] = u;
+    }
+    let mut a0 = base_wrench.to_vector() - data.articulated_bias[0];
+    crate::dynamics::solve_spd(&data.articulated[0], &mut a0)?;
+    data.aba_acc[0] = a0;
+    for i in 1..nb {
+        let body = &model.bodies[i];
+        let a = data.aba_acc[body.parent] + data.aba_c[i];
+        let qdd = (data.aba_tau[i] - data.aba_u[i].dot(&a)) * data.aba_d[i];
+        qddot[body.coordinate] = qdd;
+        data.aba_acc[i] = a + data.axis[i].to_vector() * qdd;
+    }
+    Ok(Motion::new(
+        Vec3::new(a0[0], a0[1], a0[2]),
+        Vec3::new(a0[3], a0[4], a0[5]),
+    ))
+}
+
+/// Mutable references to two different entries (`a != b`).
+fn pair<T>(x: &mut [T], a: usize, b: usize) -> (&mut T, &mut T) {
+    debug_assert_ne!(a, b);
+    if a < b {
+        let (lo, hi) = x.split_at_mut(b);
+        (&mut lo[a], &mut hi[0])
+    } else {
+        let (lo, hi) = x.split_at_mut(a);
+        (&mut hi[0], &mut lo[b])
+    }
+}
+
+/// `a x` for a symmetric `a` of which only the lower triangle is read.
+#[inline]
+fn symmetric_mul(a: &Matrix6<f64>, x: &Vector6<f64>) -> Vector6<f64> {
+    let mut y = Vector6::zeros();
+    for c in 0..6 {
+        y[c] += a[(c, c)] * x[c];
+        for r in c + 1..6 {
+            let v = a[(r, c)];
+            y[r] += v * x[c];
+            y[c] += v * x[r];
+        }
+    }
+    y
+}
+
+/// The lower triangle of the 6 × 6 matrix of a spatial inertia (angular first) into `m`:
+/// `I_o` top left, `[h]×ᵀ` bottom left, `m·1` bottom right.
+#[inline]
+fn write_matrix(i: &SpatialInertia, m: &mut Matrix6<f64>) {
+    let h = &i.first_moment;
+    for c in 0..3 {
+        for r in c..3 {
+            m[(r, c)] = i.rotational[(r, c)];
+            m[(r + 3, c + 3)] = if r == c { i.mass } else { 0.0 };
+        }
+    }
+    // [h]×ᵀ = -[h]×.
+    let hxt = [[0.0, h.z, -h.y], [-h.z, 0.0, h.x], [h.y, -h.x, 0.0]];
+    for (r, row) in hxt.iter().enumerate() {
+        for (c, &v) in row.iter().enumerate() {
+            m[(r + 3, c)] = v;
+        }
     }
 }
 
@@ -370,6 +544,7 @@ pub fn mass_matrix_derivative(
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // matrix entries by index, as in the formulas
 mod tests {
     use super::*;
     use crate::spatial::JointKind;

@@ -23,10 +23,7 @@
 use nalgebra::SVector;
 
 use super::algebra::{Force, Mat3, Motion, Pose, Vec3};
-use super::data::{
-    DofMatrix, SpatialData, back_substitute, crba, factorize, forward_substitute, joint_dof,
-    kinematics, rnea,
-};
+use super::data::{DofMatrix, SpatialData, aba, crba, kinematics, rnea};
 use super::model::SpatialModel;
 use super::{MAX_DOF, MAX_JOINTS};
 use crate::error::ModelError;
@@ -294,7 +291,7 @@ pub fn full_bias<const N: usize>(
 }
 
 /// Forward dynamics of the full floating system: the rate of `state` under `efforts`
-/// (`H ν̇ = Q - c`, solved by `LLᵀ`). Fails on a non-finite state or an inertia matrix that is
+/// (`H ν̇ = Q - c`, solved in O(n) by the articulated-body algorithm, [`aba`]). Fails on a non-finite state or an inertia matrix that is
 /// not positive definite.
 pub fn forward_dynamics_full<const N: usize>(
     model: &SpatialModel,
@@ -304,31 +301,29 @@ pub fn forward_dynamics_full<const N: usize>(
 ) -> Result<FloatingRate<N>, ModelError> {
     check_size::<N>(model);
     check_finite(state)?;
-    prepare(model, data, state);
-    factorize(model, data)?;
-    let n = model.dof();
+    kinematics(model, data, state.q.as_slice());
     let r = state.rotation();
-    // Right-hand side in u coordinates: Q_u = P⁻ᵀ Q, whose base part is (Rᵀ f_b, n_b).
-    let fb = r.transpose() * efforts.base_force;
-    let mut b = [0.0; MAX_DOF];
-    for a in 0..3 {
-        b[a] = fb[a] - data.bias[a];
-        b[3 + a] = efforts.base_torque[a] - data.bias[3 + a];
-    }
-    for k in 0..N {
-        b[joint_dof(k)] = efforts.tau[k] - data.bias[joint_dof(k)];
-    }
-    forward_substitute(&data.factor, &mut b, 0, n);
-    back_substitute(&data.factor, &mut b, n);
-    // The bias included H_u Ṗ ν, so the solution is P ν̇ itself: v̇0 = R (P ν̇)_lin.
-    let vb_dot = Vec3::new(b[0], b[1], b[2]);
+    let twist = state.base_twist_local();
+    // The base wrench in base coordinates: (n_b, Rᵀ f_b).
+    let wrench = Force::new(efforts.base_torque, r.transpose() * efforts.base_force);
+    let mut qdd = SVector::<f64, N>::zeros();
+    let a0 = aba(
+        model,
+        data,
+        &twist,
+        state.qdot.as_slice(),
+        efforts.tau.as_slice(),
+        &wrench,
+        qdd.as_mut_slice(),
+    )?;
+    // a0 is d/dt of the base-frame twist: v̇0 = R (v̇_b + w0 × v_b).
     Ok(FloatingRate {
         position: state.linear_velocity,
         orientation: quaternion_rate(&state.orientation, &state.angular_velocity),
         q: state.qdot,
-        linear_velocity: r * vb_dot,
-        angular_velocity: Vec3::new(b[3], b[4], b[5]),
-        qdot: SVector::from_fn(|k, _| b[joint_dof(k)]),
+        linear_velocity: r * (a0.linear + twist.angular.cross(&twist.linear)),
+        angular_velocity: a0.angular,
+        qdot: qdd,
     })
 }
 

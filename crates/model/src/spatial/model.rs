@@ -64,6 +64,24 @@ pub struct Body {
     /// The body's spatial inertia about its own frame origin, in its own coordinates, including
     /// everything rigidly fixed to it.
     pub inertia: SpatialInertia,
+    /// Cached for the kinematics: the inertia as mass, centre of mass and tensor about it.
+    pub(crate) com: Vec3,
+    pub(crate) inertia_about_com: Mat3,
+    /// Cached for the kinematics: `R_p [a]×` and `R_p [a]×²`, so that a revolute joint's local
+    /// rotation is `R_p + sin q · R_p[a]× + (1 - cos q) · R_p[a]×²` (Rodrigues).
+    pub(crate) rotation_k: Mat3,
+    pub(crate) rotation_k2: Mat3,
+}
+
+impl Body {
+    /// Refreshes the cached forms after the inertia or the joint changed.
+    fn refresh(&mut self) {
+        self.com = self.inertia.com();
+        self.inertia_about_com = self.inertia.inertia_about_com();
+        let k = super::algebra::skew(&self.joint.axis);
+        self.rotation_k = self.placement.rotation * k;
+        self.rotation_k2 = self.placement.rotation * (k * k);
+    }
 }
 
 /// A named frame rigidly attached to a body (an end effector, a sensor, a merged link).
@@ -176,12 +194,13 @@ impl core::error::Error for SpatialError {}
 
 /// Smallest eigenvalue of a symmetric 3 × 3 matrix (closed form, trigonometric method).
 fn smallest_eigenvalue(a: &Mat3) -> f64 {
-    let p1 = a[(0, 1)].powi(2) + a[(0, 2)].powi(2) + a[(1, 2)].powi(2);
+    let sq = |x: f64| x * x;
+    let p1 = sq(a[(0, 1)]) + sq(a[(0, 2)]) + sq(a[(1, 2)]);
     let q = a.trace() / 3.0;
     if p1 == 0.0 {
         return a[(0, 0)].min(a[(1, 1)]).min(a[(2, 2)]);
     }
-    let p2 = (a[(0, 0)] - q).powi(2) + (a[(1, 1)] - q).powi(2) + (a[(2, 2)] - q).powi(2) + 2.0 * p1;
+    let p2 = sq(a[(0, 0)] - q) + sq(a[(1, 1)] - q) + sq(a[(2, 2)] - q) + 2.0 * p1;
     let p = crate::math::sqrt(p2 / 6.0);
     let b = (a - Mat3::identity() * q) / p;
     let r = (b.determinant() / 2.0).clamp(-1.0, 1.0);
@@ -230,7 +249,7 @@ pub fn rigid_inertia(
     let i = (i + i.transpose()) * 0.5;
     let tol = 1e-12 * i.trace().abs();
     let smallest = smallest_eigenvalue(&i);
-    if !(smallest > 0.0) {
+    if smallest.is_nan() || smallest <= 0.0 {
         return Err(SpatialError::NonPhysicalInertia {
             rule: "positive definite",
             smallest,
@@ -275,6 +294,10 @@ const PLACEHOLDER_BODY: Body = Body {
     },
     coordinate: usize::MAX,
     inertia: SpatialInertia::ZERO,
+    com: Vec3::new(0.0, 0.0, 0.0),
+    inertia_about_com: Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    rotation_k: Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    rotation_k2: Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
 };
 
 impl SpatialModel {
@@ -283,6 +306,7 @@ impl SpatialModel {
     pub fn new(base_inertia: SpatialInertia) -> Self {
         let mut bodies = [PLACEHOLDER_BODY; MAX_BODIES];
         bodies[0].inertia = base_inertia;
+        bodies[0].refresh();
         let mut ancestors = [0u32; MAX_BODIES];
         ancestors[0] = 1;
         SpatialModel {
@@ -339,7 +363,9 @@ impl SpatialModel {
             },
             coordinate,
             inertia,
+            ..PLACEHOLDER_BODY
         };
+        self.bodies[index].refresh();
         self.ancestors[index] = self.ancestors[parent] | (1 << index);
         self.body_of[coordinate] = index;
         self.n_bodies += 1;
@@ -359,6 +385,7 @@ impl SpatialModel {
             return Err(SpatialError::UnknownParent { parent: body });
         }
         self.bodies[body].inertia += inertia.act(placement);
+        self.bodies[body].refresh();
         self.total_mass += inertia.mass;
         Ok(())
     }

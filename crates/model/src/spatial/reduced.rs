@@ -23,10 +23,10 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::algebra::{Mat3, Motion, Vec3};
+use super::algebra::{Force, Mat3, Motion, Vec3};
 use super::chart::{right_jacobian, right_jacobian_derivative};
 use super::data::{
-    DofMatrix, SpatialData, back_substitute, base_axis, crba, factorize, forward_substitute,
+    DofMatrix, SpatialData, aba, back_substitute, base_axis, crba, factorize, forward_substitute,
     joint_dof, kinematics, mass_matrix_derivative, rnea,
 };
 use super::floating::Quat;
@@ -77,24 +77,32 @@ pub fn free_floating_forward_dynamics(
     tau: &[f64],
     qddot: &mut [f64],
 ) -> Result<(), ModelError> {
-    let n = model.joint_count();
     kinematics(model, data, q);
-    crba(model, data);
-    factorize(model, data)?;
-    let twist = zero_momentum_base_twist(model, data, qdot);
-    rnea(model, data, &twist, qdot, &Motion::ZERO, None);
-    let dof = model.dof();
-    let mut b = [0.0; MAX_DOF];
-    for (i, bi) in b.iter_mut().enumerate().take(dof) {
-        *bi = -data.bias[i];
-    }
-    for k in 0..n {
-        b[joint_dof(k)] += tau[k];
-    }
-    forward_substitute(&data.factor, &mut b, 0, dof);
-    back_substitute(&data.factor, &mut b, dof);
-    qddot[..n].copy_from_slice(&b[6..dof]);
+    let twist = zero_momentum_twist_direct(model, data, qdot)?;
+    aba(model, data, &twist, qdot, tau, &Force::ZERO, qddot)?;
     Ok(())
+}
+
+/// The zero-momentum base twist without the CRBA (after [`kinematics`] only): the momentum of
+/// the motion relative to the base, `h = Σ_i I_i V_i^rel` with `V_i^rel = Σ_{k ≼ i} S_k q̇_k`, must
+/// be cancelled by the base: `I^c_0 V_0 = -h`, `I^c_0 = Σ_i I_i` (all in base coordinates).
+fn zero_momentum_twist_direct(
+    model: &SpatialModel,
+    data: &mut SpatialData,
+    qdot: &[f64],
+) -> Result<Motion, ModelError> {
+    let nb = model.n_bodies;
+    let mut total = data.inertia[0];
+    let mut h = Force::ZERO;
+    data.velocity[0] = Motion::ZERO;
+    for i in 1..nb {
+        let body = &model.bodies[i];
+        let v = data.velocity[body.parent] + data.axis[i] * qdot[body.coordinate];
+        data.velocity[i] = v;
+        h += data.inertia[i].mul_motion(&v);
+        total += data.inertia[i];
+    }
+    total.solve(&(-h)).ok_or(ModelError::NotPositiveDefinite)
 }
 
 /// Attitude-controlled forward dynamics at zero linear momentum: given the base angular velocity
@@ -138,6 +146,7 @@ pub fn attitude_forward_dynamics(
 }
 
 /// The reduced inertia `M = L_kk L_kkᵀ` of the kept block `e..6+n` into `out` (leading block).
+#[allow(clippy::needless_range_loop)] // matrix index notation reads as the formula
 fn reduced_mass(model: &SpatialModel, data: &SpatialData, e: usize, out: &mut DofMatrix) {
     let dof = model.dof();
     let m = dof - e;
@@ -371,6 +380,7 @@ impl<const N: usize> Dynamics<N> for FreeFloating<'_, N> {
 }
 
 /// Writes the generalized Jacobian of `frame` entry by entry through `set(row, col, value)`.
+#[allow(clippy::needless_range_loop)] // matrix index notation reads as the formula
 fn generalized_jacobian(
     model: &SpatialModel,
     data: &mut SpatialData,
