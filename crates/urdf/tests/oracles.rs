@@ -2,7 +2,8 @@
 //! the full floating system's inertia matrix, bias forces and forward dynamics at random states
 //! (random base pose and twist, joint angles and rates, base wrench and joint torques), and a 5 s
 //! open-loop RK4 trajectory (sinusoidal joint torques and a base torque) integrated with the
-//! same step and quaternion rule, so that only the dynamics differ. Tolerance 1e-8, relative to
+//! same step and quaternion rule, so that only the dynamics differ; and on a test robot with
+//! every joint kind. Tolerance 1e-8, relative to
 //! `max(1, largest entry)`.
 //!
 //! The oracles run in Python (scripts/oracle/compare.py). The interpreter is `SPACEARM_PYTHON`,
@@ -55,6 +56,11 @@ fn python() -> Result<PathBuf, String> {
 }
 
 fn run(robot_file: &str) {
+    run_path(&repo().join("examples/robots").join(robot_file));
+}
+
+fn run_path(urdf: &Path) {
+    let robot_file = urdf.file_name().unwrap().to_string_lossy().to_string();
     let python = match python() {
         Ok(p) => p,
         Err(why) => {
@@ -65,9 +71,8 @@ fn run(robot_file: &str) {
             return;
         }
     };
-    let urdf = repo().join("examples/robots").join(robot_file);
-    let robot = Robot::from_file(&urdf).unwrap();
-    let case = oracle_support::case_json(&robot, &urdf, 5, 1);
+    let robot = Robot::from_file(urdf).unwrap();
+    let case = oracle_support::case_json(&robot, urdf, 5, 1);
     let dir = tempfile::tempdir().unwrap();
     let case_path = dir.path().join("case.json");
     let result_path = dir.path().join("result.json");
@@ -123,4 +128,11 @@ fn seven_joint_robot_agrees_with_mujoco_and_pinocchio() {
 #[test]
 fn dual_arm_robot_agrees_with_mujoco_and_pinocchio() {
     run("satellite-dual-arm.urdf");
+}
+
+/// Prismatic and continuous joints, oblique axes, a massive link on a fixed joint mid-chain, two
+/// branches (tests/robots/mixed-joints.urdf).
+#[test]
+fn mixed_joint_kinds_agree_with_mujoco_and_pinocchio() {
+    run_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/robots/mixed-joints.urdf"));
 }

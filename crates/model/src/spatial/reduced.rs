@@ -357,14 +357,30 @@ impl<const N: usize> Dynamics<N> for FreeFloating<'_, N> {
     }
 
     fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
+        let mut d = Matrix::<N>::zeros();
+        self.mass_and_coriolis(q, qdot, &mut d, h);
+    }
+
+    /// Both from one kinematics, CRBA and factorisation.
+    fn mass_and_coriolis(
+        &self,
+        q: &Vector<N>,
+        qdot: &Vector<N>,
+        d: &mut Matrix<N>,
+        h: &mut Matrix<N>,
+    ) {
         let m = self.model;
         let mut data = SpatialData::new();
         kinematics(m, &mut data, q.as_slice());
         crba(m, &mut data);
         if factorize(m, &mut data).is_err() {
+            d.fill(f64::NAN);
             h.fill(f64::NAN);
             return;
         }
+        let mut out = [[0.0; MAX_DOF]; MAX_DOF];
+        reduced_mass(m, &data, 6, &mut out);
+        *d = Matrix::<N>::from_fn(|i, j| out[i][j]);
         let mut a = [[0.0; MAX_DOF]; 6];
         elimination_map(m, &data, 6, &mut a);
         let mut dh = [[0.0; MAX_DOF]; MAX_DOF];
@@ -516,13 +532,27 @@ impl<const N: usize> Dynamics<N> for AttitudeControlled<'_, N> {
     }
 
     fn coriolis_matrix(&self, x: &Vector<N>, xdot: &Vector<N>, h: &mut Matrix<N>) {
+        let mut d = Matrix::<N>::zeros();
+        self.mass_and_coriolis(x, xdot, &mut d, h);
+    }
+
+    /// Both from one kinematics, CRBA and factorisation.
+    fn mass_and_coriolis(
+        &self,
+        x: &Vector<N>,
+        xdot: &Vector<N>,
+        d: &mut Matrix<N>,
+        h: &mut Matrix<N>,
+    ) {
         let model = self.model;
         let mut data = SpatialData::new();
         let Ok(m) = self.inner_mass(x, &mut data) else {
+            d.fill(f64::NAN);
             h.fill(f64::NAN);
             return;
         };
         let t = self.rate_map(x);
+        *d = t.transpose() * m * t;
         let theta = Vec3::new(x[0], x[1], x[2]);
         let mut a = [[0.0; MAX_DOF]; 6];
         elimination_map(model, &data, 3, &mut a);

@@ -144,6 +144,7 @@ fn case<const N: usize>(robot: &Robot, urdf: &Path, states: usize, seed: u64) ->
 pub fn case_json(robot: &Robot, urdf: &Path, states: usize, seed: u64) -> Value {
     match robot.model.joint_count() {
         2 => case::<2>(robot, urdf, states, seed),
+        5 => case::<5>(robot, urdf, states, seed),
         7 => case::<7>(robot, urdf, states, seed),
         13 => case::<13>(robot, urdf, states, seed),
         n => panic!("no oracle case for {n} joints (add the size to case_json)"),
