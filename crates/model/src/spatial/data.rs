@@ -69,7 +69,7 @@ impl Default for SpatialData {
 }
 
 impl SpatialData {
-    /// A zeroed workspace (about 25 KB).
+    /// A zeroed workspace (about 31 KB).
     pub fn new() -> Self {
         SpatialData {
             pose: [Pose::IDENTITY; MAX_BODIES],

@@ -6,7 +6,8 @@
 //! ([`SpatialData`]) and the algorithms (Featherstone's notation; Pinocchio's model/data split):
 //!
 //! - [`kinematics`], [`crba`] (composite-rigid-body inertia matrix), [`rnea`] (Newton–Euler bias
-//!   and inverse dynamics), [`mass_matrix_derivative`];
+//!   and inverse dynamics), [`aba`] (articulated-body forward dynamics, O(n)),
+//!   [`mass_matrix_derivative`];
 //! - the full floating system in the SPEC's coordinates `ν = (v0 world, w0 base, qdot)`:
 //!   [`full_mass_matrix`], [`full_bias`], [`forward_dynamics_full`] (with a base wrench),
 //!   [`rk4_step`] (with the documented quaternion rule), [`system_momentum`], [`frame_pose`];
@@ -15,6 +16,13 @@
 //!   [`Dynamics`](crate::Dynamics) with the Christoffel-form `H`; [`free_floating_forward_dynamics`],
 //!   [`attitude_forward_dynamics`], the generalized Jacobian
 //!   ([`FreeFloating::generalized_jacobian`]).
+//!
+//! Conventions: the base pose is its frame origin (m, world) and a world-from-base unit quaternion
+//! `(w, x, y, z)`; the base twist keeps `v0`, the velocity of the base origin, in the **world**
+//! frame and `w0` in the **base** frame (MuJoCo's free joint); the attitude chart of the
+//! attitude-controlled mode is the rotation vector relative to a reference attitude
+//! ([`chart`]); the quaternion is integrated as `Q̇ = ½ Q ⊗ (0, w0)` in every RK4 stage and
+//! renormalised after each step ([`rk4_step`]).
 //!
 //! Fixed sizes: at most [`MAX_JOINTS`] = 16 joint coordinates, hence [`MAX_BODIES`] = 17 moving
 //! bodies (the base and one per joint; links on fixed joints are merged into their parent), a
@@ -47,5 +55,5 @@ pub use floating::{
 pub use model::{Body, Frame, Joint, JointKind, SpatialError, SpatialModel, rigid_inertia};
 pub use reduced::{
     AttitudeControlled, FreeFloating, attitude_forward_dynamics, chart_rate,
-    free_floating_forward_dynamics, vector_from, zero_momentum_base_twist,
+    free_floating_forward_dynamics, zero_momentum_base_twist,
 };

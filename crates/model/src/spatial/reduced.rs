@@ -21,7 +21,7 @@
 //! momentum the gyroscopic terms it adds (a drift of the base, and forces quadratic in it) are
 //! not in `D` and `H` and act on the controller as a disturbance.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SMatrix;
 
 use super::algebra::{Force, Mat3, Motion, Vec3};
 use super::chart::{right_jacobian, right_jacobian_derivative};
@@ -252,7 +252,7 @@ fn christoffel<const N: usize>(
 /// controllers: `D = H*(q)` (n × n, SI units) and the Christoffel-form `H(q, qdot)`, with
 /// `H qdot = c*` (tested against Newton–Euler). `N` must equal the model's joint count.
 ///
-/// Each call runs on a fresh [`SpatialData`] on the stack (about 18 KB).
+/// Each call runs on a fresh [`SpatialData`] on the stack (about 31 KB).
 #[derive(Clone, Copy, Debug)]
 pub struct FreeFloating<'a, const N: usize> {
     model: &'a SpatialModel,
@@ -592,9 +592,4 @@ pub fn chart_rate(theta: &Vec3, omega: &Vec3) -> Vec3 {
         .try_inverse()
         .map(|j| j * omega)
         .unwrap_or_else(|| Vec3::from_element(f64::NAN))
-}
-
-/// Convenience for tests and the oracle harness: `SVector` from a slice.
-pub fn vector_from<const N: usize>(x: &[f64]) -> SVector<f64, N> {
-    SVector::<f64, N>::from_fn(|i, _| x[i])
 }
