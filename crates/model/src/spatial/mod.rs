@@ -46,7 +46,9 @@ pub const MAX_DOF: usize = 6 + MAX_JOINTS;
 pub const MAX_FRAMES: usize = 32;
 
 pub use algebra::{Force, Mat3, Motion, Pose, SpatialInertia, Vec3};
-pub use data::{DofMatrix, SpatialData, crba, factorize, kinematics, mass_matrix_derivative, rnea};
+pub use data::{
+    DofMatrix, SpatialData, aba, crba, factorize, kinematics, mass_matrix_derivative, rnea,
+};
 pub use floating::{
     Efforts, FloatingRate, FloatingState, Quat, SystemMomentum, advance, forward_dynamics_full,
     frame_pose, full_bias, full_mass_matrix, normalize_quaternion, quaternion_rate,
