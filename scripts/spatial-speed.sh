@@ -20,30 +20,40 @@ criterion=$target/criterion/spatial_7dof
 echo "building the bench..."
 cargo bench -p spacearm-model --bench spatial --no-run >/dev/null 2>&1 || cargo bench -p spacearm-model --bench spatial --no-run
 
-median_ns() {
-    "$python" -c 'import json,sys; print(json.load(open(sys.argv[1]))["median"]["point_estimate"])' \
-        "$criterion/$1/new/estimates.json"
+# "median best" ns per iteration of a criterion benchmark: its median estimate, and the fastest of
+# its samples (the statistic MuJoCo's "best" is, for a like-for-like comparison under load).
+stats_ns() {
+    "$python" - "$criterion/$1/new" <<'PY'
+import json, sys
+d = sys.argv[1]
+median = json.load(open(d + "/estimates.json"))["median"]["point_estimate"]
+s = json.load(open(d + "/sample.json"))
+best = min(t / i for t, i in zip(s["times"], s["iters"]))
+print(median, best)
+PY
 }
 
 ratios=()
 for round in $(seq 1 "$rounds"); do
     cargo bench -p spacearm-model --bench spatial -- 'free_floating_forward_dynamics|rk4_step' \
         --warm-up-time 0.5 --measurement-time 2 >/dev/null 2>&1
-    fd=$(median_ns free_floating_forward_dynamics)
-    rk=$(median_ns rk4_step)
-    line=$(cd scripts/oracle && "$python" time_mujoco.py --repeat 3 | tail -1)
+    fd=$(stats_ns free_floating_forward_dynamics)
+    rk=$(stats_ns rk4_step)
+    line=$(cd scripts/oracle && "$python" time_mujoco.py | tail -1)
     out=$("$python" - "$fd" "$rk" "$line" <<'PY'
 import sys
-fd, rk = float(sys.argv[1]) / 1e3, float(sys.argv[2]) / 1e3
-fields = dict(kv.split("=") for kv in sys.argv[3].split()[1:])
-mj_eval, mj_rk4 = float(fields["euler_step"]), float(fields["rk4_step"])
-print(f"{mj_eval / fd:.2f} {mj_rk4 / rk:.2f}")
-print(f"round: ours {fd:.3f} us/eval, {rk:.3f} us/RK4 step; MuJoCo {mj_eval:.3f} us/eval (Euler step), "
-      f"{mj_rk4:.3f} us/RK4 step; MuJoCo/ours {mj_eval / fd:.2f} (eval), {mj_rk4 / rk:.2f} (RK4 step)")
+fd_med, fd_best = (float(x) / 1e3 for x in sys.argv[1].split())
+rk_med, rk_best = (float(x) / 1e3 for x in sys.argv[2].split())
+f = {k: float(v) for k, v in (kv.split("=") for kv in sys.argv[3].split()[1:])}
+print(f"{f['euler_step_median'] / fd_med:.2f} {f['rk4_step_median'] / rk_med:.2f}")
+print(f"round: median ours {fd_med:.3f} us/eval, {rk_med:.3f} us/RK4 step; MuJoCo {f['euler_step_median']:.3f}, "
+      f"{f['rk4_step_median']:.3f}; ratio {f['euler_step_median'] / fd_med:.2f}, {f['rk4_step_median'] / rk_med:.2f} | "
+      f"best ours {fd_best:.3f}, {rk_best:.3f}; MuJoCo {f['euler_step']:.3f}, {f['rk4_step']:.3f}; "
+      f"ratio {f['euler_step'] / fd_best:.2f}, {f['rk4_step'] / rk_best:.2f}")
 PY
 )
     echo "round $round: $(sed -n 2p <<<"$out" | sed 's/^round: //')"
     read -r ratio_fd ratio_rk <<<"$(sed -n 1p <<<"$out")"
     ratios+=("$ratio_fd/$ratio_rk")
 done
-echo "MuJoCo time / our time per round (evaluation/RK4 step): ${ratios[*]}"
+echo "MuJoCo time / our time, medians, per round (evaluation/RK4 step): ${ratios[*]}"

@@ -10,7 +10,9 @@ Prints microseconds per evaluation for
   state update, all in C (the fairest per-evaluation figure);
 - mujoco.rollout with MuJoCo's RK4 integrator: four evaluations per step (compare with
   spacearm's `rk4_step`).
-Each figure is the best of R repeats (default 5). The model is loaded as in compare.py (free
+Each figure is the best and the median of R repeats (default 25) of S steps (default 4000, about
+20 ms: the length of one of criterion's samples in the Rust bench, so that "best" means the same
+on both sides when the host is loaded). The model is loaded as in compare.py (free
 joint on the root, gravity, contacts, limits, springs and dampers off). One thread.
 The last line is machine-readable for scripts/spatial-speed.sh.
 """
@@ -46,19 +48,21 @@ def bench_state(m, d):
         d.qfrc_applied[6 + k] = 0.5 - 0.1 * k
 
 
-def best(f, repeat):
+def timed(f, repeat):
+    """(best, median) wall-clock seconds of `repeat` calls of f."""
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
         f()
         times.append(time.perf_counter() - t0)
-    return min(times)
+    return min(times), float(np.median(times))
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("urdf", nargs="?", default=DEFAULT)
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=25)
+    ap.add_argument("--steps", type=int, default=4000, help="steps (calls) per repeat")
     args = ap.parse_args()
     m = mujoco_model(args.urdf)
     m.opt.timestep = 1e-3
@@ -66,17 +70,17 @@ def main():
     bench_state(m, d)
     mujoco.mj_forward(m, d)
 
-    calls = 20000
+    calls = args.steps
     def loop():
         for _ in range(calls):
             mujoco.mj_forward(m, d)
-    loop_us = best(loop, args.repeat) / calls * 1e6
+    loop_us = timed(loop, args.repeat)[0] / calls * 1e6
 
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state = np.zeros(mujoco.mj_stateSize(m, spec))
     mujoco.mj_getState(m, d, state, spec)
     control = np.tile(d.qfrc_applied, (1, 1))
-    steps = 20000
+    steps = args.steps
     results = {}
     for name, integrator in (("euler", mujoco.mjtIntegrator.mjINT_EULER), ("rk4", mujoco.mjtIntegrator.mjINT_RK4)):
         m.opt.integrator = integrator
@@ -85,12 +89,15 @@ def main():
             rollout.rollout(m, d, state[None, :], ctrl, control_spec=mujoco.mjtState.mjSTATE_QFRC_APPLIED,
                             nstep=steps, initial_warmstart=None)
         run()  # warm up (allocations)
-        results[name] = best(run, args.repeat) / steps * 1e6
-    print(f"MuJoCo {mujoco.__version__}, {os.path.basename(args.urdf)}, nv = {m.nv}, one thread, best of {args.repeat}:")
-    print(f"  mj_forward from a Python loop:       {loop_us:8.3f} us/eval (binding overhead included)")
-    print(f"  rollout, Euler (one mj_step a step): {results['euler']:8.3f} us/eval")
-    print(f"  rollout, RK4 (four evaluations):     {results['rk4']:8.3f} us/step = {results['rk4'] / 4:.3f} us/eval")
-    print(f"MUJOCO_US forward_loop={loop_us:.4f} euler_step={results['euler']:.4f} rk4_step={results['rk4']:.4f}")
+        best, median = timed(run, args.repeat)
+        results[name] = (best / steps * 1e6, median / steps * 1e6)
+    e, r = results["euler"], results["rk4"]
+    print(f"MuJoCo {mujoco.__version__}, {os.path.basename(args.urdf)}, nv = {m.nv}, one thread, {args.repeat} repeats (best, median):")
+    print(f"  mj_forward from a Python loop:       {loop_us:8.3f} us/eval (best; binding overhead included)")
+    print(f"  rollout, Euler (one mj_step a step): {e[0]:8.3f} {e[1]:8.3f} us/eval")
+    print(f"  rollout, RK4 (four evaluations):     {r[0]:8.3f} {r[1]:8.3f} us/step")
+    print(f"MUJOCO_US forward_loop={loop_us:.4f} euler_step={e[0]:.4f} rk4_step={r[0]:.4f} "
+          f"euler_step_median={e[1]:.4f} rk4_step_median={r[1]:.4f}")
 
 
 if __name__ == "__main__":
