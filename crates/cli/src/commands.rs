@@ -4,6 +4,7 @@ use std::io::{IsTerminal, Write};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use spacearm_sim::metrics::Metric;
 use spacearm_sim::output::write_results_with;
 use spacearm_sim::presets;
 use spacearm_sim::run::{ScenarioOutcome, run_scenario};
@@ -67,6 +68,12 @@ pub fn check(args: &ShowArgs, out: &mut impl Write) -> Result<u8> {
     Ok(0)
 }
 
+/// The per-coordinate columns of the printed summary: the metric, its heading stem and width.
+const PRINTED: [(Metric, &str, usize); 2] = [
+    (Metric::ConvergenceTime, "t_c", 9),
+    (Metric::Rmse, "RMSE", 10),
+];
+
 fn print_summary(outcome: &ScenarioOutcome, out: &mut impl Write) -> Result<()> {
     let n = outcome.n;
     let label_width = outcome
@@ -77,11 +84,14 @@ fn print_summary(outcome: &ScenarioOutcome, out: &mut impl Write) -> Result<()> 
         .unwrap_or(5)
         .max(10);
     write!(out, "{:label_width$}  {:>8}", "controller", "wall")?;
-    for i in 0..n {
-        write!(out, "  {:>9}", format!("t_c{i} (s)"))?;
-    }
-    for i in 0..n {
-        write!(out, "  {:>10}", format!("RMSE{i}"))?;
+    for (metric, stem, width) in PRINTED {
+        for i in 0..n {
+            let heading = match metric {
+                Metric::ConvergenceTime => format!("{stem}{i} ({})", metric.unit()),
+                _ => format!("{stem}{i}"),
+            };
+            write!(out, "  {heading:>width$}")?;
+        }
     }
     writeln!(out, "  {:>10}", "energy (J)")?;
     for run in &outcome.runs {
@@ -92,21 +102,15 @@ fn print_summary(outcome: &ScenarioOutcome, out: &mut impl Write) -> Result<()> 
             run.wall_time.as_secs_f64()
         )?;
         let coords = &run.metrics.coordinates;
-        for i in 0..n {
-            let v = coords.get(i).and_then(|c| c.convergence_time);
-            write!(
-                out,
-                "  {:>9}",
-                v.map_or("-".to_string(), |v| format!("{v:.3}"))
-            )?;
-        }
-        for i in 0..n {
-            let v = coords.get(i).and_then(|c| c.rmse);
-            write!(
-                out,
-                "  {:>10}",
-                v.map_or("-".to_string(), |v| format!("{v:.3e}"))
-            )?;
+        for (metric, _, width) in PRINTED {
+            for i in 0..n {
+                let text = match coords.get(i).and_then(|c| metric.of(c)) {
+                    None => "-".to_string(),
+                    Some(v) if metric == Metric::ConvergenceTime => format!("{v:.3}"),
+                    Some(v) => format!("{v:.3e}"),
+                };
+                write!(out, "  {text:>width$}")?;
+            }
         }
         let energy: f64 = coords.iter().map(|c| c.energy).sum();
         writeln!(out, "  {:>10.3}", energy)?;

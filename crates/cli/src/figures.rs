@@ -6,15 +6,16 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
+use spacearm_sim::record::Signal;
 use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
 
 use crate::plots::{Figure, ImageFormat, Line, Panel, render, render_svg};
 
-/// One figure to draw: file stem, title, the column prefix and unit, and its options.
+/// One figure to draw: file stem, title, the recorded signal and its unit, and its options.
 struct Spec {
     stem: &'static str,
     title: &'static str,
-    prefix: &'static str,
+    signal: Signal,
     unit: &'static str,
     log_abs: bool,
     with_reference: bool,
@@ -24,7 +25,7 @@ const SPECS: [Spec; 9] = [
     Spec {
         stem: "tracking",
         title: "Tracking: q and the reference q_d",
-        prefix: "q",
+        signal: Signal::Q,
         unit: "rad",
         log_abs: false,
         with_reference: true,
@@ -32,7 +33,7 @@ const SPECS: [Spec; 9] = [
     Spec {
         stem: "error",
         title: "Tracking error e = q - q_d",
-        prefix: "e",
+        signal: Signal::Error,
         unit: "rad",
         log_abs: false,
         with_reference: false,
@@ -40,7 +41,7 @@ const SPECS: [Spec; 9] = [
     Spec {
         stem: "error_log",
         title: "Tracking error |e| (log scale)",
-        prefix: "e",
+        signal: Signal::Error,
         unit: "rad",
         log_abs: true,
         with_reference: false,
@@ -48,7 +49,7 @@ const SPECS: [Spec; 9] = [
     Spec {
         stem: "torque",
         title: "Control torque tau",
-        prefix: "tau",
+        signal: Signal::Torque,
         unit: "N·m",
         log_abs: false,
         with_reference: false,
@@ -56,7 +57,7 @@ const SPECS: [Spec; 9] = [
     Spec {
         stem: "sliding",
         title: "Sliding variable s",
-        prefix: "s",
+        signal: Signal::Sliding,
         unit: "",
         log_abs: false,
         with_reference: false,
@@ -64,7 +65,7 @@ const SPECS: [Spec; 9] = [
     Spec {
         stem: "rho_hat",
         title: "Estimated uncertainty bound rho_hat",
-        prefix: "rho_hat",
+        signal: Signal::RhoHat,
         unit: "rad/s²",
         log_abs: false,
         with_reference: false,
@@ -72,7 +73,7 @@ const SPECS: [Spec; 9] = [
     Spec {
         stem: "n_hat",
         title: "Adaptive gain N_hat",
-        prefix: "N_hat",
+        signal: Signal::NHat,
         unit: "1/s²",
         log_abs: false,
         with_reference: false,
@@ -80,7 +81,7 @@ const SPECS: [Spec; 9] = [
     Spec {
         stem: "observer",
         title: "Observer estimate Gamma_hat",
-        prefix: "Gamma_hat",
+        signal: Signal::GammaHat,
         unit: "rad/s²",
         log_abs: false,
         with_reference: false,
@@ -88,7 +89,7 @@ const SPECS: [Spec; 9] = [
     Spec {
         stem: "weights",
         title: "Network weight norm |psi_hat|",
-        prefix: "w_norm",
+        signal: Signal::WeightNorm,
         unit: "",
         log_abs: false,
         with_reference: false,
@@ -118,7 +119,7 @@ fn with_figure<R>(
                 (0..outcome.n)
                     .map(|i| {
                         run.series
-                            .column(&format!("{}{i}", spec.prefix))
+                            .signal(spec.signal, i)
                             .map(|c| c.iter().map(|v| v.abs()).collect())
                             .unwrap_or_default()
                     })
@@ -128,10 +129,9 @@ fn with_figure<R>(
     }
     let mut panels = Vec::new();
     for i in 0..outcome.n {
-        let name = format!("{}{i}", spec.prefix);
         let mut lines = Vec::new();
         for (r, run) in outcome.runs.iter().enumerate() {
-            let (Some(t), Some(y)) = (run.series.column("t"), run.series.column(&name)) else {
+            let (Some(t), Some(y)) = (run.series.time(), run.series.signal(spec.signal, i)) else {
                 continue;
             };
             let y = match abs_store.get(r).and_then(|columns| columns.get(i)) {
@@ -153,19 +153,19 @@ fn with_figure<R>(
             if let Some(run) = outcome
                 .runs
                 .iter()
-                .find(|r| r.series.column(&format!("qd{i}")).is_some())
+                .find(|r| r.series.signal(Signal::QDesired, i).is_some())
             {
                 lines.push(Line {
                     label: "reference".into(),
-                    t: run.series.column("t").unwrap_or_default(),
-                    y: run.series.column(&format!("qd{i}")).unwrap_or_default(),
+                    t: run.series.time().unwrap_or_default(),
+                    y: run.series.signal(Signal::QDesired, i).unwrap_or_default(),
                     colour: 6,
                     dashed: true,
                 });
             }
         }
         panels.push(Panel {
-            y_label: label(spec.prefix, i, spec.unit),
+            y_label: label(spec.signal.prefix(), i, spec.unit),
             lines,
         });
     }
