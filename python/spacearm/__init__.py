@@ -1,0 +1,190 @@
+"""spacearm: robust control of free-floating space manipulators, from Python.
+
+A native package over the Rust core (no subprocess): the same scenarios, simulator, metrics and
+result files as the ``spacearm`` command, with numpy arrays in and out.
+
+    >>> import spacearm
+    >>> results = spacearm.run("case3", set={"sim.duration": 2})
+    >>> wnn = results["NFTSMC-WNN"]
+    >>> wnn.t.shape, wnn.e.shape            # (samples,), (samples, 3)
+    >>> wnn.metrics["rmse"]                 # one value per coordinate
+
+Scenarios are preset names (:func:`presets`), scenario TOML files, or dicts with the same
+content (:func:`scenario` gives one to edit). ``set=`` overrides key paths exactly like
+``spacearm run --set KEY=VALUE``. Bad input raises :class:`ScenarioError` with the message the
+command prints. The GIL is released while the simulator runs, so Python threads run alongside.
+
+A controller written in Python runs in the same simulator beside the scenario's own: pass an
+object with ``update(t, q, qdot, q_d, qdot_d, qddot_d) -> tau`` as ``run(..., controller=obj)``.
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import warnings
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
+
+from . import _spacearm
+from ._results import Results, Run, Stop, SweepResult
+from ._spacearm import METRICS, SIGNALS, ScenarioError
+
+__version__: str = _spacearm.__version__
+
+__all__ = [
+    "METRICS",
+    "SIGNALS",
+    "Model",
+    "Results",
+    "Run",
+    "ScenarioError",
+    "Stop",
+    "SweepResult",
+    "model",
+    "presets",
+    "reproduce",
+    "run",
+    "scenario",
+    "sweep",
+]
+
+#: A scenario: a preset name, a path to a scenario TOML file, or a dict with its content.
+ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+#: Overrides: ``{key path: value}`` or ``["KEY=VALUE", ...]``.
+Overrides = Union[Mapping[str, Any], Iterable[str], None]
+
+
+def presets() -> List[str]:
+    """The names of the built-in scenarios (the paper's cases and an open-loop run), in the
+    order ``spacearm presets`` lists them."""
+    return list(_spacearm.presets())
+
+
+def scenario(name_or_path: ScenarioLike, *, set: Overrides = None) -> Dict[str, Any]:
+    """The whole scenario as a dict: the content ``spacearm show NAME_OR_PATH`` prints.
+
+    Every default is filled in, so the dict shows every setting; edit it and pass it to
+    :func:`run`. ``set`` applies overrides first, as ``spacearm show --set`` does. Raises
+    :class:`ScenarioError` if the scenario is unreadable or invalid.
+    """
+    return _spacearm.scenario(name_or_path, set)
+
+
+def run(
+    scenario: ScenarioLike,
+    *,
+    set: Overrides = None,
+    jobs: Optional[int] = None,
+    controller: Any = None,
+    label: Optional[str] = None,
+    builtins: bool = True,
+    on_error: str = "raise",
+    out: Union[str, "os.PathLike[str]", None] = None,
+) -> Results:
+    """Runs a scenario's controllers and returns their :class:`Results`.
+
+    Args:
+        scenario: a preset name, a scenario file path, or a scenario dict.
+        set: overrides by key path, exactly like ``--set``: ``{"sim.duration": 2}``,
+            ``{"controllers.NFTSMC-WNN.wnn.learning_rate": 0.02}``, or
+            ``["sim.integrator=dopri5"]``. A str value is read as ``--set`` reads its VALUE
+            (TOML, else plain text); other values are taken as they are.
+        jobs: worker threads for the controllers (None: all cores).
+        controller: a controller written in Python, run as one more run after the scenario's
+            own: an object with ``update(t, q, qdot, q_d, qdot_d, qddot_d) -> tau`` (floats and
+            1-D numpy arrays in, a sequence of n torques out, N·m) and optionally ``reset()``,
+            called once before the run. It sees the same plant, disturbance, reference,
+            sampling, actuator limits and metrics as the built-in controllers, and starts from
+            the scenario's ``[initial]`` state. The arrays it is given are fresh each call.
+        label: the Python controller's label (default: its ``label`` attribute, else its class
+            name); it must differ from the scenario's labels.
+        builtins: False runs only the Python controller (the scenario's controllers are still
+            validated).
+        on_error: what an exception inside the Python controller does: ``"raise"`` (default)
+            re-raises it from ``run`` with its traceback once the other runs are done;
+            ``"stop"`` stops that run as any failed run stops (``status == "stopped"``,
+            ``stop.kind == "python"``, the traceback text in ``stop.traceback``) and returns the
+            results. An exception in ``reset()`` is raised at once.
+        out: also write the result folder ``spacearm run --out DIR --no-plots`` writes
+            (``summary.csv``, ``<label>/timeseries.csv|.parquet``, ``metrics.json``,
+            ``scenario.toml``).
+
+    Raises:
+        ScenarioError: bad scenario or overrides (the command's message).
+    """
+    if on_error not in ("raise", "stop"):
+        raise ValueError(f"on_error = {on_error!r}: expected 'raise' or 'stop'")
+    if controller is None:
+        if label is not None or not builtins:
+            raise ValueError("label= and builtins=False need a controller=")
+        return Results(_spacearm.run(scenario, set, jobs, out))
+    if not callable(getattr(controller, "update", None)):
+        raise TypeError(
+            "controller: expected an object with a method "
+            "update(t, q, qdot, q_d, qdot_d, qddot_d) -> tau"
+        )
+    if label is None:
+        label = getattr(controller, "label", None) or type(controller).__name__
+    return Results(
+        _spacearm.run_with(
+            scenario, set, jobs, out, controller, str(label), builtins, on_error == "raise"
+        )
+    )
+
+
+def sweep(
+    sweep_file_or_dict: Union[str, "os.PathLike[str]", Mapping[str, Any]],
+    *,
+    jobs: Optional[int] = None,
+    out: Union[str, "os.PathLike[str]", None] = None,
+    arrow: Optional[bool] = None,
+) -> SweepResult:
+    """Runs a grid or seeded Monte Carlo sweep, as ``spacearm sweep FILE`` does.
+
+    Args:
+        sweep_file_or_dict: a sweep TOML file, or a dict with its content. In a dict,
+            ``scenario`` may also be a scenario dict; a scenario path is relative to the
+            working directory (in a file, to the file).
+        jobs: worker threads (None: all cores).
+        out: also write the folder ``spacearm sweep --out DIR`` writes (``runs.csv``,
+            ``runs.parquet``, ``summary.csv``, ``summary.json``).
+        arrow: tables as pyarrow (True) or dicts of numpy arrays (False); None: pyarrow if it
+            is installed.
+
+    Raises:
+        ScenarioError: bad sweep, scenario or swept key (the command's message).
+    """
+    return SweepResult(_spacearm.sweep(sweep_file_or_dict, jobs, out), arrow)
+
+
+def reproduce(
+    out_dir: Union[str, "os.PathLike[str]"],
+    *,
+    duration: Optional[float] = None,
+    jobs: Optional[int] = None,
+    sensitivity: bool = True,
+    quiet: bool = False,
+) -> pathlib.Path:
+    """Reproduces the paper: every case of its study and the HTML report, as
+    ``spacearm reproduce --out OUT_DIR`` does. Returns the path of ``index.html``.
+
+    ``duration`` shortens every case (s) for quick checks; ``sensitivity=False`` skips the
+    sensitivity grid; ``quiet`` silences the progress log. Warns if a run stopped early.
+    """
+    code, log = _spacearm.reproduce(out_dir, duration, jobs, sensitivity, quiet)
+    if log and not quiet:
+        print(log, end="")
+    if code != 0:
+        warnings.warn("spacearm.reproduce: some runs stopped early", RuntimeWarning, stacklevel=2)
+    return pathlib.Path(out_dir) / "index.html"
+
+
+Model = _spacearm.Model
+
+
+def model(scenario: ScenarioLike, *, set: Overrides = None, nominal: bool = False) -> "Model":
+    """The scenario's plant (or, with ``nominal=True``, the controllers' nominal model
+    ``D0 = kappa D``, ``H0 = kappa H`` or its perturbed parameters) as a :class:`Model` with
+    ``mass_matrix(q)``, ``coriolis_matrix(q, qdot)`` and ``forward_dynamics(q, qdot, tau)`` on
+    numpy arrays."""
+    return _spacearm.model(scenario, set, nominal)

@@ -1,0 +1,84 @@
+"""Type stubs of the native core ``spacearm._spacearm`` (use the package ``spacearm``)."""
+
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+#: Metric names, in the order of ``summary.csv``'s columns.
+METRICS: List[str]
+#: Column-name prefixes of the recorded signals (``q``, ``qdot``, ``qd``, ``e``, ``tau``, ...).
+SIGNALS: List[str]
+#: The name of the time column, ``"t"``.
+TIME_COLUMN: str
+
+class ScenarioError(ValueError):
+    """Bad input: an unreadable or invalid scenario or sweep, or an override that cannot apply."""
+
+class Model:
+    """A robot's dynamics ``D(q) qddot + H(q, qdot) qdot = tau`` on numpy arrays."""
+
+    @property
+    def n(self) -> int:
+        """The number of coordinates (base first)."""
+    @property
+    def nominal(self) -> bool:
+        """True for the controllers' nominal model, False for the plant."""
+    @property
+    def kappa(self) -> float:
+        """The nominal model's scale ``D0 = kappa D`` (1 for the plant)."""
+    def mass_matrix(self, q: npt.ArrayLike) -> np.ndarray:
+        """The inertia matrix ``D(q)`` (kg·m²), shape (n, n)."""
+    def coriolis_matrix(self, q: npt.ArrayLike, qdot: npt.ArrayLike) -> np.ndarray:
+        """The Coriolis/centrifugal matrix ``H(q, qdot)`` (kg·m²/s), shape (n, n)."""
+    def mass_and_coriolis(
+        self, q: npt.ArrayLike, qdot: npt.ArrayLike
+    ) -> Tuple[np.ndarray, np.ndarray]:
+        """``(D(q), H(q, qdot))`` in one call."""
+    def forward_dynamics(
+        self, q: npt.ArrayLike, qdot: npt.ArrayLike, tau: npt.ArrayLike
+    ) -> np.ndarray:
+        """The accelerations ``qddot = D^-1 (tau - H qdot)`` (rad/s²), shape (n,)."""
+
+def presets() -> List[str]:
+    """The names of the built-in scenarios."""
+
+def preset_descriptions() -> List[Tuple[str, str]]:
+    """``(name, description)`` of every built-in scenario."""
+
+def scenario(scenario: Any, set: Any = None) -> Dict[str, Any]:
+    """The whole scenario as a dict (what ``spacearm show`` prints)."""
+
+def scenario_source(source: Any) -> Dict[str, Any]:
+    """The raw TOML tree of a preset or file, before defaults and validation."""
+
+def run(scenario: Any, set: Any = None, jobs: Optional[int] = None, out: Any = None) -> Dict[str, Any]:
+    """Runs a scenario's controllers; the outcome as plain data."""
+
+def run_with(
+    scenario: Any,
+    set: Any,
+    jobs: Optional[int],
+    out: Any,
+    controller: Any,
+    label: str,
+    builtins: bool,
+    raise_errors: bool,
+) -> Dict[str, Any]:
+    """Runs a scenario's controllers and a Python controller; the outcome as plain data."""
+
+def sweep(spec: Any, jobs: Optional[int] = None, out: Any = None) -> Dict[str, Any]:
+    """Plans and runs a sweep; its tables as column lists."""
+
+def reproduce(
+    out: Any,
+    duration: Optional[float] = None,
+    jobs: Optional[int] = None,
+    sensitivity: bool = True,
+    quiet: bool = False,
+) -> Tuple[int, str]:
+    """Writes the reproduction report; the command's exit status and its log."""
+
+def model(scenario: Any, set: Any = None, nominal: bool = False) -> Model:
+    """The scenario's plant or nominal model."""

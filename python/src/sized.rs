@@ -1,0 +1,150 @@
+//! Work on a scenario's parts built for its size (`CheckedScenario::visit`): a Python
+//! controller's run and the model's evaluations.
+
+use std::time::Instant;
+
+use pyo3::prelude::*;
+use spacearm_model::{Dynamics, Matrix, Vector, forward_dynamics};
+use spacearm_sim::integrator::State;
+use spacearm_sim::plant::ModelFromParams;
+use spacearm_sim::run::{RunIdentity, RunOutcome, run_with};
+use spacearm_sim::scenario::{Built, CheckedScenario, SizeVisitor};
+
+use crate::controller::{KIND, PyController};
+
+/// Runs a Python controller on the scenario's plant, nominal model, reference, disturbance,
+/// settings and observers, from the scenario's `[initial]` state, as the scenario's own
+/// controllers run. Gives back the run and the exception that stopped it, if one did (with the
+/// time of its sample, s).
+pub struct RunPython<'a> {
+    /// The run's label.
+    pub label: &'a str,
+    /// The run's result folder.
+    pub folder: &'a str,
+    /// The object with `update` (and `reset`).
+    pub object: &'a Py<PyAny>,
+}
+
+/// A Python controller's run, or the exception that kept it from starting.
+pub type PythonRun = Result<(RunOutcome, Option<(f64, PyErr)>), PyErr>;
+
+impl SizeVisitor for RunPython<'_> {
+    type Output = PythonRun;
+    fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
+        self,
+        scenario: &CheckedScenario,
+        built: &Built<N, M>,
+    ) -> PythonRun {
+        let start = Instant::now();
+        let mut controller =
+            Python::attach(|py| PyController::<N>::new(py, self.object, self.label))?;
+        controller.reset_object()?;
+        let initial = initial_state::<N>(scenario)?;
+        let identity = RunIdentity {
+            label: self.label,
+            folder: self.folder,
+            kind: KIND,
+        };
+        // This thread keeps one Python thread state for the whole run: attached once here, then
+        // detached while Rust runs, every sample re-attaches cheaply (without it each sample
+        // would create and destroy a thread state).
+        let mut outcome = Python::attach(|py| {
+            py.detach(|| run_with(scenario, built, identity, &mut controller, initial))
+        });
+        outcome.wall_time = start.elapsed();
+        Ok((outcome, controller.error.take()))
+    }
+}
+
+/// The scenario's `[initial]` state (the entries' own `initial` tables are theirs alone).
+fn initial_state<const N: usize>(scenario: &CheckedScenario) -> PyResult<State<N>> {
+    let initial = &scenario.source().initial;
+    let bad = |e: spacearm_sim::InvalidValue| crate::errors::scenario_error(e.to_string());
+    let q = initial
+        .q
+        .resolve(N, "initial.q", "a finite number (rad)", f64::is_finite)
+        .map_err(bad)?;
+    let qdot = initial
+        .qdot
+        .resolve(N, "initial.qdot", "a finite number (rad/s)", f64::is_finite)
+        .map_err(bad)?;
+    Ok(State::new(
+        Vector::<N>::from_column_slice(&q),
+        Vector::<N>::from_column_slice(&qdot),
+    ))
+}
+
+/// What to evaluate on a model; vectors have the scenario's length (checked by the caller).
+#[derive(Clone, Copy, Debug)]
+pub enum Op<'a> {
+    /// `D(q)`.
+    Mass(&'a [f64]),
+    /// `H(q, qdot)`.
+    Coriolis(&'a [f64], &'a [f64]),
+    /// `D(q)` and `H(q, qdot)` in one call.
+    Both(&'a [f64], &'a [f64]),
+    /// `qddot = D^-1 (tau - H qdot)`.
+    Forward(&'a [f64], &'a [f64], &'a [f64]),
+}
+
+/// Evaluates [`Op`] on the plant's model or the nominal model. Matrices come back row-major;
+/// the second vector is empty unless the op gives two results.
+pub struct Evaluate<'a> {
+    /// The operation.
+    pub op: Op<'a>,
+    /// The nominal model (true) or the plant (false).
+    pub nominal: bool,
+}
+
+/// One or two results of an [`Op`], or the model's error.
+pub type Evaluated = Result<(Vec<f64>, Vec<f64>), String>;
+
+impl SizeVisitor for Evaluate<'_> {
+    type Output = Evaluated;
+    fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
+        self,
+        _scenario: &CheckedScenario,
+        built: &Built<N, M>,
+    ) -> Evaluated {
+        if self.nominal {
+            evaluate::<N, _>(&built.nominal, self.op)
+        } else {
+            evaluate::<N, _>(&built.plant.model, self.op)
+        }
+    }
+}
+
+fn rows<const N: usize>(m: &Matrix<N>) -> Vec<f64> {
+    let mut out = Vec::with_capacity(N * N);
+    for i in 0..N {
+        for j in 0..N {
+            out.push(m[(i, j)]);
+        }
+    }
+    out
+}
+
+fn evaluate<const N: usize, D: Dynamics<N>>(model: &D, op: Op<'_>) -> Evaluated {
+    let v = |x: &[f64]| Vector::<N>::from_column_slice(x);
+    let (mut d, mut h) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
+    Ok(match op {
+        Op::Mass(q) => {
+            model.mass_matrix(&v(q), &mut d);
+            (rows(&d), Vec::new())
+        }
+        Op::Coriolis(q, qdot) => {
+            model.coriolis_matrix(&v(q), &v(qdot), &mut h);
+            (rows(&h), Vec::new())
+        }
+        Op::Both(q, qdot) => {
+            model.mass_and_coriolis(&v(q), &v(qdot), &mut d, &mut h);
+            (rows(&d), rows(&h))
+        }
+        Op::Forward(q, qdot, tau) => {
+            let mut qddot = Vector::<N>::zeros();
+            forward_dynamics(model, &v(q), &v(qdot), &v(tau), &mut qddot)
+                .map_err(|e| e.to_string())?;
+            (qddot.as_slice().to_vec(), Vec::new())
+        }
+    })
+}
