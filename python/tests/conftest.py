@@ -1,0 +1,57 @@
+"""Shared fixtures: the `spacearm` command built by cargo, to compare the package against."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import shutil
+import subprocess
+from typing import List
+
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+
+#: A short Case 3 (2 s of the paper's 20 s, every sample): quick, and it still crosses the
+#: controllers' reaching phase.
+SHORT = {"sim.duration": 2}
+
+
+def _cli_candidates() -> List[pathlib.Path]:
+    if os.environ.get("SPACEARM_CLI"):
+        return [pathlib.Path(os.environ["SPACEARM_CLI"])]
+    targets = []
+    if os.environ.get("CARGO_TARGET_DIR"):
+        targets.append(pathlib.Path(os.environ["CARGO_TARGET_DIR"]))
+    targets.append(REPO / "target")
+    return [t / p / "spacearm" for t in targets for p in ("release", "debug")]
+
+
+@pytest.fixture(scope="session")
+def cli() -> pathlib.Path:
+    """The `spacearm` binary: $SPACEARM_CLI, else the newest in the cargo target dir.
+
+    Missing, the tests that need it are skipped, unless SPACEARM_REQUIRE_CLI=1 (as
+    scripts/python-tests.sh sets) makes that a failure.
+    """
+    found = [p for p in _cli_candidates() if p.is_file()]
+    if not found:
+        message = "no `spacearm` binary: build it with `cargo build -p spacearm-cli` or set SPACEARM_CLI"
+        if os.environ.get("SPACEARM_REQUIRE_CLI") == "1":
+            pytest.fail(message)
+        pytest.skip(message)
+    return max(found, key=lambda p: p.stat().st_mtime)
+
+
+def run_cli(cli: pathlib.Path, *args: str) -> subprocess.CompletedProcess:
+    """Runs the command, capturing its output."""
+    return subprocess.run(
+        [str(cli), *args], capture_output=True, text=True, timeout=600, check=False
+    )
+
+
+@pytest.fixture
+def tmp(tmp_path: pathlib.Path) -> pathlib.Path:
+    """A scratch folder (removed afterwards by pytest)."""
+    yield tmp_path
+    shutil.rmtree(tmp_path, ignore_errors=True)

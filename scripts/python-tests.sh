@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Builds the Python package into a virtual environment and runs its pytest suite.
+#
+#   scripts/python-tests.sh VENV_DIR
+#
+# Creates VENV_DIR if it is not a venv yet (idempotent), installs ./python with pip (maturin
+# builds the extension module through cargo) plus pytest and numpy, builds the `spacearm`
+# command the tests compare against, and runs pytest on python/tests.
+#
+# Both builds use cargo's target dir (CARGO_TARGET_DIR, default: the workspace's target/) with
+# the settings of the `test` profile that `cargo test --workspace` uses (the dev profile at
+# opt-level 2: `cargo rustc --profile test`, which maturin would run, builds test harnesses),
+# so after that command they reuse its artifacts instead of compiling the workspace again in
+# release. SPACEARM_PY_PROFILE=release builds an optimised package instead, as a plain
+# `pip install ./python` does.
+#
+# pyarrow is installed too (about 8 s from an empty pip cache; the tests of arrow tables and of
+# the Parquet files need it). SPACEARM_PY_EXTRAS="pandas polars" installs more optional
+# packages (pandas took 34 s from an empty cache: left out by default).
+set -euo pipefail
+
+venv=${1:?usage: scripts/python-tests.sh VENV_DIR}
+cd "$(dirname "$0")/.."
+repo=$(pwd)
+export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$repo/target}
+profile=${SPACEARM_PY_PROFILE:-dev}
+if [ "$profile" = dev ]; then
+    # profile.test is profile.dev with opt-level 2 (Cargo.toml): the same units, the same hashes.
+    export CARGO_PROFILE_DEV_OPT_LEVEL=2
+fi
+python=${PYTHON:-python3}
+start=$(date +%s)
+step() { printf '\n==> %s (t+%ss)\n' "$1" "$(($(date +%s) - start))"; }
+
+step "virtual environment $venv"
+if [ ! -x "$venv/bin/python" ]; then
+    "$python" -m venv "$venv"
+fi
+"$venv/bin/python" --version
+
+step "pip install maturin pytest numpy pyarrow ${SPACEARM_PY_EXTRAS:-}"
+# maturin in the venv and --no-build-isolation below: a second run does not download and
+# install a build environment again.
+# shellcheck disable=SC2086 # the extras are a word list
+"$venv/bin/python" -m pip install -q --disable-pip-version-check \
+    "maturin>=1.16,<2" pytest numpy pyarrow ${SPACEARM_PY_EXTRAS:-}
+
+step "pip install ./python (profile $profile, target dir $CARGO_TARGET_DIR)"
+MATURIN_PEP517_ARGS="--profile $profile" \
+    "$venv/bin/python" -m pip install -q --disable-pip-version-check --no-build-isolation \
+    --force-reinstall --no-deps ./python
+
+step "the spacearm command the tests compare against"
+# With spacearm-python in the build its dependencies get the same features as in the package
+# build (numpy's enable num-complex's defaults), so only the command itself is compiled.
+cargo build -q -p spacearm-cli -p spacearm-python --bin spacearm --profile "$profile"
+case "$profile" in
+    dev) dir=debug ;;
+    *) dir=$profile ;;
+esac
+export SPACEARM_CLI="$CARGO_TARGET_DIR/$dir/spacearm"
+export SPACEARM_REQUIRE_CLI=1
+
+step "pytest python/tests"
+cd python
+# Headless figures for anything that plots.
+export MPLBACKEND=Agg
+"$venv/bin/python" -m pytest -q -p no:cacheprovider tests
+
+step "done"
