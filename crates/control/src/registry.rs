@@ -178,19 +178,21 @@ macro_rules! controller_registry {
                 tau: &mut Vector<N>,
             ) -> Result<(), ControlError> {
                 match self {
-                    $(AnyController::$variant(c) => c.update(input, nominal, period, tau),)+
+                    $(AnyController::$variant(c) => {
+                        Controller::<N>::update(c, input, nominal, period, tau)
+                    })+
                 }
             }
 
             fn signals(&self) -> Signals<N> {
                 match self {
-                    $(AnyController::$variant(c) => c.signals(),)+
+                    $(AnyController::$variant(c) => Controller::<N>::signals(c),)+
                 }
             }
 
             fn reset(&mut self) {
                 match self {
-                    $(AnyController::$variant(c) => c.reset(),)+
+                    $(AnyController::$variant(c) => Controller::<N>::reset(c),)+
                 }
             }
         }
