@@ -268,6 +268,22 @@ impl core::error::Error for ConfigError {}
 pub(crate) struct Check(pub(crate) &'static str);
 
 impl Check {
+    /// `Ok` when `v` is finite and `holds`, else the error naming `rule`.
+    fn require(
+        self,
+        field: &'static str,
+        v: f64,
+        holds: bool,
+        rule: ConfigRule,
+    ) -> Result<(), ConfigError> {
+        self.finite(field, v)?;
+        if holds {
+            Ok(())
+        } else {
+            Err(ConfigError::number(self.0, field, v, rule))
+        }
+    }
+
     pub(crate) fn finite(self, field: &'static str, v: f64) -> Result<(), ConfigError> {
         if v.is_finite() {
             Ok(())
@@ -277,26 +293,11 @@ impl Check {
     }
 
     pub(crate) fn positive(self, field: &'static str, v: f64) -> Result<(), ConfigError> {
-        self.finite(field, v)?;
-        if v > 0.0 {
-            Ok(())
-        } else {
-            Err(ConfigError::number(self.0, field, v, ConfigRule::Positive))
-        }
+        self.require(field, v, v > 0.0, ConfigRule::Positive)
     }
 
     pub(crate) fn non_negative(self, field: &'static str, v: f64) -> Result<(), ConfigError> {
-        self.finite(field, v)?;
-        if v >= 0.0 {
-            Ok(())
-        } else {
-            Err(ConfigError::number(
-                self.0,
-                field,
-                v,
-                ConfigRule::NonNegative,
-            ))
-        }
+        self.require(field, v, v >= 0.0, ConfigRule::NonNegative)
     }
 
     pub(crate) fn open(
@@ -306,17 +307,7 @@ impl Check {
         lo: f64,
         hi: f64,
     ) -> Result<(), ConfigError> {
-        self.finite(field, v)?;
-        if v > lo && v < hi {
-            Ok(())
-        } else {
-            Err(ConfigError::number(
-                self.0,
-                field,
-                v,
-                ConfigRule::Open { lo, hi },
-            ))
-        }
+        self.require(field, v, v > lo && v < hi, ConfigRule::Open { lo, hi })
     }
 
     pub(crate) fn open_closed(
@@ -326,17 +317,12 @@ impl Check {
         lo: f64,
         hi: f64,
     ) -> Result<(), ConfigError> {
-        self.finite(field, v)?;
-        if v > lo && v <= hi {
-            Ok(())
-        } else {
-            Err(ConfigError::number(
-                self.0,
-                field,
-                v,
-                ConfigRule::OpenClosed { lo, hi },
-            ))
-        }
+        self.require(
+            field,
+            v,
+            v > lo && v <= hi,
+            ConfigRule::OpenClosed { lo, hi },
+        )
     }
 
     pub(crate) fn greater(
@@ -346,17 +332,7 @@ impl Check {
         other: &'static str,
         bound: f64,
     ) -> Result<(), ConfigError> {
-        self.finite(field, v)?;
-        if v > bound {
-            Ok(())
-        } else {
-            Err(ConfigError::number(
-                self.0,
-                field,
-                v,
-                ConfigRule::Greater { other, bound },
-            ))
-        }
+        self.require(field, v, v > bound, ConfigRule::Greater { other, bound })
     }
 }
 
