@@ -204,6 +204,15 @@ impl<const N: usize> GainSource<N> for AdaptiveGain<N> {
     }
 }
 
+/// `v` when finite, else the error naming `field[index]`.
+fn finite_output(field: &'static str, index: usize, v: f64) -> Result<f64, ControlError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ControlError::NonFiniteOutput { field, index })
+    }
+}
+
 impl<const N: usize> AdaptivePart<N> for AdaptiveGain<N> {
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
         for i in 0..N {
@@ -211,13 +220,7 @@ impl<const N: usize> AdaptivePart<N> for AdaptiveGain<N> {
             let n = self.value[i];
             let rate = self.rate * ctx.ds_dedot[i] * s * s - self.leakage * (n - self.initial[i]);
             let v = (n + ctx.period * rate).clamp(self.min, self.max);
-            if !v.is_finite() {
-                return Err(ControlError::NonFiniteOutput {
-                    field: "n_hat",
-                    index: i,
-                });
-            }
-            self.next[i] = v;
+            self.next[i] = finite_output("n_hat", i, v)?;
         }
         Ok(())
     }
@@ -337,13 +340,7 @@ impl<const N: usize> AdaptivePart<N> for LumpedObserver<N> {
             let qd = ctx.qdot[i];
             let z = if self.started { self.z[i] } else { -l * qd };
             let v = z + ctx.period * (-l * z - l * (a_nom[i] + l * qd));
-            if !v.is_finite() {
-                return Err(ControlError::NonFiniteOutput {
-                    field: "observer",
-                    index: i,
-                });
-            }
-            self.next[i] = v;
+            self.next[i] = finite_output("observer", i, v)?;
         }
         Ok(())
     }
