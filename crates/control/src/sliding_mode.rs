@@ -112,14 +112,8 @@ pub struct SlidingModeController<const N: usize, S, R, B, G, O> {
     torque_clips: u64,
 }
 
-impl<const N: usize, S, R, B, G, O> SlidingModeController<N, S, R, B, G, O>
-where
-    S: Surface,
-    R: ReachingLaw<N>,
-    B: UncertaintyBound<N>,
-    G: GainSource<N>,
-    O: DisturbanceObserver<N>,
-{
+// Only the surface is needed to compose one (for its powers); `update` needs all the pieces.
+impl<const N: usize, S: Surface, R, B, G, O> SlidingModeController<N, S, R, B, G, O> {
     /// Composes a controller from its pieces; `torque_limit[i]` (N·m, positive) bounds `|tau_i|`.
     pub fn from_parts(
         surface: S,
