@@ -117,6 +117,19 @@ fn io<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -
     }
 }
 
+/// A buffered writer to a new file at `path`.
+fn create(path: &Path) -> Result<BufWriter<File>, OutputError> {
+    let file = File::create(path).map_err(io("creating", path))?;
+    Ok(BufWriter::new(file))
+}
+
+fn csv_error(path: &Path) -> impl Fn(csv::Error) -> OutputError + Copy + '_ {
+    move |source| OutputError::Csv {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
 /// Writes every result file of `outcome` into `dir`, atomically (see the module docs).
 pub fn write_results(outcome: &ScenarioOutcome, dir: impl AsRef<Path>) -> Result<(), OutputError> {
     write_results_with(outcome, dir, |_| Ok(()))
@@ -226,12 +239,8 @@ fn write_tree(outcome: &ScenarioOutcome, root: &Path) -> Result<(), OutputError>
 /// Writes a time series as CSV: a header of column names, then one row per record, numbers
 /// in shortest round-trip form.
 pub fn write_csv(series: &TimeSeries, path: &Path) -> Result<(), OutputError> {
-    let file = File::create(path).map_err(io("creating", path))?;
-    let mut out = BufWriter::new(file);
-    let csv_err = |source| OutputError::Csv {
-        path: path.to_path_buf(),
-        source,
-    };
+    let mut out = create(path)?;
+    let csv_err = csv_error(path);
     {
         let mut w = csv::WriterBuilder::new().from_writer(&mut out);
         w.write_record(series.names()).map_err(csv_err)?;
@@ -371,8 +380,7 @@ fn write_metrics_json(
         coordinates: &run.metrics.coordinates,
         counters: &run.counters,
     };
-    let file = File::create(path).map_err(io("creating", path))?;
-    let mut out = BufWriter::new(file);
+    let mut out = create(path)?;
     serde_json::to_writer_pretty(&mut out, &doc).map_err(|source| OutputError::Json {
         path: path.to_path_buf(),
         source,
@@ -390,12 +398,8 @@ pub fn summary_columns() -> Vec<&'static str> {
 }
 
 fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputError> {
-    let file = File::create(path).map_err(io("creating", path))?;
-    let mut out = BufWriter::new(file);
-    let csv_err = |source| OutputError::Csv {
-        path: path.to_path_buf(),
-        source,
-    };
+    let mut out = create(path)?;
+    let csv_err = csv_error(path);
     {
         let mut w = csv::WriterBuilder::new().from_writer(&mut out);
         w.write_record(summary_columns()).map_err(csv_err)?;
