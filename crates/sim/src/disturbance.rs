@@ -4,7 +4,7 @@
 //! [`DisturbanceModel`] that evaluates without allocating.
 
 use crate::trajectory::SinusoidSum;
-use crate::values::{InvalidValue, NumberOrList, finite, format_number, positive};
+use crate::values::{InvalidValue, NumberOrList, finite, format_number, kind_table, positive};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -99,31 +99,27 @@ pub enum DisturbanceTerm {
     },
 }
 
-/// The file form of [`DisturbanceTerm`] (unit variant as an empty struct, so that unknown
-/// keys next to `kind = "paper"` are rejected).
-#[derive(Clone, Serialize, Deserialize)]
-#[serde(
-    tag = "kind",
-    rename = "disturbance term",
-    rename_all = "snake_case",
-    deny_unknown_fields
-)]
-enum TermRepr {
-    Paper {},
-    Sinusoids {
-        coordinates: Vec<SinusoidSum>,
-    },
-    Step {
-        time: f64,
-        value: NumberOrList,
-    },
-    Noise {
-        seed: u64,
-        std: NumberOrList,
-        bandwidth: f64,
-        #[serde(default = "default_components")]
-        components: usize,
-    },
+kind_table! {
+    /// The file form of [`DisturbanceTerm`] (unit variant as an empty struct, so that unknown
+    /// keys next to `kind = "paper"` are rejected).
+    #[derive(Clone)]
+    enum TermRepr = "disturbance term" {
+        Paper {},
+        Sinusoids {
+            coordinates: Vec<SinusoidSum>,
+        },
+        Step {
+            time: f64,
+            value: NumberOrList,
+        },
+        Noise {
+            seed: u64,
+            std: NumberOrList,
+            bandwidth: f64,
+            #[serde(default = "default_components")]
+            components: usize,
+        },
+    }
 }
 
 impl From<TermRepr> for DisturbanceTerm {

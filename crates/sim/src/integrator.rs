@@ -5,6 +5,7 @@
 //! [`State`] and never allocate.
 
 use crate::plant::Plant;
+use crate::values::kind_table;
 use serde::{Deserialize, Serialize};
 use spacearm_model::{ModelError, Vector};
 
@@ -39,18 +40,14 @@ pub enum Integrator {
     Dopri5(DopriSettings),
 }
 
-/// The table form of [`Integrator`]: the unit variant as an empty struct so that unknown keys
-/// next to `kind = "rk4"` are rejected (serde ignores them for unit variants).
-#[derive(Clone, Copy, Serialize, Deserialize)]
-#[serde(
-    tag = "kind",
-    rename = "integrator",
-    rename_all = "snake_case",
-    deny_unknown_fields
-)]
-enum IntegratorTable {
-    Rk4 {},
-    Dopri5(DopriSettings),
+kind_table! {
+    /// The table form of [`Integrator`]: the unit variant as an empty struct so that unknown keys
+    /// next to `kind = "rk4"` are rejected (serde ignores them for unit variants).
+    #[derive(Clone, Copy)]
+    enum IntegratorTable = "integrator" {
+        Rk4 {},
+        Dopri5(DopriSettings),
+    }
 }
 
 impl Serialize for Integrator {

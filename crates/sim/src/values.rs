@@ -3,6 +3,19 @@
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 
+/// Declares the table form of an enum that has a unit variant: tagged by `kind`, names in
+/// snake case, the unit variant written as an empty struct so that unknown keys next to its
+/// `kind` are rejected (serde ignores them for unit variants).
+macro_rules! kind_table {
+    ($(#[$attr:meta])* enum $name:ident = $what:tt { $($body:tt)* }) => {
+        $(#[$attr])*
+        #[derive(::serde::Serialize, ::serde::Deserialize)]
+        #[serde(tag = "kind", rename = $what, rename_all = "snake_case", deny_unknown_fields)]
+        enum $name { $($body)* }
+    };
+}
+pub(crate) use kind_table;
+
 /// A per-coordinate quantity in a scenario file: one number for every coordinate, or a list
 /// with exactly one entry per coordinate (base first).
 ///

@@ -1,7 +1,7 @@
 //! The `reference` and `initial` tables: what the controllers track and where each run starts.
 
 use crate::trajectory::{Reference, Trajectory, paper_trajectories};
-use crate::values::{InvalidValue, NumberOrList};
+use crate::values::{InvalidValue, NumberOrList, kind_table};
 use serde::{Deserialize, Serialize};
 
 /// The `reference` table.
@@ -28,18 +28,14 @@ pub enum ReferenceSpec {
     },
 }
 
-/// The file form of [`ReferenceSpec`] (unit variant as an empty struct, so that unknown keys
-/// next to `kind = "paper"` are rejected).
-#[derive(Clone, Serialize, Deserialize)]
-#[serde(
-    tag = "kind",
-    rename = "reference",
-    rename_all = "snake_case",
-    deny_unknown_fields
-)]
-enum ReferenceRepr {
-    Paper {},
-    Custom { coordinates: Vec<Trajectory> },
+kind_table! {
+    /// The file form of [`ReferenceSpec`] (unit variant as an empty struct, so that unknown keys
+    /// next to `kind = "paper"` are rejected).
+    #[derive(Clone)]
+    enum ReferenceRepr = "reference" {
+        Paper {},
+        Custom { coordinates: Vec<Trajectory> },
+    }
 }
 
 impl From<ReferenceRepr> for ReferenceSpec {

@@ -2,7 +2,7 @@
 //! model of them (SPEC §1, §2).
 
 use super::{MAX_BODIES, MIN_BODIES, is_default};
-use crate::values::{InvalidValue, NumberOrList, format_list, format_number, positive};
+use crate::values::{InvalidValue, NumberOrList, format_list, format_number, kind_table, positive};
 use serde::{Deserialize, Serialize};
 use spacearm_model::{ChainParams, ParamError, check_chain_values};
 
@@ -244,28 +244,24 @@ pub enum NominalSpec {
     },
 }
 
-/// The file form of [`NominalSpec`] (unit variant as an empty struct, so that unknown keys next
-/// to `kind = "exact"` are rejected).
-#[derive(Clone, Serialize, Deserialize)]
-#[serde(
-    tag = "kind",
-    rename = "nominal model",
-    rename_all = "snake_case",
-    deny_unknown_fields
-)]
-enum NominalRepr {
-    Exact {},
-    Scaled {
-        kappa: f64,
-    },
-    Perturbed {
-        #[serde(default, skip_serializing_if = "is_default")]
-        mass_error: NumberOrList,
-        #[serde(default, skip_serializing_if = "is_default")]
-        inertia_error: NumberOrList,
-        #[serde(default, skip_serializing_if = "is_default")]
-        length_error: NumberOrList,
-    },
+kind_table! {
+    /// The file form of [`NominalSpec`] (unit variant as an empty struct, so that unknown keys next
+    /// to `kind = "exact"` are rejected).
+    #[derive(Clone)]
+    enum NominalRepr = "nominal model" {
+        Exact {},
+        Scaled {
+            kappa: f64,
+        },
+        Perturbed {
+            #[serde(default, skip_serializing_if = "is_default")]
+            mass_error: NumberOrList,
+            #[serde(default, skip_serializing_if = "is_default")]
+            inertia_error: NumberOrList,
+            #[serde(default, skip_serializing_if = "is_default")]
+            length_error: NumberOrList,
+        },
+    }
 }
 
 impl From<NominalRepr> for NominalSpec {
