@@ -37,6 +37,8 @@ if [ ! -x "$venv/bin/python" ]; then
     "$python" -m venv "$venv"
 fi
 "$venv/bin/python" --version
+# maturin's build hook runs the `maturin` command of the venv.
+export PATH="$venv/bin:$PATH"
 
 step "pip install maturin pytest numpy pyarrow ${SPACEARM_PY_EXTRAS:-}"
 # maturin in the venv and --no-build-isolation below: a second run does not download and
