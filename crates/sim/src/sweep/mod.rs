@@ -1,6 +1,7 @@
 //! Sweeps: a sweep file ([`SweepSpec`], in [`plan`]) names a scenario and the keys to vary over a
-//! grid or by seeded Monte Carlo draws; [`run_sweep`] runs every planned run in parallel, records
-//! failures instead of stopping, and [`write_sweep`] writes the tables atomically.
+//! grid or by seeded Monte Carlo draws; [`Sweep`] is it planned and checked, [`run_runs`] runs any
+//! of its runs in parallel (recording failures instead of stopping), and [`write_sweep`] writes
+//! the tables atomically. [`run_sweep`] does all of it in one call.
 //!
 //! Output files:
 //! - `runs.csv`, `runs.parquet`: one row per run: `run`, `status` (`ok`, `stopped`, `invalid`),
@@ -9,8 +10,29 @@
 //! - `summary.csv`: per metric column, over the runs that produced it: count, mean, std, min,
 //!   p5, p50, p95, max;
 //! - `summary.json`: the same plus the failures with their errors.
+//!
+//! ## Surviving a kill: the journal
+//!
+//! The `spacearm sweep` command appends each finished run, as it finishes, to a journal beside
+//! the output folder: `DIR.journal` for `--out DIR` ([`Journal`]; the format is in [`records`]:
+//! a header line with the sweep's [identity](Sweep::identity), then one JSON line per run, each
+//! synced to disk). After a crash, `kill -9`, Ctrl-C or a reboot, `--resume` checks that the
+//! journal is this sweep's (same identity and shard), ignores a record torn by the kill, runs only
+//! the runs it lacks, and writes the same files, byte for byte, as an uninterrupted sweep. The
+//! journal is removed once the final tables are in place; until then its presence makes a new
+//! sweep into the same `DIR` stop and ask for `--resume` (or `--fresh` to discard it).
+//!
+//! ## Shards
+//!
+//! A sweep can be split into `N` shards ([`Shard`]: shard `I` holds the runs `k % N == I - 1`).
+//! A shard's output folder holds `shard.jsonl`: the same header (with the shard) and records
+//! as a journal, sorted by run. [`merge_shards`] checks that shards are of one sweep and hold
+//! every run exactly once, and gives the same [`SweepResult`] as the unsharded sweep;
+//! [`merge_rows`] does the same for rows held in memory (from [`run_runs`] on other workers).
 
 pub mod plan;
+pub mod records;
+pub mod shard;
 mod tables;
 
 use std::path::Path;
@@ -18,6 +40,7 @@ use std::path::Path;
 use rayon::prelude::*;
 use serde::Serialize;
 use toml::{Table, Value};
+use twox_hash::XxHash3_128;
 
 use crate::error::InputError;
 use crate::metrics::Metric;
@@ -26,6 +49,8 @@ use crate::run::run_controller;
 use crate::source::{check_tree, scenario_tree};
 
 pub use plan::{Distribution, Parameter, Range, RunPlan, Scale, SweepMode, SweepSpec};
+pub use records::{Journal, RecordError, RowsFile, RowsHeader, read_rows, read_shard, write_shard};
+pub use shard::{MergeError, Shard, merge_rows, merge_shards};
 pub use tables::{SweepWriteError, write_sweep};
 
 /// Why a sweep could not run.
@@ -38,6 +63,9 @@ pub enum SweepError {
     /// The worker threads could not be started.
     #[error("starting the worker threads: {0}")]
     Threads(#[from] rayon::ThreadPoolBuildError),
+    /// The per-run callback failed (a journal could not be written, say); the sweep stopped.
+    #[error("recording a finished run: {0}")]
+    OnDone(Box<dyn std::error::Error + Send + Sync>),
 }
 
 /// Called once per finished run, from the worker thread that ran it (for progress bars).
@@ -232,15 +260,11 @@ pub fn run_sweep(
 /// `jobs` threads. `spec.scenario` is used only to name the scenario in messages.
 pub fn run_sweep_spec(
     spec: &SweepSpec,
-    mut base: Table,
+    base: Table,
     jobs: Option<usize>,
     on_done: OnRunDone<'_>,
 ) -> Result<SweepResult, SweepError> {
-    apply_all(&mut base, &spec.fixed_overrides())
-        .map_err(|e| InputError::new(format!("[set]: {e}")))?;
-    let plan = spec.plan()?;
-    let keys = spec.parameters.iter().map(|p| p.key.clone()).collect();
-    run_sweep_plans(&base, &spec.scenario, keys, &plan, jobs, on_done)
+    Sweep::new(spec, base)?.run_all(jobs, on_done)
 }
 
 /// Runs planned runs over `base`: `keys` names the swept keys, and every plan's `swept`
@@ -255,75 +279,333 @@ pub fn run_sweep_plans(
     jobs: Option<usize>,
     on_done: OnRunDone<'_>,
 ) -> Result<SweepResult, SweepError> {
-    let checked = check_tree(base.clone(), origin)?;
-    // A key that cannot be applied, or that names no scenario setting (a misspelling such as
-    // `nominal.kapa`), is a mistake in the sweep, not a failed run: check them all on the first
-    // run's values. A value that breaks a rule only fails its own run.
-    if let Some(first) = plan.first() {
-        let mut probe = base.clone();
-        apply_all(&mut probe, &first.swept)
-            .map_err(|e| InputError::new(format!("{origin}: parameters: {e}")))?;
-        crate::scenario::Scenario::from_toml_table(probe).map_err(|e| {
-            InputError::new(format!(
-                "{origin}: parameters: the swept keys do not fit the scenario ({}): {e}",
-                first
-                    .swept
-                    .iter()
-                    .map(|o| o.key.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ))
-        })?;
+    Sweep::from_plans(base.clone(), origin, keys, plan.to_vec())?.run_all(jobs, on_done)
+}
+
+/// A planned, checked sweep: the base scenario tree (with `[set]` applied), the swept keys,
+/// every run's plan, the metric columns and the sweep's identity. Running a part of it
+/// ([`run_runs`]) and merging the parts ([`merge_rows`]) gives the same result as running it
+/// whole.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    base: Table,
+    origin: String,
+    keys: Vec<String>,
+    plans: Vec<RunPlan>,
+    labels: Vec<String>,
+    n: usize,
+    metric_columns: Vec<String>,
+    identity: String,
+}
+
+impl Sweep {
+    /// Reads, plans and checks a sweep file; errors name the file.
+    pub fn load(file: &Path) -> Result<Self, SweepError> {
+        let (spec, base) = load_sweep(file)?;
+        Self::new(&spec, base).map_err(|e| match e {
+            SweepError::Input(e) => SweepError::Input(e.context(file.display())),
+            other => other,
+        })
     }
-    let labels: Vec<String> = checked
-        .controllers()
-        .iter()
-        .map(|c| c.label.clone())
-        .collect();
-    let n = checked.n();
-    let mut metric_columns = Vec::new();
-    for label in &labels {
-        for i in 0..n {
-            for metric in Metric::ALL {
-                metric_columns.push(format!("{label}.{}{i}", metric.name()));
+
+    /// Plans and checks `spec` over `base` (its scenario's TOML tree): applies the fixed
+    /// `[set]` overrides, then plans every run.
+    pub fn new(spec: &SweepSpec, mut base: Table) -> Result<Self, SweepError> {
+        apply_all(&mut base, &spec.fixed_overrides())
+            .map_err(|e| InputError::new(format!("[set]: {e}")))?;
+        let plan = spec.plan()?;
+        let keys = spec.parameters.iter().map(|p| p.key.clone()).collect();
+        Self::from_plans(base, &spec.scenario, keys, plan)
+    }
+
+    /// A sweep of hand-built plans over `base` (see [`run_sweep_plans`]); run `k` is
+    /// `plans[k]`. `origin` names the scenario in messages.
+    pub fn from_plans(
+        base: Table,
+        origin: &str,
+        keys: Vec<String>,
+        plans: Vec<RunPlan>,
+    ) -> Result<Self, SweepError> {
+        let checked = check_tree(base.clone(), origin)?;
+        // A key that cannot be applied, or that names no scenario setting (a misspelling such as
+        // `nominal.kapa`), is a mistake in the sweep, not a failed run: check them all on the
+        // first run's values. A value that breaks a rule only fails its own run.
+        if let Some(first) = plans.first() {
+            let mut probe = base.clone();
+            apply_all(&mut probe, &first.swept)
+                .map_err(|e| InputError::new(format!("{origin}: parameters: {e}")))?;
+            crate::scenario::Scenario::from_toml_table(probe).map_err(|e| {
+                InputError::new(format!(
+                    "{origin}: parameters: the swept keys do not fit the scenario ({}): {e}",
+                    first
+                        .swept
+                        .iter()
+                        .map(|o| o.key.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))
+            })?;
+        }
+        let labels: Vec<String> = checked
+            .controllers()
+            .iter()
+            .map(|c| c.label.clone())
+            .collect();
+        let n = checked.n();
+        let mut metric_columns = Vec::new();
+        for label in &labels {
+            for i in 0..n {
+                for metric in Metric::ALL {
+                    metric_columns.push(format!("{label}.{}{i}", metric.name()));
+                }
             }
         }
+        let identity = identity(&base, &keys, &plans);
+        Ok(Self {
+            base,
+            origin: origin.to_string(),
+            keys,
+            plans,
+            labels,
+            n,
+            metric_columns,
+            identity,
+        })
+    }
+
+    /// The number of runs.
+    pub fn len(&self) -> usize {
+        self.plans.len()
+    }
+
+    /// Whether the sweep has no run.
+    pub fn is_empty(&self) -> bool {
+        self.plans.is_empty()
+    }
+
+    /// The swept keys, in order.
+    pub fn keys(&self) -> &[String] {
+        &self.keys
+    }
+
+    /// The metric column names, in order.
+    pub fn metric_columns(&self) -> &[String] {
+        &self.metric_columns
+    }
+
+    /// Every run's plan, in order.
+    pub fn plans(&self) -> &[RunPlan] {
+        &self.plans
+    }
+
+    /// The sweep's identity: 32 hex digits of an XXH3-128 hash of the program version, the base
+    /// scenario tree with `[set]` applied, the swept keys and every run's swept values (exact
+    /// bits). Two sweeps with the same identity run the same runs; the sweep file's comments,
+    /// layout and path do not count.
+    pub fn identity(&self) -> &str {
+        &self.identity
+    }
+
+    /// The header of this sweep's (or shard's) rows files.
+    pub fn header(&self, shard: Option<Shard>) -> RowsHeader {
+        RowsHeader {
+            format: records::FORMAT.to_string(),
+            identity: self.identity.clone(),
+            scenario: self.origin.clone(),
+            runs: self.len(),
+            keys: self.keys.clone(),
+            metric_columns: self.metric_columns.clone(),
+            shard,
+        }
+    }
+
+    /// Builds the sweep's result from rows (any order; one per run is expected).
+    pub fn result(&self, mut rows: Vec<RunRow>) -> SweepResult {
+        rows.sort_by_key(|r| r.run);
+        SweepResult::from_rows(self.keys.clone(), self.metric_columns.clone(), rows)
+    }
+
+    fn run_all(
+        &self,
+        jobs: Option<usize>,
+        on_done: OnRunDone<'_>,
+    ) -> Result<SweepResult, SweepError> {
+        let all: Vec<usize> = (0..self.len()).collect();
+        let rows = run_runs(self, &all, jobs, &|_| {
+            on_done();
+            Ok(())
+        })?;
+        Ok(SweepResult::from_rows(
+            self.keys.clone(),
+            self.metric_columns.clone(),
+            rows,
+        ))
+    }
+}
+
+/// Called once per finished run with its row, from the worker thread that ran it (to journal
+/// it, or for progress). An error stops the sweep: runs not yet started are not started.
+pub type OnRow<'a> =
+    &'a (dyn Fn(&RunRow) -> Result<(), Box<dyn std::error::Error + Send + Sync>> + Sync);
+
+/// Runs the runs `runs` (indices into [`Sweep::plans`]) of `sweep` on `jobs` threads (all cores
+/// if `None`), calling `on_done` as each finishes; returns their rows in the order of `runs`.
+/// A run's row does not depend on which other runs run with it, nor on the thread count.
+pub fn run_runs(
+    sweep: &Sweep,
+    runs: &[usize],
+    jobs: Option<usize>,
+    on_done: OnRow<'_>,
+) -> Result<Vec<RunRow>, SweepError> {
+    if let Some(&k) = runs.iter().find(|&&k| k >= sweep.len()) {
+        return Err(InputError::new(format!(
+            "run {k} is not in the sweep ({} runs)",
+            sweep.len()
+        ))
+        .into());
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.unwrap_or(0))
         .build()?;
-    let rows: Vec<RunRow> = pool.install(|| {
-        plan.par_iter()
-            .map(|p| {
-                let row = run_one(base, p, &labels, n);
-                on_done();
-                row
+    pool.install(|| {
+        runs.par_iter()
+            .map(|&k| {
+                let row = run_one(&sweep.base, &sweep.plans[k], &sweep.labels, sweep.n);
+                on_done(&row).map_err(SweepError::OnDone)?;
+                Ok(row)
             })
             .collect()
-    });
-    let summary = metric_columns
-        .iter()
-        .enumerate()
-        .map(|(c, name)| {
-            let mut values: Vec<f64> = rows
-                .iter()
-                .filter_map(|r| r.metrics[c])
-                .filter(|v| v.is_finite())
-                .collect();
-            summarise(name, &mut values)
-        })
-        .collect();
-    Ok(SweepResult {
-        keys,
-        metric_columns,
-        rows,
-        summary,
     })
+}
+
+/// Feeds `bytes` to `h`, length first, so that concatenations cannot collide.
+fn feed(h: &mut XxHash3_128, bytes: &[u8]) {
+    h.write(&(bytes.len() as u64).to_le_bytes());
+    h.write(bytes);
+}
+
+fn identity(base: &Table, keys: &[String], plans: &[RunPlan]) -> String {
+    let mut h = XxHash3_128::new();
+    feed(&mut h, b"spacearm-sweep-identity/1");
+    feed(&mut h, env!("CARGO_PKG_VERSION").as_bytes());
+    let base_text = toml::to_string(base).unwrap_or_else(|_| format!("{base:?}"));
+    feed(&mut h, base_text.as_bytes());
+    h.write(&(keys.len() as u64).to_le_bytes());
+    for key in keys {
+        feed(&mut h, key.as_bytes());
+    }
+    h.write(&(plans.len() as u64).to_le_bytes());
+    for plan in plans {
+        h.write(&(plan.index as u64).to_le_bytes());
+        h.write(&(plan.swept.len() as u64).to_le_bytes());
+        for o in &plan.swept {
+            feed(&mut h, o.key.as_bytes());
+            feed(&mut h, records::value_to_text(&o.value).as_bytes());
+        }
+    }
+    format!("{:032x}", h.finish_128())
+}
+
+impl SweepResult {
+    /// A result from its rows (in table order): computes the per-column statistics. The sweep
+    /// run whole and the same rows merged from shards give equal results.
+    pub fn from_rows(keys: Vec<String>, metric_columns: Vec<String>, rows: Vec<RunRow>) -> Self {
+        let summary = metric_columns
+            .iter()
+            .enumerate()
+            .map(|(c, name)| {
+                let mut values: Vec<f64> = rows
+                    .iter()
+                    .filter_map(|r| r.metrics[c])
+                    .filter(|v| v.is_finite())
+                    .collect();
+                summarise(name, &mut values)
+            })
+            .collect();
+        Self {
+            keys,
+            metric_columns,
+            rows,
+            summary,
+        }
+    }
+
+    /// Whether the sweep had runs and every one failed (`stopped` or `invalid`).
+    pub fn all_failed(&self) -> bool {
+        !self.rows.is_empty() && self.rows.iter().all(|r| r.status != "ok")
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::overrides::parse_override;
+
+    const SHORT: &str = r#"
+scenario = "case3"
+mode = "monte_carlo"
+runs = 5
+seed = 2
+[set]
+"sim.duration" = 0.02
+"metrics.window" = [0.0, 0.02]
+[[parameters]]
+key = "nominal.kappa"
+distribution = { kind = "uniform", low = 0.6, high = 1.0 }
+"#;
+
+    fn sweep_of(text: &str, base: &Table) -> Sweep {
+        Sweep::new(&SweepSpec::from_toml(text).unwrap(), base.clone()).unwrap()
+    }
+
+    #[test]
+    fn shards_merge_to_the_whole_sweep() {
+        let base = scenario_tree("case3").unwrap();
+        let sweep = sweep_of(SHORT, &base);
+        let whole = sweep.run_all(Some(1), &|| {}).unwrap();
+        assert_eq!(whole.rows.len(), 5);
+        let parts: Vec<Vec<RunRow>> = (1..=2)
+            .map(|i| {
+                let runs: Vec<usize> = Shard::new(i, 2).unwrap().runs(5).collect();
+                run_runs(&sweep, &runs, Some(2), &|_| Ok(())).unwrap()
+            })
+            .collect();
+        let merged =
+            merge_rows(&sweep.header(None), &[("b", &parts[1]), ("a", &parts[0])]).unwrap();
+        assert_eq!(format!("{merged:?}"), format!("{whole:?}"));
+        let e = run_runs(&sweep, &[5], None, &|_| Ok(())).unwrap_err();
+        assert!(
+            e.to_string().contains("run 5 is not in the sweep (5 runs)"),
+            "{e}"
+        );
+        // A failing callback stops the sweep with its error.
+        let e = run_runs(&sweep, &[0], Some(1), &|_| Err("disk full".into())).unwrap_err();
+        assert!(e.to_string().contains("disk full"), "{e}");
+    }
+
+    #[test]
+    fn the_identity_follows_the_plan_not_the_text() {
+        let base = scenario_tree("case3").unwrap();
+        let sweep = sweep_of(SHORT, &base);
+        assert_eq!(sweep.identity().len(), 32);
+        let commented = sweep_of(&format!("# a comment\n{SHORT}"), &base);
+        assert_eq!(commented.identity(), sweep.identity());
+        for changed in [
+            SHORT.replace("seed = 2", "seed = 3"),
+            SHORT.replace("runs = 5", "runs = 6"),
+            SHORT.replace("= 0.02\n", "= 0.03\n"),
+            SHORT.replace("high = 1.0", "high = 0.9"),
+        ] {
+            assert_ne!(
+                sweep_of(&changed, &base).identity(),
+                sweep.identity(),
+                "{changed}"
+            );
+        }
+        let mut other = base.clone();
+        apply_all(&mut other, &[parse_override("sim.dt=5e-5").unwrap()]).unwrap();
+        assert_ne!(sweep_of(SHORT, &other).identity(), sweep.identity());
+    }
 
     #[test]
     fn percentiles_interpolate() {

@@ -1,0 +1,663 @@
+//! Row records: finished runs of a sweep kept outside memory, one JSON line per run, in the
+//! journal of a running sweep and in a shard's `shard.jsonl`.
+//!
+//! A rows file is UTF-8 JSON lines. The first line is a [`RowsHeader`]:
+//!
+//! ```json
+//! {"format":"spacearm-sweep-rows/1","identity":"<32 hex digits>","scenario":"case3","runs":20,
+//!  "keys":["nominal.kappa"],"metric_columns":["NFTSMC.rmse0", "..."],"shard":{"index":1,"count":3}}
+//! ```
+//!
+//! (`shard` is `null` for an unsharded sweep.) Every further line is one finished run:
+//!
+//! ```json
+//! {"run":3,"status":"ok","error":"","swept":["0.7312096854018232"],"metrics":["0.0123",null,"NaN"]}
+//! ```
+//!
+//! - `swept` holds each swept value as TOML value text (`0.5`, `1`, `"rk4"`, `[1, 2]`), so a
+//!   value keeps its TOML type, and a float its exact bits (shortest round-trip digits);
+//! - `metrics` holds each metric column as a decimal string in shortest round-trip form (`NaN`,
+//!   `inf` and `-inf` included, which JSON numbers cannot hold), or `null` where the run has none.
+//!
+//! Reading ignores a last line without its newline (a record torn by a kill). A record is
+//! written with one `write` call and synced to disk before the next run is reported.
+
+use std::fs::{File, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use serde::{Deserialize, Serialize};
+use toml::Value;
+
+use super::RunRow;
+use super::shard::Shard;
+use crate::record::format_number;
+
+/// The `format` of every rows file this version writes and reads.
+pub const FORMAT: &str = "spacearm-sweep-rows/1";
+
+/// The file a shard's output folder holds.
+pub const SHARD_FILE: &str = "shard.jsonl";
+
+/// Run statuses, as [`RunRow::status`] holds them.
+pub const STATUSES: [&str; 3] = ["ok", "stopped", "invalid"];
+
+/// Why row records could not be read or written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RecordError {
+    /// A file-system operation failed.
+    #[error("{action} {}: {source}", path.display())]
+    Io {
+        /// What was being done.
+        action: &'static str,
+        /// On which path.
+        path: PathBuf,
+        /// The error.
+        source: std::io::Error,
+    },
+    /// The file holds no complete header line (it was cut off while being created).
+    #[error("{}: no complete header line: this is not a spacearm rows file, or it was cut off while being created", path.display())]
+    NoHeader {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A complete line could not be read.
+    #[error("{}: line {line}: {message}", path.display())]
+    Damaged {
+        /// The file.
+        path: PathBuf,
+        /// Line number, from 1.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The file was written for another sweep (its plan, scenario or `[set]` differ).
+    #[error("{} belongs to another sweep: its identity is {found}, this sweep's is {expected} (the sweep file, its scenario or the program changed since it was written)", path.display())]
+    OtherSweep {
+        /// The file.
+        path: PathBuf,
+        /// Its identity.
+        found: String,
+        /// The identity it should have.
+        expected: String,
+    },
+    /// The file was written for another shard of the same sweep.
+    #[error("{} was written for {}, not for {}", path.display(), shard_name(*found), shard_name(*expected))]
+    OtherShard {
+        /// The file.
+        path: PathBuf,
+        /// Its shard.
+        found: Option<Shard>,
+        /// The shard it should be for.
+        expected: Option<Shard>,
+    },
+}
+
+fn shard_name(shard: Option<Shard>) -> String {
+    shard.map_or("the whole sweep".into(), |s| format!("shard {s}"))
+}
+
+type Result<T> = std::result::Result<T, RecordError>;
+
+fn io<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> RecordError + 'a {
+    move |source| RecordError::Io {
+        action,
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// The first line of a rows file: which sweep (and shard) its rows belong to and their shape.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RowsHeader {
+    /// [`FORMAT`].
+    pub format: String,
+    /// The sweep's identity ([`super::Sweep::identity`]).
+    pub identity: String,
+    /// The sweep's scenario as the sweep file names it (for messages only).
+    pub scenario: String,
+    /// The number of runs of the whole sweep.
+    pub runs: usize,
+    /// Swept keys, in order.
+    pub keys: Vec<String>,
+    /// Metric column names, in order.
+    pub metric_columns: Vec<String>,
+    /// The shard these rows are for, or `None` for the whole sweep.
+    pub shard: Option<Shard>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RowRecord {
+    run: usize,
+    status: String,
+    error: String,
+    swept: Vec<String>,
+    metrics: Vec<Option<String>>,
+}
+
+/// A swept value as TOML value text: its type and, for a float, its exact value survive.
+pub fn value_to_text(value: &Value) -> String {
+    value.to_string()
+}
+
+/// Reads [`value_to_text`]'s output back.
+pub fn value_from_text(text: &str) -> std::result::Result<Value, String> {
+    text.parse::<Value>()
+        .map_err(|e| format!("`{text}` is not a TOML value: {e}"))
+}
+
+/// One run as a JSON line (without the newline).
+pub fn encode_row(row: &RunRow) -> String {
+    let record = RowRecord {
+        run: row.run,
+        status: row.status.to_string(),
+        error: row.error.clone(),
+        swept: row.swept.iter().map(value_to_text).collect(),
+        metrics: row.metrics.iter().map(|m| m.map(format_number)).collect(),
+    };
+    // A struct of strings and numbers always serialises.
+    serde_json::to_string(&record).unwrap_or_default()
+}
+
+/// Reads one [`encode_row`] line, checking its widths against `header`.
+pub fn decode_row(line: &str, header: &RowsHeader) -> std::result::Result<RunRow, String> {
+    let r: RowRecord = serde_json::from_str(line).map_err(|e| format!("not a run record: {e}"))?;
+    let status = STATUSES
+        .into_iter()
+        .find(|s| *s == r.status)
+        .ok_or_else(|| {
+            format!(
+                "run {}: status `{}` is none of {}",
+                r.run,
+                r.status,
+                STATUSES.join(", ")
+            )
+        })?;
+    if r.run >= header.runs {
+        return Err(format!(
+            "run {} is not in the sweep ({} runs)",
+            r.run, header.runs
+        ));
+    }
+    if r.swept.len() != header.keys.len() || r.metrics.len() != header.metric_columns.len() {
+        return Err(format!(
+            "run {}: {} swept values and {} metrics, expected {} and {}",
+            r.run,
+            r.swept.len(),
+            r.metrics.len(),
+            header.keys.len(),
+            header.metric_columns.len()
+        ));
+    }
+    let swept = r
+        .swept
+        .iter()
+        .map(|t| value_from_text(t))
+        .collect::<std::result::Result<Vec<_>, _>>()
+        .map_err(|e| format!("run {}: swept value {e}", r.run))?;
+    let metrics = r
+        .metrics
+        .iter()
+        .map(|m| {
+            m.as_deref()
+                .map(|t| {
+                    t.parse::<f64>()
+                        .map_err(|_| format!("run {}: metric `{t}` is not a number", r.run))
+                })
+                .transpose()
+        })
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    Ok(RunRow {
+        run: r.run,
+        status,
+        error: r.error,
+        swept,
+        metrics,
+    })
+}
+
+fn header_line(header: &RowsHeader) -> String {
+    serde_json::to_string(header).unwrap_or_default()
+}
+
+/// A rows file as read: its header and its runs, in file order without duplicates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RowsFile {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// Its header.
+    pub header: RowsHeader,
+    /// Its runs.
+    pub rows: Vec<RunRow>,
+    /// Whether a last line without its newline (a torn record) was ignored.
+    pub torn: bool,
+    /// Length in bytes of the complete lines.
+    complete_len: u64,
+}
+
+/// Reads a rows file (a journal or a `shard.jsonl`), ignoring a torn last line. A run recorded
+/// twice with the same result is kept once; with different results it is an error.
+pub fn read_rows(path: &Path) -> Result<RowsFile> {
+    let bytes = std::fs::read(path).map_err(io("reading", path))?;
+    let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let damaged = |line: usize, message: String| RecordError::Damaged {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let text = std::str::from_utf8(&bytes[..complete])
+        .map_err(|e| damaged(0, format!("not UTF-8 text: {e}")))?;
+    let mut lines = text.lines();
+    let first = lines.next().ok_or_else(|| RecordError::NoHeader {
+        path: path.to_path_buf(),
+    })?;
+    let header: RowsHeader = serde_json::from_str(first)
+        .map_err(|e| damaged(1, format!("not a rows-file header: {e}")))?;
+    if header.format != FORMAT {
+        return Err(damaged(
+            1,
+            format!(
+                "format `{}`, expected `{FORMAT}` (written by another version of spacearm)",
+                header.format
+            ),
+        ));
+    }
+    let mut rows: Vec<RunRow> = Vec::new();
+    let mut seen: std::collections::HashMap<usize, usize> = Default::default();
+    for (i, line) in lines.enumerate() {
+        let row = decode_row(line, &header).map_err(|m| damaged(i + 2, m))?;
+        match seen.get(&row.run) {
+            Some(&at) if rows[at] == row => {}
+            Some(_) => {
+                return Err(damaged(
+                    i + 2,
+                    format!("run {} is recorded twice with different results", row.run),
+                ));
+            }
+            None => {
+                seen.insert(row.run, rows.len());
+                rows.push(row);
+            }
+        }
+    }
+    Ok(RowsFile {
+        path: path.to_path_buf(),
+        header,
+        rows,
+        torn: complete < bytes.len(),
+        complete_len: complete as u64,
+    })
+}
+
+/// Writes a rows file's whole text: the header, then the rows sorted by run.
+pub fn rows_text(header: &RowsHeader, rows: &[RunRow]) -> String {
+    let mut sorted: Vec<&RunRow> = rows.iter().collect();
+    sorted.sort_by_key(|r| r.run);
+    let mut text = header_line(header);
+    text.push('\n');
+    for row in sorted {
+        text.push_str(&encode_row(row));
+        text.push('\n');
+    }
+    text
+}
+
+/// Writes a shard's output folder atomically: `out/shard.jsonl` with `header` and `rows`.
+pub fn write_shard(
+    out: &Path,
+    header: &RowsHeader,
+    rows: &[RunRow],
+) -> std::result::Result<(), crate::output::OutputError> {
+    let text = rows_text(header, rows);
+    crate::output::write_dir_atomically(out, SHARD_FILE, |dir| {
+        let path = dir.join(SHARD_FILE);
+        let mut file = File::create(&path)?;
+        file.write_all(text.as_bytes())?;
+        file.sync_all()?;
+        Ok(())
+    })
+}
+
+/// Reads a shard: a shard output folder (its `shard.jsonl`) or a rows file itself. The file
+/// must be whole (no torn line) and be for a shard.
+pub fn read_shard(path: &Path) -> Result<RowsFile> {
+    let file = if path.is_dir() {
+        path.join(SHARD_FILE)
+    } else if path.exists() {
+        path.to_path_buf()
+    } else {
+        return Err(RecordError::Io {
+            action: "reading the shard",
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file or folder"),
+        });
+    };
+    let rows = read_rows(&file)?;
+    if rows.torn {
+        return Err(RecordError::Damaged {
+            path: file,
+            line: rows.rows.len() + 2,
+            message:
+                "the last line is cut off: a shard file is written whole, so this one is damaged"
+                    .into(),
+        });
+    }
+    if rows.header.shard.is_none() {
+        return Err(RecordError::Damaged {
+            path: file,
+            line: 1,
+            message: "this is the journal of an unsharded sweep, not a shard (`\"shard\": null`)"
+                .into(),
+        });
+    }
+    Ok(rows)
+}
+
+/// The journal of a running sweep: its finished runs, appended one record at a time so that a
+/// killed sweep can be resumed. It lives beside the output folder ([`Journal::path_for`]) until
+/// the final output is in place.
+#[derive(Debug)]
+pub struct Journal {
+    path: PathBuf,
+    file: Mutex<File>,
+}
+
+impl Journal {
+    /// The journal of output folder `out`: `out` with `.journal` added to its name, beside it
+    /// (`results/sweep` → `results/sweep.journal`). `None` if `out` names no folder (`.`, `..`, `/`).
+    pub fn path_for(out: &Path) -> Option<PathBuf> {
+        let name = out.file_name()?;
+        let mut file = name.to_os_string();
+        file.push(".journal");
+        Some(out.with_file_name(file))
+    }
+
+    /// Starts a new journal at `path` with `header`; fails if a file is already there.
+    pub fn create(path: &Path, header: &RowsHeader) -> Result<Self> {
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent).map_err(io("creating", parent))?;
+        }
+        let mut file = OpenOptions::new()
+            .append(true)
+            .create_new(true)
+            .open(path)
+            .map_err(io("creating", path))?;
+        let mut line = header_line(header);
+        line.push('\n');
+        file.write_all(line.as_bytes())
+            .map_err(io("writing", path))?;
+        file.sync_all().map_err(io("syncing", path))?;
+        sync_parent(path);
+        Ok(Self {
+            path: path.to_path_buf(),
+            file: Mutex::new(file),
+        })
+    }
+
+    /// Reopens the journal at `path` to go on with it: checks that it is for the sweep and shard
+    /// of `header`, drops a torn last record, and returns the runs it holds. A journal cut off
+    /// before its header was complete holds no run: it is started anew.
+    pub fn resume(path: &Path, header: &RowsHeader) -> Result<(Self, Vec<RunRow>)> {
+        let read = match read_rows(path) {
+            Err(RecordError::NoHeader { .. }) => {
+                std::fs::remove_file(path).map_err(io("removing", path))?;
+                return Ok((Self::create(path, header)?, Vec::new()));
+            }
+            other => other?,
+        };
+        if read.header.identity != header.identity {
+            return Err(RecordError::OtherSweep {
+                path: path.to_path_buf(),
+                found: read.header.identity,
+                expected: header.identity.clone(),
+            });
+        }
+        if read.header.shard != header.shard {
+            return Err(RecordError::OtherShard {
+                path: path.to_path_buf(),
+                found: read.header.shard,
+                expected: header.shard,
+            });
+        }
+        if read.header != *header {
+            return Err(RecordError::Damaged {
+                path: path.to_path_buf(),
+                line: 1,
+                message: "the header has this sweep's identity but not its keys, metric columns or run count".into(),
+            });
+        }
+        if let Some(shard) = header.shard
+            && let Some(row) = read.rows.iter().find(|r| !shard.contains(r.run))
+        {
+            return Err(RecordError::Damaged {
+                path: path.to_path_buf(),
+                line: 0,
+                message: format!("run {} is not in shard {shard}", row.run),
+            });
+        }
+        let file = OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(io("opening", path))?;
+        if read.torn {
+            file.set_len(read.complete_len)
+                .map_err(io("cutting the torn last record off", path))?;
+            file.sync_all().map_err(io("syncing", path))?;
+        }
+        Ok((
+            Self {
+                path: path.to_path_buf(),
+                file: Mutex::new(file),
+            },
+            read.rows,
+        ))
+    }
+
+    /// Appends one finished run and syncs it to disk.
+    pub fn append(&self, row: &RunRow) -> Result<()> {
+        let mut line = encode_row(row);
+        line.push('\n');
+        let mut file = self.file.lock().unwrap_or_else(|e| e.into_inner());
+        file.write_all(line.as_bytes())
+            .map_err(io("writing", &self.path))?;
+        file.sync_data().map_err(io("syncing", &self.path))
+    }
+
+    /// Where the journal is.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Deletes the journal (once the final output is in place).
+    pub fn remove(self) -> Result<()> {
+        drop(self.file);
+        std::fs::remove_file(&self.path).map_err(io("removing", &self.path))?;
+        sync_parent(&self.path);
+        Ok(())
+    }
+}
+
+/// Makes a created or removed directory entry durable (best effort).
+fn sync_parent(path: &Path) {
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if let Ok(dir) = File::open(parent) {
+        let _ = dir.sync_all();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    fn header(keys: usize, metrics: usize) -> RowsHeader {
+        RowsHeader {
+            format: FORMAT.into(),
+            identity: "abc".into(),
+            scenario: "case3".into(),
+            runs: 1_000_000,
+            keys: (0..keys).map(|k| format!("k{k}")).collect(),
+            metric_columns: (0..metrics).map(|m| format!("m{m}")).collect(),
+            shard: None,
+        }
+    }
+
+    fn random_f64(rng: &mut rand_chacha::ChaCha8Rng) -> f64 {
+        match rng.random_range(0..6) {
+            0 => f64::from_bits(rng.random()),
+            1 => rng.random::<f64>(),
+            2 => rng.random::<f64>() * 1e-300,
+            3 => f64::from_bits(rng.random_range(0..1u64 << 52)), // subnormal
+            4 => [
+                0.0,
+                -0.0,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::MAX,
+                f64::MIN_POSITIVE,
+            ][rng.random_range(0..6)],
+            _ => (rng.random::<f64>() - 0.5) * 1e20,
+        }
+    }
+
+    #[test]
+    fn rows_round_trip_bit_for_bit() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let h = header(5, 6);
+        for run in 0..2000 {
+            let f = random_f64(&mut rng);
+            let swept = vec![
+                Value::Float(f),
+                Value::Integer(rng.random()),
+                Value::String("rk4 \"quoted\"\n\tline".into()),
+                Value::Array(vec![
+                    Value::Float(random_f64(&mut rng)),
+                    Value::Boolean(true),
+                ]),
+                Value::Float(random_f64(&mut rng)),
+            ];
+            let mut metrics: Vec<Option<f64>> = (0..6)
+                .map(|_| rng.random_bool(0.8).then(|| random_f64(&mut rng)))
+                .collect();
+            metrics[5] = Some(f64::NAN);
+            let row = RunRow {
+                run,
+                status: STATUSES[run % 3],
+                error: "x: \"stopped\" at t = 0.1\n".into(),
+                swept,
+                metrics,
+            };
+            let back = decode_row(&encode_row(&row), &h).unwrap();
+            assert_eq!(back.run, row.run);
+            assert_eq!(back.status, row.status);
+            assert_eq!(back.error, row.error);
+            let bits = |v: &Value| match v {
+                Value::Float(f) => Some(f.to_bits()),
+                _ => None,
+            };
+            for (a, b) in row.swept.iter().zip(&back.swept) {
+                assert_eq!(a.type_str(), b.type_str(), "{a} vs {b}");
+                match (a, b) {
+                    (Value::Array(a), Value::Array(b)) => {
+                        assert_eq!(bits(&a[0]), bits(&b[0]), "{a:?} vs {b:?}")
+                    }
+                    (Value::Float(x), Value::Float(y)) => {
+                        assert_eq!(x.to_bits(), y.to_bits(), "{x:e} vs {y:e}")
+                    }
+                    _ => assert_eq!(a, b),
+                }
+            }
+            for (a, b) in row.metrics.iter().zip(&back.metrics) {
+                match (a, b) {
+                    (Some(x), Some(y)) if x.is_nan() => assert!(y.is_nan()),
+                    (Some(x), Some(y)) => assert_eq!(x.to_bits(), y.to_bits(), "{x:e} vs {y:e}"),
+                    (None, None) => {}
+                    _ => panic!("{a:?} vs {b:?}"),
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_torn_last_line_is_ignored_and_cut_off_on_resume() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.journal");
+        let h = header(1, 1);
+        let row = |run| RunRow {
+            run,
+            status: "ok",
+            error: String::new(),
+            swept: vec![Value::Float(0.1 * run as f64)],
+            metrics: vec![Some(run as f64)],
+        };
+        let j = Journal::create(&path, &h).unwrap();
+        j.append(&row(0)).unwrap();
+        j.append(&row(2)).unwrap();
+        drop(j);
+        let whole = std::fs::read(&path).unwrap();
+        let mut torn = whole.clone();
+        torn.extend_from_slice(&encode_row(&row(5)).as_bytes()[..17]);
+        std::fs::write(&path, &torn).unwrap();
+        let read = read_rows(&path).unwrap();
+        assert!(read.torn);
+        assert_eq!(read.rows, vec![row(0), row(2)]);
+        let (j, rows) = Journal::resume(&path, &h).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(
+            std::fs::read(&path).unwrap(),
+            whole,
+            "the torn tail is cut off"
+        );
+        j.append(&row(5)).unwrap();
+        let read = read_rows(&path).unwrap();
+        assert!(!read.torn);
+        assert_eq!(read.rows, vec![row(0), row(2), row(5)]);
+        // Another sweep's journal is refused, naming both identities.
+        let other = RowsHeader {
+            identity: "def".into(),
+            ..h.clone()
+        };
+        let e = Journal::resume(&path, &other).unwrap_err().to_string();
+        assert!(
+            e.contains("another sweep") && e.contains("abc") && e.contains("def"),
+            "{e}"
+        );
+        // A damaged middle line is an error naming the line.
+        let mut bad = std::fs::read_to_string(&path).unwrap();
+        bad = bad.replacen("\"status\":\"ok\"", "\"status\":\"fine\"", 1);
+        std::fs::write(&path, bad).unwrap();
+        let e = read_rows(&path).unwrap_err().to_string();
+        assert!(e.contains("line 2") && e.contains("fine"), "{e}");
+        j.remove().unwrap();
+        assert!(!path.exists());
+    }
+
+    #[test]
+    fn a_journal_cut_off_in_its_header_starts_anew() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.journal");
+        std::fs::write(&path, "{\"format\":\"spacearm-sw").unwrap();
+        let (_j, rows) = Journal::resume(&path, &header(0, 0)).unwrap();
+        assert!(rows.is_empty());
+        assert_eq!(read_rows(&path).unwrap().header, header(0, 0));
+    }
+
+    #[test]
+    fn journal_paths_sit_beside_the_output() {
+        assert_eq!(
+            Journal::path_for(Path::new("a/b/sweep")),
+            Some(PathBuf::from("a/b/sweep.journal"))
+        );
+        assert_eq!(
+            Journal::path_for(Path::new("sweep/")),
+            Some(PathBuf::from("sweep.journal"))
+        );
+        assert_eq!(Journal::path_for(Path::new("..")), None);
+    }
+}
