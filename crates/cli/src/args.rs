@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use spacearm_sim::overrides::{Override, parse_override};
+use spacearm_sim::sweep::Shard;
 
 /// Robust control of free-floating space manipulators: run, compare and sweep controllers.
 #[derive(Debug, Parser)]
@@ -30,8 +31,12 @@ pub enum Command {
     Show(ShowArgs),
     /// Check a scenario without running it; prints what would run.
     Check(ShowArgs),
-    /// Run a grid or seeded Monte Carlo sweep over scenario keys.
+    /// Run a grid or seeded Monte Carlo sweep over scenario keys (resumable; or one shard of it).
+    #[command(after_long_help = SWEEP_HELP)]
     Sweep(SweepArgs),
+    /// Merge the output folders of `sweep --shard I/N` into the tables of the whole sweep.
+    #[command(after_long_help = SWEEP_MERGE_HELP)]
+    SweepMerge(SweepMergeArgs),
     /// Reproduce the paper: run every case of SPEC §6 and write an HTML report (index.html),
     /// report.md, CSV tables, figures and every case's result folder to --out.
     Reproduce(ReproduceArgs),
@@ -79,18 +84,77 @@ pub struct ShowArgs {
     pub scenario: ScenarioArgs,
 }
 
+/// The long help of `spacearm sweep`: journal, resume, shards, exit status.
+const SWEEP_HELP: &str = "\
+Journal: every finished run is appended to DIR.journal (beside DIR) as it finishes and synced to \
+disk; the journal is removed once the tables are in place. If the sweep is killed (Ctrl-C, kill \
+-9, a crash or a reboot), run the same command with --resume: it checks that the journal is this \
+sweep's (the same sweep identity: a hash of the plan, the base scenario and its [set]; and the \
+same --shard), runs only the missing runs and writes the same files, byte for byte, as an \
+uninterrupted sweep. A journal from another sweep is refused (exit 2). While DIR.journal exists, \
+a sweep into DIR without --resume stops (exit 2); --fresh discards the journal and starts over. \
+--resume without a journal runs the whole sweep.
+
+Shards: --shard I/N runs only the runs k with k % N == I-1 (round robin; I from 1, as \
+$SLURM_ARRAY_TASK_ID) and writes DIR/shard.jsonl (the sweep identity, the shard and one record \
+per run) instead of the tables; `spacearm sweep-merge` turns the shards into the tables. Each \
+run draws from its own seeded stream, so results do not depend on where a run ran. A shard is \
+journalled and resumable the same way.
+
+Exit status: 0 when at least one run succeeded, 1 when every run failed (stopped early or an \
+invalid draw: the tables are still written) or a file could not be written, 2 for bad input \
+(sweep file, scenario, swept key, journal of another sweep).";
+
+/// The long help of `spacearm sweep-merge`.
+const SWEEP_MERGE_HELP: &str = "\
+Reads DIR/shard.jsonl of every shard (or the files themselves), checks that they come from the \
+same sweep (the same identity) and hold every run exactly once, and writes runs.csv, \
+runs.parquet, summary.csv and summary.json, byte for byte as the unsharded sweep writes them. \
+Shards of another sweep, missing runs (and which shards) and runs given twice are named, and \
+nothing is written (exit 2). Exit status 1 when every run failed (the tables are still written).";
+
 /// `spacearm sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// The sweep file (see `spacearm sweep --help` and README for its format).
     pub file: PathBuf,
-    /// Result directory: runs.csv, runs.parquet, summary.csv, summary.json.
-    #[arg(long, short)]
+    /// Result directory: runs.csv, runs.parquet, summary.csv, summary.json (with --shard:
+    /// shard.jsonl). The journal of a running sweep is DIR.journal beside it.
+    #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
     /// Worker threads (default: all cores).
     #[arg(long, short)]
     pub jobs: Option<usize>,
     /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Finish an interrupted sweep: keep the runs in DIR.journal, run only the missing ones.
+    #[arg(long, conflicts_with = "fresh")]
+    pub resume: bool,
+    /// Discard DIR.journal of an interrupted sweep and start over.
+    #[arg(long)]
+    pub fresh: bool,
+    /// Run only shard I of N (runs k with k % N == I-1) and write DIR/shard.jsonl for
+    /// `spacearm sweep-merge`.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<Shard>,
+}
+
+fn parse_shard(text: &str) -> Result<Shard, String> {
+    text.parse()
+        .map_err(|e: spacearm_sim::InputError| e.message)
+}
+
+/// `spacearm sweep-merge`.
+#[derive(Debug, Args)]
+pub struct SweepMergeArgs {
+    /// The shards' output folders (or their shard.jsonl files), in any order.
+    #[arg(required = true, value_name = "SHARD_DIR")]
+    pub shards: Vec<PathBuf>,
+    /// Result directory: runs.csv, runs.parquet, summary.csv, summary.json.
+    #[arg(long, short, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Print only errors.
     #[arg(long, short)]
     pub quiet: bool,
 }

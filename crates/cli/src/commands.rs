@@ -8,14 +8,19 @@ use spacearm_sim::output::write_results_with;
 use spacearm_sim::presets;
 use spacearm_sim::run::{ScenarioOutcome, run_scenario};
 
-use crate::args::{ReproduceArgs, RunArgs, ShowArgs, SweepArgs};
-use crate::error::EXIT_FAILURE;
+use crate::args::{ReproduceArgs, RunArgs, ShowArgs, SweepArgs, SweepMergeArgs};
+use crate::error::{EXIT_FAILURE, InputError};
 use crate::figures::{run_status, write_figures};
 use crate::plots::ImageFormat;
 use crate::show::commented_toml;
 use indicatif::{ProgressBar, ProgressStyle};
 use spacearm_sim::source::load;
-use spacearm_sim::sweep::{SweepError, write_sweep};
+use spacearm_sim::sweep::records::SHARD_FILE;
+use spacearm_sim::sweep::{
+    Journal, RecordError, RunRow, Sweep, SweepError, merge_shards, read_rows, read_shard, run_runs,
+    write_shard, write_sweep,
+};
+use std::collections::HashSet;
 
 /// `spacearm presets`.
 pub fn presets_list(out: &mut impl Write) -> Result<u8> {
@@ -174,45 +179,182 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
     Ok(0)
 }
 
-/// `spacearm sweep`.
+/// `spacearm sweep`: runs a sweep (or one shard of it) with a journal beside the output folder,
+/// resuming from it with `--resume` (see `crates/sim/src/sweep` and `spacearm sweep --help`).
 pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
     let start = Instant::now();
-    let bar = if !args.quiet && std::io::stderr().is_terminal() {
-        ProgressBar::new(0).with_style(
+    let sweep = Sweep::load(&args.file).map_err(sweep_error)?;
+    let journal_path = Journal::path_for(&args.out).ok_or_else(|| {
+        InputError::new(format!(
+            "--out {}: expected a folder name (the journal goes beside it)",
+            args.out.display()
+        ))
+    })?;
+    if args.fresh && journal_path.exists() {
+        std::fs::remove_file(&journal_path)
+            .with_context(|| format!("removing {}", journal_path.display()))?;
+    }
+    let header = sweep.header(args.shard);
+    let (journal, done) = if journal_path.exists() {
+        if !args.resume {
+            let held = read_rows(&journal_path).map_or_else(
+                |e| format!("is left from a sweep into it (unreadable: {e})"),
+                |r| {
+                    format!(
+                        "holds {} finished run(s) of an interrupted sweep",
+                        r.rows.len()
+                    )
+                },
+            );
+            return Err(InputError::new(format!(
+                "{}: the journal beside {} {held}: rerun with --resume to finish that sweep, \
+                 or with --fresh to discard the journal and start over",
+                journal_path.display(),
+                args.out.display()
+            ))
+            .into());
+        }
+        Journal::resume(&journal_path, &header).map_err(journal_error)?
+    } else {
+        let journal = Journal::create(&journal_path, &header)
+            .with_context(|| format!("starting the journal {}", journal_path.display()))?;
+        (journal, Vec::new())
+    };
+    let wanted: Vec<usize> = match args.shard {
+        Some(shard) => shard.runs(sweep.len()).collect(),
+        None => (0..sweep.len()).collect(),
+    };
+    let have: HashSet<usize> = done.iter().map(|r| r.run).collect();
+    let todo: Vec<usize> = wanted
+        .iter()
+        .copied()
+        .filter(|k| !have.contains(k))
+        .collect();
+    if !args.quiet && args.resume && !done.is_empty() {
+        writeln!(
+            out,
+            "resuming from {}: {} of {} run(s) done, {} to run",
+            journal_path.display(),
+            done.len(),
+            wanted.len(),
+            todo.len()
+        )?;
+    }
+    let bar = progress_bar(args.quiet, todo.len());
+    let on_done = |row: &RunRow| -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
+        journal.append(row)?;
+        bar.inc(1);
+        Ok(())
+    };
+    let new_rows = run_runs(&sweep, &todo, args.jobs, &on_done).map_err(sweep_error)?;
+    bar.finish_and_clear();
+    let mut rows = done;
+    rows.extend(new_rows);
+    rows.sort_by_key(|r| r.run);
+    let what = match args.shard {
+        None => {
+            write_sweep(&sweep.result(rows.clone()), &args.out)?;
+            format!(
+                "tables in {}/ (runs.csv, runs.parquet, summary.csv, summary.json)",
+                args.out.display()
+            )
+        }
+        Some(shard) => {
+            write_shard(&args.out, &header, &rows)
+                .with_context(|| format!("writing the shard to {}", args.out.display()))?;
+            format!(
+                "shard {shard}: rows in {}/{SHARD_FILE}, for `spacearm sweep-merge`",
+                args.out.display()
+            )
+        }
+    };
+    // The final output is in place: only now may the journal go.
+    journal
+        .remove()
+        .context("the output is complete, but its journal could not be removed")?;
+    finish_sweep(&rows, start, &what, args.quiet, out)
+}
+
+/// `spacearm sweep-merge`: checks the shards and writes the whole sweep's tables.
+pub fn sweep_merge(args: &SweepMergeArgs, out: &mut impl Write) -> Result<u8> {
+    let start = Instant::now();
+    let shards = args
+        .shards
+        .iter()
+        .map(|p| read_shard(p))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| InputError::new(format!("reading the shards: {e}")))?;
+    let result =
+        merge_shards(&shards).map_err(|e| InputError::new(format!("nothing written: {e}")))?;
+    write_sweep(&result, &args.out)?;
+    let what = format!(
+        "merged {} shard(s); tables in {}/ (runs.csv, runs.parquet, summary.csv, summary.json)",
+        shards.len(),
+        args.out.display()
+    );
+    finish_sweep(&result.rows, start, &what, args.quiet, out)
+}
+
+fn progress_bar(quiet: bool, runs: usize) -> ProgressBar {
+    if !quiet && std::io::stderr().is_terminal() {
+        ProgressBar::new(runs as u64).with_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
         )
     } else {
         ProgressBar::hidden()
-    };
-    let (spec, base) = spacearm_sim::sweep::load_sweep(&args.file)?;
-    bar.set_length(spec.plan().map_or(0, |p| p.len() as u64));
-    let result = spacearm_sim::sweep::run_sweep_spec(&spec, base, args.jobs, &|| bar.inc(1))
-        .map_err(|e| sweep_error(e, &args.file))?;
-    bar.finish_and_clear();
-    write_sweep(&result, &args.out)?;
-    let ok = result.rows.iter().filter(|r| r.status == "ok").count();
-    if !args.quiet {
+    }
+}
+
+/// Prints what a sweep did and returns its exit status: 1 when every run failed.
+fn finish_sweep(
+    rows: &[RunRow],
+    start: Instant,
+    what: &str,
+    quiet: bool,
+    out: &mut impl Write,
+) -> Result<u8> {
+    let ok = rows.iter().filter(|r| r.status == "ok").count();
+    if !quiet {
         writeln!(
             out,
-            "{} runs in {:.2} s: {ok} ok, {} failed; tables in {}/ (runs.csv, runs.parquet, summary.csv, summary.json)",
-            result.rows.len(),
+            "{} runs in {:.2} s: {ok} ok, {} failed; {what}",
+            rows.len(),
             start.elapsed().as_secs_f64(),
-            result.rows.len() - ok,
-            args.out.display()
+            rows.len() - ok,
         )?;
-        for r in result.rows.iter().filter(|r| r.status != "ok").take(10) {
+        for r in rows.iter().filter(|r| r.status != "ok").take(10) {
             writeln!(out, "  run {} {}: {}", r.run, r.status, r.error)?;
         }
+    }
+    if !rows.is_empty() && ok == 0 {
+        eprintln!(
+            "spacearm: every run failed ({} of {}); the results were written all the same",
+            rows.len(),
+            rows.len()
+        );
+        return Ok(EXIT_FAILURE);
     }
     Ok(0)
 }
 
 /// A sweep error as an error chain whose bad-input part maps to exit status 2.
-fn sweep_error(e: SweepError, file: &std::path::Path) -> anyhow::Error {
+fn sweep_error(e: SweepError) -> anyhow::Error {
     match e {
-        SweepError::Input(e) => e.context(file.display()).into(),
+        SweepError::Input(e) => e.into(),
         other => other.into(),
+    }
+}
+
+/// A journal that cannot be resumed: another sweep's or damaged is bad input (exit 2), an I/O
+/// failure is not.
+fn journal_error(e: RecordError) -> anyhow::Error {
+    match e {
+        RecordError::Io { .. } => e.into(),
+        other => InputError::new(format!(
+            "{other}; to discard the journal and start over, rerun with --fresh"
+        ))
+        .into(),
     }
 }
 

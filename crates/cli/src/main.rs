@@ -15,6 +15,7 @@ fn main() -> ExitCode {
         Command::Show(args) => commands::show(args, &mut stdout),
         Command::Check(args) => commands::check(args, &mut stdout),
         Command::Sweep(args) => commands::sweep(args, &mut stdout),
+        Command::SweepMerge(args) => commands::sweep_merge(args, &mut stdout),
         Command::Reproduce(args) => commands::reproduce(args, &mut stdout),
     };
     match result {

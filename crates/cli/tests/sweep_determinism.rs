@@ -1,5 +1,5 @@
 //! A seeded Monte Carlo sweep gives the same table twice, whatever the thread count, and a
-//! failed run is recorded rather than fatal.
+//! failed run is recorded rather than fatal (but a sweep whose every run failed exits 1).
 
 mod common;
 
@@ -120,4 +120,30 @@ fn a_bad_sweep_file_exits_2() {
     assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
     assert!(stderr(&r).contains("nope"));
     assert!(!out.exists());
+}
+
+#[test]
+fn a_sweep_whose_every_run_failed_exits_1_with_its_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sweep.toml");
+    std::fs::write(
+        &file,
+        r#"
+scenario = "case3"
+[set]
+"sim.duration" = 0.05
+"metrics.window" = [0.0, 0.05]
+[[parameters]]
+key = "controllers.NFTSMC-WNN.wnn.dilation"
+values = [-1.0, -2.0]
+"#,
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let r = sweep(&file, &out, &[]);
+    assert_eq!(r.status.code(), Some(1), "{}", stderr(&r));
+    assert!(stderr(&r).contains("every run failed"), "{}", stderr(&r));
+    let table = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    assert_eq!(table.lines().filter(|l| l.contains(",invalid,")).count(), 2);
+    assert!(out.join("summary.json").is_file());
 }

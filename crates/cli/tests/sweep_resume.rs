@@ -1,0 +1,202 @@
+//! A sweep killed with SIGKILL midway resumes from its journal (`--resume`) to the same bytes
+//! as an uninterrupted sweep, and leaves nothing but its output folder behind; a journal of
+//! another sweep is refused, and a left-over journal needs `--resume` or `--fresh`.
+
+mod common;
+
+use common::{spacearm, stderr};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// 16 seeded Monte Carlo runs of Case 3, 0.5 s each.
+const SWEEP: &str = r#"
+scenario = "case3"
+mode = "monte_carlo"
+runs = 16
+seed = 5
+
+[set]
+"sim.duration" = 0.5
+"metrics.window" = [0.0, 0.5]
+"record.every" = 100
+
+[[parameters]]
+key = "nominal.kappa"
+distribution = { kind = "uniform", low = 0.6, high = 1.0 }
+
+[[parameters]]
+key = "controllers.*.reaching.eps"
+distribution = { kind = "log_uniform", low = 0.1, high = 2.0 }
+"#;
+
+/// `spacearm sweep FILE --out OUT -q --jobs 1 [extra...]`.
+fn sweep(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+        "--jobs",
+        "1",
+    ];
+    args.extend_from_slice(extra);
+    spacearm(&args)
+}
+
+/// Every file of a folder, by name, with its bytes.
+fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| {
+            let e = e.unwrap();
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read(e.path()).unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// Names in a folder.
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Complete run records in a journal (its lines after the header).
+fn records(journal: &Path) -> usize {
+    std::fs::read(journal)
+        .map(|b| b.iter().filter(|&&c| c == b'\n').count().saturating_sub(1))
+        .unwrap_or(0)
+}
+
+#[test]
+fn a_killed_sweep_resumes_to_the_same_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sweep.toml");
+    std::fs::write(&file, SWEEP).unwrap();
+    let reference = dir.path().join("reference");
+    let r = sweep(&file, &reference, &[]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    assert_eq!(names(dir.path()), ["reference", "sweep.toml"]);
+
+    // Start the same sweep elsewhere and kill it once its journal holds some runs.
+    let work = dir.path().join("work");
+    std::fs::create_dir(&work).unwrap();
+    let out = work.join("out");
+    let journal = work.join("out.journal");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
+        .args(["sweep", file.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .args(["-q", "--jobs", "1"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    while records(&journal) < 3 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the sweep ended before it could be killed"
+        );
+        assert!(started.elapsed() < Duration::from_secs(120), "no progress");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let done = records(&journal);
+    assert!((3..16).contains(&done), "{done} of 16 runs journalled");
+    assert!(!out.exists(), "no output before the sweep completes");
+
+    // A record torn by the kill is ignored on reading.
+    let mut bytes = std::fs::read(&journal).unwrap();
+    bytes.extend_from_slice(br#"{"run":15,"status":"ok","err"#);
+    std::fs::write(&journal, &bytes).unwrap();
+
+    // Without --resume the journal stops a new sweep, and says what to do.
+    let r = sweep(&file, &out, &[]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    let e = stderr(&r);
+    assert!(
+        e.contains("out.journal") && e.contains("--resume") && e.contains("--fresh"),
+        "{e}"
+    );
+
+    // Another sweep (another seed) may not resume this journal.
+    let other = dir.path().join("other.toml");
+    std::fs::write(&other, SWEEP.replace("seed = 5", "seed = 6")).unwrap();
+    let r = sweep(&other, &out, &["--resume"]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(stderr(&r).contains("another sweep"), "{}", stderr(&r));
+    // Nor a shard of this one.
+    let r = sweep(&file, &out, &["--resume", "--shard", "1/2"]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(stderr(&r).contains("shard 1/2"), "{}", stderr(&r));
+    assert_eq!(
+        std::fs::read(&journal).unwrap(),
+        bytes,
+        "refusals leave the journal"
+    );
+
+    let r = sweep(&file, &out, &["--resume"]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let got = files(&out);
+    let want = files(&reference);
+    assert_eq!(
+        got.keys().collect::<Vec<_>>(),
+        ["runs.csv", "runs.parquet", "summary.csv", "summary.json"]
+    );
+    for (name, bytes) in &want {
+        assert!(
+            got[name] == *bytes,
+            "{name} differs from the uninterrupted sweep's"
+        );
+    }
+    assert_eq!(names(&work), ["out"], "only the output folder is left");
+}
+
+#[test]
+fn a_left_over_journal_needs_resume_or_fresh() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sweep.toml");
+    std::fs::write(
+        &file,
+        SWEEP
+            .replace("runs = 16", "runs = 2")
+            .replace("= 0.5", "= 0.05")
+            .replace("[0.0, 0.5]", "[0.0, 0.05]"),
+    )
+    .unwrap();
+    let out: PathBuf = dir.path().join("out");
+    let journal = dir.path().join("out.journal");
+    std::fs::write(&journal, "not a journal\n").unwrap();
+    let r = sweep(&file, &out, &[]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(stderr(&r).contains("--fresh"), "{}", stderr(&r));
+    let r = sweep(&file, &out, &["--resume"]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(stderr(&r).contains("line 1"), "{}", stderr(&r));
+    let r = sweep(&file, &out, &["--fresh"]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    assert!(!journal.exists());
+    assert_eq!(
+        std::fs::read_to_string(out.join("runs.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        3
+    );
+    // --resume with no journal runs the whole sweep.
+    let again = dir.path().join("again");
+    let r = sweep(&file, &again, &["--resume"]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    assert_eq!(files(&again), files(&out));
+    assert_eq!(names(dir.path()), ["again", "out", "sweep.toml"]);
+}
