@@ -248,6 +248,7 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
     };
     let new_rows = run_runs(&sweep, &todo, args.jobs, &on_done).map_err(sweep_error)?;
     bar.finish_and_clear();
+    let resumed = done.len();
     let mut rows = done;
     rows.extend(new_rows);
     rows.sort_by_key(|r| r.run);
@@ -272,7 +273,7 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
     journal
         .remove()
         .context("the output is complete, but its journal could not be removed")?;
-    finish_sweep(&rows, start, &what, args.quiet, out)
+    finish_sweep(&rows, resumed, start, &what, args.quiet, out)
 }
 
 /// `spacearm sweep-merge`: checks the shards and writes the whole sweep's tables.
@@ -292,7 +293,7 @@ pub fn sweep_merge(args: &SweepMergeArgs, out: &mut impl Write) -> Result<u8> {
         shards.len(),
         args.out.display()
     );
-    finish_sweep(&result.rows, start, &what, args.quiet, out)
+    finish_sweep(&result.rows, 0, start, &what, args.quiet, out)
 }
 
 fn progress_bar(quiet: bool, runs: usize) -> ProgressBar {
@@ -306,9 +307,11 @@ fn progress_bar(quiet: bool, runs: usize) -> ProgressBar {
     }
 }
 
-/// Prints what a sweep did and returns its exit status: 1 when every run failed.
+/// Prints what a sweep did (`resumed` of its rows came from the journal) and returns its exit
+/// status: 1 when every run failed.
 fn finish_sweep(
     rows: &[RunRow],
+    resumed: usize,
     start: Instant,
     what: &str,
     quiet: bool,
@@ -316,9 +319,14 @@ fn finish_sweep(
 ) -> Result<u8> {
     let ok = rows.iter().filter(|r| r.status == "ok").count();
     if !quiet {
+        let from_journal = if resumed > 0 {
+            format!(" ({resumed} from the journal)")
+        } else {
+            String::new()
+        };
         writeln!(
             out,
-            "{} runs in {:.2} s: {ok} ok, {} failed; {what}",
+            "{} runs{from_journal} in {:.2} s: {ok} ok, {} failed; {what}",
             rows.len(),
             start.elapsed().as_secs_f64(),
             rows.len() - ok,
