@@ -105,10 +105,7 @@ impl<const N: usize> PyController<N> {
 
 impl<const N: usize> Controller<N> for PyController<N> {
     fn update(
-        &mut self,
-        input: &ControlInput<N>,
-        _nominal: &dyn Dynamics<N>,
-        _period: f64,
+        &mut self, input: &ControlInput<N>, _nominal: &dyn Dynamics<N>, _period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
         if self.error.is_some() {
@@ -153,10 +150,7 @@ impl<const N: usize> Controller<N> for PyController<N> {
 /// The stop of a run whose Python controller raised, as `spacearm.Stop` fields (kind
 /// `python`, the traceback text in `traceback`).
 pub fn stop_from_exception<'py>(
-    py: Python<'py>,
-    label: &str,
-    t: f64,
-    error: &PyErr,
+    py: Python<'py>, label: &str, t: f64, error: &PyErr,
 ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
     let value = error.value(py);
     let kind = value.get_type().name()?.to_string();

@@ -58,9 +58,7 @@ impl Model {
     }
 
     fn matrix<'py>(
-        &self,
-        py: Python<'py>,
-        values: Vec<f64>,
+        &self, py: Python<'py>, values: Vec<f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.n_();
         PyArray1::from_vec(py, values).reshape([n, n])
@@ -94,9 +92,7 @@ impl Model {
 
     /// The inertia matrix ``D(q)`` (kg·m²), shape (n, n).
     fn mass_matrix<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
+        &self, py: Python<'py>, q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.input(q, "q")?;
         self.matrix(py, self.evaluate(Op::Mass(&q))?.0)
@@ -104,10 +100,7 @@ impl Model {
 
     /// The Coriolis/centrifugal matrix ``H(q, qdot)`` (kg·m²/s), shape (n, n).
     fn coriolis_matrix<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qdot: &Bound<'py, PyAny>,
+        &self, py: Python<'py>, q: &Bound<'py, PyAny>, qdot: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (q, qdot) = (self.input(q, "q")?, self.input(qdot, "qdot")?);
         self.matrix(py, self.evaluate(Op::Coriolis(&q, &qdot))?.0)
@@ -115,10 +108,7 @@ impl Model {
 
     /// ``(D(q), H(q, qdot))`` in one call, computed as the built-in controllers compute them.
     fn mass_and_coriolis<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qdot: &Bound<'py, PyAny>,
+        &self, py: Python<'py>, q: &Bound<'py, PyAny>, qdot: &Bound<'py, PyAny>,
     ) -> PyResult<MatrixPair<'py>> {
         let (q, qdot) = (self.input(q, "q")?, self.input(qdot, "qdot")?);
         let (d, h) = self.evaluate(Op::Both(&q, &qdot))?;
@@ -128,10 +118,7 @@ impl Model {
     /// The accelerations ``qddot = D^-1 (tau - H qdot)`` (rad/s²), shape (n,), for the total
     /// torque ``tau`` (N·m). Raises ValueError on non-finite inputs or a singular ``D``.
     fn forward_dynamics<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qdot: &Bound<'py, PyAny>,
+        &self, py: Python<'py>, q: &Bound<'py, PyAny>, qdot: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qdot, tau) = (

@@ -90,9 +90,7 @@ fn checked(source: Source, set: &[Override]) -> Result<CheckedScenario, InputErr
 
 /// Reads, overrides and validates a scenario, with the GIL released.
 fn load_scenario(
-    py: Python<'_>,
-    scenario: &Bound<'_, PyAny>,
-    set: Option<&Bound<'_, PyAny>>,
+    py: Python<'_>, scenario: &Bound<'_, PyAny>, set: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<CheckedScenario> {
     let source = source(scenario)?;
     let set = overrides(set)?;
@@ -130,9 +128,7 @@ fn preset_descriptions() -> Vec<(&'static str, &'static str)> {
 #[pyfunction]
 #[pyo3(signature = (scenario, set=None))]
 fn scenario<'py>(
-    py: Python<'py>,
-    scenario: &Bound<'py, PyAny>,
-    set: Option<&Bound<'py, PyAny>>,
+    py: Python<'py>, scenario: &Bound<'py, PyAny>, set: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let checked = load_scenario(py, scenario, set)?;
     let tree = Table::try_from(checked.source()).map_err(|e| {
@@ -144,8 +140,7 @@ fn scenario<'py>(
 /// The raw TOML tree of a preset or file, before defaults are filled in and before validation.
 #[pyfunction]
 fn scenario_source<'py>(
-    py: Python<'py>,
-    source: &Bound<'py, PyAny>,
+    py: Python<'py>, source: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let name = path_string(source)?
         .ok_or_else(|| PyTypeError::new_err("expected a preset name or a path"))?;
@@ -160,11 +155,8 @@ fn scenario_source<'py>(
 #[pyfunction]
 #[pyo3(signature = (scenario, set=None, jobs=None, out=None))]
 fn run<'py>(
-    py: Python<'py>,
-    scenario: &Bound<'py, PyAny>,
-    set: Option<&Bound<'py, PyAny>>,
-    jobs: Option<usize>,
-    out: Option<&Bound<'py, PyAny>>,
+    py: Python<'py>, scenario: &Bound<'py, PyAny>, set: Option<&Bound<'py, PyAny>>,
+    jobs: Option<usize>, out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let checked = load_scenario(py, scenario, set)?;
     let out = out
@@ -190,15 +182,9 @@ fn run<'py>(
 #[pyfunction]
 #[allow(clippy::too_many_arguments)] // the Python wrapper takes them as keywords
 fn run_with<'py>(
-    py: Python<'py>,
-    scenario: &Bound<'py, PyAny>,
-    set: Option<&Bound<'py, PyAny>>,
-    jobs: Option<usize>,
-    out: Option<&Bound<'py, PyAny>>,
-    controller: &Bound<'py, PyAny>,
-    label: &str,
-    builtins: bool,
-    raise_errors: bool,
+    py: Python<'py>, scenario: &Bound<'py, PyAny>, set: Option<&Bound<'py, PyAny>>,
+    jobs: Option<usize>, out: Option<&Bound<'py, PyAny>>, controller: &Bound<'py, PyAny>,
+    label: &str, builtins: bool, raise_errors: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let checked = load_scenario(py, scenario, set)?;
     let folder = folder_name(label);
@@ -284,10 +270,7 @@ fn run_with<'py>(
 #[pyfunction(name = "model")]
 #[pyo3(signature = (scenario, set=None, nominal=false))]
 fn build_model(
-    py: Python<'_>,
-    scenario: &Bound<'_, PyAny>,
-    set: Option<&Bound<'_, PyAny>>,
-    nominal: bool,
+    py: Python<'_>, scenario: &Bound<'_, PyAny>, set: Option<&Bound<'_, PyAny>>, nominal: bool,
 ) -> PyResult<dynamics::Model> {
     let checked = load_scenario(py, scenario, set)?;
     Ok(dynamics::Model::new(checked, nominal))
@@ -335,10 +318,7 @@ fn sweep_source(spec: &Bound<'_, PyAny>) -> PyResult<Result<LoadedSweep, InputEr
 #[pyfunction]
 #[pyo3(signature = (spec, jobs=None, out=None))]
 fn sweep<'py>(
-    py: Python<'py>,
-    spec: &Bound<'py, PyAny>,
-    jobs: Option<usize>,
-    out: Option<&Bound<'py, PyAny>>,
+    py: Python<'py>, spec: &Bound<'py, PyAny>, jobs: Option<usize>, out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (spec, base, file) = sweep_source(spec)?.map_err(input_error)?;
     let out = out
@@ -373,12 +353,8 @@ fn sweep<'py>(
 #[pyfunction]
 #[pyo3(signature = (out, duration=None, jobs=None, sensitivity=true, quiet=false))]
 fn reproduce(
-    py: Python<'_>,
-    out: &Bound<'_, PyAny>,
-    duration: Option<f64>,
-    jobs: Option<usize>,
-    sensitivity: bool,
-    quiet: bool,
+    py: Python<'_>, out: &Bound<'_, PyAny>, duration: Option<f64>, jobs: Option<usize>,
+    sensitivity: bool, quiet: bool,
 ) -> PyResult<(u8, String)> {
     let out = path_string(out)?
         .map(PathBuf::from)

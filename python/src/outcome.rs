@@ -119,8 +119,7 @@ pub fn run_to_py<'py>(py: Python<'py>, run: RunOutcome, n: usize) -> PyResult<Bo
 
 /// A scenario's outcome as a dict: `name`, `description`, `n`, `scenario_toml` and `runs`.
 pub fn outcome_to_py<'py>(
-    py: Python<'py>,
-    outcome: ScenarioOutcome,
+    py: Python<'py>, outcome: ScenarioOutcome,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("name", &outcome.name)?;

@@ -31,9 +31,7 @@ pub type PythonRun = Result<(RunOutcome, Option<(f64, PyErr)>), PyErr>;
 impl SizeVisitor for RunPython<'_> {
     type Output = PythonRun;
     fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
-        self,
-        scenario: &CheckedScenario,
-        built: &Built<N, M>,
+        self, scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> PythonRun {
         let start = Instant::now();
         let mut controller =
@@ -102,9 +100,7 @@ pub type Evaluated = Result<(Vec<f64>, Vec<f64>), String>;
 impl SizeVisitor for Evaluate<'_> {
     type Output = Evaluated;
     fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
-        self,
-        _scenario: &CheckedScenario,
-        built: &Built<N, M>,
+        self, _scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> Evaluated {
         if self.nominal {
             evaluate::<N, _>(&built.nominal, self.op)

@@ -314,12 +314,7 @@ fn progress_bar(quiet: bool, runs: usize) -> ProgressBar {
 /// Prints what a sweep did (`resumed` of its rows came from the journal) and returns its exit
 /// status: 1 when every run failed.
 fn finish_sweep(
-    rows: &[RunRow],
-    resumed: usize,
-    start: Instant,
-    what: &str,
-    quiet: bool,
-    out: &mut impl Write,
+    rows: &[RunRow], resumed: usize, start: Instant, what: &str, quiet: bool, out: &mut impl Write,
 ) -> Result<u8> {
     let ok = rows.iter().filter(|r| r.status == "ok").count();
     if !quiet {

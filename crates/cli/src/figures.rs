@@ -107,9 +107,7 @@ fn label(prefix: &str, i: usize, unit: &str) -> String {
 /// Builds the figure of `spec` from `outcome` and hands it to `draw`; `None` when the outcome
 /// has no data for it.
 fn with_figure<R>(
-    outcome: &ScenarioOutcome,
-    spec: &Spec,
-    draw: impl FnOnce(&Figure) -> R,
+    outcome: &ScenarioOutcome, spec: &Spec, draw: impl FnOnce(&Figure) -> R,
 ) -> Option<R> {
     // |e| needs owned data; keep it alive for the figure.
     let mut abs_store: Vec<Vec<Vec<f64>>> = Vec::new();
@@ -182,9 +180,7 @@ fn with_figure<R>(
 
 /// Draws every standard figure that has data into `dir`; returns the files written.
 pub fn write_figures(
-    outcome: &ScenarioOutcome,
-    dir: &Path,
-    format: ImageFormat,
+    outcome: &ScenarioOutcome, dir: &Path, format: ImageFormat,
 ) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     for spec in &SPECS {

@@ -196,10 +196,7 @@ fn t_range(panel: &Panel) -> (f64, f64) {
 }
 
 fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    figure: &Figure,
-    panel: &Panel,
-    caption: Option<&str>,
+    area: &DrawingArea<DB, Shift>, figure: &Figure, panel: &Panel, caption: Option<&str>,
     last: bool,
 ) -> Result<()>
 where

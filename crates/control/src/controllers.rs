@@ -168,10 +168,7 @@ impl<const N: usize> BuildController<N> for HosmcConfig {
 /// The TSMC family's composition: a surface with a rate law and a state bound, no gain, no
 /// observer.
 fn terminal<const N: usize, S: Surface>(
-    surface: S,
-    reaching: RateLaw,
-    bound: StateBound,
-    torque_limit: &Option<PerCoordinate>,
+    surface: S, reaching: RateLaw, bound: StateBound, torque_limit: &Option<PerCoordinate>,
 ) -> Result<SlidingModeController<N, S, RateLaw, StateBound, NoGain, NoObserver>, ConfigError> {
     Ok(SlidingModeController::from_parts(
         surface,

@@ -214,10 +214,7 @@ impl ConfigError {
 
     /// A new error for a number at `section.field`.
     pub const fn number(
-        section: &'static str,
-        field: &'static str,
-        value: f64,
-        rule: ConfigRule,
+        section: &'static str, field: &'static str, value: f64, rule: ConfigRule,
     ) -> Self {
         Self::number_at(ConfigPath::new(section, field), value, rule)
     }
@@ -270,11 +267,7 @@ pub(crate) struct Check(pub(crate) &'static str);
 impl Check {
     /// `Ok` when `v` is finite and `holds`, else the error naming `rule`.
     fn require(
-        self,
-        field: &'static str,
-        v: f64,
-        holds: bool,
-        rule: ConfigRule,
+        self, field: &'static str, v: f64, holds: bool, rule: ConfigRule,
     ) -> Result<(), ConfigError> {
         self.finite(field, v)?;
         if holds {
@@ -301,21 +294,13 @@ impl Check {
     }
 
     pub(crate) fn open(
-        self,
-        field: &'static str,
-        v: f64,
-        lo: f64,
-        hi: f64,
+        self, field: &'static str, v: f64, lo: f64, hi: f64,
     ) -> Result<(), ConfigError> {
         self.require(field, v, v > lo && v < hi, ConfigRule::Open { lo, hi })
     }
 
     pub(crate) fn open_closed(
-        self,
-        field: &'static str,
-        v: f64,
-        lo: f64,
-        hi: f64,
+        self, field: &'static str, v: f64, lo: f64, hi: f64,
     ) -> Result<(), ConfigError> {
         self.require(
             field,
@@ -326,11 +311,7 @@ impl Check {
     }
 
     pub(crate) fn greater(
-        self,
-        field: &'static str,
-        v: f64,
-        other: &'static str,
-        bound: f64,
+        self, field: &'static str, v: f64, other: &'static str, bound: f64,
     ) -> Result<(), ConfigError> {
         self.require(field, v, v > bound, ConfigRule::Greater { other, bound })
     }

@@ -125,9 +125,7 @@ pub struct FixedGain<const N: usize>(pub [f64; N]);
 impl<const N: usize> FixedGain<N> {
     /// Resolves and checks (non-negative) the gain at `section.field`.
     pub fn new(
-        values: &PerCoordinate,
-        section: &'static str,
-        field: &'static str,
+        values: &PerCoordinate, section: &'static str, field: &'static str,
     ) -> Result<Self, ConfigError> {
         values.check_each(section, field, false)?;
         Ok(Self(values.resolve::<N>(section, field)?))
@@ -164,8 +162,7 @@ pub struct AdaptiveGain<const N: usize> {
 impl<const N: usize> AdaptiveGain<N> {
     /// Builds the gain from the `n_*` fields of a network table (paths under `section`).
     pub fn from_network_params(
-        params: &NetworkParams,
-        section: &'static str,
+        params: &NetworkParams, section: &'static str,
     ) -> Result<Self, ConfigError> {
         params.validate(section)?;
         let (min, max) = check_bounds(

@@ -170,9 +170,7 @@ impl PerCoordinate {
     ///
     /// Fails, naming `section.field`, when the list has neither 1 nor `N` values.
     pub fn resolve<const N: usize>(
-        &self,
-        section: &'static str,
-        field: &'static str,
+        &self, section: &'static str, field: &'static str,
     ) -> Result<[f64; N], ConfigError> {
         let values = self.as_slice();
         if values.len() == 1 {
@@ -335,8 +333,7 @@ where
             }
 
             fn visit_seq<A: serde::de::SeqAccess<'de>>(
-                self,
-                mut seq: A,
+                self, mut seq: A,
             ) -> Result<Self::Value, A::Error> {
                 let mut out = BoundedList::default();
                 while let Some(item) = seq.next_element()? {
@@ -358,8 +355,7 @@ mod serde_impl {
     use serde::{Deserializer, Serializer};
 
     pub(super) fn serialize<S: Serializer>(
-        values: &[f64],
-        serializer: S,
+        values: &[f64], serializer: S,
     ) -> Result<S::Ok, S::Error> {
         if values.len() == 1 {
             serializer.serialize_f64(values[0])

@@ -106,10 +106,7 @@ pub trait Controller<const N: usize> {
     /// `nominal` is the controller's own model (`D0`, `H0`), not the plant. On error `tau` and
     /// the internal state are left as they were.
     fn update(
-        &mut self,
-        input: &ControlInput<N>,
-        nominal: &dyn Dynamics<N>,
-        period: f64,
+        &mut self, input: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError>;
 

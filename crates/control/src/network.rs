@@ -171,8 +171,7 @@ impl Default for NetworkParams {
 
 /// Checks an optional `[min, max]` pair and returns it with infinite defaults.
 pub(crate) fn check_bounds(
-    section: &'static str,
-    (min_name, min): (&'static str, Option<f64>),
+    section: &'static str, (min_name, min): (&'static str, Option<f64>),
     (max_name, max): (&'static str, Option<f64>),
 ) -> Result<(f64, f64), ConfigError> {
     let c = Check(section);
@@ -202,11 +201,8 @@ pub(crate) fn check_bounds(
 
 /// Resolves a per-coordinate initial value and checks it lies in `[lo, hi]`.
 pub(crate) fn resolve_within<const N: usize>(
-    values: &PerCoordinate,
-    section: &'static str,
-    field: &'static str,
-    (lo_name, lo): (&'static str, f64),
-    (hi_name, hi): (&'static str, f64),
+    values: &PerCoordinate, section: &'static str, field: &'static str,
+    (lo_name, lo): (&'static str, f64), (hi_name, hi): (&'static str, f64),
 ) -> Result<[f64; N], ConfigError> {
     values.check_finite(section, field)?;
     let out = values.resolve::<N>(section, field)?;
@@ -371,13 +367,7 @@ macro_rules! with_levels {
 /// applied when configured (they are the identity otherwise, but cost four operations a node).
 #[inline]
 fn euler_step(
-    law: &Adaptation,
-    init: f64,
-    w: &[f64],
-    omega: &[f64],
-    drive: f64,
-    period: f64,
-    out: &mut [f64],
+    law: &Adaptation, init: f64, w: &[f64], omega: &[f64], drive: f64, period: f64, out: &mut [f64],
 ) -> bool {
     let gain = period * law.learning_rate * drive;
     let pull = period * law.leakage;

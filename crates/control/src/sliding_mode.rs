@@ -27,8 +27,7 @@ use spacearm_model::{Dynamics, Matrix, Vector};
 
 /// Checks the period and every input of one sample.
 pub(crate) fn check_sample<const N: usize>(
-    input: &ControlInput<N>,
-    period: f64,
+    input: &ControlInput<N>, period: f64,
 ) -> Result<(), ControlError> {
     if !(period.is_finite() && period > 0.0) {
         return Err(ControlError::InvalidPeriod(period));
@@ -60,8 +59,7 @@ pub(crate) fn check_sample<const N: usize>(
 
 /// Checks the torque is finite, then clips it to `limit` (if any); returns the clip count.
 pub(crate) fn finish_torque<const N: usize>(
-    tau: &mut Vector<N>,
-    limit: &Option<[f64; N]>,
+    tau: &mut Vector<N>, limit: &Option<[f64; N]>,
 ) -> Result<u64, ControlError> {
     if let Some(index) = tau.iter().position(|x| !x.is_finite()) {
         return Err(ControlError::NonFiniteOutput {
@@ -116,12 +114,7 @@ pub struct SlidingModeController<const N: usize, S, R, B, G, O> {
 impl<const N: usize, S: Surface, R, B, G, O> SlidingModeController<N, S, R, B, G, O> {
     /// Composes a controller from its pieces; `torque_limit[i]` (N·m, positive) bounds `|tau_i|`.
     pub fn from_parts(
-        surface: S,
-        reaching: R,
-        bound: B,
-        gain: G,
-        observer: O,
-        torque_limit: Option<[f64; N]>,
+        surface: S, reaching: R, bound: B, gain: G, observer: O, torque_limit: Option<[f64; N]>,
     ) -> Self {
         const { assert!(N >= 1, "a controller needs at least one coordinate") };
         Self {
@@ -187,10 +180,7 @@ where
     O: DisturbanceObserver<N>,
 {
     fn update(
-        &mut self,
-        input: &ControlInput<N>,
-        nominal: &dyn Dynamics<N>,
-        period: f64,
+        &mut self, input: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
         check_sample(input, period)?;

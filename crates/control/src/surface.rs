@@ -110,12 +110,7 @@ impl Surface for Linear {
 /// `r_minus_one` is the exponent `r - 1`.
 #[inline]
 fn guarded_terminal_gain(
-    beta: f64,
-    r: f64,
-    r_minus_one: &Exponent,
-    e_min: f64,
-    e: f64,
-    edot: f64,
+    beta: f64, r: f64, r_minus_one: &Exponent, e_min: f64, e: f64, edot: f64,
 ) -> (f64, bool) {
     let ae = e.abs();
     let guarded = ae < e_min && edot != 0.0;

@@ -64,10 +64,7 @@ fn input(v: &[f64; 15]) -> ControlInput<3> {
 
 /// The SPEC §3 torque for given `rho`, `N` (per coordinate), computed from the formula.
 fn paper_torque(
-    plant: &TwoLinkClosedForm,
-    x: &ControlInput<3>,
-    rho: &Vector<3>,
-    n: &Vector<3>,
+    plant: &TwoLinkClosedForm, x: &ControlInput<3>, rho: &Vector<3>, n: &Vector<3>,
 ) -> Vector<3> {
     let mut d = Matrix::<3>::zeros();
     let mut h = Matrix::<3>::zeros();
@@ -87,11 +84,7 @@ fn paper_torque(
 
 /// Checks `sdot = b2 g2 |edot|^(g2-1) (-(rho + eps) sign(s) - N s)` for the plant driven by `tau`.
 fn check_sdot(
-    plant: &TwoLinkClosedForm,
-    x: &ControlInput<3>,
-    tau: &Vector<3>,
-    rho: &Vector<3>,
-    n: &Vector<3>,
+    plant: &TwoLinkClosedForm, x: &ControlInput<3>, tau: &Vector<3>, rho: &Vector<3>, n: &Vector<3>,
 ) {
     let mut qddot = Vector::<3>::zeros();
     forward_dynamics(plant, &x.q, &x.qdot, tau, &mut qddot).unwrap();

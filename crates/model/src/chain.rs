@@ -194,11 +194,7 @@ impl<const N: usize> Dynamics<N> for PlanarChain<N> {
 
     /// Both matrices from one set of unit vectors (`N` `sin_cos` calls instead of `2N`).
     fn mass_and_coriolis(
-        &self,
-        q: &Vector<N>,
-        qdot: &Vector<N>,
-        d: &mut Matrix<N>,
-        h: &mut Matrix<N>,
+        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         let u = Self::unit_vectors(q);
         self.mass_from(&u, d);

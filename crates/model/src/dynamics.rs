@@ -16,11 +16,7 @@ pub trait Dynamics<const N: usize> {
 
     /// Writes both `D` and `H`; implementations may share work between them.
     fn mass_and_coriolis(
-        &self,
-        q: &Vector<N>,
-        qdot: &Vector<N>,
-        d: &mut Matrix<N>,
-        h: &mut Matrix<N>,
+        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         self.mass_matrix(q, d);
         self.coriolis_matrix(q, qdot, h);
@@ -35,11 +31,7 @@ impl<const N: usize, M: Dynamics<N> + ?Sized> Dynamics<N> for &M {
         (**self).coriolis_matrix(q, qdot, h)
     }
     fn mass_and_coriolis(
-        &self,
-        q: &Vector<N>,
-        qdot: &Vector<N>,
-        d: &mut Matrix<N>,
-        h: &mut Matrix<N>,
+        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         (**self).mass_and_coriolis(q, qdot, d, h)
     }
@@ -62,11 +54,7 @@ fn check_finite<const N: usize>(v: &Vector<N>) -> Result<(), ModelError> {
 /// inputs or an inertia matrix that is not numerically positive definite; `qddot` is then left
 /// unchanged.
 pub fn forward_dynamics<const N: usize, M: Dynamics<N> + ?Sized>(
-    model: &M,
-    q: &Vector<N>,
-    qdot: &Vector<N>,
-    tau: &Vector<N>,
-    qddot: &mut Vector<N>,
+    model: &M, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
 ) -> Result<(), ModelError> {
     check_finite(q)?;
     check_finite(qdot)?;
@@ -132,9 +120,7 @@ pub fn solve_spd<const N: usize>(a: &Matrix<N>, b: &mut Vector<N>) -> Result<(),
 
 /// Kinetic energy `1/2 qdot^T D(q) qdot` (J) of any model.
 pub fn kinetic_energy<const N: usize, M: Dynamics<N> + ?Sized>(
-    model: &M,
-    q: &Vector<N>,
-    qdot: &Vector<N>,
+    model: &M, q: &Vector<N>, qdot: &Vector<N>,
 ) -> f64 {
     let mut d = Matrix::<N>::zeros();
     model.mass_matrix(q, &mut d);
@@ -160,11 +146,7 @@ impl<const N: usize, M: Dynamics<N>> Dynamics<N> for ScaledModel<M> {
         *h *= self.kappa;
     }
     fn mass_and_coriolis(
-        &self,
-        q: &Vector<N>,
-        qdot: &Vector<N>,
-        d: &mut Matrix<N>,
-        h: &mut Matrix<N>,
+        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         self.model.mass_and_coriolis(q, qdot, d, h);
         *d *= self.kappa;

@@ -56,10 +56,7 @@ impl<const N: usize> ChainParams<N> {
     ///
     /// The error names the field, the index, the value and the rule it broke.
     pub fn new(
-        masses: [f64; N],
-        inertias: [f64; N],
-        lengths: [f64; N],
-        com_offsets: [f64; N],
+        masses: [f64; N], inertias: [f64; N], lengths: [f64; N], com_offsets: [f64; N],
     ) -> Result<Self, ParamError> {
         const {
             assert!(
@@ -104,9 +101,7 @@ impl<const N: usize> ChainParams<N> {
     /// The same chain with masses and inertias scaled per body by `(1 + mass_error[i])` and
     /// `(1 + inertia_error[i])`: a nominal model built from perturbed physical parameters.
     pub fn perturbed(
-        &self,
-        mass_error: [f64; N],
-        inertia_error: [f64; N],
+        &self, mass_error: [f64; N], inertia_error: [f64; N],
     ) -> Result<Self, ParamError> {
         let mut masses = self.masses;
         let mut inertias = self.inertias;
@@ -135,10 +130,7 @@ impl ChainParams<3> {
 /// Checks chain parameters given as slices of one length (the rules of [`ChainParams::new`]), for
 /// callers whose robot size is known only at run time.
 pub fn check_chain_values(
-    masses: &[f64],
-    inertias: &[f64],
-    lengths: &[f64],
-    com_offsets: &[f64],
+    masses: &[f64], inertias: &[f64], lengths: &[f64], com_offsets: &[f64],
 ) -> Result<(), ParamError> {
     let fail = |field, index, value, rule| ParamError {
         field,

@@ -9,8 +9,7 @@ use serde::{Deserializer, Serializer};
 
 /// Serializes the array as a sequence of `N` numbers.
 pub fn serialize<S: Serializer, const N: usize>(
-    values: &[f64; N],
-    serializer: S,
+    values: &[f64; N], serializer: S,
 ) -> Result<S::Ok, S::Error> {
     let mut tuple = serializer.serialize_tuple(N)?;
     for v in values {

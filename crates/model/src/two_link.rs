@@ -96,11 +96,7 @@ impl Dynamics<3> for TwoLinkClosedForm {
     }
 
     fn mass_and_coriolis(
-        &self,
-        q: &Vector<3>,
-        qdot: &Vector<3>,
-        d: &mut Matrix<3>,
-        h: &mut Matrix<3>,
+        &self, q: &Vector<3>, qdot: &Vector<3>, d: &mut Matrix<3>, h: &mut Matrix<3>,
     ) {
         let [(s1, c1), (s2, c2), (s12, c12)] = joint_trig(q);
         self.fill_mass(c1, c2, c12, d);

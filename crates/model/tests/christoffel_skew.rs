@@ -37,9 +37,7 @@ fn fd_error_bound<const N: usize>(scale: f64, h: f64, r: f64) -> f64 {
 }
 
 fn check_skew<const N: usize>(
-    params: ChainParams<N>,
-    q: Vector<N>,
-    qdot: Vector<N>,
+    params: ChainParams<N>, q: Vector<N>, qdot: Vector<N>,
 ) -> Result<(), TestCaseError> {
     let chain = PlanarChain::new(params);
     let scale = coefficient_scale(&chain);
@@ -61,9 +59,7 @@ fn check_skew<const N: usize>(
 }
 
 fn check_christoffel<const N: usize>(
-    params: ChainParams<N>,
-    q: Vector<N>,
-    qdot: Vector<N>,
+    params: ChainParams<N>, q: Vector<N>, qdot: Vector<N>,
 ) -> Result<(), TestCaseError> {
     let chain = PlanarChain::new(params);
     let scale = coefficient_scale(&chain);

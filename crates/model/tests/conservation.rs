@@ -25,10 +25,8 @@ const BOUND: f64 = 1e-10;
 
 /// Integrates the free system and returns the largest relative drift of `(T, (D qdot)_0)`.
 fn free_drift<const N: usize>(
-    model: &impl Dynamics<N>,
-    angular_momentum: impl Fn(&Vector<N>, &Vector<N>) -> f64,
-    mut q: Vector<N>,
-    mut qdot: Vector<N>,
+    model: &impl Dynamics<N>, angular_momentum: impl Fn(&Vector<N>, &Vector<N>) -> f64,
+    mut q: Vector<N>, mut qdot: Vector<N>,
 ) -> (f64, f64) {
     let energy = |q: &Vector<N>, qdot: &Vector<N>| spacearm_model::kinetic_energy(model, q, qdot);
     let (t0, l0) = (energy(&q, &qdot), angular_momentum(&q, &qdot));

@@ -15,10 +15,7 @@ use spacearm_model::{
 };
 
 fn check<const N: usize>(
-    model: &impl Dynamics<N>,
-    q: Vector<N>,
-    qdot: Vector<N>,
-    tau: Vector<N>,
+    model: &impl Dynamics<N>, q: Vector<N>, qdot: Vector<N>, tau: Vector<N>,
 ) -> Result<(), TestCaseError> {
     let mut qddot = Vector::<N>::zeros();
     forward_dynamics(model, &q, &qdot, &tau, &mut qddot).expect("finite input, D is SPD");

@@ -118,10 +118,7 @@ impl<const N: usize, const F: usize> FullModel<N, F> {
 
     /// `xddot` for joint torques `tau` (no force on the base translation).
     fn accel(
-        &self,
-        x: &SVector<f64, F>,
-        xdot: &SVector<f64, F>,
-        tau: &Vector<N>,
+        &self, x: &SVector<f64, F>, xdot: &SVector<f64, F>, tau: &Vector<N>,
     ) -> SVector<f64, F> {
         let bodies = self.bodies(x, xdot);
         let mut rhs = SVector::<f64, F>::zeros();
@@ -184,13 +181,8 @@ struct Report {
 /// Integrates the reduced model built from `reduced_params` and the full model built from
 /// `params` side by side under the same torques, recording their largest differences.
 fn run<const N: usize, const F: usize>(
-    params: ChainParams<N>,
-    reduced_params: ChainParams<N>,
-    q0: Vector<N>,
-    qdot0: Vector<N>,
-    tau: impl Fn(f64) -> Vector<N>,
-    dt: f64,
-    duration: f64,
+    params: ChainParams<N>, reduced_params: ChainParams<N>, q0: Vector<N>, qdot0: Vector<N>,
+    tau: impl Fn(f64) -> Vector<N>, dt: f64, duration: f64,
 ) -> Report {
     let reduced = PlanarChain::new(reduced_params);
     let full = FullModel::<N, F>::new(&params);

@@ -50,9 +50,7 @@ fn check_spd<const N: usize>(params: ChainParams<N>, q: Vector<N>) -> Result<(),
 }
 
 fn check_q0_free<const N: usize>(
-    params: ChainParams<N>,
-    q: Vector<N>,
-    other_q0: f64,
+    params: ChainParams<N>, q: Vector<N>, other_q0: f64,
 ) -> Result<(), TestCaseError> {
     let chain = PlanarChain::new(params);
     let (mut d, mut d_rot) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());

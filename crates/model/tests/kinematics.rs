@@ -20,8 +20,7 @@ fn unit(angle: f64) -> Point2 {
 }
 
 fn check_geometry<const N: usize>(
-    params: ChainParams<N>,
-    q: Vector<N>,
+    params: ChainParams<N>, q: Vector<N>,
 ) -> Result<(), TestCaseError> {
     let chain = PlanarChain::new(params);
     let pos = chain.positions(&q);
@@ -68,9 +67,7 @@ fn check_geometry<const N: usize>(
 }
 
 fn check_velocity_kinematics<const N: usize>(
-    params: ChainParams<N>,
-    q: Vector<N>,
-    qdot: Vector<N>,
+    params: ChainParams<N>, q: Vector<N>, qdot: Vector<N>,
 ) -> Result<(), TestCaseError> {
     let chain = PlanarChain::new(params);
     // Central difference of c_i(q + s qdot) at s = 0; positions are smooth and O(reach), so the

@@ -263,10 +263,7 @@ impl DisturbanceModel {
 
 /// Draws the frequencies and phases of seeded noise.
 fn noise_components(
-    seed: u64,
-    std: &[f64],
-    bandwidth: f64,
-    components: usize,
+    seed: u64, std: &[f64], bandwidth: f64, components: usize,
 ) -> Vec<Vec<(f64, f64, f64)>> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let amplitude_scale = (2.0 / components as f64).sqrt();

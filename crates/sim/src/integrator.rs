@@ -77,8 +77,7 @@ impl<'de> Deserialize<'de> for Integrator {
                 }
             }
             fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                map: A,
+                self, map: A,
             ) -> Result<Integrator, A::Error> {
                 let table = IntegratorTable::deserialize(
                     serde::de::value::MapAccessDeserializer::new(map),
@@ -161,11 +160,7 @@ pub enum StepError {
 
 #[inline]
 fn rhs<const N: usize, P: Plant<N>>(
-    plant: &P,
-    t: f64,
-    x: &State<N>,
-    tau: &Vector<N>,
-    stats: &mut IntegratorStats,
+    plant: &P, t: f64, x: &State<N>, tau: &Vector<N>, stats: &mut IntegratorStats,
 ) -> Result<State<N>, StepError> {
     rhs_with(plant, t, x, tau, &disturbance_at(plant, t), stats)
 }
@@ -181,11 +176,7 @@ fn disturbance_at<const N: usize, P: Plant<N>>(plant: &P, t: f64) -> Vector<N> {
 /// [`rhs`] with the disturbance torque at `t` already evaluated.
 #[inline]
 fn rhs_with<const N: usize, P: Plant<N>>(
-    plant: &P,
-    t: f64,
-    x: &State<N>,
-    tau: &Vector<N>,
-    tau_d: &Vector<N>,
+    plant: &P, t: f64, x: &State<N>, tau: &Vector<N>, tau_d: &Vector<N>,
     stats: &mut IntegratorStats,
 ) -> Result<State<N>, StepError> {
     let mut a = Vector::<N>::zeros();
@@ -246,11 +237,7 @@ impl<const N: usize> DisturbanceCarry<N> {
 /// four model evaluations but only two disturbance evaluations when steps follow each other.
 #[inline]
 pub fn rk4_step<const N: usize, P: Plant<N>>(
-    plant: &P,
-    times: StepTimes,
-    tau: &Vector<N>,
-    x: &mut State<N>,
-    stats: &mut IntegratorStats,
+    plant: &P, times: StepTimes, tau: &Vector<N>, x: &mut State<N>, stats: &mut IntegratorStats,
     carry: &mut DisturbanceCarry<N>,
 ) -> Result<(), StepError> {
     let StepTimes { start: t, h, end } = times;
@@ -318,15 +305,8 @@ const E7: f64 = -1.0 / 40.0;
 /// accepted state and may stop the integration.
 #[allow(clippy::too_many_arguments)]
 pub fn dopri5_interval<const N: usize, P: Plant<N>, E>(
-    plant: &P,
-    t0: f64,
-    t1: f64,
-    tau: &Vector<N>,
-    x: &mut State<N>,
-    h: &mut f64,
-    h_max: f64,
-    settings: &DopriSettings,
-    stats: &mut IntegratorStats,
+    plant: &P, t0: f64, t1: f64, tau: &Vector<N>, x: &mut State<N>, h: &mut f64, h_max: f64,
+    settings: &DopriSettings, stats: &mut IntegratorStats,
     mut after_step: impl FnMut(f64, &State<N>) -> Result<(), E>,
 ) -> Result<(), E>
 where

@@ -226,11 +226,7 @@ pub struct Metrics {
 /// Computes the metrics of one coordinate from sampled signals (all samples treated as applied
 /// torques). Useful for data from elsewhere and for checking against analytic signals.
 pub fn coordinate_metrics(
-    settings: MetricSettings,
-    t: &[f64],
-    e: &[f64],
-    tau: &[f64],
-    qdot: &[f64],
+    settings: MetricSettings, t: &[f64], e: &[f64], tau: &[f64], qdot: &[f64],
 ) -> CoordinateMetrics {
     let mut acc = CoordinateAccumulator::new(settings);
     for k in 0..t.len().min(e.len()).min(tau.len()).min(qdot.len()) {
@@ -464,10 +460,7 @@ impl Metric {
     /// `None` where any value needed is missing. For the signed mean error under
     /// [`Convention::OfTotals`], the magnitudes of the sums are compared.
     pub fn overall_improvement(
-        self,
-        convention: Convention,
-        values: &[Option<f64>],
-        baselines: &[Option<f64>],
+        self, convention: Convention, values: &[Option<f64>], baselines: &[Option<f64>],
     ) -> Option<f64> {
         if values.is_empty() || values.len() != baselines.len() {
             return None;

@@ -138,8 +138,7 @@ pub fn write_results(outcome: &ScenarioOutcome, dir: impl AsRef<Path>) -> Result
 /// As [`write_results`], then lets `extra` add files (plots, say) to the staged directory
 /// before it is moved into place; if `extra` fails, nothing is moved.
 pub fn write_results_with(
-    outcome: &ScenarioOutcome,
-    dir: impl AsRef<Path>,
+    outcome: &ScenarioOutcome, dir: impl AsRef<Path>,
     extra: impl FnOnce(&Path) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
 ) -> Result<(), OutputError> {
     write_dir_atomically(dir.as_ref(), "summary.csv", |staged| {
@@ -154,8 +153,7 @@ pub fn write_results_with(
 /// an earlier result of the same kind, e.g. `summary.csv`); otherwise nothing is written.
 /// On any error the temporary directory is removed and `dir` is left as it was.
 pub fn write_dir_atomically(
-    dir: &Path,
-    marker: &str,
+    dir: &Path, marker: &str,
     fill: impl FnOnce(&Path) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
 ) -> Result<(), OutputError> {
     let parent = match dir.parent() {
@@ -270,9 +268,7 @@ fn finish(out: BufWriter<File>, path: &Path) -> Result<(), OutputError> {
 /// Writes a time series as Parquet (one non-null `Float64` column per recorded column, zstd),
 /// with the scenario name and label as key-value metadata.
 fn write_parquet(
-    run: &RunOutcome,
-    outcome: &ScenarioOutcome,
-    path: &Path,
+    run: &RunOutcome, outcome: &ScenarioOutcome, path: &Path,
 ) -> Result<(), OutputError> {
     let pq = |source| OutputError::Parquet {
         path: path.to_path_buf(),
@@ -308,9 +304,7 @@ fn write_parquet(
 }
 
 fn write_batch(
-    batch: &RecordBatch,
-    path: &Path,
-    props: WriterProperties,
+    batch: &RecordBatch, path: &Path, props: WriterProperties,
 ) -> Result<(), OutputError> {
     let pq = |source| OutputError::Parquet {
         path: path.to_path_buf(),
@@ -362,9 +356,7 @@ fn status(run: &RunOutcome) -> &'static str {
 }
 
 fn write_metrics_json(
-    run: &RunOutcome,
-    outcome: &ScenarioOutcome,
-    path: &Path,
+    run: &RunOutcome, outcome: &ScenarioOutcome, path: &Path,
 ) -> Result<(), OutputError> {
     let doc = MetricsJson {
         scenario: &outcome.name,

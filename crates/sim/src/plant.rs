@@ -21,12 +21,7 @@ pub trait Plant<const N: usize> {
     /// torque `tau_d` that [`Plant::disturbance`] gave for the stage time `t` (s). Fails on a
     /// non-finite input or an inertia matrix that is not positive definite.
     fn acceleration_with(
-        &self,
-        t: f64,
-        q: &Vector<N>,
-        qdot: &Vector<N>,
-        tau: &Vector<N>,
-        tau_d: &Vector<N>,
+        &self, t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, tau_d: &Vector<N>,
         qddot: &mut Vector<N>,
     ) -> Result<(), ModelError>;
 
@@ -34,12 +29,7 @@ pub trait Plant<const N: usize> {
     /// [`Plant::acceleration_with`] in one call.
     #[inline]
     fn acceleration(
-        &self,
-        t: f64,
-        q: &Vector<N>,
-        qdot: &Vector<N>,
-        tau: &Vector<N>,
-        qddot: &mut Vector<N>,
+        &self, t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
         let mut tau_d = Vector::<N>::zeros();
         self.disturbance(t, &mut tau_d);
@@ -65,12 +55,7 @@ impl<const N: usize, M: Dynamics<N>, D: Disturbance<N>> Plant<N> for DisturbedPl
 
     #[inline]
     fn acceleration_with(
-        &self,
-        _t: f64,
-        q: &Vector<N>,
-        qdot: &Vector<N>,
-        tau: &Vector<N>,
-        tau_d: &Vector<N>,
+        &self, _t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, tau_d: &Vector<N>,
         qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
         // Same contract and arithmetic as `spacearm_model::forward_dynamics`, with the

@@ -105,9 +105,7 @@ pub fn run_controller(scenario: &CheckedScenario, index: usize) -> RunOutcome {
     impl SizeVisitor for RunEntry {
         type Output = RunOutcome;
         fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
-            self,
-            scenario: &CheckedScenario,
-            built: &Built<N, M>,
+            self, scenario: &CheckedScenario, built: &Built<N, M>,
         ) -> RunOutcome {
             let entry = &scenario.controllers()[self.0];
             let prepared = &built.controllers[self.0];
@@ -141,10 +139,7 @@ pub struct RunIdentity<'a> {
 /// with its reference, metrics and recording: exactly what a scenario's own entry gets. The
 /// caller may pass any [`Controller`] of the scenario's size (inside a [`SizeVisitor`]).
 pub fn run_with<const N: usize, M: ModelFromParams<N>, C: Controller<N>>(
-    scenario: &CheckedScenario,
-    built: &Built<N, M>,
-    identity: RunIdentity<'_>,
-    controller: &mut C,
+    scenario: &CheckedScenario, built: &Built<N, M>, identity: RunIdentity<'_>, controller: &mut C,
     initial: State<N>,
 ) -> RunOutcome {
     let settings = built.settings.clone();

@@ -199,10 +199,7 @@ impl<const N: usize> SimSettings<N> {
     /// `control_period` a whole multiple of `dt` and `duration` of `control_period` (relative
     /// tolerance [`MULTIPLE_TOLERANCE`]). Bounds and torque limits start off.
     pub fn new(
-        duration: f64,
-        dt: f64,
-        control_period: f64,
-        integrator: Integrator,
+        duration: f64, dt: f64, control_period: f64, integrator: Integrator,
     ) -> Result<Self, SettingsError> {
         for (name, value) in [
             ("duration", duration),
@@ -387,12 +384,8 @@ where
     /// Sets up a run from `initial` at `t = 0`. The controller is used as it is (call `reset`
     /// first to rerun one).
     pub fn new(
-        plant: &'a P,
-        nominal: &'a dyn Dynamics<N>,
-        controller: &'a mut C,
-        reference: &'a R,
-        initial: State<N>,
-        settings: SimSettings<N>,
+        plant: &'a P, nominal: &'a dyn Dynamics<N>, controller: &'a mut C, reference: &'a R,
+        initial: State<N>, settings: SimSettings<N>,
     ) -> Self {
         let zero = Vector::<N>::zeros();
         let dopri_h = settings.dt;
@@ -619,9 +612,7 @@ impl From<StepError> for IntervalError {
 /// Non-finite and bound checks on a state at time `t`.
 #[inline]
 fn check_state<const N: usize>(
-    t: f64,
-    x: &State<N>,
-    settings: &SimSettings<N>,
+    t: f64, x: &State<N>, settings: &SimSettings<N>,
 ) -> Result<(), StopError> {
     for (quantity, v, bound) in [
         (Quantity::Q, &x.q, &settings.q_bound),

@@ -326,11 +326,7 @@ impl Trajectory {
 pub trait ReferenceSignal<const N: usize> {
     /// Writes the reference at `t` (s) into the three buffers (rad, rad/s, rad/s²).
     fn evaluate(
-        &self,
-        t: f64,
-        q_d: &mut Vector<N>,
-        qdot_d: &mut Vector<N>,
-        qddot_d: &mut Vector<N>,
+        &self, t: f64, q_d: &mut Vector<N>, qdot_d: &mut Vector<N>, qddot_d: &mut Vector<N>,
     );
 }
 
@@ -371,11 +367,7 @@ pub fn paper_trajectories() -> Vec<Trajectory> {
 
 impl<const N: usize> ReferenceSignal<N> for Reference {
     fn evaluate(
-        &self,
-        t: f64,
-        q_d: &mut Vector<N>,
-        qdot_d: &mut Vector<N>,
-        qddot_d: &mut Vector<N>,
+        &self, t: f64, q_d: &mut Vector<N>, qdot_d: &mut Vector<N>, qddot_d: &mut Vector<N>,
     ) {
         let mut memo = ExpMemo::default();
         for (i, trajectory) in self.coordinates.iter().take(N).enumerate() {
@@ -389,11 +381,7 @@ impl<const N: usize> ReferenceSignal<N> for Reference {
 
 impl<const N: usize, F: Fn(f64) -> [Jet; N]> ReferenceSignal<N> for F {
     fn evaluate(
-        &self,
-        t: f64,
-        q_d: &mut Vector<N>,
-        qdot_d: &mut Vector<N>,
-        qddot_d: &mut Vector<N>,
+        &self, t: f64, q_d: &mut Vector<N>, qdot_d: &mut Vector<N>, qddot_d: &mut Vector<N>,
     ) {
         for (i, (x, xd, xdd)) in self(t).into_iter().enumerate() {
             q_d[i] = x;

@@ -47,8 +47,7 @@ impl<'de> Deserialize<'de> for NumberOrList {
                 Ok(NumberOrList::Number(v as f64))
             }
             fn visit_seq<A: serde::de::SeqAccess<'de>>(
-                self,
-                mut seq: A,
+                self, mut seq: A,
             ) -> Result<NumberOrList, A::Error> {
                 let mut out = Vec::new();
                 while let Some(v) = seq.next_element::<f64>()? {
@@ -89,11 +88,7 @@ impl NumberOrList {
     /// Expands to exactly `n` values, checking the list length and that every entry satisfies
     /// `rule` (described by `expected` in the error). `path` names the key for errors.
     pub fn resolve(
-        &self,
-        n: usize,
-        path: &str,
-        expected: &str,
-        rule: impl Fn(f64) -> bool,
+        &self, n: usize, path: &str, expected: &str, rule: impl Fn(f64) -> bool,
     ) -> Result<Vec<f64>, InvalidValue> {
         let values = match self {
             NumberOrList::Number(v) => vec![*v; n],
@@ -139,9 +134,7 @@ pub struct InvalidValue {
 impl InvalidValue {
     /// Builds the error.
     pub fn new(
-        path: impl Into<String>,
-        value: impl Into<String>,
-        expected: impl Into<String>,
+        path: impl Into<String>, value: impl Into<String>, expected: impl Into<String>,
     ) -> Self {
         Self {
             path: path.into(),

@@ -35,12 +35,7 @@ impl<P: Plant<3>> Plant<3> for LoggingPlant<'_, P> {
     }
 
     fn acceleration_with(
-        &self,
-        t: f64,
-        q: &Vector<3>,
-        qdot: &Vector<3>,
-        tau: &Vector<3>,
-        tau_d: &Vector<3>,
+        &self, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
         qddot: &mut Vector<3>,
     ) -> Result<(), ModelError> {
         // The disturbance handed in must be the plant's at this very stage time.

@@ -412,9 +412,7 @@ impl fmt::Display for Robot {
 }
 
 fn finite(
-    element: impl FnOnce() -> String,
-    field: &'static str,
-    v: &[f64],
+    element: impl FnOnce() -> String, field: &'static str, v: &[f64],
 ) -> Result<(), UrdfError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())

@@ -41,9 +41,7 @@ struct Drift {
 }
 
 fn run<const N: usize>(
-    model: &SpatialModel,
-    seconds: f64,
-    dt: f64,
+    model: &SpatialModel, seconds: f64, dt: f64,
     tau: impl Fn(f64, &FloatingState<N>) -> SVector<f64, N>,
 ) -> Drift {
     let mut data = SpatialData::new();

@@ -144,11 +144,7 @@ fn torques(t: f64) -> Vector<3> {
 }
 
 fn rk4<const N: usize, M: Dynamics<N>>(
-    m: &M,
-    q: &mut Vector<N>,
-    v: &mut Vector<N>,
-    tau: &Vector<N>,
-    dt: f64,
+    m: &M, q: &mut Vector<N>, v: &mut Vector<N>, tau: &Vector<N>, dt: f64,
 ) {
     let acc = |q: &Vector<N>, v: &Vector<N>| {
         let mut a = Vector::<N>::zeros();

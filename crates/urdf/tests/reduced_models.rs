@@ -33,10 +33,7 @@ fn max_abs<const N: usize>(m: &Matrix<N>) -> f64 {
 
 /// Returns the largest skew defect and `|H q̇ - c|` relative errors seen.
 fn check<const N: usize, M: Dynamics<N>>(
-    model: &M,
-    bias: impl Fn(&Vector<N>, &Vector<N>) -> Vector<N>,
-    angles: usize,
-    rng: &mut Lcg,
+    model: &M, bias: impl Fn(&Vector<N>, &Vector<N>) -> Vector<N>, angles: usize, rng: &mut Lcg,
 ) -> (f64, f64) {
     let (mut skew_worst, mut bias_worst) = (0.0f64, 0.0f64);
     for _ in 0..50 {

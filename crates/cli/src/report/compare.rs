@@ -125,10 +125,7 @@ pub fn percent_verdict(paper: f64, ours: Option<f64>) -> (Verdict, String) {
 pub const TIE_PERCENT: f64 = 0.5;
 
 fn ordering_claim(
-    table: &PaperTable,
-    p: &Printed,
-    paper_pc: [f64; 3],
-    ours_pc: &[Option<f64>],
+    table: &PaperTable, p: &Printed, paper_pc: [f64; 3], ours_pc: &[Option<f64>],
 ) -> Claim {
     let a = table.columns[0].label;
     let b = table.columns[p.baseline].label;

@@ -53,10 +53,7 @@ impl MetricText for Metric {
 /// Improvements of `a` over baseline `b` (one value per coordinate each) by sim's rules: per
 /// coordinate, and overall by the paper's convention `how`.
 pub fn improvements(
-    metric: Metric,
-    how: Overall,
-    a: &[Option<f64>],
-    b: &[Option<f64>],
+    metric: Metric, how: Overall, a: &[Option<f64>], b: &[Option<f64>],
 ) -> (Vec<Option<f64>>, Option<f64>) {
     (
         a.iter()

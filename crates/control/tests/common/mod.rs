@@ -71,9 +71,7 @@ pub struct Outcome {
 /// Runs `controller` on the paper's robot from rest at `q0`: zero-order-hold torque, one RK4 step
 /// per control period, the controller's adaptive states advanced inside `update`.
 pub fn run<C: Controller<3> + ?Sized>(
-    controller: &mut C,
-    opts: &Run<'_>,
-    mut observe: impl FnMut(f64, &Vector<3>, &Vector<3>, &C),
+    controller: &mut C, opts: &Run<'_>, mut observe: impl FnMut(f64, &Vector<3>, &Vector<3>, &C),
 ) -> Result<Outcome, ControlError> {
     let plant = paper_robot();
     let delta = 1e-3;

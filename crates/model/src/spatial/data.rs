@@ -254,12 +254,8 @@ pub fn crba(model: &SpatialModel, data: &mut SpatialData) {
 /// Forward: `V_i = V_λ + S_i q̇_i`, `a_i = a_λ + S_i q̈_i + V_i × S_i q̇_i`,
 /// `f_i = I_i a_i + V_i ×* I_i V_i`; backward: `τ_i = S_i · f_i`, `f_λ += f_i`.
 pub fn rnea(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    base_twist: &Motion,
-    qdot: &[f64],
-    base_acceleration: &Motion,
-    qddot: Option<&[f64]>,
+    model: &SpatialModel, data: &mut SpatialData, base_twist: &Motion, qdot: &[f64],
+    base_acceleration: &Motion, qddot: Option<&[f64]>,
 ) {
     let nb = model.n_bodies;
     data.velocity[0] = *base_twist;
@@ -356,13 +352,8 @@ pub(crate) fn back_substitute(l: &DofMatrix, b: &mut [f64], n: usize) {
 /// (starting from `I^A_i = I_i`, `p^A_i = V_i ×* I_i V_i`); then `I^A_0 a_0 = f_b - p^A_0`; forward,
 /// `q̈_i = (u_i - U_i·(a_λ + c_i))/D_i`, `a_i = a_λ + c_i + S_i q̈_i`.
 pub fn aba(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    base_twist: &Motion,
-    qdot: &[f64],
-    tau: &[f64],
-    base_wrench: &Force,
-    qddot: &mut [f64],
+    model: &SpatialModel, data: &mut SpatialData, base_twist: &Motion, qdot: &[f64], tau: &[f64],
+    base_wrench: &Force, qddot: &mut [f64],
 ) -> Result<Motion, ModelError> {
     let nb = model.n_bodies;
     // Velocities, velocity-product accelerations and bias forces.
@@ -484,10 +475,7 @@ fn write_matrix(i: &SpatialInertia, m: &mut Matrix6<f64>) {
 ///   `∂H_kl = -(S_i × S_k) · I^c_b S_l - S_k · I^c_b (S_i × S_l)`;
 /// - otherwise (different branches) 0.
 pub fn mass_matrix_derivative(
-    model: &SpatialModel,
-    data: &SpatialData,
-    i: usize,
-    out: &mut DofMatrix,
+    model: &SpatialModel, data: &SpatialData, i: usize, out: &mut DofMatrix,
 ) {
     let n = model.dof();
     let b = model.body_of[i];

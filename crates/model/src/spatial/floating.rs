@@ -230,10 +230,7 @@ fn check_finite<const N: usize>(s: &FloatingState<N>) -> Result<(), ModelError> 
 /// ((6 + n)², SI units) into `out` (leading block). Leaves `data` holding the kinematics and CRBA
 /// of `state`.
 pub fn full_mass_matrix<const N: usize>(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    state: &FloatingState<N>,
-    out: &mut DofMatrix,
+    model: &SpatialModel, data: &mut SpatialData, state: &FloatingState<N>, out: &mut DofMatrix,
 ) {
     check_size::<N>(model);
     kinematics(model, data, state.q.as_slice());
@@ -277,10 +274,7 @@ fn prepare<const N: usize>(model: &SpatialModel, data: &mut SpatialData, state: 
 /// The bias `c(q, R, ν)` of the full system in `ν` coordinates (Coriolis, centrifugal and
 /// gyroscopic forces; no gravity) into `out[..6 + n]`.
 pub fn full_bias<const N: usize>(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    state: &FloatingState<N>,
-    out: &mut [f64],
+    model: &SpatialModel, data: &mut SpatialData, state: &FloatingState<N>, out: &mut [f64],
 ) {
     check_size::<N>(model);
     prepare(model, data, state);
@@ -294,10 +288,7 @@ pub fn full_bias<const N: usize>(
 /// (`H ν̇ = Q - c`, solved in O(n) by the articulated-body algorithm, [`aba`]). Fails on a non-finite state or an inertia matrix that is
 /// not positive definite.
 pub fn forward_dynamics_full<const N: usize>(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    state: &FloatingState<N>,
-    efforts: &Efforts<N>,
+    model: &SpatialModel, data: &mut SpatialData, state: &FloatingState<N>, efforts: &Efforts<N>,
 ) -> Result<FloatingRate<N>, ModelError> {
     check_size::<N>(model);
     check_finite(state)?;
@@ -329,9 +320,7 @@ pub fn forward_dynamics_full<const N: usize>(
 
 /// `state + h · rate`, component-wise (no normalisation: the quaternion rule of the module docs).
 pub fn advance<const N: usize>(
-    state: &FloatingState<N>,
-    rate: &FloatingRate<N>,
-    h: f64,
+    state: &FloatingState<N>, rate: &FloatingRate<N>, h: f64,
 ) -> FloatingState<N> {
     let mut q = state.orientation;
     for (qi, ri) in q.iter_mut().zip(rate.orientation.iter()) {
@@ -350,10 +339,7 @@ pub fn advance<const N: usize>(
 /// One classical RK4 step of length `dt` (s) of the full system with `efforts` held constant,
 /// using the quaternion rule of the module docs (quaternion renormalised at the end).
 pub fn rk4_step<const N: usize>(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    state: &FloatingState<N>,
-    efforts: &Efforts<N>,
+    model: &SpatialModel, data: &mut SpatialData, state: &FloatingState<N>, efforts: &Efforts<N>,
     dt: f64,
 ) -> Result<FloatingState<N>, ModelError> {
     let k1 = forward_dynamics_full(model, data, state, efforts)?;
@@ -399,9 +385,7 @@ pub struct SystemMomentum {
 
 /// Momentum, kinetic energy and centre of mass of the full system at `state`.
 pub fn system_momentum<const N: usize>(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    state: &FloatingState<N>,
+    model: &SpatialModel, data: &mut SpatialData, state: &FloatingState<N>,
 ) -> SystemMomentum {
     check_size::<N>(model);
     kinematics(model, data, state.q.as_slice());
@@ -439,10 +423,7 @@ pub fn system_momentum<const N: usize>(
 
 /// The pose in the world of frame `frame` of the model (after nothing; runs the kinematics).
 pub fn frame_pose<const N: usize>(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    state: &FloatingState<N>,
-    frame: usize,
+    model: &SpatialModel, data: &mut SpatialData, state: &FloatingState<N>, frame: usize,
 ) -> Pose {
     check_size::<N>(model);
     kinematics(model, data, state.q.as_slice());

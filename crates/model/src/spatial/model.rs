@@ -228,9 +228,7 @@ fn libm_acos(x: f64) -> f64 {
 /// `tr(I)/2 · 1 - I`, the second moment of the mass distribution, is positive semi-definite);
 /// both with a relative tolerance of 1e-12 of the trace so that ideal laminae pass.
 pub fn rigid_inertia(
-    mass: f64,
-    com: Vec3,
-    inertia_about_com: Mat3,
+    mass: f64, com: Vec3, inertia_about_com: Mat3,
 ) -> Result<SpatialInertia, SpatialError> {
     if !(mass.is_finite() && mass > 0.0) {
         return Err(SpatialError::NonPositiveMass { mass });
@@ -327,12 +325,7 @@ impl SpatialModel {
     /// in the parent's frame, `axis` is normalised (it must not be zero), `coordinate` is the
     /// index of this joint in `q`, and `inertia` is about the new body's origin, in its frame.
     pub fn add_body(
-        &mut self,
-        parent: usize,
-        placement: Pose,
-        kind: JointKind,
-        axis: Vec3,
-        coordinate: usize,
+        &mut self, parent: usize, placement: Pose, kind: JointKind, axis: Vec3, coordinate: usize,
         inertia: SpatialInertia,
     ) -> Result<usize, SpatialError> {
         if self.n_bodies >= MAX_BODIES {
@@ -376,10 +369,7 @@ impl SpatialModel {
     /// Rigidly adds `inertia` (given in a frame placed at `placement` in `body`'s frame) to
     /// `body`: how a link on a fixed joint is merged into its parent.
     pub fn add_fixed_inertia(
-        &mut self,
-        body: usize,
-        placement: &Pose,
-        inertia: &SpatialInertia,
+        &mut self, body: usize, placement: &Pose, inertia: &SpatialInertia,
     ) -> Result<(), SpatialError> {
         if body >= self.n_bodies {
             return Err(SpatialError::UnknownParent { parent: body });

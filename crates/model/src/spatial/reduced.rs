@@ -70,11 +70,7 @@ pub fn zero_momentum_base_twist(model: &SpatialModel, data: &SpatialData, qdot: 
 /// All slices have the model's `n` entries (or more). This is the joint-space acceleration of the
 /// whole floating system (the base moves so that the momentum stays zero).
 pub fn free_floating_forward_dynamics(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    q: &[f64],
-    qdot: &[f64],
-    tau: &[f64],
+    model: &SpatialModel, data: &mut SpatialData, q: &[f64], qdot: &[f64], tau: &[f64],
     qddot: &mut [f64],
 ) -> Result<(), ModelError> {
     kinematics(model, data, q);
@@ -87,9 +83,7 @@ pub fn free_floating_forward_dynamics(
 /// the motion relative to the base, `h = Σ_i I_i V_i^rel` with `V_i^rel = Σ_{k ≼ i} S_k q̇_k`, must
 /// be cancelled by the base: `I^c_0 V_0 = -h`, `I^c_0 = Σ_i I_i` (all in base coordinates).
 fn zero_momentum_twist_direct(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    qdot: &[f64],
+    model: &SpatialModel, data: &mut SpatialData, qdot: &[f64],
 ) -> Result<Motion, ModelError> {
     let nb = model.n_bodies;
     let mut total = data.inertia[0];
@@ -110,14 +104,8 @@ fn zero_momentum_twist_direct(
 /// efforts, writes `(ω̇, q̈)` into `out` (3 + n entries).
 #[allow(clippy::too_many_arguments)]
 pub fn attitude_forward_dynamics(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    q: &[f64],
-    omega: &Vec3,
-    qdot: &[f64],
-    base_torque: &Vec3,
-    tau: &[f64],
-    out: &mut [f64],
+    model: &SpatialModel, data: &mut SpatialData, q: &[f64], omega: &Vec3, qdot: &[f64],
+    base_torque: &Vec3, tau: &[f64], out: &mut [f64],
 ) -> Result<(), ModelError> {
     let n = model.joint_count();
     kinematics(model, data, q);
@@ -175,10 +163,7 @@ fn reduced_bias(model: &SpatialModel, data: &SpatialData, e: usize, out: &mut [f
 
 /// `A = H_ee⁻¹ H_ek` (e × (dof - e)) into `a` (after [`factorize`]).
 fn elimination_map(
-    model: &SpatialModel,
-    data: &SpatialData,
-    e: usize,
-    a: &mut [[f64; MAX_DOF]; 6],
+    model: &SpatialModel, data: &SpatialData, e: usize, a: &mut [[f64; MAX_DOF]; 6],
 ) {
     let dof = model.dof();
     for j in e..dof {
@@ -197,11 +182,7 @@ fn elimination_map(
 /// `∂M/∂q_i` of the reduced inertia, `∂H_kk - ∂H_keA - Aᵀ∂H_ek + Aᵀ∂H_ee A`, into `out`, given
 /// `∂H` of the full matrix in `dh` and `A` from [`elimination_map`].
 fn reduced_mass_derivative(
-    model: &SpatialModel,
-    e: usize,
-    a: &[[f64; MAX_DOF]; 6],
-    dh: &DofMatrix,
-    out: &mut DofMatrix,
+    model: &SpatialModel, e: usize, a: &[[f64; MAX_DOF]; 6], dh: &DofMatrix, out: &mut DofMatrix,
 ) {
     let m = model.dof() - e;
     // t = ∂H_ee A (e × m).
@@ -227,9 +208,7 @@ fn reduced_mass_derivative(
 /// `H = ½ (Ḋ + G - Gᵀ)` with `Ḋ = Σ_j ẋ_j ∂_jD` and `G_kj = (∂_jD ẋ)_k`: the Christoffel form
 /// `H_kj = Σ_i ½ (∂_iD_kj + ∂_jD_ki - ∂_kD_ij) ẋ_i`. `derivative(j, out)` writes `∂_jD`.
 fn christoffel<const N: usize>(
-    xdot: &Vector<N>,
-    mut derivative: impl FnMut(usize, &mut DofMatrix),
-    h: &mut Matrix<N>,
+    xdot: &Vector<N>, mut derivative: impl FnMut(usize, &mut DofMatrix), h: &mut Matrix<N>,
 ) {
     let mut ddot = Matrix::<N>::zeros();
     let mut g = Matrix::<N>::zeros();
@@ -291,10 +270,7 @@ impl<'a, const N: usize> FreeFloating<'a, N> {
 
     /// Forward dynamics `H* qddot = tau - c*` (see [`free_floating_forward_dynamics`]).
     pub fn acceleration(
-        &self,
-        q: &Vector<N>,
-        qdot: &Vector<N>,
-        tau: &Vector<N>,
+        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>,
     ) -> Result<Vector<N>, ModelError> {
         let mut data = SpatialData::new();
         let mut out = Vector::<N>::zeros();
@@ -323,10 +299,7 @@ impl<'a, const N: usize> FreeFloating<'a, N> {
     /// the world frame for base rotation `rotation` (base to world). At zero momentum the frame's
     /// twist is `J* qdot`.
     pub fn generalized_jacobian(
-        &self,
-        q: &Vector<N>,
-        rotation: &Mat3,
-        frame: usize,
+        &self, q: &Vector<N>, rotation: &Mat3, frame: usize,
     ) -> Result<SMatrix<f64, 6, N>, ModelError> {
         let mut data = SpatialData::new();
         let mut j = SMatrix::<f64, 6, N>::zeros();
@@ -363,11 +336,7 @@ impl<const N: usize> Dynamics<N> for FreeFloating<'_, N> {
 
     /// Both from one kinematics, CRBA and factorisation.
     fn mass_and_coriolis(
-        &self,
-        q: &Vector<N>,
-        qdot: &Vector<N>,
-        d: &mut Matrix<N>,
-        h: &mut Matrix<N>,
+        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         let m = self.model;
         let mut data = SpatialData::new();
@@ -398,11 +367,7 @@ impl<const N: usize> Dynamics<N> for FreeFloating<'_, N> {
 /// Writes the generalized Jacobian of `frame` entry by entry through `set(row, col, value)`.
 #[allow(clippy::needless_range_loop)] // matrix index notation reads as the formula
 fn generalized_jacobian(
-    model: &SpatialModel,
-    data: &mut SpatialData,
-    q: &[f64],
-    rotation: &Mat3,
-    frame: usize,
+    model: &SpatialModel, data: &mut SpatialData, q: &[f64], rotation: &Mat3, frame: usize,
     mut set: impl FnMut(usize, usize, f64),
 ) -> Result<(), ModelError> {
     kinematics(model, data, q);
@@ -538,11 +503,7 @@ impl<const N: usize> Dynamics<N> for AttitudeControlled<'_, N> {
 
     /// Both from one kinematics, CRBA and factorisation.
     fn mass_and_coriolis(
-        &self,
-        x: &Vector<N>,
-        xdot: &Vector<N>,
-        d: &mut Matrix<N>,
-        h: &mut Matrix<N>,
+        &self, x: &Vector<N>, xdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         let model = self.model;
         let mut data = SpatialData::new();

@@ -55,11 +55,8 @@ pub fn max_abs<const N: usize>(m: &Matrix<N>) -> f64 {
 
 /// One classic RK4 step of the second-order system `qddot = accel(t, q, qdot)`, in place.
 pub fn rk4_step<const S: usize>(
-    accel: &mut impl FnMut(f64, &SVector<f64, S>, &SVector<f64, S>) -> SVector<f64, S>,
-    t: f64,
-    dt: f64,
-    q: &mut SVector<f64, S>,
-    v: &mut SVector<f64, S>,
+    accel: &mut impl FnMut(f64, &SVector<f64, S>, &SVector<f64, S>) -> SVector<f64, S>, t: f64,
+    dt: f64, q: &mut SVector<f64, S>, v: &mut SVector<f64, S>,
 ) {
     let h = 0.5 * dt;
     let a1 = accel(t, q, v);

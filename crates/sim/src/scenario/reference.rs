@@ -123,9 +123,7 @@ impl InitialState {
     }
 
     pub(super) fn resolve(
-        &self,
-        n: usize,
-        path: &str,
+        &self, n: usize, path: &str,
     ) -> Result<(Vec<f64>, Vec<f64>), InvalidValue> {
         let q = self.q.resolve(
             n,

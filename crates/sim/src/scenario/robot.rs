@@ -64,10 +64,7 @@ impl RobotSpec {
 
     /// A robot from explicit lists (base first).
     pub fn lists(
-        masses: Vec<f64>,
-        inertias: Vec<f64>,
-        lengths: Vec<f64>,
-        com_offsets: Vec<f64>,
+        masses: Vec<f64>, inertias: Vec<f64>, lengths: Vec<f64>, com_offsets: Vec<f64>,
     ) -> Self {
         Self {
             preset: None,

@@ -47,9 +47,7 @@ pub trait SizeVisitor {
     type Output;
     /// Does the work for a scenario of `N` coordinates whose models are `M`.
     fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
-        self,
-        scenario: &CheckedScenario,
-        built: &Built<N, M>,
+        self, scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> Self::Output;
 }
 

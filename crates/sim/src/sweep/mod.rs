@@ -244,9 +244,7 @@ pub fn load_sweep(file: &Path) -> Result<(SweepSpec, Table), InputError> {
 
 /// Plans and runs a sweep file on `jobs` threads (all cores if `None`).
 pub fn run_sweep(
-    file: &Path,
-    jobs: Option<usize>,
-    on_done: OnRunDone<'_>,
+    file: &Path, jobs: Option<usize>, on_done: OnRunDone<'_>,
 ) -> Result<SweepResult, SweepError> {
     let (spec, base) = load_sweep(file)?;
     run_sweep_spec(&spec, base, jobs, on_done).map_err(|e| match e {
@@ -259,10 +257,7 @@ pub fn run_sweep(
 /// [`scenario_tree`]): applies the spec's fixed `[set]` overrides, plans it and runs it on
 /// `jobs` threads. `spec.scenario` is used only to name the scenario in messages.
 pub fn run_sweep_spec(
-    spec: &SweepSpec,
-    base: Table,
-    jobs: Option<usize>,
-    on_done: OnRunDone<'_>,
+    spec: &SweepSpec, base: Table, jobs: Option<usize>, on_done: OnRunDone<'_>,
 ) -> Result<SweepResult, SweepError> {
     Sweep::new(spec, base)?.run_all(jobs, on_done)
 }
@@ -272,11 +267,7 @@ pub fn run_sweep_spec(
 /// levels change two keys together, say `sim.dt` and `sim.control_period`, builds its plans
 /// by hand and comes here).
 pub fn run_sweep_plans(
-    base: &Table,
-    origin: &str,
-    keys: Vec<String>,
-    plan: &[RunPlan],
-    jobs: Option<usize>,
+    base: &Table, origin: &str, keys: Vec<String>, plan: &[RunPlan], jobs: Option<usize>,
     on_done: OnRunDone<'_>,
 ) -> Result<SweepResult, SweepError> {
     Sweep::from_plans(base.clone(), origin, keys, plan.to_vec())?.run_all(jobs, on_done)
@@ -321,10 +312,7 @@ impl Sweep {
     /// A sweep of hand-built plans over `base` (see [`run_sweep_plans`]); run `k` is
     /// `plans[k]`. `origin` names the scenario in messages.
     pub fn from_plans(
-        base: Table,
-        origin: &str,
-        keys: Vec<String>,
-        plans: Vec<RunPlan>,
+        base: Table, origin: &str, keys: Vec<String>, plans: Vec<RunPlan>,
     ) -> Result<Self, SweepError> {
         let checked = check_tree(base.clone(), origin)?;
         // A key that cannot be applied, or that names no scenario setting (a misspelling such as
@@ -426,9 +414,7 @@ impl Sweep {
     }
 
     fn run_all(
-        &self,
-        jobs: Option<usize>,
-        on_done: OnRunDone<'_>,
+        &self, jobs: Option<usize>, on_done: OnRunDone<'_>,
     ) -> Result<SweepResult, SweepError> {
         let all: Vec<usize> = (0..self.len()).collect();
         let rows = run_runs(self, &all, jobs, &|_| {
@@ -452,10 +438,7 @@ pub type OnRow<'a> =
 /// if `None`), calling `on_done` as each finishes; returns their rows in the order of `runs`.
 /// A run's row does not depend on which other runs run with it, nor on the thread count.
 pub fn run_runs(
-    sweep: &Sweep,
-    runs: &[usize],
-    jobs: Option<usize>,
-    on_done: OnRow<'_>,
+    sweep: &Sweep, runs: &[usize], jobs: Option<usize>, on_done: OnRow<'_>,
 ) -> Result<Vec<RunRow>, SweepError> {
     if let Some(&k) = runs.iter().find(|&&k| k >= sweep.len()) {
         return Err(InputError::new(format!(

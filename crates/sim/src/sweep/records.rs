@@ -307,9 +307,7 @@ pub fn rows_text(header: &RowsHeader, rows: &[RunRow]) -> String {
 
 /// Writes a shard's output folder atomically: `out/shard.jsonl` with `header` and `rows`.
 pub fn write_shard(
-    out: &Path,
-    header: &RowsHeader,
-    rows: &[RunRow],
+    out: &Path, header: &RowsHeader, rows: &[RunRow],
 ) -> std::result::Result<(), crate::output::OutputError> {
     let text = rows_text(header, rows);
     crate::output::write_dir_atomically(out, SHARD_FILE, |dir| {

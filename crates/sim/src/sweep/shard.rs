@@ -139,9 +139,7 @@ pub enum MergeError {
 }
 
 fn other_sweep_message(
-    expected: &str,
-    reference: &[String],
-    others: &[(String, String, String)],
+    expected: &str, reference: &[String], others: &[(String, String, String)],
 ) -> String {
     let mut m = format!(
         "the shards are not all from the same sweep: {} {} identity {expected}",
@@ -167,10 +165,7 @@ fn list<T: fmt::Display>(items: impl ExactSizeIterator<Item = T>, show: usize) -
 }
 
 fn coverage_message(
-    runs: &usize,
-    missing: &[usize],
-    duplicated: &[(usize, Vec<String>)],
-    missing_shards: &[Shard],
+    runs: &usize, missing: &[usize], duplicated: &[(usize, Vec<String>)], missing_shards: &[Shard],
     repeated_shards: &[(Shard, Vec<String>)],
 ) -> String {
     let mut parts = Vec::new();
@@ -224,8 +219,7 @@ fn coverage_message(
 /// described by `header` exactly once, in its shape, and builds the sweep's result from them:
 /// the same result, row for row, as running the sweep in one go.
 pub fn merge_rows(
-    header: &RowsHeader,
-    parts: &[(&str, &[RunRow])],
+    header: &RowsHeader, parts: &[(&str, &[RunRow])],
 ) -> Result<SweepResult, MergeError> {
     merge_parts(
         header,
@@ -237,8 +231,7 @@ pub fn merge_rows(
 }
 
 fn merge_parts(
-    header: &RowsHeader,
-    parts: &[(&str, Option<Shard>, &[RunRow])],
+    header: &RowsHeader, parts: &[(&str, Option<Shard>, &[RunRow])],
 ) -> Result<SweepResult, MergeError> {
     let mut holders: Vec<Vec<usize>> = vec![Vec::new(); header.runs];
     for (p, &(name, _, rows)) in parts.iter().enumerate() {

@@ -41,10 +41,7 @@ pub fn zero_reference(_t: f64) -> [Jet; 3] {
 
 /// Runs the open-loop plant and returns the final state.
 pub fn open_loop_final(
-    duration: f64,
-    dt: f64,
-    control_period: f64,
-    integrator: Integrator,
+    duration: f64, dt: f64, control_period: f64, integrator: Integrator,
 ) -> Result<State<3>, StopError> {
     let plant = paper_plant();
     let mut controller = OpenLoop::<3>::new(&open_loop_config()).unwrap();
@@ -79,10 +76,7 @@ pub struct TestPd {
 
 impl Controller<3> for TestPd {
     fn update(
-        &mut self,
-        input: &ControlInput<3>,
-        nominal: &dyn Dynamics<3>,
-        _period: f64,
+        &mut self, input: &ControlInput<3>, nominal: &dyn Dynamics<3>, _period: f64,
         tau: &mut Vector<3>,
     ) -> Result<(), ControlError> {
         let e = input.q - input.q_d;
