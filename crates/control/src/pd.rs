@@ -3,17 +3,14 @@
 use crate::error::ConfigError;
 use crate::fixed_list::PerCoordinate;
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
-use crate::sliding_mode::{check_sample, finish_torque};
-use spacearm_model::{Dynamics, Matrix, Vector};
-
-#[cfg(feature = "serde")]
-use serde::{Deserialize, Serialize};
+use crate::sliding_mode::{checked_nominal, finish_torque};
+use spacearm_model::{Dynamics, Vector};
 
 /// PD gains of the computed-torque baseline (the `gains` table).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
-    derive(Serialize, Deserialize),
+    derive(serde::Serialize, serde::Deserialize),
     serde(default, deny_unknown_fields)
 )]
 pub struct PdGains {
@@ -70,10 +67,7 @@ impl<const N: usize> Controller<N> for ComputedTorquePd<N> {
         &mut self, input: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
-        check_sample(input, period)?;
-        let mut d0 = Matrix::<N>::zeros();
-        let mut h0 = Matrix::<N>::zeros();
-        nominal.mass_and_coriolis(&input.q, &input.qdot, &mut d0, &mut h0);
+        let (d0, h0) = checked_nominal(input, nominal, period)?;
         let v = Vector::<N>::from_fn(|i, _| {
             let e = input.q[i] - input.q_d[i];
             let edot = input.qdot[i] - input.qdot_d[i];

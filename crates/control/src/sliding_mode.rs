@@ -25,10 +25,11 @@ use crate::registry::BuildController;
 use crate::surface::{Surface, SurfacePowers};
 use spacearm_model::{Dynamics, Matrix, Vector};
 
-/// Checks the period and every input of one sample.
-pub(crate) fn check_sample<const N: usize>(
-    input: &ControlInput<N>, period: f64,
-) -> Result<(), ControlError> {
+/// Checks the period and every input of one sample, then evaluates the nominal model there:
+/// `(D0(q), H0(q, qdot))`.
+pub(crate) fn checked_nominal<const N: usize>(
+    input: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
+) -> Result<(Matrix<N>, Matrix<N>), ControlError> {
     if !(period.is_finite() && period > 0.0) {
         return Err(ControlError::InvalidPeriod(period));
     }
@@ -54,7 +55,10 @@ pub(crate) fn check_sample<const N: usize>(
             });
         }
     }
-    Ok(())
+    let mut d0 = Matrix::<N>::zeros();
+    let mut h0 = Matrix::<N>::zeros();
+    nominal.mass_and_coriolis(&input.q, &input.qdot, &mut d0, &mut h0);
+    Ok((d0, h0))
 }
 
 /// Checks the torque is finite, then clips it to `limit` (if any); returns the clip count.
@@ -183,10 +187,7 @@ where
         &mut self, input: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
-        check_sample(input, period)?;
-        let mut d0 = Matrix::<N>::zeros();
-        let mut h0 = Matrix::<N>::zeros();
-        nominal.mass_and_coriolis(&input.q, &input.qdot, &mut d0, &mut h0);
+        let (d0, h0) = checked_nominal(input, nominal, period)?;
 
         let e = input.q - input.q_d;
         let edot = input.qdot - input.qdot_d;

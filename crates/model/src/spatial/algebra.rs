@@ -90,15 +90,15 @@ impl Motion {
 
     /// As a 6-vector `[ω; v]` (angular first, Featherstone's order).
     pub fn to_vector(&self) -> Vector6<f64> {
-        Vector6::new(
-            self.angular.x,
-            self.angular.y,
-            self.angular.z,
-            self.linear.x,
-            self.linear.y,
-            self.linear.z,
-        )
+        stacked(&self.angular, &self.linear)
     }
+}
+
+/// `[angular; linear]` as one 6-vector.
+fn stacked(angular: &Vec3, linear: &Vec3) -> Vector6<f64> {
+    Vector6::new(
+        angular.x, angular.y, angular.z, linear.x, linear.y, linear.z,
+    )
 }
 
 impl Force {
@@ -116,14 +116,7 @@ impl Force {
 
     /// As a 6-vector `[n; f]` (angular first).
     pub fn to_vector(&self) -> Vector6<f64> {
-        Vector6::new(
-            self.angular.x,
-            self.angular.y,
-            self.angular.z,
-            self.linear.x,
-            self.linear.y,
-            self.linear.z,
-        )
+        stacked(&self.angular, &self.linear)
     }
 }
 

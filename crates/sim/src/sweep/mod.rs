@@ -166,22 +166,16 @@ fn run_one(base: &Table, plan: &RunPlan, labels: &[String], n: usize) -> RunRow 
     let swept: Vec<Value> = plan.swept.iter().map(|o| o.value.clone()).collect();
     let empty = vec![None; labels.len() * n * Metric::ALL.len()];
     let mut tree = base.clone();
-    if let Err(e) = apply_all(&mut tree, &plan.swept) {
-        return RunRow {
-            run: plan.index,
-            status: "invalid",
-            error: e.to_string(),
-            swept,
-            metrics: empty,
-        };
-    }
-    let scenario = match check_tree(tree, &format!("run {}", plan.index)) {
+    let checked = apply_all(&mut tree, &plan.swept)
+        .map_err(|e| e.to_string())
+        .and_then(|()| check_tree(tree, &format!("run {}", plan.index)).map_err(|e| e.to_string()));
+    let scenario = match checked {
         Ok(s) => s,
-        Err(e) => {
+        Err(error) => {
             return RunRow {
                 run: plan.index,
                 status: "invalid",
-                error: e.to_string(),
+                error,
                 swept,
                 metrics: empty,
             };

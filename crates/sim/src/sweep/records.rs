@@ -128,6 +128,29 @@ pub struct RowsHeader {
     pub shard: Option<Shard>,
 }
 
+impl RowsHeader {
+    /// Checks that a row of run `run` with `swept` values and `metrics` metric cells belongs to
+    /// this sweep.
+    pub fn check_row(
+        &self, run: usize, swept: usize, metrics: usize,
+    ) -> std::result::Result<(), String> {
+        if run >= self.runs {
+            return Err(format!(
+                "run {run} is not in the sweep ({} runs)",
+                self.runs
+            ));
+        }
+        if swept != self.keys.len() || metrics != self.metric_columns.len() {
+            return Err(format!(
+                "run {run}: {swept} swept values and {metrics} metrics, expected {} and {}",
+                self.keys.len(),
+                self.metric_columns.len()
+            ));
+        }
+        Ok(())
+    }
+}
+
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RowRecord {
@@ -176,22 +199,7 @@ pub fn decode_row(line: &str, header: &RowsHeader) -> std::result::Result<RunRow
                 STATUSES.join(", ")
             )
         })?;
-    if r.run >= header.runs {
-        return Err(format!(
-            "run {} is not in the sweep ({} runs)",
-            r.run, header.runs
-        ));
-    }
-    if r.swept.len() != header.keys.len() || r.metrics.len() != header.metric_columns.len() {
-        return Err(format!(
-            "run {}: {} swept values and {} metrics, expected {} and {}",
-            r.run,
-            r.swept.len(),
-            r.metrics.len(),
-            header.keys.len(),
-            header.metric_columns.len()
-        ));
-    }
+    header.check_row(r.run, r.swept.len(), r.metrics.len())?;
     let swept = r
         .swept
         .iter()

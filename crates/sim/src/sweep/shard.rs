@@ -236,28 +236,12 @@ fn merge_parts(
     let mut holders: Vec<Vec<usize>> = vec![Vec::new(); header.runs];
     for (p, &(name, _, rows)) in parts.iter().enumerate() {
         for row in rows {
-            let inconsistent = |message: String| MergeError::Inconsistent {
-                source_name: name.to_string(),
-                message,
-            };
-            if row.run >= header.runs {
-                return Err(inconsistent(format!(
-                    "run {} is not in the sweep ({} runs)",
-                    row.run, header.runs
-                )));
-            }
-            if row.swept.len() != header.keys.len()
-                || row.metrics.len() != header.metric_columns.len()
-            {
-                return Err(inconsistent(format!(
-                    "run {}: {} swept values and {} metrics, expected {} and {}",
-                    row.run,
-                    row.swept.len(),
-                    row.metrics.len(),
-                    header.keys.len(),
-                    header.metric_columns.len()
-                )));
-            }
+            header
+                .check_row(row.run, row.swept.len(), row.metrics.len())
+                .map_err(|message| MergeError::Inconsistent {
+                    source_name: name.to_string(),
+                    message,
+                })?;
             holders[row.run].push(p);
         }
     }
