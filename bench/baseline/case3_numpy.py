@@ -100,8 +100,9 @@ def disturbance(t):
     ])
 
 
-REF_C0 = np.array([1.25, 1.35, -0.55])
-REF_C1 = np.array([-1.4, -1.0, 1.0])  # coefficients of e^-t
+# The literal reading of the paper's trajectory (docs/SPEC.md §2), qdot_d(0) = [0, -2, 0].
+REF_C0 = np.array([1.25, 1.35, 0.55])
+REF_C1 = np.array([-1.4, 1.0, 1.0])  # coefficients of e^-t
 REF_C4 = np.array([0.35, 0.25, -0.25])  # coefficients of e^-4t
 
 

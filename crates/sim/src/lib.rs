@@ -80,5 +80,5 @@ pub use scenario::{
     Built, CheckedScenario, ControllerEntry, InitialState, NominalSpec, ReferenceSpec, RobotSpec,
     Scenario, ScenarioError, SizeVisitor,
 };
-pub use trajectory::{Reference, ReferenceSignal, Sinusoid, SinusoidSum, Trajectory};
+pub use trajectory::{PaperReading, Reference, ReferenceSignal, Sinusoid, SinusoidSum, Trajectory};
 pub use values::{InvalidValue, NumberOrList};

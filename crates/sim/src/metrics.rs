@@ -48,6 +48,9 @@ pub struct CoordinateMetrics {
     pub convergence_time: Option<f64>,
     /// Signed mean error over the window (rad).
     pub mean_error: Option<f64>,
+    /// Mean of `|e|` over the window (rad): IAE over the window length. A chattering steady
+    /// state's signed mean changes sign with round-off; this one does not (SPEC §5).
+    pub mean_abs_error: Option<f64>,
     /// Root-mean-square error over the window (rad).
     pub rmse: Option<f64>,
     /// Integral of absolute error over the window (rad·s).
@@ -201,6 +204,7 @@ impl CoordinateAccumulator {
             coordinate,
             convergence_time,
             mean_error: window(self.int_e / length),
+            mean_abs_error: window(self.int_abs / length),
             rmse: window((self.int_e2.max(0.0) / length).sqrt()),
             iae: window(self.int_abs),
             itae: window(self.int_t_abs),
@@ -291,6 +295,8 @@ pub enum Metric {
     ConvergenceTime,
     /// Signed mean error over the steady-state window (rad); improvements compare magnitudes.
     MeanError,
+    /// Mean of `|e|` over the window (rad), the robust companion of the signed mean (SPEC §5).
+    MeanAbsError,
     /// Root-mean-square error over the window (rad).
     Rmse,
     /// Integral of absolute error over the window (rad·s).
@@ -331,9 +337,10 @@ pub enum Span {
 
 impl Metric {
     /// Every metric, in the order of result-file columns.
-    pub const ALL: [Metric; 9] = [
+    pub const ALL: [Metric; 10] = [
         Metric::ConvergenceTime,
         Metric::MeanError,
+        Metric::MeanAbsError,
         Metric::Rmse,
         Metric::Iae,
         Metric::Itae,
@@ -348,6 +355,7 @@ impl Metric {
         match self {
             Metric::ConvergenceTime => "convergence_time",
             Metric::MeanError => "mean_error",
+            Metric::MeanAbsError => "mean_abs_error",
             Metric::Rmse => "rmse",
             Metric::Iae => "iae",
             Metric::Itae => "itae",
@@ -362,7 +370,7 @@ impl Metric {
     pub const fn unit(self) -> &'static str {
         match self {
             Metric::ConvergenceTime => "s",
-            Metric::MeanError | Metric::Rmse => "rad",
+            Metric::MeanError | Metric::MeanAbsError | Metric::Rmse => "rad",
             Metric::Iae => "rad·s",
             Metric::Itae => "rad·s²",
             Metric::Energy => "J",
@@ -376,6 +384,7 @@ impl Metric {
         match self {
             Metric::ConvergenceTime => "convergence time",
             Metric::MeanError => "mean error",
+            Metric::MeanAbsError => "mean |e|",
             Metric::Rmse => "RMSE",
             Metric::Iae => "IAE",
             Metric::Itae => "ITAE",
@@ -391,6 +400,7 @@ impl Metric {
         match self {
             Metric::ConvergenceTime => "smallest t_c with |e(t)| <= delta for all t >= t_c",
             Metric::MeanError => "(1/(t_b - t_a)) ∫ e dt over the window",
+            Metric::MeanAbsError => "(1/(t_b - t_a)) ∫ |e| dt over the window",
             Metric::Rmse => "sqrt((1/(t_b - t_a)) ∫ e² dt) over the window",
             Metric::Iae => "∫ |e| dt over the window",
             Metric::Itae => "∫ t |e| dt over the window",
@@ -405,7 +415,11 @@ impl Metric {
     pub const fn span(self) -> Span {
         match self {
             Metric::ConvergenceTime => Span::Convergence,
-            Metric::MeanError | Metric::Rmse | Metric::Iae | Metric::Itae => Span::Window,
+            Metric::MeanError
+            | Metric::MeanAbsError
+            | Metric::Rmse
+            | Metric::Iae
+            | Metric::Itae => Span::Window,
             _ => Span::WholeRun,
         }
     }
@@ -431,6 +445,7 @@ impl Metric {
         match self {
             Metric::ConvergenceTime => m.convergence_time,
             Metric::MeanError => m.mean_error,
+            Metric::MeanAbsError => m.mean_abs_error,
             Metric::Rmse => m.rmse,
             Metric::Iae => m.iae,
             Metric::Itae => m.itae,

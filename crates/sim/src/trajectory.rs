@@ -348,21 +348,56 @@ impl Reference {
         &self.coordinates
     }
 
-    /// The paper's trajectory (SPEC §2; signs are SPEC's choice, every `qdot_d(0) = 0`):
-    /// `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t`, `q_d1 = 27/20 - e^-t + 1/4 e^-4t`,
-    /// `q_d2 = -11/20 + e^-t - 1/4 e^-4t`.
+    /// The paper's trajectory in its default, literal reading (SPEC §2, [`PaperReading`]).
     pub fn paper() -> Self {
-        Self::new(paper_trajectories())
+        Self::new(paper_trajectories(PaperReading::default()))
     }
 }
 
-/// The paper's three trajectories (see [`Reference::paper`]).
-pub fn paper_trajectories() -> Vec<Trajectory> {
-    vec![
-        Trajectory::exponentials(5.0 / 4.0, &[(-7.0 / 5.0, 1.0), (7.0 / 20.0, 4.0)]),
-        Trajectory::exponentials(27.0 / 20.0, &[(-1.0, 1.0), (1.0 / 4.0, 4.0)]),
-        Trajectory::exponentials(-11.0 / 20.0, &[(1.0, 1.0), (-1.0 / 4.0, 4.0)]),
-    ]
+/// Which reading of the paper's desired trajectory: its extracted text lost minus signs, and two
+/// readings restore them differently (SPEC §2). `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t` in both.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PaperReading {
+    /// The default: restores only the signs the text visibly lost,
+    /// `q_d1 = 27/20 + e^-t + 1/4 e^-4t`, `q_d2 = 11/20 + e^-t - 1/4 e^-4t`, so
+    /// `qdot_d(0) = [0, -2, 0]`. With the exact model each coordinate's closed loop is decoupled,
+    /// and this reading orders Case 1's NFTSMC convergence times as the paper's Table 2 does.
+    #[default]
+    Literal,
+    /// The earlier reading that zeroes every initial reference velocity:
+    /// `q_d1 = 27/20 - e^-t + 1/4 e^-4t`, `q_d2 = -11/20 + e^-t - 1/4 e^-4t`.
+    ZeroVelocity,
+}
+
+impl PaperReading {
+    /// Both readings, the default first.
+    pub const ALL: [PaperReading; 2] = [PaperReading::Literal, PaperReading::ZeroVelocity];
+
+    /// The name in scenario files (`reference.reading`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            PaperReading::Literal => "literal",
+            PaperReading::ZeroVelocity => "zero_velocity",
+        }
+    }
+}
+
+/// The paper's three trajectories under `reading` (see [`PaperReading`]).
+pub fn paper_trajectories(reading: PaperReading) -> Vec<Trajectory> {
+    let base = Trajectory::exponentials(5.0 / 4.0, &[(-7.0 / 5.0, 1.0), (7.0 / 20.0, 4.0)]);
+    match reading {
+        PaperReading::Literal => vec![
+            base,
+            Trajectory::exponentials(27.0 / 20.0, &[(1.0, 1.0), (1.0 / 4.0, 4.0)]),
+            Trajectory::exponentials(11.0 / 20.0, &[(1.0, 1.0), (-1.0 / 4.0, 4.0)]),
+        ],
+        PaperReading::ZeroVelocity => vec![
+            base,
+            Trajectory::exponentials(27.0 / 20.0, &[(-1.0, 1.0), (1.0 / 4.0, 4.0)]),
+            Trajectory::exponentials(-11.0 / 20.0, &[(1.0, 1.0), (-1.0 / 4.0, 4.0)]),
+        ],
+    }
 }
 
 impl<const N: usize> ReferenceSignal<N> for Reference {
@@ -413,16 +448,30 @@ mod tests {
     }
 
     #[test]
-    fn paper_reference_starts_at_rest_and_matches_spec_values() {
-        let r = Reference::paper();
-        let (mut q, mut qd, mut qdd) = (Vector::<3>::zeros(), Vector::zeros(), Vector::zeros());
-        r.evaluate(0.0, &mut q, &mut qd, &mut qdd);
-        assert!((q[0] - (1.25 - 1.4 + 0.35)).abs() < 1e-15);
-        assert!((q[1] - (1.35 - 1.0 + 0.25)).abs() < 1e-15);
-        assert!((q[2] - (-0.55 + 1.0 - 0.25)).abs() < 1e-15);
-        for i in 0..3 {
-            assert!(qd[i].abs() < 1e-15, "qdot_d({i}) at 0 = {}", qd[i]);
+    fn paper_readings_start_where_spec_says() {
+        // SPEC §2: q_d(0) = [0.2, 2.6, 1.3], qdot_d(0) = [0, -2, 0] (literal); the zero-velocity
+        // reading starts at [0.2, 0.6, 0.2] at rest.
+        for (reading, q0, qd0) in [
+            (PaperReading::Literal, [0.2, 2.6, 1.3], [0.0, -2.0, 0.0]),
+            (PaperReading::ZeroVelocity, [0.2, 0.6, 0.2], [0.0, 0.0, 0.0]),
+        ] {
+            let r = Reference::new(paper_trajectories(reading));
+            let (mut q, mut qd, mut qdd) = (Vector::<3>::zeros(), Vector::zeros(), Vector::zeros());
+            r.evaluate(0.0, &mut q, &mut qd, &mut qdd);
+            for i in 0..3 {
+                assert!(
+                    (q[i] - q0[i]).abs() < 1e-15,
+                    "{reading:?} q_d{i}(0) = {}",
+                    q[i]
+                );
+                assert!(
+                    (qd[i] - qd0[i]).abs() < 1e-15,
+                    "{reading:?} qdot_d{i}(0) = {}",
+                    qd[i]
+                );
+            }
         }
+        let r = Reference::paper();
         for tr in r.coordinates() {
             for t in [0.3, 1.0, 4.0] {
                 check_derivatives(tr, t);

@@ -623,15 +623,24 @@ mod tests {
 
     #[test]
     fn the_papers_reference_reads_as_spec_writes_it() {
-        let r = spacearm_sim::Reference::paper();
-        let f: Vec<String> = r
-            .coordinates()
-            .iter()
-            .enumerate()
-            .filter_map(|(i, t)| trajectory(i, t))
-            .collect();
+        use spacearm_sim::{PaperReading, trajectory::paper_trajectories};
+        let formulas = |reading| -> Vec<String> {
+            paper_trajectories(reading)
+                .iter()
+                .enumerate()
+                .filter_map(|(i, t)| trajectory(i, t))
+                .collect()
+        };
         assert_eq!(
-            f,
+            formulas(PaperReading::Literal),
+            [
+                "q_d0 = 5/4 − 7/5 e^−t + 7/20 e^−4t",
+                "q_d1 = 27/20 + e^−t + 1/4 e^−4t",
+                "q_d2 = 11/20 + e^−t − 1/4 e^−4t"
+            ]
+        );
+        assert_eq!(
+            formulas(PaperReading::ZeroVelocity),
             [
                 "q_d0 = 5/4 − 7/5 e^−t + 7/20 e^−4t",
                 "q_d1 = 27/20 − e^−t + 1/4 e^−4t",

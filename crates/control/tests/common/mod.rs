@@ -10,14 +10,14 @@ pub fn paper_robot() -> TwoLinkClosedForm {
     TwoLinkClosedForm::new(ChainParams::paper())
 }
 
-/// SPEC §2 reference `q_d(t)` and its first two derivatives:
-/// `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t`, `q_d1 = 27/20 - e^-t + 1/4 e^-4t`,
-/// `q_d2 = -11/20 + e^-t - 1/4 e^-4t`.
+/// SPEC §2 reference `q_d(t)` (the default, literal reading) and its first two derivatives:
+/// `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t`, `q_d1 = 27/20 + e^-t + 1/4 e^-4t`,
+/// `q_d2 = 11/20 + e^-t - 1/4 e^-4t`.
 #[inline]
 pub fn reference(t: f64) -> (Vector<3>, Vector<3>, Vector<3>) {
     let (a, b) = ((-t).exp(), (-4.0 * t).exp());
     // Each q_d = c0 + c1 e^-t + c4 e^-4t.
-    let coeffs = [(1.25, -1.4, 0.35), (1.35, -1.0, 0.25), (-0.55, 1.0, -0.25)];
+    let coeffs = [(1.25, -1.4, 0.35), (1.35, 1.0, 0.25), (0.55, 1.0, -0.25)];
     let mut q = Vector::<3>::zeros();
     let mut qd = Vector::<3>::zeros();
     let mut qdd = Vector::<3>::zeros();

@@ -1,12 +1,18 @@
 //! The `reference` and `initial` tables: what the controllers track and where each run starts.
 
-use crate::trajectory::{Reference, Trajectory, paper_trajectories};
+use super::is_default;
+use crate::trajectory::{PaperReading, Reference, Trajectory, paper_trajectories};
 use crate::values::{InvalidValue, NumberOrList, kind_table};
 use serde::{Deserialize, Serialize};
 
-/// The `reference` table.
+/// The `reference` table: the paper's trajectory, in its default literal reading or the earlier
+/// zero-velocity one (SPEC §2), or one trajectory per coordinate.
 ///
 /// ```toml
+/// [reference]
+/// kind = "paper"
+/// reading = "zero_velocity"   # optional; "literal" (the default) or "zero_velocity"
+///
 /// [reference]
 /// kind = "custom"
 /// coordinates = [
@@ -15,12 +21,14 @@ use serde::{Deserialize, Serialize};
 ///     { kind = "constant", value = 0.0 },
 /// ]
 /// ```
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(from = "ReferenceRepr", into = "ReferenceRepr")]
 pub enum ReferenceSpec {
     /// The paper's trajectory (SPEC §2), for a base plus two links.
-    #[default]
-    Paper,
+    Paper {
+        /// Which reading of the paper's damaged formula.
+        reading: PaperReading,
+    },
     /// One trajectory per coordinate, base first.
     Custom {
         /// The trajectories.
@@ -33,7 +41,10 @@ kind_table! {
     /// next to `kind = "paper"` are rejected).
     #[derive(Clone)]
     enum ReferenceRepr = "reference" {
-        Paper {},
+        Paper {
+            #[serde(default, skip_serializing_if = "is_default")]
+            reading: PaperReading,
+        },
         Custom { coordinates: Vec<Trajectory> },
     }
 }
@@ -41,7 +52,7 @@ kind_table! {
 impl From<ReferenceRepr> for ReferenceSpec {
     fn from(r: ReferenceRepr) -> Self {
         match r {
-            ReferenceRepr::Paper {} => ReferenceSpec::Paper,
+            ReferenceRepr::Paper { reading } => ReferenceSpec::Paper { reading },
             ReferenceRepr::Custom { coordinates } => ReferenceSpec::Custom { coordinates },
         }
     }
@@ -50,8 +61,17 @@ impl From<ReferenceRepr> for ReferenceSpec {
 impl From<ReferenceSpec> for ReferenceRepr {
     fn from(r: ReferenceSpec) -> Self {
         match r {
-            ReferenceSpec::Paper => ReferenceRepr::Paper {},
+            ReferenceSpec::Paper { reading } => ReferenceRepr::Paper { reading },
             ReferenceSpec::Custom { coordinates } => ReferenceRepr::Custom { coordinates },
+        }
+    }
+}
+
+impl Default for ReferenceSpec {
+    /// The paper's trajectory in its default, literal reading.
+    fn default() -> Self {
+        ReferenceSpec::Paper {
+            reading: PaperReading::default(),
         }
     }
 }
@@ -59,7 +79,7 @@ impl From<ReferenceSpec> for ReferenceRepr {
 impl ReferenceSpec {
     pub(super) fn resolve(&self, n: usize) -> Result<Reference, InvalidValue> {
         match self {
-            ReferenceSpec::Paper => {
+            ReferenceSpec::Paper { reading } => {
                 if n != 3 {
                     return Err(InvalidValue::new(
                         "reference.kind",
@@ -69,7 +89,7 @@ impl ReferenceSpec {
                         ),
                     ));
                 }
-                Ok(Reference::new(paper_trajectories()))
+                Ok(Reference::new(paper_trajectories(*reading)))
             }
             ReferenceSpec::Custom { coordinates } => {
                 if coordinates.len() != n {
