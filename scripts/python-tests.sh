@@ -36,11 +36,11 @@ step "virtual environment $venv"
 if [ ! -x "$venv/bin/python" ]; then
     "$python" -m venv "$venv"
 fi
+# From here on an absolute path: pip runs maturin's build hook, and pytest runs, elsewhere.
+venv="$(cd "$venv" && pwd)"
 "$venv/bin/python" --version
-# maturin's build hook runs the `maturin` command of the venv (an absolute path: pip runs the
-# hook from another directory).
-PATH="$(cd "$venv" && pwd)/bin:$PATH"
-export PATH
+# maturin's build hook runs the `maturin` command of the venv.
+export PATH="$venv/bin:$PATH"
 
 step "pip install maturin pytest numpy pyarrow ${SPACEARM_PY_EXTRAS:-}"
 # maturin in the venv and --no-build-isolation below: a second run does not download and
