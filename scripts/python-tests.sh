@@ -69,6 +69,7 @@ step "pytest python/tests"
 cd python
 # Headless figures for anything that plots.
 export MPLBACKEND=Agg
-"$venv/bin/python" -m pytest -q -p no:cacheprovider tests
+# -P: not the source folder python/spacearm (no compiled module) but the installed package.
+"$venv/bin/python" -P -m pytest -q -p no:cacheprovider tests
 
 step "done"
