@@ -8,7 +8,7 @@ use crate::error::InputError;
 const SECTION_NOTES: [(&str, &str); 9] = [
     (
         "[robot]",
-        "The plant: base (index 0) then links. masses kg, inertias kg·m² about each CoM,\n# lengths m (lengths[0] = L0, base CoM to joint 1), com_offsets m (com_offsets[0] = 0).",
+        "The plant: base (index 0) then links. masses kg, inertias kg·m² about each CoM,\n# lengths m (lengths[0] = L0, base CoM to joint 1), com_offsets m (one per link; a leading 0 for the base may be given).",
     ),
     (
         "[nominal]",

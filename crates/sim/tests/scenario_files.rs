@@ -252,6 +252,25 @@ fn folder_names_are_safe() {
 }
 
 #[test]
+fn com_offsets_may_leave_out_the_base() {
+    let links_only = parse("[robot]\npreset = \"paper\"\ncom_offsets = [0.4, 0.3]")
+        .unwrap()
+        .validate()
+        .unwrap();
+    assert_eq!(links_only.robot().com_offsets, vec![0.0, 0.4, 0.3]);
+    let with_base = parse("[robot]\npreset = \"paper\"\ncom_offsets = [0, 0.4, 0.3]")
+        .unwrap()
+        .validate()
+        .unwrap();
+    assert_eq!(with_base.robot(), links_only.robot());
+    let e = invalid("[robot]\npreset = \"paper\"\ncom_offsets = [0.4]");
+    assert_eq!(e.path, "robot.com_offsets");
+    assert!(e.to_string().contains("2 values (one per link) or 3 starting with 0"), "{e}");
+    let e = invalid("[robot]\npreset = \"paper\"\ncom_offsets = [0.1, 0.4, 0.3]");
+    assert_eq!(e.path, "robot.com_offsets[0]");
+}
+
+#[test]
 fn a_perturbed_nominal_model_scales_masses_inertias_and_lengths() {
     let c = parse(
         "[nominal]\nkind = \"perturbed\"\nmass_error = [0.1, -0.5, 0]\ninertia_error = 0.2\nlength_error = [0, 0.1, -0.2]",

@@ -22,7 +22,7 @@ pub enum RobotPreset {
 /// masses = [40.0, 4.0, 3.0]        # kg
 /// inertias = [16.67, 1.5, 1.5]     # kg m^2, about each body's CoM
 /// lengths = [1.0, 1.0, 1.0]        # m: L0 (base CoM to joint 1), L1, L2
-/// com_offsets = [0.0, 0.5, 0.5]    # m: 0 for the base, Lc_i for the links
+/// com_offsets = [0.5, 0.5]         # m: Lc_i for the links (a leading 0 for the base may be given)
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -39,7 +39,8 @@ pub struct RobotSpec {
     /// `L0` then the link lengths (m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lengths: Option<Vec<f64>>,
-    /// 0 for the base, then each link's CoM offset from its joint (m).
+    /// Each link's CoM offset from its joint (m), one per link; a list one longer starts with
+    /// the base's, which must be 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub com_offsets: Option<Vec<f64>>,
 }
@@ -106,8 +107,12 @@ impl RobotSpec {
         let masses = pick(0, "masses", &self.masses)?;
         let inertias = pick(1, "inertias", &self.inertias)?;
         let lengths = pick(2, "lengths", &self.lengths)?;
-        let com_offsets = pick(3, "com_offsets", &self.com_offsets)?;
+        let mut com_offsets = pick(3, "com_offsets", &self.com_offsets)?;
         let n = masses.len();
+        if com_offsets.len() + 1 == n {
+            // Links only: the base's offset is 0 by definition.
+            com_offsets.insert(0, 0.0);
+        }
         if !(MIN_BODIES..=MAX_BODIES).contains(&n) {
             return Err(InvalidValue::new(
                 "robot.masses",
@@ -127,7 +132,11 @@ impl RobotSpec {
                 return Err(InvalidValue::new(
                     format!("robot.{name}"),
                     format_list(list),
-                    format!("{n} values, like robot.masses (one per body, base first)"),
+                    if name == "com_offsets" {
+                        format!("{} values (one per link) or {n} starting with 0", n - 1)
+                    } else {
+                        format!("{n} values, like robot.masses (one per body, base first)")
+                    },
                 ));
             }
         }
