@@ -261,8 +261,9 @@ impl DisturbanceModel {
     }
 }
 
-/// Draws the frequencies and phases of seeded noise.
-fn noise_components(
+/// Draws the frequencies and phases of seeded band-limited noise: per entry of `std`, the
+/// `(omega, phase, amplitude)` of `components` cosines (see [`DisturbanceTerm::Noise`]).
+pub(crate) fn noise_components(
     seed: u64, std: &[f64], bandwidth: f64, components: usize,
 ) -> Vec<Vec<(f64, f64, f64)>> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -280,6 +281,15 @@ fn noise_components(
                 .collect()
         })
         .collect()
+}
+
+/// The value at `t` (s) of one coordinate's [`noise_components`].
+#[inline]
+pub(crate) fn noise_value(components: &[(f64, f64, f64)], t: f64) -> f64 {
+    components
+        .iter()
+        .map(|&(w, phase, a)| a * (w * t + phase).cos())
+        .sum::<f64>()
 }
 
 impl<const N: usize> Disturbance<N> for DisturbanceModel {
@@ -308,10 +318,7 @@ impl<const N: usize> Disturbance<N> for DisturbanceModel {
                 }
                 Compiled::Noise(per_coordinate) => {
                     for (slot, comps) in out.iter_mut().zip(per_coordinate) {
-                        *slot += comps
-                            .iter()
-                            .map(|&(w, phase, a)| a * (w * t + phase).cos())
-                            .sum::<f64>();
+                        *slot += noise_value(comps, t);
                     }
                 }
             }

@@ -49,6 +49,7 @@
 //! without dynamic dispatch (the controller sees its nominal model as `&dyn Dynamics`).
 pub mod disturbance;
 pub mod error;
+pub mod hardware;
 pub mod integrator;
 pub mod metrics;
 pub mod output;

@@ -152,7 +152,8 @@ pub fn run_with<const N: usize, M: ModelFromParams<N>, C: Controller<N>>(
         scenario.reference(),
         initial,
         settings,
-    );
+    )
+    .with_hardware(scenario.hardware());
     let result = simulation.run(&mut [&mut recorder, &mut metrics]);
     let stats = simulation.run_stats();
     let signals = controller.signals();

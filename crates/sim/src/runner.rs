@@ -7,6 +7,7 @@
 //! a [`StopError`] says when, which coordinate and which value, and whatever the observers
 //! recorded until then stays theirs.
 
+use crate::hardware::{Hardware, HardwareParams};
 use crate::integrator::{
     DisturbanceCarry, DopriSettings, Integrator, IntegratorStats, State, StepError, StepTimes,
     dopri5_interval, rk4_step,
@@ -373,6 +374,8 @@ pub struct Simulation<'a, const N: usize, P, C, R> {
     carry: DisturbanceCarry<N>,
     stats: IntegratorStats,
     clips: u64,
+    /// Actuators and sensors (ideal unless [`Simulation::with_hardware`] sets them).
+    hardware: Hardware<N>,
 }
 
 impl<'a, const N: usize, P, C, R> Simulation<'a, N, P, C, R>
@@ -417,7 +420,16 @@ where
             carry: DisturbanceCarry::default(),
             stats: IntegratorStats::default(),
             clips: 0,
+            hardware: Hardware::default(),
         }
+    }
+
+    /// The same run through non-ideal actuators and sensors: the controller sees the measured
+    /// state and the plant gets the delivered torque (recorded as `tau`); the record, the
+    /// metrics and the state checks keep the true state.
+    pub fn with_hardware(mut self, params: &HardwareParams) -> Self {
+        self.hardware = Hardware::new(params, self.settings.control_period);
+        self
     }
 
     /// The settings of this run.
@@ -478,17 +490,19 @@ where
         s.e = s.q - s.q_d;
         s.edot = s.qdot - s.qdot_d;
         if !is_final {
+            let period = self.settings.control_period;
+            let (q, qdot) = self.hardware.measure(t, period, &s.q, &s.qdot);
             let input = ControlInput {
                 t,
-                q: s.q,
-                qdot: s.qdot,
+                q,
+                qdot,
                 q_d: s.q_d,
                 qdot_d: s.qdot_d,
                 qddot_d: s.qddot_d,
             };
             let mut tau = s.tau;
             self.controller
-                .update(&input, self.nominal, self.settings.control_period, &mut tau)
+                .update(&input, self.nominal, period, &mut tau)
                 .map_err(|source| StopError::Controller { t, source })?;
             if let Some(limit) = &self.settings.torque_limit {
                 for i in 0..N {
@@ -499,6 +513,7 @@ where
                     tau[i] = clipped;
                 }
             }
+            let tau = self.hardware.actuate(t, period, &tau);
             if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
                 return Err(StopError::NonFinite {
                     t,

@@ -265,7 +265,11 @@ fn com_offsets_may_leave_out_the_base() {
     assert_eq!(with_base.robot(), links_only.robot());
     let e = invalid("[robot]\npreset = \"paper\"\ncom_offsets = [0.4]");
     assert_eq!(e.path, "robot.com_offsets");
-    assert!(e.to_string().contains("2 values (one per link) or 3 starting with 0"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("2 values (one per link) or 3 starting with 0"),
+        "{e}"
+    );
     let e = invalid("[robot]\npreset = \"paper\"\ncom_offsets = [0.1, 0.4, 0.3]");
     assert_eq!(e.path, "robot.com_offsets[0]");
 }

@@ -5,6 +5,7 @@
 use super::Scenario;
 use super::sized::{Parts, SizeVisitor, SizedScenario};
 use crate::disturbance::DisturbanceModel;
+use crate::hardware::HardwareParams;
 use crate::integrator::Integrator;
 use crate::metrics::MetricSettings;
 use crate::output::{RESERVED_FOLDERS, folder_name};
@@ -63,6 +64,7 @@ pub struct CheckedScenario {
     sim: CheckedSim,
     metrics: MetricSettings,
     record_every: u64,
+    hardware: HardwareParams,
     controllers: Vec<CheckedController>,
     sized: SizedScenario,
 }
@@ -91,6 +93,11 @@ impl CheckedScenario {
     /// The disturbance.
     pub fn disturbance(&self) -> &DisturbanceModel {
         &self.disturbance
+    }
+
+    /// The actuators and sensors between controller and plant.
+    pub fn hardware(&self) -> &HardwareParams {
+        &self.hardware
     }
     /// The reference.
     pub fn reference(&self) -> &Reference {
@@ -175,6 +182,14 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
     let disturbance = DisturbanceModel::compile(&s.disturbance, n, "disturbance")?;
     let reference = s.reference.resolve(n)?;
     let (q0, qdot0) = s.initial.resolve(n, "initial")?;
+    let hardware = HardwareParams {
+        actuator: (!s.actuator.is_off())
+            .then(|| s.actuator.check(n, "actuator"))
+            .transpose()?,
+        sensor: (!s.sensor.is_off())
+            .then(|| s.sensor.check(n, "sensor"))
+            .transpose()?,
+    };
 
     // Timing: the same rules as the runner's settings, reported with key paths.
     crate::runner::SimSettings::<1>::new(
@@ -320,6 +335,7 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
         sim,
         metrics,
         record_every: s.record.every,
+        hardware,
         controllers,
         sized,
     })

@@ -77,6 +77,7 @@ pub use settings::{BoundsSpec, MetricsSpec, RecordSpec, SimSpec};
 pub use sized::{Built, BuiltController, SizeVisitor};
 
 use crate::disturbance::DisturbanceTerm;
+use crate::hardware::{ActuatorSpec, SensorSpec};
 use crate::values::InvalidValue;
 use serde::{Deserialize, Serialize};
 use spacearm_control::{ControllerConfig, MAX_COORDINATES};
@@ -159,6 +160,12 @@ pub struct Scenario {
     /// Recording settings.
     #[serde(default)]
     pub record: RecordSpec,
+    /// Non-ideal actuators between controller and plant (ideal unless given).
+    #[serde(default, skip_serializing_if = "ActuatorSpec::is_off")]
+    pub actuator: ActuatorSpec,
+    /// Non-ideal sensors between plant and controller (ideal unless given).
+    #[serde(default, skip_serializing_if = "SensorSpec::is_off")]
+    pub sensor: SensorSpec,
     /// The controllers to compare, each run on its own copy of the plant (default: one
     /// NFTSMC-WNN, the paper's proposed controller).
     #[serde(default = "default_controllers")]
@@ -185,6 +192,8 @@ impl Default for Scenario {
             sim: SimSpec::default(),
             metrics: MetricsSpec::default(),
             record: RecordSpec::default(),
+            actuator: ActuatorSpec::default(),
+            sensor: SensorSpec::default(),
             controllers: default_controllers(),
         }
     }

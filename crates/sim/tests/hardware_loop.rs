@@ -1,0 +1,176 @@
+//! Actuators and sensors in the loop: the controller sees the measured state, the plant gets the
+//! delivered torque, and the record and metrics keep the true state; with every element off a
+//! run is bit-identical to one without them.
+
+mod common;
+
+use common::{TestPd, paper_plant};
+use spacearm_control::{ControlError, ControlInput, Controller, Dynamics, Signals, Vector};
+use spacearm_sim::hardware::{ActuatorSpec, HardwareParams, SensorSpec};
+use spacearm_sim::runner::ObserverError;
+use spacearm_sim::{
+    Integrator, Observer, Reference, Sample, Scenario, SimSettings, Simulation, State, run_scenario,
+};
+
+/// The PD of the tests, logging the state it is handed at every sample.
+struct LoggingPd {
+    inner: TestPd,
+    seen: Vec<(Vector<3>, Vector<3>)>,
+}
+
+impl Controller<3> for LoggingPd {
+    fn update(
+        &mut self, input: &ControlInput<3>, nominal: &dyn Dynamics<3>, period: f64,
+        tau: &mut Vector<3>,
+    ) -> Result<(), ControlError> {
+        self.seen.push((input.q, input.qdot));
+        self.inner.update(input, nominal, period, tau)
+    }
+    fn signals(&self) -> Signals<3> {
+        Signals::default()
+    }
+    fn reset(&mut self) {}
+}
+
+/// Every sample's true state and held torque.
+#[derive(Default)]
+struct Log(Vec<(Vector<3>, Vector<3>, Vector<3>)>);
+
+impl Observer<3> for Log {
+    fn observe(&mut self, s: &Sample<3>) -> Result<(), ObserverError> {
+        self.0.push((s.q, s.qdot, s.tau));
+        Ok(())
+    }
+}
+
+type Seen = Vec<(Vector<3>, Vector<3>)>;
+type Logged = Vec<(Vector<3>, Vector<3>, Vector<3>)>;
+
+fn run(hardware: Option<HardwareParams>) -> (Seen, Logged) {
+    let plant = paper_plant();
+    let nominal = plant.model;
+    let mut pd = LoggingPd {
+        inner: TestPd {
+            kp: 25.0,
+            kd: 10.0,
+            poison_at: None,
+        },
+        seen: Vec::new(),
+    };
+    let reference = Reference::paper();
+    let settings = SimSettings::new(0.5, 1e-3, 1e-2, Integrator::Rk4).unwrap();
+    let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
+    let mut log = Log::default();
+    {
+        let sim = Simulation::new(&plant, &nominal, &mut pd, &reference, initial, settings);
+        let mut sim = match &hardware {
+            Some(h) => sim.with_hardware(h),
+            None => sim,
+        };
+        sim.run(&mut [&mut log]).unwrap();
+    }
+    (pd.seen, log.0)
+}
+
+fn params(actuator: &str, sensor: &str) -> HardwareParams {
+    let a: ActuatorSpec = toml::from_str(actuator).unwrap();
+    let s: SensorSpec = toml::from_str(sensor).unwrap();
+    HardwareParams {
+        actuator: Some(a.check(3, "actuator").unwrap()),
+        sensor: Some(s.check(3, "sensor").unwrap()),
+    }
+}
+
+#[test]
+fn with_every_element_off_a_run_is_bit_identical() {
+    let ideal = run(None);
+    let off = run(Some(params("", "")));
+    assert_eq!(ideal.0, off.0);
+    assert_eq!(ideal.1, off.1);
+}
+
+#[test]
+fn the_controller_sees_the_delayed_state_and_the_record_keeps_the_true_one() {
+    let (seen, log) = run(Some(params("", "delay = 3")));
+    let ideal = run(None);
+    // The controller at sample k saw the true state of sample k - 3 (the first one before that).
+    for (k, (q, qdot)) in seen.iter().enumerate() {
+        let j = k.saturating_sub(3);
+        assert_eq!((*q, *qdot), (log[j].0, log[j].1), "sample {k}");
+    }
+    // The run differs from the ideal one, and the record is the true state, not the measured.
+    assert_ne!(log, ideal.1);
+    assert_ne!(seen[10].0, log[10].0);
+}
+
+#[test]
+fn the_plant_gets_the_delivered_torque() {
+    // A dead actuator on coordinate 2 from t = 0.2 s: from then on the held torque is 0 there,
+    // and the other coordinates still get theirs.
+    let dead = "[[faults]]\ncoordinate = 2\ntime = 0.2\nkind = \"loss\"\nfactor = 0.0";
+    let (_, log) = run(Some(params(dead, "")));
+    for (k, (_, _, tau)) in log.iter().enumerate().take(log.len() - 1) {
+        let t = k as f64 * 1e-2;
+        if t >= 0.2 - 1e-12 {
+            assert_eq!(tau[2], 0.0, "t = {t}");
+            assert_ne!(tau[1], 0.0, "t = {t}");
+        } else {
+            assert_ne!(tau[2], 0.0, "t = {t}");
+        }
+    }
+}
+
+#[test]
+fn scenario_files_turn_the_elements_on() {
+    let text = r#"
+        [sim]
+        duration = 0.2
+        [sensor]
+        q_noise = { std = 1e-3, seed = 4 }
+        delay = 1
+        [actuator]
+        lag = 0.01
+        [[controllers]]
+        kind = "nftsmc"
+    "#;
+    let noisy = Scenario::from_toml_str(text).unwrap().validate().unwrap();
+    let ideal_text = text
+        .replace(
+            "[sensor]\n        q_noise = { std = 1e-3, seed = 4 }\n        delay = 1",
+            "",
+        )
+        .replace("[actuator]\n        lag = 0.01", "");
+    let ideal = Scenario::from_toml_str(&ideal_text)
+        .unwrap()
+        .validate()
+        .unwrap();
+    assert!(noisy.hardware().sensor.is_some() && noisy.hardware().actuator.is_some());
+    assert!(ideal.hardware().sensor.is_none() && ideal.hardware().actuator.is_none());
+    let a = run_scenario(&noisy);
+    let b = run_scenario(&ideal);
+    let q =
+        |o: &spacearm_sim::run::ScenarioOutcome| o.runs[0].series.column("q0").unwrap().to_vec();
+    assert_eq!(
+        q(&a)[0],
+        q(&b)[0],
+        "the record starts from the same true state"
+    );
+    assert_ne!(q(&a), q(&b));
+    // Round trip: the tables are written back and read again unchanged.
+    let again = Scenario::from_toml_str(&noisy.source().to_toml_string().unwrap()).unwrap();
+    assert_eq!(&again, noisy.source());
+    // An element off writes nothing (presets keep their files).
+    assert!(
+        !ideal
+            .source()
+            .to_toml_string()
+            .unwrap()
+            .contains("[sensor]")
+    );
+    // Bad values name their key.
+    let e = Scenario::from_toml_str("[sensor]\ndelay = 2\nq_quantum = [1, 2]")
+        .unwrap()
+        .validate()
+        .unwrap_err();
+    assert_eq!(e.path, "sensor.q_quantum");
+}
