@@ -114,8 +114,8 @@ fn report_renders_in_headless_chromium() {
         serde_json::from_str(&json).unwrap_or_else(|e| panic!("self-check `{json}`: {e}"));
     eprintln!("self-check: {status}");
     assert_eq!(
-        status["figures"], 18,
-        "14 paper figures + 4 sensitivity charts"
+        status["figures"], 19,
+        "14 paper figures + 5 sensitivity charts (dt, eps, boundary, kappa, rho_min)"
     );
     assert_eq!(
         status["unrendered"],

@@ -9,14 +9,94 @@ use common::{spacearm, stderr, stdout};
 
 const TABLES: [u8; 6] = [2, 3, 4, 6, 7, 8];
 const FIGURES: std::ops::RangeInclusive<u8> = 3..=16;
-const CASES: [&str; 6] = [
+const CASES: [&str; 8] = [
     "case1",
     "case1-hosmc",
     "case1-params",
     "case2",
     "case3",
     "case4",
+    "case1-zero-velocity",
+    "case2-zero-velocity",
 ];
+
+/// The sensitivity factors and their number of levels.
+const FACTORS: [(&str, usize); 5] = [
+    ("dt", 3),
+    ("eps", 3),
+    ("boundary", 3),
+    ("kappa", 3),
+    ("rho_min", 2),
+];
+
+/// The rows of a CSV file as cells (quoted cells with commas kept whole).
+fn csv_rows(text: &str) -> Vec<Vec<String>> {
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(text.as_bytes());
+    r.records()
+        .map(|x| x.unwrap().iter().map(str::to_string).collect())
+        .collect()
+}
+
+/// Claims under both readings; Table 7 with its mean |e| column; the readings section; every
+/// table naming its convention.
+fn check_fidelity(dir: &Path, html: &str) {
+    let claims = csv_rows(&read(&dir.join("tables/claims.csv")));
+    let header = &claims[0];
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (source, reading, verdict) = (col("Source"), col("Reading"), col("Verdict"));
+    for r in ["literal", "zero_velocity"] {
+        let pattern: Vec<&Vec<String>> = claims
+            .iter()
+            .filter(|c| c[source] == "Table 2 (order across coordinates)" && c[reading] == r)
+            .collect();
+        assert_eq!(pattern.len(), 1, "one Table 2 order claim under {r}");
+        assert!(
+            ["confirmed", "contradicted", "not comparable"].contains(&pattern[0][verdict].as_str())
+        );
+        assert!(
+            claims
+                .iter()
+                .any(|c| c[source].starts_with("§5.2 text") && c[reading] == r),
+            "the Case 2 claim under {r}"
+        );
+    }
+    for c in &claims[1..] {
+        assert!(
+            ["confirmed", "contradicted", "fragile", "not comparable"]
+                .contains(&c[verdict].as_str()),
+            "{c:?}"
+        );
+    }
+    let t7 = csv_rows(&read(&dir.join("tables/table7.csv")));
+    let abs = t7[0]
+        .iter()
+        .position(|h| h == "Mean |e| (rad) ours")
+        .unwrap_or_else(|| panic!("Table 7 has a mean |e| column: {:?}", t7[0]));
+    assert_eq!(t7.len(), 10, "nine rows of Table 7");
+    for row in &t7[1..] {
+        assert!(row[abs].parse::<f64>().is_ok_and(|v| v >= 0.0), "{row:?}");
+    }
+    let imp7 = read(&dir.join("tables/table7-improvements.csv"));
+    assert!(imp7.contains("mean |e|: NFTSMC-WNN over NFTSMC"), "{imp7}");
+    for id in [
+        "id=\"readings\"",
+        "id=\"table2-zero-velocity\"",
+        "id=\"table2-zero-velocity-improvements\"",
+    ] {
+        assert!(html.contains(id), "HTML has {id}");
+    }
+    assert!(html.contains("improvements, the paper's way (mean of the per-joint percentages)"));
+    assert!(html.contains("improvements, the paper's way (improvement of the sums over joints)"));
+    assert!(html.contains("docs/SPEC.md §2.3"));
+    assert!(
+        html.contains("cases/case1-zero-velocity/summary.csv"),
+        "links the zero-velocity case"
+    );
+    let scenario = read(&dir.join("cases/case1-zero-velocity/scenario.toml"));
+    assert!(scenario.contains("zero_velocity"), "{scenario}");
+}
 
 fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
@@ -86,6 +166,7 @@ fn check_common(dir: &Path) -> String {
     let claims = read(&dir.join("tables/claims.csv"));
     assert!(claims.lines().count() > 10, "claims table:\n{claims}");
     assert!(claims.contains("confirmed") || claims.contains("contradicted"));
+    check_fidelity(dir, &html);
     for case in CASES {
         let c = dir.join("cases").join(case);
         assert!(c.join("summary.csv").is_file(), "{case} result folder");
@@ -114,7 +195,8 @@ fn reproduce_writes_every_promised_file() {
     ]);
     assert!(out.status.success(), "{}\n{}", stdout(&out), stderr(&out));
     assert!(
-        stdout(&out).contains("claims confirmed"),
+        stdout(&out).contains("claims under the default reading: ")
+            && stdout(&out).contains(" fragile, "),
         "{}",
         stdout(&out)
     );
@@ -156,7 +238,7 @@ fn reproduce_with_a_tiny_sensitivity_grid() {
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let html = check_common(&dir);
-    for factor in ["dt", "eps", "boundary", "kappa"] {
+    for (factor, levels) in FACTORS {
         assert!(
             html.contains(&format!("id=\"sensitivity-{factor}\"")),
             "{factor} chart"
@@ -166,10 +248,19 @@ fn reproduce_with_a_tiny_sensitivity_grid() {
                 .is_file()
         );
         let runs = read(&dir.join(format!("sensitivity/{factor}/runs.csv")));
-        assert_eq!(runs.lines().count(), 4, "three levels of {factor}:\n{runs}");
+        assert_eq!(
+            runs.lines().count(),
+            levels + 1,
+            "{levels} levels of {factor}:\n{runs}"
+        );
     }
     let table = read(&dir.join("tables/sensitivity.csv"));
-    assert_eq!(table.lines().count(), 13, "{table}");
+    let rows: usize = FACTORS.iter().map(|f| f.1).sum();
+    assert_eq!(table.lines().count(), rows + 1, "{table}");
+    assert!(
+        html.contains("max(rho_hat_i, rho_min)"),
+        "says what rho_min is"
+    );
 }
 
 #[test]

@@ -9,10 +9,14 @@ use anyhow::Result;
 use spacearm_sim::run::ScenarioOutcome;
 use spacearm_sim::scenario::CheckedScenario;
 
+use spacearm_sim::PaperReading;
+
+use super::CaseDef;
 use super::compare::{self, Claim, Outcomes, Verdict};
-use super::document::{FigureEntry, Report, Section};
+use super::document::{FigureEntry, Report, Section, VerdictCounts};
 use super::metric::Metric;
 use super::paper::{self, Column};
+use super::readings;
 use super::sensitivity::{self, FactorResult};
 use super::settings;
 use crate::figures::figure_svg;
@@ -20,11 +24,11 @@ use crate::figures::figure_svg;
 /// The preset the sensitivity grid varies.
 pub const SENSITIVITY_PRESET: &str = "case3";
 
-/// One case as it ran: its preset, the checked scenario, the outcome and its wall time.
+/// One case as it ran: its definition, the checked scenario, the outcome and its wall time.
 #[derive(Clone, Debug)]
 pub struct Case {
-    /// The preset's name.
-    pub preset: &'static str,
+    /// Its name, preset and reading of the paper's reference.
+    pub def: CaseDef,
     /// The scenario that ran (with any `--duration` override).
     pub scenario: CheckedScenario,
     /// What came out.
@@ -47,17 +51,42 @@ pub struct Inputs<'a> {
 }
 
 impl Inputs<'_> {
-    /// The outcomes by preset.
+    /// The outcomes by case name.
     pub fn outcomes(&self) -> Outcomes<'_> {
         self.cases
             .iter()
-            .map(|c| (c.preset, &c.outcome))
+            .map(|c| (c.def.name, &c.outcome))
             .collect::<BTreeMap<_, _>>()
+    }
+
+    /// The outcomes by preset name as if every preset ran under `reading`: a case run under
+    /// `reading` stands in for its preset's default case; presets not run under it are absent.
+    pub fn outcomes_for(&self, reading: PaperReading) -> Outcomes<'_> {
+        self.cases
+            .iter()
+            .filter(|c| c.def.reading == reading)
+            .map(|c| (c.def.preset, &c.outcome))
+            .collect::<BTreeMap<_, _>>()
+    }
+
+    /// The case run from `preset` under `reading`.
+    pub fn case(&self, preset: &str, reading: PaperReading) -> Option<&Case> {
+        self.cases
+            .iter()
+            .find(|c| c.def.preset == preset && c.def.reading == reading)
+    }
+
+    /// The readings the cases ran under, the default first, once each.
+    pub fn readings(&self) -> Vec<PaperReading> {
+        PaperReading::ALL
+            .into_iter()
+            .filter(|r| self.cases.iter().any(|c| c.def.reading == *r))
+            .collect()
     }
 }
 
 /// Per coordinate: our convergence time of a column's run (empty if the run is missing).
-fn convergence(outcomes: &Outcomes, preset: &str, label: &str) -> Vec<Option<f64>> {
+pub fn convergence(outcomes: &Outcomes, preset: &str, label: &str) -> Vec<Option<f64>> {
     outcomes
         .get(preset)
         .and_then(|o| o.run(label))
@@ -71,14 +100,16 @@ fn convergence(outcomes: &Outcomes, preset: &str, label: &str) -> Vec<Option<f64
         .unwrap_or_default()
 }
 
-fn seconds(v: &[Option<f64>]) -> String {
+/// `2.452 / 1.690 / 1.841` (— where missing).
+pub fn seconds(v: &[Option<f64>]) -> String {
     v.iter()
         .map(|x| x.map_or("—".into(), |x| format!("{x:.3}")))
         .collect::<Vec<_>>()
         .join(" / ")
 }
 
-fn slashed(v: &[f64]) -> String {
+/// `2.7 / 1.8 / 2.1`.
+pub fn slashed(v: &[f64]) -> String {
     v.iter()
         .map(|x| format!("{x}"))
         .collect::<Vec<_>>()
@@ -87,13 +118,16 @@ fn slashed(v: &[f64]) -> String {
 
 /// Findings stated in words from our runs.
 fn findings(outcomes: &Outcomes, claims: &[Claim]) -> Vec<String> {
-    let count = |v| claims.iter().filter(|c| c.verdict == v).count();
+    let default = PaperReading::default();
+    let n = VerdictCounts::of(claims.iter().filter(|c| c.reading == default));
     let mut f = vec![format!(
-        "Of {} checked claims, our runs confirm {}, contradict {} and cannot compare {}.",
-        claims.len(),
-        count(Verdict::Confirmed),
-        count(Verdict::Contradicted),
-        count(Verdict::NotComparable)
+        "Of {} claims checked under the default (`{}`) reading of the reference, our runs confirm {}, contradict {}, find {} fragile (the signed mean error and the mean of |e| disagree) and cannot compare {}.",
+        n.total(),
+        default.name(),
+        n.confirmed,
+        n.contradicted,
+        n.fragile,
+        n.not_comparable
     )];
     let ours = |c: &Column| convergence(outcomes, c.preset, c.label);
     if let Some(t4) = paper::table(4) {
@@ -116,29 +150,30 @@ fn findings(outcomes: &Outcomes, claims: &[Claim]) -> Vec<String> {
                 if faster {
                     "The WNN is faster on every coordinate, as the paper says."
                 } else {
-                    "Under SPEC's readings the WNN does not converge faster than NFTSMC: the paper's central convergence claim is not reproduced."
+                    "Under the readings of docs/SPEC.md the WNN does not converge faster than NFTSMC: the paper's central convergence claim is not reproduced."
                 }
             ));
         }
     }
-    if let Some(t2) = paper::table(2) {
-        let column = &t2.columns[0];
-        let c1 = ours(column);
-        let p = t2.values_of(Metric::ConvergenceTime, 0).unwrap_or_default();
-        if let [Some(a), _, Some(c)] = c1.as_slice() {
-            if (a - c).abs() < 1e-3 {
-                f.push(format!(
-                    "Case 1 (Table 2): with the exact model each coordinate's closed loop is decoupled and `e0(0) = e2(0)`, so {}'s q0 and q2 converge at the same time ({a:.4} s and {c:.4} s); the paper's {} s vs {} s pattern cannot be matched under these readings.",
-                    column.label, p[0], p[2]
-                ));
-            } else {
-                f.push(format!(
-                    "Case 1 (Table 2): {} converges in {} s.",
-                    column.label,
-                    seconds(&c1)
-                ));
-            }
-        }
+    let patterns: Vec<String> = claims
+        .iter()
+        .filter(|c| c.source == readings::PATTERN_SOURCE)
+        .map(|c| {
+            format!(
+                "under the `{}` reading {} ({}: {})",
+                c.reading.name(),
+                c.ours,
+                c.verdict.word(),
+                c.reason
+            )
+        })
+        .collect();
+    if let Some(first) = claims.iter().find(|c| c.source == readings::PATTERN_SOURCE) {
+        f.push(format!(
+            "Case 1 (Table 2), the order of NFTSMC's convergence times across coordinates (paper: {}): {}. See “Two readings of the paper's reference”.",
+            first.paper,
+            patterns.join("; ")
+        ));
     }
     f
 }
@@ -147,8 +182,10 @@ fn findings(outcomes: &Outcomes, claims: &[Claim]) -> Vec<String> {
 const CASE2_TOLERANCE: f64 = 0.5;
 
 /// Case 2's text claim ([`paper::CASE2_TIMES`]): each run, found by its initial state, against
-/// the paper's time (slowest joint).
-fn case2_claim(outcomes: &Outcomes, scenario: Option<&CheckedScenario>) -> Claim {
+/// the paper's time (slowest joint), for the runs under `reading`.
+pub fn case2_claim(
+    outcomes: &Outcomes, scenario: Option<&CheckedScenario>, reading: PaperReading,
+) -> Claim {
     let column = paper::CASE2_COLUMN;
     let label_for = |q0: f64| -> Option<&str> {
         scenario?
@@ -220,6 +257,7 @@ fn case2_claim(outcomes: &Outcomes, scenario: Option<&CheckedScenario>) -> Claim
         ours: text,
         verdict,
         reason,
+        reading,
     }
 }
 
@@ -290,7 +328,7 @@ fn tables_heading() -> Section {
         id: "tables",
         title: "The paper's tables, rebuilt".into(),
         text: vec![format!(
-            "Each table lists the paper's value beside ours for every joint and controller, then the improvement percentages computed the paper's way: per joint `(B − A)/B · 100 %` (SPEC §5); {} take the mean of the per-joint percentages as \"overall\" (this reproduces the paper's {} from its own values), {} the improvement of the sum over joints (this reproduces {} and the others from its own values). The mean error compares magnitudes. Signs of Table 7's mean errors are as extracted and may have lost a minus sign; two of its ITAE entries are negative, which cannot be.",
+            "Each table lists the paper's value beside ours for every joint and controller, then the improvement percentages computed the paper's way: per joint `(B − A)/B · 100 %` (docs/SPEC.md §5). Both of the paper's conventions for an \"overall\" figure are used, each where the paper used it, and every table names its own: {} take the mean of the per-joint percentages (this reproduces the paper's {} from its own values), {} the improvement of the sum over joints (this reproduces {} and the others from its own values). The mean error compares magnitudes; beside the signed mean error stands our mean of |e|, and a claim about the mean error is judged on both (fragile where they disagree: the signed mean of a chattering steady state changes sign with round-off). Every table uses the default (literal) reading of the paper's reference; Table 2 is shown again under the zero-velocity reading below. Signs of Table 7's mean errors are as extracted and may have lost a minus sign; two of its ITAE entries are negative, which cannot be.",
             tables_using(MeanOfCoordinates),
             cited(&paper::CITED_MEAN, " and "),
             tables_using(OfTotals),
@@ -336,7 +374,7 @@ fn sensitivity_sections(input: &Inputs, sections: &mut Vec<Section>) {
     let duration = input
         .cases
         .iter()
-        .find(|c| c.preset == SENSITIVITY_PRESET)
+        .find(|c| c.def.name == SENSITIVITY_PRESET)
         .map_or(settings::UNSET.into(), |c| {
             format!("{} s", c.scenario.sim().duration)
         });
@@ -346,8 +384,9 @@ fn sensitivity_sections(input: &Inputs, sections: &mut Vec<Section>) {
         text: vec![match input.sensitivity {
             None => "Skipped (`--no-sensitivity`).".to_string(),
             Some(_) => format!(
-                "Case 3, both controllers, one factor changed at a time from the preset ({}), run through the sweep machinery (`sensitivity/<factor>/runs.csv`); duration {duration}. Positive values mean NFTSMC-WNN is better than NFTSMC.",
-                settings::sensitivity_baseline(input.cases, SENSITIVITY_PRESET)
+                "Case 3, both controllers, one factor changed at a time from the preset ({}), run through the sweep machinery (`sensitivity/<factor>/runs.csv`); duration {duration}. Positive values mean NFTSMC-WNN is better than NFTSMC. The `rho_min` factor changes NFTSMC-WNN alone: `rho_min` is an optional floor on the uncertainty bound its network estimates, the control law using `max(rho_hat_i, rho_min)` in place of `rho_hat_i` while the network and its adaptation stay unchanged (docs/SPEC.md §3.4). With the paper's initial weights `rho_hat` starts negative on some coordinates, so `rho_hat + eps` can push away from the surface at first; a floor of 0 removes that. The paper's law has no floor (the preset's level, run as a floor of {:e}, which no finite estimate is below).",
+                settings::sensitivity_baseline(input.cases, SENSITIVITY_PRESET),
+                sensitivity::RHO_MIN_OFF
             ),
         }],
     });
@@ -384,14 +423,23 @@ pub fn build(input: &Inputs) -> Result<Report> {
     for t in &paper::TABLES {
         let r = compare::compare_table(t, &outcomes);
         claims.extend(r.claims);
+        if t.number == readings::TABLE {
+            claims.push(readings::pattern_claim(
+                t,
+                &outcomes,
+                PaperReading::default(),
+            ));
+        }
         sections.push(Section::Table(r.values));
         sections.push(Section::Table(r.improvements));
     }
-    let case2 = input
-        .cases
-        .iter()
-        .find(|c| c.preset == paper::CASE2_COLUMN.preset);
-    claims.push(case2_claim(&outcomes, case2.map(|c| &c.scenario)));
+    let case2 = input.case(paper::CASE2_COLUMN.preset, PaperReading::default());
+    claims.push(case2_claim(
+        &outcomes,
+        case2.map(|c| &c.scenario),
+        PaperReading::default(),
+    ));
+    readings::sections(input, &mut claims, &mut sections);
     let stopped: Vec<String> = input
         .cases
         .iter()
@@ -400,7 +448,7 @@ pub fn build(input: &Inputs) -> Result<Report> {
                 .runs
                 .iter()
                 .filter(|r| r.stop.is_some())
-                .map(move |r| format!("{}/{}", c.outcome.name, r.label))
+                .map(move |r| format!("{}/{}", c.def.name, r.label))
         })
         .collect();
     let mut findings = findings(&outcomes, &claims);
@@ -418,7 +466,7 @@ pub fn build(input: &Inputs) -> Result<Report> {
     sections.push(Section::Heading {
         id: "differences",
         title: "Where this differs from the paper".into(),
-        text: vec!["Every choice marked **[choice]** in SPEC.md, and the settings the paper does not state:".into()],
+        text: vec!["Every choice marked **[choice]** in the repository's `docs/SPEC.md`, and the settings the paper does not state:".into()],
     });
     sections.push(Section::List(settings::differences(input.cases)));
     sections.push(Section::Heading {
@@ -431,14 +479,19 @@ pub fn build(input: &Inputs) -> Result<Report> {
             .cases
             .iter()
             .map(|c| {
+                let reading = if c.def.reading == PaperReading::default() {
+                    String::new()
+                } else {
+                    format!(" Reference in the `{}` reading.", c.def.reading.name())
+                };
                 (
-                    format!("cases/{}/", c.preset),
-                    format!("cases/{}/summary.csv", c.preset),
+                    format!("cases/{}/", c.def.name),
+                    format!("cases/{}/summary.csv", c.def.name),
                     format!(
-                        "{} ({:.2} s wall; `{}`)",
+                        "{}{reading} ({:.2} s wall; `{}`)",
                         c.outcome.description,
                         c.wall_time,
-                        super::run_command(c.preset, input.duration)
+                        super::run_command(c.def.name, input.duration)
                     ),
                 )
             })

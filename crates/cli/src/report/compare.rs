@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 
+use spacearm_sim::PaperReading;
 use spacearm_sim::run::ScenarioOutcome;
 
 use super::metric::{Metric, MetricText, improvements, overall, percent};
@@ -29,6 +30,9 @@ pub enum Verdict {
     Confirmed,
     /// Our runs show otherwise.
     Contradicted,
+    /// A "mean error" claim that the signed mean and the mean of `|e|` judge differently: the
+    /// signed mean of a chattering steady state changes sign with round-off (docs/SPEC.md §5).
+    Fragile,
     /// Our runs cannot say (a metric is missing, or the comparison does not apply).
     NotComparable,
 }
@@ -39,6 +43,7 @@ impl Verdict {
         match self {
             Verdict::Confirmed => "confirmed",
             Verdict::Contradicted => "contradicted",
+            Verdict::Fragile => "fragile",
             Verdict::NotComparable => "not comparable",
         }
     }
@@ -59,6 +64,57 @@ pub struct Claim {
     pub verdict: Verdict,
     /// Why.
     pub reason: String,
+    /// The reading of the paper's reference the runs behind it used (docs/SPEC.md §2.3).
+    pub reading: PaperReading,
+}
+
+/// The verdict on a "mean error" claim from its verdicts on the signed mean and on the mean of
+/// `|e|` (docs/SPEC.md §5): theirs when they agree, [`Verdict::Fragile`] when both could judge
+/// and they disagree, [`Verdict::NotComparable`] when either could not.
+pub fn mean_error_verdict(signed: Verdict, abs: Verdict) -> Verdict {
+    match (signed, abs) {
+        (a, b) if a == b => a,
+        (Verdict::NotComparable, _) | (_, Verdict::NotComparable) => Verdict::NotComparable,
+        _ => Verdict::Fragile,
+    }
+}
+
+/// One claim about the mean error from the same claim judged on the signed mean and on the
+/// mean of `|e|`: the statement and the paper's figure of `signed`, both of ours, both reasons
+/// and the verdict of [`mean_error_verdict`].
+pub fn mean_error_claim(signed: Claim, abs: Claim) -> Claim {
+    let verdict = mean_error_verdict(signed.verdict, abs.verdict);
+    let why = if verdict == Verdict::Fragile {
+        "; the two disagree, so the claim is fragile: the signed mean of a chattering steady \
+         state changes sign with round-off"
+    } else {
+        ""
+    };
+    Claim {
+        ours: format!("signed mean: {}; mean |e|: {}", signed.ours, abs.ours),
+        reason: format!(
+            "signed mean: {} ({}); mean |e|: {} ({}){why}",
+            signed.verdict.word(),
+            signed.reason,
+            abs.verdict.word(),
+            abs.reason
+        ),
+        verdict,
+        ..signed
+    }
+}
+
+/// The paper's convention for overall figures in words.
+pub fn convention_words(how: Overall) -> &'static str {
+    match how {
+        Overall::MeanOfCoordinates => "mean of the per-joint percentages",
+        Overall::OfTotals => "improvement of the sums over joints",
+    }
+}
+
+/// The convention of a table's printed overall figures (the first one's; a table uses one).
+pub fn table_convention(table: &PaperTable) -> Option<Overall> {
+    table.printed.iter().find_map(|p| p.overall.map(|o| o.1))
 }
 
 /// The outcomes of the cases, by preset name.
@@ -205,28 +261,89 @@ fn ordering_claim(
         ours: words.join(", "),
         verdict,
         reason,
+        reading: PaperReading::default(),
     }
 }
 
-/// Rebuilds one paper table with ours beside it, and the claims it carries.
+/// The column of ours that accompanies a paper metric: the mean of `|e|` beside the signed
+/// mean error (docs/SPEC.md §5), nothing beside the others.
+fn companion(metric: Metric) -> Option<Metric> {
+    (metric == Metric::MeanError).then_some(Metric::MeanAbsError)
+}
+
+/// A percentage claim on the printed overall figure of `p`, from our overall improvement.
+fn overall_claim(
+    table: &PaperTable, p: &Printed, how: Overall, recomputed: Option<f64>,
+    ours_overall: Option<f64>,
+) -> Claim {
+    let (printed, _) = p.overall.unwrap_or((f64::NAN, how));
+    let (verdict, mut reason) = percent_verdict(printed, ours_overall);
+    if recomputed.is_some_and(|r| (r - printed).abs() > 0.05) {
+        reason.push_str(&format!(
+            "; note: the paper's own table gives {}, not the printed figure",
+            percent(recomputed)
+        ));
+    }
+    Claim {
+        source: p.source.to_string(),
+        statement: format!(
+            "{} over {}: {} improvement ({})",
+            table.columns[0].label,
+            table.columns[p.baseline].label,
+            p.metric.short(),
+            convention_words(how)
+        ),
+        paper: percent(Some(printed)),
+        ours: percent(ours_overall),
+        verdict,
+        reason,
+        reading: PaperReading::default(),
+    }
+}
+
+/// One row of an improvements table.
+fn improvement_row(
+    label: String, how: Overall, paper_pc: Vec<String>, printed: Option<f64>,
+    recomputed: Option<f64>, ours_pc: &[Option<f64>], ours_overall: Option<f64>,
+) -> Vec<String> {
+    let mut row = vec![
+        label,
+        match how {
+            Overall::MeanOfCoordinates => "mean of per-joint %".into(),
+            Overall::OfTotals => "of the sums".into(),
+        },
+    ];
+    row.extend(paper_pc);
+    row.push(percent(printed));
+    row.push(percent(recomputed));
+    row.extend(ours_pc.iter().map(|v| percent(*v)));
+    row.push(percent(ours_overall));
+    row
+}
+
+/// Rebuilds one paper table with ours beside it, and the claims it carries. A table that shows
+/// the signed mean error also shows our mean of `|e|`, and its mean-error claims are judged on
+/// both ([`mean_error_claim`]).
 pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
     let mut header = vec!["Joint".to_string(), "Controller".to_string()];
     for m in table.metrics {
         header.push(format!("{} paper", m.heading()));
         header.push(format!("{} ours", m.heading()));
+        if let Some(c) = companion(*m) {
+            header.push(format!("{} ours", c.heading()));
+        }
     }
+    let values_of = |m: Metric| -> Vec<Vec<Option<f64>>> {
+        table
+            .columns
+            .iter()
+            .map(|c| ours(outcomes, c.preset, c.label, m))
+            .collect()
+    };
+    let our_values: Vec<Vec<Vec<Option<f64>>>> =
+        table.metrics.iter().map(|&m| values_of(m)).collect();
+    let abs_values = values_of(Metric::MeanAbsError);
     let mut rows = Vec::new();
-    let our_values: Vec<Vec<Vec<Option<f64>>>> = table
-        .metrics
-        .iter()
-        .map(|&m| {
-            table
-                .columns
-                .iter()
-                .map(|c| ours(outcomes, c.preset, c.label, m))
-                .collect()
-        })
-        .collect();
     #[allow(clippy::needless_range_loop)] // i indexes coordinates across nested tables
     for i in 0..3 {
         for (c, col) in table.columns.iter().enumerate() {
@@ -234,12 +351,15 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
             for (k, &m) in table.metrics.iter().enumerate() {
                 row.push(m.format(Some(table.values[k][c][i])));
                 row.push(m.format(our_values[k][c][i]));
+                if let Some(a) = companion(m) {
+                    row.push(a.format(abs_values[c][i]));
+                }
             }
             rows.push(row);
         }
     }
     let mut claims = Vec::new();
-    // Improvement rows: one per printed percentage.
+    // Improvement rows: one per printed percentage (and one for mean |e| beside a mean error).
     let mut imp = TextTable {
         header: vec![
             "Improvement".into(),
@@ -264,68 +384,84 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
             .unwrap_or(0);
         let pa = some3(&table.values[k][0]);
         let pb = some3(&table.values[k][p.baseline]);
-        let oa = &our_values[k][0];
-        let ob = &our_values[k][p.baseline];
-        let (printed, how) = p.overall.unwrap_or((f64::NAN, Overall::MeanOfCoordinates));
+        let how = p.overall.map_or(Overall::MeanOfCoordinates, |o| o.1);
         let recomputed = overall(p.metric, how, &pa, &pb);
-        let (ours_pc, ours_overall) = improvements(p.metric, how, oa, ob);
+        let (ours_pc, ours_overall) =
+            improvements(p.metric, how, &our_values[k][0], &our_values[k][p.baseline]);
         let pc_paper: Vec<String> = match p.per_coordinate {
             Some(v) => v.iter().map(|&x| percent(Some(x))).collect(),
             None => vec!["—".into(); 3],
         };
-        let mut row = vec![
+        let over = |m: Metric| {
             format!(
                 "{}: {} over {}",
-                p.metric.short(),
+                m.short(),
                 table.columns[0].label,
                 table.columns[p.baseline].label
-            ),
-            match how {
-                Overall::MeanOfCoordinates => "mean of per-joint %".into(),
-                Overall::OfTotals => "of the sums".into(),
-            },
-        ];
-        row.extend(pc_paper);
-        row.push(percent(p.overall.map(|o| o.0)));
-        row.push(percent(recomputed));
-        row.extend(ours_pc.iter().map(|v| percent(*v)));
-        row.push(percent(ours_overall));
-        imp.rows.push(row);
-        if let Some(pc) = p.per_coordinate {
-            claims.push(ordering_claim(table, p, pc, &ours_pc));
-        }
-        if p.overall.is_some() {
-            let (verdict, mut reason) = percent_verdict(printed, ours_overall);
-            if recomputed.is_some_and(|r| (r - printed).abs() > 0.05) {
-                reason.push_str(&format!(
-                    "; note: the paper's own table gives {}, not the printed figure",
-                    percent(recomputed)
-                ));
-            }
-            claims.push(Claim {
-                source: p.source.to_string(),
-                statement: format!(
-                    "{} over {}: {} improvement ({})",
-                    table.columns[0].label,
-                    table.columns[p.baseline].label,
-                    p.metric.short(),
-                    match how {
-                        Overall::MeanOfCoordinates => "mean of per-joint %",
-                        Overall::OfTotals => "of the sums over joints",
-                    }
+            )
+        };
+        imp.rows.push(improvement_row(
+            over(p.metric),
+            how,
+            pc_paper,
+            p.overall.map(|o| o.0),
+            recomputed,
+            &ours_pc,
+            ours_overall,
+        ));
+        let mut ordering = p
+            .per_coordinate
+            .map(|pc| ordering_claim(table, p, pc, &ours_pc));
+        let mut total = p
+            .overall
+            .map(|_| overall_claim(table, p, how, recomputed, ours_overall));
+        if let Some(a) = companion(p.metric) {
+            let (abs_pc, abs_overall) =
+                improvements(a, how, &abs_values[0], &abs_values[p.baseline]);
+            imp.rows.push(improvement_row(
+                format!(
+                    "{} (judged against the paper's {})",
+                    over(a),
+                    p.metric.short()
                 ),
-                paper: percent(Some(printed)),
-                ours: percent(ours_overall),
-                verdict,
-                reason,
+                how,
+                vec!["—".into(); 3],
+                None,
+                None,
+                &abs_pc,
+                abs_overall,
+            ));
+            ordering = ordering.map(|signed| {
+                let pc = p.per_coordinate.unwrap_or_default();
+                mean_error_claim(signed, ordering_claim(table, p, pc, &abs_pc))
+            });
+            total = total.map(|signed| {
+                mean_error_claim(
+                    signed,
+                    overall_claim(table, p, how, recomputed, abs_overall),
+                )
             });
         }
+        claims.extend(ordering);
+        claims.extend(total);
     }
+    let convention = table_convention(table).map_or(String::new(), |how| {
+        format!(
+            " Overall figures: {} (the paper's convention for this table, docs/SPEC.md §5).",
+            convention_words(how)
+        )
+    });
+    let abs_note = if table.metrics.iter().any(|&m| companion(m).is_some()) {
+        " The paper prints no mean |e|; ours stands beside the signed mean, and the paper's \
+         mean-error claims are judged on both."
+    } else {
+        ""
+    };
     let values = TextTable {
         id: format!("table{}", table.number),
         title: format!("Table {}. {}", table.number, table.title),
         note: format!(
-            "Ours from {} (see “Cases” below). Improvement = (B − A)/B · 100 %, A = {}.",
+            "Ours from {} (see “Cases” below). Improvement = (B − A)/B · 100 %, A = {}.{convention}{abs_note}",
             table
                 .columns
                 .iter()
@@ -338,11 +474,19 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
         rows,
     };
     imp.id = format!("table{}-improvements", table.number);
-    imp.title = format!("Table {}: improvements, the paper's way", table.number);
-    imp.note = "“from its table” recomputes the paper's overall figure from the paper's own \
+    imp.title = match table_convention(table) {
+        Some(how) => format!(
+            "Table {}: improvements, the paper's way ({})",
+            table.number,
+            convention_words(how)
+        ),
+        None => format!("Table {}: improvements, the paper's way", table.number),
+    };
+    imp.note = format!(
+        "“from its table” recomputes the paper's overall figure from the paper's own \
         values with the same convention; where it differs from the printed figure, the paper is \
-        inconsistent with itself (or a sign was lost in extraction)."
-        .into();
+        inconsistent with itself (or a sign was lost in extraction).{convention}"
+    );
     Rebuilt {
         values,
         improvements: imp,
@@ -359,4 +503,83 @@ pub struct Rebuilt {
     pub improvements: TextTable,
     /// The claims with verdicts.
     pub claims: Vec<Claim>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn claim(ours: Option<f64>) -> Claim {
+        let (verdict, reason) = percent_verdict(63.29, ours);
+        Claim {
+            source: "§5.4 text".into(),
+            statement: "mean error improvement".into(),
+            paper: percent(Some(63.29)),
+            ours: percent(ours),
+            verdict,
+            reason,
+            reading: PaperReading::default(),
+        }
+    }
+
+    /// A mean-error claim that the signed mean confirms and the mean of |e| contradicts (or the
+    /// other way round) is fragile; agreeing verdicts stand.
+    #[test]
+    fn disagreeing_means_make_a_claim_fragile() {
+        // Signed: a 55 % improvement (confirmed); mean |e|: 0.1 %, no measurable difference.
+        let c = mean_error_claim(claim(Some(55.0)), claim(Some(0.1)));
+        assert_eq!(c.verdict, Verdict::Fragile, "{c:?}");
+        assert_eq!(c.verdict.word(), "fragile");
+        assert!(
+            c.ours.contains("signed mean: 55.00 %; mean |e|: 0.10 %"),
+            "{}",
+            c.ours
+        );
+        assert!(c.reason.contains("fragile"), "{}", c.reason);
+        // Signed mean of the opposite sign, mean |e| confirms: fragile as well.
+        let c = mean_error_claim(claim(Some(-40.0)), claim(Some(70.0)));
+        assert_eq!(c.verdict, Verdict::Fragile);
+        // Both confirm, both contradict, or one cannot judge.
+        let both = mean_error_claim(claim(Some(60.0)), claim(Some(50.0)));
+        assert_eq!(both.verdict, Verdict::Confirmed);
+        let neither = mean_error_claim(claim(Some(-60.0)), claim(Some(0.0)));
+        assert_eq!(neither.verdict, Verdict::Contradicted);
+        let missing = mean_error_claim(claim(Some(60.0)), claim(None));
+        assert_eq!(missing.verdict, Verdict::NotComparable);
+    }
+
+    #[test]
+    fn every_table_names_its_convention() {
+        use crate::report::paper::TABLES;
+        for t in &TABLES {
+            let how = table_convention(t).expect("a printed overall figure");
+            assert!(
+                t.printed
+                    .iter()
+                    .all(|p| p.overall.is_none_or(|o| o.1 == how))
+            );
+            let r = compare_table(t, &Outcomes::new());
+            assert!(r.improvements.title.contains(convention_words(how)));
+            assert!(r.values.note.contains(convention_words(how)));
+            let shows_mean = t.metrics.contains(&Metric::MeanError);
+            assert_eq!(
+                r.values.header.iter().any(|h| h == "Mean |e| (rad) ours"),
+                shows_mean,
+                "Table {}",
+                t.number
+            );
+        }
+        let expected = [
+            (2, Overall::MeanOfCoordinates),
+            (3, Overall::MeanOfCoordinates),
+            (4, Overall::MeanOfCoordinates),
+            (6, Overall::MeanOfCoordinates),
+            (7, Overall::OfTotals),
+            (8, Overall::OfTotals),
+        ];
+        for (n, how) in expected {
+            let t = TABLES.iter().find(|t| t.number == n).unwrap();
+            assert_eq!(table_convention(t), Some(how), "Table {n}");
+        }
+    }
 }

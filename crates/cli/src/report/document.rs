@@ -1,6 +1,8 @@
 //! The report as a value: what [`super::build`] returns and [`super::write`] and
 //! [`super::render`] turn into files. Plain data, no I/O.
 
+use spacearm_sim::PaperReading;
+
 use super::compare::{self, Claim, TextTable, Verdict};
 
 /// A block of the report after the summary.
@@ -61,14 +63,67 @@ pub struct Report {
     pub sections: Vec<Section>,
 }
 
+/// How many claims got each verdict.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct VerdictCounts {
+    /// Confirmed.
+    pub confirmed: usize,
+    /// Contradicted.
+    pub contradicted: usize,
+    /// Fragile (signed mean and mean `|e|` disagree).
+    pub fragile: usize,
+    /// Not comparable.
+    pub not_comparable: usize,
+}
+
+impl VerdictCounts {
+    /// Counts the verdicts of `claims`.
+    pub fn of<'a>(claims: impl IntoIterator<Item = &'a Claim>) -> Self {
+        let mut n = Self::default();
+        for c in claims {
+            match c.verdict {
+                Verdict::Confirmed => n.confirmed += 1,
+                Verdict::Contradicted => n.contradicted += 1,
+                Verdict::Fragile => n.fragile += 1,
+                Verdict::NotComparable => n.not_comparable += 1,
+            }
+        }
+        n
+    }
+
+    /// The total.
+    pub fn total(&self) -> usize {
+        self.confirmed + self.contradicted + self.fragile + self.not_comparable
+    }
+}
+
+impl std::fmt::Display for VerdictCounts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} confirmed, {} contradicted, {} fragile, {} not comparable",
+            self.confirmed, self.contradicted, self.fragile, self.not_comparable
+        )
+    }
+}
+
 impl Report {
-    /// (confirmed, contradicted, not comparable).
-    pub fn verdict_counts(&self) -> (usize, usize, usize) {
-        let count = |v| self.claims.iter().filter(|c| c.verdict == v).count();
-        (
-            count(Verdict::Confirmed),
-            count(Verdict::Contradicted),
-            count(Verdict::NotComparable),
+    /// The verdicts of the claims judged under the default reading of the paper's reference
+    /// (the summary's counts; the claims re-judged under the other reading are listed apart).
+    pub fn verdict_counts(&self) -> VerdictCounts {
+        VerdictCounts::of(
+            self.claims
+                .iter()
+                .filter(|c| c.reading == PaperReading::default()),
+        )
+    }
+
+    /// The verdicts of the claims judged under a reading other than the default.
+    pub fn other_reading_counts(&self) -> VerdictCounts {
+        VerdictCounts::of(
+            self.claims
+                .iter()
+                .filter(|c| c.reading != PaperReading::default()),
         )
     }
 
@@ -90,11 +145,16 @@ impl Report {
             note: format!(
                 "A percentage is confirmed when ours has the paper's sign and lies within a factor \
                  of two of it; an ordering is confirmed when it holds on every coordinate (a \
-                 difference under {} % is a tie, which does not confirm a strict ordering).",
-                compare::TIE_PERCENT
+                 difference under {} % is a tie, which does not confirm a strict ordering). A \
+                 claim about the mean error is judged on the signed mean and on the mean of |e|; \
+                 where the two disagree it is fragile (docs/SPEC.md §5). Reading: the reading of \
+                 the paper's reference the runs used (docs/SPEC.md §2.3; `{}` is the default).",
+                compare::TIE_PERCENT,
+                PaperReading::default().name()
             ),
             header: vec![
                 "Source".into(),
+                "Reading".into(),
                 "Claim".into(),
                 "Paper".into(),
                 "Ours".into(),
@@ -107,6 +167,7 @@ impl Report {
                 .map(|c| {
                     vec![
                         c.source.clone(),
+                        c.reading.name().to_string(),
                         c.statement.clone(),
                         c.paper.clone(),
                         c.ours.clone(),

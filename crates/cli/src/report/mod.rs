@@ -1,4 +1,5 @@
-//! `spacearm reproduce`: every case of SPEC §6, the paper's Tables 2, 3, 4, 6, 7, 8 rebuilt
+//! `spacearm reproduce`: every case of the repository's `docs/SPEC.md` §6 (Cases 1 and 2 under
+//! both readings of the paper's reference, §2.3), the paper's Tables 2, 3, 4, 6, 7, 8 rebuilt
 //! with ours beside them, a verdict per claim, Figs. 3–16, a sensitivity grid and the list of
 //! choices where this differs from the paper, as one HTML page (`index.html`, opens from disk),
 //! `report.md`, CSV tables and every case's ordinary result folder.
@@ -9,7 +10,7 @@
 //! index.html  report.md
 //! tables/     table2.csv … table8.csv, table*-improvements.csv, claims.csv, sensitivity.csv
 //! figures/    fig03-error.svg … fig16-torque.svg, sensitivity-*.svg
-//! cases/      <preset>/ as written by `spacearm run <preset> --out …`
+//! cases/      <case>/ as written by `spacearm run <preset> --out …` (see [`CASES`])
 //! sensitivity/<factor>/ runs.csv, runs.parquet, summary.csv, summary.json (the sweep tables)
 //! ```
 //!
@@ -25,6 +26,7 @@ pub mod compare;
 pub mod document;
 pub mod metric;
 pub mod paper;
+pub mod readings;
 pub mod render;
 pub mod sensitivity;
 pub mod settings;
@@ -41,6 +43,7 @@ use spacearm_sim::scenario::CheckedScenario;
 use toml::Value;
 
 use crate::error::{EXIT_FAILURE, InputError};
+use spacearm_sim::PaperReading;
 use spacearm_sim::overrides::{Override, apply_all};
 use spacearm_sim::source::{check_tree, scenario_tree};
 
@@ -49,15 +52,66 @@ pub use document::{FigureEntry, Report, Section};
 pub use paper::PAPER;
 pub use write::write;
 
-/// The presets the report runs, in order (SPEC §6).
-pub const CASES: [&str; 6] = [
-    "case1",
-    "case1-hosmc",
-    "case1-params",
-    "case2",
-    "case3",
-    "case4",
+/// One case the report runs: the folder under `cases/`, the preset and the reading of the
+/// paper's reference it runs under.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CaseDef {
+    /// The case's name: its folder under `cases/` and its key among the outcomes.
+    pub name: &'static str,
+    /// The built-in preset it runs.
+    pub preset: &'static str,
+    /// The reading of the paper's reference (docs/SPEC.md §2.3); the preset's own (the
+    /// default) unless `reference.reading` is overridden.
+    pub reading: PaperReading,
+}
+
+const fn default_case(preset: &'static str) -> CaseDef {
+    CaseDef {
+        name: preset,
+        preset,
+        reading: PaperReading::Literal,
+    }
+}
+
+/// The cases the report runs, in order (docs/SPEC.md §6): every preset under the default
+/// (literal) reading of the reference, then Cases 1 and 2 again under the zero-velocity reading,
+/// the only cases whose tables the report shows under both.
+pub const CASES: [CaseDef; 8] = [
+    default_case("case1"),
+    default_case("case1-hosmc"),
+    default_case("case1-params"),
+    default_case("case2"),
+    default_case("case3"),
+    default_case("case4"),
+    CaseDef {
+        name: "case1-zero-velocity",
+        preset: "case1",
+        reading: PaperReading::ZeroVelocity,
+    },
+    CaseDef {
+        name: "case2-zero-velocity",
+        preset: "case2",
+        reading: PaperReading::ZeroVelocity,
+    },
 ];
+
+/// The case of this name.
+pub fn case_def(name: &str) -> Option<&'static CaseDef> {
+    CASES.iter().find(|c| c.name == name)
+}
+
+impl CaseDef {
+    /// The `--set` overrides that make this case from its preset (none for the default reading).
+    pub fn overrides(&self) -> Vec<Override> {
+        if self.reading == PaperReading::default() {
+            return Vec::new();
+        }
+        vec![Override {
+            key: "reference.reading".into(),
+            value: Value::String(self.reading.name().into()),
+        }]
+    }
+}
 
 /// Options of `spacearm reproduce`.
 #[derive(Clone, Debug, Default)]
@@ -72,8 +126,8 @@ pub struct Options {
     pub quiet: bool,
 }
 
-/// The steady-state window for a run of `duration` seconds: `[min(5, T/4), T]`, which is SPEC's
-/// default `[5 s, T]` at the paper's T = 20 s and keeps three quarters of a shortened run.
+/// The steady-state window for a run of `duration` seconds: `[min(5, T/4), T]`, which is
+/// docs/SPEC.md's default `[5 s, T]` at the paper's T = 20 s and keeps three quarters of a shortened run.
 pub fn window_for(duration: f64) -> [f64; 2] {
     [(duration / 4.0).min(5.0), duration]
 }
@@ -96,9 +150,18 @@ pub fn duration_overrides(duration: Option<f64>) -> Vec<Override> {
     ]
 }
 
-/// The command that reproduces one case alone.
-pub fn run_command(preset: &str, duration: Option<f64>) -> String {
-    let mut cmd = format!("spacearm run {preset} --out out/{preset}");
+/// The command that reproduces one case (by its name, see [`CASES`]) alone.
+pub fn run_command(name: &str, duration: Option<f64>) -> String {
+    let (preset, overrides) =
+        case_def(name).map_or((name, Vec::new()), |c| (c.preset, c.overrides()));
+    let mut cmd = format!("spacearm run {preset} --out out/{name}");
+    for o in overrides {
+        cmd.push_str(&format!(
+            " --set {}={}",
+            o.key,
+            o.value.as_str().unwrap_or_default()
+        ));
+    }
     if let Some(t) = duration {
         let [a, b] = window_for(t);
         cmd.push_str(&format!(
@@ -109,7 +172,7 @@ pub fn run_command(preset: &str, duration: Option<f64>) -> String {
 }
 
 /// Checks the options and loads every case's scenario with the `--duration` overrides.
-fn scenarios(opts: &Options) -> Result<Vec<(&'static str, CheckedScenario)>> {
+fn scenarios(opts: &Options) -> Result<Vec<(CaseDef, CheckedScenario)>> {
     if let Some(t) = opts.duration {
         if !(t.is_finite() && t > 0.0) {
             return Err(InputError::new(format!(
@@ -120,17 +183,18 @@ fn scenarios(opts: &Options) -> Result<Vec<(&'static str, CheckedScenario)>> {
     }
     let overrides = duration_overrides(opts.duration);
     let mut scenarios = Vec::new();
-    for preset in CASES {
-        let mut tree = scenario_tree(preset)?;
-        apply_all(&mut tree, &overrides)
-            .map_err(|e| InputError::new(format!("{preset}: {e:#}")))?;
-        scenarios.push((preset, check_tree(tree, preset)?));
+    for def in CASES {
+        let mut tree = scenario_tree(def.preset)?;
+        apply_all(&mut tree, &def.overrides())
+            .and_then(|()| apply_all(&mut tree, &overrides))
+            .map_err(|e| InputError::new(format!("{}: {e:#}", def.name)))?;
+        scenarios.push((def, check_tree(tree, def.name)?));
     }
     Ok(scenarios)
 }
 
 /// Runs the cases in parallel on `jobs` threads, logging each as it finishes.
-fn run_cases(scenarios: Vec<(&'static str, CheckedScenario)>, opts: &Options) -> Result<Vec<Case>> {
+fn run_cases(scenarios: Vec<(CaseDef, CheckedScenario)>, opts: &Options) -> Result<Vec<Case>> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.unwrap_or(0))
         .build()
@@ -139,20 +203,21 @@ fn run_cases(scenarios: Vec<(&'static str, CheckedScenario)>, opts: &Options) ->
     Ok(pool.install(|| {
         scenarios
             .into_par_iter()
-            .map(|(preset, scenario)| {
+            .map(|(def, scenario)| {
                 let t0 = Instant::now();
                 let outcome = run_scenario(&scenario);
                 let wall_time = t0.elapsed().as_secs_f64();
                 let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
                 if !opts.quiet {
                     eprintln!(
-                        "  [{k}/{}] {preset}: {} controller(s) in {wall_time:.2} s",
+                        "  [{k}/{}] {}: {} controller(s) in {wall_time:.2} s",
                         CASES.len(),
+                        def.name,
                         outcome.runs.len(),
                     );
                 }
                 Case {
-                    preset,
+                    def,
                     scenario,
                     outcome,
                     wall_time,
@@ -213,11 +278,11 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
     let report = build(&input)?;
     write(&report, &input, out_dir)?;
     if !opts.quiet {
-        let (ok, bad, na) = report.verdict_counts();
         writeln!(
             log,
-            "done in {:.1} s: {ok} claims confirmed, {bad} contradicted, {na} not comparable; open {}",
+            "done in {:.1} s: claims under the default reading: {}; open {}",
             start.elapsed().as_secs_f64(),
+            report.verdict_counts(),
             out_dir.join("index.html").display()
         )?;
     }

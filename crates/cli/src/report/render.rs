@@ -51,6 +51,7 @@ fn html_table(t: &TextTable, out: &mut String) {
             let class = match c.as_str() {
                 "confirmed" => " class=\"v ok\"",
                 "contradicted" => " class=\"v bad\"",
+                "fragile" => " class=\"v fr\"",
                 "not comparable" => " class=\"v na\"",
                 _ if i >= 2 => " class=\"num\"",
                 _ => "",
@@ -91,7 +92,7 @@ fn md_table(t: &TextTable, out: &mut String) {
 }
 
 const STYLE: &str = r#"
-:root { --ink:#1d2330; --muted:#5b6475; --line:#dde1e8; --ok:#1a7f37; --bad:#c4320a; --na:#6e7781; --bg:#f6f7f9; }
+:root { --ink:#1d2330; --muted:#5b6475; --line:#dde1e8; --ok:#1a7f37; --bad:#c4320a; --na:#6e7781; --fr:#9a6700; --bg:#f6f7f9; }
 * { box-sizing: border-box; }
 body { margin:0; font-family: "DejaVu Sans", "Helvetica Neue", Arial, sans-serif; color:var(--ink); background:#fff; line-height:1.5; font-size:15px; }
 main { max-width: 1120px; margin: 0 auto; padding: 28px 32px 60px; }
@@ -104,7 +105,7 @@ code { font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 0
 .cards { display: flex; gap: 14px; margin: 14px 0 6px; flex-wrap: wrap; }
 .card { flex: 1 1 160px; border: 1px solid var(--line); border-radius: 8px; padding: 10px 14px; background: var(--bg); }
 .card b { display:block; font-size: 28px; line-height: 1.1; }
-.card.ok b { color: var(--ok); } .card.bad b { color: var(--bad); } .card.na b { color: var(--na); }
+.card.ok b { color: var(--ok); } .card.bad b { color: var(--bad); } .card.na b { color: var(--na); } .card.fr b { color: var(--fr); }
 .scroll { overflow-x: auto; }
 table { border-collapse: collapse; width: 100%; font-size: 13.5px; }
 th, td { border-bottom: 1px solid var(--line); padding: 5px 8px; text-align: left; vertical-align: top; }
@@ -112,7 +113,7 @@ th { background: var(--bg); font-weight: 600; }
 td.num { font-variant-numeric: tabular-nums; white-space: nowrap; }
 tbody tr:nth-child(even) td { background: #fbfbfc; }
 td.v { font-weight: 700; white-space: nowrap; }
-td.v.ok { color: var(--ok); } td.v.bad { color: var(--bad); } td.v.na { color: var(--na); }
+td.v.ok { color: var(--ok); } td.v.bad { color: var(--bad); } td.v.na { color: var(--na); } td.v.fr { color: var(--fr); }
 .note { color: var(--muted); font-size: 13px; margin: 4px 0 0; }
 figure.fig { margin: 22px auto; max-width: 860px; border: 1px solid var(--line); border-radius: 8px; padding: 10px; }
 figure.fig svg { width: 100%; height: auto; display: block; }
@@ -125,9 +126,9 @@ nav.toc { font-size: 13.5px; color: var(--muted); }
 nav.toc a { color: inherit; margin-right: 12px; }
 table.t-claims { table-layout: fixed; }
 table.t-claims td { white-space: normal; }
-table.t-claims th:nth-child(1) { width: 11%; } table.t-claims th:nth-child(2) { width: 25%; }
-table.t-claims th:nth-child(3) { width: 12%; } table.t-claims th:nth-child(4) { width: 19%; }
-table.t-claims th:nth-child(5) { width: 11%; }
+table.t-claims th:nth-child(1) { width: 10%; } table.t-claims th:nth-child(2) { width: 8%; }
+table.t-claims th:nth-child(3) { width: 22%; } table.t-claims th:nth-child(4) { width: 11%; }
+table.t-claims th:nth-child(5) { width: 18%; } table.t-claims th:nth-child(6) { width: 9%; }
 @media (max-width: 800px) { figure.small { width: 100%; } }
 "#;
 
@@ -181,6 +182,20 @@ fn inline_svg(svg: &str) -> String {
     }
 }
 
+/// What the summary's counts cover.
+fn counts_note(report: &Report) -> String {
+    let other = report.other_reading_counts();
+    let default = spacearm_sim::PaperReading::default().name();
+    if other.total() == 0 {
+        return format!("Claims judged under the default (`{default}`) reading of the reference.");
+    }
+    format!(
+        "Claims judged under the default (`{default}`) reading of the reference; the {} claims \
+         judged again under the other reading ({other}) are listed with it and not counted here.",
+        other.total()
+    )
+}
+
 /// The whole HTML page.
 pub fn html(report: &Report) -> String {
     let mut o = String::with_capacity(4 << 20);
@@ -188,7 +203,7 @@ pub fn html(report: &Report) -> String {
         o,
         "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>spacearm reproduction of Mei et al. 2026</title><style>{STYLE}</style>{EARLY_SCRIPT}</head><body><main>"
     );
-    let (ok, bad, na) = report.verdict_counts();
+    let n = report.verdict_counts();
     let _ = write!(
         o,
         "<header class=\"top\"><h1>Reproducing Mei et al. 2026 with spacearm</h1><p class=\"sub\">{}</p><p class=\"sub\">{}</p></header>",
@@ -198,7 +213,12 @@ pub fn html(report: &Report) -> String {
     o.push_str("<nav class=\"toc\"><a href=\"#summary\">Summary</a><a href=\"#tables\">Tables</a><a href=\"#figures\">Figures</a><a href=\"#sensitivity\">Sensitivity</a><a href=\"#differences\">Where this differs</a><a href=\"#cases\">Cases and files</a></nav>");
     let _ = write!(
         o,
-        "<section id=\"summary\"><h2>Summary: the paper's claims against our runs</h2><div class=\"cards\"><div class=\"card ok\"><b>{ok}</b>confirmed</div><div class=\"card bad\"><b>{bad}</b>contradicted</div><div class=\"card na\"><b>{na}</b>not comparable</div></div>"
+        "<section id=\"summary\"><h2>Summary: the paper's claims against our runs</h2><div class=\"cards\"><div class=\"card ok\"><b>{}</b>confirmed</div><div class=\"card bad\"><b>{}</b>contradicted</div><div class=\"card fr\"><b>{}</b>fragile</div><div class=\"card na\"><b>{}</b>not comparable</div></div><p class=\"note\">{}</p>",
+        n.confirmed,
+        n.contradicted,
+        n.fragile,
+        n.not_comparable,
+        inline(&counts_note(report))
     );
     o.push_str("<ul class=\"findings\">");
     for f in &report.findings {
@@ -260,12 +280,13 @@ pub fn html(report: &Report) -> String {
 /// The same report in Markdown, figures linked as files under `figures/`.
 pub fn markdown(report: &Report) -> String {
     let mut o = String::new();
-    let (ok, bad, na) = report.verdict_counts();
     let _ = writeln!(o, "# Reproducing Mei et al. 2026 with spacearm\n");
     let _ = writeln!(o, "{}\n\n{}\n", super::paper::PAPER, report.settings_line());
     let _ = writeln!(
         o,
-        "## Summary: the paper's claims against our runs\n\n**{ok} confirmed, {bad} contradicted, {na} not comparable.**\n"
+        "## Summary: the paper's claims against our runs\n\n**{}.** {}\n",
+        report.verdict_counts(),
+        counts_note(report)
     );
     for f in &report.findings {
         let _ = writeln!(o, "- {f}");

@@ -1,5 +1,6 @@
 //! One-factor-at-a-time sensitivity of the WNN's advantage in Case 3, through the sweep
-//! machinery: integration step, switching gain eps, boundary layer and nominal-model kappa.
+//! machinery: integration step, switching gain eps, boundary layer, nominal-model kappa and the
+//! floor `rho_min` on the WNN's estimate `rho_hat` (docs/SPEC.md §3.4).
 
 use anyhow::Result;
 use toml::{Table, Value};
@@ -25,8 +26,18 @@ pub struct Factor {
     pub levels: Vec<(String, Vec<Value>)>,
 }
 
+/// The key of NFTSMC-WNN's floor on `rho_hat` in the Case 3 preset.
+pub const RHO_MIN_KEY: &str = "controllers.NFTSMC-WNN.wnn.rho_min";
+
+/// The value that stands for "no floor" in the `rho_min` factor: the most negative finite
+/// number, below any finite `rho_hat`, so the law `max(rho_hat, rho_min)` returns `rho_hat`
+/// unchanged and the run is the preset's (a sweep level must give every key a value, and the
+/// setting itself takes only finite numbers).
+pub const RHO_MIN_OFF: f64 = f64::MIN;
+
 /// The default grid: dt ∈ {1e-4, 5e-4, 1e-3} (control period = dt), eps ∈ {0.1, 0.5, 2},
-/// boundary layer phi ∈ {0 (sign), 0.01, 0.1} (sat), kappa ∈ {0.6, 0.8, 1.0}.
+/// boundary layer phi ∈ {0 (sign), 0.01, 0.1} (sat), kappa ∈ {0.6, 0.8, 1.0}, and NFTSMC-WNN's
+/// floor `rho_min` ∈ {off (the preset's), 0}.
 pub fn default_factors() -> Vec<Factor> {
     let f = Value::Float;
     let s = |x: &str| Value::String(x.into());
@@ -70,6 +81,15 @@ pub fn default_factors() -> Vec<Factor> {
                 .iter()
                 .map(|&v| (format!("{v}"), vec![f(v)]))
                 .collect(),
+        },
+        Factor {
+            name: "rho_min",
+            axis: "NFTSMC-WNN floor rho_min on rho_hat (rad/s²)",
+            keys: vec![RHO_MIN_KEY],
+            levels: vec![
+                ("off (preset)".into(), vec![f(RHO_MIN_OFF)]),
+                ("0".into(), vec![f(0.0)]),
+            ],
         },
     ]
 }

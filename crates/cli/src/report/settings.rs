@@ -4,9 +4,9 @@
 //! prints), so changing a preset changes the report's words. Paper numbers come from
 //! [`super::paper`]. Pure functions of their inputs.
 
-use spacearm_sim::Integrator;
 use spacearm_sim::scenario::CheckedScenario;
 use spacearm_sim::trajectory::Trajectory;
+use spacearm_sim::{Integrator, PaperReading};
 use toml::{Table, Value};
 
 use super::build::Case;
@@ -121,7 +121,7 @@ fn config(cases: &[Case], preset: &str, kind: &str) -> Option<Table> {
 fn scenario<'a>(cases: &'a [Case], preset: &str) -> Option<&'a CheckedScenario> {
     cases
         .iter()
-        .find(|c| c.preset == preset)
+        .find(|c| c.def.name == preset)
         .map(|c| &c.scenario)
 }
 
@@ -164,7 +164,27 @@ pub fn settings_line(cases: &[Case], duration: Option<f64>) -> String {
         };
         format!("{step}, {}", integrator_name(&s.integrator))
     })));
-    format!("Every case of SPEC §6, duration {d}, {steps}.")
+    let again: Vec<String> = cases
+        .iter()
+        .filter(|c| c.def.reading != PaperReading::default())
+        .map(|c| format!("`{}`", c.def.preset))
+        .collect();
+    let readings = distinct(
+        cases
+            .iter()
+            .filter(|c| c.def.reading != PaperReading::default())
+            .map(|c| format!("`{}`", c.def.reading.name())),
+    );
+    let again = if again.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " ({} again under the {} reading of the reference)",
+            words(&again),
+            words(&readings)
+        )
+    };
+    format!("Every case of docs/SPEC.md §6{again}, duration {d}, {steps}.")
 }
 
 /// The `reaching.eps` of every controller of `scenarios` that has one, once each.
@@ -236,7 +256,9 @@ fn trajectory(i: usize, t: &Trajectory) -> Option<String> {
     Some(s)
 }
 
-fn reference_sentence(s: &CheckedScenario) -> String {
+/// `` `q_d0 = …`, `q_d1 = …` (`qdot_d(0) = [0, -2, 0]`) ``, or `None` for a reference not of the
+/// paper's form.
+fn formulas(s: &CheckedScenario) -> (Option<String>, String) {
     let coordinates = s.reference().coordinates();
     let formulas: Option<Vec<String>> = coordinates
         .iter()
@@ -251,15 +273,41 @@ fn reference_sentence(s: &CheckedScenario) -> String {
             list(&coordinates.iter().map(|t| t.jet(0.0).1).collect::<Vec<_>>())
         )
     };
-    match formulas {
-        Some(f) => format!(
-            "Desired trajectory **[choice]**: the extraction lost its signs; SPEC §2 reads {}{rest}.",
-            f.join(", ")
-        ),
-        None => format!(
+    (formulas.map(|f| f.join(", ")), rest)
+}
+
+fn reference_sentence(cases: &[Case]) -> String {
+    let default = PaperReading::default();
+    let Some(first) = cases.iter().find(|c| c.def.reading == default) else {
+        return format!("Desired trajectory: {UNSET}.");
+    };
+    let (f, rest) = formulas(&first.scenario);
+    let Some(f) = f else {
+        return format!(
             "Desired trajectory: the scenario's own `[reference]` (not the paper's form){rest}."
-        ),
+        );
+    };
+    let mut s = format!(
+        "Desired trajectory **[choice]**: the extraction lost its signs; docs/SPEC.md §2.3 restores them in its `{}` reading (the default, used by every table) as {f}{rest}",
+        default.name()
+    );
+    for reading in PaperReading::ALL.into_iter().filter(|r| *r != default) {
+        let runs: Vec<&Case> = cases.iter().filter(|c| c.def.reading == reading).collect();
+        let Some(c) = runs.first() else {
+            continue;
+        };
+        let (f, rest) = formulas(&c.scenario);
+        let names: Vec<String> = runs.iter().map(|c| format!("`{}`", c.def.name)).collect();
+        s.push_str(&format!(
+            "; its `{}` reading (`reference.reading = \"{}\"`, cases {}) as {}{rest}",
+            reading.name(),
+            reading.name(),
+            words(&names),
+            f.unwrap_or_else(|| UNSET.into())
+        ));
     }
+    s.push('.');
+    s
 }
 
 fn initial_sentence(first: &CheckedScenario, case2: Option<&CheckedScenario>) -> String {
@@ -454,7 +502,7 @@ fn variants_text(s: Option<&CheckedScenario>) -> String {
         .join(", ")
 }
 
-/// The SPEC choices and simulation settings that separate our numbers from the paper's.
+/// The choices of docs/SPEC.md and the simulation settings that separate our numbers from the paper's.
 pub fn differences(cases: &[Case]) -> Vec<String> {
     let Some(first) = cases.first().map(|c| &c.scenario) else {
         return Vec::new();
@@ -480,7 +528,7 @@ pub fn differences(cases: &[Case]) -> Vec<String> {
     let [a, b] = paper::AVERAGING_WINDOW;
     let [e1, e2] = paper::ENERGY_UPPER_LIMITS;
     vec![
-        reference_sentence(first),
+        reference_sentence(cases),
         initial_sentence(first, scenario(cases, "case2")),
         format!(
             "Uncertainty bound `rho = a0 + a1 |e| + a2 |edot|`, elementwise **[choice]**; switching gain `eps = {}` **[choice]**.",
@@ -535,14 +583,15 @@ mod tests {
     fn cases(overrides: impl Fn(&str) -> Vec<Override>) -> Vec<Case> {
         CASES
             .iter()
-            .map(|&preset| {
-                let mut tree = scenario_tree(preset).unwrap();
-                apply_all(&mut tree, &overrides(preset)).unwrap();
-                let scenario = check_tree(tree, preset).unwrap();
+            .map(|&def| {
+                let mut tree = scenario_tree(def.preset).unwrap();
+                apply_all(&mut tree, &def.overrides()).unwrap();
+                apply_all(&mut tree, &overrides(def.name)).unwrap();
+                let scenario = check_tree(tree, def.name).unwrap();
                 Case {
-                    preset,
+                    def,
                     outcome: ScenarioOutcome {
-                        name: preset.into(),
+                        name: def.name.into(),
                         description: String::new(),
                         n: 3,
                         scenario_toml: String::new(),
@@ -563,7 +612,7 @@ mod tests {
         assert!(!sensitivity_baseline(&cases, "case3").contains(UNSET));
         assert_eq!(
             settings_line(&cases, None),
-            "Every case of SPEC §6, duration 20 s (the paper's T), dt = control period = 1e-4 s, RK4."
+            "Every case of docs/SPEC.md §6 (`case1` and `case2` again under the `zero_velocity` reading of the reference), duration 20 s (the paper's T), dt = control period = 1e-4 s, RK4."
         );
         assert_eq!(
             sensitivity_baseline(&cases, "case3"),

@@ -1,6 +1,6 @@
 //! Writing a built [`Report`] into its output directory, atomically: `index.html`, `report.md`,
 //! `tables/*.csv` (every table section, plus the claims), `figures/*.svg` (every figure
-//! section's SVG text), `cases/<preset>/` (each case's result folder as `spacearm run` writes it)
+//! section's SVG text), `cases/<case>/` (each case's result folder as `spacearm run` writes it)
 //! and `sensitivity/<factor>/` (the sweep tables). The only I/O of the report.
 
 use std::path::Path;
@@ -35,7 +35,7 @@ pub fn write(report: &Report, input: &Inputs, out_dir: &Path) -> Result<()> {
         std::fs::create_dir_all(&tables)?;
         std::fs::create_dir_all(dir.join("figures"))?;
         for case in input.cases {
-            write_results_with(&case.outcome, dir.join("cases").join(case.preset), |d| {
+            write_results_with(&case.outcome, dir.join("cases").join(case.def.name), |d| {
                 let plots = d.join("plots");
                 std::fs::create_dir_all(&plots)?;
                 write_figures(&case.outcome, &plots, ImageFormat::Svg)
