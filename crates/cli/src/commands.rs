@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use spacearm_sim::metrics::Metric;
-use spacearm_sim::output::write_results_with;
+use spacearm_sim::output::{check_target, write_results_with};
 use spacearm_sim::presets;
 use spacearm_sim::run::{ScenarioOutcome, run_scenario};
 
@@ -22,6 +22,21 @@ use spacearm_sim::sweep::{
     write_shard, write_sweep,
 };
 use std::collections::HashSet;
+
+/// Checks, before any simulation, that `--out` can take the results (see
+/// [`spacearm_sim::output::check_target`]): a refusal is bad input (exit 2) and names the path.
+/// `inputs` are the files the command reads (a scenario or sweep file), which `--out` may not
+/// contain.
+fn check_out(out: &std::path::Path, inputs: &[&std::path::Path]) -> Result<()> {
+    check_target(out, inputs).map_err(|e| InputError::new(format!("--out: {e}")))?;
+    Ok(())
+}
+
+/// The scenario file a `run` reads (none for a preset).
+fn scenario_file(source: &str) -> Option<&std::path::Path> {
+    let path = std::path::Path::new(source);
+    (presets::preset(source).is_none() && path.exists()).then_some(path)
+}
 
 /// `spacearm presets`.
 pub fn presets_list(out: &mut impl Write) -> Result<u8> {
@@ -129,6 +144,9 @@ fn print_summary(outcome: &ScenarioOutcome, out: &mut impl Write) -> Result<()> 
 /// `spacearm run`.
 pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
     let scenario = load(&args.scenario.scenario, &args.scenario.overrides)?;
+    let inputs: Vec<&std::path::Path> =
+        scenario_file(&args.scenario.scenario).into_iter().collect();
+    check_out(&args.out, &inputs)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
@@ -188,6 +206,7 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
 pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
     let start = Instant::now();
     let sweep = Sweep::load(&args.file).map_err(sweep_error)?;
+    check_out(&args.out, &[&args.file])?;
     let journal_path = Journal::path_for(&args.out).ok_or_else(|| {
         InputError::new(format!(
             "--out {}: expected a folder name (the journal goes beside it)",
@@ -289,6 +308,8 @@ pub fn sweep_merge(args: &SweepMergeArgs, out: &mut impl Write) -> Result<u8> {
         .map(|p| read_shard(p))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| InputError::new(format!("reading the shards: {e}")))?;
+    let inputs: Vec<&std::path::Path> = args.shards.iter().map(|p| p.as_path()).collect();
+    check_out(&args.out, &inputs)?;
     let result =
         merge_shards(&shards).map_err(|e| InputError::new(format!("nothing written: {e}")))?;
     write_sweep(&result, &args.out)?;
@@ -367,6 +388,7 @@ fn journal_error(e: RecordError) -> anyhow::Error {
 
 /// `spacearm reproduce`.
 pub fn reproduce(args: &ReproduceArgs, out: &mut impl Write) -> Result<u8> {
+    check_out(&args.out, &[])?;
     let options = crate::report::Options {
         duration: args.duration,
         jobs: args.jobs,

@@ -6,8 +6,18 @@ use clap::Parser;
 use spacearm_cli::args::{Cli, Command};
 use spacearm_cli::{commands, error};
 
+/// Exit status after SIGINT or SIGTERM (128 + SIGINT, as shells report an interrupted command).
+const EXIT_INTERRUPTED: i32 = 130;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Ctrl-C or SIGTERM: remove the staging folders of results being written (an earlier result
+    // in --out stays as it was; a sweep's journal stays for --resume), then exit.
+    let _ = ctrlc::set_handler(|| {
+        spacearm_sim::output::remove_staging();
+        eprintln!("spacearm: interrupted; nothing was written to --out");
+        std::process::exit(EXIT_INTERRUPTED);
+    });
     let mut stdout = std::io::stdout().lock();
     let result = match &cli.command {
         Command::Run(args) => commands::run(args, &mut stdout),

@@ -151,7 +151,13 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
     let want = files(&reference);
     assert_eq!(
         got.keys().collect::<Vec<_>>(),
-        ["runs.csv", "runs.parquet", "summary.csv", "summary.json"]
+        [
+            "runs.csv",
+            "runs.parquet",
+            "spacearm-manifest.txt",
+            "summary.csv",
+            "summary.json"
+        ]
     );
     for (name, bytes) in &want {
         assert!(

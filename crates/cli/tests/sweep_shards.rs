@@ -102,7 +102,8 @@ fn three_shards_merge_to_the_bytes_of_one_sweep() {
             "{name} differs between the local sweep and the merged shards"
         );
     }
-    assert_eq!(std::fs::read_dir(&merged).unwrap().count(), 4);
+    // The four tables and the manifest of the files spacearm wrote.
+    assert_eq!(std::fs::read_dir(&merged).unwrap().count(), 5);
 
     // A shard missing.
     let bad = d.join("bad");

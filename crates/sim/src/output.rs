@@ -8,13 +8,27 @@
 //! <dir>/<folder>/timeseries.csv    the recorded columns (see crate::record)
 //! <dir>/<folder>/timeseries.parquet
 //! <dir>/<folder>/metrics.json      status, stop error, metric settings, per-coordinate metrics
+//!
+//! <dir>/spacearm-manifest.txt      every file spacearm wrote into <dir> (see below)
 //! ```
 //!
 //! `<folder>` is the label made safe ([`folder_name`]). Everything is first
-//! written into a temporary directory next to `<dir>` and renamed into place when complete, so
-//! `<dir>` either holds a whole result or is untouched. An existing `<dir>` is replaced only if
-//! it looks like a result directory (it holds `summary.csv`) or is empty. Files contain no
+//! written into a temporary (staging) directory next to `<dir>` and renamed into place when
+//! complete, so `<dir>` either holds a whole result or is untouched. Files contain no
 //! timestamps, wall times or paths: the same outcome gives the same bytes.
+//!
+//! ## Never deleting a file spacearm did not write
+//!
+//! Every folder written through [`write_dir_atomically`] (run results, sweep tables, shards,
+//! reports) gets a [`MANIFEST`] listing, one relative path a line, every file spacearm put there.
+//! An existing `<dir>` is replaced only if it is empty or if every file in it (at any depth) is
+//! listed in its manifest; anything else (a folder without a manifest, a file the user added such
+//! as `my.toml`, a symbolic link) is refused with [`OutputError::Unsafe`], naming the path and
+//! why, and nothing is written. [`check_target`] applies the same rules, and also refuses the
+//! current directory or one of its parents, a folder that contains an input file, and a path
+//! that is a file or cannot be created or written; callers run it before simulating so that a
+//! bad `--out` fails in a second, not after the run. Staging folders are removed on every error,
+//! and [`remove_staging`] removes those still in progress (a signal handler calls it).
 
 use crate::metrics::{CoordinateMetrics, Metric, MetricSettings};
 use crate::record::{TimeSeries, write_number};
@@ -27,11 +41,16 @@ use parquet::file::properties::WriterProperties;
 use serde::Serialize;
 use std::fs::{self, File};
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::path::{Component, Path, PathBuf};
+use std::sync::{Arc, Mutex, MutexGuard};
 
-/// Names that a result folder may not take (files at the top of a result directory).
-pub const RESERVED_FOLDERS: [&str; 2] = ["summary.csv", "scenario.toml"];
+/// The file, at the top of every folder spacearm writes, that lists the files it wrote there
+/// (one relative path a line, `/`-separated, sorted, after a `#` comment line).
+pub const MANIFEST: &str = "spacearm-manifest.txt";
+
+/// Names that a result folder may not take (files and folders at the top of a result directory:
+/// the result files, the manifest, and the `plots` folder the command-line tool adds).
+pub const RESERVED_FOLDERS: [&str; 4] = ["summary.csv", "scenario.toml", "plots", MANIFEST];
 
 /// The folder name for a label: ASCII letters, digits and `-_.+=` are kept, every other
 /// character (space, `/`, `\`, `:`, non-ASCII, …) becomes `_`; a leading `.` becomes `_` (no
@@ -96,13 +115,16 @@ pub enum OutputError {
         /// The error.
         source: csv::Error,
     },
-    /// The target exists and does not look like a result directory.
-    #[error("refusing to replace {}: it exists and is not a spacearm result directory (no {marker})", dir.display())]
-    NotAResultDirectory {
-        /// The target directory.
+    /// The target may not be written or replaced (it holds files spacearm did not write, is the
+    /// current directory, contains an input, is a file, …): nothing was written.
+    #[error("refusing to {action} {}: {reason}", dir.display())]
+    Unsafe {
+        /// `"replace"` (the target exists) or `"create"`.
+        action: &'static str,
+        /// The target directory, as given.
         dir: PathBuf,
-        /// The file whose presence would mark it as an earlier result.
-        marker: String,
+        /// Why, in words (names the offending path).
+        reason: String,
     },
     /// A writer of extra files (plots, reports) failed.
     #[error("{0}")]
@@ -147,15 +169,19 @@ pub fn write_results_with(
     })
 }
 
-/// Fills a fresh temporary directory next to `dir` with `fill`, then renames it to `dir`.
+/// Fills a fresh staging directory next to `dir` with `fill`, writes its [`MANIFEST`], then
+/// renames it to `dir`.
 ///
-/// An existing `dir` is replaced only if it is empty or holds `marker` (the file that marks
-/// an earlier result of the same kind, e.g. `summary.csv`); otherwise nothing is written.
-/// On any error the temporary directory is removed and `dir` is left as it was.
+/// `dir` must pass [`check_target`] (with no inputs): an existing `dir` is replaced only if it is
+/// empty or every file in it is listed in its manifest. `marker` names the file that marks an
+/// earlier result of this kind (`summary.csv`, `runs.csv`, …); it is used only to explain a
+/// refusal of a folder written by a spacearm that wrote no manifest. On any error, or on a signal
+/// handled with [`remove_staging`], the staging directory is removed and `dir` is left as it was.
 pub fn write_dir_atomically(
     dir: &Path, marker: &str,
     fill: impl FnOnce(&Path) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
 ) -> Result<(), OutputError> {
+    check_target_with(dir, &[], marker)?;
     let parent = match dir.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
@@ -165,59 +191,349 @@ pub fn write_dir_atomically(
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "results".into());
-    if dir.exists() {
-        let is_result = dir.join(marker).is_file();
-        let empty = fs::read_dir(dir)
-            .map_err(io("reading", dir))?
-            .next()
-            .is_none();
-        if !is_result && !empty {
-            return Err(OutputError::NotAResultDirectory {
-                dir: dir.to_path_buf(),
-                marker: marker.to_string(),
-            });
-        }
-    }
     let tmp = tempfile::Builder::new()
         .prefix(&format!(".{base}.partial-"))
         .tempdir_in(&parent)
         .map_err(io("creating a temporary directory in", &parent))?;
+    let _registered = Registered::new(Staged::Partial(tmp.path().to_path_buf()));
     fill(tmp.path()).map_err(|e| match e.downcast::<OutputError>() {
         Ok(e) => *e,
         Err(e) => OutputError::Extra(e.to_string()),
     })?;
-    // Complete: move into place. The temporary directory is removed on any error above.
+    write_manifest(tmp.path())?;
+    // Complete: move into place, with the staging registry locked so that a signal handler
+    // sees either the staging folder or the finished `dir`, never a half-done swap.
+    let mut staging = staging();
     let staged = tmp.keep();
-    let result = replace_dir(&staged, dir, &parent, &base);
+    let result = replace_dir(&mut staging, &staged, dir, &parent, &base);
     if result.is_err() {
         let _ = fs::remove_dir_all(&staged);
     }
+    staging.retain(|s| s.path() != staged);
     result
 }
 
-fn replace_dir(staged: &Path, dir: &Path, parent: &Path, base: &str) -> Result<(), OutputError> {
+/// Checks, before anything is computed, that results can go to `dir`: it is not a file, not the
+/// current directory or one of its parents, does not contain any of `inputs` (a scenario or
+/// sweep file that a run reads), and either does not exist (then its nearest existing parent must
+/// be a writable folder) or is a folder that may be replaced (empty, or every file in it listed
+/// in its [`MANIFEST`]). Writes nothing.
+pub fn check_target(dir: &Path, inputs: &[&Path]) -> Result<(), OutputError> {
+    check_target_with(dir, inputs, "summary.csv")
+}
+
+fn check_target_with(dir: &Path, inputs: &[&Path], marker: &str) -> Result<(), OutputError> {
+    let action = if fs::symlink_metadata(dir).is_ok() {
+        "replace"
+    } else {
+        "create"
+    };
+    let refuse = |reason: String| OutputError::Unsafe {
+        action,
+        dir: dir.to_path_buf(),
+        reason,
+    };
+    if dir.as_os_str().is_empty() {
+        return Err(refuse("the path is empty".into()));
+    }
+    let resolved = resolve(dir);
+    if let Ok(cwd) = std::env::current_dir().map(|c| resolve(&c)) {
+        if cwd.starts_with(&resolved) {
+            return Err(refuse(format!(
+                "it is the current directory{}; results replace their folder as a whole, so give \
+                 a new folder, e.g. --out results",
+                if cwd == resolved {
+                    ""
+                } else {
+                    " or one of its parents"
+                }
+            )));
+        }
+    }
+    for input in inputs {
+        if resolve(input).starts_with(&resolved) {
+            return Err(refuse(format!(
+                "it contains {}, which this command reads; results replace their folder as a \
+                 whole, so give a folder that holds none of your files",
+                input.display()
+            )));
+        }
+    }
+    match fs::symlink_metadata(dir) {
+        Ok(meta) if meta.is_dir() => replaceable(dir, marker).map_err(refuse),
+        Ok(meta) if meta.file_type().is_symlink() => Err(refuse(
+            "it is a symbolic link; give the folder itself".into(),
+        )),
+        Ok(_) => Err(refuse("it is a file, not a folder".into())),
+        Err(e)
+            if matches!(
+                e.kind(),
+                std::io::ErrorKind::NotFound | std::io::ErrorKind::NotADirectory
+            ) =>
+        {
+            let mut ancestor = dir.parent();
+            while let Some(a) = ancestor {
+                let a = if a.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    a
+                };
+                match fs::metadata(a) {
+                    Ok(m) if m.is_dir() => {
+                        return tempfile::Builder::new()
+                            .prefix(".spacearm-probe-")
+                            .tempdir_in(a)
+                            .map(drop)
+                            .map_err(|e| {
+                                refuse(format!("cannot create it in {}: {e}", a.display()))
+                            });
+                    }
+                    Ok(_) => {
+                        return Err(refuse(format!("{} is a file, not a folder", a.display())));
+                    }
+                    Err(_) => ancestor = a.parent(),
+                }
+            }
+            Ok(())
+        }
+        Err(e) => Err(refuse(format!("cannot read it: {e}"))),
+    }
+}
+
+/// `path` made absolute with its longest existing prefix resolved (symbolic links, `..`) and
+/// the rest normalised lexically: comparable with other resolved paths.
+fn resolve(path: &Path) -> PathBuf {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut existing = absolute.clone();
+    let mut rest = Vec::new();
+    loop {
+        if let Ok(c) = existing.canonicalize() {
+            existing = c;
+            break;
+        }
+        match (existing.file_name(), existing.parent()) {
+            (Some(name), Some(parent)) => {
+                rest.push(name.to_os_string());
+                existing = parent.to_path_buf();
+            }
+            _ => break,
+        }
+    }
+    let mut out = existing;
+    for name in rest.into_iter().rev() {
+        for c in Path::new(&name).components() {
+            match c {
+                Component::ParentDir => {
+                    out.pop();
+                }
+                Component::CurDir => {}
+                other => out.push(other),
+            }
+        }
+    }
+    out
+}
+
+/// Whether an existing folder may be replaced: `Ok` if it is empty or every file in it is listed
+/// in its manifest, else why not.
+fn replaceable(dir: &Path, marker: &str) -> Result<(), String> {
+    let files = list_files(dir).map_err(|e| format!("cannot read it: {e}"))?;
+    if files.is_empty() {
+        return Ok(());
+    }
+    let manifest = match fs::read_to_string(dir.join(MANIFEST)) {
+        Ok(text) => text,
+        Err(_) => {
+            let why = if dir.join(marker).is_file() {
+                format!(
+                    "it holds {marker} but no {MANIFEST} (written by an older spacearm?), so \
+                     spacearm cannot tell its files from yours"
+                )
+            } else {
+                format!("it is not a spacearm result folder (no {MANIFEST})")
+            };
+            return Err(format!(
+                "{why}; it holds {}; move or delete it yourself, or give another folder",
+                sample(&files)
+            ));
+        }
+    };
+    let listed: std::collections::HashSet<&str> = manifest
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty())
+        .collect();
+    let foreign: Vec<String> = files
+        .into_iter()
+        .filter(|f| f != MANIFEST && !listed.contains(f.as_str()))
+        .collect();
+    if foreign.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "it holds {} that spacearm did not write (not in its {MANIFEST}); replacing the \
+             folder would delete {}; move {} elsewhere, or give another folder",
+            sample(&foreign),
+            if foreign.len() == 1 { "it" } else { "them" },
+            if foreign.len() == 1 { "it" } else { "them" },
+        ))
+    }
+}
+
+/// A few paths for a message: up to three, then how many more.
+fn sample(files: &[String]) -> String {
+    let shown: Vec<&str> = files.iter().take(3).map(String::as_str).collect();
+    let more = files.len().saturating_sub(shown.len());
+    let mut s = shown.join(", ");
+    if more > 0 {
+        s.push_str(&format!(" and {more} more file(s)"));
+    }
+    s
+}
+
+/// Every file (anything that is not a folder: links too) under `dir`, as sorted `/`-separated
+/// relative paths.
+fn list_files(dir: &Path) -> std::io::Result<Vec<String>> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in fs::read_dir(&d)? {
+            let entry = entry?;
+            let path = entry.path();
+            if entry.file_type()?.is_dir() {
+                stack.push(path);
+            } else {
+                let rel = path.strip_prefix(dir).unwrap_or(&path);
+                let parts: Vec<String> = rel
+                    .components()
+                    .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                    .collect();
+                out.push(parts.join("/"));
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// Writes the manifest of a filled staging folder: every file in it.
+fn write_manifest(dir: &Path) -> Result<(), OutputError> {
+    let files = list_files(dir).map_err(io("reading", dir))?;
+    let mut text = String::from(
+        "# Written by spacearm: the files below are its own, and the next run into this folder \
+         replaces them. A folder holding any other file is never replaced.\n",
+    );
+    for f in files.iter().filter(|f| *f != MANIFEST) {
+        text.push_str(f);
+        text.push('\n');
+    }
+    let path = dir.join(MANIFEST);
+    fs::write(&path, text).map_err(io("writing", &path))
+}
+
+/// A folder that exists only while spacearm writes: removed by [`remove_staging`].
+#[derive(Debug, PartialEq)]
+enum Staged {
+    /// A staging folder being filled.
+    Partial(PathBuf),
+    /// An earlier result moved aside (`old/previous`) while the new one is renamed into `target`.
+    Old { old: PathBuf, target: PathBuf },
+}
+
+impl Staged {
+    fn path(&self) -> &Path {
+        match self {
+            Staged::Partial(p) => p,
+            Staged::Old { old, .. } => old,
+        }
+    }
+}
+
+static STAGING: Mutex<Vec<Staged>> = Mutex::new(Vec::new());
+
+fn staging() -> MutexGuard<'static, Vec<Staged>> {
+    STAGING.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Registers a staging folder for [`remove_staging`] while it lives.
+struct Registered(PathBuf);
+
+impl Registered {
+    fn new(s: Staged) -> Self {
+        let path = s.path().to_path_buf();
+        staging().push(s);
+        Self(path)
+    }
+}
+
+impl Drop for Registered {
+    fn drop(&mut self) {
+        staging().retain(|s| s.path() != self.0);
+    }
+}
+
+/// Removes every staging folder still being written (and puts an earlier result that was being
+/// replaced back in place), for a signal handler before the process exits. Returns how many
+/// folders it handled. Writing in progress fails afterwards; call it only on the way out.
+pub fn remove_staging() -> usize {
+    let mut staging = staging();
+    let n = staging.len();
+    for s in staging.drain(..) {
+        match s {
+            Staged::Partial(p) => remove_all(&p),
+            Staged::Old { old, target } => {
+                let previous = old.join("previous");
+                if !target.exists() && previous.exists() {
+                    let _ = fs::rename(&previous, &target);
+                }
+                remove_all(&old);
+            }
+        }
+    }
+    n
+}
+
+/// `remove_dir_all`, retried a few times: another thread may still be adding files.
+fn remove_all(path: &Path) {
+    for _ in 0..5 {
+        if fs::remove_dir_all(path).is_ok() || !path.exists() {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+fn replace_dir(
+    staging: &mut Vec<Staged>, staged: &Path, dir: &Path, parent: &Path, base: &str,
+) -> Result<(), OutputError> {
     if dir.exists() {
         let old = tempfile::Builder::new()
             .prefix(&format!(".{base}.old-"))
             .tempdir_in(parent)
             .map_err(io("creating a temporary directory in", parent))?
             .keep();
+        staging.push(Staged::Old {
+            old: old.clone(),
+            target: dir.to_path_buf(),
+        });
         let old_target = old.join("previous");
-        fs::rename(dir, &old_target).map_err(io("moving the previous results away from", dir))?;
-        if let Err(source) = fs::rename(staged, dir) {
-            let _ = fs::rename(&old_target, dir);
-            let _ = fs::remove_dir_all(&old);
-            return Err(OutputError::Io {
-                action: "moving the new results to",
-                path: dir.to_path_buf(),
-                source,
+        let result = fs::rename(dir, &old_target)
+            .map_err(io("moving the previous results away from", dir))
+            .and_then(|()| {
+                fs::rename(staged, dir).map_err(|source| {
+                    let _ = fs::rename(&old_target, dir);
+                    OutputError::Io {
+                        action: "moving the new results to",
+                        path: dir.to_path_buf(),
+                        source,
+                    }
+                })
             });
-        }
         let _ = fs::remove_dir_all(&old);
+        staging.retain(|s| s.path() != old);
+        result
     } else {
-        fs::rename(staged, dir).map_err(io("moving the new results to", dir))?;
+        fs::rename(staged, dir).map_err(io("moving the new results to", dir))
     }
-    Ok(())
 }
 
 /// Writes the files of `outcome` into an existing directory (not atomic by itself).

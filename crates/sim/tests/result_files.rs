@@ -50,7 +50,10 @@ fn results_have_the_documented_layout_and_contents() {
         }
     }
     assert!(names.contains(&"summary.csv") && names.contains(&"scenario.toml"));
-    assert_eq!(files.len(), 11);
+    // The manifest lists every other file: the ones a later run may replace.
+    let manifest = String::from_utf8(files[spacearm_sim::output::MANIFEST].clone()).unwrap();
+    assert_eq!(manifest.lines().filter(|l| !l.starts_with('#')).count(), 11);
+    assert_eq!(files.len(), 12);
     // Nothing but the result directory is left next to it.
     let siblings: Vec<_> = fs::read_dir(tmp.path()).unwrap().collect();
     assert_eq!(siblings.len(), 1);
