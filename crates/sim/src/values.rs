@@ -132,13 +132,14 @@ pub struct InvalidValue {
 }
 
 impl InvalidValue {
-    /// Builds the error.
+    /// Builds the error. A value longer than [`MAX_ECHO`] characters is shortened (see
+    /// [`shorten`]): a message never echoes a whole long list.
     pub fn new(
         path: impl Into<String>, value: impl Into<String>, expected: impl Into<String>,
     ) -> Self {
         Self {
             path: path.into(),
-            value: value.into(),
+            value: shorten(&value.into()),
             expected: expected.into(),
         }
     }
@@ -167,10 +168,52 @@ pub(crate) fn format_number(v: f64) -> String {
     }
 }
 
-/// Formats a list of numbers as TOML would show it.
+/// The most characters of a value that an error message echoes.
+pub const MAX_ECHO: usize = 80;
+
+/// `text` if it has at most [`MAX_ECHO`] characters, else its first characters and `… (N
+/// values)` for a list written as `[a, b, …]` (N its entries) or `… (N characters)` otherwise.
+pub fn shorten(text: &str) -> String {
+    if text.chars().count() <= MAX_ECHO || text.contains(" values)]") {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(MAX_ECHO - 24).collect();
+    let trimmed = text.trim();
+    if trimmed.starts_with('[') && trimmed.ends_with(']') {
+        // Cut at the last whole entry shown; count top-level entries.
+        let cut = head.rfind(',').map_or(head.as_str(), |i| &head[..i]);
+        let (mut depth, mut entries, mut in_string) = (0i32, 1usize, false);
+        for c in trimmed.chars() {
+            match c {
+                '"' => in_string = !in_string,
+                '[' | '{' if !in_string => depth += 1,
+                ']' | '}' if !in_string => depth -= 1,
+                ',' if !in_string && depth == 1 => entries += 1,
+                _ => {}
+            }
+        }
+        format!("{cut}, … ({entries} values)]")
+    } else {
+        format!("{head}… ({} characters)", text.chars().count())
+    }
+}
+
+/// Formats a list of numbers as TOML would show it (shortened past [`MAX_ECHO`] characters).
 pub(crate) fn format_list(v: &[f64]) -> String {
-    let items: Vec<String> = v.iter().map(|&x| format_number(x)).collect();
-    format!("[{}]", items.join(", "))
+    let mut out = String::from("[");
+    for (i, &x) in v.iter().enumerate() {
+        if i > 0 {
+            out.push_str(", ");
+        }
+        // Room for the `… (N values)]` suffix within MAX_ECHO characters.
+        if out.len() > MAX_ECHO - 24 {
+            out.push_str(&format!("… ({} values)", v.len()));
+            break;
+        }
+        out.push_str(&format_number(x));
+    }
+    out.push(']');
+    out
 }
 
 /// Checks that `v` is finite, else an error at `path`.

@@ -9,12 +9,14 @@ use crate::hardware::HardwareParams;
 use crate::integrator::Integrator;
 use crate::metrics::MetricSettings;
 use crate::output::{RESERVED_FOLDERS, folder_name};
+use crate::record::Signal;
 use crate::runner::{SettingsError, whole_multiple};
 use crate::trajectory::Reference;
 use crate::values::{InvalidValue, NumberOrList, finite, format_list, format_number, positive};
 use spacearm_control::{ConfigError, ControllerConfig};
 
 use super::robot::{NominalParams, RobotParams};
+use super::settings::{format_bytes, format_count};
 
 /// One checked controller entry.
 #[derive(Clone, Debug, PartialEq)]
@@ -172,6 +174,52 @@ pub(super) fn settings_error(e: SettingsError) -> InvalidValue {
     }
 }
 
+/// The limits of `[sim.limits]` ([`LimitsSpec`](super::settings::LimitsSpec)): integration steps and the recorded time
+/// series' memory, each refused with the key, the size, the limit and how to raise it. Runs after
+/// the timing rules (so `sim.dt` and `sim.control_period` are positive and consistent).
+fn check_sizes(s: &Scenario, n: usize) -> Result<(), InvalidValue> {
+    let limits = &s.sim.limits;
+    let steps = s.sim.duration / s.sim.dt;
+    if !(steps <= limits.samples as f64) {
+        return Err(InvalidValue::new(
+            "sim.duration",
+            format_number(s.sim.duration),
+            format!(
+                "at most sim.limits.samples = {} integration steps, but sim.duration / sim.dt = \
+                 {} / {} = {} steps; shorten sim.duration, or raise the limit with \
+                 `--set sim.limits.samples=N` ([sim.limits] samples = N)",
+                format_count(limits.samples as f64),
+                format_number(s.sim.duration),
+                format_number(s.sim.dt),
+                format_count(steps)
+            ),
+        ));
+    }
+    let every = s.record.every.max(1) as f64;
+    let rows = (s.sim.duration / s.sim.control_period / every).floor() + 2.0;
+    let columns = (1 + (Signal::ALWAYS.len() + Signal::OPTIONAL.len()) * n) as f64;
+    let controllers = s.controllers.len().max(1) as f64;
+    let bytes = controllers * rows * columns * 8.0;
+    if !(bytes <= limits.record_bytes as f64) {
+        return Err(InvalidValue::new(
+            "record.every",
+            s.record.every.to_string(),
+            format!(
+                "a record within sim.limits.record_bytes = {}, but {} controller(s) × {} rows × \
+                 up to {} columns × 8 bytes = {}; record less (raise record.every or shorten \
+                 sim.duration), or raise the limit with `--set sim.limits.record_bytes=N` \
+                 ([sim.limits] record_bytes = N)",
+                format_bytes(limits.record_bytes as f64),
+                controllers,
+                format_count(rows),
+                columns,
+                format_bytes(bytes)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidValue> {
     if s.name.trim().is_empty() {
         return Err(InvalidValue::new("name", "\"\"", "a non-empty name"));
@@ -200,6 +248,7 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
     )
     .map_err(settings_error)?;
     debug_assert!(whole_multiple(s.sim.control_period, s.sim.dt).is_some());
+    check_sizes(s, n)?;
     let bound = |v: &Option<NumberOrList>, path: &str, unit: &str| {
         v.as_ref()
             .map(|b| {
@@ -270,6 +319,17 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
                 "a non-empty label",
             ));
         }
+        if let Some(c) = entry.label.chars().find(|c| c.is_control()) {
+            return Err(InvalidValue::new(
+                format!("{at}.label"),
+                format!("{:?}", entry.label),
+                format!(
+                    "a label without control characters (it holds U+{:04X}; labels are written \
+                     into summary.csv and the plots)",
+                    c as u32
+                ),
+            ));
+        }
         let folder = folder_name(&entry.label);
         for (j, other) in controllers.iter().enumerate() {
             if other.label == entry.label {
@@ -297,7 +357,11 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
             return Err(InvalidValue::new(
                 format!("{at}.label"),
                 format!("{:?}", entry.label),
-                format!("a label other than {RESERVED_FOLDERS:?} (result files)"),
+                format!(
+                    "a label whose folder name ({folder:?}) is none of {} (names of the result \
+                     folder's own files and folders, ignoring case)",
+                    RESERVED_FOLDERS.join(", ")
+                ),
             ));
         }
         let config = &entry.controller;

@@ -40,6 +40,130 @@ pub struct SimSpec {
     /// Actuator limits `|tau_i| <= torque_limit_i` (N·m) on every controller's output.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub torque_limit: Option<NumberOrList>,
+    /// Size limits checked with the scenario (`[sim.limits]`); raise them to run bigger.
+    #[serde(default, skip_serializing_if = "LimitsSpec::is_default")]
+    pub limits: LimitsSpec,
+}
+
+/// The `[sim.limits]` table: what a scenario may ask for before it is refused at check time
+/// (by `spacearm check` as by `run`), so that a typo such as `sim.duration = 1e9` fails in a
+/// second with a message naming the key, the size and the limit instead of exhausting memory.
+/// Raise a limit explicitly to run bigger:
+///
+/// ```toml
+/// [sim.limits]
+/// samples = 1_000_000_000       # most integration steps, sim.duration / sim.dt (default 1e9)
+/// record_bytes = 2_147_483_648  # most memory for the recorded time series (default 2 GiB)
+/// ```
+///
+/// or on the command line `--set sim.limits.samples=5e9` (a whole number). `record_bytes` bounds
+/// (controllers × recorded rows × columns × 8 bytes), with rows = sim.duration /
+/// sim.control_period / record.every + 2 and the most columns a controller can record; a larger
+/// `record.every` records less. The number of runs of a sweep has its own limit: `spacearm sweep
+/// --max-runs`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsSpec {
+    /// Most integration steps (`sim.duration / sim.dt`) of a run; default [`Self::SAMPLES`].
+    #[serde(default = "default_samples", deserialize_with = "whole_number")]
+    pub samples: u64,
+    /// Most bytes the recorded time series of all controllers may take; default
+    /// [`Self::RECORD_BYTES`].
+    #[serde(default = "default_record_bytes", deserialize_with = "whole_number")]
+    pub record_bytes: u64,
+}
+
+impl LimitsSpec {
+    /// Default for `samples`: 10^9 integration steps (about an hour of computing for a 3-body
+    /// robot).
+    pub const SAMPLES: u64 = 1_000_000_000;
+    /// Default for `record_bytes`: 2 GiB.
+    pub const RECORD_BYTES: u64 = 2 << 30;
+
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+impl Default for LimitsSpec {
+    fn default() -> Self {
+        Self {
+            samples: Self::SAMPLES,
+            record_bytes: Self::RECORD_BYTES,
+        }
+    }
+}
+
+/// A whole number >= 1, written as an integer or as a whole float (`5e9`).
+fn whole_number<'de, D: serde::Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
+    struct V;
+    impl serde::de::Visitor<'_> for V {
+        type Value = u64;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a whole number >= 1 (e.g. 5000000000 or 5e9)")
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<u64, E> {
+            if v >= 1 {
+                Ok(v)
+            } else {
+                Err(E::invalid_value(serde::de::Unexpected::Unsigned(v), &self))
+            }
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<u64, E> {
+            u64::try_from(v)
+                .map_err(|_| E::invalid_value(serde::de::Unexpected::Signed(v), &self))
+                .and_then(|v| self.visit_u64(v))
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<u64, E> {
+            if v.fract() == 0.0 && (1.0..1.8e19).contains(&v) {
+                Ok(v as u64)
+            } else {
+                Err(E::invalid_value(serde::de::Unexpected::Float(v), &self))
+            }
+        }
+    }
+    d.deserialize_any(V)
+}
+
+fn default_samples() -> u64 {
+    LimitsSpec::SAMPLES
+}
+
+fn default_record_bytes() -> u64 {
+    LimitsSpec::RECORD_BYTES
+}
+
+/// A size in bytes for a message: `2 GiB`, `19.6 GiB`, `512 B`.
+pub fn format_bytes(bytes: f64) -> String {
+    const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
+    let mut v = bytes;
+    let mut unit = 0;
+    while v >= 1024.0 && unit + 1 < UNITS.len() {
+        v /= 1024.0;
+        unit += 1;
+    }
+    if unit == 0 || v.fract() == 0.0 {
+        format!("{v:.0} {}", UNITS[unit])
+    } else {
+        format!("{v:.1} {}", UNITS[unit])
+    }
+}
+
+/// A count for a message: `1000000000` as `1e9`, small counts as they are.
+pub fn format_count(n: f64) -> String {
+    if n < 1e6 {
+        format!("{n:.0}")
+    } else {
+        let s = format!("{n:.3e}");
+        // 1.000e9 -> 1e9, 2.500e13 -> 2.5e13
+        match s.split_once('e') {
+            Some((m, e)) => {
+                let m = m.trim_end_matches('0').trim_end_matches('.');
+                format!("{m}e{e}")
+            }
+            None => s,
+        }
+    }
 }
 
 fn default_duration() -> f64 {
@@ -59,6 +183,7 @@ impl Default for SimSpec {
             integrator: Integrator::Rk4,
             bounds: None,
             torque_limit: None,
+            limits: LimitsSpec::default(),
         }
     }
 }
