@@ -15,7 +15,7 @@
 # `pip install ./python` does.
 #
 # pyarrow is installed too (about 8 s from an empty pip cache; the tests of arrow tables and of
-# the Parquet files need it). SPACEARM_PY_EXTRAS="pandas polars" installs more optional
+# the Parquet files need it), and Dask's distributed scheduler for the cluster sweep tests. SPACEARM_PY_EXTRAS="pandas polars" installs more optional
 # packages (pandas took 34 s from an empty cache: left out by default).
 set -euo pipefail
 
@@ -42,12 +42,12 @@ venv="$(cd "$venv" && pwd)"
 # maturin's build hook runs the `maturin` command of the venv.
 export PATH="$venv/bin:$PATH"
 
-step "pip install maturin pytest numpy pyarrow ${SPACEARM_PY_EXTRAS:-}"
+step "pip install maturin pytest numpy pyarrow dask[distributed] ${SPACEARM_PY_EXTRAS:-}"
 # maturin in the venv and --no-build-isolation below: a second run does not download and
 # install a build environment again.
 # shellcheck disable=SC2086 # the extras are a word list
 "$venv/bin/python" -m pip install -q --disable-pip-version-check \
-    "maturin>=1.16,<2" pytest numpy pyarrow ${SPACEARM_PY_EXTRAS:-}
+    "maturin>=1.16,<2" pytest numpy pyarrow "dask[distributed]" ${SPACEARM_PY_EXTRAS:-}
 
 step "pip install ./python (profile $profile, target dir $CARGO_TARGET_DIR)"
 MATURIN_PEP517_ARGS="--profile $profile" \

@@ -138,23 +138,65 @@ def sweep(
     jobs: Optional[int] = None,
     out: Union[str, "os.PathLike[str]", None] = None,
     arrow: Optional[bool] = None,
+    client: Any = None,
+    shards: Optional[int] = None,
 ) -> SweepResult:
     """Runs a grid or seeded Monte Carlo sweep, as ``spacearm sweep FILE`` does.
 
     Args:
         sweep_file_or_dict: a sweep TOML file, or a dict with its content. In a dict,
             ``scenario`` may also be a scenario dict; a scenario path is relative to the
-            working directory (in a file, to the file).
-        jobs: worker threads (None: all cores).
+            working directory (in a file, to the file). With a cluster, give absolute paths
+            (the workers may run elsewhere).
+        jobs: worker threads (None: all cores); with ``client``, threads per shard.
         out: also write the folder ``spacearm sweep --out DIR`` writes (``runs.csv``,
             ``runs.parquet``, ``summary.csv``, ``summary.json``).
         arrow: tables as pyarrow (True) or dicts of numpy arrays (False); None: pyarrow if it
             is installed.
+        client: a ``dask.distributed.Client``: the sweep's shards run as Dask tasks on its
+            workers (pure tasks, so Dask retries one whose worker is lost), and are merged
+            here into exactly the tables a local sweep gives. Progress shows on Dask's
+            dashboard. None runs locally.
+        shards: how many shards to cut the sweep into with a client (default: twice the
+            number of workers); runs ``k % shards == i - 1`` make shard ``i``, as
+            ``spacearm sweep --shard i/shards`` does.
 
     Raises:
-        ScenarioError: bad sweep, scenario or swept key (the command's message).
+        ScenarioError: bad sweep, scenario or swept key (the command's message), or shards
+            that do not make up the sweep.
     """
-    return SweepResult(_spacearm.sweep(sweep_file_or_dict, jobs, out), arrow)
+    if client is None:
+        return SweepResult(_spacearm.sweep(sweep_file_or_dict, jobs, out), arrow)
+    spec = _plain(sweep_file_or_dict)
+    if shards is None:
+        shards = 2 * max(1, len(client.scheduler_info().get("workers", {})))
+    if shards < 1:
+        raise ValueError(f"shards = {shards}: expected at least 1")
+    futures = client.map(
+        _run_shard,
+        [spec] * shards,
+        range(1, shards + 1),
+        [shards] * shards,
+        [jobs] * shards,
+        pure=True,
+        key=[f"spacearm-shard-{i}-of-{shards}" for i in range(1, shards + 1)],
+    )
+    texts = client.gather(futures)
+    return SweepResult(_spacearm.sweep_merge(spec, list(texts), out), arrow)
+
+
+def _run_shard(spec: Any, index: int, count: int, jobs: Optional[int]) -> str:
+    """One shard of a sweep, on a cluster worker (a module-level function, so that it pickles)."""
+    return _spacearm.sweep_shard(spec, index, count, jobs)
+
+
+def _plain(value: Any) -> Any:
+    """A sweep argument as plain, picklable data: a path as a str, a mapping as a dict."""
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    return value
 
 
 def reproduce(

@@ -71,6 +71,12 @@ def run_with(
 def sweep(spec: Any, jobs: Optional[int] = None, out: Any = None) -> Dict[str, Any]:
     """Plans and runs a sweep; its tables as column lists."""
 
+def sweep_shard(spec: Any, index: int, count: int, jobs: Optional[int] = None) -> str:
+    """Runs shard `index` of `count` of a sweep; the shard's rows file as text."""
+
+def sweep_merge(spec: Any, shards: List[str], out: Any = None) -> Dict[str, Any]:
+    """Merges a sweep's shard texts into its tables; `out` also writes its folder."""
+
 def reproduce(
     out: Any,
     duration: Optional[float] = None,

@@ -13,6 +13,7 @@
 //!   (a `ValueError`) with the message the command prints;
 //! - the GIL is released while Rust runs (`Python::detach`).
 
+mod cluster;
 mod controller;
 mod convert;
 mod dynamics;
@@ -46,7 +47,7 @@ enum Source {
 }
 
 /// A path-like argument as a string.
-fn path_string(value: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
+pub(crate) fn path_string(value: &Bound<'_, PyAny>) -> PyResult<Option<String>> {
     if let Ok(s) = value.cast::<PyString>() {
         return Ok(Some(s.to_cow()?.into_owned()));
     }
@@ -281,7 +282,7 @@ type LoadedSweep = (SweepSpec, Table, Option<PathBuf>);
 
 /// A sweep argument: a sweep file, or a dict with the file's content (its `scenario` may be a
 /// preset name, a path, or a scenario dict).
-fn sweep_source(spec: &Bound<'_, PyAny>) -> PyResult<Result<LoadedSweep, InputError>> {
+pub(crate) fn sweep_source(spec: &Bound<'_, PyAny>) -> PyResult<Result<LoadedSweep, InputError>> {
     if let Some(file) = path_string(spec)? {
         let file = PathBuf::from(file);
         return Ok(load_sweep(&file).map(|(s, b)| (s, b, Some(file))));
@@ -387,6 +388,8 @@ fn _spacearm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(build_model, m)?)?;
     m.add_class::<dynamics::Model>()?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(cluster::sweep_shard, m)?)?;
+    m.add_function(wrap_pyfunction!(cluster::sweep_merge, m)?)?;
     m.add_function(wrap_pyfunction!(reproduce, m)?)?;
     let metric_names: Vec<&str> = spacearm_sim::metrics::Metric::ALL
         .iter()

@@ -49,7 +49,10 @@ use crate::run::run_controller;
 use crate::source::{check_tree, scenario_tree};
 
 pub use plan::{Distribution, Parameter, Range, RunPlan, Scale, SweepMode, SweepSpec};
-pub use records::{Journal, RecordError, RowsFile, RowsHeader, read_rows, read_shard, write_shard};
+pub use records::{
+    Journal, RecordError, RowsFile, RowsHeader, parse_rows, read_rows, read_shard, rows_text,
+    write_shard,
+};
 pub use shard::{MergeError, Shard, merge_rows, merge_shards};
 pub use tables::{SweepWriteError, write_sweep};
 

@@ -250,6 +250,12 @@ pub struct RowsFile {
 /// twice with the same result is kept once; with different results it is an error.
 pub fn read_rows(path: &Path) -> Result<RowsFile> {
     let bytes = std::fs::read(path).map_err(io("reading", path))?;
+    parse_rows(&bytes, path)
+}
+
+/// Reads a rows file's bytes, as [`read_rows`] reads the file; `path` names it in errors (a
+/// rows text that never was a file, say one sent back by a cluster worker, may name its source).
+pub fn parse_rows(bytes: &[u8], path: &Path) -> Result<RowsFile> {
     let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let damaged = |line: usize, message: String| RecordError::Damaged {
         path: path.to_path_buf(),
