@@ -180,7 +180,8 @@ pub(super) fn settings_error(e: SettingsError) -> InvalidValue {
 fn check_sizes(s: &Scenario, n: usize) -> Result<(), InvalidValue> {
     let limits = &s.sim.limits;
     let steps = s.sim.duration / s.sim.dt;
-    if !(steps <= limits.samples as f64) {
+    // NaN-safe: a NaN size is refused too.
+    if steps.is_nan() || steps > limits.samples as f64 {
         return Err(InvalidValue::new(
             "sim.duration",
             format_number(s.sim.duration),
@@ -200,7 +201,7 @@ fn check_sizes(s: &Scenario, n: usize) -> Result<(), InvalidValue> {
     let columns = (1 + (Signal::ALWAYS.len() + Signal::OPTIONAL.len()) * n) as f64;
     let controllers = s.controllers.len().max(1) as f64;
     let bytes = controllers * rows * columns * 8.0;
-    if !(bytes <= limits.record_bytes as f64) {
+    if bytes.is_nan() || bytes > limits.record_bytes as f64 {
         return Err(InvalidValue::new(
             "record.every",
             s.record.every.to_string(),

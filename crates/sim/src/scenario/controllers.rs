@@ -2,6 +2,7 @@
 //! the control crate's registry (open loop included).
 
 use super::reference::InitialState;
+use crate::values::shorten;
 use serde::{Deserialize, Serialize};
 use spacearm_control::ControllerConfig;
 
@@ -16,8 +17,9 @@ use spacearm_control::ControllerConfig;
 /// reaching = { eps = 0.5 }          # the controller's own keys (see spacearm-control)
 /// ```
 ///
-/// A missing `label` defaults to the `kind`. Errors in the controller's keys name the entry's
-/// label.
+/// A missing `label` defaults to the `kind`. Errors in the controller's keys name the full key
+/// path through the entry's label, e.g. `controllers.NFTSMC.reaching.boundary.kind` (the form
+/// `--set` accepts; the entry's index is not known while one entry is read).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "toml::Table")]
 pub struct ControllerEntry {
@@ -47,47 +49,201 @@ impl TryFrom<toml::Table> for ControllerEntry {
     type Error = String;
 
     /// Reads the label and `initial`, then the controller's own keys, so that every error names
-    /// the entry.
+    /// the entry and the full key path inside it (`controllers.NFTSMC.reaching.boundary.kind`,
+    /// see [`entry_path`] and [`locate`]).
     fn try_from(mut table: toml::Table) -> Result<Self, String> {
         let kinds = || ControllerConfig::KINDS.join(", ");
+        let label = match table.remove("label") {
+            Some(toml::Value::String(s)) => s,
+            Some(other) => {
+                return Err(format!(
+                    "controllers[].label = {}: expected a string",
+                    shorten(&other.to_string())
+                ));
+            }
+            None => match table.get("kind") {
+                Some(toml::Value::String(s)) => s.clone(),
+                _ => String::new(),
+            },
+        };
+        let at = entry_path(&label);
         let kind = match table.get("kind") {
             Some(toml::Value::String(s)) => s.clone(),
             Some(other) => {
                 return Err(format!(
-                    "controller `kind` = {other}: expected a string, one of {}",
+                    "{at}.kind = {}: expected a string, one of {}",
+                    shorten(&other.to_string()),
                     kinds()
                 ));
             }
             None => {
                 return Err(format!(
-                    "controller entry without `kind`: expected one of {}",
+                    "{at}: a controller entry without `kind`: expected one of {}",
                     kinds()
                 ));
             }
         };
-        let label = match table.remove("label") {
-            Some(toml::Value::String(s)) => s,
-            Some(other) => return Err(format!("controller `label` = {other}: expected a string")),
-            None => kind.clone(),
-        };
         if !ControllerConfig::KINDS.contains(&kind.as_str()) {
             return Err(format!(
-                "controller `{label}`: kind = \"{kind}\": expected one of {}",
+                "{at}.kind = {}: expected one of {}",
+                shorten(&format!("{kind:?}")),
                 kinds()
             ));
         }
-        let initial = table
-            .remove("initial")
-            .map(toml::Value::try_into::<InitialState>)
-            .transpose()
-            .map_err(|e| format!("controller `{label}`: initial: {e}"))?;
-        let controller = toml::Value::Table(table)
-            .try_into::<ControllerConfig>()
-            .map_err(|e| format!("controller `{label}`: {e}"))?;
+        let initial = match table.remove("initial") {
+            None => None,
+            Some(value) => {
+                let parse = |v: &toml::Value| {
+                    v.clone()
+                        .try_into::<InitialState>()
+                        .map_err(|e| e.to_string())
+                };
+                match parse(&value) {
+                    Ok(i) => Some(i),
+                    Err(e) => {
+                        let check = |v: &toml::Value| parse(v).map(drop);
+                        let inner = locate(&value, &[], &check, &e);
+                        return Err(format!("{at}.initial{inner}: {}", message(&e)));
+                    }
+                }
+            }
+        };
+        let value = toml::Value::Table(table);
+        let parse = |v: &toml::Value| {
+            v.clone()
+                .try_into::<ControllerConfig>()
+                .map_err(|e| e.to_string())
+        };
+        let controller = parse(&value).map_err(|e| {
+            let check = |v: &toml::Value| parse(v).map(drop);
+            let inner = locate(&value, &["kind"], &check, &e);
+            format!("{at}{inner}: {}", message(&e))
+        })?;
         Ok(Self {
             label,
             initial,
             controller,
         })
+    }
+}
+
+/// The key path of the entry labelled `label`, as `--set` accepts it: `controllers.NFTSMC` (a
+/// label made of letters, digits and `-_+=`), else `controllers[label = "…"]`.
+pub fn entry_path(label: &str) -> String {
+    if !label.is_empty()
+        && label.len() <= 64
+        && label
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_+=".contains(c))
+    {
+        format!("controllers.{label}")
+    } else {
+        format!("controllers[label = {}]", shorten(&format!("{label:?}")))
+    }
+}
+
+/// A serde message on one line, without a long echoed value.
+fn message(e: &str) -> String {
+    shorten_message(e.trim().lines().next().unwrap_or_default())
+}
+
+/// `text` cut to 400 characters with `… (N characters)`.
+fn shorten_message(text: &str) -> String {
+    const MAX: usize = 400;
+    let n = text.chars().count();
+    if n <= MAX {
+        text.to_string()
+    } else {
+        let head: String = text.chars().take(MAX).collect();
+        format!("{head}… ({n} characters)")
+    }
+}
+
+/// Lists and tables larger than this are not searched entry by entry.
+const MAX_SEARCHED: usize = 64;
+
+/// Where in `value` the deserialisation error `error` comes from, as a key path suffix
+/// (`.reaching.boundary.kind`, `.wnn.centres`; empty when it cannot be narrowed down).
+///
+/// serde reports the first error without a path for a flattened, internally tagged
+/// configuration, so the path is found by probing: a child is at fault when removing it changes
+/// the error, and the search follows the one such child, level by level. `skip` names top-level
+/// keys never removed (the `kind` tag).
+fn locate(
+    value: &toml::Value, skip: &[&str], parse: &dyn Fn(&toml::Value) -> Result<(), String>,
+    error: &str,
+) -> String {
+    let mut path: Vec<Step> = Vec::new();
+    while let Some(node) = get(value, &path) {
+        let children: Vec<Step> = match node {
+            toml::Value::Table(t) if t.len() <= MAX_SEARCHED => t
+                .keys()
+                .filter(|k| !(path.is_empty() && skip.contains(&k.as_str())))
+                .map(|k| Step::Key(k.clone()))
+                .collect(),
+            toml::Value::Array(a) if a.len() <= MAX_SEARCHED => {
+                (0..a.len()).map(Step::Index).collect()
+            }
+            _ => break,
+        };
+        let at_fault: Vec<Step> = children
+            .into_iter()
+            .filter(|child| {
+                let mut probe = value.clone();
+                remove(&mut probe, &path, child);
+                parse(&probe).err().as_deref() != Some(error)
+            })
+            .collect();
+        match <[Step; 1]>::try_from(at_fault) {
+            Ok([child]) => path.push(child),
+            Err(_) => break,
+        }
+    }
+    path.iter()
+        .map(|s| match s {
+            Step::Key(k) => format!(".{k}"),
+            Step::Index(i) => format!("[{i}]"),
+        })
+        .collect()
+}
+
+/// A step of a path inside a TOML value.
+#[derive(Clone, Debug)]
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+fn get<'a>(value: &'a toml::Value, path: &[Step]) -> Option<&'a toml::Value> {
+    path.iter().try_fold(value, |v, step| match (v, step) {
+        (toml::Value::Table(t), Step::Key(k)) => t.get(k),
+        (toml::Value::Array(a), Step::Index(i)) => a.get(*i),
+        _ => None,
+    })
+}
+
+fn remove(value: &mut toml::Value, path: &[Step], child: &Step) {
+    let mut node = value;
+    for step in path {
+        node = match (node, step) {
+            (toml::Value::Table(t), Step::Key(k)) => match t.get_mut(k) {
+                Some(v) => v,
+                None => return,
+            },
+            (toml::Value::Array(a), Step::Index(i)) => match a.get_mut(*i) {
+                Some(v) => v,
+                None => return,
+            },
+            _ => return,
+        };
+    }
+    match (node, child) {
+        (toml::Value::Table(t), Step::Key(k)) => {
+            t.remove(k);
+        }
+        (toml::Value::Array(a), Step::Index(i)) if *i < a.len() => {
+            a.remove(*i);
+        }
+        _ => {}
     }
 }
