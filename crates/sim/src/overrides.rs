@@ -5,7 +5,10 @@
 //! label (`controllers.NFTSMC-WNN.reaching.eps`; case-insensitive when unambiguous), and `*` applies the rest of the path to every entry
 //! (`controllers.*.reaching.eps=1`). Missing table keys are created, so a default that a file
 //! leaves out can still be set. The value is read as a TOML value (`1e-3`, `[1, 2]`, `true`,
-//! `"text"`); anything that is not valid TOML is taken as a plain string (`rk4`).
+//! `"text"`); anything that is not valid TOML is taken as a plain string (`rk4`). An index into a
+//! list the tree does not spell out is made to work: `robot.masses[0]=35` on a preset's robot
+//! first writes out the preset's `masses`, and `initial.q[1]=1.5` where `q` is one number first
+//! makes it one number per coordinate (see [`apply`]).
 
 use toml::{Table, Value};
 
@@ -148,6 +151,15 @@ fn set_in(target: &mut Value, path: &[Segment], done: &[Segment], value: &Value)
     here.push(head.clone());
     match (target, head) {
         (Value::Table(table), Segment::Key(k)) => {
+            if !table.contains_key(k) && matches!(rest.first(), Some(Segment::Index(_))) {
+                fail!(
+                    describe(&here),
+                    "key `{}`: there is no list `{}` to index; set the whole list, e.g. --set '{}=[…]'",
+                    describe(&here),
+                    describe(&here),
+                    describe(&here)
+                );
+            }
             let child = table.entry(k.clone()).or_insert_with(|| {
                 if rest.is_empty() {
                     value.clone()
@@ -230,10 +242,94 @@ fn set_in(target: &mut Value, path: &[Segment], done: &[Segment], value: &Value)
     }
 }
 
+/// The robot's lists, resolved from a scenario tree's `robot` table (a preset's included), if it
+/// is a valid robot.
+fn robot_lists(root: &Value) -> Option<crate::scenario::RobotParams> {
+    let spec: crate::scenario::RobotSpec = match root.get("robot") {
+        Some(v) => v.clone().try_into().ok()?,
+        None => crate::scenario::RobotSpec::default(),
+    };
+    let scenario = crate::scenario::Scenario {
+        robot: spec,
+        ..crate::scenario::Scenario::default()
+    };
+    scenario.validate().ok().map(|s| s.robot().clone())
+}
+
+/// Makes an indexed override apply to a value written in short form: before `robot.masses[0]`
+/// sets one element, a robot given by its preset gets its `masses` list written out (the
+/// preset's values); before `initial.q[1]` sets one element, a single number for every
+/// coordinate becomes the list of that number, one per coordinate. Steps by label or `*` are
+/// left to [`set_in`].
+fn materialise(root: &mut Value, path: &[Segment]) {
+    for split in 1..path.len() {
+        let (head, rest) = path.split_at(split);
+        if !matches!(rest.first(), Some(Segment::Index(_))) {
+            continue;
+        }
+        let robot_list = match head {
+            [Segment::Key(r), Segment::Key(name)] if r == "robot" => {
+                ["masses", "inertias", "lengths", "com_offsets"]
+                    .iter()
+                    .position(|l| l == name)
+            }
+            _ => None,
+        };
+        let current = lookup(root, head);
+        let filled = match (current, robot_list) {
+            (None, Some(i)) => robot_lists(root).map(|r| {
+                [r.masses, r.inertias, r.lengths, r.com_offsets][i]
+                    .iter()
+                    .map(|&x| Value::Float(x))
+                    .collect::<Vec<_>>()
+            }),
+            (Some(v @ (Value::Float(_) | Value::Integer(_))), _) => {
+                let v = v.clone();
+                robot_lists(root).map(|r| vec![v; r.masses.len()])
+            }
+            _ => None,
+        };
+        if let Some(list) = filled {
+            if let (Value::Table(t), Some(_)) = (&mut *root, robot_list) {
+                t.entry("robot")
+                    .or_insert_with(|| Value::Table(Table::new()));
+            }
+            let (last, parents) = head.split_last().expect("split >= 1");
+            if let (Some(Value::Table(t)), Segment::Key(k)) = (lookup_mut(root, parents), last) {
+                t.insert(k.clone(), Value::Array(list));
+            } else if let (Some(Value::Array(a)), Segment::Index(i)) =
+                (lookup_mut(root, parents), last)
+            {
+                if let Some(slot) = a.get_mut(*i) {
+                    *slot = Value::Array(list);
+                }
+            }
+        }
+    }
+}
+
+/// The value at a path of plain keys and indices (`None` past a label or `*` step).
+fn lookup<'a>(root: &'a Value, path: &[Segment]) -> Option<&'a Value> {
+    path.iter().try_fold(root, |v, seg| match (v, seg) {
+        (Value::Table(t), Segment::Key(k)) => t.get(k),
+        (Value::Array(a), Segment::Index(i)) => a.get(*i),
+        _ => None,
+    })
+}
+
+fn lookup_mut<'a>(root: &'a mut Value, path: &[Segment]) -> Option<&'a mut Value> {
+    path.iter().try_fold(root, |v, seg| match (v, seg) {
+        (Value::Table(t), Segment::Key(k)) => t.get_mut(k),
+        (Value::Array(a), Segment::Index(i)) => a.get_mut(*i),
+        _ => None,
+    })
+}
+
 /// Applies one override to a scenario tree.
 pub fn apply(tree: &mut Table, item: &Override) -> Result<()> {
     let path = parse_path(&item.key)?;
     let mut root = Value::Table(std::mem::take(tree));
+    materialise(&mut root, &path);
     let result = set_in(&mut root, &path, &[], &item.value);
     if let Value::Table(t) = root {
         *tree = t;
@@ -302,6 +398,31 @@ mod tests {
         for i in 0..2 {
             assert_eq!(t["controllers"][i]["reaching"]["eps"].as_float(), Some(1.5));
         }
+    }
+
+    #[test]
+    fn indexes_a_presets_list_and_a_broadcast_number() {
+        let mut t: Table =
+            toml::from_str("[robot]\npreset = \"paper\"\n[initial]\nq = 2.0\n").unwrap();
+        set(&mut t, "robot.masses[0]=35").unwrap();
+        let masses = t["robot"]["masses"].as_array().unwrap();
+        assert_eq!(masses.len(), 3);
+        assert_eq!(masses[0].as_integer(), Some(35));
+        assert_eq!(masses[1].as_float(), Some(4.0));
+        set(&mut t, "initial.q[1]=1.5").unwrap();
+        let q = t["initial"]["q"].as_array().unwrap();
+        assert_eq!(q.len(), 3);
+        assert_eq!(q[1].as_float(), Some(1.5));
+        assert_eq!(q[0].as_float(), Some(2.0));
+        // With no robot table at all the defaults are the paper's robot too.
+        let mut t = Table::new();
+        set(&mut t, "robot.lengths[2]=1.2").unwrap();
+        assert_eq!(t["robot"]["lengths"].as_array().unwrap().len(), 3);
+        let e = set(&mut t, "sim.nothing[0]=1").unwrap_err().to_string();
+        assert!(
+            e.contains("key `sim.nothing`") && e.contains("no list"),
+            "{e}"
+        );
     }
 
     #[test]
