@@ -138,7 +138,14 @@ pub struct SweepArgs {
     /// `spacearm sweep-merge`.
     #[arg(long, value_name = "I/N", value_parser = parse_shard)]
     pub shard: Option<Shard>,
+    /// Refuse, before running anything, a sweep of more runs than this (a grid's product of
+    /// its parameters' values, or a Monte Carlo sweep's `runs`); raise it to run bigger sweeps.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_RUNS)]
+    pub max_runs: usize,
 }
+
+/// The default of `spacearm sweep --max-runs`.
+pub const DEFAULT_MAX_RUNS: usize = 100_000;
 
 fn parse_shard(text: &str) -> Result<Shard, String> {
     text.parse()

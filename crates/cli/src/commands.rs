@@ -8,6 +8,7 @@ use spacearm_sim::metrics::Metric;
 use spacearm_sim::output::{check_target, write_results_with};
 use spacearm_sim::presets;
 use spacearm_sim::run::{ScenarioOutcome, run_scenario};
+use spacearm_sim::values::shorten;
 
 use crate::args::{ReproduceArgs, RunArgs, ShowArgs, SweepArgs, SweepMergeArgs};
 use crate::error::{EXIT_FAILURE, InputError};
@@ -18,8 +19,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use spacearm_sim::source::load;
 use spacearm_sim::sweep::records::SHARD_FILE;
 use spacearm_sim::sweep::{
-    Journal, RecordError, RunRow, Sweep, SweepError, merge_shards, read_rows, read_shard, run_runs,
-    write_shard, write_sweep,
+    Journal, RecordError, RunRow, Sweep, SweepError, SweepMode, SweepSpec, load_sweep,
+    merge_shards, read_rows, read_shard, run_runs, write_shard, write_sweep,
 };
 use std::collections::HashSet;
 
@@ -205,7 +206,14 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
 /// resuming from it with `--resume` (see `crates/sim/src/sweep` and `spacearm sweep --help`).
 pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
     let start = Instant::now();
-    let sweep = Sweep::load(&args.file).map_err(sweep_error)?;
+    let (spec, base) = load_sweep(&args.file)?;
+    check_runs(&spec, args.max_runs).map_err(|e| e.context(args.file.display()))?;
+    let sweep = Sweep::new(&spec, base)
+        .map_err(|e| match e {
+            SweepError::Input(e) => SweepError::Input(e.context(args.file.display())),
+            other => other,
+        })
+        .map_err(sweep_error)?;
     check_out(&args.out, &[&args.file])?;
     let journal_path = Journal::path_for(&args.out).ok_or_else(|| {
         InputError::new(format!(
@@ -297,6 +305,54 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
         .remove()
         .context("the output is complete, but its journal could not be removed")?;
     finish_sweep(&rows, resumed, start, &what, args.quiet, out)
+}
+
+/// Refuses a sweep of more than `max_runs` runs before anything is planned, naming the keys and
+/// their sizes (a grid) or `runs` (Monte Carlo), the total and the limit.
+fn check_runs(spec: &SweepSpec, max_runs: usize) -> Result<(), InputError> {
+    let raise = format!(
+        "the limit is --max-runs = {max_runs}; raise it (e.g. --max-runs {}) to run it anyway",
+        max_runs.saturating_mul(10)
+    );
+    match spec.mode {
+        SweepMode::MonteCarlo => match spec.runs {
+            Some(runs) if runs > max_runs => Err(InputError::new(format!(
+                "runs = {runs}: a Monte Carlo sweep of more than {max_runs} runs; {raise}"
+            ))),
+            _ => Ok(()),
+        },
+        SweepMode::Grid => {
+            let axes: Vec<(String, usize)> = spec
+                .parameters
+                .iter()
+                .map(|p| {
+                    let n = match (&p.values, &p.range) {
+                        (Some(v), _) => v.len(),
+                        (None, Some(r)) => r.steps,
+                        (None, None) => 1,
+                    };
+                    (p.key.clone(), n)
+                })
+                .collect();
+            let total = axes
+                .iter()
+                .try_fold(1usize, |acc, (_, n)| acc.checked_mul((*n).max(1)));
+            if total.is_some_and(|t| t <= max_runs) {
+                return Ok(());
+            }
+            let sizes: Vec<String> = axes
+                .iter()
+                .take(8)
+                .map(|(k, n)| format!("parameters `{}`: {n} values", shorten(k)))
+                .collect();
+            let total = total.map_or_else(|| "more than 2^64".to_string(), |t| t.to_string());
+            Err(InputError::new(format!(
+                "the grid has {total} runs ({}{}), more than {max_runs}; {raise}",
+                sizes.join(" × "),
+                if axes.len() > 8 { " × …" } else { "" }
+            )))
+        }
+    }
 }
 
 /// `spacearm sweep-merge`: checks the shards and writes the whole sweep's tables.
