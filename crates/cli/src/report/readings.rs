@@ -231,7 +231,7 @@ fn reading_sentence(input: &Inputs, reading: PaperReading, claim: Option<&Claim>
                     .map_or("—".into(), |x| format!("{x:.4} s"))
             };
             s.push_str(&format!(
-                "; q{i} and q{j} start from the same `(e, edot)` and so converge at the same instant ({} and {})",
+                "; q{i} and q{j} start from the same `(e, edot)` and so converge together, up to round-off ({} and {})",
                 t(i),
                 t(j)
             ));
@@ -380,10 +380,31 @@ pub fn sections(input: &Inputs, claims: &mut Vec<Claim>, sections: &mut Vec<Sect
             .collect::<Vec<_>>()
             .join(" "),
     );
+    let paper_times = t2.values_of(Metric::ConvergenceTime, 0).unwrap_or_default();
+    let verdict = |r: PaperReading| find(r).map_or(Verdict::NotComparable, |c| c.verdict);
+    let (literal, zero) = (
+        verdict(PaperReading::Literal),
+        verdict(PaperReading::ZeroVelocity),
+    );
+    let why = if literal == Verdict::Confirmed && zero != Verdict::Confirmed {
+        format!(
+            "Here the `{}` reading orders the coordinates as the paper does and the `{}` reading does not: this is why the literal reading is the default.",
+            PaperReading::Literal.name(),
+            PaperReading::ZeroVelocity.name()
+        )
+    } else {
+        format!(
+            "In these runs the order claim is {} under the `{}` reading and {} under the `{}` reading (a shortened run can end before every coordinate has converged); the default follows docs/SPEC.md §2.3, whose argument is the one above at the paper's T.",
+            literal.word(),
+            PaperReading::Literal.name(),
+            zero.word(),
+            PaperReading::ZeroVelocity.name()
+        )
+    };
     text.push(format!(
-        "The paper's Table 2 has {} s ({}). That the literal reading orders the coordinates as the paper does, and the zero-velocity reading cannot tell q0 from q2, is why the literal reading is the default; every other table of this report uses it. Cases 1 and 2 ran under both (`cases/<case>/` and `cases/<case>-zero-velocity/`).",
-        slashed(&t2.values_of(Metric::ConvergenceTime, 0).unwrap_or_default()),
-        order_text(&t2.values_of(Metric::ConvergenceTime, 0).unwrap_or_default())
+        "The paper's Table 2 has {} s ({}). {why} Every other table of this report uses the default reading. Cases 1 and 2 ran under both (`cases/<case>/` and `cases/<case>-zero-velocity/`).",
+        slashed(&paper_times),
+        order_text(&paper_times)
     ));
     sections.push(Section::Heading {
         id: "readings",

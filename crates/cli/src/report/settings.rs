@@ -629,6 +629,8 @@ mod tests {
             "against `g2 = 1.3` and `1.9`, `N = 5` and `50`, `b1 = b2 = 0.5` and `2`, one change",
             "`[5 s, T]`",
             "`delta = 1e-3 rad`",
+            "its `literal` reading (the default, used by every table) as `q_d0 = 5/4 − 7/5 e^−t + 7/20 e^−4t`, `q_d1 = 27/20 + e^−t + 1/4 e^−4t`",
+            "its `zero_velocity` reading (`reference.reading = \"zero_velocity\"`, cases `case1-zero-velocity` and `case2-zero-velocity`) as `q_d0 = 5/4 − 7/5 e^−t + 7/20 e^−4t`, `q_d1 = 27/20 − e^−t + 1/4 e^−4t`",
         ] {
             assert!(text.contains(expected), "{expected}\nnot in\n{text}");
         }
