@@ -31,8 +31,56 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("spacearm: {e:#}");
+            eprintln!("spacearm: {}", shorten_lines(&format!("{e:#}")));
             ExitCode::from(error::exit_code(&e))
         }
     }
+}
+
+/// Longest line of an error message printed whole.
+const MAX_LINE: usize = 200;
+
+/// An error message with every line of more than [`MAX_LINE`] characters cut (a TOML syntax
+/// error quotes its source line, which may be a list of a million numbers): a line followed by a
+/// `^` marker line keeps a window around the marker, others their start; both say how long the
+/// line was.
+fn shorten_lines(text: &str) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::with_capacity(lines.len());
+    let mut i = 0;
+    while i < lines.len() {
+        let line = lines[i];
+        let chars: Vec<char> = line.chars().collect();
+        if chars.len() <= MAX_LINE {
+            out.push(line.to_string());
+            i += 1;
+            continue;
+        }
+        let marker = lines.get(i + 1).and_then(|m| {
+            let col = m.find('^')?;
+            m[..col]
+                .chars()
+                .all(|c| c == ' ' || c == '|')
+                .then_some(col)
+        });
+        match marker {
+            Some(col) => {
+                let start = col.saturating_sub(MAX_LINE / 2).min(chars.len());
+                let end = (col + 20).min(chars.len());
+                let gutter = line.find('|').map_or(0, |g| g + 2).min(start);
+                let head: String = chars[..gutter].iter().collect();
+                let window: String = chars[start..end].iter().collect();
+                out.push(format!("{head}…{window}… ({} characters)", chars.len()));
+                let gutter_text: String = lines[i + 1].chars().take(gutter).collect();
+                out.push(format!("{gutter_text}{}^", " ".repeat(col - start + 1)));
+                i += 2;
+            }
+            None => {
+                let head: String = chars[..MAX_LINE].iter().collect();
+                out.push(format!("{head}… ({} characters)", chars.len()));
+                i += 1;
+            }
+        }
+    }
+    out.join("\n")
 }
