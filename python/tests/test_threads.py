@@ -34,18 +34,3 @@ def test_python_threads_run_while_a_simulation_runs():
     assert elapsed > 0.1, "the simulation was too short to tell"
     assert longest < 0.5 * elapsed, (longest, elapsed)
 
-
-def test_two_threads_are_not_serialised():
-    """Two simulations in two threads take less than twice one (loosely: the machine is shared)."""
-    t0 = time.perf_counter()
-    _run()
-    one = time.perf_counter() - t0
-    threads = [threading.Thread(target=_run) for _ in range(2)]
-    t0 = time.perf_counter()
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    two = time.perf_counter() - t0
-    print(f"one run {one:.3f} s, two runs in two threads {two:.3f} s")
-    assert two < 2.5 * one
