@@ -206,8 +206,14 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
 /// resuming from it with `--resume` (see `crates/sim/src/sweep` and `spacearm sweep --help`).
 pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
     let start = Instant::now();
+    // The size first, on the file as written: checking a sweep computes its ranges' points.
+    if let Some(spec) = std::fs::read_to_string(&args.file)
+        .ok()
+        .and_then(|text| toml::from_str::<SweepSpec>(&text).ok())
+    {
+        check_runs(&spec, args.max_runs).map_err(|e| e.context(args.file.display()))?;
+    }
     let (spec, base) = load_sweep(&args.file)?;
-    check_runs(&spec, args.max_runs).map_err(|e| e.context(args.file.display()))?;
     let sweep = Sweep::new(&spec, base)
         .map_err(|e| match e {
             SweepError::Input(e) => SweepError::Input(e.context(args.file.display())),

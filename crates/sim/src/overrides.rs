@@ -291,8 +291,17 @@ fn materialise(root: &mut Value, path: &[Segment]) {
         };
         if let Some(list) = filled {
             if let (Value::Table(t), Some(_)) = (&mut *root, robot_list) {
-                t.entry("robot")
+                // A robot table with no preset and no lists is the default, the paper's robot:
+                // say so, so that the one list written out does not stand alone.
+                let robot = t
+                    .entry("robot")
                     .or_insert_with(|| Value::Table(Table::new()));
+                if let Value::Table(r) = robot {
+                    let lists = ["masses", "inertias", "lengths", "com_offsets"];
+                    if !r.contains_key("preset") && !lists.iter().any(|l| r.contains_key(*l)) {
+                        r.insert("preset".into(), Value::String("paper".into()));
+                    }
+                }
             }
             let (last, parents) = head.split_last().expect("split >= 1");
             if let (Some(Value::Table(t)), Segment::Key(k)) = (lookup_mut(root, parents), last) {

@@ -1,0 +1,1074 @@
+//! Adversarial inputs (issue 17), table-driven: data loss, runaway sizes, silent acceptance, lost
+//! keys, unsafe names, debris and late failures. Every case runs the real binary in a fresh
+//! folder and asserts the exit status, that the message names the key path or the limit, that
+//! nothing outside `--out` changed (a refused case: nothing at all) and that no staging folder
+//! is left.
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+use common::{stderr, stdout};
+
+/// One case: files to lay out, commands to run first, the command, and what must hold.
+struct Case {
+    name: String,
+    /// (relative path, contents); a path ending in `/` is an empty folder.
+    files: Vec<(String, String)>,
+    /// Commands run (and required to succeed) before the case, e.g. an earlier result.
+    before: Vec<Vec<String>>,
+    args: Vec<String>,
+    status: i32,
+    /// Texts the message (stderr, or stdout on success) must contain: key paths, limits.
+    needles: Vec<String>,
+    /// The `--out` folder, relative; files under it may change on success.
+    out: Option<String>,
+}
+
+fn case(name: &str, args: &[&str], status: i32, needles: &[&str]) -> Case {
+    let out = args
+        .iter()
+        .position(|a| *a == "--out")
+        .map(|i| args[i + 1].to_string());
+    Case {
+        name: name.to_string(),
+        files: Vec::new(),
+        before: Vec::new(),
+        args: args.iter().map(|s| s.to_string()).collect(),
+        status,
+        needles: needles.iter().map(|s| s.to_string()).collect(),
+        out,
+    }
+}
+
+impl Case {
+    fn file(mut self, path: &str, text: &str) -> Self {
+        self.files.push((path.to_string(), text.to_string()));
+        self
+    }
+    fn before(mut self, args: &[&str]) -> Self {
+        self.before
+            .push(args.iter().map(|s| s.to_string()).collect());
+        self
+    }
+}
+
+/// A short scenario file, broken by each case in one place.
+const SCENARIO: &str = r#"
+name = "adversarial"
+[sim]
+duration = 0.05
+[[controllers]]
+label = "NFTSMC"
+kind = "nftsmc"
+[[controllers]]
+label = "NFTSMC-WNN"
+kind = "nftsmc_wnn"
+"#;
+
+const SHORT: &str = "sim.duration=0.05";
+
+fn sweep_file(body: &str) -> String {
+    format!("scenario = \"case3\"\n[set]\n\"sim.duration\" = 0.05\n{body}")
+}
+
+fn run(dir: &Path, args: &[String]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spacearm"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the spacearm binary runs")
+}
+
+/// Every file and folder under `dir` (folders as `path/` with no bytes).
+fn snapshot(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let entry = entry.unwrap();
+            let path = entry.path();
+            let rel = path
+                .strip_prefix(dir)
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
+            let kind = entry.file_type().unwrap();
+            if kind.is_dir() {
+                out.insert(format!("{rel}/"), Vec::new());
+                stack.push(path);
+            } else if kind.is_symlink() {
+                let target = std::fs::read_link(&path).unwrap();
+                out.insert(rel, target.to_string_lossy().as_bytes().to_vec());
+            } else {
+                out.insert(rel, std::fs::read(&path).unwrap());
+            }
+        }
+    }
+    out
+}
+
+fn is_staging(name: &str) -> bool {
+    name.contains(".partial-") || name.contains(".old-") || name.contains(".spacearm-probe-")
+}
+
+/// Runs one case; `Err` says what did not hold.
+fn check(c: &Case) -> Result<(), String> {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("work");
+    std::fs::create_dir(&root).unwrap();
+    for (path, text) in &c.files {
+        let p = root.join(path);
+        if path.ends_with('/') {
+            std::fs::create_dir_all(&p).unwrap();
+            continue;
+        }
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        if let Some(target) = text.strip_prefix("symlink:") {
+            std::os::unix::fs::symlink(target, &p).unwrap();
+        } else {
+            std::fs::write(&p, text).unwrap();
+        }
+    }
+    for args in &c.before {
+        let out = run(&root, args);
+        if out.status.code() != Some(0) {
+            return Err(format!("setup {args:?} failed: {}", stderr(&out)));
+        }
+    }
+    let before = snapshot(tmp.path());
+    let out = run(&root, &c.args);
+    let after = snapshot(tmp.path());
+    let message = format!("{}{}", stderr(&out), stdout(&out));
+    let mut problems = Vec::new();
+    if out.status.code() != Some(c.status) {
+        problems.push(format!(
+            "exit status {:?}, expected {}",
+            out.status.code(),
+            c.status
+        ));
+    }
+    for needle in &c.needles {
+        if !message.contains(needle.as_str()) {
+            problems.push(format!("the message does not contain {needle:?}"));
+        }
+    }
+    if message.len() > 4000 {
+        problems.push(format!("the message has {} bytes", message.len()));
+    }
+    let out_prefix = c.out.as_ref().map(|o| {
+        let o = o.trim_end_matches('/');
+        format!("work/{o}/")
+    });
+    let may_change = |path: &str| {
+        c.status != 2
+            && out_prefix
+                .as_ref()
+                .is_some_and(|p| path.starts_with(p.as_str()) || format!("{path}/") == *p)
+    };
+    for (path, bytes) in &before {
+        if !may_change(path) && after.get(path) != Some(bytes) {
+            problems.push(format!("{path} changed or disappeared"));
+        }
+    }
+    for path in after.keys() {
+        if is_staging(path) {
+            problems.push(format!("staging folder left: {path}"));
+        } else if !before.contains_key(path) && !may_change(path) {
+            problems.push(format!("{path} was created outside --out"));
+        }
+    }
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{}: {}\n  args {:?}\n  message: {}",
+            c.name,
+            problems.join("; "),
+            c.args,
+            message.chars().take(600).collect::<String>()
+        ))
+    }
+}
+
+fn output_folder_cases() -> Vec<Case> {
+    let manifest = |files: &[&str]| {
+        let mut t = String::from("# Written by spacearm\n");
+        for f in files {
+            t.push_str(f);
+            t.push('\n');
+        }
+        t
+    };
+    vec![
+        case(
+            "a scenario file inside --out",
+            &["run", "R/my.toml", "--out", "R", "--no-plots", "-q"],
+            2,
+            &["refusing to replace R", "R/my.toml"],
+        )
+        .file("R/my.toml", SCENARIO),
+        case(
+            "a scenario file inside a folder with an earlier result",
+            &["run", "R/my.toml", "--out", "R", "--no-plots", "-q"],
+            2,
+            &["R/my.toml"],
+        )
+        .file("R/my.toml", SCENARIO)
+        .file("R/summary.csv", "label\n")
+        .file(
+            "R/spacearm-manifest.txt",
+            &manifest(&["summary.csv", "my.toml"]),
+        ),
+        case(
+            "a folder of the user's notes",
+            &["run", "case3", "--out", "notes", "--set", SHORT, "-q"],
+            2,
+            &["refusing to replace notes", "thesis.tex"],
+        )
+        .file("notes/thesis.tex", "precious"),
+        case(
+            "--out .",
+            &["run", "case3", "--out", ".", "--set", SHORT, "-q"],
+            2,
+            &["refusing to replace .", "current directory"],
+        ),
+        case(
+            "--out ./",
+            &["run", "case3", "--out", "./", "--set", SHORT, "-q"],
+            2,
+            &["current directory"],
+        ),
+        case(
+            "--out sub/.. (the current directory)",
+            &["run", "case3", "--out", "sub/..", "--set", SHORT, "-q"],
+            2,
+            &["current directory"],
+        )
+        .file("sub/", ""),
+        case(
+            "--out .. (a parent of the current directory)",
+            &["run", "case3", "--out", "..", "--set", SHORT, "-q"],
+            2,
+            &["one of its parents"],
+        ),
+        case(
+            "--out a file",
+            &["run", "case3", "--out", "f.txt", "--set", SHORT, "-q"],
+            2,
+            &["refusing to replace f.txt", "is a file"],
+        )
+        .file("f.txt", "keep"),
+        case(
+            "--out below a file",
+            &["run", "case3", "--out", "f.txt/out", "--set", SHORT, "-q"],
+            2,
+            &["f.txt is a file"],
+        )
+        .file("f.txt", "keep"),
+        case(
+            "--out the scenario file itself",
+            &["run", "my.toml", "--out", "my.toml", "-q"],
+            2,
+            &["my.toml"],
+        )
+        .file("my.toml", SCENARIO),
+        case(
+            "--out a parent of the scenario file, by a longer path",
+            &["run", "a/b/my.toml", "--out", "a/./b/../", "-q"],
+            2,
+            &["a/b/my.toml"],
+        )
+        .file("a/b/my.toml", SCENARIO),
+        case(
+            "a result folder where the user added a file",
+            &[
+                "run",
+                "case3",
+                "--out",
+                "R",
+                "--set",
+                SHORT,
+                "--no-plots",
+                "-q",
+            ],
+            2,
+            &["mine.txt", "not in its spacearm-manifest.txt"],
+        )
+        .file("R/summary.csv", "x")
+        .file("R/spacearm-manifest.txt", &manifest(&["summary.csv"]))
+        .file("R/mine.txt", "precious"),
+        case(
+            "a user file deep inside a result folder",
+            &[
+                "run",
+                "case3",
+                "--out",
+                "R",
+                "--set",
+                SHORT,
+                "--no-plots",
+                "-q",
+            ],
+            2,
+            &["NFTSMC/deep/x.dat"],
+        )
+        .file("R/summary.csv", "x")
+        .file("R/spacearm-manifest.txt", &manifest(&["summary.csv"]))
+        .file("R/NFTSMC/deep/x.dat", "precious"),
+        case(
+            "a result folder of an older spacearm (no manifest)",
+            &["run", "case3", "--out", "R", "--set", SHORT, "-q"],
+            2,
+            &["holds summary.csv but no spacearm-manifest.txt"],
+        )
+        .file("R/summary.csv", "x")
+        .file("R/scenario.toml", "name = \"x\""),
+        case(
+            "a symbolic link inside --out",
+            &["run", "case3", "--out", "R", "--set", SHORT, "-q"],
+            2,
+            &["link"],
+        )
+        .file("R/summary.csv", "x")
+        .file("R/spacearm-manifest.txt", &manifest(&["summary.csv"]))
+        .file("R/link", "symlink:../elsewhere"),
+        case(
+            "--out a symbolic link to a folder",
+            &["run", "case3", "--out", "L", "--set", SHORT, "-q"],
+            2,
+            &["symbolic link"],
+        )
+        .file("target/", "")
+        .file("L", "symlink:target"),
+        case(
+            "an earlier result is replaced",
+            &[
+                "run",
+                "case3",
+                "--out",
+                "R",
+                "--set",
+                SHORT,
+                "--no-plots",
+                "-q",
+            ],
+            0,
+            &[],
+        )
+        .before(&["run", "case3", "--out", "R", "--set", SHORT, "-q"]),
+        case(
+            "an empty folder is used",
+            &[
+                "run",
+                "case3",
+                "--out",
+                "E",
+                "--set",
+                SHORT,
+                "--no-plots",
+                "-q",
+            ],
+            0,
+            &[],
+        )
+        .file("E/", ""),
+        case(
+            "a sweep into the folder of its own sweep file",
+            &["sweep", "S/sweep.toml", "--out", "S", "-q"],
+            2,
+            &["S/sweep.toml"],
+        )
+        .file(
+            "S/sweep.toml",
+            &sweep_file("[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.8]\n"),
+        ),
+        case(
+            "a sweep into a folder of user files",
+            &["sweep", "sweep.toml", "--out", "S", "-q"],
+            2,
+            &["refusing to replace S", "data.csv"],
+        )
+        .file(
+            "sweep.toml",
+            &sweep_file("[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.8]\n"),
+        )
+        .file("S/data.csv", "precious"),
+        case(
+            "sweep --out .",
+            &["sweep", "sweep.toml", "--out", ".", "-q"],
+            2,
+            &["--out"],
+        )
+        .file(
+            "sweep.toml",
+            &sweep_file("[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.8]\n"),
+        ),
+        case(
+            "reproduce --out . is refused before running",
+            &["reproduce", "--out", ".", "--duration", "0.05", "-q"],
+            2,
+            &["current directory"],
+        ),
+        case(
+            "reproduce into a folder of user files",
+            &["reproduce", "--out", "rep", "--duration", "0.05", "-q"],
+            2,
+            &["paper.pdf"],
+        )
+        .file("rep/paper.pdf", "precious"),
+    ]
+}
+
+fn limit_cases() -> Vec<Case> {
+    // One argument may hold at most 128 kB: 20000 entries on the command line, 250000 in a file.
+    let long_list: String = format!(
+        "[{}]",
+        (0..20_000).map(|_| "1.0").collect::<Vec<_>>().join(",")
+    );
+    let long_file = format!(
+        "[robot]\npreset = \"paper\"\nmasses = [{}]\n",
+        (0..250_000).map(|_| "1.0").collect::<Vec<_>>().join(", ")
+    );
+    let long_syntax = format!(
+        "[robot]\nmasses = [{},,]\n",
+        (0..100_000).map(|_| "1.0").collect::<Vec<_>>().join(", ")
+    );
+    vec![
+        case(
+            "sim.duration = 1e9 is refused at check",
+            &["check", "case3", "--set", "sim.duration=1e9"],
+            2,
+            &["sim.duration", "sim.limits.samples = 1e9", "1e13 steps"],
+        ),
+        case(
+            "sim.duration = 1e9 is refused by run before --out is made",
+            &["run", "case3", "--set", "sim.duration=1e9", "--out", "o"],
+            2,
+            &["sim.duration", "sim.limits.samples"],
+        ),
+        case(
+            "a tiny dt",
+            &["check", "case3", "--set", "sim.dt=1e-12", "--set", "sim.control_period=1e-12"],
+            2,
+            &["sim.duration", "sim.limits.samples"],
+        ),
+        case(
+            "a record over 2 GiB",
+            &["check", "case3", "--set", "sim.duration=1e5"],
+            2,
+            &["record.every", "sim.limits.record_bytes = 2 GiB", "59.6 GiB"],
+        ),
+        case(
+            "a record over 2 GiB in a sweep's [set]",
+            &["sweep", "sweep.toml", "--out", "S", "-q"],
+            2,
+            &["record.every", "sim.limits.record_bytes"],
+        )
+        .file(
+            "sweep.toml",
+            "scenario = \"case3\"\n[set]\n\"sim.duration\" = 1e5\n[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.8]\n",
+        ),
+        case(
+            "raised limits are accepted",
+            &[
+                "check",
+                "case3",
+                "--set",
+                "sim.duration=2e5",
+                "--set",
+                "sim.limits.samples=2e9",
+                "--set",
+                "record.every=1000000",
+            ],
+            0,
+            &["is valid"],
+        ),
+        case(
+            "a limit of 0",
+            &["check", "case3", "--set", "sim.limits.samples=0"],
+            2,
+            &["sim.limits.samples"],
+        ),
+        case(
+            "a negative limit",
+            &["check", "case3", "--set", "sim.limits.record_bytes=-1"],
+            2,
+            &["sim.limits.record_bytes"],
+        ),
+        case(
+            "an unknown limit",
+            &["check", "case3", "--set", "sim.limits.runs=5"],
+            2,
+            &["runs", "sim.limits"],
+        ),
+        case(
+            "a grid of a million runs",
+            &["sweep", "sweep.toml", "--out", "S", "-q"],
+            2,
+            &["1000000 runs", "nominal.kappa", "--max-runs = 100000"],
+        )
+        .file(
+            "sweep.toml",
+            &sweep_file(
+                "[[parameters]]\nkey = \"nominal.kappa\"\nrange = { start = 0.5, stop = 1.0, steps = 1000 }\n\
+                 [[parameters]]\nkey = \"controllers.*.reaching.eps\"\nrange = { start = 0.1, stop = 1.0, steps = 1000 }\n",
+            ),
+        ),
+        case(
+            "a grid whose size overflows",
+            &["sweep", "sweep.toml", "--out", "S", "-q"],
+            2,
+            &["more than 2^64", "--max-runs"],
+        )
+        .file(
+            "sweep.toml",
+            &sweep_file(
+                "[[parameters]]\nkey = \"nominal.kappa\"\nrange = { start = 0.5, stop = 1.0, steps = 18446744073709551615 }\n\
+                 [[parameters]]\nkey = \"sim.dt\"\nrange = { start = 0.5, stop = 1.0, steps = 18446744073709551615 }\n",
+            ),
+        ),
+        case(
+            "a Monte Carlo sweep of 200000 runs",
+            &["sweep", "sweep.toml", "--out", "S", "-q"],
+            2,
+            &["runs = 200000", "--max-runs = 100000"],
+        )
+        .file(
+            "sweep.toml",
+            &sweep_file(
+                "mode = \"monte_carlo\"\nruns = 200000\n[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.8]\n",
+            )
+            .replace("[set]\n\"sim.duration\" = 0.05\nmode = \"monte_carlo\"\nruns = 200000\n", "mode = \"monte_carlo\"\nruns = 200000\n[set]\n\"sim.duration\" = 0.05\n"),
+        ),
+        case(
+            "a Monte Carlo sweep of 2 million runs",
+            &["sweep", "sweep.toml", "--out", "S", "-q"],
+            2,
+            &["runs = 2000000"],
+        )
+        .file(
+            "sweep.toml",
+            "scenario = \"case3\"\nmode = \"monte_carlo\"\nruns = 2000000\n[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.8]\n",
+        ),
+        case(
+            "a 250000-entry list in a file is not echoed",
+            &["check", "masses.toml"],
+            2,
+            &["robot.masses", "(250000 values)"],
+        )
+        .file("masses.toml", &long_file),
+        case(
+            "a 20000-entry list on the command line is not echoed",
+            &["check", "case3", "--set", &format!("robot.masses={long_list}")],
+            2,
+            &["robot.masses", "(20000 values)"],
+        ),
+        case(
+            "a long list in a per-coordinate value",
+            &["check", "case3", "--set", &format!("initial.q={long_list}")],
+            2,
+            &["initial.q", "(20000 values)"],
+        ),
+        case(
+            "a syntax error on a 500 kB line is not echoed",
+            &["check", "long.toml"],
+            2,
+            &["extra comma", "characters)"],
+        )
+        .file("long.toml", &long_syntax),
+        case(
+            "a long string value is not echoed",
+            &[
+                "check",
+                "case3",
+                "--set",
+                &format!("controllers[0].kind=\"{}\"", "k".repeat(50_000)),
+            ],
+            2,
+            &["controllers.NFTSMC.kind", "characters)"],
+        ),
+    ]
+}
+
+fn acceptance_cases() -> Vec<Case> {
+    let mut cases = vec![
+        case(
+            "an empty step in a key",
+            &["check", "case3", "--set", "sim..duration=0.05"],
+            2,
+            &["key `sim..duration`"],
+        ),
+        case(
+            "a trailing dot",
+            &["check", "case3", "--set", "sim.duration.=0.05"],
+            2,
+            &["key `sim.duration.`"],
+        ),
+        case(
+            "a misspelled swept key",
+            &["sweep", "sweep.toml", "--out", "S", "-q"],
+            2,
+            &["nominal.kapa"],
+        )
+        .file(
+            "sweep.toml",
+            &sweep_file("[[parameters]]\nkey = \"nominal.kapa\"\nvalues = [0.8, 0.9]\n"),
+        ),
+        case(
+            "robot.masses[0]=35 on case3 is applied",
+            &["show", "case3", "--set", "robot.masses[0]=35"],
+            0,
+            &["masses = [35.0, 4.0, 3.0]"],
+        ),
+        case(
+            "robot.com_offsets[2]=0.4 is applied",
+            &["show", "case3", "--set", "robot.com_offsets[2]=0.4"],
+            0,
+            &["com_offsets = [0.0, 0.5, 0.4]"],
+        ),
+        case(
+            "initial.q[1]=1.5 broadcasts the rest",
+            &["show", "case3", "--set", "initial.q[1]=1.5"],
+            0,
+            &["q = [2.0, 1.5, 2.0]"],
+        ),
+        case(
+            "an index past the robot's bodies",
+            &["check", "case3", "--set", "robot.masses[9]=1"],
+            2,
+            &["key `robot.masses[9]`", "out of range"],
+        ),
+        case(
+            "an index into a list that does not exist",
+            &["check", "case3", "--set", "sim.nothing[0]=1"],
+            2,
+            &["key `sim.nothing`"],
+        ),
+        case(
+            "an index into a table",
+            &["check", "case3", "--set", "sim[0]=1"],
+            2,
+            &["key `sim[0]`"],
+        ),
+        case(
+            "run with robot.masses[0]=35 on a scenario file",
+            &[
+                "run",
+                "my.toml",
+                "--set",
+                "robot.masses[0]=35",
+                "--out",
+                "o",
+                "--no-plots",
+                "-q",
+            ],
+            0,
+            &[],
+        )
+        .file("my.toml", SCENARIO),
+    ];
+    for preset in [
+        "case1",
+        "case1-hosmc",
+        "case1-params",
+        "case2",
+        "case3",
+        "case4",
+        "open-loop",
+    ] {
+        cases.push(case(
+            &format!("robot.masses[0]=35 on {preset}"),
+            &["check", preset, "--set", "robot.masses[0]=35"],
+            0,
+            &["is valid"],
+        ));
+    }
+    cases
+}
+
+fn key_cases() -> Vec<Case> {
+    let set = |name: &str, key: &str, needles: &[&str]| {
+        case(name, &["check", "case3", "--set", key], 2, needles)
+    };
+    vec![
+        set(
+            "an unknown boundary kind",
+            "controllers[0].reaching.boundary.kind=bogus",
+            &["controllers.NFTSMC.reaching.boundary.kind", "bogus"],
+        ),
+        set(
+            "WNN centres of the wrong length",
+            "controllers[1].wnn.centres=[1,2,3,4,5,6,7]",
+            &["controllers.NFTSMC-WNN.wnn.centres", "invalid length"],
+        ),
+        set(
+            "a WNN centre that is not a number",
+            "controllers[1].wnn.centres=[1,\"a\"]",
+            &["controllers.NFTSMC-WNN.wnn.centres[1]"],
+        ),
+        set(
+            "an unknown WNN key",
+            "controllers[1].wnn.bogus=1",
+            &["controllers.NFTSMC-WNN.wnn.bogus"],
+        ),
+        set(
+            "a reaching eps as text",
+            "controllers[1].reaching.eps=\"x\"",
+            &["controllers.NFTSMC-WNN.reaching.eps"],
+        ),
+        set(
+            "an unknown key in a controller's initial state",
+            "controllers[1].initial.bogus=1",
+            &["controllers.NFTSMC-WNN.initial.bogus"],
+        ),
+        set(
+            "a kind that is a number",
+            "controllers[1].kind=3",
+            &["controllers.NFTSMC-WNN.kind"],
+        ),
+        set(
+            "an unknown kind",
+            "controllers[0].kind=\"pid\"",
+            &["controllers.NFTSMC.kind", "nftsmc"],
+        ),
+        set(
+            "a label that is a number",
+            "controllers[0].label=3",
+            &["controllers[].label"],
+        ),
+        set(
+            "an unknown surface key",
+            "controllers[0].surface.bogus=1",
+            &["controllers.NFTSMC.surface.bogus"],
+        ),
+        set(
+            "a reaching table with a kind",
+            "controllers[0].reaching={kind=\"bogus\"}",
+            &["controllers.NFTSMC.reaching.kind"],
+        ),
+        set(
+            "an unknown top-level controller key",
+            "controllers[0].bogus.x=1",
+            &["controllers.NFTSMC.bogus"],
+        ),
+        set(
+            "a negative WNN learning rate",
+            "controllers[1].wnn.learning_rate=-1",
+            &["controllers[1].wnn.learning_rate"],
+        ),
+        case(
+            "a nested error in a scenario file",
+            &["check", "my.toml"],
+            2,
+            &["controllers.NFTSMC.reaching.boundary.kind"],
+        )
+        .file(
+            "my.toml",
+            &SCENARIO.replace(
+                "kind = \"nftsmc\"\n",
+                "kind = \"nftsmc\"\nreaching = { boundary = { kind = \"cube\" } }\n",
+            ),
+        ),
+        case(
+            "a nested error under a label with spaces",
+            &["check", "my.toml"],
+            2,
+            &["controllers[label = \"my controller\"].wnn.dilation"],
+        )
+        .file(
+            "my.toml",
+            &SCENARIO.replace(
+                "label = \"NFTSMC-WNN\"\nkind = \"nftsmc_wnn\"\n",
+                "label = \"my controller\"\nkind = \"nftsmc_wnn\"\nwnn = { dilation = \"two\" }\n",
+            ),
+        ),
+    ]
+}
+
+fn name_cases() -> Vec<Case> {
+    let label = |name: &str, value: &str, needles: &[&str]| {
+        case(
+            name,
+            &[
+                "check",
+                "case3",
+                "--set",
+                &format!("controllers[0].label={value}"),
+            ],
+            2,
+            needles,
+        )
+    };
+    vec![
+        label(
+            "a label `plots`",
+            "\"plots\"",
+            &["controllers[0].label", "plots"],
+        ),
+        label("a label `PLOTS`", "\"PLOTS\"", &["controllers[0].label"]),
+        label(
+            "a label `summary.csv`",
+            "\"summary.csv\"",
+            &["controllers[0].label"],
+        ),
+        label(
+            "a label `scenario.toml`",
+            "\"Scenario.TOML\"",
+            &["controllers[0].label"],
+        ),
+        label(
+            "a label naming the manifest",
+            "\"spacearm-manifest.txt\"",
+            &["controllers[0].label"],
+        ),
+        label(
+            "a label with BEL",
+            "\"a\\u0007b\"",
+            &["controllers[0].label", "U+0007"],
+        ),
+        label(
+            "a label with NUL",
+            "\"a\\u0000b\"",
+            &["controllers[0].label", "U+0000"],
+        ),
+        label(
+            "a label with a newline",
+            "\"a\\nb\"",
+            &["controllers[0].label", "U+000A"],
+        ),
+        label(
+            "a label with a tab",
+            "\"a\\tb\"",
+            &["controllers[0].label", "U+0009"],
+        ),
+        label(
+            "a label with ESC",
+            "\"\\u001b[31mred\"",
+            &["controllers[0].label", "U+001B"],
+        ),
+        label(
+            "a label whose folder clashes with the other's",
+            "\"nftsmc-wnn\"",
+            &["controllers[1].label"],
+        ),
+        case(
+            "a label that climbs out stays inside --out",
+            &[
+                "run",
+                "case3",
+                "--set",
+                SHORT,
+                "--set",
+                "controllers[0].label=\"../../escape\"",
+                "--out",
+                "o",
+                "-q",
+            ],
+            0,
+            &[],
+        ),
+        case(
+            "a label with markup and quotes",
+            &[
+                "run",
+                "case3",
+                "--set",
+                SHORT,
+                "--set",
+                "controllers[0].label=\"<b>&\\\"x\\\",y</b>\"",
+                "--out",
+                "o",
+                "-q",
+            ],
+            0,
+            &[],
+        ),
+    ]
+}
+
+fn late_failure_cases() -> Vec<Case> {
+    vec![
+        case(
+            "an invalid scenario leaves no --out",
+            &["run", "case3", "--set", "sim.dt=-1", "--out", "o"],
+            2,
+            &["sim.dt"],
+        ),
+        case(
+            "a 1000 s run into a file is refused at once",
+            &["run", "case3", "--set", "sim.duration=1000", "--out", "f.txt/x"],
+            2,
+            &["f.txt is a file"],
+        )
+        .file("f.txt", "keep"),
+        case(
+            "a 1000 s run into a user folder is refused at once",
+            &["run", "case3", "--set", "sim.duration=1000", "--out", "notes"],
+            2,
+            &["notes.md"],
+        )
+        .file("notes/notes.md", "keep"),
+        case(
+            "a sweep into a file is refused before it runs",
+            &["sweep", "sweep.toml", "--out", "f.txt", "-q"],
+            2,
+            &["is a file"],
+        )
+        .file(
+            "sweep.toml",
+            "scenario = \"case3\"\n[set]\n\"sim.duration\" = 1000\n[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.8, 0.9]\n",
+        )
+        .file("f.txt", "keep"),
+        case(
+            "sweep-merge into the folder of a shard",
+            &["sweep-merge", "sh/1", "--out", "sh", "-q"],
+            2,
+            &["sh/1"],
+        )
+        .before(&[
+            "sweep",
+            "sweep.toml",
+            "--shard",
+            "1/1",
+            "--out",
+            "sh/1",
+            "-q",
+        ])
+        .file(
+            "sweep.toml",
+            &sweep_file("[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.8]\n"),
+        ),
+    ]
+}
+
+fn all_cases() -> Vec<Case> {
+    let mut cases = output_folder_cases();
+    cases.extend(limit_cases());
+    cases.extend(acceptance_cases());
+    cases.extend(key_cases());
+    cases.extend(name_cases());
+    cases.extend(late_failure_cases());
+    cases
+}
+
+#[test]
+fn adversarial_inputs_fail_safely_and_name_the_key() {
+    let cases = all_cases();
+    assert!(cases.len() >= 60, "{} cases", cases.len());
+    let start = Instant::now();
+    let failures: Vec<String> = cases.iter().filter_map(|c| check(c).err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+    // Refusals come before any simulation: the 1000 s runs above never started.
+    assert!(
+        start.elapsed() < Duration::from_secs(120),
+        "{:?}",
+        start.elapsed()
+    );
+}
+
+/// Sends `signal` to a child and waits for it.
+fn signal(child: &mut std::process::Child, signal: &str) -> std::process::ExitStatus {
+    let pid = child.id().to_string();
+    let status = Command::new("kill")
+        .args([&format!("-{signal}"), pid.as_str()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    child.wait().unwrap()
+}
+
+/// SIGINT and SIGTERM while the results are written: the staging folder goes, an earlier result
+/// in `--out` stays as it was, and the exit status is 130.
+#[test]
+fn an_interrupt_while_writing_leaves_no_staging_folder() {
+    for sig in ["INT", "TERM"] {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        let earlier = run(
+            dir,
+            &["run", "case3", "--set", SHORT, "--out", "R", "-q"].map(String::from),
+        );
+        assert_eq!(earlier.status.code(), Some(0), "{}", stderr(&earlier));
+        let before = snapshot(dir);
+        // A record of every sample of a 10 s run: tens of MB to write.
+        let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
+            .args([
+                "run",
+                "case3",
+                "--set",
+                "sim.duration=10",
+                "--set",
+                "record.every=1",
+                "--out",
+                "R",
+                "--no-plots",
+                "-q",
+            ])
+            .current_dir(dir)
+            .spawn()
+            .unwrap();
+        let deadline = Instant::now() + Duration::from_secs(120);
+        let staging = || {
+            std::fs::read_dir(dir)
+                .unwrap()
+                .any(|e| is_staging(&e.unwrap().file_name().to_string_lossy()))
+        };
+        while !staging() && Instant::now() < deadline {
+            if child.try_wait().unwrap().is_some() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        let status = if child.try_wait().unwrap().is_none() {
+            signal(&mut child, sig)
+        } else {
+            // Finished before we saw the write phase: nothing to test on this machine.
+            child.wait().unwrap()
+        };
+        let after = snapshot(dir);
+        let left: Vec<&String> = after.keys().filter(|p| is_staging(p)).collect();
+        assert!(left.is_empty(), "SIG{sig}: staging left: {left:?}");
+        if status.code() == Some(130) {
+            assert_eq!(before, after, "SIG{sig}: --out changed");
+        } else {
+            assert_eq!(status.code(), Some(0), "SIG{sig}: {status:?}");
+        }
+    }
+}
+
+/// SIGINT during the simulation: nothing is written, exit status 130.
+#[test]
+fn an_interrupt_while_simulating_writes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
+        .args([
+            "run",
+            "case3",
+            "--set",
+            "sim.duration=1000",
+            "--out",
+            "o",
+            "-q",
+        ])
+        .current_dir(tmp.path())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+    let status = signal(&mut child, "INT");
+    assert_eq!(status.code(), Some(130));
+    assert!(
+        snapshot(tmp.path()).is_empty(),
+        "{:?}",
+        snapshot(tmp.path())
+    );
+}
