@@ -206,14 +206,17 @@ def reproduce(
     jobs: Optional[int] = None,
     sensitivity: bool = True,
     quiet: bool = False,
+    record_every: Optional[int] = None,
 ) -> pathlib.Path:
     """Reproduces the paper: every case of its study and the HTML report, as
     ``spacearm reproduce --out OUT_DIR`` does. Returns the path of ``index.html``.
 
     ``duration`` shortens every case (s) for quick checks; ``sensitivity=False`` skips the
-    sensitivity grid; ``quiet`` silences the progress log. Warns if a run stopped early.
+    sensitivity grid; ``quiet`` silences the progress log; ``record_every`` is the cases'
+    recording interval in control samples (default 200; 10 for the presets' own). Warns if a
+    run stopped early.
     """
-    code, log = _spacearm.reproduce(out_dir, duration, jobs, sensitivity, quiet)
+    code, log = _spacearm.reproduce(out_dir, duration, jobs, sensitivity, quiet, record_every)
     if log and not quiet:
         print(log, end="")
     if code != 0:

@@ -83,6 +83,7 @@ def reproduce(
     jobs: Optional[int] = None,
     sensitivity: bool = True,
     quiet: bool = False,
+    record_every: Optional[int] = None,
 ) -> Tuple[int, str]:
     """Writes the reproduction report; the command's exit status and its log."""
 

@@ -352,10 +352,10 @@ fn sweep<'py>(
 /// Reproduces the paper's study into `out` (the report `spacearm reproduce` writes); returns
 /// the command's exit status (1 if a run stopped early) and its log.
 #[pyfunction]
-#[pyo3(signature = (out, duration=None, jobs=None, sensitivity=true, quiet=false))]
+#[pyo3(signature = (out, duration=None, jobs=None, sensitivity=true, quiet=false, record_every=None))]
 fn reproduce(
     py: Python<'_>, out: &Bound<'_, PyAny>, duration: Option<f64>, jobs: Option<usize>,
-    sensitivity: bool, quiet: bool,
+    sensitivity: bool, quiet: bool, record_every: Option<u64>,
 ) -> PyResult<(u8, String)> {
     let out = path_string(out)?
         .map(PathBuf::from)
@@ -365,6 +365,7 @@ fn reproduce(
         jobs,
         no_sensitivity: !sensitivity,
         quiet,
+        record_every,
     };
     let (code, log) = py
         .detach(|| {

@@ -182,6 +182,11 @@ pub struct ReproduceArgs {
     /// Skip the sensitivity grid (integration step, eps, boundary layer, kappa).
     #[arg(long)]
     pub no_sensitivity: bool,
+    /// Record every K-th control sample in the cases' time series (default 200, one row per
+    /// 20 ms; 10 gives the presets' 1 ms, and a folder about ten times larger). The metrics use
+    /// every sample either way.
+    #[arg(long, value_name = "K")]
+    pub record_every: Option<u64>,
     /// Print only errors.
     #[arg(long, short)]
     pub quiet: bool,

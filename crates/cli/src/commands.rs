@@ -456,6 +456,7 @@ pub fn reproduce(args: &ReproduceArgs, out: &mut impl Write) -> Result<u8> {
         jobs: args.jobs,
         no_sensitivity: args.no_sensitivity,
         quiet: args.quiet,
+        record_every: args.record_every,
     };
     crate::report::reproduce(&args.out, &options, out)
 }

@@ -202,6 +202,14 @@ fn reproduce_writes_every_promised_file() {
     );
     let html = check_common(&dir);
     assert!(html.contains("Skipped (<code>--no-sensitivity</code>)"));
+    // The cases record one row per 200 control samples (20 ms), the last sample included.
+    let t = time_column(&dir.join("cases/case3/NFTSMC/timeseries.csv"));
+    assert_eq!(t.len(), 26, "0 to 0.5 s every 20 ms: {t:?}");
+    assert!(
+        (t[1] - 0.02).abs() < 1e-12 && (t[25] - 0.5).abs() < 1e-12,
+        "{t:?}"
+    );
+    assert!(html.contains("one in every 200 control samples, a row per 20 ms"));
     assert!(!dir.join("sensitivity").exists());
     // The caption command for a reduced run names the duration and window.
     assert!(html.contains("--set sim.duration=0.5 --set metrics.window=[0.125,0.5]"));
@@ -260,6 +268,48 @@ fn reproduce_with_a_tiny_sensitivity_grid() {
     assert!(
         html.contains("max(rho_hat_i, rho_min)"),
         "says what rho_min is"
+    );
+}
+
+/// The `t` column of a time series CSV.
+fn time_column(path: &Path) -> Vec<f64> {
+    csv_rows(&read(path))
+        .iter()
+        .skip(1)
+        .map(|r| r[0].parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn full_rate_series_on_request() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("report");
+    let out = spacearm(&[
+        "reproduce",
+        "--out",
+        &dir.to_string_lossy(),
+        "--duration",
+        "0.1",
+        "--no-sensitivity",
+        "--record-every",
+        "10",
+        "-q",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let t = time_column(&dir.join("cases/case1/NFTSMC/timeseries.csv"));
+    assert_eq!(t.len(), 101, "0 to 0.1 s every 1 ms");
+    let zero = spacearm(&[
+        "reproduce",
+        "--out",
+        &root.path().join("zero").to_string_lossy(),
+        "--record-every",
+        "0",
+    ]);
+    assert_eq!(zero.status.code(), Some(2));
+    assert!(
+        stderr(&zero).contains("--record-every 0"),
+        "{}",
+        stderr(&zero)
     );
 }
 

@@ -178,6 +178,19 @@ fn findings(outcomes: &Outcomes, claims: &[Claim]) -> Vec<String> {
     f
 }
 
+/// What the cases' time series hold: every K-th control sample, and what the metrics use.
+fn record_interval_sentence(cases: &[Case]) -> String {
+    let Some(c) = cases.first() else {
+        return String::new();
+    };
+    let every = c.scenario.record_every();
+    let interval = every as f64 * c.scenario.sim().control_period;
+    format!(
+        "Their time series (and the figures above) hold one in every {every} control samples, a row per {} ms; the metrics use every sample.",
+        spacearm_sim::record::format_number(interval * 1e3)
+    )
+}
+
 /// How far (s) our Case 2 time may be from the paper's and still confirm it.
 const CASE2_TOLERANCE: f64 = 0.5;
 
@@ -472,7 +485,10 @@ pub fn build(input: &Inputs) -> Result<Report> {
     sections.push(Section::Heading {
         id: "cases",
         title: "Cases and files".into(),
-        text: vec!["Each case's complete result folder (scenario.toml, summary.csv, per-controller time series and metrics, plots), as `spacearm run` writes it:".into()],
+        text: vec![format!(
+            "Each case's complete result folder (scenario.toml, summary.csv, per-controller time series and metrics, plots), as `spacearm run` writes it. {} The command beside each case writes it with the preset's own recording interval.",
+            record_interval_sentence(input.cases)
+        )],
     });
     sections.push(Section::Links(
         input

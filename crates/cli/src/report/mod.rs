@@ -124,7 +124,15 @@ pub struct Options {
     pub no_sensitivity: bool,
     /// Print only errors.
     pub quiet: bool,
+    /// Record every K-th control sample in the cases' time series (default
+    /// [`RECORD_EVERY`]); the metrics use every sample whatever K is.
+    pub record_every: Option<u64>,
 }
+
+/// The cases' default recording interval in control samples: one row per 20 ms at the
+/// paper's 1e-4 s control period, which keeps the report folder small; the figures draw from
+/// these rows (`--record-every 10` gives the presets' own 1 ms, as `spacearm run` does).
+pub const RECORD_EVERY: u64 = 200;
 
 /// The steady-state window for a run of `duration` seconds: `[min(5, T/4), T]`, which is
 /// docs/SPEC.md's default `[5 s, T]` at the paper's T = 20 s and keeps three quarters of a shortened run.
@@ -181,7 +189,18 @@ fn scenarios(opts: &Options) -> Result<Vec<(CaseDef, CheckedScenario)>> {
             .into());
         }
     }
-    let overrides = duration_overrides(opts.duration);
+    let every = opts.record_every.unwrap_or(RECORD_EVERY);
+    if every == 0 {
+        return Err(InputError::new(
+            "--record-every 0: expected a whole number of control samples, at least 1",
+        )
+        .into());
+    }
+    let mut overrides = duration_overrides(opts.duration);
+    overrides.push(Override {
+        key: "record.every".into(),
+        value: Value::Integer(i64::try_from(every).unwrap_or(i64::MAX)),
+    });
     let mut scenarios = Vec::new();
     for def in CASES {
         let mut tree = scenario_tree(def.preset)?;
