@@ -1,0 +1,65 @@
+//! `[sim.limits]`: sizes refused when the scenario is checked, with the key, the size and the
+//! limit; raising a limit lets the scenario through; long values are shortened in messages.
+
+use spacearm_sim::presets;
+use spacearm_sim::scenario::settings::LimitsSpec;
+use spacearm_sim::values::shorten;
+
+#[test]
+fn too_many_steps_are_refused_at_check_time_naming_the_key_and_limit() {
+    let mut s = presets::case3();
+    s.sim.duration = 1e9;
+    let e = s.validate().unwrap_err();
+    assert_eq!(e.path, "sim.duration");
+    assert!(e.expected.contains("sim.limits.samples = 1e9"), "{e}");
+    assert!(e.expected.contains("1e13 steps"), "{e}");
+}
+
+#[test]
+fn a_record_over_the_memory_limit_is_refused_and_a_raised_limit_passes() {
+    let mut s = presets::case3();
+    s.sim.duration = 1e5;
+    let e = s.validate().unwrap_err();
+    assert_eq!(e.path, "record.every");
+    assert!(
+        e.expected.contains("sim.limits.record_bytes = 2 GiB"),
+        "{e}"
+    );
+    s.sim.limits.record_bytes = 100 << 30;
+    s.validate().unwrap();
+    s.record.every = 1_000;
+    s.sim.limits = LimitsSpec::default();
+    s.validate().unwrap();
+}
+
+#[test]
+fn default_limits_are_not_written_and_raised_ones_read_back() {
+    let mut s = presets::case3();
+    assert!(!s.to_toml_string().unwrap().contains("limits"));
+    s.sim.limits.samples = 5_000_000_000;
+    let text = s.to_toml_string().unwrap();
+    assert!(text.contains("[sim.limits]"), "{text}");
+    let back = spacearm_sim::Scenario::from_toml_str(&text).unwrap();
+    assert_eq!(back.sim.limits.samples, 5_000_000_000);
+    // A whole float is a count too (`--set sim.limits.samples=5e9`).
+    let text = text.replace("samples = 5000000000", "samples = 5e9");
+    let back = spacearm_sim::Scenario::from_toml_str(&text).unwrap();
+    assert_eq!(back.sim.limits.samples, 5_000_000_000);
+}
+
+#[test]
+fn long_values_are_shortened_with_their_count() {
+    let list = format!(
+        "[{}]",
+        (0..1000)
+            .map(|i| i.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let short = shorten(&list);
+    assert!(short.chars().count() < 100, "{short}");
+    assert!(short.ends_with("… (1000 values)]"), "{short}");
+    let text = "x".repeat(500);
+    assert!(shorten(&text).ends_with("… (500 characters)"));
+    assert_eq!(shorten("[1, 2]"), "[1, 2]");
+}
