@@ -210,6 +210,9 @@ fn reproduce_writes_every_promised_file() {
         "{t:?}"
     );
     assert!(html.contains("one in every 200 control samples, a row per 20 ms"));
+    // ... and say so in their scenario.toml; the figures keep the presets' 1 ms.
+    let toml = read(&dir.join("cases/case3/scenario.toml"));
+    assert!(toml.contains("[record]\nevery = 200"), "{toml}");
     assert!(!dir.join("sensitivity").exists());
     // The caption command for a reduced run names the duration and window.
     assert!(html.contains("--set sim.duration=0.5 --set metrics.window=[0.125,0.5]"));
@@ -311,6 +314,21 @@ fn full_rate_series_on_request() {
         "{}",
         stderr(&zero)
     );
+    let odd = spacearm(&[
+        "reproduce",
+        "--out",
+        &root.path().join("odd").to_string_lossy(),
+        "--record-every",
+        "15",
+    ]);
+    assert_eq!(odd.status.code(), Some(2));
+    assert!(
+        stderr(&odd)
+            .contains("--record-every 15: expected a whole multiple of case1's record.every = 10"),
+        "{}",
+        stderr(&odd)
+    );
+    assert!(!root.path().join("odd").exists());
 }
 
 #[test]

@@ -152,6 +152,29 @@ impl TimeSeries {
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.columns.iter().map(|c| c.name.as_str())
     }
+
+    /// Rows `0, k, 2k, …` and the last row (as a [`Recorder`] keeps the final sample): the same
+    /// run recorded `k` times less often. `k = 1` (or 0) keeps every row.
+    pub fn every_nth_row(&self, k: usize) -> TimeSeries {
+        let last = self.len().saturating_sub(1);
+        let keep = |r: usize| k <= 1 || r % k == 0 || r == last;
+        TimeSeries {
+            columns: self
+                .columns
+                .iter()
+                .map(|c| Column {
+                    name: c.name.clone(),
+                    values: c
+                        .values
+                        .iter()
+                        .enumerate()
+                        .filter(|&(r, _)| keep(r))
+                        .map(|(_, &v)| v)
+                        .collect(),
+                })
+                .collect(),
+        }
+    }
 }
 
 /// Which optional signal groups a recording carries (in [`Signal::OPTIONAL`] order), fixed at

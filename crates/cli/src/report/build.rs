@@ -46,6 +46,8 @@ pub struct Inputs<'a> {
     pub sensitivity: Option<&'a [FactorResult]>,
     /// The `--duration` override, if any (for the commands the captions print).
     pub duration: Option<f64>,
+    /// The case folders' recording interval in control samples ([`super::Options::record_every`]).
+    pub record_every: u64,
     /// Wall time of all simulations (s).
     pub wall_time: f64,
 }
@@ -178,16 +180,20 @@ fn findings(outcomes: &Outcomes, claims: &[Claim]) -> Vec<String> {
     f
 }
 
-/// What the cases' time series hold: every K-th control sample, and what the metrics use.
-fn record_interval_sentence(cases: &[Case]) -> String {
-    let Some(c) = cases.first() else {
+/// What the case folders' time series hold: every K-th control sample, and what the metrics
+/// and figures use.
+fn record_interval_sentence(input: &Inputs) -> String {
+    let Some(c) = input.cases.first() else {
         return String::new();
     };
-    let every = c.scenario.record_every();
-    let interval = every as f64 * c.scenario.sim().control_period;
+    let ms = |every: u64| {
+        spacearm_sim::record::format_number(every as f64 * c.scenario.sim().control_period * 1e3)
+    };
     format!(
-        "Their time series (and the figures above) hold one in every {every} control samples, a row per {} ms; the metrics use every sample.",
-        spacearm_sim::record::format_number(interval * 1e3)
+        "Their time series hold one in every {} control samples, a row per {} ms (`--record-every K` for more); the runs, their metrics and the figures above use the presets' {} ms records and every sample.",
+        input.record_every,
+        ms(input.record_every),
+        ms(c.scenario.record_every())
     )
 }
 
@@ -487,7 +493,7 @@ pub fn build(input: &Inputs) -> Result<Report> {
         title: "Cases and files".into(),
         text: vec![format!(
             "Each case's complete result folder (scenario.toml, summary.csv, per-controller time series and metrics, plots), as `spacearm run` writes it. {} The command beside each case writes it with the preset's own recording interval.",
-            record_interval_sentence(input.cases)
+            record_interval_sentence(input)
         )],
     });
     sections.push(Section::Links(

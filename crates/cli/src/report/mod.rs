@@ -124,14 +124,15 @@ pub struct Options {
     pub no_sensitivity: bool,
     /// Print only errors.
     pub quiet: bool,
-    /// Record every K-th control sample in the cases' time series (default
-    /// [`RECORD_EVERY`]); the metrics use every sample whatever K is.
+    /// Write every K-th control sample into the cases' result folders (default
+    /// [`RECORD_EVERY`]; a whole multiple of the presets' own `record.every`). The runs, their
+    /// metrics and the figures keep the presets' rate whatever K is.
     pub record_every: Option<u64>,
 }
 
-/// The cases' default recording interval in control samples: one row per 20 ms at the
-/// paper's 1e-4 s control period, which keeps the report folder small; the figures draw from
-/// these rows (`--record-every 10` gives the presets' own 1 ms, as `spacearm run` does).
+/// The cases' folders' default recording interval in control samples: one row per 20 ms at
+/// the paper's 1e-4 s control period, which keeps the report folder small (`--record-every 10`
+/// writes the presets' own 1 ms, as `spacearm run` does).
 pub const RECORD_EVERY: u64 = 200;
 
 /// The steady-state window for a run of `duration` seconds: `[min(5, T/4), T]`, which is
@@ -190,24 +191,24 @@ fn scenarios(opts: &Options) -> Result<Vec<(CaseDef, CheckedScenario)>> {
         }
     }
     let every = opts.record_every.unwrap_or(RECORD_EVERY);
-    if every == 0 {
-        return Err(InputError::new(
-            "--record-every 0: expected a whole number of control samples, at least 1",
-        )
-        .into());
-    }
-    let mut overrides = duration_overrides(opts.duration);
-    overrides.push(Override {
-        key: "record.every".into(),
-        value: Value::Integer(i64::try_from(every).unwrap_or(i64::MAX)),
-    });
+    let overrides = duration_overrides(opts.duration);
     let mut scenarios = Vec::new();
     for def in CASES {
         let mut tree = scenario_tree(def.preset)?;
         apply_all(&mut tree, &def.overrides())
             .and_then(|()| apply_all(&mut tree, &overrides))
             .map_err(|e| InputError::new(format!("{}: {e:#}", def.name)))?;
-        scenarios.push((def, check_tree(tree, def.name)?));
+        let scenario = check_tree(tree, def.name)?;
+        let own = scenario.record_every();
+        if every == 0 || every % own != 0 {
+            return Err(InputError::new(format!(
+                "--record-every {every}: expected a whole multiple of {}'s record.every = {own} \
+                 control samples (for every sample, run the case alone with `spacearm run`)",
+                def.name
+            ))
+            .into());
+        }
+        scenarios.push((def, scenario));
     }
     Ok(scenarios)
 }
@@ -292,6 +293,7 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
         cases: &cases,
         sensitivity: sensitivity.as_deref(),
         duration: opts.duration,
+        record_every: opts.record_every.unwrap_or(RECORD_EVERY),
         wall_time: start.elapsed().as_secs_f64(),
     };
     let report = build(&input)?;

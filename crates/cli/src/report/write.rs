@@ -8,12 +8,13 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use spacearm_sim::output::{write_dir_atomically, write_results_with};
 
-use super::build::Inputs;
+use super::build::{Case, Inputs};
 use super::compare::TextTable;
 use super::document::{Report, Section};
 use super::render;
 use crate::figures::write_figures;
 use crate::plots::ImageFormat;
+use spacearm_sim::run::ScenarioOutcome;
 use spacearm_sim::sweep::write_sweep;
 
 /// Writes `t` as CSV.
@@ -28,6 +29,23 @@ pub fn write_csv(t: &TextTable, path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The case's outcome as its folder holds it: every `every`-th control sample of the runs
+/// (a whole multiple of what they recorded), with a `scenario.toml` that says so.
+fn thinned(case: &Case, every: u64) -> ScenarioOutcome {
+    let own = case.scenario.record_every().max(1);
+    let k = usize::try_from(every / own).unwrap_or(1);
+    let mut outcome = case.outcome.clone();
+    for run in &mut outcome.runs {
+        run.series = run.series.every_nth_row(k);
+    }
+    let mut source = case.scenario.source().clone();
+    source.record.every = every.max(own);
+    if let Ok(text) = source.to_toml_string() {
+        outcome.scenario_toml = text;
+    }
+    outcome
+}
+
 /// Writes `report`, built from `input`, into `out_dir` (replaced as a whole, or left as it was).
 pub fn write(report: &Report, input: &Inputs, out_dir: &Path) -> Result<()> {
     write_dir_atomically(out_dir, "index.html", |dir| {
@@ -35,7 +53,8 @@ pub fn write(report: &Report, input: &Inputs, out_dir: &Path) -> Result<()> {
         std::fs::create_dir_all(&tables)?;
         std::fs::create_dir_all(dir.join("figures"))?;
         for case in input.cases {
-            write_results_with(&case.outcome, dir.join("cases").join(case.def.name), |d| {
+            let thinned = thinned(case, input.record_every);
+            write_results_with(&thinned, dir.join("cases").join(case.def.name), |d| {
                 let plots = d.join("plots");
                 std::fs::create_dir_all(&plots)?;
                 write_figures(&case.outcome, &plots, ImageFormat::Svg)
