@@ -2,19 +2,19 @@
 """The paper's Case 3 closed loop written the way a user would write it in Python with numpy.
 
 A baseline for spacearm's speed (issue 7): it reuses nothing from spacearm and follows the
-project's specification, docs/SPEC.md, directly. Its reference trajectory is SPEC §2's
+project's specification, docs/SPEC.md, directly. Its reference trajectory is docs/SPEC.md §2's
 zero-velocity reading, which `spacearm run case3` used when this was written; compare.sh checks
 that the two agree, so change them together.
 
-- Plant: SPEC §1's closed-form two-link free-floating robot (Table 1 parameters),
+- Plant: docs/SPEC.md §1's closed-form two-link free-floating robot (Table 1 parameters),
   forward dynamics by ``numpy.linalg.solve``.
-- Nominal model: ``D0 = 0.8 D``, ``H0 = 0.8 H`` (SPEC §2, Cases 3-4).
-- Disturbance ``tau_d(t)`` and reference ``q_d(t)``: SPEC §2.
-- Controllers (SPEC §3): NFTSMC (``rho = 1 + 2.2|e| + 2.8|edot|``, ``N = 20``) and the paper's
+- Nominal model: ``D0 = 0.8 D``, ``H0 = 0.8 H`` (docs/SPEC.md §2, Cases 3-4).
+- Disturbance ``tau_d(t)`` and reference ``q_d(t)``: docs/SPEC.md §2.
+- Controllers (docs/SPEC.md §3): NFTSMC (``rho = 1 + 2.2|e| + 2.8|edot|``, ``N = 20``) and the paper's
   NFTSMC-WNN (one wavelet network per coordinate, 27 Mexican-hat nodes on ``{-1, 0, 1}^3``,
   dilation 2, ``psi(0) = [0.1, 0.2, 0.5]``, ``N_hat(0) = 20``, ``nW = nN = 0.01``), surface
   ``b1 = b2 = 1``, ``g1 = 2``, ``g2 = 5/3``, ``eps = 0.5``, pure sign.
-- Sampled data (SPEC §4): the controller runs every ``Tc = 1e-4 s``; its torque is held while the
+- Sampled data (docs/SPEC.md §4): the controller runs every ``Tc = 1e-4 s``; its torque is held while the
   plant takes one RK4 step of ``dt = Tc``, with the disturbance evaluated at the stage times;
   adaptive states advance by forward Euler.
 - Initial state ``q(0) = [2, 2, 2] rad``, at rest.
@@ -33,7 +33,7 @@ import time
 
 import numpy as np
 
-# --- SPEC §1: plant ---------------------------------------------------------------------------
+# --- docs/SPEC.md §1: plant ---------------------------------------------------------------------------
 
 M_BODY = np.array([40.0, 4.0, 3.0])  # kg
 I_BODY = np.array([16.67, 1.5, 1.5])  # kg m^2
@@ -59,7 +59,7 @@ A = closed_form_constants()
 
 
 def mass_coriolis(q, qd):
-    """D(q) and the Christoffel-form H(q, qdot) of SPEC §1 (3x3 arrays)."""
+    """D(q) and the Christoffel-form H(q, qdot) of docs/SPEC.md §1 (3x3 arrays)."""
     a1, a2, a3, a4, a5, a6 = A
     c1, c2, c12 = np.cos(q[1]), np.cos(q[2]), np.cos(q[1] + q[2])
     s1, s2, s12 = np.sin(q[1]), np.sin(q[2]), np.sin(q[1] + q[2])
@@ -86,7 +86,7 @@ def acceleration(q, qd, tau):
     return np.linalg.solve(D, tau - H @ qd)
 
 
-# --- SPEC §2: disturbance, reference, nominal model -------------------------------------------
+# --- docs/SPEC.md §2: disturbance, reference, nominal model -------------------------------------------
 
 KAPPA = 0.8
 
@@ -115,7 +115,7 @@ def reference(t):
     )
 
 
-# --- SPEC §3: controllers ---------------------------------------------------------------------
+# --- docs/SPEC.md §3: controllers ---------------------------------------------------------------------
 
 B1, B2, G1, G2 = 1.0, 1.0, 2.0, 5.0 / 3.0
 EPS = 0.5
@@ -181,7 +181,7 @@ class NftsmcWnn:
 CONTROLLERS = {"nftsmc": Nftsmc, "nftsmc_wnn": NftsmcWnn}
 
 
-# --- SPEC §4: sampled-data loop ----------------------------------------------------------------
+# --- docs/SPEC.md §4: sampled-data loop ----------------------------------------------------------------
 
 
 def run(controller, duration, tc=1e-4):

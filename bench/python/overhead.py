@@ -20,7 +20,7 @@ import spacearm
 
 
 class PythonPD:
-    """SPEC §3's computed-torque PD, tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot."""
+    """docs/SPEC.md §3's computed-torque PD, tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot."""
 
     label = "Python PD"
 

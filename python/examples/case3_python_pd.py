@@ -32,7 +32,7 @@ for label, run in results.items():
 
 
 # %%
-# A controller written in Python. SPEC §3's computed-torque PD baseline,
+# A controller written in Python. docs/SPEC.md §3's computed-torque PD baseline,
 # tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot, with the controllers' nominal model (D0, H0).
 class PythonPD:
     """Computed-torque PD on the nominal model."""

@@ -65,7 +65,7 @@ class Run:
         kind: the controller's kind (``nftsmc_wnn``, ``computed_torque_pd``, ``python``, ...).
         status: ``"ok"`` if the run reached its end time, else ``"stopped"``.
         stop: None, or a :class:`Stop` saying when and why it stopped.
-        metrics: SPEC §5 metrics: each metric's name (the columns of ``summary.csv``, in
+        metrics: docs/SPEC.md §5 metrics: each metric's name (the columns of ``summary.csv``, in
             :data:`spacearm.METRICS` order) to a list with one value per coordinate, None where
             missing (e.g. ``rmse`` of a run that stopped before the window).
         metric_settings: ``{"delta": rad, "window": (t_a, t_b)}``.

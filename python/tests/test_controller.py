@@ -19,7 +19,7 @@ def _pd_scenario():
 
 
 class PythonPD:
-    """SPEC §3's baseline, tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot, in Python."""
+    """docs/SPEC.md §3's baseline, tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot, in Python."""
 
     label = "Python PD"
 

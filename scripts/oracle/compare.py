@@ -11,7 +11,7 @@ both engines, evaluates the same quantities in the same coordinates, integrates 
 with the same fixed-step RK4 and quaternion rule, and writes the largest discrepancies to
 RESULT.json (also printed as a table). The Rust test asserts on them.
 
-Coordinates (spacearm's, SPEC §7): nu = (v0, w0, qdot) with v0 the velocity of the base frame
+Coordinates (spacearm's, docs/SPEC.md §7): nu = (v0, w0, qdot) with v0 the velocity of the base frame
 origin in the world frame and w0 the base angular velocity in the base frame; the generalized
 force is (f world, n base frame, tau). MuJoCo's free joint uses exactly these, so its qM (via
 mj_fullM), qfrc_bias and qacc compare directly. Pinocchio's free flyer keeps v = (R^T v0, w0,

@@ -37,7 +37,7 @@ pub enum Command {
     /// Merge the output folders of `sweep --shard I/N` into the tables of the whole sweep.
     #[command(after_long_help = SWEEP_MERGE_HELP)]
     SweepMerge(SweepMergeArgs),
-    /// Reproduce the paper: run every case of SPEC §6 and write an HTML report (index.html),
+    /// Reproduce the paper: run every case of docs/SPEC.md §6 and write an HTML report (index.html),
     /// report.md, CSV tables, figures and every case's result folder to --out.
     Reproduce(ReproduceArgs),
 }

@@ -32,7 +32,7 @@ const SECTION_NOTES: [(&str, &str); 9] = [
     ),
     (
         "[metrics]",
-        "SPEC §5 metrics: convergence threshold delta (rad) and steady-state window (s).",
+        "docs/SPEC.md §5 metrics: convergence threshold delta (rad) and steady-state window (s).",
     ),
     (
         "[record]",

@@ -1,8 +1,8 @@
-//! Criterion benchmarks: one update of each SPEC §3 controller, and one closed-loop step
+//! Criterion benchmarks: one update of each docs/SPEC.md §3 controller, and one closed-loop step
 //! (controller update + one RK4 step of the exact plant), on the paper's Case 3.
 //!
 //! Both run from a representative mid-transient state: the Case 3 loop (`kappa = 0.8`, external
-//! disturbance, SPEC §2 reference, `Tc = dt = 1e-4 s`) simulated for 1 s, when every error is
+//! disturbance, docs/SPEC.md §2 reference, `Tc = dt = 1e-4 s`) simulated for 1 s, when every error is
 //! still converging and every adaptive law is active. The update benchmark cycles through the
 //! controller inputs of the next 1000 samples (0.1 s of the real trajectory, so signs and branches
 //! vary as they do in a run), restoring the controller's state after each pass; the closed-loop

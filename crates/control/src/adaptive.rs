@@ -24,7 +24,7 @@ pub struct StepContext<'a, const N: usize> {
     /// Sliding variable `s` (the surface's unit).
     pub s: &'a Vector<N>,
     /// `∂s/∂edot` per coordinate (for the NFTSM surface `b2 g2 |edot|^(g2-1)`), the drive of the
-    /// adaptive laws (SPEC §3).
+    /// adaptive laws (docs/SPEC.md §3).
     pub ds_dedot: &'a Vector<N>,
     /// Measured rates `qdot` (rad/s).
     pub qdot: &'a Vector<N>,

@@ -1,4 +1,4 @@
-//! The named controllers of SPEC §3, each a composition of the pieces, and how each kind's
+//! The named controllers of docs/SPEC.md §3, each a composition of the pieces, and how each kind's
 //! configuration builds its controller ([`BuildController`]; the registry lists the kinds).
 //!
 //! | kind | surface | reaching law | `rho` | `N` | observer |

@@ -1,5 +1,5 @@
 //! The pieces a sliding-mode controller composes besides its surface and reaching law
-//! (SPEC §3): an uncertainty bound `rho`, a proportional gain `N`, and a disturbance observer.
+//! (docs/SPEC.md §3): an uncertainty bound `rho`, a proportional gain `N`, and a disturbance observer.
 //!
 //! Each comes fixed, adaptive, or absent:
 //!
@@ -48,7 +48,7 @@ impl<const N: usize> UncertaintyBound<N> for NoBound {
 }
 
 /// The state-dependent bound of Assumption 2, `rho = a0 + a1 |e| + a2 |edot|` elementwise
-/// (SPEC §3 **\[choice\]**), in rad/s².
+/// (docs/SPEC.md §3 **\[choice\]**), in rad/s².
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -256,7 +256,7 @@ impl<const N: usize> DisturbanceObserver<N> for NoObserver {
     }
 }
 
-/// Parameters of the lumped-uncertainty observer (SPEC §3, NFTSMC-DO; the `observer` table).
+/// Parameters of the lumped-uncertainty observer (docs/SPEC.md §3, NFTSMC-DO; the `observer` table).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -265,12 +265,12 @@ impl<const N: usize> DisturbanceObserver<N> for NoObserver {
 )]
 pub struct ObserverParams {
     /// Observer gain `L` (1/s, the diagonal of `L`): one value or one per coordinate, positive;
-    /// SPEC 50. The estimate follows `Gamma` with time constant `1/L`; keep `L Tc << 1`.
+    /// docs/SPEC.md 50. The estimate follows `Gamma` with time constant `1/L`; keep `L Tc << 1`.
     pub gain: PerCoordinate,
 }
 
 impl Default for ObserverParams {
-    /// `L = 50 I` (SPEC §3 **\[choice\]**).
+    /// `L = 50 I` (docs/SPEC.md §3 **\[choice\]**).
     fn default() -> Self {
         Self {
             gain: PerCoordinate::splat(50.0),
@@ -285,7 +285,7 @@ impl ObserverParams {
     }
 }
 
-/// The lumped-uncertainty observer (Chen et al. 2000 form, SPEC §3), in acceleration units:
+/// The lumped-uncertainty observer (Chen et al. 2000 form, docs/SPEC.md §3), in acceleration units:
 ///
 /// ```text
 /// Gamma_hat = z + L qdot,    zdot = -L z - L (D0^-1 (tau - H0 qdot) + L qdot)

@@ -190,7 +190,7 @@ impl PerCoordinate {
 }
 
 impl CentreLevels {
-    /// The paper's grid `{-1, 0, 1}` (SPEC §3).
+    /// The paper's grid `{-1, 0, 1}` (docs/SPEC.md §3).
     pub const PAPER: Self = Self {
         len: 3,
         values: [-1.0, 0.0, 1.0, 0.0, 0.0],

@@ -3,7 +3,7 @@
 use core::fmt;
 use spacearm_model::{Dynamics, Vector};
 
-/// One control sample: time, measured state and reference (SPEC §3, `e = q - q_d`).
+/// One control sample: time, measured state and reference (docs/SPEC.md §3, `e = q - q_d`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ControlInput<const N: usize> {
     /// Sample time (s).

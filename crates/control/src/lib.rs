@@ -1,7 +1,7 @@
 //! # spacearm-control
 //!
 //! Sliding-mode controllers for free-floating space robots and the estimators that learn their
-//! uncertainty bounds (SPEC §3): the paper's NFTSMC with a wavelet network, its RBF and
+//! uncertainty bounds (docs/SPEC.md §3): the paper's NFTSMC with a wavelet network, its RBF and
 //! disturbance-observer variants, HOSMC, the TSMC family, a computed-torque PD baseline and an
 //! open-loop torque source.
 //!
@@ -46,7 +46,7 @@
 //! use spacearm_control::{AnyController, ControlInput, Controller, ControllerConfig};
 //! use spacearm_model::{ChainParams, ScaledModel, TwoLinkClosedForm, Vector};
 //!
-//! // The paper's proposed controller with every SPEC §3 default, for the 3-coordinate robot.
+//! // The paper's proposed controller with every docs/SPEC.md §3 default, for the 3-coordinate robot.
 //! let mut controller = AnyController::<3>::new(&ControllerConfig::default())?;
 //! // Its own nominal model: D0 = 0.8 D, H0 = 0.8 H (Cases 3–4).
 //! let nominal = ScaledModel { model: TwoLinkClosedForm::new(ChainParams::paper()), kappa: 0.8 };

@@ -1,8 +1,8 @@
-//! Product-basis networks that estimate the uncertainty bound `rho_hat` (SPEC §3; paper eq. 20–23):
+//! Product-basis networks that estimate the uncertainty bound `rho_hat` (docs/SPEC.md §3; paper eq. 20–23):
 //! the Mexican-hat wavelet network (WNN) and the Gaussian RBF network with the same structure.
 //!
 //! One network per coordinate `i`, input `x_i = (e_i, edot_i, s_i)`, hidden nodes on the grid of
-//! centres `{c_1, …, c_L}^3` (SPEC: `{-1, 0, 1}^3`, 27 nodes), common dilation `b`:
+//! centres `{c_1, …, c_L}^3` (docs/SPEC.md: `{-1, 0, 1}^3`, 27 nodes), common dilation `b`:
 //!
 //! ```text
 //! omega_j(x) = prod_{k=1..3} f((x_k - c_jk) / b)
@@ -92,7 +92,7 @@ impl Wavelet for MexicanHat {
 }
 
 /// The Gaussian `f(z) = exp(-z^2 / 2)`, whose product is the RBF `exp(-|x - c|^2 / (2 b^2))`
-/// (SPEC §3, NFTSMC-RBF).
+/// (docs/SPEC.md §3, NFTSMC-RBF).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Gaussian;
 
@@ -106,7 +106,7 @@ impl Wavelet for Gaussian {
 }
 
 /// Parameters of an adaptive network estimator and of the adaptive gain `N_hat` that goes with it
-/// (SPEC §3; the `wnn` or `rbf` table of a scenario file).
+/// (docs/SPEC.md §3; the `wnn` or `rbf` table of a scenario file).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -115,15 +115,15 @@ impl Wavelet for Gaussian {
 )]
 pub struct NetworkParams {
     /// 1-D centre levels `c_l`, applied to each of the inputs `(e, edot, s)` (rad, rad/s, rad);
-    /// 1 to 5 strictly increasing values. SPEC `[-1, 0, 1]` (27 nodes).
+    /// 1 to 5 strictly increasing values. docs/SPEC.md `[-1, 0, 1]` (27 nodes).
     pub centres: CentreLevels,
-    /// Common dilation (width) `b`, positive, same unit as the inputs; SPEC 2, typical 0.5–5.
+    /// Common dilation (width) `b`, positive, same unit as the inputs; docs/SPEC.md 2, typical 0.5–5.
     pub dilation: f64,
     /// Weight learning rate `nW` (1/s per unit of `ds_dedot |s|`), non-negative (0 freezes the
-    /// weights); SPEC 0.01, typical 1e-3–1.
+    /// weights); docs/SPEC.md 0.01, typical 1e-3–1.
     pub learning_rate: f64,
     /// Initial weight `psi_hat_i(0)` (rad/s²) on every node of coordinate `i`: one value or one
-    /// per coordinate. SPEC `[0.1, 0.2, 0.5]` (so the default fits 3-coordinate robots only).
+    /// per coordinate. docs/SPEC.md `[0.1, 0.2, 0.5]` (so the default fits 3-coordinate robots only).
     pub initial_weights: PerCoordinate,
     /// Leakage `sigma` (1/s) pulling each weight back to its initial value (sigma-modification),
     /// non-negative; 0 is off (the paper). Keep `sigma Tc << 1`; typical 1e-3–1.
@@ -134,9 +134,9 @@ pub struct NetworkParams {
     /// Projection: upper bound on every weight (rad/s²); none by default.
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub weight_max: Option<f64>,
-    /// Initial adaptive gain `N_hat(0)` (1/s²): one value or one per coordinate; SPEC 20.
+    /// Initial adaptive gain `N_hat(0)` (1/s²): one value or one per coordinate; docs/SPEC.md 20.
     pub n_hat_initial: PerCoordinate,
-    /// Gain learning rate `nN` (1/s per unit of `ds_dedot s^2`), non-negative; SPEC 0.01.
+    /// Gain learning rate `nN` (1/s per unit of `ds_dedot s^2`), non-negative; docs/SPEC.md 0.01.
     pub n_learning_rate: f64,
     /// Leakage (1/s) pulling `N_hat` back to `N_hat(0)`, non-negative; 0 is off (the paper).
     pub n_leakage: f64,
@@ -149,13 +149,13 @@ pub struct NetworkParams {
     /// Floor on the estimate used by the control law, `rho_hat >= rho_min` (rad/s²); none by
     /// default (the paper's law). With the paper's initial weights `rho_hat` starts negative on
     /// some coordinates, so `rho_hat + eps` can push away from the surface at first; 0 removes
-    /// that (SPEC §3). The weights themselves are not clipped.
+    /// that (docs/SPEC.md §3). The weights themselves are not clipped.
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub rho_min: Option<f64>,
 }
 
 impl Default for NetworkParams {
-    /// SPEC §3 / Table 5: centres `{-1, 0, 1}`, `b = 2`, `nW = 0.01`, `psi_hat(0) = [0.1, 0.2, 0.5]`,
+    /// docs/SPEC.md §3 / Table 5: centres `{-1, 0, 1}`, `b = 2`, `nW = 0.01`, `psi_hat(0) = [0.1, 0.2, 0.5]`,
     /// `N_hat(0) = 20`, `nN = 0.01`, no leakage, no projection.
     fn default() -> Self {
         Self {

@@ -1,4 +1,4 @@
-//! The computed-torque PD baseline (SPEC §3): `tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot`.
+//! The computed-torque PD baseline (docs/SPEC.md §3): `tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot`.
 
 use crate::error::ConfigError;
 use crate::fixed_list::PerCoordinate;
@@ -40,7 +40,7 @@ impl PdGains {
     }
 }
 
-/// Computed-torque PD control with the nominal model (SPEC §3's baseline). Never allocates.
+/// Computed-torque PD control with the nominal model (docs/SPEC.md §3's baseline). Never allocates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ComputedTorquePd<const N: usize> {
     kp: [f64; N],

@@ -1,4 +1,4 @@
-//! Reaching laws and boundary layers (SPEC §3; paper eq. 17–19).
+//! Reaching laws and boundary layers (docs/SPEC.md §3; paper eq. 17–19).
 //!
 //! A reaching law gives, per coordinate, the *reaching acceleration* `r` (rad/s²) that a
 //! controller adds to the surface's equivalent acceleration, so that with the exact model the
@@ -38,7 +38,7 @@ pub enum BoundaryKind {
     Tanh,
 }
 
-/// The switching function used in place of `sign(s)`; `phi = 0` means pure `sign` (SPEC §3).
+/// The switching function used in place of `sign(s)`; `phi = 0` means pure `sign` (docs/SPEC.md §3).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 #[cfg_attr(
     feature = "serde",
@@ -110,8 +110,8 @@ pub trait ReachingLaw<const N: usize>: AdaptivePart<N> {
     }
 }
 
-/// Constant-rate law `r = -(rho + eps) sw(s)` (Gao's constant rate; SPEC's TSMC family with
-/// `eps` = SPEC's `eta`).
+/// Constant-rate law `r = -(rho + eps) sw(s)` (Gao's constant rate; docs/SPEC.md's TSMC family with
+/// `eps` = docs/SPEC.md's `eta`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -119,14 +119,14 @@ pub trait ReachingLaw<const N: usize>: AdaptivePart<N> {
     serde(default, deny_unknown_fields)
 )]
 pub struct ConstantRate {
-    /// Switching gain `eps` (rad/s²) on top of `rho`, non-negative; SPEC 0.5, typical 0.1–5.
+    /// Switching gain `eps` (rad/s²) on top of `rho`, non-negative; docs/SPEC.md 0.5, typical 0.1–5.
     pub eps: f64,
     /// Switching function in place of `sign(s)`.
     pub boundary: BoundaryLayer,
 }
 
 impl Default for ConstantRate {
-    /// `eps = 0.5`, pure sign (SPEC §3, Case 1's `eta`).
+    /// `eps = 0.5`, pure sign (docs/SPEC.md §3, Case 1's `eta`).
     fn default() -> Self {
         Self {
             eps: 0.5,
@@ -161,14 +161,14 @@ impl<const N: usize> ReachingLaw<N> for ConstantRate {
     serde(default, deny_unknown_fields)
 )]
 pub struct ConstantPlusProportional {
-    /// Switching gain `eps` (rad/s²) on top of `rho`, non-negative; SPEC 0.5, typical 0.1–5.
+    /// Switching gain `eps` (rad/s²) on top of `rho`, non-negative; docs/SPEC.md 0.5, typical 0.1–5.
     pub eps: f64,
     /// Switching function in place of `sign(s)`.
     pub boundary: BoundaryLayer,
 }
 
 impl Default for ConstantPlusProportional {
-    /// `eps = 0.5`, pure sign (SPEC §3).
+    /// `eps = 0.5`, pure sign (docs/SPEC.md §3).
     fn default() -> Self {
         Self {
             eps: 0.5,
@@ -302,7 +302,7 @@ impl<const N: usize> ReachingLaw<N> for PowerRate {
 }
 
 /// The reaching law of the TSMC kinds (`tsmc`, `fast_tsmc`, `nonsingular_tsmc`): a constant,
-/// exponential or power rate, chosen by the optional `reaching.kind` (SPEC §3's constant rate
+/// exponential or power rate, chosen by the optional `reaching.kind` (docs/SPEC.md §3's constant rate
 /// when it is absent).
 ///
 /// ```toml
@@ -329,7 +329,7 @@ pub enum RateLaw {
 }
 
 impl Default for RateLaw {
-    /// SPEC §3's constant rate, `eps = 0.5`, pure sign.
+    /// docs/SPEC.md §3's constant rate, `eps = 0.5`, pure sign.
     fn default() -> Self {
         RateLaw::Constant(ConstantRate::default())
     }
@@ -507,7 +507,7 @@ mod rate_file {
     }
 }
 
-/// Parameters of the super-twisting law (SPEC §3, HOSMC).
+/// Parameters of the super-twisting law (docs/SPEC.md §3, HOSMC).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -516,16 +516,16 @@ mod rate_file {
 )]
 pub struct SuperTwistingParams {
     /// Proportional gain `k1` on `sig(s)^(1/2)` (rad/s² per unit of `|s|^(1/2)`), positive;
-    /// SPEC 10, typical 2–30.
+    /// docs/SPEC.md 10, typical 2–30.
     pub k1: f64,
-    /// Integral gain `k2` (rad/s³), positive; SPEC 20, typical 5–100.
+    /// Integral gain `k2` (rad/s³), positive; docs/SPEC.md 20, typical 5–100.
     pub k2: f64,
     /// Switching function in place of `sign(s)` (both in `sig(s)^(1/2)` and in `zdot`).
     pub boundary: BoundaryLayer,
 }
 
 impl Default for SuperTwistingParams {
-    /// `k1 = 10`, `k2 = 20`, pure sign (SPEC §3 **\[choice\]**).
+    /// `k1 = 10`, `k2 = 20`, pure sign (docs/SPEC.md §3 **\[choice\]**).
     fn default() -> Self {
         Self {
             k1: 10.0,
@@ -545,7 +545,7 @@ impl SuperTwistingParams {
     }
 }
 
-/// Super-twisting law (HOSMC, SPEC §3): `r = -k1 |s|^(1/2) sw(s) + z`, `zdot = -k2 sw(s)`,
+/// Super-twisting law (HOSMC, docs/SPEC.md §3): `r = -k1 |s|^(1/2) sw(s) + z`, `zdot = -k2 sw(s)`,
 /// `z(0) = 0`, advanced by forward Euler. Ignores `rho` and `n_gain`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SuperTwisting<const N: usize> {

@@ -112,7 +112,7 @@ macro_rules! controller_registry {
                 }
             }
 
-            /// The paper's (SPEC §3) configuration of the controller of this `kind`, or `None`
+            /// The paper's (docs/SPEC.md §3) configuration of the controller of this `kind`, or `None`
             /// for an unknown kind.
             pub fn default_for(kind: &str) -> Option<Self> {
                 match kind {
@@ -229,7 +229,7 @@ controller_registry! {
 }
 
 impl Default for ControllerConfig {
-    /// The paper's proposed NFTSMC-WNN with every value from SPEC §3.
+    /// The paper's proposed NFTSMC-WNN with every value from docs/SPEC.md §3.
     fn default() -> Self {
         ControllerConfig::NftsmcWnn(NftsmcWnnConfig::default())
     }

@@ -1,5 +1,5 @@
 //! The sliding-mode controller, composed from a surface, a reaching law, an uncertainty bound, a
-//! proportional gain and a disturbance observer (SPEC §3; paper eq. 22, 24).
+//! proportional gain and a disturbance observer (docs/SPEC.md §3; paper eq. 22, 24).
 //!
 //! ```text
 //! e = q - q_d,  edot = qdot - qdot_d,  s = sigma(e, edot)               (surface)

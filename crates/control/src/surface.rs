@@ -1,5 +1,5 @@
 //! Sliding surfaces `s = sigma(e, edot)` per coordinate, with their analytic derivative terms
-//! (SPEC §3; paper eq. 13–16).
+//! (docs/SPEC.md §3; paper eq. 13–16).
 //!
 //! Every surface here is a function of one coordinate's error `e = q - q_d` (rad) and its rate
 //! `edot` (rad/s). Along any motion
@@ -118,7 +118,7 @@ fn guarded_terminal_gain(
 }
 
 /// Classic terminal sliding surface (TSM) `s = edot + beta sig(e)^r`, `r = q/p` in `(0, 1)`
-/// (rad/s; SPEC §3, paper's introduction): the parameters of the `tsmc` kind's `surface` table.
+/// (rad/s; docs/SPEC.md §3, paper's introduction): the parameters of the `tsmc` kind's `surface` table.
 /// It is evaluated as the [`FastTsm`] with `alpha = 0` (`FastTsm::from(tsm)`).
 ///
 /// Its equivalent control contains `beta r |e|^(r-1) edot`, which is unbounded as `e -> 0` with
@@ -178,7 +178,7 @@ impl From<Tsm> for FastTsm {
 }
 
 /// Fast terminal sliding surface (FTSM) `s = edot + alpha e + beta sig(e)^r`, `0 < r < 1`
-/// (rad/s; SPEC §3). The linear term speeds up convergence far from the origin; the singular
+/// (rad/s; docs/SPEC.md §3). The linear term speeds up convergence far from the origin; the singular
 /// term is guarded (see [`Tsm`]). With `alpha = 0` it is the classic [`Tsm`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
@@ -249,7 +249,7 @@ impl Surface for FastTsm {
 }
 
 /// Nonsingular terminal sliding surface (NTSM, Feng–Yu–Man 2002)
-/// `s = e + (1/beta) sig(edot)^r`, `r = p/q` in `(1, 2)` (rad; SPEC §3).
+/// `s = e + (1/beta) sig(edot)^r`, `r = p/q` in `(1, 2)` (rad; docs/SPEC.md §3).
 ///
 /// `ds_dedot = (r/beta) |edot|^(r-1)` and `eq_accel = -beta (1/r) sig(edot)^(2-r)`: both have
 /// non-negative exponents, so nothing is singular.
@@ -267,7 +267,7 @@ pub struct Ntsm {
 }
 
 impl Default for Ntsm {
-    /// Case 1's TSMC: `beta = 1`, `p/q = 5/3` (SPEC §3 **\[choice\]**).
+    /// Case 1's TSMC: `beta = 1`, `p/q = 5/3` (docs/SPEC.md §3 **\[choice\]**).
     fn default() -> Self {
         Self {
             beta: 1.0,
@@ -316,7 +316,7 @@ impl Surface for Ntsm {
 }
 
 /// The paper's nonsingular fast terminal sliding surface (NFTSM, eq. 13)
-/// `s = e + b1 sig(e)^g1 + b2 sig(edot)^g2`, `1 < g2 < 2`, `g1 > g2` (rad; SPEC §3).
+/// `s = e + b1 sig(e)^g1 + b2 sig(edot)^g2`, `1 < g2 < 2`, `g1 > g2` (rad; docs/SPEC.md §3).
 ///
 /// Derivative terms (eq. 14, 16): `drift = (1 + b1 g1 |e|^(g1-1)) edot`,
 /// `ds_dedot = b2 g2 |edot|^(g2-1)`, and
@@ -339,7 +339,7 @@ pub struct Nftsm {
 }
 
 impl Default for Nftsm {
-    /// The paper's values: `b1 = b2 = 1`, `g1 = 2`, `g2 = 5/3` (SPEC §3).
+    /// The paper's values: `b1 = b2 = 1`, `g1 = 2`, `g2 = 5/3` (docs/SPEC.md §3).
     fn default() -> Self {
         Self {
             b1: 1.0,

@@ -1,4 +1,4 @@
-//! The adaptive laws of SPEC §3 (paper eq. 23) as the controllers run them: a hand-checked
+//! The adaptive laws of docs/SPEC.md §3 (paper eq. 23) as the controllers run them: a hand-checked
 //! forward-Euler step, finiteness over a long uncertain run, and boundedness with leakage or
 //! projection.
 
@@ -80,7 +80,7 @@ fn rbf_step_matches_spec_by_hand() {
 
 #[test]
 fn weights_stay_finite_over_a_long_uncertain_run() {
-    // Case 3/4 conditions: kappa = 0.8 and SPEC's disturbance, 20 s at Tc = 1e-4 s.
+    // Case 3/4 conditions: kappa = 0.8 and docs/SPEC.md's disturbance, 20 s at Tc = 1e-4 s.
     let nominal = ScaledModel {
         model: paper_robot(),
         kappa: 0.8,

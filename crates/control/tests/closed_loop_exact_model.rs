@@ -1,8 +1,8 @@
-//! Every controller, with its default (paper / SPEC §3) parameters and the exact nominal model
+//! Every controller, with its default (paper / docs/SPEC.md §3) parameters and the exact nominal model
 //! (`kappa = 1`, no disturbance: Case 1), drives every `|e_i|` below 1e-3 rad within 5 s from
-//! SPEC's initial state `q(0) = [2, 2, 2] rad`, `qdot(0) = 0`, and keeps it there until 20 s.
+//! docs/SPEC.md's initial state `q(0) = [2, 2, 2] rad`, `qdot(0) = 0`, and keeps it there until 20 s.
 //!
-//! Sampled data as in SPEC §4: `Tc = 1e-4 s`, zero-order hold, one RK4 step per period. Run with
+//! Sampled data as in docs/SPEC.md §4: `Tc = 1e-4 s`, zero-order hold, one RK4 step per period. Run with
 //! `--nocapture` to see the measured convergence times (the last sample with `|e_i| > 1e-3`).
 
 mod common;

@@ -59,7 +59,7 @@ fn allocations_in(f: impl FnOnce()) -> usize {
     ALLOCATIONS.load(Ordering::SeqCst) - before
 }
 
-/// SPEC §2's first sample: `q = [2, 2, 2]` at rest, `q_d = [0.2, 0.6, 0.2]`.
+/// docs/SPEC.md §2's first sample: `q = [2, 2, 2]` at rest, `q_d = [0.2, 0.6, 0.2]`.
 fn first_sample() -> ControlInput<3> {
     ControlInput {
         t: 0.0,

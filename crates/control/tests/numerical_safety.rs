@@ -187,7 +187,7 @@ fn torque_limits_clip_count_and_feed_the_observer() {
     );
     assert_eq!(c.signals().torque_clips, 3);
 
-    // Observer by hand with the applied (clipped) torque, SPEC §3 with L = 50, Tc = 1e-3:
+    // Observer by hand with the applied (clipped) torque, docs/SPEC.md §3 with L = 50, Tc = 1e-3:
     //   z0 = -L qdot1,  z1 = z0 + Tc (-L z0 - L (D0^-1 (tau - H0 qdot1) + L qdot1)),
     //   Gamma_hat at the next sample = z1 + L qdot2.
     let (l, tc) = (50.0, 1e-3);

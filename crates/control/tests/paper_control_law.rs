@@ -62,7 +62,7 @@ fn input(v: &[f64; 15]) -> ControlInput<3> {
     }
 }
 
-/// The SPEC §3 torque for given `rho`, `N` (per coordinate), computed from the formula.
+/// The docs/SPEC.md §3 torque for given `rho`, `N` (per coordinate), computed from the formula.
 fn paper_torque(
     plant: &TwoLinkClosedForm, x: &ControlInput<3>, rho: &Vector<3>, n: &Vector<3>,
 ) -> Vector<3> {

@@ -26,7 +26,7 @@ fn six_body_params() -> ChainParams<6> {
     .expect("valid parameters")
 }
 
-/// SPEC §1's second test state (rad, rad/s), extended for the six-body arm.
+/// docs/SPEC.md §1's second test state (rad, rad/s), extended for the six-body arm.
 fn state<const N: usize>() -> (Vector<N>, Vector<N>) {
     let q = Vector::<N>::from_fn(|i, _| 0.1 * (i + 1) as f64);
     let qdot = Vector::<N>::from_fn(|i, _| [0.3, -0.2, 0.5, 0.1, -0.4, 0.25][i % 6]);

@@ -1,4 +1,4 @@
-//! The exact model of a planar free-floating chain for any number of links (SPEC §1).
+//! The exact model of a planar free-floating chain for any number of links (docs/SPEC.md §1).
 //!
 //! Derivation used here. With absolute angles `phi = A q` (`A` lower-triangular ones), every body
 //! CoM relative to the fixed system CoM is a constant combination of unit vectors,
@@ -20,7 +20,7 @@ use crate::math::sin_cos;
 use crate::params::ChainParams;
 use crate::{Matrix, Point2, Vector};
 
-/// Exact dynamics and kinematics of a base plus `N - 1` links, free floating (SPEC §1).
+/// Exact dynamics and kinematics of a base plus `N - 1` links, free floating (docs/SPEC.md §1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanarChain<const N: usize> {
     params: ChainParams<N>,

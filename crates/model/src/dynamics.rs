@@ -127,7 +127,7 @@ pub fn kinetic_energy<const N: usize, M: Dynamics<N> + ?Sized>(
     0.5 * qdot.dot(&(d * qdot))
 }
 
-/// The paper's nominal model: `D0 = kappa D`, `H0 = kappa H` (SPEC §2; `kappa = 0.8` in Cases 3–4).
+/// The paper's nominal model: `D0 = kappa D`, `H0 = kappa H` (docs/SPEC.md §2; `kappa = 0.8` in Cases 3–4).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScaledModel<M> {
     /// The model being scaled.

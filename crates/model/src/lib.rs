@@ -2,7 +2,7 @@
 //!
 //! The plant of a free-floating planar space manipulator: a base (body 0) carrying a serial chain
 //! of `n >= 1` revolute links, with no external force, so that the system centre of mass stays
-//! fixed at the origin and the base translation is eliminated (SPEC §1).
+//! fixed at the origin and the base translation is eliminated (docs/SPEC.md §1).
 //!
 //! Coordinates are `q = [q0, q1, …, qn]` (rad): `q0` is the base attitude, `q1…qn` the joint
 //! angles. Everything here is generic over `N = n + 1`, the number of bodies and coordinates.
@@ -10,7 +10,7 @@
 //! - [`ChainParams`]: validated physical parameters ([`ChainParams::paper`] is the paper's Table 1).
 //! - [`PlanarChain`]: the exact model for any `N`: inertia matrix `D(q)`, Christoffel-form
 //!   Coriolis/centrifugal matrix `H(q, qdot)`, positions, energy and angular momentum.
-//! - [`TwoLinkClosedForm`]: the fixed-size fast path for `N = 3` using SPEC §1's closed form.
+//! - [`TwoLinkClosedForm`]: the fixed-size fast path for `N = 3` using docs/SPEC.md §1's closed form.
 //! - [`Dynamics`]: what a controller or simulator needs from a model; [`forward_dynamics`]
 //!   solves `D qddot = tau + tau_d - H qdot` by an `LDLᵀ` factorisation ([`solve_spd`]) into a
 //!   caller buffer.

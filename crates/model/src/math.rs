@@ -1,7 +1,7 @@
 //! Scalar math that works with and without `std`.
 //!
 //! With the `std` feature these call the standard library; otherwise `libm`. The sign helpers
-//! follow SPEC's notation: `sign(0) = 0`, `sig(x)^a = |x|^a sign(x)`, and a fractional power is
+//! follow docs/SPEC.md's notation: `sign(0) = 0`, `sig(x)^a = |x|^a sign(x)`, and a fractional power is
 //! never taken of a negative number.
 
 /// Sine of `x` (rad).
@@ -109,7 +109,7 @@ pub fn powf(x: f64, a: f64) -> f64 {
     }
 }
 
-/// `sign(x)` with `sign(0) = 0` (SPEC notation; NaN maps to 0 as well).
+/// `sign(x)` with `sign(0) = 0` (docs/SPEC.md notation; NaN maps to 0 as well).
 #[inline]
 pub fn sign(x: f64) -> f64 {
     if x > 0.0 {

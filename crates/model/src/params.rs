@@ -1,4 +1,4 @@
-//! Physical parameters of a planar free-floating chain (SPEC §1).
+//! Physical parameters of a planar free-floating chain (docs/SPEC.md §1).
 
 use crate::error::{ParamError, ParamRule};
 

@@ -1,11 +1,11 @@
-//! The closed-form model of the paper's two-link robot (`N = 3`), SPEC §1.
+//! The closed-form model of the paper's two-link robot (`N = 3`), docs/SPEC.md §1.
 
 use crate::dynamics::Dynamics;
 use crate::math::sin_cos;
 use crate::params::ChainParams;
 use crate::{Matrix, Vector};
 
-/// Fixed-size fast path for a base plus two links, using SPEC §1's constants `a1…a6`.
+/// Fixed-size fast path for a base plus two links, using docs/SPEC.md §1's constants `a1…a6`.
 ///
 /// Agrees with [`crate::PlanarChain<3>`] to round-off (tested).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,7 +38,7 @@ impl TwoLinkClosedForm {
         &self.params
     }
 
-    /// The constants `[a1, …, a6]` of SPEC §1 (kg·m²).
+    /// The constants `[a1, …, a6]` of docs/SPEC.md §1 (kg·m²).
     pub fn constants(&self) -> &[f64; 6] {
         &self.a
     }

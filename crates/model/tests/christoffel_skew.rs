@@ -1,4 +1,4 @@
-//! `H(q, qdot)` is the Christoffel form of `D(q)` (SPEC §1), so `Ddot - 2H` is skew-symmetric,
+//! `H(q, qdot)` is the Christoffel form of `D(q)` (docs/SPEC.md §1), so `Ddot - 2H` is skew-symmetric,
 //! for 1…5 links, with `D`'s derivatives taken by central finite differences inside the test.
 //!
 //! Derivation. With `H_kj = sum_i 1/2 (dD_kj/dq_i + dD_ki/dq_j - dD_ij/dq_k) qdot_i`,

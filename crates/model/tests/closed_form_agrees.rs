@@ -1,4 +1,4 @@
-//! The `N = 3` closed form (SPEC §1's `a1…a6`) and the general-`N` chain agree to round-off on
+//! The `N = 3` closed form (docs/SPEC.md §1's `a1…a6`) and the general-`N` chain agree to round-off on
 //! random states and random valid parameters, not only the paper's.
 //!
 //! Both compute the same exact `D` and `H` by different algebra (the closed form expands the

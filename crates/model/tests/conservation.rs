@@ -1,5 +1,5 @@
 //! With `tau = tau_d = 0` the kinetic energy and the angular momentum about the system CoM,
-//! `(D qdot)_0`, stay constant (SPEC §1), checked over 100 s of RK4 at `dt = 1e-3 s`.
+//! `(D qdot)_0`, stay constant (docs/SPEC.md §1), checked over 100 s of RK4 at `dt = 1e-3 s`.
 //!
 //! Derivation. Energy: `dT/dt = qdot^T D qddot + 1/2 qdot^T Ddot qdot
 //! = qdot^T (tau - H qdot) + 1/2 qdot^T Ddot qdot = qdot^T tau + 1/2 qdot^T (Ddot - 2H) qdot`,

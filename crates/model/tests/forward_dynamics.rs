@@ -1,4 +1,4 @@
-//! `forward_dynamics` solves `D(q) qddot + H(q, qdot) qdot = tau` (SPEC §1) at random states,
+//! `forward_dynamics` solves `D(q) qddot + H(q, qdot) qdot = tau` (docs/SPEC.md §1) at random states,
 //! parameters and torques, and reports bad inputs instead of returning garbage.
 //!
 //! Derivation of the tolerance. A backward-stable Cholesky solve returns the exact solution of

@@ -1,6 +1,6 @@
 //! The reduced free-floating model (`PlanarChain`, base translation eliminated) agrees with an
 //! independently written full model that keeps the base position `(x0, y0)` as coordinates
-//! (SPEC §1: "the reduced model agrees with the full (x0, y0, q) model started at zero linear
+//! (docs/SPEC.md §1: "the reduced model agrees with the full (x0, y0, q) model started at zero linear
 //! momentum").
 //!
 //! The full model, written here from the geometry only. Coordinates `x = [x0, y0, q0, …, qn]`.

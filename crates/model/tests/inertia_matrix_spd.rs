@@ -1,5 +1,5 @@
 //! `D(q)` is symmetric positive definite, with an explicit lower bound on its smallest
-//! eigenvalue, and does not depend on the base attitude `q0` (SPEC §1), for 1…5 links.
+//! eigenvalue, and does not depend on the base attitude `q0` (docs/SPEC.md §1), for 1…5 links.
 //!
 //! Derivation of the bound. `T = 1/2 qdot^T D qdot = sum_i 1/2 m_i |c_i dot|^2 + 1/2 I_i phidot_i^2`
 //! with `phidot = A qdot` (`A` lower-triangular ones). The translational part is `>= 0`, so

@@ -1,4 +1,4 @@
-//! Positions (SPEC §1 geometry): the system CoM is at the origin, chain points are link lengths
+//! Positions (docs/SPEC.md §1 geometry): the system CoM is at the origin, chain points are link lengths
 //! apart, each body CoM sits on its link at `Lci` from its joint, and the paper's robot at
 //! `q = 0` lies along +x at hand-computed coordinates.
 //!

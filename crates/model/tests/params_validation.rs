@@ -1,4 +1,4 @@
-//! `ChainParams` validation (SPEC §1's physical constraints): every rule rejects with the right
+//! `ChainParams` validation (docs/SPEC.md §1's physical constraints): every rule rejects with the right
 //! field, index and value; the message names all of them and the expectation; `perturbed`
 //! scales masses and inertias and re-validates.
 

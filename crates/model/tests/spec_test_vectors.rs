@@ -1,4 +1,4 @@
-//! SPEC §1 test vectors for the paper's robot, on both the general-`N` path and the `N = 3`
+//! docs/SPEC.md §1 test vectors for the paper's robot, on both the general-`N` path and the `N = 3`
 //! closed form, to 1e-12 relative (per entry, against the matrix's largest entry for zeros).
 
 use spacearm_model::{ChainParams, Dynamics, Matrix, PlanarChain, TwoLinkClosedForm, Vector};

@@ -1,9 +1,9 @@
 //! Criterion benchmark: whole runs through the simulator, as a user runs them.
 //!
 //! `case3_run/nftsmc_wnn` is the paper's Case 3 with the NFTSMC-WNN controller: the exact plant
-//! with the SPEC §2 disturbance, a nominal model scaled by `kappa = 0.8`, RK4 with
+//! with the docs/SPEC.md §2 disturbance, a nominal model scaled by `kappa = 0.8`, RK4 with
 //! `dt = Tc = 1e-4 s` for 20 s (200 000 closed-loop steps), recording every 10th sample and
-//! computing the SPEC §5 metrics. Single-threaded; the target is at most 100 ms.
+//! computing the docs/SPEC.md §5 metrics. Single-threaded; the target is at most 100 ms.
 //! `case3_run/nftsmc` is the same run with the model-based controller, for scale.
 //!
 //! Run with `cargo bench -p spacearm-sim --bench runs` (about 30 s).

@@ -1,4 +1,4 @@
-//! External disturbance torques `tau_d(t)` (SPEC §2), evaluated at the integrator's stage times.
+//! External disturbance torques `tau_d(t)` (docs/SPEC.md §2), evaluated at the integrator's stage times.
 //!
 //! A scenario lists [`DisturbanceTerm`]s that are summed; validation compiles them into a
 //! [`DisturbanceModel`] that evaluates without allocating.
@@ -35,7 +35,7 @@ impl<const N: usize, F: Fn(f64) -> Vector<N>> Disturbance<N> for F {
     }
 }
 
-/// The paper's disturbance (SPEC §2), `w = 200 pi t`:
+/// The paper's disturbance (docs/SPEC.md §2), `w = 200 pi t`:
 /// `tau_d = [0.5 sin t + 0.5 sin w, 0.5 cos t - 0.5 sin w, 0.5 cos t - 0.5 cos w]` (N·m).
 #[inline]
 pub fn paper_disturbance(t: f64) -> [f64; 3] {
@@ -48,7 +48,7 @@ pub fn paper_disturbance(t: f64) -> [f64; 3] {
 ///
 /// ```toml
 /// [[disturbance]]
-/// kind = "paper"                                  # SPEC §2, needs a 3-body robot
+/// kind = "paper"                                  # docs/SPEC.md §2, needs a 3-body robot
 ///
 /// [[disturbance]]
 /// kind = "sinusoids"                              # one sum per coordinate
@@ -69,7 +69,7 @@ pub fn paper_disturbance(t: f64) -> [f64; 3] {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(from = "TermRepr", into = "TermRepr")]
 pub enum DisturbanceTerm {
-    /// The paper's `tau_d` (SPEC §2); only for a base plus two links.
+    /// The paper's `tau_d` (docs/SPEC.md §2); only for a base plus two links.
     Paper,
     /// One [`SinusoidSum`] per coordinate (N·m).
     Sinusoids {
@@ -330,7 +330,7 @@ impl DisturbanceTerm {
     /// A one-line description, for listings.
     pub fn describe(&self) -> String {
         match self {
-            DisturbanceTerm::Paper => "paper tau_d (SPEC §2)".into(),
+            DisturbanceTerm::Paper => "paper tau_d (docs/SPEC.md §2)".into(),
             DisturbanceTerm::Sinusoids { .. } => "sums of sinusoids".into(),
             DisturbanceTerm::Step { time, .. } => format!("step at {} s", format_number(*time)),
             DisturbanceTerm::Noise {

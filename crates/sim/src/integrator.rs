@@ -1,4 +1,4 @@
-//! Fixed-step RK4 and adaptive Dormand–Prince 5(4) on one zero-order-hold interval (SPEC §4).
+//! Fixed-step RK4 and adaptive Dormand–Prince 5(4) on one zero-order-hold interval (docs/SPEC.md §4).
 //!
 //! Both advance the state from one control sample to the next with the control torque held
 //! constant; neither ever steps over a sample instant. They work in place on a caller-owned
@@ -230,7 +230,7 @@ impl<const N: usize> DisturbanceCarry<N> {
     }
 }
 
-/// One classic RK4 step over `times`, torque `tau` held (SPEC §4).
+/// One classic RK4 step over `times`, torque `tau` held (docs/SPEC.md §4).
 ///
 /// The disturbance is evaluated once per distinct stage time: at the start (or taken from
 /// `carry`), once for the two middle stages, and at the end (kept in `carry`). So a step costs

@@ -1,7 +1,7 @@
 //! # spacearm-sim
 //!
-//! Sampled-data simulation of free-floating space manipulators (SPEC §4), the paper's scenarios
-//! (SPEC §6), performance metrics (SPEC §5) and result files.
+//! Sampled-data simulation of free-floating space manipulators (docs/SPEC.md §4), the paper's scenarios
+//! (docs/SPEC.md §6), performance metrics (docs/SPEC.md §5) and result files.
 //!
 //! ## From a scenario to files
 //!
@@ -38,7 +38,7 @@
 //! - [`runner`]: the sampled-data loop, stepping one control sample at a time while
 //!   [`Observer`]s watch (argmin's solver/observer split); stops are data ([`StopError`]);
 //! - [`record`] and [`metrics`]: observers that record the columns of [`Signal`] and compute the
-//!   SPEC §5 metrics of [`Metric`] (the one list every table reads);
+//!   docs/SPEC.md §5 metrics of [`Metric`] (the one list every table reads);
 //! - [`run`]: [`run_scenario`] runs the controllers in parallel, deterministically;
 //!   [`run_with`] runs any controller on a scenario's plant;
 //! - [`output`]: [`write_results`] (CSV, Parquet, JSON; atomic) and result folder names;

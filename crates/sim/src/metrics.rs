@@ -1,4 +1,4 @@
-//! Per-coordinate performance metrics exactly as SPEC §5 (the paper's Tables 2–8), computed
+//! Per-coordinate performance metrics exactly as docs/SPEC.md §5 (the paper's Tables 2–8), computed
 //! online by an observer at the full control rate (independent of `record.every`).
 //!
 //! Conventions (all per coordinate `i`, samples `t_k = k Tc`):
@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 /// Settings of the metrics: threshold and steady-state window.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MetricSettings {
-    /// Convergence threshold `delta` (rad); SPEC default 1e-3.
+    /// Convergence threshold `delta` (rad); docs/SPEC.md default 1e-3.
     pub delta: f64,
     /// Start of the steady-state window `t_a` (s).
     pub window_start: f64,
@@ -28,7 +28,7 @@ pub struct MetricSettings {
 }
 
 impl MetricSettings {
-    /// SPEC defaults for a run of `duration` seconds: `delta = 1e-3 rad`, window `[5 s, T]`
+    /// docs/SPEC.md defaults for a run of `duration` seconds: `delta = 1e-3 rad`, window `[5 s, T]`
     /// (or `[0, T]` for runs of 5 s or less).
     pub fn for_duration(duration: f64) -> Self {
         Self {
@@ -39,7 +39,7 @@ impl MetricSettings {
     }
 }
 
-/// The SPEC §5 metrics of one coordinate.
+/// The docs/SPEC.md §5 metrics of one coordinate.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CoordinateMetrics {
     /// Coordinate index (0 is the base).
@@ -49,7 +49,7 @@ pub struct CoordinateMetrics {
     /// Signed mean error over the window (rad).
     pub mean_error: Option<f64>,
     /// Mean of `|e|` over the window (rad): IAE over the window length. A chattering steady
-    /// state's signed mean changes sign with round-off; this one does not (SPEC §5).
+    /// state's signed mean changes sign with round-off; this one does not (docs/SPEC.md §5).
     pub mean_abs_error: Option<f64>,
     /// Root-mean-square error over the window (rad).
     pub rmse: Option<f64>,
@@ -287,7 +287,7 @@ impl<const N: usize> Observer<N> for MetricsObserver<N> {
     }
 }
 
-/// One SPEC §5 metric of a coordinate: the one list that result files, sweeps, the report and
+/// One docs/SPEC.md §5 metric of a coordinate: the one list that result files, sweeps, the report and
 /// the printed summary all read ([`Metric::ALL`], in file-column order).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Metric {
@@ -295,7 +295,7 @@ pub enum Metric {
     ConvergenceTime,
     /// Signed mean error over the steady-state window (rad); improvements compare magnitudes.
     MeanError,
-    /// Mean of `|e|` over the window (rad), the robust companion of the signed mean (SPEC §5).
+    /// Mean of `|e|` over the window (rad), the robust companion of the signed mean (docs/SPEC.md §5).
     MeanAbsError,
     /// Root-mean-square error over the window (rad).
     Rmse,
@@ -313,7 +313,7 @@ pub enum Metric {
     TorqueVariation,
 }
 
-/// How per-coordinate values become one improvement (SPEC §5): the paper's Tables 2, 3, 4 and 6
+/// How per-coordinate values become one improvement (docs/SPEC.md §5): the paper's Tables 2, 3, 4 and 6
 /// average the per-coordinate percentages; Tables 7, 8 and the abstract take the improvement of
 /// the sums over coordinates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -395,7 +395,7 @@ impl Metric {
         }
     }
 
-    /// How it is computed, in one line (SPEC §5).
+    /// How it is computed, in one line (docs/SPEC.md §5).
     pub const fn definition(self) -> &'static str {
         match self {
             Metric::ConvergenceTime => "smallest t_c with |e(t)| <= delta for all t >= t_c",
@@ -466,7 +466,7 @@ impl Metric {
         }
     }
 
-    /// Improvement of `value` over `baseline` for one coordinate, in percent (SPEC §5).
+    /// Improvement of `value` over `baseline` for one coordinate, in percent (docs/SPEC.md §5).
     pub fn improvement(self, value: Option<f64>, baseline: Option<f64>) -> Option<f64> {
         improvement(self.compared(value), self.compared(baseline))
     }
@@ -502,7 +502,7 @@ impl core::fmt::Display for Metric {
     }
 }
 
-/// Improvement of `value` over `baseline` in percent: `(B - A) / B * 100` (SPEC §5); `None`
+/// Improvement of `value` over `baseline` in percent: `(B - A) / B * 100` (docs/SPEC.md §5); `None`
 /// when the baseline is zero or either value is missing or not finite.
 pub fn improvement(value: Option<f64>, baseline: Option<f64>) -> Option<f64> {
     let (a, b) = (value?, baseline?);
@@ -525,7 +525,7 @@ impl MetricImprovements {
     }
 }
 
-/// Improvements per coordinate and overall, under both conventions of SPEC §5.
+/// Improvements per coordinate and overall, under both conventions of docs/SPEC.md §5.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Improvement {
     /// One entry per coordinate.
@@ -551,7 +551,7 @@ impl Metrics {
         self.coordinates.iter().map(|c| metric.of(c)).collect()
     }
 
-    /// Improvement of this run over `baseline`, per coordinate and overall (SPEC §5).
+    /// Improvement of this run over `baseline`, per coordinate and overall (docs/SPEC.md §5).
     pub fn improvement_over(&self, baseline: &Metrics) -> Improvement {
         let coordinates = self
             .coordinates

@@ -8,7 +8,7 @@ use spacearm_model::{
 /// The simulated plant: `qddot = f(t, q, qdot, tau)` for the held control torque `tau` (N·m).
 ///
 /// The runner calls this at every integrator stage with the stage time, so time-varying
-/// disturbances are evaluated where the integrator needs them (SPEC §4). The time-dependent part
+/// disturbances are evaluated where the integrator needs them (docs/SPEC.md §4). The time-dependent part
 /// is split out ([`Plant::disturbance`]) so that an integrator can evaluate it once per distinct
 /// stage time: RK4's two middle stages share a time, and its last stage's time is the next
 /// step's first. Generic (not `dyn`) so each stage is a direct call.
@@ -38,7 +38,7 @@ pub trait Plant<const N: usize> {
 }
 
 /// A rigid-body model driven by the control torque plus an external disturbance:
-/// `D(q) qddot + H(q, qdot) qdot = tau + tau_d(t)` (SPEC §1).
+/// `D(q) qddot + H(q, qdot) qdot = tau + tau_d(t)` (docs/SPEC.md §1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DisturbedPlant<M, D> {
     /// The exact dynamics of the robot.

@@ -1,4 +1,4 @@
-//! The paper's study (SPEC §6) as ready-made [`Scenario`]s, plus an open-loop run.
+//! The paper's study (docs/SPEC.md §6) as ready-made [`Scenario`]s, plus an open-loop run.
 //!
 //! Every preset uses the paper's robot and reference, `T = 20 s`, `dt = Tc = 1e-4 s`, RK4,
 //! `record.every = 10`, `delta = 1e-3 rad` and the window `[5 s, T]` unless stated. Each
@@ -111,7 +111,7 @@ fn with_uncertainty(mut s: Scenario) -> Scenario {
     s
 }
 
-/// Case 1: NFTSMC vs Case 1's TSMC (the nonsingular TSMC, SPEC §3).
+/// Case 1: NFTSMC vs Case 1's TSMC (the nonsingular TSMC, docs/SPEC.md §3).
 pub fn case1() -> Scenario {
     let mut s = base("case1");
     s.controllers = vec![
@@ -134,7 +134,7 @@ pub fn case1_hosmc() -> Scenario {
     s
 }
 
-/// Case 1, Fig. 3: one parameter changed at a time (SPEC §6 choice).
+/// Case 1, Fig. 3: one parameter changed at a time (docs/SPEC.md §6 choice).
 pub fn case1_params() -> Scenario {
     let mut s = base("case1-params");
     let variant = |f: &dyn Fn(&mut NftsmcConfig)| {

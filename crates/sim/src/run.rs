@@ -39,7 +39,7 @@ pub struct RunOutcome {
     pub kind: String,
     /// The recorded time series (up to the stop, if it stopped).
     pub series: TimeSeries,
-    /// SPEC §5 metrics over what was simulated.
+    /// docs/SPEC.md §5 metrics over what was simulated.
     pub metrics: Metrics,
     /// Why the run stopped early, if it did.
     pub stop: Option<StopError>,

@@ -1,4 +1,4 @@
-//! The sampled-data runner (SPEC §4): the controller sampled every `Tc` with zero-order hold,
+//! The sampled-data runner (docs/SPEC.md §4): the controller sampled every `Tc` with zero-order hold,
 //! the plant integrated between samples, observers watching from outside.
 //!
 //! The split follows argmin's solver/observer design: [`Simulation::step`] advances one control
@@ -352,7 +352,7 @@ pub struct RunStats {
     pub actuator_clips: u64,
 }
 
-/// A sampled-data simulation in progress (SPEC §4).
+/// A sampled-data simulation in progress (docs/SPEC.md §4).
 ///
 /// Generic over the plant, the controller and the reference so that every RK4 stage and every
 /// control sample is a direct call; the controller sees its nominal model as `&dyn Dynamics`.

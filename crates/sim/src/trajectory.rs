@@ -1,4 +1,4 @@
-//! Reference trajectories with analytic first and second derivatives (SPEC §2).
+//! Reference trajectories with analytic first and second derivatives (docs/SPEC.md §2).
 //!
 //! One [`Trajectory`] per coordinate; a [`Reference`] holds one per coordinate and evaluates
 //! `q_d`, `qdot_d`, `qddot_d` without allocating. The default is the paper's trajectory
@@ -162,7 +162,7 @@ pub enum Trajectory {
         /// The constant (rad).
         value: f64,
     },
-    /// `q_d(t) = constant + sum_k c_k e^(-lambda_k t)` (the paper's form, SPEC §2).
+    /// `q_d(t) = constant + sum_k c_k e^(-lambda_k t)` (the paper's form, docs/SPEC.md §2).
     Exponentials {
         /// The constant part (rad): the limit for positive rates.
         constant: f64,
@@ -348,14 +348,14 @@ impl Reference {
         &self.coordinates
     }
 
-    /// The paper's trajectory in its default, literal reading (SPEC §2, [`PaperReading`]).
+    /// The paper's trajectory in its default, literal reading (docs/SPEC.md §2, [`PaperReading`]).
     pub fn paper() -> Self {
         Self::new(paper_trajectories(PaperReading::default()))
     }
 }
 
 /// Which reading of the paper's desired trajectory: its extracted text lost minus signs, and two
-/// readings restore them differently (SPEC §2). `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t` in both.
+/// readings restore them differently (docs/SPEC.md §2). `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t` in both.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PaperReading {
@@ -449,7 +449,7 @@ mod tests {
 
     #[test]
     fn paper_readings_start_where_spec_says() {
-        // SPEC §2: q_d(0) = [0.2, 2.6, 1.3], qdot_d(0) = [0, -2, 0] (literal); the zero-velocity
+        // docs/SPEC.md §2: q_d(0) = [0.2, 2.6, 1.3], qdot_d(0) = [0, -2, 0] (literal); the zero-velocity
         // reading starts at [0.2, 0.6, 0.2] at rest.
         for (reading, q0, qd0) in [
             (PaperReading::Literal, [0.2, 2.6, 1.3], [0.0, -2.0, 0.0]),

@@ -1,4 +1,4 @@
-//! The integrators converge as they should on a smooth open-loop run (SPEC §4).
+//! The integrators converge as they should on a smooth open-loop run (docs/SPEC.md §4).
 //!
 //! The torque is held over each control period (zero-order hold), but no step ever crosses a
 //! sample instant (`Tc` is a whole multiple of `dt`), so on each interval the right-hand side

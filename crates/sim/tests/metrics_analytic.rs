@@ -1,4 +1,4 @@
-//! SPEC §5 metrics against signals with closed-form answers.
+//! docs/SPEC.md §5 metrics against signals with closed-form answers.
 //!
 //! With `e(t) = e^-t` on `[t_a, t_b]` (`L = t_b - t_a`):
 //! `mean = (e^-ta - e^-tb) / L`, `RMSE = sqrt((e^-2ta - e^-2tb) / (2L))`,

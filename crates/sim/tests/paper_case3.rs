@@ -1,4 +1,4 @@
-//! The paper's Case 3 (SPEC §6) with NFTSMC-WNN converges, and runs that go wrong stop with a
+//! The paper's Case 3 (docs/SPEC.md §6) with NFTSMC-WNN converges, and runs that go wrong stop with a
 //! clear error and keep what they recorded.
 
 mod common;

@@ -1,5 +1,5 @@
 //! The torque is held constant within each control period, and the plant is evaluated at the
-//! integrator's own stage times (SPEC §4).
+//! integrator's own stage times (docs/SPEC.md §4).
 //!
 //! A logging plant and a logging observer write into one shared event list: after the sample
 //! at `t_k`, every stage evaluation until the next sample must use exactly the torque that

@@ -1,7 +1,7 @@
 //! # spacearm-urdf
 //!
 //! Loads a URDF file into [`spacearm_model::spatial::SpatialModel`], the exact free-floating model
-//! of SPEC §7, and describes it.
+//! of docs/SPEC.md §7, and describes it.
 //!
 //! What a file may contain, and how it is read:
 //! - The **root link** (the one link that is no joint's child) is the base (the satellite); it

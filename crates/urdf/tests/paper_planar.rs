@@ -1,5 +1,5 @@
 //! The paper's robot written as URDF (examples/robots/paper-2link.urdf), attitude-controlled,
-//! reproduces SPEC §1's planar model.
+//! reproduces docs/SPEC.md §1's planar model.
 //!
 //! Derivation. With every joint axis along z, every CoM in the z = 0 plane and no products of
 //! inertia coupling z with x or y, a planar state (θ = (0, 0, ψ), zero out-of-plane rates) stays
@@ -38,7 +38,7 @@ fn max_abs(m: &Matrix<3>) -> f64 {
     m.iter().fold(0.0f64, |a, x| a.max(x.abs()))
 }
 
-/// SPEC §1's test vectors, copied from the table.
+/// docs/SPEC.md §1's test vectors, copied from the table.
 #[allow(clippy::type_complexity)]
 fn spec_vectors() -> Vec<([f64; 3], [f64; 3], [[f64; 3]; 3], [[f64; 3]; 3])> {
     vec![
@@ -107,7 +107,7 @@ fn inertia_and_coriolis_match_the_planar_model_and_spec_vectors() {
         );
         if let Some((ds, hs)) = spec {
             let es = max_abs(&(block(&d) - ds)).max(max_abs(&(block(&h) - hs)));
-            assert!(es <= 1e-12, "SPEC vector q {q}: {es:e}");
+            assert!(es <= 1e-12, "docs/SPEC.md vector q {q}: {es:e}");
         }
         // The out-of-plane rows stay decoupled: no force is needed to keep the motion planar.
         let tau = d * embed(&Vector::<3>::new(0.3, -0.7, 1.1)) + h * embed(&qd);

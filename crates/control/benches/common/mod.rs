@@ -1,9 +1,9 @@
 //! The paper's Case 3 closed loop, written out for the benchmarks (the simulator crate is a
 //! separate layer and is not a dependency of this one).
 //!
-//! Plant: the exact two-link robot ([`TwoLinkClosedForm`], SPEC §1) under SPEC §2's external
-//! disturbance. Controller: any SPEC §3 controller with its default (paper) parameters and the
-//! nominal model `D0 = 0.8 D`, `H0 = 0.8 H`. Reference: SPEC §2. Sampled data (SPEC §4): the
+//! Plant: the exact two-link robot ([`TwoLinkClosedForm`], docs/SPEC.md §1) under docs/SPEC.md §2's external
+//! disturbance. Controller: any docs/SPEC.md §3 controller with its default (paper) parameters and the
+//! nominal model `D0 = 0.8 D`, `H0 = 0.8 H`. Reference: docs/SPEC.md §2. Sampled data (docs/SPEC.md §4): the
 //! controller runs every `Tc = 1e-4 s`, its torque is held, and the plant takes one RK4 step of
 //! `dt = Tc` per sample; the disturbance is evaluated at the RK4 stage times.
 #![allow(dead_code)] // each bench binary uses a different part
@@ -20,7 +20,7 @@ pub const PERIOD: f64 = 1e-4;
 /// about 2–3 s, so at 1 s every coordinate is still moving and every adaptive law is active.
 pub const MID_TRANSIENT: f64 = 1.0;
 
-// SPEC §2's reference and disturbance, from the tests' harness (one definition for both).
+// docs/SPEC.md §2's reference and disturbance, from the tests' harness (one definition for both).
 #[path = "../../tests/common/mod.rs"]
 mod paper;
 pub use paper::{disturbance, reference};
@@ -45,7 +45,7 @@ pub struct Case3 {
 }
 
 impl Case3 {
-    /// The loop at `t = 0`: SPEC §2's `q(0) = [2, 2, 2] rad`, at rest, with controller `kind`.
+    /// The loop at `t = 0`: docs/SPEC.md §2's `q(0) = [2, 2, 2] rad`, at rest, with controller `kind`.
     pub fn start(kind: &str) -> Self {
         let plant = TwoLinkClosedForm::new(ChainParams::paper());
         let config = ControllerConfig::default_for(kind).expect("a known kind");

@@ -1,4 +1,4 @@
-//! Shared test harness: the paper's robot, SPEC §2's reference and a minimal sampled-data RK4
+//! Shared test harness: the paper's robot, docs/SPEC.md §2's reference and a minimal sampled-data RK4
 //! loop (the simulator crate is separate; these tests must not depend on it).
 #![allow(dead_code)]
 
@@ -10,7 +10,7 @@ pub fn paper_robot() -> TwoLinkClosedForm {
     TwoLinkClosedForm::new(ChainParams::paper())
 }
 
-/// SPEC §2 reference `q_d(t)` (the default, literal reading) and its first two derivatives:
+/// docs/SPEC.md §2 reference `q_d(t)` (the default, literal reading) and its first two derivatives:
 /// `q_d0 = 5/4 - 7/5 e^-t + 7/20 e^-4t`, `q_d1 = 27/20 + e^-t + 1/4 e^-4t`,
 /// `q_d2 = 11/20 + e^-t - 1/4 e^-4t`.
 #[inline]
@@ -29,7 +29,7 @@ pub fn reference(t: f64) -> (Vector<3>, Vector<3>, Vector<3>) {
     (q, qd, qdd)
 }
 
-/// SPEC §2 external disturbance `tau_d(t)` (N·m), `w = 200 pi t`.
+/// docs/SPEC.md §2 external disturbance `tau_d(t)` (N·m), `w = 200 pi t`.
 #[inline]
 pub fn disturbance(t: f64) -> Vector<3> {
     let w = 200.0 * core::f64::consts::PI * t;
@@ -44,7 +44,7 @@ pub fn disturbance(t: f64) -> Vector<3> {
 
 /// Options of one closed-loop run.
 pub struct Run<'a> {
-    /// Initial coordinates (rad); SPEC: [2, 2, 2].
+    /// Initial coordinates (rad); docs/SPEC.md: [2, 2, 2].
     pub q0: Vector<3>,
     /// Final time (s).
     pub t_end: f64,
@@ -52,7 +52,7 @@ pub struct Run<'a> {
     pub period: f64,
     /// The controller's nominal model.
     pub nominal: &'a dyn Dynamics<3>,
-    /// Whether SPEC's external disturbance acts on the plant.
+    /// Whether docs/SPEC.md's external disturbance acts on the plant.
     pub disturbance: bool,
 }
 

@@ -5,7 +5,7 @@
 //! Why this chart: it is defined and smooth for every attitude error up to 180° (uniquely,
 //! `|θ| ≤ π`) and its rate map stays invertible up to `|θ| < 2π`; for a rotation about one fixed
 //! axis it is exactly the rotation angle along that axis (`θ = ψ e_z` for a yaw `ψ`), so the
-//! planar robot's base angle `q0` is a chart coordinate and SPEC §1's model is reproduced
+//! planar robot's base angle `q0` is a chart coordinate and docs/SPEC.md §1's model is reproduced
 //! exactly. (Modified Rodrigues parameters would also reach 180° but measure a yaw as
 //! `4 tan(ψ/4)`, which would change `D`.)
 //!

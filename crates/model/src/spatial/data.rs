@@ -11,7 +11,7 @@
 //!
 //! Velocity coordinates inside this module (`u`): `[v_b (3), ω_b (3), qdot (n)]` with `v_b` the
 //! velocity of the base origin and `ω_b` the angular velocity, both in base coordinates
-//! (Pinocchio's free-flyer convention). The public full-system functions convert to the SPEC's
+//! (Pinocchio's free-flyer convention). The public full-system functions convert to the docs/SPEC.md's
 //! `[v0 (world), w0 (base), qdot]` (see [`super::floating`]).
 
 use nalgebra::{Matrix6, Vector6};
@@ -116,7 +116,7 @@ impl SpatialData {
     }
 }
 
-/// The velocity index of joint coordinate `k` in `u` (and in the SPEC's full coordinates).
+/// The velocity index of joint coordinate `k` in `u` (and in the docs/SPEC.md's full coordinates).
 #[inline]
 pub(crate) fn joint_dof(k: usize) -> usize {
     6 + k

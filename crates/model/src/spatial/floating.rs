@@ -1,8 +1,8 @@
-//! The full floating-base system: state, inertia matrix and bias in the SPEC's coordinates,
+//! The full floating-base system: state, inertia matrix and bias in the docs/SPEC.md's coordinates,
 //! forward dynamics with an applied base wrench, momentum, energy, centre of mass, and the RK4
 //! step with its quaternion rule.
 //!
-//! **Frames (SPEC §7).** The base pose is its frame's origin `p` (m, world) and the unit
+//! **Frames (docs/SPEC.md §7).** The base pose is its frame's origin `p` (m, world) and the unit
 //! quaternion `Q = (w, x, y, z)` (scalar first) that maps base coordinates to world ones. The
 //! base twist is `v_b = (v0, w0)`: `v0` the velocity of the base frame origin **in the world
 //! frame** (m/s), `w0` the angular velocity **in the base frame** (rad/s), as MuJoCo's free

@@ -1,4 +1,4 @@
-//! # Spatial free-floating robots (SPEC §7)
+//! # Spatial free-floating robots (docs/SPEC.md §7)
 //!
 //! Exact rigid-body dynamics of a tree of bodies on a free-floating base (a satellite), in 3D,
 //! with no gravity and no external force: spatial algebra ([`algebra`]), the constant model
@@ -8,7 +8,7 @@
 //! - [`kinematics`], [`crba`] (composite-rigid-body inertia matrix), [`rnea`] (Newton–Euler bias
 //!   and inverse dynamics), [`aba`] (articulated-body forward dynamics, O(n)),
 //!   [`mass_matrix_derivative`];
-//! - the full floating system in the SPEC's coordinates `ν = (v0 world, w0 base, qdot)`:
+//! - the full floating system in the docs/SPEC.md's coordinates `ν = (v0 world, w0 base, qdot)`:
 //!   [`full_mass_matrix`], [`full_bias`], [`forward_dynamics_full`] (with a base wrench),
 //!   [`rk4_step`] (with the documented quaternion rule), [`system_momentum`], [`frame_pose`];
 //! - the reduced models for controllers: [`FreeFloating`] (zero momentum, `D = H*`) and

@@ -1,5 +1,5 @@
 //! Reduced models: the free-floating joint-space model at zero momentum, and the
-//! attitude-controlled model in the rotation-vector chart (SPEC §7), with their Christoffel-form
+//! attitude-controlled model in the rotation-vector chart (docs/SPEC.md §7), with their Christoffel-form
 //! Coriolis matrices, forward dynamics and the generalized Jacobian.
 //!
 //! **Reduction.** Partition the full equations `H u̇ + c = Q` (base-frame coordinates `u`) into

@@ -104,7 +104,7 @@ pub fn random_model(seed: u64, n: usize, prismatic: bool) -> SpatialModel {
     model.finish().unwrap()
 }
 
-/// SPEC §1's paper robot built by hand in 3D: masses [40, 4, 3] kg, inertias [16.67, 1.5, 1.5]
+/// docs/SPEC.md §1's paper robot built by hand in 3D: masses [40, 4, 3] kg, inertias [16.67, 1.5, 1.5]
 /// kg·m² about z through each CoM (and physical x, y moments that planar motion never uses),
 /// joint 1 at L0 = 1 m on the base x axis, links of 1 m with their CoM at 0.5 m, all axes z.
 pub fn paper_model() -> SpatialModel {

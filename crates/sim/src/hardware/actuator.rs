@@ -1,7 +1,7 @@
 //! Actuators between the controller and the plant: a rate limit, a first-order lag, output
 //! quantization and faults from a time on, applied in that order to the torque the controller
 //! commands (after `sim.torque_limit`), once per control period. The result is held over the
-//! period like any torque (SPEC §4's zero-order hold).
+//! period like any torque (docs/SPEC.md §4's zero-order hold).
 //!
 //! Per coordinate `i` and control sample `k` (period `Tc`), with `u` the commanded torque and
 //! `y_(k-1)` the torque held over the previous period (`y_(-1) = 0`):

@@ -7,7 +7,7 @@
 //!
 //! ```text
 //! noise      q~ = q + n_q(k),  qdot~ = qdot + n_qdot(k)      (white: N(0, std²) per sample;
-//!                                                              band-limited: SPEC-style cosines)
+//!                                                              band-limited: docs/SPEC.md-style cosines)
 //! quantize   q~ = Q round(q~ / Q)   (likewise qdot~)
 //! velocity   finite_difference: v_k = v_(k-1) + a ((q~_k - q~_(k-1)) / Tc - v_(k-1)),
 //!            a = 1 - exp(-2 pi f_c Tc), v_0 = 0; it replaces qdot~

@@ -6,7 +6,7 @@ use crate::values::{InvalidValue, NumberOrList, kind_table};
 use serde::{Deserialize, Serialize};
 
 /// The `reference` table: the paper's trajectory, in its default literal reading or the earlier
-/// zero-velocity one (SPEC §2), or one trajectory per coordinate.
+/// zero-velocity one (docs/SPEC.md §2), or one trajectory per coordinate.
 ///
 /// ```toml
 /// [reference]
@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(from = "ReferenceRepr", into = "ReferenceRepr")]
 pub enum ReferenceSpec {
-    /// The paper's trajectory (SPEC §2), for a base plus two links.
+    /// The paper's trajectory (docs/SPEC.md §2), for a base plus two links.
     Paper {
         /// Which reading of the paper's damaged formula.
         reading: PaperReading,
@@ -112,7 +112,7 @@ fn default_q0() -> NumberOrList {
     NumberOrList::Number(2.0)
 }
 
-/// The initial state (SPEC §2: `q(0) = 2 rad` in every coordinate, `qdot(0) = 0`).
+/// The initial state (docs/SPEC.md §2: `q(0) = 2 rad` in every coordinate, `qdot(0) = 0`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InitialState {

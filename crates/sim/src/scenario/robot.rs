@@ -1,5 +1,5 @@
 //! The `robot` and `nominal` tables: the plant's physical parameters and the controllers' own
-//! model of them (SPEC §1, §2).
+//! model of them (docs/SPEC.md §1, §2).
 
 use super::{MAX_BODIES, MIN_BODIES, is_default};
 use crate::values::{InvalidValue, NumberOrList, format_list, format_number, kind_table, positive};
@@ -214,7 +214,7 @@ impl RobotParams {
     }
 }
 
-/// The controllers' nominal model (SPEC §2).
+/// The controllers' nominal model (docs/SPEC.md §2).
 ///
 /// ```toml
 /// [nominal]

@@ -188,7 +188,7 @@ impl Default for SimSpec {
     }
 }
 
-/// The `metrics` table (SPEC §5).
+/// The `metrics` table (docs/SPEC.md §5).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MetricsSpec {
