@@ -175,6 +175,12 @@ impl Range {
         if self.steps == 0 {
             return Err(bad("steps = 0: expected at least 1"));
         }
+        if self.steps > MAX_RUNS {
+            return Err(bad(&format!(
+                "steps = {}: expected at most {MAX_RUNS} (no sweep runs more)",
+                self.steps
+            )));
+        }
         if self.scale == Scale::Log && (self.start <= 0.0 || self.stop <= 0.0) {
             return Err(bad("with scale = \"log\" needs positive start and stop"));
         }
@@ -408,6 +414,19 @@ mod tests {
         let b = plan[1].swept[1].value.as_float().unwrap();
         assert!((b - 1.0).abs() < 1e-12, "{b}");
         assert_eq!(plan[3].swept[0].value.as_integer(), Some(2));
+    }
+
+    #[test]
+    fn a_range_of_more_steps_than_any_sweep_runs_is_refused_not_allocated() {
+        let text = "scenario = \"case3\"\n[[parameters]]\nkey = \"nominal.kappa\"\nrange = { start = 0.5, stop = 1.0, steps = 18446744073709551615 }";
+        let e = SweepSpec::from_toml(text)
+            .and_then(|spec| spec.plan())
+            .expect_err("refused");
+        assert!(
+            e.to_string()
+                .contains("steps = 18446744073709551615: expected at most 1000000"),
+            "{e}"
+        );
     }
 
     #[test]
