@@ -86,7 +86,8 @@ pub fn mean_error_claim(signed: Claim, abs: Claim) -> Claim {
     let verdict = mean_error_verdict(signed.verdict, abs.verdict);
     let why = if verdict == Verdict::Fragile {
         "; the two disagree, so the claim is fragile: the signed mean of a chattering steady \
-         state changes sign with round-off"
+         state is a small difference of large excursions (it can even change sign with \
+         round-off), so it cannot settle the claim alone"
     } else {
         ""
     };
