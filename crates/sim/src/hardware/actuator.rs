@@ -3,11 +3,10 @@
 //! commands (after `sim.torque_limit`), once per control period. The result is held over the
 //! period like any torque (docs/SPEC.md §4's zero-order hold).
 //!
-//! Per coordinate `i` and control sample `k` (period `Tc`), with `u` the commanded torque and
-//! `y_(k-1)` the torque held over the previous period (`y_(-1) = 0`):
+//! Per coordinate `i` and control sample `k` (period `Tc`), with `u` the commanded torque:
 //!
 //! ```text
-//! rate limit  r_k = y_(k-1) + clamp(u_k - y_(k-1), -R Tc, R Tc)
+//! rate limit  r_k = r_(k-1) + clamp(u_k - r_(k-1), -R Tc, R Tc)      (r_(-1) = 0)
 //! lag         l_k = l_(k-1) + (1 - exp(-Tc / T)) (r_k - l_(k-1))      (l_(-1) = 0)
 //! quantize    q_k = Q round(l_k / Q)
 //! faults      loss: f q_k;  bias: q_k + b;  stuck: the value held at the fault time
@@ -229,6 +228,8 @@ pub struct Actuators<const N: usize> {
     lag_gain: Option<Vector<N>>,
     quantum: Option<Vector<N>>,
     faults: Vec<ActuatorFault>,
+    /// The rate limiter's output of the previous period.
+    limited: Vector<N>,
     /// The torque held over the previous period.
     held: Vector<N>,
     /// The lag's state.
@@ -245,6 +246,7 @@ impl<const N: usize> Actuators<N> {
             lag_gain: vector::<N>(&params.lag).map(|t| t.map(|t| 1.0 - (-period / t).exp())),
             quantum: vector(&params.quantum),
             faults: params.faults.clone(),
+            limited: Vector::zeros(),
             held: Vector::zeros(),
             lagged: Vector::zeros(),
             stuck: [None; N],
@@ -253,6 +255,7 @@ impl<const N: usize> Actuators<N> {
 
     /// Back to the state before the first sample.
     pub fn reset(&mut self) {
+        self.limited = Vector::zeros();
         self.held = Vector::zeros();
         self.lagged = Vector::zeros();
         self.stuck = [None; N];
@@ -265,8 +268,9 @@ impl<const N: usize> Actuators<N> {
         if let Some(r) = &self.rate_limit {
             for i in 0..N {
                 let step = r[i] * period;
-                y[i] = self.held[i] + (y[i] - self.held[i]).clamp(-step, step);
+                y[i] = self.limited[i] + (y[i] - self.limited[i]).clamp(-step, step);
             }
+            self.limited = y;
         }
         if let Some(g) = &self.lag_gain {
             for i in 0..N {
@@ -335,6 +339,17 @@ mod tests {
         }
         let down = run(&mut a, &[-1.0], tc);
         assert!((down[0] - 0.9).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_rate_limit_ramps_on_its_own_output_not_the_faulted_torque() {
+        let tc = 1e-3;
+        let text = "rate_limit = 100.0\n[[faults]]\ncoordinate = 0\ntime = 0.0\nkind = \"loss\"\nfactor = 0.5";
+        let mut a = Actuators::<1>::new(&params(text, 1), tc);
+        let y = run(&mut a, &[1.0; 4], tc);
+        for (k, y) in y.iter().enumerate() {
+            assert!((y - 0.05 * (k + 1) as f64).abs() < 1e-12, "k = {k}: {y}");
+        }
     }
 
     #[test]
