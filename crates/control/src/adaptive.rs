@@ -34,6 +34,9 @@ pub struct StepContext<'a, const N: usize> {
     pub h0: &'a Matrix<N>,
     /// The torque actually applied this sample, after any torque limit (N·m).
     pub tau: &'a Vector<N>,
+    /// Per coordinate, whether the controller's torque limit clipped this sample's torque (for
+    /// adaptive laws that stop learning while the actuator saturates).
+    pub saturated: &'a [bool; N],
     /// Control period `Tc` (s), the forward-Euler step.
     pub period: f64,
 }

@@ -155,6 +155,7 @@ pub struct AdaptiveGain<const N: usize> {
     leakage: f64,
     min: f64,
     max: f64,
+    freeze_when_saturated: bool,
     value: Vector<N>,
     next: Vector<N>,
 }
@@ -183,6 +184,7 @@ impl<const N: usize> AdaptiveGain<N> {
             leakage: params.n_leakage,
             min,
             max,
+            freeze_when_saturated: params.freeze_when_saturated,
             value: Vector::from(initial),
             next: Vector::from(initial),
         })
@@ -213,8 +215,12 @@ fn finite_output(field: &'static str, index: usize, v: f64) -> Result<f64, Contr
 impl<const N: usize> AdaptivePart<N> for AdaptiveGain<N> {
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
         for i in 0..N {
-            let s = ctx.s[i];
             let n = self.value[i];
+            if self.freeze_when_saturated && ctx.saturated[i] {
+                self.next[i] = n;
+                continue;
+            }
+            let s = ctx.s[i];
             let rate = self.rate * ctx.ds_dedot[i] * s * s - self.leakage * (n - self.initial[i]);
             let v = (n + ctx.period * rate).clamp(self.min, self.max);
             self.next[i] = finite_output("n_hat", i, v)?;
@@ -395,6 +401,7 @@ mod tests {
             d0: &m,
             h0: &m,
             tau: &z,
+            saturated: &[false; 1],
             period: 0.1,
         };
         g.prepare(&ctx).unwrap();
@@ -428,6 +435,7 @@ mod tests {
                 d0: &d0,
                 h0: &h0,
                 tau: &tau,
+                saturated: &[false; 1],
                 period: tc,
             };
             obs.prepare(&ctx).unwrap();

@@ -152,6 +152,10 @@ pub struct NetworkParams {
     /// that (docs/SPEC.md §3). The weights themselves are not clipped.
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub rho_min: Option<f64>,
+    /// Anti-windup: on a coordinate whose torque the controller's `torque_limit` clipped this
+    /// sample, neither its weights nor its `N_hat` change (docs/SPEC.md §3.4). Off by default.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "core::ops::Not::not"))]
+    pub freeze_when_saturated: bool,
 }
 
 impl Default for NetworkParams {
@@ -172,6 +176,7 @@ impl Default for NetworkParams {
             n_hat_min: None,
             n_hat_max: None,
             rho_min: None,
+            freeze_when_saturated: false,
         }
     }
 }
@@ -420,6 +425,8 @@ pub struct ProductNetwork<const N: usize, F: Wavelet> {
     omega: [[f64; MAX_NODES]; N],
     /// The floor on `rho_hat` used by the law (`-inf` when off).
     rho_min: f64,
+    /// Whether a saturated coordinate's weights hold still ([`NetworkParams::freeze_when_saturated`]).
+    freeze_when_saturated: bool,
     basis: PhantomData<F>,
 }
 
@@ -467,6 +474,7 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
             active: 0,
             omega: [[0.0; MAX_NODES]; N],
             rho_min: params.rho_min.unwrap_or(f64::NEG_INFINITY),
+            freeze_when_saturated: params.freeze_when_saturated,
             basis: PhantomData,
         };
         net.reset_weights();
@@ -668,9 +676,13 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
         let (law, initial, omega) = (&self.law, &self.initial, &self.omega);
         let nodes = L * L * L;
         for i in 0..N {
-            let drive = ctx.ds_dedot[i] * ctx.s[i].abs();
             let (w, om) = (&current[i][..nodes], &omega[i][..nodes]);
             let out = &mut next[i][..nodes];
+            if self.freeze_when_saturated && ctx.saturated[i] {
+                out.copy_from_slice(w);
+                continue;
+            }
+            let drive = ctx.ds_dedot[i] * ctx.s[i].abs();
             if !euler_step(law, initial[i], w, om, drive, ctx.period, out) {
                 return Err(ControlError::NonFiniteOutput {
                     field: "weights",

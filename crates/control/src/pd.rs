@@ -3,7 +3,7 @@
 use crate::error::ConfigError;
 use crate::fixed_list::PerCoordinate;
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
-use crate::sliding_mode::{checked_nominal, finish_torque};
+use crate::sliding_mode::{checked_nominal, clip_count, finish_torque};
 use spacearm_model::{Dynamics, Vector};
 
 /// PD gains of the computed-torque baseline (the `gains` table).
@@ -74,7 +74,7 @@ impl<const N: usize> Controller<N> for ComputedTorquePd<N> {
             input.qddot_d[i] - self.kd[i] * edot - self.kp[i] * e
         });
         let mut out = d0 * v + h0 * input.qdot;
-        self.torque_clips += finish_torque(&mut out, &self.torque_limit)?;
+        self.torque_clips += clip_count(&finish_torque(&mut out, &self.torque_limit)?);
         *tau = out;
         Ok(())
     }

@@ -692,6 +692,7 @@ mod tests {
             d0: &m,
             h0: &m,
             tau: &v,
+            saturated: &[false; 1],
             period: 0.01,
         };
         law.prepare(&ctx).unwrap();

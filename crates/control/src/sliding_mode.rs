@@ -61,26 +61,32 @@ pub(crate) fn checked_nominal<const N: usize>(
     Ok((d0, h0))
 }
 
-/// Checks the torque is finite, then clips it to `limit` (if any); returns the clip count.
+/// Checks the torque is finite, then clips it to `limit` (if any); returns which coordinates
+/// were clipped.
 pub(crate) fn finish_torque<const N: usize>(
     tau: &mut Vector<N>, limit: &Option<[f64; N]>,
-) -> Result<u64, ControlError> {
+) -> Result<[bool; N], ControlError> {
     if let Some(index) = tau.iter().position(|x| !x.is_finite()) {
         return Err(ControlError::NonFiniteOutput {
             field: "tau",
             index,
         });
     }
-    let mut clips = 0;
+    let mut clipped = [false; N];
     if let Some(limit) = limit {
-        for (t, &m) in tau.iter_mut().zip(limit) {
+        for ((t, &m), c) in tau.iter_mut().zip(limit).zip(clipped.iter_mut()) {
             if t.abs() > m {
                 *t = t.clamp(-m, m);
-                clips += 1;
+                *c = true;
             }
         }
     }
-    Ok(clips)
+    Ok(clipped)
+}
+
+/// The number of clipped coordinates in a [`finish_torque`] mask.
+pub(crate) fn clip_count<const N: usize>(clipped: &[bool; N]) -> u64 {
+    clipped.iter().filter(|&&c| c).count() as u64
 }
 
 /// The signals of the latest sample (what the torque was computed from).
@@ -217,7 +223,7 @@ where
             }
         }
         let mut out = d0 * v + h0 * input.qdot;
-        let clips = finish_torque(&mut out, &self.torque_limit)?;
+        let saturated = finish_torque(&mut out, &self.torque_limit)?;
 
         let ctx = StepContext {
             e: &e,
@@ -228,6 +234,7 @@ where
             d0: &d0,
             h0: &h0,
             tau: &out,
+            saturated: &saturated,
             period,
         };
         self.bound.prepare(&ctx)?;
@@ -240,7 +247,7 @@ where
         self.observer.commit();
 
         self.singular_guard_hits += guards;
-        self.torque_clips += clips;
+        self.torque_clips += clip_count(&saturated);
         self.latest = Some(Latest {
             s,
             rho,
