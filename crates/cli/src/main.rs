@@ -38,12 +38,12 @@ fn main() -> ExitCode {
 }
 
 /// Longest line of an error message printed whole.
-const MAX_LINE: usize = 200;
+const MAX_LINE: usize = 1000;
 
 /// An error message with every line of more than [`MAX_LINE`] characters cut (a TOML syntax
 /// error quotes its source line, which may be a list of a million numbers): a line followed by a
-/// `^` marker line keeps a window around the marker, others their start; both say how long the
-/// line was.
+/// `^` marker line keeps a window around the marker, others their start and their end (where
+/// the advice is); both say how long the line was.
 fn shorten_lines(text: &str) -> String {
     let lines: Vec<&str> = text.lines().collect();
     let mut out = Vec::with_capacity(lines.len());
@@ -76,8 +76,10 @@ fn shorten_lines(text: &str) -> String {
                 i += 2;
             }
             None => {
-                let head: String = chars[..MAX_LINE].iter().collect();
-                out.push(format!("{head}… ({} characters)", chars.len()));
+                // The start and the end: what failed, and the advice that usually ends a line.
+                let head: String = chars[..MAX_LINE * 2 / 3].iter().collect();
+                let tail: String = chars[chars.len() - MAX_LINE / 3..].iter().collect();
+                out.push(format!("{head} … {tail} ({} characters)", chars.len()));
                 i += 1;
             }
         }
