@@ -84,5 +84,10 @@ fn shorten_lines(text: &str) -> String {
             }
         }
     }
-    out.join("\n")
+    let mut shortened = out.join("\n");
+    if text.ends_with('\n') {
+        // As the library gives it (a TOML error ends with one): Python gets the same text.
+        shortened.push('\n');
+    }
+    shortened
 }
