@@ -127,8 +127,8 @@ nav.toc a { color: inherit; margin-right: 12px; }
 table.t-claims { table-layout: fixed; }
 table.t-claims td { white-space: normal; }
 table.t-claims th:nth-child(1) { width: 10%; } table.t-claims th:nth-child(2) { width: 8%; }
-table.t-claims th:nth-child(3) { width: 22%; } table.t-claims th:nth-child(4) { width: 11%; }
-table.t-claims th:nth-child(5) { width: 18%; } table.t-claims th:nth-child(6) { width: 9%; }
+table.t-claims th:nth-child(3) { width: 21%; } table.t-claims th:nth-child(4) { width: 10%; }
+table.t-claims th:nth-child(5) { width: 18%; } table.t-claims th:nth-child(6) { width: 11%; }
 @media (max-width: 800px) { figure.small { width: 100%; } }
 "#;
 
