@@ -3,48 +3,18 @@
 
 mod common;
 
-use common::{spacearm, stderr};
-use std::path::Path;
-use std::process::Output;
+use common::{case3_monte_carlo, stderr, sweep};
 
-/// `spacearm sweep FILE --out OUT -q [extra...]`.
-fn sweep(file: &Path, out: &Path, extra: &[&str]) -> Output {
-    let mut args = vec![
-        "sweep",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ];
-    args.extend_from_slice(extra);
-    spacearm(&args)
+/// 20 seeded Monte Carlo runs of Case 3, 0.2 s each.
+fn sweep_file() -> String {
+    case3_monte_carlo(20, 11, 0.2, "values = [0.1, 0.5, 1.0]")
 }
-
-const SWEEP: &str = r#"
-scenario = "case3"
-mode = "monte_carlo"
-runs = 20
-seed = 11
-
-[set]
-"sim.duration" = 0.2
-"metrics.window" = [0.0, 0.2]
-"record.every" = 100
-
-[[parameters]]
-key = "nominal.kappa"
-distribution = { kind = "uniform", low = 0.6, high = 1.0 }
-
-[[parameters]]
-key = "controllers.*.reaching.eps"
-values = [0.1, 0.5, 1.0]
-"#;
 
 #[test]
 fn twenty_seeded_runs_give_the_same_table_twice() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("sweep.toml");
-    std::fs::write(&file, SWEEP).unwrap();
+    std::fs::write(&file, sweep_file()).unwrap();
     let a = dir.path().join("a");
     let b = dir.path().join("b");
     let ra = sweep(&file, &a, &["--jobs", "2"]);

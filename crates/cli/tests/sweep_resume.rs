@@ -4,46 +4,27 @@
 
 mod common;
 
-use common::{spacearm, stderr};
+use common::{case3_monte_carlo, stderr};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// 16 seeded Monte Carlo runs of Case 3, 0.5 s each.
-const SWEEP: &str = r#"
-scenario = "case3"
-mode = "monte_carlo"
-runs = 16
-seed = 5
-
-[set]
-"sim.duration" = 0.5
-"metrics.window" = [0.0, 0.5]
-"record.every" = 100
-
-[[parameters]]
-key = "nominal.kappa"
-distribution = { kind = "uniform", low = 0.6, high = 1.0 }
-
-[[parameters]]
-key = "controllers.*.reaching.eps"
-distribution = { kind = "log_uniform", low = 0.1, high = 2.0 }
-"#;
+/// `runs` seeded Monte Carlo runs of Case 3 (`seed`), `duration` s each.
+fn sweep_file(runs: usize, seed: u64, duration: f64) -> String {
+    case3_monte_carlo(
+        runs,
+        seed,
+        duration,
+        r#"distribution = { kind = "log_uniform", low = 0.1, high = 2.0 }"#,
+    )
+}
 
 /// `spacearm sweep FILE --out OUT -q --jobs 1 [extra...]`.
 fn sweep(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
-    let mut args = vec![
-        "sweep",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-        "--jobs",
-        "1",
-    ];
+    let mut args = vec!["--jobs", "1"];
     args.extend_from_slice(extra);
-    spacearm(&args)
+    common::sweep(file, out, &args)
 }
 
 /// Every file of a folder, by name, with its bytes.
@@ -81,7 +62,7 @@ fn records(journal: &Path) -> usize {
 fn a_killed_sweep_resumes_to_the_same_bytes() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("sweep.toml");
-    std::fs::write(&file, SWEEP).unwrap();
+    std::fs::write(&file, sweep_file(16, 5, 0.5)).unwrap();
     let reference = dir.path().join("reference");
     let r = sweep(&file, &reference, &[]);
     assert!(r.status.success(), "{}", stderr(&r));
@@ -131,7 +112,7 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
 
     // Another sweep (another seed) may not resume this journal.
     let other = dir.path().join("other.toml");
-    std::fs::write(&other, SWEEP.replace("seed = 5", "seed = 6")).unwrap();
+    std::fs::write(&other, sweep_file(16, 6, 0.5)).unwrap();
     let r = sweep(&other, &out, &["--resume"]);
     assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
     assert!(stderr(&r).contains("another sweep"), "{}", stderr(&r));
@@ -172,14 +153,7 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
 fn a_left_over_journal_needs_resume_or_fresh() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("sweep.toml");
-    std::fs::write(
-        &file,
-        SWEEP
-            .replace("runs = 16", "runs = 2")
-            .replace("= 0.5", "= 0.05")
-            .replace("[0.0, 0.5]", "[0.0, 0.05]"),
-    )
-    .unwrap();
+    std::fs::write(&file, sweep_file(2, 5, 0.05)).unwrap();
     let out: PathBuf = dir.path().join("out");
     let journal = dir.path().join("out.journal");
     std::fs::write(&journal, "not a journal\n").unwrap();

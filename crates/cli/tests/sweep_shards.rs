@@ -4,30 +4,14 @@
 
 mod common;
 
-use common::{spacearm, stderr};
+use common::{case3_monte_carlo, spacearm, stderr};
 use std::path::Path;
 use std::process::Output;
 
-/// 40 seeded Monte Carlo runs of Case 3, 0.2 s each.
-const SWEEP: &str = r#"
-scenario = "case3"
-mode = "monte_carlo"
-runs = 40
-seed = 21
-
-[set]
-"sim.duration" = 0.2
-"metrics.window" = [0.0, 0.2]
-"record.every" = 100
-
-[[parameters]]
-key = "nominal.kappa"
-distribution = { kind = "uniform", low = 0.6, high = 1.0 }
-
-[[parameters]]
-key = "controllers.*.reaching.eps"
-values = [0.1, 0.5, 1.0]
-"#;
+/// 40 seeded Monte Carlo runs of Case 3, 0.2 s each, under `seed`.
+fn sweep_file(seed: u64) -> String {
+    case3_monte_carlo(40, seed, 0.2, "values = [0.1, 0.5, 1.0]")
+}
 
 fn run(args: &[&str]) -> Output {
     spacearm(args)
@@ -49,7 +33,7 @@ fn three_shards_merge_to_the_bytes_of_one_sweep() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let file = d.join("sweep.toml");
-    std::fs::write(&file, SWEEP).unwrap();
+    std::fs::write(&file, sweep_file(21)).unwrap();
     let local = d.join("local");
     let r = run(&["sweep", s(&file), "--out", s(&local), "-q", "--jobs", "2"]);
     assert!(r.status.success(), "{}", stderr(&r));
@@ -128,7 +112,7 @@ fn three_shards_merge_to_the_bytes_of_one_sweep() {
 
     // A shard of another sweep (another seed).
     let other = d.join("other.toml");
-    std::fs::write(&other, SWEEP.replace("seed = 21", "seed = 22")).unwrap();
+    std::fs::write(&other, sweep_file(22)).unwrap();
     let stranger = d.join("stranger");
     let r = run(&[
         "sweep",
@@ -162,7 +146,7 @@ fn three_shards_merge_to_the_bytes_of_one_sweep() {
 fn a_bad_shard_spec_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("sweep.toml");
-    std::fs::write(&file, SWEEP).unwrap();
+    std::fs::write(&file, sweep_file(21)).unwrap();
     let out = dir.path().join("out");
     for spec in ["0/3", "4/3", "3", "1/0"] {
         let r = run(&["sweep", s(&file), "--shard", spec, "--out", s(&out), "-q"]);

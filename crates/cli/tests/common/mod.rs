@@ -12,6 +12,46 @@ pub fn spacearm(args: &[&str]) -> Output {
         .expect("the spacearm binary runs")
 }
 
+/// A seeded Monte Carlo sweep file over Case 3: `runs` runs of `duration` s (metrics over the
+/// whole run, one row per 100 samples), drawing `nominal.kappa` uniformly from [0.6, 1] and every
+/// controller's `reaching.eps` by `eps` (a TOML `distribution = …` or `values = …` assignment).
+pub fn case3_monte_carlo(runs: usize, seed: u64, duration: f64, eps: &str) -> String {
+    format!(
+        r#"
+scenario = "case3"
+mode = "monte_carlo"
+runs = {runs}
+seed = {seed}
+
+[set]
+"sim.duration" = {duration:?}
+"metrics.window" = [0.0, {duration:?}]
+"record.every" = 100
+
+[[parameters]]
+key = "nominal.kappa"
+distribution = {{ kind = "uniform", low = 0.6, high = 1.0 }}
+
+[[parameters]]
+key = "controllers.*.reaching.eps"
+{eps}
+"#
+    )
+}
+
+/// `spacearm sweep FILE --out OUT -q [extra...]`.
+pub fn sweep(file: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    spacearm(&args)
+}
+
 /// Stderr as text.
 pub fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
