@@ -14,7 +14,7 @@ use super::document::{Report, Section};
 use super::render;
 use crate::figures::write_figures;
 use crate::plots::ImageFormat;
-use spacearm_sim::run::ScenarioOutcome;
+use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
 use spacearm_sim::sweep::write_sweep;
 
 /// Writes `t` as CSV.
@@ -34,16 +34,33 @@ pub fn write_csv(t: &TextTable, path: &Path) -> Result<()> {
 fn thinned(case: &Case, every: u64) -> ScenarioOutcome {
     let own = case.scenario.record_every().max(1);
     let k = usize::try_from(every / own).unwrap_or(1);
-    let mut outcome = case.outcome.clone();
-    for run in &mut outcome.runs {
-        run.series = run.series.every_nth_row(k);
-    }
+    let o = &case.outcome;
     let mut source = case.scenario.source().clone();
     source.record.every = every.max(own);
-    if let Ok(text) = source.to_toml_string() {
-        outcome.scenario_toml = text;
+    // The runs' own series are thinned, not copied whole first.
+    let runs = o
+        .runs
+        .iter()
+        .map(|r| RunOutcome {
+            label: r.label.clone(),
+            folder: r.folder.clone(),
+            kind: r.kind.clone(),
+            series: r.series.every_nth_row(k),
+            metrics: r.metrics.clone(),
+            stop: r.stop.clone(),
+            counters: r.counters,
+            wall_time: r.wall_time,
+        })
+        .collect();
+    ScenarioOutcome {
+        name: o.name.clone(),
+        description: o.description.clone(),
+        n: o.n,
+        scenario_toml: source
+            .to_toml_string()
+            .unwrap_or_else(|_| o.scenario_toml.clone()),
+        runs,
     }
-    outcome
 }
 
 /// Writes `report`, built from `input`, into `out_dir` (replaced as a whole, or left as it was).
