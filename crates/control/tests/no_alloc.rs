@@ -6,7 +6,6 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use spacearm_control::{
     AnyController, ControlInput, Controller, ControllerConfig, Harmonic, OpenLoopConfig,
@@ -16,15 +15,15 @@ use spacearm_model::{ChainParams, ScaledModel, TwoLinkClosedForm, Vector};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
 thread_local! {
     static COUNTING: Cell<bool> = const { Cell::new(false) };
+    /// This thread's count: tests run on several threads at once and must not see each other's.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
 }
 
 fn note() {
     if COUNTING.with(|c| c.get()) {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        ALLOCATIONS.with(|n| n.set(n.get() + 1));
     }
 }
 
@@ -52,11 +51,26 @@ static GLOBAL: Counting = Counting;
 
 /// Counts heap allocations made by `f` on this thread.
 fn allocations_in(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = ALLOCATIONS.with(Cell::get);
     COUNTING.with(|c| c.set(true));
     f();
     COUNTING.with(|c| c.set(false));
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    ALLOCATIONS.with(Cell::get) - before
+}
+
+#[test]
+fn the_counter_counts_this_threads_allocations() {
+    assert_eq!(
+        allocations_in(|| drop(std::hint::black_box(vec![1u8; 8]))),
+        1
+    );
+    let boxes = allocations_in(|| {
+        for k in 0..3 {
+            drop(std::hint::black_box(Box::new(k)));
+        }
+    });
+    assert_eq!(boxes, 3);
+    assert_eq!(allocations_in(|| ()), 0);
 }
 
 /// docs/SPEC.md §2's first sample: `q = [2, 2, 2]` at rest, `q_d = [0.2, 0.6, 0.2]`.
