@@ -9,7 +9,7 @@ use core::fmt;
 
 /// The most coordinates a [`PerCoordinate`] list can name individually (a broadcast single value
 /// works for any robot size).
-pub const MAX_COORDINATES: usize = 8;
+pub const MAX_COORDINATES: usize = 16;
 
 /// The most centre levels per network input (5 levels on 3 inputs: 125 nodes).
 pub const MAX_LEVELS: usize = 5;
@@ -431,7 +431,8 @@ mod tests {
             "`gains.kp` = 3 values: expected 1 value or 2 values (one per coordinate)"
         );
         assert!(PerCoordinate::from_slice(&[]).is_none());
-        assert!(PerCoordinate::from_slice(&[0.0; 9]).is_none());
+        assert!(PerCoordinate::from_slice(&[0.0; MAX_COORDINATES]).is_some());
+        assert!(PerCoordinate::from_slice(&[0.0; MAX_COORDINATES + 1]).is_none());
         assert_eq!(
             PerCoordinate::splat(1.0),
             PerCoordinate::from_slice(&[1.0]).unwrap()

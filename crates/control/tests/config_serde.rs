@@ -104,7 +104,20 @@ fn per_coordinate_values_read_as_number_or_list() {
     );
     assert_eq!(many.gains.kd, PerCoordinate::splat(8.5));
     assert!(parse("kind = \"computed_torque_pd\"\ngains = { kp = [] }").is_err());
-    assert!(parse("kind = \"computed_torque_pd\"\ngains = { kp = [1,2,3,4,5,6,7,8,9] }").is_err());
+    let seventeen = vec!["1"; spacearm_control::MAX_COORDINATES + 1].join(",");
+    assert!(
+        parse(&format!(
+            "kind = \"computed_torque_pd\"\ngains = {{ kp = [{seventeen}] }}"
+        ))
+        .is_err()
+    );
+    let sixteen = vec!["1"; spacearm_control::MAX_COORDINATES].join(",");
+    assert!(
+        parse(&format!(
+            "kind = \"computed_torque_pd\"\ngains = {{ kp = [{sixteen}] }}"
+        ))
+        .is_ok()
+    );
 }
 
 #[test]
