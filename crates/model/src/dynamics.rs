@@ -21,6 +21,23 @@ pub trait Dynamics<const N: usize> {
         self.mass_matrix(q, d);
         self.coriolis_matrix(q, qdot, h);
     }
+
+    /// Writes the accelerations `qddot = D⁻¹ (tau - H qdot)` (rad/s²) for the total
+    /// generalized torque `tau` (N·m), without checking the inputs (see [`forward_dynamics`]).
+    /// Fails on an inertia matrix that is not numerically positive definite, leaving `qddot`
+    /// unchanged. The default forms `D` and `H` and solves by `LDLᵀ` ([`solve_spd`]); a model with
+    /// a cheaper exact route (the articulated-body algorithm of a spatial robot) overrides it.
+    fn acceleration(
+        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+    ) -> Result<(), ModelError> {
+        let mut d = Matrix::<N>::zeros();
+        let mut h = Matrix::<N>::zeros();
+        self.mass_and_coriolis(q, qdot, &mut d, &mut h);
+        let mut rhs = tau - h * qdot;
+        solve_spd(&d, &mut rhs)?;
+        *qddot = rhs;
+        Ok(())
+    }
 }
 
 impl<const N: usize, M: Dynamics<N> + ?Sized> Dynamics<N> for &M {
@@ -34,6 +51,11 @@ impl<const N: usize, M: Dynamics<N> + ?Sized> Dynamics<N> for &M {
         &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         (**self).mass_and_coriolis(q, qdot, d, h)
+    }
+    fn acceleration(
+        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+    ) -> Result<(), ModelError> {
+        (**self).acceleration(q, qdot, tau, qddot)
     }
 }
 
@@ -59,13 +81,7 @@ pub fn forward_dynamics<const N: usize, M: Dynamics<N> + ?Sized>(
     check_finite(q)?;
     check_finite(qdot)?;
     check_finite(tau)?;
-    let mut d = Matrix::<N>::zeros();
-    let mut h = Matrix::<N>::zeros();
-    model.mass_and_coriolis(q, qdot, &mut d, &mut h);
-    let mut rhs = tau - h * qdot;
-    solve_spd(&d, &mut rhs)?;
-    *qddot = rhs;
-    Ok(())
+    model.acceleration(q, qdot, tau, qddot)
 }
 
 /// Solves `a x = b` in place (`b` becomes `x`) for a symmetric positive definite `a`, by an

@@ -3,7 +3,9 @@
 //! Derivation. `D = H*` is a Schur complement of the positive definite full inertia matrix, so it
 //! is symmetric positive definite; the Christoffel symbols of a metric satisfy `H + Hᵀ = Ḋ`, so
 //! `Ḋ - 2H = Hᵀ - H` is skew; and at zero momentum the reduced motion is Lagrangian with kinetic
-//! energy `½ q̇ᵀ H* q̇`, so `H q̇` equals Newton–Euler's `c*` (tested, not assumed).
+//! energy `½ q̇ᵀ H* q̇`, so `H q̇` equals Newton–Euler's `c*` (tested, not assumed). The models'
+//! own forward dynamics (articulated-body for the free-floating one, the body-rate route for the
+//! attitude chart) equal `D⁻¹ (tau - H q̇)` formed from `D` and the Christoffel `H`.
 use spacearm_model::spatial::{AttitudeControlled, FreeFloating};
 use spacearm_model::{Dynamics, Matrix, Vector};
 use spacearm_urdf::Robot;
@@ -58,6 +60,12 @@ fn check<const N: usize, M: Dynamics<N>>(
         let e = (h * qd - c).norm() / (1.0 + c.norm());
         assert!(e < 1e-11, "H q̇ vs c: {e:e}");
         bias_worst = bias_worst.max(e);
+        let tau = Vector::<N>::from_fn(|_, _| rng.next(-5.0, 5.0));
+        let mut fast = Vector::<N>::zeros();
+        model.acceleration(&q, &qd, &tau, &mut fast).unwrap();
+        let slow = d.cholesky().unwrap().solve(&(tau - h * qd));
+        let e = (fast - slow).norm() / (1.0 + slow.norm());
+        assert!(e < 1e-10, "forward dynamics vs D⁻¹(tau - H q̇): {e:e}");
     }
     (skew_worst, bias_worst)
 }

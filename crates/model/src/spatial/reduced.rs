@@ -268,23 +268,6 @@ impl<'a, const N: usize> FreeFloating<'a, N> {
         Vector::<N>::from_fn(|i, _| out[i])
     }
 
-    /// Forward dynamics `H* qddot = tau - c*` (see [`free_floating_forward_dynamics`]).
-    pub fn acceleration(
-        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>,
-    ) -> Result<Vector<N>, ModelError> {
-        let mut data = SpatialData::new();
-        let mut out = Vector::<N>::zeros();
-        free_floating_forward_dynamics(
-            self.model,
-            &mut data,
-            q.as_slice(),
-            qdot.as_slice(),
-            tau.as_slice(),
-            out.as_mut_slice(),
-        )?;
-        Ok(out)
-    }
-
     /// The zero-momentum base twist for `(q, qdot)`, base coordinates (`(w0, Rᵀ v0)`).
     pub fn base_twist(&self, q: &Vector<N>, qdot: &Vector<N>) -> Motion {
         let mut data = SpatialData::new();
@@ -316,6 +299,25 @@ impl<'a, const N: usize> FreeFloating<'a, N> {
 }
 
 impl<const N: usize> Dynamics<N> for FreeFloating<'_, N> {
+    /// `H* qddot = tau - c*` by the articulated-body algorithm (see
+    /// [`free_floating_forward_dynamics`]), not through `D` and the Christoffel `H`.
+    fn acceleration(
+        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+    ) -> Result<(), ModelError> {
+        let mut data = SpatialData::new();
+        let mut out = Vector::<N>::zeros();
+        free_floating_forward_dynamics(
+            self.model,
+            &mut data,
+            q.as_slice(),
+            qdot.as_slice(),
+            tau.as_slice(),
+            out.as_mut_slice(),
+        )?;
+        *qddot = out;
+        Ok(())
+    }
+
     fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
         let mut data = SpatialData::new();
         kinematics(self.model, &mut data, q.as_slice());
@@ -485,6 +487,45 @@ impl<'a, const N: usize> AttitudeControlled<'a, N> {
 }
 
 impl<const N: usize> Dynamics<N> for AttitudeControlled<'_, N> {
+    /// `D ẍ + H ẋ = tau` solved through the body rates: `ω = J_r θ̇`, the base torque
+    /// `n_b = J_r⁻ᵀ tau_θ`, `(ω̇, q̈)` from [`attitude_forward_dynamics`], then
+    /// `θ̈ = J_r⁻¹ (ω̇ - J̇_r θ̇)`; no Christoffel form is built.
+    fn acceleration(
+        &self, x: &Vector<N>, xdot: &Vector<N>, tau: &Vector<N>, xddot: &mut Vector<N>,
+    ) -> Result<(), ModelError> {
+        let theta = Vec3::new(x[0], x[1], x[2]);
+        let theta_dot = Vec3::new(xdot[0], xdot[1], xdot[2]);
+        let jr = right_jacobian(&theta);
+        let jr_inv = jr.try_inverse().ok_or(ModelError::NotPositiveDefinite)?;
+        let omega = jr * theta_dot;
+        let base_torque = jr_inv.transpose() * Vec3::new(tau[0], tau[1], tau[2]);
+        let mut data = SpatialData::new();
+        let mut out = [0.0; MAX_DOF];
+        attitude_forward_dynamics(
+            self.model,
+            &mut data,
+            &x.as_slice()[3..],
+            &omega,
+            &xdot.as_slice()[3..],
+            &base_torque,
+            &tau.as_slice()[3..],
+            &mut out,
+        )?;
+        let mut jr_dot = Mat3::zeros();
+        for j in 0..3 {
+            jr_dot += right_jacobian_derivative(&theta, j) * theta_dot[j];
+        }
+        let omega_dot = Vec3::new(out[0], out[1], out[2]);
+        let theta_ddot = jr_inv * (omega_dot - jr_dot * theta_dot);
+        let mut result = Vector::<N>::zeros();
+        for a in 0..3 {
+            result[a] = theta_ddot[a];
+        }
+        result.as_mut_slice()[3..].copy_from_slice(&out[3..N]);
+        *xddot = result;
+        Ok(())
+    }
+
     fn mass_matrix(&self, x: &Vector<N>, d: &mut Matrix<N>) {
         let mut data = SpatialData::new();
         match self.inner_mass(x, &mut data) {
