@@ -6,7 +6,6 @@ use std::time::Instant;
 use pyo3::prelude::*;
 use spacearm_model::{Dynamics, Matrix, Vector, forward_dynamics};
 use spacearm_sim::integrator::State;
-use spacearm_sim::plant::ModelFromParams;
 use spacearm_sim::run::{RunIdentity, RunOutcome, run_with};
 use spacearm_sim::scenario::{Built, CheckedScenario, SizeVisitor};
 
@@ -30,7 +29,7 @@ pub type PythonRun = Result<(RunOutcome, Option<(f64, PyErr)>), PyErr>;
 
 impl SizeVisitor for RunPython<'_> {
     type Output = PythonRun;
-    fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
+    fn visit<const N: usize, M: Dynamics<N> + Sync>(
         self, scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> PythonRun {
         let start = Instant::now();
@@ -99,7 +98,7 @@ pub type Evaluated = Result<(Vec<f64>, Vec<f64>), String>;
 
 impl SizeVisitor for Evaluate<'_> {
     type Output = Evaluated;
-    fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
+    fn visit<const N: usize, M: Dynamics<N> + Sync>(
         self, _scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> Evaluated {
         if self.nominal {

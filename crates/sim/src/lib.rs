@@ -61,6 +61,7 @@ pub mod run;
 pub mod runner;
 pub mod scenario;
 pub mod source;
+pub mod spatial;
 pub mod sweep;
 pub mod trajectory;
 pub mod values;

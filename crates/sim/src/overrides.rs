@@ -253,7 +253,7 @@ fn robot_lists(root: &Value) -> Option<crate::scenario::RobotParams> {
         robot: spec,
         ..crate::scenario::Scenario::default()
     };
-    scenario.validate().ok().map(|s| s.robot().clone())
+    scenario.validate().ok()?.robot().planar().cloned()
 }
 
 /// Makes an indexed override apply to a value written in short form: before `robot.masses[0]`

@@ -1,9 +1,7 @@
 //! The plant seen by the integrators: accelerations from state, held control torque and time.
 
 use crate::disturbance::Disturbance;
-use spacearm_model::{
-    ChainParams, Dynamics, Matrix, ModelError, PlanarChain, TwoLinkClosedForm, Vector, solve_spd,
-};
+use spacearm_model::{ChainParams, Dynamics, ModelError, PlanarChain, TwoLinkClosedForm, Vector};
 
 /// The simulated plant: `qddot = f(t, q, qdot, tau)` for the held control torque `tau` (N·m).
 ///
@@ -68,13 +66,7 @@ impl<const N: usize, M: Dynamics<N>, D: Disturbance<N>> Plant<N> for DisturbedPl
                 });
             }
         }
-        let mut d = Matrix::<N>::zeros();
-        let mut h = Matrix::<N>::zeros();
-        self.model.mass_and_coriolis(q, qdot, &mut d, &mut h);
-        let mut rhs = tau + tau_d - h * qdot;
-        solve_spd(&d, &mut rhs)?;
-        *qddot = rhs;
-        Ok(())
+        self.model.acceleration(q, qdot, &(tau + tau_d), qddot)
     }
 }
 

@@ -1,6 +1,7 @@
-//! The paper's study (docs/SPEC.md §6) as ready-made [`Scenario`]s, plus an open-loop run.
+//! The paper's study (docs/SPEC.md §6) as ready-made [`Scenario`]s, plus an open-loop run, and
+//! two runs of the shipped 7-joint satellite arm (docs/SPEC.md §7.7).
 //!
-//! Every preset uses the paper's robot and reference, `T = 20 s`, `dt = Tc = 1e-4 s`, RK4,
+//! Every planar preset uses the paper's robot and reference, `T = 20 s`, `dt = Tc = 1e-4 s`, RK4,
 //! `record.every = 10`, `delta = 1e-3 rad` and the window `[5 s, T]` unless stated. Each
 //! serializes to TOML that [`Scenario::from_toml_str`] reads back equal, so the CLI can print a
 //! preset as a file that `run` accepts unchanged.
@@ -10,7 +11,12 @@
 //! land side by side in one result directory.
 
 use crate::disturbance::DisturbanceTerm;
-use crate::scenario::{ControllerEntry, InitialState, NominalSpec, Scenario, SimSpec};
+use crate::scenario::{
+    ControllerEntry, InitialState, MetricsSpec, NominalSpec, ReferenceSpec, RobotSpec, Scenario,
+    SimSpec,
+};
+use crate::spatial::BaseMode;
+use crate::trajectory::{Sinusoid, SinusoidSum, Trajectory};
 use crate::values::NumberOrList;
 use spacearm_control::{
     ControllerConfig, Harmonic, HosmcConfig, NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig,
@@ -27,7 +33,7 @@ pub struct PresetInfo {
 }
 
 /// Every preset, in the paper's order.
-pub const PRESETS: [PresetInfo; 7] = [
+pub const PRESETS: [PresetInfo; 9] = [
     PresetInfo {
         name: "case1",
         description: "Case 1 (Figs. 4-5, Table 2): no uncertainty, no disturbance; NFTSMC vs TSMC",
@@ -56,6 +62,14 @@ pub const PRESETS: [PresetInfo; 7] = [
         name: "open-loop",
         description: "Open loop, 10 s: tau = [3 sin 1.3t, 2 cos 0.7t, 0.5 - 1.5 sin 2.1t] N·m from q(0) = [0.3, 0.5, -0.4]",
     },
+    PresetInfo {
+        name: "spatial-open-loop",
+        description: "The shipped 7-joint satellite arm, free floating, 10 s of smooth joint torques: the base turns and drifts by reaction",
+    },
+    PresetInfo {
+        name: "spatial-case3",
+        description: "The 7-joint free-floating satellite arm tracking a joint trajectory with kappa = 0.8 and a disturbance; NFTSMC vs NFTSMC-WNN vs NFTSMC-DO",
+    },
 ];
 
 /// The preset of this name, or `None`.
@@ -68,6 +82,8 @@ pub fn preset(name: &str) -> Option<Scenario> {
         "case3" => case3(),
         "case4" => case4(),
         "open-loop" => open_loop(),
+        "spatial-open-loop" => spatial_open_loop(),
+        "spatial-case3" => spatial_case3(),
         _ => return None,
     })
 }
@@ -238,5 +254,128 @@ pub fn open_loop() -> Scenario {
             TorqueSignal::new(0.5, &[Harmonic::sin(-1.5, 2.1)]),
         ])),
     )];
+    s
+}
+
+/// The shipped 7-joint arm on a 500 kg satellite, free floating (docs/SPEC.md §7.7), at
+/// `dt = Tc = 1 ms`: its slowest link modes are far slower than the paper's robot's, and RK4 at
+/// 1 ms agrees with 0.1 ms to better than 1e-9 rad here.
+fn spatial_base(name: &str) -> Scenario {
+    let mut s = base(name);
+    s.robot = RobotSpec::shipped("satellite-7dof", BaseMode::FreeFloating);
+    s.sim = SimSpec {
+        duration: 10.0,
+        dt: 1e-3,
+        control_period: 1e-3,
+        ..SimSpec::default()
+    };
+    s.metrics = MetricsSpec {
+        delta: 1e-3,
+        window: Some([5.0, 10.0]),
+    };
+    s
+}
+
+/// `offset + amplitude sin(omega t)`, or a constant when `amplitude` is 0.
+fn wave(offset: f64, amplitude: f64, omega: f64) -> SinusoidSum {
+    let terms = if amplitude == 0.0 {
+        Vec::new()
+    } else {
+        vec![Sinusoid::sin(amplitude, omega)]
+    };
+    SinusoidSum::new(offset, terms)
+}
+
+/// Open loop on the 7-joint satellite arm: smooth joint torques (up to 1.5 N·m, less on the light
+/// wrist and roll joints) from a bent
+/// configuration at rest; the record shows the base's reaction (attitude, drift) and the
+/// end effector's path. The reference is the starting configuration, so the errors are the
+/// joints' excursions from it.
+pub fn spatial_open_loop() -> Scenario {
+    let mut s = spatial_base("spatial-open-loop");
+    s.initial = InitialState {
+        q: NumberOrList::List(vec![0.0, 0.6, 0.0, 1.2, 0.0, 0.5, 0.0]),
+        qdot: NumberOrList::Number(0.0),
+    };
+    s.reference = ReferenceSpec::Custom {
+        coordinates: [0.0, 0.6, 0.0, 1.2, 0.0, 0.5, 0.0]
+            .map(|value| Trajectory::Constant { value })
+            .to_vec(),
+    };
+    let torques: Vec<TorqueSignal> = [
+        (1.0, 0.8),
+        (1.5, 0.5),
+        (0.01, 1.1),
+        (0.8, 0.7),
+        (0.006, 1.3),
+        (0.1, 0.9),
+        (0.001, 1.7),
+    ]
+    .iter()
+    .map(|&(a, w)| TorqueSignal::new(0.0, &[Harmonic::sin(a, w)]))
+    .collect();
+    s.controllers = vec![entry(
+        "open-loop",
+        ControllerConfig::OpenLoop(OpenLoopConfig::new(&torques)),
+    )];
+    s
+}
+
+/// Case 3 on the 7-joint free-floating satellite arm: the controllers' model is `kappa = 0.8`
+/// times the exact reduced model (docs/SPEC.md §7.3), a sinusoidal disturbance acts on every
+/// joint, and the joints track slow sinusoids about a working configuration from a
+/// start 0.2 rad away. NFTSMC vs NFTSMC-WNN vs NFTSMC-DO with the paper's gains.
+pub fn spatial_case3() -> Scenario {
+    let mut s = spatial_base("spatial-case3");
+    s.nominal = NominalSpec::Scaled { kappa: 0.8 };
+    // Amplitudes (N·m) follow each joint's own inertia (the roll joints turn thin links about
+    // their axes), so that every joint sees a few tenths of a rad/s², as the paper's robot does.
+    let amplitudes = [2.0, 2.0, 0.03, 1.0, 0.02, 0.2, 0.003];
+    s.disturbance = vec![DisturbanceTerm::Sinusoids {
+        coordinates: amplitudes
+            .iter()
+            .enumerate()
+            .map(|(k, &a)| {
+                let k = k as f64;
+                SinusoidSum::new(
+                    0.0,
+                    vec![
+                        Sinusoid::sin(a, 1.0 + 0.1 * k),
+                        Sinusoid::cos(0.5 * a, 2.0 + 0.2 * k),
+                    ],
+                )
+            })
+            .collect(),
+    }];
+    s.reference = ReferenceSpec::Custom {
+        coordinates: [
+            wave(0.0, 0.3, 0.5),
+            wave(0.6, 0.2, 0.4),
+            wave(0.0, 0.2, 0.3),
+            wave(1.2, -0.2, 0.5),
+            wave(0.0, 0.0, 0.0),
+            wave(0.5, 0.2, 0.6),
+            wave(0.0, 0.0, 0.0),
+        ]
+        .into_iter()
+        .map(Trajectory::Sinusoids)
+        .collect(),
+    };
+    s.initial = InitialState {
+        q: NumberOrList::List(vec![0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2]),
+        qdot: NumberOrList::Number(0.0),
+    };
+    // The paper's initial weights are one per coordinate of its robot; here every joint's
+    // network starts from the smallest of them.
+    let mut wnn = NftsmcWnnConfig::default();
+    wnn.wnn.initial_weights = PerCoordinate::splat(0.1);
+    s.controllers = vec![
+        entry("NFTSMC", nftsmc()),
+        entry("NFTSMC-WNN", ControllerConfig::NftsmcWnn(wnn)),
+        entry(
+            "NFTSMC-DO",
+            ControllerConfig::NftsmcDo(NftsmcDoConfig::default()),
+        ),
+    ];
     s
 }

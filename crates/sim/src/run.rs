@@ -7,13 +7,14 @@
 
 use crate::integrator::State;
 use crate::metrics::{Metrics, MetricsObserver};
-use crate::plant::ModelFromParams;
 use crate::record::{Recorder, TimeSeries};
 use crate::runner::{RunStats, Simulation, StopError};
 use crate::scenario::{Built, CheckedScenario, SizeVisitor};
+use crate::spatial::BaseMotion;
 use rayon::prelude::*;
 use serde::Serialize;
 use spacearm_control::Controller;
+use spacearm_model::Dynamics;
 use std::time::{Duration, Instant};
 
 /// Counters reported with a run.
@@ -104,7 +105,7 @@ pub fn run_controller(scenario: &CheckedScenario, index: usize) -> RunOutcome {
     struct RunEntry(usize);
     impl SizeVisitor for RunEntry {
         type Output = RunOutcome;
-        fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
+        fn visit<const N: usize, M: Dynamics<N> + Sync>(
             self, scenario: &CheckedScenario, built: &Built<N, M>,
         ) -> RunOutcome {
             let entry = &scenario.controllers()[self.0];
@@ -138,13 +139,17 @@ pub struct RunIdentity<'a> {
 /// Runs `controller` from `initial` on the scenario's built plant, nominal model and settings,
 /// with its reference, metrics and recording: exactly what a scenario's own entry gets. The
 /// caller may pass any [`Controller`] of the scenario's size (inside a [`SizeVisitor`]).
-pub fn run_with<const N: usize, M: ModelFromParams<N>, C: Controller<N>>(
+pub fn run_with<const N: usize, M: Dynamics<N>, C: Controller<N>>(
     scenario: &CheckedScenario, built: &Built<N, M>, identity: RunIdentity<'_>, controller: &mut C,
     initial: State<N>,
 ) -> RunOutcome {
     let settings = built.settings.clone();
     let mut recorder = Recorder::new(scenario.record_every(), settings.periods());
     let mut metrics = MetricsObserver::<N>::new(*scenario.metrics());
+    let mut base_motion = scenario
+        .robot()
+        .spatial()
+        .map(|robot| BaseMotion::<N>::new(robot, scenario.record_every(), settings.periods()));
     let mut simulation = Simulation::new(
         &built.plant,
         &built.nominal,
@@ -154,14 +159,21 @@ pub fn run_with<const N: usize, M: ModelFromParams<N>, C: Controller<N>>(
         settings,
     )
     .with_hardware(scenario.hardware());
-    let result = simulation.run(&mut [&mut recorder, &mut metrics]);
+    let result = match &mut base_motion {
+        Some(base) => simulation.run(&mut [&mut recorder, &mut metrics, base]),
+        None => simulation.run(&mut [&mut recorder, &mut metrics]),
+    };
     let stats = simulation.run_stats();
     let signals = controller.signals();
+    let mut series = recorder.into_series();
+    if let Some(base) = base_motion {
+        series.columns.extend(base.into_columns());
+    }
     RunOutcome {
         label: identity.label.to_string(),
         folder: identity.folder.to_string(),
         kind: identity.kind.to_string(),
-        series: recorder.into_series(),
+        series,
         metrics: metrics.metrics(),
         stop: result.err(),
         counters: RunCounters {

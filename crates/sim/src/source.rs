@@ -28,7 +28,10 @@ pub fn scenario_tree(source: &str) -> Result<Table, InputError> {
     }
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError::new(format!("could not read {}: {e}", path.display())))?;
-    toml::from_str(&text).map_err(|e| InputError::new(format!("{}: {e}", path.display())))
+    let mut tree: Table =
+        toml::from_str(&text).map_err(|e| InputError::new(format!("{}: {e}", path.display())))?;
+    crate::scenario::resolve_relative_paths(&mut tree, path);
+    Ok(tree)
 }
 
 /// Turns a TOML tree into a validated scenario.

@@ -34,7 +34,7 @@ fn every_preset_round_trips_through_toml_and_validates() {
         // Printing the parsed copy again gives the same text.
         assert_eq!(back.to_toml_string().unwrap(), text);
     }
-    assert_eq!(PRESETS.len(), 7);
+    assert_eq!(PRESETS.len(), 9);
     assert!(presets::preset("nope").is_none());
 }
 
@@ -257,7 +257,10 @@ fn com_offsets_may_leave_out_the_base() {
         .unwrap()
         .validate()
         .unwrap();
-    assert_eq!(links_only.robot().com_offsets, vec![0.0, 0.4, 0.3]);
+    assert_eq!(
+        links_only.robot().planar().unwrap().com_offsets,
+        vec![0.0, 0.4, 0.3]
+    );
     let with_base = parse("[robot]\npreset = \"paper\"\ncom_offsets = [0, 0.4, 0.3]")
         .unwrap()
         .validate()
@@ -282,14 +285,14 @@ fn a_perturbed_nominal_model_scales_masses_inertias_and_lengths() {
     .unwrap()
     .validate()
     .unwrap();
-    let p = &c.nominal().params;
+    let p = c.nominal().planar().unwrap();
     assert_eq!(c.nominal().kappa, 1.0);
     assert_eq!(p.masses, vec![44.0, 2.0, 3.0]);
     assert_eq!(p.inertias[0], 16.67 * 1.2);
     assert_eq!(p.lengths, vec![1.0, 1.1, 0.8]);
     assert_eq!(p.com_offsets, vec![0.0, 0.5 * 1.1, 0.5 * 0.8]);
     // The plant keeps the true parameters.
-    assert_eq!(c.robot().masses, vec![40.0, 4.0, 3.0]);
+    assert_eq!(c.robot().planar().unwrap().masses, vec![40.0, 4.0, 3.0]);
 }
 
 #[test]

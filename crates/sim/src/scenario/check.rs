@@ -15,7 +15,7 @@ use crate::trajectory::Reference;
 use crate::values::{InvalidValue, NumberOrList, finite, format_list, format_number, positive};
 use spacearm_control::{ConfigError, ControllerConfig};
 
-use super::robot::{NominalParams, RobotParams};
+use super::robot::{CheckedRobot, NominalParams};
 use super::settings::{format_bytes, format_count};
 
 /// One checked controller entry.
@@ -59,7 +59,7 @@ pub struct CheckedSim {
 pub struct CheckedScenario {
     source: Scenario,
     n: usize,
-    robot: RobotParams,
+    robot: CheckedRobot,
     nominal: NominalParams,
     disturbance: DisturbanceModel,
     reference: Reference,
@@ -80,12 +80,12 @@ impl CheckedScenario {
     pub fn name(&self) -> &str {
         &self.source.name
     }
-    /// Number of bodies and coordinates `N`.
+    /// Number of controlled coordinates `N` (for a planar robot, also its number of bodies).
     pub fn n(&self) -> usize {
         self.n
     }
-    /// The plant's parameters.
-    pub fn robot(&self) -> &RobotParams {
+    /// The plant's robot: planar parameters or a spatial robot.
+    pub fn robot(&self) -> &CheckedRobot {
         &self.robot
     }
     /// The controllers' nominal model.

@@ -69,12 +69,13 @@ pub mod robot;
 pub mod settings;
 pub mod sized;
 
+pub use crate::spatial::BaseMode;
 pub use check::{CheckedController, CheckedScenario, CheckedSim};
 pub use controllers::ControllerEntry;
 pub use reference::{InitialState, ReferenceSpec};
-pub use robot::{NominalParams, NominalSpec, RobotParams, RobotPreset, RobotSpec};
+pub use robot::{CheckedRobot, NominalParams, NominalSpec, RobotParams, RobotPreset, RobotSpec};
 pub use settings::{BoundsSpec, MetricsSpec, RecordSpec, SimSpec};
-pub use sized::{Built, BuiltController, SizeVisitor};
+pub use sized::{Built, BuiltController, RobotModel, SUPPORTED_SIZES, SizeVisitor};
 
 use crate::disturbance::DisturbanceTerm;
 use crate::hardware::{ActuatorSpec, SensorSpec};
@@ -83,9 +84,9 @@ use serde::{Deserialize, Serialize};
 use spacearm_control::{ControllerConfig, MAX_COORDINATES};
 use std::path::{Path, PathBuf};
 
-/// Fewest bodies a robot may have (a base and one link).
+/// Fewest bodies a planar robot may have (a base and one link).
 pub const MIN_BODIES: usize = 2;
-/// Most bodies a robot may have (the controllers' per-coordinate capacity).
+/// Most bodies a planar robot may have (the controllers' per-coordinate capacity).
 pub const MAX_BODIES: usize = MAX_COORDINATES;
 
 fn default_name() -> String {
@@ -231,14 +232,17 @@ impl Scenario {
         Ok(toml::Value::Table(table).try_into()?)
     }
 
-    /// Reads and parses a scenario file.
+    /// Reads and parses a scenario file; a relative `robot.urdf` path is resolved against the
+    /// file's folder ([`resolve_relative_paths`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::from_toml_str(&text)
+        let mut table: toml::Table = toml::from_str(&text)?;
+        resolve_relative_paths(&mut table, path);
+        Self::from_toml_table(table)
     }
 
     /// The scenario as TOML text that [`from_toml_str`](Self::from_toml_str) reads back equal.
@@ -250,5 +254,24 @@ impl Scenario {
     /// happens).
     pub fn validate(&self) -> Result<CheckedScenario, InvalidValue> {
         check::check_scenario(self)
+    }
+}
+
+/// Makes the file paths a scenario file names (`robot.urdf`) relative to the file's folder
+/// rather than to the working directory, in the file's TOML tree: a scenario keeps meaning the
+/// same robot wherever it is run from. Absolute paths and other values are left as they are.
+pub fn resolve_relative_paths(tree: &mut toml::Table, scenario_file: &Path) {
+    let Some(dir) = scenario_file.parent() else {
+        return;
+    };
+    if let Some(toml::Value::String(urdf)) = tree
+        .get_mut("robot")
+        .and_then(toml::Value::as_table_mut)
+        .and_then(|robot| robot.get_mut("urdf"))
+    {
+        let given = Path::new(urdf.as_str());
+        if given.is_relative() && !dir.as_os_str().is_empty() {
+            *urdf = dir.join(given).to_string_lossy().into_owned();
+        }
     }
 }

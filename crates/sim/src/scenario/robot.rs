@@ -2,9 +2,11 @@
 //! model of them (docs/SPEC.md §1, §2).
 
 use super::{MAX_BODIES, MIN_BODIES, is_default};
+use crate::spatial::{BaseMode, SpatialRobot};
 use crate::values::{InvalidValue, NumberOrList, format_list, format_number, kind_table, positive};
 use serde::{Deserialize, Serialize};
 use spacearm_model::{ChainParams, ParamError, check_chain_values};
+use std::path::Path;
 
 /// A named robot parameter set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -43,6 +45,16 @@ pub struct RobotSpec {
     /// the base's, which must be 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub com_offsets: Option<Vec<f64>>,
+    /// A spatial robot from a URDF file (the root link is the base). A relative path is read
+    /// from the scenario file's folder. Excludes the planar keys above.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub urdf: Option<String>,
+    /// A spatial robot shipped with spacearm, by name ([`crate::spatial::SHIPPED_ROBOTS`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shipped: Option<String>,
+    /// How a spatial robot's base moves (free floating unless given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<BaseMode>,
 }
 
 impl Default for RobotSpec {
@@ -60,6 +72,40 @@ impl RobotSpec {
             inertias: None,
             lengths: None,
             com_offsets: None,
+            urdf: None,
+            shipped: None,
+            base: None,
+        }
+    }
+
+    /// A spatial robot from a URDF file, with its base mode.
+    pub fn urdf(path: impl Into<String>, base: BaseMode) -> Self {
+        Self {
+            urdf: Some(path.into()),
+            base: Some(base),
+            ..Self::lists_none()
+        }
+    }
+
+    /// One of the spatial robots shipped with spacearm, with its base mode.
+    pub fn shipped(name: impl Into<String>, base: BaseMode) -> Self {
+        Self {
+            shipped: Some(name.into()),
+            base: Some(base),
+            ..Self::lists_none()
+        }
+    }
+
+    fn lists_none() -> Self {
+        Self {
+            preset: None,
+            masses: None,
+            inertias: None,
+            lengths: None,
+            com_offsets: None,
+            urdf: None,
+            shipped: None,
+            base: None,
         }
     }
 
@@ -73,11 +119,61 @@ impl RobotSpec {
             inertias: Some(inertias),
             lengths: Some(lengths),
             com_offsets: Some(com_offsets),
+            urdf: None,
+            shipped: None,
+            base: None,
         }
     }
 
-    /// Resolves preset and overrides into checked parameters.
-    pub(super) fn resolve(&self) -> Result<RobotParams, InvalidValue> {
+    /// Resolves the table into a checked robot: planar parameters or a loaded spatial robot.
+    pub(super) fn resolve(&self) -> Result<CheckedRobot, InvalidValue> {
+        let spatial_source = match (&self.urdf, &self.shipped) {
+            (Some(_), Some(_)) => {
+                return Err(InvalidValue::new(
+                    "robot.shipped",
+                    format!("{:?}", self.shipped.as_deref().unwrap_or_default()),
+                    "either robot.urdf or robot.shipped, not both",
+                ));
+            }
+            (Some(path), None) => Some(("robot.urdf", path)),
+            (None, Some(name)) => Some(("robot.shipped", name)),
+            (None, None) => None,
+        };
+        let Some((key, value)) = spatial_source else {
+            if let Some(base) = self.base {
+                return Err(InvalidValue::new(
+                    "robot.base",
+                    format!("{:?}", base.name()),
+                    "no robot.base for the planar robot (it needs robot.urdf or robot.shipped)",
+                ));
+            }
+            return self.resolve_planar().map(CheckedRobot::Planar);
+        };
+        let planar = [
+            ("robot.preset", self.preset.is_some()),
+            ("robot.masses", self.masses.is_some()),
+            ("robot.inertias", self.inertias.is_some()),
+            ("robot.lengths", self.lengths.is_some()),
+            ("robot.com_offsets", self.com_offsets.is_some()),
+        ];
+        if let Some((planar_key, _)) = planar.iter().find(|(_, given)| *given) {
+            return Err(InvalidValue::new(
+                *planar_key,
+                "given",
+                format!("no planar robot key next to {key} (the URDF file describes the robot)"),
+            ));
+        }
+        let base = self.base.unwrap_or_default();
+        let robot = if key == "robot.urdf" {
+            SpatialRobot::from_file(Path::new(value), base, key)?
+        } else {
+            SpatialRobot::shipped(value, base, key)?
+        };
+        Ok(CheckedRobot::Spatial(robot))
+    }
+
+    /// Resolves preset and overrides into checked planar parameters.
+    fn resolve_planar(&self) -> Result<RobotParams, InvalidValue> {
         let paper = ChainParams::<3>::paper();
         let none_given = self.masses.is_none()
             && self.inertias.is_none()
@@ -148,6 +244,49 @@ impl RobotSpec {
         };
         params.check("robot")?;
         Ok(params)
+    }
+}
+
+/// A checked robot: a planar chain (docs/SPEC.md §1) or a spatial robot from URDF (§7).
+#[derive(Clone, Debug, PartialEq)]
+pub enum CheckedRobot {
+    /// The planar chain's parameters.
+    Planar(RobotParams),
+    /// A spatial robot and its base mode.
+    Spatial(SpatialRobot),
+}
+
+impl CheckedRobot {
+    /// Number of controlled coordinates.
+    pub fn n(&self) -> usize {
+        match self {
+            CheckedRobot::Planar(p) => p.n(),
+            CheckedRobot::Spatial(r) => r.n(),
+        }
+    }
+
+    /// The planar parameters, if planar.
+    pub fn planar(&self) -> Option<&RobotParams> {
+        match self {
+            CheckedRobot::Planar(p) => Some(p),
+            CheckedRobot::Spatial(_) => None,
+        }
+    }
+
+    /// The spatial robot, if spatial.
+    pub fn spatial(&self) -> Option<&SpatialRobot> {
+        match self {
+            CheckedRobot::Planar(_) => None,
+            CheckedRobot::Spatial(r) => Some(r),
+        }
+    }
+
+    /// Number of bodies, base included.
+    pub fn bodies(&self) -> usize {
+        match self {
+            CheckedRobot::Planar(p) => p.n(),
+            CheckedRobot::Spatial(r) => r.model().body_count(),
+        }
     }
 }
 
@@ -306,25 +445,32 @@ impl From<NominalSpec> for NominalRepr {
     }
 }
 
-/// A checked nominal model: parameters and a scale.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// A checked nominal model: a robot (the plant's, or one with perturbed parameters) and a scale.
+#[derive(Clone, Debug, PartialEq)]
 pub struct NominalParams {
-    /// The nominal model's physical parameters.
-    pub params: RobotParams,
+    /// The nominal model's robot.
+    pub robot: CheckedRobot,
     /// The scale `kappa` applied to its `D` and `H` (1 unless [`NominalSpec::Scaled`]).
     pub kappa: f64,
 }
 
+impl NominalParams {
+    /// The nominal planar parameters, if the robot is planar.
+    pub fn planar(&self) -> Option<&RobotParams> {
+        self.robot.planar()
+    }
+}
+
 impl NominalSpec {
-    pub(super) fn resolve(&self, robot: &RobotParams) -> Result<NominalParams, InvalidValue> {
-        let n = robot.n();
+    pub(super) fn resolve(&self, robot: &CheckedRobot) -> Result<NominalParams, InvalidValue> {
+        let bodies = robot.bodies();
         match self {
             NominalSpec::Exact => Ok(NominalParams {
-                params: robot.clone(),
+                robot: robot.clone(),
                 kappa: 1.0,
             }),
             NominalSpec::Scaled { kappa } => Ok(NominalParams {
-                params: robot.clone(),
+                robot: robot.clone(),
                 kappa: positive(*kappa, "nominal.kappa", "")?,
             }),
             NominalSpec::Perturbed {
@@ -334,20 +480,36 @@ impl NominalSpec {
             } => {
                 let rule = |v: f64| v.is_finite() && v > -1.0;
                 let expected = "a finite fraction > -1";
-                let me = mass_error.resolve(n, "nominal.mass_error", expected, rule)?;
-                let ie = inertia_error.resolve(n, "nominal.inertia_error", expected, rule)?;
-                let le = length_error.resolve(n, "nominal.length_error", expected, rule)?;
-                let scale = |v: &[f64], e: &[f64]| -> Vec<f64> {
-                    v.iter().zip(e).map(|(x, e)| x * (1.0 + e)).collect()
+                let me = mass_error.resolve(bodies, "nominal.mass_error", expected, rule)?;
+                let ie = inertia_error.resolve(bodies, "nominal.inertia_error", expected, rule)?;
+                let le = length_error.resolve(bodies, "nominal.length_error", expected, rule)?;
+                let robot = match robot {
+                    CheckedRobot::Planar(robot) => {
+                        let scale = |v: &[f64], e: &[f64]| -> Vec<f64> {
+                            v.iter().zip(e).map(|(x, e)| x * (1.0 + e)).collect()
+                        };
+                        let params = RobotParams {
+                            masses: scale(&robot.masses, &me),
+                            inertias: scale(&robot.inertias, &ie),
+                            lengths: scale(&robot.lengths, &le),
+                            com_offsets: scale(&robot.com_offsets, &le),
+                        };
+                        params.check("nominal (perturbed)")?;
+                        CheckedRobot::Planar(params)
+                    }
+                    CheckedRobot::Spatial(robot) => {
+                        if le.iter().any(|&e| e != 0.0) {
+                            return Err(InvalidValue::new(
+                                "nominal.length_error",
+                                format_list(&le),
+                                "0 for a URDF robot (its geometry is the file's; mass_error and \
+                                 inertia_error act per body, base first)",
+                            ));
+                        }
+                        CheckedRobot::Spatial(robot.perturbed(&me, &ie)?)
+                    }
                 };
-                let params = RobotParams {
-                    masses: scale(&robot.masses, &me),
-                    inertias: scale(&robot.inertias, &ie),
-                    lengths: scale(&robot.lengths, &le),
-                    com_offsets: scale(&robot.com_offsets, &le),
-                };
-                params.check("nominal (perturbed)")?;
-                Ok(NominalParams { params, kappa: 1.0 })
+                Ok(NominalParams { robot, kappa: 1.0 })
             }
         }
     }

@@ -1,20 +1,109 @@
-//! The one place the robot size is dispatched. The size of a planar robot is known only when its
-//! file is read, but the plant, the controllers and the step loop are generic over `N` (fixed-size,
+//! The one place the robot size is dispatched. The size of a robot is known only when its file is
+//! read, but the plant, the controllers and the step loop are generic over `N` (fixed-size,
 //! allocation-free). A [`CheckedScenario`] therefore holds its parts already built for its size
 //! ([`Built`]), one variant per supported size, and [`CheckedScenario::visit`] hands them to a
-//! [`SizeVisitor`] with `N` as a constant. Supported sizes are 2 to 8 bodies (a base and 1 to 7
-//! links: the controllers' per-coordinate capacity, [`spacearm_control::MAX_COORDINATES`]);
-//! `N = 3` uses the paper's closed form, every other size the general chain.
+//! [`SizeVisitor`] with `N` as a constant. Supported sizes are 2 to 16 controlled coordinates
+//! (the controllers' per-coordinate capacity, [`spacearm_control::MAX_COORDINATES`]). A planar
+//! robot of 3 bodies uses the paper's closed form; every other robot is a [`RobotModel`]: the
+//! general planar chain or a spatial robot ([`SpatialDynamics`]).
 
 use super::check::{CheckedController, CheckedScenario, CheckedSim, config_error, settings_error};
-use super::robot::{NominalParams, RobotParams, param_error};
+use super::robot::{CheckedRobot, NominalParams, param_error};
 use crate::disturbance::DisturbanceModel;
 use crate::integrator::State;
-use crate::plant::{DisturbedPlant, ModelFromParams};
+use crate::plant::DisturbedPlant;
 use crate::runner::SimSettings;
+use crate::spatial::SpatialDynamics;
 use crate::values::{InvalidValue, to_vector};
 use spacearm_control::AnyController;
-use spacearm_model::{PlanarChain, ScaledModel, TwoLinkClosedForm};
+use spacearm_model::{
+    Dynamics, Matrix, ModelError, PlanarChain, ScaledModel, TwoLinkClosedForm, Vector,
+};
+
+/// The model of a robot of `N` coordinates other than the paper's closed form: a planar chain
+/// or a spatial robot. One `match` per call; each arm is the model's own code.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RobotModel<const N: usize> {
+    /// A planar chain of `N` bodies (docs/SPEC.md §1).
+    Chain(PlanarChain<N>),
+    /// A spatial robot with `N` controlled coordinates (docs/SPEC.md §7).
+    Spatial(SpatialDynamics),
+}
+
+impl<const N: usize> Dynamics<N> for RobotModel<N> {
+    fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
+        match self {
+            RobotModel::Chain(m) => m.mass_matrix(q, d),
+            RobotModel::Spatial(m) => m.mass_matrix(q, d),
+        }
+    }
+    fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
+        match self {
+            RobotModel::Chain(m) => m.coriolis_matrix(q, qdot, h),
+            RobotModel::Spatial(m) => m.coriolis_matrix(q, qdot, h),
+        }
+    }
+    fn mass_and_coriolis(
+        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
+    ) {
+        match self {
+            RobotModel::Chain(m) => m.mass_and_coriolis(q, qdot, d, h),
+            RobotModel::Spatial(m) => m.mass_and_coriolis(q, qdot, d, h),
+        }
+    }
+    fn acceleration(
+        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+    ) -> Result<(), ModelError> {
+        match self {
+            RobotModel::Chain(m) => m.acceleration(q, qdot, tau, qddot),
+            RobotModel::Spatial(m) => m.acceleration(q, qdot, tau, qddot),
+        }
+    }
+}
+
+/// A model type one variant of the sized scenario holds: which robots it represents, and how
+/// it is built from one (`prefix` names the robot in errors: `robot` or `nominal`).
+pub(super) trait SizedModel<const N: usize>: Dynamics<N> + Sized {
+    /// Whether this type represents `robot`.
+    fn fits(robot: &CheckedRobot) -> bool;
+    /// Builds the model of `robot` (one that [`fits`](Self::fits)).
+    fn build(robot: &CheckedRobot, prefix: &str) -> Result<Self, InvalidValue>;
+}
+
+impl SizedModel<3> for TwoLinkClosedForm {
+    fn fits(robot: &CheckedRobot) -> bool {
+        matches!(robot, CheckedRobot::Planar(_))
+    }
+    fn build(robot: &CheckedRobot, prefix: &str) -> Result<Self, InvalidValue> {
+        let params = robot.planar().expect("fits a planar robot");
+        Ok(TwoLinkClosedForm::new(
+            params.chain::<3>().map_err(|e| param_error(prefix, e))?,
+        ))
+    }
+}
+
+impl SizedModel<3> for SpatialDynamics {
+    fn fits(robot: &CheckedRobot) -> bool {
+        matches!(robot, CheckedRobot::Spatial(_))
+    }
+    fn build(robot: &CheckedRobot, _prefix: &str) -> Result<Self, InvalidValue> {
+        Ok(robot.spatial().expect("fits a spatial robot").dynamics())
+    }
+}
+
+impl<const N: usize> SizedModel<N> for RobotModel<N> {
+    fn fits(_robot: &CheckedRobot) -> bool {
+        true
+    }
+    fn build(robot: &CheckedRobot, prefix: &str) -> Result<Self, InvalidValue> {
+        Ok(match robot {
+            CheckedRobot::Planar(params) => RobotModel::Chain(PlanarChain::new(
+                params.chain::<N>().map_err(|e| param_error(prefix, e))?,
+            )),
+            CheckedRobot::Spatial(robot) => RobotModel::Spatial(robot.dynamics()),
+        })
+    }
+}
 
 /// A controller entry built for `N` coordinates, with its initial state.
 #[derive(Clone, Debug, PartialEq)]
@@ -46,40 +135,27 @@ pub trait SizeVisitor {
     /// What the work returns.
     type Output;
     /// Does the work for a scenario of `N` coordinates whose models are `M`.
-    fn visit<const N: usize, M: ModelFromParams<N> + Sync>(
+    fn visit<const N: usize, M: Dynamics<N> + Sync>(
         self, scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> Self::Output;
 }
 
 /// The checked, size-free parts the sized build reads.
 pub(super) struct Parts<'a> {
-    pub robot: &'a RobotParams,
+    pub robot: &'a CheckedRobot,
     pub nominal: &'a NominalParams,
     pub disturbance: &'a DisturbanceModel,
     pub sim: &'a CheckedSim,
     pub controllers: &'a [CheckedController],
 }
 
-fn build<const N: usize, M: ModelFromParams<N>>(
-    parts: &Parts<'_>,
-) -> Result<Built<N, M>, InvalidValue> {
+fn build<const N: usize, M: SizedModel<N>>(parts: &Parts<'_>) -> Result<Built<N, M>, InvalidValue> {
     let plant = DisturbedPlant {
-        model: M::from_params(
-            parts
-                .robot
-                .chain::<N>()
-                .map_err(|e| param_error("robot", e))?,
-        ),
+        model: M::build(parts.robot, "robot")?,
         disturbance: parts.disturbance.clone(),
     };
     let nominal = ScaledModel {
-        model: M::from_params(
-            parts
-                .nominal
-                .params
-                .chain::<N>()
-                .map_err(|e| param_error("nominal", e))?,
-        ),
+        model: M::build(&parts.nominal.robot, "nominal")?,
         kappa: parts.nominal.kappa,
     };
     let sim = parts.sim;
@@ -110,32 +186,36 @@ fn build<const N: usize, M: ModelFromParams<N>>(
 }
 
 /// Declares the supported sizes once: the enum of built scenarios, its build and its dispatch.
+/// A size may have several variants (model types); the first whose model fits the robot is used.
 macro_rules! supported_sizes {
     ($(($n:literal, $variant:ident, $model:ty)),* $(,)?) => {
-        /// A scenario's parts built for its size, one variant per supported size.
+        /// A scenario's parts built for its size, one variant per supported size and model type.
         #[derive(Clone, Debug, PartialEq)]
         #[allow(clippy::large_enum_variant)] // one per scenario; the models are fixed-size
         pub(crate) enum SizedScenario {
             $(
-                #[doc = concat!("A robot of ", stringify!($n), " bodies.")]
+                #[doc = concat!("A robot of ", stringify!($n), " coordinates.")]
                 $variant(Built<$n, $model>),
             )*
         }
 
-        /// Every supported robot size (bodies, which is also the number of coordinates).
-        pub const SUPPORTED_SIZES: &[usize] = &[$($n),*];
-
         impl SizedScenario {
-            /// Builds the parts for a robot of `n` bodies.
+            /// Builds the parts for a robot of `n` coordinates.
             pub(super) fn build(n: usize, parts: &Parts<'_>) -> Result<Self, InvalidValue> {
-                match n {
-                    $( $n => Ok(SizedScenario::$variant(build::<$n, $model>(parts)?)), )*
-                    _ => Err(InvalidValue::new(
-                        "robot.masses",
-                        format!("{n} bodies"),
-                        format!("one of {SUPPORTED_SIZES:?} bodies"),
-                    )),
-                }
+                $(
+                    if n == $n && <$model as SizedModel<$n>>::fits(parts.robot) {
+                        return Ok(SizedScenario::$variant(build::<$n, $model>(parts)?));
+                    }
+                )*
+                Err(InvalidValue::new(
+                    "robot",
+                    format!("{n} coordinates"),
+                    format!(
+                        "{} to {} coordinates",
+                        SUPPORTED_SIZES[0],
+                        SUPPORTED_SIZES[SUPPORTED_SIZES.len() - 1]
+                    ),
+                ))
             }
 
             /// Hands the built parts to `visitor` with the size as a constant.
@@ -152,12 +232,24 @@ macro_rules! supported_sizes {
     };
 }
 
+/// Every supported number of controlled coordinates (for a planar robot, bodies).
+pub const SUPPORTED_SIZES: &[usize] = &[2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16];
+
 supported_sizes!(
-    (2, Bodies2, PlanarChain<2>),
-    (3, Bodies3, TwoLinkClosedForm),
-    (4, Bodies4, PlanarChain<4>),
-    (5, Bodies5, PlanarChain<5>),
-    (6, Bodies6, PlanarChain<6>),
-    (7, Bodies7, PlanarChain<7>),
-    (8, Bodies8, PlanarChain<8>),
+    (2, Size2, RobotModel<2>),
+    (3, Planar3, TwoLinkClosedForm),
+    (3, Spatial3, SpatialDynamics),
+    (4, Size4, RobotModel<4>),
+    (5, Size5, RobotModel<5>),
+    (6, Size6, RobotModel<6>),
+    (7, Size7, RobotModel<7>),
+    (8, Size8, RobotModel<8>),
+    (9, Size9, RobotModel<9>),
+    (10, Size10, RobotModel<10>),
+    (11, Size11, RobotModel<11>),
+    (12, Size12, RobotModel<12>),
+    (13, Size13, RobotModel<13>),
+    (14, Size14, RobotModel<14>),
+    (15, Size15, RobotModel<15>),
+    (16, Size16, RobotModel<16>),
 );

@@ -1,0 +1,543 @@
+//! Spatial robots in a scenario (docs/SPEC.md §7.7): a URDF robot and its base mode, the model the
+//! plant and the controllers see, and the base motion recorded beside the controlled coordinates.
+//!
+//! The plant integrates the controlled coordinates with the exact reduced model of the mode
+//! (the joints of a free-floating robot at zero momentum; the attitude chart and the joints of an
+//! attitude-controlled one), so the runner, the integrators and every controller work unchanged.
+//! [`BaseMotion`] watches the run and records the base pose and twist, each end effector's
+//! position and the system momentum: in the attitude-controlled mode these are functions of the
+//! state; a free-floating base's attitude is not (the constraint is non-holonomic), so it is
+//! integrated from the joint motion between control samples (docs/SPEC.md §7.7).
+
+use std::path::Path;
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+use spacearm_model::spatial::chart::{attitude_from_error, right_jacobian};
+use spacearm_model::spatial::{
+    AttitudeControlled, FreeFloating, Mat3, SpatialData, SpatialInertia, SpatialModel, Vec3, crba,
+    factorize, kinematics, normalize_quaternion, quaternion_rate, quaternion_to_rotation,
+    zero_momentum_base_twist,
+};
+use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
+use spacearm_urdf::Robot;
+
+use crate::record::{Column, is_recorded};
+use crate::runner::{Observer, ObserverError, Sample};
+use crate::values::InvalidValue;
+
+/// How the base of a spatial robot moves (`[robot] base = ...`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BaseMode {
+    /// Only the joints are actuated; the base moves by reaction at zero momentum. The controlled
+    /// coordinates are the joints.
+    #[default]
+    FreeFloating,
+    /// A body torque on the base (reaction wheels) and the joint torques; the controlled
+    /// coordinates are the base attitude's rotation vector (3) followed by the joints.
+    AttitudeControlled,
+}
+
+impl BaseMode {
+    /// The name used in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            BaseMode::FreeFloating => "free-floating",
+            BaseMode::AttitudeControlled => "attitude-controlled",
+        }
+    }
+}
+
+/// The robots of `examples/robots`, built into the program: `[robot] shipped = "NAME"`.
+pub const SHIPPED_ROBOTS: &[(&str, &str)] = &[
+    (
+        "paper-2link",
+        include_str!("../../../examples/robots/paper-2link.urdf"),
+    ),
+    (
+        "satellite-7dof",
+        include_str!("../../../examples/robots/satellite-7dof.urdf"),
+    ),
+    (
+        "satellite-dual-arm",
+        include_str!("../../../examples/robots/satellite-dual-arm.urdf"),
+    ),
+];
+
+/// The names of [`SHIPPED_ROBOTS`].
+pub fn shipped_names() -> Vec<&'static str> {
+    SHIPPED_ROBOTS.iter().map(|(name, _)| *name).collect()
+}
+
+/// The most controlled coordinates a spatial scenario may have (the controllers' capacity).
+pub const MAX_SPATIAL_COORDINATES: usize = spacearm_control::MAX_COORDINATES;
+
+/// A spatial robot loaded and checked for a scenario: the URDF robot, its base mode and where it
+/// came from.
+#[derive(Clone, Debug)]
+pub struct SpatialRobot {
+    robot: Arc<Robot>,
+    base: BaseMode,
+    origin: String,
+    end_effectors: Vec<usize>,
+}
+
+impl PartialEq for SpatialRobot {
+    fn eq(&self, other: &Self) -> bool {
+        self.base == other.base && self.origin == other.origin && self.model() == other.model()
+    }
+}
+
+impl SpatialRobot {
+    /// Loads a URDF file (`key` names the scenario key in errors, e.g. `robot.urdf`).
+    pub fn from_file(path: &Path, base: BaseMode, key: &str) -> Result<Self, InvalidValue> {
+        let shown = format!("{:?}", path.display().to_string());
+        let robot = Robot::from_file(path)
+            .map_err(|e| InvalidValue::new(key, &shown, format!("a loadable URDF file ({e})")))?;
+        Self::new(robot, base, path.display().to_string(), key, &shown)
+    }
+
+    /// Loads one of the [`SHIPPED_ROBOTS`].
+    pub fn shipped(name: &str, base: BaseMode, key: &str) -> Result<Self, InvalidValue> {
+        let shown = format!("{name:?}");
+        let Some((_, text)) = SHIPPED_ROBOTS.iter().find(|(n, _)| *n == name) else {
+            return Err(InvalidValue::new(
+                key,
+                shown,
+                format!("one of the shipped robots {:?}", shipped_names()),
+            ));
+        };
+        let robot = Robot::from_urdf_str(text)
+            .map_err(|e| InvalidValue::new(key, &shown, format!("a loadable URDF ({e})")))?;
+        Self::new(robot, base, format!("shipped:{name}"), key, &shown)
+    }
+
+    fn new(
+        robot: Robot, base: BaseMode, origin: String, key: &str, shown: &str,
+    ) -> Result<Self, InvalidValue> {
+        let joints = robot.model.joint_count();
+        if joints == 0 {
+            return Err(InvalidValue::new(
+                key,
+                shown,
+                "a robot with at least one movable joint",
+            ));
+        }
+        let n = controlled_count(joints, base);
+        if n > MAX_SPATIAL_COORDINATES {
+            return Err(InvalidValue::new(
+                key,
+                shown,
+                format!(
+                    "a robot of at most {MAX_SPATIAL_COORDINATES} controlled coordinates (this one \
+                     has {joints} joints, so {n} in the {} mode)",
+                    base.name()
+                ),
+            ));
+        }
+        // End effectors: leaf links that move with a joint (not those fixed to the base, such
+        // as an antenna).
+        let end_effectors = robot
+            .leaf_links()
+            .iter()
+            .filter_map(|link| robot.frame(link))
+            .filter(|&frame| robot.model.frames()[frame].body != 0)
+            .collect();
+        Ok(Self {
+            robot: Arc::new(robot),
+            base,
+            origin,
+            end_effectors,
+        })
+    }
+
+    /// The loaded robot (names, bodies, joints).
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The rigid-body model.
+    pub fn model(&self) -> &SpatialModel {
+        &self.robot.model
+    }
+
+    /// The base mode.
+    pub fn base(&self) -> BaseMode {
+        self.base
+    }
+
+    /// Where the robot came from: the file's path, or `shipped:NAME`.
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+
+    /// Number of controlled coordinates: the joints, plus 3 for an attitude-controlled base.
+    pub fn n(&self) -> usize {
+        controlled_count(self.model().joint_count(), self.base)
+    }
+
+    /// Names of the controlled coordinates in order: `base_rx, base_ry, base_rz` (the attitude
+    /// chart, attitude-controlled mode only), then the joints in file order.
+    pub fn coordinate_names(&self) -> Vec<String> {
+        let mut names = Vec::with_capacity(self.n());
+        if self.base == BaseMode::AttitudeControlled {
+            names.extend(["base_rx", "base_ry", "base_rz"].map(String::from));
+        }
+        names.extend(self.robot.coordinates.iter().cloned());
+        names
+    }
+
+    /// The end effectors (links without a child joint that move with a joint), in file order:
+    /// `ee{k}` in the record.
+    pub fn end_effector_links(&self) -> Vec<&str> {
+        self.end_effectors
+            .iter()
+            .map(|&f| self.robot.links[f].as_str())
+            .collect()
+    }
+
+    /// The exact model of the mode, for the plant and an exact nominal model.
+    pub fn dynamics(&self) -> SpatialDynamics {
+        SpatialDynamics {
+            robot: Arc::clone(&self.robot),
+            base: self.base,
+        }
+    }
+
+    /// The same robot with every body's mass scaled by `1 + mass_error[i]` and its rotational
+    /// inertia about its centre of mass by `1 + inertia_error[i]` (bodies in model order, base
+    /// first; centres of mass, joints and frames unchanged): a perturbed nominal model.
+    pub fn perturbed(
+        &self, mass_error: &[f64], inertia_error: &[f64],
+    ) -> Result<SpatialRobot, InvalidValue> {
+        let scale = |i: usize, b: &SpatialInertia| {
+            SpatialInertia::from_mass_com_inertia(
+                b.mass * (1.0 + mass_error[i]),
+                b.com(),
+                b.inertia_about_com() * (1.0 + inertia_error[i]),
+            )
+        };
+        let source = self.model();
+        let bodies = source.bodies();
+        let mut model = SpatialModel::new(scale(0, &bodies[0].inertia));
+        let built: Result<(), _> = bodies.iter().enumerate().skip(1).try_for_each(|(i, b)| {
+            model
+                .add_body(
+                    b.parent,
+                    b.placement,
+                    b.joint.kind,
+                    b.joint.axis,
+                    b.coordinate,
+                    scale(i, &b.inertia),
+                )
+                .map(|_| ())
+        });
+        let built = built.and_then(|()| {
+            source
+                .frames()
+                .iter()
+                .try_for_each(|f| model.add_frame(f.body, f.placement).map(|_| ()))
+        });
+        let model = built.and_then(|()| model.finish()).map_err(|e| {
+            InvalidValue::new(
+                "nominal",
+                "perturbed",
+                format!("errors that leave a valid model ({e})"),
+            )
+        })?;
+        let mut robot = (*self.robot).clone();
+        robot.model = model;
+        Ok(SpatialRobot {
+            robot: Arc::new(robot),
+            base: self.base,
+            origin: format!("{} (perturbed)", self.origin),
+            end_effectors: self.end_effectors.clone(),
+        })
+    }
+}
+
+fn controlled_count(joints: usize, base: BaseMode) -> usize {
+    match base {
+        BaseMode::FreeFloating => joints,
+        BaseMode::AttitudeControlled => joints + 3,
+    }
+}
+
+/// A spatial robot's model as the plant and the controllers see it (docs/SPEC.md §7.3–7.4): the
+/// free-floating joint-space model at zero momentum, or the attitude-controlled model in the
+/// rotation-vector chart centred on the world frame. Owns its (shared) rigid-body model.
+#[derive(Clone, Debug)]
+pub struct SpatialDynamics {
+    robot: Arc<Robot>,
+    base: BaseMode,
+}
+
+impl PartialEq for SpatialDynamics {
+    fn eq(&self, other: &Self) -> bool {
+        self.base == other.base && self.model() == other.model()
+    }
+}
+
+/// The chart's reference attitude: the world frame.
+const IDENTITY: [f64; 4] = [1.0, 0.0, 0.0, 0.0];
+
+impl SpatialDynamics {
+    /// The rigid-body model.
+    pub fn model(&self) -> &SpatialModel {
+        &self.robot.model
+    }
+
+    /// The base mode.
+    pub fn base(&self) -> BaseMode {
+        self.base
+    }
+
+    /// Runs `f` on the reduced model of the mode for `N` coordinates, or `fallback` when `N`
+    /// does not fit the robot (which a checked scenario rules out).
+    #[inline]
+    fn with<const N: usize, T>(&self, f: impl FnOnce(&dyn Dynamics<N>) -> T, fallback: T) -> T {
+        match self.base {
+            BaseMode::FreeFloating => match FreeFloating::<N>::new(&self.robot.model) {
+                Ok(m) => f(&m),
+                Err(_) => fallback,
+            },
+            BaseMode::AttitudeControlled => {
+                match AttitudeControlled::<N>::new(&self.robot.model, IDENTITY) {
+                    Ok(m) => f(&m),
+                    Err(_) => fallback,
+                }
+            }
+        }
+    }
+}
+
+impl<const N: usize> Dynamics<N> for SpatialDynamics {
+    fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
+        self.with::<N, _>(|m| m.mass_matrix(q, d), ());
+    }
+    fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
+        self.with::<N, _>(|m| m.coriolis_matrix(q, qdot, h), ());
+    }
+    fn mass_and_coriolis(
+        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
+    ) {
+        self.with::<N, _>(|m| m.mass_and_coriolis(q, qdot, d, h), ());
+    }
+    fn acceleration(
+        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+    ) -> Result<(), ModelError> {
+        self.with::<N, _>(
+            |m| m.acceleration(q, qdot, tau, qddot),
+            Err(ModelError::NotPositiveDefinite),
+        )
+    }
+}
+
+/// The names of the columns [`BaseMotion`] records for `robot`, in order: the base position
+/// (m, world), attitude quaternion (world from base, scalar first) and angular velocity (rad/s,
+/// base frame), each end effector's position (m, world), and the system's linear momentum
+/// (kg·m/s, world) and angular momentum about its centre of mass (kg·m²/s, world).
+pub fn base_motion_columns(robot: &SpatialRobot) -> Vec<String> {
+    let mut names: Vec<String> = [
+        "base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz", "base_wx",
+        "base_wy", "base_wz",
+    ]
+    .map(String::from)
+    .to_vec();
+    for k in 0..robot.end_effectors.len() {
+        names.extend(["x", "y", "z"].map(|a| format!("ee{k}_{a}")));
+    }
+    names.extend(["p_x", "p_y", "p_z", "L_x", "L_y", "L_z"].map(String::from));
+    names
+}
+
+/// The previous control sample of a free-floating run: time, joint state and base angular
+/// velocity (base frame).
+#[derive(Clone, Copy)]
+struct Previous<const N: usize> {
+    t: f64,
+    q: Vector<N>,
+    qdot: Vector<N>,
+    omega: Vec3,
+}
+
+/// Watches a spatial robot's run and records its base motion, end effectors and momentum at the
+/// recorded samples ([`base_motion_columns`]), from the true state.
+///
+/// The base starts at the world origin. In the attitude-controlled mode its attitude is the
+/// chart's (`exp([θ]×)`); in the free-floating mode it starts aligned with the world and is
+/// integrated over each control period by RK4 on `Q̇ = ½ Q ⊗ (0, ω(t))`, with `ω` the zero-momentum
+/// base rate at the joint state interpolated between the samples by cubic Hermite interpolation
+/// (docs/SPEC.md §7.7). The base position follows from the fixed system centre of mass.
+pub struct BaseMotion<const N: usize> {
+    robot: SpatialRobot,
+    every: u64,
+    data: Box<SpatialData>,
+    orientation: [f64; 4],
+    previous: Option<Previous<N>>,
+    /// The system centre of mass (world), fixed by the zero linear momentum.
+    com: Option<Vec3>,
+    columns: Vec<Column>,
+}
+
+impl<const N: usize> BaseMotion<N> {
+    /// A recorder for `robot` keeping every `every`-th sample (and the final one), like the
+    /// run's [`Recorder`](crate::Recorder), with room for `periods` control periods.
+    pub fn new(robot: &SpatialRobot, every: u64, periods: u64) -> Self {
+        let every = every.max(1);
+        let capacity = (periods / every) as usize + 2;
+        let columns = base_motion_columns(robot)
+            .into_iter()
+            .map(|name| Column {
+                name,
+                values: Vec::with_capacity(capacity),
+            })
+            .collect();
+        Self {
+            robot: robot.clone(),
+            every,
+            data: Box::new(SpatialData::new()),
+            orientation: IDENTITY,
+            previous: None,
+            com: None,
+            columns,
+        }
+    }
+
+    /// The recorded columns (without the time column, which the run's record has).
+    pub fn into_columns(self) -> Vec<Column> {
+        self.columns
+    }
+
+    /// The joint part of controlled coordinates or rates `x`.
+    fn joints(base: BaseMode, x: &Vector<N>) -> &[f64] {
+        match base {
+            BaseMode::FreeFloating => x.as_slice(),
+            BaseMode::AttitudeControlled => &x.as_slice()[3..],
+        }
+    }
+
+    /// The zero-momentum base angular velocity of a free-floating robot (rad/s, base frame).
+    fn free_floating_rate(
+        &mut self, q: &Vector<N>, qdot: &Vector<N>,
+    ) -> Result<Vec3, ObserverError> {
+        let model = &self.robot.robot.model;
+        kinematics(model, &mut self.data, q.as_slice());
+        crba(model, &mut self.data);
+        factorize(model, &mut self.data).map_err(|e| {
+            ObserverError(format!("base motion: the system inertia is singular ({e})"))
+        })?;
+        Ok(zero_momentum_base_twist(model, &self.data, qdot.as_slice()).angular)
+    }
+
+    /// Advances the free-floating base attitude from the previous sample to `sample`.
+    fn integrate_attitude(&mut self, sample: &Sample<N>) -> Result<Vec3, ObserverError> {
+        let omega1 = self.free_floating_rate(&sample.q, &sample.qdot)?;
+        if let Some(p) = self.previous {
+            let h = sample.t - p.t;
+            // Cubic Hermite interpolation of the joint state at the interval's midpoint.
+            let q_mid = (p.q + sample.q) * 0.5 + (p.qdot - sample.qdot) * (h / 8.0);
+            let qdot_mid = (sample.q - p.q) * (1.5 / h) - (p.qdot + sample.qdot) * 0.25;
+            let omega_mid = self.free_floating_rate(&q_mid, &qdot_mid)?;
+            let q0 = self.orientation;
+            let add = |a: &[f64; 4], k: &[f64; 4], s: f64| {
+                [
+                    a[0] + s * k[0],
+                    a[1] + s * k[1],
+                    a[2] + s * k[2],
+                    a[3] + s * k[3],
+                ]
+            };
+            let k1 = quaternion_rate(&q0, &p.omega);
+            let k2 = quaternion_rate(&add(&q0, &k1, 0.5 * h), &omega_mid);
+            let k3 = quaternion_rate(&add(&q0, &k2, 0.5 * h), &omega_mid);
+            let k4 = quaternion_rate(&add(&q0, &k3, h), &omega1);
+            let mut next = q0;
+            for i in 0..4 {
+                next[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            self.orientation = normalize_quaternion(&next);
+        }
+        self.previous = Some(Previous {
+            t: sample.t,
+            q: sample.q,
+            qdot: sample.qdot,
+            omega: omega1,
+        });
+        Ok(omega1)
+    }
+
+    /// Appends one row for `sample`, whose base attitude is `self.orientation` and base angular
+    /// velocity `omega` (base frame).
+    fn record(&mut self, sample: &Sample<N>, omega: Vec3) -> Result<(), ObserverError> {
+        let model = &self.robot.robot.model;
+        let joints = Self::joints(self.robot.base, &sample.q);
+        let joint_rates = Self::joints(self.robot.base, &sample.qdot);
+        kinematics(model, &mut self.data, joints);
+        crba(model, &mut self.data);
+        let h = self.data.inertia_matrix_local();
+        let dof = model.dof();
+        // u = (Rᵀ v0, w0, qdot): the base's linear velocity makes the linear momentum zero,
+        // H_ll u_l = -(H_la w0 + H_lq qdot) (for a free-floating base the angular momentum is
+        // zero too, which w0 already ensures).
+        let mut u = [0.0; spacearm_model::spatial::MAX_DOF];
+        u[3..6].copy_from_slice(omega.as_slice());
+        u[6..dof].copy_from_slice(joint_rates);
+        let h_ll = Mat3::from_fn(|r, c| h[r][c]);
+        let rhs = Vec3::from_fn(|r, _| -(3..dof).map(|j| h[r][j] * u[j]).sum::<f64>());
+        let linear = h_ll.lu().solve(&rhs).ok_or_else(|| {
+            ObserverError("base motion: the system mass block is singular".into())
+        })?;
+        u[..3].copy_from_slice(linear.as_slice());
+        let momentum: Vec<f64> = (0..6)
+            .map(|r| (0..dof).map(|j| h[r][j] * u[j]).sum())
+            .collect();
+        let p_local = Vec3::new(momentum[0], momentum[1], momentum[2]);
+        let l_origin_local = Vec3::new(momentum[3], momentum[4], momentum[5]);
+        let c_local = self.data.system_inertia().com();
+        let rotation: Mat3 = quaternion_to_rotation(&self.orientation);
+        // The centre of mass stays where it starts, with the base at the world origin.
+        let com = *self.com.get_or_insert(rotation * c_local);
+        let position = com - rotation * c_local;
+        let p = rotation * p_local;
+        let l = rotation * (l_origin_local - c_local.cross(&p_local));
+        let mut values: Vec<f64> = Vec::with_capacity(self.columns.len());
+        values.extend(position.iter());
+        values.extend(self.orientation.iter());
+        values.extend(omega.iter());
+        for &frame in &self.robot.end_effectors {
+            let f = model.frames()[frame];
+            let local = self.data.body_pose(f.body).compose(&f.placement);
+            values.extend((position + rotation * local.translation).iter());
+        }
+        values.extend(p.iter());
+        values.extend(l.iter());
+        for (column, v) in self.columns.iter_mut().zip(values) {
+            column.values.push(v);
+        }
+        Ok(())
+    }
+}
+
+impl<const N: usize> Observer<N> for BaseMotion<N> {
+    fn needs_signals(&self, _index: u64, _is_final: bool) -> bool {
+        false
+    }
+
+    fn observe(&mut self, sample: &Sample<N>) -> Result<(), ObserverError> {
+        let omega = match self.robot.base {
+            BaseMode::FreeFloating => self.integrate_attitude(sample)?,
+            BaseMode::AttitudeControlled => {
+                let theta = Vec3::new(sample.q[0], sample.q[1], sample.q[2]);
+                let theta_dot = Vec3::new(sample.qdot[0], sample.qdot[1], sample.qdot[2]);
+                self.orientation = attitude_from_error(&IDENTITY, &theta);
+                right_jacobian(&theta) * theta_dot
+            }
+        };
+        if is_recorded(sample, self.every) {
+            self.record(sample, omega)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,303 @@
+//! Spatial robots in scenarios (docs/SPEC.md §7.7), checked against independent formulations:
+//!
+//! - a free-floating run (the reduced joint-space plant plus the recorded base motion) against
+//!   the full floating system of the model crate (base pose, quaternion and twist as state, the
+//!   same held torques, RK4 at the same step);
+//! - the paper's robot as URDF, attitude-controlled, against the planar closed form of §1 under
+//!   the same open-loop torques;
+//! - the shipped 7-joint case converging on every joint; the scenario keys' errors.
+
+use spacearm_control::{ControllerConfig, NftsmcConfig, OpenLoopConfig, TorqueSignal};
+use spacearm_model::spatial::{Efforts, FloatingState, SpatialData, frame_pose, rk4_step};
+use spacearm_sim::presets;
+use spacearm_sim::run::run_scenario;
+use spacearm_sim::scenario::{BaseMode, RobotSpec, Scenario};
+use spacearm_sim::spatial::SpatialRobot;
+use spacearm_sim::{NumberOrList, TimeSeries};
+use spacearm_urdf::Robot;
+
+fn column<'a>(series: &'a TimeSeries, name: &str) -> &'a [f64] {
+    series
+        .column(name)
+        .unwrap_or_else(|| panic!("column {name} recorded"))
+}
+
+/// The largest `|a - b|` over two equally long columns.
+fn max_gap(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+}
+
+#[test]
+fn free_floating_run_matches_the_full_floating_system() {
+    let mut scenario = presets::spatial_open_loop();
+    scenario.sim.duration = 5.0;
+    scenario.metrics.window = Some([2.5, 5.0]);
+    scenario.record.every = 1;
+    let checked = scenario.validate().unwrap();
+    let outcome = run_scenario(&checked);
+    let run = &outcome.runs[0];
+    assert!(run.completed(), "{:?}", run.stop);
+    let series = &run.series;
+    let robot = SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot").unwrap();
+    let model = robot.model();
+    let tool = robot.robot().frame("tool").unwrap();
+    assert_eq!(robot.end_effector_links(), ["tool"]);
+
+    // The full system from the same start (at rest at the origin, aligned with the world), with
+    // the recorded (held) joint torques.
+    const N: usize = 7;
+    let q0: Vec<f64> = (0..N)
+        .map(|i| column(series, &format!("q{i}"))[0])
+        .collect();
+    let mut state = FloatingState::<N>::at_rest(nalgebra::SVector::from_column_slice(&q0));
+    let mut data = SpatialData::new();
+    let dt = 1e-3;
+    let rows = series.len();
+    // q, qdot, base position (3), quaternion (4), angular velocity (3), tool position (3).
+    let mut full: Vec<Vec<f64>> = vec![Vec::new(); 2 * N + 13];
+    for k in 0..rows {
+        let tool_at = frame_pose(model, &mut data, &state, tool).translation;
+        let values = state
+            .q
+            .iter()
+            .chain(state.qdot.iter())
+            .copied()
+            .chain(state.position.iter().copied())
+            .chain(state.orientation)
+            .chain(state.angular_velocity.iter().copied())
+            .chain(tool_at.iter().copied());
+        for (c, v) in full.iter_mut().zip(values) {
+            c.push(v);
+        }
+        if k + 1 < rows {
+            let tau: Vec<f64> = (0..N)
+                .map(|i| column(series, &format!("tau{i}"))[k])
+                .collect();
+            let efforts = Efforts::joints(nalgebra::SVector::from_column_slice(&tau));
+            state = rk4_step(model, &mut data, &state, &efforts, dt).unwrap();
+        }
+    }
+    let mut names: Vec<String> = (0..N).map(|i| format!("q{i}")).collect();
+    names.extend((0..N).map(|i| format!("qdot{i}")));
+    names.extend(
+        [
+            "base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz", "base_wx",
+            "base_wy", "base_wz", "ee0_x", "ee0_y", "ee0_z",
+        ]
+        .map(String::from),
+    );
+    // Both are RK4 at 1 ms of the same motion, so they agree to the integrators' error; the
+    // recorded attitude is integrated between samples from interpolated joint states (docs/SPEC.md
+    // §7.7). Measured: at most 3e-14 over the 5 s (rad, m, rad/s).
+    let mut worst = Vec::new();
+    for (name, values) in names.iter().zip(&full) {
+        let gap = max_gap(column(series, name), values);
+        assert!(gap < 1e-11, "{name}: gap {gap:e}");
+        worst.push((gap, name.clone()));
+    }
+    // The base really moves (so the comparison is not of zeros): by a few degrees and cm.
+    let qz = column(series, "base_qz");
+    assert!(qz.iter().any(|v| v.abs() > 0.02), "the base turns");
+    assert!(column(series, "base_x").iter().any(|v| v.abs() > 0.005));
+    // At zero momentum the recorded momentum stays zero (round-off of the elimination).
+    for name in ["p_x", "p_y", "p_z", "L_x", "L_y", "L_z"] {
+        let largest = column(series, name)
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(largest < 1e-10, "{name} = {largest:e}");
+    }
+    worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+    println!("largest gaps: {:?}", &worst[..3]);
+}
+
+#[test]
+fn paper_robot_as_urdf_attitude_controlled_reproduces_the_planar_closed_form() {
+    let planar = presets::open_loop();
+    let mut spatial = presets::open_loop();
+    spatial.robot = RobotSpec::shipped("paper-2link", BaseMode::AttitudeControlled);
+    // Coordinates (θx, θy, θz, q1, q2); the planar base angle is θz.
+    let NumberOrList::List(q0) = &planar.initial.q else {
+        panic!("the open-loop preset lists its initial state")
+    };
+    spatial.initial.q = NumberOrList::List(vec![0.0, 0.0, q0[0], q0[1], q0[2]]);
+    spatial.initial.qdot = NumberOrList::Number(0.0);
+    spatial.reference = spacearm_sim::scenario::ReferenceSpec::Custom {
+        coordinates: vec![spacearm_sim::trajectory::Trajectory::Constant { value: 0.0 }; 5],
+    };
+    // The planar open loop's three torque signals, after zero torque about x and y.
+    let ControllerConfig::OpenLoop(config) = &mut spatial.controllers[0].controller else {
+        panic!("the open-loop preset runs open loop")
+    };
+    let mut signals = vec![TorqueSignal::default(); 2];
+    signals.extend(config.torque.as_slice().iter().copied());
+    *config = OpenLoopConfig::new(&signals);
+    let a = run_scenario(&planar.validate().unwrap());
+    let b = run_scenario(&spatial.validate().unwrap());
+    let (a, b) = (&a.runs[0].series, &b.runs[0].series);
+    assert!(b.len() > 100);
+    for (planar_i, spatial_i) in [(0, 2), (1, 3), (2, 4)] {
+        for prefix in ["q", "qdot"] {
+            let gap = max_gap(
+                column(a, &format!("{prefix}{planar_i}")),
+                column(b, &format!("{prefix}{spatial_i}")),
+            );
+            assert!(gap < 1e-10, "{prefix}{planar_i}: gap {gap:e}");
+        }
+    }
+    for name in ["q0", "q1", "qdot0", "qdot1"] {
+        let largest = column(b, name).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(largest < 1e-12, "out of plane {name} = {largest:e}");
+    }
+    // The base attitude is the rotation about z by the planar base angle.
+    let psi = column(a, "q0");
+    let (qw, qz) = (column(b, "base_qw"), column(b, "base_qz"));
+    for k in 0..psi.len() {
+        assert!((qw[k] - (psi[k] / 2.0).cos()).abs() < 1e-10);
+        assert!((qz[k] - (psi[k] / 2.0).sin()).abs() < 1e-10);
+    }
+    // Attitude control changes the angular momentum; the linear momentum stays zero.
+    let lz = column(b, "L_z");
+    assert!(lz.iter().any(|v| v.abs() > 1e-3));
+    for name in ["p_x", "p_y", "p_z"] {
+        let largest = column(b, name).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(largest < 1e-10, "{name} = {largest:e}");
+    }
+}
+
+#[test]
+fn spatial_case3_converges_on_every_joint() {
+    let checked = presets::spatial_case3().validate().unwrap();
+    assert_eq!(checked.n(), 7);
+    let outcome = run_scenario(&checked);
+    for run in &outcome.runs {
+        assert!(run.completed(), "{}: {:?}", run.label, run.stop);
+        for c in &run.metrics.coordinates {
+            let i = c.coordinate;
+            let t = c
+                .convergence_time
+                .unwrap_or_else(|| panic!("{} joint {i} does not converge", run.label));
+            assert!(t < 3.0, "{} joint {i} converges late: {t} s", run.label);
+            let rmse = c.rmse.unwrap();
+            assert!(rmse < 1e-4, "{} joint {i}: RMSE {rmse:e}", run.label);
+        }
+    }
+}
+
+#[test]
+fn dual_arm_attitude_controlled_runs_with_sixteen_coordinates() {
+    let mut s = presets::spatial_open_loop();
+    s.robot = RobotSpec::shipped("satellite-dual-arm", BaseMode::AttitudeControlled);
+    s.sim.duration = 1.0;
+    s.metrics.window = Some([0.5, 1.0]);
+    s.initial.q = NumberOrList::Number(0.1);
+    s.reference = spacearm_sim::scenario::ReferenceSpec::Custom {
+        coordinates: vec![spacearm_sim::trajectory::Trajectory::Constant { value: 0.1 }; 16],
+    };
+    s.controllers = vec![spacearm_sim::scenario::ControllerEntry::new(
+        "NFTSMC",
+        ControllerConfig::Nftsmc(NftsmcConfig::default()),
+    )];
+    let checked = s.validate().unwrap();
+    assert_eq!(checked.n(), 16);
+    let outcome = run_scenario(&checked);
+    let run = &outcome.runs[0];
+    assert!(run.completed(), "{:?}", run.stop);
+    // Two arms: two end effectors recorded (the antenna on the bus is not one).
+    assert!(run.series.column("ee1_z").is_some() && run.series.column("ee2_x").is_none());
+}
+
+fn invalid(text: &str) -> String {
+    Scenario::from_toml_str(text)
+        .unwrap()
+        .validate()
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn spatial_keys_are_checked_with_their_paths() {
+    let e = invalid("[robot]\nshipped = \"satellite-7dof\"\nmasses = [1.0, 2.0]");
+    assert!(
+        e.starts_with("robot.masses = given: expected no planar robot key next to robot.shipped"),
+        "{e}"
+    );
+    let e = invalid("[robot]\nurdf = \"/no/such/robot.urdf\"");
+    assert!(
+        e.starts_with("robot.urdf = \"/no/such/robot.urdf\": expected a loadable URDF file"),
+        "{e}"
+    );
+    assert!(e.contains("No such file"), "{e}");
+    let e = invalid("[robot]\nshipped = \"hubble\"");
+    assert!(e.contains("robot.shipped = \"hubble\": expected one of the shipped robots [\"paper-2link\", \"satellite-7dof\", \"satellite-dual-arm\"]"), "{e}");
+    let e = invalid("[robot]\nbase = \"attitude-controlled\"");
+    assert!(
+        e.starts_with(
+            "robot.base = \"attitude-controlled\": expected no robot.base for the planar robot"
+        ),
+        "{e}"
+    );
+    let e = invalid("[robot]\nurdf = \"a.urdf\"\nshipped = \"satellite-7dof\"");
+    assert!(
+        e.contains("either robot.urdf or robot.shipped, not both"),
+        "{e}"
+    );
+    let err = Scenario::from_toml_str("[robot]\nshipped = \"satellite-7dof\"\nbase = \"tumbling\"")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("unknown variant `tumbling`") && err.contains("free-floating"),
+        "{err}"
+    );
+    // A perturbed nominal model of a URDF robot scales masses and inertias, not lengths.
+    let base = "[robot]\nshipped = \"satellite-7dof\"\n[reference]\nkind = \"custom\"\ncoordinates = [{ kind = \"constant\", value = 0.0 }, { kind = \"constant\", value = 0.0 }, { kind = \"constant\", value = 0.0 }, { kind = \"constant\", value = 0.0 }, { kind = \"constant\", value = 0.0 }, { kind = \"constant\", value = 0.0 }, { kind = \"constant\", value = 0.0 }]\n[initial]\nq = 0.1\n[[controllers]]\nlabel = \"a\"\nkind = \"nftsmc\"\n";
+    let e = invalid(&format!(
+        "{base}[nominal]\nkind = \"perturbed\"\nlength_error = 0.1\n"
+    ));
+    assert!(e.starts_with("nominal.length_error = "), "{e}");
+    let e = invalid(&format!(
+        "{base}[nominal]\nkind = \"perturbed\"\nmass_error = [0.1, 0.2]\n"
+    ));
+    assert!(e.contains("nominal.mass_error") && e.contains('8'), "{e}");
+    let ok = Scenario::from_toml_str(&format!(
+        "{base}[nominal]\nkind = \"perturbed\"\nmass_error = 0.1\ninertia_error = -0.1\n"
+    ))
+    .unwrap()
+    .validate()
+    .unwrap();
+    let nominal = ok.nominal().robot.spatial().unwrap().model();
+    let plant = ok.robot().spatial().unwrap().model();
+    assert!((nominal.total_mass() - 1.1 * plant.total_mass()).abs() < 1e-9);
+}
+
+#[test]
+fn a_relative_urdf_path_is_read_from_the_scenario_files_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let robots = dir.path().join("robots");
+    std::fs::create_dir(&robots).unwrap();
+    let shipped = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/robots/satellite-7dof.urdf"
+    );
+    std::fs::copy(shipped, robots.join("arm.urdf")).unwrap();
+    let mut s = presets::spatial_case3();
+    s.robot = RobotSpec::urdf("robots/arm.urdf", BaseMode::FreeFloating);
+    let file = dir.path().join("scenario.toml");
+    std::fs::write(&file, s.to_toml_string().unwrap()).unwrap();
+    // Loaded from elsewhere: the path is the file's folder's, not the working directory's.
+    let loaded = Scenario::load(&file).unwrap();
+    assert_eq!(
+        loaded.robot.urdf.as_deref(),
+        Some(robots.join("arm.urdf").to_string_lossy().as_ref())
+    );
+    let checked = loaded.validate().unwrap();
+    let shipped = Robot::from_file(shipped).unwrap();
+    assert_eq!(checked.robot().spatial().unwrap().model(), &shipped.model);
+    let tree = spacearm_sim::source::scenario_tree(&file.to_string_lossy()).unwrap();
+    assert_eq!(
+        tree["robot"]["urdf"].as_str(),
+        Some(robots.join("arm.urdf").to_string_lossy().as_ref())
+    );
+}
