@@ -40,6 +40,17 @@ pub enum Command {
     /// Reproduce the paper: run every case of docs/SPEC.md §6 and write an HTML report (index.html),
     /// report.md, CSV tables, figures and every case's result folder to --out.
     Reproduce(ReproduceArgs),
+    /// Print a spatial robot (a URDF file, or a shipped robot's name): bodies, joints, masses,
+    /// total mass, and its controlled coordinates in both base modes.
+    Robot(RobotArgs),
+}
+
+/// `spacearm robot`.
+#[derive(Debug, Args)]
+pub struct RobotArgs {
+    /// A URDF file, or the name of a shipped robot (paper-2link, satellite-7dof,
+    /// satellite-dual-arm).
+    pub robot: String,
 }
 
 /// Options shared by commands that read a scenario.

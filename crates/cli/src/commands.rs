@@ -1,6 +1,7 @@
 //! The subcommands, each a thin layer over library calls.
 
 use std::io::{IsTerminal, Write};
+use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -10,13 +11,14 @@ use spacearm_sim::presets;
 use spacearm_sim::run::{ScenarioOutcome, run_scenario};
 use spacearm_sim::values::shorten;
 
-use crate::args::{ReproduceArgs, RunArgs, ShowArgs, SweepArgs, SweepMergeArgs};
+use crate::args::{ReproduceArgs, RobotArgs, RunArgs, ShowArgs, SweepArgs, SweepMergeArgs};
 use crate::error::{EXIT_FAILURE, InputError};
 use crate::figures::{run_status, write_figures};
 use crate::plots::ImageFormat;
 use crate::show::commented_toml;
 use indicatif::{ProgressBar, ProgressStyle};
 use spacearm_sim::source::load;
+use spacearm_sim::spatial::{BaseMode, SpatialRobot, shipped_names};
 use spacearm_sim::sweep::records::SHARD_FILE;
 use spacearm_sim::sweep::{
     Journal, RecordError, RunRow, Sweep, SweepError, SweepMode, SweepSpec, load_sweep,
@@ -28,14 +30,14 @@ use std::collections::HashSet;
 /// [`spacearm_sim::output::check_target`]): a refusal is bad input (exit 2) and names the path.
 /// `inputs` are the files the command reads (a scenario or sweep file), which `--out` may not
 /// contain.
-fn check_out(out: &std::path::Path, inputs: &[&std::path::Path]) -> Result<()> {
+fn check_out(out: &Path, inputs: &[&Path]) -> Result<()> {
     check_target(out, inputs).map_err(|e| InputError::new(format!("--out: {e}")))?;
     Ok(())
 }
 
 /// The scenario file a `run` reads (none for a preset).
-fn scenario_file(source: &str) -> Option<&std::path::Path> {
-    let path = std::path::Path::new(source);
+fn scenario_file(source: &str) -> Option<&Path> {
+    let path = Path::new(source);
     (presets::preset(source).is_none() && path.exists()).then_some(path)
 }
 
@@ -85,6 +87,42 @@ pub fn check(args: &ShowArgs, out: &mut impl Write) -> Result<u8> {
             c.controller.kind(),
             c.folder
         )?;
+    }
+    Ok(0)
+}
+
+/// `spacearm robot`: the robot as the URDF loader sees it, and its controlled coordinates and
+/// recorded end effectors in both base modes.
+pub fn robot(args: &RobotArgs, out: &mut impl Write) -> Result<u8> {
+    let load = |base: BaseMode| {
+        let path = Path::new(&args.robot);
+        if path.exists() || !shipped_names().contains(&args.robot.as_str()) {
+            SpatialRobot::from_file(path, base, "robot")
+        } else {
+            SpatialRobot::shipped(&args.robot, base, "robot")
+        }
+    };
+    let mut loaded = Vec::new();
+    for base in [BaseMode::FreeFloating, BaseMode::AttitudeControlled] {
+        match load(base) {
+            Ok(robot) => loaded.push(robot),
+            // The attitude-controlled mode has three more coordinates, which may not fit.
+            Err(e) if !loaded.is_empty() => writeln!(out, "{}: not available: {e}", base.name())?,
+            Err(e) => return Err(InputError::new(e.to_string()).into()),
+        }
+    }
+    writeln!(out, "{}", loaded[0].robot().describe())?;
+    for robot in &loaded {
+        writeln!(
+            out,
+            "controlled coordinates with [robot] base = \"{}\" ({}): {}",
+            robot.base().name(),
+            robot.n(),
+            robot.coordinate_names().join(", ")
+        )?;
+    }
+    for (k, link) in loaded[0].end_effector_links().iter().enumerate() {
+        writeln!(out, "recorded as ee{k}_x, ee{k}_y, ee{k}_z: link '{link}'")?;
     }
     Ok(0)
 }
@@ -145,8 +183,7 @@ fn print_summary(outcome: &ScenarioOutcome, out: &mut impl Write) -> Result<()> 
 /// `spacearm run`.
 pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
     let scenario = load(&args.scenario.scenario, &args.scenario.overrides)?;
-    let inputs: Vec<&std::path::Path> =
-        scenario_file(&args.scenario.scenario).into_iter().collect();
+    let inputs: Vec<&Path> = scenario_file(&args.scenario.scenario).into_iter().collect();
     check_out(&args.out, &inputs)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
@@ -370,7 +407,7 @@ pub fn sweep_merge(args: &SweepMergeArgs, out: &mut impl Write) -> Result<u8> {
         .map(|p| read_shard(p))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| InputError::new(format!("reading the shards: {e}")))?;
-    let inputs: Vec<&std::path::Path> = args.shards.iter().map(|p| p.as_path()).collect();
+    let inputs: Vec<&Path> = args.shards.iter().map(|p| p.as_path()).collect();
     check_out(&args.out, &inputs)?;
     let result =
         merge_shards(&shards).map_err(|e| InputError::new(format!("nothing written: {e}")))?;

@@ -27,6 +27,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => commands::sweep(args, &mut stdout),
         Command::SweepMerge(args) => commands::sweep_merge(args, &mut stdout),
         Command::Reproduce(args) => commands::reproduce(args, &mut stdout),
+        Command::Robot(args) => commands::robot(args, &mut stdout),
     };
     match result {
         Ok(code) => ExitCode::from(code),
