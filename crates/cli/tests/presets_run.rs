@@ -4,13 +4,17 @@ mod common;
 
 use common::{csv_header, spacearm, stderr};
 
-const PRESETS: [(&str, &[&str]); 7] = [
+const PRESETS: [(&str, &[&str]); 8] = [
     ("case1", &["NFTSMC", "TSMC"]),
     ("case1-hosmc", &["NFTSMC", "HOSMC"]),
     ("case1-params", &["paper"]),
     ("case2", &["q0=1.5"]),
     ("case3", &["NFTSMC", "NFTSMC-WNN"]),
     ("case4", &["NFTSMC-WNN", "NFTSMC-RBF", "NFTSMC-DO"]),
+    (
+        "case3-robust",
+        &["NFTSMC", "NFTSMC-WNN", "NFTSMC-RBF", "NFTSMC-DO"],
+    ),
     ("open-loop", &["open-loop"]),
 ];
 

@@ -14,6 +14,7 @@ fn shown_presets_round_trip() {
         "case2",
         "case3",
         "case4",
+        "case3-robust",
         "open-loop",
     ] {
         let shown = spacearm(&["show", name]);

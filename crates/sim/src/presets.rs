@@ -10,6 +10,7 @@
 //! land side by side in one result directory.
 
 use crate::disturbance::DisturbanceTerm;
+use crate::hardware::{ActuatorFault, ActuatorSpec, FaultKind, NoiseSpec, SensorSpec};
 use crate::scenario::{ControllerEntry, InitialState, NominalSpec, Scenario, SimSpec};
 use crate::values::NumberOrList;
 use spacearm_control::{
@@ -27,7 +28,7 @@ pub struct PresetInfo {
 }
 
 /// Every preset, in the paper's order.
-pub const PRESETS: [PresetInfo; 7] = [
+pub const PRESETS: [PresetInfo; 8] = [
     PresetInfo {
         name: "case1",
         description: "Case 1 (Figs. 4-5, Table 2): no uncertainty, no disturbance; NFTSMC vs TSMC",
@@ -53,6 +54,10 @@ pub const PRESETS: [PresetInfo; 7] = [
         description: "Case 4 (Figs. 14-16, Tables 6-8): kappa = 0.8 and tau_d; NFTSMC-WNN vs NFTSMC-RBF vs NFTSMC-DO",
     },
     PresetInfo {
+        name: "case3-robust",
+        description: "Case 3 on realistic hardware: torque limits, encoder quantization, sensor noise, a 2-period delay, a 2 ms actuator lag and a 50 % loss of joint 1 from 10 s; NFTSMC vs NFTSMC-WNN vs NFTSMC-RBF vs NFTSMC-DO",
+    },
+    PresetInfo {
         name: "open-loop",
         description: "Open loop, 10 s: tau = [3 sin 1.3t, 2 cos 0.7t, 0.5 - 1.5 sin 2.1t] N·m from q(0) = [0.3, 0.5, -0.4]",
     },
@@ -67,6 +72,7 @@ pub fn preset(name: &str) -> Option<Scenario> {
         "case2" => case2(),
         "case3" => case3(),
         "case4" => case4(),
+        "case3-robust" => case3_robust(),
         "open-loop" => open_loop(),
         _ => return None,
     })
@@ -214,6 +220,87 @@ pub fn case4() -> Scenario {
         entry(
             "NFTSMC-DO",
             ControllerConfig::NftsmcDo(NftsmcDoConfig::default()),
+        ),
+    ];
+    s
+}
+
+/// Actuator ratings of `case3-robust` (N·m; base, shoulder, elbow): about three times the
+/// torque Case 3 needs once it tracks (mean |tau| over 3–20 s is about 45, 20 and 9 N·m) and a
+/// tenth of the 2000 N·m its sign-switching reaching phase asks for at the start, so the
+/// limits shape the reaching phase and leave steady-state authority, as a sized motor would.
+pub const ROBUST_TORQUE_LIMIT: [f64; 3] = [150.0, 80.0, 40.0];
+
+/// Case 3 (`kappa = 0.8`, the paper's disturbance) on hardware a space-robotics engineer would
+/// recognise, comparing NFTSMC, NFTSMC-WNN, NFTSMC-RBF and NFTSMC-DO (docs/SPEC.md §4.1):
+/// - **torque limits** [`ROBUST_TORQUE_LIMIT`] in the plant's actuators (`sim.torque_limit`) and
+///   in every controller (its command is clipped to the same rating, so the observer and the
+///   networks see the torque that is applied, and the networks' anti-windup,
+///   `freeze_when_saturated`, docs/SPEC.md §3.4, holds their weights while a joint saturates);
+/// - **encoders** of 17 bits per turn (`q_quantum = 4.8e-5 rad`, 2π/2^17) with white noise of
+///   `2e-5 rad` (under half a count: electrical noise and interpolation error);
+/// - **rate sensors** (tachometers) with white noise of `1e-3 rad/s`;
+/// - a **delay of 2 control periods** (0.2 ms at 10 kHz: one period to sample and one to move
+///   the measurement over the joint bus);
+/// - a **first-order actuator lag** of 2 ms (a motor driver's current loop of about 80 Hz);
+/// - a **loss of effectiveness** of the shoulder (coordinate 1) to 50 % from `t = 10 s`, after
+///   every controller has converged (a failed winding phase or a degraded harmonic drive).
+///
+/// Seeds are fixed, so the preset is deterministic; `examples/sweep-robust.toml` draws them,
+/// the noise levels, the delay, the fault and the nominal model's parameter errors.
+pub fn case3_robust() -> Scenario {
+    let mut s = with_uncertainty(base("case3-robust"));
+    let limit = || NumberOrList::List(ROBUST_TORQUE_LIMIT.to_vec());
+    s.sim.torque_limit = Some(limit());
+    s.sensor = SensorSpec {
+        q_noise: Some(NoiseSpec {
+            std: NumberOrList::Number(2e-5),
+            seed: 1,
+            bandwidth: None,
+            components: None,
+        }),
+        qdot_noise: Some(NoiseSpec {
+            std: NumberOrList::Number(1e-3),
+            seed: 2,
+            bandwidth: None,
+            components: None,
+        }),
+        q_quantum: Some(NumberOrList::Number(4.8e-5)),
+        delay: 2,
+        ..SensorSpec::default()
+    };
+    s.actuator = ActuatorSpec {
+        lag: Some(NumberOrList::Number(0.002)),
+        faults: vec![ActuatorFault {
+            coordinate: 1,
+            time: 10.0,
+            kind: FaultKind::Loss { factor: 0.5 },
+        }],
+        ..ActuatorSpec::default()
+    };
+    let rating = PerCoordinate::from_slice(&ROBUST_TORQUE_LIMIT);
+    let mut wnn = NftsmcWnnConfig::default();
+    wnn.wnn.freeze_when_saturated = true;
+    wnn.torque_limit = rating;
+    let mut rbf = NftsmcRbfConfig::default();
+    rbf.rbf.freeze_when_saturated = true;
+    rbf.torque_limit = rating;
+    s.controllers = vec![
+        entry(
+            "NFTSMC",
+            ControllerConfig::Nftsmc(NftsmcConfig {
+                torque_limit: rating,
+                ..NftsmcConfig::default()
+            }),
+        ),
+        entry("NFTSMC-WNN", ControllerConfig::NftsmcWnn(wnn)),
+        entry("NFTSMC-RBF", ControllerConfig::NftsmcRbf(rbf)),
+        entry(
+            "NFTSMC-DO",
+            ControllerConfig::NftsmcDo(NftsmcDoConfig {
+                torque_limit: rating,
+                ..NftsmcDoConfig::default()
+            }),
         ),
     ];
     s
