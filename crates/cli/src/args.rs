@@ -86,6 +86,11 @@ pub struct ShowArgs {
 
 /// The long help of `spacearm sweep`: journal, resume, shards, exit status.
 const SWEEP_HELP: &str = "\
+Figures: beside the tables, figures/*.svg: per metric, box plots (box-METRIC.svg) and empirical \
+CDFs (cdf-METRIC.svg) of every controller over the runs, one panel per coordinate; for a sweep of \
+one key the metric against it (line-METRIC.svg), for a full grid of two keys a heatmap \
+(heatmap-METRIC.svg). Failed runs, missing and non-finite values are left out and counted in \
+each figure's caption. --no-plots writes none.
 Journal: every finished run is appended to DIR.journal (beside DIR) as it finishes and synced to \
 disk; the journal is removed once the tables are in place. If the sweep is killed (Ctrl-C, kill \
 -9, a crash or a reboot), run the same command with --resume: it checks that the journal is this \
@@ -109,7 +114,8 @@ invalid draw: the tables are still written) or a file could not be written, 2 fo
 const SWEEP_MERGE_HELP: &str = "\
 Reads DIR/shard.jsonl of every shard (or the files themselves), checks that they come from the \
 same sweep (the same identity) and hold every run exactly once, and writes runs.csv, \
-runs.parquet, summary.csv and summary.json, byte for byte as the unsharded sweep writes them. \
+runs.parquet, summary.csv and summary.json, byte for byte as the unsharded sweep writes them, \
+and the figures (unless --no-plots). \
 Shards of another sweep, missing runs (and which shards) and runs given twice are named, and \
 nothing is written (exit 2). Exit status 1 when every run failed (the tables are still written).";
 
@@ -118,10 +124,13 @@ nothing is written (exit 2). Exit status 1 when every run failed (the tables are
 pub struct SweepArgs {
     /// The sweep file (see `spacearm sweep --help` and README for its format).
     pub file: PathBuf,
-    /// Result directory: runs.csv, runs.parquet, summary.csv, summary.json (with --shard:
-    /// shard.jsonl). The journal of a running sweep is DIR.journal beside it.
+    /// Result directory: runs.csv, runs.parquet, summary.csv, summary.json and figures/*.svg
+    /// (with --shard: shard.jsonl). The journal of a running sweep is DIR.journal beside it.
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
+    /// Do not draw the figures (figures/*.svg).
+    #[arg(long)]
+    pub no_plots: bool,
     /// Worker threads (default: all cores).
     #[arg(long, short)]
     pub jobs: Option<usize>,
@@ -158,9 +167,12 @@ pub struct SweepMergeArgs {
     /// The shards' output folders (or their shard.jsonl files), in any order.
     #[arg(required = true, value_name = "SHARD_DIR")]
     pub shards: Vec<PathBuf>,
-    /// Result directory: runs.csv, runs.parquet, summary.csv, summary.json.
+    /// Result directory: runs.csv, runs.parquet, summary.csv, summary.json, figures/*.svg.
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
+    /// Do not draw the figures (figures/*.svg).
+    #[arg(long)]
+    pub no_plots: bool,
     /// Print only errors.
     #[arg(long, short)]
     pub quiet: bool,

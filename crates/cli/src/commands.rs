@@ -19,8 +19,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use spacearm_sim::source::load;
 use spacearm_sim::sweep::records::SHARD_FILE;
 use spacearm_sim::sweep::{
-    Journal, RecordError, RunRow, Sweep, SweepError, SweepMode, SweepSpec, load_sweep,
-    merge_shards, read_rows, read_shard, run_runs, write_shard, write_sweep,
+    Journal, RecordError, RunRow, Sweep, SweepError, SweepMode, SweepResult, SweepSpec, load_sweep,
+    merge_shards, read_rows, read_shard, run_runs, write_shard, write_sweep_with,
 };
 use std::collections::HashSet;
 
@@ -290,13 +290,7 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
     rows.extend(new_rows);
     rows.sort_by_key(|r| r.run);
     let what = match args.shard {
-        None => {
-            write_sweep(&sweep.result(rows.clone()), &args.out)?;
-            format!(
-                "tables in {}/ (runs.csv, runs.parquet, summary.csv, summary.json)",
-                args.out.display()
-            )
-        }
+        None => write_tables(&sweep.result(rows.clone()), &args.out, args.no_plots)?,
         Some(shard) => {
             write_shard(&args.out, &header, &rows)
                 .with_context(|| format!("writing the shard to {}", args.out.display()))?;
@@ -374,13 +368,28 @@ pub fn sweep_merge(args: &SweepMergeArgs, out: &mut impl Write) -> Result<u8> {
     check_out(&args.out, &inputs)?;
     let result =
         merge_shards(&shards).map_err(|e| InputError::new(format!("nothing written: {e}")))?;
-    write_sweep(&result, &args.out)?;
     let what = format!(
-        "merged {} shard(s); tables in {}/ (runs.csv, runs.parquet, summary.csv, summary.json)",
+        "merged {} shard(s); {}",
         shards.len(),
-        args.out.display()
+        write_tables(&result, &args.out, args.no_plots)?
     );
     finish_sweep(&result.rows, 0, start, &what, args.quiet, out)
+}
+
+/// Writes a sweep's tables and (unless `no_plots`) its figures into `out`, atomically; returns
+/// what was written, for the closing line.
+fn write_tables(result: &SweepResult, out: &std::path::Path, no_plots: bool) -> Result<String> {
+    write_sweep_with(result, out, |dir| {
+        if !no_plots {
+            crate::sweep_figures::write_sweep_figures(result, dir).map_err(|e| format!("{e:#}"))?;
+        }
+        Ok(())
+    })?;
+    Ok(format!(
+        "tables in {}/ (runs.csv, runs.parquet, summary.csv, summary.json{})",
+        out.display(),
+        if no_plots { "" } else { ", figures/" }
+    ))
 }
 
 fn progress_bar(quiet: bool, runs: usize) -> ProgressBar {

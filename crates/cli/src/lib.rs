@@ -17,3 +17,4 @@ pub mod figures;
 pub mod plots;
 pub mod report;
 pub mod show;
+pub mod sweep_figures;

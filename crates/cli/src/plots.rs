@@ -13,10 +13,11 @@ use plotters::prelude::*;
 
 /// The bundled font for text layout and raster output (DejaVu Sans; licence in `assets/`).
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-const FAMILY: &str = "sans-serif";
+/// The font family every figure draws its text in (the bundled font, once registered).
+pub(crate) const FAMILY: &str = "sans-serif";
 
 /// Colour-blind-safe palette (Okabe–Ito), one colour per controller in order.
-const PALETTE: [RGBColor; 8] = [
+pub(crate) const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -84,7 +85,8 @@ pub struct Figure<'a> {
     pub log_y: bool,
 }
 
-fn register_font() {
+/// Registers the bundled font under [`FAMILY`] (once; both backends lay text out with it).
+pub(crate) fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // The font is compiled in; registration only fails on a corrupt file, caught by tests.
@@ -129,7 +131,7 @@ pub fn decimate(t: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
 }
 
 /// A short tick label: powers of ten on log axes, up to four significant digits otherwise.
-fn tick_label(v: f64, log: bool) -> String {
+pub(crate) fn tick_label(v: f64, log: bool) -> String {
     if log {
         return format!("{v:.0e}");
     }

@@ -27,18 +27,21 @@ fn sweep(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     common::sweep(file, out, &args)
 }
 
-/// Every file of a folder, by name, with its bytes.
+/// Every file under a folder, by relative path, with its bytes.
 fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    std::fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| {
-            let e = e.unwrap();
-            (
-                e.file_name().to_string_lossy().into_owned(),
-                std::fs::read(e.path()).unwrap(),
-            )
-        })
-        .collect()
+    let mut out = BTreeMap::new();
+    for e in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+        let e = e.unwrap();
+        let name = e.file_name().to_string_lossy().into_owned();
+        if e.path().is_dir() {
+            for (inner, bytes) in files(&e.path()) {
+                out.insert(format!("{name}/{inner}"), bytes);
+            }
+        } else {
+            out.insert(name, std::fs::read(e.path()).unwrap());
+        }
+    }
+    out
 }
 
 /// Names in a folder.
@@ -130,8 +133,9 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
     assert!(r.status.success(), "{}", stderr(&r));
     let got = files(&out);
     let want = files(&reference);
+    let tables: Vec<&String> = got.keys().filter(|k| !k.starts_with("figures/")).collect();
     assert_eq!(
-        got.keys().collect::<Vec<_>>(),
+        tables,
         [
             "runs.csv",
             "runs.parquet",
@@ -140,6 +144,12 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
             "summary.json"
         ]
     );
+    assert_eq!(
+        got.keys().collect::<Vec<_>>(),
+        want.keys().collect::<Vec<_>>(),
+        "the same figures too"
+    );
+    assert!(got.contains_key("figures/box-rmse.svg"));
     for (name, bytes) in &want {
         assert!(
             got[name] == *bytes,

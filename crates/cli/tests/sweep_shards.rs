@@ -86,8 +86,18 @@ fn three_shards_merge_to_the_bytes_of_one_sweep() {
             "{name} differs between the local sweep and the merged shards"
         );
     }
-    // The four tables and the manifest of the files spacearm wrote.
-    assert_eq!(std::fs::read_dir(&merged).unwrap().count(), 5);
+    // The four tables, the figures and the manifest of the files spacearm wrote.
+    assert_eq!(std::fs::read_dir(&merged).unwrap().count(), 6);
+    let figures = std::fs::read_dir(local.join("figures")).unwrap();
+    for f in figures {
+        let name = f.unwrap().file_name();
+        assert!(
+            std::fs::read(local.join("figures").join(&name)).unwrap()
+                == std::fs::read(merged.join("figures").join(&name)).unwrap(),
+            "figures/{} differs between the local sweep and the merged shards",
+            name.to_string_lossy()
+        );
+    }
 
     // A shard missing.
     let bad = d.join("bad");

@@ -54,7 +54,7 @@ pub use records::{
     write_shard,
 };
 pub use shard::{MergeError, Shard, merge_rows, merge_shards};
-pub use tables::{SweepWriteError, write_sweep};
+pub use tables::{SweepWriteError, value_text, write_sweep, write_sweep_with};
 
 /// Why a sweep could not run.
 #[derive(Debug, thiserror::Error)]
@@ -89,6 +89,41 @@ pub struct RunRow {
     /// One value per metric column (`None`: not available for this run).
     #[serde(skip)]
     pub metrics: Vec<Option<f64>>,
+}
+
+/// What separates the controllers' errors in [`RunRow::error`].
+const ERROR_SEPARATOR: &str = "; ";
+
+impl RunRow {
+    /// Whether the controller `label` failed in this run: the run is `invalid` (nothing ran),
+    /// or it `stopped` and its error names `label` (each controller's error reads
+    /// `<label>: <why>`; the others of a stopped run may have finished).
+    pub fn failed_for(&self, label: &str) -> bool {
+        match self.status {
+            "ok" => false,
+            "stopped" => {
+                let prefix = format!("{label}: ");
+                self.error
+                    .split(ERROR_SEPARATOR)
+                    .any(|e| e.starts_with(&prefix))
+            }
+            _ => true,
+        }
+    }
+}
+
+/// The name of a sweep's metric column: `<label>.<metric><coordinate>`, e.g.
+/// `NFTSMC-WNN.rmse0`.
+pub fn metric_column(label: &str, metric: Metric, coordinate: usize) -> String {
+    format!("{label}.{}{coordinate}", metric.name())
+}
+
+/// The controller label, metric and coordinate of a column named by [`metric_column`].
+pub fn parse_metric_column(column: &str) -> Option<(&str, Metric, usize)> {
+    let (label, rest) = column.rsplit_once('.')?;
+    let digits = rest.len() - rest.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+    let (name, coordinate) = rest.split_at(rest.len() - digits);
+    Some((label, Metric::from_name(name)?, coordinate.parse().ok()?))
 }
 
 /// Statistics of one metric column over the runs that produced it.
@@ -213,7 +248,7 @@ fn run_one(base: &Table, plan: &RunPlan, labels: &[String], n: usize) -> RunRow 
     RunRow {
         run: plan.index,
         status: if errors.is_empty() { "ok" } else { "stopped" },
-        error: errors.join("; "),
+        error: errors.join(ERROR_SEPARATOR),
         swept,
         metrics,
     }
@@ -341,7 +376,7 @@ impl Sweep {
         for label in &labels {
             for i in 0..n {
                 for metric in Metric::ALL {
-                    metric_columns.push(format!("{label}.{}{i}", metric.name()));
+                    metric_columns.push(metric_column(label, metric, i));
                 }
             }
         }
@@ -585,6 +620,36 @@ distribution = { kind = "uniform", low = 0.6, high = 1.0 }
         let mut other = base.clone();
         apply_all(&mut other, &[parse_override("sim.dt=5e-5").unwrap()]).unwrap();
         assert_ne!(sweep_of(SHORT, &other).identity(), sweep.identity());
+    }
+
+    #[test]
+    fn metric_columns_parse_back_and_failures_name_their_controller() {
+        for label in ["NFTSMC", "g2=1.3", "a.b"] {
+            for metric in Metric::ALL {
+                let name = metric_column(label, metric, 12);
+                assert_eq!(parse_metric_column(&name), Some((label, metric, 12)));
+            }
+        }
+        assert_eq!(parse_metric_column("NFTSMC.rmse"), None);
+        assert_eq!(parse_metric_column("NFTSMC.nope0"), None);
+        let row = |status, error: &str| RunRow {
+            run: 0,
+            status,
+            error: error.into(),
+            swept: vec![],
+            metrics: vec![],
+        };
+        let stopped = row(
+            "stopped",
+            "NFTSMC-WNN: stopped at t = 1 s; NFTSMC-DO: diverged",
+        );
+        assert!(stopped.failed_for("NFTSMC-WNN") && stopped.failed_for("NFTSMC-DO"));
+        assert!(
+            !stopped.failed_for("NFTSMC"),
+            "a prefix of a label is not the label"
+        );
+        assert!(row("invalid", "bad").failed_for("NFTSMC"));
+        assert!(!row("ok", "").failed_for("NFTSMC"));
     }
 
     #[test]

@@ -52,7 +52,9 @@ fn csv_error(path: &Path) -> impl Fn(csv::Error) -> SweepWriteError + '_ {
     }
 }
 
-fn value_text(v: &Value) -> String {
+/// A swept value as the tables show it: a string without quotes, a float in shortest
+/// round-trip form, anything else as TOML.
+pub fn value_text(v: &Value) -> String {
     match v {
         Value::String(s) => s.clone(),
         Value::Float(f) => format_number(*f),
@@ -199,11 +201,20 @@ fn flush(mut w: csv::Writer<std::fs::File>, path: &Path) -> Result<()> {
 
 /// Writes the sweep's tables into `out`, atomically.
 pub fn write_sweep(result: &SweepResult, out: &Path) -> Result<PathBuf> {
+    write_sweep_with(result, out, |_| Ok(()))
+}
+
+/// As [`write_sweep`], then lets `extra` add files (figures, say) to the staged folder before
+/// it is moved into place; if `extra` fails, nothing is moved.
+pub fn write_sweep_with(
+    result: &SweepResult, out: &Path,
+    extra: impl FnOnce(&Path) -> std::result::Result<(), Box<dyn std::error::Error + Send + Sync>>,
+) -> Result<PathBuf> {
     crate::output::write_dir_atomically(out, "runs.csv", |dir| {
         write_runs_csv(result, &dir.join("runs.csv"))?;
         write_runs_parquet(result, &dir.join("runs.parquet"))?;
         write_summary(result, dir)?;
-        Ok(())
+        extra(dir)
     })?;
     Ok(out.to_path_buf())
 }
