@@ -220,7 +220,12 @@ impl Scale {
     /// as the tick spacing needs.
     fn tick(self, v: f64, lo: f64, hi: f64) -> String {
         if self.log {
-            return tick_label(10f64.powf(v), true);
+            // Ticks less than a decade apart need a second digit to tell them apart.
+            return if (hi - lo).abs() >= 8.0 {
+                tick_label(10f64.powf(v), true)
+            } else {
+                format!("{:.1e}", 10f64.powf(v))
+            };
         }
         if v == 0.0 {
             return "0".into();
@@ -426,7 +431,7 @@ fn box_figure(
                 let (px, py) = chart.backend_coord(&(x, lo));
                 root.draw_text(
                     &layout.labels[c],
-                    &text_style(12, HPos::Center, VPos::Top),
+                    &text_style(11, HPos::Center, VPos::Top),
                     (px, py + 6),
                 )?;
                 root.draw_text(
@@ -991,7 +996,8 @@ mod tests {
         assert_eq!(linear.tick(1.7715, 1.77, 1.774), "1.7715");
         assert_eq!(linear.tick(2.0e-8, 1e-8, 5e-8), "2.0e-8");
         assert_eq!(linear.tick(20.0, 0.0, 100.0), "20");
-        assert_eq!(Scale { log: true }.tick(-3.0, -4.0, 0.0), "1e-3");
+        assert_eq!(Scale { log: true }.tick(-3.0, -12.0, 0.0), "1e-3");
+        assert_eq!(Scale { log: true }.tick(-4.9, -5.0, -4.0), "1.3e-5");
         assert_eq!(viridis(1.0), RGBColor(253, 231, 37));
     }
 }
