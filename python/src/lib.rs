@@ -364,6 +364,7 @@ fn reproduce(
         duration,
         jobs,
         no_sensitivity: !sensitivity,
+        no_robustness: false,
         quiet,
         record_every,
     };

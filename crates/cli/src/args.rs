@@ -194,6 +194,9 @@ pub struct ReproduceArgs {
     /// Skip the sensitivity grid (integration step, eps, boundary layer, kappa).
     #[arg(long)]
     pub no_sensitivity: bool,
+    /// Skip the robustness study (a Monte Carlo of `case3-robust`, examples/sweep-robust.toml).
+    #[arg(long)]
+    pub no_robustness: bool,
     /// Record every K-th control sample in the cases' time series (default 200, one row per
     /// 20 ms; 10 gives the presets' 1 ms, and a folder about ten times larger). The metrics use
     /// every sample either way.

@@ -464,6 +464,7 @@ pub fn reproduce(args: &ReproduceArgs, out: &mut impl Write) -> Result<u8> {
         duration: args.duration,
         jobs: args.jobs,
         no_sensitivity: args.no_sensitivity,
+        no_robustness: args.no_robustness,
         quiet: args.quiet,
         record_every: args.record_every,
     };

@@ -114,8 +114,9 @@ fn report_renders_in_headless_chromium() {
         serde_json::from_str(&json).unwrap_or_else(|e| panic!("self-check `{json}`: {e}"));
     eprintln!("self-check: {status}");
     assert_eq!(
-        status["figures"], 19,
-        "14 paper figures + 5 sensitivity charts (dt, eps, boundary, kappa, rho_min)"
+        status["figures"], 23,
+        "14 paper figures + 5 sensitivity charts (dt, eps, boundary, kappa, rho_min) + 4 \
+         robustness figures (box plots and CDFs of the sweep)"
     );
     assert_eq!(
         status["unrendered"],

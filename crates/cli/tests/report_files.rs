@@ -214,6 +214,29 @@ fn reproduce_writes_every_promised_file() {
     let toml = read(&dir.join("cases/case3/scenario.toml"));
     assert!(toml.contains("[record]\nevery = 200"), "{toml}");
     assert!(!dir.join("sensitivity").exists());
+    // The robustness study: its section, findings, figures, table and sweep folder.
+    assert!(html.contains("id=\"robustness\""));
+    assert!(
+        html.contains("degrades most in the tail"),
+        "a computed finding"
+    );
+    for stem in ["box-rmse", "cdf-rmse", "cdf-convergence_time", "box-energy"] {
+        assert!(
+            html.contains(&format!("id=\"robustness-{stem}\"")),
+            "{stem}"
+        );
+        let svg = read(&dir.join(format!("figures/robustness-{stem}.svg")));
+        assert!(
+            svg.contains("24 runs; "),
+            "{stem}: the caption counts the runs"
+        );
+        assert!(read(&dir.join(format!("robustness/figures/{stem}.svg"))) == svg);
+    }
+    let runs = read(&dir.join("robustness/runs.csv"));
+    assert_eq!(runs.lines().count(), 25, "24 runs and a header");
+    let table = read(&dir.join("tables/robustness.csv"));
+    assert_eq!(table.lines().count(), 5, "four controllers:\n{table}");
+    assert!(table.starts_with("controller,failed runs,not converged,median RMSE"));
     // The caption command for a reduced run names the duration and window.
     assert!(html.contains("--set sim.duration=0.5 --set metrics.window=[0.125,0.5]"));
     // A second run replaces the report atomically.

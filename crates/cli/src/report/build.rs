@@ -17,6 +17,7 @@ use super::document::{FigureEntry, Report, Section, VerdictCounts};
 use super::metric::Metric;
 use super::paper::{self, Column};
 use super::readings;
+use super::robustness;
 use super::sensitivity::{self, FactorResult};
 use super::settings;
 use crate::figures::figure_svg;
@@ -44,6 +45,8 @@ pub struct Inputs<'a> {
     pub cases: &'a [Case],
     /// The sensitivity grid's results, `None` if skipped.
     pub sensitivity: Option<&'a [FactorResult]>,
+    /// The robustness study, `None` if skipped.
+    pub robustness: Option<&'a robustness::Study>,
     /// The `--duration` override, if any (for the commands the captions print).
     pub duration: Option<f64>,
     /// The case folders' recording interval in control samples ([`super::Options::record_every`]).
@@ -389,6 +392,52 @@ fn figures(input: &Inputs, outcomes: &Outcomes, sections: &mut Vec<Section>) -> 
     Ok(())
 }
 
+fn robustness_sections(input: &Inputs, findings: &mut Vec<String>, sections: &mut Vec<Section>) {
+    let Some(study) = input.robustness else {
+        sections.push(Section::Heading {
+            id: "robustness",
+            title: "Robustness: the four controllers on realistic hardware".into(),
+            text: vec!["Skipped (`--no-robustness`).".into()],
+        });
+        return;
+    };
+    let outcomes = input.outcomes();
+    let rows = robustness::rows(study, &outcomes);
+    let found = robustness::findings(study, &rows);
+    let command = format!(
+        "`spacearm sweep {} --out out/robust` runs the full study; this one: `robustness/runs.csv`.",
+        robustness::SWEEP_PATH
+    );
+    sections.push(Section::Heading {
+        id: "robustness",
+        title: "Robustness: the four controllers on realistic hardware".into(),
+        text: vec![
+            format!(
+                "The `case3-robust` preset is Case 3 (kappa = 0.8, the paper's disturbance) with torque ratings, 17-bit encoders with noise, noisy rate sensors, a delay of 2 control periods, a 2 ms actuator lag and a loss of half the shoulder's effectiveness from 10 s (docs/SPEC.md §4.1). The study (`{}`, {} runs here) draws the nominal model's mass and inertia errors, the noise levels, the delay (0 to 5 periods) and the fault (coordinate, time, remaining effectiveness from 20 %) per run; the controllers see the measured signals and the metrics use the true state.",
+                robustness::SWEEP_PATH,
+                study.sweep.rows.len()
+            ),
+            found.join(" "),
+        ],
+    });
+    findings.extend(found);
+    for stem in robustness::SHOWN {
+        let Some(f) = study.figures.iter().find(|f| f.stem == stem) else {
+            continue;
+        };
+        sections.push(Section::Figure(FigureEntry {
+            id: format!("robustness-{stem}"),
+            title: format!("Robustness: {}.", f.title),
+            caption: f.caption.clone(),
+            command: command.clone(),
+            file: format!("figures/robustness-{stem}.svg"),
+            svg: f.svg.clone(),
+            small: false,
+        }));
+    }
+    sections.push(Section::Table(robustness::table(study, &rows)));
+}
+
 fn sensitivity_sections(input: &Inputs, sections: &mut Vec<Section>) {
     let duration = input
         .cases
@@ -482,6 +531,7 @@ pub fn build(input: &Inputs) -> Result<Report> {
     }
     figures(input, &outcomes, &mut sections)?;
     sensitivity_sections(input, &mut sections);
+    robustness_sections(input, &mut findings, &mut sections);
     sections.push(Section::Heading {
         id: "differences",
         title: "Where this differs from the paper".into(),

@@ -12,10 +12,11 @@
 //! figures/    fig03-error.svg … fig16-torque.svg, sensitivity-*.svg
 //! cases/      <case>/ as written by `spacearm run <preset> --out …` (see [`CASES`])
 //! sensitivity/<factor>/ runs.csv, runs.parquet, summary.csv, summary.json (the sweep tables)
+//! robustness/ the robustness study's sweep tables and figures/ (see [`robustness`])
 //! ```
 //!
 //! The seams: [`reproduce`] only orchestrates (check the inputs, run the cases with progress
-//! logging, run the [`sensitivity`] grid, build, write). [`build()`] is a pure function from
+//! logging, run the [`sensitivity`] grid and the [`robustness`] study, build, write). [`build()`] is a pure function from
 //! the cases' outcomes and the sensitivity results to a [`Report`] value (tables, claims,
 //! findings, figures as SVG text, prose about our settings from [`settings`]); [`write()`] puts
 //! that value on disk atomically, with [`render`] turning it into HTML and Markdown. Every paper
@@ -28,6 +29,7 @@ pub mod metric;
 pub mod paper;
 pub mod readings;
 pub mod render;
+pub mod robustness;
 pub mod sensitivity;
 pub mod settings;
 pub mod write;
@@ -122,6 +124,8 @@ pub struct Options {
     pub jobs: Option<usize>,
     /// Skip the sensitivity grid.
     pub no_sensitivity: bool,
+    /// Skip the robustness study.
+    pub no_robustness: bool,
     /// Print only errors.
     pub quiet: bool,
     /// Write every K-th control sample into the cases' result folders (default
@@ -264,6 +268,20 @@ fn run_sensitivity(opts: &Options) -> Result<Vec<sensitivity::FactorResult>> {
     Ok(r)
 }
 
+/// Runs the robustness study (with the `--duration` overrides).
+fn run_robustness(opts: &Options) -> Result<robustness::Study> {
+    let t0 = Instant::now();
+    let study = robustness::run(&duration_overrides(opts.duration), opts.jobs)?;
+    if !opts.quiet {
+        eprintln!(
+            "  robustness: {} runs in {:.2} s",
+            study.sweep.rows.len(),
+            t0.elapsed().as_secs_f64()
+        );
+    }
+    Ok(study)
+}
+
 /// Runs everything and writes the report into `out`. Returns the exit status (1 if a run
 /// stopped early; the report is still written).
 pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result<u8> {
@@ -275,10 +293,11 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
             CASES.len(),
             opts.duration
                 .map_or(String::new(), |t| format!(" at {t} s")),
-            if opts.no_sensitivity {
-                ""
-            } else {
-                ", then the sensitivity grid"
+            match (opts.no_sensitivity, opts.no_robustness) {
+                (true, true) => "",
+                (false, true) => ", then the sensitivity grid",
+                (true, false) => ", then the robustness study",
+                (false, false) => ", then the sensitivity grid and the robustness study",
             }
         )?;
     }
@@ -289,9 +308,15 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
     } else {
         Some(run_sensitivity(opts)?)
     };
+    let robustness = if opts.no_robustness {
+        None
+    } else {
+        Some(run_robustness(opts)?)
+    };
     let input = Inputs {
         cases: &cases,
         sensitivity: sensitivity.as_deref(),
+        robustness: robustness.as_ref(),
         duration: opts.duration,
         record_every: opts.record_every.unwrap_or(RECORD_EVERY),
         wall_time: start.elapsed().as_secs_f64(),

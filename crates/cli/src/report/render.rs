@@ -210,7 +210,7 @@ pub fn html(report: &Report) -> String {
         inline(super::paper::PAPER),
         inline(&report.settings_line())
     );
-    o.push_str("<nav class=\"toc\"><a href=\"#summary\">Summary</a><a href=\"#tables\">Tables</a><a href=\"#figures\">Figures</a><a href=\"#sensitivity\">Sensitivity</a><a href=\"#differences\">Where this differs</a><a href=\"#cases\">Cases and files</a></nav>");
+    o.push_str("<nav class=\"toc\"><a href=\"#summary\">Summary</a><a href=\"#tables\">Tables</a><a href=\"#figures\">Figures</a><a href=\"#sensitivity\">Sensitivity</a><a href=\"#robustness\">Robustness</a><a href=\"#differences\">Where this differs</a><a href=\"#cases\">Cases and files</a></nav>");
     let _ = write!(
         o,
         "<section id=\"summary\"><h2>Summary: the paper's claims against our runs</h2><div class=\"cards\"><div class=\"card ok\"><b>{}</b>confirmed</div><div class=\"card bad\"><b>{}</b>contradicted</div><div class=\"card fr\"><b>{}</b>fragile</div><div class=\"card na\"><b>{}</b>not comparable</div></div><p class=\"note\">{}</p>",

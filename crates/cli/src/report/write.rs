@@ -1,7 +1,8 @@
 //! Writing a built [`Report`] into its output directory, atomically: `index.html`, `report.md`,
 //! `tables/*.csv` (every table section, plus the claims), `figures/*.svg` (every figure
 //! section's SVG text), `cases/<case>/` (each case's result folder as `spacearm run` writes it)
-//! and `sensitivity/<factor>/` (the sweep tables). The only I/O of the report.
+//! `sensitivity/<factor>/` (the sweep tables) and `robustness/` (the robustness study's tables
+//! and figures). The only I/O of the report.
 
 use std::path::Path;
 
@@ -15,7 +16,7 @@ use super::render;
 use crate::figures::write_figures;
 use crate::plots::ImageFormat;
 use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
-use spacearm_sim::sweep::write_sweep;
+use spacearm_sim::sweep::{write_sweep, write_sweep_with};
 
 /// Writes `t` as CSV.
 pub fn write_csv(t: &TextTable, path: &Path) -> Result<()> {
@@ -82,6 +83,17 @@ pub fn write(report: &Report, input: &Inputs, out_dir: &Path) -> Result<()> {
         for r in input.sensitivity.unwrap_or_default() {
             write_sweep(&r.sweep, &dir.join("sensitivity").join(r.factor.name))
                 .map_err(|e| format!("{e:#}"))?;
+        }
+        if let Some(study) = input.robustness {
+            write_sweep_with(&study.sweep, &dir.join("robustness"), |d| {
+                let figures = d.join(crate::sweep_figures::FIGURES_DIR);
+                std::fs::create_dir_all(&figures)?;
+                for f in &study.figures {
+                    std::fs::write(figures.join(format!("{}.svg", f.stem)), &f.svg)?;
+                }
+                Ok(())
+            })
+            .map_err(|e| format!("{e:#}"))?;
         }
         write_csv(&report.claims_table(), &tables.join("claims.csv"))?;
         for section in &report.sections {
