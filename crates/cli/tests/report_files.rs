@@ -236,7 +236,7 @@ fn reproduce_writes_every_promised_file() {
     assert_eq!(runs.lines().count(), 25, "24 runs and a header");
     let table = read(&dir.join("tables/robustness.csv"));
     assert_eq!(table.lines().count(), 5, "four controllers:\n{table}");
-    assert!(table.starts_with("controller,failed runs,not converged,median RMSE"));
+    assert!(table.starts_with("controller,failed runs,convergence lost,median RMSE"));
     // The caption command for a reduced run names the duration and window.
     assert!(html.contains("--set sim.duration=0.5 --set metrics.window=[0.125,0.5]"));
     // A second run replaces the report atomically.

@@ -2,7 +2,8 @@
 //! `case3-robust` preset: nominal parameter errors, sensor noise, delay and an actuator fault;
 //! docs/SPEC.md §4.1) with fewer runs, through the sweep machinery, and what it shows: per
 //! controller, how far its steady-state error grows from the ideal loop's (Cases 3 and 4), how
-//! wide the spread over the runs is, and in how many runs a coordinate never converges.
+//! wide the spread over the runs is, and in how many runs it loses convergence (a coordinate
+//! outside the band after the start of the steady-state window).
 
 use anyhow::{Context, Result};
 use spacearm_sim::metrics::Metric;
@@ -11,6 +12,7 @@ use spacearm_sim::source::scenario_tree;
 use spacearm_sim::sweep::{Sweep, SweepResult, SweepSpec, metric_column, percentile, run_runs};
 
 use super::compare::{Outcomes, TextTable};
+use super::window_for;
 use crate::error::InputError;
 use crate::sweep_figures::{SweepFigure, sweep_figures};
 
@@ -26,6 +28,9 @@ pub const RUNS: usize = 24;
 
 /// The sweep figures the report shows, by stem (the others are in `robustness/figures/`).
 pub const SHOWN: [&str; 4] = ["box-rmse", "cdf-rmse", "cdf-convergence_time", "box-energy"];
+
+/// The swept key of the fault's remaining effectiveness.
+const FAULT_FACTOR: &str = "actuator.faults[0].factor";
 
 /// The study's controllers, and the case whose ideal loop each is compared with.
 const IDEAL: [(&str, &str); 4] = [
@@ -78,8 +83,11 @@ pub struct Row {
     pub label: &'static str,
     /// Runs it failed (stopped or invalid).
     pub failed: usize,
-    /// Runs in which some coordinate never converged.
-    pub unconverged: usize,
+    /// Runs in which it lost convergence: some coordinate never converged, or converged only
+    /// after the start of the steady-state window (it left the band after a fault).
+    pub lost: usize,
+    /// The largest remaining effectiveness of the fault among those runs.
+    pub lost_factor: Option<f64>,
     /// Median, 95th percentile and largest RMSE summed over the coordinates (rad).
     pub rmse: [Option<f64>; 3],
     /// The same sum on the ideal loop (Case 3 or 4), if that case ran.
@@ -137,10 +145,28 @@ pub fn rows(study: &Study, outcomes: &Outcomes<'_>) -> Vec<Row> {
                 .filter_map(|&r| sum_over(sweep, r, label, Metric::Energy, n))
                 .collect();
             energy.sort_by(f64::total_cmp);
-            let unconverged = ok
+            let settle = window_for(study.duration)[0];
+            let lost_runs: Vec<usize> = ok
                 .iter()
-                .filter(|&&r| sum_over(sweep, r, label, Metric::ConvergenceTime, n).is_none())
-                .count();
+                .copied()
+                .filter(|&r| {
+                    (0..n).any(|i| {
+                        let tc = sweep
+                            .metric_columns
+                            .iter()
+                            .position(|m| *m == metric_column(label, Metric::ConvergenceTime, i))
+                            .and_then(|c| sweep.rows[r].metrics[c]);
+                        tc.is_none_or(|t| t > settle)
+                    })
+                })
+                .collect();
+            let factor_key = sweep.keys.iter().position(|k| k == FAULT_FACTOR);
+            let lost_factor = factor_key.and_then(|k| {
+                lost_runs
+                    .iter()
+                    .filter_map(|&r| sweep.rows[r].swept[k].as_float())
+                    .reduce(f64::max)
+            });
             let ideal = outcomes.get(case).and_then(|o| {
                 let run = o.runs.iter().find(|r| r.label == label)?;
                 run.metrics
@@ -151,7 +177,8 @@ pub fn rows(study: &Study, outcomes: &Outcomes<'_>) -> Vec<Row> {
             Row {
                 label,
                 failed: sweep.rows.len() - ok.len(),
-                unconverged,
+                lost: lost_runs.len(),
+                lost_factor,
                 rmse: [
                     percentile(&rmse, 0.5),
                     percentile(&rmse, 0.95),
@@ -185,13 +212,14 @@ pub fn table(study: &Study, rows: &[Row]) -> TextTable {
             "RMSE summed over the three coordinates, over the steady-state window, from the runs \
                the controller did not fail; ideal: the same controller in Case 3 or 4 (no \
                hardware, kappa = 0.8); growth: the median run's RMSE over the ideal loop's; tail: \
-               the worst run's over the median run's. Not converged: runs in which some coordinate \
-               never stays within delta."
+               the worst run's over the median run's. Convergence lost: runs in which some \
+               coordinate is outside |e| <= delta after the start of the steady-state window (it \
+               never settles, or settles again only later)."
                 .into(),
         header: vec![
             "controller".into(),
             "failed runs".into(),
-            "not converged".into(),
+            "convergence lost".into(),
             "median RMSE (rad)".into(),
             "p95 RMSE (rad)".into(),
             "worst RMSE (rad)".into(),
@@ -206,7 +234,7 @@ pub fn table(study: &Study, rows: &[Row]) -> TextTable {
                 vec![
                     r.label.to_string(),
                     r.failed.to_string(),
-                    r.unconverged.to_string(),
+                    r.lost.to_string(),
                     sci(r.rmse[0]),
                     sci(r.rmse[1]),
                     sci(r.rmse[2]),
@@ -254,25 +282,46 @@ pub fn findings(study: &Study, rows: &[Row]) -> Vec<String> {
             sci(best.rmse[2])
         ));
     }
+    let settle = window_for(study.duration)[0];
     let lost: Vec<String> = rows
         .iter()
-        .filter(|r| r.unconverged + r.failed > 0)
+        .filter(|r| r.lost > 0)
         .map(|r| {
-            let mut s = format!("{} in {} of {runs}", r.label, r.unconverged);
-            if r.failed > 0 {
-                s.push_str(&format!(" (and failed {})", r.failed));
+            let mut s = format!("{} in {} of {runs}", r.label, r.lost);
+            if let Some(f) = r.lost_factor {
+                s.push_str(&format!(
+                    " (all with a fault leaving at most {:.0} % effectiveness)",
+                    f * 100.0
+                ));
             }
             s
         })
         .collect();
+    let kept: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.lost == 0)
+        .map(|r| r.label)
+        .collect();
     out.push(if lost.is_empty() {
-        format!("Every controller converged on every coordinate in all {runs} runs.")
+        format!("No controller lost convergence (every coordinate within delta from t = {settle} s on) in any of the {runs} runs.")
     } else {
         format!(
-            "Runs in which some coordinate never converged: {}; the others converged in every run.",
-            lost.join(", ")
+            "Convergence lost (a coordinate outside delta after t = {settle} s: it never settles, or only later): {}; {} in none.",
+            lost.join(", "),
+            if kept.is_empty() { "no controller".to_string() } else { kept.join(" and ") }
         )
     });
+    let failed: Vec<String> = rows
+        .iter()
+        .filter(|r| r.failed > 0)
+        .map(|r| format!("{} {}", r.label, r.failed))
+        .collect();
+    if !failed.is_empty() {
+        out.push(format!(
+            "Failed runs (stopped or invalid), left out above: {}.",
+            failed.join(", ")
+        ));
+    }
     out
 }
 
@@ -300,7 +349,8 @@ mod tests {
         let r = Row {
             label: "x",
             failed: 0,
-            unconverged: 0,
+            lost: 0,
+            lost_factor: None,
             rmse: [Some(2.0), Some(3.0), Some(8.0)],
             ideal: Some(0.5),
             energy: None,
@@ -319,10 +369,11 @@ mod tests {
 
     #[test]
     fn the_findings_name_the_controller_with_the_longest_tail() {
-        let row = |label, worst, unconverged| Row {
+        let row = |label, worst, lost| Row {
             label,
             failed: 0,
-            unconverged,
+            lost,
+            lost_factor: (lost > 0).then_some(0.3),
             rmse: [Some(1e-5), Some(2e-5), Some(worst)],
             ideal: Some(1e-8),
             energy: Some(1.0),
@@ -343,6 +394,9 @@ mod tests {
             text.contains("growth from the ideal loop) is A 1.000e-5 (1000.0×)"),
             "{text}"
         );
-        assert!(text.contains("never converged: B in 2 of 0"), "{text}");
+        assert!(
+            text.contains("B in 2 of 0 (all with a fault leaving at most 30 % effectiveness); A and C in none."),
+            "{text}"
+        );
     }
 }
