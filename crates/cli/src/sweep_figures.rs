@@ -188,7 +188,7 @@ fn caption(result: &SweepResult, layout: &Layout, cells: &Cells) -> String {
         );
     }
     if any_non_finite {
-        text.push_str(" Non-finite values (NaN, infinite) are skipped.");
+        text.push_str(" A non-finite value (not a number, or unbounded) is skipped.");
     }
     text
 }
@@ -978,6 +978,81 @@ pub fn write_sweep_figures(result: &SweepResult, dir: &Path) -> Result<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use spacearm_sim::sweep::{RunRow, metric_column};
+
+    /// A sweep of one key over `values`, one controller `A` on one coordinate, whose RMSE in run
+    /// `k` is `rmse[k]`; run 3 stopped with A's error.
+    fn sweep_of(rmse: &[Option<f64>]) -> SweepResult {
+        let columns: Vec<String> = Metric::ALL
+            .iter()
+            .map(|&m| metric_column("A", m, 0))
+            .collect();
+        let rmse_at = columns.iter().position(|c| c == "A.rmse0").unwrap();
+        let rows = rmse
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| {
+                let mut metrics = vec![Some(1.0 + k as f64); columns.len()];
+                metrics[rmse_at] = v;
+                RunRow {
+                    run: k,
+                    status: if k == 3 { "stopped" } else { "ok" },
+                    error: if k == 3 {
+                        "A: diverged".into()
+                    } else {
+                        String::new()
+                    },
+                    swept: vec![Value::Float(k as f64)],
+                    metrics,
+                }
+            })
+            .collect();
+        SweepResult::from_rows(vec!["x".into()], columns, rows)
+    }
+
+    #[test]
+    fn non_finite_and_missing_values_are_skipped_and_counted() {
+        let result = sweep_of(&[
+            Some(1e-3),
+            Some(f64::NAN),
+            None,
+            Some(5e-3),
+            Some(f64::INFINITY),
+        ]);
+        let figures = sweep_figures(&result).unwrap();
+        assert_eq!(
+            figures.len(),
+            3 * Metric::ALL.len(),
+            "box, CDF and line per metric"
+        );
+        let rmse = figures.iter().find(|f| f.stem == "box-rmse").unwrap();
+        assert!(
+            rmse.caption.starts_with(
+                "5 runs; 1 failed (1 stopped, 0 invalid). Left out: A: 1 failed run, 1 missing \
+                 value, 2 non-finite values."
+            ),
+            "{}",
+            rmse.caption
+        );
+        assert!(rmse.svg.contains("n = 1"), "only run 0's value is drawn");
+        for f in &figures {
+            assert!(
+                !f.svg.contains("NaN") && !f.svg.contains("inf"),
+                "{}",
+                f.stem
+            );
+        }
+        let energy = figures.iter().find(|f| f.stem == "box-energy").unwrap();
+        assert!(
+            energy.caption.contains("A: 1 failed run."),
+            "{}",
+            energy.caption
+        );
+        // Levels 1, 2 and 4 have no finite value and run 3 failed: one point, and gaps.
+        let line = figures.iter().find(|f| f.stem == "line-rmse").unwrap();
+        assert_eq!(line.svg.matches("<circle").count(), 1);
+        assert!(line.caption.contains("A level without a value is a gap."));
+    }
 
     #[test]
     fn scales_and_wrapping() {
