@@ -413,9 +413,10 @@ fn robustness_sections(input: &Inputs, findings: &mut Vec<String>, sections: &mu
         title: "Robustness: the four controllers on realistic hardware".into(),
         text: vec![
             format!(
-                "The `case3-robust` preset is Case 3 (kappa = 0.8, the paper's disturbance) with torque ratings, 17-bit encoders with noise, noisy rate sensors, a delay of 2 control periods, a 2 ms actuator lag and a loss of half the shoulder's effectiveness from 10 s (docs/SPEC.md §4.1). The study (`{}`, {} runs here) draws the nominal model's mass and inertia errors, the noise levels, the delay (0 to 5 periods) and the fault (coordinate, time, remaining effectiveness from 20 %) per run; the controllers see the measured signals and the metrics use the true state.",
+                "The `case3-robust` preset is Case 3 (kappa = 0.8, the paper's disturbance) with torque ratings, 17-bit encoders with noise, noisy rate sensors, a delay of 2 control periods, a 2 ms actuator lag and a loss of half the shoulder's effectiveness from 10 s (docs/SPEC.md §4.1). The study (`{}`; here its first {} of {} runs, with the same draws) draws the nominal model's mass and inertia errors, the noise levels, the delay (0 to 5 periods) and the fault (coordinate, time, remaining effectiveness from 20 %) per run; the controllers see the measured signals and the metrics use the true state.",
                 robustness::SWEEP_PATH,
-                study.sweep.rows.len()
+                study.sweep.rows.len(),
+                study.planned
             ),
             found.join(" "),
         ],

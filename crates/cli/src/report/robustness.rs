@@ -49,6 +49,8 @@ pub struct Study {
     pub figures: Vec<SweepFigure>,
     /// The simulated duration of each run (s).
     pub duration: f64,
+    /// The runs of the example sweep; the study's are its first [`RUNS`] (the same draws).
+    pub planned: usize,
 }
 
 /// Runs the study: the example sweep with [`RUNS`] runs over the `case3-robust` preset, with
@@ -56,6 +58,7 @@ pub struct Study {
 pub fn run(duration: &[Override], jobs: Option<usize>) -> Result<Study> {
     let mut spec = SweepSpec::from_toml(SWEEP_FILE)
         .map_err(|e| InputError::new(format!("{SWEEP_PATH}: {e}")))?;
+    let planned = spec.runs.unwrap_or(RUNS);
     spec.runs = Some(RUNS);
     let mut base = scenario_tree(&spec.scenario)?;
     apply_all(&mut base, duration).map_err(|e| InputError::new(format!("{e:#}")))?;
@@ -73,6 +76,7 @@ pub fn run(duration: &[Override], jobs: Option<usize>) -> Result<Study> {
         sweep: result,
         figures,
         duration: seconds,
+        planned,
     })
 }
 
@@ -382,6 +386,7 @@ mod tests {
             sweep: SweepResult::from_rows(vec![], vec![], vec![]),
             figures: vec![],
             duration: 20.0,
+            planned: 200,
         };
         let rows = [row("A", 3e-5, 0), row("B", 1e-3, 2), row("C", 2e-5, 0)];
         let text = findings(&study, &rows).join(" ");
