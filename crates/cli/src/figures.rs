@@ -10,6 +10,7 @@ use spacearm_sim::record::Signal;
 use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
 
 use crate::plots::{Figure, ImageFormat, Line, Panel, render, render_svg};
+use crate::spatial_figures::write_spatial_figures;
 
 /// One figure to draw: file stem, title, the recorded signal and its unit, and its options.
 struct Spec {
@@ -178,7 +179,8 @@ fn with_figure<R>(
     Some(draw(&figure))
 }
 
-/// Draws every standard figure that has data into `dir`; returns the files written.
+/// Draws every standard figure that has data into `dir`, and a spatial robot's base and
+/// end-effector figures ([`write_spatial_figures`]); returns the files written.
 pub fn write_figures(
     outcome: &ScenarioOutcome, dir: &Path, format: ImageFormat,
 ) -> Result<Vec<PathBuf>> {
@@ -190,6 +192,7 @@ pub fn write_figures(
             written.push(path);
         }
     }
+    written.extend(write_spatial_figures(outcome, dir, format)?);
     Ok(written)
 }
 

@@ -17,4 +17,5 @@ pub mod figures;
 pub mod plots;
 pub mod report;
 pub mod show;
+pub mod spatial_figures;
 pub mod sweep_figures;
