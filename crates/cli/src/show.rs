@@ -8,7 +8,7 @@ use crate::error::InputError;
 const SECTION_NOTES: [(&str, &str); 9] = [
     (
         "[robot]",
-        "The plant: base (index 0) then links. masses kg, inertias kg·m² about each CoM,\n# lengths m (lengths[0] = L0, base CoM to joint 1), com_offsets m (one per link; a leading 0 for the base may be given).",
+        "The plant. Planar: base (index 0) then links. masses kg, inertias kg·m² about each CoM,\n# lengths m (lengths[0] = L0, base CoM to joint 1), com_offsets m (one per link; a leading 0 for the base may be given).\n# Spatial: urdf = \"FILE.urdf\" (relative to this file) or shipped = \"satellite-7dof\", and\n# base = \"free-floating\" (joints controlled) or \"attitude-controlled\" (base rotation vector, then joints).",
     ),
     (
         "[nominal]",

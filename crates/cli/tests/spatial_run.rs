@@ -204,3 +204,23 @@ fn a_users_urdf_beside_the_scenario_runs_from_any_folder() {
         );
     }
 }
+
+#[test]
+fn the_shipped_example_scenario_checks_from_another_folder() {
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/spatial-arm.toml"
+    );
+    let elsewhere = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_spacearm"))
+        .args(["check", example])
+        .current_dir(elsewhere.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains("scenario `spatial-arm` is valid: 7 coordinates"),
+        "{}",
+        stdout(&out)
+    );
+}
