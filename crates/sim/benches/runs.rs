@@ -6,7 +6,12 @@
 //! computing the docs/SPEC.md §5 metrics. Single-threaded; the target is at most 100 ms.
 //! `case3_run/nftsmc` is the same run with the model-based controller, for scale.
 //!
-//! Run with `cargo bench -p spacearm-sim --bench runs` (about 30 s).
+//! `spatial_case3_step/*` is the `spatial-case3` preset (the 7-joint free-floating satellite arm,
+//! `kappa = 0.8`, a disturbance) shortened to 1 s (1 000 closed-loop steps at 1 ms), per
+//! controller, with the base motion recorded: its throughput is closed-loop steps per second
+//! (controller update with the nominal `D`, Christoffel `H`, and one RK4 step of the plant).
+//!
+//! Run with `cargo bench -p spacearm-sim --bench runs` (about a minute).
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -41,5 +46,32 @@ fn case3_runs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, case3_runs);
+fn spatial_case3_steps(c: &mut Criterion) {
+    let mut preset = presets::preset("spatial-case3").expect("the spatial-case3 preset");
+    preset.sim.duration = 1.0;
+    preset.metrics.window = Some([0.5, 1.0]);
+    let scenario = preset.validate().expect("a valid preset");
+    let mut group = c.benchmark_group("spatial_case3_step");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(6));
+    for (index, entry) in scenario.controllers().iter().enumerate() {
+        let steps = run_controller(&scenario, index)
+            .counters
+            .stats
+            .integrator
+            .steps;
+        assert_eq!(steps, 1_000, "1 s at 1 ms");
+        group.throughput(Throughput::Elements(steps));
+        group.bench_function(entry.controller.kind(), |b| {
+            b.iter(|| {
+                let run = run_controller(black_box(&scenario), index);
+                assert!(run.completed());
+                black_box(run.metrics)
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, case3_runs, spatial_case3_steps);
 criterion_main!(benches);
