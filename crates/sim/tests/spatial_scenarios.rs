@@ -138,15 +138,18 @@ fn paper_robot_as_urdf_attitude_controlled_reproduces_the_planar_closed_form() {
     let b = run_scenario(&spatial.validate().unwrap());
     let (a, b) = (&a.runs[0].series, &b.runs[0].series);
     assert!(b.len() > 100);
+    let mut worst = 0.0f64;
     for (planar_i, spatial_i) in [(0, 2), (1, 3), (2, 4)] {
         for prefix in ["q", "qdot"] {
             let gap = max_gap(
                 column(a, &format!("{prefix}{planar_i}")),
                 column(b, &format!("{prefix}{spatial_i}")),
             );
-            assert!(gap < 1e-10, "{prefix}{planar_i}: gap {gap:e}");
+            assert!(gap < 1e-12, "{prefix}{planar_i}: gap {gap:e}");
+            worst = worst.max(gap);
         }
     }
+    println!("largest gap to the planar closed form over 10 s: {worst:e}");
     for name in ["q0", "q1", "qdot0", "qdot1"] {
         let largest = column(b, name).iter().fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(largest < 1e-12, "out of plane {name} = {largest:e}");
