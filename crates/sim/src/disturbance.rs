@@ -200,7 +200,7 @@ impl DisturbanceModel {
                         return Err(InvalidValue::new(
                             format!("{at}.kind"),
                             "\"paper\"",
-                            format!("a robot with 3 bodies (the paper's disturbance has 3 components; this robot has {n})"),
+                            format!("a robot with 3 coordinates (the paper's disturbance has 3 components; this robot has {n})"),
                         ));
                     }
                     Compiled::Paper

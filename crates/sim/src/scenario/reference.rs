@@ -85,7 +85,7 @@ impl ReferenceSpec {
                         "reference.kind",
                         "\"paper\"",
                         format!(
-                            "a robot with 3 bodies (this one has {n}); give kind = \"custom\" with one trajectory per coordinate"
+                            "a robot with 3 coordinates (this one has {n}); give kind = \"custom\" with one trajectory per coordinate"
                         ),
                     ));
                 }
