@@ -121,6 +121,13 @@ pub fn slashed(v: &[f64]) -> String {
         .join(" / ")
 }
 
+/// Is `a` strictly faster than `b` on every coordinate both have (a missing time is not)?
+fn faster_everywhere(a: &[Option<f64>], b: &[Option<f64>]) -> bool {
+    a.iter()
+        .zip(b)
+        .all(|(a, b)| matches!((a, b), (Some(a), Some(b)) if a < b))
+}
+
 /// Findings stated in words from our runs.
 fn findings(outcomes: &Outcomes, claims: &[Claim]) -> Vec<String> {
     let default = PaperReading::default();
@@ -140,10 +147,7 @@ fn findings(outcomes: &Outcomes, claims: &[Claim]) -> Vec<String> {
         let (w, n) = (ours(a), ours(b));
         let paper_of = |i| t4.values_of(Metric::ConvergenceTime, i).unwrap_or_default();
         if !w.is_empty() && !n.is_empty() {
-            let faster = w
-                .iter()
-                .zip(&n)
-                .all(|(a, b)| matches!((a, b), (Some(a), Some(b)) if a < b));
+            let faster = faster_everywhere(&w, &n);
             f.push(format!(
                 "Case 3 (Table 4): {} converges in {} s, {} in {} s (paper: {} s vs {} s). {}",
                 a.label,
@@ -203,6 +207,42 @@ fn record_interval_sentence(input: &Inputs) -> String {
 /// How far (s) our Case 2 time may be from the paper's and still confirm it.
 const CASE2_TOLERANCE: f64 = 0.5;
 
+/// The slowest coordinate's convergence time (s); `None` if any coordinate did not converge.
+fn slowest(mut times: impl Iterator<Item = Option<f64>>) -> Option<f64> {
+    times.try_fold(0.0f64, |a, b| b.map(|b| a.max(b)))
+}
+
+/// The verdict on Case 2's times: `runs` (label, our slowest time) against
+/// [`paper::CASE2_TIMES`] in order, each within [`CASE2_TOLERANCE`] s of the paper's.
+fn case2_verdict(runs: &[(String, Option<f64>)]) -> (Verdict, String) {
+    if runs.iter().any(|r| r.1.is_none()) {
+        return (
+            Verdict::NotComparable,
+            "a run did not converge within δ".to_string(),
+        );
+    }
+    let off: Vec<&str> = paper::CASE2_TIMES
+        .iter()
+        .zip(runs)
+        .filter(|(p, (_, o))| (o.unwrap_or(f64::INFINITY) - p.time).abs() > CASE2_TOLERANCE)
+        .map(|(_, (label, _))| label.as_str())
+        .collect();
+    if off.is_empty() {
+        (
+            Verdict::Confirmed,
+            format!("every run within {CASE2_TOLERANCE} s of the paper's time"),
+        )
+    } else {
+        (
+            Verdict::Contradicted,
+            format!(
+                "more than {CASE2_TOLERANCE} s from the paper's time for {}",
+                off.join(", ")
+            ),
+        )
+    }
+}
+
 /// Case 2's text claim ([`paper::CASE2_TIMES`]): each run, found by its initial state, against
 /// the paper's time (slowest joint), for the runs under `reading`.
 pub fn case2_claim(
@@ -221,14 +261,15 @@ pub fn case2_claim(
         .map(|p| {
             let label = label_for(p.q0);
             let tc = label.and_then(|label| {
-                outcomes
-                    .get(column.preset)?
-                    .run(label)?
-                    .metrics
-                    .coordinates
-                    .iter()
-                    .map(|c| c.convergence_time)
-                    .try_fold(0.0f64, |a, b| b.map(|b| a.max(b)))
+                slowest(
+                    outcomes
+                        .get(column.preset)?
+                        .run(label)?
+                        .metrics
+                        .coordinates
+                        .iter()
+                        .map(|c| c.convergence_time),
+                )
             });
             (label.map_or(format!("q0={}", p.q0), str::to_string), tc)
         })
@@ -238,33 +279,7 @@ pub fn case2_claim(
         .map(|(_, x)| x.map_or("—".into(), |x| format!("{x:.2} s")))
         .collect::<Vec<_>>()
         .join(" / ");
-    let (verdict, reason) = if runs.iter().any(|r| r.1.is_none()) {
-        (
-            Verdict::NotComparable,
-            "a run did not converge within δ".to_string(),
-        )
-    } else {
-        let off: Vec<&str> = paper::CASE2_TIMES
-            .iter()
-            .zip(&runs)
-            .filter(|(p, (_, o))| (o.unwrap_or(f64::INFINITY) - p.time).abs() > CASE2_TOLERANCE)
-            .map(|(_, (label, _))| label.as_str())
-            .collect();
-        if off.is_empty() {
-            (
-                Verdict::Confirmed,
-                format!("every run within {CASE2_TOLERANCE} s of the paper's time"),
-            )
-        } else {
-            (
-                Verdict::Contradicted,
-                format!(
-                    "more than {CASE2_TOLERANCE} s from the paper's time for {}",
-                    off.join(", ")
-                ),
-            )
-        }
-    };
+    let (verdict, reason) = case2_verdict(&runs);
     let q0: Vec<f64> = paper::CASE2_TIMES.iter().map(|p| p.q0).collect();
     let times: Vec<f64> = paper::CASE2_TIMES.iter().map(|p| p.time).collect();
     Claim {
@@ -578,4 +593,132 @@ pub fn build(input: &Inputs) -> Result<Report> {
         stopped,
         sections,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Case 2 against the paper's 2.0 / 1.8 / 1.83 s: within 0.5 s confirms. 2.5 − 2.0 and
+    /// 2.0 − 1.5 are exactly 0.5 in binary, so both edges of the first run's band are tested
+    /// exactly (inside: the tolerance is "not more than").
+    #[test]
+    fn case2_times_within_half_a_second_confirm() {
+        let runs = |t: [Option<f64>; 3]| -> Vec<(String, Option<f64>)> {
+            ["a", "b", "c"]
+                .iter()
+                .zip(t)
+                .map(|(l, t)| (l.to_string(), t))
+                .collect()
+        };
+        let within = "every run within 0.5 s of the paper's time";
+        for first in [2.0, 2.5, 1.5] {
+            assert_eq!(
+                case2_verdict(&runs([Some(first), Some(1.8), Some(2.2)])),
+                (Verdict::Confirmed, within.to_string()),
+                "{first}"
+            );
+        }
+        assert_eq!(
+            case2_verdict(&runs([Some(2.5001), Some(1.8), Some(1.83)])),
+            (
+                Verdict::Contradicted,
+                "more than 0.5 s from the paper's time for a".to_string()
+            )
+        );
+        assert_eq!(
+            case2_verdict(&runs([Some(1.4999), Some(2.4), Some(1.0)])).1,
+            "more than 0.5 s from the paper's time for a, b, c"
+        );
+        assert_eq!(
+            case2_verdict(&runs([Some(2.0), None, Some(1.83)])),
+            (
+                Verdict::NotComparable,
+                "a run did not converge within δ".to_string()
+            )
+        );
+        // `|NaN − t| > 0.5` is false, so a NaN time would count as within the band. None can
+        // arrive: a convergence time is a sample time, and `slowest` drops NaN (`f64::max`).
+        // Pinned so that changing it is a choice.
+        assert_eq!(
+            case2_verdict(&runs([Some(2.0), Some(f64::NAN), Some(1.83)])).0,
+            Verdict::Confirmed
+        );
+    }
+
+    #[test]
+    fn the_slowest_coordinate_sets_the_time() {
+        let s = |v: &[Option<f64>]| slowest(v.iter().copied());
+        assert_eq!(s(&[Some(1.0), Some(3.0), Some(2.0)]), Some(3.0));
+        assert_eq!(s(&[Some(3.0), Some(1.0)]), Some(3.0));
+        assert_eq!(s(&[Some(1.0), None, Some(2.0)]), None);
+        assert_eq!(s(&[]), Some(0.0));
+        assert_eq!(s(&[Some(f64::NAN), Some(1.0)]), Some(1.0));
+    }
+
+    /// "Faster on every coordinate" is strict and needs both times.
+    #[test]
+    fn faster_means_strictly_faster_everywhere() {
+        let s = |v: [f64; 3]| v.map(Some);
+        assert!(faster_everywhere(&s([1.0, 2.0, 3.0]), &s([1.5, 2.5, 3.5])));
+        assert!(!faster_everywhere(&s([1.0, 2.5, 3.0]), &s([1.5, 2.5, 3.5])));
+        assert!(!faster_everywhere(&s([1.0, 2.6, 3.0]), &s([1.5, 2.5, 3.5])));
+        assert!(!faster_everywhere(
+            &[Some(1.0), None, Some(3.0)],
+            &s([1.5, 2.5, 3.5])
+        ));
+        assert!(!faster_everywhere(
+            &s([1.0, 2.0, 3.0]),
+            &[Some(1.5), None, Some(3.5)]
+        ));
+    }
+
+    /// The sensitivity sentence lists the levels where the WNN converges faster by at least
+    /// 0.5 % (0.5 counts, 0.49 does not) and where its RMSE is lower at all (0 is not).
+    #[test]
+    fn sensitivity_findings_use_the_tie_for_convergence_only() {
+        let factor = sensitivity::default_factors()
+            .into_iter()
+            .find(|f| f.name == "eps")
+            .unwrap();
+        let sweep = spacearm_sim::sweep::SweepResult {
+            keys: vec![],
+            metric_columns: vec![],
+            rows: vec![],
+            summary: vec![],
+        };
+        let result = |convergence: Vec<Option<f64>>, rmse: Vec<Option<f64>>| FactorResult {
+            factor: factor.clone(),
+            sweep: sweep.clone(),
+            convergence,
+            rmse,
+            tc: vec![(None, None); 3],
+        };
+        let r = result(
+            vec![Some(0.5), Some(0.49), None],
+            vec![Some(0.0), Some(1e-9), None],
+        );
+        assert_eq!(
+            sensitivity_findings(&[r]),
+            vec![
+                "Sensitivity (Case 3, one factor at a time): NFTSMC-WNN converges faster than \
+                 NFTSMC by at least 0.5 % for eps = 0.1; its steady-state RMSE is lower for \
+                 eps = 0.5."
+                    .to_string()
+            ]
+        );
+        let r = result(
+            vec![Some(-3.0), Some(0.1), Some(12.0)],
+            vec![Some(-1.0), Some(5.0), Some(2.0)],
+        );
+        assert!(sensitivity_findings(&[r])[0].ends_with(
+            "by at least 0.5 % for eps = 2; its steady-state RMSE is lower for eps = 0.5, \
+                 eps = 2."
+        ));
+        let r = result(vec![None; 3], vec![Some(-1.0); 3]);
+        assert!(
+            sensitivity_findings(&[r])[0]
+                .ends_with("for none of the settings tried; its steady-state RMSE is lower for none of the settings tried.")
+        );
+    }
 }

@@ -179,3 +179,46 @@ impl Report {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each verdict lands in its own count, and the total is their sum.
+    #[test]
+    fn verdicts_are_counted_one_by_one() {
+        let claim = |verdict| Claim {
+            source: String::new(),
+            statement: String::new(),
+            paper: String::new(),
+            ours: String::new(),
+            verdict,
+            reason: String::new(),
+            reading: PaperReading::default(),
+        };
+        let v = [
+            Verdict::Confirmed,
+            Verdict::Contradicted,
+            Verdict::Contradicted,
+            Verdict::Fragile,
+            Verdict::Fragile,
+            Verdict::Fragile,
+            Verdict::NotComparable,
+            Verdict::NotComparable,
+            Verdict::NotComparable,
+            Verdict::NotComparable,
+        ];
+        let claims: Vec<Claim> = v.iter().map(|&v| claim(v)).collect();
+        let n = VerdictCounts::of(&claims);
+        assert_eq!(
+            (n.confirmed, n.contradicted, n.fragile, n.not_comparable),
+            (1, 2, 3, 4)
+        );
+        assert_eq!(n.total(), 10);
+        assert_eq!(
+            n.to_string(),
+            "1 confirmed, 2 contradicted, 3 fragile, 4 not comparable"
+        );
+        assert_eq!(VerdictCounts::of(&[]).total(), 0);
+    }
+}

@@ -452,6 +452,120 @@ mod tests {
         assert_eq!(order_text(&[2.4523, 2.29, 2.4523]), "q0 = q2 > q1");
     }
 
+    /// The tie: `|a − b| < 0.5 % of the larger`. With 200 the threshold is 0.005 · 200, which
+    /// rounds to exactly 1.0, so 200 against 199 sits on the edge (strict: not a tie);
+    /// 199.004 is within 1.0 of 200 but not within 0.5 % of 199.004 (0.995…): the larger
+    /// sets the scale.
+    #[test]
+    fn a_tie_is_under_half_a_percent_of_the_larger() {
+        assert!(!tied(200.0, 199.0) && !tied(199.0, 200.0));
+        assert!(tied(200.0, 199.004) && tied(199.004, 200.0));
+        assert!(tied(200.0, 199.5) && tied(2.0, 2.0));
+        assert!(!tied(-200.0, -199.0) && tied(-200.0, -199.5));
+        assert!(!tied(f64::NAN, 1.0) && !tied(1.0, f64::NAN));
+    }
+
+    /// Every pair must keep the paper's relation (greater, less, or a tie); one pair off is
+    /// enough to contradict, and each pair off is named.
+    #[test]
+    fn an_order_matches_pair_by_pair() {
+        let ok = |v: [f64; 3]| pattern_verdict(&PAPER, &v.map(Some));
+        assert_eq!(
+            ok([2.4, 1.6, 1.8]),
+            (Verdict::Confirmed, "the same order, q0 > q2 > q1".into())
+        );
+        // On the tie's edge (200 vs 199, see above) the order is strict: confirmed.
+        assert_eq!(ok([200.0, 100.0, 199.0]).0, Verdict::Confirmed);
+        assert_eq!(ok([200.0, 100.0, 199.5]).0, Verdict::Contradicted);
+        // Reversed: two pairs off, q1 vs q2 still as the paper has it.
+        assert_eq!(
+            ok([1.0, 2.0, 3.0]),
+            (
+                Verdict::Contradicted,
+                "q1 > q0 where the paper has q0 > q1; q2 > q0 where the paper has q0 > q2".into()
+            )
+        );
+        // A paper tie is matched only by a tie.
+        let paper = [2.0, 2.0, 1.0];
+        let (v, why) = pattern_verdict(&paper, &[Some(3.0), Some(3.01), Some(1.0)]);
+        assert_eq!(
+            (v, why.as_str()),
+            (Verdict::Confirmed, "the same order, q1 = q0 > q2")
+        );
+        let (v, why) = pattern_verdict(&paper, &[Some(3.0), Some(2.0), Some(1.0)]);
+        assert_eq!(
+            (v, why.as_str()),
+            (Verdict::Contradicted, "q0 > q1 where the paper has q0 = q1")
+        );
+        let (_, why) = pattern_verdict(&PAPER, &[Some(2.0), Some(1.0), Some(2.005)]);
+        assert_eq!(
+            why,
+            "q0 and q2 tie (2.0000 s and 2.0050 s, within 0.5 %) where the paper has q0 > q2"
+        );
+        // Missing or of the wrong length: not comparable.
+        for ours in [
+            &[Some(2.4), Some(1.6)][..],
+            &[],
+            &[None, Some(1.6), Some(1.8)],
+        ] {
+            let (v, why) = pattern_verdict(&PAPER, ours);
+            assert_eq!(v, Verdict::NotComparable, "{ours:?}");
+            assert_eq!(
+                why,
+                "a coordinate did not converge within δ (or the run is missing)"
+            );
+        }
+        // Two coordinates: the single pair decides.
+        assert_eq!(
+            pattern_verdict(&[2.0, 1.0], &[Some(1.0), Some(2.0)]).1,
+            "q1 > q0 where the paper has q0 > q1"
+        );
+        // A NaN sorts above every number (`total_cmp`) and ties nothing. A convergence time is
+        // a sample time and never NaN; this pins the behaviour so that changing it is a choice.
+        assert_eq!(
+            pattern_verdict(&PAPER, &[Some(f64::NAN), Some(1.6), Some(1.8)]).0,
+            Verdict::Confirmed
+        );
+    }
+
+    /// The order text and the ratios to the slowest coordinate, by hand: 1.6 / 2.4 = 0.67 and
+    /// 1.8 / 2.4 = 0.75.
+    #[test]
+    fn the_claim_states_both_orders() {
+        let c = pattern_claim_of(
+            "NFTSMC",
+            &PAPER,
+            &[Some(2.4), Some(1.6), Some(1.8)],
+            PaperReading::ZeroVelocity,
+        );
+        assert_eq!(
+            c.paper,
+            "2.7 / 1.8 / 2.1 s: q0 > q2 > q1 (q1 0.67, q2 0.78 of q0)"
+        );
+        assert_eq!(
+            c.ours,
+            "2.400 / 1.600 / 1.800 s: q0 > q2 > q1 (q1 0.67, q2 0.75 of q0)"
+        );
+        assert_eq!(c.reading, PaperReading::ZeroVelocity);
+        assert_eq!(
+            c.statement,
+            "NFTSMC's convergence times keep the paper's order across coordinates, \
+             q0 > q2 > q1 (Case 1, exact model)"
+        );
+        let c = pattern_claim_of(
+            "NFTSMC",
+            &PAPER,
+            &[Some(2.4), None, Some(1.8)],
+            PaperReading::Literal,
+        );
+        assert_eq!(c.ours, "2.400 / — / 1.800 s");
+        assert_eq!(c.verdict, Verdict::NotComparable);
+        assert_eq!(order_text(&[1.0, 3.0, 2.0]), "q1 > q2 > q0");
+        assert_eq!(order_text(&[]), "");
+        assert_eq!(ratios(&[1.0, 4.0, 2.0]), "q0 0.25, q2 0.50 of q1");
+        assert_eq!(ratios(&[]), "");
+    }
+
     #[test]
     fn the_same_start_is_found() {
         assert_eq!(same_start(&[1.8, 1.4, 1.8], &[0.0, 0.0, 0.0]), vec![(0, 2)]);
