@@ -2,6 +2,10 @@
 //! server, no network), the page's own self-check finds every figure drawn with a nonzero size
 //! and no script or console errors, and a screenshot of the top is not blank.
 //!
+//! The DOM the browser dumps is then checked for content (`common::content`): every numeric
+//! table cell holds a finite number and every figure draws data. A doctored copy of the page
+//! (a NaN cell, an emptied figure), loaded the same way, must fail that check.
+//!
 //! Skips (and passes) when no Chromium is installed, unless `SPACEARM_REQUIRE_BROWSER=1`, in
 //! which case a missing browser fails the test. Run locally with `scripts/browser-check.sh`.
 //! `SPACEARM_CHROMIUM` names the browser binary (default: the first of `chromium`,
@@ -13,7 +17,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{spacearm, stderr};
+use common::{content, spacearm, stderr};
 
 fn required() -> bool {
     std::env::var("SPACEARM_REQUIRE_BROWSER").is_ok_and(|v| v == "1")
@@ -144,7 +148,39 @@ fn report_renders_in_headless_chromium() {
         "a resource is missing:\n{log}"
     );
 
-    // 2. A screenshot of the top of the page, not blank.
+    // 2. What the page holds, as the browser has it: finite numbers, figures that draw data.
+    let problems = content::problems_of_short_report(&html);
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    // The same check on a doctored copy, loaded by the browser the same way, must fail.
+    let page = std::fs::read_to_string(&index).unwrap();
+    let doctored = content::with_empty_figure(
+        &content::with_cell(&page, "table4", "NaN"),
+        "robustness-cdf-rmse",
+    );
+    let broken = dir.join("broken.html");
+    std::fs::write(&broken, doctored).unwrap();
+    let profile = root.path().join("profile-broken");
+    let dom = browse(
+        &browser,
+        &profile,
+        &["--dump-dom"],
+        &format!("file://{}", broken.display()),
+    );
+    assert!(
+        dom.status.success(),
+        "chromium --dump-dom on the doctored page"
+    );
+    let problems = content::problems_of_short_report(&String::from_utf8_lossy(&dom.stdout));
+    assert_eq!(
+        problems,
+        [
+            "table table4, row 1, column `Convergence time (s) paper`: `NaN` holds NaN",
+            "figure robustness-cdf-rmse: draws no data"
+        ],
+        "the doctored page's problems"
+    );
+
+    // 3. A screenshot of the top of the page, not blank.
     let keep = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .parent()
         .map_or_else(|| root.path().to_path_buf(), |t| t.join("report-browser"));

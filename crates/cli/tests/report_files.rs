@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{spacearm, stderr, stdout};
+use common::{content, spacearm, stderr, stdout};
 
 const TABLES: [u8; 6] = [2, 3, 4, 6, 7, 8];
 const FIGURES: std::ops::RangeInclusive<u8> = 3..=16;
@@ -102,6 +102,20 @@ fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// Every numeric cell holds a finite number and every figure draws data; the same page with a
+/// NaN cell, or with a figure emptied, fails that check.
+fn check_content(html: &str) {
+    let problems = content::problems_of_short_report(html);
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    let nan = content::problems_of_short_report(&content::with_cell(html, "table7", "NaN"));
+    assert_eq!(nan.len(), 1, "{nan:?}");
+    assert!(nan[0].starts_with("table table7, row 1, column `Mean error (rad) paper`"));
+    for figure in ["fig10", "robustness-box-rmse", "robustness-cdf-rmse"] {
+        let empty = content::problems_of_short_report(&content::with_empty_figure(html, figure));
+        assert_eq!(empty, [format!("figure {figure}: draws no data")]);
+    }
+}
+
 fn check_common(dir: &Path) -> String {
     let html = read(&dir.join("index.html"));
     let md = read(&dir.join("report.md"));
@@ -167,6 +181,7 @@ fn check_common(dir: &Path) -> String {
     assert!(claims.lines().count() > 10, "claims table:\n{claims}");
     assert!(claims.contains("confirmed") || claims.contains("contradicted"));
     check_fidelity(dir, &html);
+    check_content(&html);
     for case in CASES {
         let c = dir.join("cases").join(case);
         assert!(c.join("summary.csv").is_file(), "{case} result folder");
@@ -272,6 +287,9 @@ fn reproduce_with_a_tiny_sensitivity_grid() {
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let html = check_common(&dir);
+    let empty =
+        content::problems_of_short_report(&content::with_empty_figure(&html, "sensitivity-eps"));
+    assert_eq!(empty, ["figure sensitivity-eps: draws no data"]);
     for (factor, levels) in FACTORS {
         assert!(
             html.contains(&format!("id=\"sensitivity-{factor}\"")),
