@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Mutation testing with cargo-mutants (configured in .cargo/mutants.toml): mutants of one crate,
+# or only of the lines a change touched, each tested by its own crate's tests.
+#
+#   scripts/mutants.sh spacearm-model              every mutant of one crate
+#   scripts/mutants.sh --in-diff main              mutants in lines changed since `main`
+#   scripts/mutants.sh spacearm-cli -f crates/cli/src/report/compare.rs   one file
+#
+# Any further arguments go to `cargo mutants` (`--list` to count without running, `--shard 1/8`
+# for a sample, `-j 2`, `--in-place` to build in this tree's target/ instead of a cold copy).
+# Results go to mutants.out/ (outcomes.json, caught.txt, missed.txt, ...). One job by default:
+# the machine has 2 cores, and each job builds and tests a whole crate. To test a crate's
+# mutants against its unit tests alone (much faster to build), add `--cargo-arg=--lib`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if ! cargo mutants --version >/dev/null 2>&1; then
+    echo "cargo-mutants is not installed: cargo install cargo-mutants --locked" >&2
+    exit 2
+fi
+
+usage() {
+    sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//' >&2
+    exit 2
+}
+
+[[ $# -ge 1 ]] || usage
+args=()
+case "$1" in
+    -h | --help) usage ;;
+    --in-diff)
+        [[ $# -ge 2 ]] || usage
+        diff=$(mktemp "${TMPDIR:-/tmp}/spacearm-mutants-diff.XXXXXX")
+        trap 'rm -f "$diff"' EXIT
+        git diff "$2" -- '*.rs' >"$diff"
+        if [[ ! -s "$diff" ]]; then
+            echo "no Rust changes since $2: nothing to mutate"
+            exit 0
+        fi
+        args+=(--in-diff "$diff")
+        shift 2
+        ;;
+    -*) usage ;;
+    *)
+        args+=(--package "$1")
+        shift
+        ;;
+esac
+
+# One job by default; `--in-place` is always one job, and refuses `-j`.
+jobs=(-j 1)
+for a in "$@"; do
+    case "$a" in --in-place | -j* | --jobs*) jobs=() ;; esac
+done
+
+start=$(date +%s)
+status=0
+cargo mutants "${jobs[@]}" "${args[@]}" "$@" || status=$?
+echo "cargo mutants: $(($(date +%s) - start)) s wall time, exit status $status" \
+    "(0: all caught, 2: some missed, 3: some timed out)"
+exit "$status"
