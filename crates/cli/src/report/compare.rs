@@ -892,6 +892,16 @@ mod tests {
         for t in &TABLES {
             let r = compare_table(t, &Outcomes::new());
             assert!(!r.claims.is_empty(), "Table {}", t.number);
+            // Every row has one cell per heading: label, convention, the paper's three
+            // coordinates, its printed and recomputed overall, ours per coordinate and overall.
+            assert_eq!(r.improvements.header.len(), 2 + 3 + 2 + 3 + 1);
+            assert_eq!(r.improvements.header[0], "Improvement");
+            for row in &r.improvements.rows {
+                assert_eq!(row.len(), 11, "Table {}: {row:?}", t.number);
+            }
+            for row in &r.values.rows {
+                assert_eq!(row.len(), r.values.header.len(), "Table {}", t.number);
+            }
             for c in &r.claims {
                 assert_eq!(c.verdict, Verdict::NotComparable, "{c:?}");
             }

@@ -559,6 +559,9 @@ mod tests {
             PaperReading::Literal,
         );
         assert_eq!(c.ours, "2.400 / — / 1.800 s");
+        // No coordinates at all (a run that is missing): the times alone, no order.
+        let c = pattern_claim_of("NFTSMC", &PAPER, &[], PaperReading::Literal);
+        assert_eq!(c.ours, " s");
         assert_eq!(c.verdict, Verdict::NotComparable);
         assert_eq!(order_text(&[1.0, 3.0, 2.0]), "q1 > q2 > q0");
         assert_eq!(order_text(&[]), "");
