@@ -278,3 +278,31 @@ config_struct!(
         gains: PdGains,
     }
 );
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::ConfigRule;
+
+    /// No limit stays none; one value is broadcast; a list is kept as given; a bad value or a
+    /// list of the wrong length is refused with its key.
+    #[test]
+    fn a_torque_limit_resolves_per_coordinate() {
+        assert_eq!(resolve_limit::<3>(&None), Ok(None));
+        assert_eq!(
+            resolve_limit::<3>(&Some(PerCoordinate::splat(7.0))),
+            Ok(Some([7.0; 3]))
+        );
+        let list = PerCoordinate::from_slice(&[500.0, 200.0, 100.0]);
+        assert_eq!(resolve_limit::<3>(&list), Ok(Some([500.0, 200.0, 100.0])));
+        let e = resolve_limit::<2>(&list).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "`torque_limit` = 3 values: expected 1 value or 2 values (one per coordinate)"
+        );
+        assert_eq!(
+            resolve_limit::<3>(&Some(PerCoordinate::splat(-1.0))),
+            Err(ConfigError::number("", "torque_limit", -1.0, ConfigRule::Positive).at(0))
+        );
+    }
+}

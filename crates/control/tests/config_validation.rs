@@ -1,0 +1,142 @@
+//! Each controller table's `validate` rejects a bad value in each of its parts with the error
+//! that names that value's key, value and rule (docs: `ConfigError` displays as
+//! `` `<path>` = <value>: expected <rule> ``). A part whose check were skipped would let the bad
+//! value through, so each case asserts the exact error, not just "an error".
+
+use spacearm_control::{
+    ConfigError, ConfigRule, ControllerConfig, NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig,
+    NftsmcWnnConfig, PerCoordinate, ProportionalReaching,
+};
+
+/// The error for the number `value` at `section.field` (or `field` alone), broken `rule`.
+fn number(section: &'static str, field: &'static str, value: f64, rule: ConfigRule) -> ConfigError {
+    ConfigError::number(section, field, value, rule)
+}
+
+#[test]
+fn the_defaults_are_valid() {
+    for kind in ControllerConfig::KINDS {
+        let c = ControllerConfig::default_for(kind).unwrap();
+        assert_eq!(c.validate(), Ok(()), "{kind}");
+    }
+}
+
+/// A torque limit must be positive on every coordinate: the error points at the element.
+#[test]
+fn a_torque_limit_must_be_positive() {
+    let limit = PerCoordinate::from_slice(&[500.0, 0.0, 100.0]).unwrap();
+    let c = NftsmcConfig {
+        torque_limit: Some(limit),
+        ..Default::default()
+    };
+    let e = ControllerConfig::Nftsmc(c).validate().unwrap_err();
+    assert_eq!(
+        e,
+        number("", "torque_limit", 0.0, ConfigRule::Positive).at(1)
+    );
+    assert_eq!(e.to_string(), "`torque_limit[1]` = 0: expected positive");
+    let c = NftsmcWnnConfig {
+        torque_limit: Some(PerCoordinate::splat(-5.0)),
+        ..Default::default()
+    };
+    assert_eq!(
+        ControllerConfig::NftsmcWnn(c)
+            .validate()
+            .unwrap_err()
+            .to_string(),
+        "`torque_limit[0]` = -5: expected positive"
+    );
+    let ok = NftsmcConfig {
+        torque_limit: Some(PerCoordinate::splat(1e-9)),
+        ..Default::default()
+    };
+    assert_eq!(ControllerConfig::Nftsmc(ok).validate(), Ok(()));
+}
+
+/// The model-based reaching law checks its switching gain, its boundary layer and `N`.
+#[test]
+fn the_proportional_reaching_law_is_checked() {
+    let bad_eps = ProportionalReaching {
+        eps: -0.5,
+        ..Default::default()
+    };
+    assert_eq!(
+        bad_eps.validate(),
+        Err(number("reaching", "eps", -0.5, ConfigRule::NonNegative))
+    );
+    let bad_n = ProportionalReaching {
+        n_gain: PerCoordinate::from_slice(&[20.0, 20.0, -1.0]).unwrap(),
+        ..Default::default()
+    };
+    let e = bad_n.validate().unwrap_err();
+    assert_eq!(
+        e,
+        number("reaching", "n_gain", -1.0, ConfigRule::NonNegative).at(2)
+    );
+    assert_eq!(
+        e.to_string(),
+        "`reaching.n_gain[2]` = -1: expected non-negative"
+    );
+    // N = 0 and eps = 0 are allowed (non-negative, not positive).
+    let zero = ProportionalReaching {
+        eps: 0.0,
+        n_gain: PerCoordinate::splat(0.0),
+        ..Default::default()
+    };
+    assert_eq!(zero.validate(), Ok(()));
+    // Through the controller tables that use it.
+    let c = NftsmcConfig {
+        reaching: bad_eps,
+        ..Default::default()
+    };
+    assert_eq!(
+        ControllerConfig::Nftsmc(c)
+            .validate()
+            .unwrap_err()
+            .to_string(),
+        "`reaching.eps` = -0.5: expected non-negative"
+    );
+    let c = NftsmcDoConfig {
+        reaching: bad_n,
+        ..Default::default()
+    };
+    assert_eq!(
+        ControllerConfig::NftsmcDo(c)
+            .validate()
+            .unwrap_err()
+            .to_string(),
+        "`reaching.n_gain[2]` = -1: expected non-negative"
+    );
+}
+
+/// The law a model-based reaching table stands for keeps its `eps` and boundary layer.
+#[test]
+fn the_reaching_law_keeps_eps_and_the_boundary() {
+    let r = ProportionalReaching {
+        eps: 2.5,
+        boundary: spacearm_control::BoundaryLayer::sat(0.1),
+        ..Default::default()
+    };
+    let law = r.law();
+    assert_eq!(law.eps, 2.5);
+    assert_eq!(law.boundary, spacearm_control::BoundaryLayer::sat(0.1));
+}
+
+/// A network's errors name the key it sits under: `wnn` for the WNN, `rbf` for the RBF.
+#[test]
+fn a_network_is_checked_under_its_own_key() {
+    let mut wnn = NftsmcWnnConfig::default();
+    wnn.wnn.dilation = 0.0;
+    let e = ControllerConfig::NftsmcWnn(wnn).validate().unwrap_err();
+    assert_eq!(e, number("wnn", "dilation", 0.0, ConfigRule::Positive));
+    assert_eq!(e.to_string(), "`wnn.dilation` = 0: expected positive");
+    let mut rbf = NftsmcRbfConfig::default();
+    rbf.rbf.learning_rate = -0.01;
+    assert_eq!(
+        ControllerConfig::NftsmcRbf(rbf)
+            .validate()
+            .unwrap_err()
+            .to_string(),
+        "`rbf.learning_rate` = -0.01: expected non-negative"
+    );
+}
