@@ -293,44 +293,55 @@ impl SpatialDynamics {
         self.base
     }
 
-    /// Runs `f` on the reduced model of the mode for `N` coordinates, or `fallback` when `N`
-    /// does not fit the robot (which a checked scenario rules out).
+    /// Runs `f` on the reduced model of the mode for `N` coordinates; `None` when `N` does not
+    /// fit the robot (which a checked scenario rules out).
     #[inline]
-    fn with<const N: usize, T>(&self, f: impl FnOnce(&dyn Dynamics<N>) -> T, fallback: T) -> T {
+    fn with<const N: usize, R>(&self, f: impl FnOnce(&dyn Dynamics<N>) -> R) -> Option<R> {
         match self.base {
-            BaseMode::FreeFloating => match FreeFloating::<N>::new(&self.robot.model) {
-                Ok(m) => f(&m),
-                Err(_) => fallback,
-            },
+            BaseMode::FreeFloating => FreeFloating::<N>::new(&self.robot.model)
+                .ok()
+                .map(|m| f(&m)),
             BaseMode::AttitudeControlled => {
-                match AttitudeControlled::<N>::new(&self.robot.model, IDENTITY) {
-                    Ok(m) => f(&m),
-                    Err(_) => fallback,
-                }
+                AttitudeControlled::<N>::new(&self.robot.model, IDENTITY)
+                    .ok()
+                    .map(|m| f(&m))
             }
         }
     }
 }
 
 impl<const N: usize> Dynamics<N> for SpatialDynamics {
+    // A size that does not fit the robot (ruled out by a checked scenario) gives NaN, which the
+    // runner stops on, rather than stale values.
     fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
-        self.with::<N, _>(|m| m.mass_matrix(q, d), ());
+        if self.with::<N, _>(|m| m.mass_matrix(q, d)).is_none() {
+            d.fill(f64::NAN);
+        }
     }
     fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
-        self.with::<N, _>(|m| m.coriolis_matrix(q, qdot, h), ());
+        if self
+            .with::<N, _>(|m| m.coriolis_matrix(q, qdot, h))
+            .is_none()
+        {
+            h.fill(f64::NAN);
+        }
     }
     fn mass_and_coriolis(
         &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
-        self.with::<N, _>(|m| m.mass_and_coriolis(q, qdot, d, h), ());
+        if self
+            .with::<N, _>(|m| m.mass_and_coriolis(q, qdot, d, h))
+            .is_none()
+        {
+            d.fill(f64::NAN);
+            h.fill(f64::NAN);
+        }
     }
     fn acceleration(
         &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
-        self.with::<N, _>(
-            |m| m.acceleration(q, qdot, tau, qddot),
-            Err(ModelError::NotPositiveDefinite),
-        )
+        self.with::<N, _>(|m| m.acceleration(q, qdot, tau, qddot))
+            .unwrap_or(Err(ModelError::NotPositiveDefinite))
     }
 }
 
@@ -539,5 +550,31 @@ impl<const N: usize> Observer<N> for BaseMotion<N> {
             self.record(sample, omega)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_size_that_does_not_fit_gives_nan_not_stale_values() {
+        let robot =
+            SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot").unwrap();
+        let model = robot.dynamics();
+        // 7 joints: 5 coordinates fit neither mode.
+        let (mut d, mut h) = (Matrix::<5>::identity(), Matrix::<5>::identity());
+        let (q, mut qddot) = (Vector::<5>::zeros(), Vector::<5>::zeros());
+        model.mass_and_coriolis(&q, &q, &mut d, &mut h);
+        assert!(d.iter().chain(h.iter()).all(|v| v.is_nan()));
+        assert!(model.acceleration(&q, &q, &q, &mut qddot).is_err());
+        // The fitting size gives the free-floating model's matrices.
+        let mut d7 = Matrix::<7>::zeros();
+        model.mass_matrix(&Vector::<7>::zeros(), &mut d7);
+        let mut reference = Matrix::<7>::zeros();
+        FreeFloating::<7>::new(robot.model())
+            .unwrap()
+            .mass_matrix(&Vector::<7>::zeros(), &mut reference);
+        assert_eq!(d7, reference);
     }
 }
