@@ -166,35 +166,27 @@ fn a_users_urdf_beside_the_scenario_runs_from_any_folder() {
     assert_ne!(text, shown);
     let file = dir.path().join("arm.toml");
     std::fs::write(&file, text).unwrap();
+    // 1 s of a scenario, without plots, into `out`.
+    let run_short = |source: &str, out: &std::path::Path| {
+        let done = spacearm(&[
+            "run",
+            source,
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "sim.duration=1",
+            "--set",
+            "metrics.window=[0.5, 1]",
+            "--no-plots",
+            "-q",
+        ]);
+        assert!(done.status.success(), "{source}: {}", stderr(&done));
+    };
     let out_dir = dir.path().join("out");
-    let out = spacearm(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-        "--set",
-        "sim.duration=1",
-        "--set",
-        "metrics.window=[0.5, 1]",
-        "--no-plots",
-        "-q",
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    run_short(file.to_str().unwrap(), &out_dir);
     // The same runs as the preset's own.
     let preset_dir = dir.path().join("preset");
-    let out = spacearm(&[
-        "run",
-        "spatial-case3",
-        "--out",
-        preset_dir.to_str().unwrap(),
-        "--set",
-        "sim.duration=1",
-        "--set",
-        "metrics.window=[0.5, 1]",
-        "--no-plots",
-        "-q",
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    run_short("spatial-case3", &preset_dir);
     for label in ["NFTSMC", "NFTSMC-WNN", "NFTSMC-DO"] {
         let a = std::fs::read(out_dir.join(label).join("timeseries.csv")).unwrap();
         let b = std::fs::read(preset_dir.join(label).join("timeseries.csv")).unwrap();

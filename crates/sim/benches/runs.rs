@@ -17,27 +17,26 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use spacearm_sim::scenario::CheckedScenario;
 use spacearm_sim::{presets, run_controller};
 
-fn case3_runs(c: &mut Criterion) {
-    let scenario = presets::preset("case3")
-        .expect("the case3 preset")
-        .validate()
-        .expect("a valid preset");
-    let mut group = c.benchmark_group("case3_run");
+/// Benchmarks every controller of `scenario` as a whole run, with its closed-loop steps (which
+/// must be `steps`) as the throughput.
+fn bench_runs(c: &mut Criterion, group: &str, scenario: &CheckedScenario, steps: u64, secs: u64) {
+    let mut group = c.benchmark_group(group);
     group.sample_size(10);
-    group.measurement_time(Duration::from_secs(8));
+    group.measurement_time(Duration::from_secs(secs));
     for (index, entry) in scenario.controllers().iter().enumerate() {
-        let steps = run_controller(&scenario, index)
+        let taken = run_controller(scenario, index)
             .counters
             .stats
             .integrator
             .steps;
-        assert_eq!(steps, 200_000, "Case 3 is 200 000 RK4 steps");
+        assert_eq!(taken, steps, "{}: closed-loop steps", entry.label);
         group.throughput(Throughput::Elements(steps));
         group.bench_function(entry.controller.kind(), |b| {
             b.iter(|| {
-                let run = run_controller(black_box(&scenario), index);
+                let run = run_controller(black_box(scenario), index);
                 assert!(run.completed());
                 black_box(run.metrics)
             })
@@ -46,31 +45,22 @@ fn case3_runs(c: &mut Criterion) {
     group.finish();
 }
 
+fn case3_runs(c: &mut Criterion) {
+    let scenario = presets::preset("case3")
+        .expect("the case3 preset")
+        .validate()
+        .expect("a valid preset");
+    // Case 3 is 200 000 RK4 steps.
+    bench_runs(c, "case3_run", &scenario, 200_000, 8);
+}
+
 fn spatial_case3_steps(c: &mut Criterion) {
     let mut preset = presets::preset("spatial-case3").expect("the spatial-case3 preset");
     preset.sim.duration = 1.0;
     preset.metrics.window = Some([0.5, 1.0]);
     let scenario = preset.validate().expect("a valid preset");
-    let mut group = c.benchmark_group("spatial_case3_step");
-    group.sample_size(10);
-    group.measurement_time(Duration::from_secs(6));
-    for (index, entry) in scenario.controllers().iter().enumerate() {
-        let steps = run_controller(&scenario, index)
-            .counters
-            .stats
-            .integrator
-            .steps;
-        assert_eq!(steps, 1_000, "1 s at 1 ms");
-        group.throughput(Throughput::Elements(steps));
-        group.bench_function(entry.controller.kind(), |b| {
-            b.iter(|| {
-                let run = run_controller(black_box(&scenario), index);
-                assert!(run.completed());
-                black_box(run.metrics)
-            })
-        });
-    }
-    group.finish();
+    // 1 s at 1 ms.
+    bench_runs(c, "spatial_case3_step", &scenario, 1_000, 6);
 }
 
 criterion_group!(benches, case3_runs, spatial_case3_steps);

@@ -68,13 +68,7 @@ impl RobotSpec {
     pub fn paper() -> Self {
         Self {
             preset: Some(RobotPreset::Paper),
-            masses: None,
-            inertias: None,
-            lengths: None,
-            com_offsets: None,
-            urdf: None,
-            shipped: None,
-            base: None,
+            ..Self::empty()
         }
     }
 
@@ -83,7 +77,7 @@ impl RobotSpec {
         Self {
             urdf: Some(path.into()),
             base: Some(base),
-            ..Self::lists_none()
+            ..Self::empty()
         }
     }
 
@@ -92,11 +86,12 @@ impl RobotSpec {
         Self {
             shipped: Some(name.into()),
             base: Some(base),
-            ..Self::lists_none()
+            ..Self::empty()
         }
     }
 
-    fn lists_none() -> Self {
+    /// No key given (not a valid robot by itself: the constructors fill it in).
+    fn empty() -> Self {
         Self {
             preset: None,
             masses: None,
@@ -114,14 +109,11 @@ impl RobotSpec {
         masses: Vec<f64>, inertias: Vec<f64>, lengths: Vec<f64>, com_offsets: Vec<f64>,
     ) -> Self {
         Self {
-            preset: None,
             masses: Some(masses),
             inertias: Some(inertias),
             lengths: Some(lengths),
             com_offsets: Some(com_offsets),
-            urdf: None,
-            shipped: None,
-            base: None,
+            ..Self::empty()
         }
     }
 
