@@ -31,7 +31,7 @@
 //! and [`remove_staging`] removes those still in progress (a signal handler calls it).
 
 use crate::metrics::{CoordinateMetrics, Metric, MetricSettings};
-use crate::record::{TimeSeries, write_number};
+use crate::record::{NumberBuffer, TimeSeries, write_number};
 use crate::run::{RunCounters, RunOutcome, ScenarioOutcome};
 use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
@@ -142,7 +142,7 @@ fn io<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -
 /// A buffered writer to a new file at `path`.
 fn create(path: &Path) -> Result<BufWriter<File>, OutputError> {
     let file = File::create(path).map_err(io("creating", path))?;
-    Ok(BufWriter::new(file))
+    Ok(BufWriter::with_capacity(1 << 20, file))
 }
 
 fn csv_error(path: &Path) -> impl Fn(csv::Error) -> OutputError + Copy + '_ {
@@ -551,23 +551,26 @@ fn write_tree(outcome: &ScenarioOutcome, root: &Path) -> Result<(), OutputError>
 }
 
 /// Writes a time series as CSV: a header of column names, then one row per record, numbers
-/// in shortest round-trip form.
+/// in shortest round-trip form ([`write_number`]'s notation, which never needs quoting).
 pub fn write_csv(series: &TimeSeries, path: &Path) -> Result<(), OutputError> {
     let mut out = create(path)?;
-    let csv_err = csv_error(path);
     {
         let mut w = csv::WriterBuilder::new().from_writer(&mut out);
-        w.write_record(series.names()).map_err(csv_err)?;
-        let mut cell = String::new();
-        for row in 0..series.len() {
-            for c in &series.columns {
-                cell.clear();
-                let _ = write_number(&mut cell, c.values[row]);
-                w.write_field(&cell).map_err(csv_err)?;
-            }
-            w.write_record(None::<&[u8]>).map_err(csv_err)?;
-        }
+        w.write_record(series.names()).map_err(csv_error(path))?;
         w.flush().map_err(io("writing", path))?;
+    }
+    let mut number = NumberBuffer::new();
+    let mut line = Vec::with_capacity(32 * series.columns.len());
+    for row in 0..series.len() {
+        line.clear();
+        for (i, c) in series.columns.iter().enumerate() {
+            if i > 0 {
+                line.push(b',');
+            }
+            line.extend_from_slice(number.format(c.values[row]).as_bytes());
+        }
+        line.push(b'\n');
+        out.write_all(&line).map_err(io("writing", path))?;
     }
     finish(out, path)
 }
@@ -608,8 +611,11 @@ fn write_parquet(
     } else {
         RecordBatch::try_new(schema.clone(), arrays).map_err(|e| pq(e.into()))?
     };
+    // Recorded signals are almost all distinct values: a dictionary only costs time (the
+    // encoder builds it, then falls back to plain pages).
     let props = WriterProperties::builder()
         .set_compression(Compression::ZSTD(ZstdLevel::default()))
+        .set_dictionary_enabled(false)
         .set_created_by("spacearm-sim".to_string())
         .set_key_value_metadata(Some(vec![
             parquet::file::metadata::KeyValue::new("scenario".into(), outcome.name.clone()),

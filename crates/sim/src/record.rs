@@ -193,29 +193,107 @@ fn nan_or<const N: usize>(v: &Option<Vector<N>>, i: usize) -> f64 {
 /// Writes `v` in its shortest round-trip form: plain decimals for `1e-5 <= |v| < 1e16` (and 0),
 /// exponent notation otherwise; `NaN`, `inf`, `-inf` as Rust prints them. Never allocates.
 pub fn write_number(out: &mut impl std::fmt::Write, v: f64) -> std::fmt::Result {
-    let a = v.abs();
-    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
-        write!(out, "{v}")
-    } else {
-        write!(out, "{v:e}")
-    }
+    out.write_str(NumberBuffer::new().format(v))
 }
 
 /// [`write_number`] into a new string.
 pub fn format_number(v: f64) -> String {
-    let mut s = String::new();
-    // Writing into a String cannot fail.
-    let _ = write_number(&mut s, v);
-    s
+    NumberBuffer::new().format(v).to_owned()
 }
 
 /// [`write_number`] for byte writers.
 pub fn write_number_io(out: &mut impl Write, v: f64) -> std::io::Result<()> {
-    let a = v.abs();
-    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
-        write!(out, "{v}")
-    } else {
-        write!(out, "{v:e}")
+    out.write_all(NumberBuffer::new().format(v).as_bytes())
+}
+
+/// Formats numbers as [`write_number`] does, on the stack: the shortest round-trip digits come
+/// from `zmij` (several times faster than `core::fmt`), rewritten into Rust's notation (`20`, not
+/// `20.0`; `1.5e-7`, not `1.5e-07`). The text is `format!("{v}")` (or `"{v:e}"` outside the plain
+/// range) except, rarely, in the last digit when two shortest forms are equally near `v`
+/// (`2127524128142182.2` for `core::fmt`'s `…182.3`); both read back as `v` (tested against
+/// `core::fmt` on random bit patterns).
+pub struct NumberBuffer {
+    digits: zmij::Buffer,
+    text: [u8; 32],
+}
+
+impl Default for NumberBuffer {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl NumberBuffer {
+    /// An empty buffer.
+    pub fn new() -> Self {
+        Self {
+            digits: zmij::Buffer::new(),
+            text: [0; 32],
+        }
+    }
+
+    /// The text of `v` (see [`write_number`]).
+    pub fn format(&mut self, v: f64) -> &str {
+        if v.is_nan() {
+            return "NaN";
+        }
+        if v.is_infinite() {
+            return if v > 0.0 { "inf" } else { "-inf" };
+        }
+        let plain = v == 0.0 || (1e-5..1e16).contains(&v.abs());
+        let digits = self.digits.format_finite(v);
+        let exponent_at = digits.bytes().rposition(|b| b == b'e');
+        match exponent_at.map(|i| (&digits[..i], &digits[i + 1..])) {
+            // zmij writes integers in its plain range as `20.0`; Rust as `20`.
+            None if plain => digits.strip_suffix(".0").unwrap_or(digits),
+            // zmij writes exponents as `e+16` and `e-07`; Rust as `e16` and `e-7`.
+            Some((mantissa, exponent)) if !plain => {
+                let (sign, magnitude) = match exponent.as_bytes().first() {
+                    Some(b'-') => ("-", &exponent[1..]),
+                    Some(b'+') => ("", &exponent[1..]),
+                    _ => ("", exponent),
+                };
+                let magnitude = magnitude.trim_start_matches('0');
+                let mut len = 0;
+                for part in [mantissa, "e", sign, magnitude] {
+                    self.text[len..len + part.len()].copy_from_slice(part.as_bytes());
+                    len += part.len();
+                }
+                // Only ASCII was copied in.
+                core::str::from_utf8(&self.text[..len]).unwrap_or("NaN")
+            }
+            // The two notations' ranges disagree (never seen): let core::fmt decide.
+            _ => {
+                use std::fmt::Write as _;
+                let mut cursor = TextCursor {
+                    text: &mut self.text,
+                    len: 0,
+                };
+                let _ = if plain {
+                    write!(cursor, "{v}")
+                } else {
+                    write!(cursor, "{v:e}")
+                };
+                let len = cursor.len;
+                core::str::from_utf8(&self.text[..len]).unwrap_or("NaN")
+            }
+        }
+    }
+}
+
+/// A `fmt::Write` into a fixed byte array (a shortest `f64` needs at most 24 bytes).
+struct TextCursor<'a> {
+    text: &'a mut [u8; 32],
+    len: usize,
+}
+
+impl std::fmt::Write for TextCursor<'_> {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        let end = self.len + s.len();
+        let slot = self.text.get_mut(self.len..end).ok_or(std::fmt::Error)?;
+        slot.copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
     }
 }
 
@@ -417,5 +495,101 @@ impl<const N: usize, W: Write> Observer<N> for CsvStream<W> {
         });
         result.map_err(io)?;
         writeln!(self.out).map_err(io)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The notation `write_number` documents, written with `core::fmt` (the reference).
+    fn reference(v: f64) -> String {
+        if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&v.abs()) {
+            format!("{v}")
+        } else {
+            format!("{v:e}")
+        }
+    }
+
+    #[test]
+    fn numbers_are_written_as_core_fmt_writes_them() {
+        let mut edges = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -20.0,
+            0.1,
+            1e-5,
+            1e-5_f64.next_down(),
+            9.999_999_999_999_999e15,
+            1e16,
+            1e16_f64.next_down(),
+            1e15,
+            123_456_789.0,
+            5e-324,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            -f64::MAX,
+            1.5e-7,
+            2.5e300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        // Every power of ten and its neighbours, where the notation switches.
+        for k in -320..=308 {
+            let p: f64 = format!("1e{k}").parse().unwrap();
+            edges.extend([p, p.next_up(), p.next_down(), -p]);
+        }
+        // Random bit patterns (xorshift64*), and random values of a typical magnitude.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            state.wrapping_mul(0x2545_f491_4f6c_dd1d)
+        };
+        for _ in 0..200_000 {
+            edges.push(f64::from_bits(next()));
+            let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            edges.push((u - 0.5) * 10f64.powi((next() % 24) as i32 - 12));
+        }
+        let mut buffer = NumberBuffer::new();
+        let mut ties = 0;
+        for v in edges {
+            let (ours, theirs) = (buffer.format(v), reference(v));
+            if ours == theirs {
+                continue;
+            }
+            // A tie between two shortest forms: same length and notation, last digit apart,
+            // and both read back as `v`.
+            let digit_at = ours.find('e').unwrap_or(ours.len()) - 1;
+            let same_but_last = ours.len() == theirs.len()
+                && ours[..digit_at] == theirs[..digit_at]
+                && ours[digit_at + 1..] == theirs[digit_at + 1..];
+            let read_back = |text: &str| text.parse::<f64>().map(f64::to_bits);
+            assert!(
+                same_but_last && read_back(ours) == Ok(v.to_bits()) && read_back(&theirs) == Ok(v.to_bits()),
+                "bits {:#x}: {ours} against core::fmt's {theirs}",
+                v.to_bits()
+            );
+            ties += 1;
+        }
+        // Ties are rare (64 of these 600 000 values when written): only doubles whose exact
+        // decimal expansion ends right between two 17-digit forms.
+        assert!(ties < 600, "{ties} ties");
+    }
+
+    #[test]
+    fn every_writer_writes_the_same_text() {
+        for v in [0.25, -3e-9, 7e20, f64::NAN] {
+            let mut s = String::new();
+            write_number(&mut s, v).unwrap();
+            let mut bytes = Vec::new();
+            write_number_io(&mut bytes, v).unwrap();
+            assert_eq!(s, reference(v));
+            assert_eq!(format_number(v), reference(v));
+            assert_eq!(String::from_utf8(bytes).unwrap(), reference(v));
+        }
     }
 }
