@@ -3,7 +3,9 @@
 #   1. a Python virtual environment at .venv (or $SPACEARM_VENV) with the independent engines
 #      the spatial model is checked against (MuJoCo, Pinocchio: scripts/python-env.sh);
 #   2. `cargo test --workspace` (the oracle tests find .venv; without it they say SKIPPED);
-#   3. the Python package built into the same venv and its pytest suite
+#   3. the controllers' torques bit for bit: the model and controller crates built with `std`
+#      against the same crates built `no_std` with `libm` (crates/torque-trace);
+#   4. the Python package built into the same venv and its pytest suite
 #      (scripts/python-tests.sh), reusing the artifacts of step 2.
 #
 # SPACEARM_SKIP_PYTHON=1 runs step 2 alone (no venv, no downloads).
@@ -21,6 +23,15 @@ fi
 
 step "cargo test --workspace"
 cargo test --workspace
+
+step "torque trace: std build against no_std + libm build, bit for bit"
+cargo run -q -p spacearm-torque-trace >target/torque-trace-no_std.txt
+cargo run -q -p spacearm-torque-trace --features std >target/torque-trace-std.txt
+if ! cmp target/torque-trace-no_std.txt target/torque-trace-std.txt; then
+    echo "the std and no_std builds compute different torques:" >&2
+    diff target/torque-trace-no_std.txt target/torque-trace-std.txt >&2 || true
+    exit 1
+fi
 
 if [ "${SPACEARM_SKIP_PYTHON:-0}" != 1 ]; then
     step "Python package tests"

@@ -569,7 +569,9 @@ mod tests {
                 && ours[digit_at + 1..] == theirs[digit_at + 1..];
             let read_back = |text: &str| text.parse::<f64>().map(f64::to_bits);
             assert!(
-                same_but_last && read_back(ours) == Ok(v.to_bits()) && read_back(&theirs) == Ok(v.to_bits()),
+                same_but_last
+                    && read_back(ours) == Ok(v.to_bits())
+                    && read_back(&theirs) == Ok(v.to_bits()),
                 "bits {:#x}: {ours} against core::fmt's {theirs}",
                 v.to_bits()
             );

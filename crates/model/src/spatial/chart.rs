@@ -80,18 +80,7 @@ pub fn log_quaternion(q: &Quat) -> Vec3 {
         // θ = 2 atan2(s, w) v/s = (2/w)(1 - s²/(3w²) + …) v.
         v * (2.0 / w)
     } else {
-        v * (2.0 * atan2(s, w) / s)
-    }
-}
-
-fn atan2(y: f64, x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        y.atan2(x)
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::atan2(y, x)
+        v * (2.0 * math::atan2(s, w) / s)
     }
 }
 

@@ -204,20 +204,9 @@ fn smallest_eigenvalue(a: &Mat3) -> f64 {
     let p = crate::math::sqrt(p2 / 6.0);
     let b = (a - Mat3::identity() * q) / p;
     let r = (b.determinant() / 2.0).clamp(-1.0, 1.0);
-    let phi = libm_acos(r) / 3.0;
+    let phi = crate::math::acos(r) / 3.0;
     // Eigenvalues q + 2p cos(phi + 2πk/3); the smallest is k = 1.
     q + 2.0 * p * crate::math::cos(phi + 2.0 * core::f64::consts::PI / 3.0)
-}
-
-fn libm_acos(x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        x.acos()
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::acos(x)
-    }
 }
 
 /// A rigid body's inertial parameters as a file gives them, validated: mass (kg), centre of

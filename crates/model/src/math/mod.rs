@@ -1,62 +1,41 @@
-//! Scalar math that works with and without `std`.
+//! Scalar math, the same on every target.
 //!
-//! With the `std` feature these call the standard library; otherwise `libm`. The sign helpers
-//! follow docs/SPEC.md's notation: `sign(0) = 0`, `sig(x)^a = |x|^a sign(x)`, and a fractional power is
-//! never taken of a negative number.
+//! Every function here gives the same bits with and without `std`, so a controller computes
+//! bit-identical torques on the host and in the `no_std` build (tested by
+//! `scripts/test.sh`, which runs `crates/control/examples/torque_trace.rs` both ways):
+//! - `exp` and `cbrt` are this crate's own ([`elementary`]): at most 1 ulp from the correctly
+//!   rounded value (tested over their whole domain), and faster than the platform's;
+//! - `sqrt` is IEEE 754's correctly rounded square root on every target;
+//! - the rest (`sin`, `cos`, `sin_cos`, `tanh`, `powf`, `acos`, `atan2`) come from the `libm`
+//!   crate (a pure-Rust port of musl, under 1 ulp) on every target, not from the platform's C
+//!   library.
+//!
+//! The sign helpers follow docs/SPEC.md's notation: `sign(0) = 0`, `sig(x)^a = |x|^a sign(x)`,
+//! and a fractional power is never taken of a negative number.
+
+pub mod elementary;
+
+pub use elementary::{cbrt, exp};
 
 /// Sine of `x` (rad).
 #[inline]
 pub fn sin(x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        x.sin()
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::sin(x)
-    }
+    libm::sin(x)
 }
 
 /// Cosine of `x` (rad).
 #[inline]
 pub fn cos(x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        x.cos()
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::cos(x)
-    }
+    libm::cos(x)
 }
 
 /// Sine and cosine of `x` (rad), as `(sin, cos)`.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    #[cfg(feature = "std")]
-    {
-        x.sin_cos()
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::sincos(x)
-    }
+    libm::sincos(x)
 }
 
-/// `e^x`.
-#[inline]
-pub fn exp(x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        x.exp()
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::exp(x)
-    }
-}
-
-/// Square root of `x`.
+/// Square root of `x` (correctly rounded everywhere, so the two branches agree bit for bit).
 #[inline]
 pub fn sqrt(x: f64) -> f64 {
     #[cfg(feature = "std")]
@@ -69,44 +48,29 @@ pub fn sqrt(x: f64) -> f64 {
     }
 }
 
-/// Cube root of `x` (real, so `cbrt(-8) = -2`).
-#[inline]
-pub fn cbrt(x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        x.cbrt()
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::cbrt(x)
-    }
-}
-
 /// Hyperbolic tangent of `x`.
 #[inline]
 pub fn tanh(x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        x.tanh()
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::tanh(x)
-    }
+    libm::tanh(x)
+}
+
+/// Arc cosine of `x` (rad, in `[0, pi]`).
+#[inline]
+pub fn acos(x: f64) -> f64 {
+    libm::acos(x)
+}
+
+/// The angle of the point `(x, y)` (rad, in `[-pi, pi]`).
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
 }
 
 /// `x^a` for `x >= 0`. Callers pass `|x|`; a negative `x` is a logic error (checked in debug).
 #[inline]
 pub fn powf(x: f64, a: f64) -> f64 {
     debug_assert!(x >= 0.0 || x.is_nan(), "powf of a negative base {x}");
-    #[cfg(feature = "std")]
-    {
-        x.powf(a)
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::pow(x, a)
-    }
+    libm::pow(x, a)
 }
 
 /// `sign(x)` with `sign(0) = 0` (docs/SPEC.md notation; NaN maps to 0 as well).
