@@ -2,18 +2,21 @@
 # spacearm against the straightforward numpy baseline (case3_numpy.py) on the paper's Case 3, in
 # one invocation: prints the time per closed-loop step of each and their ratio.
 #
-#   bench/baseline/compare.sh                      # numpy 1 s, spacearm the full 20 s
-#   NUMPY_DURATION=2 SPACEARM_DURATION=20 bench/baseline/compare.sh
+#   bench/baseline/compare.sh                      # numpy 1 s, spacearm the full 20 s, best of 3
+#   REPEAT=5 NUMPY_DURATION=2 bench/baseline/compare.sh
 #   CONTROLLERS=nftsmc_wnn,nftsmc bench/baseline/compare.sh
 #
-# What is compared, per controller: the wall time of one closed-loop step (controller update at
-# Tc = 1e-4 s, zero-order hold, one RK4 step of the plant, disturbance at the stage times), on one
-# thread each. spacearm: `spacearm run case3 --jobs 1 --no-plots`, whose summary gives each
-# controller's wall time (the two controllers run one after the other); it includes spacearm's
-# recording (every 10th sample) and metrics. numpy: case3_numpy.py, recording e every sample.
-# The runs are of different lengths (pure numpy is about 100x slower); per-step times are
-# comparable because the cost of a step does not depend on the time. As a check that both compute
-# the same thing, the script also prints both final errors at t = NUMPY_DURATION.
+# What is compared (the measure of issue 16), on one thread each, alternating REPEAT times (best
+# of each):
+# - spacearm as a new user runs it: the whole process `spacearm run case3 --jobs 1 --no-plots`
+#   (start-up, both controllers' 200 000 steps, recording every 10th sample, metrics, and every
+#   result file written: CSV, Parquet, JSON), its wall time divided by the steps of both
+#   controllers;
+# - numpy: case3_numpy.py's plain per-step loop (controller update at Tc = 1e-4 s, zero-order
+#   hold, one RK4 step of the plant, disturbance at the stage times), its own time per step
+#   averaged over the same two controllers.
+# Also printed: spacearm's simulation alone, per controller (its summary's wall times), and both
+# final errors at t = NUMPY_DURATION as a check that both compute the same thing.
 #
 # Installs numpy from PyPI into a virtual environment under target/ (or the user site when the
 # venv module is missing). Not part of the test suite.
@@ -22,6 +25,7 @@ cd "$(dirname "$0")/../.."
 root=$PWD
 numpy_duration=${NUMPY_DURATION:-1}
 spacearm_duration=${SPACEARM_DURATION:-20}
+repeat=${REPEAT:-3}
 controllers=${CONTROLLERS:-nftsmc_wnn,nftsmc}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -47,22 +51,27 @@ if ! cargo build --release -q -p spacearm-cli 2>"$work/build.log"; then
     tail -n 20 "$work/build.log" >&2
     spacearm_ok=0
 fi
-if [ "$spacearm_ok" = 1 ]; then
-    echo "==> spacearm run case3 --set sim.duration=$spacearm_duration --no-plots --jobs 1"
-    if ! "$root/target/release/spacearm" run case3 --out "$work/spacearm" \
-        --set "sim.duration=$spacearm_duration" --no-plots --jobs 1 >"$work/spacearm.txt" 2>&1; then
-        echo "compare.sh: \`spacearm run case3\` failed (is the CLI complete?):" >&2
-        cat "$work/spacearm.txt" >&2
-        spacearm_ok=0
-    else
-        cat "$work/spacearm.txt"
+# --- alternating runs ------------------------------------------------------------------------
+TIMEFORMAT=%R
+for i in $(seq "$repeat"); do
+    if [ "$spacearm_ok" = 1 ]; then
+        echo "==> [$i/$repeat] spacearm run case3 --set sim.duration=$spacearm_duration --no-plots --jobs 1"
+        rm -rf "$work/spacearm"
+        if ! { time "$root/target/release/spacearm" run case3 --out "$work/spacearm" \
+            --set "sim.duration=$spacearm_duration" --no-plots --jobs 1 >"$work/spacearm.txt" 2>&1; } \
+            2>>"$work/spacearm.wall"; then
+            echo "compare.sh: \`spacearm run case3\` failed (is the CLI complete?):" >&2
+            cat "$work/spacearm.txt" >&2
+            spacearm_ok=0
+        else
+            echo "    $(tail -n 1 "$work/spacearm.wall") s"
+            cat "$work/spacearm.txt" >>"$work/spacearm.all"
+        fi
     fi
-fi
-
-# --- numpy ------------------------------------------------------------------------------------
-echo "==> numpy: case3_numpy.py --duration $numpy_duration --controllers $controllers"
-"$python" bench/baseline/case3_numpy.py --duration "$numpy_duration" --controllers "$controllers" \
-    | tee "$work/numpy.txt"
+    echo "==> [$i/$repeat] numpy: case3_numpy.py --duration $numpy_duration --controllers $controllers"
+    "$python" bench/baseline/case3_numpy.py --duration "$numpy_duration" --controllers "$controllers" \
+        | tee -a "$work/numpy.txt"
+done
 
 # --- comparison -------------------------------------------------------------------------------
 SPACEARM_OK=$spacearm_ok WORK=$work NUMPY_DURATION=$numpy_duration \
@@ -72,35 +81,43 @@ import csv, os, re
 work = os.environ["WORK"]
 t_numpy = float(os.environ["NUMPY_DURATION"])
 steps_spacearm = round(float(os.environ["SPACEARM_DURATION"]) / 1e-4)
+# Best of the repeats, per controller.
 numpy = {}
 for line in open(os.path.join(work, "numpy.txt")):
     m = re.match(r"(\S+)\s+wall\s+\S+ s\s+(\S+) us/step\s+final \|e\| = \[(.*)\] rad", line)
     if m:
-        numpy[m.group(1)] = (float(m.group(2)), [float(x) for x in m.group(3).split(",")])
+        us, e = float(m.group(2)), [float(x) for x in m.group(3).split(",")]
+        if m.group(1) not in numpy or us < numpy[m.group(1)][0]:
+            numpy[m.group(1)] = (us, e)
+numpy_mean = sum(us for us, _ in numpy.values()) / len(numpy)
 
 print()
-print("Per closed-loop step, one thread (controller update + RK4 step at Tc = dt = 1e-4 s):")
 if os.environ["SPACEARM_OK"] != "1":
     for name, (us, _) in numpy.items():
         print(f"  {name:12} numpy {us:9.2f} us/step   spacearm: not available (see above)")
     raise SystemExit(0)
 
-text = open(os.path.join(work, "spacearm.txt")).read()
-walls = dict(re.findall(r"^(\S+)\s+([0-9.]+)s\s", text, re.M))
-total = re.search(r"simulated in ([0-9.]+) s", text)
+walls = [float(w) for w in open(os.path.join(work, "spacearm.wall")).read().split()]
+per_step = min(walls) / (steps_spacearm * len(numpy)) * 1e6
+print(f"Whole process, both controllers, one thread (best of {len(walls)} each):")
+print(f"  spacearm run case3 --jobs 1 --no-plots: {min(walls):.3f} s for {len(numpy)} x {steps_spacearm} steps"
+      f" = {per_step:.3f} us/step, files written")
+print(f"  numpy plain loop:                       {numpy_mean:.2f} us/step (mean of {', '.join(numpy)})")
+print(f"  numpy / spacearm:                       {numpy_mean / per_step:.0f}x")
+
+print()
+print("Simulation alone, per controller (spacearm's summary wall times, best of the repeats):")
+text = open(os.path.join(work, "spacearm.all")).read()
+sim = {}
+for name, wall in re.findall(r"^(\S+)\s+([0-9.]+)s\s", text, re.M):
+    sim[name] = min(float(wall), sim.get(name, float("inf")))
 print(f"  {'controller':12} {'spacearm':>14} {'numpy':>14} {'numpy / spacearm':>18}")
 for name, (us_numpy, e_numpy) in numpy.items():
-    if name in walls:
-        us_spacearm = float(walls[name]) / steps_spacearm * 1e6
-        source = "its own wall time"
-    elif total:  # older output without per-controller times: share the total evenly
-        us_spacearm = float(total.group(1)) / (steps_spacearm * max(1, len(walls) or 2)) * 1e6
-        source = "total / controllers"
-    else:
+    if name not in sim:
         print(f"  {name:12} spacearm output not understood; see above")
         continue
-    print(f"  {name:12} {us_spacearm:11.2f} us {us_numpy:11.2f} us {us_numpy / us_spacearm:17.0f}x"
-          f"   (spacearm: {source})")
+    us_spacearm = sim[name] / steps_spacearm * 1e6
+    print(f"  {name:12} {us_spacearm:11.2f} us {us_numpy:11.2f} us {us_numpy / us_spacearm:17.0f}x")
     # Same computation? Final errors at t = NUMPY_DURATION from spacearm's recorded time series.
     path = os.path.join(work, "spacearm", name, "timeseries.csv")
     if os.path.exists(path):

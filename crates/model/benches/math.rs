@@ -1,6 +1,6 @@
 //! Criterion benchmarks of the scalar math (`spacearm_model::math`): this crate's `exp` and
 //! `cbrt` against the platform's (`f64::exp`, glibc here; `f64::cbrt`, Rust's correctly rounded
-//! one) and `libm`'s, and `libm`'s `sincos` against `f64::sin_cos`. Each iteration evaluates 64
+//! one) and `libm`'s, and `sin_cos` (`libm`'s `sincos`) against `f64::sin_cos` (glibc here). Each iteration evaluates 64
 //! arguments spread over the range the controllers use.
 //!
 //! Run with `cargo bench -p spacearm-model --bench math`.

@@ -9,6 +9,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
+use spacearm_model::math::{cos, sin_cos};
 use std::f64::consts::PI;
 
 /// A disturbance source: adds nothing by itself, writes `tau_d(t)` (N·m).
@@ -39,8 +40,8 @@ impl<const N: usize, F: Fn(f64) -> Vector<N>> Disturbance<N> for F {
 /// `tau_d = [0.5 sin t + 0.5 sin w, 0.5 cos t - 0.5 sin w, 0.5 cos t - 0.5 cos w]` (N·m).
 #[inline]
 pub fn paper_disturbance(t: f64) -> [f64; 3] {
-    let (s, c) = t.sin_cos();
-    let (sw, cw) = (200.0 * PI * t).sin_cos();
+    let (s, c) = sin_cos(t);
+    let (sw, cw) = sin_cos(200.0 * PI * t);
     [0.5 * s + 0.5 * sw, 0.5 * c - 0.5 * sw, 0.5 * c - 0.5 * cw]
 }
 
@@ -288,7 +289,7 @@ pub(crate) fn noise_components(
 pub(crate) fn noise_value(components: &[(f64, f64, f64)], t: f64) -> f64 {
     components
         .iter()
-        .map(|&(w, phase, a)| a * (w * t + phase).cos())
+        .map(|&(w, phase, a)| a * cos(w * t + phase))
         .sum::<f64>()
 }
 
@@ -356,9 +357,11 @@ mod tests {
         let t = 0.123;
         let w = 200.0 * PI * t;
         let v = eval(&m, t);
-        assert_eq!(v[0], 0.5 * t.sin() + 0.5 * w.sin());
-        assert_eq!(v[1], 0.5 * t.cos() - 0.5 * w.sin());
-        assert_eq!(v[2], 0.5 * t.cos() - 0.5 * w.cos());
+        // Against the platform's sin and cos (the model uses libm's: an ulp apart at most).
+        let close = |a: f64, b: f64| assert!((a - b).abs() <= 2e-16, "{a} vs {b}");
+        close(v[0], 0.5 * t.sin() + 0.5 * w.sin());
+        close(v[1], 0.5 * t.cos() - 0.5 * w.sin());
+        close(v[2], 0.5 * t.cos() - 0.5 * w.cos());
         let err =
             DisturbanceModel::compile(&[DisturbanceTerm::Paper], 4, "disturbance").unwrap_err();
         assert_eq!(err.path, "disturbance[0].kind");

@@ -567,7 +567,7 @@ pub fn write_csv(series: &TimeSeries, path: &Path) -> Result<(), OutputError> {
             if i > 0 {
                 line.push(b',');
             }
-            line.extend_from_slice(number.format(c.values[row]).as_bytes());
+            line.extend_from_slice(number.bytes(c.values[row]));
         }
         line.push(b'\n');
         out.write_all(&line).map_err(io("writing", path))?;

@@ -234,33 +234,47 @@ impl NumberBuffer {
 
     /// The text of `v` (see [`write_number`]).
     pub fn format(&mut self, v: f64) -> &str {
+        // Only ASCII is ever written.
+        core::str::from_utf8(self.bytes(v)).unwrap_or("NaN")
+    }
+
+    /// [`NumberBuffer::format`] as bytes, without the UTF-8 check (the result files' hot path).
+    pub fn bytes(&mut self, v: f64) -> &[u8] {
         if v.is_nan() {
-            return "NaN";
+            return b"NaN";
         }
         if v.is_infinite() {
-            return if v > 0.0 { "inf" } else { "-inf" };
+            return if v > 0.0 { b"inf" } else { b"-inf" };
         }
         let plain = v == 0.0 || (1e-5..1e16).contains(&v.abs());
-        let digits = self.digits.format_finite(v);
-        let exponent_at = digits.bytes().rposition(|b| b == b'e');
-        match exponent_at.map(|i| (&digits[..i], &digits[i + 1..])) {
+        let digits = self.digits.format_finite(v).as_bytes();
+        // zmij's exponent is `e+dd` or `e-ddd`: its `e` is 4 or 5 bytes from the end.
+        let n = digits.len();
+        let exponent_at = [4, 5]
+            .into_iter()
+            .filter(|&k| n > k)
+            .map(|k| n - k)
+            .find(|&i| digits[i] == b'e');
+        match exponent_at {
             // zmij writes integers in its plain range as `20.0`; Rust as `20`.
-            None if plain => digits.strip_suffix(".0").unwrap_or(digits),
+            None if plain => digits.strip_suffix(b".0").unwrap_or(digits),
             // zmij writes exponents as `e+16` and `e-07`; Rust as `e16` and `e-7`.
-            Some((mantissa, exponent)) if !plain => {
-                let (sign, magnitude) = match exponent.as_bytes().first() {
-                    Some(b'-') => ("-", &exponent[1..]),
-                    Some(b'+') => ("", &exponent[1..]),
-                    _ => ("", exponent),
-                };
-                let magnitude = magnitude.trim_start_matches('0');
-                let mut len = 0;
-                for part in [mantissa, "e", sign, magnitude] {
-                    self.text[len..len + part.len()].copy_from_slice(part.as_bytes());
-                    len += part.len();
+            Some(i) if !plain => {
+                let (mantissa, sign) = (&digits[..i], digits[i + 1]);
+                let mut magnitude = &digits[i + 2..];
+                while let [b'0', rest @ ..] = magnitude {
+                    magnitude = rest;
                 }
-                // Only ASCII was copied in.
-                core::str::from_utf8(&self.text[..len]).unwrap_or("NaN")
+                let mut len = mantissa.len();
+                self.text[..len].copy_from_slice(mantissa);
+                self.text[len] = b'e';
+                len += 1;
+                if sign == b'-' {
+                    self.text[len] = b'-';
+                    len += 1;
+                }
+                self.text[len..len + magnitude.len()].copy_from_slice(magnitude);
+                &self.text[..len + magnitude.len()]
             }
             // The two notations' ranges disagree (never seen): let core::fmt decide.
             _ => {
@@ -275,7 +289,7 @@ impl NumberBuffer {
                     write!(cursor, "{v:e}")
                 };
                 let len = cursor.len;
-                core::str::from_utf8(&self.text[..len]).unwrap_or("NaN")
+                &self.text[..len]
             }
         }
     }

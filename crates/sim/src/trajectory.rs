@@ -7,6 +7,7 @@
 use crate::values::{InvalidValue, finite, format_number};
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
+use spacearm_model::math::{exp, sin_cos};
 
 /// A value with its first and second time derivatives: `(x, xdot, xddot)`.
 pub type Jet = (f64, f64, f64);
@@ -53,7 +54,7 @@ impl Sinusoid {
 
     #[inline]
     fn jet(&self, t: f64) -> Jet {
-        let (s, c) = (self.omega * t).sin_cos();
+        let (s, c) = sin_cos(self.omega * t);
         let w = self.omega;
         let x = self.sin * s + self.cos * c;
         let xd = w * (self.sin * c - self.cos * s);
@@ -94,7 +95,7 @@ impl SinusoidSum {
                 .terms
                 .iter()
                 .map(|h| {
-                    let (s, c) = (h.omega * t).sin_cos();
+                    let (s, c) = sin_cos(h.omega * t);
                     h.sin * s + h.cos * c
                 })
                 .sum::<f64>()
@@ -203,7 +204,7 @@ impl ExpMemo {
         if let Some(k) = self.args[..self.len].iter().position(|&a| a == x) {
             return self.values[k];
         }
-        let value = x.exp();
+        let value = exp(x);
         if self.len < Self::CAPACITY {
             self.args[self.len] = x;
             self.values[self.len] = value;
