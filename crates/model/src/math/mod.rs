@@ -1,10 +1,11 @@
 //! Scalar math, the same on every target.
 //!
 //! Every function here gives the same bits with and without `std`, so a controller computes
-//! bit-identical torques on the host and in the `no_std` build (tested by
-//! `scripts/test.sh`, which runs `crates/control/examples/torque_trace.rs` both ways):
+//! bit-identical torques on the host and in the `no_std` build (`scripts/test.sh` runs
+//! `crates/torque-trace` both ways and compares the outputs byte for byte):
 //! - `exp` and `cbrt` are this crate's own ([`elementary`]): at most 1 ulp from the correctly
-//!   rounded value (tested over their whole domain), and faster than the platform's;
+//!   rounded value (tested over their whole domain); `cbrt` is twice as fast as the correctly
+//!   rounded one, `exp` within 20 % of glibc's;
 //! - `sqrt` is IEEE 754's correctly rounded square root on every target;
 //! - the rest (`sin`, `cos`, `sin_cos`, `tanh`, `powf`, `acos`, `atan2`) come from the `libm`
 //!   crate (a pure-Rust port of musl, under 1 ulp) on every target, not from the platform's C
