@@ -5,6 +5,7 @@
 #   bench/baseline/compare.sh                      # numpy 1 s, spacearm the full 20 s, best of 3
 #   REPEAT=5 NUMPY_DURATION=2 bench/baseline/compare.sh
 #   CONTROLLERS=nftsmc_wnn,nftsmc bench/baseline/compare.sh
+#   SPACEARM_BIN=/path/to/older/spacearm bench/baseline/compare.sh   # another build
 #
 # What is compared (the measure of issue 16), on one thread each, alternating REPEAT times (best
 # of each):
@@ -44,20 +45,26 @@ else
 fi
 
 # --- spacearm ---------------------------------------------------------------------------------
-echo "==> spacearm: cargo build --release -p spacearm-cli"
 spacearm_ok=1
-if ! cargo build --release -q -p spacearm-cli 2>"$work/build.log"; then
-    echo "compare.sh: spacearm-cli does not build (see below); only the numpy baseline runs" >&2
-    tail -n 20 "$work/build.log" >&2
-    spacearm_ok=0
+if [ -n "${SPACEARM_BIN:-}" ]; then
+    bin=$SPACEARM_BIN # another build, say an older commit's
+else
+    echo "==> spacearm: cargo build --release -p spacearm-cli"
+    bin=$root/target/release/spacearm
+    if ! cargo build --release -q -p spacearm-cli 2>"$work/build.log"; then
+        echo "compare.sh: spacearm-cli does not build (see below); only the numpy baseline runs" >&2
+        tail -n 20 "$work/build.log" >&2
+        spacearm_ok=0
+    fi
 fi
+
 # --- alternating runs ------------------------------------------------------------------------
 TIMEFORMAT=%R
 for i in $(seq "$repeat"); do
     if [ "$spacearm_ok" = 1 ]; then
         echo "==> [$i/$repeat] spacearm run case3 --set sim.duration=$spacearm_duration --no-plots --jobs 1"
         rm -rf "$work/spacearm"
-        if ! { time "$root/target/release/spacearm" run case3 --out "$work/spacearm" \
+        if ! { time "$bin" run case3 --out "$work/spacearm" \
             --set "sim.duration=$spacearm_duration" --no-plots --jobs 1 >"$work/spacearm.txt" 2>&1; } \
             2>>"$work/spacearm.wall"; then
             echo "compare.sh: \`spacearm run case3\` failed (is the CLI complete?):" >&2
