@@ -1,0 +1,136 @@
+//! Which runs a sweep plans: a grid is the Cartesian product of its keys' values, every
+//! combination exactly once; a Monte Carlo run's draws depend on the sweep's seed and the run's
+//! own index only (docs/SPEC.md §4, "Random draws in sweeps come from a stream per run"), so the
+//! same run draws the same values whichever runs are planned around it or in which shard it
+//! lands, and different runs draw differently.
+
+use spacearm_sim::sweep::{RunPlan, Shard, SweepSpec};
+use std::collections::BTreeMap;
+
+fn plan(text: &str) -> Vec<RunPlan> {
+    SweepSpec::from_toml(text).unwrap().plan().unwrap()
+}
+
+/// A value as text, so that integers, floats and strings compare alike.
+fn text(v: &toml::Value) -> String {
+    v.to_string()
+}
+
+#[test]
+fn a_two_key_grid_runs_every_combination_exactly_once() {
+    // 3 values of a, 4 of b: 12 runs, one per (a, b) pair, indices 0..12, the last key fastest
+    // (as the sweep module documents: run k has a = k / 4, b = k % 4).
+    let runs = plan(
+        r#"
+        scenario = "case3"
+        [[parameters]]
+        key = "nominal.kappa"
+        values = [0.6, 0.8, 1.0]
+        [[parameters]]
+        key = "controllers.*.reaching.eps"
+        range = { start = 0.5, stop = 2.0, steps = 4 }
+        "#,
+    );
+    let a = [0.6, 0.8, 1.0];
+    // range 0.5 .. 2.0 in 4 steps: 0.5, 1.0, 1.5, 2.0.
+    let b = [0.5, 1.0, 1.5, 2.0];
+    assert_eq!(runs.len(), 12);
+    let mut count: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+    for (k, run) in runs.iter().enumerate() {
+        assert_eq!(run.index, k);
+        assert_eq!(run.swept.len(), 2);
+        assert_eq!(run.swept[0].key, "nominal.kappa");
+        assert_eq!(run.swept[1].key, "controllers.*.reaching.eps");
+        let x = run.swept[0].value.as_float().unwrap();
+        let y = run.swept[1].value.as_float().unwrap();
+        // Which of the listed values each one is (within round-off of the range's spacing).
+        let ia = a
+            .iter()
+            .position(|v| (v - x).abs() < 1e-12)
+            .expect("a listed kappa");
+        let ib = b
+            .iter()
+            .position(|v| (v - y).abs() < 1e-12)
+            .expect("a point of the range");
+        assert_eq!((ia, ib), (k / 4, k % 4), "run {k}: ({x}, {y})");
+        *count.entry((ia, ib)).or_default() += 1;
+    }
+    for ia in 0..3 {
+        for ib in 0..4 {
+            assert_eq!(
+                count.get(&(ia, ib)),
+                Some(&1),
+                "({}, {}) once",
+                a[ia],
+                b[ib]
+            );
+        }
+    }
+    assert_eq!(count.len(), 12);
+}
+
+fn monte_carlo(runs: usize, seed: u64, extra: &str) -> String {
+    format!(
+        r#"
+        scenario = "case3"
+        mode = "monte_carlo"
+        runs = {runs}
+        seed = {seed}
+        [[parameters]]
+        key = "nominal.kappa"
+        distribution = {{ kind = "uniform", low = 0.6, high = 1.0 }}
+        {extra}
+        "#
+    )
+}
+
+fn kappas(plan: &[RunPlan]) -> Vec<f64> {
+    plan.iter()
+        .map(|r| r.swept[0].value.as_float().unwrap())
+        .collect()
+}
+
+#[test]
+fn each_monte_carlo_run_draws_from_its_own_stream() {
+    let forty = plan(&monte_carlo(40, 5, ""));
+    let k40 = kappas(&forty);
+    // Different runs get different draws.
+    let mut sorted = k40.clone();
+    sorted.sort_by(f64::total_cmp);
+    sorted.dedup();
+    assert_eq!(sorted.len(), 40, "every run draws its own kappa");
+    assert!(k40.iter().all(|k| (0.6..1.0).contains(k)));
+    // The same run index gets the same draw however many runs the sweep has.
+    let ten = kappas(&plan(&monte_carlo(10, 5, "")));
+    assert_eq!(ten[..], k40[..10]);
+    // ... and whatever is drawn for other keys: adding a second swept key after the first does
+    // not move any run's kappa. (One stream shared in run order would: run 1 would start where
+    // run 0's two draws ended, not its one.)
+    let with_more = plan(&monte_carlo(
+        40,
+        5,
+        r#"[[parameters]]
+        key = "controllers.*.reaching.eps"
+        distribution = { kind = "normal", mean = 0.5, std = 0.1 }
+        [[parameters]]
+        key = "sim.seed_of_something"
+        distribution = { kind = "integer", low = 0, high = 1000000 }"#,
+    ));
+    assert_eq!(kappas(&with_more), k40);
+    // The second key's draws differ between runs too.
+    let eps: Vec<String> = with_more.iter().map(|r| text(&r.swept[1].value)).collect();
+    let distinct: std::collections::BTreeSet<&String> = eps.iter().collect();
+    assert_eq!(distinct.len(), 40);
+    // A shard plans the same runs as the whole sweep and takes its own share: the runs of
+    // shard 2/3 are 1, 4, 7, ... with the draws the unsharded sweep gives them.
+    let shard = Shard::new(2, 3).unwrap();
+    let runs: Vec<usize> = shard.runs(40).collect();
+    assert_eq!(runs, (1..40).step_by(3).collect::<Vec<_>>());
+    for k in runs {
+        assert!(shard.contains(k));
+        assert_eq!(forty[k].index, k);
+    }
+    // Another seed gives other draws for the same runs.
+    let other = kappas(&plan(&monte_carlo(40, 6, "")));
+    assert!(other.iter().zip(&k40).all(|(a, b)| a != b));
+}
