@@ -122,14 +122,32 @@ fn per_coordinate_values_read_as_number_or_list() {
 
 #[test]
 fn unknown_keys_and_kinds_are_rejected() {
+    // Each message names the unknown key and what was expected instead (serde's wording:
+    // "unknown field `x`, expected one of ..." / "unknown variant `x`, expected one of ...").
     let err = parse("kind = \"nftsmc\"\nsurface = { b3 = 1 }").unwrap_err();
-    assert!(err.to_string().contains("b3"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("unknown field `b3`, expected one of `b1`, `b2`, `g1`, `g2`"),
+        "{err}"
+    );
     let err = parse("kind = \"nftsmc\"\nsurfaces = { b1 = 1 }").unwrap_err();
-    assert!(err.to_string().contains("surfaces"), "{err}");
+    let text = err.to_string();
+    assert!(text.contains("unknown field `surfaces`"), "{err}");
+    assert!(
+        text.contains("`surface`") && text.contains("`reaching`"),
+        "{err}"
+    );
     let err = parse("kind = \"nftsmc_wnn\"\nwnn = { dilatation = 2 }").unwrap_err();
-    assert!(err.to_string().contains("dilatation"), "{err}");
+    let text = err.to_string();
+    assert!(text.contains("unknown field `dilatation`"), "{err}");
+    assert!(text.contains("`dilation`"), "{err}");
     let err = parse("kind = \"smc\"").unwrap_err();
-    assert!(err.to_string().contains("smc"), "{err}");
+    let text = err.to_string();
+    assert!(text.contains("unknown variant `smc`"), "{err}");
+    assert!(
+        text.contains("`nftsmc`") && text.contains("`nftsmc_wnn`"),
+        "{err}"
+    );
     assert!(parse("kind = \"nftsmc\"\nreaching = { boundary = { kind = \"square\" } }").is_err());
 }
 

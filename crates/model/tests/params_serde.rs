@@ -56,7 +56,13 @@ fn wrong_lengths_and_unknown_or_missing_fields_are_rejected() {
     let err = toml::from_str::<ChainParams<3>>(&unknown)
         .unwrap_err()
         .to_string();
-    assert!(err.contains("mass"), "{err}");
+    // Not just the word "mass" (which `masses` contains): the unknown key and the known ones.
+    assert!(
+        err.contains(
+            "unknown field `mass`, expected one of `masses`, `inertias`, `lengths`, `com_offsets`"
+        ),
+        "{err}"
+    );
     assert!(
         toml::from_str::<ChainParams<3>>(good).is_err(),
         "missing `masses` accepted"
