@@ -4,9 +4,9 @@
 
 use spacearm_control::{
     AnyController, BoundaryLayer, ComputedTorquePdConfig, ConfigPath, ConstantRate, ControlInput,
-    Controller, ControllerConfig, MAX_PATH_KEYS, NetworkParams, NftsmcConfig, NftsmcWnn,
-    NftsmcWnnConfig, NonsingularTsmcConfig, PerCoordinate, RateLaw, ReachingLaw, StateBound,
-    UncertaintyBound, Vector, WaveletNetwork,
+    Controller, ControllerConfig, ExponentialRate, MAX_PATH_KEYS, NetworkParams, Nftsmc,
+    NftsmcConfig, NftsmcWnn, NftsmcWnnConfig, NonsingularTsmcConfig, PerCoordinate, RateLaw,
+    ReachingLaw, StateBound, TsmcConfig, UncertaintyBound, Vector, WaveletNetwork,
 };
 use spacearm_model::{ChainParams, TwoLinkClosedForm};
 
@@ -182,4 +182,52 @@ fn a_path_keeps_at_most_max_path_keys_keys() {
     assert_eq!(MAX_PATH_KEYS, 3);
     let path = ConfigPath::new("a", "b").key("c").key("d");
     assert_eq!(path.to_string(), "a.b.c");
+}
+
+/// Catches `Tsm::validate -> Ok(())` and `Check::open_closed -> Ok(())`: the classic TSM
+/// exponent `q/p` must lie in (0, 1) (docs/SPEC.md §3.8), the exponential rate's `delta0` in
+/// (0, 1].
+#[test]
+fn a_classic_tsm_exponent_of_one_and_a_half_and_delta0_of_zero_are_refused() {
+    let mut config = TsmcConfig::default();
+    config.surface.exponent = 1.5;
+    let e = config_error(ControllerConfig::Tsmc(config));
+    assert!(
+        e.contains("`surface.exponent` = 1.5: expected in (0, 1)"),
+        "{e}"
+    );
+    for (delta0, ok) in [(0.0, false), (1.0, true), (1.5, false)] {
+        let config = TsmcConfig {
+            reaching: RateLaw::Exponential(ExponentialRate {
+                delta0,
+                ..ExponentialRate::default()
+            }),
+            ..Default::default()
+        };
+        match AnyController::<3>::new(&ControllerConfig::Tsmc(config)) {
+            Ok(_) => assert!(ok, "delta0 = {delta0} accepted"),
+            Err(e) => {
+                assert!(!ok, "delta0 = {delta0} refused: {e}");
+                let e = e.to_string();
+                assert!(
+                    e.contains(&format!("`reaching.delta0` = {delta0}: expected in (0, 1]")),
+                    "{e}"
+                );
+            }
+        }
+    }
+}
+
+/// Catches `SlidingModeController::torque_limit -> Some([0; N])`: the accessor returns the
+/// configured limits, one per coordinate.
+#[test]
+fn the_torque_limit_accessor_returns_the_configured_limits() {
+    let config = NftsmcConfig {
+        torque_limit: Some(PerCoordinate::from_slice(&[150.0, 80.0, 40.0]).unwrap()),
+        ..Default::default()
+    };
+    let c = Nftsmc::<3>::from_config(&config).unwrap();
+    assert_eq!(c.torque_limit(), Some(&[150.0, 80.0, 40.0]));
+    let free = Nftsmc::<3>::from_config(&NftsmcConfig::default()).unwrap();
+    assert_eq!(free.torque_limit(), None);
 }
