@@ -17,111 +17,121 @@ label = "wnn"
 kind = "nftsmc_wnn"
 "#;
 
-/// (what is wrong, scenario text, a word the message must contain).
-fn cases() -> Vec<(&'static str, String, &'static str)> {
+/// (what is wrong, scenario text, what the message must contain: the key path with the value as
+/// written, and the rule it broke, in the form `path = value: expected rule`).
+#[allow(clippy::type_complexity)]
+fn cases() -> Vec<(&'static str, String, &'static [&'static str])> {
     let with = |extra: &str| format!("{BASE}{extra}");
     let replace = |from: &str, to: &str| BASE.replace(from, to);
     vec![
-        ("TOML syntax", "name = \n".into(), "name"),
+        ("TOML syntax", "name = \n".into(), &["line 1", "name = "]),
         (
             "unknown top-level key",
             format!("bogus_key = 1\n{BASE}"),
-            "bogus_key",
+            &["unknown field `bogus_key`"],
         ),
         (
             "unknown sim key",
             replace("dt = 1e-4", "dt = 1e-4\ndtt = 1"),
-            "dtt",
+            &["unknown field `dtt`"],
         ),
-        ("negative dt", replace("dt = 1e-4", "dt = -1e-4"), "sim.dt"),
-        ("zero dt", replace("dt = 1e-4", "dt = 0.0"), "sim.dt"),
+        (
+            "negative dt",
+            replace("dt = 1e-4", "dt = -1e-4"),
+            &["sim.dt = -0.0001: expected a positive finite number"],
+        ),
+        (
+            "zero dt",
+            replace("dt = 1e-4", "dt = 0.0"),
+            &["sim.dt = 0: expected a positive finite number"],
+        ),
         (
             "period not a multiple",
             replace("control_period = 1e-4", "control_period = 1.5e-4"),
-            "sim.control_period",
+            &["sim.control_period = 0.00015: expected a whole multiple of sim.dt = 0.0001"],
         ),
         (
             "negative duration",
             replace("duration = 0.01", "duration = -5.0"),
-            "sim.duration",
+            &["sim.duration = -5: expected a positive finite number"],
         ),
         (
             "NaN duration",
             replace("duration = 0.01", "duration = nan"),
-            "sim.duration",
+            &["sim.duration = nan: expected a positive finite number"],
         ),
         (
             "duration as text",
             replace("duration = 0.01", "duration = \"long\""),
-            "duration",
+            &["\"long\"", "duration", "expected"],
         ),
         (
             "negative mass",
             with(
                 "[robot]\nmasses = [-40.0, 4.0, 3.0]\ninertias = [16.67, 1.5, 1.5]\nlengths = [1.0, 1.0, 1.0]\ncom_offsets = [0.0, 0.5, 0.5]\n",
             ),
-            "robot.masses",
+            &["robot.masses[0] = -40: expected", "positive"],
         ),
         (
             "zero inertia",
             with(
                 "[robot]\nmasses = [40.0, 4.0, 3.0]\ninertias = [16.67, 0.0, 1.5]\nlengths = [1.0, 1.0, 1.0]\ncom_offsets = [0.0, 0.5, 0.5]\n",
             ),
-            "robot.inertias",
+            &["robot.inertias[1] = 0: expected", "positive"],
         ),
         (
             "CoM beyond its link",
             with(
                 "[robot]\nmasses = [40.0, 4.0, 3.0]\ninertias = [16.67, 1.5, 1.5]\nlengths = [1.0, 1.0, 1.0]\ncom_offsets = [0.0, 1.5, 0.5]\n",
             ),
-            "robot.com_offsets",
+            &["robot.com_offsets[1] = 1.5: expected"],
         ),
         (
             "list lengths disagree",
             with(
                 "[robot]\nmasses = [40.0, 4.0]\ninertias = [16.67, 1.5, 1.5]\nlengths = [1.0, 1.0, 1.0]\ncom_offsets = [0.0, 0.5, 0.5]\n",
             ),
-            "robot",
+            &["robot."],
         ),
         (
             "unknown robot preset",
             with("[robot]\npreset = \"hubble\"\n"),
-            "hubble",
+            &["unknown variant `hubble`, expected `paper`", "robot.preset"],
         ),
         (
             "negative kappa",
             with("[nominal]\nkind = \"scaled\"\nkappa = -0.8\n"),
-            "nominal.kappa",
+            &["nominal.kappa = -0.8: expected", "positive"],
         ),
         (
             "unknown nominal kind",
             with("[nominal]\nkind = \"guessed\"\n"),
-            "guessed",
+            &["`guessed`", "exact", "scaled", "perturbed"],
         ),
         (
             "initial q wrong length",
             with("[initial]\nq = [1.0, 2.0]\n"),
-            "initial.q",
+            &["initial.q = [1, 2]: expected", "3 numbers"],
         ),
         (
             "initial qdot infinite",
             with("[initial]\nqdot = inf\n"),
-            "initial.qdot",
+            &["initial.qdot = inf: expected a finite number"],
         ),
         (
             "metrics delta zero",
             with("[metrics]\ndelta = 0.0\n"),
-            "metrics.delta",
+            &["metrics.delta = 0: expected", "positive"],
         ),
         (
             "metrics window beyond the run",
             with("[metrics]\nwindow = [0.0, 50.0]\n"),
-            "metrics.window",
+            &["metrics.window = [0, 50]: expected"],
         ),
         (
             "record every zero",
             with("[record]\nevery = 0\n"),
-            "record.every",
+            &["record.every = 0: expected"],
         ),
         (
             "unknown integrator",
@@ -129,7 +139,7 @@ fn cases() -> Vec<(&'static str, String, &'static str)> {
                 "control_period = 1e-4",
                 "control_period = 1e-4\nintegrator = { kind = \"euler\" }",
             ),
-            "euler",
+            &["`euler`", "rk4", "dopri5"],
         ),
         (
             "negative tolerance",
@@ -137,67 +147,67 @@ fn cases() -> Vec<(&'static str, String, &'static str)> {
                 "control_period = 1e-4",
                 "control_period = 1e-4\nintegrator = { kind = \"dopri5\", rtol = -1e-9 }",
             ),
-            "rtol",
+            &["sim.integrator.rtol = -0.000000001: expected", "positive"],
         ),
         (
             "negative noise std",
             with("[[disturbance]]\nkind = \"noise\"\nseed = 1\nstd = -0.5\nbandwidth = 10.0\n"),
-            "std",
+            &["disturbance[0].std = -0.5: expected a non-negative finite number"],
         ),
         (
             "unknown disturbance",
             with("[[disturbance]]\nkind = \"solar_storm\"\n"),
-            "solar_storm",
+            &["`solar_storm`", "paper"],
         ),
         (
             "unknown controller kind",
             replace("kind = \"nftsmc_wnn\"", "kind = \"pid_plus\""),
-            "pid_plus",
+            &["kind = \"pid_plus\": expected one of nftsmc, nftsmc_wnn"],
         ),
         (
             "g2 above 2",
             with("[controllers.surface]\ng2 = 2.5\n"),
-            "controllers[0].surface.g2",
+            &["controllers[0].surface.g2 = 2.5: expected in (1, 2)"],
         ),
         (
             "g2 at 1",
             with("[controllers.surface]\ng2 = 1.0\n"),
-            "controllers[0].surface.g2",
+            &["controllers[0].surface.g2 = 1: expected in (1, 2)"],
         ),
         (
             "g1 below g2",
             with("[controllers.surface]\ng1 = 1.5\n"),
-            "controllers[0].surface.g1",
+            &["controllers[0].surface.g1 = 1.5: expected > g2 (= 1.6666666666666667)"],
         ),
         (
             "negative dilation",
             with("[controllers.wnn]\ndilation = -2.0\n"),
-            "controllers[0].wnn.dilation",
+            &["controllers[0].wnn.dilation = -2: expected positive"],
         ),
         (
             "NaN learning rate",
             with("[controllers.wnn]\nlearning_rate = nan\n"),
-            "controllers[0].wnn.learning_rate",
+            &["controllers[0].wnn.learning_rate = NaN: expected a finite number"],
         ),
         (
             "negative eps",
             with("[controllers.reaching]\neps = -1.0\n"),
-            "controllers[0].reaching.eps",
+            &["controllers[0].reaching.eps = -1: expected non-negative"],
         ),
         (
             "unknown controller key",
             with("[controllers.wnn]\nwidth = 3.0\n"),
-            "width",
+            &["unknown field `width`", "dilation"],
         ),
         (
             "duplicate labels",
             with("[[controllers]]\nlabel = \"wnn\"\nkind = \"nftsmc\"\n"),
-            "label",
+            &["controllers[1].label = \"wnn\": expected a unique label (controllers[0] has it)"],
         ),
         (
             "empty label",
             replace("label = \"wnn\"", "label = \"\""),
-            "label",
+            &["controllers[0].label = \"\": expected"],
         ),
         (
             "empty controller list",
@@ -205,12 +215,12 @@ fn cases() -> Vec<(&'static str, String, &'static str)> {
                 "controllers = []\n{}",
                 BASE.split("[[controllers]]").next().unwrap()
             ),
-            "controllers",
+            &["controllers = []: expected at least one [[controllers]] entry"],
         ),
         (
             "negative torque limit",
             with("torque_limit = -5.0\n"),
-            "torque_limit",
+            &["controllers[0].torque_limit[0] = -5: expected positive"],
         ),
     ]
 }
@@ -238,9 +248,9 @@ fn malformed_scenarios_exit_2_and_name_the_key() {
                 "{what}: exit {:?}, stderr: {message}",
                 out.status.code()
             ));
-        } else if !message.contains(needle) {
+        } else if let Some(needle) = needle.iter().find(|n| !message.contains(*n)) {
             failures.push(format!(
-                "{what}: message does not name `{needle}`: {message}"
+                "{what}: message does not contain `{needle}`: {message}"
             ));
         } else if message.lines().filter(|l| !l.trim().is_empty()).count() > 8 {
             failures.push(format!("{what}: message is not short: {message}"));

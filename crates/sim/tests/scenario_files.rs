@@ -153,15 +153,28 @@ fn validation_errors_name_path_value_and_rule() {
         "{e}"
     );
 
+    // Path, value as written and rule, not a bare word: SPEC §4, Tc a whole multiple of dt.
     let e = invalid("[sim]\ndt = 1e-4\ncontrol_period = 1.5e-4");
     assert_eq!(e.path, "sim.control_period");
-    assert!(e.expected.contains("whole multiple"), "{e}");
+    assert_eq!(e.value, "0.00015");
+    assert!(
+        e.to_string().starts_with(
+            "sim.control_period = 0.00015: expected a whole multiple of sim.dt = 0.0001"
+        ),
+        "{e}"
+    );
 
     let e = invalid("[sim]\ndt = -1");
-    assert_eq!(e.path, "sim.dt");
+    assert_eq!(
+        e.to_string(),
+        "sim.dt = -1: expected a positive finite number (s)"
+    );
 
     let e = invalid("[sim]\nduration = 0");
-    assert_eq!(e.path, "sim.duration");
+    assert_eq!(
+        e.to_string(),
+        "sim.duration = 0: expected a positive finite number (s)"
+    );
 
     let e = invalid("[initial]\nq = [1, 2]");
     assert_eq!(e.path, "initial.q");
@@ -169,6 +182,12 @@ fn validation_errors_name_path_value_and_rule() {
 
     let e = invalid("[initial]\nqdot = [0, nan, 0]");
     assert_eq!(e.path, "initial.qdot[1]");
+    assert_eq!(e.value, "nan");
+    assert!(
+        e.to_string()
+            .starts_with("initial.qdot[1] = nan: expected a finite number"),
+        "{e}"
+    );
 
     let e = invalid(
         "[[controllers]]\nlabel = \"A\"\nkind = \"nftsmc\"\n[[controllers]]\nlabel = \"A\"\nkind = \"tsmc\"",
@@ -197,12 +216,16 @@ fn validation_errors_name_path_value_and_rule() {
 
     let e = invalid("[robot]\npreset = \"paper\"\nmasses = [40, -4, 3]");
     assert_eq!(e.path, "robot.masses[1]");
+    assert_eq!(e.value, "-4");
+    assert!(e.expected.contains("positive"), "{e}");
 
     let e = invalid("[nominal]\nkind = \"perturbed\"\nmass_error = [0, -1.5, 0]");
     assert_eq!(e.path, "nominal.mass_error[1]");
 
     let e = invalid("[nominal]\nkind = \"scaled\"\nkappa = 0");
     assert_eq!(e.path, "nominal.kappa");
+    assert_eq!(e.value, "0");
+    assert!(e.expected.contains("positive"), "{e}");
 
     let e = invalid("[[controllers]]\nkind = \"nftsmc\"\ntorque_limit = [1, 2]");
     assert!(e.path.starts_with("controllers[0].torque_limit"), "{e}");
