@@ -322,3 +322,32 @@ fn print_defaults() {
         );
     }
 }
+
+/// Every field of every rate law survives a TOML round trip when none is at its default (a
+/// field the file form drops would come back as its default).
+#[test]
+fn rate_laws_with_no_default_field_round_trip() {
+    let boundary = spacearm_control::BoundaryLayer::sat(0.05);
+    for law in [
+        RateLaw::Constant(ConstantRate { eps: 0.7, boundary }),
+        RateLaw::Exponential(ExponentialRate {
+            eps: 0.3,
+            delta0: 0.4,
+            alpha: 12.0,
+            power: 1.5,
+            boundary,
+        }),
+        RateLaw::Power(PowerRate {
+            k: 3.0,
+            alpha: 0.4,
+            boundary,
+        }),
+    ] {
+        let c = ControllerConfig::Tsmc(spacearm_control::TsmcConfig {
+            reaching: law,
+            ..Default::default()
+        });
+        let text = toml::to_string(&c).unwrap();
+        assert_eq!(parse(&text).unwrap(), c, "{text}");
+    }
+}
