@@ -55,15 +55,9 @@ fn a_two_key_grid_runs_every_combination_exactly_once() {
         assert_eq!((ia, ib), (k / 4, k % 4), "run {k}: ({x}, {y})");
         *count.entry((ia, ib)).or_default() += 1;
     }
-    for ia in 0..3 {
-        for ib in 0..4 {
-            assert_eq!(
-                count.get(&(ia, ib)),
-                Some(&1),
-                "({}, {}) once",
-                a[ia],
-                b[ib]
-            );
+    for (ia, x) in a.iter().enumerate() {
+        for (ib, y) in b.iter().enumerate() {
+            assert_eq!(count.get(&(ia, ib)), Some(&1), "({x}, {y}) once");
         }
     }
     assert_eq!(count.len(), 12);
