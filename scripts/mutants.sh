@@ -43,6 +43,9 @@ case "$1" in
     -*) usage ;;
     *)
         args+=(--package "$1")
+        # Their serde round-trip tests (config_serde.rs, params_serde.rs) only build with the
+        # feature: without it those mutants would look untested.
+        case "$1" in spacearm-model | spacearm-control) args+=(--features serde) ;; esac
         shift
         ;;
 esac
