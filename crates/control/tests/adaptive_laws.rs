@@ -5,27 +5,12 @@
 mod common;
 
 use approx::assert_relative_eq;
-use common::{Run, paper_robot, run};
+use common::{Run, paper_robot, run, unit_rate_sample};
 use spacearm_control::{
-    ControlInput, Controller, NetworkParams, NftsmcRbf, NftsmcRbfConfig, NftsmcWnn,
-    NftsmcWnnConfig, WaveletNetwork,
+    Controller, NetworkParams, NftsmcRbf, NftsmcRbfConfig, NftsmcWnn, NftsmcWnnConfig,
+    WaveletNetwork,
 };
 use spacearm_model::{ScaledModel, Vector};
-
-/// The sample used by the hand-checked steps: `e = 0`, `edot = 1` on every coordinate.
-///
-/// Then `s = 0 + 0 + 1 * sig(1)^(5/3) = 1`, `b2 g2 |edot|^(g2-1) = 5/3`, network input
-/// `x = (0, 1, 1)`.
-fn unit_rate_sample() -> ControlInput<3> {
-    ControlInput {
-        t: 0.0,
-        q: Vector::zeros(),
-        qdot: Vector::repeat(1.0),
-        q_d: Vector::zeros(),
-        qdot_d: Vector::zeros(),
-        qddot_d: Vector::zeros(),
-    }
-}
 
 #[test]
 fn wnn_step_matches_spec_by_hand() {

@@ -16,7 +16,7 @@
 
 mod common;
 
-use common::paper_robot;
+use common::{paper_robot, sgn, sig};
 use spacearm_control::{
     AnyController, ComputedTorquePdConfig, ControlInput, Controller, ControllerConfig, Nftsm,
     NftsmcConfig, NftsmcRbf, NftsmcRbfConfig, NftsmcWnn, NftsmcWnnConfig, PerCoordinate,
@@ -25,20 +25,6 @@ use spacearm_model::{Dynamics, Matrix, Vector};
 
 const G1: f64 = 2.0;
 const G2: f64 = 5.0 / 3.0;
-
-fn sgn(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
-
-fn sig(x: f64, a: f64) -> f64 {
-    x.abs().powf(a) * sgn(x)
-}
 
 /// eq. 13 with the given gains.
 fn surface(b1: f64, b2: f64, e: f64, ed: f64) -> f64 {

@@ -10,6 +10,10 @@ use spacearm_control::{
 };
 use spacearm_model::{ChainParams, TwoLinkClosedForm};
 
+mod common;
+
+use common::unit_rate_sample;
+
 fn config_error(config: ControllerConfig) -> String {
     match AnyController::<3>::new(&config) {
         Ok(_) => panic!("accepted: {config:?}"),
@@ -131,14 +135,7 @@ fn n_hat_leakage_pulls_back_towards_its_initial_value() {
     config.wnn.n_leakage = 50.0;
     let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
     let plant = TwoLinkClosedForm::new(ChainParams::paper());
-    let x = ControlInput {
-        t: 0.0,
-        q: Vector::zeros(),
-        qdot: Vector::repeat(1.0),
-        q_d: Vector::zeros(),
-        qdot_d: Vector::zeros(),
-        qddot_d: Vector::zeros(),
-    };
+    let x = unit_rate_sample();
     let mut tau = Vector::<3>::zeros();
     c.update(&x, &plant, 0.01, &mut tau).unwrap();
     assert!((c.gain().value()[1] - 20.01).abs() < 1e-12);

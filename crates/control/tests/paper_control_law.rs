@@ -20,7 +20,10 @@
 //! Everything below is computed here from the formulas, independently of the crate's pieces; the
 //! plant's acceleration comes from the model crate's forward dynamics.
 
+mod common;
+
 use approx::assert_relative_eq;
+use common::{sgn, sig};
 use proptest::prelude::*;
 use spacearm_control::{
     AnyController, ControlInput, Controller, ControllerConfig, Nftsmc, NftsmcConfig, NftsmcWnn,
@@ -35,20 +38,6 @@ const G2: f64 = 5.0 / 3.0;
 const EPS: f64 = 0.5;
 const N_GAIN: f64 = 20.0;
 const A: [f64; 3] = [1.0, 2.2, 2.8];
-
-fn sgn(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
-
-fn sig(x: f64, a: f64) -> f64 {
-    x.abs().powf(a) * sgn(x)
-}
 
 fn input(v: &[f64; 15]) -> ControlInput<3> {
     let vec = |k: usize| Vector::<3>::new(v[k], v[k + 1], v[k + 2]);

@@ -9,31 +9,15 @@
 //! the very file it has open); and a write that fails half way leaves the old folder exactly as
 //! it was, with nothing staged left behind.
 
+mod common;
+
+use common::read_tree;
 use spacearm_sim::output::write_dir_atomically;
-use std::collections::BTreeMap;
 use std::fs;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
 
 type FillError = Box<dyn std::error::Error + Send + Sync>;
-
-/// Every file under `dir` (relative path, bytes).
-fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in fs::read_dir(&d).unwrap() {
-            let p = entry.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
-                out.insert(rel, fs::read(&p).unwrap());
-            }
-        }
-    }
-    out
-}
 
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = fs::read_dir(dir)
@@ -60,7 +44,7 @@ fn the_old_result_stays_whole_while_the_new_one_is_written() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("out");
     first(&dir);
-    let old = tree(&dir);
+    let old = read_tree(&dir);
     assert_eq!(old["summary.csv"], b"old result");
     // A reader that has the old summary open.
     let mut reader = fs::File::open(dir.join("summary.csv")).unwrap();
@@ -74,7 +58,7 @@ fn the_old_result_stays_whole_while_the_new_one_is_written() {
         fs::write(staged.join("summary.csv"), "new resu")?;
         // Half the new summary is written: the target still holds the whole old result.
         assert_eq!(
-            tree(&dir),
+            read_tree(&dir),
             old,
             "the target changed before the new result was complete"
         );
@@ -82,7 +66,7 @@ fn the_old_result_stays_whole_while_the_new_one_is_written() {
         fs::create_dir(staged.join("b"))?;
         fs::write(staged.join("b").join("data.csv"), "new data")?;
         assert_eq!(
-            tree(&dir),
+            read_tree(&dir),
             old,
             "the target changed before the new result was complete"
         );
@@ -91,7 +75,7 @@ fn the_old_result_stays_whole_while_the_new_one_is_written() {
     .unwrap();
     assert_eq!(calls, 1);
 
-    let new = tree(&dir);
+    let new = read_tree(&dir);
     assert_eq!(new["summary.csv"], b"new result");
     assert_eq!(new["b/data.csv"], b"new data");
     assert!(
@@ -112,14 +96,18 @@ fn a_write_that_fails_half_way_leaves_the_old_result_as_it_was() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("out");
     first(&dir);
-    let old = tree(&dir);
+    let old = read_tree(&dir);
     let result = write_dir_atomically(&dir, "summary.csv", |staged| {
         fs::write(staged.join("summary.csv"), "half of a new res")?;
         Err::<(), FillError>("the disk filled up".into())
     });
     let err = result.unwrap_err();
     assert!(err.to_string().contains("the disk filled up"), "{err}");
-    assert_eq!(tree(&dir), old, "a failed write changed the old result");
+    assert_eq!(
+        read_tree(&dir),
+        old,
+        "a failed write changed the old result"
+    );
     assert_eq!(
         names(tmp.path()),
         ["out"],

@@ -1,12 +1,13 @@
 //! Result files: layout, contents, atomic replacement, and bit-identical output for the same
 //! scenario whatever the thread count.
 
+mod common;
+
 use arrow_array::Float64Array;
+use common::read_tree;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use spacearm_sim::{ScenarioOutcome, presets, run_scenario, write_results};
-use std::collections::BTreeMap;
 use std::fs;
-use std::path::Path;
 
 /// Case 4 (three controllers) shortened to 1.5 s, recorded every 20th sample.
 fn short_case4() -> ScenarioOutcome {
@@ -14,23 +15,6 @@ fn short_case4() -> ScenarioOutcome {
     s.sim.duration = 1.5;
     s.record.every = 20;
     run_scenario(&s.validate().unwrap())
-}
-
-fn read_tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in fs::read_dir(&d).unwrap() {
-            let p = entry.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
-                out.insert(rel, fs::read(&p).unwrap());
-            }
-        }
-    }
-    out
 }
 
 #[test]

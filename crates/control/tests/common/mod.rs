@@ -141,3 +141,35 @@ pub fn run<C: Controller<3> + ?Sized>(
     }
     Ok(out)
 }
+
+/// `sign(x)` with `sign(0) = 0` (docs/SPEC.md notation), written here independently of the
+/// crates' own `math::sign`.
+pub fn sgn(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// `sig(x)^a = |x|^a sign(x)` (docs/SPEC.md notation), independently of `math::sig`.
+pub fn sig(x: f64, a: f64) -> f64 {
+    x.abs().powf(a) * sgn(x)
+}
+
+/// The sample of the hand-checked adaptive steps: `e = 0`, `edot = 1` on every coordinate.
+///
+/// Then `s = 0 + 0 + 1 * sig(1)^(5/3) = 1`, `b2 g2 |edot|^(g2-1) = 5/3`, network input
+/// `x = (0, 1, 1)`.
+pub fn unit_rate_sample() -> ControlInput<3> {
+    ControlInput {
+        t: 0.0,
+        q: Vector::zeros(),
+        qdot: Vector::repeat(1.0),
+        q_d: Vector::zeros(),
+        qdot_d: Vector::zeros(),
+        qddot_d: Vector::zeros(),
+    }
+}
