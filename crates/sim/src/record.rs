@@ -206,6 +206,20 @@ pub fn write_number_io(out: &mut impl Write, v: f64) -> std::io::Result<()> {
     out.write_all(NumberBuffer::new().format(v).as_bytes())
 }
 
+/// Whether Rust writes finite `v` in plain notation (`0.00001` up to `1e16`, exclusive).
+fn is_plain(v: f64) -> bool {
+    v == 0.0 || (1e-5..1e16).contains(&v.abs())
+}
+
+/// Where zmij's exponent starts: its `e` is 3 to 5 bytes from the end (`e-7`, `e+16`, `e-300`).
+fn exponent_at(digits: &[u8]) -> Option<usize> {
+    let n = digits.len();
+    (3..=5)
+        .filter(|&k| n > k)
+        .map(|k| n - k)
+        .find(|&i| digits[i] == b'e')
+}
+
 /// Formats numbers as [`write_number`] does, on the stack: the shortest round-trip digits come
 /// from `zmij` (several times faster than `core::fmt`), rewritten into Rust's notation (`20`, not
 /// `20.0`; `1.5e-7`, not `1.5e-07`). The text is `format!("{v}")` (or `"{v:e}"` outside the plain
@@ -246,22 +260,19 @@ impl NumberBuffer {
         if v.is_infinite() {
             return if v > 0.0 { b"inf" } else { b"-inf" };
         }
-        let plain = v == 0.0 || (1e-5..1e16).contains(&v.abs());
+        let plain = is_plain(v);
         let digits = self.digits.format_finite(v).as_bytes();
-        // zmij's exponent is `e+dd` or `e-ddd`: its `e` is 4 or 5 bytes from the end.
-        let n = digits.len();
-        let exponent_at = [4, 5]
-            .into_iter()
-            .filter(|&k| n > k)
-            .map(|k| n - k)
-            .find(|&i| digits[i] == b'e');
-        match exponent_at {
+        match (exponent_at(digits), plain) {
             // zmij writes integers in its plain range as `20.0`; Rust as `20`.
-            None if plain => digits.strip_suffix(b".0").unwrap_or(digits),
-            // zmij writes exponents as `e+16` and `e-07`; Rust as `e16` and `e-7`.
-            Some(i) if !plain => {
-                let (mantissa, sign) = (&digits[..i], digits[i + 1]);
-                let mut magnitude = &digits[i + 2..];
+            (None, true) => digits.strip_suffix(b".0").unwrap_or(digits),
+            // zmij writes exponents as `e+16`; Rust as `e16` (and `e-7` alike).
+            (Some(i), false) => {
+                let mantissa = &digits[..i];
+                let (negative, mut magnitude) = match &digits[i + 1..] {
+                    [b'-', rest @ ..] => (true, rest),
+                    [b'+', rest @ ..] => (false, rest),
+                    rest => (false, rest),
+                };
                 while let [b'0', rest @ ..] = magnitude {
                     magnitude = rest;
                 }
@@ -269,14 +280,14 @@ impl NumberBuffer {
                 self.text[..len].copy_from_slice(mantissa);
                 self.text[len] = b'e';
                 len += 1;
-                if sign == b'-' {
+                if negative {
                     self.text[len] = b'-';
                     len += 1;
                 }
                 self.text[len..len + magnitude.len()].copy_from_slice(magnitude);
                 &self.text[..len + magnitude.len()]
             }
-            // The two notations' ranges disagree (never seen): let core::fmt decide.
+            // The two notations' ranges disagree (never seen, and tested): let core::fmt decide.
             _ => {
                 use std::fmt::Write as _;
                 let mut cursor = TextCursor {
@@ -292,6 +303,13 @@ impl NumberBuffer {
                 &self.text[..len]
             }
         }
+    }
+
+    /// Whether zmij's digits of finite `v` are rewritten without `core::fmt` (always, tested).
+    #[cfg(test)]
+    fn is_rewritten(&mut self, v: f64) -> bool {
+        let digits = self.digits.format_finite(v).as_bytes();
+        exponent_at(digits).is_some() != is_plain(v)
     }
 }
 
@@ -571,6 +589,12 @@ mod tests {
         let mut buffer = NumberBuffer::new();
         let mut ties = 0;
         for v in edges {
+            // zmij's notation is rewritten for every finite value, never left to core::fmt
+            // (which is correct too, but several times slower: 1.5e-7 once went that way).
+            assert!(
+                !v.is_finite() || buffer.is_rewritten(v),
+                "{v:e} falls back to core::fmt"
+            );
             let (ours, theirs) = (buffer.format(v), reference(v));
             if ours == theirs {
                 continue;
