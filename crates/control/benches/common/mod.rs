@@ -21,7 +21,7 @@ pub const PERIOD: f64 = 1e-4;
 pub const MID_TRANSIENT: f64 = 1.0;
 
 // docs/SPEC.md §2's reference and disturbance, from the tests' harness (one definition for both).
-#[path = "../../tests/common/mod.rs"]
+#[path = "../../tests/integration/common/mod.rs"]
 mod paper;
 pub use paper::{disturbance, reference};
 

@@ -2,10 +2,9 @@
 //! forward-Euler step, finiteness over a long uncertain run, and boundedness with leakage or
 //! projection.
 
-mod common;
 
 use approx::assert_relative_eq;
-use common::{Run, paper_robot, run, unit_rate_sample};
+use crate::common::{Run, paper_robot, run, unit_rate_sample};
 use spacearm_control::{
     Controller, NetworkParams, NftsmcRbf, NftsmcRbfConfig, NftsmcWnn, NftsmcWnnConfig,
     WaveletNetwork,

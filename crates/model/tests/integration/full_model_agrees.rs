@@ -23,7 +23,6 @@
 //! CoM stays there and the `q` motion must be the reduced model's. Both are integrated by the
 //! same RK4; they differ only by each one's `O(dt^4)` discretisation and round-off.
 
-mod common;
 
 use nalgebra::{SMatrix, SVector};
 use spacearm_model::{ChainParams, PlanarChain, Point2, Vector, forward_dynamics};
@@ -212,8 +211,8 @@ fn run<const N: usize, const F: usize>(
     observe(&q, &qdot, &x, &xdot);
     for step in 0..steps {
         let t = step as f64 * dt;
-        common::rk4_step(&mut reduced_accel, t, dt, &mut q, &mut qdot);
-        common::rk4_step(&mut full_accel, t, dt, &mut x, &mut xdot);
+        crate::common::rk4_step(&mut reduced_accel, t, dt, &mut q, &mut qdot);
+        crate::common::rk4_step(&mut full_accel, t, dt, &mut x, &mut xdot);
         observe(&q, &qdot, &x, &xdot);
     }
     report

@@ -1,9 +1,8 @@
 //! The paper's Case 3 (docs/SPEC.md §6) with NFTSMC-WNN converges, and runs that go wrong stop with a
 //! clear error and keep what they recorded.
 
-mod common;
 
-use common::{KeepAll, TestPd, paper_plant};
+use crate::common::{KeepAll, TestPd, paper_plant};
 use spacearm_control::{ControllerConfig, OpenLoopConfig, TorqueSignal, Vector};
 use spacearm_sim::runner::Quantity;
 use spacearm_sim::{

@@ -1,10 +1,9 @@
 //! Result files: layout, contents, atomic replacement, and bit-identical output for the same
 //! scenario whatever the thread count.
 
-mod common;
 
 use arrow_array::Float64Array;
-use common::read_tree;
+use crate::common::read_tree;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use spacearm_sim::{ScenarioOutcome, presets, run_scenario, write_results};
 use std::fs;

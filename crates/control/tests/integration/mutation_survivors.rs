@@ -10,9 +10,8 @@ use spacearm_control::{
 };
 use spacearm_model::{ChainParams, TwoLinkClosedForm};
 
-mod common;
 
-use common::unit_rate_sample;
+use crate::common::unit_rate_sample;
 
 fn config_error(config: ControllerConfig) -> String {
     match AnyController::<3>::new(&config) {

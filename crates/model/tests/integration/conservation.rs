@@ -13,7 +13,6 @@
 //! and the drift is in practice round-off (measured: about `5e-14` for both quantities, printed
 //! by each test). Asserted: relative drift below `1e-10` of the initial value for both.
 
-mod common;
 
 use spacearm_model::{
     ChainParams, Dynamics, PlanarChain, TwoLinkClosedForm, Vector, forward_dynamics,
@@ -42,7 +41,7 @@ fn free_drift<const N: usize>(
     };
     let (mut energy_drift, mut momentum_drift) = (0.0_f64, 0.0_f64);
     for step in 0..STEPS {
-        common::rk4_step(&mut accel, step as f64 * DT, DT, &mut q, &mut qdot);
+        crate::common::rk4_step(&mut accel, step as f64 * DT, DT, &mut q, &mut qdot);
         energy_drift = energy_drift.max((energy(&q, &qdot) - t0).abs() / t0);
         momentum_drift = momentum_drift.max((angular_momentum(&q, &qdot) - l0).abs() / l0.abs());
     }

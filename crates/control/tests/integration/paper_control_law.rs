@@ -20,10 +20,9 @@
 //! Everything below is computed here from the formulas, independently of the crate's pieces; the
 //! plant's acceleration comes from the model crate's forward dynamics.
 
-mod common;
 
 use approx::assert_relative_eq;
-use common::{sgn, sig};
+use crate::common::{sgn, sig};
 use proptest::prelude::*;
 use spacearm_control::{
     AnyController, ControlInput, Controller, ControllerConfig, Nftsmc, NftsmcConfig, NftsmcWnn,

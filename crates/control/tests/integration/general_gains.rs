@@ -14,9 +14,8 @@
 //! Every expected value is computed in this file from those formulas (node values from the
 //! Mexican hat / Gaussian written out below), never read back from the crate.
 
-mod common;
 
-use common::{paper_robot, sgn, sig};
+use crate::common::{paper_robot, sgn, sig};
 use spacearm_control::{
     AnyController, ComputedTorquePdConfig, ControlInput, Controller, ControllerConfig, Nftsm,
     NftsmcConfig, NftsmcRbf, NftsmcRbfConfig, NftsmcWnn, NftsmcWnnConfig, PerCoordinate,

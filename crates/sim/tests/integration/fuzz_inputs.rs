@@ -4,7 +4,7 @@
 //! not TOML).
 //!
 //! 256 cases per property by default (CI); `SPACEARM_FUZZ_CASES=1000000 cargo test --release -p
-//! spacearm-sim --test fuzz_inputs` for a long run.
+//! spacearm-sim --test integration fuzz_inputs` for a long run.
 
 use proptest::prelude::*;
 use spacearm_sim::overrides::{apply_all, parse_override};

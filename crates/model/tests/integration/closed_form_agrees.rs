@@ -6,7 +6,6 @@
 //! only by a few ulps of the matrices' natural scales: `max |D|` for `D` and `max |D| |qdot|_inf`
 //! for `H`. Asserted: `1e-13` of that scale per entry.
 
-mod common;
 
 use approx::relative_eq;
 use proptest::prelude::*;
@@ -20,7 +19,7 @@ fn check(params: ChainParams<3>, q: Vector<3>, qdot: Vector<3>) -> Result<(), Te
     chain.mass_and_coriolis(&q, &qdot, &mut d_chain, &mut h_chain);
     closed.mass_and_coriolis(&q, &qdot, &mut d_closed, &mut h_closed);
 
-    let d_scale = common::max_abs(&d_chain);
+    let d_scale = crate::common::max_abs(&d_chain);
     prop_assert!(
         relative_eq!(
             d_chain,
@@ -51,21 +50,21 @@ fn check(params: ChainParams<3>, q: Vector<3>, qdot: Vector<3>) -> Result<(), Te
 }
 
 proptest! {
-    #![proptest_config(common::config(512))]
+    #![proptest_config(crate::common::config(512))]
 
     #[test]
     fn closed_form_matches_chain_random_parameters(
-        params in common::params::<3>(),
-        q in common::angles::<3>(),
-        qdot in common::rates::<3>(),
+        params in crate::common::params::<3>(),
+        q in crate::common::angles::<3>(),
+        qdot in crate::common::rates::<3>(),
     ) {
         check(params, q, qdot)?;
     }
 
     #[test]
     fn closed_form_matches_chain_paper_parameters(
-        q in common::angles::<3>(),
-        qdot in common::rates::<3>(),
+        q in crate::common::angles::<3>(),
+        qdot in crate::common::rates::<3>(),
     ) {
         check(ChainParams::paper(), q, qdot)?;
     }

@@ -13,7 +13,6 @@
 //! with step `h` then errs by at most `h^2 S r^3 / 6` (truncation) plus `c eps S / h` (round-off
 //! of the two evaluations, `c = 4 N^2` is generous), and the test asserts twice that total.
 
-mod common;
 
 use proptest::prelude::*;
 use spacearm_model::{ChainParams, Dynamics, Matrix, PlanarChain, Vector};
@@ -50,7 +49,7 @@ fn check_skew<const N: usize>(
     let n = ddot - 2.0 * hm;
     let sym = n + n.transpose();
     let tol = 2.0 * (2.0 * fd_error_bound::<N>(scale, h, r) + 8.0 * f64::EPSILON * scale * r);
-    let worst = common::max_abs(&sym);
+    let worst = crate::common::max_abs(&sym);
     prop_assert!(
         worst <= tol,
         "Ddot - 2H not skew: max |N + N^T| = {worst:e} > {tol:e}\nN = {n}"
@@ -85,7 +84,7 @@ fn check_christoffel<const N: usize>(
     // Each H entry sums three derivative errors per |qdot_i|, halved.
     let tol = 2.0 * 1.5 * fd_error_bound::<N>(scale, h, 1.0) * qdot.lp_norm(1)
         + 8.0 * f64::EPSILON * scale * qdot.lp_norm(1);
-    let worst = common::max_abs(&(hm - expected));
+    let worst = crate::common::max_abs(&(hm - expected));
     prop_assert!(
         worst <= tol,
         "H differs from the Christoffel form of D by {worst:e} > {tol:e}\nH = {hm}\nexpected = {expected}"
@@ -96,22 +95,22 @@ fn check_christoffel<const N: usize>(
 macro_rules! christoffel_for {
     ($($skew:ident, $form:ident: $n:literal;)*) => {
         proptest! {
-            #![proptest_config(common::config(64))]
+            #![proptest_config(crate::common::config(64))]
             $(
                 #[test]
                 fn $skew(
-                    params in common::params::<$n>(),
-                    q in common::angles::<$n>(),
-                    qdot in common::rates::<$n>(),
+                    params in crate::common::params::<$n>(),
+                    q in crate::common::angles::<$n>(),
+                    qdot in crate::common::rates::<$n>(),
                 ) {
                     check_skew(params, q, qdot)?;
                 }
 
                 #[test]
                 fn $form(
-                    params in common::params::<$n>(),
-                    q in common::angles::<$n>(),
-                    qdot in common::rates::<$n>(),
+                    params in crate::common::params::<$n>(),
+                    q in crate::common::angles::<$n>(),
+                    qdot in crate::common::rates::<$n>(),
                 ) {
                     check_christoffel(params, q, qdot)?;
                 }

@@ -14,7 +14,6 @@
 //! Independence of `q0`: rotating the whole system about its fixed CoM changes no relative
 //! velocity or angular rate, so `T` (hence `D`) cannot depend on `q0`.
 
-mod common;
 
 use approx::relative_eq;
 use proptest::prelude::*;
@@ -24,7 +23,7 @@ fn check_spd<const N: usize>(params: ChainParams<N>, q: Vector<N>) -> Result<(),
     let chain = PlanarChain::new(params);
     let mut d = Matrix::<N>::zeros();
     chain.mass_matrix(&q, &mut d);
-    let scale = common::max_abs(&d);
+    let scale = crate::common::max_abs(&d);
     prop_assert!(d.iter().all(|v| v.is_finite()), "D not finite: {d}");
     // Symmetry to round-off (the suffix sums add the two triangles in different orders).
     prop_assert!(
@@ -59,7 +58,7 @@ fn check_q0_free<const N: usize>(
     q_rot[0] = other_q0;
     chain.mass_matrix(&q_rot, &mut d_rot);
     // Only round-off of the absolute angles phi_k = q0 + … separates the two.
-    let scale = common::max_abs(&d);
+    let scale = crate::common::max_abs(&d);
     prop_assert!(
         relative_eq!(d, d_rot, epsilon = 1e-13 * scale, max_relative = 1e-13),
         "D depends on q0: {d} vs {d_rot}"
@@ -70,17 +69,17 @@ fn check_q0_free<const N: usize>(
 macro_rules! spd_for {
     ($($name:ident, $q0_name:ident: $n:literal;)*) => {
         proptest! {
-            #![proptest_config(common::config(128))]
+            #![proptest_config(crate::common::config(128))]
             $(
                 #[test]
-                fn $name(params in common::params::<$n>(), q in common::angles::<$n>()) {
+                fn $name(params in crate::common::params::<$n>(), q in crate::common::angles::<$n>()) {
                     check_spd(params, q)?;
                 }
 
                 #[test]
                 fn $q0_name(
-                    params in common::params::<$n>(),
-                    q in common::angles::<$n>(),
+                    params in crate::common::params::<$n>(),
+                    q in crate::common::angles::<$n>(),
                     other_q0 in -10.0f64..10.0,
                 ) {
                     check_q0_free(params, q, other_q0)?;

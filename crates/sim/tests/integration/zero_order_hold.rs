@@ -5,9 +5,8 @@
 //! at `t_k`, every stage evaluation until the next sample must use exactly the torque that
 //! sample holds, at a time inside `[t_k, t_k + Tc]`.
 
-mod common;
 
-use common::{TestPd, paper_plant};
+use crate::common::{TestPd, paper_plant};
 use spacearm_control::Vector;
 use spacearm_model::ModelError;
 use spacearm_sim::disturbance::paper_disturbance;

@@ -6,7 +6,6 @@
 //! by `c N eps |D| |x|` plus the round-off of forming `b = tau - H qdot`. Asserted, per entry:
 //! `1e-12 (max|D| |qddot|_inf + max|H| |qdot|_inf + |tau|_inf)`, a generous `c N`.
 
-mod common;
 
 use proptest::prelude::*;
 use spacearm_model::{
@@ -22,7 +21,7 @@ fn check<const N: usize>(
     let (mut d, mut h) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
     model.mass_and_coriolis(&q, &qdot, &mut d, &mut h);
     let residual = d * qddot + h * qdot - tau;
-    let scale = common::max_abs(&d) * qddot.amax() + common::max_abs(&h) * qdot.amax() + tau.amax();
+    let scale = crate::common::max_abs(&d) * qddot.amax() + crate::common::max_abs(&h) * qdot.amax() + tau.amax();
     prop_assert!(
         residual.amax() <= 1e-12 * scale,
         "D qddot + H qdot - tau = {residual} (scale {scale:e})"
@@ -35,13 +34,13 @@ fn torques<const N: usize>() -> impl Strategy<Value = Vector<N>> {
 }
 
 proptest! {
-    #![proptest_config(common::config(128))]
+    #![proptest_config(crate::common::config(128))]
 
     #[test]
     fn solves_equations_of_motion_two_links(
-        params in common::params::<3>(),
-        q in common::angles::<3>(),
-        qdot in common::rates::<3>(),
+        params in crate::common::params::<3>(),
+        q in crate::common::angles::<3>(),
+        qdot in crate::common::rates::<3>(),
         tau in torques::<3>(),
     ) {
         check(&PlanarChain::new(params), q, qdot, tau)?;
@@ -50,9 +49,9 @@ proptest! {
 
     #[test]
     fn solves_equations_of_motion_four_links(
-        params in common::params::<5>(),
-        q in common::angles::<5>(),
-        qdot in common::rates::<5>(),
+        params in crate::common::params::<5>(),
+        q in crate::common::angles::<5>(),
+        qdot in crate::common::rates::<5>(),
         tau in torques::<5>(),
     ) {
         check(&PlanarChain::new(params), q, qdot, tau)?;

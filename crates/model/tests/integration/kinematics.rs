@@ -9,7 +9,6 @@
 //! The last test ties positions to `D`: the kinetic energy of the bodies' velocities, taken by
 //! central differences of `positions()`, equals `1/2 qdot^T D qdot`.
 
-mod common;
 
 use approx::relative_eq;
 use proptest::prelude::*;
@@ -94,18 +93,18 @@ fn check_velocity_kinematics<const N: usize>(
 macro_rules! kinematics_for {
     ($($geometry:ident, $velocity:ident: $n:literal;)*) => {
         proptest! {
-            #![proptest_config(common::config(64))]
+            #![proptest_config(crate::common::config(64))]
             $(
                 #[test]
-                fn $geometry(params in common::params::<$n>(), q in common::angles::<$n>()) {
+                fn $geometry(params in crate::common::params::<$n>(), q in crate::common::angles::<$n>()) {
                     check_geometry(params, q)?;
                 }
 
                 #[test]
                 fn $velocity(
-                    params in common::params::<$n>(),
-                    q in common::angles::<$n>(),
-                    qdot in common::rates::<$n>(),
+                    params in crate::common::params::<$n>(),
+                    q in crate::common::angles::<$n>(),
+                    qdot in crate::common::rates::<$n>(),
                 ) {
                     check_velocity_kinematics(params, q, qdot)?;
                 }

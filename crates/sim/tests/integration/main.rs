@@ -1,0 +1,25 @@
+//! The simulator's integration tests: one binary, one module per concern (named by what it
+//! protects), so that a change to the crate relinks one test executable instead of one per file.
+//! `no_allocation.rs` stays a binary of its own: it installs a counting global allocator.
+//!
+//! One module alone: `cargo test -p spacearm-sim --test integration fuzz_inputs`.
+
+mod common;
+
+mod atomic_replace;
+mod fuzz_inputs;
+mod hardware_loop;
+mod integrator_accuracy;
+mod limits;
+mod metrics_analytic;
+mod metrics_edges;
+mod paper_case3;
+mod presets_spec;
+mod result_files;
+mod robot_sizes;
+mod robust_preset;
+mod sampled_loop;
+mod scenario_files;
+mod spatial_scenarios;
+mod sweep_plans;
+mod zero_order_hold;
