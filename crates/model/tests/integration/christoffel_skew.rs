@@ -13,7 +13,6 @@
 //! with step `h` then errs by at most `h^2 S r^3 / 6` (truncation) plus `c eps S / h` (round-off
 //! of the two evaluations, `c = 4 N^2` is generous), and the test asserts twice that total.
 
-
 use proptest::prelude::*;
 use spacearm_model::{ChainParams, Dynamics, Matrix, PlanarChain, Vector};
 

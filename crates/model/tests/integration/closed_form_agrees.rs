@@ -6,7 +6,6 @@
 //! only by a few ulps of the matrices' natural scales: `max |D|` for `D` and `max |D| |qdot|_inf`
 //! for `H`. Asserted: `1e-13` of that scale per entry.
 
-
 use approx::relative_eq;
 use proptest::prelude::*;
 use spacearm_model::{ChainParams, Dynamics, Matrix, PlanarChain, TwoLinkClosedForm, Vector};

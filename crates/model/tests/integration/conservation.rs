@@ -13,7 +13,6 @@
 //! and the drift is in practice round-off (measured: about `5e-14` for both quantities, printed
 //! by each test). Asserted: relative drift below `1e-10` of the initial value for both.
 
-
 use spacearm_model::{
     ChainParams, Dynamics, PlanarChain, TwoLinkClosedForm, Vector, forward_dynamics,
 };

@@ -6,7 +6,6 @@
 //! by `c N eps |D| |x|` plus the round-off of forming `b = tau - H qdot`. Asserted, per entry:
 //! `1e-12 (max|D| |qddot|_inf + max|H| |qdot|_inf + |tau|_inf)`, a generous `c N`.
 
-
 use proptest::prelude::*;
 use spacearm_model::{
     ChainParams, Dynamics, Matrix, ModelError, PlanarChain, TwoLinkClosedForm, Vector,
@@ -21,7 +20,9 @@ fn check<const N: usize>(
     let (mut d, mut h) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
     model.mass_and_coriolis(&q, &qdot, &mut d, &mut h);
     let residual = d * qddot + h * qdot - tau;
-    let scale = crate::common::max_abs(&d) * qddot.amax() + crate::common::max_abs(&h) * qdot.amax() + tau.amax();
+    let scale = crate::common::max_abs(&d) * qddot.amax()
+        + crate::common::max_abs(&h) * qdot.amax()
+        + tau.amax();
     prop_assert!(
         residual.amax() <= 1e-12 * scale,
         "D qddot + H qdot - tau = {residual} (scale {scale:e})"

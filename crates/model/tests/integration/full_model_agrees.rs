@@ -23,7 +23,6 @@
 //! CoM stays there and the `q` motion must be the reduced model's. Both are integrated by the
 //! same RK4; they differ only by each one's `O(dt^4)` discretisation and round-off.
 
-
 use nalgebra::{SMatrix, SVector};
 use spacearm_model::{ChainParams, PlanarChain, Point2, Vector, forward_dynamics};
 

@@ -14,7 +14,6 @@
 //! Independence of `q0`: rotating the whole system about its fixed CoM changes no relative
 //! velocity or angular rate, so `T` (hence `D`) cannot depend on `q0`.
 
-
 use approx::relative_eq;
 use proptest::prelude::*;
 use spacearm_model::{ChainParams, Dynamics, Matrix, PlanarChain, Vector};

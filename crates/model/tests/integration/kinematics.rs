@@ -9,7 +9,6 @@
 //! The last test ties positions to `D`: the kinetic energy of the bodies' velocities, taken by
 //! central differences of `positions()`, equals `1/2 qdot^T D qdot`.
 
-
 use approx::relative_eq;
 use proptest::prelude::*;
 use spacearm_model::{ChainParams, PlanarChain, Point2, Vector};

@@ -7,7 +7,7 @@ use proptest::prelude::*;
 use spacearm_model::{ChainParams, Matrix};
 
 /// A proptest configuration with `cases` cases that stores failing seeds beside the test file
-/// (`tests/<name>.proptest-regressions`); the default looks for a `lib.rs` above `tests/` and warns.
+/// (`tests/integration/<name>.proptest-regressions`); the default looks for a `lib.rs` above `tests/` and warns.
 pub fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
         cases,
