@@ -2,9 +2,8 @@
 //! forward-Euler step, finiteness over a long uncertain run, and boundedness with leakage or
 //! projection.
 
-
-use approx::assert_relative_eq;
 use crate::common::{Run, paper_robot, run, unit_rate_sample};
+use approx::assert_relative_eq;
 use spacearm_control::{
     Controller, NetworkParams, NftsmcRbf, NftsmcRbfConfig, NftsmcWnn, NftsmcWnnConfig,
     WaveletNetwork,

@@ -2,7 +2,6 @@
 //! coordinate, that coordinate's weights and `N_hat` stay where they are; the other coordinates
 //! keep learning, and with the option off every coordinate learns as before.
 
-
 use crate::common::{Run, paper_robot, run};
 use spacearm_control::{
     BuildController, Controller, NftsmcWnn, NftsmcWnnConfig, PerCoordinate, Vector,

@@ -5,7 +5,6 @@
 //! Sampled data as in docs/SPEC.md §4: `Tc = 1e-4 s`, zero-order hold, one RK4 step per period. Run with
 //! `--nocapture` to see the measured convergence times (the last sample with `|e_i| > 1e-3`).
 
-
 use crate::common::{Run, paper_robot, run};
 use spacearm_control::{AnyController, Controller, ControllerConfig};
 use spacearm_model::Vector;

@@ -14,7 +14,6 @@
 //! Every expected value is computed in this file from those formulas (node values from the
 //! Mexican hat / Gaussian written out below), never read back from the crate.
 
-
 use crate::common::{paper_robot, sgn, sig};
 use spacearm_control::{
     AnyController, ComputedTorquePdConfig, ControlInput, Controller, ControllerConfig, Nftsm,

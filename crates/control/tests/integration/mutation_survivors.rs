@@ -10,7 +10,6 @@ use spacearm_control::{
 };
 use spacearm_model::{ChainParams, TwoLinkClosedForm};
 
-
 use crate::common::unit_rate_sample;
 
 fn config_error(config: ControllerConfig) -> String {

@@ -20,9 +20,8 @@
 //! Everything below is computed here from the formulas, independently of the crate's pieces; the
 //! plant's acceleration comes from the model crate's forward dynamics.
 
-
-use approx::assert_relative_eq;
 use crate::common::{sgn, sig};
+use approx::assert_relative_eq;
 use proptest::prelude::*;
 use spacearm_control::{
     AnyController, ControlInput, Controller, ControllerConfig, Nftsmc, NftsmcConfig, NftsmcWnn,

@@ -9,7 +9,6 @@
 //! the very file it has open); and a write that fails half way leaves the old folder exactly as
 //! it was, with nothing staged left behind.
 
-
 use crate::common::read_tree;
 use spacearm_sim::output::write_dir_atomically;
 use std::fs;

@@ -2,7 +2,6 @@
 //! delivered torque, and the record and metrics keep the true state; with every element off a
 //! run is bit-identical to one without them.
 
-
 use crate::common::{TestPd, paper_plant};
 use spacearm_control::{ControlError, ControlInput, Controller, Dynamics, Signals, Vector};
 use spacearm_sim::hardware::{ActuatorSpec, HardwareParams, SensorSpec};

@@ -4,7 +4,6 @@
 //! sample instant (`Tc` is a whole multiple of `dt`), so on each interval the right-hand side
 //! is smooth and RK4's global error must fall as `dt^4`.
 
-
 use crate::common::{distance, open_loop_final};
 use spacearm_sim::{DopriSettings, Integrator};
 

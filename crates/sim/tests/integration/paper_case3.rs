@@ -1,7 +1,6 @@
 //! The paper's Case 3 (docs/SPEC.md §6) with NFTSMC-WNN converges, and runs that go wrong stop with a
 //! clear error and keep what they recorded.
 
-
 use crate::common::{KeepAll, TestPd, paper_plant};
 use spacearm_control::{ControllerConfig, OpenLoopConfig, TorqueSignal, Vector};
 use spacearm_sim::runner::Quantity;

@@ -1,9 +1,8 @@
 //! Result files: layout, contents, atomic replacement, and bit-identical output for the same
 //! scenario whatever the thread count.
 
-
-use arrow_array::Float64Array;
 use crate::common::read_tree;
+use arrow_array::Float64Array;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use spacearm_sim::{ScenarioOutcome, presets, run_scenario, write_results};
 use std::fs;

@@ -13,7 +13,6 @@
 //!   recorded state at `t_k` with the recorded torque held, and arrives at the recorded state at
 //!   `t_k + Tc` (to round-off).
 
-
 use crate::common::{KeepAll, paper_plant};
 use spacearm_control::{
     ControlError, ControlInput, Controller, Dynamics, OpenLoop, OpenLoopConfig, Signals,

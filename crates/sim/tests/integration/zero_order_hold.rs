@@ -5,7 +5,6 @@
 //! at `t_k`, every stage evaluation until the next sample must use exactly the torque that
 //! sample holds, at a time inside `[t_k, t_k + Tc]`.
 
-
 use crate::common::{TestPd, paper_plant};
 use spacearm_control::Vector;
 use spacearm_model::ModelError;
