@@ -82,3 +82,36 @@ fn roots_powers_and_inverse_functions() {
     assert!(close(atan2(-1.0, 0.0), -FRAC_PI_2, 1.0));
     assert_eq!(atan2(0.0, 2.0), 0.0);
 }
+
+#[test]
+fn signed_powers_keep_the_sign_and_vanish_at_zero() {
+    use spacearm_model::math::sig;
+    assert_eq!(sig(-8.0, 1.0 / 3.0), -2.0);
+    assert_eq!(sig(4.0, 0.5), 2.0);
+    assert_eq!(sig(-2.0, 2.0), -4.0);
+    assert_eq!(sig(3.0, 0.0), 1.0);
+    // sig(0)^a = 0 for a > 0: |0|^a sign(0), never 0/0.
+    assert_eq!(sig(0.0, 0.5), 0.0);
+    assert_eq!(sig(-0.0, 5.0 / 3.0), 0.0);
+}
+
+#[test]
+fn exponent_pairs_share_a_root_only_when_their_denominators_agree() {
+    use spacearm_model::math::Exponent;
+    let (half, third, two_thirds) = (
+        Exponent::new(0.5),
+        Exponent::new(1.0 / 3.0),
+        Exponent::new(2.0 / 3.0),
+    );
+    // Different denominators: a square root and a cube root, each its own.
+    assert_eq!(half.pow_pair(&third, 64.0), (8.0, 4.0));
+    assert_eq!(third.pow_pair(&half, 64.0), (4.0, 8.0));
+    // The same denominator: one cube root serves both.
+    assert_eq!(two_thirds.pow_pair(&third, 27.0), (9.0, 3.0));
+    assert_eq!(third.pow_pair(&two_thirds, 27.0), (3.0, 9.0));
+    // A general exponent pairs with anything through powf.
+    let general = Exponent::new(0.37);
+    let (a, b) = general.pow_pair(&half, 2.0);
+    assert!(close(a, 2f64.powf(0.37), 2.0), "{a}");
+    assert_eq!(b, std::f64::consts::SQRT_2);
+}

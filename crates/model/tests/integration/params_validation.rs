@@ -166,3 +166,20 @@ fn perturbed_revalidates() {
     let err = p.perturbed([f64::NAN, 0.0, 0.0], [0.0; 3]).unwrap_err();
     assert_rejected(err, "masses", 0, f64::NAN, ParamRule::Finite);
 }
+
+#[test]
+fn valid_parameters_are_kept_as_given() {
+    // Every field different, and no length 1 (the paper's), so a swapped or constant accessor
+    // shows.
+    let p = ChainParams::<3>::new(
+        [30.0, 5.0, 2.0],
+        [12.0, 0.7, 0.4],
+        [1.25, 0.9, 0.6],
+        [0.0, 0.4, 0.35],
+    )
+    .unwrap();
+    assert_eq!(p.masses(), &[30.0, 5.0, 2.0]);
+    assert_eq!(p.inertias(), &[12.0, 0.7, 0.4]);
+    assert_eq!(p.lengths(), &[1.25, 0.9, 0.6]);
+    assert_eq!(p.com_offsets(), &[0.0, 0.4, 0.35]);
+}
