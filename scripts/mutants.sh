@@ -56,6 +56,10 @@ for a in "$@"; do
     case "$a" in --in-place | -j* | --jobs*) jobs=() ;; esac
 done
 
+# Mutants fail proptest properties on purpose: their "regressions" must not be saved into the
+# tree (which `--in-place` would do).
+export PROPTEST_DISABLE_FAILURE_PERSISTENCE=1
+
 start=$(date +%s)
 status=0
 cargo mutants "${jobs[@]}" "${args[@]}" "$@" || status=$?

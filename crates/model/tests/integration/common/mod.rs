@@ -7,13 +7,18 @@ use proptest::prelude::*;
 use spacearm_model::{ChainParams, Matrix};
 
 /// A proptest configuration with `cases` cases that stores failing seeds beside the test file
-/// (`tests/integration/<name>.proptest-regressions`); the default looks for a `lib.rs` above `tests/` and warns.
+/// (`tests/integration/<name>.proptest-regressions`); the default looks for a `lib.rs` above
+/// `tests/` and warns. `PROPTEST_DISABLE_FAILURE_PERSISTENCE` (set by `scripts/mutants.sh`, whose
+/// mutants fail on purpose) stores nothing.
 pub fn config(cases: u32) -> ProptestConfig {
+    let persist = std::env::var_os("PROPTEST_DISABLE_FAILURE_PERSISTENCE").is_none();
     ProptestConfig {
         cases,
-        failure_persistence: Some(Box::new(
-            proptest::test_runner::FileFailurePersistence::WithSource("proptest-regressions"),
-        )),
+        failure_persistence: persist.then(|| {
+            Box::new(proptest::test_runner::FileFailurePersistence::WithSource(
+                "proptest-regressions",
+            )) as Box<dyn proptest::test_runner::FailurePersistence>
+        }),
         ..ProptestConfig::default()
     }
 }
