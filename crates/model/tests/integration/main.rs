@@ -19,5 +19,6 @@ mod math_wrappers;
 mod params_serde;
 mod params_validation;
 mod rotations_by_hand;
+mod spatial_capacity;
 mod spatial_invariants;
 mod spec_test_vectors;

@@ -115,3 +115,14 @@ fn exponent_pairs_share_a_root_only_when_their_denominators_agree() {
     assert!(close(a, 2f64.powf(0.37), 2.0), "{a}");
     assert_eq!(b, std::f64::consts::SQRT_2);
 }
+
+#[test]
+fn exponents_with_a_whole_part_of_three_or_more() {
+    use spacearm_model::math::Exponent;
+    assert_eq!(Exponent::new(3.0).pow(2.0), 8.0);
+    assert_eq!(Exponent::new(8.0).pow(1.5), 25.628_906_25);
+    assert_eq!(Exponent::new(5.0).pow(2.0), 32.0);
+    assert_eq!(Exponent::new(10.0 / 3.0).pow(8.0), 1024.0);
+    assert_eq!(Exponent::new(-3.0).pow(2.0), 0.125);
+    assert_eq!(Exponent::new(7.0 / 2.0).pow(4.0), 128.0);
+}

@@ -68,3 +68,20 @@ fn wrong_lengths_and_unknown_or_missing_fields_are_rejected() {
         "missing `masses` accepted"
     );
 }
+
+#[test]
+fn arrays_of_the_wrong_length_are_rejected_with_the_length_found() {
+    let base = "inertias = [16.67, 1.5, 1.5]\nlengths = [1.0, 1.0, 1.0]\n\
+                com_offsets = [0.0, 0.5, 0.5]\n";
+    // Too long: the fourth element is one past the three expected.
+    let err = toml::from_str::<ChainParams<3>>(&format!("masses = [40.0, 4.0, 3.0, 2.0]\n{base}"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("invalid length 4"), "{err}");
+    assert!(err.contains("a list of exactly 3 numbers"), "{err}");
+    // Too short: only two found.
+    let err = toml::from_str::<ChainParams<3>>(&format!("masses = [40.0, 4.0]\n{base}"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("invalid length 2"), "{err}");
+}

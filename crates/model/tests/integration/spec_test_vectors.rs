@@ -103,3 +103,21 @@ fn closed_form_matches_spec_vectors() {
         "TwoLinkClosedForm",
     );
 }
+
+#[test]
+fn closed_form_constants_are_spec_section_1s_for_the_paper_robot() {
+    // docs/SPEC.md §1 with m = [40, 4, 3] kg (M = 47), I = [16.67, 1.5, 1.5] kg·m², L0 = L1 = 1 m,
+    // Lc1 = Lc2 = 0.5 m, worked out by hand as fractions of 47.
+    let want = [
+        16.67 + 40.0 * 7.0 / 47.0,         // a1 = I0 + m0 (m1 + m2) L0² / M
+        1.5 + (40.0 + 120.0 + 3.0) / 47.0, // a2: m0 m1 Lc1² + m0 m2 L1² + m1 m2 (L1 - Lc1)²
+        1.5 + 33.0 / 47.0,                 // a3 = I2 + (m0 + m1) m2 Lc2² / M
+        200.0 / 47.0,                      // a4 = m0 L0 (m1 Lc1 + m2 L1) / M
+        60.0 / 47.0,                       // a5 = m0 m2 L0 Lc2 / M
+        63.0 / 47.0,                       // a6 = m2 Lc2 (m0 L1 + m1 (L1 - Lc1)) / M
+    ];
+    let got = TwoLinkClosedForm::new(ChainParams::<3>::paper());
+    for (k, (g, w)) in got.constants().iter().zip(want).enumerate() {
+        assert!((g - w).abs() <= 1e-14 * w, "a{} = {g}, by hand {w}", k + 1);
+    }
+}
