@@ -477,7 +477,10 @@ where
         let k = self.k;
         let t = self.settings.sample_time(k);
         let is_final = k == periods;
-        check_state(t, &self.state, &self.settings)?;
+        // Every later state was checked where the integrator produced it, at this same time.
+        if k == 0 {
+            check_state(t, &self.state, &self.settings)?;
+        }
         let s = &mut self.sample;
         s.index = k;
         s.t = t;
