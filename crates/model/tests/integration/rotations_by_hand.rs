@@ -1,7 +1,9 @@
 //! Small functions that a sample of `cargo mutants` on this crate found unchecked, against
 //! closed forms: `math::exp`, the quaternion of a rotation by more than 120° (where the trace
 //! is negative and Shepperd's method takes its other branches), the rotation vector of a
-//! quaternion of a tiny angle, and the parallel-axis theorem of a spatial inertia.
+//! quaternion of a tiny angle, the parallel-axis theorem of a spatial inertia; then Rodrigues'
+//! rotation, roll-pitch-yaw, principal rotation vectors for either quaternion sign, and spatial
+//! inertias adding as bodies do.
 //!
 //! A rotation by `a` about the unit axis `u` has the quaternion `(cos(a/2), sin(a/2) u)`
 //! (scalar first) and the rotation vector `a u`.
@@ -104,4 +106,129 @@ fn spatial_inertia_shifts_by_the_parallel_axis_theorem() {
         "{}",
         si.rotational
     );
+}
+
+/// `|a - b|` entry by entry, at most `tol`.
+fn near(a: &Mat3, b: &Mat3, tol: f64) -> bool {
+    (a - b).amax() <= tol
+}
+
+#[test]
+fn rodrigues_rotation_about_an_axis_is_the_right_hand_rotation() {
+    use spacearm_model::spatial::algebra::rotation_about;
+    for (k, axis) in [
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::new(0.0, 0.0, 1.0),
+    ]
+    .iter()
+    .enumerate()
+    {
+        for a in [0.3, std::f64::consts::FRAC_PI_2, 2.5, -1.1] {
+            assert!(
+                near(&rotation_about(axis, a), &about(k, a), 1e-15),
+                "about axis {k} by {a}"
+            );
+        }
+    }
+    // A general unit axis: the axis is fixed, a perpendicular vector turns by the angle.
+    let u = Vec3::new(2.0, -1.0, 2.0) / 3.0;
+    let r = rotation_about(&u, 0.8);
+    assert!((r * u - u).amax() <= 1e-15);
+    let p = Vec3::new(1.0, 2.0, 0.0) / 5f64.sqrt(); // p · u = 0
+    let turned = r * p;
+    assert!((turned.dot(&p) - 0.8f64.cos()).abs() <= 1e-15);
+    // Right-handed: p turns towards u × p.
+    assert!((turned.dot(&u.cross(&p)) - 0.8f64.sin()).abs() <= 1e-15);
+}
+
+#[test]
+fn roll_pitch_yaw_is_rz_ry_rx_and_the_origin_keeps_it() {
+    use spacearm_model::spatial::Pose;
+    use spacearm_model::spatial::algebra::rotation_rpy;
+    let (roll, pitch, yaw) = (0.4, -0.9, 2.1);
+    let want = about(2, yaw) * about(1, pitch) * about(0, roll);
+    assert!(near(&rotation_rpy([roll, pitch, yaw]), &want, 1e-15));
+    // Roll first: y turns to z under roll = 90°, then z to x under pitch = 90°.
+    let r = rotation_rpy([
+        std::f64::consts::FRAC_PI_2,
+        std::f64::consts::FRAC_PI_2,
+        0.0,
+    ]);
+    assert!((r * Vec3::new(0.0, 1.0, 0.0) - Vec3::new(1.0, 0.0, 0.0)).amax() <= 1e-15);
+    let pose = Pose::from_xyz_rpy([0.3, -1.2, 0.7], [roll, pitch, yaw]);
+    assert_eq!(pose.translation, Vec3::new(0.3, -1.2, 0.7));
+    assert!(near(&pose.rotation, &want, 1e-15));
+}
+
+#[test]
+fn rotation_vectors_are_principal_for_either_quaternion_sign() {
+    use spacearm_model::spatial::chart::{exp_so3, log_so3};
+    // The quaternion of 0.6 rad about u = (2, -1, 2)/3 and its negative (the same rotation).
+    let u = Vec3::new(2.0, -1.0, 2.0) / 3.0;
+    let (s, c) = 0.3f64.sin_cos();
+    for q in [
+        [c, s * u[0], s * u[1], s * u[2]],
+        [-c, -s * u[0], -s * u[1], -s * u[2]],
+    ] {
+        let theta = log_quaternion(&q);
+        assert!((theta - u * 0.6).amax() <= 1e-15, "{q:?}: {theta}");
+    }
+    // log and exp invert each other below pi.
+    let theta = Vec3::new(0.5, -1.2, 0.9);
+    assert!((log_so3(&exp_so3(&theta)) - theta).amax() <= 1e-14);
+    assert!(near(
+        &exp_so3(&theta),
+        &spacearm_model::spatial::algebra::rotation_about(&theta.normalize(), theta.norm()),
+        1e-15
+    ));
+}
+
+#[test]
+fn inertias_add_as_bodies_do_and_a_massless_one_has_no_velocity() {
+    use spacearm_model::spatial::{Force, rigid_inertia};
+    // Two small balls: 2 kg at (1, 0, 0) and 1 kg at (0, 2, 0), each 0.1 kg·m² about its CoM.
+    let zero = Mat3::zeros();
+    let ball = Mat3::identity() * 0.1;
+    let a = rigid_inertia(2.0, Vec3::new(1.0, 0.0, 0.0), ball).unwrap();
+    let b = rigid_inertia(1.0, Vec3::new(0.0, 2.0, 0.0), ball).unwrap();
+    let sum = a + b;
+    assert_eq!(sum.mass, 3.0);
+    assert!((sum.com() - Vec3::new(2.0 / 3.0, 2.0 / 3.0, 0.0)).amax() <= 1e-15);
+    // About the origin: the sum of I_c + m (|c|² 1 - c cᵀ), written out.
+    let want = Mat3::new(4.2, 0.0, 0.0, 0.0, 2.2, 0.0, 0.0, 0.0, 6.2);
+    assert!(near(&sum.rotational, &want, 1e-14), "{}", sum.rotational);
+    // A massless inertia: its CoM is the origin and no twist carries a momentum.
+    let massless = rigid_inertia(0.0, Vec3::zeros(), zero).unwrap_or(SpatialInertia::ZERO);
+    assert_eq!(massless.com(), Vec3::zeros());
+    let f = Force::new(Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+    assert!(SpatialInertia::ZERO.solve(&f).is_none());
+    let nan = SpatialInertia {
+        mass: f64::NAN,
+        ..sum
+    };
+    assert!(nan.solve(&f).is_none());
+    // A negative mass is refused even when the rest would factor.
+    let negative = SpatialInertia {
+        mass: -2.0,
+        first_moment: Vec3::zeros(),
+        rotational: Mat3::identity(),
+    };
+    assert!(negative.solve(&f).is_none());
+    // A proper body: solve inverts the inertia.
+    let body = rigid_inertia(2.0, Vec3::new(0.1, 0.2, 0.3), Mat3::identity() * 0.5).unwrap();
+    let v = body.solve(&f).unwrap();
+    let back = body.matrix()
+        * nalgebra::Vector6::new(
+            v.angular[0],
+            v.angular[1],
+            v.angular[2],
+            v.linear[0],
+            v.linear[1],
+            v.linear[2],
+        );
+    for i in 0..3 {
+        assert!((back[i] - f.angular[i]).abs() <= 1e-14);
+        assert!((back[i + 3] - f.linear[i]).abs() <= 1e-14);
+    }
 }
