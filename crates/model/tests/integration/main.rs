@@ -20,5 +20,6 @@ mod params_serde;
 mod params_validation;
 mod rotations_by_hand;
 mod spatial_capacity;
+mod spatial_data_by_hand;
 mod spatial_invariants;
 mod spec_test_vectors;

@@ -232,3 +232,33 @@ fn inertias_add_as_bodies_do_and_a_massless_one_has_no_velocity() {
         assert!((back[i + 3] - f.linear[i]).abs() <= 1e-14);
     }
 }
+
+#[test]
+fn attitude_errors_are_rotation_vectors_relative_to_the_reference() {
+    use spacearm_model::spatial::chart::{attitude_error, attitude_from_error};
+    // Reference: 0.5 rad about x. Orientation: the reference, then 0.6 rad about u (in the base
+    // frame), so the error is 0.6 u; its quaternion is the product, written out.
+    let (sr, cr) = 0.25f64.sin_cos();
+    let reference = [cr, sr, 0.0, 0.0];
+    let u = Vec3::new(2.0, -1.0, 2.0) / 3.0;
+    let (s, c) = 0.3f64.sin_cos();
+    let e = [c, s * u[0], s * u[1], s * u[2]];
+    // Hamilton product reference * e.
+    let orientation = [
+        reference[0] * e[0] - reference[1] * e[1],
+        reference[0] * e[1] + reference[1] * e[0],
+        reference[0] * e[2] - reference[1] * e[3],
+        reference[0] * e[3] + reference[1] * e[2],
+    ];
+    let theta = attitude_error(&reference, &orientation);
+    assert!((theta - u * 0.6).amax() <= 1e-15, "{theta}");
+    let back = attitude_from_error(&reference, &(u * 0.6));
+    let sign = if back[0] * orientation[0] < 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
+    for i in 0..4 {
+        assert!((back[i] * sign - orientation[i]).abs() <= 1e-15, "{back:?}");
+    }
+}
