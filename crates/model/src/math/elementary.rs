@@ -378,9 +378,11 @@ mod tests {
                 }
             }
         }
-        // The Halley step's bound is 0.67 ulp: about one result in twelve is 1 ulp off.
+        // The Halley step's bound is 0.67 ulp: about one result in twelve is 1 ulp off (8.15 %
+        // of these). More than 9 % means a step lost accuracy somewhere, even if every result
+        // is still within 1 ulp.
         println!("cbrt: {off} of {total} results 1 ulp off");
-        assert!(off < total / 8, "{off} of {total} results 1 ulp off");
+        assert!(off < total / 100 * 9, "{off} of {total} results 1 ulp off");
     }
 
     #[test]

@@ -262,3 +262,12 @@ fn attitude_errors_are_rotation_vectors_relative_to_the_reference() {
         assert!((back[i] * sign - orientation[i]).abs() <= 1e-15, "{back:?}");
     }
 }
+
+#[test]
+fn a_quaternion_is_normalised_before_it_becomes_a_rotation() {
+    use spacearm_model::spatial::quaternion_to_rotation;
+    // 0.8 rad about x, scaled by 3: still the rotation about x by 0.8.
+    let (s, c) = 0.4f64.sin_cos();
+    let r = quaternion_to_rotation(&[3.0 * c, 3.0 * s, 0.0, 0.0]);
+    assert!(near(&r, &about(0, 0.8), 1e-15), "{r}");
+}
