@@ -271,3 +271,23 @@ fn a_quaternion_is_normalised_before_it_becomes_a_rotation() {
     let r = quaternion_to_rotation(&[3.0 * c, 3.0 * s, 0.0, 0.0]);
     assert!(near(&r, &about(0, 0.8), 1e-15), "{r}");
 }
+
+#[test]
+fn quaternions_within_a_micro_radian_of_half_a_turn_stay_accurate() {
+    // At pi - 1e-6 the trace is -1 + 1e-12: the trace branch would divide by sqrt(1 + trace),
+    // known only to about 1e-4 relative. Shepperd's choice of the largest diagonal entry keeps
+    // the quaternion exact to round-off; each axis below has a different largest entry and a
+    // zero component, so that choosing by the trace anywhere shows.
+    let a = std::f64::consts::PI - 1e-6;
+    for axis in [[0.0, 0.6, 0.8], [0.6, 0.8, 0.0], [0.8, 0.0, 0.6]] {
+        let u = Vec3::from(axis);
+        let k = Mat3::new(0.0, -u[2], u[1], u[2], 0.0, -u[0], -u[1], u[0], 0.0);
+        let r = Mat3::identity() + a.sin() * k + (1.0 - a.cos()) * k * k;
+        let q = rotation_to_quaternion(&r);
+        let h = (a / 2.0).sin();
+        let expected = [(a / 2.0).cos(), h * u[0], h * u[1], h * u[2]];
+        for (got, want) in q.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-12, "axis {axis:?}: {q:?}");
+        }
+    }
+}
