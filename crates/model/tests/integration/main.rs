@@ -13,6 +13,7 @@ mod conservation;
 mod dynamics_interface;
 mod forward_dynamics;
 mod full_model_agrees;
+mod full_system_inputs;
 mod inertia_matrix_spd;
 mod kinematics;
 mod math_wrappers;

@@ -270,10 +270,10 @@ fn a_quaternion_is_normalised_before_it_becomes_a_rotation() {
     let (s, c) = 0.4f64.sin_cos();
     let r = quaternion_to_rotation(&[3.0 * c, 3.0 * s, 0.0, 0.0]);
     assert!(near(&r, &about(0, 0.8), 1e-15), "{r}");
-    // And normalising divides by the Euclidean norm: (1, 2, 3, 4) / sqrt(30).
-    let n = spacearm_model::spatial::normalize_quaternion(&[1.0, 2.0, 3.0, 4.0]);
+    // And normalising divides by the Euclidean norm: (2, 1, 3, 4) / sqrt(30).
+    let n = spacearm_model::spatial::normalize_quaternion(&[2.0, 1.0, 3.0, 4.0]);
     let root30 = 30f64.sqrt();
-    for (got, want) in n.iter().zip([1.0, 2.0, 3.0, 4.0]) {
+    for (got, want) in n.iter().zip([2.0, 1.0, 3.0, 4.0]) {
         assert!((got - want / root30).abs() <= 1e-16, "{n:?}");
     }
 }
