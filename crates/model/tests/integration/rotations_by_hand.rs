@@ -297,3 +297,29 @@ fn quaternions_within_a_micro_radian_of_half_a_turn_stay_accurate() {
         }
     }
 }
+
+#[test]
+fn joints_move_their_child_frame_about_or_along_the_axis() {
+    use spacearm_model::spatial::{Joint, JointKind};
+    let axis = Vec3::new(0.0, 0.6, 0.8);
+    let revolute = Joint {
+        kind: JointKind::Revolute,
+        axis,
+    };
+    let s = revolute.motion_subspace();
+    assert_eq!((s.angular, s.linear), (axis, Vec3::zeros()));
+    let moved = revolute.displacement(0.9);
+    let k = Mat3::new(0.0, -0.8, 0.6, 0.8, 0.0, 0.0, -0.6, 0.0, 0.0);
+    let want = Mat3::identity() + 0.9f64.sin() * k + (1.0 - 0.9f64.cos()) * k * k;
+    assert!(near(&moved.rotation, &want, 1e-15));
+    assert_eq!(moved.translation, Vec3::zeros());
+    let prismatic = Joint {
+        kind: JointKind::Prismatic,
+        axis,
+    };
+    let s = prismatic.motion_subspace();
+    assert_eq!((s.angular, s.linear), (Vec3::zeros(), axis));
+    let moved = prismatic.displacement(-0.5);
+    assert_eq!(moved.rotation, Mat3::identity());
+    assert!((moved.translation - Vec3::new(0.0, -0.3, -0.4)).amax() <= 1e-16);
+}
