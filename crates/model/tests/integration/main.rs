@@ -20,6 +20,7 @@ mod math_wrappers;
 mod params_serde;
 mod params_validation;
 mod rotations_by_hand;
+mod spatial_building;
 mod spatial_capacity;
 mod spatial_data_by_hand;
 mod spatial_invariants;

@@ -1,0 +1,97 @@
+//! Building a spatial model: what `rigid_inertia` and `SpatialModel::add_body` accept and
+//! refuse, and that a body keeps the placement and joint it was given (checked through the
+//! kinematics of a one-joint model, by hand).
+
+use spacearm_model::spatial::{
+    JointKind, Mat3, Pose, SpatialData, SpatialError, SpatialModel, Vec3, kinematics, rigid_inertia,
+};
+
+fn base() -> SpatialModel {
+    SpatialModel::new(rigid_inertia(100.0, Vec3::zeros(), Mat3::identity() * 10.0).unwrap())
+}
+
+fn ball() -> spacearm_model::spatial::SpatialInertia {
+    rigid_inertia(1.0, Vec3::zeros(), Mat3::identity() * 0.1).unwrap()
+}
+
+#[test]
+fn a_body_keeps_its_placement_and_joint() {
+    let mut model = base();
+    let placement = Pose::new(Mat3::identity(), Vec3::new(0.2, -0.3, 0.5));
+    let axis = Vec3::new(2.0, 0.0, 0.0); // normalised to x
+    model
+        .add_body(0, placement, JointKind::Prismatic, axis, 0, ball())
+        .unwrap();
+    let model = model.finish().unwrap();
+    let mut data = SpatialData::new();
+    kinematics(&model, &mut data, &[0.25]);
+    let pose = data.body_pose(1);
+    assert!((pose.translation - Vec3::new(0.45, -0.3, 0.5)).amax() <= 1e-15);
+    assert_eq!(pose.rotation, Mat3::identity());
+}
+
+#[test]
+fn add_body_refuses_bad_coordinates_axes_and_placements() {
+    let mut model = base();
+    let z = Vec3::z();
+    model
+        .add_body(0, Pose::IDENTITY, JointKind::Revolute, z, 0, ball())
+        .unwrap();
+    // The same coordinate twice.
+    let err = model
+        .add_body(0, Pose::IDENTITY, JointKind::Revolute, z, 0, ball())
+        .unwrap_err();
+    assert!(
+        matches!(err, SpatialError::BadCoordinate { coordinate: 0 }),
+        "{err:?}"
+    );
+    // A zero or non-finite axis.
+    for axis in [
+        Vec3::zeros(),
+        Vec3::new(f64::NAN, 0.0, 1.0),
+        Vec3::new(1e-13, 0.0, 0.0),
+    ] {
+        let err = model
+            .add_body(0, Pose::IDENTITY, JointKind::Revolute, axis, 1, ball())
+            .unwrap_err();
+        assert!(
+            matches!(err, SpatialError::ZeroAxis { .. }),
+            "{axis}: {err:?}"
+        );
+    }
+    // A non-finite placement, in the rotation alone or in the translation alone.
+    let mut rotation = Mat3::identity();
+    rotation[(1, 2)] = f64::INFINITY;
+    for placement in [
+        Pose::new(rotation, Vec3::zeros()),
+        Pose::new(Mat3::identity(), Vec3::new(0.0, f64::NAN, 0.0)),
+    ] {
+        let err = model
+            .add_body(0, placement, JointKind::Revolute, z, 1, ball())
+            .unwrap_err();
+        assert!(matches!(err, SpatialError::NonFinite), "{err:?}");
+    }
+    // Nothing refused was added.
+    assert_eq!(model.body_count(), 2);
+}
+
+#[test]
+fn rigid_inertia_keeps_the_tensor_and_checks_it_with_relative_tolerances() {
+    // Kept as given (symmetrised, not rescaled): the inertia about the CoM comes back.
+    let tensor = Mat3::new(3.0, 0.2, 0.0, 0.2, 2.0, 0.1, 0.0, 0.1, 4.0);
+    let body = rigid_inertia(2.0, Vec3::new(0.1, 0.0, -0.2), tensor).unwrap();
+    assert!((body.inertia_about_com() - tensor).amax() <= 1e-14);
+    // A large tensor asymmetric by 1e-10 absolute (1e-13 of its scale) passes.
+    let mut big = Mat3::identity() * 1000.0;
+    big[(0, 1)] = 1e-10;
+    assert!(rigid_inertia(5.0, Vec3::zeros(), big).is_ok());
+    // An ideal lamina (I3 = I1 + I2) passes; one 1e-6 beyond the triangle inequality does not.
+    let lamina = Mat3::from_diagonal(&Vec3::new(1.0, 2.0, 3.0));
+    assert!(rigid_inertia(1.0, Vec3::zeros(), lamina).is_ok());
+    let beyond = Mat3::from_diagonal(&Vec3::new(1.0, 2.0, 3.0 + 1e-6));
+    let err = rigid_inertia(1.0, Vec3::zeros(), beyond).unwrap_err();
+    assert!(
+        matches!(err, SpatialError::NonPhysicalInertia { rule, .. } if rule.contains("triangle")),
+        "{err:?}"
+    );
+}
