@@ -95,3 +95,53 @@ fn rigid_inertia_keeps_the_tensor_and_checks_it_with_relative_tolerances() {
         "{err:?}"
     );
 }
+
+#[test]
+fn the_tree_reports_its_bodies_coordinates_leaves_frames_and_merged_inertia() {
+    // base 0 -> body 1 (coordinate 1) -> body 2 (coordinate 0); base 0 -> body 3 (coordinate 2).
+    let mut model = base();
+    let z = Vec3::z();
+    let at = |x: f64| Pose::new(Mat3::identity(), Vec3::new(x, 0.0, 0.0));
+    assert_eq!(
+        model.add_body(0, at(1.0), JointKind::Revolute, z, 1, ball()),
+        Ok(1)
+    );
+    assert_eq!(
+        model.add_body(1, at(1.0), JointKind::Revolute, z, 0, ball()),
+        Ok(2)
+    );
+    assert_eq!(
+        model.add_body(0, at(-1.0), JointKind::Revolute, z, 2, ball()),
+        Ok(3)
+    );
+    assert_eq!(model.body_count(), 4);
+    let parents: Vec<usize> = model.bodies()[1..].iter().map(|b| b.parent).collect();
+    assert_eq!(parents, [0, 1, 0]);
+    assert_eq!(
+        model.bodies()[3].placement.translation,
+        Vec3::new(-1.0, 0.0, 0.0)
+    );
+    assert_eq!([0, 1, 2].map(|k| model.body_of_coordinate(k)), [2, 1, 3]);
+    assert_eq!(model.leaves(), 0b1100);
+    // Frames are numbered in order and refused on a body that does not exist.
+    assert_eq!(model.add_frame(2, at(0.5)), Ok(0));
+    assert_eq!(model.add_frame(3, at(0.2)), Ok(1));
+    let bodies: Vec<usize> = model.frames().iter().map(|f| f.body).collect();
+    assert_eq!(bodies, [2, 3]);
+    assert!(matches!(
+        model.add_frame(4, Pose::IDENTITY),
+        Err(SpatialError::UnknownParent { parent: 4 })
+    ));
+    // A 2 kg ball merged into body 3 at 0.5 m along its x: mass and CoM move accordingly.
+    let before = model.total_mass();
+    let extra = rigid_inertia(2.0, Vec3::zeros(), Mat3::identity() * 0.1).unwrap();
+    model.add_fixed_inertia(3, &at(0.5), &extra).unwrap();
+    assert_eq!(model.total_mass(), before + 2.0);
+    let merged = model.bodies()[3].inertia;
+    assert_eq!(merged.mass, 3.0);
+    assert!((merged.com() - Vec3::new(1.0 / 3.0, 0.0, 0.0)).amax() <= 1e-15);
+    assert!(matches!(
+        model.add_fixed_inertia(4, &at(0.5), &extra),
+        Err(SpatialError::UnknownParent { parent: 4 })
+    ));
+}
