@@ -1,6 +1,7 @@
 //! The spatial model's documented capacity (`spatial::MAX_JOINTS` joints, `MAX_BODIES` bodies
 //! with the base): a tree at the limit builds and gives a positive definite reduced inertia, and
-//! one more body or coordinate is refused with the limit named.
+//! one more body or coordinate is refused with the limit named; and both reduced models
+//! (free floating, attitude controlled) accelerate as their own `D` and `H` say.
 
 use crate::spatial_support::random_model;
 use spacearm_model::spatial::{
@@ -63,4 +64,54 @@ fn one_body_or_coordinate_more_is_refused() {
         matches!(err, SpatialError::TooManyBodies { max: 17 }),
         "{err:?}"
     );
+}
+
+/// `D(q) qddot + H(q, qdot) qdot = tau` solved from the model's own `D` and `H`.
+fn by_d_and_h<const N: usize, M: Dynamics<N>>(
+    model: &M, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>,
+) -> Vector<N> {
+    let (mut d, mut h) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
+    model.mass_matrix(q, &mut d);
+    model.coriolis_matrix(q, qdot, &mut h);
+    d.cholesky()
+        .expect("D is positive definite")
+        .solve(&(tau - h * qdot))
+}
+
+#[test]
+fn reduced_models_accelerate_as_their_d_and_h_say() {
+    use crate::spatial_support::paper_model;
+    use spacearm_model::spatial::AttitudeControlled;
+    let model = paper_model();
+    // Free floating: the articulated-body route against D⁻¹ (tau - H qdot).
+    let free = FreeFloating::<2>::new(&model).unwrap();
+    let (q, qdot, tau) = (
+        Vector::<2>::new(0.4, -1.1),
+        Vector::<2>::new(0.8, -0.5),
+        Vector::<2>::new(1.5, -0.7),
+    );
+    let mut qddot = Vector::<2>::zeros();
+    free.acceleration(&q, &qdot, &tau, &mut qddot).unwrap();
+    let want = by_d_and_h(&free, &q, &qdot, &tau);
+    assert!(
+        (qddot - want).amax() <= 1e-10 * want.amax(),
+        "{qddot} against {want}"
+    );
+    assert!(want.amax() > 0.1);
+    // Attitude controlled, in the chart about a tilted reference.
+    let (s, c) = 0.2f64.sin_cos();
+    let reference = [c, 0.0, s, 0.0];
+    let held = AttitudeControlled::<5>::new(&model, reference).unwrap();
+    assert_eq!(held.reference(), &reference);
+    let x = Vector::<5>::from([0.1, -0.2, 0.3, 0.4, -1.1]);
+    let xdot = Vector::<5>::from([0.3, 0.1, -0.2, 0.8, -0.5]);
+    let u = Vector::<5>::from([2.0, -1.0, 0.5, 1.5, -0.7]);
+    let mut xddot = Vector::<5>::zeros();
+    held.acceleration(&x, &xdot, &u, &mut xddot).unwrap();
+    let want = by_d_and_h(&held, &x, &xdot, &u);
+    assert!(
+        (xddot - want).amax() <= 1e-10 * want.amax(),
+        "{xddot} against {want}"
+    );
+    assert!(want.amax() > 0.1);
 }
