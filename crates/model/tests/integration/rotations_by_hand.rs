@@ -270,11 +270,12 @@ fn a_quaternion_is_normalised_before_it_becomes_a_rotation() {
     let (s, c) = 0.4f64.sin_cos();
     let r = quaternion_to_rotation(&[3.0 * c, 3.0 * s, 0.0, 0.0]);
     assert!(near(&r, &about(0, 0.8), 1e-15), "{r}");
-    // And normalising divides by the Euclidean norm: (2, 1, 3, 4) / sqrt(30).
-    let n = spacearm_model::spatial::normalize_quaternion(&[2.0, 1.0, 3.0, 4.0]);
-    let root30 = 30f64.sqrt();
-    for (got, want) in n.iter().zip([2.0, 1.0, 3.0, 4.0]) {
-        assert!((got - want / root30).abs() <= 1e-16, "{n:?}");
+    // And normalising divides by the Euclidean norm: (3, 1.5, 2.5, 5) / sqrt(42.5). No entry is
+    // 1 or 2, where x * x equals x / x or x + x.
+    let n = spacearm_model::spatial::normalize_quaternion(&[3.0, 1.5, 2.5, 5.0]);
+    let norm = 42.5f64.sqrt();
+    for (got, want) in n.iter().zip([3.0, 1.5, 2.5, 5.0]) {
+        assert!((got - want / norm).abs() <= 1e-16, "{n:?}");
     }
 }
 
