@@ -145,3 +145,34 @@ fn the_tree_reports_its_bodies_coordinates_leaves_frames_and_merged_inertia() {
         Err(SpatialError::UnknownParent { parent: 4 })
     ));
 }
+
+#[test]
+fn tolerances_scale_with_the_tensor_and_a_massless_link_cannot_be_factored() {
+    use spacearm_model::ModelError;
+    use spacearm_model::spatial::{SpatialInertia, crba, factorize};
+    // A heavy lamina 1e-10 kg·m² beyond the triangle inequality (3e-14 of its trace): within
+    // the 1e-12 relative tolerance, so it passes.
+    let lamina = Mat3::from_diagonal(&Vec3::new(1000.0, 2000.0, 3000.0 + 1e-10));
+    assert!(rigid_inertia(50.0, Vec3::zeros(), lamina).is_ok());
+    // A link with no inertia at all makes the system's inertia matrix singular: the Cholesky
+    // factorisation refuses its zero pivot instead of dividing by it.
+    let mut model = base();
+    model
+        .add_body(
+            0,
+            Pose::IDENTITY,
+            JointKind::Revolute,
+            Vec3::z(),
+            0,
+            SpatialInertia::ZERO,
+        )
+        .unwrap();
+    let model = model.finish().unwrap();
+    let mut data = SpatialData::new();
+    kinematics(&model, &mut data, &[0.3]);
+    crba(&model, &mut data);
+    assert!(matches!(
+        factorize(&model, &mut data),
+        Err(ModelError::NotPositiveDefinite)
+    ));
+}
