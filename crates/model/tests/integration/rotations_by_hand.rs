@@ -28,6 +28,13 @@ fn about(k: usize, a: f64) -> Mat3 {
     }
 }
 
+/// Rodrigues' formula written out: `R = I + sin a K + (1 - cos a) K²`, `K` the cross-product
+/// matrix of the unit axis `u`.
+fn rodrigues(u: &Vec3, a: f64) -> Mat3 {
+    let k = Mat3::new(0.0, -u[2], u[1], u[2], 0.0, -u[0], -u[1], u[0], 0.0);
+    Mat3::identity() + a.sin() * k + (1.0 - a.cos()) * k * k
+}
+
 #[test]
 fn quaternions_of_large_rotations_about_each_axis() {
     // 2.5 rad (143°): trace = 1 + 2 cos 2.5 < 0, so the largest diagonal entry (the axis's, 1)
@@ -44,12 +51,10 @@ fn quaternions_of_large_rotations_about_each_axis() {
     }
     // Tilted axes, angle 3 rad, each with a different largest diagonal entry (x, y, then z
     // dominant), so that every branch also sees non-zero off-diagonal sums.
-    // Rodrigues: R = I + sin a K + (1 - cos a) K^2, K the cross-product matrix of u.
     for axis in [[4.0, 1.0, 2.0], [1.0, 2.0, 2.0], [2.0, 1.0, 4.0]] {
         let u = Vec3::from(axis).normalize();
         let a = 3.0f64;
-        let k = Mat3::new(0.0, -u[2], u[1], u[2], 0.0, -u[0], -u[1], u[0], 0.0);
-        let r = Mat3::identity() + a.sin() * k + (1.0 - a.cos()) * k * k;
+        let r = rodrigues(&u, a);
         let q = rotation_to_quaternion(&r);
         let h = (a / 2.0).sin();
         let expected = [(a / 2.0).cos(), h * u[0], h * u[1], h * u[2]];
@@ -288,8 +293,7 @@ fn quaternions_within_a_micro_radian_of_half_a_turn_stay_accurate() {
     let a = std::f64::consts::PI - 1e-6;
     for axis in [[0.0, 0.6, 0.8], [0.6, 0.8, 0.0], [0.8, 0.0, 0.6]] {
         let u = Vec3::from(axis);
-        let k = Mat3::new(0.0, -u[2], u[1], u[2], 0.0, -u[0], -u[1], u[0], 0.0);
-        let r = Mat3::identity() + a.sin() * k + (1.0 - a.cos()) * k * k;
+        let r = rodrigues(&u, a);
         let q = rotation_to_quaternion(&r);
         let h = (a / 2.0).sin();
         let expected = [(a / 2.0).cos(), h * u[0], h * u[1], h * u[2]];
@@ -310,9 +314,7 @@ fn joints_move_their_child_frame_about_or_along_the_axis() {
     let s = revolute.motion_subspace();
     assert_eq!((s.angular, s.linear), (axis, Vec3::zeros()));
     let moved = revolute.displacement(0.9);
-    let k = Mat3::new(0.0, -0.8, 0.6, 0.8, 0.0, 0.0, -0.6, 0.0, 0.0);
-    let want = Mat3::identity() + 0.9f64.sin() * k + (1.0 - 0.9f64.cos()) * k * k;
-    assert!(near(&moved.rotation, &want, 1e-15));
+    assert!(near(&moved.rotation, &rodrigues(&axis, 0.9), 1e-15));
     assert_eq!(moved.translation, Vec3::zeros());
     let prismatic = Joint {
         kind: JointKind::Prismatic,

@@ -66,16 +66,25 @@ fn one_body_or_coordinate_more_is_refused() {
     );
 }
 
-/// `D(q) qddot + H(q, qdot) qdot = tau` solved from the model's own `D` and `H`.
-fn by_d_and_h<const N: usize, M: Dynamics<N>>(
+/// The model's `acceleration` at `(q, qdot, tau)` equals `D(q)⁻¹ (tau - H(q, qdot) qdot)` from its
+/// own `D` and `H` (to 1e-10 relative), and is not trivially small.
+fn accelerates_as_d_and_h_say<const N: usize, M: Dynamics<N>>(
     model: &M, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>,
-) -> Vector<N> {
+) {
     let (mut d, mut h) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
     model.mass_matrix(q, &mut d);
     model.coriolis_matrix(q, qdot, &mut h);
-    d.cholesky()
+    let want = d
+        .cholesky()
         .expect("D is positive definite")
-        .solve(&(tau - h * qdot))
+        .solve(&(tau - h * qdot));
+    let mut qddot = Vector::<N>::zeros();
+    model.acceleration(q, qdot, tau, &mut qddot).unwrap();
+    assert!(
+        (qddot - want).amax() <= 1e-10 * want.amax(),
+        "{qddot} against {want}"
+    );
+    assert!(want.amax() > 0.1);
 }
 
 #[test]
@@ -85,33 +94,21 @@ fn reduced_models_accelerate_as_their_d_and_h_say() {
     let model = paper_model();
     // Free floating: the articulated-body route against D⁻¹ (tau - H qdot).
     let free = FreeFloating::<2>::new(&model).unwrap();
-    let (q, qdot, tau) = (
-        Vector::<2>::new(0.4, -1.1),
-        Vector::<2>::new(0.8, -0.5),
-        Vector::<2>::new(1.5, -0.7),
+    accelerates_as_d_and_h_say(
+        &free,
+        &Vector::<2>::new(0.4, -1.1),
+        &Vector::<2>::new(0.8, -0.5),
+        &Vector::<2>::new(1.5, -0.7),
     );
-    let mut qddot = Vector::<2>::zeros();
-    free.acceleration(&q, &qdot, &tau, &mut qddot).unwrap();
-    let want = by_d_and_h(&free, &q, &qdot, &tau);
-    assert!(
-        (qddot - want).amax() <= 1e-10 * want.amax(),
-        "{qddot} against {want}"
-    );
-    assert!(want.amax() > 0.1);
     // Attitude controlled, in the chart about a tilted reference.
     let (s, c) = 0.2f64.sin_cos();
     let reference = [c, 0.0, s, 0.0];
     let held = AttitudeControlled::<5>::new(&model, reference).unwrap();
     assert_eq!(held.reference(), &reference);
-    let x = Vector::<5>::from([0.1, -0.2, 0.3, 0.4, -1.1]);
-    let xdot = Vector::<5>::from([0.3, 0.1, -0.2, 0.8, -0.5]);
-    let u = Vector::<5>::from([2.0, -1.0, 0.5, 1.5, -0.7]);
-    let mut xddot = Vector::<5>::zeros();
-    held.acceleration(&x, &xdot, &u, &mut xddot).unwrap();
-    let want = by_d_and_h(&held, &x, &xdot, &u);
-    assert!(
-        (xddot - want).amax() <= 1e-10 * want.amax(),
-        "{xddot} against {want}"
+    accelerates_as_d_and_h_say(
+        &held,
+        &Vector::<5>::from([0.1, -0.2, 0.3, 0.4, -1.1]),
+        &Vector::<5>::from([0.3, 0.1, -0.2, 0.8, -0.5]),
+        &Vector::<5>::from([2.0, -1.0, 0.5, 1.5, -0.7]),
     );
-    assert!(want.amax() > 0.1);
 }

@@ -13,12 +13,12 @@
 //!   recorded state at `t_k` with the recorded torque held, and arrives at the recorded state at
 //!   `t_k + Tc` (to round-off).
 
-use crate::common::{KeepAll, paper_plant};
+use crate::common::{KeepAll, TestPd, paper_plant};
 use spacearm_control::{
     ControlError, ControlInput, Controller, Dynamics, OpenLoop, OpenLoopConfig, Signals,
     TorqueSignal, Vector,
 };
-use spacearm_model::{Matrix, ModelError, forward_dynamics};
+use spacearm_model::{ModelError, forward_dynamics};
 use spacearm_sim::{Integrator, Plant, Reference, SimSettings, Simulation, State};
 use std::cell::RefCell;
 
@@ -31,22 +31,29 @@ struct Seen {
     tau: Vector<3>,
 }
 
-/// Computed-torque PD (`Kp = 25`, `Kd = 10`) that records every input it is given.
+/// The common computed-torque PD (`Kp = 25`, `Kd = 10`), recording every input it is given.
 struct Probe<'a> {
+    pd: TestPd,
     seen: &'a RefCell<Vec<Seen>>,
+}
+
+impl<'a> Probe<'a> {
+    fn new(seen: &'a RefCell<Vec<Seen>>) -> Self {
+        let pd = TestPd {
+            kp: 25.0,
+            kd: 10.0,
+            poison_at: None,
+        };
+        Probe { pd, seen }
+    }
 }
 
 impl Controller<3> for Probe<'_> {
     fn update(
-        &mut self, input: &ControlInput<3>, nominal: &dyn Dynamics<3>, _period: f64,
+        &mut self, input: &ControlInput<3>, nominal: &dyn Dynamics<3>, period: f64,
         tau: &mut Vector<3>,
     ) -> Result<(), ControlError> {
-        let e = input.q - input.q_d;
-        let edot = input.qdot - input.qdot_d;
-        let mut d = Matrix::<3>::zeros();
-        let mut h = Matrix::<3>::zeros();
-        nominal.mass_and_coriolis(&input.q, &input.qdot, &mut d, &mut h);
-        *tau = d * (input.qddot_d - 10.0 * edot - 25.0 * e) + h * input.qdot;
+        self.pd.update(input, nominal, period, tau)?;
         self.seen.borrow_mut().push(Seen {
             t: input.t,
             q: input.q,
@@ -89,7 +96,7 @@ fn the_held_torque_is_computed_from_the_state_at_its_sample() {
     let plant = paper_plant();
     let nominal = plant.model;
     let seen = RefCell::new(Vec::new());
-    let mut probe = Probe { seen: &seen };
+    let mut probe = Probe::new(&seen);
     let reference = Reference::paper();
     let settings = SimSettings::new(duration, dt, tc, Integrator::Rk4).unwrap();
     let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
