@@ -83,13 +83,7 @@ fn paper_robot_closed_form_conserves_energy_and_angular_momentum() {
 
 #[test]
 fn four_link_chain_conserves_energy_and_angular_momentum() {
-    let params = ChainParams::new(
-        [40.0, 4.0, 3.0, 2.0, 1.0],
-        [16.67, 1.5, 1.5, 0.4, 0.1],
-        [1.0, 1.0, 1.0, 0.8, 0.5],
-        [0.0, 0.5, 0.5, 0.3, 0.25],
-    )
-    .expect("valid");
+    let params = crate::common::four_link_params();
     let chain = PlanarChain::new(params);
     let q = Vector::<5>::new(0.3, 0.5, -0.4, 1.1, -0.7);
     let qdot = Vector::<5>::new(0.2, -0.5, 0.8, -0.6, 1.0);

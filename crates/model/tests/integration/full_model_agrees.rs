@@ -274,13 +274,7 @@ fn paper_robot_full_and_reduced_models_agree() {
 
 #[test]
 fn four_link_chain_full_and_reduced_models_agree() {
-    let params = ChainParams::new(
-        [40.0, 4.0, 3.0, 2.0, 1.0],
-        [16.67, 1.5, 1.5, 0.4, 0.1],
-        [1.0, 1.0, 1.0, 0.8, 0.5],
-        [0.0, 0.5, 0.5, 0.3, 0.25],
-    )
-    .expect("valid");
+    let params = crate::common::four_link_params();
     let tau = |t: f64| {
         Vector::<5>::new(
             3.0 * (1.3 * t).sin(),

@@ -23,6 +23,18 @@ pub fn config(cases: u32) -> ProptestConfig {
     }
 }
 
+/// The paper's robot with two more links (0.8 m of 2 kg and 0.5 m of 1 kg): the base plus
+/// four links, for the tests that need more than the paper's two.
+pub fn four_link_params() -> ChainParams<5> {
+    ChainParams::new(
+        [40.0, 4.0, 3.0, 2.0, 1.0],
+        [16.67, 1.5, 1.5, 0.4, 0.1],
+        [1.0, 1.0, 1.0, 0.8, 0.5],
+        [0.0, 0.5, 0.5, 0.3, 0.25],
+    )
+    .expect("valid")
+}
+
 /// Random valid parameters for a base plus `N - 1` links, spanning two orders of magnitude:
 /// masses 0.5…50 kg, inertias 0.05…20 kg·m², lengths 0.2…2 m, and each `Lci` anywhere on its
 /// link (`Lci = frac · Li`, `frac` in [0, 1], so the bound `Lci <= Li` holds exactly).
