@@ -161,11 +161,6 @@ fixed_list!(
 );
 
 impl PerCoordinate {
-    /// Whether the list is a single value broadcast to every coordinate.
-    pub fn is_broadcast(&self) -> bool {
-        self.len == 1
-    }
-
     /// The value for each of `N` coordinates: the single value repeated, or the list itself.
     ///
     /// Fails, naming `section.field`, when the list has neither 1 nor `N` values.

@@ -67,8 +67,7 @@ pub trait Wavelet: Copy + Default + core::fmt::Debug + PartialEq {
     fn eval(z: f64) -> f64;
     /// The `p(z)` of `f(z) = p(z) exp(-z^2/2)`; only called when
     /// [`Wavelet::GAUSSIAN_ENVELOPE`] is `true`.
-    fn prefactor(z: f64) -> f64 {
-        let _ = z;
+    fn prefactor(_z: f64) -> f64 {
         1.0
     }
 }
@@ -218,21 +217,22 @@ pub(crate) fn resolve_within<const N: usize>(
 ) -> Result<[f64; N], ConfigError> {
     values.check_finite(section, field)?;
     let out = values.resolve::<N>(section, field)?;
-    let index = |i: usize| if values.is_broadcast() { 0 } else { i };
+    // A broadcast value resolves to equal entries, so the first one to fail is entry 0, the
+    // index of the one value given.
     for (i, &v) in out.iter().enumerate() {
         if v < lo {
             let rule = ConfigRule::AtLeast {
                 other: lo_name,
                 bound: lo,
             };
-            return Err(ConfigError::number(section, field, v, rule).at(index(i)));
+            return Err(ConfigError::number(section, field, v, rule).at(i));
         }
         if v > hi {
             let rule = ConfigRule::AtMost {
                 other: hi_name,
                 bound: hi,
             };
-            return Err(ConfigError::number(section, field, v, rule).at(index(i)));
+            return Err(ConfigError::number(section, field, v, rule).at(i));
         }
     }
     Ok(out)

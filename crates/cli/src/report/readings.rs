@@ -83,8 +83,11 @@ pub fn pattern_verdict(paper: &[f64], ours: &[Option<f64>]) -> (Verdict, String)
         std::cmp::Ordering::Equal => format!("q{i} = q{j}"),
     };
     let mut off = Vec::new();
-    for i in 0..o.len() {
-        for j in i + 1..o.len() {
+    // Each pair once, `i < j`, in the order (0, 1), (0, 2), (1, 2), ...: `j` in the outer loop so
+    // that no bound is an expression (`i + 1..` would also admit the pair `(i, i)`, which always
+    // agrees, so a mutation of it could not be caught).
+    for j in 1..o.len() {
+        for i in 0..j {
             let (p, r) = (relation(paper, i, j), relation(&o, i, j));
             if p != r {
                 let how = if r == std::cmp::Ordering::Equal {
