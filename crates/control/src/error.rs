@@ -347,4 +347,50 @@ mod tests {
             "`surface.g1` = 1.5: expected > g2 (= 1.6666666666666667)"
         );
     }
+
+    #[test]
+    fn list_indices_saturate_and_need_a_key() {
+        // An index beyond u16 is shown as the largest one rather than wrapping (70000 would wrap
+        // to 4464).
+        let wide = ConfigPath::new("", "torque_limit").at(70_000);
+        assert_eq!(wide.to_string(), "torque_limit[65535]");
+        assert_eq!(ConfigPath::new("", "q").at(65_535).to_string(), "q[65535]");
+        // A path with no key has nothing to index: unchanged, no panic.
+        assert_eq!(ConfigPath::EMPTY.at(3), ConfigPath::EMPTY);
+        assert_eq!(ConfigPath::EMPTY.to_string(), "");
+    }
+
+    #[test]
+    fn bounds_are_strict_where_the_rule_says_so_and_infinities_are_not_numbers() {
+        let c = Check("surface");
+        let rule = |r: Result<(), ConfigError>| r.map_err(|e| e.rule);
+        // (1, 2): both ends refused, the inside accepted.
+        let open = ConfigRule::Open { lo: 1.0, hi: 2.0 };
+        assert_eq!(rule(c.open("g2", 1.0, 1.0, 2.0)), Err(open));
+        assert_eq!(rule(c.open("g2", 2.0, 1.0, 2.0)), Err(open));
+        assert_eq!(rule(c.open("g2", 1.5, 1.0, 2.0)), Ok(()));
+        // (0, 1]: the upper end accepted, the lower refused.
+        let half = ConfigRule::OpenClosed { lo: 0.0, hi: 1.0 };
+        assert_eq!(rule(c.open_closed("b", 1.0, 0.0, 1.0)), Ok(()));
+        assert_eq!(rule(c.open_closed("b", 0.0, 0.0, 1.0)), Err(half));
+        // Strictly greater: equal refused.
+        let greater = ConfigRule::Greater {
+            other: "g2",
+            bound: 1.5,
+        };
+        assert_eq!(rule(c.greater("g1", 1.5, "g2", 1.5)), Err(greater));
+        assert_eq!(rule(c.greater("g1", 1.6, "g2", 1.5)), Ok(()));
+        // +inf would satisfy `> 0` and `>= 0`; it is refused as not finite, as NaN is.
+        for v in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            assert_eq!(rule(c.positive("eta", v)), Err(ConfigRule::Finite), "{v}");
+            assert_eq!(
+                rule(c.non_negative("eta", v)),
+                Err(ConfigRule::Finite),
+                "{v}"
+            );
+            assert_eq!(rule(c.finite("eta", v)), Err(ConfigRule::Finite), "{v}");
+        }
+        assert_eq!(rule(c.non_negative("eta", 0.0)), Ok(()));
+        assert_eq!(rule(c.positive("eta", 0.0)), Err(ConfigRule::Positive));
+    }
 }

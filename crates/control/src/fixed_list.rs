@@ -452,6 +452,37 @@ mod tests {
     }
 
     #[test]
+    fn bounded_lists_compare_their_items_and_their_length() {
+        let empty = BoundedList::<f64, 2>::default();
+        assert!(empty.is_empty());
+        assert!(!BoundedList::<f64, 2>::from_slice(&[0.0]).is_empty());
+        let one = BoundedList::<f64, 2>::from_slice(&[1.0]);
+        assert_eq!(one, BoundedList::from_slice(&[1.0]));
+        assert_ne!(one, BoundedList::from_slice(&[2.0]));
+        assert_ne!(one, empty);
+        // Same items kept, different lengths given: not equal (one list is too long).
+        let two = BoundedList::<f64, 2>::from_slice(&[1.0, 2.0]);
+        assert_ne!(two, BoundedList::from_slice(&[1.0, 2.0, 3.0]));
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn a_per_coordinate_list_longer_than_its_capacity_names_its_length() {
+        let text = format!("{:?}", [1.0; MAX_COORDINATES + 1]);
+        let err = serde_json::from_str::<PerCoordinate>(&text)
+            .unwrap_err()
+            .to_string();
+        let expected = format!("invalid length {}", MAX_COORDINATES + 1);
+        assert!(err.starts_with(&expected), "{err}");
+        let err = serde_json::from_str::<PerCoordinate>("[]")
+            .unwrap_err()
+            .to_string();
+        assert!(err.starts_with("invalid length 0"), "{err}");
+        let full = serde_json::from_str::<PerCoordinate>(&format!("{:?}", [1.0; MAX_COORDINATES]));
+        assert_eq!(full.unwrap().len(), MAX_COORDINATES);
+    }
+
+    #[test]
     fn centre_levels_must_increase() {
         assert!(CentreLevels::PAPER.validate("wnn").is_ok());
         let bad = CentreLevels::from_slice(&[0.0, 0.0]).unwrap();

@@ -146,6 +146,53 @@ fn shared_exponentials_agree_with_the_direct_form() {
 }
 
 #[test]
+fn even_grids_are_detected_with_their_spacing() {
+    let grid = |c: &[f64], b: f64| EvenGrid::detect(c, 1.0 / b);
+    // The paper's levels, b = 2: delta = 1/2, delta^2/2 = 1/8, q = exp(-1/4).
+    let paper = grid(&[-1.0, 0.0, 1.0], 2.0).unwrap();
+    assert_eq!(paper.delta, 0.5);
+    assert_eq!(paper.half_delta_sq, 0.125);
+    assert_relative_eq!(paper.ratio_step, 0.7788007830714049, epsilon = 1e-16);
+    // Two levels are a grid with one spacing: delta = 3 / 1.5 = 2, q = exp(-4).
+    let two = grid(&[-1.0, 2.0], 1.5).unwrap();
+    assert_eq!((two.delta, two.half_delta_sq), (2.0, 2.0));
+    assert_relative_eq!(two.ratio_step, 0.01831563888873418, epsilon = 1e-17);
+    // Offset levels whose spacing is not exact in binary: 0.25 / 0.3 within round-off.
+    let offset = grid(&[0.1, 0.35, 0.6, 0.85], 0.3).unwrap();
+    assert_relative_eq!(offset.delta, 0.25 / 0.3, epsilon = 1e-15);
+    // One level: no spacing, a ratio of one.
+    let one = grid(&[0.5], 2.0).unwrap();
+    assert_eq!(
+        (one.delta, one.half_delta_sq, one.ratio_step),
+        (0.0, 0.0, 1.0)
+    );
+    // Uneven levels, even a few ulps past the tolerance of 4 ulps of the largest magnitude.
+    assert_eq!(grid(&[-1.0, 0.3, 1.0], 2.0), None);
+    assert_eq!(grid(&[-1.0, 2e-15, 1.0], 2.0), None);
+    assert!(grid(&[-1.0, 4e-16, 1.0], 2.0).is_some());
+    // The networks use what was detected: the Gaussian-enveloped bases on even grids only.
+    let paper_params = NetworkParams::default();
+    assert_eq!(
+        WaveletNetwork::<3>::new(&paper_params, "wnn")
+            .unwrap()
+            .shared,
+        Some(paper)
+    );
+    assert_eq!(
+        RbfNetwork::<3>::new(&paper_params, "rbf").unwrap().shared,
+        Some(paper)
+    );
+    let irregular = NetworkParams {
+        centres: CentreLevels::from_slice(&[-1.0, 0.3, 1.0]).unwrap(),
+        ..paper_params
+    };
+    assert_eq!(
+        WaveletNetwork::<3>::new(&irregular, "wnn").unwrap().shared,
+        None
+    );
+}
+
+#[test]
 fn irregular_grids_and_far_inputs_use_the_direct_form() {
     let irregular = NetworkParams {
         centres: CentreLevels::from_slice(&[-1.0, 0.3, 1.0]).unwrap(),

@@ -289,3 +289,107 @@ fn the_controllers_torque_limit_clips_each_coordinate_to_its_own_limit_keeping_t
         );
     }
 }
+
+/// The largest network, five levels per input (125 nodes), evenly and unevenly spaced: the
+/// first sample's `rho_hat_i = psi_i(0) sum_j omega_j(x_i)` with every node written out here.
+#[test]
+fn five_level_networks_sum_all_125_nodes() {
+    use spacearm_control::{CentreLevels, MAX_LEVELS, NetworkParams};
+    assert_eq!(MAX_LEVELS, 5);
+    let x = input(&errors());
+    for levels in [[-2.0, -1.0, 0.0, 1.0, 2.0], [-2.0, -0.5, 0.0, 1.0, 3.0]] {
+        let config = NftsmcWnnConfig {
+            wnn: NetworkParams {
+                centres: CentreLevels::from_slice(&levels).unwrap(),
+                ..NetworkParams::default()
+            },
+            ..Default::default()
+        };
+        let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
+        let mut tau = Vector::<3>::zeros();
+        c.update(&x, &paper_robot(), 0.01, &mut tau).unwrap();
+        let rho_hat = c.signals().rho_hat.unwrap();
+        for (i, &(e, ed)) in errors().iter().enumerate() {
+            let s = surface(1.0, 1.0, e, ed);
+            let mut sum = 0.0;
+            let mut count = 0;
+            for c0 in levels {
+                for c1 in levels {
+                    for c2 in levels {
+                        let (z0, z1, z2) = ((e - c0) / 2.0, (ed - c1) / 2.0, (s - c2) / 2.0);
+                        sum += mexican_hat(z0) * mexican_hat(z1) * mexican_hat(z2);
+                        count += 1;
+                    }
+                }
+            }
+            assert_eq!(count, 125);
+            close(
+                rho_hat[i],
+                [0.1, 0.2, 0.5][i] * sum,
+                &format!("{levels:?}, coordinate {i}"),
+            );
+            assert_eq!(c.bound().weights(i).len(), 125);
+        }
+    }
+}
+
+/// docs/SPEC.md §3.4's leakage on the weights, over two steps at the same input: the first step
+/// starts at `psi(0)`, where `- sigma (psi - psi(0))` vanishes, so only the second shows it:
+/// `psi2_j = psi1_j + Tc nW g |s| omega_j - Tc sigma (psi1_j - psi(0))`.
+#[test]
+fn weight_leakage_pulls_back_towards_the_initial_weights() {
+    let (tc, nw, sigma) = (0.01, 0.5, 40.0);
+    let config = NftsmcWnnConfig {
+        wnn: spacearm_control::NetworkParams {
+            learning_rate: nw,
+            leakage: sigma,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
+    let x = input(&errors());
+    let mut tau = Vector::<3>::zeros();
+    c.update(&x, &paper_robot(), tc, &mut tau).unwrap();
+    c.update(&x, &paper_robot(), tc, &mut tau).unwrap();
+    for (i, &(e, ed)) in errors().iter().enumerate() {
+        let s = surface(1.0, 1.0, e, ed);
+        let step = tc * nw * G2 * ed.abs().powf(G2 - 1.0) * s.abs();
+        let w0 = [0.1, 0.2, 0.5][i];
+        for (j, (&w, &o)) in c
+            .bound()
+            .weights(i)
+            .iter()
+            .zip(&nodes(mexican_hat, [e, ed, s]))
+            .enumerate()
+        {
+            let w1 = w0 + step * o;
+            let w2 = w1 + step * o - tc * sigma * (w1 - w0);
+            close(w - w0, w2 - w0, &format!("coordinate {i}, node {j}"));
+        }
+    }
+}
+
+/// Projection bounds may coincide (`weight_max >= weight_min`): every weight is then pinned.
+#[test]
+fn equal_weight_bounds_pin_every_weight() {
+    let config = NftsmcWnnConfig {
+        wnn: spacearm_control::NetworkParams {
+            initial_weights: PerCoordinate::splat(0.3),
+            weight_min: Some(0.3),
+            weight_max: Some(0.3),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
+    let mut tau = Vector::<3>::zeros();
+    c.update(&input(&errors()), &paper_robot(), 0.01, &mut tau)
+        .unwrap();
+    for i in 0..3 {
+        assert!(
+            c.bound().weights(i).iter().all(|&w| w == 0.3),
+            "coordinate {i}"
+        );
+    }
+}

@@ -12,6 +12,7 @@ mod closed_loop_exact_model;
 mod config_serde;
 mod config_validation;
 mod general_gains;
+mod hosmc_and_observer;
 mod mutation_survivors;
 mod numerical_safety;
 mod paper_control_law;
