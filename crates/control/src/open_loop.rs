@@ -251,6 +251,29 @@ mod tests {
     }
 
     #[test]
+    fn torque_by_hand_away_from_t_zero() {
+        // At t = 0.5: 0.5 + 2 sin(0.5) + 3 cos(2) = 0.5 + 0.958851077208406 - 1.2484405096414273.
+        let signal = TorqueSignal::new(0.5, &[Harmonic::sin(2.0, 1.0), Harmonic::cos(3.0, 4.0)]);
+        let expected = 0.5 + 2.0 * 0.479425538604203 + 3.0 * -0.4161468365471424;
+        assert!(
+            (signal.value(0.5) - expected).abs() < 1e-15,
+            "{}",
+            signal.value(0.5)
+        );
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn zero_amplitudes_and_offsets_are_left_out_when_written() {
+        let signal = TorqueSignal::new(0.0, &[Harmonic::sin(2.0, 1.5)]);
+        let json = serde_json::to_string(&signal).unwrap();
+        assert_eq!(json, r#"{"terms":[{"omega":1.5,"sin":2.0}]}"#);
+        let signal = TorqueSignal::new(0.25, &[Harmonic::cos(1.0, 3.0)]);
+        let json = serde_json::to_string(&signal).unwrap();
+        assert_eq!(json, r#"{"offset":0.25,"terms":[{"omega":3.0,"cos":1.0}]}"#);
+    }
+
+    #[test]
     fn too_many_terms_or_a_non_finite_number_name_the_key() {
         let many = TorqueSignal::new(0.0, &[Harmonic::sin(1.0, 1.0); MAX_HARMONICS + 1]);
         let config = OpenLoopConfig::new(&[TorqueSignal::default(), many]);

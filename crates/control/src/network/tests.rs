@@ -49,6 +49,30 @@ fn estimate_is_weights_dot_basis() {
     }
 }
 
+#[test]
+fn estimate_after_learning_weighs_each_node_by_its_own_weight() {
+    // After a step at one input the 27 weights differ; the estimate at another input is the sum
+    // of weight times node value, node by node, for both the shared and the direct form.
+    for centres in [[-1.0, 0.0, 1.0], [-1.0, 0.3, 1.0]] {
+        let params = NetworkParams {
+            centres: CentreLevels::from_slice(&centres).unwrap(),
+            ..NetworkParams::default()
+        };
+        let mut net = WaveletNetwork::<3>::new(&params, "wnn").unwrap();
+        net.step(1, [0.4, -0.2, 0.9], 30.0, 0.01);
+        let w = net.weights(1).to_vec();
+        assert!(
+            w.iter().any(|&v| v != w[0]),
+            "the step made the weights differ"
+        );
+        let x = [0.3, -0.7, 1.1];
+        let mut omega = [0.0; 27];
+        net.basis(x, &mut omega);
+        let direct: f64 = w.iter().zip(&omega).map(|(a, b)| a * b).sum();
+        assert_relative_eq!(net.estimate(1, x), direct, epsilon = 1e-14);
+    }
+}
+
 /// Node values from [`ProductNetwork::node_factors`] against the direct products of
 /// [`ProductNetwork::factors`], over a grid of inputs; returns the worst relative difference
 /// in units of `(1 + |z|^2) eps`, `|z|^2` summed over the three inputs at the node.
@@ -206,6 +230,17 @@ fn irregular_grids_and_far_inputs_use_the_direct_form() {
     for x in [[40.0, 0.0, 0.0], [0.0, -1e6, 0.0], [0.0, 0.0, f64::NAN]] {
         let (a, d) = (net.node_factors(x), net.factors(x));
         assert_eq!(format!("{a:?}"), format!("{d:?}"), "x = {x:?}");
+    }
+    // Far from one end of a wide grid only (|z| = 40 at level 0, 0 at level 2): direct too.
+    let wide = NetworkParams {
+        centres: CentreLevels::from_slice(&[-40.0, 0.0, 40.0]).unwrap(),
+        dilation: 2.0,
+        ..NetworkParams::default()
+    };
+    let net = WaveletNetwork::<3>::new(&wide, "wnn").unwrap();
+    assert!(net.shared.is_some());
+    for x in [[40.0, 0.0, 0.0], [0.0, -40.0, 0.0]] {
+        assert_eq!(net.node_factors(x), net.factors(x), "x = {x:?}");
     }
 }
 

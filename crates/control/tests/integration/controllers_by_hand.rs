@@ -1,6 +1,7 @@
-//! HOSMC (docs/SPEC.md §3.7) and NFTSMC-DO (§3.6) over two samples, every term written out here
-//! from SPEC's formulas: the super-twisting integral and the observer state both start from their
-//! stated initial values and advance by forward Euler at the control period.
+//! HOSMC (docs/SPEC.md §3.7), NFTSMC-DO (§3.6) and the computed-torque PD (§3.9), every term
+//! written out here from SPEC's formulas. HOSMC's super-twisting integral and the observer state
+//! start from their stated initial values and advance by forward Euler at the control period, so
+//! both are followed over two samples.
 //!
 //! - HOSMC: `tau = D0 [v_eq - k1 sig(s)^(1/2) + z] + H0 qdot`, `z(0) = 0`,
 //!   `z(k+1) = z(k) - Tc k2 sign(s(k))`; `k1 = 10`, `k2 = 20`.
@@ -8,13 +9,17 @@
 //!   `Gamma_hat = z + L qdot`, `z(0) = -L qdot(0)` (so `Gamma_hat(0) = 0`) and
 //!   `z(k+1) = z(k) + Tc (-L z(k) - L (D0^-1 (tau(k) - H0 qdot(k)) + L qdot(k)))`; `L = 50`,
 //!   `eps = 0.5`, `N = 20`.
+//! - PD: `tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot`, per-coordinate gains.
 //!
 //! `v_eq = qddot_d - (1/(b2 g2)) (1 + b1 g1 |e|^(g1-1)) sig(edot)^(2-g2)` with the paper's
 //! surface `b1 = b2 = 1`, `g1 = 2`, `g2 = 5/3`.
 
 use crate::common::{paper_robot, sgn, sig};
 use approx::assert_relative_eq;
-use spacearm_control::{AnyController, ControlInput, Controller, ControllerConfig};
+use spacearm_control::{
+    AnyController, ComputedTorquePdConfig, ControlInput, Controller, ControllerConfig, PdGains,
+    PerCoordinate,
+};
 use spacearm_model::{Dynamics, Matrix, TwoLinkClosedForm, Vector};
 
 const G1: f64 = 2.0;
@@ -169,4 +174,45 @@ fn nftsmc_do_two_samples_by_hand() {
         c.signals().disturbance_estimate.unwrap(),
         Vector::<3>::zeros()
     );
+}
+
+#[test]
+fn computed_torque_pd_by_hand_with_per_coordinate_gains() {
+    let plant = paper_robot();
+    let (kp, kd) = ([25.0, 4.0, 9.0], [10.0, 3.0, 0.5]);
+    let config = ControllerConfig::ComputedTorquePd(ComputedTorquePdConfig {
+        gains: PdGains {
+            kp: PerCoordinate::from_slice(&kp).unwrap(),
+            kd: PerCoordinate::from_slice(&kd).unwrap(),
+        },
+        ..Default::default()
+    });
+    let mut c = AnyController::<3>::new(&config).unwrap();
+    for x in inputs() {
+        let (d, h) = d_and_h(&plant, &x);
+        let v = Vector::<3>::from_fn(|i, _| {
+            x.qddot_d[i] - kd[i] * (x.qdot[i] - x.qdot_d[i]) - kp[i] * (x.q[i] - x.q_d[i])
+        });
+        let mut tau = Vector::<3>::zeros();
+        c.update(&x, &plant, TC, &mut tau).unwrap();
+        assert_torque(&tau, &(d * v + h * x.qdot), "PD");
+    }
+}
+
+#[test]
+fn negative_pd_gains_are_refused_naming_the_gain() {
+    for (kp, kd, expected) in [
+        (-1.0, 10.0, "`gains.kp[0]` = -1: expected positive"),
+        (25.0, -0.5, "`gains.kd[0]` = -0.5: expected positive"),
+    ] {
+        let config = ControllerConfig::ComputedTorquePd(ComputedTorquePdConfig {
+            gains: PdGains {
+                kp: PerCoordinate::splat(kp),
+                kd: PerCoordinate::splat(kd),
+            },
+            ..Default::default()
+        });
+        let err = AnyController::<3>::new(&config).unwrap_err().to_string();
+        assert!(err.contains(expected), "{err}");
+    }
 }
