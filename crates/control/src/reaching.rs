@@ -677,6 +677,57 @@ mod tests {
     }
 
     #[test]
+    fn every_rate_law_scales_with_its_boundary_layer() {
+        // Inside a sat layer of phi = 2, at s = 1: sw = 1/2, which a product and a quotient by
+        // sw tell apart (with sign(s) = +-1 they agree).
+        let half = BoundaryLayer::sat(2.0);
+        // Exponential: eps = 1, delta0 = 0.5, alpha = ln 2, p = 1, rho = 1: den = 0.75 as above;
+        // r = -(2 / 0.75) (1/2) = -4/3.
+        let law = ExponentialRate {
+            eps: 1.0,
+            delta0: 0.5,
+            alpha: core::f64::consts::LN_2,
+            power: 1.0,
+            boundary: half,
+        };
+        assert_relative_eq!(r(&law, 1.0, 1.0, 0.0), -4.0 / 3.0, epsilon = 1e-14);
+        // Power: k = 3, alpha = 1/2, rho = 1: -(4)(1)(1/2) = -2.
+        let law = PowerRate {
+            k: 3.0,
+            alpha: 0.5,
+            boundary: half,
+        };
+        assert_relative_eq!(r(&law, 1.0, 1.0, 0.0), -2.0, epsilon = 1e-14);
+        // Super-twisting, z = 0: -10 (1) (1/2) = -5.
+        let law = SuperTwisting::<1>::new(SuperTwistingParams {
+            boundary: half,
+            ..SuperTwistingParams::default()
+        })
+        .unwrap();
+        assert_relative_eq!(law.accel(0, 1.0, 0.0, 0.0), -5.0, epsilon = 1e-14);
+        assert_eq!(law.params().boundary, half);
+        assert_eq!(law.params().k1, 10.0);
+        // Its integral too: z = 0 - Tc k2 sw(s) = -0.01 (20) (1/2) = -0.1.
+        let mut law = law;
+        let (v, m) = (Vector::<1>::new(1.0), Matrix::<1>::identity());
+        let ctx = StepContext {
+            e: &v,
+            edot: &v,
+            s: &v,
+            ds_dedot: &v,
+            qdot: &v,
+            d0: &m,
+            h0: &m,
+            tau: &v,
+            saturated: &[false; 1],
+            period: 0.01,
+        };
+        law.prepare(&ctx).unwrap();
+        law.commit();
+        assert_relative_eq!(law.state().unwrap()[0], -0.1, epsilon = 1e-15);
+    }
+
+    #[test]
     fn super_twisting_by_hand() {
         // k1 = 10, k2 = 20: at s = 4, z = 0: r = -10 * 2 = -20; after Tc = 0.01, z = -0.2.
         let mut law = SuperTwisting::<1>::new(SuperTwistingParams::default()).unwrap();

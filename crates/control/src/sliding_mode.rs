@@ -285,3 +285,30 @@ where
         self.torque_clips = 0;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_torque_on_its_limit_is_not_clipped_and_one_past_it_is() {
+        let limit = Some([2.0, 2.5, 1.0]);
+        let mut tau = Vector::<3>::new(2.0, -3.0, -1.0);
+        let clipped = finish_torque(&mut tau, &limit).unwrap();
+        assert_eq!(clipped, [false, true, false]);
+        assert_eq!(tau, Vector::<3>::new(2.0, -2.5, -1.0));
+        assert_eq!(clip_count(&clipped), 1);
+        // No limit: nothing clipped; a NaN is refused with its index, the torque untouched.
+        let mut tau = Vector::<3>::new(1e9, f64::NAN, 0.0);
+        assert_eq!(
+            finish_torque(&mut tau, &None),
+            Err(ControlError::NonFiniteOutput {
+                field: "tau",
+                index: 1
+            })
+        );
+        assert_eq!(tau[0], 1e9);
+        let mut tau = Vector::<3>::new(1e9, -1e9, 0.0);
+        assert_eq!(finish_torque(&mut tau, &None), Ok([false; 3]));
+    }
+}

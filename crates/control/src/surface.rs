@@ -398,6 +398,7 @@ impl Surface for Nftsm {
 mod tests {
     //! Hand-computed values. Where a power is not exact, it is written out in the comment.
     use super::*;
+    use crate::error::ConfigPath;
     use approx::assert_relative_eq;
 
     const EPS: f64 = 1e-14;
@@ -410,6 +411,19 @@ mod tests {
             (t.s, t.drift, t.ds_dedot, t.eq_accel),
             (-2.0, -6.0, 1.0, 6.0)
         );
+        // The per-sample path (the trait's defaults: no powers) gives the same terms.
+        let linear = Linear { lambda: 2.0 };
+        let u = linear.eval_with(&linear.powers(), 0.5, -3.0);
+        assert_eq!(
+            (u.s, u.drift, u.ds_dedot, u.eq_accel),
+            (t.s, t.drift, t.ds_dedot, t.eq_accel)
+        );
+        // lambda must be positive.
+        assert!(linear.validate().is_ok());
+        for lambda in [0.0, -1.0, f64::NAN] {
+            let e = Linear { lambda }.validate().unwrap_err();
+            assert_eq!(e.path, ConfigPath::new("surface", "lambda"), "{lambda}");
+        }
     }
 
     #[test]
@@ -467,6 +481,10 @@ mod tests {
         assert!(t.eq_accel.is_finite());
         // e = 0, edot = 0 is not a guard hit (the term is 0 * finite).
         assert!(!surf.eval(0.0, 0.0).guarded);
+        // |e| exactly at the threshold is not floored: no hit, on either side.
+        assert!(!surf.eval(1e-4, 1.0).guarded);
+        assert!(!surf.eval(-1e-4, 1.0).guarded);
+        assert!(surf.eval(0.99e-4, 1.0).guarded);
     }
 
     #[test]

@@ -140,3 +140,74 @@ fn a_network_is_checked_under_its_own_key() {
         "`rbf.learning_rate` = -0.01: expected non-negative"
     );
 }
+
+/// The fast and the nonsingular TSM surfaces check their own parameters: `alpha`, `beta` and the
+/// threshold positive, the fast exponent in (0, 1), the nonsingular `p/q` in (1, 2).
+#[test]
+fn the_tsm_surfaces_are_checked() {
+    use spacearm_control::{FastTsm, FastTsmcConfig, NonsingularTsmcConfig, Ntsm};
+    let fast = |surface: FastTsm| {
+        ControllerConfig::FastTsmc(FastTsmcConfig {
+            surface,
+            ..Default::default()
+        })
+    };
+    let d = FastTsm::default();
+    for (surface, expected) in [
+        (
+            FastTsm { alpha: 0.0, ..d },
+            number("surface", "alpha", 0.0, ConfigRule::Positive),
+        ),
+        (
+            FastTsm { beta: -1.0, ..d },
+            number("surface", "beta", -1.0, ConfigRule::Positive),
+        ),
+        (
+            FastTsm { exponent: 1.0, ..d },
+            number(
+                "surface",
+                "exponent",
+                1.0,
+                ConfigRule::Open { lo: 0.0, hi: 1.0 },
+            ),
+        ),
+        (
+            FastTsm {
+                singularity_threshold: 0.0,
+                ..d
+            },
+            number(
+                "surface",
+                "singularity_threshold",
+                0.0,
+                ConfigRule::Positive,
+            ),
+        ),
+    ] {
+        assert_eq!(fast(surface).validate(), Err(expected));
+    }
+    let nonsingular = |surface: Ntsm| {
+        ControllerConfig::NonsingularTsmc(NonsingularTsmcConfig {
+            surface,
+            ..Default::default()
+        })
+    };
+    let d = Ntsm::default();
+    for (surface, expected) in [
+        (
+            Ntsm { beta: 0.0, ..d },
+            number("surface", "beta", 0.0, ConfigRule::Positive),
+        ),
+        (
+            Ntsm { exponent: 2.0, ..d },
+            number(
+                "surface",
+                "exponent",
+                2.0,
+                ConfigRule::Open { lo: 1.0, hi: 2.0 },
+            ),
+        ),
+    ] {
+        assert_eq!(nonsingular(surface).validate(), Err(expected));
+    }
+}
