@@ -216,3 +216,38 @@ fn negative_pd_gains_are_refused_naming_the_gain() {
         assert!(err.contains(expected), "{err}");
     }
 }
+
+/// A user's own composition with every optional slot empty: `rho = 0` (`NoBound`), `N = 0`
+/// (`NoGain`), no observer. With the constant-plus-proportional law the bracket is then
+/// `v_eq - eps sign(s)`, and nothing but `s` is reported.
+#[test]
+fn empty_slots_contribute_nothing() {
+    use spacearm_control::{
+        ConstantPlusProportional, Nftsm, NoBound, NoGain, NoObserver, SlidingModeController,
+    };
+    let plant = paper_robot();
+    let mut c = SlidingModeController::<3, _, _, _, _, _>::from_parts(
+        Nftsm::default(),
+        ConstantPlusProportional::default(),
+        NoBound,
+        NoGain,
+        NoObserver,
+        None,
+    );
+    let eps = 0.5;
+    for x in inputs() {
+        let (s, v_eq) = surface_and_equivalent(&x);
+        let (d, h) = d_and_h(&plant, &x);
+        let v = Vector::<3>::from_fn(|i, _| v_eq[i] - eps * sgn(s[i]));
+        let mut tau = Vector::<3>::zeros();
+        c.update(&x, &plant, TC, &mut tau).unwrap();
+        assert_torque(&tau, &(d * v + h * x.qdot), "empty slots");
+        let sig = c.signals();
+        assert_eq!(sig.s.unwrap(), s);
+        assert_eq!(
+            (sig.rho_hat, sig.n_hat, sig.disturbance_estimate),
+            (None, None, None)
+        );
+        assert_eq!((sig.weight_norm, sig.reaching_state), (None, None));
+    }
+}
