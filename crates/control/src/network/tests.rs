@@ -184,6 +184,10 @@ fn even_grids_are_detected_with_their_spacing() {
     // Offset levels whose spacing is not exact in binary: 0.25 / 0.3 within round-off.
     let offset = grid(&[0.1, 0.35, 0.6, 0.85], 0.3).unwrap();
     assert_relative_eq!(offset.delta, 0.25 / 0.3, epsilon = 1e-15);
+    // Far from zero the tolerance grows with the levels' magnitude: these are 1.1e-13 off an
+    // exact grid, within 4 ulps of 1000.3 (8.9e-13).
+    let far = grid(&[1000.0, 1000.1, 1000.2, 1000.3], 0.5).unwrap();
+    assert_relative_eq!(far.delta, 0.2, epsilon = 1e-12);
     // One level: no spacing, a ratio of one.
     let one = grid(&[0.5], 2.0).unwrap();
     assert_eq!(
@@ -231,7 +235,8 @@ fn irregular_grids_and_far_inputs_use_the_direct_form() {
         let (a, d) = (net.node_factors(x), net.factors(x));
         assert_eq!(format!("{a:?}"), format!("{d:?}"), "x = {x:?}");
     }
-    // Far from one end of a wide grid only (|z| = 40 at level 0, 0 at level 2): direct too.
+    // Far from one end of a wide grid only (|z| = 40 at level 0, 0 at level 2), on every input:
+    // direct too.
     let wide = NetworkParams {
         centres: CentreLevels::from_slice(&[-40.0, 0.0, 40.0]).unwrap(),
         dilation: 2.0,
@@ -239,7 +244,7 @@ fn irregular_grids_and_far_inputs_use_the_direct_form() {
     };
     let net = WaveletNetwork::<3>::new(&wide, "wnn").unwrap();
     assert!(net.shared.is_some());
-    for x in [[40.0, 0.0, 0.0], [0.0, -40.0, 0.0]] {
+    for x in [[40.0; 3], [-40.0; 3]] {
         assert_eq!(net.node_factors(x), net.factors(x), "x = {x:?}");
     }
 }
