@@ -345,10 +345,18 @@ impl DisturbanceTerm {
 mod tests {
     use super::*;
 
+    /// The torque written into a buffer that holds NaN before: `torque` must overwrite it.
     fn eval(model: &DisturbanceModel, t: f64) -> Vector<3> {
-        let mut v = Vector::<3>::zeros();
+        let mut v = Vector::<3>::repeat(f64::NAN);
         model.torque(t, &mut v);
         v
+    }
+
+    #[test]
+    fn no_disturbance_overwrites_with_zero() {
+        let mut v = Vector::<3>::repeat(7.0);
+        NoDisturbance.torque(0.5, &mut v);
+        assert_eq!(v, Vector::<3>::zeros());
     }
 
     #[test]
