@@ -616,6 +616,22 @@ mod tests {
         law.accel(0, s, rho, n)
     }
 
+    /// A one-coordinate step in which every signal is `v` and both matrices are `m`.
+    fn uniform_context<'a>(v: &'a Vector<1>, m: &'a Matrix<1>, period: f64) -> StepContext<'a, 1> {
+        StepContext {
+            e: v,
+            edot: v,
+            s: v,
+            ds_dedot: v,
+            qdot: v,
+            d0: m,
+            h0: m,
+            tau: v,
+            saturated: &[false; 1],
+            period,
+        }
+    }
+
     #[test]
     fn boundary_layers_by_hand() {
         assert_eq!(BoundaryLayer::SIGN.switch(-3.0), -1.0);
@@ -710,19 +726,7 @@ mod tests {
         // Its integral too: z = 0 - Tc k2 sw(s) = -0.01 (20) (1/2) = -0.1.
         let mut law = law;
         let (v, m) = (Vector::<1>::new(1.0), Matrix::<1>::identity());
-        let ctx = StepContext {
-            e: &v,
-            edot: &v,
-            s: &v,
-            ds_dedot: &v,
-            qdot: &v,
-            d0: &m,
-            h0: &m,
-            tau: &v,
-            saturated: &[false; 1],
-            period: 0.01,
-        };
-        law.prepare(&ctx).unwrap();
+        law.prepare(&uniform_context(&v, &m, 0.01)).unwrap();
         law.commit();
         assert_relative_eq!(law.state().unwrap()[0], -0.1, epsilon = 1e-15);
     }
@@ -732,21 +736,8 @@ mod tests {
         // k1 = 10, k2 = 20: at s = 4, z = 0: r = -10 * 2 = -20; after Tc = 0.01, z = -0.2.
         let mut law = SuperTwisting::<1>::new(SuperTwistingParams::default()).unwrap();
         assert_relative_eq!(law.accel(0, 4.0, 0.0, 0.0), -20.0, epsilon = 1e-14);
-        let v = Vector::<1>::new(4.0);
-        let m = Matrix::<1>::identity();
-        let ctx = StepContext {
-            e: &v,
-            edot: &v,
-            s: &v,
-            ds_dedot: &v,
-            qdot: &v,
-            d0: &m,
-            h0: &m,
-            tau: &v,
-            saturated: &[false; 1],
-            period: 0.01,
-        };
-        law.prepare(&ctx).unwrap();
+        let (v, m) = (Vector::<1>::new(4.0), Matrix::<1>::identity());
+        law.prepare(&uniform_context(&v, &m, 0.01)).unwrap();
         assert_eq!(
             law.state().unwrap()[0],
             0.0,
