@@ -396,6 +396,45 @@ mod tests {
     }
 
     #[test]
+    fn noise_components_are_stratified_in_the_band_with_uniform_phases() {
+        // std per coordinate 0.3 and 1.2, bandwidth 50 Hz, 32 components: component j of each
+        // coordinate has a frequency in [j, j + 1) * 50/32 Hz, a phase in [0, 2 pi) and the
+        // amplitude sigma sqrt(2/32) = sigma / 4 (so its variance sum is sigma^2).
+        let (bandwidth, k) = (50.0, 32);
+        let comps = noise_components(5, &[0.3, 1.2], bandwidth, k);
+        assert_eq!(comps.len(), 2);
+        let mut phases = Vec::new();
+        for (sigma, coordinate) in [0.3, 1.2].into_iter().zip(&comps) {
+            assert_eq!(coordinate.len(), k);
+            for (j, &(omega, phase, amplitude)) in coordinate.iter().enumerate() {
+                let f_hz = omega / (2.0 * PI);
+                let band = bandwidth / k as f64;
+                assert!(
+                    f_hz >= j as f64 * band && f_hz < (j + 1) as f64 * band,
+                    "{j}: {f_hz}"
+                );
+                assert!((0.0..2.0 * PI).contains(&phase), "{j}: {phase}");
+                assert_eq!(amplitude, sigma / 4.0);
+                phases.push(phase);
+            }
+        }
+        // 64 uniform phases: mean pi within 4 standard errors (2 pi / sqrt(12 * 64) = 0.23
+        // each), spread over the whole turn.
+        let mean = phases.iter().sum::<f64>() / phases.len() as f64;
+        assert!((mean - PI).abs() < 0.9, "mean phase {mean}");
+        assert!(phases.iter().any(|&p| p > 1.5 * PI) && phases.iter().any(|&p| p < 0.5 * PI));
+    }
+
+    #[test]
+    fn noise_value_by_hand() {
+        // 3 cos(2 (0.25) + 0.5) + 0.5 cos(10 (0.25) - 1) = 3 cos(1) + 0.5 cos(1.5).
+        let comps = [(2.0, 0.5, 3.0), (10.0, -1.0, 0.5)];
+        let expected = 3.0 * 0.5403023058681398 + 0.5 * 0.0707372016677029;
+        assert!((noise_value(&comps, 0.25) - expected).abs() < 1e-15);
+        assert_eq!(noise_value(&[], 0.25), 0.0);
+    }
+
+    #[test]
     fn seeded_noise_is_reproducible_and_has_its_std() {
         let term = |seed| DisturbanceTerm::Noise {
             seed,
