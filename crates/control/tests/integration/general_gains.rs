@@ -16,8 +16,9 @@
 
 use crate::common::{paper_robot, sgn, sig};
 use spacearm_control::{
-    AnyController, ComputedTorquePdConfig, ControlInput, Controller, ControllerConfig, Nftsm,
-    NftsmcConfig, NftsmcRbf, NftsmcRbfConfig, NftsmcWnn, NftsmcWnnConfig, PerCoordinate,
+    AnyController, CentreLevels, ComputedTorquePdConfig, ControlInput, Controller,
+    ControllerConfig, MAX_LEVELS, NetworkParams, Nftsm, NftsmcConfig, NftsmcRbf, NftsmcRbfConfig,
+    NftsmcWnn, NftsmcWnnConfig, PerCoordinate,
 };
 use spacearm_model::{Dynamics, Matrix, Vector};
 
@@ -294,7 +295,6 @@ fn the_controllers_torque_limit_clips_each_coordinate_to_its_own_limit_keeping_t
 /// first sample's `rho_hat_i = psi_i(0) sum_j omega_j(x_i)` with every node written out here.
 #[test]
 fn five_level_networks_sum_all_125_nodes() {
-    use spacearm_control::{CentreLevels, MAX_LEVELS, NetworkParams};
     assert_eq!(MAX_LEVELS, 5);
     let x = input(&errors());
     for levels in [[-2.0, -1.0, 0.0, 1.0, 2.0], [-2.0, -0.5, 0.0, 1.0, 3.0]] {
@@ -340,7 +340,7 @@ fn five_level_networks_sum_all_125_nodes() {
 fn weight_leakage_pulls_back_towards_the_initial_weights() {
     let (tc, nw, sigma) = (0.01, 0.5, 40.0);
     let config = NftsmcWnnConfig {
-        wnn: spacearm_control::NetworkParams {
+        wnn: NetworkParams {
             learning_rate: nw,
             leakage: sigma,
             ..Default::default()
@@ -374,7 +374,7 @@ fn weight_leakage_pulls_back_towards_the_initial_weights() {
 #[test]
 fn equal_weight_bounds_pin_every_weight() {
     let config = NftsmcWnnConfig {
-        wnn: spacearm_control::NetworkParams {
+        wnn: NetworkParams {
             initial_weights: PerCoordinate::splat(0.3),
             weight_min: Some(0.3),
             weight_max: Some(0.3),
