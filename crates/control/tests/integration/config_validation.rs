@@ -152,62 +152,46 @@ fn the_tsm_surfaces_are_checked() {
             ..Default::default()
         })
     };
-    let d = FastTsm::default();
-    for (surface, expected) in [
-        (
-            FastTsm { alpha: 0.0, ..d },
-            number("surface", "alpha", 0.0, ConfigRule::Positive),
-        ),
-        (
-            FastTsm { beta: -1.0, ..d },
-            number("surface", "beta", -1.0, ConfigRule::Positive),
-        ),
-        (
-            FastTsm { exponent: 1.0, ..d },
-            number(
-                "surface",
-                "exponent",
-                1.0,
-                ConfigRule::Open { lo: 0.0, hi: 1.0 },
-            ),
-        ),
-        (
-            FastTsm {
-                singularity_threshold: 0.0,
-                ..d
-            },
-            number(
-                "surface",
-                "singularity_threshold",
-                0.0,
-                ConfigRule::Positive,
-            ),
-        ),
-    ] {
-        assert_eq!(fast(surface).validate(), Err(expected));
-    }
     let nonsingular = |surface: Ntsm| {
         ControllerConfig::NonsingularTsmc(NonsingularTsmcConfig {
             surface,
             ..Default::default()
         })
     };
-    let d = Ntsm::default();
-    for (surface, expected) in [
+    let (f, n) = (FastTsm::default(), Ntsm::default());
+    let open = |lo, hi| ConfigRule::Open { lo, hi };
+    for (config, (field, value, rule)) in [
         (
-            Ntsm { beta: 0.0, ..d },
-            number("surface", "beta", 0.0, ConfigRule::Positive),
+            fast(FastTsm { alpha: 0.0, ..f }),
+            ("alpha", 0.0, ConfigRule::Positive),
         ),
         (
-            Ntsm { exponent: 2.0, ..d },
-            number(
-                "surface",
-                "exponent",
-                2.0,
-                ConfigRule::Open { lo: 1.0, hi: 2.0 },
-            ),
+            fast(FastTsm { beta: -1.0, ..f }),
+            ("beta", -1.0, ConfigRule::Positive),
+        ),
+        (
+            fast(FastTsm { exponent: 1.0, ..f }),
+            ("exponent", 1.0, open(0.0, 1.0)),
+        ),
+        (
+            fast(FastTsm {
+                singularity_threshold: 0.0,
+                ..f
+            }),
+            ("singularity_threshold", 0.0, ConfigRule::Positive),
+        ),
+        (
+            nonsingular(Ntsm { beta: 0.0, ..n }),
+            ("beta", 0.0, ConfigRule::Positive),
+        ),
+        (
+            nonsingular(Ntsm { exponent: 2.0, ..n }),
+            ("exponent", 2.0, open(1.0, 2.0)),
         ),
     ] {
-        assert_eq!(nonsingular(surface).validate(), Err(expected));
+        assert_eq!(
+            config.validate(),
+            Err(number("surface", field, value, rule))
+        );
     }
 }
