@@ -443,3 +443,6 @@ where
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,802 @@
+//! The integrators against independent formulations: RK4 against its closed forms on a
+//! quadrature and on a harmonic oscillator, Dormand–Prince 5(4) against a generic explicit
+//! Runge–Kutta driver that reads the tableau as printed in Hairer, Nørsett and Wanner (Table
+//! II.5.2), whose transcription is checked by the order conditions; and the step control against
+//! its formula (Hairer, Nørsett and Wanner, eq. II.4.13, with `fac = 0.9`, `facmin = 0.2`,
+//! `facmax = 5`).
+
+use super::*;
+use std::cell::Cell;
+
+/// `qddot_i = -sin(q_i) - 0.2 qdot_i + 0.1 q_{i+1} qdot_i + tau_i + tau_d_i(t)`, with
+/// `tau_d(t) = (cos 3t, sin 2t, t^2)`: nonlinear, coupled and time-dependent. It counts its
+/// disturbance evaluations.
+#[derive(Default)]
+struct Pendulums {
+    disturbance_calls: Cell<u32>,
+}
+
+impl Plant<3> for Pendulums {
+    fn disturbance(&self, t: f64, out: &mut Vector<3>) {
+        self.disturbance_calls.set(self.disturbance_calls.get() + 1);
+        *out = Vector::<3>::new((3.0 * t).cos(), (2.0 * t).sin(), t * t);
+    }
+
+    fn acceleration_with(
+        &self, _t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        qddot: &mut Vector<3>,
+    ) -> Result<(), ModelError> {
+        for i in 0..3 {
+            qddot[i] =
+                -q[i].sin() - 0.2 * qdot[i] + 0.1 * q[(i + 1) % 3] * qdot[i] + tau[i] + tau_d[i];
+        }
+        Ok(())
+    }
+}
+
+/// `qddot = tau + f(t)` with `f(t) = (e^t, cos 5t, t^3)`: RK4 reduces to Simpson's rule.
+struct Forced;
+
+fn forcing(t: f64) -> Vector<3> {
+    Vector::<3>::new(t.exp(), (5.0 * t).cos(), t * t * t)
+}
+
+impl Plant<3> for Forced {
+    fn disturbance(&self, t: f64, out: &mut Vector<3>) {
+        *out = forcing(t);
+    }
+
+    fn acceleration_with(
+        &self, _t: f64, _q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        qddot: &mut Vector<3>,
+    ) -> Result<(), ModelError> {
+        *qddot = tau + tau_d;
+        Ok(())
+    }
+}
+
+/// `qddot_i = -omega_i^2 q_i`, three undamped oscillators.
+struct Oscillators([f64; 3]);
+
+impl Plant<3> for Oscillators {
+    fn disturbance(&self, _t: f64, out: &mut Vector<3>) {
+        *out = Vector::zeros();
+    }
+
+    fn acceleration_with(
+        &self, _t: f64, q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        qddot: &mut Vector<3>,
+    ) -> Result<(), ModelError> {
+        for i in 0..3 {
+            qddot[i] = -self.0[i] * self.0[i] * q[i] + tau[i] + tau_d[i];
+        }
+        Ok(())
+    }
+}
+
+/// Undamped unit oscillators, `qddot = -q`, whose accelerations are NaN wherever `|q| > 1.5`
+/// (outside the range of the solutions from `|q| <= 1` at rest).
+struct Walled;
+
+impl Plant<3> for Walled {
+    fn disturbance(&self, _t: f64, out: &mut Vector<3>) {
+        *out = Vector::zeros();
+    }
+
+    fn acceleration_with(
+        &self, _t: f64, q: &Vector<3>, _qdot: &Vector<3>, _tau: &Vector<3>, _tau_d: &Vector<3>,
+        qddot: &mut Vector<3>,
+    ) -> Result<(), ModelError> {
+        *qddot = q.map(|x| if x.abs() > 1.5 { f64::NAN } else { -x });
+        Ok(())
+    }
+}
+
+fn start() -> State<3> {
+    State::new(
+        Vector::<3>::new(0.4, -0.7, 1.1),
+        Vector::<3>::new(-0.3, 0.9, 0.2),
+    )
+}
+
+fn torque() -> Vector<3> {
+    Vector::<3>::new(0.5, -0.25, 0.125)
+}
+
+fn close(a: &State<3>, b: &State<3>, tol: f64) -> bool {
+    (a.q - b.q).amax() <= tol && (a.qdot - b.qdot).amax() <= tol
+}
+
+// ---------------------------------------------------------------------------------------------
+// RK4
+
+fn rk4(plant: &impl Plant<3>, start: f64, h: f64, x: &mut State<3>) -> IntegratorStats {
+    let mut stats = IntegratorStats::default();
+    let times = StepTimes {
+        start,
+        h,
+        end: start + h,
+    };
+    rk4_step(
+        plant,
+        times,
+        &torque(),
+        x,
+        &mut stats,
+        &mut DisturbanceCarry::default(),
+    )
+    .unwrap();
+    stats
+}
+
+#[test]
+fn rk4_is_simpsons_rule_on_a_pure_quadrature() {
+    // k1 = (v0, f0), k2 = (v0 + h/2 f0, fm), k3 = (v0 + h/2 fm, fm), k4 = (v0 + h fm, f1), so
+    // v1 = v0 + h/6 (f0 + 4 fm + f1) and q1 = q0 + h v0 + h^2/6 (f0 + 2 fm).
+    let (t0, h) = (0.3, 0.2);
+    let mut x = start();
+    let stats = rk4(&Forced, t0, h, &mut x);
+    let f = |t: f64| torque() + forcing(t);
+    let (f0, fm, f1) = (f(t0), f(t0 + 0.5 * h), f(t0 + h));
+    let x0 = start();
+    let expected = State::new(
+        x0.q + h * x0.qdot + h * h / 6.0 * (f0 + 2.0 * fm),
+        x0.qdot + h / 6.0 * (f0 + 4.0 * fm + f1),
+    );
+    assert!(close(&x, &expected, 1e-15), "{x:?} against {expected:?}");
+    assert_eq!(
+        stats,
+        IntegratorStats {
+            steps: 1,
+            rejected: 0,
+            evaluations: 4
+        }
+    );
+}
+
+#[test]
+fn rk4_is_the_fourth_order_taylor_polynomial_on_a_linear_system() {
+    // For x' = A x with A = [[0, 1], [-w^2, 0]], one step is sum_{k<=4} (hA)^k / k! x0; with
+    // A^2 = -w^2 I: q1 = c q0 + h s v0 and v1 = c v0 - h w^2 s q0, where z = h w,
+    // c = 1 - z^2/2 + z^4/24 and s = 1 - z^2/6.
+    let omega = [0.5, 2.0, 7.0];
+    let h = 0.1;
+    let mut x = start();
+    let plant = Oscillators(omega);
+    let mut stats = IntegratorStats::default();
+    let zero = Vector::<3>::zeros();
+    rk4_step(
+        &plant,
+        StepTimes {
+            start: 0.0,
+            h,
+            end: h,
+        },
+        &zero,
+        &mut x,
+        &mut stats,
+        &mut DisturbanceCarry::default(),
+    )
+    .unwrap();
+    let x0 = start();
+    for i in 0..3 {
+        let z = h * omega[i];
+        let c = 1.0 - z * z / 2.0 + z.powi(4) / 24.0;
+        let s = 1.0 - z * z / 6.0;
+        let q = c * x0.q[i] + h * s * x0.qdot[i];
+        let v = c * x0.qdot[i] - h * omega[i] * omega[i] * s * x0.q[i];
+        assert!((x.q[i] - q).abs() < 1e-15, "q{i}: {} against {q}", x.q[i]);
+        assert!(
+            (x.qdot[i] - v).abs() < 1e-14,
+            "qdot{i}: {} against {v}",
+            x.qdot[i]
+        );
+    }
+}
+
+#[test]
+fn rk4_evaluates_the_disturbance_once_per_distinct_stage_time_and_carries_the_last() {
+    let plant = Pendulums::default();
+    let mut x = start();
+    let mut stats = IntegratorStats::default();
+    let mut carry = DisturbanceCarry::default();
+    let h = 0.05;
+    for k in 0..4 {
+        let times = StepTimes {
+            start: k as f64 * h,
+            h,
+            end: (k + 1) as f64 * h,
+        };
+        rk4_step(&plant, times, &torque(), &mut x, &mut stats, &mut carry).unwrap();
+        // Start, middle and end on the first step; the start comes from the carry after that.
+        assert_eq!(plant.disturbance_calls.get(), 3 + 2 * k);
+    }
+    assert_eq!(
+        stats,
+        IntegratorStats {
+            steps: 4,
+            rejected: 0,
+            evaluations: 16
+        }
+    );
+    // The carried steps give the same bits as fresh ones.
+    let mut fresh = start();
+    for k in 0..4 {
+        rk4(&plant, k as f64 * h, h, &mut fresh);
+    }
+    assert_eq!(x, fresh);
+}
+
+#[test]
+fn a_carry_from_another_time_is_not_used() {
+    let plant = Pendulums::default();
+    let mut carry = DisturbanceCarry {
+        last: Some((0.5, Vector::<3>::new(1e3, -1e3, 1e3))),
+    };
+    let mut carried = start();
+    let times = StepTimes {
+        start: 0.7,
+        h: 0.1,
+        end: 0.8,
+    };
+    let mut stats = IntegratorStats::default();
+    rk4_step(
+        &plant,
+        times,
+        &torque(),
+        &mut carried,
+        &mut stats,
+        &mut carry,
+    )
+    .unwrap();
+    let mut fresh = start();
+    rk4(&plant, 0.7, 0.1, &mut fresh);
+    assert_eq!(carried, fresh);
+    assert_eq!(plant.disturbance_calls.get(), 6);
+    // And a carry from exactly the start is used as it is, even when it is not the plant's.
+    let mut planted = start();
+    carry.last = Some((0.7, Vector::<3>::new(1e3, -1e3, 1e3)));
+    rk4_step(
+        &plant,
+        times,
+        &torque(),
+        &mut planted,
+        &mut stats,
+        &mut carry,
+    )
+    .unwrap();
+    assert!((planted.qdot - fresh.qdot).amax() > 1.0, "{planted:?}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dormand–Prince 5(4)
+
+/// The Dormand–Prince 5(4) tableau as printed (Hairer, Nørsett and Wanner, Table II.5.2):
+/// seven stages, the seventh at `c = 1` with `a_7j = b_j` (first same as last).
+struct Tableau {
+    a: [[f64; 7]; 7],
+    c: [f64; 7],
+    /// Fifth-order weights.
+    b: [f64; 7],
+    /// Embedded fourth-order weights.
+    b_hat: [f64; 7],
+}
+
+fn printed_tableau() -> Tableau {
+    let b = [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+        0.0,
+    ];
+    Tableau {
+        a: [
+            [0.0; 7],
+            [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0, 0.0],
+            [
+                19372.0 / 6561.0,
+                -25360.0 / 2187.0,
+                64448.0 / 6561.0,
+                -212.0 / 729.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                9017.0 / 3168.0,
+                -355.0 / 33.0,
+                46732.0 / 5247.0,
+                49.0 / 176.0,
+                -5103.0 / 18656.0,
+                0.0,
+                0.0,
+            ],
+            b,
+        ],
+        c: [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0],
+        b,
+        b_hat: [
+            5179.0 / 57600.0,
+            0.0,
+            7571.0 / 16695.0,
+            393.0 / 640.0,
+            -92097.0 / 339200.0,
+            187.0 / 2100.0,
+            1.0 / 40.0,
+        ],
+    }
+}
+
+#[test]
+fn the_printed_tableau_meets_the_order_conditions() {
+    // Butcher's conditions for every rooted tree up to order 5 for b, up to order 4 for b_hat,
+    // and c_i = sum_j a_ij: a check of the transcription above, independent of the integrator.
+    let t = printed_tableau();
+    let a = |v: &[f64; 7]| -> [f64; 7] {
+        core::array::from_fn(|i| (0..7).map(|j| t.a[i][j] * v[j]).sum())
+    };
+    let mul = |u: &[f64; 7], v: &[f64; 7]| -> [f64; 7] { core::array::from_fn(|i| u[i] * v[i]) };
+    let dot = |w: &[f64; 7], v: &[f64; 7]| -> f64 { (0..7).map(|i| w[i] * v[i]).sum() };
+    let one = [1.0; 7];
+    let c = t.c;
+    for (i, row) in t.a.iter().enumerate() {
+        assert!((row.iter().sum::<f64>() - c[i]).abs() < 1e-14, "row {i}");
+    }
+    let c2 = mul(&c, &c);
+    let c3 = mul(&c2, &c);
+    let ac = a(&c);
+    let ac2 = a(&c2);
+    let aac = a(&ac);
+    let up_to_four = [
+        (one, 1.0),
+        (c, 1.0 / 2.0),
+        (c2, 1.0 / 3.0),
+        (ac, 1.0 / 6.0),
+        (c3, 1.0 / 4.0),
+        (mul(&c, &ac), 1.0 / 8.0),
+        (ac2, 1.0 / 12.0),
+        (aac, 1.0 / 24.0),
+    ];
+    let fifth = [
+        (mul(&c3, &c), 1.0 / 5.0),
+        (mul(&c2, &ac), 1.0 / 10.0),
+        (mul(&ac, &ac), 1.0 / 20.0),
+        (mul(&c, &ac2), 1.0 / 15.0),
+        (mul(&c, &aac), 1.0 / 30.0),
+        (a(&c3), 1.0 / 20.0),
+        (a(&mul(&c, &ac)), 1.0 / 40.0),
+        (a(&ac2), 1.0 / 60.0),
+        (a(&aac), 1.0 / 120.0),
+    ];
+    for (k, (v, value)) in up_to_four.iter().chain(fifth.iter()).enumerate() {
+        assert!((dot(&t.b, v) - value).abs() < 1e-14, "b, condition {k}");
+    }
+    for (k, (v, value)) in up_to_four.iter().enumerate() {
+        assert!(
+            (dot(&t.b_hat, v) - value).abs() < 1e-14,
+            "b_hat, condition {k}"
+        );
+    }
+    // The embedded pair is a fourth-order method, not a fifth: the error estimate is not zero.
+    assert!((dot(&t.b_hat, &fifth[0].0) - 0.2).abs() > 1e-4);
+}
+
+/// One step of size `h` from `(t, x)` of the explicit method `tableau`: the fifth-order
+/// solution and the difference between it and the embedded fourth-order one.
+fn generic_step(
+    plant: &impl Plant<3>, tableau: &Tableau, t: f64, h: f64, x: &State<3>,
+) -> (State<3>, State<3>) {
+    let mut k = [State::new(Vector::zeros(), Vector::zeros()); 7];
+    for i in 0..7 {
+        let mut stage = *x;
+        for j in 0..i {
+            stage.q += h * tableau.a[i][j] * k[j].q;
+            stage.qdot += h * tableau.a[i][j] * k[j].qdot;
+        }
+        let mut acceleration = Vector::zeros();
+        plant
+            .acceleration(
+                t + tableau.c[i] * h,
+                &stage.q,
+                &stage.qdot,
+                &torque(),
+                &mut acceleration,
+            )
+            .unwrap();
+        k[i] = State::new(stage.qdot, acceleration);
+    }
+    let combine = |w: &[f64; 7]| {
+        let mut out = *x;
+        for i in 0..7 {
+            out.q += h * w[i] * k[i].q;
+            out.qdot += h * w[i] * k[i].qdot;
+        }
+        out
+    };
+    let (fifth, fourth) = (combine(&tableau.b), combine(&tableau.b_hat));
+    let error = State::new(fifth.q - fourth.q, fifth.qdot - fourth.qdot);
+    (fifth, error)
+}
+
+/// `rms(err_i / (atol + rtol max(|x_i|, |x_new_i|)))` over the `2N` components.
+fn error_norm(error: &State<3>, x: &State<3>, x_new: &State<3>, settings: &DopriSettings) -> f64 {
+    let mut sum = 0.0;
+    for (e, (a, b)) in error.q.iter().chain(error.qdot.iter()).zip(
+        x.q.iter()
+            .chain(x.qdot.iter())
+            .zip(x_new.q.iter().chain(x_new.qdot.iter())),
+    ) {
+        let scale = settings.atol + settings.rtol * a.abs().max(b.abs());
+        sum += (e / scale).powi(2);
+    }
+    (sum / 6.0).sqrt()
+}
+
+/// The size of the first accepted step from `(t, x)` when `size` is tried first, and the number
+/// of rejections on the way: each rejected try shrinks by `clamp(0.9 norm^(-1/5), 0.2, 1)`.
+fn accepted_size(
+    plant: &impl Plant<3>, tableau: &Tableau, t: f64, x: &State<3>, mut size: f64,
+    settings: &DopriSettings,
+) -> (f64, u64) {
+    let mut rejections = 0;
+    loop {
+        let (trial, error) = generic_step(plant, tableau, t, size, x);
+        let norm = error_norm(&error, x, &trial, settings);
+        if norm <= 1.0 {
+            return (size, rejections);
+        }
+        size *= (0.9 * norm.powf(-0.2)).clamp(0.2, 1.0);
+        rejections += 1;
+    }
+}
+
+fn tolerances(rtol: f64, atol: f64) -> DopriSettings {
+    DopriSettings {
+        rtol,
+        atol,
+        ..DopriSettings::default()
+    }
+}
+
+/// A stop requested by `after_step`, or the integrator's error.
+#[derive(Debug, PartialEq)]
+enum Stopped {
+    Here(f64, State<3>),
+    Step(StepError),
+}
+
+impl From<StepError> for Stopped {
+    fn from(e: StepError) -> Self {
+        Stopped::Step(e)
+    }
+}
+
+/// Runs `dopri5_interval` over `[t0, t1]` and returns the final state, the next proposal and
+/// the counters.
+fn dopri(
+    plant: &impl Plant<3>, t0: f64, t1: f64, h0: f64, h_max: f64, settings: &DopriSettings,
+) -> Result<(State<3>, f64, IntegratorStats), Stopped> {
+    let (mut x, mut h, mut stats) = (start(), h0, IntegratorStats::default());
+    dopri5_interval(
+        plant,
+        t0,
+        t1,
+        &torque(),
+        &mut x,
+        &mut h,
+        h_max,
+        settings,
+        &mut stats,
+        |_, _| Ok::<(), Stopped>(()),
+    )?;
+    Ok((x, h, stats))
+}
+
+#[test]
+fn one_accepted_step_is_the_printed_methods_fifth_order_solution() {
+    let plant = Pendulums::default();
+    let tableau = printed_tableau();
+    let (t0, h) = (0.4, 0.3);
+    // Loose tolerances: the step is accepted and the proposal grows by the largest factor.
+    let settings = tolerances(1.0, 1.0);
+    let (x, h_next, stats) = dopri(&plant, t0, t0 + h, h, 10.0, &settings).unwrap();
+    let (expected, error) = generic_step(&plant, &tableau, t0, h, &start());
+    assert!(close(&x, &expected, 1e-14), "{x:?} against {expected:?}");
+    let norm = error_norm(&error, &start(), &expected, &settings);
+    assert!(norm < 1e-4, "norm {norm}");
+    // The step actually taken is `(t0 + h) - t0`, within an ulp of `h`.
+    assert_eq!(h_next, 5.0 * ((t0 + h) - t0));
+    // Seven evaluations: k1 and six more, the last at the new state (first same as last).
+    assert_eq!(
+        stats,
+        IntegratorStats {
+            steps: 1,
+            rejected: 0,
+            evaluations: 7
+        }
+    );
+}
+
+#[test]
+fn an_accepted_step_proposes_the_next_from_its_error_estimate() {
+    // h_new = h * clamp(0.9 norm^(-1/5), 0.2, 5), the norm taken from the printed embedded pair.
+    // The error estimate is a difference of nearly equal solutions, so the norm agrees to about
+    // 1e-10 and the proposal to better than 1e-9.
+    let plant = Pendulums::default();
+    let tableau = printed_tableau();
+    let (t0, h) = (0.0, 0.25);
+    let (expected, error) = generic_step(&plant, &tableau, t0, h, &start());
+    for (rtol, atol) in [(1e-5, 1e-7), (1e-6, 1e-4), (0.0, 1e-5)] {
+        let settings = tolerances(rtol, atol);
+        let norm = error_norm(&error, &start(), &expected, &settings);
+        assert!(
+            (0.9f64 / 5.0).powi(5) < norm && norm < 1.0,
+            "tolerances ({rtol}, {atol}): norm {norm} not in the unclamped accepted range"
+        );
+        let mut x = start();
+        let mut h_next = h;
+        let mut stats = IntegratorStats::default();
+        let mut seen = Vec::new();
+        // The interval is longer than the steps: neither is the clipped last one. The second
+        // accepted step stops the integration; its size is the first step's proposal.
+        dopri5_interval(
+            &plant,
+            t0,
+            t0 + 10.0,
+            &torque(),
+            &mut x,
+            &mut h_next,
+            10.0,
+            &settings,
+            &mut stats,
+            |t, x| {
+                seen.push((t, *x));
+                if seen.len() == 2 {
+                    Err(Stopped::Here(t, *x))
+                } else {
+                    Ok(())
+                }
+            },
+        )
+        .unwrap_err();
+        assert_eq!(seen[0].0, t0 + h);
+        assert!(close(&seen[0].1, &expected, 1e-14));
+        assert_eq!(x, seen[1].1);
+        // The second step starts from the proposal, shrunk by any rejection on the way.
+        let proposal = h * 0.9 * norm.powf(-0.2);
+        let (t1, x1) = seen[0];
+        let (size, rejections) = accepted_size(&plant, &tableau, t1, &x1, proposal, &settings);
+        let taken = seen[1].0 - t1;
+        assert!(
+            (taken - size).abs() < 1e-9 * size,
+            "tolerances ({rtol}, {atol}): second step {taken}, expected {size}"
+        );
+        assert_eq!(stats.rejected, rejections);
+        assert_eq!(stats.steps, 2);
+    }
+}
+
+#[test]
+fn a_rejected_step_shrinks_by_its_error_estimate_and_retries_from_the_same_state() {
+    let plant = Pendulums::default();
+    let tableau = printed_tableau();
+    let (t0, h) = (0.0, 0.5);
+    let settings = tolerances(1e-6, 1e-6);
+    let (fifth, error) = generic_step(&plant, &tableau, t0, h, &start());
+    let norm = error_norm(&error, &start(), &fifth, &settings);
+    assert!(1.0 < norm && norm < (0.9f64 / 0.2).powi(5), "norm {norm}");
+    let retry = h * 0.9 * norm.powf(-0.2);
+    let mut x = start();
+    let mut h_next = h;
+    let mut stats = IntegratorStats::default();
+    let mut first = None;
+    dopri5_interval(
+        &plant,
+        t0,
+        t0 + 10.0,
+        &torque(),
+        &mut x,
+        &mut h_next,
+        10.0,
+        &settings,
+        &mut stats,
+        |t, x| {
+            first = Some((t, *x));
+            Err(Stopped::Here(t, *x))
+        },
+    )
+    .unwrap_err();
+    // The retry's own error decides whether it is accepted.
+    let (t_first, x_first) = first.unwrap();
+    let (size, rejections) = accepted_size(&plant, &tableau, t0, &start(), retry, &settings);
+    assert_eq!(stats.rejected, rejections + 1);
+    assert!(
+        (t_first - size).abs() < 1e-9 * size,
+        "{t_first} against {size}"
+    );
+    // t0 = 0: the step taken is t_first.
+    let (expected, _) = generic_step(&plant, &tableau, t0, t_first, &start());
+    assert!(close(&x_first, &expected, 1e-14));
+    assert_eq!(stats.steps, 1);
+    // k1 once, then six evaluations per try.
+    assert_eq!(stats.evaluations, 1 + 6 * (stats.rejected + 1));
+}
+
+#[test]
+fn a_whole_interval_lands_exactly_on_its_end_and_counts_its_work() {
+    let plant = Pendulums::default();
+    let tableau = printed_tableau();
+    let (t0, t1) = (0.2, 1.7);
+    let settings = tolerances(1e-9, 1e-11);
+    let mut x = start();
+    let mut h = 0.05;
+    let mut stats = IntegratorStats::default();
+    let mut times = Vec::new();
+    dopri5_interval(
+        &plant,
+        t0,
+        t1,
+        &torque(),
+        &mut x,
+        &mut h,
+        0.3,
+        &settings,
+        &mut stats,
+        |t, _| {
+            times.push(t);
+            Ok::<(), Stopped>(())
+        },
+    )
+    .unwrap();
+    assert_eq!(*times.last().unwrap(), t1);
+    assert!(times.windows(2).all(|w| w[0] < w[1] && w[1] - w[0] <= 0.3));
+    assert_eq!(times.len() as u64, stats.steps);
+    assert!(stats.steps > 3);
+    assert_eq!(
+        stats.evaluations,
+        1 + 6 * (stats.steps + stats.rejected),
+        "{stats:?}"
+    );
+    assert!(h <= 0.3);
+    // Against the printed fifth-order method with 3000 equal steps.
+    let mut reference = start();
+    let n = 3000;
+    for k in 0..n {
+        let t = t0 + (t1 - t0) * k as f64 / n as f64;
+        reference = generic_step(&plant, &tableau, t, (t1 - t0) / n as f64, &reference).0;
+    }
+    assert!(close(&x, &reference, 1e-8), "{x:?} against {reference:?}");
+}
+
+#[test]
+fn a_step_within_a_relative_1e_12_of_the_end_is_clipped_onto_it() {
+    // From t0 = 0 to t1 = 2, a proposal of 2 - 1e-12 ends within 1e-12 * span = 2e-12 of t1: it
+    // is the last step, clipped to exactly 2. A proposal of 2 - 1e-9 is not: one more short step
+    // follows.
+    let plant = Pendulums::default();
+    let tableau = printed_tableau();
+    let settings = tolerances(1e3, 1e3);
+    let (x, h_next, stats) = dopri(&plant, 0.0, 2.0, 2.0 - 1e-12, 10.0, &settings).unwrap();
+    let (exact_step, _) = generic_step(&plant, &tableau, 0.0, 2.0, &start());
+    assert!(
+        close(&x, &exact_step, 1e-14),
+        "{x:?} against {exact_step:?}"
+    );
+    assert_eq!(stats.steps, 1);
+    // A clipped last step keeps the larger of the proposal and its own grown size.
+    assert_eq!(h_next, 10.0);
+    let (_, _, stats) = dopri(&plant, 0.0, 2.0, 2.0 - 1e-9, 10.0, &settings).unwrap();
+    assert_eq!(stats.steps, 2);
+    // The clipped step's proposal stays at the caller's when that is the larger one, and never
+    // exceeds h_max.
+    let (_, h_next, _) = dopri(&plant, 0.0, 0.01, 1.0, 10.0, &settings).unwrap();
+    assert_eq!(h_next, 1.0);
+    let (_, h_next, _) = dopri(&plant, 0.0, 0.5, 0.5, 0.5, &settings).unwrap();
+    assert_eq!(h_next, 0.5);
+    // An unclipped step's proposal is its own grown size, also capped by h_max.
+    let (_, h_next, stats) = dopri(&plant, 0.0, 1.0, 0.3, 0.5, &settings).unwrap();
+    assert_eq!(h_next, 0.5);
+    assert_eq!(stats.steps, 3);
+}
+
+#[test]
+fn the_step_limit_counts_tries_in_one_interval() {
+    let plant = Pendulums::default();
+    let one_try = DopriSettings {
+        max_steps_per_sample: 1,
+        ..tolerances(1.0, 1.0)
+    };
+    // One accepted step is one try: allowed.
+    dopri(&plant, 0.0, 0.1, 0.1, 1.0, &one_try).unwrap();
+    // Two steps are not; the error names the interval's start.
+    let err = dopri(&plant, 0.3, 0.5, 0.1, 1.0, &one_try).unwrap_err();
+    assert_eq!(
+        err,
+        Stopped::Step(StepError::TooManySteps { t: 0.3, max: 1 })
+    );
+    // A rejection is a try too.
+    let tight = DopriSettings {
+        max_steps_per_sample: 1,
+        ..tolerances(1e-12, 1e-12)
+    };
+    let err = dopri(&plant, 0.0, 1.0, 1.0, 1.0, &tight).unwrap_err();
+    assert_eq!(
+        err,
+        Stopped::Step(StepError::TooManySteps { t: 0.0, max: 1 })
+    );
+}
+
+#[test]
+fn a_step_below_h_min_stops_with_its_size_and_time() {
+    // A huge error shrinks the step by the smallest factor, 0.2: from 1 to exactly 0.2, then
+    // to 0.2 * 0.2.
+    let plant = Pendulums::default();
+    let settings = DopriSettings {
+        h_min: 0.2,
+        ..tolerances(1e-30, 1e-30)
+    };
+    // 0.2 is not below h_min = 0.2: the second try runs, and is rejected in its turn.
+    let err = dopri(&plant, 0.0, 1.0, 1.0, 1.0, &settings).unwrap_err();
+    assert_eq!(
+        err,
+        Stopped::Step(StepError::StepTooSmall {
+            t: 0.0,
+            h: 0.2 * 0.2
+        })
+    );
+    let settings = DopriSettings {
+        h_min: 0.2000001,
+        ..settings
+    };
+    let err = dopri(&plant, 0.25, 1.25, 1.0, 1.0, &settings).unwrap_err();
+    assert_eq!(
+        err,
+        Stopped::Step(StepError::StepTooSmall { t: 0.25, h: 0.2 })
+    );
+}
+
+#[test]
+fn a_step_whose_error_is_not_a_number_shrinks_by_the_smallest_factor() {
+    // From q = 1 at rest, a step of 10 puts its third stage at q = 1 + 10 (9/40) (-2) = -3.5:
+    // the error is NaN, and the step is retried at a fifth of its size, 2.
+    let settings = DopriSettings {
+        max_steps_per_sample: 200,
+        ..tolerances(1e-3, 1e-3)
+    };
+    let mut x = State::new(Vector::<3>::repeat(1.0), Vector::<3>::zeros());
+    let mut h = 10.0;
+    let mut stats = IntegratorStats::default();
+    let mut accepted = Vec::new();
+    dopri5_interval(
+        &Walled,
+        0.0,
+        10.0,
+        &Vector::zeros(),
+        &mut x,
+        &mut h,
+        10.0,
+        &settings,
+        &mut stats,
+        |t, _| {
+            accepted.push(t);
+            Ok::<(), Stopped>(())
+        },
+    )
+    .unwrap();
+    assert!(stats.rejected >= 1);
+    assert!(
+        accepted[0] <= 2.0,
+        "first accepted step ended at {}",
+        accepted[0]
+    );
+    // The solution is cos t, to the tolerance.
+    assert!(
+        (x.q - Vector::<3>::repeat(10f64.cos())).amax() < 1e-2,
+        "{x:?}"
+    );
+}
