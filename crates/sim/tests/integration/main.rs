@@ -12,6 +12,7 @@ mod hardware_loop;
 mod integrator_accuracy;
 mod limits;
 mod metrics_analytic;
+mod metrics_by_hand;
 mod metrics_edges;
 mod paper_case3;
 mod presets_spec;
