@@ -128,7 +128,8 @@ impl CoordinateAccumulator {
             self.violating = false;
             if let Some((tv, av)) = self.last_violation {
                 let d = self.settings.delta;
-                let frac = if av.is_finite() && av > a {
+                // `av > delta >= a`: the fraction lies in [0, 1]; an infinite `av` has no line.
+                let frac = if av.is_finite() {
                     ((av - d) / (av - a)).clamp(0.0, 1.0)
                 } else {
                     1.0
@@ -164,7 +165,8 @@ impl CoordinateAccumulator {
         let (wa, wb) = (self.settings.window_start, self.settings.window_end);
         let a = t0.max(wa);
         let b = t1.min(wb);
-        if b <= a || t1 <= t0 || b.is_nan() || a.is_nan() {
+        // Empty, or outside the window (`t1 <= t0` gives `b <= a` too).
+        if b <= a {
             return;
         }
         let (ea, eb) = if a == t0 && b == t1 {
