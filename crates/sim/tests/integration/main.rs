@@ -16,6 +16,7 @@ mod metrics_by_hand;
 mod metrics_edges;
 mod paper_case3;
 mod presets_spec;
+mod recording;
 mod result_files;
 mod robot_sizes;
 mod robust_preset;
