@@ -287,45 +287,17 @@ impl NumberBuffer {
                 self.text[len..len + magnitude.len()].copy_from_slice(magnitude);
                 &self.text[..len + magnitude.len()]
             }
-            // The two notations' ranges disagree (never seen, and tested): let core::fmt decide.
-            _ => {
-                use std::fmt::Write as _;
-                let mut cursor = TextCursor {
-                    text: &mut self.text,
-                    len: 0,
-                };
-                let _ = if plain {
-                    write!(cursor, "{v}")
-                } else {
-                    write!(cursor, "{v:e}")
-                };
-                let len = cursor.len;
-                &self.text[..len]
-            }
+            // The two notations' ranges disagree (never seen, and tested): zmij's own text,
+            // which reads back as `v` all the same.
+            _ => digits,
         }
     }
 
-    /// Whether zmij's digits of finite `v` are rewritten without `core::fmt` (always, tested).
+    /// Whether zmij's digits of finite `v` are rewritten into Rust's notation (always, tested).
     #[cfg(test)]
     fn is_rewritten(&mut self, v: f64) -> bool {
         let digits = self.digits.format_finite(v).as_bytes();
         exponent_at(digits).is_some() != is_plain(v)
-    }
-}
-
-/// A `fmt::Write` into a fixed byte array (a shortest `f64` needs at most 24 bytes).
-struct TextCursor<'a> {
-    text: &'a mut [u8; 32],
-    len: usize,
-}
-
-impl std::fmt::Write for TextCursor<'_> {
-    fn write_str(&mut self, s: &str) -> std::fmt::Result {
-        let end = self.len + s.len();
-        let slot = self.text.get_mut(self.len..end).ok_or(std::fmt::Error)?;
-        slot.copy_from_slice(s.as_bytes());
-        self.len = end;
-        Ok(())
     }
 }
 
@@ -589,11 +561,11 @@ mod tests {
         let mut buffer = NumberBuffer::new();
         let mut ties = 0;
         for v in edges {
-            // zmij's notation is rewritten for every finite value, never left to core::fmt
-            // (which is correct too, but several times slower: 1.5e-7 once went that way).
+            // zmij's notation is rewritten for every finite value, never left as zmij wrote it
+            // (which reads back too, but is not Rust's notation).
             assert!(
                 !v.is_finite() || buffer.is_rewritten(v),
-                "{v:e} falls back to core::fmt"
+                "{v:e} is left in zmij's notation"
             );
             let (ours, theirs) = (buffer.format(v), reference(v));
             if ours == theirs {
