@@ -451,7 +451,11 @@ where
     pub fn run_stats(&self) -> RunStats {
         RunStats {
             samples: self.k,
-            last_time: if self.k == 0 { 0.0 } else { self.sample.t },
+            // Sample k - 1 was the last one produced (a sample whose control failed was not).
+            last_time: match self.k {
+                0 => 0.0,
+                k => self.settings.sample_time(k - 1),
+            },
             integrator: self.stats,
             actuator_clips: self.clips,
         }

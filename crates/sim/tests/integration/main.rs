@@ -20,6 +20,7 @@ mod recording;
 mod result_files;
 mod robot_sizes;
 mod robust_preset;
+mod runner_by_hand;
 mod sampled_loop;
 mod scenario_files;
 mod spatial_scenarios;

@@ -1,0 +1,600 @@
+//! The runner on a plant whose answers are known in closed form (`qddot = tau`, a unit double
+//! integrator per coordinate) and a scripted controller: what it counts, when it stops, which
+//! signals it asks for, and the timing rules of [`SimSettings`].
+
+use crate::common::KeepAll;
+use spacearm_control::{ControlError, ControlInput, Controller, Dynamics, Signals, Vector};
+use spacearm_model::{ChainParams, ModelError, TwoLinkClosedForm};
+use spacearm_sim::runner::{ObserverError, Quantity, SettingsError, whole_multiple};
+use spacearm_sim::trajectory::Jet;
+use spacearm_sim::{
+    DopriSettings, Integrator, IntegratorStats, Observer, Plant, RunStats, Sample, SimSettings,
+    Simulation, State, StopError,
+};
+use std::cell::Cell;
+
+/// `qddot = tau + tau_d`, no disturbance.
+struct DoubleIntegrator;
+
+impl Plant<3> for DoubleIntegrator {
+    fn disturbance(&self, _t: f64, out: &mut Vector<3>) {
+        *out = Vector::zeros();
+    }
+
+    fn acceleration_with(
+        &self, _t: f64, _q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        qddot: &mut Vector<3>,
+    ) -> Result<(), ModelError> {
+        *qddot = tau + tau_d;
+        Ok(())
+    }
+}
+
+/// Returns `torque(t)` whatever the state, and counts how often its signals are read.
+struct Scripted<F> {
+    torque: F,
+    signal_reads: Cell<u64>,
+    updates: u64,
+}
+
+impl<F: Fn(f64) -> Vector<3>> Scripted<F> {
+    fn new(torque: F) -> Self {
+        Self {
+            torque,
+            signal_reads: Cell::new(0),
+            updates: 0,
+        }
+    }
+}
+
+impl<F: Fn(f64) -> Vector<3>> Controller<3> for Scripted<F> {
+    fn update(
+        &mut self, input: &ControlInput<3>, _nominal: &dyn Dynamics<3>, _period: f64,
+        tau: &mut Vector<3>,
+    ) -> Result<(), ControlError> {
+        *tau = (self.torque)(input.t);
+        self.updates += 1;
+        Ok(())
+    }
+
+    fn signals(&self) -> Signals<3> {
+        self.signal_reads.set(self.signal_reads.get() + 1);
+        // The number of the update the signals belong to, in `s[0]`.
+        Signals {
+            s: Some(Vector::<3>::repeat(self.updates as f64)),
+            ..Signals::default()
+        }
+    }
+
+    fn reset(&mut self) {}
+}
+
+fn zero_reference(_t: f64) -> [Jet; 3] {
+    [(0.0, 0.0, 0.0); 3]
+}
+
+fn nominal() -> TwoLinkClosedForm {
+    TwoLinkClosedForm::new(ChainParams::paper())
+}
+
+fn start() -> State<3> {
+    State::new(
+        Vector::<3>::new(1.0, -2.0, 0.5),
+        Vector::<3>::new(0.5, 0.25, -1.0),
+    )
+}
+
+fn settings(duration: f64, dt: f64, tc: f64) -> SimSettings<3> {
+    SimSettings::new(duration, dt, tc, Integrator::Rk4).unwrap()
+}
+
+#[test]
+fn a_constant_torque_moves_the_double_integrator_along_its_parabola() {
+    // RK4 is exact on a quadratic: q(T) = q0 + v0 T + tau T^2 / 2, v(T) = v0 + tau T.
+    let tau = Vector::<3>::new(2.0, -1.0, 0.5);
+    let mut controller = Scripted::new(|_| tau);
+    let model = nominal();
+    let (duration, dt, tc) = (0.5, 0.025, 0.1);
+    let mut sim = Simulation::new(
+        &DoubleIntegrator,
+        &model,
+        &mut controller,
+        &zero_reference,
+        start(),
+        settings(duration, dt, tc),
+    );
+    assert_eq!(sim.run_stats(), RunStats::default());
+    let mut seen = KeepAll::default();
+    let stats = sim.run(&mut [&mut seen]).unwrap();
+    let x = *sim.state();
+    let expected_q = start().q + start().qdot * duration + tau * (duration * duration / 2.0);
+    assert!((x.q - expected_q).amax() < 1e-14, "{:?}", x.q);
+    assert!((x.qdot - (start().qdot + tau * duration)).amax() < 1e-14);
+    // Five periods of four steps, four evaluations each; six samples, the last at T.
+    assert_eq!(
+        stats,
+        RunStats {
+            samples: 6,
+            last_time: duration,
+            integrator: IntegratorStats {
+                steps: 20,
+                rejected: 0,
+                evaluations: 80
+            },
+            actuator_clips: 0,
+        }
+    );
+    assert_eq!(sim.stats(), stats.integrator);
+    assert_eq!(
+        controller.updates, 5,
+        "no control is computed at the final sample"
+    );
+    let times: Vec<f64> = seen.0.iter().map(|s| s.t).collect();
+    assert_eq!(times, [0.0, 0.1, 0.2, 0.30000000000000004, 0.4, 0.5]);
+    let finals: Vec<bool> = seen.0.iter().map(|s| s.is_final).collect();
+    assert_eq!(finals, [false, false, false, false, false, true]);
+    for (k, s) in seen.0.iter().enumerate() {
+        assert_eq!(s.index, k as u64);
+        assert_eq!(s.period, tc);
+        assert_eq!(s.tau, tau, "the final sample repeats the last held torque");
+        assert_eq!(s.e, s.q, "zero reference");
+        assert_eq!(s.edot, s.qdot);
+    }
+}
+
+#[test]
+fn a_finished_run_steps_no_further() {
+    let mut controller = Scripted::new(|_| Vector::zeros());
+    let model = nominal();
+    let mut sim = Simulation::new(
+        &DoubleIntegrator,
+        &model,
+        &mut controller,
+        &zero_reference,
+        start(),
+        settings(0.2, 0.1, 0.1),
+    );
+    let mut count = 0;
+    while let Some(s) = sim.step().unwrap() {
+        assert_eq!(s.index, count);
+        count += 1;
+    }
+    assert_eq!(count, 3);
+    assert!(sim.step().unwrap().is_none());
+    assert_eq!(sim.run_stats().samples, 3);
+    assert_eq!(sim.run_stats().last_time, 0.2);
+}
+
+/// Asks for the signals at every third sample and at the final one.
+#[derive(Default)]
+struct EveryThird(Vec<(u64, f64)>);
+
+impl Observer<3> for EveryThird {
+    fn needs_signals(&self, index: u64, is_final: bool) -> bool {
+        index % 3 == 0 || is_final
+    }
+
+    fn observe(&mut self, s: &Sample<3>) -> Result<(), ObserverError> {
+        self.0
+            .push((s.index, s.signals.s.map_or(f64::NAN, |s| s[0])));
+        Ok(())
+    }
+}
+
+#[test]
+fn signals_are_read_only_at_the_samples_an_observer_needs_them() {
+    let mut controller = Scripted::new(|_| Vector::zeros());
+    let model = nominal();
+    let mut observer = EveryThird::default();
+    let mut sim = Simulation::new(
+        &DoubleIntegrator,
+        &model,
+        &mut controller,
+        &zero_reference,
+        start(),
+        settings(0.7, 0.1, 0.1),
+    );
+    sim.run(&mut [&mut observer]).unwrap();
+    // Samples 0..=7; read at 0, 3, 6 and the final 7, after that sample's update (none at 7).
+    assert_eq!(controller.signal_reads.get(), 4);
+    let s: Vec<f64> = observer.0.iter().map(|&(_, s)| s).collect();
+    assert_eq!(s, [1.0, 1.0, 1.0, 4.0, 4.0, 4.0, 7.0, 7.0]);
+    // No observer that needs them: never read.
+    let mut controller = Scripted::new(|_| Vector::zeros());
+    let mut sim = Simulation::new(
+        &DoubleIntegrator,
+        &model,
+        &mut controller,
+        &zero_reference,
+        start(),
+        settings(0.7, 0.1, 0.1),
+    );
+    sim.run(&mut [&mut KeepAllQuietly]).unwrap();
+    assert_eq!(controller.signal_reads.get(), 0);
+}
+
+/// Watches without reading signals.
+struct KeepAllQuietly;
+
+impl Observer<3> for KeepAllQuietly {
+    fn needs_signals(&self, _index: u64, _is_final: bool) -> bool {
+        false
+    }
+
+    fn observe(&mut self, _s: &Sample<3>) -> Result<(), ObserverError> {
+        Ok(())
+    }
+}
+
+#[test]
+fn the_torque_limit_counts_each_clipped_component_but_not_one_on_the_limit() {
+    // Coordinate 0 always above its limit, 1 exactly on it, 2 below it then above it.
+    let mut controller =
+        Scripted::new(|t| Vector::<3>::new(-5.0, 1.0, if t < 0.25 { 0.5 } else { 3.0 }));
+    let model = nominal();
+    let mut s = settings(0.5, 0.1, 0.1);
+    s.torque_limit = Some(Vector::<3>::new(2.0, 1.0, 1.5));
+    let mut seen = KeepAll::default();
+    let mut sim = Simulation::new(
+        &DoubleIntegrator,
+        &model,
+        &mut controller,
+        &zero_reference,
+        start(),
+        s,
+    );
+    let stats = sim.run(&mut [&mut seen]).unwrap();
+    // Five updates: coordinate 0 clipped five times, coordinate 2 at t = 0.3 and 0.4.
+    assert_eq!(stats.actuator_clips, 7);
+    assert_eq!(seen.0[0].tau, Vector::<3>::new(-2.0, 1.0, 0.5));
+    assert_eq!(seen.0[4].tau, Vector::<3>::new(-2.0, 1.0, 1.5));
+    // The plant received the clipped torque: v(T) = v0 + sum of held torques * Tc.
+    let v = sim.state().qdot;
+    assert!((v[0] - (0.5 - 2.0 * 0.5)).abs() < 1e-14);
+    assert!(
+        (v[2] - (-1.0 + 0.5 * 0.3 + 1.5 * 0.2)).abs() < 1e-14,
+        "{v:?}"
+    );
+}
+
+#[test]
+fn a_state_on_its_bound_runs_on_and_one_past_it_stops_with_where_and_what() {
+    // tau = (1, 0, 0) from v0 = (0.5, 0, -1): v_0(t) = 0.5 + t reaches 0.75 at t = 0.25, and
+    // q_1 stays at exactly -2.
+    let torque = |_| Vector::<3>::new(1.0, 0.0, 0.0);
+    let initial = State::new(
+        Vector::<3>::new(1.0, -2.0, 0.5),
+        Vector::<3>::new(0.5, 0.0, -1.0),
+    );
+    let model = nominal();
+    let run = |q_bound: Option<Vector<3>>, qdot_bound: Option<Vector<3>>| {
+        let mut controller = Scripted::new(torque);
+        let mut s = settings(0.5, 0.05, 0.05);
+        s.q_bound = q_bound;
+        s.qdot_bound = qdot_bound;
+        let mut sim = Simulation::new(
+            &DoubleIntegrator,
+            &model,
+            &mut controller,
+            &zero_reference,
+            initial,
+            s,
+        );
+        sim.run(&mut []).map(|_| ())
+    };
+    // |q_1| = 2 on its bound of 2 all along: allowed.
+    run(Some(Vector::<3>::new(10.0, 2.0, 10.0)), None).unwrap();
+    let err = run(None, Some(Vector::<3>::new(0.75 - 1e-9, 1.0, 2.0))).unwrap_err();
+    let StopError::OutOfBounds {
+        t,
+        quantity,
+        coordinate,
+        value,
+        bound,
+    } = err
+    else {
+        panic!("{err:?}")
+    };
+    assert_eq!(
+        (quantity, coordinate, bound),
+        (Quantity::Qdot, 0, 0.75 - 1e-9)
+    );
+    assert!(
+        (t - 0.25).abs() < 1e-12 && (value - 0.75).abs() < 1e-12,
+        "{t} {value}"
+    );
+    assert_eq!(err.time(), t);
+    // The initial state is checked too, at t = 0: q_1 = -2 against a bound of 1.5.
+    let err = run(Some(Vector::<3>::new(10.0, 1.5, 10.0)), None).unwrap_err();
+    assert_eq!(
+        err,
+        StopError::OutOfBounds {
+            t: 0.0,
+            quantity: Quantity::Q,
+            coordinate: 1,
+            value: -2.0,
+            bound: 1.5
+        }
+    );
+}
+
+#[test]
+fn non_finite_states_and_torques_stop_the_run() {
+    let model = nominal();
+    let mut controller = Scripted::new(|_| Vector::zeros());
+    let mut initial = start();
+    initial.qdot[2] = f64::INFINITY;
+    let mut sim = Simulation::new(
+        &DoubleIntegrator,
+        &model,
+        &mut controller,
+        &zero_reference,
+        initial,
+        settings(0.2, 0.1, 0.1),
+    );
+    let err = sim.run(&mut []).unwrap_err();
+    assert_eq!(
+        err,
+        StopError::NonFinite {
+            t: 0.0,
+            quantity: Quantity::Qdot,
+            coordinate: 2,
+            value: f64::INFINITY
+        }
+    );
+    let mut controller =
+        Scripted::new(|t| Vector::<3>::new(0.0, if t > 0.15 { f64::NAN } else { 1.0 }, 0.0));
+    let mut seen = KeepAll::default();
+    let mut sim = Simulation::new(
+        &DoubleIntegrator,
+        &model,
+        &mut controller,
+        &zero_reference,
+        start(),
+        settings(0.5, 0.1, 0.1),
+    );
+    let err = sim.run(&mut [&mut seen]).unwrap_err();
+    let StopError::NonFinite {
+        t,
+        quantity: Quantity::Tau,
+        coordinate: 1,
+        value,
+    } = err
+    else {
+        panic!("{err:?}")
+    };
+    assert!((t - 0.2).abs() < 1e-15 && value.is_nan());
+    // What was seen before the stop stays with the observer.
+    assert_eq!(seen.0.len(), 2);
+    // Two samples were produced; the third failed.
+    assert_eq!(sim.run_stats().samples, 2);
+    assert_eq!(sim.run_stats().last_time, 0.1);
+}
+
+/// Fails at its third sample.
+struct FailsAtThird(u32);
+
+impl Observer<3> for FailsAtThird {
+    fn observe(&mut self, _s: &Sample<3>) -> Result<(), ObserverError> {
+        self.0 += 1;
+        if self.0 == 3 {
+            return Err(ObserverError("disk full".into()));
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn an_observer_failure_stops_the_run_at_its_sample() {
+    let model = nominal();
+    let mut controller = Scripted::new(|_| Vector::zeros());
+    let mut sim = Simulation::new(
+        &DoubleIntegrator,
+        &model,
+        &mut controller,
+        &zero_reference,
+        start(),
+        settings(1.0, 0.25, 0.25),
+    );
+    let err = sim.run(&mut [&mut FailsAtThird(0)]).unwrap_err();
+    assert_eq!(
+        err,
+        StopError::Observer {
+            t: 0.5,
+            message: "disk full".into()
+        }
+    );
+    assert_eq!(err.time(), 0.5);
+}
+
+#[test]
+fn a_dopri_run_checks_every_accepted_state() {
+    let model = nominal();
+    let mut controller = Scripted::new(|_| Vector::<3>::new(1.0, 0.0, 0.0));
+    // Steps of at most dt = 0.1 in one control period of 0.5.
+    let mut s =
+        SimSettings::new(0.5, 0.1, 0.5, Integrator::Dopri5(DopriSettings::default())).unwrap();
+    s.qdot_bound = Some(Vector::<3>::new(0.65, 1.0, 2.0));
+    let mut sim = Simulation::new(
+        &DoubleIntegrator,
+        &model,
+        &mut controller,
+        &zero_reference,
+        start(),
+        s,
+    );
+    // v = 0.5 + t passes 0.65 between the steps ending at 0.1 and 0.2: the stop names the
+    // accepted step's time, inside the period, not the period's start or end.
+    let err = sim.run(&mut []).unwrap_err();
+    let StopError::OutOfBounds {
+        t,
+        quantity: Quantity::Qdot,
+        coordinate: 0,
+        ..
+    } = err
+    else {
+        panic!("{err:?}")
+    };
+    assert!((t - 0.2).abs() < 1e-12, "{t}");
+    // An integrator failure names the start of its control period.
+    let mut controller = Scripted::new(|_| Vector::<3>::new(1.0, 0.0, 0.0));
+    let tight = DopriSettings {
+        max_steps_per_sample: 1,
+        ..DopriSettings::default()
+    };
+    let s = SimSettings::new(1.0, 0.1, 0.5, Integrator::Dopri5(tight)).unwrap();
+    let mut sim = Simulation::new(
+        &DoubleIntegrator,
+        &model,
+        &mut controller,
+        &zero_reference,
+        start(),
+        s,
+    );
+    let err = sim.run(&mut []).unwrap_err();
+    assert!(
+        matches!(err, StopError::Integrator { t, .. } if t == 0.0),
+        "{err:?}"
+    );
+}
+
+#[test]
+fn whole_multiples_are_recognised_to_a_relative_1e_9() {
+    assert_eq!(whole_multiple(1.0, 0.1), Some(10));
+    assert_eq!(
+        whole_multiple(0.3, 0.1),
+        Some(3),
+        "0.3 / 0.1 = 2.9999999999999996"
+    );
+    assert_eq!(whole_multiple(2.0, 2.0), Some(1));
+    assert_eq!(whole_multiple(10.0 * (1.0 + 5e-10), 1.0), Some(10));
+    assert_eq!(whole_multiple(10.0 * (1.0 + 2e-9), 1.0), None);
+    assert_eq!(whole_multiple(10.0 * (1.0 - 2e-9), 1.0), None);
+    assert_eq!(whole_multiple(0.15, 0.1), None);
+    assert_eq!(whole_multiple(0.04, 0.1), None, "less than one period");
+    assert_eq!(whole_multiple(1e15 - 1.0, 1.0), Some(999_999_999_999_999));
+    assert_eq!(
+        whole_multiple(1e15, 1.0),
+        None,
+        "too many to count in a u64 reliably"
+    );
+    for (a, b) in [
+        (0.0, 1.0),
+        (1.0, 0.0),
+        (-1.0, -0.5),
+        (f64::NAN, 1.0),
+        (1.0, f64::NAN),
+        (f64::INFINITY, 1.0),
+        (1.0, f64::INFINITY),
+    ] {
+        assert_eq!(whole_multiple(a, b), None, "{a} / {b}");
+    }
+}
+
+#[test]
+fn settings_refuse_bad_timing_and_say_which() {
+    let rk4 = Integrator::Rk4;
+    for (name, args) in [
+        ("duration", (0.0, 0.1, 0.1)),
+        ("duration", (f64::INFINITY, 0.1, 0.1)),
+        ("dt", (1.0, -0.1, 0.1)),
+        ("dt", (1.0, f64::NAN, 0.1)),
+        ("control_period", (1.0, 0.1, 0.0)),
+    ] {
+        let err = SimSettings::<3>::new(args.0, args.1, args.2, rk4).unwrap_err();
+        assert!(
+            matches!(err, SettingsError::NotPositive { name: n, .. } if n == name),
+            "{err:?}"
+        );
+    }
+    assert_eq!(
+        SimSettings::<3>::new(1.0, 0.03, 0.1, rk4).unwrap_err(),
+        SettingsError::PeriodNotMultipleOfStep {
+            control_period: 0.1,
+            dt: 0.03
+        }
+    );
+    assert_eq!(
+        SimSettings::<3>::new(1.05, 0.1, 0.1, rk4).unwrap_err(),
+        SettingsError::DurationNotMultipleOfPeriod {
+            duration: 1.05,
+            control_period: 0.1
+        }
+    );
+    let s = SimSettings::<3>::new(2.0, 0.025, 0.1, rk4).unwrap();
+    assert_eq!(
+        (
+            s.duration(),
+            s.dt(),
+            s.control_period(),
+            s.substeps(),
+            s.periods()
+        ),
+        (2.0, 0.025, 0.1, 4, 20)
+    );
+    assert_eq!(s.integrator(), &rk4);
+    assert_eq!(s.sample_time(3), 3.0 * 0.1);
+    assert_eq!(
+        (s.q_bound, s.qdot_bound, s.torque_limit),
+        (None, None, None)
+    );
+    for (name, bad) in [
+        (
+            "rtol",
+            DopriSettings {
+                rtol: 0.0,
+                ..DopriSettings::default()
+            },
+        ),
+        (
+            "atol",
+            DopriSettings {
+                atol: f64::NAN,
+                ..DopriSettings::default()
+            },
+        ),
+        (
+            "h_min",
+            DopriSettings {
+                h_min: -1.0,
+                ..DopriSettings::default()
+            },
+        ),
+        (
+            "max_steps_per_sample",
+            DopriSettings {
+                max_steps_per_sample: 0,
+                ..DopriSettings::default()
+            },
+        ),
+    ] {
+        let err = SimSettings::<3>::new(1.0, 0.1, 0.1, Integrator::Dopri5(bad)).unwrap_err();
+        assert!(
+            matches!(err, SettingsError::Dopri { name: n, .. } if n == name),
+            "{name}: {err:?}"
+        );
+    }
+    SimSettings::<3>::new(1.0, 0.1, 0.1, Integrator::Dopri5(DopriSettings::default())).unwrap();
+}
+
+#[test]
+fn every_stop_knows_its_time() {
+    use spacearm_sim::integrator::StepError;
+    let errors = [
+        StopError::Controller {
+            t: 1.5,
+            source: ControlError::NonFiniteInput {
+                field: "q",
+                index: 0,
+                value: f64::NAN,
+            },
+        },
+        StopError::Integrator {
+            t: 1.5,
+            source: StepError::TooManySteps { t: 1.5, max: 1 },
+        },
+    ];
+    for err in errors {
+        assert_eq!(err.time(), 1.5, "{err:?}");
+    }
+}
