@@ -459,4 +459,19 @@ mod tests {
         let std = (sum2 / samples as f64).sqrt();
         assert!((std - 0.3).abs() < 0.03, "sample std {std}");
     }
+
+    #[test]
+    fn a_noise_term_without_components_has_32() {
+        let term: DisturbanceTerm =
+            toml::from_str("kind = \"noise\"\nseed = 7\nstd = 0.2\nbandwidth = 20.0").unwrap();
+        assert_eq!(
+            term,
+            DisturbanceTerm::Noise {
+                seed: 7,
+                std: NumberOrList::Number(0.2),
+                bandwidth: 20.0,
+                components: 32,
+            }
+        );
+    }
 }
