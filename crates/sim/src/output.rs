@@ -304,31 +304,26 @@ fn check_target_with(dir: &Path, inputs: &[&Path], marker: &str) -> Result<(), O
 /// the rest normalised lexically: comparable with other resolved paths.
 fn resolve(path: &Path) -> PathBuf {
     let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
-    let mut existing = absolute.clone();
-    let mut rest = Vec::new();
-    loop {
-        if let Ok(c) = existing.canonicalize() {
-            existing = c;
-            break;
-        }
-        match (existing.file_name(), existing.parent()) {
-            (Some(name), Some(parent)) => {
-                rest.push(name.to_os_string());
-                existing = parent.to_path_buf();
+    let components: Vec<Component> = absolute.components().collect();
+    // The longest prefix that exists, resolved; `..` in the rest (which does not exist, so holds
+    // no links) is taken lexically.
+    let (mut out, rest) = (0..=components.len())
+        .rev()
+        .find_map(|split| {
+            let prefix: PathBuf = components[..split].iter().collect();
+            prefix
+                .canonicalize()
+                .ok()
+                .map(|c| (c, &components[split..]))
+        })
+        .unwrap_or((PathBuf::new(), &components[..]));
+    for c in rest {
+        match c {
+            Component::ParentDir => {
+                out.pop();
             }
-            _ => break,
-        }
-    }
-    let mut out = existing;
-    for name in rest.into_iter().rev() {
-        for c in Path::new(&name).components() {
-            match c {
-                Component::ParentDir => {
-                    out.pop();
-                }
-                Component::CurDir => {}
-                other => out.push(other),
-            }
+            Component::CurDir => {}
+            other => out.push(other),
         }
     }
     out

@@ -14,6 +14,7 @@ mod limits;
 mod metrics_analytic;
 mod metrics_by_hand;
 mod metrics_edges;
+mod output_safety;
 mod paper_case3;
 mod presets_spec;
 mod recording;
