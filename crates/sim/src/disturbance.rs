@@ -474,4 +474,49 @@ mod tests {
             }
         );
     }
+
+    #[test]
+    fn noise_terms_check_their_std_and_component_count() {
+        let noise = |std: NumberOrList, components| DisturbanceTerm::Noise {
+            seed: 1,
+            std,
+            bandwidth: 5.0,
+            components,
+        };
+        let refused = |term: DisturbanceTerm| {
+            DisturbanceModel::compile(&[DisturbanceTerm::Paper, term], 3, "d").unwrap_err()
+        };
+        let err = refused(noise(NumberOrList::List(vec![0.1, -0.1, 0.0]), 8));
+        assert_eq!(
+            (err.path.as_str(), err.value.as_str()),
+            ("d[1].std[1]", "-0.1")
+        );
+        assert_eq!(err.expected, "a non-negative finite number (N·m)");
+        let err = refused(noise(NumberOrList::Number(f64::INFINITY), 8));
+        assert_eq!(err.path, "d[1].std");
+        for components in [0, 4097] {
+            let err = refused(noise(NumberOrList::Number(0.1), components));
+            assert_eq!(
+                (err.path.as_str(), err.value, err.expected.as_str()),
+                (
+                    "d[1].components",
+                    components.to_string(),
+                    "an integer in 1..=4096"
+                )
+            );
+        }
+        // Both ends of 1..=4096, and a zero std, are accepted.
+        for components in [1, 4096] {
+            DisturbanceModel::compile(&[noise(NumberOrList::Number(0.0), components)], 3, "d")
+                .unwrap();
+        }
+    }
+
+    #[test]
+    fn a_model_is_empty_only_without_terms() {
+        assert!(DisturbanceModel::compile(&[], 3, "d").unwrap().is_empty());
+        assert!(DisturbanceModel::default().is_empty());
+        let paper = DisturbanceModel::compile(&[DisturbanceTerm::Paper], 3, "d").unwrap();
+        assert!(!paper.is_empty());
+    }
 }
