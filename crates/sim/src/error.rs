@@ -31,7 +31,10 @@ mod tests {
     #[test]
     fn context_goes_in_front_of_the_message() {
         let err = InputError::new("sim.dt = 0: expected a positive number").context("case3.toml");
-        assert_eq!(err.message, "case3.toml: sim.dt = 0: expected a positive number");
+        assert_eq!(
+            err.message,
+            "case3.toml: sim.dt = 0: expected a positive number"
+        );
         assert_eq!(err.to_string(), err.message);
     }
 }

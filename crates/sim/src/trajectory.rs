@@ -578,4 +578,162 @@ mod tests {
         let err = bad.validate("reference.coordinates[1]").unwrap_err();
         assert_eq!(err.path, "reference.coordinates[1].pieces[1].start");
     }
+
+    #[test]
+    fn every_kind_has_its_value_by_hand() {
+        // 0.5 sin(2t) - 0.2 cos(2t) + 0.1 at t = 0.25: its jet, and the plain value.
+        let sum = SinusoidSum::new(0.1, vec![Sinusoid::sin(0.5, 2.0), Sinusoid::cos(-0.2, 2.0)]);
+        let (s, c) = (0.5f64.sin(), 0.5f64.cos());
+        let (x, xd, xdd) = sum.jet(0.25);
+        assert!((x - (0.1 + 0.5 * s - 0.2 * c)).abs() < 1e-15);
+        assert!((xd - 2.0 * (0.5 * c + 0.2 * s)).abs() < 1e-15);
+        assert!((xdd + 4.0 * (0.5 * s - 0.2 * c)).abs() < 1e-15);
+        assert!((sum.value(0.25) - x).abs() < 1e-15);
+        // 2 - 3 e^(-0.5 t) at t = 2: value, rate 1.5 e^(-1), acceleration -0.75 e^(-1).
+        let e = (-1.0f64).exp();
+        let (x, xd, xdd) = Trajectory::exponentials(2.0, &[(-3.0, 0.5)]).jet(2.0);
+        assert!((x - (2.0 - 3.0 * e)).abs() < 1e-15);
+        assert!((xd - 1.5 * e).abs() < 1e-15);
+        assert!((xdd + 0.75 * e).abs() < 1e-15);
+        // 1 - 2t + 3t^3 at t = 2: 21, p' = -2 + 9t^2 = 34, p'' = 18t = 36.
+        let cubic = Trajectory::Polynomial {
+            coefficients: vec![1.0, -2.0, 0.0, 3.0],
+        };
+        assert_eq!(cubic.jet(2.0), (21.0, 34.0, 36.0));
+        assert_eq!(
+            Trajectory::Constant { value: -0.4 }.jet(9.0),
+            (-0.4, 0.0, 0.0)
+        );
+    }
+
+    #[test]
+    fn a_piece_starts_at_its_own_start_and_the_first_covers_earlier_times() {
+        let ramp = |slope: f64| Trajectory::Polynomial {
+            coefficients: vec![0.0, slope],
+        };
+        let pieces = Trajectory::Piecewise {
+            pieces: vec![
+                Piece {
+                    start: 0.0,
+                    trajectory: ramp(1.0),
+                },
+                Piece {
+                    start: 1.0,
+                    trajectory: ramp(-2.0),
+                },
+            ],
+        };
+        assert_eq!(pieces.jet(1.0), (0.0, -2.0, 0.0));
+        assert_eq!(pieces.jet(1.5), (-1.0, -2.0, 0.0));
+        assert_eq!(pieces.jet(0.5), (0.5, 1.0, 0.0));
+        assert_eq!(pieces.jet(-0.5), (-0.5, 1.0, 0.0));
+    }
+
+    #[test]
+    fn validation_names_the_key_of_every_bad_number() {
+        let nan = f64::NAN;
+        let sinusoid = |omega, sin, cos| {
+            Trajectory::Sinusoids(SinusoidSum::new(0.0, vec![Sinusoid { omega, sin, cos }]))
+        };
+        let piece = |start: f64, trajectory| Piece { start, trajectory };
+        let constant = |value| Trajectory::Constant { value };
+        for (trajectory, path) in [
+            (constant(nan), "r.value"),
+            (Trajectory::exponentials(nan, &[]), "r.constant"),
+            (
+                Trajectory::exponentials(0.0, &[(1.0, 1.0), (f64::INFINITY, 1.0)]),
+                "r.terms[1].c",
+            ),
+            (
+                Trajectory::exponentials(0.0, &[(1.0, nan)]),
+                "r.terms[0].lambda",
+            ),
+            (
+                Trajectory::Sinusoids(SinusoidSum::new(nan, vec![])),
+                "r.offset",
+            ),
+            (sinusoid(nan, 1.0, 1.0), "r.terms[0].omega"),
+            (sinusoid(1.0, nan, 1.0), "r.terms[0].sin"),
+            (sinusoid(1.0, 1.0, nan), "r.terms[0].cos"),
+            (
+                Trajectory::Polynomial {
+                    coefficients: vec![0.0, 1.0, nan],
+                },
+                "r.coefficients[2]",
+            ),
+            (Trajectory::Piecewise { pieces: vec![] }, "r.pieces"),
+            (
+                Trajectory::Piecewise {
+                    pieces: vec![piece(0.5, constant(1.0))],
+                },
+                "r.pieces[0].start",
+            ),
+            (
+                Trajectory::Piecewise {
+                    pieces: vec![piece(0.0, constant(1.0)), piece(nan, constant(1.0))],
+                },
+                "r.pieces[1].start",
+            ),
+            (
+                Trajectory::Piecewise {
+                    pieces: vec![
+                        piece(0.0, constant(1.0)),
+                        piece(2.0, constant(1.0)),
+                        piece(1.0, constant(1.0)),
+                    ],
+                },
+                "r.pieces[2].start",
+            ),
+            (
+                Trajectory::Piecewise {
+                    pieces: vec![piece(0.0, constant(1.0)), piece(1.0, constant(nan))],
+                },
+                "r.pieces[1].trajectory.value",
+            ),
+        ] {
+            let err = trajectory.validate("r").unwrap_err();
+            assert_eq!(err.path, path, "{trajectory:?}");
+        }
+        let err = Trajectory::Piecewise {
+            pieces: vec![piece(0.5, constant(1.0))],
+        }
+        .validate("r")
+        .unwrap_err();
+        assert_eq!(err.expected, "0 (the first piece starts the run)");
+    }
+
+    #[test]
+    fn references_fill_every_coordinate_they_have() {
+        // A closure gives its jets as they are; a Reference evaluates its trajectories.
+        let closure = |t: f64| [(t, 1.0, 0.0), (2.0 * t, 2.0, 0.0)];
+        let (mut q, mut qd, mut qdd) = (Vector::<2>::zeros(), Vector::zeros(), Vector::zeros());
+        closure.evaluate(3.0, &mut q, &mut qd, &mut qdd);
+        assert_eq!(
+            (q, qd, qdd),
+            (
+                Vector::<2>::new(3.0, 6.0),
+                Vector::<2>::new(1.0, 2.0),
+                Vector::zeros()
+            )
+        );
+        let reference = Reference::new(vec![
+            Trajectory::Constant { value: 0.5 },
+            Trajectory::Polynomial {
+                coefficients: vec![0.0, 0.0, 1.0],
+            },
+        ]);
+        reference.evaluate(3.0, &mut q, &mut qd, &mut qdd);
+        assert_eq!(
+            (q, qd, qdd),
+            (
+                Vector::<2>::new(0.5, 9.0),
+                Vector::<2>::new(0.0, 6.0),
+                Vector::<2>::new(0.0, 2.0)
+            )
+        );
+        assert_eq!(
+            PaperReading::ALL.map(PaperReading::name),
+            ["literal", "zero_velocity"]
+        );
+    }
 }
