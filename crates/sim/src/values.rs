@@ -247,3 +247,135 @@ pub(crate) fn to_vector<const N: usize>(values: &[f64]) -> Vector<N> {
     }
     v
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<NumberOrList, toml::de::Error> {
+        #[derive(Deserialize)]
+        struct Doc {
+            v: NumberOrList,
+        }
+        toml::from_str::<Doc>(&format!("v = {text}")).map(|d| d.v)
+    }
+
+    #[test]
+    fn a_number_or_a_list_reads_integers_as_numbers() {
+        assert_eq!(parse("2.5").unwrap(), NumberOrList::Number(2.5));
+        assert_eq!(parse("-3").unwrap(), NumberOrList::Number(-3.0));
+        assert_eq!(
+            parse("[1, 2.5]").unwrap(),
+            NumberOrList::List(vec![1.0, 2.5])
+        );
+        assert_eq!(parse("[]").unwrap(), NumberOrList::List(vec![]));
+        assert!(parse("\"fast\"").is_err());
+        assert!(parse("[1, \"a\"]").is_err());
+        assert_eq!(NumberOrList::default(), NumberOrList::Number(0.0));
+        assert_eq!(NumberOrList::from(1.5), NumberOrList::Number(1.5));
+        assert_eq!(NumberOrList::from(vec![1.0]), NumberOrList::List(vec![1.0]));
+        assert_eq!(
+            NumberOrList::from([1.0, 2.0]),
+            NumberOrList::List(vec![1.0, 2.0])
+        );
+    }
+
+    #[test]
+    fn resolving_broadcasts_a_number_and_checks_a_lists_length_and_entries() {
+        let positive = |v: f64| v > 0.0;
+        let rule = "a positive number";
+        assert_eq!(
+            NumberOrList::Number(2.0).resolve(3, "k", rule, positive),
+            Ok(vec![2.0; 3])
+        );
+        assert_eq!(
+            NumberOrList::List(vec![1.0, 2.0]).resolve(2, "k", rule, positive),
+            Ok(vec![1.0, 2.0])
+        );
+        let err = NumberOrList::List(vec![1.0, 2.0]).resolve(3, "gains.k", rule, positive);
+        assert_eq!(
+            err.unwrap_err(),
+            InvalidValue::new(
+                "gains.k",
+                "[1, 2]",
+                "a single number or a list of 3 numbers (one per coordinate, base first)"
+            )
+        );
+        let err = NumberOrList::List(vec![1.0, -2.0, 3.0]).resolve(3, "gains.k", rule, positive);
+        assert_eq!(
+            err.unwrap_err(),
+            InvalidValue::new("gains.k[1]", "-2", rule)
+        );
+        let err = NumberOrList::Number(f64::NAN).resolve(3, "gains.k", rule, positive);
+        assert_eq!(err.unwrap_err(), InvalidValue::new("gains.k", "nan", rule));
+    }
+
+    #[test]
+    fn an_invalid_value_says_key_value_and_rule_and_takes_a_prefix() {
+        let err = InvalidValue::new("dt", "0", "a positive number");
+        assert_eq!(err.to_string(), "dt = 0: expected a positive number");
+        assert_eq!(err.clone().prefixed("sim").path, "sim.dt");
+        assert_eq!(
+            InvalidValue::new("[2].rho", "0", "x")
+                .prefixed("controllers")
+                .path,
+            "controllers[2].rho"
+        );
+        assert_eq!(
+            InvalidValue::new("", "0", "x").prefixed("seed").path,
+            "seed"
+        );
+    }
+
+    #[test]
+    fn numbers_are_echoed_as_written_and_long_values_shortened() {
+        assert_eq!(format_number(f64::NAN), "nan");
+        assert_eq!(format_number(f64::INFINITY), "inf");
+        assert_eq!(format_number(f64::NEG_INFINITY), "-inf");
+        assert_eq!(format_number(0.25), "0.25");
+        assert_eq!(format_number(-3.0), "-3");
+        let short = "x".repeat(MAX_ECHO);
+        assert_eq!(shorten(&short), short);
+        let long = "y".repeat(MAX_ECHO + 1);
+        assert_eq!(
+            shorten(&long),
+            format!("{}… (81 characters)", "y".repeat(MAX_ECHO - 24))
+        );
+        // A list is cut after its last whole entry shown, and its top-level entries counted
+        // (not the commas inside nested lists or strings).
+        let entries: Vec<String> = (0..30).map(|i| format!("[{i}, \"a,b\"]")).collect();
+        let list = format!("[{}]", entries.join(", "));
+        let shortened = shorten(&list);
+        assert!(shortened.ends_with(", … (30 values)]"), "{shortened}");
+        assert!(shortened.chars().count() <= MAX_ECHO, "{shortened}");
+        assert_eq!(shorten(&shortened), shortened, "already shortened");
+        let many: Vec<f64> = (0..40).map(f64::from).collect();
+        let listed = format_list(&many);
+        assert!(listed.starts_with("[0, 1, 2, "), "{listed}");
+        assert!(listed.ends_with("… (40 values)]"), "{listed}");
+        assert!(listed.chars().count() <= MAX_ECHO, "{listed}");
+        assert_eq!(format_list(&[0.5, f64::NAN]), "[0.5, nan]");
+        assert_eq!(format_list(&[]), "[]");
+    }
+
+    #[test]
+    fn finite_and_positive_checks_name_their_key() {
+        assert_eq!(finite(-1.0, "a"), Ok(-1.0));
+        assert_eq!(
+            finite(f64::INFINITY, "a"),
+            Err(InvalidValue::new("a", "inf", "a finite number"))
+        );
+        assert_eq!(positive(2.0, "b", " (s)"), Ok(2.0));
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let err = positive(bad, "b", " (s)").unwrap_err();
+            assert_eq!(
+                (err.path.as_str(), err.expected.as_str()),
+                ("b", "a positive finite number (s)")
+            );
+        }
+        assert_eq!(
+            to_vector::<3>(&[1.0, 2.0, 3.0]),
+            Vector::<3>::new(1.0, 2.0, 3.0)
+        );
+    }
+}
