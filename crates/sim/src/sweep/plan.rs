@@ -494,4 +494,210 @@ mod tests {
             );
         }
     }
+
+    fn floats(plan: &[RunPlan], parameter: usize) -> Vec<f64> {
+        plan.iter()
+            .map(|r| r.swept[parameter].value.as_float().unwrap())
+            .collect()
+    }
+
+    fn grid(parameter: &str) -> String {
+        format!("scenario = \"case3\"\n[[parameters]]\nkey = \"k\"\n{parameter}")
+    }
+
+    #[test]
+    fn ranges_are_evenly_spaced_from_start_to_stop() {
+        let plan = |range: &str| {
+            SweepSpec::from_toml(&grid(&format!("range = {range}")))
+                .unwrap()
+                .plan()
+                .unwrap()
+        };
+        assert_eq!(
+            floats(&plan("{ start = 1.0, stop = 2.0, steps = 5 }"), 0),
+            [1.0, 1.25, 1.5, 1.75, 2.0]
+        );
+        assert_eq!(
+            floats(&plan("{ start = 3.0, stop = -1.0, steps = 3 }"), 0),
+            [3.0, 1.0, -1.0]
+        );
+        assert_eq!(
+            floats(&plan("{ start = 0.7, stop = 9.0, steps = 1 }"), 0),
+            [0.7]
+        );
+        let log = floats(
+            &plan("{ start = 1e-3, stop = 10.0, steps = 5, scale = \"log\" }"),
+            0,
+        );
+        for (got, expected) in log.iter().zip([1e-3, 1e-2, 1e-1, 1.0, 10.0]) {
+            assert!((got / expected - 1.0).abs() < 1e-12, "{log:?}");
+        }
+        for (range, needle) in [
+            ("{ start = 0.0, stop = inf, steps = 2 }", "finite"),
+            ("{ start = nan, stop = 1.0, steps = 2 }", "finite"),
+            (
+                "{ start = 0.0, stop = 1.0, steps = 2, scale = \"log\" }",
+                "positive start",
+            ),
+            (
+                "{ start = 1.0, stop = -1.0, steps = 2, scale = \"log\" }",
+                "positive start",
+            ),
+            (
+                "{ start = 0.0, stop = 1.0, steps = 1000001 }",
+                "at most 1000000",
+            ),
+        ] {
+            let err = SweepSpec::from_toml(&grid(&format!("range = {range}"))).unwrap_err();
+            assert!(err.to_string().contains(needle), "{range}: {err}");
+        }
+        SweepSpec::from_toml(&grid(
+            "range = { start = 0.0, stop = 1.0, steps = 1000000 }",
+        ))
+        .unwrap();
+    }
+
+    #[test]
+    fn distributions_check_their_bounds() {
+        let monte_carlo = |d: &str| {
+            SweepSpec::from_toml(&format!(
+                "scenario = \"case3\"\nmode = \"monte_carlo\"\nruns = 2000\nseed = 9\n\
+                 [[parameters]]\nkey = \"k\"\ndistribution = {d}"
+            ))
+        };
+        for bad in [
+            "{ kind = \"uniform\", low = 1.0, high = 1.0 }",
+            "{ kind = \"uniform\", low = 0.0, high = inf }",
+            "{ kind = \"log_uniform\", low = 0.0, high = 1.0 }",
+            "{ kind = \"log_uniform\", low = 2.0, high = 1.0 }",
+            "{ kind = \"log_uniform\", low = nan, high = 1.0 }",
+            "{ kind = \"normal\", mean = 0.0, std = -0.1 }",
+            "{ kind = \"normal\", mean = inf, std = 0.1 }",
+            "{ kind = \"integer\", low = 3, high = 2 }",
+        ] {
+            let err = monte_carlo(bad).unwrap_err();
+            assert!(err.to_string().contains("is invalid"), "{bad}: {err}");
+        }
+        // Log-uniform: within the bounds, uniform in the logarithm (mean of log10 = 0 on
+        // [0.1, 10]).
+        let plan = monte_carlo("{ kind = \"log_uniform\", low = 0.1, high = 10.0 }")
+            .unwrap()
+            .plan()
+            .unwrap();
+        let values = floats(&plan, 0);
+        assert!(values.iter().all(|v| (0.1..10.0).contains(v)));
+        let mean_log = values.iter().map(|v| v.log10()).sum::<f64>() / values.len() as f64;
+        assert!(mean_log.abs() < 0.05, "mean log10 {mean_log}");
+        assert!(values.iter().any(|&v| v < 0.2) && values.iter().any(|&v| v > 5.0));
+        // Normal: its mean and standard deviation.
+        let plan = monte_carlo("{ kind = \"normal\", mean = 2.0, std = 0.5 }")
+            .unwrap()
+            .plan()
+            .unwrap();
+        let values = floats(&plan, 0);
+        let mean = values.iter().sum::<f64>() / values.len() as f64;
+        let std =
+            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / values.len() as f64).sqrt();
+        assert!(
+            (mean - 2.0).abs() < 0.05 && (std - 0.5).abs() < 0.05,
+            "{mean} {std}"
+        );
+        // Integer: both ends of low..=high, nothing outside.
+        let plan = monte_carlo("{ kind = \"integer\", low = -1, high = 1 }")
+            .unwrap()
+            .plan()
+            .unwrap();
+        let mut seen: Vec<i64> = plan
+            .iter()
+            .map(|r| r.swept[0].value.as_integer().unwrap())
+            .collect();
+        seen.sort();
+        seen.dedup();
+        assert_eq!(seen, [-1, 0, 1]);
+        monte_carlo("{ kind = \"integer\", low = 4, high = 4 }").unwrap();
+        monte_carlo("{ kind = \"normal\", mean = 0.0, std = 0.0 }").unwrap();
+    }
+
+    #[test]
+    fn monte_carlo_draws_listed_values_and_range_points_and_counts_its_runs() {
+        let text = r#"
+            scenario = "case3"
+            mode = "monte_carlo"
+            runs = 400
+            [[parameters]]
+            key = "a"
+            values = ["x", "y"]
+            [[parameters]]
+            key = "b"
+            range = { start = 0.0, stop = 1.0, steps = 3 }
+            "#;
+        let plan = SweepSpec::from_toml(text).unwrap().plan().unwrap();
+        assert_eq!(plan.len(), 400);
+        assert!(plan.iter().enumerate().all(|(i, r)| r.index == i));
+        let mut a: Vec<&str> = plan
+            .iter()
+            .map(|r| r.swept[0].value.as_str().unwrap())
+            .collect();
+        a.sort();
+        a.dedup();
+        assert_eq!(a, ["x", "y"]);
+        let mut b = floats(&plan, 1);
+        b.sort_by(f64::total_cmp);
+        b.dedup();
+        assert_eq!(b, [0.0, 0.5, 1.0]);
+        for (runs, needle) in [
+            ("runs = 0", "runs = 0"),
+            ("runs = 1000001", "at most 1000000"),
+        ] {
+            let err = SweepSpec::from_toml(&text.replace("runs = 400", runs)).unwrap_err();
+            assert!(err.to_string().contains(needle), "{runs}: {err}");
+        }
+        SweepSpec::from_toml(&text.replace("runs = 400", "runs = 1000000")).unwrap();
+    }
+
+    #[test]
+    fn a_grid_counts_its_runs_and_a_bad_key_is_named() {
+        let err = SweepSpec::from_toml(
+            "scenario = \"case3\"\nruns = 3\n[[parameters]]\nkey = \"k\"\nvalues = [1]",
+        )
+        .unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("only a Monte Carlo sweep takes runs"),
+            "{err}"
+        );
+        let huge = "scenario = \"case3\"\n[[parameters]]\nkey = \"a\"\nrange = { start = 0.0, stop = 1.0, steps = 1000 }\n\
+                    [[parameters]]\nkey = \"b\"\nrange = { start = 0.0, stop = 1.0, steps = 1001 }";
+        let err = SweepSpec::from_toml(huge).unwrap().plan().unwrap_err();
+        assert!(err.to_string().contains("more than 1000000 runs"), "{err}");
+        let exact = huge.replace("steps = 1001", "steps = 1000");
+        assert_eq!(
+            SweepSpec::from_toml(&exact).unwrap().plan().unwrap().len(),
+            1_000_000
+        );
+        let err =
+            SweepSpec::from_toml(&grid("values = [1]").replace("key = \"k\"", "key = \"a..b\""))
+                .unwrap_err();
+        assert!(
+            err.to_string().starts_with("parameters: key `a..b`:"),
+            "{err}"
+        );
+        let spec = SweepSpec::from_toml(&format!(
+            "{}\n[set]\n\"sim.duration\" = 2.0\n\"nominal.kappa\" = 0.5",
+            grid("values = [1]")
+        ))
+        .unwrap();
+        let fixed: Vec<(String, f64)> = spec
+            .fixed_overrides()
+            .into_iter()
+            .map(|o| (o.key, o.value.as_float().unwrap()))
+            .collect();
+        assert_eq!(
+            fixed,
+            [
+                ("nominal.kappa".to_string(), 0.5),
+                ("sim.duration".to_string(), 2.0)
+            ]
+        );
+    }
 }
