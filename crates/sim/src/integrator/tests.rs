@@ -179,12 +179,12 @@ fn rk4_is_the_fourth_order_taylor_polynomial_on_a_linear_system() {
     )
     .unwrap();
     let x0 = start();
-    for i in 0..3 {
-        let z = h * omega[i];
+    for (i, &w) in omega.iter().enumerate() {
+        let z = h * w;
         let c = 1.0 - z * z / 2.0 + z.powi(4) / 24.0;
         let s = 1.0 - z * z / 6.0;
         let q = c * x0.q[i] + h * s * x0.qdot[i];
-        let v = c * x0.qdot[i] - h * omega[i] * omega[i] * s * x0.q[i];
+        let v = c * x0.qdot[i] - h * w * w * s * x0.q[i];
         assert!((x.q[i] - q).abs() < 1e-15, "q{i}: {} against {q}", x.q[i]);
         assert!(
             (x.qdot[i] - v).abs() < 1e-14,
@@ -394,9 +394,9 @@ fn generic_step(
     let mut k = [State::new(Vector::zeros(), Vector::zeros()); 7];
     for i in 0..7 {
         let mut stage = *x;
-        for j in 0..i {
-            stage.q += h * tableau.a[i][j] * k[j].q;
-            stage.qdot += h * tableau.a[i][j] * k[j].qdot;
+        for (a, kj) in tableau.a[i].iter().zip(&k[..i]) {
+            stage.q += h * a * kj.q;
+            stage.qdot += h * a * kj.qdot;
         }
         let mut acceleration = Vector::zeros();
         plant
