@@ -12,6 +12,7 @@ use spacearm_sim::{
     Simulation, State, StopError,
 };
 use std::cell::Cell;
+use std::sync::LazyLock;
 
 /// `qddot = tau + tau_d`, no disturbance.
 struct DoubleIntegrator;
@@ -73,8 +74,26 @@ fn zero_reference(_t: f64) -> [Jet; 3] {
     [(0.0, 0.0, 0.0); 3]
 }
 
-fn nominal() -> TwoLinkClosedForm {
-    TwoLinkClosedForm::new(ChainParams::paper())
+/// The zero reference, and the paper robot as the nominal model (the scripted controller never
+/// reads it), for every run here.
+static ZERO: fn(f64) -> [Jet; 3] = zero_reference;
+static NOMINAL: LazyLock<TwoLinkClosedForm> =
+    LazyLock::new(|| TwoLinkClosedForm::new(ChainParams::paper()));
+
+type Run<'a, F> = Simulation<'a, 3, DoubleIntegrator, Scripted<F>, fn(f64) -> [Jet; 3]>;
+
+/// A run of the double integrator under `controller`.
+fn simulate<F: Fn(f64) -> Vector<3>>(
+    controller: &mut Scripted<F>, initial: State<3>, settings: SimSettings<3>,
+) -> Run<'_, F> {
+    Simulation::new(
+        &DoubleIntegrator,
+        &*NOMINAL,
+        controller,
+        &ZERO,
+        initial,
+        settings,
+    )
 }
 
 fn start() -> State<3> {
@@ -93,16 +112,8 @@ fn a_constant_torque_moves_the_double_integrator_along_its_parabola() {
     // RK4 is exact on a quadratic: q(T) = q0 + v0 T + tau T^2 / 2, v(T) = v0 + tau T.
     let tau = Vector::<3>::new(2.0, -1.0, 0.5);
     let mut controller = Scripted::new(|_| tau);
-    let model = nominal();
     let (duration, dt, tc) = (0.5, 0.025, 0.1);
-    let mut sim = Simulation::new(
-        &DoubleIntegrator,
-        &model,
-        &mut controller,
-        &zero_reference,
-        start(),
-        settings(duration, dt, tc),
-    );
+    let mut sim = simulate(&mut controller, start(), settings(duration, dt, tc));
     assert_eq!(sim.run_stats(), RunStats::default());
     let mut seen = KeepAll::default();
     let stats = sim.run(&mut [&mut seen]).unwrap();
@@ -145,15 +156,7 @@ fn a_constant_torque_moves_the_double_integrator_along_its_parabola() {
 #[test]
 fn a_finished_run_steps_no_further() {
     let mut controller = Scripted::new(|_| Vector::zeros());
-    let model = nominal();
-    let mut sim = Simulation::new(
-        &DoubleIntegrator,
-        &model,
-        &mut controller,
-        &zero_reference,
-        start(),
-        settings(0.2, 0.1, 0.1),
-    );
+    let mut sim = simulate(&mut controller, start(), settings(0.2, 0.1, 0.1));
     let mut count = 0;
     while let Some(s) = sim.step().unwrap() {
         assert_eq!(s.index, count);
@@ -184,16 +187,8 @@ impl Observer<3> for EveryThird {
 #[test]
 fn signals_are_read_only_at_the_samples_an_observer_needs_them() {
     let mut controller = Scripted::new(|_| Vector::zeros());
-    let model = nominal();
     let mut observer = EveryThird::default();
-    let mut sim = Simulation::new(
-        &DoubleIntegrator,
-        &model,
-        &mut controller,
-        &zero_reference,
-        start(),
-        settings(0.7, 0.1, 0.1),
-    );
+    let mut sim = simulate(&mut controller, start(), settings(0.7, 0.1, 0.1));
     sim.run(&mut [&mut observer]).unwrap();
     // Samples 0..=7; read at 0, 3, 6 and the final 7, after that sample's update (none at 7).
     assert_eq!(controller.signal_reads.get(), 4);
@@ -201,14 +196,7 @@ fn signals_are_read_only_at_the_samples_an_observer_needs_them() {
     assert_eq!(s, [1.0, 1.0, 1.0, 4.0, 4.0, 4.0, 7.0, 7.0]);
     // No observer that needs them: never read.
     let mut controller = Scripted::new(|_| Vector::zeros());
-    let mut sim = Simulation::new(
-        &DoubleIntegrator,
-        &model,
-        &mut controller,
-        &zero_reference,
-        start(),
-        settings(0.7, 0.1, 0.1),
-    );
+    let mut sim = simulate(&mut controller, start(), settings(0.7, 0.1, 0.1));
     sim.run(&mut [&mut KeepAllQuietly]).unwrap();
     assert_eq!(controller.signal_reads.get(), 0);
 }
@@ -231,18 +219,10 @@ fn the_torque_limit_counts_each_clipped_component_but_not_one_on_the_limit() {
     // Coordinate 0 always above its limit, 1 exactly on it, 2 below it then above it.
     let mut controller =
         Scripted::new(|t| Vector::<3>::new(-5.0, 1.0, if t < 0.25 { 0.5 } else { 3.0 }));
-    let model = nominal();
     let mut s = settings(0.5, 0.1, 0.1);
     s.torque_limit = Some(Vector::<3>::new(2.0, 1.0, 1.5));
     let mut seen = KeepAll::default();
-    let mut sim = Simulation::new(
-        &DoubleIntegrator,
-        &model,
-        &mut controller,
-        &zero_reference,
-        start(),
-        s,
-    );
+    let mut sim = simulate(&mut controller, start(), s);
     let stats = sim.run(&mut [&mut seen]).unwrap();
     // Five updates: coordinate 0 clipped five times, coordinate 2 at t = 0.3 and 0.4.
     assert_eq!(stats.actuator_clips, 7);
@@ -266,20 +246,12 @@ fn a_state_on_its_bound_runs_on_and_one_past_it_stops_with_where_and_what() {
         Vector::<3>::new(1.0, -2.0, 0.5),
         Vector::<3>::new(0.5, 0.0, -1.0),
     );
-    let model = nominal();
     let run = |q_bound: Option<Vector<3>>, qdot_bound: Option<Vector<3>>| {
         let mut controller = Scripted::new(torque);
         let mut s = settings(0.5, 0.05, 0.05);
         s.q_bound = q_bound;
         s.qdot_bound = qdot_bound;
-        let mut sim = Simulation::new(
-            &DoubleIntegrator,
-            &model,
-            &mut controller,
-            &zero_reference,
-            initial,
-            s,
-        );
+        let mut sim = simulate(&mut controller, initial, s);
         sim.run(&mut []).map(|_| ())
     };
     // |q_1| = 2 on its bound of 2 all along: allowed.
@@ -320,18 +292,10 @@ fn a_state_on_its_bound_runs_on_and_one_past_it_stops_with_where_and_what() {
 
 #[test]
 fn non_finite_states_and_torques_stop_the_run() {
-    let model = nominal();
     let mut controller = Scripted::new(|_| Vector::zeros());
     let mut initial = start();
     initial.qdot[2] = f64::INFINITY;
-    let mut sim = Simulation::new(
-        &DoubleIntegrator,
-        &model,
-        &mut controller,
-        &zero_reference,
-        initial,
-        settings(0.2, 0.1, 0.1),
-    );
+    let mut sim = simulate(&mut controller, initial, settings(0.2, 0.1, 0.1));
     let err = sim.run(&mut []).unwrap_err();
     assert_eq!(
         err,
@@ -345,14 +309,7 @@ fn non_finite_states_and_torques_stop_the_run() {
     let mut controller =
         Scripted::new(|t| Vector::<3>::new(0.0, if t > 0.15 { f64::NAN } else { 1.0 }, 0.0));
     let mut seen = KeepAll::default();
-    let mut sim = Simulation::new(
-        &DoubleIntegrator,
-        &model,
-        &mut controller,
-        &zero_reference,
-        start(),
-        settings(0.5, 0.1, 0.1),
-    );
+    let mut sim = simulate(&mut controller, start(), settings(0.5, 0.1, 0.1));
     let err = sim.run(&mut [&mut seen]).unwrap_err();
     let StopError::NonFinite {
         t,
@@ -386,16 +343,8 @@ impl Observer<3> for FailsAtThird {
 
 #[test]
 fn an_observer_failure_stops_the_run_at_its_sample() {
-    let model = nominal();
     let mut controller = Scripted::new(|_| Vector::zeros());
-    let mut sim = Simulation::new(
-        &DoubleIntegrator,
-        &model,
-        &mut controller,
-        &zero_reference,
-        start(),
-        settings(1.0, 0.25, 0.25),
-    );
+    let mut sim = simulate(&mut controller, start(), settings(1.0, 0.25, 0.25));
     let err = sim.run(&mut [&mut FailsAtThird(0)]).unwrap_err();
     assert_eq!(
         err,
@@ -409,20 +358,12 @@ fn an_observer_failure_stops_the_run_at_its_sample() {
 
 #[test]
 fn a_dopri_run_checks_every_accepted_state() {
-    let model = nominal();
     let mut controller = Scripted::new(|_| Vector::<3>::new(1.0, 0.0, 0.0));
     // Steps of at most dt = 0.1 in one control period of 0.5.
     let mut s =
         SimSettings::new(0.5, 0.1, 0.5, Integrator::Dopri5(DopriSettings::default())).unwrap();
     s.qdot_bound = Some(Vector::<3>::new(0.65, 1.0, 2.0));
-    let mut sim = Simulation::new(
-        &DoubleIntegrator,
-        &model,
-        &mut controller,
-        &zero_reference,
-        start(),
-        s,
-    );
+    let mut sim = simulate(&mut controller, start(), s);
     // v = 0.5 + t passes 0.65 between the steps ending at 0.1 and 0.2: the stop names the
     // accepted step's time, inside the period, not the period's start or end.
     let err = sim.run(&mut []).unwrap_err();
@@ -443,14 +384,7 @@ fn a_dopri_run_checks_every_accepted_state() {
         ..DopriSettings::default()
     };
     let s = SimSettings::new(1.0, 0.1, 0.5, Integrator::Dopri5(tight)).unwrap();
-    let mut sim = Simulation::new(
-        &DoubleIntegrator,
-        &model,
-        &mut controller,
-        &zero_reference,
-        start(),
-        s,
-    );
+    let mut sim = simulate(&mut controller, start(), s);
     let err = sim.run(&mut []).unwrap_err();
     assert!(
         matches!(err, StopError::Integrator { t, .. } if t == 0.0),
