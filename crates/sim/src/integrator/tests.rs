@@ -55,41 +55,38 @@ impl Plant<3> for Forced {
     }
 }
 
-/// `qddot_i = -omega_i^2 q_i`, three undamped oscillators.
-struct Oscillators([f64; 3]);
+/// An undisturbed plant, `qddot = f(q, qdot, tau)`.
+struct Undisturbed<F>(F);
 
-impl Plant<3> for Oscillators {
+impl<F: Fn(&Vector<3>, &Vector<3>, &Vector<3>) -> Vector<3>> Plant<3> for Undisturbed<F> {
     fn disturbance(&self, _t: f64, out: &mut Vector<3>) {
         *out = Vector::zeros();
     }
 
     fn acceleration_with(
-        &self, _t: f64, q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        &self, _t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
         qddot: &mut Vector<3>,
     ) -> Result<(), ModelError> {
-        for i in 0..3 {
-            qddot[i] = -self.0[i] * self.0[i] * q[i] + tau[i] + tau_d[i];
-        }
+        *qddot = (self.0)(q, qdot, &(tau + tau_d));
         Ok(())
     }
 }
 
+/// `qddot_i = -omega_i^2 q_i + tau_i`, three undamped oscillators.
+fn oscillators(
+    omega: [f64; 3],
+) -> Undisturbed<impl Fn(&Vector<3>, &Vector<3>, &Vector<3>) -> Vector<3>> {
+    Undisturbed(move |q: &Vector<3>, _: &Vector<3>, tau: &Vector<3>| {
+        Vector::<3>::from_fn(|i, _| -omega[i] * omega[i] * q[i] + tau[i])
+    })
+}
+
 /// Undamped unit oscillators, `qddot = -q`, whose accelerations are NaN wherever `|q| > 1.5`
 /// (outside the range of the solutions from `|q| <= 1` at rest).
-struct Walled;
-
-impl Plant<3> for Walled {
-    fn disturbance(&self, _t: f64, out: &mut Vector<3>) {
-        *out = Vector::zeros();
-    }
-
-    fn acceleration_with(
-        &self, _t: f64, q: &Vector<3>, _qdot: &Vector<3>, _tau: &Vector<3>, _tau_d: &Vector<3>,
-        qddot: &mut Vector<3>,
-    ) -> Result<(), ModelError> {
-        *qddot = q.map(|x| if x.abs() > 1.5 { f64::NAN } else { -x });
-        Ok(())
-    }
+fn walled() -> Undisturbed<impl Fn(&Vector<3>, &Vector<3>, &Vector<3>) -> Vector<3>> {
+    Undisturbed(|q: &Vector<3>, _: &Vector<3>, _: &Vector<3>| {
+        q.map(|x| if x.abs() > 1.5 { f64::NAN } else { -x })
+    })
 }
 
 fn start() -> State<3> {
@@ -162,7 +159,7 @@ fn rk4_is_the_fourth_order_taylor_polynomial_on_a_linear_system() {
     let omega = [0.5, 2.0, 7.0];
     let h = 0.1;
     let mut x = start();
-    let plant = Oscillators(omega);
+    let plant = oscillators(omega);
     let mut stats = IntegratorStats::default();
     let zero = Vector::<3>::zeros();
     rk4_step(
@@ -773,7 +770,7 @@ fn a_step_whose_error_is_not_a_number_shrinks_by_the_smallest_factor() {
     let mut stats = IntegratorStats::default();
     let mut accepted = Vec::new();
     dopri5_interval(
-        &Walled,
+        &walled(),
         0.0,
         10.0,
         &Vector::zeros(),
