@@ -473,25 +473,49 @@ impl From<StepError> for Stopped {
     }
 }
 
-/// Runs `dopri5_interval` over `[t0, t1]` and returns the final state, the next proposal and
-/// the counters.
-fn dopri(
-    plant: &impl Plant<3>, t0: f64, t1: f64, h0: f64, h_max: f64, settings: &DopriSettings,
-) -> Result<(State<3>, f64, IntegratorStats), Stopped> {
-    let (mut x, mut h, mut stats) = (start(), h0, IntegratorStats::default());
-    dopri5_interval(
+/// What one `dopri5_interval` call under `torque()` left: its result, the state, the next
+/// proposal and the counters.
+struct Ran {
+    result: Result<(), Stopped>,
+    x: State<3>,
+    h: f64,
+    stats: IntegratorStats,
+}
+
+/// Runs `dopri5_interval` from `x` over `span`, first proposal `h0`, with `after_step` watching.
+#[allow(clippy::too_many_arguments)]
+fn dopri_watched(
+    plant: &impl Plant<3>, x: State<3>, span: (f64, f64), h0: f64, h_max: f64,
+    settings: &DopriSettings, after_step: impl FnMut(f64, &State<3>) -> Result<(), Stopped>,
+) -> Ran {
+    let (mut x, mut h, mut stats) = (x, h0, IntegratorStats::default());
+    let result = dopri5_interval(
         plant,
-        t0,
-        t1,
+        span.0,
+        span.1,
         &torque(),
         &mut x,
         &mut h,
         h_max,
         settings,
         &mut stats,
-        |_, _| Ok::<(), Stopped>(()),
-    )?;
-    Ok((x, h, stats))
+        after_step,
+    );
+    Ran {
+        result,
+        x,
+        h,
+        stats,
+    }
+}
+
+/// Runs `dopri5_interval` over `[t0, t1]` from `start()` and returns the final state, the next
+/// proposal and the counters.
+fn dopri(
+    plant: &impl Plant<3>, t0: f64, t1: f64, h0: f64, h_max: f64, settings: &DopriSettings,
+) -> Result<(State<3>, f64, IntegratorStats), Stopped> {
+    let ran = dopri_watched(plant, start(), (t0, t1), h0, h_max, settings, |_, _| Ok(()));
+    ran.result.map(|()| (ran.x, ran.h, ran.stats))
 }
 
 #[test]
@@ -535,22 +559,18 @@ fn an_accepted_step_proposes_the_next_from_its_error_estimate() {
             (0.9f64 / 5.0).powi(5) < norm && norm < 1.0,
             "tolerances ({rtol}, {atol}): norm {norm} not in the unclamped accepted range"
         );
-        let mut x = start();
-        let mut h_next = h;
-        let mut stats = IntegratorStats::default();
         let mut seen = Vec::new();
         // The interval is longer than the steps: neither is the clipped last one. The second
         // accepted step stops the integration; its size is the first step's proposal.
-        dopri5_interval(
+        let Ran {
+            result, x, stats, ..
+        } = dopri_watched(
             &plant,
-            t0,
-            t0 + 10.0,
-            &torque(),
-            &mut x,
-            &mut h_next,
+            start(),
+            (t0, t0 + 10.0),
+            h,
             10.0,
             &settings,
-            &mut stats,
             |t, x| {
                 seen.push((t, *x));
                 if seen.len() == 2 {
@@ -559,8 +579,8 @@ fn an_accepted_step_proposes_the_next_from_its_error_estimate() {
                     Ok(())
                 }
             },
-        )
-        .unwrap_err();
+        );
+        result.unwrap_err();
         assert_eq!(seen[0].0, t0 + h);
         assert!(close(&seen[0].1, &expected, 1e-14));
         assert_eq!(x, seen[1].1);
@@ -588,26 +608,20 @@ fn a_rejected_step_shrinks_by_its_error_estimate_and_retries_from_the_same_state
     let norm = error_norm(&error, &start(), &fifth, &settings);
     assert!(1.0 < norm && norm < (0.9f64 / 0.2).powi(5), "norm {norm}");
     let retry = h * 0.9 * norm.powf(-0.2);
-    let mut x = start();
-    let mut h_next = h;
-    let mut stats = IntegratorStats::default();
     let mut first = None;
-    dopri5_interval(
+    let Ran { result, stats, .. } = dopri_watched(
         &plant,
-        t0,
-        t0 + 10.0,
-        &torque(),
-        &mut x,
-        &mut h_next,
+        start(),
+        (t0, t0 + 10.0),
+        h,
         10.0,
         &settings,
-        &mut stats,
         |t, x| {
             first = Some((t, *x));
             Err(Stopped::Here(t, *x))
         },
-    )
-    .unwrap_err();
+    );
+    result.unwrap_err();
     // The retry's own error decides whether it is accepted.
     let (t_first, x_first) = first.unwrap();
     let (size, rejections) = accepted_size(&plant, &tableau, t0, &start(), retry, &settings);
@@ -630,26 +644,17 @@ fn a_whole_interval_lands_exactly_on_its_end_and_counts_its_work() {
     let tableau = printed_tableau();
     let (t0, t1) = (0.2, 1.7);
     let settings = tolerances(1e-9, 1e-11);
-    let mut x = start();
-    let mut h = 0.05;
-    let mut stats = IntegratorStats::default();
     let mut times = Vec::new();
-    dopri5_interval(
-        &plant,
-        t0,
-        t1,
-        &torque(),
-        &mut x,
-        &mut h,
-        0.3,
-        &settings,
-        &mut stats,
-        |t, _| {
-            times.push(t);
-            Ok::<(), Stopped>(())
-        },
-    )
-    .unwrap();
+    let Ran {
+        result,
+        x,
+        h,
+        stats,
+    } = dopri_watched(&plant, start(), (t0, t1), 0.05, 0.3, &settings, |t, _| {
+        times.push(t);
+        Ok(())
+    });
+    result.unwrap();
     assert_eq!(*times.last().unwrap(), t1);
     assert!(times.windows(2).all(|w| w[0] < w[1] && w[1] - w[0] <= 0.3));
     assert_eq!(times.len() as u64, stats.steps);
@@ -765,26 +770,24 @@ fn a_step_whose_error_is_not_a_number_shrinks_by_the_smallest_factor() {
         max_steps_per_sample: 200,
         ..tolerances(1e-3, 1e-3)
     };
-    let mut x = State::new(Vector::<3>::repeat(1.0), Vector::<3>::zeros());
-    let mut h = 10.0;
-    let mut stats = IntegratorStats::default();
+    let rest = State::new(Vector::<3>::repeat(1.0), Vector::<3>::zeros());
     let mut accepted = Vec::new();
-    dopri5_interval(
+    // The walled oscillators ignore the torque.
+    let Ran {
+        result, x, stats, ..
+    } = dopri_watched(
         &walled(),
-        0.0,
+        rest,
+        (0.0, 10.0),
         10.0,
-        &Vector::zeros(),
-        &mut x,
-        &mut h,
         10.0,
         &settings,
-        &mut stats,
         |t, _| {
             accepted.push(t);
-            Ok::<(), Stopped>(())
+            Ok(())
         },
-    )
-    .unwrap();
+    );
+    result.unwrap();
     assert!(stats.rejected >= 1);
     assert!(
         accepted[0] <= 2.0,
