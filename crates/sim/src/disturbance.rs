@@ -4,7 +4,7 @@
 //! [`DisturbanceModel`] that evaluates without allocating.
 
 use crate::trajectory::SinusoidSum;
-use crate::values::{InvalidValue, NumberOrList, finite, format_number, kind_table, positive};
+use crate::values::{InvalidValue, NumberOrList, finite, kind_table, positive};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -327,20 +327,6 @@ impl<const N: usize> Disturbance<N> for DisturbanceModel {
     }
 }
 
-impl DisturbanceTerm {
-    /// A one-line description, for listings.
-    pub fn describe(&self) -> String {
-        match self {
-            DisturbanceTerm::Paper => "paper tau_d (docs/SPEC.md §2)".into(),
-            DisturbanceTerm::Sinusoids { .. } => "sums of sinusoids".into(),
-            DisturbanceTerm::Step { time, .. } => format!("step at {} s", format_number(*time)),
-            DisturbanceTerm::Noise {
-                seed, bandwidth, ..
-            } => format!("noise (seed {seed}, {} Hz)", format_number(*bandwidth)),
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -458,6 +444,33 @@ mod tests {
         }
         let std = (sum2 / samples as f64).sqrt();
         assert!((std - 0.3).abs() < 0.03, "sample std {std}");
+    }
+
+    #[test]
+    fn noise_adds_its_value_to_the_other_terms() {
+        // A step of (1, 2, 3) from t = 0 plus seeded noise: the torque is the step plus each
+        // coordinate's noise_value, sign included, at every time.
+        let terms = [
+            DisturbanceTerm::Step {
+                time: 0.0,
+                value: NumberOrList::List(vec![1.0, 2.0, 3.0]),
+            },
+            DisturbanceTerm::Noise {
+                seed: 11,
+                std: NumberOrList::List(vec![0.3, 0.0, 1.0]),
+                bandwidth: 50.0,
+                components: 16,
+            },
+        ];
+        let m = DisturbanceModel::compile(&terms, 3, "d").unwrap();
+        let comps = noise_components(11, &[0.3, 0.0, 1.0], 50.0, 16);
+        for t in [0.0, 0.013, 0.5, 2.75] {
+            let v = eval(&m, t);
+            for i in 0..3 {
+                assert_eq!(v[i], (i + 1) as f64 + noise_value(&comps[i], t), "{t}, {i}");
+            }
+        }
+        assert_ne!(noise_value(&comps[0], 0.013), 0.0);
     }
 
     #[test]
