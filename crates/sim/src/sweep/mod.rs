@@ -665,4 +665,32 @@ distribution = { kind = "uniform", low = 0.6, high = 1.0 }
         assert_eq!(s.mean, Some(5.0));
         assert!((s.std.unwrap() - (32.0f64 / 7.0).sqrt()).abs() < 1e-12);
     }
+
+    #[test]
+    fn summaries_sort_their_values_and_need_two_for_a_std() {
+        // 1..=5 given out of order: mean 3, sample std sqrt(10 / 4), percentiles on the sorted
+        // values (p5 = 1 + 0.05 * 4 * (2 - 1) = 1.2, p95 = 4 + 0.8 * (5 - 4) = 4.8).
+        let s = summarise("c", &mut [5.0, 1.0, 4.0, 2.0, 3.0]);
+        assert_eq!((s.column.as_str(), s.count), ("c", 5));
+        assert_eq!(
+            (s.mean, s.min, s.p50, s.max),
+            (Some(3.0), Some(1.0), Some(3.0), Some(5.0))
+        );
+        assert!((s.std.unwrap() - 2.5f64.sqrt()).abs() < 1e-15);
+        assert!((s.p5.unwrap() - 1.2).abs() < 1e-15 && (s.p95.unwrap() - 4.8).abs() < 1e-15);
+        // One value: every statistic is that value but the std, which needs two.
+        let one = summarise("c", &mut [7.0]);
+        assert_eq!(one.count, 1);
+        assert_eq!(one.std, None);
+        for v in [one.mean, one.min, one.p5, one.p50, one.p95, one.max] {
+            assert_eq!(v, Some(7.0));
+        }
+        let none = summarise("c", &mut []);
+        assert_eq!(none.count, 0);
+        for v in [
+            none.mean, none.std, none.min, none.p5, none.p50, none.p95, none.max,
+        ] {
+            assert_eq!(v, None);
+        }
+    }
 }
