@@ -14,12 +14,15 @@
 # missed.txt, ...). One job by default: the machine has 2 cores, and each job builds and tests
 # a whole crate. To test a crate's mutants against its unit tests alone, add `--cargo-arg=--lib`.
 #
-# --two-pass tests every mutant against the crate's integration tests (`--test '*'`), then
-# re-tests the ones they missed against its unit tests (`--iterate --cargo-arg=--lib`). A mutant
-# is caught if either catches it, as in one run of all the tests, but each pass builds the crate
-# once instead of twice (as a library and as its own unit-test harness). Doc tests are in
-# neither pass (`cargo test --no-run` cannot build them). The first pass's results are kept in
-# mutants.out.integration/.
+# --two-pass tests every mutant against the crate's integration tests (`--test '*'`), then the
+# ones they missed against its unit tests (`--lib`). A mutant is caught if either catches it, as
+# in one run of all the tests, but each pass builds the crate once per mutant instead of twice
+# (as a library and as its own unit-test harness). Doc tests are in neither pass (`cargo test
+# --no-run` cannot build them). It can be stopped (Ctrl-C) and started again with the same
+# command: pass 1 (in mutants.integration/) skips what it caught or found unviable before
+# (`--iterate`) and what it missed before (mutants.integration/missed-so-far.txt); pass 2 (in
+# mutants.unit/) tests exactly that list. Its missed.txt is what neither catches. The lists name
+# mutants by line: start both folders afresh after changing the crate's code.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -90,14 +93,47 @@ if [[ $two_pass == 0 ]]; then
     exit "$status"
 fi
 
-run_mutants "--cargo-arg=--test=*" "$@"
-# 0: nothing left for the unit tests; 2 or 3: some missed or timed out; anything else failed.
-[[ $status == 2 || $status == 3 ]] || exit "$status"
-rm -rf mutants.out.integration
-cp -r mutants.out mutants.out.integration
-rest=()
+# Prints a regular expression matching exactly the mutant named by each line of file $1.
+exact_names() {
+    sed -e 's/[][\\.^$*+?(){}|]/\\&/g' -e 's/.*/^&$/' "$1"
+}
+
+# Both passes iterate: a second `--iterate` would be refused.
+given=()
 for a in "$@"; do
-    [[ "$a" == --iterate ]] || rest+=("$a")
+    [[ "$a" == --iterate ]] || given+=("$a")
 done
-run_mutants --iterate "--cargo-arg=--lib" "${rest[@]}"
+set -- "${given[@]}"
+
+pass1=mutants.integration
+pass2=mutants.unit
+missed_so_far=$pass1/missed-so-far.txt
+mkdir -p "$pass1"
+touch "$missed_so_far"
+skip=()
+while IFS= read -r re; do
+    skip+=("--exclude-re=$re")
+done < <(exact_names "$missed_so_far")
+echo "pass 1: integration tests; skipping $(wc -l <"$missed_so_far") mutants they missed before"
+run_mutants --output "$pass1" --iterate "--cargo-arg=--test=*" "${skip[@]}" "$@"
+pass1_status=$status
+# What this pass missed or timed out on joins the list, even when it was stopped part way.
+for f in missed.txt timeout.txt; do
+    if [[ -f $pass1/mutants.out/$f ]]; then
+        cat "$pass1/mutants.out/$f" >>"$missed_so_far"
+    fi
+done
+sort -u -o "$missed_so_far" "$missed_so_far"
+# 0: all caught; 2 or 3: some missed or timed out; anything else: stopped or failed.
+[[ $pass1_status == 0 || $pass1_status == 2 || $pass1_status == 3 ]] || exit "$pass1_status"
+if [[ ! -s $missed_so_far ]]; then
+    echo "pass 1 caught every mutant: nothing left for the unit tests"
+    exit 0
+fi
+only=()
+while IFS= read -r re; do
+    only+=("--re=$re")
+done < <(exact_names "$missed_so_far")
+echo "pass 2: unit tests, on the $(wc -l <"$missed_so_far") mutants pass 1 missed"
+run_mutants --output "$pass2" --iterate "--cargo-arg=--lib" "${only[@]}" "$@"
 exit "$status"
