@@ -93,9 +93,14 @@ if [[ $two_pass == 0 ]]; then
     exit "$status"
 fi
 
-# Prints a regular expression matching exactly the mutant named by each line of file $1.
-exact_names() {
-    sed -e 's/[][\\.^$*+?(){}|]/\\&/g' -e 's/.*/^&$/' "$1"
+# Sets `patterns` to `$1=REGEX` for each mutant named by a line of file $2, with REGEX matching
+# exactly that name.
+name_patterns() {
+    patterns=()
+    local re
+    while IFS= read -r re; do
+        patterns+=("$1=$re")
+    done < <(sed -e 's/[][\\.^$*+?(){}|]/\\&/g' -e 's/.*/^&$/' "$2")
 }
 
 # Both passes iterate: a second `--iterate` would be refused.
@@ -110,12 +115,9 @@ pass2=mutants.unit
 missed_so_far=$pass1/missed-so-far.txt
 mkdir -p "$pass1"
 touch "$missed_so_far"
-skip=()
-while IFS= read -r re; do
-    skip+=("--exclude-re=$re")
-done < <(exact_names "$missed_so_far")
+name_patterns --exclude-re "$missed_so_far"
 echo "pass 1: integration tests; skipping $(wc -l <"$missed_so_far") mutants they missed before"
-run_mutants --output "$pass1" --iterate "--cargo-arg=--test=*" "${skip[@]}" "$@"
+run_mutants --output "$pass1" --iterate "--cargo-arg=--test=*" "${patterns[@]}" "$@"
 pass1_status=$status
 # What this pass missed or timed out on joins the list, even when it was stopped part way.
 for f in missed.txt timeout.txt; do
@@ -130,10 +132,7 @@ if [[ ! -s $missed_so_far ]]; then
     echo "pass 1 caught every mutant: nothing left for the unit tests"
     exit 0
 fi
-only=()
-while IFS= read -r re; do
-    only+=("--re=$re")
-done < <(exact_names "$missed_so_far")
+name_patterns --re "$missed_so_far"
 echo "pass 2: unit tests, on the $(wc -l <"$missed_so_far") mutants pass 1 missed"
-run_mutants --output "$pass2" --iterate "--cargo-arg=--lib" "${only[@]}" "$@"
+run_mutants --output "$pass2" --iterate "--cargo-arg=--lib" "${patterns[@]}" "$@"
 exit "$status"
