@@ -736,3 +736,36 @@ fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputErr
     }
     finish(out, path)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The only test in the library's unit-test harness that touches the staging registry,
+    /// which `remove_staging` drains for the whole process. Tests that write results belong in
+    /// tests/integration, a process of its own.
+    #[test]
+    fn a_finished_write_unregisters_only_its_own_staging_folder() {
+        let root = tempfile::tempdir().unwrap();
+        let (a, b) = (root.path().join("a"), root.path().join("b"));
+        let mut staged_a = None;
+        let e = write_dir_atomically(&a, "x.csv", |staged| {
+            staged_a = Some(staged.to_path_buf());
+            write_dir_atomically(&b, "x.csv", |staged| {
+                fs::write(staged.join("x.csv"), "b")?;
+                Ok(())
+            })?;
+            // b is in place and a is still being written: a signal now must remove a's
+            // staging folder, and only that.
+            assert!(b.join("x.csv").is_file());
+            assert_eq!(remove_staging(), 1);
+            assert!(!staged.exists());
+            Err("stopped by the test".into())
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("stopped by the test"), "{e}");
+        assert!(!a.exists() && !staged_a.unwrap().exists());
+        assert!(b.join("x.csv").is_file());
+        assert_eq!(remove_staging(), 0);
+    }
+}
