@@ -9,7 +9,8 @@
 #
 # Any further arguments go to `cargo mutants` (`--list` to count without running, `--shard 1/8`
 # for a sample, `-j 2`, `--in-place` to build in this tree's target/ instead of a cold copy,
-# `--copy-target=true` to start each copy from this tree's target/, `--iterate` to skip the
+# `--copy-target=true` to start each copy from this tree's target/ (all of it: use a clone
+# whose target/ holds only `--profile mutants` builds), `--iterate` to skip the
 # mutants an earlier run caught). Results go to mutants.out/ (outcomes.json, caught.txt,
 # missed.txt, ...). One job by default: the machine has 2 cores, and each job builds and tests
 # a whole crate. To test a crate's mutants against its unit tests alone, add `--cargo-arg=--lib`.
@@ -32,7 +33,7 @@ if ! cargo mutants --version >/dev/null 2>&1; then
 fi
 
 usage() {
-    sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2
 }
 
