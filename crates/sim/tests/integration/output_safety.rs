@@ -160,6 +160,29 @@ fn a_folder_with_files_spacearm_did_not_list_is_refused_naming_them() {
     // Everything listed: it may be replaced.
     fs::write(dir.join(MANIFEST), format!("{listed}sub/d.txt\nf.txt\n")).unwrap();
     check_target(&dir, &[]).unwrap();
+    // A comment line lists no file, not even one of the same name.
+    fs::write(dir.join("# comment"), "x").unwrap();
+    let (_, reason) = refusal(check_target(&dir, &[]));
+    assert!(
+        reason.starts_with("it holds # comment that spacearm did not write"),
+        "{reason}"
+    );
+}
+
+#[test]
+fn a_path_the_system_cannot_look_up_is_refused_with_its_reason() {
+    let tmp = tempfile::tempdir().unwrap();
+    // A name longer than a file name may be (255 bytes on Linux file systems), in a folder that
+    // could hold it: the check refuses it up front instead of failing after the run.
+    let long = tmp.path().join("x".repeat(300));
+    let (action, reason) = refusal(check_target(&long, &[]));
+    assert_eq!(action, "create");
+    assert!(reason.starts_with("cannot read it: "), "{reason}");
+    // A loop of symbolic links on the way.
+    std::os::unix::fs::symlink(tmp.path().join("b"), tmp.path().join("a")).unwrap();
+    std::os::unix::fs::symlink(tmp.path().join("a"), tmp.path().join("b")).unwrap();
+    let (_, reason) = refusal(check_target(&tmp.path().join("a").join("out"), &[]));
+    assert!(reason.starts_with("cannot read it: "), "{reason}");
 }
 
 #[test]
