@@ -195,21 +195,21 @@ pub fn write_dir_atomically(
         .prefix(&format!(".{base}.partial-"))
         .tempdir_in(&parent)
         .map_err(io("creating a temporary directory in", &parent))?;
-    let _registered = Registered::new(Staged::Partial(tmp.path().to_path_buf()));
+    let _registered = Registered::new(tmp.path().to_path_buf());
     fill(tmp.path()).map_err(|e| match e.downcast::<OutputError>() {
         Ok(e) => *e,
         Err(e) => OutputError::Extra(e.to_string()),
     })?;
     write_manifest(tmp.path())?;
     // Complete: move into place, with the staging registry locked so that a signal handler
-    // sees either the staging folder or the finished `dir`, never a half-done swap.
+    // waits for the swap and then sees the finished `dir`, never a half-done swap.
     let mut staging = staging();
     let staged = tmp.keep();
-    let result = replace_dir(&mut staging, &staged, dir, &parent, &base);
+    let result = replace_dir(&staged, dir, &parent, &base);
     if result.is_err() {
         let _ = fs::remove_dir_all(&staged);
     }
-    staging.retain(|s| s.path() != staged);
+    staging.retain(|s| *s != staged);
     result
 }
 
@@ -425,27 +425,11 @@ fn write_manifest(dir: &Path) -> Result<(), OutputError> {
     fs::write(&path, text).map_err(io("writing", &path))
 }
 
-/// A folder that exists only while spacearm writes: removed by [`remove_staging`].
-#[derive(Debug, PartialEq)]
-enum Staged {
-    /// A staging folder being filled.
-    Partial(PathBuf),
-    /// An earlier result moved aside (`old/previous`) while the new one is renamed into `target`.
-    Old { old: PathBuf, target: PathBuf },
-}
+/// The staging folders being filled, for [`remove_staging`]. Moving a finished one into place
+/// holds this lock, so the earlier result a swap moves aside is never in the registry's view.
+static STAGING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-impl Staged {
-    fn path(&self) -> &Path {
-        match self {
-            Staged::Partial(p) => p,
-            Staged::Old { old, .. } => old,
-        }
-    }
-}
-
-static STAGING: Mutex<Vec<Staged>> = Mutex::new(Vec::new());
-
-fn staging() -> MutexGuard<'static, Vec<Staged>> {
+fn staging() -> MutexGuard<'static, Vec<PathBuf>> {
     STAGING.lock().unwrap_or_else(|e| e.into_inner())
 }
 
@@ -453,63 +437,50 @@ fn staging() -> MutexGuard<'static, Vec<Staged>> {
 struct Registered(PathBuf);
 
 impl Registered {
-    fn new(s: Staged) -> Self {
-        let path = s.path().to_path_buf();
-        staging().push(s);
+    fn new(path: PathBuf) -> Self {
+        staging().push(path.clone());
         Self(path)
     }
 }
 
 impl Drop for Registered {
     fn drop(&mut self) {
-        staging().retain(|s| s.path() != self.0);
+        staging().retain(|s| *s != self.0);
     }
 }
 
-/// Removes every staging folder still being written (and puts an earlier result that was being
-/// replaced back in place), for a signal handler before the process exits. Returns how many
-/// folders it handled. Writing in progress fails afterwards; call it only on the way out.
+/// Removes every staging folder still being written, for a signal handler before the process
+/// exits; a result being moved into place is finished first. Returns how many folders it
+/// removed. Writing in progress fails afterwards; call it only on the way out.
 pub fn remove_staging() -> usize {
     let mut staging = staging();
     let n = staging.len();
-    for s in staging.drain(..) {
-        match s {
-            Staged::Partial(p) => remove_all(&p),
-            Staged::Old { old, target } => {
-                let previous = old.join("previous");
-                if !target.exists() && previous.exists() {
-                    let _ = fs::rename(&previous, &target);
-                }
-                remove_all(&old);
-            }
-        }
+    for path in staging.drain(..) {
+        remove_retrying(&path, |p| fs::remove_dir_all(p));
     }
     n
 }
 
-/// `remove_dir_all`, retried a few times: another thread may still be adding files.
-fn remove_all(path: &Path) {
+/// Calls `remove` on `path` until the path is gone, at most five times 20 ms apart: another
+/// thread may still be adding files to it.
+fn remove_retrying(path: &Path, mut remove: impl FnMut(&Path) -> std::io::Result<()>) {
     for _ in 0..5 {
-        if fs::remove_dir_all(path).is_ok() || !path.exists() {
+        if remove(path).is_ok() || !path.exists() {
             return;
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
 }
 
-fn replace_dir(
-    staging: &mut Vec<Staged>, staged: &Path, dir: &Path, parent: &Path, base: &str,
-) -> Result<(), OutputError> {
+/// Renames `staged` to `dir`. An existing `dir` is first moved into a temporary folder in
+/// `parent` (and put back if the second rename fails), which is then removed.
+fn replace_dir(staged: &Path, dir: &Path, parent: &Path, base: &str) -> Result<(), OutputError> {
     if dir.exists() {
         let old = tempfile::Builder::new()
             .prefix(&format!(".{base}.old-"))
             .tempdir_in(parent)
             .map_err(io("creating a temporary directory in", parent))?
             .keep();
-        staging.push(Staged::Old {
-            old: old.clone(),
-            target: dir.to_path_buf(),
-        });
         let old_target = old.join("previous");
         let result = fs::rename(dir, &old_target)
             .map_err(io("moving the previous results away from", dir))
@@ -524,7 +495,6 @@ fn replace_dir(
                 })
             });
         let _ = fs::remove_dir_all(&old);
-        staging.retain(|s| s.path() != old);
         result
     } else {
         fs::rename(staged, dir).map_err(io("moving the new results to", dir))
@@ -767,5 +737,40 @@ mod tests {
         assert!(!a.exists() && !staged_a.unwrap().exists());
         assert!(b.join("x.csv").is_file());
         assert_eq!(remove_staging(), 0);
+    }
+
+    #[test]
+    fn removal_is_retried_while_the_folder_is_still_there_and_only_then() {
+        let root = tempfile::tempdir().unwrap();
+        let dir = root.path().join("partial");
+        fs::create_dir(&dir).unwrap();
+        // Fails twice (a worker still adding files), then succeeds.
+        let mut calls = 0;
+        remove_retrying(&dir, |p| {
+            calls += 1;
+            if calls < 3 {
+                Err(std::io::ErrorKind::DirectoryNotEmpty.into())
+            } else {
+                fs::remove_dir_all(p)
+            }
+        });
+        assert_eq!(calls, 3);
+        assert!(!dir.exists());
+        // A failure with the folder gone (removed by someone else) is not retried.
+        let mut calls = 0;
+        remove_retrying(&dir, |_| {
+            calls += 1;
+            Err(std::io::ErrorKind::NotFound.into())
+        });
+        assert_eq!(calls, 1);
+        // A folder that cannot be removed is given up on after five tries.
+        fs::create_dir(&dir).unwrap();
+        let mut calls = 0;
+        remove_retrying(&dir, |_| {
+            calls += 1;
+            Err(std::io::ErrorKind::PermissionDenied.into())
+        });
+        assert_eq!(calls, 5);
+        assert!(dir.exists());
     }
 }
