@@ -737,6 +737,10 @@ mod tests {
         assert!(!a.exists() && !staged_a.unwrap().exists());
         assert!(b.join("x.csv").is_file());
         assert_eq!(remove_staging(), 0);
+        // A write that fails on its own unregisters its staging folder as well.
+        let c = root.path().join("c");
+        write_dir_atomically(&c, "x.csv", |_| Err("failed".into())).unwrap_err();
+        assert_eq!(remove_staging(), 0);
     }
 
     #[test]

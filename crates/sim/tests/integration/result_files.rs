@@ -173,3 +173,40 @@ fn a_stopped_run_is_marked_as_stopped_in_its_files() {
     let summary = fs::read_to_string(dir.join("summary.csv")).unwrap();
     assert!(summary.lines().nth(1).unwrap().contains(",stopped,"));
 }
+
+#[test]
+fn any_record_batch_is_written_as_zstd_parquet_that_reads_back_the_same() {
+    use arrow_array::{ArrayRef, RecordBatch, StringArray, UInt64Array};
+    use parquet::basic::Compression;
+    use std::sync::Arc;
+    let batch = RecordBatch::try_from_iter([
+        (
+            "label",
+            Arc::new(StringArray::from(vec!["a", "b", "c"])) as ArrayRef,
+        ),
+        (
+            "seed",
+            Arc::new(UInt64Array::from(vec![1, 2, u64::MAX])) as ArrayRef,
+        ),
+        (
+            "iae",
+            Arc::new(Float64Array::from(vec![0.5, -0.0, 1e-300])) as ArrayRef,
+        ),
+    ])
+    .unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("runs.parquet");
+    spacearm_sim::output::write_record_batch(&batch, &path).unwrap();
+    let builder = ParquetRecordBatchReaderBuilder::try_new(fs::File::open(&path).unwrap()).unwrap();
+    let meta = builder.metadata().clone();
+    assert_eq!(meta.file_metadata().created_by(), Some("spacearm"));
+    for column in meta.row_group(0).columns() {
+        assert!(
+            matches!(column.compression(), Compression::ZSTD(_)),
+            "{:?}",
+            column.compression()
+        );
+    }
+    let read: Vec<RecordBatch> = builder.build().unwrap().map(Result::unwrap).collect();
+    assert_eq!(read, [batch]);
+}
