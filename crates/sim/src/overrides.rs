@@ -432,6 +432,11 @@ mod tests {
             e.contains("key `sim.nothing`") && e.contains("no list"),
             "{e}"
         );
+        // A list named like one of the robot's, outside `robot`, is not taken from the robot.
+        let mut t: Table = toml::from_str("[initial]\nq = 2.0\n").unwrap();
+        let e = set(&mut t, "initial.masses[0]=1").unwrap_err().to_string();
+        assert!(e.contains("no list"), "{e}");
+        assert!(!t.contains_key("robot"), "{t:?}");
     }
 
     #[test]
