@@ -440,6 +440,34 @@ mod tests {
     }
 
     #[test]
+    fn applies_overrides_in_order_up_to_the_first_error() {
+        let mut t: Table = toml::from_str(
+            "[robot]\npreset = \"paper\"\n[[controllers]]\nlabel = \"a\"\nkind = \"nftsmc\"\n\
+             [controllers.reaching]\nn_gain = 20.0\n",
+        )
+        .unwrap();
+        let items = [
+            "sim.duration=5",
+            "sim.duration=7",
+            // A number for every coordinate, inside a list of tables, becomes one per coordinate.
+            "controllers[0].reaching.n_gain[2]=4",
+            "sim.nothing[0]=1",
+            "sim.duration=9",
+        ]
+        .map(|s| parse_override(s).unwrap());
+        let e = apply_all(&mut t, &items).unwrap_err();
+        assert_eq!(e.key, "sim.nothing", "{e}");
+        assert_eq!(t["sim"]["duration"].as_integer(), Some(7));
+        let n_gain: Vec<f64> = t["controllers"][0]["reaching"]["n_gain"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_float().or(v.as_integer().map(|i| i as f64)).unwrap())
+            .collect();
+        assert_eq!(n_gain, [20.0, 20.0, 4.0]);
+    }
+
+    #[test]
     fn explains_bad_keys() {
         let mut t = tree();
         let e = set(&mut t, "controllers.nope.eps=1")
