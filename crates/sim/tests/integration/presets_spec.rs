@@ -300,3 +300,24 @@ fn case4_compares_the_wnn_the_rbf_network_and_the_observer() {
         assert_initial(c, 2.0);
     }
 }
+
+#[test]
+fn every_listed_preset_is_built_once_under_its_own_name_and_description() {
+    use spacearm_sim::presets::{PRESETS, all};
+    let built = all();
+    assert_eq!(built.len(), PRESETS.len());
+    for ((info, scenario), listed) in built.iter().zip(PRESETS.iter()) {
+        assert_eq!(info, listed);
+        assert_eq!(scenario.name, info.name);
+        assert_eq!(scenario.description, info.description, "{}", info.name);
+        assert_eq!(preset(info.name).as_ref(), Some(scenario), "{}", info.name);
+        if let Err(e) = scenario.validate() {
+            panic!("preset {} does not validate: {e}", info.name);
+        }
+    }
+    let mut names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
+    names.sort_unstable();
+    names.dedup();
+    assert_eq!(names.len(), PRESETS.len(), "a name is listed twice");
+    assert!(preset("case5").is_none());
+}
