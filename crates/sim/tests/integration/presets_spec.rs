@@ -321,3 +321,105 @@ fn every_listed_preset_is_built_once_under_its_own_name_and_description() {
     assert_eq!(names.len(), PRESETS.len(), "a name is listed twice");
     assert!(preset("case5").is_none());
 }
+
+/// docs/SPEC.md, "Beyond the paper: Case 3 on realistic hardware": Case 3's conditions with the
+/// hardware of §4.1 at the values listed there, and NFTSMC, NFTSMC-WNN, NFTSMC-RBF and NFTSMC-DO
+/// at their Case 3/4 values plus the ratings.
+#[test]
+fn case3_robust_adds_the_hardware_of_spec_to_case3_and_nothing_else() {
+    use spacearm_sim::NumberOrList::{List, Number};
+    use spacearm_sim::hardware::{ActuatorFault, ActuatorSpec, FaultKind, NoiseSpec, SensorSpec};
+    let scenario = preset("case3-robust").unwrap();
+    let s = checked("case3-robust");
+    // Case 3's robot, nominal model, disturbance, reference and initial state.
+    let case3 = preset("case3").unwrap();
+    assert_eq!(
+        (&scenario.robot, &scenario.nominal, &scenario.disturbance),
+        (&case3.robot, &case3.nominal, &case3.disturbance)
+    );
+    assert_eq!(
+        (&scenario.reference, &scenario.initial, &scenario.metrics),
+        (&case3.reference, &case3.initial, &case3.metrics)
+    );
+    assert_eq!(s.nominal().kappa, 0.8);
+    // Ratings [150, 80, 40] N·m in the plant.
+    let rating = [150.0, 80.0, 40.0];
+    assert_eq!(scenario.sim.torque_limit, Some(List(rating.to_vec())));
+    assert_eq!(
+        (
+            scenario.sim.duration,
+            scenario.sim.dt,
+            scenario.sim.control_period
+        ),
+        (20.0, 1e-4, 1e-4)
+    );
+    // 17-bit encoders with white noise of 2e-5 rad (seed 1), rate sensors with 1e-3 rad/s
+    // (seed 2), a delay of 2 control periods.
+    let white = |std: f64, seed: u64| NoiseSpec {
+        std: Number(std),
+        seed,
+        bandwidth: None,
+        components: None,
+    };
+    assert_eq!(
+        scenario.sensor,
+        SensorSpec {
+            q_noise: Some(white(2e-5, 1)),
+            qdot_noise: Some(white(1e-3, 2)),
+            q_quantum: Some(Number(4.8e-5)),
+            delay: 2,
+            ..SensorSpec::default()
+        }
+    );
+    // A 2 ms first-order lag, and coordinate 1 at 50 % from t = 10 s.
+    assert_eq!(
+        scenario.actuator,
+        ActuatorSpec {
+            lag: Some(Number(0.002)),
+            faults: vec![ActuatorFault {
+                coordinate: 1,
+                time: 10.0,
+                kind: FaultKind::Loss { factor: 0.5 },
+            }],
+            ..ActuatorSpec::default()
+        }
+    );
+    // Each controller: its Case 3/4 self, clipped to the ratings, the networks frozen while a
+    // joint saturates (§3.4).
+    assert_eq!(
+        labels(&s),
+        ["NFTSMC", "NFTSMC-WNN", "NFTSMC-RBF", "NFTSMC-DO"]
+    );
+    let paper: Vec<_> = preset("case3")
+        .unwrap()
+        .controllers
+        .into_iter()
+        .chain(preset("case4").unwrap().controllers)
+        .collect();
+    for entry in &scenario.controllers {
+        let what = &entry.label;
+        let limit = entry.controller.torque_limit().map(per);
+        assert_eq!(limit, Some(rating), "{what}: torque limit");
+        let mut plain = entry.controller;
+        match &mut plain {
+            ControllerConfig::Nftsmc(c) => c.torque_limit = None,
+            ControllerConfig::NftsmcDo(c) => c.torque_limit = None,
+            ControllerConfig::NftsmcWnn(c) => {
+                assert!(c.wnn.freeze_when_saturated, "{what}: anti-windup");
+                c.wnn.freeze_when_saturated = false;
+                c.torque_limit = None;
+            }
+            ControllerConfig::NftsmcRbf(c) => {
+                assert!(c.rbf.freeze_when_saturated, "{what}: anti-windup");
+                c.rbf.freeze_when_saturated = false;
+                c.torque_limit = None;
+            }
+            other => panic!("{what}: {other:?}"),
+        }
+        let same = paper.iter().find(|p| &p.label == what).unwrap();
+        assert_eq!(
+            plain, same.controller,
+            "{what}: otherwise its Case 3/4 values"
+        );
+    }
+}

@@ -189,6 +189,32 @@ fn spatial_case3_converges_on_every_joint() {
     }
 }
 
+/// The spatial presets step at `dt = Tc = 1 ms` (their documented choice: the 7-joint arm's
+/// modes are slow), and that step is accurate: on the open-loop preset, RK4 at 1 ms and at
+/// 0.1 ms (the same held torques, sampled every 1 ms) agree to 1e-9 rad over 2 s.
+#[test]
+fn the_spatial_presets_step_at_one_millisecond_which_is_accurate_here() {
+    for s in [presets::spatial_open_loop(), presets::spatial_case3()] {
+        assert_eq!((s.sim.dt, s.sim.control_period), (1e-3, 1e-3), "{}", s.name);
+        assert_eq!(s.sim.duration, 10.0, "{}", s.name);
+    }
+    let run = |dt: f64| {
+        let mut s = presets::spatial_open_loop();
+        s.sim.duration = 2.0;
+        s.sim.dt = dt;
+        s.metrics.window = Some([1.0, 2.0]);
+        let outcome = run_scenario(&s.validate().unwrap());
+        outcome.runs.into_iter().next().unwrap()
+    };
+    let (coarse, fine) = (run(1e-3), run(1e-4));
+    assert_eq!(coarse.series.len(), fine.series.len());
+    for j in 0..7 {
+        let name = format!("q{j}");
+        let gap = max_gap(column(&coarse.series, &name), column(&fine.series, &name));
+        assert!(gap < 1e-9, "{name}: 1 ms and 0.1 ms differ by {gap:e} rad");
+    }
+}
+
 #[test]
 fn dual_arm_attitude_controlled_runs_with_sixteen_coordinates() {
     let mut s = presets::spatial_open_loop();
