@@ -8,12 +8,13 @@
 //! - the shipped 7-joint case converging on every joint; the scenario keys' errors.
 
 use spacearm_control::{ControllerConfig, NftsmcConfig, OpenLoopConfig, TorqueSignal};
+use spacearm_model::Vector;
 use spacearm_model::spatial::{Efforts, FloatingState, SpatialData, frame_pose, rk4_step};
 use spacearm_sim::presets;
 use spacearm_sim::run::run_scenario;
 use spacearm_sim::scenario::{BaseMode, RobotSpec, Scenario};
 use spacearm_sim::spatial::SpatialRobot;
-use spacearm_sim::{NumberOrList, TimeSeries};
+use spacearm_sim::{NumberOrList, ReferenceSignal, TimeSeries};
 use spacearm_urdf::Robot;
 
 fn column<'a>(series: &'a TimeSeries, name: &str) -> &'a [f64] {
@@ -197,6 +198,30 @@ fn the_spatial_presets_step_at_one_millisecond_which_is_accurate_here() {
     for s in [presets::spatial_open_loop(), presets::spatial_case3()] {
         assert_eq!((s.sim.dt, s.sim.control_period), (1e-3, 1e-3), "{}", s.name);
         assert_eq!(s.sim.duration, 10.0, "{}", s.name);
+    }
+    // spatial-case3 tracks slow sinusoids on five joints (constants on the two light rolls)
+    // from a start 0.2 rad away from the reference in every joint.
+    let case = presets::spatial_case3().validate().unwrap();
+    let reference = |t: f64| {
+        let (mut q, mut qd, mut qdd) = (Vector::<7>::zeros(), Vector::zeros(), Vector::zeros());
+        ReferenceSignal::<7>::evaluate(case.reference(), t, &mut q, &mut qd, &mut qdd);
+        q
+    };
+    let (start, later) = (reference(0.0), reference(2.0));
+    for j in 0..7 {
+        let moves = (later[j] - start[j]).abs() > 0.05;
+        assert_eq!(
+            moves,
+            ![4, 6].contains(&j),
+            "joint {j}: q_d(0) {} q_d(2) {}",
+            start[j],
+            later[j]
+        );
+        let gap = case.controllers()[0].q0[j] - start[j];
+        assert!(
+            (gap.abs() - 0.2).abs() < 1e-12,
+            "joint {j} starts {gap} rad off"
+        );
     }
     let run = |dt: f64| {
         let mut s = presets::spatial_open_loop();
