@@ -426,7 +426,7 @@ fn write_manifest(dir: &Path) -> Result<(), OutputError> {
 }
 
 /// The staging folders being filled, for [`remove_staging`]. Moving a finished one into place
-/// holds this lock, so the earlier result a swap moves aside is never in the registry's view.
+/// holds this lock, so `remove_staging` waits for a swap to end and never sees it half done.
 static STAGING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
 fn staging() -> MutexGuard<'static, Vec<PathBuf>> {
