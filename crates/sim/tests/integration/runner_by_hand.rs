@@ -153,6 +153,81 @@ fn a_constant_torque_moves_the_double_integrator_along_its_parabola() {
     }
 }
 
+/// `qddot = tau + tau_d(t)` with `tau_d = (1 + 2t, 3t^2, -t)`, quadratic in time: RK4 integrates
+/// it exactly (Simpson's rule in time) if, and only if, each stage sees the disturbance at its own
+/// stage time.
+struct PushedIntegrator;
+
+impl Plant<3> for PushedIntegrator {
+    fn disturbance(&self, t: f64, out: &mut Vector<3>) {
+        *out = Vector::<3>::new(1.0 + 2.0 * t, 3.0 * t * t, -t);
+    }
+
+    fn acceleration_with(
+        &self, _t: f64, _q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        qddot: &mut Vector<3>,
+    ) -> Result<(), ModelError> {
+        *qddot = tau + tau_d;
+        Ok(())
+    }
+}
+
+/// `q_d = (t, t^2 / 2, 0)`: a reference with non-zero rates.
+fn moving_reference(t: f64) -> [Jet; 3] {
+    [(t, 1.0, 0.0), (0.5 * t * t, t, 1.0), (0.0, 0.0, 0.0)]
+}
+
+static MOVING: fn(f64) -> [Jet; 3] = moving_reference;
+
+#[test]
+fn every_rk4_stage_sees_the_disturbance_at_its_own_time() {
+    // Four RK4 steps per control period, so the step times inside a period are exercised too.
+    let mut controller = Scripted::new(|_| Vector::zeros());
+    let (duration, dt, tc) = (1.0, 0.025, 0.1);
+    let mut sim = Simulation::new(
+        &PushedIntegrator,
+        &*NOMINAL,
+        &mut controller,
+        &MOVING,
+        start(),
+        settings(duration, dt, tc),
+    );
+    let mut seen = KeepAll::default();
+    sim.run(&mut [&mut seen]).unwrap();
+    assert_eq!(seen.0.len(), 11);
+    // q = q0 + v0 t + a t^2/2 + b t^3/6 + c t^4/12 for tau_d = a + b t + c t^2.
+    let (a, b, c) = (
+        Vector::<3>::new(1.0, 0.0, 0.0),
+        Vector::<3>::new(2.0, 0.0, -1.0),
+        Vector::<3>::new(0.0, 3.0, 0.0),
+    );
+    let (q0, v0) = (start().q, start().qdot);
+    for sample in &seen.0 {
+        let t = sample.t;
+        let q = q0 + v0 * t + a * (t * t / 2.0) + b * (t.powi(3) / 6.0) + c * (t.powi(4) / 12.0);
+        let qdot = v0 + a * t + b * (t * t / 2.0) + c * (t.powi(3) / 3.0);
+        assert!(
+            (sample.q - q).amax() < 1e-13,
+            "q at {t}: {:?} vs {q:?}",
+            sample.q
+        );
+        assert!((sample.qdot - qdot).amax() < 1e-13, "qdot at {t}");
+        // The errors the observers see: state minus reference, at the sample time.
+        let [r0, r1, r2] = moving_reference(t);
+        let (q_d, qdot_d) = (
+            Vector::<3>::new(r0.0, r1.0, r2.0),
+            Vector::<3>::new(r0.1, r1.1, r2.1),
+        );
+        assert_eq!(
+            (sample.q_d, sample.qdot_d),
+            (q_d, qdot_d),
+            "reference at {t}"
+        );
+        assert_eq!(sample.e, sample.q - q_d, "e at {t}");
+        assert_eq!(sample.edot, sample.qdot - qdot_d, "edot at {t}");
+    }
+}
+
 #[test]
 fn a_finished_run_steps_no_further() {
     let mut controller = Scripted::new(|_| Vector::zeros());
