@@ -276,6 +276,18 @@ fn signals_are_read_only_at_the_samples_an_observer_needs_them() {
     assert_eq!(controller.signal_reads.get(), 0);
 }
 
+#[test]
+fn an_observer_that_does_not_say_gets_the_signals_at_every_sample() {
+    // `KeepAll` keeps `Observer::needs_signals`'s default.
+    let mut controller = Scripted::new(|_| Vector::zeros());
+    let mut observer = KeepAll::default();
+    let mut sim = simulate(&mut controller, start(), settings(0.3, 0.1, 0.1));
+    sim.run(&mut [&mut observer]).unwrap();
+    assert_eq!(controller.signal_reads.get(), 4);
+    let s: Vec<f64> = observer.0.iter().map(|x| x.signals.s.unwrap()[0]).collect();
+    assert_eq!(s, [1.0, 2.0, 3.0, 3.0]);
+}
+
 /// Watches without reading signals.
 struct KeepAllQuietly;
 
@@ -542,6 +554,9 @@ fn settings_refuse_bad_timing_and_say_which() {
         (2.0, 0.025, 0.1, 4, 20)
     );
     assert_eq!(s.integrator(), &rk4);
+    let dopri = Integrator::Dopri5(DopriSettings::default());
+    let adaptive = SimSettings::<3>::new(2.0, 0.025, 0.1, dopri).unwrap();
+    assert_eq!(adaptive.integrator(), &dopri);
     assert_eq!(s.sample_time(3), 3.0 * 0.1);
     assert_eq!(
         (s.q_bound, s.qdot_bound, s.torque_limit),
