@@ -14,12 +14,15 @@ use spacearm_sim::{
 use std::cell::Cell;
 use std::sync::LazyLock;
 
-/// `qddot = tau + tau_d`, no disturbance.
-struct DoubleIntegrator;
+/// `qddot = tau + tau_d(t)`, a unit double integrator per coordinate, pushed by `tau_d`.
+struct DoubleIntegrator(fn(f64) -> Vector<3>);
+
+/// No disturbance.
+const UNPUSHED: DoubleIntegrator = DoubleIntegrator(|_| Vector::zeros());
 
 impl Plant<3> for DoubleIntegrator {
-    fn disturbance(&self, _t: f64, out: &mut Vector<3>) {
-        *out = Vector::zeros();
+    fn disturbance(&self, t: f64, out: &mut Vector<3>) {
+        *out = (self.0)(t);
     }
 
     fn acceleration_with(
@@ -86,14 +89,7 @@ type Run<'a, F> = Simulation<'a, 3, DoubleIntegrator, Scripted<F>, fn(f64) -> [J
 fn simulate<F: Fn(f64) -> Vector<3>>(
     controller: &mut Scripted<F>, initial: State<3>, settings: SimSettings<3>,
 ) -> Run<'_, F> {
-    Simulation::new(
-        &DoubleIntegrator,
-        &*NOMINAL,
-        controller,
-        &ZERO,
-        initial,
-        settings,
-    )
+    Simulation::new(&UNPUSHED, &*NOMINAL, controller, &ZERO, initial, settings)
 }
 
 fn start() -> State<3> {
@@ -153,24 +149,10 @@ fn a_constant_torque_moves_the_double_integrator_along_its_parabola() {
     }
 }
 
-/// `qddot = tau + tau_d(t)` with `tau_d = (1 + 2t, 3t^2, -t)`, quadratic in time: RK4 integrates
-/// it exactly (Simpson's rule in time) if, and only if, each stage sees the disturbance at its own
-/// stage time.
-struct PushedIntegrator;
-
-impl Plant<3> for PushedIntegrator {
-    fn disturbance(&self, t: f64, out: &mut Vector<3>) {
-        *out = Vector::<3>::new(1.0 + 2.0 * t, 3.0 * t * t, -t);
-    }
-
-    fn acceleration_with(
-        &self, _t: f64, _q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
-        qddot: &mut Vector<3>,
-    ) -> Result<(), ModelError> {
-        *qddot = tau + tau_d;
-        Ok(())
-    }
-}
+/// `tau_d = (1 + 2t, 3t^2, -t)`, quadratic in time: RK4 integrates the double integrator under it
+/// exactly (Simpson's rule in time) if, and only if, each stage sees it at its own stage time.
+const PUSHED: DoubleIntegrator =
+    DoubleIntegrator(|t| Vector::<3>::new(1.0 + 2.0 * t, 3.0 * t * t, -t));
 
 /// `q_d = (t, t^2 / 2, 0)`: a reference with non-zero rates.
 fn moving_reference(t: f64) -> [Jet; 3] {
@@ -185,7 +167,7 @@ fn every_rk4_stage_sees_the_disturbance_at_its_own_time() {
     let mut controller = Scripted::new(|_| Vector::zeros());
     let (duration, dt, tc) = (1.0, 0.025, 0.1);
     let mut sim = Simulation::new(
-        &PushedIntegrator,
+        &PUSHED,
         &*NOMINAL,
         &mut controller,
         &MOVING,
