@@ -190,9 +190,10 @@ fn spatial_case3_converges_on_every_joint() {
     }
 }
 
-/// The spatial presets step at `dt = Tc = 1 ms` (their documented choice: the 7-joint arm's
-/// modes are slow), and that step is accurate: on the open-loop preset, RK4 at 1 ms and at
-/// 0.1 ms (the same held torques, sampled every 1 ms) agree to 1e-9 rad over 2 s.
+/// The spatial presets as their docs describe them: they step at `dt = Tc = 1 ms` (the 7-joint
+/// arm's modes are slow), and that step is accurate: on the open-loop preset, RK4 at 1 ms and at
+/// 0.1 ms (the same held torques, sampled every 1 ms) agree to 1e-9 rad over 2 s. spatial-case3's
+/// reference moves on five joints, and every joint starts 0.2 rad from it.
 #[test]
 fn the_spatial_presets_step_at_one_millisecond_which_is_accurate_here() {
     for s in [presets::spatial_open_loop(), presets::spatial_case3()] {
