@@ -346,6 +346,14 @@ mod tests {
     }
 
     #[test]
+    fn a_closure_is_a_disturbance_that_writes_its_value_at_the_time_asked() {
+        let push = |t: f64| Vector::<2>::new(1.0 + 2.0 * t, -t * t);
+        let mut v = Vector::<2>::repeat(f64::NAN);
+        push.torque(1.5, &mut v);
+        assert_eq!(v, Vector::<2>::new(4.0, -2.25));
+    }
+
+    #[test]
     fn paper_terms_match_spec() {
         let m = DisturbanceModel::compile(&[DisturbanceTerm::Paper], 3, "disturbance").unwrap();
         let t = 0.123;

@@ -568,13 +568,103 @@ mod tests {
         model.mass_and_coriolis(&q, &q, &mut d, &mut h);
         assert!(d.iter().chain(h.iter()).all(|v| v.is_nan()));
         assert!(model.acceleration(&q, &q, &q, &mut qddot).is_err());
-        // The fitting size gives the free-floating model's matrices.
-        let mut d7 = Matrix::<7>::zeros();
-        model.mass_matrix(&Vector::<7>::zeros(), &mut d7);
-        let mut reference = Matrix::<7>::zeros();
-        FreeFloating::<7>::new(robot.model())
-            .unwrap()
-            .mass_matrix(&Vector::<7>::zeros(), &mut reference);
-        assert_eq!(d7, reference);
+        // The fitting size gives the free-floating model's matrices, each on its own.
+        let q = Vector::<7>::from_fn(|i, _| 0.1 * (i as f64 + 1.0));
+        let qdot = Vector::<7>::from_fn(|i, _| 0.3 - 0.05 * i as f64);
+        let exact = FreeFloating::<7>::new(robot.model()).unwrap();
+        let (mut d7, mut h7) = (Matrix::<7>::zeros(), Matrix::<7>::zeros());
+        let (mut d_ref, mut h_ref) = (Matrix::<7>::zeros(), Matrix::<7>::zeros());
+        model.mass_matrix(&q, &mut d7);
+        model.coriolis_matrix(&q, &qdot, &mut h7);
+        exact.mass_matrix(&q, &mut d_ref);
+        exact.coriolis_matrix(&q, &qdot, &mut h_ref);
+        assert_eq!(d7, d_ref);
+        assert_eq!(h7, h_ref);
+        assert!(h_ref.norm() > 0.0);
+    }
+
+    #[test]
+    fn a_spatial_robot_keeps_its_base_and_origin_and_compares_all_three() {
+        let load = |name, base| SpatialRobot::shipped(name, base, "robot").unwrap();
+        let arm = load("satellite-7dof", BaseMode::FreeFloating);
+        let held = load("satellite-7dof", BaseMode::AttitudeControlled);
+        assert_eq!(arm.base(), BaseMode::FreeFloating);
+        assert_eq!(held.base(), BaseMode::AttitudeControlled);
+        assert_eq!(held.dynamics().base(), BaseMode::AttitudeControlled);
+        assert_eq!(arm.origin(), "shipped:satellite-7dof");
+        assert_eq!(arm, load("satellite-7dof", BaseMode::FreeFloating));
+        assert_ne!(arm, held);
+        assert_ne!(arm, load("satellite-dual-arm", BaseMode::FreeFloating));
+        // The moving joints of examples/robots/satellite-7dof.urdf in file order (its two fixed
+        // joints control nothing), after the base chart's three in attitude-controlled mode.
+        let joints = [
+            "shoulder_roll",
+            "shoulder_pitch",
+            "upper_roll",
+            "elbow_pitch",
+            "forearm_roll",
+            "wrist_pitch",
+            "wrist_roll",
+        ];
+        assert_eq!(arm.coordinate_names(), joints);
+        let held_names: Vec<&str> = ["base_rx", "base_ry", "base_rz"]
+            .into_iter()
+            .chain(joints)
+            .collect();
+        assert_eq!(held.coordinate_names(), held_names);
+        assert_eq!((arm.n(), held.n()), (7, 10));
+
+        // The same file loaded from disk: the same model under another origin.
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/robots/satellite-7dof.urdf");
+        let from_file =
+            SpatialRobot::from_file(&path, BaseMode::FreeFloating, "robot.urdf").unwrap();
+        assert_eq!(from_file.origin(), path.display().to_string());
+        assert_eq!(from_file.model(), arm.model());
+        assert_ne!(from_file, arm);
+
+        // Two perturbed copies share their origin; a mass error tells them apart.
+        let bodies = arm.model().bodies().len();
+        let zeros = vec![0.0; bodies];
+        let unchanged = arm.perturbed(&zeros, &zeros).unwrap();
+        assert_eq!(unchanged.origin(), "shipped:satellite-7dof (perturbed)");
+        assert_eq!(unchanged, arm.perturbed(&zeros, &zeros).unwrap());
+        let mut mass_error = zeros.clone();
+        mass_error[1] = 0.1;
+        let heavier = arm.perturbed(&mass_error, &zeros).unwrap();
+        assert_eq!(heavier.origin(), unchanged.origin());
+        assert_eq!(heavier.base(), BaseMode::FreeFloating);
+        assert_ne!(heavier, unchanged);
+        // Body 2 with 10 % more mass and 20 % more inertia about its centre of mass, which
+        // stays where it was; every other body as it was.
+        let (mut mass_error, mut inertia_error) = (zeros.clone(), zeros.clone());
+        mass_error[2] = 0.1;
+        inertia_error[2] = 0.2;
+        let scaled = arm.perturbed(&mass_error, &inertia_error).unwrap();
+        for (i, (a, b)) in arm
+            .model()
+            .bodies()
+            .iter()
+            .zip(scaled.model().bodies())
+            .enumerate()
+        {
+            let (a, b) = (&a.inertia, &b.inertia);
+            let (mass, inertia) = if i == 2 { (1.1, 1.2) } else { (1.0, 1.0) };
+            assert!((b.mass - mass * a.mass).abs() <= 1e-15 * a.mass, "body {i}");
+            assert!(
+                (b.com() - a.com()).norm() <= 1e-15 * (1.0 + a.com().norm()),
+                "body {i}"
+            );
+            let expected = a.inertia_about_com() * inertia;
+            assert!(
+                (b.inertia_about_com() - expected).norm() <= 1e-12 * expected.norm(),
+                "body {i}"
+            );
+        }
+
+        // The dynamics compare base and model, not the origin.
+        assert_eq!(from_file.dynamics(), arm.dynamics());
+        assert_ne!(heavier.dynamics(), unchanged.dynamics());
+        assert_ne!(arm.dynamics(), held.dynamics());
     }
 }

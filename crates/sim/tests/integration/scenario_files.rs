@@ -42,6 +42,7 @@ fn every_preset_round_trips_through_toml_and_validates() {
 fn an_empty_file_is_the_papers_setup_with_nftsmc_wnn() {
     let s = parse("").unwrap();
     let c = s.validate().unwrap();
+    assert_eq!(c.name(), "scenario");
     assert_eq!(c.n(), 3);
     assert_eq!(c.controllers().len(), 1);
     assert_eq!(c.controllers()[0].controller.kind(), "nftsmc_wnn");
@@ -50,6 +51,25 @@ fn an_empty_file_is_the_papers_setup_with_nftsmc_wnn() {
     assert_eq!(c.metrics().window_start, 5.0);
     assert_eq!(c.metrics().window_end, 20.0);
     assert_eq!(c.record_every(), 10);
+}
+
+#[test]
+fn a_written_file_leaves_out_the_optional_values_that_are_at_their_defaults() {
+    // One of the nominal model's three errors set, the paper reference at its default reading:
+    // only the error that was set is written, and the file reads back equal.
+    let s = parse(
+        r#"
+        nominal = { kind = "perturbed", mass_error = 0.1 }
+        reference = { kind = "paper" }
+        "#,
+    )
+    .unwrap();
+    let text = s.to_toml_string().unwrap();
+    assert!(text.contains("mass_error = 0.1"), "{text}");
+    for absent in ["inertia_error", "length_error", "reading"] {
+        assert!(!text.contains(absent), "{absent} in:\n{text}");
+    }
+    assert_eq!(parse(&text).unwrap(), s);
 }
 
 #[test]
