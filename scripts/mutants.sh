@@ -9,8 +9,9 @@
 #
 # Any further arguments go to `cargo mutants` (`--list` to count without running, `--shard 1/8`
 # for a sample, `-j 2`, `--in-place` to build in this tree's target/ instead of a cold copy,
-# `--copy-target=true` to start each copy from this tree's target/ (all of it: use a clone
-# whose target/ holds only `--profile mutants` builds), `--iterate` to skip the
+# `--copy-target=true` to start each copy from this tree's target/ (cargo-mutants 27.1 copies
+# it without the file times, so each copy first rebuilds everything: 926-1174 s, measured;
+# two clones copied with `cp -a`, each run `--in-place`, start fresh), `--iterate` to skip the
 # mutants an earlier run caught). Results go to mutants.out/ (outcomes.json, caught.txt,
 # missed.txt, ...). One job by default: the machine has 2 cores, and each job builds and tests
 # a whole crate. To test a crate's mutants against its unit tests alone, add `--cargo-arg=--lib`.
@@ -23,7 +24,9 @@
 # command: pass 1 (in mutants.integration/) skips what it caught or found unviable before
 # (`--iterate`) and what it missed before (mutants.integration/missed-so-far.txt); pass 2 (in
 # mutants.unit/) tests exactly that list. Its missed.txt is what neither catches. The lists name
-# mutants by line: start both folders afresh after changing the crate's code.
+# mutants by line: start both folders afresh after changing the crate's code. After an `--in-place`
+# run was stopped here, the next build of that tree failed to link ("undefined hidden
+# symbol", a stale incremental cache): `cargo clean -p <crate> --profile mutants` mended it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -33,7 +36,7 @@ if ! cargo mutants --version >/dev/null 2>&1; then
 fi
 
 usage() {
-    sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2
 }
 
