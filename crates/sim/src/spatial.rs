@@ -667,4 +667,76 @@ mod tests {
         assert_ne!(heavier.dynamics(), unchanged.dynamics());
         assert_ne!(arm.dynamics(), held.dynamics());
     }
+
+    /// A sample of the joint path `q(t) = q0 + v t + c t²` (free-floating: joints only).
+    fn on_path(t: f64) -> Sample<7> {
+        let q0 = Vector::<7>::from_fn(|i, _| 0.2 * i as f64 - 0.5);
+        let v = Vector::<7>::from_fn(|i, _| if i % 2 == 0 { 1.5 } else { -1.2 });
+        let c = Vector::<7>::from_fn(|i, _| 0.8 - 0.3 * i as f64);
+        let zero = Vector::<7>::zeros();
+        Sample {
+            index: 0,
+            t,
+            period: 0.0,
+            q: q0 + v * t + c * (t * t),
+            qdot: v + c * (2.0 * t),
+            q_d: zero,
+            qdot_d: zero,
+            qddot_d: zero,
+            e: zero,
+            edot: zero,
+            tau: zero,
+            signals: Default::default(),
+            is_final: false,
+        }
+    }
+
+    #[test]
+    fn the_free_floating_attitude_step_is_fourth_order() {
+        // One step of the recorded attitude over [0, h], against Q' = Q (0, w(t)) / 2 integrated
+        // here by classic RK4 on 2000 substeps, with w(t) the zero-momentum base rate along the
+        // same path. The joint path is quadratic, so the step's cubic Hermite midpoint is exact
+        // and what is left is the step's own error: O(h^5), 32 times smaller at half the step.
+        // A slip in one stage weight leaves an O(h^4) error or worse, which halves the ratio.
+        let robot =
+            SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot").unwrap();
+        let mut rates = BaseMotion::<7>::new(&robot, 1, 1);
+        let mut rate_at = |t: f64| {
+            let s = on_path(t);
+            rates.free_floating_rate(&s.q, &s.qdot).unwrap()
+        };
+        let mut error = |h: f64| {
+            let substeps = 2000;
+            let dt = h / substeps as f64;
+            let mut exact = IDENTITY;
+            for k in 0..substeps {
+                let t = k as f64 * dt;
+                let (w0, wm, w1) = (rate_at(t), rate_at(t + 0.5 * dt), rate_at(t + dt));
+                let k1 = quaternion_rate(&exact, &w0);
+                let at = |k: &[f64; 4], s: f64| std::array::from_fn(|i| exact[i] + s * k[i]);
+                let k2 = quaternion_rate(&at(&k1, 0.5 * dt), &wm);
+                let k3 = quaternion_rate(&at(&k2, 0.5 * dt), &wm);
+                let k4 = quaternion_rate(&at(&k3, dt), &w1);
+                exact = std::array::from_fn(|i| {
+                    exact[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                });
+            }
+            let exact = normalize_quaternion(&exact);
+            let mut motion = BaseMotion::<7>::new(&robot, 1, 1);
+            motion.integrate_attitude(&on_path(0.0)).unwrap();
+            motion.integrate_attitude(&on_path(h)).unwrap();
+            let turned = 2.0 * exact[0].acos();
+            let gap = (0..4).fold(0.0f64, |m, i| {
+                m.max((motion.orientation[i] - exact[i]).abs())
+            });
+            (gap, turned)
+        };
+        let (coarse, turned) = error(0.1);
+        let (fine, _) = error(0.05);
+        println!("turned {turned:.3} rad; step error {coarse:e} at 0.1 s, {fine:e} at 0.05 s");
+        assert!(turned > 0.05, "the base turns: {turned} rad");
+        // Measured: 3.9e-7 and 1.35e-8, a ratio of 29 (the base turns 0.077 rad); with the third
+        // stage's `0.5 * h` made `0.5 + h` or `0.5 / h`, 21.6 and 9.2.
+        assert!(coarse / fine > 24.0, "error ratio {}", coarse / fine);
+    }
 }

@@ -264,6 +264,10 @@ mod tests {
     fn a_number_or_a_list_reads_integers_as_numbers() {
         assert_eq!(parse("2.5").unwrap(), NumberOrList::Number(2.5));
         assert_eq!(parse("-3").unwrap(), NumberOrList::Number(-3.0));
+        // JSON hands a non-negative integer over as a u64 and a negative one as an i64.
+        let json = |text: &str| serde_json::from_str::<NumberOrList>(text).unwrap();
+        assert_eq!(json("4"), NumberOrList::Number(4.0));
+        assert_eq!(json("-4"), NumberOrList::Number(-4.0));
         assert_eq!(
             parse("[1, 2.5]").unwrap(),
             NumberOrList::List(vec![1.0, 2.5])
@@ -349,6 +353,18 @@ mod tests {
         assert!(shortened.ends_with(", … (30 values)]"), "{shortened}");
         assert!(shortened.chars().count() <= MAX_ECHO, "{shortened}");
         assert_eq!(shorten(&shortened), shortened, "already shortened");
+        // Text that only starts like a list is cut by characters.
+        let open = format!("[{}", "y".repeat(MAX_ECHO + 20));
+        assert_eq!(
+            shorten(&open),
+            format!("[{}… (101 characters)", "y".repeat(MAX_ECHO - 25))
+        );
+        // Commas and brackets inside top-level strings are not entries or nesting.
+        let strings: Vec<&str> = (0..30)
+            .map(|i| if i % 2 == 0 { "\"a, [b\"" } else { "\"c], d\"" })
+            .collect();
+        let shortened = shorten(&format!("[{}]", strings.join(", ")));
+        assert!(shortened.ends_with(", … (30 values)]"), "{shortened}");
         let many: Vec<f64> = (0..40).map(f64::from).collect();
         let listed = format_list(&many);
         assert!(listed.starts_with("[0, 1, 2, "), "{listed}");

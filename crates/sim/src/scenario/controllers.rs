@@ -247,3 +247,98 @@ fn remove(value: &mut toml::Value, path: &[Step], child: &Step) {
         _ => {}
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_entry_is_named_by_a_dotted_label_where_set_can_take_one() {
+        assert_eq!(entry_path("NFTSMC"), "controllers.NFTSMC");
+        assert_eq!(entry_path("a-b_c+d=9"), "controllers.a-b_c+d=9");
+        let longest = "a".repeat(64);
+        assert_eq!(entry_path(&longest), format!("controllers.{longest}"));
+        // Too long, empty, or with a character `--set` would read as syntax: quoted.
+        let too_long = "a".repeat(65);
+        assert_eq!(
+            entry_path(&too_long),
+            format!("controllers[label = \"{too_long}\"]")
+        );
+        assert_eq!(entry_path(""), "controllers[label = \"\"]");
+        assert_eq!(
+            entry_path("my controller"),
+            "controllers[label = \"my controller\"]"
+        );
+        assert_eq!(entry_path("a.b"), "controllers[label = \"a.b\"]");
+    }
+
+    /// The error reading one `[[controllers]]` table written as TOML.
+    fn entry_error(text: &str) -> String {
+        ControllerEntry::try_from(text.parse::<toml::Table>().unwrap()).unwrap_err()
+    }
+
+    #[test]
+    fn an_error_names_the_key_path_inside_the_entry() {
+        let err = entry_error(
+            "label = \"NFTSMC\"\nkind = \"nftsmc\"\nreaching = { boundary = { kind = \"cube\" } }",
+        );
+        assert!(
+            err.starts_with("controllers.NFTSMC.reaching.boundary.kind: "),
+            "{err}"
+        );
+        let err = entry_error("kind = \"nftsmc_wnn\"\nwnn = { centres = [1, \"a\"] }");
+        assert!(
+            err.starts_with("controllers.nftsmc_wnn.wnn.centres[1]: "),
+            "{err}"
+        );
+        let err = entry_error("kind = \"nftsmc\"\ninitial = { q = [1, \"a\"] }");
+        assert!(
+            err.starts_with("controllers.nftsmc.initial.q[1]: "),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn lists_and_tables_of_more_than_64_entries_are_not_searched() {
+        // A list ending in a string, and a table of unknown keys (the first in order is reported).
+        let list = |n: usize| {
+            let mut entries = vec!["0"; n - 1];
+            entries.push("\"a\"");
+            entry_error(&format!(
+                "kind = \"nftsmc\"\ninitial = {{ q = [{}] }}",
+                entries.join(", ")
+            ))
+        };
+        let table = |n: usize| {
+            let keys: Vec<String> = (0..n).map(|i| format!("a{i:02} = 0")).collect();
+            entry_error(&format!(
+                "kind = \"nftsmc\"\ninitial = {{ {} }}",
+                keys.join(", ")
+            ))
+        };
+        let (err, long) = (list(64), list(65));
+        assert!(
+            err.starts_with("controllers.nftsmc.initial.q[63]: "),
+            "{err}"
+        );
+        assert!(long.starts_with("controllers.nftsmc.initial.q: "), "{long}");
+        let (err, long) = (table(64), table(65));
+        assert!(err.starts_with("controllers.nftsmc.initial.a00: "), "{err}");
+        assert!(long.starts_with("controllers.nftsmc.initial: "), "{long}");
+    }
+
+    #[test]
+    fn a_serde_message_is_its_first_line_cut_to_400_characters() {
+        assert_eq!(
+            message("  unknown field `kd`\n  at line 3\n"),
+            "unknown field `kd`"
+        );
+        let longest = "x".repeat(400);
+        assert_eq!(message(&longest), longest);
+        assert_eq!(
+            message(&"x".repeat(401)),
+            format!("{}… (401 characters)", "x".repeat(400))
+        );
+        assert_eq!(message(""), "");
+    }
+}
