@@ -800,3 +800,32 @@ fn a_step_whose_error_is_not_a_number_shrinks_by_the_smallest_factor() {
         "{x:?}"
     );
 }
+
+#[test]
+fn the_end_clip_is_relative_to_the_intervals_span_not_its_end_time() {
+    // From t0 = 100 to t1 = 101 the span is 1: a proposal 5e-13 short of the end is within
+    // 1e-12 * span and is clipped onto it, one short by 1e-10 is not (a bound scaled by the
+    // end time, 101e-12, or by t0 + t1, 201e-12, would clip both).
+    let plant = Pendulums::default();
+    let settings = tolerances(1e3, 1e3);
+    let steps = |h0: f64| {
+        let mut times = Vec::new();
+        let ran = dopri_watched(
+            &plant,
+            start(),
+            (100.0, 101.0),
+            h0,
+            10.0,
+            &settings,
+            |t, _| {
+                times.push(t);
+                Ok(())
+            },
+        );
+        ran.result.unwrap();
+        assert_eq!(*times.last().unwrap(), 101.0);
+        times.len()
+    };
+    assert_eq!(steps(1.0 - 5e-13), 1);
+    assert_eq!(steps(1.0 - 1e-10), 2);
+}
