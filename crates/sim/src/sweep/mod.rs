@@ -693,4 +693,14 @@ distribution = { kind = "uniform", low = 0.6, high = 1.0 }
             assert_eq!(v, None);
         }
     }
+
+    #[test]
+    fn the_std_is_computed_from_deviations_and_stays_accurate_far_from_zero() {
+        // 1e8, 1e8 and 1e8 + 1: sample variance 1/3 exactly. The mean 1e8 + 1/3 is rounded (to
+        // 2^-26 here); deviations from it keep that error second order, while the algebraically
+        // equal sum of v^2 - m^2 multiplies it by 2 n m and gives a variance of about 1.8.
+        let s = summarise("c", &mut [1e8, 1e8, 1e8 + 1.0]);
+        let std = s.std.unwrap();
+        assert!((std - (1.0f64 / 3.0).sqrt()).abs() < 1e-9, "{std}");
+    }
 }
