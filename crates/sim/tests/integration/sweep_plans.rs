@@ -128,3 +128,63 @@ fn each_monte_carlo_run_draws_from_its_own_stream() {
     let other = kappas(&plan(&monte_carlo(40, 6, "")));
     assert!(other.iter().zip(&k40).all(|(a, b)| a != b));
 }
+
+/// Every metric cell of a sweep's row against the same scenario run on its own: the cell named
+/// `<label>.<metric><i>` holds that controller's metric for coordinate `i`. Case 4 has three
+/// controllers and three coordinates, so a cell taken from another controller's slot, another
+/// coordinate or another metric shows.
+#[test]
+fn each_metric_cell_is_its_own_controllers_metric_for_its_coordinate() {
+    use spacearm_sim::metrics::Metric;
+    use spacearm_sim::overrides::parse_override;
+    use spacearm_sim::sweep::{parse_metric_column, run_sweep_spec};
+
+    let spec = SweepSpec::from_toml(
+        r#"
+        scenario = "case4"
+        [set]
+        "sim.duration" = 0.5
+        [[parameters]]
+        key = "nominal.kappa"
+        values = [0.6, 0.9]
+        "#,
+    )
+    .unwrap();
+    let base = spacearm_sim::source::scenario_tree("case4").unwrap();
+    let result = run_sweep_spec(&spec, base, Some(1), &|| {}).unwrap();
+    assert_eq!(result.rows.len(), 2);
+    assert_eq!(result.metric_columns.len(), 3 * 3 * Metric::ALL.len());
+    for (row, kappa) in result.rows.iter().zip(["0.6", "0.9"]) {
+        assert_eq!(row.status, "ok", "{}", row.error);
+        let overrides = [
+            parse_override("sim.duration=0.5").unwrap(),
+            parse_override(&format!("nominal.kappa={kappa}")).unwrap(),
+        ];
+        let alone =
+            spacearm_sim::run_scenario(&spacearm_sim::source::load("case4", &overrides).unwrap());
+        let mut compared = 0;
+        for (column, cell) in result.metric_columns.iter().zip(&row.metrics) {
+            let (label, metric, i) = parse_metric_column(column).unwrap();
+            let run = alone.run(label).unwrap();
+            let coordinate = run.metrics.coordinates.iter().find(|c| c.coordinate == i);
+            let expected = metric.of(coordinate.unwrap());
+            assert_eq!(*cell, expected, "run {}, {column}", row.run);
+            compared += usize::from(expected.is_some());
+        }
+        // Most metrics are defined after half a second, and differ between the slots.
+        assert!(
+            compared >= row.metrics.len() / 2,
+            "{compared} cells defined"
+        );
+        let rmse = |label: &str, i: usize| {
+            let name = spacearm_sim::sweep::metric_column(label, Metric::Rmse, i);
+            row.metrics[result
+                .metric_columns
+                .iter()
+                .position(|c| *c == name)
+                .unwrap()]
+        };
+        assert_ne!(rmse("NFTSMC-WNN", 1), rmse("NFTSMC-RBF", 1));
+        assert_ne!(rmse("NFTSMC-DO", 0), rmse("NFTSMC-DO", 2));
+    }
+}
