@@ -188,3 +188,29 @@ fn each_metric_cell_is_its_own_controllers_metric_for_its_coordinate() {
         assert_ne!(rmse("NFTSMC-DO", 0), rmse("NFTSMC-DO", 2));
     }
 }
+
+/// A sweep's `scenario` is a preset name or a scenario file beside the sweep file (not in the
+/// working directory); a preset name wins over a file of that name.
+#[test]
+fn a_sweep_reads_its_scenario_from_beside_it_unless_it_names_a_preset() {
+    use spacearm_sim::sweep::load_sweep;
+
+    let dir = tempfile::tempdir().unwrap();
+    let mut beside = spacearm_sim::source::scenario_tree("case3").unwrap();
+    beside.insert("name".into(), "beside".into());
+    let beside = toml::to_string(&beside).unwrap();
+    std::fs::write(dir.path().join("beside.toml"), &beside).unwrap();
+    std::fs::write(dir.path().join("case3"), &beside).unwrap();
+    let name_of = |scenario: &str| {
+        let file = dir.path().join("sweep.toml");
+        let sweep = format!(
+            "scenario = \"{scenario}\"\n[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.7]\n"
+        );
+        std::fs::write(&file, sweep).unwrap();
+        let (_, base) = load_sweep(&file).unwrap();
+        base["name"].as_str().unwrap().to_string()
+    };
+    assert_eq!(name_of("beside.toml"), "beside");
+    assert_eq!(name_of("case3"), "case3");
+    assert_eq!(name_of("case4"), "case4");
+}
