@@ -155,6 +155,23 @@ def check(ledger_path, list_path):
     print(f"{list_path}: the ledger's list ({len(names)} mutants)")
 
 
+def stale_build(outcome_path, entry):
+    """Whether an "unviable" mutant's build failed only at linking, on a stale incremental cache.
+
+    After a run stopped part way with `--in-place`, the next builds of that tree can fail to
+    link ("undefined hidden symbol") whatever the mutant; `cargo clean -p <crate> --profile
+    mutants` mends it. Such a mutant has not been tested at all.
+    """
+    log = entry.get("log_path")
+    if not log:
+        return False
+    try:
+        text = (outcome_path.parent / log).read_text(errors="replace")
+    except OSError:
+        return False
+    return "undefined hidden symbol" in text
+
+
 def merge(ledger_path, kind, outcome_paths):
     column = kind_column(kind)
     ledger = Ledger(ledger_path)
@@ -172,6 +189,9 @@ def merge(ledger_path, kind, outcome_paths):
             summary = SUMMARIES.get(entry.get("summary"))
             if summary is None:
                 continue  # not finished (stopped part way) or a failure to run
+            if summary == "unviable" and stale_build(Path(outcome_path), entry):
+                counts["not recorded: a stale incremental build"] += 1
+                continue
             if name not in ledger.rows:
                 fail(f"{outcome_path}: {name!r} is not in the ledger: another source?")
             fields = ledger.rows[name]
