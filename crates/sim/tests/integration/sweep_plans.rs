@@ -214,3 +214,51 @@ fn a_sweep_reads_its_scenario_from_beside_it_unless_it_names_a_preset() {
     assert_eq!(name_of("case3"), "case3");
     assert_eq!(name_of("case4"), "case4");
 }
+
+/// What a planned sweep says of itself (its size, keys, columns and plans) against the spec it
+/// was built from, and when a result counts as all failed: a run whose value breaks a rule
+/// fails alone.
+#[test]
+fn a_planned_sweep_describes_its_runs_and_columns_and_counts_its_failures() {
+    use spacearm_sim::metrics::Metric;
+    use spacearm_sim::sweep::{Sweep, metric_column, run_runs};
+
+    let spec = SweepSpec::from_toml(
+        r#"
+        scenario = "case3"
+        [set]
+        "sim.duration" = 0.05
+        [[parameters]]
+        key = "nominal.kappa"
+        values = [0.8, -1.0, 0.9]
+        "#,
+    )
+    .unwrap();
+    let base = spacearm_sim::source::scenario_tree("case3").unwrap();
+    let sweep = Sweep::new(&spec, base.clone()).unwrap();
+    assert_eq!((sweep.len(), sweep.is_empty()), (3, false));
+    assert_eq!(sweep.keys(), ["nominal.kappa"]);
+    assert_eq!(sweep.plans(), spec.plan().unwrap());
+    let mut columns = Vec::new();
+    for label in ["NFTSMC", "NFTSMC-WNN"] {
+        for i in 0..3 {
+            for metric in Metric::ALL {
+                columns.push(metric_column(label, metric, i));
+            }
+        }
+    }
+    assert_eq!(sweep.metric_columns(), columns);
+
+    let rows = run_runs(&sweep, &[0, 1, 2], Some(1), &|_| Ok(())).unwrap();
+    let statuses: Vec<&str> = rows.iter().map(|r| r.status).collect();
+    assert_eq!(statuses, ["ok", "invalid", "ok"]);
+    assert!(!sweep.result(rows.clone()).all_failed());
+    assert!(sweep.result(vec![rows[1].clone()]).all_failed());
+    assert!(
+        !sweep.result(Vec::new()).all_failed(),
+        "no runs: nothing failed"
+    );
+
+    let none = Sweep::from_plans(base, "case3", vec!["nominal.kappa".into()], Vec::new()).unwrap();
+    assert_eq!((none.len(), none.is_empty()), (0, true));
+}
