@@ -777,4 +777,20 @@ mod tests {
         assert_eq!(calls, 5);
         assert!(dir.exists());
     }
+
+    /// A result file whose last buffered bytes cannot be written is an error, not a file cut
+    /// short in silence: `/dev/full` accepts the open and fails every write with ENOSPC.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_write_that_fails_at_the_final_flush_is_reported() {
+        use std::io::Write;
+        let path = Path::new("/dev/full");
+        let mut out = BufWriter::new(File::options().write(true).open(path).unwrap());
+        out.write_all(b"t,q0\n0,1\n").unwrap();
+        let e = finish(out, path).unwrap_err();
+        assert!(
+            matches!(&e, OutputError::Io { action: "writing", path: p, .. } if p == path),
+            "{e:?}"
+        );
+    }
 }
