@@ -492,4 +492,20 @@ mod tests {
             assert!(e.contains(&format!("key `{key}`")), "{key}: {e}");
         }
     }
+
+    #[test]
+    fn a_planar_list_is_not_written_out_for_a_spatial_robot() {
+        // A spatial robot has no masses list to index: the override is refused where it is
+        // made, not filled in from the paper's planar robot and left for a later check.
+        let mut t: Table = toml::from_str("[robot]\nshipped = \"satellite-7dof\"\n").unwrap();
+        let e = set(&mut t, "robot.masses[0]=35").unwrap_err().to_string();
+        assert!(
+            e.contains("key `robot.masses`") && e.contains("no list"),
+            "{e}"
+        );
+        assert!(
+            !t["robot"].as_table().unwrap().contains_key("masses"),
+            "{t:?}"
+        );
+    }
 }
