@@ -129,6 +129,16 @@ fn each_monte_carlo_run_draws_from_its_own_stream() {
     assert!(other.iter().zip(&k40).all(|(a, b)| a != b));
 }
 
+/// A grid over `nominal.kappa` (`values`, a TOML list) on the preset `scenario`, each run
+/// `duration` seconds long.
+fn kappa_sweep(scenario: &str, duration: f64, values: &str) -> SweepSpec {
+    SweepSpec::from_toml(&format!(
+        "scenario = \"{scenario}\"\n[set]\n\"sim.duration\" = {duration}\n\
+         [[parameters]]\nkey = \"nominal.kappa\"\nvalues = {values}\n"
+    ))
+    .unwrap()
+}
+
 /// Every metric cell of a sweep's row against the same scenario run on its own: the cell named
 /// `<label>.<metric><i>` holds that controller's metric for coordinate `i`. Case 4 has three
 /// controllers and three coordinates, so a cell taken from another controller's slot, another
@@ -139,17 +149,7 @@ fn each_metric_cell_is_its_own_controllers_metric_for_its_coordinate() {
     use spacearm_sim::overrides::parse_override;
     use spacearm_sim::sweep::{parse_metric_column, run_sweep_spec};
 
-    let spec = SweepSpec::from_toml(
-        r#"
-        scenario = "case4"
-        [set]
-        "sim.duration" = 0.5
-        [[parameters]]
-        key = "nominal.kappa"
-        values = [0.6, 0.9]
-        "#,
-    )
-    .unwrap();
+    let spec = kappa_sweep("case4", 0.5, "[0.6, 0.9]");
     let base = spacearm_sim::source::scenario_tree("case4").unwrap();
     let result = run_sweep_spec(&spec, base, Some(1), &|| {}).unwrap();
     assert_eq!(result.rows.len(), 2);
@@ -223,17 +223,7 @@ fn a_planned_sweep_describes_its_runs_and_columns_and_counts_its_failures() {
     use spacearm_sim::metrics::Metric;
     use spacearm_sim::sweep::{Sweep, metric_column, run_runs};
 
-    let spec = SweepSpec::from_toml(
-        r#"
-        scenario = "case3"
-        [set]
-        "sim.duration" = 0.05
-        [[parameters]]
-        key = "nominal.kappa"
-        values = [0.8, -1.0, 0.9]
-        "#,
-    )
-    .unwrap();
+    let spec = kappa_sweep("case3", 0.05, "[0.8, -1.0, 0.9]");
     let base = spacearm_sim::source::scenario_tree("case3").unwrap();
     let sweep = Sweep::new(&spec, base.clone()).unwrap();
     assert_eq!((sweep.len(), sweep.is_empty()), (3, false));
