@@ -221,6 +221,10 @@ def seed(ledger_path, kind, directory):
         if f[column] != "-" or final(f[0], f[1]) in ("caught", "unviable", "seen")
     ]
     (out / "caught.txt").write_text("".join(n + "\n" for n in skip))
+    # `--iterate` also skips what earlier runs there caught or called unviable (it gathers them
+    # in previously_caught.txt): the ledger alone decides, since it leaves stale builds untested.
+    for other in ("unviable.txt", "previously_caught.txt"):
+        (out / other).write_text("")
     print(f"{out}/caught.txt: {len(skip)} mutants a {kind} run need not test")
 
 

@@ -3,7 +3,8 @@
 # or only of the lines a change touched, each tested by its own crate's tests.
 #
 #   scripts/mutants.sh spacearm-model              every mutant of one crate
-#   scripts/mutants.sh --two-pass spacearm-sim     the same in two passes (below)
+#   scripts/mutants.sh --two-pass spacearm-sim     the same in two passes, with a ledger (below)
+#   scripts/mutants.sh --two-pass --ledger FILE spacearm-sim   the ledger FILE
 #   scripts/mutants.sh --in-diff main              mutants in lines changed since `main`
 #   scripts/mutants.sh spacearm-cli -f crates/cli/src/report/compare.rs   one file
 #
@@ -20,14 +21,16 @@
 # ones they missed against its unit tests (`--lib`). A mutant is caught if either catches it, as
 # in one run of all the tests, but each pass builds the crate once per mutant instead of twice
 # (as a library and as its own unit-test harness). Doc tests are in neither pass (`cargo test
-# --no-run` cannot build them). It can be stopped (Ctrl-C) and started again with the same
-# command: pass 1 (in mutants.integration/) skips what it caught or found unviable before
-# (`--iterate`) and what it missed before (mutants.integration/missed-so-far.txt); pass 2 (in
-# mutants.unit/) tests exactly that list. Its missed.txt is what neither catches. The lists name
-# mutants by line: start both folders afresh after changing the crate's code. After an `--in-place`
-# run was stopped here, the next build of that tree failed to link ("undefined hidden
-# symbol", a stale incremental cache): `cargo clean -p <crate> --profile mutants` mended it.
+# --no-run` cannot build them). Outcomes are kept by name in a committed ledger,
+# docs/mutants/CRATE.tsv (or the file `--ledger FILE` names), made from `--list` on the first run
+# and refused once the crate's code has changed (docs/mutants/README.md). It can be stopped
+# (Ctrl-C) and started again with the same command: each pass first records what a stopped run
+# found, then skips what the ledger has settled. Pass 1 runs in mutants.integration/, pass 2 in
+# mutants.unit/; `scripts/mutants-ledger.py summary LEDGER` prints what survives both. After an
+# `--in-place` run was stopped here, the next build of that tree failed to link ("undefined
+# hidden symbol", a stale incremental cache): `cargo clean -p <crate> --profile mutants` mended it.
 set -euo pipefail
+invoked_from=$PWD
 cd "$(dirname "$0")/.."
 
 if ! cargo mutants --version >/dev/null 2>&1; then
@@ -36,16 +39,24 @@ if ! cargo mutants --version >/dev/null 2>&1; then
 fi
 
 usage() {
-    sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2
 }
 
 [[ $# -ge 1 ]] || usage
 two_pass=0
+ledger=
 if [[ "$1" == --two-pass ]]; then
     two_pass=1
     shift
+    if [[ "${1:-}" == --ledger ]]; then
+        [[ $# -ge 2 ]] || usage
+        # Relative to where the script was started, not to the tree it moved to.
+        ledger=$(cd "$invoked_from" && realpath -m -- "$2")
+        shift 2
+    fi
     [[ $# -ge 1 && "$1" != -* ]] || usage
+    ledger=${ledger:-$PWD/docs/mutants/$1.tsv}
 fi
 args=()
 case "$1" in
@@ -97,14 +108,35 @@ if [[ $two_pass == 0 ]]; then
     exit "$status"
 fi
 
-# Sets `patterns` to `$1=REGEX` for each mutant named by a line of file $2, with REGEX matching
-# exactly that name.
-name_patterns() {
-    patterns=()
-    local re
-    while IFS= read -r re; do
-        patterns+=("$1=$re")
-    done < <(sed -e 's/[][\\.^$*+?(){}|]/\\&/g' -e 's/.*/^&$/' "$2")
+tool=scripts/mutants-ledger.py
+list=$(mktemp "${TMPDIR:-/tmp}/spacearm-mutants-list.XXXXXX")
+trap 'rm -f "$list"' EXIT
+cargo mutants "${args[@]}" --list >"$list"
+if [[ -e $ledger ]]; then
+    python3 "$tool" check "$ledger" "$list"
+else
+    mkdir -p "$(dirname "$ledger")"
+    python3 "$tool" init "$ledger" "$list"
+fi
+
+# Records in the ledger the outcomes found so far by the runs in folder $2 against kind $1 of
+# tests (`--iterate` keeps the previous run's in mutants.out.old/).
+record() {
+    local found=()
+    for f in "$2"/mutants.out/outcomes.json "$2"/mutants.out.old/outcomes.json; do
+        if [[ -f $f ]]; then found+=("$f"); fi
+    done
+    if [[ ${#found[@]} -gt 0 ]]; then python3 "$tool" merge "$ledger" "$1" "${found[@]}"; fi
+}
+
+# Runs one pass: kind $1 of tests, cargo's test selection $2, then the user's arguments.
+run_pass() {
+    local kind=$1 selection=$2 folder=mutants.$1
+    shift 2
+    record "$kind" "$folder"
+    python3 "$tool" seed "$ledger" "$kind" "$folder"
+    run_mutants --output "$folder" --iterate "--cargo-arg=$selection" "$@"
+    record "$kind" "$folder"
 }
 
 # Both passes iterate: a second `--iterate` would be refused.
@@ -114,29 +146,11 @@ for a in "$@"; do
 done
 set -- "${given[@]}"
 
-pass1=mutants.integration
-pass2=mutants.unit
-missed_so_far=$pass1/missed-so-far.txt
-mkdir -p "$pass1"
-touch "$missed_so_far"
-name_patterns --exclude-re "$missed_so_far"
-echo "pass 1: integration tests; skipping $(wc -l <"$missed_so_far") mutants they missed before"
-run_mutants --output "$pass1" --iterate "--cargo-arg=--test=*" "${patterns[@]}" "$@"
-pass1_status=$status
-# What this pass missed or timed out on joins the list, even when it was stopped part way.
-for f in missed.txt timeout.txt; do
-    if [[ -f $pass1/mutants.out/$f ]]; then
-        cat "$pass1/mutants.out/$f" >>"$missed_so_far"
-    fi
-done
-sort -u -o "$missed_so_far" "$missed_so_far"
+echo "pass 1: integration tests"
+run_pass integration "--test=*" "$@"
 # 0: all caught; 2 or 3: some missed or timed out; anything else: stopped or failed.
-[[ $pass1_status == 0 || $pass1_status == 2 || $pass1_status == 3 ]] || exit "$pass1_status"
-if [[ ! -s $missed_so_far ]]; then
-    echo "pass 1 caught every mutant: nothing left for the unit tests"
-    exit 0
-fi
-name_patterns --re "$missed_so_far"
-echo "pass 2: unit tests, on the $(wc -l <"$missed_so_far") mutants pass 1 missed"
-run_mutants --output "$pass2" --iterate "--cargo-arg=--lib" "${patterns[@]}" "$@"
+[[ $status == 0 || $status == 2 || $status == 3 ]] || exit "$status"
+echo "pass 2: unit tests, on what pass 1 missed"
+run_pass unit --lib "$@"
+python3 "$tool" summary "$ledger"
 exit "$status"

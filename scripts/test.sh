@@ -6,9 +6,10 @@
 #   3. the controllers' torques bit for bit: the model and controller crates built with `std`
 #      against the same crates built `no_std` with `libm` (crates/torque-trace);
 #   4. the Python package built into the same venv and its pytest suite
-#      (scripts/python-tests.sh), reusing the artifacts of step 2.
+#      (scripts/python-tests.sh), reusing the artifacts of step 2;
+#   5. the development scripts' own tests (scripts/tests: the mutation ledger; standard library).
 #
-# SPACEARM_SKIP_PYTHON=1 runs step 2 alone (no venv, no downloads).
+# SPACEARM_SKIP_PYTHON=1 runs steps 2 and 3 alone (no venv, no downloads).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 venv=${SPACEARM_VENV:-.venv}
@@ -36,5 +37,7 @@ fi
 if [ "${SPACEARM_SKIP_PYTHON:-0}" != 1 ]; then
     step "Python package tests"
     scripts/python-tests.sh "$venv"
+    step "development scripts' tests"
+    "$SPACEARM_PYTHON" -m unittest discover -s scripts/tests
 fi
 step "done"
