@@ -63,3 +63,31 @@ fn long_values_are_shortened_with_their_count() {
     assert!(shorten(&text).ends_with("… (500 characters)"));
     assert_eq!(shorten("[1, 2]"), "[1, 2]");
 }
+
+#[test]
+fn the_record_bound_is_controllers_times_rows_times_columns_times_8_bytes_exactly() {
+    // The bound record.every is checked against (docs: "controller(s) × rows × up to columns
+    // × 8 bytes"): rows = floor(T / (Tc every)) + 2, columns = 1 + 13 n (time, then the 8
+    // signal groups every controller has and the 5 optional ones, one column per coordinate).
+    // Case 3: two controllers, n = 3 coordinates (base angle and two joints).
+    let mut s = presets::case3();
+    assert_eq!(s.controllers.len(), 2);
+    s.sim.duration = 10.0;
+    s.sim.dt = 1e-3;
+    s.sim.control_period = 1e-3;
+    for (every, rows) in [(1, 10_002), (3, 3_335)] {
+        s.record.every = every;
+        let bytes = 2 * rows * (1 + 13 * 3) * 8;
+        s.sim.limits.record_bytes = bytes;
+        s.validate()
+            .unwrap_or_else(|e| panic!("every = {every}: {bytes} bytes must pass: {e}"));
+        s.sim.limits.record_bytes = bytes - 1;
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.path, "record.every", "{e}");
+        assert!(
+            e.expected.contains("2 controller(s) × ")
+                && e.expected.contains("× up to 40 columns × 8 bytes"),
+            "every = {every}: {e}"
+        );
+    }
+}

@@ -604,3 +604,51 @@ fn every_stop_knows_its_time() {
         assert_eq!(err.time(), 1.5, "{err:?}");
     }
 }
+
+/// [`PUSHED`]'s disturbance, counting how often it is evaluated.
+struct CountingPushes(Cell<u64>);
+
+impl Plant<3> for CountingPushes {
+    fn disturbance(&self, t: f64, out: &mut Vector<3>) {
+        self.0.set(self.0.get() + 1);
+        PUSHED.disturbance(t, out);
+    }
+
+    fn acceleration_with(
+        &self, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        qddot: &mut Vector<3>,
+    ) -> Result<(), ModelError> {
+        PUSHED.acceleration_with(t, q, qdot, tau, tau_d, qddot)
+    }
+}
+
+#[test]
+fn rk4_evaluates_the_disturbance_twice_a_step_where_the_step_times_round() {
+    // Each RK4 step needs tau_d at its start, middle and end; its end is the next step's start,
+    // so consecutive steps share that evaluation: 1 + 2 per step in all. That holds only if the
+    // last step of each period ends at the next sample time bit for bit, computed as the next
+    // period computes its start (k Tc), not as t0 + substeps dt: with Tc = 0.1 and dt = 0.025
+    // the two differ in the last bit at 27 of the first 100 sample times (5 × 0.1 + 4 × 0.025
+    // = 0.6, but 6 × 0.1 = 0.6000000000000001).
+    let (duration, dt, tc) = (10.0, 0.025, 0.1);
+    let mismatches = (0..100)
+        .filter(|&k| k as f64 * tc + 4.0 * dt != (k + 1) as f64 * tc)
+        .count();
+    assert!(
+        mismatches > 0,
+        "the premise: some sample times round differently"
+    );
+    let plant = CountingPushes(Cell::new(0));
+    let mut controller = Scripted::new(|_| Vector::zeros());
+    let mut sim = Simulation::new(
+        &plant,
+        &*NOMINAL,
+        &mut controller,
+        &ZERO,
+        start(),
+        settings(duration, dt, tc),
+    );
+    let stats = sim.run(&mut []).unwrap();
+    assert_eq!(stats.integrator.steps, 400);
+    assert_eq!(plant.0.get(), 1 + 2 * 400);
+}

@@ -370,3 +370,26 @@ fn the_integrator_reads_as_a_name_or_a_table() {
         .to_string();
     assert!(err.contains("nftsmc") && err.contains("big"), "{err}");
 }
+
+#[test]
+fn the_metric_window_is_a_non_empty_interval_within_the_run() {
+    // 0 <= t_a < t_b <= T (the paper's T = 20 s), T itself up to a relative 1e-12.
+    for window in ["[5, 5]", "[-1, 5]", "[6, 5]", "[5, 20.5]", "[5, 21]"] {
+        let e = invalid(&format!("[metrics]\nwindow = {window}"));
+        assert_eq!(e.path, "metrics.window", "{window}");
+        assert!(
+            e.expected.contains("0 <= t_a < t_b <= sim.duration = 20"),
+            "{window}: {e}"
+        );
+    }
+    for (window, start) in [
+        ("[0, 20]", 0.0),
+        ("[5, 20.000000000001]", 5.0),
+        ("[19.5, 20]", 19.5),
+    ] {
+        let s = parse(&format!("[metrics]\nwindow = {window}")).unwrap();
+        let c = s.validate().unwrap_or_else(|e| panic!("{window}: {e}"));
+        assert_eq!(c.metrics().window_start, start, "{window}");
+        assert_eq!(c.metrics().window_end, 20.0, "{window}: ends at T");
+    }
+}
