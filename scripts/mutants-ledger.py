@@ -16,10 +16,13 @@ first is the runner's choice, file by file (the one that catches most, first). O
 tested by a run whose per-mutant lists were lost, known only to be caught or unviable (that
 run's survivors were kept by name). The caught share the summary prints leaves `seen` out, so
 it is a lower bound. The names hold line numbers: a ledger is only valid for the source it was
-listed from (`init` records the list's SHA-256, `check` compares a fresh `--list` with it).
+listed from (`init` records the list's SHA-256, `check` compares a fresh `--list` with it);
+after a change to some files, `rebase` starts those files again and keeps the others' rows.
 
     mutants-ledger.py init LEDGER LIST             start a ledger from `cargo mutants --list`
     mutants-ledger.py check LEDGER LIST            is LIST (a fresh --list) the ledger's?
+    mutants-ledger.py rebase LEDGER LIST FILE...   the source changed in FILE...: take LIST,
+                                                   untested in FILE..., as before elsewhere
     mutants-ledger.py merge LEDGER KIND OUTCOMES... record outcomes.json files of runs against
                                                    KIND (integration or unit) tests
     mutants-ledger.py seed LEDGER KIND DIR         DIR/mutants.out/caught.txt: what a KIND run
@@ -153,6 +156,42 @@ def check(ledger_path, list_path):
             f"{gone} gone): the source changed"
         )
     print(f"{list_path}: the ledger's list ({len(names)} mutants)")
+
+
+def rebase(ledger_path, list_path, changed):
+    """Moves the ledger to a new list after a change to the files `changed`.
+
+    Their mutants start again untested (their names hold line numbers, which the change may
+    have moved onto other code). Every other file must list exactly the names it had: one that
+    differs changed too, and is named in the refusal. The other files' outcomes are kept, which
+    holds while a change leaves what the tests see of them as it was (a fix, a new test); a
+    change of behaviour elsewhere calls for a new ledger.
+    """
+    ledger = Ledger(ledger_path)
+    names = read_list(list_path)
+    kept = {n for n in names if file_of(n) not in changed}
+    before = {n for n in ledger.rows if file_of(n) not in changed}
+    differ = sorted({file_of(n) for n in kept ^ before})
+    if differ:
+        fail(
+            f"{list_path}: the mutants of {', '.join(differ)} differ from the ledger's, "
+            "but the file is not named as changed"
+        )
+    settled = sum(
+        1 for n, f in ledger.rows.items() if file_of(n) in changed and f[:2] != ["-", "-"]
+    )
+    ledger.rows = collections.OrderedDict(
+        (n, ledger.rows[n] if n in kept else ["-", "-", ""]) for n in names
+    )
+    ledger.header = [
+        f"# list sha256: {list_digest(names)}" if h.startswith("# list sha256:") else h
+        for h in ledger.header
+    ]
+    ledger.write()
+    print(
+        f"{ledger_path}: {len(kept)} mutants kept, {len(names) - len(kept)} to test again "
+        f"({settled} of them tested before the change)"
+    )
 
 
 def stale_build(outcome_path, entry):
@@ -293,6 +332,7 @@ def main(argv):
     commands = {
         "init": (init, 2),
         "check": (check, 2),
+        "rebase": (lambda ledger, names, *files: rebase(ledger, names, set(files)), None),
         "merge": (lambda ledger, kind, *paths: merge(ledger, kind, paths), None),
         "seed": (seed, 3),
         "pending": (lambda ledger, kind, *files: pending(ledger, kind, set(files)), None),
@@ -301,7 +341,7 @@ def main(argv):
         "set": (set_row, 4),
         "why": (set_why, 3),
     }
-    minimum = {"merge": 3, "pending": 2}
+    minimum = {"merge": 3, "pending": 2, "rebase": 3}
     command = commands.get(argv[0]) if argv else None
     given = len(argv) - 1
     if command is None or given != (command[1] or given) or given < minimum.get(argv[0], 0):

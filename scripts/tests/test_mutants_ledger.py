@@ -177,6 +177,52 @@ class LedgerTest(unittest.TestCase):
         self.assertEqual(status, 2)
         self.assertIn(f"{self.ledger}:8: expected a name, two outcomes and a note", err)
 
+    def test_rebase_starts_the_changed_files_again_and_keeps_the_others(self):
+        a, b, c, d = NAMES
+        for name, integration, unit in [
+            (a, "caught", "-"),
+            (b, "missed", "missed"),
+            (c, "missed", "caught"),
+            (d, "unviable", "-"),
+        ]:
+            self.assertEqual(run("set", self.ledger, name, integration, unit)[0], 0)
+        self.assertEqual(run("why", self.ledger, b, "equivalent: g is only called with 0")[0], 0)
+        # a.rs changed: a line moved, one kept its number (but may now hold other code), and it
+        # has a mutant more; b.rs is as it was.
+        moved = [
+            a.replace(":1:5:", ":2:5:"),
+            b,
+            "crates/x/src/a.rs:4:1: replace k with ()",
+            c,
+            d,
+        ]
+        new_list = self.dir / "new.txt"
+        new_list.write_text("".join(n + "\n" for n in moved))
+        status, out, err = run("rebase", self.ledger, new_list, "crates/x/src/a.rs")
+        self.assertEqual(status, 0, err)
+        self.assertIn("2 mutants kept, 3 to test again (2 of them tested before the change)", out)
+        self.assertEqual(
+            list(self.rows().items()),
+            [
+                (moved[0], ["-", "-", ""]),
+                (moved[1], ["-", "-", ""]),
+                (moved[2], ["-", "-", ""]),
+                (c, ["missed", "caught", ""]),
+                (d, ["unviable", "-", ""]),
+            ],
+        )
+        self.assertEqual(run("check", self.ledger, new_list)[0], 0)
+
+    def test_rebase_refuses_a_changed_file_it_was_not_told_of(self):
+        moved = self.dir / "moved.txt"
+        moved.write_text("".join(n.replace(":3:9:", ":4:9:") + "\n" for n in NAMES))
+        before = self.ledger.read_text()
+        status, _, err = run("rebase", self.ledger, moved, "crates/x/src/a.rs")
+        self.assertEqual(status, 2)
+        self.assertIn("the mutants of crates/x/src/b.rs differ from the ledger's", err)
+        self.assertEqual(self.ledger.read_text(), before)
+        self.assertEqual(run("rebase", self.ledger, moved)[0], 2)
+
 
 if __name__ == "__main__":
     unittest.main()
