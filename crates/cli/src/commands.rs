@@ -210,7 +210,7 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
     write_results_with(&outcome, &args.out, |dir| {
         let plots = dir.join("plots");
         if !formats.is_empty() {
-            std::fs::create_dir_all(&plots)?;
+            spacearm_sim::output::create_folder(&plots)?;
         }
         for &format in formats {
             write_figures(&outcome, &plots, format).map_err(|e| format!("{e:#}"))?;

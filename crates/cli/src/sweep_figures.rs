@@ -967,7 +967,7 @@ pub fn write_sweep_figures(result: &SweepResult, dir: &Path) -> Result<usize> {
         return Ok(0);
     }
     let folder = dir.join(FIGURES_DIR);
-    std::fs::create_dir_all(&folder).with_context(|| format!("creating {}", folder.display()))?;
+    spacearm_sim::output::create_folder(&folder)?;
     for f in &figures {
         let path = folder.join(format!("{}.svg", f.stem));
         std::fs::write(&path, &f.svg).with_context(|| format!("writing {}", path.display()))?;

@@ -28,7 +28,9 @@
 //! current directory or one of its parents, a folder that contains an input file, and a path
 //! that is a file or cannot be created or written; callers run it before simulating so that a
 //! bad `--out` fails in a second, not after the run. Staging folders are removed on every error,
-//! and [`remove_staging`] removes those still in progress (a signal handler calls it).
+//! and [`remove_staging`] removes those still in progress (a signal handler calls it) and stops
+//! any more from being made; writers make the folders inside a staging folder with
+//! [`create_folder`], so none is made again after it ran.
 
 use crate::metrics::{CoordinateMetrics, Metric, MetricSettings};
 use crate::record::{NumberBuffer, TimeSeries, write_number};
@@ -186,31 +188,26 @@ pub fn write_dir_atomically(
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    fs::create_dir_all(&parent).map_err(io("creating", &parent))?;
     let base = dir
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "results".into());
-    let tmp = tempfile::Builder::new()
-        .prefix(&format!(".{base}.partial-"))
-        .tempdir_in(&parent)
-        .map_err(io("creating a temporary directory in", &parent))?;
-    let _registered = Registered::new(tmp.path().to_path_buf());
-    fill(tmp.path()).map_err(|e| match e.downcast::<OutputError>() {
+    let staged = StagingFolder::create(&parent, &base)?;
+    fill(staged.path()).map_err(|e| match e.downcast::<OutputError>() {
         Ok(e) => *e,
         Err(e) => OutputError::Extra(e.to_string()),
     })?;
-    write_manifest(tmp.path())?;
-    // Complete: move into place, with the staging registry locked so that a signal handler
-    // waits for the swap and then sees the finished `dir`, never a half-done swap.
-    let mut staging = staging();
-    let staged = tmp.keep();
-    let result = replace_dir(&staged, dir, &parent, &base);
-    if result.is_err() {
-        let _ = fs::remove_dir_all(&staged);
-    }
-    staging.retain(|s| *s != staged);
-    result
+    write_manifest(staged.path())?;
+    staged.move_to(dir, &parent, &base)
+}
+
+/// Creates folder `path` and its missing parents, like [`fs::create_dir_all`], for a writer
+/// filling a staging folder (see [`write_dir_atomically`]): once [`remove_staging`] has run it
+/// fails instead, so a removed staging folder is never made again by a writer still running.
+pub fn create_folder(path: &Path) -> Result<(), OutputError> {
+    let staging = staging();
+    staging.refuse_if_closed(path)?;
+    fs::create_dir_all(path).map_err(io("creating", path))
 }
 
 /// Checks, before anything is computed, that results can go to `dir`: it is not a file, not the
@@ -280,6 +277,9 @@ fn check_target_with(dir: &Path, inputs: &[&Path], marker: &str) -> Result<(), O
                 };
                 match fs::metadata(a) {
                     Ok(m) if m.is_dir() => {
+                        // Made and removed under the staging lock: a signal handler's
+                        // remove_staging runs before or after, never with the probe left.
+                        let _staging = staging();
                         return tempfile::Builder::new()
                             .prefix(".spacearm-probe-")
                             .tempdir_in(a)
@@ -425,37 +425,107 @@ fn write_manifest(dir: &Path) -> Result<(), OutputError> {
     fs::write(&path, text).map_err(io("writing", &path))
 }
 
-/// The staging folders being filled, for [`remove_staging`]. Moving a finished one into place
-/// holds this lock, so `remove_staging` waits for a swap to end and never sees it half done.
-static STAGING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// The staging folders being filled, for [`remove_staging`], and whether it has run.
+struct Staging {
+    folders: Vec<PathBuf>,
+    closed: bool,
+}
 
-fn staging() -> MutexGuard<'static, Vec<PathBuf>> {
+/// Making a staging folder (and registering it), making a folder inside one
+/// ([`create_folder`]), removing one and moving a finished one into place all hold this lock.
+/// So [`remove_staging`] sees each staging folder either not yet made or registered, never a
+/// swap half done, and nothing is made or moved once it has run.
+static STAGING: Mutex<Staging> = Mutex::new(Staging {
+    folders: Vec::new(),
+    closed: false,
+});
+
+fn staging() -> MutexGuard<'static, Staging> {
     STAGING.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// Registers a staging folder for [`remove_staging`] while it lives.
-struct Registered(PathBuf);
-
-impl Registered {
-    fn new(path: PathBuf) -> Self {
-        staging().push(path.clone());
-        Self(path)
+impl Staging {
+    /// Fails once [`remove_staging`] has run: the process is on its way out.
+    fn refuse_if_closed(&self, path: &Path) -> Result<(), OutputError> {
+        if self.closed {
+            let why = "interrupted: the staging folders were removed";
+            return Err(io("creating", path)(std::io::Error::new(
+                std::io::ErrorKind::Interrupted,
+                why,
+            )));
+        }
+        Ok(())
     }
 }
 
-impl Drop for Registered {
+/// A staging folder, registered for [`remove_staging`] while it lives and removed when dropped
+/// unless it was moved into place.
+struct StagingFolder {
+    path: PathBuf,
+    /// Removes the folder when dropped; taken when it is moved into place.
+    tmp: Option<tempfile::TempDir>,
+}
+
+impl StagingFolder {
+    /// Makes `parent` (if need be) and a fresh `.<base>.partial-*` folder in it, and registers
+    /// the folder, all under the registry's lock.
+    fn create(parent: &Path, base: &str) -> Result<Self, OutputError> {
+        let mut staging = staging();
+        staging.refuse_if_closed(parent)?;
+        fs::create_dir_all(parent).map_err(io("creating", parent))?;
+        let tmp = tempfile::Builder::new()
+            .prefix(&format!(".{base}.partial-"))
+            .tempdir_in(parent)
+            .map_err(io("creating a temporary directory in", parent))?;
+        staging.folders.push(tmp.path().to_path_buf());
+        Ok(Self {
+            path: tmp.path().to_path_buf(),
+            tmp: Some(tmp),
+        })
+    }
+
+    fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Moves the finished folder to `dir` (see [`replace_dir`]) under the registry's lock, so a
+    /// signal handler waits for the swap and then sees the finished `dir`; removes it if the move
+    /// fails, and touches nothing if [`remove_staging`] has already run.
+    fn move_to(mut self, dir: &Path, parent: &Path, base: &str) -> Result<(), OutputError> {
+        let mut staging = staging();
+        staging.refuse_if_closed(dir)?;
+        if let Some(tmp) = self.tmp.take() {
+            // From here the folder is moved (or removed) below, not when `tmp` is dropped.
+            let _ = tmp.keep();
+        }
+        let result = replace_dir(&self.path, dir, parent, base);
+        if result.is_err() {
+            let _ = fs::remove_dir_all(&self.path);
+        }
+        staging.folders.retain(|s| *s != self.path);
+        result
+    }
+}
+
+impl Drop for StagingFolder {
     fn drop(&mut self) {
-        staging().retain(|s| *s != self.0);
+        if let Some(tmp) = self.tmp.take() {
+            let mut staging = staging();
+            drop(tmp);
+            staging.folders.retain(|s| *s != self.path);
+        }
     }
 }
 
 /// Removes every staging folder still being written, for a signal handler before the process
 /// exits; a result being moved into place is finished first. Returns how many folders it
-/// removed. Writing in progress fails afterwards; call it only on the way out.
+/// removed. Afterwards no staging folder, or folder inside one, is made and none is moved into
+/// place (those writes fail); call it only on the way out.
 pub fn remove_staging() -> usize {
     let mut staging = staging();
-    let n = staging.len();
-    for path in staging.drain(..) {
+    staging.closed = true;
+    let n = staging.folders.len();
+    for path in staging.folders.drain(..) {
         remove_retrying(&path, |p| fs::remove_dir_all(p));
     }
     n
@@ -507,7 +577,7 @@ fn write_tree(outcome: &ScenarioOutcome, root: &Path) -> Result<(), OutputError>
     fs::write(&path, &outcome.scenario_toml).map_err(io("writing", &path))?;
     for run in &outcome.runs {
         let folder = root.join(&run.folder);
-        fs::create_dir_all(&folder).map_err(io("creating", &folder))?;
+        create_folder(&folder)?;
         write_csv(&run.series, &folder.join("timeseries.csv"))?;
         write_parquet(run, outcome, &folder.join("timeseries.parquet"))?;
         write_metrics_json(run, outcome, &folder.join("metrics.json"))?;
@@ -712,15 +782,39 @@ mod tests {
     use super::*;
 
     /// The only test in the library's unit-test harness that touches the staging registry,
-    /// which `remove_staging` drains for the whole process. Tests that write results belong in
-    /// tests/integration, a process of its own.
+    /// which `remove_staging` drains and closes for the whole process. Tests that write results
+    /// belong in tests/integration, a process of its own.
     #[test]
-    fn a_finished_write_unregisters_only_its_own_staging_folder() {
+    fn a_signal_removes_only_unfinished_staging_folders_and_then_nothing_is_written() {
         let root = tempfile::tempdir().unwrap();
+        let staging_left = || {
+            fs::read_dir(root.path())
+                .unwrap()
+                .filter(|e| {
+                    e.as_ref()
+                        .unwrap()
+                        .file_name()
+                        .to_string_lossy()
+                        .contains(".partial-")
+                })
+                .count()
+        };
+        // A write that fails on its own unregisters and removes its staging folder.
+        let c = root.path().join("c");
+        write_dir_atomically(&c, "x.csv", |_| Err("failed".into())).unwrap_err();
+        assert_eq!(staging().folders.len(), 0);
+        assert!(!c.exists() && staging_left() == 0);
+        // An earlier result in `a`, which the interrupted write below must leave as it was.
         let (a, b) = (root.path().join("a"), root.path().join("b"));
+        write_dir_atomically(&a, "x.csv", |staged| {
+            fs::write(staged.join("x.csv"), "old")?;
+            Ok(())
+        })
+        .unwrap();
         let mut staged_a = None;
         let e = write_dir_atomically(&a, "x.csv", |staged| {
             staged_a = Some(staged.to_path_buf());
+            create_folder(&staged.join("sub"))?;
             write_dir_atomically(&b, "x.csv", |staged| {
                 fs::write(staged.join("x.csv"), "b")?;
                 Ok(())
@@ -730,16 +824,39 @@ mod tests {
             assert!(b.join("x.csv").is_file());
             assert_eq!(remove_staging(), 1);
             assert!(!staged.exists());
-            Err("stopped by the test".into())
+            // The writer runs on until the process exits: it cannot make the folder again
+            // (files cannot be written into a removed folder; folders go through
+            // create_folder), nor start another staging folder.
+            let again = create_folder(&staged.join("sub")).unwrap_err();
+            assert!(again.to_string().contains("interrupted"), "{again}");
+            assert!(!staged.exists());
+            let nested = root.path().join("d");
+            let e =
+                write_dir_atomically(&nested, "x.csv", |_| panic!("must not fill")).unwrap_err();
+            assert!(e.to_string().contains("interrupted"), "{e}");
+            assert!(!nested.exists());
+            Ok(())
         })
         .unwrap_err();
-        assert!(e.to_string().contains("stopped by the test"), "{e}");
-        assert!(!a.exists() && !staged_a.unwrap().exists());
+        // The write of `a` fails (its manifest cannot be written into the removed folder), and
+        // `a` holds the earlier result.
+        assert!(e.to_string().contains("partial-"), "{e}");
+        assert!(!staged_a.unwrap().exists());
+        assert_eq!(fs::read_to_string(a.join("x.csv")).unwrap(), "old");
         assert!(b.join("x.csv").is_file());
-        assert_eq!(remove_staging(), 0);
-        // A write that fails on its own unregisters its staging folder as well.
-        let c = root.path().join("c");
-        write_dir_atomically(&c, "x.csv", |_| Err("failed".into())).unwrap_err();
+        assert_eq!(staging_left(), 0);
+        // A staging folder finished just as the signal came is not moved into place either.
+        let finished = root.path().join(".a.partial-finished");
+        fs::create_dir(&finished).unwrap();
+        fs::write(finished.join("x.csv"), "new").unwrap();
+        let folder = StagingFolder {
+            path: finished.clone(),
+            tmp: None,
+        };
+        let e = folder.move_to(&a, root.path(), "a").unwrap_err();
+        assert!(e.to_string().contains("interrupted"), "{e}");
+        assert_eq!(fs::read_to_string(a.join("x.csv")).unwrap(), "old");
+        assert_eq!(fs::read_to_string(finished.join("x.csv")).unwrap(), "new");
         assert_eq!(remove_staging(), 0);
     }
 

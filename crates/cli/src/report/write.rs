@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use spacearm_sim::output::{write_dir_atomically, write_results_with};
+use spacearm_sim::output::{create_folder, write_dir_atomically, write_results_with};
 
 use super::build::{Case, Inputs};
 use super::compare::TextTable;
@@ -68,13 +68,13 @@ fn thinned(case: &Case, every: u64) -> ScenarioOutcome {
 pub fn write(report: &Report, input: &Inputs, out_dir: &Path) -> Result<()> {
     write_dir_atomically(out_dir, "index.html", |dir| {
         let tables = dir.join("tables");
-        std::fs::create_dir_all(&tables)?;
-        std::fs::create_dir_all(dir.join("figures"))?;
+        create_folder(&tables)?;
+        create_folder(&dir.join("figures"))?;
         for case in input.cases {
             let thinned = thinned(case, input.record_every);
             write_results_with(&thinned, dir.join("cases").join(case.def.name), |d| {
                 let plots = d.join("plots");
-                std::fs::create_dir_all(&plots)?;
+                create_folder(&plots)?;
                 write_figures(&case.outcome, &plots, ImageFormat::Svg)
                     .map_err(|e| format!("{e:#}"))?;
                 Ok(())
@@ -87,7 +87,7 @@ pub fn write(report: &Report, input: &Inputs, out_dir: &Path) -> Result<()> {
         if let Some(study) = input.robustness {
             write_sweep_with(&study.sweep, &dir.join("robustness"), |d| {
                 let figures = d.join(crate::sweep_figures::FIGURES_DIR);
-                std::fs::create_dir_all(&figures)?;
+                create_folder(&figures)?;
                 for f in &study.figures {
                     std::fs::write(figures.join(format!("{}.svg", f.stem)), &f.svg)?;
                 }
