@@ -172,3 +172,61 @@ fn scenario_files_turn_the_elements_on() {
         .unwrap_err();
     assert_eq!(e.path, "sensor.q_quantum");
 }
+
+/// The sensor and actuator tables' bounds, at the bound and beside it (sensor.rs's table doc):
+/// resolutions and the velocity filter's cut-off positive and finite, the delay at most
+/// `MAX_DELAY` control periods, a bias fault finite. And a finite-difference velocity is kept
+/// in the TOML a result folder's scenario.toml is written from: serialised and read back, the
+/// table is as it was.
+#[test]
+fn sensor_and_actuator_limits_hold_at_the_bound_and_a_velocity_filter_round_trips() {
+    use spacearm_sim::hardware::sensor::MAX_DELAY;
+    let sensor = |text: &str| toml::from_str::<SensorSpec>(text).unwrap();
+    let refused = |text: &str| match sensor(text).check(3, "sensor") {
+        Ok(_) => panic!("{text}: accepted"),
+        Err(e) => (e.path, e.expected),
+    };
+    for (text, path) in [
+        ("q_quantum = 0.0", "sensor.q_quantum"),
+        ("q_quantum = -0.001", "sensor.q_quantum"),
+        ("qdot_quantum = inf", "sensor.qdot_quantum"),
+        ("qdot_quantum = [1e-3, 0.0, 1e-3]", "sensor.qdot_quantum[1]"),
+    ] {
+        let (at, expected) = refused(text);
+        assert_eq!(at, path, "{text}");
+        assert!(expected.contains("positive"), "{text}: {expected}");
+    }
+    let (at, expected) = refused(r#"velocity = { kind = "finite_difference", cutoff = 0.0 }"#);
+    assert_eq!(at, "sensor.velocity.cutoff");
+    assert!(expected.contains("positive"), "{expected}");
+    let (at, expected) = refused(&format!("delay = {}", MAX_DELAY + 1));
+    assert_eq!(at, "sensor.delay");
+    assert!(expected.contains(&MAX_DELAY.to_string()), "{expected}");
+    // At the bounds: the longest delay, and the smallest positive resolution and cut-off.
+    for text in [
+        format!("delay = {MAX_DELAY}"),
+        "q_quantum = 5e-324".to_string(),
+        r#"velocity = { kind = "finite_difference", cutoff = 5e-324 }"#.to_string(),
+    ] {
+        assert!(sensor(&text).check(3, "sensor").is_ok(), "{text}: refused");
+    }
+
+    let actuator = |value: &str| {
+        let text = format!(
+            "faults = [{{ kind = \"bias\", coordinate = 1, time = 0.5, value = {value} }}]"
+        );
+        toml::from_str::<ActuatorSpec>(&text)
+            .unwrap()
+            .check(3, "actuator")
+    };
+    for value in ["nan", "inf", "-inf"] {
+        let e = actuator(value).map(|_| ()).unwrap_err();
+        assert_eq!(e.path, "actuator.faults[0].value", "{value}");
+    }
+    assert!(actuator("-1e300").is_ok());
+
+    let filtered = sensor(r#"velocity = { kind = "finite_difference", cutoff = 25.0 }"#);
+    let written = toml::to_string(&filtered).unwrap();
+    assert!(written.contains("finite_difference"), "{written}");
+    assert_eq!(sensor(&written), filtered, "{written}");
+}
