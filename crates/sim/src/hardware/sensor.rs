@@ -489,4 +489,29 @@ mod tests {
             "sensor.velocity.cutoff"
         );
     }
+
+    #[test]
+    fn noise_is_added_to_the_sample_as_drawn() {
+        // White: the Box-Muller draw z = sqrt(-2 ln u1) cos(2 pi u2) (Box and Muller, 1958) over
+        // the seed's ChaCha8 stream, u1 taken in (0, 1]; the sample is x + std z.
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let u1 = 1.0 - rng.random::<f64>();
+        let u2: f64 = rng.random();
+        let z = (-2.0 * u1.ln()).sqrt() * (2.0 * core::f64::consts::PI * u2).cos();
+        let mut white = NoiseSource::new(&Noise::White {
+            std: vec![0.5],
+            seed: 7,
+        });
+        let mut x = Vector::<1>::new(2.0);
+        white.add(0.0, &mut x);
+        assert!(z.abs() > 1e-3, "too small a draw to tell + from -: {z}");
+        let expected = 2.0 + 0.5 * z;
+        assert!((x[0] - expected).abs() < 1e-15, "{} vs {expected}", x[0]);
+        // Band: at t = 0.25, 3 cos(2 t + 0.5) = 3 cos(1) is added.
+        let mut band = NoiseSource::new(&Noise::Band(vec![vec![(2.0, 0.5, 3.0)]]));
+        let mut x = Vector::<1>::new(2.0);
+        band.add(0.25, &mut x);
+        let expected = 2.0 + 3.0 * 0.5403023058681398;
+        assert!((x[0] - expected).abs() < 1e-15, "{} vs {expected}", x[0]);
+    }
 }
