@@ -393,3 +393,44 @@ fn the_metric_window_is_a_non_empty_interval_within_the_run() {
         assert_eq!(c.metrics().window_end, 20.0, "{window}: ends at T");
     }
 }
+
+#[test]
+fn a_robot_from_lists_is_that_robot_and_a_partial_list_without_preset_is_refused() {
+    // Every value differs from the paper's Table 1, so a list left at the default shows.
+    let mut s = presets::open_loop();
+    s.robot = spacearm_sim::scenario::RobotSpec::lists(
+        vec![50.0, 5.0, 4.0],
+        vec![20.0, 2.0, 1.8],
+        vec![1.2, 0.9, 1.1],
+        vec![0.4, 0.6],
+    );
+    let checked = s.validate().unwrap();
+    let robot = checked.robot().planar().unwrap();
+    assert_eq!(robot.masses, [50.0, 5.0, 4.0]);
+    assert_eq!(robot.inertias, [20.0, 2.0, 1.8]);
+    assert_eq!(robot.lengths, [1.2, 0.9, 1.1]);
+    // Links only: the base's offset 0 goes first.
+    assert_eq!(robot.com_offsets, [0.0, 0.4, 0.6]);
+    // Without a preset, every list is needed; the first one missing is named.
+    let lists = [
+        "masses = [40, 4, 3]",
+        "inertias = [16.67, 1.5, 1.5]",
+        "lengths = [1, 1, 1]",
+        "com_offsets = [0.5, 0.5]",
+    ];
+    for (missing, name) in ["masses", "inertias", "lengths", "com_offsets"]
+        .iter()
+        .enumerate()
+    {
+        let given: Vec<&str> = (0..4).filter(|&k| k != missing).map(|k| lists[k]).collect();
+        let e = invalid(&format!("[robot]\n{}", given.join("\n")));
+        assert_eq!(e.path, format!("robot.{name}"), "{given:?}");
+        assert_eq!(e.value, "missing", "{given:?}");
+    }
+    // Only masses: the next list is the one named.
+    let e = invalid("[robot]\nmasses = [40, 4, 3]");
+    assert_eq!(
+        (e.path.as_str(), e.value.as_str()),
+        ("robot.inertias", "missing")
+    );
+}

@@ -114,12 +114,12 @@ fn free_floating_run_matches_the_full_floating_system() {
     println!("largest gaps: {:?}", &worst[..3]);
 }
 
-#[test]
-fn paper_robot_as_urdf_attitude_controlled_reproduces_the_planar_closed_form() {
+/// The open-loop preset on `robot`, a spatial form of the paper's robot with an attitude-controlled
+/// base: its coordinates are (θx, θy, θz, q1, q2), the planar base angle being θz.
+fn open_loop_on_spatial_paper_robot(robot: RobotSpec) -> Scenario {
     let planar = presets::open_loop();
     let mut spatial = presets::open_loop();
-    spatial.robot = RobotSpec::shipped("paper-2link", BaseMode::AttitudeControlled);
-    // Coordinates (θx, θy, θz, q1, q2); the planar base angle is θz.
+    spatial.robot = robot;
     let NumberOrList::List(q0) = &planar.initial.q else {
         panic!("the open-loop preset lists its initial state")
     };
@@ -135,6 +135,16 @@ fn paper_robot_as_urdf_attitude_controlled_reproduces_the_planar_closed_form() {
     let mut signals = vec![TorqueSignal::default(); 2];
     signals.extend(config.torque.as_slice().iter().copied());
     *config = OpenLoopConfig::new(&signals);
+    spatial
+}
+
+#[test]
+fn paper_robot_as_urdf_attitude_controlled_reproduces_the_planar_closed_form() {
+    let planar = presets::open_loop();
+    let spatial = open_loop_on_spatial_paper_robot(RobotSpec::shipped(
+        "paper-2link",
+        BaseMode::AttitudeControlled,
+    ));
     let a = run_scenario(&planar.validate().unwrap());
     let b = run_scenario(&spatial.validate().unwrap());
     let (a, b) = (&a.runs[0].series, &b.runs[0].series);
@@ -355,4 +365,24 @@ fn a_relative_urdf_path_is_read_from_the_scenario_files_folder() {
         tree["robot"]["urdf"].as_str(),
         Some(robots.join("arm.urdf").to_string_lossy().as_ref())
     );
+}
+
+#[test]
+fn a_urdf_robot_keeps_the_base_mode_it_is_given() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/robots/paper-2link.urdf"
+    );
+    let scenario =
+        open_loop_on_spatial_paper_robot(RobotSpec::urdf(file, BaseMode::AttitudeControlled));
+    let checked = scenario.validate().unwrap();
+    let robot = checked.robot().spatial().unwrap();
+    assert_eq!(robot.base(), BaseMode::AttitudeControlled);
+    // Three attitude coordinates before the two joints.
+    assert_eq!(checked.n(), 5);
+    let shipped = SpatialRobot::shipped("paper-2link", BaseMode::AttitudeControlled, "robot");
+    assert_eq!(robot.model(), shipped.unwrap().model());
+    // And so does its scenario file.
+    let back = Scenario::from_toml_str(&scenario.to_toml_string().unwrap()).unwrap();
+    assert_eq!(back.robot.base, Some(BaseMode::AttitudeControlled));
 }
