@@ -434,3 +434,28 @@ fn a_robot_from_lists_is_that_robot_and_a_partial_list_without_preset_is_refused
         ("robot.inertias", "missing")
     );
 }
+
+#[test]
+fn a_mass_error_of_minus_one_is_refused_where_it_is_given() {
+    // -1 would make the nominal body massless: refused as the error's value, not later as the
+    // nominal model's mass.
+    let e = invalid("[nominal]\nkind = \"perturbed\"\nmass_error = [0, -1, 0]");
+    assert_eq!(
+        (e.path.as_str(), e.value.as_str()),
+        ("nominal.mass_error[1]", "-1")
+    );
+    assert!(e.expected.contains("> -1"), "{e}");
+}
+
+#[test]
+fn a_long_list_is_echoed_up_to_the_entry_that_passes_56_characters() {
+    // 25 bodies (too many): "[10" then ", 1" per entry; before entry k the text has 3k + 2
+    // characters, so entries up to k = 18 (56 characters, not past MAX_ECHO - 24) are shown.
+    let masses = vec!["1"; 24].join(", ");
+    let e = invalid(&format!(
+        "[robot]\npreset = \"paper\"\nmasses = [10, {masses}]"
+    ));
+    assert_eq!(e.path, "robot.masses");
+    let shown = format!("[10{}, … (25 values)]", ", 1".repeat(18));
+    assert_eq!(e.value, shown);
+}
