@@ -700,4 +700,34 @@ mod tests {
             ]
         );
     }
+
+    #[test]
+    fn a_normal_draw_is_the_box_muller_value_of_its_runs_stream() {
+        // Run 0 of seed 9 draws from ChaCha8 seeded with 9, stream 0: z = sqrt(-2 ln u1)
+        // cos(2 pi u2) (Box and Muller, 1958), u1 taken in (0, 1]; the value is mean + std z.
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        rng.set_stream(0);
+        let u1 = 1.0 - rng.random::<f64>();
+        let u2: f64 = rng.random();
+        let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+        assert!(z.abs() > 1e-3, "too small a draw to tell + from -: {z}");
+        let plan = SweepSpec::from_toml(
+            "scenario = \"case3\"\nmode = \"monte_carlo\"\nruns = 1\nseed = 9\n[[parameters]]\n\
+             key = \"k\"\ndistribution = { kind = \"normal\", mean = 2.0, std = 0.5 }",
+        )
+        .unwrap()
+        .plan()
+        .unwrap();
+        let expected = 2.0 + 0.5 * z;
+        assert!(
+            (floats(&plan, 0)[0] - expected).abs() < 1e-15,
+            "{plan:?} vs {expected}"
+        );
+        // A log-uniform range must be a range: equal bounds are refused, as for uniform.
+        let equal = SweepSpec::from_toml(
+            "scenario = \"case3\"\nmode = \"monte_carlo\"\nruns = 1\n[[parameters]]\n\
+             key = \"k\"\ndistribution = { kind = \"log_uniform\", low = 1.0, high = 1.0 }",
+        );
+        assert!(equal.unwrap_err().to_string().contains("is invalid"));
+    }
 }
