@@ -508,4 +508,18 @@ mod tests {
             "{t:?}"
         );
     }
+
+    #[test]
+    fn an_indexed_robot_list_on_no_robot_table_names_the_paper_preset_beside_it() {
+        // One list alone, without a preset, would be an incomplete robot: the preset it stood
+        // for is written with it, and the tree is the paper's robot with that one entry changed.
+        let mut t = Table::new();
+        set(&mut t, "robot.lengths[2]=1.2").unwrap();
+        assert_eq!(t["robot"]["preset"].as_str(), Some("paper"));
+        let checked = crate::Scenario::from_toml_table(t)
+            .unwrap()
+            .validate()
+            .unwrap();
+        assert_eq!(checked.robot().planar().unwrap().lengths, [1.0, 1.0, 1.2]);
+    }
 }
