@@ -5,6 +5,7 @@
 #   scripts/mutants.sh spacearm-model              every mutant of one crate
 #   scripts/mutants.sh --two-pass spacearm-sim     the same in two passes, with a ledger (below)
 #   scripts/mutants.sh --two-pass --ledger FILE spacearm-sim   the ledger FILE
+#   scripts/mutants.sh --two-pass --unit-first spacearm-sim    unit tests first (below)
 #   scripts/mutants.sh --in-diff main              mutants in lines changed since `main`
 #   scripts/mutants.sh spacearm-cli -f crates/cli/src/report/compare.rs   one file
 #
@@ -20,15 +21,18 @@
 # --two-pass tests every mutant against the crate's integration tests (`--test '*'`), then the
 # ones they missed against its unit tests (`--lib`). A mutant is caught if either catches it, as
 # in one run of all the tests, but each pass builds the crate once per mutant instead of twice
-# (as a library and as its own unit-test harness). Doc tests are in neither pass (`cargo test
-# --no-run` cannot build them). Outcomes are kept by name in a committed ledger,
-# docs/mutants/CRATE.tsv (or the file `--ledger FILE` names), made from `--list` on the first run
-# and refused once the crate's code has changed (docs/mutants/README.md). It can be stopped
-# (Ctrl-C) and started again with the same command: each pass first records what a stopped run
-# found, then skips what the ledger has settled. Pass 1 runs in mutants.integration/, pass 2 in
-# mutants.unit/; `scripts/mutants-ledger.py summary LEDGER` prints what survives both. After an
-# `--in-place` run was stopped here, the next build of that tree failed to link ("undefined
-# hidden symbol", a stale incremental cache): `cargo clean -p <crate> --profile mutants` mended it.
+# (as a library and as its own unit-test harness). `--unit-first` swaps the passes: it saves
+# time where the unit tests catch most, since a unit build is the cheaper one (docs/mutants/
+# README.md has the measured costs), and loses it where they catch few. Doc tests are in
+# neither pass (`cargo test --no-run` cannot build them). Outcomes are kept by name in a
+# committed ledger, docs/mutants/CRATE.tsv (or the file `--ledger FILE` names), made from
+# `--list` on the first run and refused once the crate's code has changed (docs/mutants/
+# README.md). It can be stopped (Ctrl-C) and started again with the same command: each pass
+# first records what a stopped run found, then skips what the ledger has settled. The
+# integration pass runs in mutants.integration/, the unit pass in mutants.unit/;
+# `scripts/mutants-ledger.py summary LEDGER` prints what survives both. After an `--in-place`
+# run was stopped here, the next build of that tree failed to link ("undefined hidden symbol",
+# a stale incremental cache): `cargo clean -p <crate> --profile mutants` mended it.
 set -euo pipefail
 invoked_from=$PWD
 cd "$(dirname "$0")/.."
@@ -39,22 +43,28 @@ if ! cargo mutants --version >/dev/null 2>&1; then
 fi
 
 usage() {
-    sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,35p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2
 }
 
 [[ $# -ge 1 ]] || usage
 two_pass=0
+unit_first=0
 ledger=
 if [[ "$1" == --two-pass ]]; then
     two_pass=1
     shift
-    if [[ "${1:-}" == --ledger ]]; then
+    while [[ "${1:-}" == --ledger || "${1:-}" == --unit-first ]]; do
+        if [[ "$1" == --unit-first ]]; then
+            unit_first=1
+            shift
+            continue
+        fi
         [[ $# -ge 2 ]] || usage
         # Relative to where the script was started, not to the tree it moved to.
         ledger=$(cd "$invoked_from" && realpath -m -- "$2")
         shift 2
-    fi
+    done
     [[ $# -ge 1 && "$1" != -* ]] || usage
     ledger=${ledger:-$PWD/docs/mutants/$1.tsv}
 fi
@@ -146,11 +156,23 @@ for a in "$@"; do
 done
 set -- "${given[@]}"
 
-echo "pass 1: integration tests"
-run_pass integration "--test=*" "$@"
-# 0: all caught; 2 or 3: some missed or timed out; anything else: stopped or failed.
-[[ $status == 0 || $status == 2 || $status == 3 ]] || exit "$status"
-echo "pass 2: unit tests, on what pass 1 missed"
-run_pass unit --lib "$@"
+passes=(integration unit)
+if [[ $unit_first == 1 ]]; then passes=(unit integration); fi
+pass=0
+for kind in "${passes[@]}"; do
+    pass=$((pass + 1))
+    if [[ $pass == 2 ]]; then
+        # 0: all caught; 2 or 3: some missed or timed out; anything else: stopped or failed.
+        [[ $status == 0 || $status == 2 || $status == 3 ]] || exit "$status"
+        echo "pass 2: $kind tests, on what pass 1 missed"
+    else
+        echo "pass 1: $kind tests"
+    fi
+    if [[ $kind == unit ]]; then
+        run_pass unit --lib "$@"
+    else
+        run_pass integration "--test=*" "$@"
+    fi
+done
 python3 "$tool" summary "$ledger"
 exit "$status"
