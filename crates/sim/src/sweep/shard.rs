@@ -445,4 +445,151 @@ mod tests {
             "{e}"
         );
     }
+
+    #[test]
+    fn coverage_messages_name_the_shards_not_given_and_given_twice() {
+        let s = Shard::new(2, 5).unwrap();
+        assert_eq!((s.index(), s.count()), (2, 5));
+        let of = |runs: usize, i: usize, n: usize| -> Vec<RunRow> {
+            Shard::new(i, n).unwrap().runs(runs).map(row).collect()
+        };
+        fn part<'a>(
+            name: &'a str, i: usize, n: usize, rows: &'a [RunRow],
+        ) -> (&'a str, Option<Shard>, &'a [RunRow]) {
+            (name, Some(Shard::new(i, n).unwrap()), rows)
+        }
+        // 20 runs in 4 shards: shard 2 (runs 1, 5, ...) not given, shard 3 (2, 6, ...) twice.
+        let (r1, r3, r4) = (of(20, 1, 4), of(20, 3, 4), of(20, 4, 4));
+        let e = merge_parts(
+            &header(20),
+            &[
+                part("s1", 1, 4, &r1),
+                part("s3", 3, 4, &r3),
+                part("s3b", 3, 4, &r3),
+                part("s4", 4, 4, &r4),
+            ],
+        )
+        .unwrap_err()
+        .to_string();
+        assert_eq!(
+            e,
+            "the shards do not hold each of the sweep's 20 runs exactly once: 5 run(s) missing: \
+             1, 5, 9, 13, 17 (shard 2/4 not given); 5 run(s) in more than one shard: 2, 6, 10, 14, \
+             18; shard 3/4 given 2 times: s3, s3b"
+        );
+        // Lists are cut after 12 entries: 12 are all shown, 13 end in "and 1 more".
+        let odd: Vec<String> = (0..12).map(|k| (2 * k + 1).to_string()).collect();
+        for (runs, tail) in [(24, ""), (26, ", … and 1 more")] {
+            let rows = of(runs, 1, 2);
+            let e = merge_parts(&header(runs), &[part("s1", 1, 2, &rows)])
+                .unwrap_err()
+                .to_string();
+            let expected = format!(
+                "the shards do not hold each of the sweep's {runs} runs exactly once: {} run(s) \
+                 missing: {}{tail} (shard 2/2 not given)",
+                runs / 2,
+                odd.join(", ")
+            );
+            assert_eq!(e, expected);
+        }
+        // A part that is not a shard file: which shards are missing is not known.
+        let (r1, r3) = (of(8, 1, 4), of(8, 3, 4));
+        let e = merge_parts(
+            &header(8),
+            &[part("s1", 1, 4, &r1), ("rows", None, r3.as_slice())],
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.ends_with("4 run(s) missing: 1, 3, 5, 7"), "{e}");
+    }
+
+    #[test]
+    fn another_sweeps_shards_are_named_with_their_identity_and_scenario() {
+        let error = |reference: &[&str]| {
+            MergeError::OtherSweep {
+                expected: "abc".into(),
+                reference: reference.iter().map(|r| r.to_string()).collect(),
+                others: vec![
+                    ("c.jsonl".into(), "def".into(), "case4".into()),
+                    ("d.jsonl".into(), "ghi".into(), "case1".into()),
+                ],
+            }
+            .to_string()
+        };
+        let others = "; c.jsonl is from another sweep (identity def, scenario `case4`); d.jsonl \
+                      is from another sweep (identity ghi, scenario `case1`)";
+        assert_eq!(
+            error(&["a.jsonl"]),
+            format!("the shards are not all from the same sweep: a.jsonl has identity abc{others}")
+        );
+        assert_eq!(
+            error(&["a.jsonl", "b.jsonl"]),
+            format!(
+                "the shards are not all from the same sweep: a.jsonl, b.jsonl have identity \
+                 abc{others}"
+            )
+        );
+    }
+
+    /// A shard file of `runs` runs as `merge_shards` reads it, named `name`.
+    fn shard_file(name: &str, identity: &str, runs: usize, (i, n): (usize, usize)) -> RowsFile {
+        let shard = Shard::new(i, n).unwrap();
+        let header = RowsHeader {
+            identity: identity.into(),
+            shard: Some(shard),
+            ..header(runs)
+        };
+        let rows: Vec<RunRow> = shard.runs(runs).map(row).collect();
+        let text = super::super::records::rows_text(&header, &rows);
+        super::super::records::parse_rows(text.as_bytes(), std::path::Path::new(name)).unwrap()
+    }
+
+    #[test]
+    fn merging_shard_files_checks_they_are_one_sweeps_in_its_shape() {
+        let file = |name, identity, shard| shard_file(name, identity, 7, shard);
+        let merged = merge_shards(&[file("b", "x", (2, 2)), file("a", "x", (1, 2))]).unwrap();
+        assert_eq!(merged.rows, (0..7).map(row).collect::<Vec<_>>());
+        // The identity most files have is the sweep's, whatever the order; the rest are named.
+        let e = merge_shards(&[
+            file("a", "x", (1, 3)),
+            file("b", "y", (2, 3)),
+            file("c", "y", (3, 3)),
+        ])
+        .unwrap_err()
+        .to_string();
+        assert_eq!(
+            e,
+            "the shards are not all from the same sweep: b, c have identity y; a is from another \
+             sweep (identity x, scenario `case3`)"
+        );
+        // Among equals, the first given.
+        let e = merge_shards(&[file("a", "y", (1, 2)), file("b", "x", (2, 2))])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(": a has identity y; b is from another"), "{e}");
+        // The same identity in another shape: each of run count, keys and metric columns.
+        for change in 0..3 {
+            let mut other = file("b", "x", (2, 2));
+            match change {
+                0 => other.header.runs = 8,
+                1 => other.header.keys = vec!["k2".into()],
+                _ => other.header.metric_columns = vec!["m2".into()],
+            }
+            let e = merge_shards(&[file("a", "x", (1, 2)), other])
+                .unwrap_err()
+                .to_string();
+            assert_eq!(
+                e, "b: same identity as a but another run count, keys or metric columns",
+                "change {change}"
+            );
+        }
+        // Shards of different counts: which shards are missing is not known.
+        let e = merge_shards(&[
+            shard_file("a", "x", 8, (1, 2)),
+            shard_file("b", "x", 8, (2, 4)),
+        ])
+        .unwrap_err()
+        .to_string();
+        assert!(e.ends_with("2 run(s) missing: 3, 7"), "{e}");
+    }
 }

@@ -91,3 +91,50 @@ fn the_record_bound_is_controllers_times_rows_times_columns_times_8_bytes_exactl
         );
     }
 }
+
+#[test]
+fn each_limit_defaults_alone_and_a_float_counts_only_when_whole() {
+    let read = |limits: &str| {
+        spacearm_sim::Scenario::from_toml_str(&format!("[sim.limits]\n{limits}"))
+            .map(|s| (s.sim.limits.samples, s.sim.limits.record_bytes))
+    };
+    // Either key alone leaves the other at its documented default (10^9 steps, 2 GiB).
+    assert_eq!(read("record_bytes = 1000").unwrap(), (1_000_000_000, 1000));
+    assert_eq!(read("samples = 7").unwrap(), (7, 2 * 1024 * 1024 * 1024));
+    assert_eq!(read("samples = 7.0").unwrap().0, 7);
+    for bad in ["2.5", "0.5", "0.0", "-3.0", "2e19"] {
+        assert!(
+            read(&format!("samples = {bad}")).is_err(),
+            "samples = {bad}"
+        );
+    }
+}
+
+#[test]
+fn sizes_and_counts_in_messages_follow_their_rules() {
+    use spacearm_sim::scenario::settings::{format_bytes, format_count};
+    // Powers of 1024 up to TiB, whole values without a decimal, others with one.
+    let kib = 1024.0f64;
+    for (bytes, text) in [
+        (512.0, "512 B"),
+        (1023.0, "1023 B"),
+        (kib, "1 KiB"),
+        (1.5 * kib, "1.5 KiB"),
+        (2.0 * kib.powi(3), "2 GiB"),
+        (19.6 * kib.powi(3), "19.6 GiB"),
+        (kib.powi(4), "1 TiB"),
+        (kib.powi(5), "1024 TiB"),
+    ] {
+        assert_eq!(format_bytes(bytes), text, "{bytes} bytes");
+    }
+    // Below a million as they are; from a million in 4 significant digits, zeros trimmed.
+    for (n, text) in [
+        (0.0, "0"),
+        (999_999.0, "999999"),
+        (1e6, "1e6"),
+        (1_234_567.0, "1.235e6"),
+        (2.5e13, "2.5e13"),
+    ] {
+        assert_eq!(format_count(n), text, "{n}");
+    }
+}

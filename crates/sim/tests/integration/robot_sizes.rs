@@ -143,3 +143,57 @@ fn the_streaming_csv_writer_writes_the_same_bytes_as_the_result_file() {
         String::from_utf8(written).unwrap()
     );
 }
+
+#[test]
+fn the_size_dispatch_hands_each_call_to_the_robots_own_model() {
+    use spacearm_model::{ChainParams, Dynamics, Matrix, PlanarChain, TwoLinkClosedForm, Vector};
+    use spacearm_sim::scenario::{BaseMode, RobotModel};
+    use spacearm_sim::spatial::SpatialRobot;
+
+    // The general planar chain of the paper's robot against the paper's closed form (SPEC §1),
+    // an independent formulation: D, and H qdot (the Coriolis vector, unique where H is not).
+    let closed = TwoLinkClosedForm::new(ChainParams::paper());
+    let chain = RobotModel::Chain(PlanarChain::new(ChainParams::paper()));
+    let (q, qdot) = (
+        Vector::<3>::new(0.4, -0.9, 1.3),
+        Vector::<3>::new(0.7, -0.2, 0.5),
+    );
+    let (mut d_closed, mut h_closed) = (Matrix::<3>::zeros(), Matrix::<3>::zeros());
+    closed.mass_matrix(&q, &mut d_closed);
+    closed.coriolis_matrix(&q, &qdot, &mut h_closed);
+    // NaN-filled outputs: a call that writes nothing is seen.
+    let (mut d, mut h) = (Matrix::<3>::repeat(f64::NAN), Matrix::<3>::repeat(f64::NAN));
+    chain.mass_matrix(&q, &mut d);
+    chain.coriolis_matrix(&q, &qdot, &mut h);
+    assert!((d - d_closed).abs().max() < 1e-12, "D {d} vs {d_closed}");
+    let gap = (h * qdot - h_closed * qdot).abs().max();
+    assert!(gap < 1e-12, "H qdot: gap {gap:e}");
+
+    // The spatial arm: the shipped paper robot, attitude-controlled (θx, θy, θz, q1, q2), gives
+    // the spatial model's own values, bit for bit.
+    let robot =
+        SpatialRobot::shipped("paper-2link", BaseMode::AttitudeControlled, "robot").unwrap();
+    let spatial = robot.dynamics();
+    let dispatched = RobotModel::<5>::Spatial(spatial.clone());
+    let q = Vector::<5>::from_column_slice(&[0.0, 0.0, 0.4, -0.9, 1.3]);
+    let qdot = Vector::<5>::from_column_slice(&[0.0, 0.0, 0.7, -0.2, 0.5]);
+    let (mut d_own, mut h_own) = (Matrix::<5>::zeros(), Matrix::<5>::zeros());
+    Dynamics::<5>::mass_matrix(&spatial, &q, &mut d_own);
+    Dynamics::<5>::coriolis_matrix(&spatial, &q, &qdot, &mut h_own);
+    let (mut d, mut h) = (Matrix::<5>::repeat(f64::NAN), Matrix::<5>::repeat(f64::NAN));
+    dispatched.mass_matrix(&q, &mut d);
+    dispatched.coriolis_matrix(&q, &qdot, &mut h);
+    assert_eq!((d, h), (d_own, h_own));
+    // In the plane (θx = θy = 0 and at rest about x and y) its (θz, q1, q2) block is the planar
+    // robot's: D, and the Coriolis vector.
+    let block = d.fixed_view::<3, 3>(2, 2).into_owned();
+    assert!(
+        (block - d_closed).abs().max() < 1e-10,
+        "D block {block} vs {d_closed}"
+    );
+    let coriolis = (h * qdot).fixed_rows::<3>(2).into_owned();
+    let gap = (coriolis - h_closed * Vector::<3>::new(0.7, -0.2, 0.5))
+        .abs()
+        .max();
+    assert!(gap < 1e-10, "H qdot block: gap {gap:e}");
+}

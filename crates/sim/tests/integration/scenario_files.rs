@@ -448,6 +448,22 @@ fn a_mass_error_of_minus_one_is_refused_where_it_is_given() {
 }
 
 #[test]
+fn a_perturbed_nominal_mass_that_overflows_is_refused_as_the_nominal_models() {
+    // Every value given is valid, but (1 + 1) * 1e308 overflows to infinity: the error names
+    // the perturbed nominal model's body, not the robot's (whose mass is finite) and not the
+    // error (which is a valid fraction).
+    let e = invalid(
+        "[robot]\npreset = \"paper\"\nmasses = [40, 1e308, 3]\n\
+         [nominal]\nkind = \"perturbed\"\nmass_error = [0, 1, 0]",
+    );
+    assert_eq!(
+        (e.path.as_str(), e.value.as_str()),
+        ("nominal (perturbed).masses[1]", "inf")
+    );
+    assert!(e.expected.contains("finite"), "{e}");
+}
+
+#[test]
 fn a_long_list_is_echoed_up_to_the_entry_that_passes_56_characters() {
     // 25 bodies (too many): "[10" then ", 1" per entry; before entry k the text has 3k + 2
     // characters, so entries up to k = 18 (56 characters, not past MAX_ECHO - 24) are shown.

@@ -386,3 +386,117 @@ fn a_urdf_robot_keeps_the_base_mode_it_is_given() {
     let back = Scenario::from_toml_str(&scenario.to_toml_string().unwrap()).unwrap();
     assert_eq!(back.robot.base, Some(BaseMode::AttitudeControlled));
 }
+
+/// The paper's robot as URDF (examples/robots/paper-2link.urdf) with a third link of 2 kg,
+/// `izz = 1` kg·m², 1 m long with its centre of mass at 0.5 m, every joint axis along z. Its
+/// joint comes after the other two in the file, so it is the third coordinate (file order).
+fn planar_three_link_urdf() -> String {
+    let shipped = spacearm_sim::spatial::SHIPPED_ROBOTS
+        .iter()
+        .find(|(name, _)| *name == "paper-2link")
+        .unwrap()
+        .1;
+    let tip_joint = r#"<joint name="tip_frame" type="fixed">
+    <origin xyz="1 0 0" rpy="0 0 0"/>
+    <parent link="link2"/>"#;
+    let link3_then_tip_joint = r#"<link name="link3">
+    <inertial>
+      <origin xyz="0.5 0 0" rpy="0 0 0"/>
+      <mass value="2"/>
+      <inertia ixx="0.1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
+    </inertial>
+  </link>
+  <joint name="joint3" type="continuous">
+    <origin xyz="1 0 0" rpy="0 0 0"/>
+    <parent link="link2"/>
+    <child link="link3"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+  <joint name="tip_frame" type="fixed">
+    <origin xyz="1 0 0" rpy="0 0 0"/>
+    <parent link="link3"/>"#;
+    assert!(shipped.contains(tip_joint));
+    shipped.replace(tip_joint, link3_then_tip_joint)
+}
+
+#[test]
+fn a_free_floating_urdf_robot_of_three_joints_is_the_planar_chain_with_a_free_base() {
+    // Three coordinates is also the size of the paper's planar robot, whose closed form the
+    // scenario tries first: a spatial robot of three joints must still run on its spatial
+    // model. Checked against an independent formulation: the planar chain of the same four
+    // bodies (SPEC §1) with no torque on its base, whose base then turns freely at zero
+    // momentum as the free-floating base does, under the same joint torques.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("three-link.urdf");
+    std::fs::write(&path, planar_three_link_urdf()).unwrap();
+    let torques = [
+        TorqueSignal::new(0.0, &[spacearm_control::Harmonic::sin(3.0, 1.3)]),
+        TorqueSignal::new(0.0, &[spacearm_control::Harmonic::cos(2.0, 0.7)]),
+        TorqueSignal::new(0.5, &[spacearm_control::Harmonic::sin(-1.5, 2.1)]),
+    ];
+    let constant = |values: &[f64]| spacearm_sim::scenario::ReferenceSpec::Custom {
+        coordinates: values
+            .iter()
+            .map(|&value| spacearm_sim::trajectory::Trajectory::Constant { value })
+            .collect(),
+    };
+    let mut spatial = presets::open_loop();
+    spatial.sim.duration = 3.0;
+    spatial.metrics.window = Some([1.5, 3.0]);
+    spatial.robot = RobotSpec::urdf(path.to_str().unwrap(), BaseMode::FreeFloating);
+    // No disturbance: the paper's acts per coordinate, and the coordinates differ by the base.
+    spatial.disturbance = Vec::new();
+    spatial.initial.q = NumberOrList::List(vec![0.3, 0.5, -0.4]);
+    spatial.reference = constant(&[0.0; 3]);
+    let ControllerConfig::OpenLoop(config) = &mut spatial.controllers[0].controller else {
+        panic!("the open-loop preset runs open loop")
+    };
+    *config = OpenLoopConfig::new(&torques);
+
+    let mut planar = spatial.clone();
+    planar.robot = RobotSpec::lists(
+        vec![40.0, 4.0, 3.0, 2.0],
+        vec![16.67, 1.5, 1.5, 1.0],
+        vec![1.0; 4],
+        vec![0.0, 0.5, 0.5, 0.5],
+    );
+    planar.initial.q = NumberOrList::List(vec![0.0, 0.3, 0.5, -0.4]);
+    planar.reference = constant(&[0.0; 4]);
+    let mut with_free_base = vec![TorqueSignal::default()];
+    with_free_base.extend(torques);
+    let ControllerConfig::OpenLoop(config) = &mut planar.controllers[0].controller else {
+        panic!("the open-loop preset runs open loop")
+    };
+    *config = OpenLoopConfig::new(&with_free_base);
+
+    let a = run_scenario(&planar.validate().unwrap());
+    let b = run_scenario(&spatial.validate().unwrap());
+    let (a, b) = (&a.runs[0].series, &b.runs[0].series);
+    assert!(b.len() > 100);
+    let mut worst = 0.0f64;
+    for joint in 0..3 {
+        for prefix in ["q", "qdot"] {
+            let gap = max_gap(
+                column(a, &format!("{prefix}{}", joint + 1)),
+                column(b, &format!("{prefix}{joint}")),
+            );
+            assert!(gap < 1e-9, "{prefix}{joint}: gap {gap:e}");
+            worst = worst.max(gap);
+        }
+    }
+    println!("largest gap to the planar chain over 3 s: {worst:e}");
+    // The base turns by reaction, as the planar base angle does, at zero momentum.
+    let psi = column(a, "q0");
+    assert!(psi.iter().any(|v| v.abs() > 0.01), "the base turns");
+    let qz = column(b, "base_qz");
+    for k in 0..psi.len() {
+        assert!(
+            (qz[k] - (psi[k] / 2.0).sin()).abs() < 1e-9,
+            "base yaw at row {k}"
+        );
+    }
+    for name in ["p_x", "p_y", "p_z", "L_x", "L_y", "L_z"] {
+        let largest = column(b, name).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(largest < 1e-10, "{name} = {largest:e}");
+    }
+}

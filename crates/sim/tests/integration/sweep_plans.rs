@@ -252,3 +252,57 @@ fn a_planned_sweep_describes_its_runs_and_columns_and_counts_its_failures() {
     let none = Sweep::from_plans(base, "case3", vec!["nominal.kappa".into()], Vec::new()).unwrap();
     assert_eq!((none.len(), none.is_empty()), (0, true));
 }
+
+#[test]
+fn the_runs_table_writes_each_swept_value_and_metric_as_text_by_its_rule() {
+    use spacearm_sim::sweep::{RunRow, SweepResult, write_sweep};
+    use toml::Value;
+    // A string without quotes, a float in shortest round-trip form, other values as TOML; a
+    // metric as its number, or empty when the run has none.
+    let row = |run: usize, swept: Vec<Value>, metrics: Vec<Option<f64>>| RunRow {
+        run,
+        status: "ok",
+        error: String::new(),
+        swept,
+        metrics,
+    };
+    let rows = vec![
+        row(
+            0,
+            vec![
+                Value::String("rk4".into()),
+                Value::Float(0.1),
+                Value::Integer(3),
+                Value::Boolean(true),
+            ],
+            vec![Some(1.5), None],
+        ),
+        row(
+            1,
+            vec![
+                Value::String("dopri5".into()),
+                Value::Float(-2.0),
+                Value::Integer(-4),
+                Value::Boolean(false),
+            ],
+            vec![Some(1e-20), Some(f64::INFINITY)],
+        ),
+    ];
+    let result = SweepResult::from_rows(
+        ["integrator", "gain", "n", "flag"]
+            .map(String::from)
+            .to_vec(),
+        vec!["iae".into(), "energy".into()],
+        rows,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    write_sweep(&result, &out).unwrap();
+    let table = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    assert_eq!(
+        table,
+        "run,status,error,integrator,gain,n,flag,iae,energy\n\
+         0,ok,,rk4,0.1,3,true,1.5,\n\
+         1,ok,,dopri5,-2,-4,false,1e-20,inf\n"
+    );
+}
