@@ -672,4 +672,57 @@ mod tests {
         );
         assert_eq!(Journal::path_for(Path::new("..")), None);
     }
+
+    #[test]
+    fn a_row_must_have_the_headers_shape_and_a_repeated_run_its_first_result() {
+        let h = RowsHeader {
+            runs: 3,
+            ..header(1, 2)
+        };
+        assert_eq!(h.check_row(2, 1, 2), Ok(()));
+        let refused = |run, swept, metrics| h.check_row(run, swept, metrics).unwrap_err();
+        assert_eq!(refused(3, 1, 2), "run 3 is not in the sweep (3 runs)");
+        for (swept, metrics) in [(2, 2), (1, 1)] {
+            assert_eq!(
+                refused(1, swept, metrics),
+                format!("run 1: {swept} swept values and {metrics} metrics, expected 1 and 2")
+            );
+        }
+        // A run written twice (a resumed journal) is one row if both agree, an error if not.
+        let row = |m: f64| RunRow {
+            run: 1,
+            status: "ok",
+            error: String::new(),
+            swept: vec![Value::Integer(7)],
+            metrics: vec![Some(m), None],
+        };
+        let text = |rows: &[RunRow]| {
+            let mut t = header_line(&h);
+            t.push('\n');
+            for r in rows {
+                t.push_str(&encode_row(r));
+                t.push('\n');
+            }
+            t
+        };
+        let path = Path::new("rows.jsonl");
+        let once = parse_rows(text(&[row(0.5), row(0.5)]).as_bytes(), path).unwrap();
+        assert_eq!(once.rows, vec![row(0.5)]);
+        let e = parse_rows(text(&[row(0.5), row(0.25)]).as_bytes(), path).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("run 1 is recorded twice with different results"),
+            "{e}"
+        );
+        // Which shard a file was written for, in words.
+        let e = RecordError::OtherShard {
+            path: path.into(),
+            found: Some(Shard::new(2, 4).unwrap()),
+            expected: None,
+        };
+        assert_eq!(
+            e.to_string(),
+            "rows.jsonl was written for shard 2/4, not for the whole sweep"
+        );
+    }
 }

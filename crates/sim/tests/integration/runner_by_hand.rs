@@ -652,3 +652,22 @@ fn rk4_evaluates_the_disturbance_twice_a_step_where_the_step_times_round() {
     assert_eq!(stats.integrator.steps, 400);
     assert_eq!(plant.0.get(), 1 + 2 * 400);
 }
+
+#[test]
+fn a_references_coordinates_are_the_trajectories_it_was_given_in_order() {
+    use spacearm_sim::trajectory::{Reference, Trajectory};
+    let given = vec![
+        Trajectory::Constant { value: 0.5 },
+        Trajectory::Constant { value: -1.0 },
+        Trajectory::Constant { value: 2.0 },
+    ];
+    assert_eq!(
+        Reference::new(given.clone()).coordinates(),
+        given.as_slice()
+    );
+    assert_eq!(
+        Reference::paper().coordinates().len(),
+        3,
+        "base and two joints"
+    );
+}

@@ -475,3 +475,23 @@ fn a_long_list_is_echoed_up_to_the_entry_that_passes_56_characters() {
     let shown = format!("[10{}, … (25 values)]", ", 1".repeat(18));
     assert_eq!(e.value, shown);
 }
+
+#[test]
+fn the_example_spatial_scenario_is_the_spatial_case3_preset_with_its_robot_from_a_file() {
+    // README: examples/spatial-arm.toml is `spatial-case3` with its robot read from a file.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/spatial-arm.toml"
+    ))
+    .unwrap();
+    let mut example = parse(&text).unwrap();
+    let preset = presets::spatial_case3();
+    assert_eq!(
+        example.robot.urdf.as_deref(),
+        Some("robots/satellite-7dof.urdf")
+    );
+    assert_eq!(preset.robot.shipped.as_deref(), Some("satellite-7dof"));
+    example.name.clone_from(&preset.name);
+    example.robot = preset.robot.clone();
+    assert_eq!(example, preset);
+}

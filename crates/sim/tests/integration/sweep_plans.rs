@@ -305,4 +305,48 @@ fn the_runs_table_writes_each_swept_value_and_metric_as_text_by_its_rule() {
          0,ok,,rk4,0.1,3,true,1.5,\n\
          1,ok,,dopri5,-2,-4,false,1e-20,inf\n"
     );
+    // The same table as Parquet: numeric keys (integers included) as floats, others as text,
+    // a missing metric as null.
+    let file = std::fs::File::open(out.join("runs.parquet")).unwrap();
+    let mut reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+        .unwrap()
+        .build()
+        .unwrap();
+    let batch = reader.next().unwrap().unwrap();
+    assert!(reader.next().is_none());
+    let floats = |name: &str| -> Vec<Option<f64>> {
+        let column = batch.column_by_name(name).unwrap();
+        let values = column
+            .as_any()
+            .downcast_ref::<arrow_array::Float64Array>()
+            .unwrap_or_else(|| panic!("{name} is a float column"));
+        values.iter().collect()
+    };
+    let texts = |name: &str| -> Vec<String> {
+        let column = batch.column_by_name(name).unwrap();
+        let values = column
+            .as_any()
+            .downcast_ref::<arrow_array::StringArray>()
+            .unwrap_or_else(|| panic!("{name} is a text column"));
+        values.iter().map(|v| v.unwrap().to_string()).collect()
+    };
+    assert_eq!(texts("integrator"), ["rk4", "dopri5"]);
+    assert_eq!(texts("flag"), ["true", "false"]);
+    assert_eq!(floats("gain"), [Some(0.1), Some(-2.0)]);
+    assert_eq!(floats("n"), [Some(3.0), Some(-4.0)]);
+    assert_eq!(floats("iae"), [Some(1.5), Some(1e-20)]);
+    assert_eq!(floats("energy"), [None, Some(f64::INFINITY)]);
+    // And the summary: one row per metric column, over the runs with a finite value (an
+    // infinite one is left out as a missing one is): for iae the mean of 1.5 and 1e-20, their
+    // sample standard deviation 1.5 / sqrt(2), and the smaller as min.
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let mut lines = summary.lines();
+    assert_eq!(
+        lines.next(),
+        Some("column,count,mean,std,min,p5,p50,p95,max")
+    );
+    let iae = format!("iae,2,0.75,{},1e-20,", 1.5 / 2f64.sqrt());
+    assert!(lines.next().unwrap().starts_with(&iae), "{summary}");
+    assert_eq!(lines.next(), Some("energy,0,,,,,,,"), "{summary}");
+    assert_eq!(lines.next(), None);
 }
