@@ -696,19 +696,11 @@ mod tests {
             swept: vec![Value::Integer(7)],
             metrics: vec![Some(m), None],
         };
-        let text = |rows: &[RunRow]| {
-            let mut t = header_line(&h);
-            t.push('\n');
-            for r in rows {
-                t.push_str(&encode_row(r));
-                t.push('\n');
-            }
-            t
-        };
+        // rows_text sorts by run with a stable sort: the two lines keep their order.
         let path = Path::new("rows.jsonl");
-        let once = parse_rows(text(&[row(0.5), row(0.5)]).as_bytes(), path).unwrap();
+        let once = parse_rows(rows_text(&h, &[row(0.5), row(0.5)]).as_bytes(), path).unwrap();
         assert_eq!(once.rows, vec![row(0.5)]);
-        let e = parse_rows(text(&[row(0.5), row(0.25)]).as_bytes(), path).unwrap_err();
+        let e = parse_rows(rows_text(&h, &[row(0.5), row(0.25)]).as_bytes(), path).unwrap_err();
         assert!(
             e.to_string()
                 .contains("run 1 is recorded twice with different results"),

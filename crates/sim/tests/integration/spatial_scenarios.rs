@@ -114,6 +114,21 @@ fn free_floating_run_matches_the_full_floating_system() {
     println!("largest gaps: {:?}", &worst[..3]);
 }
 
+/// A reference holding every coordinate at `value`.
+fn held_at(value: f64, coordinates: usize) -> spacearm_sim::scenario::ReferenceSpec {
+    spacearm_sim::scenario::ReferenceSpec::Custom {
+        coordinates: vec![spacearm_sim::trajectory::Trajectory::Constant { value }; coordinates],
+    }
+}
+
+/// Sets the torque signals of an open-loop scenario's one controller.
+fn set_open_loop_torques(scenario: &mut Scenario, torques: &[TorqueSignal]) {
+    let ControllerConfig::OpenLoop(config) = &mut scenario.controllers[0].controller else {
+        panic!("the scenario runs open loop")
+    };
+    *config = OpenLoopConfig::new(torques);
+}
+
 /// The open-loop preset on `robot`, a spatial form of the paper's robot with an attitude-controlled
 /// base: its coordinates are (θx, θy, θz, q1, q2), the planar base angle being θz.
 fn open_loop_on_spatial_paper_robot(robot: RobotSpec) -> Scenario {
@@ -125,16 +140,14 @@ fn open_loop_on_spatial_paper_robot(robot: RobotSpec) -> Scenario {
     };
     spatial.initial.q = NumberOrList::List(vec![0.0, 0.0, q0[0], q0[1], q0[2]]);
     spatial.initial.qdot = NumberOrList::Number(0.0);
-    spatial.reference = spacearm_sim::scenario::ReferenceSpec::Custom {
-        coordinates: vec![spacearm_sim::trajectory::Trajectory::Constant { value: 0.0 }; 5],
-    };
+    spatial.reference = held_at(0.0, 5);
     // The planar open loop's three torque signals, after zero torque about x and y.
-    let ControllerConfig::OpenLoop(config) = &mut spatial.controllers[0].controller else {
+    let ControllerConfig::OpenLoop(config) = &planar.controllers[0].controller else {
         panic!("the open-loop preset runs open loop")
     };
     let mut signals = vec![TorqueSignal::default(); 2];
     signals.extend(config.torque.as_slice().iter().copied());
-    *config = OpenLoopConfig::new(&signals);
+    set_open_loop_torques(&mut spatial, &signals);
     spatial
 }
 
@@ -258,9 +271,7 @@ fn dual_arm_attitude_controlled_runs_with_sixteen_coordinates() {
     s.sim.duration = 1.0;
     s.metrics.window = Some([0.5, 1.0]);
     s.initial.q = NumberOrList::Number(0.1);
-    s.reference = spacearm_sim::scenario::ReferenceSpec::Custom {
-        coordinates: vec![spacearm_sim::trajectory::Trajectory::Constant { value: 0.1 }; 16],
-    };
+    s.reference = held_at(0.1, 16);
     s.controllers = vec![spacearm_sim::scenario::ControllerEntry::new(
         "NFTSMC",
         ControllerConfig::Nftsmc(NftsmcConfig::default()),
@@ -434,12 +445,6 @@ fn a_free_floating_urdf_robot_of_three_joints_is_the_planar_chain_with_a_free_ba
         TorqueSignal::new(0.0, &[spacearm_control::Harmonic::cos(2.0, 0.7)]),
         TorqueSignal::new(0.5, &[spacearm_control::Harmonic::sin(-1.5, 2.1)]),
     ];
-    let constant = |values: &[f64]| spacearm_sim::scenario::ReferenceSpec::Custom {
-        coordinates: values
-            .iter()
-            .map(|&value| spacearm_sim::trajectory::Trajectory::Constant { value })
-            .collect(),
-    };
     let mut spatial = presets::open_loop();
     spatial.sim.duration = 3.0;
     spatial.metrics.window = Some([1.5, 3.0]);
@@ -447,11 +452,8 @@ fn a_free_floating_urdf_robot_of_three_joints_is_the_planar_chain_with_a_free_ba
     // No disturbance: the paper's acts per coordinate, and the coordinates differ by the base.
     spatial.disturbance = Vec::new();
     spatial.initial.q = NumberOrList::List(vec![0.3, 0.5, -0.4]);
-    spatial.reference = constant(&[0.0; 3]);
-    let ControllerConfig::OpenLoop(config) = &mut spatial.controllers[0].controller else {
-        panic!("the open-loop preset runs open loop")
-    };
-    *config = OpenLoopConfig::new(&torques);
+    spatial.reference = held_at(0.0, 3);
+    set_open_loop_torques(&mut spatial, &torques);
 
     let mut planar = spatial.clone();
     planar.robot = RobotSpec::lists(
@@ -461,13 +463,10 @@ fn a_free_floating_urdf_robot_of_three_joints_is_the_planar_chain_with_a_free_ba
         vec![0.0, 0.5, 0.5, 0.5],
     );
     planar.initial.q = NumberOrList::List(vec![0.0, 0.3, 0.5, -0.4]);
-    planar.reference = constant(&[0.0; 4]);
+    planar.reference = held_at(0.0, 4);
     let mut with_free_base = vec![TorqueSignal::default()];
     with_free_base.extend(torques);
-    let ControllerConfig::OpenLoop(config) = &mut planar.controllers[0].controller else {
-        panic!("the open-loop preset runs open loop")
-    };
-    *config = OpenLoopConfig::new(&with_free_base);
+    set_open_loop_torques(&mut planar, &with_free_base);
 
     let a = run_scenario(&planar.validate().unwrap());
     let b = run_scenario(&spatial.validate().unwrap());
