@@ -701,9 +701,10 @@ mod tests {
         let once = parse_rows(rows_text(&h, &[row(0.5), row(0.5)]).as_bytes(), path).unwrap();
         assert_eq!(once.rows, vec![row(0.5)]);
         let e = parse_rows(rows_text(&h, &[row(0.5), row(0.25)]).as_bytes(), path).unwrap_err();
+        // The second line of run 1 is the file's line 3 (after the header and the first).
         assert!(
             e.to_string()
-                .contains("run 1 is recorded twice with different results"),
+                .ends_with(": line 3: run 1 is recorded twice with different results"),
             "{e}"
         );
         // Which shard a file was written for, in words.
@@ -716,5 +717,41 @@ mod tests {
             e.to_string(),
             "rows.jsonl was written for shard 2/4, not for the whole sweep"
         );
+    }
+
+    /// A one-key, one-metric row whose values are its run number.
+    fn numbered_row(run: usize) -> RunRow {
+        RunRow {
+            run,
+            status: "ok",
+            error: String::new(),
+            swept: vec![Value::Integer(run as i64)],
+            metrics: vec![Some(run as f64)],
+        }
+    }
+
+    #[test]
+    fn a_sharded_journal_makes_its_folders_and_resumes_only_with_its_own_runs() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("results/deep/sweep.journal");
+        let h = RowsHeader {
+            runs: 8,
+            shard: Some(Shard::new(1, 2).unwrap()),
+            ..header(1, 1)
+        };
+        // The folders it is in are made; a journal already there is not overwritten.
+        let j = Journal::create(&path, &h).unwrap();
+        assert_eq!(j.path(), path);
+        assert!(Journal::create(&path, &h).is_err());
+        j.append(&numbered_row(0)).unwrap();
+        j.append(&numbered_row(4)).unwrap();
+        drop(j);
+        let (j, rows) = Journal::resume(&path, &h).unwrap();
+        assert_eq!(rows, [0, 4].map(numbered_row));
+        // A run of another shard in it is damage, named.
+        j.append(&numbered_row(3)).unwrap();
+        drop(j);
+        let e = Journal::resume(&path, &h).unwrap_err().to_string();
+        assert!(e.contains("run 3 is not in shard 1/2"), "{e}");
     }
 }

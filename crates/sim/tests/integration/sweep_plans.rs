@@ -350,3 +350,114 @@ fn the_runs_table_writes_each_swept_value_and_metric_as_text_by_its_rule() {
     assert_eq!(lines.next(), Some("energy,0,,,,,,,"), "{summary}");
     assert_eq!(lines.next(), None);
 }
+
+#[test]
+fn the_summary_json_counts_the_ok_runs_and_lists_each_failure_with_its_error() {
+    use spacearm_sim::sweep::{RunRow, SweepResult, write_sweep};
+    let row = |run: usize, status: &'static str, error: &str, iae: Option<f64>| RunRow {
+        run,
+        status,
+        error: error.into(),
+        swept: vec![toml::Value::Float(0.5 * run as f64)],
+        metrics: vec![iae],
+    };
+    let result = SweepResult::from_rows(
+        vec!["gain".into()],
+        vec!["iae".into()],
+        vec![
+            row(0, "ok", "", Some(2.0)),
+            row(
+                1,
+                "stopped",
+                "stopped at t = 0.25 s: a state is not finite",
+                None,
+            ),
+            row(2, "ok", "", Some(4.0)),
+            row(3, "invalid", "controllers.ours.k: -1, expected > 0", None),
+            row(4, "ok", "", Some(6.0)),
+        ],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    assert_eq!(write_sweep(&result, &out).unwrap(), out);
+    let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(json["runs"], 5, "{text}");
+    assert_eq!(json["ok"], 3, "{text}");
+    assert_eq!(
+        json["failures"],
+        serde_json::json!([
+            {"run": 1, "status": "stopped", "error": "stopped at t = 0.25 s: a state is not finite"},
+            {"run": 3, "status": "invalid", "error": "controllers.ours.k: -1, expected > 0"},
+        ]),
+        "{text}"
+    );
+    // The columns are summary.csv's, over the three runs with a value: mean 4, min 2, max 6.
+    let columns = json["columns"].as_array().unwrap();
+    assert_eq!(columns.len(), 1, "{text}");
+    assert_eq!(columns[0]["column"], "iae");
+    assert_eq!(columns[0]["count"], 3);
+    assert_eq!(columns[0]["mean"], 4.0);
+    assert_eq!(columns[0]["min"], 2.0);
+    assert_eq!(columns[0]["max"], 6.0);
+    assert!(text.ends_with("}\n"), "one line end after the object");
+}
+
+/// A shard's output is written through the staging folders, so its test lives here, in a
+/// process of its own (see `spacearm_sim::output`'s unit tests).
+#[test]
+fn a_shard_is_written_whole_read_back_in_run_order_and_refused_when_damaged() {
+    use spacearm_sim::sweep::records::{FORMAT, SHARD_FILE};
+    use spacearm_sim::sweep::{Journal, RowsHeader, RunRow, read_shard, write_shard};
+    let row = |run: usize| RunRow {
+        run,
+        status: "ok",
+        error: String::new(),
+        swept: vec![toml::Value::Integer(run as i64)],
+        metrics: vec![Some(run as f64)],
+    };
+    let header = |shard| RowsHeader {
+        format: FORMAT.into(),
+        identity: "abc".into(),
+        scenario: "case3".into(),
+        runs: 9,
+        keys: vec!["k".into()],
+        metric_columns: vec!["m".into()],
+        shard,
+    };
+    let h = header(Some(Shard::new(2, 3).unwrap()));
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("part-2");
+    write_shard(&out, &h, &[7, 1, 4].map(row)).unwrap();
+    // The folder and its file both read as the shard, the rows sorted by run.
+    for path in [out.clone(), out.join(SHARD_FILE)] {
+        let read = read_shard(&path).unwrap();
+        assert_eq!(read.header, h);
+        assert_eq!(read.rows, [1, 4, 7].map(row));
+    }
+    // A last line cut off is damage, named at its line: the header is line 1 and the three
+    // whole rows lines 2 to 4.
+    let file = out.join(SHARD_FILE);
+    let mut torn = std::fs::read_to_string(&file).unwrap();
+    torn.push_str("{\"run\":10,\"sta");
+    std::fs::write(&file, torn).unwrap();
+    let e = read_shard(&out).unwrap_err().to_string();
+    assert!(e.contains(": line 5: the last line is cut off"), "{e}");
+    // An unsharded sweep's journal is not a shard, and a missing path is named.
+    let journal = dir.path().join("sweep.journal");
+    drop(Journal::create(&journal, &header(None)).unwrap());
+    let e = read_shard(&journal).unwrap_err().to_string();
+    assert!(
+        e.contains(": line 1: this is the journal of an unsharded sweep"),
+        "{e}"
+    );
+    let missing = dir.path().join("part-9");
+    let e = read_shard(&missing).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!(
+            "reading the shard {}: no such file or folder",
+            missing.display()
+        )
+    );
+}
