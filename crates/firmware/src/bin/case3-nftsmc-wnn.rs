@@ -1,0 +1,18 @@
+//! Case 3's NFTSMC-WNN on the microcontroller: replays `case3-nftsmc-wnn` traces (see `harness`).
+#![no_std]
+#![no_main]
+
+use panic_semihosting as _;
+use spacearm_control::NftsmcWnn;
+use spacearm_flight_trace::traced;
+
+#[path = "../harness.rs"]
+mod harness;
+
+#[cortex_m_rt::entry]
+fn main() -> ! {
+    let traced = harness::traced("case3-nftsmc-wnn");
+    let controller =
+        harness::in_static!(NftsmcWnn<3> = harness::build(&traced::case3_nftsmc_wnn()));
+    harness::replay(traced, controller, &traced::planar_nominal(traced.kappa))
+}
