@@ -2,6 +2,7 @@
 //! for `examples/robots/satellite-7dof.urdf` today, and the model built from them is the URDF
 //! reader's, bit for bit.
 
+use spacearm_flight_trace::ModelSpec;
 use spacearm_flight_trace::host::generate::model_source;
 use spacearm_flight_trace::satellite_7dof::SATELLITE_7DOF;
 use spacearm_model::spatial::{Mat3, Pose, SpatialInertia, SpatialModel, Vec3};
@@ -93,23 +94,11 @@ fn a_changed_constant_is_caught() {
     let urdf = robot().model;
     let mut bodies = SATELLITE_7DOF.bodies.to_vec();
     bodies[3].inertia.mass = f64::from_bits(bodies[3].inertia.mass.to_bits() + 1);
-    let mut model = SpatialModel::new(SATELLITE_7DOF.base);
-    for b in &bodies {
-        model
-            .add_body(
-                b.parent,
-                b.placement,
-                b.kind,
-                b.axis,
-                b.coordinate,
-                b.inertia,
-            )
-            .unwrap();
-    }
-    for f in SATELLITE_7DOF.frames {
-        model.add_frame(f.body, f.placement).unwrap();
-    }
-    let model = model.finish().unwrap();
+    let changed = ModelSpec {
+        bodies: Box::leak(bodies.into_boxed_slice()),
+        ..SATELLITE_7DOF
+    };
+    let model = changed.build().unwrap();
     assert_ne!(model, urdf);
     assert_ne!(bits(&model), bits(&urdf));
 }
