@@ -212,10 +212,14 @@ fn smallest_eigenvalue(a: &Mat3) -> f64 {
 /// A rigid body's inertial parameters as a file gives them, validated: mass (kg), centre of
 /// mass (m, body frame) and inertia tensor about the centre of mass (kg·m², body frame).
 ///
-/// Validation: the mass is finite and positive; the tensor is symmetric (to 1e-12 relative),
-/// positive definite and its principal moments satisfy the triangle inequality (equivalently,
-/// `tr(I)/2 · 1 - I`, the second moment of the mass distribution, is positive semi-definite);
-/// both with a relative tolerance of 1e-12 of the trace so that ideal laminae pass.
+/// Validation: the mass is finite and positive; the tensor is finite, symmetric (to 1e-12
+/// relative), positive definite with its smallest principal moment above 1e-12 of the trace,
+/// and its principal moments satisfy the triangle inequality `I1 + I2 >= I3` (equivalently,
+/// `tr(I)/2 · 1 - I`, the second moment of the mass distribution, is positive semi-definite) to
+/// 1e-12 of the trace, so that ideal laminae pass. Every rule is relative, and the tests run on the
+/// tensor scaled by a power of two (exact) so that its largest entry is about 1: the verdict is
+/// the same at every scale of the float range, subnormal to `f64::MAX`, and no square or product
+/// overflows on the way. The inertia about the frame origin (`m |c|²` added) must be finite too.
 pub fn rigid_inertia(
     mass: f64, com: Vec3, inertia_about_com: Mat3,
 ) -> Result<SpatialInertia, SpatialError> {
@@ -226,31 +230,70 @@ pub fn rigid_inertia(
         return Err(SpatialError::NonFinite);
     }
     let i = inertia_about_com;
-    let scale = i.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    if !i.iter().all(|x| x.is_finite()) || (i - i.transpose()).amax() > 1e-12 * scale {
+    if !i.iter().all(|x| x.is_finite()) {
+        return Err(SpatialError::NonPhysicalInertia {
+            rule: "finite",
+            smallest: f64::NAN,
+        });
+    }
+    let largest = i.amax();
+    if largest == 0.0 {
+        return Err(SpatialError::NonPhysicalInertia {
+            rule: "positive definite",
+            smallest: 0.0,
+        });
+    }
+    // 2^-e scales the largest entry into [0.5, 1): exact for every entry that stays normal, and
+    // the entries that underflow are below 2^-1074 of the largest, far below every tolerance.
+    let (_, e) = libm::frexp(largest);
+    let s = i.map(|x| libm::scalbn(x, -e));
+    let unscaled = |x: f64| libm::scalbn(x, e);
+    if (s - s.transpose()).amax() > 1e-12 * s.amax() {
         return Err(SpatialError::NonPhysicalInertia {
             rule: "symmetric",
             smallest: f64::NAN,
         });
     }
-    let i = (i + i.transpose()) * 0.5;
-    let tol = 1e-12 * i.trace().abs();
-    let smallest = smallest_eigenvalue(&i);
-    if smallest.is_nan() || smallest <= 0.0 {
-        return Err(SpatialError::NonPhysicalInertia {
-            rule: "positive definite",
-            smallest,
-        });
+    let s = (s + s.transpose()) * 0.5;
+    let tol = 1e-12 * s.trace();
+    let not_definite = |smallest: f64| SpatialError::NonPhysicalInertia {
+        rule: "positive definite",
+        smallest: unscaled(smallest),
+    };
+    let principal = smallest_eigenvalue(&s);
+    if principal.is_nan() || principal <= 0.0 {
+        return Err(not_definite(principal));
     }
-    let sigma = Mat3::identity() * (0.5 * i.trace()) - i;
+    let sigma = Mat3::identity() * (0.5 * s.trace()) - s;
     let smallest = smallest_eigenvalue(&sigma);
-    if smallest < -tol {
+    if smallest.is_nan() || smallest < -tol {
         return Err(SpatialError::NonPhysicalInertia {
             rule: "I1 + I2 >= I3 (triangle inequality)",
-            smallest,
+            smallest: unscaled(smallest),
         });
     }
-    Ok(SpatialInertia::from_mass_com_inertia(mass, com, i))
+    // Definite to the tolerance too (checked after the triangle inequality, the rule a tensor
+    // such as diag(1e308, 1.5, 1.5) breaks first).
+    if principal <= tol {
+        return Err(not_definite(principal));
+    }
+    // Kept as given, symmetrised: (I + Iᵀ)/2, or I/2 + Iᵀ/2 where the sum overflows.
+    let symmetric = (i + i.transpose()) * 0.5;
+    let symmetric = if symmetric.iter().all(|x| x.is_finite()) {
+        symmetric
+    } else {
+        i * 0.5 + i.transpose() * 0.5
+    };
+    let inertia = SpatialInertia::from_mass_com_inertia(mass, com, symmetric);
+    if !(inertia.first_moment.iter().all(|x| x.is_finite())
+        && inertia.rotational.iter().all(|x| x.is_finite()))
+    {
+        return Err(SpatialError::NonPhysicalInertia {
+            rule: "finite about the frame origin (m |c|² overflows)",
+            smallest: f64::NAN,
+        });
+    }
+    Ok(inertia)
 }
 
 /// A free-floating tree of rigid bodies: the base (body 0, six unactuated or base-actuated
@@ -490,5 +533,159 @@ mod tests {
         let r = rotation_about(&Vec3::new(0.6, 0.0, 0.8), 0.9);
         let i = r * Mat3::from_diagonal(&Vec3::new(0.7, 2.0, 2.5)) * r.transpose();
         assert!((smallest_eigenvalue(&i) - 0.7).abs() < 1e-13);
+    }
+
+    fn verdict(mass: f64, com: Vec3, i: Mat3) -> Result<(), &'static str> {
+        match rigid_inertia(mass, com, i) {
+            Ok(_) => Ok(()),
+            Err(SpatialError::NonPhysicalInertia { rule, .. }) => Err(rule),
+            Err(e) => panic!("unexpected {e:?}"),
+        }
+    }
+
+    const TRIANGLE: &str = "I1 + I2 >= I3 (triangle inequality)";
+
+    #[test]
+    fn the_top_and_the_bottom_of_the_float_range_get_the_exact_verdict() {
+        let z = Vec3::zeros();
+        let diag = |a: f64, b: f64, c: f64| Mat3::from_diagonal(&Vec3::new(a, b, c));
+        // Symmetrising (I + Iᵀ)/2 overflowed to infinity here, and the NaN it made passed.
+        assert_eq!(verdict(4.0, z, diag(1e308, 1.5, 1.5)), Err(TRIANGLE));
+        assert_eq!(verdict(4.0, z, diag(f64::MAX, 1.5, 1.5)), Err(TRIANGLE));
+        assert_eq!(verdict(4.0, z, diag(1e300, 1.5, 1.5)), Err(TRIANGLE));
+        // Physical at the top of the range: accepted, and its spatial inertia is finite.
+        let top = rigid_inertia(1.0, z, diag(f64::MAX, f64::MAX, f64::MAX)).unwrap();
+        assert!(top.matrix().iter().all(|x| x.is_finite()));
+        assert_eq!(
+            verdict(1.0, z, diag(f64::MAX, f64::MAX / 2.0, f64::MAX / 2.0)),
+            Ok(())
+        );
+        // A lamina at both ends, and in subnormal numbers exact multiples of 2^-1074.
+        let tiny = f64::from_bits(1);
+        assert_eq!(verdict(1.0, z, diag(1e307, 2e307, 3e307)), Ok(()));
+        assert_eq!(
+            verdict(1.0, z, diag(3.0 * tiny, 4.0 * tiny, 7.0 * tiny)),
+            Ok(())
+        );
+        assert_eq!(
+            verdict(1.0, z, diag(3.0 * tiny, 4.0 * tiny, 5.0 * tiny)),
+            Ok(())
+        );
+        assert_eq!(verdict(1.0, z, diag(tiny, tiny, 3.0 * tiny)), Err(TRIANGLE));
+        assert_eq!(
+            verdict(1.0, z, diag(0.0, tiny, tiny)),
+            Err("positive definite")
+        );
+        assert_eq!(verdict(1.0, z, Mat3::zeros()), Err("positive definite"));
+        // Mixed scales: a moment 1e-14 of the trace is not positive definite to 1e-12.
+        assert_eq!(
+            verdict(1.0, z, diag(1.0, 1.0, 1e-14)),
+            Err("positive definite")
+        );
+        assert_eq!(
+            verdict(1.0, z, diag(1e308, 1e308, 1e-308)),
+            Err("positive definite")
+        );
+        assert_eq!(verdict(1.0, z, diag(1.0, 1.0, 1e-9)), Ok(()));
+        // Non-finite entries, and an inertia about the origin whose m |c|² overflows.
+        assert_eq!(
+            verdict(1.0, z, diag(f64::INFINITY, 1.0, 1.0)),
+            Err("finite")
+        );
+        assert_eq!(verdict(1.0, z, diag(f64::NAN, 1.0, 1.0)), Err("finite"));
+        let far = Vec3::new(1e200, 0.0, 0.0);
+        assert!(
+            verdict(1.0, far, diag(1.0, 1.0, 1.0))
+                .unwrap_err()
+                .starts_with("finite about")
+        );
+        // Asymmetry is relative at every scale.
+        let mut asym = diag(1e300, 1e300, 1e300);
+        asym[(0, 1)] = 1e289;
+        assert_eq!(verdict(1.0, z, asym), Err("symmetric"));
+        asym[(0, 1)] = 1e287;
+        assert_eq!(verdict(1.0, z, asym), Ok(()));
+    }
+
+    const PD: Result<(), &str> = Err("positive definite");
+    const BREAKS_TRIANGLE: Result<(), &str> = Err(TRIANGLE);
+
+    /// What a tensor with principal moments `l` (any order) is, exactly, in the order the rules
+    /// are checked: accepted when positive definite with a margin and within the triangle
+    /// inequality or on it, else the rule it breaks first (either, for a moment within rounding
+    /// of zero that also breaks the triangle inequality); `None` near a tolerance (undecided).
+    fn exact(l: [f64; 3]) -> Option<&'static [Result<(), &'static str>]> {
+        let mut l = l;
+        l.sort_by(f64::total_cmp);
+        let trace = l[0] + l[1] + l[2];
+        let slack = l[0] + l[1] - l[2];
+        if l[0] <= 0.0 {
+            Some(&[PD])
+        } else if slack < -1e-9 * trace {
+            Some(if l[0] < 1e-11 * trace {
+                &[PD, BREAKS_TRIANGLE]
+            } else {
+                &[BREAKS_TRIANGLE]
+            })
+        } else if slack != 0.0 && slack <= 1e-9 * trace {
+            None
+        } else if l[0] < 1e-13 * trace {
+            Some(&[PD])
+        } else if l[0] < 1e-11 * trace {
+            None
+        } else {
+            Some(&[Ok(())])
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: 4000,
+            failure_persistence: None,
+            ..Default::default()
+        })]
+
+        /// Tensors of known principal moments, turned by any rotation and scaled by any power of
+        /// two that keeps every moment above 2^-1040 (30 bits of precision left in subnormals,
+        /// within the 1e-9 margins) and finite: the check's verdict is the exact one at every scale, and
+        /// what it accepts has a finite spatial inertia and a finite inertia matrix.
+        #[test]
+        fn the_verdict_is_exact_at_every_scale(
+            a in 1e-3f64..1.0, b in 1e-3f64..1.0, c in 1e-3f64..2.0,
+            lamina in proptest::bool::weighted(0.2), thin in proptest::bool::weighted(0.1),
+            axis in proptest::array::uniform3(-1.0f64..1.0), angle in -3.2f64..3.2,
+            k in -1030i32..1022, mass in 1e-300f64..1e300,
+        ) {
+            let c = if lamina { a + b } else { c };
+            let a = if thin { a * 1e-14 } else { a };
+            let l = [a, b, c];
+            let Some(expected) = exact(l) else { return Ok(()) };
+            let axis = Vec3::from(axis);
+            let r = if axis.norm() > 1e-3 { rotation_about(&axis.normalize(), angle) } else { Mat3::identity() };
+            let exactly_diagonal = axis.norm() <= 1e-3;
+            let d = Mat3::from_diagonal(&Vec3::from(l));
+            let turned = if exactly_diagonal { d } else { r * d * r.transpose() };
+            // A lamina turned by a rotation is a lamina only to rounding: skip the band.
+            if lamina && !exactly_diagonal {
+                return Ok(());
+            }
+            let scaled = turned.map(|x| libm::scalbn(x, k));
+            let least = l.iter().fold(f64::INFINITY, |m, x| m.min(*x));
+            proptest::prop_assume!(libm::scalbn(least, k) >= libm::scalbn(1.0, -1040));
+            proptest::prop_assume!(scaled.iter().all(|x| x.is_finite()));
+            let com = Vec3::zeros();
+            let got = verdict(mass, com, scaled);
+            proptest::prop_assert!(expected.contains(&got), "{:?} 2^{}: {:?}", l, k, got);
+            if got.is_ok() {
+                let inertia = rigid_inertia(mass, com, scaled).unwrap();
+                proptest::prop_assert!(inertia.matrix().iter().all(|x| x.is_finite()));
+                let model = SpatialModel::new(inertia);
+                let mut data = super::super::SpatialData::new();
+                super::super::kinematics(&model, &mut data, &[]);
+                super::super::crba(&model, &mut data);
+                let h = &data.mass;
+                proptest::prop_assert!((0..6).all(|i| (0..6).all(|j| h[i][j].is_finite())));
+            }
+        }
     }
 }
