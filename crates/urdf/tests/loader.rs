@@ -161,7 +161,7 @@ fn errors_name_the_element_the_value_and_what_was_expected() {
         ),
         (
             format!("{base}{arm}"),
-            vec!["'base' and 'arm'", "exactly one root"],
+            vec!["links 'base' (line 1) and 'arm'", "exactly one root"],
         ),
         (
             format!(
@@ -181,20 +181,20 @@ fn errors_name_the_element_the_value_and_what_was_expected() {
             format!("{base}{arm}{}", joint("j", "floating", "base", "arm", "")),
             vec![
                 "joint 'j'",
-                "'floating'",
+                "<joint type=\"floating\">",
                 "expected revolute, continuous, prismatic or fixed",
             ],
         ),
         (
             format!("{base}{arm}{}", joint("j", "planar", "base", "arm", "")),
-            vec!["joint 'j'", "'planar'"],
+            vec!["joint 'j'", "<joint type=\"planar\">"],
         ),
         (
             format!(
                 "{base}{arm}{}",
                 joint("j", "revolute", "base", "arm", r#"<axis xyz="0 0 0"/>"#)
             ),
-            vec!["joint 'j'", "axis [0.0, 0.0, 0.0]", "non-zero"],
+            vec!["joint 'j'", "<axis xyz=\"0 0 0\">", "not all zero"],
         ),
         (
             format!(
@@ -220,7 +220,11 @@ fn errors_name_the_element_the_value_and_what_was_expected() {
                 r#"{base}<link name="arm"><inertial><mass value="-1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>{}"#,
                 joint("j", "revolute", "base", "arm", "")
             ),
-            vec!["link 'arm'", "mass -1 kg", "positive"],
+            vec![
+                "link 'arm'",
+                "<mass value=\"-1\">",
+                "a mass in [1e-9, 1e9] kg",
+            ],
         ),
         (
             format!(
@@ -229,7 +233,7 @@ fn errors_name_the_element_the_value_and_what_was_expected() {
             ),
             vec![
                 "link 'arm'",
-                "izz=0.5",
+                "izz=\"0.5\"",
                 "I1 + I2 >= I3",
                 "principal moments",
             ],
@@ -239,14 +243,14 @@ fn errors_name_the_element_the_value_and_what_was_expected() {
                 r#"{base}<link name="arm"><inertial><mass value="1"/><inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>{}"#,
                 joint("j", "revolute", "base", "arm", "")
             ),
-            vec!["link 'arm'", "ixy=2", "positive definite"],
+            vec!["link 'arm'", "ixy=\"2\"", "positive definite"],
         ),
         (
             format!(
                 r#"{base}<link name="tool"><inertial><mass value="0"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>{}"#,
                 joint("j", "fixed", "base", "tool", "")
             ),
-            vec!["link 'tool'", "mass 0 kg"],
+            vec!["link 'tool'", "<mass value=\"0\">"],
         ),
         (
             format!(
@@ -291,7 +295,8 @@ fn sizes_beyond_the_fixed_maximum_are_rejected() {
     }
     let message = err(&body);
     assert!(
-        message.contains("33 links") && message.contains("at most 32"),
+        message.contains("link 'l32' is the robot's link number 33")
+            && message.contains("at most 32"),
         "{message}"
     );
 }
@@ -302,8 +307,8 @@ fn unreadable_and_malformed_files_are_errors() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("/nonexistent/robot.urdf"), "{e}");
-    let e = Robot::from_urdf_str("<robot><link")
+    let e = Robot::from_urdf_str("<robot name=\"r\">\n<link")
         .unwrap_err()
         .to_string();
-    assert!(e.contains("not a valid URDF"), "{e}");
+    assert!(e.starts_with("line 2: not well-formed XML"), "{e}");
 }
