@@ -105,7 +105,7 @@ impl<const N: usize> PyController<N> {
 
 impl<const N: usize> Controller<N> for PyController<N> {
     fn update(
-        &mut self, input: &ControlInput<N>, _nominal: &dyn Dynamics<N>, _period: f64,
+        &mut self, input: &ControlInput<N>, _nominal: &mut dyn Dynamics<N>, _period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
         if self.error.is_some() {

@@ -29,7 +29,7 @@ pub type PythonRun = Result<(RunOutcome, Option<(f64, PyErr)>), PyErr>;
 
 impl SizeVisitor for RunPython<'_> {
     type Output = PythonRun;
-    fn visit<const N: usize, M: Dynamics<N> + Sync>(
+    fn visit<const N: usize, M: Dynamics<N> + Clone + Sync>(
         self, scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> PythonRun {
         let start = Instant::now();
@@ -98,13 +98,14 @@ pub type Evaluated = Result<(Vec<f64>, Vec<f64>), String>;
 
 impl SizeVisitor for Evaluate<'_> {
     type Output = Evaluated;
-    fn visit<const N: usize, M: Dynamics<N> + Sync>(
+    fn visit<const N: usize, M: Dynamics<N> + Clone + Sync>(
         self, _scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> Evaluated {
+        // A copy of the scenario's model for this call (the scenario is shared).
         if self.nominal {
-            evaluate::<N, _>(&built.nominal, self.op)
+            evaluate::<N, _>(&mut built.nominal.clone(), self.op)
         } else {
-            evaluate::<N, _>(&built.plant.model, self.op)
+            evaluate::<N, _>(&mut built.plant.model.clone(), self.op)
         }
     }
 }
@@ -119,7 +120,7 @@ fn rows<const N: usize>(m: &Matrix<N>) -> Vec<f64> {
     out
 }
 
-fn evaluate<const N: usize, D: Dynamics<N>>(model: &D, op: Op<'_>) -> Evaluated {
+fn evaluate<const N: usize, D: Dynamics<N>>(model: &mut D, op: Op<'_>) -> Evaluated {
     let v = |x: &[f64]| Vector::<N>::from_column_slice(x);
     let (mut d, mut h) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
     Ok(match op {

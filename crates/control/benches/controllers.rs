@@ -29,14 +29,14 @@ fn updates(c: &mut Criterion) {
         let mut run = Case3::mid_transient(kind);
         let start = run.controller.clone();
         let inputs = run.record_inputs(PASS);
-        let nominal = run.nominal;
+        let mut nominal = run.nominal;
         group.bench_function(kind, |b| {
             let mut controller = start.clone();
             let mut tau = Vector::<3>::zeros();
             let mut k = 0;
             b.iter(|| {
                 controller
-                    .update(black_box(&inputs[k]), &nominal, PERIOD, &mut tau)
+                    .update(black_box(&inputs[k]), &mut nominal, PERIOD, &mut tau)
                     .expect("update");
                 black_box(&tau);
                 k += 1;

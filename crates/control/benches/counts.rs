@@ -68,7 +68,7 @@ fn update(kind: &str, iterations: usize) {
     let mut run = Case3::mid_transient(kind);
     let start = run.controller.clone();
     let inputs = run.record_inputs(PASS);
-    let nominal = run.nominal;
+    let mut nominal = run.nominal;
     let mut controller = start.clone();
     let mut tau = Vector::<3>::zeros();
     // Whole passes only, so that every count covers the same samples.
@@ -76,10 +76,10 @@ fn update(kind: &str, iterations: usize) {
         timed(PASS, {
             let mut k = 0;
             let controller = &mut controller;
-            let (inputs, tau, nominal) = (&inputs, &mut tau, &nominal);
+            let (inputs, tau, nominal) = (&inputs, &mut tau, &mut nominal);
             move || {
                 controller
-                    .update(black_box(&inputs[k]), nominal, PERIOD, tau)
+                    .update(black_box(&inputs[k]), &mut *nominal, PERIOD, tau)
                     .expect("update");
                 black_box(&tau);
                 k += 1;
@@ -101,7 +101,7 @@ fn closed_loop_step(kind: &str, iterations: usize) {
     }
 }
 
-fn model<const N: usize, M: Dynamics<N>>(model: &M, function: &str, iterations: usize) -> bool {
+fn model<const N: usize, M: Dynamics<N>>(model: &mut M, function: &str, iterations: usize) -> bool {
     let q = Vector::<N>::from_fn(|i, _| 0.1 * (i + 1) as f64);
     let qdot = Vector::<N>::from_fn(|i, _| [0.3, -0.2, 0.5, 0.1, -0.4, 0.25][i % 6]);
     let tau = Vector::<N>::from_fn(|i, _| 1.0 - 0.3 * i as f64);
@@ -120,8 +120,14 @@ fn model<const N: usize, M: Dynamics<N>>(model: &M, function: &str, iterations: 
             black_box((&d, &h));
         }),
         "forward_dynamics" => timed(iterations, || {
-            forward_dynamics(model, black_box(&q), black_box(&qdot), &tau, &mut qddot)
-                .expect("SPD");
+            forward_dynamics(
+                &mut *model,
+                black_box(&q),
+                black_box(&qdot),
+                &tau,
+                &mut qddot,
+            )
+            .expect("SPD");
             black_box(&qddot);
         }),
         _ => return false,
@@ -171,9 +177,9 @@ fn run(operation: &str, iterations: usize) -> bool {
     match group {
         "update" if is_feedback(name) => update(name, iterations),
         "closed_loop_step" if is_feedback(name) => closed_loop_step(name, iterations),
-        "closed_form_n3" => return model(&TwoLinkClosedForm::new(paper), name, iterations),
-        "chain_n3" => return model(&PlanarChain::new(paper), name, iterations),
-        "chain_n6" => return model(&PlanarChain::new(six_body_params()), name, iterations),
+        "closed_form_n3" => return model(&mut TwoLinkClosedForm::new(paper), name, iterations),
+        "chain_n3" => return model(&mut PlanarChain::new(paper), name, iterations),
+        "chain_n6" => return model(&mut PlanarChain::new(six_body_params()), name, iterations),
         _ => return false,
     }
     true

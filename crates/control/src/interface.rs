@@ -103,10 +103,11 @@ pub trait Controller<const N: usize> {
     /// Computes the torque for this sample into `tau` (N·m), then advances the adaptive states
     /// (weights, gains, observer) by forward Euler over `period` (s).
     ///
-    /// `nominal` is the controller's own model (`D0`, `H0`), not the plant. On error `tau` and
+    /// `nominal` is the controller's own model (`D0`, `H0`), not the plant; it is lent mutably
+    /// because a model evaluates on its own reusable workspace ([`Dynamics`]). On error `tau` and
     /// the internal state are left as they were.
     fn update(
-        &mut self, input: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
+        &mut self, input: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError>;
 

@@ -49,7 +49,7 @@
 //! // The paper's proposed controller with every docs/SPEC.md §3 default, for the 3-coordinate robot.
 //! let mut controller = AnyController::<3>::new(&ControllerConfig::default())?;
 //! // Its own nominal model: D0 = 0.8 D, H0 = 0.8 H (Cases 3–4).
-//! let nominal = ScaledModel { model: TwoLinkClosedForm::new(ChainParams::paper()), kappa: 0.8 };
+//! let mut nominal = ScaledModel { model: TwoLinkClosedForm::new(ChainParams::paper()), kappa: 0.8 };
 //! let input = ControlInput {
 //!     t: 0.0,
 //!     q: Vector::<3>::new(2.0, 2.0, 2.0),
@@ -59,7 +59,7 @@
 //!     qddot_d: Vector::<3>::zeros(),
 //! };
 //! let mut tau = Vector::<3>::zeros();
-//! controller.update(&input, &nominal, 1e-4, &mut tau)?; // torque (N·m), then one Euler step
+//! controller.update(&input, &mut nominal, 1e-4, &mut tau)?; // torque (N·m), then one Euler step
 //! let signals = controller.signals(); // s, rho_hat, N_hat, weight norms: no allocation
 //! assert!(tau.iter().all(|t| t.is_finite()) && signals.rho_hat.is_some());
 //! # Ok::<(), Box<dyn std::error::Error>>(())

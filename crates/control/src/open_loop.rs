@@ -210,7 +210,7 @@ impl<const N: usize> OpenLoop<N> {
 
 impl<const N: usize> Controller<N> for OpenLoop<N> {
     fn update(
-        &mut self, input: &ControlInput<N>, _nominal: &dyn Dynamics<N>, _period: f64,
+        &mut self, input: &ControlInput<N>, _nominal: &mut dyn Dynamics<N>, _period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
         if !input.t.is_finite() {

@@ -64,7 +64,7 @@ impl<const N: usize> ComputedTorquePd<N> {
 
 impl<const N: usize> Controller<N> for ComputedTorquePd<N> {
     fn update(
-        &mut self, input: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
+        &mut self, input: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
         let (d0, h0) = checked_nominal(input, nominal, period)?;

@@ -173,7 +173,7 @@ macro_rules! controller_registry {
             fn update(
                 &mut self,
                 input: &ControlInput<N>,
-                nominal: &dyn Dynamics<N>,
+                nominal: &mut dyn Dynamics<N>,
                 period: f64,
                 tau: &mut Vector<N>,
             ) -> Result<(), ControlError> {

@@ -28,7 +28,7 @@ use spacearm_model::{Dynamics, Matrix, Vector};
 /// Checks the period and every input of one sample, then evaluates the nominal model there:
 /// `(D0(q), H0(q, qdot))`.
 pub(crate) fn checked_nominal<const N: usize>(
-    input: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
+    input: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
 ) -> Result<(Matrix<N>, Matrix<N>), ControlError> {
     if !(period.is_finite() && period > 0.0) {
         return Err(ControlError::InvalidPeriod(period));
@@ -190,7 +190,7 @@ where
     O: DisturbanceObserver<N>,
 {
     fn update(
-        &mut self, input: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
+        &mut self, input: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
         let (d0, h0) = checked_nominal(input, nominal, period)?;

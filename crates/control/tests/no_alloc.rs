@@ -93,7 +93,7 @@ fn control_update_never_allocates() {
         1
     );
 
-    let nominal = ScaledModel {
+    let mut nominal = ScaledModel {
         model: TwoLinkClosedForm::new(ChainParams::paper()),
         kappa: 0.8,
     };
@@ -115,14 +115,24 @@ fn control_update_never_allocates() {
             for k in 0..2000 {
                 input.t = k as f64 * 1e-4;
                 input.qdot = Vector::<3>::new(0.3, -0.2, 0.1) * input.t.sin();
-                controller.update(&input, &nominal, 1e-4, &mut tau).unwrap();
+                controller
+                    .update(&input, &mut nominal, 1e-4, &mut tau)
+                    .unwrap();
                 std::hint::black_box(controller.signals());
             }
             // Error paths do not allocate either.
             let mut bad = input;
             bad.qdot[1] = f64::NAN;
-            assert!(controller.update(&bad, &nominal, 1e-4, &mut tau).is_err());
-            assert!(controller.update(&input, &nominal, 0.0, &mut tau).is_err());
+            assert!(
+                controller
+                    .update(&bad, &mut nominal, 1e-4, &mut tau)
+                    .is_err()
+            );
+            assert!(
+                controller
+                    .update(&input, &mut nominal, 0.0, &mut tau)
+                    .is_err()
+            );
             controller.reset();
         });
         assert_eq!(n, 0, "{} allocated {n} times", config.kind());
@@ -131,7 +141,7 @@ fn control_update_never_allocates() {
 
 #[test]
 fn open_loop_update_never_allocates() {
-    let nominal = TwoLinkClosedForm::new(ChainParams::paper());
+    let mut nominal = TwoLinkClosedForm::new(ChainParams::paper());
     let signal = TorqueSignal::new(
         0.5,
         &[Harmonic::sin(3.0, 1.3); spacearm_control::MAX_HARMONICS],
@@ -143,12 +153,18 @@ fn open_loop_update_never_allocates() {
     let n = allocations_in(|| {
         for k in 0..2000 {
             input.t = k as f64 * 1e-4;
-            controller.update(&input, &nominal, 1e-4, &mut tau).unwrap();
+            controller
+                .update(&input, &mut nominal, 1e-4, &mut tau)
+                .unwrap();
             std::hint::black_box(controller.signals());
         }
         let mut bad = input;
         bad.t = f64::NAN;
-        assert!(controller.update(&bad, &nominal, 1e-4, &mut tau).is_err());
+        assert!(
+            controller
+                .update(&bad, &mut nominal, 1e-4, &mut tau)
+                .is_err()
+        );
         controller.reset();
     });
     assert_eq!(n, 0, "open loop allocated {n} times");

@@ -34,7 +34,7 @@ fn state<const N: usize>() -> (Vector<N>, Vector<N>) {
 }
 
 /// The benchmarks of one model: `D`, `H`, both, and forward dynamics.
-fn model_group<const N: usize, M: Dynamics<N>>(c: &mut Criterion, name: &str, model: &M) {
+fn model_group<const N: usize, M: Dynamics<N>>(c: &mut Criterion, name: &str, model: &mut M) {
     let (q, qdot) = state::<N>();
     let tau = Vector::<N>::from_fn(|i, _| 1.0 - 0.3 * i as f64);
     let mut group = c.benchmark_group(name);
@@ -77,7 +77,7 @@ fn model_group<const N: usize, M: Dynamics<N>>(c: &mut Criterion, name: &str, mo
 }
 
 /// The SPD solve inside forward dynamics: the crate's `LDLᵀ` against nalgebra's Cholesky.
-fn solve_group<const N: usize, M: Dynamics<N>>(c: &mut Criterion, name: &str, model: &M) {
+fn solve_group<const N: usize, M: Dynamics<N>>(c: &mut Criterion, name: &str, model: &mut M) {
     let (q, _) = state::<N>();
     let mut d = Matrix::<N>::zeros();
     model.mass_matrix(&q, &mut d);
@@ -102,11 +102,11 @@ fn solve_group<const N: usize, M: Dynamics<N>>(c: &mut Criterion, name: &str, mo
 
 fn dynamics(c: &mut Criterion) {
     let paper = ChainParams::paper();
-    model_group(c, "closed_form_n3", &TwoLinkClosedForm::new(paper));
-    model_group(c, "chain_n3", &PlanarChain::new(paper));
-    model_group(c, "chain_n6", &PlanarChain::new(six_body_params()));
-    solve_group(c, "spd_solve_n3", &TwoLinkClosedForm::new(paper));
-    solve_group(c, "spd_solve_n6", &PlanarChain::new(six_body_params()));
+    model_group(c, "closed_form_n3", &mut TwoLinkClosedForm::new(paper));
+    model_group(c, "chain_n3", &mut PlanarChain::new(paper));
+    model_group(c, "chain_n6", &mut PlanarChain::new(six_body_params()));
+    solve_group(c, "spd_solve_n3", &mut TwoLinkClosedForm::new(paper));
+    solve_group(c, "spd_solve_n6", &mut PlanarChain::new(six_body_params()));
 }
 
 criterion_group! {

@@ -72,7 +72,7 @@ fn benches(c: &mut Criterion) {
         let mut data = SpatialData::new();
         b.iter(|| black_box(rk4_step(model, &mut data, black_box(&s), &efforts, 1e-3).unwrap()))
     });
-    let ff = FreeFloating::<N>::new(model).unwrap();
+    let mut ff = FreeFloating::<N>::new(model).unwrap();
     group.bench_function("mass_and_coriolis", |b| {
         let (mut d, mut h) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
         b.iter(|| {

@@ -129,13 +129,15 @@ impl<const N: usize> PlanarChain<N> {
 
     /// Kinetic energy `T = 1/2 qdot^T D qdot` (J).
     pub fn kinetic_energy(&self, q: &Vector<N>, qdot: &Vector<N>) -> f64 {
-        crate::kinetic_energy(self, q, qdot)
+        let mut d = Matrix::<N>::zeros();
+        self.mass_from(&Self::unit_vectors(q), &mut d);
+        0.5 * qdot.dot(&(d * qdot))
     }
 
     /// Angular momentum of the whole system about its centre of mass, `(D qdot)_0` (kg·m²/s).
     pub fn angular_momentum(&self, q: &Vector<N>, qdot: &Vector<N>) -> f64 {
         let mut d = Matrix::<N>::zeros();
-        self.mass_matrix(q, &mut d);
+        self.mass_from(&Self::unit_vectors(q), &mut d);
         (d * qdot)[0]
     }
 
@@ -184,17 +186,17 @@ impl<const N: usize> PlanarChain<N> {
 }
 
 impl<const N: usize> Dynamics<N> for PlanarChain<N> {
-    fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
+    fn mass_matrix(&mut self, q: &Vector<N>, d: &mut Matrix<N>) {
         self.mass_from(&Self::unit_vectors(q), d);
     }
 
-    fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
+    fn coriolis_matrix(&mut self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
         self.coriolis_from(&Self::unit_vectors(q), qdot, h);
     }
 
     /// Both matrices from one set of unit vectors (`N` `sin_cos` calls instead of `2N`).
     fn mass_and_coriolis(
-        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         let u = Self::unit_vectors(q);
         self.mass_from(&u, d);

@@ -7,16 +7,22 @@ use crate::{Matrix, Vector};
 ///
 /// Implementations write into caller-owned matrices and never allocate. `H` is the Christoffel
 /// form, so `Ddot - 2H` is skew-symmetric.
+///
+/// The methods take `&mut self` so that a model value may keep a workspace that it builds once
+/// and reuses for every evaluation (the spatial models do: [`crate::spatial`]); a model without
+/// one (the planar models) simply does not mutate. Results never depend on earlier calls. Whoever
+/// evaluates a model holds it mutably: the plant, each controller's nominal model and each
+/// observer its own value (clone a model to evaluate it from several places at once).
 pub trait Dynamics<const N: usize> {
     /// Writes the inertia matrix `D(q)` (kg·m²) for configuration `q` (rad).
-    fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>);
+    fn mass_matrix(&mut self, q: &Vector<N>, d: &mut Matrix<N>);
 
     /// Writes the Coriolis/centrifugal matrix `H(q, qdot)` (kg·m²/s).
-    fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>);
+    fn coriolis_matrix(&mut self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>);
 
     /// Writes both `D` and `H`; implementations may share work between them.
     fn mass_and_coriolis(
-        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         self.mass_matrix(q, d);
         self.coriolis_matrix(q, qdot, h);
@@ -28,7 +34,7 @@ pub trait Dynamics<const N: usize> {
     /// unchanged. The default forms `D` and `H` and solves by `LDLᵀ` ([`solve_spd`]); a model with
     /// a cheaper exact route (the articulated-body algorithm of a spatial robot) overrides it.
     fn acceleration(
-        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
         let mut d = Matrix::<N>::zeros();
         let mut h = Matrix::<N>::zeros();
@@ -40,20 +46,20 @@ pub trait Dynamics<const N: usize> {
     }
 }
 
-impl<const N: usize, M: Dynamics<N> + ?Sized> Dynamics<N> for &M {
-    fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
+impl<const N: usize, M: Dynamics<N> + ?Sized> Dynamics<N> for &mut M {
+    fn mass_matrix(&mut self, q: &Vector<N>, d: &mut Matrix<N>) {
         (**self).mass_matrix(q, d)
     }
-    fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
+    fn coriolis_matrix(&mut self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
         (**self).coriolis_matrix(q, qdot, h)
     }
     fn mass_and_coriolis(
-        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         (**self).mass_and_coriolis(q, qdot, d, h)
     }
     fn acceleration(
-        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
         (**self).acceleration(q, qdot, tau, qddot)
     }
@@ -76,7 +82,7 @@ fn check_finite<const N: usize>(v: &Vector<N>) -> Result<(), ModelError> {
 /// inputs or an inertia matrix that is not numerically positive definite; `qddot` is then left
 /// unchanged.
 pub fn forward_dynamics<const N: usize, M: Dynamics<N> + ?Sized>(
-    model: &M, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+    model: &mut M, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
 ) -> Result<(), ModelError> {
     check_finite(q)?;
     check_finite(qdot)?;
@@ -136,7 +142,7 @@ pub fn solve_spd<const N: usize>(a: &Matrix<N>, b: &mut Vector<N>) -> Result<(),
 
 /// Kinetic energy `1/2 qdot^T D(q) qdot` (J) of any model.
 pub fn kinetic_energy<const N: usize, M: Dynamics<N> + ?Sized>(
-    model: &M, q: &Vector<N>, qdot: &Vector<N>,
+    model: &mut M, q: &Vector<N>, qdot: &Vector<N>,
 ) -> f64 {
     let mut d = Matrix::<N>::zeros();
     model.mass_matrix(q, &mut d);
@@ -153,16 +159,16 @@ pub struct ScaledModel<M> {
 }
 
 impl<const N: usize, M: Dynamics<N>> Dynamics<N> for ScaledModel<M> {
-    fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
+    fn mass_matrix(&mut self, q: &Vector<N>, d: &mut Matrix<N>) {
         self.model.mass_matrix(q, d);
         *d *= self.kappa;
     }
-    fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
+    fn coriolis_matrix(&mut self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
         self.model.coriolis_matrix(q, qdot, h);
         *h *= self.kappa;
     }
     fn mass_and_coriolis(
-        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         self.model.mass_and_coriolis(q, qdot, d, h);
         *d *= self.kappa;

@@ -85,18 +85,18 @@ fn joint_trig(q: &Vector<3>) -> [(f64, f64); 3] {
 impl Dynamics<3> for TwoLinkClosedForm {
     // All three entry points use the same `joint_trig`, so that the separate matrices equal the
     // fused ones bit for bit (tested). Alone, three `cos` (or `sin`) calls would be ~10% cheaper.
-    fn mass_matrix(&self, q: &Vector<3>, d: &mut Matrix<3>) {
+    fn mass_matrix(&mut self, q: &Vector<3>, d: &mut Matrix<3>) {
         let [(_, c1), (_, c2), (_, c12)] = joint_trig(q);
         self.fill_mass(c1, c2, c12, d);
     }
 
-    fn coriolis_matrix(&self, q: &Vector<3>, qdot: &Vector<3>, h: &mut Matrix<3>) {
+    fn coriolis_matrix(&mut self, q: &Vector<3>, qdot: &Vector<3>, h: &mut Matrix<3>) {
         let [(s1, _), (s2, _), (s12, _)] = joint_trig(q);
         self.fill_coriolis(s1, s2, s12, qdot, h);
     }
 
     fn mass_and_coriolis(
-        &self, q: &Vector<3>, qdot: &Vector<3>, d: &mut Matrix<3>, h: &mut Matrix<3>,
+        &mut self, q: &Vector<3>, qdot: &Vector<3>, d: &mut Matrix<3>, h: &mut Matrix<3>,
     ) {
         let [(s1, c1), (s2, c2), (s12, c12)] = joint_trig(q);
         self.fill_mass(c1, c2, c12, d);

@@ -160,9 +160,10 @@ pub enum StepError {
 
 #[inline]
 fn rhs<const N: usize, P: Plant<N>>(
-    plant: &P, t: f64, x: &State<N>, tau: &Vector<N>, stats: &mut IntegratorStats,
+    plant: &mut P, t: f64, x: &State<N>, tau: &Vector<N>, stats: &mut IntegratorStats,
 ) -> Result<State<N>, StepError> {
-    rhs_with(plant, t, x, tau, &disturbance_at(plant, t), stats)
+    let tau_d = disturbance_at(plant, t);
+    rhs_with(plant, t, x, tau, &tau_d, stats)
 }
 
 /// The plant's disturbance torque at `t` (N·m).
@@ -176,7 +177,7 @@ fn disturbance_at<const N: usize, P: Plant<N>>(plant: &P, t: f64) -> Vector<N> {
 /// [`rhs`] with the disturbance torque at `t` already evaluated.
 #[inline]
 fn rhs_with<const N: usize, P: Plant<N>>(
-    plant: &P, t: f64, x: &State<N>, tau: &Vector<N>, tau_d: &Vector<N>,
+    plant: &mut P, t: f64, x: &State<N>, tau: &Vector<N>, tau_d: &Vector<N>,
     stats: &mut IntegratorStats,
 ) -> Result<State<N>, StepError> {
     let mut a = Vector::<N>::zeros();
@@ -237,8 +238,8 @@ impl<const N: usize> DisturbanceCarry<N> {
 /// four model evaluations but only two disturbance evaluations when steps follow each other.
 #[inline]
 pub fn rk4_step<const N: usize, P: Plant<N>>(
-    plant: &P, times: StepTimes, tau: &Vector<N>, x: &mut State<N>, stats: &mut IntegratorStats,
-    carry: &mut DisturbanceCarry<N>,
+    plant: &mut P, times: StepTimes, tau: &Vector<N>, x: &mut State<N>,
+    stats: &mut IntegratorStats, carry: &mut DisturbanceCarry<N>,
 ) -> Result<(), StepError> {
     let StepTimes { start: t, h, end } = times;
     let half = 0.5 * h;
@@ -305,7 +306,7 @@ const E7: f64 = -1.0 / 40.0;
 /// accepted state and may stop the integration.
 #[allow(clippy::too_many_arguments)]
 pub fn dopri5_interval<const N: usize, P: Plant<N>, E>(
-    plant: &P, t0: f64, t1: f64, tau: &Vector<N>, x: &mut State<N>, h: &mut f64, h_max: f64,
+    plant: &mut P, t0: f64, t1: f64, tau: &Vector<N>, x: &mut State<N>, h: &mut f64, h_max: f64,
     settings: &DopriSettings, stats: &mut IntegratorStats,
     mut after_step: impl FnMut(f64, &State<N>) -> Result<(), E>,
 ) -> Result<(), E>

@@ -46,7 +46,7 @@
 //! - [`error`]: [`InputError`], bad input as one type.
 //!
 //! The step loop allocates nothing and calls the plant, the integrator and the controller
-//! without dynamic dispatch (the controller sees its nominal model as `&dyn Dynamics`).
+//! without dynamic dispatch (the controller sees its nominal model as `&mut dyn Dynamics`).
 pub mod disturbance;
 pub mod error;
 pub mod hardware;

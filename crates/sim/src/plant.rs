@@ -19,7 +19,7 @@ pub trait Plant<const N: usize> {
     /// torque `tau_d` that [`Plant::disturbance`] gave for the stage time `t` (s). Fails on a
     /// non-finite input or an inertia matrix that is not positive definite.
     fn acceleration_with(
-        &self, t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, tau_d: &Vector<N>,
+        &mut self, t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, tau_d: &Vector<N>,
         qddot: &mut Vector<N>,
     ) -> Result<(), ModelError>;
 
@@ -27,11 +27,26 @@ pub trait Plant<const N: usize> {
     /// [`Plant::acceleration_with`] in one call.
     #[inline]
     fn acceleration(
-        &self, t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+        &mut self, t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
         let mut tau_d = Vector::<N>::zeros();
         self.disturbance(t, &mut tau_d);
         self.acceleration_with(t, q, qdot, tau, &tau_d, qddot)
+    }
+}
+
+impl<const N: usize, P: Plant<N> + ?Sized> Plant<N> for &mut P {
+    #[inline]
+    fn disturbance(&self, t: f64, out: &mut Vector<N>) {
+        (**self).disturbance(t, out)
+    }
+
+    #[inline]
+    fn acceleration_with(
+        &mut self, t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, tau_d: &Vector<N>,
+        qddot: &mut Vector<N>,
+    ) -> Result<(), ModelError> {
+        (**self).acceleration_with(t, q, qdot, tau, tau_d, qddot)
     }
 }
 
@@ -53,7 +68,7 @@ impl<const N: usize, M: Dynamics<N>, D: Disturbance<N>> Plant<N> for DisturbedPl
 
     #[inline]
     fn acceleration_with(
-        &self, _t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, tau_d: &Vector<N>,
+        &mut self, _t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, tau_d: &Vector<N>,
         qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
         // Same contract and arithmetic as `spacearm_model::forward_dynamics`, with the
@@ -108,21 +123,21 @@ mod tests {
 
     #[test]
     fn plant_is_the_model_crates_forward_dynamics_under_tau_plus_tau_d() {
-        let chain = chain5();
+        let mut chain = chain5();
         let q = Vector::<5>::new(0.3, -1.2, 0.7, 2.0, -0.4);
         let qdot = Vector::<5>::new(0.5, -0.3, 1.1, 0.2, -2.0);
         let tau = Vector::<5>::new(3.0, -1.0, 0.5, 0.2, -0.1);
         let (mut a, mut b) = (Vector::<5>::zeros(), Vector::<5>::zeros());
-        let quiet = DisturbedPlant {
-            model: &chain,
+        let mut quiet = DisturbedPlant {
+            model: chain.clone(),
             disturbance: crate::disturbance::NoDisturbance,
         };
         quiet.acceleration(0.0, &q, &qdot, &tau, &mut a).unwrap();
-        forward_dynamics(&chain, &q, &qdot, &tau, &mut b).unwrap();
+        forward_dynamics(&mut chain, &q, &qdot, &tau, &mut b).unwrap();
         assert_eq!(a, b);
         // tau_d(t) = (t, -t, 2t, 0, 1): the split and the one-call forms agree bit for bit.
-        let disturbed = DisturbedPlant {
-            model: &chain,
+        let mut disturbed = DisturbedPlant {
+            model: chain.clone(),
             disturbance: |t: f64| Vector::<5>::new(t, -t, 2.0 * t, 0.0, 1.0),
         };
         let mut tau_d = Vector::<5>::zeros();
@@ -136,15 +151,15 @@ mod tests {
             .acceleration(0.25, &q, &qdot, &tau, &mut c)
             .unwrap();
         assert_eq!(a, c);
-        forward_dynamics(&chain, &q, &qdot, &(tau + tau_d), &mut b).unwrap();
+        forward_dynamics(&mut chain, &q, &qdot, &(tau + tau_d), &mut b).unwrap();
         assert_eq!(a, b);
     }
 
     #[test]
     fn plant_rejects_non_finite_states() {
         let chain = chain5();
-        let plant = DisturbedPlant {
-            model: &chain,
+        let mut plant = DisturbedPlant {
+            model: chain,
             disturbance: crate::disturbance::NoDisturbance,
         };
         let mut q = Vector::<5>::zeros();

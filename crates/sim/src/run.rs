@@ -105,7 +105,7 @@ pub fn run_controller(scenario: &CheckedScenario, index: usize) -> RunOutcome {
     struct RunEntry(usize);
     impl SizeVisitor for RunEntry {
         type Output = RunOutcome;
-        fn visit<const N: usize, M: Dynamics<N> + Sync>(
+        fn visit<const N: usize, M: Dynamics<N> + Clone + Sync>(
             self, scenario: &CheckedScenario, built: &Built<N, M>,
         ) -> RunOutcome {
             let entry = &scenario.controllers()[self.0];
@@ -139,7 +139,7 @@ pub struct RunIdentity<'a> {
 /// Runs `controller` from `initial` on the scenario's built plant, nominal model and settings,
 /// with its reference, metrics and recording: exactly what a scenario's own entry gets. The
 /// caller may pass any [`Controller`] of the scenario's size (inside a [`SizeVisitor`]).
-pub fn run_with<const N: usize, M: Dynamics<N>, C: Controller<N>>(
+pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
     scenario: &CheckedScenario, built: &Built<N, M>, identity: RunIdentity<'_>, controller: &mut C,
     initial: State<N>,
 ) -> RunOutcome {
@@ -150,9 +150,11 @@ pub fn run_with<const N: usize, M: Dynamics<N>, C: Controller<N>>(
         .robot()
         .spatial()
         .map(|robot| BaseMotion::<N>::new(robot, scenario.record_every(), settings.periods()));
+    // The run's own plant and nominal model: each carries the workspace it evaluates on, reused
+    // over the whole run (the scenario's are shared by runs on other threads).
     let mut simulation = Simulation::new(
-        &built.plant,
-        &built.nominal,
+        built.plant.clone(),
+        built.nominal.clone(),
         controller,
         scenario.reference(),
         initial,

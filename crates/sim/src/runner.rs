@@ -355,11 +355,13 @@ pub struct RunStats {
 /// A sampled-data simulation in progress (docs/SPEC.md §4).
 ///
 /// Generic over the plant, the controller and the reference so that every RK4 stage and every
-/// control sample is a direct call; the controller sees its nominal model as `&dyn Dynamics`.
-/// Nothing is allocated after construction.
-pub struct Simulation<'a, const N: usize, P, C, R> {
-    plant: &'a P,
-    nominal: &'a dyn Dynamics<N>,
+/// control sample is a direct call; the controller sees its nominal model as `&mut dyn Dynamics`.
+/// The simulation holds the plant `P` and the nominal model `M` it runs (a caller that wants them
+/// back passes `&mut` ones): each evaluates on its own workspace, built before the run and reused
+/// by every stage and sample. Nothing is allocated after construction.
+pub struct Simulation<'a, const N: usize, P, M, C, R> {
+    plant: P,
+    nominal: M,
     controller: &'a mut C,
     reference: &'a R,
     settings: SimSettings<N>,
@@ -378,17 +380,18 @@ pub struct Simulation<'a, const N: usize, P, C, R> {
     hardware: Hardware<N>,
 }
 
-impl<'a, const N: usize, P, C, R> Simulation<'a, N, P, C, R>
+impl<'a, const N: usize, P, M, C, R> Simulation<'a, N, P, M, C, R>
 where
     P: Plant<N>,
+    M: Dynamics<N>,
     C: Controller<N>,
     R: ReferenceSignal<N>,
 {
     /// Sets up a run from `initial` at `t = 0`. The controller is used as it is (call `reset`
     /// first to rerun one).
     pub fn new(
-        plant: &'a P, nominal: &'a dyn Dynamics<N>, controller: &'a mut C, reference: &'a R,
-        initial: State<N>, settings: SimSettings<N>,
+        plant: P, nominal: M, controller: &'a mut C, reference: &'a R, initial: State<N>,
+        settings: SimSettings<N>,
     ) -> Self {
         let zero = Vector::<N>::zeros();
         let dopri_h = settings.dt;
@@ -509,7 +512,7 @@ where
             };
             let mut tau = s.tau;
             self.controller
-                .update(&input, self.nominal, period, &mut tau)
+                .update(&input, &mut self.nominal, period, &mut tau)
                 .map_err(|source| StopError::Controller { t, source })?;
             if let Some(limit) = &self.settings.torque_limit {
                 for i in 0..N {
@@ -563,7 +566,7 @@ where
                         },
                     };
                     rk4_step(
-                        self.plant,
+                        &mut self.plant,
                         times,
                         &tau,
                         &mut self.state,
@@ -577,7 +580,7 @@ where
             Integrator::Dopri5(d) => {
                 let t1 = settings.sample_time(k + 1);
                 dopri5_interval(
-                    self.plant,
+                    &mut self.plant,
                     t0,
                     t1,
                     &tau,

@@ -15,9 +15,9 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 use spacearm_model::spatial::chart::{attitude_from_error, right_jacobian};
 use spacearm_model::spatial::{
-    AttitudeControlled, FreeFloating, Mat3, SpatialData, SpatialInertia, SpatialModel, Vec3, crba,
-    factorize, kinematics, normalize_quaternion, quaternion_rate, quaternion_to_rotation,
-    zero_momentum_base_twist,
+    AttitudeControlled, FreeFloating, Mat3, ReducedData, SpatialData, SpatialInertia, SpatialModel,
+    Vec3, crba, factorize, kinematics, normalize_quaternion, quaternion_rate,
+    quaternion_to_rotation, zero_momentum_base_twist,
 };
 use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
 use spacearm_urdf::Robot;
@@ -202,6 +202,7 @@ impl SpatialRobot {
         SpatialDynamics {
             robot: Arc::clone(&self.robot),
             base: self.base,
+            workspace: Box::new(ReducedData::new()),
         }
     }
 
@@ -266,11 +267,23 @@ fn controlled_count(joints: usize, base: BaseMode) -> usize {
 
 /// A spatial robot's model as the plant and the controllers see it (docs/SPEC.md §7.3–7.4): the
 /// free-floating joint-space model at zero momentum, or the attitude-controlled model in the
-/// rotation-vector chart centred on the world frame. Owns its (shared) rigid-body model.
-#[derive(Clone, Debug)]
+/// rotation-vector chart centred on the world frame. Shares its rigid-body model and owns the
+/// workspace it evaluates on, built once with the value (a clone gets its own copy) and reused by
+/// every evaluation.
+#[derive(Clone)]
 pub struct SpatialDynamics {
     robot: Arc<Robot>,
     base: BaseMode,
+    workspace: Box<ReducedData>,
+}
+
+impl std::fmt::Debug for SpatialDynamics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SpatialDynamics")
+            .field("robot", &self.robot)
+            .field("base", &self.base)
+            .finish_non_exhaustive()
+    }
 }
 
 impl PartialEq for SpatialDynamics {
@@ -293,18 +306,19 @@ impl SpatialDynamics {
         self.base
     }
 
-    /// Runs `f` on the reduced model of the mode for `N` coordinates; `None` when `N` does not
-    /// fit the robot (which a checked scenario rules out).
+    /// Runs `f` on the reduced model of the mode for `N` coordinates, on this value's workspace;
+    /// `None` when `N` does not fit the robot (which a checked scenario rules out).
     #[inline]
-    fn with<const N: usize, R>(&self, f: impl FnOnce(&dyn Dynamics<N>) -> R) -> Option<R> {
+    fn with<const N: usize, R>(&mut self, f: impl FnOnce(&mut dyn Dynamics<N>) -> R) -> Option<R> {
+        let (model, workspace) = (&self.robot.model, &mut *self.workspace);
         match self.base {
-            BaseMode::FreeFloating => FreeFloating::<N>::new(&self.robot.model)
+            BaseMode::FreeFloating => FreeFloating::<N, _>::with_workspace(model, workspace)
                 .ok()
-                .map(|m| f(&m)),
+                .map(|mut m| f(&mut m)),
             BaseMode::AttitudeControlled => {
-                AttitudeControlled::<N>::new(&self.robot.model, IDENTITY)
+                AttitudeControlled::<N, _>::with_workspace(model, IDENTITY, workspace)
                     .ok()
-                    .map(|m| f(&m))
+                    .map(|mut m| f(&mut m))
             }
         }
     }
@@ -313,12 +327,12 @@ impl SpatialDynamics {
 impl<const N: usize> Dynamics<N> for SpatialDynamics {
     // A size that does not fit the robot (ruled out by a checked scenario) gives NaN, which the
     // runner stops on, rather than stale values.
-    fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
+    fn mass_matrix(&mut self, q: &Vector<N>, d: &mut Matrix<N>) {
         if self.with::<N, _>(|m| m.mass_matrix(q, d)).is_none() {
             d.fill(f64::NAN);
         }
     }
-    fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
+    fn coriolis_matrix(&mut self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
         if self
             .with::<N, _>(|m| m.coriolis_matrix(q, qdot, h))
             .is_none()
@@ -327,7 +341,7 @@ impl<const N: usize> Dynamics<N> for SpatialDynamics {
         }
     }
     fn mass_and_coriolis(
-        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         if self
             .with::<N, _>(|m| m.mass_and_coriolis(q, qdot, d, h))
@@ -338,7 +352,7 @@ impl<const N: usize> Dynamics<N> for SpatialDynamics {
         }
     }
     fn acceleration(
-        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
         self.with::<N, _>(|m| m.acceleration(q, qdot, tau, qddot))
             .unwrap_or(Err(ModelError::NotPositiveDefinite))
@@ -561,7 +575,7 @@ mod tests {
     fn a_size_that_does_not_fit_gives_nan_not_stale_values() {
         let robot =
             SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot").unwrap();
-        let model = robot.dynamics();
+        let mut model = robot.dynamics();
         // 7 joints: 5 coordinates fit neither mode.
         let (mut d, mut h) = (Matrix::<5>::identity(), Matrix::<5>::identity());
         let (q, mut qddot) = (Vector::<5>::zeros(), Vector::<5>::zeros());
@@ -571,7 +585,7 @@ mod tests {
         // The fitting size gives the free-floating model's matrices, each on its own.
         let q = Vector::<7>::from_fn(|i, _| 0.1 * (i as f64 + 1.0));
         let qdot = Vector::<7>::from_fn(|i, _| 0.3 - 0.05 * i as f64);
-        let exact = FreeFloating::<7>::new(robot.model()).unwrap();
+        let mut exact = FreeFloating::<7>::new(robot.model()).unwrap();
         let (mut d7, mut h7) = (Matrix::<7>::zeros(), Matrix::<7>::zeros());
         let (mut d_ref, mut h_ref) = (Matrix::<7>::zeros(), Matrix::<7>::zeros());
         model.mass_matrix(&q, &mut d7);

@@ -49,8 +49,8 @@ static GLOBAL: Counting = Counting;
 fn allocations_during_run(duration: f64, integrator: Integrator) -> u64 {
     let model = TwoLinkClosedForm::new(ChainParams::paper());
     let disturbance = DisturbanceModel::compile(&[DisturbanceTerm::Paper], 3, "d").unwrap();
-    let plant = DisturbedPlant { model, disturbance };
-    let nominal = ScaledModel { model, kappa: 0.8 };
+    let mut plant = DisturbedPlant { model, disturbance };
+    let mut nominal = ScaledModel { model, kappa: 0.8 };
     let mut controller = AnyController::<3>::new(&ControllerConfig::default()).unwrap();
     let reference = Reference::paper();
     let settings = SimSettings::new(duration, 1e-4, 1e-4, integrator).unwrap();
@@ -58,8 +58,8 @@ fn allocations_during_run(duration: f64, integrator: Integrator) -> u64 {
     let mut recorder = Recorder::new(10, settings.periods());
     let mut metrics = MetricsObserver::<3>::new(MetricSettings::for_duration(duration));
     let mut sim = Simulation::new(
-        &plant,
-        &nominal,
+        &mut plant,
+        &mut nominal,
         &mut controller,
         &reference,
         initial,

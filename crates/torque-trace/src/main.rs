@@ -30,7 +30,7 @@ fn disturbance(t: f64) -> Vector<3> {
 
 /// `(qdot, qddot)` of the plant under the held torque plus the disturbance at `t`.
 fn derivative(
-    plant: &TwoLinkClosedForm, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>,
+    plant: &mut TwoLinkClosedForm, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>,
 ) -> (Vector<3>, Vector<3>) {
     let mut qddot = Vector::<3>::zeros();
     let total = tau + disturbance(t);
@@ -49,8 +49,8 @@ fn fnv1a(hash: u64, words: &[u64]) -> u64 {
 }
 
 fn main() {
-    let plant = TwoLinkClosedForm::new(ChainParams::paper());
-    let nominal = ScaledModel {
+    let mut plant = TwoLinkClosedForm::new(ChainParams::paper());
+    let mut nominal = ScaledModel {
         model: plant,
         kappa: 0.8,
     };
@@ -77,29 +77,32 @@ fn main() {
                 qdot_d: Vector::<3>::repeat(0.1 * cos(t)),
                 qddot_d: Vector::<3>::repeat(-0.1 * sin(t)),
             };
-            if controller.update(&input, &nominal, TC, &mut tau).is_err() {
+            if controller
+                .update(&input, &mut nominal, TC, &mut tau)
+                .is_err()
+            {
                 break;
             }
             hash = fnv1a(hash, tau.map(f64::to_bits).as_slice());
             steps += 1;
             // One RK4 step of the plant under the held torque.
             let h = TC;
-            let (k1q, k1v) = derivative(&plant, t, &q, &qdot, &tau);
+            let (k1q, k1v) = derivative(&mut plant, t, &q, &qdot, &tau);
             let (k2q, k2v) = derivative(
-                &plant,
+                &mut plant,
                 t + h / 2.0,
                 &(q + k1q * (h / 2.0)),
                 &(qdot + k1v * (h / 2.0)),
                 &tau,
             );
             let (k3q, k3v) = derivative(
-                &plant,
+                &mut plant,
                 t + h / 2.0,
                 &(q + k2q * (h / 2.0)),
                 &(qdot + k2v * (h / 2.0)),
                 &tau,
             );
-            let (k4q, k4v) = derivative(&plant, t + h, &(q + k3q * h), &(qdot + k3v * h), &tau);
+            let (k4q, k4v) = derivative(&mut plant, t + h, &(q + k3q * h), &(qdot + k3v * h), &tau);
             q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
             qdot += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
         }

@@ -98,7 +98,7 @@ fn joint_torques<const N: usize>(file: &str) {
     // reduced inertia at the start, so every joint moves by about half a radian at up to a few
     // tenths of rad/s, as an arm would (plain sinusoidal torques spin the light wrists up until
     // RK4's error grows with them).
-    let ff = FreeFloating::<N>::new(&robot.model).unwrap();
+    let mut ff = FreeFloating::<N>::new(&robot.model).unwrap();
     let q0 = start::<N>().q;
     let mut d0 = Matrix::<N>::zeros();
     ff.mass_matrix(&q0, &mut d0);

@@ -90,8 +90,8 @@ fn spec_vectors() -> Vec<([f64; 3], [f64; 3], [[f64; 3]; 3], [[f64; 3]; 3])> {
 #[test]
 fn inertia_and_coriolis_match_the_planar_model_and_spec_vectors() {
     let robot = paper();
-    let model = AttitudeControlled::<5>::new(&robot.model, [1.0, 0.0, 0.0, 0.0]).unwrap();
-    let planar = PlanarChain::<3>::new(ChainParams::paper());
+    let mut model = AttitudeControlled::<5>::new(&robot.model, [1.0, 0.0, 0.0, 0.0]).unwrap();
+    let mut planar = PlanarChain::<3>::new(ChainParams::paper());
     let mut worst: f64 = 0.0;
     let mut check = |q: Vector<3>, qd: Vector<3>, spec: Option<(Matrix<3>, Matrix<3>)>| {
         let (mut d, mut h) = (Matrix::<5>::zeros(), Matrix::<5>::zeros());
@@ -144,11 +144,11 @@ fn torques(t: f64) -> Vector<3> {
 }
 
 fn rk4<const N: usize, M: Dynamics<N>>(
-    m: &M, q: &mut Vector<N>, v: &mut Vector<N>, tau: &Vector<N>, dt: f64,
+    m: &mut M, q: &mut Vector<N>, v: &mut Vector<N>, tau: &Vector<N>, dt: f64,
 ) {
-    let acc = |q: &Vector<N>, v: &Vector<N>| {
+    let mut acc = |q: &Vector<N>, v: &Vector<N>| {
         let mut a = Vector::<N>::zeros();
-        forward_dynamics(m, q, v, tau, &mut a).unwrap();
+        forward_dynamics(&mut *m, q, v, tau, &mut a).unwrap();
         a
     };
     let a1 = acc(q, v);
@@ -165,8 +165,8 @@ fn rk4<const N: usize, M: Dynamics<N>>(
 #[test]
 fn ten_second_open_loop_trajectory_matches_the_planar_model() {
     let robot = paper();
-    let chart = AttitudeControlled::<5>::new(&robot.model, [1.0, 0.0, 0.0, 0.0]).unwrap();
-    let planar = PlanarChain::<3>::new(ChainParams::paper());
+    let mut chart = AttitudeControlled::<5>::new(&robot.model, [1.0, 0.0, 0.0, 0.0]).unwrap();
+    let mut planar = PlanarChain::<3>::new(ChainParams::paper());
     let dt = 1e-3;
     let steps = 10_000;
     let q0 = Vector::<3>::new(0.2, 2.6, 1.3);
@@ -189,8 +189,8 @@ fn ten_second_open_loop_trajectory_matches_the_planar_model() {
     let (mut worst_chart, mut worst_full): (f64, f64) = (0.0, 0.0);
     for step in 0..steps {
         let tau = torques(step as f64 * dt);
-        rk4(&planar, &mut qp, &mut vp, &tau, dt);
-        rk4(&chart, &mut x, &mut xd, &embed(&tau), dt);
+        rk4(&mut planar, &mut qp, &mut vp, &tau, dt);
+        rk4(&mut chart, &mut x, &mut xd, &embed(&tau), dt);
         let efforts = Efforts {
             base_force: Vector3::zeros(),
             base_torque: Vector3::new(0.0, 0.0, tau[0]),

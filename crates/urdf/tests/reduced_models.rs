@@ -35,7 +35,8 @@ fn max_abs<const N: usize>(m: &Matrix<N>) -> f64 {
 
 /// Returns the largest skew defect and `|H q̇ - c|` relative errors seen.
 fn check<const N: usize, M: Dynamics<N>>(
-    model: &M, bias: impl Fn(&Vector<N>, &Vector<N>) -> Vector<N>, angles: usize, rng: &mut Lcg,
+    model: &mut M, mut bias: impl FnMut(&Vector<N>, &Vector<N>) -> Vector<N>, angles: usize,
+    rng: &mut Lcg,
 ) -> (f64, f64) {
     let (mut skew_worst, mut bias_worst) = (0.0f64, 0.0f64);
     for _ in 0..50 {
@@ -74,13 +75,15 @@ fn check<const N: usize, M: Dynamics<N>>(
 fn seven_joint_reduced_models() {
     let robot = load("satellite-7dof.urdf");
     let mut rng = Lcg(3);
-    let ff = FreeFloating::<7>::new(&robot.model).unwrap();
-    let (s, b) = check(&ff, |q, qd| ff.bias(q, qd), 0, &mut rng);
+    let mut ff = FreeFloating::<7>::new(&robot.model).unwrap();
+    let mut other = ff.clone();
+    let (s, b) = check(&mut ff, |q, qd| other.bias(q, qd), 0, &mut rng);
     println!(
         "7-joint free floating: skew defect (central differences) {s:.1e}, |H q̇ - c*| {b:.1e}"
     );
-    let att = AttitudeControlled::<10>::new(&robot.model, [1.0, 0.0, 0.0, 0.0]).unwrap();
-    let (s, b) = check(&att, |x, xd| att.bias(x, xd), 3, &mut rng);
+    let mut att = AttitudeControlled::<10>::new(&robot.model, [1.0, 0.0, 0.0, 0.0]).unwrap();
+    let mut other = att.clone();
+    let (s, b) = check(&mut att, |x, xd| other.bias(x, xd), 3, &mut rng);
     println!("7-joint attitude controlled: skew defect {s:.1e}, |H ẋ - c| {b:.1e}");
 }
 
@@ -88,10 +91,12 @@ fn seven_joint_reduced_models() {
 fn dual_arm_reduced_models() {
     let robot = load("satellite-dual-arm.urdf");
     let mut rng = Lcg(4);
-    let ff = FreeFloating::<13>::new(&robot.model).unwrap();
-    let (s, b) = check(&ff, |q, qd| ff.bias(q, qd), 0, &mut rng);
+    let mut ff = FreeFloating::<13>::new(&robot.model).unwrap();
+    let mut other = ff.clone();
+    let (s, b) = check(&mut ff, |q, qd| other.bias(q, qd), 0, &mut rng);
     println!("dual-arm free floating: skew defect {s:.1e}, |H q̇ - c*| {b:.1e}");
-    let att = AttitudeControlled::<16>::new(&robot.model, [1.0, 0.0, 0.0, 0.0]).unwrap();
-    let (s, b) = check(&att, |x, xd| att.bias(x, xd), 3, &mut rng);
+    let mut att = AttitudeControlled::<16>::new(&robot.model, [1.0, 0.0, 0.0, 0.0]).unwrap();
+    let mut other = att.clone();
+    let (s, b) = check(&mut att, |x, xd| other.bias(x, xd), 3, &mut rng);
     println!("dual-arm attitude controlled: skew defect {s:.1e}, |H ẋ - c| {b:.1e}");
 }

@@ -101,13 +101,13 @@ impl Case3 {
     pub fn step(&mut self) {
         let input = self.input();
         self.controller
-            .update(&input, &self.nominal, PERIOD, &mut self.tau)
+            .update(&input, &mut self.nominal, PERIOD, &mut self.tau)
             .expect("controller update");
         let (h, t) = (PERIOD, input.t);
         let (d1, d2, d4) = (disturbance(t), disturbance(t + 0.5 * h), disturbance(t + h));
-        let accel = |q: &Vector<3>, qd: &Vector<3>, tau_d: &Vector<3>| {
+        let mut accel = |q: &Vector<3>, qd: &Vector<3>, tau_d: &Vector<3>| {
             let mut a = Vector::<3>::zeros();
-            forward_dynamics(&self.plant, q, qd, &(self.tau + tau_d), &mut a)
+            forward_dynamics(&mut self.plant, q, qd, &(self.tau + tau_d), &mut a)
                 .expect("plant dynamics");
             a
         };

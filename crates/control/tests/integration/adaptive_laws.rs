@@ -17,10 +17,10 @@ fn wnn_step_matches_spec_by_hand() {
     //   node 26, centre (1, 1, 1):  z = (-0.5, 0, 0),  omega = 0.75 e^-0.125 = 0.6618726769384466
     //   node 0, centre (-1, -1, -1): z = (0.5, 1, 1),   omega = 0 (f(1) = 0)
     // N_hat: 20 + Tc nN (5/3) s^2 = 20 + 1/6000.
-    let plant = paper_robot();
+    let mut plant = paper_robot();
     let mut c = NftsmcWnn::<3>::from_config(&NftsmcWnnConfig::default()).unwrap();
     let mut tau = Vector::<3>::zeros();
-    c.update(&unit_rate_sample(), &plant, 0.01, &mut tau)
+    c.update(&unit_rate_sample(), &mut plant, 0.01, &mut tau)
         .unwrap();
     for (i, w0) in [0.1, 0.2, 0.5].into_iter().enumerate() {
         let w = c.bound().weights(i);
@@ -51,10 +51,10 @@ fn wnn_step_matches_spec_by_hand() {
 fn rbf_step_matches_spec_by_hand() {
     // Gaussian node 13: omega = exp(-(0 + 0.25 + 0.25) / 2) = e^-0.25 = 0.7788007830714049;
     // node 0, centre (-1, -1, -1): |x - c|^2 = 1 + 4 + 4 = 9, omega = e^-(9/8) = 0.32465246735834974.
-    let plant = paper_robot();
+    let mut plant = paper_robot();
     let mut c = NftsmcRbf::<3>::from_config(&NftsmcRbfConfig::default()).unwrap();
     let mut tau = Vector::<3>::zeros();
-    c.update(&unit_rate_sample(), &plant, 0.01, &mut tau)
+    c.update(&unit_rate_sample(), &mut plant, 0.01, &mut tau)
         .unwrap();
     let w = c.bound().weights(0);
     assert_relative_eq!(w[13], 0.1 + 0.7788007830714049 / 6000.0, epsilon = 1e-15);
@@ -64,19 +64,19 @@ fn rbf_step_matches_spec_by_hand() {
 #[test]
 fn weights_stay_finite_over_a_long_uncertain_run() {
     // Case 3/4 conditions: kappa = 0.8 and docs/SPEC.md's disturbance, 20 s at Tc = 1e-4 s.
-    let nominal = ScaledModel {
+    let mut nominal = ScaledModel {
         model: paper_robot(),
         kappa: 0.8,
     };
-    let opts = Run {
+    let mut opts = Run {
         q0: Vector::<3>::new(2.0, 2.0, 2.0),
         t_end: 20.0,
         period: 1e-4,
-        nominal: &nominal,
+        nominal: &mut nominal,
         disturbance: true,
     };
     let mut wnn = NftsmcWnn::<3>::from_config(&NftsmcWnnConfig::default()).unwrap();
-    let out = run(&mut wnn, &opts, |_, _, _, _| {}).unwrap();
+    let out = run(&mut wnn, &mut opts, |_, _, _, _| {}).unwrap();
     println!(
         "nftsmc_wnn, kappa = 0.8 + tau_d: t_c = {:?}",
         out.last_above
@@ -87,7 +87,7 @@ fn weights_stay_finite_over_a_long_uncertain_run() {
         assert!(out.max_after_5s[i] < 1e-3);
     }
     let mut rbf = NftsmcRbf::<3>::from_config(&NftsmcRbfConfig::default()).unwrap();
-    let out = run(&mut rbf, &opts, |_, _, _, _| {}).unwrap();
+    let out = run(&mut rbf, &mut opts, |_, _, _, _| {}).unwrap();
     println!(
         "nftsmc_rbf, kappa = 0.8 + tau_d: t_c = {:?}",
         out.last_above
@@ -157,7 +157,7 @@ fn leakage_bounds_the_weights_under_persistent_excitation() {
 
 #[test]
 fn projection_keeps_weights_and_gain_in_bounds_in_closed_loop() {
-    let plant = paper_robot();
+    let mut plant = paper_robot();
     let mut config = NftsmcWnnConfig::default();
     config.wnn.weight_min = Some(0.0);
     config.wnn.weight_max = Some(0.55);
@@ -165,15 +165,15 @@ fn projection_keeps_weights_and_gain_in_bounds_in_closed_loop() {
     config.wnn.learning_rate = 10.0; // adapt hard so that the bounds are reached
     config.wnn.n_learning_rate = 1.0;
     let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
-    let opts = Run {
+    let mut opts = Run {
         q0: Vector::<3>::new(2.0, 2.0, 2.0),
         t_end: 6.0,
         period: 1e-4,
-        nominal: &plant,
+        nominal: &mut plant,
         disturbance: true,
     };
     let mut hit_top = false;
-    let out = run(&mut c, &opts, |_, _, _, c| {
+    let out = run(&mut c, &mut opts, |_, _, _, c| {
         for i in 0..3 {
             for &w in c.bound().weights(i) {
                 assert!((0.0..=0.55).contains(&w));

@@ -21,16 +21,16 @@ fn controller(freeze: bool) -> NftsmcWnn<3> {
 /// Weight norms and `N_hat` after each of the first `samples` control periods.
 fn learning(freeze: bool, samples: usize) -> Vec<(Vector<3>, Vector<3>, u64)> {
     let mut c = controller(freeze);
-    let nominal = paper_robot();
-    let opts = Run {
+    let mut nominal = paper_robot();
+    let mut opts = Run {
         q0: Vector::<3>::new(2.0, 2.0, 2.0),
         t_end: samples as f64 * 1e-3,
         period: 1e-3,
-        nominal: &nominal,
+        nominal: &mut nominal,
         disturbance: false,
     };
     let mut seen = Vec::new();
-    run(&mut c, &opts, |_, _, _, c: &NftsmcWnn<3>| {
+    run(&mut c, &mut opts, |_, _, _, c: &NftsmcWnn<3>| {
         let s = c.signals();
         seen.push((s.weight_norm.unwrap(), s.n_hat.unwrap(), s.torque_clips));
     })

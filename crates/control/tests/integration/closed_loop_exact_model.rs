@@ -11,12 +11,12 @@ use spacearm_model::Vector;
 
 #[test]
 fn every_controller_converges_within_5_s_and_stays() {
-    let plant = paper_robot();
-    let opts = Run {
+    let mut plant = paper_robot();
+    let mut opts = Run {
         q0: Vector::<3>::new(2.0, 2.0, 2.0),
         t_end: 20.0,
         period: 1e-4,
-        nominal: &plant,
+        nominal: &mut plant,
         disturbance: false,
     };
     println!(
@@ -27,7 +27,7 @@ fn every_controller_converges_within_5_s_and_stays() {
         let config = ControllerConfig::default_for(kind).unwrap();
         let mut controller = AnyController::<3>::new(&config).unwrap();
         assert_eq!(controller.kind(), kind);
-        let out = run(&mut controller, &opts, |_, _, tau, _| {
+        let out = run(&mut controller, &mut opts, |_, _, tau, _| {
             assert!(tau.iter().all(|x| x.is_finite()));
         })
         .unwrap_or_else(|e| panic!("{kind}: {e}"));

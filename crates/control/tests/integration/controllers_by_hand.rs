@@ -62,7 +62,7 @@ fn surface_and_equivalent(x: &ControlInput<3>) -> (Vector<3>, Vector<3>) {
     (s, v_eq)
 }
 
-fn d_and_h(plant: &TwoLinkClosedForm, x: &ControlInput<3>) -> (Matrix<3>, Matrix<3>) {
+fn d_and_h(plant: &mut TwoLinkClosedForm, x: &ControlInput<3>) -> (Matrix<3>, Matrix<3>) {
     let mut d = Matrix::<3>::zeros();
     let mut h = Matrix::<3>::zeros();
     plant.mass_and_coriolis(&x.q, &x.qdot, &mut d, &mut h);
@@ -82,17 +82,17 @@ fn assert_torque(got: &Vector<3>, expected: &Vector<3>, what: &str) {
 
 #[test]
 fn hosmc_two_samples_by_hand() {
-    let plant = paper_robot();
+    let mut plant = paper_robot();
     let mut c = AnyController::<3>::new(&ControllerConfig::default_for("hosmc").unwrap()).unwrap();
     let (k1, k2) = (10.0, 20.0);
     let mut z = Vector::<3>::zeros();
     for (k, x) in inputs().iter().enumerate() {
         let (s, v_eq) = surface_and_equivalent(x);
-        let (d, h) = d_and_h(&plant, x);
+        let (d, h) = d_and_h(&mut plant, x);
         let v = Vector::<3>::from_fn(|i, _| v_eq[i] - k1 * sig(s[i], 0.5) + z[i]);
         let expected = d * v + h * x.qdot;
         let mut tau = Vector::<3>::zeros();
-        c.update(x, &plant, TC, &mut tau).unwrap();
+        c.update(x, &mut plant, TC, &mut tau).unwrap();
         assert_torque(&tau, &expected, &format!("HOSMC sample {k}"));
         z -= Vector::<3>::from_fn(|i, _| TC * k2 * sgn(s[i]));
         let sig = c.signals();
@@ -112,14 +112,14 @@ fn hosmc_two_samples_by_hand() {
     let (mut first, mut again) = (Vector::<3>::zeros(), Vector::<3>::zeros());
     let mut fresh =
         AnyController::<3>::new(&ControllerConfig::default_for("hosmc").unwrap()).unwrap();
-    fresh.update(&x0, &plant, TC, &mut first).unwrap();
-    c.update(&x0, &plant, TC, &mut again).unwrap();
+    fresh.update(&x0, &mut plant, TC, &mut first).unwrap();
+    c.update(&x0, &mut plant, TC, &mut again).unwrap();
     assert_eq!(again, first);
 }
 
 #[test]
 fn nftsmc_do_two_samples_by_hand() {
-    let plant = paper_robot();
+    let mut plant = paper_robot();
     let mut c =
         AnyController::<3>::new(&ControllerConfig::default_for("nftsmc_do").unwrap()).unwrap();
     let (l, eps, n) = (50.0, 0.5, 20.0);
@@ -127,11 +127,11 @@ fn nftsmc_do_two_samples_by_hand() {
 
     // Sample 0: Gamma_hat(0) = 0.
     let (s0, v_eq0) = surface_and_equivalent(&x0);
-    let (d0, h0) = d_and_h(&plant, &x0);
+    let (d0, h0) = d_and_h(&mut plant, &x0);
     let v0 = Vector::<3>::from_fn(|i, _| v_eq0[i] - eps * sgn(s0[i]) - n * s0[i]);
     let tau0_expected = d0 * v0 + h0 * x0.qdot;
     let mut tau0 = Vector::<3>::zeros();
-    c.update(&x0, &plant, TC, &mut tau0).unwrap();
+    c.update(&x0, &mut plant, TC, &mut tau0).unwrap();
     assert_torque(&tau0, &tau0_expected, "NFTSMC-DO sample 0");
     let sig0 = c.signals();
     assert_eq!(sig0.disturbance_estimate.unwrap(), Vector::<3>::zeros());
@@ -150,11 +150,11 @@ fn nftsmc_do_two_samples_by_hand() {
 
     // Sample 1: the estimate enters the bracket in place of rho.
     let (s1, v_eq1) = surface_and_equivalent(&x1);
-    let (d1, h1) = d_and_h(&plant, &x1);
+    let (d1, h1) = d_and_h(&mut plant, &x1);
     let v1 = Vector::<3>::from_fn(|i, _| v_eq1[i] - gamma1[i] - eps * sgn(s1[i]) - n * s1[i]);
     let tau1_expected = d1 * v1 + h1 * x1.qdot;
     let mut tau1 = Vector::<3>::zeros();
-    c.update(&x1, &plant, TC, &mut tau1).unwrap();
+    c.update(&x1, &mut plant, TC, &mut tau1).unwrap();
     assert_torque(&tau1, &tau1_expected, "NFTSMC-DO sample 1");
     let estimate = c.signals().disturbance_estimate.unwrap();
     for i in 0..3 {
@@ -168,7 +168,7 @@ fn nftsmc_do_two_samples_by_hand() {
     // A reset starts the observer again from Gamma_hat = 0: sample 0's torque, bit for bit.
     c.reset();
     let mut again = Vector::<3>::zeros();
-    c.update(&x0, &plant, TC, &mut again).unwrap();
+    c.update(&x0, &mut plant, TC, &mut again).unwrap();
     assert_eq!(again, tau0);
     assert_eq!(
         c.signals().disturbance_estimate.unwrap(),
@@ -178,7 +178,7 @@ fn nftsmc_do_two_samples_by_hand() {
 
 #[test]
 fn computed_torque_pd_by_hand_with_per_coordinate_gains() {
-    let plant = paper_robot();
+    let mut plant = paper_robot();
     let (kp, kd) = ([25.0, 4.0, 9.0], [10.0, 3.0, 0.5]);
     let config = ControllerConfig::ComputedTorquePd(ComputedTorquePdConfig {
         gains: PdGains {
@@ -189,12 +189,12 @@ fn computed_torque_pd_by_hand_with_per_coordinate_gains() {
     });
     let mut c = AnyController::<3>::new(&config).unwrap();
     for x in inputs() {
-        let (d, h) = d_and_h(&plant, &x);
+        let (d, h) = d_and_h(&mut plant, &x);
         let v = Vector::<3>::from_fn(|i, _| {
             x.qddot_d[i] - kd[i] * (x.qdot[i] - x.qdot_d[i]) - kp[i] * (x.q[i] - x.q_d[i])
         });
         let mut tau = Vector::<3>::zeros();
-        c.update(&x, &plant, TC, &mut tau).unwrap();
+        c.update(&x, &mut plant, TC, &mut tau).unwrap();
         assert_torque(&tau, &(d * v + h * x.qdot), "PD");
     }
 }
@@ -225,7 +225,7 @@ fn empty_slots_contribute_nothing() {
     use spacearm_control::{
         ConstantPlusProportional, Nftsm, NoBound, NoGain, NoObserver, SlidingModeController,
     };
-    let plant = paper_robot();
+    let mut plant = paper_robot();
     let mut c = SlidingModeController::<3, _, _, _, _, _>::from_parts(
         Nftsm::default(),
         ConstantPlusProportional::default(),
@@ -237,10 +237,10 @@ fn empty_slots_contribute_nothing() {
     let eps = 0.5;
     for x in inputs() {
         let (s, v_eq) = surface_and_equivalent(&x);
-        let (d, h) = d_and_h(&plant, &x);
+        let (d, h) = d_and_h(&mut plant, &x);
         let v = Vector::<3>::from_fn(|i, _| v_eq[i] - eps * sgn(s[i]));
         let mut tau = Vector::<3>::zeros();
-        c.update(&x, &plant, TC, &mut tau).unwrap();
+        c.update(&x, &mut plant, TC, &mut tau).unwrap();
         assert_torque(&tau, &(d * v + h * x.qdot), "empty slots");
         let sig = c.signals();
         assert_eq!(sig.s.unwrap(), s);

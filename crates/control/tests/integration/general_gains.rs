@@ -136,7 +136,7 @@ fn wnn_step_at_s_of_a_third_and_minus_two() {
         };
         let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
         let mut tau = Vector::<3>::zeros();
-        c.update(&input(&errors()), &paper_robot(), tc, &mut tau)
+        c.update(&input(&errors()), &mut paper_robot(), tc, &mut tau)
             .unwrap();
         let s = c.signals().s.unwrap();
         for (i, &(e, ed)) in errors().iter().enumerate() {
@@ -163,7 +163,7 @@ fn rbf_step_at_s_of_a_third_and_minus_two() {
         };
         let mut c = NftsmcRbf::<3>::from_config(&config).unwrap();
         let mut tau = Vector::<3>::zeros();
-        c.update(&input(&errors()), &paper_robot(), tc, &mut tau)
+        c.update(&input(&errors()), &mut paper_robot(), tc, &mut tau)
             .unwrap();
         check_step(
             |i| c.bound().weights(i).to_vec(),
@@ -178,7 +178,7 @@ fn rbf_step_at_s_of_a_third_and_minus_two() {
 
 /// docs/SPEC.md §3.2's NFTSMC torque, computed from the formula with gains `b1`, `b2`.
 fn nftsmc_torque(b1: f64, b2: f64, x: &ControlInput<3>) -> Vector<3> {
-    let plant = paper_robot();
+    let mut plant = paper_robot();
     let mut d = Matrix::<3>::zeros();
     let mut h = Matrix::<3>::zeros();
     plant.mass_and_coriolis(&x.q, &x.qdot, &mut d, &mut h);
@@ -221,7 +221,7 @@ fn nftsm_surface_and_torque_with_unequal_b1_and_b2() {
         };
         let mut c = AnyController::<3>::new(&ControllerConfig::Nftsmc(config)).unwrap();
         let mut tau = Vector::<3>::zeros();
-        c.update(&x, &paper_robot(), 1e-4, &mut tau).unwrap();
+        c.update(&x, &mut paper_robot(), 1e-4, &mut tau).unwrap();
         let s = c.signals().s.unwrap();
         close(
             s[0],
@@ -264,7 +264,7 @@ fn the_controllers_torque_limit_clips_each_coordinate_to_its_own_limit_keeping_t
         ComputedTorquePdConfig::default(),
     ))
     .unwrap();
-    let plant = paper_robot();
+    let mut plant = paper_robot();
     for (sign, clips) in [(1.0, 2), (-1.0, 4)] {
         let x = ControlInput {
             t: 0.0,
@@ -275,11 +275,11 @@ fn the_controllers_torque_limit_clips_each_coordinate_to_its_own_limit_keeping_t
             qddot_d: Vector::zeros(),
         };
         let mut tau = Vector::<3>::zeros();
-        free.update(&x, &plant, 1e-4, &mut tau).unwrap();
+        free.update(&x, &mut plant, 1e-4, &mut tau).unwrap();
         for i in 0..3 {
             close(tau[i], sign * unclipped[i], &format!("unlimited tau[{i}]"));
         }
-        limited.update(&x, &plant, 1e-4, &mut tau).unwrap();
+        limited.update(&x, &mut plant, 1e-4, &mut tau).unwrap();
         assert_eq!(tau[0], sign * 100.0);
         close(tau[1], sign * unclipped[1], "tau[1] under its limit");
         assert_eq!(tau[2], sign * 5.0);
@@ -307,7 +307,7 @@ fn five_level_networks_sum_all_125_nodes() {
         };
         let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
         let mut tau = Vector::<3>::zeros();
-        c.update(&x, &paper_robot(), 0.01, &mut tau).unwrap();
+        c.update(&x, &mut paper_robot(), 0.01, &mut tau).unwrap();
         let rho_hat = c.signals().rho_hat.unwrap();
         for (i, &(e, ed)) in errors().iter().enumerate() {
             let s = surface(1.0, 1.0, e, ed);
@@ -350,8 +350,8 @@ fn weight_leakage_pulls_back_towards_the_initial_weights() {
     let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
     let x = input(&errors());
     let mut tau = Vector::<3>::zeros();
-    c.update(&x, &paper_robot(), tc, &mut tau).unwrap();
-    c.update(&x, &paper_robot(), tc, &mut tau).unwrap();
+    c.update(&x, &mut paper_robot(), tc, &mut tau).unwrap();
+    c.update(&x, &mut paper_robot(), tc, &mut tau).unwrap();
     for (i, &(e, ed)) in errors().iter().enumerate() {
         let s = surface(1.0, 1.0, e, ed);
         let step = tc * nw * G2 * ed.abs().powf(G2 - 1.0) * s.abs();
@@ -384,7 +384,7 @@ fn equal_weight_bounds_pin_every_weight() {
     };
     let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
     let mut tau = Vector::<3>::zeros();
-    c.update(&input(&errors()), &paper_robot(), 0.01, &mut tau)
+    c.update(&input(&errors()), &mut paper_robot(), 0.01, &mut tau)
         .unwrap();
     for i in 0..3 {
         assert!(

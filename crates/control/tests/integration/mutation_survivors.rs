@@ -132,12 +132,12 @@ fn n_hat_leakage_pulls_back_towards_its_initial_value() {
     config.wnn.n_learning_rate = 0.6;
     config.wnn.n_leakage = 50.0;
     let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
-    let plant = TwoLinkClosedForm::new(ChainParams::paper());
+    let mut plant = TwoLinkClosedForm::new(ChainParams::paper());
     let x = unit_rate_sample();
     let mut tau = Vector::<3>::zeros();
-    c.update(&x, &plant, 0.01, &mut tau).unwrap();
+    c.update(&x, &mut plant, 0.01, &mut tau).unwrap();
     assert!((c.gain().value()[1] - 20.01).abs() < 1e-12);
-    c.update(&x, &plant, 0.01, &mut tau).unwrap();
+    c.update(&x, &mut plant, 0.01, &mut tau).unwrap();
     assert!(
         (c.gain().value()[1] - 20.015).abs() < 1e-12,
         "{}",
@@ -153,7 +153,7 @@ fn resetting_the_pd_controller_clears_its_clip_count() {
         ..Default::default()
     };
     let mut c = AnyController::<3>::new(&ControllerConfig::ComputedTorquePd(config)).unwrap();
-    let plant = TwoLinkClosedForm::new(ChainParams::paper());
+    let mut plant = TwoLinkClosedForm::new(ChainParams::paper());
     // q = 0, q_d = [1, 1, 1]: tau = D (25 [1, 1, 1]) is far above 1 N·m on every coordinate.
     let x = ControlInput {
         t: 0.0,
@@ -164,7 +164,7 @@ fn resetting_the_pd_controller_clears_its_clip_count() {
         qddot_d: Vector::zeros(),
     };
     let mut tau = Vector::<3>::zeros();
-    c.update(&x, &plant, 1e-4, &mut tau).unwrap();
+    c.update(&x, &mut plant, 1e-4, &mut tau).unwrap();
     assert_eq!(c.signals().torque_clips, 3);
     c.reset();
     assert_eq!(c.signals().torque_clips, 0);

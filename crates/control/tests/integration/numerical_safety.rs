@@ -32,15 +32,15 @@ fn all_controllers() -> Vec<AnyController<3>> {
 
 /// After a failed update, the controller behaves exactly as one that never saw it.
 fn assert_unchanged_by_failure(before: &AnyController<3>, after: &mut AnyController<3>) {
-    let model = plant();
+    let mut model = plant();
     let mut twin = before.clone();
     assert_eq!(twin.signals(), after.signals());
     let (mut a, mut b) = (Vector::<3>::zeros(), Vector::<3>::zeros());
     for k in 0..3 {
         let mut x = sample();
         x.t += k as f64 * 1e-4;
-        twin.update(&x, &model, 1e-4, &mut a).unwrap();
-        after.update(&x, &model, 1e-4, &mut b).unwrap();
+        twin.update(&x, &mut model, 1e-4, &mut a).unwrap();
+        after.update(&x, &mut model, 1e-4, &mut b).unwrap();
         assert_eq!(a, b, "{}", after.kind());
         assert_eq!(twin.signals(), after.signals());
     }
@@ -48,11 +48,11 @@ fn assert_unchanged_by_failure(before: &AnyController<3>, after: &mut AnyControl
 
 #[test]
 fn non_finite_inputs_are_errors_naming_the_field() {
-    let model = plant();
+    let mut model = plant();
     for mut c in all_controllers() {
         // Warm up so that adaptive states are not at their initial values.
         let mut tau = Vector::<3>::zeros();
-        c.update(&sample(), &model, 1e-4, &mut tau).unwrap();
+        c.update(&sample(), &mut model, 1e-4, &mut tau).unwrap();
         let before = c.clone();
         let sentinel = Vector::<3>::new(7.0, 8.0, 9.0);
         for (field, bad) in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY]
@@ -73,7 +73,7 @@ fn non_finite_inputs_are_errors_naming_the_field() {
                 _ => x.qddot_d[2] = bad,
             }
             let mut tau = sentinel;
-            let err = c.update(&x, &model, 1e-4, &mut tau).unwrap_err();
+            let err = c.update(&x, &mut model, 1e-4, &mut tau).unwrap_err();
             match err {
                 ControlError::NonFiniteInput {
                     field: f, index, ..
@@ -88,7 +88,7 @@ fn non_finite_inputs_are_errors_naming_the_field() {
         for period in [0.0, -1e-4, f64::NAN, f64::INFINITY] {
             let mut tau = sentinel;
             assert!(matches!(
-                c.update(&sample(), &model, period, &mut tau),
+                c.update(&sample(), &mut model, period, &mut tau),
                 Err(ControlError::InvalidPeriod(_))
             ));
             assert_eq!(tau, sentinel);
@@ -114,14 +114,14 @@ proptest! {
     /// error and leaves the buffer alone: never NaN, never inf.
     #[test]
     fn no_finite_input_produces_a_non_finite_torque(v in prop::array::uniform15(any_finite())) {
-        let model = plant();
+        let mut model = plant();
         let vec = |k: usize| Vector::<3>::new(v[k], v[k + 1], v[k + 2]);
         let x = ControlInput { t: 0.0, q: vec(0), qdot: vec(3), q_d: vec(6), qdot_d: vec(9), qddot_d: vec(12) };
         for mut c in all_controllers() {
             let before = c.clone();
             let sentinel = Vector::<3>::new(1.0, 2.0, 3.0);
             let mut tau = sentinel;
-            match c.update(&x, &model, 1e-4, &mut tau) {
+            match c.update(&x, &mut model, 1e-4, &mut tau) {
                 Ok(()) => {
                     prop_assert!(tau.iter().all(|t| t.is_finite()), "{}: {tau:?}", c.kind());
                     let s = c.signals();
@@ -144,22 +144,22 @@ fn classic_tsm_singularity_is_guarded_counted_and_reported() {
     // At e = 0 with edot != 0 the classic TSM's equivalent control contains
     // |e|^(q/p - 1) edot = 0^(-2/5) * edot = inf. The guard floors |e| at 1e-6 rad.
     assert!(0.0f64.powf(3.0 / 5.0 - 1.0).is_infinite());
-    let model = plant();
+    let mut model = plant();
     let mut c = Tsmc::<3>::from_config(&TsmcConfig::default()).unwrap();
     let mut x = sample();
     x.q = x.q_d; // e = 0 on every coordinate, edot != 0
     let mut tau = Vector::<3>::zeros();
-    c.update(&x, &model, 1e-4, &mut tau).unwrap();
+    c.update(&x, &mut model, 1e-4, &mut tau).unwrap();
     assert!(tau.iter().all(|t| t.is_finite()));
     assert_eq!(c.signals().singular_guard_hits, 3);
     // Away from e = 0 nothing is guarded.
     c.reset();
-    c.update(&sample(), &model, 1e-4, &mut tau).unwrap();
+    c.update(&sample(), &mut model, 1e-4, &mut tau).unwrap();
     assert_eq!(c.signals().singular_guard_hits, 0);
     // The nonsingular surfaces never need a guard, even at e = 0.
     for kind in ["nftsmc", "nonsingular_tsmc", "hosmc"] {
         let mut c = AnyController::<3>::new(&ControllerConfig::default_for(kind).unwrap()).unwrap();
-        c.update(&x, &model, 1e-4, &mut tau).unwrap();
+        c.update(&x, &mut model, 1e-4, &mut tau).unwrap();
         assert_eq!(c.signals().singular_guard_hits, 0);
         assert!(tau.iter().all(|t| t.is_finite()));
     }
@@ -167,7 +167,7 @@ fn classic_tsm_singularity_is_guarded_counted_and_reported() {
 
 #[test]
 fn torque_limits_clip_count_and_feed_the_observer() {
-    let model = plant();
+    let mut model = plant();
     let limit = [30.0, 20.0, 10.0];
     let config = NftsmcDoConfig {
         torque_limit: Some(spacearm_control::PerCoordinate::from_slice(&limit).unwrap()),
@@ -176,7 +176,7 @@ fn torque_limits_clip_count_and_feed_the_observer() {
     let mut c = NftsmcDo::<3>::from_config(&config).unwrap();
     let x1 = sample();
     let mut tau = Vector::<3>::zeros();
-    c.update(&x1, &model, 1e-3, &mut tau).unwrap();
+    c.update(&x1, &mut model, 1e-3, &mut tau).unwrap();
     for i in 0..3 {
         assert!(tau[i].abs() <= limit[i]);
     }
@@ -199,7 +199,7 @@ fn torque_limits_clip_count_and_feed_the_observer() {
     let z1 = z0 + tc * (-l * z0 - l * (a_nom + l * x1.qdot));
     let mut x2 = x1;
     x2.qdot = Vector::<3>::new(0.2, -0.1, 0.4);
-    c.update(&x2, &model, 1e-3, &mut tau).unwrap();
+    c.update(&x2, &mut model, 1e-3, &mut tau).unwrap();
     let expected = z1 + l * x2.qdot;
     let got = c.signals().disturbance_estimate.unwrap();
     for i in 0..3 {
@@ -215,17 +215,17 @@ fn torque_limits_clip_count_and_feed_the_observer() {
 fn an_indefinite_nominal_inertia_is_an_error_for_the_observer() {
     struct Broken;
     impl Dynamics<3> for Broken {
-        fn mass_matrix(&self, _q: &Vector<3>, d: &mut Matrix<3>) {
+        fn mass_matrix(&mut self, _q: &Vector<3>, d: &mut Matrix<3>) {
             *d = -Matrix::<3>::identity();
         }
-        fn coriolis_matrix(&self, _q: &Vector<3>, _qdot: &Vector<3>, h: &mut Matrix<3>) {
+        fn coriolis_matrix(&mut self, _q: &Vector<3>, _qdot: &Vector<3>, h: &mut Matrix<3>) {
             *h = Matrix::<3>::zeros();
         }
     }
     let mut c = NftsmcDo::<3>::from_config(&NftsmcDoConfig::default()).unwrap();
     let mut tau = Vector::<3>::new(1.0, 1.0, 1.0);
     assert_eq!(
-        c.update(&sample(), &Broken, 1e-4, &mut tau),
+        c.update(&sample(), &mut Broken, 1e-4, &mut tau),
         Err(ControlError::NominalNotPositiveDefinite)
     );
     assert_eq!(tau, Vector::<3>::new(1.0, 1.0, 1.0));

@@ -51,7 +51,7 @@ fn input(v: &[f64; 15]) -> ControlInput<3> {
 
 /// The docs/SPEC.md §3 torque for given `rho`, `N` (per coordinate), computed from the formula.
 fn paper_torque(
-    plant: &TwoLinkClosedForm, x: &ControlInput<3>, rho: &Vector<3>, n: &Vector<3>,
+    plant: &mut TwoLinkClosedForm, x: &ControlInput<3>, rho: &Vector<3>, n: &Vector<3>,
 ) -> Vector<3> {
     let mut d = Matrix::<3>::zeros();
     let mut h = Matrix::<3>::zeros();
@@ -71,7 +71,8 @@ fn paper_torque(
 
 /// Checks `sdot = b2 g2 |edot|^(g2-1) (-(rho + eps) sign(s) - N s)` for the plant driven by `tau`.
 fn check_sdot(
-    plant: &TwoLinkClosedForm, x: &ControlInput<3>, tau: &Vector<3>, rho: &Vector<3>, n: &Vector<3>,
+    plant: &mut TwoLinkClosedForm, x: &ControlInput<3>, tau: &Vector<3>, rho: &Vector<3>,
+    n: &Vector<3>,
 ) {
     let mut qddot = Vector::<3>::zeros();
     forward_dynamics(plant, &x.q, &x.qdot, tau, &mut qddot).unwrap();
@@ -103,32 +104,32 @@ proptest! {
 
     #[test]
     fn nftsmc_torque_and_sdot_term_by_term(v in state()) {
-        let plant = TwoLinkClosedForm::new(ChainParams::paper());
+        let mut plant = TwoLinkClosedForm::new(ChainParams::paper());
         let x = input(&v);
         let mut c = Nftsmc::<3>::from_config(&NftsmcConfig::default()).unwrap();
         let mut tau = Vector::<3>::zeros();
-        c.update(&x, &plant, 1e-4, &mut tau).unwrap();
+        c.update(&x, &mut plant, 1e-4, &mut tau).unwrap();
         let e = x.q - x.q_d;
         let ed = x.qdot - x.qdot_d;
         let rho = Vector::<3>::from_fn(|i, _| A[0] + A[1] * e[i].abs() + A[2] * ed[i].abs());
         let n = Vector::<3>::repeat(N_GAIN);
-        let expected = paper_torque(&plant, &x, &rho, &n);
+        let expected = paper_torque(&mut plant, &x, &rho, &n);
         for i in 0..3 {
             assert_relative_eq!(tau[i], expected[i], epsilon = 1e-10 * (1.0 + expected.amax()));
         }
         let sig = c.signals();
         assert_eq!(sig.rho_hat.unwrap(), rho);
         assert_eq!(sig.n_hat.unwrap(), n);
-        check_sdot(&plant, &x, &tau, &rho, &n);
+        check_sdot(&mut plant, &x, &tau, &rho, &n);
     }
 
     #[test]
     fn nftsmc_wnn_torque_and_sdot_term_by_term(v in state()) {
-        let plant = TwoLinkClosedForm::new(ChainParams::paper());
+        let mut plant = TwoLinkClosedForm::new(ChainParams::paper());
         let x = input(&v);
         let mut c = NftsmcWnn::<3>::from_config(&NftsmcWnnConfig::default()).unwrap();
         let mut tau = Vector::<3>::zeros();
-        c.update(&x, &plant, 1e-4, &mut tau).unwrap();
+        c.update(&x, &mut plant, 1e-4, &mut tau).unwrap();
         // rho_hat_i = psi_i(0)^T omega(x_i), with all 27 nodes written out here.
         let mh = |z: f64| (1.0 - z * z) * (-0.5 * z * z).exp();
         let mut rho = Vector::<3>::zeros();
@@ -153,11 +154,11 @@ proptest! {
         }
         let n = Vector::<3>::repeat(20.0);
         assert_eq!(sig.n_hat.unwrap(), n);
-        let expected = paper_torque(&plant, &x, &rho, &n);
+        let expected = paper_torque(&mut plant, &x, &rho, &n);
         for i in 0..3 {
             assert_relative_eq!(tau[i], expected[i], epsilon = 1e-10 * (1.0 + expected.amax()));
         }
-        check_sdot(&plant, &x, &tau, &rho, &n);
+        check_sdot(&mut plant, &x, &tau, &rho, &n);
     }
 }
 
@@ -165,7 +166,7 @@ proptest! {
 /// `N_hat` the controller reports, for both network controllers.
 #[test]
 fn sdot_identity_along_a_run_with_adaptive_gains() {
-    let plant = TwoLinkClosedForm::new(ChainParams::paper());
+    let mut plant = TwoLinkClosedForm::new(ChainParams::paper());
     for kind in ["nftsmc_wnn", "nftsmc_rbf"] {
         let mut c = AnyController::<3>::new(&ControllerConfig::default_for(kind).unwrap()).unwrap();
         let mut q = Vector::<3>::new(2.0, 2.0, 2.0);
@@ -182,12 +183,18 @@ fn sdot_identity_along_a_run_with_adaptive_gains() {
                 qddot_d: Vector::<3>::new(-0.2 * t.cos(), -0.1 * t.sin(), 0.0),
             };
             let mut tau = Vector::<3>::zeros();
-            c.update(&x, &plant, h, &mut tau).unwrap();
+            c.update(&x, &mut plant, h, &mut tau).unwrap();
             let sig = c.signals();
-            check_sdot(&plant, &x, &tau, &sig.rho_hat.unwrap(), &sig.n_hat.unwrap());
+            check_sdot(
+                &mut plant,
+                &x,
+                &tau,
+                &sig.rho_hat.unwrap(),
+                &sig.n_hat.unwrap(),
+            );
             // Semi-implicit Euler is enough to move the state around.
             let mut a = Vector::<3>::zeros();
-            forward_dynamics(&plant, &q, &qdot, &tau, &mut a).unwrap();
+            forward_dynamics(&mut plant, &q, &qdot, &tau, &mut a).unwrap();
             qdot += h * a;
             q += h * qdot;
         }

@@ -13,7 +13,7 @@
 //! `J_r(θ) = 1 - a(t) [θ]× + b(t) [θ]×²`, `t = |θ|`, `a = (1 - cos t)/t²`, `b = (t - sin t)/t³`.
 
 use super::algebra::{Mat3, Vec3, skew};
-use super::floating::{Quat, quaternion_to_rotation, rotation_to_quaternion};
+use super::quaternion::{Quat, quaternion_to_rotation, rotation_to_quaternion};
 use crate::math;
 
 /// Below this angle the chart's scalar functions are evaluated by their Taylor series.

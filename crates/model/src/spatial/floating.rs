@@ -1,6 +1,6 @@
 //! The full floating-base system: state, inertia matrix and bias in the docs/SPEC.md's coordinates,
-//! forward dynamics with an applied base wrench, momentum, energy, centre of mass, and the RK4
-//! step with its quaternion rule.
+//! forward dynamics with an applied base wrench, and the RK4 step with its quaternion rule
+//! (momentum, energy and frames of a state: [`super::momentum`]).
 //!
 //! **Frames (docs/SPEC.md §7).** The base pose is its frame's origin `p` (m, world) and the unit
 //! quaternion `Q = (w, x, y, z)` (scalar first) that maps base coordinates to world ones. The
@@ -22,93 +22,16 @@
 
 use nalgebra::SVector;
 
+use super::MAX_JOINTS;
+use super::aba::aba;
 use super::algebra::{Force, Mat3, Motion, Pose, Vec3};
-use super::data::{DofMatrix, SpatialData, aba, crba, kinematics, rnea};
+use super::crba::crba;
+use super::data::{DofMatrix, SpatialData};
+use super::kinematics::kinematics;
 use super::model::SpatialModel;
-use super::{MAX_DOF, MAX_JOINTS};
+use super::quaternion::{Quat, normalize_quaternion, quaternion_rate, quaternion_to_rotation};
+use super::rnea::rnea;
 use crate::error::ModelError;
-
-/// A unit quaternion `(w, x, y, z)`, scalar first.
-pub type Quat = [f64; 4];
-
-/// The rotation matrix of `Q / |Q|` (maps base coordinates to world coordinates).
-pub fn quaternion_to_rotation(q: &Quat) -> Mat3 {
-    let n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
-    let s = 2.0 / n2;
-    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
-    Mat3::new(
-        1.0 - s * (y * y + z * z),
-        s * (x * y - w * z),
-        s * (x * z + w * y),
-        s * (x * y + w * z),
-        1.0 - s * (x * x + z * z),
-        s * (y * z - w * x),
-        s * (x * z - w * y),
-        s * (y * z + w * x),
-        1.0 - s * (x * x + y * y),
-    )
-}
-
-/// A unit quaternion for a rotation matrix (Shepperd's method), with `w >= 0`.
-pub fn rotation_to_quaternion(r: &Mat3) -> Quat {
-    let t = r.trace();
-    let q = if t > r[(0, 0)] && t > r[(1, 1)] && t > r[(2, 2)] {
-        let s = 2.0 * crate::math::sqrt(1.0 + t);
-        [
-            0.25 * s,
-            (r[(2, 1)] - r[(1, 2)]) / s,
-            (r[(0, 2)] - r[(2, 0)]) / s,
-            (r[(1, 0)] - r[(0, 1)]) / s,
-        ]
-    } else if r[(0, 0)] >= r[(1, 1)] && r[(0, 0)] >= r[(2, 2)] {
-        let s = 2.0 * crate::math::sqrt(1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)]);
-        [
-            (r[(2, 1)] - r[(1, 2)]) / s,
-            0.25 * s,
-            (r[(0, 1)] + r[(1, 0)]) / s,
-            (r[(0, 2)] + r[(2, 0)]) / s,
-        ]
-    } else if r[(1, 1)] >= r[(2, 2)] {
-        let s = 2.0 * crate::math::sqrt(1.0 + r[(1, 1)] - r[(0, 0)] - r[(2, 2)]);
-        [
-            (r[(0, 2)] - r[(2, 0)]) / s,
-            (r[(0, 1)] + r[(1, 0)]) / s,
-            0.25 * s,
-            (r[(1, 2)] + r[(2, 1)]) / s,
-        ]
-    } else {
-        let s = 2.0 * crate::math::sqrt(1.0 + r[(2, 2)] - r[(0, 0)] - r[(1, 1)]);
-        [
-            (r[(1, 0)] - r[(0, 1)]) / s,
-            (r[(0, 2)] + r[(2, 0)]) / s,
-            (r[(1, 2)] + r[(2, 1)]) / s,
-            0.25 * s,
-        ]
-    };
-    if q[0] < 0.0 {
-        [-q[0], -q[1], -q[2], -q[3]]
-    } else {
-        q
-    }
-}
-
-/// The quaternion rate `½ Q ⊗ (0, ω)` for a body-frame angular velocity `ω` (rad/s).
-#[inline]
-pub fn quaternion_rate(q: &Quat, w: &Vec3) -> Quat {
-    [
-        0.5 * (-q[1] * w.x - q[2] * w.y - q[3] * w.z),
-        0.5 * (q[0] * w.x + q[2] * w.z - q[3] * w.y),
-        0.5 * (q[0] * w.y + q[3] * w.x - q[1] * w.z),
-        0.5 * (q[0] * w.z + q[1] * w.y - q[2] * w.x),
-    ]
-}
-
-/// `Q / |Q|`.
-#[inline]
-pub fn normalize_quaternion(q: &Quat) -> Quat {
-    let n = crate::math::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    [q[0] / n, q[1] / n, q[2] / n, q[3] / n]
-}
 
 /// The state of the full floating system with `N` joint coordinates (see the module docs for
 /// frames).
@@ -201,7 +124,8 @@ impl<const N: usize> Efforts<N> {
     }
 }
 
-fn check_size<const N: usize>(model: &SpatialModel) {
+/// Panics unless the model has `N` joint coordinates (a programming error, not bad input).
+pub(crate) fn check_size<const N: usize>(model: &SpatialModel) {
     assert!(
         N == model.joint_count() && N <= MAX_JOINTS,
         "state has {N} joint coordinates, the model {}",
@@ -285,8 +209,8 @@ pub fn full_bias<const N: usize>(
 }
 
 /// Forward dynamics of the full floating system: the rate of `state` under `efforts`
-/// (`H ν̇ = Q - c`, solved in O(n) by the articulated-body algorithm, [`aba`]). Fails on a non-finite state or an inertia matrix that is
-/// not positive definite.
+/// (`H ν̇ = Q - c`, solved in O(n) by the articulated-body algorithm, [`aba`](super::aba)). Fails on a
+/// non-finite state or an inertia matrix that is not positive definite.
 pub fn forward_dynamics_full<const N: usize>(
     model: &SpatialModel, data: &mut SpatialData, state: &FloatingState<N>, efforts: &Efforts<N>,
 ) -> Result<FloatingRate<N>, ModelError> {
@@ -366,69 +290,4 @@ pub fn rk4_step<const N: usize>(
         * w;
     out.qdot += (k1.qdot + (k2.qdot + k3.qdot) * 2.0 + k4.qdot) * w;
     Ok(out)
-}
-
-/// The system's momentum, energy and centre of mass at one state.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SystemMomentum {
-    /// Linear momentum, world frame (kg·m/s).
-    pub linear: Vec3,
-    /// Angular momentum about the system centre of mass, world frame (kg·m²/s).
-    pub angular_about_com: Vec3,
-    /// Angular momentum about the world origin, world frame (kg·m²/s).
-    pub angular_about_origin: Vec3,
-    /// System centre of mass, world frame (m).
-    pub com: Vec3,
-    /// Kinetic energy `½ νᵀ H ν` (J).
-    pub kinetic_energy: f64,
-}
-
-/// Momentum, kinetic energy and centre of mass of the full system at `state`.
-pub fn system_momentum<const N: usize>(
-    model: &SpatialModel, data: &mut SpatialData, state: &FloatingState<N>,
-) -> SystemMomentum {
-    check_size::<N>(model);
-    kinematics(model, data, state.q.as_slice());
-    crba(model, data);
-    let twist = state.base_twist_local();
-    let n = model.dof();
-    let mut u = [0.0; MAX_DOF];
-    u[..3].copy_from_slice(twist.linear.as_slice());
-    u[3..6].copy_from_slice(twist.angular.as_slice());
-    u[6..n].copy_from_slice(state.qdot.as_slice());
-    let mut h = [0.0; 6];
-    let mut energy = 0.0;
-    for i in 0..n {
-        let hu: f64 = (0..n).map(|j| data.mass[i][j] * u[j]).sum();
-        energy += 0.5 * u[i] * hu;
-        if i < 6 {
-            h[i] = hu;
-        }
-    }
-    // Base-coordinate momentum about the base origin: linear h[0..3], angular h[3..6].
-    let momentum = Force::new(Vec3::new(h[3], h[4], h[5]), Vec3::new(h[0], h[1], h[2]));
-    let c_local = data.composite[0].com();
-    let r = state.rotation();
-    let linear = r * momentum.linear;
-    let about_com_local = momentum.angular - c_local.cross(&momentum.linear);
-    let com = state.position + r * c_local;
-    SystemMomentum {
-        linear,
-        angular_about_com: r * about_com_local,
-        angular_about_origin: r * momentum.angular + state.position.cross(&linear),
-        com,
-        kinetic_energy: energy,
-    }
-}
-
-/// The pose in the world of frame `frame` of the model (after nothing; runs the kinematics).
-pub fn frame_pose<const N: usize>(
-    model: &SpatialModel, data: &mut SpatialData, state: &FloatingState<N>, frame: usize,
-) -> Pose {
-    check_size::<N>(model);
-    kinematics(model, data, state.q.as_slice());
-    let f = model.frames()[frame];
-    state
-        .base_pose()
-        .compose(&data.pose[f.body].compose(&f.placement))
 }

@@ -22,7 +22,7 @@ fn coefficient_scale<const N: usize>(chain: &PlanarChain<N>) -> f64 {
         + chain.params().inertias().iter().sum::<f64>()
 }
 
-fn mass<const N: usize>(chain: &PlanarChain<N>, q: &Vector<N>) -> Matrix<N> {
+fn mass<const N: usize>(chain: &mut PlanarChain<N>, q: &Vector<N>) -> Matrix<N> {
     let mut d = Matrix::<N>::zeros();
     chain.mass_matrix(q, &mut d);
     d
@@ -37,12 +37,12 @@ fn fd_error_bound<const N: usize>(scale: f64, h: f64, r: f64) -> f64 {
 fn check_skew<const N: usize>(
     params: ChainParams<N>, q: Vector<N>, qdot: Vector<N>,
 ) -> Result<(), TestCaseError> {
-    let chain = PlanarChain::new(params);
+    let mut chain = PlanarChain::new(params);
     let scale = coefficient_scale(&chain);
     // Along qdot, phi_k - phi_l moves at rate <= 2 |qdot|_1.
     let r = 2.0 * qdot.lp_norm(1);
     let h = 1e-4 / r.max(1.0);
-    let ddot = (mass(&chain, &(q + h * qdot)) - mass(&chain, &(q - h * qdot))) / (2.0 * h);
+    let ddot = (mass(&mut chain, &(q + h * qdot)) - mass(&mut chain, &(q - h * qdot))) / (2.0 * h);
     let mut hm = Matrix::<N>::zeros();
     chain.coriolis_matrix(&q, &qdot, &mut hm);
     let n = ddot - 2.0 * hm;
@@ -59,14 +59,14 @@ fn check_skew<const N: usize>(
 fn check_christoffel<const N: usize>(
     params: ChainParams<N>, q: Vector<N>, qdot: Vector<N>,
 ) -> Result<(), TestCaseError> {
-    let chain = PlanarChain::new(params);
+    let mut chain = PlanarChain::new(params);
     let scale = coefficient_scale(&chain);
     // Along a coordinate axis, phi_k - phi_l moves at rate <= 1.
     let h = 1e-4;
     let partial: [Matrix<N>; N] = core::array::from_fn(|i| {
         let mut step = Vector::<N>::zeros();
         step[i] = h;
-        (mass(&chain, &(q + step)) - mass(&chain, &(q - step))) / (2.0 * h)
+        (mass(&mut chain, &(q + step)) - mass(&mut chain, &(q - step))) / (2.0 * h)
     });
     let mut expected = Matrix::<N>::zeros();
     for k in 0..N {

@@ -11,8 +11,8 @@ use proptest::prelude::*;
 use spacearm_model::{ChainParams, Dynamics, Matrix, PlanarChain, TwoLinkClosedForm, Vector};
 
 fn check(params: ChainParams<3>, q: Vector<3>, qdot: Vector<3>) -> Result<(), TestCaseError> {
-    let chain = PlanarChain::new(params);
-    let closed = TwoLinkClosedForm::new(params);
+    let mut chain = PlanarChain::new(params);
+    let mut closed = TwoLinkClosedForm::new(params);
     let (mut d_chain, mut h_chain) = (Matrix::<3>::zeros(), Matrix::<3>::zeros());
     let (mut d_closed, mut h_closed) = (Matrix::<3>::zeros(), Matrix::<3>::zeros());
     chain.mass_and_coriolis(&q, &qdot, &mut d_chain, &mut h_chain);

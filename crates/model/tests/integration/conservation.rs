@@ -23,10 +23,13 @@ const BOUND: f64 = 1e-10;
 
 /// Integrates the free system and returns the largest relative drift of `(T, (D qdot)_0)`.
 fn free_drift<const N: usize>(
-    model: &impl Dynamics<N>, angular_momentum: impl Fn(&Vector<N>, &Vector<N>) -> f64,
+    model: &(impl Dynamics<N> + Clone), angular_momentum: impl Fn(&Vector<N>, &Vector<N>) -> f64,
     mut q: Vector<N>, mut qdot: Vector<N>,
 ) -> (f64, f64) {
-    let energy = |q: &Vector<N>, qdot: &Vector<N>| spacearm_model::kinetic_energy(model, q, qdot);
+    let (mut energy_model, mut model) = (model.clone(), model.clone());
+    let mut energy = |q: &Vector<N>, qdot: &Vector<N>| {
+        spacearm_model::kinetic_energy(&mut energy_model, q, qdot)
+    };
     let (t0, l0) = (energy(&q, &qdot), angular_momentum(&q, &qdot));
     assert!(
         t0 > 0.1 && l0.abs() > 0.1,
@@ -35,7 +38,8 @@ fn free_drift<const N: usize>(
     let zero = Vector::<N>::zeros();
     let mut accel = |_t: f64, q: &Vector<N>, qdot: &Vector<N>| {
         let mut qddot = Vector::<N>::zeros();
-        forward_dynamics(model, q, qdot, &zero, &mut qddot).expect("finite, positive definite");
+        forward_dynamics(&mut model, q, qdot, &zero, &mut qddot)
+            .expect("finite, positive definite");
         qddot
     };
     let (mut energy_drift, mut momentum_drift) = (0.0_f64, 0.0_f64);

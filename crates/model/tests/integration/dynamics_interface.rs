@@ -19,11 +19,11 @@ struct HandModel {
 }
 
 impl Dynamics<2> for HandModel {
-    fn mass_matrix(&self, q: &Vector<2>, d: &mut Matrix<2>) {
+    fn mass_matrix(&mut self, q: &Vector<2>, d: &mut Matrix<2>) {
         let d00 = if self.broken { -1.0 } else { 2.0 + q[1].cos() };
         *d = Matrix::<2>::new(d00, 0.5, 0.5, 1.0);
     }
-    fn coriolis_matrix(&self, q: &Vector<2>, qdot: &Vector<2>, h: &mut Matrix<2>) {
+    fn coriolis_matrix(&mut self, q: &Vector<2>, qdot: &Vector<2>, h: &mut Matrix<2>) {
         let s = q[1].sin();
         *h = Matrix::<2>::new(-qdot[1] * s, 0.0, 0.5 * qdot[0] * s, 0.0);
     }
@@ -35,7 +35,7 @@ fn two_link() -> TwoLinkClosedForm {
 
 #[test]
 fn the_default_mass_and_coriolis_writes_both_matrices() {
-    let model = HandModel { broken: false };
+    let mut model = HandModel { broken: false };
     let (q, qdot) = (Vector::<2>::new(0.3, 1.1), Vector::<2>::new(-0.7, 2.0));
     let (mut d, mut h) = (Matrix::<2>::zeros(), Matrix::<2>::zeros());
     model.mass_and_coriolis(&q, &qdot, &mut d, &mut h);
@@ -46,7 +46,7 @@ fn the_default_mass_and_coriolis_writes_both_matrices() {
 
 #[test]
 fn the_default_acceleration_solves_d_qddot_equals_tau_minus_h_qdot() {
-    let model = HandModel { broken: false };
+    let mut model = HandModel { broken: false };
     let (q, qdot) = (Vector::<2>::new(0.3, 1.1), Vector::<2>::new(-0.7, 2.0));
     let tau = Vector::<2>::new(1.5, -0.25);
     let mut qddot = Vector::<2>::zeros();
@@ -69,7 +69,7 @@ fn the_default_acceleration_solves_d_qddot_equals_tau_minus_h_qdot() {
         );
     }
     // A matrix that is not positive definite is refused and `qddot` left as it was.
-    let broken = HandModel { broken: true };
+    let mut broken = HandModel { broken: true };
     let before = qddot;
     let err = broken
         .acceleration(&q, &qdot, &tau, &mut qddot)
@@ -80,45 +80,44 @@ fn the_default_acceleration_solves_d_qddot_equals_tau_minus_h_qdot() {
 
 #[test]
 fn a_reference_to_a_model_is_the_model() {
-    fn check<const N: usize, M: Dynamics<N>>(model: &M, q: Vector<N>, qdot: Vector<N>) {
-        let by_ref: &M = model;
+    fn check<const N: usize, M: Dynamics<N>>(model: &mut M, q: Vector<N>, qdot: Vector<N>) {
         let tau = Vector::<N>::from_fn(|i, _| 0.5 - i as f64);
         let (mut d, mut h) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
         let (mut d_ref, mut h_ref) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
         model.mass_matrix(&q, &mut d);
-        Dynamics::mass_matrix(&by_ref, &q, &mut d_ref);
+        Dynamics::mass_matrix(&mut &mut *model, &q, &mut d_ref);
         assert_eq!(d_ref, d);
         assert_ne!(d, Matrix::<N>::zeros());
         model.coriolis_matrix(&q, &qdot, &mut h);
-        Dynamics::coriolis_matrix(&by_ref, &q, &qdot, &mut h_ref);
+        Dynamics::coriolis_matrix(&mut &mut *model, &q, &qdot, &mut h_ref);
         assert_eq!(h_ref, h);
         assert_ne!(h, Matrix::<N>::zeros());
         let (mut d2, mut h2) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
-        Dynamics::mass_and_coriolis(&by_ref, &q, &qdot, &mut d2, &mut h2);
+        Dynamics::mass_and_coriolis(&mut &mut *model, &q, &qdot, &mut d2, &mut h2);
         assert_eq!((d2, h2), (d, h));
         let (mut a, mut a_ref) = (Vector::<N>::zeros(), Vector::<N>::zeros());
         model.acceleration(&q, &qdot, &tau, &mut a).unwrap();
-        Dynamics::acceleration(&by_ref, &q, &qdot, &tau, &mut a_ref).unwrap();
+        Dynamics::acceleration(&mut &mut *model, &q, &qdot, &tau, &mut a_ref).unwrap();
         assert_eq!(a_ref, a);
         assert_ne!(a, Vector::<N>::zeros());
     }
     check(
-        &two_link(),
+        &mut two_link(),
         Vector::<3>::new(0.1, 0.8, -0.6),
         Vector::<3>::new(0.3, -1.0, 0.7),
     );
-    let chain = PlanarChain::new(ChainParams::<3>::paper());
+    let mut chain = PlanarChain::new(ChainParams::<3>::paper());
     check(
-        &chain,
+        &mut chain,
         Vector::<3>::new(0.1, 0.8, -0.6),
         Vector::<3>::new(0.3, -1.0, 0.7),
     );
     // The forwarding passes failures through: a broken model refused by reference too.
-    let broken = HandModel { broken: true };
-    let by_ref = &broken;
+    let mut broken = HandModel { broken: true };
+    let mut by_ref = &mut broken;
     let mut qddot = Vector::<2>::new(7.0, 8.0);
     let err = Dynamics::acceleration(
-        &by_ref,
+        &mut by_ref,
         &Vector::<2>::zeros(),
         &Vector::<2>::zeros(),
         &Vector::<2>::zeros(),
@@ -131,8 +130,8 @@ fn a_reference_to_a_model_is_the_model() {
 
 #[test]
 fn the_scaled_model_is_kappa_times_the_model_in_every_entry_point() {
-    let exact = two_link();
-    let nominal = ScaledModel {
+    let mut exact = two_link();
+    let mut nominal = ScaledModel {
         model: two_link(),
         kappa: 0.8,
     };

@@ -13,7 +13,7 @@ use spacearm_model::{
 };
 
 fn check<const N: usize>(
-    model: &impl Dynamics<N>, q: Vector<N>, qdot: Vector<N>, tau: Vector<N>,
+    model: &mut impl Dynamics<N>, q: Vector<N>, qdot: Vector<N>, tau: Vector<N>,
 ) -> Result<(), TestCaseError> {
     let mut qddot = Vector::<N>::zeros();
     forward_dynamics(model, &q, &qdot, &tau, &mut qddot).expect("finite input, D is SPD");
@@ -44,8 +44,8 @@ proptest! {
         qdot in crate::common::rates::<3>(),
         tau in torques::<3>(),
     ) {
-        check(&PlanarChain::new(params), q, qdot, tau)?;
-        check(&TwoLinkClosedForm::new(params), q, qdot, tau)?;
+        check(&mut PlanarChain::new(params), q, qdot, tau)?;
+        check(&mut TwoLinkClosedForm::new(params), q, qdot, tau)?;
     }
 
     #[test]
@@ -55,20 +55,20 @@ proptest! {
         qdot in crate::common::rates::<5>(),
         tau in torques::<5>(),
     ) {
-        check(&PlanarChain::new(params), q, qdot, tau)?;
+        check(&mut PlanarChain::new(params), q, qdot, tau)?;
     }
 }
 
 #[test]
 fn rejects_non_finite_input_and_leaves_output_untouched() {
-    let chain = PlanarChain::new(ChainParams::paper());
+    let mut chain = PlanarChain::new(ChainParams::paper());
     let ok = Vector::<3>::new(0.1, 0.2, 0.3);
     let bad = Vector::<3>::new(0.1, f64::NAN, 0.3);
     let inf = Vector::<3>::new(0.1, 0.2, f64::INFINITY);
     let sentinel = Vector::<3>::new(7.0, 8.0, 9.0);
     for (q, qdot, tau, index) in [(bad, ok, ok, 1), (ok, inf, ok, 2), (ok, ok, bad, 1)] {
         let mut qddot = sentinel;
-        let err = forward_dynamics(&chain, &q, &qdot, &tau, &mut qddot).unwrap_err();
+        let err = forward_dynamics(&mut chain, &q, &qdot, &tau, &mut qddot).unwrap_err();
         match err {
             ModelError::NonFiniteInput { index: i, value } => {
                 assert_eq!(i, index);

@@ -183,12 +183,14 @@ fn run<const N: usize, const F: usize>(
     tau: impl Fn(f64) -> Vector<N>, dt: f64, duration: f64,
 ) -> Report {
     let reduced = PlanarChain::new(reduced_params);
+    let mut reduced_dynamics = reduced.clone();
     let full = FullModel::<N, F>::new(&params);
     let (mut q, mut qdot) = (q0, qdot0);
     let (mut x, mut xdot) = full.start(&q0, &qdot0);
     let mut reduced_accel = |t: f64, q: &Vector<N>, qdot: &Vector<N>| {
         let mut qddot = Vector::<N>::zeros();
-        forward_dynamics(&reduced, q, qdot, &tau(t), &mut qddot).expect("reduced model");
+        forward_dynamics(&mut reduced_dynamics, q, qdot, &tau(t), &mut qddot)
+            .expect("reduced model");
         qddot
     };
     let mut full_accel =

@@ -19,7 +19,7 @@ use proptest::prelude::*;
 use spacearm_model::{ChainParams, Dynamics, Matrix, PlanarChain, Vector};
 
 fn check_spd<const N: usize>(params: ChainParams<N>, q: Vector<N>) -> Result<(), TestCaseError> {
-    let chain = PlanarChain::new(params);
+    let mut chain = PlanarChain::new(params);
     let mut d = Matrix::<N>::zeros();
     chain.mass_matrix(&q, &mut d);
     let scale = crate::common::max_abs(&d);
@@ -50,7 +50,7 @@ fn check_spd<const N: usize>(params: ChainParams<N>, q: Vector<N>) -> Result<(),
 fn check_q0_free<const N: usize>(
     params: ChainParams<N>, q: Vector<N>, other_q0: f64,
 ) -> Result<(), TestCaseError> {
-    let chain = PlanarChain::new(params);
+    let mut chain = PlanarChain::new(params);
     let (mut d, mut d_rot) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
     chain.mass_matrix(&q, &mut d);
     let mut q_rot = q;

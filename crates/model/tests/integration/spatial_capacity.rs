@@ -17,7 +17,7 @@ fn sixteen_joints_and_seventeen_bodies_fit() {
     assert_eq!(model.joint_count(), 16);
     assert_eq!(model.body_count(), 17);
     // The free-floating reduced model on all 16 joints: D is symmetric positive definite.
-    let reduced = FreeFloating::<16>::new(&model).unwrap();
+    let mut reduced = FreeFloating::<16>::new(&model).unwrap();
     let q = Vector::<16>::from_fn(|i, _| 0.1 * i as f64 - 0.7);
     let mut d = Matrix::<16>::zeros();
     reduced.mass_matrix(&q, &mut d);
@@ -69,7 +69,7 @@ fn one_body_or_coordinate_more_is_refused() {
 /// The model's `acceleration` at `(q, qdot, tau)` equals `D(q)⁻¹ (tau - H(q, qdot) qdot)` from its
 /// own `D` and `H` (to 1e-10 relative), and is not trivially small.
 fn accelerates_as_d_and_h_say<const N: usize, M: Dynamics<N>>(
-    model: &M, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>,
+    model: &mut M, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>,
 ) {
     let (mut d, mut h) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
     model.mass_matrix(q, &mut d);
@@ -93,9 +93,9 @@ fn reduced_models_accelerate_as_their_d_and_h_say() {
     use spacearm_model::spatial::AttitudeControlled;
     let model = paper_model();
     // Free floating: the articulated-body route against D⁻¹ (tau - H qdot).
-    let free = FreeFloating::<2>::new(&model).unwrap();
+    let mut free = FreeFloating::<2>::new(&model).unwrap();
     accelerates_as_d_and_h_say(
-        &free,
+        &mut free,
         &Vector::<2>::new(0.4, -1.1),
         &Vector::<2>::new(0.8, -0.5),
         &Vector::<2>::new(1.5, -0.7),
@@ -103,10 +103,10 @@ fn reduced_models_accelerate_as_their_d_and_h_say() {
     // Attitude controlled, in the chart about a tilted reference.
     let (s, c) = 0.2f64.sin_cos();
     let reference = [c, 0.0, s, 0.0];
-    let held = AttitudeControlled::<5>::new(&model, reference).unwrap();
+    let mut held = AttitudeControlled::<5>::new(&model, reference).unwrap();
     assert_eq!(held.reference(), &reference);
     accelerates_as_d_and_h_say(
-        &held,
+        &mut held,
         &Vector::<5>::from([0.1, -0.2, 0.3, 0.4, -1.1]),
         &Vector::<5>::from([0.3, 0.1, -0.2, 0.8, -0.5]),
         &Vector::<5>::from([2.0, -1.0, 0.5, 1.5, -0.7]),

@@ -128,7 +128,7 @@ proptest! {
     #[test]
     fn free_floating_model_is_spd_skew_and_christoffel_equals_newton_euler(seed in any::<u64>()) {
         let model = random_model(seed, N, true);
-        let ff = FreeFloating::<N>::new(&model).unwrap();
+        let mut ff = FreeFloating::<N>::new(&model).unwrap();
         let mut rng = Rng::new(seed.wrapping_add(3));
         let q: Vector<N> = random_vector(&mut rng, -3.0, 3.0);
         let qdot: Vector<N> = random_vector(&mut rng, -1.5, 1.5);
@@ -139,7 +139,7 @@ proptest! {
         prop_assert!(max_abs(&(d - d.transpose())) <= 1e-13 * scale);
         let eig = d.symmetric_eigen().eigenvalues.min();
         prop_assert!(eig > 0.0, "smallest eigenvalue {eig}");
-        let ddot = mass_rate(&ff, &q, &qdot, 1e-6);
+        let ddot = mass_rate(&mut ff, &q, &qdot, 1e-6);
         let skew = ddot - h * 2.0;
         prop_assert!(max_abs(&(skew + skew.transpose())) < 1e-7 * (1.0 + max_abs(&ddot)));
         // H qdot = c* (Newton–Euler at the zero-momentum twist).
@@ -147,7 +147,7 @@ proptest! {
         let hq = h * qdot;
         prop_assert!((hq - c).norm() <= 1e-10 * (1.0 + c.norm()), "H q̇ {hq} vs c* {c}");
         // And the analytic Christoffel matrix equals the one from finite differences of H*.
-        let fd = christoffel_fd(&ff, &q, &qdot, 1e-5);
+        let fd = christoffel_fd(&mut ff, &q, &qdot, 1e-5);
         prop_assert!(max_abs(&(fd - h)) < 1e-7 * (1.0 + max_abs(&h)));
         prop_assert!((fd * qdot - c).norm() < 1e-7 * (1.0 + c.norm()));
     }
@@ -156,7 +156,7 @@ proptest! {
     fn attitude_model_is_spd_skew_and_christoffel_equals_newton_euler(seed in any::<u64>()) {
         let model = random_model(seed, N, true);
         let reference = attitude_from_error(&[1.0, 0.0, 0.0, 0.0], &Vec3::new(0.3, -0.1, 0.2));
-        let att = AttitudeControlled::<NA>::new(&model, reference).unwrap();
+        let mut att = AttitudeControlled::<NA>::new(&model, reference).unwrap();
         let mut rng = Rng::new(seed.wrapping_add(4));
         let mut x: Vector<NA> = random_vector(&mut rng, -3.0, 3.0);
         // Keep |θ| below π.
@@ -171,12 +171,12 @@ proptest! {
         att.mass_and_coriolis(&x, &xdot, &mut d, &mut h);
         prop_assert!(max_abs(&(d - d.transpose())) <= 1e-13 * max_abs(&d));
         prop_assert!(d.symmetric_eigen().eigenvalues.min() > 0.0);
-        let ddot = mass_rate(&att, &x, &xdot, 1e-6);
+        let ddot = mass_rate(&mut att, &x, &xdot, 1e-6);
         let skew = ddot - h * 2.0;
         prop_assert!(max_abs(&(skew + skew.transpose())) < 1e-7 * (1.0 + max_abs(&ddot)));
         let c = att.bias(&x, &xdot);
         prop_assert!((h * xdot - c).norm() <= 1e-10 * (1.0 + c.norm()), "H ẋ {} vs c {c}", h * xdot);
-        let fd = christoffel_fd(&att, &x, &xdot, 1e-5);
+        let fd = christoffel_fd(&mut att, &x, &xdot, 1e-5);
         prop_assert!(max_abs(&(fd - h)) < 1e-7 * (1.0 + max_abs(&h)));
     }
 
@@ -189,7 +189,7 @@ proptest! {
         let qdot: Vector<N> = random_vector(&mut rng, -1.5, 1.5);
         let tau: Vector<N> = random_vector(&mut rng, -5.0, 5.0);
         // Free floating: the full system started at zero momentum.
-        let ff = FreeFloating::<N>::new(&model).unwrap();
+        let mut ff = FreeFloating::<N>::new(&model).unwrap();
         let twist = ff.base_twist(&q, &qdot);
         let mut s = random_state(&mut rng);
         s.q = q;
@@ -211,7 +211,7 @@ proptest! {
 
         // Attitude controlled: base torque, zero linear momentum.
         let reference = [1.0, 0.0, 0.0, 0.0];
-        let att = AttitudeControlled::<NA>::new(&model, reference).unwrap();
+        let mut att = AttitudeControlled::<NA>::new(&model, reference).unwrap();
         let omega = rng.vec3(-0.5, 0.5);
         let torque = rng.vec3(-10.0, 10.0);
         let mut out = [0.0; NA];
@@ -263,7 +263,7 @@ proptest! {
     #[test]
     fn generalized_jacobian_gives_the_frame_twist_at_zero_momentum(seed in any::<u64>()) {
         let model = random_model(seed, N, true);
-        let ff = FreeFloating::<N>::new(&model).unwrap();
+        let mut ff = FreeFloating::<N>::new(&model).unwrap();
         let mut rng = Rng::new(seed.wrapping_add(6));
         let mut data = SpatialData::new();
         let mut s = random_state(&mut rng);

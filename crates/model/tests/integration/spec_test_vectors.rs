@@ -71,7 +71,7 @@ fn assert_matrix_close(label: &str, got: &Matrix<3>, want: &[[f64; 3]; 3]) {
     }
 }
 
-fn check(model: &dyn Dynamics<3>, name: &str) {
+fn check(model: &mut dyn Dynamics<3>, name: &str) {
     for (n, case) in CASES.iter().enumerate() {
         let q = Vector::<3>::from(case.q);
         let qdot = Vector::<3>::from(case.qdot);
@@ -93,13 +93,16 @@ fn check(model: &dyn Dynamics<3>, name: &str) {
 
 #[test]
 fn general_chain_matches_spec_vectors() {
-    check(&PlanarChain::new(ChainParams::paper()), "PlanarChain<3>");
+    check(
+        &mut PlanarChain::new(ChainParams::paper()),
+        "PlanarChain<3>",
+    );
 }
 
 #[test]
 fn closed_form_matches_spec_vectors() {
     check(
-        &TwoLinkClosedForm::new(ChainParams::paper()),
+        &mut TwoLinkClosedForm::new(ChainParams::paper()),
         "TwoLinkClosedForm",
     );
 }

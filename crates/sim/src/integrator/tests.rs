@@ -23,7 +23,7 @@ impl Plant<3> for Pendulums {
     }
 
     fn acceleration_with(
-        &self, _t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        &mut self, _t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
         qddot: &mut Vector<3>,
     ) -> Result<(), ModelError> {
         for i in 0..3 {
@@ -47,7 +47,7 @@ impl Plant<3> for Forced {
     }
 
     fn acceleration_with(
-        &self, _t: f64, _q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        &mut self, _t: f64, _q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
         qddot: &mut Vector<3>,
     ) -> Result<(), ModelError> {
         *qddot = tau + tau_d;
@@ -64,7 +64,7 @@ impl<F: Fn(&Vector<3>, &Vector<3>, &Vector<3>) -> Vector<3>> Plant<3> for Undist
     }
 
     fn acceleration_with(
-        &self, _t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        &mut self, _t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
         qddot: &mut Vector<3>,
     ) -> Result<(), ModelError> {
         *qddot = (self.0)(q, qdot, &(tau + tau_d));
@@ -107,7 +107,7 @@ fn close(a: &State<3>, b: &State<3>, tol: f64) -> bool {
 // ---------------------------------------------------------------------------------------------
 // RK4
 
-fn rk4(plant: &impl Plant<3>, start: f64, h: f64, x: &mut State<3>) -> IntegratorStats {
+fn rk4(plant: &mut impl Plant<3>, start: f64, h: f64, x: &mut State<3>) -> IntegratorStats {
     let mut stats = IntegratorStats::default();
     let times = StepTimes {
         start,
@@ -132,7 +132,7 @@ fn rk4_is_simpsons_rule_on_a_pure_quadrature() {
     // v1 = v0 + h/6 (f0 + 4 fm + f1) and q1 = q0 + h v0 + h^2/6 (f0 + 2 fm).
     let (t0, h) = (0.3, 0.2);
     let mut x = start();
-    let stats = rk4(&Forced, t0, h, &mut x);
+    let stats = rk4(&mut Forced, t0, h, &mut x);
     let f = |t: f64| torque() + forcing(t);
     let (f0, fm, f1) = (f(t0), f(t0 + 0.5 * h), f(t0 + h));
     let x0 = start();
@@ -159,11 +159,11 @@ fn rk4_is_the_fourth_order_taylor_polynomial_on_a_linear_system() {
     let omega = [0.5, 2.0, 7.0];
     let h = 0.1;
     let mut x = start();
-    let plant = oscillators(omega);
+    let mut plant = oscillators(omega);
     let mut stats = IntegratorStats::default();
     let zero = Vector::<3>::zeros();
     rk4_step(
-        &plant,
+        &mut plant,
         StepTimes {
             start: 0.0,
             h,
@@ -193,7 +193,7 @@ fn rk4_is_the_fourth_order_taylor_polynomial_on_a_linear_system() {
 
 #[test]
 fn rk4_evaluates_the_disturbance_once_per_distinct_stage_time_and_carries_the_last() {
-    let plant = Pendulums::default();
+    let mut plant = Pendulums::default();
     let mut x = start();
     let mut stats = IntegratorStats::default();
     let mut carry = DisturbanceCarry::default();
@@ -204,7 +204,7 @@ fn rk4_evaluates_the_disturbance_once_per_distinct_stage_time_and_carries_the_la
             h,
             end: (k + 1) as f64 * h,
         };
-        rk4_step(&plant, times, &torque(), &mut x, &mut stats, &mut carry).unwrap();
+        rk4_step(&mut plant, times, &torque(), &mut x, &mut stats, &mut carry).unwrap();
         // Start, middle and end on the first step; the start comes from the carry after that.
         assert_eq!(plant.disturbance_calls.get(), 3 + 2 * k);
     }
@@ -219,14 +219,14 @@ fn rk4_evaluates_the_disturbance_once_per_distinct_stage_time_and_carries_the_la
     // The carried steps give the same bits as fresh ones.
     let mut fresh = start();
     for k in 0..4 {
-        rk4(&plant, k as f64 * h, h, &mut fresh);
+        rk4(&mut plant, k as f64 * h, h, &mut fresh);
     }
     assert_eq!(x, fresh);
 }
 
 #[test]
 fn a_carry_from_another_time_is_not_used() {
-    let plant = Pendulums::default();
+    let mut plant = Pendulums::default();
     let mut carry = DisturbanceCarry {
         last: Some((0.5, Vector::<3>::new(1e3, -1e3, 1e3))),
     };
@@ -238,7 +238,7 @@ fn a_carry_from_another_time_is_not_used() {
     };
     let mut stats = IntegratorStats::default();
     rk4_step(
-        &plant,
+        &mut plant,
         times,
         &torque(),
         &mut carried,
@@ -247,14 +247,14 @@ fn a_carry_from_another_time_is_not_used() {
     )
     .unwrap();
     let mut fresh = start();
-    rk4(&plant, 0.7, 0.1, &mut fresh);
+    rk4(&mut plant, 0.7, 0.1, &mut fresh);
     assert_eq!(carried, fresh);
     assert_eq!(plant.disturbance_calls.get(), 6);
     // And a carry from exactly the start is used as it is, even when it is not the plant's.
     let mut planted = start();
     carry.last = Some((0.7, Vector::<3>::new(1e3, -1e3, 1e3)));
     rk4_step(
-        &plant,
+        &mut plant,
         times,
         &torque(),
         &mut planted,
@@ -386,7 +386,7 @@ fn the_printed_tableau_meets_the_order_conditions() {
 /// One step of size `h` from `(t, x)` of the explicit method `tableau`: the fifth-order
 /// solution and the difference between it and the embedded fourth-order one.
 fn generic_step(
-    plant: &impl Plant<3>, tableau: &Tableau, t: f64, h: f64, x: &State<3>,
+    plant: &mut impl Plant<3>, tableau: &Tableau, t: f64, h: f64, x: &State<3>,
 ) -> (State<3>, State<3>) {
     let mut k = [State::new(Vector::zeros(), Vector::zeros()); 7];
     for i in 0..7 {
@@ -437,7 +437,7 @@ fn error_norm(error: &State<3>, x: &State<3>, x_new: &State<3>, settings: &Dopri
 /// The size of the first accepted step from `(t, x)` when `size` is tried first, and the number
 /// of rejections on the way: each rejected try shrinks by `clamp(0.9 norm^(-1/5), 0.2, 1)`.
 fn accepted_size(
-    plant: &impl Plant<3>, tableau: &Tableau, t: f64, x: &State<3>, mut size: f64,
+    plant: &mut impl Plant<3>, tableau: &Tableau, t: f64, x: &State<3>, mut size: f64,
     settings: &DopriSettings,
 ) -> (f64, u64) {
     let mut rejections = 0;
@@ -485,7 +485,7 @@ struct Ran {
 /// Runs `dopri5_interval` from `x` over `span`, first proposal `h0`, with `after_step` watching.
 #[allow(clippy::too_many_arguments)]
 fn dopri_watched(
-    plant: &impl Plant<3>, x: State<3>, span: (f64, f64), h0: f64, h_max: f64,
+    plant: &mut impl Plant<3>, x: State<3>, span: (f64, f64), h0: f64, h_max: f64,
     settings: &DopriSettings, after_step: impl FnMut(f64, &State<3>) -> Result<(), Stopped>,
 ) -> Ran {
     let (mut x, mut h, mut stats) = (x, h0, IntegratorStats::default());
@@ -512,7 +512,7 @@ fn dopri_watched(
 /// Runs `dopri5_interval` over `[t0, t1]` from `start()` and returns the final state, the next
 /// proposal and the counters.
 fn dopri(
-    plant: &impl Plant<3>, t0: f64, t1: f64, h0: f64, h_max: f64, settings: &DopriSettings,
+    plant: &mut impl Plant<3>, t0: f64, t1: f64, h0: f64, h_max: f64, settings: &DopriSettings,
 ) -> Result<(State<3>, f64, IntegratorStats), Stopped> {
     let ran = dopri_watched(plant, start(), (t0, t1), h0, h_max, settings, |_, _| Ok(()));
     ran.result.map(|()| (ran.x, ran.h, ran.stats))
@@ -520,13 +520,13 @@ fn dopri(
 
 #[test]
 fn one_accepted_step_is_the_printed_methods_fifth_order_solution() {
-    let plant = Pendulums::default();
+    let mut plant = Pendulums::default();
     let tableau = printed_tableau();
     let (t0, h) = (0.4, 0.3);
     // Loose tolerances: the step is accepted and the proposal grows by the largest factor.
     let settings = tolerances(1.0, 1.0);
-    let (x, h_next, stats) = dopri(&plant, t0, t0 + h, h, 10.0, &settings).unwrap();
-    let (expected, error) = generic_step(&plant, &tableau, t0, h, &start());
+    let (x, h_next, stats) = dopri(&mut plant, t0, t0 + h, h, 10.0, &settings).unwrap();
+    let (expected, error) = generic_step(&mut plant, &tableau, t0, h, &start());
     assert!(close(&x, &expected, 1e-14), "{x:?} against {expected:?}");
     let norm = error_norm(&error, &start(), &expected, &settings);
     assert!(norm < 1e-4, "norm {norm}");
@@ -548,10 +548,10 @@ fn an_accepted_step_proposes_the_next_from_its_error_estimate() {
     // h_new = h * clamp(0.9 norm^(-1/5), 0.2, 5), the norm taken from the printed embedded pair.
     // The error estimate is a difference of nearly equal solutions, so the norm agrees to about
     // 1e-10 and the proposal to better than 1e-9.
-    let plant = Pendulums::default();
+    let mut plant = Pendulums::default();
     let tableau = printed_tableau();
     let (t0, h) = (0.0, 0.25);
-    let (expected, error) = generic_step(&plant, &tableau, t0, h, &start());
+    let (expected, error) = generic_step(&mut plant, &tableau, t0, h, &start());
     for (rtol, atol) in [(1e-5, 1e-7), (1e-6, 1e-4), (0.0, 1e-5)] {
         let settings = tolerances(rtol, atol);
         let norm = error_norm(&error, &start(), &expected, &settings);
@@ -565,7 +565,7 @@ fn an_accepted_step_proposes_the_next_from_its_error_estimate() {
         let Ran {
             result, x, stats, ..
         } = dopri_watched(
-            &plant,
+            &mut plant,
             start(),
             (t0, t0 + 10.0),
             h,
@@ -587,7 +587,7 @@ fn an_accepted_step_proposes_the_next_from_its_error_estimate() {
         // The second step starts from the proposal, shrunk by any rejection on the way.
         let proposal = h * 0.9 * norm.powf(-0.2);
         let (t1, x1) = seen[0];
-        let (size, rejections) = accepted_size(&plant, &tableau, t1, &x1, proposal, &settings);
+        let (size, rejections) = accepted_size(&mut plant, &tableau, t1, &x1, proposal, &settings);
         let taken = seen[1].0 - t1;
         assert!(
             (taken - size).abs() < 1e-9 * size,
@@ -600,17 +600,17 @@ fn an_accepted_step_proposes_the_next_from_its_error_estimate() {
 
 #[test]
 fn a_rejected_step_shrinks_by_its_error_estimate_and_retries_from_the_same_state() {
-    let plant = Pendulums::default();
+    let mut plant = Pendulums::default();
     let tableau = printed_tableau();
     let (t0, h) = (0.0, 0.5);
     let settings = tolerances(1e-6, 1e-6);
-    let (fifth, error) = generic_step(&plant, &tableau, t0, h, &start());
+    let (fifth, error) = generic_step(&mut plant, &tableau, t0, h, &start());
     let norm = error_norm(&error, &start(), &fifth, &settings);
     assert!(1.0 < norm && norm < (0.9f64 / 0.2).powi(5), "norm {norm}");
     let retry = h * 0.9 * norm.powf(-0.2);
     let mut first = None;
     let Ran { result, stats, .. } = dopri_watched(
-        &plant,
+        &mut plant,
         start(),
         (t0, t0 + 10.0),
         h,
@@ -624,14 +624,14 @@ fn a_rejected_step_shrinks_by_its_error_estimate_and_retries_from_the_same_state
     result.unwrap_err();
     // The retry's own error decides whether it is accepted.
     let (t_first, x_first) = first.unwrap();
-    let (size, rejections) = accepted_size(&plant, &tableau, t0, &start(), retry, &settings);
+    let (size, rejections) = accepted_size(&mut plant, &tableau, t0, &start(), retry, &settings);
     assert_eq!(stats.rejected, rejections + 1);
     assert!(
         (t_first - size).abs() < 1e-9 * size,
         "{t_first} against {size}"
     );
     // t0 = 0: the step taken is t_first.
-    let (expected, _) = generic_step(&plant, &tableau, t0, t_first, &start());
+    let (expected, _) = generic_step(&mut plant, &tableau, t0, t_first, &start());
     assert!(close(&x_first, &expected, 1e-14));
     assert_eq!(stats.steps, 1);
     // k1 once, then six evaluations per try.
@@ -640,7 +640,7 @@ fn a_rejected_step_shrinks_by_its_error_estimate_and_retries_from_the_same_state
 
 #[test]
 fn a_whole_interval_lands_exactly_on_its_end_and_counts_its_work() {
-    let plant = Pendulums::default();
+    let mut plant = Pendulums::default();
     let tableau = printed_tableau();
     let (t0, t1) = (0.2, 1.7);
     let settings = tolerances(1e-9, 1e-11);
@@ -650,10 +650,18 @@ fn a_whole_interval_lands_exactly_on_its_end_and_counts_its_work() {
         x,
         h,
         stats,
-    } = dopri_watched(&plant, start(), (t0, t1), 0.05, 0.3, &settings, |t, _| {
-        times.push(t);
-        Ok(())
-    });
+    } = dopri_watched(
+        &mut plant,
+        start(),
+        (t0, t1),
+        0.05,
+        0.3,
+        &settings,
+        |t, _| {
+            times.push(t);
+            Ok(())
+        },
+    );
     result.unwrap();
     assert_eq!(*times.last().unwrap(), t1);
     assert!(times.windows(2).all(|w| w[0] < w[1] && w[1] - w[0] <= 0.3));
@@ -670,7 +678,7 @@ fn a_whole_interval_lands_exactly_on_its_end_and_counts_its_work() {
     let n = 3000;
     for k in 0..n {
         let t = t0 + (t1 - t0) * k as f64 / n as f64;
-        reference = generic_step(&plant, &tableau, t, (t1 - t0) / n as f64, &reference).0;
+        reference = generic_step(&mut plant, &tableau, t, (t1 - t0) / n as f64, &reference).0;
     }
     assert!(close(&x, &reference, 1e-8), "{x:?} against {reference:?}");
 }
@@ -680,11 +688,11 @@ fn a_step_within_a_relative_1e_12_of_the_end_is_clipped_onto_it() {
     // From t0 = 0 to t1 = 2, a proposal of 2 - 1e-12 ends within 1e-12 * span = 2e-12 of t1: it
     // is the last step, clipped to exactly 2. A proposal of 2 - 1e-9 is not: one more short step
     // follows.
-    let plant = Pendulums::default();
+    let mut plant = Pendulums::default();
     let tableau = printed_tableau();
     let settings = tolerances(1e3, 1e3);
-    let (x, h_next, stats) = dopri(&plant, 0.0, 2.0, 2.0 - 1e-12, 10.0, &settings).unwrap();
-    let (exact_step, _) = generic_step(&plant, &tableau, 0.0, 2.0, &start());
+    let (x, h_next, stats) = dopri(&mut plant, 0.0, 2.0, 2.0 - 1e-12, 10.0, &settings).unwrap();
+    let (exact_step, _) = generic_step(&mut plant, &tableau, 0.0, 2.0, &start());
     assert!(
         close(&x, &exact_step, 1e-14),
         "{x:?} against {exact_step:?}"
@@ -692,31 +700,31 @@ fn a_step_within_a_relative_1e_12_of_the_end_is_clipped_onto_it() {
     assert_eq!(stats.steps, 1);
     // A clipped last step keeps the larger of the proposal and its own grown size.
     assert_eq!(h_next, 10.0);
-    let (_, _, stats) = dopri(&plant, 0.0, 2.0, 2.0 - 1e-9, 10.0, &settings).unwrap();
+    let (_, _, stats) = dopri(&mut plant, 0.0, 2.0, 2.0 - 1e-9, 10.0, &settings).unwrap();
     assert_eq!(stats.steps, 2);
     // The clipped step's proposal stays at the caller's when that is the larger one, and never
     // exceeds h_max.
-    let (_, h_next, _) = dopri(&plant, 0.0, 0.01, 1.0, 10.0, &settings).unwrap();
+    let (_, h_next, _) = dopri(&mut plant, 0.0, 0.01, 1.0, 10.0, &settings).unwrap();
     assert_eq!(h_next, 1.0);
-    let (_, h_next, _) = dopri(&plant, 0.0, 0.5, 0.5, 0.5, &settings).unwrap();
+    let (_, h_next, _) = dopri(&mut plant, 0.0, 0.5, 0.5, 0.5, &settings).unwrap();
     assert_eq!(h_next, 0.5);
     // An unclipped step's proposal is its own grown size, also capped by h_max.
-    let (_, h_next, stats) = dopri(&plant, 0.0, 1.0, 0.3, 0.5, &settings).unwrap();
+    let (_, h_next, stats) = dopri(&mut plant, 0.0, 1.0, 0.3, 0.5, &settings).unwrap();
     assert_eq!(h_next, 0.5);
     assert_eq!(stats.steps, 3);
 }
 
 #[test]
 fn the_step_limit_counts_tries_in_one_interval() {
-    let plant = Pendulums::default();
+    let mut plant = Pendulums::default();
     let one_try = DopriSettings {
         max_steps_per_sample: 1,
         ..tolerances(1.0, 1.0)
     };
     // One accepted step is one try: allowed.
-    dopri(&plant, 0.0, 0.1, 0.1, 1.0, &one_try).unwrap();
+    dopri(&mut plant, 0.0, 0.1, 0.1, 1.0, &one_try).unwrap();
     // Two steps are not; the error names the interval's start.
-    let err = dopri(&plant, 0.3, 0.5, 0.1, 1.0, &one_try).unwrap_err();
+    let err = dopri(&mut plant, 0.3, 0.5, 0.1, 1.0, &one_try).unwrap_err();
     assert_eq!(
         err,
         Stopped::Step(StepError::TooManySteps { t: 0.3, max: 1 })
@@ -726,7 +734,7 @@ fn the_step_limit_counts_tries_in_one_interval() {
         max_steps_per_sample: 1,
         ..tolerances(1e-12, 1e-12)
     };
-    let err = dopri(&plant, 0.0, 1.0, 1.0, 1.0, &tight).unwrap_err();
+    let err = dopri(&mut plant, 0.0, 1.0, 1.0, 1.0, &tight).unwrap_err();
     assert_eq!(
         err,
         Stopped::Step(StepError::TooManySteps { t: 0.0, max: 1 })
@@ -737,13 +745,13 @@ fn the_step_limit_counts_tries_in_one_interval() {
 fn a_step_below_h_min_stops_with_its_size_and_time() {
     // A huge error shrinks the step by the smallest factor, 0.2: from 1 to exactly 0.2, then
     // to 0.2 * 0.2.
-    let plant = Pendulums::default();
+    let mut plant = Pendulums::default();
     let settings = DopriSettings {
         h_min: 0.2,
         ..tolerances(1e-30, 1e-30)
     };
     // 0.2 is not below h_min = 0.2: the second try runs, and is rejected in its turn.
-    let err = dopri(&plant, 0.0, 1.0, 1.0, 1.0, &settings).unwrap_err();
+    let err = dopri(&mut plant, 0.0, 1.0, 1.0, 1.0, &settings).unwrap_err();
     assert_eq!(
         err,
         Stopped::Step(StepError::StepTooSmall {
@@ -755,7 +763,7 @@ fn a_step_below_h_min_stops_with_its_size_and_time() {
         h_min: 0.2000001,
         ..settings
     };
-    let err = dopri(&plant, 0.25, 1.25, 1.0, 1.0, &settings).unwrap_err();
+    let err = dopri(&mut plant, 0.25, 1.25, 1.0, 1.0, &settings).unwrap_err();
     assert_eq!(
         err,
         Stopped::Step(StepError::StepTooSmall { t: 0.25, h: 0.2 })
@@ -776,7 +784,7 @@ fn a_step_whose_error_is_not_a_number_shrinks_by_the_smallest_factor() {
     let Ran {
         result, x, stats, ..
     } = dopri_watched(
-        &walled(),
+        &mut walled(),
         rest,
         (0.0, 10.0),
         10.0,
@@ -806,12 +814,12 @@ fn the_end_clip_is_relative_to_the_intervals_span_not_its_end_time() {
     // From t0 = 100 to t1 = 101 the span is 1: a proposal 5e-13 short of the end is within
     // 1e-12 * span and is clipped onto it, one short by 1e-10 is not (a bound scaled by the
     // end time, 101e-12, or by t0 + t1, 201e-12, would clip both).
-    let plant = Pendulums::default();
+    let mut plant = Pendulums::default();
     let settings = tolerances(1e3, 1e3);
-    let steps = |h0: f64| {
+    let mut steps = |h0: f64| {
         let mut times = Vec::new();
         let ran = dopri_watched(
-            &plant,
+            &mut plant,
             start(),
             (100.0, 101.0),
             h0,

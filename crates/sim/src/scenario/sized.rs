@@ -31,20 +31,20 @@ pub enum RobotModel<const N: usize> {
 }
 
 impl<const N: usize> Dynamics<N> for RobotModel<N> {
-    fn mass_matrix(&self, q: &Vector<N>, d: &mut Matrix<N>) {
+    fn mass_matrix(&mut self, q: &Vector<N>, d: &mut Matrix<N>) {
         match self {
             RobotModel::Chain(m) => m.mass_matrix(q, d),
             RobotModel::Spatial(m) => m.mass_matrix(q, d),
         }
     }
-    fn coriolis_matrix(&self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
+    fn coriolis_matrix(&mut self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
         match self {
             RobotModel::Chain(m) => m.coriolis_matrix(q, qdot, h),
             RobotModel::Spatial(m) => m.coriolis_matrix(q, qdot, h),
         }
     }
     fn mass_and_coriolis(
-        &self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         match self {
             RobotModel::Chain(m) => m.mass_and_coriolis(q, qdot, d, h),
@@ -52,7 +52,7 @@ impl<const N: usize> Dynamics<N> for RobotModel<N> {
         }
     }
     fn acceleration(
-        &self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
         match self {
             RobotModel::Chain(m) => m.acceleration(q, qdot, tau, qddot),
@@ -63,7 +63,7 @@ impl<const N: usize> Dynamics<N> for RobotModel<N> {
 
 /// A model type one variant of the sized scenario holds: which robots it represents, and how
 /// it is built from one (`prefix` names the robot in errors: `robot` or `nominal`).
-pub(super) trait SizedModel<const N: usize>: Dynamics<N> + Sized {
+pub(super) trait SizedModel<const N: usize>: Dynamics<N> + Clone + Sized {
     /// Whether this type represents `robot`.
     fn fits(robot: &CheckedRobot) -> bool;
     /// Builds the model of `robot` (one that [`fits`](Self::fits)).
@@ -135,7 +135,7 @@ pub trait SizeVisitor {
     /// What the work returns.
     type Output;
     /// Does the work for a scenario of `N` coordinates whose models are `M`.
-    fn visit<const N: usize, M: Dynamics<N> + Sync>(
+    fn visit<const N: usize, M: Dynamics<N> + Clone + Sync>(
         self, scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> Self::Output;
 }

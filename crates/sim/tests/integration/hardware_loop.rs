@@ -18,7 +18,7 @@ struct LoggingPd {
 
 impl Controller<3> for LoggingPd {
     fn update(
-        &mut self, input: &ControlInput<3>, nominal: &dyn Dynamics<3>, period: f64,
+        &mut self, input: &ControlInput<3>, nominal: &mut dyn Dynamics<3>, period: f64,
         tau: &mut Vector<3>,
     ) -> Result<(), ControlError> {
         self.seen.push((input.q, input.qdot));
@@ -45,8 +45,8 @@ type Seen = Vec<(Vector<3>, Vector<3>)>;
 type Logged = Vec<(Vector<3>, Vector<3>, Vector<3>)>;
 
 fn run(hardware: Option<HardwareParams>) -> (Seen, Logged) {
-    let plant = paper_plant();
-    let nominal = plant.model;
+    let mut plant = paper_plant();
+    let mut nominal = plant.model;
     let mut pd = LoggingPd {
         inner: TestPd {
             kp: 25.0,
@@ -60,7 +60,14 @@ fn run(hardware: Option<HardwareParams>) -> (Seen, Logged) {
     let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
     let mut log = Log::default();
     {
-        let sim = Simulation::new(&plant, &nominal, &mut pd, &reference, initial, settings);
+        let sim = Simulation::new(
+            &mut plant,
+            &mut nominal,
+            &mut pd,
+            &reference,
+            initial,
+            settings,
+        );
         let mut sim = match &hardware {
             Some(h) => sim.with_hardware(h),
             None => sim,

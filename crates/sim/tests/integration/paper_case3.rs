@@ -92,8 +92,8 @@ fn a_diverging_scenario_stops_with_the_error_and_keeps_its_partial_record() {
 
 #[test]
 fn a_non_finite_torque_stops_the_run_naming_time_coordinate_and_value() {
-    let plant = paper_plant();
-    let nominal = plant.model;
+    let mut plant = paper_plant();
+    let mut nominal = plant.model;
     let mut pd = TestPd {
         kp: 25.0,
         kd: 10.0,
@@ -102,7 +102,14 @@ fn a_non_finite_torque_stops_the_run_naming_time_coordinate_and_value() {
     let reference = Reference::paper();
     let settings = SimSettings::new(1.0, 1e-3, 1e-2, Integrator::Rk4).unwrap();
     let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
-    let mut sim = Simulation::new(&plant, &nominal, &mut pd, &reference, initial, settings);
+    let mut sim = Simulation::new(
+        &mut plant,
+        &mut nominal,
+        &mut pd,
+        &reference,
+        initial,
+        settings,
+    );
     let mut keep = KeepAll::default();
     let mut recorder = Recorder::new(1, 100);
     let err = sim.run(&mut [&mut keep, &mut recorder]).unwrap_err();

@@ -113,11 +113,11 @@ fn the_streaming_csv_writer_writes_the_same_bytes_as_the_result_file() {
     use spacearm_sim::{Simulation, State};
 
     let model = TwoLinkClosedForm::new(ChainParams::paper());
-    let plant = DisturbedPlant {
+    let mut plant = DisturbedPlant {
         model,
         disturbance: DisturbanceModel::compile(&[DisturbanceTerm::Paper], 3, "d").unwrap(),
     };
-    let nominal = ScaledModel { model, kappa: 0.8 };
+    let mut nominal = ScaledModel { model, kappa: 0.8 };
     let mut controller = AnyController::<3>::new(&ControllerConfig::default()).unwrap();
     let reference = Reference::paper();
     let settings = SimSettings::new(0.5, 1e-4, 1e-4, Integrator::Rk4).unwrap();
@@ -125,8 +125,8 @@ fn the_streaming_csv_writer_writes_the_same_bytes_as_the_result_file() {
     let mut recorder = Recorder::new(7, settings.periods());
     let mut stream = CsvStream::new(Vec::new(), 7);
     let mut sim = Simulation::new(
-        &plant,
-        &nominal,
+        &mut plant,
+        &mut nominal,
         &mut controller,
         &reference,
         initial,
@@ -152,8 +152,8 @@ fn the_size_dispatch_hands_each_call_to_the_robots_own_model() {
 
     // The general planar chain of the paper's robot against the paper's closed form (SPEC §1),
     // an independent formulation: D, and H qdot (the Coriolis vector, unique where H is not).
-    let closed = TwoLinkClosedForm::new(ChainParams::paper());
-    let chain = RobotModel::Chain(PlanarChain::new(ChainParams::paper()));
+    let mut closed = TwoLinkClosedForm::new(ChainParams::paper());
+    let mut chain = RobotModel::Chain(PlanarChain::new(ChainParams::paper()));
     let (q, qdot) = (
         Vector::<3>::new(0.4, -0.9, 1.3),
         Vector::<3>::new(0.7, -0.2, 0.5),
@@ -173,13 +173,13 @@ fn the_size_dispatch_hands_each_call_to_the_robots_own_model() {
     // the spatial model's own values, bit for bit.
     let robot =
         SpatialRobot::shipped("paper-2link", BaseMode::AttitudeControlled, "robot").unwrap();
-    let spatial = robot.dynamics();
-    let dispatched = RobotModel::<5>::Spatial(spatial.clone());
+    let mut spatial = robot.dynamics();
+    let mut dispatched = RobotModel::<5>::Spatial(spatial.clone());
     let q = Vector::<5>::from_column_slice(&[0.0, 0.0, 0.4, -0.9, 1.3]);
     let qdot = Vector::<5>::from_column_slice(&[0.0, 0.0, 0.7, -0.2, 0.5]);
     let (mut d_own, mut h_own) = (Matrix::<5>::zeros(), Matrix::<5>::zeros());
-    Dynamics::<5>::mass_matrix(&spatial, &q, &mut d_own);
-    Dynamics::<5>::coriolis_matrix(&spatial, &q, &qdot, &mut h_own);
+    Dynamics::<5>::mass_matrix(&mut spatial, &q, &mut d_own);
+    Dynamics::<5>::coriolis_matrix(&mut spatial, &q, &qdot, &mut h_own);
     let (mut d, mut h) = (Matrix::<5>::repeat(f64::NAN), Matrix::<5>::repeat(f64::NAN));
     dispatched.mass_matrix(&q, &mut d);
     dispatched.coriolis_matrix(&q, &qdot, &mut h);

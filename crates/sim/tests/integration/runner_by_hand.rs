@@ -26,7 +26,7 @@ impl Plant<3> for DoubleIntegrator {
     }
 
     fn acceleration_with(
-        &self, _t: f64, _q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        &mut self, _t: f64, _q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
         qddot: &mut Vector<3>,
     ) -> Result<(), ModelError> {
         *qddot = tau + tau_d;
@@ -53,7 +53,7 @@ impl<F: Fn(f64) -> Vector<3>> Scripted<F> {
 
 impl<F: Fn(f64) -> Vector<3>> Controller<3> for Scripted<F> {
     fn update(
-        &mut self, input: &ControlInput<3>, _nominal: &dyn Dynamics<3>, _period: f64,
+        &mut self, input: &ControlInput<3>, _nominal: &mut dyn Dynamics<3>, _period: f64,
         tau: &mut Vector<3>,
     ) -> Result<(), ControlError> {
         *tau = (self.torque)(input.t);
@@ -83,13 +83,14 @@ static ZERO: fn(f64) -> [Jet; 3] = zero_reference;
 static NOMINAL: LazyLock<TwoLinkClosedForm> =
     LazyLock::new(|| TwoLinkClosedForm::new(ChainParams::paper()));
 
-type Run<'a, F> = Simulation<'a, 3, DoubleIntegrator, Scripted<F>, fn(f64) -> [Jet; 3]>;
+type Run<'a, F> =
+    Simulation<'a, 3, DoubleIntegrator, TwoLinkClosedForm, Scripted<F>, fn(f64) -> [Jet; 3]>;
 
 /// A run of the double integrator under `controller`.
 fn simulate<F: Fn(f64) -> Vector<3>>(
     controller: &mut Scripted<F>, initial: State<3>, settings: SimSettings<3>,
 ) -> Run<'_, F> {
-    Simulation::new(&UNPUSHED, &*NOMINAL, controller, &ZERO, initial, settings)
+    Simulation::new(UNPUSHED, *NOMINAL, controller, &ZERO, initial, settings)
 }
 
 fn start() -> State<3> {
@@ -167,8 +168,8 @@ fn every_rk4_stage_sees_the_disturbance_at_its_own_time() {
     let mut controller = Scripted::new(|_| Vector::zeros());
     let (duration, dt, tc) = (1.0, 0.025, 0.1);
     let mut sim = Simulation::new(
-        &PUSHED,
-        &*NOMINAL,
+        PUSHED,
+        *NOMINAL,
         &mut controller,
         &MOVING,
         start(),
@@ -615,10 +616,11 @@ impl Plant<3> for CountingPushes {
     }
 
     fn acceleration_with(
-        &self, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        &mut self, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
         qddot: &mut Vector<3>,
     ) -> Result<(), ModelError> {
-        PUSHED.acceleration_with(t, q, qdot, tau, tau_d, qddot)
+        let mut pushed = PUSHED;
+        pushed.acceleration_with(t, q, qdot, tau, tau_d, qddot)
     }
 }
 
@@ -638,11 +640,11 @@ fn rk4_evaluates_the_disturbance_twice_a_step_where_the_step_times_round() {
         mismatches > 0,
         "the premise: some sample times round differently"
     );
-    let plant = CountingPushes(Cell::new(0));
+    let mut plant = CountingPushes(Cell::new(0));
     let mut controller = Scripted::new(|_| Vector::zeros());
     let mut sim = Simulation::new(
-        &plant,
-        &*NOMINAL,
+        &mut plant,
+        *NOMINAL,
         &mut controller,
         &ZERO,
         start(),

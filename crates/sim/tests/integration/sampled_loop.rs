@@ -50,7 +50,7 @@ impl<'a> Probe<'a> {
 
 impl Controller<3> for Probe<'_> {
     fn update(
-        &mut self, input: &ControlInput<3>, nominal: &dyn Dynamics<3>, period: f64,
+        &mut self, input: &ControlInput<3>, nominal: &mut dyn Dynamics<3>, period: f64,
         tau: &mut Vector<3>,
     ) -> Result<(), ControlError> {
         self.pd.update(input, nominal, period, tau)?;
@@ -70,11 +70,11 @@ impl Controller<3> for Probe<'_> {
 
 /// One RK4 step of `h` of the free-floating robot with `tau` held, written out here.
 fn rk4(
-    model: &impl Dynamics<3>, q: Vector<3>, v: Vector<3>, tau: &Vector<3>, h: f64,
+    model: &mut impl Dynamics<3>, q: Vector<3>, v: Vector<3>, tau: &Vector<3>, h: f64,
 ) -> (Vector<3>, Vector<3>) {
-    let acc = |q: &Vector<3>, v: &Vector<3>| {
+    let mut acc = |q: &Vector<3>, v: &Vector<3>| {
         let mut a = Vector::<3>::zeros();
-        forward_dynamics(model, q, v, tau, &mut a).unwrap();
+        forward_dynamics(&mut *model, q, v, tau, &mut a).unwrap();
         a
     };
     let (k1x, k1v) = (v, acc(&q, &v));
@@ -93,14 +93,21 @@ fn rk4(
 #[test]
 fn the_held_torque_is_computed_from_the_state_at_its_sample() {
     let (dt, tc, duration) = (2.5e-3, 1e-2, 0.5);
-    let plant = paper_plant();
-    let nominal = plant.model;
+    let mut plant = paper_plant();
+    let mut nominal = plant.model;
     let seen = RefCell::new(Vec::new());
     let mut probe = Probe::new(&seen);
     let reference = Reference::paper();
     let settings = SimSettings::new(duration, dt, tc, Integrator::Rk4).unwrap();
     let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
-    let mut sim = Simulation::new(&plant, &nominal, &mut probe, &reference, initial, settings);
+    let mut sim = Simulation::new(
+        &mut plant,
+        &mut nominal,
+        &mut probe,
+        &reference,
+        initial,
+        settings,
+    );
     let mut keep = KeepAll::default();
     sim.run(&mut [&mut keep]).unwrap();
     let samples = keep.0;
@@ -123,7 +130,7 @@ fn the_held_torque_is_computed_from_the_state_at_its_sample() {
         // t_k to the recorded state at t_k + Tc.
         let (mut q, mut v) = (s.q, s.qdot);
         for _ in 0..4 {
-            (q, v) = rk4(&nominal, q, v, &s.tau, dt);
+            (q, v) = rk4(&mut nominal, q, v, &s.tau, dt);
         }
         let next = &samples[k + 1];
         let gap = (q - next.q).amax().max((v - next.qdot).amax());
@@ -148,7 +155,7 @@ impl<P: Plant<3>> Plant<3> for TorqueLog<'_, P> {
     }
 
     fn acceleration_with(
-        &self, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        &mut self, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
         qddot: &mut Vector<3>,
     ) -> Result<(), ModelError> {
         self.log.borrow_mut().push(*tau);
@@ -162,11 +169,11 @@ fn the_simulations_torque_limit_clips_what_the_plant_receives() {
     // clamp(3, -2, 2) = 2, clamp(-7, -5, 5) = -5, and 0.5 is inside its limit. Two components
     // are clipped at each of the 20 samples that compute a torque.
     let log = RefCell::new(Vec::new());
-    let plant = TorqueLog {
+    let mut plant = TorqueLog {
         inner: paper_plant(),
         log: &log,
     };
-    let nominal = paper_plant().model;
+    let mut nominal = paper_plant().model;
     let config = OpenLoopConfig::new(&[
         TorqueSignal::new(3.0, &[]),
         TorqueSignal::new(-7.0, &[]),
@@ -177,7 +184,14 @@ fn the_simulations_torque_limit_clips_what_the_plant_receives() {
     let mut settings = SimSettings::new(0.2, 2.5e-3, 1e-2, Integrator::Rk4).unwrap();
     settings.torque_limit = Some(Vector::<3>::new(2.0, 5.0, 1.0));
     let initial = State::new(Vector::<3>::new(0.3, 0.5, -0.4), Vector::zeros());
-    let mut sim = Simulation::new(&plant, &nominal, &mut open, &reference, initial, settings);
+    let mut sim = Simulation::new(
+        &mut plant,
+        &mut nominal,
+        &mut open,
+        &reference,
+        initial,
+        settings,
+    );
     let mut keep = KeepAll::default();
     let stats = sim.run(&mut [&mut keep]).unwrap();
     let expected = Vector::<3>::new(2.0, -5.0, 0.5);

@@ -33,7 +33,7 @@ impl<P: Plant<3>> Plant<3> for LoggingPlant<'_, P> {
     }
 
     fn acceleration_with(
-        &self, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        &mut self, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
         qddot: &mut Vector<3>,
     ) -> Result<(), ModelError> {
         // The disturbance handed in must be the plant's at this very stage time.
@@ -61,14 +61,14 @@ impl Observer<3> for LoggingObserver<'_> {
 fn check(integrator: Integrator, dt: f64, tc: f64) {
     let log = RefCell::new(Vec::new());
     // The paper's disturbance, so that every stage's disturbance is checked against its time.
-    let plant = LoggingPlant {
+    let mut plant = LoggingPlant {
         inner: DisturbedPlant {
             model: paper_plant().model,
             disturbance: |t: f64| Vector::<3>::from(paper_disturbance(t)),
         },
         log: &log,
     };
-    let nominal = paper_plant().model;
+    let mut nominal = paper_plant().model;
     let mut pd = TestPd {
         kp: 25.0,
         kd: 10.0,
@@ -77,7 +77,14 @@ fn check(integrator: Integrator, dt: f64, tc: f64) {
     let reference = Reference::paper();
     let settings = SimSettings::new(0.5, dt, tc, integrator).unwrap();
     let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
-    let mut sim = Simulation::new(&plant, &nominal, &mut pd, &reference, initial, settings);
+    let mut sim = Simulation::new(
+        &mut plant,
+        &mut nominal,
+        &mut pd,
+        &reference,
+        initial,
+        settings,
+    );
     let mut observer = LoggingObserver { log: &log };
     sim.run(&mut [&mut observer]).unwrap();
     let log = log.into_inner();

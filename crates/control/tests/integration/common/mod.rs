@@ -51,7 +51,7 @@ pub struct Run<'a> {
     /// Control period Tc = RK4 step (s).
     pub period: f64,
     /// The controller's nominal model.
-    pub nominal: &'a dyn Dynamics<3>,
+    pub nominal: &'a mut dyn Dynamics<3>,
     /// Whether docs/SPEC.md's external disturbance acts on the plant.
     pub disturbance: bool,
 }
@@ -71,9 +71,10 @@ pub struct Outcome {
 /// Runs `controller` on the paper's robot from rest at `q0`: zero-order-hold torque, one RK4 step
 /// per control period, the controller's adaptive states advanced inside `update`.
 pub fn run<C: Controller<3> + ?Sized>(
-    controller: &mut C, opts: &Run<'_>, mut observe: impl FnMut(f64, &Vector<3>, &Vector<3>, &C),
+    controller: &mut C, opts: &mut Run<'_>,
+    mut observe: impl FnMut(f64, &Vector<3>, &Vector<3>, &C),
 ) -> Result<Outcome, ControlError> {
-    let plant = paper_robot();
+    let mut plant = paper_robot();
     let delta = 1e-3;
     let mut q = opts.q0;
     let mut qdot = Vector::<3>::zeros();
@@ -86,13 +87,13 @@ pub fn run<C: Controller<3> + ?Sized>(
     };
     let h = opts.period;
     let steps = (opts.t_end / h).round() as usize;
-    let accel = |t: f64, q: &Vector<3>, qd: &Vector<3>, tau: &Vector<3>| {
+    let mut accel = |t: f64, q: &Vector<3>, qd: &Vector<3>, tau: &Vector<3>| {
         let mut total = *tau;
         if opts.disturbance {
             total += disturbance(t);
         }
         let mut a = Vector::<3>::zeros();
-        forward_dynamics(&plant, q, qd, &total, &mut a).expect("plant dynamics");
+        forward_dynamics(&mut plant, q, qd, &total, &mut a).expect("plant dynamics");
         a
     };
     for k in 0..=steps {
@@ -118,7 +119,7 @@ pub fn run<C: Controller<3> + ?Sized>(
             qdot_d,
             qddot_d,
         };
-        controller.update(&input, opts.nominal, h, &mut tau)?;
+        controller.update(&input, &mut *opts.nominal, h, &mut tau)?;
         for i in 0..3 {
             out.peak_torque[i] = out.peak_torque[i].max(tau[i].abs());
         }

@@ -147,7 +147,7 @@ pub fn max_abs<const N: usize>(m: &Matrix<N>) -> f64 {
 
 /// `dD/dt` along `qdot` by central differences of step `h`.
 pub fn mass_rate<const N: usize, M: Dynamics<N>>(
-    model: &M, q: &Vector<N>, qdot: &Vector<N>, h: f64,
+    model: &mut M, q: &Vector<N>, qdot: &Vector<N>, h: f64,
 ) -> Matrix<N> {
     let mut dp = Matrix::<N>::zeros();
     let mut dm = Matrix::<N>::zeros();
@@ -158,7 +158,7 @@ pub fn mass_rate<const N: usize, M: Dynamics<N>>(
 
 /// The Christoffel matrix by central differences of `D` (step `h`).
 pub fn christoffel_fd<const N: usize, M: Dynamics<N>>(
-    model: &M, q: &Vector<N>, qdot: &Vector<N>, h: f64,
+    model: &mut M, q: &Vector<N>, qdot: &Vector<N>, h: f64,
 ) -> Matrix<N> {
     let mut dd = [Matrix::<N>::zeros(); N];
     for (i, d) in dd.iter_mut().enumerate() {
@@ -179,11 +179,11 @@ pub fn christoffel_fd<const N: usize, M: Dynamics<N>>(
 
 /// One RK4 step of `D qddot + H qdot = tau` with `tau` held.
 pub fn rk4<const N: usize, M: Dynamics<N>>(
-    model: &M, q: &mut Vector<N>, qdot: &mut Vector<N>, tau: &Vector<N>, dt: f64,
+    model: &mut M, q: &mut Vector<N>, qdot: &mut Vector<N>, tau: &Vector<N>, dt: f64,
 ) {
-    let acc = |q: &Vector<N>, v: &Vector<N>| {
+    let mut acc = |q: &Vector<N>, v: &Vector<N>| {
         let mut a = Vector::<N>::zeros();
-        forward_dynamics(model, q, v, tau, &mut a).unwrap();
+        forward_dynamics(&mut *model, q, v, tau, &mut a).unwrap();
         a
     };
     let (q0, v0) = (*q, *qdot);

@@ -43,14 +43,14 @@ pub fn zero_reference(_t: f64) -> [Jet; 3] {
 pub fn open_loop_final(
     duration: f64, dt: f64, control_period: f64, integrator: Integrator,
 ) -> Result<State<3>, StopError> {
-    let plant = paper_plant();
+    let mut plant = paper_plant();
     let mut controller = OpenLoop::<3>::new(&open_loop_config()).unwrap();
     let settings = SimSettings::new(duration, dt, control_period, integrator).unwrap();
     let reference = zero_reference;
-    let nominal = plant.model;
+    let mut nominal = plant.model;
     let mut sim = Simulation::new(
-        &plant,
-        &nominal,
+        &mut plant,
+        &mut nominal,
         &mut controller,
         &reference,
         open_loop_initial(),
@@ -76,7 +76,7 @@ pub struct TestPd {
 
 impl Controller<3> for TestPd {
     fn update(
-        &mut self, input: &ControlInput<3>, nominal: &dyn Dynamics<3>, _period: f64,
+        &mut self, input: &ControlInput<3>, nominal: &mut dyn Dynamics<3>, _period: f64,
         tau: &mut Vector<3>,
     ) -> Result<(), ControlError> {
         let e = input.q - input.q_d;
