@@ -15,9 +15,9 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 use spacearm_model::spatial::chart::{attitude_from_error, right_jacobian};
 use spacearm_model::spatial::{
-    AttitudeControlled, FreeFloating, Mat3, ReducedData, SpatialData, SpatialInertia, SpatialModel,
-    Vec3, crba, factorize, kinematics, normalize_quaternion, quaternion_rate,
-    quaternion_to_rotation, zero_momentum_base_twist,
+    AttitudeControlled, FreeFloating, Motion, Pose, ReducedData, SpatialData, SpatialInertia,
+    SpatialModel, Vec3, attitude_step, crba, frame_pose_at, kinematics, momentum_at,
+    quaternion_to_rotation, zero_linear_momentum_velocity, zero_momentum_twist,
 };
 use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
 use spacearm_urdf::Robot;
@@ -448,12 +448,11 @@ impl<const N: usize> BaseMotion<N> {
         &mut self, q: &Vector<N>, qdot: &Vector<N>,
     ) -> Result<Vec3, ObserverError> {
         let model = &self.robot.robot.model;
-        kinematics(model, &mut self.data, q.as_slice());
-        crba(model, &mut self.data);
-        factorize(model, &mut self.data).map_err(|e| {
-            ObserverError(format!("base motion: the system inertia is singular ({e})"))
-        })?;
-        Ok(zero_momentum_base_twist(model, &self.data, qdot.as_slice()).angular)
+        zero_momentum_twist(model, &mut self.data, q.as_slice(), qdot.as_slice())
+            .map(|twist| twist.angular)
+            .map_err(|e| {
+                ObserverError(format!("base motion: the system inertia is singular ({e})"))
+            })
     }
 
     /// Advances the free-floating base attitude from the previous sample to `sample`.
@@ -465,24 +464,7 @@ impl<const N: usize> BaseMotion<N> {
             let q_mid = (p.q + sample.q) * 0.5 + (p.qdot - sample.qdot) * (h / 8.0);
             let qdot_mid = (sample.q - p.q) * (1.5 / h) - (p.qdot + sample.qdot) * 0.25;
             let omega_mid = self.free_floating_rate(&q_mid, &qdot_mid)?;
-            let q0 = self.orientation;
-            let add = |a: &[f64; 4], k: &[f64; 4], s: f64| {
-                [
-                    a[0] + s * k[0],
-                    a[1] + s * k[1],
-                    a[2] + s * k[2],
-                    a[3] + s * k[3],
-                ]
-            };
-            let k1 = quaternion_rate(&q0, &p.omega);
-            let k2 = quaternion_rate(&add(&q0, &k1, 0.5 * h), &omega_mid);
-            let k3 = quaternion_rate(&add(&q0, &k2, 0.5 * h), &omega_mid);
-            let k4 = quaternion_rate(&add(&q0, &k3, h), &omega1);
-            let mut next = q0;
-            for i in 0..4 {
-                next[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-            self.orientation = normalize_quaternion(&next);
+            self.orientation = attitude_step(&self.orientation, &[p.omega, omega_mid, omega1], h);
         }
         self.previous = Some(Previous {
             t: sample.t,
@@ -501,43 +483,27 @@ impl<const N: usize> BaseMotion<N> {
         let joint_rates = Self::joints(self.robot.base, &sample.qdot);
         kinematics(model, &mut self.data, joints);
         crba(model, &mut self.data);
-        let h = self.data.inertia_matrix_local();
-        let dof = model.dof();
-        // u = (Rᵀ v0, w0, qdot): the base's linear velocity makes the linear momentum zero,
-        // H_ll u_l = -(H_la w0 + H_lq qdot) (for a free-floating base the angular momentum is
-        // zero too, which w0 already ensures).
-        let mut u = [0.0; spacearm_model::spatial::MAX_DOF];
-        u[3..6].copy_from_slice(omega.as_slice());
-        u[6..dof].copy_from_slice(joint_rates);
-        let h_ll = Mat3::from_fn(|r, c| h[r][c]);
-        let rhs = Vec3::from_fn(|r, _| -(3..dof).map(|j| h[r][j] * u[j]).sum::<f64>());
-        let linear = h_ll.lu().solve(&rhs).ok_or_else(|| {
-            ObserverError("base motion: the system mass block is singular".into())
-        })?;
-        u[..3].copy_from_slice(linear.as_slice());
-        let momentum: Vec<f64> = (0..6)
-            .map(|r| (0..dof).map(|j| h[r][j] * u[j]).sum())
-            .collect();
-        let p_local = Vec3::new(momentum[0], momentum[1], momentum[2]);
-        let l_origin_local = Vec3::new(momentum[3], momentum[4], momentum[5]);
+        // The base's linear velocity makes the linear momentum zero (for a free-floating base the
+        // angular momentum is zero too, which `omega` already ensures).
+        let linear = zero_linear_momentum_velocity(model, &self.data, &omega, joint_rates)
+            .map_err(|_| ObserverError("base motion: the system mass block is singular".into()))?;
         let c_local = self.data.system_inertia().com();
-        let rotation: Mat3 = quaternion_to_rotation(&self.orientation);
+        let rotation = quaternion_to_rotation(&self.orientation);
         // The centre of mass stays where it starts, with the base at the world origin.
         let com = *self.com.get_or_insert(rotation * c_local);
-        let position = com - rotation * c_local;
-        let p = rotation * p_local;
-        let l = rotation * (l_origin_local - c_local.cross(&p_local));
+        let base = Pose::new(rotation, com - rotation * c_local);
+        let twist = Motion::new(omega, linear);
+        let momentum = momentum_at(model, &self.data, &base, &twist, joint_rates);
         let mut values: Vec<f64> = Vec::with_capacity(self.columns.len());
-        values.extend(position.iter());
+        values.extend(base.translation.iter());
         values.extend(self.orientation.iter());
         values.extend(omega.iter());
         for &frame in &self.robot.end_effectors {
-            let f = model.frames()[frame];
-            let local = self.data.body_pose(f.body).compose(&f.placement);
-            values.extend((position + rotation * local.translation).iter());
+            let pose = frame_pose_at(model, &self.data, &base, frame);
+            values.extend(pose.translation.iter());
         }
-        values.extend(p.iter());
-        values.extend(l.iter());
+        values.extend(momentum.linear.iter());
+        values.extend(momentum.angular_about_com.iter());
         for (column, v) in self.columns.iter_mut().zip(values) {
             column.values.push(v);
         }
@@ -570,6 +536,7 @@ impl<const N: usize> Observer<N> for BaseMotion<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use spacearm_model::spatial::{normalize_quaternion, quaternion_rate};
 
     #[test]
     fn a_size_that_does_not_fit_gives_nan_not_stale_values() {
