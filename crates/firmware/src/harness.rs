@@ -84,9 +84,23 @@ fn describe(e: &ControlError) -> (&'static str, &'static str, usize) {
 /// Builds `value` straight into a static of its own (not through a stack temporary, as
 /// `cortex_m::singleton!` does) and returns it: the controller's state and the spatial model
 /// live in statics, as a flight image would keep them, and a 9.5 KB network controller is not
-/// copied across the stack while it is built. Each use site is a separate static; running one
-/// twice fails.
+/// copied across the stack while it is built. `in_static!(const T = value)` takes a constant
+/// `value` instead, placed in the image by the compiler (an all-zero one in `.bss`) and never
+/// built at run time: the spatial model's workspace. Each use site is a separate static; running
+/// one twice fails.
 macro_rules! in_static {
+    (const $ty:ty = $value:expr) => {{
+        static TAKEN: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(false);
+        static mut SLOT: $ty = $value;
+        if TAKEN.swap(true, core::sync::atomic::Ordering::SeqCst) {
+            harness::fail(format_args!("a static initialised twice"));
+        }
+        #[allow(unsafe_code)]
+        // SAFETY: TAKEN guards SLOT: this is its only access, once; the returned reference is the
+        // only one.
+        let slot: &'static mut $ty = unsafe { &mut *(&raw mut SLOT) };
+        slot
+    }};
     ($ty:ty = $value:expr) => {{
         static TAKEN: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(false);
         static mut SLOT: core::mem::MaybeUninit<$ty> = core::mem::MaybeUninit::uninit();
@@ -248,7 +262,7 @@ fn repaint_below(sp: usize) {
 /// One update, never inlined, so that the timer readings around it bracket all of its work.
 #[inline(never)]
 fn update<const N: usize, C: Controller<N>>(
-    controller: &mut C, sample: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
+    controller: &mut C, sample: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
     tau: &mut Vector<N>,
 ) -> Result<(), ControlError> {
     controller.update(sample, nominal, period, tau)
@@ -264,7 +278,7 @@ struct Buffers {
 /// Replays the trace named on the command line through `controller` with its `nominal` model,
 /// writes the torques, prints the figures and exits.
 pub fn replay<const N: usize, C: Controller<N>>(
-    traced: &Traced, controller: &mut C, nominal: &dyn Dynamics<N>,
+    traced: &Traced, controller: &mut C, nominal: &mut dyn Dynamics<N>,
 ) -> ! {
     let buffers = cortex_m::singleton!(: Buffers = Buffers {
         samples: [0; CHUNK * sample_bytes(MAX_N)],
@@ -319,7 +333,7 @@ pub fn replay<const N: usize, C: Controller<N>>(
         for (k, bytes) in chunk.chunks_exact(in_size).enumerate() {
             let sample = decode_sample::<N>(bytes);
             let start = now();
-            let result = update(controller, &sample, nominal, header.period, &mut tau);
+            let result = update(controller, &sample, &mut *nominal, header.period, &mut tau);
             let spent = elapsed(start, now());
             if let Err(e) = result {
                 let (what, field, index) = describe(&e);

@@ -5,11 +5,13 @@
 //! refuses to record a trace when the preset's configuration, nominal model or size differs from
 //! these, and replays every trace through them on the host before the firmware sees it.
 
+use core::borrow::BorrowMut;
 use spacearm_control::{
     ControllerConfig, HosmcConfig, NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig, NftsmcWnnConfig,
     PerCoordinate,
 };
-use spacearm_model::spatial::{FreeFloating, SpatialError, SpatialModel};
+
+use spacearm_model::spatial::{FreeFloating, ReducedData, SpatialError, SpatialModel};
 use spacearm_model::{ChainParams, ScaledModel, TwoLinkClosedForm};
 
 /// One traced controller: a controller of a preset scenario.
@@ -129,12 +131,13 @@ pub fn planar_nominal(kappa: f64) -> ScaledModel<TwoLinkClosedForm> {
 }
 
 /// The 7-joint controller's nominal model: the free-floating joint-space model of `model` at zero
-/// momentum (docs/SPEC.md §7.3), scaled by `kappa`.
-pub fn spatial_nominal(
-    model: &SpatialModel, kappa: f64,
-) -> Result<ScaledModel<FreeFloating<'_, 7>>, SpatialError> {
+/// momentum (docs/SPEC.md §7.3), scaled by `kappa`, evaluating on `workspace` (a
+/// [`ReducedData`], owned or `&mut`: the firmware keeps it in a static).
+pub fn spatial_nominal<W: BorrowMut<ReducedData>>(
+    model: &SpatialModel, kappa: f64, workspace: W,
+) -> Result<ScaledModel<FreeFloating<'_, 7, W>>, SpatialError> {
     Ok(ScaledModel {
-        model: FreeFloating::<7>::new(model)?,
+        model: FreeFloating::<7, W>::with_workspace(model, workspace)?,
         kappa,
     })
 }

@@ -137,7 +137,7 @@ impl Case3 {
     }
 
     /// The nominal model as the controllers see it.
-    pub fn nominal(&self) -> &dyn Dynamics<3> {
-        &self.nominal
+    pub fn nominal(&mut self) -> &mut dyn Dynamics<3> {
+        &mut self.nominal
     }
 }

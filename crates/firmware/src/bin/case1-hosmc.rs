@@ -13,5 +13,9 @@ mod harness;
 fn main() -> ! {
     let traced = harness::traced("case1-hosmc");
     let controller = harness::in_static!(Hosmc<3> = harness::build(&traced::case1_hosmc()));
-    harness::replay(traced, controller, &traced::planar_nominal(traced.kappa))
+    harness::replay(
+        traced,
+        controller,
+        &mut traced::planar_nominal(traced.kappa),
+    )
 }

@@ -14,5 +14,9 @@ fn main() -> ! {
     let traced = harness::traced("case3-nftsmc-wnn");
     let controller =
         harness::in_static!(NftsmcWnn<3> = harness::build(&traced::case3_nftsmc_wnn()));
-    harness::replay(traced, controller, &traced::planar_nominal(traced.kappa))
+    harness::replay(
+        traced,
+        controller,
+        &mut traced::planar_nominal(traced.kappa),
+    )
 }

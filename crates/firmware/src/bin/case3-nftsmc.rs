@@ -13,5 +13,9 @@ mod harness;
 fn main() -> ! {
     let traced = harness::traced("case3-nftsmc");
     let controller = harness::in_static!(Nftsmc<3> = harness::build(&traced::case3_nftsmc()));
-    harness::replay(traced, controller, &traced::planar_nominal(traced.kappa))
+    harness::replay(
+        traced,
+        controller,
+        &mut traced::planar_nominal(traced.kappa),
+    )
 }

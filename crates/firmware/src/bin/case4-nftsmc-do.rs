@@ -13,5 +13,9 @@ mod harness;
 fn main() -> ! {
     let traced = harness::traced("case4-nftsmc-do");
     let controller = harness::in_static!(NftsmcDo<3> = harness::build(&traced::case4_nftsmc_do()));
-    harness::replay(traced, controller, &traced::planar_nominal(traced.kappa))
+    harness::replay(
+        traced,
+        controller,
+        &mut traced::planar_nominal(traced.kappa),
+    )
 }

@@ -14,5 +14,9 @@ fn main() -> ! {
     let traced = harness::traced("case4-nftsmc-rbf");
     let controller =
         harness::in_static!(NftsmcRbf<3> = harness::build(&traced::case4_nftsmc_rbf()));
-    harness::replay(traced, controller, &traced::planar_nominal(traced.kappa))
+    harness::replay(
+        traced,
+        controller,
+        &mut traced::planar_nominal(traced.kappa),
+    )
 }

@@ -1,6 +1,7 @@
 //! spatial-case3's NFTSMC-WNN on the 7-joint satellite arm, on the microcontroller: replays
 //! `spatial-case3-nftsmc-wnn` traces (see `harness`). The nominal model is built at start-up
-//! from the arm's constants (`spacearm_flight_trace::satellite_7dof`).
+//! from the arm's constants (`spacearm_flight_trace::satellite_7dof`); the workspace it evaluates
+//! on is a static.
 #![no_std]
 #![no_main]
 
@@ -8,7 +9,7 @@ use panic_semihosting as _;
 use spacearm_control::NftsmcWnn;
 use spacearm_flight_trace::satellite_7dof::SATELLITE_7DOF;
 use spacearm_flight_trace::traced;
-use spacearm_model::spatial::SpatialModel;
+use spacearm_model::spatial::{ReducedData, SpatialModel};
 
 #[path = "../harness.rs"]
 mod harness;
@@ -23,9 +24,11 @@ fn main() -> ! {
                 "the satellite-7dof model was rejected"
             )))
     );
-    let nominal = traced::spatial_nominal(model, traced.kappa)
+    // Its workspace in a static, built once and reused by every update.
+    let workspace = harness::in_static!(const ReducedData = ReducedData::new());
+    let mut nominal = traced::spatial_nominal(model, traced.kappa, workspace)
         .unwrap_or_else(|_| harness::fail(format_args!("the nominal model was rejected")));
     let controller =
         harness::in_static!(NftsmcWnn<7> = harness::build(&traced::spatial_case3_nftsmc_wnn()));
-    harness::replay(traced, controller, &nominal)
+    harness::replay(traced, controller, &mut nominal)
 }

@@ -6,6 +6,7 @@ use std::vec::Vec;
 
 use anyhow::{Context, Result, anyhow, bail, ensure};
 use spacearm_control::{AnyController, ControlError, ControlInput, Controller, Signals};
+use spacearm_model::spatial::ReducedData;
 use spacearm_model::{ChainParams, Dynamics, Vector};
 use spacearm_sim::{Built, CheckedScenario, RunIdentity, SizeVisitor, presets, run_with};
 
@@ -34,7 +35,7 @@ struct Recorder<C> {
 
 impl<const N: usize, C: Controller<N>> Controller<N> for Recorder<C> {
     fn update(
-        &mut self, input: &ControlInput<N>, nominal: &dyn Dynamics<N>, period: f64,
+        &mut self, input: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
         self.inner.update(input, nominal, period, tau)?;
@@ -126,7 +127,7 @@ pub fn record(traced: &Traced, seconds: f64) -> Result<Recording> {
     struct Run<'a>(&'a Traced, usize);
     impl SizeVisitor for Run<'_> {
         type Output = Result<Recording>;
-        fn visit<const N: usize, M: Dynamics<N> + Sync>(
+        fn visit<const N: usize, M: Dynamics<N> + Clone + Sync>(
             self, scenario: &CheckedScenario, built: &Built<N, M>,
         ) -> Result<Recording> {
             let Run(traced, index) = self;
@@ -177,18 +178,19 @@ pub fn replay(traced: &Traced, trace: &[u8]) -> Result<Vec<u8>> {
         traced.name
     );
     match traced.n {
-        3 => replay_with::<3>(traced, &planar_nominal(traced.kappa), &header, trace),
+        3 => replay_with::<3>(traced, &mut planar_nominal(traced.kappa), &header, trace),
         7 => {
             let model = SATELLITE_7DOF.build().map_err(|e| anyhow!("{e}"))?;
-            let nominal = spatial_nominal(&model, traced.kappa).map_err(|e| anyhow!("{e}"))?;
-            replay_with::<7>(traced, &nominal, &header, trace)
+            let mut nominal = spatial_nominal(&model, traced.kappa, ReducedData::new())
+                .map_err(|e| anyhow!("{e}"))?;
+            replay_with::<7>(traced, &mut nominal, &header, trace)
         }
         n => bail!("{}: no firmware for {n} coordinates", traced.name),
     }
 }
 
 fn replay_with<const N: usize>(
-    traced: &Traced, nominal: &dyn Dynamics<N>, header: &Header, trace: &[u8],
+    traced: &Traced, nominal: &mut dyn Dynamics<N>, header: &Header, trace: &[u8],
 ) -> Result<Vec<u8>> {
     let mut controller = AnyController::<N>::new(&(traced.config)()).map_err(|e| anyhow!("{e}"))?;
     let mut out = header.with_kind(FileKind::Torques).encode().to_vec();
@@ -200,7 +202,7 @@ fn replay_with<const N: usize>(
     {
         let input = decode_sample::<N>(bytes);
         controller
-            .update(&input, nominal, header.period, &mut tau)
+            .update(&input, &mut *nominal, header.period, &mut tau)
             .map_err(|e| anyhow!("{}: sample {k}: {e}", traced.name))?;
         encode_torque(&tau, &mut record);
         out.extend_from_slice(&record[..torque_bytes(N)]);

@@ -19,9 +19,9 @@
 //! writes every entry it or a later algorithm reads before reading it, so no result depends on
 //! what an earlier call left behind.
 
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{ArrayStorage, Matrix6, Vector6};
 
-use super::algebra::{Force, Motion, Pose, SpatialInertia, Vec3};
+use super::algebra::{Force, Mat3, Motion, Pose, SpatialInertia, Vec3};
 use super::{MAX_BODIES, MAX_DOF};
 
 /// A square matrix of the largest system, used up to the model's size (`6 + n`).
@@ -76,10 +76,16 @@ impl Default for SpatialData {
 }
 
 impl SpatialData {
-    /// A zeroed workspace (about 31 KB).
-    pub fn new() -> Self {
+    /// A zeroed workspace (about 31 KB; every byte zero). `const`, so a `no_std` program can
+    /// keep one in a static (in `.bss`) without building it at run time.
+    pub const fn new() -> Self {
+        const M6: Matrix6<f64> = Matrix6::from_array_storage(ArrayStorage([[0.0; 6]; 6]));
+        const V6: Vector6<f64> = Vector6::from_array_storage(ArrayStorage([[0.0; 6]; 1]));
         SpatialData {
-            pose: [Pose::IDENTITY; MAX_BODIES],
+            pose: [Pose {
+                rotation: Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+                translation: Vec3::new(0.0, 0.0, 0.0),
+            }; MAX_BODIES],
             axis: [Motion::ZERO; MAX_BODIES],
             inertia: [SpatialInertia::ZERO; MAX_BODIES],
             composite: [SpatialInertia::ZERO; MAX_BODIES],
@@ -92,13 +98,13 @@ impl SpatialData {
             mass: [[0.0; MAX_DOF]; MAX_DOF],
             bias: [0.0; MAX_DOF],
             factor: [[0.0; MAX_DOF]; MAX_DOF],
-            articulated: [Matrix6::zeros(); MAX_BODIES],
-            articulated_bias: [Vector6::zeros(); MAX_BODIES],
-            aba_u: [Vector6::zeros(); MAX_BODIES],
+            articulated: [M6; MAX_BODIES],
+            articulated_bias: [V6; MAX_BODIES],
+            aba_u: [V6; MAX_BODIES],
             aba_d: [0.0; MAX_BODIES],
             aba_tau: [0.0; MAX_BODIES],
-            aba_c: [Vector6::zeros(); MAX_BODIES],
-            aba_acc: [Vector6::zeros(); MAX_BODIES],
+            aba_c: [V6; MAX_BODIES],
+            aba_acc: [V6; MAX_BODIES],
         }
     }
 

@@ -56,8 +56,8 @@ impl Default for ReducedData {
 }
 
 impl ReducedData {
-    /// A zeroed workspace.
-    pub fn new() -> Self {
+    /// A zeroed workspace; `const`, like [`SpatialData::new`].
+    pub const fn new() -> Self {
         ReducedData {
             spatial: SpatialData::new(),
             reduced: [[0.0; MAX_DOF]; MAX_DOF],
