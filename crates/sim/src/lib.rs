@@ -52,6 +52,7 @@ pub mod error;
 pub mod hardware;
 pub mod integrator;
 pub mod metrics;
+pub mod numbers;
 pub mod output;
 pub mod overrides;
 pub mod plant;

@@ -33,7 +33,8 @@
 //! [`create_folder`], so none is made again after it ran.
 
 use crate::metrics::{CoordinateMetrics, Metric, MetricSettings};
-use crate::record::{NumberBuffer, TimeSeries, write_number};
+use crate::numbers::{NumberBuffer, format_optional};
+use crate::record::TimeSeries;
 use crate::run::{RunCounters, RunOutcome, ScenarioOutcome};
 use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
@@ -586,7 +587,7 @@ fn write_tree(outcome: &ScenarioOutcome, root: &Path) -> Result<(), OutputError>
 }
 
 /// Writes a time series as CSV: a header of column names, then one row per record, numbers
-/// in shortest round-trip form ([`write_number`]'s notation, which never needs quoting).
+/// in shortest round-trip form ([`format_number`](crate::numbers::format_number)'s notation, which never needs quoting).
 pub fn write_csv(series: &TimeSeries, path: &Path) -> Result<(), OutputError> {
     let mut out = create(path)?;
     {
@@ -752,13 +753,6 @@ fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputErr
     {
         let mut w = csv::WriterBuilder::new().from_writer(&mut out);
         w.write_record(summary_columns()).map_err(csv_err)?;
-        let num = |v: Option<f64>| -> String {
-            let mut s = String::new();
-            if let Some(v) = v {
-                let _ = write_number(&mut s, v);
-            }
-            s
-        };
         for run in &outcome.runs {
             for c in &run.metrics.coordinates {
                 let mut record = vec![
@@ -767,8 +761,8 @@ fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputErr
                     status(run).to_string(),
                     c.coordinate.to_string(),
                 ];
-                record.extend(Metric::ALL.map(|m| num(m.of(c))));
-                record.push(num(Some(run.metrics.end_time)));
+                record.extend(Metric::ALL.map(|m| format_optional(m.of(c))));
+                record.push(format_optional(Some(run.metrics.end_time)));
                 w.write_record(record).map_err(csv_err)?;
             }
         }

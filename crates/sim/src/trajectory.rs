@@ -4,7 +4,8 @@
 //! `q_d`, `qdot_d`, `qddot_d` without allocating. The default is the paper's trajectory
 //! ([`Reference::paper`]).
 
-use crate::values::{InvalidValue, finite, format_number};
+use crate::numbers::echo_number;
+use crate::values::{InvalidValue, finite};
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 use spacearm_model::math::{exp, sin_cos};
@@ -292,14 +293,14 @@ impl Trajectory {
                     if k == 0 && piece.start != 0.0 {
                         return Err(InvalidValue::new(
                             format!("{at}.start"),
-                            format_number(piece.start),
+                            echo_number(piece.start),
                             "0 (the first piece starts the run)",
                         ));
                     }
                     if piece.start <= previous {
                         return Err(InvalidValue::new(
                             format!("{at}.start"),
-                            format_number(piece.start),
+                            echo_number(piece.start),
                             format!("a start after the previous piece's ({previous})"),
                         ));
                     }

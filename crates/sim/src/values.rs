@@ -1,5 +1,6 @@
 //! Small value types shared by scenario sections: per-coordinate numbers and validation errors.
 
+use crate::numbers::{echo_list, echo_number};
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 
@@ -96,7 +97,7 @@ impl NumberOrList {
                 if list.len() != n {
                     return Err(InvalidValue::new(
                         path,
-                        format_list(list),
+                        echo_list(list),
                         format!(
                             "a single number or a list of {n} numbers (one per coordinate, base first)"
                         ),
@@ -111,7 +112,7 @@ impl NumberOrList {
                     NumberOrList::Number(_) => path.to_string(),
                     NumberOrList::List(_) => format!("{path}[{i}]"),
                 };
-                return Err(InvalidValue::new(at, format_number(v), expected));
+                return Err(InvalidValue::new(at, echo_number(v), expected));
             }
         }
         Ok(values)
@@ -157,17 +158,6 @@ impl InvalidValue {
     }
 }
 
-/// Formats a number as TOML would show it.
-pub(crate) fn format_number(v: f64) -> String {
-    if v.is_nan() {
-        "nan".into()
-    } else if v.is_infinite() {
-        if v > 0.0 { "inf".into() } else { "-inf".into() }
-    } else {
-        format!("{v}")
-    }
-}
-
 /// The most characters of a value that an error message echoes.
 pub const MAX_ECHO: usize = 80;
 
@@ -198,30 +188,12 @@ pub fn shorten(text: &str) -> String {
     }
 }
 
-/// Formats a list of numbers as TOML would show it (shortened past [`MAX_ECHO`] characters).
-pub(crate) fn format_list(v: &[f64]) -> String {
-    let mut out = String::from("[");
-    for (i, &x) in v.iter().enumerate() {
-        if i > 0 {
-            out.push_str(", ");
-        }
-        // Room for the `… (N values)]` suffix within MAX_ECHO characters.
-        if out.len() > MAX_ECHO - 24 {
-            out.push_str(&format!("… ({} values)", v.len()));
-            break;
-        }
-        out.push_str(&format_number(x));
-    }
-    out.push(']');
-    out
-}
-
 /// Checks that `v` is finite, else an error at `path`.
 pub(crate) fn finite(v: f64, path: &str) -> Result<f64, InvalidValue> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(InvalidValue::new(path, format_number(v), "a finite number"))
+        Err(InvalidValue::new(path, echo_number(v), "a finite number"))
     }
 }
 
@@ -232,7 +204,7 @@ pub(crate) fn positive(v: f64, path: &str, unit: &str) -> Result<f64, InvalidVal
     } else {
         Err(InvalidValue::new(
             path,
-            format_number(v),
+            echo_number(v),
             format!("a positive finite number{unit}"),
         ))
     }
@@ -332,12 +304,7 @@ mod tests {
     }
 
     #[test]
-    fn numbers_are_echoed_as_written_and_long_values_shortened() {
-        assert_eq!(format_number(f64::NAN), "nan");
-        assert_eq!(format_number(f64::INFINITY), "inf");
-        assert_eq!(format_number(f64::NEG_INFINITY), "-inf");
-        assert_eq!(format_number(0.25), "0.25");
-        assert_eq!(format_number(-3.0), "-3");
+    fn long_values_are_shortened() {
         let short = "x".repeat(MAX_ECHO);
         assert_eq!(shorten(&short), short);
         let long = "y".repeat(MAX_ECHO + 1);
@@ -365,13 +332,6 @@ mod tests {
             .collect();
         let shortened = shorten(&format!("[{}]", strings.join(", ")));
         assert!(shortened.ends_with(", … (30 values)]"), "{shortened}");
-        let many: Vec<f64> = (0..40).map(f64::from).collect();
-        let listed = format_list(&many);
-        assert!(listed.starts_with("[0, 1, 2, "), "{listed}");
-        assert!(listed.ends_with("… (40 values)]"), "{listed}");
-        assert!(listed.chars().count() <= MAX_ECHO, "{listed}");
-        assert_eq!(format_list(&[0.5, f64::NAN]), "[0.5, nan]");
-        assert_eq!(format_list(&[]), "[]");
     }
 
     #[test]

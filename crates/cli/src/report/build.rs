@@ -194,7 +194,7 @@ fn record_interval_sentence(input: &Inputs) -> String {
         return String::new();
     };
     let ms = |every: u64| {
-        spacearm_sim::record::format_number(every as f64 * c.scenario.sim().control_period * 1e3)
+        spacearm_sim::numbers::format_number(every as f64 * c.scenario.sim().control_period * 1e3)
     };
     format!(
         "Their time series hold one in every {} control samples, a row per {} ms (`--record-every K` for more); the runs, their metrics and the figures above use the presets' {} ms records and every sample.",

@@ -18,7 +18,8 @@
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 
-use crate::values::{InvalidValue, NumberOrList, format_number, kind_table};
+use crate::numbers::echo_number;
+use crate::values::{InvalidValue, NumberOrList, kind_table};
 
 /// The `[actuator]` table; every element is off unless given.
 ///
@@ -175,7 +176,7 @@ impl ActuatorSpec {
             if !(f.time.is_finite() && f.time >= 0.0) {
                 return Err(InvalidValue::new(
                     at("time"),
-                    format_number(f.time),
+                    echo_number(f.time),
                     "a non-negative time (s)",
                 ));
             }
@@ -183,14 +184,14 @@ impl ActuatorSpec {
                 FaultKind::Loss { factor } if !(0.0..=1.0).contains(&factor) => {
                     return Err(InvalidValue::new(
                         at("factor"),
-                        format_number(factor),
+                        echo_number(factor),
                         "a remaining effectiveness from 0 to 1",
                     ));
                 }
                 FaultKind::Bias { value } if !value.is_finite() => {
                     return Err(InvalidValue::new(
                         at("value"),
-                        format_number(value),
+                        echo_number(value),
                         "a finite torque (N·m)",
                     ));
                 }

@@ -20,7 +20,8 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 
 use crate::disturbance::{noise_components, noise_value};
-use crate::values::{InvalidValue, NumberOrList, format_number, kind_table};
+use crate::numbers::echo_number;
+use crate::values::{InvalidValue, NumberOrList, kind_table};
 
 /// The `[sensor]` table; every element is off unless given.
 ///
@@ -151,7 +152,7 @@ impl SensorSpec {
             if !(bandwidth.is_finite() && bandwidth > 0.0) {
                 return Err(InvalidValue::new(
                     at("bandwidth"),
-                    format_number(bandwidth),
+                    echo_number(bandwidth),
                     "a positive frequency (Hz)",
                 ));
             }
@@ -187,7 +188,7 @@ impl SensorSpec {
             if !(cutoff.is_finite() && cutoff > 0.0) {
                 return Err(InvalidValue::new(
                     format!("{path}.velocity.cutoff"),
-                    format_number(cutoff),
+                    echo_number(cutoff),
                     "a positive frequency (Hz)",
                 ));
             }

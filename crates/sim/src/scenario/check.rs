@@ -8,15 +8,15 @@ use crate::disturbance::DisturbanceModel;
 use crate::hardware::HardwareParams;
 use crate::integrator::Integrator;
 use crate::metrics::MetricSettings;
+use crate::numbers::{echo_list, echo_number, format_bytes, format_count};
 use crate::output::{RESERVED_FOLDERS, folder_name};
 use crate::record::Signal;
 use crate::runner::{SettingsError, whole_multiple};
 use crate::trajectory::Reference;
-use crate::values::{InvalidValue, NumberOrList, finite, format_list, format_number, positive};
+use crate::values::{InvalidValue, NumberOrList, finite, positive};
 use spacearm_control::{ConfigError, ControllerConfig};
 
 use super::robot::{CheckedRobot, NominalParams};
-use super::settings::{format_bytes, format_count};
 
 /// One checked controller entry.
 #[derive(Clone, Debug, PartialEq)]
@@ -140,15 +140,15 @@ pub(super) fn settings_error(e: SettingsError) -> InvalidValue {
     match e {
         SettingsError::NotPositive { name, value } => InvalidValue::new(
             format!("sim.{name}"),
-            format_number(value),
+            echo_number(value),
             "a positive finite number (s)",
         ),
         SettingsError::PeriodNotMultipleOfStep { control_period, dt } => InvalidValue::new(
             "sim.control_period",
-            format_number(control_period),
+            echo_number(control_period),
             format!(
                 "a whole multiple of sim.dt = {} (relative tolerance 1e-9)",
-                format_number(dt)
+                echo_number(dt)
             ),
         ),
         SettingsError::DurationNotMultipleOfPeriod {
@@ -156,10 +156,10 @@ pub(super) fn settings_error(e: SettingsError) -> InvalidValue {
             control_period,
         } => InvalidValue::new(
             "sim.duration",
-            format_number(duration),
+            echo_number(duration),
             format!(
                 "a whole multiple of sim.control_period = {} (relative tolerance 1e-9)",
-                format_number(control_period)
+                echo_number(control_period)
             ),
         ),
         SettingsError::Dopri {
@@ -168,7 +168,7 @@ pub(super) fn settings_error(e: SettingsError) -> InvalidValue {
             expected,
         } => InvalidValue::new(
             format!("sim.integrator.{name}"),
-            format_number(value),
+            echo_number(value),
             expected,
         ),
     }
@@ -184,14 +184,14 @@ fn check_sizes(s: &Scenario, n: usize) -> Result<(), InvalidValue> {
     if steps.is_nan() || steps > limits.samples as f64 {
         return Err(InvalidValue::new(
             "sim.duration",
-            format_number(s.sim.duration),
+            echo_number(s.sim.duration),
             format!(
                 "at most sim.limits.samples = {} integration steps, but sim.duration / sim.dt = \
                  {} / {} = {} steps; shorten sim.duration, or raise the limit with \
                  `--set sim.limits.samples=N` ([sim.limits] samples = N)",
                 format_count(limits.samples as f64),
-                format_number(s.sim.duration),
-                format_number(s.sim.dt),
+                echo_number(s.sim.duration),
+                echo_number(s.sim.dt),
                 format_count(steps)
             ),
         ));
@@ -287,10 +287,10 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
     if !(0.0 <= ta && ta < tb && tb <= s.sim.duration * (1.0 + 1e-12)) {
         return Err(InvalidValue::new(
             "metrics.window",
-            format_list(&[ta, tb]),
+            echo_list(&[ta, tb]),
             format!(
                 "[t_a, t_b] with 0 <= t_a < t_b <= sim.duration = {}",
-                format_number(s.sim.duration)
+                echo_number(s.sim.duration)
             ),
         ));
     }

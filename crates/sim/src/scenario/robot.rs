@@ -2,8 +2,9 @@
 //! model of them (docs/SPEC.md §1, §2).
 
 use super::{MAX_BODIES, MIN_BODIES, is_default};
+use crate::numbers::{echo_list, echo_number};
 use crate::spatial::{BaseMode, SpatialRobot};
-use crate::values::{InvalidValue, NumberOrList, format_list, format_number, kind_table, positive};
+use crate::values::{InvalidValue, NumberOrList, kind_table, positive};
 use serde::{Deserialize, Serialize};
 use spacearm_model::{ChainParams, ParamError, check_chain_values};
 use std::path::Path;
@@ -204,7 +205,7 @@ impl RobotSpec {
         if !(MIN_BODIES..=MAX_BODIES).contains(&n) {
             return Err(InvalidValue::new(
                 "robot.masses",
-                format_list(&masses),
+                echo_list(&masses),
                 format!(
                     "{MIN_BODIES} to {MAX_BODIES} bodies (a base and 1 to {} links)",
                     MAX_BODIES - 1
@@ -219,7 +220,7 @@ impl RobotSpec {
             if list.len() != n {
                 return Err(InvalidValue::new(
                     format!("robot.{name}"),
-                    format_list(list),
+                    echo_list(list),
                     if name == "com_offsets" {
                         format!("{} values (one per link) or {n} starting with 0", n - 1)
                     } else {
@@ -298,7 +299,7 @@ pub struct RobotParams {
 pub(super) fn param_error(prefix: &str, e: ParamError) -> InvalidValue {
     InvalidValue::new(
         format!("{prefix}.{}[{}]", e.field, e.index),
-        format_number(e.value),
+        echo_number(e.value),
         e.rule.expected(),
     )
 }
@@ -493,7 +494,7 @@ impl NominalSpec {
                         if le.iter().any(|&e| e != 0.0) {
                             return Err(InvalidValue::new(
                                 "nominal.length_error",
-                                format_list(&le),
+                                echo_list(&le),
                                 "0 for a URDF robot (its geometry is the file's; mass_error and \
                                  inertia_error act per body, base first)",
                             ));

@@ -133,39 +133,6 @@ fn default_record_bytes() -> u64 {
     LimitsSpec::RECORD_BYTES
 }
 
-/// A size in bytes for a message: `2 GiB`, `19.6 GiB`, `512 B`.
-pub fn format_bytes(bytes: f64) -> String {
-    const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
-    let mut v = bytes;
-    let mut unit = 0;
-    while v >= 1024.0 && unit + 1 < UNITS.len() {
-        v /= 1024.0;
-        unit += 1;
-    }
-    if unit == 0 || v.fract() == 0.0 {
-        format!("{v:.0} {}", UNITS[unit])
-    } else {
-        format!("{v:.1} {}", UNITS[unit])
-    }
-}
-
-/// A count for a message: `1000000000` as `1e9`, small counts as they are.
-pub fn format_count(n: f64) -> String {
-    if n < 1e6 {
-        format!("{n:.0}")
-    } else {
-        let s = format!("{n:.3e}");
-        // 1.000e9 -> 1e9, 2.500e13 -> 2.5e13
-        match s.split_once('e') {
-            Some((m, e)) => {
-                let m = m.trim_end_matches('0').trim_end_matches('.');
-                format!("{m}e{e}")
-            }
-            None => s,
-        }
-    }
-}
-
 fn default_duration() -> f64 {
     20.0
 }

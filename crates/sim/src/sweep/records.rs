@@ -32,7 +32,7 @@ use toml::Value;
 
 use super::RunRow;
 use super::shard::Shard;
-use crate::record::format_number;
+use crate::numbers::format_number;
 
 /// The `format` of every rows file this version writes and reads.
 pub const FORMAT: &str = "spacearm-sweep-rows/1";

@@ -9,8 +9,8 @@ use serde::Serialize;
 use toml::Value;
 
 use super::{ColumnSummary, SweepResult};
+use crate::numbers::{format_number, format_optional};
 use crate::output::OutputError;
-use crate::record::format_number;
 
 /// Why a sweep's tables could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -62,10 +62,6 @@ pub fn value_text(v: &Value) -> String {
     }
 }
 
-fn number(v: Option<f64>) -> String {
-    v.map(format_number).unwrap_or_default()
-}
-
 fn write_runs_csv(result: &SweepResult, path: &Path) -> Result<()> {
     let csv_err = csv_error(path);
     let mut w = csv::Writer::from_path(path).map_err(&csv_err)?;
@@ -80,7 +76,7 @@ fn write_runs_csv(result: &SweepResult, path: &Path) -> Result<()> {
             row.error.clone(),
         ];
         rec.extend(row.swept.iter().map(value_text));
-        rec.extend(row.metrics.iter().map(|v| number(*v)));
+        rec.extend(row.metrics.iter().map(|v| format_optional(*v)));
         w.write_record(&rec).map_err(&csv_err)?;
     }
     flush(w, path)
@@ -147,13 +143,13 @@ fn write_summary(result: &SweepResult, dir: &Path) -> Result<()> {
         w.write_record([
             s.column.clone(),
             s.count.to_string(),
-            number(s.mean),
-            number(s.std),
-            number(s.min),
-            number(s.p5),
-            number(s.p50),
-            number(s.p95),
-            number(s.max),
+            format_optional(s.mean),
+            format_optional(s.std),
+            format_optional(s.min),
+            format_optional(s.p5),
+            format_optional(s.p50),
+            format_optional(s.p95),
+            format_optional(s.max),
         ])
         .map_err(&csv_err)?;
     }

@@ -112,7 +112,7 @@ fn each_limit_defaults_alone_and_a_float_counts_only_when_whole() {
 
 #[test]
 fn sizes_and_counts_in_messages_follow_their_rules() {
-    use spacearm_sim::scenario::settings::{format_bytes, format_count};
+    use spacearm_sim::numbers::{format_bytes, format_count};
     // Powers of 1024 up to TiB, whole values without a decimal, others with one.
     let kib = 1024.0f64;
     for (bytes, text) in [
