@@ -33,7 +33,7 @@ class Stop:
 
     Attributes:
         kind: ``"non_finite"``, ``"out_of_bounds"``, ``"controller"``, ``"integrator"``,
-            ``"observer"`` or ``"python"`` (an exception in a Python controller run
+            ``"monitor"`` or ``"python"`` (an exception in a Python controller run
             with ``on_error="stop"``).
         time: simulated time of the stop (s).
         quantity: ``"q"``, ``"qdot"`` or ``"tau"`` for state and torque stops, else None.

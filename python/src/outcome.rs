@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use spacearm_sim::metrics::Metric;
 use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
-use spacearm_sim::runner::StopError;
+use spacearm_sim::simulation::StopError;
 use spacearm_sim::sweep::SweepResult;
 use toml::Value;
 
@@ -46,7 +46,7 @@ pub fn stop_to_py<'py>(py: Python<'py>, stop: &StopError) -> PyResult<Bound<'py,
         ),
         StopError::Controller { .. } => ("controller", None, None, None, None),
         StopError::Integrator { .. } => ("integrator", None, None, None, None),
-        StopError::Observer { .. } => ("observer", None, None, None, None),
+        StopError::Monitor { .. } => ("monitor", None, None, None, None),
         _ => ("other", None, None, None, None),
     };
     d.set_item("kind", kind)?;

@@ -12,7 +12,7 @@ use spacearm_sim::scenario::{Built, CheckedScenario, SizeVisitor};
 use crate::controller::{KIND, PyController};
 
 /// Runs a Python controller on the scenario's plant, nominal model, reference, disturbance,
-/// settings and observers, from the scenario's `[initial]` state, as the scenario's own
+/// settings and monitors, from the scenario's `[initial]` state, as the scenario's own
 /// controllers run. Gives back the run and the exception that stopped it, if one did (with the
 /// time of its sample, s).
 pub struct RunPython<'a> {

@@ -19,7 +19,7 @@ use crate::show::commented_toml;
 use indicatif::{ProgressBar, ProgressStyle};
 use spacearm_sim::source::load;
 use spacearm_sim::spatial::{BaseMode, SpatialRobot, shipped_names};
-use spacearm_sim::sweep::records::SHARD_FILE;
+use spacearm_sim::sweep::rows::SHARD_FILE;
 use spacearm_sim::sweep::{
     Journal, RecordError, RunRow, Sweep, SweepError, SweepMode, SweepResult, SweepSpec, load_sweep,
     merge_shards, read_rows, read_shard, run_runs, write_shard, write_sweep_with,

@@ -35,9 +35,9 @@
 //! - [`disturbance`]: `tau_d(t)`: the paper's, sinusoids, steps, seeded band-limited noise;
 //! - [`plant`]: the plant the integrators see (exact model plus disturbance);
 //! - [`integrator`]: fixed-step RK4 and adaptive Dormand–Prince 5(4) on one hold interval;
-//! - [`runner`]: the sampled-data loop, stepping one control sample at a time while
-//!   [`Observer`]s watch (argmin's solver/observer split); stops are data ([`StopError`]);
-//! - [`record`] and [`metrics`]: observers that record the columns of [`Signal`] and compute the
+//! - [`simulation`]: the sampled-data loop, stepping one control sample at a time while
+//!   [`Monitor`]s watch (argmin's solver/observer split); stops are data ([`StopError`]);
+//! - [`record`] and [`metrics`]: monitors that record the columns of [`Signal`] and compute the
 //!   docs/SPEC.md §5 metrics of [`Metric`] (the one list every table reads);
 //! - [`run`]: [`run_scenario`] runs the controllers in parallel, deterministically;
 //!   [`run_with`] runs any controller on a scenario's plant;
@@ -59,8 +59,8 @@ pub mod plant;
 pub mod presets;
 pub mod record;
 pub mod run;
-pub mod runner;
 pub mod scenario;
+pub mod simulation;
 pub mod source;
 pub mod spatial;
 pub mod sweep;
@@ -72,16 +72,16 @@ pub use error::InputError;
 pub use integrator::{DopriSettings, Integrator, IntegratorStats, State};
 pub use metrics::{
     Convention, CoordinateMetrics, Improvement, Metric, MetricImprovements, MetricSettings,
-    Metrics, MetricsObserver, improvement,
+    Metrics, MetricsMonitor, improvement,
 };
 pub use output::{OutputError, write_results};
 pub use plant::{DisturbedPlant, ModelFromParams, Plant};
 pub use record::{Column, CsvStream, Recorder, Signal, TIME_COLUMN, TimeSeries};
 pub use run::{RunIdentity, RunOutcome, ScenarioOutcome, run_controller, run_scenario, run_with};
-pub use runner::{Observer, RunStats, Sample, SimSettings, Simulation, StopError};
 pub use scenario::{
     Built, CheckedScenario, ControllerEntry, InitialState, NominalSpec, ReferenceSpec, RobotSpec,
     Scenario, ScenarioError, SizeVisitor,
 };
+pub use simulation::{Monitor, RunStats, Sample, SimSettings, Simulation, StopError};
 pub use trajectory::{PaperReading, Reference, ReferenceSignal, Sinusoid, SinusoidSum, Trajectory};
 pub use values::{InvalidValue, NumberOrList};

@@ -1,5 +1,5 @@
 //! Per-coordinate performance metrics exactly as docs/SPEC.md §5 (the paper's Tables 2–8), computed
-//! online by an observer at the full control rate (independent of `record.every`).
+//! online by a monitor at the full control rate (independent of `record.every`).
 //!
 //! Conventions (all per coordinate `i`, samples `t_k = k Tc`):
 //! - convergence time: the smallest `t_c` with `|e(t)| <= delta` for all later samples; the
@@ -13,7 +13,7 @@
 //!   (trapezoid in `qdot`), smoothness `∫ (dtau/dt)² dt ≈ sum (Δtau_k / Tc)² Tc`, peak `|tau|`,
 //!   total variation `sum |Δtau_k|`.
 
-use crate::runner::{Observer, ObserverError, Sample};
+use crate::simulation::{Monitor, MonitorError, Sample};
 use serde::{Deserialize, Serialize};
 
 /// Settings of the metrics: threshold and steady-state window.
@@ -241,16 +241,16 @@ pub fn coordinate_metrics(
     acc.finish(0)
 }
 
-/// Observer computing [`Metrics`] at every control sample.
+/// Monitor computing [`Metrics`] at every control sample.
 #[derive(Clone, Debug)]
-pub struct MetricsObserver<const N: usize> {
+pub struct MetricsMonitor<const N: usize> {
     settings: MetricSettings,
     end_time: f64,
     acc: [CoordinateAccumulator; N],
 }
 
-impl<const N: usize> MetricsObserver<N> {
-    /// An observer with these settings.
+impl<const N: usize> MetricsMonitor<N> {
+    /// A monitor with these settings.
     pub fn new(settings: MetricSettings) -> Self {
         Self {
             settings,
@@ -274,13 +274,13 @@ impl<const N: usize> MetricsObserver<N> {
     }
 }
 
-impl<const N: usize> Observer<N> for MetricsObserver<N> {
+impl<const N: usize> Monitor<N> for MetricsMonitor<N> {
     fn needs_signals(&self, _index: u64, _is_final: bool) -> bool {
         false
     }
 
     #[inline]
-    fn observe(&mut self, s: &Sample<N>) -> Result<(), ObserverError> {
+    fn watch(&mut self, s: &Sample<N>) -> Result<(), MonitorError> {
         self.end_time = s.t;
         for (i, acc) in self.acc.iter_mut().enumerate() {
             acc.push(s.t, s.e[i], s.tau[i], s.qdot[i], !s.is_final);

@@ -7,7 +7,7 @@
 //! [`Signal`] is the one list of column names: the recorder writes it and figures read it.
 
 use crate::numbers::write_number_io;
-use crate::runner::{Observer, ObserverError, Sample};
+use crate::simulation::{Monitor, MonitorError, Sample};
 use spacearm_control::{Signals, Vector};
 use std::io::Write;
 
@@ -37,7 +37,7 @@ pub enum Signal {
     RhoHat,
     /// Compensation gain `N_hat` (or fixed `N`) (1/s²).
     NHat,
-    /// Observer estimate `Gamma_hat` of the lumped uncertainty (rad/s²).
+    /// Monitor estimate `Gamma_hat` of the lumped uncertainty (rad/s²).
     GammaHat,
     /// Euclidean norm of each coordinate's network weights (rad/s²).
     WeightNorm,
@@ -293,12 +293,12 @@ impl Recorder {
     }
 }
 
-impl<const N: usize> Observer<N> for Recorder {
+impl<const N: usize> Monitor<N> for Recorder {
     fn needs_signals(&self, index: u64, is_final: bool) -> bool {
         index % self.every == 0 || is_final
     }
 
-    fn observe(&mut self, sample: &Sample<N>) -> Result<(), ObserverError> {
+    fn watch(&mut self, sample: &Sample<N>) -> Result<(), MonitorError> {
         if !is_recorded(sample, self.every) {
             return Ok(());
         }
@@ -354,16 +354,16 @@ impl<W: Write> CsvStream<W> {
     }
 }
 
-impl<const N: usize, W: Write> Observer<N> for CsvStream<W> {
+impl<const N: usize, W: Write> Monitor<N> for CsvStream<W> {
     fn needs_signals(&self, index: u64, is_final: bool) -> bool {
         index % self.every == 0 || is_final
     }
 
-    fn observe(&mut self, sample: &Sample<N>) -> Result<(), ObserverError> {
+    fn watch(&mut self, sample: &Sample<N>) -> Result<(), MonitorError> {
         if !is_recorded(sample, self.every) {
             return Ok(());
         }
-        let io = |e: std::io::Error| ObserverError(format!("CSV stream: {e}"));
+        let io = |e: std::io::Error| MonitorError(format!("CSV stream: {e}"));
         let layout = match self.layout {
             Some(l) => l,
             None => {

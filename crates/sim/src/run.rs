@@ -6,10 +6,10 @@
 //! [`Controller`] (a Python one, say) on the same plant, reference, metrics and recording.
 
 use crate::integrator::State;
-use crate::metrics::{Metrics, MetricsObserver};
+use crate::metrics::{Metrics, MetricsMonitor};
 use crate::record::{Recorder, TimeSeries};
-use crate::runner::{RunStats, Simulation, StopError};
 use crate::scenario::{Built, CheckedScenario, SizeVisitor};
+use crate::simulation::{RunStats, Simulation, StopError};
 use crate::spatial::BaseMotion;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -145,7 +145,7 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
 ) -> RunOutcome {
     let settings = built.settings.clone();
     let mut recorder = Recorder::new(scenario.record_every(), settings.periods());
-    let mut metrics = MetricsObserver::<N>::new(*scenario.metrics());
+    let mut metrics = MetricsMonitor::<N>::new(*scenario.metrics());
     let mut base_motion = scenario
         .robot()
         .spatial()

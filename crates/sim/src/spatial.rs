@@ -23,7 +23,7 @@ use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
 use spacearm_urdf::Robot;
 
 use crate::record::{Column, is_recorded};
-use crate::runner::{Observer, ObserverError, Sample};
+use crate::simulation::{Monitor, MonitorError, Sample};
 use crate::values::InvalidValue;
 
 /// How the base of a spatial robot moves (`[robot] base = ...`).
@@ -446,17 +446,17 @@ impl<const N: usize> BaseMotion<N> {
     /// The zero-momentum base angular velocity of a free-floating robot (rad/s, base frame).
     fn free_floating_rate(
         &mut self, q: &Vector<N>, qdot: &Vector<N>,
-    ) -> Result<Vec3, ObserverError> {
+    ) -> Result<Vec3, MonitorError> {
         let model = &self.robot.robot.model;
         zero_momentum_twist(model, &mut self.data, q.as_slice(), qdot.as_slice())
             .map(|twist| twist.angular)
             .map_err(|e| {
-                ObserverError(format!("base motion: the system inertia is singular ({e})"))
+                MonitorError(format!("base motion: the system inertia is singular ({e})"))
             })
     }
 
     /// Advances the free-floating base attitude from the previous sample to `sample`.
-    fn integrate_attitude(&mut self, sample: &Sample<N>) -> Result<Vec3, ObserverError> {
+    fn integrate_attitude(&mut self, sample: &Sample<N>) -> Result<Vec3, MonitorError> {
         let omega1 = self.free_floating_rate(&sample.q, &sample.qdot)?;
         if let Some(p) = self.previous {
             let h = sample.t - p.t;
@@ -477,7 +477,7 @@ impl<const N: usize> BaseMotion<N> {
 
     /// Appends one row for `sample`, whose base attitude is `self.orientation` and base angular
     /// velocity `omega` (base frame).
-    fn record(&mut self, sample: &Sample<N>, omega: Vec3) -> Result<(), ObserverError> {
+    fn record(&mut self, sample: &Sample<N>, omega: Vec3) -> Result<(), MonitorError> {
         let model = &self.robot.robot.model;
         let joints = Self::joints(self.robot.base, &sample.q);
         let joint_rates = Self::joints(self.robot.base, &sample.qdot);
@@ -486,7 +486,7 @@ impl<const N: usize> BaseMotion<N> {
         // The base's linear velocity makes the linear momentum zero (for a free-floating base the
         // angular momentum is zero too, which `omega` already ensures).
         let linear = zero_linear_momentum_velocity(model, &self.data, &omega, joint_rates)
-            .map_err(|_| ObserverError("base motion: the system mass block is singular".into()))?;
+            .map_err(|_| MonitorError("base motion: the system mass block is singular".into()))?;
         let c_local = self.data.system_inertia().com();
         let rotation = quaternion_to_rotation(&self.orientation);
         // The centre of mass stays where it starts, with the base at the world origin.
@@ -511,12 +511,12 @@ impl<const N: usize> BaseMotion<N> {
     }
 }
 
-impl<const N: usize> Observer<N> for BaseMotion<N> {
+impl<const N: usize> Monitor<N> for BaseMotion<N> {
     fn needs_signals(&self, _index: u64, _is_final: bool) -> bool {
         false
     }
 
-    fn observe(&mut self, sample: &Sample<N>) -> Result<(), ObserverError> {
+    fn watch(&mut self, sample: &Sample<N>) -> Result<(), MonitorError> {
         let omega = match self.robot.base {
             BaseMode::FreeFloating => self.integrate_attitude(sample)?,
             BaseMode::AttitudeControlled => {

@@ -1,4 +1,4 @@
-//! The sampled-data loop allocates nothing per step: with a recorder, the metrics observer and
+//! The sampled-data loop allocates nothing per step: with a recorder, the metrics monitor and
 //! the paper's proposed controller, a run of 4000 samples makes exactly as many heap
 //! allocations as a run of 400 (the recorder's columns are allocated once, at the first sample).
 #![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`
@@ -7,7 +7,7 @@ use spacearm_control::{AnyController, ControllerConfig, Vector};
 use spacearm_model::{ChainParams, ScaledModel, TwoLinkClosedForm};
 use spacearm_sim::disturbance::DisturbanceModel;
 use spacearm_sim::{
-    DisturbanceTerm, DisturbedPlant, Integrator, MetricSettings, MetricsObserver, Recorder,
+    DisturbanceTerm, DisturbedPlant, Integrator, MetricSettings, MetricsMonitor, Recorder,
     Reference, SimSettings, Simulation, State,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -56,7 +56,7 @@ fn allocations_during_run(duration: f64, integrator: Integrator) -> u64 {
     let settings = SimSettings::new(duration, 1e-4, 1e-4, integrator).unwrap();
     let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
     let mut recorder = Recorder::new(10, settings.periods());
-    let mut metrics = MetricsObserver::<3>::new(MetricSettings::for_duration(duration));
+    let mut metrics = MetricsMonitor::<3>::new(MetricSettings::for_duration(duration));
     let mut sim = Simulation::new(
         &mut plant,
         &mut nominal,

@@ -11,7 +11,7 @@ use crate::metrics::MetricSettings;
 use crate::numbers::{echo_list, echo_number, format_bytes, format_count};
 use crate::output::{RESERVED_FOLDERS, folder_name};
 use crate::record::Signal;
-use crate::runner::{SettingsError, whole_multiple};
+use crate::simulation::{SettingsError, whole_multiple};
 use crate::trajectory::Reference;
 use crate::values::{InvalidValue, NumberOrList, finite, positive};
 use spacearm_control::{ConfigError, ControllerConfig};
@@ -241,7 +241,7 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
     };
 
     // Timing: the same rules as the runner's settings, reported with key paths.
-    crate::runner::SimSettings::<1>::new(
+    crate::simulation::SimSettings::<1>::new(
         s.sim.duration,
         s.sim.dt,
         s.sim.control_period,

@@ -12,7 +12,7 @@ use super::robot::{CheckedRobot, NominalParams, param_error};
 use crate::disturbance::DisturbanceModel;
 use crate::integrator::State;
 use crate::plant::DisturbedPlant;
-use crate::runner::SimSettings;
+use crate::simulation::SimSettings;
 use crate::spatial::SpatialDynamics;
 use crate::values::{InvalidValue, to_vector};
 use spacearm_control::AnyController;

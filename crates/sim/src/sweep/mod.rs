@@ -14,7 +14,7 @@
 //! ## Surviving a kill: the journal
 //!
 //! The `spacearm sweep` command appends each finished run, as it finishes, to a journal beside
-//! the output folder: `DIR.journal` for `--out DIR` ([`Journal`]; the format is in [`records`]:
+//! the output folder: `DIR.journal` for `--out DIR` ([`Journal`]; the format is in [`rows`]:
 //! a header line with the sweep's [identity](Sweep::identity), then one JSON line per run, each
 //! synced to disk). After a crash, `kill -9`, Ctrl-C or a reboot, `--resume` checks that the
 //! journal is this sweep's (same identity and shard), ignores a record torn by the kill, runs only
@@ -31,7 +31,7 @@
 //! [`merge_rows`] does the same for rows held in memory (from [`run_runs`] on other workers).
 
 pub mod plan;
-pub mod records;
+pub mod rows;
 pub mod shard;
 mod tables;
 
@@ -49,7 +49,7 @@ use crate::run::run_controller;
 use crate::source::{check_tree, scenario_tree};
 
 pub use plan::{Distribution, Parameter, Range, RunPlan, Scale, SweepMode, SweepSpec};
-pub use records::{
+pub use rows::{
     Journal, RecordError, RowsFile, RowsHeader, parse_rows, read_rows, read_shard, rows_text,
     write_shard,
 };
@@ -429,7 +429,7 @@ impl Sweep {
     /// The header of this sweep's (or shard's) rows files.
     pub fn header(&self, shard: Option<Shard>) -> RowsHeader {
         RowsHeader {
-            format: records::FORMAT.to_string(),
+            format: rows::FORMAT.to_string(),
             identity: self.identity.clone(),
             scenario: self.origin.clone(),
             runs: self.len(),
@@ -515,7 +515,7 @@ fn identity(base: &Table, keys: &[String], plans: &[RunPlan]) -> String {
         h.write(&(plan.swept.len() as u64).to_le_bytes());
         for o in &plan.swept {
             feed(&mut h, o.key.as_bytes());
-            feed(&mut h, records::value_to_text(&o.value).as_bytes());
+            feed(&mut h, rows::value_to_text(&o.value).as_bytes());
         }
     }
     format!("{:032x}", h.finish_128())

@@ -12,7 +12,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use super::records::{RecordError, RowsFile, RowsHeader};
+use super::rows::{RecordError, RowsFile, RowsHeader};
 use super::{RunRow, SweepResult};
 use crate::error::InputError;
 
@@ -294,7 +294,7 @@ fn merge_parts(
     ))
 }
 
-/// Merges shard files ([`super::records::read_shard`]): checks that they are all from the same
+/// Merges shard files ([`super::rows::read_shard`]): checks that they are all from the same
 /// sweep (the identity most of them share; the others are named) and hold every run exactly
 /// once (missing and duplicated runs, and which shards, are named), then builds the result.
 pub fn merge_shards(shards: &[RowsFile]) -> Result<SweepResult, MergeError> {
@@ -391,7 +391,7 @@ mod tests {
 
     fn header(runs: usize) -> RowsHeader {
         RowsHeader {
-            format: super::super::records::FORMAT.into(),
+            format: super::super::rows::FORMAT.into(),
             identity: "id".into(),
             scenario: "case3".into(),
             runs,
@@ -540,8 +540,8 @@ mod tests {
             ..header(runs)
         };
         let rows: Vec<RunRow> = shard.runs(runs).map(row).collect();
-        let text = super::super::records::rows_text(&header, &rows);
-        super::super::records::parse_rows(text.as_bytes(), std::path::Path::new(name)).unwrap()
+        let text = super::super::rows::rows_text(&header, &rows);
+        super::super::rows::parse_rows(text.as_bytes(), std::path::Path::new(name)).unwrap()
     }
 
     #[test]

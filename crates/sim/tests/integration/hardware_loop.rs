@@ -5,9 +5,9 @@
 use crate::common::{TestPd, paper_plant};
 use spacearm_control::{ControlError, ControlInput, Controller, Dynamics, Signals, Vector};
 use spacearm_sim::hardware::{ActuatorSpec, HardwareParams, SensorSpec};
-use spacearm_sim::runner::ObserverError;
+use spacearm_sim::simulation::MonitorError;
 use spacearm_sim::{
-    Integrator, Observer, Reference, Sample, Scenario, SimSettings, Simulation, State, run_scenario,
+    Integrator, Monitor, Reference, Sample, Scenario, SimSettings, Simulation, State, run_scenario,
 };
 
 /// The PD of the tests, logging the state it is handed at every sample.
@@ -34,8 +34,8 @@ impl Controller<3> for LoggingPd {
 #[derive(Default)]
 struct Log(Vec<(Vector<3>, Vector<3>, Vector<3>)>);
 
-impl Observer<3> for Log {
-    fn observe(&mut self, s: &Sample<3>) -> Result<(), ObserverError> {
+impl Monitor<3> for Log {
+    fn watch(&mut self, s: &Sample<3>) -> Result<(), MonitorError> {
         self.0.push((s.q, s.qdot, s.tau));
         Ok(())
     }

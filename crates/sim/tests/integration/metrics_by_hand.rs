@@ -1,12 +1,11 @@
-//! docs/SPEC.md §5 metrics on signals small enough to work out by hand, the online observer's
+//! docs/SPEC.md §5 metrics on signals small enough to work out by hand, the online monitor's
 //! treatment of the final sample, and the catalogue of metrics every table reads.
 
 use spacearm_control::Signals;
 use spacearm_model::Vector;
 use spacearm_sim::metrics::{CoordinateAccumulator, Span, coordinate_metrics, improvement};
 use spacearm_sim::{
-    Convention, CoordinateMetrics, Metric, MetricSettings, Metrics, MetricsObserver, Observer,
-    Sample,
+    Convention, CoordinateMetrics, Metric, MetricSettings, Metrics, MetricsMonitor, Monitor, Sample,
 };
 
 fn window(delta: f64, start: f64, end: f64) -> MetricSettings {
@@ -193,20 +192,20 @@ fn sample(index: u64, t: f64, e: f64, tau: f64, qdot: f64, is_final: bool) -> Sa
 }
 
 #[test]
-fn the_observer_holds_no_torque_after_the_final_sample() {
+fn the_monitor_holds_no_torque_after_the_final_sample() {
     // Torques 1, -2 held over [0, 1) and [1, 2); the final sample at t = 2 carries a torque
     // that is never applied (the run ends there): it must not count in the peak, the variation
     // or the smoothness. Energy: trapezoid of |tau qdot| with qdot = 1, 1, 3: 1 + (2 + 6)/2.
-    let mut observer = MetricsObserver::<1>::new(window(0.5, 0.0, 2.0));
-    assert!(!observer.needs_signals(0, false) && !observer.needs_signals(2, true));
+    let mut monitor = MetricsMonitor::<1>::new(window(0.5, 0.0, 2.0));
+    assert!(!monitor.needs_signals(0, false) && !monitor.needs_signals(2, true));
     for s in [
         sample(0, 0.0, 1.0, 1.0, 1.0, false),
         sample(1, 1.0, 0.25, -2.0, 1.0, false),
         sample(2, 2.0, 0.0, 10.0, 3.0, true),
     ] {
-        observer.observe(&s).unwrap();
+        monitor.watch(&s).unwrap();
     }
-    let metrics = observer.metrics();
+    let metrics = monitor.metrics();
     assert_eq!(metrics.end_time, 2.0);
     assert_eq!(metrics.settings, window(0.5, 0.0, 2.0));
     let m = &metrics.coordinates[0];
@@ -224,7 +223,7 @@ fn the_observer_holds_no_torque_after_the_final_sample() {
     acc.push(2.0, 0.0, 10.0, 3.0, false);
     assert_eq!(acc.finish(0), *m);
     // Coordinates keep their own indices.
-    let mut two = MetricsObserver::<2>::new(window(0.5, 0.0, 1.0));
+    let mut two = MetricsMonitor::<2>::new(window(0.5, 0.0, 1.0));
     let mut s = Sample {
         index: 0,
         t: 0.0,
@@ -240,10 +239,10 @@ fn the_observer_holds_no_torque_after_the_final_sample() {
         signals: Signals::default(),
         is_final: false,
     };
-    two.observe(&s).unwrap();
+    two.watch(&s).unwrap();
     s.t = 1.0;
     s.is_final = true;
-    two.observe(&s).unwrap();
+    two.watch(&s).unwrap();
     let metrics = two.metrics();
     assert_eq!(metrics.coordinates.len(), 2);
     assert_eq!(metrics.coordinates[1].coordinate, 1);

@@ -3,7 +3,7 @@
 
 use crate::common::{KeepAll, TestPd, paper_plant};
 use spacearm_control::{ControllerConfig, OpenLoopConfig, TorqueSignal, Vector};
-use spacearm_sim::runner::Quantity;
+use spacearm_sim::simulation::Quantity;
 use spacearm_sim::{
     Integrator, Recorder, Reference, Scenario, SimSettings, Simulation, State, StopError, presets,
     run_controller,

@@ -4,7 +4,7 @@
 use spacearm_control::Signals;
 use spacearm_model::Vector;
 use spacearm_sim::record::{CsvStream, Layout, is_recorded};
-use spacearm_sim::{Column, Observer, Recorder, Sample, Signal, TimeSeries};
+use spacearm_sim::{Column, Monitor, Recorder, Sample, Signal, TimeSeries};
 
 /// Sample `index` at `t = index / 10`, every field its own value: field `f` of coordinate `i`
 /// holds `100 f + 10 i + index`. A controller with a sliding variable, `rho_hat` and weight
@@ -52,11 +52,11 @@ fn record(every: u64, last: u64) -> Recorder {
     for k in 0..=last {
         let s = sample(k, k == last);
         assert_eq!(
-            Observer::<2>::needs_signals(&recorder, k, k == last),
+            Monitor::<2>::needs_signals(&recorder, k, k == last),
             is_recorded(&s, every.max(1)),
             "sample {k}"
         );
-        recorder.observe(&s).unwrap();
+        recorder.watch(&s).unwrap();
     }
     recorder
 }
@@ -99,9 +99,9 @@ fn columns_are_fixed_by_the_first_sample_and_missing_values_are_nan() {
     let mut recorder = Recorder::new(1, 2);
     let mut open_loop = sample(0, false);
     open_loop.signals = Signals::default();
-    recorder.observe(&open_loop).unwrap();
+    recorder.watch(&open_loop).unwrap();
     // A later sample with more signals does not add columns.
-    recorder.observe(&sample(1, true)).unwrap();
+    recorder.watch(&sample(1, true)).unwrap();
     let series = recorder.into_series();
     assert_eq!(series.names().collect::<Vec<_>>(), NAMES[..17]);
     let s0 = series.signal(Signal::Sliding, 0).unwrap();
@@ -109,10 +109,10 @@ fn columns_are_fixed_by_the_first_sample_and_missing_values_are_nan() {
     assert_eq!(s0[1], 901.0);
     // The other way round: a signal the layout has but a later sample lacks is NaN.
     let mut recorder = Recorder::new(1, 2);
-    recorder.observe(&sample(0, false)).unwrap();
+    recorder.watch(&sample(0, false)).unwrap();
     let mut lost = sample(1, true);
     lost.signals.rho_hat = None;
-    recorder.observe(&lost).unwrap();
+    recorder.watch(&lost).unwrap();
     let rho = recorder.series().signal(Signal::RhoHat, 1).unwrap();
     assert_eq!(rho[0], 1010.0);
     assert!(rho[1].is_nan());
@@ -169,10 +169,10 @@ fn the_csv_stream_writes_a_header_and_the_recorded_rows() {
     for k in 0..=3 {
         let s = sample(k, k == 3);
         assert_eq!(
-            Observer::<2>::needs_signals(&stream, k, k == 3),
+            Monitor::<2>::needs_signals(&stream, k, k == 3),
             k % 2 == 0 || k == 3
         );
-        stream.observe(&s).unwrap();
+        stream.watch(&s).unwrap();
     }
     let text = String::from_utf8(stream.finish().unwrap()).unwrap();
     let lines: Vec<&str> = text.lines().collect();
@@ -210,7 +210,7 @@ fn a_failing_writer_stops_the_stream_with_its_error() {
     // The header fails at once; a row fails part-way.
     for room in [0, NAMES.join(",").len() + 1 + 10] {
         let mut stream = CsvStream::new(Full { room }, 1);
-        let err = stream.observe(&sample(0, false)).unwrap_err();
+        let err = stream.watch(&sample(0, false)).unwrap_err();
         assert!(err.0.contains("CSV stream: disk full"), "{}", err.0);
     }
 }

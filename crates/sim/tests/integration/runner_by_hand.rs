@@ -5,10 +5,10 @@
 use crate::common::KeepAll;
 use spacearm_control::{ControlError, ControlInput, Controller, Dynamics, Signals, Vector};
 use spacearm_model::{ChainParams, ModelError, TwoLinkClosedForm};
-use spacearm_sim::runner::{ObserverError, Quantity, SettingsError, whole_multiple};
+use spacearm_sim::simulation::{MonitorError, Quantity, SettingsError, whole_multiple};
 use spacearm_sim::trajectory::Jet;
 use spacearm_sim::{
-    DopriSettings, Integrator, IntegratorStats, Observer, Plant, RunStats, Sample, SimSettings,
+    DopriSettings, Integrator, IntegratorStats, Monitor, Plant, RunStats, Sample, SimSettings,
     Simulation, State, StopError,
 };
 use std::cell::Cell;
@@ -195,7 +195,7 @@ fn every_rk4_stage_sees_the_disturbance_at_its_own_time() {
             sample.q
         );
         assert!((sample.qdot - qdot).amax() < 1e-13, "qdot at {t}");
-        // The errors the observers see: state minus reference, at the sample time.
+        // The errors the monitors see: state minus reference, at the sample time.
         let [r0, r1, r2] = moving_reference(t);
         let (q_d, qdot_d) = (
             Vector::<3>::new(r0.0, r1.0, r2.0),
@@ -230,12 +230,12 @@ fn a_finished_run_steps_no_further() {
 #[derive(Default)]
 struct EveryThird(Vec<(u64, f64)>);
 
-impl Observer<3> for EveryThird {
+impl Monitor<3> for EveryThird {
     fn needs_signals(&self, index: u64, is_final: bool) -> bool {
         index % 3 == 0 || is_final
     }
 
-    fn observe(&mut self, s: &Sample<3>) -> Result<(), ObserverError> {
+    fn watch(&mut self, s: &Sample<3>) -> Result<(), MonitorError> {
         self.0
             .push((s.index, s.signals.s.map_or(f64::NAN, |s| s[0])));
         Ok(())
@@ -243,16 +243,16 @@ impl Observer<3> for EveryThird {
 }
 
 #[test]
-fn signals_are_read_only_at_the_samples_an_observer_needs_them() {
+fn signals_are_read_only_at_the_samples_a_monitor_needs_them() {
     let mut controller = Scripted::new(|_| Vector::zeros());
-    let mut observer = EveryThird::default();
+    let mut monitor = EveryThird::default();
     let mut sim = simulate(&mut controller, start(), settings(0.7, 0.1, 0.1));
-    sim.run(&mut [&mut observer]).unwrap();
+    sim.run(&mut [&mut monitor]).unwrap();
     // Samples 0..=7; read at 0, 3, 6 and the final 7, after that sample's update (none at 7).
     assert_eq!(controller.signal_reads.get(), 4);
-    let s: Vec<f64> = observer.0.iter().map(|&(_, s)| s).collect();
+    let s: Vec<f64> = monitor.0.iter().map(|&(_, s)| s).collect();
     assert_eq!(s, [1.0, 1.0, 1.0, 4.0, 4.0, 4.0, 7.0, 7.0]);
-    // No observer that needs them: never read.
+    // No monitor that needs them: never read.
     let mut controller = Scripted::new(|_| Vector::zeros());
     let mut sim = simulate(&mut controller, start(), settings(0.7, 0.1, 0.1));
     sim.run(&mut [&mut KeepAllQuietly]).unwrap();
@@ -260,26 +260,26 @@ fn signals_are_read_only_at_the_samples_an_observer_needs_them() {
 }
 
 #[test]
-fn an_observer_that_does_not_say_gets_the_signals_at_every_sample() {
-    // `KeepAll` keeps `Observer::needs_signals`'s default.
+fn a_monitor_that_does_not_say_gets_the_signals_at_every_sample() {
+    // `KeepAll` keeps `Monitor::needs_signals`'s default.
     let mut controller = Scripted::new(|_| Vector::zeros());
-    let mut observer = KeepAll::default();
+    let mut monitor = KeepAll::default();
     let mut sim = simulate(&mut controller, start(), settings(0.3, 0.1, 0.1));
-    sim.run(&mut [&mut observer]).unwrap();
+    sim.run(&mut [&mut monitor]).unwrap();
     assert_eq!(controller.signal_reads.get(), 4);
-    let s: Vec<f64> = observer.0.iter().map(|x| x.signals.s.unwrap()[0]).collect();
+    let s: Vec<f64> = monitor.0.iter().map(|x| x.signals.s.unwrap()[0]).collect();
     assert_eq!(s, [1.0, 2.0, 3.0, 3.0]);
 }
 
 /// Watches without reading signals.
 struct KeepAllQuietly;
 
-impl Observer<3> for KeepAllQuietly {
+impl Monitor<3> for KeepAllQuietly {
     fn needs_signals(&self, _index: u64, _is_final: bool) -> bool {
         false
     }
 
-    fn observe(&mut self, _s: &Sample<3>) -> Result<(), ObserverError> {
+    fn watch(&mut self, _s: &Sample<3>) -> Result<(), MonitorError> {
         Ok(())
     }
 }
@@ -391,7 +391,7 @@ fn non_finite_states_and_torques_stop_the_run() {
         panic!("{err:?}")
     };
     assert!((t - 0.2).abs() < 1e-15 && value.is_nan());
-    // What was seen before the stop stays with the observer.
+    // What was seen before the stop stays with the monitor.
     assert_eq!(seen.0.len(), 2);
     // Two samples were produced; the third failed.
     assert_eq!(sim.run_stats().samples, 2);
@@ -401,24 +401,24 @@ fn non_finite_states_and_torques_stop_the_run() {
 /// Fails at its third sample.
 struct FailsAtThird(u32);
 
-impl Observer<3> for FailsAtThird {
-    fn observe(&mut self, _s: &Sample<3>) -> Result<(), ObserverError> {
+impl Monitor<3> for FailsAtThird {
+    fn watch(&mut self, _s: &Sample<3>) -> Result<(), MonitorError> {
         self.0 += 1;
         if self.0 == 3 {
-            return Err(ObserverError("disk full".into()));
+            return Err(MonitorError("disk full".into()));
         }
         Ok(())
     }
 }
 
 #[test]
-fn an_observer_failure_stops_the_run_at_its_sample() {
+fn a_monitor_failure_stops_the_run_at_its_sample() {
     let mut controller = Scripted::new(|_| Vector::zeros());
     let mut sim = simulate(&mut controller, start(), settings(1.0, 0.25, 0.25));
     let err = sim.run(&mut [&mut FailsAtThird(0)]).unwrap_err();
     assert_eq!(
         err,
-        StopError::Observer {
+        StopError::Monitor {
             t: 0.5,
             message: "disk full".into()
         }

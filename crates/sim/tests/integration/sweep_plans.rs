@@ -407,7 +407,7 @@ fn the_summary_json_counts_the_ok_runs_and_lists_each_failure_with_its_error() {
 /// process of its own (see `spacearm_sim::output`'s unit tests).
 #[test]
 fn a_shard_is_written_whole_read_back_in_run_order_and_refused_when_damaged() {
-    use spacearm_sim::sweep::records::{FORMAT, SHARD_FILE};
+    use spacearm_sim::sweep::rows::{FORMAT, SHARD_FILE};
     use spacearm_sim::sweep::{Journal, RowsHeader, RunRow, read_shard, write_shard};
     let row = |run: usize| RunRow {
         run,

@@ -1,7 +1,7 @@
 //! The torque is held constant within each control period, and the plant is evaluated at the
 //! integrator's own stage times (docs/SPEC.md §4).
 //!
-//! A logging plant and a logging observer write into one shared event list: after the sample
+//! A logging plant and a logging monitor write into one shared event list: after the sample
 //! at `t_k`, every stage evaluation until the next sample must use exactly the torque that
 //! sample holds, at a time inside `[t_k, t_k + Tc]`.
 
@@ -9,9 +9,9 @@ use crate::common::{TestPd, paper_plant};
 use spacearm_control::Vector;
 use spacearm_model::ModelError;
 use spacearm_sim::disturbance::paper_disturbance;
-use spacearm_sim::runner::ObserverError;
+use spacearm_sim::simulation::MonitorError;
 use spacearm_sim::{
-    DisturbedPlant, DopriSettings, Integrator, Observer, Plant, Reference, Sample, SimSettings,
+    DisturbedPlant, DopriSettings, Integrator, Monitor, Plant, Reference, Sample, SimSettings,
     Simulation, State,
 };
 use std::cell::RefCell;
@@ -45,12 +45,12 @@ impl<P: Plant<3>> Plant<3> for LoggingPlant<'_, P> {
     }
 }
 
-struct LoggingObserver<'a> {
+struct LoggingMonitor<'a> {
     log: &'a RefCell<Vec<Event>>,
 }
 
-impl Observer<3> for LoggingObserver<'_> {
-    fn observe(&mut self, s: &Sample<3>) -> Result<(), ObserverError> {
+impl Monitor<3> for LoggingMonitor<'_> {
+    fn watch(&mut self, s: &Sample<3>) -> Result<(), MonitorError> {
         self.log
             .borrow_mut()
             .push(Event::Sample { t: s.t, tau: s.tau });
@@ -85,8 +85,8 @@ fn check(integrator: Integrator, dt: f64, tc: f64) {
         initial,
         settings,
     );
-    let mut observer = LoggingObserver { log: &log };
-    sim.run(&mut [&mut observer]).unwrap();
+    let mut monitor = LoggingMonitor { log: &log };
+    sim.run(&mut [&mut monitor]).unwrap();
     let log = log.into_inner();
 
     let mut current: Option<(f64, Vector<3>)> = None;

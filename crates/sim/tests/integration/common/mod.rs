@@ -8,7 +8,7 @@ use spacearm_control::{
 use spacearm_model::{ChainParams, Matrix, TwoLinkClosedForm};
 use spacearm_sim::trajectory::Jet;
 use spacearm_sim::{
-    DisturbedPlant, Integrator, NoDisturbance, Observer, Sample, SimSettings, Simulation, State,
+    DisturbedPlant, Integrator, Monitor, NoDisturbance, Sample, SimSettings, Simulation, State,
     StopError,
 };
 
@@ -100,8 +100,8 @@ impl Controller<3> for TestPd {
 #[derive(Default)]
 pub struct KeepAll(pub Vec<Sample<3>>);
 
-impl Observer<3> for KeepAll {
-    fn observe(&mut self, s: &Sample<3>) -> Result<(), spacearm_sim::runner::ObserverError> {
+impl Monitor<3> for KeepAll {
+    fn watch(&mut self, s: &Sample<3>) -> Result<(), spacearm_sim::simulation::MonitorError> {
         self.0.push(*s);
         Ok(())
     }

@@ -1,10 +1,11 @@
 //! The sampled-data runner (docs/SPEC.md §4): the controller sampled every `Tc` with zero-order hold,
-//! the plant integrated between samples, observers watching from outside.
+//! the plant integrated between samples, monitors watching from outside.
 //!
-//! The split follows argmin's solver/observer design: [`Simulation::step`] advances one control
+//! The split follows argmin's solver/observer design (its observers are the monitors here):
+//! [`Simulation::step`] advances one control
 //! sample at a time and returns the [`Sample`] it produced; [`Simulation::run`] loops and hands
-//! every sample to the [`Observer`]s (recorders, metrics, streaming writers). Stopping is data:
-//! a [`StopError`] says when, which coordinate and which value, and whatever the observers
+//! every sample to the [`Monitor`]s (recorders, metrics, streaming writers). Stopping is data:
+//! a [`StopError`] says when, which coordinate and which value, and whatever the monitors
 //! recorded until then stays theirs.
 
 use crate::hardware::{Hardware, HardwareParams};
@@ -107,9 +108,9 @@ pub enum StopError {
         /// The integrator's error.
         source: StepError,
     },
-    /// An observer (recorder, writer) failed.
-    #[error("stopped at t = {t} s: observer failed: {message}")]
-    Observer {
+    /// A monitor (recorder, writer) failed.
+    #[error("stopped at t = {t} s: monitor failed: {message}")]
+    Monitor {
         /// Sample time (s).
         t: f64,
         /// What went wrong.
@@ -125,15 +126,15 @@ impl StopError {
             | StopError::OutOfBounds { t, .. }
             | StopError::Controller { t, .. }
             | StopError::Integrator { t, .. }
-            | StopError::Observer { t, .. } => *t,
+            | StopError::Monitor { t, .. } => *t,
         }
     }
 }
 
-/// An observer's failure; it stops the run.
+/// A monitor's failure; it stops the run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{0}")]
-pub struct ObserverError(pub String);
+pub struct MonitorError(pub String);
 
 /// Timing and limits of one sampled-data run, validated on construction.
 #[derive(Clone, Debug, PartialEq)]
@@ -287,7 +288,7 @@ pub fn check_dopri(d: &DopriSettings) -> Result<(), SettingsError> {
     Ok(())
 }
 
-/// What observers see at every control sample `t_k = k Tc`.
+/// What monitors see at every control sample `t_k = k Tc`.
 ///
 /// For `k < K` the torque is the one the controller just computed, held over `[t_k, t_k + Tc)`.
 /// The final sample (`is_final`, `t = T`) repeats the last held torque and signals: no new
@@ -317,7 +318,7 @@ pub struct Sample<const N: usize> {
     /// The held torque (N·m), after actuator limits.
     pub tau: Vector<N>,
     /// The controller's internal signals after this sample's update (refreshed only when an
-    /// observer [needs them](Observer::needs_signals) at this sample).
+    /// monitor [needs them](Monitor::needs_signals) at this sample).
     pub signals: Signals<N>,
     /// True for the last sample, at `t = T`.
     pub is_final: bool,
@@ -325,12 +326,12 @@ pub struct Sample<const N: usize> {
 
 /// Watches a run sample by sample (recording, metrics, streaming). Called once per control
 /// sample, in order, from the thread that runs the simulation.
-pub trait Observer<const N: usize> {
+pub trait Monitor<const N: usize> {
     /// Sees one sample; an error stops the run.
-    fn observe(&mut self, sample: &Sample<N>) -> Result<(), ObserverError>;
+    fn watch(&mut self, sample: &Sample<N>) -> Result<(), MonitorError>;
 
-    /// Whether this observer reads [`Sample::signals`] at sample `index` (`is_final` for the
-    /// last one). The runner only asks the controller for its signals when some observer does
+    /// Whether this monitor reads [`Sample::signals`] at sample `index` (`is_final` for the
+    /// last one). The runner only asks the controller for its signals when some monitor does
     /// (they can be costly, e.g. network weight norms); otherwise the sample carries the
     /// signals of an earlier sample. Default: always.
     fn needs_signals(&self, index: u64, is_final: bool) -> bool {
@@ -466,7 +467,7 @@ where
 
     /// Advances to the next control sample and returns it; `Ok(None)` once the final sample
     /// (at `t = T`) has been returned. The interval after a sample is integrated at the next
-    /// call, so observers always see a sample before its interval can fail.
+    /// call, so monitors always see a sample before its interval can fail.
     pub fn step(&mut self) -> Result<Option<&Sample<N>>, StopError> {
         self.step_with(true)
     }
@@ -600,19 +601,19 @@ where
         Ok(())
     }
 
-    /// Runs to the end (or the first error), handing every sample to every observer in order.
+    /// Runs to the end (or the first error), handing every sample to every monitor in order.
     ///
-    /// On error the observers keep what they saw; the error says when and why.
-    pub fn run(&mut self, observers: &mut [&mut dyn Observer<N>]) -> Result<RunStats, StopError> {
+    /// On error the monitors keep what they saw; the error says when and why.
+    pub fn run(&mut self, monitors: &mut [&mut dyn Monitor<N>]) -> Result<RunStats, StopError> {
         loop {
             let k = self.k;
             let is_final = k == self.settings.samples;
-            let signals = observers.iter().any(|o| o.needs_signals(k, is_final));
+            let signals = monitors.iter().any(|o| o.needs_signals(k, is_final));
             let Some(sample) = self.step_with(signals)? else {
                 break;
             };
-            for observer in observers.iter_mut() {
-                observer.observe(sample).map_err(|e| StopError::Observer {
+            for monitor in monitors.iter_mut() {
+                monitor.watch(sample).map_err(|e| StopError::Monitor {
                     t: sample.t,
                     message: e.0,
                 })?;
