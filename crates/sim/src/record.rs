@@ -17,9 +17,9 @@ pub const TIME_COLUMN: &str = "t";
 /// A recorded signal: one column per coordinate, named `{prefix}{i}` (`i` from 0, the base).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Signal {
-    /// Measured coordinates `q` (rad).
+    /// Coordinates `q` (rad): the plant's true state ([`Sample::q`]).
     Q,
-    /// Measured rates `qdot` (rad/s).
+    /// Rates `qdot` (rad/s): the plant's true state.
     Qdot,
     /// Reference `q_d` (rad).
     QDesired,

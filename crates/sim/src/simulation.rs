@@ -301,9 +301,11 @@ pub struct Sample<const N: usize> {
     pub t: f64,
     /// Control period `Tc` (s).
     pub period: f64,
-    /// Measured coordinates (rad).
+    /// The plant's coordinates at `t_k` (rad): the true state, which every monitor needs (the
+    /// record, the metrics, a spatial robot's base pose). The controller sees the sensors'
+    /// measurement of it instead ([`Simulation::with_hardware`]).
     pub q: Vector<N>,
-    /// Measured rates (rad/s).
+    /// The plant's rates at `t_k` (rad/s), the true state like [`Sample::q`].
     pub qdot: Vector<N>,
     /// Reference `q_d` (rad).
     pub q_d: Vector<N>,

@@ -109,6 +109,51 @@ fn the_controller_sees_the_delayed_state_and_the_record_keeps_the_true_one() {
 }
 
 #[test]
+fn a_sample_holds_the_plant_state_and_the_controller_the_measured_one() {
+    // Noise on both sensors: at every sample the monitors' `q` and `qdot` are the integrator's
+    // state, and the controller was handed something else.
+    let mut plant = paper_plant();
+    let mut nominal = plant.model;
+    let mut pd = LoggingPd {
+        inner: TestPd {
+            kp: 25.0,
+            kd: 10.0,
+            poison_at: None,
+        },
+        seen: Vec::new(),
+    };
+    let reference = Reference::paper();
+    let settings = SimSettings::new(0.1, 1e-3, 1e-2, Integrator::Rk4).unwrap();
+    let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
+    let noisy = params(
+        "",
+        "q_noise = { std = 1e-2, seed = 1 }\nqdot_noise = { std = 1e-2, seed = 2 }",
+    );
+    let mut samples = Vec::new();
+    {
+        let mut sim = Simulation::new(
+            &mut plant,
+            &mut nominal,
+            &mut pd,
+            &reference,
+            initial,
+            settings,
+        )
+        .with_hardware(&noisy);
+        while let Some(sample) = sim.step().unwrap() {
+            let sample = *sample;
+            assert_eq!((sample.q, sample.qdot), (sim.state().q, sim.state().qdot));
+            samples.push(sample);
+        }
+    }
+    assert_eq!(samples.len(), 11);
+    for (k, (q, qdot)) in pd.seen.iter().enumerate() {
+        assert_ne!(*q, samples[k].q, "sample {k}");
+        assert_ne!(*qdot, samples[k].qdot, "sample {k}");
+    }
+}
+
+#[test]
 fn the_plant_gets_the_delivered_torque() {
     // A dead actuator on coordinate 2 from t = 0.2 s: from then on the held torque is 0 there,
     // and the other coordinates still get theirs.
