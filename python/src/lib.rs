@@ -225,7 +225,7 @@ fn run_with<'py>(
         name: checked.name().to_string(),
         description: checked.source().description.clone(),
         n: checked.n(),
-        scenario_toml: checked.source().to_toml_string().unwrap_or_default(),
+        scenario_toml: checked.file().to_string(),
         runs: Vec::new(),
     });
     let (run, error) = python?;

@@ -91,7 +91,7 @@ pub fn run_scenario(scenario: &CheckedScenario) -> ScenarioOutcome {
         name: scenario.name().to_string(),
         description: scenario.source().description.clone(),
         n: scenario.n(),
-        scenario_toml: scenario.source().to_toml_string().unwrap_or_default(),
+        scenario_toml: scenario.file().to_string(),
         runs,
     }
 }

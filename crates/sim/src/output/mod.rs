@@ -119,6 +119,13 @@ pub enum OutputError {
         /// Why, in words (names the offending path).
         reason: String,
     },
+    /// The outcome's scenario is not a scenario file (it would not reproduce the results):
+    /// nothing was written.
+    #[error("refusing to write results whose scenario.toml is not a scenario ({reason})")]
+    NotAScenario {
+        /// Why the text does not read as a scenario.
+        reason: String,
+    },
     /// A writer of extra files (plots, reports) failed.
     #[error("{0}")]
     Extra(String),
@@ -143,6 +150,24 @@ pub fn write_results_with(
     outcome: &ScenarioOutcome, dir: impl AsRef<Path>,
     extra: impl FnOnce(&Path) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
 ) -> Result<(), OutputError> {
+    // The record of the run comes first: results whose scenario.toml would not run them again
+    // (empty text reads as the default scenario) are not written.
+    match crate::Scenario::from_toml_str(&outcome.scenario_toml) {
+        Ok(recorded) if recorded.name == outcome.name => {}
+        Ok(recorded) => {
+            return Err(OutputError::NotAScenario {
+                reason: format!(
+                    "it describes scenario `{}`, the results are of `{}`",
+                    recorded.name, outcome.name
+                ),
+            });
+        }
+        Err(e) => {
+            return Err(OutputError::NotAScenario {
+                reason: e.to_string().trim().to_string(),
+            });
+        }
+    }
     write_dir_atomically(dir.as_ref(), "summary.csv", |staged| {
         files::write_tree(outcome, staged)?;
         extra(staged)

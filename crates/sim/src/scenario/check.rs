@@ -58,6 +58,8 @@ pub struct CheckedSim {
 #[derive(Clone, Debug, PartialEq)]
 pub struct CheckedScenario {
     source: Scenario,
+    /// `source` as the scenario file that reads back as it.
+    file: String,
     n: usize,
     robot: CheckedRobot,
     nominal: NominalParams,
@@ -75,6 +77,11 @@ impl CheckedScenario {
     /// The scenario it was checked from.
     pub fn source(&self) -> &Scenario {
         &self.source
+    }
+    /// The scenario as a scenario file (TOML) that reads back as [`source`](Self::source):
+    /// what a result folder records as `scenario.toml`.
+    pub fn file(&self) -> &str {
+        &self.file
     }
     /// Scenario name.
     pub fn name(&self) -> &str {
@@ -219,6 +226,24 @@ fn check_sizes(s: &Scenario, n: usize) -> Result<(), InvalidValue> {
         ));
     }
     Ok(())
+}
+
+/// The scenario as a scenario file that reads back as the same scenario: the record a result
+/// folder keeps (`scenario.toml`), made once here so that no writer has to.
+fn scenario_file(s: &Scenario) -> Result<String, InvalidValue> {
+    let refused = |why: String| {
+        InvalidValue::new(
+            "name",
+            format!("{:?}", s.name),
+            format!("a scenario that a scenario file can hold ({why})"),
+        )
+    };
+    let text = s.to_toml_string().map_err(|e| refused(e.to_string()))?;
+    match Scenario::from_toml_str(&text) {
+        Ok(back) if back == *s => Ok(text),
+        Ok(_) => Err(refused("its file reads back as another scenario".into())),
+        Err(e) => Err(refused(format!("its file does not read back: {e}"))),
+    }
 }
 
 pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidValue> {
@@ -390,8 +415,10 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
             controllers: &controllers,
         },
     )?;
+    let file = scenario_file(s)?;
     Ok(CheckedScenario {
         source: s.clone(),
+        file,
         n,
         robot,
         nominal,

@@ -210,3 +210,34 @@ fn any_record_batch_is_written_as_zstd_parquet_that_reads_back_the_same() {
     let read: Vec<RecordBatch> = builder.build().unwrap().map(Result::unwrap).collect();
     assert_eq!(read, [batch]);
 }
+
+#[test]
+fn results_whose_scenario_is_not_a_scenario_file_are_not_written() {
+    // An outcome whose scenario text is empty (what a failed serialisation used to leave, and
+    // which reads as the default scenario) or not a scenario would write a result folder that
+    // cannot be run again: nothing is written.
+    let mut outcome = short_case4();
+    let tmp = tempfile::tempdir().unwrap();
+    for text in ["", "name = 3\n"] {
+        outcome.scenario_toml = text.to_string();
+        let dir = tmp.path().join("r");
+        let e = write_results(&outcome, &dir).unwrap_err();
+        assert!(
+            e.to_string().contains("scenario.toml is not a scenario"),
+            "{e}"
+        );
+        assert!(!dir.exists());
+        assert_eq!(fs::read_dir(tmp.path()).unwrap().count(), 0);
+    }
+    // A run records its checked scenario's file, which reads back as the scenario.
+    let mut s = presets::case3();
+    s.sim.duration = 0.01;
+    s.metrics.window = Some([0.0, 0.01]);
+    s.description = "two lines\nwith \"quotes\" and a tab\t".into();
+    let checked = s.validate().unwrap();
+    let outcome = run_scenario(&checked);
+    assert_eq!(outcome.scenario_toml, checked.file());
+    write_results(&outcome, tmp.path().join("r")).unwrap();
+    let text = fs::read_to_string(tmp.path().join("r/scenario.toml")).unwrap();
+    assert_eq!(spacearm_sim::Scenario::from_toml_str(&text).unwrap(), s);
+}
