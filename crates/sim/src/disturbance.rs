@@ -4,7 +4,7 @@
 //! [`DisturbanceModel`] that evaluates without allocating.
 
 use crate::trajectory::SinusoidSum;
-use crate::values::{InvalidValue, NumberOrList, finite, kind_table, positive};
+use crate::values::{InvalidValue, NumberOrList, finite, no_keys, positive};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -68,9 +68,15 @@ pub fn paper_disturbance(t: f64) -> [f64; 3] {
 /// components = 32
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(from = "TermRepr", into = "TermRepr")]
+#[serde(
+    tag = "kind",
+    rename = "disturbance term",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
 pub enum DisturbanceTerm {
     /// The paper's `tau_d` (docs/SPEC.md §2); only for a base plus two links.
+    #[serde(deserialize_with = "no_keys")]
     Paper,
     /// One [`SinusoidSum`] per coordinate (N·m).
     Sinusoids {
@@ -96,73 +102,9 @@ pub enum DisturbanceTerm {
         /// Highest frequency (Hz).
         bandwidth: f64,
         /// Cosines per coordinate (more: closer to Gaussian, slower); default 32.
+        #[serde(default = "default_components")]
         components: usize,
     },
-}
-
-kind_table! {
-    /// The file form of [`DisturbanceTerm`] (unit variant as an empty struct, so that unknown
-    /// keys next to `kind = "paper"` are rejected).
-    #[derive(Clone)]
-    enum TermRepr = "disturbance term" {
-        Paper {},
-        Sinusoids {
-            coordinates: Vec<SinusoidSum>,
-        },
-        Step {
-            time: f64,
-            value: NumberOrList,
-        },
-        Noise {
-            seed: u64,
-            std: NumberOrList,
-            bandwidth: f64,
-            #[serde(default = "default_components")]
-            components: usize,
-        },
-    }
-}
-
-impl From<TermRepr> for DisturbanceTerm {
-    fn from(r: TermRepr) -> Self {
-        match r {
-            TermRepr::Paper {} => DisturbanceTerm::Paper,
-            TermRepr::Sinusoids { coordinates } => DisturbanceTerm::Sinusoids { coordinates },
-            TermRepr::Step { time, value } => DisturbanceTerm::Step { time, value },
-            TermRepr::Noise {
-                seed,
-                std,
-                bandwidth,
-                components,
-            } => DisturbanceTerm::Noise {
-                seed,
-                std,
-                bandwidth,
-                components,
-            },
-        }
-    }
-}
-
-impl From<DisturbanceTerm> for TermRepr {
-    fn from(t: DisturbanceTerm) -> Self {
-        match t {
-            DisturbanceTerm::Paper => TermRepr::Paper {},
-            DisturbanceTerm::Sinusoids { coordinates } => TermRepr::Sinusoids { coordinates },
-            DisturbanceTerm::Step { time, value } => TermRepr::Step { time, value },
-            DisturbanceTerm::Noise {
-                seed,
-                std,
-                bandwidth,
-                components,
-            } => TermRepr::Noise {
-                seed,
-                std,
-                bandwidth,
-                components,
-            },
-        }
-    }
 }
 
 fn default_components() -> usize {

@@ -5,7 +5,7 @@
 //! [`State`] and never allocate.
 
 use crate::plant::Plant;
-use crate::values::kind_table;
+use crate::values::no_keys;
 use serde::{Deserialize, Serialize};
 use spacearm_model::{ModelError, Vector};
 
@@ -28,68 +28,24 @@ impl<const N: usize> State<N> {
 /// Which integrator advances the plant between control samples.
 ///
 /// In a scenario file: `integrator = "rk4"` (the default), `integrator = "dopri5"` (default
-/// tolerances) or a table `integrator = { kind = "dopri5", rtol = 1e-9, atol = 1e-12 }`.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+/// tolerances) or a table `integrator = { kind = "dopri5", rtol = 1e-9, atol = 1e-12 }` (the
+/// name alone is the table with nothing but its `kind`; see [`SimSpec`](crate::scenario::SimSpec)).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(
+    tag = "kind",
+    rename = "integrator",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
 pub enum Integrator {
     /// Classic fourth-order Runge–Kutta with the fixed step `dt`.
     #[default]
+    #[serde(deserialize_with = "no_keys")]
     Rk4,
     /// Dormand–Prince 5(4) with error control, restarted at every sample (its first step in each
     /// sample is the last accepted step size of the previous one, never more than `dt`, so a
     /// step never crosses a sample instant).
     Dopri5(DopriSettings),
-}
-
-kind_table! {
-    /// The table form of [`Integrator`]: the unit variant as an empty struct so that unknown keys
-    /// next to `kind = "rk4"` are rejected (serde ignores them for unit variants).
-    #[derive(Clone, Copy)]
-    enum IntegratorTable = "integrator" {
-        Rk4 {},
-        Dopri5(DopriSettings),
-    }
-}
-
-impl Serialize for Integrator {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        match self {
-            Integrator::Rk4 => serializer.serialize_str("rk4"),
-            Integrator::Dopri5(d) => IntegratorTable::Dopri5(*d).serialize(serializer),
-        }
-    }
-}
-
-impl<'de> Deserialize<'de> for Integrator {
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> serde::de::Visitor<'de> for V {
-            type Value = Integrator;
-            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str(
-                    r#""rk4", "dopri5" or a table { kind = "dopri5", rtol = .., atol = .. }"#,
-                )
-            }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Integrator, E> {
-                match v {
-                    "rk4" => Ok(Integrator::Rk4),
-                    "dopri5" => Ok(Integrator::Dopri5(DopriSettings::default())),
-                    other => Err(E::unknown_variant(other, &["rk4", "dopri5"])),
-                }
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self, map: A,
-            ) -> Result<Integrator, A::Error> {
-                let table = IntegratorTable::deserialize(
-                    serde::de::value::MapAccessDeserializer::new(map),
-                )?;
-                Ok(match table {
-                    IntegratorTable::Rk4 {} => Integrator::Rk4,
-                    IntegratorTable::Dopri5(d) => Integrator::Dopri5(d),
-                })
-            }
-        }
-        deserializer.deserialize_any(V)
-    }
 }
 
 /// Tolerances and limits of [`Integrator::Dopri5`].

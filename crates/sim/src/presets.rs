@@ -11,7 +11,7 @@
 //! land side by side in one result directory.
 
 use crate::disturbance::DisturbanceTerm;
-use crate::hardware::{ActuatorFault, ActuatorSpec, FaultKind, NoiseSpec, SensorSpec};
+use crate::hardware::{ActuatorFault, ActuatorSpec, NoiseSpec, SensorSpec};
 use crate::scenario::{
     ControllerEntry, InitialState, MetricsSpec, NominalSpec, ReferenceSpec, RobotSpec, Scenario,
     SimSpec,
@@ -287,10 +287,10 @@ pub fn case3_robust() -> Scenario {
     };
     s.actuator = ActuatorSpec {
         lag: Some(NumberOrList::Number(0.002)),
-        faults: vec![ActuatorFault {
+        faults: vec![ActuatorFault::Loss {
             coordinate: 1,
             time: 10.0,
-            kind: FaultKind::Loss { factor: 0.5 },
+            factor: 0.5,
         }],
         ..ActuatorSpec::default()
     };

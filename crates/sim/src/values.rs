@@ -4,18 +4,59 @@ use crate::numbers::{echo_list, echo_number};
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 
-/// Declares the table form of an enum that has a unit variant: tagged by `kind`, names in
-/// snake case, the unit variant written as an empty struct so that unknown keys next to its
-/// `kind` are rejected (serde ignores them for unit variants).
-macro_rules! kind_table {
-    ($(#[$attr:meta])* enum $name:ident = $what:tt { $($body:tt)* }) => {
-        $(#[$attr])*
-        #[derive(::serde::Serialize, ::serde::Deserialize)]
-        #[serde(tag = "kind", rename = $what, rename_all = "snake_case", deny_unknown_fields)]
-        enum $name { $($body)* }
-    };
+/// For a variant without keys of a `kind`-tagged enum (`#[serde(tag = "kind")]`):
+/// `#[serde(deserialize_with = "no_keys")]` refuses any key beside its `kind`, as
+/// `deny_unknown_fields` does for the other variants (serde ignores unknown keys next to the tag
+/// of a unit variant).
+pub(crate) fn no_keys<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<(), D::Error> {
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct NoKeys {}
+    NoKeys::deserialize(deserializer).map(drop)
 }
-pub(crate) use kind_table;
+
+/// `#[serde(with = "kind_or_table")]` on a field that holds a `kind`-tagged enum and may also
+/// be written as its kind alone: `integrator = "dopri5"` reads as `integrator = { kind =
+/// "dopri5" }`, and a value whose table holds nothing but its `kind` is written as that name
+/// (`integrator = "rk4"`).
+pub(crate) mod kind_or_table {
+    use serde::de::{self, value::MapAccessDeserializer};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+    use std::marker::PhantomData;
+
+    /// Writes the value, or its kind alone when that is all its table holds.
+    pub fn serialize<T: Serialize, S: Serializer>(
+        value: &T, serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        if let Ok(toml::Value::Table(table)) = toml::Value::try_from(value) {
+            if let (1, Some(toml::Value::String(kind))) = (table.len(), table.get("kind")) {
+                return serializer.serialize_str(kind);
+            }
+        }
+        value.serialize(serializer)
+    }
+
+    /// Reads a kind name as the table `{ kind = name }`, and a table as it is.
+    pub fn deserialize<'de, T: Deserialize<'de>, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<T, D::Error> {
+        struct Visitor<T>(PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> de::Visitor<'de> for Visitor<T> {
+            type Value = T;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a kind name or a table with `kind`")
+            }
+            fn visit_str<E: de::Error>(self, kind: &str) -> Result<T, E> {
+                let table = std::iter::once(("kind", kind));
+                T::deserialize(de::value::MapDeserializer::new(table))
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+                T::deserialize(MapAccessDeserializer::new(map))
+            }
+        }
+        deserializer.deserialize_any(Visitor(PhantomData))
+    }
+}
 
 /// A per-coordinate quantity in a scenario file: one number for every coordinate, or a list
 /// with exactly one entry per coordinate (base first).
@@ -230,6 +271,125 @@ mod tests {
             v: NumberOrList,
         }
         toml::from_str::<Doc>(&format!("v = {text}")).map(|d| d.v)
+    }
+
+    /// The error reading `text` as a `T`.
+    fn refusal<T: serde::de::DeserializeOwned + std::fmt::Debug>(text: &str) -> String {
+        toml::from_str::<T>(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn a_kind_without_keys_refuses_keys_beside_it_as_the_others_do() {
+        use crate::disturbance::DisturbanceTerm;
+        use crate::hardware::{ActuatorFault, Velocity};
+        use crate::scenario::NominalSpec;
+        assert_eq!(
+            toml::from_str::<DisturbanceTerm>("kind = \"paper\"").unwrap(),
+            DisturbanceTerm::Paper
+        );
+        assert_eq!(
+            toml::from_str::<NominalSpec>("kind = \"exact\"").unwrap(),
+            NominalSpec::Exact
+        );
+        assert_eq!(
+            toml::from_str::<Velocity>("kind = \"measured\"").unwrap(),
+            Velocity::Measured
+        );
+        for (unit, text) in [
+            (
+                "paper",
+                refusal::<DisturbanceTerm>("kind = \"paper\"\nstd = 1"),
+            ),
+            ("exact", refusal::<NominalSpec>("kind = \"exact\"\nstd = 1")),
+            (
+                "measured",
+                refusal::<Velocity>("kind = \"measured\"\nstd = 1"),
+            ),
+        ] {
+            assert!(
+                text.contains("unknown field `std`, there are no fields"),
+                "{unit}: {text}"
+            );
+        }
+        // A variant with keys: the same words, with the keys it has.
+        let e = refusal::<ActuatorFault>("kind = \"stuck\"\ncoordinate = 0\ntime = 1\nstd = 1");
+        assert!(
+            e.contains("unknown field `std`, expected `coordinate` or `time`"),
+            "{e}"
+        );
+        let e = refusal::<ActuatorFault>("kind = \"melted\"\ncoordinate = 0\ntime = 1");
+        assert!(
+            e.contains("unknown variant `melted`, expected one of `loss`, `bias`, `stuck`"),
+            "{e}"
+        );
+        // Written as before: the tag, then the variant's own keys.
+        let fault = ActuatorFault::Loss {
+            coordinate: 1,
+            time: 5.0,
+            factor: 0.5,
+        };
+        assert_eq!(
+            toml::to_string(&fault).unwrap(),
+            "kind = \"loss\"\ncoordinate = 1\ntime = 5.0\nfactor = 0.5\n"
+        );
+        assert_eq!(
+            toml::to_string(&DisturbanceTerm::Paper).unwrap(),
+            "kind = \"paper\"\n"
+        );
+    }
+
+    #[test]
+    fn a_kind_may_stand_for_its_table_and_a_bare_table_is_written_as_its_kind() {
+        use crate::integrator::{DopriSettings, Integrator};
+        #[derive(Debug, PartialEq, Serialize, Deserialize)]
+        struct Sim {
+            #[serde(with = "kind_or_table")]
+            integrator: Integrator,
+        }
+        let read = |text: &str| toml::from_str::<Sim>(text).map(|s| s.integrator);
+        let dopri = Integrator::Dopri5(DopriSettings::default());
+        assert_eq!(read("integrator = \"rk4\"").unwrap(), Integrator::Rk4);
+        assert_eq!(
+            read("integrator = { kind = \"rk4\" }").unwrap(),
+            Integrator::Rk4
+        );
+        assert_eq!(read("integrator = \"dopri5\"").unwrap(), dopri);
+        assert_eq!(read("integrator = { kind = \"dopri5\" }").unwrap(), dopri);
+        let tight = Integrator::Dopri5(DopriSettings {
+            rtol: 1e-9,
+            ..DopriSettings::default()
+        });
+        assert_eq!(
+            read("integrator = { kind = \"dopri5\", rtol = 1e-9 }").unwrap(),
+            tight
+        );
+        for (text, words) in [
+            (
+                "integrator = \"euler\"",
+                "unknown variant `euler`, expected `rk4` or `dopri5`",
+            ),
+            (
+                "integrator = { kind = \"rk4\", rtol = 1 }",
+                "unknown field `rtol`, there are no fields",
+            ),
+            (
+                "integrator = { kind = \"dopri5\", rtl = 1 }",
+                "unknown field `rtl`",
+            ),
+            (
+                "integrator = 4",
+                "expected a kind name or a table with `kind`",
+            ),
+        ] {
+            let e = read(text).unwrap_err().to_string();
+            assert!(e.contains(words), "{text}: {e}");
+        }
+        let write = |integrator| toml::to_string(&Sim { integrator }).unwrap();
+        assert_eq!(write(Integrator::Rk4), "integrator = \"rk4\"\n");
+        let text = write(tight);
+        // The table, tag first (as a table of its own in TOML).
+        assert!(text.contains("kind = \"dopri5\"\nrtol = "), "{text}");
+        assert_eq!(read(&text).unwrap(), tight);
     }
 
     #[test]

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 
 use crate::numbers::echo_number;
-use crate::values::{InvalidValue, NumberOrList, kind_table};
+use crate::values::{InvalidValue, NumberOrList};
 
 /// The `[actuator]` table; every element is off unless given.
 ///
@@ -53,86 +53,56 @@ pub struct ActuatorSpec {
 
 /// One actuator fault: what fails, on which coordinate, from when.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(from = "FaultRepr", into = "FaultRepr")]
-pub struct ActuatorFault {
-    /// The coordinate (0 is the base).
-    pub coordinate: usize,
-    /// When it starts (s), non-negative.
-    pub time: f64,
-    /// What happens.
-    pub kind: FaultKind,
-}
-
-/// What a fault does to an actuator's output.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum FaultKind {
+#[serde(
+    tag = "kind",
+    rename = "actuator fault",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
+pub enum ActuatorFault {
     /// Loss of effectiveness: the output is multiplied by `factor` (0 to 1; 0 is a dead motor).
     Loss {
+        /// The coordinate (0 is the base).
+        coordinate: usize,
+        /// When it starts (s), non-negative.
+        time: f64,
         /// Remaining effectiveness.
         factor: f64,
     },
-    /// A constant torque added to the output (N·m).
+    /// A constant torque `value` (N·m) added to the output.
     Bias {
+        /// The coordinate (0 is the base).
+        coordinate: usize,
+        /// When it starts (s), non-negative.
+        time: f64,
         /// The bias (N·m).
         value: f64,
     },
     /// The output stays at the torque it held when the fault began.
-    Stuck,
+    Stuck {
+        /// The coordinate (0 is the base).
+        coordinate: usize,
+        /// When it starts (s), non-negative.
+        time: f64,
+    },
 }
 
-kind_table! {
-    /// The file form of [`ActuatorFault`]: `kind` beside `coordinate` and `time`, and the
-    /// kind's own value.
-    #[derive(Clone, Copy)]
-    enum FaultRepr = "actuator fault" {
-        Loss { coordinate: usize, time: f64, factor: f64 },
-        Bias { coordinate: usize, time: f64, value: f64 },
-        Stuck { coordinate: usize, time: f64 },
-    }
-}
-
-impl From<FaultRepr> for ActuatorFault {
-    fn from(r: FaultRepr) -> Self {
-        let (coordinate, time, kind) = match r {
-            FaultRepr::Loss {
-                coordinate,
-                time,
-                factor,
-            } => (coordinate, time, FaultKind::Loss { factor }),
-            FaultRepr::Bias {
-                coordinate,
-                time,
-                value,
-            } => (coordinate, time, FaultKind::Bias { value }),
-            FaultRepr::Stuck { coordinate, time } => (coordinate, time, FaultKind::Stuck),
-        };
-        ActuatorFault {
-            coordinate,
-            time,
-            kind,
+impl ActuatorFault {
+    /// The coordinate whose actuator fails (0 is the base).
+    pub fn coordinate(&self) -> usize {
+        match *self {
+            ActuatorFault::Loss { coordinate, .. }
+            | ActuatorFault::Bias { coordinate, .. }
+            | ActuatorFault::Stuck { coordinate, .. } => coordinate,
         }
     }
-}
 
-impl From<ActuatorFault> for FaultRepr {
-    fn from(f: ActuatorFault) -> Self {
-        let ActuatorFault {
-            coordinate,
-            time,
-            kind,
-        } = f;
-        match kind {
-            FaultKind::Loss { factor } => FaultRepr::Loss {
-                coordinate,
-                time,
-                factor,
-            },
-            FaultKind::Bias { value } => FaultRepr::Bias {
-                coordinate,
-                time,
-                value,
-            },
-            FaultKind::Stuck => FaultRepr::Stuck { coordinate, time },
+    /// When the fault starts (s).
+    pub fn time(&self) -> f64 {
+        match *self {
+            ActuatorFault::Loss { time, .. }
+            | ActuatorFault::Bias { time, .. }
+            | ActuatorFault::Stuck { time, .. } => time,
         }
     }
 }
@@ -166,29 +136,29 @@ impl ActuatorSpec {
         let quantum = positive(&self.quantum, n, &format!("{path}.quantum"), "N·m")?;
         for (j, f) in self.faults.iter().enumerate() {
             let at = |key: &str| format!("{path}.faults[{j}].{key}");
-            if f.coordinate >= n {
+            if f.coordinate() >= n {
                 return Err(InvalidValue::new(
                     at("coordinate"),
-                    f.coordinate.to_string(),
+                    f.coordinate().to_string(),
                     format!("a coordinate index below {n} (0 is the base)"),
                 ));
             }
-            if !(f.time.is_finite() && f.time >= 0.0) {
+            if !(f.time().is_finite() && f.time() >= 0.0) {
                 return Err(InvalidValue::new(
                     at("time"),
-                    echo_number(f.time),
+                    echo_number(f.time()),
                     "a non-negative time (s)",
                 ));
             }
-            match f.kind {
-                FaultKind::Loss { factor } if !(0.0..=1.0).contains(&factor) => {
+            match *f {
+                ActuatorFault::Loss { factor, .. } if !(0.0..=1.0).contains(&factor) => {
                     return Err(InvalidValue::new(
                         at("factor"),
                         echo_number(factor),
                         "a remaining effectiveness from 0 to 1",
                     ));
                 }
-                FaultKind::Bias { value } if !value.is_finite() => {
+                ActuatorFault::Bias { value, .. } if !value.is_finite() => {
                     return Err(InvalidValue::new(
                         at("value"),
                         echo_number(value),
@@ -285,14 +255,14 @@ impl<const N: usize> Actuators<N> {
             }
         }
         for f in &self.faults {
-            if t < f.time {
+            if t < f.time() {
                 continue;
             }
-            let i = f.coordinate;
-            match f.kind {
-                FaultKind::Loss { factor } => y[i] *= factor,
-                FaultKind::Bias { value } => y[i] += value,
-                FaultKind::Stuck => y[i] = *self.stuck[i].get_or_insert(self.held[i]),
+            let i = f.coordinate();
+            match *f {
+                ActuatorFault::Loss { factor, .. } => y[i] *= factor,
+                ActuatorFault::Bias { value, .. } => y[i] += value,
+                ActuatorFault::Stuck { .. } => y[i] = *self.stuck[i].get_or_insert(self.held[i]),
             }
         }
         self.held = y;

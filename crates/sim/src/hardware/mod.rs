@@ -6,7 +6,7 @@
 pub mod actuator;
 pub mod sensor;
 
-pub use actuator::{ActuatorFault, ActuatorParams, ActuatorSpec, Actuators, FaultKind};
+pub use actuator::{ActuatorFault, ActuatorParams, ActuatorSpec, Actuators};
 pub use sensor::{NoiseSpec, SensorParams, SensorSpec, Sensors, Velocity};
 
 use spacearm_model::Vector;

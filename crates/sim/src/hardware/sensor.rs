@@ -21,7 +21,7 @@ use spacearm_model::Vector;
 
 use crate::disturbance::{noise_components, noise_value};
 use crate::numbers::echo_number;
-use crate::values::{InvalidValue, NumberOrList, kind_table};
+use crate::values::{InvalidValue, NumberOrList, no_keys};
 
 /// The `[sensor]` table; every element is off unless given.
 ///
@@ -79,10 +79,16 @@ pub struct NoiseSpec {
 
 /// The controller's joint rates: measured, or estimated from the measured angles.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(from = "VelocityRepr", into = "VelocityRepr")]
+#[serde(
+    tag = "kind",
+    rename = "velocity",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
 pub enum Velocity {
     /// The (noisy, quantized) rate sensor.
     #[default]
+    #[serde(deserialize_with = "no_keys")]
     Measured,
     /// A backward difference of the measured angle through a first-order low-pass filter.
     FiniteDifference {
@@ -94,33 +100,6 @@ pub enum Velocity {
 impl Velocity {
     fn is_measured(&self) -> bool {
         *self == Velocity::Measured
-    }
-}
-
-kind_table! {
-    /// The file form of [`Velocity`].
-    #[derive(Clone, Copy)]
-    enum VelocityRepr = "velocity" {
-        Measured {},
-        FiniteDifference { cutoff: f64 },
-    }
-}
-
-impl From<VelocityRepr> for Velocity {
-    fn from(r: VelocityRepr) -> Self {
-        match r {
-            VelocityRepr::Measured {} => Velocity::Measured,
-            VelocityRepr::FiniteDifference { cutoff } => Velocity::FiniteDifference { cutoff },
-        }
-    }
-}
-
-impl From<Velocity> for VelocityRepr {
-    fn from(v: Velocity) -> Self {
-        match v {
-            Velocity::Measured => VelocityRepr::Measured {},
-            Velocity::FiniteDifference { cutoff } => VelocityRepr::FiniteDifference { cutoff },
-        }
     }
 }
 

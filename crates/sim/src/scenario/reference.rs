@@ -2,7 +2,7 @@
 
 use super::is_default;
 use crate::trajectory::{PaperReading, Reference, Trajectory, paper_trajectories};
-use crate::values::{InvalidValue, NumberOrList, kind_table};
+use crate::values::{InvalidValue, NumberOrList};
 use serde::{Deserialize, Serialize};
 
 /// The `reference` table: the paper's trajectory, in its default literal reading or the earlier
@@ -22,11 +22,17 @@ use serde::{Deserialize, Serialize};
 /// ]
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(from = "ReferenceRepr", into = "ReferenceRepr")]
+#[serde(
+    tag = "kind",
+    rename = "reference",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
 pub enum ReferenceSpec {
     /// The paper's trajectory (docs/SPEC.md §2), for a base plus two links.
     Paper {
         /// Which reading of the paper's damaged formula.
+        #[serde(default, skip_serializing_if = "is_default")]
         reading: PaperReading,
     },
     /// One trajectory per coordinate, base first.
@@ -34,37 +40,6 @@ pub enum ReferenceSpec {
         /// The trajectories.
         coordinates: Vec<Trajectory>,
     },
-}
-
-kind_table! {
-    /// The file form of [`ReferenceSpec`] (unit variant as an empty struct, so that unknown keys
-    /// next to `kind = "paper"` are rejected).
-    #[derive(Clone)]
-    enum ReferenceRepr = "reference" {
-        Paper {
-            #[serde(default, skip_serializing_if = "is_default")]
-            reading: PaperReading,
-        },
-        Custom { coordinates: Vec<Trajectory> },
-    }
-}
-
-impl From<ReferenceRepr> for ReferenceSpec {
-    fn from(r: ReferenceRepr) -> Self {
-        match r {
-            ReferenceRepr::Paper { reading } => ReferenceSpec::Paper { reading },
-            ReferenceRepr::Custom { coordinates } => ReferenceSpec::Custom { coordinates },
-        }
-    }
-}
-
-impl From<ReferenceSpec> for ReferenceRepr {
-    fn from(r: ReferenceSpec) -> Self {
-        match r {
-            ReferenceSpec::Paper { reading } => ReferenceRepr::Paper { reading },
-            ReferenceSpec::Custom { coordinates } => ReferenceRepr::Custom { coordinates },
-        }
-    }
 }
 
 impl Default for ReferenceSpec {

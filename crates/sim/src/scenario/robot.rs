@@ -4,7 +4,7 @@
 use super::{MAX_BODIES, MIN_BODIES, is_default};
 use crate::numbers::{echo_list, echo_number};
 use crate::spatial::{BaseMode, SpatialRobot};
-use crate::values::{InvalidValue, NumberOrList, kind_table, positive};
+use crate::values::{InvalidValue, NumberOrList, no_keys, positive};
 use serde::{Deserialize, Serialize};
 use spacearm_model::{ChainParams, ParamError, check_chain_values};
 use std::path::Path;
@@ -360,10 +360,16 @@ impl RobotParams {
 /// length_error = 0.0               # L and Lc scaled together
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
-#[serde(from = "NominalRepr", into = "NominalRepr")]
+#[serde(
+    tag = "kind",
+    rename = "nominal model",
+    rename_all = "snake_case",
+    deny_unknown_fields
+)]
 pub enum NominalSpec {
     /// The exact model (Cases 1–2).
     #[default]
+    #[serde(deserialize_with = "no_keys")]
     Exact,
     /// `D0 = kappa D`, `H0 = kappa H`.
     Scaled {
@@ -373,69 +379,16 @@ pub enum NominalSpec {
     /// The model built from perturbed physical parameters.
     Perturbed {
         /// Fractional mass errors (`> -1`); default 0.
+        #[serde(default, skip_serializing_if = "is_default")]
         mass_error: NumberOrList,
         /// Fractional inertia errors (`> -1`); default 0.
+        #[serde(default, skip_serializing_if = "is_default")]
         inertia_error: NumberOrList,
         /// Fractional length errors (`> -1`); `L_i` and `Lc_i` are scaled by the same factor;
         /// default 0.
+        #[serde(default, skip_serializing_if = "is_default")]
         length_error: NumberOrList,
     },
-}
-
-kind_table! {
-    /// The file form of [`NominalSpec`] (unit variant as an empty struct, so that unknown keys next
-    /// to `kind = "exact"` are rejected).
-    #[derive(Clone)]
-    enum NominalRepr = "nominal model" {
-        Exact {},
-        Scaled {
-            kappa: f64,
-        },
-        Perturbed {
-            #[serde(default, skip_serializing_if = "is_default")]
-            mass_error: NumberOrList,
-            #[serde(default, skip_serializing_if = "is_default")]
-            inertia_error: NumberOrList,
-            #[serde(default, skip_serializing_if = "is_default")]
-            length_error: NumberOrList,
-        },
-    }
-}
-
-impl From<NominalRepr> for NominalSpec {
-    fn from(r: NominalRepr) -> Self {
-        match r {
-            NominalRepr::Exact {} => NominalSpec::Exact,
-            NominalRepr::Scaled { kappa } => NominalSpec::Scaled { kappa },
-            NominalRepr::Perturbed {
-                mass_error,
-                inertia_error,
-                length_error,
-            } => NominalSpec::Perturbed {
-                mass_error,
-                inertia_error,
-                length_error,
-            },
-        }
-    }
-}
-
-impl From<NominalSpec> for NominalRepr {
-    fn from(n: NominalSpec) -> Self {
-        match n {
-            NominalSpec::Exact => NominalRepr::Exact {},
-            NominalSpec::Scaled { kappa } => NominalRepr::Scaled { kappa },
-            NominalSpec::Perturbed {
-                mass_error,
-                inertia_error,
-                length_error,
-            } => NominalRepr::Perturbed {
-                mass_error,
-                inertia_error,
-                length_error,
-            },
-        }
-    }
 }
 
 /// A checked nominal model: a robot (the plant's, or one with perturbed parameters) and a scale.

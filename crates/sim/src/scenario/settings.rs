@@ -32,7 +32,7 @@ pub struct SimSpec {
     pub control_period: f64,
     /// The integrator: `"rk4"` (default), `"dopri5"`, or `{ kind = "dopri5", rtol, atol, h_min,
     /// max_steps_per_sample }`.
-    #[serde(default)]
+    #[serde(default, with = "crate::values::kind_or_table")]
     pub integrator: Integrator,
     /// State bounds (none by default; non-finite states always stop a run).
     #[serde(default, skip_serializing_if = "Option::is_none")]

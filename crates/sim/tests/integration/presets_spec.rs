@@ -328,7 +328,7 @@ fn every_listed_preset_is_built_once_under_its_own_name_and_description() {
 #[test]
 fn case3_robust_adds_the_hardware_of_spec_to_case3_and_nothing_else() {
     use spacearm_sim::NumberOrList::{List, Number};
-    use spacearm_sim::hardware::{ActuatorFault, ActuatorSpec, FaultKind, NoiseSpec, SensorSpec};
+    use spacearm_sim::hardware::{ActuatorFault, ActuatorSpec, NoiseSpec, SensorSpec};
     let scenario = preset("case3-robust").unwrap();
     let s = checked("case3-robust");
     // Case 3's robot, nominal model, disturbance, reference and initial state.
@@ -376,10 +376,10 @@ fn case3_robust_adds_the_hardware_of_spec_to_case3_and_nothing_else() {
         scenario.actuator,
         ActuatorSpec {
             lag: Some(Number(0.002)),
-            faults: vec![ActuatorFault {
+            faults: vec![ActuatorFault::Loss {
                 coordinate: 1,
                 time: 10.0,
-                kind: FaultKind::Loss { factor: 0.5 },
+                factor: 0.5,
             }],
             ..ActuatorSpec::default()
         }
