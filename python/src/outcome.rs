@@ -7,8 +7,7 @@ use pyo3::types::{PyDict, PyList};
 use spacearm_sim::metrics::Metric;
 use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
 use spacearm_sim::simulation::StopError;
-use spacearm_sim::sweep::SweepResult;
-use toml::Value;
+use spacearm_sim::sweep::{RunsValues, SUMMARY_STATISTICS, SweepResult, runs_columns};
 
 use crate::convert::toml_to_py;
 
@@ -151,39 +150,34 @@ pub fn sweep_to_py<'py>(py: Python<'py>, result: &SweepResult) -> PyResult<Bound
     let d = PyDict::new(py);
     let runs = PyList::empty(py);
     let none = py.None();
-    let run_numbers: Vec<i64> = result.rows.iter().map(|r| r.run as i64).collect();
-    runs.append(("run", PyArray1::from_vec(py, run_numbers), &none))?;
-    let status: Vec<&str> = result.rows.iter().map(|r| r.status).collect();
-    runs.append(("status", status, &none))?;
-    let error: Vec<&str> = result.rows.iter().map(|r| r.error.as_str()).collect();
-    runs.append(("error", error, &none))?;
-    for (k, key) in result.keys.iter().enumerate() {
-        let numeric = result
-            .rows
-            .iter()
-            .all(|r| matches!(r.swept[k], Value::Float(_) | Value::Integer(_)));
-        if numeric {
-            let values: Vec<f64> = result
-                .rows
-                .iter()
-                .map(|r| match r.swept[k] {
-                    Value::Float(f) => f,
-                    Value::Integer(i) => i as f64,
-                    _ => f64::NAN,
-                })
-                .collect();
-            runs.append((key, PyArray1::from_vec(py, values), &none))?;
-        } else {
-            let values = PyList::empty(py);
-            for r in &result.rows {
-                values.append(toml_to_py(py, &r.swept[k])?)?;
+    for column in runs_columns(result) {
+        let name = column.name;
+        match column.values {
+            RunsValues::Run(v) => {
+                let v: Vec<i64> = v.into_iter().map(|r| r as i64).collect();
+                runs.append((name, PyArray1::from_vec(py, v), &none))?
             }
-            runs.append((key, values, &none))?;
+            RunsValues::Text(v) => runs.append((name, v, &none))?,
+            RunsValues::Swept {
+                values,
+                numeric: true,
+            } => runs.append((
+                name,
+                PyArray1::from_vec(py, RunsValues::numbers(&values)),
+                &none,
+            ))?,
+            RunsValues::Swept { values, .. } => {
+                let list = PyList::empty(py);
+                for v in values {
+                    list.append(toml_to_py(py, v)?)?;
+                }
+                runs.append((name, list, &none))?
+            }
+            RunsValues::Metric(v) => {
+                let (values, valid) = masked(py, v.into_iter());
+                runs.append((name, values, valid))?
+            }
         }
-    }
-    for (c, name) in result.metric_columns.iter().enumerate() {
-        let (values, valid) = masked(py, result.rows.iter().map(|r| r.metrics[c]));
-        runs.append((name, values, valid))?;
     }
     d.set_item("runs", runs)?;
 
@@ -193,17 +187,7 @@ pub fn sweep_to_py<'py>(py: Python<'py>, result: &SweepResult) -> PyResult<Bound
     summary.append(("column", names, &none))?;
     let counts: Vec<i64> = s.iter().map(|c| c.count as i64).collect();
     summary.append(("count", PyArray1::from_vec(py, counts), &none))?;
-    type Stat = fn(&spacearm_sim::sweep::ColumnSummary) -> Option<f64>;
-    let stats: [(&str, Stat); 7] = [
-        ("mean", |c| c.mean),
-        ("std", |c| c.std),
-        ("min", |c| c.min),
-        ("p5", |c| c.p5),
-        ("p50", |c| c.p50),
-        ("p95", |c| c.p95),
-        ("max", |c| c.max),
-    ];
-    for (name, stat) in stats {
+    for (name, stat) in SUMMARY_STATISTICS {
         let (values, valid) = masked(py, s.iter().map(stat));
         summary.append((name, values, valid))?;
     }

@@ -54,7 +54,10 @@ pub use rows::{
     write_shard,
 };
 pub use shard::{MergeError, Shard, merge_rows, merge_shards};
-pub use tables::{SweepWriteError, value_text, write_sweep, write_sweep_with};
+pub use tables::{
+    RunsColumn, RunsValues, SweepWriteError, runs_columns, value_text, write_sweep,
+    write_sweep_with,
+};
 
 /// Why a sweep could not run.
 #[derive(Debug, thiserror::Error)]
@@ -148,6 +151,18 @@ pub struct ColumnSummary {
     /// Maximum.
     pub max: Option<f64>,
 }
+
+/// The statistics of a summary row after its `column` and `count`, in table order, each with how
+/// it is read from a [`ColumnSummary`] (`summary.csv` and the Python package's tables).
+pub const SUMMARY_STATISTICS: [(&str, fn(&ColumnSummary) -> Option<f64>); 7] = [
+    ("mean", |c| c.mean),
+    ("std", |c| c.std),
+    ("min", |c| c.min),
+    ("p5", |c| c.p5),
+    ("p50", |c| c.p50),
+    ("p95", |c| c.p95),
+    ("max", |c| c.max),
+];
 
 /// A finished sweep.
 #[derive(Clone, Debug, PartialEq)]

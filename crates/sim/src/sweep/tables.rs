@@ -8,7 +8,7 @@ use arrow_schema::{DataType, Field, Schema};
 use serde::Serialize;
 use toml::Value;
 
-use super::{ColumnSummary, SweepResult};
+use super::{ColumnSummary, SUMMARY_STATISTICS, SweepResult};
 use crate::numbers::{format_number, format_optional};
 use crate::output::OutputError;
 
@@ -62,70 +62,142 @@ pub fn value_text(v: &Value) -> String {
     }
 }
 
+/// One column of the runs table, as every writer of it sees it (`runs.csv`, `runs.parquet` and
+/// the Python package's arrays): [`runs_columns`] is the one list of them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunsColumn<'a> {
+    /// The column's name: `run`, `status`, `error`, a swept key or a metric column.
+    pub name: &'a str,
+    /// One value per run, in run order.
+    pub values: RunsValues<'a>,
+}
+
+/// The values of a [`RunsColumn`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunsValues<'a> {
+    /// The run numbers.
+    Run(Vec<u64>),
+    /// Each run's status or error.
+    Text(Vec<&'a str>),
+    /// A swept key's value in each run, as its plan holds it; `numeric` when every value is a
+    /// number (integers included), which the tables then hold as floats.
+    Swept {
+        /// The values.
+        values: Vec<&'a Value>,
+        /// Whether every value is a number.
+        numeric: bool,
+    },
+    /// A metric column: each run's value, `None` where the run has none.
+    Metric(Vec<Option<f64>>),
+}
+
+impl RunsValues<'_> {
+    /// A numeric swept key's values as floats (NaN for any other value).
+    pub fn numbers(values: &[&Value]) -> Vec<f64> {
+        values
+            .iter()
+            .map(|v| match v {
+                Value::Float(f) => *f,
+                Value::Integer(i) => *i as f64,
+                _ => f64::NAN,
+            })
+            .collect()
+    }
+
+    /// The text of the value of run `row`, as `runs.csv` writes it.
+    fn text(&self, row: usize) -> String {
+        match self {
+            RunsValues::Run(v) => v[row].to_string(),
+            RunsValues::Text(v) => v[row].to_string(),
+            RunsValues::Swept { values, .. } => value_text(values[row]),
+            RunsValues::Metric(v) => format_optional(v[row]),
+        }
+    }
+}
+
+/// The columns of the runs table, in order: `run`, `status`, `error`, one per swept key, then
+/// one per metric column.
+pub fn runs_columns(result: &SweepResult) -> Vec<RunsColumn<'_>> {
+    let rows = &result.rows;
+    let mut columns = vec![
+        RunsColumn {
+            name: "run",
+            values: RunsValues::Run(rows.iter().map(|r| r.run as u64).collect()),
+        },
+        RunsColumn {
+            name: "status",
+            values: RunsValues::Text(rows.iter().map(|r| r.status).collect()),
+        },
+        RunsColumn {
+            name: "error",
+            values: RunsValues::Text(rows.iter().map(|r| r.error.as_str()).collect()),
+        },
+    ];
+    for (k, key) in result.keys.iter().enumerate() {
+        let values: Vec<&Value> = rows.iter().map(|r| &r.swept[k]).collect();
+        let numeric = values
+            .iter()
+            .all(|v| matches!(v, Value::Float(_) | Value::Integer(_)));
+        columns.push(RunsColumn {
+            name: key,
+            values: RunsValues::Swept { values, numeric },
+        });
+    }
+    for (c, name) in result.metric_columns.iter().enumerate() {
+        columns.push(RunsColumn {
+            name,
+            values: RunsValues::Metric(rows.iter().map(|r| r.metrics[c]).collect()),
+        });
+    }
+    columns
+}
+
 fn write_runs_csv(result: &SweepResult, path: &Path) -> Result<()> {
     let csv_err = csv_error(path);
     let mut w = csv::Writer::from_path(path).map_err(&csv_err)?;
-    let mut header = vec!["run".to_string(), "status".into(), "error".into()];
-    header.extend(result.keys.iter().cloned());
-    header.extend(result.metric_columns.iter().cloned());
-    w.write_record(&header).map_err(&csv_err)?;
-    for row in &result.rows {
-        let mut rec = vec![
-            row.run.to_string(),
-            row.status.to_string(),
-            row.error.clone(),
-        ];
-        rec.extend(row.swept.iter().map(value_text));
-        rec.extend(row.metrics.iter().map(|v| format_optional(*v)));
-        w.write_record(&rec).map_err(&csv_err)?;
+    let columns = runs_columns(result);
+    w.write_record(columns.iter().map(|c| c.name))
+        .map_err(&csv_err)?;
+    for row in 0..result.rows.len() {
+        w.write_record(columns.iter().map(|c| c.values.text(row)))
+            .map_err(&csv_err)?;
     }
     flush(w, path)
 }
 
 fn write_runs_parquet(result: &SweepResult, path: &Path) -> Result<()> {
-    let mut fields = vec![
-        Field::new("run", DataType::UInt64, false),
-        Field::new("status", DataType::Utf8, false),
-        Field::new("error", DataType::Utf8, false),
-    ];
-    let mut columns: Vec<ArrayRef> = vec![
-        Arc::new(UInt64Array::from_iter_values(
-            result.rows.iter().map(|r| r.run as u64),
-        )),
-        Arc::new(StringArray::from_iter_values(
-            result.rows.iter().map(|r| r.status),
-        )),
-        Arc::new(StringArray::from_iter_values(
-            result.rows.iter().map(|r| r.error.as_str()),
-        )),
-    ];
-    for (k, key) in result.keys.iter().enumerate() {
-        let numeric = result
-            .rows
-            .iter()
-            .all(|r| matches!(r.swept[k], Value::Float(_) | Value::Integer(_)));
-        if numeric {
-            fields.push(Field::new(key, DataType::Float64, false));
-            columns.push(Arc::new(Float64Array::from_iter_values(
-                result.rows.iter().map(|r| match r.swept[k] {
-                    Value::Float(f) => f,
-                    Value::Integer(i) => i as f64,
-                    _ => f64::NAN,
-                }),
-            )));
-        } else {
-            fields.push(Field::new(key, DataType::Utf8, false));
-            columns.push(Arc::new(StringArray::from_iter_values(
-                result.rows.iter().map(|r| value_text(&r.swept[k])),
-            )));
-        }
-    }
-    for (c, name) in result.metric_columns.iter().enumerate() {
-        fields.push(Field::new(name, DataType::Float64, true));
-        columns.push(Arc::new(Float64Array::from(
-            result.rows.iter().map(|r| r.metrics[c]).collect::<Vec<_>>(),
-        )));
-    }
+    let (fields, columns): (Vec<Field>, Vec<ArrayRef>) = runs_columns(result)
+        .into_iter()
+        .map(|c| -> (Field, ArrayRef) {
+            match c.values {
+                RunsValues::Run(v) => (
+                    Field::new(c.name, DataType::UInt64, false),
+                    Arc::new(UInt64Array::from(v)),
+                ),
+                RunsValues::Text(v) => (
+                    Field::new(c.name, DataType::Utf8, false),
+                    Arc::new(StringArray::from(v)),
+                ),
+                RunsValues::Swept {
+                    values,
+                    numeric: true,
+                } => (
+                    Field::new(c.name, DataType::Float64, false),
+                    Arc::new(Float64Array::from(RunsValues::numbers(&values))),
+                ),
+                RunsValues::Swept { values, .. } => (
+                    Field::new(c.name, DataType::Utf8, false),
+                    Arc::new(StringArray::from_iter_values(
+                        values.into_iter().map(value_text),
+                    )),
+                ),
+                RunsValues::Metric(v) => (
+                    Field::new(c.name, DataType::Float64, true),
+                    Arc::new(Float64Array::from(v)),
+                ),
+            }
+        })
+        .unzip();
     let batch = RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?;
     crate::output::write_record_batch(&batch, path)?;
     Ok(())
@@ -135,23 +207,18 @@ fn write_summary(result: &SweepResult, dir: &Path) -> Result<()> {
     let path = dir.join("summary.csv");
     let csv_err = csv_error(&path);
     let mut w = csv::Writer::from_path(&path).map_err(&csv_err)?;
-    w.write_record([
-        "column", "count", "mean", "std", "min", "p5", "p50", "p95", "max",
-    ])
-    .map_err(&csv_err)?;
+    let header = ["column", "count"]
+        .into_iter()
+        .chain(SUMMARY_STATISTICS.iter().map(|(name, _)| *name));
+    w.write_record(header).map_err(&csv_err)?;
     for s in &result.summary {
-        w.write_record([
-            s.column.clone(),
-            s.count.to_string(),
-            format_optional(s.mean),
-            format_optional(s.std),
-            format_optional(s.min),
-            format_optional(s.p5),
-            format_optional(s.p50),
-            format_optional(s.p95),
-            format_optional(s.max),
-        ])
-        .map_err(&csv_err)?;
+        let stats = SUMMARY_STATISTICS
+            .iter()
+            .map(|(_, stat)| format_optional(stat(s)));
+        let record = [s.column.clone(), s.count.to_string()]
+            .into_iter()
+            .chain(stats);
+        w.write_record(record).map_err(&csv_err)?;
     }
     flush(w, &path)?;
     #[derive(Serialize)]
