@@ -4,7 +4,7 @@
 //! texts (the same sweep, every run exactly once) and merges them into the tables a local sweep
 //! gives, byte for byte.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
@@ -14,7 +14,7 @@ use spacearm_sim::sweep::{
 };
 
 use crate::errors::{ScenarioError, input_error, write_error};
-use crate::{outcome, path_string, sweep_source};
+use crate::{out_dir, outcome, sweep_source};
 
 /// The planned sweep of a sweep argument (file or dict).
 fn planned(spec: &Bound<'_, PyAny>) -> PyResult<Sweep> {
@@ -53,11 +53,7 @@ pub fn sweep_merge<'py>(
     py: Python<'py>, spec: &Bound<'py, PyAny>, shards: Vec<String>, out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sweep = planned(spec)?;
-    let out = out
-        .map(path_string)
-        .transpose()?
-        .flatten()
-        .map(PathBuf::from);
+    let out = out_dir(out)?;
     let files = shards
         .iter()
         .enumerate()

@@ -20,7 +20,7 @@ pub fn scenario_error(message: impl Into<String>) -> PyErr {
 
 /// Bad input as [`ScenarioError`].
 pub fn input_error(e: InputError) -> PyErr {
-    scenario_error(e.message)
+    scenario_error(e.to_string())
 }
 
 /// An error chain from the command's library: [`ScenarioError`] if any cause is bad input (the

@@ -29,11 +29,11 @@ use pyo3::types::{PyDict, PyList, PyString};
 use spacearm_sim::InputError;
 use spacearm_sim::output::folder_name;
 use spacearm_sim::output::write_results;
-use spacearm_sim::overrides::{Override, apply_all};
+use spacearm_sim::overrides::Override;
 use spacearm_sim::presets::PRESETS;
 use spacearm_sim::run::{ScenarioOutcome, run_scenario};
 use spacearm_sim::scenario::CheckedScenario;
-use spacearm_sim::source::{check_tree, load, scenario_tree};
+use spacearm_sim::source::{load, load_tree, scenario_tree};
 use spacearm_sim::sweep::{SweepError, SweepSpec, load_sweep, run_sweep_spec, write_sweep};
 use toml::{Table, Value};
 
@@ -82,11 +82,17 @@ fn source(scenario: &Bound<'_, PyAny>) -> PyResult<Source> {
 fn checked(source: Source, set: &[Override]) -> Result<CheckedScenario, InputError> {
     match source {
         Source::Named(name) => load(&name, set),
-        Source::Tree(mut tree, origin) => {
-            apply_all(&mut tree, set).map_err(|e| InputError::new(format!("--set: {e}")))?;
-            check_tree(tree, &origin)
-        }
+        Source::Tree(tree, origin) => load_tree(tree, &origin, set),
     }
+}
+
+/// An optional `out=` folder (a str or `os.PathLike`).
+fn out_dir(out: Option<&Bound<'_, PyAny>>) -> PyResult<Option<PathBuf>> {
+    Ok(out
+        .map(path_string)
+        .transpose()?
+        .flatten()
+        .map(PathBuf::from))
 }
 
 /// Reads, overrides and validates a scenario, with the GIL released.
@@ -160,11 +166,7 @@ fn run<'py>(
     jobs: Option<usize>, out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let checked = load_scenario(py, scenario, set)?;
-    let out = out
-        .map(path_string)
-        .transpose()?
-        .flatten()
-        .map(PathBuf::from);
+    let out = out_dir(out)?;
     let pool = pool(jobs)?;
     let outcome: ScenarioOutcome = py.detach(|| pool.install(|| run_scenario(&checked)));
     if let Some(dir) = &out {
@@ -201,11 +203,7 @@ fn run_with<'py>(
             taken.folder
         )));
     }
-    let out = out
-        .map(path_string)
-        .transpose()?
-        .flatten()
-        .map(PathBuf::from);
+    let out = out_dir(out)?;
     let pool = pool(jobs)?;
     let object = controller.clone().unbind();
     let job = sized::RunPython {
@@ -221,13 +219,7 @@ fn run_with<'py>(
             )
         })
     });
-    let mut outcome = outcome.unwrap_or_else(|| ScenarioOutcome {
-        name: checked.name().to_string(),
-        description: checked.source().description.clone(),
-        n: checked.n(),
-        scenario_toml: checked.file().to_string(),
-        runs: Vec::new(),
-    });
+    let mut outcome = outcome.unwrap_or_else(|| ScenarioOutcome::new(&checked, Vec::new()));
     let (run, error) = python?;
     let stop_time = run.stop.as_ref().map(|s| s.time());
     outcome.runs.push(run);
@@ -322,11 +314,7 @@ fn sweep<'py>(
     py: Python<'py>, spec: &Bound<'py, PyAny>, jobs: Option<usize>, out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (spec, base, file) = sweep_source(spec)?.map_err(input_error)?;
-    let out = out
-        .map(path_string)
-        .transpose()?
-        .flatten()
-        .map(PathBuf::from);
+    let out = out_dir(out)?;
     if jobs == Some(0) {
         return Err(pyo3::exceptions::PyValueError::new_err(
             "jobs = 0: expected at least 1 thread (or None for all cores)",

@@ -5,7 +5,6 @@ use std::time::Instant;
 
 use pyo3::prelude::*;
 use spacearm_model::{Dynamics, Matrix, Vector, forward_dynamics};
-use spacearm_sim::integrator::State;
 use spacearm_sim::run::{RunIdentity, RunOutcome, run_with};
 use spacearm_sim::scenario::{Built, CheckedScenario, SizeVisitor};
 
@@ -36,7 +35,9 @@ impl SizeVisitor for RunPython<'_> {
         let mut controller =
             Python::attach(|py| PyController::<N>::new(py, self.object, self.label))?;
         controller.reset_object()?;
-        let initial = initial_state::<N>(scenario)?;
+        // The scenario's `[initial]`, resolved when it was checked (the entries' own `initial`
+        // tables are theirs alone).
+        let initial = built.initial;
         let identity = RunIdentity {
             label: self.label,
             folder: self.folder,
@@ -51,24 +52,6 @@ impl SizeVisitor for RunPython<'_> {
         outcome.wall_time = start.elapsed();
         Ok((outcome, controller.error.take()))
     }
-}
-
-/// The scenario's `[initial]` state (the entries' own `initial` tables are theirs alone).
-fn initial_state<const N: usize>(scenario: &CheckedScenario) -> PyResult<State<N>> {
-    let initial = &scenario.source().initial;
-    let bad = |e: spacearm_sim::InvalidValue| crate::errors::scenario_error(e.to_string());
-    let q = initial
-        .q
-        .resolve(N, "initial.q", "a finite number (rad)", f64::is_finite)
-        .map_err(bad)?;
-    let qdot = initial
-        .qdot
-        .resolve(N, "initial.qdot", "a finite number (rad/s)", f64::is_finite)
-        .map_err(bad)?;
-    Ok(State::new(
-        Vector::<N>::from_column_slice(&q),
-        Vector::<N>::from_column_slice(&qdot),
-    ))
 }
 
 /// What to evaluate on a model; vectors have the scenario's length (checked by the caller).

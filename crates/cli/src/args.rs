@@ -169,7 +169,7 @@ pub const DEFAULT_MAX_RUNS: usize = 100_000;
 
 fn parse_shard(text: &str) -> Result<Shard, String> {
     text.parse()
-        .map_err(|e: spacearm_sim::InputError| e.message)
+        .map_err(|e: spacearm_sim::InputError| e.to_string())
 }
 
 /// `spacearm sweep-merge`.

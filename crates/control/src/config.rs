@@ -18,7 +18,7 @@
 //!
 //! Per-coordinate keys ([`PerCoordinate`]) take one number for every coordinate or a list with
 //! one per coordinate; the robot size is checked when the controller is built
-//! ([`crate::BuildController::build`], [`crate::AnyController::new`]).
+//! ([`crate::BuildController::build_valid`], [`crate::AnyController::build`]).
 
 use crate::error::ConfigError;
 use crate::estimator::{ObserverParams, StateBound};
@@ -40,11 +40,11 @@ fn validate_limit(limit: &Option<PerCoordinate>) -> Result<(), ConfigError> {
     }
 }
 
-/// Resolves an optional per-coordinate torque limit for `N` coordinates.
+/// Resolves a validated optional per-coordinate torque limit for `N` coordinates.
 pub(crate) fn resolve_limit<const N: usize>(
     limit: &Option<PerCoordinate>,
 ) -> Result<Option<[f64; N]>, ConfigError> {
-    validate_limit(limit)?;
+    debug_assert!(validate_limit(limit).is_ok());
     limit
         .as_ref()
         .map(|l| l.resolve::<N>("", "torque_limit"))
@@ -301,7 +301,7 @@ mod tests {
             "`torque_limit` = 3 values: expected 1 value or 2 values (one per coordinate)"
         );
         assert_eq!(
-            resolve_limit::<3>(&Some(PerCoordinate::splat(-1.0))),
+            validate_limit(&Some(PerCoordinate::splat(-1.0))),
             Err(ConfigError::number("", "torque_limit", -1.0, ConfigRule::Positive).at(0))
         );
     }

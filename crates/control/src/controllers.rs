@@ -26,7 +26,7 @@ use crate::fixed_list::PerCoordinate;
 use crate::network::{RbfNetwork, WaveletNetwork};
 use crate::pd::ComputedTorquePd;
 use crate::reaching::{ConstantPlusProportional, RateLaw, SuperTwisting};
-use crate::registry::{BuildController, KindConfig};
+use crate::registry::BuildController;
 use crate::sliding_mode::SlidingModeController;
 use crate::surface::{FastTsm, Nftsm, Ntsm, Surface};
 
@@ -88,8 +88,7 @@ pub type NonsingularTsmc<const N: usize> =
 impl<const N: usize> BuildController<N> for NftsmcConfig {
     type Controller = Nftsmc<N>;
 
-    fn build(&self) -> Result<Nftsmc<N>, ConfigError> {
-        self.validate()?;
+    fn build_valid(&self) -> Result<Nftsmc<N>, ConfigError> {
         Ok(Nftsmc::from_parts(
             self.surface,
             self.reaching.law(),
@@ -104,12 +103,11 @@ impl<const N: usize> BuildController<N> for NftsmcConfig {
 impl<const N: usize> BuildController<N> for NftsmcWnnConfig {
     type Controller = NftsmcWnn<N>;
 
-    fn build(&self) -> Result<NftsmcWnn<N>, ConfigError> {
-        self.validate()?;
+    fn build_valid(&self) -> Result<NftsmcWnn<N>, ConfigError> {
         Ok(NftsmcWnn::from_parts(
             self.surface,
             self.reaching,
-            WaveletNetwork::new(&self.wnn, "wnn")?,
+            WaveletNetwork::new_valid(&self.wnn, "wnn")?,
             AdaptiveGain::from_network_params(&self.wnn, "wnn")?,
             NoObserver,
             resolve_limit(&self.torque_limit)?,
@@ -120,12 +118,11 @@ impl<const N: usize> BuildController<N> for NftsmcWnnConfig {
 impl<const N: usize> BuildController<N> for NftsmcRbfConfig {
     type Controller = NftsmcRbf<N>;
 
-    fn build(&self) -> Result<NftsmcRbf<N>, ConfigError> {
-        self.validate()?;
+    fn build_valid(&self) -> Result<NftsmcRbf<N>, ConfigError> {
         Ok(NftsmcRbf::from_parts(
             self.surface,
             self.reaching,
-            RbfNetwork::new(&self.rbf, "rbf")?,
+            RbfNetwork::new_valid(&self.rbf, "rbf")?,
             AdaptiveGain::from_network_params(&self.rbf, "rbf")?,
             NoObserver,
             resolve_limit(&self.torque_limit)?,
@@ -136,8 +133,7 @@ impl<const N: usize> BuildController<N> for NftsmcRbfConfig {
 impl<const N: usize> BuildController<N> for NftsmcDoConfig {
     type Controller = NftsmcDo<N>;
 
-    fn build(&self) -> Result<NftsmcDo<N>, ConfigError> {
-        self.validate()?;
+    fn build_valid(&self) -> Result<NftsmcDo<N>, ConfigError> {
         Ok(NftsmcDo::from_parts(
             self.surface,
             self.reaching.law(),
@@ -152,8 +148,7 @@ impl<const N: usize> BuildController<N> for NftsmcDoConfig {
 impl<const N: usize> BuildController<N> for HosmcConfig {
     type Controller = Hosmc<N>;
 
-    fn build(&self) -> Result<Hosmc<N>, ConfigError> {
-        self.validate()?;
+    fn build_valid(&self) -> Result<Hosmc<N>, ConfigError> {
         Ok(Hosmc::from_parts(
             self.surface,
             SuperTwisting::new(self.reaching)?,
@@ -183,8 +178,7 @@ fn terminal<const N: usize, S: Surface>(
 impl<const N: usize> BuildController<N> for TsmcConfig {
     type Controller = Tsmc<N>;
 
-    fn build(&self) -> Result<Tsmc<N>, ConfigError> {
-        self.validate()?;
+    fn build_valid(&self) -> Result<Tsmc<N>, ConfigError> {
         let surface = FastTsm::from(self.surface);
         terminal(surface, self.reaching, self.bound, &self.torque_limit)
     }
@@ -193,8 +187,7 @@ impl<const N: usize> BuildController<N> for TsmcConfig {
 impl<const N: usize> BuildController<N> for FastTsmcConfig {
     type Controller = FastTsmc<N>;
 
-    fn build(&self) -> Result<FastTsmc<N>, ConfigError> {
-        self.validate()?;
+    fn build_valid(&self) -> Result<FastTsmc<N>, ConfigError> {
         terminal(self.surface, self.reaching, self.bound, &self.torque_limit)
     }
 }
@@ -202,8 +195,7 @@ impl<const N: usize> BuildController<N> for FastTsmcConfig {
 impl<const N: usize> BuildController<N> for NonsingularTsmcConfig {
     type Controller = NonsingularTsmc<N>;
 
-    fn build(&self) -> Result<NonsingularTsmc<N>, ConfigError> {
-        self.validate()?;
+    fn build_valid(&self) -> Result<NonsingularTsmc<N>, ConfigError> {
         terminal(self.surface, self.reaching, self.bound, &self.torque_limit)
     }
 }
@@ -211,8 +203,7 @@ impl<const N: usize> BuildController<N> for NonsingularTsmcConfig {
 impl<const N: usize> BuildController<N> for ComputedTorquePdConfig {
     type Controller = ComputedTorquePd<N>;
 
-    fn build(&self) -> Result<ComputedTorquePd<N>, ConfigError> {
-        self.validate()?;
+    fn build_valid(&self) -> Result<ComputedTorquePd<N>, ConfigError> {
         ComputedTorquePd::new(&self.gains, resolve_limit(&self.torque_limit)?)
     }
 }

@@ -15,7 +15,7 @@ use crate::adaptive::{AdaptivePart, StepContext};
 use crate::error::{Check, ConfigError};
 use crate::fixed_list::PerCoordinate;
 use crate::interface::ControlError;
-use crate::network::{NetworkParams, check_bounds, resolve_within};
+use crate::network::{NetworkParams, bounds, resolve_within};
 use spacearm_model::{Vector, solve_spd};
 
 #[cfg(feature = "serde")]
@@ -123,11 +123,12 @@ impl<const N: usize> GainSource<N> for NoGain {
 pub struct FixedGain<const N: usize>(pub [f64; N]);
 
 impl<const N: usize> FixedGain<N> {
-    /// Resolves and checks (non-negative) the gain at `section.field`.
+    /// Resolves the gain at `section.field` (non-negative: checked by its table's `validate`)
+    /// for `N` coordinates.
     pub fn new(
         values: &PerCoordinate, section: &'static str, field: &'static str,
     ) -> Result<Self, ConfigError> {
-        values.check_each(section, field, false)?;
+        debug_assert!(values.check_each(section, field, false).is_ok());
         Ok(Self(values.resolve::<N>(section, field)?))
     }
 }
@@ -161,16 +162,13 @@ pub struct AdaptiveGain<const N: usize> {
 }
 
 impl<const N: usize> AdaptiveGain<N> {
-    /// Builds the gain from the `n_*` fields of a network table (paths under `section`).
+    /// Builds the gain from the `n_*` fields of a validated network table
+    /// ([`NetworkParams::validate`], paths under `section`); checks what depends on `N`.
     pub fn from_network_params(
         params: &NetworkParams, section: &'static str,
     ) -> Result<Self, ConfigError> {
-        params.validate(section)?;
-        let (min, max) = check_bounds(
-            section,
-            ("n_hat_min", params.n_hat_min),
-            ("n_hat_max", params.n_hat_max),
-        )?;
+        debug_assert!(params.validate(section).is_ok());
+        let (min, max) = bounds(params.n_hat_min, params.n_hat_max);
         let initial = resolve_within::<N>(
             &params.n_hat_initial,
             section,
@@ -310,9 +308,9 @@ pub struct LumpedObserver<const N: usize> {
 }
 
 impl<const N: usize> LumpedObserver<N> {
-    /// Validates and resolves the parameters.
+    /// Resolves validated parameters ([`ObserverParams::validate`]) for `N` coordinates.
     pub fn new(params: &ObserverParams) -> Result<Self, ConfigError> {
-        params.validate()?;
+        debug_assert!(params.validate().is_ok());
         Ok(Self {
             gain: params.gain.resolve::<N>("observer", "gain")?,
             z: Vector::zeros(),

@@ -117,7 +117,7 @@ pub use reaching::{
     BoundaryKind, BoundaryLayer, ConstantPlusProportional, ConstantRate, ExponentialRate,
     PowerRate, RateLaw, ReachingLaw, SuperTwisting, SuperTwistingParams,
 };
-pub use registry::{AnyController, BuildController, ControllerConfig, KindConfig};
+pub use registry::{AnyController, BuildController, ControllerConfig, KindConfig, ValidConfig};
 pub use sliding_mode::SlidingModeController;
 pub use spacearm_model::{Dynamics, Matrix, Vector};
 pub use surface::{FastTsm, Linear, Nftsm, Ntsm, Surface, SurfacePowers, SurfaceTerms, Tsm};

@@ -192,10 +192,7 @@ pub(crate) fn check_bounds(
     if let Some(v) = max {
         c.finite(max_name, v)?;
     }
-    let (lo, hi) = (
-        min.unwrap_or(f64::NEG_INFINITY),
-        max.unwrap_or(f64::INFINITY),
-    );
+    let (lo, hi) = bounds(min, max);
     if hi < lo {
         return Err(ConfigError::number(
             section,
@@ -210,12 +207,21 @@ pub(crate) fn check_bounds(
     Ok((lo, hi))
 }
 
-/// Resolves a per-coordinate initial value and checks it lies in `[lo, hi]`.
+/// The interval of optional bounds: `-inf` and `inf` where one is not given.
+pub(crate) fn bounds(min: Option<f64>, max: Option<f64>) -> (f64, f64) {
+    (
+        min.unwrap_or(f64::NEG_INFINITY),
+        max.unwrap_or(f64::INFINITY),
+    )
+}
+
+/// Resolves a per-coordinate initial value (finite: checked by the table's `validate`) for `N`
+/// coordinates and checks it lies in `[lo, hi]`.
 pub(crate) fn resolve_within<const N: usize>(
     values: &PerCoordinate, section: &'static str, field: &'static str,
     (lo_name, lo): (&'static str, f64), (hi_name, hi): (&'static str, f64),
 ) -> Result<[f64; N], ConfigError> {
-    values.check_finite(section, field)?;
+    debug_assert!(values.check_finite(section, field).is_ok());
     let out = values.resolve::<N>(section, field)?;
     // A broadcast value resolves to equal entries, so the first one to fail is entry 0, the
     // index of the one value given.
@@ -441,11 +447,17 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// coordinate `i` at `initial_weights[i]`.
     pub fn new(params: &NetworkParams, section: &'static str) -> Result<Self, ConfigError> {
         params.validate(section)?;
-        let (weight_min, weight_max) = check_bounds(
-            section,
-            ("weight_min", params.weight_min),
-            ("weight_max", params.weight_max),
-        )?;
+        Self::new_valid(params, section)
+    }
+
+    /// Builds the network of validated `params` ([`NetworkParams::validate`], paths under
+    /// `section`), checking only what depends on `N` (one initial weight per coordinate, each
+    /// within the weight bounds): what a validated controller configuration builds with.
+    pub(crate) fn new_valid(
+        params: &NetworkParams, section: &'static str,
+    ) -> Result<Self, ConfigError> {
+        debug_assert!(params.validate(section).is_ok());
+        let (weight_min, weight_max) = bounds(params.weight_min, params.weight_max);
         let initial = resolve_within::<N>(
             &params.initial_weights,
             section,

@@ -177,9 +177,8 @@ impl KindConfig for OpenLoopConfig {
 impl<const N: usize> BuildController<N> for OpenLoopConfig {
     type Controller = OpenLoop<N>;
 
-    /// Validates, then checks there is one signal per coordinate.
-    fn build(&self) -> Result<OpenLoop<N>, ConfigError> {
-        self.validate()?;
+    /// Checks there is one signal per coordinate.
+    fn build_valid(&self) -> Result<OpenLoop<N>, ConfigError> {
         let given = self.torque.as_slice();
         if given.len() != N {
             return Err(ConfigError {

@@ -50,9 +50,10 @@ pub struct ComputedTorquePd<const N: usize> {
 }
 
 impl<const N: usize> ComputedTorquePd<N> {
-    /// Validates and resolves the gains; `torque_limit[i]` (N·m) bounds `|tau_i|`.
+    /// Resolves validated gains ([`PdGains::validate`]) for `N` coordinates; `torque_limit[i]`
+    /// (N·m) bounds `|tau_i|`.
     pub fn new(gains: &PdGains, torque_limit: Option<[f64; N]>) -> Result<Self, ConfigError> {
-        gains.validate()?;
+        debug_assert!(gains.validate().is_ok());
         Ok(Self {
             kp: gains.kp.resolve::<N>("gains", "kp")?,
             kd: gains.kd.resolve::<N>("gains", "kd")?,

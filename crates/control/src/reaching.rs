@@ -555,9 +555,9 @@ pub struct SuperTwisting<const N: usize> {
 }
 
 impl<const N: usize> SuperTwisting<N> {
-    /// Validates the parameters and starts with `z = 0`.
+    /// Starts with `z = 0`, from validated parameters ([`SuperTwistingParams::validate`]).
     pub fn new(params: SuperTwistingParams) -> Result<Self, ConfigError> {
-        params.validate()?;
+        debug_assert!(params.validate().is_ok());
         Ok(Self {
             params,
             z: Vector::zeros(),

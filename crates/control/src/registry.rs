@@ -22,7 +22,7 @@
 //!
 //! Write its configuration struct (for a feedback controller, with `config_struct!` in
 //! `config.rs`, which also generates its [`KindConfig`]), implement [`BuildController`] for it
-//! (how it builds and validates for `N` coordinates, usually composing a
+//! (how a validated configuration builds for `N` coordinates, usually composing a
 //! [`crate::SlidingModeController`]), and add one row below.
 
 use crate::config::{
@@ -62,9 +62,30 @@ pub trait BuildController<const N: usize>: KindConfig {
     /// The controller it builds.
     type Controller: Controller<N>;
 
-    /// Validates the configuration ([`KindConfig::validate`]), resolves its per-coordinate values
-    /// for `N` coordinates (errors name the key) and builds the controller.
-    fn build(&self) -> Result<Self::Controller, ConfigError>;
+    /// Builds the controller from a configuration that passed [`KindConfig::validate`]: resolves
+    /// its per-coordinate values for `N` coordinates and checks only what depends on `N` (errors
+    /// name the key). The registry calls it through [`AnyController::build`], with a
+    /// [`ValidConfig`] as the proof.
+    fn build_valid(&self) -> Result<Self::Controller, ConfigError>;
+
+    /// Validates the configuration, then builds it ([`build_valid`](Self::build_valid)).
+    fn build(&self) -> Result<Self::Controller, ConfigError> {
+        self.validate()?;
+        self.build_valid()
+    }
+}
+
+/// A [`ControllerConfig`] that passed [`ControllerConfig::validate`]: what
+/// [`AnyController::build`] takes, so that building it for a robot size checks only what
+/// depends on the size (each rule is checked once). Made by [`ControllerConfig::checked`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ValidConfig(ControllerConfig);
+
+impl ValidConfig {
+    /// The configuration.
+    pub fn config(&self) -> &ControllerConfig {
+        &self.0
+    }
 }
 
 /// Generates [`ControllerConfig`] and [`AnyController`] from the registry's rows (see the
@@ -129,6 +150,14 @@ macro_rules! controller_registry {
                 }
             }
 
+            /// Checks every value that does not depend on the robot size, once
+            /// ([`validate`](Self::validate)), and gives the configuration back as a
+            /// [`ValidConfig`] for [`AnyController::build`].
+            pub fn checked(self) -> Result<ValidConfig, ConfigError> {
+                self.validate()?;
+                Ok(ValidConfig(self))
+            }
+
             /// The configured torque limit, if any.
             pub fn torque_limit(&self) -> Option<&PerCoordinate> {
                 match self {
@@ -153,9 +182,15 @@ macro_rules! controller_registry {
             /// Validates `config` (paths relative to the controller's table), resolves its
             /// per-coordinate values for `N` coordinates, and builds the controller.
             pub fn new(config: &ControllerConfig) -> Result<Self, ConfigError> {
-                Ok(match config {
+                Self::build(&config.checked()?)
+            }
+
+            /// Builds the controller of a validated configuration for `N` coordinates: resolves
+            /// its per-coordinate values and checks only what depends on `N`.
+            pub fn build(config: &ValidConfig) -> Result<Self, ConfigError> {
+                Ok(match &config.0 {
                     $(ControllerConfig::$variant(c) => {
-                        AnyController::$variant(<$config as BuildController<N>>::build(c)?)
+                        AnyController::$variant(<$config as BuildController<N>>::build_valid(c)?)
                     })+
                 })
             }

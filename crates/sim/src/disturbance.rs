@@ -3,8 +3,9 @@
 //! A scenario lists [`DisturbanceTerm`]s that are summed; validation compiles them into a
 //! [`DisturbanceModel`] that evaluates without allocating.
 
+use crate::error::InputError;
 use crate::trajectory::SinusoidSum;
-use crate::values::{InvalidValue, NumberOrList, finite, no_keys, positive};
+use crate::values::{NumberOrList, finite, no_keys, positive};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -133,14 +134,14 @@ pub struct DisturbanceModel {
 impl DisturbanceModel {
     /// Validates the terms for a robot with `n` coordinates and compiles them. `path` is the key
     /// of the list (`disturbance`).
-    pub fn compile(terms: &[DisturbanceTerm], n: usize, path: &str) -> Result<Self, InvalidValue> {
+    pub fn compile(terms: &[DisturbanceTerm], n: usize, path: &str) -> Result<Self, InputError> {
         let mut out = Vec::with_capacity(terms.len());
         for (k, term) in terms.iter().enumerate() {
             let at = format!("{path}[{k}]");
             out.push(match term {
                 DisturbanceTerm::Paper => {
                     if n != 3 {
-                        return Err(InvalidValue::new(
+                        return Err(InputError::invalid(
                             format!("{at}.kind"),
                             "\"paper\"",
                             format!("a robot with 3 coordinates (the paper's disturbance has 3 components; this robot has {n})"),
@@ -150,7 +151,7 @@ impl DisturbanceModel {
                 }
                 DisturbanceTerm::Sinusoids { coordinates } => {
                     if coordinates.len() != n {
-                        return Err(InvalidValue::new(
+                        return Err(InputError::invalid(
                             format!("{at}.coordinates"),
                             format!("{} entries", coordinates.len()),
                             format!("{n} entries (one sum per coordinate, base first)"),
@@ -185,7 +186,7 @@ impl DisturbanceModel {
                     )?;
                     let bandwidth = positive(*bandwidth, &format!("{at}.bandwidth"), " (Hz)")?;
                     if *components == 0 || *components > 4096 {
-                        return Err(InvalidValue::new(
+                        return Err(InputError::invalid(
                             format!("{at}.components"),
                             components.to_string(),
                             "an integer in 1..=4096",
@@ -451,19 +452,26 @@ mod tests {
         };
         let err = refused(noise(NumberOrList::List(vec![0.1, -0.1, 0.0]), 8));
         assert_eq!(
-            (err.path.as_str(), err.value.as_str()),
+            (err.path.as_str(), err.value().unwrap()),
             ("d[1].std[1]", "-0.1")
         );
-        assert_eq!(err.expected, "a non-negative finite number (N·m)");
+        assert_eq!(
+            err.expected().unwrap(),
+            "a non-negative finite number (N·m)"
+        );
         let err = refused(noise(NumberOrList::Number(f64::INFINITY), 8));
         assert_eq!(err.path, "d[1].std");
         for components in [0, 4097] {
             let err = refused(noise(NumberOrList::Number(0.1), components));
             assert_eq!(
-                (err.path.as_str(), err.value, err.expected.as_str()),
+                (
+                    err.path.as_str(),
+                    err.value().unwrap(),
+                    err.expected().unwrap()
+                ),
                 (
                     "d[1].components",
-                    components.to_string(),
+                    components.to_string().as_str(),
                     "an integer in 1..=4096"
                 )
             );

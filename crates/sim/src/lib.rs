@@ -68,7 +68,7 @@ pub mod trajectory;
 pub mod values;
 
 pub use disturbance::{Disturbance, DisturbanceModel, DisturbanceTerm, NoDisturbance};
-pub use error::InputError;
+pub use error::{InputError, Problem};
 pub use integrator::{DopriSettings, Integrator, IntegratorStats, State};
 pub use metrics::{
     Convention, CoordinateMetrics, Improvement, Metric, MetricImprovements, MetricSettings,
@@ -80,8 +80,8 @@ pub use record::{Column, CsvStream, Recorder, Signal, TIME_COLUMN, TimeSeries};
 pub use run::{RunIdentity, RunOutcome, ScenarioOutcome, run_controller, run_scenario, run_with};
 pub use scenario::{
     Built, CheckedScenario, ControllerEntry, InitialState, NominalSpec, ReferenceSpec, RobotSpec,
-    Scenario, ScenarioError, SizeVisitor,
+    Scenario, SizeVisitor,
 };
 pub use simulation::{Monitor, RunStats, Sample, SimSettings, Simulation, StopError};
 pub use trajectory::{PaperReading, Reference, ReferenceSignal, Sinusoid, SinusoidSum, Trajectory};
-pub use values::{InvalidValue, NumberOrList};
+pub use values::NumberOrList;

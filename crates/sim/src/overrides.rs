@@ -12,30 +12,21 @@
 
 use toml::{Table, Value};
 
-/// An override that could not be parsed or applied; the message names the key path, the value
-/// or entry at fault, and what was expected.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{message}")]
-pub struct OverrideError {
-    /// The key path as typed.
-    pub key: String,
-    /// What is wrong, in words (includes the key).
-    pub message: String,
-}
+use crate::error::InputError;
 
-type Result<T> = std::result::Result<T, OverrideError>;
+type Result<T> = std::result::Result<T, InputError>;
 
-/// `return Err(..)` with a formatted message about `key`.
+/// `return Err(..)` with a formatted message about `key` (the error's path).
 macro_rules! fail {
     ($key:expr, $($fmt:tt)*) => {
-        return Err(OverrideError { key: $key.to_string(), message: format!($($fmt)*) })
+        return Err(InputError::at($key.to_string(), format!($($fmt)*)))
     };
 }
 
-/// An [`OverrideError`] about `key` with a formatted message.
+/// An [`InputError`] about `key` with a formatted message.
 macro_rules! error {
     ($key:expr, $($fmt:tt)*) => {
-        OverrideError { key: $key.to_string(), message: format!($($fmt)*) }
+        InputError::at($key.to_string(), format!($($fmt)*))
     };
 }
 
@@ -456,7 +447,7 @@ mod tests {
         ]
         .map(|s| parse_override(s).unwrap());
         let e = apply_all(&mut t, &items).unwrap_err();
-        assert_eq!(e.key, "sim.nothing", "{e}");
+        assert_eq!(e.path, "sim.nothing", "{e}");
         assert_eq!(t["sim"]["duration"].as_integer(), Some(7));
         let n_gain: Vec<f64> = t["controllers"][0]["reaching"]["n_gain"]
             .as_array()

@@ -73,6 +73,17 @@ pub struct ScenarioOutcome {
 }
 
 impl ScenarioOutcome {
+    /// The outcome of `scenario`'s `runs`, with its name, description, size and file.
+    pub fn new(scenario: &CheckedScenario, runs: Vec<RunOutcome>) -> Self {
+        Self {
+            name: scenario.name().to_string(),
+            description: scenario.source().description.clone(),
+            n: scenario.n(),
+            scenario_toml: scenario.file().to_string(),
+            runs,
+        }
+    }
+
     /// The run with this label.
     pub fn run(&self, label: &str) -> Option<&RunOutcome> {
         self.runs.iter().find(|r| r.label == label)
@@ -87,13 +98,7 @@ pub fn run_scenario(scenario: &CheckedScenario) -> ScenarioOutcome {
         .into_par_iter()
         .map(|i| run_controller(scenario, i))
         .collect();
-    ScenarioOutcome {
-        name: scenario.name().to_string(),
-        description: scenario.source().description.clone(),
-        n: scenario.n(),
-        scenario_toml: scenario.file().to_string(),
-        runs,
-    }
+    ScenarioOutcome::new(scenario, runs)
 }
 
 /// Runs controller `index` of the scenario alone (on the calling thread).

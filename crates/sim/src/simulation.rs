@@ -8,11 +8,13 @@
 //! a [`StopError`] says when, which coordinate and which value, and whatever the monitors
 //! recorded until then stays theirs.
 
+use crate::error::InputError;
 use crate::hardware::{Hardware, HardwareParams};
 use crate::integrator::{
     DisturbanceCarry, DopriSettings, Integrator, IntegratorStats, State, StepError, StepTimes,
     dopri5_interval, rk4_step,
 };
+use crate::numbers::echo_number;
 use crate::plant::Plant;
 use crate::trajectory::ReferenceSignal;
 use serde::Serialize;
@@ -136,90 +138,60 @@ impl StopError {
 #[error("{0}")]
 pub struct MonitorError(pub String);
 
-/// Timing and limits of one sampled-data run, validated on construction.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SimSettings<const N: usize> {
+/// The checked timing of one sampled-data run (docs/SPEC.md §4): `T`, `dt`, `Tc` and the
+/// integrator, with `Tc` a whole multiple of `dt` and `T` of `Tc`. [`Timing::new`] is the one
+/// place these rules are checked; its errors name the scenario keys (`sim.duration`, `sim.dt`,
+/// `sim.control_period`, `sim.integrator.rtol`, …).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
     duration: f64,
     dt: f64,
     control_period: f64,
     substeps: u64,
     samples: u64,
     integrator: Integrator,
-    /// Optional bounds `|q_i| <= q_bound_i` (rad); leaving them stops the run.
-    pub q_bound: Option<Vector<N>>,
-    /// Optional bounds `|qdot_i| <= qdot_bound_i` (rad/s).
-    pub qdot_bound: Option<Vector<N>>,
-    /// Optional actuator limits `|tau_i| <= torque_limit_i` (N·m) applied to the controller's
-    /// output before it is held.
-    pub torque_limit: Option<Vector<N>>,
 }
 
-/// A timing rule broken by [`SimSettings::new`].
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum SettingsError {
-    /// A duration or step was not a positive finite number.
-    #[error("{name} = {value}: expected a positive finite number (s)")]
-    NotPositive {
-        /// `duration`, `dt` or `control_period`.
-        name: &'static str,
-        /// The value.
-        value: f64,
-    },
-    /// `control_period` is not a whole multiple of `dt`.
-    #[error("control_period = {control_period}: expected a whole multiple of dt = {dt}")]
-    PeriodNotMultipleOfStep {
-        /// `Tc` (s).
-        control_period: f64,
-        /// `dt` (s).
-        dt: f64,
-    },
-    /// `duration` is not a whole multiple of `control_period`.
-    #[error(
-        "duration = {duration}: expected a whole multiple of control_period = {control_period}"
-    )]
-    DurationNotMultipleOfPeriod {
-        /// `T` (s).
-        duration: f64,
-        /// `Tc` (s).
-        control_period: f64,
-    },
-    /// A DoPri setting is out of range.
-    #[error("dopri5.{name} = {value}: expected {expected}")]
-    Dopri {
-        /// Setting name.
-        name: &'static str,
-        /// The value.
-        value: f64,
-        /// The rule.
-        expected: &'static str,
-    },
-}
-
-impl<const N: usize> SimSettings<N> {
-    /// Checks and builds the settings: `duration`, `dt`, `control_period` positive and finite,
+impl Timing {
+    /// Checks and builds the timing: `duration`, `dt`, `control_period` positive and finite,
     /// `control_period` a whole multiple of `dt` and `duration` of `control_period` (relative
-    /// tolerance [`MULTIPLE_TOLERANCE`]). Bounds and torque limits start off.
+    /// tolerance [`MULTIPLE_TOLERANCE`]), and a DoPri integrator's tolerances positive.
     pub fn new(
         duration: f64, dt: f64, control_period: f64, integrator: Integrator,
-    ) -> Result<Self, SettingsError> {
+    ) -> Result<Self, InputError> {
         for (name, value) in [
             ("duration", duration),
             ("dt", dt),
             ("control_period", control_period),
         ] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(SettingsError::NotPositive { name, value });
+                return Err(InputError::invalid(
+                    format!("sim.{name}"),
+                    echo_number(value),
+                    "a positive finite number (s)",
+                ));
             }
         }
-        let substeps = whole_multiple(control_period, dt)
-            .ok_or(SettingsError::PeriodNotMultipleOfStep { control_period, dt })?;
-        let samples = whole_multiple(duration, control_period).ok_or(
-            SettingsError::DurationNotMultipleOfPeriod {
-                duration,
-                control_period,
-            },
-        )?;
+        let substeps = whole_multiple(control_period, dt).ok_or_else(|| {
+            InputError::invalid(
+                "sim.control_period",
+                echo_number(control_period),
+                format!(
+                    "a whole multiple of sim.dt = {} (relative tolerance 1e-9)",
+                    echo_number(dt)
+                ),
+            )
+        })?;
+        let samples = whole_multiple(duration, control_period).ok_or_else(|| {
+            InputError::invalid(
+                "sim.duration",
+                echo_number(duration),
+                format!(
+                    "a whole multiple of sim.control_period = {} (relative tolerance 1e-9)",
+                    echo_number(control_period)
+                ),
+            )
+        })?;
         if let Integrator::Dopri5(d) = &integrator {
             check_dopri(d)?;
         }
@@ -230,9 +202,6 @@ impl<const N: usize> SimSettings<N> {
             substeps,
             samples,
             integrator,
-            q_bound: None,
-            qdot_bound: None,
-            torque_limit: None,
         })
     }
 
@@ -252,7 +221,7 @@ impl<const N: usize> SimSettings<N> {
     pub fn substeps(&self) -> u64 {
         self.substeps
     }
-    /// Control periods in the run, `T / Tc`; samples are taken at `k Tc` for `k = 0..=samples`.
+    /// Control periods in the run, `T / Tc`; samples are taken at `k Tc` for `k = 0..=periods`.
     pub fn periods(&self) -> u64 {
         self.samples
     }
@@ -260,32 +229,95 @@ impl<const N: usize> SimSettings<N> {
     pub fn integrator(&self) -> &Integrator {
         &self.integrator
     }
-    /// Time of sample `k`: `k Tc` (s), computed without accumulating round-off.
-    #[inline]
-    pub fn sample_time(&self, k: u64) -> f64 {
-        k as f64 * self.control_period
-    }
 }
 
 /// Checks DoPri tolerances: positive finite `rtol`, `atol`, `h_min`, at least one step.
-pub fn check_dopri(d: &DopriSettings) -> Result<(), SettingsError> {
+fn check_dopri(d: &DopriSettings) -> Result<(), InputError> {
     for (name, value) in [("rtol", d.rtol), ("atol", d.atol), ("h_min", d.h_min)] {
         if !(value.is_finite() && value > 0.0) {
-            return Err(SettingsError::Dopri {
-                name,
-                value,
-                expected: "a positive finite number",
-            });
+            return Err(InputError::invalid(
+                format!("sim.integrator.{name}"),
+                echo_number(value),
+                "a positive finite number",
+            ));
         }
     }
     if d.max_steps_per_sample == 0 {
-        return Err(SettingsError::Dopri {
-            name: "max_steps_per_sample",
-            value: 0.0,
-            expected: "at least 1",
-        });
+        return Err(InputError::invalid(
+            "sim.integrator.max_steps_per_sample",
+            "0",
+            "at least 1",
+        ));
     }
     Ok(())
+}
+
+/// Timing and limits of one sampled-data run: a checked [`Timing`], plus optional state bounds
+/// and actuator limits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimSettings<const N: usize> {
+    timing: Timing,
+    /// Optional bounds `|q_i| <= q_bound_i` (rad); leaving them stops the run.
+    pub q_bound: Option<Vector<N>>,
+    /// Optional bounds `|qdot_i| <= qdot_bound_i` (rad/s).
+    pub qdot_bound: Option<Vector<N>>,
+    /// Optional actuator limits `|tau_i| <= torque_limit_i` (N·m) applied to the controller's
+    /// output before it is held.
+    pub torque_limit: Option<Vector<N>>,
+}
+
+impl<const N: usize> SimSettings<N> {
+    /// Checks the timing ([`Timing::new`]) and builds the settings; bounds and torque limits
+    /// start off.
+    pub fn new(
+        duration: f64, dt: f64, control_period: f64, integrator: Integrator,
+    ) -> Result<Self, InputError> {
+        Timing::new(duration, dt, control_period, integrator).map(Self::from_timing)
+    }
+
+    /// The settings of an already checked timing; bounds and torque limits start off.
+    pub fn from_timing(timing: Timing) -> Self {
+        Self {
+            timing,
+            q_bound: None,
+            qdot_bound: None,
+            torque_limit: None,
+        }
+    }
+
+    /// The timing.
+    pub fn timing(&self) -> &Timing {
+        &self.timing
+    }
+    /// End time `T` (s).
+    pub fn duration(&self) -> f64 {
+        self.timing.duration
+    }
+    /// Integrator step `dt` (s); for DoPri the largest step.
+    pub fn dt(&self) -> f64 {
+        self.timing.dt
+    }
+    /// Control period `Tc` (s).
+    pub fn control_period(&self) -> f64 {
+        self.timing.control_period
+    }
+    /// RK4 steps per control period, `Tc / dt`.
+    pub fn substeps(&self) -> u64 {
+        self.timing.substeps
+    }
+    /// Control periods in the run, `T / Tc`; samples are taken at `k Tc` for `k = 0..=samples`.
+    pub fn periods(&self) -> u64 {
+        self.timing.samples
+    }
+    /// The integrator.
+    pub fn integrator(&self) -> &Integrator {
+        &self.timing.integrator
+    }
+    /// Time of sample `k`: `k Tc` (s), computed without accumulating round-off.
+    #[inline]
+    pub fn sample_time(&self, k: u64) -> f64 {
+        k as f64 * self.timing.control_period
+    }
 }
 
 /// What monitors see at every control sample `t_k = k Tc`.
@@ -397,7 +429,7 @@ where
         settings: SimSettings<N>,
     ) -> Self {
         let zero = Vector::<N>::zeros();
-        let dopri_h = settings.dt;
+        let dopri_h = settings.timing.dt;
         Self {
             plant,
             nominal,
@@ -434,7 +466,7 @@ where
     /// state and the plant gets the delivered torque (recorded as `tau`); the record, the
     /// metrics and the state checks keep the true state.
     pub fn with_hardware(mut self, params: &HardwareParams) -> Self {
-        self.hardware = Hardware::new(params, self.settings.control_period);
+        self.hardware = Hardware::new(params, self.settings.timing.control_period);
         self
     }
 
@@ -480,7 +512,7 @@ where
             self.integrate_interval()?;
             self.pending = false;
         }
-        let periods = self.settings.samples;
+        let periods = self.settings.timing.samples;
         if self.k > periods {
             return Ok(None);
         }
@@ -494,7 +526,7 @@ where
         let s = &mut self.sample;
         s.index = k;
         s.t = t;
-        s.period = self.settings.control_period;
+        s.period = self.settings.timing.control_period;
         s.q = self.state.q;
         s.qdot = self.state.qdot;
         s.is_final = is_final;
@@ -503,7 +535,7 @@ where
         s.e = s.q - s.q_d;
         s.edot = s.qdot - s.qdot_d;
         if !is_final {
-            let period = self.settings.control_period;
+            let period = self.settings.timing.control_period;
             let (q, qdot) = self.hardware.measure(t, period, &s.q, &s.qdot);
             let input = ControlInput {
                 t,
@@ -552,10 +584,10 @@ where
         let t0 = self.settings.sample_time(k);
         let tau = self.sample.tau;
         let settings = &self.settings;
-        match settings.integrator {
+        match settings.timing.integrator {
             Integrator::Rk4 => {
-                let dt = settings.dt;
-                let substeps = settings.substeps;
+                let dt = settings.timing.dt;
+                let substeps = settings.timing.substeps;
                 for j in 0..substeps {
                     // Step times from the sample time, never accumulated; the last step ends at
                     // exactly the next sample time.
@@ -589,7 +621,7 @@ where
                     &tau,
                     &mut self.state,
                     &mut self.dopri_h,
-                    settings.dt,
+                    settings.timing.dt,
                     &d,
                     &mut self.stats,
                     |t, x| check_state(t, x, settings).map_err(IntervalError::Stop),
@@ -609,7 +641,7 @@ where
     pub fn run(&mut self, monitors: &mut [&mut dyn Monitor<N>]) -> Result<RunStats, StopError> {
         loop {
             let k = self.k;
-            let is_final = k == self.settings.samples;
+            let is_final = k == self.settings.timing.samples;
             let signals = monitors.iter().any(|o| o.needs_signals(k, is_final));
             let Some(sample) = self.step_with(signals)? else {
                 break;

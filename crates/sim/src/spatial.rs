@@ -22,9 +22,9 @@ use spacearm_model::spatial::{
 use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
 use spacearm_urdf::Robot;
 
+use crate::error::InputError;
 use crate::record::{Column, is_recorded};
 use crate::simulation::{Monitor, MonitorError, Sample};
-use crate::values::InvalidValue;
 
 /// How the base of a spatial robot moves (`[robot] base = ...`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -91,34 +91,34 @@ impl PartialEq for SpatialRobot {
 
 impl SpatialRobot {
     /// Loads a URDF file (`key` names the scenario key in errors, e.g. `robot.urdf`).
-    pub fn from_file(path: &Path, base: BaseMode, key: &str) -> Result<Self, InvalidValue> {
+    pub fn from_file(path: &Path, base: BaseMode, key: &str) -> Result<Self, InputError> {
         let shown = format!("{:?}", path.display().to_string());
         let robot = Robot::from_file(path)
-            .map_err(|e| InvalidValue::new(key, &shown, format!("a loadable URDF file ({e})")))?;
+            .map_err(|e| InputError::invalid(key, &shown, format!("a loadable URDF file ({e})")))?;
         Self::new(robot, base, path.display().to_string(), key, &shown)
     }
 
     /// Loads one of the [`SHIPPED_ROBOTS`].
-    pub fn shipped(name: &str, base: BaseMode, key: &str) -> Result<Self, InvalidValue> {
+    pub fn shipped(name: &str, base: BaseMode, key: &str) -> Result<Self, InputError> {
         let shown = format!("{name:?}");
         let Some((_, text)) = SHIPPED_ROBOTS.iter().find(|(n, _)| *n == name) else {
-            return Err(InvalidValue::new(
+            return Err(InputError::invalid(
                 key,
                 shown,
                 format!("one of the shipped robots {:?}", shipped_names()),
             ));
         };
         let robot = Robot::from_urdf_str(text)
-            .map_err(|e| InvalidValue::new(key, &shown, format!("a loadable URDF ({e})")))?;
+            .map_err(|e| InputError::invalid(key, &shown, format!("a loadable URDF ({e})")))?;
         Self::new(robot, base, format!("shipped:{name}"), key, &shown)
     }
 
     fn new(
         robot: Robot, base: BaseMode, origin: String, key: &str, shown: &str,
-    ) -> Result<Self, InvalidValue> {
+    ) -> Result<Self, InputError> {
         let joints = robot.model.joint_count();
         if joints == 0 {
-            return Err(InvalidValue::new(
+            return Err(InputError::invalid(
                 key,
                 shown,
                 "a robot with at least one movable joint",
@@ -126,7 +126,7 @@ impl SpatialRobot {
         }
         let n = controlled_count(joints, base);
         if n > MAX_SPATIAL_COORDINATES {
-            return Err(InvalidValue::new(
+            return Err(InputError::invalid(
                 key,
                 shown,
                 format!(
@@ -211,7 +211,7 @@ impl SpatialRobot {
     /// first; centres of mass, joints and frames unchanged): a perturbed nominal model.
     pub fn perturbed(
         &self, mass_error: &[f64], inertia_error: &[f64],
-    ) -> Result<SpatialRobot, InvalidValue> {
+    ) -> Result<SpatialRobot, InputError> {
         let scale = |i: usize, b: &SpatialInertia| {
             SpatialInertia::from_mass_com_inertia(
                 b.mass * (1.0 + mass_error[i]),
@@ -241,7 +241,7 @@ impl SpatialRobot {
                 .try_for_each(|f| model.add_frame(f.body, f.placement).map(|_| ()))
         });
         let model = built.and_then(|()| model.finish()).map_err(|e| {
-            InvalidValue::new(
+            InputError::invalid(
                 "nominal",
                 "perturbed",
                 format!("errors that leave a valid model ({e})"),

@@ -4,8 +4,9 @@
 //! `q_d`, `qdot_d`, `qddot_d` without allocating. The default is the paper's trajectory
 //! ([`Reference::paper`]).
 
+use crate::error::InputError;
 use crate::numbers::echo_number;
-use crate::values::{InvalidValue, finite};
+use crate::values::finite;
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 use spacearm_model::math::{exp, sin_cos};
@@ -62,7 +63,7 @@ impl Sinusoid {
         (x, xd, -w * w * x)
     }
 
-    fn validate(&self, path: &str) -> Result<(), InvalidValue> {
+    fn validate(&self, path: &str) -> Result<(), InputError> {
         finite(self.omega, &format!("{path}.omega"))?;
         finite(self.sin, &format!("{path}.sin"))?;
         finite(self.cos, &format!("{path}.cos"))?;
@@ -115,7 +116,7 @@ impl SinusoidSum {
     }
 
     /// Checks every number is finite; `path` names this sum for errors.
-    pub fn validate(&self, path: &str) -> Result<(), InvalidValue> {
+    pub fn validate(&self, path: &str) -> Result<(), InputError> {
         finite(self.offset, &format!("{path}.offset"))?;
         for (k, h) in self.terms.iter().enumerate() {
             h.validate(&format!("{path}.terms[{k}]"))?;
@@ -260,7 +261,7 @@ impl Trajectory {
     }
 
     /// Checks the trajectory: finite numbers, piecewise starts at 0 and strictly increasing.
-    pub fn validate(&self, path: &str) -> Result<(), InvalidValue> {
+    pub fn validate(&self, path: &str) -> Result<(), InputError> {
         match self {
             Trajectory::Constant { value } => {
                 finite(*value, &format!("{path}.value"))?;
@@ -280,7 +281,7 @@ impl Trajectory {
             }
             Trajectory::Piecewise { pieces } => {
                 if pieces.is_empty() {
-                    return Err(InvalidValue::new(
+                    return Err(InputError::invalid(
                         format!("{path}.pieces"),
                         "[]",
                         "at least one piece",
@@ -291,14 +292,14 @@ impl Trajectory {
                     let at = format!("{path}.pieces[{k}]");
                     finite(piece.start, &format!("{at}.start"))?;
                     if k == 0 && piece.start != 0.0 {
-                        return Err(InvalidValue::new(
+                        return Err(InputError::invalid(
                             format!("{at}.start"),
                             echo_number(piece.start),
                             "0 (the first piece starts the run)",
                         ));
                     }
                     if piece.start <= previous {
-                        return Err(InvalidValue::new(
+                        return Err(InputError::invalid(
                             format!("{at}.start"),
                             echo_number(piece.start),
                             format!("a start after the previous piece's ({previous})"),
@@ -700,7 +701,10 @@ mod tests {
         }
         .validate("r")
         .unwrap_err();
-        assert_eq!(err.expected, "0 (the first piece starts the run)");
+        assert_eq!(
+            err.expected().unwrap(),
+            "0 (the first piece starts the run)"
+        );
     }
 
     #[test]

@@ -1,5 +1,7 @@
-//! Small value types shared by scenario sections: per-coordinate numbers and validation errors.
+//! Small value types shared by scenario sections: per-coordinate numbers, the checks of single
+//! values, the serde helpers of `kind`-tagged tables, and how long a value a message echoes.
 
+use crate::error::InputError;
 use crate::numbers::{echo_list, echo_number};
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
@@ -131,12 +133,12 @@ impl NumberOrList {
     /// `rule` (described by `expected` in the error). `path` names the key for errors.
     pub fn resolve(
         &self, n: usize, path: &str, expected: &str, rule: impl Fn(f64) -> bool,
-    ) -> Result<Vec<f64>, InvalidValue> {
+    ) -> Result<Vec<f64>, InputError> {
         let values = match self {
             NumberOrList::Number(v) => vec![*v; n],
             NumberOrList::List(list) => {
                 if list.len() != n {
-                    return Err(InvalidValue::new(
+                    return Err(InputError::invalid(
                         path,
                         echo_list(list),
                         format!(
@@ -153,49 +155,10 @@ impl NumberOrList {
                     NumberOrList::Number(_) => path.to_string(),
                     NumberOrList::List(_) => format!("{path}[{i}]"),
                 };
-                return Err(InvalidValue::new(at, echo_number(v), expected));
+                return Err(InputError::invalid(at, echo_number(v), expected));
             }
         }
         Ok(values)
-    }
-}
-
-/// A scenario value that broke a rule: the key path (`controllers[1].wnn.dilation`), the value
-/// as written, and what was expected.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{path} = {value}: expected {expected}")]
-pub struct InvalidValue {
-    /// Key path from the top of the scenario, e.g. `sim.control_period` or `robot.masses[2]`.
-    pub path: String,
-    /// The offending value, formatted as in the file.
-    pub value: String,
-    /// The rule it broke, in words.
-    pub expected: String,
-}
-
-impl InvalidValue {
-    /// Builds the error. A value longer than [`MAX_ECHO`] characters is shortened (see
-    /// [`shorten`]): a message never echoes a whole long list.
-    pub fn new(
-        path: impl Into<String>, value: impl Into<String>, expected: impl Into<String>,
-    ) -> Self {
-        Self {
-            path: path.into(),
-            value: shorten(&value.into()),
-            expected: expected.into(),
-        }
-    }
-
-    /// The same error with `prefix.` put in front of its path.
-    pub fn prefixed(mut self, prefix: &str) -> Self {
-        self.path = if self.path.is_empty() {
-            prefix.to_string()
-        } else if self.path.starts_with('[') {
-            format!("{prefix}{}", self.path)
-        } else {
-            format!("{prefix}.{}", self.path)
-        };
-        self
     }
 }
 
@@ -230,20 +193,20 @@ pub fn shorten(text: &str) -> String {
 }
 
 /// Checks that `v` is finite, else an error at `path`.
-pub(crate) fn finite(v: f64, path: &str) -> Result<f64, InvalidValue> {
+pub(crate) fn finite(v: f64, path: &str) -> Result<f64, InputError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(InvalidValue::new(path, echo_number(v), "a finite number"))
+        Err(InputError::invalid(path, echo_number(v), "a finite number"))
     }
 }
 
 /// Checks that `v` is finite and strictly positive.
-pub(crate) fn positive(v: f64, path: &str, unit: &str) -> Result<f64, InvalidValue> {
+pub(crate) fn positive(v: f64, path: &str, unit: &str) -> Result<f64, InputError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(InvalidValue::new(
+        Err(InputError::invalid(
             path,
             echo_number(v),
             format!("a positive finite number{unit}"),
@@ -431,7 +394,7 @@ mod tests {
         let err = NumberOrList::List(vec![1.0, 2.0]).resolve(3, "gains.k", rule, positive);
         assert_eq!(
             err.unwrap_err(),
-            InvalidValue::new(
+            InputError::invalid(
                 "gains.k",
                 "[1, 2]",
                 "a single number or a list of 3 numbers (one per coordinate, base first)"
@@ -440,26 +403,12 @@ mod tests {
         let err = NumberOrList::List(vec![1.0, -2.0, 3.0]).resolve(3, "gains.k", rule, positive);
         assert_eq!(
             err.unwrap_err(),
-            InvalidValue::new("gains.k[1]", "-2", rule)
+            InputError::invalid("gains.k[1]", "-2", rule)
         );
         let err = NumberOrList::Number(f64::NAN).resolve(3, "gains.k", rule, positive);
-        assert_eq!(err.unwrap_err(), InvalidValue::new("gains.k", "nan", rule));
-    }
-
-    #[test]
-    fn an_invalid_value_says_key_value_and_rule_and_takes_a_prefix() {
-        let err = InvalidValue::new("dt", "0", "a positive number");
-        assert_eq!(err.to_string(), "dt = 0: expected a positive number");
-        assert_eq!(err.clone().prefixed("sim").path, "sim.dt");
         assert_eq!(
-            InvalidValue::new("[2].rho", "0", "x")
-                .prefixed("controllers")
-                .path,
-            "controllers[2].rho"
-        );
-        assert_eq!(
-            InvalidValue::new("", "0", "x").prefixed("seed").path,
-            "seed"
+            err.unwrap_err(),
+            InputError::invalid("gains.k", "nan", rule)
         );
     }
 
@@ -499,13 +448,13 @@ mod tests {
         assert_eq!(finite(-1.0, "a"), Ok(-1.0));
         assert_eq!(
             finite(f64::INFINITY, "a"),
-            Err(InvalidValue::new("a", "inf", "a finite number"))
+            Err(InputError::invalid("a", "inf", "a finite number"))
         );
         assert_eq!(positive(2.0, "b", " (s)"), Ok(2.0));
         for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             let err = positive(bad, "b", " (s)").unwrap_err();
             assert_eq!(
-                (err.path.as_str(), err.expected.as_str()),
+                (err.path.as_str(), err.expected().unwrap()),
                 ("b", "a positive finite number (s)")
             );
         }

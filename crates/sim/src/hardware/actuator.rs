@@ -18,8 +18,9 @@
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 
+use crate::error::InputError;
 use crate::numbers::echo_number;
-use crate::values::{InvalidValue, NumberOrList};
+use crate::values::NumberOrList;
 
 /// The `[actuator]` table; every element is off unless given.
 ///
@@ -110,7 +111,7 @@ impl ActuatorFault {
 /// Resolves an optional per-coordinate positive value; `None` stays off.
 fn positive(
     v: &Option<NumberOrList>, n: usize, path: &str, unit: &str,
-) -> Result<Option<Vec<f64>>, InvalidValue> {
+) -> Result<Option<Vec<f64>>, InputError> {
     v.as_ref()
         .map(|v| {
             v.resolve(n, path, &format!("a positive number ({unit})"), |x| {
@@ -130,21 +131,21 @@ impl ActuatorSpec {
     }
 
     /// Checks the table for a robot with `n` coordinates; `path` is the table's key (`actuator`).
-    pub fn check(&self, n: usize, path: &str) -> Result<ActuatorParams, InvalidValue> {
+    pub fn check(&self, n: usize, path: &str) -> Result<ActuatorParams, InputError> {
         let rate_limit = positive(&self.rate_limit, n, &format!("{path}.rate_limit"), "N·m/s")?;
         let lag = positive(&self.lag, n, &format!("{path}.lag"), "s")?;
         let quantum = positive(&self.quantum, n, &format!("{path}.quantum"), "N·m")?;
         for (j, f) in self.faults.iter().enumerate() {
             let at = |key: &str| format!("{path}.faults[{j}].{key}");
             if f.coordinate() >= n {
-                return Err(InvalidValue::new(
+                return Err(InputError::invalid(
                     at("coordinate"),
                     f.coordinate().to_string(),
                     format!("a coordinate index below {n} (0 is the base)"),
                 ));
             }
             if !(f.time().is_finite() && f.time() >= 0.0) {
-                return Err(InvalidValue::new(
+                return Err(InputError::invalid(
                     at("time"),
                     echo_number(f.time()),
                     "a non-negative time (s)",
@@ -152,14 +153,14 @@ impl ActuatorSpec {
             }
             match *f {
                 ActuatorFault::Loss { factor, .. } if !(0.0..=1.0).contains(&factor) => {
-                    return Err(InvalidValue::new(
+                    return Err(InputError::invalid(
                         at("factor"),
                         echo_number(factor),
                         "a remaining effectiveness from 0 to 1",
                     ));
                 }
                 ActuatorFault::Bias { value, .. } if !value.is_finite() => {
-                    return Err(InvalidValue::new(
+                    return Err(InputError::invalid(
                         at("value"),
                         echo_number(value),
                         "a finite torque (N·m)",

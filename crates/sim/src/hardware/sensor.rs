@@ -20,8 +20,9 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 
 use crate::disturbance::{noise_components, noise_value};
+use crate::error::InputError;
 use crate::numbers::echo_number;
-use crate::values::{InvalidValue, NumberOrList, no_keys};
+use crate::values::{NumberOrList, no_keys};
 
 /// The `[sensor]` table; every element is off unless given.
 ///
@@ -113,8 +114,8 @@ impl SensorSpec {
     }
 
     /// Checks the table for a robot with `n` coordinates; `path` is the table's key (`sensor`).
-    pub fn check(&self, n: usize, path: &str) -> Result<SensorParams, InvalidValue> {
-        let noise = |spec: &Option<NoiseSpec>, key: &str| -> Result<Option<Noise>, InvalidValue> {
+    pub fn check(&self, n: usize, path: &str) -> Result<SensorParams, InputError> {
+        let noise = |spec: &Option<NoiseSpec>, key: &str| -> Result<Option<Noise>, InputError> {
             let Some(spec) = spec else { return Ok(None) };
             let at = |k: &str| format!("{path}.{key}.{k}");
             let std =
@@ -129,7 +130,7 @@ impl SensorSpec {
                 }));
             };
             if !(bandwidth.is_finite() && bandwidth > 0.0) {
-                return Err(InvalidValue::new(
+                return Err(InputError::invalid(
                     at("bandwidth"),
                     echo_number(bandwidth),
                     "a positive frequency (Hz)",
@@ -137,7 +138,7 @@ impl SensorSpec {
             }
             let components = spec.components.unwrap_or(32);
             if components == 0 {
-                return Err(InvalidValue::new(
+                return Err(InputError::invalid(
                     at("components"),
                     "0",
                     "at least 1 cosine",
@@ -157,7 +158,7 @@ impl SensorSpec {
                 .transpose()
         };
         if self.delay > MAX_DELAY {
-            return Err(InvalidValue::new(
+            return Err(InputError::invalid(
                 format!("{path}.delay"),
                 self.delay.to_string(),
                 format!("at most {MAX_DELAY} control periods"),
@@ -165,7 +166,7 @@ impl SensorSpec {
         }
         if let Velocity::FiniteDifference { cutoff } = self.velocity {
             if !(cutoff.is_finite() && cutoff > 0.0) {
-                return Err(InvalidValue::new(
+                return Err(InputError::invalid(
                     format!("{path}.velocity.cutoff"),
                     echo_number(cutoff),
                     "a positive frequency (Hz)",

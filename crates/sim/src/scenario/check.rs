@@ -1,20 +1,21 @@
 //! Every rule of a scenario, in one place: [`check_scenario`] turns a [`Scenario`] into a
 //! [`CheckedScenario`] whose parts are built for the robot's size ([`super::sized`]), with errors
-//! that name the key path, the value and the rule ([`InvalidValue`]).
+//! that name the key path, the value and the rule ([`InputError`]).
 
 use super::Scenario;
 use super::sized::{Parts, SizeVisitor, SizedScenario};
 use crate::disturbance::DisturbanceModel;
+use crate::error::InputError;
 use crate::hardware::HardwareParams;
 use crate::integrator::Integrator;
 use crate::metrics::MetricSettings;
 use crate::numbers::{echo_list, echo_number, format_bytes, format_count};
 use crate::output::{RESERVED_FOLDERS, folder_name};
 use crate::record::Signal;
-use crate::simulation::{SettingsError, whole_multiple};
+use crate::simulation::Timing;
 use crate::trajectory::Reference;
-use crate::values::{InvalidValue, NumberOrList, finite, positive};
-use spacearm_control::{ConfigError, ControllerConfig};
+use crate::values::{NumberOrList, finite, positive};
+use spacearm_control::{ControllerConfig, ValidConfig};
 
 use super::robot::{CheckedRobot, NominalParams};
 
@@ -27,7 +28,9 @@ pub struct CheckedController {
     pub folder: String,
     /// The controller.
     pub controller: ControllerConfig,
-    /// Initial coordinates (rad).
+    /// The same configuration, validated: what the sized build builds for the robot's size.
+    pub(crate) valid: ValidConfig,
+    /// Initial coordinates (rad): the entry's own `initial`, else the scenario's.
     pub q0: Vec<f64>,
     /// Initial rates (rad/s).
     pub qdot0: Vec<f64>,
@@ -36,6 +39,8 @@ pub struct CheckedController {
 /// Checked simulation settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CheckedSim {
+    /// The checked timing (the fields below repeat its values).
+    pub timing: Timing,
     /// `T` (s).
     pub duration: f64,
     /// `dt` (s).
@@ -65,6 +70,8 @@ pub struct CheckedScenario {
     nominal: NominalParams,
     disturbance: DisturbanceModel,
     reference: Reference,
+    /// The scenario's `[initial]` state, resolved per coordinate: `(q0, qdot0)`.
+    initial: (Vec<f64>, Vec<f64>),
     sim: CheckedSim,
     metrics: MetricSettings,
     record_every: u64,
@@ -112,6 +119,11 @@ impl CheckedScenario {
     pub fn reference(&self) -> &Reference {
         &self.reference
     }
+    /// The scenario's `[initial]` state, one value per coordinate: `q(0)` (rad) and `qdot(0)`
+    /// (rad/s). An entry with its own `initial` has its own ([`CheckedController::q0`]).
+    pub fn initial(&self) -> (&[f64], &[f64]) {
+        (&self.initial.0, &self.initial.1)
+    }
     /// Simulation settings.
     pub fn sim(&self) -> &CheckedSim {
         &self.sim
@@ -135,61 +147,15 @@ impl CheckedScenario {
     }
 }
 
-pub(super) fn config_error(index: usize, e: ConfigError) -> InvalidValue {
-    InvalidValue::new(
-        format!("controllers[{index}].{}", e.path),
-        e.value.to_string(),
-        e.rule.to_string(),
-    )
-}
-
-pub(super) fn settings_error(e: SettingsError) -> InvalidValue {
-    match e {
-        SettingsError::NotPositive { name, value } => InvalidValue::new(
-            format!("sim.{name}"),
-            echo_number(value),
-            "a positive finite number (s)",
-        ),
-        SettingsError::PeriodNotMultipleOfStep { control_period, dt } => InvalidValue::new(
-            "sim.control_period",
-            echo_number(control_period),
-            format!(
-                "a whole multiple of sim.dt = {} (relative tolerance 1e-9)",
-                echo_number(dt)
-            ),
-        ),
-        SettingsError::DurationNotMultipleOfPeriod {
-            duration,
-            control_period,
-        } => InvalidValue::new(
-            "sim.duration",
-            echo_number(duration),
-            format!(
-                "a whole multiple of sim.control_period = {} (relative tolerance 1e-9)",
-                echo_number(control_period)
-            ),
-        ),
-        SettingsError::Dopri {
-            name,
-            value,
-            expected,
-        } => InvalidValue::new(
-            format!("sim.integrator.{name}"),
-            echo_number(value),
-            expected,
-        ),
-    }
-}
-
 /// The limits of `[sim.limits]` ([`LimitsSpec`](super::settings::LimitsSpec)): integration steps and the recorded time
 /// series' memory, each refused with the key, the size, the limit and how to raise it. Runs after
 /// the timing rules (so `sim.dt` and `sim.control_period` are positive and consistent).
-fn check_sizes(s: &Scenario, n: usize) -> Result<(), InvalidValue> {
+fn check_sizes(s: &Scenario, n: usize) -> Result<(), InputError> {
     let limits = &s.sim.limits;
     let steps = s.sim.duration / s.sim.dt;
     // NaN-safe: a NaN size is refused too.
     if steps.is_nan() || steps > limits.samples as f64 {
-        return Err(InvalidValue::new(
+        return Err(InputError::invalid(
             "sim.duration",
             echo_number(s.sim.duration),
             format!(
@@ -209,7 +175,7 @@ fn check_sizes(s: &Scenario, n: usize) -> Result<(), InvalidValue> {
     let controllers = s.controllers.len().max(1) as f64;
     let bytes = controllers * rows * columns * 8.0;
     if bytes.is_nan() || bytes > limits.record_bytes as f64 {
-        return Err(InvalidValue::new(
+        return Err(InputError::invalid(
             "record.every",
             s.record.every.to_string(),
             format!(
@@ -230,13 +196,11 @@ fn check_sizes(s: &Scenario, n: usize) -> Result<(), InvalidValue> {
 
 /// The scenario as a scenario file that reads back as the same scenario: the record a result
 /// folder keeps (`scenario.toml`), made once here so that no writer has to.
-fn scenario_file(s: &Scenario) -> Result<String, InvalidValue> {
+fn scenario_file(s: &Scenario) -> Result<String, InputError> {
     let refused = |why: String| {
-        InvalidValue::new(
-            "name",
-            format!("{:?}", s.name),
-            format!("a scenario that a scenario file can hold ({why})"),
-        )
+        InputError::new(format!(
+            "the scenario cannot be recorded as a scenario file ({why})"
+        ))
     };
     let text = s.to_toml_string().map_err(|e| refused(e.to_string()))?;
     match Scenario::from_toml_str(&text) {
@@ -246,16 +210,16 @@ fn scenario_file(s: &Scenario) -> Result<String, InvalidValue> {
     }
 }
 
-pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidValue> {
+pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InputError> {
     if s.name.trim().is_empty() {
-        return Err(InvalidValue::new("name", "\"\"", "a non-empty name"));
+        return Err(InputError::invalid("name", "\"\"", "a non-empty name"));
     }
     let robot = s.robot.resolve()?;
     let n = robot.n();
     let nominal = s.nominal.resolve(&robot)?;
     let disturbance = DisturbanceModel::compile(&s.disturbance, n, "disturbance")?;
     let reference = s.reference.resolve(n)?;
-    let (q0, qdot0) = s.initial.resolve(n, "initial")?;
+    let initial = s.initial.resolve(n, "initial")?;
     let hardware = HardwareParams {
         actuator: (!s.actuator.is_off())
             .then(|| s.actuator.check(n, "actuator"))
@@ -265,15 +229,13 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
             .transpose()?,
     };
 
-    // Timing: the same rules as the runner's settings, reported with key paths.
-    crate::simulation::SimSettings::<1>::new(
+    // Timing, checked once: the runner's settings are built from it.
+    let timing = Timing::new(
         s.sim.duration,
         s.sim.dt,
         s.sim.control_period,
         s.sim.integrator,
-    )
-    .map_err(settings_error)?;
-    debug_assert!(whole_multiple(s.sim.control_period, s.sim.dt).is_some());
+    )?;
     check_sizes(s, n)?;
     let bound = |v: &Option<NumberOrList>, path: &str, unit: &str| {
         v.as_ref()
@@ -293,6 +255,7 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
     };
     let torque_limit = bound(&s.sim.torque_limit, "sim.torque_limit", " (N·m)")?;
     let sim = CheckedSim {
+        timing,
         duration: s.sim.duration,
         dt: s.sim.dt,
         control_period: s.sim.control_period,
@@ -310,7 +273,7 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
     finite(ta, "metrics.window[0]")?;
     finite(tb, "metrics.window[1]")?;
     if !(0.0 <= ta && ta < tb && tb <= s.sim.duration * (1.0 + 1e-12)) {
-        return Err(InvalidValue::new(
+        return Err(InputError::invalid(
             "metrics.window",
             echo_list(&[ta, tb]),
             format!(
@@ -325,11 +288,11 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
         window_end: tb.min(s.sim.duration),
     };
     if s.record.every == 0 {
-        return Err(InvalidValue::new("record.every", "0", "an integer >= 1"));
+        return Err(InputError::invalid("record.every", "0", "an integer >= 1"));
     }
 
     if s.controllers.is_empty() {
-        return Err(InvalidValue::new(
+        return Err(InputError::invalid(
             "controllers",
             "[]",
             "at least one [[controllers]] entry",
@@ -339,14 +302,14 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
     for (i, entry) in s.controllers.iter().enumerate() {
         let at = format!("controllers[{i}]");
         if entry.label.trim().is_empty() {
-            return Err(InvalidValue::new(
+            return Err(InputError::invalid(
                 format!("{at}.label"),
                 format!("{:?}", entry.label),
                 "a non-empty label",
             ));
         }
         if let Some(c) = entry.label.chars().find(|c| c.is_control()) {
-            return Err(InvalidValue::new(
+            return Err(InputError::invalid(
                 format!("{at}.label"),
                 format!("{:?}", entry.label),
                 format!(
@@ -359,14 +322,14 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
         let folder = folder_name(&entry.label);
         for (j, other) in controllers.iter().enumerate() {
             if other.label == entry.label {
-                return Err(InvalidValue::new(
+                return Err(InputError::invalid(
                     format!("{at}.label"),
                     format!("{:?}", entry.label),
                     format!("a unique label (controllers[{j}] has it)"),
                 ));
             }
             if other.folder.eq_ignore_ascii_case(&folder) {
-                return Err(InvalidValue::new(
+                return Err(InputError::invalid(
                     format!("{at}.label"),
                     format!("{:?}", entry.label),
                     format!(
@@ -380,7 +343,7 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
             .iter()
             .any(|r| r.eq_ignore_ascii_case(&folder))
         {
-            return Err(InvalidValue::new(
+            return Err(InputError::invalid(
                 format!("{at}.label"),
                 format!("{:?}", entry.label),
                 format!(
@@ -390,16 +353,19 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
                 ),
             ));
         }
-        let config = &entry.controller;
-        config.validate().map_err(|e| config_error(i, e))?;
+        let valid = entry
+            .controller
+            .checked()
+            .map_err(|e| InputError::from_config(&at, e))?;
         let (cq0, cqdot0) = match &entry.initial {
             Some(init) => init.resolve(n, &format!("{at}.initial"))?,
-            None => (q0.clone(), qdot0.clone()),
+            None => initial.clone(),
         };
         controllers.push(CheckedController {
             label: entry.label.clone(),
             folder,
             controller: entry.controller,
+            valid,
             q0: cq0,
             qdot0: cqdot0,
         });
@@ -411,6 +377,7 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
             robot: &robot,
             nominal: &nominal,
             disturbance: &disturbance,
+            initial: &initial,
             sim: &sim,
             controllers: &controllers,
         },
@@ -424,6 +391,7 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InvalidVal
         nominal,
         disturbance,
         reference,
+        initial,
         sim,
         metrics,
         record_every: s.record.every,

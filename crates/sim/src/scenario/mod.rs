@@ -4,7 +4,7 @@
 //! [`Scenario`] is the raw, serde form that users write (TOML) and presets return; every field
 //! has a default so tiny files work, and unknown keys are rejected everywhere.
 //! [`Scenario::validate`] is the one place that turns it into a [`CheckedScenario`], with errors
-//! that name the key path, the value and the rule ([`InvalidValue`]).
+//! that name the key path, the value and the rule ([`InputError`]).
 //!
 //! ```toml
 //! name = "case3"
@@ -78,11 +78,11 @@ pub use settings::{BoundsSpec, MetricsSpec, RecordSpec, SimSpec};
 pub use sized::{Built, BuiltController, RobotModel, SUPPORTED_SIZES, SizeVisitor};
 
 use crate::disturbance::DisturbanceTerm;
+use crate::error::InputError;
 use crate::hardware::{ActuatorSpec, SensorSpec};
-use crate::values::InvalidValue;
 use serde::{Deserialize, Serialize};
 use spacearm_control::{ControllerConfig, MAX_COORDINATES};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Fewest bodies a planar robot may have (a base and one link).
 pub const MIN_BODIES: usize = 2;
@@ -200,49 +200,26 @@ impl Default for Scenario {
     }
 }
 
-/// Errors from reading or validating a scenario.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ScenarioError {
-    /// The file could not be read.
-    #[error("could not read {}: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// The text is not a valid scenario (TOML syntax, unknown key, wrong type); the message
-    /// shows the line.
-    #[error("{0}")]
-    Parse(#[from] toml::de::Error),
-    /// A value broke a rule.
-    #[error("invalid scenario: {0}")]
-    Invalid(#[from] InvalidValue),
-}
-
 impl Scenario {
     /// Parses a scenario from TOML text (no validation yet).
-    pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
-        Ok(toml::from_str(text)?)
+    pub fn from_toml_str(text: &str) -> Result<Self, InputError> {
+        toml::from_str(text).map_err(|e| InputError::syntax(&e))
     }
 
     /// Parses a scenario from an already parsed TOML table (e.g. after `--set` overrides).
-    pub fn from_toml_table(table: toml::Table) -> Result<Self, ScenarioError> {
-        Ok(toml::Value::Table(table).try_into()?)
+    pub fn from_toml_table(table: toml::Table) -> Result<Self, InputError> {
+        toml::Value::Table(table)
+            .try_into()
+            .map_err(|e| InputError::syntax(&e))
     }
 
-    /// Reads and parses a scenario file; a relative `robot.urdf` path is resolved against the
-    /// file's folder ([`resolve_relative_paths`]).
-    pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+    /// Reads and parses a scenario file (no validation yet), as [`crate::source::read_file`]
+    /// reads it: a relative `robot.urdf` path is resolved against the file's folder, and errors
+    /// name the file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, InputError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let mut table: toml::Table = toml::from_str(&text)?;
-        resolve_relative_paths(&mut table, path);
-        Self::from_toml_table(table)
+        let tree = crate::source::read_file(path)?;
+        Self::from_toml_table(tree).map_err(|e| e.context(path.display()))
     }
 
     /// The scenario as TOML text that [`from_toml_str`](Self::from_toml_str) reads back equal.
@@ -252,26 +229,7 @@ impl Scenario {
 
     /// Checks every rule and builds the typed, checked scenario (the one place validation
     /// happens).
-    pub fn validate(&self) -> Result<CheckedScenario, InvalidValue> {
+    pub fn validate(&self) -> Result<CheckedScenario, InputError> {
         check::check_scenario(self)
-    }
-}
-
-/// Makes the file paths a scenario file names (`robot.urdf`) relative to the file's folder
-/// rather than to the working directory, in the file's TOML tree: a scenario keeps meaning the
-/// same robot wherever it is run from. Absolute paths and other values are left as they are.
-pub fn resolve_relative_paths(tree: &mut toml::Table, scenario_file: &Path) {
-    let Some(dir) = scenario_file.parent() else {
-        return;
-    };
-    if let Some(toml::Value::String(urdf)) = tree
-        .get_mut("robot")
-        .and_then(toml::Value::as_table_mut)
-        .and_then(|robot| robot.get_mut("urdf"))
-    {
-        let given = Path::new(urdf.as_str());
-        if given.is_relative() && !dir.as_os_str().is_empty() {
-            *urdf = dir.join(given).to_string_lossy().into_owned();
-        }
     }
 }

@@ -1,8 +1,9 @@
 //! The `reference` and `initial` tables: what the controllers track and where each run starts.
 
 use super::is_default;
+use crate::error::InputError;
 use crate::trajectory::{PaperReading, Reference, Trajectory, paper_trajectories};
-use crate::values::{InvalidValue, NumberOrList};
+use crate::values::NumberOrList;
 use serde::{Deserialize, Serialize};
 
 /// The `reference` table: the paper's trajectory, in its default literal reading or the earlier
@@ -52,11 +53,11 @@ impl Default for ReferenceSpec {
 }
 
 impl ReferenceSpec {
-    pub(super) fn resolve(&self, n: usize) -> Result<Reference, InvalidValue> {
+    pub(super) fn resolve(&self, n: usize) -> Result<Reference, InputError> {
         match self {
             ReferenceSpec::Paper { reading } => {
                 if n != 3 {
-                    return Err(InvalidValue::new(
+                    return Err(InputError::invalid(
                         "reference.kind",
                         "\"paper\"",
                         format!(
@@ -68,7 +69,7 @@ impl ReferenceSpec {
             }
             ReferenceSpec::Custom { coordinates } => {
                 if coordinates.len() != n {
-                    return Err(InvalidValue::new(
+                    return Err(InputError::invalid(
                         "reference.coordinates",
                         format!("{} trajectories", coordinates.len()),
                         format!("{n} trajectories (one per coordinate, base first)"),
@@ -117,9 +118,7 @@ impl InitialState {
         }
     }
 
-    pub(super) fn resolve(
-        &self, n: usize, path: &str,
-    ) -> Result<(Vec<f64>, Vec<f64>), InvalidValue> {
+    pub(super) fn resolve(&self, n: usize, path: &str) -> Result<(Vec<f64>, Vec<f64>), InputError> {
         let q = self.q.resolve(
             n,
             &format!("{path}.q"),

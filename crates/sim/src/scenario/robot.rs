@@ -2,9 +2,10 @@
 //! model of them (docs/SPEC.md §1, §2).
 
 use super::{MAX_BODIES, MIN_BODIES, is_default};
-use crate::numbers::{echo_list, echo_number};
+use crate::error::InputError;
+use crate::numbers::echo_list;
 use crate::spatial::{BaseMode, SpatialRobot};
-use crate::values::{InvalidValue, NumberOrList, no_keys, positive};
+use crate::values::{NumberOrList, no_keys, positive};
 use serde::{Deserialize, Serialize};
 use spacearm_model::{ChainParams, ParamError, check_chain_values};
 use std::path::Path;
@@ -119,10 +120,10 @@ impl RobotSpec {
     }
 
     /// Resolves the table into a checked robot: planar parameters or a loaded spatial robot.
-    pub(super) fn resolve(&self) -> Result<CheckedRobot, InvalidValue> {
+    pub(super) fn resolve(&self) -> Result<CheckedRobot, InputError> {
         let spatial_source = match (&self.urdf, &self.shipped) {
             (Some(_), Some(_)) => {
-                return Err(InvalidValue::new(
+                return Err(InputError::invalid(
                     "robot.shipped",
                     format!("{:?}", self.shipped.as_deref().unwrap_or_default()),
                     "either robot.urdf or robot.shipped, not both",
@@ -134,7 +135,7 @@ impl RobotSpec {
         };
         let Some((key, value)) = spatial_source else {
             if let Some(base) = self.base {
-                return Err(InvalidValue::new(
+                return Err(InputError::invalid(
                     "robot.base",
                     format!("{:?}", base.name()),
                     "no robot.base for the planar robot (it needs robot.urdf or robot.shipped)",
@@ -150,7 +151,7 @@ impl RobotSpec {
             ("robot.com_offsets", self.com_offsets.is_some()),
         ];
         if let Some((planar_key, _)) = planar.iter().find(|(_, given)| *given) {
-            return Err(InvalidValue::new(
+            return Err(InputError::invalid(
                 *planar_key,
                 "given",
                 format!("no planar robot key next to {key} (the URDF file describes the robot)"),
@@ -166,7 +167,7 @@ impl RobotSpec {
     }
 
     /// Resolves preset and overrides into checked planar parameters.
-    fn resolve_planar(&self) -> Result<RobotParams, InvalidValue> {
+    fn resolve_planar(&self) -> Result<RobotParams, InputError> {
         let paper = ChainParams::<3>::paper();
         let none_given = self.masses.is_none()
             && self.inertias.is_none()
@@ -182,11 +183,11 @@ impl RobotSpec {
             (None, false) => None,
         };
         let pick =
-            |i: usize, name: &str, given: &Option<Vec<f64>>| -> Result<Vec<f64>, InvalidValue> {
+            |i: usize, name: &str, given: &Option<Vec<f64>>| -> Result<Vec<f64>, InputError> {
                 match (given, &base) {
                     (Some(v), _) => Ok(v.clone()),
                     (None, Some(b)) => Ok(b[i].clone()),
-                    (None, None) => Err(InvalidValue::new(
+                    (None, None) => Err(InputError::invalid(
                         format!("robot.{name}"),
                         "missing",
                         "a list (one per body, base first) when robot.preset is not given",
@@ -203,7 +204,7 @@ impl RobotSpec {
             com_offsets.insert(0, 0.0);
         }
         if !(MIN_BODIES..=MAX_BODIES).contains(&n) {
-            return Err(InvalidValue::new(
+            return Err(InputError::invalid(
                 "robot.masses",
                 echo_list(&masses),
                 format!(
@@ -218,7 +219,7 @@ impl RobotSpec {
             ("com_offsets", &com_offsets),
         ] {
             if list.len() != n {
-                return Err(InvalidValue::new(
+                return Err(InputError::invalid(
                     format!("robot.{name}"),
                     echo_list(list),
                     if name == "com_offsets" {
@@ -296,14 +297,6 @@ pub struct RobotParams {
     pub com_offsets: Vec<f64>,
 }
 
-pub(super) fn param_error(prefix: &str, e: ParamError) -> InvalidValue {
-    InvalidValue::new(
-        format!("{prefix}.{}[{}]", e.field, e.index),
-        echo_number(e.value),
-        e.rule.expected(),
-    )
-}
-
 impl RobotParams {
     /// Number of bodies (and coordinates).
     pub fn n(&self) -> usize {
@@ -335,14 +328,14 @@ impl RobotParams {
         )
     }
 
-    fn check(&self, prefix: &str) -> Result<(), InvalidValue> {
+    fn check(&self, prefix: &str) -> Result<(), InputError> {
         check_chain_values(
             &self.masses,
             &self.inertias,
             &self.lengths,
             &self.com_offsets,
         )
-        .map_err(|e| param_error(prefix, e))
+        .map_err(|e| InputError::from_param(prefix, e))
     }
 }
 
@@ -408,7 +401,7 @@ impl NominalParams {
 }
 
 impl NominalSpec {
-    pub(super) fn resolve(&self, robot: &CheckedRobot) -> Result<NominalParams, InvalidValue> {
+    pub(super) fn resolve(&self, robot: &CheckedRobot) -> Result<NominalParams, InputError> {
         let bodies = robot.bodies();
         match self {
             NominalSpec::Exact => Ok(NominalParams {
@@ -445,7 +438,7 @@ impl NominalSpec {
                     }
                     CheckedRobot::Spatial(robot) => {
                         if le.iter().any(|&e| e != 0.0) {
-                            return Err(InvalidValue::new(
+                            return Err(InputError::invalid(
                                 "nominal.length_error",
                                 echo_list(&le),
                                 "0 for a URDF robot (its geometry is the file's; mass_error and \

@@ -7,14 +7,15 @@
 //! robot of 3 bodies uses the paper's closed form; every other robot is a [`RobotModel`]: the
 //! general planar chain or a spatial robot ([`SpatialDynamics`]).
 
-use super::check::{CheckedController, CheckedScenario, CheckedSim, config_error, settings_error};
-use super::robot::{CheckedRobot, NominalParams, param_error};
+use super::check::{CheckedController, CheckedScenario, CheckedSim};
+use super::robot::{CheckedRobot, NominalParams};
 use crate::disturbance::DisturbanceModel;
+use crate::error::InputError;
 use crate::integrator::State;
 use crate::plant::DisturbedPlant;
 use crate::simulation::SimSettings;
 use crate::spatial::SpatialDynamics;
-use crate::values::{InvalidValue, to_vector};
+use crate::values::to_vector;
 use spacearm_control::AnyController;
 use spacearm_model::{
     Dynamics, Matrix, ModelError, PlanarChain, ScaledModel, TwoLinkClosedForm, Vector,
@@ -67,17 +68,19 @@ pub(super) trait SizedModel<const N: usize>: Dynamics<N> + Clone + Sized {
     /// Whether this type represents `robot`.
     fn fits(robot: &CheckedRobot) -> bool;
     /// Builds the model of `robot` (one that [`fits`](Self::fits)).
-    fn build(robot: &CheckedRobot, prefix: &str) -> Result<Self, InvalidValue>;
+    fn build(robot: &CheckedRobot, prefix: &str) -> Result<Self, InputError>;
 }
 
 impl SizedModel<3> for TwoLinkClosedForm {
     fn fits(robot: &CheckedRobot) -> bool {
         matches!(robot, CheckedRobot::Planar(_))
     }
-    fn build(robot: &CheckedRobot, prefix: &str) -> Result<Self, InvalidValue> {
+    fn build(robot: &CheckedRobot, prefix: &str) -> Result<Self, InputError> {
         let params = robot.planar().expect("fits a planar robot");
         Ok(TwoLinkClosedForm::new(
-            params.chain::<3>().map_err(|e| param_error(prefix, e))?,
+            params
+                .chain::<3>()
+                .map_err(|e| InputError::from_param(prefix, e))?,
         ))
     }
 }
@@ -86,7 +89,7 @@ impl SizedModel<3> for SpatialDynamics {
     fn fits(robot: &CheckedRobot) -> bool {
         matches!(robot, CheckedRobot::Spatial(_))
     }
-    fn build(robot: &CheckedRobot, _prefix: &str) -> Result<Self, InvalidValue> {
+    fn build(robot: &CheckedRobot, _prefix: &str) -> Result<Self, InputError> {
         Ok(robot.spatial().expect("fits a spatial robot").dynamics())
     }
 }
@@ -95,10 +98,12 @@ impl<const N: usize> SizedModel<N> for RobotModel<N> {
     fn fits(_robot: &CheckedRobot) -> bool {
         true
     }
-    fn build(robot: &CheckedRobot, prefix: &str) -> Result<Self, InvalidValue> {
+    fn build(robot: &CheckedRobot, prefix: &str) -> Result<Self, InputError> {
         Ok(match robot {
             CheckedRobot::Planar(params) => RobotModel::Chain(PlanarChain::new(
-                params.chain::<N>().map_err(|e| param_error(prefix, e))?,
+                params
+                    .chain::<N>()
+                    .map_err(|e| InputError::from_param(prefix, e))?,
             )),
             CheckedRobot::Spatial(robot) => RobotModel::Spatial(robot.dynamics()),
         })
@@ -125,6 +130,9 @@ pub struct Built<const N: usize, M> {
     pub nominal: ScaledModel<M>,
     /// Timing, integrator, bounds and actuator limits.
     pub settings: SimSettings<N>,
+    /// The scenario's `[initial]` state (rad, rad/s): where a controller that is not one of its
+    /// entries starts (a Python controller, say).
+    pub initial: State<N>,
     /// One per `[[controllers]]` entry.
     pub controllers: Vec<BuiltController<N>>,
 }
@@ -145,11 +153,12 @@ pub(super) struct Parts<'a> {
     pub robot: &'a CheckedRobot,
     pub nominal: &'a NominalParams,
     pub disturbance: &'a DisturbanceModel,
+    pub initial: &'a (Vec<f64>, Vec<f64>),
     pub sim: &'a CheckedSim,
     pub controllers: &'a [CheckedController],
 }
 
-fn build<const N: usize, M: SizedModel<N>>(parts: &Parts<'_>) -> Result<Built<N, M>, InvalidValue> {
+fn build<const N: usize, M: SizedModel<N>>(parts: &Parts<'_>) -> Result<Built<N, M>, InputError> {
     let plant = DisturbedPlant {
         model: M::build(parts.robot, "robot")?,
         disturbance: parts.disturbance.clone(),
@@ -159,9 +168,7 @@ fn build<const N: usize, M: SizedModel<N>>(parts: &Parts<'_>) -> Result<Built<N,
         kappa: parts.nominal.kappa,
     };
     let sim = parts.sim;
-    let mut settings =
-        SimSettings::<N>::new(sim.duration, sim.dt, sim.control_period, sim.integrator)
-            .map_err(settings_error)?;
+    let mut settings = SimSettings::<N>::from_timing(sim.timing);
     settings.q_bound = sim.q_bound.as_deref().map(to_vector::<N>);
     settings.qdot_bound = sim.qdot_bound.as_deref().map(to_vector::<N>);
     settings.torque_limit = sim.torque_limit.as_deref().map(to_vector::<N>);
@@ -171,24 +178,34 @@ fn build<const N: usize, M: SizedModel<N>>(parts: &Parts<'_>) -> Result<Built<N,
         .enumerate()
         .map(|(i, entry)| {
             Ok(BuiltController {
-                controller: AnyController::<N>::new(&entry.controller)
-                    .map_err(|e| config_error(i, e))?,
+                controller: AnyController::<N>::build(&entry.valid)
+                    .map_err(|e| InputError::from_config(&format!("controllers[{i}]"), e))?,
                 initial: State::new(to_vector::<N>(&entry.q0), to_vector::<N>(&entry.qdot0)),
             })
         })
-        .collect::<Result<_, InvalidValue>>()?;
+        .collect::<Result<_, InputError>>()?;
+    let (q0, qdot0) = parts.initial;
     Ok(Built {
         plant,
         nominal,
         settings,
+        initial: State::new(to_vector::<N>(q0), to_vector::<N>(qdot0)),
         controllers,
     })
 }
 
-/// Declares the supported sizes once: the enum of built scenarios, its build and its dispatch.
-/// A size may have several variants (model types); the first whose model fits the robot is used.
+/// Declares the supported sizes once: the enum of built scenarios, its build, its dispatch and
+/// [`SUPPORTED_SIZES`]. A size may have several variants (model types); the first whose model
+/// fits the robot is used. Rows are in increasing size.
 macro_rules! supported_sizes {
     ($(($n:literal, $variant:ident, $model:ty)),* $(,)?) => {
+        /// The size of each row, in order (a size with several model types repeats).
+        const ROW_SIZES: [usize; [$($n),*].len()] = [$($n),*];
+
+        /// Every supported number of controlled coordinates (for a planar robot, bodies), in
+        /// increasing order: the sizes of the rows below, each once.
+        pub const SUPPORTED_SIZES: &[usize] = &distinct::<{ count_distinct(&ROW_SIZES) }>(&ROW_SIZES);
+
         /// A scenario's parts built for its size, one variant per supported size and model type.
         #[derive(Clone, Debug, PartialEq)]
         #[allow(clippy::large_enum_variant)] // one per scenario; the models are fixed-size
@@ -201,13 +218,13 @@ macro_rules! supported_sizes {
 
         impl SizedScenario {
             /// Builds the parts for a robot of `n` coordinates.
-            pub(super) fn build(n: usize, parts: &Parts<'_>) -> Result<Self, InvalidValue> {
+            pub(super) fn build(n: usize, parts: &Parts<'_>) -> Result<Self, InputError> {
                 $(
                     if n == $n && <$model as SizedModel<$n>>::fits(parts.robot) {
                         return Ok(SizedScenario::$variant(build::<$n, $model>(parts)?));
                     }
                 )*
-                Err(InvalidValue::new(
+                Err(InputError::invalid(
                     "robot",
                     format!("{n} coordinates"),
                     format!(
@@ -232,8 +249,32 @@ macro_rules! supported_sizes {
     };
 }
 
-/// Every supported number of controlled coordinates (for a planar robot, bodies).
-pub const SUPPORTED_SIZES: &[usize] = &[2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16];
+/// How many distinct values sorted `sizes` holds.
+const fn count_distinct(sizes: &[usize]) -> usize {
+    let mut count = 0;
+    let mut i = 0;
+    while i < sizes.len() {
+        if i == 0 || sizes[i] != sizes[i - 1] {
+            count += 1;
+        }
+        i += 1;
+    }
+    count
+}
+
+/// The distinct values of sorted `sizes`, `K` of them ([`count_distinct`]).
+const fn distinct<const K: usize>(sizes: &[usize]) -> [usize; K] {
+    let mut out = [0; K];
+    let (mut i, mut k) = (0, 0);
+    while i < sizes.len() {
+        if i == 0 || sizes[i] != sizes[i - 1] {
+            out[k] = sizes[i];
+            k += 1;
+        }
+        i += 1;
+    }
+    out
+}
 
 supported_sizes!(
     (2, Size2, RobotModel<2>),
@@ -253,3 +294,34 @@ supported_sizes!(
     (15, Size15, RobotModel<15>),
     (16, Size16, RobotModel<16>),
 );
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{MAX_BODIES, MIN_BODIES};
+    use crate::spatial::MAX_SPATIAL_COORDINATES;
+    use spacearm_control::MAX_COORDINATES;
+
+    #[test]
+    fn the_sizes_are_every_size_the_controllers_and_the_models_hold() {
+        // Every size from the smallest planar robot to the controllers' capacity, once each, in
+        // order, with no gap: a robot that passes the size checks always has a variant.
+        let expected: Vec<usize> = (MIN_BODIES..=MAX_COORDINATES).collect();
+        assert_eq!(SUPPORTED_SIZES, expected.as_slice());
+        assert!(ROW_SIZES.is_sorted(), "{ROW_SIZES:?}");
+        // The planar robots' and the spatial robots' limits are the controllers' capacity, and
+        // the spatial model holds a free-floating robot of the largest size (one coordinate per
+        // joint) with its base.
+        assert_eq!(MAX_BODIES, MAX_COORDINATES);
+        assert_eq!(MAX_SPATIAL_COORDINATES, MAX_COORDINATES);
+        const { assert!(spacearm_model::spatial::MAX_JOINTS >= MAX_COORDINATES) };
+        assert_eq!(
+            spacearm_model::spatial::MAX_BODIES,
+            spacearm_model::spatial::MAX_JOINTS + 1
+        );
+        assert_eq!(
+            (count_distinct(&[2, 3, 3, 4]), distinct::<3>(&[2, 3, 3, 4])),
+            (3, [2, 3, 4])
+        );
+    }
+}

@@ -152,9 +152,12 @@ pub struct ColumnSummary {
     pub max: Option<f64>,
 }
 
+/// How one statistic is read from a [`ColumnSummary`].
+pub type ReadStatistic = fn(&ColumnSummary) -> Option<f64>;
+
 /// The statistics of a summary row after its `column` and `count`, in table order, each with how
 /// it is read from a [`ColumnSummary`] (`summary.csv` and the Python package's tables).
-pub const SUMMARY_STATISTICS: [(&str, fn(&ColumnSummary) -> Option<f64>); 7] = [
+pub const SUMMARY_STATISTICS: [(&str, ReadStatistic); 7] = [
     ("mean", |c| c.mean),
     ("std", |c| c.std),
     ("min", |c| c.min),

@@ -236,7 +236,7 @@ fn sensor_and_actuator_limits_hold_at_the_bound_and_a_velocity_filter_round_trip
     let sensor = |text: &str| toml::from_str::<SensorSpec>(text).unwrap();
     let refused = |text: &str| match sensor(text).check(3, "sensor") {
         Ok(_) => panic!("{text}: accepted"),
-        Err(e) => (e.path, e.expected),
+        Err(e) => (e.path.clone(), e.expected().unwrap().to_string()),
     };
     for (text, path) in [
         ("q_quantum = 0.0", "sensor.q_quantum"),

@@ -11,8 +11,11 @@ fn too_many_steps_are_refused_at_check_time_naming_the_key_and_limit() {
     s.sim.duration = 1e9;
     let e = s.validate().unwrap_err();
     assert_eq!(e.path, "sim.duration");
-    assert!(e.expected.contains("sim.limits.samples = 1e9"), "{e}");
-    assert!(e.expected.contains("1e13 steps"), "{e}");
+    assert!(
+        e.expected().unwrap().contains("sim.limits.samples = 1e9"),
+        "{e}"
+    );
+    assert!(e.expected().unwrap().contains("1e13 steps"), "{e}");
 }
 
 #[test]
@@ -22,7 +25,9 @@ fn a_record_over_the_memory_limit_is_refused_and_a_raised_limit_passes() {
     let e = s.validate().unwrap_err();
     assert_eq!(e.path, "record.every");
     assert!(
-        e.expected.contains("sim.limits.record_bytes = 2 GiB"),
+        e.expected()
+            .unwrap()
+            .contains("sim.limits.record_bytes = 2 GiB"),
         "{e}"
     );
     s.sim.limits.record_bytes = 100 << 30;
@@ -85,8 +90,10 @@ fn the_record_bound_is_controllers_times_rows_times_columns_times_8_bytes_exactl
         let e = s.validate().unwrap_err();
         assert_eq!(e.path, "record.every", "{e}");
         assert!(
-            e.expected.contains("2 controller(s) × ")
-                && e.expected.contains("× up to 40 columns × 8 bytes"),
+            e.expected().unwrap().contains("2 controller(s) × ")
+                && e.expected()
+                    .unwrap()
+                    .contains("× up to 40 columns × 8 bytes"),
             "every = {every}: {e}"
         );
     }

@@ -5,7 +5,7 @@
 use crate::common::KeepAll;
 use spacearm_control::{ControlError, ControlInput, Controller, Dynamics, Signals, Vector};
 use spacearm_model::{ChainParams, ModelError, TwoLinkClosedForm};
-use spacearm_sim::simulation::{MonitorError, Quantity, SettingsError, whole_multiple};
+use spacearm_sim::simulation::{MonitorError, Quantity, whole_multiple};
 use spacearm_sim::trajectory::Jet;
 use spacearm_sim::{
     DopriSettings, Integrator, IntegratorStats, Monitor, Plant, RunStats, Sample, SimSettings,
@@ -506,24 +506,24 @@ fn settings_refuse_bad_timing_and_say_which() {
         ("control_period", (1.0, 0.1, 0.0)),
     ] {
         let err = SimSettings::<3>::new(args.0, args.1, args.2, rk4).unwrap_err();
-        assert!(
-            matches!(err, SettingsError::NotPositive { name: n, .. } if n == name),
-            "{err:?}"
+        assert_eq!(err.path, format!("sim.{name}"), "{err}");
+        assert_eq!(
+            err.expected(),
+            Some("a positive finite number (s)"),
+            "{err}"
         );
     }
+    let err = SimSettings::<3>::new(1.0, 0.03, 0.1, rk4).unwrap_err();
     assert_eq!(
-        SimSettings::<3>::new(1.0, 0.03, 0.1, rk4).unwrap_err(),
-        SettingsError::PeriodNotMultipleOfStep {
-            control_period: 0.1,
-            dt: 0.03
-        }
+        err.to_string(),
+        "sim.control_period = 0.1: expected a whole multiple of sim.dt = 0.03 (relative \
+         tolerance 1e-9)"
     );
+    let err = SimSettings::<3>::new(1.05, 0.1, 0.1, rk4).unwrap_err();
     assert_eq!(
-        SimSettings::<3>::new(1.05, 0.1, 0.1, rk4).unwrap_err(),
-        SettingsError::DurationNotMultipleOfPeriod {
-            duration: 1.05,
-            control_period: 0.1
-        }
+        err.to_string(),
+        "sim.duration = 1.05: expected a whole multiple of sim.control_period = 0.1 (relative \
+         tolerance 1e-9)"
     );
     let s = SimSettings::<3>::new(2.0, 0.025, 0.1, rk4).unwrap();
     assert_eq!(
@@ -576,10 +576,7 @@ fn settings_refuse_bad_timing_and_say_which() {
         ),
     ] {
         let err = SimSettings::<3>::new(1.0, 0.1, 0.1, Integrator::Dopri5(bad)).unwrap_err();
-        assert!(
-            matches!(err, SettingsError::Dopri { name: n, .. } if n == name),
-            "{name}: {err:?}"
-        );
+        assert_eq!(err.path, format!("sim.integrator.{name}"), "{err}");
     }
     SimSettings::<3>::new(1.0, 0.1, 0.1, Integrator::Dopri5(DopriSettings::default())).unwrap();
 }

@@ -4,13 +4,13 @@
 use spacearm_control::ControllerConfig;
 use spacearm_sim::output::folder_name;
 use spacearm_sim::presets::{self, PRESETS};
-use spacearm_sim::{Scenario, ScenarioError};
+use spacearm_sim::{InputError, Scenario};
 
-fn parse(text: &str) -> Result<Scenario, ScenarioError> {
+fn parse(text: &str) -> Result<Scenario, InputError> {
     Scenario::from_toml_str(text)
 }
 
-fn invalid(text: &str) -> spacearm_sim::InvalidValue {
+fn invalid(text: &str) -> InputError {
     parse(text)
         .unwrap_or_else(|e| panic!("parse failed: {e}\n{text}"))
         .validate()
@@ -166,7 +166,7 @@ fn validation_errors_name_path_value_and_rule() {
         "[[controllers]]\nkind = \"nftsmc\"\n[[controllers]]\nlabel = \"w\"\nkind = \"nftsmc_wnn\"\nwnn = { dilation = -2 }",
     );
     assert_eq!(e.path, "controllers[1].wnn.dilation");
-    assert_eq!(e.value, "-2");
+    assert_eq!(e.value().unwrap(), "-2");
     assert!(
         e.to_string()
             .contains("controllers[1].wnn.dilation = -2: expected"),
@@ -176,7 +176,7 @@ fn validation_errors_name_path_value_and_rule() {
     // Path, value as written and rule, not a bare word: SPEC §4, Tc a whole multiple of dt.
     let e = invalid("[sim]\ndt = 1e-4\ncontrol_period = 1.5e-4");
     assert_eq!(e.path, "sim.control_period");
-    assert_eq!(e.value, "0.00015");
+    assert_eq!(e.value().unwrap(), "0.00015");
     assert!(
         e.to_string().starts_with(
             "sim.control_period = 0.00015: expected a whole multiple of sim.dt = 0.0001"
@@ -198,11 +198,11 @@ fn validation_errors_name_path_value_and_rule() {
 
     let e = invalid("[initial]\nq = [1, 2]");
     assert_eq!(e.path, "initial.q");
-    assert!(e.expected.contains("3 numbers"), "{e}");
+    assert!(e.expected().unwrap().contains("3 numbers"), "{e}");
 
     let e = invalid("[initial]\nqdot = [0, nan, 0]");
     assert_eq!(e.path, "initial.qdot[1]");
-    assert_eq!(e.value, "nan");
+    assert_eq!(e.value().unwrap(), "nan");
     assert!(
         e.to_string()
             .starts_with("initial.qdot[1] = nan: expected a finite number"),
@@ -213,12 +213,12 @@ fn validation_errors_name_path_value_and_rule() {
         "[[controllers]]\nlabel = \"A\"\nkind = \"nftsmc\"\n[[controllers]]\nlabel = \"A\"\nkind = \"tsmc\"",
     );
     assert_eq!(e.path, "controllers[1].label");
-    assert!(e.expected.contains("unique"), "{e}");
+    assert!(e.expected().unwrap().contains("unique"), "{e}");
 
     let e = invalid(
         "[[controllers]]\nlabel = \"a b\"\nkind = \"nftsmc\"\n[[controllers]]\nlabel = \"A_B\"\nkind = \"tsmc\"",
     );
-    assert!(e.expected.contains("folder"), "{e}");
+    assert!(e.expected().unwrap().contains("folder"), "{e}");
 
     let e = invalid("[[controllers]]\nlabel = \" \"\nkind = \"nftsmc\"");
     assert_eq!(e.path, "controllers[0].label");
@@ -236,16 +236,16 @@ fn validation_errors_name_path_value_and_rule() {
 
     let e = invalid("[robot]\npreset = \"paper\"\nmasses = [40, -4, 3]");
     assert_eq!(e.path, "robot.masses[1]");
-    assert_eq!(e.value, "-4");
-    assert!(e.expected.contains("positive"), "{e}");
+    assert_eq!(e.value().unwrap(), "-4");
+    assert!(e.expected().unwrap().contains("positive"), "{e}");
 
     let e = invalid("[nominal]\nkind = \"perturbed\"\nmass_error = [0, -1.5, 0]");
     assert_eq!(e.path, "nominal.mass_error[1]");
 
     let e = invalid("[nominal]\nkind = \"scaled\"\nkappa = 0");
     assert_eq!(e.path, "nominal.kappa");
-    assert_eq!(e.value, "0");
-    assert!(e.expected.contains("positive"), "{e}");
+    assert_eq!(e.value().unwrap(), "0");
+    assert!(e.expected().unwrap().contains("positive"), "{e}");
 
     let e = invalid("[[controllers]]\nkind = \"nftsmc\"\ntorque_limit = [1, 2]");
     assert!(e.path.starts_with("controllers[0].torque_limit"), "{e}");
@@ -378,7 +378,9 @@ fn the_metric_window_is_a_non_empty_interval_within_the_run() {
         let e = invalid(&format!("[metrics]\nwindow = {window}"));
         assert_eq!(e.path, "metrics.window", "{window}");
         assert!(
-            e.expected.contains("0 <= t_a < t_b <= sim.duration = 20"),
+            e.expected()
+                .unwrap()
+                .contains("0 <= t_a < t_b <= sim.duration = 20"),
             "{window}: {e}"
         );
     }
@@ -425,12 +427,12 @@ fn a_robot_from_lists_is_that_robot_and_a_partial_list_without_preset_is_refused
         let given: Vec<&str> = (0..4).filter(|&k| k != missing).map(|k| lists[k]).collect();
         let e = invalid(&format!("[robot]\n{}", given.join("\n")));
         assert_eq!(e.path, format!("robot.{name}"), "{given:?}");
-        assert_eq!(e.value, "missing", "{given:?}");
+        assert_eq!(e.value().unwrap(), "missing", "{given:?}");
     }
     // Only masses: the next list is the one named.
     let e = invalid("[robot]\nmasses = [40, 4, 3]");
     assert_eq!(
-        (e.path.as_str(), e.value.as_str()),
+        (e.path.as_str(), e.value().unwrap()),
         ("robot.inertias", "missing")
     );
 }
@@ -441,10 +443,10 @@ fn a_mass_error_of_minus_one_is_refused_where_it_is_given() {
     // nominal model's mass.
     let e = invalid("[nominal]\nkind = \"perturbed\"\nmass_error = [0, -1, 0]");
     assert_eq!(
-        (e.path.as_str(), e.value.as_str()),
+        (e.path.as_str(), e.value().unwrap()),
         ("nominal.mass_error[1]", "-1")
     );
-    assert!(e.expected.contains("> -1"), "{e}");
+    assert!(e.expected().unwrap().contains("> -1"), "{e}");
 }
 
 #[test]
@@ -457,10 +459,10 @@ fn a_perturbed_nominal_mass_that_overflows_is_refused_as_the_nominal_models() {
          [nominal]\nkind = \"perturbed\"\nmass_error = [0, 1, 0]",
     );
     assert_eq!(
-        (e.path.as_str(), e.value.as_str()),
+        (e.path.as_str(), e.value().unwrap()),
         ("nominal (perturbed).masses[1]", "inf")
     );
-    assert!(e.expected.contains("finite"), "{e}");
+    assert!(e.expected().unwrap().contains("finite"), "{e}");
 }
 
 #[test]
@@ -473,7 +475,7 @@ fn a_long_list_is_echoed_up_to_the_entry_that_passes_56_characters() {
     ));
     assert_eq!(e.path, "robot.masses");
     let shown = format!("[10{}, … (25 values)]", ", 1".repeat(18));
-    assert_eq!(e.value, shown);
+    assert_eq!(e.value().unwrap(), shown);
 }
 
 #[test]
