@@ -5,4 +5,4 @@
 # The screenshot is left at target/report-browser/screenshot.png.
 set -eu
 cd "$(dirname "$0")/.."
-SPACEARM_REQUIRE_BROWSER=1 exec cargo test -p spacearm-cli --test report_browser -- --nocapture "$@"
+SPACEARM_REQUIRE_BROWSER=1 exec cargo test -p spacearm-report --test report_browser -- --nocapture "$@"

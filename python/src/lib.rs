@@ -8,7 +8,7 @@
 //! - scenarios come from `spacearm_sim::source` (presets, files, `--set` overrides), or from a
 //!   dict that is the same TOML tree;
 //! - runs go through `spacearm_sim::run`, sweeps through `spacearm_sim::sweep`, the report
-//!   through `spacearm_cli::report`;
+//!   through `spacearm_report`;
 //! - every Rust error maps to a Python exception in [`errors`]; bad input is `ScenarioError`
 //!   (a `ValueError`) with the message the command prints;
 //! - the GIL is released while Rust runs (`Python::detach`).
@@ -348,7 +348,7 @@ fn reproduce(
     let out = path_string(out)?
         .map(PathBuf::from)
         .ok_or_else(|| PyTypeError::new_err("out: expected a path"))?;
-    let options = spacearm_cli::report::Options {
+    let options = spacearm_report::Options {
         duration,
         jobs,
         no_sensitivity: !sensitivity,
@@ -356,12 +356,13 @@ fn reproduce(
         quiet,
         record_every,
     };
-    let (code, log) = py
+    let (report, log) = py
         .detach(|| {
             let mut log = Vec::new();
-            spacearm_cli::report::reproduce(&out, &options, &mut log).map(|c| (c, log))
+            spacearm_report::reproduce(&out, &options, &mut log).map(|r| (r, log))
         })
         .map_err(anyhow_error)?;
+    let code = if report.stopped.is_empty() { 0 } else { 1 };
     Ok((code, String::from_utf8_lossy(&log).into_owned()))
 }
 

@@ -13,10 +13,10 @@ use spacearm_sim::values::shorten;
 
 use crate::args::{ReproduceArgs, RobotArgs, RunArgs, ShowArgs, SweepArgs, SweepMergeArgs};
 use crate::error::{EXIT_FAILURE, InputError};
-use crate::figures::{run_status, write_figures};
-use crate::plots::ImageFormat;
 use crate::show::commented_toml;
 use indicatif::{ProgressBar, ProgressStyle};
+use spacearm_report::figures::{run_status, write_figures};
+use spacearm_report::plots::ImageFormat;
 use spacearm_sim::source::load;
 use spacearm_sim::spatial::{BaseMode, SpatialRobot, shipped_names};
 use spacearm_sim::sweep::rows::SHARD_FILE;
@@ -418,7 +418,8 @@ pub fn sweep_merge(args: &SweepMergeArgs, out: &mut impl Write) -> Result<u8> {
 fn write_tables(result: &SweepResult, out: &Path, no_plots: bool) -> Result<String> {
     write_sweep_with(result, out, |dir| {
         if !no_plots {
-            crate::sweep_figures::write_sweep_figures(result, dir).map_err(|e| format!("{e:#}"))?;
+            spacearm_report::sweep_figures::write_sweep_figures(result, dir)
+                .map_err(|e| format!("{e:#}"))?;
         }
         Ok(())
     })?;
@@ -497,7 +498,7 @@ fn journal_error(e: RecordError) -> anyhow::Error {
 /// `spacearm reproduce`.
 pub fn reproduce(args: &ReproduceArgs, out: &mut impl Write) -> Result<u8> {
     check_out(&args.out, &[])?;
-    let options = crate::report::Options {
+    let options = spacearm_report::Options {
         duration: args.duration,
         jobs: args.jobs,
         no_sensitivity: args.no_sensitivity,
@@ -505,5 +506,13 @@ pub fn reproduce(args: &ReproduceArgs, out: &mut impl Write) -> Result<u8> {
         quiet: args.quiet,
         record_every: args.record_every,
     };
-    crate::report::reproduce(&args.out, &options, out)
+    let report = spacearm_report::reproduce(&args.out, &options, out)?;
+    if !report.stopped.is_empty() {
+        eprintln!(
+            "spacearm: run(s) stopped early: {}",
+            report.stopped.join(", ")
+        );
+        return Ok(EXIT_FAILURE);
+    }
+    Ok(0)
 }

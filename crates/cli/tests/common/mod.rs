@@ -1,8 +1,6 @@
 //! Helpers shared by the CLI tests: run the real binary and inspect what it wrote.
 #![allow(dead_code)]
 
-pub mod content;
-
 use std::path::Path;
 use std::process::{Command, Output};
 

@@ -9,12 +9,12 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use spacearm_sim::output::{create_folder, write_dir_atomically, write_results_with};
 
-use super::build::{Case, Inputs};
-use super::compare::TextTable;
-use super::document::{Report, Section};
-use super::render;
+use crate::build::{Case, Inputs};
+use crate::compare::TextTable;
+use crate::document::{Report, Section};
 use crate::figures::write_figures;
 use crate::plots::ImageFormat;
+use crate::render;
 use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
 use spacearm_sim::sweep::{write_sweep, write_sweep_with};
 

@@ -9,8 +9,8 @@ use spacearm_sim::trajectory::Trajectory;
 use spacearm_sim::{Integrator, PaperReading};
 use toml::{Table, Value};
 
-use super::build::Case;
-use super::paper;
+use crate::build::Case;
+use crate::paper;
 
 /// What a sentence prints where a preset lacks a value it expects.
 pub const UNSET: &str = "(unset)";
@@ -574,7 +574,7 @@ pub fn differences(cases: &[Case]) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::CASES;
+    use crate::CASES;
     use spacearm_sim::overrides::{Override, apply_all};
     use spacearm_sim::run::ScenarioOutcome;
     use spacearm_sim::source::{check_tree, scenario_tree};

@@ -1,11 +1,14 @@
-//! `spacearm reproduce` at a reduced duration writes every promised file, and its HTML holds
-//! every table and figure.
+//! The report at a reduced duration writes every promised file, and its HTML holds every table
+//! and figure; bad options are bad input and write nothing. (The `spacearm reproduce` command
+//! around it is tested in the command's own tests.)
 
 mod common;
 
 use std::path::Path;
 
-use common::{content, spacearm, stderr, stdout};
+use common::{content, csv_rows, read, reproduce_into, short};
+use spacearm_report::Options;
+use spacearm_sim::InputError;
 
 const TABLES: [u8; 6] = [2, 3, 4, 6, 7, 8];
 const FIGURES: std::ops::RangeInclusive<u8> = 3..=16;
@@ -28,16 +31,6 @@ const FACTORS: [(&str, usize); 5] = [
     ("kappa", 3),
     ("rho_min", 2),
 ];
-
-/// The rows of a CSV file as cells (quoted cells with commas kept whole).
-fn csv_rows(text: &str) -> Vec<Vec<String>> {
-    let mut r = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .from_reader(text.as_bytes());
-    r.records()
-        .map(|x| x.unwrap().iter().map(str::to_string).collect())
-        .collect()
-}
 
 /// Claims under both readings; Table 7 with its mean |e| column; the readings section; every
 /// table naming its convention.
@@ -96,10 +89,6 @@ fn check_fidelity(dir: &Path, html: &str) {
     );
     let scenario = read(&dir.join("cases/case1-zero-velocity/scenario.toml"));
     assert!(scenario.contains("zero_velocity"), "{scenario}");
-}
-
-fn read(path: &Path) -> String {
-    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// Every numeric cell holds a finite number and every figure draws data; the same page with a
@@ -195,26 +184,25 @@ fn check_common(dir: &Path) -> String {
     html
 }
 
+/// Is `e` bad input (an [`InputError`] in its chain), with a message that contains `text`?
+fn bad_input(e: &anyhow::Error, text: &str) -> bool {
+    e.chain().any(|c| c.is::<InputError>()) && format!("{e:#}").contains(text)
+}
+
 #[test]
 fn reproduce_writes_every_promised_file() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("report");
-    let d = dir.to_string_lossy();
-    let out = spacearm(&[
-        "reproduce",
-        "--out",
-        &d,
-        "--duration",
-        "0.5",
-        "--no-sensitivity",
-    ]);
-    assert!(out.status.success(), "{}\n{}", stdout(&out), stderr(&out));
+    let options = Options {
+        no_sensitivity: true,
+        ..short(0.5)
+    };
+    let (report, log) = reproduce_into(&dir, &options).unwrap();
     assert!(
-        stdout(&out).contains("claims under the default reading: ")
-            && stdout(&out).contains(" fragile, "),
-        "{}",
-        stdout(&out)
+        log.contains("claims under the default reading: ") && log.contains(" fragile, "),
+        "{log}"
     );
+    assert!(report.stopped.is_empty(), "{:?}", report.stopped);
     let html = check_common(&dir);
     assert!(html.contains("Skipped (<code>--no-sensitivity</code>)"));
     // The cases record one row per 200 control samples (20 ms), the last sample included.
@@ -254,21 +242,26 @@ fn reproduce_writes_every_promised_file() {
     assert!(table.starts_with("controller,failed runs,convergence lost,median RMSE"));
     // The caption command for a reduced run names the duration and window.
     assert!(html.contains("--set sim.duration=0.5 --set metrics.window=[0.125,0.5]"));
-    // A second run replaces the report atomically.
-    let again = spacearm(&[
-        "reproduce",
-        "--out",
-        &d,
-        "--duration",
-        "0.3",
-        "--no-sensitivity",
-        "-q",
-    ]);
-    assert!(again.status.success(), "{}", stderr(&again));
+    // A second run replaces the report atomically; quiet, it logs nothing.
+    let quiet = Options {
+        quiet: true,
+        no_robustness: true,
+        ..options.clone()
+    };
+    let (_, log) = reproduce_into(
+        &dir,
+        &Options {
+            duration: Some(0.3),
+            ..quiet
+        },
+    )
+    .unwrap();
+    assert!(log.is_empty(), "quiet logs nothing: {log}");
+    let again = read(&dir.join("index.html"));
+    assert!(again.contains("--set sim.duration=0.3 "), "the new report");
     assert!(
-        stdout(&again).is_empty(),
-        "-q prints nothing: {}",
-        stdout(&again)
+        !dir.join("robustness").exists(),
+        "nothing left of the old one"
     );
 }
 
@@ -276,16 +269,11 @@ fn reproduce_writes_every_promised_file() {
 fn reproduce_with_a_tiny_sensitivity_grid() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("report");
-    let out = spacearm(&[
-        "reproduce",
-        "--out",
-        &dir.to_string_lossy(),
-        "--duration",
-        "0.4",
-        "--jobs",
-        "2",
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    let options = Options {
+        jobs: Some(2),
+        ..short(0.4)
+    };
+    reproduce_into(&dir, &options).unwrap();
     let html = check_common(&dir);
     let empty =
         content::problems_of_short_report(&content::with_empty_figure(&html, "sensitivity-eps"));
@@ -328,85 +316,44 @@ fn time_column(path: &Path) -> Vec<f64> {
 fn full_rate_series_on_request() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("report");
-    let out = spacearm(&[
-        "reproduce",
-        "--out",
-        &dir.to_string_lossy(),
-        "--duration",
-        "0.1",
-        "--no-sensitivity",
-        "--record-every",
-        "10",
-        "-q",
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    let options = Options {
+        no_sensitivity: true,
+        no_robustness: true,
+        quiet: true,
+        record_every: Some(10),
+        ..short(0.1)
+    };
+    reproduce_into(&dir, &options).unwrap();
     let t = time_column(&dir.join("cases/case1/NFTSMC/timeseries.csv"));
     assert_eq!(t.len(), 101, "0 to 0.1 s every 1 ms");
-    let zero = spacearm(&[
-        "reproduce",
-        "--out",
-        &root.path().join("zero").to_string_lossy(),
-        "--record-every",
-        "0",
-    ]);
-    assert_eq!(zero.status.code(), Some(2));
-    assert!(
-        stderr(&zero).contains("--record-every 0"),
-        "{}",
-        stderr(&zero)
-    );
-    let odd = spacearm(&[
-        "reproduce",
-        "--out",
-        &root.path().join("odd").to_string_lossy(),
-        "--record-every",
-        "15",
-    ]);
-    assert_eq!(odd.status.code(), Some(2));
-    assert!(
-        stderr(&odd)
-            .contains("--record-every 15: expected a whole multiple of case1's record.every = 10"),
-        "{}",
-        stderr(&odd)
-    );
-    assert!(!root.path().join("odd").exists());
+    for (every, message) in [
+        (0, "--record-every 0"),
+        (
+            15,
+            "--record-every 15: expected a whole multiple of case1's record.every = 10",
+        ),
+    ] {
+        let out = root.path().join(format!("every-{every}"));
+        let options = Options {
+            record_every: Some(every),
+            ..Options::default()
+        };
+        let e = reproduce_into(&out, &options).unwrap_err();
+        assert!(bad_input(&e, message), "{e:#}");
+        assert!(!out.exists());
+    }
 }
 
 #[test]
-fn bad_input_exits_with_2() {
+fn a_duration_that_is_not_a_positive_number_is_bad_input() {
     let root = tempfile::tempdir().unwrap();
-    let d = root.path().join("r");
-    for bad in ["-1", "0", "nan"] {
-        let out = spacearm(&[
-            "reproduce",
-            "--out",
-            &d.to_string_lossy(),
-            "--duration",
-            bad,
-        ]);
-        assert_eq!(
-            out.status.code(),
-            Some(2),
-            "--duration {bad}: {}",
-            stderr(&out)
+    let dir = root.path().join("r");
+    for bad in [-1.0, 0.0, f64::NAN, f64::INFINITY] {
+        let e = reproduce_into(&dir, &short(bad)).unwrap_err();
+        assert!(
+            bad_input(&e, "expected a positive number of seconds"),
+            "--duration {bad}: {e:#}"
         );
+        assert!(!dir.exists());
     }
-    // A directory that holds something else is not overwritten.
-    let other = root.path().join("other");
-    std::fs::create_dir_all(&other).unwrap();
-    std::fs::write(other.join("precious.txt"), "keep").unwrap();
-    let out = spacearm(&[
-        "reproduce",
-        "--out",
-        &other.to_string_lossy(),
-        "--duration",
-        "0.2",
-        "--no-sensitivity",
-        "-q",
-    ]);
-    assert_ne!(out.status.code(), Some(0));
-    assert_eq!(
-        std::fs::read_to_string(other.join("precious.txt")).unwrap(),
-        "keep"
-    );
 }

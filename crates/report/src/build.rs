@@ -11,16 +11,16 @@ use spacearm_sim::scenario::CheckedScenario;
 
 use spacearm_sim::PaperReading;
 
-use super::CaseDef;
-use super::compare::{self, Claim, Outcomes, Verdict};
-use super::document::{FigureEntry, Report, Section, VerdictCounts};
-use super::metric::Metric;
-use super::paper::{self, Column};
-use super::readings;
-use super::robustness;
-use super::sensitivity::{self, FactorResult};
-use super::settings;
+use crate::CaseDef;
+use crate::compare::{self, Claim, Outcomes, Verdict};
+use crate::document::{FigureEntry, Report, Section, VerdictCounts};
 use crate::figures::figure_svg;
+use crate::metric::Metric;
+use crate::paper::{self, Column};
+use crate::readings;
+use crate::robustness;
+use crate::sensitivity::{self, FactorResult};
+use crate::settings;
 
 /// The preset the sensitivity grid varies.
 pub const SENSITIVITY_PRESET: &str = "case3";
@@ -397,7 +397,7 @@ fn figures(input: &Inputs, outcomes: &Outcomes, sections: &mut Vec<Section>) -> 
             ),
             command: format!(
                 "Reproduce alone: `{}`",
-                super::run_command(f.preset, input.duration)
+                crate::run_command(f.preset, input.duration)
             ),
             file: format!("figures/fig{:02}-{}.svg", f.number, f.stem),
             svg,
@@ -579,7 +579,7 @@ pub fn build(input: &Inputs) -> Result<Report> {
                         "{}{reading} ({:.2} s wall; `{}`)",
                         c.outcome.description,
                         c.wall_time,
-                        super::run_command(c.def.name, input.duration)
+                        crate::run_command(c.def.name, input.duration)
                     ),
                 )
             })

@@ -3,8 +3,8 @@
 
 use std::fmt::Write as _;
 
-use super::compare::TextTable;
-use super::{Report, Section};
+use crate::compare::TextTable;
+use crate::{Report, Section};
 
 /// Escapes text for HTML.
 pub fn escape(s: &str) -> String {
@@ -207,7 +207,7 @@ pub fn html(report: &Report) -> String {
     let _ = write!(
         o,
         "<header class=\"top\"><h1>Reproducing Mei et al. 2026 with spacearm</h1><p class=\"sub\">{}</p><p class=\"sub\">{}</p></header>",
-        inline(super::paper::PAPER),
+        inline(crate::paper::PAPER),
         inline(&report.settings_line())
     );
     o.push_str("<nav class=\"toc\"><a href=\"#summary\">Summary</a><a href=\"#tables\">Tables</a><a href=\"#figures\">Figures</a><a href=\"#sensitivity\">Sensitivity</a><a href=\"#robustness\">Robustness</a><a href=\"#differences\">Where this differs</a><a href=\"#cases\">Cases and files</a></nav>");
@@ -281,7 +281,7 @@ pub fn html(report: &Report) -> String {
 pub fn markdown(report: &Report) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "# Reproducing Mei et al. 2026 with spacearm\n");
-    let _ = writeln!(o, "{}\n\n{}\n", super::paper::PAPER, report.settings_line());
+    let _ = writeln!(o, "{}\n\n{}\n", crate::paper::PAPER, report.settings_line());
     let _ = writeln!(
         o,
         "## Summary: the paper's claims against our runs\n\n**{}.** {}\n",

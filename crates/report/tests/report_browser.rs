@@ -17,7 +17,8 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{content, spacearm, stderr};
+use common::{content, reproduce_into, short};
+use spacearm_report::Options;
 
 fn required() -> bool {
     std::env::var("SPACEARM_REQUIRE_BROWSER").is_ok_and(|v| v == "1")
@@ -86,15 +87,11 @@ fn report_renders_in_headless_chromium() {
     };
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("report");
-    let out = spacearm(&[
-        "reproduce",
-        "--out",
-        &dir.to_string_lossy(),
-        "--duration",
-        "1",
-        "-q",
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    let options = Options {
+        quiet: true,
+        ..short(1.0)
+    };
+    reproduce_into(&dir, &options).unwrap();
     let index = dir.join("index.html").canonicalize().unwrap();
     let url = format!("file://{}", index.display());
 

@@ -11,14 +11,14 @@ use spacearm_sim::overrides::{Override, apply_all};
 use spacearm_sim::source::scenario_tree;
 use spacearm_sim::sweep::{Sweep, SweepResult, SweepSpec, metric_column, percentile, run_runs};
 
-use super::compare::{Outcomes, TextTable};
-use super::window_for;
-use crate::error::InputError;
+use crate::compare::{Outcomes, TextTable};
 use crate::sweep_figures::{SweepFigure, sweep_figures};
+use crate::window_for;
+use spacearm_sim::InputError;
 
 /// The study's sweep file, as shipped in `examples/` (one definition for the README's full study
 /// and the report's smaller one).
-pub const SWEEP_FILE: &str = include_str!("../../../../examples/sweep-robust.toml");
+pub const SWEEP_FILE: &str = include_str!("../../../examples/sweep-robust.toml");
 
 /// The example's path, for the commands the report prints.
 pub const SWEEP_PATH: &str = "examples/sweep-robust.toml";

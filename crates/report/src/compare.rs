@@ -5,8 +5,8 @@ use std::collections::BTreeMap;
 use spacearm_sim::PaperReading;
 use spacearm_sim::run::ScenarioOutcome;
 
-use super::metric::{Metric, MetricText, improvements, overall, percent};
-use super::paper::{Overall, PaperTable, Printed};
+use crate::metric::{Metric, MetricText, improvements, overall, percent};
+use crate::paper::{Overall, PaperTable, Printed};
 
 /// A rendered table: a title, a note, a header and rows of text cells.
 #[derive(Clone, Debug, Default)]
@@ -747,7 +747,7 @@ mod tests {
 
     /// Table 4's printed claim (NFTSMC-WNN over NFTSMC, convergence time) and its label names.
     fn table4() -> (&'static PaperTable, &'static Printed) {
-        let t = crate::report::paper::table(4).unwrap();
+        let t = crate::paper::table(4).unwrap();
         (t, &t.printed[0])
     }
 
@@ -888,7 +888,7 @@ mod tests {
     /// Without any runs every claim of every table is "not comparable".
     #[test]
     fn with_no_runs_nothing_is_judged() {
-        use crate::report::paper::TABLES;
+        use crate::paper::TABLES;
         for t in &TABLES {
             let r = compare_table(t, &Outcomes::new());
             assert!(!r.claims.is_empty(), "Table {}", t.number);
@@ -918,7 +918,7 @@ mod tests {
 
     #[test]
     fn every_table_names_its_convention() {
-        use crate::report::paper::TABLES;
+        use crate::paper::TABLES;
         for t in &TABLES {
             let how = table_convention(t).expect("a printed overall figure");
             assert!(

@@ -3,7 +3,7 @@
 
 use spacearm_sim::PaperReading;
 
-use super::compare::{self, Claim, TextTable, Verdict};
+use crate::compare::{self, Claim, TextTable, Verdict};
 
 /// A block of the report after the summary.
 #[derive(Clone, Debug)]

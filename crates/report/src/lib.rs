@@ -1,10 +1,20 @@
-//! `spacearm reproduce`: every case of the repository's `docs/SPEC.md` §6 (Cases 1 and 2 under
-//! both readings of the paper's reference, §2.3), the paper's Tables 2, 3, 4, 6, 7, 8 rebuilt
-//! with ours beside them, a verdict per claim, Figs. 3–16, a sensitivity grid and the list of
-//! choices where this differs from the paper, as one HTML page (`index.html`, opens from disk),
-//! `report.md`, CSV tables and every case's ordinary result folder.
+//! # spacearm-report
 //!
-//! Layout of the output directory:
+//! The reproduction of Mei et al. (2026) and every figure of spacearm, as a library: the
+//! `spacearm` binary's `reproduce`, `run` and `sweep` commands and the Python package call it.
+//!
+//! - **Figures** ([`plots`]): one [`plots::Figure`] API (panels of lines, box plots or heatmap
+//!   cells, drawn with plotters and the bundled DejaVu Sans font) for every figure:
+//!   a run's standard plots ([`figures`], [`spatial_figures`]), a sweep's box plots, CDFs, line
+//!   plots and heatmaps ([`sweep_figures`]) and the report's sensitivity charts.
+//! - **The report**: `reproduce` runs every case of the repository's `docs/SPEC.md` §6 (Cases 1
+//!   and 2 under both readings of the paper's reference, §2.3), rebuilds the paper's Tables 2, 3,
+//!   4, 6, 7, 8 with ours beside them, gives a verdict per claim, draws Figs. 3–16, a sensitivity
+//!   grid and a robustness study, and lists the choices where this differs from the paper, as one
+//!   HTML page (`index.html`, opens from disk), `report.md`, CSV tables and every case's ordinary
+//!   result folder.
+//!
+//! Layout of the report's output directory:
 //!
 //! ```text
 //! index.html  report.md
@@ -16,22 +26,27 @@
 //! ```
 //!
 //! The seams: [`reproduce`] only orchestrates (check the inputs, run the cases with progress
-//! logging, run the [`sensitivity`] grid and the [`robustness`] study, build, write). [`build()`] is a pure function from
-//! the cases' outcomes and the sensitivity results to a [`Report`] value (tables, claims,
-//! findings, figures as SVG text, prose about our settings from [`settings`]); [`write()`] puts
-//! that value on disk atomically, with [`render`] turning it into HTML and Markdown. Every paper
-//! number and the list of figures live in [`paper`].
+//! logging, run the [`sensitivity`] grid and the [`robustness`] study, build, write). [`build()`]
+//! is a pure function from the cases' outcomes and the sensitivity results to a [`Report`] value
+//! (tables, claims, findings, figures as SVG text, prose about our settings from [`settings`],
+//! read from the scenarios' typed configurations); [`write()`] puts that value on disk
+//! atomically, with [`render`] turning it into HTML and Markdown. The paper's cases, every paper
+//! number and the list of its figures live in [`paper`].
 
 pub mod build;
 pub mod compare;
 pub mod document;
+pub mod figures;
 pub mod metric;
 pub mod paper;
+pub mod plots;
 pub mod readings;
 pub mod render;
 pub mod robustness;
 pub mod sensitivity;
 pub mod settings;
+pub mod spatial_figures;
+pub mod sweep_figures;
 pub mod write;
 
 use std::io::Write;
@@ -44,10 +59,9 @@ use spacearm_sim::run::run_scenario;
 use spacearm_sim::scenario::CheckedScenario;
 use toml::Value;
 
-use crate::error::{EXIT_FAILURE, InputError};
-use spacearm_sim::PaperReading;
 use spacearm_sim::overrides::{Override, apply_all};
 use spacearm_sim::source::{check_tree, scenario_tree};
+use spacearm_sim::{InputError, PaperReading};
 
 pub use build::{Case, Inputs, build};
 pub use document::{FigureEntry, Report, Section};
@@ -282,9 +296,11 @@ fn run_robustness(opts: &Options) -> Result<robustness::Study> {
     Ok(study)
 }
 
-/// Runs everything and writes the report into `out`. Returns the exit status (1 if a run
-/// stopped early; the report is still written).
-pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result<u8> {
+/// Runs everything and writes the report into `out_dir`; returns the report written. Runs that
+/// stopped early are listed in its [`Report::stopped`] (the report is written all the same).
+/// Bad options or an `out_dir` that holds something other than an earlier report are
+/// [`InputError`]s in the error's chain.
+pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result<Report> {
     let scenarios = scenarios(opts)?;
     if !opts.quiet {
         writeln!(
@@ -332,12 +348,5 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
             out_dir.join("index.html").display()
         )?;
     }
-    if !report.stopped.is_empty() {
-        eprintln!(
-            "spacearm: run(s) stopped early: {}",
-            report.stopped.join(", ")
-        );
-        return Ok(EXIT_FAILURE);
-    }
-    Ok(0)
+    Ok(report)
 }

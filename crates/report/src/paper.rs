@@ -11,7 +11,7 @@
 //! text, the figures and the case and plot of ours that stands for each, and the few other
 //! numbers the report's prose quotes. Nothing outside this module writes a paper number.
 
-use super::metric::Metric;
+use crate::metric::Metric;
 
 /// The paper, cited.
 pub const PAPER: &str = "Mei, Zheng, Ai, Xiong, Zhu, Fu: “Adaptive Nonsingular Fast Terminal \

@@ -5,7 +5,7 @@
 use spacearm_sim::metrics::CoordinateMetrics;
 pub use spacearm_sim::metrics::Metric;
 
-use super::paper::Overall;
+use crate::paper::Overall;
 
 /// How the report names and prints a [`Metric`].
 pub trait MetricText: Copy {
@@ -80,7 +80,7 @@ pub fn percent(v: Option<f64>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::paper::TABLES;
+    use crate::paper::TABLES;
 
     /// The paper's own overall percentages follow from its own tables with the stated conventions.
     #[test]
@@ -118,7 +118,7 @@ mod tests {
     /// and follow from the paper's own values.
     #[test]
     fn cited_figures_follow_from_the_papers_values() {
-        use crate::report::paper::{CITED_MEAN, CITED_TOTALS, table};
+        use crate::paper::{CITED_MEAN, CITED_TOTALS, table};
         for (list, how) in [
             (&CITED_MEAN[..], Overall::MeanOfCoordinates),
             (&CITED_TOTALS[..], Overall::OfTotals),

@@ -6,11 +6,11 @@
 use spacearm_sim::PaperReading;
 use spacearm_sim::scenario::CheckedScenario;
 
-use super::build::{Inputs, case2_claim, convergence, seconds, slashed};
-use super::compare::{self, Claim, Outcomes, TIE_PERCENT, TextTable, Verdict};
-use super::document::Section;
-use super::metric::Metric;
-use super::paper::{self, PaperTable};
+use crate::build::{Inputs, case2_claim, convergence, seconds, slashed};
+use crate::compare::{self, Claim, Outcomes, TIE_PERCENT, TextTable, Verdict};
+use crate::document::Section;
+use crate::metric::Metric;
+use crate::paper::{self, PaperTable};
 
 /// The paper table shown under both readings.
 pub const TABLE: u8 = 2;

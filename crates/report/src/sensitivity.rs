@@ -9,9 +9,9 @@ use spacearm_sim::overrides::Override;
 use spacearm_sim::sweep::RunPlan;
 use spacearm_sim::sweep::{SweepResult, run_sweep_plans};
 
-use super::compare::TextTable;
-use super::metric::{Metric, MetricText, percent};
-use super::paper::Overall;
+use crate::compare::TextTable;
+use crate::metric::{Metric, MetricText, percent};
+use crate::paper::Overall;
 
 /// One factor: its name, the keys it changes together, and its levels (one value per key).
 #[derive(Clone, Debug)]
@@ -149,13 +149,13 @@ pub fn run(base: &Table, factors: Vec<Factor>, jobs: Option<usize>) -> Result<Ve
         for r in 0..plans.len() {
             let wnn_t = values(&sweep, r, "NFTSMC-WNN", "convergence_time");
             let nft_t = values(&sweep, r, "NFTSMC", "convergence_time");
-            convergence.push(super::metric::overall(
+            convergence.push(crate::metric::overall(
                 Metric::ConvergenceTime,
                 Overall::MeanOfCoordinates,
                 &wnn_t,
                 &nft_t,
             ));
-            rmse.push(super::metric::overall(
+            rmse.push(crate::metric::overall(
                 Metric::Rmse,
                 Overall::OfTotals,
                 &values(&sweep, r, "NFTSMC-WNN", "rmse"),
@@ -217,7 +217,7 @@ pub fn table(results: &[FactorResult]) -> TextTable {
 }
 
 fn esc(s: &str) -> String {
-    super::render::escape(s)
+    crate::render::escape(s)
 }
 
 /// A small SVG line chart of the two improvements against the factor's levels.
