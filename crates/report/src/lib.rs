@@ -61,73 +61,12 @@ use toml::Value;
 
 use spacearm_sim::overrides::{Override, apply_all};
 use spacearm_sim::source::{check_tree, scenario_tree};
-use spacearm_sim::{InputError, PaperReading};
+use spacearm_sim::InputError;
 
 pub use build::{Case, Inputs, build};
 pub use document::{FigureEntry, Report, Section};
-pub use paper::PAPER;
+pub use paper::{CASES, CaseDef, PAPER, case_def};
 pub use write::write;
-
-/// One case the report runs: the folder under `cases/`, the preset and the reading of the
-/// paper's reference it runs under.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct CaseDef {
-    /// The case's name: its folder under `cases/` and its key among the outcomes.
-    pub name: &'static str,
-    /// The built-in preset it runs.
-    pub preset: &'static str,
-    /// The reading of the paper's reference (docs/SPEC.md §2.3); the preset's own (the
-    /// default) unless `reference.reading` is overridden.
-    pub reading: PaperReading,
-}
-
-const fn default_case(preset: &'static str) -> CaseDef {
-    CaseDef {
-        name: preset,
-        preset,
-        reading: PaperReading::Literal,
-    }
-}
-
-/// The cases the report runs, in order (docs/SPEC.md §6): every preset under the default
-/// (literal) reading of the reference, then Cases 1 and 2 again under the zero-velocity reading,
-/// the only cases whose tables the report shows under both.
-pub const CASES: [CaseDef; 8] = [
-    default_case("case1"),
-    default_case("case1-hosmc"),
-    default_case("case1-params"),
-    default_case("case2"),
-    default_case("case3"),
-    default_case("case4"),
-    CaseDef {
-        name: "case1-zero-velocity",
-        preset: "case1",
-        reading: PaperReading::ZeroVelocity,
-    },
-    CaseDef {
-        name: "case2-zero-velocity",
-        preset: "case2",
-        reading: PaperReading::ZeroVelocity,
-    },
-];
-
-/// The case of this name.
-pub fn case_def(name: &str) -> Option<&'static CaseDef> {
-    CASES.iter().find(|c| c.name == name)
-}
-
-impl CaseDef {
-    /// The `--set` overrides that make this case from its preset (none for the default reading).
-    pub fn overrides(&self) -> Vec<Override> {
-        if self.reading == PaperReading::default() {
-            return Vec::new();
-        }
-        vec![Override {
-            key: "reference.reading".into(),
-            value: Value::String(self.reading.name().into()),
-        }]
-    }
-}
 
 /// Options of `spacearm reproduce`.
 #[derive(Clone, Debug, Default)]

@@ -8,7 +8,7 @@
 use anyhow::{Context, Result};
 use spacearm_sim::metrics::Metric;
 use spacearm_sim::overrides::{Override, apply_all};
-use spacearm_sim::source::scenario_tree;
+use spacearm_sim::source::{check_tree, scenario_tree};
 use spacearm_sim::sweep::{Sweep, SweepResult, SweepSpec, metric_column, percentile, run_runs};
 
 use crate::compare::{Outcomes, TextTable};
@@ -62,11 +62,7 @@ pub fn run(duration: &[Override], jobs: Option<usize>) -> Result<Study> {
     spec.runs = Some(RUNS);
     let mut base = scenario_tree(&spec.scenario)?;
     apply_all(&mut base, duration).map_err(|e| InputError::new(format!("{e:#}")))?;
-    let seconds = base
-        .get("sim")
-        .and_then(|s| s.get("duration"))
-        .and_then(|d| d.as_float())
-        .unwrap_or(20.0);
+    let seconds = check_tree(base.clone(), &spec.scenario)?.sim().duration;
     let sweep = Sweep::new(&spec, base).map_err(|e| anyhow::anyhow!("{SWEEP_PATH}: {e}"))?;
     let all: Vec<usize> = (0..sweep.len()).collect();
     let rows = run_runs(&sweep, &all, jobs, &|_| Ok(())).context("the robustness study")?;

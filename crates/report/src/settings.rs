@@ -1,9 +1,13 @@
 //! Text about our settings, generated from the scenarios that ran (the built-in presets, with
 //! any `--duration` override applied): every number these sentences state is read from a
-//! checked scenario or from its controllers' configurations (as the TOML tables `spacearm show`
-//! prints), so changing a preset changes the report's words. Paper numbers come from
-//! [`super::paper`]. Pure functions of their inputs.
+//! checked scenario or from its controllers' typed configurations ([`ControllerConfig`] and the
+//! parts it holds), so changing a preset changes the report's words. Paper numbers come from
+//! [`crate::paper`]. Pure functions of their inputs.
 
+use spacearm_control::{
+    BoundaryKind, BoundaryLayer, ControllerConfig, NetworkParams, ObserverParams, PerCoordinate,
+    RateLaw,
+};
 use spacearm_sim::scenario::CheckedScenario;
 use spacearm_sim::trajectory::Trajectory;
 use spacearm_sim::{Integrator, PaperReading};
@@ -69,60 +73,87 @@ fn distinct(values: impl IntoIterator<Item = String>) -> Vec<String> {
     out
 }
 
-/// A TOML value as text: numbers as [`num`], lists as `[a, b]`.
-fn text(v: Option<&Value>) -> String {
+/// A number, or [`UNSET`].
+fn opt(v: Option<f64>) -> String {
+    v.map_or(UNSET.into(), num)
+}
+
+/// A per-coordinate value as the scenario file writes it: one number, or `[a, b, c]`.
+fn per(v: &PerCoordinate) -> String {
+    match v.as_slice() {
+        [one] => num(*one),
+        all => list(all),
+    }
+}
+
+/// A value of a configuration rendered as a TOML value, for the keys listed by name (numbers as
+/// [`num`], lists as `[a, b]`).
+fn text(v: &Value) -> String {
     match v {
-        Some(Value::Float(x)) => num(*x),
-        Some(Value::Integer(i)) => i.to_string(),
-        Some(Value::String(s)) => s.clone(),
-        Some(Value::Array(a)) => format!(
-            "[{}]",
-            a.iter()
-                .map(|x| text(Some(x)))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-        Some(other) => other.to_string(),
-        None => UNSET.into(),
+        Value::Float(x) => num(*x),
+        Value::Integer(i) => i.to_string(),
+        Value::String(s) => s.clone(),
+        Value::Array(a) => format!("[{}]", a.iter().map(text).collect::<Vec<_>>().join(", ")),
+        other => other.to_string(),
     }
 }
 
-/// The value at a dotted `path` of a table.
-fn at<'a>(t: &'a Table, path: &str) -> Option<&'a Value> {
-    let mut parts = path.split('.');
-    let mut v = t.get(parts.next()?)?;
-    for p in parts {
-        v = v.as_table()?.get(p)?;
-    }
-    Some(v)
-}
-
-/// The feedback controllers of a scenario as `(label, kind, configuration table)`.
-fn configs(s: &CheckedScenario) -> Vec<(&str, &'static str, Table)> {
+/// The feedback controllers of a scenario (every entry but open loop).
+fn feedback(s: &CheckedScenario) -> impl Iterator<Item = &ControllerConfig> {
     s.controllers()
         .iter()
-        .filter(|c| c.controller.kind() != "open_loop")
-        .filter_map(|c| {
-            Table::try_from(c.controller)
-                .ok()
-                .map(|t| (c.label.as_str(), c.controller.kind(), t))
-        })
-        .collect()
+        .map(|c| &c.controller)
+        .filter(|c| !matches!(c, ControllerConfig::OpenLoop(_)))
 }
 
-/// The configuration table of the first controller of `kind` in `preset`.
-fn config(cases: &[Case], preset: &str, kind: &str) -> Option<Table> {
-    configs(scenario(cases, preset)?)
-        .into_iter()
-        .find(|(_, k, _)| *k == kind)
-        .map(|(_, _, t)| t)
+/// What `pick` takes from the first feedback controller of case `name` it accepts.
+fn first_config<'a, T>(
+    cases: &'a [Case], name: &str, pick: impl Fn(&'a ControllerConfig) -> Option<T>,
+) -> Option<T> {
+    feedback(scenario(cases, name)?).find_map(pick)
 }
 
-fn scenario<'a>(cases: &'a [Case], preset: &str) -> Option<&'a CheckedScenario> {
+fn scenario<'a>(cases: &'a [Case], name: &str) -> Option<&'a CheckedScenario> {
     cases
         .iter()
-        .find(|c| c.def.name == preset)
+        .find(|c| c.def.name == name)
         .map(|c| &c.scenario)
+}
+
+/// A rate law's switching gain `eps`, where it has one, and its switching function.
+fn rate(law: &RateLaw) -> (Option<f64>, BoundaryLayer) {
+    match law {
+        RateLaw::Constant(l) => (Some(l.eps), l.boundary),
+        RateLaw::Exponential(l) => (Some(l.eps), l.boundary),
+        RateLaw::Power(l) => (None, l.boundary),
+    }
+}
+
+/// A controller's switching gain `eps` and its switching function, where its reaching law has
+/// them (super-twisting has no `eps`; a kind without a reaching law has neither).
+fn reaching(c: &ControllerConfig) -> (Option<f64>, Option<BoundaryLayer>) {
+    use ControllerConfig as C;
+    let (eps, boundary) = match c {
+        C::Nftsmc(c) => (Some(c.reaching.eps), c.reaching.boundary),
+        C::NftsmcDo(c) => (Some(c.reaching.eps), c.reaching.boundary),
+        C::NftsmcWnn(c) => (Some(c.reaching.eps), c.reaching.boundary),
+        C::NftsmcRbf(c) => (Some(c.reaching.eps), c.reaching.boundary),
+        C::Hosmc(c) => (None, c.reaching.boundary),
+        C::Tsmc(c) => rate(&c.reaching),
+        C::FastTsmc(c) => rate(&c.reaching),
+        C::NonsingularTsmc(c) => rate(&c.reaching),
+        _ => return (None, None),
+    };
+    (eps, Some(boundary))
+}
+
+/// The name of a switching function, as scenario files write it.
+fn boundary_name(kind: BoundaryKind) -> &'static str {
+    match kind {
+        BoundaryKind::Sign => "sign",
+        BoundaryKind::Sat => "sat",
+        BoundaryKind::Tanh => "tanh",
+    }
 }
 
 /// The integrator's name in prose.
@@ -187,14 +218,11 @@ pub fn settings_line(cases: &[Case], duration: Option<f64>) -> String {
     format!("Every case of docs/SPEC.md §6{again}, duration {d}, {steps}.")
 }
 
-/// The `reaching.eps` of every controller of `scenarios` that has one, once each.
+/// The switching gain `eps` of every controller of `scenarios` that has one, once each.
 fn eps_values<'a>(scenarios: impl IntoIterator<Item = &'a CheckedScenario>) -> String {
-    let all = scenarios.into_iter().flat_map(|s| {
-        configs(s)
-            .into_iter()
-            .filter_map(|(_, _, t)| at(&t, "reaching.eps").map(|v| text(Some(v))))
-            .collect::<Vec<_>>()
-    });
+    let all = scenarios
+        .into_iter()
+        .flat_map(|s| feedback(s).filter_map(|c| reaching(c).0.map(num)));
     let v = distinct(all);
     if v.is_empty() {
         UNSET.into()
@@ -209,12 +237,13 @@ pub fn sensitivity_baseline(cases: &[Case], preset: &str) -> String {
     let Some(s) = scenario(cases, preset) else {
         return UNSET.into();
     };
-    let boundary = distinct(configs(s).iter().filter_map(|(_, _, t)| {
-        let kind = text(at(t, "reaching.boundary.kind"));
-        let phi = at(t, "reaching.boundary.phi").and_then(Value::as_float);
-        at(t, "reaching.boundary").map(|_| match phi {
-            Some(phi) if kind != "sign" && phi > 0.0 => format!("{kind}, phi = {}", num(phi)),
-            _ => kind,
+    let boundary = distinct(feedback(s).filter_map(|c| {
+        let b = reaching(c).1?;
+        let kind = boundary_name(b.kind);
+        Some(if b.kind != BoundaryKind::Sign && b.phi > 0.0 {
+            format!("{kind}, phi = {}", num(b.phi))
+        } else {
+            kind.to_string()
         })
     }));
     format!(
@@ -356,11 +385,7 @@ fn initial_sentence(first: &CheckedScenario, case2: Option<&CheckedScenario>) ->
 }
 
 /// `[-1, 0, 1]` as `{−1, 0, 1}^3` and its node count.
-fn grid(centres: Option<&Value>) -> (String, String) {
-    let levels: Vec<f64> = centres
-        .and_then(Value::as_array)
-        .map(|a| a.iter().filter_map(Value::as_float).collect())
-        .unwrap_or_default();
+fn grid(levels: &[f64]) -> (String, String) {
     if levels.is_empty() {
         return (UNSET.into(), UNSET.into());
     }
@@ -371,32 +396,33 @@ fn grid(centres: Option<&Value>) -> (String, String) {
     )
 }
 
-fn wnn_sentence(wnn: Option<&Table>) -> String {
-    let get = |k: &str| wnn.and_then(|t| t.get(k));
-    let (grid, nodes) = grid(get("centres"));
-    let weights = match get("initial_weights") {
-        Some(Value::Array(_)) => format!("`{}_i`", text(get("initial_weights"))),
-        other => format!("`{}`", text(other)),
+fn wnn_sentence(wnn: Option<&NetworkParams>) -> String {
+    let (grid, nodes) = grid(wnn.map_or(&[], |w| w.centres.as_slice()));
+    let weights = match wnn.map(|w| &w.initial_weights) {
+        Some(w) if w.len() > 1 => format!("`{}_i`", per(w)),
+        other => format!("`{}`", other.map_or(UNSET.into(), per)),
     };
     format!(
         "WNN **[choice]**: one network per coordinate with input `(e_i, edot_i, s_i)`, {nodes} \
          nodes on the grid `{grid}`, dilation {}; initial weights {weights} on every node of \
          coordinate i (**[choice of reading]** of Table 5); `N_hat(0) = {}`, `nN = {}` **[choice]**.",
-        text(get("dilation")),
-        text(get("n_hat_initial")),
-        text(get("n_learning_rate"))
+        opt(wnn.map(|w| w.dilation)),
+        wnn.map_or(UNSET.into(), |w| per(&w.n_hat_initial)),
+        opt(wnn.map(|w| w.n_learning_rate))
     )
 }
 
-fn rbf_sentence(wnn: Option<&Table>, rbf: Option<&Table>) -> String {
+fn rbf_sentence(wnn: Option<&NetworkParams>, rbf: Option<&NetworkParams>) -> String {
     match (wnn, rbf) {
         (Some(w), Some(r)) if w == r => "NFTSMC-RBF: the same as the WNN with a Gaussian basis, \
              same centres, width, rates and initial weights."
             .into(),
         (_, Some(r)) => format!(
             "NFTSMC-RBF: the WNN's structure with a Gaussian basis and its own network: {}.",
-            r.iter()
-                .map(|(k, v)| format!("`{k} = {}`", text(Some(v))))
+            Table::try_from(r)
+                .unwrap_or_default()
+                .iter()
+                .map(|(k, v)| format!("`{k} = {}`", text(v)))
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
@@ -404,13 +430,14 @@ fn rbf_sentence(wnn: Option<&Table>, rbf: Option<&Table>) -> String {
     }
 }
 
-fn observer_sentence(observer: Option<&Table>) -> String {
-    let gain = match observer.and_then(|t| at(t, "observer.gain")) {
-        Some(Value::Array(_)) => {
-            let v = text(observer.and_then(|t| at(t, "observer.gain")));
-            format!("diag({})", v.trim_start_matches('[').trim_end_matches(']'))
-        }
-        other => format!("{} I", text(other)),
+fn observer_sentence(observer: Option<&ObserverParams>) -> String {
+    let gain = match observer.map(|o| o.gain.as_slice()) {
+        Some([one]) => format!("{} I", num(*one)),
+        Some(all) => format!(
+            "diag({})",
+            all.iter().map(|&g| num(g)).collect::<Vec<_>>().join(", ")
+        ),
+        None => format!("{UNSET} I"),
     };
     format!(
         "NFTSMC-DO **[choice]**: Chen-type lumped-uncertainty observer, `L = {gain}`, `Gamma_hat(0) = 0`."
@@ -445,21 +472,24 @@ fn variants_text(s: Option<&CheckedScenario>) -> String {
     let Some(s) = s else {
         return UNSET.into();
     };
-    let tables = configs(s);
-    let Some((_, _, first)) = tables.first() else {
+    // Each configuration as the TOML table `spacearm show` prints, to name its changed keys.
+    let tables: Vec<Table> = feedback(s)
+        .filter_map(|c| Table::try_from(c).ok())
+        .collect();
+    let Some(first) = tables.first() else {
         return UNSET.into();
     };
     let mut base = Vec::new();
     leaves(first, "", &mut base);
     // (changed keys, values in order of the variants)
     let mut groups: Vec<(String, Vec<String>)> = Vec::new();
-    for (_, _, t) in tables.iter().skip(1) {
+    for t in tables.iter().skip(1) {
         let mut mine = Vec::new();
         leaves(t, "", &mut mine);
         let changed: Vec<(&str, String)> = mine
             .iter()
             .filter(|(k, v)| base.iter().find(|(b, _)| b == k).map(|(_, bv)| bv) != Some(v))
-            .map(|(k, v)| (key_name(k), text(Some(v))))
+            .map(|(k, v)| (key_name(k), text(v)))
             .collect();
         let values = distinct(changed.iter().map(|(_, v)| v.clone()));
         let (key, value) = match values.as_slice() {
@@ -507,17 +537,30 @@ pub fn differences(cases: &[Case]) -> Vec<String> {
     let Some(first) = cases.first().map(|c| &c.scenario) else {
         return Vec::new();
     };
-    let get = |t: &Option<Table>, path: &str| text(t.as_ref().and_then(|t| at(t, path)));
-    let wnn = config(cases, "case3", "nftsmc_wnn");
-    let rbf = config(cases, "case4", "nftsmc_rbf");
-    let wnn4 = config(cases, "case4", "nftsmc_wnn");
-    let hosmc = config(cases, "case1-hosmc", "hosmc");
-    let tsmc = config(cases, "case1", "nonsingular_tsmc");
-    let exponent = tsmc
-        .as_ref()
-        .and_then(|t| at(t, "surface.exponent"))
-        .and_then(Value::as_float)
-        .map_or(UNSET.into(), frac);
+    use ControllerConfig as C;
+    let wnn = |case| {
+        first_config(cases, case, |c| match c {
+            C::NftsmcWnn(c) => Some(&c.wnn),
+            _ => None,
+        })
+    };
+    let rbf = first_config(cases, "case4", |c| match c {
+        C::NftsmcRbf(c) => Some(&c.rbf),
+        _ => None,
+    });
+    let observer = first_config(cases, "case4", |c| match c {
+        C::NftsmcDo(c) => Some(&c.observer),
+        _ => None,
+    });
+    let hosmc = first_config(cases, "case1-hosmc", |c| match c {
+        C::Hosmc(c) => Some(&c.reaching),
+        _ => None,
+    });
+    let tsmc = first_config(cases, "case1", |c| match c {
+        C::NonsingularTsmc(c) => Some(c),
+        _ => None,
+    });
+    let exponent = tsmc.map_or(UNSET.into(), |t| frac(t.surface.exponent));
     let main = scenario(cases, "case3").unwrap_or(first);
     let (sim, m) = (main.sim(), main.metrics());
     let window_end = if m.window_end == sim.duration {
@@ -534,21 +577,18 @@ pub fn differences(cases: &[Case]) -> Vec<String> {
             "Uncertainty bound `rho = a0 + a1 |e| + a2 |edot|`, elementwise **[choice]**; switching gain `eps = {}` **[choice]**.",
             eps_values(cases.iter().map(|c| &c.scenario))
         ),
-        wnn_sentence(wnn.as_ref().and_then(|t| t.get("wnn")).and_then(Value::as_table)),
-        rbf_sentence(
-            wnn4.as_ref().and_then(|t| t.get("wnn")).and_then(Value::as_table),
-            rbf.as_ref().and_then(|t| t.get("rbf")).and_then(Value::as_table),
-        ),
-        observer_sentence(config(cases, "case4", "nftsmc_do").as_ref()),
+        wnn_sentence(wnn("case3")),
+        rbf_sentence(wnn("case4"), rbf),
+        observer_sentence(observer),
         format!(
             "HOSMC **[choice]**: super-twisting on the same surface, `k1 = {}`, `k2 = {}`.",
-            get(&hosmc, "reaching.k1"),
-            get(&hosmc, "reaching.k2")
+            opt(hosmc.map(|h| h.k1)),
+            opt(hosmc.map(|h| h.k2))
         ),
         format!(
             "Case 1 \"TSMC\" **[choice]**: the nonsingular TSMC of Feng, Yu and Man (2002) with `beta = {}`, `p/q = {exponent}`, `eta = {}`; the paper's ref. [{}] is not specified further.",
-            get(&tsmc, "surface.beta"),
-            get(&tsmc, "reaching.eps"),
+            opt(tsmc.map(|t| t.surface.beta)),
+            opt(tsmc.and_then(|t| rate(&t.reaching).0)),
             paper::TSMC_REFERENCE
         ),
         format!(
@@ -642,22 +682,51 @@ mod tests {
             key: key.into(),
             value,
         };
+        let float = Value::Float;
+        let dt = || set("sim.dt", float(5e-5));
         let cases = cases(|preset| match preset {
-            "case3" => vec![set(
-                "controllers.NFTSMC-WNN.wnn.dilation",
-                Value::Float(3.0),
-            )],
-            "case4" => vec![
-                set("controllers.NFTSMC-WNN.wnn.dilation", Value::Float(3.0)),
-                set("controllers.NFTSMC-RBF.rbf.dilation", Value::Float(3.0)),
-                set("controllers.NFTSMC-DO.observer.gain", Value::Float(40.0)),
+            "case3" => vec![
+                set("controllers.NFTSMC-WNN.wnn.dilation", float(3.0)),
+                set("controllers.NFTSMC-WNN.wnn.initial_weights", float(0.3)),
+                set(
+                    "controllers.*.reaching.boundary.kind",
+                    Value::String("sat".into()),
+                ),
+                set("controllers.*.reaching.boundary.phi", float(0.01)),
             ],
-            _ => vec![set("sim.dt", Value::Float(5e-5))],
+            "case4" => vec![
+                set("controllers.NFTSMC-WNN.wnn.dilation", float(3.0)),
+                set("controllers.NFTSMC-RBF.rbf.dilation", float(4.0)),
+                set(
+                    "controllers.NFTSMC-DO.observer.gain",
+                    Value::Array(vec![float(50.0), float(40.0), float(30.0)]),
+                ),
+            ],
+            "case1" => vec![dt(), set("controllers.TSMC.reaching.eps", float(0.7))],
+            "case1-hosmc" => vec![dt(), set("controllers.HOSMC.reaching.k1", float(12.0))],
+            _ => vec![dt()],
         });
         let text = differences(&cases).join("\n");
         assert!(text.contains("dilation 3;"), "{text}");
-        assert!(text.contains("`L = 40 I`"), "{text}");
+        assert!(
+            text.contains("initial weights `0.3` on every node"),
+            "{text}"
+        );
+        assert!(text.contains("`L = diag(50, 40, 30)`"), "{text}");
+        assert!(text.contains("`eta = 0.7`"), "{text}");
+        assert!(text.contains("`k1 = 12`, `k2 = 20`"), "{text}");
+        assert!(
+            text.contains(
+                "NFTSMC-RBF: the WNN's structure with a Gaussian basis and its own network: "
+            ),
+            "the RBF's network differs from the WNN's: {text}"
+        );
+        assert!(text.contains("switching gain `eps = 0.5 / 0.7`"), "{text}");
         assert!(settings_line(&cases, None).contains("dt = 5e-5 s, control period = 1e-4 s"));
+        assert_eq!(
+            sensitivity_baseline(&cases, "case3"),
+            "dt = 1e-4 s, eps = 0.5, sat, phi = 0.01, kappa = 0.8"
+        );
     }
 
     #[test]
