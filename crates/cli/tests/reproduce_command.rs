@@ -46,12 +46,16 @@ fn bad_input_exits_with_2_before_running() {
     let d = root.path().join("r");
     for (args, message) in [
         (
-            &["--duration", "-1"][..],
+            &["--duration=-1"][..],
             "--duration -1: expected a positive number of seconds",
         ),
         (
             &["--duration", "nan"],
             "--duration NaN: expected a positive number of seconds",
+        ),
+        (
+            &["--duration", "0"],
+            "--duration 0: expected a positive number of seconds",
         ),
         (&["--record-every", "0"], "--record-every 0"),
         (

@@ -454,7 +454,7 @@ fn robustness_sections(input: &Inputs, findings: &mut Vec<String>, sections: &mu
     sections.push(Section::Table(robustness::table(study, &rows)));
 }
 
-fn sensitivity_sections(input: &Inputs, sections: &mut Vec<Section>) {
+fn sensitivity_sections(input: &Inputs, sections: &mut Vec<Section>) -> Result<()> {
     let duration = input
         .cases
         .iter()
@@ -475,7 +475,7 @@ fn sensitivity_sections(input: &Inputs, sections: &mut Vec<Section>) {
         }],
     });
     let Some(results) = input.sensitivity else {
-        return;
+        return Ok(());
     };
     for r in results {
         sections.push(Section::Figure(FigureEntry {
@@ -492,11 +492,12 @@ fn sensitivity_sections(input: &Inputs, sections: &mut Vec<Section>) {
             ),
             command: format!("Tables: `sensitivity/{}/runs.csv`.", r.factor.name),
             file: format!("figures/sensitivity-{}.svg", r.factor.name),
-            svg: sensitivity::chart(r),
+            svg: sensitivity::chart(r)?,
             small: true,
         }));
     }
     sections.push(Section::Table(sensitivity::table(results)));
+    Ok(())
 }
 
 /// Builds the whole report from what ran. Fails only if a figure cannot be drawn.
@@ -546,7 +547,7 @@ pub fn build(input: &Inputs) -> Result<Report> {
         ));
     }
     figures(input, &outcomes, &mut sections)?;
-    sensitivity_sections(input, &mut sections);
+    sensitivity_sections(input, &mut sections)?;
     robustness_sections(input, &mut findings, &mut sections);
     sections.push(Section::Heading {
         id: "differences",

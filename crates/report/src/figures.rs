@@ -9,7 +9,7 @@ use anyhow::Result;
 use spacearm_sim::record::Signal;
 use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
 
-use crate::plots::{Figure, ImageFormat, Line, Panel, render, render_svg};
+use crate::plots::{Axis, Figure, GREY, ImageFormat, Line, Panel, render, render_svg};
 use crate::spatial_figures::write_spatial_figures;
 
 /// One figure to draw: file stem, title, the recorded signal and its unit, and its options.
@@ -110,22 +110,6 @@ fn label(prefix: &str, i: usize, unit: &str) -> String {
 fn with_figure<R>(
     outcome: &ScenarioOutcome, spec: &Spec, draw: impl FnOnce(&Figure) -> R,
 ) -> Option<R> {
-    // |e| needs owned data; keep it alive for the figure.
-    let mut abs_store: Vec<Vec<Vec<f64>>> = Vec::new();
-    if spec.log_abs {
-        for run in &outcome.runs {
-            abs_store.push(
-                (0..outcome.n)
-                    .map(|i| {
-                        run.series
-                            .signal(spec.signal, i)
-                            .map(|c| c.iter().map(|v| v.abs()).collect())
-                            .unwrap_or_default()
-                    })
-                    .collect(),
-            );
-        }
-    }
     let mut panels = Vec::new();
     for i in 0..outcome.n {
         let mut lines = Vec::new();
@@ -133,16 +117,16 @@ fn with_figure<R>(
             let (Some(t), Some(y)) = (run.series.time(), run.series.signal(spec.signal, i)) else {
                 continue;
             };
-            let y = match abs_store.get(r).and_then(|columns| columns.get(i)) {
-                Some(abs) if spec.log_abs => abs.as_slice(),
-                _ => y,
-            };
             lines.push(Line {
                 label: run.label.clone(),
-                t,
-                y,
+                x: t.into(),
+                y: if spec.log_abs {
+                    y.iter().map(|v| v.abs()).collect::<Vec<_>>().into()
+                } else {
+                    y.into()
+                },
                 colour: r,
-                dashed: false,
+                ..Line::default()
             });
         }
         if lines.is_empty() {
@@ -156,16 +140,26 @@ fn with_figure<R>(
             {
                 lines.push(Line {
                     label: "reference".into(),
-                    t: run.series.time().unwrap_or_default(),
-                    y: run.series.signal(Signal::QDesired, i).unwrap_or_default(),
-                    colour: 6,
+                    x: run.series.time().unwrap_or_default().into(),
+                    y: run
+                        .series
+                        .signal(Signal::QDesired, i)
+                        .unwrap_or_default()
+                        .into(),
+                    colour: GREY,
                     dashed: true,
+                    ..Line::default()
                 });
             }
         }
         panels.push(Panel {
-            y_label: label(spec.signal.prefix(), i, spec.unit),
+            x: Axis::labelled("t (s)"),
+            y: Axis {
+                log: spec.log_abs,
+                ..Axis::labelled(label(spec.signal.prefix(), i, spec.unit))
+            },
             lines,
+            ..Panel::default()
         });
     }
     if panels.is_empty() {
@@ -174,7 +168,7 @@ fn with_figure<R>(
     let figure = Figure {
         title: format!("{} — {}", outcome.name, spec.title),
         panels,
-        log_y: spec.log_abs,
+        ..Figure::default()
     };
     Some(draw(&figure))
 }

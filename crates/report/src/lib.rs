@@ -59,9 +59,9 @@ use spacearm_sim::run::run_scenario;
 use spacearm_sim::scenario::CheckedScenario;
 use toml::Value;
 
+use spacearm_sim::InputError;
 use spacearm_sim::overrides::{Override, apply_all};
 use spacearm_sim::source::{check_tree, scenario_tree};
-use spacearm_sim::InputError;
 
 pub use build::{Case, Inputs, build};
 pub use document::{FigureEntry, Report, Section};

@@ -1,32 +1,35 @@
-//! Publication-style line plots (SVG, optionally PNG) of recorded time series.
+//! Every figure of spacearm, as one value and one renderer: a [`Figure`] is a title, an optional
+//! caption and a set of [`Panel`]s (a column sharing the x axis, a row, or a grid), each with two
+//! [`Axis`]es and its marks: [`Line`]s (with markers, dashed, decimated), [`BoxPlot`]s and
+//! heatmap [`Cells`] on the figure's [`ColourBar`]. [`render`] writes a file (SVG or PNG, with
+//! the bundled font); [`render_svg`] returns the same SVG text in memory (the report inlines it).
 //!
-//! A [`Figure`] is a column of panels sharing the time axis, one per coordinate, each holding one
-//! line per controller (plus an optional dashed reference). Long series are decimated with a
-//! min/max envelope per pixel column, so chattering torques keep their true extent. [`render`]
-//! writes a file; [`render_svg`] returns the same SVG text in memory (the report inlines it).
+//! The renderer draws what every figure shares once: the title block, the axes, tick labels with
+//! as many digits as their spacing needs, category labels under an axis, the legend of a panel's
+//! labelled lines, the colour bar. Long series are decimated with a min/max envelope per pixel
+//! column, so chattering torques keep their true extent; a non-finite value is a gap in its line.
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use plotters::coord::Shift;
-use plotters::prelude::*;
 
-/// The bundled font for text layout and raster output (DejaVu Sans; licence in `assets/`).
-static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-/// The font family every figure draws its text in (the bundled font, once registered).
-pub(crate) const FAMILY: &str = "sans-serif";
+mod draw;
 
-/// Colour-blind-safe palette (Okabe–Ito), one colour per controller in order.
-pub(crate) const PALETTE: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(120, 120, 120),
-    RGBColor(240, 228, 66),
+/// Colour-blind-safe palette (Okabe–Ito), one colour per controller in order; index 6 is grey.
+const PALETTE: [(u8, u8, u8); 8] = [
+    (0, 114, 178),
+    (213, 94, 0),
+    (0, 158, 115),
+    (204, 121, 167),
+    (230, 159, 0),
+    (86, 180, 233),
+    (120, 120, 120),
+    (240, 228, 66),
 ];
+
+/// The palette's grey, for references and guides.
+pub const GREY: usize = 6;
 
 /// How many points per line survive decimation (min and max per bucket).
 const MAX_POINTS: usize = 1600;
@@ -50,48 +53,226 @@ impl ImageFormat {
     }
 }
 
-/// One line: a label (shown in the legend) and its samples.
-#[derive(Clone, Debug)]
+/// Points drawn on a line's samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Markers {
+    /// None: the line alone.
+    #[default]
+    None,
+    /// A dot on the first sample (where a path starts).
+    Start,
+    /// A dot on every sample (a few levels joined by a line).
+    Every,
+}
+
+/// One line: a label (shown in the legend when not empty) and its samples.
+#[derive(Clone, Debug, Default)]
 pub struct Line<'a> {
-    /// Legend label, e.g. the controller's label.
+    /// Legend label, e.g. the controller's label; empty: no legend entry.
     pub label: String,
-    /// Time samples (s), ascending.
-    pub t: &'a [f64],
-    /// Values, same length as `t`.
-    pub y: &'a [f64],
+    /// x values, e.g. time samples (s). Ascending values are decimated for drawing.
+    pub x: Cow<'a, [f64]>,
+    /// y values, one per x.
+    pub y: Cow<'a, [f64]>,
     /// Index into the palette (controllers keep their colour across figures).
     pub colour: usize,
-    /// Draw dashed (used for references).
+    /// Draw dashed and thin (references).
     pub dashed: bool,
+    /// Dots on the samples.
+    pub markers: Markers,
 }
 
-/// One panel: a y-axis label and its lines.
+/// One box of a box plot, at x = `at` (a category's position): the box from the first to the
+/// third quartile, the median, whiskers to `low` and `high`, the values beyond as circles.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BoxPlot {
+    /// Position on the x axis (category `k` is at `k`).
+    pub at: f64,
+    /// Index into the palette.
+    pub colour: usize,
+    /// First quartile.
+    pub q1: f64,
+    /// Median.
+    pub median: f64,
+    /// Third quartile.
+    pub q3: f64,
+    /// End of the lower whisker.
+    pub low: f64,
+    /// End of the upper whisker.
+    pub high: f64,
+    /// Values beyond the whiskers.
+    pub outliers: Vec<f64>,
+}
+
+/// Heatmap cells: cell `(a, b)` at x = `a`, y = `b` holds `values[a * rows + b]`, a position in
+/// `[0, 1]` on the figure's [`ColourBar`], or `None` (drawn grey with ×).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Cells {
+    /// Cells per column (the y axis's categories).
+    pub rows: usize,
+    /// The values, column by column.
+    pub values: Vec<Option<f64>>,
+}
+
+/// One axis of a panel.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Axis {
+    /// Description with units, e.g. `"q0 (rad)"`; empty: none.
+    pub label: String,
+    /// Logarithmic (values that are not positive are drawn at the axis's start).
+    pub log: bool,
+    /// The range shown; `None`: from the data (x: its extent, y: its extent with a margin).
+    pub range: Option<(f64, f64)>,
+    /// How many tick labels at most; `None`: plotters' default.
+    pub ticks: Option<usize>,
+    /// Category names at positions 0, 1, …, drawn in place of tick labels (a line break starts
+    /// a second line); the range is then `[-0.5, n - 0.5]`.
+    pub categories: Vec<String>,
+}
+
+impl Axis {
+    /// An axis described by `label`, everything else from the data.
+    pub fn labelled(label: impl Into<String>) -> Self {
+        Self {
+            label: label.into(),
+            ..Self::default()
+        }
+    }
+}
+
+/// Where a panel's legend goes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LegendAt {
+    /// The upper right corner.
+    #[default]
+    UpperRight,
+    /// The lower right corner (curves that rise to the right).
+    LowerRight,
+    /// In a row under the panel (small panels whose data fill them).
+    Below,
+}
+
+/// One panel: a title, two axes and its marks.
 #[derive(Clone, Debug, Default)]
 pub struct Panel<'a> {
-    /// Y-axis label with units, e.g. `"q0 (rad)"`.
-    pub y_label: String,
-    /// Lines drawn in this panel.
-    pub lines: Vec<Line<'a>>,
-}
-
-/// A figure: a title, a column of panels sharing the time axis, and a y scale.
-#[derive(Clone, Debug, Default)]
-pub struct Figure<'a> {
-    /// Title drawn at the top.
+    /// Title above the panel; empty: none.
     pub title: String,
-    /// Panels from top to bottom.
-    pub panels: Vec<Panel<'a>>,
-    /// Logarithmic y axis (non-positive values are clamped to the smallest positive value shown).
-    pub log_y: bool,
+    /// The horizontal axis.
+    pub x: Axis,
+    /// The vertical axis.
+    pub y: Axis,
+    /// Lines, drawn in order (the legend lists the labelled ones).
+    pub lines: Vec<Line<'a>>,
+    /// Box plots.
+    pub boxes: Vec<BoxPlot>,
+    /// Heatmap cells, drawn under everything else.
+    pub cells: Option<Cells>,
+    /// Where the legend goes.
+    pub legend: LegendAt,
+    /// Draw to scale: one unit of x as long as one unit of y (paths in space).
+    pub equal_aspect: bool,
 }
 
-/// Registers the bundled font under [`FAMILY`] (once; both backends lay text out with it).
-pub(crate) fn register_font() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        // The font is compiled in; registration only fails on a corrupt file, caught by tests.
-        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
-    });
+/// How a figure lays its panels out.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Arrangement {
+    /// One above the other, sharing the x axis (described under the last one).
+    #[default]
+    Column,
+    /// Side by side.
+    Row,
+    /// Rows of `columns` panels, filled row by row.
+    Grid {
+        /// Panels per row.
+        columns: usize,
+    },
+}
+
+/// The colour scale of a figure's heatmap cells (viridis from 0 to 1), drawn at its right with
+/// tick labels evenly spaced from the bottom (0) to the top (1).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ColourBar {
+    /// The tick labels, from 0 to 1.
+    pub ticks: Vec<String>,
+}
+
+/// A figure: a title, a caption, panels and how they are arranged.
+#[derive(Clone, Debug)]
+pub struct Figure<'a> {
+    /// Title drawn at the top: over the first panel of a column without a caption, else
+    /// left-aligned above the caption.
+    pub title: String,
+    /// Text under the title, wrapped to the figure's width; empty: none.
+    pub caption: String,
+    /// The panels, in reading order.
+    pub panels: Vec<Panel<'a>>,
+    /// How they are laid out.
+    pub arrangement: Arrangement,
+    /// Width (px).
+    pub width: u32,
+    /// Height of one row of panels (px).
+    pub panel_height: u32,
+    /// The colour scale of the cells, if any.
+    pub colour_bar: Option<ColourBar>,
+}
+
+impl Default for Figure<'_> {
+    /// An empty column of 900 px wide panels, 230 px high each.
+    fn default() -> Self {
+        Self {
+            title: String::new(),
+            caption: String::new(),
+            panels: Vec::new(),
+            arrangement: Arrangement::Column,
+            width: 900,
+            panel_height: 230,
+            colour_bar: None,
+        }
+    }
+}
+
+impl Figure<'_> {
+    /// Rows and columns of panels.
+    fn grid(&self) -> (usize, usize) {
+        let n = self.panels.len();
+        match self.arrangement {
+            Arrangement::Column => (n, 1),
+            Arrangement::Row => (1, n),
+            Arrangement::Grid { columns } => {
+                let columns = columns.clamp(1, n.max(1));
+                (n.div_ceil(columns), columns)
+            }
+        }
+    }
+
+    /// Is the title drawn over the first panel (a column without a caption)?
+    fn title_in_panel(&self) -> bool {
+        self.arrangement == Arrangement::Column && self.caption.is_empty()
+    }
+
+    /// The caption's lines, wrapped to the width.
+    fn caption_lines(&self) -> Vec<String> {
+        if self.caption.is_empty() {
+            return Vec::new();
+        }
+        wrap(&self.caption, (self.width as usize * 3 / 22).max(20))
+    }
+
+    /// The height of the title block (px): above the panels, or shared among them when the
+    /// title is drawn over the first one.
+    fn head(&self) -> u32 {
+        if self.title_in_panel() {
+            60
+        } else {
+            42 + 16 * self.caption_lines().len() as u32
+        }
+    }
+
+    /// Width and height (px).
+    fn size(&self) -> (u32, u32) {
+        let (rows, _) = self.grid();
+        (self.width, self.head() + self.panel_height * rows as u32)
+    }
 }
 
 /// Keeps the first, last, and per-bucket minimum and maximum of `(t, y)`, in time order.
@@ -131,7 +312,7 @@ pub fn decimate(t: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
 }
 
 /// A short tick label: powers of ten on log axes, up to four significant digits otherwise.
-pub(crate) fn tick_label(v: f64, log: bool) -> String {
+pub fn tick_label(v: f64, log: bool) -> String {
     if log {
         return format!("{v:.0e}");
     }
@@ -151,138 +332,47 @@ pub(crate) fn tick_label(v: f64, log: bool) -> String {
     }
 }
 
-fn y_range(figure: &Figure, panel: &Panel) -> (f64, f64) {
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for line in &panel.lines {
-        for &v in line.y.iter().filter(|v| v.is_finite()) {
-            if figure.log_y && v <= 0.0 {
-                continue;
+/// The range of `values` with a margin of 6 % of their span each side (5 % of their size when
+/// they are all equal; a unit range when there are none).
+pub fn padded(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = extent(values);
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    let span = hi - lo;
+    let pad = if span > 0.0 {
+        span * 0.06
+    } else {
+        hi.abs().max(1e-12) * 0.05
+    };
+    (lo - pad, hi + pad)
+}
+
+/// The smallest and largest finite value (infinite when there are none).
+fn extent(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        })
+}
+
+/// Greedy word wrap at `width` characters.
+pub fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split_whitespace() {
+        let line = lines.last_mut().expect("one line");
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            lines.push(word.to_string());
+        } else {
+            if !line.is_empty() {
+                line.push(' ');
             }
-            lo = lo.min(v);
-            hi = hi.max(v);
+            line.push_str(word);
         }
     }
-    if !lo.is_finite() || !hi.is_finite() {
-        return if figure.log_y {
-            (1e-12, 1.0)
-        } else {
-            (-1.0, 1.0)
-        };
-    }
-    if figure.log_y {
-        let lo = lo.max(hi * 1e-14).max(f64::MIN_POSITIVE);
-        (lo / 2.0, hi * 2.0)
-    } else {
-        let pad = ((hi - lo) * 0.06).max(1e-12 * hi.abs().max(1.0));
-        (lo - pad, hi + pad)
-    }
-}
-
-fn t_range(panel: &Panel) -> (f64, f64) {
-    let lo = panel
-        .lines
-        .iter()
-        .filter_map(|l| l.t.first())
-        .fold(f64::INFINITY, |a, &b| a.min(b));
-    let hi = panel
-        .lines
-        .iter()
-        .filter_map(|l| l.t.last())
-        .fold(f64::NEG_INFINITY, |a, &b| a.max(b));
-    if lo.is_finite() && hi > lo {
-        (lo, hi)
-    } else {
-        (0.0, 1.0)
-    }
-}
-
-fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>, figure: &Figure, panel: &Panel, caption: Option<&str>,
-    last: bool,
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    let (t0, t1) = t_range(panel);
-    let (y0, y1) = y_range(figure, panel);
-    let mut builder = ChartBuilder::on(area);
-    builder
-        .margin(8)
-        .margin_right(24)
-        .x_label_area_size(if last { 38 } else { 22 })
-        .y_label_area_size(78);
-    if let Some(c) = caption {
-        builder.caption(c, (FAMILY, 20));
-    }
-    macro_rules! body {
-        ($chart:expr, $clamp:expr) => {{
-            let mut chart = $chart;
-            let log_y = figure.log_y;
-            let y_ticks = move |v: &f64| tick_label(*v, log_y);
-            let x_ticks = |v: &f64| tick_label(*v, false);
-            let mut mesh = chart.configure_mesh();
-            mesh.y_desc(panel.y_label.as_str())
-                .y_label_formatter(&y_ticks)
-                .x_label_formatter(&x_ticks)
-                .label_style((FAMILY, 13))
-                .axis_desc_style((FAMILY, 14))
-                .light_line_style(RGBColor(235, 235, 235))
-                .bold_line_style(RGBColor(210, 210, 210));
-            if last {
-                mesh.x_desc("t (s)");
-            }
-            mesh.draw()?;
-            for line in &panel.lines {
-                let colour = PALETTE[line.colour % PALETTE.len()];
-                let style = ShapeStyle::from(&colour).stroke_width(if line.dashed { 1 } else { 2 });
-                let points: Vec<(f64, f64)> = decimate(line.t, line.y, MAX_POINTS)
-                    .into_iter()
-                    .filter(|p| p.1.is_finite())
-                    .map(|(t, y)| (t, $clamp(y)))
-                    .collect();
-                let series = if line.dashed {
-                    chart.draw_series(DashedLineSeries::new(points, 6, 4, style))?
-                } else {
-                    chart.draw_series(LineSeries::new(points, style))?
-                };
-                series.label(line.label.as_str()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
-                });
-            }
-            if panel.lines.iter().any(|l| !l.label.is_empty()) {
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .label_font((FAMILY, 13))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(RGBColor(190, 190, 190))
-                    .draw()?;
-            }
-        }};
-    }
-    if figure.log_y {
-        let chart = builder.build_cartesian_2d(t0..t1, (y0..y1).log_scale())?;
-        body!(chart, |y: f64| y.max(y0));
-    } else {
-        let chart = builder.build_cartesian_2d(t0..t1, y0..y1)?;
-        body!(chart, |y: f64| y);
-    }
-    Ok(())
-}
-
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    root.fill(&WHITE)?;
-    let areas = root.split_evenly((figure.panels.len(), 1));
-    for (i, (area, panel)) in areas.iter().zip(&figure.panels).enumerate() {
-        let caption = (i == 0).then_some(figure.title.as_str());
-        draw_panel(area, figure, panel, caption, i + 1 == figure.panels.len())?;
-    }
-    root.present()?;
-    Ok(())
+    lines
 }
 
 fn check(figure: &Figure) -> Result<(u32, u32)> {
@@ -290,19 +380,15 @@ fn check(figure: &Figure) -> Result<(u32, u32)> {
         bail!("figure '{}' has no panels", figure.title);
     }
     // Both backends lay text out with the font's metrics, so register it for SVG too.
-    register_font();
-    Ok((900, 60 + 230 * figure.panels.len() as u32))
+    draw::register_font();
+    Ok(figure.size())
 }
 
 /// Renders `figure` as SVG text, in memory (the bytes [`render`] writes for [`ImageFormat::Svg`]).
 pub fn render_svg(figure: &Figure) -> Result<String> {
     let size = check(figure)?;
     let mut svg = String::new();
-    draw(
-        SVGBackend::with_string(&mut svg, size).into_drawing_area(),
-        figure,
-    )
-    .with_context(|| format!("drawing '{}'", figure.title))?;
+    draw::svg(&mut svg, size, figure).with_context(|| format!("drawing '{}'", figure.title))?;
     Ok(svg)
 }
 
@@ -315,74 +401,10 @@ pub fn render(figure: &Figure, path: &Path, format: ImageFormat) -> Result<()> {
         }
         ImageFormat::Png => {
             let size = check(figure)?;
-            draw(BitMapBackend::new(path, size).into_drawing_area(), figure)
-                .with_context(|| format!("drawing {}", path.display()))
+            draw::png(path, size, figure).with_context(|| format!("drawing {}", path.display()))
         }
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn tick_labels_are_short() {
-        assert_eq!(tick_label(0.9999999999, true), "1e0");
-        assert_eq!(tick_label(1e-6, true), "1e-6");
-        assert_eq!(tick_label(0.5, false), "0.5");
-        assert_eq!(tick_label(20.0, false), "20");
-        assert_eq!(tick_label(-1500.0, false), "-1500");
-        assert_eq!(tick_label(1.25, false), "1.25");
-        assert_eq!(tick_label(0.0, false), "0");
-    }
-
-    #[test]
-    fn decimation_keeps_extremes_and_ends() {
-        let t: Vec<f64> = (0..10_000).map(|i| i as f64 * 1e-3).collect();
-        let mut y: Vec<f64> = t.iter().map(|t| t.sin()).collect();
-        y[4321] = 50.0;
-        y[777] = -50.0;
-        let d = decimate(&t, &y, 200);
-        assert!(d.len() <= 202, "{} points", d.len());
-        assert!(d.iter().any(|p| p.1 == 50.0));
-        assert!(d.iter().any(|p| p.1 == -50.0));
-        assert_eq!(d.first().unwrap().0, 0.0);
-        assert_eq!(d.last().unwrap().0, t[9999]);
-        assert!(d.windows(2).all(|w| w[0].0 <= w[1].0), "time order kept");
-    }
-
-    #[test]
-    fn renders_svg_and_png_with_text() {
-        let dir = tempfile::tempdir().unwrap();
-        let t: Vec<f64> = (0..5000).map(|i| i as f64 * 4e-3).collect();
-        let y: Vec<f64> = t.iter().map(|t| (-t).exp()).collect();
-        let fig = Figure {
-            title: "test figure".into(),
-            panels: vec![Panel {
-                y_label: "e0 (rad)".into(),
-                lines: vec![Line {
-                    label: "NFTSMC".into(),
-                    t: &t,
-                    y: &y,
-                    colour: 0,
-                    dashed: false,
-                }],
-            }],
-            log_y: true,
-        };
-        let svg = dir.path().join("f.svg");
-        render(&fig, &svg, ImageFormat::Svg).unwrap();
-        let text = std::fs::read_to_string(&svg).unwrap();
-        assert!(text.contains("<svg") && text.contains("test figure") && text.contains("NFTSMC"));
-        assert_eq!(render_svg(&fig).unwrap(), text, "in memory = on disk");
-        let png = dir.path().join("f.png");
-        render(&fig, &png, ImageFormat::Png).unwrap();
-        let bytes = std::fs::read(&png).unwrap();
-        assert_eq!(&bytes[1..4], b"PNG");
-        assert!(
-            bytes.len() > 5000,
-            "PNG has content ({} bytes)",
-            bytes.len()
-        );
-    }
-}
+mod tests;

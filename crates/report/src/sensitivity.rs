@@ -1,6 +1,7 @@
 //! One-factor-at-a-time sensitivity of the WNN's advantage in Case 3, through the sweep
 //! machinery: integration step, switching gain eps, boundary layer, nominal-model kappa and the
-//! floor `rho_min` on the WNN's estimate `rho_hat` (docs/SPEC.md §3.4).
+//! floor `rho_min` on the WNN's estimate `rho_hat` (docs/SPEC.md §3.4); a table, and a chart per
+//! factor.
 
 use anyhow::Result;
 use toml::{Table, Value};
@@ -12,6 +13,7 @@ use spacearm_sim::sweep::{SweepResult, run_sweep_plans};
 use crate::compare::TextTable;
 use crate::metric::{Metric, MetricText, percent};
 use crate::paper::Overall;
+use crate::plots::{Arrangement, Axis, Figure, GREY, LegendAt, Line, Markers, Panel, render_svg};
 
 /// One factor: its name, the keys it changes together, and its levels (one value per key).
 #[derive(Clone, Debug)]
@@ -216,127 +218,65 @@ pub fn table(results: &[FactorResult]) -> TextTable {
     }
 }
 
-fn esc(s: &str) -> String {
-    crate::render::escape(s)
-}
-
-/// A small SVG line chart of the two improvements against the factor's levels.
-pub fn chart(r: &FactorResult) -> String {
-    let (w, h) = (440.0, 280.0);
-    let (left, right, top, bottom) = (62.0, 16.0, 34.0, 58.0);
+/// A small chart of the two improvements against the factor's levels, with the zero line.
+pub fn chart(r: &FactorResult) -> Result<String> {
     let n = r.factor.levels.len();
-    let series: [(&str, &Vec<Option<f64>>, &str); 2] = [
-        ("convergence time", &r.convergence, "#0072b2"),
-        ("RMSE", &r.rmse, "#d55e00"),
-    ];
-    let finite: Vec<f64> = series
+    let series: [(&str, &Vec<Option<f64>>); 2] =
+        [("convergence time", &r.convergence), ("RMSE", &r.rmse)];
+    // The range holds zero and at least one percentage point, with a margin.
+    let finite = series
         .iter()
         .flat_map(|s| s.1.iter().flatten().copied())
-        .filter(|v| v.is_finite())
-        .collect();
-    let mut lo = finite.iter().copied().fold(0.0f64, f64::min);
-    let mut hi = finite.iter().copied().fold(0.0f64, f64::max);
+        .filter(|v| v.is_finite());
+    let (mut lo, mut hi) = finite.fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
     if hi - lo < 1.0 {
         lo -= 0.5;
         hi += 0.5;
     }
     let pad = (hi - lo) * 0.08;
-    lo -= pad;
-    hi += pad;
-    let x = |i: usize| left + (w - left - right) * (i as f64 + 0.5) / n.max(1) as f64;
-    let y = |v: f64| top + (h - top - bottom) * (hi - v) / (hi - lo);
-    let mut s = format!(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, sans-serif" font-size="12">"#
-    );
-    s.push_str(&format!(r#"<rect width="{w}" height="{h}" fill="white"/>"#));
-    s.push_str(&format!(
-        r#"<text x="{}" y="18" text-anchor="middle" font-size="13" font-weight="bold">WNN advantage vs {}</text>"#,
-        w / 2.0,
-        esc(r.factor.name)
-    ));
-    // y grid and ticks
-    let step = nice_step((hi - lo) / 5.0);
-    let mut t = (lo / step).ceil() * step;
-    while t <= hi {
-        let yy = y(t);
-        s.push_str(&format!(
-            r##"<line x1="{left}" x2="{}" y1="{yy:.1}" y2="{yy:.1}" stroke="{}" stroke-width="1"/><text x="{}" y="{:.1}" text-anchor="end">{}</text>"##,
-            w - right,
-            if t.abs() < step * 1e-6 { "#888" } else { "#e6e6e6" },
-            left - 6.0,
-            yy + 4.0,
-            trim(t)
-        ));
-        t += step;
-    }
-    s.push_str(&format!(
-        r#"<text transform="translate(16 {:.1}) rotate(-90)" text-anchor="middle">improvement (%)</text>"#,
-        top + (h - top - bottom) / 2.0
-    ));
-    for (i, (label, _)) in r.factor.levels.iter().enumerate() {
-        s.push_str(&format!(
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-            x(i),
-            h - bottom + 18.0,
-            esc(label)
-        ));
-    }
-    s.push_str(&format!(
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-        left + (w - left - right) / 2.0,
-        h - bottom + 38.0,
-        esc(r.factor.axis)
-    ));
-    for (k, (name, vals, colour)) in series.iter().enumerate() {
-        let pts: Vec<String> = vals
-            .iter()
-            .enumerate()
-            .filter_map(|(i, v)| {
-                v.filter(|v| v.is_finite())
-                    .map(|v| format!("{:.1},{:.1}", x(i), y(v)))
-            })
-            .collect();
-        if pts.len() > 1 {
-            s.push_str(&format!(
-                r#"<polyline fill="none" stroke="{colour}" stroke-width="2" points="{}"/>"#,
-                pts.join(" ")
-            ));
+    let levels: Vec<f64> = (0..n).map(|i| i as f64).collect();
+    let (left, right) = (-0.5, n.max(1) as f64 - 0.5);
+    let mut lines = vec![Line {
+        x: vec![left, right].into(),
+        y: vec![0.0, 0.0].into(),
+        colour: GREY,
+        dashed: true,
+        ..Line::default()
+    }];
+    lines.extend(series.iter().enumerate().map(|(k, (name, values))| {
+        Line {
+            label: (*name).to_string(),
+            x: levels.as_slice().into(),
+            y: values
+                .iter()
+                .map(|v| v.unwrap_or(f64::NAN))
+                .collect::<Vec<_>>()
+                .into(),
+            colour: k,
+            markers: Markers::Every,
+            ..Line::default()
         }
-        for p in &pts {
-            let (px, py) = p.split_once(',').unwrap_or(("0", "0"));
-            s.push_str(&format!(
-                r#"<circle cx="{px}" cy="{py}" r="3.5" fill="{colour}"/>"#
-            ));
-        }
-        let lx = left + 8.0 + k as f64 * 170.0;
-        s.push_str(&format!(
-            r#"<line x1="{lx}" x2="{}" y1="{}" y2="{}" stroke="{colour}" stroke-width="2"/><text x="{}" y="{}">{name}</text>"#,
-            lx + 18.0,
-            h - 8.0,
-            h - 8.0,
-            lx + 24.0,
-            h - 4.0
-        ));
-    }
-    s.push_str("</svg>");
-    s
-}
-
-fn nice_step(raw: f64) -> f64 {
-    let p = 10f64.powf(raw.abs().max(1e-9).log10().floor());
-    let m = raw / p;
-    p * if m < 1.5 {
-        1.0
-    } else if m < 3.5 {
-        2.0
-    } else if m < 7.5 {
-        5.0
-    } else {
-        10.0
-    }
-}
-
-fn trim(v: f64) -> String {
-    let t = format!("{v:.2}");
-    t.trim_end_matches('0').trim_end_matches('.').to_string()
+    }));
+    let figure = Figure {
+        title: format!("WNN advantage vs {}", r.factor.name),
+        panels: vec![Panel {
+            x: Axis {
+                categories: r.factor.levels.iter().map(|(l, _)| l.clone()).collect(),
+                ..Axis::labelled(r.factor.axis)
+            },
+            y: Axis {
+                range: Some((lo - pad, hi + pad)),
+                ticks: Some(6),
+                ..Axis::labelled("improvement (%)")
+            },
+            lines,
+            legend: LegendAt::Below,
+            ..Panel::default()
+        }],
+        arrangement: Arrangement::Row,
+        width: 440,
+        panel_height: 238,
+        ..Figure::default()
+    };
+    render_svg(&figure)
 }

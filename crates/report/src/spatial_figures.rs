@@ -4,12 +4,13 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
-use plotters::prelude::*;
+use anyhow::Result;
 use spacearm_sim::record::TimeSeries;
 use spacearm_sim::run::ScenarioOutcome;
 
-use crate::plots::{FAMILY, Figure, ImageFormat, Line, PALETTE, Panel, register_font, render};
+use crate::plots::{
+    Arrangement, Axis, Figure, ImageFormat, LegendAt, Line, Markers, Panel, render,
+};
 
 /// The rotation vector `θ = angle · axis` (rad) of a unit quaternion `(w, x, y, z)`: the base
 /// attitude relative to the world, as three numbers that read as angles for small rotations.
@@ -74,16 +75,18 @@ pub fn write_spatial_figures(
             .filter_map(|(r, run, rotation)| {
                 Some(Line {
                     label: run.label.clone(),
-                    t: run.series.time()?,
-                    y: &rotation[axis],
+                    x: run.series.time()?.into(),
+                    y: rotation[axis].as_slice().into(),
                     colour: *r,
-                    dashed: false,
+                    ..Line::default()
                 })
             })
             .collect();
         panels.push(Panel {
-            y_label: format!("base θ{name} (rad)"),
+            x: Axis::labelled("t (s)"),
+            y: Axis::labelled(format!("base θ{name} (rad)")),
             lines,
+            ..Panel::default()
         });
     }
     for name in ["x", "y", "z"] {
@@ -92,16 +95,18 @@ pub fn write_spatial_figures(
             .filter_map(|(r, run, _)| {
                 Some(Line {
                     label: run.label.clone(),
-                    t: run.series.time()?,
-                    y: run.series.column(&format!("base_{name}"))?,
+                    x: run.series.time()?.into(),
+                    y: run.series.column(&format!("base_{name}"))?.into(),
                     colour: *r,
-                    dashed: false,
+                    ..Line::default()
                 })
             })
             .collect();
         panels.push(Panel {
-            y_label: format!("base {name} (m)"),
+            x: Axis::labelled("t (s)"),
+            y: Axis::labelled(format!("base {name} (m)")),
             lines,
+            ..Panel::default()
         });
     }
     let figure = Figure {
@@ -110,7 +115,7 @@ pub fn write_spatial_figures(
             outcome.name
         ),
         panels,
-        log_y: false,
+        ..Figure::default()
     };
     let path = dir.join(format!("base_motion.{}", format.extension()));
     render(&figure, &path, format)?;
@@ -123,8 +128,7 @@ pub fn write_spatial_figures(
         .unwrap_or(0);
     for k in 0..effectors {
         let path = dir.join(format!("end_effector{k}_path.{}", format.extension()));
-        draw_path(outcome, k, &path, format)
-            .with_context(|| format!("drawing {}", path.display()))?;
+        render(&path_figure(outcome, k), &path, format)?;
         written.push(path);
     }
     Ok(written)
@@ -146,105 +150,56 @@ fn projection<'a>(outcome: &'a ScenarioOutcome, k: usize, a: &str, b: &str) -> P
         .collect()
 }
 
-/// Equal-aspect bounds of a projection with a margin: the path is drawn to scale.
-fn bounds(lines: &Projection<'_>, width: f64, height: f64) -> ((f64, f64), (f64, f64)) {
-    let range = |values: &mut dyn Iterator<Item = f64>| {
-        let (lo, hi) = values
-            .filter(|v| v.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                (lo.min(v), hi.max(v))
-            });
-        if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) }
-    };
-    let (x0, x1) = range(&mut lines.iter().flat_map(|l| l.2.iter().copied()));
-    let (y0, y1) = range(&mut lines.iter().flat_map(|l| l.3.iter().copied()));
-    // The larger span, per pixel, sets the scale of both axes; 5 % margin each side.
-    let per_pixel = ((x1 - x0) / width).max((y1 - y0) / height).max(1e-9) * 1.1;
-    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-    let (hx, hy) = (per_pixel * width / 2.0, per_pixel * height / 2.0);
-    ((cx - hx, cx + hx), (cy - hy, cy + hy))
-}
-
-fn draw_path(outcome: &ScenarioOutcome, k: usize, path: &Path, format: ImageFormat) -> Result<()> {
-    register_font();
-    let size = (900, 480);
-    match format {
-        ImageFormat::Svg => {
-            let mut svg = String::new();
-            draw_path_on(
-                SVGBackend::with_string(&mut svg, size).into_drawing_area(),
-                outcome,
-                k,
-            )?;
-            std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))
-        }
-        ImageFormat::Png => draw_path_on(
-            BitMapBackend::new(path, size).into_drawing_area(),
-            outcome,
-            k,
-        ),
-    }
-}
-
-fn draw_path_on<DB: DrawingBackend>(
-    root: DrawingArea<DB, plotters::coord::Shift>, outcome: &ScenarioOutcome, k: usize,
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    root.fill(&WHITE)?;
-    let root = root.titled(
-        &format!(
+/// End effector `k`'s path in two projections side by side, to scale, each controller's from a
+/// dot where it starts; the legend under the first (a path may pass through any corner).
+fn path_figure(outcome: &ScenarioOutcome, k: usize) -> Figure<'_> {
+    let views = [
+        ("x", "y", "seen from above"),
+        ("x", "z", "seen from the side"),
+    ];
+    let panels = views
+        .into_iter()
+        .enumerate()
+        .map(|(p, (a, b, view))| Panel {
+            title: format!("{view} ({a}–{b})"),
+            x: Axis {
+                ticks: Some(6),
+                ..Axis::labelled(format!("ee{k} {a} (m)"))
+            },
+            y: Axis {
+                ticks: Some(6),
+                ..Axis::labelled(format!("ee{k} {b} (m)"))
+            },
+            lines: projection(outcome, k, a, b)
+                .into_iter()
+                .map(|(r, label, x, y)| Line {
+                    label: if p == 0 {
+                        label.to_string()
+                    } else {
+                        String::new()
+                    },
+                    x: x.into(),
+                    y: y.into(),
+                    colour: r,
+                    markers: Markers::Start,
+                    ..Line::default()
+                })
+                .collect(),
+            equal_aspect: true,
+            legend: LegendAt::Below,
+            ..Panel::default()
+        })
+        .collect();
+    Figure {
+        title: format!(
             "{} — End effector ee{k}: path seen from above and from the side (m, world)",
             outcome.name
         ),
-        (FAMILY, 18),
-    )?;
-    let halves = root.split_evenly((1, 2));
-    for (area, (a, b)) in halves.iter().zip([("x", "y"), ("x", "z")]) {
-        let lines = projection(outcome, k, a, b);
-        let (xr, yr) = bounds(&lines, 360.0, 330.0);
-        let mut chart = ChartBuilder::on(area)
-            .margin(12)
-            .x_label_area_size(36)
-            .y_label_area_size(56)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-        chart
-            .configure_mesh()
-            .x_desc(format!("ee{k} {a} (m)"))
-            .y_desc(format!("ee{k} {b} (m)"))
-            .label_style((FAMILY, 12))
-            .axis_desc_style((FAMILY, 13))
-            .x_labels(6)
-            .y_labels(6)
-            .draw()?;
-        for (r, label, x, y) in &lines {
-            let colour = PALETTE[r % PALETTE.len()];
-            let points: Vec<(f64, f64)> = x
-                .iter()
-                .zip(y.iter())
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .map(|(x, y)| (*x, *y))
-                .collect();
-            if let Some(&start) = points.first() {
-                chart.draw_series(std::iter::once(Circle::new(start, 4, colour.filled())))?;
-            }
-            chart
-                .draw_series(LineSeries::new(points, colour.stroke_width(2)))?
-                .label(label.to_string())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK.mix(0.3))
-            .label_font((FAMILY, 12))
-            .draw()?;
+        panels,
+        arrangement: Arrangement::Row,
+        panel_height: 438,
+        ..Figure::default()
     }
-    root.present()?;
-    Ok(())
 }
 
 #[cfg(test)]

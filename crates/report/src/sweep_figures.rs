@@ -13,21 +13,23 @@
 //! and its error names the controller), when the metric is undefined for the run (a coordinate
 //! that never converged has no convergence time) or when it is not finite. Every figure's title
 //! block counts the failed runs and, per controller, what was left out. Where a level of a line
-//! or heatmap has several runs, the point is their median. Values spanning a factor of 30 or more,
-//! all positive, are drawn on a log scale.
+//! or heatmap has several runs, the point is their median. A panel's values (a line plot's levels,
+//! a heatmap's cells) spanning a factor of 30 or more, all positive, are drawn on a log scale
+//! (box plots then of their logarithms).
+//! Every figure is a [`Figure`] drawn by [`render_svg`], like every other figure of spacearm.
 
 use std::collections::HashMap;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use plotters::coord::Shift;
-use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use spacearm_sim::metrics::Metric;
 use spacearm_sim::sweep::{SweepResult, parse_metric_column, percentile, value_text};
 use toml::Value;
 
-use crate::plots::{FAMILY, PALETTE, register_font, tick_label};
+use crate::plots::{
+    Arrangement, Axis, BoxPlot, Cells as HeatCells, ColourBar, Figure, LegendAt, Line, Markers,
+    Panel, padded, render_svg, tick_label,
+};
 
 /// The subfolder of a sweep's output folder that holds its figures.
 pub const FIGURES_DIR: &str = "figures";
@@ -36,11 +38,8 @@ pub const FIGURES_DIR: &str = "figures";
 const MAX_LINE_LEVELS: usize = 500;
 const MAX_HEATMAP_LEVELS: usize = 40;
 
-/// Figure width (px) and the caption's wrapping width (characters).
+/// Figure width (px).
 const WIDTH: u32 = 1100;
-const CAPTION_CHARS: usize = 150;
-
-type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
 /// One figure of a sweep: its file stem, title, caption (what was left out) and SVG text.
 #[derive(Clone, Debug)]
@@ -118,6 +117,7 @@ impl Cell {
         cell
     }
 
+    /// The values, sorted, in the scale's units (logarithms on a log scale).
     fn sorted(&self, scale: Scale) -> Vec<f64> {
         let mut v: Vec<f64> = self.values.iter().map(|&(_, x)| scale.map(x)).collect();
         v.sort_by(f64::total_cmp);
@@ -194,7 +194,7 @@ fn caption(result: &SweepResult, layout: &Layout, cells: &Cells) -> String {
 }
 
 /// Linear or log10 axis, chosen from the data.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Scale {
     log: bool,
 }
@@ -212,36 +212,28 @@ impl Scale {
         }
     }
 
+    /// A value in the scale's units: its logarithm on a log scale.
     fn map(self, v: f64) -> f64 {
         if self.log { v.log10() } else { v }
     }
 
-    /// A tick label at `v` on an axis from `lo` to `hi` (mapped values), with as many digits
-    /// as the tick spacing needs.
-    fn tick(self, v: f64, lo: f64, hi: f64) -> String {
-        if self.log {
-            // Ticks less than a decade apart need a second digit to tell them apart.
-            return if (hi - lo).abs() >= 8.0 {
-                tick_label(10f64.powf(v), true)
-            } else {
-                format!("{:.1e}", 10f64.powf(v))
-            };
-        }
-        if v == 0.0 {
-            return "0".into();
-        }
-        let step = ((hi - lo) / 8.0).abs().max(f64::MIN_POSITIVE);
-        let magnitude = lo.abs().max(hi.abs());
-        if !(1e-3..1e5).contains(&magnitude) {
-            let digits = ((magnitude / step).log10().ceil() as i64).clamp(1, 6) as usize;
-            return format!("{v:.digits$e}");
-        }
-        let decimals = (-step.log10().floor() as i64).clamp(0, 10) as usize;
-        let text = format!("{v:.decimals$}");
-        if text.contains('.') {
-            text.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            text
+    /// A value back from the scale's units.
+    fn unmap(self, v: f64) -> f64 {
+        if self.log { 10f64.powf(v) } else { v }
+    }
+
+    /// The range of `values` with a margin in the scale's units (so a log axis pads by a
+    /// factor).
+    fn range(self, values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+        let (lo, hi) = padded(values.into_iter().map(|v| self.map(v)));
+        (self.unmap(lo), self.unmap(hi))
+    }
+
+    /// An axis of this scale described by the metric and its unit.
+    fn axis(self, metric: Metric) -> Axis {
+        Axis {
+            log: self.log,
+            ..Axis::labelled(self.describe(metric))
         }
     }
 
@@ -253,25 +245,6 @@ impl Scale {
             if self.log { ", log scale" } else { "" }
         )
     }
-}
-
-/// The range of `values` with a margin (a unit range when there are none).
-fn padded(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values {
-        lo = lo.min(v);
-        hi = hi.max(v);
-    }
-    if !(lo.is_finite() && hi.is_finite()) {
-        return (0.0, 1.0);
-    }
-    let span = hi - lo;
-    let pad = if span > 0.0 {
-        span * 0.06
-    } else {
-        hi.abs().max(1e-12) * 0.05
-    };
-    (lo - pad, hi + pad)
 }
 
 fn capitalised(s: &str) -> String {
@@ -289,30 +262,6 @@ fn coordinate_name(i: usize) -> String {
     }
 }
 
-/// Greedy word wrap at `width` characters.
-fn wrap(text: &str, width: usize) -> Vec<String> {
-    let mut lines = vec![String::new()];
-    for word in text.split_whitespace() {
-        let line = lines.last_mut().expect("one line");
-        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
-            lines.push(word.to_string());
-        } else {
-            if !line.is_empty() {
-                line.push(' ');
-            }
-            line.push_str(word);
-        }
-    }
-    lines
-}
-
-fn text_style(size: u32, h: HPos, v: VPos) -> TextStyle<'static> {
-    (FAMILY, size)
-        .into_font()
-        .color(&RGBColor(40, 40, 40))
-        .pos(Pos::new(h, v))
-}
-
 /// Shortens a level's text for an axis.
 fn short(text: &str) -> String {
     if text.chars().count() <= 12 {
@@ -323,214 +272,175 @@ fn short(text: &str) -> String {
     }
 }
 
-/// Draws a figure: the title and wrapped caption on top, then `body` below; returns the SVG.
-fn draw(
-    title: &str, caption: &str, body_height: u32, body: impl FnOnce(&Area, &Area) -> Result<()>,
-) -> Result<String> {
-    register_font();
-    let lines = wrap(caption, CAPTION_CHARS);
-    let head = 42 + 16 * lines.len() as u32;
-    let mut svg = String::new();
-    {
-        let root =
-            SVGBackend::with_string(&mut svg, (WIDTH, head + body_height)).into_drawing_area();
-        root.fill(&WHITE)?;
-        root.draw_text(title, &(FAMILY, 18).into_font().color(&BLACK), (14, 10))?;
-        for (k, line) in lines.iter().enumerate() {
-            root.draw_text(
-                line,
-                &text_style(12, HPos::Left, VPos::Top),
-                (14, 38 + 16 * k as i32),
-            )?;
-        }
-        let (_, rest) = root.split_vertically(head);
-        body(&root, &rest)?;
-        root.present()?;
-    }
-    Ok(svg)
+/// A figure of one row of panels, 1100 px wide, rendered.
+fn sweep_figure(
+    stem: String, title: String, caption: String, panels: Vec<Panel>, panel_height: u32,
+) -> Result<SweepFigure> {
+    let figure = Figure {
+        title,
+        caption,
+        panels,
+        arrangement: Arrangement::Row,
+        width: WIDTH,
+        panel_height,
+        ..Figure::default()
+    };
+    let svg = render_svg(&figure)?;
+    Ok(SweepFigure {
+        stem,
+        title: figure.title,
+        caption: figure.caption,
+        svg,
+    })
+}
+
+/// The scale of coordinate `i`'s panel: from every controller's values on it.
+fn panel_scale(cells: &Cells, i: usize) -> Scale {
+    Scale::for_values(cells.iter().flat_map(|c| c[i].values.iter().map(|v| v.1)))
+}
+
+/// The box plot of `sorted` (in the scale's units) at category `c`, in values.
+fn box_plot(c: usize, sorted: &[f64], scale: Scale) -> Option<BoxPlot> {
+    let (q1, median, q3) = (
+        percentile(sorted, 0.25)?,
+        percentile(sorted, 0.5)?,
+        percentile(sorted, 0.75)?,
+    );
+    let iqr = q3 - q1;
+    let low = sorted
+        .iter()
+        .copied()
+        .find(|&v| v >= q1 - 1.5 * iqr)
+        .unwrap_or(q1);
+    let high = sorted
+        .iter()
+        .rev()
+        .copied()
+        .find(|&v| v <= q3 + 1.5 * iqr)
+        .unwrap_or(q3);
+    let u = |v: f64| scale.unmap(v);
+    Some(BoxPlot {
+        at: c as f64,
+        colour: c,
+        q1: u(q1),
+        median: u(median),
+        q3: u(q3),
+        low: u(low),
+        high: u(high),
+        outliers: sorted
+            .iter()
+            .filter(|&&v| v < low || v > high)
+            .map(|&v| u(v))
+            .collect(),
+    })
 }
 
 /// Box plots of one metric: one panel per coordinate, one box per controller.
 fn box_figure(
     metric: Metric, layout: &Layout, cells: &Cells, runs: usize, caption: &str,
 ) -> Result<SweepFigure> {
-    let scale = Scale::for_values(
-        cells
-            .iter()
-            .flatten()
-            .flat_map(|c| c.values.iter().map(|v| v.1)),
-    );
-    let title = format!(
-        "{}: distribution over {runs} runs, per controller",
-        capitalised(metric.title())
-    );
     let k = layout.labels.len();
-    let svg = draw(&title, caption, 420, |root, body| {
-        for (i, area) in body.split_evenly((1, layout.n)).iter().enumerate() {
+    let panels = (0..layout.n)
+        .map(|i| {
+            let scale = panel_scale(cells, i);
             let data: Vec<Vec<f64>> = (0..k).map(|c| cells[c][i].sorted(scale)).collect();
-            let (lo, hi) = padded(data.iter().flatten().copied());
-            let mut chart = ChartBuilder::on(area)
-                .margin(10)
-                .margin_right(16)
-                .caption(coordinate_name(i), (FAMILY, 15))
-                .x_label_area_size(40)
-                .y_label_area_size(72)
-                .build_cartesian_2d(-0.5f64..(k as f64 - 0.5), lo..hi)?;
-            let ticks = move |v: &f64| scale.tick(*v, lo, hi);
-            chart
-                .configure_mesh()
-                .disable_x_mesh()
-                .x_labels(0)
-                .y_desc(scale.describe(metric))
-                .y_label_formatter(&ticks)
-                .label_style((FAMILY, 12))
-                .axis_desc_style((FAMILY, 13))
-                .light_line_style(RGBColor(238, 238, 238))
-                .bold_line_style(RGBColor(214, 214, 214))
-                .draw()?;
-            for (c, d) in data.iter().enumerate() {
-                let colour = PALETTE[c % PALETTE.len()];
-                let x = c as f64;
-                if let (Some(q1), Some(med), Some(q3)) =
-                    (percentile(d, 0.25), percentile(d, 0.5), percentile(d, 0.75))
-                {
-                    let iqr = q3 - q1;
-                    let low = d
-                        .iter()
-                        .copied()
-                        .find(|&v| v >= q1 - 1.5 * iqr)
-                        .unwrap_or(q1);
-                    let high = d
-                        .iter()
-                        .rev()
-                        .copied()
-                        .find(|&v| v <= q3 + 1.5 * iqr)
-                        .unwrap_or(q3);
-                    let half = 0.3;
-                    chart.draw_series([
-                        Rectangle::new([(x - half, q1), (x + half, q3)], colour.mix(0.3).filled()),
-                        Rectangle::new([(x - half, q1), (x + half, q3)], colour.stroke_width(2)),
-                    ])?;
-                    let stroke = colour.stroke_width(2);
-                    chart.draw_series([
-                        PathElement::new(vec![(x, q3), (x, high)], stroke),
-                        PathElement::new(vec![(x, q1), (x, low)], stroke),
-                        PathElement::new(vec![(x - 0.12, high), (x + 0.12, high)], stroke),
-                        PathElement::new(vec![(x - 0.12, low), (x + 0.12, low)], stroke),
-                        PathElement::new(
-                            vec![(x - half, med), (x + half, med)],
-                            BLACK.stroke_width(2),
-                        ),
-                    ])?;
-                    chart.draw_series(
-                        d.iter()
-                            .filter(|&&v| v < low || v > high)
-                            .map(|&v| Circle::new((x, v), 3, colour.stroke_width(1))),
-                    )?;
-                }
-                let (px, py) = chart.backend_coord(&(x, lo));
-                root.draw_text(
-                    &layout.labels[c],
-                    &text_style(11, HPos::Center, VPos::Top),
-                    (px, py + 6),
-                )?;
-                root.draw_text(
-                    &format!("n = {}", d.len()),
-                    &text_style(11, HPos::Center, VPos::Top),
-                    (px, py + 21),
-                )?;
+            Panel {
+                title: coordinate_name(i),
+                x: Axis {
+                    categories: (0..k)
+                        .map(|c| format!("{}\nn = {}", layout.labels[c], data[c].len()))
+                        .collect(),
+                    ..Axis::default()
+                },
+                y: Axis {
+                    range: Some(scale.range(data.iter().flatten().map(|&v| scale.unmap(v)))),
+                    ..scale.axis(metric)
+                },
+                boxes: (0..k)
+                    .filter_map(|c| box_plot(c, &data[c], scale))
+                    .collect(),
+                ..Panel::default()
             }
-        }
-        Ok(())
-    })?;
-    Ok(SweepFigure {
-        stem: format!("box-{}", metric.name()),
-        title,
-        caption: caption.to_string(),
-        svg,
-    })
+        })
+        .collect();
+    sweep_figure(
+        format!("box-{}", metric.name()),
+        format!(
+            "{}: distribution over {runs} runs, per controller",
+            capitalised(metric.title())
+        ),
+        caption.to_string(),
+        panels,
+        420,
+    )
 }
 
 /// Empirical CDFs of one metric over all runs: one panel per coordinate, one curve per controller.
 fn cdf_figure(
     metric: Metric, layout: &Layout, cells: &Cells, runs: usize, caption: &str,
 ) -> Result<SweepFigure> {
-    let scale = Scale::for_values(
-        cells
-            .iter()
-            .flatten()
-            .flat_map(|c| c.values.iter().map(|v| v.1)),
-    );
-    let title = format!(
-        "{}: empirical CDF over {runs} runs",
-        capitalised(metric.title())
-    );
-    let caption = format!("{caption} A curve ends below 1 by the share of runs it leaves out.");
     let k = layout.labels.len();
-    let svg = draw(&title, &caption, 400, |_, body| {
-        for (i, area) in body.split_evenly((1, layout.n)).iter().enumerate() {
-            let data: Vec<Vec<f64>> = (0..k).map(|c| cells[c][i].sorted(scale)).collect();
-            let (lo, hi) = padded(data.iter().flatten().copied());
-            let mut chart = ChartBuilder::on(area)
-                .margin(10)
-                .margin_right(16)
-                .caption(coordinate_name(i), (FAMILY, 15))
-                .x_label_area_size(40)
-                .y_label_area_size(56)
-                .build_cartesian_2d(lo..hi, 0f64..1.02)?;
-            let ticks = move |v: &f64| scale.tick(*v, lo, hi);
-            let fraction = |v: &f64| tick_label(*v, false);
-            chart
-                .configure_mesh()
-                .x_desc(scale.describe(metric))
-                .y_desc("fraction of runs")
-                .x_label_formatter(&ticks)
-                .y_label_formatter(&fraction)
-                .x_labels(5)
-                .label_style((FAMILY, 12))
-                .axis_desc_style((FAMILY, 13))
-                .light_line_style(RGBColor(238, 238, 238))
-                .bold_line_style(RGBColor(214, 214, 214))
-                .draw()?;
-            let total = runs.max(1) as f64;
-            for (c, d) in data.iter().enumerate() {
-                if d.is_empty() {
-                    continue;
-                }
-                let colour = PALETTE[c % PALETTE.len()];
-                let mut points = vec![(lo, 0.0)];
-                for (j, &v) in d.iter().enumerate() {
-                    points.push((v, j as f64 / total));
-                    points.push((v, (j + 1) as f64 / total));
-                }
-                points.push((hi, d.len() as f64 / total));
-                let series = chart.draw_series(LineSeries::new(points, colour.stroke_width(2)))?;
-                if i == 0 {
-                    series
-                        .label(layout.labels[c].as_str())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
-                        });
-                }
+    let total = runs.max(1) as f64;
+    let panels = (0..layout.n)
+        .map(|i| {
+            let scale = panel_scale(cells, i);
+            let data: Vec<Vec<f64>> = (0..k)
+                .map(|c| cells[c][i].sorted(Scale::default()))
+                .collect();
+            let (lo, hi) = scale.range(data.iter().flatten().copied());
+            let lines = data
+                .iter()
+                .enumerate()
+                .filter(|(_, d)| !d.is_empty())
+                .map(|(c, d)| {
+                    // A step up by one run's share at each value, from the axis's start to its end.
+                    let mut points = vec![(lo, 0.0)];
+                    for (j, &v) in d.iter().enumerate() {
+                        points.push((v, j as f64 / total));
+                        points.push((v, (j + 1) as f64 / total));
+                    }
+                    points.push((hi, d.len() as f64 / total));
+                    let (x, y): (Vec<f64>, Vec<f64>) = points.into_iter().unzip();
+                    Line {
+                        label: if i == 0 {
+                            layout.labels[c].clone()
+                        } else {
+                            String::new()
+                        },
+                        x: x.into(),
+                        y: y.into(),
+                        colour: c,
+                        ..Line::default()
+                    }
+                })
+                .collect();
+            Panel {
+                title: coordinate_name(i),
+                x: Axis {
+                    range: Some((lo, hi)),
+                    ticks: Some(5),
+                    ..scale.axis(metric)
+                },
+                y: Axis {
+                    range: Some((0.0, 1.02)),
+                    ..Axis::labelled("fraction of runs")
+                },
+                lines,
+                legend: LegendAt::LowerRight,
+                ..Panel::default()
             }
-            if i == 0 {
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::LowerRight)
-                    .label_font((FAMILY, 12))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(RGBColor(190, 190, 190))
-                    .draw()?;
-            }
-        }
-        Ok(())
-    })?;
-    Ok(SweepFigure {
-        stem: format!("cdf-{}", metric.name()),
-        title,
-        caption,
-        svg,
-    })
+        })
+        .collect();
+    sweep_figure(
+        format!("cdf-{}", metric.name()),
+        format!(
+            "{}: empirical CDF over {runs} runs",
+            capitalised(metric.title())
+        ),
+        format!("{caption} A curve ends below 1 by the share of runs it leaves out."),
+        panels,
+        400,
+    )
 }
 
 /// The levels of a sweep of one or two keys: each key's distinct values (ascending when all
@@ -631,7 +541,7 @@ fn line_figure(
         Scale::for_values(x.iter().copied())
     });
     let positions: Vec<f64> = match &xs {
-        Some(x) => x.iter().map(|&v| x_scale.map(v)).collect(),
+        Some(x) => x.clone(),
         None => (0..levels.len()).map(|l| l as f64).collect(),
     };
     let k = layout.labels.len();
@@ -647,100 +557,67 @@ fn line_figure(
                 .collect()
         })
         .collect();
-    let y_scale = Scale::for_values(points.iter().flatten().flatten().filter_map(|p| p.0));
-    let title = format!("{} against {key}", capitalised(metric.title()));
     let mut caption = caption.to_string();
     if points.iter().flatten().flatten().any(|p| p.1 > 1) {
         caption.push_str(" Each point is the median of the runs at its level.");
     }
     caption.push_str(" A level without a value is a gap.");
-    let svg = draw(&title, &caption, 400, |root, body| {
-        for (i, area) in body.split_evenly((1, layout.n)).iter().enumerate() {
-            let (x0, x1) = padded(positions.iter().copied());
-            let (y0, y1) = padded(
-                points
-                    .iter()
-                    .flat_map(|p| p[i].iter().filter_map(|v| v.0))
-                    .map(|v| y_scale.map(v)),
-            );
-            let mut chart = ChartBuilder::on(area)
-                .margin(10)
-                .margin_right(16)
-                .caption(coordinate_name(i), (FAMILY, 15))
-                .x_label_area_size(if xs.is_some() { 40 } else { 44 })
-                .y_label_area_size(72)
-                .build_cartesian_2d(x0..x1, y0..y1)?;
-            let x_ticks = move |v: &f64| x_scale.tick(*v, x0, x1);
-            let y_ticks = move |v: &f64| y_scale.tick(*v, y0, y1);
-            let mut mesh = chart.configure_mesh();
-            mesh.x_desc(format!(
-                "{}{}",
-                short_key(key),
-                if x_scale.log { " (log scale)" } else { "" }
-            ))
-            .y_desc(y_scale.describe(metric))
-            .x_label_formatter(&x_ticks)
-            .y_label_formatter(&y_ticks)
-            .x_labels(if xs.is_some() { 5 } else { 0 })
-            .label_style((FAMILY, 12))
-            .axis_desc_style((FAMILY, 13))
-            .light_line_style(RGBColor(238, 238, 238))
-            .bold_line_style(RGBColor(214, 214, 214));
-            mesh.draw()?;
-            for (c, p) in points.iter().enumerate() {
-                let colour = PALETTE[c % PALETTE.len()];
-                let mut segment: Vec<(f64, f64)> = Vec::new();
-                let mut segments = Vec::new();
-                for (l, v) in p[i].iter().enumerate() {
-                    match v.0 {
-                        Some(y) => segment.push((positions[l], y_scale.map(y))),
-                        None => segments.push(std::mem::take(&mut segment)),
-                    }
+    let x = Axis {
+        label: format!(
+            "{}{}",
+            short_key(key),
+            if x_scale.log { " (log scale)" } else { "" }
+        ),
+        log: x_scale.log,
+        range: xs
+            .as_ref()
+            .map(|_| x_scale.range(positions.iter().copied())),
+        ticks: Some(5),
+        categories: match xs {
+            Some(_) => Vec::new(),
+            None => levels.iter().map(|v| short(&value_text(v))).collect(),
+        },
+    };
+    let panels = (0..layout.n)
+        .map(|i| Panel {
+            title: coordinate_name(i),
+            x: x.clone(),
+            y: {
+                let medians = || points.iter().flat_map(|p| p[i].iter().filter_map(|v| v.0));
+                let y_scale = Scale::for_values(medians());
+                Axis {
+                    range: Some(y_scale.range(medians())),
+                    ..y_scale.axis(metric)
                 }
-                segments.push(segment);
-                for (s, seg) in segments.iter().filter(|s| !s.is_empty()).enumerate() {
-                    let series = chart.draw_series(LineSeries::new(
-                        seg.iter().copied(),
-                        colour.stroke_width(2),
-                    ))?;
-                    if i == 0 && s == 0 {
-                        series
-                            .label(layout.labels[c].as_str())
-                            .legend(move |(x, y)| {
-                                PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
-                            });
-                    }
-                    chart.draw_series(seg.iter().map(|&pt| Circle::new(pt, 3, colour.filled())))?;
-                }
-            }
-            if xs.is_none() {
-                for (l, level) in levels.iter().enumerate() {
-                    let (px, py) = chart.backend_coord(&(positions[l], y0));
-                    root.draw_text(
-                        &short(&value_text(level)),
-                        &text_style(12, HPos::Center, VPos::Top),
-                        (px, py + 6),
-                    )?;
-                }
-            }
-            if i == 0 {
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .label_font((FAMILY, 12))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(RGBColor(190, 190, 190))
-                    .draw()?;
-            }
-        }
-        Ok(())
-    })?;
-    Ok(SweepFigure {
-        stem: format!("line-{}", metric.name()),
-        title,
+            },
+            lines: (0..k)
+                .map(|c| Line {
+                    label: if i == 0 {
+                        layout.labels[c].clone()
+                    } else {
+                        String::new()
+                    },
+                    x: positions.as_slice().into(),
+                    y: points[c][i]
+                        .iter()
+                        .map(|v| v.0.unwrap_or(f64::NAN))
+                        .collect::<Vec<_>>()
+                        .into(),
+                    colour: c,
+                    markers: Markers::Every,
+                    ..Line::default()
+                })
+                .collect(),
+            ..Panel::default()
+        })
+        .collect();
+    sweep_figure(
+        format!("line-{}", metric.name()),
+        format!("{} against {key}", capitalised(metric.title())),
         caption,
-        svg,
-    })
+        panels,
+        400,
+    )
 }
 
 /// The last two steps of a key path (axis descriptions stay short).
@@ -751,23 +628,6 @@ fn short_key(key: &str) -> String {
     } else {
         format!("…{}", parts[parts.len() - 2..].join("."))
     }
-}
-
-/// Viridis, from five anchors, at `t` in `[0, 1]`.
-fn viridis(t: f64) -> RGBColor {
-    const ANCHORS: [(f64, f64, f64); 5] = [
-        (68.0, 1.0, 84.0),
-        (59.0, 82.0, 139.0),
-        (33.0, 145.0, 140.0),
-        (94.0, 201.0, 98.0),
-        (253.0, 231.0, 37.0),
-    ];
-    let x = t.clamp(0.0, 1.0) * (ANCHORS.len() - 1) as f64;
-    let i = (x.floor() as usize).min(ANCHORS.len() - 2);
-    let f = x - i as f64;
-    let (a, b) = (ANCHORS[i], ANCHORS[i + 1]);
-    let mix = |p: f64, q: f64| (p + f * (q - p)).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
 /// One metric over a grid of two keys: a panel per controller (rows) and coordinate (columns).
@@ -805,12 +665,6 @@ fn heatmap_figure(
             0.5
         }
     };
-    let title = format!(
-        "{} over {} × {}",
-        capitalised(metric.title()),
-        short_key(&keys[0]),
-        short_key(&keys[1])
-    );
     let mut caption = caption.to_string();
     if value.iter().flatten().flatten().any(|p| p.1 > 1) {
         caption.push_str(" Each cell is the median of its runs.");
@@ -826,92 +680,52 @@ fn heatmap_figure(
             .collect()
     };
     let (names_a, names_b) = (names(0), names(1));
-    let svg = draw(&title, &caption, 250 * k as u32, |root, body| {
-        let (panels, bar) = body.split_horizontally(WIDTH - 110);
-        for (p, area) in panels.split_evenly((k, layout.n)).iter().enumerate() {
-            let (c, i) = (p / layout.n, p % layout.n);
-            let mut chart = ChartBuilder::on(area)
-                .margin(8)
-                .caption(
-                    format!("{}, {}", layout.labels[c], coordinate_name(i)),
-                    (FAMILY, 13),
-                )
-                .x_label_area_size(34)
-                .y_label_area_size(78)
-                .build_cartesian_2d(-0.5f64..(la as f64 - 0.5), -0.5f64..(lb as f64 - 0.5))?;
-            chart
-                .configure_mesh()
-                .disable_mesh()
-                .x_labels(0)
-                .y_labels(0)
-                .x_desc(short_key(&keys[0]))
-                .y_desc(short_key(&keys[1]))
-                .axis_desc_style((FAMILY, 12))
-                .draw()?;
-            for a in 0..la {
-                for b in 0..lb {
-                    let (x, y) = (a as f64, b as f64);
-                    let corners = [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)];
-                    match value[c][i][a * lb + b].0 {
-                        Some(v) => {
-                            chart.draw_series([Rectangle::new(corners, viridis(t(v)).filled())])?;
-                        }
-                        None => {
-                            chart.draw_series([Rectangle::new(
-                                corners,
-                                RGBColor(225, 225, 225).filled(),
-                            )])?;
-                            chart.draw_series([Text::new(
-                                "×",
-                                (x, y),
-                                text_style(14, HPos::Center, VPos::Center),
-                            )])?;
-                        }
-                    }
-                }
-            }
-            for (a, name) in names_a.iter().enumerate() {
-                let (px, py) = chart.backend_coord(&(a as f64, -0.5));
-                root.draw_text(name, &text_style(10, HPos::Center, VPos::Top), (px, py + 3))?;
-            }
-            for (b, name) in names_b.iter().enumerate() {
-                let (px, py) = chart.backend_coord(&(-0.5, b as f64));
-                root.draw_text(
-                    name,
-                    &text_style(10, HPos::Right, VPos::Center),
-                    (px - 4, py),
-                )?;
-            }
+    // Five labels up the colour bar.
+    let bar: Vec<f64> = (0..=4)
+        .map(|q| scale.unmap(lo + q as f64 / 4.0 * (hi - lo)))
+        .collect();
+    let mut panels = Vec::new();
+    for (label, per_coordinate) in layout.labels.iter().zip(&value) {
+        for (i, medians) in per_coordinate.iter().enumerate() {
+            panels.push(Panel {
+                title: format!("{label}, {}", coordinate_name(i)),
+                x: Axis {
+                    categories: names_a.clone(),
+                    ..Axis::labelled(short_key(&keys[0]))
+                },
+                y: Axis {
+                    categories: names_b.clone(),
+                    ..Axis::labelled(short_key(&keys[1]))
+                },
+                cells: Some(HeatCells {
+                    rows: lb,
+                    values: medians.iter().map(|v| v.0.map(t)).collect(),
+                }),
+                ..Panel::default()
+            });
         }
-        // The colour bar.
-        let (bw, bh) = bar.dim_in_pixel();
-        let (x0, y0, h) = (24i32, 30i32, (bh as i32 - 60).clamp(40, 360));
-        let steps = 64;
-        for s in 0..steps {
-            let f = s as f64 / steps as f64;
-            let top = y0 + (h as f64 * (1.0 - (s + 1) as f64 / steps as f64)) as i32;
-            let bottom = y0 + (h as f64 * (1.0 - f)) as i32;
-            bar.draw(&Rectangle::new(
-                [(x0, top), (x0 + 18, bottom)],
-                viridis(f + 0.5 / steps as f64).filled(),
-            ))?;
-        }
-        for q in 0..=4 {
-            let f = q as f64 / 4.0;
-            let y = y0 + (h as f64 * (1.0 - f)) as i32;
-            bar.draw_text(
-                &scale.tick(lo + f * (hi - lo), lo, hi),
-                &text_style(11, HPos::Left, VPos::Center),
-                (x0 + 22, y),
-            )?;
-        }
-        let _ = bw;
-        Ok(())
-    })?;
+    }
+    let figure = Figure {
+        title: format!(
+            "{} over {} × {}",
+            capitalised(metric.title()),
+            short_key(&keys[0]),
+            short_key(&keys[1])
+        ),
+        caption,
+        panels,
+        arrangement: Arrangement::Grid { columns: layout.n },
+        width: WIDTH,
+        panel_height: 250,
+        colour_bar: Some(ColourBar {
+            ticks: bar.iter().map(|&v| tick_label(v, false)).collect(),
+        }),
+    };
+    let svg = render_svg(&figure)?;
     Ok(SweepFigure {
         stem: format!("heatmap-{}", metric.name()),
-        title,
-        caption,
+        title: figure.title,
+        caption: figure.caption,
         svg,
     })
 }
@@ -976,103 +790,4 @@ pub fn write_sweep_figures(result: &SweepResult, dir: &Path) -> Result<usize> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use spacearm_sim::sweep::{RunRow, metric_column};
-
-    /// A sweep of one key over `values`, one controller `A` on one coordinate, whose RMSE in run
-    /// `k` is `rmse[k]`; run 3 stopped with A's error.
-    fn sweep_of(rmse: &[Option<f64>]) -> SweepResult {
-        let columns: Vec<String> = Metric::ALL
-            .iter()
-            .map(|&m| metric_column("A", m, 0))
-            .collect();
-        let rmse_at = columns.iter().position(|c| c == "A.rmse0").unwrap();
-        let rows = rmse
-            .iter()
-            .enumerate()
-            .map(|(k, &v)| {
-                let mut metrics = vec![Some(1.0 + k as f64); columns.len()];
-                metrics[rmse_at] = v;
-                RunRow {
-                    run: k,
-                    status: if k == 3 { "stopped" } else { "ok" },
-                    error: if k == 3 {
-                        "A: diverged".into()
-                    } else {
-                        String::new()
-                    },
-                    swept: vec![Value::Float(k as f64)],
-                    metrics,
-                }
-            })
-            .collect();
-        SweepResult::from_rows(vec!["x".into()], columns, rows)
-    }
-
-    #[test]
-    fn non_finite_and_missing_values_are_skipped_and_counted() {
-        let result = sweep_of(&[
-            Some(1e-3),
-            Some(f64::NAN),
-            None,
-            Some(5e-3),
-            Some(f64::INFINITY),
-        ]);
-        let figures = sweep_figures(&result).unwrap();
-        assert_eq!(
-            figures.len(),
-            3 * Metric::ALL.len(),
-            "box, CDF and line per metric"
-        );
-        let rmse = figures.iter().find(|f| f.stem == "box-rmse").unwrap();
-        assert!(
-            rmse.caption.starts_with(
-                "5 runs; 1 failed (1 stopped, 0 invalid). Left out: A: 1 failed run, 1 missing \
-                 value, 2 non-finite values."
-            ),
-            "{}",
-            rmse.caption
-        );
-        assert!(rmse.svg.contains("n = 1"), "only run 0's value is drawn");
-        for f in &figures {
-            assert!(
-                !f.svg.contains("NaN") && !f.svg.contains("inf"),
-                "{}",
-                f.stem
-            );
-        }
-        let energy = figures.iter().find(|f| f.stem == "box-energy").unwrap();
-        assert!(
-            energy.caption.contains("A: 1 failed run."),
-            "{}",
-            energy.caption
-        );
-        // Levels 1, 2 and 4 have no finite value and run 3 failed: one point, and gaps.
-        let line = figures.iter().find(|f| f.stem == "line-rmse").unwrap();
-        assert_eq!(line.svg.matches("<circle").count(), 1);
-        assert!(line.caption.contains("A level without a value is a gap."));
-    }
-
-    #[test]
-    fn scales_and_wrapping() {
-        assert!(Scale::for_values([1e-6, 1e-3]).log);
-        assert!(!Scale::for_values([1.0, 2.0]).log);
-        assert!(
-            !Scale::for_values([-1.0, 100.0]).log,
-            "a non-positive value"
-        );
-        assert_eq!(padded(std::iter::empty()), (0.0, 1.0));
-        let lines = wrap("aaa bbb ccc", 7);
-        assert_eq!(lines, ["aaa bbb", "ccc"]);
-        assert_eq!(short_key("controllers.*.reaching.eps"), "…reaching.eps");
-        assert_eq!(viridis(0.0), RGBColor(68, 1, 84));
-        let linear = Scale { log: false };
-        assert_eq!(linear.tick(1.7715, 1.77, 1.774), "1.7715");
-        assert_eq!(linear.tick(2.0e-8, 1e-8, 5e-8), "2.0e-8");
-        assert_eq!(linear.tick(20.0, 0.0, 100.0), "20");
-        assert_eq!(Scale { log: true }.tick(-3.0, -12.0, 0.0), "1e-3");
-        assert_eq!(Scale { log: true }.tick(-4.9, -5.0, -4.0), "1.3e-5");
-        assert_eq!(viridis(1.0), RGBColor(253, 231, 37));
-    }
-}
+mod tests;
