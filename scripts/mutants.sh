@@ -7,7 +7,7 @@
 #   scripts/mutants.sh --two-pass --ledger FILE spacearm-sim   the ledger FILE
 #   scripts/mutants.sh --two-pass --unit-first spacearm-sim    unit tests first (below)
 #   scripts/mutants.sh --in-diff main              mutants in lines changed since `main`
-#   scripts/mutants.sh spacearm-cli -f crates/cli/src/report/compare.rs   one file
+#   scripts/mutants.sh spacearm-report -f crates/report/src/compare.rs   one file
 #
 # Any further arguments go to `cargo mutants` (`--list` to count without running, `--shard 1/8`
 # for a sample, `-j 2`, `--in-place` to build in this tree's target/ instead of a cold copy,
