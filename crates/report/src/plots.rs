@@ -311,19 +311,40 @@ pub fn decimate(t: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
     out
 }
 
-/// A short tick label: powers of ten on log axes, up to four significant digits otherwise.
-pub fn tick_label(v: f64, log: bool) -> String {
+/// A tick label at `v` on an axis whose ticks are at least `step` apart: powers of ten (or
+/// `m × 10^k`) on log axes; otherwise up to four significant digits, more where the ticks are
+/// closer than that resolves, so that neighbouring ticks never read the same. A value within a
+/// millionth of a step of zero is zero (plotters' ticks carry round-off).
+pub fn tick_label(v: f64, log: bool, step: f64) -> String {
+    let step = if step.is_finite() { step.abs() } else { 0.0 };
+    let decade = |x: f64| x.log10().floor() as i32;
     if log {
-        return format!("{v:.0e}");
+        let short = format!("{v:.0e}");
+        let exact = short
+            .parse::<f64>()
+            .is_ok_and(|s| (s - v).abs() <= 1e-9 * v.abs());
+        return if exact { short } else { format!("{v:.2e}") };
     }
-    if v == 0.0 {
+    if v == 0.0 || v.abs() < step * 1e-6 {
         return "0".into();
     }
     let a = v.abs();
     if !(1e-3..1e5).contains(&a) {
-        return format!("{v:.2e}");
+        // Two decimals in the mantissa, more when the step is finer.
+        let digits = if step > 0.0 {
+            (decade(a) - decade(step)).clamp(2, 6)
+        } else {
+            2
+        } as usize;
+        return format!("{v:.digits$e}");
     }
-    let decimals = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+    let short = (3 - decade(a)).clamp(0, 6);
+    let needed = if step > 0.0 {
+        (-step.log10()).ceil() as i32
+    } else {
+        0
+    };
+    let decimals = short.max(needed).clamp(0, 10) as usize;
     let text = format!("{v:.decimals$}");
     if text.contains('.') {
         text.trim_end_matches('0').trim_end_matches('.').to_string()

@@ -680,10 +680,14 @@ fn heatmap_figure(
             .collect()
     };
     let (names_a, names_b) = (names(0), names(1));
-    // Five labels up the colour bar.
+    // Five labels up the colour bar, with the digits that tell them apart.
     let bar: Vec<f64> = (0..=4)
         .map(|q| scale.unmap(lo + q as f64 / 4.0 * (hi - lo)))
         .collect();
+    let step = bar
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(f64::INFINITY, f64::min);
     let mut panels = Vec::new();
     for (label, per_coordinate) in layout.labels.iter().zip(&value) {
         for (i, medians) in per_coordinate.iter().enumerate() {
@@ -718,7 +722,7 @@ fn heatmap_figure(
         width: WIDTH,
         panel_height: 250,
         colour_bar: Some(ColourBar {
-            ticks: bar.iter().map(|&v| tick_label(v, false)).collect(),
+            ticks: bar.iter().map(|&v| tick_label(v, false, step)).collect(),
         }),
     };
     let svg = render_svg(&figure)?;

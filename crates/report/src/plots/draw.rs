@@ -12,7 +12,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::{
     Arrangement, BoxPlot, Cells, ColourBar, Figure, LegendAt, Line, MAX_POINTS, Markers, PALETTE,
-    Panel, decimate, extent, tick_label,
+    Panel, decimate, extent, padded, tick_label,
 };
 
 /// The bundled font for text layout and raster output (DejaVu Sans; licence in `assets/`).
@@ -205,10 +205,7 @@ fn y_range(panel: &Panel) -> (f64, f64) {
             let lo = lo.max(hi * 1e-14).max(f64::MIN_POSITIVE);
             (lo / 2.0, hi * 2.0)
         }
-        (true, false) => {
-            let pad = ((hi - lo) * 0.06).max(1e-12 * hi.abs().max(1.0));
-            (lo - pad, hi + pad)
-        }
+        (true, false) => padded([lo, hi]),
     }
 }
 
@@ -221,6 +218,11 @@ fn to_scale(x: (f64, f64), y: (f64, f64), width: f64, height: f64) -> ((f64, f64
     let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
     let (hx, hy) = (per_pixel * width / 2.0, per_pixel * height / 2.0);
     ((cx - hx, cx + hx), (cy - hy, cy + hy))
+}
+
+/// The smallest spacing of the tick labels plotters puts on `range` (at most `ticks` of them).
+fn tick_step((lo, hi): (f64, f64), ticks: Option<usize>) -> f64 {
+    (hi - lo).abs() / (ticks.unwrap_or(DEFAULT_TICKS).max(2) - 1) as f64
 }
 
 /// `m × 10^k` for every `m` of `mantissas` and every `k`, within `[lo, hi]`, ascending.
@@ -430,6 +432,7 @@ where
         builder.caption(text, (FAMILY, size));
     }
     let (x_log, y_log) = (panel.x.log, panel.y.log);
+    let (x_step, y_step) = (tick_step(xr, panel.x.ticks), tick_step(yr, panel.y.ticks));
     let x_axis = || log_axis(xr, panel.x.ticks.unwrap_or(DEFAULT_TICKS));
     let y_axis = || log_axis(yr, panel.y.ticks.unwrap_or(DEFAULT_TICKS));
     // Values a log axis cannot show sit at its start.
@@ -442,8 +445,8 @@ where
     macro_rules! body {
         ($chart:expr) => {{
             let mut chart = $chart;
-            let x_ticks = move |v: &f64| tick_label(*v, x_log);
-            let y_ticks = move |v: &f64| tick_label(*v, y_log);
+            let x_ticks = move |v: &f64| tick_label(*v, x_log, x_step);
+            let y_ticks = move |v: &f64| tick_label(*v, y_log, y_step);
             let mut mesh = chart.configure_mesh();
             mesh.y_label_formatter(&y_ticks)
                 .x_label_formatter(&x_ticks)

@@ -2,13 +2,72 @@ use super::*;
 
 #[test]
 fn tick_labels_are_short() {
-    assert_eq!(tick_label(0.9999999999, true), "1e0");
-    assert_eq!(tick_label(1e-6, true), "1e-6");
-    assert_eq!(tick_label(0.5, false), "0.5");
-    assert_eq!(tick_label(20.0, false), "20");
-    assert_eq!(tick_label(-1500.0, false), "-1500");
-    assert_eq!(tick_label(1.25, false), "1.25");
-    assert_eq!(tick_label(0.0, false), "0");
+    let coarse = 1.0;
+    assert_eq!(tick_label(0.9999999999, true, coarse), "1e0");
+    assert_eq!(tick_label(1e-6, true, coarse), "1e-6");
+    assert_eq!(tick_label(0.5, false, 0.1), "0.5");
+    assert_eq!(tick_label(20.0, false, 12.5), "20");
+    assert_eq!(tick_label(-1500.0, false, 500.0), "-1500");
+    assert_eq!(tick_label(1.25, false, 0.25), "1.25");
+    assert_eq!(tick_label(0.0, false, coarse), "0");
+    assert_eq!(tick_label(2.0e-8, false, 1e-8), "2.00e-8");
+    assert_eq!(tick_label(1.5e6, false, 5e5), "1.50e6");
+}
+
+/// Ticks closer than four significant digits resolve get the digits they need, so that
+/// neighbours never read the same; coarser ticks keep the short form.
+#[test]
+fn close_ticks_get_more_digits() {
+    assert_eq!(tick_label(1.7715, false, 0.0005), "1.7715");
+    assert_eq!(tick_label(1.7720, false, 0.0005), "1.772");
+    assert_eq!(tick_label(20.005, false, 0.005), "20.005");
+    assert_eq!(
+        tick_label(20.126, false, 0.1),
+        "20.13",
+        "four significant digits"
+    );
+    assert_eq!(tick_label(2.0001e-8, false, 1e-12), "2.0001e-8");
+    assert_eq!(tick_label(2.0001e-8, false, 1e-9), "2.00e-8");
+    let step = 0.0005;
+    let ticks: Vec<String> = (0..9)
+        .map(|k| tick_label(1.77 + step * k as f64, false, step))
+        .collect();
+    let mut distinct = ticks.clone();
+    distinct.dedup();
+    assert_eq!(distinct, ticks, "{ticks:?}");
+    // Round-off around zero is zero; a log tick that is not `m × 10^k` keeps its digits.
+    assert_eq!(tick_label(-1.11e-16, false, 0.2), "0");
+    assert_eq!(
+        tick_label(1e-9, false, 1e-8),
+        "1.00e-9",
+        "a tenth of a step is not zero"
+    );
+    assert_eq!(tick_label(2e-5, true, 0.0), "2e-5");
+    assert_eq!(tick_label(1.3e-5, true, 0.0), "1.30e-5");
+}
+
+/// The numbers an SVG writes as text (tick labels among them).
+fn numbers(svg: &str) -> Vec<String> {
+    svg.split("</text>")
+        .filter_map(|t| t.rsplit('>').next())
+        .map(str::trim)
+        .filter(|t| t.parse::<f64>().is_ok())
+        .map(str::to_string)
+        .collect()
+}
+
+/// A constant series gets a range around it (5 % each side) whose tick labels all differ.
+#[test]
+fn a_constant_series_has_readable_ticks() {
+    let x: Vec<f64> = (0..=100).map(|i| i as f64 * 0.01).collect();
+    let y = vec![5.0; x.len()];
+    let svg = render_svg(&figure_of(vec![line("N", &x, &y)])).unwrap();
+    let labels = numbers(&svg);
+    let mut distinct = labels.clone();
+    distinct.sort();
+    distinct.dedup();
+    assert_eq!(distinct.len(), labels.len(), "{labels:?}");
+    assert!(labels.contains(&"5".to_string()) && labels.contains(&"5.2".to_string()));
 }
 
 /// Over three decades or more a log axis keeps plotters' own ticks (the time series' error
@@ -31,7 +90,7 @@ fn log_axes_label_what_their_range_needs() {
         draw::log_axis(range, 11)
             .bold_points()
             .iter()
-            .map(|&v| tick_label(v, true))
+            .map(|&v| tick_label(v, true, 0.0))
             .collect()
     };
     assert_eq!(
