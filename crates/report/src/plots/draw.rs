@@ -11,8 +11,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::{
-    Arrangement, BoxPlot, Cells, ColourBar, Figure, LegendAt, Line, MAX_POINTS, Markers, PALETTE,
-    Panel, decimate, extent, padded, tick_label,
+    Arrangement, Axis, BoxPlot, Cells, ColourBar, Figure, LegendAt, Line, MAX_POINTS, Markers,
+    PALETTE, Panel, decimate, extent, padded, tick_label,
 };
 
 /// The bundled font for text layout and raster output (DejaVu Sans; licence in `assets/`).
@@ -165,17 +165,20 @@ fn y_values<'a>(panel: &'a Panel) -> impl Iterator<Item = f64> + 'a {
         .filter(move |v| !log || *v > 0.0)
 }
 
-/// The x range: as given, the categories', or the extent of the data (no margin: time runs from
-/// the first sample to the last).
+/// The range of an axis that does not come from the data: as given, or that of its
+/// categories, or of the heatmap cells along it (`cells`: how many).
+fn fixed_range(axis: &Axis, cells: Option<usize>) -> Option<(f64, f64)> {
+    axis.range
+        .or_else(|| (!axis.categories.is_empty()).then(|| categories_range(axis.categories.len())))
+        .or_else(|| cells.map(categories_range))
+}
+
+/// The x range: [`fixed_range`], or the extent of the data (no margin: time runs from the first
+/// sample to the last).
 fn x_range(panel: &Panel) -> (f64, f64) {
-    if let Some(r) = panel.x.range {
+    let columns = panel.cells.as_ref().map(|c| c.values.len() / c.rows.max(1));
+    if let Some(r) = fixed_range(&panel.x, columns) {
         return r;
-    }
-    if !panel.x.categories.is_empty() {
-        return categories_range(panel.x.categories.len());
-    }
-    if let Some(cells) = &panel.cells {
-        return categories_range(cells.values.len() / cells.rows.max(1));
     }
     let (lo, hi) = extent(x_values(panel));
     if lo.is_finite() && hi > lo {
@@ -185,17 +188,11 @@ fn x_range(panel: &Panel) -> (f64, f64) {
     }
 }
 
-/// The y range: as given, the categories', or the data's with a margin (a factor of 2 each way
-/// on a log axis).
+/// The y range: [`fixed_range`], or the data's with a margin (a factor of 2 each way on a log
+/// axis).
 fn y_range(panel: &Panel) -> (f64, f64) {
-    if let Some(r) = panel.y.range {
+    if let Some(r) = fixed_range(&panel.y, panel.cells.as_ref().map(|c| c.rows)) {
         return r;
-    }
-    if !panel.y.categories.is_empty() {
-        return categories_range(panel.y.categories.len());
-    }
-    if let Some(cells) = &panel.cells {
-        return categories_range(cells.rows);
     }
     let (lo, hi) = extent(y_values(panel));
     match (lo.is_finite(), panel.y.log) {
