@@ -1,5 +1,6 @@
 use super::*;
 use spacearm_sim::sweep::{RunRow, metric_column};
+use toml::Value;
 
 /// A sweep of one key over `values`, one controller `A` on one coordinate, whose RMSE in run
 /// `k` is `rmse[k]`; run 3 stopped with A's error.
