@@ -208,7 +208,9 @@ fn y_range(panel: &Panel) -> (f64, f64) {
 
 /// Ranges around the data's extents at the same scale on both axes for a plot of `width` ×
 /// `height` px, with a margin of 5 % each side.
-fn to_scale(x: (f64, f64), y: (f64, f64), width: f64, height: f64) -> ((f64, f64), (f64, f64)) {
+pub(super) fn to_scale(
+    x: (f64, f64), y: (f64, f64), width: f64, height: f64,
+) -> ((f64, f64), (f64, f64)) {
     let finite = |(lo, hi): (f64, f64)| if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
     let ((x0, x1), (y0, y1)) = (finite(x), finite(y));
     let per_pixel = ((x1 - x0) / width).max((y1 - y0) / height).max(1e-9) * 1.1;

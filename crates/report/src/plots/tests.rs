@@ -298,3 +298,29 @@ fn heatmap_cells_and_colour_bar() {
     assert_eq!(draw::viridis(0.0), plotters::style::RGBColor(68, 1, 84));
     assert_eq!(draw::viridis(1.0), plotters::style::RGBColor(253, 231, 37));
 }
+
+/// To scale, one unit is as many pixels along x as along y, the data centred with 5 % to spare.
+#[test]
+fn equal_aspect_ranges_share_one_scale() {
+    let ((x0, x1), (y0, y1)) = draw::to_scale((0.0, 1.0), (0.0, 4.0), 100.0, 200.0);
+    assert!(((x1 - x0) / 100.0 - (y1 - y0) / 200.0).abs() < 1e-12);
+    assert!(
+        ((y1 - y0) - 4.4).abs() < 1e-12,
+        "the longer span sets the scale"
+    );
+    assert!(((x0 + x1) / 2.0 - 0.5).abs() < 1e-12 && ((y0 + y1) / 2.0 - 2.0).abs() < 1e-12);
+}
+
+/// A legend below its panel lists the labelled lines without the box of a legend inside.
+#[test]
+fn a_legend_below_has_no_box() {
+    let x = [0.0, 1.0, 2.0];
+    let y = [1.0, 3.0, 2.0];
+    let mut figure = figure_of(vec![line("first", &x, &y), line("", &x, &y)]);
+    let inside = render_svg(&figure).unwrap();
+    figure.panels[0].legend = LegendAt::Below;
+    let below = render_svg(&figure).unwrap();
+    assert!(inside.contains("opacity=\"0.85\""), "the legend's box");
+    assert!(!below.contains("opacity=\"0.85\""));
+    assert!(below.contains("\nfirst\n"));
+}
