@@ -351,3 +351,82 @@ fn rate_laws_with_no_default_field_round_trip() {
         assert_eq!(parse(&text).unwrap(), c, "{text}");
     }
 }
+
+/// Every number of a table moved off its value (each by a different amount, so that two swapped
+/// fields would show), every `false` made `true`, a sign layer made `tanh`.
+fn moved(value: &mut toml::Value, counter: &mut f64) {
+    use toml::Value;
+    match value {
+        Value::Float(x) => {
+            *counter += 1.0;
+            *x += 0.125 * *counter;
+        }
+        Value::Integer(i) => {
+            *counter += 1.0;
+            *i += *counter as i64;
+        }
+        Value::Boolean(b) => *b = true,
+        Value::String(s) if s == "sign" => *s = "tanh".to_string(),
+        Value::Array(items) => items.iter_mut().for_each(|v| moved(v, counter)),
+        Value::Table(table) => table.iter_mut().for_each(|(_, v)| moved(v, counter)),
+        _ => {}
+    }
+}
+
+/// The keys a default table leaves out (`None` options), given here for each part that has them.
+fn add_optional_keys(table: &mut toml::Table) {
+    use toml::Value;
+    table.insert(
+        "torque_limit".into(),
+        Value::Array(vec![
+            Value::Float(400.0),
+            Value::Float(150.0),
+            Value::Float(90.0),
+        ]),
+    );
+    for network in ["wnn", "rbf"] {
+        if let Some(Value::Table(t)) = table.get_mut(network) {
+            for (key, v) in [
+                ("weight_min", -30.0),
+                ("weight_max", 40.0),
+                ("n_hat_min", 2.0),
+                ("n_hat_max", 60.0),
+                ("rho_min", 0.0),
+            ] {
+                assert!(t.insert(key.into(), Value::Float(v)).is_none(), "{key}");
+            }
+        }
+    }
+}
+
+/// Every feedback kind's table with every key given and none at its default survives TOML and
+/// JSON unchanged: the file form drops, renames or defaults no field (a dropped one would come
+/// back at its default, which no value here is).
+#[test]
+fn every_table_with_every_key_off_its_default_round_trips() {
+    for kind in ControllerConfig::feedback_kinds() {
+        let default = ControllerConfig::default_for(kind).unwrap();
+        let mut table = toml::Table::try_from(&default).unwrap();
+        let kind_value = table.remove("kind").unwrap();
+        let mut value = toml::Value::Table(table);
+        moved(&mut value, &mut 0.0);
+        let toml::Value::Table(mut table) = value else {
+            unreachable!()
+        };
+        add_optional_keys(&mut table);
+        table.insert("kind".into(), kind_value);
+        let config: ControllerConfig = table.clone().try_into().unwrap();
+        assert_ne!(config, default, "{kind}");
+        // Written out and read back: the same table, key for key, and the same configuration.
+        let text = toml::to_string(&config).unwrap();
+        let again: toml::Table = toml::from_str(&text).unwrap();
+        assert_eq!(again, table, "{kind}: {text}");
+        assert_eq!(parse(&text).unwrap(), config, "{kind}");
+        let json = serde_json::to_string(&config).unwrap();
+        assert_eq!(
+            serde_json::from_str::<ControllerConfig>(&json).unwrap(),
+            config,
+            "{kind}: {json}"
+        );
+    }
+}

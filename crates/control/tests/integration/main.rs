@@ -16,3 +16,4 @@ mod general_gains;
 mod mutation_survivors;
 mod numerical_safety;
 mod paper_control_law;
+mod reaching_laws;
