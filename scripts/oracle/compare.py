@@ -23,6 +23,18 @@ state components in every RK4 stage, the engines always given Q/|Q|, and Q renor
 each step. Joint torques are held over each step at their value at the step start.
 
 Nothing is saved to or reloaded from MJCF (that would round inertias to 6 digits).
+
+The trajectory's joint torques are a joint-space PD about the start plus a sinusoidal drive,
+computed by both sides from their own state at each step start (the case's `drive`).
+
+Each entry is compared on its own scale; RESULT.json gives, per engine, the largest ratio of a
+difference to its scale (the Rust test holds the tolerances), eps being the double's epsilon and
+H the oracle's inertia matrix at the state:
+  mass_matrix   |dH_ij| / (eps sqrt(H_ii H_jj))
+  bias          |dc_i| / (eps sqrt(H_ii nu^T H nu) w), w the largest base or joint rate
+  acceleration  |da_i| / (eps cond(H) sqrt(a^T H a / H_ii))
+  trajectory_*  |dx_i(t)| / max_t |x_i(t)|, each coordinate over its largest magnitude
+and, under `<engine>_legacy`, the old rule: the largest difference over max(1, largest |entry|).
 """
 
 import json
@@ -203,56 +215,108 @@ def rk4(oracle, s, force, dt):
     return out
 
 
-def torque(k, t):
-    # Must match crates/urdf/tests/oracle_support/mod.rs.
-    a = 2.0 + 0.5 * (k % 3)
-    w = 0.7 + 0.23 * k
-    return a * np.sin(w * t + 0.4 * k)
+def torques(drive, t, q, qdot):
+    """The joint torques at t in joint state (q, qdot): the Drive of
+    crates/urdf/tests/oracle_support/mod.rs, term by term in the same order."""
+    a, q0 = drive["a"], drive["q0"]
+    wn, zeta = drive["wn"], drive["zeta"]
+    out = []
+    for row in a:
+        tau = 0.0
+        for j, a_kj in enumerate(row):
+            u = drive["drive"] * np.sin((0.7 + 0.23 * j) * t + 0.4 * j) - wn * wn * (q[j] - q0[j]) - 2.0 * zeta * wn * qdot[j]
+            tau += a_kj * u
+        out.append(tau)
+    return out
 
 
-def rel(ours, theirs):
+EPS = float(np.finfo(float).eps)
+
+
+def legacy(ours, theirs):
+    """The largest difference over max(1, largest |entry|): one scale for every entry."""
     ours = np.asarray(ours, dtype=float)
     theirs = np.asarray(theirs, dtype=float)
     return float(np.max(np.abs(ours - theirs)) / max(1.0, float(np.max(np.abs(theirs)))))
 
 
+def scaled(ours, theirs, scale):
+    """The largest per-entry difference, each entry over its own scale (a NaN anywhere is NaN)."""
+    diff = np.abs(np.asarray(ours, dtype=float) - np.asarray(theirs, dtype=float))
+    if np.isnan(diff).any():
+        return float("nan")
+    # An exact match passes whatever its scale (an entry that stays 0 has scale 0).
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d = np.where(diff == 0.0, 0.0, diff / scale)
+    return float(np.max(d))
+
+
+def state_scales(s, M, acc):
+    """The scale of each entry at one state, from the oracle's M (see the module's rules)."""
+    d = np.sqrt(np.diag(M))
+    nu = np.concatenate([s["v0"], s["w0"], s["qdot"]]).astype(float)
+    rate = max(float(np.max(np.abs(s["w0"]))), float(np.max(np.abs(s["qdot"]))))
+    cond = float(np.linalg.cond(M))
+    return {
+        "mass_matrix": EPS * np.outer(d, d),
+        "bias": EPS * d * np.sqrt(nu @ M @ nu) * rate,
+        "acceleration": EPS * cond * np.sqrt((acc @ M @ acc) / np.diag(M)),
+    }
+
+
+def worse(table, quantity, value):
+    old = table.get(quantity, 0.0)
+    table[quantity] = value if (np.isnan(value) or np.isnan(old)) else max(old, value)
+
+
 def compare(case, oracle):
-    out = {"mass_matrix": 0.0, "bias": 0.0, "acceleration": 0.0}
+    """The largest discrepancies: `scaled` by the rules of the module docstring, and `legacy`."""
+    new, old = {}, {}
     for st in case["states"]:
         s = st["state"]
         force = np.concatenate([st["base_force"], st["base_torque"], st["tau"]])
         M, c, acc = oracle.evaluate(s, force)
-        out["mass_matrix"] = max(out["mass_matrix"], rel(st["mass_matrix"], M))
-        out["bias"] = max(out["bias"], rel(st["bias"], c))
-        out["acceleration"] = max(out["acceleration"], rel(st["acceleration"], acc))
+        scales = state_scales(s, M, acc)
+        for quantity, theirs in (("mass_matrix", M), ("bias", c), ("acceleration", acc)):
+            worse(new, quantity, scaled(st[quantity], theirs, scales[quantity]))
+            worse(old, quantity, legacy(st[quantity], theirs))
     traj = case["trajectory"]
     s = {key: np.asarray(traj["initial"][key], dtype=float) for key in KEYS}
-    n = len(case["coordinates"])
     dt = traj["dt"]
     every = traj["sample_every"]
     samples = traj["samples"]
-    errs = {"trajectory_q": 0.0, "trajectory_quaternion": 0.0, "trajectory_position": 0.0, "trajectory_velocity": 0.0}
+    ours, theirs = [], []
 
-    def check(sample, s):
-        ref = sample["state"]
-        errs["trajectory_q"] = max(errs["trajectory_q"], rel(ref["q"], s["q"]))
-        qa = np.asarray(ref["quaternion"])
-        errs["trajectory_quaternion"] = max(
-            errs["trajectory_quaternion"], min(rel(qa, s["quaternion"]), rel(-qa, s["quaternion"]))
-        )
-        errs["trajectory_position"] = max(errs["trajectory_position"], rel(ref["position"], s["position"]))
-        vel = np.concatenate([ref["v0"], ref["w0"], ref["qdot"]])
-        errs["trajectory_velocity"] = max(errs["trajectory_velocity"], rel(vel, np.concatenate([s["v0"], s["w0"], s["qdot"]])))
+    def vectors(state):
+        return {
+            "trajectory_q": np.asarray(state["q"], dtype=float),
+            "trajectory_quaternion": np.asarray(state["quaternion"], dtype=float),
+            "trajectory_position": np.asarray(state["position"], dtype=float),
+            "trajectory_velocity": np.concatenate([state["v0"], state["w0"], state["qdot"]]).astype(float),
+        }
 
-    check(samples[0], s)
+    def record(sample, s):
+        ref, got = vectors(sample["state"]), vectors(s)
+        # Q and -Q are the same attitude.
+        if np.dot(ref["trajectory_quaternion"], got["trajectory_quaternion"]) < 0:
+            got["trajectory_quaternion"] = -got["trajectory_quaternion"]
+        ours.append(ref)
+        theirs.append(got)
+
+    record(samples[0], s)
     for step in range(traj["steps"]):
         t = step * dt
-        force = np.concatenate([np.zeros(3), traj["base_torque"], [torque(k, t) for k in range(n)]])
+        force = np.concatenate([np.zeros(3), traj["base_torque"], torques(traj["drive"], t, s["q"], s["qdot"])])
         s = rk4(oracle, s, force, dt)
         if (step + 1) % every == 0:
-            check(samples[(step + 1) // every], s)
-    out.update(errs)
-    return out
+            record(samples[(step + 1) // every], s)
+    for quantity in ("trajectory_q", "trajectory_quaternion", "trajectory_position", "trajectory_velocity"):
+        a = np.array([x[quantity] for x in ours])
+        b = np.array([x[quantity] for x in theirs])
+        # Each coordinate over its own largest magnitude along the trajectory.
+        new[quantity] = scaled(a, b, np.max(np.abs(b), axis=0))
+        old[quantity] = max(legacy(x, y) for x, y in zip(a, b))
+    return new, old
 
 
 def main():
@@ -266,11 +330,16 @@ def main():
     }
     for cls in (MuJoCoOracle, PinocchioOracle):
         oracle = cls(case["urdf"], case["coordinates"])
-        result[oracle.name] = compare(case, oracle)
+        new, old = compare(case, oracle)
+        result[oracle.name] = new
+        result[oracle.name + "_legacy"] = old
     json.dump(result, open(sys.argv[2], "w"), indent=1)
-    print(f"{case['urdf']}: largest relative discrepancy |ours - theirs|_max / max(1, |theirs|_max)")
+    print(f"{case['urdf']}: largest discrepancy per entry, each over its own scale (module docstring)")
     for name in ("mujoco", "pinocchio"):
-        print(f"  {name:<10}" + "  ".join(f"{k} {v:.1e}" for k, v in result[name].items()))
+        print(f"  {name:<10}" + "  ".join(f"{k} {v:.2g}" for k, v in result[name].items()))
+    print("  and by the single scale max(1, largest |entry|):")
+    for name in ("mujoco", "pinocchio"):
+        print(f"  {name:<10}" + "  ".join(f"{k} {v:.2g}" for k, v in result[name + "_legacy"].items()))
 
 
 if __name__ == "__main__":

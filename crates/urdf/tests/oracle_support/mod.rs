@@ -1,12 +1,12 @@
 //! Our values for the oracle comparison (scripts/oracle/compare.py): random states of the full
 //! floating system with the inertia matrix, the bias and the forward dynamics at each, and a
-//! 5 s open-loop RK4 trajectory, written as JSON. Shared by `tests/oracles.rs` and
+//! 5 s open-loop RK4 trajectory from another random state, written as JSON. Shared by `tests/oracles.rs` and
 //! `examples/oracle_case.rs`.
 #![allow(dead_code)]
 
 use std::path::Path;
 
-use nalgebra::SVector;
+use nalgebra::{DMatrix, SVector};
 use serde_json::{Value, json};
 use spacearm_model::spatial::{
     Efforts, FloatingState, MAX_DOF, SpatialData, Vec3, chart::attitude_from_error,
@@ -50,24 +50,82 @@ fn state_json<const N: usize>(s: &FloatingState<N>) -> Value {
     })
 }
 
+/// Largest base speed (m/s), base rate (rad/s) and joint rate (rad/s) of a random state: about
+/// twice the base rate (0.23 rad/s) and four times the joint rates (0.51 rad/s) that the
+/// spatial-case3 controllers reach from their offset start, so that the velocity terms carry
+/// weight in every comparison.
+pub const BASE_SPEED: f64 = 0.5;
+pub const BASE_RATE: f64 = 0.5;
+pub const JOINT_RATE: f64 = 2.0;
+
 fn random_state<const N: usize>(rng: &mut Rng) -> FloatingState<N> {
     let theta = rng.vec3(-1.7, 1.7);
     FloatingState {
         position: rng.vec3(-2.0, 2.0),
         orientation: attitude_from_error(&[1.0, 0.0, 0.0, 0.0], &theta),
         q: SVector::from_fn(|_, _| rng.uniform(-3.1, 3.1)),
-        linear_velocity: rng.vec3(-0.3, 0.3),
-        angular_velocity: rng.vec3(-0.3, 0.3),
-        qdot: SVector::from_fn(|_, _| rng.uniform(-1.0, 1.0)),
+        linear_velocity: rng.vec3(-BASE_SPEED, BASE_SPEED),
+        angular_velocity: rng.vec3(-BASE_RATE, BASE_RATE),
+        qdot: SVector::from_fn(|_, _| rng.uniform(-JOINT_RATE, JOINT_RATE)),
     }
 }
 
-/// Joint torque k at time t (N·m): `A_k sin(w_k t + phi_k)`, held over each step.
-pub fn torque(k: usize, t: f64) -> f64 {
-    let a = 2.0 + 0.5 * (k % 3) as f64;
-    let w = 0.7 + 0.23 * k as f64;
-    let phi = 0.4 * k as f64;
-    a * (w * t + phi).sin()
+/// The trajectory's joint torques, the same law on both sides: a joint-space PD about the start
+/// configuration plus a sinusoidal drive, `tau = A (u(t) - WN^2 (q - q0) - 2 ZETA WN qdot)`, with
+/// `u_j(t) = DRIVE sin(w_j t + phi_j)` and `A` the free-floating joint-space inertia at the start
+/// (the Schur complement `H_qq - H_qb H_bb^-1 H_bq` of the full inertia matrix), held over each
+/// step at its value at the step start. The joints then keep the rates of a controlled arm (a
+/// few rad/s) instead of drifting into configurations where two roll axes line up and a light
+/// wrist spins: open-loop torques of 2-3 N·m spun the dual-arm robot's wrists up to 96 rad/s,
+/// where the two engines' own RK4 trajectories drift apart by 5e-5 rad.
+pub struct Drive {
+    /// `A` (kg·m², row-major, one row per joint).
+    pub a: Vec<Vec<f64>>,
+    /// `q0` (rad, or m for a prismatic joint).
+    pub q0: Vec<f64>,
+}
+
+/// The drive's acceleration amplitude (rad/s²), natural frequency (rad/s) and damping ratio.
+pub const DRIVE: f64 = 1.0;
+pub const WN: f64 = 2.0;
+pub const ZETA: f64 = 0.7;
+
+impl Drive {
+    /// Joint torque k (N·m) at time t in joint state (q, qdot); the terms in the order
+    /// scripts/oracle/compare.py adds them.
+    pub fn torque(&self, k: usize, t: f64, q: &[f64], qdot: &[f64]) -> f64 {
+        let mut tau = 0.0;
+        for (j, a_kj) in self.a[k].iter().enumerate() {
+            let w = 0.7 + 0.23 * j as f64;
+            let phi = 0.4 * j as f64;
+            let u = DRIVE * (w * t + phi).sin()
+                - WN * WN * (q[j] - self.q0[j])
+                - 2.0 * ZETA * WN * qdot[j];
+            tau += a_kj * u;
+        }
+        tau
+    }
+
+    fn json(&self) -> Value {
+        json!({"a": self.a, "q0": self.q0, "drive": DRIVE, "wn": WN, "zeta": ZETA})
+    }
+}
+
+/// The free-floating joint-space inertia `H_qq - H_qb H_bb^-1 H_bq` of an `n`-joint robot from
+/// its full `(6 + n)`-square inertia matrix.
+fn joint_space_inertia(h: &[[f64; MAX_DOF]; MAX_DOF], n: usize) -> Vec<Vec<f64>> {
+    let full = DMatrix::from_fn(6 + n, 6 + n, |i, j| h[i][j]);
+    let base = full.view((0, 0), (6, 6)).into_owned();
+    let coupling = full.view((0, 6), (6, n)).into_owned();
+    let joints = full.view((6, 6), (n, n)).into_owned();
+    let solved = base
+        .cholesky()
+        .expect("the base block of an inertia matrix is positive definite")
+        .solve(&coupling);
+    let reduced = joints - coupling.transpose() * solved;
+    (0..n)
+        .map(|i| reduced.row(i).iter().copied().collect())
+        .collect()
 }
 
 /// The constant base torque of the trajectory (N·m, base frame): an attitude-control torque.
@@ -106,9 +164,15 @@ fn case<const N: usize>(robot: &Robot, urdf: &Path, states: usize, seed: u64) ->
             "acceleration": acc,
         }));
     }
-    // The trajectory: a tumbling start, sinusoidal joint torques and a constant base torque.
+    // The trajectory: a tumbling start, the joints driven (see Drive), a constant base torque.
     let mut s = random_state::<N>(&mut rng);
     let initial = state_json(&s);
+    let mut h = [[0.0; MAX_DOF]; MAX_DOF];
+    full_mass_matrix(model, &mut data, &s, &mut h);
+    let drive = Drive {
+        a: joint_space_inertia(&h, N),
+        q0: s.q.as_slice().to_vec(),
+    };
     let steps = (DURATION / STEP).round() as usize;
     let mut samples = vec![json!({"t": 0.0, "state": state_json(&s)})];
     for step in 0..steps {
@@ -116,7 +180,7 @@ fn case<const N: usize>(robot: &Robot, urdf: &Path, states: usize, seed: u64) ->
         let efforts = Efforts {
             base_force: Vec3::zeros(),
             base_torque: Vec3::from(BASE_TORQUE),
-            tau: SVector::from_fn(|k, _| torque(k, t)),
+            tau: SVector::from_fn(|k, _| drive.torque(k, t, s.q.as_slice(), s.qdot.as_slice())),
         };
         s = rk4_step(model, &mut data, &s, &efforts, STEP).expect("step");
         if (step + 1) % SAMPLE_EVERY == 0 {
@@ -133,7 +197,8 @@ fn case<const N: usize>(robot: &Robot, urdf: &Path, states: usize, seed: u64) ->
             "steps": steps,
             "sample_every": SAMPLE_EVERY,
             "base_torque": BASE_TORQUE,
-            "torque": "tau_k(t) = (2 + 0.5 (k mod 3)) sin((0.7 + 0.23 k) t + 0.4 k), t at the step start",
+            "drive": drive.json(),
+            "torque": "tau_k = sum_j a[k][j] (drive sin((0.7 + 0.23 j) t + 0.4 j) - wn^2 (q_j - q0_j) - 2 zeta wn qdot_j), at the step start",
             "samples": samples,
         },
     })
