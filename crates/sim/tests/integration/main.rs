@@ -7,6 +7,7 @@
 mod common;
 
 mod atomic_replace;
+mod attitude_feedback;
 mod disturbances;
 mod fuzz_inputs;
 mod hardware_loop;
