@@ -15,8 +15,9 @@
 # `pip install ./python` does.
 #
 # pyarrow is installed too (about 8 s from an empty pip cache; the tests of arrow tables and of
-# the Parquet files need it), and Dask's distributed scheduler for the cluster sweep tests. SPACEARM_PY_EXTRAS="pandas polars" installs more optional
-# packages (pandas took 34 s from an empty cache: left out by default).
+# the Parquet files need it), and Dask's distributed scheduler for the cluster sweep tests.
+# SPACEARM_PY_EXTRAS="pandas polars" installs more optional packages (pandas took 34 s from an
+# empty cache: left out by default; CI sets it, so the DataFrame conversions are tested there).
 set -euo pipefail
 
 venv=${1:?usage: scripts/python-tests.sh VENV_DIR}
@@ -70,6 +71,8 @@ cd python
 # Headless figures for anything that plots.
 export MPLBACKEND=Agg
 # -P: not the source folder python/spacearm (no compiled module) but the installed package.
-"$venv/bin/python" -P -m pytest -q -p no:cacheprovider tests
+# -rs: every skip with its reason in the summary (SPACEARM_REQUIRE_NO_SKIPS=1 makes each one a
+# failure: python/tests/conftest.py).
+"$venv/bin/python" -P -m pytest -q -rs -p no:cacheprovider tests
 
 step "done"

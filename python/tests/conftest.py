@@ -1,7 +1,10 @@
-"""Shared fixtures: the `spacearm` command built by cargo, to compare the package against."""
+"""Shared fixtures: the `spacearm` command built by cargo, to compare the package against; and
+with SPACEARM_REQUIRE_NO_SKIPS=1 (as CI sets) every skip is a failure, at collection too (a
+module-level `pytest.importorskip` of a missing package), so nothing is left out silently."""
 
 from __future__ import annotations
 
+import importlib
 import os
 import pathlib
 import shutil
@@ -11,6 +14,47 @@ from typing import List
 import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
+
+#: Set to 1 to make every skip a failure.
+REQUIRE_NO_SKIPS = "SPACEARM_REQUIRE_NO_SKIPS"
+
+
+def _skips_fail() -> bool:
+    return os.environ.get(REQUIRE_NO_SKIPS) == "1"
+
+
+def _as_failure(report) -> None:
+    """Turns a skipped report into a failed one that says why it was skipped."""
+    reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
+    report.outcome = "failed"
+    report.longrepr = f"skipped, and {REQUIRE_NO_SKIPS}=1 makes a skip a failure: {reason}"
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    report = outcome.get_result()
+    if report.skipped and _skips_fail() and not hasattr(report, "wasxfail"):
+        _as_failure(report)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_make_collect_report(collector):
+    outcome = yield
+    report = outcome.get_result()
+    if report.skipped and _skips_fail():
+        _as_failure(report)
+
+
+def optional(name: str):
+    """The module `name` if it is installed, else None; with SPACEARM_REQUIRE_NO_SKIPS=1 a
+    missing one fails the test (its code path must run)."""
+    try:
+        return importlib.import_module(name)
+    except ImportError as e:
+        if _skips_fail():
+            pytest.fail(f"{name} is not installed and {REQUIRE_NO_SKIPS}=1: {e}")
+        return None
 
 #: A short Case 3 (2 s of the paper's 20 s, every sample): quick, and it still crosses the
 #: controllers' reaching phase.

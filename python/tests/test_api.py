@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import spacearm
-from conftest import SHORT
+from conftest import SHORT, optional
 
 
 def test_presets():
@@ -34,7 +34,16 @@ def test_overrides_as_dict_list_and_typed_values():
     for label in a:
         assert np.array_equal(a[label].columns["q1"], b[label].columns["q1"])
         assert np.array_equal(a[label].columns["q1"], c[label].columns["q1"])
-    assert a["NFTSMC"].counters["rejected_steps"] >= 0
+    # DoPri5 ran, not RK4: RK4 evaluates the plant 4 times a step and never rejects one; DoPri5
+    # evaluates it 6 times per attempted step plus once per control sample (the first stage;
+    # the last stage of a step is the next one's first within a sample).
+    rk4 = spacearm.run("case3", set={"sim.duration": 0.5}, jobs=1)
+    for label in a:
+        c, r = a[label].counters, rk4[label].counters
+        assert (r["rejected_steps"], r["rhs_evaluations"]) == (0, 4 * r["plant_steps"]), r
+        attempts = c["plant_steps"] + c["rejected_steps"]
+        assert c["rhs_evaluations"] == 6 * attempts + c["samples"], c
+        assert c["plant_steps"] < r["plant_steps"], (c, r)
     np_values = spacearm.run("case3", set={"sim.duration": np.float64(0.5), "initial.q": np.array([1.0, 2.0, 2.0])})
     assert np_values["NFTSMC"].q[0].tolist() == [1.0, 2.0, 2.0]
 
@@ -79,23 +88,33 @@ def test_a_stopped_run_says_when_and_why():
 
 
 def test_dataframes_when_installed():
-    run = spacearm.run("case3", set={"sim.duration": 0.2})["NFTSMC"]
-    try:
-        import pandas  # noqa: F401
-    except ImportError:
+    results = spacearm.run("case3", set={"sim.duration": 0.2})
+    run = results["NFTSMC"]
+    if optional("pandas") is None:
         with pytest.raises(ImportError, match="pip install pandas"):
             run.to_pandas()
+        with pytest.raises(ImportError, match="pip install pandas"):
+            results.to_pandas()
     else:
+        summary, rows = results.to_pandas(), results.summary()
+        assert list(summary.columns) == list(rows[0]) and len(summary) == len(rows)
+        for name in summary.columns:
+            # pandas holds a missing metric as NaN; the summary as None.
+            got = [None if isinstance(v, float) and v != v else v for v in summary[name].tolist()]
+            assert got == [r[name] for r in rows], name
         df = run.to_pandas()
         assert list(df.columns) == list(run.columns)
         assert len(df) == len(run.t)
-    try:
-        import polars  # noqa: F401
-    except ImportError:
+        for name in run.columns:
+            assert np.array_equal(df[name].to_numpy(), run.columns[name]), name
+    if optional("polars") is None:
         with pytest.raises(ImportError, match="pip install polars"):
             run.to_polars()
     else:
-        assert run.to_polars().columns == list(run.columns)
+        pl = run.to_polars()
+        assert pl.columns == list(run.columns)
+        for name in run.columns:
+            assert np.array_equal(pl[name].to_numpy(), run.columns[name]), name
 
 
 def test_reproduce_writes_the_report(tmp):

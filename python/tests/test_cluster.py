@@ -10,6 +10,7 @@ import signal
 import threading
 import time
 
+import numpy as np
 import pytest
 
 import spacearm
@@ -76,11 +77,21 @@ def test_local_shards_and_dask_give_the_same_bytes(cli, cluster, tmp):
     same_tables(tmp / "local", tmp / "package")
 
 
+def _lost_and_rerun(client) -> set:
+    """The tasks the scheduler took back from a worker that went away (processing -> released)
+    and then finished elsewhere (processing -> memory), from its transition log."""
+    log = client.run_on_scheduler(lambda dask_scheduler: [(t.key, t.start, t.finish) for t in dask_scheduler.transition_log])
+    lost = {key for key, start, finish in log if (start, finish) == ("processing", "released")}
+    finished = {key for key, start, finish in log if (start, finish) == ("processing", "memory")}
+    return lost & finished
+
+
 def test_a_killed_worker_does_not_change_the_result(cli, cluster, tmp):
     file = tmp / "mc.toml"
     file.write_text(sweep_toml(24, 2.0))
     done = run_cli(cli, "sweep", str(file), "--out", str(tmp / "local"), "-j", "2", "-q")
     assert done.returncode == 0, done.stderr
+    assert not _lost_and_rerun(cluster), "no task was lost before the kill"
 
     outcome = {}
 
@@ -93,21 +104,22 @@ def test_a_killed_worker_does_not_change_the_result(cli, cluster, tmp):
 
     runner = threading.Thread(target=sweep)
     runner.start()
-    # Kill one worker process (SIGKILL) once the shards are running; the nanny starts a new
-    # one and the scheduler reruns the lost tasks.
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        processing = cluster.processing()
-        if any(processing.values()):
+    # The marker: a worker holding shard tasks. Kill that worker's process (SIGKILL) then; the
+    # nanny starts a new one and the scheduler reruns what it held. The sweep's own end bounds
+    # the wait.
+    while True:
+        assert runner.is_alive(), f"the sweep ended before a worker could be killed: {outcome}"
+        busy = sorted(worker for worker, keys in cluster.processing().items() if keys)
+        if busy:
             break
-        time.sleep(0.05)
-    time.sleep(0.3)
+        time.sleep(0.01)
     pids = cluster.run(os.getpid)
-    victim = sorted(pids.values())[0]
-    os.kill(victim, signal.SIGKILL)
-    runner.join(timeout=300)
+    os.kill(pids[busy[0]], signal.SIGKILL)
+    runner.join(timeout=600)  # a hang guard: the sweep takes seconds
     assert not runner.is_alive(), "the sweep did not finish"
     assert outcome.get("ok"), outcome.get("error")
+    # The kill cost the scheduler at least one task, which ran again to the end elsewhere.
+    assert _lost_and_rerun(cluster), "no task was lost and rerun"
     same_tables(tmp / "local", tmp / "dask")
 
 
@@ -135,5 +147,16 @@ def test_merging_the_wrong_shards_is_refused_and_writes_nothing(tmp):
         }[name]
         assert expected in message, message
     merged = spacearm._spacearm.sweep_merge(spec, shard, str(tmp / "ok"))
-    assert (tmp / "ok" / "runs.csv").is_file()
-    assert merged
+    # The right shards merge to what the whole sweep gives, in memory and on disk.
+    whole = spacearm._spacearm.sweep(spec, 1, str(tmp / "whole"))
+    def plain(values):
+        return [None if isinstance(v, float) and v != v else v for v in np.asarray(values).tolist()]
+
+    assert [c[0] for c in merged["runs"]] == [c[0] for c in whole["runs"]]
+    for (name, ours, ours_valid), (_, theirs, theirs_valid) in zip(merged["runs"], whole["runs"]):
+        assert plain(ours) == plain(theirs), name
+        assert plain(ours_valid) == plain(theirs_valid), name
+    numbers = plain(merged["runs"][0][1])
+    assert merged["runs"][0][0] == "run" and len(numbers) == 9 == len(set(numbers)), numbers
+    for name in ("runs.csv", "summary.csv", "summary.json"):
+        assert filecmp.cmp(tmp / "ok" / name, tmp / "whole" / name, shallow=False), name

@@ -18,7 +18,7 @@ def test_spatial_case3_records_the_base_and_the_end_effector():
     run = results["NFTSMC-DO"]
     assert run.q.shape[1] == 7
     quaternion = np.column_stack([run.columns[c] for c in ("base_qw", "base_qx", "base_qy", "base_qz")])
-    assert np.allclose(np.linalg.norm(quaternion, axis=1), 1.0, atol=1e-12)
+    assert np.allclose(np.linalg.norm(quaternion, axis=1), 1.0, rtol=0, atol=1e-12)
     # The arm's motion turns the base (free floating: nothing else acts on it).
     assert np.abs(quaternion[:, 1:]).max() > 1e-3
     # At zero momentum the momentum columns are zero to round-off.
@@ -47,4 +47,4 @@ def test_attitude_controlled_adds_three_coordinates():
     assert run.q.shape[1] == 10
     # No base torque: the angular momentum stays zero, so this is the free-floating motion.
     free = spacearm.run("spatial-open-loop", set=SHORT)["open-loop"]
-    assert np.allclose(run.q[:, 3:], free.q, atol=1e-9)
+    assert np.allclose(run.q[:, 3:], free.q, rtol=0, atol=1e-9)

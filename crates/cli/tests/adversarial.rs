@@ -7,9 +7,12 @@
 mod common;
 
 use std::collections::BTreeMap;
+use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
-use std::process::{Command, Output};
-use std::time::{Duration, Instant};
+use std::process::{Command, Output, Stdio};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::Duration;
 
 use common::{stderr, stdout};
 
@@ -26,6 +29,9 @@ struct Case {
     needles: Vec<String>,
     /// The `--out` folder, relative; files under it may change on success.
     out: Option<String>,
+    /// A refusal that must come before any simulation: the case fails (and its command is
+    /// stopped) as soon as the command shows it began simulating.
+    before_any_work: bool,
 }
 
 fn case(name: &str, args: &[&str], status: i32, needles: &[&str]) -> Case {
@@ -41,6 +47,7 @@ fn case(name: &str, args: &[&str], status: i32, needles: &[&str]) -> Case {
         status,
         needles: needles.iter().map(|s| s.to_string()).collect(),
         out,
+        before_any_work: false,
     }
 }
 
@@ -52,6 +59,10 @@ impl Case {
     fn before(mut self, args: &[&str]) -> Self {
         self.before
             .push(args.iter().map(|s| s.to_string()).collect());
+        self
+    }
+    fn before_any_work(mut self) -> Self {
+        self.before_any_work = true;
         self
     }
 }
@@ -81,6 +92,66 @@ fn run(dir: &Path, args: &[String]) -> Output {
         .current_dir(dir)
         .output()
         .expect("the spacearm binary runs")
+}
+
+/// The line `spacearm run` prints (without `-q`) just before it starts simulating.
+const SIMULATING: &str = "running `";
+
+/// Whether a command running in `dir` has begun its work: `spacearm run` printed
+/// [`SIMULATING`], or a sweep started its journal (`<out>.journal`, made before its first run).
+fn began_work(stdout: &[u8], dir: &Path) -> bool {
+    String::from_utf8_lossy(stdout).contains(SIMULATING)
+        || snapshot(dir).keys().any(|p| p.ends_with(".journal"))
+}
+
+/// Collects everything a pipe gives, as it comes.
+fn collect(mut pipe: impl Read + Send + 'static) -> (Arc<Mutex<Vec<u8>>>, JoinHandle<()>) {
+    let buffer = Arc::new(Mutex::new(Vec::new()));
+    let sink = Arc::clone(&buffer);
+    let reader = std::thread::spawn(move || {
+        let mut chunk = [0u8; 4096];
+        while let Ok(n) = pipe.read(&mut chunk) {
+            if n == 0 {
+                break;
+            }
+            sink.lock().unwrap().extend_from_slice(&chunk[..n]);
+        }
+    });
+    (buffer, reader)
+}
+
+/// Runs a command that must refuse before any work: watches it, and stops it the moment it
+/// shows it began (`true` with its output then). The command's own end bounds the wait.
+fn run_refusal(dir: &Path, args: &[String]) -> (Output, bool) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the spacearm binary runs");
+    let (stdout, out_reader) = collect(child.stdout.take().unwrap());
+    let (stderr, err_reader) = collect(child.stderr.take().unwrap());
+    let mut began = false;
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if began_work(&stdout.lock().unwrap(), dir) {
+            began = true;
+            child.kill().unwrap();
+            break child.wait().unwrap();
+        }
+        std::thread::sleep(Duration::from_millis(1));
+    };
+    out_reader.join().unwrap();
+    err_reader.join().unwrap();
+    let output = Output {
+        status,
+        stdout: stdout.lock().unwrap().clone(),
+        stderr: stderr.lock().unwrap().clone(),
+    };
+    (output, began)
 }
 
 /// Every file and folder under `dir` (folders as `path/` with no bytes).
@@ -140,10 +211,18 @@ fn check(c: &Case) -> Result<(), String> {
         }
     }
     let before = snapshot(tmp.path());
-    let out = run(&root, &c.args);
+    let mut problems = Vec::new();
+    let out = if c.before_any_work {
+        let (out, began) = run_refusal(&root, &c.args);
+        if began {
+            problems.push("it began simulating before refusing (stopped)".to_string());
+        }
+        out
+    } else {
+        run(&root, &c.args)
+    };
     let after = snapshot(tmp.path());
     let message = format!("{}{}", stderr(&out), stdout(&out));
-    let mut problems = Vec::new();
     if out.status.code() != Some(c.status) {
         problems.push(format!(
             "exit status {:?}, expected {}",
@@ -904,14 +983,16 @@ fn late_failure_cases() -> Vec<Case> {
             2,
             &["f.txt is a file"],
         )
-        .file("f.txt", "keep"),
+        .file("f.txt", "keep")
+        .before_any_work(),
         case(
             "a 1000 s run into a user folder is refused at once",
-            &["run", "case3", "--set", "sim.duration=1000", "--out", "notes"],
+            &["run", "case3", "--set", "sim.duration=1000", "--out", "fresh"],
             2,
             &["notes.md"],
         )
-        .file("notes/notes.md", "keep"),
+        .file("notes/notes.md", "keep")
+        .before_any_work(),
         case(
             "a sweep into a file is refused before it runs",
             &["sweep", "sweep.toml", "--out", "f.txt", "-q"],
@@ -922,7 +1003,8 @@ fn late_failure_cases() -> Vec<Case> {
             "sweep.toml",
             "scenario = \"case3\"\n[set]\n\"sim.duration\" = 1000\n[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.8, 0.9]\n",
         )
-        .file("f.txt", "keep"),
+        .file("f.txt", "keep")
+        .before_any_work(),
         case(
             "sweep-merge into the folder of a shard",
             &["sweep-merge", "sh/1", "--out", "sh", "-q"],
@@ -959,7 +1041,8 @@ fn all_cases() -> Vec<Case> {
 fn adversarial_inputs_fail_safely_and_name_the_key() {
     let cases = all_cases();
     assert!(cases.len() >= 60, "{} cases", cases.len());
-    let start = Instant::now();
+    // The 1000 s runs and sweep among them are watched: they must refuse before simulating.
+    assert_eq!(cases.iter().filter(|c| c.before_any_work).count(), 3);
     let failures: Vec<String> = cases.iter().filter_map(|c| check(c).err()).collect();
     assert!(
         failures.is_empty(),
@@ -968,27 +1051,45 @@ fn adversarial_inputs_fail_safely_and_name_the_key() {
         cases.len(),
         failures.join("\n")
     );
-    // Refusals come before any simulation: the 1000 s runs above never started.
-    assert!(
-        start.elapsed() < Duration::from_secs(120),
-        "{:?}",
-        start.elapsed()
-    );
 }
 
-/// Sends `signal` to a child and waits for it.
-fn signal(child: &mut std::process::Child, signal: &str) -> std::process::ExitStatus {
+/// Sends `signal` (`INT`, `TERM`, `STOP`, `CONT`) to a child.
+fn send(child: &std::process::Child, signal: &str) {
     let pid = child.id().to_string();
     let status = Command::new("kill")
         .args([&format!("-{signal}"), pid.as_str()])
         .status()
         .unwrap();
-    assert!(status.success());
-    child.wait().unwrap()
+    assert!(status.success(), "kill -{signal} {pid}");
+}
+
+/// The child's state letter from /proc (`T` once stopped), or `None` once it is gone.
+fn process_state(child: &std::process::Child) -> Option<char> {
+    let stat = std::fs::read_to_string(format!("/proc/{}/stat", child.id())).ok()?;
+    // `pid (name) S ...`: the state follows the last `)`.
+    stat.rsplit_once(')')?.1.trim_start().chars().next()
+}
+
+/// Stops the child (SIGSTOP) and waits until it is stopped; `false` if it ended first.
+fn freeze(child: &mut std::process::Child) -> bool {
+    send(child, "STOP");
+    loop {
+        match process_state(child) {
+            Some('T') | Some('t') => return true,
+            Some('Z') | None => return false,
+            Some(_) => std::thread::yield_now(),
+        }
+    }
 }
 
 /// SIGINT and SIGTERM while the results are written: the staging folder goes, an earlier result
 /// in `--out` stays as it was, and the exit status is 130.
+///
+/// The write phase is found by its marker, the staging folder (made only once the simulation
+/// is over), and held there: the child is stopped (SIGSTOP) as soon as the folder appears, and
+/// is shown to be still writing (stopped, the folder still there) before the signal is sent and
+/// the child let go (SIGCONT). So the signal lands in the write phase on any machine, and the
+/// interrupted exit is required: a child that finished instead fails the test.
 #[test]
 fn an_interrupt_while_writing_leaves_no_staging_folder() {
     for sig in ["INT", "TERM"] {
@@ -1008,64 +1109,81 @@ fn an_interrupt_while_writing_leaves_no_staging_folder() {
                 "--set",
                 "sim.duration=10",
                 "--set",
-                "record.every=1",
+                "record.every=100000",
                 "--out",
                 "R",
                 "--no-plots",
                 "-q",
             ])
             .current_dir(dir)
+            .stderr(Stdio::piped())
             .spawn()
             .unwrap();
-        let deadline = Instant::now() + Duration::from_secs(120);
         let staging = || {
             std::fs::read_dir(dir)
                 .unwrap()
                 .any(|e| is_staging(&e.unwrap().file_name().to_string_lossy()))
         };
-        while !staging() && Instant::now() < deadline {
-            if child.try_wait().unwrap().is_some() {
-                break;
-            }
-            std::thread::sleep(Duration::from_millis(2));
+        // The child's own end bounds the wait.
+        while !staging() {
+            assert!(
+                child.try_wait().unwrap().is_none(),
+                "SIG{sig}: the run ended before its write phase was seen"
+            );
+            std::thread::sleep(Duration::from_millis(1));
         }
-        let status = if child.try_wait().unwrap().is_none() {
-            signal(&mut child, sig)
-        } else {
-            // Finished before we saw the write phase: nothing to test on this machine.
-            child.wait().unwrap()
-        };
+        assert!(
+            freeze(&mut child),
+            "SIG{sig}: the run ended while being stopped"
+        );
+        assert!(
+            staging(),
+            "SIG{sig}: the write phase was over by the time the run stopped"
+        );
+        send(&child, sig);
+        send(&child, "CONT");
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(out.status.code(), Some(130), "SIG{sig}: {:?}", out.status);
+        assert!(
+            stderr(&out).contains("interrupted; nothing was written to --out"),
+            "SIG{sig}: {}",
+            stderr(&out)
+        );
         let after = snapshot(dir);
         let left: Vec<&String> = after.keys().filter(|p| is_staging(p)).collect();
         assert!(left.is_empty(), "SIG{sig}: staging left: {left:?}");
-        if status.code() == Some(130) {
-            assert_eq!(before, after, "SIG{sig}: --out changed");
-        } else {
-            assert_eq!(status.code(), Some(0), "SIG{sig}: {status:?}");
-        }
+        assert_eq!(before, after, "SIG{sig}: --out changed");
     }
 }
 
-/// SIGINT during the simulation: nothing is written, exit status 130.
+/// SIGINT during the simulation: nothing is written, exit status 130. The signal is sent once
+/// the run has said it is simulating (its first line, printed as the simulation starts); the
+/// run is 1000 s long, and it must not have reached its summary.
 #[test]
 fn an_interrupt_while_simulating_writes_nothing() {
     let tmp = tempfile::tempdir().unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
-        .args([
-            "run",
-            "case3",
-            "--set",
-            "sim.duration=1000",
-            "--out",
-            "o",
-            "-q",
-        ])
+        .args(["run", "case3", "--set", "sim.duration=1000", "--out", "o"])
         .current_dir(tmp.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(Duration::from_millis(500));
-    let status = signal(&mut child, "INT");
-    assert_eq!(status.code(), Some(130));
+    let mut lines = BufReader::new(child.stdout.take().unwrap());
+    let mut first = String::new();
+    lines.read_line(&mut first).unwrap();
+    assert!(first.starts_with(SIMULATING), "{first:?}");
+    send(&child, "INT");
+    let mut rest = String::new();
+    lines.read_to_string(&mut rest).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{:?}", out.status);
+    assert!(
+        stderr(&out).contains("interrupted; nothing was written to --out"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!rest.contains("simulated in"), "it finished: {rest}");
     assert!(
         snapshot(tmp.path()).is_empty(),
         "{:?}",

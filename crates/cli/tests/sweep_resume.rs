@@ -8,7 +8,7 @@ use common::{case3_monte_carlo, stderr};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// `runs` seeded Monte Carlo runs of Case 3 (`seed`), `duration` s each.
 fn sweep_file(runs: usize, seed: u64, duration: f64) -> String {
@@ -84,14 +84,14 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    let started = Instant::now();
+    // The journal's records are the marker; the sweep's own end bounds the wait (no deadline:
+    // a slow machine only waits longer).
     while records(&journal) < 3 {
         assert!(
             child.try_wait().unwrap().is_none(),
             "the sweep ended before it could be killed"
         );
-        assert!(started.elapsed() < Duration::from_secs(120), "no progress");
-        std::thread::sleep(Duration::from_millis(2));
+        std::thread::sleep(Duration::from_millis(1));
     }
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();

@@ -88,14 +88,24 @@ fn three_shards_merge_to_the_bytes_of_one_sweep() {
     }
     // The four tables, the figures and the manifest of the files spacearm wrote.
     assert_eq!(std::fs::read_dir(&merged).unwrap().count(), 6);
-    let figures = std::fs::read_dir(local.join("figures")).unwrap();
-    for f in figures {
-        let name = f.unwrap().file_name();
+    // The same set of figures both ways (none missing from either side, none extra), not
+    // empty, and each the same bytes.
+    let figure_names = |dir: &Path| {
+        let mut names: Vec<String> = std::fs::read_dir(dir.join("figures"))
+            .unwrap()
+            .map(|f| f.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    };
+    let names = figure_names(&local);
+    assert_eq!(names, figure_names(&merged), "the figure sets differ");
+    assert!(names.contains(&"box-rmse.svg".to_string()), "{names:?}");
+    for name in &names {
         assert!(
-            std::fs::read(local.join("figures").join(&name)).unwrap()
-                == std::fs::read(merged.join("figures").join(&name)).unwrap(),
-            "figures/{} differs between the local sweep and the merged shards",
-            name.to_string_lossy()
+            std::fs::read(local.join("figures").join(name)).unwrap()
+                == std::fs::read(merged.join("figures").join(name)).unwrap(),
+            "figures/{name} differs between the local sweep and the merged shards"
         );
     }
 

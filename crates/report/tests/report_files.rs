@@ -357,3 +357,51 @@ fn a_duration_that_is_not_a_positive_number_is_bad_input() {
         assert!(!dir.exists());
     }
 }
+
+/// The report's headline at the paper's settings (20 s, `dt = 1e-4 s`): under the default,
+/// literal reading of the reference, 8 of the 24 claims confirmed, 15 contradicted, 1 fragile,
+/// none not comparable; under the zero-velocity reading, 2 confirmed and 2 contradicted (README's
+/// Status). A change to any case's result that moves a verdict fails here, as it should: the
+/// README's numbers follow it. The sensitivity grid and the robustness study hold no claims.
+#[test]
+fn the_headline_verdicts_at_the_papers_settings() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("report");
+    let out = spacearm(&[
+        "reproduce",
+        "--out",
+        &dir.to_string_lossy(),
+        "--no-sensitivity",
+        "--no-robustness",
+    ]);
+    assert!(out.status.success(), "{}\n{}", stdout(&out), stderr(&out));
+    assert!(
+        stdout(&out).contains(
+            "claims under the default reading: 8 confirmed, 15 contradicted, 1 fragile, 0 not comparable;"
+        ),
+        "{}",
+        stdout(&out)
+    );
+    // The table agrees with the headline, claim by claim.
+    let claims = csv_rows(&read(&dir.join("tables/claims.csv")));
+    let header = &claims[0];
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (reading, verdict) = (col("Reading"), col("Verdict"));
+    let count = |r: &str, v: &str| {
+        claims[1..]
+            .iter()
+            .filter(|c| c[reading] == r && c[verdict] == v)
+            .count()
+    };
+    let literal =
+        ["confirmed", "contradicted", "fragile", "not comparable"].map(|v| count("literal", v));
+    assert_eq!(literal, [8, 15, 1, 0]);
+    let zero_velocity = ["confirmed", "contradicted", "fragile", "not comparable"]
+        .map(|v| count("zero_velocity", v));
+    assert_eq!(zero_velocity, [2, 2, 0, 0]);
+    assert_eq!(
+        claims.len() - 1,
+        24 + 4,
+        "every claim has one of the four verdicts"
+    );
+}

@@ -255,8 +255,9 @@ proptest! {
             - spacearm_model::spatial::chart::right_jacobian(&(th - thd * h_fd))) / (2.0 * h_fd);
         let wdot = spacearm_model::spatial::chart::right_jacobian(&th) * Vec3::new(xddot[0], xddot[1], xddot[2]) + jdot * thd;
         prop_assert!((wdot - full.angular_velocity).norm() < 1e-6 * (1.0 + wdot.norm()), "{wdot} vs {}", full.angular_velocity);
+        // The joint accelerations take no finite difference: as tight as the free-floating ones above.
         for k in 0..N {
-            prop_assert!((xddot[3 + k] - full.qdot[k]).abs() < 1e-6 * (1.0 + full.qdot.norm()));
+            prop_assert!((xddot[3 + k] - full.qdot[k]).abs() < 1e-9 * (1.0 + full.qdot.norm()), "{} vs {}", xddot[3 + k], full.qdot[k]);
         }
     }
 

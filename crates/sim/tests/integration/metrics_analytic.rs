@@ -92,9 +92,11 @@ fn torque_metrics_match_their_integrals() {
     let qdot: Vec<f64> = t.iter().map(|t| t.cos()).collect();
     let e = vec![0.0; t.len()];
     let m = coordinate_metrics(MetricSettings::for_duration(two_pi), &t, &e, &tau, &qdot);
-    // The torque is held over each step, so energy and smoothness are first order in h.
-    assert_relative_eq!(m.energy, 2.0, max_relative = 1e-3);
-    assert_relative_eq!(m.smoothness, std::f64::consts::PI, max_relative = 1e-6);
+    // The torque is held over each step: each step's error is first order in h, but over a
+    // whole period those terms cancel and what is left is second order (h^2 / 12 = 8.3e-10 of
+    // each, measured), so both hold to h^2 = 1e-8.
+    assert_relative_eq!(m.energy, 2.0, max_relative = h * h);
+    assert_relative_eq!(m.smoothness, std::f64::consts::PI, max_relative = h * h);
     assert_relative_eq!(m.peak_torque, 1.0, max_relative = 1e-8);
     assert_relative_eq!(m.torque_variation, 4.0, max_relative = 1e-7);
 }

@@ -89,18 +89,29 @@ fn dopri5_runs_a_scenario_like_rk4() {
     });
     let a = run_scenario(&rk4.validate().unwrap());
     let b = run_scenario(&dopri.validate().unwrap());
+    // Every coordinate and rate: DoPri keeps each step within rtol of the state, and RK4 at
+    // 0.1 ms is far more accurate than that (dt^4 = 1e-16), so the two stay within a few
+    // hundred steps' worth of rtol: 10 rtol of each column's size (measured: 2.5e-13 rad on q,
+    // 3.8e-11 rad/s on qdot).
     for (ra, rb) in a.runs.iter().zip(&b.runs) {
         assert!(ra.stop.is_none() && rb.stop.is_none());
-        let (qa, qb) = (
-            ra.series.column("q1").unwrap(),
-            rb.series.column("q1").unwrap(),
-        );
-        let diff = qa
-            .iter()
-            .zip(qb)
-            .map(|(x, y)| (x - y).abs())
-            .fold(0.0, f64::max);
-        assert!(diff < 1e-6, "{}: RK4 and DoPri differ by {diff}", ra.label);
+        for name in ["q0", "q1", "q2", "qdot0", "qdot1", "qdot2"] {
+            let (qa, qb) = (
+                ra.series.column(name).unwrap(),
+                rb.series.column(name).unwrap(),
+            );
+            let size = qa.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            let diff = qa
+                .iter()
+                .zip(qb)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                diff <= 10.0 * 1e-10 * size,
+                "{} {name}: RK4 and DoPri differ by {diff:e}",
+                ra.label
+            );
+        }
     }
 }
 
