@@ -123,12 +123,12 @@ impl<const N: usize> GainSource<N> for NoGain {
 pub struct FixedGain<const N: usize>(pub [f64; N]);
 
 impl<const N: usize> FixedGain<N> {
-    /// Resolves the gain at `section.field` (non-negative: checked by its table's `validate`)
-    /// for `N` coordinates.
+    /// Checks the gain at `section.field` (finite and non-negative) and resolves it for `N`
+    /// coordinates.
     pub fn new(
         values: &PerCoordinate, section: &'static str, field: &'static str,
     ) -> Result<Self, ConfigError> {
-        debug_assert!(values.check_each(section, field, false).is_ok());
+        values.check_each(section, field, false)?;
         Ok(Self(values.resolve::<N>(section, field)?))
     }
 }
@@ -162,12 +162,12 @@ pub struct AdaptiveGain<const N: usize> {
 }
 
 impl<const N: usize> AdaptiveGain<N> {
-    /// Builds the gain from the `n_*` fields of a validated network table
-    /// ([`NetworkParams::validate`], paths under `section`); checks what depends on `N`.
+    /// Validates a network table ([`NetworkParams::validate`], paths under `section`) and
+    /// builds the gain from its `n_*` fields for `N` coordinates.
     pub fn from_network_params(
         params: &NetworkParams, section: &'static str,
     ) -> Result<Self, ConfigError> {
-        debug_assert!(params.validate(section).is_ok());
+        params.validate(section)?;
         let (min, max) = bounds(params.n_hat_min, params.n_hat_max);
         let initial = resolve_within::<N>(
             &params.n_hat_initial,
@@ -308,9 +308,9 @@ pub struct LumpedObserver<const N: usize> {
 }
 
 impl<const N: usize> LumpedObserver<N> {
-    /// Resolves validated parameters ([`ObserverParams::validate`]) for `N` coordinates.
+    /// Validates `params` ([`ObserverParams::validate`]) and resolves them for `N` coordinates.
     pub fn new(params: &ObserverParams) -> Result<Self, ConfigError> {
-        debug_assert!(params.validate().is_ok());
+        params.validate()?;
         Ok(Self {
             gain: params.gain.resolve::<N>("observer", "gain")?,
             z: Vector::zeros(),

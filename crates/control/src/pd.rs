@@ -50,10 +50,10 @@ pub struct ComputedTorquePd<const N: usize> {
 }
 
 impl<const N: usize> ComputedTorquePd<N> {
-    /// Resolves validated gains ([`PdGains::validate`]) for `N` coordinates; `torque_limit[i]`
-    /// (N·m) bounds `|tau_i|`.
+    /// Validates `gains` ([`PdGains::validate`]) and resolves them for `N` coordinates;
+    /// `torque_limit[i]` (N·m) bounds `|tau_i|`.
     pub fn new(gains: &PdGains, torque_limit: Option<[f64; N]>) -> Result<Self, ConfigError> {
-        debug_assert!(gains.validate().is_ok());
+        gains.validate()?;
         Ok(Self {
             kp: gains.kp.resolve::<N>("gains", "kp")?,
             kd: gains.kd.resolve::<N>("gains", "kd")?,

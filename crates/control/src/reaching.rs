@@ -555,9 +555,9 @@ pub struct SuperTwisting<const N: usize> {
 }
 
 impl<const N: usize> SuperTwisting<N> {
-    /// Starts with `z = 0`, from validated parameters ([`SuperTwistingParams::validate`]).
+    /// Validates `params` ([`SuperTwistingParams::validate`]) and starts with `z = 0`.
     pub fn new(params: SuperTwistingParams) -> Result<Self, ConfigError> {
-        debug_assert!(params.validate().is_ok());
+        params.validate()?;
         Ok(Self {
             params,
             z: Vector::zeros(),
