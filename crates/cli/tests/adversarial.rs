@@ -987,7 +987,7 @@ fn late_failure_cases() -> Vec<Case> {
         .before_any_work(),
         case(
             "a 1000 s run into a user folder is refused at once",
-            &["run", "case3", "--set", "sim.duration=1000", "--out", "fresh"],
+            &["run", "case3", "--set", "sim.duration=1000", "--out", "notes"],
             2,
             &["notes.md"],
         )

@@ -367,20 +367,17 @@ fn a_duration_that_is_not_a_positive_number_is_bad_input() {
 fn the_headline_verdicts_at_the_papers_settings() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("report");
-    let out = spacearm(&[
-        "reproduce",
-        "--out",
-        &dir.to_string_lossy(),
-        "--no-sensitivity",
-        "--no-robustness",
-    ]);
-    assert!(out.status.success(), "{}\n{}", stdout(&out), stderr(&out));
+    let options = Options {
+        no_sensitivity: true,
+        no_robustness: true,
+        ..Options::default()
+    };
+    let (_, log) = reproduce_into(&dir, &options).unwrap();
     assert!(
-        stdout(&out).contains(
+        log.contains(
             "claims under the default reading: 8 confirmed, 15 contradicted, 1 fragile, 0 not comparable;"
         ),
-        "{}",
-        stdout(&out)
+        "{log}"
     );
     // The table agrees with the headline, claim by claim.
     let claims = csv_rows(&read(&dir.join("tables/claims.csv")));

@@ -450,9 +450,7 @@ impl<const N: usize> BaseMotion<N> {
         let model = &self.robot.robot.model;
         zero_momentum_twist(model, &mut self.data, q.as_slice(), qdot.as_slice())
             .map(|twist| twist.angular)
-            .map_err(|e| {
-                MonitorError(format!("base motion: the system inertia is singular ({e})"))
-            })
+            .map_err(|e| MonitorError(format!("base motion: the system inertia is singular ({e})")))
     }
 
     /// Advances the free-floating base attitude from the previous sample to `sample`.

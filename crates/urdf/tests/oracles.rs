@@ -208,7 +208,7 @@ fn a_wrist_inertia_wrong_by_one_part_in_ten_thousand_fails() {
             // at least (the base's pose moves little with it: 1.6-38 times its tolerance here).
             let base_pose = ["trajectory_quaternion", "trajectory_position"].contains(&quantity);
             let least = if base_pose { 1.0 } else { 1e3 };
-            if !(ratio > least) {
+            if ratio.partial_cmp(&least) != Some(std::cmp::Ordering::Greater) {
                 passed.push(format!("seed {seed}: {engine} {quantity}: {ratio:.3e}"));
             }
         }

@@ -406,7 +406,7 @@ fn add_optional_keys(table: &mut toml::Table) {
 fn every_table_with_every_key_off_its_default_round_trips() {
     for kind in ControllerConfig::feedback_kinds() {
         let default = ControllerConfig::default_for(kind).unwrap();
-        let mut table = toml::Table::try_from(&default).unwrap();
+        let mut table = toml::Table::try_from(default).unwrap();
         let kind_value = table.remove("kind").unwrap();
         let mut value = toml::Value::Table(table);
         moved(&mut value, &mut 0.0);

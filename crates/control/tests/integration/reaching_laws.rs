@@ -13,12 +13,30 @@ use spacearm_control::{
     ExponentialRate, PowerRate, RateLaw, SuperTwisting, SuperTwistingParams,
 };
 
-/// The next double above and below `x`.
+/// The next double above `x` (`f64::next_up`, which is newer than the workspace's MSRV).
 fn up(x: f64) -> f64 {
-    x.next_up()
+    if x.is_nan() || x == f64::INFINITY {
+        x
+    } else if x == 0.0 {
+        f64::from_bits(1)
+    } else if x > 0.0 {
+        f64::from_bits(x.to_bits() + 1)
+    } else {
+        f64::from_bits(x.to_bits() - 1)
+    }
 }
+/// The next double below `x`.
 fn down(x: f64) -> f64 {
-    x.next_down()
+    -up(-x)
+}
+
+#[test]
+fn the_next_doubles_are_one_step_away() {
+    assert_eq!(up(1.0), 1.0 + f64::EPSILON);
+    assert_eq!(down(1.0), 1.0 - f64::EPSILON / 2.0);
+    assert_eq!(up(-1.0), -1.0 + f64::EPSILON / 2.0);
+    assert!(up(0.0) > 0.0 && down(0.0) < 0.0 && up(-0.0) > 0.0);
+    assert_eq!(up(f64::MAX), f64::INFINITY);
 }
 
 fn err(section: &'static str, field: &'static str, v: f64, rule: ConfigRule) -> ConfigError {

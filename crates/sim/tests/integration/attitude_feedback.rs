@@ -81,10 +81,10 @@ fn scenario() -> Scenario {
 struct Unit;
 
 impl Dynamics<N> for Unit {
-    fn mass_matrix(&self, _q: &Vector<N>, d: &mut Matrix<N>) {
+    fn mass_matrix(&mut self, _q: &Vector<N>, d: &mut Matrix<N>) {
         *d = Matrix::<N>::identity();
     }
-    fn coriolis_matrix(&self, _q: &Vector<N>, _qdot: &Vector<N>, h: &mut Matrix<N>) {
+    fn coriolis_matrix(&mut self, _q: &Vector<N>, _qdot: &Vector<N>, h: &mut Matrix<N>) {
         *h = Matrix::<N>::zeros();
     }
 }
@@ -108,7 +108,7 @@ fn unit_loop(kind: &str, tc: f64, samples: usize, scale: f64) -> (Vec<f64>, Vec<
             qdot_d: Vector::zeros(),
             qddot_d: Vector::zeros(),
         };
-        c.update(&input, &Unit, tc, &mut a).unwrap();
+        c.update(&input, &mut Unit, tc, &mut a).unwrap();
         t.push(now);
         for i in 0..N {
             out[i][0].push(q[i] - HELD[i]);
