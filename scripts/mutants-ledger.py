@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """The ledger of a long mutation run: which of a crate's mutants its tests have caught.
 
-A whole-crate run of spacearm-sim takes longer than one working session, and cargo-mutants
-keeps its results in scratch folders (mutants.out/) that have not survived one. The ledger is a
-committed text file with one line per mutant (cargo-mutants' name), so a run can be split over
-sessions and clones and still add up to one run over the same source:
+A whole-crate run of spacearm-sim takes many hours, and cargo-mutants keeps its results in
+scratch folders (mutants.out/). The ledger is a committed text file with one line per mutant
+(cargo-mutants' name), so a run can be stopped, resumed and split over clones and still add up
+to one run over the same source:
 
     name <TAB> integration tests <TAB> unit tests <TAB> why it is acceptable (survivors only)
 
@@ -13,7 +13,7 @@ unit tests (`--cargo-arg=--lib`), one build each, and against the second kind on
 missed it: it is caught if either catches it, as in one run of all the tests. Which kind goes
 first is the runner's choice, file by file (the one that catches most, first). Outcomes: `-`
 (not tested yet), caught, missed, unviable, timeout, and `seen` (integration column only):
-tested by a run whose per-mutant lists were lost, known only to be caught or unviable (that
+tested by a run that kept no per-mutant outcome, known only to be caught or unviable (that
 run's survivors were kept by name). The caught share the summary prints leaves `seen` out, so
 it is a lower bound. The names hold line numbers: a ledger is only valid for the source it was
 listed from (`init` records the list's SHA-256, `check` compares a fresh `--list` with it);
