@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The paper's Case 3 closed loop written the way a user would write it in Python with numpy.
 
-A baseline for spacearm's speed (issue 7): it reuses nothing from spacearm and follows the
+A baseline for spacearm's speed: it reuses nothing from spacearm and follows the
 project's specification, docs/SPEC.md, directly. Its reference trajectory is docs/SPEC.md §2's
 zero-velocity reading, which `spacearm run case3` used when this was written; compare.sh checks
 that the two agree, so change them together.

@@ -7,7 +7,7 @@
 #   CONTROLLERS=nftsmc_wnn,nftsmc bench/baseline/compare.sh
 #   SPACEARM_BIN=/path/to/older/spacearm bench/baseline/compare.sh   # another build
 #
-# What is compared (the measure of issue 16), on one thread each, alternating REPEAT times (best
+# What is compared, on one thread each, alternating REPEAT times (best
 # of each):
 # - spacearm as a new user runs it: the whole process `spacearm run case3 --jobs 1 --no-plots`
 #   (start-up, both controllers' 200 000 steps, recording every 10th sample, metrics, and every

@@ -1,4 +1,4 @@
-"""Issue 14's overhead figures, measured alternately (best of REPEATS each):
+"""The Python package's overhead figures, measured alternately (best of REPEATS each):
 
 1. a Python controller's run of Case 3 (the computed-torque PD of python/examples, alone, 200,000
    control samples at the preset's settings), and

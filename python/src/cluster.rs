@@ -1,4 +1,4 @@
-//! Sweeps spread over a cluster (issue 15): the package's `sweep(..., client=...)` sends
+//! Sweeps spread over a cluster: the package's `sweep(..., client=...)` sends
 //! [`sweep_shard`] calls to the workers, each running one shard of the sweep (the same runs and
 //! the same rows `spacearm sweep --shard I/N` gives), and [`sweep_merge`] checks the shards'
 //! texts (the same sweep, every run exactly once) and merges them into the tables a local sweep

@@ -1,4 +1,4 @@
-//! Adversarial inputs (issue 17), table-driven: data loss, runaway sizes, silent acceptance, lost
+//! Adversarial inputs, table-driven: data loss, runaway sizes, silent acceptance, lost
 //! keys, unsafe names, debris and late failures. Every case runs the real binary in a fresh
 //! folder and asserts the exit status, that the message names the key path or the limit, that
 //! nothing outside `--out` changed (a refused case: nothing at all) and that no staging folder

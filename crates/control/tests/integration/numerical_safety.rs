@@ -1,4 +1,4 @@
-//! Numerical safety (issue 3): non-finite inputs give an error value, not a torque; no input
+//! Numerical safety: non-finite inputs give an error value, not a torque; no input
 //! ever produces a NaN torque; the classic TSM singularity is guarded and counted; torque limits
 //! clip, are counted, and the observer sees the applied torque.
 
