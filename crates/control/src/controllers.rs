@@ -23,7 +23,9 @@ use crate::estimator::{
     AdaptiveGain, FixedGain, LumpedObserver, NoBound, NoGain, NoObserver, StateBound,
 };
 use crate::fixed_list::PerCoordinate;
-use crate::network::{RbfNetwork, WaveletNetwork};
+use crate::network::{
+    NetworkParams, NetworkSetup, ProductNetwork, RbfNetwork, Wavelet, WaveletNetwork,
+};
 use crate::pd::ComputedTorquePd;
 use crate::reaching::{ConstantPlusProportional, RateLaw, SuperTwisting};
 use crate::registry::BuildController;
@@ -88,122 +90,144 @@ pub type NonsingularTsmc<const N: usize> =
 impl<const N: usize> BuildController<N> for NftsmcConfig {
     type Controller = Nftsmc<N>;
 
-    fn build_valid(&self) -> Result<Nftsmc<N>, ConfigError> {
-        Ok(Nftsmc::from_parts(
-            self.surface,
-            self.reaching.law(),
-            self.bound,
-            FixedGain::new(&self.reaching.n_gain, "reaching", "n_gain")?,
-            NoObserver,
-            resolve_limit(&self.torque_limit)?,
-        ))
+    fn build_valid_into(&self, slot: &mut Nftsmc<N>) -> Result<(), ConfigError> {
+        let n_gain = FixedGain::new(&self.reaching.n_gain, "reaching", "n_gain")?;
+        let limit = resolve_limit(&self.torque_limit)?;
+        let (surface, reaching) = (self.surface, self.reaching.law());
+        slot.compose(surface, reaching, self.bound, n_gain, NoObserver, limit);
+        Ok(())
     }
 }
 
 impl<const N: usize> BuildController<N> for NftsmcWnnConfig {
     type Controller = NftsmcWnn<N>;
 
-    fn build_valid(&self) -> Result<NftsmcWnn<N>, ConfigError> {
-        Ok(NftsmcWnn::from_parts(
+    fn build_valid_into(&self, slot: &mut NftsmcWnn<N>) -> Result<(), ConfigError> {
+        network_controller(
+            slot,
             self.surface,
             self.reaching,
-            WaveletNetwork::new_valid(&self.wnn, "wnn")?,
-            AdaptiveGain::from_network_params(&self.wnn, "wnn")?,
-            NoObserver,
-            resolve_limit(&self.torque_limit)?,
-        ))
+            &self.wnn,
+            "wnn",
+            &self.torque_limit,
+        )
     }
 }
 
 impl<const N: usize> BuildController<N> for NftsmcRbfConfig {
     type Controller = NftsmcRbf<N>;
 
-    fn build_valid(&self) -> Result<NftsmcRbf<N>, ConfigError> {
-        Ok(NftsmcRbf::from_parts(
+    fn build_valid_into(&self, slot: &mut NftsmcRbf<N>) -> Result<(), ConfigError> {
+        network_controller(
+            slot,
             self.surface,
             self.reaching,
-            RbfNetwork::new_valid(&self.rbf, "rbf")?,
-            AdaptiveGain::from_network_params(&self.rbf, "rbf")?,
-            NoObserver,
-            resolve_limit(&self.torque_limit)?,
-        ))
+            &self.rbf,
+            "rbf",
+            &self.torque_limit,
+        )
     }
+}
+
+/// The network controllers' composition, built in place: the network's setup, the adaptive gain
+/// and the torque limit are checked (in this order) before anything is written, then the
+/// network is built in its slot element by element.
+fn network_controller<const N: usize, F: Wavelet>(
+    slot: &mut SlidingModeController<
+        N,
+        Nftsm,
+        ConstantPlusProportional,
+        ProductNetwork<N, F>,
+        AdaptiveGain<N>,
+        NoObserver,
+    >,
+    surface: Nftsm, reaching: ConstantPlusProportional, params: &NetworkParams,
+    section: &'static str, torque_limit: &Option<PerCoordinate>,
+) -> Result<(), ConfigError> {
+    let network = NetworkSetup::<N>::new::<F>(params, section)?;
+    let gain = AdaptiveGain::from_network_params(params, section)?;
+    let limit = resolve_limit(torque_limit)?;
+    slot.compose(surface, reaching, network, gain, NoObserver, limit);
+    Ok(())
 }
 
 impl<const N: usize> BuildController<N> for NftsmcDoConfig {
     type Controller = NftsmcDo<N>;
 
-    fn build_valid(&self) -> Result<NftsmcDo<N>, ConfigError> {
-        Ok(NftsmcDo::from_parts(
-            self.surface,
-            self.reaching.law(),
-            NoBound,
-            FixedGain::new(&self.reaching.n_gain, "reaching", "n_gain")?,
-            LumpedObserver::new(&self.observer)?,
-            resolve_limit(&self.torque_limit)?,
-        ))
+    fn build_valid_into(&self, slot: &mut NftsmcDo<N>) -> Result<(), ConfigError> {
+        let n_gain = FixedGain::new(&self.reaching.n_gain, "reaching", "n_gain")?;
+        let observer = LumpedObserver::new(&self.observer)?;
+        let limit = resolve_limit(&self.torque_limit)?;
+        let (surface, reaching) = (self.surface, self.reaching.law());
+        slot.compose(surface, reaching, NoBound, n_gain, observer, limit);
+        Ok(())
     }
 }
 
 impl<const N: usize> BuildController<N> for HosmcConfig {
     type Controller = Hosmc<N>;
 
-    fn build_valid(&self) -> Result<Hosmc<N>, ConfigError> {
-        Ok(Hosmc::from_parts(
-            self.surface,
-            SuperTwisting::new(self.reaching)?,
-            NoBound,
-            NoGain,
-            NoObserver,
-            resolve_limit(&self.torque_limit)?,
-        ))
+    fn build_valid_into(&self, slot: &mut Hosmc<N>) -> Result<(), ConfigError> {
+        let reaching = SuperTwisting::new(self.reaching)?;
+        let limit = resolve_limit(&self.torque_limit)?;
+        slot.compose(self.surface, reaching, NoBound, NoGain, NoObserver, limit);
+        Ok(())
     }
 }
 
-/// The TSMC family's composition: a surface with a rate law and a state bound, no gain, no
-/// observer.
+/// The TSMC family's composition, built in place: a surface with a rate law and a state bound,
+/// no gain, no observer.
 fn terminal<const N: usize, S: Surface>(
-    surface: S, reaching: RateLaw, bound: StateBound, torque_limit: &Option<PerCoordinate>,
-) -> Result<SlidingModeController<N, S, RateLaw, StateBound, NoGain, NoObserver>, ConfigError> {
-    Ok(SlidingModeController::from_parts(
-        surface,
-        reaching,
-        bound,
-        NoGain,
-        NoObserver,
-        resolve_limit(torque_limit)?,
-    ))
+    slot: &mut SlidingModeController<N, S, RateLaw, StateBound, NoGain, NoObserver>, surface: S,
+    reaching: RateLaw, bound: StateBound, torque_limit: &Option<PerCoordinate>,
+) -> Result<(), ConfigError> {
+    let limit = resolve_limit(torque_limit)?;
+    slot.compose(surface, reaching, bound, NoGain, NoObserver, limit);
+    Ok(())
 }
 
 impl<const N: usize> BuildController<N> for TsmcConfig {
     type Controller = Tsmc<N>;
 
-    fn build_valid(&self) -> Result<Tsmc<N>, ConfigError> {
+    fn build_valid_into(&self, slot: &mut Tsmc<N>) -> Result<(), ConfigError> {
         let surface = FastTsm::from(self.surface);
-        terminal(surface, self.reaching, self.bound, &self.torque_limit)
+        terminal(slot, surface, self.reaching, self.bound, &self.torque_limit)
     }
 }
 
 impl<const N: usize> BuildController<N> for FastTsmcConfig {
     type Controller = FastTsmc<N>;
 
-    fn build_valid(&self) -> Result<FastTsmc<N>, ConfigError> {
-        terminal(self.surface, self.reaching, self.bound, &self.torque_limit)
+    fn build_valid_into(&self, slot: &mut FastTsmc<N>) -> Result<(), ConfigError> {
+        terminal(
+            slot,
+            self.surface,
+            self.reaching,
+            self.bound,
+            &self.torque_limit,
+        )
     }
 }
 
 impl<const N: usize> BuildController<N> for NonsingularTsmcConfig {
     type Controller = NonsingularTsmc<N>;
 
-    fn build_valid(&self) -> Result<NonsingularTsmc<N>, ConfigError> {
-        terminal(self.surface, self.reaching, self.bound, &self.torque_limit)
+    fn build_valid_into(&self, slot: &mut NonsingularTsmc<N>) -> Result<(), ConfigError> {
+        terminal(
+            slot,
+            self.surface,
+            self.reaching,
+            self.bound,
+            &self.torque_limit,
+        )
     }
 }
 
 impl<const N: usize> BuildController<N> for ComputedTorquePdConfig {
     type Controller = ComputedTorquePd<N>;
 
-    fn build_valid(&self) -> Result<ComputedTorquePd<N>, ConfigError> {
-        ComputedTorquePd::new(&self.gains, resolve_limit(&self.torque_limit)?)
+    fn build_valid_into(&self, slot: &mut ComputedTorquePd<N>) -> Result<(), ConfigError> {
+        *slot = ComputedTorquePd::new(&self.gains, resolve_limit(&self.torque_limit)?)?;
+        Ok(())
     }
 }

@@ -12,6 +12,7 @@
 //! Each slot's trait builds on [`AdaptivePart`], the two-phase step every adaptive piece follows.
 
 use crate::adaptive::{AdaptivePart, StepContext};
+use crate::blank::{Blank, zero_vector};
 use crate::error::{Check, ConfigError};
 use crate::fixed_list::PerCoordinate;
 use crate::interface::ControlError;
@@ -194,6 +195,19 @@ impl<const N: usize> AdaptiveGain<N> {
     }
 }
 
+impl<const N: usize> Blank for AdaptiveGain<N> {
+    const BLANK: Self = Self {
+        initial: [0.0; N],
+        rate: 0.0,
+        leakage: 0.0,
+        min: 0.0,
+        max: 0.0,
+        freeze_when_saturated: false,
+        value: zero_vector(),
+        next: zero_vector(),
+    };
+}
+
 impl<const N: usize> GainSource<N> for AdaptiveGain<N> {
     #[inline]
     fn gain(&self, i: usize) -> f64 {
@@ -318,6 +332,15 @@ impl<const N: usize> LumpedObserver<N> {
             started: false,
         })
     }
+}
+
+impl<const N: usize> Blank for LumpedObserver<N> {
+    const BLANK: Self = Self {
+        gain: [0.0; N],
+        z: zero_vector(),
+        next: zero_vector(),
+        started: false,
+    };
 }
 
 impl<const N: usize> DisturbanceObserver<N> for LumpedObserver<N> {

@@ -191,6 +191,12 @@ impl CentreLevels {
         values: [-1.0, 0.0, 1.0, 0.0, 0.0],
     };
 
+    /// No levels, for a blank network ([`crate::Blank`]) that is built into before use.
+    pub(crate) const EMPTY: Self = Self {
+        len: 0,
+        values: [0.0; MAX_LEVELS],
+    };
+
     /// Checks the levels are finite and strictly increasing.
     pub(crate) fn validate(&self, section: &'static str) -> Result<(), ConfigError> {
         self.check_finite(section, "centres")?;
@@ -247,6 +253,16 @@ impl<T: Copy + Default, const CAP: usize> BoundedList<T, CAP> {
             *slot = item;
         }
         self.len += 1;
+    }
+}
+
+impl<T: Copy, const CAP: usize> BoundedList<T, CAP> {
+    /// The empty list, its unused items `fill`: a constant.
+    pub(crate) const fn empty(fill: T) -> Self {
+        Self {
+            items: [fill; CAP],
+            len: 0,
+        }
     }
 }
 

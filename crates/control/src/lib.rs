@@ -40,6 +40,15 @@
 //! kind, write its configuration struct, implement [`BuildController`] for it (how it validates
 //! and builds for `N` coordinates), and add its row to [`registry`].
 //!
+//! ## Building in place
+//!
+//! A network controller holds its weights inline, 9.5 KB for three coordinates. A program with a
+//! small stack keeps it in a static that starts as the type's constant [`Blank::BLANK`] and
+//! builds the configuration into it with [`BuildController::build_into`] (or
+//! [`AnyController::build_into`]): the same checks and errors as [`BuildController::build`],
+//! nothing of the slot's previous value kept, the arrays written element by element, and on an
+//! error the slot unchanged. Building by value is that same build into a blank.
+//!
 //! ## Example
 //!
 //! ```
@@ -78,6 +87,7 @@ compile_error!(
 );
 
 mod adaptive;
+mod blank;
 mod config;
 mod controllers;
 mod error;
@@ -93,6 +103,7 @@ mod sliding_mode;
 mod surface;
 
 pub use adaptive::{AdaptivePart, StepContext};
+pub use blank::Blank;
 pub use config::{
     ComputedTorquePdConfig, FastTsmcConfig, HosmcConfig, NftsmcConfig, NftsmcDoConfig,
     NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig, ProportionalReaching, TsmcConfig,

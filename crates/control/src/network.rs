@@ -39,11 +39,13 @@
 //! Weights live in a fixed-capacity array ([`MAX_NODES`] per coordinate): no allocation, ever.
 
 use crate::adaptive::{AdaptivePart, StepContext};
+use crate::blank::{Blank, Place};
 use crate::error::{Check, ConfigError, ConfigRule};
 use crate::estimator::UncertaintyBound;
 use crate::fixed_list::{CentreLevels, MAX_LEVELS, PerCoordinate};
 use crate::interface::ControlError;
 use core::marker::PhantomData;
+pub(crate) use setup::NetworkSetup;
 use spacearm_model::Vector;
 use spacearm_model::math::{exp, sqrt};
 
@@ -417,22 +419,13 @@ fn euler_step(
 /// current atomically (see [`AdaptivePart::prepare`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProductNetwork<const N: usize, F: Wavelet> {
-    levels: CentreLevels,
-    inv_dilation: f64,
-    /// `Some` when the factors can share exponentials (Gaussian envelope, even grid).
-    shared: Option<EvenGrid>,
-    law: Adaptation,
-    initial: [f64; N],
+    setup: NetworkSetup<N>,
     /// Two weight buffers `[buffer][coordinate][node]`; `active` is current.
     weights: [[[f64; MAX_NODES]; N]; 2],
     active: usize,
     /// The node values `omega(x)` of the latest [`ProductNetwork::estimate`] per coordinate
     /// (scratch for the adaptive step).
     omega: [[f64; MAX_NODES]; N],
-    /// The floor on `rho_hat` used by the law (`-inf` when off).
-    rho_min: f64,
-    /// Whether a saturated coordinate's weights hold still ([`NetworkParams::freeze_when_saturated`]).
-    freeze_when_saturated: bool,
     basis: PhantomData<F>,
 }
 
@@ -444,59 +437,27 @@ pub type RbfNetwork<const N: usize> = ProductNetwork<N, Gaussian>;
 
 impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// Validates `params` (paths under `section`) and builds the network with every node of
-    /// coordinate `i` at `initial_weights[i]`.
+    /// coordinate `i` at `initial_weights[i]`: [`configure`](Self::configure) on a blank.
     pub fn new(params: &NetworkParams, section: &'static str) -> Result<Self, ConfigError> {
-        params.validate(section)?;
-        Self::new_valid(params, section)
+        let mut net = Self::BLANK;
+        net.configure(params, section)?;
+        Ok(net)
     }
 
-    /// Builds the network of validated `params` ([`NetworkParams::validate`], paths under
-    /// `section`), checking only what depends on `N` (one initial weight per coordinate, each
-    /// within the weight bounds): what a validated controller configuration builds with.
-    pub(crate) fn new_valid(
-        params: &NetworkParams, section: &'static str,
-    ) -> Result<Self, ConfigError> {
-        debug_assert!(params.validate(section).is_ok());
-        let (weight_min, weight_max) = bounds(params.weight_min, params.weight_max);
-        let initial = resolve_within::<N>(
-            &params.initial_weights,
-            section,
-            "initial_weights",
-            ("weight_min", weight_min),
-            ("weight_max", weight_max),
-        )?;
-        let inv_dilation = 1.0 / params.dilation;
-        let shared = if F::GAUSSIAN_ENVELOPE {
-            EvenGrid::detect(params.centres.as_slice(), inv_dilation)
-        } else {
-            None
-        };
-        let mut net = Self {
-            levels: params.centres,
-            inv_dilation,
-            shared,
-            law: Adaptation {
-                learning_rate: params.learning_rate,
-                leakage: params.leakage,
-                weight_min,
-                weight_max,
-            },
-            initial,
-            weights: [[[0.0; MAX_NODES]; N]; 2],
-            active: 0,
-            omega: [[0.0; MAX_NODES]; N],
-            rho_min: params.rho_min.unwrap_or(f64::NEG_INFINITY),
-            freeze_when_saturated: params.freeze_when_saturated,
-            basis: PhantomData,
-        };
-        net.reset_weights();
-        Ok(net)
+    /// [`new`](Self::new) in place: validates `params` and rebuilds this network from them,
+    /// its arrays element by element, whatever it held before. On an error it is unchanged.
+    pub fn configure(
+        &mut self, params: &NetworkParams, section: &'static str,
+    ) -> Result<(), ConfigError> {
+        params.validate(section)?;
+        NetworkSetup::<N>::new::<F>(params, section)?.place(self);
+        Ok(())
     }
 
     fn reset_weights(&mut self) {
         for buffer in &mut self.weights {
-            for (w, &init) in buffer.iter_mut().zip(&self.initial) {
-                *w = [init; MAX_NODES];
+            for (w, &init) in buffer.iter_mut().zip(&self.setup.initial) {
+                w.fill(init);
             }
         }
         self.active = 0;
@@ -504,13 +465,13 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
 
     /// Hidden nodes per coordinate, `L^3`.
     pub fn nodes(&self) -> usize {
-        let l = self.levels.len();
+        let l = self.setup.levels.len();
         l * l * l
     }
 
     /// The centre levels.
     pub fn levels(&self) -> &[f64] {
-        self.levels.as_slice()
+        self.setup.levels.as_slice()
     }
 
     /// The 1-D factors `f((x_k - c_l) / b)` of input `x = (e, edot, s)`.
@@ -518,8 +479,8 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     pub fn factors(&self, x: [f64; NETWORK_INPUTS]) -> Factors {
         let mut out = [[0.0; MAX_LEVELS]; NETWORK_INPUTS];
         for (row, &xk) in out.iter_mut().zip(&x) {
-            for (f, &c) in row.iter_mut().zip(self.levels.as_slice()) {
-                *f = F::eval((xk - c) * self.inv_dilation);
+            for (f, &c) in row.iter_mut().zip(self.setup.levels.as_slice()) {
+                *f = F::eval((xk - c) * self.setup.inv_dilation);
             }
         }
         out
@@ -532,24 +493,24 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// so the rows are not the 1-D factors themselves ([`ProductNetwork::factors`] gives those); otherwise they are the 1-D
     /// factors.
     pub fn node_factors(&self, x: [f64; NETWORK_INPUTS]) -> Factors {
-        with_levels!(self.levels.len(), L => self.node_factors_on::<L>(x))
+        with_levels!(self.setup.levels.len(), L => self.node_factors_on::<L>(x))
     }
 
     /// [`ProductNetwork::node_factors`] on `L` levels (the number of levels).
     #[inline]
     fn node_factors_on<const L: usize>(&self, x: [f64; NETWORK_INPUTS]) -> Factors {
         let l = L;
-        let Some(grid) = self.shared else {
+        let Some(grid) = self.setup.shared else {
             return self.factors(x);
         };
-        let centres = &self.levels.as_slice()[..l];
+        let centres = &self.setup.levels.as_slice()[..l];
         let mut z = [[0.0; MAX_LEVELS]; NETWORK_INPUTS];
         // Reference level: the middle one, so that the shared exponents stay small.
         let m = (l - 1) / 2;
         let mut envelope = 0.0;
         for (row, &xk) in z.iter_mut().zip(&x) {
             for (zl, &c) in row.iter_mut().zip(centres) {
-                *zl = (xk - c) * self.inv_dilation;
+                *zl = (xk - c) * self.setup.inv_dilation;
             }
             // z is monotone in the level: the ends bound every level.
             let near = |z: f64| z.abs() <= SHARED_RANGE; // false for NaN
@@ -597,7 +558,7 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     pub fn basis(&self, x: [f64; NETWORK_INPUTS], out: &mut [f64]) {
         let mut all = [0.0; MAX_NODES];
         let f = self.factors(x);
-        with_levels!(self.levels.len(), L => fill_basis::<L>(&f, &mut all));
+        with_levels!(self.setup.levels.len(), L => fill_basis::<L>(&f, &mut all));
         let nodes = self.nodes();
         out[..nodes].copy_from_slice(&all[..nodes]);
     }
@@ -635,7 +596,7 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
     /// `x = (e, edot, s)`; remembers the basis for the next adaptive step.
     #[inline]
     pub fn estimate(&mut self, i: usize, x: [f64; NETWORK_INPUTS]) -> f64 {
-        with_levels!(self.levels.len(), L => self.estimate_on::<L>(i, x))
+        with_levels!(self.setup.levels.len(), L => self.estimate_on::<L>(i, x))
     }
 
     /// The current weights of coordinate `i` (rad/s²), `nodes()` of them.
@@ -657,10 +618,10 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
         let nodes = self.nodes();
         let mut omega = [0.0; MAX_NODES];
         let f = self.node_factors(x);
-        with_levels!(self.levels.len(), L => fill_basis::<L>(&f, &mut omega));
+        with_levels!(self.setup.levels.len(), L => fill_basis::<L>(&f, &mut omega));
         let w = &mut self.weights[self.active][i];
         let current = *w;
-        let (law, init) = (&self.law, self.initial[i]);
+        let (law, init) = (&self.setup.law, self.setup.initial[i]);
         let omega = &omega[..nodes];
         euler_step(
             law,
@@ -685,12 +646,12 @@ impl<const N: usize, F: Wavelet> ProductNetwork<N, F> {
         } else {
             (&*second, first)
         };
-        let (law, initial, omega) = (&self.law, &self.initial, &self.omega);
+        let (law, initial, omega) = (&self.setup.law, &self.setup.initial, &self.omega);
         let nodes = L * L * L;
         for i in 0..N {
             let (w, om) = (&current[i][..nodes], &omega[i][..nodes]);
             let out = &mut next[i][..nodes];
-            if self.freeze_when_saturated && ctx.saturated[i] {
+            if self.setup.freeze_when_saturated && ctx.saturated[i] {
                 out.copy_from_slice(w);
                 continue;
             }
@@ -711,8 +672,8 @@ impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
     fn bound(&mut self, i: usize, e: f64, edot: f64, s: f64) -> f64 {
         let rho_hat = self.estimate(i, [e, edot, s]);
         // The floor, written so that a NaN estimate stays NaN (and is reported).
-        if rho_hat < self.rho_min {
-            self.rho_min
+        if rho_hat < self.setup.rho_min {
+            self.setup.rho_min
         } else {
             rho_hat
         }
@@ -725,7 +686,7 @@ impl<const N: usize, F: Wavelet> UncertaintyBound<N> for ProductNetwork<N, F> {
 
 impl<const N: usize, F: Wavelet> AdaptivePart<N> for ProductNetwork<N, F> {
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
-        with_levels!(self.levels.len(), L => self.prepare_on::<L>(ctx))
+        with_levels!(self.setup.levels.len(), L => self.prepare_on::<L>(ctx))
     }
 
     fn commit(&mut self) {
@@ -741,5 +702,6 @@ impl<const N: usize, F: Wavelet> AdaptivePart<N> for ProductNetwork<N, F> {
     }
 }
 
+mod setup;
 #[cfg(test)]
 mod tests;

@@ -4,6 +4,7 @@
 //! exactly as with a feedback controller. Fixed capacity: one torque signal per coordinate (at
 //! most [`MAX_COORDINATES`]), each with at most [`MAX_HARMONICS`] terms.
 
+use crate::blank::Blank;
 use crate::error::{ConfigError, ConfigPath, ConfigRule, ConfigValue};
 use crate::fixed_list::{BoundedList, MAX_COORDINATES};
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
@@ -178,7 +179,7 @@ impl<const N: usize> BuildController<N> for OpenLoopConfig {
     type Controller = OpenLoop<N>;
 
     /// Checks there is one signal per coordinate.
-    fn build_valid(&self) -> Result<OpenLoop<N>, ConfigError> {
+    fn build_valid_into(&self, slot: &mut OpenLoop<N>) -> Result<(), ConfigError> {
         let given = self.torque.as_slice();
         if given.len() != N {
             return Err(ConfigError {
@@ -187,10 +188,25 @@ impl<const N: usize> BuildController<N> for OpenLoopConfig {
                 rule: ConfigRule::OnePerCoordinate { coordinates: N },
             });
         }
-        Ok(OpenLoop {
-            torque: core::array::from_fn(|i| given[i]),
-        })
+        slot.torque.copy_from_slice(given);
+        Ok(())
     }
+}
+
+impl<const N: usize> Blank for OpenLoop<N> {
+    const BLANK: Self = {
+        let silent = TorqueSignal {
+            offset: 0.0,
+            terms: BoundedList::empty(Harmonic {
+                omega: 0.0,
+                sin: 0.0,
+                cos: 0.0,
+            }),
+        };
+        Self {
+            torque: [silent; N],
+        }
+    };
 }
 
 /// Open-loop torque source implementing [`Controller`]; it ignores the state. Never allocates.

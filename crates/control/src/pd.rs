@@ -1,5 +1,6 @@
 //! The computed-torque PD baseline (docs/SPEC.md §3): `tau = D0 (qddot_d - Kd edot - Kp e) + H0 qdot`.
 
+use crate::blank::Blank;
 use crate::error::ConfigError;
 use crate::fixed_list::PerCoordinate;
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
@@ -61,6 +62,15 @@ impl<const N: usize> ComputedTorquePd<N> {
             torque_clips: 0,
         })
     }
+}
+
+impl<const N: usize> Blank for ComputedTorquePd<N> {
+    const BLANK: Self = Self {
+        kp: [0.0; N],
+        kd: [0.0; N],
+        torque_limit: None,
+        torque_clips: 0,
+    };
 }
 
 impl<const N: usize> Controller<N> for ComputedTorquePd<N> {

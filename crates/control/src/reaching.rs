@@ -13,6 +13,7 @@
 //! `tanh(s/phi)`.
 
 use crate::adaptive::{AdaptivePart, StepContext};
+use crate::blank::{Blank, zero_vector};
 use crate::error::{Check, ConfigError};
 use crate::interface::ControlError;
 use spacearm_model::Vector;
@@ -569,6 +570,18 @@ impl<const N: usize> SuperTwisting<N> {
     pub fn params(&self) -> &SuperTwistingParams {
         &self.params
     }
+}
+
+impl<const N: usize> Blank for SuperTwisting<N> {
+    const BLANK: Self = Self {
+        params: SuperTwistingParams {
+            k1: 0.0,
+            k2: 0.0,
+            boundary: BoundaryLayer::BLANK,
+        },
+        z: zero_vector(),
+        next: zero_vector(),
+    };
 }
 
 impl<const N: usize> ReachingLaw<N> for SuperTwisting<N> {

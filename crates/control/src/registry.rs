@@ -15,16 +15,19 @@
 //!   [`ControllerConfig::default_for`], [`ControllerConfig::validate`],
 //!   [`ControllerConfig::torque_limit`] and [`ControllerConfig::feedback_kinds`];
 //! - [`AnyController`], the runtime enum of every kind's controller, with
-//!   [`AnyController::new`], [`AnyController::kind`] and the [`Controller`] dispatch (a `match`:
+//!   [`AnyController::new`], [`AnyController::build`], [`AnyController::build_into`],
+//!   [`AnyController::kind`] and the [`Controller`] dispatch (a `match`:
 //!   static dispatch, no allocation).
 //!
 //! # Adding a kind
 //!
 //! Write its configuration struct (for a feedback controller, with `config_struct!` in
 //! `config.rs`, which also generates its [`KindConfig`]), implement [`BuildController`] for it
-//! (how a validated configuration builds for `N` coordinates, usually composing a
-//! [`crate::SlidingModeController`]), and add one row below.
+//! (how a validated configuration builds into its controller for `N` coordinates, usually
+//! composing a [`crate::SlidingModeController`]; the controller needs a [`Blank`]), and add one
+//! row below.
 
+use crate::blank::Blank;
 use crate::config::{
     ComputedTorquePdConfig, FastTsmcConfig, HosmcConfig, NftsmcConfig, NftsmcDoConfig,
     NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig, TsmcConfig,
@@ -58,15 +61,36 @@ pub trait KindConfig: Default {
 }
 
 /// How a kind's configuration builds its controller for `N` coordinates.
+///
+/// A controller is built in place ([`build_into`](Self::build_into)), into a slot that holds
+/// any value of its type, e.g. [`Blank::BLANK`] in a static: nothing of the slot's previous
+/// value survives, and a network's arrays are written element by element, never through a
+/// temporary of their size. Building by value ([`build`](Self::build)) is that build into a
+/// blank.
 pub trait BuildController<const N: usize>: KindConfig {
     /// The controller it builds.
-    type Controller: Controller<N>;
+    type Controller: Controller<N> + Blank;
 
-    /// Builds the controller from a configuration that passed [`KindConfig::validate`]: resolves
-    /// its per-coordinate values for `N` coordinates and checks only what depends on `N` (errors
-    /// name the key). The registry calls it through [`AnyController::build`], with a
+    /// Builds the controller of a configuration that passed [`KindConfig::validate`] into
+    /// `slot`: resolves its per-coordinate values for `N` coordinates and checks only what
+    /// depends on `N` (errors name the key), all before writing anything, so that on an error
+    /// `slot` is unchanged. The registry calls it through [`AnyController::build`], with a
     /// [`ValidConfig`] as the proof.
-    fn build_valid(&self) -> Result<Self::Controller, ConfigError>;
+    fn build_valid_into(&self, slot: &mut Self::Controller) -> Result<(), ConfigError>;
+
+    /// [`build_valid_into`](Self::build_valid_into) a blank, returned by value.
+    fn build_valid(&self) -> Result<Self::Controller, ConfigError> {
+        let mut controller = Self::Controller::BLANK;
+        self.build_valid_into(&mut controller)?;
+        Ok(controller)
+    }
+
+    /// Validates the configuration, then builds it into `slot`
+    /// ([`build_valid_into`](Self::build_valid_into)); on an error `slot` is unchanged.
+    fn build_into(&self, slot: &mut Self::Controller) -> Result<(), ConfigError> {
+        self.validate()?;
+        self.build_valid_into(slot)
+    }
 
     /// Validates the configuration, then builds it ([`build_valid`](Self::build_valid)).
     fn build(&self) -> Result<Self::Controller, ConfigError> {
@@ -193,6 +217,27 @@ macro_rules! controller_registry {
                         AnyController::$variant(<$config as BuildController<N>>::build_valid(c)?)
                     })+
                 })
+            }
+
+            /// [`build`](Self::build) in place: builds the controller of a validated
+            /// configuration into `self` (see [`BuildController::build_into`]). When `self` holds
+            /// another kind it first becomes that kind's [`Blank::BLANK`]; on an error it is then
+            /// that blank, and otherwise unchanged.
+            pub fn build_into(&mut self, config: &ValidConfig) -> Result<(), ConfigError> {
+                match &config.0 {
+                    $(ControllerConfig::$variant(c) => {
+                        if !matches!(self, AnyController::$variant(_)) {
+                            *self = AnyController::$variant(<$controller as Blank>::BLANK);
+                        }
+                        match self {
+                            AnyController::$variant(slot) => {
+                                <$config as BuildController<N>>::build_valid_into(c, slot)
+                            }
+                            // `self` was made this kind just above.
+                            _ => Ok(()),
+                        }
+                    })+
+                }
             }
 
             /// The controller's kind, e.g. `"nftsmc_wnn"` (the scenario-file `kind`).

@@ -17,12 +17,14 @@
 //! and with the exact model the closed loop obeys `sdot = b2 g2 |edot|^(g2-1) r` (eq. 24).
 
 use crate::adaptive::StepContext;
+use crate::blank::{Blank, Place};
 use crate::error::ConfigError;
 use crate::estimator::{DisturbanceObserver, GainSource, UncertaintyBound};
 use crate::interface::{ControlError, ControlInput, Controller, Signals};
 use crate::reaching::ReachingLaw;
 use crate::registry::BuildController;
 use crate::surface::{Surface, SurfacePowers};
+use spacearm_model::math::Exponent;
 use spacearm_model::{Dynamics, Matrix, Vector};
 
 /// Checks the period and every input of one sample, then evaluates the nominal model there:
@@ -120,25 +122,61 @@ pub struct SlidingModeController<const N: usize, S, R, B, G, O> {
     torque_clips: u64,
 }
 
+impl<const N: usize, S, R, B, G, O> Blank for SlidingModeController<N, S, R, B, G, O>
+where
+    S: Blank,
+    R: Blank,
+    B: Blank,
+    G: Blank,
+    O: Blank,
+{
+    const BLANK: Self = Self {
+        surface: S::BLANK,
+        powers: [Exponent::ONE; 3],
+        reaching: R::BLANK,
+        bound: B::BLANK,
+        gain: G::BLANK,
+        observer: O::BLANK,
+        torque_limit: None,
+        latest: None,
+        singular_guard_hits: 0,
+        torque_clips: 0,
+    };
+}
+
 // Only the surface is needed to compose one (for its powers); `update` needs all the pieces.
 impl<const N: usize, S: Surface, R, B, G, O> SlidingModeController<N, S, R, B, G, O> {
     /// Composes a controller from its pieces; `torque_limit[i]` (N·m, positive) bounds `|tau_i|`.
+    /// The same composition as building in place, on a blank ([`Blank::BLANK`]).
     pub fn from_parts(
         surface: S, reaching: R, bound: B, gain: G, observer: O, torque_limit: Option<[f64; N]>,
-    ) -> Self {
+    ) -> Self
+    where
+        Self: Blank,
+    {
+        let mut c = Self::BLANK;
+        c.compose(surface, reaching, bound, gain, observer, torque_limit);
+        c
+    }
+
+    /// Composes the controller in place from its pieces, overwriting every field (a fresh
+    /// start: no latest signals, zero counts); `bound` is the piece or what builds it in place
+    /// ([`Place`], e.g. a network's setup).
+    pub(crate) fn compose(
+        &mut self, surface: S, reaching: R, bound: impl Place<B>, gain: G, observer: O,
+        torque_limit: Option<[f64; N]>,
+    ) {
         const { assert!(N >= 1, "a controller needs at least one coordinate") };
-        Self {
-            powers: surface.powers(),
-            surface,
-            reaching,
-            bound,
-            gain,
-            observer,
-            torque_limit,
-            latest: None,
-            singular_guard_hits: 0,
-            torque_clips: 0,
-        }
+        self.powers = surface.powers();
+        self.surface = surface;
+        self.reaching = reaching;
+        bound.place(&mut self.bound);
+        self.gain = gain;
+        self.observer = observer;
+        self.torque_limit = torque_limit;
+        self.latest = None;
+        self.singular_guard_hits = 0;
+        self.torque_clips = 0;
     }
 
     /// Builds the controller from a configuration whose kind builds this composition, e.g.

@@ -203,11 +203,15 @@ fn even_grids_are_detected_with_their_spacing() {
     assert_eq!(
         WaveletNetwork::<3>::new(&paper_params, "wnn")
             .unwrap()
+            .setup
             .shared,
         Some(paper)
     );
     assert_eq!(
-        RbfNetwork::<3>::new(&paper_params, "rbf").unwrap().shared,
+        RbfNetwork::<3>::new(&paper_params, "rbf")
+            .unwrap()
+            .setup
+            .shared,
         Some(paper)
     );
     let irregular = NetworkParams {
@@ -215,7 +219,10 @@ fn even_grids_are_detected_with_their_spacing() {
         ..paper_params
     };
     assert_eq!(
-        WaveletNetwork::<3>::new(&irregular, "wnn").unwrap().shared,
+        WaveletNetwork::<3>::new(&irregular, "wnn")
+            .unwrap()
+            .setup
+            .shared,
         None
     );
 }
@@ -243,7 +250,7 @@ fn irregular_grids_and_far_inputs_use_the_direct_form() {
         ..NetworkParams::default()
     };
     let net = WaveletNetwork::<3>::new(&wide, "wnn").unwrap();
-    assert!(net.shared.is_some());
+    assert!(net.setup.shared.is_some());
     for x in [[40.0; 3], [-40.0; 3]] {
         assert_eq!(net.node_factors(x), net.factors(x), "x = {x:?}");
     }

@@ -8,6 +8,7 @@ mod common;
 
 mod adaptive_laws;
 mod anti_windup;
+mod build_in_place;
 mod closed_loop_exact_model;
 mod config_serde;
 mod config_validation;
