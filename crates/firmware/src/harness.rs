@@ -60,11 +60,12 @@ pub fn traced(name: &str) -> &'static Traced {
     by_name(name).unwrap_or_else(|| fail(format_args!("no traced controller {name}")))
 }
 
-/// Builds the controller of `config` for `N` coordinates (the images keep it in a static: see
-/// [`in_static`]).
-pub fn build<const N: usize, B: BuildController<N>>(config: &B) -> B::Controller {
+/// Builds the controller of `config` for `N` coordinates into `slot` in place (the images keep
+/// it in a static that starts blank: see [`in_static`]), so that the controller, 9.5 KB for a
+/// planar network controller, never passes through the stack.
+pub fn build_into<const N: usize, B: BuildController<N>>(config: &B, slot: &mut B::Controller) {
     config
-        .build()
+        .build_into(slot)
         .unwrap_or_else(|_| fail(format_args!("the configuration was rejected")))
 }
 
@@ -81,13 +82,14 @@ fn describe(e: &ControlError) -> (&'static str, &'static str, usize) {
     }
 }
 
-/// Builds `value` straight into a static of its own (not through a stack temporary, as
-/// `cortex_m::singleton!` does) and returns it: the controller's state and the spatial model
-/// live in statics, as a flight image would keep them, and a 9.5 KB network controller is not
-/// copied across the stack while it is built. `in_static!(const T = value)` takes a constant
-/// `value` instead, placed in the image by the compiler (an all-zero one in `.bss`) and never
-/// built at run time: the spatial model's workspace. Each use site is a separate static; running
-/// one twice fails.
+/// Puts a value in a static of its own and returns it: the controller's state and the spatial
+/// model live in statics, as a flight image would keep them. `in_static!(const T = value)` takes
+/// a constant `value`, placed in the image by the compiler (an all-zero one in `.bss`) and never
+/// built at run time: a controller's blank ([`spacearm_control::Blank`]), which [`build_into`]
+/// then configures in place, and the spatial model's workspace. `in_static!(T = value)` writes
+/// `value` straight into the static (not through a stack temporary, as `cortex_m::singleton!`
+/// does): the spatial model, built at start-up. Each use site is a separate static; running one
+/// twice fails.
 macro_rules! in_static {
     (const $ty:ty = $value:expr) => {{
         static TAKEN: core::sync::atomic::AtomicBool = core::sync::atomic::AtomicBool::new(false);

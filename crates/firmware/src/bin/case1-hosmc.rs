@@ -3,7 +3,7 @@
 #![no_main]
 
 use panic_semihosting as _;
-use spacearm_control::Hosmc;
+use spacearm_control::{Blank, Hosmc};
 use spacearm_flight_trace::traced;
 
 #[path = "../harness.rs"]
@@ -12,7 +12,8 @@ mod harness;
 #[cortex_m_rt::entry]
 fn main() -> ! {
     let traced = harness::traced("case1-hosmc");
-    let controller = harness::in_static!(Hosmc<3> = harness::build(&traced::case1_hosmc()));
+    let controller = harness::in_static!(const Hosmc<3> = Blank::BLANK);
+    harness::build_into(&traced::case1_hosmc(), controller);
     harness::replay(
         traced,
         controller,

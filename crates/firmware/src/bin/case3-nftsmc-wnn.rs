@@ -3,7 +3,7 @@
 #![no_main]
 
 use panic_semihosting as _;
-use spacearm_control::NftsmcWnn;
+use spacearm_control::{Blank, NftsmcWnn};
 use spacearm_flight_trace::traced;
 
 #[path = "../harness.rs"]
@@ -12,8 +12,8 @@ mod harness;
 #[cortex_m_rt::entry]
 fn main() -> ! {
     let traced = harness::traced("case3-nftsmc-wnn");
-    let controller =
-        harness::in_static!(NftsmcWnn<3> = harness::build(&traced::case3_nftsmc_wnn()));
+    let controller = harness::in_static!(const NftsmcWnn<3> = Blank::BLANK);
+    harness::build_into(&traced::case3_nftsmc_wnn(), controller);
     harness::replay(
         traced,
         controller,

@@ -3,7 +3,7 @@
 #![no_main]
 
 use panic_semihosting as _;
-use spacearm_control::Nftsmc;
+use spacearm_control::{Blank, Nftsmc};
 use spacearm_flight_trace::traced;
 
 #[path = "../harness.rs"]
@@ -12,7 +12,8 @@ mod harness;
 #[cortex_m_rt::entry]
 fn main() -> ! {
     let traced = harness::traced("case3-nftsmc");
-    let controller = harness::in_static!(Nftsmc<3> = harness::build(&traced::case3_nftsmc()));
+    let controller = harness::in_static!(const Nftsmc<3> = Blank::BLANK);
+    harness::build_into(&traced::case3_nftsmc(), controller);
     harness::replay(
         traced,
         controller,

@@ -3,7 +3,7 @@
 #![no_main]
 
 use panic_semihosting as _;
-use spacearm_control::NftsmcDo;
+use spacearm_control::{Blank, NftsmcDo};
 use spacearm_flight_trace::traced;
 
 #[path = "../harness.rs"]
@@ -12,7 +12,8 @@ mod harness;
 #[cortex_m_rt::entry]
 fn main() -> ! {
     let traced = harness::traced("case4-nftsmc-do");
-    let controller = harness::in_static!(NftsmcDo<3> = harness::build(&traced::case4_nftsmc_do()));
+    let controller = harness::in_static!(const NftsmcDo<3> = Blank::BLANK);
+    harness::build_into(&traced::case4_nftsmc_do(), controller);
     harness::replay(
         traced,
         controller,

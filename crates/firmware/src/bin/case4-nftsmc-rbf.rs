@@ -3,7 +3,7 @@
 #![no_main]
 
 use panic_semihosting as _;
-use spacearm_control::NftsmcRbf;
+use spacearm_control::{Blank, NftsmcRbf};
 use spacearm_flight_trace::traced;
 
 #[path = "../harness.rs"]
@@ -12,8 +12,8 @@ mod harness;
 #[cortex_m_rt::entry]
 fn main() -> ! {
     let traced = harness::traced("case4-nftsmc-rbf");
-    let controller =
-        harness::in_static!(NftsmcRbf<3> = harness::build(&traced::case4_nftsmc_rbf()));
+    let controller = harness::in_static!(const NftsmcRbf<3> = Blank::BLANK);
+    harness::build_into(&traced::case4_nftsmc_rbf(), controller);
     harness::replay(
         traced,
         controller,

@@ -6,7 +6,7 @@
 #![no_main]
 
 use panic_semihosting as _;
-use spacearm_control::NftsmcWnn;
+use spacearm_control::{Blank, NftsmcWnn};
 use spacearm_flight_trace::satellite_7dof::SATELLITE_7DOF;
 use spacearm_flight_trace::traced;
 use spacearm_model::spatial::{ReducedData, SpatialModel};
@@ -28,7 +28,7 @@ fn main() -> ! {
     let workspace = harness::in_static!(const ReducedData = ReducedData::new());
     let mut nominal = traced::spatial_nominal(model, traced.kappa, workspace)
         .unwrap_or_else(|_| harness::fail(format_args!("the nominal model was rejected")));
-    let controller =
-        harness::in_static!(NftsmcWnn<7> = harness::build(&traced::spatial_case3_nftsmc_wnn()));
+    let controller = harness::in_static!(const NftsmcWnn<7> = Blank::BLANK);
+    harness::build_into(&traced::spatial_case3_nftsmc_wnn(), controller);
     harness::replay(traced, controller, &mut nominal)
 }
