@@ -185,13 +185,7 @@ impl DisturbanceModel {
                         |v| v.is_finite() && v >= 0.0,
                     )?;
                     let bandwidth = positive(*bandwidth, &format!("{at}.bandwidth"), " (Hz)")?;
-                    if *components == 0 || *components > 4096 {
-                        return Err(InputError::invalid(
-                            format!("{at}.components"),
-                            components.to_string(),
-                            "an integer in 1..=4096",
-                        ));
-                    }
+                    check_components(*components, &format!("{at}.components"))?;
                     Compiled::Noise(noise_components(*seed, &std, bandwidth, *components))
                 }
             });
@@ -203,6 +197,23 @@ impl DisturbanceModel {
     pub fn is_empty(&self) -> bool {
         self.terms.is_empty()
     }
+}
+
+/// Most cosines a band-limited noise may sum (the disturbance's and the sensors' `components`):
+/// each holds a frequency, a phase and an amplitude per coordinate.
+pub const MAX_NOISE_COMPONENTS: usize = 4096;
+
+/// Checks a band-limited noise's `components` (at the key `path`): 1 to
+/// [`MAX_NOISE_COMPONENTS`].
+pub(crate) fn check_components(components: usize, path: &str) -> Result<(), InputError> {
+    if components == 0 || components > MAX_NOISE_COMPONENTS {
+        return Err(InputError::invalid(
+            path.to_string(),
+            components.to_string(),
+            format!("an integer in 1..={MAX_NOISE_COMPONENTS}"),
+        ));
+    }
+    Ok(())
 }
 
 /// Draws the frequencies and phases of seeded band-limited noise: per entry of `std`, the

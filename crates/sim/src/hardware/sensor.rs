@@ -19,7 +19,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 
-use crate::disturbance::{noise_components, noise_value};
+use crate::disturbance::{check_components, noise_components, noise_value};
 use crate::error::InputError;
 use crate::numbers::echo_number;
 use crate::values::{NumberOrList, no_keys};
@@ -137,13 +137,7 @@ impl SensorSpec {
                 ));
             }
             let components = spec.components.unwrap_or(32);
-            if components == 0 {
-                return Err(InputError::invalid(
-                    at("components"),
-                    "0",
-                    "at least 1 cosine",
-                ));
-            }
+            check_components(components, &at("components"))?;
             Ok(Some(Noise::Band(noise_components(
                 spec.seed, &std, bandwidth, components,
             ))))
@@ -361,6 +355,31 @@ mod tests {
             &Vector::<1>::new(qdot),
         );
         (a[0], b[0])
+    }
+
+    #[test]
+    fn band_limited_noise_holds_one_to_the_most_components() {
+        for (components, ok) in [
+            (0, false),
+            (1, true),
+            (4096, true),
+            (4097, false),
+            (1 << 30, false),
+        ] {
+            let text = format!(
+                "q_noise = {{ std = 0.01, bandwidth = 5, components = {components}, seed = 1 }}"
+            );
+            let spec: SensorSpec = toml::from_str(&text).unwrap();
+            match spec.check(1, "sensor") {
+                Ok(_) => assert!(ok, "{components} accepted"),
+                Err(e) => {
+                    assert!(!ok, "{components} refused: {e}");
+                    assert_eq!(e.path, "sensor.q_noise.components");
+                    assert_eq!(e.value(), Some(components.to_string().as_str()));
+                    assert_eq!(e.expected(), Some("an integer in 1..=4096"));
+                }
+            }
+        }
     }
 
     #[test]
