@@ -22,7 +22,10 @@
 //!   [`FreeFloating`] (zero momentum, `D = H*`) and [`AttitudeControlled`] (base torque, zero
 //!   linear momentum, rotation-vector chart), both [`Dynamics`](crate::Dynamics) with the
 //!   Christoffel-form `H`; [`free_floating_forward_dynamics`], [`attitude_forward_dynamics`], the
-//!   generalized Jacobian ([`FreeFloating::generalized_jacobian`]).
+//!   generalized Jacobian ([`FreeFloating::generalized_jacobian`]);
+//! - `task.rs`: end-effector tasks: the task error ([`task_error`]), the damped-least-squares
+//!   inverse ([`damped_inverse`]), the resolved-rate command ([`task_command`]) and the
+//!   minimum-jerk reference ([`MinimumJerk`]).
 //!
 //! **Workspaces.** The algorithms are functions of `(&SpatialModel, &mut SpatialData, ...)`: the
 //! model is constant and shared, the data is what they write. A workspace is built (zeroed) once,
@@ -68,6 +71,7 @@ mod reduction;
 #[cfg(test)]
 mod reuse;
 mod rnea;
+mod task;
 
 /// Most joint coordinates a model may have (revolute or prismatic joints).
 pub const MAX_JOINTS: usize = 16;
@@ -102,3 +106,7 @@ pub use quaternion::{
 };
 pub use reduction::ReducedData;
 pub use rnea::rnea;
+pub use task::{
+    DampedInverse, Damping, MinimumJerk, TaskReference, damped_inverse, minimum_jerk_profile,
+    task_command, task_error,
+};
