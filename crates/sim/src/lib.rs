@@ -49,6 +49,7 @@
 //! without dynamic dispatch (the controller sees its nominal model as `&mut dyn Dynamics`).
 pub mod disturbance;
 pub mod error;
+mod floating_attitude;
 pub mod hardware;
 pub mod integrator;
 pub mod metrics;

@@ -110,6 +110,14 @@ pub enum StopError {
         /// The integrator's error.
         source: StepError,
     },
+    /// The reference layer (a task's resolved-rate layer) failed.
+    #[error("stopped at t = {t} s: reference layer: {message}")]
+    Layer {
+        /// Sample time (s).
+        t: f64,
+        /// What went wrong.
+        message: String,
+    },
     /// A monitor (recorder, writer) failed.
     #[error("stopped at t = {t} s: monitor failed: {message}")]
     Monitor {
@@ -128,6 +136,7 @@ impl StopError {
             | StopError::OutOfBounds { t, .. }
             | StopError::Controller { t, .. }
             | StopError::Integrator { t, .. }
+            | StopError::Layer { t, .. }
             | StopError::Monitor { t, .. } => *t,
         }
     }
@@ -374,6 +383,27 @@ pub trait Monitor<const N: usize> {
     }
 }
 
+/// A layer between the measured state and the controller that makes the joint reference
+/// itself, at each control sample, from the measured state (a task's resolved-rate layer,
+/// docs/SPEC.md §7.9). The controller then tracks the layer's reference, and the sample records
+/// it as `q_d` (its error `e` is the error against it).
+pub trait ReferenceLayer<const N: usize> {
+    /// The joint reference at control sample `t` (period `period`) from the measured state
+    /// `measured = (q, qdot)`, written over the reference signal's `(q_d, qdot_d, qddot_d)`.
+    /// `plant` is the plant's true state, for a layer that models a sensor of its own (an
+    /// attitude sensor on the base, say); a layer must not read it otherwise.
+    #[allow(clippy::too_many_arguments)]
+    fn update(
+        &mut self, t: f64, period: f64, measured: (&Vector<N>, &Vector<N>),
+        plant: (&Vector<N>, &Vector<N>), q_d: &mut Vector<N>, qdot_d: &mut Vector<N>,
+        qddot_d: &mut Vector<N>,
+    ) -> Result<(), String>;
+
+    /// The joint reference at the final sample (`t = T`, where no control is computed): the
+    /// layer's own `q_d` there, with the last rate and acceleration.
+    fn last(&self, q_d: &mut Vector<N>, qdot_d: &mut Vector<N>, qddot_d: &mut Vector<N>);
+}
+
 /// Summary of a finished (or stopped) run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct RunStats {
@@ -413,6 +443,8 @@ pub struct Simulation<'a, const N: usize, P, M, C, R> {
     clips: u64,
     /// Actuators and sensors (ideal unless [`Simulation::with_hardware`] sets them).
     hardware: Hardware<N>,
+    /// The layer that makes the joint reference from the measured state, if any.
+    layer: Option<&'a mut dyn ReferenceLayer<N>>,
 }
 
 impl<'a, const N: usize, P, M, C, R> Simulation<'a, N, P, M, C, R>
@@ -459,7 +491,15 @@ where
             stats: IntegratorStats::default(),
             clips: 0,
             hardware: Hardware::default(),
+            layer: None,
         }
+    }
+
+    /// The same run with the joint reference made by `layer` from the measured state at each
+    /// control sample ([`ReferenceLayer`]).
+    pub fn with_layer(mut self, layer: &'a mut dyn ReferenceLayer<N>) -> Self {
+        self.layer = Some(layer);
+        self
     }
 
     /// The same run through non-ideal actuators and sensors: the controller sees the measured
@@ -532,11 +572,31 @@ where
         s.is_final = is_final;
         self.reference
             .evaluate(t, &mut s.q_d, &mut s.qdot_d, &mut s.qddot_d);
+        if is_final {
+            if let Some(layer) = &self.layer {
+                layer.last(&mut s.q_d, &mut s.qdot_d, &mut s.qddot_d);
+            }
+        }
         s.e = s.q - s.q_d;
         s.edot = s.qdot - s.qdot_d;
         if !is_final {
             let period = self.settings.timing.control_period;
             let (q, qdot) = self.hardware.measure(t, period, &s.q, &s.qdot);
+            if let Some(layer) = &mut self.layer {
+                layer
+                    .update(
+                        t,
+                        period,
+                        (&q, &qdot),
+                        (&s.q, &s.qdot),
+                        &mut s.q_d,
+                        &mut s.qdot_d,
+                        &mut s.qddot_d,
+                    )
+                    .map_err(|message| StopError::Layer { t, message })?;
+                s.e = s.q - s.q_d;
+                s.edot = s.qdot - s.qdot_d;
+            }
             let input = ControlInput {
                 t,
                 q,

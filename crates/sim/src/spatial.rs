@@ -16,13 +16,14 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::spatial::chart::{attitude_from_error, right_jacobian};
 use spacearm_model::spatial::{
     AttitudeControlled, FreeFloating, Motion, Pose, ReducedData, SpatialData, SpatialInertia,
-    SpatialModel, Vec3, attitude_step, crba, frame_pose_at, kinematics, momentum_at,
-    quaternion_to_rotation, zero_linear_momentum_velocity, zero_momentum_twist,
+    SpatialModel, Vec3, crba, frame_pose_at, kinematics, momentum_at, quaternion_to_rotation,
+    zero_linear_momentum_velocity,
 };
 use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
 use spacearm_urdf::Robot;
 
 use crate::error::InputError;
+use crate::floating_attitude::FloatingAttitude;
 use crate::record::{Column, is_recorded};
 use crate::simulation::{Monitor, MonitorError, Sample};
 
@@ -293,7 +294,7 @@ impl PartialEq for SpatialDynamics {
 }
 
 /// The chart's reference attitude: the world frame.
-const IDENTITY: [f64; 4] = [1.0, 0.0, 0.0, 0.0];
+pub(crate) const IDENTITY: [f64; 4] = [1.0, 0.0, 0.0, 0.0];
 
 impl SpatialDynamics {
     /// The rigid-body model.
@@ -377,14 +378,16 @@ pub fn base_motion_columns(robot: &SpatialRobot) -> Vec<String> {
     names
 }
 
-/// The previous control sample of a free-floating run: time, joint state and base angular
-/// velocity (base frame).
-#[derive(Clone, Copy)]
-struct Previous<const N: usize> {
-    t: f64,
-    q: Vector<N>,
-    qdot: Vector<N>,
-    omega: Vec3,
+/// The base pose with attitude `orientation` (world from base) that keeps the system centre of
+/// mass at `com` (world), after [`kinematics`] and [`crba`] at the joint positions; the first call
+/// fixes `com` with the base at the world origin (a zero linear momentum keeps it there).
+pub(crate) fn centred_base(
+    data: &SpatialData, orientation: &[f64; 4], com: &mut Option<Vec3>,
+) -> Pose {
+    let c_local = data.system_inertia().com();
+    let rotation = quaternion_to_rotation(orientation);
+    let com = *com.get_or_insert(rotation * c_local);
+    Pose::new(rotation, com - rotation * c_local)
 }
 
 /// Watches a spatial robot's run and records its base motion, end effectors and momentum at the
@@ -400,7 +403,7 @@ pub struct BaseMotion<const N: usize> {
     every: u64,
     data: Box<SpatialData>,
     orientation: [f64; 4],
-    previous: Option<Previous<N>>,
+    attitude: FloatingAttitude<N>,
     /// The system centre of mass (world), fixed by the zero linear momentum.
     com: Option<Vec3>,
     columns: Vec<Column>,
@@ -424,7 +427,7 @@ impl<const N: usize> BaseMotion<N> {
             every,
             data: Box::new(SpatialData::new()),
             orientation: IDENTITY,
-            previous: None,
+            attitude: FloatingAttitude::new(),
             com: None,
             columns,
         }
@@ -443,34 +446,14 @@ impl<const N: usize> BaseMotion<N> {
         }
     }
 
-    /// The zero-momentum base angular velocity of a free-floating robot (rad/s, base frame).
-    fn free_floating_rate(
-        &mut self, q: &Vector<N>, qdot: &Vector<N>,
-    ) -> Result<Vec3, MonitorError> {
-        let model = &self.robot.robot.model;
-        zero_momentum_twist(model, &mut self.data, q.as_slice(), qdot.as_slice())
-            .map(|twist| twist.angular)
-            .map_err(|e| MonitorError(format!("base motion: the system inertia is singular ({e})")))
-    }
-
     /// Advances the free-floating base attitude from the previous sample to `sample`.
     fn integrate_attitude(&mut self, sample: &Sample<N>) -> Result<Vec3, MonitorError> {
-        let omega1 = self.free_floating_rate(&sample.q, &sample.qdot)?;
-        if let Some(p) = self.previous {
-            let h = sample.t - p.t;
-            // Cubic Hermite interpolation of the joint state at the interval's midpoint.
-            let q_mid = (p.q + sample.q) * 0.5 + (p.qdot - sample.qdot) * (h / 8.0);
-            let qdot_mid = (sample.q - p.q) * (1.5 / h) - (p.qdot + sample.qdot) * 0.25;
-            let omega_mid = self.free_floating_rate(&q_mid, &qdot_mid)?;
-            self.orientation = attitude_step(&self.orientation, &[p.omega, omega_mid, omega1], h);
-        }
-        self.previous = Some(Previous {
-            t: sample.t,
-            q: sample.q,
-            qdot: sample.qdot,
-            omega: omega1,
-        });
-        Ok(omega1)
+        let model = &self.robot.robot.model;
+        let omega = self
+            .attitude
+            .advance(model, sample.t, &sample.q, &sample.qdot)?;
+        self.orientation = *self.attitude.orientation();
+        Ok(omega)
     }
 
     /// Appends one row for `sample`, whose base attitude is `self.orientation` and base angular
@@ -485,11 +468,7 @@ impl<const N: usize> BaseMotion<N> {
         // angular momentum is zero too, which `omega` already ensures).
         let linear = zero_linear_momentum_velocity(model, &self.data, &omega, joint_rates)
             .map_err(|_| MonitorError("base motion: the system mass block is singular".into()))?;
-        let c_local = self.data.system_inertia().com();
-        let rotation = quaternion_to_rotation(&self.orientation);
-        // The centre of mass stays where it starts, with the base at the world origin.
-        let com = *self.com.get_or_insert(rotation * c_local);
-        let base = Pose::new(rotation, com - rotation * c_local);
+        let base = centred_base(&self.data, &self.orientation, &mut self.com);
         let twist = Motion::new(omega, linear);
         let momentum = momentum_at(model, &self.data, &base, &twist, joint_rates);
         let mut values: Vec<f64> = Vec::with_capacity(self.columns.len());
@@ -682,7 +661,7 @@ mod tests {
         let mut rates = BaseMotion::<7>::new(&robot, 1, 1);
         let mut rate_at = |t: f64| {
             let s = on_path(t);
-            rates.free_floating_rate(&s.q, &s.qdot).unwrap()
+            rates.attitude.rate(robot.model(), &s.q, &s.qdot).unwrap()
         };
         let mut error = |h: f64| {
             let substeps = 2000;
