@@ -48,6 +48,7 @@ fn thinned(case: &Case, every: u64) -> ScenarioOutcome {
             kind: r.kind.clone(),
             series: r.series.every_nth_row(k),
             metrics: r.metrics.clone(),
+            task: r.task,
             stop: r.stop.clone(),
             counters: r.counters,
             wall_time: r.wall_time,

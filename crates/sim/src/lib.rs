@@ -65,6 +65,8 @@ pub mod simulation;
 pub mod source;
 pub mod spatial;
 pub mod sweep;
+pub mod task;
+pub mod task_layer;
 pub mod trajectory;
 pub mod values;
 

@@ -17,11 +17,13 @@ use crate::scenario::{
     SimSpec,
 };
 use crate::spatial::BaseMode;
+use crate::task::{BaseAttitudeSource, DampingSpec, TargetSpec, TaskCoordinates, TaskSpec};
 use crate::trajectory::{Sinusoid, SinusoidSum, Trajectory};
 use crate::values::NumberOrList;
 use spacearm_control::{
-    ControllerConfig, Harmonic, HosmcConfig, NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig,
-    NftsmcWnnConfig, NonsingularTsmcConfig, OpenLoopConfig, PerCoordinate, TorqueSignal,
+    ComputedTorquePdConfig, ControllerConfig, Harmonic, HosmcConfig, NftsmcConfig, NftsmcDoConfig,
+    NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig, OpenLoopConfig, PerCoordinate,
+    TorqueSignal,
 };
 
 /// A preset's name and one-line description.
@@ -34,7 +36,7 @@ pub struct PresetInfo {
 }
 
 /// Every preset, in the paper's order.
-pub const PRESETS: [PresetInfo; 10] = [
+pub const PRESETS: [PresetInfo; 11] = [
     PresetInfo {
         name: "case1",
         description: "Case 1 (Figs. 4-5, Table 2): no uncertainty, no disturbance; NFTSMC vs TSMC",
@@ -75,6 +77,10 @@ pub const PRESETS: [PresetInfo; 10] = [
         name: "spatial-case3",
         description: "The 7-joint free-floating satellite arm tracking a joint trajectory with kappa = 0.8 and a disturbance; NFTSMC vs NFTSMC-WNN vs NFTSMC-DO",
     },
+    PresetInfo {
+        name: "spatial-reach",
+        description: "The 7-joint free-floating satellite arm bringing its tool frame 0.39 m and 30 degrees to a fixed target in 8 s through the resolved-rate layer, with a disturbance and a nominal model 10 % off per body; NFTSMC-WNN vs NFTSMC vs computed-torque PD",
+    },
 ];
 
 /// The preset of this name, or `None`.
@@ -90,6 +96,7 @@ pub fn preset(name: &str) -> Option<Scenario> {
         "open-loop" => open_loop(),
         "spatial-open-loop" => spatial_open_loop(),
         "spatial-case3" => spatial_case3(),
+        "spatial-reach" => spatial_reach(),
         _ => return None,
     })
 }
@@ -363,6 +370,88 @@ fn spatial_base(name: &str) -> Scenario {
     s
 }
 
+/// The disturbance of the spatial presets: two sinusoids per joint, amplitudes (N·m) following
+/// each joint's own inertia (the roll joints turn thin links about their axes), so that every
+/// joint sees a few tenths of a rad/s², as the paper's robot does.
+fn spatial_disturbance() -> DisturbanceTerm {
+    let amplitudes = [2.0, 2.0, 0.03, 1.0, 0.02, 0.2, 0.003];
+    DisturbanceTerm::Sinusoids {
+        coordinates: amplitudes
+            .iter()
+            .enumerate()
+            .map(|(k, &a)| {
+                let k = k as f64;
+                SinusoidSum::new(
+                    0.0,
+                    vec![
+                        Sinusoid::sin(a, 1.0 + 0.1 * k),
+                        Sinusoid::cos(0.5 * a, 2.0 + 0.2 * k),
+                    ],
+                )
+            })
+            .collect(),
+    }
+}
+
+/// An end-effector task on the 7-joint satellite arm, free floating: the tool frame starts at
+/// the pose of the joints `(0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2)` rad, (2.3981, 0.7674, -1.7887) m,
+/// and goes 0.39 m (by (-0.2, 0.3, 0.15) m) and 30° (about its own (1, 1, 0)/√2 axis) to a fixed
+/// target in 8 s, then holds it to 14 s. Every controller tracks the joint reference of the
+/// resolved-rate layer (docs/SPEC.md §7.9) under the spatial disturbance and a nominal model
+/// whose masses and inertias are off by 10 % with signs alternating per body (a uniform scale
+/// would leave `J*` unchanged).
+pub fn spatial_reach() -> Scenario {
+    let mut s = spatial_base("spatial-reach");
+    s.sim.duration = 14.0;
+    s.metrics.window = Some([10.0, 14.0]);
+    let errors: Vec<f64> = (0..8)
+        .map(|i| if i % 2 == 0 { 0.1 } else { -0.1 })
+        .collect();
+    s.nominal = NominalSpec::Perturbed {
+        mass_error: NumberOrList::List(errors.clone()),
+        inertia_error: NumberOrList::List(errors.iter().map(|e| -e).collect()),
+        length_error: NumberOrList::Number(0.0),
+    };
+    s.disturbance = vec![spatial_disturbance()];
+    let q0 = [0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2];
+    // The layer makes the joint reference; this one (the initial joints) is not used.
+    s.reference = ReferenceSpec::Custom {
+        coordinates: q0
+            .iter()
+            .map(|&q| Trajectory::Sinusoids(wave(q, 0.0, 0.0)))
+            .collect(),
+    };
+    s.initial = InitialState {
+        q: NumberOrList::List(q0.to_vec()),
+        qdot: NumberOrList::Number(0.0),
+    };
+    s.task = Some(TaskSpec {
+        frame: "tool".into(),
+        target: TargetSpec {
+            position: [2.1981, 1.0674, -1.6387],
+            rotation_vector: Some([0.0777, -2.6472, -0.1112]),
+            quaternion: None,
+        },
+        duration: 8.0,
+        coordinates: TaskCoordinates::Pose,
+        gain: 5.0,
+        centring: 0.5,
+        damping: DampingSpec::default(),
+        base_attitude: BaseAttitudeSource::Measured,
+    });
+    let mut wnn = NftsmcWnnConfig::default();
+    wnn.wnn.initial_weights = PerCoordinate::splat(0.1);
+    s.controllers = vec![
+        entry("NFTSMC-WNN", ControllerConfig::NftsmcWnn(wnn)),
+        entry("NFTSMC", nftsmc()),
+        entry(
+            "PD",
+            ControllerConfig::ComputedTorquePd(ComputedTorquePdConfig::default()),
+        ),
+    ];
+    s
+}
+
 /// `offset + amplitude sin(omega t)`, or a constant when `amplitude` is 0.
 fn wave(offset: f64, amplitude: f64, omega: f64) -> SinusoidSum {
     let terms = if amplitude == 0.0 {
@@ -415,25 +504,7 @@ pub fn spatial_open_loop() -> Scenario {
 pub fn spatial_case3() -> Scenario {
     let mut s = spatial_base("spatial-case3");
     s.nominal = NominalSpec::Scaled { kappa: 0.8 };
-    // Amplitudes (N·m) follow each joint's own inertia (the roll joints turn thin links about
-    // their axes), so that every joint sees a few tenths of a rad/s², as the paper's robot does.
-    let amplitudes = [2.0, 2.0, 0.03, 1.0, 0.02, 0.2, 0.003];
-    s.disturbance = vec![DisturbanceTerm::Sinusoids {
-        coordinates: amplitudes
-            .iter()
-            .enumerate()
-            .map(|(k, &a)| {
-                let k = k as f64;
-                SinusoidSum::new(
-                    0.0,
-                    vec![
-                        Sinusoid::sin(a, 1.0 + 0.1 * k),
-                        Sinusoid::cos(0.5 * a, 2.0 + 0.2 * k),
-                    ],
-                )
-            })
-            .collect(),
-    }];
+    s.disturbance = vec![spatial_disturbance()];
     s.reference = ReferenceSpec::Custom {
         coordinates: [
             wave(0.0, 0.3, 0.5),

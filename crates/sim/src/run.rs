@@ -11,6 +11,7 @@ use crate::record::{Recorder, TimeSeries};
 use crate::scenario::{Built, CheckedScenario, SizeVisitor};
 use crate::simulation::{RunStats, Simulation, StopError};
 use crate::spatial::BaseMotion;
+use crate::task_layer::{TaskLayer, TaskMetrics, TaskMonitor};
 use rayon::prelude::*;
 use serde::Serialize;
 use spacearm_control::Controller;
@@ -44,6 +45,8 @@ pub struct RunOutcome {
     pub metrics: Metrics,
     /// Why the run stopped early, if it did.
     pub stop: Option<StopError>,
+    /// The end-effector task's metrics, if the scenario has a task.
+    pub task: Option<TaskMetrics>,
     /// Work counters.
     pub counters: RunCounters,
     /// Wall-clock time of the run (not written to result files, which stay deterministic).
@@ -155,9 +158,31 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
         .robot()
         .spatial()
         .map(|robot| BaseMotion::<N>::new(robot, scenario.record_every(), settings.periods()));
+    // A task: its layer on the nominal robot, its monitor on the plant's; one path for both,
+    // from the frame's pose at the run's initial joints.
+    let (mut layer, mut watch) = match scenario.task().and_then(|task| {
+        let plant = scenario.robot().spatial()?;
+        let nominal = scenario.nominal().robot.spatial()?;
+        Some((task, plant, nominal))
+    }) {
+        Some((task, plant, nominal)) => {
+            let path = task.path(plant.model(), initial.q.as_slice());
+            (
+                Some(TaskLayer::<N>::new(task, path, nominal, plant, initial.q)),
+                Some(TaskMonitor::<N>::new(
+                    task,
+                    path,
+                    plant,
+                    scenario.record_every(),
+                    settings.duration(),
+                )),
+            )
+        }
+        None => (None, None),
+    };
     // The run's own plant and nominal model: each carries the workspace it evaluates on, reused
     // over the whole run (the scenario's are shared by runs on other threads).
-    let mut simulation = Simulation::new(
+    let simulation = Simulation::new(
         built.plant.clone(),
         built.nominal.clone(),
         controller,
@@ -166,9 +191,16 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
         settings,
     )
     .with_hardware(scenario.hardware());
-    let result = match &mut base_motion {
-        Some(base) => simulation.run(&mut [&mut recorder, &mut metrics, base]),
-        None => simulation.run(&mut [&mut recorder, &mut metrics]),
+    let mut simulation = match &mut layer {
+        Some(layer) => simulation.with_layer(layer),
+        None => simulation,
+    };
+    let result = match (&mut base_motion, &mut watch) {
+        (Some(base), Some(watch)) => {
+            simulation.run(&mut [&mut recorder, &mut metrics, base, watch])
+        }
+        (Some(base), None) => simulation.run(&mut [&mut recorder, &mut metrics, base]),
+        _ => simulation.run(&mut [&mut recorder, &mut metrics]),
     };
     let stats = simulation.run_stats();
     let signals = controller.signals();
@@ -176,6 +208,11 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
     if let Some(base) = base_motion {
         series.columns.extend(base.into_columns());
     }
+    let task = watch.and_then(|watch| {
+        let metrics = watch.metrics();
+        series.columns.extend(watch.into_columns());
+        metrics
+    });
     RunOutcome {
         label: identity.label.to_string(),
         folder: identity.folder.to_string(),
@@ -183,6 +220,7 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
         series,
         metrics: metrics.metrics(),
         stop: result.err(),
+        task,
         counters: RunCounters {
             stats,
             singular_guard_hits: signals.singular_guard_hits,

@@ -8,6 +8,7 @@ use crate::metrics::{CoordinateMetrics, Metric, MetricSettings};
 use crate::numbers::{NumberBuffer, format_optional};
 use crate::record::TimeSeries;
 use crate::run::{RunCounters, RunOutcome, ScenarioOutcome};
+use crate::task_layer::TaskMetrics;
 use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ArrowWriter;
@@ -161,6 +162,8 @@ struct MetricsJson<'a> {
     end_time: f64,
     settings: &'a MetricSettings,
     coordinates: &'a [CoordinateMetrics],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    task: Option<&'a TaskMetrics>,
     counters: &'a RunCounters,
 }
 
@@ -188,6 +191,7 @@ fn write_metrics_json(
         end_time: run.metrics.end_time,
         settings: &run.metrics.settings,
         coordinates: &run.metrics.coordinates,
+        task: run.task.as_ref(),
         counters: &run.counters,
     };
     let mut out = create(path)?;
@@ -207,12 +211,44 @@ pub fn summary_columns() -> Vec<&'static str> {
     columns
 }
 
+/// The task columns `summary.csv` adds for a task scenario (docs/SPEC.md §7.9).
+pub const TASK_SUMMARY_COLUMNS: [&str; 6] = [
+    "task_position_error",
+    "task_orientation_error",
+    "task_position_convergence_time",
+    "task_orientation_convergence_time",
+    "base_attitude_excursion",
+    "task_sigma_min",
+];
+
+/// The values of [`TASK_SUMMARY_COLUMNS`] for one run.
+fn task_summary(task: Option<&TaskMetrics>) -> [Option<f64>; 6] {
+    match task {
+        Some(t) => [
+            Some(t.final_position_error),
+            t.final_orientation_error,
+            t.position_convergence_time,
+            t.orientation_convergence_time,
+            Some(t.base_attitude_excursion),
+            Some(t.sigma_min),
+        ],
+        None => [None; 6],
+    }
+}
+
 fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputError> {
     let mut out = create(path)?;
     let csv_err = csv_error(path);
     {
         let mut w = csv::WriterBuilder::new().from_writer(&mut out);
-        w.write_record(summary_columns()).map_err(csv_err)?;
+        // A task scenario's rows also carry the run's task metrics (the same on each of its
+        // rows); other scenarios' files keep the columns of `summary_columns`.
+        let task = outcome.runs.iter().any(|r| r.task.is_some());
+        let mut columns = summary_columns();
+        if task {
+            columns.extend(TASK_SUMMARY_COLUMNS);
+        }
+        w.write_record(columns).map_err(csv_err)?;
         for run in &outcome.runs {
             for c in &run.metrics.coordinates {
                 let mut record = vec![
@@ -223,6 +259,9 @@ fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputErr
                 ];
                 record.extend(Metric::ALL.map(|m| format_optional(m.of(c))));
                 record.push(format_optional(Some(run.metrics.end_time)));
+                if task {
+                    record.extend(task_summary(run.task.as_ref()).map(format_optional));
+                }
                 w.write_record(record).map_err(csv_err)?;
             }
         }

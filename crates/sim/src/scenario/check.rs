@@ -13,6 +13,7 @@ use crate::numbers::{echo_list, echo_number, format_bytes, format_count};
 use crate::output::{RESERVED_FOLDERS, folder_name};
 use crate::record::Signal;
 use crate::simulation::Timing;
+use crate::task::CheckedTask;
 use crate::trajectory::Reference;
 use crate::values::{NumberOrList, finite, positive};
 use spacearm_control::{ControllerConfig, ValidConfig};
@@ -76,6 +77,7 @@ pub struct CheckedScenario {
     metrics: MetricSettings,
     record_every: u64,
     hardware: HardwareParams,
+    task: Option<CheckedTask>,
     controllers: Vec<CheckedController>,
     sized: SizedScenario,
 }
@@ -135,6 +137,10 @@ impl CheckedScenario {
     /// Record every k-th sample.
     pub fn record_every(&self) -> u64 {
         self.record_every
+    }
+    /// The end-effector task, if any.
+    pub fn task(&self) -> Option<&CheckedTask> {
+        self.task.as_ref()
     }
     /// The controllers.
     pub fn controllers(&self) -> &[CheckedController] {
@@ -220,6 +226,11 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InputError
     let disturbance = DisturbanceModel::compile(&s.disturbance, n, "disturbance")?;
     let reference = s.reference.resolve(n)?;
     let initial = s.initial.resolve(n, "initial")?;
+    let task = s
+        .task
+        .as_ref()
+        .map(|t| t.check(&robot, &initial.0))
+        .transpose()?;
     let hardware = HardwareParams {
         actuator: (!s.actuator.is_off())
             .then(|| s.actuator.check(n, "actuator"))
@@ -396,6 +407,7 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InputError
         metrics,
         record_every: s.record.every,
         hardware,
+        task,
         controllers,
         sized,
     })

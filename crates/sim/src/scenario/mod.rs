@@ -167,6 +167,10 @@ pub struct Scenario {
     /// Non-ideal sensors between plant and controller (ideal unless given).
     #[serde(default, skip_serializing_if = "SensorSpec::is_off")]
     pub sensor: SensorSpec,
+    /// An end-effector task (spatial free-floating robots): every controller then tracks the
+    /// joint reference of the task's resolved-rate layer (docs/SPEC.md §7.9).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task: Option<crate::task::TaskSpec>,
     /// The controllers to compare, each run on its own copy of the plant (default: one
     /// NFTSMC-WNN, the paper's proposed controller).
     #[serde(default = "default_controllers")]
@@ -195,6 +199,7 @@ impl Default for Scenario {
             record: RecordSpec::default(),
             actuator: ActuatorSpec::default(),
             sensor: SensorSpec::default(),
+            task: None,
             controllers: default_controllers(),
         }
     }

@@ -1,0 +1,372 @@
+//! End-effector tasks in a scenario (docs/SPEC.md §7.9): the `[task]` table, its rules, and the
+//! minimum-jerk path a run follows from the frame's initial pose to the target.
+//!
+//! ```toml
+//! [task]
+//! frame = "gripper"                       # a link of the URDF that moves with a joint
+//! target.position = [1.2, 0.3, 0.4]       # m, world
+//! target.rotation_vector = [0.0, 0.5, 0.0] # rad, world from frame (or target.quaternion)
+//! duration = 8.0                          # s, of the minimum-jerk path
+//! coordinates = "pose"                    # or "position" (3 task rows, no orientation)
+//! gain = 5.0                              # 1/s, the layer's error gain K
+//! centring = 0.5                          # 1/s, the null-space joint centring k_c
+//! damping = { threshold = 0.02, max = 0.05 } # damped least squares near singularities
+//! base_attitude = "measured"              # or "estimated" (dead reckoning, nominal model)
+//! ```
+
+use serde::{Deserialize, Serialize};
+use spacearm_model::spatial::chart::exp_so3;
+use spacearm_model::spatial::{
+    Damping, JointKind, MinimumJerk, Pose, SpatialData, SpatialModel, Vec3, crba, frame_pose_at,
+    kinematics, quaternion_to_rotation,
+};
+
+use crate::error::InputError;
+use crate::numbers::{echo_list, echo_number};
+use crate::scenario::CheckedRobot;
+use crate::spatial::{BaseMode, SpatialRobot};
+
+/// Which task coordinates the layer controls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TaskCoordinates {
+    /// Position and orientation: 6 task rows.
+    #[default]
+    Pose,
+    /// Position only: 3 task rows; the orientation is free.
+    Position,
+}
+
+/// Where the resolved-rate layer gets the base pose it needs for the frame's measured pose
+/// (`[task] base_attitude`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BaseAttitudeSource {
+    /// From an attitude sensor on the base: the base attitude the run integrates from the
+    /// plant's joint motion (docs/SPEC.md §7.7), exact (an ideal sensor: `[sensor]` does not yet
+    /// add noise, quantisation or delay to it), and the base position from the plant's fixed
+    /// centre of mass.
+    #[default]
+    Measured,
+    /// Dead reckoning: integrated in the layer from the measured joints with the controller's
+    /// own (nominal) model, as the run integrates the true one; it drifts from the truth as far as
+    /// the nominal model's masses and inertias are off.
+    Estimated,
+}
+
+/// The target pose of `[task] target` (world).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TargetSpec {
+    /// Position of the frame origin (m, world).
+    pub position: [f64; 3],
+    /// Attitude as a rotation vector (rad, world from frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation_vector: Option<[f64; 3]>,
+    /// Attitude as a unit quaternion `(w, x, y, z)` (world from frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quaternion: Option<[f64; 4]>,
+}
+
+/// The damping of the layer's damped least squares (`[task] damping`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingSpec {
+    /// The smallest singular value of the task Jacobian below which damping starts.
+    pub threshold: f64,
+    /// The damping `λ_max` at a singularity.
+    pub max: f64,
+}
+
+impl Default for DampingSpec {
+    fn default() -> Self {
+        Self {
+            threshold: 0.02,
+            max: 0.05,
+        }
+    }
+}
+
+fn default_gain() -> f64 {
+    5.0
+}
+
+fn default_centring() -> f64 {
+    0.5
+}
+
+/// An end-effector task: bring a frame to a fixed target pose along a minimum-jerk path
+/// (`[task]`, spatial free-floating robots only).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSpec {
+    /// The frame: a link of the URDF that moves with a joint.
+    pub frame: String,
+    /// The target pose.
+    pub target: TargetSpec,
+    /// Duration of the minimum-jerk path (s).
+    pub duration: f64,
+    /// Position and orientation, or position only.
+    #[serde(default)]
+    pub coordinates: TaskCoordinates,
+    /// The layer's task-error gain `K` (1/s).
+    #[serde(default = "default_gain")]
+    pub gain: f64,
+    /// The null-space joint centring gain `k_c` (1/s).
+    #[serde(default = "default_centring")]
+    pub centring: f64,
+    /// The damped least squares.
+    #[serde(default)]
+    pub damping: DampingSpec,
+    /// Where the layer's base pose comes from.
+    #[serde(default)]
+    pub base_attitude: BaseAttitudeSource,
+}
+
+/// A task that passed every rule.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckedTask {
+    /// The frame's index in the model (and in the URDF's links).
+    pub frame: usize,
+    /// The frame's link name.
+    pub frame_name: String,
+    /// The target pose (world).
+    pub target: Pose,
+    /// Duration of the path (s).
+    pub duration: f64,
+    /// Pose or position.
+    pub coordinates: TaskCoordinates,
+    /// The error gain (1/s).
+    pub gain: f64,
+    /// The centring gain (1/s).
+    pub centring: f64,
+    /// The damping.
+    pub damping: Damping,
+    /// Where the layer's base pose comes from.
+    pub base_attitude: BaseAttitudeSource,
+}
+
+impl CheckedTask {
+    /// The path from the frame's pose at the joint positions `q0` (base at the world origin,
+    /// aligned with it: how every free-floating run starts) to the target. For a position-only
+    /// task the desired attitude stays the initial one.
+    pub fn path(&self, model: &SpatialModel, q0: &[f64]) -> MinimumJerk {
+        let start = start_pose(model, q0, self.frame);
+        let target = match self.coordinates {
+            TaskCoordinates::Pose => self.target,
+            TaskCoordinates::Position => Pose::new(start.rotation, self.target.translation),
+        };
+        MinimumJerk::new(start, target, self.duration)
+    }
+}
+
+/// The frame's pose with the base at the world origin, aligned with it.
+fn start_pose(model: &SpatialModel, q0: &[f64], frame: usize) -> Pose {
+    let mut data = Box::new(SpatialData::new());
+    kinematics(model, &mut data, q0);
+    frame_pose_at(model, &data, &Pose::IDENTITY, frame)
+}
+
+/// The system centre of mass (world) with the base at the world origin, at joints `q0`.
+fn centre_of_mass(model: &SpatialModel, q0: &[f64]) -> Vec3 {
+    let mut data = Box::new(SpatialData::new());
+    kinematics(model, &mut data, q0);
+    crba(model, &mut data);
+    data.system_inertia().com()
+}
+
+/// A bound on how far the frame origin and the system centre of mass can be from the base
+/// origin, whatever the joint angles: `(r_e, Σ m_i r_i / M)`, with `r_i` the sum of the
+/// joint-to-joint distances along body i's chain plus its centre-of-mass offset, `r_e` likewise
+/// for the frame. `None` when a prismatic joint lies on a chain (no bound without its range).
+pub fn reach_bounds(model: &SpatialModel, frame: usize) -> Option<(f64, f64)> {
+    let bodies = model.bodies();
+    let chain = |mut b: usize| -> Option<f64> {
+        let mut r = 0.0;
+        while b != 0 {
+            let body = &bodies[b];
+            if body.joint.kind == JointKind::Prismatic {
+                return None;
+            }
+            r += body.placement.translation.norm();
+            b = body.parent;
+        }
+        Some(r)
+    };
+    let f = model.frames()[frame];
+    let r_e = chain(f.body)? + f.placement.translation.norm();
+    let mut moment = 0.0;
+    for (i, body) in bodies.iter().enumerate() {
+        moment += body.inertia.mass * (chain(i)? + body.inertia.com().norm());
+    }
+    Some((r_e, moment / model.total_mass()))
+}
+
+fn finite_list(values: &[f64], path: &str, unit: &str) -> Result<(), InputError> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(InputError::invalid(
+            path,
+            echo_list(values),
+            format!("{} finite numbers{unit}", values.len()),
+        ))
+    }
+}
+
+fn positive(value: f64, path: &str, unit: &str) -> Result<f64, InputError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(InputError::invalid(
+            path,
+            echo_number(value),
+            format!("a positive finite number{unit}"),
+        ))
+    }
+}
+
+fn non_negative(value: f64, path: &str, unit: &str) -> Result<f64, InputError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(InputError::invalid(
+            path,
+            echo_number(value),
+            format!("a finite number >= 0{unit}"),
+        ))
+    }
+}
+
+/// The target attitude of `target` for the task's coordinates.
+fn target_rotation(
+    target: &TargetSpec, coordinates: TaskCoordinates,
+) -> Result<spacearm_model::spatial::Mat3, InputError> {
+    match (coordinates, &target.rotation_vector, &target.quaternion) {
+        (TaskCoordinates::Position, None, None) => Ok(spacearm_model::spatial::Mat3::identity()),
+        (TaskCoordinates::Position, Some(_), _) | (TaskCoordinates::Position, _, Some(_)) => {
+            Err(InputError::invalid(
+                if target.rotation_vector.is_some() {
+                    "task.target.rotation_vector"
+                } else {
+                    "task.target.quaternion"
+                },
+                "given",
+                "no target attitude for task.coordinates = \"position\" (give \"pose\" to control \
+                 the attitude too)",
+            ))
+        }
+        (TaskCoordinates::Pose, Some(_), Some(_)) => Err(InputError::invalid(
+            "task.target",
+            "both rotation_vector and quaternion",
+            "one target attitude: rotation_vector or quaternion",
+        )),
+        (TaskCoordinates::Pose, None, None) => Err(InputError::invalid(
+            "task.target",
+            "no attitude",
+            "a target attitude, rotation_vector (rad) or quaternion (w, x, y, z), for \
+             task.coordinates = \"pose\"",
+        )),
+        (TaskCoordinates::Pose, Some(v), None) => {
+            finite_list(v, "task.target.rotation_vector", " (rad)")?;
+            Ok(exp_so3(&Vec3::from_column_slice(v)))
+        }
+        (TaskCoordinates::Pose, None, Some(q)) => {
+            finite_list(q, "task.target.quaternion", "")?;
+            let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if (norm - 1.0).abs() > 1e-6 {
+                return Err(InputError::invalid(
+                    "task.target.quaternion",
+                    echo_list(q),
+                    format!("a unit quaternion (w, x, y, z) (this one's norm is {norm})"),
+                ));
+            }
+            Ok(quaternion_to_rotation(q))
+        }
+    }
+}
+
+impl TaskSpec {
+    /// Checks the task for `robot` starting at joints `q0` (the scenario's `[initial] q`).
+    pub fn check(&self, robot: &CheckedRobot, q0: &[f64]) -> Result<CheckedTask, InputError> {
+        let Some(spatial) = robot.spatial() else {
+            return Err(InputError::invalid(
+                "task",
+                "[task]",
+                "a spatial robot ([robot] urdf or shipped): end-effector tasks need one",
+            ));
+        };
+        if spatial.base() != BaseMode::FreeFloating {
+            return Err(InputError::invalid(
+                "task",
+                "[task]",
+                format!(
+                    "a free-floating robot (robot.base = \"free-floating\"; this one is {:?})",
+                    spatial.base().name()
+                ),
+            ));
+        }
+        let frame = task_frame(spatial, &self.frame)?;
+        let duration = positive(self.duration, "task.duration", " (s)")?;
+        let gain = positive(self.gain, "task.gain", " (1/s)")?;
+        let centring = non_negative(self.centring, "task.centring", " (1/s)")?;
+        let damping = Damping {
+            threshold: non_negative(self.damping.threshold, "task.damping.threshold", "")?,
+            max: non_negative(self.damping.max, "task.damping.max", "")?,
+        };
+        finite_list(&self.target.position, "task.target.position", " (m)")?;
+        let rotation = target_rotation(&self.target, self.coordinates)?;
+        let position = Vec3::from_column_slice(&self.target.position);
+        let model = spatial.model();
+        if let Some((r_e, r_c)) = reach_bounds(model, frame) {
+            let com = centre_of_mass(model, q0);
+            let distance = (position - com).norm();
+            let reach = r_e + r_c;
+            if distance > reach {
+                return Err(InputError::invalid(
+                    "task.target.position",
+                    echo_list(&self.target.position),
+                    format!(
+                        "a point that {:?} can reach: within {} m of the system centre of mass \
+                         ({}, fixed while free floating); this one is {} m from it",
+                        self.frame,
+                        echo_number(reach),
+                        echo_list(com.as_slice()),
+                        echo_number(distance)
+                    ),
+                ));
+            }
+        }
+        Ok(CheckedTask {
+            frame,
+            frame_name: self.frame.clone(),
+            target: Pose::new(rotation, position),
+            duration,
+            coordinates: self.coordinates,
+            gain,
+            centring,
+            damping,
+            base_attitude: self.base_attitude,
+        })
+    }
+}
+
+/// The model frame of link `name`, which must move with a joint.
+fn task_frame(robot: &SpatialRobot, name: &str) -> Result<usize, InputError> {
+    let shown = format!("{name:?}");
+    let Some(frame) = robot.robot().frame(name) else {
+        return Err(InputError::invalid(
+            "task.frame",
+            shown,
+            format!("a link of the robot ({:?})", robot.robot().links),
+        ));
+    };
+    if robot.model().frames()[frame].body == 0 {
+        return Err(InputError::invalid(
+            "task.frame",
+            shown,
+            "a link that moves with a joint (this one is fixed to the base)",
+        ));
+    }
+    Ok(frame)
+}

@@ -1,0 +1,346 @@
+//! An end-effector task in a run (docs/SPEC.md §7.9): the resolved-rate layer that turns the
+//! task into the joint reference of any joint-space controller ([`TaskLayer`]), and the monitor
+//! that records the frame's true pose, its target and the task error and computes the task's
+//! metrics ([`TaskMonitor`]).
+
+use nalgebra::SMatrix;
+use serde::{Deserialize, Serialize};
+use spacearm_model::Vector;
+use spacearm_model::spatial::chart::log_so3;
+use spacearm_model::spatial::{
+    FreeFloating, MinimumJerk, Pose, ReducedData, SpatialData, SpatialModel, TaskReference, Vec3,
+    crba, damped_inverse, frame_pose_at, kinematics, task_command, task_error,
+};
+
+use crate::floating_attitude::FloatingAttitude;
+use crate::metrics::{CoordinateAccumulator, MetricSettings};
+use crate::record::{Column, is_recorded};
+use crate::simulation::{Monitor, MonitorError, ReferenceLayer, Sample};
+use crate::spatial::{SpatialRobot, centred_base};
+use crate::task::{BaseAttitudeSource, CheckedTask, TaskCoordinates};
+
+/// The frame's pose (world) for joints `q` and base attitude `orientation`, with the system
+/// centre of mass held at `com` (fixed by the first call): kinematics and CRBA into `data`.
+fn frame_pose(
+    model: &SpatialModel, data: &mut SpatialData, q: &[f64], orientation: &[f64; 4],
+    com: &mut Option<Vec3>, frame: usize,
+) -> Pose {
+    kinematics(model, data, q);
+    crba(model, data);
+    let base = centred_base(data, orientation, com);
+    frame_pose_at(model, data, &base, frame)
+}
+
+/// `qdot_d = J# xi_c + (I - J# J) qdot_0` on the first `M` rows of the generalized Jacobian
+/// `j6`, with the smallest singular value of those rows; `None` when the damped inverse fails.
+fn resolved_rates<const M: usize, const N: usize>(
+    j6: &SMatrix<f64, 6, N>, task: &CheckedTask, reference: &TaskReference, pose: &Pose,
+    qdot_0: &Vector<N>,
+) -> Option<(Vector<N>, f64)> {
+    let j: SMatrix<f64, M, N> = j6.fixed_rows::<M>(0).into_owned();
+    let xi = task_command::<M>(reference, pose, task.gain, task.gain);
+    let dls = damped_inverse(&j, &task.damping)?;
+    let qdot_d = dls.inverse * xi + (qdot_0 - dls.inverse * (j * qdot_0));
+    Some((qdot_d, dls.sigma_min))
+}
+
+/// The resolved-rate layer (docs/SPEC.md §7.9): at each control sample it takes the base pose
+/// ([`BaseAttitudeSource`]: from the base's attitude sensor, or dead-reckoned from the measured
+/// joints with the controller's own model), the frame's pose from it and the measured joints,
+/// forms `xi_c = xi_d - K e`, and gives the joint controller
+/// `qdot_d = J#(q_d) xi_c + (I - J# J) qdot_0` with `qdot_0 = -k_c (q_d - q_centre)`, its own
+/// `q_d` (integrated by Euler at the control period from the measured joints at the first
+/// sample) and `qddot_d`, the backward difference of `qdot_d` over one control period.
+pub struct TaskLayer<const N: usize> {
+    task: CheckedTask,
+    path: MinimumJerk,
+    /// The controller's own model: the generalized Jacobian.
+    robot: SpatialRobot,
+    /// The model the base pose comes from: the plant's (a sensor) or the nominal one.
+    base_model: SpatialRobot,
+    workspace: Box<ReducedData>,
+    data: Box<SpatialData>,
+    attitude: FloatingAttitude<N>,
+    com: Option<Vec3>,
+    centre: Vector<N>,
+    q_d: Option<Vector<N>>,
+    qdot_d: Option<Vector<N>>,
+    qddot_d: Vector<N>,
+}
+
+impl<const N: usize> TaskLayer<N> {
+    /// A layer for `task` along `path` on the nominal robot `nominal` (the plant being `plant`),
+    /// centring the joints on `centre`.
+    pub fn new(
+        task: &CheckedTask, path: MinimumJerk, nominal: &SpatialRobot, plant: &SpatialRobot,
+        centre: Vector<N>,
+    ) -> Self {
+        let base_model = match task.base_attitude {
+            BaseAttitudeSource::Measured => plant,
+            BaseAttitudeSource::Estimated => nominal,
+        };
+        Self {
+            task: task.clone(),
+            path,
+            robot: nominal.clone(),
+            base_model: base_model.clone(),
+            workspace: Box::new(ReducedData::new()),
+            data: Box::new(SpatialData::new()),
+            attitude: FloatingAttitude::new(),
+            com: None,
+            centre,
+            q_d: None,
+            qdot_d: None,
+            qddot_d: Vector::<N>::zeros(),
+        }
+    }
+}
+
+impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
+    fn update(
+        &mut self, t: f64, period: f64, measured: (&Vector<N>, &Vector<N>),
+        plant: (&Vector<N>, &Vector<N>), q_d: &mut Vector<N>, qdot_d: &mut Vector<N>,
+        qddot_d: &mut Vector<N>,
+    ) -> Result<(), String> {
+        let q = measured.0;
+        // The base: the attitude sensor reads the plant's attitude, which moves with the plant's
+        // joints; dead reckoning integrates the measured ones.
+        let (base_q, base_qdot) = match self.task.base_attitude {
+            BaseAttitudeSource::Measured => plant,
+            BaseAttitudeSource::Estimated => measured,
+        };
+        let base_model = self.base_model.model();
+        self.attitude
+            .advance(base_model, t, base_q, base_qdot)
+            .map_err(|e| e.0)?;
+        let orientation = *self.attitude.orientation();
+        let frame = self.task.frame;
+        let pose = frame_pose(
+            base_model,
+            &mut self.data,
+            q.as_slice(),
+            &orientation,
+            &mut self.com,
+            frame,
+        );
+        let model = self.robot.model();
+        let desired = *self.q_d.get_or_insert(*q);
+        let reference = self.path.at(t);
+        let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
+        let j6 = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
+            .map_err(|e| e.to_string())?
+            .generalized_jacobian(&desired, &rotation, frame)
+            .map_err(|e| format!("the generalized Jacobian failed ({e})"))?;
+        let qdot_0 = (desired - self.centre) * (-self.task.centring);
+        let rates = match self.task.coordinates {
+            TaskCoordinates::Pose => {
+                resolved_rates::<6, N>(&j6, &self.task, &reference, &pose, &qdot_0)
+            }
+            TaskCoordinates::Position => {
+                resolved_rates::<3, N>(&j6, &self.task, &reference, &pose, &qdot_0)
+            }
+        };
+        let (rate, _) =
+            rates.ok_or("the damped least squares failed (no damping at a singularity)")?;
+        if let Some(i) = rate.iter().position(|v| !v.is_finite()) {
+            return Err(format!("qdot_d[{i}] = {} is not finite", rate[i]));
+        }
+        self.qddot_d = match self.qdot_d {
+            Some(previous) => (rate - previous) / period,
+            None => Vector::<N>::zeros(),
+        };
+        *q_d = desired;
+        *qdot_d = rate;
+        *qddot_d = self.qddot_d;
+        self.qdot_d = Some(rate);
+        self.q_d = Some(desired + rate * period);
+        Ok(())
+    }
+
+    fn last(&self, q_d: &mut Vector<N>, qdot_d: &mut Vector<N>, qddot_d: &mut Vector<N>) {
+        if let (Some(q), Some(qdot)) = (self.q_d, self.qdot_d) {
+            *q_d = q;
+            *qdot_d = qdot;
+            *qddot_d = self.qddot_d;
+        }
+    }
+}
+
+/// The task metrics of one run (docs/SPEC.md §7.9), from the true state at every control sample.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TaskMetrics {
+    /// `|e_p|` at the last sample (m).
+    pub final_position_error: f64,
+    /// `|e_o|` at the last sample (rad); `None` for a position-only task.
+    pub final_orientation_error: Option<f64>,
+    /// The time after which `|e_p|` stays within 1 mm (s), by the convergence rule of
+    /// docs/SPEC.md §5; `None` if outside at the end.
+    pub position_convergence_time: Option<f64>,
+    /// The same for `|e_o|` within 1 mrad; `None` if outside at the end or position-only.
+    pub orientation_convergence_time: Option<f64>,
+    /// The largest angle the base turned from its initial attitude (rad).
+    pub base_attitude_excursion: f64,
+    /// The smallest singular value of the task rows of the true `J*` over the run.
+    pub sigma_min: f64,
+}
+
+/// The task's thresholds: 1 mm and 1 mrad.
+pub const TASK_POSITION_TOLERANCE: f64 = 1e-3;
+/// See [`TASK_POSITION_TOLERANCE`].
+pub const TASK_ORIENTATION_TOLERANCE: f64 = 1e-3;
+
+/// The names of the task columns, in order: the frame's true position and rotation vector
+/// (world), the target's, the position error and the orientation error `log(R_dᵀ R)`, and the
+/// smallest singular value of the true `J*`'s task rows.
+pub fn task_columns() -> Vec<String> {
+    let mut names = Vec::new();
+    for prefix in ["task", "task_d"] {
+        names.extend(["x", "y", "z", "rx", "ry", "rz"].map(|a| format!("{prefix}_{a}")));
+    }
+    names.extend(
+        [
+            "task_ex", "task_ey", "task_ez", "task_erx", "task_ery", "task_erz",
+        ]
+        .map(String::from),
+    );
+    names.push("task_sigma_min".into());
+    names
+}
+
+/// Watches a task run: records [`task_columns`] at the recorded samples and computes
+/// [`TaskMetrics`] at every control sample, from the true state and the plant's model (the base
+/// attitude integrated as the base-motion recorder integrates it).
+pub struct TaskMonitor<const N: usize> {
+    task: CheckedTask,
+    path: MinimumJerk,
+    robot: SpatialRobot,
+    every: u64,
+    workspace: Box<ReducedData>,
+    data: Box<SpatialData>,
+    attitude: FloatingAttitude<N>,
+    com: Option<Vec3>,
+    position: CoordinateAccumulator,
+    orientation: CoordinateAccumulator,
+    last: Option<(f64, f64)>,
+    excursion: f64,
+    sigma_min: f64,
+    columns: Vec<Column>,
+}
+
+impl<const N: usize> TaskMonitor<N> {
+    /// A monitor of `task` along `path` on the plant `robot`, recording every `every`-th sample.
+    pub fn new(
+        task: &CheckedTask, path: MinimumJerk, robot: &SpatialRobot, every: u64, end: f64,
+    ) -> Self {
+        let settings = |delta| MetricSettings {
+            delta,
+            window_start: 0.0,
+            window_end: end,
+        };
+        Self {
+            task: task.clone(),
+            path,
+            robot: robot.clone(),
+            every: every.max(1),
+            workspace: Box::new(ReducedData::new()),
+            data: Box::new(SpatialData::new()),
+            attitude: FloatingAttitude::new(),
+            com: None,
+            position: CoordinateAccumulator::new(settings(TASK_POSITION_TOLERANCE)),
+            orientation: CoordinateAccumulator::new(settings(TASK_ORIENTATION_TOLERANCE)),
+            last: None,
+            excursion: 0.0,
+            sigma_min: f64::INFINITY,
+            columns: task_columns()
+                .into_iter()
+                .map(|name| Column {
+                    name,
+                    values: Vec::new(),
+                })
+                .collect(),
+        }
+    }
+
+    /// The metrics; `None` before the first sample.
+    pub fn metrics(&self) -> Option<TaskMetrics> {
+        let (p, o) = self.last?;
+        let pose = self.task.coordinates == TaskCoordinates::Pose;
+        Some(TaskMetrics {
+            final_position_error: p,
+            final_orientation_error: pose.then_some(o),
+            position_convergence_time: self.position.finish(0).convergence_time,
+            orientation_convergence_time: if pose {
+                self.orientation.finish(0).convergence_time
+            } else {
+                None
+            },
+            base_attitude_excursion: self.excursion,
+            sigma_min: self.sigma_min,
+        })
+    }
+
+    /// The recorded columns.
+    pub fn into_columns(self) -> Vec<Column> {
+        self.columns
+    }
+}
+
+impl<const N: usize> Monitor<N> for TaskMonitor<N> {
+    fn needs_signals(&self, _index: u64, _is_final: bool) -> bool {
+        false
+    }
+
+    fn watch(&mut self, sample: &Sample<N>) -> Result<(), MonitorError> {
+        let model = self.robot.model();
+        self.attitude
+            .advance(model, sample.t, &sample.q, &sample.qdot)?;
+        let orientation = *self.attitude.orientation();
+        let frame = self.task.frame;
+        let pose = frame_pose(
+            model,
+            &mut self.data,
+            sample.q.as_slice(),
+            &orientation,
+            &mut self.com,
+            frame,
+        );
+        let reference = self.path.at(sample.t);
+        let (e_p, e_o) = task_error(&pose, &reference.pose);
+        let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
+        self.excursion = self.excursion.max(log_so3(&rotation).norm());
+        let j6 = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
+            .map(|mut f| f.generalized_jacobian(&sample.q, &rotation, frame))
+            .map_err(|e| MonitorError(format!("task: {e}")))?
+            .map_err(|e| MonitorError(format!("task: the generalized Jacobian failed ({e})")))?;
+        let rows = match self.task.coordinates {
+            TaskCoordinates::Pose => 6,
+            TaskCoordinates::Position => 3,
+        };
+        let jj = j6.rows(0, rows) * j6.rows(0, rows).transpose();
+        let sigma = jj.symmetric_eigenvalues().min().max(0.0).sqrt();
+        self.sigma_min = self.sigma_min.min(sigma);
+        let applied = !sample.is_final;
+        self.position.push(sample.t, e_p.norm(), 0.0, 0.0, applied);
+        self.orientation
+            .push(sample.t, e_o.norm(), 0.0, 0.0, applied);
+        self.last = Some((e_p.norm(), e_o.norm()));
+        if is_recorded(sample, self.every) {
+            let (r, r_d) = (log_so3(&pose.rotation), log_so3(&reference.pose.rotation));
+            let values = [
+                &pose.translation,
+                &r,
+                &reference.pose.translation,
+                &r_d,
+                &e_p,
+                &e_o,
+            ]
+            .into_iter()
+            .flat_map(|v| v.iter().copied())
+            .chain([sigma]);
+            for (column, v) in self.columns.iter_mut().zip(values) {
+                column.values.push(v);
+            }
+        }
+        Ok(())
+    }
+}

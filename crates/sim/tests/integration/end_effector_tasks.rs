@@ -1,0 +1,286 @@
+//! End-effector tasks (docs/SPEC.md §7.9): a reach through the resolved-rate layer converges;
+//! the recorded task columns are the model's forward kinematics of the recorded base pose and
+//! joints, and agree with Pinocchio's; the `[task]` keys' errors name the key.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use spacearm_model::Vector;
+use spacearm_model::spatial::chart::log_so3;
+use spacearm_model::spatial::{FloatingState, SpatialData, frame_pose, task_error};
+use spacearm_sim::presets;
+use spacearm_sim::run::run_scenario;
+use spacearm_sim::scenario::{BaseMode, Scenario};
+use spacearm_sim::spatial::SpatialRobot;
+use spacearm_sim::task::{BaseAttitudeSource, TaskCoordinates};
+use spacearm_sim::{RunOutcome, TimeSeries};
+
+fn column<'a>(series: &'a TimeSeries, name: &str) -> &'a [f64] {
+    series
+        .column(name)
+        .unwrap_or_else(|| panic!("column {name} recorded"))
+}
+
+fn task(run: &RunOutcome) -> spacearm_sim::task_layer::TaskMetrics {
+    run.task
+        .unwrap_or_else(|| panic!("{}: task metrics", run.label))
+}
+
+/// The recorded base pose and joints at row `k` as a floating state (rates unused).
+fn state_at(series: &TimeSeries, k: usize) -> FloatingState<7> {
+    let at = |name: &str| column(series, name)[k];
+    let mut s = FloatingState::<7>::at_rest(Vector::<7>::from_fn(|i, _| at(&format!("q{i}"))));
+    s.position = spacearm_model::spatial::Vec3::new(at("base_x"), at("base_y"), at("base_z"));
+    s.orientation = [at("base_qw"), at("base_qx"), at("base_qy"), at("base_qz")];
+    s
+}
+
+#[test]
+fn a_reach_converges_and_records_the_forward_kinematics() {
+    let mut scenario = presets::spatial_reach();
+    scenario.record.every = 50;
+    let checked = scenario.validate().unwrap();
+    let outcome = run_scenario(&checked);
+    for run in &outcome.runs {
+        assert!(run.completed(), "{}: {:?}", run.label, run.stop);
+        let t = task(run);
+        println!("{}: {t:?}", run.label);
+        assert!(t.sigma_min > 0.05, "{}: far from singular", run.label);
+        if run.label.starts_with("NFTSMC") {
+            // Measured (release build, `spacearm run spatial-reach`): final errors of a few µm
+            // and µrad, inside 1 mm and 1 mrad from t = 0 on. The tolerance leaves a factor of
+            // 20 below the task's own 1 mm / 1 mrad.
+            assert!(t.final_position_error < 5e-5, "{}: {t:?}", run.label);
+            assert!(
+                t.final_orientation_error.unwrap() < 5e-5,
+                "{}: {t:?}",
+                run.label
+            );
+            assert_eq!(t.position_convergence_time, Some(0.0), "{}", run.label);
+            assert_eq!(t.orientation_convergence_time, Some(0.0), "{}", run.label);
+        }
+        // The base turns by reaction: an excursion of about 0.2 rad.
+        assert!(t.base_attitude_excursion > 0.05, "{t:?}");
+    }
+
+    // The recorded pose is the plant's forward kinematics of the recorded base pose and joints;
+    // the recorded error is that pose against the recorded target.
+    let run = &outcome.runs[0];
+    let series = &run.series;
+    let robot = SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot").unwrap();
+    let tool = robot.robot().frame("tool").unwrap();
+    let mut data = SpatialData::new();
+    let rows = series.len();
+    assert!(rows > 100);
+    for k in 0..rows {
+        let pose = frame_pose(robot.model(), &mut data, &state_at(series, k), tool);
+        let at = |name: &str| column(series, name)[k];
+        let recorded = [at("task_x"), at("task_y"), at("task_z")];
+        for (axis, v) in recorded.iter().enumerate() {
+            assert!((v - pose.translation[axis]).abs() < 1e-12, "row {k}");
+        }
+        let r = log_so3(&pose.rotation);
+        assert!(
+            (r - spacearm_model::spatial::Vec3::new(at("task_rx"), at("task_ry"), at("task_rz")))
+                .norm()
+                < 1e-12
+        );
+        // The error against the recorded target.
+        let target = spacearm_model::spatial::Pose::new(
+            spacearm_model::spatial::chart::exp_so3(&spacearm_model::spatial::Vec3::new(
+                at("task_d_rx"),
+                at("task_d_ry"),
+                at("task_d_rz"),
+            )),
+            spacearm_model::spatial::Vec3::new(at("task_d_x"), at("task_d_y"), at("task_d_z")),
+        );
+        let (e_p, e_o) = task_error(&pose, &target);
+        assert!((e_p.x - at("task_ex")).abs() < 1e-12 && (e_o.z - at("task_erz")).abs() < 1e-9);
+    }
+    // The target is the preset's at the end of the path.
+    let last = rows - 1;
+    let end = [
+        column(series, "task_d_x")[last],
+        column(series, "task_d_y")[last],
+        column(series, "task_d_z")[last],
+    ];
+    assert_eq!(end, [2.1981, 1.0674, -1.6387]);
+
+    oracle_forward_kinematics(series, rows);
+}
+
+/// Pinocchio's forward kinematics of the recorded base pose and joints (a free-flyer root) gives
+/// the recorded tool position to 1e-9 m. Skipped, with a message, without an interpreter that
+/// imports `pinocchio` (`SPACEARM_PYTHON`), unless `SPACEARM_REQUIRE_ORACLES=1`.
+fn oracle_forward_kinematics(series: &TimeSeries, rows: usize) {
+    let python = match std::env::var_os("SPACEARM_PYTHON") {
+        Some(p) => PathBuf::from(p),
+        None => {
+            assert_ne!(
+                std::env::var("SPACEARM_REQUIRE_ORACLES").as_deref(),
+                Ok("1"),
+                "SPACEARM_REQUIRE_ORACLES=1 but no SPACEARM_PYTHON"
+            );
+            println!("SKIPPED: Pinocchio forward kinematics: no SPACEARM_PYTHON");
+            return;
+        }
+    };
+    let urdf =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/robots/satellite-7dof.urdf");
+    let mut lines = String::new();
+    for k in (0..rows).step_by(7) {
+        let at = |name: &str| column(series, name)[k];
+        // Pinocchio's free flyer: position, quaternion (x, y, z, w), then the joints.
+        let mut q = vec![at("base_x"), at("base_y"), at("base_z")];
+        q.extend([at("base_qx"), at("base_qy"), at("base_qz"), at("base_qw")]);
+        q.extend((0..7).map(|i| at(&format!("q{i}"))));
+        q.extend([at("task_x"), at("task_y"), at("task_z")]);
+        lines.push_str(
+            &q.iter()
+                .map(|v| format!("{v:e}"))
+                .collect::<Vec<_>>()
+                .join(" "),
+        );
+        lines.push('\n');
+    }
+    let script = r#"
+import sys, numpy as np, pinocchio as pin
+model = pin.buildModelFromUrdf(sys.argv[1], pin.JointModelFreeFlyer())
+data = model.createData()
+frame = model.getFrameId("tool")
+worst = 0.0
+for line in sys.stdin:
+    v = np.array([float(x) for x in line.split()])
+    q, recorded = v[:14], v[14:]
+    q[3:7] /= np.linalg.norm(q[3:7])
+    pin.framesForwardKinematics(model, data, q)
+    worst = max(worst, np.abs(data.oMf[frame].translation - recorded).max())
+print(worst)
+"#;
+    let mut child = Command::new(&python)
+        .args(["-c", script, &urdf.display().to_string()])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the oracle interpreter runs");
+    use std::io::Write;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(lines.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let worst: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
+    println!("Pinocchio forward kinematics: largest gap {worst:e} m");
+    assert!(worst < 1e-9, "largest gap {worst} m");
+}
+
+#[test]
+fn dead_reckoning_the_base_with_the_nominal_model_is_offered_and_reported() {
+    // The same reach with the base pose estimated from the measured joints and the nominal
+    // model (10 % off per body): the run completes, and its task metrics say how far it got.
+    let mut scenario = presets::spatial_reach();
+    scenario.controllers.truncate(1);
+    if let Some(task) = &mut scenario.task {
+        task.base_attitude = BaseAttitudeSource::Estimated;
+    }
+    let outcome = run_scenario(&scenario.validate().unwrap());
+    let t = task(&outcome.runs[0]);
+    println!("estimated base: {t:?}");
+    assert!(t.final_position_error.is_finite());
+    // The estimate differs from the plant's attitude, so the true error is not the one the
+    // layer drives to zero: it is larger than with the attitude sensor.
+    assert!(t.final_position_error > 1e-4, "{t:?}");
+}
+
+#[test]
+fn a_position_only_task_reports_no_orientation_metrics() {
+    let mut scenario = presets::spatial_reach();
+    scenario.controllers.truncate(1);
+    scenario.sim.duration = 2.0;
+    scenario.metrics.window = Some([1.0, 2.0]);
+    let task = scenario.task.as_mut().unwrap();
+    task.coordinates = TaskCoordinates::Position;
+    task.target.rotation_vector = None;
+    let outcome = run_scenario(&scenario.validate().unwrap());
+    let t = task_metrics(&outcome.runs[0]);
+    assert_eq!(t.final_orientation_error, None);
+    assert_eq!(t.orientation_convergence_time, None);
+    assert!(t.final_position_error < 1e-3, "{t:?}");
+}
+
+fn task_metrics(run: &RunOutcome) -> spacearm_sim::task_layer::TaskMetrics {
+    task(run)
+}
+
+/// The error of `scenario`, as text.
+fn refused(scenario: &Scenario) -> String {
+    scenario.validate().expect_err("refused").to_string()
+}
+
+#[test]
+fn bad_task_keys_are_refused_naming_the_key() {
+    let base = presets::spatial_reach();
+    let with = |f: &dyn Fn(&mut spacearm_sim::task::TaskSpec)| {
+        let mut s = base.clone();
+        f(s.task.as_mut().unwrap());
+        refused(&s)
+    };
+    let e = with(&|t| t.frame = "elbow".into());
+    assert!(
+        e.contains("task.frame") && e.contains("\"elbow\"") && e.contains("a link"),
+        "{e}"
+    );
+    let e = with(&|t| t.frame = "bus".into());
+    assert!(
+        e.contains("task.frame") && e.contains("fixed to the base"),
+        "{e}"
+    );
+    let e = with(&|t| t.duration = 0.0);
+    assert!(e.contains("task.duration") && e.contains("positive"), "{e}");
+    let e = with(&|t| t.duration = f64::NAN);
+    assert!(e.contains("task.duration"), "{e}");
+    let e = with(&|t| t.target.position = [40.0, 0.0, 0.0]);
+    assert!(
+        e.contains("task.target.position") && e.contains("reach"),
+        "{e}"
+    );
+    let e = with(&|t| t.target.quaternion = Some([1.0, 0.0, 0.0, 0.0]));
+    assert!(
+        e.contains("task.target") && e.contains("one target attitude"),
+        "{e}"
+    );
+    let e = with(&|t| {
+        t.target.rotation_vector = None;
+        t.target.quaternion = Some([1.0, 1.0, 0.0, 0.0]);
+    });
+    assert!(
+        e.contains("task.target.quaternion") && e.contains("unit"),
+        "{e}"
+    );
+    let e = with(&|t| t.gain = -1.0);
+    assert!(e.contains("task.gain"), "{e}");
+    let e = with(&|t| t.coordinates = TaskCoordinates::Position);
+    assert!(e.contains("task.target.rotation_vector"), "{e}");
+    // Only on spatial, free-floating robots.
+    let mut planar = presets::case3();
+    planar.task = base.task.clone();
+    let e = refused(&planar);
+    assert!(e.contains("task") && e.contains("spatial robot"), "{e}");
+    // A target within reach but given as a unit quaternion is accepted; so is the same file
+    // read back.
+    let mut s = base.clone();
+    let text = s.to_toml_string().unwrap();
+    assert_eq!(Scenario::from_toml_str(&text).unwrap(), s);
+    let t = s.task.as_mut().unwrap();
+    t.target.rotation_vector = None;
+    t.target.quaternion = Some([0.0, 0.0, 1.0, 0.0]);
+    s.validate().unwrap();
+}
