@@ -370,3 +370,38 @@ fn task_frame(robot: &SpatialRobot, name: &str) -> Result<usize, InputError> {
     }
     Ok(frame)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_reach_bound_holds_at_every_configuration() {
+        // The frame's distance from the system centre of mass, base at the origin, at many joint
+        // configurations of the 7-joint arm: never beyond the bound, which is not loose by more
+        // than a factor of 2 at the farthest one found.
+        let robot =
+            SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot").unwrap();
+        let model = robot.model();
+        let tool = robot.robot().frame("tool").unwrap();
+        let (r_e, r_c) = reach_bounds(model, tool).unwrap();
+        let mut farthest = 0.0f64;
+        let mut seed = 12345u64;
+        for _ in 0..2000 {
+            let q: Vec<f64> = (0..7)
+                .map(|_| {
+                    seed = seed
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2.0 * std::f64::consts::PI
+                })
+                .collect();
+            let c = centre_of_mass(model, &q);
+            let p = start_pose(model, &q, tool).translation;
+            let d = (p - c).norm();
+            assert!(d <= r_e + r_c, "{d} > {}", r_e + r_c);
+            farthest = farthest.max(d);
+        }
+        assert!(farthest > 0.5 * (r_e + r_c), "{farthest} vs {}", r_e + r_c);
+    }
+}

@@ -393,4 +393,24 @@ mod tests {
         let xi3 = task_command::<3>(&reference, &pose, kp, ko);
         assert_eq!(xi3.as_slice(), &xi.as_slice()[..3]);
     }
+
+    #[test]
+    fn the_orientation_error_moves_as_its_rate_formula_says() {
+        // R = R_d exp([e]x) with R_d and R turning at w_d and w (world): the error's rate is
+        // edot = J_r(e)^-1 R^T (w - w_d), checked by central differences.
+        use crate::spatial::chart::right_jacobian;
+        let rd0 = rotation_rpy([0.3, -0.2, 0.8]);
+        let r0 = rd0 * exp_so3(&Vec3::new(0.4, -0.3, 0.5));
+        let (w_d, w) = (Vec3::new(0.2, -0.5, 0.1), Vec3::new(-0.3, 0.4, 0.7));
+        let at = |t: f64| {
+            let rd = exp_so3(&(w_d * t)) * rd0;
+            let r = exp_so3(&(w * t)) * r0;
+            task_error(&Pose::new(r, Vec3::zeros()), &Pose::new(rd, Vec3::zeros())).1
+        };
+        let h = 1e-6;
+        let fd = (at(h) - at(-h)) / (2.0 * h);
+        let e = at(0.0);
+        let formula = right_jacobian(&e).try_inverse().unwrap() * r0.transpose() * (w - w_d);
+        assert!((fd - formula).norm() < 1e-8, "{fd} vs {formula}");
+    }
 }
