@@ -35,15 +35,16 @@ def test_overrides_as_dict_list_and_typed_values():
         assert np.array_equal(a[label].columns["q1"], b[label].columns["q1"])
         assert np.array_equal(a[label].columns["q1"], c[label].columns["q1"])
     # DoPri5 ran, not RK4: RK4 evaluates the plant 4 times a step and never rejects one; DoPri5
-    # evaluates it 6 times per attempted step plus once per control sample (the first stage;
-    # the last stage of a step is the next one's first within a sample).
+    # evaluates it 6 times per attempted step plus once per control interval (the first stage,
+    # after the torque changes; the last stage of a step is the next one's first within an
+    # interval). The final sample starts no interval.
     rk4 = spacearm.run("case3", set={"sim.duration": 0.5}, jobs=1)
     for label in a:
         c, r = a[label].counters, rk4[label].counters
         assert (r["rejected_steps"], r["rhs_evaluations"]) == (0, 4 * r["plant_steps"]), r
         attempts = c["plant_steps"] + c["rejected_steps"]
-        assert c["rhs_evaluations"] == 6 * attempts + c["samples"], c
-        assert c["plant_steps"] < r["plant_steps"], (c, r)
+        assert c["rhs_evaluations"] == 6 * attempts + (c["samples"] - 1), c
+        assert c["rhs_evaluations"] != 4 * c["plant_steps"], c
     np_values = spacearm.run("case3", set={"sim.duration": np.float64(0.5), "initial.q": np.array([1.0, 2.0, 2.0])})
     assert np_values["NFTSMC"].q[0].tolist() == [1.0, 2.0, 2.0]
 

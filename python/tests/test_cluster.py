@@ -150,6 +150,9 @@ def test_merging_the_wrong_shards_is_refused_and_writes_nothing(tmp):
     # The right shards merge to what the whole sweep gives, in memory and on disk.
     whole = spacearm._spacearm.sweep(spec, 1, str(tmp / "whole"))
     def plain(values):
+        # A column with every row valid has no validity mask (None): compared as such.
+        if values is None:
+            return None
         return [None if isinstance(v, float) and v != v else v for v in np.asarray(values).tolist()]
 
     assert [c[0] for c in merged["runs"]] == [c[0] for c in whole["runs"]]
