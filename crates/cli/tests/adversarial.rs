@@ -1088,71 +1088,101 @@ fn freeze(child: &mut std::process::Child) -> bool {
 /// The write phase is found by its marker, the staging folder (made only once the simulation
 /// is over), and held there: the child is stopped (SIGSTOP) as soon as the folder appears, and
 /// is shown to be still writing (stopped, the folder still there) before the signal is sent and
-/// the child let go (SIGCONT). So the signal lands in the write phase on any machine, and the
-/// interrupted exit is required: a child that finished instead fails the test.
+/// the child let go (SIGCONT). The signal's handler runs on a thread of its own, so a child held
+/// at the very end of its write can still finish the rename first: then it exits 0 with the new
+/// result complete in `--out` and no staging folder left, which is safe, and the attempt is made
+/// again. Each signal must interrupt a write at least once in five attempts, and every attempt
+/// must leave one of the two outcomes, nothing in between.
 #[test]
 fn an_interrupt_while_writing_leaves_no_staging_folder() {
     for sig in ["INT", "TERM"] {
-        let tmp = tempfile::tempdir().unwrap();
-        let dir = tmp.path();
-        let earlier = run(
-            dir,
-            &["run", "case3", "--set", SHORT, "--out", "R", "-q"].map(String::from),
+        let interrupted = (0..5).any(|_| interrupt_a_write(sig));
+        assert!(
+            interrupted,
+            "SIG{sig}: five runs finished their write instead"
         );
-        assert_eq!(earlier.status.code(), Some(0), "{}", stderr(&earlier));
-        let before = snapshot(dir);
-        // A record of every sample of a 10 s run: tens of MB to write.
-        let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
-            .args([
-                "run",
-                "case3",
-                "--set",
-                "sim.duration=10",
-                "--set",
-                "record.every=100000",
-                "--out",
-                "R",
-                "--no-plots",
-                "-q",
-            ])
-            .current_dir(dir)
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let staging = || {
-            std::fs::read_dir(dir)
-                .unwrap()
-                .any(|e| is_staging(&e.unwrap().file_name().to_string_lossy()))
-        };
-        // The child's own end bounds the wait.
-        while !staging() {
+    }
+}
+
+/// One attempt of [`an_interrupt_while_writing_leaves_no_staging_folder`]: whether the signal
+/// interrupted the write (the other outcome, a finished write, is checked too).
+fn interrupt_a_write(sig: &str) -> bool {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let earlier = run(
+        dir,
+        &["run", "case3", "--set", SHORT, "--out", "R", "-q"].map(String::from),
+    );
+    assert_eq!(earlier.status.code(), Some(0), "{}", stderr(&earlier));
+    let before = snapshot(dir);
+    // A record of every sample of a 10 s run: tens of MB to write.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
+        .args([
+            "run",
+            "case3",
+            "--set",
+            "sim.duration=10",
+            "--set",
+            "record.every=100000",
+            "--out",
+            "R",
+            "--no-plots",
+            "-q",
+        ])
+        .current_dir(dir)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let staging = || {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .any(|e| is_staging(&e.unwrap().file_name().to_string_lossy()))
+    };
+    // The child's own end bounds the wait.
+    while !staging() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "SIG{sig}: the run ended before its write phase was seen"
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    assert!(
+        freeze(&mut child),
+        "SIG{sig}: the run ended while being stopped"
+    );
+    assert!(
+        staging(),
+        "SIG{sig}: the write phase was over by the time the run stopped"
+    );
+    send(&child, sig);
+    send(&child, "CONT");
+    let out = child.wait_with_output().unwrap();
+    let after = snapshot(dir);
+    let left: Vec<&String> = after.keys().filter(|p| is_staging(p)).collect();
+    assert!(left.is_empty(), "SIG{sig}: staging left: {left:?}");
+    match out.status.code() {
+        Some(130) => {
             assert!(
-                child.try_wait().unwrap().is_none(),
-                "SIG{sig}: the run ended before its write phase was seen"
+                stderr(&out).contains("interrupted; nothing was written to --out"),
+                "SIG{sig}: {}",
+                stderr(&out)
             );
-            std::thread::sleep(Duration::from_millis(1));
+            assert_eq!(before, after, "SIG{sig}: --out changed");
+            true
         }
-        assert!(
-            freeze(&mut child),
-            "SIG{sig}: the run ended while being stopped"
-        );
-        assert!(
-            staging(),
-            "SIG{sig}: the write phase was over by the time the run stopped"
-        );
-        send(&child, sig);
-        send(&child, "CONT");
-        let out = child.wait_with_output().unwrap();
-        assert_eq!(out.status.code(), Some(130), "SIG{sig}: {:?}", out.status);
-        assert!(
-            stderr(&out).contains("interrupted; nothing was written to --out"),
-            "SIG{sig}: {}",
-            stderr(&out)
-        );
-        let after = snapshot(dir);
-        let left: Vec<&String> = after.keys().filter(|p| is_staging(p)).collect();
-        assert!(left.is_empty(), "SIG{sig}: staging left: {left:?}");
-        assert_eq!(before, after, "SIG{sig}: --out changed");
+        Some(0) => {
+            // The rename came first: the new result, whole.
+            assert!(
+                dir.join("R/summary.csv").is_file() && dir.join("R/scenario.toml").is_file(),
+                "SIG{sig}: a finished write left no whole result: {after:?}"
+            );
+            assert_ne!(
+                before, after,
+                "SIG{sig}: exit 0 but the earlier result is still there"
+            );
+            false
+        }
+        other => panic!("SIG{sig}: exit status {other:?}: {}", stderr(&out)),
     }
 }
 
