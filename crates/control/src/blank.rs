@@ -8,7 +8,7 @@
 //! configuration into it, the large arrays element by element. Building by value
 //! ([`crate::BuildController::build`]) is the same build into a blank.
 
-use crate::estimator::{FixedGain, NoBound, NoGain, NoObserver, StateBound};
+use crate::estimator::{FixedGain, StateBound};
 use crate::reaching::{
     BoundaryKind, BoundaryLayer, ConstantPlusProportional, ConstantRate, RateLaw,
 };
@@ -81,18 +81,6 @@ impl Blank for RateLaw {
         eps: 0.0,
         boundary: BoundaryLayer::BLANK,
     });
-}
-
-impl Blank for NoBound {
-    const BLANK: Self = NoBound;
-}
-
-impl Blank for NoGain {
-    const BLANK: Self = NoGain;
-}
-
-impl Blank for NoObserver {
-    const BLANK: Self = NoObserver;
 }
 
 impl<const N: usize> Blank for FixedGain<N> {

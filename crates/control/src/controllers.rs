@@ -176,52 +176,36 @@ impl<const N: usize> BuildController<N> for HosmcConfig {
 }
 
 /// The TSMC family's composition, built in place: a surface with a rate law and a state bound,
-/// no gain, no observer.
+/// no gain, no observer (the classic TSMC's surface converts into the fast one's).
 fn terminal<const N: usize, S: Surface>(
-    slot: &mut SlidingModeController<N, S, RateLaw, StateBound, NoGain, NoObserver>, surface: S,
-    reaching: RateLaw, bound: StateBound, torque_limit: &Option<PerCoordinate>,
+    slot: &mut SlidingModeController<N, S, RateLaw, StateBound, NoGain, NoObserver>,
+    surface: impl Into<S>, reaching: RateLaw, bound: StateBound,
+    torque_limit: &Option<PerCoordinate>,
 ) -> Result<(), ConfigError> {
     let limit = resolve_limit(torque_limit)?;
-    slot.compose(surface, reaching, bound, NoGain, NoObserver, limit);
+    slot.compose(surface.into(), reaching, bound, NoGain, NoObserver, limit);
     Ok(())
 }
 
-impl<const N: usize> BuildController<N> for TsmcConfig {
-    type Controller = Tsmc<N>;
+/// Each TSMC-family kind's builder: its configuration's surface, rate law, bound and torque
+/// limit composed by [`terminal`].
+macro_rules! terminal_builders {
+    ($($config:ty => $controller:ident),+ $(,)?) => {$(
+        impl<const N: usize> BuildController<N> for $config {
+            type Controller = $controller<N>;
 
-    fn build_valid_into(&self, slot: &mut Tsmc<N>) -> Result<(), ConfigError> {
-        let surface = FastTsm::from(self.surface);
-        terminal(slot, surface, self.reaching, self.bound, &self.torque_limit)
-    }
+            fn build_valid_into(&self, slot: &mut $controller<N>) -> Result<(), ConfigError> {
+                terminal(slot, self.surface, self.reaching, self.bound, &self.torque_limit)
+            }
+        }
+    )+};
 }
 
-impl<const N: usize> BuildController<N> for FastTsmcConfig {
-    type Controller = FastTsmc<N>;
-
-    fn build_valid_into(&self, slot: &mut FastTsmc<N>) -> Result<(), ConfigError> {
-        terminal(
-            slot,
-            self.surface,
-            self.reaching,
-            self.bound,
-            &self.torque_limit,
-        )
-    }
-}
-
-impl<const N: usize> BuildController<N> for NonsingularTsmcConfig {
-    type Controller = NonsingularTsmc<N>;
-
-    fn build_valid_into(&self, slot: &mut NonsingularTsmc<N>) -> Result<(), ConfigError> {
-        terminal(
-            slot,
-            self.surface,
-            self.reaching,
-            self.bound,
-            &self.torque_limit,
-        )
-    }
-}
+terminal_builders!(
+    TsmcConfig => Tsmc,
+    FastTsmcConfig => FastTsmc,
+    NonsingularTsmcConfig => NonsingularTsmc,
+);
 
 impl<const N: usize> BuildController<N> for ComputedTorquePdConfig {
     type Controller = ComputedTorquePd<N>;

@@ -22,6 +22,29 @@ use spacearm_model::{Vector, solve_spd};
 #[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
+/// An absent piece of a slot: a unit struct that adapts nothing and is zero in every coordinate
+/// (`$method` returns 0), with its constant blank.
+macro_rules! absent_piece {
+    ($(#[$doc:meta])* $name:ident, $slot:ident, fn $method:ident($($params:tt)*)) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Default)]
+        pub struct $name;
+
+        impl<const N: usize> AdaptivePart<N> for $name {}
+
+        impl<const N: usize> $slot<N> for $name {
+            #[inline]
+            fn $method($($params)*) -> f64 {
+                0.0
+            }
+        }
+
+        impl Blank for $name {
+            const BLANK: Self = $name;
+        }
+    };
+}
+
 /// A source of the uncertainty bound `rho_i` (rad/s²) added to the switching gain; its
 /// [`AdaptivePart::reports`] tells whether `rho` is recorded ([`crate::Signals::rho_hat`]).
 pub trait UncertaintyBound<const N: usize>: AdaptivePart<N> {
@@ -35,18 +58,10 @@ pub trait UncertaintyBound<const N: usize>: AdaptivePart<N> {
     }
 }
 
-/// No uncertainty bound: `rho = 0` (HOSMC, NFTSMC-DO).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct NoBound;
-
-impl<const N: usize> AdaptivePart<N> for NoBound {}
-
-impl<const N: usize> UncertaintyBound<N> for NoBound {
-    #[inline]
-    fn bound(&mut self, _i: usize, _e: f64, _edot: f64, _s: f64) -> f64 {
-        0.0
-    }
-}
+absent_piece!(
+    /// No uncertainty bound: `rho = 0` (HOSMC, NFTSMC-DO).
+    NoBound, UncertaintyBound, fn bound(&mut self, _i: usize, _e: f64, _edot: f64, _s: f64)
+);
 
 /// The state-dependent bound of Assumption 2, `rho = a0 + a1 |e| + a2 |edot|` elementwise
 /// (docs/SPEC.md §3 **\[choice\]**), in rad/s².
@@ -106,18 +121,10 @@ pub trait GainSource<const N: usize>: AdaptivePart<N> {
     fn gain(&self, i: usize) -> f64;
 }
 
-/// No proportional gain: `N = 0`.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct NoGain;
-
-impl<const N: usize> AdaptivePart<N> for NoGain {}
-
-impl<const N: usize> GainSource<N> for NoGain {
-    #[inline]
-    fn gain(&self, _i: usize) -> f64 {
-        0.0
-    }
-}
+absent_piece!(
+    /// No proportional gain: `N = 0`.
+    NoGain, GainSource, fn gain(&self, _i: usize)
+);
 
 /// A fixed proportional gain per coordinate (the paper's `N = 20`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -261,18 +268,10 @@ pub trait DisturbanceObserver<const N: usize>: AdaptivePart<N> {
     fn estimate(&self, i: usize, qdot_i: f64) -> f64;
 }
 
-/// No observer: `Gamma_hat = 0`.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct NoObserver;
-
-impl<const N: usize> AdaptivePart<N> for NoObserver {}
-
-impl<const N: usize> DisturbanceObserver<N> for NoObserver {
-    #[inline]
-    fn estimate(&self, _i: usize, _qdot_i: f64) -> f64 {
-        0.0
-    }
-}
+absent_piece!(
+    /// No observer: `Gamma_hat = 0`.
+    NoObserver, DisturbanceObserver, fn estimate(&self, _i: usize, _qdot_i: f64)
+);
 
 /// Parameters of the lumped-uncertainty observer (docs/SPEC.md §3, NFTSMC-DO; the `observer` table).
 #[derive(Clone, Copy, Debug, PartialEq)]
