@@ -83,22 +83,12 @@ impl<const N: usize> FloatingState<N> {
     }
 }
 
-/// The time derivative of a [`FloatingState`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FloatingRate<const N: usize> {
-    /// `ṗ = v0` (m/s, world).
-    pub position: Vec3,
-    /// `Q̇ = ½ Q ⊗ (0, w0)`.
-    pub orientation: Quat,
-    /// `q̇` (rad/s or m/s).
-    pub q: SVector<f64, N>,
-    /// `v̇0` (m/s², world).
-    pub linear_velocity: Vec3,
-    /// `ẇ0` (rad/s², base frame).
-    pub angular_velocity: Vec3,
-    /// `q̈`.
-    pub qdot: SVector<f64, N>,
-}
+/// The time derivative of a [`FloatingState`], field by field in the same layout: `position`
+/// is `ṗ = v0` (m/s, world), `orientation` is `Q̇ = ½ Q ⊗ (0, w0)`, `q` is `q̇`,
+/// `linear_velocity` is `v̇0` (m/s², world), `angular_velocity` is `ẇ0` (rad/s², base frame) and
+/// `qdot` is `q̈`. (Its orientation is a rate, not a unit quaternion: the state's pose methods
+/// mean nothing on it.)
+pub type FloatingRate<const N: usize> = FloatingState<N>;
 
 /// The efforts on the full system, held over a step: a force on the base origin (N, world
 /// frame), a torque on the base (N·m, base frame) and the joint efforts (N·m or N).
