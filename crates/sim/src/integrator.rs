@@ -222,37 +222,25 @@ pub fn rk4_step<const N: usize, P: Plant<N>>(
     Ok(())
 }
 
-// Dormand–Prince 5(4) tableau (Hairer, Nørsett, Wanner, Table II.5.2).
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const B1: f64 = 35.0 / 384.0;
-const B3: f64 = 500.0 / 1113.0;
-const B4: f64 = 125.0 / 192.0;
-const B5: f64 = -2187.0 / 6784.0;
-const B6: f64 = 11.0 / 84.0;
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
+/// The Dormand–Prince 5(4) tableau (Hairer, Nørsett, Wanner, Table II.5.2), laid out as printed:
+/// stage `i`'s node `Ci` and row `Ai` (its weights on stages 1 to `i - 1`); the fifth-order
+/// weights `B` and the error weights `E = b - b_hat` on stages 1 and 3 to 6 (7 for `E`), the
+/// second stage's being zero.
+#[rustfmt::skip]
+mod tableau {
+    pub(super) const C2: f64 = 1.0 / 5.0;
+    pub(super) const C3: f64 = 3.0 / 10.0;
+    pub(super) const C4: f64 = 4.0 / 5.0;
+    pub(super) const C5: f64 = 8.0 / 9.0;
+    pub(super) const A2: [f64; 1] = [1.0 / 5.0];
+    pub(super) const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
+    pub(super) const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
+    pub(super) const A5: [f64; 4] = [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0];
+    pub(super) const A6: [f64; 5] = [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0];
+    pub(super) const B: [f64; 5] = [35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0];
+    pub(super) const E: [f64; 6] = [71.0 / 57600.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
+}
+use tableau::{A2, A3, A4, A5, A6, B, C2, C3, C4, C5, E};
 
 /// Integrates from `t0` to `t1` with Dormand–Prince 5(4), torque `tau` held, step control on
 /// the mixed error norm `rms(err_i / (atol + rtol max(|x_i|, |x_new_i|)))`.
@@ -288,18 +276,27 @@ where
             step = t1 - t;
         }
         let hs = step;
-        let k2 = rhs(plant, t + C2 * hs, &axpy(x, &[(hs * A21, &k1)]), tau, stats)?;
+        let k2 = rhs(
+            plant,
+            t + C2 * hs,
+            &axpy(x, &[(hs * A2[0], &k1)]),
+            tau,
+            stats,
+        )?;
         let k3 = rhs(
             plant,
             t + C3 * hs,
-            &axpy(x, &[(hs * A31, &k1), (hs * A32, &k2)]),
+            &axpy(x, &[(hs * A3[0], &k1), (hs * A3[1], &k2)]),
             tau,
             stats,
         )?;
         let k4 = rhs(
             plant,
             t + C4 * hs,
-            &axpy(x, &[(hs * A41, &k1), (hs * A42, &k2), (hs * A43, &k3)]),
+            &axpy(
+                x,
+                &[(hs * A4[0], &k1), (hs * A4[1], &k2), (hs * A4[2], &k3)],
+            ),
             tau,
             stats,
         )?;
@@ -309,10 +306,10 @@ where
             &axpy(
                 x,
                 &[
-                    (hs * A51, &k1),
-                    (hs * A52, &k2),
-                    (hs * A53, &k3),
-                    (hs * A54, &k4),
+                    (hs * A5[0], &k1),
+                    (hs * A5[1], &k2),
+                    (hs * A5[2], &k3),
+                    (hs * A5[3], &k4),
                 ],
             ),
             tau,
@@ -324,11 +321,11 @@ where
             &axpy(
                 x,
                 &[
-                    (hs * A61, &k1),
-                    (hs * A62, &k2),
-                    (hs * A63, &k3),
-                    (hs * A64, &k4),
-                    (hs * A65, &k5),
+                    (hs * A6[0], &k1),
+                    (hs * A6[1], &k2),
+                    (hs * A6[2], &k3),
+                    (hs * A6[3], &k4),
+                    (hs * A6[4], &k5),
                 ],
             ),
             tau,
@@ -337,11 +334,11 @@ where
         let x_new = axpy(
             x,
             &[
-                (hs * B1, &k1),
-                (hs * B3, &k3),
-                (hs * B4, &k4),
-                (hs * B5, &k5),
-                (hs * B6, &k6),
+                (hs * B[0], &k1),
+                (hs * B[1], &k3),
+                (hs * B[2], &k4),
+                (hs * B[3], &k5),
+                (hs * B[4], &k6),
             ],
         );
         let t_new = if last { t1 } else { t + hs };
@@ -349,12 +346,12 @@ where
         let err = axpy(
             &State::new(Vector::zeros(), Vector::zeros()),
             &[
-                (hs * E1, &k1),
-                (hs * E3, &k3),
-                (hs * E4, &k4),
-                (hs * E5, &k5),
-                (hs * E6, &k6),
-                (hs * E7, &k7),
+                (hs * E[0], &k1),
+                (hs * E[1], &k3),
+                (hs * E[2], &k4),
+                (hs * E[3], &k5),
+                (hs * E[4], &k6),
+                (hs * E[5], &k7),
             ],
         );
         let mut sum = 0.0;

@@ -367,6 +367,28 @@ pub struct Sample<const N: usize> {
     pub is_final: bool,
 }
 
+impl<const N: usize> Default for Sample<N> {
+    /// Sample 0 at `t = 0` with every value zero and no signals.
+    fn default() -> Self {
+        let zero = Vector::<N>::zeros();
+        Sample {
+            index: 0,
+            t: 0.0,
+            period: 0.0,
+            q: zero,
+            qdot: zero,
+            q_d: zero,
+            qdot_d: zero,
+            qddot_d: zero,
+            e: zero,
+            edot: zero,
+            tau: zero,
+            signals: Signals::default(),
+            is_final: false,
+        }
+    }
+}
+
 /// Watches a run sample by sample (recording, metrics, streaming). Called once per control
 /// sample, in order, from the thread that runs the simulation.
 pub trait Monitor<const N: usize> {
@@ -460,7 +482,6 @@ where
         plant: P, nominal: M, controller: &'a mut C, reference: &'a R, initial: State<N>,
         settings: SimSettings<N>,
     ) -> Self {
-        let zero = Vector::<N>::zeros();
         let dopri_h = settings.timing.dt;
         Self {
             plant,
@@ -470,21 +491,7 @@ where
             settings,
             state: initial,
             k: 0,
-            sample: Sample {
-                index: 0,
-                t: 0.0,
-                period: 0.0,
-                q: zero,
-                qdot: zero,
-                q_d: zero,
-                qdot_d: zero,
-                qddot_d: zero,
-                e: zero,
-                edot: zero,
-                tau: zero,
-                signals: Signals::default(),
-                is_final: false,
-            },
+            sample: Sample::default(),
             pending: false,
             dopri_h,
             carry: DisturbanceCarry::default(),
