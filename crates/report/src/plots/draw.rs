@@ -139,30 +139,38 @@ fn categories_range(n: usize) -> (f64, f64) {
     (-0.5, n.max(1) as f64 - 0.5)
 }
 
-/// The x values of a panel's marks.
-fn x_values<'a>(panel: &'a Panel) -> impl Iterator<Item = f64> + 'a {
-    let log = panel.x.log;
+/// The values of a panel's marks along `axis`: `line` picks a line's samples and `boxed` a box's
+/// values; a log axis keeps only the positive ones.
+fn mark_values<'a, 'p: 'a, B: IntoIterator<Item = f64> + 'a>(
+    panel: &'a Panel<'p>, axis: &Axis, line: impl Fn(&'a Line<'p>) -> &'a [f64] + 'a,
+    boxed: impl Fn(&'a BoxPlot) -> B + 'a,
+) -> impl Iterator<Item = f64> + 'a {
+    let log = axis.log;
     panel
         .lines
         .iter()
-        .flat_map(|l| l.x.iter().copied())
-        .chain(panel.boxes.iter().map(|b| b.at))
+        .flat_map(move |l| line(l).iter().copied())
+        .chain(panel.boxes.iter().flat_map(boxed))
         .filter(move |v| !log || *v > 0.0)
+}
+
+/// The x values of a panel's marks.
+fn x_values<'a>(panel: &'a Panel) -> impl Iterator<Item = f64> + 'a {
+    mark_values(panel, &panel.x, |l| &l.x[..], |b| [b.at])
 }
 
 /// The y values of a panel's marks.
 fn y_values<'a>(panel: &'a Panel) -> impl Iterator<Item = f64> + 'a {
-    let log = panel.y.log;
-    panel
-        .lines
-        .iter()
-        .flat_map(|l| l.y.iter().copied())
-        .chain(panel.boxes.iter().flat_map(|b| {
+    mark_values(
+        panel,
+        &panel.y,
+        |l| &l.y[..],
+        |b| {
             [b.low, b.q1, b.median, b.q3, b.high]
                 .into_iter()
                 .chain(b.outliers.iter().copied())
-        }))
-        .filter(move |v| !log || *v > 0.0)
+        },
+    )
 }
 
 /// The range of an axis that does not come from the data: as given, or that of its
