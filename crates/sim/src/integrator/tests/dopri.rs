@@ -253,6 +253,47 @@ fn dopri(
     ran.result.map(|()| (ran.x, ran.h, ran.stats))
 }
 
+/// Runs from `start()` over `[t0, t0 + 10]` (`h_max = 10`), first proposal `h0`, stopped by the
+/// `steps`-th accepted step: the accepted times and states, and the run.
+fn first_steps(
+    plant: &mut impl Plant<3>, t0: f64, h0: f64, settings: &DopriSettings, steps: usize,
+) -> (Vec<(f64, State<3>)>, Ran) {
+    let mut seen = Vec::new();
+    let ran = dopri_watched(
+        plant,
+        start(),
+        (t0, t0 + 10.0),
+        h0,
+        10.0,
+        settings,
+        |t, x| {
+            seen.push((t, *x));
+            if seen.len() == steps {
+                Err(Stopped::Here(t, *x))
+            } else {
+                Ok(())
+            }
+        },
+    );
+    assert!(
+        matches!(ran.result, Err(Stopped::Here(..))),
+        "not stopped by its step {steps}: {:?}",
+        ran.result
+    );
+    (seen, ran)
+}
+
+/// The integrator's own error from a run over `[t0, t1]` from `start()` (first proposal `h0`,
+/// `h_max = 1`) that must stop with one.
+fn stop(
+    plant: &mut impl Plant<3>, t0: f64, t1: f64, h0: f64, settings: &DopriSettings,
+) -> StepError {
+    match dopri(plant, t0, t1, h0, 1.0, settings) {
+        Err(Stopped::Step(e)) => e,
+        other => panic!("expected the integrator to stop with an error, got {other:?}"),
+    }
+}
+
 #[test]
 fn one_accepted_step_is_the_printed_methods_fifth_order_solution() {
     let mut plant = Pendulums::default();
@@ -294,28 +335,9 @@ fn an_accepted_step_proposes_the_next_from_its_error_estimate() {
             (0.9f64 / 5.0).powi(5) < norm && norm < 1.0,
             "tolerances ({rtol}, {atol}): norm {norm} not in the unclamped accepted range"
         );
-        let mut seen = Vec::new();
         // The interval is longer than the steps: neither is the clipped last one. The second
         // accepted step stops the integration; its size is the first step's proposal.
-        let Ran {
-            result, x, stats, ..
-        } = dopri_watched(
-            &mut plant,
-            start(),
-            (t0, t0 + 10.0),
-            h,
-            10.0,
-            &settings,
-            |t, x| {
-                seen.push((t, *x));
-                if seen.len() == 2 {
-                    Err(Stopped::Here(t, *x))
-                } else {
-                    Ok(())
-                }
-            },
-        );
-        result.unwrap_err();
+        let (seen, Ran { x, stats, .. }) = first_steps(&mut plant, t0, h, &settings, 2);
         assert_eq!(seen[0].0, t0 + h);
         assert!(close(&seen[0].1, &expected, 1e-14));
         assert_eq!(x, seen[1].1);
@@ -343,22 +365,9 @@ fn a_rejected_step_shrinks_by_its_error_estimate_and_retries_from_the_same_state
     let norm = error_norm(&error, &start(), &fifth, &settings);
     assert!(1.0 < norm && norm < (0.9f64 / 0.2).powi(5), "norm {norm}");
     let retry = h * 0.9 * norm.powf(-0.2);
-    let mut first = None;
-    let Ran { result, stats, .. } = dopri_watched(
-        &mut plant,
-        start(),
-        (t0, t0 + 10.0),
-        h,
-        10.0,
-        &settings,
-        |t, x| {
-            first = Some((t, *x));
-            Err(Stopped::Here(t, *x))
-        },
-    );
-    result.unwrap_err();
+    let (seen, Ran { stats, .. }) = first_steps(&mut plant, t0, h, &settings, 1);
     // The retry's own error decides whether it is accepted.
-    let (t_first, x_first) = first.unwrap();
+    let (t_first, x_first) = seen[0];
     let (size, rejections) = accepted_size(&mut plant, &tableau, t0, &start(), retry, &settings);
     assert_eq!(stats.rejected, rejections + 1);
     assert!(
@@ -459,21 +468,15 @@ fn the_step_limit_counts_tries_in_one_interval() {
     // One accepted step is one try: allowed.
     dopri(&mut plant, 0.0, 0.1, 0.1, 1.0, &one_try).unwrap();
     // Two steps are not; the error names the interval's start.
-    let err = dopri(&mut plant, 0.3, 0.5, 0.1, 1.0, &one_try).unwrap_err();
-    assert_eq!(
-        err,
-        Stopped::Step(StepError::TooManySteps { t: 0.3, max: 1 })
-    );
+    let err = stop(&mut plant, 0.3, 0.5, 0.1, &one_try);
+    assert_eq!(err, StepError::TooManySteps { t: 0.3, max: 1 });
     // A rejection is a try too.
     let tight = DopriSettings {
         max_steps_per_sample: 1,
         ..tolerances(1e-12, 1e-12)
     };
-    let err = dopri(&mut plant, 0.0, 1.0, 1.0, 1.0, &tight).unwrap_err();
-    assert_eq!(
-        err,
-        Stopped::Step(StepError::TooManySteps { t: 0.0, max: 1 })
-    );
+    let err = stop(&mut plant, 0.0, 1.0, 1.0, &tight);
+    assert_eq!(err, StepError::TooManySteps { t: 0.0, max: 1 });
 }
 
 #[test]
@@ -486,23 +489,20 @@ fn a_step_below_h_min_stops_with_its_size_and_time() {
         ..tolerances(1e-30, 1e-30)
     };
     // 0.2 is not below h_min = 0.2: the second try runs, and is rejected in its turn.
-    let err = dopri(&mut plant, 0.0, 1.0, 1.0, 1.0, &settings).unwrap_err();
+    let err = stop(&mut plant, 0.0, 1.0, 1.0, &settings);
     assert_eq!(
         err,
-        Stopped::Step(StepError::StepTooSmall {
+        StepError::StepTooSmall {
             t: 0.0,
             h: 0.2 * 0.2
-        })
+        }
     );
     let settings = DopriSettings {
         h_min: 0.2000001,
         ..settings
     };
-    let err = dopri(&mut plant, 0.25, 1.25, 1.0, 1.0, &settings).unwrap_err();
-    assert_eq!(
-        err,
-        Stopped::Step(StepError::StepTooSmall { t: 0.25, h: 0.2 })
-    );
+    let err = stop(&mut plant, 0.25, 1.25, 1.0, &settings);
+    assert_eq!(err, StepError::StepTooSmall { t: 0.25, h: 0.2 });
 }
 
 #[test]
