@@ -6,7 +6,6 @@
 
 mod common;
 
-use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
@@ -14,7 +13,8 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use common::{stderr, stdout};
+use spacearm_test_support::cli::{stderr, stdout};
+use spacearm_test_support::folder::snapshot_all;
 
 /// One case: files to lay out, commands to run first, the command, and what must hold.
 struct Case {
@@ -86,12 +86,9 @@ fn sweep_file(body: &str) -> String {
     format!("scenario = \"case3\"\n[set]\n\"sim.duration\" = 0.05\n{body}")
 }
 
+/// The binary run from `dir` with `args`, to completion.
 fn run(dir: &Path, args: &[String]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_spacearm"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the spacearm binary runs")
+    spacearm_test_support::cli::run(common::SPACEARM, args, Some(dir), &[])
 }
 
 /// The line `spacearm run` prints (without `-q`) just before it starts simulating.
@@ -101,7 +98,7 @@ const SIMULATING: &str = "running `";
 /// [`SIMULATING`], or a sweep started its journal (`<out>.journal`, made before its first run).
 fn began_work(stdout: &[u8], dir: &Path) -> bool {
     String::from_utf8_lossy(stdout).contains(SIMULATING)
-        || snapshot(dir).keys().any(|p| p.ends_with(".journal"))
+        || snapshot_all(dir).keys().any(|p| p.ends_with(".journal"))
 }
 
 /// Collects everything a pipe gives, as it comes.
@@ -123,7 +120,7 @@ fn collect(mut pipe: impl Read + Send + 'static) -> (Arc<Mutex<Vec<u8>>>, JoinHa
 /// Runs a command that must refuse before any work: watches it, and stops it the moment it
 /// shows it began (`true` with its output then). The command's own end bounds the wait.
 fn run_refusal(dir: &Path, args: &[String]) -> (Output, bool) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
+    let mut child = Command::new(common::SPACEARM)
         .args(args)
         .current_dir(dir)
         .stdout(Stdio::piped())
@@ -154,34 +151,6 @@ fn run_refusal(dir: &Path, args: &[String]) -> (Output, bool) {
     (output, began)
 }
 
-/// Every file and folder under `dir` (folders as `path/` with no bytes).
-fn snapshot(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let entry = entry.unwrap();
-            let path = entry.path();
-            let rel = path
-                .strip_prefix(dir)
-                .unwrap()
-                .to_string_lossy()
-                .into_owned();
-            let kind = entry.file_type().unwrap();
-            if kind.is_dir() {
-                out.insert(format!("{rel}/"), Vec::new());
-                stack.push(path);
-            } else if kind.is_symlink() {
-                let target = std::fs::read_link(&path).unwrap();
-                out.insert(rel, target.to_string_lossy().as_bytes().to_vec());
-            } else {
-                out.insert(rel, std::fs::read(&path).unwrap());
-            }
-        }
-    }
-    out
-}
-
 fn is_staging(name: &str) -> bool {
     name.contains(".partial-") || name.contains(".old-") || name.contains(".spacearm-probe-")
 }
@@ -210,7 +179,7 @@ fn check(c: &Case) -> Result<(), String> {
             return Err(format!("setup {args:?} failed: {}", stderr(&out)));
         }
     }
-    let before = snapshot(tmp.path());
+    let before = snapshot_all(tmp.path());
     let mut problems = Vec::new();
     let out = if c.before_any_work {
         let (out, began) = run_refusal(&root, &c.args);
@@ -221,7 +190,7 @@ fn check(c: &Case) -> Result<(), String> {
     } else {
         run(&root, &c.args)
     };
-    let after = snapshot(tmp.path());
+    let after = snapshot_all(tmp.path());
     let message = format!("{}{}", stderr(&out), stdout(&out));
     if out.status.code() != Some(c.status) {
         problems.push(format!(
@@ -1114,9 +1083,9 @@ fn interrupt_a_write(sig: &str) -> bool {
         &["run", "case3", "--set", SHORT, "--out", "R", "-q"].map(String::from),
     );
     assert_eq!(earlier.status.code(), Some(0), "{}", stderr(&earlier));
-    let before = snapshot(dir);
+    let before = snapshot_all(dir);
     // A record of every sample of a 10 s run: tens of MB to write.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
+    let mut child = Command::new(common::SPACEARM)
         .args([
             "run",
             "case3",
@@ -1157,7 +1126,7 @@ fn interrupt_a_write(sig: &str) -> bool {
     send(&child, sig);
     send(&child, "CONT");
     let out = child.wait_with_output().unwrap();
-    let after = snapshot(dir);
+    let after = snapshot_all(dir);
     let left: Vec<&String> = after.keys().filter(|p| is_staging(p)).collect();
     assert!(left.is_empty(), "SIG{sig}: staging left: {left:?}");
     match out.status.code() {
@@ -1192,7 +1161,7 @@ fn interrupt_a_write(sig: &str) -> bool {
 #[test]
 fn an_interrupt_while_simulating_writes_nothing() {
     let tmp = tempfile::tempdir().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
+    let mut child = Command::new(common::SPACEARM)
         .args(["run", "case3", "--set", "sim.duration=1000", "--out", "o"])
         .current_dir(tmp.path())
         .stdout(Stdio::piped())
@@ -1215,8 +1184,8 @@ fn an_interrupt_while_simulating_writes_nothing() {
     );
     assert!(!rest.contains("simulated in"), "it finished: {rest}");
     assert!(
-        snapshot(tmp.path()).is_empty(),
+        snapshot_all(tmp.path()).is_empty(),
         "{:?}",
-        snapshot(tmp.path())
+        snapshot_all(tmp.path())
     );
 }

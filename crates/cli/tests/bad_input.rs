@@ -3,7 +3,8 @@
 
 mod common;
 
-use common::{spacearm, stderr};
+use common::spacearm;
+use spacearm_test_support::cli::stderr;
 
 /// A valid minimal scenario that each case breaks in one place.
 const BASE: &str = r#"

@@ -2,7 +2,8 @@
 
 mod common;
 
-use common::{csv_header, spacearm, stderr};
+use common::{csv_header, spacearm};
+use spacearm_test_support::cli::{stderr, stdout};
 
 const PRESETS: [(&str, &[&str]); 8] = [
     ("case1", &["NFTSMC", "TSMC"]),
@@ -22,7 +23,7 @@ const PRESETS: [(&str, &[&str]); 8] = [
 fn presets_are_listed() {
     let out = spacearm(&["presets"]);
     assert!(out.status.success(), "{}", stderr(&out));
-    let text = common::stdout(&out);
+    let text = stdout(&out);
     for (name, _) in PRESETS {
         assert!(text.contains(name), "`presets` lists {name}:\n{text}");
     }

@@ -4,7 +4,8 @@
 
 mod common;
 
-use common::{spacearm, stderr, stdout};
+use common::spacearm;
+use spacearm_test_support::cli::{stderr, stdout};
 
 #[test]
 fn reproduce_writes_the_report_and_says_where() {

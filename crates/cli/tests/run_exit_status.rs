@@ -4,7 +4,8 @@
 
 mod common;
 
-use common::{spacearm, stderr};
+use common::spacearm;
+use spacearm_test_support::cli::stderr;
 
 /// A 0.05 s scenario with a healthy NFTSMC-WNN and an NFTSMC whose proportional gain is 1e6.
 ///

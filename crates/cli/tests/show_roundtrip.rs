@@ -3,7 +3,8 @@
 
 mod common;
 
-use common::{spacearm, stderr, stdout};
+use common::spacearm;
+use spacearm_test_support::cli::{stderr, stdout};
 
 #[test]
 fn shown_presets_round_trip() {

@@ -3,7 +3,8 @@
 
 mod common;
 
-use common::{csv_header, spacearm, stderr, stdout};
+use common::{csv_header, spacearm};
+use spacearm_test_support::cli::{stderr, stdout};
 
 /// The number of data lines in an SVG: polylines drawn 2 px wide through more than two points
 /// (plotters draws each line series as one; grid lines are 1 px, legend samples two points).
@@ -204,11 +205,12 @@ fn the_shipped_example_scenario_checks_from_another_folder() {
         "/../../examples/spatial-arm.toml"
     );
     let elsewhere = tempfile::tempdir().unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_spacearm"))
-        .args(["check", example])
-        .current_dir(elsewhere.path())
-        .output()
-        .unwrap();
+    let out = spacearm_test_support::cli::run(
+        common::SPACEARM,
+        &["check", example],
+        Some(elsewhere.path()),
+        &[],
+    );
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(
         stdout(&out).contains("scenario `spatial-arm` is valid: 7 coordinates"),

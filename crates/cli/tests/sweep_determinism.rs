@@ -3,7 +3,8 @@
 
 mod common;
 
-use common::{case3_monte_carlo, stderr, sweep};
+use common::{case3_monte_carlo, sweep};
+use spacearm_test_support::cli::stderr;
 
 /// 20 seeded Monte Carlo runs of Case 3, 0.2 s each.
 fn sweep_file() -> String {

@@ -6,8 +6,9 @@ mod common;
 
 use std::path::Path;
 
-use common::{case3_monte_carlo, stderr, sweep};
+use common::{case3_monte_carlo, sweep};
 use spacearm_sim::metrics::Metric;
+use spacearm_test_support::cli::stderr;
 
 /// A grid over Case 3, 0.05 s per run, with `parameters` (TOML `[[parameters]]` entries).
 fn grid_file(parameters: &str) -> String {

@@ -4,8 +4,9 @@
 
 mod common;
 
-use common::{case3_monte_carlo, stderr};
-use std::collections::BTreeMap;
+use common::case3_monte_carlo;
+use spacearm_test_support::cli::stderr;
+use spacearm_test_support::folder::{differences, snapshot};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Duration;
@@ -25,23 +26,6 @@ fn sweep(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     let mut args = vec!["--jobs", "1"];
     args.extend_from_slice(extra);
     common::sweep(file, out, &args)
-}
-
-/// Every file under a folder, by relative path, with its bytes.
-fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    for e in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
-        let e = e.unwrap();
-        let name = e.file_name().to_string_lossy().into_owned();
-        if e.path().is_dir() {
-            for (inner, bytes) in files(&e.path()) {
-                out.insert(format!("{name}/{inner}"), bytes);
-            }
-        } else {
-            out.insert(name, std::fs::read(e.path()).unwrap());
-        }
-    }
-    out
 }
 
 /// Names in a folder.
@@ -76,7 +60,7 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
     std::fs::create_dir(&work).unwrap();
     let out = work.join("out");
     let journal = work.join("out.journal");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
+    let mut child = Command::new(common::SPACEARM)
         .args(["sweep", file.to_str().unwrap(), "--out"])
         .arg(&out)
         .args(["-q", "--jobs", "1"])
@@ -131,8 +115,8 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
 
     let r = sweep(&file, &out, &["--resume"]);
     assert!(r.status.success(), "{}", stderr(&r));
-    let got = files(&out);
-    let want = files(&reference);
+    let got = snapshot(&out);
+    let want = snapshot(&reference);
     let tables: Vec<&String> = got.keys().filter(|k| !k.starts_with("figures/")).collect();
     assert_eq!(
         tables,
@@ -144,18 +128,12 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
             "summary.json"
         ]
     );
-    assert_eq!(
-        got.keys().collect::<Vec<_>>(),
-        want.keys().collect::<Vec<_>>(),
-        "the same figures too"
-    );
     assert!(got.contains_key("figures/box-rmse.svg"));
-    for (name, bytes) in &want {
-        assert!(
-            got[name] == *bytes,
-            "{name} differs from the uninterrupted sweep's"
-        );
-    }
+    let differ = differences(&got, &want);
+    assert!(
+        differ.is_empty(),
+        "{differ:?} differ from the uninterrupted sweep's (or are missing)"
+    );
     assert_eq!(names(&work), ["out"], "only the output folder is left");
 }
 
@@ -187,6 +165,10 @@ fn a_left_over_journal_needs_resume_or_fresh() {
     let again = dir.path().join("again");
     let r = sweep(&file, &again, &["--resume"]);
     assert!(r.status.success(), "{}", stderr(&r));
-    assert_eq!(files(&again), files(&out));
+    let differ = differences(&snapshot(&again), &snapshot(&out));
+    assert!(
+        differ.is_empty(),
+        "{differ:?} differ after resuming a finished sweep"
+    );
     assert_eq!(names(dir.path()), ["again", "out", "sweep.toml"]);
 }

@@ -4,7 +4,8 @@
 
 mod common;
 
-use common::{case3_monte_carlo, spacearm, stderr};
+use common::{case3_monte_carlo, spacearm};
+use spacearm_test_support::cli::stderr;
 use std::path::Path;
 use std::process::Output;
 

@@ -6,9 +6,9 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-use common::{stderr, stdout};
+use spacearm_test_support::cli::{stderr, stdout};
 
 const SHIPPED: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -50,12 +50,7 @@ values = [0.7, 0.9]
 }
 
 fn spacearm_env(args: &[&str], env: &[(&str, &str)]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_spacearm"));
-    command.args(args);
-    for (k, v) in env {
-        command.env(k, v);
-    }
-    command.output().expect("the spacearm binary runs")
+    spacearm_test_support::cli::run(common::SPACEARM, args, None, env)
 }
 
 /// The three commands on the folder's robot: `robot`, `run` (0.05 s, into `run/`) and `sweep`

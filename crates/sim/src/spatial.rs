@@ -513,7 +513,9 @@ impl<const N: usize> Monitor<N> for BaseMotion<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::SVector;
     use spacearm_model::spatial::{normalize_quaternion, quaternion_rate};
+    use spacearm_test_support::rk4;
 
     #[test]
     fn a_size_that_does_not_fit_gives_nan_not_stale_values() {
@@ -631,29 +633,19 @@ mod tests {
         let q0 = Vector::<7>::from_fn(|i, _| 0.2 * i as f64 - 0.5);
         let v = Vector::<7>::from_fn(|i, _| if i % 2 == 0 { 1.5 } else { -1.2 });
         let c = Vector::<7>::from_fn(|i, _| 0.8 - 0.3 * i as f64);
-        let zero = Vector::<7>::zeros();
         Sample {
-            index: 0,
             t,
-            period: 0.0,
             q: q0 + v * t + c * (t * t),
             qdot: v + c * (2.0 * t),
-            q_d: zero,
-            qdot_d: zero,
-            qddot_d: zero,
-            e: zero,
-            edot: zero,
-            tau: zero,
-            signals: Default::default(),
-            is_final: false,
+            ..Sample::default()
         }
     }
 
     #[test]
     fn the_free_floating_attitude_step_is_fourth_order() {
         // One step of the recorded attitude over [0, h], against Q' = Q (0, w(t)) / 2 integrated
-        // here by classic RK4 on 2000 substeps, with w(t) the zero-momentum base rate along the
-        // same path. The joint path is quadratic, so the step's cubic Hermite midpoint is exact
+        // by the tests' reference RK4 on 2000 substeps, with w(t) the zero-momentum base rate
+        // along the same path. The joint path is quadratic, so the step's cubic Hermite midpoint is exact
         // and what is left is the step's own error: O(h^5), 32 times smaller at half the step.
         // A slip in one stage weight leaves an O(h^4) error or worse, which halves the ratio.
         let robot =
@@ -666,20 +658,14 @@ mod tests {
         let mut error = |h: f64| {
             let substeps = 2000;
             let dt = h / substeps as f64;
-            let mut exact = IDENTITY;
+            let mut rate = |t: f64, q: &SVector<f64, 4>| {
+                SVector::from(quaternion_rate(&(*q).into(), &rate_at(t)))
+            };
+            let mut exact = SVector::from(IDENTITY);
             for k in 0..substeps {
-                let t = k as f64 * dt;
-                let (w0, wm, w1) = (rate_at(t), rate_at(t + 0.5 * dt), rate_at(t + dt));
-                let k1 = quaternion_rate(&exact, &w0);
-                let at = |k: &[f64; 4], s: f64| std::array::from_fn(|i| exact[i] + s * k[i]);
-                let k2 = quaternion_rate(&at(&k1, 0.5 * dt), &wm);
-                let k3 = quaternion_rate(&at(&k2, 0.5 * dt), &wm);
-                let k4 = quaternion_rate(&at(&k3, dt), &w1);
-                exact = std::array::from_fn(|i| {
-                    exact[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-                });
+                exact = rk4(&mut rate, k as f64 * dt, dt, &exact);
             }
-            let exact = normalize_quaternion(&exact);
+            let exact = normalize_quaternion(&exact.into());
             let mut motion = BaseMotion::<7>::new(&robot, 1, 1);
             motion.integrate_attitude(&on_path(0.0)).unwrap();
             motion.integrate_attitude(&on_path(h)).unwrap();

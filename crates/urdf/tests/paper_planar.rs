@@ -13,7 +13,8 @@ use spacearm_model::spatial::{
     AttitudeControlled, Efforts, FloatingState, SpatialData, chart::log_quaternion, rk4_step,
     system_momentum,
 };
-use spacearm_model::{ChainParams, Dynamics, Matrix, PlanarChain, Vector, forward_dynamics};
+use spacearm_model::{ChainParams, Dynamics, Matrix, PlanarChain, Vector};
+use spacearm_test_support::{max_abs, rk4_held};
 use spacearm_urdf::Robot;
 
 fn paper() -> Robot {
@@ -32,10 +33,6 @@ fn embed(q: &Vector<3>) -> Vector<5> {
 
 fn block(m: &Matrix<5>) -> Matrix<3> {
     Matrix::<3>::from_fn(|i, j| m[(PLANAR[i], PLANAR[j])])
-}
-
-fn max_abs(m: &Matrix<3>) -> f64 {
-    m.iter().fold(0.0f64, |a, x| a.max(x.abs()))
 }
 
 /// docs/SPEC.md §1's test vectors, copied from the table.
@@ -143,25 +140,6 @@ fn torques(t: f64) -> Vector<3> {
     )
 }
 
-fn rk4<const N: usize, M: Dynamics<N>>(
-    m: &mut M, q: &mut Vector<N>, v: &mut Vector<N>, tau: &Vector<N>, dt: f64,
-) {
-    let mut acc = |q: &Vector<N>, v: &Vector<N>| {
-        let mut a = Vector::<N>::zeros();
-        forward_dynamics(&mut *m, q, v, tau, &mut a).unwrap();
-        a
-    };
-    let a1 = acc(q, v);
-    let (q2, v2) = (*q + *v * (0.5 * dt), *v + a1 * (0.5 * dt));
-    let a2 = acc(&q2, &v2);
-    let (q3, v3) = (*q + v2 * (0.5 * dt), *v + a2 * (0.5 * dt));
-    let a3 = acc(&q3, &v3);
-    let (q4, v4) = (*q + v3 * dt, *v + a3 * dt);
-    let a4 = acc(&q4, &v4);
-    *q += (*v + (v2 + v3) * 2.0 + v4) * (dt / 6.0);
-    *v += (a1 + (a2 + a3) * 2.0 + a4) * (dt / 6.0);
-}
-
 #[test]
 fn ten_second_open_loop_trajectory_matches_the_planar_model() {
     let robot = paper();
@@ -189,8 +167,8 @@ fn ten_second_open_loop_trajectory_matches_the_planar_model() {
     let (mut worst_chart, mut worst_full): (f64, f64) = (0.0, 0.0);
     for step in 0..steps {
         let tau = torques(step as f64 * dt);
-        rk4(&mut planar, &mut qp, &mut vp, &tau, dt);
-        rk4(&mut chart, &mut x, &mut xd, &embed(&tau), dt);
+        rk4_held(&mut planar, &mut qp, &mut vp, &tau, dt);
+        rk4_held(&mut chart, &mut x, &mut xd, &embed(&tau), dt);
         let efforts = Efforts {
             base_force: Vector3::zeros(),
             base_torque: Vector3::new(0.0, 0.0, tau[0]),

@@ -8,6 +8,7 @@
 //! attitude chart) equal `D⁻¹ (tau - H q̇)` formed from `D` and the Christoffel `H`.
 use spacearm_model::spatial::{AttitudeControlled, FreeFloating};
 use spacearm_model::{Dynamics, Matrix, Vector};
+use spacearm_test_support::max_abs;
 use spacearm_urdf::Robot;
 
 fn load(file: &str) -> Robot {
@@ -27,10 +28,6 @@ impl Lcg {
             .wrapping_add(1442695040888963407);
         lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
     }
-}
-
-fn max_abs<const N: usize>(m: &Matrix<N>) -> f64 {
-    m.iter().fold(0.0f64, |a, x| a.max(x.abs()))
 }
 
 /// Returns the largest skew defect and `|H q̇ - c|` relative errors seen.

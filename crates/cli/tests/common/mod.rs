@@ -1,15 +1,18 @@
-//! Helpers shared by the CLI tests: run the real binary and inspect what it wrote.
+//! Helpers shared by the CLI tests: run the real binary and inspect what it wrote (the runner
+//! and the folder snapshots are `spacearm_test_support`'s).
 #![allow(dead_code)]
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+use spacearm_test_support::cli::run;
+
+/// The `spacearm` binary these tests run.
+pub const SPACEARM: &str = env!("CARGO_BIN_EXE_spacearm");
 
 /// Runs `spacearm` with `args`, returning its output.
 pub fn spacearm(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_spacearm"))
-        .args(args)
-        .output()
-        .expect("the spacearm binary runs")
+    run(SPACEARM, args, None, &[])
 }
 
 /// A seeded Monte Carlo sweep file over Case 3: `runs` runs of `duration` s (metrics over the
@@ -50,16 +53,6 @@ pub fn sweep(file: &Path, out: &Path, extra: &[&str]) -> Output {
     ];
     args.extend_from_slice(extra);
     spacearm(&args)
-}
-
-/// Stderr as text.
-pub fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// Stdout as text.
-pub fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
 /// The header of a CSV file, split into column names.

@@ -6,9 +6,9 @@ use crate::common::{Run, paper_robot, run, unit_rate_sample};
 use approx::assert_relative_eq;
 use spacearm_control::{
     Controller, NetworkParams, NftsmcRbf, NftsmcRbfConfig, NftsmcWnn, NftsmcWnnConfig,
-    WaveletNetwork,
+    UncertaintyBound, WaveletNetwork,
 };
-use spacearm_model::{ScaledModel, Vector};
+use spacearm_model::{ChainParams, ScaledModel, TwoLinkClosedForm, Vector};
 
 #[test]
 fn wnn_step_matches_spec_by_hand() {
@@ -188,4 +188,51 @@ fn projection_keeps_weights_and_gain_in_bounds_in_closed_loop() {
         "the projection was never active; make the test adapt harder"
     );
     assert!(out.max_after_5s.iter().all(|&m| m < 1e-3));
+}
+
+/// Catches `<` -> `==` in the floor of `ProductNetwork::bound` and `levels -> []`.
+#[test]
+fn the_floor_on_rho_hat_acts_below_it_only() {
+    // At x = 0 every Mexican-hat factor f(c / 2) for c in {-1, 0, 1} is f(0) = 1 or
+    // f(0.5) = 0.75 e^-0.125; the sum over the 27 nodes is (1 + 2 * 0.75 e^-0.125)^3, and
+    // rho_hat = 0.1 times that (coordinate 0's initial weight): 0.1 (1 + 1.5 e^-0.125)^3.
+    let rho_hat = 0.1 * (1.0 + 1.5 * (-0.125f64).exp()).powi(3);
+    let mut plain = WaveletNetwork::<3>::new(&NetworkParams::default(), "wnn").unwrap();
+    assert_eq!(plain.levels(), [-1.0, 0.0, 1.0]);
+    let got = plain.bound(0, 0.0, 0.0, 0.0);
+    assert!((got - rho_hat).abs() < 1e-14, "{got} vs {rho_hat}");
+    for (floor, expected) in [(5.0, 5.0), (0.5, rho_hat)] {
+        let params = NetworkParams {
+            rho_min: Some(floor),
+            ..NetworkParams::default()
+        };
+        let mut net = WaveletNetwork::<3>::new(&params, "wnn").unwrap();
+        let got = net.bound(0, 0.0, 0.0, 0.0);
+        assert!((got - expected).abs() < 1e-14, "floor {floor}: {got}");
+    }
+}
+
+/// Catches `-` -> `+` in the leakage term of the `N_hat` law (docs/SPEC.md §3.4:
+/// `- sigma_N (N_hat - N_hat(0))`), which only acts once `N_hat` has moved.
+#[test]
+fn n_hat_leakage_pulls_back_towards_its_initial_value() {
+    // e = 0, edot = 1 on every coordinate: s = 1, b2 g2 |edot|^(g2-1) = 5/3. With nN = 0.6,
+    // sigma_N = 50 and Tc = 0.01: step 1, N1 = 20 + 0.01 (0.6 * 5/3 * 1) = 20.01; step 2,
+    // N2 = N1 + 0.01 (1 - 50 (N1 - 20)) = 20.01 + 0.01 (1 - 0.5) = 20.015
+    // (with the sign flipped it would be 20.01 + 0.01 * 1.5 = 20.025).
+    let mut config = NftsmcWnnConfig::default();
+    config.wnn.n_learning_rate = 0.6;
+    config.wnn.n_leakage = 50.0;
+    let mut c = NftsmcWnn::<3>::from_config(&config).unwrap();
+    let mut plant = TwoLinkClosedForm::new(ChainParams::paper());
+    let x = unit_rate_sample();
+    let mut tau = Vector::<3>::zeros();
+    c.update(&x, &mut plant, 0.01, &mut tau).unwrap();
+    assert!((c.gain().value()[1] - 20.01).abs() < 1e-12);
+    c.update(&x, &mut plant, 0.01, &mut tau).unwrap();
+    assert!(
+        (c.gain().value()[1] - 20.015).abs() < 1e-12,
+        "{}",
+        c.gain().value()[1]
+    );
 }

@@ -1,11 +1,15 @@
 //! Each controller table's `validate` rejects a bad value in each of its parts with the error
 //! that names that value's key, value and rule (docs: `ConfigError` displays as
 //! `` `<path>` = <value>: expected <rule> ``). A part whose check were skipped would let the bad
-//! value through, so each case asserts the exact error, not just "an error".
+//! value through, so each case asserts the exact error, not just "an error". Also the bounds of
+//! the pieces' own checks (network weight bounds, the classic TSM exponent, the exponential
+//! rate's `delta0`) and the longest key path an error can name.
 
 use spacearm_control::{
-    ConfigError, ConfigRule, ControllerConfig, NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig,
-    NftsmcWnnConfig, PerCoordinate, ProportionalReaching,
+    AnyController, ConfigError, ConfigPath, ConfigRule, ConstantRate, ControllerConfig,
+    ExponentialRate, MAX_PATH_KEYS, NetworkParams, NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig,
+    NftsmcWnnConfig, NonsingularTsmcConfig, PerCoordinate, ProportionalReaching, RateLaw,
+    StateBound, TsmcConfig, WaveletNetwork,
 };
 
 /// The error for the number `value` at `section.field` (or `field` alone), broken `rule`.
@@ -193,5 +197,114 @@ fn the_tsm_surfaces_are_checked() {
             config.validate(),
             Err(number("surface", field, value, rule))
         );
+    }
+}
+
+fn config_error(config: ControllerConfig) -> String {
+    match AnyController::<3>::new(&config) {
+        Ok(_) => panic!("accepted: {config:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// Catches `StateBound::validate -> Ok(())` and `RateLaw::validate -> Ok(())`: the bound's
+/// gains and a rate law's `eps` must be non-negative (their doc comments).
+#[test]
+fn a_negative_bound_gain_or_eps_is_refused_with_its_path_and_value() {
+    let config = NftsmcConfig {
+        bound: StateBound {
+            a1: -2.2,
+            ..StateBound::default()
+        },
+        ..Default::default()
+    };
+    let e = config_error(ControllerConfig::Nftsmc(config));
+    assert!(
+        e.contains("`bound.a1` = -2.2: expected non-negative"),
+        "{e}"
+    );
+
+    let config = NonsingularTsmcConfig {
+        reaching: RateLaw::Constant(ConstantRate {
+            eps: -0.5,
+            ..ConstantRate::default()
+        }),
+        ..Default::default()
+    };
+    let e = config_error(ControllerConfig::NonsingularTsmc(config));
+    assert!(
+        e.contains("`reaching.eps` = -0.5: expected non-negative"),
+        "{e}"
+    );
+}
+
+/// Catches `hi < lo` -> `hi == lo` in the weight bounds check and `v < lo` -> `v <= lo` in the
+/// initial-weight check: `weight_max` below `weight_min` is refused, a weight on its bound is
+/// accepted.
+#[test]
+fn weight_bounds_must_be_ordered_and_may_touch_the_initial_weights() {
+    let crossed = NetworkParams {
+        weight_min: Some(1.0),
+        weight_max: Some(0.5),
+        ..NetworkParams::default()
+    };
+    let e = WaveletNetwork::<3>::new(&crossed, "wnn")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`wnn.weight_max` = 0.5: expected >= weight_min (= 1)"),
+        "{e}"
+    );
+    // Initial weights [0.1, 0.2, 0.5] with bounds [0.1, 0.5]: both ends touched, accepted.
+    let touching = NetworkParams {
+        weight_min: Some(0.1),
+        weight_max: Some(0.5),
+        ..NetworkParams::default()
+    };
+    let net = WaveletNetwork::<3>::new(&touching, "wnn").unwrap();
+    assert_eq!(net.weights(0)[0], 0.1);
+    assert_eq!(net.weights(2)[26], 0.5);
+}
+
+/// Catches `<` -> `<=` in `ConfigPath::key`: keys beyond `MAX_PATH_KEYS` are dropped, not
+/// written past the end.
+#[test]
+fn a_path_keeps_at_most_max_path_keys_keys() {
+    assert_eq!(MAX_PATH_KEYS, 3);
+    let path = ConfigPath::new("a", "b").key("c").key("d");
+    assert_eq!(path.to_string(), "a.b.c");
+}
+
+/// Catches `Tsm::validate -> Ok(())` and `Check::open_closed -> Ok(())`: the classic TSM
+/// exponent `q/p` must lie in (0, 1) (docs/SPEC.md §3.8), the exponential rate's `delta0` in
+/// (0, 1].
+#[test]
+fn a_classic_tsm_exponent_of_one_and_a_half_and_delta0_of_zero_are_refused() {
+    let mut config = TsmcConfig::default();
+    config.surface.exponent = 1.5;
+    let e = config_error(ControllerConfig::Tsmc(config));
+    assert!(
+        e.contains("`surface.exponent` = 1.5: expected in (0, 1)"),
+        "{e}"
+    );
+    for (delta0, ok) in [(0.0, false), (1.0, true), (1.5, false)] {
+        let config = TsmcConfig {
+            reaching: RateLaw::Exponential(ExponentialRate {
+                delta0,
+                ..ExponentialRate::default()
+            }),
+            ..Default::default()
+        };
+        match AnyController::<3>::new(&ControllerConfig::Tsmc(config)) {
+            Ok(_) => assert!(ok, "delta0 = {delta0} accepted"),
+            Err(e) => {
+                assert!(!ok, "delta0 = {delta0} refused: {e}");
+                let e = e.to_string();
+                assert!(
+                    e.contains(&format!("`reaching.delta0` = {delta0}: expected in (0, 1]")),
+                    "{e}"
+                );
+            }
+        }
     }
 }

@@ -17,10 +17,10 @@
 use crate::common::{paper_robot, sgn, sig};
 use approx::assert_relative_eq;
 use spacearm_control::{
-    AnyController, ComputedTorquePdConfig, ControlInput, Controller, ControllerConfig, PdGains,
-    PerCoordinate,
+    AnyController, ComputedTorquePdConfig, ControlInput, Controller, ControllerConfig, Nftsmc,
+    NftsmcConfig, PdGains, PerCoordinate,
 };
-use spacearm_model::{Dynamics, Matrix, TwoLinkClosedForm, Vector};
+use spacearm_model::{ChainParams, Dynamics, Matrix, TwoLinkClosedForm, Vector};
 
 const G1: f64 = 2.0;
 const G2: f64 = 5.0 / 3.0;
@@ -250,4 +250,43 @@ fn empty_slots_contribute_nothing() {
         );
         assert_eq!((sig.weight_norm, sig.reaching_state), (None, None));
     }
+}
+
+/// Catches `ComputedTorquePd::reset -> ()`: reset clears the clip count.
+#[test]
+fn resetting_the_pd_controller_clears_its_clip_count() {
+    let config = ComputedTorquePdConfig {
+        torque_limit: Some(PerCoordinate::splat(1.0)),
+        ..Default::default()
+    };
+    let mut c = AnyController::<3>::new(&ControllerConfig::ComputedTorquePd(config)).unwrap();
+    let mut plant = TwoLinkClosedForm::new(ChainParams::paper());
+    // q = 0, q_d = [1, 1, 1]: tau = D (25 [1, 1, 1]) is far above 1 N·m on every coordinate.
+    let x = ControlInput {
+        t: 0.0,
+        q: Vector::zeros(),
+        qdot: Vector::zeros(),
+        q_d: Vector::repeat(1.0),
+        qdot_d: Vector::zeros(),
+        qddot_d: Vector::zeros(),
+    };
+    let mut tau = Vector::<3>::zeros();
+    c.update(&x, &mut plant, 1e-4, &mut tau).unwrap();
+    assert_eq!(c.signals().torque_clips, 3);
+    c.reset();
+    assert_eq!(c.signals().torque_clips, 0);
+}
+
+/// Catches `SlidingModeController::torque_limit -> Some([0; N])`: the accessor returns the
+/// configured limits, one per coordinate.
+#[test]
+fn the_torque_limit_accessor_returns_the_configured_limits() {
+    let config = NftsmcConfig {
+        torque_limit: Some(PerCoordinate::from_slice(&[150.0, 80.0, 40.0]).unwrap()),
+        ..Default::default()
+    };
+    let c = Nftsmc::<3>::from_config(&config).unwrap();
+    assert_eq!(c.torque_limit(), Some(&[150.0, 80.0, 40.0]));
+    let free = Nftsmc::<3>::from_config(&NftsmcConfig::default()).unwrap();
+    assert_eq!(free.torque_limit(), None);
 }

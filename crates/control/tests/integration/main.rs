@@ -14,7 +14,6 @@ mod config_serde;
 mod config_validation;
 mod controllers_by_hand;
 mod general_gains;
-mod mutation_survivors;
 mod numerical_safety;
 mod paper_control_law;
 mod reaching_laws;

@@ -4,8 +4,9 @@
 
 use proptest::prelude::*;
 use spacearm_control::{
-    AnyController, ControlError, ControlInput, Controller, ControllerConfig, NftsmcDo,
-    NftsmcDoConfig, Tsmc, TsmcConfig,
+    AdaptivePart, AnyController, CentreLevels, ControlError, ControlInput, Controller,
+    ControllerConfig, NetworkParams, NftsmcDo, NftsmcDoConfig, PerCoordinate, StepContext, Tsmc,
+    TsmcConfig, UncertaintyBound, WaveletNetwork,
 };
 use spacearm_model::{ChainParams, Dynamics, Matrix, TwoLinkClosedForm, Vector};
 
@@ -170,7 +171,7 @@ fn torque_limits_clip_count_and_feed_the_observer() {
     let mut model = plant();
     let limit = [30.0, 20.0, 10.0];
     let config = NftsmcDoConfig {
-        torque_limit: Some(spacearm_control::PerCoordinate::from_slice(&limit).unwrap()),
+        torque_limit: Some(PerCoordinate::from_slice(&limit).unwrap()),
         ..NftsmcDoConfig::default()
     };
     let mut c = NftsmcDo::<3>::from_config(&config).unwrap();
@@ -230,4 +231,52 @@ fn an_indefinite_nominal_inertia_is_an_error_for_the_observer() {
     );
     assert_eq!(tau, Vector::<3>::new(1.0, 1.0, 1.0));
     assert_eq!(c.signals().disturbance_estimate, None);
+}
+
+/// Catches `&&` -> `||` in the adaptive step's finiteness check (`network.rs`, `euler_step`): a
+/// finite gain whose step overflows a weight must be refused, not stored as infinity.
+///
+/// One node (centre 0, so `omega(0) = 1` for the Mexican hat), every weight at 0.9999 of
+/// `f64::MAX`, learning rate 1e308, `Tc = 1e-4` and drive `ds_dedot |s| = 10`: the gain
+/// `1e-4 * 1e308 * 10 = 1e305` is finite, and `0.9999 f64::MAX + 1e305 > f64::MAX` overflows.
+#[test]
+fn a_finite_gain_that_overflows_a_weight_is_refused() {
+    let params = NetworkParams {
+        centres: CentreLevels::from_slice(&[0.0]).unwrap(),
+        learning_rate: 1e308,
+        initial_weights: PerCoordinate::splat(0.9999 * f64::MAX),
+        ..NetworkParams::default()
+    };
+    let mut net = WaveletNetwork::<3>::new(&params, "wnn").unwrap();
+    // The estimate fills the node values the step uses: one node of value 1, so
+    // rho_hat = 0.9999 f64::MAX (finite).
+    for i in 0..3 {
+        let rho_hat = net.bound(i, 0.0, 0.0, 0.0);
+        assert_eq!(rho_hat, 0.9999 * f64::MAX);
+    }
+    let (zero, one, ten) = (
+        Vector::<3>::zeros(),
+        Vector::<3>::repeat(1.0),
+        Vector::<3>::repeat(10.0),
+    );
+    let d0 = Matrix::<3>::identity();
+    let h0 = Matrix::<3>::zeros();
+    let ctx = StepContext {
+        e: &zero,
+        edot: &zero,
+        s: &one,
+        ds_dedot: &ten,
+        qdot: &zero,
+        d0: &d0,
+        h0: &h0,
+        tau: &zero,
+        saturated: &[false; 3],
+        period: 1e-4,
+    };
+    match net.prepare(&ctx) {
+        Err(ControlError::NonFiniteOutput { field, index }) => {
+            assert_eq!((field, index), ("weights", 0));
+        }
+        other => panic!("an overflowing weight step was accepted: {other:?}"),
+    }
 }

@@ -10,7 +10,7 @@
 
 use spacearm_control::{
     BoundaryKind, BoundaryLayer, ConfigError, ConfigRule, ConstantPlusProportional, ConstantRate,
-    ExponentialRate, PowerRate, RateLaw, SuperTwisting, SuperTwistingParams,
+    ExponentialRate, PowerRate, RateLaw, ReachingLaw, SuperTwisting, SuperTwistingParams,
 };
 
 /// The next double above `x` (`f64::next_up`, which is newer than the workspace's MSRV).
@@ -671,4 +671,24 @@ mod file_form {
         assert!(toml::from_str::<RateLaw>("kind = \"linear_rate\"").is_err());
         assert!(toml::from_str::<BoundaryLayer>("kind = \"sign\"\nwidth = 1").is_err());
     }
+}
+
+/// Catches `phi > 0` -> `phi >= 0` in `BoundaryLayer::switch` and `*` -> `/` in
+/// `ConstantRate::accel`.
+#[test]
+fn boundary_layer_and_constant_rate_by_hand() {
+    // phi = 0 means pure sign whatever the kind: sign(0) = 0 (not 0/0), sign(-3) = -1.
+    for layer in [BoundaryLayer::sat(0.0), BoundaryLayer::tanh(0.0)] {
+        assert_eq!(layer.switch(0.0), 0.0);
+        assert_eq!(layer.switch(-3.0), -1.0);
+    }
+    // sat(s / phi) with phi = 0.1 at s = 0.05: 0.5. The constant rate is then
+    // -(rho + eps) sw(s) = -(2 + 0.5) 0.5 = -1.25 (a division by sw would give -5).
+    let law = ConstantRate {
+        eps: 0.5,
+        boundary: BoundaryLayer::sat(0.1),
+    };
+    assert_eq!(law.boundary.switch(0.05), 0.5);
+    let r = <ConstantRate as ReachingLaw<3>>::accel(&law, 0, 0.05, 2.0, 0.0);
+    assert!((r + 1.25).abs() < 1e-15, "{r}");
 }

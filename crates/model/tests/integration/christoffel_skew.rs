@@ -48,7 +48,7 @@ fn check_skew<const N: usize>(
     let n = ddot - 2.0 * hm;
     let sym = n + n.transpose();
     let tol = 2.0 * (2.0 * fd_error_bound::<N>(scale, h, r) + 8.0 * f64::EPSILON * scale * r);
-    let worst = crate::common::max_abs(&sym);
+    let worst = spacearm_test_support::max_abs(&sym);
     prop_assert!(
         worst <= tol,
         "Ddot - 2H not skew: max |N + N^T| = {worst:e} > {tol:e}\nN = {n}"
@@ -83,7 +83,7 @@ fn check_christoffel<const N: usize>(
     // Each H entry sums three derivative errors per |qdot_i|, halved.
     let tol = 2.0 * 1.5 * fd_error_bound::<N>(scale, h, 1.0) * qdot.lp_norm(1)
         + 8.0 * f64::EPSILON * scale * qdot.lp_norm(1);
-    let worst = crate::common::max_abs(&(hm - expected));
+    let worst = spacearm_test_support::max_abs(&(hm - expected));
     prop_assert!(
         worst <= tol,
         "H differs from the Christoffel form of D by {worst:e} > {tol:e}\nH = {hm}\nexpected = {expected}"

@@ -18,7 +18,7 @@ fn check(params: ChainParams<3>, q: Vector<3>, qdot: Vector<3>) -> Result<(), Te
     chain.mass_and_coriolis(&q, &qdot, &mut d_chain, &mut h_chain);
     closed.mass_and_coriolis(&q, &qdot, &mut d_closed, &mut h_closed);
 
-    let d_scale = crate::common::max_abs(&d_chain);
+    let d_scale = spacearm_test_support::max_abs(&d_chain);
     prop_assert!(
         relative_eq!(
             d_chain,

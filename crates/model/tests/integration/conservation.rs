@@ -44,7 +44,13 @@ fn free_drift<const N: usize>(
     };
     let (mut energy_drift, mut momentum_drift) = (0.0_f64, 0.0_f64);
     for step in 0..STEPS {
-        crate::common::rk4_step(&mut accel, step as f64 * DT, DT, &mut q, &mut qdot);
+        spacearm_test_support::rk4_second_order(
+            &mut accel,
+            step as f64 * DT,
+            DT,
+            &mut q,
+            &mut qdot,
+        );
         energy_drift = energy_drift.max((energy(&q, &qdot) - t0).abs() / t0);
         momentum_drift = momentum_drift.max((angular_momentum(&q, &qdot) - l0).abs() / l0.abs());
     }

@@ -20,8 +20,8 @@ fn check<const N: usize>(
     let (mut d, mut h) = (Matrix::<N>::zeros(), Matrix::<N>::zeros());
     model.mass_and_coriolis(&q, &qdot, &mut d, &mut h);
     let residual = d * qddot + h * qdot - tau;
-    let scale = crate::common::max_abs(&d) * qddot.amax()
-        + crate::common::max_abs(&h) * qdot.amax()
+    let scale = spacearm_test_support::max_abs(&d) * qddot.amax()
+        + spacearm_test_support::max_abs(&h) * qdot.amax()
         + tau.amax();
     prop_assert!(
         residual.amax() <= 1e-12 * scale,

@@ -212,8 +212,8 @@ fn run<const N: usize, const F: usize>(
     observe(&q, &qdot, &x, &xdot);
     for step in 0..steps {
         let t = step as f64 * dt;
-        crate::common::rk4_step(&mut reduced_accel, t, dt, &mut q, &mut qdot);
-        crate::common::rk4_step(&mut full_accel, t, dt, &mut x, &mut xdot);
+        spacearm_test_support::rk4_second_order(&mut reduced_accel, t, dt, &mut q, &mut qdot);
+        spacearm_test_support::rk4_second_order(&mut full_accel, t, dt, &mut x, &mut xdot);
         observe(&q, &qdot, &x, &xdot);
     }
     report

@@ -22,7 +22,7 @@ fn check_spd<const N: usize>(params: ChainParams<N>, q: Vector<N>) -> Result<(),
     let mut chain = PlanarChain::new(params);
     let mut d = Matrix::<N>::zeros();
     chain.mass_matrix(&q, &mut d);
-    let scale = crate::common::max_abs(&d);
+    let scale = spacearm_test_support::max_abs(&d);
     prop_assert!(d.iter().all(|v| v.is_finite()), "D not finite: {d}");
     // Symmetry to round-off (the suffix sums add the two triangles in different orders).
     prop_assert!(
@@ -57,7 +57,7 @@ fn check_q0_free<const N: usize>(
     q_rot[0] = other_q0;
     chain.mass_matrix(&q_rot, &mut d_rot);
     // Only round-off of the absolute angles phi_k = q0 + … separates the two.
-    let scale = crate::common::max_abs(&d);
+    let scale = spacearm_test_support::max_abs(&d);
     prop_assert!(
         relative_eq!(d, d_rot, epsilon = 1e-13 * scale, max_relative = 1e-13),
         "D depends on q0: {d} vs {d_rot}"

@@ -14,9 +14,7 @@
 //! - Momentum: with no base wrench the world-frame momentum is constant for any joint torques.
 #![allow(clippy::needless_range_loop)] // matrix and vector entries by index, as in the formulas
 
-use crate::spatial_support::{
-    Rng, christoffel_fd, mass_rate, max_abs, random_model, random_vector,
-};
+use crate::spatial_support::{Rng, christoffel_fd, mass_rate, random_model, random_vector};
 use nalgebra::SVector;
 use proptest::prelude::{ProptestConfig, any, prop_assert, proptest};
 use spacearm_model::spatial::{
@@ -26,6 +24,7 @@ use spacearm_model::spatial::{
     mass_matrix_derivative, rk4_step, system_momentum,
 };
 use spacearm_model::{Dynamics, Matrix, Vector};
+use spacearm_test_support::max_abs;
 
 const N: usize = 6;
 const NA: usize = N + 3;

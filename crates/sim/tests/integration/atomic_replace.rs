@@ -9,8 +9,8 @@
 //! the very file it has open); and a write that fails half way leaves the old folder exactly as
 //! it was, with nothing staged left behind.
 
-use crate::common::read_tree;
 use spacearm_sim::output::write_dir_atomically;
+use spacearm_test_support::folder::snapshot;
 use std::fs;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
@@ -42,7 +42,7 @@ fn the_old_result_stays_whole_while_the_new_one_is_written() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("out");
     first(&dir);
-    let old = read_tree(&dir);
+    let old = snapshot(&dir);
     assert_eq!(old["summary.csv"], b"old result");
     // A reader that has the old summary open.
     let mut reader = fs::File::open(dir.join("summary.csv")).unwrap();
@@ -56,7 +56,7 @@ fn the_old_result_stays_whole_while_the_new_one_is_written() {
         fs::write(staged.join("summary.csv"), "new resu")?;
         // Half the new summary is written: the target still holds the whole old result.
         assert_eq!(
-            read_tree(&dir),
+            snapshot(&dir),
             old,
             "the target changed before the new result was complete"
         );
@@ -64,7 +64,7 @@ fn the_old_result_stays_whole_while_the_new_one_is_written() {
         fs::create_dir(staged.join("b"))?;
         fs::write(staged.join("b").join("data.csv"), "new data")?;
         assert_eq!(
-            read_tree(&dir),
+            snapshot(&dir),
             old,
             "the target changed before the new result was complete"
         );
@@ -73,7 +73,7 @@ fn the_old_result_stays_whole_while_the_new_one_is_written() {
     .unwrap();
     assert_eq!(calls, 1);
 
-    let new = read_tree(&dir);
+    let new = snapshot(&dir);
     assert_eq!(new["summary.csv"], b"new result");
     assert_eq!(new["b/data.csv"], b"new data");
     assert!(
@@ -94,18 +94,14 @@ fn a_write_that_fails_half_way_leaves_the_old_result_as_it_was() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("out");
     first(&dir);
-    let old = read_tree(&dir);
+    let old = snapshot(&dir);
     let result = write_dir_atomically(&dir, "summary.csv", |staged| {
         fs::write(staged.join("summary.csv"), "half of a new res")?;
         Err::<(), FillError>("the disk filled up".into())
     });
     let err = result.unwrap_err();
     assert!(err.to_string().contains("the disk filled up"), "{err}");
-    assert_eq!(
-        read_tree(&dir),
-        old,
-        "a failed write changed the old result"
-    );
+    assert_eq!(snapshot(&dir), old, "a failed write changed the old result");
     assert_eq!(
         names(tmp.path()),
         ["out"],

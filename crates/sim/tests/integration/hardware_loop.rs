@@ -2,13 +2,11 @@
 //! delivered torque, and the record and metrics keep the true state; with every element off a
 //! run is bit-identical to one without them.
 
-use crate::common::{TestPd, paper_plant};
+use crate::common::{TestPd, paper_loop, paper_plant};
 use spacearm_control::{ControlError, ControlInput, Controller, Dynamics, Signals, Vector};
 use spacearm_sim::hardware::{ActuatorSpec, HardwareParams, SensorSpec};
 use spacearm_sim::simulation::MonitorError;
-use spacearm_sim::{
-    Integrator, Monitor, Reference, Sample, Scenario, SimSettings, Simulation, State, run_scenario,
-};
+use spacearm_sim::{Integrator, Monitor, Sample, Scenario, run_scenario};
 
 /// The PD of the tests, logging the state it is handed at every sample.
 struct LoggingPd {
@@ -45,29 +43,13 @@ type Seen = Vec<(Vector<3>, Vector<3>)>;
 type Logged = Vec<(Vector<3>, Vector<3>, Vector<3>)>;
 
 fn run(hardware: Option<HardwareParams>) -> (Seen, Logged) {
-    let mut plant = paper_plant();
-    let mut nominal = plant.model;
     let mut pd = LoggingPd {
-        inner: TestPd {
-            kp: 25.0,
-            kd: 10.0,
-            poison_at: None,
-        },
+        inner: TestPd::new(None),
         seen: Vec::new(),
     };
-    let reference = Reference::paper();
-    let settings = SimSettings::new(0.5, 1e-3, 1e-2, Integrator::Rk4).unwrap();
-    let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
     let mut log = Log::default();
     {
-        let sim = Simulation::new(
-            &mut plant,
-            &mut nominal,
-            &mut pd,
-            &reference,
-            initial,
-            settings,
-        );
+        let sim = paper_loop(paper_plant(), &mut pd, 0.5, 1e-3, 1e-2, Integrator::Rk4);
         let mut sim = match &hardware {
             Some(h) => sim.with_hardware(h),
             None => sim,
@@ -112,34 +94,18 @@ fn the_controller_sees_the_delayed_state_and_the_record_keeps_the_true_one() {
 fn a_sample_holds_the_plant_state_and_the_controller_the_measured_one() {
     // Noise on both sensors: at every sample the monitors' `q` and `qdot` are the integrator's
     // state, and the controller was handed something else.
-    let mut plant = paper_plant();
-    let mut nominal = plant.model;
     let mut pd = LoggingPd {
-        inner: TestPd {
-            kp: 25.0,
-            kd: 10.0,
-            poison_at: None,
-        },
+        inner: TestPd::new(None),
         seen: Vec::new(),
     };
-    let reference = Reference::paper();
-    let settings = SimSettings::new(0.1, 1e-3, 1e-2, Integrator::Rk4).unwrap();
-    let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
     let noisy = params(
         "",
         "q_noise = { std = 1e-2, seed = 1 }\nqdot_noise = { std = 1e-2, seed = 2 }",
     );
     let mut samples = Vec::new();
     {
-        let mut sim = Simulation::new(
-            &mut plant,
-            &mut nominal,
-            &mut pd,
-            &reference,
-            initial,
-            settings,
-        )
-        .with_hardware(&noisy);
+        let mut sim = paper_loop(paper_plant(), &mut pd, 0.1, 1e-3, 1e-2, Integrator::Rk4)
+            .with_hardware(&noisy);
         while let Some(sample) = sim.step().unwrap() {
             let sample = *sample;
             assert_eq!((sample.q, sample.qdot), (sim.state().q, sim.state().qdot));

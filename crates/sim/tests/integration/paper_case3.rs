@@ -1,13 +1,10 @@
 //! The paper's Case 3 (docs/SPEC.md §6) with NFTSMC-WNN converges, and runs that go wrong stop with a
 //! clear error and keep what they recorded.
 
-use crate::common::{KeepAll, TestPd, paper_plant};
-use spacearm_control::{ControllerConfig, OpenLoopConfig, TorqueSignal, Vector};
+use crate::common::{KeepAll, TestPd, paper_loop, paper_plant};
+use spacearm_control::{ControllerConfig, OpenLoopConfig, TorqueSignal};
 use spacearm_sim::simulation::Quantity;
-use spacearm_sim::{
-    Integrator, Recorder, Reference, Scenario, SimSettings, Simulation, State, StopError, presets,
-    run_controller,
-};
+use spacearm_sim::{Integrator, Recorder, Scenario, StopError, presets, run_controller};
 
 #[test]
 fn case3_nftsmc_wnn_converges_within_4_s_with_small_steady_state_error() {
@@ -92,24 +89,8 @@ fn a_diverging_scenario_stops_with_the_error_and_keeps_its_partial_record() {
 
 #[test]
 fn a_non_finite_torque_stops_the_run_naming_time_coordinate_and_value() {
-    let mut plant = paper_plant();
-    let mut nominal = plant.model;
-    let mut pd = TestPd {
-        kp: 25.0,
-        kd: 10.0,
-        poison_at: Some(0.25),
-    };
-    let reference = Reference::paper();
-    let settings = SimSettings::new(1.0, 1e-3, 1e-2, Integrator::Rk4).unwrap();
-    let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
-    let mut sim = Simulation::new(
-        &mut plant,
-        &mut nominal,
-        &mut pd,
-        &reference,
-        initial,
-        settings,
-    );
+    let mut pd = TestPd::new(Some(0.25));
+    let mut sim = paper_loop(paper_plant(), &mut pd, 1.0, 1e-3, 1e-2, Integrator::Rk4);
     let mut keep = KeepAll::default();
     let mut recorder = Recorder::new(1, 100);
     let err = sim.run(&mut [&mut keep, &mut recorder]).unwrap_err();

@@ -1,10 +1,10 @@
 //! Result files: layout, contents, atomic replacement, and bit-identical output for the same
 //! scenario whatever the thread count.
 
-use crate::common::read_tree;
 use arrow_array::Float64Array;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use spacearm_sim::{ScenarioOutcome, presets, run_scenario, write_results};
+use spacearm_test_support::folder::{differences, snapshot};
 use std::fs;
 
 /// Case 4 (three controllers) shortened to 1.5 s, recorded every 20th sample.
@@ -21,7 +21,7 @@ fn results_have_the_documented_layout_and_contents() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("case4");
     write_results(&outcome, &dir).unwrap();
-    let files = read_tree(&dir);
+    let files = snapshot(&dir);
     let names: Vec<&str> = files.keys().map(String::as_str).collect();
     for label in ["NFTSMC-WNN", "NFTSMC-RBF", "NFTSMC-DO"] {
         for f in ["timeseries.csv", "timeseries.parquet", "metrics.json"] {
@@ -109,17 +109,12 @@ fn the_same_scenario_gives_identical_bytes_whatever_the_thread_count() {
         let outcome = pool.install(short_case4);
         let dir = tmp.path().join(format!("run{i}"));
         write_results(&outcome, &dir).unwrap();
-        trees.push(read_tree(&dir));
+        trees.push(snapshot(&dir));
     }
     assert!(!trees[0].is_empty());
     for t in &trees[1..] {
-        assert_eq!(
-            t.keys().collect::<Vec<_>>(),
-            trees[0].keys().collect::<Vec<_>>()
-        );
-        for (name, bytes) in t {
-            assert!(bytes == &trees[0][name], "{name} differs between runs");
-        }
+        let differ = differences(&trees[0], t);
+        assert!(differ.is_empty(), "{differ:?} differ between runs");
     }
 }
 

@@ -8,31 +8,21 @@ use spacearm_model::{ChainParams, ModelError, TwoLinkClosedForm};
 use spacearm_sim::simulation::{MonitorError, Quantity, whole_multiple};
 use spacearm_sim::trajectory::Jet;
 use spacearm_sim::{
-    DopriSettings, Integrator, IntegratorStats, Monitor, Plant, RunStats, Sample, SimSettings,
-    Simulation, State, StopError,
+    DisturbedPlant, DopriSettings, Integrator, IntegratorStats, Monitor, Plant, RunStats, Sample,
+    SimSettings, Simulation, State, StopError,
 };
+use spacearm_test_support::models::UnitMasses;
 use std::cell::Cell;
 use std::sync::LazyLock;
 
 /// `qddot = tau + tau_d(t)`, a unit double integrator per coordinate, pushed by `tau_d`.
-struct DoubleIntegrator(fn(f64) -> Vector<3>);
+type DoubleIntegrator = DisturbedPlant<UnitMasses, fn(f64) -> Vector<3>>;
 
 /// No disturbance.
-const UNPUSHED: DoubleIntegrator = DoubleIntegrator(|_| Vector::zeros());
-
-impl Plant<3> for DoubleIntegrator {
-    fn disturbance(&self, t: f64, out: &mut Vector<3>) {
-        *out = (self.0)(t);
-    }
-
-    fn acceleration_with(
-        &mut self, _t: f64, _q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
-        qddot: &mut Vector<3>,
-    ) -> Result<(), ModelError> {
-        *qddot = tau + tau_d;
-        Ok(())
-    }
-}
+const UNPUSHED: DoubleIntegrator = DisturbedPlant {
+    model: UnitMasses,
+    disturbance: |_| Vector::zeros(),
+};
 
 /// Returns `torque(t)` whatever the state, and counts how often its signals are read.
 struct Scripted<F> {
@@ -152,8 +142,10 @@ fn a_constant_torque_moves_the_double_integrator_along_its_parabola() {
 
 /// `tau_d = (1 + 2t, 3t^2, -t)`, quadratic in time: RK4 integrates the double integrator under it
 /// exactly (Simpson's rule in time) if, and only if, each stage sees it at its own stage time.
-const PUSHED: DoubleIntegrator =
-    DoubleIntegrator(|t| Vector::<3>::new(1.0 + 2.0 * t, 3.0 * t * t, -t));
+const PUSHED: DoubleIntegrator = DisturbedPlant {
+    model: UnitMasses,
+    disturbance: |t| Vector::<3>::new(1.0 + 2.0 * t, 3.0 * t * t, -t),
+};
 
 /// `q_d = (t, t^2 / 2, 0)`: a reference with non-zero rates.
 fn moving_reference(t: f64) -> [Jet; 3] {

@@ -9,17 +9,18 @@
 //!
 //! - compares it with the state the simulator records at `t_k` (bit for bit: no sensors are
 //!   configured, so the controller sees the true state, docs/SPEC.md §4.1), and
-//! - integrates the plant itself, by its own RK4 on the model crate's forward dynamics, from the
-//!   recorded state at `t_k` with the recorded torque held, and arrives at the recorded state at
-//!   `t_k + Tc` (to round-off).
+//! - integrates the plant itself, by the tests' reference RK4 (`spacearm_test_support`) on the
+//!   model crate's forward dynamics, from the recorded state at `t_k` with the recorded torque
+//!   held, and arrives at the recorded state at `t_k + Tc` (to round-off).
 
-use crate::common::{KeepAll, TestPd, paper_plant};
+use crate::common::{KeepAll, TestPd, paper_loop, paper_plant};
 use spacearm_control::{
     ControlError, ControlInput, Controller, Dynamics, OpenLoop, OpenLoopConfig, Signals,
     TorqueSignal, Vector,
 };
-use spacearm_model::{ModelError, forward_dynamics};
+use spacearm_model::ModelError;
 use spacearm_sim::{Integrator, Plant, Reference, SimSettings, Simulation, State};
+use spacearm_test_support::rk4_held;
 use std::cell::RefCell;
 
 /// What the probe was handed at one sample, and what it returned.
@@ -39,11 +40,7 @@ struct Probe<'a> {
 
 impl<'a> Probe<'a> {
     fn new(seen: &'a RefCell<Vec<Seen>>) -> Self {
-        let pd = TestPd {
-            kp: 25.0,
-            kd: 10.0,
-            poison_at: None,
-        };
+        let pd = TestPd::new(None);
         Probe { pd, seen }
     }
 }
@@ -68,46 +65,13 @@ impl Controller<3> for Probe<'_> {
     fn reset(&mut self) {}
 }
 
-/// One RK4 step of `h` of the free-floating robot with `tau` held, written out here.
-fn rk4(
-    model: &mut impl Dynamics<3>, q: Vector<3>, v: Vector<3>, tau: &Vector<3>, h: f64,
-) -> (Vector<3>, Vector<3>) {
-    let mut acc = |q: &Vector<3>, v: &Vector<3>| {
-        let mut a = Vector::<3>::zeros();
-        forward_dynamics(&mut *model, q, v, tau, &mut a).unwrap();
-        a
-    };
-    let (k1x, k1v) = (v, acc(&q, &v));
-    let (q2, v2) = (q + 0.5 * h * k1x, v + 0.5 * h * k1v);
-    let (k2x, k2v) = (v2, acc(&q2, &v2));
-    let (q3, v3) = (q + 0.5 * h * k2x, v + 0.5 * h * k2v);
-    let (k3x, k3v) = (v3, acc(&q3, &v3));
-    let (q4, v4) = (q + h * k3x, v + h * k3v);
-    let (k4x, k4v) = (v4, acc(&q4, &v4));
-    (
-        q + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x),
-        v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v),
-    )
-}
-
 #[test]
 fn the_held_torque_is_computed_from_the_state_at_its_sample() {
     let (dt, tc, duration) = (2.5e-3, 1e-2, 0.5);
-    let mut plant = paper_plant();
-    let mut nominal = plant.model;
+    let mut nominal = paper_plant().model;
     let seen = RefCell::new(Vec::new());
     let mut probe = Probe::new(&seen);
-    let reference = Reference::paper();
-    let settings = SimSettings::new(duration, dt, tc, Integrator::Rk4).unwrap();
-    let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
-    let mut sim = Simulation::new(
-        &mut plant,
-        &mut nominal,
-        &mut probe,
-        &reference,
-        initial,
-        settings,
-    );
+    let mut sim = paper_loop(paper_plant(), &mut probe, duration, dt, tc, Integrator::Rk4);
     let mut keep = KeepAll::default();
     sim.run(&mut [&mut keep]).unwrap();
     let samples = keep.0;
@@ -130,7 +94,7 @@ fn the_held_torque_is_computed_from_the_state_at_its_sample() {
         // t_k to the recorded state at t_k + Tc.
         let (mut q, mut v) = (s.q, s.qdot);
         for _ in 0..4 {
-            (q, v) = rk4(&mut nominal, q, v, &s.tau, dt);
+            rk4_held(&mut nominal, &mut q, &mut v, &s.tau, dt);
         }
         let next = &samples[k + 1];
         let gap = (q - next.q).amax().max((v - next.qdot).amax());

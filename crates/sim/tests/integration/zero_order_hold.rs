@@ -5,15 +5,12 @@
 //! at `t_k`, every stage evaluation until the next sample must use exactly the torque that
 //! sample holds, at a time inside `[t_k, t_k + Tc]`.
 
-use crate::common::{TestPd, paper_plant};
+use crate::common::{TestPd, paper_loop, paper_plant};
 use spacearm_control::Vector;
 use spacearm_model::ModelError;
 use spacearm_sim::disturbance::paper_disturbance;
 use spacearm_sim::simulation::MonitorError;
-use spacearm_sim::{
-    DisturbedPlant, DopriSettings, Integrator, Monitor, Plant, Reference, Sample, SimSettings,
-    Simulation, State,
-};
+use spacearm_sim::{DisturbedPlant, DopriSettings, Integrator, Monitor, Plant, Sample};
 use std::cell::RefCell;
 
 #[derive(Clone, Copy, Debug)]
@@ -61,30 +58,15 @@ impl Monitor<3> for LoggingMonitor<'_> {
 fn check(integrator: Integrator, dt: f64, tc: f64) {
     let log = RefCell::new(Vec::new());
     // The paper's disturbance, so that every stage's disturbance is checked against its time.
-    let mut plant = LoggingPlant {
+    let plant = LoggingPlant {
         inner: DisturbedPlant {
             model: paper_plant().model,
             disturbance: |t: f64| Vector::<3>::from(paper_disturbance(t)),
         },
         log: &log,
     };
-    let mut nominal = paper_plant().model;
-    let mut pd = TestPd {
-        kp: 25.0,
-        kd: 10.0,
-        poison_at: None,
-    };
-    let reference = Reference::paper();
-    let settings = SimSettings::new(0.5, dt, tc, integrator).unwrap();
-    let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
-    let mut sim = Simulation::new(
-        &mut plant,
-        &mut nominal,
-        &mut pd,
-        &reference,
-        initial,
-        settings,
-    );
+    let mut pd = TestPd::new(None);
+    let mut sim = paper_loop(plant, &mut pd, 0.5, dt, tc, integrator);
     let mut monitor = LoggingMonitor { log: &log };
     sim.run(&mut [&mut monitor]).unwrap();
     let log = log.into_inner();

@@ -4,6 +4,7 @@
 
 use spacearm_control::{ControlError, ControlInput, Controller};
 use spacearm_model::{ChainParams, Dynamics, TwoLinkClosedForm, Vector, forward_dynamics};
+use spacearm_test_support::rk4_second_order;
 
 /// The paper's robot (Table 1), closed form.
 pub fn paper_robot() -> TwoLinkClosedForm {
@@ -125,19 +126,7 @@ pub fn run<C: Controller<3> + ?Sized>(
         }
         observe(t, &e, &tau, controller);
         // RK4 on (q, qdot) with tau held.
-        let k1v = accel(t, &q, &qdot, &tau);
-        let k1x = qdot;
-        let (q2, v2) = (q + 0.5 * h * k1x, qdot + 0.5 * h * k1v);
-        let k2v = accel(t + 0.5 * h, &q2, &v2, &tau);
-        let k2x = v2;
-        let (q3, v3) = (q + 0.5 * h * k2x, qdot + 0.5 * h * k2v);
-        let k3v = accel(t + 0.5 * h, &q3, &v3, &tau);
-        let k3x = v3;
-        let (q4, v4) = (q + h * k3x, qdot + h * k3v);
-        let k4v = accel(t + h, &q4, &v4, &tau);
-        let k4x = v4;
-        q += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
-        qdot += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        rk4_second_order(|t, q, qd| accel(t, q, qd, &tau), t, h, &mut q, &mut qdot);
         out.samples += 1;
     }
     Ok(out)

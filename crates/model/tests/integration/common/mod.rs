@@ -1,10 +1,11 @@
-//! Helpers shared by the invariant tests: random valid parameters and states for proptest, a
-//! minimal fixed-step RK4, and matrix comparison scales. Not every test file uses every helper.
+//! Helpers shared by the invariant tests: random valid parameters and states for proptest (the
+//! numeric helpers and the reference RK4 are `spacearm_test_support`'s). Not every test file
+//! uses every helper.
 #![allow(dead_code)]
 
 use nalgebra::SVector;
 use proptest::prelude::*;
-use spacearm_model::{ChainParams, Matrix};
+use spacearm_model::ChainParams;
 
 /// A proptest configuration with `cases` cases that stores failing seeds beside the test file
 /// (`tests/integration/<name>.proptest-regressions`); the default looks for a `lib.rs` above
@@ -63,26 +64,4 @@ pub fn angles<const N: usize>() -> impl Strategy<Value = SVector<f64, N>> {
 /// A random velocity (rad/s): every coordinate in [-2, 2].
 pub fn rates<const N: usize>() -> impl Strategy<Value = SVector<f64, N>> {
     proptest::array::uniform::<_, N>(-2.0f64..2.0).prop_map(SVector::from)
-}
-
-/// Largest absolute entry of a matrix (its natural scale for absolute tolerances).
-pub fn max_abs<const N: usize>(m: &Matrix<N>) -> f64 {
-    m.iter().fold(0.0_f64, |acc, v| acc.max(v.abs()))
-}
-
-/// One classic RK4 step of the second-order system `qddot = accel(t, q, qdot)`, in place.
-pub fn rk4_step<const S: usize>(
-    accel: &mut impl FnMut(f64, &SVector<f64, S>, &SVector<f64, S>) -> SVector<f64, S>, t: f64,
-    dt: f64, q: &mut SVector<f64, S>, v: &mut SVector<f64, S>,
-) {
-    let h = 0.5 * dt;
-    let a1 = accel(t, q, v);
-    let (q2, v2) = (*q + h * *v, *v + h * a1);
-    let a2 = accel(t + h, &q2, &v2);
-    let (q3, v3) = (*q + h * v2, *v + h * a2);
-    let a3 = accel(t + h, &q3, &v3);
-    let (q4, v4) = (*q + dt * v3, *v + dt * a3);
-    let a4 = accel(t + dt, &q4, &v4);
-    *q += dt / 6.0 * (*v + 2.0 * v2 + 2.0 * v3 + v4);
-    *v += dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
 }

@@ -1,12 +1,12 @@
 //! Helpers of the spatial tests: random physical trees from a seed, the paper's robot built by
-//! hand, central differences, and a plain RK4 on a `Dynamics` model. Not every test uses all.
+//! hand and central differences. Not every test uses all.
 #![allow(dead_code)]
 
 use nalgebra::SVector;
 use spacearm_model::spatial::{
     JointKind, Mat3, Pose, SpatialModel, Vec3, algebra::rotation_rpy, rigid_inertia,
 };
-use spacearm_model::{Dynamics, Matrix, Vector, forward_dynamics};
+use spacearm_model::{Dynamics, Matrix, Vector};
 
 /// A small deterministic generator (SplitMix64) so a failing seed reproduces exactly.
 pub struct Rng(u64);
@@ -140,11 +140,6 @@ pub fn random_vector<const N: usize>(rng: &mut Rng, lo: f64, hi: f64) -> SVector
     SVector::<f64, N>::from_fn(|_, _| rng.uniform(lo, hi))
 }
 
-/// Largest absolute entry.
-pub fn max_abs<const N: usize>(m: &Matrix<N>) -> f64 {
-    m.iter().fold(0.0f64, |a, x| a.max(x.abs()))
-}
-
 /// `dD/dt` along `qdot` by central differences of step `h`.
 pub fn mass_rate<const N: usize, M: Dynamics<N>>(
     model: &mut M, q: &Vector<N>, qdot: &Vector<N>, h: f64,
@@ -175,25 +170,4 @@ pub fn christoffel_fd<const N: usize, M: Dynamics<N>>(
             .map(|i| 0.5 * (dd[i][(k, j)] + dd[j][(k, i)] - dd[k][(i, j)]) * qdot[i])
             .sum()
     })
-}
-
-/// One RK4 step of `D qddot + H qdot = tau` with `tau` held.
-pub fn rk4<const N: usize, M: Dynamics<N>>(
-    model: &mut M, q: &mut Vector<N>, qdot: &mut Vector<N>, tau: &Vector<N>, dt: f64,
-) {
-    let mut acc = |q: &Vector<N>, v: &Vector<N>| {
-        let mut a = Vector::<N>::zeros();
-        forward_dynamics(&mut *model, q, v, tau, &mut a).unwrap();
-        a
-    };
-    let (q0, v0) = (*q, *qdot);
-    let a1 = acc(&q0, &v0);
-    let (q2, v2) = (q0 + v0 * (0.5 * dt), v0 + a1 * (0.5 * dt));
-    let a2 = acc(&q2, &v2);
-    let (q3, v3) = (q0 + v2 * (0.5 * dt), v0 + a2 * (0.5 * dt));
-    let a3 = acc(&q3, &v3);
-    let (q4, v4) = (q0 + v3 * dt, v0 + a3 * dt);
-    let a4 = acc(&q4, &v4);
-    *q = q0 + (v0 + (v2 + v3) * 2.0 + v4) * (dt / 6.0);
-    *qdot = v0 + (a1 + (a2 + a3) * 2.0 + a4) * (dt / 6.0);
 }

@@ -6,6 +6,8 @@
 //! `facmax = 5`).
 
 use super::*;
+use crate::plant::DisturbedPlant;
+use spacearm_test_support::models::UnitMasses;
 use std::cell::Cell;
 
 /// `qddot_i = -sin(q_i) - 0.2 qdot_i + 0.1 q_{i+1} qdot_i + tau_i + tau_d_i(t)`, with
@@ -34,24 +36,17 @@ impl Plant<3> for Pendulums {
     }
 }
 
-/// `qddot = tau + f(t)` with `f(t) = (e^t, cos 5t, t^3)`: RK4 reduces to Simpson's rule.
-struct Forced;
-
+/// `f(t) = (e^t, cos 5t, t^3)`, the push on [`forced`].
 fn forcing(t: f64) -> Vector<3> {
     Vector::<3>::new(t.exp(), (5.0 * t).cos(), t * t * t)
 }
 
-impl Plant<3> for Forced {
-    fn disturbance(&self, t: f64, out: &mut Vector<3>) {
-        *out = forcing(t);
-    }
-
-    fn acceleration_with(
-        &mut self, _t: f64, _q: &Vector<3>, _qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
-        qddot: &mut Vector<3>,
-    ) -> Result<(), ModelError> {
-        *qddot = tau + tau_d;
-        Ok(())
+/// `qddot = tau + f(t)`, unit double integrators pushed by [`forcing`]: RK4 reduces to
+/// Simpson's rule.
+fn forced() -> DisturbedPlant<UnitMasses, fn(f64) -> Vector<3>> {
+    DisturbedPlant {
+        model: UnitMasses,
+        disturbance: forcing,
     }
 }
 
@@ -132,7 +127,7 @@ fn rk4_is_simpsons_rule_on_a_pure_quadrature() {
     // v1 = v0 + h/6 (f0 + 4 fm + f1) and q1 = q0 + h v0 + h^2/6 (f0 + 2 fm).
     let (t0, h) = (0.3, 0.2);
     let mut x = start();
-    let stats = rk4(&mut Forced, t0, h, &mut x);
+    let stats = rk4(&mut forced(), t0, h, &mut x);
     let f = |t: f64| torque() + forcing(t);
     let (f0, fm, f1) = (f(t0), f(t0 + 0.5 * h), f(t0 + h));
     let x0 = start();

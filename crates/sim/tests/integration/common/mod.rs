@@ -1,4 +1,6 @@
-//! Shared helpers for the integration tests: the paper robot open loop, a PD controller.
+//! Shared helpers for the integration tests: the paper robot's open and closed loops, a PD
+//! controller. (They name the simulator's types, so they live here rather than in
+//! `spacearm_test_support`, whose types the simulator's own unit tests could not share.)
 #![allow(dead_code)]
 
 use spacearm_control::{
@@ -8,9 +10,10 @@ use spacearm_control::{
 use spacearm_model::{ChainParams, Matrix, TwoLinkClosedForm};
 use spacearm_sim::trajectory::Jet;
 use spacearm_sim::{
-    DisturbedPlant, Integrator, Monitor, NoDisturbance, Sample, SimSettings, Simulation, State,
-    StopError,
+    DisturbedPlant, Integrator, Monitor, NoDisturbance, Plant, Reference, Sample, SimSettings,
+    Simulation, State, StopError,
 };
+use std::sync::LazyLock;
 
 /// The open-loop preset's torque: `[3 sin(1.3 t), 2 cos(0.7 t), -1.5 sin(2.1 t) + 0.5]` N·m.
 pub fn open_loop_config() -> OpenLoopConfig {
@@ -60,6 +63,28 @@ pub fn open_loop_final(
     Ok(*sim.state())
 }
 
+/// The paper's reference (docs/SPEC.md §2), for [`paper_loop`]'s runs to borrow.
+pub static PAPER_REFERENCE: LazyLock<Reference> = LazyLock::new(Reference::paper);
+
+/// The paper robot's closed loop: `plant` (the [`paper_plant`], or one built on it) under
+/// `controller`, with the closed form as the nominal model and the paper's reference, from
+/// `q = (2, 2, 2)` at rest, over `duration` s with the step `dt` and the control period `tc`.
+pub fn paper_loop<P: Plant<3>, C: Controller<3>>(
+    plant: P, controller: &mut C, duration: f64, dt: f64, tc: f64, integrator: Integrator,
+) -> Simulation<'_, 3, P, TwoLinkClosedForm, C, Reference> {
+    let settings = SimSettings::new(duration, dt, tc, integrator).unwrap();
+    let initial = State::new(Vector::<3>::new(2.0, 2.0, 2.0), Vector::zeros());
+    let nominal = paper_plant().model;
+    Simulation::new(
+        plant,
+        nominal,
+        controller,
+        &PAPER_REFERENCE,
+        initial,
+        settings,
+    )
+}
+
 /// Max-norm distance between two states.
 pub fn distance(a: &State<3>, b: &State<3>) -> f64 {
     (a.q - b.q).amax().max((a.qdot - b.qdot).amax())
@@ -72,6 +97,17 @@ pub struct TestPd {
     pub kp: f64,
     pub kd: f64,
     pub poison_at: Option<f64>,
+}
+
+impl TestPd {
+    /// `kp = 25`, `kd = 10` (critically damped at 5 rad/s), poisoned from `poison_at` if given.
+    pub fn new(poison_at: Option<f64>) -> Self {
+        TestPd {
+            kp: 25.0,
+            kd: 10.0,
+            poison_at,
+        }
+    }
 }
 
 impl Controller<3> for TestPd {
@@ -105,22 +141,4 @@ impl Monitor<3> for KeepAll {
         self.0.push(*s);
         Ok(())
     }
-}
-
-/// Every file under `dir`, by path relative to `dir`, with its bytes.
-pub fn read_tree(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
-    let mut out = std::collections::BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let p = entry.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
-                out.insert(rel, std::fs::read(&p).unwrap());
-            }
-        }
-    }
-    out
 }
