@@ -16,6 +16,7 @@
 use spacearm_model::{
     ChainParams, Dynamics, PlanarChain, TwoLinkClosedForm, Vector, forward_dynamics,
 };
+use spacearm_test_support::{relative_error, rk4_second_order};
 
 const DT: f64 = 1e-3;
 const STEPS: usize = 100_000;
@@ -44,15 +45,9 @@ fn free_drift<const N: usize>(
     };
     let (mut energy_drift, mut momentum_drift) = (0.0_f64, 0.0_f64);
     for step in 0..STEPS {
-        spacearm_test_support::rk4_second_order(
-            &mut accel,
-            step as f64 * DT,
-            DT,
-            &mut q,
-            &mut qdot,
-        );
-        energy_drift = energy_drift.max((energy(&q, &qdot) - t0).abs() / t0);
-        momentum_drift = momentum_drift.max((angular_momentum(&q, &qdot) - l0).abs() / l0.abs());
+        rk4_second_order(&mut accel, step as f64 * DT, DT, &mut q, &mut qdot);
+        energy_drift = energy_drift.max(relative_error(energy(&q, &qdot), t0));
+        momentum_drift = momentum_drift.max(relative_error(angular_momentum(&q, &qdot), l0));
     }
     assert!(q.iter().chain(qdot.iter()).all(|v| v.is_finite()));
     (energy_drift, momentum_drift)
