@@ -288,7 +288,7 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
             ))
             .into());
         }
-        Journal::resume(&journal_path, &header).map_err(journal_error)?
+        Journal::resume(&journal_path, &header, sweep.plans()).map_err(journal_error)?
     } else {
         let journal = Journal::create(&journal_path, &header)
             .with_context(|| format!("starting the journal {}", journal_path.display()))?;

@@ -635,6 +635,7 @@ mod tests {
                         description: String::new(),
                         n: 3,
                         scenario_toml: String::new(),
+                        robot_files: Vec::new(),
                         runs: Vec::new(),
                     },
                     scenario,

@@ -38,6 +38,10 @@ fn thinned(case: &Case, every: u64) -> ScenarioOutcome {
     let o = &case.outcome;
     let mut source = case.scenario.source().clone();
     source.record.every = every.max(own);
+    // The folder keeps a copy of a robot file its scenario read: the record names the copy.
+    if let Some(file) = case.scenario.robot_file() {
+        source.robot.urdf = Some(file.copy.clone());
+    }
     // The runs' own series are thinned, not copied whole first.
     let runs = o
         .runs
@@ -61,6 +65,7 @@ fn thinned(case: &Case, every: u64) -> ScenarioOutcome {
         scenario_toml: source
             .to_toml_string()
             .unwrap_or_else(|_| o.scenario_toml.clone()),
+        robot_files: o.robot_files.clone(),
         runs,
     }
 }

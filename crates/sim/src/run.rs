@@ -8,7 +8,7 @@
 use crate::integrator::State;
 use crate::metrics::{Metrics, MetricsMonitor};
 use crate::record::{Recorder, TimeSeries};
-use crate::scenario::{Built, CheckedScenario, SizeVisitor};
+use crate::scenario::{Built, CheckedScenario, RobotFile, SizeVisitor};
 use crate::simulation::{RunStats, Simulation, StopError};
 use crate::spatial::BaseMotion;
 use crate::task_layer::{TaskLayer, TaskMetrics, TaskMonitor};
@@ -71,6 +71,9 @@ pub struct ScenarioOutcome {
     pub n: usize,
     /// The scenario as TOML (written next to the results).
     pub scenario_toml: String,
+    /// The robot files it read, which `scenario_toml` names at their copies' paths (written
+    /// next to the results too).
+    pub robot_files: Vec<RobotFile>,
     /// The runs.
     pub runs: Vec<RunOutcome>,
 }
@@ -83,6 +86,7 @@ impl ScenarioOutcome {
             description: scenario.source().description.clone(),
             n: scenario.n(),
             scenario_toml: scenario.file().to_string(),
+            robot_files: scenario.robot_file().into_iter().cloned().collect(),
             runs,
         }
     }

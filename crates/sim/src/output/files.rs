@@ -37,6 +37,13 @@ fn csv_error(path: &Path) -> impl Fn(csv::Error) -> OutputError + Copy + '_ {
 pub(super) fn write_tree(outcome: &ScenarioOutcome, root: &Path) -> Result<(), OutputError> {
     let path = root.join("scenario.toml");
     fs::write(&path, &outcome.scenario_toml).map_err(io("writing", &path))?;
+    for file in &outcome.robot_files {
+        let path = root.join(&file.copy);
+        if let Some(folder) = path.parent() {
+            create_folder(folder)?;
+        }
+        fs::write(&path, &file.bytes).map_err(io("writing", &path))?;
+    }
     for run in &outcome.runs {
         let folder = root.join(&run.folder);
         create_folder(&folder)?;

@@ -4,6 +4,7 @@
 //!
 //! ```text
 //! <dir>/scenario.toml              the scenario, as `run` accepts it
+//! <dir>/robot/<name>.urdf          a copy of the robot file it read, which scenario.toml names
 //! <dir>/summary.csv                one row per controller and coordinate
 //! <dir>/<folder>/timeseries.csv    the recorded columns (see crate::record)
 //! <dir>/<folder>/timeseries.parquet
@@ -42,8 +43,15 @@ use crate::run::ScenarioOutcome;
 use std::path::{Path, PathBuf};
 
 /// Names that a result folder may not take (files and folders at the top of a result directory:
-/// the result files, the manifest, and the `plots` folder the command-line tool adds).
-pub const RESERVED_FOLDERS: [&str; 4] = ["summary.csv", "scenario.toml", "plots", MANIFEST];
+/// the result files, the robot files' folder, the manifest, and the `plots` folder the
+/// command-line tool adds).
+pub const RESERVED_FOLDERS: [&str; 5] = [
+    "summary.csv",
+    "scenario.toml",
+    crate::scenario::ROBOT_FOLDER,
+    "plots",
+    MANIFEST,
+];
 
 /// The folder name for a label: ASCII letters, digits and `-_.+=` are kept, every other
 /// character (space, `/`, `\`, `:`, non-ASCII, …) becomes `_`; a leading `.` becomes `_` (no

@@ -3,6 +3,7 @@
 //! that name the key path, the value and the rule ([`InputError`]).
 
 use super::Scenario;
+use super::robot::RobotFile;
 use super::sized::{Parts, SizeVisitor, SizedScenario};
 use crate::disturbance::DisturbanceModel;
 use crate::error::InputError;
@@ -64,8 +65,11 @@ pub struct CheckedSim {
 #[derive(Clone, Debug, PartialEq)]
 pub struct CheckedScenario {
     source: Scenario,
-    /// `source` as the scenario file that reads back as it.
+    /// `source` as the scenario file that reads back as it (its robot file, if any, at the copy's
+    /// path).
     file: String,
+    /// The robot file it read, if any.
+    robot_file: Option<RobotFile>,
     n: usize,
     robot: CheckedRobot,
     nominal: NominalParams,
@@ -88,9 +92,16 @@ impl CheckedScenario {
         &self.source
     }
     /// The scenario as a scenario file (TOML) that reads back as [`source`](Self::source):
-    /// what a result folder records as `scenario.toml`.
+    /// what a result folder records as `scenario.toml`. A scenario that reads a robot file
+    /// names its copy instead ([`RobotFile::copy`], a path relative to the result folder), so
+    /// that the folder runs again by itself.
     pub fn file(&self) -> &str {
         &self.file
+    }
+    /// The robot file the scenario read (`robot.urdf`), with the path of its copy in a result
+    /// folder; `None` for a planar or shipped robot.
+    pub fn robot_file(&self) -> Option<&RobotFile> {
+        self.robot_file.as_ref()
     }
     /// Scenario name.
     pub fn name(&self) -> &str {
@@ -393,10 +404,19 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InputError
             controllers: &controllers,
         },
     )?;
-    let file = scenario_file(s)?;
+    let robot_file = s.robot.robot_file(&robot)?;
+    let file = match &robot_file {
+        Some(copy) => {
+            let mut record = s.clone();
+            record.robot.urdf = Some(copy.copy.clone());
+            scenario_file(&record)?
+        }
+        None => scenario_file(s)?,
+    };
     Ok(CheckedScenario {
         source: s.clone(),
         file,
+        robot_file,
         n,
         robot,
         nominal,

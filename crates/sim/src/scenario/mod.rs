@@ -73,7 +73,10 @@ pub use crate::spatial::BaseMode;
 pub use check::{CheckedController, CheckedScenario, CheckedSim};
 pub use controllers::ControllerEntry;
 pub use reference::{InitialState, ReferenceSpec};
-pub use robot::{CheckedRobot, NominalParams, NominalSpec, RobotParams, RobotPreset, RobotSpec};
+pub use robot::{
+    CheckedRobot, NominalParams, NominalSpec, ROBOT_FOLDER, RobotFile, RobotParams, RobotPreset,
+    RobotSpec,
+};
 pub use settings::{BoundsSpec, MetricsSpec, RecordSpec, SimSpec};
 pub use sized::{Built, BuiltController, RobotModel, SUPPORTED_SIZES, SizeVisitor};
 

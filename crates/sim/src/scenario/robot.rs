@@ -8,7 +8,10 @@ use crate::spatial::{BaseMode, SpatialRobot};
 use crate::values::{NumberOrList, no_keys, positive};
 use serde::{Deserialize, Serialize};
 use spacearm_model::{ChainParams, ParamError, check_chain_values};
+use spacearm_urdf::{ReadLimits, Robot};
+use std::io::Read;
 use std::path::Path;
+use std::sync::Arc;
 
 /// A named robot parameter set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -238,6 +241,63 @@ impl RobotSpec {
         };
         params.check("robot")?;
         Ok(params)
+    }
+}
+
+/// A robot file a scenario read, as its result folder keeps a copy of it: the copy's path inside
+/// the folder (`robot/<file name>`) and the bytes the robot was loaded from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotFile {
+    /// The copy's path, relative to the result folder (and so to its `scenario.toml`).
+    pub copy: String,
+    /// The file's content, as loaded.
+    pub bytes: Arc<[u8]>,
+}
+
+/// The folder of a result folder that holds its robot files.
+pub const ROBOT_FOLDER: &str = "robot";
+
+impl RobotSpec {
+    /// The file `robot.urdf` names, as `robot` (its checked robot) was loaded from: read again
+    /// and checked to give the same model, so that the copy a result folder keeps is the robot
+    /// that ran (a file changed between the two reads is refused). `None` for another robot.
+    pub(super) fn robot_file(&self, robot: &CheckedRobot) -> Result<Option<RobotFile>, InputError> {
+        let (Some(path), Some(spatial)) = (&self.urdf, robot.spatial()) else {
+            return Ok(None);
+        };
+        let shown = format!("{path:?}");
+        let changed = |why: String| {
+            InputError::invalid(
+                "robot.urdf",
+                &shown,
+                format!("a file that does not change while it is read ({why})"),
+            )
+        };
+        let limits = ReadLimits::from_env()
+            .map_err(|e| InputError::invalid("robot.urdf", &shown, e.to_string()))?;
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| {
+                f.take(limits.max_bytes.saturating_add(1))
+                    .read_to_end(&mut bytes)
+            })
+            .map_err(|e| changed(format!("reading it again: {e}")))?;
+        let same = std::str::from_utf8(&bytes)
+            .ok()
+            .and_then(|text| Robot::read_str(text, &limits).ok())
+            .is_some_and(|again| again.model == *spatial.model());
+        if !same {
+            return Err(changed(
+                "it no longer reads as the robot loaded from it".into(),
+            ));
+        }
+        let name = Path::new(path)
+            .file_name()
+            .map_or_else(|| "robot.urdf".into(), |n| n.to_string_lossy().into_owned());
+        Ok(Some(RobotFile {
+            copy: format!("{ROBOT_FOLDER}/{}", crate::output::folder_name(&name)),
+            bytes: bytes.into(),
+        }))
     }
 }
 

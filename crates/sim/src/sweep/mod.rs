@@ -30,6 +30,7 @@
 //! every run exactly once, and gives the same [`SweepResult`] as the unsharded sweep;
 //! [`merge_rows`] does the same for rows held in memory (from [`run_runs`] on other workers).
 
+mod journal;
 pub mod plan;
 pub mod rows;
 pub mod shard;
@@ -48,9 +49,10 @@ use crate::overrides::apply_all;
 use crate::run::run_controller;
 use crate::source::{check_tree, scenario_tree};
 
+pub use journal::Journal;
 pub use plan::{Distribution, Parameter, Range, RunPlan, Scale, SweepMode, SweepSpec};
 pub use rows::{
-    Journal, RecordError, RowsFile, RowsHeader, parse_rows, read_rows, read_shard, rows_text,
+    FileDigest, RecordError, RowsFile, RowsHeader, parse_rows, read_rows, read_shard, rows_text,
     write_shard,
 };
 pub use shard::{MergeError, Shard, merge_rows, merge_shards};
@@ -336,6 +338,7 @@ pub struct Sweep {
     labels: Vec<String>,
     n: usize,
     metric_columns: Vec<String>,
+    robot_files: Vec<FileDigest>,
     identity: String,
 }
 
@@ -398,7 +401,11 @@ impl Sweep {
                 }
             }
         }
-        let identity = identity(&base, &keys, &plans);
+        let robot_files: Vec<FileDigest> = robot_files(&base, &plans)
+            .iter()
+            .map(|path| FileDigest::of(path))
+            .collect();
+        let identity = identity(&base, &keys, &plans, &robot_files);
         Ok(Self {
             base,
             origin: origin.to_string(),
@@ -407,6 +414,7 @@ impl Sweep {
             labels,
             n,
             metric_columns,
+            robot_files,
             identity,
         })
     }
@@ -437,11 +445,18 @@ impl Sweep {
     }
 
     /// The sweep's identity: 32 hex digits of an XXH3-128 hash of the program version, the base
-    /// scenario tree with `[set]` applied, the swept keys and every run's swept values (exact
-    /// bits). Two sweeps with the same identity run the same runs; the sweep file's comments,
-    /// layout and path do not count.
+    /// scenario tree with `[set]` applied, the swept keys, every run's swept values (exact
+    /// bits) and the content of every robot file the runs read ([`Sweep::robot_files`]). Two
+    /// sweeps with the same identity run the same runs; the sweep file's comments, layout and
+    /// path do not count.
     pub fn identity(&self) -> &str {
         &self.identity
+    }
+
+    /// Every robot file (`robot.urdf`) the sweep's runs read, with its content hash, in the
+    /// order the runs first name them.
+    pub fn robot_files(&self) -> &[FileDigest] {
+        &self.robot_files
     }
 
     /// The header of this sweep's (or shard's) rows files.
@@ -454,6 +469,7 @@ impl Sweep {
             keys: self.keys.clone(),
             metric_columns: self.metric_columns.clone(),
             shard,
+            robot_files: self.robot_files.clone(),
         }
     }
 
@@ -517,9 +533,35 @@ fn feed(h: &mut XxHash3_128, bytes: &[u8]) {
     h.write(bytes);
 }
 
-fn identity(base: &Table, keys: &[String], plans: &[RunPlan]) -> String {
+/// The robot file paths (`robot.urdf`) of the base tree and of every run's tree, each once.
+fn robot_files(base: &Table, plans: &[RunPlan]) -> Vec<String> {
+    fn urdf(tree: &Table) -> Option<String> {
+        tree.get("robot")?
+            .as_table()?
+            .get("urdf")?
+            .as_str()
+            .map(str::to_string)
+    }
+    let mut paths: Vec<String> = urdf(base).into_iter().collect();
+    // Only a swept `robot` key can name another file: the other runs read the base's.
+    for plan in plans
+        .iter()
+        .filter(|p| p.swept.iter().any(|o| o.key.starts_with("robot")))
+    {
+        let mut tree = base.clone();
+        if apply_all(&mut tree, &plan.swept).is_ok()
+            && let Some(path) = urdf(&tree)
+            && !paths.contains(&path)
+        {
+            paths.push(path);
+        }
+    }
+    paths
+}
+
+fn identity(base: &Table, keys: &[String], plans: &[RunPlan], files: &[FileDigest]) -> String {
     let mut h = XxHash3_128::new();
-    feed(&mut h, b"spacearm-sweep-identity/1");
+    feed(&mut h, b"spacearm-sweep-identity/2");
     feed(&mut h, env!("CARGO_PKG_VERSION").as_bytes());
     let base_text = toml::to_string(base).unwrap_or_else(|_| format!("{base:?}"));
     feed(&mut h, base_text.as_bytes());
@@ -535,6 +577,11 @@ fn identity(base: &Table, keys: &[String], plans: &[RunPlan]) -> String {
             feed(&mut h, o.key.as_bytes());
             feed(&mut h, rows::value_to_text(&o.value).as_bytes());
         }
+    }
+    h.write(&(files.len() as u64).to_le_bytes());
+    for file in files {
+        feed(&mut h, file.path.as_bytes());
+        feed(&mut h, file.xxh3.as_bytes());
     }
     format!("{:032x}", h.finish_128())
 }

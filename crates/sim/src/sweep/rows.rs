@@ -4,14 +4,17 @@
 //! A rows file is UTF-8 JSON lines. The first line is a [`RowsHeader`]:
 //!
 //! ```json
-//! {"format":"spacearm-sweep-rows/1","identity":"<32 hex digits>","scenario":"case3","runs":20,
-//!  "keys":["nominal.kappa"],"metric_columns":["NFTSMC.rmse0", "..."],"shard":{"index":1,"count":3}}
+//! {"format":"spacearm-sweep-rows/2","identity":"<32 hex digits>","scenario":"case3","runs":20,
+//!  "keys":["nominal.kappa"],"metric_columns":["NFTSMC.rmse0", "..."],"shard":{"index":1,"count":3},
+//!  "robot_files":[{"path":"robots/arm.urdf","xxh3":"<32 hex digits>"}]}
 //! ```
 //!
-//! (`shard` is `null` for an unsharded sweep.) Every further line is one finished run:
+//! (`shard` is `null` for an unsharded sweep; `robot_files` lists the content hash of every
+//! robot file the sweep's runs read, which the identity covers too.) Every further line is one
+//! finished run:
 //!
 //! ```json
-//! {"run":3,"status":"ok","error":"","swept":["0.7312096854018232"],"metrics":["0.0123",null,"NaN"]}
+//! {"run":3,"status":"ok","error":"","swept":["0.7312096854018232"],"metrics":["0.0123",null,"NaN"],"check":"<32 hex digits>"}
 //! ```
 //!
 //! - `swept` holds each swept value as TOML value text (`0.5`, `1`, `"rk4"`, `[1, 2]`), so a
@@ -19,23 +22,25 @@
 //! - `metrics` holds each metric column as a decimal string in shortest round-trip form (`NaN`,
 //!   `inf` and `-inf` included, which JSON numbers cannot hold), or `null` where the run has none.
 //!
+//! - `check` is an XXH3-128 hash of the sweep's identity and the record without `check`: a row
+//!   edited by hand, damaged on disk or copied from another sweep is refused with its line.
+//!
 //! Reading ignores a last line without its newline (a record torn by a kill). A record is
 //! written with one `write` call and synced to disk before the next run is reported.
 
-use std::fs::{File, OpenOptions};
+use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 use serde::{Deserialize, Serialize};
 use toml::Value;
 
-use super::RunRow;
 use super::shard::Shard;
+use super::{RunPlan, RunRow};
 use crate::numbers::format_number;
 
 /// The `format` of every rows file this version writes and reads.
-pub const FORMAT: &str = "spacearm-sweep-rows/1";
+pub const FORMAT: &str = "spacearm-sweep-rows/2";
 
 /// The file a shard's output folder holds.
 pub const SHARD_FILE: &str = "shard.jsonl";
@@ -83,6 +88,18 @@ pub enum RecordError {
         /// The identity it should have.
         expected: String,
     },
+    /// The file was written for the same sweep, but a robot file its runs read has changed since.
+    #[error("{} was written before {file} changed (its content hash was {found}, it is {expected} now): its runs are of another robot", path.display())]
+    RobotFileChanged {
+        /// The rows file.
+        path: PathBuf,
+        /// The robot file that changed.
+        file: String,
+        /// Its content hash when the rows were written.
+        found: String,
+        /// Its content hash now.
+        expected: String,
+    },
     /// The file was written for another shard of the same sweep.
     #[error("{} was written for {}, not for {}", path.display(), shard_name(*found), shard_name(*expected))]
     OtherShard {
@@ -101,7 +118,9 @@ fn shard_name(shard: Option<Shard>) -> String {
 
 type Result<T> = std::result::Result<T, RecordError>;
 
-fn io<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> RecordError + 'a {
+pub(super) fn io<'a>(
+    action: &'static str, path: &'a Path,
+) -> impl FnOnce(std::io::Error) -> RecordError + 'a {
     move |source| RecordError::Io {
         action,
         path: path.to_path_buf(),
@@ -126,6 +145,55 @@ pub struct RowsHeader {
     pub metric_columns: Vec<String>,
     /// The shard these rows are for, or `None` for the whole sweep.
     pub shard: Option<Shard>,
+    /// Every robot file the sweep's runs read, with the hash of its content.
+    pub robot_files: Vec<FileDigest>,
+}
+
+/// A file a sweep reads, by path (as the scenario resolves it) and content hash.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileDigest {
+    /// The path.
+    pub path: String,
+    /// 32 hex digits of an XXH3-128 hash of the file's bytes, or `unreadable: <why>`.
+    pub xxh3: String,
+}
+
+impl FileDigest {
+    /// Hashes the file at `path` (read in pieces: any size is hashed in bounded memory).
+    pub fn of(path: &str) -> Self {
+        use std::io::Read;
+        let hashed = File::open(path).and_then(|mut file| {
+            let mut h = twox_hash::XxHash3_128::new();
+            let mut buffer = vec![0u8; 1 << 16];
+            loop {
+                let n = file.read(&mut buffer)?;
+                if n == 0 {
+                    return Ok(format!("{:032x}", h.finish_128()));
+                }
+                h.write(&buffer[..n]);
+            }
+        });
+        Self {
+            path: path.to_string(),
+            xxh3: hashed.unwrap_or_else(|e| format!("unreadable: {e}")),
+        }
+    }
+}
+
+impl RowsHeader {
+    /// The first robot file whose content differs between `self` (the rows as written) and
+    /// `now` (the sweep as planned now): (path, hash then, hash now).
+    pub fn changed_robot_file<'a>(
+        &'a self, now: &'a RowsHeader,
+    ) -> Option<(&'a str, &'a str, &'a str)> {
+        self.robot_files.iter().find_map(|was| {
+            now.robot_files
+                .iter()
+                .find(|f| f.path == was.path && f.xxh3 != was.xxh3)
+                .map(|f| (was.path.as_str(), was.xxh3.as_str(), f.xxh3.as_str()))
+        })
+    }
 }
 
 impl RowsHeader {
@@ -159,6 +227,34 @@ struct RowRecord {
     error: String,
     swept: Vec<String>,
     metrics: Vec<Option<String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    check: Option<String>,
+}
+
+impl RowRecord {
+    /// The record's checksum for the sweep `identity`: a hash of the identity and the record's
+    /// JSON without `check`.
+    fn checksum(&self, identity: &str) -> String {
+        let unchecked = RowRecord {
+            check: None,
+            run: self.run,
+            status: self.status.clone(),
+            error: self.error.clone(),
+            swept: self.swept.clone(),
+            metrics: self.metrics.clone(),
+        };
+        let json = serde_json::to_string(&unchecked).unwrap_or_default();
+        let mut h = twox_hash::XxHash3_128::new();
+        for part in [
+            b"spacearm-sweep-row/1".as_slice(),
+            identity.as_bytes(),
+            json.as_bytes(),
+        ] {
+            h.write(&(part.len() as u64).to_le_bytes());
+            h.write(part);
+        }
+        format!("{:032x}", h.finish_128())
+    }
 }
 
 /// A swept value as TOML value text: its type and, for a float, its exact value survive.
@@ -172,22 +268,41 @@ pub fn value_from_text(text: &str) -> std::result::Result<Value, String> {
         .map_err(|e| format!("`{text}` is not a TOML value: {e}"))
 }
 
-/// One run as a JSON line (without the newline).
-pub fn encode_row(row: &RunRow) -> String {
-    let record = RowRecord {
+/// One run of the sweep `identity` as a JSON line (without the newline), with its checksum.
+pub fn encode_row(row: &RunRow, identity: &str) -> String {
+    let mut record = RowRecord {
         run: row.run,
         status: row.status.to_string(),
         error: row.error.clone(),
         swept: row.swept.iter().map(value_to_text).collect(),
         metrics: row.metrics.iter().map(|m| m.map(format_number)).collect(),
+        check: None,
     };
+    record.check = Some(record.checksum(identity));
     // A struct of strings and numbers always serialises.
     serde_json::to_string(&record).unwrap_or_default()
 }
 
-/// Reads one [`encode_row`] line, checking its widths against `header`.
+/// Reads one [`encode_row`] line, checking its checksum (against `header`'s identity) and its
+/// widths against `header`.
 pub fn decode_row(line: &str, header: &RowsHeader) -> std::result::Result<RunRow, String> {
     let r: RowRecord = serde_json::from_str(line).map_err(|e| format!("not a run record: {e}"))?;
+    match &r.check {
+        None => {
+            return Err(format!(
+                "run {}: the record has no checksum (`check`)",
+                r.run
+            ));
+        }
+        Some(check) if *check != r.checksum(&header.identity) => {
+            return Err(format!(
+                "run {}: the record does not match its checksum: it was edited or damaged after \
+                 it was written, or comes from another sweep",
+                r.run
+            ));
+        }
+        Some(_) => {}
+    }
     let status = STATUSES
         .into_iter()
         .find(|s| *s == r.status)
@@ -227,7 +342,7 @@ pub fn decode_row(line: &str, header: &RowsHeader) -> std::result::Result<RunRow
     })
 }
 
-fn header_line(header: &RowsHeader) -> String {
+pub(super) fn header_line(header: &RowsHeader) -> String {
     serde_json::to_string(header).unwrap_or_default()
 }
 
@@ -243,7 +358,7 @@ pub struct RowsFile {
     /// Whether a last line without its newline (a torn record) was ignored.
     pub torn: bool,
     /// Length in bytes of the complete lines.
-    complete_len: u64,
+    pub(super) complete_len: u64,
 }
 
 /// Reads a rows file (a journal or a `shard.jsonl`), ignoring a torn last line. A run recorded
@@ -256,6 +371,15 @@ pub fn read_rows(path: &Path) -> Result<RowsFile> {
 /// Reads a rows file's bytes, as [`read_rows`] reads the file; `path` names it in errors (a
 /// rows text that never was a file, say one sent back by a cluster worker, may name its source).
 pub fn parse_rows(bytes: &[u8], path: &Path) -> Result<RowsFile> {
+    parse(bytes, path, None)
+}
+
+/// [`parse_rows`], checking each row's swept values against its run's plan if `plans` gives
+/// the plans of the sweep with that identity. The rows of a file of another sweep are not
+/// checked against them: the caller refuses its header.
+pub(super) fn parse(
+    bytes: &[u8], path: &Path, plans: Option<(&str, &[RunPlan])>,
+) -> Result<RowsFile> {
     let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let damaged = |line: usize, message: String| RecordError::Damaged {
         path: path.to_path_buf(),
@@ -279,10 +403,26 @@ pub fn parse_rows(bytes: &[u8], path: &Path) -> Result<RowsFile> {
             ),
         ));
     }
+    let plans = plans.and_then(|(identity, plans)| (identity == header.identity).then_some(plans));
     let mut rows: Vec<RunRow> = Vec::new();
     let mut seen: std::collections::HashMap<usize, usize> = Default::default();
     for (i, line) in lines.enumerate() {
         let row = decode_row(line, &header).map_err(|m| damaged(i + 2, m))?;
+        if let Some(plan) = plans.and_then(|p| p.get(row.run)) {
+            let planned: Vec<String> = plan.swept.iter().map(|o| value_to_text(&o.value)).collect();
+            let recorded: Vec<String> = row.swept.iter().map(value_to_text).collect();
+            if planned != recorded {
+                return Err(damaged(
+                    i + 2,
+                    format!(
+                        "run {}: swept values [{}], but the sweep plans [{}] for it",
+                        row.run,
+                        recorded.join(", "),
+                        planned.join(", ")
+                    ),
+                ));
+            }
+        }
         match seen.get(&row.run) {
             Some(&at) if rows[at] == row => {}
             Some(_) => {
@@ -313,7 +453,7 @@ pub fn rows_text(header: &RowsHeader, rows: &[RunRow]) -> String {
     let mut text = header_line(header);
     text.push('\n');
     for row in sorted {
-        text.push_str(&encode_row(row));
+        text.push_str(&encode_row(row, &header.identity));
         text.push('\n');
     }
     text
@@ -368,147 +508,12 @@ pub fn read_shard(path: &Path) -> Result<RowsFile> {
     Ok(rows)
 }
 
-/// The journal of a running sweep: its finished runs, appended one record at a time so that a
-/// killed sweep can be resumed. It lives beside the output folder ([`Journal::path_for`]) until
-/// the final output is in place.
-#[derive(Debug)]
-pub struct Journal {
-    path: PathBuf,
-    file: Mutex<File>,
-}
-
-impl Journal {
-    /// The journal of output folder `out`: `out` with `.journal` added to its name, beside it
-    /// (`results/sweep` → `results/sweep.journal`). `None` if `out` names no folder (`.`, `..`, `/`).
-    pub fn path_for(out: &Path) -> Option<PathBuf> {
-        let name = out.file_name()?;
-        let mut file = name.to_os_string();
-        file.push(".journal");
-        Some(out.with_file_name(file))
-    }
-
-    /// Starts a new journal at `path` with `header`; fails if a file is already there.
-    pub fn create(path: &Path, header: &RowsHeader) -> Result<Self> {
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent).map_err(io("creating", parent))?;
-        }
-        let mut file = OpenOptions::new()
-            .append(true)
-            .create_new(true)
-            .open(path)
-            .map_err(io("creating", path))?;
-        let mut line = header_line(header);
-        line.push('\n');
-        file.write_all(line.as_bytes())
-            .map_err(io("writing", path))?;
-        file.sync_all().map_err(io("syncing", path))?;
-        sync_parent(path);
-        Ok(Self {
-            path: path.to_path_buf(),
-            file: Mutex::new(file),
-        })
-    }
-
-    /// Reopens the journal at `path` to go on with it: checks that it is for the sweep and shard
-    /// of `header`, drops a torn last record, and returns the runs it holds. A journal cut off
-    /// before its header was complete holds no run: it is started anew.
-    pub fn resume(path: &Path, header: &RowsHeader) -> Result<(Self, Vec<RunRow>)> {
-        let read = match read_rows(path) {
-            Err(RecordError::NoHeader { .. }) => {
-                std::fs::remove_file(path).map_err(io("removing", path))?;
-                return Ok((Self::create(path, header)?, Vec::new()));
-            }
-            other => other?,
-        };
-        if read.header.identity != header.identity {
-            return Err(RecordError::OtherSweep {
-                path: path.to_path_buf(),
-                found: read.header.identity,
-                expected: header.identity.clone(),
-            });
-        }
-        if read.header.shard != header.shard {
-            return Err(RecordError::OtherShard {
-                path: path.to_path_buf(),
-                found: read.header.shard,
-                expected: header.shard,
-            });
-        }
-        if read.header != *header {
-            return Err(RecordError::Damaged {
-                path: path.to_path_buf(),
-                line: 1,
-                message: "the header has this sweep's identity but not its keys, metric columns or run count".into(),
-            });
-        }
-        if let Some(shard) = header.shard
-            && let Some(row) = read.rows.iter().find(|r| !shard.contains(r.run))
-        {
-            return Err(RecordError::Damaged {
-                path: path.to_path_buf(),
-                line: 0,
-                message: format!("run {} is not in shard {shard}", row.run),
-            });
-        }
-        let file = OpenOptions::new()
-            .append(true)
-            .open(path)
-            .map_err(io("opening", path))?;
-        if read.torn {
-            file.set_len(read.complete_len)
-                .map_err(io("cutting the torn last record off", path))?;
-            file.sync_all().map_err(io("syncing", path))?;
-        }
-        Ok((
-            Self {
-                path: path.to_path_buf(),
-                file: Mutex::new(file),
-            },
-            read.rows,
-        ))
-    }
-
-    /// Appends one finished run and syncs it to disk.
-    pub fn append(&self, row: &RunRow) -> Result<()> {
-        let mut line = encode_row(row);
-        line.push('\n');
-        let mut file = self.file.lock().unwrap_or_else(|e| e.into_inner());
-        file.write_all(line.as_bytes())
-            .map_err(io("writing", &self.path))?;
-        file.sync_data().map_err(io("syncing", &self.path))
-    }
-
-    /// Where the journal is.
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
-    /// Deletes the journal (once the final output is in place).
-    pub fn remove(self) -> Result<()> {
-        drop(self.file);
-        std::fs::remove_file(&self.path).map_err(io("removing", &self.path))?;
-        sync_parent(&self.path);
-        Ok(())
-    }
-}
-
-/// Makes a created or removed directory entry durable (best effort).
-fn sync_parent(path: &Path) {
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    if let Ok(dir) = File::open(parent) {
-        let _ = dir.sync_all();
-    }
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
 
-    fn header(keys: usize, metrics: usize) -> RowsHeader {
+    pub(crate) fn header(keys: usize, metrics: usize) -> RowsHeader {
         RowsHeader {
             format: FORMAT.into(),
             identity: "abc".into(),
@@ -517,6 +522,7 @@ mod tests {
             keys: (0..keys).map(|k| format!("k{k}")).collect(),
             metric_columns: (0..metrics).map(|m| format!("m{m}")).collect(),
             shard: None,
+            robot_files: Vec::new(),
         }
     }
 
@@ -565,7 +571,7 @@ mod tests {
                 swept,
                 metrics,
             };
-            let back = decode_row(&encode_row(&row), &h).unwrap();
+            let back = decode_row(&encode_row(&row, &h.identity), &h).unwrap();
             assert_eq!(back.run, row.run);
             assert_eq!(back.status, row.status);
             assert_eq!(back.error, row.error);
@@ -594,83 +600,6 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn a_torn_last_line_is_ignored_and_cut_off_on_resume() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("out.journal");
-        let h = header(1, 1);
-        let row = |run| RunRow {
-            run,
-            status: "ok",
-            error: String::new(),
-            swept: vec![Value::Float(0.1 * run as f64)],
-            metrics: vec![Some(run as f64)],
-        };
-        let j = Journal::create(&path, &h).unwrap();
-        j.append(&row(0)).unwrap();
-        j.append(&row(2)).unwrap();
-        drop(j);
-        let whole = std::fs::read(&path).unwrap();
-        let mut torn = whole.clone();
-        torn.extend_from_slice(&encode_row(&row(5)).as_bytes()[..17]);
-        std::fs::write(&path, &torn).unwrap();
-        let read = read_rows(&path).unwrap();
-        assert!(read.torn);
-        assert_eq!(read.rows, vec![row(0), row(2)]);
-        let (j, rows) = Journal::resume(&path, &h).unwrap();
-        assert_eq!(rows.len(), 2);
-        assert_eq!(
-            std::fs::read(&path).unwrap(),
-            whole,
-            "the torn tail is cut off"
-        );
-        j.append(&row(5)).unwrap();
-        let read = read_rows(&path).unwrap();
-        assert!(!read.torn);
-        assert_eq!(read.rows, vec![row(0), row(2), row(5)]);
-        // Another sweep's journal is refused, naming both identities.
-        let other = RowsHeader {
-            identity: "def".into(),
-            ..h.clone()
-        };
-        let e = Journal::resume(&path, &other).unwrap_err().to_string();
-        assert!(
-            e.contains("another sweep") && e.contains("abc") && e.contains("def"),
-            "{e}"
-        );
-        // A damaged middle line is an error naming the line.
-        let mut bad = std::fs::read_to_string(&path).unwrap();
-        bad = bad.replacen("\"status\":\"ok\"", "\"status\":\"fine\"", 1);
-        std::fs::write(&path, bad).unwrap();
-        let e = read_rows(&path).unwrap_err().to_string();
-        assert!(e.contains("line 2") && e.contains("fine"), "{e}");
-        j.remove().unwrap();
-        assert!(!path.exists());
-    }
-
-    #[test]
-    fn a_journal_cut_off_in_its_header_starts_anew() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("x.journal");
-        std::fs::write(&path, "{\"format\":\"spacearm-sw").unwrap();
-        let (_j, rows) = Journal::resume(&path, &header(0, 0)).unwrap();
-        assert!(rows.is_empty());
-        assert_eq!(read_rows(&path).unwrap().header, header(0, 0));
-    }
-
-    #[test]
-    fn journal_paths_sit_beside_the_output() {
-        assert_eq!(
-            Journal::path_for(Path::new("a/b/sweep")),
-            Some(PathBuf::from("a/b/sweep.journal"))
-        );
-        assert_eq!(
-            Journal::path_for(Path::new("sweep/")),
-            Some(PathBuf::from("sweep.journal"))
-        );
-        assert_eq!(Journal::path_for(Path::new("..")), None);
     }
 
     #[test]
@@ -717,41 +646,5 @@ mod tests {
             e.to_string(),
             "rows.jsonl was written for shard 2/4, not for the whole sweep"
         );
-    }
-
-    /// A one-key, one-metric row whose values are its run number.
-    fn numbered_row(run: usize) -> RunRow {
-        RunRow {
-            run,
-            status: "ok",
-            error: String::new(),
-            swept: vec![Value::Integer(run as i64)],
-            metrics: vec![Some(run as f64)],
-        }
-    }
-
-    #[test]
-    fn a_sharded_journal_makes_its_folders_and_resumes_only_with_its_own_runs() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("results/deep/sweep.journal");
-        let h = RowsHeader {
-            runs: 8,
-            shard: Some(Shard::new(1, 2).unwrap()),
-            ..header(1, 1)
-        };
-        // The folders it is in are made; a journal already there is not overwritten.
-        let j = Journal::create(&path, &h).unwrap();
-        assert_eq!(j.path(), path);
-        assert!(Journal::create(&path, &h).is_err());
-        j.append(&numbered_row(0)).unwrap();
-        j.append(&numbered_row(4)).unwrap();
-        drop(j);
-        let (j, rows) = Journal::resume(&path, &h).unwrap();
-        assert_eq!(rows, [0, 4].map(numbered_row));
-        // A run of another shard in it is damage, named.
-        j.append(&numbered_row(3)).unwrap();
-        drop(j);
-        let e = Journal::resume(&path, &h).unwrap_err().to_string();
-        assert!(e.contains("run 3 is not in shard 1/2"), "{e}");
     }
 }

@@ -111,6 +111,20 @@ pub enum MergeError {
         /// The others: (shard, its identity, its scenario).
         others: Vec<(String, String, String)>,
     },
+    /// The shards are of one sweep but a robot file changed between them.
+    #[error("the shards are not all of the same robot: {file} changed between them ({} read content {was}; {} read content {now}): run the shards again from one version of the file", reference.join(", "), others.join(", "))]
+    RobotFileChanged {
+        /// The robot file.
+        file: String,
+        /// Its content hash in most shards.
+        was: String,
+        /// The shards with that content.
+        reference: Vec<String>,
+        /// Its other content hash.
+        now: String,
+        /// The shards with that one.
+        others: Vec<String>,
+    },
     /// A part's rows do not have the sweep's shape.
     #[error("{source_name}: {message}")]
     Inconsistent {
@@ -314,6 +328,33 @@ pub fn merge_shards(shards: &[RowsFile]) -> Result<SweepResult, MergeError> {
         .find(|c| c.1 == best)
         .map_or(first.header.identity.as_str(), |c| c.0);
     if counts.len() > 1 {
+        let reference = shards
+            .iter()
+            .find(|f| f.header.identity == expected)
+            .unwrap_or(first);
+        for other in shards.iter().filter(|f| f.header.identity != expected) {
+            if let Some((file, was, now)) = reference.header.changed_robot_file(&other.header) {
+                let with = |hash: &str| -> Vec<String> {
+                    shards
+                        .iter()
+                        .filter(|f| {
+                            f.header
+                                .robot_files
+                                .iter()
+                                .any(|d| d.path == file && d.xxh3 == hash)
+                        })
+                        .map(name)
+                        .collect()
+                };
+                return Err(MergeError::RobotFileChanged {
+                    file: file.to_string(),
+                    was: was.to_string(),
+                    reference: with(was),
+                    now: now.to_string(),
+                    others: with(now),
+                });
+            }
+        }
         return Err(MergeError::OtherSweep {
             expected: expected.to_string(),
             reference: shards
@@ -398,6 +439,7 @@ mod tests {
             keys: vec!["k".into()],
             metric_columns: vec!["m".into()],
             shard: None,
+            robot_files: Vec::new(),
         }
     }
 

@@ -424,6 +424,7 @@ fn a_shard_is_written_whole_read_back_in_run_order_and_refused_when_damaged() {
         keys: vec!["k".into()],
         metric_columns: vec!["m".into()],
         shard,
+        robot_files: Vec::new(),
     };
     let h = header(Some(Shard::new(2, 3).unwrap()));
     let dir = tempfile::tempdir().unwrap();
