@@ -132,10 +132,82 @@ impl InputError {
     }
 
     /// Text that is not a valid file of its kind (TOML syntax, an unknown key, a wrong type); the
-    /// message shows the line when the text had one.
+    /// message shows the line when the text had one, cut to a window around the error's column
+    /// when it is long ([`compact_excerpt`]).
     pub fn syntax(e: &toml::de::Error) -> Self {
-        Self::new(e.to_string())
+        let text = e.to_string();
+        // The TOML reader refuses a dotted key of 80 or more parts with these words alone.
+        if e.span().is_none() && text.trim() == "recursion limit" {
+            return Self::new(
+                "TOML parse error: a key or value nested 80 or more levels deep (the limit of \
+                 the TOML reader)",
+            );
+        }
+        Self::new(compact_excerpt(&text))
     }
+}
+
+/// The widest source excerpt a syntax error shows, in characters.
+const EXCERPT: usize = 120;
+
+/// A TOML error's text with every long line made short: the quoted source line (`47 | text`)
+/// cut to [`EXCERPT`] characters around the caret of the line after it (the caret moved to
+/// match), any other line (a message quoting a long value) shortened as values are
+/// ([`shorten`]). A megabyte-long line gives a message of a few hundred bytes.
+fn compact_excerpt(message: &str) -> String {
+    let lines: Vec<&str> = message.lines().collect();
+    if lines.iter().all(|l| l.chars().count() <= 2 * EXCERPT) {
+        return message.to_string();
+    }
+    let mut out: Vec<String> = Vec::with_capacity(lines.len());
+    let mut i = 0;
+    while i < lines.len() {
+        let line = lines[i];
+        let caret = lines.get(i + 1).filter(|l| l.trim_start().starts_with('|'));
+        let source = line.split_once(" | ").filter(|(gutter, _)| {
+            !gutter.trim().is_empty() && gutter.trim().chars().all(|c| c.is_ascii_digit())
+        });
+        match (source, caret) {
+            (Some((gutter, text)), Some(caret)) if line.chars().count() > 2 * EXCERPT => {
+                let skip = gutter.chars().count() + 3;
+                let column = caret
+                    .chars()
+                    .position(|c| c == '^')
+                    .map_or(0, |p| p.saturating_sub(skip));
+                let start = column.saturating_sub(EXCERPT / 2);
+                let window: String = text.chars().skip(start).take(EXCERPT).collect();
+                let total = text.chars().count();
+                let (before, after) = (
+                    if start > 0 { "…" } else { "" },
+                    if start + EXCERPT < total { "…" } else { "" },
+                );
+                out.push(format!(
+                    "{gutter} | {before}{window}{after} ({total} characters)"
+                ));
+                let marks = caret
+                    .chars()
+                    .skip(skip + column)
+                    .take_while(|&c| c == '^')
+                    .count();
+                out.push(format!(
+                    "{} | {}{}",
+                    " ".repeat(gutter.chars().count()),
+                    " ".repeat(column - start + before.chars().count()),
+                    "^".repeat(marks.clamp(1, EXCERPT))
+                ));
+                i += 2;
+            }
+            _ => {
+                out.push(if line.chars().count() > 2 * EXCERPT {
+                    shorten(line)
+                } else {
+                    line.to_string()
+                });
+                i += 1;
+            }
+        }
+    }
+    out.join("\n")
 }
 
 impl fmt::Display for InputError {
@@ -157,6 +229,39 @@ impl std::error::Error for InputError {}
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_syntax_error_in_a_long_line_quotes_a_window_of_it() {
+        // An unclosed inline table 50,000 levels deep on one line, and a long string value.
+        let deep = format!("x = {}1", "{ a = ".repeat(50_000));
+        let long = format!("name = 1\ny = \"{}", "z".repeat(1_000_000));
+        for text in [deep.as_str(), long.as_str()] {
+            let e = toml::from_str::<toml::Table>(text).unwrap_err();
+            let message = InputError::syntax(&e).to_string();
+            assert!(message.len() < 1000, "{} bytes: {message}", message.len());
+            assert!(
+                message.starts_with("TOML parse error at line "),
+                "{message}"
+            );
+            assert!(message.contains(" characters)"), "{message}");
+            // The caret still points into the window: at a character of the quoted line.
+            let lines: Vec<&str> = message.lines().collect();
+            let at = lines.iter().position(|l| l.contains('^')).unwrap();
+            let caret = lines[at].find('^').unwrap();
+            assert!(lines[at - 1].len() > caret, "{message}");
+        }
+        // A dotted key too deep for the TOML reader, which says only "recursion limit".
+        let e =
+            toml::from_str::<toml::Table>(&format!("{} = 1", vec!["d"; 81].join("."))).unwrap_err();
+        assert_eq!(
+            InputError::syntax(&e).to_string(),
+            "TOML parse error: a key or value nested 80 or more levels deep (the limit of the \
+             TOML reader)"
+        );
+        // A short line is left as the parser wrote it.
+        let e = toml::from_str::<toml::Table>("x = [1").unwrap_err();
+        assert_eq!(InputError::syntax(&e).to_string(), e.to_string());
+    }
 
     #[test]
     fn context_goes_in_front_of_the_message() {
