@@ -160,12 +160,24 @@ pub struct SweepArgs {
     pub shard: Option<Shard>,
     /// Refuse, before running anything, a sweep of more runs than this (a grid's product of
     /// its parameters' values, or a Monte Carlo sweep's `runs`); raise it to run bigger sweeps.
-    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_RUNS)]
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_RUNS, value_parser = parse_max_runs)]
     pub max_runs: usize,
 }
 
 /// The default of `spacearm sweep --max-runs`.
 pub const DEFAULT_MAX_RUNS: usize = 100_000;
+
+/// `--max-runs`: a whole number of runs, 1 or more (0 would refuse every sweep).
+fn parse_max_runs(text: &str) -> Result<usize, String> {
+    let expected = format!(
+        "expected a whole number of runs, 1 or more (the default is {DEFAULT_MAX_RUNS}; a \
+         sweep of more runs than it is refused before it starts)"
+    );
+    match text.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!("`{text}`: {expected}")),
+    }
+}
 
 fn parse_shard(text: &str) -> Result<Shard, String> {
     text.parse()

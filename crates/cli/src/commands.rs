@@ -11,7 +11,9 @@ use spacearm_sim::presets;
 use spacearm_sim::run::{ScenarioOutcome, run_scenario};
 use spacearm_sim::values::shorten;
 
-use crate::args::{ReproduceArgs, RobotArgs, RunArgs, ShowArgs, SweepArgs, SweepMergeArgs};
+use crate::args::{
+    Command, ReproduceArgs, RobotArgs, RunArgs, ShowArgs, SweepArgs, SweepMergeArgs,
+};
 use crate::error::{EXIT_FAILURE, InputError};
 use crate::show::commented_toml;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -39,6 +41,34 @@ fn check_out(out: &Path, inputs: &[&Path]) -> Result<()> {
 fn scenario_file(source: &str) -> Option<&Path> {
     let path = Path::new(source);
     (presets::preset(source).is_none() && path.exists()).then_some(path)
+}
+
+/// What the Ctrl-C / SIGTERM handler says of `command`, which it stops: a command that writes
+/// `--out` leaves it as it was (the results being staged are removed), a sweep keeps its
+/// finished runs in its journal, and a command that writes no file says so.
+pub fn interrupted_message(command: &Command) -> String {
+    let out = |out: &Path| {
+        format!(
+            "interrupted; nothing was written to --out {}",
+            out.display()
+        )
+    };
+    match command {
+        Command::Run(args) => out(&args.out),
+        Command::SweepMerge(args) => out(&args.out),
+        Command::Reproduce(args) => out(&args.out),
+        Command::Sweep(args) => match Journal::path_for(&args.out) {
+            Some(journal) => format!(
+                "{}; the runs finished so far are kept in {} (rerun with --resume to finish)",
+                out(&args.out),
+                journal.display()
+            ),
+            None => out(&args.out),
+        },
+        Command::Presets | Command::Show(_) | Command::Check(_) | Command::Robot(_) => {
+            "interrupted (this command writes no file)".into()
+        }
+    }
 }
 
 /// `spacearm presets`.
@@ -347,14 +377,23 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
 /// Refuses a sweep of more than `max_runs` runs before anything is planned, naming the keys and
 /// their sizes (a grid) or `runs` (Monte Carlo), the total and the limit.
 fn check_runs(spec: &SweepSpec, max_runs: usize) -> Result<(), InputError> {
-    let raise = format!(
-        "the limit is --max-runs = {max_runs}; raise it (e.g. --max-runs {}) to run it anyway",
-        max_runs.saturating_mul(10)
-    );
+    // The advice names the sweep's own size, which is always above the limit (and so at
+    // least 1, a value --max-runs takes).
+    let raise = |needed: Option<usize>| match needed {
+        Some(n) => format!(
+            "the limit is --max-runs = {max_runs}; give --max-runs {n} (or more) to run it anyway"
+        ),
+        None => format!(
+            "the limit is --max-runs = {max_runs}, and no --max-runs (a whole number of runs, 1 \
+             or more, up to {}) admits a sweep this large",
+            usize::MAX
+        ),
+    };
     match spec.mode {
         SweepMode::MonteCarlo => match spec.runs {
             Some(runs) if runs > max_runs => Err(InputError::new(format!(
-                "runs = {runs}: a Monte Carlo sweep of more than {max_runs} runs; {raise}"
+                "runs = {runs}: a Monte Carlo sweep of more than {max_runs} runs; {}",
+                raise(Some(runs))
             ))),
             _ => Ok(()),
         },
@@ -382,9 +421,10 @@ fn check_runs(spec: &SweepSpec, max_runs: usize) -> Result<(), InputError> {
                 .take(8)
                 .map(|(k, n)| format!("parameters `{}`: {n} values", shorten(k)))
                 .collect();
+            let advice = raise(total);
             let total = total.map_or_else(|| "more than 2^64".to_string(), |t| t.to_string());
             Err(InputError::new(format!(
-                "the grid has {total} runs ({}{}), more than {max_runs}; {raise}",
+                "the grid has {total} runs ({}{}), more than {max_runs}; {advice}",
                 sizes.join(" × "),
                 if axes.len() > 8 { " × …" } else { "" }
             )))

@@ -13,9 +13,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     // Ctrl-C or SIGTERM: remove the staging folders of results being written (an earlier result
     // in --out stays as it was; a sweep's journal stays for --resume), then exit.
-    let _ = ctrlc::set_handler(|| {
+    let interrupted = commands::interrupted_message(&cli.command);
+    let _ = ctrlc::set_handler(move || {
         spacearm_sim::output::remove_staging();
-        eprintln!("spacearm: interrupted; nothing was written to --out");
+        eprintln!("spacearm: {interrupted}");
         std::process::exit(EXIT_INTERRUPTED);
     });
     let mut stdout = std::io::stdout().lock();

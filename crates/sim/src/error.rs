@@ -131,6 +131,24 @@ impl InputError {
         )
     }
 
+    /// The error for a robot whose coordinate 0 is `first` (`None`: the base, as the messages
+    /// say): "base first" and "0 is the base" in it say what coordinate 0 is instead.
+    pub fn numbered_from(mut self, first: Option<&str>) -> Self {
+        let Some(first) = first else {
+            return self;
+        };
+        let renumber = |text: &mut String| {
+            *text = text
+                .replace("0 is the base", &format!("0 is {first}"))
+                .replace("base first", &format!("coordinate 0 is {first}"));
+        };
+        match &mut self.problem {
+            Problem::Rule { expected, .. } => renumber(expected),
+            Problem::Message(message) => renumber(message),
+        }
+        self
+    }
+
     /// Text that is not a valid file of its kind (TOML syntax, an unknown key, a wrong type); the
     /// message shows the line when the text had one, cut to a window around the error's column
     /// when it is long ([`compact_excerpt`]).

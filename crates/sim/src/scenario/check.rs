@@ -232,6 +232,13 @@ pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InputError
         return Err(InputError::invalid("name", "\"\"", "a non-empty name"));
     }
     let robot = s.robot.resolve()?;
+    // The rules that number coordinates are written for the planar chain, whose coordinate 0 is
+    // the base; their messages say what coordinate 0 is for this robot.
+    let first = robot.first_coordinate();
+    check_for_robot(s, robot).map_err(|e| e.numbered_from(first.as_deref()))
+}
+
+fn check_for_robot(s: &Scenario, robot: CheckedRobot) -> Result<CheckedScenario, InputError> {
     let n = robot.n();
     let nominal = s.nominal.resolve(&robot)?;
     let disturbance = DisturbanceModel::compile(&s.disturbance, n, "disturbance")?;

@@ -335,6 +335,19 @@ impl CheckedRobot {
         }
     }
 
+    /// What coordinate 0 is, for messages that number coordinates, when it is not the base
+    /// (as for the planar chain, `None`): a free-floating spatial robot's first joint, or an
+    /// attitude-controlled one's first attitude coordinate.
+    pub fn first_coordinate(&self) -> Option<String> {
+        let spatial = self.spatial()?;
+        let names = spatial.coordinate_names();
+        let first = names.first()?;
+        Some(match spatial.base() {
+            BaseMode::AttitudeControlled => format!("{first}, the base's attitude"),
+            BaseMode::FreeFloating => format!("joint `{first}`"),
+        })
+    }
+
     /// Number of bodies, base included.
     pub fn bodies(&self) -> usize {
         match self {
