@@ -1,12 +1,12 @@
 //! The subcommands, each a thin layer over library calls.
 
 use std::io::{IsTerminal, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use spacearm_sim::metrics::Metric;
-use spacearm_sim::output::{check_target, write_results_with};
+use spacearm_sim::output::{check_target, target_path, write_results_with};
 use spacearm_sim::presets;
 use spacearm_sim::run::{ScenarioOutcome, run_scenario};
 use spacearm_sim::values::shorten;
@@ -32,9 +32,13 @@ use std::collections::HashSet;
 /// [`spacearm_sim::output::check_target`]): a refusal is bad input (exit 2) and names the path.
 /// `inputs` are the files the command reads (a scenario or sweep file), which `--out` may not
 /// contain.
-fn check_out(out: &Path, inputs: &[&Path]) -> Result<()> {
-    check_target(out, inputs).map_err(|e| InputError::new(format!("--out: {e}")))?;
-    Ok(())
+/// Returns `--out` spelt as the folder it names ([`target_path`]: `out/.` is `out`), which the
+/// command writes and names in its messages.
+fn check_out(out: &Path, inputs: &[&Path]) -> Result<PathBuf> {
+    let named = |e| InputError::new(format!("--out: {e}"));
+    let folder = target_path(out).map_err(named)?;
+    check_target(&folder, inputs).map_err(named)?;
+    Ok(folder)
 }
 
 /// The scenario file a `run` reads (none for a preset).
@@ -214,7 +218,7 @@ fn print_summary(outcome: &ScenarioOutcome, out: &mut impl Write) -> Result<()> 
 pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
     let scenario = load(&args.scenario.scenario, &args.scenario.overrides)?;
     let inputs: Vec<&Path> = scenario_file(&args.scenario.scenario).into_iter().collect();
-    check_out(&args.out, &inputs)?;
+    let out_dir = check_out(&args.out, &inputs)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
@@ -237,7 +241,7 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
         (false, false) => &[ImageFormat::Svg],
         (false, true) => &[ImageFormat::Svg, ImageFormat::Png],
     };
-    write_results_with(&outcome, &args.out, |dir| {
+    write_results_with(&outcome, &out_dir, |dir| {
         let plots = dir.join("plots");
         if !formats.is_empty() {
             spacearm_sim::output::create_folder(&plots)?;
@@ -246,8 +250,7 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
             write_figures(&outcome, &plots, format).map_err(|e| format!("{e:#}"))?;
         }
         Ok(())
-    })
-    .with_context(|| format!("writing results to {}", args.out.display()))?;
+    })?;
     let stopped = outcome.runs.iter().filter(|r| r.stop.is_some()).count();
     if !args.quiet {
         print_summary(&outcome, out)?;
@@ -255,7 +258,7 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
             out,
             "simulated in {:.2} s; results in {}/ (summary.csv, <label>/timeseries.csv|.parquet, metrics.json{})",
             simulated.as_secs_f64(),
-            args.out.display(),
+            out_dir.display(),
             if formats.is_empty() { "" } else { ", plots/" }
         )?;
     }
@@ -287,11 +290,11 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
             other => other,
         })
         .map_err(sweep_error)?;
-    check_out(&args.out, &[&args.file])?;
-    let journal_path = Journal::path_for(&args.out).ok_or_else(|| {
+    let out_dir = check_out(&args.out, &[&args.file])?;
+    let journal_path = Journal::path_for(&out_dir).ok_or_else(|| {
         InputError::new(format!(
             "--out {}: expected a folder name (the journal goes beside it)",
-            args.out.display()
+            out_dir.display()
         ))
     })?;
     if args.fresh && journal_path.exists() {
@@ -314,7 +317,7 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
                 "{}: the journal beside {} {held}: rerun with --resume to finish that sweep, \
                  or with --fresh to discard the journal and start over",
                 journal_path.display(),
-                args.out.display()
+                out_dir.display()
             ))
             .into());
         }
@@ -357,13 +360,13 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
     rows.extend(new_rows);
     rows.sort_by_key(|r| r.run);
     let what = match args.shard {
-        None => write_tables(&sweep.result(rows.clone()), &args.out, args.no_plots)?,
+        None => write_tables(&sweep.result(rows.clone()), &out_dir, args.no_plots)?,
         Some(shard) => {
-            write_shard(&args.out, &header, &rows)
-                .with_context(|| format!("writing the shard to {}", args.out.display()))?;
+            write_shard(&out_dir, &header, &rows)
+                .with_context(|| format!("writing the shard to {}", out_dir.display()))?;
             format!(
                 "shard {shard}: rows in {}/{SHARD_FILE}, for `spacearm sweep-merge`",
-                args.out.display()
+                out_dir.display()
             )
         }
     };
@@ -442,13 +445,13 @@ pub fn sweep_merge(args: &SweepMergeArgs, out: &mut impl Write) -> Result<u8> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| InputError::new(format!("reading the shards: {e}")))?;
     let inputs: Vec<&Path> = args.shards.iter().map(|p| p.as_path()).collect();
-    check_out(&args.out, &inputs)?;
+    let out_dir = check_out(&args.out, &inputs)?;
     let result =
         merge_shards(&shards).map_err(|e| InputError::new(format!("nothing written: {e}")))?;
     let what = format!(
         "merged {} shard(s); {}",
         shards.len(),
-        write_tables(&result, &args.out, args.no_plots)?
+        write_tables(&result, &out_dir, args.no_plots)?
     );
     finish_sweep(&result.rows, 0, start, &what, args.quiet, out)
 }
@@ -537,7 +540,7 @@ fn journal_error(e: RecordError) -> anyhow::Error {
 
 /// `spacearm reproduce`.
 pub fn reproduce(args: &ReproduceArgs, out: &mut impl Write) -> Result<u8> {
-    check_out(&args.out, &[])?;
+    let out_dir = check_out(&args.out, &[])?;
     let options = spacearm_report::Options {
         duration: args.duration,
         jobs: args.jobs,
@@ -546,7 +549,7 @@ pub fn reproduce(args: &ReproduceArgs, out: &mut impl Write) -> Result<u8> {
         quiet: args.quiet,
         record_every: args.record_every,
     };
-    let report = spacearm_report::reproduce(&args.out, &options, out)?;
+    let report = spacearm_report::reproduce(&out_dir, &options, out)?;
     if !report.stopped.is_empty() {
         eprintln!(
             "spacearm: run(s) stopped early: {}",

@@ -83,7 +83,7 @@ fn finish(out: BufWriter<File>, path: &Path) -> Result<(), OutputError> {
     let file = out.into_inner().map_err(|e| OutputError::Io {
         action: "writing",
         path: path.to_path_buf(),
-        source: e.into_error(),
+        error: e.into_error(),
     })?;
     file.sync_all().map_err(io("syncing", path))
 }

@@ -20,11 +20,19 @@ pub const MANIFEST: &str = "spacearm-manifest.txt";
 /// earlier result of this kind (`summary.csv`, `runs.csv`, …); it is used only to explain a
 /// refusal of a folder written by a spacearm that wrote no manifest. On any error, or on a signal
 /// handled with [`remove_staging`], the staging directory is removed and `dir` is left as it was.
+///
+/// `dir` is first spelt as its folder ([`target_path`]: `out/.` and `out/` are `out`). What was
+/// computed is never lost to a failing write: if the checks or the move into place fail once
+/// `fill` has run (a folder made read-only, a file put in the way, a user's file added to
+/// `dir`), the finished folder is kept beside `dir` as `<name>.kept-*`, and if it cannot be made
+/// or filled there (the parent folder became read-only, the disk is full), it is filled again in
+/// the system's temporary folder; the error is then [`OutputError::Kept`], which names the
+/// folder. An interrupt ([`remove_staging`]) keeps nothing.
 pub fn write_dir_atomically(
     dir: &Path, marker: &str,
-    fill: impl FnOnce(&Path) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
+    mut fill: impl FnMut(&Path) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
 ) -> Result<(), OutputError> {
-    check_target_with(dir, &[], marker)?;
+    let dir = &target_path(dir)?;
     let parent = match dir.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
@@ -33,13 +41,90 @@ pub fn write_dir_atomically(
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "results".into());
-    let staged = StagingFolder::create(&parent, &base)?;
-    fill(staged.path()).map_err(|e| match e.downcast::<OutputError>() {
-        Ok(e) => *e,
-        Err(e) => OutputError::Extra(e.to_string()),
-    })?;
-    write_manifest(staged.path())?;
+    let mut fill_in = |folder: &Path| -> Result<(), OutputError> {
+        fill(folder).map_err(|e| match e.downcast::<OutputError>() {
+            Ok(e) => *e,
+            Err(e) => OutputError::Extra(e.to_string()),
+        })?;
+        write_manifest(folder)
+    };
+    // Checked before anything is written (a refusal here keeps nothing: the caller checked the
+    // same before computing, so the target changed meanwhile; the results are still kept).
+    let checked = check_target_with(dir, &[], marker);
+    let staged = match checked.and_then(|()| StagingFolder::create(&parent, &base)) {
+        Ok(staged) => staged,
+        Err(e) => return keep_elsewhere(dir, &base, e, &mut fill_in),
+    };
+    if let Err(e) = fill_in(staged.path()) {
+        drop(staged);
+        return keep_elsewhere(dir, &base, e, &mut fill_in);
+    }
     staged.move_to(dir, &parent, &base)
+}
+
+/// After `error` kept the results from `dir`: fills a fresh folder in the system's temporary
+/// folder with `fill_in` and returns [`OutputError::Kept`] naming it (or `error` itself if that
+/// fails too, or if the process is being interrupted).
+fn keep_elsewhere(
+    dir: &Path, base: &str, error: OutputError,
+    fill_in: &mut dyn FnMut(&Path) -> Result<(), OutputError>,
+) -> Result<(), OutputError> {
+    if staging().closed || matches!(error, OutputError::NotAScenario { .. }) {
+        return Err(error);
+    }
+    // The folder's name, cut short: the name itself may be what could not be made.
+    let short: String = base.chars().take(40).collect();
+    let Ok(folder) = tempfile::Builder::new()
+        .prefix(&format!("spacearm-{short}.kept-"))
+        .tempdir_in(std::env::temp_dir())
+    else {
+        return Err(error);
+    };
+    match fill_in(folder.path()) {
+        Ok(()) => Err(OutputError::Kept {
+            dir: dir.to_path_buf(),
+            kept: folder.keep(),
+            error: Box::new(error),
+        }),
+        Err(_) => Err(error),
+    }
+}
+
+/// `dir` spelt as the folder it names, for a result folder: trailing `.` components (and a
+/// trailing `/`) dropped, so that `out/.` and `out/` are `out`; a path ending in `..` is the
+/// folder it names, resolved as [`resolve`] does (links in its existing part followed), so
+/// `out/sub/..` is `out` made absolute. A path that names no folder of its own (empty, `.`, `/`)
+/// is refused ([`OutputError::Unsafe`]) before anything is computed.
+pub fn target_path(dir: &Path) -> Result<PathBuf, OutputError> {
+    let mut components: Vec<Component> = dir.components().collect();
+    while components.last() == Some(&Component::CurDir) && components.len() > 1 {
+        components.pop();
+    }
+    let resolved = resolve(dir);
+    if components.last() == Some(&Component::ParentDir) {
+        if resolved.file_name().is_some() {
+            return Ok(resolved);
+        }
+        components = resolved.components().collect();
+    }
+    match components.last() {
+        Some(Component::Normal(_)) => Ok(components.iter().collect()),
+        last => Err(OutputError::Unsafe {
+            action: if fs::symlink_metadata(dir).is_ok() {
+                "replace"
+            } else {
+                "create"
+            },
+            dir: dir.to_path_buf(),
+            reason: match last {
+                Some(Component::CurDir) => "it is the current directory; results replace their \
+                    folder as a whole, so give a new folder, e.g. --out results"
+                    .into(),
+                None => "the path is empty".into(),
+                _ => "it is the root of the file system, not a folder of its own".into(),
+            },
+        }),
+    }
 }
 
 /// Creates folder `path` and its missing parents, like [`fs::create_dir_all`], for a writer
@@ -61,6 +146,7 @@ pub fn check_target(dir: &Path, inputs: &[&Path]) -> Result<(), OutputError> {
 }
 
 fn check_target_with(dir: &Path, inputs: &[&Path], marker: &str) -> Result<(), OutputError> {
+    let dir = &target_path(dir)?;
     let action = if fs::symlink_metadata(dir).is_ok() {
         "replace"
     } else {
@@ -340,11 +426,21 @@ impl StagingFolder {
             let _ = tmp.keep();
         }
         let result = replace_dir(&self.path, dir, parent, base);
-        if result.is_err() {
-            let _ = fs::remove_dir_all(&self.path);
-        }
         staging.folders.retain(|s| *s != self.path);
-        result
+        result.map_err(|error| {
+            // The finished folder stays: beside `dir` under a name of its own, or where it is.
+            let kept = tempfile::Builder::new()
+                .prefix(&format!("{base}.kept-"))
+                .tempdir_in(parent)
+                .map(tempfile::TempDir::keep)
+                .and_then(|k| fs::rename(&self.path, &k).map(|()| k))
+                .unwrap_or_else(|_| self.path.clone());
+            OutputError::Kept {
+                dir: dir.to_path_buf(),
+                kept,
+                error: Box::new(error),
+            }
+        })
     }
 }
 
@@ -401,7 +497,7 @@ fn replace_dir(staged: &Path, dir: &Path, parent: &Path, base: &str) -> Result<(
                     OutputError::Io {
                         action: "moving the new results to",
                         path: dir.to_path_buf(),
-                        source,
+                        error: source,
                     }
                 })
             });

@@ -37,7 +37,9 @@ mod files;
 mod folder;
 
 pub use files::{summary_columns, write_csv, write_record_batch};
-pub use folder::{MANIFEST, check_target, create_folder, remove_staging, write_dir_atomically};
+pub use folder::{
+    MANIFEST, check_target, create_folder, remove_staging, target_path, write_dir_atomically,
+};
 
 use crate::run::ScenarioOutcome;
 use std::path::{Path, PathBuf};
@@ -82,15 +84,16 @@ pub fn folder_name(label: &str) -> String {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum OutputError {
-    /// A file-system operation failed.
-    #[error("{action} {}: {source}", path.display())]
+    /// A file-system operation failed. (The OS error is part of the message, not a separate
+    /// source: an error chain prints it once.)
+    #[error("{action} {}: {error}", path.display())]
     Io {
         /// What was being done.
         action: &'static str,
         /// On which path.
         path: PathBuf,
         /// The error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The Parquet writer failed.
     #[error("writing {}: {source}", path.display())]
@@ -137,13 +140,23 @@ pub enum OutputError {
     /// A writer of extra files (plots, reports) failed.
     #[error("{0}")]
     Extra(String),
+    /// The results could not be put in place, but were kept whole elsewhere.
+    #[error("the finished results were kept in {} because they could not be written to {}: {error}", kept.display(), dir.display())]
+    Kept {
+        /// Where they should have gone.
+        dir: PathBuf,
+        /// Where they are.
+        kept: PathBuf,
+        /// Why they are not in `dir`.
+        error: Box<OutputError>,
+    },
 }
 
 fn io<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> OutputError + 'a {
-    move |source| OutputError::Io {
+    move |error| OutputError::Io {
         action,
         path: path.to_path_buf(),
-        source,
+        error,
     }
 }
 
@@ -156,7 +169,7 @@ pub fn write_results(outcome: &ScenarioOutcome, dir: impl AsRef<Path>) -> Result
 /// before it is moved into place; if `extra` fails, nothing is moved.
 pub fn write_results_with(
     outcome: &ScenarioOutcome, dir: impl AsRef<Path>,
-    extra: impl FnOnce(&Path) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
+    mut extra: impl FnMut(&Path) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
 ) -> Result<(), OutputError> {
     // The record of the run comes first: results whose scenario.toml would not run them again
     // (empty text reads as the default scenario) are not written.

@@ -271,7 +271,7 @@ pub fn write_sweep(result: &SweepResult, out: &Path) -> Result<PathBuf> {
 /// it is moved into place; if `extra` fails, nothing is moved.
 pub fn write_sweep_with(
     result: &SweepResult, out: &Path,
-    extra: impl FnOnce(&Path) -> std::result::Result<(), Box<dyn std::error::Error + Send + Sync>>,
+    mut extra: impl FnMut(&Path) -> std::result::Result<(), Box<dyn std::error::Error + Send + Sync>>,
 ) -> Result<PathBuf> {
     crate::output::write_dir_atomically(out, "runs.csv", |dir| {
         write_runs_csv(result, &dir.join("runs.csv"))?;

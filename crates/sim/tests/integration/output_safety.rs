@@ -251,15 +251,22 @@ fn a_failing_fill_leaves_the_previous_folder_and_no_staging() {
         .map(|e| e.unwrap().file_name())
         .collect();
     assert_eq!(names, ["out"]);
-    // A refused target is not touched at all.
+    // A refused target is not touched at all; what was computed is kept elsewhere, and the
+    // error says where and why.
     let mine = tmp.path().join("mine");
     fs::create_dir(&mine).unwrap();
     fs::write(mine.join("thesis.tex"), "precious").unwrap();
-    let err =
-        write_dir_atomically(&mine, "runs.csv", |_| panic!("must not be called")).unwrap_err();
+    let err = write_dir_atomically(&mine, "runs.csv", |staged| {
+        fs::write(staged.join("runs.csv"), "computed")?;
+        Ok(())
+    })
+    .unwrap_err();
+    let OutputError::Kept { kept, error, .. } = &err else {
+        panic!("{err:?}")
+    };
     assert!(
         matches!(
-            err,
+            **error,
             OutputError::Unsafe {
                 action: "replace",
                 ..
@@ -268,7 +275,13 @@ fn a_failing_fill_leaves_the_previous_folder_and_no_staging() {
         "{err:?}"
     );
     assert_eq!(
+        fs::read_to_string(kept.join("runs.csv")).unwrap(),
+        "computed"
+    );
+    fs::remove_dir_all(kept).unwrap();
+    assert_eq!(
         fs::read_to_string(mine.join("thesis.tex")).unwrap(),
         "precious"
     );
+    assert_eq!(fs::read_dir(&mine).unwrap().count(), 1);
 }
