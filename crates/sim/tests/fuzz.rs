@@ -332,12 +332,12 @@ enum Mutation {
 fn mutation() -> impl Strategy<Value = Mutation> {
     let at = any::<usize>();
     prop_oneof![
-        8 => (at.clone(), hostile(2)).prop_map(|(at, value)| Mutation::Set { at, value }),
-        2 => at.clone().prop_map(|at| Mutation::Remove { at }),
-        2 => (at.clone(), prop::sample::select(NAMES), hostile(1)).prop_map(|(at, n, value)| {
+        8 => (at, hostile(2)).prop_map(|(at, value)| Mutation::Set { at, value }),
+        2 => at.prop_map(|at| Mutation::Remove { at }),
+        2 => (at, prop::sample::select(NAMES), hostile(1)).prop_map(|(at, n, value)| {
             Mutation::Unknown { at, name: n.to_string(), value }
         }),
-        4 => (0..PRESETS.len(), at.clone(), prop::option::weighted(0.5, hostile(1)))
+        4 => (0..PRESETS.len(), at, prop::option::weighted(0.5, hostile(1)))
             .prop_map(|(preset, at, value)| Mutation::Foreign { preset, at, value }),
         2 => (at, prop_oneof![3 => 0usize..10, 1 => 10usize..5_000])
             .prop_map(|(at, n)| Mutation::Repeat { at, n }),
@@ -529,7 +529,7 @@ fn check(text: &str) -> Result<String, TestCaseError> {
                 message.len() <= 4000,
                 "a long message, {} bytes: {}…",
                 message.len(),
-                &message[..message.floor_char_boundary(600)]
+                message.chars().take(600).collect::<String>()
             );
             prop_assert!(
                 TOP_KEYS.iter().any(|k| message.contains(k)),
