@@ -170,8 +170,8 @@ const EXCERPT: usize = 120;
 
 /// A TOML error's text with every long line made short: the quoted source line (`47 | text`)
 /// cut to [`EXCERPT`] characters around the caret of the line after it (the caret moved to
-/// match), any other line (a message quoting a long value) shortened as values are
-/// ([`shorten`]). A megabyte-long line gives a message of a few hundred bytes.
+/// match), any other line of more than eight times that (a message quoting a long value)
+/// shortened as values are ([`shorten`]). A megabyte-long line gives a message of a few hundred bytes.
 fn compact_excerpt(message: &str) -> String {
     let lines: Vec<&str> = message.lines().collect();
     if lines.iter().all(|l| l.chars().count() <= 2 * EXCERPT) {
@@ -216,7 +216,9 @@ fn compact_excerpt(message: &str) -> String {
                 i += 2;
             }
             _ => {
-                out.push(if line.chars().count() > 2 * EXCERPT {
+                // A message line (its list of expected keys kept whole) is cut only when it
+                // quotes a long value.
+                out.push(if line.chars().count() > 8 * EXCERPT {
                     shorten(line)
                 } else {
                     line.to_string()
