@@ -5,9 +5,10 @@
 mod common;
 
 use clap::Parser;
-use common::{spacearm, stderr};
+use common::spacearm;
 use spacearm_cli::args::Cli;
 use spacearm_cli::commands::interrupted_message;
+use spacearm_test_support::cli::stderr;
 
 /// `spacearm check ARGS`: asserts exit status 2 and returns stderr.
 fn refused(args: &[&str]) -> String {

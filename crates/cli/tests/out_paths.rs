@@ -5,7 +5,8 @@
 
 mod common;
 
-use common::{spacearm, stderr};
+use common::spacearm;
+use spacearm_test_support::cli::stderr;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Command, Stdio};

@@ -6,7 +6,8 @@
 
 mod common;
 
-use common::{spacearm, stderr, stdout};
+use common::spacearm;
+use spacearm_test_support::cli::{stderr, stdout};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
