@@ -60,6 +60,7 @@ use spacearm_sim::scenario::CheckedScenario;
 use toml::Value;
 
 use spacearm_sim::InputError;
+use spacearm_sim::metrics::default_window;
 use spacearm_sim::overrides::{Override, apply_all};
 use spacearm_sim::source::{check_tree, scenario_tree};
 
@@ -71,7 +72,7 @@ pub use write::write;
 /// Options of `spacearm reproduce`.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
-    /// Override every case's duration (s); the metric window follows (see [`window_for`]).
+    /// Override every case's duration (s); the metric window follows (see [`default_window`]).
     pub duration: Option<f64>,
     /// Worker threads (all cores if `None`).
     pub jobs: Option<usize>,
@@ -92,18 +93,12 @@ pub struct Options {
 /// writes the presets' own 1 ms, as `spacearm run` does).
 pub const RECORD_EVERY: u64 = 200;
 
-/// The steady-state window for a run of `duration` seconds: `[min(5, T/4), T]`, which is
-/// docs/SPEC.md's default `[5 s, T]` at the paper's T = 20 s and keeps three quarters of a shortened run.
-pub fn window_for(duration: f64) -> [f64; 2] {
-    [(duration / 4.0).min(5.0), duration]
-}
-
 /// The `--set` overrides that `--duration` stands for.
 pub fn duration_overrides(duration: Option<f64>) -> Vec<Override> {
     let Some(t) = duration else {
         return Vec::new();
     };
-    let [a, b] = window_for(t);
+    let [a, b] = default_window(t);
     vec![
         Override {
             key: "sim.duration".into(),
@@ -129,7 +124,7 @@ pub fn run_command(name: &str, duration: Option<f64>) -> String {
         ));
     }
     if let Some(t) = duration {
-        let [a, b] = window_for(t);
+        let [a, b] = default_window(t);
         cmd.push_str(&format!(
             " --set sim.duration={t} --set metrics.window=[{a},{b}]"
         ));

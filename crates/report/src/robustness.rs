@@ -13,8 +13,8 @@ use spacearm_sim::sweep::{Sweep, SweepResult, SweepSpec, metric_column, percenti
 
 use crate::compare::{Outcomes, TextTable};
 use crate::sweep_figures::{SweepFigure, sweep_figures};
-use crate::window_for;
 use spacearm_sim::InputError;
+use spacearm_sim::metrics::default_window;
 
 /// The study's sweep file, as shipped in `examples/` (one definition for the README's full study
 /// and the report's smaller one).
@@ -145,7 +145,7 @@ pub fn rows(study: &Study, outcomes: &Outcomes<'_>) -> Vec<Row> {
                 .filter_map(|&r| sum_over(sweep, r, label, Metric::Energy, n))
                 .collect();
             energy.sort_by(f64::total_cmp);
-            let settle = window_for(study.duration)[0];
+            let settle = default_window(study.duration)[0];
             let lost_runs: Vec<usize> = ok
                 .iter()
                 .copied()
@@ -282,7 +282,7 @@ pub fn findings(study: &Study, rows: &[Row]) -> Vec<String> {
             sci(best.rmse[2])
         ));
     }
-    let settle = window_for(study.duration)[0];
+    let settle = default_window(study.duration)[0];
     let lost: Vec<String> = rows
         .iter()
         .filter(|r| r.lost > 0)

@@ -28,15 +28,23 @@ pub struct MetricSettings {
 }
 
 impl MetricSettings {
-    /// docs/SPEC.md defaults for a run of `duration` seconds: `delta = 1e-3 rad`, window `[5 s, T]`
-    /// (or `[0, T]` for runs of 5 s or less).
+    /// docs/SPEC.md §5 defaults for a run of `duration` seconds: `delta = 1e-3 rad` and the
+    /// window [`default_window`].
     pub fn for_duration(duration: f64) -> Self {
+        let [window_start, window_end] = default_window(duration);
         Self {
             delta: 1e-3,
-            window_start: if duration > 5.0 { 5.0 } else { 0.0 },
-            window_end: duration,
+            window_start,
+            window_end,
         }
     }
+}
+
+/// The default steady-state window of a run of `duration` seconds, docs/SPEC.md §5:
+/// `[min(5 s, T/4), T]`, which is `[5 s, T]` from `T = 20 s` on (the paper's runs) and keeps the
+/// last three quarters of a shorter run.
+pub fn default_window(duration: f64) -> [f64; 2] {
+    [(duration / 4.0).min(5.0), duration]
 }
 
 /// The docs/SPEC.md §5 metrics of one coordinate.

@@ -2,7 +2,7 @@
 //! two runs of the shipped 7-joint satellite arm (docs/SPEC.md §7.7).
 //!
 //! Every planar preset uses the paper's robot and reference, `T = 20 s`, `dt = Tc = 1e-4 s`, RK4,
-//! `record.every = 10`, `delta = 1e-3 rad` and the window `[5 s, T]` unless stated. Each
+//! `record.every = 10`, `delta = 1e-3 rad` and the default window (`[5 s, T]` for 20 s runs) unless stated. Each
 //! serializes to TOML that [`Scenario::from_toml_str`] reads back equal, so the CLI can print a
 //! preset as a file that `run` accepts unchanged.
 //!

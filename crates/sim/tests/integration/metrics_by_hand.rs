@@ -252,10 +252,13 @@ fn the_monitor_holds_no_torque_after_the_final_sample() {
 }
 
 #[test]
-fn the_default_window_is_the_last_part_after_5_s_or_the_whole_of_a_short_run() {
+fn the_default_window_starts_at_5_s_or_a_quarter_of_a_shorter_run() {
     assert_eq!(MetricSettings::for_duration(20.0), window(1e-3, 5.0, 20.0));
-    assert_eq!(MetricSettings::for_duration(5.0), window(1e-3, 0.0, 5.0));
-    assert_eq!(MetricSettings::for_duration(5.5), window(1e-3, 5.0, 5.5));
+    assert_eq!(MetricSettings::for_duration(40.0), window(1e-3, 5.0, 40.0));
+    assert_eq!(MetricSettings::for_duration(5.0), window(1e-3, 1.25, 5.0));
+    assert_eq!(MetricSettings::for_duration(10.0), window(1e-3, 2.5, 10.0));
+    // Continuous in T: no jump at 5 s.
+    assert_eq!(MetricSettings::for_duration(5.5), window(1e-3, 1.375, 5.5));
 }
 
 // ---------------------------------------------------------------------------------------------

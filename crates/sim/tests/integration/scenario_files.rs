@@ -100,7 +100,11 @@ fn a_tiny_file_reads_well() {
         ControllerConfig::OpenLoop(_)
     ));
     assert_eq!(c.nominal().kappa, 0.8);
-    assert_eq!(c.metrics().window_start, 0.0, "short runs use [0, T]");
+    assert_eq!(
+        (c.metrics().window_start, c.metrics().window_end),
+        (0.5, 2.0),
+        "a run shorter than 20 s keeps its last three quarters"
+    );
 }
 
 #[test]
