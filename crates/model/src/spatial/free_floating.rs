@@ -125,10 +125,20 @@ impl<'a, const N: usize, W: BorrowMut<ReducedData>> FreeFloating<'a, N, W> {
     /// rows 0..3 the linear velocity of the frame origin, rows 3..6 its angular velocity, both in
     /// the world frame for base rotation `rotation` (base to world). At zero momentum the frame's
     /// twist is `J* qdot`.
-    #[allow(clippy::needless_range_loop)] // matrix index notation reads as the formula
     pub fn generalized_jacobian(
         &mut self, q: &Vector<N>, rotation: &Mat3, frame: usize,
     ) -> Result<SMatrix<f64, 6, N>, ModelError> {
+        Ok(self.task_jacobians(q, rotation, frame)?.0)
+    }
+
+    /// [`Self::generalized_jacobian`] of `frame` and, from the same factorisation, the base's
+    /// reaction Jacobian `J_w = -[H_b⁻¹ H_bm]_w` (3 × n, world axes): at zero momentum the base's
+    /// angular velocity is `J_w qdot`, so joint rates in its null space turn the base not at all
+    /// (the reaction null space, docs/SPEC.md §7.9).
+    #[allow(clippy::needless_range_loop)] // matrix index notation reads as the formula
+    pub fn task_jacobians(
+        &mut self, q: &Vector<N>, rotation: &Mat3, frame: usize,
+    ) -> Result<(SMatrix<f64, 6, N>, SMatrix<f64, 3, N>), ModelError> {
         let model = self.model;
         let ws = self.factored(q)?;
         let data = &ws.spatial;
@@ -140,6 +150,7 @@ impl<'a, const N: usize, W: BorrowMut<ReducedData>> FreeFloating<'a, N, W> {
         // p) per unit rate of velocity coordinate d.
         let point_twist = |m: &Motion| (m.linear + m.angular.cross(&p), m.angular);
         let mut j = SMatrix::<f64, 6, N>::zeros();
+        let mut base = SMatrix::<f64, 3, N>::zeros();
         for k in 0..N {
             let b = model.body_of[k];
             let (mut lin, mut ang) = if model.is_ancestor(b, f.body) {
@@ -147,19 +158,24 @@ impl<'a, const N: usize, W: BorrowMut<ReducedData>> FreeFloating<'a, N, W> {
             } else {
                 (Vec3::zeros(), Vec3::zeros())
             };
+            let mut reaction = Vec3::zeros();
             for d in 0..6 {
-                let (l, w) = point_twist(&base_axis(d));
+                let axis = base_axis(d);
+                let (l, w) = point_twist(&axis);
                 lin -= l * a[d][k];
                 ang -= w * a[d][k];
+                reaction -= axis.angular * a[d][k];
             }
             let lin = rotation * lin;
             let ang = rotation * ang;
+            let reaction = rotation * reaction;
             for r in 0..3 {
                 j[(r, k)] = lin[r];
                 j[(3 + r, k)] = ang[r];
+                base[(r, k)] = reaction[r];
             }
         }
-        Ok(j)
+        Ok((j, base))
     }
 }
 

@@ -288,6 +288,12 @@ proptest! {
             let ang_j = Vec3::new(v[3], v[4], v[5]);
             prop_assert!((lin - lin_j).norm() < 1e-6 * (1.0 + lin.norm()), "frame {frame}: {lin} vs {lin_j}");
             prop_assert!((ang - ang_j).norm() < 1e-6 * (1.0 + ang.norm()), "frame {frame}: {ang} vs {ang_j}");
+            // The base's reaction Jacobian gives the base's angular velocity (world), to round-off.
+            let (j6, reaction) = ff.task_jacobians(&s.q, &s.rotation(), frame).unwrap();
+            prop_assert!(j6 == j);
+            let w_base = s.rotation() * s.angular_velocity;
+            let w_j = reaction * s.qdot;
+            prop_assert!((w_base - w_j).norm() < 1e-12 * (1.0 + w_base.norm()), "{w_base} vs {w_j}");
         }
     }
 }
