@@ -17,7 +17,9 @@ use crate::scenario::{
     SimSpec,
 };
 use crate::spatial::BaseMode;
-use crate::task::{BaseAttitudeSource, DampingSpec, TargetSpec, TaskCoordinates, TaskSpec};
+use crate::task::{
+    BaseAttitudeSource, DampingSpec, NullSpace, TargetSpec, TaskCoordinates, TaskSpec,
+};
 use crate::trajectory::{Sinusoid, SinusoidSum, Trajectory};
 use crate::values::NumberOrList;
 use spacearm_control::{
@@ -36,7 +38,7 @@ pub struct PresetInfo {
 }
 
 /// Every preset, in the paper's order.
-pub const PRESETS: [PresetInfo; 11] = [
+pub const PRESETS: [PresetInfo; 12] = [
     PresetInfo {
         name: "case1",
         description: "Case 1 (Figs. 4-5, Table 2): no uncertainty, no disturbance; NFTSMC vs TSMC",
@@ -81,6 +83,10 @@ pub const PRESETS: [PresetInfo; 11] = [
         name: "spatial-reach",
         description: "The 7-joint free-floating satellite arm bringing its tool frame 0.39 m and 30 degrees to a fixed target in 8 s through the resolved-rate layer, with a disturbance and a nominal model 10 % off per body; NFTSMC-WNN vs NFTSMC vs computed-torque PD",
     },
+    PresetInfo {
+        name: "spatial-capture",
+        description: "The reach of spatial-reach to a grasp frame on a client that drifts at 5 mm/s and tumbles at 2 deg/s, approached in 10 s and matched in pose and twist to 20 s; NFTSMC-WNN vs NFTSMC vs computed-torque PD",
+    },
 ];
 
 /// The preset of this name, or `None`.
@@ -97,6 +103,7 @@ pub fn preset(name: &str) -> Option<Scenario> {
         "spatial-open-loop" => spatial_open_loop(),
         "spatial-case3" => spatial_case3(),
         "spatial-reach" => spatial_reach(),
+        "spatial-capture" => spatial_capture(),
         _ => return None,
     })
 }
@@ -431,6 +438,9 @@ pub fn spatial_reach() -> Scenario {
             position: [2.1981, 1.0674, -1.6387],
             rotation_vector: Some([0.0777, -2.6472, -0.1112]),
             quaternion: None,
+            velocity: None,
+            angular_velocity: None,
+            centre: None,
         },
         duration: 8.0,
         coordinates: TaskCoordinates::Pose,
@@ -438,6 +448,7 @@ pub fn spatial_reach() -> Scenario {
         centring: 0.5,
         damping: DampingSpec::default(),
         base_attitude: BaseAttitudeSource::Measured,
+        null_space: NullSpace::Centring,
     });
     let mut wnn = NftsmcWnnConfig::default();
     wnn.wnn.initial_weights = PerCoordinate::splat(0.1);
@@ -449,6 +460,37 @@ pub fn spatial_reach() -> Scenario {
             ControllerConfig::ComputedTorquePd(ComputedTorquePdConfig::default()),
         ),
     ];
+    s
+}
+
+/// Capturing a tumbling client (docs/SPEC.md §7.9): the reach of [`spatial_reach`] to a grasp
+/// frame that is the same target at `t = 0` but sits on a client whose centre, 0.5 m from the
+/// grasp frame, drifts towards the servicer at 5 mm/s while the client tumbles at 2 deg/s about a
+/// tilted axis. The
+/// approach takes 10 s; from then on the tool frame matches the grasp frame's pose and twist, to
+/// 20 s. The servicer starts at rest (zero momentum). The loop runs at 5 kHz (`dt = Tc = 0.2 ms`,
+/// one row per 10 ms): the joint rates' ripple at the control rate sets the relative twist, which
+/// at 1 kHz is about 2 mm/s and 2 mrad/s (docs/SPEC.md §7.9).
+pub fn spatial_capture() -> Scenario {
+    let mut s = Scenario {
+        name: "spatial-capture".into(),
+        description: base("spatial-capture").description,
+        ..spatial_reach()
+    };
+    s.sim.duration = 20.0;
+    s.sim.dt = 2e-4;
+    s.sim.control_period = 2e-4;
+    s.record.every = 50;
+    s.metrics.window = Some([15.0, 20.0]);
+    let task = s.task.as_mut().expect("spatial-reach has a task");
+    let rate = 2f64.to_radians();
+    let axis = [0.3, -0.2, 1.0];
+    let norm = axis.iter().map(|a: &f64| a * a).sum::<f64>().sqrt();
+    task.target.angular_velocity = Some(axis.map(|a| rate * a / norm));
+    task.target.velocity = Some([-0.0037, -0.0018, 0.0027]);
+    let p = task.target.position;
+    task.target.centre = Some([p[0] + 0.3, p[1] + 0.4, p[2]]);
+    task.duration = 10.0;
     s
 }
 

@@ -12,13 +12,19 @@
 //! centring = 0.5                          # 1/s, the null-space joint centring k_c
 //! damping = { threshold = 0.02, max = 0.05 } # damped least squares near singularities
 //! base_attitude = "measured"              # or "estimated" (dead reckoning, nominal model)
+//! # A moving target (a grasp frame on a client): the client's centre moves at target.velocity
+//! # and the client turns at target.angular_velocity about it (world; both default to zero).
+//! # target.velocity = [0.0, 0.0, 0.0]     # m/s
+//! # target.angular_velocity = [0.0, 0.0, 0.035] # rad/s
+//! # target.centre = [1.5, 0.4, -0.1]      # m, the client's centre at t = 0 (default: the target)
+//! null_space = "centring"                 # or "reaction" (keep the base still, then centre)
 //! ```
 
 use serde::{Deserialize, Serialize};
 use spacearm_model::spatial::chart::exp_so3;
 use spacearm_model::spatial::{
-    Damping, JointKind, MinimumJerk, Pose, SpatialData, SpatialModel, Vec3, crba, frame_pose_at,
-    kinematics, quaternion_to_rotation,
+    Damping, JointKind, MinimumJerk, Pose, SpatialData, SpatialModel, TargetMotion, Vec3, crba,
+    frame_pose_at, kinematics, quaternion_to_rotation,
 };
 
 use crate::error::InputError;
@@ -54,6 +60,19 @@ pub enum BaseAttitudeSource {
     Estimated,
 }
 
+/// What the layer does with the joint motion the task leaves free (`[task] null_space`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NullSpace {
+    /// Joint centring: `qdot_0 = -k_c (q_d - q_centre)` projected into the task's null space.
+    #[default]
+    Centring,
+    /// The reaction null space first: of the joint rates the task leaves free, those that turn
+    /// the base least (none at all where there are enough spare joints, least squares where
+    /// there are not), then the centring in whatever freedom is left.
+    Reaction,
+}
+
 /// The target pose of `[task] target` (world).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -66,6 +85,46 @@ pub struct TargetSpec {
     /// Attitude as a unit quaternion `(w, x, y, z)` (world from frame).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub quaternion: Option<[f64; 4]>,
+    /// A moving target: the velocity of the client's centre (m/s, world).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<[f64; 3]>,
+    /// A moving target: the client's angular velocity about its centre (rad/s, world).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angular_velocity: Option<[f64; 3]>,
+    /// A moving target: the client's centre at `t = 0` (m, world); the target position if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub centre: Option<[f64; 3]>,
+}
+
+impl TargetSpec {
+    /// The target's motion, its keys checked; `position` is the target position (m, world).
+    fn motion(&self, position: Vec3) -> Result<TargetMotion, InputError> {
+        let vector = |value: &Option<[f64; 3]>, key: &str, unit: &str| match value {
+            Some(v) => finite_list(v, key, unit).map(|()| Vec3::from_column_slice(v)),
+            None => Ok(Vec3::zeros()),
+        };
+        let velocity = vector(&self.velocity, "task.target.velocity", " (m/s)")?;
+        let angular_velocity = vector(
+            &self.angular_velocity,
+            "task.target.angular_velocity",
+            " (rad/s)",
+        )?;
+        let centre = match self.centre {
+            Some(_) => vector(&self.centre, "task.target.centre", " (m)")?,
+            None => position,
+        };
+        Ok(
+            if velocity == Vec3::zeros() && angular_velocity == Vec3::zeros() {
+                TargetMotion::STILL
+            } else {
+                TargetMotion {
+                    velocity,
+                    angular_velocity,
+                    centre,
+                }
+            },
+        )
+    }
 }
 
 /// The damping of the layer's damped least squares (`[task] damping`).
@@ -121,6 +180,9 @@ pub struct TaskSpec {
     /// Where the layer's base pose comes from.
     #[serde(default)]
     pub base_attitude: BaseAttitudeSource,
+    /// The null-space objective.
+    #[serde(default)]
+    pub null_space: NullSpace,
 }
 
 /// A task that passed every rule.
@@ -130,8 +192,10 @@ pub struct CheckedTask {
     pub frame: usize,
     /// The frame's link name.
     pub frame_name: String,
-    /// The target pose (world).
+    /// The target pose (world) at `t = 0`.
     pub target: Pose,
+    /// How the target moves.
+    pub motion: TargetMotion,
     /// Duration of the path (s).
     pub duration: f64,
     /// Pose or position.
@@ -144,6 +208,8 @@ pub struct CheckedTask {
     pub damping: Damping,
     /// Where the layer's base pose comes from.
     pub base_attitude: BaseAttitudeSource,
+    /// The null-space objective.
+    pub null_space: NullSpace,
 }
 
 impl CheckedTask {
@@ -156,7 +222,7 @@ impl CheckedTask {
             TaskCoordinates::Pose => self.target,
             TaskCoordinates::Position => Pose::new(start.rotation, self.target.translation),
         };
-        MinimumJerk::new(start, target, self.duration)
+        MinimumJerk::to_moving(start, target, self.motion, self.duration)
     }
 }
 
@@ -287,8 +353,11 @@ fn target_rotation(
 }
 
 impl TaskSpec {
-    /// Checks the task for `robot` starting at joints `q0` (the scenario's `[initial] q`).
-    pub fn check(&self, robot: &CheckedRobot, q0: &[f64]) -> Result<CheckedTask, InputError> {
+    /// Checks the task for `robot` starting at joints `q0` (the scenario's `[initial] q`) for a
+    /// run of `run_duration` seconds (a moving target must stay within reach until its end).
+    pub fn check(
+        &self, robot: &CheckedRobot, q0: &[f64], run_duration: f64,
+    ) -> Result<CheckedTask, InputError> {
         let Some(spatial) = robot.spatial() else {
             return Err(InputError::invalid(
                 "task",
@@ -317,36 +386,55 @@ impl TaskSpec {
         finite_list(&self.target.position, "task.target.position", " (m)")?;
         let rotation = target_rotation(&self.target, self.coordinates)?;
         let position = Vec3::from_column_slice(&self.target.position);
+        let motion = self.target.motion(position)?;
         let model = spatial.model();
         if let Some((r_e, r_c)) = reach_bounds(model, frame) {
             let com = centre_of_mass(model, q0);
-            let distance = (position - com).norm();
             let reach = r_e + r_c;
-            if distance > reach {
-                return Err(InputError::invalid(
-                    "task.target.position",
-                    echo_list(&self.target.position),
-                    format!(
-                        "a point that {:?} can reach: within {} m of the system centre of mass \
-                         ({}, fixed while free floating); this one is {} m from it",
-                        self.frame,
-                        echo_number(reach),
-                        echo_list(com.as_slice()),
-                        echo_number(distance)
-                    ),
-                ));
+            // A moving target is checked where it is at 65 times spread over the run.
+            let initial = Pose::new(rotation, position);
+            let times = if motion == TargetMotion::STILL { 0 } else { 64 };
+            for k in 0..=times {
+                let t = run_duration * k as f64 / times.max(1) as f64;
+                let at = motion.at(&initial, t).0.translation;
+                let distance = (at - com).norm();
+                if distance > reach {
+                    let when = if times == 0 {
+                        String::new()
+                    } else {
+                        format!(
+                            " at t = {} s (where the target has moved to {})",
+                            echo_number(t),
+                            echo_list(at.as_slice())
+                        )
+                    };
+                    return Err(InputError::invalid(
+                        "task.target.position",
+                        echo_list(&self.target.position),
+                        format!(
+                            "a point that {:?} can reach: within {} m of the system centre of mass \
+                             ({}, fixed while free floating); this one is {} m from it{when}",
+                            self.frame,
+                            echo_number(reach),
+                            echo_list(com.as_slice()),
+                            echo_number(distance)
+                        ),
+                    ));
+                }
             }
         }
         Ok(CheckedTask {
             frame,
             frame_name: self.frame.clone(),
             target: Pose::new(rotation, position),
+            motion,
             duration,
             coordinates: self.coordinates,
             gain,
             centring,
             damping,
             base_attitude: self.base_attitude,
+            null_space: self.null_space,
         })
     }
 }

@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 use spacearm_model::spatial::chart::log_so3;
 use spacearm_model::spatial::{
-    FreeFloating, MinimumJerk, Pose, ReducedData, SpatialData, SpatialModel, TaskReference, Vec3,
-    crba, damped_inverse, frame_pose_at, kinematics, task_command, task_error,
+    Damping, FreeFloating, MinimumJerk, Pose, ReducedData, SpatialData, SpatialModel,
+    TaskReference, Vec3, crba, damped_inverse, frame_pose_at, kinematics, task_command, task_error,
 };
 
 use crate::floating_attitude::FloatingAttitude;
@@ -17,7 +17,7 @@ use crate::metrics::{CoordinateAccumulator, MetricSettings};
 use crate::record::{Column, is_recorded};
 use crate::simulation::{Monitor, MonitorError, ReferenceLayer, Sample};
 use crate::spatial::{SpatialRobot, centred_base};
-use crate::task::{BaseAttitudeSource, CheckedTask, TaskCoordinates};
+use crate::task::{BaseAttitudeSource, CheckedTask, NullSpace, TaskCoordinates};
 
 /// The frame's pose (world) for joints `q` and base attitude `orientation`, with the system
 /// centre of mass held at `com` (fixed by the first call): kinematics and CRBA into `data`.
@@ -31,16 +31,38 @@ fn frame_pose(
     frame_pose_at(model, data, &base, frame)
 }
 
-/// `qdot_d = J# xi_c + (I - J# J) qdot_0` on the first `M` rows of the generalized Jacobian
-/// `j6`, with the smallest singular value of those rows; `None` when the damped inverse fails.
+/// The damping of the reaction null space's least squares (docs/SPEC.md §7.9). `J_w P` has no
+/// units; on the shipped 7-joint arm its smallest singular value is 3e-4 to 6e-3 on a position
+/// task (the base turns about one axis that the four spare joints can hardly reach) and zero on a
+/// full-pose task (one spare joint), so that direction is damped, bounding the joint rates spent
+/// on it to `1 / (2 λ_max) = 50` times the base rate they would cancel.
+const REACTION_DAMPING: Damping = Damping {
+    threshold: 1e-2,
+    max: 1e-2,
+};
+
+/// `qdot_d = J# xi_c + (I - J# J) z` on the first `M` rows of the generalized Jacobian `j6`, with
+/// the smallest singular value of those rows; `None` when a damped inverse fails. Without a
+/// reaction Jacobian `z = qdot_0`; with the base's reaction Jacobian `J_w` (the reaction null
+/// space) `z = qdot_0 + (J_w P)# (-J_w J# xi_c - J_w P qdot_0)`, `P = I - J# J`: of the
+/// null-space motions, the one closest to `qdot_0` among those that turn the base least.
 fn resolved_rates<const M: usize, const N: usize>(
-    j6: &SMatrix<f64, 6, N>, task: &CheckedTask, reference: &TaskReference, pose: &Pose,
-    qdot_0: &Vector<N>,
+    j6: &SMatrix<f64, 6, N>, reaction: Option<&SMatrix<f64, 3, N>>, task: &CheckedTask,
+    reference: &TaskReference, pose: &Pose, qdot_0: &Vector<N>,
 ) -> Option<(Vector<N>, f64)> {
     let j: SMatrix<f64, M, N> = j6.fixed_rows::<M>(0).into_owned();
     let xi = task_command::<M>(reference, pose, task.gain, task.gain);
     let dls = damped_inverse(&j, &task.damping)?;
-    let qdot_d = dls.inverse * xi + (qdot_0 - dls.inverse * (j * qdot_0));
+    let primary = dls.inverse * xi;
+    let z = match reaction {
+        None => *qdot_0,
+        Some(j_w) => {
+            let a = j_w - (j_w * dls.inverse) * j;
+            let a_inv = damped_inverse(&a, &REACTION_DAMPING)?;
+            qdot_0 + a_inv.inverse * (-(j_w * primary) - a * qdot_0)
+        }
+    };
+    let qdot_d = primary + (z - dls.inverse * (j * z));
     Some((qdot_d, dls.sigma_min))
 }
 
@@ -127,17 +149,19 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
         let desired = *self.q_d.get_or_insert(*q);
         let reference = self.path.at(t);
         let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
-        let j6 = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
+        let (j6, j_w) = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
             .map_err(|e| e.to_string())?
-            .generalized_jacobian(&desired, &rotation, frame)
+            .task_jacobians(&desired, &rotation, frame)
             .map_err(|e| format!("the generalized Jacobian failed ({e})"))?;
         let qdot_0 = (desired - self.centre) * (-self.task.centring);
+        let reaction = (self.task.null_space == NullSpace::Reaction).then_some(&j_w);
+        let (task, path) = (&self.task, &reference);
         let rates = match self.task.coordinates {
             TaskCoordinates::Pose => {
-                resolved_rates::<6, N>(&j6, &self.task, &reference, &pose, &qdot_0)
+                resolved_rates::<6, N>(&j6, reaction, task, path, &pose, &qdot_0)
             }
             TaskCoordinates::Position => {
-                resolved_rates::<3, N>(&j6, &self.task, &reference, &pose, &qdot_0)
+                resolved_rates::<3, N>(&j6, reaction, task, path, &pose, &qdot_0)
             }
         };
         let (rate, _) =
@@ -180,9 +204,21 @@ pub struct TaskMetrics {
     pub orientation_convergence_time: Option<f64>,
     /// The largest angle the base turned from its initial attitude (rad).
     pub base_attitude_excursion: f64,
+    /// The base's largest angular rate (rad/s).
+    pub base_peak_rate: f64,
+    /// The root mean square of `|v - v_d|`, the frame's linear velocity relative to the
+    /// reference's, over the last second of the run ([`RELATIVE_TWIST_SPAN`]; m/s): against a
+    /// moving target, how well the frame matches its motion at the end, control-rate ripple
+    /// included.
+    pub final_relative_speed: f64,
+    /// The same for `|w - w_d|` (rad/s); `None` for a position-only task.
+    pub final_relative_angular_speed: Option<f64>,
     /// The smallest singular value of the task rows of the true `J*` over the run.
     pub sigma_min: f64,
 }
+
+/// The span at the end of a run over which the relative twist is averaged (s).
+pub const RELATIVE_TWIST_SPAN: f64 = 1.0;
 
 /// The task's thresholds: 1 mm and 1 mrad.
 pub const TASK_POSITION_TOLERANCE: f64 = 1e-3;
@@ -221,8 +257,14 @@ pub struct TaskMonitor<const N: usize> {
     com: Option<Vec3>,
     position: CoordinateAccumulator,
     orientation: CoordinateAccumulator,
+    /// `(|e_p|, |e_o|)` at the latest sample.
     last: Option<(f64, f64)>,
+    /// The run's end time (s).
+    end: f64,
+    /// Sums of `|v - v_d|²` and `|w - w_d|²` and their count over [`RELATIVE_TWIST_SPAN`].
+    relative: (f64, f64, u64),
     excursion: f64,
+    peak_rate: f64,
     sigma_min: f64,
     columns: Vec<Column>,
 }
@@ -249,7 +291,10 @@ impl<const N: usize> TaskMonitor<N> {
             position: CoordinateAccumulator::new(settings(TASK_POSITION_TOLERANCE)),
             orientation: CoordinateAccumulator::new(settings(TASK_ORIENTATION_TOLERANCE)),
             last: None,
+            end,
+            relative: (0.0, 0.0, 0),
             excursion: 0.0,
+            peak_rate: 0.0,
             sigma_min: f64::INFINITY,
             columns: task_columns()
                 .into_iter()
@@ -264,6 +309,9 @@ impl<const N: usize> TaskMonitor<N> {
     /// The metrics; `None` before the first sample.
     pub fn metrics(&self) -> Option<TaskMetrics> {
         let (p, o) = self.last?;
+        let (v2, w2, count) = self.relative;
+        let rms = |sum: f64| (sum / count.max(1) as f64).sqrt();
+        let (v, w) = (rms(v2), rms(w2));
         let pose = self.task.coordinates == TaskCoordinates::Pose;
         Some(TaskMetrics {
             final_position_error: p,
@@ -275,6 +323,9 @@ impl<const N: usize> TaskMonitor<N> {
                 None
             },
             base_attitude_excursion: self.excursion,
+            base_peak_rate: self.peak_rate,
+            final_relative_speed: v,
+            final_relative_angular_speed: pose.then_some(w),
             sigma_min: self.sigma_min,
         })
     }
@@ -308,10 +359,15 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
         let (e_p, e_o) = task_error(&pose, &reference.pose);
         let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
         self.excursion = self.excursion.max(log_so3(&rotation).norm());
-        let j6 = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
-            .map(|mut f| f.generalized_jacobian(&sample.q, &rotation, frame))
+        let (j6, j_w) = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
+            .map(|mut f| f.task_jacobians(&sample.q, &rotation, frame))
             .map_err(|e| MonitorError(format!("task: {e}")))?
             .map_err(|e| MonitorError(format!("task: the generalized Jacobian failed ({e})")))?;
+        // At zero momentum the frame's twist is `J* qdot` and the base's rate `J_w qdot`.
+        let twist = j6 * sample.qdot;
+        self.peak_rate = self.peak_rate.max((j_w * sample.qdot).norm());
+        let relative_v = (twist.fixed_rows::<3>(0) - reference.linear_velocity).norm();
+        let relative_w = (twist.fixed_rows::<3>(3) - reference.angular_velocity).norm();
         let rows = match self.task.coordinates {
             TaskCoordinates::Pose => 6,
             TaskCoordinates::Position => 3,
@@ -324,6 +380,11 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
         self.orientation
             .push(sample.t, e_o.norm(), 0.0, 0.0, applied);
         self.last = Some((e_p.norm(), e_o.norm()));
+        if sample.t >= self.end - RELATIVE_TWIST_SPAN {
+            self.relative.0 += relative_v * relative_v;
+            self.relative.1 += relative_w * relative_w;
+            self.relative.2 += 1;
+        }
         if is_recorded(sample, self.every) {
             let (r, r_d) = (log_so3(&pose.rotation), log_so3(&reference.pose.rotation));
             let values = [

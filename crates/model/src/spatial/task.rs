@@ -7,7 +7,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::algebra::{Mat3, Pose, Vec3};
-use super::chart::{exp_so3, log_so3};
+use super::chart::{exp_so3, log_so3, right_jacobian};
 use crate::math;
 
 /// The task error of a frame at pose `pose` against the desired pose `desired` (both world):
@@ -99,7 +99,7 @@ pub fn damped_inverse<const M: usize, const N: usize>(
     })
 }
 
-/// A desired frame motion at one time: pose, twist and acceleration (world).
+/// A desired frame motion at one time: pose and twist (world).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TaskReference {
     /// Desired pose `(p_d, R_d)`.
@@ -108,10 +108,6 @@ pub struct TaskReference {
     pub linear_velocity: Vec3,
     /// Desired angular velocity `w_d` (rad/s).
     pub angular_velocity: Vec3,
-    /// Desired linear acceleration `a_d` (m/s²).
-    pub linear_acceleration: Vec3,
-    /// Desired angular acceleration `alpha_d` (rad/s²).
-    pub angular_acceleration: Vec3,
 }
 
 /// The closed-loop task command of a resolved-rate layer, `xi_c = xi_d - K e` in task rows
@@ -146,25 +142,74 @@ pub fn minimum_jerk_profile(t: f64, duration: f64) -> (f64, f64, f64) {
     (s, sd, sdd)
 }
 
-/// A minimum-jerk path from a start pose to a fixed target over `duration` seconds: the position
-/// along the straight line, `p_d = p_0 + s (p_T - p_0)`, and the attitude about the fixed axis of
-/// `φ = log(R_0ᵀ R_T)`, `R_d = R_0 exp(s [φ]×)`, so `w_d = ṡ R_0 φ` and `alpha_d = s̈ R_0 φ`
-/// (the axis `R_0 φ` is fixed in the world). At rest at both ends; the target from `T` on.
+/// How a target frame moves (world): with a client spacecraft whose centre moves at a constant
+/// velocity and which turns at a constant angular velocity about that centre, the target frame
+/// being fixed on it. [`TargetMotion::STILL`] is a fixed target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TargetMotion {
+    /// The client centre's velocity `v_c` (m/s).
+    pub velocity: Vec3,
+    /// The client's angular velocity `w_c` (rad/s).
+    pub angular_velocity: Vec3,
+    /// The client's centre `c_0` at `t = 0` (m): the point the target frame turns about.
+    pub centre: Vec3,
+}
+
+impl TargetMotion {
+    /// A target at rest.
+    pub const STILL: Self = Self {
+        velocity: Vec3::new(0.0, 0.0, 0.0),
+        angular_velocity: Vec3::new(0.0, 0.0, 0.0),
+        centre: Vec3::new(0.0, 0.0, 0.0),
+    };
+
+    /// The target frame at time `t` (s) with its twist, the frame being `initial` at `t = 0`:
+    /// `R(t) = exp([w_c t]×) R_0`, `p(t) = p_0 + v_c t + (exp([w_c t]×) - I)(p_0 - c_0)`, the
+    /// origin's velocity `v_c + w_c × (p(t) - c(t))` with `c(t) = c_0 + v_c t`, and `w_c`.
+    pub fn at(&self, initial: &Pose, t: f64) -> (Pose, Vec3, Vec3) {
+        let turn = exp_so3(&(self.angular_velocity * t));
+        let arm = initial.translation - self.centre;
+        let translation = initial.translation + self.velocity * t + (turn * arm - arm);
+        let centre = self.centre + self.velocity * t;
+        let velocity = self.velocity + self.angular_velocity.cross(&(translation - centre));
+        (
+            Pose::new(turn * initial.rotation, translation),
+            velocity,
+            self.angular_velocity,
+        )
+    }
+}
+
+/// A minimum-jerk approach from a start pose to a target over `duration` seconds, the target fixed
+/// or moving ([`TargetMotion`]). With the target at `(p_T(t), R_T(t))` and twist `(v_T, w_T)`:
+/// the position blends along the line to the target, `p_d = p_0 + s (p_T(t) - p_0)`, and the
+/// attitude turns about the axis of `φ(t) = log(R_0ᵀ R_T(t))`, `R_d = R_0 exp(s [φ]×)`, so
+/// `v_d = ṡ (p_T - p_0) + s v_T` and `w_d = ṡ R_0 φ + s R_d J_r(s φ) φ̇` with
+/// `φ̇ = J_r(φ)⁻¹ R_Tᵀ w_T` (zero for a fixed target, when the axis `R_0 φ` is fixed in the world).
+/// At rest at the start; on the target, with its twist, from `T` on. Valid while the attitude
+/// between the start and the target stays below a half turn (`|φ| < π`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MinimumJerk {
     start: Pose,
     target: Pose,
-    /// `φ = log(R_0ᵀ R_T)` (start-frame axes).
+    motion: TargetMotion,
+    /// `φ = log(R_0ᵀ R_T)` at `t = 0` (start-frame axes).
     turn: Vec3,
     duration: f64,
 }
 
 impl MinimumJerk {
-    /// The path from `start` to `target` in `duration` seconds (positive).
+    /// The path from `start` to the fixed `target` in `duration` seconds (positive).
     pub fn new(start: Pose, target: Pose, duration: f64) -> Self {
+        Self::to_moving(start, target, TargetMotion::STILL, duration)
+    }
+
+    /// The path from `start` to a target that is `target` at `t = 0` and moves by `motion`.
+    pub fn to_moving(start: Pose, target: Pose, motion: TargetMotion, duration: f64) -> Self {
         Self {
             start,
             target,
+            motion,
             turn: log_so3(&(start.rotation.transpose() * target.rotation)),
             duration,
         }
@@ -175,30 +220,50 @@ impl MinimumJerk {
         &self.start
     }
 
-    /// The target pose.
+    /// The target pose at `t = 0`.
     pub fn target(&self) -> &Pose {
         &self.target
     }
 
-    /// The desired pose, twist and acceleration at time `t` (s).
+    /// How the target moves.
+    pub fn motion(&self) -> &TargetMotion {
+        &self.motion
+    }
+
+    /// The desired pose and twist at time `t` (s).
     pub fn at(&self, t: f64) -> TaskReference {
-        let (s, sd, sdd) = minimum_jerk_profile(t, self.duration);
-        let dp = self.target.translation - self.start.translation;
-        let axis = self.start.rotation * self.turn;
-        let (translation, rotation): (Vec3, Mat3) = if t >= self.duration {
-            (self.target.translation, self.target.rotation)
+        let (target, target_v, target_w) = if self.motion == TargetMotion::STILL {
+            (self.target, Vec3::zeros(), Vec3::zeros())
         } else {
-            (
-                self.start.translation + dp * s,
-                self.start.rotation * exp_so3(&(self.turn * s)),
-            )
+            self.motion.at(&self.target, t)
         };
+        if t >= self.duration {
+            return TaskReference {
+                pose: target,
+                linear_velocity: target_v,
+                angular_velocity: target_w,
+            };
+        }
+        let (s, sd, _) = minimum_jerk_profile(t, self.duration);
+        let dp = target.translation - self.start.translation;
+        let turn = if self.motion == TargetMotion::STILL {
+            self.turn
+        } else {
+            log_so3(&(self.start.rotation.transpose() * target.rotation))
+        };
+        let rotation = self.start.rotation * exp_so3(&(turn * s));
+        let mut angular_velocity = self.start.rotation * turn * sd;
+        if target_w != Vec3::zeros() {
+            let turn_rate = right_jacobian(&turn)
+                .try_inverse()
+                .unwrap_or_else(Mat3::zeros)
+                * (target.rotation.transpose() * target_w);
+            angular_velocity += rotation * right_jacobian(&(turn * s)) * turn_rate * s;
+        }
         TaskReference {
-            pose: Pose::new(rotation, translation),
-            linear_velocity: dp * sd,
-            angular_velocity: axis * sd,
-            linear_acceleration: dp * sdd,
-            angular_acceleration: axis * sdd,
+            pose: Pose::new(rotation, self.start.translation + dp * s),
+            linear_velocity: dp * sd + target_v * s,
+            angular_velocity,
         }
     }
 }
@@ -329,8 +394,6 @@ mod tests {
             let (a, b, c) = (path.at(t - h), path.at(t), path.at(t + h));
             let v = (c.pose.translation - a.pose.translation) / (2.0 * h);
             assert!((v - b.linear_velocity).norm() < 1e-9, "t = {t}");
-            let acc = (c.linear_velocity - a.linear_velocity) / (2.0 * h);
-            assert!((acc - b.linear_acceleration).norm() < 1e-8, "t = {t}");
             // Angular velocity (world): log(R(t+h) R(t-h)ᵀ) / 2h.
             let w = log_so3(&(c.pose.rotation * a.pose.rotation.transpose())) / (2.0 * h);
             assert!(
@@ -338,8 +401,6 @@ mod tests {
                 "t = {t}: {w} {}",
                 b.angular_velocity
             );
-            let alpha = (c.angular_velocity - a.angular_velocity) / (2.0 * h);
-            assert!((alpha - b.angular_acceleration).norm() < 1e-8, "t = {t}");
         }
         // Ends: at the start at rest, at the target at rest.
         let begin = path.at(0.0);
@@ -363,6 +424,58 @@ mod tests {
     }
 
     #[test]
+    fn a_path_to_a_moving_target_has_the_twist_it_states_and_ends_on_it() {
+        // A client turning at 2 deg/s about an axis through its centre, 0.4 m from the target
+        // frame, and drifting at 1 cm/s: the approach's stated twist is its pose's derivative
+        // (central differences) before, at and after the end of the approach, the target's own
+        // motion is a rigid one, and from T on the path is the target with its twist.
+        let start = Pose::new(rotation_rpy([0.1, 0.2, -0.3]), Vec3::new(1.0, 0.5, -0.2));
+        let target = Pose::new(rotation_rpy([0.5, -0.1, 0.2]), Vec3::new(1.3, 0.2, 0.1));
+        let motion = TargetMotion {
+            velocity: Vec3::new(0.01, -0.005, 0.002),
+            angular_velocity: Vec3::new(0.01, 0.03, -0.02),
+            centre: Vec3::new(1.5, 0.4, -0.1),
+        };
+        let duration = 8.0;
+        let path = MinimumJerk::to_moving(start, target, motion, duration);
+        let h = 1e-5;
+        for t in [0.3, 2.0, 4.0, 7.9, 8.5, 12.0] {
+            let (a, b, c) = (path.at(t - h), path.at(t), path.at(t + h));
+            let v = (c.pose.translation - a.pose.translation) / (2.0 * h);
+            assert!(
+                (v - b.linear_velocity).norm() < 1e-9,
+                "t = {t}: {v} {}",
+                b.linear_velocity
+            );
+            let w = log_so3(&(c.pose.rotation * a.pose.rotation.transpose())) / (2.0 * h);
+            assert!(
+                (w - b.angular_velocity).norm() < 1e-9,
+                "t = {t}: {w} {}",
+                b.angular_velocity
+            );
+            let (p, pv, pw) = motion.at(&target, t);
+            // A point fixed on the client keeps its distance from the centre.
+            let centre = motion.centre + motion.velocity * t;
+            let arm = (target.translation - motion.centre).norm();
+            assert!(((p.translation - centre).norm() - arm).abs() < 1e-14);
+            assert_eq!(pw, motion.angular_velocity);
+            if t >= duration {
+                assert_eq!((b.pose, b.linear_velocity, b.angular_velocity), (p, pv, pw));
+            }
+        }
+        assert_eq!(path.at(0.0).pose.translation, start.translation);
+        assert!(task_error(&path.at(0.0).pose, &start).1.norm() < 1e-15);
+        assert_eq!(path.at(0.0).linear_velocity, Vec3::zeros());
+        assert_eq!(path.at(0.0).angular_velocity, Vec3::zeros());
+        // A still target is the fixed-target path, bit for bit.
+        let fixed = MinimumJerk::new(start, target, duration);
+        let still = MinimumJerk::to_moving(start, target, TargetMotion::STILL, duration);
+        for t in [0.0, 3.0, 8.0, 9.0] {
+            assert_eq!(fixed.at(t), still.at(t));
+        }
+    }
+
+    #[test]
     fn the_task_command_makes_the_error_decay_at_its_gain() {
         // Move the frame with the commanded twist for a short time: each error shrinks by
         // (1 - k h) to first order.
@@ -370,8 +483,6 @@ mod tests {
             pose: Pose::new(rotation_rpy([0.2, 0.1, -0.4]), Vec3::new(0.5, 0.0, 0.2)),
             linear_velocity: Vec3::zeros(),
             angular_velocity: Vec3::zeros(),
-            linear_acceleration: Vec3::zeros(),
-            angular_acceleration: Vec3::zeros(),
         };
         let pose = Pose::new(
             reference.pose.rotation * exp_so3(&Vec3::new(0.05, -0.02, 0.03)),

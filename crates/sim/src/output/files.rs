@@ -219,27 +219,33 @@ pub fn summary_columns() -> Vec<&'static str> {
 }
 
 /// The task columns `summary.csv` adds for a task scenario (docs/SPEC.md §7.9).
-pub const TASK_SUMMARY_COLUMNS: [&str; 6] = [
+pub const TASK_SUMMARY_COLUMNS: [&str; 9] = [
     "task_position_error",
     "task_orientation_error",
     "task_position_convergence_time",
     "task_orientation_convergence_time",
+    "task_relative_speed",
+    "task_relative_angular_speed",
     "base_attitude_excursion",
+    "base_peak_rate",
     "task_sigma_min",
 ];
 
 /// The values of [`TASK_SUMMARY_COLUMNS`] for one run.
-fn task_summary(task: Option<&TaskMetrics>) -> [Option<f64>; 6] {
+fn task_summary(task: Option<&TaskMetrics>) -> [Option<f64>; TASK_SUMMARY_COLUMNS.len()] {
     match task {
         Some(t) => [
             Some(t.final_position_error),
             t.final_orientation_error,
             t.position_convergence_time,
             t.orientation_convergence_time,
+            Some(t.final_relative_speed),
+            t.final_relative_angular_speed,
             Some(t.base_attitude_excursion),
+            Some(t.base_peak_rate),
             Some(t.sigma_min),
         ],
-        None => [None; 6],
+        None => [None; TASK_SUMMARY_COLUMNS.len()],
     }
 }
 

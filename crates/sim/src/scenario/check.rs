@@ -247,7 +247,7 @@ fn check_for_robot(s: &Scenario, robot: CheckedRobot) -> Result<CheckedScenario,
     let task = s
         .task
         .as_ref()
-        .map(|t| t.check(&robot, &initial.0))
+        .map(|t| t.check(&robot, &initial.0, s.sim.duration))
         .transpose()?;
     let hardware = HardwareParams {
         actuator: (!s.actuator.is_off())

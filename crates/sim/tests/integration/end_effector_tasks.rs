@@ -12,7 +12,7 @@ use spacearm_sim::presets;
 use spacearm_sim::run::run_scenario;
 use spacearm_sim::scenario::{BaseMode, Scenario};
 use spacearm_sim::spatial::SpatialRobot;
-use spacearm_sim::task::{BaseAttitudeSource, TaskCoordinates};
+use spacearm_sim::task::{BaseAttitudeSource, NullSpace, TaskCoordinates};
 use spacearm_sim::{RunOutcome, TimeSeries};
 
 fn column<'a>(series: &'a TimeSeries, name: &str) -> &'a [f64] {
@@ -214,6 +214,94 @@ fn a_position_only_task_reports_no_orientation_metrics() {
     assert_eq!(t.final_orientation_error, None);
     assert_eq!(t.orientation_convergence_time, None);
     assert!(t.final_position_error < 1e-3, "{t:?}");
+}
+
+#[test]
+fn the_reaction_null_space_keeps_the_base_stiller_on_a_position_reach() {
+    // The reach of `spatial-reach`, position only (3 task rows on 7 joints leave 4 free), with
+    // the null space spent on joint centring and then on the reaction null space: both reach the
+    // target; the reaction null space turns the base less, and at a lower peak rate.
+    let metrics = |null_space| {
+        let mut scenario = presets::spatial_reach();
+        scenario.controllers.truncate(1);
+        let task = scenario.task.as_mut().unwrap();
+        task.coordinates = TaskCoordinates::Position;
+        task.target.rotation_vector = None;
+        task.null_space = null_space;
+        let outcome = run_scenario(&scenario.validate().unwrap());
+        assert!(outcome.runs[0].completed(), "{:?}", outcome.runs[0].stop);
+        task_metrics(&outcome.runs[0])
+    };
+    let centring = metrics(NullSpace::Centring);
+    let reaction = metrics(NullSpace::Reaction);
+    println!("centring: {centring:?}\nreaction: {reaction:?}");
+    for t in [&centring, &reaction] {
+        assert!(t.final_position_error < 1e-3, "{t:?}");
+        assert_eq!(t.position_convergence_time, Some(0.0), "{t:?}");
+    }
+    // Measured (release build): excursion 0.058 rad against 0.077 rad (-25 %), peak rate 0.016
+    // rad/s against 0.019 rad/s. The base's third axis is one the four spare joints can hardly
+    // turn it about (the smallest singular value of `J_w P` is below 1e-2), so it stays.
+    assert!(
+        reaction.base_attitude_excursion < 0.85 * centring.base_attitude_excursion,
+        "reaction {} vs centring {}",
+        reaction.base_attitude_excursion,
+        centring.base_attitude_excursion
+    );
+    assert!(reaction.base_peak_rate < centring.base_peak_rate);
+}
+
+#[test]
+fn a_tumbling_client_is_matched_in_pose_and_twist() {
+    // `spatial-capture`: the grasp frame drifts and tumbles; NFTSMC-WNN follows it within 1 mm
+    // and 1 mrad throughout and matches its twist over the last second to 1 mm/s and 1 mrad/s
+    // (measured, release build: 4.4e-5 m, 1.5e-5 rad, 4.5e-4 m/s, 4.8e-4 rad/s). The recorded
+    // target is where the client's motion puts the grasp frame at the end.
+    let mut scenario = presets::spatial_capture();
+    scenario.controllers.truncate(1);
+    let checked = scenario.validate().unwrap();
+    let outcome = run_scenario(&checked);
+    let run = &outcome.runs[0];
+    assert!(run.completed(), "{:?}", run.stop);
+    let t = task(run);
+    println!("{t:?}");
+    assert_eq!(t.position_convergence_time, Some(0.0), "{t:?}");
+    assert_eq!(t.orientation_convergence_time, Some(0.0), "{t:?}");
+    assert!(t.final_position_error < 2e-4, "{t:?}");
+    assert!(t.final_relative_speed < 1e-3, "{t:?}");
+    assert!(t.final_relative_angular_speed.unwrap() < 1e-3, "{t:?}");
+    let task = checked.task().unwrap();
+    let series = &run.series;
+    let last = column(series, "t").len() - 1;
+    let end = column(series, "t")[last];
+    let (pose, _, _) = task.motion.at(&task.target, end);
+    let recorded = spacearm_model::spatial::Vec3::new(
+        column(series, "task_d_x")[last],
+        column(series, "task_d_y")[last],
+        column(series, "task_d_z")[last],
+    );
+    assert!(
+        (recorded - pose.translation).norm() < 1e-12,
+        "{recorded} vs {}",
+        pose.translation
+    );
+    // The client moved: the grasp frame is centimetres from where it started.
+    assert!((pose.translation - task.target.translation).norm() > 0.05);
+}
+
+#[test]
+fn a_moving_target_that_leaves_the_reach_is_refused_with_when() {
+    let mut scenario = presets::spatial_capture();
+    scenario.task.as_mut().unwrap().target.velocity = Some([0.5, 0.0, 0.0]);
+    let e = refused(&scenario);
+    assert!(
+        e.contains("task.target.position") && e.contains("at t = "),
+        "{e}"
+    );
+    let mut scenario = presets::spatial_capture();
+    scenario.task.as_mut().unwrap().target.angular_velocity = Some([f64::NAN, 0.0, 0.0]);
+    let e = refused(&scenario);
+    assert!(e.contains("task.target.angular_velocity"), "{e}");
 }
 
 fn task_metrics(run: &RunOutcome) -> spacearm_sim::task_layer::TaskMetrics {

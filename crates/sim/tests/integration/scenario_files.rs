@@ -34,7 +34,7 @@ fn every_preset_round_trips_through_toml_and_validates() {
         // Printing the parsed copy again gives the same text.
         assert_eq!(back.to_toml_string().unwrap(), text);
     }
-    assert_eq!(PRESETS.len(), 11);
+    assert_eq!(PRESETS.len(), 12);
     assert!(presets::preset("nope").is_none());
 }
 
