@@ -1,6 +1,6 @@
 """Type stubs of the native core ``spacearm._spacearm`` (use the package ``spacearm``)."""
 
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -40,6 +40,21 @@ class Model:
         self, q: npt.ArrayLike, qdot: npt.ArrayLike, tau: npt.ArrayLike
     ) -> np.ndarray:
         """The accelerations ``qddot = D^-1 (tau - H qdot)`` (rad/s²), shape (n,)."""
+    def frame_pose(
+        self,
+        q: npt.ArrayLike,
+        link: str,
+        base_orientation: Optional[Sequence[float]] = None,
+        base_position: Optional[Sequence[float]] = None,
+    ) -> Tuple[np.ndarray, np.ndarray]:
+        """A link frame's position (3,) and unit quaternion ``w, x, y, z`` (4,), world."""
+    def generalized_jacobian(
+        self,
+        q: npt.ArrayLike,
+        link: str,
+        base_orientation: Optional[Sequence[float]] = None,
+    ) -> np.ndarray:
+        """The generalized Jacobian ``J*`` (6, n): linear then angular velocity, world axes."""
 
 def presets() -> List[str]:
     """The names of the built-in scenarios."""

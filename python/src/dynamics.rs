@@ -3,12 +3,16 @@
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use spacearm_sim::scenario::CheckedScenario;
+use spacearm_model::spatial::{Pose, Vec3, quaternion_to_rotation};
+use spacearm_sim::scenario::{BaseMode, CheckedScenario};
 
 use crate::sized::{Evaluate, Op};
 
 /// `(D, H)` as numpy arrays.
 type MatrixPair<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
+
+/// A frame's position and unit quaternion as numpy arrays.
+type PoseArrays<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
 /// A robot's dynamics ``D(q) qddot + H(q, qdot) qdot = tau`` on numpy arrays: the plant of a
 /// scenario, or the controllers' nominal model (``spacearm.model(scenario, nominal=True)``).
@@ -55,6 +59,48 @@ impl Model {
             )));
         }
         Ok(values)
+    }
+
+    /// The frame of link `link` and the base pose from the optional arguments, for a
+    /// free-floating spatial robot.
+    fn frame_and_base(
+        &self, link: &str, base_orientation: Option<Vec<f64>>, base_position: Option<Vec<f64>>,
+    ) -> PyResult<(usize, Pose)> {
+        let robot = self
+            .scenario
+            .robot()
+            .spatial()
+            .filter(|r| r.base() == BaseMode::FreeFloating);
+        let Some(robot) = robot else {
+            return Err(PyValueError::new_err(
+                "frames: expected a spatial free-floating robot ([robot] urdf or shipped, \
+                 base = \"free-floating\")",
+            ));
+        };
+        let Some(frame) = robot.robot().frame(link) else {
+            return Err(PyValueError::new_err(format!(
+                "link {link:?}: expected a link of the robot ({:?})",
+                robot.robot().links
+            )));
+        };
+        let q = base_orientation.unwrap_or_else(|| vec![1.0, 0.0, 0.0, 0.0]);
+        let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if q.len() != 4 || !q.iter().all(|v| v.is_finite()) || (norm - 1.0).abs() > 1e-6 {
+            return Err(PyValueError::new_err(format!(
+                "base_orientation = {q:?}: expected a unit quaternion (w, x, y, z), norm within 1e-6 of 1"
+            )));
+        }
+        let p = base_position.unwrap_or_else(|| vec![0.0; 3]);
+        if p.len() != 3 || !p.iter().all(|v| v.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "base_position = {p:?}: expected 3 finite numbers (m, world)"
+            )));
+        }
+        let unit = [q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm];
+        Ok((
+            frame,
+            Pose::new(quaternion_to_rotation(&unit), Vec3::new(p[0], p[1], p[2])),
+        ))
     }
 
     fn matrix<'py>(
@@ -128,6 +174,41 @@ impl Model {
         );
         let qddot = self.evaluate(Op::Forward(&q, &qdot, &tau))?.0;
         Ok(PyArray1::from_vec(py, qddot))
+    }
+
+    /// The pose of link ``link``'s frame (world) at the joints ``q`` for a base at
+    /// ``base_position`` (m, default the origin) with attitude ``base_orientation`` (a unit
+    /// quaternion ``w, x, y, z``, world from base; default aligned with the world): the position
+    /// (m), shape (3,), and the attitude as a unit quaternion ``w, x, y, z``, shape (4,). A
+    /// spatial free-floating robot's only.
+    #[pyo3(signature = (q, link, base_orientation=None, base_position=None))]
+    fn frame_pose<'py>(
+        &self, py: Python<'py>, q: &Bound<'py, PyAny>, link: &str,
+        base_orientation: Option<Vec<f64>>, base_position: Option<Vec<f64>>,
+    ) -> PyResult<PoseArrays<'py>> {
+        let q = self.input(q, "q")?;
+        let (frame, base) = self.frame_and_base(link, base_orientation, base_position)?;
+        let (pose, _) = self.evaluate(Op::Frame { q: &q, frame, base })?;
+        Ok((
+            PyArray1::from_slice(py, &pose[..3]),
+            PyArray1::from_slice(py, &pose[3..]),
+        ))
+    }
+
+    /// The generalized Jacobian ``J* = J_m - J_b H_b^-1 H_bm`` of link ``link``'s frame at the
+    /// joints ``q`` for the base attitude ``base_orientation`` (a unit quaternion ``w, x, y, z``,
+    /// default aligned with the world), shape (6, n): rows 0-2 the linear velocity of the frame
+    /// origin, rows 3-5 its angular velocity, world axes. At zero momentum the frame's twist is
+    /// ``J* @ qdot``. A spatial free-floating robot's only.
+    #[pyo3(signature = (q, link, base_orientation=None))]
+    fn generalized_jacobian<'py>(
+        &self, py: Python<'py>, q: &Bound<'py, PyAny>, link: &str,
+        base_orientation: Option<Vec<f64>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = self.input(q, "q")?;
+        let (frame, base) = self.frame_and_base(link, base_orientation, None)?;
+        let (_, j) = self.evaluate(Op::Frame { q: &q, frame, base })?;
+        PyArray1::from_vec(py, j).reshape([6, self.n_()])
     }
 
     fn __repr__(&self) -> String {

@@ -4,9 +4,13 @@
 use std::time::Instant;
 
 use pyo3::prelude::*;
+use spacearm_model::spatial::{
+    FreeFloating, Pose, ReducedData, SpatialData, frame_pose_at, kinematics, rotation_to_quaternion,
+};
 use spacearm_model::{Dynamics, Matrix, Vector, forward_dynamics};
 use spacearm_sim::run::{RunIdentity, RunOutcome, run_with};
 use spacearm_sim::scenario::{Built, CheckedScenario, SizeVisitor};
+use spacearm_sim::spatial::SpatialRobot;
 
 use crate::controller::{KIND, PyController};
 
@@ -65,6 +69,17 @@ pub enum Op<'a> {
     Both(&'a [f64], &'a [f64]),
     /// `qddot = D^-1 (tau - H qdot)`.
     Forward(&'a [f64], &'a [f64], &'a [f64]),
+    /// A free-floating spatial robot's frame at joints `q` for the base pose `base`: its pose
+    /// (position, then the unit quaternion `w, x, y, z`, world) and its generalized Jacobian
+    /// `J*` (6 × n, row-major; world axes).
+    Frame {
+        /// Joint positions (rad or m).
+        q: &'a [f64],
+        /// The frame's index in the model.
+        frame: usize,
+        /// The base pose (world).
+        base: Pose,
+    },
 }
 
 /// Evaluates [`Op`] on the plant's model or the nominal model. Matrices come back row-major;
@@ -82,8 +97,16 @@ pub type Evaluated = Result<(Vec<f64>, Vec<f64>), String>;
 impl SizeVisitor for Evaluate<'_> {
     type Output = Evaluated;
     fn visit<const N: usize, M: Dynamics<N> + Clone + Sync>(
-        self, _scenario: &CheckedScenario, built: &Built<N, M>,
+        self, scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> Evaluated {
+        if let Op::Frame { q, frame, base } = self.op {
+            let robot = if self.nominal {
+                scenario.nominal().robot.spatial()
+            } else {
+                scenario.robot().spatial()
+            };
+            return frame_at::<N>(robot.ok_or("not a spatial robot")?, q, frame, &base);
+        }
         // A copy of the scenario's model for this call (the scenario is shared).
         if self.nominal {
             evaluate::<N, _>(&mut built.nominal.clone(), self.op)
@@ -91,6 +114,28 @@ impl SizeVisitor for Evaluate<'_> {
             evaluate::<N, _>(&mut built.plant.model.clone(), self.op)
         }
     }
+}
+
+/// [`Op::Frame`] on `robot`.
+fn frame_at<const N: usize>(
+    robot: &SpatialRobot, q: &[f64], frame: usize, base: &Pose,
+) -> Evaluated {
+    let model = robot.model();
+    let mut data = Box::new(SpatialData::new());
+    kinematics(model, &mut data, q);
+    let pose = frame_pose_at(model, &data, base, frame);
+    let mut workspace = Box::new(ReducedData::new());
+    let j = FreeFloating::<N, _>::with_workspace(model, &mut *workspace)
+        .map_err(|e| e.to_string())?
+        .generalized_jacobian(&Vector::<N>::from_column_slice(q), &base.rotation, frame)
+        .map_err(|e| e.to_string())?;
+    let mut out: Vec<f64> = pose.translation.iter().copied().collect();
+    out.extend(rotation_to_quaternion(&pose.rotation));
+    let jacobian = (0..6)
+        .flat_map(|r| (0..N).map(move |c| (r, c)))
+        .map(|(r, c)| j[(r, c)])
+        .collect();
+    Ok((out, jacobian))
 }
 
 fn rows<const N: usize>(m: &Matrix<N>) -> Vec<f64> {
@@ -125,5 +170,6 @@ fn evaluate<const N: usize, D: Dynamics<N>>(model: &mut D, op: Op<'_>) -> Evalua
                 .map_err(|e| e.to_string())?;
             (qddot.as_slice().to_vec(), Vec::new())
         }
+        Op::Frame { .. } => unreachable!("evaluated on the spatial robot"),
     })
 }

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import spacearm
 
@@ -48,3 +49,63 @@ def test_attitude_controlled_adds_three_coordinates():
     # No base torque: the angular momentum stays zero, so this is the free-floating motion.
     free = spacearm.run("spatial-open-loop", set=SHORT)["open-loop"]
     assert np.allclose(run.q[:, 3:], free.q, rtol=0, atol=1e-9)
+
+
+def _rotation(quaternion):
+    w, x, y, z = quaternion
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def test_frame_pose_and_generalized_jacobian_agree_with_a_recorded_reach():
+    # A reach recorded at every 1 ms sample: the recorded tool position is the model's frame
+    # pose of the recorded joints and base pose, and the tool's velocity (central differences of
+    # the frame pose, base motion included) is J* qdot, which holds at zero momentum.
+    results = spacearm.run(
+        "spatial-reach",
+        set={"sim.duration": 0.3, "metrics.window": [0.1, 0.3], "record.every": 1},
+    )
+    run = results["NFTSMC-WNN"]
+    model = spacearm.model("spatial-reach")
+    cols = run.columns
+    base_q = np.column_stack([cols[c] for c in ("base_qw", "base_qx", "base_qy", "base_qz")])
+    base_p = np.column_stack([cols[c] for c in ("base_x", "base_y", "base_z")])
+
+    def pose(k):
+        return model.frame_pose(run.q[k], "tool", base_orientation=base_q[k], base_position=base_p[k])
+
+    h = run.t[1] - run.t[0]
+    for k in (1, 100, 200, len(run.t) - 2):
+        p, quaternion = pose(k)
+        recorded = np.array([cols["task_x"][k], cols["task_y"][k], cols["task_z"][k]])
+        assert np.abs(p - recorded).max() < 1e-12
+        assert abs(np.linalg.norm(quaternion) - 1.0) < 1e-12
+        (p_plus, q_plus), (p_minus, q_minus) = pose(k + 1), pose(k - 1)
+        j = model.generalized_jacobian(run.q[k], "tool", base_orientation=base_q[k])
+        assert j.shape == (6, 7)
+        twist = j @ run.qdot[k]
+        v = (p_plus - p_minus) / (2 * h)
+        # The angular velocity from R(t+h) R(t-h)^T, small-angle: the skew part over 2h.
+        d = _rotation(q_plus) @ _rotation(q_minus).T
+        w = np.array([d[2, 1] - d[1, 2], d[0, 2] - d[2, 0], d[1, 0] - d[0, 1]]) / (4 * h)
+        scale = 1.0 + np.abs(twist).max()
+        assert np.abs(v - twist[:3]).max() < 1e-5 * scale, (k, v, twist[:3])
+        assert np.abs(w - twist[3:]).max() < 1e-5 * scale, (k, w, twist[3:])
+        assert np.abs(twist).max() > 1e-4
+
+
+def test_frames_are_refused_clearly():
+    planar = spacearm.model("case3")
+    with pytest.raises(ValueError, match="spatial free-floating robot"):
+        planar.frame_pose([0.0, 0.0, 0.0], "tool")
+    arm = spacearm.model("spatial-reach")
+    q = np.zeros(7)
+    with pytest.raises(ValueError, match='link "gripper"'):
+        arm.generalized_jacobian(q, "gripper")
+    with pytest.raises(ValueError, match="base_orientation"):
+        arm.frame_pose(q, "tool", base_orientation=[1.0, 1.0, 0.0, 0.0])
