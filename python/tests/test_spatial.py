@@ -62,27 +62,30 @@ def _rotation(quaternion):
     )
 
 
-def test_frame_pose_and_generalized_jacobian_agree_with_a_recorded_reach():
-    # A reach recorded at every 1 ms sample: the recorded tool position is the model's frame
-    # pose of the recorded joints and base pose, and the tool's velocity (central differences of
-    # the frame pose, base motion included) is J* qdot, which holds at zero momentum.
+def test_frame_pose_and_generalized_jacobian_agree_with_a_recorded_run():
+    # An open-loop run of the 7-joint arm recorded at every 1 ms sample (smooth torques, so the
+    # motion has no jumps a central difference would blur): the recorded tool position (ee0) is
+    # the model's frame pose of the recorded joints and base pose, and the tool's velocity
+    # (central differences of the frame pose, base motion included) is J* qdot, which holds at
+    # zero momentum; without the base's reaction (the base held still) it would not be.
     results = spacearm.run(
-        "spatial-reach",
-        set={"sim.duration": 0.3, "metrics.window": [0.1, 0.3], "record.every": 1},
+        "spatial-open-loop",
+        set={"sim.duration": 0.5, "metrics.window": [0.2, 0.5], "record.every": 1},
     )
-    run = results["NFTSMC-WNN"]
-    model = spacearm.model("spatial-reach")
+    run = results["open-loop"]
+    model = spacearm.model("spatial-open-loop")
     cols = run.columns
     base_q = np.column_stack([cols[c] for c in ("base_qw", "base_qx", "base_qy", "base_qz")])
     base_p = np.column_stack([cols[c] for c in ("base_x", "base_y", "base_z")])
 
-    def pose(k):
-        return model.frame_pose(run.q[k], "tool", base_orientation=base_q[k], base_position=base_p[k])
+    def pose(k, base=None):
+        b = k if base is None else base
+        return model.frame_pose(run.q[k], "tool", base_orientation=base_q[b], base_position=base_p[b])
 
     h = run.t[1] - run.t[0]
-    for k in (1, 100, 200, len(run.t) - 2):
+    for k in (200, 300, 400):
         p, quaternion = pose(k)
-        recorded = np.array([cols["task_x"][k], cols["task_y"][k], cols["task_z"][k]])
+        recorded = np.array([cols["ee0_x"][k], cols["ee0_y"][k], cols["ee0_z"][k]])
         assert np.abs(p - recorded).max() < 1e-12
         assert abs(np.linalg.norm(quaternion) - 1.0) < 1e-12
         (p_plus, q_plus), (p_minus, q_minus) = pose(k + 1), pose(k - 1)
@@ -93,10 +96,14 @@ def test_frame_pose_and_generalized_jacobian_agree_with_a_recorded_reach():
         # The angular velocity from R(t+h) R(t-h)^T, small-angle: the skew part over 2h.
         d = _rotation(q_plus) @ _rotation(q_minus).T
         w = np.array([d[2, 1] - d[1, 2], d[0, 2] - d[2, 0], d[1, 0] - d[0, 1]]) / (4 * h)
-        scale = 1.0 + np.abs(twist).max()
-        assert np.abs(v - twist[:3]).max() < 1e-5 * scale, (k, v, twist[:3])
-        assert np.abs(w - twist[3:]).max() < 1e-5 * scale, (k, w, twist[3:])
-        assert np.abs(twist).max() > 1e-4
+        speed = np.abs(twist).max()
+        assert speed > 1e-3
+        assert np.abs(v - twist[:3]).max() < 1e-4 * speed, (k, v, twist[:3])
+        assert np.abs(w - twist[3:]).max() < 1e-4 * speed, (k, w, twist[3:])
+        # The base's reaction matters: the frame velocity with the base held where it is at
+        # sample k differs from the true one by far more than the tolerance above.
+        held = (pose(k + 1, base=k)[0] - pose(k - 1, base=k)[0]) / (2 * h)
+        assert np.abs(held - v).max() > 0.1 * speed
 
 
 def test_frames_are_refused_clearly():
@@ -105,7 +112,7 @@ def test_frames_are_refused_clearly():
         planar.frame_pose([0.0, 0.0, 0.0], "tool")
     arm = spacearm.model("spatial-reach")
     q = np.zeros(7)
-    with pytest.raises(ValueError, match='link "gripper"'):
-        arm.generalized_jacobian(q, "gripper")
+    with pytest.raises(ValueError, match='link "no_such_link"'):
+        arm.generalized_jacobian(q, "no_such_link")
     with pytest.raises(ValueError, match="base_orientation"):
         arm.frame_pose(q, "tool", base_orientation=[1.0, 1.0, 0.0, 0.0])
