@@ -1,10 +1,10 @@
 //! The paper's study (docs/SPEC.md §6) as ready-made [`Scenario`]s, plus an open-loop run, and
-//! two runs of the shipped 7-joint satellite arm (docs/SPEC.md §7.7).
+//! four runs of the shipped 7-joint satellite arm (docs/SPEC.md §7.7, §7.9).
 //!
 //! Every planar preset uses the paper's robot and reference, `T = 20 s`, `dt = Tc = 1e-4 s`, RK4,
-//! `record.every = 10`, `delta = 1e-3 rad` and the default window (`[5 s, T]` for 20 s runs) unless stated. Each
-//! serializes to TOML that [`Scenario::from_toml_str`] reads back equal, so the CLI can print a
-//! preset as a file that `run` accepts unchanged.
+//! `record.every = 10`, `delta = 1e-3 rad` and the default window (`[5 s, T]` for 20 s runs)
+//! unless stated. Each serializes to TOML that [`Scenario::from_toml_str`] reads back equal, so
+//! the CLI can print a preset as a file that `run` accepts unchanged.
 //!
 //! Case 2 is one scenario with three entries that override the initial state
 //! (`[[controllers]] initial = { q = 1.5 }`), so its three runs share every other setting and
@@ -466,9 +466,8 @@ pub fn spatial_reach() -> Scenario {
 /// Capturing a tumbling client (docs/SPEC.md §7.9): the reach of [`spatial_reach`] to a grasp
 /// frame that is the same target at `t = 0` but sits on a client whose centre, 0.5 m from the
 /// grasp frame, drifts towards the servicer at 5 mm/s while the client tumbles at 2 deg/s about a
-/// tilted axis. The
-/// approach takes 10 s; from then on the tool frame matches the grasp frame's pose and twist, to
-/// 20 s. The servicer starts at rest (zero momentum). The loop runs at 5 kHz (`dt = Tc = 0.2 ms`,
+/// tilted axis. The approach takes 10 s; from then on the tool frame matches the grasp frame's pose
+/// and twist, to 20 s. The servicer starts at rest (zero momentum). The loop runs at 5 kHz (`dt = Tc = 0.2 ms`,
 /// one row per 10 ms): the joint rates' ripple at the control rate sets the relative twist, which
 /// at 1 kHz is about 2 mm/s and 2 mrad/s (docs/SPEC.md §7.9).
 pub fn spatial_capture() -> Scenario {

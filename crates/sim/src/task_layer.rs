@@ -209,9 +209,9 @@ pub struct TaskMetrics {
     /// The root mean square of `|v - v_d|`, the frame's linear velocity relative to the
     /// reference's, over the last second of the run ([`RELATIVE_TWIST_SPAN`]; m/s): against a
     /// moving target, how well the frame matches its motion at the end, control-rate ripple
-    /// included.
-    pub final_relative_speed: f64,
-    /// The same for `|w - w_d|` (rad/s); `None` for a position-only task.
+    /// included. `None` if the run stopped before its last second began.
+    pub final_relative_speed: Option<f64>,
+    /// The same for `|w - w_d|` (rad/s); also `None` for a position-only task.
     pub final_relative_angular_speed: Option<f64>,
     /// The smallest singular value of the task rows of the true `J*` over the run.
     pub sigma_min: f64,
@@ -310,7 +310,7 @@ impl<const N: usize> TaskMonitor<N> {
     pub fn metrics(&self) -> Option<TaskMetrics> {
         let (p, o) = self.last?;
         let (v2, w2, count) = self.relative;
-        let rms = |sum: f64| (sum / count.max(1) as f64).sqrt();
+        let rms = |sum: f64| (count > 0).then(|| (sum / count as f64).sqrt());
         let (v, w) = (rms(v2), rms(w2));
         let pose = self.task.coordinates == TaskCoordinates::Pose;
         Some(TaskMetrics {
@@ -325,7 +325,7 @@ impl<const N: usize> TaskMonitor<N> {
             base_attitude_excursion: self.excursion,
             base_peak_rate: self.peak_rate,
             final_relative_speed: v,
-            final_relative_angular_speed: pose.then_some(w),
+            final_relative_angular_speed: w.filter(|_| pose),
             sigma_min: self.sigma_min,
         })
     }

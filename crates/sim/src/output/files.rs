@@ -239,7 +239,7 @@ fn task_summary(task: Option<&TaskMetrics>) -> [Option<f64>; TASK_SUMMARY_COLUMN
             t.final_orientation_error,
             t.position_convergence_time,
             t.orientation_convergence_time,
-            Some(t.final_relative_speed),
+            t.final_relative_speed,
             t.final_relative_angular_speed,
             Some(t.base_attitude_excursion),
             Some(t.base_peak_rate),

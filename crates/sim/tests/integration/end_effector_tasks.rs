@@ -268,7 +268,7 @@ fn a_tumbling_client_is_matched_in_pose_and_twist() {
     assert_eq!(t.position_convergence_time, Some(0.0), "{t:?}");
     assert_eq!(t.orientation_convergence_time, Some(0.0), "{t:?}");
     assert!(t.final_position_error < 2e-4, "{t:?}");
-    assert!(t.final_relative_speed < 1e-3, "{t:?}");
+    assert!(t.final_relative_speed.unwrap() < 1e-3, "{t:?}");
     assert!(t.final_relative_angular_speed.unwrap() < 1e-3, "{t:?}");
     let task = checked.task().unwrap();
     let series = &run.series;
