@@ -14,6 +14,7 @@
 
 pub mod cli;
 pub mod folder;
+pub mod fuzz;
 pub mod models;
 pub mod numeric;
 pub mod rk4;

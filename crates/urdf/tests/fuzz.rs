@@ -17,15 +17,12 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use spacearm_model::spatial::{SpatialData, crba, kinematics};
+use spacearm_test_support::fuzz::{self, peak_kb};
 use spacearm_urdf::{ReadLimits, Robot};
 
 fn cases() -> u32 {
-    std::env::var("SPACEARM_FUZZ_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(2000)
+    fuzz::cases(2000)
 }
 
 /// A value of an attribute: a good one, a hostile one, and a roll that picks between them
@@ -548,29 +545,11 @@ fn check(text: &str, tally: &Mutex<BTreeMap<String, u64>>) -> Result<(), TestCas
     Ok(())
 }
 
-/// The peak resident memory of this process (kB), from /proc.
-fn peak_kb() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    line.split_whitespace().nth(1)?.parse().ok()
-}
-
 #[test]
 fn the_reader_survives_hostile_urdf_trees() {
     let tally = Mutex::new(BTreeMap::new());
-    let config = Config {
-        cases: cases(),
-        failure_persistence: None,
-        ..Config::default()
-    };
-    let seed: u64 = std::env::var("SPACEARM_FUZZ_SEED")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0);
-    let mut seed_bytes = [0u8; 32];
-    seed_bytes[..8].copy_from_slice(&seed.to_le_bytes());
-    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes);
-    let mut runner = TestRunner::new_with_rng(config, rng);
+    let seed = fuzz::seed();
+    let mut runner = fuzz::runner(cases(), seed);
     let started = Instant::now();
     let bytes = Mutex::new(0u64);
     let result = runner.run(&case(), |c| {

@@ -12,10 +12,7 @@ use spacearm_sim::source::{check_tree, scenario_tree};
 use spacearm_sim::sweep::{Sweep, SweepSpec};
 
 fn cases() -> u32 {
-    std::env::var("SPACEARM_FUZZ_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(256)
+    spacearm_test_support::fuzz::cases(256)
 }
 
 fn config() -> ProptestConfig {
