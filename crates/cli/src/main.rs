@@ -32,6 +32,13 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(code) => ExitCode::from(code),
+        Err(_) if spacearm_sim::output::interrupted() => {
+            // The handler removed the staging folders under a write that then failed: it is
+            // about to report the interrupt and exit 130, so this thread reports nothing.
+            loop {
+                std::thread::park();
+            }
+        }
         Err(e) => {
             eprintln!("spacearm: {}", shorten_lines(&format!("{e:#}")));
             ExitCode::from(error::exit_code(&e))

@@ -468,6 +468,12 @@ pub fn remove_staging() -> usize {
     n
 }
 
+/// Whether [`remove_staging`] has run: the process is being interrupted, and a write that failed
+/// meanwhile failed because its staging folder was removed.
+pub fn interrupted() -> bool {
+    staging().closed
+}
+
 /// Calls `remove` on `path` until the path is gone, at most five times 20 ms apart: another
 /// thread may still be adding files to it.
 fn remove_retrying(path: &Path, mut remove: impl FnMut(&Path) -> std::io::Result<()>) {

@@ -38,7 +38,8 @@ mod folder;
 
 pub use files::{summary_columns, write_csv, write_record_batch};
 pub use folder::{
-    MANIFEST, check_target, create_folder, remove_staging, target_path, write_dir_atomically,
+    MANIFEST, check_target, create_folder, interrupted, remove_staging, target_path,
+    write_dir_atomically,
 };
 
 use crate::run::ScenarioOutcome;
