@@ -30,8 +30,8 @@ pub struct StepContext<'a, const N: usize> {
     pub qdot: &'a Vector<N>,
     /// Nominal inertia `D0(q)` (kg·m²).
     pub d0: &'a Matrix<N>,
-    /// Nominal Coriolis/centrifugal matrix `H0(q, qdot)` (kg·m²/s).
-    pub h0: &'a Matrix<N>,
+    /// Nominal bias `H0(q, qdot) qdot` (N·m), the Coriolis/centrifugal torque.
+    pub h0_qdot: &'a Vector<N>,
     /// The torque actually applied this sample, after any torque limit (N·m).
     pub tau: &'a Vector<N>,
     /// Per coordinate, whether the controller's torque limit clipped this sample's torque (for

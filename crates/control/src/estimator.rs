@@ -356,7 +356,7 @@ impl<const N: usize> DisturbanceObserver<N> for LumpedObserver<N> {
 impl<const N: usize> AdaptivePart<N> for LumpedObserver<N> {
     fn prepare(&mut self, ctx: &StepContext<'_, N>) -> Result<(), ControlError> {
         // a_nom = D0^-1 (tau - H0 qdot)
-        let mut a_nom = ctx.tau - ctx.h0 * ctx.qdot;
+        let mut a_nom = ctx.tau - ctx.h0_qdot;
         solve_spd(ctx.d0, &mut a_nom).map_err(|_| ControlError::NominalNotPositiveDefinite)?;
         for i in 0..N {
             let l = self.gain[i];
@@ -419,7 +419,7 @@ mod tests {
             ds_dedot: &b,
             qdot: &z,
             d0: &m,
-            h0: &m,
+            h0_qdot: &z,
             tau: &z,
             saturated: &[false; 1],
             period: 0.1,
@@ -439,7 +439,7 @@ mod tests {
         // (Euler) Gamma_hat+ = Gamma_hat + L Tc (Gamma - Gamma_hat): after k steps the error is
         // 0.7 (1 - L Tc)^k.
         let mut obs = LumpedObserver::<1>::new(&ObserverParams::default()).unwrap();
-        let (d0, h0) = (Matrix::<1>::new(2.0), Matrix::<1>::zeros());
+        let (d0, h0_qdot) = (Matrix::<1>::new(2.0), Vector::<1>::zeros());
         let tau = Vector::<1>::new(4.0);
         let tc = 1e-3;
         let mut qdot = 0.1;
@@ -453,7 +453,7 @@ mod tests {
                 ds_dedot: &zero,
                 qdot: &q,
                 d0: &d0,
-                h0: &h0,
+                h0_qdot: &h0_qdot,
                 tau: &tau,
                 saturated: &[false; 1],
                 period: tc,

@@ -78,13 +78,13 @@ impl<const N: usize> Controller<N> for ComputedTorquePd<N> {
         &mut self, input: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
-        let (d0, h0) = checked_nominal(input, nominal, period)?;
+        let (d0, h0_qdot) = checked_nominal(input, nominal, period)?;
         let v = Vector::<N>::from_fn(|i, _| {
             let e = input.q[i] - input.q_d[i];
             let edot = input.qdot[i] - input.qdot_d[i];
             input.qddot_d[i] - self.kd[i] * edot - self.kp[i] * e
         });
-        let mut out = d0 * v + h0 * input.qdot;
+        let mut out = d0 * v + h0_qdot;
         self.torque_clips += clip_count(&finish_torque(&mut out, &self.torque_limit)?);
         *tau = out;
         Ok(())

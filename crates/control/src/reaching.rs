@@ -629,7 +629,7 @@ mod tests {
         law.accel(0, s, rho, n)
     }
 
-    /// A one-coordinate step in which every signal is `v` and both matrices are `m`.
+    /// A one-coordinate step in which every signal (the bias too) is `v` and the inertia is `m`.
     fn uniform_context<'a>(v: &'a Vector<1>, m: &'a Matrix<1>, period: f64) -> StepContext<'a, 1> {
         StepContext {
             e: v,
@@ -638,7 +638,7 @@ mod tests {
             ds_dedot: v,
             qdot: v,
             d0: m,
-            h0: m,
+            h0_qdot: v,
             tau: v,
             saturated: &[false; 1],
             period,

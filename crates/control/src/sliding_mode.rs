@@ -28,10 +28,11 @@ use spacearm_model::math::Exponent;
 use spacearm_model::{Dynamics, Matrix, Vector};
 
 /// Checks the period and every input of one sample, then evaluates the nominal model there:
-/// `(D0(q), H0(q, qdot))`.
+/// `(D0(q), H0(q, qdot) qdot)`, the inertia and the bias, the only forms of the nominal model the
+/// laws use (so a spatial model gives its bias by Newton–Euler, [`Dynamics::mass_and_bias`]).
 pub(crate) fn checked_nominal<const N: usize>(
     input: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
-) -> Result<(Matrix<N>, Matrix<N>), ControlError> {
+) -> Result<(Matrix<N>, Vector<N>), ControlError> {
     if !(period.is_finite() && period > 0.0) {
         return Err(ControlError::InvalidPeriod(period));
     }
@@ -58,9 +59,9 @@ pub(crate) fn checked_nominal<const N: usize>(
         }
     }
     let mut d0 = Matrix::<N>::zeros();
-    let mut h0 = Matrix::<N>::zeros();
-    nominal.mass_and_coriolis(&input.q, &input.qdot, &mut d0, &mut h0);
-    Ok((d0, h0))
+    let mut h0_qdot = Vector::<N>::zeros();
+    nominal.mass_and_bias(&input.q, &input.qdot, &mut d0, &mut h0_qdot);
+    Ok((d0, h0_qdot))
 }
 
 /// Checks the torque is finite, then clips it to `limit` (if any); returns which coordinates
@@ -231,7 +232,7 @@ where
         &mut self, input: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
         tau: &mut Vector<N>,
     ) -> Result<(), ControlError> {
-        let (d0, h0) = checked_nominal(input, nominal, period)?;
+        let (d0, h0_qdot) = checked_nominal(input, nominal, period)?;
 
         let e = input.q - input.q_d;
         let edot = input.qdot - input.qdot_d;
@@ -260,7 +261,7 @@ where
                 }
             }
         }
-        let mut out = d0 * v + h0 * input.qdot;
+        let mut out = d0 * v + h0_qdot;
         let saturated = finish_torque(&mut out, &self.torque_limit)?;
 
         let ctx = StepContext {
@@ -270,7 +271,7 @@ where
             ds_dedot: &ds_dedot,
             qdot: &input.qdot,
             d0: &d0,
-            h0: &h0,
+            h0_qdot: &h0_qdot,
             tau: &out,
             saturated: &saturated,
             period,

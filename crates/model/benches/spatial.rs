@@ -6,7 +6,9 @@
 //! - `forward_dynamics_full`: the full floating system's `ν̇` from its state and efforts (what
 //!   MuJoCo's `mj_forward` computes; scripts/oracle/time_mujoco.py times that);
 //! - `rk4_step`: one RK4 step of the full plant (four evaluations and the quaternion rule);
-//! - `mass_and_coriolis`: the controllers' `D = H*` and Christoffel `H` (7 × 7).
+//! - `mass_and_coriolis`: `D = H*` and the Christoffel `H` (7 × 7);
+//! - `mass_and_bias`: what the controllers evaluate, `D = H*` and the bias `c* = H q̇` by
+//!   Newton–Euler.
 //!
 //! Run with `cargo bench -p spacearm-model --bench spatial`; scripts/spatial-speed.sh runs it
 //! beside the MuJoCo timing and prints the ratio.
@@ -78,6 +80,13 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             ff.mass_and_coriolis(black_box(&s.q), black_box(&s.qdot), &mut d, &mut h);
             black_box((&d, &h));
+        })
+    });
+    group.bench_function("mass_and_bias", |b| {
+        let (mut d, mut c) = (Matrix::<N>::zeros(), SVector::<f64, N>::zeros());
+        b.iter(|| {
+            ff.mass_and_bias(black_box(&s.q), black_box(&s.qdot), &mut d, &mut c);
+            black_box((&d, &c));
         })
     });
     // Where an evaluation's time goes.

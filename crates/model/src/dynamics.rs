@@ -28,6 +28,25 @@ pub trait Dynamics<const N: usize> {
         self.coriolis_matrix(q, qdot, h);
     }
 
+    /// Writes `D(q)` and the bias `b = H(q, qdot) qdot` (N·m), what a control law needs when it
+    /// uses `H` only in that product. The default forms the Christoffel `H` and multiplies; a model
+    /// with a cheaper exact route (Newton–Euler for a spatial robot) overrides it and says so in
+    /// [`direct_bias`](Self::direct_bias).
+    fn mass_and_bias(
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, b: &mut Vector<N>,
+    ) {
+        let mut h = Matrix::<N>::zeros();
+        self.mass_and_coriolis(q, qdot, d, &mut h);
+        *b = h * qdot;
+    }
+
+    /// Whether [`mass_and_bias`](Self::mass_and_bias) has a route of its own rather than the
+    /// default product `H qdot`. A wrapper that scales a model reads it to scale the bias itself
+    /// only where that is the cheaper route, so the planar models' results keep their bits.
+    fn direct_bias(&self) -> bool {
+        false
+    }
+
     /// Writes the accelerations `qddot = D⁻¹ (tau - H qdot)` (rad/s²) for the total
     /// generalized torque `tau` (N·m), without checking the inputs (see [`forward_dynamics`]).
     /// Fails on an inertia matrix that is not numerically positive definite, leaving `qddot`
@@ -57,6 +76,14 @@ impl<const N: usize, M: Dynamics<N> + ?Sized> Dynamics<N> for &mut M {
         &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, h: &mut Matrix<N>,
     ) {
         (**self).mass_and_coriolis(q, qdot, d, h)
+    }
+    fn mass_and_bias(
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, b: &mut Vector<N>,
+    ) {
+        (**self).mass_and_bias(q, qdot, d, b)
+    }
+    fn direct_bias(&self) -> bool {
+        (**self).direct_bias()
     }
     fn acceleration(
         &mut self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
@@ -173,6 +200,24 @@ impl<const N: usize, M: Dynamics<N>> Dynamics<N> for ScaledModel<M> {
         self.model.mass_and_coriolis(q, qdot, d, h);
         *d *= self.kappa;
         *h *= self.kappa;
+    }
+    /// `kappa D` and `kappa (H qdot)` where the model has a direct bias; otherwise the default
+    /// product `(kappa H) qdot`, bit for bit what the planar models have always given.
+    fn mass_and_bias(
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, b: &mut Vector<N>,
+    ) {
+        if self.model.direct_bias() {
+            self.model.mass_and_bias(q, qdot, d, b);
+            *d *= self.kappa;
+            *b *= self.kappa;
+        } else {
+            let mut h = Matrix::<N>::zeros();
+            self.mass_and_coriolis(q, qdot, d, &mut h);
+            *b = h * qdot;
+        }
+    }
+    fn direct_bias(&self) -> bool {
+        self.model.direct_bias()
     }
 }
 

@@ -352,6 +352,21 @@ impl<const N: usize> Dynamics<N> for SpatialDynamics {
             h.fill(f64::NAN);
         }
     }
+    fn mass_and_bias(
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, b: &mut Vector<N>,
+    ) {
+        if self
+            .with::<N, _>(|m| m.mass_and_bias(q, qdot, d, b))
+            .is_none()
+        {
+            d.fill(f64::NAN);
+            b.fill(f64::NAN);
+        }
+    }
+    /// Both reduced models compute their bias by Newton–Euler.
+    fn direct_bias(&self) -> bool {
+        true
+    }
     fn acceleration(
         &mut self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {

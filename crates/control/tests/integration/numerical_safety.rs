@@ -260,7 +260,7 @@ fn a_finite_gain_that_overflows_a_weight_is_refused() {
         Vector::<3>::repeat(10.0),
     );
     let d0 = Matrix::<3>::identity();
-    let h0 = Matrix::<3>::zeros();
+    let h0_qdot = Vector::<3>::zeros();
     let ctx = StepContext {
         e: &zero,
         edot: &zero,
@@ -268,7 +268,7 @@ fn a_finite_gain_that_overflows_a_weight_is_refused() {
         ds_dedot: &ten,
         qdot: &zero,
         d0: &d0,
-        h0: &h0,
+        h0_qdot: &h0_qdot,
         tau: &zero,
         saturated: &[false; 3],
         period: 1e-4,

@@ -135,9 +135,14 @@ impl<'a, const N: usize, W: BorrowMut<ReducedData>> AttitudeControlled<'a, N, W>
     /// The chart-coordinate bias `c_x = Tᵀ (M Ṫ ẋ + c_r)` from Newton–Euler (`c_r` the reduced
     /// bias of `(ω_b, qdot)` at zero linear momentum), so that `D ẍ + c_x = Tᵀ (n_b, tau)`.
     pub fn bias(&mut self, x: &Vector<N>, xdot: &Vector<N>) -> Vector<N> {
-        let Ok(m) = self.inner_mass(x) else {
-            return Vector::<N>::from_element(f64::NAN);
-        };
+        match self.inner_mass(x) {
+            Ok(m) => self.factored_bias(x, xdot, &m),
+            Err(_) => Vector::<N>::from_element(f64::NAN),
+        }
+    }
+
+    /// [`Self::bias`] on a workspace already factored at `x`, whose `M` is `m`.
+    fn factored_bias(&mut self, x: &Vector<N>, xdot: &Vector<N>, m: &Matrix<N>) -> Vector<N> {
         let t = self.rate_map(x);
         let s = t * xdot;
         let model = self.model;
@@ -219,6 +224,28 @@ impl<const N: usize, W: BorrowMut<ReducedData>> Dynamics<N> for AttitudeControll
     fn coriolis_matrix(&mut self, x: &Vector<N>, xdot: &Vector<N>, h: &mut Matrix<N>) {
         let mut d = Matrix::<N>::zeros();
         self.mass_and_coriolis(x, xdot, &mut d, h);
+    }
+
+    /// `D` and the chart bias from one kinematics, CRBA and factorisation, the bias by
+    /// Newton–Euler ([`Self::bias`]): no Christoffel matrix is formed.
+    fn mass_and_bias(
+        &mut self, x: &Vector<N>, xdot: &Vector<N>, d: &mut Matrix<N>, b: &mut Vector<N>,
+    ) {
+        match self.inner_mass(x) {
+            Ok(m) => {
+                let t = self.rate_map(x);
+                *d = t.transpose() * m * t;
+                *b = self.factored_bias(x, xdot, &m);
+            }
+            Err(_) => {
+                d.fill(f64::NAN);
+                b.fill(f64::NAN);
+            }
+        }
+    }
+
+    fn direct_bias(&self) -> bool {
+        true
     }
 
     /// Both from one kinematics, CRBA and factorisation.

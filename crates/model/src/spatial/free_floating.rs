@@ -100,15 +100,10 @@ impl<'a, const N: usize, W: BorrowMut<ReducedData>> FreeFloating<'a, N, W> {
     /// system inertia is not positive definite.
     pub fn bias(&mut self, q: &Vector<N>, qdot: &Vector<N>) -> Vector<N> {
         let m = self.model;
-        let Ok(ws) = self.factored(q) else {
-            return Vector::<N>::from_element(f64::NAN);
-        };
-        let data = &mut ws.spatial;
-        let twist = zero_momentum_base_twist(m, data, qdot.as_slice());
-        rnea(m, data, &twist, qdot.as_slice(), &Motion::ZERO, None);
-        let mut out = [0.0; MAX_DOF];
-        reduced_bias(m, data, 6, &mut out);
-        Vector::<N>::from_fn(|i, _| out[i])
+        match self.factored(q) {
+            Ok(ws) => factored_bias(m, &mut ws.spatial, qdot),
+            Err(_) => Vector::<N>::from_element(f64::NAN),
+        }
     }
 
     /// The zero-momentum base twist for `(q, qdot)`, base coordinates (`(w0, Rᵀ v0)`); NaN when
@@ -179,6 +174,17 @@ impl<'a, const N: usize, W: BorrowMut<ReducedData>> FreeFloating<'a, N, W> {
     }
 }
 
+/// `c*` at `qdot` on a workspace already factored at `q` ([`FreeFloating::bias`]).
+fn factored_bias<const N: usize>(
+    model: &SpatialModel, data: &mut SpatialData, qdot: &Vector<N>,
+) -> Vector<N> {
+    let twist = zero_momentum_base_twist(model, data, qdot.as_slice());
+    rnea(model, data, &twist, qdot.as_slice(), &Motion::ZERO, None);
+    let mut out = [0.0; MAX_DOF];
+    reduced_bias(model, data, 6, &mut out);
+    Vector::<N>::from_fn(|i, _| out[i])
+}
+
 impl<const N: usize, W: BorrowMut<ReducedData>> Dynamics<N> for FreeFloating<'_, N, W> {
     /// `H* qddot = tau - c*` by the articulated-body algorithm (see
     /// [`free_floating_forward_dynamics`]), not through `D` and the Christoffel `H`.
@@ -211,6 +217,26 @@ impl<const N: usize, W: BorrowMut<ReducedData>> Dynamics<N> for FreeFloating<'_,
     fn coriolis_matrix(&mut self, q: &Vector<N>, qdot: &Vector<N>, h: &mut Matrix<N>) {
         let mut d = Matrix::<N>::zeros();
         self.mass_and_coriolis(q, qdot, &mut d, h);
+    }
+
+    /// `H*` and `c*` from one kinematics, CRBA and factorisation, `c*` by Newton–Euler: no
+    /// Christoffel matrix is formed.
+    fn mass_and_bias(
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, b: &mut Vector<N>,
+    ) {
+        let m = self.model;
+        let Ok(ws) = self.factored(q) else {
+            d.fill(f64::NAN);
+            b.fill(f64::NAN);
+            return;
+        };
+        reduced_mass(m, &ws.spatial, 6, &mut ws.reduced);
+        *d = Matrix::<N>::from_fn(|i, j| ws.reduced[i][j]);
+        *b = factored_bias(m, &mut ws.spatial, qdot);
+    }
+
+    fn direct_bias(&self) -> bool {
+        true
     }
 
     /// Both from one kinematics, CRBA and factorisation.

@@ -6,7 +6,6 @@ use super::MAX_DOF;
 use super::algebra::{Force, Mat3, Motion, Pose, Vec3};
 use super::crba::crba;
 use super::data::SpatialData;
-use super::factorization::factorize;
 use super::floating::{FloatingState, check_size};
 use super::kinematics::kinematics;
 use super::model::SpatialModel;
@@ -106,16 +105,16 @@ pub fn zero_momentum_base_twist(model: &SpatialModel, data: &SpatialData, qdot: 
 }
 
 /// The zero-momentum base twist of the free-floating robot at joint positions `q` and rates
-/// `qdot` (base coordinates, `(w0, Rᵀ v0)`): [`kinematics`](super::kinematics), [`crba`](super::crba), [`factorize`](super::factorize) and
-/// [`zero_momentum_base_twist`] in one call. Fails when the system inertia is not positive
-/// definite.
+/// `qdot` (base coordinates, `(w0, Rᵀ v0)`): [`kinematics`](super::kinematics) and one pass that
+/// cancels the momentum of the motion relative to the base with the composite inertia of the
+/// whole system, `I^c_0 V_0 = -Σ_i I_i V_i^rel` (no CRBA or factorisation; it equals
+/// [`zero_momentum_base_twist`] to round-off, tested). Fails when the system inertia is not
+/// positive definite.
 pub fn zero_momentum_twist(
     model: &SpatialModel, data: &mut SpatialData, q: &[f64], qdot: &[f64],
 ) -> Result<Motion, ModelError> {
     kinematics(model, data, q);
-    crba(model, data);
-    factorize(model, data)?;
-    Ok(zero_momentum_base_twist(model, data, qdot))
+    zero_momentum_twist_direct(model, data, qdot)
 }
 
 /// The velocity of the base origin (m/s, base frame) that makes the linear momentum zero for

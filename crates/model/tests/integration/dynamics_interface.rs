@@ -151,6 +151,17 @@ fn the_scaled_model_is_kappa_times_the_model_in_every_entry_point() {
     let (mut d1, mut h1) = (Matrix::<3>::zeros(), Matrix::<3>::zeros());
     nominal.mass_and_coriolis(&q, &qdot, &mut d1, &mut h1);
     assert_eq!((d1, h1), (want_d, want_h));
+    // The bias of a model without a route of its own is `(kappa H) qdot`, bit for bit the
+    // product the controllers formed before they asked for the bias alone.
+    assert!(!nominal.direct_bias());
+    let mut b0 = Vector::<3>::zeros();
+    nominal.mass_and_bias(&q, &qdot, &mut d1, &mut b0);
+    assert_eq!((d1, b0), (want_d, want_h * qdot));
+    assert_ne!(
+        b0,
+        (h * qdot) * 0.8,
+        "the two orders differ in the last bit here"
+    );
 
     // Scaling D and H by kappa leaves the accelerations unchanged under kappa tau.
     let tau = Vector::<3>::new(2.0, -1.0, 0.5);

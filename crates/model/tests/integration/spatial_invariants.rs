@@ -19,11 +19,12 @@ use nalgebra::SVector;
 use proptest::prelude::{ProptestConfig, any, prop_assert, proptest};
 use spacearm_model::spatial::{
     AttitudeControlled, Efforts, FloatingState, FreeFloating, SpatialData, Vec3,
-    attitude_forward_dynamics, chart::attitude_from_error, chart_rate, crba, forward_dynamics_full,
-    frame_pose, free_floating_forward_dynamics, full_bias, full_mass_matrix, kinematics,
-    mass_matrix_derivative, rk4_step, system_momentum,
+    attitude_forward_dynamics, chart::attitude_from_error, chart_rate, crba, factorize,
+    forward_dynamics_full, frame_pose, free_floating_forward_dynamics, full_bias, full_mass_matrix,
+    kinematics, mass_matrix_derivative, rk4_step, system_momentum, zero_momentum_base_twist,
+    zero_momentum_twist,
 };
-use spacearm_model::{Dynamics, Matrix, Vector};
+use spacearm_model::{Dynamics, Matrix, ScaledModel, Vector};
 use spacearm_test_support::max_abs;
 
 const N: usize = 6;
@@ -51,6 +52,29 @@ fn random_state(rng: &mut Rng) -> FloatingState<N> {
 
 proptest! {
     #![proptest_config(config(64))]
+
+    #[test]
+    fn the_zero_momentum_twist_cancels_the_momentum_and_agrees_with_the_factorised_route(seed in any::<u64>()) {
+        let model = random_model(seed, N, true);
+        let mut rng = Rng::new(seed.wrapping_add(11));
+        let mut data = SpatialData::new();
+        let mut s = random_state(&mut rng);
+        let twist = zero_momentum_twist(&model, &mut data, s.q.as_slice(), s.qdot.as_slice()).unwrap();
+        // The route through the system inertia: CRBA, its factorisation, the eliminated rates.
+        kinematics(&model, &mut data, s.q.as_slice());
+        crba(&model, &mut data);
+        factorize(&model, &mut data).unwrap();
+        let by_crba = zero_momentum_base_twist(&model, &data, s.qdot.as_slice());
+        let size = 1.0 + by_crba.angular.norm() + by_crba.linear.norm();
+        prop_assert!((twist.angular - by_crba.angular).norm() <= 1e-13 * size);
+        prop_assert!((twist.linear - by_crba.linear).norm() <= 1e-13 * size);
+        s.angular_velocity = twist.angular;
+        s.linear_velocity = s.rotation() * twist.linear;
+        let m = system_momentum(&model, &mut data, &s);
+        let scale = 1.0 + m.kinetic_energy.sqrt();
+        prop_assert!(m.linear.norm() <= 1e-12 * scale, "linear momentum {}", m.linear);
+        prop_assert!(m.angular_about_com.norm() <= 1e-12 * scale, "angular momentum {}", m.angular_about_com);
+    }
 
     #[test]
     fn power_balance_of_the_full_system(seed in any::<u64>()) {
@@ -145,6 +169,15 @@ proptest! {
         let c = ff.bias(&q, &qdot);
         let hq = h * qdot;
         prop_assert!((hq - c).norm() <= 1e-10 * (1.0 + c.norm()), "H q̇ {hq} vs c* {c}");
+        // The controllers' route: the same H* and c*, bit for bit, from one factorisation, and
+        // through the scaled nominal model `kappa (H*, c*)`.
+        prop_assert!(ff.direct_bias());
+        let (mut d2, mut b2) = (Matrix::<N>::zeros(), Vector::<N>::zeros());
+        ff.mass_and_bias(&q, &qdot, &mut d2, &mut b2);
+        prop_assert!(d2 == d && b2 == c, "mass_and_bias differs from mass_matrix and bias");
+        let mut scaled = ScaledModel { model: ff.clone(), kappa: 0.8 };
+        scaled.mass_and_bias(&q, &qdot, &mut d2, &mut b2);
+        prop_assert!(d2 == d * 0.8 && b2 == c * 0.8);
         // And the analytic Christoffel matrix equals the one from finite differences of H*.
         let fd = christoffel_fd(&mut ff, &q, &qdot, 1e-5);
         prop_assert!(max_abs(&(fd - h)) < 1e-7 * (1.0 + max_abs(&h)));
@@ -175,6 +208,10 @@ proptest! {
         prop_assert!(max_abs(&(skew + skew.transpose())) < 1e-7 * (1.0 + max_abs(&ddot)));
         let c = att.bias(&x, &xdot);
         prop_assert!((h * xdot - c).norm() <= 1e-10 * (1.0 + c.norm()), "H ẋ {} vs c {c}", h * xdot);
+        prop_assert!(att.direct_bias());
+        let (mut d2, mut b2) = (Matrix::<NA>::zeros(), Vector::<NA>::zeros());
+        att.mass_and_bias(&x, &xdot, &mut d2, &mut b2);
+        prop_assert!(d2 == d && b2 == c, "mass_and_bias differs from mass_matrix and bias");
         let fd = christoffel_fd(&mut att, &x, &xdot, 1e-5);
         prop_assert!(max_abs(&(fd - h)) < 1e-7 * (1.0 + max_abs(&h)));
     }

@@ -52,6 +52,20 @@ impl<const N: usize> Dynamics<N> for RobotModel<N> {
             RobotModel::Spatial(m) => m.mass_and_coriolis(q, qdot, d, h),
         }
     }
+    fn mass_and_bias(
+        &mut self, q: &Vector<N>, qdot: &Vector<N>, d: &mut Matrix<N>, b: &mut Vector<N>,
+    ) {
+        match self {
+            RobotModel::Chain(m) => m.mass_and_bias(q, qdot, d, b),
+            RobotModel::Spatial(m) => m.mass_and_bias(q, qdot, d, b),
+        }
+    }
+    fn direct_bias(&self) -> bool {
+        match self {
+            RobotModel::Chain(m) => Dynamics::<N>::direct_bias(m),
+            RobotModel::Spatial(m) => Dynamics::<N>::direct_bias(m),
+        }
+    }
     fn acceleration(
         &mut self, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
