@@ -556,6 +556,18 @@ mod tests {
         assert_eq!(d7, d_ref);
         assert_eq!(h7, h_ref);
         assert!(h_ref.norm() > 0.0);
+        // The controllers' route: the model's own Newton–Euler bias, bit for bit, and NaN for a
+        // size that does not fit.
+        assert!(Dynamics::<7>::direct_bias(&model));
+        let (mut b7, mut b_ref) = (Vector::<7>::zeros(), Vector::<7>::zeros());
+        model.mass_and_bias(&q, &qdot, &mut d7, &mut b7);
+        exact.mass_and_bias(&q, &qdot, &mut d_ref, &mut b_ref);
+        assert_eq!((d7, b7), (d_ref, b_ref));
+        assert_eq!(b_ref, exact.bias(&q, &qdot));
+        let (mut d5, mut b5) = (Matrix::<5>::identity(), Vector::<5>::zeros());
+        let q5 = Vector::<5>::zeros();
+        model.mass_and_bias(&q5, &q5, &mut d5, &mut b5);
+        assert!(d5.iter().chain(b5.iter()).all(|v| v.is_nan()));
     }
 
     #[test]
