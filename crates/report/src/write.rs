@@ -53,6 +53,7 @@ fn thinned(case: &Case, every: u64) -> ScenarioOutcome {
             series: r.series.every_nth_row(k),
             metrics: r.metrics.clone(),
             task: r.task,
+            limits: r.limits,
             stop: r.stop.clone(),
             counters: r.counters,
             wall_time: r.wall_time,

@@ -52,6 +52,7 @@ pub mod error;
 mod floating_attitude;
 pub mod hardware;
 pub mod integrator;
+pub mod limits;
 pub mod metrics;
 pub mod numbers;
 pub mod output;

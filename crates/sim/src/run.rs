@@ -6,10 +6,11 @@
 //! [`Controller`] (a Python one, say) on the same plant, reference, metrics and recording.
 
 use crate::integrator::State;
+use crate::limits::{LimitMetrics, LimitMonitor, controlled_limits};
 use crate::metrics::{Metrics, MetricsMonitor};
 use crate::record::{Recorder, TimeSeries};
 use crate::scenario::{Built, CheckedScenario, RobotFile, SizeVisitor};
-use crate::simulation::{RunStats, Simulation, StopError};
+use crate::simulation::{Monitor, RunStats, Simulation, StopError};
 use crate::spatial::BaseMotion;
 use crate::task_layer::{TaskLayer, TaskMetrics, TaskMonitor};
 use rayon::prelude::*;
@@ -47,6 +48,8 @@ pub struct RunOutcome {
     pub stop: Option<StopError>,
     /// The end-effector task's metrics, if the scenario has a task.
     pub task: Option<TaskMetrics>,
+    /// The margins to the robot's joint limits, if its URDF gives any (docs/SPEC.md §7.10).
+    pub limits: Option<LimitMetrics>,
     /// Work counters.
     pub counters: RunCounters,
     /// Wall-clock time of the run (not written to result files, which stay deterministic).
@@ -199,13 +202,22 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
         Some(layer) => simulation.with_layer(layer),
         None => simulation,
     };
-    let result = match (&mut base_motion, &mut watch) {
-        (Some(base), Some(watch)) => {
-            simulation.run(&mut [&mut recorder, &mut metrics, base, watch])
-        }
-        (Some(base), None) => simulation.run(&mut [&mut recorder, &mut metrics, base]),
-        _ => simulation.run(&mut [&mut recorder, &mut metrics]),
-    };
+    let mut limits = scenario
+        .robot()
+        .spatial()
+        .and_then(controlled_limits)
+        .map(LimitMonitor::new);
+    let mut monitors: Vec<&mut dyn Monitor<N>> = vec![&mut recorder, &mut metrics];
+    if let Some(base) = &mut base_motion {
+        monitors.push(base);
+    }
+    if let Some(watch) = &mut watch {
+        monitors.push(watch);
+    }
+    if let Some(limits) = &mut limits {
+        monitors.push(limits);
+    }
+    let result = simulation.run(&mut monitors);
     let stats = simulation.run_stats();
     let signals = controller.signals();
     let mut series = recorder.into_series();
@@ -225,6 +237,7 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
         metrics: metrics.metrics(),
         stop: result.err(),
         task,
+        limits: limits.map(|l| l.metrics()),
         counters: RunCounters {
             stats,
             singular_guard_hits: signals.singular_guard_hits,

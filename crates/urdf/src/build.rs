@@ -223,6 +223,7 @@ pub(crate) fn build(doc: Document) -> Result<Robot, UrdfError> {
             child: child.name.clone(),
             axis: (joint.axis / joint.axis.norm()).into(),
             coordinate: coordinate_of[j],
+            limit: joint.limit,
         });
         stack.extend(children[c].iter().rev().copied());
     }

@@ -3,9 +3,9 @@
 
 use spacearm_model::spatial::{Mat3, Pose, Vec3};
 
-use crate::UrdfJointType;
 use crate::error::{UrdfError, shown};
 use crate::limits::{MASS, MOMENT, PRODUCT};
+use crate::{JointLimit, UrdfJointType};
 
 /// A number as the file gives it.
 #[derive(Clone, Debug)]
@@ -56,6 +56,8 @@ pub(crate) struct JointSpec {
     pub child: (String, usize),
     /// The axis, finite with a norm above 1e-6 (x without `<axis>`; normalised by the model).
     pub axis: Vec3,
+    /// The `<limit>` (none without one, and for a fixed joint).
+    pub limit: JointLimit,
 }
 
 /// What the model needs of a URDF document.

@@ -24,7 +24,14 @@
 //!   closed loops, unknown link names, several roots, and two links or two joints of one name are
 //!   errors.
 //! - **Coordinates** follow the movable joints in the order they appear in the file.
-//! - Ignored (they do not enter the model's dynamics): `<limit>`, `<dynamics>` damping and
+//! - **Limits**: a movable joint's `<limit lower upper effort velocity>` is read into
+//!   [`JointInfo::limit`] ([`JointLimit`]; every attribute optional, each a finite number,
+//!   `lower <= upper` with URDF's default 0 for either, `effort` and `velocity` at least 0). They
+//!   do not enter the dynamics; the simulator reports a run's margins to them. A position range
+//!   needs `lower < upper` on a revolute or prismatic joint (`lower = upper`, as exporters write
+//!   `0 0` for "none", and a continuous joint have none), and an effort or velocity of 0 means no
+//!   limit. A fixed joint's `<limit>` is not read.
+//! - Ignored (they do not enter the model's dynamics): `<dynamics>` damping and
 //!   friction, `<calibration>`, `<safety_controller>`, visuals, collisions, materials, and every
 //!   element or attribute this list does not name (only checked to be well-formed XML).
 //! - **Size**: at most [`ReadLimits::DEFAULT_MAX_BYTES`] (4 MiB) and
@@ -96,6 +103,27 @@ pub struct JointInfo {
     pub axis: [f64; 3],
     /// Its coordinate index in `q` (movable joints only).
     pub coordinate: Option<usize>,
+    /// Its `<limit>` (none for a fixed joint).
+    pub limit: JointLimit,
+}
+
+/// A movable joint's limits from its `<limit>` (see the crate documentation for how the
+/// attributes are read); each `None` where the file gives none.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointLimit {
+    /// The position range `(lower, upper)` (rad or m), `lower < upper`.
+    pub position: Option<(f64, f64)>,
+    /// The largest rate magnitude (rad/s or m/s), positive.
+    pub velocity: Option<f64>,
+    /// The largest effort magnitude (N·m or N), positive.
+    pub effort: Option<f64>,
+}
+
+impl JointLimit {
+    /// Whether the joint has any limit.
+    pub fn is_some(&self) -> bool {
+        self.position.is_some() || self.velocity.is_some() || self.effort.is_some()
+    }
 }
 
 /// One moving body of the model and the links merged into it.
@@ -197,6 +225,17 @@ impl Robot {
         self.coordinates.iter().position(|c| c == name)
     }
 
+    /// The limits of each joint coordinate, in coordinate order.
+    pub fn coordinate_limits(&self) -> Vec<JointLimit> {
+        let mut limits = vec![JointLimit::default(); self.coordinates.len()];
+        for j in &self.joints {
+            if let Some(c) = j.coordinate {
+                limits[c] = j.limit;
+            }
+        }
+        limits
+    }
+
     /// Links that have no child joint (end effectors, in file order).
     pub fn leaf_links(&self) -> Vec<&str> {
         self.links
@@ -269,7 +308,24 @@ impl fmt::Display for Robot {
                 Some(UrdfJointType::Prismatic) => "m",
                 _ => "rad",
             };
-            writeln!(f, "  q[{k}] {c} ({unit})")?;
+            write!(f, "  q[{k}] {c} ({unit})")?;
+            let limit = self.joints.iter().find(|j| &j.name == c).map(|j| j.limit);
+            if let Some(l) = limit.filter(JointLimit::is_some) {
+                let rate = if unit == "m" { "m/s" } else { "rad/s" };
+                let force = if unit == "m" { "N" } else { "N·m" };
+                let mut parts = Vec::new();
+                if let Some((lo, hi)) = l.position {
+                    parts.push(format!("[{lo}, {hi}] {unit}"));
+                }
+                if let Some(v) = l.velocity {
+                    parts.push(format!("|rate| <= {v} {rate}"));
+                }
+                if let Some(e) = l.effort {
+                    parts.push(format!("|effort| <= {e} {force}"));
+                }
+                write!(f, ", limits {}", parts.join(", "))?;
+            }
+            writeln!(f)?;
         }
         writeln!(
             f,

@@ -13,10 +13,10 @@ use std::collections::{HashMap, HashSet};
 use quick_xml::events::{BytesStart, Event};
 use spacearm_model::spatial::{Pose, Vec3, quaternion_to_rotation};
 
-use crate::UrdfJointType;
 use crate::document::{Document, InertialSpec, JointSpec, LinkSpec, Number, check_ranges};
 use crate::error::{UrdfError, shown};
 use crate::limits::{LENGTH, MASS, MOMENT, PRODUCT, Range, ReadLimits};
+use crate::{JointLimit, UrdfJointType};
 
 /// Line numbers of byte offsets, counted from the last offset asked for (the reader asks in
 /// nearly increasing order: backwards only within a tag), so the whole text is scanned about once.
@@ -83,6 +83,7 @@ struct JointParts {
     parent: Option<(String, usize)>,
     child: Option<(String, usize)>,
     axis: Option<(Vec3, usize)>,
+    limit: Option<(JointLimit, usize)>,
 }
 
 /// The attributes of one tag, decoded, with the offset of each value.
@@ -498,7 +499,7 @@ impl<'a> Reader<'a> {
                 self.inertial_part(tag)?;
                 Open::Skipped
             }
-            (Open::Joint(_), "origin" | "parent" | "child" | "axis" | "mimic") => {
+            (Open::Joint(_), "origin" | "parent" | "child" | "axis" | "limit" | "mimic") => {
                 self.joint_part(tag)?;
                 Open::Skipped
             }
@@ -556,6 +557,7 @@ impl<'a> Reader<'a> {
             parent: None,
             child: None,
             axis: None,
+            limit: None,
         });
         Ok(Open::Joint(self.joints.len()))
     }
@@ -603,6 +605,55 @@ impl<'a> Reader<'a> {
         Ok(())
     }
 
+    /// A joint's `<limit lower upper effort velocity>`, every attribute optional (see
+    /// [`JointLimit`] for what each means here).
+    fn limit(
+        &mut self, tag: &Tag, element: &str, kind: UrdfJointType,
+    ) -> Result<JointLimit, UrdfError> {
+        let mut value =
+            |key: &'static str, expected: &str, ok: fn(f64) -> bool| match self.get(tag, key) {
+                None => Ok(None),
+                Some((text, line)) => match text.trim().parse::<f64>() {
+                    Ok(v) if v.is_finite() && ok(v) => Ok(Some((v, text, line))),
+                    _ => Err(attribute_error(tag, element, key, &text, line, expected)),
+                },
+            };
+        let any = |_: f64| true;
+        let non_negative = |v: f64| v >= 0.0;
+        let lower = value("lower", "a finite number (rad or m)", any)?;
+        let upper = value("upper", "a finite number (rad or m)", any)?;
+        let rate = "a finite number of at least 0 (rad/s or m/s; 0 means no limit)";
+        let velocity = value("velocity", rate, non_negative)?;
+        let force = "a finite number of at least 0 (N·m or N; 0 means no limit)";
+        let effort = value("effort", force, non_negative)?;
+        let (lo, hi) = (
+            lower.as_ref().map_or(0.0, |l| l.0),
+            upper.as_ref().map_or(0.0, |u| u.0),
+        );
+        if lo > hi {
+            // Named by `upper` when the file gives it, else by `lower` (URDF's default upper is 0).
+            let lower_text = lower.as_ref().map_or("0", |l| l.1.as_str());
+            return Err(match &upper {
+                Some((_, text, line)) => {
+                    let expected = format!("a number of at least lower = {}", shown(lower_text));
+                    attribute_error(tag, element, "upper", text, *line, expected)
+                }
+                None => {
+                    let line = lower.as_ref().map_or(tag.line, |l| l.2);
+                    let expected = "a number of at most upper (0, as upper is not given)";
+                    attribute_error(tag, element, "lower", lower_text, line, expected)
+                }
+            });
+        }
+        let bounded = matches!(kind, UrdfJointType::Revolute | UrdfJointType::Prismatic);
+        let positive = |v: Option<(f64, String, usize)>| v.map(|v| v.0).filter(|&v| v > 0.0);
+        Ok(JointLimit {
+            position: (bounded && lo < hi).then_some((lo, hi)),
+            velocity: positive(velocity),
+            effort: positive(effort),
+        })
+    }
+
     fn joint_part(&mut self, tag: &Tag) -> Result<(), UrdfError> {
         let mut joint = self.joint.take().expect("inside <joint>");
         let element = format!("joint '{}'", shown(&joint.name));
@@ -611,6 +662,7 @@ impl<'a> Reader<'a> {
             "parent" => joint.parent.as_ref().map(|p| p.1),
             "child" => joint.child.as_ref().map(|c| c.1),
             "axis" => joint.axis.as_ref().map(|a| a.1),
+            "limit" => joint.limit.as_ref().map(|l| l.1),
             _ => None,
         };
         if let Some(first_line) = first {
@@ -646,6 +698,9 @@ impl<'a> Reader<'a> {
                 };
                 joint.axis = Some((v, line));
             }
+            // Nor a limit.
+            "limit" if joint.kind == UrdfJointType::Fixed => {}
+            "limit" => joint.limit = Some((self.limit(tag, &element, joint.kind)?, tag.line)),
             _ => {
                 let other = self.get(tag, "joint").map(|(o, _)| o).unwrap_or_default();
                 return Err(UrdfError::Mimic {
@@ -715,6 +770,7 @@ impl<'a> Reader<'a> {
                     parent,
                     child,
                     axis: j.axis.map_or(Vec3::x(), |(a, _)| a),
+                    limit: j.limit.map(|(l, _)| l).unwrap_or_default(),
                 });
             }
             _ => {}

@@ -3,7 +3,7 @@
 //! the attribute and the value as written. Every class the fuzzer (`tests/fuzz.rs`) produces is
 //! here.
 
-use spacearm_urdf::{ReadLimits, Robot};
+use spacearm_urdf::{JointLimit, ReadLimits, Robot};
 
 /// A valid two-body robot; its line numbers are those the cases refer to.
 const VALID: &str = r#"<?xml version="1.0"?>
@@ -53,6 +53,77 @@ fn the_valid_robot_loads() {
     let r = Robot::read_str(VALID, &ReadLimits::default()).unwrap();
     assert_eq!(r.coordinates, ["shoulder"]);
     assert_eq!(r.model.total_mass(), 12.0);
+    assert_eq!(r.coordinate_limits(), [JointLimit::default()]);
+}
+
+/// How each `<limit>` reads: what is given, URDF's defaults for the rest, and the placeholders
+/// exporters write for "no limit".
+#[test]
+fn joint_limits_are_read_with_their_defaults() {
+    let with = |kind: &str, attributes: &str| {
+        let text = VALID
+            .replacen(r#"type="revolute""#, &format!(r#"type="{kind}""#), 1)
+            .replacen(
+                r#"<axis xyz="0 0 1"/>"#,
+                &format!("<axis xyz=\"0 0 1\"/>\n    <limit {attributes}/>"),
+                1,
+            );
+        let robot = Robot::read_str(&text, &ReadLimits::default()).unwrap();
+        assert_eq!(robot.joints[0].limit, robot.coordinate_limits()[0]);
+        robot.coordinate_limits()[0]
+    };
+    let full = r#"lower="-1.5" upper="2" effort="30" velocity="0.4""#;
+    assert_eq!(
+        with("revolute", full),
+        JointLimit {
+            position: Some((-1.5, 2.0)),
+            velocity: Some(0.4),
+            effort: Some(30.0),
+        }
+    );
+    assert_eq!(with("prismatic", full).position, Some((-1.5, 2.0)));
+    // A continuous joint has no range; its rate and effort limits hold.
+    let continuous = with("continuous", full);
+    assert_eq!(
+        (continuous.position, continuous.velocity),
+        (None, Some(0.4))
+    );
+    // URDF's default 0 for the missing bound.
+    assert_eq!(with("revolute", r#"upper="1""#).position, Some((0.0, 1.0)));
+    assert_eq!(
+        with("revolute", r#"lower="-1""#).position,
+        Some((-1.0, 0.0))
+    );
+    // Exporters' placeholders: `0 0` and zero rate and effort are no limits.
+    let none = with("revolute", r#"lower="0" upper="0" effort="0" velocity="0""#);
+    assert_eq!(none, JointLimit::default());
+    assert!(!none.is_some());
+    // A fixed joint's limit is not read (nor checked), as its axis is not.
+    let fixed = VALID.replacen(
+        r#"<axis xyz="0 0 1"/>"#,
+        "<axis xyz=\"0 0 1\"/>\n    <limit lower=\"9\" upper=\"-9\"/>",
+        1,
+    );
+    let fixed = fixed.replacen(r#"type="revolute""#, r#"type="fixed""#, 1);
+    let robot = Robot::read_str(&fixed, &ReadLimits::default()).unwrap();
+    assert_eq!(robot.joints[0].limit, JointLimit::default());
+    // The description shows them.
+    let robot = Robot::read_str(
+        &VALID.replacen(
+            r#"<axis xyz="0 0 1"/>"#,
+            &format!("<axis xyz=\"0 0 1\"/>\n    <limit {full}/>"),
+            1,
+        ),
+        &ReadLimits::default(),
+    )
+    .unwrap();
+    assert!(
+        robot.describe().contains(
+            "q[0] shoulder (rad), limits [-1.5, 2] rad, |rate| <= 0.4 rad/s, |effort| <= 30 N·m"
+        ),
+        "{}",
+        robot.describe()
+    );
 }
 
 /// (what it is, the edited file, the line the message starts with, what it must contain).
@@ -66,6 +137,13 @@ fn corpus() -> Vec<(&'static str, String, usize, Vec<&'static str>)> {
         )
     };
     let axis = |a: &str| edit(r#"<axis xyz="0 0 1"/>"#, &format!("<axis {a}/>"));
+    // A `<limit>` on line 22, after the axis.
+    let limit = |a: &str| {
+        edit(
+            r#"<axis xyz="0 0 1"/>"#,
+            &format!("<axis xyz=\"0 0 1\"/>\n    <limit {a}/>"),
+        )
+    };
     let mut cases = vec![
         (
             "a mass that is not a number",
@@ -542,6 +620,65 @@ fn corpus() -> Vec<(&'static str, String, usize, Vec<&'static str>)> {
             vec!["robot 'r' has no <link>"],
         ),
         ("an empty document", String::new(), 1, vec!["no element"]),
+        (
+            "a limit that is not a number",
+            limit(r#"lower="low" upper="1""#),
+            22,
+            vec![
+                "joint 'shoulder'",
+                r#"<limit lower="low">"#,
+                "a finite number (rad or m)",
+            ],
+        ),
+        (
+            "an upper limit below the lower",
+            limit(r#"lower="1" upper="-1""#),
+            22,
+            vec![
+                "joint 'shoulder'",
+                r#"<limit upper="-1">"#,
+                "at least lower = 1",
+            ],
+        ),
+        (
+            "a lower limit above the default upper",
+            limit(r#"lower="0.5""#),
+            22,
+            vec![
+                "joint 'shoulder'",
+                r#"<limit lower="0.5">"#,
+                "upper is not given",
+            ],
+        ),
+        (
+            "a negative velocity limit",
+            limit(r#"velocity="-0.2""#),
+            22,
+            vec![
+                "joint 'shoulder'",
+                r#"<limit velocity="-0.2">"#,
+                "at least 0 (rad/s or m/s",
+            ],
+        ),
+        (
+            "an effort limit that is not finite",
+            limit(r#"effort="inf""#),
+            22,
+            vec![
+                "joint 'shoulder'",
+                r#"<limit effort="inf">"#,
+                "at least 0 (N·m or N",
+            ],
+        ),
+        (
+            "a repeated limit",
+            limit("effort=\"1\"/>\n    <limit effort=\"2\""),
+            23,
+            vec![
+                "joint 'shoulder'",
+                "a second <limit> (the first is on line 22)",
+            ],
+        ),
     ];
     // Sizes past the model's: 17 movable joints, 33 links.
     let mut chain = String::from("<robot name=\"chain\">\n");

@@ -4,6 +4,7 @@
 
 use super::folder::create_folder;
 use super::{OutputError, io};
+use crate::limits::LimitMetrics;
 use crate::metrics::{CoordinateMetrics, Metric, MetricSettings};
 use crate::numbers::{NumberBuffer, format_optional};
 use crate::record::TimeSeries;
@@ -171,6 +172,8 @@ struct MetricsJson<'a> {
     coordinates: &'a [CoordinateMetrics],
     #[serde(skip_serializing_if = "Option::is_none")]
     task: Option<&'a TaskMetrics>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    limits: Option<&'a LimitMetrics>,
     counters: &'a RunCounters,
 }
 
@@ -199,6 +202,7 @@ fn write_metrics_json(
         settings: &run.metrics.settings,
         coordinates: &run.metrics.coordinates,
         task: run.task.as_ref(),
+        limits: run.limits.as_ref(),
         counters: &run.counters,
     };
     let mut out = create(path)?;
@@ -249,17 +253,44 @@ fn task_summary(task: Option<&TaskMetrics>) -> [Option<f64>; TASK_SUMMARY_COLUMN
     }
 }
 
+/// The joint-limit columns `summary.csv` adds for a robot whose URDF gives limits
+/// (docs/SPEC.md §7.10).
+pub const LIMIT_SUMMARY_COLUMNS: [&str; 4] = [
+    "joint_position_margin",
+    "joint_peak_rate_ratio",
+    "joint_peak_effort_ratio",
+    "joint_time_over_limits",
+];
+
+/// The values of [`LIMIT_SUMMARY_COLUMNS`] for one run.
+fn limit_summary(limits: Option<&LimitMetrics>) -> [Option<f64>; LIMIT_SUMMARY_COLUMNS.len()] {
+    match limits {
+        Some(l) => [
+            l.position_margin,
+            l.peak_rate_ratio,
+            l.peak_effort_ratio,
+            Some(l.time_over_limits),
+        ],
+        None => [None; LIMIT_SUMMARY_COLUMNS.len()],
+    }
+}
+
 fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputError> {
     let mut out = create(path)?;
     let csv_err = csv_error(path);
     {
         let mut w = csv::WriterBuilder::new().from_writer(&mut out);
-        // A task scenario's rows also carry the run's task metrics (the same on each of its
-        // rows); other scenarios' files keep the columns of `summary_columns`.
+        // A task scenario's rows also carry the run's task metrics, and a robot with joint
+        // limits the run's margins to them (the same on each of its rows); other scenarios'
+        // files keep the columns of `summary_columns`.
         let task = outcome.runs.iter().any(|r| r.task.is_some());
+        let limits = outcome.runs.iter().any(|r| r.limits.is_some());
         let mut columns = summary_columns();
         if task {
             columns.extend(TASK_SUMMARY_COLUMNS);
+        }
+        if limits {
+            columns.extend(LIMIT_SUMMARY_COLUMNS);
         }
         w.write_record(columns).map_err(csv_err)?;
         for run in &outcome.runs {
@@ -274,6 +305,9 @@ fn write_summary(outcome: &ScenarioOutcome, path: &Path) -> Result<(), OutputErr
                 record.push(format_optional(Some(run.metrics.end_time)));
                 if task {
                     record.extend(task_summary(run.task.as_ref()).map(format_optional));
+                }
+                if limits {
+                    record.extend(limit_summary(run.limits.as_ref()).map(format_optional));
                 }
                 w.write_record(record).map_err(csv_err)?;
             }

@@ -213,6 +213,55 @@ fn spatial_case3_converges_on_every_joint() {
     }
 }
 
+/// The joint-limit margins (docs/SPEC.md §7.10) are those of the recorded true state and held
+/// torque against examples/robots/satellite-7dof.urdf's limits (±6.2832 rad, 0.2 rad/s,
+/// 200 N·m), recomputed here from every sample's columns.
+#[test]
+fn the_joint_limit_margins_are_those_of_the_recorded_samples() {
+    let mut scenario = presets::spatial_case3();
+    scenario.sim.duration = 1.0;
+    scenario.metrics.window = Some([0.0, 1.0]);
+    scenario.record.every = 1;
+    let outcome = run_scenario(&scenario.validate().unwrap());
+    let bound: f64 = "6.2832".parse().unwrap();
+    for run in &outcome.runs {
+        let got = run.limits.expect("the arm's URDF has limits");
+        let (mut margin, mut rate, mut effort, mut over) = (f64::INFINITY, 0.0f64, 0.0f64, 0u64);
+        let samples = column(&run.series, "t").len();
+        for k in 0..samples {
+            let mut exceeded = false;
+            for i in 0..7 {
+                let q = column(&run.series, &format!("q{i}"))[k];
+                let m = (q + bound).min(bound - q);
+                margin = margin.min(m);
+                let r = column(&run.series, &format!("qdot{i}"))[k].abs() / 0.2;
+                let e = column(&run.series, &format!("tau{i}"))[k].abs() / 200.0;
+                rate = rate.max(r);
+                effort = effort.max(e);
+                exceeded |= m < 0.0 || r > 1.0 || e > 1.0;
+            }
+            if exceeded && k + 1 < samples {
+                over += 1;
+            }
+        }
+        assert_eq!(got.position_margin, Some(margin), "{}", run.label);
+        assert_eq!(got.peak_rate_ratio, Some(rate), "{}", run.label);
+        assert_eq!(got.peak_effort_ratio, Some(effort), "{}", run.label);
+        assert_eq!(
+            got.time_over_limits,
+            over as f64 * 1e-3,
+            "{}: {got:?}",
+            run.label
+        );
+        // Every joint starts 0.2 rad from its reference: the rates pass the URDF's 0.2 rad/s.
+        assert!(
+            rate > 1.0 && got.time_over_limits > 0.0,
+            "{}: {got:?}",
+            run.label
+        );
+    }
+}
+
 /// The spatial presets as their docs describe them: they step at `dt = Tc = 1 ms` (the 7-joint
 /// arm's modes are slow), and that step is accurate: on the open-loop preset, RK4 at 1 ms and at
 /// 0.1 ms (the same held torques, sampled every 1 ms) agree to 1e-9 rad over 2 s. spatial-case3's
