@@ -277,7 +277,7 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
 pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
     let start = Instant::now();
     // The size first, on the file as written: checking a sweep computes its ranges' points.
-    if let Some(spec) = std::fs::read_to_string(&args.file)
+    if let Some(spec) = spacearm_sim::source::read_text(&args.file)
         .ok()
         .and_then(|text| toml::from_str::<SweepSpec>(&text).ok())
     {

@@ -1,7 +1,7 @@
 //! The URDF reader's limits through the command line: a file gets the same answer from
 //! `robot`, `run` and `sweep` (whose runs go to worker threads with smaller stacks than the
 //! main thread's), however deeply it nests; refusals exit 2 and name the limit, or the line,
-//! element, attribute and value.
+//! element, attribute and value. Scenario and sweep files have a size limit of their own.
 
 mod common;
 
@@ -198,4 +198,60 @@ fn the_size_limit_is_read_from_the_environment() {
         "{}",
         stderr(&out)
     );
+}
+
+#[test]
+fn scenario_and_sweep_files_past_their_size_limit_are_refused_before_they_are_parsed() {
+    let dir = folder(&std::fs::read_to_string(SHIPPED).unwrap());
+    let p = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let size = |name: &str| std::fs::metadata(dir.path().join(name)).unwrap().len();
+    let limit = [("SPACEARM_SCENARIO_MAX_BYTES", "100")];
+    let cases = [
+        (
+            spacearm_env(
+                &["run", &p("scenario.toml"), "--no-plots", "--out", &p("r")],
+                &limit,
+            ),
+            format!("scenario.toml is {} bytes", size("scenario.toml")),
+        ),
+        (
+            spacearm_env(&["check", &p("scenario.toml")], &limit),
+            format!("scenario.toml is {} bytes", size("scenario.toml")),
+        ),
+        (
+            spacearm_env(&["sweep", &p("sweep.toml"), "--out", &p("s")], &limit),
+            format!("sweep.toml is {} bytes", size("sweep.toml")),
+        ),
+    ];
+    for (out, what) in &cases {
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(out));
+        let message = stderr(out);
+        for part in [
+            what.as_str(),
+            "read up to 100 bytes",
+            "SPACEARM_SCENARIO_MAX_BYTES=BYTES",
+        ] {
+            assert!(message.contains(part), "{part:?} not in {message}");
+        }
+    }
+    assert!(!dir.path().join("r").exists() && !dir.path().join("s").exists());
+    let out = spacearm_env(
+        &["check", &p("scenario.toml")],
+        &[("SPACEARM_SCENARIO_MAX_BYTES", "lots")],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains(
+            "SPACEARM_SCENARIO_MAX_BYTES is `lots`: expected a whole number of bytes of at least 1"
+        ),
+        "{}",
+        stderr(&out)
+    );
+    // At its size the file is read.
+    let exact = size("scenario.toml").to_string();
+    let out = spacearm_env(
+        &["check", &p("scenario.toml")],
+        &[("SPACEARM_SCENARIO_MAX_BYTES", &exact)],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
 }

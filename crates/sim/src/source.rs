@@ -9,7 +9,8 @@
 //! Every route goes through the same TOML tree, so an override means the same thing whether the
 //! scenario came from a preset, a file or a Python dict, and `show PRESET` prints exactly what
 //! `run` reads. Every step reports an [`InputError`] with the context it was read in: the file
-//! or preset, `--set`, `invalid scenario`. [`read_file`] is the one reader of scenario files.
+//! or preset, `--set`, `invalid scenario`. [`read_file`] is the one reader of scenario files,
+//! and [`read_text`] of scenario and sweep files' text (bounded in size).
 
 use std::path::Path;
 
@@ -37,11 +38,71 @@ pub fn scenario_tree(source: &str) -> Result<Table, InputError> {
     read_file(path)
 }
 
+/// The largest scenario or sweep file read by default (1 MiB; the shipped ones are under 5 KB):
+/// a larger file is refused before it is parsed, so no file can make the reader spend unbounded
+/// memory or time. [`MAX_FILE_BYTES_VAR`] raises or lowers it.
+pub const DEFAULT_MAX_FILE_BYTES: u64 = 1 << 20;
+
+/// The environment variable that sets the largest scenario or sweep file (a whole number of
+/// bytes, at least 1).
+pub const MAX_FILE_BYTES_VAR: &str = "SPACEARM_SCENARIO_MAX_BYTES";
+
+/// The largest scenario or sweep file: [`MAX_FILE_BYTES_VAR`] if set, else
+/// [`DEFAULT_MAX_FILE_BYTES`]; a value that is not a whole number of at least 1 is an error
+/// naming the variable.
+pub fn max_file_bytes() -> Result<u64, InputError> {
+    let Some(value) = std::env::var_os(MAX_FILE_BYTES_VAR) else {
+        return Ok(DEFAULT_MAX_FILE_BYTES);
+    };
+    let text = value.to_string_lossy().into_owned();
+    match text.trim().parse::<u64>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(InputError::new(format!(
+            "the environment variable {MAX_FILE_BYTES_VAR} is `{text}`: expected a whole number \
+             of bytes of at least 1"
+        ))),
+    }
+}
+
+/// The text of a scenario or sweep file, refused past [`max_file_bytes`] (checked on the file's
+/// size, and on what is read, so a file that grows while it is read is refused too) and when it
+/// is not UTF-8; errors name the file.
+pub fn read_text(path: &Path) -> Result<String, InputError> {
+    use std::io::Read;
+    let limit = max_file_bytes()?;
+    let io = |e: std::io::Error| InputError::new(format!("could not read {}: {e}", path.display()));
+    let too_large = |size: String| {
+        InputError::new(format!(
+            "{} is {size}: scenario and sweep files are read up to {limit} bytes (raise it with \
+             the environment variable {MAX_FILE_BYTES_VAR}=BYTES)",
+            path.display()
+        ))
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let size = file.metadata().map_err(io)?.len();
+    if size > limit {
+        return Err(too_large(format!("{size} bytes")));
+    }
+    let mut bytes = Vec::new();
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(format!("more than {limit} bytes")));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        InputError::new(format!(
+            "could not read {}: the text is not UTF-8 (at byte {})",
+            path.display(),
+            e.utf8_error().valid_up_to()
+        ))
+    })
+}
+
 /// Reads a scenario file into its TOML tree, with the paths it names made relative to its own
 /// folder ([`resolve_relative_paths`]); errors name the file.
 pub fn read_file(path: &Path) -> Result<Table, InputError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| InputError::new(format!("could not read {}: {e}", path.display())))?;
+    let text = read_text(path)?;
     let mut tree: Table =
         toml::from_str(&text).map_err(|e| InputError::syntax(&e).context(path.display()))?;
     resolve_relative_paths(&mut tree, path);

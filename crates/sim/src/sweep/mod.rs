@@ -287,8 +287,7 @@ fn base_tree(spec: &SweepSpec, sweep_file: &Path) -> Result<Table, InputError> {
 
 /// Reads a sweep file and resolves its scenario: the spec and the scenario's TOML tree.
 pub fn load_sweep(file: &Path) -> Result<(SweepSpec, Table), InputError> {
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| InputError::new(format!("could not read {}: {e}", file.display())))?;
+    let text = crate::source::read_text(file)?;
     let spec = SweepSpec::from_toml(&text).map_err(|e| e.context(file.display().to_string()))?;
     let base = base_tree(&spec, file)?;
     Ok((spec, base))
