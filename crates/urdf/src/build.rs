@@ -155,6 +155,7 @@ pub(crate) fn build(doc: Document) -> Result<Robot, UrdfError> {
         merged: Vec::new(),
         mass: 0.0,
         com: [0.0; 3],
+        visuals: Vec::new(),
     }];
     // Per link: (body, pose of the link frame in the body frame), once placed.
     let mut placed: Vec<Option<(usize, Pose)>> = vec![None; links.len()];
@@ -211,6 +212,7 @@ pub(crate) fn build(doc: Document) -> Result<Robot, UrdfError> {
                     merged: Vec::new(),
                     mass: 0.0,
                     com: [0.0; 3],
+                    visuals: Vec::new(),
                 });
                 debug_assert_eq!(new + 1, bodies.len());
                 placed[c] = Some((new, Pose::IDENTITY));
@@ -242,6 +244,13 @@ pub(crate) fn build(doc: Document) -> Result<Robot, UrdfError> {
     }
     for (i, placed) in placed.iter().enumerate() {
         let (body, pose) = placed.expect("all placed");
+        bodies[body]
+            .visuals
+            .extend(links[i].visuals.iter().map(|v| crate::Visual {
+                link: links[i].name.clone(),
+                pose: pose.compose(&v.origin),
+                geometry: v.geometry.clone(),
+            }));
         model
             .add_frame(body, pose)
             .map_err(|source| UrdfError::Model {

@@ -41,6 +41,15 @@ pub(crate) struct LinkSpec {
     pub line: usize,
     /// `None` without `<inertial>`, or with one of zero mass and tensor.
     pub inertial: Option<InertialSpec>,
+    /// Its `<visual>` elements in file order.
+    pub visuals: Vec<VisualSpec>,
+}
+
+/// A link's `<visual>`: the shape and its frame in the link frame.
+#[derive(Clone, Debug)]
+pub(crate) struct VisualSpec {
+    pub origin: Pose,
+    pub geometry: crate::Geometry,
 }
 
 /// A `<joint>`.

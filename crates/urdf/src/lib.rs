@@ -31,8 +31,11 @@
 //!   needs `lower < upper` on a revolute or prismatic joint (`lower = upper`, as exporters write
 //!   `0 0` for "none", and a continuous joint have none), and an effort or velocity of 0 means no
 //!   limit. A fixed joint's `<limit>` is not read.
+//! - **Visuals**: each link's `<visual>` shapes (`box`, `cylinder`, `sphere`, `mesh` by file name
+//!   and scale; the mesh file itself is not read) with their `<origin>`, kept per model body in
+//!   the body's frame ([`BodyInfo::visuals`]) for drawing; they do not enter the dynamics.
 //! - Ignored (they do not enter the model's dynamics): `<dynamics>` damping and
-//!   friction, `<calibration>`, `<safety_controller>`, visuals, collisions, materials, and every
+//!   friction, `<calibration>`, `<safety_controller>`, collisions, materials, and every
 //!   element or attribute this list does not name (only checked to be well-formed XML).
 //! - **Size**: at most [`ReadLimits::DEFAULT_MAX_BYTES`] (4 MiB) and
 //!   [`ReadLimits::DEFAULT_MAX_DEPTH`] (500) levels of nesting, checked as the text streams in,
@@ -126,6 +129,47 @@ impl JointLimit {
     }
 }
 
+/// A `<visual>` shape (m).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Geometry {
+    /// A box of these edge lengths, centred on its frame.
+    Box {
+        /// Edge lengths along x, y, z.
+        size: [f64; 3],
+    },
+    /// A cylinder along its frame's z axis, centred on its frame.
+    Cylinder {
+        /// Radius.
+        radius: f64,
+        /// Length along z.
+        length: f64,
+    },
+    /// A sphere centred on its frame.
+    Sphere {
+        /// Radius.
+        radius: f64,
+    },
+    /// A mesh file (not read: its extent is unknown here).
+    Mesh {
+        /// The `filename` as written.
+        filename: String,
+        /// The `scale`, if given.
+        scale: Option<[f64; 3]>,
+    },
+}
+
+/// One `<visual>` of a link, placed on the model body the link belongs to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Visual {
+    /// The link it was given in.
+    pub link: String,
+    /// The shape's frame in the body frame (the link's fixed-joint placement composed with the
+    /// visual's `<origin>`).
+    pub pose: spacearm_model::spatial::Pose,
+    /// The shape.
+    pub geometry: Geometry,
+}
+
 /// One moving body of the model and the links merged into it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodyInfo {
@@ -137,6 +181,8 @@ pub struct BodyInfo {
     pub mass: f64,
     /// Centre of mass in the body frame (m).
     pub com: [f64; 3],
+    /// The `<visual>` shapes of its link and of the links merged into it, in file order.
+    pub visuals: Vec<Visual>,
 }
 
 /// A URDF robot loaded into the spatial model, with the names the model itself does not keep.

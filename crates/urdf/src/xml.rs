@@ -4,7 +4,8 @@
 //!
 //! Read: `<robot name version>`; its `<link name>` children with their `<inertial>` (`<origin
 //! xyz rpy>`, `<mass value>`, `<inertia ixx .. izz>`); its `<joint name type>` children with
-//! `<origin xyz rpy>`, `<parent link>`, `<child link>`, `<axis xyz>` and `<mimic>` (refused). Every
+//! `<origin xyz rpy>`, `<parent link>`, `<child link>`, `<axis xyz>` and `<mimic>` (refused); a
+//! link's `<visual>` elements (see [`visual`]). Every
 //! other element is skipped (checked only to be well-formed XML and within the depth limit),
 //! and so are unknown attributes. An `<origin quat_xyzw>` is read from URDF version 1.1 on.
 
@@ -17,6 +18,8 @@ use crate::document::{Document, InertialSpec, JointSpec, LinkSpec, Number, check
 use crate::error::{UrdfError, shown};
 use crate::limits::{LENGTH, MASS, MOMENT, PRODUCT, Range, ReadLimits};
 use crate::{JointLimit, UrdfJointType};
+
+mod visual;
 
 /// Line numbers of byte offsets, counted from the last offset asked for (the reader asks in
 /// nearly increasing order: backwards only within a tag), so the whole text is scanned about once.
@@ -62,6 +65,8 @@ enum Open {
     Robot,
     Link(usize),
     Inertial,
+    Visual,
+    Geometry,
     Joint(usize),
     Skipped,
 }
@@ -104,6 +109,8 @@ struct Reader<'a> {
     inertial: Option<InertialParts>,
     /// The link of the last `<inertial>` opened, and its line.
     inertial_seen: Option<(usize, usize)>,
+    /// The `<visual>` being read.
+    visual: Option<visual::VisualParts>,
     joint: Option<JointParts>,
 }
 
@@ -127,6 +134,7 @@ pub(crate) fn read(text: &str, limits: &ReadLimits) -> Result<Document, UrdfErro
         joint_names: HashMap::new(),
         inertial: None,
         inertial_seen: None,
+        visual: None,
         joint: None,
     };
     // The open elements, innermost last: what each is and where it started.
@@ -499,6 +507,9 @@ impl<'a> Reader<'a> {
                 self.inertial_part(tag)?;
                 Open::Skipped
             }
+            (Open::Link(_), "visual") | (Open::Visual | Open::Geometry, _) => {
+                self.visual_child(parent, tag)?
+            }
             (Open::Joint(_), "origin" | "parent" | "child" | "axis" | "limit" | "mimic") => {
                 self.joint_part(tag)?;
                 Open::Skipped
@@ -526,6 +537,7 @@ impl<'a> Reader<'a> {
             name,
             line: tag.line,
             inertial: None,
+            visuals: Vec::new(),
         });
         Ok(Open::Link(self.links.len() - 1))
     }
@@ -748,6 +760,7 @@ impl<'a> Reader<'a> {
                     link.inertial = Some(spec);
                 }
             }
+            Open::Visual => self.close_visual(line)?,
             Open::Joint(_) => {
                 let j = self.joint.take().expect("inside <joint>");
                 let element = format!("joint '{}'", shown(&j.name));
