@@ -43,6 +43,20 @@ pub enum Command {
     /// Print a spatial robot (a URDF file, or a shipped robot's name): bodies, joints, masses,
     /// total mass, and its controlled coordinates in both base modes.
     Robot(RobotArgs),
+    /// Write the 3D replay page (one HTML file that opens from disk) of a result folder of `run`.
+    Replay(ReplayArgs),
+}
+
+/// `spacearm replay`.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// A result folder written by `spacearm run` (scenario.toml and each controller's
+    /// timeseries.csv; a case folder of `reproduce` too).
+    #[arg(value_name = "RESULT_DIR")]
+    pub dir: PathBuf,
+    /// The page to write (default: RESULT_DIR/plots/replay.html).
+    #[arg(long, short, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 /// `spacearm robot`.
@@ -76,7 +90,7 @@ pub struct RunArgs {
     /// Also write PNG plots beside the SVG ones.
     #[arg(long)]
     pub png: bool,
-    /// Do not draw plots.
+    /// Do not draw plots (nor the replay page, plots/replay.html).
     #[arg(long, conflicts_with = "png")]
     pub no_plots: bool,
     /// Worker threads for the controllers of the scenario (default: all cores).

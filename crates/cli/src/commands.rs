@@ -12,13 +12,14 @@ use spacearm_sim::run::{ScenarioOutcome, run_scenario};
 use spacearm_sim::values::shorten;
 
 use crate::args::{
-    Command, ReproduceArgs, RobotArgs, RunArgs, ShowArgs, SweepArgs, SweepMergeArgs,
+    Command, ReplayArgs, ReproduceArgs, RobotArgs, RunArgs, ShowArgs, SweepArgs, SweepMergeArgs,
 };
 use crate::error::{EXIT_FAILURE, InputError};
 use crate::show::commented_toml;
 use indicatif::{ProgressBar, ProgressStyle};
 use spacearm_report::figures::{run_status, write_figures};
 use spacearm_report::plots::ImageFormat;
+use spacearm_report::replay::{ReplayRun, read_result_folder, replay_outcome, write_replay};
 use spacearm_sim::source::load;
 use spacearm_sim::spatial::{BaseMode, SpatialRobot, shipped_names};
 use spacearm_sim::sweep::rows::SHARD_FILE;
@@ -72,6 +73,7 @@ pub fn interrupted_message(command: &Command) -> String {
         Command::Presets | Command::Show(_) | Command::Check(_) | Command::Robot(_) => {
             "interrupted (this command writes no file)".into()
         }
+        Command::Replay(_) => "interrupted; no replay page was written".into(),
     }
 }
 
@@ -248,6 +250,10 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
         }
         for &format in formats {
             write_figures(&outcome, &plots, format).map_err(|e| format!("{e:#}"))?;
+        }
+        if !formats.is_empty() {
+            let page = replay_outcome(&scenario, &outcome).map_err(|e| format!("{e:#}"))?;
+            std::fs::write(plots.join("replay.html"), page)?;
         }
         Ok(())
     })?;
@@ -536,6 +542,27 @@ fn journal_error(e: RecordError) -> anyhow::Error {
         ))
         .into(),
     }
+}
+
+/// `spacearm replay`: the replay page of an existing result folder.
+pub fn replay(args: &ReplayArgs, out: &mut impl Write) -> Result<u8> {
+    let (scenario, series) = read_result_folder(&args.dir)?;
+    let runs: Vec<ReplayRun<'_>> = series
+        .iter()
+        .map(|(label, series)| ReplayRun { label, series })
+        .collect();
+    let path = match &args.out {
+        Some(p) => p.clone(),
+        None => {
+            let plots = args.dir.join("plots");
+            std::fs::create_dir_all(&plots)
+                .with_context(|| format!("creating {}", plots.display()))?;
+            plots.join("replay.html")
+        }
+    };
+    write_replay(&scenario, &runs, &path)?;
+    writeln!(out, "wrote {}", path.display())?;
+    Ok(0)
 }
 
 /// `spacearm reproduce`.

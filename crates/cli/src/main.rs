@@ -29,6 +29,7 @@ fn main() -> ExitCode {
         Command::SweepMerge(args) => commands::sweep_merge(args, &mut stdout),
         Command::Reproduce(args) => commands::reproduce(args, &mut stdout),
         Command::Robot(args) => commands::robot(args, &mut stdout),
+        Command::Replay(args) => commands::replay(args, &mut stdout),
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -42,6 +42,7 @@ pub mod paper;
 pub mod plots;
 pub mod readings;
 pub mod render;
+pub mod replay;
 pub mod robustness;
 pub mod sensitivity;
 pub mod settings;

@@ -28,6 +28,12 @@ const PALETTE: [(u8, u8, u8); 8] = [
     (240, 228, 66),
 ];
 
+/// Colour `i` of the palette (wrapping) as `#rrggbb`.
+pub fn palette_hex(i: usize) -> String {
+    let (r, g, b) = PALETTE[i % PALETTE.len()];
+    format!("#{r:02x}{g:02x}{b:02x}")
+}
+
 /// The palette's grey, for references and guides.
 pub const GREY: usize = 6;
 
