@@ -14,31 +14,12 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
+use common::browser::{chromium, on_path, required};
 use common::{content, reproduce_into, short};
 use spacearm_report::Options;
-
-fn required() -> bool {
-    std::env::var("SPACEARM_REQUIRE_BROWSER").is_ok_and(|v| v == "1")
-}
-
-fn on_path(name: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|d| d.join(name))
-        .find(|p| p.is_file())
-}
-
-fn chromium() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("SPACEARM_CHROMIUM") {
-        return Some(PathBuf::from(p));
-    }
-    ["chromium", "chromium-browser", "google-chrome"]
-        .iter()
-        .find_map(|n| on_path(n))
-}
 
 /// Headless Chromium with everything that phones home switched off, a fresh profile, and a
 /// time limit.

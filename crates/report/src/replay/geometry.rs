@@ -175,9 +175,9 @@ fn spatial_geometry(robot: &SpatialRobot) -> SceneGeometry {
     }
 }
 
-/// The planar robot from its lengths: the base a box `2 L0` long with joint 1 on its face (its
-/// width from its inertia, `m (a² + b²) / 12 = I`, where that is real, else `L0`), each link a
-/// bar of its length, `L / 10` wide.
+/// The planar robot from its lengths: the base a plate `2 L0` long with joint 1 on its face (its
+/// width from its inertia, `m (a² + b²) / 12 = I`, where that is real, else `L0`; a fifth of
+/// that thick), each link a bar of its length, `L / 10` wide.
 fn planar_geometry(params: &RobotParams) -> SceneGeometry {
     let l = &params.lengths;
     let a = 2.0 * l[0];
@@ -186,7 +186,7 @@ fn planar_geometry(params: &RobotParams) -> SceneGeometry {
     let mut bodies = vec![(
         "base".to_string(),
         vec![Shape {
-            kind: ShapeKind::Box([a, b, b]),
+            kind: ShapeKind::Box([a, b, b / 5.0]),
             pose: Pose::IDENTITY,
         }],
     )];
@@ -204,8 +204,8 @@ fn planar_geometry(params: &RobotParams) -> SceneGeometry {
         bodies,
         end_effectors: vec![(last, [l[last], 0.0, 0.0])],
         notes: vec![format!(
-            "The planar robot drawn from its lengths: the base a box {a} m long with joint 1 on \
-             its face, {b:.3} m wide; each link a bar of its length; positions relative to the \
+            "The planar robot drawn from its lengths: the base a plate {a} m long with joint 1 \
+             on its face, {b:.3} m wide; each link a bar of its length; positions relative to the \
              system's centre of mass, in the plane z = 0."
         )],
         scale: 1.0,

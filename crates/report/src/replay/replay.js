@@ -223,12 +223,14 @@ if (renderer) {
   controls = new OrbitControls(camera, renderer.domElement);
   controls.addEventListener('change', () => renderer.render(scene, camera));
 }
-// The camera looks at the base's first position, from the side and above.
+// The camera looks at the bodies' mean position at the first frame, from the side and above.
 {
   const p = runs[0].poses;
-  const c = new THREE.Vector3(p[0], p[1], p[2]);
-  if (DATA.planar) camera.position.set(c.x, c.y - s * 1.2, c.z + s * 2.2);
-  else camera.position.set(c.x + s * 2.0, c.y - s * 2.4, c.z + s * 1.4);
+  const c = new THREE.Vector3();
+  for (let i = 0; i < nBodies; i++) c.add(new THREE.Vector3(p[7 * i], p[7 * i + 1], p[7 * i + 2]));
+  c.divideScalar(nBodies);
+  if (DATA.planar) camera.position.set(c.x, c.y - s * 0.9, c.z + s * 1.6);
+  else camera.position.set(c.x + s * 1.1, c.y - s * 1.5, c.z + s * 0.9);
   camera.lookAt(c);
   if (controls) { controls.target.copy(c); controls.update(); }
 }

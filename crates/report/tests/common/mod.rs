@@ -1,6 +1,7 @@
 //! Helpers shared by the report's tests: write a report through the library and read it back.
 #![allow(dead_code)]
 
+pub mod browser;
 pub mod content;
 
 use std::path::Path;
