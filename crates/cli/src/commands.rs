@@ -253,7 +253,7 @@ pub fn run(args: &RunArgs, out: &mut impl Write) -> Result<u8> {
         }
         if !formats.is_empty() {
             let page = replay_outcome(&scenario, &outcome).map_err(|e| format!("{e:#}"))?;
-            std::fs::write(plots.join("replay.html"), page)?;
+            std::fs::write(dir.join(spacearm_report::REPLAY_PAGE), page)?;
         }
         Ok(())
     })?;
@@ -554,10 +554,12 @@ pub fn replay(args: &ReplayArgs, out: &mut impl Write) -> Result<u8> {
     let path = match &args.out {
         Some(p) => p.clone(),
         None => {
-            let plots = args.dir.join("plots");
-            std::fs::create_dir_all(&plots)
-                .with_context(|| format!("creating {}", plots.display()))?;
-            plots.join("replay.html")
+            let page = args.dir.join(spacearm_report::REPLAY_PAGE);
+            if let Some(plots) = page.parent() {
+                std::fs::create_dir_all(plots)
+                    .with_context(|| format!("creating {}", plots.display()))?;
+            }
+            page
         }
     };
     write_replay(&scenario, &runs, &path)?;

@@ -586,6 +586,15 @@ pub fn build(input: &Inputs) -> Result<Report> {
             })
             .collect(),
     ));
+    if input.cases.iter().any(|c| c.def.name == crate::REPLAY_CASE) {
+        sections.push(Section::Links(vec![(
+            format!("3D replay of {}", crate::REPLAY_CASE),
+            format!("cases/{}/{}", crate::REPLAY_CASE, crate::REPLAY_PAGE),
+            "both controllers in one scene, with a time slider; opens from disk (three.js, \
+             WebGL)"
+                .into(),
+        )]));
+    }
     Ok(Report {
         findings,
         claims,

@@ -20,7 +20,8 @@
 //! index.html  report.md
 //! tables/     table2.csv … table8.csv, table*-improvements.csv, claims.csv, sensitivity.csv
 //! figures/    fig03-error.svg … fig16-torque.svg, sensitivity-*.svg
-//! cases/      <case>/ as written by `spacearm run <preset> --out …` (see [`CASES`])
+//! cases/      <case>/ as written by `spacearm run <preset> --out …` (see [`CASES`]); only
+//!             case3/ (see [`REPLAY_CASE`]) has the 3D replay page, plots/replay.html
 //! sensitivity/<factor>/ runs.csv, runs.parquet, summary.csv, summary.json (the sweep tables)
 //! robustness/ the robustness study's sweep tables and figures/ (see [`robustness`])
 //! ```
@@ -69,6 +70,13 @@ pub use build::{Case, Inputs, build};
 pub use document::{FigureEntry, Report, Section};
 pub use paper::{CASES, CaseDef, PAPER, case_def};
 pub use write::write;
+
+/// The case whose folder gets the 3D replay page ([`replay`]), linked from `index.html`: Case 3,
+/// both controllers.
+pub const REPLAY_CASE: &str = "case3";
+
+/// Where a result folder keeps its replay page.
+pub const REPLAY_PAGE: &str = "plots/replay.html";
 
 /// Options of `spacearm reproduce`.
 #[derive(Clone, Debug, Default)]

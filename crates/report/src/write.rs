@@ -1,6 +1,7 @@
 //! Writing a built [`Report`] into its output directory, atomically: `index.html`, `report.md`,
 //! `tables/*.csv` (every table section, plus the claims), `figures/*.svg` (every figure
-//! section's SVG text), `cases/<case>/` (each case's result folder as `spacearm run` writes it)
+//! section's SVG text), `cases/<case>/` (each case's result folder as `spacearm run` writes it,
+//! with the 3D replay page only for [`crate::REPLAY_CASE`])
 //! `sensitivity/<factor>/` (the sweep tables) and `robustness/` (the robustness study's tables
 //! and figures). The only I/O of the report.
 
@@ -84,6 +85,12 @@ pub fn write(report: &Report, input: &Inputs, out_dir: &Path) -> Result<()> {
                 create_folder(&plots)?;
                 write_figures(&case.outcome, &plots, ImageFormat::Svg)
                     .map_err(|e| format!("{e:#}"))?;
+                // The replay of the case's folder, as `spacearm replay` would write it.
+                if case.def.name == crate::REPLAY_CASE {
+                    let page = crate::replay::replay_outcome(&case.scenario, &thinned)
+                        .map_err(|e| format!("{e:#}"))?;
+                    std::fs::write(d.join(crate::REPLAY_PAGE), page)?;
+                }
                 Ok(())
             })?;
         }

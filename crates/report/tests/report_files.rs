@@ -171,8 +171,17 @@ fn check_common(dir: &Path) -> String {
     assert!(claims.contains("confirmed") || claims.contains("contradicted"));
     check_fidelity(dir, &html);
     check_content(&html);
+    assert!(
+        html.contains("href=\"cases/case3/plots/replay.html\""),
+        "HTML links the replay of Case 3"
+    );
     for case in CASES {
         let c = dir.join("cases").join(case);
+        assert_eq!(
+            c.join("plots/replay.html").is_file(),
+            case == "case3",
+            "{case}: only Case 3 has a replay page"
+        );
         assert!(c.join("summary.csv").is_file(), "{case} result folder");
         assert!(c.join("scenario.toml").is_file());
         assert!(c.join("plots/error.svg").is_file());
