@@ -6,7 +6,7 @@
 # crates/report/tests/browser/cdp.py with python3). Needs Debian's `chromium` and ImageMagick:
 #   apt-get install -y chromium imagemagick
 # The screenshots are left at target/report-browser/screenshot.png and
-# target/replay-browser/{spatial-case3,case3}.png (docs/images/replay-spatial-case3.png is a
+# target/replay-browser/{spatial-case3,case3}.png (docs/replay-spatial-case3.png is a
 # copy of the first replay screenshot).
 set -eu
 cd "$(dirname "$0")/.."

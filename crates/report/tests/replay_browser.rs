@@ -11,7 +11,7 @@
 //!
 //! Skips (and passes) without Chromium or `python3`, unless `SPACEARM_REQUIRE_BROWSER=1`. Run
 //! with `scripts/browser-check.sh`. The screenshot of the spatial replay is kept at
-//! `target/replay-browser/spatial-case3.png` (the README's `docs/images/replay-spatial-case3.png`
+//! `target/replay-browser/spatial-case3.png` (the README's `docs/replay-spatial-case3.png`
 //! is a copy of it).
 
 mod common;
@@ -276,7 +276,7 @@ fn replay_renders_the_recorded_poses_in_headless_chromium() {
     let report = drive(
         &browser,
         &format!("file://{}?t=2.5&controller=NFTSMC-DO", page.display()),
-        &checks("NFTSMC", "NFTSMC-WNN", ("NFTSMC", 6.0)),
+        &checks("NFTSMC", "NFTSMC-WNN", ("NFTSMC", 0.8)),
         Some(&shot),
     );
     let result = common_asserts(&report, &page, (2.5, "NFTSMC-DO"));
