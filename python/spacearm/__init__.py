@@ -26,7 +26,7 @@ import warnings
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
 
 from . import _spacearm
-from ._results import Results, Run, Stop, SweepResult
+from ._results import Replay, Results, Run, Stop, SweepResult
 from ._spacearm import METRICS, SIGNALS, ScenarioError
 
 __version__: str = _spacearm.__version__
@@ -35,6 +35,7 @@ __all__ = [
     "METRICS",
     "SIGNALS",
     "Model",
+    "Replay",
     "Results",
     "Run",
     "ScenarioError",
@@ -140,6 +141,7 @@ def sweep(
     arrow: Optional[bool] = None,
     client: Any = None,
     shards: Optional[int] = None,
+    plots: bool = True,
 ) -> SweepResult:
     """Runs a grid or seeded Monte Carlo sweep, as ``spacearm sweep FILE`` does.
 
@@ -150,7 +152,8 @@ def sweep(
             (the workers may run elsewhere).
         jobs: worker threads (None: all cores); with ``client``, threads per shard.
         out: also write the folder ``spacearm sweep --out DIR`` writes (``runs.csv``,
-            ``runs.parquet``, ``summary.csv``, ``summary.json``).
+            ``runs.parquet``, ``summary.csv``, ``summary.json`` and, with ``plots``, the same
+            ``figures/*.svg``).
         arrow: tables as pyarrow (True) or dicts of numpy arrays (False); None: pyarrow if it
             is installed.
         client: a ``dask.distributed.Client``: the sweep's shards run as Dask tasks on its
@@ -160,13 +163,14 @@ def sweep(
         shards: how many shards to cut the sweep into with a client (default: twice the
             number of workers); runs ``k % shards == i - 1`` make shard ``i``, as
             ``spacearm sweep --shard i/shards`` does.
+        plots: with ``out``, also draw the sweep's figures (False: as ``--no-plots``).
 
     Raises:
         ScenarioError: bad sweep, scenario or swept key (the command's message), or shards
             that do not make up the sweep.
     """
     if client is None:
-        return SweepResult(_spacearm.sweep(sweep_file_or_dict, jobs, out), arrow)
+        return SweepResult(_spacearm.sweep(sweep_file_or_dict, jobs, out, plots), arrow)
     spec = _plain(sweep_file_or_dict)
     if shards is None:
         shards = 2 * max(1, len(client.scheduler_info().get("workers", {})))
@@ -182,7 +186,7 @@ def sweep(
         key=[f"spacearm-shard-{i}-of-{shards}" for i in range(1, shards + 1)],
     )
     texts = client.gather(futures)
-    return SweepResult(_spacearm.sweep_merge(spec, list(texts), out), arrow)
+    return SweepResult(_spacearm.sweep_merge(spec, list(texts), out, plots), arrow)
 
 
 def _run_shard(spec: Any, index: int, count: int, jobs: Optional[int]) -> str:

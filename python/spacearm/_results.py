@@ -1,4 +1,5 @@
-"""Result objects: :class:`Results`, :class:`Run`, :class:`Stop` and :class:`SweepResult`.
+"""Result objects: :class:`Results`, :class:`Run`, :class:`Stop`, :class:`SweepResult` and
+:class:`Replay`.
 
 They wrap the plain data the native core returns (dicts, lists and numpy arrays); nothing here
 computes physics.
@@ -6,15 +7,55 @@ computes physics.
 
 from __future__ import annotations
 
+import html
 import importlib
+import os
+import pathlib
 from dataclasses import dataclass
-from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
-from ._spacearm import METRICS, TIME_COLUMN
+from ._spacearm import METRICS, TIME_COLUMN, replay_html
 
-__all__ = ["Results", "Run", "Stop", "SweepResult"]
+__all__ = ["Replay", "Results", "Run", "Stop", "SweepResult"]
+
+
+class Replay:
+    """A 3D replay page (the ``plots/replay.html`` of ``spacearm run``): every given run in one
+    three.js scene, a self-contained HTML file that opens from disk with no network.
+
+    In Jupyter the object shows the page inline (an ``iframe`` whose ``srcdoc`` is the page).
+
+    Attributes:
+        html: the page's text.
+        path: where it was written, or None.
+    """
+
+    def __init__(self, html_text: str, path: Optional[pathlib.Path]) -> None:
+        self.html: str = html_text
+        self.path: Optional[pathlib.Path] = path
+
+    def _repr_html_(self) -> str:
+        return (
+            '<iframe style="width: 100%; height: 620px; border: 0" '
+            f'srcdoc="{html.escape(self.html, quote=True)}"></iframe>'
+        )
+
+    def __repr__(self) -> str:
+        where = "" if self.path is None else f", path={str(self.path)!r}"
+        return f"Replay({len(self.html)} characters{where})"
+
+
+def _replay(
+    scenario_toml: str, runs: List["Run"], path: Union[str, "os.PathLike[str]", None]
+) -> Replay:
+    page = replay_html(scenario_toml, [(r.label, dict(r.columns)) for r in runs])
+    out = None
+    if path is not None:
+        out = pathlib.Path(path)
+        out.write_text(page, encoding="utf-8")
+    return Replay(page, out)
 
 
 def _optional(module: str, what: str) -> Any:
@@ -76,7 +117,8 @@ class Run:
         n: the number of coordinates.
     """
 
-    def __init__(self, data: Dict[str, Any], n: int) -> None:
+    def __init__(self, data: Dict[str, Any], n: int, scenario_toml: Optional[str] = None) -> None:
+        self._scenario_toml = scenario_toml
         self.label: str = data["label"]
         self.folder: str = data["folder"]
         self.kind: str = data["kind"]
@@ -160,6 +202,13 @@ class Run:
         pl = _optional("polars", "Run.to_polars()")
         return pl.DataFrame(dict(self.columns))
 
+    def replay(self, path: Union[str, "os.PathLike[str]", None] = None) -> Replay:
+        """This run's 3D replay page (as ``plots/replay.html``, for this run alone); written to
+        ``path`` if given. In Jupyter the returned :class:`Replay` shows inline."""
+        if self._scenario_toml is None:
+            raise ValueError(f"run {self.label!r} has no scenario to replay it with")
+        return _replay(self._scenario_toml, [self], path)
+
 
 class Results(Mapping[str, Run]):
     """The runs of one scenario, label to :class:`Run`, in scenario order.
@@ -182,7 +231,7 @@ class Results(Mapping[str, Run]):
         self.scenario_toml: str = data["scenario_toml"]
         self._runs: Dict[str, Run] = {}
         for r in data["runs"]:
-            run = Run(r, self.n)
+            run = Run(r, self.n, self.scenario_toml)
             self._runs[run.label] = run
 
     def __getitem__(self, label: str) -> Run:
@@ -231,6 +280,12 @@ class Results(Mapping[str, Run]):
         """:meth:`summary` as a ``pandas.DataFrame`` (needs pandas)."""
         pd = _optional("pandas", "Results.to_pandas()")
         return pd.DataFrame(self.summary())
+
+    def replay(self, path: Union[str, "os.PathLike[str]", None] = None) -> Replay:
+        """The 3D replay page of every run (the bytes ``spacearm run`` writes as
+        ``plots/replay.html``); written to ``path`` if given. In Jupyter the returned
+        :class:`Replay` shows inline."""
+        return _replay(self.scenario_toml, list(self._runs.values()), path)
 
 
 def _table(columns: List[Tuple[str, Any, Any]], arrow: bool) -> Any:

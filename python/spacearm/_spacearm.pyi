@@ -83,13 +83,17 @@ def run_with(
 ) -> Dict[str, Any]:
     """Runs a scenario's controllers and a Python controller; the outcome as plain data."""
 
-def sweep(spec: Any, jobs: Optional[int] = None, out: Any = None) -> Dict[str, Any]:
-    """Plans and runs a sweep; its tables as column lists."""
+def sweep(
+    spec: Any, jobs: Optional[int] = None, out: Any = None, plots: bool = True
+) -> Dict[str, Any]:
+    """Plans and runs a sweep; its tables as column lists; `out` also writes its folder."""
 
 def sweep_shard(spec: Any, index: int, count: int, jobs: Optional[int] = None) -> str:
     """Runs shard `index` of `count` of a sweep; the shard's rows file as text."""
 
-def sweep_merge(spec: Any, shards: List[str], out: Any = None) -> Dict[str, Any]:
+def sweep_merge(
+    spec: Any, shards: List[str], out: Any = None, plots: bool = True
+) -> Dict[str, Any]:
     """Merges a sweep's shard texts into its tables; `out` also writes its folder."""
 
 def reproduce(
@@ -104,3 +108,6 @@ def reproduce(
 
 def model(scenario: Any, set: Any = None, nominal: bool = False) -> Model:
     """The scenario's plant or nominal model."""
+
+def replay_html(scenario_toml: str, runs: List[Tuple[str, Dict[str, Any]]]) -> str:
+    """The 3D replay page of runs (label, recorded columns) of a scenario."""

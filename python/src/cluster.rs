@@ -9,8 +9,9 @@ use std::path::Path;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use spacearm_report::sweep_figures::write_sweep_folder;
 use spacearm_sim::sweep::{
-    MergeError, Shard, Sweep, merge_shards, parse_rows, rows_text, run_runs, write_sweep,
+    MergeError, Shard, Sweep, merge_shards, parse_rows, rows_text, run_runs,
 };
 
 use crate::errors::{ScenarioError, input_error, write_error};
@@ -45,12 +46,13 @@ pub fn sweep_shard(
 }
 
 /// Merges shard texts of a sweep ([`sweep_shard`]'s results, any order) into its tables; `out`
-/// also writes the folder `spacearm sweep` writes. A shard missing, given twice or of another
-/// sweep is a `ScenarioError` and writes nothing.
+/// also writes the folder `spacearm sweep` writes (its figures too with `plots`). A shard
+/// missing, given twice or of another sweep is a `ScenarioError` and writes nothing.
 #[pyfunction]
-#[pyo3(signature = (spec, shards, out=None))]
+#[pyo3(signature = (spec, shards, out=None, plots=true))]
 pub fn sweep_merge<'py>(
-    py: Python<'py>, spec: &Bound<'py, PyAny>, shards: Vec<String>, out: Option<&Bound<'py, PyAny>>,
+    py: Python<'py>, spec: &Bound<'py, PyAny>, shards: Vec<String>,
+    out: Option<&Bound<'py, PyAny>>, plots: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sweep = planned(spec)?;
     let out = out_dir(out)?;
@@ -76,8 +78,8 @@ pub fn sweep_merge<'py>(
         ScenarioError::new_err(message)
     })?;
     if let Some(dir) = &out {
-        py.detach(|| write_sweep(&result, dir))
-            .map_err(write_error)?;
+        py.detach(|| write_sweep_folder(&result, dir, plots))
+            .map_err(|e| write_error(format!("{e:#}")))?;
     }
     outcome::sweep_to_py(py, &result)
 }

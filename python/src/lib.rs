@@ -19,6 +19,7 @@ mod convert;
 mod dynamics;
 mod errors;
 mod outcome;
+mod replay;
 mod sized;
 
 use std::path::PathBuf;
@@ -34,7 +35,7 @@ use spacearm_sim::presets::PRESETS;
 use spacearm_sim::run::{ScenarioOutcome, run_scenario};
 use spacearm_sim::scenario::CheckedScenario;
 use spacearm_sim::source::{load, load_tree, scenario_tree};
-use spacearm_sim::sweep::{SweepError, SweepSpec, load_sweep, run_sweep_spec, write_sweep};
+use spacearm_sim::sweep::{SweepError, SweepSpec, load_sweep, run_sweep_spec};
 use toml::{Table, Value};
 
 use crate::convert::{dict_to_table, overrides, table_to_py};
@@ -307,11 +308,13 @@ pub(crate) fn sweep_source(spec: &Bound<'_, PyAny>) -> PyResult<Result<LoadedSwe
     }))
 }
 
-/// Plans and runs a sweep (file or dict); `out` also writes the folder `spacearm sweep` writes.
+/// Plans and runs a sweep (file or dict); `out` also writes the folder `spacearm sweep` writes
+/// (its figures too with `plots`, as the command without `--no-plots`).
 #[pyfunction]
-#[pyo3(signature = (spec, jobs=None, out=None))]
+#[pyo3(signature = (spec, jobs=None, out=None, plots=true))]
 fn sweep<'py>(
-    py: Python<'py>, spec: &Bound<'py, PyAny>, jobs: Option<usize>, out: Option<&Bound<'py, PyAny>>,
+    py: Python<'py>, spec: &Bound<'py, PyAny>, jobs: Option<usize>,
+    out: Option<&Bound<'py, PyAny>>, plots: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (spec, base, file) = sweep_source(spec)?.map_err(input_error)?;
     let out = out_dir(out)?;
@@ -331,8 +334,8 @@ fn sweep<'py>(
             other => pyo3::exceptions::PyRuntimeError::new_err(other.to_string()),
         })?;
     if let Some(dir) = &out {
-        py.detach(|| write_sweep(&result, dir))
-            .map_err(write_error)?;
+        py.detach(|| spacearm_report::sweep_figures::write_sweep_folder(&result, dir, plots))
+            .map_err(|e| write_error(format!("{e:#}")))?;
     }
     outcome::sweep_to_py(py, &result)
 }
@@ -382,6 +385,7 @@ fn _spacearm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cluster::sweep_shard, m)?)?;
     m.add_function(wrap_pyfunction!(cluster::sweep_merge, m)?)?;
     m.add_function(wrap_pyfunction!(reproduce, m)?)?;
+    m.add_function(wrap_pyfunction!(replay::replay_html, m)?)?;
     let metric_names: Vec<&str> = spacearm_sim::metrics::Metric::ALL
         .iter()
         .map(|m| m.name())

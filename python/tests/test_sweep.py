@@ -87,3 +87,17 @@ def test_arrow_tables_when_pyarrow_is_there():
     assert result.runs.column("status").to_pylist() == ["stopped", "ok"]
     # A run that stopped before the window has nulls, not NaN, in its window metrics.
     assert result.runs.column("NFTSMC.rmse0").null_count == 1
+
+
+def test_out_writes_the_commands_folder_with_its_figures(by_cli, tmp):
+    spacearm.sweep(by_cli / "sweep.toml", out=tmp / "file", arrow=False)
+    spacearm.sweep(by_cli / "sweep.toml", out=tmp / "bare", arrow=False, plots=False)
+    cli_dir, py_dir = by_cli / "cli", tmp / "file"
+    cli_files = sorted(p.relative_to(cli_dir) for p in cli_dir.rglob("*") if p.is_file())
+    py_files = sorted(p.relative_to(py_dir) for p in py_dir.rglob("*") if p.is_file())
+    assert cli_files == py_files
+    figures = [p for p in cli_files if p.parts[0] == "figures"]
+    assert len(figures) >= 4, cli_files
+    for rel in cli_files:
+        assert filecmp.cmp(cli_dir / rel, py_dir / rel, shallow=False), rel
+    assert not (tmp / "bare" / "figures").exists()

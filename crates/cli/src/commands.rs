@@ -25,7 +25,7 @@ use spacearm_sim::spatial::{BaseMode, SpatialRobot, shipped_names};
 use spacearm_sim::sweep::rows::SHARD_FILE;
 use spacearm_sim::sweep::{
     Journal, RecordError, RunRow, Sweep, SweepError, SweepMode, SweepResult, SweepSpec, load_sweep,
-    merge_shards, read_rows, read_shard, run_runs, write_shard, write_sweep_with,
+    merge_shards, read_rows, read_shard, run_runs, write_shard,
 };
 use std::collections::HashSet;
 
@@ -465,13 +465,7 @@ pub fn sweep_merge(args: &SweepMergeArgs, out: &mut impl Write) -> Result<u8> {
 /// Writes a sweep's tables and (unless `no_plots`) its figures into `out`, atomically; returns
 /// what was written, for the closing line.
 fn write_tables(result: &SweepResult, out: &Path, no_plots: bool) -> Result<String> {
-    write_sweep_with(result, out, |dir| {
-        if !no_plots {
-            spacearm_report::sweep_figures::write_sweep_figures(result, dir)
-                .map_err(|e| format!("{e:#}"))?;
-        }
-        Ok(())
-    })?;
+    spacearm_report::sweep_figures::write_sweep_folder(result, out, !no_plots)?;
     Ok(format!(
         "tables in {}/ (runs.csv, runs.parquet, summary.csv, summary.json{})",
         out.display(),

@@ -73,10 +73,14 @@ pub fn frame_rows(times: &[f64]) -> Vec<usize> {
     rows
 }
 
+/// A recorded column; its absence is bad input (samples not of this scenario's robot).
 fn column<'a>(series: &'a TimeSeries, name: &str, label: &str) -> Result<&'a [f64]> {
-    series
-        .column(name)
-        .with_context(|| format!("run `{label}`: the recorded samples have no `{name}` column"))
+    series.column(name).ok_or_else(|| {
+        spacearm_sim::InputError::new(format!(
+            "run `{label}`: the recorded samples have no `{name}` column"
+        ))
+        .into()
+    })
 }
 
 /// Every body's world pose at each of `rows` of `series`, from the model's forward kinematics.

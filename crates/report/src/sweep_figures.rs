@@ -707,5 +707,17 @@ pub fn write_sweep_figures(result: &SweepResult, dir: &Path) -> Result<usize> {
     Ok(figures.len())
 }
 
+/// Writes a sweep's tables and (with `figures`) its figures into `out`, atomically: the folder
+/// `spacearm sweep --out` writes, which the Python package's `sweep(out=...)` writes too.
+pub fn write_sweep_folder(result: &SweepResult, out: &Path, figures: bool) -> Result<()> {
+    spacearm_sim::sweep::write_sweep_with(result, out, |dir| {
+        if figures {
+            write_sweep_figures(result, dir).map_err(|e| format!("{e:#}"))?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests;
