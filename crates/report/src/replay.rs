@@ -336,9 +336,8 @@ pub fn write_replay(scenario: &CheckedScenario, runs: &[ReplayRun<'_>], path: &P
     let staged = std::path::PathBuf::from(staged);
     std::fs::write(&staged, html)
         .and_then(|()| std::fs::rename(&staged, path))
-        .map_err(|e| {
+        .inspect_err(|_| {
             let _ = std::fs::remove_file(&staged);
-            e
         })
         .with_context(|| format!("writing {}", path.display()))
 }
