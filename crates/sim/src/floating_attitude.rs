@@ -26,6 +26,7 @@ struct Previous<const N: usize> {
 /// of `model` at the joint state interpolated by cubic Hermite interpolation. The recorder runs
 /// it on the true state and the plant's model; a task layer on the measured joints and the
 /// nominal model.
+#[derive(Clone)]
 pub(crate) struct FloatingAttitude<const N: usize> {
     data: Box<SpatialData>,
     orientation: [f64; 4],

@@ -458,10 +458,8 @@ pub struct Simulation<'a, const N: usize, P, M, C, R> {
     sample: Sample<N>,
     /// Whether the interval after `sample` still has to be integrated.
     pending: bool,
-    dopri_h: f64,
-    /// RK4: the disturbance at the end of the last step, for the next step's first stage.
-    carry: DisturbanceCarry<N>,
-    stats: IntegratorStats,
+    /// The integration's carry between hold intervals.
+    hold: HoldCarry<N>,
     clips: u64,
     /// Actuators and sensors (ideal unless [`Simulation::with_hardware`] sets them).
     hardware: Hardware<N>,
@@ -482,7 +480,7 @@ where
         plant: P, nominal: M, controller: &'a mut C, reference: &'a R, initial: State<N>,
         settings: SimSettings<N>,
     ) -> Self {
-        let dopri_h = settings.timing.dt;
+        let hold = HoldCarry::new(&settings.timing);
         Self {
             plant,
             nominal,
@@ -493,9 +491,7 @@ where
             k: 0,
             sample: Sample::default(),
             pending: false,
-            dopri_h,
-            carry: DisturbanceCarry::default(),
-            stats: IntegratorStats::default(),
+            hold,
             clips: 0,
             hardware: Hardware::default(),
             layer: None,
@@ -529,7 +525,7 @@ where
 
     /// Integrator work so far.
     pub fn stats(&self) -> IntegratorStats {
-        self.stats
+        self.hold.stats
     }
 
     /// Samples produced so far, the last sample's time, the integrator work and actuator clips.
@@ -541,7 +537,7 @@ where
                 0 => 0.0,
                 k => self.settings.sample_time(k - 1),
             },
-            integrator: self.stats,
+            integrator: self.hold.stats,
             actuator_clips: self.clips,
         }
     }
@@ -647,59 +643,15 @@ where
 
     /// Integrates the plant over `[t_k, t_k + Tc)` with the held torque.
     fn integrate_interval(&mut self) -> Result<(), StopError> {
-        let k = self.sample.index;
-        let t0 = self.settings.sample_time(k);
         let tau = self.sample.tau;
-        let settings = &self.settings;
-        match settings.timing.integrator {
-            Integrator::Rk4 => {
-                let dt = settings.timing.dt;
-                let substeps = settings.timing.substeps;
-                for j in 0..substeps {
-                    // Step times from the sample time, never accumulated; the last step ends at
-                    // exactly the next sample time.
-                    let times = StepTimes {
-                        start: t0 + j as f64 * dt,
-                        h: dt,
-                        end: if j + 1 == substeps {
-                            settings.sample_time(k + 1)
-                        } else {
-                            t0 + (j + 1) as f64 * dt
-                        },
-                    };
-                    rk4_step(
-                        &mut self.plant,
-                        times,
-                        &tau,
-                        &mut self.state,
-                        &mut self.stats,
-                        &mut self.carry,
-                    )
-                    .map_err(|source| StopError::Integrator { t: t0, source })?;
-                    check_state(times.end, &self.state, settings)?;
-                }
-            }
-            Integrator::Dopri5(d) => {
-                let t1 = settings.sample_time(k + 1);
-                dopri5_interval(
-                    &mut self.plant,
-                    t0,
-                    t1,
-                    &tau,
-                    &mut self.state,
-                    &mut self.dopri_h,
-                    settings.timing.dt,
-                    &d,
-                    &mut self.stats,
-                    |t, x| check_state(t, x, settings).map_err(IntervalError::Stop),
-                )
-                .map_err(|e: IntervalError| match e {
-                    IntervalError::Step(source) => StopError::Integrator { t: t0, source },
-                    IntervalError::Stop(stop) => stop,
-                })?;
-            }
-        }
-        Ok(())
+        integrate_hold(
+            &mut self.plant,
+            &self.settings,
+            self.sample.index,
+            &tau,
+            &mut self.state,
+            &mut self.hold,
+        )
     }
 
     /// Runs to the end (or the first error), handing every sample to every monitor in order.
@@ -724,6 +676,83 @@ where
     }
 }
 
+/// What the integration carries from one hold interval to the next: DoPri's step size, RK4's
+/// disturbance at the end of the last step, and the integrator's work counters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HoldCarry<const N: usize> {
+    dopri_h: f64,
+    carry: DisturbanceCarry<N>,
+    stats: IntegratorStats,
+}
+
+impl<const N: usize> HoldCarry<N> {
+    /// The carry at the start of a run on `timing` (DoPri's first step is `dt`).
+    pub fn new(timing: &Timing) -> Self {
+        Self {
+            dopri_h: timing.dt,
+            carry: DisturbanceCarry::default(),
+            stats: IntegratorStats::default(),
+        }
+    }
+
+    /// Integrator work so far.
+    pub fn stats(&self) -> IntegratorStats {
+        self.stats
+    }
+}
+
+/// Integrates `plant` from `state` over the hold interval after sample `k`, `[k Tc, (k + 1) Tc)`,
+/// with the held torque `tau` (docs/SPEC.md §4): RK4 steps of `dt` whose times are computed from
+/// the sample time (never accumulated; the last ends at exactly the next sample time), or one
+/// DoPri interval; every state is checked against the settings' bounds where it is produced.
+/// The one integration of a hold interval: the runner and the plant FMU both call it.
+pub fn integrate_hold<const N: usize, P: Plant<N>>(
+    plant: &mut P, settings: &SimSettings<N>, k: u64, tau: &Vector<N>, state: &mut State<N>,
+    hold: &mut HoldCarry<N>,
+) -> Result<(), StopError> {
+    let t0 = settings.sample_time(k);
+    match settings.timing.integrator {
+        Integrator::Rk4 => {
+            let dt = settings.timing.dt;
+            let substeps = settings.timing.substeps;
+            for j in 0..substeps {
+                let times = StepTimes {
+                    start: t0 + j as f64 * dt,
+                    h: dt,
+                    end: if j + 1 == substeps {
+                        settings.sample_time(k + 1)
+                    } else {
+                        t0 + (j + 1) as f64 * dt
+                    },
+                };
+                rk4_step(plant, times, tau, state, &mut hold.stats, &mut hold.carry)
+                    .map_err(|source| StopError::Integrator { t: t0, source })?;
+                check_state(times.end, state, settings)?;
+            }
+        }
+        Integrator::Dopri5(d) => {
+            let t1 = settings.sample_time(k + 1);
+            dopri5_interval(
+                plant,
+                t0,
+                t1,
+                tau,
+                state,
+                &mut hold.dopri_h,
+                settings.timing.dt,
+                &d,
+                &mut hold.stats,
+                |t, x| check_state(t, x, settings).map_err(IntervalError::Stop),
+            )
+            .map_err(|e: IntervalError| match e {
+                IntervalError::Step(source) => StopError::Integrator { t: t0, source },
+                IntervalError::Stop(stop) => stop,
+            })?;
+        }
+    }
+    Ok(())
+}
+
 /// Internal error of the DoPri interval: the integrator's own or a state check's.
 enum IntervalError {
     Step(StepError),
@@ -736,9 +765,9 @@ impl From<StepError> for IntervalError {
     }
 }
 
-/// Non-finite and bound checks on a state at time `t`.
+/// Non-finite and bound checks on a state at time `t`: the error the run stops with.
 #[inline]
-fn check_state<const N: usize>(
+pub fn check_state<const N: usize>(
     t: f64, x: &State<N>, settings: &SimSettings<N>,
 ) -> Result<(), StopError> {
     for (quantity, v, bound) in [

@@ -413,6 +413,7 @@ pub(crate) fn centred_base(
 /// integrated over each control period by RK4 on `Q̇ = ½ Q ⊗ (0, ω(t))`, with `ω` the zero-momentum
 /// base rate at the joint state interpolated between the samples by cubic Hermite interpolation
 /// (docs/SPEC.md §7.7). The base position follows from the fixed system centre of mass.
+#[derive(Clone)]
 pub struct BaseMotion<const N: usize> {
     robot: SpatialRobot,
     every: u64,
@@ -451,6 +452,16 @@ impl<const N: usize> BaseMotion<N> {
     /// The recorded columns (without the time column, which the run's record has).
     pub fn into_columns(self) -> Vec<Column> {
         self.columns
+    }
+
+    /// The last recorded row, in [`base_motion_columns`] order, taken out of the columns (NaN
+    /// where nothing was recorded): for a caller that watches sample by sample and keeps no
+    /// history, such as the plant FMU.
+    pub fn take_last_row(&mut self) -> Vec<f64> {
+        self.columns
+            .iter_mut()
+            .map(|column| column.values.pop().unwrap_or(f64::NAN))
+            .collect()
     }
 
     /// The joint part of controlled coordinates or rates `x`.

@@ -157,7 +157,7 @@ pub trait SizeVisitor {
     /// What the work returns.
     type Output;
     /// Does the work for a scenario of `N` coordinates whose models are `M`.
-    fn visit<const N: usize, M: Dynamics<N> + Clone + Sync>(
+    fn visit<const N: usize, M: Dynamics<N> + Clone + Sync + 'static>(
         self, scenario: &CheckedScenario, built: &Built<N, M>,
     ) -> Self::Output;
 }
