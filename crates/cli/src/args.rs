@@ -45,6 +45,9 @@ pub enum Command {
     Robot(RobotArgs),
     /// Write the 3D replay page (one HTML file that opens from disk) of a result folder of `run`.
     Replay(ReplayArgs),
+    /// Export a scenario's controller or plant for other tools (an FMI 2.0 co-simulation FMU).
+    #[command(subcommand)]
+    Export(ExportCommand),
 }
 
 /// `spacearm replay`.
@@ -57,6 +60,36 @@ pub struct ReplayArgs {
     /// The page to write (default: RESULT_DIR/plots/replay.html).
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,
+}
+
+/// `spacearm export`.
+#[derive(Debug, Subcommand)]
+pub enum ExportCommand {
+    /// Write an FMI 2.0 co-simulation FMU of one controller (--controller LABEL) or of the plant
+    /// (--plant) of a scenario (docs/fmi.md).
+    Fmu(ExportFmuArgs),
+}
+
+/// `spacearm export fmu`.
+#[derive(Debug, Args)]
+pub struct ExportFmuArgs {
+    /// The scenario and overrides.
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The label of the controller to export.
+    #[arg(
+        long,
+        value_name = "LABEL",
+        required_unless_present = "plant",
+        conflicts_with = "plant"
+    )]
+    pub controller: Option<String>,
+    /// Export the plant (robot, disturbance, actuators, sensors, integrator).
+    #[arg(long)]
+    pub plant: bool,
+    /// The FMU file to write.
+    #[arg(long, short)]
+    pub out: PathBuf,
 }
 
 /// `spacearm robot`.

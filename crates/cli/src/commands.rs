@@ -12,7 +12,8 @@ use spacearm_sim::run::{ScenarioOutcome, run_scenario};
 use spacearm_sim::values::shorten;
 
 use crate::args::{
-    Command, ReplayArgs, ReproduceArgs, RobotArgs, RunArgs, ShowArgs, SweepArgs, SweepMergeArgs,
+    Command, ExportCommand, ReplayArgs, ReproduceArgs, RobotArgs, RunArgs, ShowArgs, SweepArgs,
+    SweepMergeArgs,
 };
 use crate::error::{EXIT_FAILURE, InputError};
 use crate::show::commented_toml;
@@ -62,6 +63,7 @@ pub fn interrupted_message(command: &Command) -> String {
         Command::Run(args) => out(&args.out),
         Command::SweepMerge(args) => out(&args.out),
         Command::Reproduce(args) => out(&args.out),
+        Command::Export(ExportCommand::Fmu(args)) => out(&args.out),
         Command::Sweep(args) => match Journal::path_for(&args.out) {
             Some(journal) => format!(
                 "{}; the runs finished so far are kept in {} (rerun with --resume to finish)",

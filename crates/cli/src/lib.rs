@@ -10,4 +10,5 @@
 pub mod args;
 pub mod commands;
 pub mod error;
+pub mod export;
 pub mod show;
