@@ -16,6 +16,8 @@
 #
 # pyarrow is installed too (about 8 s from an empty pip cache; the tests of arrow tables and of
 # the Parquet files need it), and Dask's distributed scheduler for the cluster sweep tests.
+# FMPy (an independent FMI 2.0 importer) checks and co-simulates the FMUs of `spacearm export fmu`
+# (python/tests/test_fmu.py).
 # SPACEARM_PY_EXTRAS="pandas polars" installs more optional packages (pandas took 34 s from an
 # empty cache: left out by default; CI sets it, so the DataFrame conversions are tested there).
 set -euo pipefail
@@ -43,12 +45,12 @@ venv="$(cd "$venv" && pwd)"
 # maturin's build hook runs the `maturin` command of the venv.
 export PATH="$venv/bin:$PATH"
 
-step "pip install maturin pytest numpy pyarrow dask[distributed] ${SPACEARM_PY_EXTRAS:-}"
+step "pip install maturin pytest numpy pyarrow dask[distributed] fmpy ${SPACEARM_PY_EXTRAS:-}"
 # maturin in the venv and --no-build-isolation below: a second run does not download and
 # install a build environment again.
 # shellcheck disable=SC2086 # the extras are a word list
 "$venv/bin/python" -m pip install -q --disable-pip-version-check \
-    "maturin>=1.16,<2" pytest numpy pyarrow "dask[distributed]" ${SPACEARM_PY_EXTRAS:-}
+    "maturin>=1.16,<2" pytest numpy pyarrow "dask[distributed]" fmpy ${SPACEARM_PY_EXTRAS:-}
 
 step "pip install ./python (profile $profile, target dir $CARGO_TARGET_DIR)"
 MATURIN_PEP517_ARGS="--profile $profile" \
@@ -59,6 +61,8 @@ step "the spacearm command the tests compare against"
 # With spacearm-python in the build its dependencies get the same features as in the package
 # build (numpy's enable num-complex's defaults), so only the command itself is compiled.
 cargo build -q -p spacearm-cli -p spacearm-python --bin spacearm --profile "$profile"
+# The FMU library `spacearm export fmu` puts in the FMUs, beside the command.
+cargo build -q -p spacearm-fmu --lib --profile "$profile"
 case "$profile" in
     dev) dir=debug ;;
     *) dir=$profile ;;
