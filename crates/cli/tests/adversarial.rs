@@ -472,15 +472,18 @@ fn output_folder_cases() -> Vec<Case> {
 }
 
 fn limit_cases() -> Vec<Case> {
-    // One argument may hold at most 128 kB: 20000 entries on the command line, 250000 in a file.
+    // One argument may hold at most 128 kB: 20000 entries on the command line; 200000 in a file
+    // (1.0 MB, under the 1 MiB limit on scenario files; 250000 pass it).
     let long_list: String = format!(
         "[{}]",
         (0..20_000).map(|_| "1.0").collect::<Vec<_>>().join(",")
     );
-    let long_file = format!(
-        "[robot]\npreset = \"paper\"\nmasses = [{}]\n",
-        (0..250_000).map(|_| "1.0").collect::<Vec<_>>().join(", ")
-    );
+    let list_file = |n: usize| {
+        format!(
+            "[robot]\npreset = \"paper\"\nmasses = [{}]\n",
+            (0..n).map(|_| "1.0").collect::<Vec<_>>().join(", ")
+        )
+    };
     let long_syntax = format!(
         "[robot]\nmasses = [{},,]\n",
         (0..100_000).map(|_| "1.0").collect::<Vec<_>>().join(", ")
@@ -603,12 +606,23 @@ fn limit_cases() -> Vec<Case> {
             "scenario = \"case3\"\nmode = \"monte_carlo\"\nruns = 2000000\n[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.8]\n",
         ),
         case(
-            "a 250000-entry list in a file is not echoed",
+            "a 200000-entry list in a file is not echoed",
             &["check", "masses.toml"],
             2,
-            &["robot.masses", "(250000 values)"],
+            &["robot.masses", "(200000 values)"],
         )
-        .file("masses.toml", &long_file),
+        .file("masses.toml", &list_file(200_000)),
+        case(
+            "a file past the size limit is refused before it is parsed",
+            &["check", "masses.toml"],
+            2,
+            &[
+                "masses.toml is 1250035 bytes",
+                "read up to 1048576 bytes",
+                "SPACEARM_SCENARIO_MAX_BYTES",
+            ],
+        )
+        .file("masses.toml", &list_file(250_000)),
         case(
             "a 20000-entry list on the command line is not echoed",
             &["check", "case3", "--set", &format!("robot.masses={long_list}")],
