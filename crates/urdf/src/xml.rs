@@ -248,6 +248,19 @@ fn attribute_error(
     }
 }
 
+/// A child element that may appear once, seen again at `tag` (`first`: the line of the first).
+fn only_once(tag: &Tag, element: &str, first: Option<usize>) -> Result<(), UrdfError> {
+    match first {
+        Some(first_line) => Err(UrdfError::Repeated {
+            line: tag.line,
+            element: element.to_string(),
+            tag: tag.name.clone(),
+            first_line,
+        }),
+        None => Ok(()),
+    }
+}
+
 /// A second link or joint named `name`.
 fn duplicate(kind: &'static str, name: &str, line: usize, first_line: usize) -> UrdfError {
     UrdfError::DuplicateName {
@@ -587,14 +600,7 @@ impl<'a> Reader<'a> {
             "mass" => parts.mass.as_ref().map(|m| m.line),
             _ => parts.inertia.as_ref().map(|i| i.1),
         };
-        if let Some(first_line) = first {
-            return Err(UrdfError::Repeated {
-                line: tag.line,
-                element,
-                tag: tag.name.clone(),
-                first_line,
-            });
-        }
+        only_once(tag, &element, first)?;
         let mut parts = parts;
         match tag.name.as_str() {
             "origin" => parts.origin = Some(self.origin(tag, &element)?),
@@ -677,14 +683,7 @@ impl<'a> Reader<'a> {
             "limit" => joint.limit.as_ref().map(|l| l.1),
             _ => None,
         };
-        if let Some(first_line) = first {
-            return Err(UrdfError::Repeated {
-                line: tag.line,
-                element,
-                tag: tag.name.clone(),
-                first_line,
-            });
-        }
+        only_once(tag, &element, first)?;
         match tag.name.as_str() {
             "origin" => joint.origin = Some(self.origin(tag, &element)?),
             "parent" => joint.parent = Some(self.name(tag, &element, "link", "the parent link")?),

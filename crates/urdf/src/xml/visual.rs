@@ -4,7 +4,7 @@
 
 use spacearm_model::spatial::Pose;
 
-use super::{Open, Reader, Tag, attribute_error, missing_attribute};
+use super::{Open, Reader, Tag, attribute_error, missing_attribute, only_once};
 use crate::document::VisualSpec;
 use crate::error::{UrdfError, shown};
 use crate::{Geometry, limits::LENGTH};
@@ -74,14 +74,7 @@ impl Reader<'_> {
             "origin" => parts.origin.as_ref().map(|o| o.1),
             _ => parts.geometry_line,
         };
-        if let Some(first_line) = first {
-            return Err(UrdfError::Repeated {
-                line: tag.line,
-                element,
-                tag: tag.name.clone(),
-                first_line,
-            });
-        }
+        only_once(tag, &element, first)?;
         match tag.name.as_str() {
             "origin" => parts.origin = Some(self.origin(tag, &element)?),
             _ => parts.geometry_line = Some(tag.line),
