@@ -162,6 +162,15 @@ fn the_scaled_model_is_kappa_times_the_model_in_every_entry_point() {
         (h * qdot) * 0.8,
         "the two orders differ in the last bit here"
     );
+    // The default route on the model itself, and through a `&mut` reference: `H qdot`.
+    let (mut d2, mut b2) = (Matrix::<3>::zeros(), Vector::<3>::zeros());
+    exact.mass_and_bias(&q, &qdot, &mut d2, &mut b2);
+    assert_eq!((d2, b2), (d, h * qdot));
+    let by_ref = &mut exact;
+    assert!(!Dynamics::<3>::direct_bias(&by_ref));
+    let (mut d3, mut b3) = (Matrix::<3>::zeros(), Vector::<3>::zeros());
+    Dynamics::<3>::mass_and_bias(&mut &mut *by_ref, &q, &qdot, &mut d3, &mut b3);
+    assert_eq!((d3, b3), (d, h * qdot));
 
     // Scaling D and H by kappa leaves the accelerations unchanged under kappa tau.
     let tau = Vector::<3>::new(2.0, -1.0, 0.5);
