@@ -172,6 +172,8 @@ proptest! {
         // The controllers' route: the same H* and c*, bit for bit, from one factorisation, and
         // through the scaled nominal model `kappa (H*, c*)`.
         prop_assert!(ff.direct_bias());
+        let by_ref = &mut ff;
+        prop_assert!(Dynamics::<N>::direct_bias(&by_ref));
         let (mut d2, mut b2) = (Matrix::<N>::zeros(), Vector::<N>::zeros());
         ff.mass_and_bias(&q, &qdot, &mut d2, &mut b2);
         prop_assert!(d2 == d && b2 == c, "mass_and_bias differs from mass_matrix and bias");
