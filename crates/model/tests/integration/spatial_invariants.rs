@@ -178,6 +178,7 @@ proptest! {
         ff.mass_and_bias(&q, &qdot, &mut d2, &mut b2);
         prop_assert!(d2 == d && b2 == c, "mass_and_bias differs from mass_matrix and bias");
         let mut scaled = ScaledModel { model: ff.clone(), kappa: 0.8 };
+        prop_assert!(scaled.direct_bias());
         scaled.mass_and_bias(&q, &qdot, &mut d2, &mut b2);
         prop_assert!(d2 == d * 0.8 && b2 == c * 0.8);
         // And the analytic Christoffel matrix equals the one from finite differences of H*.
