@@ -107,6 +107,6 @@ pub use quaternion::{
 pub use reduction::ReducedData;
 pub use rnea::rnea;
 pub use task::{
-    DampedInverse, Damping, MinimumJerk, TargetMotion, TaskReference, damped_inverse,
-    minimum_jerk_profile, task_command, task_error,
+    ClockedReference, DampedInverse, Damping, MinimumJerk, TargetMotion, TaskReference,
+    damped_inverse, minimum_jerk_profile, task_command, task_error,
 };

@@ -232,19 +232,31 @@ impl MinimumJerk {
 
     /// The desired pose and twist at time `t` (s).
     pub fn at(&self, t: f64) -> TaskReference {
+        self.at_clock(t, t).reference
+    }
+
+    /// The reference at time `t` (s) when the approach has progressed to the path time `clock`
+    /// (s; `clock = t` is [`MinimumJerk::at`]): the profile `s`, `ṡ` at `clock`, the target's
+    /// motion at `t`. The twist is the one at a full clock rate; [`ClockedReference::at_rate`]
+    /// gives it for a clock that runs slower.
+    pub fn at_clock(&self, t: f64, clock: f64) -> ClockedReference {
         let (target, target_v, target_w) = if self.motion == TargetMotion::STILL {
             (self.target, Vec3::zeros(), Vec3::zeros())
         } else {
             self.motion.at(&self.target, t)
         };
-        if t >= self.duration {
-            return TaskReference {
-                pose: target,
-                linear_velocity: target_v,
-                angular_velocity: target_w,
+        if clock >= self.duration {
+            return ClockedReference {
+                reference: TaskReference {
+                    pose: target,
+                    linear_velocity: target_v,
+                    angular_velocity: target_w,
+                },
+                progress_linear: Vec3::zeros(),
+                progress_angular: Vec3::zeros(),
             };
         }
-        let (s, sd, _) = minimum_jerk_profile(t, self.duration);
+        let (s, sd, _) = minimum_jerk_profile(clock, self.duration);
         let dp = target.translation - self.start.translation;
         let turn = if self.motion == TargetMotion::STILL {
             self.turn
@@ -252,7 +264,9 @@ impl MinimumJerk {
             log_so3(&(self.start.rotation.transpose() * target.rotation))
         };
         let rotation = self.start.rotation * exp_so3(&(turn * s));
-        let mut angular_velocity = self.start.rotation * turn * sd;
+        let progress_linear = dp * sd;
+        let progress_angular = self.start.rotation * turn * sd;
+        let mut angular_velocity = progress_angular;
         if target_w != Vec3::zeros() {
             let turn_rate = right_jacobian(&turn)
                 .try_inverse()
@@ -260,10 +274,44 @@ impl MinimumJerk {
                 * (target.rotation.transpose() * target_w);
             angular_velocity += rotation * right_jacobian(&(turn * s)) * turn_rate * s;
         }
+        ClockedReference {
+            reference: TaskReference {
+                pose: Pose::new(rotation, self.start.translation + dp * s),
+                linear_velocity: progress_linear + target_v * s,
+                angular_velocity,
+            },
+            progress_linear,
+            progress_angular,
+        }
+    }
+}
+
+/// A reference on a path whose approach runs on its own clock ([`MinimumJerk::at_clock`]): the
+/// pose and the twist at a full clock rate, and the part of that twist the approach's progress
+/// makes (`ṡ (p_T - p_0)` and `ṡ R_0 φ`; the rest is the target's own motion). With the clock
+/// running at the rate `r` (path seconds per second) the progress part scales by `r`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClockedReference {
+    /// The pose, and the twist at the clock rate 1.
+    pub reference: TaskReference,
+    /// The approach's part of the linear velocity at the clock rate 1 (m/s).
+    pub progress_linear: Vec3,
+    /// The approach's part of the angular velocity at the clock rate 1 (rad/s).
+    pub progress_angular: Vec3,
+}
+
+impl ClockedReference {
+    /// The reference with the clock running at `rate` (path seconds per second): the progress
+    /// part of the twist scaled by `rate`. At `rate = 1` the reference itself, bit for bit.
+    pub fn at_rate(&self, rate: f64) -> TaskReference {
+        if rate == 1.0 {
+            return self.reference;
+        }
+        let slow = 1.0 - rate;
         TaskReference {
-            pose: Pose::new(rotation, self.start.translation + dp * s),
-            linear_velocity: dp * sd + target_v * s,
-            angular_velocity,
+            pose: self.reference.pose,
+            linear_velocity: self.reference.linear_velocity - self.progress_linear * slow,
+            angular_velocity: self.reference.angular_velocity - self.progress_angular * slow,
         }
     }
 }
@@ -472,6 +520,41 @@ mod tests {
         let still = MinimumJerk::to_moving(start, target, TargetMotion::STILL, duration);
         for t in [0.0, 3.0, 8.0, 9.0] {
             assert_eq!(fixed.at(t), still.at(t));
+        }
+    }
+
+    #[test]
+    fn a_slowed_clock_gives_the_twist_of_the_path_it_makes() {
+        // The approach on a clock that runs at the rate r from the path time c0 at t0,
+        // clock(t) = c0 + r (t - t0), to a moving target: the pose at (t, clock(t)) moves with
+        // the twist `at_rate(r)` states (central differences), for rates from stopped to full,
+        // before and after the clock passes the approach's end; at r = 1 it is `at`.
+        let start = Pose::new(rotation_rpy([0.1, 0.2, -0.3]), Vec3::new(1.0, 0.5, -0.2));
+        let target = Pose::new(rotation_rpy([0.5, -0.1, 0.2]), Vec3::new(1.3, 0.2, 0.1));
+        let motion = TargetMotion {
+            velocity: Vec3::new(0.01, -0.005, 0.002),
+            angular_velocity: Vec3::new(0.01, 0.03, -0.02),
+            centre: Vec3::new(1.5, 0.4, -0.1),
+        };
+        let path = MinimumJerk::to_moving(start, target, motion, 8.0);
+        let h = 1e-5;
+        for (t0, c0) in [(3.0, 2.0), (6.5, 5.9), (11.0, 8.6)] {
+            for r in [0.0, 0.3, 0.75, 1.0] {
+                let clock = |t: f64| c0 + r * (t - t0);
+                let at = |t: f64| path.at_clock(t, clock(t)).at_rate(r);
+                let (a, b, c) = (at(t0 - h), at(t0), at(t0 + h));
+                let v = (c.pose.translation - a.pose.translation) / (2.0 * h);
+                assert!((v - b.linear_velocity).norm() < 1e-9, "{t0} {r}: {v}");
+                let w = log_so3(&(c.pose.rotation * a.pose.rotation.transpose())) / (2.0 * h);
+                assert!((w - b.angular_velocity).norm() < 1e-9, "{t0} {r}: {w}");
+            }
+        }
+        // The progress part is the approach's alone: zero once the clock is past the end.
+        let done = path.at_clock(9.0, 8.0);
+        assert_eq!(done.progress_linear, Vec3::zeros());
+        assert_eq!(done.at_rate(0.2), done.reference);
+        for t in [0.0, 2.5, 7.99, 8.0, 10.0] {
+            assert_eq!(path.at_clock(t, t).at_rate(1.0), path.at(t));
         }
     }
 
