@@ -126,6 +126,9 @@ pub fn check(args: &ShowArgs, out: &mut impl Write) -> Result<u8> {
             c.folder
         )?;
     }
+    if let (Some(task), Some(robot)) = (s.task(), s.robot().spatial()) {
+        writeln!(out, "{}", task.summary(robot.model(), s.initial().0))?;
+    }
     Ok(0)
 }
 

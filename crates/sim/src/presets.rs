@@ -16,9 +16,10 @@ use crate::scenario::{
     ControllerEntry, InitialState, MetricsSpec, NominalSpec, ReferenceSpec, RobotSpec, Scenario,
     SimSpec,
 };
-use crate::spatial::BaseMode;
+use crate::spatial::{BaseMode, SpatialRobot};
 use crate::task::{
-    BaseAttitudeSource, DampingSpec, NullSpace, TargetSpec, TaskCoordinates, TaskSpec,
+    BaseAttitudeSource, DEFAULT_RATE_MARGIN, DampingSpec, NullSpace, TargetSpec, TaskCoordinates,
+    TaskSpec,
 };
 use crate::trajectory::{Sinusoid, SinusoidSum, Trajectory};
 use crate::values::NumberOrList;
@@ -449,18 +450,53 @@ pub fn spatial_reach() -> Scenario {
         damping: DampingSpec::default(),
         base_attitude: BaseAttitudeSource::Measured,
         null_space: NullSpace::Centring,
+        keep_rate_limits: true,
+        rate_margin: DEFAULT_RATE_MARGIN,
     });
+    // The arm's actuators deliver the URDF's effort limits, and every controller knows it (its
+    // command is clipped to them, and the network's weights are held while a joint saturates,
+    // docs/SPEC.md §3.4), as in `case3-robust`.
+    let efforts = shipped_efforts("satellite-7dof");
+    s.sim.torque_limit = Some(NumberOrList::List(efforts.clone()));
+    let rating = PerCoordinate::from_slice(&efforts);
     let mut wnn = NftsmcWnnConfig::default();
     wnn.wnn.initial_weights = PerCoordinate::splat(0.1);
+    wnn.wnn.freeze_when_saturated = true;
+    wnn.torque_limit = rating;
     s.controllers = vec![
         entry("NFTSMC-WNN", ControllerConfig::NftsmcWnn(wnn)),
-        entry("NFTSMC", nftsmc()),
+        entry(
+            "NFTSMC",
+            ControllerConfig::Nftsmc(NftsmcConfig {
+                torque_limit: rating,
+                ..NftsmcConfig::default()
+            }),
+        ),
         entry(
             "PD",
             ControllerConfig::ComputedTorquePd(ComputedTorquePdConfig::default()),
         ),
     ];
     s
+}
+
+/// The effort limits (N·m) of a shipped robot's joints, in coordinate order.
+///
+/// # Panics
+/// If the robot is not shipped or a joint has no effort limit (the presets' robots are built in
+/// and have them: a test of the presets would fail first).
+fn shipped_efforts(name: &str) -> Vec<f64> {
+    let robot = SpatialRobot::shipped(name, BaseMode::FreeFloating, "robot")
+        .expect("a shipped robot loads");
+    robot
+        .robot()
+        .coordinate_limits()
+        .iter()
+        .map(|l| {
+            l.effort
+                .expect("the shipped arm's joints have effort limits")
+        })
+        .collect()
 }
 
 /// Capturing a tumbling client (docs/SPEC.md §7.9): the reach of [`spatial_reach`] to a grasp

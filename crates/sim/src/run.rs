@@ -174,16 +174,19 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
     }) {
         Some((task, plant, nominal)) => {
             let path = task.path(plant.model(), initial.q.as_slice());
-            (
-                Some(TaskLayer::<N>::new(task, path, nominal, plant, initial.q)),
-                Some(TaskMonitor::<N>::new(
-                    task,
-                    path,
-                    plant,
-                    scenario.record_every(),
-                    settings.duration(),
-                )),
-            )
+            let rates: Option<Vec<Option<f64>>> =
+                controlled_limits(plant).map(|limits| limits.iter().map(|l| l.velocity).collect());
+            let layer =
+                TaskLayer::<N>::new(task, path, nominal, plant, initial.q, rates.as_deref());
+            let watch = TaskMonitor::<N>::new(
+                task,
+                path,
+                plant,
+                scenario.record_every(),
+                settings.duration(),
+                layer.clock(),
+            );
+            (Some(layer), Some(watch))
         }
         None => (None, None),
     };

@@ -18,6 +18,8 @@
 //! # target.angular_velocity = [0.0, 0.0, 0.035] # rad/s
 //! # target.centre = [1.5, 0.4, -0.1]      # m, the client's centre at t = 0 (default: the target)
 //! null_space = "centring"                 # or "reaction" (keep the base still, then centre)
+//! keep_rate_limits = true                 # slow the approach to keep the URDF's joint rates
+//! rate_margin = 0.85                      # the fraction of each rate limit kept to
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -154,6 +156,18 @@ fn default_centring() -> f64 {
     0.5
 }
 
+fn default_true() -> bool {
+    true
+}
+
+/// The default fraction of each joint rate limit the layer's reference keeps to: the joints
+/// follow the reference with a tracking error, so the reference keeps a margin below the limit.
+pub const DEFAULT_RATE_MARGIN: f64 = 0.85;
+
+fn default_rate_margin() -> f64 {
+    DEFAULT_RATE_MARGIN
+}
+
 /// An end-effector task: bring a frame to a fixed target pose along a minimum-jerk path
 /// (`[task]`, spatial free-floating robots only).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -183,6 +197,13 @@ pub struct TaskSpec {
     /// The null-space objective.
     #[serde(default)]
     pub null_space: NullSpace,
+    /// Keep the joint reference's rates within the URDF's velocity limits, by slowing the
+    /// approach's clock (docs/SPEC.md §7.9); no effect on a robot without rate limits.
+    #[serde(default = "default_true")]
+    pub keep_rate_limits: bool,
+    /// The fraction of each rate limit the reference keeps to, in (0, 1].
+    #[serde(default = "default_rate_margin")]
+    pub rate_margin: f64,
 }
 
 /// A task that passed every rule.
@@ -210,6 +231,9 @@ pub struct CheckedTask {
     pub base_attitude: BaseAttitudeSource,
     /// The null-space objective.
     pub null_space: NullSpace,
+    /// The fraction of each joint rate limit the reference keeps to; `None` when the layer does
+    /// not keep to the limits (`keep_rate_limits = false`).
+    pub rate_margin: Option<f64>,
 }
 
 impl CheckedTask {
@@ -223,6 +247,37 @@ impl CheckedTask {
             TaskCoordinates::Position => Pose::new(start.rotation, self.target.translation),
         };
         MinimumJerk::to_moving(start, target, self.motion, self.duration)
+    }
+}
+
+impl CheckedTask {
+    /// One line for `spacearm check`: the frame, where the path starts (at the joints `q0`) and
+    /// ends, how far it moves and turns, in what time, and what the layer keeps to.
+    pub fn summary(&self, model: &SpatialModel, q0: &[f64]) -> String {
+        let path = self.path(model, q0);
+        let (start, target) = (path.start(), path.target());
+        let (e_p, e_o) = spacearm_model::spatial::task_error(target, start);
+        let moving = if self.motion == TargetMotion::STILL {
+            ""
+        } else {
+            " (at t = 0; the target moves)"
+        };
+        let turn = match self.coordinates {
+            TaskCoordinates::Pose => format!(", turning {:.1} deg", e_o.norm().to_degrees()),
+            TaskCoordinates::Position => " (position only)".into(),
+        };
+        let limits = match self.rate_margin {
+            Some(m) => format!("joint rates kept within {m} of the URDF's limits"),
+            None => "joint rate limits not kept".into(),
+        };
+        format!(
+            "task: {:?} from {} to {}{moving} m, {:.4} m away{turn}, in {} s; {limits}",
+            self.frame_name,
+            echo_list(start.translation.as_slice()),
+            echo_list(target.translation.as_slice()),
+            e_p.norm(),
+            echo_number(self.duration),
+        )
     }
 }
 
@@ -383,6 +438,14 @@ impl TaskSpec {
             threshold: non_negative(self.damping.threshold, "task.damping.threshold", "")?,
             max: non_negative(self.damping.max, "task.damping.max", "")?,
         };
+        let margin = self.rate_margin;
+        if !(margin.is_finite() && margin > 0.0 && margin <= 1.0) {
+            return Err(InputError::invalid(
+                "task.rate_margin",
+                echo_number(margin),
+                "a fraction of the rate limits in (0, 1]",
+            ));
+        }
         finite_list(&self.target.position, "task.target.position", " (m)")?;
         let rotation = target_rotation(&self.target, self.coordinates)?;
         let position = Vec3::from_column_slice(&self.target.position);
@@ -435,6 +498,7 @@ impl TaskSpec {
             damping,
             base_attitude: self.base_attitude,
             null_space: self.null_space,
+            rate_margin: self.keep_rate_limits.then_some(margin),
         })
     }
 }

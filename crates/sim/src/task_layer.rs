@@ -3,14 +3,16 @@
 //! that records the frame's true pose, its target and the task error and computes the task's
 //! metrics ([`TaskMonitor`]).
 
-use nalgebra::SMatrix;
+use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 use spacearm_model::spatial::chart::log_so3;
 use spacearm_model::spatial::{
-    Damping, FreeFloating, MinimumJerk, Pose, ReducedData, SpatialData, SpatialModel,
-    TaskReference, Vec3, crba, damped_inverse, frame_pose_at, kinematics, task_command, task_error,
+    ClockedReference, Damping, FreeFloating, MinimumJerk, Pose, ReducedData, SpatialData,
+    SpatialModel, Vec3, crba, damped_inverse, frame_pose_at, kinematics, task_command, task_error,
 };
+use std::cell::Cell;
+use std::rc::Rc;
 
 use crate::floating_attitude::FloatingAttitude;
 use crate::metrics::{CoordinateAccumulator, MetricSettings};
@@ -41,30 +43,150 @@ const REACTION_DAMPING: Damping = Damping {
     max: 1e-2,
 };
 
-/// `qdot_d = J# xi_c + (I - J# J) z` on the first `M` rows of the generalized Jacobian `j6`, with
-/// the smallest singular value of those rows; `None` when a damped inverse fails. Without a
-/// reaction Jacobian `z = qdot_0`; with the base's reaction Jacobian `J_w` (the reaction null
-/// space) `z = qdot_0 + (J_w P)# (-J_w J# xi_c - J_w P qdot_0)`, `P = I - J# J`: of the
-/// null-space motions, the one closest to `qdot_0` among those that turn the base least.
+/// What the layer's law gives at one sample: the joint reference rates and how far the
+/// approach's clock was slowed to keep the rate limits.
+struct Rates<const N: usize> {
+    qdot_d: Vector<N>,
+    /// `u = 1 - r`, the clock's slowdown at this sample (0: the clock runs at full rate).
+    slowdown: f64,
+    /// Whether the rates were scaled down uniformly, slowing alone not being enough.
+    saturated: bool,
+}
+
+/// `qdot_d = J# xi_c + (I - J# J) z` on the first `M` rows of the generalized Jacobian `j6`;
+/// `None` when a damped inverse fails. Without a reaction Jacobian `z = qdot_0`; with the base's
+/// reaction Jacobian `J_w` (the reaction null space)
+/// `z = qdot_0 + (J_w P)# (-J_w J# xi_c - J_w P qdot_0)`, `P = I - J# J`: of the null-space
+/// motions, the one closest to `qdot_0` among those that turn the base least.
+///
+/// With rate limits `limit` (rad/s, infinite where none) the approach's clock is slowed just
+/// enough to keep every `|qdot_d_i|` within its limit ([`slowdown`]): `qdot_d` is linear in
+/// `xi_c`, so the clock rate `r` scales the progress part of the twist, `xi_s`, and
+/// `qdot_d(r) = qdot_d(1) - (1 - r) L(xi_s)` with `L` the law's linear part.
 fn resolved_rates<const M: usize, const N: usize>(
     j6: &SMatrix<f64, 6, N>, reaction: Option<&SMatrix<f64, 3, N>>, task: &CheckedTask,
-    reference: &TaskReference, pose: &Pose, qdot_0: &Vector<N>,
-) -> Option<(Vector<N>, f64)> {
+    reference: &ClockedReference, pose: &Pose, qdot_0: &Vector<N>, limit: Option<&Vector<N>>,
+) -> Option<Rates<N>> {
     let j: SMatrix<f64, M, N> = j6.fixed_rows::<M>(0).into_owned();
-    let xi = task_command::<M>(reference, pose, task.gain, task.gain);
+    let xi = task_command::<M>(&reference.reference, pose, task.gain, task.gain);
     let dls = damped_inverse(&j, &task.damping)?;
-    let primary = dls.inverse * xi;
-    let z = match reaction {
-        None => *qdot_0,
+    let reaction = match reaction {
+        None => None,
         Some(j_w) => {
             let a = j_w - (j_w * dls.inverse) * j;
             let a_inv = damped_inverse(&a, &REACTION_DAMPING)?;
-            qdot_0 + a_inv.inverse * (-(j_w * primary) - a * qdot_0)
+            Some((j_w, a, a_inv.inverse))
         }
     };
-    let qdot_d = primary + (z - dls.inverse * (j * z));
-    Some((qdot_d, dls.sigma_min))
+    let law = |xi: &SVector<f64, M>, qdot_0: &Vector<N>| {
+        let primary = dls.inverse * xi;
+        let z = match &reaction {
+            None => *qdot_0,
+            Some((j_w, a, a_inv)) => qdot_0 + a_inv * (-(*j_w * primary) - a * qdot_0),
+        };
+        primary + (z - dls.inverse * (j * z))
+    };
+    let full = law(&xi, qdot_0);
+    let mut rates = Rates {
+        qdot_d: full,
+        slowdown: 0.0,
+        saturated: false,
+    };
+    if let Some(limit) = limit {
+        let (v, w) = (reference.progress_linear, reference.progress_angular);
+        let six = [v.x, v.y, v.z, w.x, w.y, w.z];
+        let progress = SVector::<f64, M>::from_fn(|i, _| six.get(i).copied().unwrap_or(0.0));
+        let along = law(&progress, &Vector::<N>::zeros());
+        (rates.qdot_d, rates.slowdown, rates.saturated) = slowdown(&full, &along, limit);
+    }
+    Some(rates)
 }
+
+/// How far below 1 the uniform scale of the rates must be to count as a saturation.
+const SATURATION_TOLERANCE: f64 = 1e-12;
+
+/// The least slowdown `u` in `[0, 1]` of the approach's clock that keeps `|full_i - u along_i|`
+/// within `limit_i` for every joint (`full` the rates at the full clock rate, `along` the
+/// progress part), the rates it gives, and whether they then had to be scaled down uniformly to
+/// fit (when no slowdown is enough: the target's own motion, the error feedback or the null
+/// space alone asks for more). `u = 0`, and `full` unchanged, when `full` is within the limits.
+fn slowdown<const N: usize>(
+    full: &Vector<N>, along: &Vector<N>, limit: &Vector<N>,
+) -> (Vector<N>, f64, bool) {
+    if (0..N).all(|i| full[i].abs() <= limit[i]) {
+        return (*full, 0.0, false);
+    }
+    // Joint i keeps to its limit for u in an interval; intersect them with [0, 1].
+    let (mut low, mut high) = (0.0f64, 1.0f64);
+    for i in 0..N {
+        let (f, d, l) = (full[i], along[i], limit[i]);
+        if d == 0.0 {
+            continue;
+        }
+        let (a, b) = ((f - l) / d, (f + l) / d);
+        low = low.max(a.min(b));
+        high = high.min(a.max(b));
+    }
+    let u = low.min(1.0);
+    let mut qdot = full - along * u;
+    let scale = (0..N)
+        .map(|i| limit[i] / qdot[i].abs())
+        .fold(1.0f64, f64::min);
+    if scale < 1.0 {
+        // Scaled, then clamped: the product can round an ulp past the limit it aims at.
+        for i in 0..N {
+            qdot[i] = (qdot[i] * scale).clamp(-limit[i], limit[i]);
+        }
+    }
+    // Round-off puts the joint the slowdown pins at its limit a few ulp over it, which the scale
+    // takes back: that is not a saturation.
+    (qdot, u, scale < 1.0 - SATURATION_TOLERANCE || low > high)
+}
+
+/// The clock of a task's approach, shared by the layer that runs it and the monitor that checks
+/// the run against it: at the layer's latest sample `at`, the path time is `at - delay` and runs
+/// at `rate`; from the next sample on, the path is `next_delay` behind.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathClock {
+    at: f64,
+    delay: f64,
+    rate: f64,
+    next_delay: f64,
+    /// Control samples at which the clock was slowed, and at which the rates were scaled down.
+    slowed: u64,
+    saturated: u64,
+    period: f64,
+}
+
+impl Default for PathClock {
+    fn default() -> Self {
+        Self {
+            at: f64::NEG_INFINITY,
+            delay: 0.0,
+            rate: 1.0,
+            next_delay: 0.0,
+            slowed: 0,
+            saturated: 0,
+            period: 0.0,
+        }
+    }
+}
+
+impl PathClock {
+    /// The path time and the clock rate at the sample time `t`: the layer's own at its latest
+    /// sample, else (the run's final sample, one period on) where the clock has run to since.
+    pub fn at(&self, t: f64) -> (f64, f64) {
+        if t == self.at {
+            (t - self.delay, self.rate)
+        } else {
+            (t - self.next_delay, self.rate)
+        }
+    }
+}
+
+/// A handle on a [`PathClock`] that the layer advances and the monitor reads (one run, one
+/// thread).
+pub type SharedClock = Rc<Cell<PathClock>>;
 
 /// The resolved-rate layer (docs/SPEC.md §7.9): at each control sample it takes the base pose
 /// ([`BaseAttitudeSource`]: from the base's attitude sensor, or dead-reckoned from the measured
@@ -88,15 +210,33 @@ pub struct TaskLayer<const N: usize> {
     q_d: Option<Vector<N>>,
     qdot_d: Option<Vector<N>>,
     qddot_d: Vector<N>,
+    /// The rate limits the reference keeps to (the URDF's times the margin; infinite where a
+    /// joint has none), if the layer keeps to them.
+    rate_limit: Option<Vector<N>>,
+    clock: SharedClock,
 }
 
 impl<const N: usize> TaskLayer<N> {
     /// A layer for `task` along `path` on the nominal robot `nominal` (the plant being `plant`),
-    /// centring the joints on `centre`.
+    /// centring the joints on `centre`. With `rate_limits` (the coordinates' velocity limits,
+    /// rad/s) and a task that keeps to them, the approach's clock slows where the reference's
+    /// rates would pass `task.rate_margin` of them.
     pub fn new(
         task: &CheckedTask, path: MinimumJerk, nominal: &SpatialRobot, plant: &SpatialRobot,
-        centre: Vector<N>,
+        centre: Vector<N>, rate_limits: Option<&[Option<f64>]>,
     ) -> Self {
+        let rate_limit = match (task.rate_margin, rate_limits) {
+            (Some(margin), Some(limits)) if limits.iter().any(Option::is_some) => {
+                Some(Vector::<N>::from_fn(|i, _| {
+                    limits
+                        .get(i)
+                        .copied()
+                        .flatten()
+                        .map_or(f64::INFINITY, |v| v * margin)
+                }))
+            }
+            _ => None,
+        };
         let base_model = match task.base_attitude {
             BaseAttitudeSource::Measured => plant,
             BaseAttitudeSource::Estimated => nominal,
@@ -114,7 +254,14 @@ impl<const N: usize> TaskLayer<N> {
             q_d: None,
             qdot_d: None,
             qddot_d: Vector::<N>::zeros(),
+            rate_limit,
+            clock: SharedClock::default(),
         }
+    }
+
+    /// The approach's clock, for the run's [`TaskMonitor`].
+    pub fn clock(&self) -> SharedClock {
+        Rc::clone(&self.clock)
     }
 }
 
@@ -147,7 +294,9 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
         );
         let model = self.robot.model();
         let desired = *self.q_d.get_or_insert(*q);
-        let reference = self.path.at(t);
+        let clock = self.clock.get();
+        let delay = clock.next_delay;
+        let reference = self.path.at_clock(t, t - delay);
         let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
         let (j6, j_w) = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
             .map_err(|e| e.to_string())?
@@ -155,17 +304,31 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
             .map_err(|e| format!("the generalized Jacobian failed ({e})"))?;
         let qdot_0 = (desired - self.centre) * (-self.task.centring);
         let reaction = (self.task.null_space == NullSpace::Reaction).then_some(&j_w);
-        let (task, path) = (&self.task, &reference);
+        let (task, path, limit) = (&self.task, &reference, self.rate_limit.as_ref());
         let rates = match self.task.coordinates {
             TaskCoordinates::Pose => {
-                resolved_rates::<6, N>(&j6, reaction, task, path, &pose, &qdot_0)
+                resolved_rates::<6, N>(&j6, reaction, task, path, &pose, &qdot_0, limit)
             }
             TaskCoordinates::Position => {
-                resolved_rates::<3, N>(&j6, reaction, task, path, &pose, &qdot_0)
+                resolved_rates::<3, N>(&j6, reaction, task, path, &pose, &qdot_0, limit)
             }
         };
-        let (rate, _) =
-            rates.ok_or("the damped least squares failed (no damping at a singularity)")?;
+        let rates = rates.ok_or("the damped least squares failed (no damping at a singularity)")?;
+        let rate = rates.qdot_d;
+        let slowed = rates.slowdown > 0.0;
+        self.clock.set(PathClock {
+            at: t,
+            delay,
+            rate: 1.0 - rates.slowdown,
+            next_delay: if slowed {
+                delay + rates.slowdown * period
+            } else {
+                delay
+            },
+            slowed: clock.slowed + u64::from(slowed),
+            saturated: clock.saturated + u64::from(rates.saturated),
+            period,
+        });
         if let Some(i) = rate.iter().position(|v| !v.is_finite()) {
             return Err(format!("qdot_d[{i}] = {} is not finite", rate[i]));
         }
@@ -215,6 +378,13 @@ pub struct TaskMetrics {
     pub final_relative_angular_speed: Option<f64>,
     /// The smallest singular value of the task rows of the true `J*` over the run.
     pub sigma_min: f64,
+    /// How far the approach's clock fell behind the run's to keep the joint rate limits, at the
+    /// end (s): the approach took this much longer than `task.duration`.
+    pub path_delay: f64,
+    /// The time the clock ran slow (s).
+    pub slowed_time: f64,
+    /// The time the joint reference's rates were scaled down, no slowing being enough (s).
+    pub rate_saturation_time: f64,
 }
 
 /// The span at the end of a run over which the relative twist is averaged (s).
@@ -226,8 +396,8 @@ pub const TASK_POSITION_TOLERANCE: f64 = 1e-3;
 pub const TASK_ORIENTATION_TOLERANCE: f64 = 1e-3;
 
 /// The names of the task columns, in order: the frame's true position and rotation vector
-/// (world), the target's, the position error and the orientation error `log(R_dᵀ R)`, and the
-/// smallest singular value of the true `J*`'s task rows.
+/// (world), the target's, the position error and the orientation error `log(R_dᵀ R)`, the
+/// smallest singular value of the true `J*`'s task rows, and the approach's clock (s).
 pub fn task_columns() -> Vec<String> {
     let mut names = Vec::new();
     for prefix in ["task", "task_d"] {
@@ -240,6 +410,7 @@ pub fn task_columns() -> Vec<String> {
         .map(String::from),
     );
     names.push("task_sigma_min".into());
+    names.push("task_clock".into());
     names
 }
 
@@ -266,13 +437,16 @@ pub struct TaskMonitor<const N: usize> {
     excursion: f64,
     peak_rate: f64,
     sigma_min: f64,
+    clock: SharedClock,
     columns: Vec<Column>,
 }
 
 impl<const N: usize> TaskMonitor<N> {
-    /// A monitor of `task` along `path` on the plant `robot`, recording every `every`-th sample.
+    /// A monitor of `task` along `path` on the plant `robot`, recording every `every`-th sample,
+    /// with the approach on the layer's `clock`.
     pub fn new(
         task: &CheckedTask, path: MinimumJerk, robot: &SpatialRobot, every: u64, end: f64,
+        clock: SharedClock,
     ) -> Self {
         let settings = |delta| MetricSettings {
             delta,
@@ -296,6 +470,7 @@ impl<const N: usize> TaskMonitor<N> {
             excursion: 0.0,
             peak_rate: 0.0,
             sigma_min: f64::INFINITY,
+            clock,
             columns: task_columns()
                 .into_iter()
                 .map(|name| Column {
@@ -313,6 +488,8 @@ impl<const N: usize> TaskMonitor<N> {
         let rms = |sum: f64| (count > 0).then(|| (sum / count as f64).sqrt());
         let (v, w) = (rms(v2), rms(w2));
         let pose = self.task.coordinates == TaskCoordinates::Pose;
+        let clock = self.clock.get();
+        let samples = |n: u64| n as f64 * clock.period;
         Some(TaskMetrics {
             final_position_error: p,
             final_orientation_error: pose.then_some(o),
@@ -327,6 +504,9 @@ impl<const N: usize> TaskMonitor<N> {
             final_relative_speed: v,
             final_relative_angular_speed: w.filter(|_| pose),
             sigma_min: self.sigma_min,
+            path_delay: clock.next_delay,
+            slowed_time: samples(clock.slowed),
+            rate_saturation_time: samples(clock.saturated),
         })
     }
 
@@ -355,7 +535,8 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
             &mut self.com,
             frame,
         );
-        let reference = self.path.at(sample.t);
+        let (path_time, rate) = self.clock.get().at(sample.t);
+        let reference = self.path.at_clock(sample.t, path_time).at_rate(rate);
         let (e_p, e_o) = task_error(&pose, &reference.pose);
         let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
         self.excursion = self.excursion.max(log_so3(&rotation).norm());
@@ -397,11 +578,90 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
             ]
             .into_iter()
             .flat_map(|v| v.iter().copied())
-            .chain([sigma]);
+            .chain([sigma, path_time]);
             for (column, v) in self.columns.iter_mut().zip(values) {
                 column.values.push(v);
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FREE: f64 = f64::INFINITY;
+
+    #[test]
+    fn rates_within_their_limits_are_left_as_they_are() {
+        let full = Vector::<3>::new(0.1, -0.2, 0.05);
+        let along = Vector::<3>::new(0.3, 0.3, 0.3);
+        let limit = Vector::<3>::new(0.2, 0.2, FREE);
+        assert_eq!(slowdown(&full, &along, &limit), (full, 0.0, false));
+    }
+
+    #[test]
+    fn the_least_slowdown_puts_the_fastest_joint_on_its_limit() {
+        // Joint 0 at 0.3 of 0.2 with a progress part of 0.25: u = (0.3 - 0.2) / 0.25 = 0.4.
+        // Joint 1 (-0.3 of 0.25, progress -0.2) needs u = 0.25; the larger wins.
+        let full = Vector::<3>::new(0.3, -0.3, 0.1);
+        let along = Vector::<3>::new(0.25, -0.2, 0.5);
+        let limit = Vector::<3>::new(0.2, 0.25, 0.5);
+        let (qdot, u, saturated) = slowdown(&full, &along, &limit);
+        assert!((u - 0.4).abs() < 1e-15, "{u}");
+        assert!(!saturated);
+        assert!((qdot[0] - 0.2).abs() < 1e-15);
+        assert!((qdot[1] - (-0.3 + 0.2 * 0.4)).abs() < 1e-15);
+        assert!((qdot[2] - (0.1 - 0.5 * 0.4)).abs() < 1e-15);
+        for i in 0..3 {
+            assert!(qdot[i].abs() <= limit[i], "{i}: {}", qdot[i]);
+        }
+    }
+
+    #[test]
+    fn rates_no_slowdown_can_bring_within_are_scaled_down_and_said_to_be() {
+        // Joint 0's excess is not the approach's (no progress part): the clock cannot help, the
+        // rates are scaled down together to put it on its limit.
+        let full = Vector::<2>::new(0.4, 0.1);
+        let along = Vector::<2>::new(0.0, 0.1);
+        let limit = Vector::<2>::new(0.2, 0.2);
+        let (qdot, u, saturated) = slowdown(&full, &along, &limit);
+        assert_eq!(u, 0.0);
+        assert!(saturated);
+        assert!((qdot[0] - 0.2).abs() < 1e-15 && (qdot[1] - 0.05).abs() < 1e-15);
+        // Slowing one joint would push another past its limit (the intervals do not meet):
+        // the clock slows for the first and the rates are then scaled to fit.
+        // Joint 0 needs u in [0.5, 2.5], joint 1 keeps within for u in [-0.05, 0.35].
+        let full = Vector::<2>::new(0.3, 0.15);
+        let along = Vector::<2>::new(0.2, 1.0);
+        let (qdot, u, saturated) = slowdown(&full, &along, &limit);
+        assert!((u - 0.5).abs() < 1e-15 && saturated, "{u}");
+        assert!((qdot[1] + 0.2).abs() < 1e-15, "{qdot}");
+        assert!(qdot.iter().zip(limit.iter()).all(|(q, l)| q.abs() <= *l));
+        // Stopping the clock is the most it can do.
+        let full = Vector::<2>::new(0.5, 0.0);
+        let along = Vector::<2>::new(0.1, 0.0);
+        let (qdot, u, saturated) = slowdown(&full, &along, &limit);
+        assert_eq!(u, 1.0);
+        assert!(saturated && (qdot[0] - 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_clock_gives_the_layers_path_time_and_then_runs_on() {
+        let clock = PathClock {
+            at: 2.0,
+            delay: 0.25,
+            rate: 0.5,
+            next_delay: 0.2505,
+            slowed: 3,
+            saturated: 0,
+            period: 1e-3,
+        };
+        assert_eq!(clock.at(2.0), (1.75, 0.5));
+        // The final sample, one period on: the clock ran at 0.5 for that period.
+        let (path, rate) = clock.at(2.001);
+        assert!((path - 1.7505).abs() < 1e-12 && rate == 0.5, "{path}");
+        assert_eq!(PathClock::default().at(3.0), (3.0, 1.0));
     }
 }

@@ -223,7 +223,7 @@ pub fn summary_columns() -> Vec<&'static str> {
 }
 
 /// The task columns `summary.csv` adds for a task scenario (docs/SPEC.md §7.9).
-pub const TASK_SUMMARY_COLUMNS: [&str; 9] = [
+pub const TASK_SUMMARY_COLUMNS: [&str; 12] = [
     "task_position_error",
     "task_orientation_error",
     "task_position_convergence_time",
@@ -233,6 +233,9 @@ pub const TASK_SUMMARY_COLUMNS: [&str; 9] = [
     "base_attitude_excursion",
     "base_peak_rate",
     "task_sigma_min",
+    "task_path_delay",
+    "task_slowed_time",
+    "task_rate_saturation_time",
 ];
 
 /// The values of [`TASK_SUMMARY_COLUMNS`] for one run.
@@ -248,6 +251,9 @@ fn task_summary(task: Option<&TaskMetrics>) -> [Option<f64>; TASK_SUMMARY_COLUMN
             Some(t.base_attitude_excursion),
             Some(t.base_peak_rate),
             Some(t.sigma_min),
+            Some(t.path_delay),
+            Some(t.slowed_time),
+            Some(t.rate_saturation_time),
         ],
         None => [None; TASK_SUMMARY_COLUMNS.len()],
     }

@@ -3,6 +3,7 @@
 //! that name the key path, the value and the rule ([`InputError`]).
 
 use super::Scenario;
+use super::reference::ReferenceSpec;
 use super::robot::RobotFile;
 use super::sized::{Parts, SizeVisitor, SizedScenario};
 use crate::disturbance::DisturbanceModel;
@@ -15,7 +16,7 @@ use crate::output::{RESERVED_FOLDERS, folder_name};
 use crate::record::Signal;
 use crate::simulation::Timing;
 use crate::task::CheckedTask;
-use crate::trajectory::Reference;
+use crate::trajectory::{Reference, Trajectory};
 use crate::values::{NumberOrList, finite, positive};
 use spacearm_control::{ControllerConfig, ValidConfig};
 
@@ -242,8 +243,21 @@ fn check_for_robot(s: &Scenario, robot: CheckedRobot) -> Result<CheckedScenario,
     let n = robot.n();
     let nominal = s.nominal.resolve(&robot)?;
     let disturbance = DisturbanceModel::compile(&s.disturbance, n, "disturbance")?;
-    let reference = s.reference.resolve(n)?;
     let initial = s.initial.resolve(n, "initial")?;
+    // With a task the layer makes the joint reference (docs/SPEC.md §7.9) and the scenario's is
+    // not used: one left at its default (the paper's, for three coordinates) holds the initial
+    // joints instead, so a task scenario need not give one that fits its robot.
+    let reference = if s.task.is_some() && s.reference == ReferenceSpec::default() {
+        Reference::new(
+            initial
+                .0
+                .iter()
+                .map(|&value| Trajectory::Constant { value })
+                .collect(),
+        )
+    } else {
+        s.reference.resolve(n)?
+    };
     let task = s
         .task
         .as_ref()

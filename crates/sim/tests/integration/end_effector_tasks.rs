@@ -46,19 +46,31 @@ fn a_reach_converges_and_records_the_forward_kinematics() {
         let t = task(run);
         println!("{}: {t:?}", run.label);
         assert!(t.sigma_min > 0.05, "{}: far from singular", run.label);
+        let limits = run.limits.expect("the arm's URDF has limits");
         if run.label.starts_with("NFTSMC") {
             // Measured (release build, `spacearm run spatial-reach`): final errors of a few µm
-            // and µrad, inside 1 mm and 1 mrad from t = 0 on. The tolerance leaves a factor of
-            // 20 below the task's own 1 mm / 1 mrad.
+            // and µrad, inside 1 mm and 1 mrad from 5.8 s on at the latest (NFTSMC-WNN from
+            // t = 0), within the arm's rate and effort limits throughout. The tolerance leaves a
+            // factor of 20 below the task's own 1 mm / 1 mrad.
             assert!(t.final_position_error < 5e-5, "{}: {t:?}", run.label);
             assert!(
                 t.final_orientation_error.unwrap() < 5e-5,
                 "{}: {t:?}",
                 run.label
             );
-            assert_eq!(t.position_convergence_time, Some(0.0), "{}", run.label);
-            assert_eq!(t.orientation_convergence_time, Some(0.0), "{}", run.label);
+            assert!(t.position_convergence_time.unwrap() <= 10.0, "{t:?}");
+            assert!(t.orientation_convergence_time.unwrap() <= 10.0, "{t:?}");
+            assert!(limits.peak_rate_ratio.unwrap() <= 1.0, "{limits:?}");
+            assert!(limits.peak_effort_ratio.unwrap() <= 1.0, "{limits:?}");
+            assert_eq!(limits.time_over_limits, 0.0, "{limits:?}");
         }
+        if run.label == "NFTSMC-WNN" {
+            assert_eq!(t.position_convergence_time, Some(0.0), "{t:?}");
+            assert_eq!(t.orientation_convergence_time, Some(0.0), "{t:?}");
+        }
+        // The approach was slowed to keep the rates (by 1.1 s, measured), never stopped.
+        assert!(t.path_delay > 0.5 && t.path_delay < 2.0, "{t:?}");
+        assert_eq!(t.rate_saturation_time, 0.0, "{t:?}");
         // The base turns by reaction: an excursion of about 0.2 rad.
         assert!(t.base_attitude_excursion > 0.05, "{t:?}");
     }
@@ -254,8 +266,9 @@ fn the_reaction_null_space_keeps_the_base_stiller_on_a_position_reach() {
 #[test]
 fn a_tumbling_client_is_matched_in_pose_and_twist() {
     // `spatial-capture`: the grasp frame drifts and tumbles; NFTSMC-WNN follows it within 1 mm
-    // and 1 mrad throughout and matches its twist over the last second to 1 mm/s and 1 mrad/s
-    // (measured, release build: 4.4e-5 m, 1.5e-5 rad, 4.5e-4 m/s, 4.8e-4 rad/s). The recorded
+    // and 1 mrad from 5.4 s on, within the arm's limits, and matches its twist over the last
+    // second to 1 mm/s and 1 mrad/s (measured, release build: 4.4e-5 m, 1.5e-5 rad, 4.4e-4 m/s,
+    // 4.7e-4 rad/s). The recorded
     // target is where the client's motion puts the grasp frame at the end.
     let mut scenario = presets::spatial_capture();
     scenario.controllers.truncate(1);
@@ -265,9 +278,12 @@ fn a_tumbling_client_is_matched_in_pose_and_twist() {
     assert!(run.completed(), "{:?}", run.stop);
     let t = task(run);
     println!("{t:?}");
-    assert_eq!(t.position_convergence_time, Some(0.0), "{t:?}");
-    assert_eq!(t.orientation_convergence_time, Some(0.0), "{t:?}");
+    assert!(t.position_convergence_time.unwrap() <= 10.0, "{t:?}");
+    assert!(t.orientation_convergence_time.unwrap() <= 10.0, "{t:?}");
     assert!(t.final_position_error < 2e-4, "{t:?}");
+    let limits = run.limits.unwrap();
+    assert!(limits.peak_rate_ratio.unwrap() <= 1.0, "{limits:?}");
+    assert_eq!(limits.time_over_limits, 0.0, "{limits:?}");
     assert!(t.final_relative_speed.unwrap() < 1e-3, "{t:?}");
     assert!(t.final_relative_angular_speed.unwrap() < 1e-3, "{t:?}");
     let task = checked.task().unwrap();
@@ -287,6 +303,93 @@ fn a_tumbling_client_is_matched_in_pose_and_twist() {
     );
     // The client moved: the grasp frame is centimetres from where it started.
     assert!((pose.translation - task.target.translation).norm() > 0.05);
+}
+
+#[test]
+fn the_layer_keeps_the_joint_rates_by_slowing_the_approach() {
+    // The reach without the torque limits, so that only the layer keeps to the arm's limits:
+    // left to the minimum-jerk schedule the joints pass the 0.2 rad/s limit by about 40 %; with
+    // the layer's clock the reference keeps to 0.85 of it and the joints to the limit, the
+    // approach ending later by the clock's delay. The recorded clock never runs backwards or
+    // faster than the run, and ends `path_delay` behind it.
+    let run = |keep: bool| {
+        let mut scenario = presets::spatial_reach();
+        scenario.controllers.truncate(1);
+        scenario.sim.torque_limit = None;
+        scenario.task.as_mut().unwrap().keep_rate_limits = keep;
+        let outcome = run_scenario(&scenario.validate().unwrap());
+        let run = outcome.runs.into_iter().next().unwrap();
+        assert!(run.completed(), "{:?}", run.stop);
+        run
+    };
+    let free = run(false);
+    let kept = run(true);
+    let (free_limits, kept_limits) = (free.limits.unwrap(), kept.limits.unwrap());
+    println!("free: {free_limits:?}\nkept: {kept_limits:?}");
+    assert!(
+        free_limits.peak_rate_ratio.unwrap() > 1.3,
+        "{free_limits:?}"
+    );
+    assert!(
+        kept_limits.peak_rate_ratio.unwrap() <= 1.0,
+        "{kept_limits:?}"
+    );
+    let (tf, tk) = (task(&free), task(&kept));
+    assert_eq!((tf.path_delay, tf.slowed_time), (0.0, 0.0), "{tf:?}");
+    assert!(
+        tk.path_delay > 0.5 && tk.slowed_time > tk.path_delay,
+        "{tk:?}"
+    );
+    // The same reference rates as recorded: the layer's reference is within 0.85 of the limit.
+    for i in 0..7 {
+        let peak = column(&kept.series, &format!("qdot_d{i}"))
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(peak <= 0.85 * 0.2 * (1.0 + 1e-12), "joint {i}: {peak}");
+    }
+    let (t, clock) = (
+        column(&kept.series, "t"),
+        column(&kept.series, "task_clock"),
+    );
+    let free_clock = column(&free.series, "task_clock");
+    assert_eq!(column(&free.series, "t"), free_clock);
+    for k in 1..t.len() {
+        let advance = clock[k] - clock[k - 1];
+        assert!(
+            advance >= 0.0 && advance <= (t[k] - t[k - 1]) * (1.0 + 1e-9),
+            "row {k}: {advance}"
+        );
+    }
+    let last = t.len() - 1;
+    assert!((t[last] - clock[last] - tk.path_delay).abs() < 1e-9);
+    // Both reach the target: from 10 s on within 1 mm and 1 mrad.
+    for tm in [&tf, &tk] {
+        assert!(tm.position_convergence_time.unwrap() <= 10.0, "{tm:?}");
+        assert!(tm.final_position_error < 5e-5, "{tm:?}");
+    }
+}
+
+#[test]
+fn the_walkthroughs_reach_from_a_urdf_file_gets_there_within_the_limits() {
+    // docs/reaching.md: examples/reach.toml, written by hand with its robot from a URDF file, no
+    // disturbance and the exact model. Measured (release build): within 1 mm and 1 mrad of the
+    // path throughout, ending 1.2e-6 m and 8.1e-7 rad from the target, the approach 1.09 s
+    // late, at most 0.86 of the rate limit and at the 200 N·m clip.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/reach.toml");
+    let scenario = Scenario::load(path).unwrap();
+    let outcome = run_scenario(&scenario.validate().unwrap());
+    let run = &outcome.runs[0];
+    assert!(run.completed(), "{:?}", run.stop);
+    let t = task(run);
+    println!("{t:?}\n{:?}", run.limits);
+    assert_eq!(t.position_convergence_time, Some(0.0), "{t:?}");
+    assert_eq!(t.orientation_convergence_time, Some(0.0), "{t:?}");
+    assert!(t.final_position_error < 5e-5 && t.final_orientation_error.unwrap() < 5e-5);
+    assert!(t.path_delay > 0.5, "{t:?}");
+    let limits = run.limits.unwrap();
+    assert!(limits.peak_rate_ratio.unwrap() <= 1.0, "{limits:?}");
+    assert!(limits.peak_effort_ratio.unwrap() <= 1.0, "{limits:?}");
+    assert_eq!(limits.time_over_limits, 0.0);
 }
 
 #[test]
@@ -355,6 +458,13 @@ fn bad_task_keys_are_refused_naming_the_key() {
     );
     let e = with(&|t| t.gain = -1.0);
     assert!(e.contains("task.gain"), "{e}");
+    for margin in [0.0, 1.5, f64::NAN, -0.2] {
+        let e = with(&|t| t.rate_margin = margin);
+        assert!(
+            e.contains("task.rate_margin") && e.contains("(0, 1]"),
+            "{e}"
+        );
+    }
     let e = with(&|t| t.coordinates = TaskCoordinates::Position);
     assert!(e.contains("task.target.rotation_vector"), "{e}");
     // Only on spatial, free-floating robots.
@@ -371,4 +481,19 @@ fn bad_task_keys_are_refused_naming_the_key() {
     t.target.rotation_vector = None;
     t.target.quaternion = Some([0.0, 0.0, 1.0, 0.0]);
     s.validate().unwrap();
+    // A task scenario need not give a joint reference (the layer makes it): the default, the
+    // paper's three-coordinate one, then holds the 7 initial joints instead of being refused.
+    let mut s = base.clone();
+    s.reference = spacearm_sim::scenario::ReferenceSpec::default();
+    let checked = s.validate().unwrap();
+    let held: Vec<f64> = checked
+        .reference()
+        .coordinates()
+        .iter()
+        .map(|c| c.jet(3.0).0)
+        .collect();
+    assert_eq!(held, vec![0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2]);
+    // Without a task it is refused, naming the key.
+    s.task = None;
+    assert!(refused(&s).contains("reference.kind"));
 }
