@@ -175,7 +175,8 @@ fn run_path(urdf: &Path) {
 
 /// The 7-joint robot with its last link's `izz` (0.00625 kg·m², about the wrist's roll axis) one
 /// part in 10^4 too large on our side, the oracles reading the true file: every quantity must
-/// fail its rule, by far. (The old rule let the inertia matrix through: its value is printed.)
+/// fail its rule, by far, while the old rule lets its inertia matrix through (measured: 0.11 of
+/// the old tolerance on both seeds and engines, against 9.1e6 of the new one).
 #[test]
 fn a_wrist_inertia_wrong_by_one_part_in_ten_thousand_fails() {
     let Some(python) = python_or_skip("the wrong wrist inertia") else {
@@ -195,9 +196,17 @@ fn a_wrist_inertia_wrong_by_one_part_in_ten_thousand_fails() {
     std::fs::write(&wrong_path, wrong).unwrap();
     let robot = Robot::from_file(&wrong_path).unwrap();
     let mut passed = Vec::new();
+    let mut old_rule_caught = Vec::new();
     for seed in SEEDS {
         let result = compare(&python, &robot, &truth, seed);
         let legacy = ratios(&result, true);
+        for (engine, quantity, ratio) in &legacy {
+            if *quantity == "mass_matrix"
+                && ratio.partial_cmp(&1.0) != Some(std::cmp::Ordering::Less)
+            {
+                old_rule_caught.push(format!("seed {seed}: {engine}: {ratio:.3e}"));
+            }
+        }
         for (i, (engine, quantity, ratio)) in ratios(&result, false).into_iter().enumerate() {
             println!(
                 "seed {seed} {engine} {quantity}: {ratio:.2e} of the rule's tolerance; \
@@ -216,6 +225,12 @@ fn a_wrist_inertia_wrong_by_one_part_in_ten_thousand_fails() {
     assert!(
         passed.is_empty(),
         "the wrong model was not caught: {passed:?}"
+    );
+    // The blind spot the per-entry rule closes: the old rule passed this inertia matrix.
+    assert!(
+        old_rule_caught.is_empty(),
+        "the old rule caught the wrong inertia matrix, so this case no longer shows its blind \
+         spot: {old_rule_caught:?}"
     );
 }
 
