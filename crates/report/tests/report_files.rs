@@ -367,11 +367,20 @@ fn a_duration_that_is_not_a_positive_number_is_bad_input() {
     }
 }
 
-/// The report's headline at the paper's settings (20 s, `dt = 1e-4 s`): under the default,
-/// literal reading of the reference, 8 of the 24 claims confirmed, 15 contradicted, 1 fragile,
-/// none not comparable; under the zero-velocity reading, 2 confirmed and 2 contradicted (README's
-/// Status). A change to any case's result that moves a verdict fails here, as it should: the
-/// README's numbers follow it. The sensitivity grid and the robustness study hold no claims.
+/// The verdicts, in this order, that [`HEADLINE_LITERAL`] and [`HEADLINE_ZERO_VELOCITY`] count.
+const VERDICTS: [&str; 4] = ["confirmed", "contradicted", "fragile", "not comparable"];
+
+/// The report's headline at the paper's settings (20 s, `dt = 1e-4 s`), the one place its counts
+/// are pinned: under the default, literal reading of the reference, 8 of the 24 claims
+/// confirmed, 15 contradicted, 1 fragile, none not comparable (README's Status). A change to any
+/// case's result that moves a verdict fails here, as it should: update these counts and the
+/// README's numbers with it.
+const HEADLINE_LITERAL: [usize; 4] = [8, 15, 1, 0];
+/// The same under the zero-velocity reading of the reference: 2 confirmed and 2 contradicted.
+const HEADLINE_ZERO_VELOCITY: [usize; 4] = [2, 2, 0, 0];
+
+/// The headline of [`HEADLINE_LITERAL`] and [`HEADLINE_ZERO_VELOCITY`], in the log and in the
+/// claims table. The sensitivity grid and the robustness study hold no claims.
 #[test]
 fn the_headline_verdicts_at_the_papers_settings() {
     let root = tempfile::tempdir().unwrap();
@@ -382,11 +391,14 @@ fn the_headline_verdicts_at_the_papers_settings() {
         ..Options::default()
     };
     let (_, log) = reproduce_into(&dir, &options).unwrap();
+    let [confirmed, contradicted, fragile, not_comparable] = HEADLINE_LITERAL;
+    let headline = format!(
+        "claims under the default reading: {confirmed} confirmed, {contradicted} contradicted, \
+         {fragile} fragile, {not_comparable} not comparable;"
+    );
     assert!(
-        log.contains(
-            "claims under the default reading: 8 confirmed, 15 contradicted, 1 fragile, 0 not comparable;"
-        ),
-        "{log}"
+        log.contains(&headline),
+        "{headline:?} not in the log:\n{log}"
     );
     // The table agrees with the headline, claim by claim.
     let claims = csv_rows(&read(&dir.join("tables/claims.csv")));
@@ -399,15 +411,23 @@ fn the_headline_verdicts_at_the_papers_settings() {
             .filter(|c| c[reading] == r && c[verdict] == v)
             .count()
     };
-    let literal =
-        ["confirmed", "contradicted", "fragile", "not comparable"].map(|v| count("literal", v));
-    assert_eq!(literal, [8, 15, 1, 0]);
-    let zero_velocity = ["confirmed", "contradicted", "fragile", "not comparable"]
-        .map(|v| count("zero_velocity", v));
-    assert_eq!(zero_velocity, [2, 2, 0, 0]);
+    assert_eq!(VERDICTS.map(|v| count("literal", v)), HEADLINE_LITERAL);
+    assert_eq!(
+        VERDICTS.map(|v| count("zero_velocity", v)),
+        HEADLINE_ZERO_VELOCITY
+    );
+    let claims_counted: usize = HEADLINE_LITERAL.iter().chain(&HEADLINE_ZERO_VELOCITY).sum();
     assert_eq!(
         claims.len() - 1,
-        24 + 4,
+        claims_counted,
         "every claim has one of the four verdicts"
+    );
+    assert_eq!(
+        (
+            HEADLINE_LITERAL.iter().sum::<usize>(),
+            HEADLINE_ZERO_VELOCITY.iter().sum()
+        ),
+        (24, 4),
+        "the claims of each reading"
     );
 }
