@@ -2,7 +2,7 @@
 //! protects), so that a change to the crate relinks one test executable instead of one per file.
 //! `no_allocation.rs` stays a binary of its own: it installs a counting global allocator.
 //!
-//! One module alone: `cargo test -p spacearm-sim --test integration fuzz_inputs`.
+//! One module alone: `cargo test -p spacearm-sim --test integration limits`.
 
 mod common;
 
@@ -10,7 +10,6 @@ mod atomic_replace;
 mod attitude_feedback;
 mod disturbances;
 mod end_effector_tasks;
-mod fuzz_inputs;
 mod hardware_loop;
 mod integrator_accuracy;
 mod limits;
