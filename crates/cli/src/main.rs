@@ -42,63 +42,11 @@ fn main() -> ExitCode {
             }
         }
         Err(e) => {
-            eprintln!("spacearm: {}", shorten_lines(&format!("{e:#}")));
+            eprintln!(
+                "spacearm: {}",
+                spacearm_sim::values::shorten_lines(&format!("{e:#}"))
+            );
             ExitCode::from(error::exit_code(&e))
         }
     }
-}
-
-/// Longest line of an error message printed whole.
-const MAX_LINE: usize = 1000;
-
-/// An error message with every line of more than [`MAX_LINE`] characters cut (a TOML syntax
-/// error quotes its source line, which may be a list of a million numbers): a line followed by a
-/// `^` marker line keeps a window around the marker, others their start and their end (where
-/// the advice is); both say how long the line was.
-fn shorten_lines(text: &str) -> String {
-    let lines: Vec<&str> = text.lines().collect();
-    let mut out = Vec::with_capacity(lines.len());
-    let mut i = 0;
-    while i < lines.len() {
-        let line = lines[i];
-        let chars: Vec<char> = line.chars().collect();
-        if chars.len() <= MAX_LINE {
-            out.push(line.to_string());
-            i += 1;
-            continue;
-        }
-        let marker = lines.get(i + 1).and_then(|m| {
-            let col = m.find('^')?;
-            m[..col]
-                .chars()
-                .all(|c| c == ' ' || c == '|')
-                .then_some(col)
-        });
-        match marker {
-            Some(col) => {
-                let start = col.saturating_sub(MAX_LINE / 2).min(chars.len());
-                let end = (col + 20).min(chars.len());
-                let gutter = line.find('|').map_or(0, |g| g + 2).min(start);
-                let head: String = chars[..gutter].iter().collect();
-                let window: String = chars[start..end].iter().collect();
-                out.push(format!("{head}…{window}… ({} characters)", chars.len()));
-                let gutter_text: String = lines[i + 1].chars().take(gutter).collect();
-                out.push(format!("{gutter_text}{}^", " ".repeat(col - start + 1)));
-                i += 2;
-            }
-            None => {
-                // The start and the end: what failed, and the advice that usually ends a line.
-                let head: String = chars[..MAX_LINE * 2 / 3].iter().collect();
-                let tail: String = chars[chars.len() - MAX_LINE / 3..].iter().collect();
-                out.push(format!("{head} … {tail} ({} characters)", chars.len()));
-                i += 1;
-            }
-        }
-    }
-    let mut shortened = out.join("\n");
-    if text.ends_with('\n') {
-        // As the library gives it (a TOML error ends with one): Python gets the same text.
-        shortened.push('\n');
-    }
-    shortened
 }

@@ -9,7 +9,7 @@
 //! [`InputError::from_param`] are the one seam where those become key paths of a scenario.
 
 use crate::numbers::echo_number;
-use crate::values::shorten;
+use crate::values::{shorten, shorten_lines};
 use spacearm_control::ConfigError;
 use spacearm_model::ParamError;
 use std::fmt;
@@ -151,7 +151,7 @@ impl InputError {
 
     /// Text that is not a valid file of its kind (TOML syntax, an unknown key, a wrong type); the
     /// message shows the line when the text had one, cut to a window around the error's column
-    /// when it is long ([`compact_excerpt`]).
+    /// when it is long ([`shorten_lines`]).
     pub fn syntax(e: &toml::de::Error) -> Self {
         let text = e.to_string();
         // The TOML reader refuses a dotted key of 80 or more parts with these words alone.
@@ -161,73 +161,8 @@ impl InputError {
                  the TOML reader)",
             );
         }
-        Self::new(compact_excerpt(&text))
+        Self::new(shorten_lines(&text))
     }
-}
-
-/// The widest source excerpt a syntax error shows, in characters.
-const EXCERPT: usize = 120;
-
-/// A TOML error's text with every long line made short: the quoted source line (`47 | text`)
-/// cut to [`EXCERPT`] characters around the caret of the line after it (the caret moved to
-/// match), any other line of more than eight times that (a message quoting a long value)
-/// shortened as values are ([`shorten`]). A megabyte-long line gives a message of a few hundred bytes.
-fn compact_excerpt(message: &str) -> String {
-    let lines: Vec<&str> = message.lines().collect();
-    if lines.iter().all(|l| l.chars().count() <= 2 * EXCERPT) {
-        return message.to_string();
-    }
-    let mut out: Vec<String> = Vec::with_capacity(lines.len());
-    let mut i = 0;
-    while i < lines.len() {
-        let line = lines[i];
-        let caret = lines.get(i + 1).filter(|l| l.trim_start().starts_with('|'));
-        let source = line.split_once(" | ").filter(|(gutter, _)| {
-            !gutter.trim().is_empty() && gutter.trim().chars().all(|c| c.is_ascii_digit())
-        });
-        match (source, caret) {
-            (Some((gutter, text)), Some(caret)) if line.chars().count() > 2 * EXCERPT => {
-                let skip = gutter.chars().count() + 3;
-                let column = caret
-                    .chars()
-                    .position(|c| c == '^')
-                    .map_or(0, |p| p.saturating_sub(skip));
-                let start = column.saturating_sub(EXCERPT / 2);
-                let window: String = text.chars().skip(start).take(EXCERPT).collect();
-                let total = text.chars().count();
-                let (before, after) = (
-                    if start > 0 { "…" } else { "" },
-                    if start + EXCERPT < total { "…" } else { "" },
-                );
-                out.push(format!(
-                    "{gutter} | {before}{window}{after} ({total} characters)"
-                ));
-                let marks = caret
-                    .chars()
-                    .skip(skip + column)
-                    .take_while(|&c| c == '^')
-                    .count();
-                out.push(format!(
-                    "{} | {}{}",
-                    " ".repeat(gutter.chars().count()),
-                    " ".repeat(column - start + before.chars().count()),
-                    "^".repeat(marks.clamp(1, EXCERPT))
-                ));
-                i += 2;
-            }
-            _ => {
-                // A message line (its list of expected keys kept whole) is cut only when it
-                // quotes a long value.
-                out.push(if line.chars().count() > 8 * EXCERPT {
-                    shorten(line)
-                } else {
-                    line.to_string()
-                });
-                i += 1;
-            }
-        }
-    }
-    out.join("\n")
 }
 
 impl fmt::Display for InputError {

@@ -192,6 +192,84 @@ pub fn shorten(text: &str) -> String {
     }
 }
 
+/// The widest source excerpt a syntax error shows, in characters.
+pub const EXCERPT: usize = 120;
+
+/// The longest line other than a source line that a message prints whole, in characters.
+pub const LONG_LINE: usize = 8 * EXCERPT;
+
+/// A message with every long line made short, the one rule for every message the library and
+/// the `spacearm` command print: a quoted source line (`47 | text`, as a TOML error shows it)
+/// cut to [`EXCERPT`] characters around the caret of the line after it (the caret moved to
+/// match); any other line of more than [`LONG_LINE`] characters (a message quoting a long value
+/// or path) cut to its start and its end, where the advice usually is, saying how long it was.
+/// A megabyte-long line gives a message of a few hundred bytes; a message without long lines is
+/// returned as it is.
+pub fn shorten_lines(message: &str) -> String {
+    let lines: Vec<&str> = message.lines().collect();
+    if lines.iter().all(|l| l.chars().count() <= 2 * EXCERPT) {
+        return message.to_string();
+    }
+    let mut out: Vec<String> = Vec::with_capacity(lines.len());
+    let mut i = 0;
+    while i < lines.len() {
+        let line = lines[i];
+        let caret = lines.get(i + 1).filter(|l| l.trim_start().starts_with('|'));
+        let source = line.split_once(" | ").filter(|(gutter, _)| {
+            !gutter.trim().is_empty() && gutter.trim().chars().all(|c| c.is_ascii_digit())
+        });
+        match (source, caret) {
+            (Some((gutter, text)), Some(caret)) if line.chars().count() > 2 * EXCERPT => {
+                let skip = gutter.chars().count() + 3;
+                let column = caret
+                    .chars()
+                    .position(|c| c == '^')
+                    .map_or(0, |p| p.saturating_sub(skip));
+                let start = column.saturating_sub(EXCERPT / 2);
+                let window: String = text.chars().skip(start).take(EXCERPT).collect();
+                let total = text.chars().count();
+                let (before, after) = (
+                    if start > 0 { "…" } else { "" },
+                    if start + EXCERPT < total { "…" } else { "" },
+                );
+                out.push(format!(
+                    "{gutter} | {before}{window}{after} ({total} characters)"
+                ));
+                let marks = caret
+                    .chars()
+                    .skip(skip + column)
+                    .take_while(|&c| c == '^')
+                    .count();
+                out.push(format!(
+                    "{} | {}{}",
+                    " ".repeat(gutter.chars().count()),
+                    " ".repeat(column - start + before.chars().count()),
+                    "^".repeat(marks.clamp(1, EXCERPT))
+                ));
+                i += 2;
+            }
+            _ => {
+                // A message line (its list of expected keys kept whole) is cut only when it
+                // quotes a long value or path.
+                let chars: Vec<char> = line.chars().collect();
+                out.push(if chars.len() > LONG_LINE {
+                    let head: String = chars[..LONG_LINE * 2 / 3].iter().collect();
+                    let tail: String = chars[chars.len() - LONG_LINE / 3..].iter().collect();
+                    format!("{head} … {tail} ({} characters)", chars.len())
+                } else {
+                    line.to_string()
+                });
+                i += 1;
+            }
+        }
+    }
+    let mut shortened = out.join("\n");
+    if message.ends_with('\n') {
+        shortened.push('\n');
+    }
+    shortened
+}
+
 /// Checks that `v` is finite, else an error at `path`.
 pub(crate) fn finite(v: f64, path: &str) -> Result<f64, InputError> {
     if v.is_finite() {
