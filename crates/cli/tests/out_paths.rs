@@ -1,7 +1,7 @@
 //! `--out` spelt with `.`, `..` or a trailing `/`, or naming an existing empty folder, is the
-//! folder it names (or is refused) before anything is simulated; a write that fails after the
-//! simulation keeps the finished results in a folder the message names, with the OS error
-//! printed once.
+//! folder it names (or is refused) before anything is simulated, and so is one too long for the
+//! file system; a write that fails after the simulation keeps the finished results in a folder
+//! the message names.
 
 mod common;
 
@@ -103,17 +103,8 @@ fn kept_folder(message: &str) -> std::path::PathBuf {
 #[test]
 fn results_that_cannot_be_put_in_place_are_kept_where_the_message_says() {
     let root = tempfile::tempdir().unwrap();
-    // A folder name the file system takes (250 bytes) but not with the staging folder's
-    // `.NAME.partial-XXXXXX` around it: the checks pass, the write after the run fails.
-    let long = root.path().join("x".repeat(250));
-    let out = run_into(long.to_str().unwrap());
-    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
-    let e = stderr(&out);
-    assert_eq!(e.matches("(os error").count(), 1, "the OS error once: {e}");
-    let kept = kept_folder(&e);
-    assert_results_in(&kept);
-    std::fs::remove_dir_all(&kept).unwrap();
-
+    // (A folder name the file system takes but not with the staging folder's name around it
+    // once failed here after the run; it is now refused before: the test below.)
     // A file put where the results go while the run simulates.
     let out_dir = root.path().join("out");
     let mut child = Command::new(env!("CARGO_BIN_EXE_spacearm"))
@@ -149,4 +140,68 @@ fn results_that_cannot_be_put_in_place_are_kept_where_the_message_says() {
     let kept = kept_folder(&e);
     assert_results_in(&kept);
     std::fs::remove_dir_all(&kept).unwrap();
+}
+
+/// `args` with `{out}` replaced by `out`, run from `cwd`.
+fn run_with_out(cwd: &Path, args: &[&str], out: &str) -> std::process::Output {
+    let args: Vec<String> = args.iter().map(|a| a.replace("{out}", out)).collect();
+    spacearm_test_support::cli::run(common::SPACEARM, &args, Some(cwd), &[])
+}
+
+#[test]
+fn too_long_an_out_is_refused_before_anything_is_simulated() {
+    let root = tempfile::tempdir().unwrap();
+    let sweep = root.path().join("sweep.toml");
+    std::fs::write(
+        &sweep,
+        "scenario = \"case3\"\n[[parameters]]\nkey = \"nominal.kappa\"\nvalues = [0.5, 0.8]\n",
+    )
+    .unwrap();
+    let sweep = sweep.to_str().unwrap();
+    // A run of 1000 s, a sweep, the report and an FMU: each would take long or write at once.
+    let commands: [&[&str]; 4] = [
+        &[
+            "run",
+            "case3",
+            "--set",
+            "sim.duration=1000",
+            "--out",
+            "{out}",
+        ],
+        &["sweep", sweep, "--no-plots", "--out", "{out}"],
+        &["reproduce", "--out", "{out}"],
+        &["export", "fmu", "case3", "--plant", "--out", "{out}"],
+    ];
+    let name = "n".repeat(240);
+    let long_path = format!("{}/leaf", vec!["d".repeat(200); 20].join("/"));
+    let cases = [
+        (name.clone(), "its name is 240 bytes, over the 239"),
+        (
+            format!("{}/out", "x".repeat(256)),
+            "a name of 256 bytes, over the file system's limit of 255",
+        ),
+        (long_path, "over the 3840 a result folder's path may have"),
+    ];
+    for args in commands {
+        for (out, needle) in &cases {
+            let r = run_with_out(root.path(), args, out);
+            let e = stderr(&r);
+            assert_eq!(r.status.code(), Some(2), "{args:?}: {e}");
+            assert!(e.contains("--out") && e.contains(needle), "{args:?}: {e}");
+            // The path is named, shortened when it is long.
+            assert!(e.contains(&out[..20]), "{args:?}: {e}");
+            assert!(e.len() < 2000, "{} bytes", e.len());
+            assert!(r.stdout.is_empty(), "{args:?}: began work");
+        }
+    }
+    // Nothing was made: the root holds what the test put there.
+    let mut left: Vec<_> = std::fs::read_dir(root.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["sweep.toml"]);
+    // A name at the limit is a folder of its own; one byte more is refused.
+    assert!(spacearm_sim::output::target_path(Path::new(&"n".repeat(239))).is_ok());
+    assert!(spacearm_sim::output::target_path(Path::new(&name)).is_err());
 }

@@ -94,7 +94,8 @@ fn keep_elsewhere(
 /// trailing `/`) dropped, so that `out/.` and `out/` are `out`; a path ending in `..` is the
 /// folder it names, resolved as [`resolve`] does (links in its existing part followed), so
 /// `out/sub/..` is `out` made absolute. A path that names no folder of its own (empty, `.`, `/`)
-/// is refused ([`OutputError::Unsafe`]) before anything is computed.
+/// is refused ([`OutputError::Unsafe`]) before anything is computed, and so is a path the file
+/// system would refuse once results are written (too long a name or path: [`NAME_MAX`], [`PATH_MAX`]).
 pub fn target_path(dir: &Path) -> Result<PathBuf, OutputError> {
     let mut components: Vec<Component> = dir.components().collect();
     while components.last() == Some(&Component::CurDir) && components.len() > 1 {
@@ -108,7 +109,11 @@ pub fn target_path(dir: &Path) -> Result<PathBuf, OutputError> {
         components = resolved.components().collect();
     }
     match components.last() {
-        Some(Component::Normal(_)) => Ok(components.iter().collect()),
+        Some(Component::Normal(_)) => {
+            let folder: PathBuf = components.iter().collect();
+            check_length(&folder, dir)?;
+            Ok(folder)
+        }
         last => Err(OutputError::Unsafe {
             action: if fs::symlink_metadata(dir).is_ok() {
                 "replace"
@@ -125,6 +130,81 @@ pub fn target_path(dir: &Path) -> Result<PathBuf, OutputError> {
             },
         }),
     }
+}
+
+/// The longest name (one path component) a file system takes, in bytes (`NAME_MAX`).
+pub const NAME_MAX: usize = 255;
+/// The longest path the system takes, in bytes (`PATH_MAX`: 4096 on Linux, 1024 on macOS).
+pub const PATH_MAX: usize = if cfg!(target_os = "macos") {
+    1024
+} else {
+    4096
+};
+/// The bytes a staging folder's name adds to the result folder's (`.NAME.partial-XXXXXX`).
+const STAGING_EXTRA: usize = 16;
+/// The bytes of a result folder's path kept for the paths inside it (a controller's folder and
+/// its files).
+const INSIDE: usize = 256;
+
+/// Refuses a result folder whose path the file system would refuse once results are written:
+/// a component of `folder` over [`NAME_MAX`] bytes, its own name over `NAME_MAX` less the 16
+/// bytes its staging folder's name adds, or the path made absolute over [`PATH_MAX`] less 256
+/// bytes kept for the files inside. `dir` is the path as given, for the message.
+fn check_length(folder: &Path, dir: &Path) -> Result<(), OutputError> {
+    check_path_length(folder).map_err(|e| match e {
+        OutputError::Unsafe { action, reason, .. } => OutputError::Unsafe {
+            action,
+            dir: dir.to_path_buf(),
+            reason,
+        },
+        other => other,
+    })
+}
+
+/// Refuses an output path (a result folder, or a file written through a staging file beside it
+/// such as an FMU) that the file system would refuse once it is written: a component over
+/// [`NAME_MAX`] bytes, its own name over `NAME_MAX` less 16 (room for its staging name), or the
+/// path made absolute over [`PATH_MAX`] less 256 (room for the files inside a folder).
+pub fn check_path_length(dir: &Path) -> Result<(), OutputError> {
+    let folder = dir;
+    let refuse = |reason: String| OutputError::Unsafe {
+        action: if fs::symlink_metadata(dir).is_ok() {
+            "replace"
+        } else {
+            "create"
+        },
+        dir: dir.to_path_buf(),
+        reason,
+    };
+    let absolute = std::path::absolute(folder).unwrap_or_else(|_| folder.to_path_buf());
+    let last = absolute.file_name().map_or(0, |n| n.len());
+    if last > NAME_MAX - STAGING_EXTRA {
+        return Err(refuse(format!(
+            "its name is {last} bytes, over the {} a result folder's name may have (the file \
+             system's limit of {NAME_MAX} less {STAGING_EXTRA} for the staging folder written \
+             beside it)",
+            NAME_MAX - STAGING_EXTRA
+        )));
+    }
+    if let Some(long) = absolute
+        .components()
+        .map(|c| c.as_os_str().len())
+        .find(|&n| n > NAME_MAX)
+    {
+        return Err(refuse(format!(
+            "one of its folders has a name of {long} bytes, over the file system's limit of \
+             {NAME_MAX}"
+        )));
+    }
+    let length = absolute.as_os_str().len();
+    if length > PATH_MAX - INSIDE {
+        return Err(refuse(format!(
+            "the path is {length} bytes made absolute, over the {} a result folder's path may \
+             have (the system's limit of {PATH_MAX} less {INSIDE} for the files inside it)",
+            PATH_MAX - INSIDE
+        )));
+    }
+    Ok(())
 }
 
 /// Creates folder `path` and its missing parents, like [`fs::create_dir_all`], for a writer

@@ -38,8 +38,8 @@ mod folder;
 
 pub use files::{summary_columns, write_csv, write_record_batch};
 pub use folder::{
-    MANIFEST, check_target, create_folder, interrupted, remove_staging, target_path,
-    write_dir_atomically,
+    MANIFEST, NAME_MAX, PATH_MAX, check_path_length, check_target, create_folder, interrupted,
+    remove_staging, target_path, write_dir_atomically,
 };
 
 use crate::run::ScenarioOutcome;
