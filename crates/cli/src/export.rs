@@ -4,7 +4,8 @@ use std::io::Write;
 
 use anyhow::Result;
 use spacearm_fmu::Unit;
-use spacearm_fmu::export::{LIBRARY_VARIABLE, export_fmu, find_library};
+use spacearm_fmu::export::{ExportError, LIBRARY_VARIABLE, export_fmu, find_library};
+use spacearm_sim::output::check_path_length;
 use spacearm_sim::source::load;
 
 use crate::args::{ExportCommand, ExportFmuArgs};
@@ -19,6 +20,7 @@ pub fn export(command: &ExportCommand, out: &mut impl Write) -> Result<u8> {
 
 /// `spacearm export fmu`.
 fn fmu(args: &ExportFmuArgs, out: &mut impl Write) -> Result<u8> {
+    check_path_length(&args.out).map_err(|e| InputError::new(format!("--out: {e}")))?;
     let scenario = load(&args.scenario.scenario, &args.scenario.overrides)?;
     let unit = match &args.controller {
         Some(label) => Unit::Controller(label.clone()),
@@ -30,7 +32,11 @@ fn fmu(args: &ExportFmuArgs, out: &mut impl Write) -> Result<u8> {
         &executable,
     )
     .map_err(InputError::new)?;
-    export_fmu(&scenario, &unit, &library, &args.out).map_err(InputError::new)?;
+    // A write that fails is an I/O failure (exit 1), not bad input.
+    export_fmu(&scenario, &unit, &library, &args.out).map_err(|e| match e {
+        ExportError::Input(m) => anyhow::Error::new(InputError::new(m)),
+        ExportError::Io(m) => anyhow::anyhow!(m),
+    })?;
     let what = match &unit {
         Unit::Controller(label) => format!("controller {label}"),
         Unit::Plant => "plant".into(),

@@ -1,5 +1,6 @@
-//! `spacearm export fmu`: the archive's layout, and refusals (a missing library, an unknown
-//! label) with exit status 2 and a message saying what to do. FMPy checks the FMUs themselves
+//! `spacearm export fmu`: the archive's layout, a write that fails (exit 1, an I/O failure), and
+//! refusals (a missing library, an unknown label) with exit status 2 and a message saying what to
+//! do. FMPy checks the FMUs themselves
 //! (python/tests/test_fmu.py) and crates/fmu/tests the FMI functions.
 
 mod common;
@@ -112,4 +113,48 @@ fn a_missing_library_or_label_is_refused_with_what_to_do() {
     );
     assert_eq!(r.status.code(), Some(2), "neither --controller nor --plant");
     assert!(!out.exists());
+}
+
+#[test]
+fn an_fmu_that_cannot_be_written_is_an_io_failure_not_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let library = dir.path().join("lib.so");
+    std::fs::write(&library, b"x").unwrap();
+    // Below a file: the staging file cannot be created. Into a folder: the rename fails.
+    std::fs::write(dir.path().join("file"), b"").unwrap();
+    std::fs::create_dir(dir.path().join("folder.fmu")).unwrap();
+    std::fs::write(dir.path().join("folder.fmu/keep"), b"").unwrap();
+    for out in ["file/x.fmu", "folder.fmu"] {
+        let path = dir.path().join(out);
+        let r = run(
+            SPACEARM,
+            &[
+                "export",
+                "fmu",
+                "case3",
+                "--plant",
+                "--out",
+                path.to_str().unwrap(),
+            ],
+            None,
+            &[("SPACEARM_FMU_LIBRARY", library.to_str().unwrap())],
+        );
+        let e = stderr(&r);
+        assert_eq!(r.status.code(), Some(1), "{out}: {e}");
+        assert!(
+            e.contains("could not write") && e.contains(out),
+            "{out}: {e}"
+        );
+    }
+    assert!(dir.path().join("folder.fmu/keep").exists());
+    let mut left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    left.sort();
+    assert_eq!(
+        left,
+        ["file", "folder.fmu", "lib.so"],
+        "no staging file left"
+    );
 }

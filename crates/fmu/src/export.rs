@@ -104,21 +104,44 @@ pub fn write_resources(
     Ok(id)
 }
 
+/// Why an FMU was not written.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExportError {
+    /// The scenario or the unit cannot make an FMU (bad input).
+    Input(String),
+    /// The FMU library could not be read or the FMU could not be written (an I/O failure).
+    Io(String),
+}
+
+impl std::fmt::Display for ExportError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ExportError::Input(m) | ExportError::Io(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for ExportError {}
+
 /// Writes the FMU of `unit` of `scenario` to `out` (through a temporary file beside it, renamed
 /// into place), with `library` as its binary.
 pub fn export_fmu(
     scenario: &CheckedScenario, unit: &Unit, library: &Path, out: &Path,
-) -> Result<(), String> {
-    let (files, id) = resources(scenario, unit)?;
-    let layout = Layout::new(scenario, unit)?;
+) -> Result<(), ExportError> {
+    let (files, id) = resources(scenario, unit).map_err(ExportError::Input)?;
+    let layout = Layout::new(scenario, unit).map_err(ExportError::Input)?;
     let description = model_description(scenario, unit, &layout, &id);
-    let binary = std::fs::read(library)
-        .map_err(|e| format!("could not read the FMU library {}: {e}", library.display()))?;
     let binary_name = format!(
         "binaries/{}/{MODEL_IDENTIFIER}{}",
-        platform()?,
+        platform().map_err(ExportError::Input)?,
         std::env::consts::DLL_SUFFIX
     );
+    let binary = std::fs::read(library).map_err(|e| {
+        ExportError::Io(format!(
+            "could not read the FMU library {}: {e}",
+            library.display()
+        ))
+    })?;
     let staging = out.with_extension("fmu.partial");
     let write = || -> Result<(), Box<dyn std::error::Error>> {
         let file = std::fs::File::create(&staging)?;
@@ -144,6 +167,6 @@ pub fn export_fmu(
     };
     write().map_err(|e| {
         let _ = std::fs::remove_file(&staging);
-        format!("could not write {}: {e}", out.display())
+        ExportError::Io(format!("could not write {}: {e}", out.display()))
     })
 }
