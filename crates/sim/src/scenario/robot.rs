@@ -8,6 +8,7 @@ use crate::spatial::{BaseMode, SpatialRobot};
 use crate::values::{NumberOrList, no_keys, positive};
 use serde::{Deserialize, Serialize};
 use spacearm_model::{ChainParams, ParamError, check_chain_values};
+use spacearm_urdf::limits::{LENGTH, MASS, MOMENT};
 use spacearm_urdf::{ReadLimits, Robot};
 use std::io::Read;
 use std::path::Path;
@@ -408,7 +409,28 @@ impl RobotParams {
             &self.lengths,
             &self.com_offsets,
         )
-        .map_err(|e| InputError::from_param(prefix, e))
+        .map_err(|e| InputError::from_param(prefix, e))?;
+        // The spatial robot's ranges (spacearm_urdf::limits), within which the dynamics stay
+        // finite: a body of 1e308 kg·m² passes the rules above but overflows the controller's
+        // first torque.
+        for (key, values, range) in [
+            ("masses", &self.masses, &MASS),
+            ("inertias", &self.inertias, &MOMENT),
+            ("lengths", &self.lengths, &LENGTH),
+        ] {
+            if let Some((i, &v)) = values
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !range.contains(**v))
+            {
+                return Err(InputError::invalid(
+                    format!("{prefix}.{key}[{i}]"),
+                    format!("{v:e}"),
+                    range.expected(),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 

@@ -455,18 +455,41 @@ fn a_mass_error_of_minus_one_is_refused_where_it_is_given() {
 
 #[test]
 fn a_perturbed_nominal_mass_that_overflows_is_refused_as_the_nominal_models() {
-    // Every value given is valid, but (1 + 1) * 1e308 overflows to infinity: the error names
-    // the perturbed nominal model's body, not the robot's (whose mass is finite) and not the
+    // Every value given is valid, but (1 + 1e300) * 1e9 overflows to infinity: the error names
+    // the perturbed nominal model's body, not the robot's (whose mass is in range) and not the
     // error (which is a valid fraction).
     let e = invalid(
-        "[robot]\npreset = \"paper\"\nmasses = [40, 1e308, 3]\n\
-         [nominal]\nkind = \"perturbed\"\nmass_error = [0, 1, 0]",
+        "[robot]\npreset = \"paper\"\nmasses = [40, 1e9, 3]\n\
+         [nominal]\nkind = \"perturbed\"\nmass_error = [0, 1e300, 0]",
     );
     assert_eq!(
         (e.path.as_str(), e.value().unwrap()),
         ("nominal (perturbed).masses[1]", "inf")
     );
     assert!(e.expected().unwrap().contains("finite"), "{e}");
+}
+
+#[test]
+fn a_planar_body_past_the_spatial_ranges_is_refused_naming_its_entry() {
+    // 1e308 kg·m² is finite and positive but overflows the controller's first torque; the
+    // planar robot keeps to the spatial robot's ranges (spacearm_urdf::limits), at both ends.
+    for (key, list, index, value) in [
+        ("inertias", "[1e308, 1, 1]", 0, "1e308"),
+        ("inertias", "[1, 1e-30, 1]", 1, "1e-30"),
+        ("masses", "[40, 1e10, 3]", 1, "1e10"),
+        ("lengths", "[1, 1, 1e7]", 2, "1e7"),
+    ] {
+        let e = invalid(&format!("[robot]\npreset = \"paper\"\n{key} = {list}"));
+        assert_eq!(
+            (e.path.as_str(), e.value().unwrap()),
+            (format!("robot.{key}[{index}]").as_str(), value),
+            "{e}"
+        );
+    }
+    // The ends themselves are accepted.
+    let tree: toml::Table =
+        toml::from_str("[robot]\npreset = \"paper\"\nmasses = [1e9, 1e-9, 3]").unwrap();
+    spacearm_sim::source::check_tree(tree, "ends").unwrap();
 }
 
 #[test]
