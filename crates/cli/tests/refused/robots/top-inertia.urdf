@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<robot name="r">
+  <link name="base"><inertial><mass value="10"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="arm"><inertial>
+    <mass value="2"/>
+    <inertia ixx="1e308" iyy="1.5" izz="1.5" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/></joint>
+</robot>
