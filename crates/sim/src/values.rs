@@ -306,6 +306,33 @@ pub(crate) fn to_vector<const N: usize>(values: &[f64]) -> Vector<N> {
 mod tests {
     use super::*;
 
+    #[test]
+    fn long_lines_keep_their_start_and_end_and_short_messages_are_unchanged() {
+        let short = "sim.dt = 0: expected a positive finite number (s)\n";
+        assert_eq!(shorten_lines(short), short);
+        // A long path in a message (the command's --out, say): its start and its end, where
+        // the advice is, and the length; the trailing newline kept.
+        let long = format!(
+            "--out: refusing to create /{}: give a shorter path\n",
+            "d".repeat(5000)
+        );
+        let cut = shorten_lines(&long);
+        assert!(cut.len() < LONG_LINE + 100, "{}", cut.len());
+        assert!(cut.starts_with("--out: refusing to create /ddd"), "{cut}");
+        assert!(
+            cut.ends_with(": give a shorter path (5048 characters)\n"),
+            "{cut}"
+        );
+        // A line of exactly the limit is kept whole.
+        let at = "x".repeat(LONG_LINE);
+        assert_eq!(
+            shorten_lines(&format!("{at}\n{}", "y".repeat(300)))
+                .lines()
+                .next(),
+            Some(at.as_str())
+        );
+    }
+
     fn parse(text: &str) -> Result<NumberOrList, toml::de::Error> {
         #[derive(Deserialize)]
         struct Doc {
