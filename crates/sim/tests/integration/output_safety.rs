@@ -173,11 +173,15 @@ fn a_folder_with_files_spacearm_did_not_list_is_refused_naming_them() {
 fn a_path_the_system_cannot_look_up_is_refused_with_its_reason() {
     let tmp = tempfile::tempdir().unwrap();
     // A name longer than a file name may be (255 bytes on Linux file systems), in a folder that
-    // could hold it: the check refuses it up front instead of failing after the run.
+    // could hold it: the check refuses it up front, with the limit, instead of failing after
+    // the run.
     let long = tmp.path().join("x".repeat(300));
     let (action, reason) = refusal(check_target(&long, &[]));
     assert_eq!(action, "create");
-    assert!(reason.starts_with("cannot read it: "), "{reason}");
+    assert!(
+        reason.starts_with("its name is 300 bytes, over the 239"),
+        "{reason}"
+    );
     // A loop of symbolic links on the way.
     std::os::unix::fs::symlink(tmp.path().join("b"), tmp.path().join("a")).unwrap();
     std::os::unix::fs::symlink(tmp.path().join("a"), tmp.path().join("b")).unwrap();
