@@ -471,12 +471,9 @@ mod tests {
         assert_eq!(minimum_jerk_profile(4.0, 8.0).0, 0.5);
     }
 
-    #[test]
-    fn a_path_to_a_moving_target_has_the_twist_it_states_and_ends_on_it() {
-        // A client turning at 2 deg/s about an axis through its centre, 0.4 m from the target
-        // frame, and drifting at 1 cm/s: the approach's stated twist is its pose's derivative
-        // (central differences) before, at and after the end of the approach, the target's own
-        // motion is a rigid one, and from T on the path is the target with its twist.
+    /// A start pose, a target pose and a client that turns at about 2 deg/s about a centre 0.4 m
+    /// from the target frame while drifting at about 1 cm/s.
+    fn client_approach() -> (Pose, Pose, TargetMotion) {
         let start = Pose::new(rotation_rpy([0.1, 0.2, -0.3]), Vec3::new(1.0, 0.5, -0.2));
         let target = Pose::new(rotation_rpy([0.5, -0.1, 0.2]), Vec3::new(1.3, 0.2, 0.1));
         let motion = TargetMotion {
@@ -484,23 +481,41 @@ mod tests {
             angular_velocity: Vec3::new(0.01, 0.03, -0.02),
             centre: Vec3::new(1.5, 0.4, -0.1),
         };
+        (start, target, motion)
+    }
+
+    /// The twist `b` states is the central difference of the poses `a` and `c`, `h` either side
+    /// of it, to 1e-9.
+    fn assert_twist_is_the_derivative(
+        a: &TaskReference, b: &TaskReference, c: &TaskReference, h: f64, at: &str,
+    ) {
+        let v = (c.pose.translation - a.pose.translation) / (2.0 * h);
+        assert!(
+            (v - b.linear_velocity).norm() < 1e-9,
+            "{at}: {v} {}",
+            b.linear_velocity
+        );
+        let w = log_so3(&(c.pose.rotation * a.pose.rotation.transpose())) / (2.0 * h);
+        assert!(
+            (w - b.angular_velocity).norm() < 1e-9,
+            "{at}: {w} {}",
+            b.angular_velocity
+        );
+    }
+
+    #[test]
+    fn a_path_to_a_moving_target_has_the_twist_it_states_and_ends_on_it() {
+        // A client turning at 2 deg/s about an axis through its centre, 0.4 m from the target
+        // frame, and drifting at 1 cm/s: the approach's stated twist is its pose's derivative
+        // (central differences) before, at and after the end of the approach, the target's own
+        // motion is a rigid one, and from T on the path is the target with its twist.
+        let (start, target, motion) = client_approach();
         let duration = 8.0;
         let path = MinimumJerk::to_moving(start, target, motion, duration);
         let h = 1e-5;
         for t in [0.3, 2.0, 4.0, 7.9, 8.5, 12.0] {
             let (a, b, c) = (path.at(t - h), path.at(t), path.at(t + h));
-            let v = (c.pose.translation - a.pose.translation) / (2.0 * h);
-            assert!(
-                (v - b.linear_velocity).norm() < 1e-9,
-                "t = {t}: {v} {}",
-                b.linear_velocity
-            );
-            let w = log_so3(&(c.pose.rotation * a.pose.rotation.transpose())) / (2.0 * h);
-            assert!(
-                (w - b.angular_velocity).norm() < 1e-9,
-                "t = {t}: {w} {}",
-                b.angular_velocity
-            );
+            assert_twist_is_the_derivative(&a, &b, &c, h, &format!("t = {t}"));
             let (p, pv, pw) = motion.at(&target, t);
             // A point fixed on the client keeps its distance from the centre.
             let centre = motion.centre + motion.velocity * t;
@@ -529,13 +544,7 @@ mod tests {
         // clock(t) = c0 + r (t - t0), to a moving target: the pose at (t, clock(t)) moves with
         // the twist `at_rate(r)` states (central differences), for rates from stopped to full,
         // before and after the clock passes the approach's end; at r = 1 it is `at`.
-        let start = Pose::new(rotation_rpy([0.1, 0.2, -0.3]), Vec3::new(1.0, 0.5, -0.2));
-        let target = Pose::new(rotation_rpy([0.5, -0.1, 0.2]), Vec3::new(1.3, 0.2, 0.1));
-        let motion = TargetMotion {
-            velocity: Vec3::new(0.01, -0.005, 0.002),
-            angular_velocity: Vec3::new(0.01, 0.03, -0.02),
-            centre: Vec3::new(1.5, 0.4, -0.1),
-        };
+        let (start, target, motion) = client_approach();
         let path = MinimumJerk::to_moving(start, target, motion, 8.0);
         let h = 1e-5;
         for (t0, c0) in [(3.0, 2.0), (6.5, 5.9), (11.0, 8.6)] {
@@ -543,10 +552,7 @@ mod tests {
                 let clock = |t: f64| c0 + r * (t - t0);
                 let at = |t: f64| path.at_clock(t, clock(t)).at_rate(r);
                 let (a, b, c) = (at(t0 - h), at(t0), at(t0 + h));
-                let v = (c.pose.translation - a.pose.translation) / (2.0 * h);
-                assert!((v - b.linear_velocity).norm() < 1e-9, "{t0} {r}: {v}");
-                let w = log_so3(&(c.pose.rotation * a.pose.rotation.transpose())) / (2.0 * h);
-                assert!((w - b.angular_velocity).norm() < 1e-9, "{t0} {r}: {w}");
+                assert_twist_is_the_derivative(&a, &b, &c, h, &format!("t0 = {t0}, r = {r}"));
             }
         }
         // The progress part is the approach's alone: zero once the clock is past the end.
