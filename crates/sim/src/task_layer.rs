@@ -617,6 +617,15 @@ mod tests {
         for i in 0..3 {
             assert!(qdot[i].abs() <= limit[i], "{i}: {}", qdot[i]);
         }
+        // Every joint over its limit: the same least slowdown.
+        let (full, along) = (
+            full.fixed_rows::<2>(0).into_owned(),
+            along.fixed_rows::<2>(0),
+        );
+        let limit = limit.fixed_rows::<2>(0).into_owned();
+        let (qdot, u, saturated) = slowdown(&full, &along.into_owned(), &limit);
+        assert!((u - 0.4).abs() < 1e-15 && !saturated, "{u}");
+        assert!((qdot[0] - 0.2).abs() < 1e-15, "{qdot}");
     }
 
     #[test]
