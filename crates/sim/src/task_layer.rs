@@ -116,16 +116,16 @@ fn slowdown<const N: usize>(
     if (0..N).all(|i| full[i].abs() <= limit[i]) {
         return (*full, 0.0, false);
     }
-    // Joint i keeps to its limit for u in an interval; intersect them with [0, 1].
-    let (mut low, mut high) = (0.0f64, 1.0f64);
+    // Joint i keeps to its limit for u in an interval: the least u is the largest lower end.
+    // Where the intervals do not meet, some joint is over its limit at that u, which the scale
+    // below takes back.
+    let mut low = 0.0f64;
     for i in 0..N {
         let (f, d, l) = (full[i], along[i], limit[i]);
         if d == 0.0 {
             continue;
         }
-        let (a, b) = ((f - l) / d, (f + l) / d);
-        low = low.max(a.min(b));
-        high = high.min(a.max(b));
+        low = low.max(((f - l) / d).min((f + l) / d));
     }
     let u = low.min(1.0);
     let mut qdot = full - along * u;
@@ -140,7 +140,7 @@ fn slowdown<const N: usize>(
     }
     // Round-off puts the joint the slowdown pins at its limit a few ulp over it, which the scale
     // takes back: that is not a saturation.
-    (qdot, u, scale < 1.0 - SATURATION_TOLERANCE || low > high)
+    (qdot, u, scale < 1.0 - SATURATION_TOLERANCE)
 }
 
 /// The clock of a task's approach, shared by the layer that runs it and the monitor that checks
