@@ -2,6 +2,9 @@
 //! a function of the joint state (the zero-momentum constraint is non-holonomic), so it is
 //! integrated from the joint motion.
 
+use std::cell::RefCell;
+use std::rc::Rc;
+
 use spacearm_model::Vector;
 use spacearm_model::spatial::{
     SpatialData, SpatialModel, Vec3, attitude_step, zero_momentum_twist,
@@ -58,10 +61,24 @@ impl<const N: usize> FloatingAttitude<N> {
     }
 
     /// Advances the attitude from the previous sample to the joint state `(q, qdot)` at `t`;
-    /// returns the base angular velocity there.
+    /// returns the base angular velocity there. Advancing again to the sample it is at (the
+    /// same time and the same bits of `q` and `qdot`) changes nothing and gives the same rate.
     pub(crate) fn advance(
         &mut self, model: &SpatialModel, t: f64, q: &Vector<N>, qdot: &Vector<N>,
     ) -> Result<Vec3, MonitorError> {
+        if let Some(p) = self.previous.filter(|p| p.t.to_bits() == t.to_bits()) {
+            let same = |a: &Vector<N>, b: &Vector<N>| {
+                a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+            };
+            return if same(&p.q, q) && same(&p.qdot, qdot) {
+                Ok(p.omega)
+            } else {
+                Err(MonitorError(format!(
+                    "base motion: two joint states at t = {t} s (the base attitude is shared by \
+                     watchers of one plant)"
+                )))
+            };
+        }
         let omega1 = self.rate(model, q, qdot)?;
         if let Some(p) = self.previous {
             let h = t - p.t;
@@ -78,5 +95,105 @@ impl<const N: usize> FloatingAttitude<N> {
             omega: omega1,
         });
         Ok(omega1)
+    }
+}
+
+/// A free-floating base's attitude on one model, integrated once per control sample for
+/// everything in a run that needs it: the plant's is shared by the base-motion recorder, a
+/// task's monitor and a task layer reading the base's attitude sensor. Each advances it to the
+/// sample it watches; the first to reach a sample does the integration, the others read it. One
+/// run, one thread: [`share`](Self::share) hands out the same attitude, while a clone is a copy
+/// of its own.
+pub(crate) struct SharedAttitude<const N: usize>(Rc<RefCell<(SpatialModel, FloatingAttitude<N>)>>);
+
+impl<const N: usize> SharedAttitude<N> {
+    /// The attitude of `model`'s base, aligned with the world before the first sample.
+    pub(crate) fn new(model: &SpatialModel) -> Self {
+        Self(Rc::new(RefCell::new((
+            model.clone(),
+            FloatingAttitude::new(),
+        ))))
+    }
+
+    /// [`FloatingAttitude::advance`] to the joint state `(q, qdot)` at `t`: the attitude (world
+    /// from base) there and the base angular velocity (base frame).
+    pub(crate) fn advance(
+        &self, t: f64, q: &Vector<N>, qdot: &Vector<N>,
+    ) -> Result<([f64; 4], Vec3), MonitorError> {
+        let mut shared = self.0.borrow_mut();
+        let (model, attitude) = &mut *shared;
+        let omega = attitude.advance(model, t, q, qdot)?;
+        Ok((*attitude.orientation(), omega))
+    }
+
+    /// The same attitude, for another watcher of the same run.
+    pub(crate) fn share(&self) -> Self {
+        Self(Rc::clone(&self.0))
+    }
+}
+
+impl<const N: usize> Clone for SharedAttitude<N> {
+    fn clone(&self) -> Self {
+        Self(Rc::new(RefCell::new(self.0.borrow().clone())))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::{BaseMode, SpatialRobot};
+
+    #[test]
+    fn a_shared_attitude_is_integrated_once_per_sample_and_a_clone_is_its_own() {
+        let robot =
+            SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot").unwrap();
+        let model = robot.model();
+        let state = |t: f64| {
+            let q = Vector::<7>::from_fn(|i, _| 0.1 * i as f64 + 0.3 * t);
+            let qdot = Vector::<7>::from_fn(|i, _| 0.3 - 0.05 * i as f64 + t);
+            (q, qdot)
+        };
+        // One watcher alone, and two that both advance to every sample through one share.
+        let alone = SharedAttitude::<7>::new(model);
+        let first = SharedAttitude::<7>::new(model);
+        let second = first.share();
+        let mut copy = None;
+        for k in 0..4 {
+            let t = 0.01 * k as f64;
+            let (q, qdot) = state(t);
+            let expected = alone.advance(t, &q, &qdot).unwrap();
+            assert_eq!(first.advance(t, &q, &qdot).unwrap(), expected);
+            assert_eq!(second.advance(t, &q, &qdot).unwrap(), expected);
+            if k == 1 {
+                copy = Some(first.clone());
+            }
+        }
+        assert_ne!(
+            alone
+                .advance(0.03, &state(0.03).0, &state(0.03).1)
+                .unwrap()
+                .0,
+            IDENTITY
+        );
+        // The clone taken at the second sample stayed there while the shared one went on.
+        let copy = copy.unwrap();
+        let (q, qdot) = state(0.02);
+        let (from_copy, _) = copy.advance(0.02, &q, &qdot).unwrap();
+        let mut single = FloatingAttitude::<7>::new();
+        for k in 0..3 {
+            let t = 0.01 * k as f64;
+            let (q, qdot) = state(t);
+            single.advance(model, t, &q, &qdot).unwrap();
+        }
+        assert_eq!(from_copy, *single.orientation());
+        // Another joint state at a time already reached is refused, not integrated over h = 0.
+        let (mut q, qdot) = state(0.03);
+        q[2] += 1e-9;
+        let err = first.advance(0.03, &q, &qdot).unwrap_err();
+        assert!(
+            err.0.contains("two joint states at t = 0.03 s"),
+            "{}",
+            err.0
+        );
     }
 }

@@ -176,9 +176,9 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
             let path = task.path(plant.model(), initial.q.as_slice());
             let rates: Option<Vec<Option<f64>>> =
                 controlled_limits(plant).map(|limits| limits.iter().map(|l| l.velocity).collect());
-            let layer =
+            let mut layer =
                 TaskLayer::<N>::new(task, path, nominal, plant, initial.q, rates.as_deref());
-            let watch = TaskMonitor::<N>::new(
+            let mut watch = TaskMonitor::<N>::new(
                 task,
                 path,
                 plant,
@@ -186,6 +186,12 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
                 settings.duration(),
                 layer.clock(),
             );
+            // The plant's base attitude is integrated once, by the base-motion recorder.
+            if let Some(base) = &base_motion {
+                let attitude = base.attitude();
+                layer.share_plant_attitude(&attitude);
+                watch.share_plant_attitude(&attitude);
+            }
             (Some(layer), Some(watch))
         }
         None => (None, None),

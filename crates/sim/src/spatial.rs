@@ -23,7 +23,7 @@ use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
 use spacearm_urdf::Robot;
 
 use crate::error::InputError;
-use crate::floating_attitude::FloatingAttitude;
+use crate::floating_attitude::SharedAttitude;
 use crate::record::{Column, is_recorded};
 use crate::simulation::{Monitor, MonitorError, Sample};
 
@@ -394,7 +394,8 @@ pub fn base_motion_columns(robot: &SpatialRobot) -> Vec<String> {
 }
 
 /// The base pose with attitude `orientation` (world from base) that keeps the system centre of
-/// mass at `com` (world), after [`kinematics`] and [`crba`] at the joint positions; the first call
+/// mass at `com` (world), after [`kinematics`] and [`crba`] (or its first pass,
+/// [`composite_inertias`](spacearm_model::spatial::composite_inertias)) at the joint positions; the first call
 /// fixes `com` with the base at the world origin (a zero linear momentum keeps it there).
 pub(crate) fn centred_base(
     data: &SpatialData, orientation: &[f64; 4], com: &mut Option<Vec3>,
@@ -419,7 +420,7 @@ pub struct BaseMotion<const N: usize> {
     every: u64,
     data: Box<SpatialData>,
     orientation: [f64; 4],
-    attitude: FloatingAttitude<N>,
+    attitude: SharedAttitude<N>,
     /// The system centre of mass (world), fixed by the zero linear momentum.
     com: Option<Vec3>,
     columns: Vec<Column>,
@@ -443,7 +444,7 @@ impl<const N: usize> BaseMotion<N> {
             every,
             data: Box::new(SpatialData::new()),
             orientation: IDENTITY,
-            attitude: FloatingAttitude::new(),
+            attitude: SharedAttitude::new(&robot.robot.model),
             com: None,
             columns,
         }
@@ -472,13 +473,16 @@ impl<const N: usize> BaseMotion<N> {
         }
     }
 
+    /// The free-floating base's attitude this recorder integrates, for the run's other watchers
+    /// of the plant's base (a task's monitor and layer), so that it is integrated once.
+    pub(crate) fn attitude(&self) -> SharedAttitude<N> {
+        self.attitude.share()
+    }
+
     /// Advances the free-floating base attitude from the previous sample to `sample`.
     fn integrate_attitude(&mut self, sample: &Sample<N>) -> Result<Vec3, MonitorError> {
-        let model = &self.robot.robot.model;
-        let omega = self
-            .attitude
-            .advance(model, sample.t, &sample.q, &sample.qdot)?;
-        self.orientation = *self.attitude.orientation();
+        let (orientation, omega) = self.attitude.advance(sample.t, &sample.q, &sample.qdot)?;
+        self.orientation = orientation;
         Ok(omega)
     }
 
@@ -688,10 +692,10 @@ mod tests {
         // A slip in one stage weight leaves an O(h^4) error or worse, which halves the ratio.
         let robot =
             SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot").unwrap();
-        let mut rates = BaseMotion::<7>::new(&robot, 1, 1);
+        let mut rates = crate::floating_attitude::FloatingAttitude::<7>::new();
         let mut rate_at = |t: f64| {
             let s = on_path(t);
-            rates.attitude.rate(robot.model(), &s.q, &s.qdot).unwrap()
+            rates.rate(robot.model(), &s.q, &s.qdot).unwrap()
         };
         let mut error = |h: f64| {
             let substeps = 2000;

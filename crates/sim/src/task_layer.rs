@@ -9,12 +9,13 @@ use spacearm_model::Vector;
 use spacearm_model::spatial::chart::log_so3;
 use spacearm_model::spatial::{
     ClockedReference, Damping, FreeFloating, MinimumJerk, Pose, ReducedData, SpatialData,
-    SpatialModel, Vec3, crba, damped_inverse, frame_pose_at, kinematics, task_command, task_error,
+    SpatialModel, Vec3, composite_inertias, damped_inverse, frame_pose_at, kinematics,
+    task_command, task_error,
 };
 use std::cell::Cell;
 use std::rc::Rc;
 
-use crate::floating_attitude::FloatingAttitude;
+use crate::floating_attitude::SharedAttitude;
 use crate::metrics::{CoordinateAccumulator, MetricSettings};
 use crate::record::{Column, is_recorded};
 use crate::simulation::{Monitor, MonitorError, ReferenceLayer, Sample};
@@ -22,13 +23,14 @@ use crate::spatial::{SpatialRobot, centred_base};
 use crate::task::{BaseAttitudeSource, CheckedTask, NullSpace, TaskCoordinates};
 
 /// The frame's pose (world) for joints `q` and base attitude `orientation`, with the system
-/// centre of mass held at `com` (fixed by the first call): kinematics and CRBA into `data`.
+/// centre of mass held at `com` (fixed by the first call): kinematics and the composite inertias
+/// into `data`.
 fn frame_pose(
     model: &SpatialModel, data: &mut SpatialData, q: &[f64], orientation: &[f64; 4],
     com: &mut Option<Vec3>, frame: usize,
 ) -> Pose {
     kinematics(model, data, q);
-    crba(model, data);
+    composite_inertias(model, data);
     let base = centred_base(data, orientation, com);
     frame_pose_at(model, data, &base, frame)
 }
@@ -204,7 +206,8 @@ pub struct TaskLayer<const N: usize> {
     base_model: SpatialRobot,
     workspace: Box<ReducedData>,
     data: Box<SpatialData>,
-    attitude: FloatingAttitude<N>,
+    /// The base attitude: the plant's (shared with the run's recorder) or the nominal model's.
+    attitude: SharedAttitude<N>,
     com: Option<Vec3>,
     centre: Vector<N>,
     q_d: Option<Vector<N>>,
@@ -248,7 +251,7 @@ impl<const N: usize> TaskLayer<N> {
             base_model: base_model.clone(),
             workspace: Box::new(ReducedData::new()),
             data: Box::new(SpatialData::new()),
-            attitude: FloatingAttitude::new(),
+            attitude: SharedAttitude::new(base_model.model()),
             com: None,
             centre,
             q_d: None,
@@ -262,6 +265,14 @@ impl<const N: usize> TaskLayer<N> {
     /// The approach's clock, for the run's [`TaskMonitor`].
     pub fn clock(&self) -> SharedClock {
         Rc::clone(&self.clock)
+    }
+
+    /// Reads the base's attitude sensor from `plant`, the run's integration of the plant's base
+    /// attitude, instead of integrating it again (a layer that dead-reckons keeps its own).
+    pub(crate) fn share_plant_attitude(&mut self, plant: &SharedAttitude<N>) {
+        if self.task.base_attitude == BaseAttitudeSource::Measured {
+            self.attitude = plant.share();
+        }
     }
 }
 
@@ -279,10 +290,10 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
             BaseAttitudeSource::Estimated => measured,
         };
         let base_model = self.base_model.model();
-        self.attitude
-            .advance(base_model, t, base_q, base_qdot)
+        let (orientation, _) = self
+            .attitude
+            .advance(t, base_q, base_qdot)
             .map_err(|e| e.0)?;
-        let orientation = *self.attitude.orientation();
         let frame = self.task.frame;
         let pose = frame_pose(
             base_model,
@@ -423,8 +434,8 @@ pub struct TaskMonitor<const N: usize> {
     robot: SpatialRobot,
     every: u64,
     workspace: Box<ReducedData>,
-    data: Box<SpatialData>,
-    attitude: FloatingAttitude<N>,
+    /// The plant's base attitude (shared with the run's recorder).
+    attitude: SharedAttitude<N>,
     com: Option<Vec3>,
     position: CoordinateAccumulator,
     orientation: CoordinateAccumulator,
@@ -459,8 +470,7 @@ impl<const N: usize> TaskMonitor<N> {
             robot: robot.clone(),
             every: every.max(1),
             workspace: Box::new(ReducedData::new()),
-            data: Box::new(SpatialData::new()),
-            attitude: FloatingAttitude::new(),
+            attitude: SharedAttitude::new(robot.model()),
             com: None,
             position: CoordinateAccumulator::new(settings(TASK_POSITION_TOLERANCE)),
             orientation: CoordinateAccumulator::new(settings(TASK_ORIENTATION_TOLERANCE)),
@@ -510,6 +520,12 @@ impl<const N: usize> TaskMonitor<N> {
         })
     }
 
+    /// Reads the plant's base attitude from `plant`, the run's integration of it, instead of
+    /// integrating it again.
+    pub(crate) fn share_plant_attitude(&mut self, plant: &SharedAttitude<N>) {
+        self.attitude = plant.share();
+    }
+
     /// The recorded columns.
     pub fn into_columns(self) -> Vec<Column> {
         self.columns
@@ -523,32 +539,27 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
 
     fn watch(&mut self, sample: &Sample<N>) -> Result<(), MonitorError> {
         let model = self.robot.model();
-        self.attitude
-            .advance(model, sample.t, &sample.q, &sample.qdot)?;
-        let orientation = *self.attitude.orientation();
+        let (orientation, _) = self.attitude.advance(sample.t, &sample.q, &sample.qdot)?;
         let frame = self.task.frame;
-        let pose = frame_pose(
-            model,
-            &mut self.data,
-            sample.q.as_slice(),
-            &orientation,
-            &mut self.com,
-            frame,
-        );
-        let (path_time, rate) = self.clock.get().at(sample.t);
-        let reference = self.path.at_clock(sample.t, path_time).at_rate(rate);
-        let (e_p, e_o) = task_error(&pose, &reference.pose);
         let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
-        self.excursion = self.excursion.max(log_so3(&rotation).norm());
         let (j6, j_w) = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
             .map(|mut f| f.task_jacobians(&sample.q, &rotation, frame))
             .map_err(|e| MonitorError(format!("task: {e}")))?
             .map_err(|e| MonitorError(format!("task: the generalized Jacobian failed ({e})")))?;
+        // The Jacobians left the kinematics and inertia at the true joints in the workspace.
+        let data = self.workspace.spatial();
+        let base = centred_base(data, &orientation, &mut self.com);
+        let pose = frame_pose_at(model, data, &base, frame);
+        let (path_time, rate) = self.clock.get().at(sample.t);
+        let reference = self.path.at_clock(sample.t, path_time).at_rate(rate);
+        let (e_p, e_o) = task_error(&pose, &reference.pose);
+        self.excursion = self.excursion.max(log_so3(&rotation).norm());
         // At zero momentum the frame's twist is `J* qdot` and the base's rate `J_w qdot`.
         let twist = j6 * sample.qdot;
         self.peak_rate = self.peak_rate.max((j_w * sample.qdot).norm());
         let relative_v = (twist.fixed_rows::<3>(0) - reference.linear_velocity).norm();
         let relative_w = (twist.fixed_rows::<3>(3) - reference.angular_velocity).norm();
+        let recorded = is_recorded(sample, self.every);
         let rows = match self.task.coordinates {
             TaskCoordinates::Pose => 6,
             TaskCoordinates::Position => 3,
@@ -566,7 +577,7 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
             self.relative.1 += relative_w * relative_w;
             self.relative.2 += 1;
         }
-        if is_recorded(sample, self.every) {
+        if recorded {
             let (r, r_d) = (log_so3(&pose.rotation), log_so3(&reference.pose.rotation));
             let values = [
                 &pose.translation,

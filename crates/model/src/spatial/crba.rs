@@ -4,6 +4,19 @@
 use super::data::{SpatialData, base_axis, base_components, joint_dof};
 use super::model::SpatialModel;
 
+/// The composite inertias alone, the first pass of [`crba`] (after
+/// [`kinematics`](super::kinematics)): each body's inertia plus its descendants', base frame, so
+/// that [`SpatialData::system_inertia`] is the whole system's (its mass and centre of mass) for
+/// a fraction of the whole algorithm's work.
+pub fn composite_inertias(model: &SpatialModel, data: &mut SpatialData) {
+    let nb = model.n_bodies;
+    data.composite[..nb].copy_from_slice(&data.inertia[..nb]);
+    for i in (1..nb).rev() {
+        let c = data.composite[i];
+        data.composite[model.bodies[i].parent] += c;
+    }
+}
+
 /// The composite-rigid-body algorithm: fills the composite inertias, the columns
 /// `F_i = I^c_i S_i`, the inertia matrix `H_u` and each velocity coordinate's body and axis
 /// (after [`kinematics`](super::kinematics)).
@@ -11,12 +24,8 @@ use super::model::SpatialModel;
 /// `H_u` has the base block `I^c_0`, base-to-joint columns `F_j`, and joint entries
 /// `H_kl = S_k · F_l` when body k is body l or one of its ancestors (zero across branches).
 pub fn crba(model: &SpatialModel, data: &mut SpatialData) {
+    composite_inertias(model, data);
     let nb = model.n_bodies;
-    data.composite[..nb].copy_from_slice(&data.inertia[..nb]);
-    for i in (1..nb).rev() {
-        let c = data.composite[i];
-        data.composite[model.bodies[i].parent] += c;
-    }
     let h = &mut data.mass;
     // Base block: I^c_0 in u coordinates (linear first).
     let total = &data.composite[0];

@@ -12,7 +12,7 @@ use super::algebra::{Force, Mat3, Motion, Vec3};
 use super::crba::crba;
 use super::data::{SpatialData, base_axis};
 use super::derivative::mass_matrix_derivative;
-use super::factorization::factorize;
+use super::factorization::{factorize, factorize_leading};
 use super::kinematics::kinematics;
 use super::model::{SpatialError, SpatialModel};
 use super::momentum::{zero_momentum_base_twist, zero_momentum_twist_direct};
@@ -135,7 +135,12 @@ impl<'a, const N: usize, W: BorrowMut<ReducedData>> FreeFloating<'a, N, W> {
         &mut self, q: &Vector<N>, rotation: &Mat3, frame: usize,
     ) -> Result<(SMatrix<f64, 6, N>, SMatrix<f64, 3, N>), ModelError> {
         let model = self.model;
-        let ws = self.factored(q)?;
+        // Only the base block `H_b` is inverted: its factor is the leading block of the whole
+        // inertia's, the same numbers for a fraction of the work.
+        let ws = self.workspace.borrow_mut();
+        kinematics(model, &mut ws.spatial, q.as_slice());
+        crba(model, &mut ws.spatial);
+        factorize_leading(&mut ws.spatial, 6)?;
         let data = &ws.spatial;
         let f = model.frames()[frame];
         let p = data.pose[f.body].act_point(&f.placement.translation);

@@ -5,8 +5,8 @@
 //! split: spatial algebra ([`algebra`]), the constant model ([`SpatialModel`], built by hand or by
 //! `spacearm-urdf` from a URDF file), the workspace ([`SpatialData`]) and one file per algorithm:
 //!
-//! - `kinematics.rs`: [`kinematics`]; `crba.rs`: [`crba`] (composite-rigid-body inertia matrix);
-//!   `rnea.rs`: [`rnea`] (Newton–Euler bias and inverse dynamics); `aba.rs`: [`aba`]
+//! - `kinematics.rs`: [`kinematics`]; `crba.rs`: [`crba`] (composite-rigid-body inertia matrix)
+//!   and its first pass [`composite_inertias`]; `rnea.rs`: [`rnea`] (Newton–Euler bias and inverse dynamics); `aba.rs`: [`aba`]
 //!   (articulated-body forward dynamics, O(n)); `factorization.rs`: [`factorize`] (`LLᵀ`);
 //!   `derivative.rs`: [`mass_matrix_derivative`];
 //! - `floating.rs`: the full floating system in the docs/SPEC.md's coordinates
@@ -85,7 +85,7 @@ pub const MAX_FRAMES: usize = 32;
 pub use aba::aba;
 pub use algebra::{Force, Mat3, Motion, Pose, SpatialInertia, Vec3};
 pub use attitude::{AttitudeControlled, attitude_forward_dynamics, chart_rate};
-pub use crba::crba;
+pub use crba::{composite_inertias, crba};
 pub use data::{DofMatrix, SpatialData};
 pub use derivative::mass_matrix_derivative;
 pub use factorization::factorize;
@@ -108,5 +108,5 @@ pub use reduction::ReducedData;
 pub use rnea::rnea;
 pub use task::{
     ClockedReference, DampedInverse, Damping, MinimumJerk, TargetMotion, TaskReference,
-    damped_inverse, minimum_jerk_profile, task_command, task_error,
+    damped_inverse, minimum_jerk_profile, smallest_singular_value_below, task_command, task_error,
 };

@@ -47,13 +47,15 @@ impl Damping {
 }
 
 /// A damped-least-squares inverse `J# = Jᵀ (J Jᵀ + λ² I)⁻¹` (n × m) with the smallest singular
-/// value of `J` and the damping it was built with.
+/// value of `J` where it set the damping, and the damping it was built with.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DampedInverse<const M: usize, const N: usize> {
     /// `J#` (n × m).
     pub inverse: SMatrix<f64, N, M>,
-    /// The smallest singular value of `J`, `sqrt(λ_min(J Jᵀ))`.
-    pub sigma_min: f64,
+    /// The smallest singular value of `J`, `sqrt(λ_min(J Jᵀ))`, when it is below the damping's
+    /// threshold; `None` when it is above ([`smallest_singular_value_below`]: no damping, and
+    /// no eigenvalues computed).
+    pub sigma_min: Option<f64>,
     /// The damping used, `λ²`.
     pub lambda_squared: f64,
 }
@@ -79,15 +81,38 @@ fn smallest_eigenvalue<const M: usize>(a: &SMatrix<f64, M, M>) -> Option<f64> {
     )
 }
 
+/// The smallest singular value of `j` (m × n, `m` from 1 to 6) if it is at most `bound`, else
+/// `None`: `J Jᵀ - bound² I` is then positive definite, which a Cholesky factorisation shows
+/// for a few hundred operations, where the eigenvalues cost tens of times more. Also `None`
+/// for `m` out of range. At `σ_min` within round-off of `bound` either answer may come, as
+/// either classification of the eigenvalue itself would. `bound = ∞` always gives the value.
+pub fn smallest_singular_value_below<const M: usize, const N: usize>(
+    j: &SMatrix<f64, M, N>, bound: f64,
+) -> Option<f64> {
+    let a = j * j.transpose();
+    let mut shifted = a;
+    for i in 0..M {
+        shifted[(i, i)] -= bound * bound;
+    }
+    if shifted.cholesky().is_some() {
+        return None;
+    }
+    Some(math::sqrt(smallest_eigenvalue(&a)?.max(0.0)))
+}
+
 /// The damped-least-squares inverse of the task Jacobian `j` (m × n, `m` from 1 to 6) with the
 /// damping `damping`; `None` when `m` is out of range or `J Jᵀ + λ² I` is not positive definite
-/// (a singular `J` with no damping).
+/// (a singular `J` with no damping). The eigenvalues are computed only where `σ_min` is below
+/// the damping's threshold ([`smallest_singular_value_below`]).
 pub fn damped_inverse<const M: usize, const N: usize>(
     j: &SMatrix<f64, M, N>, damping: &Damping,
 ) -> Option<DampedInverse<M, N>> {
+    if !(1..=6).contains(&M) {
+        return None;
+    }
+    let sigma_min = smallest_singular_value_below(j, damping.threshold);
+    let lambda_squared = sigma_min.map_or(0.0, |s| damping.lambda_squared(s));
     let mut a = j * j.transpose();
-    let sigma_min = math::sqrt(smallest_eigenvalue(&a)?.max(0.0));
-    let lambda_squared = damping.lambda_squared(sigma_min);
     for i in 0..M {
         a[(i, i)] += lambda_squared;
     }
@@ -367,15 +392,11 @@ mod tests {
             max: 0.1,
         };
         let dls = damped_inverse(&j, &damping).unwrap();
-        assert!(dls.sigma_min > damping.threshold);
+        assert_eq!(dls.sigma_min, None, "above the threshold");
         assert_eq!(dls.lambda_squared, 0.0);
         let svd = j.svd(false, false);
         let smallest = svd.singular_values.min();
-        assert!(
-            (dls.sigma_min - smallest).abs() < 1e-12,
-            "{} {smallest}",
-            dls.sigma_min
-        );
+        assert!(smallest > damping.threshold, "{smallest}");
         let pinv = j.pseudo_inverse(1e-12).unwrap();
         assert!((dls.inverse - pinv).norm() < 1e-12 * pinv.norm());
         assert!((j * dls.inverse - SMatrix::<f64, 6, 6>::identity()).norm() < 1e-12);
@@ -383,6 +404,31 @@ mod tests {
         let jp: SMatrix<f64, 3, 7> = j.fixed_rows::<3>(0).into_owned();
         let dls3 = damped_inverse(&jp, &damping).unwrap();
         assert!((dls3.inverse - jp.pseudo_inverse(1e-12).unwrap()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn the_smallest_singular_value_is_given_exactly_when_it_is_below_the_bound() {
+        for scale in [1.0, 1e-2] {
+            let j = jacobian(scale);
+            let smallest = j.svd(false, false).singular_values.min();
+            // Just above the value: given, and equal to the SVD's to round-off.
+            let below = smallest_singular_value_below(&j, smallest * (1.0 + 1e-6)).unwrap();
+            assert!(
+                (below - smallest).abs() < 1e-12,
+                "{scale}: {below} {smallest}"
+            );
+            // Just below it, and far below: certified above, no value.
+            assert_eq!(
+                smallest_singular_value_below(&j, smallest * (1.0 - 1e-6)),
+                None
+            );
+            assert_eq!(smallest_singular_value_below(&j, 0.0), None);
+            // The position rows alone: their own smallest singular value.
+            let jp: SMatrix<f64, 3, 7> = j.fixed_rows::<3>(0).into_owned();
+            let smallest_p = jp.svd(false, false).singular_values.min();
+            let value = smallest_singular_value_below(&jp, 2.0 * smallest_p).unwrap();
+            assert!((value - smallest_p).abs() < 1e-12, "{value} {smallest_p}");
+        }
     }
 
     #[test]
@@ -395,12 +441,15 @@ mod tests {
         for scale in [1e-2, 1e-4, 1e-6, 0.0] {
             let j = jacobian(scale);
             let dls = damped_inverse(&j, &damping).unwrap();
+            let sigma_min = dls.sigma_min.expect("below the threshold");
+            assert!(sigma_min < damping.threshold, "scale {scale}: {sigma_min}");
+            // The eigenvalue of J Jᵀ is the square, exact to round-off of the matrix's entries.
+            let svd_min = j.svd(false, false).singular_values.min();
             assert!(
-                dls.sigma_min < damping.threshold,
-                "scale {scale}: {}",
-                dls.sigma_min
+                (sigma_min * sigma_min - svd_min * svd_min).abs() < 1e-13,
+                "{sigma_min} {svd_min}"
             );
-            let expected = damping.lambda_squared(dls.sigma_min);
+            let expected = damping.lambda_squared(sigma_min);
             assert_eq!(dls.lambda_squared, expected);
             assert!(expected > 0.0 && expected <= damping.max * damping.max);
             // Each singular value σ of J becomes σ / (σ² + λ²) in J#: at most 1 / (2 λ) for the
