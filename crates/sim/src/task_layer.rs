@@ -10,7 +10,7 @@ use spacearm_model::spatial::chart::log_so3;
 use spacearm_model::spatial::{
     ClockedReference, Damping, FreeFloating, MinimumJerk, Pose, ReducedData, SpatialData,
     SpatialModel, Vec3, composite_inertias, damped_inverse, frame_pose_at, kinematics,
-    task_command, task_error,
+    smallest_singular_value_below, task_command, task_error,
 };
 use std::cell::Cell;
 use std::rc::Rc;
@@ -559,14 +559,23 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
         self.peak_rate = self.peak_rate.max((j_w * sample.qdot).norm());
         let relative_v = (twist.fixed_rows::<3>(0) - reference.linear_velocity).norm();
         let relative_w = (twist.fixed_rows::<3>(3) - reference.angular_velocity).norm();
+        // The smallest singular value: its value at the recorded samples; elsewhere only a new
+        // least one is computed (one Cholesky factorisation shows the others are above it).
         let recorded = is_recorded(sample, self.every);
-        let rows = match self.task.coordinates {
-            TaskCoordinates::Pose => 6,
-            TaskCoordinates::Position => 3,
+        let bound = if recorded {
+            f64::INFINITY
+        } else {
+            self.sigma_min
         };
-        let jj = j6.rows(0, rows) * j6.rows(0, rows).transpose();
-        let sigma = jj.symmetric_eigenvalues().min().max(0.0).sqrt();
-        self.sigma_min = self.sigma_min.min(sigma);
+        let sigma = match self.task.coordinates {
+            TaskCoordinates::Pose => smallest_singular_value_below(&j6, bound),
+            TaskCoordinates::Position => {
+                smallest_singular_value_below(&j6.fixed_rows::<3>(0).into_owned(), bound)
+            }
+        };
+        if let Some(sigma) = sigma {
+            self.sigma_min = self.sigma_min.min(sigma);
+        }
         let applied = !sample.is_final;
         self.position.push(sample.t, e_p.norm(), 0.0, 0.0, applied);
         self.orientation
@@ -578,6 +587,7 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
             self.relative.2 += 1;
         }
         if recorded {
+            let sigma = sigma.unwrap_or(f64::NAN);
             let (r, r_d) = (log_so3(&pose.rotation), log_so3(&reference.pose.rotation));
             let values = [
                 &pose.translation,
