@@ -193,7 +193,12 @@ fn cases() -> Vec<(&'static str, String, &'static [&'static str])> {
         (
             "negative eps",
             with("[controllers.reaching]\neps = -1.0\n"),
-            &["controllers[0].reaching.eps = -1: expected non-negative"],
+            &["controllers[0].reaching.eps = -1: expected positive"],
+        ),
+        (
+            "zero eps (docs/SPEC.md §3.2 requires eps > 0)",
+            with("[controllers.reaching]\neps = 0.0\n"),
+            &["controllers[0].reaching.eps = 0: expected positive"],
         ),
         (
             "unknown controller key",

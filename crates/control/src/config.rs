@@ -60,7 +60,8 @@ pub(crate) fn resolve_limit<const N: usize>(
     serde(default, deny_unknown_fields)
 )]
 pub struct ProportionalReaching {
-    /// Switching gain `eps` (rad/s²) on top of `rho`, non-negative; docs/SPEC.md 0.5, typical 0.1–5.
+    /// Switching gain `eps` (rad/s²) on top of `rho`, positive (docs/SPEC.md §3.2); 0.5 by
+    /// default, typical 0.1–5.
     pub eps: f64,
     /// Proportional gain `N` (1/s²), non-negative: one value or one per coordinate; paper 20,
     /// typical 5–50.

@@ -111,6 +111,13 @@ pub trait ReachingLaw<const N: usize>: AdaptivePart<N> {
     }
 }
 
+/// Checks a reaching law's switching gain: `eps > 0` (docs/SPEC.md §3.2, the paper's
+/// requirement: `eps` is the strict margin by which the switching gain `rho + eps` exceeds the
+/// uncertainty bound `rho`). The one place this rule is checked; errors name `reaching.eps`.
+fn check_eps(eps: f64) -> Result<(), ConfigError> {
+    Check("reaching").positive("eps", eps)
+}
+
 /// Constant-rate law `r = -(rho + eps) sw(s)` (Gao's constant rate; docs/SPEC.md's TSMC family with
 /// `eps` = docs/SPEC.md's `eta`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -120,7 +127,8 @@ pub trait ReachingLaw<const N: usize>: AdaptivePart<N> {
     serde(default, deny_unknown_fields)
 )]
 pub struct ConstantRate {
-    /// Switching gain `eps` (rad/s²) on top of `rho`, non-negative; docs/SPEC.md 0.5, typical 0.1–5.
+    /// Switching gain `eps` (rad/s²) on top of `rho`, positive (docs/SPEC.md §3.2); 0.5 by
+    /// default, typical 0.1–5.
     pub eps: f64,
     /// Switching function in place of `sign(s)`.
     pub boundary: BoundaryLayer,
@@ -139,7 +147,7 @@ impl Default for ConstantRate {
 impl ConstantRate {
     /// Checks the parameters (paths under `reaching`).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        Check("reaching").non_negative("eps", self.eps)?;
+        check_eps(self.eps)?;
         self.boundary.validate("reaching.boundary")
     }
 }
@@ -162,7 +170,8 @@ impl<const N: usize> ReachingLaw<N> for ConstantRate {
     serde(default, deny_unknown_fields)
 )]
 pub struct ConstantPlusProportional {
-    /// Switching gain `eps` (rad/s²) on top of `rho`, non-negative; docs/SPEC.md 0.5, typical 0.1–5.
+    /// Switching gain `eps` (rad/s²) on top of `rho`, positive (docs/SPEC.md §3.2); 0.5 by
+    /// default, typical 0.1–5.
     pub eps: f64,
     /// Switching function in place of `sign(s)`.
     pub boundary: BoundaryLayer,
@@ -181,7 +190,7 @@ impl Default for ConstantPlusProportional {
 impl ConstantPlusProportional {
     /// Checks the parameters (paths under `reaching`).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        Check("reaching").non_negative("eps", self.eps)?;
+        check_eps(self.eps)?;
         self.boundary.validate("reaching.boundary")
     }
 }
@@ -208,7 +217,8 @@ impl<const N: usize> ReachingLaw<N> for ConstantPlusProportional {
     serde(default, deny_unknown_fields)
 )]
 pub struct ExponentialRate {
-    /// Switching gain `eps` (rad/s²) at `s = 0`, on top of `rho`; non-negative, typical 0.1–5.
+    /// Switching gain `eps` (rad/s²) at `s = 0`, on top of `rho`; positive (docs/SPEC.md §3.2),
+    /// typical 0.1–5.
     pub eps: f64,
     /// `delta0` in `(0, 1]`: the ratio of the gain at `s = 0` to the gain far away; typical 0.1–0.5.
     pub delta0: f64,
@@ -237,7 +247,7 @@ impl ExponentialRate {
     /// Checks the parameters (paths under `reaching`).
     pub fn validate(&self) -> Result<(), ConfigError> {
         let c = Check("reaching");
-        c.non_negative("eps", self.eps)?;
+        check_eps(self.eps)?;
         c.open_closed("delta0", self.delta0, 0.0, 1.0)?;
         c.positive("alpha", self.alpha)?;
         c.positive("power", self.power)?;

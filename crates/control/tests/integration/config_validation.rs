@@ -66,7 +66,7 @@ fn the_proportional_reaching_law_is_checked() {
     };
     assert_eq!(
         bad_eps.validate(),
-        Err(number("reaching", "eps", -0.5, ConfigRule::NonNegative))
+        Err(number("reaching", "eps", -0.5, ConfigRule::Positive))
     );
     let bad_n = ProportionalReaching {
         n_gain: PerCoordinate::from_slice(&[20.0, 20.0, -1.0]).unwrap(),
@@ -81,13 +81,21 @@ fn the_proportional_reaching_law_is_checked() {
         e.to_string(),
         "`reaching.n_gain[2]` = -1: expected non-negative"
     );
-    // N = 0 and eps = 0 are allowed (non-negative, not positive).
+    // N = 0 is allowed (non-negative); eps = 0 is not (docs/SPEC.md §3.2 requires eps > 0).
     let zero = ProportionalReaching {
-        eps: 0.0,
+        eps: f64::MIN_POSITIVE,
         n_gain: PerCoordinate::splat(0.0),
         ..Default::default()
     };
     assert_eq!(zero.validate(), Ok(()));
+    let zero_eps = ProportionalReaching {
+        eps: 0.0,
+        ..Default::default()
+    };
+    assert_eq!(
+        zero_eps.validate().unwrap_err().to_string(),
+        "`reaching.eps` = 0: expected positive"
+    );
     // Through the controller tables that use it.
     let c = NftsmcConfig {
         reaching: bad_eps,
@@ -98,7 +106,7 @@ fn the_proportional_reaching_law_is_checked() {
             .validate()
             .unwrap_err()
             .to_string(),
-        "`reaching.eps` = -0.5: expected non-negative"
+        "`reaching.eps` = -0.5: expected positive"
     );
     let c = NftsmcDoConfig {
         reaching: bad_n,
@@ -208,7 +216,7 @@ fn config_error(config: ControllerConfig) -> String {
 }
 
 /// Catches `StateBound::validate -> Ok(())` and `RateLaw::validate -> Ok(())`: the bound's
-/// gains and a rate law's `eps` must be non-negative (their doc comments).
+/// gains must be non-negative and a rate law's `eps` positive (their doc comments).
 #[test]
 fn a_negative_bound_gain_or_eps_is_refused_with_its_path_and_value() {
     let config = NftsmcConfig {
@@ -233,7 +241,7 @@ fn a_negative_bound_gain_or_eps_is_refused_with_its_path_and_value() {
     };
     let e = config_error(ControllerConfig::NonsingularTsmc(config));
     assert!(
-        e.contains("`reaching.eps` = -0.5: expected non-negative"),
+        e.contains("`reaching.eps` = -0.5: expected positive"),
         "{e}"
     );
 }

@@ -4,7 +4,7 @@
 //! law through its file form with every field away from its default, the keys each law writes,
 //! and the keys each law refuses.
 //!
-//! The rules are the parameters' doc comments: `phi >= 0`; `eps >= 0`; the exponential rate's
+//! The rules are the parameters' doc comments: `phi >= 0`; `eps > 0`; the exponential rate's
 //! `delta0` in `(0, 1]`, `alpha > 0`, `power > 0`; the power rate's `k > 0`, `alpha` in `(0, 1)`;
 //! super-twisting's `k1 > 0`, `k2 > 0`; every value finite.
 
@@ -97,12 +97,13 @@ fn a_boundary_layer_needs_a_finite_non_negative_width() {
     );
 }
 
-/// The constant rate and the constant-plus-proportional law: `eps >= 0` (0 included) and their
-/// boundary layer, checked through each law and through [`RateLaw`].
+/// The constant rate and the constant-plus-proportional law: `eps > 0` (docs/SPEC.md §3.2; 0
+/// refused, the smallest positive number accepted) and their boundary layer, checked through
+/// each law and through [`RateLaw`].
 #[test]
-fn the_constant_laws_need_a_non_negative_eps_and_a_valid_layer() {
+fn the_constant_laws_need_a_positive_eps_and_a_valid_layer() {
     let layer = BoundaryLayer::tanh(0.02);
-    for eps in [0.0, f64::MIN_POSITIVE, 0.5, 1e300] {
+    for eps in [f64::MIN_POSITIVE, 0.5, 1e300] {
         assert_eq!(
             ConstantRate {
                 eps,
@@ -126,8 +127,10 @@ fn the_constant_laws_need_a_non_negative_eps_and_a_valid_layer() {
         assert_eq!(law.validate(), Ok(()));
     }
     for (eps, rule) in [
-        (-f64::MIN_POSITIVE, ConfigRule::NonNegative),
-        (-0.5, ConfigRule::NonNegative),
+        (0.0, ConfigRule::Positive),
+        (-0.0, ConfigRule::Positive),
+        (-f64::MIN_POSITIVE, ConfigRule::Positive),
+        (-0.5, ConfigRule::Positive),
         (f64::NAN, ConfigRule::Finite),
         (f64::INFINITY, ConfigRule::Finite),
     ] {
@@ -168,7 +171,7 @@ fn exponential() -> ExponentialRate {
     }
 }
 
-/// The exponential rate: `eps >= 0`, `delta0` in `(0, 1]` (1 included, 0 not), `alpha > 0`,
+/// The exponential rate: `eps > 0`, `delta0` in `(0, 1]` (1 included, 0 not), `alpha > 0`,
 /// `power > 0`, its layer; each checked alone (the others valid), directly and through
 /// [`RateLaw`].
 #[test]
@@ -177,7 +180,10 @@ fn the_exponential_rate_checks_each_of_its_parameters() {
     assert_eq!(e.validate(), Ok(()));
     assert_eq!(ExponentialRate::default().validate(), Ok(()));
     let accepted = [
-        ExponentialRate { eps: 0.0, ..e },
+        ExponentialRate {
+            eps: f64::MIN_POSITIVE,
+            ..e
+        },
         ExponentialRate { delta0: 1.0, ..e },
         ExponentialRate {
             delta0: f64::MIN_POSITIVE,
@@ -203,7 +209,11 @@ fn the_exponential_rate_checks_each_of_its_parameters() {
     let refused = [
         (
             ExponentialRate { eps: -1e-9, ..e },
-            err("reaching", "eps", -1e-9, ConfigRule::NonNegative),
+            err("reaching", "eps", -1e-9, ConfigRule::Positive),
+        ),
+        (
+            ExponentialRate { eps: 0.0, ..e },
+            err("reaching", "eps", 0.0, ConfigRule::Positive),
         ),
         (
             ExponentialRate { delta0: 0.0, ..e },
