@@ -12,10 +12,12 @@ use spacearm_sim::scenario::CheckedScenario;
 use spacearm_sim::PaperReading;
 
 use crate::CaseDef;
-use crate::compare::{self, Claim, Outcomes, Verdict};
+use crate::central;
+use crate::compare::{self, Claim, Outcomes};
+use crate::conditioning::{self, Conditioning};
 use crate::document::{FigureEntry, Report, Section, VerdictCounts};
 use crate::figures::figure_svg;
-use crate::metric::Metric;
+use crate::metric::{Metric, known};
 use crate::paper::{self, Column};
 use crate::readings;
 use crate::robustness;
@@ -53,6 +55,8 @@ pub struct Inputs<'a> {
     pub record_every: u64,
     /// Wall time of all simulations (s).
     pub wall_time: f64,
+    /// The ensemble of tiny changes to the cases ([`conditioning`]); empty if none ran.
+    pub ensemble: &'a [conditioning::Member],
 }
 
 impl Inputs<'_> {
@@ -99,7 +103,7 @@ pub fn convergence(outcomes: &Outcomes, preset: &str, label: &str) -> Vec<Option
             r.metrics
                 .coordinates
                 .iter()
-                .map(|c| c.convergence_time)
+                .map(|c| known(c.convergence_time))
                 .collect()
         })
         .unwrap_or_default()
@@ -202,100 +206,6 @@ fn record_interval_sentence(input: &Inputs) -> String {
         ms(input.record_every),
         ms(c.scenario.record_every())
     )
-}
-
-/// How far (s) our Case 2 time may be from the paper's and still confirm it.
-const CASE2_TOLERANCE: f64 = 0.5;
-
-/// The slowest coordinate's convergence time (s); `None` if any coordinate did not converge.
-fn slowest(mut times: impl Iterator<Item = Option<f64>>) -> Option<f64> {
-    times.try_fold(0.0f64, |a, b| b.map(|b| a.max(b)))
-}
-
-/// The verdict on Case 2's times: `runs` (label, our slowest time) against
-/// [`paper::CASE2_TIMES`] in order, each within [`CASE2_TOLERANCE`] s of the paper's.
-fn case2_verdict(runs: &[(String, Option<f64>)]) -> (Verdict, String) {
-    if runs.iter().any(|r| r.1.is_none()) {
-        return (
-            Verdict::NotComparable,
-            "a run did not converge within δ".to_string(),
-        );
-    }
-    let off: Vec<&str> = paper::CASE2_TIMES
-        .iter()
-        .zip(runs)
-        .filter(|(p, (_, o))| (o.unwrap_or(f64::INFINITY) - p.time).abs() > CASE2_TOLERANCE)
-        .map(|(_, (label, _))| label.as_str())
-        .collect();
-    if off.is_empty() {
-        (
-            Verdict::Confirmed,
-            format!("every run within {CASE2_TOLERANCE} s of the paper's time"),
-        )
-    } else {
-        (
-            Verdict::Contradicted,
-            format!(
-                "more than {CASE2_TOLERANCE} s from the paper's time for {}",
-                off.join(", ")
-            ),
-        )
-    }
-}
-
-/// Case 2's text claim ([`paper::CASE2_TIMES`]): each run, found by its initial state, against
-/// the paper's time (slowest joint), for the runs under `reading`.
-pub fn case2_claim(
-    outcomes: &Outcomes, scenario: Option<&CheckedScenario>, reading: PaperReading,
-) -> Claim {
-    let column = paper::CASE2_COLUMN;
-    let label_for = |q0: f64| -> Option<&str> {
-        scenario?
-            .controllers()
-            .iter()
-            .find(|c| !c.q0.is_empty() && c.q0.iter().all(|&q| q == q0))
-            .map(|c| c.label.as_str())
-    };
-    let runs: Vec<(String, Option<f64>)> = paper::CASE2_TIMES
-        .iter()
-        .map(|p| {
-            let label = label_for(p.q0);
-            let tc = label.and_then(|label| {
-                slowest(
-                    outcomes
-                        .get(column.preset)?
-                        .run(label)?
-                        .metrics
-                        .coordinates
-                        .iter()
-                        .map(|c| c.convergence_time),
-                )
-            });
-            (label.map_or(format!("q0={}", p.q0), str::to_string), tc)
-        })
-        .collect();
-    let text = runs
-        .iter()
-        .map(|(_, x)| x.map_or("—".into(), |x| format!("{x:.2} s")))
-        .collect::<Vec<_>>()
-        .join(" / ");
-    let (verdict, reason) = case2_verdict(&runs);
-    let q0: Vec<f64> = paper::CASE2_TIMES.iter().map(|p| p.q0).collect();
-    let times: Vec<f64> = paper::CASE2_TIMES.iter().map(|p| p.time).collect();
-    Claim {
-        source: paper::CASE2_SOURCE.into(),
-        statement: format!(
-            "{} converges from q(0) = {} rad in about {} s (slowest joint)",
-            column.paper,
-            slashed(&q0),
-            slashed(&times)
-        ),
-        paper: format!("{} s", slashed(&times)),
-        ours: text,
-        verdict,
-        reason,
-        reading,
-    }
 }
 
 /// What the sensitivity grid says, in words.
@@ -407,6 +317,48 @@ fn figures(input: &Inputs, outcomes: &Outcomes, sections: &mut Vec<Section>) -> 
     Ok(())
 }
 
+/// The central claim over the sensitivity grid and the robustness draws ([`central`]): a
+/// sentence (also a finding) and its figure; nothing if both were skipped.
+fn central_sections(
+    input: &Inputs, findings: &mut Vec<String>, sections: &mut Vec<Section>,
+) -> Result<()> {
+    let s = input
+        .sensitivity
+        .map(central::sensitivity_points)
+        .unwrap_or_default();
+    let r = input
+        .robustness
+        .map(central::robustness_points)
+        .unwrap_or_default();
+    if s.is_empty() && r.is_empty() {
+        return Ok(());
+    }
+    let text = central::sentence(&s, &r);
+    sections.push(Section::Heading {
+        id: "central",
+        title: "The central claim beyond its setting".into(),
+        text: vec![text.clone()],
+    });
+    findings.push(text);
+    // No figure when no setting has an improvement to draw (nothing converged).
+    if !s.iter().chain(&r).any(|p| known(p.improvement).is_some()) {
+        return Ok(());
+    }
+    sections.push(Section::Figure(FigureEntry {
+        id: "central-claim".into(),
+        title: "Where NFTSMC-WNN converges faster than NFTSMC.".into(),
+        caption: format!(
+            "NFTSMC-WNN's convergence-time improvement over NFTSMC (mean of the per-joint percentages) at every setting of the sensitivity grid (left) and in every draw of the robustness study (right); dashed: ±{} %, the tie. A gap: a coordinate of either did not converge.",
+            compare::TIE_PERCENT
+        ),
+        command: "Tables: `sensitivity/<factor>/runs.csv`, `robustness/runs.csv`.".into(),
+        file: "figures/central-claim.svg".into(),
+        svg: central::chart(&s, &r)?,
+        small: false,
+    }));
+    Ok(())
+}
+
 fn robustness_sections(input: &Inputs, findings: &mut Vec<String>, sections: &mut Vec<Section>) {
     let Some(study) = input.robustness else {
         sections.push(Section::Heading {
@@ -500,13 +452,15 @@ fn sensitivity_sections(input: &Inputs, sections: &mut Vec<Section>) -> Result<(
     Ok(())
 }
 
-/// Builds the whole report from what ran. Fails only if a figure cannot be drawn.
-pub fn build(input: &Inputs) -> Result<Report> {
+/// Every claim judged on `input`'s runs, in the report's order; the rebuilt tables (with the
+/// spreads of `spreads`, if any) and the readings' section go to `sections`.
+fn judged(
+    input: &Inputs, spreads: Option<&Conditioning>, sections: &mut Vec<Section>,
+) -> Vec<Claim> {
     let outcomes = input.outcomes();
     let mut claims = Vec::new();
-    let mut sections = vec![tables_heading()];
     for t in &paper::TABLES {
-        let r = compare::compare_table(t, &outcomes);
+        let r = compare::compare_table(t, &outcomes, spreads.map(|c| (c, PaperReading::default())));
         claims.extend(r.claims);
         if t.number == readings::TABLE {
             claims.push(readings::pattern_claim(
@@ -519,12 +473,51 @@ pub fn build(input: &Inputs) -> Result<Report> {
         sections.push(Section::Table(r.improvements));
     }
     let case2 = input.case(paper::CASE2_COLUMN.preset, PaperReading::default());
-    claims.push(case2_claim(
+    claims.push(crate::case2::case2_claim(
         &outcomes,
         case2.map(|c| &c.scenario),
         PaperReading::default(),
     ));
-    readings::sections(input, &mut claims, &mut sections);
+    readings::sections(input, spreads, &mut claims, sections);
+    claims
+}
+
+/// The claims judged on one member's runs: each ensembled case's outcome replaced by the
+/// member's (its scenario stays the nominal one, which names the runs the same way).
+fn member_claims(input: &Inputs, member: &conditioning::Member) -> Vec<Claim> {
+    let cases: Vec<Case> = input
+        .cases
+        .iter()
+        .filter_map(|c| {
+            member.outcomes.get(c.def.name).map(|o| Case {
+                def: c.def,
+                scenario: c.scenario.clone(),
+                outcome: o.clone(),
+                wall_time: 0.0,
+            })
+        })
+        .collect();
+    let inputs = Inputs {
+        cases: &cases,
+        ensemble: &[],
+        ..*input
+    };
+    judged(&inputs, None, &mut Vec::new())
+}
+
+/// Builds the whole report from what ran. Fails only if a figure cannot be drawn.
+pub fn build(input: &Inputs) -> Result<Report> {
+    let outcomes = input.outcomes();
+    let cond = Conditioning::of(&outcomes, input.ensemble);
+    let spreads = (!cond.is_empty()).then_some(&cond);
+    let mut sections = vec![tables_heading()];
+    let mut claims = judged(input, spreads, &mut sections);
+    let members: Vec<Vec<Claim>> = input
+        .ensemble
+        .iter()
+        .map(|m| member_claims(input, m))
+        .collect();
+    conditioning::judge(&mut claims, &members, &cond);
     let stopped: Vec<String> = input
         .cases
         .iter()
@@ -537,6 +530,7 @@ pub fn build(input: &Inputs) -> Result<Report> {
         })
         .collect();
     let mut findings = findings(&outcomes, &claims);
+    findings.extend(conditioning::finding(&cond));
     if let Some(results) = input.sensitivity {
         findings.extend(sensitivity_findings(results));
     }
@@ -546,9 +540,29 @@ pub fn build(input: &Inputs) -> Result<Report> {
             stopped.join(", ")
         ));
     }
+    if spreads.is_some() {
+        sections.push(Section::Heading {
+            id: "conditioning",
+            title: "Conditioning: how far round-off moves our numbers".into(),
+            text: vec![format!(
+                "The controllers of Tables 3, 7 and 8, whose claims rest on steady-state and effort metrics, ran again {} times each, each run with one tiny change ({}; {} runs in all, beside the cases). Convergence times alone are not ensembled: over an ensemble of every case they spread by at most 4e-9 of their value (docs/SPEC.md §5). Each rebuilt table shows beside every value of ours its spread, max − min over the nominal run and the ensemble. A metric whose spread exceeds {:e} of its value is ill-conditioned, and a claim that rests on one, or whose verdict changes inside the ensemble, is fragile (ill-conditioned), with the spread in its reason (docs/SPEC.md §5). A chattering controller whose switching amplifies round-off shows it here: its steady-state numbers are not reproducible across builds or targets beyond their spread.",
+                2 * conditioning::ENSEMBLE,
+                conditioning::ensemble_words(),
+                input
+                    .ensemble
+                    .iter()
+                    .flat_map(|m| m.outcomes.values())
+                    .map(|o| o.runs.len())
+                    .sum::<usize>(),
+                conditioning::FRACTION
+            )],
+        });
+        sections.push(Section::Table(conditioning::table(&cond)));
+    }
     figures(input, &outcomes, &mut sections)?;
     sensitivity_sections(input, &mut sections)?;
     robustness_sections(input, &mut findings, &mut sections);
+    central_sections(input, &mut findings, &mut sections)?;
     sections.push(Section::Heading {
         id: "differences",
         title: "Where this differs from the paper".into(),
@@ -608,63 +622,6 @@ pub fn build(input: &Inputs) -> Result<Report> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Case 2 against the paper's 2.0 / 1.8 / 1.83 s: within 0.5 s confirms. 2.5 − 2.0 and
-    /// 2.0 − 1.5 are exactly 0.5 in binary, so both edges of the first run's band are tested
-    /// exactly (inside: the tolerance is "not more than").
-    #[test]
-    fn case2_times_within_half_a_second_confirm() {
-        let runs = |t: [Option<f64>; 3]| -> Vec<(String, Option<f64>)> {
-            ["a", "b", "c"]
-                .iter()
-                .zip(t)
-                .map(|(l, t)| (l.to_string(), t))
-                .collect()
-        };
-        let within = "every run within 0.5 s of the paper's time";
-        for first in [2.0, 2.5, 1.5] {
-            assert_eq!(
-                case2_verdict(&runs([Some(first), Some(1.8), Some(2.2)])),
-                (Verdict::Confirmed, within.to_string()),
-                "{first}"
-            );
-        }
-        assert_eq!(
-            case2_verdict(&runs([Some(2.5001), Some(1.8), Some(1.83)])),
-            (
-                Verdict::Contradicted,
-                "more than 0.5 s from the paper's time for a".to_string()
-            )
-        );
-        assert_eq!(
-            case2_verdict(&runs([Some(1.4999), Some(2.4), Some(1.0)])).1,
-            "more than 0.5 s from the paper's time for a, b, c"
-        );
-        assert_eq!(
-            case2_verdict(&runs([Some(2.0), None, Some(1.83)])),
-            (
-                Verdict::NotComparable,
-                "a run did not converge within δ".to_string()
-            )
-        );
-        // `|NaN − t| > 0.5` is false, so a NaN time would count as within the band. None can
-        // arrive: a convergence time is a sample time, and `slowest` drops NaN (`f64::max`).
-        // Pinned so that changing it is a choice.
-        assert_eq!(
-            case2_verdict(&runs([Some(2.0), Some(f64::NAN), Some(1.83)])).0,
-            Verdict::Confirmed
-        );
-    }
-
-    #[test]
-    fn the_slowest_coordinate_sets_the_time() {
-        let s = |v: &[Option<f64>]| slowest(v.iter().copied());
-        assert_eq!(s(&[Some(1.0), Some(3.0), Some(2.0)]), Some(3.0));
-        assert_eq!(s(&[Some(3.0), Some(1.0)]), Some(3.0));
-        assert_eq!(s(&[Some(1.0), None, Some(2.0)]), None);
-        assert_eq!(s(&[]), Some(0.0));
-        assert_eq!(s(&[Some(f64::NAN), Some(1.0)]), Some(1.0));
-    }
 
     /// "Faster on every coordinate" is strict and needs both times.
     #[test]

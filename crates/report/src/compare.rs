@@ -5,7 +5,8 @@ use std::collections::BTreeMap;
 use spacearm_sim::PaperReading;
 use spacearm_sim::run::ScenarioOutcome;
 
-use crate::metric::{Metric, MetricText, improvements, overall, percent};
+use crate::conditioning::{Conditioning, Spread, spread_cell};
+use crate::metric::{Metric, MetricText, improvements, known, overall, percent};
 use crate::paper::{Overall, PaperTable, Printed};
 
 /// A rendered table: a title, a note, a header and rows of text cells.
@@ -33,6 +34,9 @@ pub enum Verdict {
     /// A "mean error" claim that the signed mean and the mean of `|e|` judge differently: the
     /// signed mean of a chattering steady state changes sign with round-off (docs/SPEC.md §5).
     Fragile,
+    /// A claim that rests on an ill-conditioned metric, or whose verdict changes inside the
+    /// ensemble of tiny changes to its runs (docs/SPEC.md §5, [`crate::conditioning`]).
+    IllConditioned,
     /// Our runs cannot say (a metric is missing, or the comparison does not apply).
     NotComparable,
 }
@@ -44,6 +48,7 @@ impl Verdict {
             Verdict::Confirmed => "confirmed",
             Verdict::Contradicted => "contradicted",
             Verdict::Fragile => "fragile",
+            Verdict::IllConditioned => "fragile (ill-conditioned)",
             Verdict::NotComparable => "not comparable",
         }
     }
@@ -66,6 +71,86 @@ pub struct Claim {
     pub reason: String,
     /// The reading of the paper's reference the runs behind it used (docs/SPEC.md §2.3).
     pub reading: PaperReading,
+    /// The metrics it reads: preset, controller label and metric (every coordinate).
+    pub rests_on: Vec<Rest>,
+    /// How far the verdict is from the nearest edge of the band it was judged against.
+    pub margin: Option<Margin>,
+}
+
+/// A metric a claim reads: the preset, the controller's label and the metric.
+pub type Rest = (&'static str, String, Metric);
+
+/// Within this fraction of an edge of its band, a verdict is near the edge.
+pub const NEAR_EDGE: f64 = 0.1;
+
+/// Where a verdict sits in the band it was judged against: the quantity compared and the
+/// band's nearest edge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Margin {
+    /// The quantity compared with the band (a ratio to the paper's figure, a percentage, a
+    /// difference in s).
+    pub value: f64,
+    /// The band's edge nearest to it (relative to the edge).
+    pub edge: f64,
+    /// What the quantity is, in words: `ratio`, `ours (%)`, `|ours − paper| (s)`.
+    pub what: &'static str,
+}
+
+impl Margin {
+    /// `|value − edge|`.
+    pub fn distance(&self) -> f64 {
+        (self.value - self.edge).abs()
+    }
+
+    /// The distance as a fraction of the edge's magnitude.
+    pub fn relative(&self) -> f64 {
+        self.distance() / self.edge.abs()
+    }
+
+    /// Within [`NEAR_EDGE`] of the edge (10 % of its magnitude), on either side.
+    pub fn near(&self) -> bool {
+        self.relative() <= NEAR_EDGE
+    }
+
+    /// The nearer of two margins, relative to their edges (`a` on a tie).
+    pub fn nearer(a: Option<Margin>, b: Option<Margin>) -> Option<Margin> {
+        match (a, b) {
+            (Some(x), Some(y)) if y.relative() < x.relative() => Some(y),
+            (Some(x), _) => Some(x),
+            (None, y) => y,
+        }
+    }
+
+    /// `ratio 0.49: 0.01 from the edge 0.5 (near the edge)`.
+    pub fn words(&self) -> String {
+        let g = |x: f64| {
+            let r = format!("{x:.3}");
+            let r = r.trim_end_matches('0').trim_end_matches('.');
+            if r == "-0" {
+                "0".to_string()
+            } else {
+                r.to_string()
+            }
+        };
+        format!(
+            "{} {}: {} from the edge {}{}",
+            self.what,
+            g(self.value),
+            g(self.distance()),
+            g(self.edge),
+            if self.near() { " (near the edge)" } else { "" }
+        )
+    }
+}
+
+/// The margin of `value` in a band with `edges`: the nearest edge, relative to its magnitude
+/// (`None` if `value` is not finite).
+pub fn margin_in(value: f64, edges: &[f64], what: &'static str) -> Option<Margin> {
+    edges
+        .iter()
+        .map(|&edge| Margin { value, edge, what })
+        .filter(|m| m.relative().is_finite())
+        .min_by(|a, b| a.relative().total_cmp(&b.relative()))
 }
 
 /// The verdict on a "mean error" claim from its verdicts on the signed mean and on the mean of
@@ -101,6 +186,8 @@ pub fn mean_error_claim(signed: Claim, abs: Claim) -> Claim {
             abs.reason
         ),
         verdict,
+        margin: Margin::nearer(signed.margin, abs.margin),
+        rests_on: signed.rests_on.into_iter().chain(abs.rests_on).collect(),
         ..signed
     }
 }
@@ -127,7 +214,7 @@ fn ours(outcomes: &Outcomes, preset: &str, label: &str, metric: Metric) -> Vec<O
         return vec![None; 3];
     };
     (0..3)
-        .map(|i| run.metrics.coordinates.get(i).and_then(|c| metric.get(c)))
+        .map(|i| known(run.metrics.coordinates.get(i).and_then(|c| metric.get(c))))
         .collect()
 }
 
@@ -138,7 +225,7 @@ fn some3(v: &[f64; 3]) -> Vec<Option<f64>> {
 /// A percentage claim is confirmed when ours has the paper's sign and is within a factor of two
 /// of its magnitude; contradicted otherwise; not comparable when ours is missing.
 pub fn percent_verdict(paper: f64, ours: Option<f64>) -> (Verdict, String) {
-    let Some(o) = ours else {
+    let Some(o) = known(ours) else {
         return (
             Verdict::NotComparable,
             "our metric is missing (a run did not converge within δ or has no window)".into(),
@@ -178,6 +265,27 @@ pub fn percent_verdict(paper: f64, ours: Option<f64>) -> (Verdict, String) {
     }
 }
 
+/// The margin of [`percent_verdict`]'s verdict: the ratio to the paper's figure against the
+/// factor-of-two band's edges (½ and 2), or our magnitude against the tie's edge
+/// ([`TIE_PERCENT`]) where the paper's figure is not itself a tie, whichever is nearer.
+pub fn percent_margin(paper: f64, ours: Option<f64>) -> Option<Margin> {
+    let o = known(ours)?;
+    let tie =
+        (paper.abs() >= TIE_PERCENT).then(|| margin_in(o.abs(), &[TIE_PERCENT], "|ours| (%)"));
+    if o.abs() < TIE_PERCENT && tie.is_some() {
+        return tie.flatten();
+    }
+    Margin::nearer(margin_in(o / paper, &[0.5, 2.0], "ratio"), tie.flatten())
+}
+
+/// The metric `metric` of the table's first column and of `p`'s baseline.
+fn rests(table: &PaperTable, p: &Printed, metric: Metric) -> Vec<Rest> {
+    [&table.columns[0], &table.columns[p.baseline]]
+        .iter()
+        .map(|c| (c.preset, c.label.to_string(), metric))
+        .collect()
+}
+
 /// Improvements within this many percent count as "no difference" in an ordering claim.
 pub const TIE_PERCENT: f64 = 0.5;
 
@@ -208,18 +316,15 @@ fn ordering_claim(
     let words: Vec<String> = ours_pc
         .iter()
         .enumerate()
-        .map(|(i, v)| match v {
+        .map(|(i, v)| match known(*v) {
             None => format!("q{i} —"),
             Some(v) if v.abs() < TIE_PERCENT => {
-                format!(
-                    "q{i} {:+.2} % (tie)",
-                    if v.abs() < 0.005 { 0.0 } else { *v }
-                )
+                format!("q{i} {:+.2} % (tie)", if v.abs() < 0.005 { 0.0 } else { v })
             }
             Some(v) => format!("q{i} {v:+.2} %"),
         })
         .collect();
-    let (verdict, reason) = if ours_pc.iter().any(Option::is_none) {
+    let (verdict, reason) = if ours_pc.iter().any(|v| known(*v).is_none()) {
         (
             Verdict::NotComparable,
             "a convergence time or metric is missing in our runs".to_string(),
@@ -250,6 +355,11 @@ fn ordering_claim(
             )
         }
     };
+    let margin = ours_pc
+        .iter()
+        .filter_map(|v| known(*v))
+        .map(|v| margin_in(v.abs(), &[TIE_PERCENT], "|ours| nearest the tie (%)"))
+        .fold(None, Margin::nearer);
     Claim {
         source: format!("Table {}", table.number),
         statement,
@@ -263,6 +373,8 @@ fn ordering_claim(
         verdict,
         reason,
         reading: PaperReading::default(),
+        rests_on: rests(table, p, p.metric),
+        margin,
     }
 }
 
@@ -299,6 +411,8 @@ fn overall_claim(
         verdict,
         reason,
         reading: PaperReading::default(),
+        rests_on: rests(table, p, p.metric),
+        margin: percent_margin(printed, ours_overall),
     }
 }
 
@@ -324,8 +438,12 @@ fn improvement_row(
 
 /// Rebuilds one paper table with ours beside it, and the claims it carries. A table that shows
 /// the signed mean error also shows our mean of `|e|`, and its mean-error claims are judged on
-/// both ([`mean_error_claim`]).
-pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
+/// both ([`mean_error_claim`]). With `spreads` (the ensemble's, and the reading the outcomes
+/// ran under), every one of our values gets its spread beside it and each row names its
+/// ill-conditioned metrics ([`crate::conditioning`]).
+pub fn compare_table(
+    table: &PaperTable, outcomes: &Outcomes, spreads: Option<(&Conditioning, PaperReading)>,
+) -> Rebuilt {
     let mut header = vec!["Joint".to_string(), "Controller".to_string()];
     for m in table.metrics {
         header.push(format!("{} paper", m.heading()));
@@ -333,6 +451,15 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
         if let Some(c) = companion(*m) {
             header.push(format!("{} ours", c.heading()));
         }
+        if spreads.is_some() {
+            header.push(format!("{} spread", m.heading()));
+            if let Some(c) = companion(*m) {
+                header.push(format!("{} spread", c.heading()));
+            }
+        }
+    }
+    if spreads.is_some() {
+        header.push(ILL_HEADING.into());
     }
     let values_of = |m: Metric| -> Vec<Vec<Option<f64>>> {
         table
@@ -349,12 +476,29 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
     for i in 0..3 {
         for (c, col) in table.columns.iter().enumerate() {
             let mut row = vec![format!("q{i}"), col.paper.to_string()];
+            let mut ill = Vec::new();
             for (k, &m) in table.metrics.iter().enumerate() {
                 row.push(m.format(Some(table.values[k][c][i])));
                 row.push(m.format(our_values[k][c][i]));
                 if let Some(a) = companion(m) {
                     row.push(a.format(abs_values[c][i]));
                 }
+                if let Some((cond, reading)) = spreads {
+                    for metric in std::iter::once(m).chain(companion(m)) {
+                        let s = cond.of_column(col.preset, reading, col.label, i, metric);
+                        row.push(spread_cell(s));
+                        if s.is_some_and(Spread::ill_conditioned) {
+                            ill.push(metric.short());
+                        }
+                    }
+                }
+            }
+            if spreads.is_some() {
+                row.push(if ill.is_empty() {
+                    "—".into()
+                } else {
+                    ill.join(", ")
+                });
             }
             rows.push(row);
         }
@@ -434,13 +578,18 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
             ));
             ordering = ordering.map(|signed| {
                 let pc = p.per_coordinate.unwrap_or_default();
-                mean_error_claim(signed, ordering_claim(table, p, pc, &abs_pc))
+                let abs = Claim {
+                    rests_on: rests(table, p, a),
+                    ..ordering_claim(table, p, pc, &abs_pc)
+                };
+                mean_error_claim(signed, abs)
             });
             total = total.map(|signed| {
-                mean_error_claim(
-                    signed,
-                    overall_claim(table, p, how, recomputed, abs_overall),
-                )
+                let abs = Claim {
+                    rests_on: rests(table, p, a),
+                    ..overall_claim(table, p, how, recomputed, abs_overall)
+                };
+                mean_error_claim(signed, abs)
             });
         }
         claims.extend(ordering);
@@ -458,11 +607,16 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
     } else {
         ""
     };
+    let spread_note = if spreads.is_some() {
+        crate::conditioning::spread_note()
+    } else {
+        String::new()
+    };
     let values = TextTable {
         id: format!("table{}", table.number),
         title: format!("Table {}. {}", table.number, table.title),
         note: format!(
-            "Ours from {} (see “Cases” below). Improvement = (B − A)/B · 100 %, A = {}.{convention}{abs_note}",
+            "Ours from {} (see “Cases” below). Improvement = (B − A)/B · 100 %, A = {}.{convention}{abs_note}{spread_note}",
             table
                 .columns
                 .iter()
@@ -494,6 +648,10 @@ pub fn compare_table(table: &PaperTable, outcomes: &Outcomes) -> Rebuilt {
         claims,
     }
 }
+
+/// The heading of a rebuilt table's last column: the row's metrics whose spread over the
+/// ensemble exceeds [`crate::conditioning::FRACTION`] of their value.
+pub const ILL_HEADING: &str = "Ill-conditioned";
 
 /// One paper table rebuilt: values side by side, improvements, claims.
 #[derive(Clone, Debug)]

@@ -35,7 +35,10 @@
 //! number and the list of its figures live in [`paper`].
 
 pub mod build;
+pub mod case2;
+pub mod central;
 pub mod compare;
+pub mod conditioning;
 pub mod document;
 pub mod figures;
 pub mod metric;
@@ -141,8 +144,9 @@ pub fn run_command(name: &str, duration: Option<f64>) -> String {
     cmd
 }
 
-/// Checks the options and loads every case's scenario with the `--duration` overrides.
-fn scenarios(opts: &Options) -> Result<Vec<(CaseDef, CheckedScenario)>> {
+/// Checks the options and loads every case's scenario with the `--duration` overrides (with
+/// the tree it was checked from).
+fn scenarios(opts: &Options) -> Result<Vec<(CaseDef, toml::Table, CheckedScenario)>> {
     if let Some(t) = opts.duration {
         if !(t.is_finite() && t > 0.0) {
             return Err(InputError::new(format!(
@@ -159,7 +163,7 @@ fn scenarios(opts: &Options) -> Result<Vec<(CaseDef, CheckedScenario)>> {
         apply_all(&mut tree, &def.overrides())
             .and_then(|()| apply_all(&mut tree, &overrides))
             .map_err(|e| InputError::new(format!("{}: {e:#}", def.name)))?;
-        let scenario = check_tree(tree, def.name)?;
+        let scenario = check_tree(tree.clone(), def.name)?;
         let own = scenario.record_every();
         if every == 0 || every % own != 0 {
             return Err(InputError::new(format!(
@@ -169,19 +173,37 @@ fn scenarios(opts: &Options) -> Result<Vec<(CaseDef, CheckedScenario)>> {
             ))
             .into());
         }
-        scenarios.push((def, scenario));
+        scenarios.push((def, tree, scenario));
     }
     Ok(scenarios)
 }
 
-/// Runs the cases in parallel on `jobs` threads, logging each as it finishes.
-fn run_cases(scenarios: Vec<(CaseDef, CheckedScenario)>, opts: &Options) -> Result<Vec<Case>> {
+/// Runs the cases and their ensemble ([`conditioning`]) in parallel on `jobs` threads, logging
+/// each case as it finishes and the ensemble when it has.
+fn run_cases(
+    scenarios: Vec<(CaseDef, toml::Table, CheckedScenario)>, opts: &Options,
+) -> Result<(Vec<Case>, Vec<conditioning::Member>)> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.unwrap_or(0))
         .build()
         .context("starting the worker threads")?;
+    let plan = conditioning::Plan::of(&scenarios)?;
+    let scenarios: Vec<(CaseDef, CheckedScenario)> =
+        scenarios.into_iter().map(|(d, _, s)| (d, s)).collect();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    Ok(pool.install(|| {
+    let ensemble = || {
+        let t0 = Instant::now();
+        let members = plan.run();
+        if !opts.quiet {
+            eprintln!(
+                "  ensemble: {} runs in {:.2} s",
+                plan.runs(),
+                t0.elapsed().as_secs_f64()
+            );
+        }
+        members
+    };
+    let cases = || {
         scenarios
             .into_par_iter()
             .map(|(def, scenario)| {
@@ -205,7 +227,8 @@ fn run_cases(scenarios: Vec<(CaseDef, CheckedScenario)>, opts: &Options) -> Resu
                 }
             })
             .collect()
-    }))
+    };
+    Ok(pool.install(|| rayon::join(cases, ensemble)))
 }
 
 /// Runs the sensitivity grid over the Case 3 preset (with the `--duration` overrides).
@@ -261,7 +284,7 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
         )?;
     }
     let start = Instant::now();
-    let cases = run_cases(scenarios, opts)?;
+    let (cases, ensemble) = run_cases(scenarios, opts)?;
     let sensitivity = if opts.no_sensitivity {
         None
     } else {
@@ -279,6 +302,7 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
         duration: opts.duration,
         record_every: opts.record_every.unwrap_or(RECORD_EVERY),
         wall_time: start.elapsed().as_secs_f64(),
+        ensemble: &ensemble,
     };
     let report = build(&input)?;
     write(&report, &input, out_dir)?;

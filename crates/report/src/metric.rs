@@ -69,6 +69,13 @@ pub fn overall(metric: Metric, how: Overall, a: &[Option<f64>], b: &[Option<f64>
     metric.overall_improvement(how, a, b)
 }
 
+/// A value a verdict may use: `None` for a missing value and for NaN. A NaN convergence time is
+/// "did not converge" (docs/SPEC.md §5), never a number that sorts, compares or counts as within
+/// a band; every verdict reads its inputs through this.
+pub fn known(v: Option<f64>) -> Option<f64> {
+    v.filter(|x| !x.is_nan())
+}
+
 /// Formats a percentage.
 pub fn percent(v: Option<f64>) -> String {
     // Print a rounded −0.00 as 0.00.

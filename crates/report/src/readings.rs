@@ -6,10 +6,12 @@
 use spacearm_sim::PaperReading;
 use spacearm_sim::scenario::CheckedScenario;
 
-use crate::build::{Inputs, case2_claim, convergence, seconds, slashed};
-use crate::compare::{self, Claim, Outcomes, TIE_PERCENT, TextTable, Verdict};
+use crate::build::{Inputs, convergence, seconds, slashed};
+use crate::case2::case2_claim;
+use crate::compare::{self, Claim, Margin, Outcomes, TIE_PERCENT, TextTable, Verdict, margin_in};
+use crate::conditioning::Conditioning;
 use crate::document::Section;
-use crate::metric::Metric;
+use crate::metric::{Metric, known};
 use crate::paper::{self, PaperTable};
 
 /// The paper table shown under both readings.
@@ -61,7 +63,7 @@ fn ratios(v: &[f64]) -> String {
 pub fn pattern_verdict(paper: &[f64], ours: &[Option<f64>]) -> (Verdict, String) {
     let Some(o) = ours
         .iter()
-        .copied()
+        .map(|&v| known(v))
         .collect::<Option<Vec<f64>>>()
         .filter(|o| o.len() == paper.len())
     else {
@@ -118,7 +120,8 @@ pub fn pattern_claim_of(
     label: &str, paper: &[f64], ours: &[Option<f64>], reading: PaperReading,
 ) -> Claim {
     let (verdict, reason) = pattern_verdict(paper, ours);
-    let known: Option<Vec<f64>> = ours.iter().copied().collect();
+    let margin = pattern_margin(ours);
+    let times: Option<Vec<f64>> = ours.iter().map(|&v| known(v)).collect();
     Claim {
         source: PATTERN_SOURCE.into(),
         statement: format!(
@@ -131,7 +134,7 @@ pub fn pattern_claim_of(
             order_text(paper),
             ratios(paper)
         ),
-        ours: match known {
+        ours: match times {
             Some(v) if !v.is_empty() => {
                 format!("{} s: {} ({})", seconds(ours), order_text(&v), ratios(&v))
             }
@@ -140,7 +143,26 @@ pub fn pattern_claim_of(
         verdict,
         reason,
         reading,
+        rests_on: Vec::new(),
+        margin,
     }
+}
+
+/// The margin of an order claim: the pair of coordinates whose times are closest to a tie,
+/// their difference (% of the larger) against the tie's edge [`TIE_PERCENT`].
+pub fn pattern_margin(ours: &[Option<f64>]) -> Option<Margin> {
+    let o: Vec<f64> = ours.iter().map(|&v| known(v)).collect::<Option<_>>()?;
+    let mut m = None;
+    for j in 1..o.len() {
+        for i in 0..j {
+            let d = (o[i] - o[j]).abs() / o[i].abs().max(o[j].abs()) * 100.0;
+            m = Margin::nearer(
+                m,
+                margin_in(d, &[TIE_PERCENT], "closest pair's difference (%)"),
+            );
+        }
+    }
+    m
 }
 
 /// The Table 2 pattern claim of the table's first column under `reading` (`outcomes` by preset).
@@ -150,7 +172,14 @@ pub fn pattern_claim(table: &PaperTable, outcomes: &Outcomes, reading: PaperRead
         .values_of(Metric::ConvergenceTime, 0)
         .unwrap_or_default();
     let ours = convergence(outcomes, column.preset, column.label);
-    pattern_claim_of(column.label, &paper, &ours, reading)
+    Claim {
+        rests_on: vec![(
+            column.preset,
+            column.label.to_string(),
+            Metric::ConvergenceTime,
+        )],
+        ..pattern_claim_of(column.label, &paper, &ours, reading)
+    }
 }
 
 /// `[1.8, -0.6, 0.7]`, rounded to 4 decimals.
@@ -279,7 +308,7 @@ fn summary_table(input: &Inputs, claims: &[Claim]) -> TextTable {
             let start = input
                 .case(column.preset, reading)
                 .and_then(|c| initial_error(&c.scenario, column.label));
-            let known: Option<Vec<f64>> = times.iter().copied().collect();
+            let all: Option<Vec<f64>> = times.iter().copied().collect();
             let pattern = find(PATTERN_SOURCE, reading);
             let case2 = find(paper::CASE2_SOURCE, reading);
             rows.push(vec![
@@ -287,8 +316,7 @@ fn summary_table(input: &Inputs, claims: &[Claim]) -> TextTable {
                 start.as_ref().map_or("—".into(), |(e, _)| vector(e)),
                 start.as_ref().map_or("—".into(), |(_, d)| vector(d)),
                 seconds(&times),
-                known
-                    .filter(|v| !v.is_empty())
+                all.filter(|v| !v.is_empty())
                     .map_or("—".into(), |v| order_text(&v)),
                 pattern.map_or("—".into(), |c| c.verdict.word().into()),
                 case2.map_or("—".into(), |c| c.ours.clone()),
@@ -320,7 +348,10 @@ fn summary_table(input: &Inputs, claims: &[Claim]) -> TextTable {
 
 /// Adds the claims judged under every reading other than the default (Table 2's, its order
 /// claim and Case 2's) to `claims`, and the section that compares the readings to `sections`.
-pub fn sections(input: &Inputs, claims: &mut Vec<Claim>, sections: &mut Vec<Section>) {
+pub fn sections(
+    input: &Inputs, spreads: Option<&Conditioning>, claims: &mut Vec<Claim>,
+    sections: &mut Vec<Section>,
+) {
     let Some(t2) = paper::table(TABLE) else {
         return;
     };
@@ -328,7 +359,7 @@ pub fn sections(input: &Inputs, claims: &mut Vec<Claim>, sections: &mut Vec<Sect
     let mut tables = Vec::new();
     for reading in input.readings().into_iter().filter(|r| *r != default) {
         let outcomes = input.outcomes_for(reading);
-        let mut r = compare::compare_table(t2, &outcomes);
+        let mut r = compare::compare_table(t2, &outcomes, spreads.map(|c| (c, reading)));
         for c in &mut r.claims {
             c.reading = reading;
         }
@@ -452,6 +483,25 @@ mod tests {
         assert!(why.contains("q1 > q2 where the paper has q2 > q1"), "{why}");
         let (v, _) = pattern_verdict(&PAPER, &[Some(2.4), None, Some(1.9)]);
         assert_eq!(v, Verdict::NotComparable);
+        // A NaN time did not converge: it sorts nowhere (`total_cmp` would put it above
+        // every number, a q1 > q0 that was never measured).
+        for nan in [f64::NAN, -f64::NAN] {
+            let (v, why) = pattern_verdict(&PAPER, &[Some(2.4), Some(nan), Some(1.9)]);
+            assert_eq!(
+                (v, why.as_str()),
+                (
+                    Verdict::NotComparable,
+                    "a coordinate did not converge within δ (or the run is missing)"
+                )
+            );
+            let c = pattern_claim_of(
+                "NFTSMC",
+                &PAPER,
+                &[Some(nan), Some(1.6), Some(1.8)],
+                PaperReading::Literal,
+            );
+            assert_eq!(c.verdict, Verdict::NotComparable);
+        }
         assert_eq!(order_text(&[2.4523, 2.29, 2.4523]), "q0 = q2 > q1");
     }
 
@@ -523,11 +573,10 @@ mod tests {
             pattern_verdict(&[2.0, 1.0], &[Some(1.0), Some(2.0)]).1,
             "q1 > q0 where the paper has q0 > q1"
         );
-        // A NaN sorts above every number (`total_cmp`) and ties nothing. A convergence time is
-        // a sample time and never NaN; this pins the behaviour so that changing it is a choice.
+        // A NaN did not converge: it is not sorted above every number (`total_cmp` would).
         assert_eq!(
             pattern_verdict(&PAPER, &[Some(f64::NAN), Some(1.6), Some(1.8)]).0,
-            Verdict::Confirmed
+            Verdict::NotComparable
         );
     }
 

@@ -51,7 +51,7 @@ fn html_table(t: &TextTable, out: &mut String) {
             let class = match c.as_str() {
                 "confirmed" => " class=\"v ok\"",
                 "contradicted" => " class=\"v bad\"",
-                "fragile" => " class=\"v fr\"",
+                "fragile" | "fragile (ill-conditioned)" => " class=\"v fr\"",
                 "not comparable" => " class=\"v na\"",
                 _ if i >= 2 => " class=\"num\"",
                 _ => "",
@@ -105,7 +105,7 @@ code { font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 0
 .cards { display: flex; gap: 14px; margin: 14px 0 6px; flex-wrap: wrap; }
 .card { flex: 1 1 160px; border: 1px solid var(--line); border-radius: 8px; padding: 10px 14px; background: var(--bg); }
 .card b { display:block; font-size: 28px; line-height: 1.1; }
-.card.ok b { color: var(--ok); } .card.bad b { color: var(--bad); } .card.na b { color: var(--na); } .card.fr b { color: var(--fr); }
+.card.ok b { color: var(--ok); } .card.bad b { color: var(--bad); } .card.na b { color: var(--na); } .card.fr b { color: var(--fr); } .card.edge b { color: var(--na); }
 .scroll { overflow-x: auto; }
 table { border-collapse: collapse; width: 100%; font-size: 13.5px; }
 th, td { border-bottom: 1px solid var(--line); padding: 5px 8px; text-align: left; vertical-align: top; }
@@ -213,11 +213,15 @@ pub fn html(report: &Report) -> String {
     o.push_str("<nav class=\"toc\"><a href=\"#summary\">Summary</a><a href=\"#tables\">Tables</a><a href=\"#figures\">Figures</a><a href=\"#sensitivity\">Sensitivity</a><a href=\"#robustness\">Robustness</a><a href=\"#differences\">Where this differs</a><a href=\"#cases\">Cases and files</a></nav>");
     let _ = write!(
         o,
-        "<section id=\"summary\"><h2>Summary: the paper's claims against our runs</h2><div class=\"cards\"><div class=\"card ok\"><b>{}</b>confirmed</div><div class=\"card bad\"><b>{}</b>contradicted</div><div class=\"card fr\"><b>{}</b>fragile</div><div class=\"card na\"><b>{}</b>not comparable</div></div><p class=\"note\">{}</p>",
-        n.confirmed,
-        n.contradicted,
-        n.fragile,
-        n.not_comparable,
+        "<section id=\"summary\"><h2>Summary: the paper's claims against our runs</h2><div class=\"cards\">{}</div><p class=\"note\">{}</p>",
+        n.items()
+            .iter()
+            .zip(["ok", "bad", "fr", "fr", "na", "edge"])
+            .map(|((words, count), class)| format!(
+                "<div class=\"card {class}\"><b>{count}</b>{}</div>",
+                escape(words)
+            ))
+            .collect::<String>(),
         inline(&counts_note(report))
     );
     o.push_str("<ul class=\"findings\">");

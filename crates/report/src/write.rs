@@ -110,6 +110,7 @@ pub fn write(report: &Report, input: &Inputs, out_dir: &Path) -> Result<()> {
             .map_err(|e| format!("{e:#}"))?;
         }
         write_csv(&report.claims_table(), &tables.join("claims.csv"))?;
+        write_csv(&report.counts_table(), &tables.join("counts.csv"))?;
         for section in &report.sections {
             match section {
                 Section::Table(t) => write_csv(t, &tables.join(format!("{}.csv", t.id)))?,

@@ -56,12 +56,23 @@ fn check_fidelity(dir: &Path, html: &str) {
         );
     }
     for c in &claims[1..] {
-        assert!(
-            ["confirmed", "contradicted", "fragile", "not comparable"]
-                .contains(&c[verdict].as_str()),
-            "{c:?}"
-        );
+        assert!(VERDICTS.contains(&c[verdict].as_str()), "{c:?}");
     }
+    check_counts(dir, html);
+    // Every rebuilt table shows our spreads and the ill-conditioned metrics; the
+    // conditioning table lists the ensembled runs.
+    for t in TABLES {
+        let rows = csv_rows(&read(&dir.join(format!("tables/table{t}.csv"))));
+        assert!(
+            rows[0].iter().any(|h| h.ends_with(" spread")),
+            "{:?}",
+            rows[0]
+        );
+        assert_eq!(rows[0].last().map(String::as_str), Some("Ill-conditioned"));
+    }
+    let cond = csv_rows(&read(&dir.join("tables/conditioning.csv")));
+    assert!(cond.iter().any(|r| r[1] == "HOSMC"), "{cond:?}");
+    assert!(html.contains("id=\"conditioning\""));
     let t7 = csv_rows(&read(&dir.join("tables/table7.csv")));
     let abs = t7[0]
         .iter()
@@ -368,16 +379,100 @@ fn a_duration_that_is_not_a_positive_number_is_bad_input() {
 }
 
 /// The verdicts, in this order, that [`HEADLINE_LITERAL`] and [`HEADLINE_ZERO_VELOCITY`] count.
-const VERDICTS: [&str; 4] = ["confirmed", "contradicted", "fragile", "not comparable"];
+const VERDICTS: [&str; 5] = [
+    "confirmed",
+    "contradicted",
+    "fragile",
+    "fragile (ill-conditioned)",
+    "not comparable",
+];
+
+/// The summary's counts are the same in `tables/counts.csv`, in the HTML's cards and in the
+/// Markdown's bold line, and they are the claims table's, verdict by verdict and near the edge.
+fn check_counts(dir: &Path, html: &str) {
+    let claims = csv_rows(&read(&dir.join("tables/claims.csv")));
+    let col = |name: &str| claims[0].iter().position(|h| h == name).unwrap();
+    let (reading, verdict, margin) = (col("Reading"), col("Verdict"), col("Margin"));
+    let literal: Vec<&Vec<String>> = claims[1..]
+        .iter()
+        .filter(|c| c[reading] == "literal")
+        .collect();
+    let mut expected: Vec<(String, usize)> = VERDICTS
+        .iter()
+        .map(|v| {
+            (
+                v.to_string(),
+                literal.iter().filter(|c| c[verdict] == *v).count(),
+            )
+        })
+        .collect();
+    let near = literal
+        .iter()
+        .filter(|c| c[margin].contains("(near the edge)"))
+        .count();
+    expected.push(("near the edge".into(), near));
+    let csv = csv_rows(&read(&dir.join("tables/counts.csv")));
+    let row = csv
+        .iter()
+        .find(|r| r[0] == "literal")
+        .expect("a literal row");
+    let from_csv: Vec<(String, usize)> = csv[0][1..csv[0].len() - 1]
+        .iter()
+        .zip(&row[1..])
+        .map(|(h, n)| (h.clone(), n.parse().unwrap()))
+        .collect();
+    assert_eq!(from_csv, expected, "counts.csv against claims.csv");
+    assert_eq!(row.last().unwrap().parse::<usize>().unwrap(), literal.len());
+    let from_html: Vec<(String, usize)> = html
+        .split("<div class=\"card ")
+        .skip(1)
+        .map(|card| {
+            let n = card
+                .split("<b>")
+                .nth(1)
+                .unwrap()
+                .split("</b>")
+                .next()
+                .unwrap();
+            let words = card
+                .split("</b>")
+                .nth(1)
+                .unwrap()
+                .split("</div>")
+                .next()
+                .unwrap();
+            (words.to_string(), n.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(from_html, expected, "the HTML's cards");
+    let md = read(&dir.join("report.md"));
+    let line = md
+        .lines()
+        .find(|l| l.starts_with("**") && l.contains(" confirmed, "))
+        .expect("the Markdown's counts");
+    let mut text = String::new();
+    for (words, n) in &expected[..VERDICTS.len()] {
+        text.push_str(&format!(
+            "{}{n} {words}",
+            if text.is_empty() { "**" } else { ", " }
+        ));
+    }
+    text.push_str(&format!(" ({near} near the edge).**"));
+    assert!(
+        line.starts_with(&text),
+        "{line:?} should start with {text:?}"
+    );
+}
 
 /// The report's headline at the paper's settings (20 s, `dt = 1e-4 s`), the one place its counts
-/// are pinned: under the default, literal reading of the reference, 8 of the 24 claims
-/// confirmed, 15 contradicted, 1 fragile, none not comparable (README's Status). A change to any
+/// are pinned: under the default, literal reading of the reference, 6 of the 24 claims
+/// confirmed, 10 contradicted, 8 fragile (ill-conditioned), none not comparable (README's
+/// Status). A change to any
 /// case's result that moves a verdict fails here, as it should: update these counts and the
 /// README's numbers with it.
-const HEADLINE_LITERAL: [usize; 4] = [8, 15, 1, 0];
+const HEADLINE_LITERAL: [usize; 5] = [6, 10, 0, 8, 0];
 /// The same under the zero-velocity reading of the reference: 2 confirmed and 2 contradicted.
-const HEADLINE_ZERO_VELOCITY: [usize; 4] = [2, 2, 0, 0];
+const HEADLINE_ZERO_VELOCITY: [usize; 5] = [2, 2, 0, 0, 0];
 
 /// The headline of [`HEADLINE_LITERAL`] and [`HEADLINE_ZERO_VELOCITY`], in the log and in the
 /// claims table. The sensitivity grid and the robustness study hold no claims.
@@ -391,10 +486,10 @@ fn the_headline_verdicts_at_the_papers_settings() {
         ..Options::default()
     };
     let (_, log) = reproduce_into(&dir, &options).unwrap();
-    let [confirmed, contradicted, fragile, not_comparable] = HEADLINE_LITERAL;
+    let [confirmed, contradicted, fragile, ill, not_comparable] = HEADLINE_LITERAL;
     let headline = format!(
         "claims under the default reading: {confirmed} confirmed, {contradicted} contradicted, \
-         {fragile} fragile, {not_comparable} not comparable;"
+         {fragile} fragile, {ill} fragile (ill-conditioned), {not_comparable} not comparable ("
     );
     assert!(
         log.contains(&headline),
@@ -420,7 +515,7 @@ fn the_headline_verdicts_at_the_papers_settings() {
     assert_eq!(
         claims.len() - 1,
         claims_counted,
-        "every claim has one of the four verdicts"
+        "every claim has one of the five verdicts"
     );
     assert_eq!(
         (

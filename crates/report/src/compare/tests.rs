@@ -10,6 +10,8 @@ fn claim(ours: Option<f64>) -> Claim {
         verdict,
         reason,
         reading: PaperReading::default(),
+        rests_on: Vec::new(),
+        margin: percent_margin(63.29, ours),
     }
 }
 
@@ -47,7 +49,7 @@ fn disagreeing_means_make_a_claim_fragile() {
 fn percentage_claims_follow_the_factor_of_two_band_and_the_tie() {
     use Verdict::{Confirmed as C, Contradicted as X, NotComparable as N};
     // (paper, ours, verdict, start of the reason)
-    let cases: [(f64, Option<f64>, Verdict, &str); 22] = [
+    let cases: [(f64, Option<f64>, Verdict, &str); 23] = [
         (
             20.0,
             None,
@@ -171,8 +173,10 @@ fn percentage_claims_follow_the_factor_of_two_band_and_the_tie() {
             X,
             "opposite sign: ours 0.00 % vs the paper's -0.40 %",
         ),
-        // Not finite: never confirmed (the improvements never are, see sim's `improvement`).
-        (20.0, Some(f64::NAN), X, "opposite sign: ours NaN %"),
+        // NaN is "did not converge" or missing (`metric::known`): not comparable, never a
+        // number; infinite is never confirmed.
+        (20.0, Some(f64::NAN), N, "our metric is missing"),
+        (-20.0, Some(-f64::NAN), N, "our metric is missing"),
         (
             20.0,
             Some(f64::INFINITY),
@@ -285,9 +289,10 @@ fn ordering_claims_need_the_papers_sign_on_every_coordinate() {
     assert_eq!(c.verdict, Verdict::Confirmed, "{c:?}");
     let c = ordering_claim(t, p, [5.0, -3.0, 2.0], &[Some(1.0), Some(0.5), Some(4.0)]);
     assert_eq!(c.reason, format!("differs on q1 {tie}"));
-    // NaN has no sign that matches: never confirmed.
+    // NaN did not converge: not comparable, and shown as missing, never as a number.
     let c = ordering_claim(t, p, pc, &[Some(f64::NAN), Some(30.0), Some(5.0)]);
-    assert_eq!(c.verdict, Verdict::Contradicted);
+    assert_eq!(c.verdict, Verdict::NotComparable);
+    assert!(c.ours.starts_with("q0 —"), "{}", c.ours);
 }
 
 /// What an ordering claim says: "better" is a positive paper percentage; ties are marked
@@ -380,7 +385,7 @@ fn overall_claims_judge_the_printed_figure() {
 fn with_no_runs_nothing_is_judged() {
     use crate::paper::TABLES;
     for t in &TABLES {
-        let r = compare_table(t, &Outcomes::new());
+        let r = compare_table(t, &Outcomes::new(), None);
         assert!(!r.claims.is_empty(), "Table {}", t.number);
         // Every row has one cell per heading: label, convention, the paper's three
         // coordinates, its printed and recomputed overall, ours per coordinate and overall.
@@ -416,7 +421,7 @@ fn every_table_names_its_convention() {
                 .iter()
                 .all(|p| p.overall.is_none_or(|o| o.1 == how))
         );
-        let r = compare_table(t, &Outcomes::new());
+        let r = compare_table(t, &Outcomes::new(), None);
         assert!(r.improvements.title.contains(convention_words(how)));
         assert!(r.values.note.contains(convention_words(how)));
         let shows_mean = t.metrics.contains(&Metric::MeanError);
@@ -439,4 +444,73 @@ fn every_table_names_its_convention() {
         let t = TABLES.iter().find(|t| t.number == n).unwrap();
         assert_eq!(table_convention(t), Some(how), "Table {n}");
     }
+}
+
+/// The margin of a percentage verdict: the ratio against the band's edges ½ and 2, or our
+/// magnitude against the tie's 0.5 %, whichever is nearer relative to its edge; near within
+/// 10 % of the edge (inclusive), on either side. The energy verdicts that once flipped
+/// (0.53 and 0.49 of the paper) are both near the edge.
+#[test]
+fn percentage_margins_name_the_nearest_edge() {
+    let m = |paper: f64, ours: f64| percent_margin(paper, Some(ours)).unwrap();
+    let near = |paper: f64, ours: f64| m(paper, ours).near();
+    // 38.03 / 77.36 = 0.4916: 0.0084 below ½, near.
+    let e = m(77.36, 38.03);
+    assert_eq!((e.what, e.edge), ("ratio", 0.5));
+    assert!((e.distance() - (0.5 - 38.03 / 77.36)).abs() < 1e-12);
+    assert!(e.near());
+    assert_eq!(
+        e.words(),
+        "ratio 0.492: 0.008 from the edge 0.5 (near the edge)"
+    );
+    assert!(near(77.36, 41.0) && near(20.0, 10.9) && !near(20.0, 11.1));
+    assert!(near(20.0, 9.1) && !near(20.0, 8.9));
+    // Around 2: 10 % of 2 is 0.2.
+    assert_eq!(m(20.0, 38.0).edge, 2.0);
+    assert!(near(20.0, 36.1) && !near(20.0, 35.9) && near(20.0, 43.9) && !near(20.0, 44.1));
+    assert!(!near(20.0, 20.0));
+    // Our 0.52 % against a paper's 20 %: the tie's edge (4 % away) is nearer than the band's.
+    let t = m(20.0, 0.52);
+    assert_eq!((t.what, t.edge), ("|ours| (%)", TIE_PERCENT));
+    assert!(t.near());
+    let t = m(20.0, -0.3);
+    assert_eq!((t.what, t.value, t.edge), ("|ours| (%)", 0.3, TIE_PERCENT));
+    assert!(!t.near());
+    // A paper figure under the tie has no tie edge; missing and NaN have no margin.
+    assert_eq!(m(0.4, 0.3).what, "ratio");
+    assert_eq!(percent_margin(20.0, None), None);
+    assert_eq!(percent_margin(20.0, Some(f64::NAN)), None);
+    // The nearer of two margins, and `margin_in` over several edges.
+    let a = margin_in(0.6, &[0.5, 2.0], "ratio");
+    assert_eq!(a.unwrap().edge, 0.5);
+    let b = margin_in(0.51, &[0.5], "x");
+    assert_eq!(Margin::nearer(a, b), b);
+    assert_eq!(Margin::nearer(None, b), b);
+    assert_eq!(Margin::nearer(a, None), a);
+    assert_eq!(margin_in(f64::NAN, &[0.5], "x"), None);
+}
+
+/// An ordering claim's margin is the coordinate nearest the tie; a mean-error claim takes the
+/// nearer of its two margins and rests on both metrics.
+#[test]
+fn ordering_and_mean_error_margins() {
+    let (t, p) = table4();
+    let c = ordering_claim(
+        t,
+        p,
+        [18.64, 25.0, 18.59],
+        &[Some(10.0), Some(0.54), Some(-3.0)],
+    );
+    let m = c.margin.unwrap();
+    assert_eq!((m.value, m.edge), (0.54, TIE_PERCENT));
+    assert!(m.near());
+    assert_eq!(
+        c.rests_on,
+        [
+            ("case3", "NFTSMC-WNN".to_string(), Metric::ConvergenceTime),
+            ("case3", "NFTSMC".to_string(), Metric::ConvergenceTime)
+        ]
+    );
+    let c = mean_error_claim(claim(Some(60.0)), claim(Some(33.0)));
+    assert_eq!(c.margin, percent_margin(63.29, Some(33.0)));
 }
