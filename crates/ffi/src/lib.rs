@@ -21,6 +21,12 @@
 // workspace denies it), each block with its safety contract.
 #![allow(unsafe_code)]
 
+mod params;
+mod typed;
+
+pub use params::*;
+pub use typed::*;
+
 use spacearm_control::{AnyController, ControlInput, Controller, MAX_COORDINATES};
 use spacearm_model::{Dynamics, ScaledModel, Vector};
 use spacearm_sim::trajectory::{Reference, ReferenceSignal};
@@ -59,13 +65,27 @@ pub extern "C" fn spacearm_last_error() -> *const c_char {
     LAST_ERROR.with(|e| e.borrow().as_ptr())
 }
 
-/// A controller with its nominal model and its scenario's reference, size-erased.
+/// A controller with its nominal model and (from a scenario) the scenario's reference,
+/// size-erased.
 trait Held {
     fn n(&self) -> usize;
     fn period(&self) -> f64;
     fn update(&mut self, input: &Arrays<'_>, tau: &mut [f64]) -> Result<(), String>;
-    fn reference(&self, t: f64, q_d: &mut [f64], qdot_d: &mut [f64], qddot_d: &mut [f64]);
+    fn reference(
+        &self, t: f64, q_d: &mut [f64], qdot_d: &mut [f64], qddot_d: &mut [f64],
+    ) -> Result<(), String>;
     fn reset(&mut self);
+}
+
+/// A controller's nominal model (`D0`, `H0`), lent to one evaluation at a time.
+trait Nominal<const N: usize> {
+    fn with<R>(&mut self, f: impl FnOnce(&mut dyn Dynamics<N>) -> R) -> Result<R, String>;
+}
+
+impl<const N: usize, M: Dynamics<N>> Nominal<N> for ScaledModel<M> {
+    fn with<R>(&mut self, f: impl FnOnce(&mut dyn Dynamics<N>) -> R) -> Result<R, String> {
+        Ok(f(self))
+    }
 }
 
 /// The update's inputs as slices of the controller's length.
@@ -78,15 +98,17 @@ struct Arrays<'a> {
     qddot_d: &'a [f64],
 }
 
+/// A controller of `N` coordinates with its nominal model `M` and its control period (s); the
+/// scenario's reference when it was made from one.
 struct Sized<const N: usize, M> {
     controller: AnyController<N>,
-    nominal: ScaledModel<M>,
-    reference: Reference,
+    nominal: M,
+    reference: Option<Reference>,
     period: f64,
     tau: Vector<N>,
 }
 
-impl<const N: usize, M: Dynamics<N>> Held for Sized<N, M> {
+impl<const N: usize, M: Nominal<N>> Held for Sized<N, M> {
     fn n(&self) -> usize {
         N
     }
@@ -104,19 +126,27 @@ impl<const N: usize, M: Dynamics<N>> Held for Sized<N, M> {
             qddot_d: v(a.qddot_d),
         };
         let mut out = self.tau;
-        self.controller
-            .update(&input, &mut self.nominal, self.period, &mut out)
+        let (controller, period) = (&mut self.controller, self.period);
+        self.nominal
+            .with(|nominal| controller.update(&input, nominal, period, &mut out))?
             .map_err(|e| format!("controller error at t = {:?} s: {e}", a.t))?;
         self.tau = out;
         tau.copy_from_slice(out.as_slice());
         Ok(())
     }
-    fn reference(&self, t: f64, q_d: &mut [f64], qdot_d: &mut [f64], qddot_d: &mut [f64]) {
+    fn reference(
+        &self, t: f64, q_d: &mut [f64], qdot_d: &mut [f64], qddot_d: &mut [f64],
+    ) -> Result<(), String> {
+        let reference = self.reference.as_ref().ok_or(
+            "the controller was made from parameter structs: it has no reference (the caller \
+             gives q_d, qdot_d, qddot_d)",
+        )?;
         let (mut a, mut b, mut c) = (Vector::<N>::zeros(), Vector::zeros(), Vector::zeros());
-        ReferenceSignal::<N>::evaluate(&self.reference, t, &mut a, &mut b, &mut c);
+        ReferenceSignal::<N>::evaluate(reference, t, &mut a, &mut b, &mut c);
         q_d.copy_from_slice(a.as_slice());
         qdot_d.copy_from_slice(b.as_slice());
         qddot_d.copy_from_slice(c.as_slice());
+        Ok(())
     }
     fn reset(&mut self) {
         self.controller.reset();
@@ -124,9 +154,34 @@ impl<const N: usize, M: Dynamics<N>> Held for Sized<N, M> {
     }
 }
 
-/// A controller handle (opaque to C).
+/// A controller handle (opaque to C): made from a scenario (on the heap) or from parameter
+/// structs (in the caller's [`SpacearmStorage`]).
 pub struct SpacearmController {
-    held: Box<dyn Held>,
+    held: Holder,
+}
+
+#[allow(clippy::large_enum_variant)] // the inline one lives in the caller's storage, by design
+enum Holder {
+    /// From a scenario: the handle itself is a `Box` of this library's.
+    Boxed(Box<dyn Held>),
+    /// From parameter structs: the handle lives in the caller's storage.
+    Inline(Typed),
+}
+
+impl SpacearmController {
+    fn held(&self) -> &dyn Held {
+        match &self.held {
+            Holder::Boxed(held) => held.as_ref(),
+            Holder::Inline(typed) => typed.held(),
+        }
+    }
+
+    fn held_mut(&mut self) -> &mut dyn Held {
+        match &mut self.held {
+            Holder::Boxed(held) => held.as_mut(),
+            Holder::Inline(typed) => typed.held_mut(),
+        }
+    }
 }
 
 /// Builds the controller labelled `label` of `scenario`.
@@ -148,17 +203,17 @@ fn from_scenario(scenario: &CheckedScenario, label: &str) -> Result<SpacearmCont
                     self.0
                 )
             })?;
-            Ok(Box::new(Sized::<N, M> {
+            Ok(Box::new(Sized::<N, ScaledModel<M>> {
                 controller: built.controllers[index].controller.clone(),
                 nominal: built.nominal.clone(),
-                reference: scenario.reference().clone(),
+                reference: Some(scenario.reference().clone()),
                 period: built.settings.control_period(),
                 tau: Vector::zeros(),
             }))
         }
     }
     Ok(SpacearmController {
-        held: scenario.visit(Build(label))?,
+        held: Holder::Boxed(scenario.visit(Build(label))?),
     })
 }
 
@@ -231,7 +286,7 @@ pub unsafe extern "C" fn spacearm_controller_coordinates(
     controller: *const SpacearmController,
 ) -> usize {
     // SAFETY: the caller's contract.
-    unsafe { controller.as_ref() }.map_or(0, |c| c.held.n())
+    unsafe { controller.as_ref() }.map_or(0, |c| c.held().n())
 }
 
 /// The control period `Tc` (s) the controller integrates its adaptive states over, or NaN for
@@ -242,7 +297,7 @@ pub unsafe extern "C" fn spacearm_controller_coordinates(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn spacearm_controller_period(controller: *const SpacearmController) -> f64 {
     // SAFETY: the caller's contract.
-    unsafe { controller.as_ref() }.map_or(f64::NAN, |c| c.held.period())
+    unsafe { controller.as_ref() }.map_or(f64::NAN, |c| c.held().period())
 }
 
 /// A failure: the code to return and the message for [`spacearm_last_error`].
@@ -258,7 +313,7 @@ unsafe fn arrays<'a, const K: usize>(
     // SAFETY: the caller's contract.
     let c = unsafe { controller.as_mut() }
         .ok_or_else(|| (SPACEARM_ERROR_INPUT, "controller is null".to_string()))?;
-    let n = c.held.n();
+    let n = c.held().n();
     let mut out = [&[][..]; K];
     for (slot, (p, name)) in out.iter_mut().zip(pointers) {
         if p.is_null() {
@@ -323,10 +378,10 @@ pub unsafe extern "C" fn spacearm_controller_update(
         if !t.is_finite() {
             return Err((SPACEARM_ERROR_INPUT, format!("t = {t:?} is not finite")));
         }
-        let n = c.held.n();
+        let n = c.held().n();
         // SAFETY: the caller's contract: `n` writable values.
         let tau = unsafe { std::slice::from_raw_parts_mut(tau, n) };
-        c.held
+        c.held_mut()
             .update(&input, tau)
             .map_err(|e| (SPACEARM_ERROR_CONTROL, e))
     })
@@ -352,7 +407,7 @@ pub unsafe extern "C" fn spacearm_controller_reference(
                 ],
             )?
         };
-        let n = c.held.n();
+        let n = c.held().n();
         // SAFETY: the caller's contract: three distinct arrays of `n` writable values.
         let (a, b, d) = unsafe {
             (
@@ -361,8 +416,9 @@ pub unsafe extern "C" fn spacearm_controller_reference(
                 std::slice::from_raw_parts_mut(qddot_d, n),
             )
         };
-        c.held.reference(t, a, b, d);
-        Ok(())
+        c.held()
+            .reference(t, a, b, d)
+            .map_err(|e| (SPACEARM_ERROR_INPUT, e))
     })
 }
 
@@ -376,21 +432,30 @@ pub unsafe extern "C" fn spacearm_controller_reset(controller: *mut SpacearmCont
         // SAFETY: the caller's contract.
         let c = unsafe { controller.as_mut() }
             .ok_or_else(|| (SPACEARM_ERROR_INPUT, "controller is null".to_string()))?;
-        c.held.reset();
+        c.held_mut().reset();
         Ok(())
     })
 }
 
-/// Frees a handle (null is ignored).
+/// Frees a handle (null is ignored). A handle made in the caller's [`SpacearmStorage`] releases
+/// nothing: it ends, and the storage may be used again.
 ///
 /// # Safety
 /// `controller` is null or a live handle, not used afterwards.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn spacearm_controller_free(controller: *mut SpacearmController) {
     if !controller.is_null() {
-        // SAFETY: the caller's contract: a handle from this library, freed once.
         let _ = catch_unwind(AssertUnwindSafe(|| {
-            drop(unsafe { Box::from_raw(controller) })
+            // SAFETY: the caller's contract: a live handle of this library, ended once. A boxed
+            // handle is a `Box` this library made; an inline one lives in the caller's storage
+            // and is only dropped in place.
+            unsafe {
+                if matches!((*controller).held, Holder::Boxed(_)) {
+                    drop(Box::from_raw(controller));
+                } else {
+                    std::ptr::drop_in_place(controller);
+                }
+            }
         }));
     }
 }
