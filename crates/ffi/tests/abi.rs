@@ -489,3 +489,226 @@ fn structs_give_the_scenarios_torques_bit_for_bit_without_allocating() {
         );
     }
 }
+
+/// `init` of a handle in a fresh storage: null and the last error, or panics on success.
+fn refused(init: impl FnOnce(*mut SpacearmStorage) -> *mut SpacearmController) -> String {
+    let mut storage = Box::<SpacearmStorage>::new_uninit();
+    let c = init(storage.as_mut_ptr());
+    assert!(c.is_null(), "accepted");
+    last_error()
+}
+
+#[test]
+fn each_refused_field_is_named_with_its_value_and_what_was_expected() {
+    let _guard = LOCK.lock().unwrap();
+    let planar = planar_model(0.8);
+    let spatial = spatial_model(0.8);
+    let wnn = |edit: &dyn Fn(&mut SpacearmNftsmcWnnParams, &mut SpacearmModel)| {
+        let (mut p, mut m) = (case3_wnn(), planar);
+        edit(&mut p, &mut m);
+        // SAFETY: valid structs.
+        refused(|s| unsafe { spacearm_controller_init_nftsmc_wnn(s, &p, &m, 1e-4) })
+    };
+    let nftsmc = |edit: &dyn Fn(&mut SpacearmNftsmcParams, &mut SpacearmModel)| {
+        let (mut p, mut m) = (paper_nftsmc(7), spatial);
+        edit(&mut p, &mut m);
+        // SAFETY: valid structs.
+        refused(|s| unsafe { spacearm_controller_init_nftsmc(s, &p, &m, 1e-3) })
+    };
+    let cases: Vec<(String, &str)> = vec![
+        // NaN, in a controller's field and in a model's.
+        (
+            wnn(&|p, _| p.wnn.dilation = f64::NAN),
+            "`nftsmc_wnn.wnn.dilation` = NaN: expected a finite number",
+        ),
+        (
+            nftsmc(&|p, _| p.reaching.n_gain[2] = f64::NAN),
+            "`nftsmc.reaching.n_gain[2]` = NaN: expected a finite number",
+        ),
+        (
+            wnn(&|_, m| m.planar.masses[1] = f64::NAN),
+            "model.planar.masses[1] = NaN: expected a finite number",
+        ),
+        (
+            nftsmc(&|_, m| m.spatial.bodies[3].translation[1] = f64::NAN),
+            "`model.spatial.bodies[3].translation`: a pose or centre of mass is not finite",
+        ),
+        // Out of range.
+        (
+            wnn(&|p, _| p.surface.g2 = 2.5),
+            "`nftsmc_wnn.surface.g2` = 2.5: expected in (1, 2)",
+        ),
+        (
+            wnn(&|p, _| p.wnn.initial_weights[1] = f64::INFINITY),
+            "`nftsmc_wnn.wnn.initial_weights[1]` = inf: expected a finite number",
+        ),
+        (
+            nftsmc(&|p, _| {
+                p.torque_limit = per(7, 100.0);
+                p.torque_limit[4] = -1.0;
+            }),
+            "`nftsmc.torque_limit[4]` = -1: expected positive",
+        ),
+        (
+            nftsmc(&|p, _| p.torque_limit[4] = 100.0),
+            "`nftsmc.torque_limit[0]` = inf: expected a finite number",
+        ),
+        (
+            wnn(&|_, m| m.kappa = 0.0),
+            "`model.kappa` = 0: expected a positive number",
+        ),
+        (
+            wnn(&|_, m| m.planar.com_offsets[2] = 1.5),
+            "model.planar.com_offsets[2] = 1.5: expected a value in [0, L_i]",
+        ),
+        (
+            nftsmc(&|_, m| m.spatial.bodies[3].inertia.mass = -1.0),
+            "`model.spatial.bodies[3].inertia`: mass -1 kg: expected a finite positive mass",
+        ),
+        (
+            nftsmc(&|_, m| m.spatial.base.rotational[0] = 1e-3),
+            "`model.spatial.base`: inertia breaks `positive definite` (smallest principal value -6.7",
+        ),
+        // Counts: n = 0, n > max, n not the model's, and the model's own counts.
+        (
+            wnn(&|p, _| p.n = 0),
+            "`nftsmc_wnn.n` = 0: expected the model's 3 coordinates",
+        ),
+        (
+            wnn(&|p, _| p.n = 17),
+            "`nftsmc_wnn.n` = 17: expected the model's 3 coordinates",
+        ),
+        (
+            wnn(&|_, m| m.planar.n = 17),
+            "`model.planar.n` = 17: expected 2 to 16 bodies",
+        ),
+        (
+            nftsmc(&|_, m| m.spatial.joints = 0),
+            "`model.spatial.joints` = 0: expected 1 to 16",
+        ),
+        (
+            nftsmc(&|_, m| m.spatial.joints = usize::MAX),
+            "`model.spatial.joints` = 18446744073709551615: expected 1 to 16",
+        ),
+        (
+            wnn(&|p, _| p.wnn.levels = 6),
+            "`nftsmc_wnn.wnn.levels` = 6: expected 1 to 5 centre levels",
+        ),
+        (
+            wnn(&|p, _| p.wnn.centres[2] = -2.0),
+            "`nftsmc_wnn.wnn.centres[2]` = -2: expected strictly increasing values",
+        ),
+        // Bodies: parent, axis, coordinate, joint kind, rotation.
+        (
+            nftsmc(&|_, m| m.spatial.bodies[2].parent = 3),
+            "`model.spatial.bodies[2].parent`: no body 3 to attach to",
+        ),
+        (
+            nftsmc(&|_, m| m.spatial.bodies[0].axis = [0.0; 3]),
+            "`model.spatial.bodies[0].axis`: joint axis has length 0: expected a non-zero vector",
+        ),
+        (
+            nftsmc(&|_, m| m.spatial.bodies[4].coordinate = 1),
+            "`model.spatial.bodies[4].coordinate`: coordinate 1 is out of range or already used",
+        ),
+        (
+            nftsmc(&|_, m| m.spatial.bodies[1].kind = 2),
+            "`model.spatial.bodies[1].kind`: 2: expected 0 (revolute) or 1 (prismatic)",
+        ),
+        (
+            nftsmc(&|_, m| m.spatial.bodies[1].rotation[0] = 2.0),
+            "`model.spatial.bodies[1].rotation`: |RᵀR - 1| = 3e0",
+        ),
+        // Choices.
+        (
+            wnn(&|p, _| p.reaching.boundary.kind = 3),
+            "`nftsmc_wnn.reaching.boundary.kind` = 3: expected 0 (sign), 1 (sat) or 2 (tanh)",
+        ),
+        (
+            wnn(&|_, m| m.kind = 2),
+            "`model.kind` = 2: expected 0 (planar) or 1 (spatial)",
+        ),
+        (
+            nftsmc(&|_, m| m.spatial.base_mode = 9),
+            "`model.spatial.base_mode` = 9: expected 0 (free-floating) or 1 (attitude-controlled)",
+        ),
+        (
+            wnn(&|p, _| p.wnn.freeze_when_saturated = 2),
+            "`nftsmc_wnn.wnn.freeze_when_saturated` = 2: expected 0 (off) or 1 (on)",
+        ),
+    ];
+    for (message, expected) in &cases {
+        assert!(message.contains(expected), "{message:?} lacks {expected:?}");
+    }
+    // The period and null pointers.
+    let (p, m) = (case3_wnn(), planar);
+    // SAFETY: valid structs or null pointers, which the functions accept.
+    unsafe {
+        let message = refused(|s| spacearm_controller_init_nftsmc_wnn(s, &p, &m, f64::NAN));
+        assert_eq!(message, "`period` = NaN: expected a positive number (s)");
+        let message =
+            refused(|s| spacearm_controller_init_nftsmc_wnn(s, std::ptr::null(), &m, 1e-4));
+        assert_eq!(message, "params is null");
+        let message =
+            refused(|s| spacearm_controller_init_nftsmc_wnn(s, &p, std::ptr::null(), 1e-4));
+        assert_eq!(message, "model is null");
+        let c = spacearm_controller_init_nftsmc_wnn(std::ptr::null_mut(), &p, &m, 1e-4);
+        assert!(c.is_null());
+        assert_eq!(last_error(), "storage is null");
+    }
+}
+
+#[test]
+fn no_bit_pattern_in_the_structs_panics() {
+    let _guard = LOCK.lock().unwrap();
+    // Every bit pattern is a valid value of these structs (numbers and arrays of numbers): fill
+    // them with random bytes, some entries with a good struct's, and require an answer that is a
+    // handle or an input error, never a caught panic.
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let good = (paper_nftsmc(7), spatial_model(0.8));
+    let (mut accepted, mut refused) = (0, 0);
+    for round in 0..2000 {
+        let (mut p, mut m) = good;
+        // SAFETY: the structs hold only f64, u32 and usize (padding included, any byte is
+        // valid); the writes stay inside them.
+        unsafe {
+            let bytes = |ptr: *mut u8, len: usize, next: &mut dyn FnMut() -> u64| {
+                for _ in 0..(1 + next() % 4) {
+                    let at = (next() as usize) % len;
+                    *ptr.add(at) = next() as u8;
+                }
+            };
+            if round % 2 == 0 {
+                bytes((&raw mut p).cast(), size_of_val(&p), &mut next);
+            } else {
+                bytes((&raw mut m).cast(), size_of_val(&m), &mut next);
+            }
+        }
+        let mut storage = Box::<SpacearmStorage>::new_uninit();
+        // SAFETY: valid structs.
+        let c = unsafe { spacearm_controller_init_nftsmc(storage.as_mut_ptr(), &p, &m, 1e-3) };
+        if c.is_null() {
+            refused += 1;
+            assert!(
+                !last_error().starts_with("internal error"),
+                "{}",
+                last_error()
+            );
+        } else {
+            accepted += 1;
+            // SAFETY: a live handle.
+            unsafe { spacearm_controller_free(c) };
+        }
+    }
+    // Both answers occur: the test reaches the checks and the builds.
+    assert!(
+        accepted > 100 && refused > 100,
+        "{accepted} accepted, {refused} refused"
+    );
+}
