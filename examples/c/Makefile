@@ -5,7 +5,7 @@
 LIBDIR ?= ../../target/release
 CFLAGS ?= -O2 -Wall -Wextra -std=c11
 
-replay: replay.c ../../crates/ffi/include/spacearm.h
+replay: replay.c satellite_7dof.h ../../crates/ffi/include/spacearm.h
 	$(CC) $(CFLAGS) -I../../crates/ffi/include replay.c -L$(LIBDIR) -lspacearm_ffi \
 		-Wl,-rpath,$(abspath $(LIBDIR)) -o $@
 
