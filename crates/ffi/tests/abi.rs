@@ -712,3 +712,70 @@ fn no_bit_pattern_in_the_structs_panics() {
         "{accepted} accepted, {refused} refused"
     );
 }
+
+/// The stack (bytes) the largest creation from structs is given: 2 MiB, Rust's default for a
+/// thread. It needed between 1.19 and 1.31 MiB in the test build (found by running this test
+/// with `SPACEARM_CREATION_STACK=BYTES`; 1.19 MiB overflows).
+const CREATION_STACK: usize = 2 << 20;
+
+#[test]
+fn the_largest_handle_is_built_on_a_bounded_stack() {
+    let _guard = LOCK.lock().unwrap();
+    // A network controller on 16 coordinates, the largest kind at the largest size, built on a
+    // thread whose stack is CREATION_STACK (an overflow aborts the test run), then one update.
+    let n = 16;
+    let stack = std::env::var("SPACEARM_CREATION_STACK")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(CREATION_STACK);
+    let mut chain = SpacearmPlanarChain::from_params(&ChainParams::paper());
+    chain.n = n;
+    for i in 0..n {
+        chain.masses[i] = 4.0;
+        chain.inertias[i] = 1.5;
+        chain.lengths[i] = 1.0;
+        chain.com_offsets[i] = if i == 0 { 0.0 } else { 0.5 };
+    }
+    let mut model = planar_model(0.8);
+    model.planar = chain;
+    let mut params = case3_wnn();
+    params.n = n;
+    params.wnn.initial_weights = per(n, 0.1);
+    params.wnn.n_hat_initial = per(n, 20.0);
+    params.torque_limit = per(n, f64::INFINITY);
+    let mut storage = Box::<SpacearmStorage>::new_uninit();
+    let address = storage.as_mut_ptr() as usize;
+    let built = std::thread::Builder::new()
+        .stack_size(stack)
+        .spawn(move || {
+            // SAFETY: valid structs and a storage owned by the caller, not used meanwhile.
+            let c = unsafe {
+                spacearm_controller_init_nftsmc_wnn(address as *mut _, &params, &model, 1e-4)
+            };
+            (c as usize, last_error())
+        })
+        .unwrap()
+        .join()
+        .unwrap();
+    assert_ne!(built.0, 0, "{}", built.1);
+    let c = built.0 as *mut SpacearmController;
+    let (x, mut tau) = ([0.1; M], [f64::NAN; M]);
+    // SAFETY: a live handle, arrays of `n` values.
+    unsafe {
+        assert_eq!(spacearm_controller_coordinates(c), n);
+        let status = spacearm_controller_update(
+            c,
+            0.0,
+            x.as_ptr(),
+            x.as_ptr(),
+            x.as_ptr(),
+            x.as_ptr(),
+            x.as_ptr(),
+            tau.as_mut_ptr(),
+        );
+        assert_eq!(status, SPACEARM_OK, "{}", last_error());
+        spacearm_controller_free(c);
+    }
+    assert!(tau[..n].iter().all(|v| v.is_finite()));
+    drop(storage);
+}
