@@ -5,13 +5,16 @@
 #
 # Creates VENV_DIR if it is not a venv yet (idempotent), installs ./python with pip (maturin
 # builds the extension module through cargo) plus pytest and numpy, builds the `spacearm`
-# command the tests compare against, and runs pytest on python/tests.
+# command the tests compare against (unless SPACEARM_CLI and SPACEARM_FMU_LIBRARY name a built
+# command and FMU library), and runs pytest on python/tests.
 #
 # Both builds use cargo's target dir (CARGO_TARGET_DIR, default: the workspace's target/) with
 # the settings of the `test` profile that `cargo test --workspace` uses (the dev profile at
 # opt-level 2: `cargo rustc --profile test`, which maturin would run, builds test harnesses),
-# so after that command they reuse its artifacts instead of compiling the workspace again in
-# release. SPACEARM_PY_PROFILE=release builds an optimised package instead, as a plain
+# so after that command they reuse the artifacts of every dependency whose features agree with
+# its build (the package's own build resolves fewer features than the workspace's test build,
+# so the model, the simulator and the report are compiled again; nothing is compiled in
+# release). SPACEARM_PY_PROFILE=release builds an optimised package instead, as a plain
 # `pip install ./python` does.
 #
 # pyarrow is installed too (about 8 s from an empty pip cache; the tests of arrow tables and of
@@ -58,16 +61,28 @@ MATURIN_PEP517_ARGS="--profile $profile" \
     --force-reinstall --no-deps ./python
 
 step "the spacearm command the tests compare against"
-# With spacearm-python in the build its dependencies get the same features as in the package
-# build (numpy's enable num-complex's defaults), so only the command itself is compiled.
-cargo build -q -p spacearm-cli -p spacearm-python --bin spacearm --profile "$profile"
-# The FMU library `spacearm export fmu` puts in the FMUs, beside the command.
-cargo build -q -p spacearm-fmu --lib --profile "$profile"
-case "$profile" in
-    dev) dir=debug ;;
-    *) dir=$profile ;;
-esac
-export SPACEARM_CLI="$CARGO_TARGET_DIR/$dir/spacearm"
+if [ -n "${SPACEARM_CLI:-}" ] && [ -n "${SPACEARM_FMU_LIBRARY:-}" ]; then
+    # Given by the caller (scripts/test.sh passes the ones `cargo test --workspace` built).
+    for file in "$SPACEARM_CLI" "$SPACEARM_FMU_LIBRARY"; do
+        if [ ! -f "$file" ]; then
+            echo "python-tests.sh: $file (SPACEARM_CLI or SPACEARM_FMU_LIBRARY) does not exist" >&2
+            exit 1
+        fi
+    done
+    echo "$SPACEARM_CLI, with the FMU library $SPACEARM_FMU_LIBRARY"
+else
+    # With spacearm-python in the build its dependencies get the same features as in the
+    # package build (numpy's enable num-complex's defaults).
+    cargo build -q -p spacearm-cli -p spacearm-python --bin spacearm --profile "$profile"
+    # The FMU library `spacearm export fmu` puts in the FMUs, beside the command.
+    cargo build -q -p spacearm-fmu --lib --profile "$profile"
+    case "$profile" in
+        dev) dir=debug ;;
+        *) dir=$profile ;;
+    esac
+    export SPACEARM_CLI="$CARGO_TARGET_DIR/$dir/spacearm"
+    unset SPACEARM_FMU_LIBRARY
+fi
 export SPACEARM_REQUIRE_CLI=1
 
 step "pytest python/tests"

@@ -6,7 +6,7 @@
 #   3. the controllers' torques bit for bit: the model and controller crates built with `std`
 #      against the same crates built `no_std` with `libm` (crates/torque-trace);
 #   4. the Python package built into the same venv and its pytest suite
-#      (scripts/python-tests.sh), reusing the artifacts of step 2;
+#      (scripts/python-tests.sh), comparing against the `spacearm` command step 2 built;
 #   5. the development scripts' own tests (scripts/tests: the mutation ledger; standard library).
 #
 # SPACEARM_SKIP_PYTHON=1 runs steps 2 and 3 alone (no venv, no downloads).
@@ -36,7 +36,15 @@ fi
 
 if [ "${SPACEARM_SKIP_PYTHON:-0}" != 1 ]; then
     step "Python package tests"
-    scripts/python-tests.sh "$venv"
+    # The command and the FMU library the Python tests run are the ones step 2 built. A build of
+    # the command alone resolves other features for its dependencies (the workspace's test build
+    # adds its dev-dependencies' and the flight crates' features), so it would compile the model,
+    # the simulator and the report once more. The FMU library is built as the command's
+    # dependency and stays in deps/ (a cdylib's file name there has no hash).
+    target=${CARGO_TARGET_DIR:-$PWD/target}
+    SPACEARM_CLI="$target/debug/spacearm" \
+        SPACEARM_FMU_LIBRARY="$target/debug/deps/libspacearm_fmu.so" \
+        scripts/python-tests.sh "$venv"
     step "development scripts' tests"
     "$SPACEARM_PYTHON" -m unittest discover -s scripts/tests
 fi
