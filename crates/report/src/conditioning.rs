@@ -565,17 +565,9 @@ pub fn judge(claims: &mut [Claim], members: &[Vec<Claim>], cond: &Conditioning) 
     }
 }
 
-/// The metrics the report's tables show, in the conditioning table's order.
-pub const SHOWN: [Metric; 8] = [
-    Metric::ConvergenceTime,
-    Metric::MeanError,
-    Metric::MeanAbsError,
-    Metric::Rmse,
-    Metric::Iae,
-    Metric::Itae,
-    Metric::Energy,
-    Metric::Smoothness,
-];
+/// The metrics the paper's tables show: the first eight of [`Metric::ALL`] (the last two, peak
+/// torque and total variation, are beyond the paper), in file-column order.
+pub const SHOWN: &[Metric] = Metric::ALL.split_at(8).0;
 
 /// Per ensembled case and controller: the largest relative spread of each metric over the
 /// coordinates, and the metrics that are ill-conditioned.
@@ -590,7 +582,7 @@ pub fn table(cond: &Conditioning) -> TextTable {
     for (case, label) in runs {
         let mut row = vec![format!("`{case}`"), label.to_string()];
         let mut ill = Vec::new();
-        for metric in SHOWN {
+        for &metric in SHOWN {
             let spreads: Vec<&Spread> = cond
                 .spreads
                 .iter()
