@@ -11,6 +11,7 @@ use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
 
 use crate::plots::{Axis, Figure, GREY, ImageFormat, Line, Panel, render, render_svg};
 use crate::spatial_figures::write_spatial_figures;
+use crate::task_figures::write_task_figures;
 
 /// One figure to draw: file stem, title, the recorded signal and its unit, and its options.
 struct Spec {
@@ -173,8 +174,9 @@ fn with_figure<R>(
     Some(draw(&figure))
 }
 
-/// Draws every standard figure that has data into `dir`, and a spatial robot's base and
-/// end-effector figures ([`write_spatial_figures`]); returns the files written.
+/// Draws every standard figure that has data into `dir`, a spatial robot's base and
+/// end-effector figures ([`write_spatial_figures`]) and an end-effector task's
+/// ([`write_task_figures`]); returns the files written.
 pub fn write_figures(
     outcome: &ScenarioOutcome, dir: &Path, format: ImageFormat,
 ) -> Result<Vec<PathBuf>> {
@@ -187,6 +189,7 @@ pub fn write_figures(
         }
     }
     written.extend(write_spatial_figures(outcome, dir, format)?);
+    written.extend(write_task_figures(outcome, dir, format)?);
     Ok(written)
 }
 

@@ -5,8 +5,8 @@
 //!
 //! - **Figures** ([`plots`]): one [`plots::Figure`] API (panels of lines, box plots or heatmap
 //!   cells, drawn with plotters and the bundled DejaVu Sans font) for every figure:
-//!   a run's standard plots ([`figures`], [`spatial_figures`]), a sweep's box plots, CDFs, line
-//!   plots and heatmaps ([`sweep_figures`]) and the report's sensitivity charts.
+//!   a run's standard plots ([`figures`], [`spatial_figures`], [`task_figures`]), a sweep's box
+//!   plots, CDFs, line plots and heatmaps ([`sweep_figures`]) and the report's sensitivity charts.
 //! - **The report**: `reproduce` runs every case of the repository's `docs/SPEC.md` §6 (Cases 1
 //!   and 2 under both readings of the paper's reference, §2.3), rebuilds the paper's Tables 2, 3,
 //!   4, 6, 7, 8 with ours beside them, gives a verdict per claim, draws Figs. 3–16, a sensitivity
@@ -52,6 +52,7 @@ pub mod sensitivity;
 pub mod settings;
 pub mod spatial_figures;
 pub mod sweep_figures;
+pub mod task_figures;
 pub mod write;
 
 use std::io::Write;

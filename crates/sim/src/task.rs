@@ -100,7 +100,7 @@ pub struct TargetSpec {
 
 impl TargetSpec {
     /// The target's motion, its keys checked; `position` is the target position (m, world).
-    fn motion(&self, position: Vec3) -> Result<TargetMotion, InputError> {
+    pub fn motion(&self, position: Vec3) -> Result<TargetMotion, InputError> {
         let vector = |value: &Option<[f64; 3]>, key: &str, unit: &str| match value {
             Some(v) => finite_list(v, key, unit).map(|()| Vec3::from_column_slice(v)),
             None => Ok(Vec3::zeros()),
