@@ -7,7 +7,9 @@ use std::process::Command;
 
 use spacearm_model::Vector;
 use spacearm_model::spatial::chart::log_so3;
-use spacearm_model::spatial::{FloatingState, SpatialData, frame_pose, task_error};
+use spacearm_model::spatial::{
+    FloatingState, FreeFloating, SpatialData, frame_pose, quaternion_to_rotation, task_error,
+};
 use spacearm_sim::presets;
 use spacearm_sim::run::run_scenario;
 use spacearm_sim::scenario::{BaseMode, Scenario};
@@ -192,6 +194,93 @@ print(worst)
     let worst: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
     println!("Pinocchio forward kinematics: largest gap {worst:e} m");
     assert!(worst < 1e-9, "largest gap {worst} m");
+}
+
+/// The smallest singular value of `j` (m × 7) by nalgebra's SVD.
+fn smallest_singular_value<const M: usize>(j: &nalgebra::SMatrix<f64, M, 7>) -> f64 {
+    nalgebra::DMatrix::from_column_slice(M, 7, j.as_slice())
+        .svd(false, false)
+        .singular_values
+        .min()
+}
+
+#[test]
+fn the_recorded_sigma_min_is_that_of_the_plants_generalized_jacobian_at_the_true_state() {
+    // The monitor computes `J*` on the plant's model at the true joints, the base attitude that
+    // of the plant's integration (the one the base columns record), and records its smallest
+    // singular value at every recorded sample. Recomputed here from the recorded state by an
+    // SVD; the same with the controllers' nominal model (masses and inertias 10 % off) differs.
+    let mut scenario = presets::spatial_reach();
+    scenario.controllers.truncate(1);
+    scenario.sim.duration = 3.0;
+    scenario.metrics.window = Some([2.0, 3.0]);
+    scenario.record.every = 100;
+    let errors: Vec<f64> = (0..8)
+        .map(|i| if i % 2 == 0 { 0.1 } else { -0.1 })
+        .collect();
+    let inertia: Vec<f64> = errors.iter().map(|e| -e).collect();
+    for coordinates in [TaskCoordinates::Pose, TaskCoordinates::Position] {
+        let spec = scenario.task.as_mut().unwrap();
+        spec.coordinates = coordinates;
+        if coordinates == TaskCoordinates::Position {
+            spec.target.rotation_vector = None;
+        }
+        let outcome = run_scenario(&scenario.validate().unwrap());
+        let run = &outcome.runs[0];
+        assert!(run.completed(), "{:?}", run.stop);
+        let series = &run.series;
+        let recorded = column(series, "task_sigma_min");
+        let plant =
+            SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot").unwrap();
+        let nominal = plant.perturbed(&errors, &inertia).unwrap();
+        let tool = plant.robot().frame("tool").unwrap();
+        let sigma = |robot: &SpatialRobot, k: usize| {
+            let state = state_at(series, k);
+            let rotation = quaternion_to_rotation(&state.orientation);
+            let j = FreeFloating::<7>::new(robot.model())
+                .unwrap()
+                .generalized_jacobian(&state.q, &rotation, tool)
+                .unwrap();
+            match coordinates {
+                TaskCoordinates::Pose => smallest_singular_value(&j),
+                TaskCoordinates::Position => {
+                    smallest_singular_value(&j.fixed_rows::<3>(0).into_owned())
+                }
+            }
+        };
+        let rows = series.len();
+        assert!(rows > 20, "{rows}");
+        let (mut gap, mut worst): (f64, f64) = (0.0, 0.0);
+        let mut rises = 0;
+        for k in (0..rows).step_by(3) {
+            let expected = sigma(&plant, k);
+            let relative = (recorded[k] - expected).abs() / expected;
+            assert!(
+                relative <= 1e-12,
+                "{coordinates:?} row {k}: recorded {} against the SVD's {expected}",
+                recorded[k]
+            );
+            worst = worst.max(relative);
+            gap = gap.max((sigma(&nominal, k) - expected).abs() / expected);
+            // A value above an earlier one: not the running minimum.
+            if k > 0 && recorded[k] > recorded[..k].iter().copied().fold(f64::INFINITY, f64::min) {
+                rises += 1;
+            }
+        }
+        println!(
+            "{coordinates:?}: recorded against the SVD: largest relative gap {worst:e}; the \
+             nominal model's sigma_min is off by up to {gap:e}"
+        );
+        assert!(
+            gap > 1e-6,
+            "{coordinates:?}: the nominal model gives {gap:e}"
+        );
+        assert!(rises > 0, "{coordinates:?}: {recorded:?}");
+        // The metric is the least over every control sample, so at most the least recorded.
+        let least = recorded.iter().copied().fold(f64::INFINITY, f64::min);
+        let metric = task(run).sigma_min;
+        assert!(metric <= least && metric > 0.0, "{metric} {least}");
+    }
 }
 
 #[test]
