@@ -27,13 +27,14 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
 
 from . import _spacearm
 from ._results import Replay, Results, Run, Stop, SweepResult
-from ._spacearm import METRICS, SIGNALS, ScenarioError
+from ._spacearm import METRICS, SIGNALS, TASK_METRICS, ScenarioError
 
 __version__: str = _spacearm.__version__
 
 __all__ = [
     "METRICS",
     "SIGNALS",
+    "TASK_METRICS",
     "Model",
     "Replay",
     "Results",

@@ -16,7 +16,7 @@ from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
-from ._spacearm import METRICS, TIME_COLUMN, replay_html
+from ._spacearm import METRICS, TASK_METRICS, TIME_COLUMN, replay_html
 
 __all__ = ["Replay", "Results", "Run", "Stop", "SweepResult"]
 
@@ -109,6 +109,11 @@ class Run:
         metrics: docs/SPEC.md §5 metrics: each metric's name (the columns of ``summary.csv``, in
             :data:`spacearm.METRICS` order) to a list with one value per coordinate, None where
             missing (e.g. ``rmse`` of a run that stopped before the window).
+        task_metrics: for a scenario with an end-effector task (docs/SPEC.md §7.9), its metrics
+            by the names of ``summary.csv``'s task columns (``task_position_error`` (m),
+            ``task_orientation_error`` (rad), ... ``task_sigma_min``, ``task_path_delay`` (s),
+            in :data:`spacearm.TASK_METRICS` order), one value per run, None where missing
+            (e.g. the orientation of a position-only task); None without a task.
         metric_settings: ``{"delta": rad, "window": (t_a, t_b)}``.
         end_time: the last simulated time (s).
         counters: work counters (samples, plant steps, clips, ...).
@@ -126,6 +131,7 @@ class Run:
         stop = data["stop"]
         self.stop: Optional[Stop] = None if stop is None else Stop(**stop)
         self.metrics: Dict[str, List[Optional[float]]] = data["metrics"]
+        self.task_metrics: Optional[Dict[str, Optional[float]]] = data["task_metrics"]
         self.metric_settings: Dict[str, Any] = data["metric_settings"]
         self.end_time: float = data["end_time"]
         self.counters: Dict[str, int] = data["counters"]
@@ -260,8 +266,10 @@ class Results(Mapping[str, Run]):
     def summary(self) -> List[Dict[str, Any]]:
         """One row per run and coordinate, the columns of ``summary.csv``: label, controller,
         status (``completed``/``stopped``, as the file says), coordinate, every metric,
-        end_time."""
+        end_time, and in a task scenario the run's task metrics on each of its rows
+        (:data:`spacearm.TASK_METRICS`)."""
         rows = []
+        task = any(r.task_metrics is not None for r in self._runs.values())
         for run in self._runs.values():
             for i in range(self.n):
                 row: Dict[str, Any] = {
@@ -273,6 +281,9 @@ class Results(Mapping[str, Run]):
                 for m in METRICS:
                     row[m] = run.metrics[m][i]
                 row["end_time"] = run.end_time
+                if task:
+                    for m in TASK_METRICS:
+                        row[m] = None if run.task_metrics is None else run.task_metrics[m]
                 rows.append(row)
         return rows
 

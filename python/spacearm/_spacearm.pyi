@@ -8,6 +8,8 @@ import numpy.typing as npt
 __version__: str
 #: Metric names, in the order of ``summary.csv``'s columns.
 METRICS: List[str]
+#: An end-effector task's metric names, in the order of ``summary.csv``'s task columns.
+TASK_METRICS: List[str]
 #: Column-name prefixes of the recorded signals (``q``, ``qdot``, ``qd``, ``e``, ``tau``, ...).
 SIGNALS: List[str]
 #: The name of the time column, ``"t"``.

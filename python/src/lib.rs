@@ -391,6 +391,10 @@ fn _spacearm(m: &Bound<'_, PyModule>) -> PyResult<()> {
         .map(|m| m.name())
         .collect();
     m.add("METRICS", PyList::new(m.py(), metric_names)?)?;
+    m.add(
+        "TASK_METRICS",
+        PyList::new(m.py(), spacearm_sim::output::TASK_SUMMARY_COLUMNS)?,
+    )?;
     let signals: Vec<&str> = spacearm_sim::record::Signal::ALWAYS
         .iter()
         .chain(spacearm_sim::record::Signal::OPTIONAL.iter())

@@ -5,6 +5,7 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use spacearm_sim::metrics::Metric;
+use spacearm_sim::output::{TASK_SUMMARY_COLUMNS, task_summary};
 use spacearm_sim::run::{RunOutcome, ScenarioOutcome};
 use spacearm_sim::simulation::StopError;
 use spacearm_sim::sweep::{RunsValues, SUMMARY_STATISTICS, SweepResult, runs_columns};
@@ -59,7 +60,8 @@ pub fn stop_to_py<'py>(py: Python<'py>, stop: &StopError) -> PyResult<Bound<'py,
     Ok(d)
 }
 
-/// One run as a dict; its columns move into numpy arrays without a copy.
+/// One run as a dict (`task_metrics`: a task run's metrics, else None); its columns move into
+/// numpy arrays without a copy.
 pub fn run_to_py<'py>(py: Python<'py>, run: RunOutcome, n: usize) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("label", &run.label)?;
@@ -84,6 +86,18 @@ pub fn run_to_py<'py>(py: Python<'py>, run: RunOutcome, n: usize) -> PyResult<Bo
         metrics.set_item(metric.name(), values)?;
     }
     d.set_item("metrics", metrics)?;
+    // An end-effector task's metrics (docs/SPEC.md §7.9) by their `summary.csv` column names;
+    // None without a task.
+    match &run.task {
+        Some(task) => {
+            let values = PyDict::new(py);
+            for (name, value) in TASK_SUMMARY_COLUMNS.iter().zip(task_summary(Some(task))) {
+                values.set_item(name, value)?;
+            }
+            d.set_item("task_metrics", values)?;
+        }
+        None => d.set_item("task_metrics", py.None())?,
+    }
     let settings = PyDict::new(py);
     settings.set_item("delta", run.metrics.settings.delta)?;
     settings.set_item(

@@ -116,3 +116,27 @@ def test_show_is_scenario(cli):
     done = run_cli(cli, "show", "case3", "--set", "sim.duration=2")
     assert done.returncode == 0, done.stderr
     assert spacearm.scenario("case3", set=SHORT) == tomllib.loads(done.stdout)
+
+
+def test_task_metrics_equal_summary_csv_exactly(cli, tmp_path):
+    by_cli = tmp_path / "cli"
+    done = run_cli(
+        cli, "run", "spatial-reach", "--set", "sim.duration=1", "--set", "metrics.window=[0.5, 1.0]",
+        "--no-plots", "-q", "--out", str(by_cli),
+    )
+    assert done.returncode == 0, done.stderr
+    results = spacearm.run("spatial-reach", set={"sim.duration": 1.0, "metrics.window": [0.5, 1.0]})
+    header, rows = _read_csv(by_cli / "summary.csv")
+    start = header.index("end_time") + 1
+    assert header[start : start + len(spacearm.TASK_METRICS)] == spacearm.TASK_METRICS
+    assert len(rows) == 21
+    for row in rows:
+        record = dict(zip(header, row))
+        run = results[record["label"]]
+        for metric in spacearm.TASK_METRICS:
+            assert _same(run.task_metrics[metric], _number(record[metric])), (run.label, metric)
+    # The package's summary rows carry the same task columns.
+    for row, record in zip(results.summary(), rows):
+        assert row["label"] == record[0]
+        for metric in spacearm.TASK_METRICS:
+            assert _same(row[metric], _number(record[header.index(metric)])), metric

@@ -116,3 +116,44 @@ def test_frames_are_refused_clearly():
         arm.generalized_jacobian(q, "no_such_link")
     with pytest.raises(ValueError, match="base_orientation"):
         arm.frame_pose(q, "tool", base_orientation=[1.0, 1.0, 0.0, 0.0])
+
+
+def test_a_task_runs_columns_are_arrays_and_its_task_metrics_are_reachable():
+    results = spacearm.run("spatial-reach", set=SHORT)
+    assert list(results) == ["NFTSMC-WNN", "NFTSMC", "PD (computed torque)"]
+    run = results["NFTSMC"]
+    names = [f"task_{a}" for a in ("x", "y", "z", "rx", "ry", "rz")]
+    names += [f"task_d_{a}" for a in ("x", "y", "z", "rx", "ry", "rz")]
+    names += ["task_ex", "task_ey", "task_ez", "task_erx", "task_ery", "task_erz"]
+    names += ["task_sigma_min", "task_clock"]
+    for name in names:
+        assert isinstance(run.columns[name], np.ndarray) and run.columns[name].shape == run.t.shape
+    # The recorded error is the frame's position against the reference's.
+    p = np.column_stack([run.columns[f"task_{a}"] for a in "xyz"])
+    p_d = np.column_stack([run.columns[f"task_d_{a}"] for a in "xyz"])
+    e_p = np.column_stack([run.columns[f"task_e{a}"] for a in "xyz"])
+    assert np.abs(p - p_d - e_p).max() < 1e-14
+    # The task metrics, one value per run under summary.csv's names; the final errors are
+    # those of the last recorded sample, and sigma_min is the least over every control sample.
+    metrics = run.task_metrics
+    assert list(metrics) == spacearm.TASK_METRICS
+    e_o = np.column_stack([run.columns[f"task_er{a}"] for a in "xyz"])
+    assert metrics["task_position_error"] == pytest.approx(np.linalg.norm(e_p[-1]), rel=1e-14)
+    assert metrics["task_orientation_error"] == pytest.approx(np.linalg.norm(e_o[-1]), rel=1e-14)
+    assert 0.0 < metrics["task_sigma_min"] <= run.columns["task_sigma_min"].min()
+    assert metrics["task_relative_speed"] is not None and metrics["base_attitude_excursion"] > 0.0
+    # The recorded sigma_min: the smallest singular value of the plant's J* at the recorded
+    # joints and base attitude.
+    model = spacearm.model("spatial-reach")
+    base_q = np.column_stack([run.columns[c] for c in ("base_qw", "base_qx", "base_qy", "base_qz")])
+    for k in (0, len(run.t) // 2, len(run.t) - 1):
+        j = model.generalized_jacobian(run.q[k], "tool", base_orientation=base_q[k])
+        sigma = np.linalg.svd(j, compute_uv=False).min()
+        assert run.columns["task_sigma_min"][k] == pytest.approx(sigma, rel=1e-12)
+    # The summary's rows carry them, as summary.csv's do; a scenario without a task has none.
+    rows = [r for r in results.summary() if r["label"] == "NFTSMC"]
+    assert len(rows) == 7 and all(r[m] == metrics[m] for r in rows for m in spacearm.TASK_METRICS)
+    joint_space = spacearm.run("spatial-case3", set=SHORT)
+    assert all(r.task_metrics is None for r in joint_space.values())
+    assert "task_position_error" not in joint_space.summary()[0]
+    assert "task_x" not in joint_space["NFTSMC"].columns

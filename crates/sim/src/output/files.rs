@@ -238,8 +238,8 @@ pub const TASK_SUMMARY_COLUMNS: [&str; 12] = [
     "task_rate_saturation_time",
 ];
 
-/// The values of [`TASK_SUMMARY_COLUMNS`] for one run.
-fn task_summary(task: Option<&TaskMetrics>) -> [Option<f64>; TASK_SUMMARY_COLUMNS.len()] {
+/// The values of [`TASK_SUMMARY_COLUMNS`] for one run (all `None` without a task).
+pub fn task_summary(task: Option<&TaskMetrics>) -> [Option<f64>; TASK_SUMMARY_COLUMNS.len()] {
     match task {
         Some(t) => [
             Some(t.final_position_error),

@@ -36,7 +36,9 @@
 mod files;
 mod folder;
 
-pub use files::{summary_columns, write_csv, write_record_batch};
+pub use files::{
+    TASK_SUMMARY_COLUMNS, summary_columns, task_summary, write_csv, write_record_batch,
+};
 pub use folder::{
     MANIFEST, NAME_MAX, PATH_MAX, check_path_length, check_target, create_folder, interrupted,
     remove_staging, target_path, write_dir_atomically,
