@@ -69,6 +69,7 @@ pub mod sweep;
 pub mod task;
 pub mod task_layer;
 pub mod trajectory;
+pub mod tune;
 pub mod values;
 
 pub use disturbance::{Disturbance, DisturbanceModel, DisturbanceTerm, NoDisturbance};

@@ -325,6 +325,44 @@ fn lookup_mut<'a>(root: &'a mut Value, path: &[Segment]) -> Option<&'a mut Value
     })
 }
 
+/// The value a key path names in a tree, resolving labels (exactly, else case-insensitively when
+/// unambiguous) as [`apply`] does; a `*` step gives the entries' common value. `Ok(None)`: the
+/// tree does not spell that key out (or the entries `*` reaches differ).
+pub fn value_at(tree: &Table, key: &str) -> Result<Option<Value>> {
+    fn walk(v: &Value, path: &[Segment]) -> Option<Value> {
+        let Some((head, rest)) = path.split_first() else {
+            return Some(v.clone());
+        };
+        match (v, head) {
+            (Value::Table(t), Segment::Key(k)) => walk(t.get(k)?, rest),
+            (Value::Array(a), Segment::Index(i)) => walk(a.get(*i)?, rest),
+            (Value::Array(a), Segment::Key(k)) if k == "*" => {
+                let all: Vec<Value> = a
+                    .iter()
+                    .map(|item| walk(item, rest))
+                    .collect::<Option<_>>()?;
+                let first = all.first()?.clone();
+                all.iter().all(|x| *x == first).then_some(first)
+            }
+            (Value::Array(a), Segment::Key(label)) => {
+                let label_of =
+                    |v: &Value| v.get("label").and_then(Value::as_str).map(str::to_string);
+                let exact = a
+                    .iter()
+                    .position(|v| label_of(v).as_deref() == Some(label.as_str()));
+                let folded: Vec<usize> = (0..a.len())
+                    .filter(|&i| label_of(&a[i]).is_some_and(|l| l.eq_ignore_ascii_case(label)))
+                    .collect();
+                let at = exact.or((folded.len() == 1).then(|| folded[0]))?;
+                walk(&a[at], rest)
+            }
+            _ => None,
+        }
+    }
+    let path = parse_path(key)?;
+    Ok(walk(&Value::Table(tree.clone()), &path))
+}
+
 /// Applies one override to a scenario tree.
 pub fn apply(tree: &mut Table, item: &Override) -> Result<()> {
     let path = parse_path(&item.key)?;

@@ -220,7 +220,7 @@ fn summarise(column: &str, values: &mut [f64]) -> ColumnSummary {
     }
 }
 
-fn run_one(base: &Table, plan: &RunPlan, labels: &[String], n: usize) -> RunRow {
+pub(crate) fn run_one(base: &Table, plan: &RunPlan, labels: &[String], n: usize) -> RunRow {
     let swept: Vec<Value> = plan.swept.iter().map(|o| o.value.clone()).collect();
     let empty = vec![None; labels.len() * n * Metric::ALL.len()];
     let mut tree = base.clone();
@@ -276,12 +276,18 @@ fn run_one(base: &Table, plan: &RunPlan, labels: &[String], n: usize) -> RunRow 
 
 /// Resolves the sweep's scenario (a preset, or a file relative to the sweep file).
 fn base_tree(spec: &SweepSpec, sweep_file: &Path) -> Result<Table, InputError> {
-    let relative = sweep_file.parent().map(|d| d.join(&spec.scenario));
+    scenario_beside(&spec.scenario, sweep_file)
+}
+
+/// The tree of `scenario` named in `file` (a sweep or tune file): a preset, or a scenario file
+/// relative to `file`'s folder (else to the working directory).
+pub(crate) fn scenario_beside(scenario: &str, file: &Path) -> Result<Table, InputError> {
+    let relative = file.parent().map(|d| d.join(scenario));
     match relative {
-        Some(p) if crate::presets::preset(&spec.scenario).is_none() && p.exists() => {
+        Some(p) if crate::presets::preset(scenario).is_none() && p.exists() => {
             scenario_tree(&p.to_string_lossy())
         }
-        _ => scenario_tree(&spec.scenario),
+        _ => scenario_tree(scenario),
     }
 }
 

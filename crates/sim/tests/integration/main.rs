@@ -28,4 +28,5 @@ mod sampled_loop;
 mod scenario_files;
 mod spatial_scenarios;
 mod sweep_plans;
+mod tune_gains;
 mod zero_order_hold;
