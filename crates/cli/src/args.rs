@@ -43,6 +43,10 @@ pub enum Command {
     /// Print a spatial robot (a URDF file, or a shipped robot's name): bodies, joints, masses,
     /// total mass, and its controlled coordinates in both base modes.
     Robot(RobotArgs),
+    /// Tune a controller's gains (CMA-ES or Nelder–Mead) for an objective over seeded draws
+    /// (resumable); writes the evaluations, the best scenario and a validation to --out.
+    #[command(after_long_help = TUNE_HELP)]
+    Tune(TuneArgs),
     /// Write the 3D replay page (one HTML file that opens from disk) of a result folder of `run`.
     Replay(ReplayArgs),
     /// Export a scenario's controller or plant for other tools (an FMI 2.0 co-simulation FMU).
@@ -209,6 +213,48 @@ pub struct SweepArgs {
     /// its parameters' values, or a Monte Carlo sweep's `runs`); raise it to run bigger sweeps.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_RUNS, value_parser = parse_max_runs)]
     pub max_runs: usize,
+}
+
+/// The long help of `spacearm tune`.
+const TUNE_HELP: &str = "\
+The tune file names the scenario, the controller label, the keys to tune (--set key paths) with \
+bounds and a linear or log scale, the objective (a weighted sum of metrics, each summed or maxed \
+over coordinates) and its statistic over draws of a sweep file's distributions, the optimiser \
+(cmaes or nelder_mead), the budget and the seed; see docs/tuning.md.
+Files: DIR/evaluations.csv and .parquet (every evaluation: generation, status, objective, best so \
+far, the gains, each draw's objective, the reason of a failure), best.toml (the scenario with the \
+best gains: `spacearm run DIR/best.toml`), validation.csv and summary.md (the starting against the \
+tuned gains on fresh draws), figures/convergence.svg and figures/gains.svg.
+Journal: every finished run is appended to DIR.journal and synced; after a kill, --resume replays \
+the optimiser and runs only what is missing, giving the same files byte for byte; --fresh \
+discards it. A journal of another tune file (or a changed one) is refused (exit 2).
+Exit status: 0 when an evaluation succeeded, 1 when every evaluation failed or a file could not \
+be written, 2 for bad input (the tune file, its scenario, sweep or keys; the key is named).";
+
+/// `spacearm tune`.
+#[derive(Debug, Args)]
+pub struct TuneArgs {
+    /// The tune file (see docs/tuning.md).
+    pub file: PathBuf,
+    /// Result directory: evaluations.csv, evaluations.parquet, best.toml, validation.csv,
+    /// summary.md and figures/. The journal of a running tune is DIR.journal beside it.
+    #[arg(long, short, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Worker threads (default: all cores); the results do not depend on it.
+    #[arg(long, short)]
+    pub jobs: Option<usize>,
+    /// No progress lines.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Do not draw the figures.
+    #[arg(long)]
+    pub no_plots: bool,
+    /// Finish an interrupted tune from DIR.journal.
+    #[arg(long, conflicts_with = "fresh")]
+    pub resume: bool,
+    /// Discard DIR.journal of an interrupted tune and start over.
+    #[arg(long)]
+    pub fresh: bool,
 }
 
 /// The default of `spacearm sweep --max-runs`.

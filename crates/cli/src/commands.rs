@@ -36,7 +36,7 @@ use std::collections::HashSet;
 /// contain.
 /// Returns `--out` spelt as the folder it names ([`target_path`]: `out/.` is `out`), which the
 /// command writes and names in its messages.
-fn check_out(out: &Path, inputs: &[&Path]) -> Result<PathBuf> {
+pub(crate) fn check_out(out: &Path, inputs: &[&Path]) -> Result<PathBuf> {
     let named = |e| InputError::new(format!("--out: {e}"));
     let folder = target_path(out).map_err(named)?;
     check_target(&folder, inputs).map_err(named)?;
@@ -64,6 +64,14 @@ pub fn interrupted_message(command: &Command) -> String {
         Command::SweepMerge(args) => out(&args.out),
         Command::Reproduce(args) => out(&args.out),
         Command::Export(ExportCommand::Fmu(args)) => out(&args.out),
+        Command::Tune(args) => match Journal::path_for(&args.out) {
+            Some(journal) => format!(
+                "{}; the runs finished so far are kept in {} (rerun with --resume to finish)",
+                out(&args.out),
+                journal.display()
+            ),
+            None => out(&args.out),
+        },
         Command::Sweep(args) => match Journal::path_for(&args.out) {
             Some(journal) => format!(
                 "{}; the runs finished so far are kept in {} (rerun with --resume to finish)",
@@ -533,7 +541,7 @@ fn sweep_error(e: SweepError) -> anyhow::Error {
 
 /// A journal that cannot be resumed: another sweep's or damaged is bad input (exit 2), an I/O
 /// failure is not.
-fn journal_error(e: RecordError) -> anyhow::Error {
+pub(crate) fn journal_error(e: RecordError) -> anyhow::Error {
     match e {
         RecordError::Io { .. } => e.into(),
         other => InputError::new(format!(

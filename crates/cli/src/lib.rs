@@ -12,3 +12,4 @@ pub mod commands;
 pub mod error;
 pub mod export;
 pub mod show;
+pub mod tune;

@@ -30,6 +30,7 @@ fn main() -> ExitCode {
         Command::Reproduce(args) => commands::reproduce(args, &mut stdout),
         Command::Robot(args) => commands::robot(args, &mut stdout),
         Command::Replay(args) => commands::replay(args, &mut stdout),
+        Command::Tune(args) => spacearm_cli::tune::tune(args, &mut stdout),
         Command::Export(args) => spacearm_cli::export::export(args, &mut stdout),
     };
     match result {

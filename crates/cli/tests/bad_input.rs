@@ -358,3 +358,97 @@ fn an_existing_foreign_directory_is_not_replaced() {
     );
     assert_eq!(std::fs::read_to_string(&precious).unwrap(), "keep me");
 }
+
+#[test]
+fn bad_tune_files_exit_2_and_name_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = common::case3_tune(4, 1, 1);
+    let b1 = "key = \"controllers.NFTSMC-WNN.surface.b1\"\nlow = 0.2\nhigh = 5.0";
+    for (what, text, needles) in [
+        (
+            "unknown key path",
+            good.replace("surface.b1", "surface.bb1"),
+            vec!["keys[0] `controllers.NFTSMC-WNN.surface.bb1`", "bb1"],
+        ),
+        (
+            "unknown field",
+            good.replace("budget = 4", "budget = 4\nbudgte = 5"),
+            vec!["unknown field `budgte`"],
+        ),
+        (
+            "empty bounds",
+            good.replace(b1, &b1.replace("high = 5.0", "high = 0.2")),
+            vec![
+                "keys[0] `controllers.NFTSMC-WNN.surface.b1`",
+                "expected low < high",
+            ],
+        ),
+        (
+            "inverted bounds",
+            good.replace(b1, &b1.replace("high = 5.0", "high = 0.1")),
+            vec!["keys[0]", "low = 0.2 and high = 0.1: expected low < high"],
+        ),
+        (
+            "log scale over zero",
+            good.replace(b1, &b1.replace("low = 0.2", "low = 0.0")),
+            vec![
+                "keys[0]",
+                "scale = \"log\" with low = 0: expected positive bounds",
+            ],
+        ),
+        (
+            "unknown metric",
+            good.replace("metric = \"rmse\"", "metric = \"rmsd\""),
+            vec!["objective[0].metric = \"rmsd\": expected one of", "rmse"],
+        ),
+        (
+            "budget 0",
+            good.replace("budget = 4", "budget = 0"),
+            vec!["budget = 0"],
+        ),
+        (
+            "unknown controller",
+            good.replace("controller = \"NFTSMC-WNN\"", "controller = \"PID\""),
+            vec!["controller = \"PID\"", "labels: NFTSMC, NFTSMC-WNN"],
+        ),
+        (
+            "unknown optimiser",
+            good.replace("population = 4", "population = 4\noptimiser = \"pso\""),
+            vec!["optimiser", "unknown variant `pso`", "cmaes"],
+        ),
+        (
+            "start outside the bounds",
+            good.replace(b1, &format!("{b1}\nstart = 9.0")),
+            vec!["keys[0]", "start = 9: expected a value within [low, high]"],
+        ),
+        (
+            "unknown statistic",
+            good.replace("budget = 4", "budget = 4\nstatistic = \"median\""),
+            vec!["statistic = \"median\""],
+        ),
+    ] {
+        let file = dir.path().join("tune.toml");
+        std::fs::write(&file, &text).unwrap();
+        let out_dir = dir.path().join("out");
+        let out = spacearm(&[
+            "tune",
+            file.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{what}: {}", stderr(&out));
+        for needle in needles {
+            assert!(stderr(&out).contains(needle), "{what}: {}", stderr(&out));
+        }
+        assert!(
+            stderr(&out).contains("tune.toml"),
+            "{what}: {}",
+            stderr(&out)
+        );
+        assert!(!out_dir.exists(), "{what} created --out");
+        assert!(
+            !dir.path().join("out.journal").exists(),
+            "{what} left a journal"
+        );
+    }
+}

@@ -172,3 +172,107 @@ fn a_left_over_journal_needs_resume_or_fresh() {
     );
     assert_eq!(names(dir.path()), ["again", "out", "sweep.toml"]);
 }
+
+/// `spacearm tune FILE --out OUT -q [extra...]`.
+fn tune(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "tune",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    common::spacearm(&args)
+}
+
+#[test]
+fn a_tune_gives_the_same_bytes_on_one_or_two_threads_and_after_a_kill() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("tune.toml");
+    std::fs::write(&file, common::case3_tune(12, 4, 2)).unwrap();
+    let reference = dir.path().join("reference");
+    let r = tune(&file, &reference, &["--jobs", "1"]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let want = snapshot(&reference);
+    let files: Vec<&String> = want.keys().collect();
+    assert_eq!(
+        files,
+        [
+            "best.toml",
+            "evaluations.csv",
+            "evaluations.parquet",
+            "figures/convergence.svg",
+            "figures/gains.svg",
+            "spacearm-manifest.txt",
+            "summary.md",
+            "validation.csv"
+        ]
+    );
+    let two = dir.path().join("two");
+    let r = tune(&file, &two, &["--jobs", "2"]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let differ = differences(&snapshot(&two), &want);
+    assert!(
+        differ.is_empty(),
+        "{differ:?} differ between --jobs 1 and 2"
+    );
+
+    // Kill a tune once its journal holds some runs (12 evaluations of 4 draws: 48 runs).
+    let work = dir.path().join("work");
+    std::fs::create_dir(&work).unwrap();
+    let out = work.join("out");
+    let journal = work.join("out.journal");
+    let mut child = Command::new(common::SPACEARM)
+        .args(["tune", file.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .args(["-q", "--jobs", "1"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    while records(&journal) < 10 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the tune ended before it could be killed"
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let done = records(&journal);
+    assert!((10..48).contains(&done), "{done} of 48 runs journalled");
+    assert!(!out.exists(), "no output before the tune completes");
+
+    let r = tune(&file, &out, &[]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(
+        stderr(&r).contains("--resume") && stderr(&r).contains("--fresh"),
+        "{}",
+        stderr(&r)
+    );
+    // The tune file changed since the journal: refused.
+    let changed = dir.path().join("changed.toml");
+    std::fs::write(&changed, common::case3_tune(12, 4, 3)).unwrap();
+    let r = tune(&changed, &out, &["--resume"]);
+    assert_eq!(r.status.code(), Some(2), "{}", stderr(&r));
+    assert!(
+        stderr(&r).contains("not the journal of this tune"),
+        "{}",
+        stderr(&r)
+    );
+
+    let r = tune(&file, &out, &["--resume", "--jobs", "2"]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let differ = differences(&snapshot(&out), &want);
+    assert!(differ.is_empty(), "{differ:?} differ after the resume");
+    assert_eq!(names(&work), ["out"], "only the output folder is left");
+
+    // --fresh discards a left-over journal.
+    let fresh = work.join("fresh");
+    std::fs::write(work.join("fresh.journal"), "not a journal\n").unwrap();
+    let r = tune(&file, &fresh, &["--fresh"]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    assert!(differences(&snapshot(&fresh), &want).is_empty());
+    assert_eq!(names(&work), ["fresh", "out"]);
+}

@@ -52,6 +52,7 @@ pub mod sensitivity;
 pub mod settings;
 pub mod spatial_figures;
 pub mod sweep_figures;
+pub mod tune_figures;
 pub mod write;
 
 use std::io::Write;
