@@ -23,7 +23,7 @@ use spacearm_report::plots::ImageFormat;
 use spacearm_report::replay::{ReplayRun, read_result_folder, replay_outcome, write_replay};
 use spacearm_sim::source::load;
 use spacearm_sim::spatial::{BaseMode, SpatialRobot, shipped_names};
-use spacearm_sim::sweep::rows::SHARD_FILE;
+use spacearm_sim::sweep::rows::{RowsHeader, SHARD_FILE};
 use spacearm_sim::sweep::{
     Journal, RecordError, RunRow, Sweep, SweepError, SweepMode, SweepResult, SweepSpec, load_sweep,
     merge_shards, read_rows, read_shard, run_runs, write_shard,
@@ -59,27 +59,21 @@ pub fn interrupted_message(command: &Command) -> String {
             out.display()
         )
     };
+    let journalled = |dir: &Path| match Journal::path_for(dir) {
+        Some(journal) => format!(
+            "{}; the runs finished so far are kept in {} (rerun with --resume to finish)",
+            out(dir),
+            journal.display()
+        ),
+        None => out(dir),
+    };
     match command {
         Command::Run(args) => out(&args.out),
         Command::SweepMerge(args) => out(&args.out),
         Command::Reproduce(args) => out(&args.out),
         Command::Export(ExportCommand::Fmu(args)) => out(&args.out),
-        Command::Tune(args) => match Journal::path_for(&args.out) {
-            Some(journal) => format!(
-                "{}; the runs finished so far are kept in {} (rerun with --resume to finish)",
-                out(&args.out),
-                journal.display()
-            ),
-            None => out(&args.out),
-        },
-        Command::Sweep(args) => match Journal::path_for(&args.out) {
-            Some(journal) => format!(
-                "{}; the runs finished so far are kept in {} (rerun with --resume to finish)",
-                out(&args.out),
-                journal.display()
-            ),
-            None => out(&args.out),
-        },
+        Command::Tune(args) => journalled(&args.out),
+        Command::Sweep(args) => journalled(&args.out),
         Command::Presets | Command::Show(_) | Command::Check(_) | Command::Robot(_) => {
             "interrupted (this command writes no file)".into()
         }
@@ -310,42 +304,18 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
         })
         .map_err(sweep_error)?;
     let out_dir = check_out(&args.out, &[&args.file])?;
-    let journal_path = Journal::path_for(&out_dir).ok_or_else(|| {
-        InputError::new(format!(
-            "--out {}: expected a folder name (the journal goes beside it)",
-            out_dir.display()
-        ))
-    })?;
-    if args.fresh && journal_path.exists() {
-        std::fs::remove_file(&journal_path)
-            .with_context(|| format!("removing {}", journal_path.display()))?;
-    }
     let header = sweep.header(args.shard);
-    let (journal, done) = if journal_path.exists() {
-        if !args.resume {
-            let held = read_rows(&journal_path).map_or_else(
-                |e| format!("is left from a sweep into it (unreadable: {e})"),
-                |r| {
-                    format!(
-                        "holds {} finished run(s) of an interrupted sweep",
-                        r.rows.len()
-                    )
-                },
-            );
-            return Err(InputError::new(format!(
-                "{}: the journal beside {} {held}: rerun with --resume to finish that sweep, \
-                 or with --fresh to discard the journal and start over",
-                journal_path.display(),
-                out_dir.display()
-            ))
-            .into());
-        }
-        Journal::resume(&journal_path, &header, sweep.plans()).map_err(journal_error)?
-    } else {
-        let journal = Journal::create(&journal_path, &header)
-            .with_context(|| format!("starting the journal {}", journal_path.display()))?;
-        (journal, Vec::new())
-    };
+    let (journal, done) = open_journal(
+        &out_dir,
+        &header,
+        JournalUse {
+            what: "sweep",
+            resume: args.resume,
+            fresh: args.fresh,
+        },
+        |path, header| Journal::resume(path, header, sweep.plans()).map_err(journal_error),
+    )?;
+    let journal_path = journal.path().to_path_buf();
     let wanted: Vec<usize> = match args.shard {
         Some(shard) => shard.runs(sweep.len()).collect(),
         None => (0..sweep.len()).collect(),
@@ -394,6 +364,61 @@ pub fn sweep(args: &SweepArgs, out: &mut impl Write) -> Result<u8> {
         .remove()
         .context("the output is complete, but its journal could not be removed")?;
     finish_sweep(&rows, resumed, start, &what, args.quiet, out)
+}
+
+/// How a command uses the journal beside its `--out`: what it is (`sweep`, `tune`, for
+/// messages) and its `--resume` and `--fresh` flags.
+pub(crate) struct JournalUse {
+    /// `sweep` or `tune`.
+    pub what: &'static str,
+    /// `--resume`.
+    pub resume: bool,
+    /// `--fresh`.
+    pub fresh: bool,
+}
+
+/// Opens the journal beside `out_dir` (`DIR.journal`): discards it with `--fresh`, refuses a
+/// left-over one without `--resume` (exit 2, saying what to do), resumes it with `resume`, or
+/// starts a new one with `header`. Returns it with the runs it already holds.
+pub(crate) fn open_journal(
+    out_dir: &Path, header: &RowsHeader, how: JournalUse,
+    resume: impl FnOnce(&Path, &RowsHeader) -> Result<(Journal, Vec<RunRow>)>,
+) -> Result<(Journal, Vec<RunRow>)> {
+    let what = how.what;
+    let journal_path = Journal::path_for(out_dir).ok_or_else(|| {
+        InputError::new(format!(
+            "--out {}: expected a folder name (the journal goes beside it)",
+            out_dir.display()
+        ))
+    })?;
+    if how.fresh && journal_path.exists() {
+        std::fs::remove_file(&journal_path)
+            .with_context(|| format!("removing {}", journal_path.display()))?;
+    }
+    if !journal_path.exists() {
+        let journal = Journal::create(&journal_path, header)
+            .with_context(|| format!("starting the journal {}", journal_path.display()))?;
+        return Ok((journal, Vec::new()));
+    }
+    if !how.resume {
+        let held = read_rows(&journal_path).map_or_else(
+            |e| format!("is left from a {what} into it (unreadable: {e})"),
+            |r| {
+                format!(
+                    "holds {} finished run(s) of an interrupted {what}",
+                    r.rows.len()
+                )
+            },
+        );
+        return Err(InputError::new(format!(
+            "{}: the journal beside {} {held}: rerun with --resume to finish that {what}, \
+             or with --fresh to discard the journal and start over",
+            journal_path.display(),
+            out_dir.display()
+        ))
+        .into());
+    }
+    resume(&journal_path, header)
 }
 
 /// Refuses a sweep of more than `max_runs` runs before anything is planned, naming the keys and

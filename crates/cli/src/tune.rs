@@ -5,12 +5,12 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use spacearm_sim::numbers::format_number;
-use spacearm_sim::sweep::{Journal, read_rows};
+use spacearm_sim::sweep::Journal;
 use spacearm_sim::tune::{TuneError, Tuner, write_tune};
 
 use crate::args::TuneArgs;
-use crate::commands::{check_out, journal_error};
-use crate::error::{EXIT_FAILURE, InputError};
+use crate::commands::{JournalUse, check_out, journal_error, open_journal};
+use crate::error::EXIT_FAILURE;
 
 fn tune_error(e: TuneError) -> anyhow::Error {
     match e {
@@ -25,47 +25,24 @@ pub fn tune(args: &TuneArgs, out: &mut impl Write) -> Result<u8> {
     let start = Instant::now();
     let tuner = Tuner::load(&args.file)?;
     let out_dir = check_out(&args.out, &[&args.file])?;
-    let journal_path = Journal::path_for(&out_dir).ok_or_else(|| {
-        InputError::new(format!(
-            "--out {}: expected a folder name (the journal goes beside it)",
-            out_dir.display()
-        ))
-    })?;
-    if args.fresh && journal_path.exists() {
-        std::fs::remove_file(&journal_path)
-            .with_context(|| format!("removing {}", journal_path.display()))?;
-    }
     let header = tuner.header();
-    let (journal, done) = if journal_path.exists() {
-        if !args.resume {
-            let held = read_rows(&journal_path).map_or_else(
-                |e| format!("is left from a tune into it (unreadable: {e})"),
-                |r| {
-                    format!(
-                        "holds {} finished run(s) of an interrupted tune",
-                        r.rows.len()
-                    )
-                },
-            );
-            return Err(InputError::new(format!(
-                "{}: the journal beside {} {held}: rerun with --resume to finish that tune, or \
-                 with --fresh to discard the journal and start over",
-                journal_path.display(),
-                out_dir.display()
-            ))
-            .into());
-        }
-        Journal::resume(&journal_path, &header, &[]).map_err(|e| {
-            journal_error(e).context(format!(
-                "{} is not the journal of this tune file as it is now",
-                journal_path.display()
-            ))
-        })?
-    } else {
-        let journal = Journal::create(&journal_path, &header)
-            .with_context(|| format!("starting the journal {}", journal_path.display()))?;
-        (journal, Vec::new())
-    };
+    let (journal, done) = open_journal(
+        &out_dir,
+        &header,
+        JournalUse {
+            what: "tune",
+            resume: args.resume,
+            fresh: args.fresh,
+        },
+        |path, header| {
+            Journal::resume(path, header, &[]).map_err(|e| {
+                journal_error(e).context(format!(
+                    "{} is not the journal of this tune file as it is now",
+                    path.display()
+                ))
+            })
+        },
+    )?;
     let spec = tuner.spec();
     if !args.quiet {
         writeln!(

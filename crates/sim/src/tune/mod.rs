@@ -454,7 +454,7 @@ impl Tuner {
         if let Some(rating) = self.spec.torque_rating {
             for i in 0..self.n {
                 let peak = at(Metric::PeakTorque, i).unwrap_or(f64::NAN);
-                if !(peak <= rating) {
+                if peak.is_nan() || peak > rating {
                     return Err(format!(
                         "peak torque {peak} N·m on coordinate {i} exceeds torque_rating = {rating}"
                     ));
