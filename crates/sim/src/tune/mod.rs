@@ -295,7 +295,7 @@ impl Tuner {
             for (i, (k, d)) in spec.keys.iter().zip(&dims).enumerate() {
                 let (mut a, mut b) = (base.clone(), base.clone());
                 let mid = float(&k.key, d.value(0.5));
-                apply_all(&mut a, &[mid.clone()])?;
+                apply_all(&mut a, std::slice::from_ref(&mid))?;
                 apply_all(&mut a, &first.swept)?;
                 apply_all(&mut b, &first.swept)?;
                 apply_all(&mut b, &[mid])?;
