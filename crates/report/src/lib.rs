@@ -53,6 +53,7 @@ pub mod settings;
 pub mod spatial_figures;
 pub mod sweep_figures;
 pub mod task_figures;
+pub mod tune_figures;
 pub mod write;
 
 use std::io::Write;
