@@ -212,16 +212,23 @@ def reproduce(
     sensitivity: bool = True,
     quiet: bool = False,
     record_every: Optional[int] = None,
+    robustness: bool = True,
+    tuning: bool = True,
+    tuning_budget: Optional[int] = None,
 ) -> pathlib.Path:
     """Reproduces the paper: every case of its study and the HTML report, as
     ``spacearm reproduce --out OUT_DIR`` does. Returns the path of ``index.html``.
 
-    ``duration`` shortens every case (s) for quick checks; ``sensitivity=False`` skips the
-    sensitivity grid; ``quiet`` silences the progress log; ``record_every`` is the cases'
-    recording interval in control samples (default 200; 10 for the presets' own). Warns if a
-    run stopped early.
+    ``duration`` shortens every run (s) for quick checks; ``sensitivity=False``,
+    ``robustness=False`` and ``tuning=False`` skip the sensitivity grid, the robustness study
+    and the tuning study (``--no-sensitivity``, ``--no-robustness``, ``--no-tuning``);
+    ``tuning_budget`` is the tuning study's budget in evaluations (default 25); ``quiet``
+    silences the progress log; ``record_every`` is the cases' recording interval in control
+    samples (default 200; 10 for the presets' own). Warns if a run stopped early.
     """
-    code, log = _spacearm.reproduce(out_dir, duration, jobs, sensitivity, quiet, record_every)
+    code, log = _spacearm.reproduce(
+        out_dir, duration, jobs, sensitivity, quiet, record_every, robustness, tuning, tuning_budget
+    )
     if log and not quiet:
         print(log, end="")
     if code != 0:

@@ -105,6 +105,9 @@ def reproduce(
     sensitivity: bool = True,
     quiet: bool = False,
     record_every: Optional[int] = None,
+    robustness: bool = True,
+    tuning: bool = True,
+    tuning_budget: Optional[int] = None,
 ) -> Tuple[int, str]:
     """Writes the reproduction report; the command's exit status and its log."""
 

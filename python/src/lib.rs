@@ -343,10 +343,12 @@ fn sweep<'py>(
 /// Reproduces the paper's study into `out` (the report `spacearm reproduce` writes); returns
 /// the command's exit status (1 if a run stopped early) and its log.
 #[pyfunction]
-#[pyo3(signature = (out, duration=None, jobs=None, sensitivity=true, quiet=false, record_every=None))]
+#[pyo3(signature = (out, duration=None, jobs=None, sensitivity=true, quiet=false, record_every=None, robustness=true, tuning=true, tuning_budget=None))]
+#[allow(clippy::too_many_arguments)]
 fn reproduce(
     py: Python<'_>, out: &Bound<'_, PyAny>, duration: Option<f64>, jobs: Option<usize>,
-    sensitivity: bool, quiet: bool, record_every: Option<u64>,
+    sensitivity: bool, quiet: bool, record_every: Option<u64>, robustness: bool, tuning: bool,
+    tuning_budget: Option<usize>,
 ) -> PyResult<(u8, String)> {
     let out = path_string(out)?
         .map(PathBuf::from)
@@ -355,7 +357,9 @@ fn reproduce(
         duration,
         jobs,
         no_sensitivity: !sensitivity,
-        no_robustness: false,
+        no_robustness: !robustness,
+        no_tuning: !tuning,
+        tuning_budget,
         quiet,
         record_every,
     };

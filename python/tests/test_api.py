@@ -119,9 +119,26 @@ def test_dataframes_when_installed():
 
 
 def test_reproduce_writes_the_report(tmp):
-    index = spacearm.reproduce(tmp / "report", duration=0.2, sensitivity=False, quiet=True)
+    index = spacearm.reproduce(
+        tmp / "report",
+        duration=0.2,
+        sensitivity=False,
+        robustness=False,
+        tuning_budget=2,
+        quiet=True,
+    )
     assert index == tmp / "report" / "index.html"
     assert index.is_file()
     assert (tmp / "report" / "cases" / "case3" / "summary.csv").is_file()
+    assert not (tmp / "report" / "robustness").exists()
+    # The tuning study with the budget asked for: the paper's gains and one candidate.
+    rows = (tmp / "report" / "tuning" / "evaluations.csv").read_text().splitlines()
+    assert len(rows) == 3, rows
+    assert 'id="tuning"' in index.read_text()
+    spacearm.reproduce(
+        tmp / "report", duration=0.2, sensitivity=False, robustness=False, tuning=False, quiet=True
+    )
+    assert not (tmp / "report" / "tuning").exists()
+    assert "Skipped (<code>--no-tuning</code>)" in index.read_text()
     with pytest.raises(spacearm.ScenarioError, match="--duration"):
         spacearm.reproduce(tmp / "bad", duration=-1)

@@ -313,6 +313,13 @@ pub struct ReproduceArgs {
     /// Skip the robustness study (a Monte Carlo of `case3-robust`, examples/sweep-robust.toml).
     #[arg(long)]
     pub no_robustness: bool,
+    /// Skip the tuning study (the paper's Case 3 gains of NFTSMC-WNN against tuned ones,
+    /// examples/tune-case3.toml with a smaller budget).
+    #[arg(long)]
+    pub no_tuning: bool,
+    /// The tuning study's budget in evaluations (default 25; the example file's is 200).
+    #[arg(long, value_name = "N")]
+    pub tuning_budget: Option<usize>,
     /// Record every K-th control sample in the cases' time series (default 200, one row per
     /// 20 ms; 10 gives the presets' 1 ms, and a folder about ten times larger). The metrics use
     /// every sample either way.

@@ -607,6 +607,8 @@ pub fn reproduce(args: &ReproduceArgs, out: &mut impl Write) -> Result<u8> {
         jobs: args.jobs,
         no_sensitivity: args.no_sensitivity,
         no_robustness: args.no_robustness,
+        no_tuning: args.no_tuning,
+        tuning_budget: args.tuning_budget,
         quiet: args.quiet,
         record_every: args.record_every,
     };

@@ -12,7 +12,7 @@ fn reproduce_writes_the_report_and_says_where() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("report");
     let d = dir.to_string_lossy();
-    let quick = ["--no-sensitivity", "--no-robustness"];
+    let quick = ["--no-sensitivity", "--no-robustness", "--no-tuning"];
     let out = spacearm(&[&["reproduce", "--out", &d, "--duration", "0.1"][..], &quick].concat());
     assert!(out.status.success(), "{}\n{}", stdout(&out), stderr(&out));
     let text = stdout(&out);
@@ -59,6 +59,10 @@ fn bad_input_exits_with_2_before_running() {
             "--duration 0: expected a positive number of seconds",
         ),
         (&["--record-every", "0"], "--record-every 0"),
+        (
+            &["--tuning-budget", "0"],
+            "--tuning-budget 0: expected at least 1 evaluation",
+        ),
         (
             &["--record-every", "15"],
             "--record-every 15: expected a whole multiple of case1's record.every = 10",

@@ -49,6 +49,8 @@ pub struct Inputs<'a> {
     pub sensitivity: Option<&'a [FactorResult]>,
     /// The robustness study, `None` if skipped.
     pub robustness: Option<&'a robustness::Study>,
+    /// The tuning study, `None` if skipped.
+    pub tuning: Option<&'a crate::tuning::Study>,
     /// The `--duration` override, if any (for the commands the captions print).
     pub duration: Option<f64>,
     /// The case folders' recording interval in control samples ([`super::Options::record_every`]).
@@ -406,6 +408,54 @@ fn robustness_sections(input: &Inputs, findings: &mut Vec<String>, sections: &mu
     sections.push(Section::Table(robustness::table(study, &rows)));
 }
 
+fn tuning_sections(
+    input: &Inputs, findings: &mut Vec<String>, sections: &mut Vec<Section>,
+) -> Result<()> {
+    use crate::tuning;
+    let title = "Tuning: the paper's gains against tuned ones";
+    let Some(study) = input.tuning else {
+        sections.push(Section::Heading {
+            id: "tuning",
+            title: title.into(),
+            text: vec!["Skipped (`--no-tuning`).".into()],
+        });
+        return Ok(());
+    };
+    let found = tuning::finding(study);
+    let command = format!(
+        "`spacearm tune {} --out out/tune-case3` runs the full tune; this one: `tuning/evaluations.csv`, `tuning/validation.csv`, `tuning/best.toml`.",
+        tuning::TUNE_PATH
+    );
+    sections.push(Section::Heading {
+        id: "tuning",
+        title: title.into(),
+        text: vec![
+            format!(
+                "The paper gives NFTSMC-WNN's Case 3 gains without saying how they were found. The tuning study (`{}`, docs/SPEC.md §8; here {} of its {} evaluations, in {:.1} s) tunes the surface gains `b1`, `b2`, the network's learning rate and the adaptive switching gain's initial value and learning rate, each on a log scale within bounds, with CMA-ES from the paper's values, for the mean over {} draws of `examples/sweep-kappa.toml`'s distributions (the nominal model's kappa and the switching gain eps) of the summed RMSE plus 1e-3 times the summed energy, {} s runs with the metric window of the file. The paper's and the tuned gains then run on fresh draws that the tuning never saw.",
+                tuning::TUNE_PATH,
+                study.result.evaluations.len(),
+                study.planned,
+                study.wall_time,
+                study.result.draws,
+                study.duration
+            ),
+            found.clone(),
+        ],
+    });
+    findings.push(found);
+    sections.push(Section::Figure(FigureEntry {
+        id: "tuning-convergence".into(),
+        title: "Tuning: the objective of each evaluation and the best so far.".into(),
+        caption: "Evaluation 0 is the paper's gains; dots are the evaluations that succeeded, the line the best so far (on the tuning draws).".into(),
+        command,
+        file: "figures/tuning-convergence.svg".into(),
+        svg: tuning::convergence_svg(study)?,
+        small: false,
+    }));
+    sections.push(Section::Table(tuning::table(study)));
+    Ok(())
+}
+
 fn sensitivity_sections(input: &Inputs, sections: &mut Vec<Section>) -> Result<()> {
     let duration = input
         .cases
@@ -562,6 +612,7 @@ pub fn build(input: &Inputs) -> Result<Report> {
     figures(input, &outcomes, &mut sections)?;
     sensitivity_sections(input, &mut sections)?;
     robustness_sections(input, &mut findings, &mut sections);
+    tuning_sections(input, &mut findings, &mut sections)?;
     central_sections(input, &mut findings, &mut sections)?;
     sections.push(Section::Heading {
         id: "differences",

@@ -10,7 +10,7 @@
 //! - **The report**: `reproduce` runs every case of the repository's `docs/SPEC.md` §6 (Cases 1
 //!   and 2 under both readings of the paper's reference, §2.3), rebuilds the paper's Tables 2, 3,
 //!   4, 6, 7, 8 with ours beside them, gives a verdict per claim, draws Figs. 3–16, a sensitivity
-//!   grid and a robustness study, and lists the choices where this differs from the paper, as one
+//!   grid, a robustness study and a tuning study, and lists the choices where this differs from the paper, as one
 //!   HTML page (`index.html`, opens from disk), `report.md`, CSV tables and every case's ordinary
 //!   result folder.
 //!
@@ -24,10 +24,12 @@
 //!             case3/ (see [`REPLAY_CASE`]) has the 3D replay page, plots/replay.html
 //! sensitivity/<factor>/ runs.csv, runs.parquet, summary.csv, summary.json (the sweep tables)
 //! robustness/ the robustness study's sweep tables and figures/ (see [`robustness`])
+//! tuning/     the tuning study's evaluations, validation, best.toml and figures/ (see [`tuning`])
 //! ```
 //!
 //! The seams: [`reproduce`] only orchestrates (check the inputs, run the cases with progress
-//! logging, run the [`sensitivity`] grid and the [`robustness`] study, build, write). [`build()`]
+//! logging, run the [`sensitivity`] grid, the [`robustness`] and the [`tuning`] studies, build,
+//! write). [`build()`]
 //! is a pure function from the cases' outcomes and the sensitivity results to a [`Report`] value
 //! (tables, claims, findings, figures as SVG text, prose about our settings from [`settings`],
 //! read from the scenarios' typed configurations); [`write()`] puts that value on disk
@@ -54,6 +56,7 @@ pub mod spatial_figures;
 pub mod sweep_figures;
 pub mod task_figures;
 pub mod tune_figures;
+pub mod tuning;
 pub mod write;
 
 use std::io::Write;
@@ -94,6 +97,10 @@ pub struct Options {
     pub no_sensitivity: bool,
     /// Skip the robustness study.
     pub no_robustness: bool,
+    /// Skip the tuning study.
+    pub no_tuning: bool,
+    /// The tuning study's budget in evaluations (default [`tuning::BUDGET`]; at least 1).
+    pub tuning_budget: Option<usize>,
     /// Print only errors.
     pub quiet: bool,
     /// Write every K-th control sample into the cases' result folders (default
@@ -156,6 +163,12 @@ fn scenarios(opts: &Options) -> Result<Vec<(CaseDef, toml::Table, CheckedScenari
             ))
             .into());
         }
+    }
+    if opts.tuning_budget == Some(0) {
+        return Err(InputError::new(
+            "--tuning-budget 0: expected at least 1 evaluation (the paper's gains)",
+        )
+        .into());
     }
     let every = opts.record_every.unwrap_or(RECORD_EVERY);
     let overrides = duration_overrides(opts.duration);
@@ -264,6 +277,43 @@ fn run_robustness(opts: &Options) -> Result<robustness::Study> {
     Ok(study)
 }
 
+/// Runs the tuning study (with the `--duration` overrides).
+fn run_tuning(opts: &Options) -> Result<tuning::Study> {
+    let budget = opts.tuning_budget.unwrap_or(tuning::BUDGET);
+    let study = tuning::run(&duration_overrides(opts.duration), budget, opts.jobs)?;
+    if !opts.quiet {
+        eprintln!(
+            "  tuning: {} evaluations of {} runs, then {} validation runs, in {:.2} s",
+            study.result.evaluations.len(),
+            study.result.draws,
+            study
+                .result
+                .validation
+                .as_ref()
+                .map_or(0, |v| 2 * v.start_draws.len()),
+            study.wall_time
+        );
+    }
+    Ok(study)
+}
+
+/// The studies that run after the cases, as the log's first line names them.
+fn studies_named(opts: &Options) -> String {
+    let named: Vec<&str> = [
+        (!opts.no_sensitivity, "the sensitivity grid"),
+        (!opts.no_robustness, "the robustness study"),
+        (!opts.no_tuning, "the tuning study"),
+    ]
+    .into_iter()
+    .filter_map(|(on, name)| on.then_some(name))
+    .collect();
+    match named.as_slice() {
+        [] => String::new(),
+        [one] => format!(", then {one}"),
+        [init @ .., last] => format!(", then {} and {last}", init.join(", ")),
+    }
+}
+
 /// Runs everything and writes the report into `out_dir`; returns the report written. Runs that
 /// stopped early are listed in its [`Report::stopped`] (the report is written all the same).
 /// Bad options or an `out_dir` that holds something other than an earlier report are
@@ -277,12 +327,7 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
             CASES.len(),
             opts.duration
                 .map_or(String::new(), |t| format!(" at {t} s")),
-            match (opts.no_sensitivity, opts.no_robustness) {
-                (true, true) => "",
-                (false, true) => ", then the sensitivity grid",
-                (true, false) => ", then the robustness study",
-                (false, false) => ", then the sensitivity grid and the robustness study",
-            }
+            studies_named(opts)
         )?;
     }
     let start = Instant::now();
@@ -297,10 +342,16 @@ pub fn reproduce(out_dir: &Path, opts: &Options, log: &mut impl Write) -> Result
     } else {
         Some(run_robustness(opts)?)
     };
+    let tuning = if opts.no_tuning {
+        None
+    } else {
+        Some(run_tuning(opts)?)
+    };
     let input = Inputs {
         cases: &cases,
         sensitivity: sensitivity.as_deref(),
         robustness: robustness.as_ref(),
+        tuning: tuning.as_ref(),
         duration: opts.duration,
         record_every: opts.record_every.unwrap_or(RECORD_EVERY),
         wall_time: start.elapsed().as_secs_f64(),

@@ -2,7 +2,8 @@
 //! `tables/*.csv` (every table section, plus the claims), `figures/*.svg` (every figure
 //! section's SVG text), `cases/<case>/` (each case's result folder as `spacearm run` writes it,
 //! with the 3D replay page only for [`crate::REPLAY_CASE`])
-//! `sensitivity/<factor>/` (the sweep tables) and `robustness/` (the robustness study's tables
+//! `sensitivity/<factor>/` (the sweep tables), `tuning/` (the tuning study's files, as
+//! `spacearm tune` writes them) and `robustness/` (the robustness study's tables
 //! and figures). The only I/O of the report.
 
 use std::path::Path;
@@ -106,6 +107,12 @@ pub fn write(report: &Report, input: &Inputs, out_dir: &Path) -> Result<()> {
                     std::fs::write(figures.join(format!("{}.svg", f.stem)), &f.svg)?;
                 }
                 Ok(())
+            })
+            .map_err(|e| format!("{e:#}"))?;
+        }
+        if let Some(study) = input.tuning {
+            spacearm_sim::tune::write_tune(&study.result, &dir.join("tuning"), |d| {
+                crate::tune_figures::write_tune_figures(&study.result, &study.dimensions, d)
             })
             .map_err(|e| format!("{e:#}"))?;
         }

@@ -70,6 +70,7 @@ fn report_renders_in_headless_chromium() {
     let dir = root.path().join("report");
     let options = Options {
         quiet: true,
+        tuning_budget: Some(2),
         ..short(1.0)
     };
     reproduce_into(&dir, &options).unwrap();
@@ -96,9 +97,9 @@ fn report_renders_in_headless_chromium() {
         serde_json::from_str(&json).unwrap_or_else(|e| panic!("self-check `{json}`: {e}"));
     eprintln!("self-check: {status}");
     assert_eq!(
-        status["figures"], 23,
+        status["figures"], 24,
         "14 paper figures + 5 sensitivity charts (dt, eps, boundary, kappa, rho_min) + 4 \
-         robustness figures (box plots and CDFs of the sweep)"
+         robustness figures (box plots and CDFs of the sweep) + the tuning's convergence"
     );
     assert_eq!(
         status["unrendered"],

@@ -215,6 +215,7 @@ fn reproduce_writes_every_promised_file() {
     let dir = root.path().join("report");
     let options = Options {
         no_sensitivity: true,
+        tuning_budget: Some(3),
         ..short(0.5)
     };
     let (report, log) = reproduce_into(&dir, &options).unwrap();
@@ -260,12 +261,37 @@ fn reproduce_writes_every_promised_file() {
     let table = read(&dir.join("tables/robustness.csv"));
     assert_eq!(table.lines().count(), 5, "four controllers:\n{table}");
     assert!(table.starts_with("controller,failed runs,convergence lost,median RMSE"));
+    // The tuning study: its section, finding, figure, table and the tune's own folder.
+    assert!(html.contains("id=\"tuning\"") && html.contains("id=\"tuning-convergence\""));
+    assert!(
+        report
+            .findings
+            .iter()
+            .any(|f| f.starts_with("Tuning: NFTSMC-WNN's gains tuned by CMA-ES in 3 evaluations")),
+        "{:?}",
+        report.findings
+    );
+    let evaluations = csv_rows(&read(&dir.join("tuning/evaluations.csv")));
+    assert_eq!(evaluations.len(), 4, "3 evaluations and a header");
+    assert_eq!(evaluations[1][0], "0", "evaluation 0 is the paper's gains");
+    let validation = csv_rows(&read(&dir.join("tuning/validation.csv")));
+    assert_eq!(validation.len(), 34, "a header, 32 held-out draws and the mean");
+    assert_eq!(validation[33][0], "mean");
+    for file in ["best.toml", "summary.md", "evaluations.parquet", "figures/convergence.svg"] {
+        assert!(dir.join("tuning").join(file).is_file(), "{file}");
+    }
+    let table = csv_rows(&read(&dir.join("tables/tuning.csv")));
+    assert_eq!(table[0], ["key", "paper", "tuned"]);
+    assert_eq!(table.len(), 1 + 5 + 2, "five keys and the two objectives: {table:?}");
+    // The validation row of the table is the validation file's last line.
+    assert_eq!(table[7][1..], validation[33][1..]);
     // The caption command for a reduced run names the duration and window.
     assert!(html.contains("--set sim.duration=0.5 --set metrics.window=[0.125,0.5]"));
     // A second run replaces the report atomically; quiet, it logs nothing.
     let quiet = Options {
         quiet: true,
         no_robustness: true,
+        no_tuning: true,
         ..options.clone()
     };
     let (_, log) = reproduce_into(
@@ -280,9 +306,10 @@ fn reproduce_writes_every_promised_file() {
     let again = read(&dir.join("index.html"));
     assert!(again.contains("--set sim.duration=0.3 "), "the new report");
     assert!(
-        !dir.join("robustness").exists(),
+        !dir.join("robustness").exists() && !dir.join("tuning").exists(),
         "nothing left of the old one"
     );
+    assert!(again.contains("Skipped (<code>--no-tuning</code>)"));
 }
 
 #[test]
@@ -291,6 +318,7 @@ fn reproduce_with_a_tiny_sensitivity_grid() {
     let dir = root.path().join("report");
     let options = Options {
         jobs: Some(2),
+        no_tuning: true,
         ..short(0.4)
     };
     reproduce_into(&dir, &options).unwrap();
@@ -339,6 +367,7 @@ fn full_rate_series_on_request() {
     let options = Options {
         no_sensitivity: true,
         no_robustness: true,
+        no_tuning: true,
         quiet: true,
         record_every: Some(10),
         ..short(0.1)
@@ -483,6 +512,7 @@ fn the_headline_verdicts_at_the_papers_settings() {
     let options = Options {
         no_sensitivity: true,
         no_robustness: true,
+        no_tuning: true,
         ..Options::default()
     };
     let (_, log) = reproduce_into(&dir, &options).unwrap();

@@ -81,13 +81,14 @@ fn check_table(class: &str, table: &str, out: &mut Vec<String>) {
 /// Does a column headed `heading` hold numbers? When the heading names a unit in parentheses
 /// (`Convergence time (s) ours`, `paper overall (printed)`), when it is a paper or ours column
 /// of an improvements table (`paper q0`, `ours overall`), an improvement (`t_c improvement`),
-/// or one of the robustness table's counts and ratios.
+/// one of the robustness table's counts and ratios, or the tuning table's gains.
 pub fn numeric_column(heading: &str) -> bool {
     heading.contains('(')
         || heading.starts_with("paper ")
         || heading.starts_with("ours ")
         || heading.ends_with(" improvement")
-        || ["failed runs", "convergence lost", "growth", "tail"].contains(&heading)
+        || ["failed runs", "convergence lost", "growth", "tail", "paper", "tuned"]
+            .contains(&heading)
 }
 
 /// Is `cell` a number, a list of numbers or `—`, each with at most a `%`, `×` or `s` unit?
