@@ -57,6 +57,7 @@ pub mod metrics;
 pub mod numbers;
 pub mod output;
 pub mod overrides;
+pub mod pinned;
 pub mod plant;
 pub mod presets;
 pub mod record;

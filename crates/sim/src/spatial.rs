@@ -20,7 +20,7 @@ use spacearm_model::spatial::{
     zero_linear_momentum_velocity,
 };
 use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
-use spacearm_urdf::Robot;
+use spacearm_urdf::{ReadLimits, Robot};
 
 use crate::error::InputError;
 use crate::floating_attitude::SharedAttitude;
@@ -94,8 +94,14 @@ impl SpatialRobot {
     /// Loads a URDF file (`key` names the scenario key in errors, e.g. `robot.urdf`).
     pub fn from_file(path: &Path, base: BaseMode, key: &str) -> Result<Self, InputError> {
         let shown = format!("{:?}", path.display().to_string());
-        let robot = Robot::from_file(path)
-            .map_err(|e| InputError::invalid(key, &shown, format!("a loadable URDF file ({e})")))?;
+        // A file pinned by a sweep or a tune (crate::pinned) reads as it was pinned.
+        let robot = match crate::pinned::pinned(path) {
+            Some(bytes) => ReadLimits::from_env().and_then(|limits| {
+                Robot::read_bytes(bytes.to_vec(), &path.display().to_string(), &limits)
+            }),
+            None => Robot::from_file(path),
+        }
+        .map_err(|e| InputError::invalid(key, &shown, format!("a loadable URDF file ({e})")))?;
         Self::new(robot, base, path.display().to_string(), key, &shown)
     }
 

@@ -221,22 +221,31 @@ impl Robot {
             path: path.display().to_string(),
             source,
         };
-        let too_large = |size: Option<u64>| UrdfError::TooLarge {
-            what: path.display().to_string(),
-            size,
-            limit: limits.max_bytes,
-        };
         let file = std::fs::File::open(path).map_err(io)?;
         let size = file.metadata().map_err(io)?.len();
         if size > limits.max_bytes {
-            return Err(too_large(Some(size)));
+            return Err(UrdfError::TooLarge {
+                what: path.display().to_string(),
+                size: Some(size),
+                limit: limits.max_bytes,
+            });
         }
         let mut bytes = Vec::new();
         file.take(limits.max_bytes.saturating_add(1))
             .read_to_end(&mut bytes)
             .map_err(io)?;
+        Robot::read_bytes(bytes, &path.display().to_string(), limits)
+    }
+
+    /// Loads a URDF document from the bytes of a file (`what` names it in errors) within
+    /// `limits`, as [`Robot::read_file`] does once it has read them.
+    pub fn read_bytes(bytes: Vec<u8>, what: &str, limits: &ReadLimits) -> Result<Robot, UrdfError> {
         if bytes.len() as u64 > limits.max_bytes {
-            return Err(too_large(None));
+            return Err(UrdfError::TooLarge {
+                what: what.to_string(),
+                size: None,
+                limit: limits.max_bytes,
+            });
         }
         let text = String::from_utf8(bytes).map_err(|e| {
             let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];

@@ -274,6 +274,14 @@ impl RobotSpec {
                 format!("a file that does not change while it is read ({why})"),
             )
         };
+        let name = Path::new(path)
+            .file_name()
+            .map_or_else(|| "robot.urdf".into(), |n| n.to_string_lossy().into_owned());
+        let copy = format!("{ROBOT_FOLDER}/{}", crate::output::folder_name(&name));
+        // A pinned file (crate::pinned) is the bytes the robot was loaded from.
+        if let Some(bytes) = crate::pinned::pinned(Path::new(path)) {
+            return Ok(Some(RobotFile { copy, bytes }));
+        }
         let limits = ReadLimits::from_env()
             .map_err(|e| InputError::invalid("robot.urdf", &shown, e.to_string()))?;
         let mut bytes = Vec::new();
@@ -292,11 +300,8 @@ impl RobotSpec {
                 "it no longer reads as the robot loaded from it".into(),
             ));
         }
-        let name = Path::new(path)
-            .file_name()
-            .map_or_else(|| "robot.urdf".into(), |n| n.to_string_lossy().into_owned());
         Ok(Some(RobotFile {
-            copy: format!("{ROBOT_FOLDER}/{}", crate::output::folder_name(&name)),
+            copy,
             bytes: bytes.into(),
         }))
     }

@@ -46,6 +46,7 @@ use twox_hash::XxHash3_128;
 use crate::error::InputError;
 use crate::metrics::Metric;
 use crate::overrides::apply_all;
+use crate::pinned::Pin;
 use crate::run::run_controller;
 use crate::source::{check_tree, scenario_tree};
 
@@ -291,6 +292,18 @@ pub(crate) fn scenario_beside(scenario: &str, file: &Path) -> Result<Table, Inpu
     }
 }
 
+/// Pins the robot files `paths` names for as long as the pins live ([`crate::pinned`]), within
+/// the URDF reader's size limit (a file that cannot be pinned is read as usual, and its run
+/// reports why).
+pub(crate) fn pin_files<S: AsRef<str>>(paths: &[S]) -> Result<Vec<Pin>, InputError> {
+    let limits = spacearm_urdf::ReadLimits::from_env()
+        .map_err(|e| InputError::new(format!("robot.urdf: {e}")))?;
+    Ok(paths
+        .iter()
+        .filter_map(|p| Pin::new(Path::new(p.as_ref()), limits.max_bytes))
+        .collect())
+}
+
 /// Reads a sweep file and resolves its scenario: the spec and the scenario's TOML tree.
 pub fn load_sweep(file: &Path) -> Result<(SweepSpec, Table), InputError> {
     let text = crate::source::read_text(file)?;
@@ -345,6 +358,8 @@ pub struct Sweep {
     metric_columns: Vec<String>,
     robot_files: Vec<FileDigest>,
     identity: String,
+    /// The robot files, read once for every run and the identity ([`crate::pinned`]).
+    pins: Vec<Pin>,
 }
 
 impl Sweep {
@@ -372,6 +387,8 @@ impl Sweep {
     pub fn from_plans(
         base: Table, origin: &str, keys: Vec<String>, plans: Vec<RunPlan>,
     ) -> Result<Self, SweepError> {
+        let paths = robot_files(&base, &plans);
+        let pins = pin_files(&paths)?;
         let checked = check_tree(base.clone(), origin)?;
         // A key that cannot be applied, or that names no scenario setting (a misspelling such as
         // `nominal.kapa`), is a mistake in the sweep, not a failed run: check them all on the
@@ -406,10 +423,7 @@ impl Sweep {
                 }
             }
         }
-        let robot_files: Vec<FileDigest> = robot_files(&base, &plans)
-            .iter()
-            .map(|path| FileDigest::of(path))
-            .collect();
+        let robot_files: Vec<FileDigest> = paths.iter().map(|path| FileDigest::of(path)).collect();
         let identity = identity(&base, &keys, &plans, &robot_files);
         Ok(Self {
             base,
@@ -421,6 +435,7 @@ impl Sweep {
             metric_columns,
             robot_files,
             identity,
+            pins,
         })
     }
 

@@ -161,8 +161,15 @@ pub struct FileDigest {
 
 impl FileDigest {
     /// Hashes the file at `path` (read in pieces: any size is hashed in bounded memory).
+    /// A file pinned by a sweep or a tune ([`crate::pinned`]) is hashed as it was pinned.
     pub fn of(path: &str) -> Self {
         use std::io::Read;
+        if let Some(bytes) = crate::pinned::pinned(std::path::Path::new(path)) {
+            return Self {
+                path: path.to_string(),
+                xxh3: format!("{:032x}", twox_hash::XxHash3_128::oneshot(&bytes)),
+            };
+        }
         let hashed = File::open(path).and_then(|mut file| {
             let mut h = twox_hash::XxHash3_128::new();
             let mut buffer = vec![0u8; 1 << 16];

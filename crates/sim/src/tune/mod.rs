@@ -112,6 +112,8 @@ pub struct Tuner {
     drawn_keys: Vec<String>,
     robot_files: Vec<FileDigest>,
     identity: String,
+    /// The robot file, read once for every run and the identity ([`crate::pinned`]).
+    pins: Vec<crate::pinned::Pin>,
 }
 
 /// Keeps only the controller labelled `label` (exactly, else case-insensitively when unique);
@@ -206,6 +208,14 @@ impl Tuner {
             .collect();
         apply_all(&mut base, &set).map_err(|e| InputError::new(format!("[set]: {e}")))?;
         let label = keep_controller(&mut base, &spec.controller)?;
+        let robot_paths: Vec<String> = base
+            .get("robot")
+            .and_then(|r| r.get("urdf"))
+            .and_then(Value::as_str)
+            .map(str::to_string)
+            .into_iter()
+            .collect();
+        let pins = crate::sweep::pin_files(&robot_paths)?;
         let checked = check_tree(base.clone(), &origin)?;
         let n = checked.n();
         let full: Table = toml::from_str(checked.file())
@@ -309,13 +319,7 @@ impl Tuner {
                 }
             }
         }
-        let robot_files: Vec<FileDigest> = base
-            .get("robot")
-            .and_then(|r| r.get("urdf"))
-            .and_then(Value::as_str)
-            .map(FileDigest::of)
-            .into_iter()
-            .collect();
+        let robot_files: Vec<FileDigest> = robot_paths.iter().map(|p| FileDigest::of(p)).collect();
         let terms = spec.terms();
         let mut h = XxHash3_128::new();
         feed(&mut h, b"spacearm-tune-identity/1");
@@ -360,6 +364,7 @@ impl Tuner {
             drawn_keys,
             robot_files,
             identity,
+            pins,
         })
     }
 

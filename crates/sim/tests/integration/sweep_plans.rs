@@ -462,3 +462,80 @@ fn a_shard_is_written_whole_read_back_in_run_order_and_refused_when_damaged() {
         )
     );
 }
+
+/// A sweep reads its robot file once: the runs and the identity use the file as it was when the
+/// sweep was planned, even if it is edited before (or while) the runs go, and a sweep planned
+/// after the first is dropped reads the file as it is then.
+#[test]
+fn a_sweep_runs_the_robot_file_as_it_was_planned() {
+    use spacearm_sim::overrides::{Override, apply_all};
+    use spacearm_sim::source::scenario_tree;
+    use spacearm_sim::sweep::{Sweep, run_runs};
+    use toml::Value;
+
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("arm.urdf");
+    let shipped = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/robots/satellite-7dof.urdf"
+    );
+    let original = std::fs::read_to_string(shipped).unwrap();
+    // Another robot of the same shape: a heavier base.
+    let edited = original.replacen("<mass value=\"", "<mass value=\"1", 1);
+    assert_ne!(edited, original);
+    std::fs::write(&urdf, &original).unwrap();
+    let mut base = scenario_tree("spatial-open-loop").unwrap();
+    let robot = base.get_mut("robot").unwrap().as_table_mut().unwrap();
+    robot.remove("shipped");
+    robot.insert("urdf".into(), Value::String(urdf.display().to_string()));
+    let set = |key: &str, value: Value| Override {
+        key: key.into(),
+        value,
+    };
+    apply_all(
+        &mut base,
+        &[
+            set("sim.duration", Value::Float(0.05)),
+            set(
+                "metrics.window",
+                Value::Array(vec![Value::Float(0.0), Value::Float(0.04)]),
+            ),
+        ],
+    )
+    .unwrap();
+    let plans: Vec<RunPlan> = [0.04, 0.05]
+        .iter()
+        .enumerate()
+        .map(|(index, &t)| RunPlan {
+            index,
+            swept: vec![set("sim.duration", Value::Float(t))],
+        })
+        .collect();
+    let keys = vec!["sim.duration".to_string()];
+    let sweep = || Sweep::from_plans(base.clone(), "arm", keys.clone(), plans.clone()).unwrap();
+    let metrics = |s: &Sweep| -> Vec<Vec<Option<f64>>> {
+        run_runs(s, &[0, 1], Some(2), &|_| Ok(()))
+            .unwrap()
+            .into_iter()
+            .map(|r| {
+                assert_eq!(r.status, "ok", "{}", r.error);
+                r.metrics
+            })
+            .collect()
+    };
+    let planned = sweep();
+    std::fs::write(&urdf, &edited).unwrap();
+    let ran = metrics(&planned);
+    let identity = planned.identity().to_string();
+    drop(planned);
+    // The edited file is another robot: another identity, other metrics.
+    let heavier = sweep();
+    assert_ne!(heavier.identity(), identity);
+    assert_ne!(metrics(&heavier), ran, "the base mass changes the runs");
+    drop(heavier);
+    // The file as planned gives the planned sweep back, identity and runs.
+    std::fs::write(&urdf, &original).unwrap();
+    let again = sweep();
+    assert_eq!(again.identity(), identity);
+    assert_eq!(metrics(&again), ran);
+}
