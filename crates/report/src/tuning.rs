@@ -107,7 +107,7 @@ pub fn finding(study: &Study) -> String {
         return "Tuning: no evaluation succeeded, so there are no tuned gains to compare.".into();
     };
     let show = |x: &Result<f64, String>| match x {
-        Ok(x) => format_number(*x),
+        Ok(x) => format!("{x:.4}"),
         Err(why) => format!("failed ({why})"),
     };
     format!(
