@@ -359,7 +359,7 @@ pub struct Sweep {
     robot_files: Vec<FileDigest>,
     identity: String,
     /// The robot files, read once for every run and the identity ([`crate::pinned`]).
-    pins: Vec<Pin>,
+    _pins: Vec<Pin>,
 }
 
 impl Sweep {
@@ -435,7 +435,7 @@ impl Sweep {
             metric_columns,
             robot_files,
             identity,
-            pins,
+            _pins: pins,
         })
     }
 

@@ -164,7 +164,7 @@ impl FileDigest {
     /// A file pinned by a sweep or a tune ([`crate::pinned`]) is hashed as it was pinned.
     pub fn of(path: &str) -> Self {
         use std::io::Read;
-        if let Some(bytes) = crate::pinned::pinned(std::path::Path::new(path)) {
+        if let Some(bytes) = crate::pinned::pinned(Path::new(path)) {
             return Self {
                 path: path.to_string(),
                 xxh3: format!("{:032x}", twox_hash::XxHash3_128::oneshot(&bytes)),

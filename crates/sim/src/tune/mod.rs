@@ -113,7 +113,7 @@ pub struct Tuner {
     robot_files: Vec<FileDigest>,
     identity: String,
     /// The robot file, read once for every run and the identity ([`crate::pinned`]).
-    pins: Vec<crate::pinned::Pin>,
+    _pins: Vec<crate::pinned::Pin>,
 }
 
 /// Keeps only the controller labelled `label` (exactly, else case-insensitively when unique);
@@ -364,7 +364,7 @@ impl Tuner {
             drawn_keys,
             robot_files,
             identity,
-            pins,
+            _pins: pins,
         })
     }
 
