@@ -30,11 +30,11 @@
 pub mod optimise;
 pub mod spec;
 mod tables;
+pub mod tasks;
 
 use std::collections::HashMap;
 use std::path::Path;
 
-use rayon::prelude::*;
 use toml::{Table, Value};
 use twox_hash::XxHash3_128;
 
@@ -48,6 +48,7 @@ use crate::sweep::{Journal, RunPlan, RunRow, SweepMode, SweepSpec, load_sweep, m
 pub use optimise::{Cmaes, NelderMead, Optimiser};
 pub use spec::{Dimension, OptimiserKind, Reduce, Statistic, Term, TuneSpec};
 pub use tables::{TuneResult, Validation, write_tune};
+pub use tasks::{Batch, DrawSet, LocalRunner, TaskRunner, TuneTask};
 
 /// `return Err(InputError)` with a formatted message.
 macro_rules! reject {
@@ -69,6 +70,9 @@ pub enum TuneError {
     /// A finished run could not be journaled.
     #[error("recording a finished run: {0}")]
     Journal(#[from] crate::sweep::RecordError),
+    /// A task runner other than the local one failed (its message).
+    #[error("running the tune's tasks: {0}")]
+    Tasks(String),
 }
 
 /// One evaluation of a candidate.
@@ -493,44 +497,6 @@ impl Tuner {
         }
     }
 
-    /// Runs candidates (key values) on `plans` on the current rayon pool: each candidate's rows,
-    /// in plan order. `on_row(candidate, draw, row)` is called as each run finishes.
-    fn run_candidates(
-        &self, candidates: &[Vec<f64>], plans: &[RunPlan],
-        on_row: &(dyn Fn(usize, usize, &RunRow) -> Result<(), TuneError> + Sync),
-    ) -> Result<Vec<Vec<RunRow>>, TuneError> {
-        let trees: Vec<Result<Table, String>> = candidates
-            .iter()
-            .map(|v| self.tree_with(v).map_err(|e| e.to_string()))
-            .collect();
-        let tasks: Vec<(usize, usize)> = (0..candidates.len())
-            .flat_map(|c| (0..plans.len()).map(move |d| (c, d)))
-            .collect();
-        let labels = [self.label.clone()];
-        let rows: Vec<RunRow> = tasks
-            .par_iter()
-            .map(|&(c, d)| {
-                let row = match &trees[c] {
-                    Ok(tree) => crate::sweep::run_one(tree, &plans[d], &labels, self.n),
-                    Err(e) => RunRow {
-                        run: d,
-                        status: "invalid",
-                        error: e.clone(),
-                        swept: plans[d].swept.iter().map(|o| o.value.clone()).collect(),
-                        metrics: vec![None; self.n * Metric::ALL.len()],
-                    },
-                };
-                on_row(c, d, &row)?;
-                Ok(row)
-            })
-            .collect::<Result<_, TuneError>>()?;
-        let mut out: Vec<Vec<RunRow>> = vec![Vec::new(); candidates.len()];
-        for ((c, _), row) in tasks.iter().zip(rows) {
-            out[*c].push(row);
-        }
-        Ok(out)
-    }
-
     /// A candidate's draw objectives and their statistic (or why it failed).
     fn assess(&self, rows: &[RunRow]) -> (Vec<Option<f64>>, Result<f64, String>) {
         let results: Vec<DrawResult> = rows.iter().map(|r| self.draw_objective(r)).collect();
@@ -573,9 +539,15 @@ impl Tuner {
         &self, jobs: Option<usize>, journal: Option<&Journal>, done: Vec<RunRow>,
         on_generation: &dyn Fn(usize, usize, f64),
     ) -> Result<TuneResult, TuneError> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(jobs.unwrap_or(0))
-            .build()?;
+        self.run_on(&mut LocalRunner::new(jobs)?, journal, done, on_generation)
+    }
+
+    /// [`Tuner::run`] with the runs made by `runner` ([`tasks`]): the same result, whoever
+    /// runs them and in whatever order, since the optimiser is told in evaluation order.
+    pub fn run_on(
+        &self, runner: &mut dyn TaskRunner, journal: Option<&Journal>, done: Vec<RunRow>,
+        on_generation: &dyn Fn(usize, usize, f64),
+    ) -> Result<TuneResult, TuneError> {
         let per = self.draws.len();
         let mut held: HashMap<usize, RunRow> = done.into_iter().map(|r| (r.run, r)).collect();
         let mut optimiser = self.optimiser();
@@ -620,35 +592,37 @@ impl Tuner {
                         }
                     }
                 }
-                rows.push(found.map(|f| {
-                    f.into_iter()
-                        .map(|mut r| {
-                            r.swept.drain(..v.len());
-                            r.run %= per.max(1);
-                            r
-                        })
-                        .collect()
-                }));
+                rows.push(found);
             }
             let todo: Vec<usize> = (0..units.len()).filter(|&c| rows[c].is_none()).collect();
-            let todo_values: Vec<Vec<f64>> = todo.iter().map(|&c| values[c].clone()).collect();
-            let on_row = |c: usize, d: usize, row: &RunRow| -> Result<(), TuneError> {
+            let tasks: Vec<TuneTask> = todo
+                .iter()
+                .flat_map(|&c| {
+                    let values = &values[c];
+                    (0..per).map(move |d| TuneTask {
+                        run: (first + c) * per + d,
+                        values: values.clone(),
+                        draw: d,
+                    })
+                })
+                .collect();
+            let on_row = |row: &RunRow| -> Result<(), TuneError> {
                 if let Some(journal) = journal {
-                    let e = first + todo[c];
-                    let mut record = row.clone();
-                    record.run = e * per + d;
-                    record.swept = values[todo[c]]
-                        .iter()
-                        .map(|&x| Value::Float(x))
-                        .chain(row.swept.iter().cloned())
-                        .collect();
-                    journal.append(&record)?;
+                    journal.append(row)?;
                 }
                 Ok(())
             };
-            let ran = pool.install(|| self.run_candidates(&todo_values, &self.draws, &on_row))?;
-            for (c, r) in todo.into_iter().zip(ran) {
-                rows[c] = Some(r);
+            let ran = self.batch(
+                runner,
+                Batch {
+                    set: DrawSet::Tuning,
+                    generation,
+                    tasks: &tasks,
+                    on_row: &on_row,
+                },
+            )?;
+            for (c, r) in todo.into_iter().zip(ran.chunks(per.max(1))) {
+                rows[c] = Some(r.to_vec());
             }
             let assessed: Vec<_> = rows
                 .iter()
@@ -695,13 +669,36 @@ impl Tuner {
             on_generation(evaluations.len(), budget, best);
             generation += 1;
         }
-        let validation = self.validate(&pool, &evaluations)?;
+        let validation = self.validate(runner, generation, &evaluations)?;
         Ok(TuneResult::new(self, evaluations, validation))
+    }
+
+    /// Runs a batch on `runner`: its rows in task order, by run number, one per task.
+    fn batch(
+        &self, runner: &mut dyn TaskRunner, batch: Batch<'_>,
+    ) -> Result<Vec<RunRow>, TuneError> {
+        let tasks = batch.tasks;
+        if tasks.is_empty() {
+            return Ok(Vec::new());
+        }
+        let mut by_run: HashMap<usize, RunRow> = runner
+            .run_batch(self, batch)?
+            .into_iter()
+            .map(|r| (r.run, r))
+            .collect();
+        tasks
+            .iter()
+            .map(|t| {
+                by_run.remove(&t.run).ok_or_else(|| {
+                    TuneError::Tasks(format!("the task runner gave no row for run {}", t.run))
+                })
+            })
+            .collect()
     }
 
     /// The starting and the best gains on the validation draws.
     fn validate(
-        &self, pool: &rayon::ThreadPool, evaluations: &[Evaluation],
+        &self, runner: &mut dyn TaskRunner, generation: usize, evaluations: &[Evaluation],
     ) -> Result<Option<Validation>, TuneError> {
         let Some(best) = tables::best_of(evaluations) else {
             return Ok(None);
@@ -709,10 +706,28 @@ impl Tuner {
         if self.validation.is_empty() {
             return Ok(None);
         }
-        let candidates = vec![self.starting_values(), best.values.clone()];
-        let rows =
-            pool.install(|| self.run_candidates(&candidates, &self.validation, &|_, _, _| Ok(())))?;
-        let (start, tuned) = (self.assess(&rows[0]), self.assess(&rows[1]));
+        let per = self.validation.len();
+        let tasks: Vec<TuneTask> = [self.starting_values(), best.values.clone()]
+            .into_iter()
+            .enumerate()
+            .flat_map(|(c, values)| {
+                (0..per).map(move |d| TuneTask {
+                    run: c * per + d,
+                    values: values.clone(),
+                    draw: d,
+                })
+            })
+            .collect();
+        let rows = self.batch(
+            runner,
+            Batch {
+                set: DrawSet::Validation,
+                generation,
+                tasks: &tasks,
+                on_row: &|_| Ok(()),
+            },
+        )?;
+        let (start, tuned) = (self.assess(&rows[..per]), self.assess(&rows[per..]));
         Ok(Some(Validation {
             seed_note: if self.drawn_keys.is_empty() {
                 "the scenario itself (no distributions to draw from)".into()
