@@ -20,13 +20,14 @@ object with ``update(t, q, qdot, q_d, qdot_d, qddot_d) -> tau`` as ``run(..., co
 
 from __future__ import annotations
 
+import hashlib
 import os
 import pathlib
 import warnings
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
 
 from . import _spacearm
-from ._results import Replay, Results, Run, Stop, SweepResult
+from ._results import Replay, Results, Run, Stop, SweepResult, TuneResult, TuneValidation
 from ._spacearm import METRICS, SIGNALS, TASK_METRICS, ScenarioError
 
 __version__: str = _spacearm.__version__
@@ -42,12 +43,15 @@ __all__ = [
     "ScenarioError",
     "Stop",
     "SweepResult",
+    "TuneResult",
+    "TuneValidation",
     "model",
     "presets",
     "reproduce",
     "run",
     "scenario",
     "sweep",
+    "tune",
 ]
 
 #: A scenario: a preset name, a path to a scenario TOML file, or a dict with its content.
@@ -196,12 +200,111 @@ def _run_shard(spec: Any, index: int, count: int, jobs: Optional[int]) -> str:
 
 
 def _plain(value: Any) -> Any:
-    """A sweep argument as plain, picklable data: a path as a str, a mapping as a dict."""
+    """A sweep or tune argument as plain, picklable data: a path as a str, a mapping as a dict."""
     if isinstance(value, Mapping):
         return {k: _plain(v) for k, v in value.items()}
     if isinstance(value, os.PathLike):
         return os.fspath(value)
     return value
+
+
+def tune(
+    tune_file_or_dict: Union[str, "os.PathLike[str]", Mapping[str, Any]],
+    *,
+    out: Union[str, "os.PathLike[str]", None] = None,
+    jobs: Optional[int] = None,
+    client: Any = None,
+    chunks: Optional[int] = None,
+    resume: bool = False,
+    fresh: bool = False,
+    arrow: Optional[bool] = None,
+    plots: bool = True,
+) -> TuneResult:
+    """Tunes a controller's gains, as ``spacearm tune FILE --out DIR`` does (docs/tuning.md).
+
+    Args:
+        tune_file_or_dict: a tune TOML file, or a dict with its content. In a dict, paths
+            (``scenario``, ``sweep``) are relative to the working directory (in a file, to the
+            file). With a cluster, give absolute paths (the workers may run elsewhere).
+        out: also write the folder the command writes (``evaluations.csv``,
+            ``evaluations.parquet``, ``best.toml``, ``validation.csv``, ``summary.md`` and, with
+            ``plots``, ``figures/``), keeping the command's journal beside it while the tune
+            runs (``OUT.journal``).
+        jobs: worker threads (None: all cores); with ``client``, threads per Dask task.
+        client: a ``dask.distributed.Client``: each generation's runs (and the validation's)
+            run as Dask tasks on its workers (pure tasks with keys made from their content, so
+            Dask retries one whose worker is lost); the optimiser is told their results here.
+            The files are the same bytes as a local tune's, whatever the number of workers or
+            chunks. None runs locally.
+        chunks: with a client, how many Dask tasks each generation's runs are cut into
+            (default: twice the number of workers); runs ``k % chunks == i`` make chunk ``i``.
+        resume: with ``out``, finish the tune an interrupted journal holds (as ``--resume``):
+            the same bytes as an uninterrupted tune.
+        fresh: with ``out``, discard an existing journal and start over (as ``--fresh``).
+            Without either, an existing journal is refused.
+        arrow: the evaluations table as pyarrow (True) or a dict of numpy arrays (False);
+            None: pyarrow if it is installed.
+        plots: with ``out``, also draw the convergence and gains figures (False: as
+            ``--no-plots``).
+
+    Raises:
+        ScenarioError: a bad tune file, scenario, sweep file or key (the command's message,
+            naming the key), or a journal left by an interrupted tune.
+    """
+    runner = None
+    spec: Any = tune_file_or_dict
+    if client is not None:
+        spec = _plain(tune_file_or_dict)
+        if chunks is None:
+            chunks = 2 * max(1, len(client.scheduler_info().get("workers", {})))
+        if chunks < 1:
+            raise ValueError(f"chunks = {chunks}: expected at least 1")
+        runner = _DaskTasks(client, spec, chunks, jobs)
+    elif chunks is not None:
+        raise ValueError("chunks= needs a client=")
+    data = _spacearm.tune(spec, jobs, out, resume, fresh, plots, runner)
+    return TuneResult(data, arrow)
+
+
+class _DaskTasks:
+    """Runs a tune's batches of runs as Dask tasks: called by the native tune with
+    ``(identity, validation, generation, tasks)``, each task ``(run, gains, draw)``; returns
+    the rows texts of its chunks."""
+
+    def __init__(self, client: Any, spec: Any, chunks: int, jobs: Optional[int]) -> None:
+        self.client = client
+        self.spec = spec
+        self.chunks = chunks
+        self.jobs = jobs
+
+    def __call__(
+        self, identity: str, validation: bool, generation: int, tasks: List[Any]
+    ) -> List[str]:
+        count = max(1, min(self.chunks, len(tasks)))
+        parts = [tasks[i::count] for i in range(count)]
+        # The key names the content (the tune's identity, draw set, tasks), so a rerun of the
+        # same batch is the same Dask task, and a resumed generation's smaller batch another.
+        what = "validation" if validation else f"generation-{generation}"
+        keys = []
+        for i, part in enumerate(parts):
+            token = hashlib.sha256(repr((identity, validation, part)).encode()).hexdigest()
+            keys.append(f"spacearm-tune-{what}-{i + 1}-of-{count}-{token[:24]}")
+        futures = self.client.map(
+            _run_tune_tasks,
+            [self.spec] * count,
+            [validation] * count,
+            parts,
+            [self.jobs] * count,
+            pure=True,
+            key=keys,
+        )
+        return list(self.client.gather(futures))
+
+
+def _run_tune_tasks(spec: Any, validation: bool, tasks: List[Any], jobs: Optional[int]) -> str:
+    """One chunk of a tune's runs, on a cluster worker (a module-level function, so that it
+    pickles): the tuner rebuilt from the tune file or dict, the chunk's rows as text."""
+    return _spacearm.tune_tasks(spec, validation, tasks, jobs)
 
 
 def reproduce(

@@ -1,5 +1,5 @@
-"""Result objects: :class:`Results`, :class:`Run`, :class:`Stop`, :class:`SweepResult` and
-:class:`Replay`.
+"""Result objects: :class:`Results`, :class:`Run`, :class:`Stop`, :class:`SweepResult`,
+:class:`TuneResult` (with :class:`TuneValidation`) and :class:`Replay`.
 
 They wrap the plain data the native core returns (dicts, lists and numpy arrays); nothing here
 computes physics.
@@ -18,7 +18,7 @@ import numpy as np
 
 from ._spacearm import METRICS, TASK_METRICS, TIME_COLUMN, replay_html
 
-__all__ = ["Replay", "Results", "Run", "Stop", "SweepResult"]
+__all__ = ["Replay", "Results", "Run", "Stop", "SweepResult", "TuneResult", "TuneValidation"]
 
 
 class Replay:
@@ -361,3 +361,100 @@ class SweepResult:
     def __repr__(self) -> str:
         return f"SweepResult(runs={len(self)}, keys={self.keys!r})"
 
+
+
+@dataclass(frozen=True)
+class TuneValidation:
+    """The tuned gains against the starting ones on the tune's fresh validation draws (the
+    rows of ``validation.csv``).
+
+    Attributes:
+        note: what the draws are (``"32 fresh draws"``).
+        start: the starting gains' statistic of the objective, None if they failed.
+        tuned: the tuned gains', None if they failed.
+        improvement: ``100 (start - tuned) / start`` (%), None if either failed.
+        start_error: why the starting gains failed, else None.
+        tuned_error: why the tuned gains failed, else None.
+        start_draws: the starting gains' objective per draw (None: that draw failed).
+        tuned_draws: the tuned gains' objective per draw.
+    """
+
+    note: str
+    start: Optional[float]
+    tuned: Optional[float]
+    improvement: Optional[float]
+    start_error: Optional[str]
+    tuned_error: Optional[str]
+    start_draws: List[Optional[float]]
+    tuned_draws: List[Optional[float]]
+
+
+#: The files of a tune's folder, as :attr:`TuneResult.paths` names them.
+_TUNE_FILES = (
+    "evaluations.csv",
+    "evaluations.parquet",
+    "best.toml",
+    "validation.csv",
+    "summary.md",
+    "figures",
+)
+
+
+class TuneResult:
+    """A finished tune: every evaluation, the best gains and the validation.
+
+    Attributes:
+        evaluations: one row per evaluation, the columns of ``evaluations.csv``:
+            ``evaluation``, ``generation``, ``status`` (``ok``/``failed``), ``objective`` (the
+            penalty if failed), ``best`` (best so far), one column per tuned key,
+            ``draw<d>`` (each draw's objective) and ``reason``. A ``pyarrow.Table`` when
+            pyarrow is installed (missing values as nulls), else a dict of column name to
+            numpy array (missing values as NaN, text as object arrays).
+        keys: the tuned key paths.
+        label: the tuned controller's label.
+        optimiser: the optimiser's name.
+        statistic: the statistic over the draws (``mean``, ``worst``, ``p90``, ...).
+        draws: the number of draws per evaluation.
+        best: the best gains, ``{key path: value}``, None if every evaluation failed.
+        best_objective: their objective on the tuning draws, else None.
+        best_evaluation: their evaluation's number, else None.
+        validation: a :class:`TuneValidation`, None without validation draws or tuned gains.
+        best_toml: the scenario with the best gains (``best.toml``), else None.
+        summary_md: ``summary.md``'s text.
+        out: the folder written (with ``out=``), else None.
+        paths: with ``out=``, each file of the folder (``"evaluations.csv"``,
+            ``"best.toml"``, ``"figures"``, ...) to its path; empty without.
+    """
+
+    def __init__(self, data: Dict[str, Any], arrow: Optional[bool] = None) -> None:
+        if arrow is None:
+            arrow = _have_pyarrow()
+        self.evaluations: Any = _table(data["evaluations"], arrow)
+        self.keys: List[str] = data["keys"]
+        self.label: str = data["label"]
+        self.optimiser: str = data["optimiser"]
+        self.statistic: str = data["statistic"]
+        self.draws: int = data["draws"]
+        self.best: Optional[Dict[str, float]] = data["best"]
+        self.best_objective: Optional[float] = data["best_objective"]
+        self.best_evaluation: Optional[int] = data["best_evaluation"]
+        v = data["validation"]
+        self.validation: Optional[TuneValidation] = None if v is None else TuneValidation(**v)
+        self.best_toml: Optional[str] = data["best_toml"]
+        self.summary_md: str = data["summary_md"]
+        self.out: Optional[pathlib.Path] = None if data["out"] is None else pathlib.Path(data["out"])
+        self.paths: Dict[str, pathlib.Path] = {}
+        if self.out is not None:
+            for name in _TUNE_FILES:
+                if (self.out / name).exists():
+                    self.paths[name] = self.out / name
+
+    def __len__(self) -> int:
+        """The number of evaluations."""
+        return len(self.evaluations["evaluation"])
+
+    def __repr__(self) -> str:
+        return (
+            f"TuneResult({self.label!r}, evaluations={len(self)}, "
+            f"best_objective={self.best_objective!r})"
+        )

@@ -98,6 +98,22 @@ def sweep_merge(
 ) -> Dict[str, Any]:
     """Merges a sweep's shard texts into its tables; `out` also writes its folder."""
 
+def tune(
+    spec: Any,
+    jobs: Optional[int] = None,
+    out: Any = None,
+    resume: bool = False,
+    fresh: bool = False,
+    plots: bool = True,
+    runner: Any = None,
+) -> Dict[str, Any]:
+    """Runs a tune (file or dict) as ``spacearm tune`` does; `runner` runs its batches."""
+
+def tune_tasks(
+    spec: Any, validation: bool, tasks: List[Tuple[int, List[float], int]], jobs: Optional[int] = None
+) -> str:
+    """Runs tasks ``(run, gains, draw)`` of a tune; their rows file as text."""
+
 def reproduce(
     out: Any,
     duration: Optional[float] = None,

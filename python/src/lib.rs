@@ -21,6 +21,7 @@ mod errors;
 mod outcome;
 mod replay;
 mod sized;
+mod tune;
 
 use std::path::PathBuf;
 
@@ -88,7 +89,7 @@ fn checked(source: Source, set: &[Override]) -> Result<CheckedScenario, InputErr
 }
 
 /// An optional `out=` folder (a str or `os.PathLike`).
-fn out_dir(out: Option<&Bound<'_, PyAny>>) -> PyResult<Option<PathBuf>> {
+pub(crate) fn out_dir(out: Option<&Bound<'_, PyAny>>) -> PyResult<Option<PathBuf>> {
     Ok(out
         .map(path_string)
         .transpose()?
@@ -388,6 +389,8 @@ fn _spacearm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(cluster::sweep_shard, m)?)?;
     m.add_function(wrap_pyfunction!(cluster::sweep_merge, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::tune_tasks, m)?)?;
     m.add_function(wrap_pyfunction!(reproduce, m)?)?;
     m.add_function(wrap_pyfunction!(replay::replay_html, m)?)?;
     let metric_names: Vec<&str> = spacearm_sim::metrics::Metric::ALL

@@ -148,10 +148,12 @@ pub fn outcome_to_py<'py>(
 }
 
 /// A float column and its validity mask.
-type Masked<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>);
+pub(crate) type Masked<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>);
 
 /// Values with a mask: NaN where a value is missing, and `valid` false there.
-fn masked<'py>(py: Python<'py>, values: impl Iterator<Item = Option<f64>>) -> Masked<'py> {
+pub(crate) fn masked<'py>(
+    py: Python<'py>, values: impl Iterator<Item = Option<f64>>,
+) -> Masked<'py> {
     let (v, m): (Vec<f64>, Vec<bool>) =
         values.map(|x| (x.unwrap_or(f64::NAN), x.is_some())).unzip();
     (PyArray1::from_vec(py, v), PyArray1::from_vec(py, m))

@@ -43,7 +43,15 @@ def test_package_exports_what_all_says():
 
 
 def test_every_public_method_has_a_docstring():
-    for cls in (spacearm.Results, spacearm.Run, spacearm.Stop, spacearm.SweepResult, spacearm.Model):
+    for cls in (
+        spacearm.Results,
+        spacearm.Run,
+        spacearm.Stop,
+        spacearm.SweepResult,
+        spacearm.TuneResult,
+        spacearm.TuneValidation,
+        spacearm.Model,
+    ):
         assert cls.__doc__, cls
         for name, member in vars(cls).items():
             if name.startswith("_") or not (callable(member) or isinstance(member, property)):
