@@ -337,6 +337,36 @@ impl Optimiser for NelderMead {
 mod tests {
     use super::*;
 
+    /// `gaussian` draws a standard normal: over N draws the sample mean has standard error
+    /// `1/sqrt(N)`, the sample variance `sqrt(2/N)` (the variance of `s^2` for a normal is
+    /// `2/(N-1)`), and the fraction beyond 2 in magnitude, `p = 2 (1 - Phi(2)) = 0.0455`, has
+    /// `sqrt(p (1 - p) / N)`; each must fall within 5 standard errors (a false alarm about once
+    /// in 1.7 million seeds). A draw of the wrong angle (`2/pi u2` for `2 pi u2`) makes every
+    /// cosine positive, and the mean about 1.17.
+    #[test]
+    fn gaussian_has_the_moments_and_tails_of_a_standard_normal() {
+        const N: usize = 200_000;
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let z: Vec<f64> = (0..N).map(|_| gaussian(&mut rng)).collect();
+        let n = N as f64;
+        let mean = z.iter().sum::<f64>() / n;
+        let var = z.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        let tail = z.iter().filter(|x| x.abs() > 2.0).count() as f64 / n;
+        let p = 0.045_500_263_896_358_4; // 2 (1 - Phi(2)) = erfc(sqrt 2)
+        assert!(mean.abs() < 5.0 / n.sqrt(), "mean {mean}");
+        assert!((var - 1.0).abs() < 5.0 * (2.0 / n).sqrt(), "variance {var}");
+        assert!(
+            (tail - p).abs() < 5.0 * (p * (1.0 - p) / n).sqrt(),
+            "P(|z| > 2) = {tail}, expected {p}"
+        );
+        // Symmetric: as many draws below zero as above, within 5 standard errors.
+        let below = z.iter().filter(|&&x| x < 0.0).count() as f64 / n;
+        assert!(
+            (below - 0.5).abs() < 5.0 * (0.25 / n).sqrt(),
+            "P(z < 0) = {below}"
+        );
+    }
+
     /// A shifted, ill-conditioned quadratic with its minimum 0 at `(0.3, 0.7, 0.55)`.
     fn ellipsoid(x: &[f64]) -> f64 {
         let centre = [0.3, 0.7, 0.55];
