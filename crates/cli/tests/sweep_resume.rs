@@ -45,6 +45,32 @@ fn records(journal: &Path) -> usize {
         .unwrap_or(0)
 }
 
+/// Runs `spacearm COMMAND FILE --out OUT -q --jobs 1` and kills it (SIGKILL) once the journal
+/// beside `out` holds at least `at_least` run records; returns how many it holds then. The
+/// journal's records are the marker; the command's own end bounds the wait (no deadline: a
+/// slow machine only waits longer).
+fn kill_after_records(command: &str, file: &Path, out: &Path, at_least: usize) -> usize {
+    let journal = spacearm_sim::sweep::Journal::path_for(out).unwrap();
+    let mut child = Command::new(common::SPACEARM)
+        .args([command, file.to_str().unwrap(), "--out"])
+        .arg(out)
+        .args(["-q", "--jobs", "1"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    while records(&journal) < at_least {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the {command} ended before it could be killed"
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    records(&journal)
+}
+
 #[test]
 fn a_killed_sweep_resumes_to_the_same_bytes() {
     let dir = tempfile::tempdir().unwrap();
@@ -60,26 +86,7 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
     std::fs::create_dir(&work).unwrap();
     let out = work.join("out");
     let journal = work.join("out.journal");
-    let mut child = Command::new(common::SPACEARM)
-        .args(["sweep", file.to_str().unwrap(), "--out"])
-        .arg(&out)
-        .args(["-q", "--jobs", "1"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    // The journal's records are the marker; the sweep's own end bounds the wait (no deadline:
-    // a slow machine only waits longer).
-    while records(&journal) < 3 {
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the sweep ended before it could be killed"
-        );
-        std::thread::sleep(Duration::from_millis(1));
-    }
-    child.kill().unwrap(); // SIGKILL
-    child.wait().unwrap();
-    let done = records(&journal);
+    let done = kill_after_records("sweep", &file, &out, 3);
     assert!((3..16).contains(&done), "{done} of 16 runs journalled");
     assert!(!out.exists(), "no output before the sweep completes");
 
@@ -222,25 +229,7 @@ fn a_tune_gives_the_same_bytes_on_one_or_two_threads_and_after_a_kill() {
     let work = dir.path().join("work");
     std::fs::create_dir(&work).unwrap();
     let out = work.join("out");
-    let journal = work.join("out.journal");
-    let mut child = Command::new(common::SPACEARM)
-        .args(["tune", file.to_str().unwrap(), "--out"])
-        .arg(&out)
-        .args(["-q", "--jobs", "1"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    while records(&journal) < 10 {
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the tune ended before it could be killed"
-        );
-        std::thread::sleep(Duration::from_millis(1));
-    }
-    child.kill().unwrap(); // SIGKILL
-    child.wait().unwrap();
-    let done = records(&journal);
+    let done = kill_after_records("tune", &file, &out, 10);
     assert!((10..48).contains(&done), "{done} of 48 runs journalled");
     assert!(!out.exists(), "no output before the tune completes");
 

@@ -5,7 +5,8 @@
 //! - [`rk4`]: a reference classic RK4, written out independently of the simulator's;
 //! - [`models`]: model-level fixtures (the unit double integrator);
 //! - [`cli`]: running a binary with arguments and reading what it printed;
-//! - [`folder`]: a folder as a map of relative path to bytes, and how two folders differ.
+//! - [`folder`]: a folder as a map of relative path to bytes, and how two folders differ;
+//! - [`tune`]: the tune file of the tuning tests.
 //!
 //! It depends on `spacearm-model` only. A crate's unit tests (`#[cfg(test)]` in `src/`) link a
 //! second copy of that crate, so a helper here that named a simulator or controller type could not
@@ -18,6 +19,7 @@ pub mod fuzz;
 pub mod models;
 pub mod numeric;
 pub mod rk4;
+pub mod tune;
 
 pub use numeric::{max_abs, relative_error};
 pub use rk4::{rk4, rk4_held, rk4_second_order};

@@ -66,34 +66,7 @@ pub fn csv_header(path: &Path) -> Vec<String> {
         .collect()
 }
 
-/// A short robust tune file of Case 3's NFTSMC-WNN: `budget` evaluations of `draws` draws of
-/// kappa, 0.5 s runs, CMA-ES with 4 candidates per generation, two keys.
+/// The tuning tests' tune file ([`spacearm_test_support::tune::case3_tune`]).
 pub fn case3_tune(budget: usize, draws: usize, seed: u64) -> String {
-    format!(
-        r#"
-scenario = "case3"
-controller = "NFTSMC-WNN"
-budget = {budget}
-population = 4
-seed = {seed}
-draws = {draws}
-validation_draws = 2
-objective = [{{ metric = "rmse", reduce = "sum" }}, {{ metric = "energy", weight = 1e-3 }}]
-[set]
-"sim.duration" = 0.5
-"metrics.window" = [0.1, 0.5]
-[[parameters]]
-key = "nominal.kappa"
-distribution = {{ kind = "uniform", low = 0.6, high = 1.0 }}
-[[keys]]
-key = "controllers.NFTSMC-WNN.surface.b1"
-low = 0.2
-high = 5.0
-scale = "log"
-[[keys]]
-key = "controllers.NFTSMC-WNN.wnn.n_hat_initial"
-low = 5.0
-high = 60.0
-"#
-    )
+    spacearm_test_support::tune::case3_tune(budget, draws, seed, "")
 }

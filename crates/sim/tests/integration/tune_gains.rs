@@ -11,34 +11,7 @@ use spacearm_sim::{Metric, run_scenario};
 
 /// A short robust tune of Case 3's NFTSMC-WNN: 0.5 s runs, two draws of kappa.
 fn short(extra: &str) -> String {
-    format!(
-        r#"
-scenario = "case3"
-controller = "NFTSMC-WNN"
-budget = 12
-population = 4
-seed = 3
-draws = 2
-validation_draws = 2
-objective = [{{ metric = "rmse", reduce = "sum" }}, {{ metric = "energy", reduce = "max", weight = 1e-3 }}]
-{extra}
-[set]
-"sim.duration" = 0.5
-"metrics.window" = [0.1, 0.5]
-[[parameters]]
-key = "nominal.kappa"
-distribution = {{ kind = "uniform", low = 0.6, high = 1.0 }}
-[[keys]]
-key = "controllers.NFTSMC-WNN.surface.b1"
-low = 0.2
-high = 5.0
-scale = "log"
-[[keys]]
-key = "controllers.NFTSMC-WNN.wnn.n_hat_initial"
-low = 5.0
-high = 60.0
-"#
-    )
+    spacearm_test_support::tune::case3_tune(12, 2, 3, extra)
 }
 
 fn tuner(text: &str) -> Tuner {
