@@ -2,7 +2,10 @@
 //! to tune with their bounds, an objective and the draws it is evaluated on; [`Tuner`] is it
 //! loaded and checked, and [`Tuner::run`] optimises it ([`optimise`]: CMA-ES or Nelder–Mead in
 //! the unit cube), evaluating each generation's candidates in parallel and telling the optimiser
-//! their values in index order, so the result is the same whatever the thread count.
+//! their values in index order, so the result is the same whatever the thread count. The runs
+//! go through one seam, a [`TaskRunner`] ([`tasks`]): a rayon pool by default
+//! ([`Tuner::run`]), or any runner given to [`Tuner::run_on`], say one that sends them to a
+//! cluster's workers.
 //!
 //! An evaluation applies the candidate's gains to the scenario (the tuned controller alone), runs
 //! it on every draw of the distributions with the sweeps' run function, computes the objective
