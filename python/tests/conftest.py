@@ -99,3 +99,17 @@ def tmp(tmp_path: pathlib.Path) -> pathlib.Path:
     """A scratch folder (removed afterwards by pytest)."""
     yield tmp_path
     shutil.rmtree(tmp_path, ignore_errors=True)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A Dask client of a 2-worker LocalCluster (one thread each, in processes), for a module."""
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+    ) as c, distributed.Client(c) as client:
+        yield client

@@ -39,18 +39,6 @@ values = [0.2, 0.5, 1.0]
 """
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    with distributed.LocalCluster(
-        n_workers=2,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address=None,
-    ) as c, distributed.Client(c) as client:
-        yield client
-
-
 def same_tables(a, b):
     for name in TABLES:
         assert filecmp.cmp(a / name, b / name, shallow=False), f"{name}: {a} vs {b}"

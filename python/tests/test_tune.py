@@ -130,19 +130,6 @@ def test_the_package_writes_the_command_bytes(command_tune, tmp):
     assert again.best == result.best and again.summary_md == result.summary_md
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    distributed = pytest.importorskip("dask.distributed")
-    with distributed.LocalCluster(
-        n_workers=2,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address=None,
-    ) as c, distributed.Client(c) as client:
-        yield client
-
-
 @pytest.mark.parametrize("chunks", [1, 3])
 def test_dask_gives_the_command_bytes(command_tune, cluster, tmp, chunks):
     file, expected = command_tune
