@@ -10,8 +10,7 @@ use pyo3::exceptions::{PyOSError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use spacearm_sim::output::{check_target, target_path};
-use spacearm_sim::sweep::rows::read_rows;
-use spacearm_sim::sweep::{Journal, RecordError, RunRow};
+use spacearm_sim::sweep::{Journal, JournalOpened, JournalOptions, OpenError, RecordError, RunRow};
 use spacearm_sim::tune::{
     Batch, DrawSet, TaskRunner, TuneError, TuneResult, TuneSpec, TuneTask, Tuner, write_tune,
 };
@@ -104,46 +103,27 @@ impl TaskRunner for PyRunner<'_> {
     }
 }
 
-/// The journal beside `out`, as `spacearm tune --out` keeps it: a new one, or with `resume`
-/// the existing one and its runs (`fresh` discards it first). An existing journal without
-/// either is refused.
+/// The journal beside `out`, as `spacearm tune --out` keeps it ([`Journal::open_beside`]): a
+/// new one, or with `resume` the existing one and its runs (`fresh` discards it first). An
+/// existing journal without either is refused.
 fn open_journal(
     tuner: &Tuner, out: &Path, resume: bool, fresh: bool,
 ) -> PyResult<(Journal, Vec<RunRow>)> {
-    let path = Journal::path_for(out).ok_or_else(|| {
-        scenario_error(format!(
-            "out = {}: expected a folder name (the journal goes beside it)",
-            out.display()
-        ))
-    })?;
     let header = tuner.header();
-    if fresh && path.exists() {
-        std::fs::remove_file(&path)
-            .map_err(|e| PyOSError::new_err(format!("removing {}: {e}", path.display())))?;
-    }
-    if !path.exists() {
-        let journal = Journal::create(&path, &header).map_err(|e| {
-            PyOSError::new_err(format!("starting the journal {}: {e}", path.display()))
-        })?;
-        return Ok((journal, Vec::new()));
-    }
-    if !resume {
-        let held = read_rows(&path).map_or_else(
-            |e| format!("is left from a tune into it (unreadable: {e})"),
-            |r| {
-                format!(
-                    "holds {} finished run(s) of an interrupted tune",
-                    r.rows.len()
-                )
-            },
-        );
-        return Err(scenario_error(format!(
-            "{}: the journal beside {} {held}: pass resume=True to finish that tune, or \
-             fresh=True to discard the journal and start over",
-            path.display(),
-            out.display()
-        )));
-    }
+    let options = JournalOptions {
+        what: "tune",
+        resume,
+        fresh,
+        out_spelled: "out =",
+        resume_spelled: "pass resume=True",
+        fresh_spelled: "fresh=True",
+    };
+    let path = match Journal::open_beside(out, &header, &options) {
+        Ok(JournalOpened::New(journal)) => return Ok((journal, Vec::new())),
+        Ok(JournalOpened::Resume(path)) => path,
+        Err(OpenError::Refused(e)) => return Err(scenario_error(e.to_string())),
+        Err(OpenError::Record(e)) => return Err(PyOSError::new_err(e.to_string())),
+    };
     Journal::resume(&path, &header, &[]).map_err(|e| match e {
         RecordError::Io { .. } => PyOSError::new_err(e.to_string()),
         other => scenario_error(format!(

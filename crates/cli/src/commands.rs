@@ -25,8 +25,8 @@ use spacearm_sim::source::load;
 use spacearm_sim::spatial::{BaseMode, SpatialRobot, shipped_names};
 use spacearm_sim::sweep::rows::{RowsHeader, SHARD_FILE};
 use spacearm_sim::sweep::{
-    Journal, RecordError, RunRow, Sweep, SweepError, SweepMode, SweepResult, SweepSpec, load_sweep,
-    merge_shards, read_rows, read_shard, run_runs, write_shard,
+    Journal, JournalOpened, JournalOptions, OpenError, RecordError, RunRow, Sweep, SweepError,
+    SweepMode, SweepResult, SweepSpec, load_sweep, merge_shards, read_shard, run_runs, write_shard,
 };
 use std::collections::HashSet;
 
@@ -377,48 +377,28 @@ pub(crate) struct JournalUse {
     pub fresh: bool,
 }
 
-/// Opens the journal beside `out_dir` (`DIR.journal`): discards it with `--fresh`, refuses a
-/// left-over one without `--resume` (exit 2, saying what to do), resumes it with `resume`, or
-/// starts a new one with `header`. Returns it with the runs it already holds.
+/// Opens the journal beside `out_dir` (`DIR.journal`, [`Journal::open_beside`]): discards it
+/// with `--fresh`, refuses a left-over one without `--resume` (exit 2, saying what to do),
+/// resumes it with `resume`, or starts a new one with `header`. Returns it with the runs it
+/// already holds.
 pub(crate) fn open_journal(
     out_dir: &Path, header: &RowsHeader, how: JournalUse,
     resume: impl FnOnce(&Path, &RowsHeader) -> Result<(Journal, Vec<RunRow>)>,
 ) -> Result<(Journal, Vec<RunRow>)> {
-    let what = how.what;
-    let journal_path = Journal::path_for(out_dir).ok_or_else(|| {
-        InputError::new(format!(
-            "--out {}: expected a folder name (the journal goes beside it)",
-            out_dir.display()
-        ))
-    })?;
-    if how.fresh && journal_path.exists() {
-        std::fs::remove_file(&journal_path)
-            .with_context(|| format!("removing {}", journal_path.display()))?;
+    let options = JournalOptions {
+        what: how.what,
+        resume: how.resume,
+        fresh: how.fresh,
+        out_spelled: "--out",
+        resume_spelled: "rerun with --resume",
+        fresh_spelled: "with --fresh",
+    };
+    match Journal::open_beside(out_dir, header, &options) {
+        Ok(JournalOpened::New(journal)) => Ok((journal, Vec::new())),
+        Ok(JournalOpened::Resume(path)) => resume(&path, header),
+        Err(OpenError::Refused(e)) => Err(e.into()),
+        Err(OpenError::Record(e)) => Err(e.into()),
     }
-    if !journal_path.exists() {
-        let journal = Journal::create(&journal_path, header)
-            .with_context(|| format!("starting the journal {}", journal_path.display()))?;
-        return Ok((journal, Vec::new()));
-    }
-    if !how.resume {
-        let held = read_rows(&journal_path).map_or_else(
-            |e| format!("is left from a {what} into it (unreadable: {e})"),
-            |r| {
-                format!(
-                    "holds {} finished run(s) of an interrupted {what}",
-                    r.rows.len()
-                )
-            },
-        );
-        return Err(InputError::new(format!(
-            "{}: the journal beside {} {held}: rerun with --resume to finish that {what}, \
-             or with --fresh to discard the journal and start over",
-            journal_path.display(),
-            out_dir.display()
-        ))
-        .into());
-    }
-    resume(&journal_path, header)
 }
 
 /// Refuses a sweep of more than `max_runs` runs before anything is planned, naming the keys and

@@ -321,3 +321,86 @@ mod tests {
         );
     }
 }
+
+/// How a command (or the Python package) spells its journal options in messages.
+#[derive(Clone, Copy, Debug)]
+pub struct JournalOptions {
+    /// `sweep` or `tune`.
+    pub what: &'static str,
+    /// Finish an interrupted run from its journal.
+    pub resume: bool,
+    /// Discard a journal and start over.
+    pub fresh: bool,
+    /// The output option as the caller spells it (`--out`, `out =`).
+    pub out_spelled: &'static str,
+    /// How to ask for `resume` (`rerun with --resume`, `pass resume=True`).
+    pub resume_spelled: &'static str,
+    /// How to ask for `fresh` (`with --fresh`, `fresh=True`).
+    pub fresh_spelled: &'static str,
+}
+
+/// The journal beside an output folder, as [`Journal::open_beside`] found it.
+#[derive(Debug)]
+pub enum JournalOpened {
+    /// There was none (or `fresh` discarded it): a new one.
+    New(Journal),
+    /// There is one and `resume` asks to finish it: the caller resumes it, checking it against
+    /// its plan ([`Journal::resume`]).
+    Resume(PathBuf),
+}
+
+/// Why the journal beside an output folder was not opened.
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    /// The output path or an existing journal without `resume` or `fresh` (bad input).
+    #[error(transparent)]
+    Refused(#[from] crate::error::InputError),
+    /// A file-system operation failed.
+    #[error(transparent)]
+    Record(#[from] RecordError),
+}
+
+impl Journal {
+    /// Opens the journal beside `out` for a run with `header`: a new one if there is none
+    /// (`fresh` first discards one), else, with `resume`, the existing one for the caller to
+    /// resume; an existing journal without either is refused, saying what it holds.
+    pub fn open_beside(
+        out: &Path, header: &RowsHeader, how: &JournalOptions,
+    ) -> std::result::Result<JournalOpened, OpenError> {
+        let refused = |m: String| OpenError::Refused(crate::error::InputError::new(m));
+        let what = how.what;
+        let path = Self::path_for(out).ok_or_else(|| {
+            refused(format!(
+                "{} {}: expected a folder name (the journal goes beside it)",
+                how.out_spelled,
+                out.display()
+            ))
+        })?;
+        if how.fresh && path.exists() {
+            std::fs::remove_file(&path).map_err(io("removing", &path))?;
+        }
+        if !path.exists() {
+            return Ok(JournalOpened::New(Self::create(&path, header)?));
+        }
+        if !how.resume {
+            let held = super::rows::read_rows(&path).map_or_else(
+                |e| format!("is left from a {what} into it (unreadable: {e})"),
+                |r| {
+                    format!(
+                        "holds {} finished run(s) of an interrupted {what}",
+                        r.rows.len()
+                    )
+                },
+            );
+            return Err(refused(format!(
+                "{}: the journal beside {} {held}: {} to finish that {what}, or {} to discard \
+                 the journal and start over",
+                path.display(),
+                out.display(),
+                how.resume_spelled,
+                how.fresh_spelled
+            )));
+        }
+        Ok(JournalOpened::Resume(path))
+    }
+}

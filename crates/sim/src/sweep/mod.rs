@@ -50,7 +50,7 @@ use crate::pinned::Pin;
 use crate::run::run_controller;
 use crate::source::{check_tree, scenario_tree};
 
-pub use journal::Journal;
+pub use journal::{Journal, JournalOpened, JournalOptions, OpenError};
 pub use plan::{Distribution, Parameter, Range, RunPlan, Scale, SweepMode, SweepSpec};
 pub use rows::{
     FileDigest, RecordError, RowsFile, RowsHeader, parse_rows, read_rows, read_shard, rows_text,
