@@ -7,11 +7,12 @@ use std::rc::Rc;
 
 use spacearm_model::Vector;
 use spacearm_model::spatial::{
-    SpatialData, SpatialModel, Vec3, attitude_step, zero_momentum_twist,
+    Pose, SpatialData, SpatialModel, Vec3, attitude_step, composite_inertias, frame_pose_at,
+    zero_momentum_twist,
 };
 
 use crate::simulation::MonitorError;
-use crate::spatial::IDENTITY;
+use crate::spatial::{IDENTITY, centred_base};
 
 /// The previous control sample of a free-floating run: time, joint state and base angular
 /// velocity (base frame).
@@ -34,6 +35,9 @@ pub(crate) struct FloatingAttitude<const N: usize> {
     data: Box<SpatialData>,
     orientation: [f64; 4],
     previous: Option<Previous<N>>,
+    /// Whether `data` holds the kinematics at the latest sample's joints (the last rate that
+    /// [`advance`](Self::advance) computes is the one there).
+    at_latest: bool,
 }
 
 impl<const N: usize> FloatingAttitude<N> {
@@ -43,6 +47,7 @@ impl<const N: usize> FloatingAttitude<N> {
             data: Box::new(SpatialData::new()),
             orientation: IDENTITY,
             previous: None,
+            at_latest: false,
         }
     }
 
@@ -55,9 +60,28 @@ impl<const N: usize> FloatingAttitude<N> {
     pub(crate) fn rate(
         &mut self, model: &SpatialModel, q: &Vector<N>, qdot: &Vector<N>,
     ) -> Result<Vec3, MonitorError> {
+        self.at_latest = false;
         zero_momentum_twist(model, &mut self.data, q.as_slice(), qdot.as_slice())
             .map(|twist| twist.angular)
             .map_err(|e| MonitorError(format!("base motion: the system inertia is singular ({e})")))
+    }
+
+    /// The pose (world) of `frame` at the latest sample, if its joints are `q` (the same bits):
+    /// the frame on the base at the attitude there, the base placed so that the system centre
+    /// of mass stays at `com` (fixed by the first call, with the base at the world origin). The
+    /// kinematics are the ones [`advance`](Self::advance) computed there for the base rate, so
+    /// this costs only the composite inertias (for the centre of mass) and the frame's
+    /// placement; `None` at another joint state, which needs kinematics of its own.
+    pub(crate) fn frame_pose(
+        &mut self, model: &SpatialModel, q: &Vector<N>, frame: usize, com: &mut Option<Vec3>,
+    ) -> Option<Pose> {
+        let latest = self.previous.filter(|_| self.at_latest)?;
+        if !same_bits(&latest.q, q) {
+            return None;
+        }
+        composite_inertias(model, &mut self.data);
+        let base = centred_base(&self.data, &self.orientation, com);
+        Some(frame_pose_at(model, &self.data, &base, frame))
     }
 
     /// Advances the attitude from the previous sample to the joint state `(q, qdot)` at `t`;
@@ -67,10 +91,7 @@ impl<const N: usize> FloatingAttitude<N> {
         &mut self, model: &SpatialModel, t: f64, q: &Vector<N>, qdot: &Vector<N>,
     ) -> Result<Vec3, MonitorError> {
         if let Some(p) = self.previous.filter(|p| p.t.to_bits() == t.to_bits()) {
-            let same = |a: &Vector<N>, b: &Vector<N>| {
-                a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
-            };
-            return if same(&p.q, q) && same(&p.qdot, qdot) {
+            return if same_bits(&p.q, q) && same_bits(&p.qdot, qdot) {
                 Ok(p.omega)
             } else {
                 Err(MonitorError(format!(
@@ -79,15 +100,23 @@ impl<const N: usize> FloatingAttitude<N> {
                 )))
             };
         }
+        // The midpoint's rate first, so that the workspace is left with the kinematics at `q`
+        // ([`frame_pose`](Self::frame_pose) reads them).
+        let omega_mid = match self.previous {
+            Some(p) => {
+                let h = t - p.t;
+                // Cubic Hermite interpolation of the joint state at the interval's midpoint.
+                let q_mid = (p.q + q) * 0.5 + (p.qdot - qdot) * (h / 8.0);
+                let qdot_mid = (q - p.q) * (1.5 / h) - (p.qdot + qdot) * 0.25;
+                Some((p, h, self.rate(model, &q_mid, &qdot_mid)?))
+            }
+            None => None,
+        };
         let omega1 = self.rate(model, q, qdot)?;
-        if let Some(p) = self.previous {
-            let h = t - p.t;
-            // Cubic Hermite interpolation of the joint state at the interval's midpoint.
-            let q_mid = (p.q + q) * 0.5 + (p.qdot - qdot) * (h / 8.0);
-            let qdot_mid = (q - p.q) * (1.5 / h) - (p.qdot + qdot) * 0.25;
-            let omega_mid = self.rate(model, &q_mid, &qdot_mid)?;
+        if let Some((p, h, omega_mid)) = omega_mid {
             self.orientation = attitude_step(&self.orientation, &[p.omega, omega_mid, omega1], h);
         }
+        self.at_latest = true;
         self.previous = Some(Previous {
             t,
             q: *q,
@@ -96,6 +125,11 @@ impl<const N: usize> FloatingAttitude<N> {
         });
         Ok(omega1)
     }
+}
+
+/// Whether `a` and `b` hold the same bits.
+fn same_bits<const N: usize>(a: &Vector<N>, b: &Vector<N>) -> bool {
+    a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 /// A free-floating base's attitude on one model, integrated once per control sample for
@@ -124,6 +158,16 @@ impl<const N: usize> SharedAttitude<N> {
         let (model, attitude) = &mut *shared;
         let omega = attitude.advance(model, t, q, qdot)?;
         Ok((*attitude.orientation(), omega))
+    }
+
+    /// [`FloatingAttitude::frame_pose`] at the latest sample: the pose (world) of `frame` if
+    /// that sample's joints are `q`, else `None`.
+    pub(crate) fn frame_pose(
+        &self, q: &Vector<N>, frame: usize, com: &mut Option<Vec3>,
+    ) -> Option<Pose> {
+        let mut shared = self.0.borrow_mut();
+        let (model, attitude) = &mut *shared;
+        attitude.frame_pose(model, q, frame, com)
     }
 
     /// The same attitude, for another watcher of the same run.

@@ -295,14 +295,20 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
             .advance(t, base_q, base_qdot)
             .map_err(|e| e.0)?;
         let frame = self.task.frame;
-        let pose = frame_pose(
-            base_model,
-            &mut self.data,
-            q.as_slice(),
-            &orientation,
-            &mut self.com,
-            frame,
-        );
+        // The base attitude's integration left the kinematics at `base_q` in its workspace:
+        // where the measured joints are those (an ideal joint sensor, or dead reckoning), the
+        // frame's pose is read from there.
+        let pose = match self.attitude.frame_pose(q, frame, &mut self.com) {
+            Some(pose) => pose,
+            None => frame_pose(
+                base_model,
+                &mut self.data,
+                q.as_slice(),
+                &orientation,
+                &mut self.com,
+                frame,
+            ),
+        };
         let model = self.robot.model();
         let desired = *self.q_d.get_or_insert(*q);
         let clock = self.clock.get();
