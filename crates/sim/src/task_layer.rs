@@ -545,10 +545,10 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
 
     fn watch(&mut self, sample: &Sample<N>) -> Result<(), MonitorError> {
         let model = self.robot.model();
-        let (orientation, _) = self.attitude.advance(sample.t, &sample.q, &sample.qdot)?;
+        let (orientation, omega) = self.attitude.advance(sample.t, &sample.q, &sample.qdot)?;
         let frame = self.task.frame;
         let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
-        let (j6, j_w) = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
+        let (j6, _) = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
             .map(|mut f| f.task_jacobians(&sample.q, &rotation, frame))
             .map_err(|e| MonitorError(format!("task: {e}")))?
             .map_err(|e| MonitorError(format!("task: the generalized Jacobian failed ({e})")))?;
@@ -560,9 +560,10 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
         let reference = self.path.at_clock(sample.t, path_time).at_rate(rate);
         let (e_p, e_o) = task_error(&pose, &reference.pose);
         self.excursion = self.excursion.max(log_so3(&rotation).norm());
-        // At zero momentum the frame's twist is `J* qdot` and the base's rate `J_w qdot`.
+        // At zero momentum the frame's twist is `J* qdot`; the base's rate, `J_w qdot`, is the
+        // one its attitude was integrated with.
         let twist = j6 * sample.qdot;
-        self.peak_rate = self.peak_rate.max((j_w * sample.qdot).norm());
+        self.peak_rate = self.peak_rate.max(omega.norm());
         let relative_v = (twist.fixed_rows::<3>(0) - reference.linear_velocity).norm();
         let relative_w = (twist.fixed_rows::<3>(3) - reference.angular_velocity).norm();
         // The smallest singular value: its value at the recorded samples; elsewhere only a new
