@@ -370,7 +370,8 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
     }
 }
 
-/// The task metrics of one run (docs/SPEC.md §7.9), from the true state at every control sample.
+/// The task metrics of one run (docs/SPEC.md §7.9), from the true state at every control sample
+/// (the smallest singular value at the recorded ones).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TaskMetrics {
     /// `|e_p|` at the last sample (m).
@@ -393,7 +394,8 @@ pub struct TaskMetrics {
     pub final_relative_speed: Option<f64>,
     /// The same for `|w - w_d|` (rad/s); also `None` for a position-only task.
     pub final_relative_angular_speed: Option<f64>,
-    /// The smallest singular value of the task rows of the true `J*` over the run.
+    /// The smallest singular value of the task rows of the true `J*` over the run's recorded
+    /// samples: the least of the recorded `task_sigma_min`.
     pub sigma_min: f64,
     /// How far the approach's clock fell behind the run's to keep the joint rate limits, at the
     /// end (s): the approach took this much longer than `task.duration`.
@@ -433,7 +435,8 @@ pub fn task_columns() -> Vec<String> {
 
 /// Watches a task run: records [`task_columns`] at the recorded samples and computes
 /// [`TaskMetrics`] at every control sample, from the true state and the plant's model (the base
-/// attitude integrated as the base-motion recorder integrates it).
+/// attitude integrated as the base-motion recorder integrates it); `J*` only at the recorded
+/// samples (the smallest singular value) and in the run's last second (the relative twist).
 pub struct TaskMonitor<const N: usize> {
     task: CheckedTask,
     path: MinimumJerk,
@@ -548,53 +551,56 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
         let (orientation, omega) = self.attitude.advance(sample.t, &sample.q, &sample.qdot)?;
         let frame = self.task.frame;
         let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
-        let (j6, _) = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
-            .map(|mut f| f.task_jacobians(&sample.q, &rotation, frame))
-            .map_err(|e| MonitorError(format!("task: {e}")))?
-            .map_err(|e| MonitorError(format!("task: the generalized Jacobian failed ({e})")))?;
-        // The Jacobians left the kinematics and inertia at the true joints in the workspace.
-        let data = self.workspace.spatial();
-        let base = centred_base(data, &orientation, &mut self.com);
-        let pose = frame_pose_at(model, data, &base, frame);
+        // The base attitude's integration left the kinematics at the true joints in its
+        // workspace: the frame's pose is read from there.
+        let pose = self
+            .attitude
+            .frame_pose(&sample.q, frame, &mut self.com)
+            .ok_or_else(|| MonitorError("task: the base attitude is not at this sample".into()))?;
         let (path_time, rate) = self.clock.get().at(sample.t);
         let reference = self.path.at_clock(sample.t, path_time).at_rate(rate);
         let (e_p, e_o) = task_error(&pose, &reference.pose);
         self.excursion = self.excursion.max(log_so3(&rotation).norm());
-        // At zero momentum the frame's twist is `J* qdot`; the base's rate, `J_w qdot`, is the
-        // one its attitude was integrated with.
-        let twist = j6 * sample.qdot;
+        // At zero momentum the base's rate is the one its attitude was integrated with.
         self.peak_rate = self.peak_rate.max(omega.norm());
-        let relative_v = (twist.fixed_rows::<3>(0) - reference.linear_velocity).norm();
-        let relative_w = (twist.fixed_rows::<3>(3) - reference.angular_velocity).norm();
-        // The smallest singular value: its value at the recorded samples; elsewhere only a new
-        // least one is computed (one Cholesky factorisation shows the others are above it).
+        // `J*` only where a result needs it: the recorded samples (the smallest singular value)
+        // and the last second (the relative twist).
         let recorded = is_recorded(sample, self.every);
-        let bound = if recorded {
-            f64::INFINITY
-        } else {
-            self.sigma_min
-        };
-        let sigma = match self.task.coordinates {
-            TaskCoordinates::Pose => smallest_singular_value_below(&j6, bound),
-            TaskCoordinates::Position => {
-                smallest_singular_value_below(&j6.fixed_rows::<3>(0).into_owned(), bound)
+        let relative = sample.t >= self.end - RELATIVE_TWIST_SPAN;
+        let sigma = if recorded || relative {
+            let (j6, _) = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
+                .map(|mut f| f.task_jacobians(&sample.q, &rotation, frame))
+                .map_err(|e| MonitorError(format!("task: {e}")))?
+                .map_err(|e| {
+                    MonitorError(format!("task: the generalized Jacobian failed ({e})"))
+                })?;
+            if relative {
+                // At zero momentum the frame's twist is `J* qdot`.
+                let twist = j6 * sample.qdot;
+                let v = (twist.fixed_rows::<3>(0) - reference.linear_velocity).norm();
+                let w = (twist.fixed_rows::<3>(3) - reference.angular_velocity).norm();
+                self.relative.0 += v * v;
+                self.relative.1 += w * w;
+                self.relative.2 += 1;
             }
+            recorded.then(|| match self.task.coordinates {
+                TaskCoordinates::Pose => smallest_singular_value_below(&j6, f64::INFINITY),
+                TaskCoordinates::Position => smallest_singular_value_below(
+                    &j6.fixed_rows::<3>(0).into_owned(),
+                    f64::INFINITY,
+                ),
+            })
+        } else {
+            None
         };
-        if let Some(sigma) = sigma {
-            self.sigma_min = self.sigma_min.min(sigma);
-        }
         let applied = !sample.is_final;
         self.position.push(sample.t, e_p.norm(), 0.0, 0.0, applied);
         self.orientation
             .push(sample.t, e_o.norm(), 0.0, 0.0, applied);
         self.last = Some((e_p.norm(), e_o.norm()));
-        if sample.t >= self.end - RELATIVE_TWIST_SPAN {
-            self.relative.0 += relative_v * relative_v;
-            self.relative.1 += relative_w * relative_w;
-            self.relative.2 += 1;
-        }
         if recorded {
-            let sigma = sigma.unwrap_or(f64::NAN);
+            let sigma = sigma.flatten().unwrap_or(f64::NAN);
+            self.sigma_min = self.sigma_min.min(sigma);
             let (r, r_d) = (log_so3(&pose.rotation), log_so3(&reference.pose.rotation));
             let values = [
                 &pose.translation,

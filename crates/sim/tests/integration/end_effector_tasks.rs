@@ -208,8 +208,9 @@ fn smallest_singular_value<const M: usize>(j: &nalgebra::SMatrix<f64, M, 7>) -> 
 fn the_recorded_sigma_min_is_that_of_the_plants_generalized_jacobian_at_the_true_state() {
     // The monitor computes `J*` on the plant's model at the true joints, the base attitude that
     // of the plant's integration (the one the base columns record), and records its smallest
-    // singular value at every recorded sample. Recomputed here from the recorded state by an
-    // SVD; the same with the controllers' nominal model (masses and inertias 10 % off) differs.
+    // singular value at every recorded sample, the least of which is the metric. Recomputed
+    // here from the recorded state by an SVD; the same with the controllers' nominal model
+    // (masses and inertias 10 % off) differs.
     let mut scenario = presets::spatial_reach();
     scenario.controllers.truncate(1);
     scenario.sim.duration = 3.0;
@@ -276,10 +277,10 @@ fn the_recorded_sigma_min_is_that_of_the_plants_generalized_jacobian_at_the_true
             "{coordinates:?}: the nominal model gives {gap:e}"
         );
         assert!(rises > 0, "{coordinates:?}: {recorded:?}");
-        // The metric is the least over every control sample, so at most the least recorded.
+        // The metric is the least over the recorded samples, bit for bit.
         let least = recorded.iter().copied().fold(f64::INFINITY, f64::min);
         let metric = task(run).sigma_min;
-        assert!(metric <= least && metric > 0.0, "{metric} {least}");
+        assert_eq!(metric.to_bits(), least.to_bits(), "{metric} {least}");
     }
 }
 
