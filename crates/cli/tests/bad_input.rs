@@ -228,8 +228,39 @@ fn cases() -> Vec<(&'static str, String, &'static [&'static str])> {
             with("torque_limit = -5.0\n"),
             &["controllers[0].torque_limit[0] = -5: expected positive"],
         ),
+        (
+            "task waypoints out of time order",
+            WAYPOINTS.into(),
+            &[
+                "task.waypoints[1].time = 2: expected a time after task.waypoints[0].time (3 s)",
+                "strictly increasing",
+            ],
+        ),
     ]
 }
+
+/// A task on the shipped 7-joint arm through two waypoints, the second before the first.
+const WAYPOINTS: &str = r#"
+name = "bad-waypoints"
+[robot]
+shipped = "satellite-7dof"
+[initial]
+q = [0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2]
+[sim]
+duration = 0.01
+dt = 1e-3
+control_period = 1e-3
+[task]
+frame = "tool"
+waypoints = [
+    { time = 3.0, position = [2.3681, 0.8574, -1.7437], rotation_vector = [-0.0252, -2.8633, -0.493] },
+    { time = 2.0, position = [2.1981, 1.0674, -1.6387], rotation_vector = [0.0777, -2.6472, -0.1112] },
+]
+[[controllers]]
+label = "wnn"
+kind = "nftsmc_wnn"
+wnn.initial_weights = 0.1
+"#;
 
 #[test]
 fn malformed_scenarios_exit_2_and_name_the_key() {

@@ -72,13 +72,15 @@ fn task_spec(outcome: &ScenarioOutcome) -> Option<TaskSpec> {
 }
 
 /// The target's position (m, world) at the times `t`: one point for a fixed target, its path for
-/// a moving one (docs/SPEC.md §7.9, "A moving target"); `None` for keys that do not check.
+/// a moving one (docs/SPEC.md §7.9, "A moving target"); `None` for keys that do not check, or
+/// waypoints instead of a target.
 pub fn target_positions(spec: &TaskSpec, t: &[f64]) -> Option<Vec<[f64; 3]>> {
-    let start = Vec3::from(spec.target.position);
-    let motion = spec.target.motion(start).ok()?;
+    let target = spec.target.as_ref()?;
+    let start = Vec3::from(target.position);
+    let motion = target.motion(start).ok()?;
     let still = motion.velocity == Vec3::zeros() && motion.angular_velocity == Vec3::zeros();
     if still || t.is_empty() {
-        return Some(vec![spec.target.position]);
+        return Some(vec![target.position]);
     }
     // The position does not depend on the attitude (§7.9).
     let initial = Pose::new(Mat3::identity(), start);

@@ -52,8 +52,8 @@ pub struct Study {
 /// inline (the same draws and the same scenario tree as the file gives), then `overrides` (the
 /// report's `--duration`) and, if given, `budget`.
 pub fn spec(overrides: &[Override], budget: Option<usize>) -> Result<TuneSpec> {
-    let mut spec = TuneSpec::from_toml(TUNE_FILE)
-        .map_err(|e| InputError::new(format!("{TUNE_PATH}: {e}")))?;
+    let mut spec =
+        TuneSpec::from_toml(TUNE_FILE).map_err(|e| InputError::new(format!("{TUNE_PATH}: {e}")))?;
     let sweep = SweepSpec::from_toml(SWEEP_FILE)
         .map_err(|e| InputError::new(format!("examples/sweep-kappa.toml: {e}")))?;
     spec.sweep = None;
@@ -135,7 +135,8 @@ pub fn table(study: &Study) -> TextTable {
     let start = r.evaluations.first();
     let best = r.best();
     let cell = |e: Option<&Evaluation>, k: usize| {
-        e.and_then(|e| e.values.get(k)).map_or("—".into(), |&v| format_number(v))
+        e.and_then(|e| e.values.get(k))
+            .map_or("—".into(), |&v| format_number(v))
     };
     let mut rows: Vec<Vec<String>> = r
         .keys

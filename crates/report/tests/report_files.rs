@@ -275,14 +275,27 @@ fn reproduce_writes_every_promised_file() {
     assert_eq!(evaluations.len(), 4, "3 evaluations and a header");
     assert_eq!(evaluations[1][0], "0", "evaluation 0 is the paper's gains");
     let validation = csv_rows(&read(&dir.join("tuning/validation.csv")));
-    assert_eq!(validation.len(), 34, "a header, 32 held-out draws and the mean");
+    assert_eq!(
+        validation.len(),
+        34,
+        "a header, 32 held-out draws and the mean"
+    );
     assert_eq!(validation[33][0], "mean");
-    for file in ["best.toml", "summary.md", "evaluations.parquet", "figures/convergence.svg"] {
+    for file in [
+        "best.toml",
+        "summary.md",
+        "evaluations.parquet",
+        "figures/convergence.svg",
+    ] {
         assert!(dir.join("tuning").join(file).is_file(), "{file}");
     }
     let table = csv_rows(&read(&dir.join("tables/tuning.csv")));
     assert_eq!(table[0], ["key", "paper", "tuned"]);
-    assert_eq!(table.len(), 1 + 5 + 2, "five keys and the two objectives: {table:?}");
+    assert_eq!(
+        table.len(),
+        1 + 5 + 2,
+        "five keys and the two objectives: {table:?}"
+    );
     // The validation row of the table is the validation file's last line.
     assert_eq!(table[7][1..], validation[33][1..]);
     // The caption command for a reduced run names the duration and window.

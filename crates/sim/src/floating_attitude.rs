@@ -230,6 +230,24 @@ mod tests {
             single.advance(model, t, &q, &qdot).unwrap();
         }
         assert_eq!(from_copy, *single.orientation());
+        // The frame pose from the kinematics the integration left: the same bits as kinematics
+        // and composite inertias of its own at the sample's joints; none at other joints.
+        let tool = robot.robot().frame("tool").unwrap();
+        let (q, _) = state(0.03);
+        let (mut com, mut own_com) = (None, None);
+        let pose = first.frame_pose(&q, tool, &mut com).unwrap();
+        let mut data = Box::new(SpatialData::new());
+        spacearm_model::spatial::kinematics(model, &mut data, q.as_slice());
+        composite_inertias(model, &mut data);
+        let base = centred_base(
+            &data,
+            &first.advance(0.03, &q, &state(0.03).1).unwrap().0,
+            &mut own_com,
+        );
+        assert_eq!(pose, frame_pose_at(model, &data, &base, tool));
+        let mut other = q;
+        other[0] += 1e-12;
+        assert_eq!(first.frame_pose(&other, tool, &mut com), None);
         // Another joint state at a time already reached is refused, not integrated over h = 0.
         let (mut q, qdot) = state(0.03);
         q[2] += 1e-9;

@@ -435,15 +435,16 @@ pub fn spatial_reach() -> Scenario {
     };
     s.task = Some(TaskSpec {
         frame: "tool".into(),
-        target: TargetSpec {
+        target: Some(TargetSpec {
             position: [2.1981, 1.0674, -1.6387],
             rotation_vector: Some([0.0777, -2.6472, -0.1112]),
             quaternion: None,
             velocity: None,
             angular_velocity: None,
             centre: None,
-        },
-        duration: 8.0,
+        }),
+        duration: Some(8.0),
+        waypoints: None,
         coordinates: TaskCoordinates::Pose,
         gain: 5.0,
         centring: 0.5,
@@ -521,11 +522,12 @@ pub fn spatial_capture() -> Scenario {
     let rate = 2f64.to_radians();
     let axis = [0.3, -0.2, 1.0];
     let norm = axis.iter().map(|a: &f64| a * a).sum::<f64>().sqrt();
-    task.target.angular_velocity = Some(axis.map(|a| rate * a / norm));
-    task.target.velocity = Some([-0.0037, -0.0018, 0.0027]);
-    let p = task.target.position;
-    task.target.centre = Some([p[0] + 0.3, p[1] + 0.4, p[2]]);
-    task.duration = 10.0;
+    task.duration = Some(10.0);
+    let target = task.target.as_mut().expect("spatial-reach has a target");
+    target.angular_velocity = Some(axis.map(|a| rate * a / norm));
+    target.velocity = Some([-0.0037, -0.0018, 0.0027]);
+    let p = target.position;
+    target.centre = Some([p[0] + 0.3, p[1] + 0.4, p[2]]);
     s
 }
 

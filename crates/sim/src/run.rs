@@ -176,8 +176,14 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
             let path = task.path(plant.model(), initial.q.as_slice());
             let rates: Option<Vec<Option<f64>>> =
                 controlled_limits(plant).map(|limits| limits.iter().map(|l| l.velocity).collect());
-            let mut layer =
-                TaskLayer::<N>::new(task, path, nominal, plant, initial.q, rates.as_deref());
+            let mut layer = TaskLayer::<N>::new(
+                task,
+                path.clone(),
+                nominal,
+                plant,
+                initial.q,
+                rates.as_deref(),
+            );
             let mut watch = TaskMonitor::<N>::new(
                 task,
                 path,

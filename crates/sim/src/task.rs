@@ -1,5 +1,6 @@
 //! End-effector tasks in a scenario (docs/SPEC.md §7.9): the `[task]` table, its rules, and the
-//! minimum-jerk path a run follows from the frame's initial pose to the target.
+//! minimum-jerk path a run follows from the frame's initial pose to the target, or through timed
+//! waypoints ([`TaskPath`]).
 //!
 //! ```toml
 //! [task]
@@ -7,6 +8,9 @@
 //! target.position = [1.2, 0.3, 0.4]       # m, world
 //! target.rotation_vector = [0.0, 0.5, 0.0] # rad, world from frame (or target.quaternion)
 //! duration = 8.0                          # s, of the minimum-jerk path
+//! # Or, instead of target and duration, poses passed at given times (s from the start):
+//! # waypoints = [{ time = 3.0, position = [1.1, 0.2, 0.4], rotation_vector = [0.0, 0.2, 0.0] },
+//! #              { time = 6.0, position = [1.2, 0.3, 0.4], quaternion = [1.0, 0.0, 0.0, 0.0] }]
 //! coordinates = "pose"                    # or "position" (3 task rows, no orientation)
 //! gain = 5.0                              # 1/s, the layer's error gain K
 //! centring = 0.5                          # 1/s, the null-space joint centring k_c
@@ -25,7 +29,7 @@
 use serde::{Deserialize, Serialize};
 use spacearm_model::spatial::chart::exp_so3;
 use spacearm_model::spatial::{
-    Damping, JointKind, MinimumJerk, Pose, SpatialData, SpatialModel, TargetMotion, Vec3, crba,
+    Damping, JointKind, Mat3, Pose, SpatialData, SpatialModel, TargetMotion, Vec3, crba,
     frame_pose_at, kinematics, quaternion_to_rotation,
 };
 
@@ -33,6 +37,8 @@ use crate::error::InputError;
 use crate::numbers::{echo_list, echo_number};
 use crate::scenario::CheckedRobot;
 use crate::spatial::{BaseMode, SpatialRobot};
+mod path;
+pub use path::{TaskPath, Waypoint};
 
 /// Which task coordinates the layer controls.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -129,6 +135,22 @@ impl TargetSpec {
     }
 }
 
+/// One of `[task] waypoints`: a pose (world) the frame passes through at `time`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WaypointSpec {
+    /// When the frame is there (s, from the run's start).
+    pub time: f64,
+    /// Position of the frame origin (m, world).
+    pub position: [f64; 3],
+    /// Attitude as a rotation vector (rad, world from frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation_vector: Option<[f64; 3]>,
+    /// Attitude as a unit quaternion `(w, x, y, z)` (world from frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quaternion: Option<[f64; 4]>,
+}
+
 /// The damping of the layer's damped least squares (`[task] damping`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -175,10 +197,15 @@ fn default_rate_margin() -> f64 {
 pub struct TaskSpec {
     /// The frame: a link of the URDF that moves with a joint.
     pub frame: String,
-    /// The target pose.
-    pub target: TargetSpec,
-    /// Duration of the minimum-jerk path (s).
-    pub duration: f64,
+    /// The target pose (with `duration`), or none when `waypoints` are given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<TargetSpec>,
+    /// Duration of the minimum-jerk path to `target` (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    /// Timed waypoints instead of a target: the frame passes through each pose at its time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waypoints: Option<Vec<WaypointSpec>>,
     /// Position and orientation, or position only.
     #[serde(default)]
     pub coordinates: TaskCoordinates,
@@ -213,12 +240,11 @@ pub struct CheckedTask {
     pub frame: usize,
     /// The frame's link name.
     pub frame_name: String,
-    /// The target pose (world) at `t = 0`.
-    pub target: Pose,
-    /// How the target moves.
+    /// The poses the frame passes through (world) and when, in time order: a single target is
+    /// one waypoint at the path's duration (its pose at `t = 0` if it moves).
+    pub waypoints: Vec<Waypoint>,
+    /// How a single target moves (still for waypoints).
     pub motion: TargetMotion,
-    /// Duration of the path (s).
-    pub duration: f64,
     /// Pose or position.
     pub coordinates: TaskCoordinates,
     /// The error gain (1/s).
@@ -240,13 +266,25 @@ impl CheckedTask {
     /// The path from the frame's pose at the joint positions `q0` (base at the world origin,
     /// aligned with it: how every free-floating run starts) to the target. For a position-only
     /// task the desired attitude stays the initial one.
-    pub fn path(&self, model: &SpatialModel, q0: &[f64]) -> MinimumJerk {
+    pub fn path(&self, model: &SpatialModel, q0: &[f64]) -> TaskPath {
         let start = start_pose(model, q0, self.frame);
-        let target = match self.coordinates {
-            TaskCoordinates::Pose => self.target,
-            TaskCoordinates::Position => Pose::new(start.rotation, self.target.translation),
-        };
-        MinimumJerk::to_moving(start, target, self.motion, self.duration)
+        let waypoints: Vec<Waypoint> = self
+            .waypoints
+            .iter()
+            .map(|w| match self.coordinates {
+                TaskCoordinates::Pose => *w,
+                TaskCoordinates::Position => Waypoint {
+                    time: w.time,
+                    pose: Pose::new(start.rotation, w.pose.translation),
+                },
+            })
+            .collect();
+        TaskPath::new(start, &waypoints, self.motion)
+    }
+
+    /// The final target pose (world; at `t = 0` if it moves).
+    pub fn target(&self) -> Option<&Pose> {
+        self.waypoints.last().map(|w| &w.pose)
     }
 }
 
@@ -270,13 +308,17 @@ impl CheckedTask {
             Some(m) => format!("joint rates kept within {m} of the URDF's limits"),
             None => "joint rate limits not kept".into(),
         };
+        let end = self.waypoints.last().map_or(0.0, |w| w.time);
+        let when = match self.waypoints.len() {
+            1 => format!("in {} s", echo_number(end)),
+            n => format!("through {n} waypoints by {} s", echo_number(end)),
+        };
         format!(
-            "task: {:?} from {} to {}{moving} m, {:.4} m away{turn}, in {} s; {limits}",
+            "task: {:?} from {} to {}{moving} m, {:.4} m away{turn}, {when}; {limits}",
             self.frame_name,
             echo_list(start.translation.as_slice()),
             echo_list(target.translation.as_slice()),
             e_p.norm(),
-            echo_number(self.duration),
         )
     }
 }
@@ -359,18 +401,20 @@ fn non_negative(value: f64, path: &str, unit: &str) -> Result<f64, InputError> {
     }
 }
 
-/// The target attitude of `target` for the task's coordinates.
-fn target_rotation(
-    target: &TargetSpec, coordinates: TaskCoordinates,
-) -> Result<spacearm_model::spatial::Mat3, InputError> {
-    match (coordinates, &target.rotation_vector, &target.quaternion) {
-        (TaskCoordinates::Position, None, None) => Ok(spacearm_model::spatial::Mat3::identity()),
+/// The attitude given at `prefix` (`task.target`, `task.waypoints[k]`) by `rotation_vector` or
+/// `quaternion`, for the task's coordinates: one for `"pose"`, none for `"position"` (identity).
+fn attitude(
+    prefix: &str, rotation_vector: &Option<[f64; 3]>, quaternion: &Option<[f64; 4]>,
+    coordinates: TaskCoordinates,
+) -> Result<Mat3, InputError> {
+    match (coordinates, rotation_vector, quaternion) {
+        (TaskCoordinates::Position, None, None) => Ok(Mat3::identity()),
         (TaskCoordinates::Position, Some(_), _) | (TaskCoordinates::Position, _, Some(_)) => {
             Err(InputError::invalid(
-                if target.rotation_vector.is_some() {
-                    "task.target.rotation_vector"
+                if rotation_vector.is_some() {
+                    format!("{prefix}.rotation_vector")
                 } else {
-                    "task.target.quaternion"
+                    format!("{prefix}.quaternion")
                 },
                 "given",
                 "no target attitude for task.coordinates = \"position\" (give \"pose\" to control \
@@ -378,26 +422,27 @@ fn target_rotation(
             ))
         }
         (TaskCoordinates::Pose, Some(_), Some(_)) => Err(InputError::invalid(
-            "task.target",
+            prefix,
             "both rotation_vector and quaternion",
             "one target attitude: rotation_vector or quaternion",
         )),
         (TaskCoordinates::Pose, None, None) => Err(InputError::invalid(
-            "task.target",
+            prefix,
             "no attitude",
             "a target attitude, rotation_vector (rad) or quaternion (w, x, y, z), for \
              task.coordinates = \"pose\"",
         )),
         (TaskCoordinates::Pose, Some(v), None) => {
-            finite_list(v, "task.target.rotation_vector", " (rad)")?;
+            finite_list(v, &format!("{prefix}.rotation_vector"), " (rad)")?;
             Ok(exp_so3(&Vec3::from_column_slice(v)))
         }
         (TaskCoordinates::Pose, None, Some(q)) => {
-            finite_list(q, "task.target.quaternion", "")?;
+            let key = format!("{prefix}.quaternion");
+            finite_list(q, &key, "")?;
             let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
             if (norm - 1.0).abs() > 1e-6 {
                 return Err(InputError::invalid(
-                    "task.target.quaternion",
+                    key,
                     echo_list(q),
                     format!("a unit quaternion (w, x, y, z) (this one's norm is {norm})"),
                 ));
@@ -405,6 +450,39 @@ fn target_rotation(
             Ok(quaternion_to_rotation(q))
         }
     }
+}
+
+/// The conservative reach sphere of `frame` (docs/SPEC.md §7.9): its centre, the system centre of
+/// mass at joints `q0` with the base at the origin (fixed while free floating), and its radius;
+/// `None` when a prismatic joint leaves it unbounded.
+fn reach_sphere(model: &SpatialModel, frame: usize, q0: &[f64]) -> Option<(Vec3, f64)> {
+    let (r_e, r_c) = reach_bounds(model, frame)?;
+    Some((centre_of_mass(model, q0), r_e + r_c))
+}
+
+/// Refuses `point` (given at `key` as `given`) outside the reach sphere `sphere`; `when` says
+/// where a moving target is (empty for a fixed point).
+fn within_reach(
+    point: &Vec3, sphere: Option<(Vec3, f64)>, frame: &str, key: &str, given: &[f64], when: &str,
+) -> Result<(), InputError> {
+    let Some((com, reach)) = sphere else {
+        return Ok(());
+    };
+    let distance = (point - com).norm();
+    if distance <= reach {
+        return Ok(());
+    }
+    Err(InputError::invalid(
+        key,
+        echo_list(given),
+        format!(
+            "a point that {frame:?} can reach: within {} m of the system centre of mass ({}, \
+             fixed while free floating); this one is {} m from it{when}",
+            echo_number(reach),
+            echo_list(com.as_slice()),
+            echo_number(distance)
+        ),
+    ))
 }
 
 impl TaskSpec {
@@ -431,7 +509,6 @@ impl TaskSpec {
             ));
         }
         let frame = task_frame(spatial, &self.frame)?;
-        let duration = positive(self.duration, "task.duration", " (s)")?;
         let gain = positive(self.gain, "task.gain", " (1/s)")?;
         let centring = non_negative(self.centring, "task.centring", " (1/s)")?;
         let damping = Damping {
@@ -446,52 +523,60 @@ impl TaskSpec {
                 "a fraction of the rate limits in (0, 1]",
             ));
         }
-        finite_list(&self.target.position, "task.target.position", " (m)")?;
-        let rotation = target_rotation(&self.target, self.coordinates)?;
-        let position = Vec3::from_column_slice(&self.target.position);
-        let motion = self.target.motion(position)?;
-        let model = spatial.model();
-        if let Some((r_e, r_c)) = reach_bounds(model, frame) {
-            let com = centre_of_mass(model, q0);
-            let reach = r_e + r_c;
-            // A moving target is checked where it is at 65 times spread over the run.
-            let initial = Pose::new(rotation, position);
-            let times = if motion == TargetMotion::STILL { 0 } else { 64 };
-            for k in 0..=times {
-                let t = run_duration * k as f64 / times.max(1) as f64;
-                let at = motion.at(&initial, t).0.translation;
-                let distance = (at - com).norm();
-                if distance > reach {
-                    let when = if times == 0 {
-                        String::new()
-                    } else {
-                        format!(
-                            " at t = {} s (where the target has moved to {})",
-                            echo_number(t),
-                            echo_list(at.as_slice())
-                        )
-                    };
+        let sphere = reach_sphere(spatial.model(), frame, q0);
+        let (waypoints, motion) = match (&self.target, &self.waypoints) {
+            (Some(_), Some(_)) => {
+                return Err(InputError::invalid(
+                    "task.waypoints",
+                    "given with task.target",
+                    "either a target (task.target and task.duration, which may move) or timed \
+                     waypoints (task.waypoints, fixed poses), not both",
+                ));
+            }
+            (None, None) => {
+                return Err(InputError::invalid(
+                    "task.target",
+                    "missing",
+                    "a target (task.target with task.duration) or task.waypoints",
+                ));
+            }
+            (Some(target), None) => {
+                let Some(duration) = self.duration else {
                     return Err(InputError::invalid(
-                        "task.target.position",
-                        echo_list(&self.target.position),
-                        format!(
-                            "a point that {:?} can reach: within {} m of the system centre of mass \
-                             ({}, fixed while free floating); this one is {} m from it{when}",
-                            self.frame,
-                            echo_number(reach),
-                            echo_list(com.as_slice()),
-                            echo_number(distance)
-                        ),
+                        "task.duration",
+                        "missing",
+                        "the duration of the path to task.target, a positive finite number (s)",
+                    ));
+                };
+                let duration = positive(duration, "task.duration", " (s)")?;
+                let (pose, motion) = self.check_target(target, sphere, run_duration)?;
+                (
+                    vec![Waypoint {
+                        time: duration,
+                        pose,
+                    }],
+                    motion,
+                )
+            }
+            (None, Some(waypoints)) => {
+                if let Some(duration) = self.duration {
+                    return Err(InputError::invalid(
+                        "task.duration",
+                        echo_number(duration),
+                        "no duration with task.waypoints (each waypoint gives its time)",
                     ));
                 }
+                (
+                    self.check_waypoints(waypoints, sphere)?,
+                    TargetMotion::STILL,
+                )
             }
-        }
+        };
         Ok(CheckedTask {
             frame,
             frame_name: self.frame.clone(),
-            target: Pose::new(rotation, position),
+            waypoints,
             motion,
-            duration,
             coordinates: self.coordinates,
             gain,
             centring,
@@ -500,6 +585,83 @@ impl TaskSpec {
             null_space: self.null_space,
             rate_margin: self.keep_rate_limits.then_some(margin),
         })
+    }
+
+    /// The single target's pose at `t = 0` and its motion, within reach over the run (a moving
+    /// one at 65 times spread over it).
+    fn check_target(
+        &self, target: &TargetSpec, sphere: Option<(Vec3, f64)>, run_duration: f64,
+    ) -> Result<(Pose, TargetMotion), InputError> {
+        finite_list(&target.position, "task.target.position", " (m)")?;
+        let rotation = attitude(
+            "task.target",
+            &target.rotation_vector,
+            &target.quaternion,
+            self.coordinates,
+        )?;
+        let position = Vec3::from_column_slice(&target.position);
+        let motion = target.motion(position)?;
+        let initial = Pose::new(rotation, position);
+        let times = if motion == TargetMotion::STILL { 0 } else { 64 };
+        for k in 0..=times {
+            let t = run_duration * k as f64 / times.max(1) as f64;
+            let at = motion.at(&initial, t).0.translation;
+            let when = if times == 0 {
+                String::new()
+            } else {
+                format!(
+                    " at t = {} s (where the target has moved to {})",
+                    echo_number(t),
+                    echo_list(at.as_slice())
+                )
+            };
+            let key = "task.target.position";
+            within_reach(&at, sphere, &self.frame, key, &target.position, &when)?;
+        }
+        Ok((initial, motion))
+    }
+
+    /// The waypoints, each checked under its key path `task.waypoints[k]`: at least one, times
+    /// positive and strictly increasing, positions finite and within reach, attitudes by the
+    /// rules of a target's.
+    fn check_waypoints(
+        &self, waypoints: &[WaypointSpec], sphere: Option<(Vec3, f64)>,
+    ) -> Result<Vec<Waypoint>, InputError> {
+        if waypoints.is_empty() {
+            return Err(InputError::invalid(
+                "task.waypoints",
+                "[]",
+                "at least one waypoint { time, position, rotation_vector | quaternion }",
+            ));
+        }
+        let mut checked: Vec<Waypoint> = Vec::with_capacity(waypoints.len());
+        for (k, w) in waypoints.iter().enumerate() {
+            let prefix = format!("task.waypoints[{k}]");
+            let key = format!("{prefix}.time");
+            let time = positive(w.time, &key, " (s, from the run's start)")?;
+            if let Some(previous) = checked.last().filter(|p| time <= p.time) {
+                return Err(InputError::invalid(
+                    key,
+                    echo_number(time),
+                    format!(
+                        "a time after task.waypoints[{}].time ({} s): waypoint times strictly \
+                         increasing",
+                        k - 1,
+                        echo_number(previous.time)
+                    ),
+                ));
+            }
+            let key = format!("{prefix}.position");
+            finite_list(&w.position, &key, " (m)")?;
+            let position = Vec3::from_column_slice(&w.position);
+            within_reach(&position, sphere, &self.frame, &key, &w.position, "")?;
+            let rotation = attitude(&prefix, &w.rotation_vector, &w.quaternion, self.coordinates)?;
+            checked.push(Waypoint {
+                time,
+                pose: Pose::new(rotation, position),
+            });
+        }
+        Ok(checked)
     }
 }
 

@@ -8,9 +8,9 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 use spacearm_model::spatial::chart::log_so3;
 use spacearm_model::spatial::{
-    ClockedReference, Damping, FreeFloating, MinimumJerk, Pose, ReducedData, SpatialData,
-    SpatialModel, Vec3, composite_inertias, damped_inverse, frame_pose_at, kinematics,
-    smallest_singular_value_below, task_command, task_error,
+    ClockedReference, Damping, FreeFloating, Pose, ReducedData, SpatialData, SpatialModel, Vec3,
+    composite_inertias, damped_inverse, frame_pose_at, kinematics, smallest_singular_value_below,
+    task_command, task_error,
 };
 use std::cell::Cell;
 use std::rc::Rc;
@@ -20,7 +20,7 @@ use crate::metrics::{CoordinateAccumulator, MetricSettings};
 use crate::record::{Column, is_recorded};
 use crate::simulation::{Monitor, MonitorError, ReferenceLayer, Sample};
 use crate::spatial::{SpatialRobot, centred_base};
-use crate::task::{BaseAttitudeSource, CheckedTask, NullSpace, TaskCoordinates};
+use crate::task::{BaseAttitudeSource, CheckedTask, NullSpace, TaskCoordinates, TaskPath};
 
 /// The frame's pose (world) for joints `q` and base attitude `orientation`, with the system
 /// centre of mass held at `com` (fixed by the first call): kinematics and the composite inertias
@@ -199,7 +199,7 @@ pub type SharedClock = Rc<Cell<PathClock>>;
 /// sample) and `qddot_d`, the backward difference of `qdot_d` over one control period.
 pub struct TaskLayer<const N: usize> {
     task: CheckedTask,
-    path: MinimumJerk,
+    path: TaskPath,
     /// The controller's own model: the generalized Jacobian.
     robot: SpatialRobot,
     /// The model the base pose comes from: the plant's (a sensor) or the nominal one.
@@ -225,7 +225,7 @@ impl<const N: usize> TaskLayer<N> {
     /// rad/s) and a task that keeps to them, the approach's clock slows where the reference's
     /// rates would pass `task.rate_margin` of them.
     pub fn new(
-        task: &CheckedTask, path: MinimumJerk, nominal: &SpatialRobot, plant: &SpatialRobot,
+        task: &CheckedTask, path: TaskPath, nominal: &SpatialRobot, plant: &SpatialRobot,
         centre: Vector<N>, rate_limits: Option<&[Option<f64>]>,
     ) -> Self {
         let rate_limit = match (task.rate_margin, rate_limits) {
@@ -439,7 +439,7 @@ pub fn task_columns() -> Vec<String> {
 /// samples (the smallest singular value) and in the run's last second (the relative twist).
 pub struct TaskMonitor<const N: usize> {
     task: CheckedTask,
-    path: MinimumJerk,
+    path: TaskPath,
     robot: SpatialRobot,
     every: u64,
     workspace: Box<ReducedData>,
@@ -465,7 +465,7 @@ impl<const N: usize> TaskMonitor<N> {
     /// A monitor of `task` along `path` on the plant `robot`, recording every `every`-th sample,
     /// with the approach on the layer's `clock`.
     pub fn new(
-        task: &CheckedTask, path: MinimumJerk, robot: &SpatialRobot, every: u64, end: f64,
+        task: &CheckedTask, path: TaskPath, robot: &SpatialRobot, every: u64, end: f64,
         clock: SharedClock,
     ) -> Self {
         let settings = |delta| MetricSettings {

@@ -147,7 +147,7 @@ fn a_position_only_task_has_no_orientation_panel() {
     scenario.metrics.window = None;
     let task = scenario.task.as_mut().unwrap();
     task.coordinates = TaskCoordinates::Position;
-    task.target.rotation_vector = None;
+    task.target.as_mut().unwrap().rotation_vector = None;
     scenario.controllers.truncate(1);
     let outcome = run_scenario(&scenario.validate().unwrap());
     let figures = task_figures(&outcome);
@@ -161,11 +161,11 @@ fn a_moving_target_is_drawn_along_its_path() {
     let t: Vec<f64> = (0..=20).map(f64::from).collect();
     let path = target_positions(&spec, &t).unwrap();
     assert_eq!(path.len(), t.len());
-    assert_eq!(path[0], spec.target.position);
+    assert_eq!(path[0], spec.target.as_ref().unwrap().position);
     // A point of the client, turning about its drifting centre: its distance from the centre
     // stays, and it moves.
-    let v = spec.target.velocity.unwrap();
-    let c0 = spec.target.centre.unwrap();
+    let v = spec.target.as_ref().unwrap().velocity.unwrap();
+    let c0 = spec.target.as_ref().unwrap().centre.unwrap();
     let distance = |k: usize| {
         (0..3)
             .map(|i| (path[k][i] - c0[i] - v[i] * t[k]).powi(2))
@@ -183,7 +183,7 @@ fn a_moving_target_is_drawn_along_its_path() {
     let fixed = presets::spatial_reach().task.unwrap();
     assert_eq!(
         target_positions(&fixed, &t).unwrap(),
-        vec![fixed.target.position]
+        vec![fixed.target.as_ref().unwrap().position]
     );
 }
 

@@ -87,8 +87,15 @@ pub fn numeric_column(heading: &str) -> bool {
         || heading.starts_with("paper ")
         || heading.starts_with("ours ")
         || heading.ends_with(" improvement")
-        || ["failed runs", "convergence lost", "growth", "tail", "paper", "tuned"]
-            .contains(&heading)
+        || [
+            "failed runs",
+            "convergence lost",
+            "growth",
+            "tail",
+            "paper",
+            "tuned",
+        ]
+        .contains(&heading)
 }
 
 /// Is `cell` a number, a list of numbers or `—`, each with at most a `%`, `×` or `s` unit?

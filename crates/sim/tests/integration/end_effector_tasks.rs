@@ -224,7 +224,7 @@ fn the_recorded_sigma_min_is_that_of_the_plants_generalized_jacobian_at_the_true
         let spec = scenario.task.as_mut().unwrap();
         spec.coordinates = coordinates;
         if coordinates == TaskCoordinates::Position {
-            spec.target.rotation_vector = None;
+            spec.target.as_mut().unwrap().rotation_vector = None;
         }
         let outcome = run_scenario(&scenario.validate().unwrap());
         let run = &outcome.runs[0];
@@ -310,7 +310,7 @@ fn a_position_only_task_reports_no_orientation_metrics() {
     scenario.metrics.window = Some([1.0, 2.0]);
     let task = scenario.task.as_mut().unwrap();
     task.coordinates = TaskCoordinates::Position;
-    task.target.rotation_vector = None;
+    task.target.as_mut().unwrap().rotation_vector = None;
     let outcome = run_scenario(&scenario.validate().unwrap());
     let t = task_metrics(&outcome.runs[0]);
     assert_eq!(t.final_orientation_error, None);
@@ -328,7 +328,7 @@ fn the_reaction_null_space_keeps_the_base_stiller_on_a_position_reach() {
         scenario.controllers.truncate(1);
         let task = scenario.task.as_mut().unwrap();
         task.coordinates = TaskCoordinates::Position;
-        task.target.rotation_vector = None;
+        task.target.as_mut().unwrap().rotation_vector = None;
         task.null_space = null_space;
         let outcome = run_scenario(&scenario.validate().unwrap());
         assert!(outcome.runs[0].completed(), "{:?}", outcome.runs[0].stop);
@@ -380,7 +380,7 @@ fn a_tumbling_client_is_matched_in_pose_and_twist() {
     let series = &run.series;
     let last = column(series, "t").len() - 1;
     let end = column(series, "t")[last];
-    let (pose, _, _) = task.motion.at(&task.target, end);
+    let (pose, _, _) = task.motion.at(task.target().unwrap(), end);
     let recorded = spacearm_model::spatial::Vec3::new(
         column(series, "task_d_x")[last],
         column(series, "task_d_y")[last],
@@ -392,7 +392,7 @@ fn a_tumbling_client_is_matched_in_pose_and_twist() {
         pose.translation
     );
     // The client moved: the grasp frame is centimetres from where it started.
-    assert!((pose.translation - task.target.translation).norm() > 0.05);
+    assert!((pose.translation - task.target().unwrap().translation).norm() > 0.05);
 }
 
 #[test]
@@ -484,16 +484,17 @@ fn the_walkthroughs_reach_from_a_urdf_file_gets_there_within_the_limits() {
 
 #[test]
 fn a_moving_target_that_leaves_the_reach_is_refused_with_when() {
-    let mut scenario = presets::spatial_capture();
-    scenario.task.as_mut().unwrap().target.velocity = Some([0.5, 0.0, 0.0]);
-    let e = refused(&scenario);
+    let with = |f: &dyn Fn(&mut spacearm_sim::task::TargetSpec)| {
+        let mut scenario = presets::spatial_capture();
+        f(scenario.task.as_mut().unwrap().target.as_mut().unwrap());
+        refused(&scenario)
+    };
+    let e = with(&|t| t.velocity = Some([0.5, 0.0, 0.0]));
     assert!(
         e.contains("task.target.position") && e.contains("at t = "),
         "{e}"
     );
-    let mut scenario = presets::spatial_capture();
-    scenario.task.as_mut().unwrap().target.angular_velocity = Some([f64::NAN, 0.0, 0.0]);
-    let e = refused(&scenario);
+    let e = with(&|t| t.angular_velocity = Some([f64::NAN, 0.0, 0.0]));
     assert!(e.contains("task.target.angular_velocity"), "{e}");
 }
 
@@ -524,23 +525,23 @@ fn bad_task_keys_are_refused_naming_the_key() {
         e.contains("task.frame") && e.contains("fixed to the base"),
         "{e}"
     );
-    let e = with(&|t| t.duration = 0.0);
+    let e = with(&|t| t.duration = Some(0.0));
     assert!(e.contains("task.duration") && e.contains("positive"), "{e}");
-    let e = with(&|t| t.duration = f64::NAN);
+    let e = with(&|t| t.duration = Some(f64::NAN));
     assert!(e.contains("task.duration"), "{e}");
-    let e = with(&|t| t.target.position = [40.0, 0.0, 0.0]);
+    let e = with(&|t| t.target.as_mut().unwrap().position = [40.0, 0.0, 0.0]);
     assert!(
         e.contains("task.target.position") && e.contains("reach"),
         "{e}"
     );
-    let e = with(&|t| t.target.quaternion = Some([1.0, 0.0, 0.0, 0.0]));
+    let e = with(&|t| t.target.as_mut().unwrap().quaternion = Some([1.0, 0.0, 0.0, 0.0]));
     assert!(
         e.contains("task.target") && e.contains("one target attitude"),
         "{e}"
     );
     let e = with(&|t| {
-        t.target.rotation_vector = None;
-        t.target.quaternion = Some([1.0, 1.0, 0.0, 0.0]);
+        t.target.as_mut().unwrap().rotation_vector = None;
+        t.target.as_mut().unwrap().quaternion = Some([1.0, 1.0, 0.0, 0.0]);
     });
     assert!(
         e.contains("task.target.quaternion") && e.contains("unit"),
@@ -568,8 +569,8 @@ fn bad_task_keys_are_refused_naming_the_key() {
     let text = s.to_toml_string().unwrap();
     assert_eq!(Scenario::from_toml_str(&text).unwrap(), s);
     let t = s.task.as_mut().unwrap();
-    t.target.rotation_vector = None;
-    t.target.quaternion = Some([0.0, 0.0, 1.0, 0.0]);
+    t.target.as_mut().unwrap().rotation_vector = None;
+    t.target.as_mut().unwrap().quaternion = Some([0.0, 0.0, 1.0, 0.0]);
     s.validate().unwrap();
     // A task scenario need not give a joint reference (the layer makes it): the default, the
     // paper's three-coordinate one, then holds the 7 initial joints instead of being refused.

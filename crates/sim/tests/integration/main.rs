@@ -28,5 +28,6 @@ mod sampled_loop;
 mod scenario_files;
 mod spatial_scenarios;
 mod sweep_plans;
+mod task_waypoints;
 mod tune_gains;
 mod zero_order_hold;
