@@ -8,9 +8,9 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 use spacearm_model::spatial::chart::log_so3;
 use spacearm_model::spatial::{
-    ClockedReference, Damping, FreeFloating, MinimumJerk, Pose, ReducedData, SpatialData,
-    SpatialModel, Vec3, composite_inertias, damped_inverse, frame_pose_at, kinematics,
-    smallest_singular_value_below, task_command, task_error,
+    ClockedReference, Damping, FreeFloating, Pose, ReducedData, SpatialData, SpatialModel, Vec3,
+    composite_inertias, damped_inverse, frame_pose_at, kinematics, smallest_singular_value_below,
+    task_command, task_error,
 };
 use std::cell::Cell;
 use std::rc::Rc;
@@ -20,7 +20,7 @@ use crate::metrics::{CoordinateAccumulator, MetricSettings};
 use crate::record::{Column, is_recorded};
 use crate::simulation::{Monitor, MonitorError, ReferenceLayer, Sample};
 use crate::spatial::{SpatialRobot, centred_base};
-use crate::task::{BaseAttitudeSource, CheckedTask, NullSpace, TaskCoordinates};
+use crate::task::{BaseAttitudeSource, CheckedTask, NullSpace, TaskCoordinates, TaskPath};
 
 /// The frame's pose (world) for joints `q` and base attitude `orientation`, with the system
 /// centre of mass held at `com` (fixed by the first call): kinematics and the composite inertias
@@ -199,7 +199,7 @@ pub type SharedClock = Rc<Cell<PathClock>>;
 /// sample) and `qddot_d`, the backward difference of `qdot_d` over one control period.
 pub struct TaskLayer<const N: usize> {
     task: CheckedTask,
-    path: MinimumJerk,
+    path: TaskPath,
     /// The controller's own model: the generalized Jacobian.
     robot: SpatialRobot,
     /// The model the base pose comes from: the plant's (a sensor) or the nominal one.
@@ -225,7 +225,7 @@ impl<const N: usize> TaskLayer<N> {
     /// rad/s) and a task that keeps to them, the approach's clock slows where the reference's
     /// rates would pass `task.rate_margin` of them.
     pub fn new(
-        task: &CheckedTask, path: MinimumJerk, nominal: &SpatialRobot, plant: &SpatialRobot,
+        task: &CheckedTask, path: TaskPath, nominal: &SpatialRobot, plant: &SpatialRobot,
         centre: Vector<N>, rate_limits: Option<&[Option<f64>]>,
     ) -> Self {
         let rate_limit = match (task.rate_margin, rate_limits) {
@@ -295,14 +295,20 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
             .advance(t, base_q, base_qdot)
             .map_err(|e| e.0)?;
         let frame = self.task.frame;
-        let pose = frame_pose(
-            base_model,
-            &mut self.data,
-            q.as_slice(),
-            &orientation,
-            &mut self.com,
-            frame,
-        );
+        // The base attitude's integration left the kinematics at `base_q` in its workspace:
+        // where the measured joints are those (an ideal joint sensor, or dead reckoning), the
+        // frame's pose is read from there.
+        let pose = match self.attitude.frame_pose(q, frame, &mut self.com) {
+            Some(pose) => pose,
+            None => frame_pose(
+                base_model,
+                &mut self.data,
+                q.as_slice(),
+                &orientation,
+                &mut self.com,
+                frame,
+            ),
+        };
         let model = self.robot.model();
         let desired = *self.q_d.get_or_insert(*q);
         let clock = self.clock.get();
@@ -364,7 +370,8 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
     }
 }
 
-/// The task metrics of one run (docs/SPEC.md §7.9), from the true state at every control sample.
+/// The task metrics of one run (docs/SPEC.md §7.9), from the true state at every control sample
+/// (the smallest singular value at the recorded ones).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TaskMetrics {
     /// `|e_p|` at the last sample (m).
@@ -387,7 +394,8 @@ pub struct TaskMetrics {
     pub final_relative_speed: Option<f64>,
     /// The same for `|w - w_d|` (rad/s); also `None` for a position-only task.
     pub final_relative_angular_speed: Option<f64>,
-    /// The smallest singular value of the task rows of the true `J*` over the run.
+    /// The smallest singular value of the task rows of the true `J*` over the run's recorded
+    /// samples: the least of the recorded `task_sigma_min`.
     pub sigma_min: f64,
     /// How far the approach's clock fell behind the run's to keep the joint rate limits, at the
     /// end (s): the approach took this much longer than `task.duration`.
@@ -427,10 +435,11 @@ pub fn task_columns() -> Vec<String> {
 
 /// Watches a task run: records [`task_columns`] at the recorded samples and computes
 /// [`TaskMetrics`] at every control sample, from the true state and the plant's model (the base
-/// attitude integrated as the base-motion recorder integrates it).
+/// attitude integrated as the base-motion recorder integrates it); `J*` only at the recorded
+/// samples (the smallest singular value) and in the run's last second (the relative twist).
 pub struct TaskMonitor<const N: usize> {
     task: CheckedTask,
-    path: MinimumJerk,
+    path: TaskPath,
     robot: SpatialRobot,
     every: u64,
     workspace: Box<ReducedData>,
@@ -456,7 +465,7 @@ impl<const N: usize> TaskMonitor<N> {
     /// A monitor of `task` along `path` on the plant `robot`, recording every `every`-th sample,
     /// with the approach on the layer's `clock`.
     pub fn new(
-        task: &CheckedTask, path: MinimumJerk, robot: &SpatialRobot, every: u64, end: f64,
+        task: &CheckedTask, path: TaskPath, robot: &SpatialRobot, every: u64, end: f64,
         clock: SharedClock,
     ) -> Self {
         let settings = |delta| MetricSettings {
@@ -539,55 +548,59 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
 
     fn watch(&mut self, sample: &Sample<N>) -> Result<(), MonitorError> {
         let model = self.robot.model();
-        let (orientation, _) = self.attitude.advance(sample.t, &sample.q, &sample.qdot)?;
+        let (orientation, omega) = self.attitude.advance(sample.t, &sample.q, &sample.qdot)?;
         let frame = self.task.frame;
         let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
-        let (j6, j_w) = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
-            .map(|mut f| f.task_jacobians(&sample.q, &rotation, frame))
-            .map_err(|e| MonitorError(format!("task: {e}")))?
-            .map_err(|e| MonitorError(format!("task: the generalized Jacobian failed ({e})")))?;
-        // The Jacobians left the kinematics and inertia at the true joints in the workspace.
-        let data = self.workspace.spatial();
-        let base = centred_base(data, &orientation, &mut self.com);
-        let pose = frame_pose_at(model, data, &base, frame);
+        // The base attitude's integration left the kinematics at the true joints in its
+        // workspace: the frame's pose is read from there.
+        let pose = self
+            .attitude
+            .frame_pose(&sample.q, frame, &mut self.com)
+            .ok_or_else(|| MonitorError("task: the base attitude is not at this sample".into()))?;
         let (path_time, rate) = self.clock.get().at(sample.t);
         let reference = self.path.at_clock(sample.t, path_time).at_rate(rate);
         let (e_p, e_o) = task_error(&pose, &reference.pose);
         self.excursion = self.excursion.max(log_so3(&rotation).norm());
-        // At zero momentum the frame's twist is `J* qdot` and the base's rate `J_w qdot`.
-        let twist = j6 * sample.qdot;
-        self.peak_rate = self.peak_rate.max((j_w * sample.qdot).norm());
-        let relative_v = (twist.fixed_rows::<3>(0) - reference.linear_velocity).norm();
-        let relative_w = (twist.fixed_rows::<3>(3) - reference.angular_velocity).norm();
-        // The smallest singular value: its value at the recorded samples; elsewhere only a new
-        // least one is computed (one Cholesky factorisation shows the others are above it).
+        // At zero momentum the base's rate is the one its attitude was integrated with.
+        self.peak_rate = self.peak_rate.max(omega.norm());
+        // `J*` only where a result needs it: the recorded samples (the smallest singular value)
+        // and the last second (the relative twist).
         let recorded = is_recorded(sample, self.every);
-        let bound = if recorded {
-            f64::INFINITY
-        } else {
-            self.sigma_min
-        };
-        let sigma = match self.task.coordinates {
-            TaskCoordinates::Pose => smallest_singular_value_below(&j6, bound),
-            TaskCoordinates::Position => {
-                smallest_singular_value_below(&j6.fixed_rows::<3>(0).into_owned(), bound)
+        let relative = sample.t >= self.end - RELATIVE_TWIST_SPAN;
+        let sigma = if recorded || relative {
+            let (j6, _) = FreeFloating::<N, _>::with_workspace(model, &mut *self.workspace)
+                .map(|mut f| f.task_jacobians(&sample.q, &rotation, frame))
+                .map_err(|e| MonitorError(format!("task: {e}")))?
+                .map_err(|e| {
+                    MonitorError(format!("task: the generalized Jacobian failed ({e})"))
+                })?;
+            if relative {
+                // At zero momentum the frame's twist is `J* qdot`.
+                let twist = j6 * sample.qdot;
+                let v = (twist.fixed_rows::<3>(0) - reference.linear_velocity).norm();
+                let w = (twist.fixed_rows::<3>(3) - reference.angular_velocity).norm();
+                self.relative.0 += v * v;
+                self.relative.1 += w * w;
+                self.relative.2 += 1;
             }
+            recorded.then(|| match self.task.coordinates {
+                TaskCoordinates::Pose => smallest_singular_value_below(&j6, f64::INFINITY),
+                TaskCoordinates::Position => smallest_singular_value_below(
+                    &j6.fixed_rows::<3>(0).into_owned(),
+                    f64::INFINITY,
+                ),
+            })
+        } else {
+            None
         };
-        if let Some(sigma) = sigma {
-            self.sigma_min = self.sigma_min.min(sigma);
-        }
         let applied = !sample.is_final;
         self.position.push(sample.t, e_p.norm(), 0.0, 0.0, applied);
         self.orientation
             .push(sample.t, e_o.norm(), 0.0, 0.0, applied);
         self.last = Some((e_p.norm(), e_o.norm()));
-        if sample.t >= self.end - RELATIVE_TWIST_SPAN {
-            self.relative.0 += relative_v * relative_v;
-            self.relative.1 += relative_w * relative_w;
-            self.relative.2 += 1;
-        }
         if recorded {
-            let sigma = sigma.unwrap_or(f64::NAN);
+            let sigma = sigma.flatten().unwrap_or(f64::NAN);
+            self.sigma_min = self.sigma_min.min(sigma);
             let (r, r_d) = (log_so3(&pose.rotation), log_so3(&reference.pose.rotation));
             let values = [
                 &pose.translation,
