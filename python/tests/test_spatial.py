@@ -134,13 +134,14 @@ def test_a_task_runs_columns_are_arrays_and_its_task_metrics_are_reachable():
     e_p = np.column_stack([run.columns[f"task_e{a}"] for a in "xyz"])
     assert np.abs(p - p_d - e_p).max() < 1e-14
     # The task metrics, one value per run under summary.csv's names; the final errors are
-    # those of the last recorded sample, and sigma_min is the least over every control sample.
+    # those of the last recorded sample, and sigma_min is the least of the recorded values
+    # (docs/SPEC.md §7.9).
     metrics = run.task_metrics
     assert list(metrics) == spacearm.TASK_METRICS
     e_o = np.column_stack([run.columns[f"task_er{a}"] for a in "xyz"])
     assert metrics["task_position_error"] == pytest.approx(np.linalg.norm(e_p[-1]), rel=1e-14)
     assert metrics["task_orientation_error"] == pytest.approx(np.linalg.norm(e_o[-1]), rel=1e-14)
-    assert 0.0 < metrics["task_sigma_min"] <= run.columns["task_sigma_min"].min()
+    assert 0.0 < metrics["task_sigma_min"] == run.columns["task_sigma_min"].min()
     assert metrics["task_relative_speed"] is not None and metrics["base_attitude_excursion"] > 0.0
     # The recorded sigma_min: the smallest singular value of the plant's J* at the recorded
     # joints and base attitude.
