@@ -119,6 +119,21 @@ mod tests {
     }
 
     #[test]
+    fn two_files_pinned_at_once_keep_their_own_bytes() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.urdf"), dir.path().join("b.urdf"));
+        std::fs::write(&a, "robot a").unwrap();
+        std::fs::write(&b, "robot b").unwrap();
+        let pins = (Pin::new(&a, 100).unwrap(), Pin::new(&b, 100).unwrap());
+        assert_eq!(&*pinned(&a).unwrap(), b"robot a");
+        assert_eq!(&*pinned(&b).unwrap(), b"robot b");
+        drop(pins.0);
+        assert!(pinned(&a).is_none());
+        assert_eq!(&*pinned(&b).unwrap(), b"robot b", "b's pin still holds");
+        drop(pins.1);
+    }
+
+    #[test]
     fn a_file_over_the_limit_or_missing_is_not_pinned() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("big.urdf");
