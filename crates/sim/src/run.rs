@@ -183,6 +183,11 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
                 plant,
                 initial.q,
                 rates.as_deref(),
+                scenario
+                    .hardware()
+                    .sensor
+                    .as_ref()
+                    .and_then(|s| s.base_attitude()),
             );
             let mut watch = TaskMonitor::<N>::new(
                 task,

@@ -16,6 +16,7 @@ use std::cell::Cell;
 use std::rc::Rc;
 
 use crate::floating_attitude::SharedAttitude;
+use crate::hardware::{AttitudeSensor, AttitudeSensorParams};
 use crate::metrics::{CoordinateAccumulator, MetricSettings};
 use crate::record::{Column, is_recorded};
 use crate::simulation::{Monitor, MonitorError, ReferenceLayer, Sample};
@@ -208,6 +209,8 @@ pub struct TaskLayer<const N: usize> {
     data: Box<SpatialData>,
     /// The base attitude: the plant's (shared with the run's recorder) or the nominal model's.
     attitude: SharedAttitude<N>,
+    /// The base's attitude sensor between the plant's attitude and the layer, if not ideal.
+    attitude_sensor: Option<AttitudeSensor>,
     com: Option<Vec3>,
     centre: Vector<N>,
     q_d: Option<Vector<N>>,
@@ -223,10 +226,12 @@ impl<const N: usize> TaskLayer<N> {
     /// A layer for `task` along `path` on the nominal robot `nominal` (the plant being `plant`),
     /// centring the joints on `centre`. With `rate_limits` (the coordinates' velocity limits,
     /// rad/s) and a task that keeps to them, the approach's clock slows where the reference's
-    /// rates would pass `task.rate_margin` of them.
+    /// rates would pass `task.rate_margin` of them. With `attitude_sensor` (and a task that reads
+    /// the base's attitude sensor) the layer reads the attitude through it.
     pub fn new(
         task: &CheckedTask, path: TaskPath, nominal: &SpatialRobot, plant: &SpatialRobot,
         centre: Vector<N>, rate_limits: Option<&[Option<f64>]>,
+        attitude_sensor: Option<&AttitudeSensorParams>,
     ) -> Self {
         let rate_limit = match (task.rate_margin, rate_limits) {
             (Some(margin), Some(limits)) if limits.iter().any(Option::is_some) => {
@@ -252,6 +257,9 @@ impl<const N: usize> TaskLayer<N> {
             workspace: Box::new(ReducedData::new()),
             data: Box::new(SpatialData::new()),
             attitude: SharedAttitude::new(base_model.model()),
+            attitude_sensor: attitude_sensor
+                .filter(|s| task.base_attitude == BaseAttitudeSource::Measured && !s.is_ideal())
+                .map(AttitudeSensor::new),
             com: None,
             centre,
             q_d: None,
@@ -290,15 +298,36 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
             BaseAttitudeSource::Estimated => measured,
         };
         let base_model = self.base_model.model();
-        let (orientation, _) = self
+        let (mut orientation, _) = self
             .attitude
             .advance(t, base_q, base_qdot)
             .map_err(|e| e.0)?;
         let frame = self.task.frame;
         // The base attitude's integration left the kinematics at `base_q` in its workspace:
-        // where the measured joints are those (an ideal joint sensor, or dead reckoning), the
-        // frame's pose is read from there.
-        let pose = match self.attitude.frame_pose(q, frame, &mut self.com) {
+        // where the measured joints are those (an ideal joint sensor, or dead reckoning) and the
+        // attitude is the integrated one (an ideal attitude sensor), the frame's pose is read
+        // from there.
+        let shortcut = match &mut self.attitude_sensor {
+            Some(sensor) => {
+                // The centre of mass is fixed where the run starts, with the base at the world
+                // origin and aligned with it (docs/SPEC.md §7.7), not where the first noisy
+                // reading would put it.
+                if self.com.is_none() {
+                    frame_pose(
+                        base_model,
+                        &mut self.data,
+                        q.as_slice(),
+                        &orientation,
+                        &mut self.com,
+                        frame,
+                    );
+                }
+                orientation = sensor.measure(t, &orientation);
+                None
+            }
+            None => self.attitude.frame_pose(q, frame, &mut self.com),
+        };
+        let pose = match shortcut {
             Some(pose) => pose,
             None => frame_pose(
                 base_model,

@@ -7,7 +7,10 @@ pub mod actuator;
 pub mod sensor;
 
 pub use actuator::{ActuatorFault, ActuatorParams, ActuatorSpec, Actuators};
-pub use sensor::{NoiseSpec, SensorParams, SensorSpec, Sensors, Velocity};
+pub use sensor::{
+    AttitudeSensor, AttitudeSensorParams, AttitudeSensorSpec, NoiseSpec, SensorParams, SensorSpec,
+    Sensors, Velocity,
+};
 
 use spacearm_model::Vector;
 

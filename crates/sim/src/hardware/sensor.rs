@@ -13,11 +13,22 @@
 //!            a = 1 - exp(-2 pi f_c Tc), v_0 = 0; it replaces qdot~
 //! delay      the controller at sample k sees the measurement of sample max(k - d, 0)
 //! ```
+//!
+//! The base's attitude sensor (`[sensor.base_attitude]`, [`AttitudeSensor`]) is read by an
+//! end-effector task's resolved-rate layer (docs/SPEC.md §7.9, "The base pose the layer uses"):
+//!
+//! ```text
+//! noise      R~ = R exp([n(k)]x)        (n: rad per base axis, white or band-limited as above)
+//! quantize   R~ = exp([Q round(log R~ / Q)]x)   (per component of the world rotation vector)
+//! delay      the layer at sample k sees the measurement of sample max(k - d, 0)
+//! ```
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
+use spacearm_model::spatial::chart::{attitude_from_error, log_quaternion};
+use spacearm_model::spatial::{Quat, Vec3};
 
 use crate::disturbance::{check_components, noise_components, noise_value};
 use crate::error::InputError;
@@ -33,6 +44,11 @@ use crate::values::{NumberOrList, no_keys};
 /// q_quantum = 1e-4                                      # rad (encoder resolution)
 /// delay = 2                                             # whole control periods
 /// velocity = { kind = "finite_difference", cutoff = 50.0 }  # Hz; default "measured"
+///
+/// [sensor.base_attitude]                                # read by an end-effector task's layer
+/// noise = { std = 2e-5, seed = 3 }                      # rad per base axis
+/// quantum = 1e-5                                        # rad
+/// delay = 1                                             # whole control periods
 /// ```
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -55,6 +71,26 @@ pub struct SensorSpec {
     /// Where the controller's `qdot` comes from.
     #[serde(default, skip_serializing_if = "Velocity::is_measured")]
     pub velocity: Velocity,
+    /// The base's attitude sensor, which an end-effector task's layer reads.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_attitude: Option<AttitudeSensorSpec>,
+}
+
+/// The `[sensor.base_attitude]` table: the attitude sensor on the base (a star tracker), read by
+/// an end-effector task's resolved-rate layer with `task.base_attitude = "measured"`
+/// (docs/SPEC.md §7.9). Ideal unless an element is given.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AttitudeSensorSpec {
+    /// Noise on the measured attitude (rad per base axis): `R~ = R exp([n]x)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<NoiseSpec>,
+    /// Resolution (rad) of each component of the reported rotation vector `log R~` (world).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quantum: Option<f64>,
+    /// Measurement delay in whole control periods.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub delay: usize,
 }
 
 fn is_zero(v: &usize) -> bool {
@@ -115,32 +151,8 @@ impl SensorSpec {
 
     /// Checks the table for a robot with `n` coordinates; `path` is the table's key (`sensor`).
     pub fn check(&self, n: usize, path: &str) -> Result<SensorParams, InputError> {
-        let noise = |spec: &Option<NoiseSpec>, key: &str| -> Result<Option<Noise>, InputError> {
-            let Some(spec) = spec else { return Ok(None) };
-            let at = |k: &str| format!("{path}.{key}.{k}");
-            let std =
-                spec.std
-                    .resolve(n, &at("std"), "a non-negative standard deviation", |x| {
-                        x.is_finite() && x >= 0.0
-                    })?;
-            let Some(bandwidth) = spec.bandwidth else {
-                return Ok(Some(Noise::White {
-                    std,
-                    seed: spec.seed,
-                }));
-            };
-            if !(bandwidth.is_finite() && bandwidth > 0.0) {
-                return Err(InputError::invalid(
-                    at("bandwidth"),
-                    echo_number(bandwidth),
-                    "a positive frequency (Hz)",
-                ));
-            }
-            let components = spec.components.unwrap_or(32);
-            check_components(components, &at("components"))?;
-            Ok(Some(Noise::Band(noise_components(
-                spec.seed, &std, bandwidth, components,
-            ))))
+        let noise = |spec: &Option<NoiseSpec>, key: &str| {
+            check_noise(spec.as_ref(), n, &format!("{path}.{key}"))
         };
         let quantum = |v: &Option<NumberOrList>, key: &str| {
             v.as_ref()
@@ -151,13 +163,7 @@ impl SensorSpec {
                 })
                 .transpose()
         };
-        if self.delay > MAX_DELAY {
-            return Err(InputError::invalid(
-                format!("{path}.delay"),
-                self.delay.to_string(),
-                format!("at most {MAX_DELAY} control periods"),
-            ));
-        }
+        check_delay(self.delay, &format!("{path}.delay"))?;
         if let Velocity::FiniteDifference { cutoff } = self.velocity {
             if !(cutoff.is_finite() && cutoff > 0.0) {
                 return Err(InputError::invalid(
@@ -174,8 +180,78 @@ impl SensorSpec {
             qdot_quantum: quantum(&self.qdot_quantum, "qdot_quantum")?,
             delay: self.delay,
             velocity: self.velocity,
+            base_attitude: self
+                .base_attitude
+                .as_ref()
+                .map(|b| b.check(&format!("{path}.base_attitude")))
+                .transpose()?,
         })
     }
+}
+
+impl AttitudeSensorSpec {
+    /// Checks the table; `path` is its key (`sensor.base_attitude`).
+    pub fn check(&self, path: &str) -> Result<AttitudeSensorParams, InputError> {
+        let quantum = match self.quantum {
+            Some(q) if !(q.is_finite() && q > 0.0) => {
+                return Err(InputError::invalid(
+                    format!("{path}.quantum"),
+                    echo_number(q),
+                    "a positive resolution (rad)",
+                ));
+            }
+            q => q,
+        };
+        check_delay(self.delay, &format!("{path}.delay"))?;
+        Ok(AttitudeSensorParams {
+            noise: check_noise(self.noise.as_ref(), 3, &format!("{path}.noise"))?,
+            quantum,
+            delay: self.delay,
+        })
+    }
+}
+
+/// Checks a noise table of `n` coordinates at key `path`.
+fn check_noise(
+    spec: Option<&NoiseSpec>, n: usize, path: &str,
+) -> Result<Option<Noise>, InputError> {
+    let Some(spec) = spec else { return Ok(None) };
+    let at = |k: &str| format!("{path}.{k}");
+    let std = spec
+        .std
+        .resolve(n, &at("std"), "a non-negative standard deviation", |x| {
+            x.is_finite() && x >= 0.0
+        })?;
+    let Some(bandwidth) = spec.bandwidth else {
+        return Ok(Some(Noise::White {
+            std,
+            seed: spec.seed,
+        }));
+    };
+    if !(bandwidth.is_finite() && bandwidth > 0.0) {
+        return Err(InputError::invalid(
+            at("bandwidth"),
+            echo_number(bandwidth),
+            "a positive frequency (Hz)",
+        ));
+    }
+    let components = spec.components.unwrap_or(32);
+    check_components(components, &at("components"))?;
+    Ok(Some(Noise::Band(noise_components(
+        spec.seed, &std, bandwidth, components,
+    ))))
+}
+
+/// Checks a delay in control periods at key `path`.
+fn check_delay(delay: usize, path: &str) -> Result<(), InputError> {
+    if delay > MAX_DELAY {
+        return Err(InputError::invalid(
+            path,
+            delay.to_string(),
+            format!("at most {MAX_DELAY} control periods"),
+        ));
+    }
+    Ok(())
 }
 
 /// Checked noise of one signal.
@@ -196,6 +272,73 @@ pub struct SensorParams {
     qdot_quantum: Option<Vec<f64>>,
     delay: usize,
     velocity: Velocity,
+    base_attitude: Option<AttitudeSensorParams>,
+}
+
+impl SensorParams {
+    /// The base's attitude sensor, if `[sensor.base_attitude]` was given.
+    pub fn base_attitude(&self) -> Option<&AttitudeSensorParams> {
+        self.base_attitude.as_ref()
+    }
+}
+
+/// Checked settings of the base's attitude sensor.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AttitudeSensorParams {
+    noise: Option<Noise>,
+    quantum: Option<f64>,
+    delay: usize,
+}
+
+impl AttitudeSensorParams {
+    /// True when no element is on: the sensor reports the attitude exactly.
+    pub fn is_ideal(&self) -> bool {
+        self.noise.is_none() && self.quantum.is_none() && self.delay == 0
+    }
+}
+
+/// The base's attitude sensor during one run (nothing allocated after construction): what an
+/// end-effector task's layer reads of the true base attitude.
+#[derive(Clone, Debug)]
+pub struct AttitudeSensor {
+    noise: Option<NoiseSource>,
+    quantum: Option<f64>,
+    /// The last `delay + 1` measurements, a ring indexed by sample number.
+    history: Vec<Quat>,
+    samples: usize,
+}
+
+impl AttitudeSensor {
+    /// The sensor of `params`.
+    pub fn new(params: &AttitudeSensorParams) -> Self {
+        Self {
+            noise: params.noise.as_ref().map(NoiseSource::new),
+            quantum: params.quantum,
+            history: vec![[1.0, 0.0, 0.0, 0.0]; params.delay + 1],
+            samples: 0,
+        }
+    }
+
+    /// What the sensor reports at the sample at `t` (s) of the true attitude `q` (a unit
+    /// world-from-base quaternion): noise in base axes, then the rotation vector's resolution,
+    /// then the delay.
+    pub fn measure(&mut self, t: f64, q: &Quat) -> Quat {
+        let mut measured = *q;
+        if let Some(noise) = &mut self.noise {
+            let mut n = Vector::<3>::zeros();
+            noise.add(t, &mut n);
+            measured = attitude_from_error(&measured, &Vec3::new(n[0], n[1], n[2]));
+        }
+        if let Some(quantum) = self.quantum {
+            let theta = log_quaternion(&measured).map(|x| quantum * (x / quantum).round());
+            measured = attitude_from_error(&[1.0, 0.0, 0.0, 0.0], &theta);
+        }
+        let depth = self.history.len();
+        self.history[self.samples % depth] = measured;
+        let seen = self.samples.saturating_sub(depth - 1);
+        self.samples += 1;
+        self.history[seen % depth]
+    }
 }
 
 /// One signal's noise source during a run.
@@ -488,6 +631,99 @@ mod tests {
             bad("velocity = { kind = \"finite_difference\", cutoff = -5 }"),
             "sensor.velocity.cutoff"
         );
+    }
+
+    fn attitude_sensor(text: &str) -> AttitudeSensor {
+        let spec: SensorSpec = toml::from_str(text).unwrap();
+        let params = spec.check(7, "sensor").unwrap();
+        AttitudeSensor::new(params.base_attitude().expect("a base attitude sensor"))
+    }
+
+    /// The rotation vector `log(R_aᵀ R_b)` between two attitudes (rad, base axes of `a`).
+    fn between(a: &Quat, b: &Quat) -> Vec3 {
+        spacearm_model::spatial::chart::attitude_error(a, b)
+    }
+
+    /// A unit quaternion turned by `theta` (rad, world) from the identity.
+    fn turned(theta: [f64; 3]) -> Quat {
+        attitude_from_error(&[1.0, 0.0, 0.0, 0.0], &Vec3::from(theta))
+    }
+
+    #[test]
+    fn the_attitude_sensors_noise_is_a_rotation_in_base_axes_with_its_statistics() {
+        let mut s =
+            attitude_sensor("[base_attitude]\nnoise = { std = [1e-3, 2e-3, 5e-4], seed = 9 }");
+        let truth = turned([0.4, -0.3, 1.1]);
+        let n = 20_000;
+        let errors: Vec<Vec3> = (0..n)
+            .map(|k| between(&truth, &s.measure(k as f64 * 1e-3, &truth)))
+            .collect();
+        for (axis, sigma) in [1e-3, 2e-3, 5e-4].into_iter().enumerate() {
+            let draws: Vec<f64> = errors.iter().map(|e| e[axis]).collect();
+            let mean = draws.iter().sum::<f64>() / n as f64;
+            let std =
+                (draws.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+            // Standard errors sigma / sqrt(n) (mean) and about sigma / sqrt(2n) (std).
+            assert!(
+                mean.abs() < 4.0 * sigma / (n as f64).sqrt(),
+                "axis {axis}: mean {mean}"
+            );
+            assert!(
+                (std - sigma).abs() < 4.0 * sigma / (2.0 * n as f64).sqrt(),
+                "axis {axis}: std {std} against {sigma}"
+            );
+        }
+        // The reading is still a unit quaternion.
+        let q = s.measure(99.0, &truth);
+        let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!((norm - 1.0).abs() < 1e-15, "norm {norm}");
+    }
+
+    #[test]
+    fn the_attitude_sensor_reports_the_rotation_vector_to_its_resolution() {
+        let mut s = attitude_sensor("[base_attitude]\nquantum = 0.01");
+        let truth = turned([0.4237, -0.3051, 1.1049]);
+        let theta = log_quaternion(&s.measure(0.0, &truth));
+        for (got, want) in theta.iter().zip([0.42, -0.31, 1.10]) {
+            assert!((got - want).abs() < 1e-14, "{got} against {want}");
+        }
+    }
+
+    #[test]
+    fn the_attitude_sensor_delays_by_whole_periods_and_is_exact_when_ideal() {
+        let mut s = attitude_sensor("[base_attitude]\ndelay = 2");
+        let q: Vec<Quat> = (0..6).map(|k| turned([0.1 * k as f64, 0.0, 0.0])).collect();
+        let seen: Vec<Quat> = (0..6).map(|k| s.measure(k as f64, &q[k])).collect();
+        assert_eq!(seen, [q[0], q[0], q[0], q[1], q[2], q[3]]);
+        let spec: SensorSpec = toml::from_str("[base_attitude]").unwrap();
+        let params = spec.check(7, "sensor").unwrap();
+        assert!(params.base_attitude().unwrap().is_ideal());
+        assert!(!spec.is_off(), "a base attitude table is a sensor entry");
+    }
+
+    #[test]
+    fn bad_attitude_sensor_settings_name_their_key() {
+        let bad = |text: &str| {
+            let spec: SensorSpec = toml::from_str(text).unwrap();
+            spec.check(7, "sensor").unwrap_err()
+        };
+        let e = bad("[base_attitude]\nquantum = 0");
+        assert_eq!(e.path, "sensor.base_attitude.quantum");
+        assert_eq!(e.value(), Some("0"));
+        assert_eq!(e.expected(), Some("a positive resolution (rad)"));
+        assert_eq!(
+            bad("[base_attitude]\nnoise = { std = [1, 1], seed = 1 }").path,
+            "sensor.base_attitude.noise.std"
+        );
+        assert_eq!(
+            bad("[base_attitude]\nnoise = { std = 1e-4, seed = 1, bandwidth = -2 }").path,
+            "sensor.base_attitude.noise.bandwidth"
+        );
+        assert_eq!(
+            bad("[base_attitude]\ndelay = 10001").path,
+            "sensor.base_attitude.delay"
+        );
+        assert!(toml::from_str::<SensorSpec>("[base_attitude]\nbias = 1").is_err());
     }
 
     #[test]

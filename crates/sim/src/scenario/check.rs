@@ -15,7 +15,7 @@ use crate::numbers::{echo_list, echo_number, format_bytes, format_count};
 use crate::output::{RESERVED_FOLDERS, folder_name};
 use crate::record::Signal;
 use crate::simulation::Timing;
-use crate::task::CheckedTask;
+use crate::task::{BaseAttitudeSource, CheckedTask};
 use crate::trajectory::{Reference, Trajectory};
 use crate::values::{NumberOrList, finite, positive};
 use spacearm_control::{ControllerConfig, ValidConfig};
@@ -263,6 +263,26 @@ fn check_for_robot(s: &Scenario, robot: CheckedRobot) -> Result<CheckedScenario,
         .as_ref()
         .map(|t| t.check(&robot, &initial.0, s.sim.duration))
         .transpose()?;
+    // The base's attitude sensor is read by a task's layer alone (docs/SPEC.md §7.9).
+    if s.sensor.base_attitude.is_some() {
+        let reader = match &task {
+            None => Some("a scenario without a [task] table"),
+            Some(t) if t.base_attitude == BaseAttitudeSource::Estimated => {
+                Some("a task with base_attitude = \"estimated\" (dead reckoning)")
+            }
+            Some(_) => None,
+        };
+        if let Some(reader) = reader {
+            return Err(InputError::invalid(
+                "sensor.base_attitude",
+                "a table",
+                format!(
+                    "no [sensor.base_attitude] on {reader}: only an end-effector task's layer \
+                     with base_attitude = \"measured\" reads the base's attitude sensor"
+                ),
+            ));
+        }
+    }
     let hardware = HardwareParams {
         actuator: (!s.actuator.is_off())
             .then(|| s.actuator.check(n, "actuator"))

@@ -8,6 +8,7 @@ mod common;
 
 mod atomic_replace;
 mod attitude_feedback;
+mod base_attitude_sensor;
 mod disturbances;
 mod end_effector_tasks;
 mod hardware_loop;
