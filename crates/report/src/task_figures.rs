@@ -71,6 +71,33 @@ fn task_spec(outcome: &ScenarioOutcome) -> Option<TaskSpec> {
     Scenario::from_toml_str(&outcome.scenario_toml).ok()?.task
 }
 
+/// Where the task wants the frame, as the path figure draws it (m, world).
+#[derive(Clone, Debug, PartialEq)]
+pub enum TargetMarks {
+    /// A fixed target: one point.
+    Fixed([f64; 3]),
+    /// A moving target: its position at each recorded time (docs/SPEC.md §7.9, "A moving
+    /// target").
+    Moving(Vec<[f64; 3]>),
+    /// Timed waypoints, in order, with the start position first: the reference runs along the
+    /// straight segments between them (§7.9, "Timed waypoints").
+    Waypoints(Vec<[f64; 3]>),
+}
+
+/// What [`path_figure`] draws of the task's target at the recorded times `t`, the frame starting
+/// at `start`; `None` for keys that do not check.
+pub fn target_marks(spec: &TaskSpec, t: &[f64], start: [f64; 3]) -> Option<TargetMarks> {
+    if let Some(waypoints) = &spec.waypoints {
+        let mut points = vec![start];
+        points.extend(waypoints.iter().map(|w| w.position));
+        return Some(TargetMarks::Waypoints(points));
+    }
+    Some(match target_positions(spec, t)? {
+        path if path.len() > 1 => TargetMarks::Moving(path),
+        point => TargetMarks::Fixed(point[0]),
+    })
+}
+
 /// The target's position (m, world) at the times `t`: one point for a fixed target, its path for
 /// a moving one (docs/SPEC.md §7.9, "A moving target"); `None` for keys that do not check, or
 /// waypoints instead of a target.
@@ -138,8 +165,8 @@ fn path_figure<'a>(
     outcome: &'a ScenarioOutcome, runs: &[(usize, &str, TaskSeries<'a>)], spec: Option<&TaskSpec>,
 ) -> Figure<'a> {
     let (_, _, first) = &runs[0];
-    let target = spec.and_then(|s| target_positions(s, first.t));
-    let moving = target.as_ref().is_some_and(|t| t.len() > 1);
+    let start = [0, 1, 2].map(|i| first.position[i].first().copied().unwrap_or(f64::NAN));
+    let target = spec.and_then(|s| target_marks(s, first.t, start));
     let frame = spec.map_or("the task frame", |s| s.frame.as_str());
     let panels = [(0, 1), (0, 2), (1, 2)]
         .into_iter()
@@ -172,20 +199,27 @@ fn path_figure<'a>(
                 ..Line::default()
             });
             if let Some(target) = &target {
+                let (label, points, markers) = match target {
+                    TargetMarks::Fixed(p) => {
+                        ("target (grey dot)", std::slice::from_ref(p), Markers::Every)
+                    }
+                    TargetMarks::Moving(path) => (
+                        "target (moving, from its dot at t = 0)",
+                        path.as_slice(),
+                        Markers::Start,
+                    ),
+                    TargetMarks::Waypoints(points) => (
+                        "waypoints (grey dots, from the start)",
+                        points.as_slice(),
+                        Markers::Every,
+                    ),
+                };
                 lines.push(Line {
-                    label: named(if moving {
-                        "target (moving, from its dot at t = 0)"
-                    } else {
-                        "target (grey dot)"
-                    }),
-                    x: target.iter().map(|p| p[a]).collect::<Vec<_>>().into(),
-                    y: target.iter().map(|p| p[b]).collect::<Vec<_>>().into(),
+                    label: named(label),
+                    x: points.iter().map(|p| p[a]).collect::<Vec<_>>().into(),
+                    y: points.iter().map(|p| p[b]).collect::<Vec<_>>().into(),
                     colour: GREY,
-                    markers: if moving {
-                        Markers::Start
-                    } else {
-                        Markers::Every
-                    },
+                    markers,
                     ..Line::default()
                 });
             }
@@ -206,12 +240,16 @@ fn path_figure<'a>(
             }
         })
         .collect();
-    let target_text = match (&target, moving) {
-        (None, _) => "",
-        (Some(_), false) => " The grey dot is the fixed target.",
-        (Some(_), true) => {
+    let target_text = match &target {
+        None => "",
+        Some(TargetMarks::Fixed(_)) => " The grey dot is the fixed target.",
+        Some(TargetMarks::Moving(_)) => {
             " The grey line is the moving target's path over the run, from a dot at its \
              position at t = 0."
+        }
+        Some(TargetMarks::Waypoints(_)) => {
+            " The grey dots are the start and the waypoints in order, joined by the straight \
+             segments the reference's position runs along, resting at each."
         }
     };
     Figure {

@@ -193,3 +193,57 @@ fn a_log_scale_when_the_values_span_a_decade() {
     assert!(!spans_decades([0.02, 0.15, f64::NAN, 0.0]));
     assert!(!spans_decades([]));
 }
+
+#[test]
+fn waypoints_are_drawn_from_the_start_in_order() {
+    // examples/reach-waypoints.toml's three waypoints, over a short run.
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/reach-waypoints.toml"
+    );
+    let mut scenario = Scenario::load(file).expect("the example loads");
+    scenario.sim.duration = 0.05;
+    scenario.metrics.window = None;
+    scenario.controllers.truncate(1);
+    let spec = scenario.task.clone().unwrap();
+    let waypoints = spec.waypoints.clone().unwrap();
+    assert_eq!(waypoints.len(), 3);
+    let outcome = run_scenario(&scenario.validate().unwrap());
+    let series = &outcome.runs[0].series;
+    let start = [
+        column(series, "task_x")[0],
+        column(series, "task_y")[0],
+        column(series, "task_z")[0],
+    ];
+    let marks = target_marks(&spec, column(series, spacearm_sim::TIME_COLUMN), start).unwrap();
+    let mut expected = vec![start];
+    expected.extend(waypoints.iter().map(|w| w.position));
+    assert_eq!(marks, TargetMarks::Waypoints(expected.clone()));
+    // The figure's grey line is those points, in every projection.
+    let figures = task_figures(&outcome);
+    let (stem, path) = &figures[0];
+    assert_eq!(*stem, "task_path");
+    for (panel, (a, b)) in path.panels.iter().zip([(0, 1), (0, 2), (1, 2)]) {
+        let line = panel
+            .lines
+            .iter()
+            .find(|l| l.colour == GREY && l.markers == Markers::Every)
+            .expect("the waypoints' line");
+        let xs: Vec<f64> = expected.iter().map(|p| p[a]).collect();
+        let ys: Vec<f64> = expected.iter().map(|p| p[b]).collect();
+        assert_eq!((&*line.x, &*line.y), (xs.as_slice(), ys.as_slice()));
+    }
+    assert!(path.caption.contains("waypoints"), "{}", path.caption);
+    // A fixed target stays one point, a moving one a path.
+    let t: Vec<f64> = (0..=20).map(f64::from).collect();
+    let fixed = presets::spatial_reach().task.unwrap();
+    assert!(matches!(
+        target_marks(&fixed, &t, start),
+        Some(TargetMarks::Fixed(_))
+    ));
+    let moving = presets::spatial_capture().task.unwrap();
+    assert!(matches!(
+        target_marks(&moving, &t, start),
+        Some(TargetMarks::Moving(p)) if p.len() == t.len()
+    ));
+}
