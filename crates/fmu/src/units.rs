@@ -59,6 +59,13 @@ pub(crate) fn build(scenario: &CheckedScenario, unit: &Unit) -> Result<Box<dyn R
                     }))
                 }
                 Unit::Plant => {
+                    if scenario.drift().is_some() {
+                        return Err(
+                            "a drifting base ([initial] h0) carries its attitude in the \
+                                    plant's state, which the plant FMU does not hold"
+                                .into(),
+                        );
+                    }
                     PlantUnit::<N, M>::new(scenario, built).map(|p| Box::new(p) as Box<dyn Running>)
                 }
             }

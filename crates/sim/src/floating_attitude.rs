@@ -1,14 +1,15 @@
 //! The attitude of a free-floating base between control samples (docs/SPEC.md §7.7): it is not
 //! a function of the joint state (the zero-momentum constraint is non-holonomic), so it is
-//! integrated from the joint motion.
+//! integrated from the joint motion. A drifting base's (a non-zero momentum `h0`) is a state of
+//! the plant, integrated with the joints; it is read from the plant's state instead.
 
 use std::cell::RefCell;
 use std::rc::Rc;
 
 use spacearm_model::Vector;
 use spacearm_model::spatial::{
-    Pose, SpatialData, SpatialModel, Vec3, attitude_step, composite_inertias, frame_pose_at,
-    zero_momentum_twist,
+    Pose, SpatialData, SpatialModel, Vec3, attitude_step, composite_inertias, drifting_base_twist,
+    frame_pose_at, kinematics, quaternion_to_rotation, zero_momentum_twist,
 };
 
 use crate::simulation::MonitorError;
@@ -38,6 +39,9 @@ pub(crate) struct FloatingAttitude<const N: usize> {
     /// Whether `data` holds the kinematics at the latest sample's joints (the last rate that
     /// [`advance`](Self::advance) computes is the one there).
     at_latest: bool,
+    /// The system's angular momentum (kg·m²/s, world axes) of a drifting base, whose attitude is
+    /// the plant's state, read rather than integrated here.
+    drift: Option<Vec3>,
 }
 
 impl<const N: usize> FloatingAttitude<N> {
@@ -48,6 +52,17 @@ impl<const N: usize> FloatingAttitude<N> {
             orientation: IDENTITY,
             previous: None,
             at_latest: false,
+            drift: None,
+        }
+    }
+
+    /// A drifting base's attitude, with the system's angular momentum `h0` (kg·m²/s, world
+    /// axes): [`advance`](Self::advance) takes the plant's attitude at each sample and gives the
+    /// base rate the momentum implies there (docs/SPEC.md §7.7).
+    pub(crate) fn drifting(h0: Vec3) -> Self {
+        Self {
+            drift: Some(h0),
+            ..Self::new()
         }
     }
 
@@ -87,8 +102,11 @@ impl<const N: usize> FloatingAttitude<N> {
     /// Advances the attitude from the previous sample to the joint state `(q, qdot)` at `t`;
     /// returns the base angular velocity there. Advancing again to the sample it is at (the
     /// same time and the same bits of `q` and `qdot`) changes nothing and gives the same rate.
+    /// A drifting base's attitude is `plant_attitude`, the plant's state at the sample (else
+    /// that argument is not read).
     pub(crate) fn advance(
         &mut self, model: &SpatialModel, t: f64, q: &Vector<N>, qdot: &Vector<N>,
+        plant_attitude: &[f64; 4],
     ) -> Result<Vec3, MonitorError> {
         if let Some(p) = self.previous.filter(|p| p.t.to_bits() == t.to_bits()) {
             return if same_bits(&p.q, q) && same_bits(&p.qdot, qdot) {
@@ -99,6 +117,24 @@ impl<const N: usize> FloatingAttitude<N> {
                      watchers of one plant)"
                 )))
             };
+        }
+        if let Some(h0) = self.drift {
+            kinematics(model, &mut self.data, q.as_slice());
+            let rotation = quaternion_to_rotation(plant_attitude);
+            let omega = drifting_base_twist(model, &mut self.data, &rotation, &h0, qdot.as_slice())
+                .map(|twist| twist.angular)
+                .map_err(|e| {
+                    MonitorError(format!("base motion: the system inertia is singular ({e})"))
+                })?;
+            self.orientation = *plant_attitude;
+            self.at_latest = true;
+            self.previous = Some(Previous {
+                t,
+                q: *q,
+                qdot: *qdot,
+                omega,
+            });
+            return Ok(omega);
         }
         // The midpoint's rate first, so that the workspace is left with the kinematics at `q`
         // ([`frame_pose`](Self::frame_pose) reads them).
@@ -149,14 +185,24 @@ impl<const N: usize> SharedAttitude<N> {
         ))))
     }
 
-    /// [`FloatingAttitude::advance`] to the joint state `(q, qdot)` at `t`: the attitude (world
-    /// from base) there and the base angular velocity (base frame).
+    /// The attitude of `model`'s drifting base, with the system's angular momentum `h0`
+    /// (kg·m²/s, world axes; [`FloatingAttitude::drifting`]).
+    pub(crate) fn drifting(model: &SpatialModel, h0: Vec3) -> Self {
+        Self(Rc::new(RefCell::new((
+            model.clone(),
+            FloatingAttitude::drifting(h0),
+        ))))
+    }
+
+    /// [`FloatingAttitude::advance`] to the joint state `(q, qdot)` at `t` (a drifting base's
+    /// attitude being the plant's `plant_attitude`): the attitude (world from base) there and the
+    /// base angular velocity (base frame).
     pub(crate) fn advance(
-        &self, t: f64, q: &Vector<N>, qdot: &Vector<N>,
+        &self, t: f64, q: &Vector<N>, qdot: &Vector<N>, plant_attitude: &[f64; 4],
     ) -> Result<([f64; 4], Vec3), MonitorError> {
         let mut shared = self.0.borrow_mut();
         let (model, attitude) = &mut *shared;
-        let omega = attitude.advance(model, t, q, qdot)?;
+        let omega = attitude.advance(model, t, q, qdot, plant_attitude)?;
         Ok((*attitude.orientation(), omega))
     }
 
@@ -205,16 +251,16 @@ mod tests {
         for k in 0..4 {
             let t = 0.01 * k as f64;
             let (q, qdot) = state(t);
-            let expected = alone.advance(t, &q, &qdot).unwrap();
-            assert_eq!(first.advance(t, &q, &qdot).unwrap(), expected);
-            assert_eq!(second.advance(t, &q, &qdot).unwrap(), expected);
+            let expected = alone.advance(t, &q, &qdot, &IDENTITY).unwrap();
+            assert_eq!(first.advance(t, &q, &qdot, &IDENTITY).unwrap(), expected);
+            assert_eq!(second.advance(t, &q, &qdot, &IDENTITY).unwrap(), expected);
             if k == 1 {
                 copy = Some(first.clone());
             }
         }
         assert_ne!(
             alone
-                .advance(0.03, &state(0.03).0, &state(0.03).1)
+                .advance(0.03, &state(0.03).0, &state(0.03).1, &IDENTITY)
                 .unwrap()
                 .0,
             IDENTITY
@@ -222,12 +268,12 @@ mod tests {
         // The clone taken at the second sample stayed there while the shared one went on.
         let copy = copy.unwrap();
         let (q, qdot) = state(0.02);
-        let (from_copy, _) = copy.advance(0.02, &q, &qdot).unwrap();
+        let (from_copy, _) = copy.advance(0.02, &q, &qdot, &IDENTITY).unwrap();
         let mut single = FloatingAttitude::<7>::new();
         for k in 0..3 {
             let t = 0.01 * k as f64;
             let (q, qdot) = state(t);
-            single.advance(model, t, &q, &qdot).unwrap();
+            single.advance(model, t, &q, &qdot, &IDENTITY).unwrap();
         }
         assert_eq!(from_copy, *single.orientation());
         // The frame pose from the kinematics the integration left: the same bits as kinematics
@@ -237,11 +283,14 @@ mod tests {
         let (mut com, mut own_com) = (None, None);
         let pose = first.frame_pose(&q, tool, &mut com).unwrap();
         let mut data = Box::new(SpatialData::new());
-        spacearm_model::spatial::kinematics(model, &mut data, q.as_slice());
+        kinematics(model, &mut data, q.as_slice());
         composite_inertias(model, &mut data);
         let base = centred_base(
             &data,
-            &first.advance(0.03, &q, &state(0.03).1).unwrap().0,
+            &first
+                .advance(0.03, &q, &state(0.03).1, &IDENTITY)
+                .unwrap()
+                .0,
             &mut own_com,
         );
         assert_eq!(pose, frame_pose_at(model, &data, &base, tool));
@@ -251,7 +300,7 @@ mod tests {
         // Another joint state at a time already reached is refused, not integrated over h = 0.
         let (mut q, qdot) = state(0.03);
         q[2] += 1e-9;
-        let err = first.advance(0.03, &q, &qdot).unwrap_err();
+        let err = first.advance(0.03, &q, &qdot, &IDENTITY).unwrap_err();
         assert!(
             err.0.contains("two joint states at t = 0.03 s"),
             "{}",

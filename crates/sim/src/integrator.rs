@@ -7,21 +7,34 @@
 use crate::plant::Plant;
 use crate::values::no_keys;
 use serde::{Deserialize, Serialize};
+use spacearm_model::spatial::normalize_quaternion;
 use spacearm_model::{ModelError, Vector};
 
-/// The plant state `(q, qdot)` (rad, rad/s).
+/// The plant state `(q, qdot)` (rad, rad/s), and the base attitude of a plant that carries it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct State<const N: usize> {
     /// Coordinates `q` (rad).
     pub q: Vector<N>,
     /// Rates `qdot` (rad/s).
     pub qdot: Vector<N>,
+    /// The base attitude (world from base, unit quaternion `(w, x, y, z)`) of a plant whose
+    /// dynamics depend on it, a drifting free-floating robot (docs/SPEC.md §7.7), integrated
+    /// with the joints in every stage; for any other plant its rate is zero and it stays the
+    /// identity. (In a rate, [`Plant::rate_with`], it is the quaternion's rate.)
+    pub attitude: [f64; 4],
 }
 
+/// The identity attitude.
+const IDENTITY: [f64; 4] = [1.0, 0.0, 0.0, 0.0];
+
 impl<const N: usize> State<N> {
-    /// A state from coordinates and rates.
+    /// A state from coordinates and rates, the base attitude the identity.
     pub fn new(q: Vector<N>, qdot: Vector<N>) -> Self {
-        Self { q, qdot }
+        Self {
+            q,
+            qdot,
+            attitude: IDENTITY,
+        }
     }
 }
 
@@ -136,20 +149,25 @@ fn rhs_with<const N: usize, P: Plant<N>>(
     plant: &mut P, t: f64, x: &State<N>, tau: &Vector<N>, tau_d: &Vector<N>,
     stats: &mut IntegratorStats,
 ) -> Result<State<N>, StepError> {
-    let mut a = Vector::<N>::zeros();
     stats.evaluations += 1;
     plant
-        .acceleration_with(t, &x.q, &x.qdot, tau, tau_d, &mut a)
-        .map_err(|source| StepError::Model { t, source })?;
-    Ok(State { q: x.qdot, qdot: a })
+        .rate_with(t, x, tau, tau_d)
+        .map_err(|source| StepError::Model { t, source })
 }
 
+/// `x + Σ c k`; the attitude only where the plant carries it (`attitude`), so that every other
+/// run's arithmetic is what it was.
 #[inline]
-fn axpy<const N: usize>(x: &State<N>, terms: &[(f64, &State<N>)]) -> State<N> {
+fn axpy_with<const N: usize>(x: &State<N>, terms: &[(f64, &State<N>)], attitude: bool) -> State<N> {
     let mut out = *x;
     for &(c, k) in terms {
         out.q += c * k.q;
         out.qdot += c * k.qdot;
+        if attitude {
+            for (a, r) in out.attitude.iter_mut().zip(k.attitude) {
+                *a += c * r;
+            }
+        }
     }
     out
 }
@@ -198,6 +216,8 @@ pub fn rk4_step<const N: usize, P: Plant<N>>(
     stats: &mut IntegratorStats, carry: &mut DisturbanceCarry<N>,
 ) -> Result<(), StepError> {
     let StepTimes { start: t, h, end } = times;
+    let carries = plant.carries_attitude();
+    let axpy = |x: &State<N>, terms: &[(f64, &State<N>)]| axpy_with(x, terms, carries);
     let half = 0.5 * h;
     let t_mid = t + half;
     let d_start = carry.at(plant, t);
@@ -218,6 +238,10 @@ pub fn rk4_step<const N: usize, P: Plant<N>>(
             (sixth, &k4),
         ],
     );
+    if carries {
+        // The quaternion rule of docs/SPEC.md §7.5: renormalised after each full step.
+        x.attitude = normalize_quaternion(&x.attitude);
+    }
     stats.steps += 1;
     Ok(())
 }
@@ -258,6 +282,8 @@ where
     E: From<StepError>,
 {
     let mut t = t0;
+    let carries = plant.carries_attitude();
+    let axpy = |x: &State<N>, terms: &[(f64, &State<N>)]| axpy_with(x, terms, carries);
     let mut k1 = rhs(plant, t, x, tau, stats)?;
     let mut tries = 0u32;
     let span = t1 - t0;
@@ -344,7 +370,10 @@ where
         let t_new = if last { t1 } else { t + hs };
         let k7 = rhs(plant, t_new, &x_new, tau, stats)?;
         let err = axpy(
-            &State::new(Vector::zeros(), Vector::zeros()),
+            &State {
+                attitude: [0.0; 4],
+                ..State::new(Vector::zeros(), Vector::zeros())
+            },
             &[
                 (hs * E[0], &k1),
                 (hs * E[1], &k3),
@@ -363,9 +392,24 @@ where
             let scale = settings.atol + settings.rtol * a.abs().max(b.abs());
             sum += (e / scale) * (e / scale);
         }
-        let norm = (sum / (2 * N) as f64).sqrt();
+        let mut count = 2 * N;
+        if carries {
+            for (e, (a, b)) in err
+                .attitude
+                .iter()
+                .zip(x.attitude.iter().zip(x_new.attitude.iter()))
+            {
+                let scale = settings.atol + settings.rtol * a.abs().max(b.abs());
+                sum += (e / scale) * (e / scale);
+            }
+            count += 4;
+        }
+        let norm = (sum / count as f64).sqrt();
         if norm <= 1.0 {
             *x = x_new;
+            if carries {
+                x.attitude = normalize_quaternion(&x.attitude);
+            }
             t = t_new;
             k1 = k7; // first-same-as-last within the sample
             stats.steps += 1;

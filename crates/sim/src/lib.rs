@@ -48,6 +48,7 @@
 //! The step loop allocates nothing and calls the plant, the integrator and the controller
 //! without dynamic dispatch (the controller sees its nominal model as `&mut dyn Dynamics`).
 pub mod disturbance;
+pub mod drift;
 pub mod error;
 mod floating_attitude;
 pub mod hardware;
@@ -74,6 +75,7 @@ pub mod tune;
 pub mod values;
 
 pub use disturbance::{Disturbance, DisturbanceModel, DisturbanceTerm, NoDisturbance};
+pub use drift::{Drift, DriftingPlant};
 pub use error::{InputError, Problem};
 pub use integrator::{DopriSettings, Integrator, IntegratorStats, State};
 pub use metrics::{

@@ -129,6 +129,7 @@ mod tests {
             period: 0.01,
             q: v(q),
             qdot: v(qdot),
+            attitude: [1.0, 0.0, 0.0, 0.0],
             q_d: v(0.0),
             qdot_d: v(0.0),
             qddot_d: v(0.0),

@@ -1,6 +1,7 @@
 //! The plant seen by the integrators: accelerations from state, held control torque and time.
 
 use crate::disturbance::Disturbance;
+use crate::integrator::State;
 use spacearm_model::{ChainParams, Dynamics, ModelError, PlanarChain, TwoLinkClosedForm, Vector};
 
 /// The simulated plant: `qddot = f(t, q, qdot, tau)` for the held control torque `tau` (N·m).
@@ -22,6 +23,31 @@ pub trait Plant<const N: usize> {
         &mut self, t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, tau_d: &Vector<N>,
         qddot: &mut Vector<N>,
     ) -> Result<(), ModelError>;
+
+    /// The rate of the state `x` at stage time `t` (s) under `tau` plus `tau_d`, as the
+    /// integrators need it: `(qdot, qddot)` and, for a plant that
+    /// [carries the base attitude](Plant::carries_attitude), the quaternion's rate. By default
+    /// [`Plant::acceleration_with`] with a zero attitude rate.
+    #[inline]
+    fn rate_with(
+        &mut self, t: f64, x: &State<N>, tau: &Vector<N>, tau_d: &Vector<N>,
+    ) -> Result<State<N>, ModelError> {
+        let mut a = Vector::<N>::zeros();
+        self.acceleration_with(t, &x.q, &x.qdot, tau, tau_d, &mut a)?;
+        Ok(State {
+            q: x.qdot,
+            qdot: a,
+            attitude: [0.0; 4],
+        })
+    }
+
+    /// Whether the plant's dynamics depend on the base attitude in [`State::attitude`] (a
+    /// drifting free-floating robot), which the integrators then advance with the joints and
+    /// renormalise after each step (docs/SPEC.md §7.5). False by default.
+    #[inline]
+    fn carries_attitude(&self) -> bool {
+        false
+    }
 
     /// Writes the accelerations (rad/s²) at stage time `t` (s): the disturbance and
     /// [`Plant::acceleration_with`] in one call.
@@ -47,6 +73,18 @@ impl<const N: usize, P: Plant<N> + ?Sized> Plant<N> for &mut P {
         qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
         (**self).acceleration_with(t, q, qdot, tau, tau_d, qddot)
+    }
+
+    #[inline]
+    fn rate_with(
+        &mut self, t: f64, x: &State<N>, tau: &Vector<N>, tau_d: &Vector<N>,
+    ) -> Result<State<N>, ModelError> {
+        (**self).rate_with(t, x, tau, tau_d)
+    }
+
+    #[inline]
+    fn carries_attitude(&self) -> bool {
+        (**self).carries_attitude()
     }
 }
 

@@ -343,6 +343,7 @@ pub fn open_loop() -> Scenario {
     s.initial = InitialState {
         q: NumberOrList::List(vec![0.3, 0.5, -0.4]),
         qdot: NumberOrList::Number(0.0),
+        ..InitialState::default()
     };
     s.sim = SimSpec {
         duration: 10.0,
@@ -432,6 +433,7 @@ pub fn spatial_reach() -> Scenario {
     s.initial = InitialState {
         q: NumberOrList::List(q0.to_vec()),
         qdot: NumberOrList::Number(0.0),
+        ..InitialState::default()
     };
     s.task = Some(TaskSpec {
         frame: "tool".into(),
@@ -531,6 +533,26 @@ pub fn spatial_capture() -> Scenario {
     s
 }
 
+/// The base rate of `spatial-capture`'s drifting servicer at the start (rad/s, world axes: the
+/// base starts aligned with the world): 1 deg/s about z.
+pub const CAPTURE_BASE_RATE: [f64; 3] = [0.0, 0.0, core::f64::consts::PI / 180.0];
+
+/// The angular momentum (kg·m²/s, world axes) that turns the shipped 7-joint arm's base at
+/// [`CAPTURE_BASE_RATE`] with the joints at rest at `q0`: `h0 = I_c(q0) w`, `I_c` the whole
+/// system's rotational inertia about its centre of mass with the joints locked (with the joints
+/// at rest the system turns as one body about its fixed centre of mass, docs/SPEC.md §7.7).
+pub fn capture_momentum(q0: &[f64]) -> [f64; 3] {
+    use spacearm_model::spatial::{SpatialData, Vec3, composite_inertias, kinematics};
+    let robot = SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot")
+        .expect("the shipped arm loads");
+    let model = robot.model();
+    let mut data = Box::new(SpatialData::new());
+    kinematics(model, &mut data, q0);
+    composite_inertias(model, &mut data);
+    let h = data.system_inertia().inertia_about_com() * Vec3::from(CAPTURE_BASE_RATE);
+    [h.x, h.y, h.z]
+}
+
 /// `offset + amplitude sin(omega t)`, or a constant when `amplitude` is 0.
 fn wave(offset: f64, amplitude: f64, omega: f64) -> SinusoidSum {
     let terms = if amplitude == 0.0 {
@@ -551,6 +573,7 @@ pub fn spatial_open_loop() -> Scenario {
     s.initial = InitialState {
         q: NumberOrList::List(vec![0.0, 0.6, 0.0, 1.2, 0.0, 0.5, 0.0]),
         qdot: NumberOrList::Number(0.0),
+        ..InitialState::default()
     };
     s.reference = ReferenceSpec::Custom {
         coordinates: [0.0, 0.6, 0.0, 1.2, 0.0, 0.5, 0.0]
@@ -601,6 +624,7 @@ pub fn spatial_case3() -> Scenario {
     s.initial = InitialState {
         q: NumberOrList::List(vec![0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2]),
         qdot: NumberOrList::Number(0.0),
+        ..InitialState::default()
     };
     // The paper's initial weights are one per coordinate of its robot; here every joint's
     // network starts from the smallest of them.

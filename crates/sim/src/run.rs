@@ -5,6 +5,7 @@
 //! so the step loop is fully monomorphised and a run cannot fail at setup. [`run_with`] runs any
 //! [`Controller`] (a Python one, say) on the same plant, reference, metrics and recording.
 
+use crate::drift::{Drift, DriftingPlant};
 use crate::integrator::State;
 use crate::limits::{LimitMetrics, LimitMonitor, controlled_limits};
 use crate::metrics::{Metrics, MetricsMonitor};
@@ -17,6 +18,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use spacearm_control::Controller;
 use spacearm_model::Dynamics;
+use spacearm_model::spatial::Vec3;
 use std::time::{Duration, Instant};
 
 /// Counters reported with a run.
@@ -161,10 +163,19 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
     let settings = built.settings.clone();
     let mut recorder = Recorder::new(scenario.record_every(), settings.periods());
     let mut metrics = MetricsMonitor::<N>::new(*scenario.metrics());
-    let mut base_motion = scenario
-        .robot()
-        .spatial()
-        .map(|robot| BaseMotion::<N>::new(robot, scenario.record_every(), settings.periods()));
+    // A drifting base (`[initial] h0`, docs/SPEC.md §7.7): the plant integrates its attitude with
+    // the joints, the recorder reads it, the task layer uses the drift term.
+    let drift = scenario
+        .drift()
+        .zip(scenario.robot().spatial())
+        .map(|(h0, robot)| (Vec3::from(h0), robot));
+    let mut base_motion = scenario.robot().spatial().map(|robot| {
+        let base = BaseMotion::<N>::new(robot, scenario.record_every(), settings.periods());
+        match drift {
+            Some((h0, _)) => base.drifting(h0),
+            None => base,
+        }
+    });
     // A task: its layer on the nominal robot, its monitor on the plant's; one path for both,
     // from the frame's pose at the run's initial joints.
     let (mut layer, mut watch) = match scenario.task().and_then(|task| {
@@ -198,14 +209,22 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
                 layer.share_plant_attitude(&attitude);
                 watch.share_plant_attitude(&attitude);
             }
+            if let Some((h0, _)) = drift {
+                layer.set_drift(h0);
+                watch.set_drift(h0);
+            }
             (Some(layer), Some(watch))
         }
         None => (None, None),
     };
     // The run's own plant and nominal model: each carries the workspace it evaluates on, reused
     // over the whole run (the scenario's are shared by runs on other threads).
+    let plant = DriftingPlant {
+        plant: built.plant.clone(),
+        drift: drift.map(|(h0, robot)| Drift::new(robot.model(), h0)),
+    };
     let simulation = Simulation::new(
-        built.plant.clone(),
+        plant,
         built.nominal.clone(),
         controller,
         scenario.reference(),

@@ -348,6 +348,9 @@ pub struct Sample<const N: usize> {
     pub q: Vector<N>,
     /// The plant's rates at `t_k` (rad/s), the true state like [`Sample::q`].
     pub qdot: Vector<N>,
+    /// The plant's base attitude at `t_k` (world from base) if the plant carries it (a drifting
+    /// free-floating robot, [`State::attitude`]); else the identity.
+    pub attitude: [f64; 4],
     /// Reference `q_d` (rad).
     pub q_d: Vector<N>,
     /// Reference rate (rad/s).
@@ -377,6 +380,7 @@ impl<const N: usize> Default for Sample<N> {
             period: 0.0,
             q: zero,
             qdot: zero,
+            attitude: [1.0, 0.0, 0.0, 0.0],
             q_d: zero,
             qdot_d: zero,
             qddot_d: zero,
@@ -412,12 +416,13 @@ pub trait Monitor<const N: usize> {
 pub trait ReferenceLayer<const N: usize> {
     /// The joint reference at control sample `t` (period `period`) from the measured state
     /// `measured = (q, qdot)`, written over the reference signal's `(q_d, qdot_d, qddot_d)`.
-    /// `plant` is the plant's true state, for a layer that models a sensor of its own (an
-    /// attitude sensor on the base, say); a layer must not read it otherwise.
+    /// `plant` is the plant's true state `(q, qdot, attitude)` ([`Sample::attitude`]), for a
+    /// layer that models a sensor of its own (an attitude sensor on the base, say); a layer must
+    /// not read it otherwise.
     #[allow(clippy::too_many_arguments)]
     fn update(
         &mut self, t: f64, period: f64, measured: (&Vector<N>, &Vector<N>),
-        plant: (&Vector<N>, &Vector<N>), q_d: &mut Vector<N>, qdot_d: &mut Vector<N>,
+        plant: (&Vector<N>, &Vector<N>, &[f64; 4]), q_d: &mut Vector<N>, qdot_d: &mut Vector<N>,
         qddot_d: &mut Vector<N>,
     ) -> Result<(), String>;
 
@@ -572,6 +577,7 @@ where
         s.period = self.settings.timing.control_period;
         s.q = self.state.q;
         s.qdot = self.state.qdot;
+        s.attitude = self.state.attitude;
         s.is_final = is_final;
         self.reference
             .evaluate(t, &mut s.q_d, &mut s.qdot_d, &mut s.qddot_d);
@@ -591,7 +597,7 @@ where
                         t,
                         period,
                         (&q, &qdot),
-                        (&s.q, &s.qdot),
+                        (&s.q, &s.qdot, &s.attitude),
                         &mut s.q_d,
                         &mut s.qdot_d,
                         &mut s.qddot_d,

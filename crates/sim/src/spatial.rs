@@ -456,6 +456,14 @@ impl<const N: usize> BaseMotion<N> {
         }
     }
 
+    /// The same recorder for a drifting free-floating base whose system angular momentum is `h0`
+    /// (kg·m²/s, world axes): its attitude is the plant's ([`Sample::attitude`]), its rate the
+    /// one the momentum implies there (docs/SPEC.md §7.7).
+    pub fn drifting(mut self, h0: Vec3) -> Self {
+        self.attitude = SharedAttitude::drifting(&self.robot.robot.model, h0);
+        self
+    }
+
     /// The recorded columns (without the time column, which the run's record has).
     pub fn into_columns(self) -> Vec<Column> {
         self.columns
@@ -487,7 +495,9 @@ impl<const N: usize> BaseMotion<N> {
 
     /// Advances the free-floating base attitude from the previous sample to `sample`.
     fn integrate_attitude(&mut self, sample: &Sample<N>) -> Result<Vec3, MonitorError> {
-        let (orientation, omega) = self.attitude.advance(sample.t, &sample.q, &sample.qdot)?;
+        let (orientation, omega) =
+            self.attitude
+                .advance(sample.t, &sample.q, &sample.qdot, &sample.attitude)?;
         self.orientation = orientation;
         Ok(omega)
     }

@@ -8,9 +8,9 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 use spacearm_model::spatial::chart::log_so3;
 use spacearm_model::spatial::{
-    ClockedReference, Damping, FreeFloating, Pose, ReducedData, SpatialData, SpatialModel, Vec3,
-    composite_inertias, damped_inverse, frame_pose_at, kinematics, smallest_singular_value_below,
-    task_command, task_error,
+    ClockedReference, Damping, FreeFloating, Mat3, Pose, ReducedData, SpatialData, SpatialModel,
+    Vec3, composite_inertias, damped_inverse, drift_frame_twist, frame_pose_at, kinematics,
+    smallest_singular_value_below, task_command, task_error,
 };
 use std::cell::Cell;
 use std::rc::Rc;
@@ -35,6 +35,19 @@ fn frame_pose(
     frame_pose_at(model, data, &base, frame)
 }
 
+/// The drift term of the frame's twist, `J_b H_b⁻¹ h_b` (docs/SPEC.md §7.9; world axes, linear
+/// then angular), for the system momentum `h0` (world axes) at the joints `q` and base rotation
+/// `rotation`: kinematics into `data`.
+fn drift_twist(
+    model: &SpatialModel, data: &mut SpatialData, q: &[f64], rotation: &Mat3, h0: &Vec3,
+    frame: usize,
+) -> Result<SVector<f64, 6>, String> {
+    kinematics(model, data, q);
+    let (v, w) = drift_frame_twist(model, data, rotation, h0, frame)
+        .map_err(|e| format!("the drift term failed ({e})"))?;
+    Ok(SVector::<f64, 6>::new(v.x, v.y, v.z, w.x, w.y, w.z))
+}
+
 /// The damping of the reaction null space's least squares (docs/SPEC.md §7.9). `J_w P` has no
 /// units; on the shipped 7-joint arm its smallest singular value is 3e-4 to 6e-3 on a position
 /// task (the base turns about one axis that the four spare joints can hardly reach) and zero on a
@@ -55,7 +68,8 @@ struct Rates<const N: usize> {
     saturated: bool,
 }
 
-/// `qdot_d = J# xi_c + (I - J# J) z` on the first `M` rows of the generalized Jacobian `j6`;
+/// `qdot_d = J# (xi_c - xi_drift) + (I - J# J) z` on the first `M` rows of the generalized
+/// Jacobian `j6` (`xi_drift` the drift term of a drifting base, [`drift_twist`]);
 /// `None` when a damped inverse fails. Without a reaction Jacobian `z = qdot_0`; with the base's
 /// reaction Jacobian `J_w` (the reaction null space)
 /// `z = qdot_0 + (J_w P)# (-J_w J# xi_c - J_w P qdot_0)`, `P = I - J# J`: of the null-space
@@ -65,12 +79,17 @@ struct Rates<const N: usize> {
 /// enough to keep every `|qdot_d_i|` within its limit ([`slowdown`]): `qdot_d` is linear in
 /// `xi_c`, so the clock rate `r` scales the progress part of the twist, `xi_s`, and
 /// `qdot_d(r) = qdot_d(1) - (1 - r) L(xi_s)` with `L` the law's linear part.
+#[allow(clippy::too_many_arguments)]
 fn resolved_rates<const M: usize, const N: usize>(
     j6: &SMatrix<f64, 6, N>, reaction: Option<&SMatrix<f64, 3, N>>, task: &CheckedTask,
     reference: &ClockedReference, pose: &Pose, qdot_0: &Vector<N>, limit: Option<&Vector<N>>,
+    drift: Option<&SVector<f64, 6>>,
 ) -> Option<Rates<N>> {
     let j: SMatrix<f64, M, N> = j6.fixed_rows::<M>(0).into_owned();
-    let xi = task_command::<M>(&reference.reference, pose, task.gain, task.gain);
+    let mut xi = task_command::<M>(&reference.reference, pose, task.gain, task.gain);
+    if let Some(drift) = drift {
+        xi -= drift.fixed_rows::<M>(0);
+    }
     let dls = damped_inverse(&j, &task.damping)?;
     let reaction = match reaction {
         None => None,
@@ -217,6 +236,9 @@ pub struct TaskLayer<const N: usize> {
     /// joint has none), if the layer keeps to them.
     rate_limit: Option<Vector<N>>,
     clock: SharedClock,
+    /// The system's angular momentum of a drifting base (kg·m²/s, world axes), known to the
+    /// layer as the scenario's `[initial] h0`.
+    drift: Option<Vec3>,
 }
 
 impl<const N: usize> TaskLayer<N> {
@@ -259,7 +281,14 @@ impl<const N: usize> TaskLayer<N> {
             qddot_d: Vector::<N>::zeros(),
             rate_limit,
             clock: SharedClock::default(),
+            drift: None,
         }
+    }
+
+    /// The layer for a drifting base whose system angular momentum is `h0` (kg·m²/s, world
+    /// axes): it subtracts the drift term from the commanded twist (docs/SPEC.md §7.9).
+    pub fn set_drift(&mut self, h0: Vec3) {
+        self.drift = Some(h0);
     }
 
     /// The approach's clock, for the run's [`TaskMonitor`].
@@ -279,20 +308,20 @@ impl<const N: usize> TaskLayer<N> {
 impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
     fn update(
         &mut self, t: f64, period: f64, measured: (&Vector<N>, &Vector<N>),
-        plant: (&Vector<N>, &Vector<N>), q_d: &mut Vector<N>, qdot_d: &mut Vector<N>,
+        plant: (&Vector<N>, &Vector<N>, &[f64; 4]), q_d: &mut Vector<N>, qdot_d: &mut Vector<N>,
         qddot_d: &mut Vector<N>,
     ) -> Result<(), String> {
         let q = measured.0;
         // The base: the attitude sensor reads the plant's attitude, which moves with the plant's
         // joints; dead reckoning integrates the measured ones.
         let (base_q, base_qdot) = match self.task.base_attitude {
-            BaseAttitudeSource::Measured => plant,
+            BaseAttitudeSource::Measured => (plant.0, plant.1),
             BaseAttitudeSource::Estimated => measured,
         };
         let base_model = self.base_model.model();
         let (orientation, _) = self
             .attitude
-            .advance(t, base_q, base_qdot)
+            .advance(t, base_q, base_qdot, plant.2)
             .map_err(|e| e.0)?;
         let frame = self.task.frame;
         // The base attitude's integration left the kinematics at `base_q` in its workspace:
@@ -321,14 +350,39 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
             .map_err(|e| format!("the generalized Jacobian failed ({e})"))?;
         let qdot_0 = (desired - self.centre) * (-self.task.centring);
         let reaction = (self.task.null_space == NullSpace::Reaction).then_some(&j_w);
+        let drift = match &self.drift {
+            Some(h0) => Some(drift_twist(
+                model,
+                &mut self.data,
+                desired.as_slice(),
+                &rotation,
+                h0,
+                frame,
+            )?),
+            None => None,
+        };
         let (task, path, limit) = (&self.task, &reference, self.rate_limit.as_ref());
         let rates = match self.task.coordinates {
-            TaskCoordinates::Pose => {
-                resolved_rates::<6, N>(&j6, reaction, task, path, &pose, &qdot_0, limit)
-            }
-            TaskCoordinates::Position => {
-                resolved_rates::<3, N>(&j6, reaction, task, path, &pose, &qdot_0, limit)
-            }
+            TaskCoordinates::Pose => resolved_rates::<6, N>(
+                &j6,
+                reaction,
+                task,
+                path,
+                &pose,
+                &qdot_0,
+                limit,
+                drift.as_ref(),
+            ),
+            TaskCoordinates::Position => resolved_rates::<3, N>(
+                &j6,
+                reaction,
+                task,
+                path,
+                &pose,
+                &qdot_0,
+                limit,
+                drift.as_ref(),
+            ),
         };
         let rates = rates.ok_or("the damped least squares failed (no damping at a singularity)")?;
         let rate = rates.qdot_d;
@@ -459,6 +513,9 @@ pub struct TaskMonitor<const N: usize> {
     sigma_min: f64,
     clock: SharedClock,
     columns: Vec<Column>,
+    /// A drifting base's system angular momentum (kg·m²/s, world axes) and a workspace for the
+    /// frame twist's drift term.
+    drift: Option<(Vec3, Box<SpatialData>)>,
 }
 
 impl<const N: usize> TaskMonitor<N> {
@@ -497,7 +554,14 @@ impl<const N: usize> TaskMonitor<N> {
                     values: Vec::new(),
                 })
                 .collect(),
+            drift: None,
         }
+    }
+
+    /// The monitor of a drifting base whose system angular momentum is `h0` (kg·m²/s, world
+    /// axes): the frame's true twist is `J* qdot` plus the drift term.
+    pub fn set_drift(&mut self, h0: Vec3) {
+        self.drift = Some((h0, Box::new(SpatialData::new())));
     }
 
     /// The metrics; `None` before the first sample.
@@ -548,7 +612,9 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
 
     fn watch(&mut self, sample: &Sample<N>) -> Result<(), MonitorError> {
         let model = self.robot.model();
-        let (orientation, omega) = self.attitude.advance(sample.t, &sample.q, &sample.qdot)?;
+        let (orientation, omega) =
+            self.attitude
+                .advance(sample.t, &sample.q, &sample.qdot, &sample.attitude)?;
         let frame = self.task.frame;
         let rotation = spacearm_model::spatial::quaternion_to_rotation(&orientation);
         // The base attitude's integration left the kinematics at the true joints in its
@@ -561,7 +627,8 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
         let reference = self.path.at_clock(sample.t, path_time).at_rate(rate);
         let (e_p, e_o) = task_error(&pose, &reference.pose);
         self.excursion = self.excursion.max(log_so3(&rotation).norm());
-        // At zero momentum the base's rate is the one its attitude was integrated with.
+        // The base's rate (the one its attitude was integrated with; a drifting base's, the true
+        // one the momentum gives at the plant's attitude).
         self.peak_rate = self.peak_rate.max(omega.norm());
         // `J*` only where a result needs it: the recorded samples (the smallest singular value)
         // and the last second (the relative twist).
@@ -575,8 +642,12 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
                     MonitorError(format!("task: the generalized Jacobian failed ({e})"))
                 })?;
             if relative {
-                // At zero momentum the frame's twist is `J* qdot`.
-                let twist = j6 * sample.qdot;
+                // The frame's twist is `J* qdot`, plus the drift term of a drifting base.
+                let mut twist = j6 * sample.qdot;
+                if let Some((h0, data)) = &mut self.drift {
+                    twist += drift_twist(model, data, sample.q.as_slice(), &rotation, h0, frame)
+                        .map_err(|e| MonitorError(format!("task: {e}")))?;
+                }
                 let v = (twist.fixed_rows::<3>(0) - reference.linear_velocity).norm();
                 let w = (twist.fixed_rows::<3>(3) - reference.angular_velocity).norm();
                 self.relative.0 += v * v;

@@ -58,6 +58,7 @@ pub mod chart;
 mod crba;
 mod data;
 mod derivative;
+mod drift;
 mod factorization;
 #[cfg(test)]
 mod fixtures;
@@ -88,6 +89,7 @@ pub use attitude::{AttitudeControlled, attitude_forward_dynamics, chart_rate};
 pub use crba::{composite_inertias, crba};
 pub use data::{DofMatrix, SpatialData};
 pub use derivative::mass_matrix_derivative;
+pub use drift::{drift_frame_twist, drifting_base_twist, drifting_forward_dynamics};
 pub use factorization::factorize;
 pub use floating::{
     Efforts, FloatingRate, FloatingState, advance, forward_dynamics_full, full_bias,

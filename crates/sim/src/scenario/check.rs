@@ -15,7 +15,8 @@ use crate::numbers::{echo_list, echo_number, format_bytes, format_count};
 use crate::output::{RESERVED_FOLDERS, folder_name};
 use crate::record::Signal;
 use crate::simulation::Timing;
-use crate::task::CheckedTask;
+use crate::spatial::BaseMode;
+use crate::task::{BaseAttitudeSource, CheckedTask};
 use crate::trajectory::{Reference, Trajectory};
 use crate::values::{NumberOrList, finite, positive};
 use spacearm_control::{ControllerConfig, ValidConfig};
@@ -78,6 +79,8 @@ pub struct CheckedScenario {
     reference: Reference,
     /// The scenario's `[initial]` state, resolved per coordinate: `(q0, qdot0)`.
     initial: (Vec<f64>, Vec<f64>),
+    /// `[initial] h0` when not zero (kg·m²/s, world axes): a drifting free-floating base.
+    drift: Option<[f64; 3]>,
     sim: CheckedSim,
     metrics: MetricSettings,
     record_every: u64,
@@ -137,6 +140,12 @@ impl CheckedScenario {
     /// (rad/s). An entry with its own `initial` has its own ([`CheckedController::q0`]).
     pub fn initial(&self) -> (&[f64], &[f64]) {
         (&self.initial.0, &self.initial.1)
+    }
+    /// The system's initial angular momentum `[initial] h0` (kg·m²/s, world axes, about the
+    /// centre of mass) of a drifting free-floating robot; `None` at zero momentum (absent or
+    /// zero: the run is the zero-momentum one, docs/SPEC.md §7.7).
+    pub fn drift(&self) -> Option<[f64; 3]> {
+        self.drift
     }
     /// Simulation settings.
     pub fn sim(&self) -> &CheckedSim {
@@ -228,6 +237,63 @@ fn scenario_file(s: &Scenario) -> Result<String, InputError> {
     }
 }
 
+/// `[initial] h0`, the system's angular momentum (docs/SPEC.md §7.7): three finite numbers
+/// (kg·m²/s), on a free-floating spatial robot; `None` when absent or zero. With a task, the
+/// layer must read the base's attitude sensor (dead reckoning does not integrate a drift).
+fn check_drift(s: &Scenario, robot: &CheckedRobot) -> Result<Option<[f64; 3]>, InputError> {
+    let Some(h0) = &s.initial.h0 else {
+        return Ok(None);
+    };
+    let path = "initial.h0";
+    let value = echo_list(h0);
+    let h: [f64; 3] = h0.as_slice().try_into().map_err(|_| {
+        InputError::invalid(
+            path,
+            value.clone(),
+            format!(
+                "three numbers [hx, hy, hz] (kg·m²/s, world axes), not {}",
+                h0.len()
+            ),
+        )
+    })?;
+    if let Some(x) = h.iter().find(|x| !x.is_finite()) {
+        return Err(InputError::invalid(
+            path,
+            value,
+            format!("finite numbers (kg·m²/s); {} is not", echo_number(*x)),
+        ));
+    }
+    if h.iter().all(|&x| x == 0.0) {
+        return Ok(None);
+    }
+    match robot.spatial().map(|r| r.base()) {
+        None => Err(InputError::invalid(
+            path,
+            value,
+            "zero on a planar robot (an initial momentum needs a free-floating spatial robot)",
+        )),
+        Some(BaseMode::AttitudeControlled) => Err(InputError::invalid(
+            path,
+            value,
+            "zero on an attitude-controlled base (its attitude is a controlled coordinate; an \
+             initial momentum needs base = \"free-floating\")",
+        )),
+        Some(BaseMode::FreeFloating) => {
+            if let Some(task) = &s.task {
+                if task.base_attitude == BaseAttitudeSource::Estimated {
+                    return Err(InputError::invalid(
+                        path,
+                        value,
+                        "zero with [task] base_attitude = \"estimated\" (dead reckoning does not \
+                         integrate a drift; read the attitude sensor, \"measured\")",
+                    ));
+                }
+            }
+            Ok(Some(h))
+        }
+    }
+}
+
 pub(super) fn check_scenario(s: &Scenario) -> Result<CheckedScenario, InputError> {
     if s.name.trim().is_empty() {
         return Err(InputError::invalid("name", "\"\"", "a non-empty name"));
@@ -244,6 +310,7 @@ fn check_for_robot(s: &Scenario, robot: CheckedRobot) -> Result<CheckedScenario,
     let nominal = s.nominal.resolve(&robot)?;
     let disturbance = DisturbanceModel::compile(&s.disturbance, n, "disturbance")?;
     let initial = s.initial.resolve(n, "initial")?;
+    let drift = check_drift(s, &robot)?;
     // With a task the layer makes the joint reference (docs/SPEC.md §7.9) and the scenario's is
     // not used: one left at its default (the paper's, for three coordinates) holds the initial
     // joints instead, so a task scenario need not give one that fits its robot.
@@ -401,7 +468,17 @@ fn check_for_robot(s: &Scenario, robot: CheckedRobot) -> Result<CheckedScenario,
             .checked()
             .map_err(|e| InputError::from_config(&at, e))?;
         let (cq0, cqdot0) = match &entry.initial {
-            Some(init) => init.resolve(n, &format!("{at}.initial"))?,
+            Some(init) => {
+                if let Some(h0) = &init.h0 {
+                    return Err(InputError::invalid(
+                        format!("{at}.initial.h0"),
+                        echo_list(h0),
+                        "no h0 in an entry's initial state: the momentum is the scenario's \
+                         ([initial] h0)",
+                    ));
+                }
+                init.resolve(n, &format!("{at}.initial"))?
+            }
             None => initial.clone(),
         };
         controllers.push(CheckedController {
@@ -444,6 +521,7 @@ fn check_for_robot(s: &Scenario, robot: CheckedRobot) -> Result<CheckedScenario,
         disturbance,
         reference,
         initial,
+        drift,
         sim,
         metrics,
         record_every: s.record.every,

@@ -98,6 +98,11 @@ pub struct InitialState {
     /// `qdot(0)` (rad/s).
     #[serde(default)]
     pub qdot: NumberOrList,
+    /// The system's angular momentum about its centre of mass, `[hx, hy, hz]` (kg·m²/s, world
+    /// axes), of a free-floating spatial robot: a drifting base (docs/SPEC.md §7.7). Absent (or
+    /// zero): zero momentum. The linear momentum is always zero.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub h0: Option<Vec<f64>>,
 }
 
 impl Default for InitialState {
@@ -105,6 +110,7 @@ impl Default for InitialState {
         Self {
             q: default_q0(),
             qdot: NumberOrList::Number(0.0),
+            h0: None,
         }
     }
 }
@@ -115,6 +121,7 @@ impl InitialState {
         Self {
             q: NumberOrList::Number(q),
             qdot: NumberOrList::Number(0.0),
+            h0: None,
         }
     }
 

@@ -9,6 +9,7 @@ mod common;
 mod atomic_replace;
 mod attitude_feedback;
 mod disturbances;
+mod drifting_base;
 mod end_effector_tasks;
 mod hardware_loop;
 mod integrator_accuracy;

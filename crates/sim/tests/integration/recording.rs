@@ -17,6 +17,7 @@ fn sample(index: u64, is_final: bool) -> Sample<2> {
         period: 0.1,
         q: v(1.0),
         qdot: v(2.0),
+        attitude: [1.0, 0.0, 0.0, 0.0],
         q_d: v(3.0),
         qdot_d: v(4.0),
         qddot_d: v(5.0),
