@@ -158,3 +158,25 @@ def test_a_task_runs_columns_are_arrays_and_its_task_metrics_are_reachable():
     assert all(r.task_metrics is None for r in joint_space.values())
     assert "task_position_error" not in joint_space.summary()[0]
     assert "task_x" not in joint_space["NFTSMC"].columns
+
+
+def test_a_dict_with_an_initial_momentum_drifts_and_keeps_it():
+    # docs/SPEC.md §7.7: `initial.h0` is the system's angular momentum (world axes, about the
+    # centre of mass); the recorded L_* columns keep it and the linear momentum stays zero.
+    scenario = spacearm.scenario("spatial-open-loop")
+    h0 = [1.5, -4.0, 30.0]
+    scenario["initial"]["h0"] = h0
+    scenario["sim"]["duration"] = 1.0
+    scenario["metrics"]["window"] = [0.5, 1.0]
+    run = spacearm.run(scenario)["open-loop"]
+    momentum = np.column_stack([run.columns[c] for c in ("L_x", "L_y", "L_z")])
+    assert np.abs(momentum - np.array(h0)).max() < 1e-10 * np.linalg.norm(h0)
+    for c in ("p_x", "p_y", "p_z"):
+        assert np.abs(run.columns[c]).max() < 1e-10 * np.linalg.norm(h0)
+    # The base turns by the drift (the same torques at zero momentum turn it far less).
+    still = spacearm.run("spatial-open-loop", set=SHORT)["open-loop"]
+    assert abs(run.columns["base_qz"][-1]) > 10 * abs(still.columns["base_qz"][-1])
+    # A wrong length is refused with the key path.
+    scenario["initial"]["h0"] = [1.0, 2.0]
+    with pytest.raises(ValueError, match="initial.h0"):
+        spacearm.run(scenario)

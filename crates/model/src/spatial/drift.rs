@@ -2,7 +2,9 @@
 //! centre of mass) is not zero, its linear momentum is (docs/SPEC.md §7.3). The base twist then
 //! follows from the joints *and* the base attitude, since the momentum in base axes is `Rᵀ h0`:
 //!
-//!     H_b v_b + H_bm qdot = (0, Rᵀ h0)        (base coordinates; linear part first in `u`)
+//! ```text
+//! H_b v_b + H_bm qdot = (0, Rᵀ h0)        (base coordinates; linear part first in `u`)
+//! ```
 //!
 //! so the joint dynamics depend on `R` and the attitude is a state of the plant
 //! ([`drifting_forward_dynamics`] gives its rate with the joints' accelerations). A frame's twist
