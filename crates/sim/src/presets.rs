@@ -506,7 +506,8 @@ fn shipped_efforts(name: &str) -> Vec<f64> {
 /// frame that is the same target at `t = 0` but sits on a client whose centre, 0.5 m from the
 /// grasp frame, drifts towards the servicer at 5 mm/s while the client tumbles at 2 deg/s about a
 /// tilted axis. The approach takes 10 s; from then on the tool frame matches the grasp frame's pose
-/// and twist, to 20 s. The servicer starts at rest (zero momentum). The loop runs at 5 kHz (`dt = Tc = 0.2 ms`,
+/// and twist, to 20 s. The servicer starts at rest (zero momentum; [`capture_momentum`] gives the
+/// momentum of a drifting servicer, measured in docs/SPEC.md §7.9). The loop runs at 5 kHz (`dt = Tc = 0.2 ms`,
 /// one row per 10 ms): the joint rates' ripple at the control rate sets the relative twist, which
 /// at 1 kHz is about 2 mm/s and 2 mrad/s (docs/SPEC.md §7.9).
 pub fn spatial_capture() -> Scenario {
@@ -533,8 +534,8 @@ pub fn spatial_capture() -> Scenario {
     s
 }
 
-/// The base rate of `spatial-capture`'s drifting servicer at the start (rad/s, world axes: the
-/// base starts aligned with the world): 1 deg/s about z.
+/// The base rate of a drifting servicer on `spatial-capture` at the start (rad/s, world axes:
+/// the base starts aligned with the world): 1 deg/s about z.
 pub const CAPTURE_BASE_RATE: [f64; 3] = [0.0, 0.0, core::f64::consts::PI / 180.0];
 
 /// The angular momentum (kg·m²/s, world axes) that turns the shipped 7-joint arm's base at
