@@ -178,5 +178,5 @@ def test_a_dict_with_an_initial_momentum_drifts_and_keeps_it():
     assert abs(run.columns["base_qz"][-1]) > 10 * abs(still.columns["base_qz"][-1])
     # A wrong length is refused with the key path.
     scenario["initial"]["h0"] = [1.0, 2.0]
-    with pytest.raises(ValueError, match="initial.h0"):
+    with pytest.raises(spacearm.ScenarioError, match="initial.h0"):
         spacearm.run(scenario)
