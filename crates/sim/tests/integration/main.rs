@@ -10,6 +10,7 @@ mod atomic_replace;
 mod attitude_feedback;
 mod base_attitude_sensor;
 mod disturbances;
+mod drifting_base;
 mod end_effector_tasks;
 mod hardware_loop;
 mod integrator_accuracy;
