@@ -220,7 +220,7 @@ impl<const N: usize, S: Surface, R, B, G, O> SlidingModeController<N, S, R, B, G
     }
 }
 
-impl<const N: usize, S, R, B, G, O> Controller<N> for SlidingModeController<N, S, R, B, G, O>
+impl<const N: usize, S, R, B, G, O> SlidingModeController<N, S, R, B, G, O>
 where
     S: Surface,
     R: ReachingLaw<N>,
@@ -228,10 +228,21 @@ where
     G: GainSource<N>,
     O: DisturbanceObserver<N>,
 {
-    fn update(
+    /// [`Controller::update`] for a controller whose output the caller maps onward before it
+    /// reaches an actuator (a task-space law: the output is a task force `F` and the torque is
+    /// `Jᵀ F` plus a null-space part, docs/SPEC.md §7.9). After the output is computed (and
+    /// clipped to the controller's own `torque_limit`, if any), `held(&out)` says whether the
+    /// mapped command saturated downstream; if it did, every coordinate counts as saturated
+    /// for the adaptive laws of this sample (the anti-windup of docs/SPEC.md §3.4 holds all of
+    /// them). An error from `held` leaves the controller as it was. With `held` always `false`
+    /// this is [`Controller::update`] exactly.
+    pub fn update_held<F>(
         &mut self, input: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
-        tau: &mut Vector<N>,
-    ) -> Result<(), ControlError> {
+        tau: &mut Vector<N>, held: F,
+    ) -> Result<(), ControlError>
+    where
+        F: FnOnce(&Vector<N>) -> Result<bool, ControlError>,
+    {
         let (d0, h0_qdot) = checked_nominal(input, nominal, period)?;
 
         let e = input.q - input.q_d;
@@ -262,7 +273,11 @@ where
             }
         }
         let mut out = d0 * v + h0_qdot;
-        let saturated = finish_torque(&mut out, &self.torque_limit)?;
+        let mut saturated = finish_torque(&mut out, &self.torque_limit)?;
+        let own_clips = clip_count(&saturated);
+        if held(&out)? {
+            saturated = [true; N];
+        }
 
         let ctx = StepContext {
             e: &e,
@@ -286,7 +301,7 @@ where
         self.observer.commit();
 
         self.singular_guard_hits += guards;
-        self.torque_clips += clip_count(&saturated);
+        self.torque_clips += own_clips;
         self.latest = Some(Latest {
             s,
             rho,
@@ -295,6 +310,22 @@ where
         });
         *tau = out;
         Ok(())
+    }
+}
+
+impl<const N: usize, S, R, B, G, O> Controller<N> for SlidingModeController<N, S, R, B, G, O>
+where
+    S: Surface,
+    R: ReachingLaw<N>,
+    B: UncertaintyBound<N>,
+    G: GainSource<N>,
+    O: DisturbanceObserver<N>,
+{
+    fn update(
+        &mut self, input: &ControlInput<N>, nominal: &mut dyn Dynamics<N>, period: f64,
+        tau: &mut Vector<N>,
+    ) -> Result<(), ControlError> {
+        self.update_held(input, nominal, period, tau, |_| Ok(false))
     }
 
     fn signals(&self) -> Signals<N> {
