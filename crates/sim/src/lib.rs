@@ -69,6 +69,7 @@ pub mod spatial;
 pub mod sweep;
 pub mod task;
 pub mod task_layer;
+pub mod task_space;
 pub mod trajectory;
 pub mod tune;
 pub mod values;

@@ -82,11 +82,11 @@ pub const PRESETS: [PresetInfo; 12] = [
     },
     PresetInfo {
         name: "spatial-reach",
-        description: "The 7-joint free-floating satellite arm bringing its tool frame 0.39 m and 30 degrees to a fixed target in 8 s through the resolved-rate layer, with a disturbance and a nominal model 10 % off per body; NFTSMC-WNN vs NFTSMC vs computed-torque PD",
+        description: "The 7-joint free-floating satellite arm bringing its tool frame 0.39 m and 30 degrees to a fixed target in 8 s with a disturbance and a nominal model 10 % off per body; NFTSMC-WNN, NFTSMC and computed-torque PD through the resolved-rate layer, and NFTSMC-WNN in task space",
     },
     PresetInfo {
         name: "spatial-capture",
-        description: "The reach of spatial-reach to a grasp frame on a client that drifts at 5 mm/s and tumbles at 2 deg/s, approached in 10 s and matched in pose and twist to 20 s; NFTSMC-WNN vs NFTSMC vs computed-torque PD",
+        description: "The reach of spatial-reach to a grasp frame on a client that drifts at 5 mm/s and tumbles at 2 deg/s, approached in 10 s and matched in pose and twist to 20 s; NFTSMC-WNN, NFTSMC and computed-torque PD through the resolved-rate layer, and NFTSMC-WNN in task space",
     },
 ];
 
@@ -215,9 +215,8 @@ pub fn case2() -> Scenario {
     s.controllers = [1.5, 2.0, 2.5]
         .iter()
         .map(|&q| ControllerEntry {
-            label: format!("q0={q}"),
             initial: Some(InitialState::uniform(q)),
-            controller: nftsmc(),
+            ..ControllerEntry::new(format!("q0={q}"), nftsmc())
         })
         .collect();
     s
@@ -404,8 +403,9 @@ fn spatial_disturbance() -> DisturbanceTerm {
 /// An end-effector task on the 7-joint satellite arm, free floating: the tool frame starts at
 /// the pose of the joints `(0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2)` rad, (2.3981, 0.7674, -1.7887) m,
 /// and goes 0.39 m (by (-0.2, 0.3, 0.15) m) and 30° (about its own (1, 1, 0)/√2 axis) to a fixed
-/// target in 8 s, then holds it to 14 s. Every controller tracks the joint reference of the
-/// resolved-rate layer (docs/SPEC.md §7.9) under the spatial disturbance and a nominal model
+/// target in 8 s, then holds it to 14 s. Three controllers track the joint reference of the
+/// resolved-rate layer (docs/SPEC.md §7.9) and a fourth, NFTSMC-WNN, follows the task in task
+/// space, all under the spatial disturbance and a nominal model
 /// whose masses and inertias are off by 10 % with signs alternating per body (a uniform scale
 /// would leave `J*` unchanged).
 pub fn spatial_reach() -> Scenario {
@@ -477,6 +477,9 @@ pub fn spatial_reach() -> Scenario {
             "PD",
             ControllerConfig::ComputedTorquePd(ComputedTorquePdConfig::default()),
         ),
+        // The same NFTSMC-WNN on the task error itself, through the operational-space inertia
+        // of the nominal model (docs/SPEC.md §7.9), its torque clipped to the same limits.
+        entry("NFTSMC-WNN (task space)", ControllerConfig::NftsmcWnn(wnn)).task_space(),
     ];
     s
 }

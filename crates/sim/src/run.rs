@@ -12,11 +12,13 @@ use crate::record::{Recorder, TimeSeries};
 use crate::scenario::{Built, CheckedScenario, RobotFile, SizeVisitor};
 use crate::simulation::{Monitor, RunStats, Simulation, StopError};
 use crate::spatial::BaseMotion;
-use crate::task_layer::{TaskLayer, TaskMetrics, TaskMonitor};
+use crate::task_layer::{SharedTaskSample, TaskLayer, TaskMetrics, TaskMonitor};
+use crate::task_space::TaskSpaceController;
 use rayon::prelude::*;
 use serde::Serialize;
 use spacearm_control::Controller;
 use spacearm_model::Dynamics;
+use std::rc::Rc;
 use std::time::{Duration, Instant};
 
 /// Counters reported with a run.
@@ -125,13 +127,34 @@ pub fn run_controller(scenario: &CheckedScenario, index: usize) -> RunOutcome {
         ) -> RunOutcome {
             let entry = &scenario.controllers()[self.0];
             let prepared = &built.controllers[self.0];
-            let mut controller = prepared.controller.clone();
             let identity = RunIdentity {
                 label: &entry.label,
                 folder: &entry.folder,
                 kind: entry.controller.kind(),
             };
-            run_with(scenario, built, identity, &mut controller, prepared.initial)
+            // A controller that follows the task in task space reads the layer's samples.
+            let task_space = prepared.task_space.as_ref().and_then(|law| {
+                let task = scenario.task()?;
+                let nominal = scenario.nominal().robot.spatial()?;
+                let sample = SharedTaskSample::default();
+                let controller =
+                    TaskSpaceController::new(law.clone(), task, nominal, Rc::clone(&sample));
+                Some((controller, sample))
+            });
+            match task_space {
+                Some((mut controller, sample)) => run_observed(
+                    scenario,
+                    built,
+                    identity,
+                    &mut controller,
+                    prepared.initial,
+                    Some(sample),
+                ),
+                None => {
+                    let mut controller = prepared.controller.clone();
+                    run_with(scenario, built, identity, &mut controller, prepared.initial)
+                }
+            }
         }
     }
     let start = Instant::now();
@@ -157,6 +180,15 @@ pub struct RunIdentity<'a> {
 pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
     scenario: &CheckedScenario, built: &Built<N, M>, identity: RunIdentity<'_>, controller: &mut C,
     initial: State<N>,
+) -> RunOutcome {
+    run_observed(scenario, built, identity, controller, initial, None)
+}
+
+/// [`run_with`], the task's layer publishing each sample's pose and reference to `sample` (for a
+/// controller that follows the task in task space).
+fn run_observed<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
+    scenario: &CheckedScenario, built: &Built<N, M>, identity: RunIdentity<'_>, controller: &mut C,
+    initial: State<N>, sample: Option<SharedTaskSample>,
 ) -> RunOutcome {
     let settings = built.settings.clone();
     let mut recorder = Recorder::new(scenario.record_every(), settings.periods());
@@ -192,6 +224,9 @@ pub fn run_with<const N: usize, M: Dynamics<N> + Clone, C: Controller<N>>(
                 settings.duration(),
                 layer.clock(),
             );
+            if let Some(sample) = sample {
+                layer.publish_to(sample);
+            }
             // The plant's base attitude is integrated once, by the base-motion recorder.
             if let Some(base) = &base_motion {
                 let attitude = base.attitude();

@@ -8,9 +8,9 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::Vector;
 use spacearm_model::spatial::chart::log_so3;
 use spacearm_model::spatial::{
-    ClockedReference, Damping, FreeFloating, Pose, ReducedData, SpatialData, SpatialModel, Vec3,
-    composite_inertias, damped_inverse, frame_pose_at, kinematics, smallest_singular_value_below,
-    task_command, task_error,
+    ClockedReference, Damping, FreeFloating, Pose, ReducedData, SpatialData, SpatialModel,
+    TaskReference, Vec3, composite_inertias, damped_inverse, frame_pose_at, kinematics,
+    smallest_singular_value_below, task_command, task_error,
 };
 use std::cell::Cell;
 use std::rc::Rc;
@@ -190,6 +190,26 @@ impl PathClock {
 /// thread).
 pub type SharedClock = Rc<Cell<PathClock>>;
 
+/// What the layer read and referenced at its latest control sample, for a controller that
+/// follows the task in task space (docs/SPEC.md §7.9): it tracks the same clocked reference
+/// from the same base pose, so the path's timing and the recorded task columns mean the same
+/// for both ways.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaskSample {
+    /// The sample time (s).
+    pub t: f64,
+    /// The frame's measured pose (world): forward kinematics of the base pose and the measured
+    /// joints.
+    pub pose: Pose,
+    /// The base attitude the layer read (base to world).
+    pub base_rotation: spacearm_model::spatial::Mat3,
+    /// The reference on the approach's clock, the twist at the clock's rate for this sample.
+    pub reference: TaskReference,
+}
+
+/// A handle on the layer's latest [`TaskSample`] (one run, one thread).
+pub type SharedTaskSample = Rc<Cell<Option<TaskSample>>>;
+
 /// The resolved-rate layer (docs/SPEC.md §7.9): at each control sample it takes the base pose
 /// ([`BaseAttitudeSource`]: from the base's attitude sensor, or dead-reckoned from the measured
 /// joints with the controller's own model), the frame's pose from it and the measured joints,
@@ -217,6 +237,9 @@ pub struct TaskLayer<const N: usize> {
     /// joint has none), if the layer keeps to them.
     rate_limit: Option<Vector<N>>,
     clock: SharedClock,
+    /// Where the layer publishes each sample's pose and reference, if a task-space controller
+    /// reads them.
+    published: Option<SharedTaskSample>,
 }
 
 impl<const N: usize> TaskLayer<N> {
@@ -259,7 +282,14 @@ impl<const N: usize> TaskLayer<N> {
             qddot_d: Vector::<N>::zeros(),
             rate_limit,
             clock: SharedClock::default(),
+            published: None,
         }
+    }
+
+    /// Publishes each sample's measured pose and clocked reference to `handle`, for a
+    /// controller that follows the task in task space.
+    pub fn publish_to(&mut self, handle: SharedTaskSample) {
+        self.published = Some(handle);
     }
 
     /// The approach's clock, for the run's [`TaskMonitor`].
@@ -358,6 +388,14 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
         *qddot_d = self.qddot_d;
         self.qdot_d = Some(rate);
         self.q_d = Some(desired + rate * period);
+        if let Some(published) = &self.published {
+            published.set(Some(TaskSample {
+                t,
+                pose,
+                base_rotation: rotation,
+                reference: reference.at_rate(1.0 - rates.slowdown),
+            }));
+        }
         Ok(())
     }
 

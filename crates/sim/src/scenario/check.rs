@@ -3,6 +3,7 @@
 //! that name the key path, the value and the rule ([`InputError`]).
 
 use super::Scenario;
+use super::controllers::Follow;
 use super::reference::ReferenceSpec;
 use super::robot::RobotFile;
 use super::sized::{Parts, SizeVisitor, SizedScenario};
@@ -15,7 +16,7 @@ use crate::numbers::{echo_list, echo_number, format_bytes, format_count};
 use crate::output::{RESERVED_FOLDERS, folder_name};
 use crate::record::Signal;
 use crate::simulation::Timing;
-use crate::task::CheckedTask;
+use crate::task::{CheckedTask, TaskCoordinates};
 use crate::trajectory::{Reference, Trajectory};
 use crate::values::{NumberOrList, finite, positive};
 use spacearm_control::{ControllerConfig, ValidConfig};
@@ -33,6 +34,9 @@ pub struct CheckedController {
     pub controller: ControllerConfig,
     /// The same configuration, validated: what the sized build builds for the robot's size.
     pub(crate) valid: ValidConfig,
+    /// With `follow = "task-space"`, the task's coordinates the controller acts on
+    /// (docs/SPEC.md §7.9); `None` for a controller of the joint reference.
+    pub task_space: Option<TaskCoordinates>,
     /// Initial coordinates (rad): the entry's own `initial`, else the scenario's.
     pub q0: Vec<f64>,
     /// Initial rates (rad/s).
@@ -400,6 +404,35 @@ fn check_for_robot(s: &Scenario, robot: CheckedRobot) -> Result<CheckedScenario,
             .controller
             .checked()
             .map_err(|e| InputError::from_config(&at, e))?;
+        let task_space = match entry.follow {
+            Follow::ResolvedRate => None,
+            Follow::TaskSpace => {
+                let value = format!("{:?}", Follow::TaskSpace.name());
+                let Some(task) = &task else {
+                    return Err(InputError::invalid(
+                        format!("{at}.follow"),
+                        value,
+                        "\"resolved-rate\" on a scenario without a [task] table (a controller \
+                         follows a task in task space only where there is one)",
+                    ));
+                };
+                if !matches!(
+                    entry.controller,
+                    ControllerConfig::Nftsmc(_) | ControllerConfig::NftsmcWnn(_)
+                ) {
+                    return Err(InputError::invalid(
+                        format!("{at}.follow"),
+                        value,
+                        format!(
+                            "\"resolved-rate\" for kind {:?} (only nftsmc and nftsmc_wnn follow \
+                             a task in task space)",
+                            entry.controller.kind()
+                        ),
+                    ));
+                }
+                Some(task.coordinates)
+            }
+        };
         let (cq0, cqdot0) = match &entry.initial {
             Some(init) => init.resolve(n, &format!("{at}.initial"))?,
             None => initial.clone(),
@@ -409,6 +442,7 @@ fn check_for_robot(s: &Scenario, robot: CheckedRobot) -> Result<CheckedScenario,
             folder,
             controller: entry.controller,
             valid,
+            task_space,
             q0: cq0,
             qdot0: cqdot0,
         });

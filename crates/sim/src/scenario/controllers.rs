@@ -17,6 +17,11 @@ use spacearm_control::ControllerConfig;
 /// reaching = { eps = 0.5 }          # the controller's own keys (see spacearm-control)
 /// ```
 ///
+/// `follow` says how the entry follows an end-effector task (docs/SPEC.md §7.9): `"resolved-rate"`
+/// (the default: the joint reference of the resolved-rate layer) or `"task-space"` (the
+/// task-space NFTSMC or NFTSMC-WNN on the task error; refused at check time without a `[task]`
+/// or for another kind).
+///
 /// A missing `label` defaults to the `kind`. Errors in the controller's keys name the full key
 /// path through the entry's label, e.g. `controllers.NFTSMC.reaching.boundary.kind` (the form
 /// `--set` accepts; the entry's index is not known while one entry is read).
@@ -32,6 +37,39 @@ pub struct ControllerEntry {
     /// initial states as three entries of one scenario).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial: Option<InitialState>,
+    /// How the controller follows the scenario's `[task]`, if it has one.
+    #[serde(default, skip_serializing_if = "Follow::is_resolved_rate")]
+    pub follow: Follow,
+}
+
+/// How a controller follows an end-effector task (docs/SPEC.md §7.9).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Follow {
+    /// The joint-space controller tracks the joint reference of the resolved-rate layer.
+    #[default]
+    #[serde(rename = "resolved-rate")]
+    ResolvedRate,
+    /// The controller's surface and reaching law act on the task error itself, through the
+    /// operational-space inertia of the nominal model (NFTSMC and NFTSMC-WNN only).
+    #[serde(rename = "task-space")]
+    TaskSpace,
+}
+
+impl Follow {
+    /// The names a scenario file writes.
+    pub const NAMES: [&'static str; 2] = ["resolved-rate", "task-space"];
+
+    /// The name a scenario file writes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Follow::ResolvedRate => "resolved-rate",
+            Follow::TaskSpace => "task-space",
+        }
+    }
+
+    fn is_resolved_rate(&self) -> bool {
+        *self == Follow::ResolvedRate
+    }
 }
 
 impl ControllerEntry {
@@ -41,7 +79,14 @@ impl ControllerEntry {
             label: label.into(),
             initial: None,
             controller,
+            follow: Follow::ResolvedRate,
         }
+    }
+
+    /// The same entry following the task in task space ([`Follow::TaskSpace`]).
+    pub fn task_space(mut self) -> Self {
+        self.follow = Follow::TaskSpace;
+        self
     }
 }
 
@@ -108,6 +153,17 @@ impl TryFrom<toml::Table> for ControllerEntry {
                 }
             }
         };
+        let follow = match table.remove("follow") {
+            None => Follow::ResolvedRate,
+            Some(toml::Value::String(name)) if name == "resolved-rate" => Follow::ResolvedRate,
+            Some(toml::Value::String(name)) if name == "task-space" => Follow::TaskSpace,
+            Some(other) => {
+                return Err(format!(
+                    "{at}.follow = {}: expected \"resolved-rate\" or \"task-space\"",
+                    shorten(&other.to_string())
+                ));
+            }
+        };
         let value = toml::Value::Table(table);
         let parse = |v: &toml::Value| {
             v.clone()
@@ -123,6 +179,7 @@ impl TryFrom<toml::Table> for ControllerEntry {
             label,
             initial,
             controller,
+            follow,
         })
     }
 }

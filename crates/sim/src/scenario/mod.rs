@@ -71,7 +71,7 @@ pub mod sized;
 
 pub use crate::spatial::BaseMode;
 pub use check::{CheckedController, CheckedScenario, CheckedSim};
-pub use controllers::ControllerEntry;
+pub use controllers::{ControllerEntry, Follow};
 pub use reference::{InitialState, ReferenceSpec};
 pub use robot::{
     CheckedRobot, NominalParams, NominalSpec, ROBOT_FOLDER, RobotFile, RobotParams, RobotPreset,

@@ -15,6 +15,7 @@ use crate::integrator::State;
 use crate::plant::DisturbedPlant;
 use crate::simulation::SimSettings;
 use crate::spatial::SpatialDynamics;
+use crate::task_space::TaskSpaceLaw;
 use crate::values::to_vector;
 use spacearm_control::AnyController;
 use spacearm_model::{
@@ -131,6 +132,9 @@ pub struct BuiltController<const N: usize> {
     pub controller: AnyController<N>,
     /// The run's initial state (rad, rad/s).
     pub initial: State<N>,
+    /// With `follow = "task-space"`, the controller's law at the task's size, which the run
+    /// applies in place of `controller` (docs/SPEC.md §7.9).
+    pub task_space: Option<TaskSpaceLaw<N>>,
 }
 
 /// Everything a run of an `N`-coordinate scenario needs, built and checked: the plant (model `M`
@@ -191,10 +195,15 @@ fn build<const N: usize, M: SizedModel<N>>(parts: &Parts<'_>) -> Result<Built<N,
         .iter()
         .enumerate()
         .map(|(i, entry)| {
+            let at = format!("controllers[{i}]");
             Ok(BuiltController {
                 controller: AnyController::<N>::build(&entry.valid)
-                    .map_err(|e| InputError::from_config(&format!("controllers[{i}]"), e))?,
+                    .map_err(|e| InputError::from_config(&at, e))?,
                 initial: State::new(to_vector::<N>(&entry.q0), to_vector::<N>(&entry.qdot0)),
+                task_space: entry
+                    .task_space
+                    .map(|coordinates| TaskSpaceLaw::build(&entry.controller, coordinates, &at))
+                    .transpose()?,
             })
         })
         .collect::<Result<_, InputError>>()?;

@@ -28,6 +28,7 @@ mod sampled_loop;
 mod scenario_files;
 mod spatial_scenarios;
 mod sweep_plans;
+mod task_space;
 mod task_waypoints;
 mod tune_gains;
 mod zero_order_hold;
