@@ -24,9 +24,9 @@ use crate::task::{
 use crate::trajectory::{Sinusoid, SinusoidSum, Trajectory};
 use crate::values::NumberOrList;
 use spacearm_control::{
-    ComputedTorquePdConfig, ControllerConfig, Harmonic, HosmcConfig, NftsmcConfig, NftsmcDoConfig,
-    NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig, OpenLoopConfig, PerCoordinate,
-    TorqueSignal,
+    BoundaryKind, BoundaryLayer, ComputedTorquePdConfig, ControllerConfig, Harmonic, HosmcConfig,
+    NftsmcConfig, NftsmcDoConfig, NftsmcRbfConfig, NftsmcWnnConfig, NonsingularTsmcConfig,
+    OpenLoopConfig, PerCoordinate, TorqueSignal,
 };
 
 /// A preset's name and one-line description.
@@ -464,6 +464,11 @@ pub fn spatial_reach() -> Scenario {
     wnn.wnn.initial_weights = PerCoordinate::splat(0.1);
     wnn.wnn.freeze_when_saturated = true;
     wnn.torque_limit = rating;
+    let mut task_wnn = wnn;
+    task_wnn.reaching.boundary = BoundaryLayer {
+        kind: BoundaryKind::Sat,
+        phi: 1e-3,
+    };
     s.controllers = vec![
         entry("NFTSMC-WNN", ControllerConfig::NftsmcWnn(wnn)),
         entry(
@@ -478,8 +483,13 @@ pub fn spatial_reach() -> Scenario {
             ControllerConfig::ComputedTorquePd(ComputedTorquePdConfig::default()),
         ),
         // The same NFTSMC-WNN on the task error itself, through the operational-space inertia
-        // of the nominal model (docs/SPEC.md §7.9), its torque clipped to the same limits.
-        entry("NFTSMC-WNN (task space)", ControllerConfig::NftsmcWnn(wnn)).task_space(),
+        // of the nominal model (docs/SPEC.md §7.9), its torque clipped to the same limits, with
+        // a boundary layer of 1 mm (1 mrad) on its switching term.
+        entry(
+            "NFTSMC-WNN (task space)",
+            ControllerConfig::NftsmcWnn(task_wnn),
+        )
+        .task_space(),
     ];
     s
 }

@@ -49,7 +49,8 @@ fn a_reach_converges_and_records_the_forward_kinematics() {
         println!("{}: {t:?}", run.label);
         assert!(t.sigma_min > 0.05, "{}: far from singular", run.label);
         let limits = run.limits.expect("the arm's URDF has limits");
-        if run.label.starts_with("NFTSMC") {
+        // The task-space entry has its own checks (`task_space.rs`).
+        if run.label.starts_with("NFTSMC") && !run.label.ends_with("(task space)") {
             // Measured (release build, `spacearm run spatial-reach`): final errors of a few µm
             // and µrad, inside 1 mm and 1 mrad from 5.8 s on at the latest (NFTSMC-WNN from
             // t = 0), within the arm's rate and effort limits throughout. The tolerance leaves a

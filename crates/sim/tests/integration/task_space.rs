@@ -48,6 +48,35 @@ fn the_task_space_reach_holds_the_target_within_the_joint_limits() {
 }
 
 #[test]
+fn the_task_space_capture_matches_the_tumbling_grasp_frame() {
+    // The must-hold of spatial-capture: within 1 mm and 1 mrad of the moving grasp frame from
+    // 15 s on, with the relative twist over the last second under 1 mm/s and 1 mrad/s, within
+    // the joint limits.
+    let mut s = presets::spatial_capture();
+    s.controllers.retain(|c| c.follow == Follow::TaskSpace);
+    assert_eq!(s.controllers.len(), 1);
+    s.record.every = 500;
+    let outcome = run_scenario(&s.validate().unwrap());
+    let run = &outcome.runs[0];
+    assert!(run.completed(), "{:?}", run.stop);
+    let t = run.task.expect("a task run has task metrics");
+    let limits = run.limits.expect("the arm's URDF has limits");
+    println!("{TASK_SPACE} (capture): {t:?}\n{limits:?}");
+    assert!(t.final_position_error < TASK_POSITION_TOLERANCE, "{t:?}");
+    assert!(
+        t.final_orientation_error.unwrap() < TASK_ORIENTATION_TOLERANCE,
+        "{t:?}"
+    );
+    assert!(t.position_convergence_time.unwrap() <= 15.0, "{t:?}");
+    assert!(t.orientation_convergence_time.unwrap() <= 15.0, "{t:?}");
+    assert!(t.final_relative_speed.unwrap() < 1e-3, "{t:?}");
+    assert!(t.final_relative_angular_speed.unwrap() < 1e-3, "{t:?}");
+    assert!(limits.peak_rate_ratio.unwrap() <= 1.0, "{limits:?}");
+    assert!(limits.peak_effort_ratio.unwrap() <= 1.0, "{limits:?}");
+    assert_eq!(limits.time_over_limits, 0.0, "{limits:?}");
+}
+
+#[test]
 fn following_in_task_space_is_refused_where_it_cannot_hold() {
     let refused = |s: Scenario| s.validate().expect_err("refused").to_string();
     let expect = |e: String, parts: &[&str]| {
