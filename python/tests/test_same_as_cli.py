@@ -129,7 +129,7 @@ def test_task_metrics_equal_summary_csv_exactly(cli, tmp_path):
     header, rows = _read_csv(by_cli / "summary.csv")
     start = header.index("end_time") + 1
     assert header[start : start + len(spacearm.TASK_METRICS)] == spacearm.TASK_METRICS
-    assert len(rows) == 21
+    assert len(rows) == 28
     for row in rows:
         record = dict(zip(header, row))
         run = results[record["label"]]

@@ -120,7 +120,7 @@ def test_frames_are_refused_clearly():
 
 def test_a_task_runs_columns_are_arrays_and_its_task_metrics_are_reachable():
     results = spacearm.run("spatial-reach", set=SHORT)
-    assert list(results) == ["NFTSMC-WNN", "NFTSMC", "PD"]
+    assert list(results) == ["NFTSMC-WNN", "NFTSMC", "PD", "NFTSMC-WNN (task space)"]
     run = results["NFTSMC"]
     names = [f"task_{a}" for a in ("x", "y", "z", "rx", "ry", "rz")]
     names += [f"task_d_{a}" for a in ("x", "y", "z", "rx", "ry", "rz")]
