@@ -76,7 +76,7 @@ fn the_figures_draw_the_recorded_columns() {
         2,
         "a full-pose task: position and orientation"
     );
-    assert_eq!(outcome.runs.len(), 3);
+    assert_eq!(outcome.runs.len(), 4);
     for (r, run) in outcome.runs.iter().enumerate() {
         let s = &run.series;
         let rows = s.len();
@@ -123,11 +123,12 @@ fn the_figures_draw_the_recorded_columns() {
     // The reference (dashed) is the first run's task_d, and the target the scenario's, a point.
     let first = &outcome.runs[0].series;
     let lines = &path.panels[2].lines;
-    let reference = &lines[3];
+    let runs = outcome.runs.len();
+    let reference = &lines[runs];
     assert!(reference.dashed && reference.label.is_empty());
     assert_eq!(&reference.x[..], column(first, "task_d_y"));
     assert_eq!(&reference.y[..], column(first, "task_d_z"));
-    let target = &path.panels[0].lines[4];
+    let target = &path.panels[0].lines[runs + 1];
     assert_eq!(target.label, "target (grey dot)");
     assert_eq!(
         (&target.x[..], &target.y[..]),
