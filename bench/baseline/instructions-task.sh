@@ -6,7 +6,9 @@
 # joints held at their initial reference: same robot, controllers, disturbance, nominal model and
 # torque limits). The second between 2 s and 3 s is one in which the layer slows the approach to
 # keep the joint rate limits, so the count includes that branch. The task run also records the
-# task columns and computes the task metrics (its monitor), which the difference includes.
+# task columns and computes the task metrics (its monitor), which the difference includes. Both
+# runs leave out the preset's task-space controller (`follow = "task-space"`, which needs the
+# `[task]` table): what is measured is the resolved-rate layer under the three joint-space ones.
 # Then the split, from callgrind's inclusive counts over the same second: the layer alone
 # (`TaskLayer::update`, less the base attitude's integration that it does for the base-motion
 # recorder, which the joint-reference run does too) and the monitor alone (`TaskMonitor::watch`).
@@ -26,6 +28,20 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$bin" show spatial-reach >"$work/task.toml"
+# Each [[controllers]] entry with its sub-tables, dropped if it follows the task in task space.
+awk '
+    function flush() { if (entry !~ /follow = "task-space"/) printf "%s", entry; entry = "" }
+    /^\[/ {
+        if ($0 ~ /^\[\[controllers\]\]/) { if (inside) flush(); inside = 1 }
+        else if (!(inside && $0 ~ /^\[\[?controllers\./)) { if (inside) flush(); inside = 0 }
+    }
+    { if (inside) entry = entry $0 "\n"; else print }
+    END { if (inside) flush() }' "$work/task.toml" >"$work/task-joint-space.toml"
+mv "$work/task-joint-space.toml" "$work/task.toml"
+if grep -q 'follow = "task-space"' "$work/task.toml" || [ "$(grep -c '^\[\[controllers\]\]' "$work/task.toml")" != 3 ]; then
+    echo "instructions-task.sh: could not keep the three joint-space controllers alone" >&2
+    exit 1
+fi
 # The same scenario without the [task] table and its sub-tables.
 awk '/^\[/ { skip = ($0 ~ /^\[task[].]/) } !skip' "$work/task.toml" >"$work/joints.toml"
 if grep -q '^\[task' "$work/joints.toml" || ! grep -q '^\[task\]' "$work/task.toml"; then

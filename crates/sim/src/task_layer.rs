@@ -9,8 +9,8 @@ use spacearm_model::Vector;
 use spacearm_model::spatial::chart::log_so3;
 use spacearm_model::spatial::{
     ClockedReference, Damping, FreeFloating, Mat3, Pose, ReducedData, SpatialData, SpatialModel,
-    Vec3, composite_inertias, damped_inverse, drift_frame_twist, frame_pose_at, kinematics,
-    smallest_singular_value_below, task_command, task_error,
+    TaskReference, Vec3, composite_inertias, damped_inverse, drift_frame_twist, frame_pose_at,
+    kinematics, smallest_singular_value_below, task_command, task_error,
 };
 use std::cell::Cell;
 use std::rc::Rc;
@@ -210,6 +210,26 @@ impl PathClock {
 /// thread).
 pub type SharedClock = Rc<Cell<PathClock>>;
 
+/// What the layer read and referenced at its latest control sample, for a controller that
+/// follows the task in task space (docs/SPEC.md §7.9): it tracks the same clocked reference
+/// from the same base pose, so the path's timing and the recorded task columns mean the same
+/// for both ways.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaskSample {
+    /// The sample time (s).
+    pub t: f64,
+    /// The frame's measured pose (world): forward kinematics of the base pose and the measured
+    /// joints.
+    pub pose: Pose,
+    /// The base attitude the layer read (base to world).
+    pub base_rotation: spacearm_model::spatial::Mat3,
+    /// The reference on the approach's clock, the twist at the clock's rate for this sample.
+    pub reference: TaskReference,
+}
+
+/// A handle on the layer's latest [`TaskSample`] (one run, one thread).
+pub type SharedTaskSample = Rc<Cell<Option<TaskSample>>>;
+
 /// The resolved-rate layer (docs/SPEC.md §7.9): at each control sample it takes the base pose
 /// ([`BaseAttitudeSource`]: from the base's attitude sensor, or dead-reckoned from the measured
 /// joints with the controller's own model), the frame's pose from it and the measured joints,
@@ -242,6 +262,9 @@ pub struct TaskLayer<const N: usize> {
     /// The system's angular momentum of a drifting base (kg·m²/s, world axes), known to the
     /// layer as the scenario's `[initial] h0`.
     drift: Option<Vec3>,
+    /// Where the layer publishes each sample's pose and reference, if a task-space controller
+    /// reads them.
+    published: Option<SharedTaskSample>,
 }
 
 impl<const N: usize> TaskLayer<N> {
@@ -290,6 +313,7 @@ impl<const N: usize> TaskLayer<N> {
             rate_limit,
             clock: SharedClock::default(),
             drift: None,
+            published: None,
         }
     }
 
@@ -297,6 +321,12 @@ impl<const N: usize> TaskLayer<N> {
     /// axes): it subtracts the drift term from the commanded twist (docs/SPEC.md §7.9).
     pub fn set_drift(&mut self, h0: Vec3) {
         self.drift = Some(h0);
+    }
+
+    /// Publishes each sample's measured pose and clocked reference to `handle`, for a
+    /// controller that follows the task in task space.
+    pub fn publish_to(&mut self, handle: SharedTaskSample) {
+        self.published = Some(handle);
     }
 
     /// The approach's clock, for the run's [`TaskMonitor`].
@@ -441,6 +471,14 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
         *qddot_d = self.qddot_d;
         self.qdot_d = Some(rate);
         self.q_d = Some(desired + rate * period);
+        if let Some(published) = &self.published {
+            published.set(Some(TaskSample {
+                t,
+                pose,
+                base_rotation: rotation,
+                reference: reference.at_rate(1.0 - rates.slowdown),
+            }));
+        }
         Ok(())
     }
 
