@@ -205,6 +205,14 @@ fn from_scenario(scenario: &CheckedScenario, label: &str) -> Result<SpacearmCont
                     self.0
                 )
             })?;
+            if scenario.task().is_some() {
+                return Err(
+                    "a scenario with an end-effector task makes its joint reference \
+                            from the measured state (a reference layer, or a task-space \
+                            controller), which a controller created from it does not hold"
+                        .into(),
+                );
+            }
             Ok(Box::new(Sized::<N, ScaledModel<M>> {
                 controller: built.controllers[index].controller.clone(),
                 nominal: built.nominal.clone(),

@@ -163,6 +163,16 @@ fn bad_input_is_an_error_code_with_a_message() {
         let c = spacearm_controller_from_scenario(c"[sim]\nduration = -1".as_ptr(), c"x".as_ptr());
         assert!(c.is_null());
         assert!(last_error().contains("sim.duration"), "{}", last_error());
+        // A task scenario's joint reference comes from the measured state, which a controller
+        // created from its text does not hold.
+        let reach = CString::new(presets::spatial_reach().to_toml_string().unwrap()).unwrap();
+        let c = spacearm_controller_from_scenario(reach.as_ptr(), c"NFTSMC-WNN".as_ptr());
+        assert!(c.is_null());
+        assert!(
+            last_error().contains("end-effector task"),
+            "{}",
+            last_error()
+        );
         assert!(spacearm_controller_from_scenario(std::ptr::null(), c"x".as_ptr()).is_null());
         assert_eq!(last_error(), "scenario_toml is null");
         let c = spacearm_controller_from_scenario(text.as_ptr(), c"NFTSMC".as_ptr());
