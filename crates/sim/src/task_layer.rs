@@ -222,7 +222,7 @@ pub struct TaskSample {
     /// joints.
     pub pose: Pose,
     /// The base attitude the layer read (base to world).
-    pub base_rotation: spacearm_model::spatial::Mat3,
+    pub base_rotation: Mat3,
     /// The reference on the approach's clock, the twist at the clock's rate for this sample.
     pub reference: TaskReference,
 }
