@@ -139,8 +139,11 @@ pub fn run_controller(scenario: &CheckedScenario, index: usize) -> RunOutcome {
                 let task = scenario.task()?;
                 let nominal = scenario.nominal().robot.spatial()?;
                 let sample = SharedTaskSample::default();
-                let controller =
+                let mut controller =
                     TaskSpaceController::new(law.clone(), task, nominal, Rc::clone(&sample));
+                if let Some(h0) = scenario.drift() {
+                    controller.set_drift(Vec3::from(h0));
+                }
                 Some((controller, sample))
             });
             match task_space {

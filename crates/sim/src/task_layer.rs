@@ -39,7 +39,7 @@ fn frame_pose(
 /// The drift term of the frame's twist, `J_b H_b⁻¹ h_b` (docs/SPEC.md §7.9; world axes, linear
 /// then angular), for the system momentum `h0` (world axes) at the joints `q` and base rotation
 /// `rotation`: kinematics into `data`.
-fn drift_twist(
+pub(crate) fn drift_twist(
     model: &SpatialModel, data: &mut SpatialData, q: &[f64], rotation: &Mat3, h0: &Vec3,
     frame: usize,
 ) -> Result<SVector<f64, 6>, String> {

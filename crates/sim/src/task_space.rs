@@ -16,14 +16,15 @@ use spacearm_control::{
 };
 use spacearm_model::spatial::chart::right_jacobian;
 use spacearm_model::spatial::{
-    Damping, FreeFloating, Mat3, ReducedData, smallest_singular_value_below, task_error,
+    Damping, FreeFloating, Mat3, ReducedData, SpatialData, Vec3, smallest_singular_value_below,
+    task_error,
 };
 use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
 
 use crate::error::InputError;
 use crate::spatial::SpatialRobot;
 use crate::task::{CheckedTask, TaskCoordinates};
-use crate::task_layer::SharedTaskSample;
+use crate::task_layer::{SharedTaskSample, drift_twist};
 
 /// The null-space torque's damping `k_d` (1/s):
 /// `tau_0 = -H* (k_d (qdot - qdot_d) + k_c (q - q_d))` towards the resolved-rate layer's joint
@@ -255,6 +256,30 @@ impl<const N: usize> TaskSpaceLaw<N> {
     }
 }
 
+/// One sample's six-row quantities for [`TaskSpaceController::step`], at the measured state.
+#[derive(Clone, Copy)]
+struct StepInput<'a, const N: usize> {
+    torque_limit: &'a Option<[f64; N]>,
+    t: f64,
+    period: f64,
+    /// `J*` (6 × n).
+    j6: &'a SMatrix<f64, 6, N>,
+    /// The nominal `H*` and bias `c*`.
+    h: &'a Matrix<N>,
+    c: &'a Vector<N>,
+    /// `J̇* qdot` (with the drift term's rate).
+    jdot_qdot: &'a SVector<f64, 6>,
+    /// The task error and its rate.
+    errors: (&'a SVector<f64, 6>, &'a SVector<f64, 6>),
+    /// The orientation error's rate map `T` and its inverse.
+    maps: (&'a Mat3, &'a Mat3),
+    /// `xidot_d - T⁻¹ Ṫ (xi - xi_d)`.
+    correction: &'a SVector<f64, 6>,
+    /// The null-space pull.
+    tau_0: &'a Vector<N>,
+    damping: &'a Damping,
+}
+
 /// What the controller keeps from its previous sample for its backward differences.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Previous<const N: usize> {
@@ -264,12 +289,15 @@ struct Previous<const N: usize> {
     rate_map: Mat3,
     /// The reference twist `xi_d`.
     twist: SVector<f64, 6>,
+    /// The drift term of a drifting base.
+    drift: Option<SVector<f64, 6>>,
 }
 
 /// The task-space NFTSMC or NFTSMC-WNN of one run (docs/SPEC.md §7.9): at each control sample
 /// it reads the resolved-rate layer's measured frame pose, base attitude and clocked reference
 /// ([`crate::task_layer::TaskSample`]), forms the task error and its rate from the frame's
-/// measured twist `J* qdot`, the operational-space model of its own nominal model
+/// measured twist `J* qdot` (plus the drift term `J_b H_b⁻¹ h_b` of a drifting base), the
+/// operational-space model of its own nominal model
 /// ([`OperationalSpace`]), runs its sliding-mode law at the task's size on them ([`TaskView`])
 /// and applies `tau = Jᵀ F + (I - Jᵀ J̄ᵀ) tau_0`, clipped to the entry's torque limits, with
 /// `tau_0` a damped pull of the joints towards the layer's joint reference (its input's `q_d`,
@@ -280,9 +308,11 @@ pub struct TaskSpaceController<const N: usize> {
     robot: SpatialRobot,
     workspace: Box<ReducedData>,
     frame: usize,
-    coordinates: TaskCoordinates,
     damping: Damping,
     sample: SharedTaskSample,
+    /// A drifting base's system angular momentum (kg·m²/s, world axes), known to the
+    /// controller as the scenario's `[initial] h0`, and a workspace for the drift term.
+    drift: Option<(Vec3, Box<SpatialData>)>,
     previous: Option<Previous<N>>,
     clips: u64,
 }
@@ -298,23 +328,39 @@ impl<const N: usize> TaskSpaceController<N> {
             robot: nominal.clone(),
             workspace: Box::new(ReducedData::new()),
             frame: task.frame,
-            coordinates: task.coordinates,
             damping: task.damping,
             sample,
+            drift: None,
             previous: None,
             clips: 0,
         }
     }
 
+    /// The controller of a drifting base whose system angular momentum is `h0` (kg·m²/s, world
+    /// axes): the frame's twist is `J* qdot` plus the drift term `J_b H_b⁻¹ h_b` of its own
+    /// model (docs/SPEC.md §7.9), as the resolved-rate layer's.
+    pub fn set_drift(&mut self, h0: Vec3) {
+        self.drift = Some((h0, Box::new(SpatialData::new())));
+    }
+
     /// The sample's step at the task's size `M`, given the six-row quantities.
-    #[allow(clippy::too_many_arguments)]
     fn step<const M: usize>(
-        law: &mut dyn HeldLaw<M>, torque_limit: &Option<[f64; N]>, t: f64, period: f64,
-        j6: &SMatrix<f64, 6, N>, h: &Matrix<N>, c: &Vector<N>, jdot_qdot6: &SVector<f64, 6>,
-        errors: (&SVector<f64, 6>, &SVector<f64, 6>), maps: (&Mat3, &Mat3),
-        correction6: &SVector<f64, 6>, tau_0: &Vector<N>, damping: &Damping,
+        law: &mut dyn HeldLaw<M>, sample: &StepInput<'_, N>,
     ) -> Result<(Vector<N>, u64), ControlError> {
-        let (rate_map, inverse_map) = maps;
+        let StepInput {
+            torque_limit,
+            t,
+            period,
+            j6,
+            h,
+            c,
+            jdot_qdot: jdot_qdot6,
+            errors,
+            maps: (rate_map, inverse_map),
+            correction: correction6,
+            tau_0,
+            damping,
+        } = *sample;
         let j: SMatrix<f64, M, N> = j6.fixed_rows::<M>(0).into_owned();
         let jdot_qdot: SVector<f64, M> = jdot_qdot6.fixed_rows::<M>(0).into_owned();
         let os = OperationalSpace::<M, N>::new(&j, h, c, &jdot_qdot, damping)
@@ -420,7 +466,24 @@ impl<const N: usize> Controller<N> for TaskSpaceController<N> {
             index: 0,
         })? * rotation.transpose();
         let inverse_map = rotation * j_r;
-        let twist = j6 * qdot;
+        let drift = match &mut self.drift {
+            Some((h0, data)) => Some(
+                drift_twist(
+                    self.robot.model(),
+                    data,
+                    q.as_slice(),
+                    &sample.base_rotation,
+                    h0,
+                    self.frame,
+                )
+                .map_err(|_| ControlError::NominalNotPositiveDefinite)?,
+            ),
+            None => None,
+        };
+        let mut twist = j6 * qdot;
+        if let Some(drift) = &drift {
+            twist += drift;
+        }
         let (v_d, w_d) = (reference.linear_velocity, reference.angular_velocity);
         let twist_d =
             SVector::<f64, 6>::from_column_slice(&[v_d.x, v_d.y, v_d.z, w_d.x, w_d.y, w_d.z]);
@@ -433,11 +496,16 @@ impl<const N: usize> Controller<N> for TaskSpaceController<N> {
         ]);
 
         // Backward differences over one control period (zero at the first sample): `J̇* qdot`
-        // from `J*`, the reference's twist rate `xidot_d`, and the rate map's `Ṫ`.
+        // from `J*` (with the drift term's rate, which the joint accelerations do not move),
+        // the reference's twist rate `xidot_d`, and the rate map's `Ṫ`.
         let (jdot_qdot, correction) = match &self.previous {
             None => (SVector::<f64, 6>::zeros(), SVector::<f64, 6>::zeros()),
             Some(p) => {
-                let jdot_qdot = (j6 - p.jacobian) * qdot / period;
+                let mut jdot_qdot = (j6 - p.jacobian) * qdot;
+                if let (Some(now), Some(before)) = (&drift, &p.drift) {
+                    jdot_qdot += now - before;
+                }
+                jdot_qdot /= period;
                 let twist_rate = (twist_d - p.twist) / period;
                 let map_rate = (rate_map - p.rate_map) / period;
                 let turn = inverse_map * (map_rate * slip_w);
@@ -454,78 +522,33 @@ impl<const N: usize> Controller<N> for TaskSpaceController<N> {
             * ((qdot - input.qdot_d) * NULL_SPACE_DAMPING
                 + (q - input.q_d) * NULL_SPACE_STIFFNESS));
 
-        let limit = self.law.torque_limit;
-        let (t, damping) = (input.t, self.damping);
-        let errors = (&e, &edot);
-        let (out, clips) = match (&mut self.law.law, self.coordinates) {
-            (TaskLaw::Nftsmc6(law), TaskCoordinates::Pose) => Self::step::<6>(
-                law.as_mut(),
-                &limit,
-                t,
-                period,
-                &j6,
-                &h,
-                &c,
-                &jdot_qdot,
-                errors,
-                (&rate_map, &inverse_map),
-                &correction,
-                &tau_0,
-                &damping,
-            ),
-            (TaskLaw::Wnn6(law), TaskCoordinates::Pose) => Self::step::<6>(
-                law.as_mut(),
-                &limit,
-                t,
-                period,
-                &j6,
-                &h,
-                &c,
-                &jdot_qdot,
-                errors,
-                (&rate_map, &inverse_map),
-                &correction,
-                &tau_0,
-                &damping,
-            ),
-            (TaskLaw::Nftsmc3(law), TaskCoordinates::Position) => Self::step::<3>(
-                law.as_mut(),
-                &limit,
-                t,
-                period,
-                &j6,
-                &h,
-                &c,
-                &jdot_qdot,
-                errors,
-                (&rate_map, &inverse_map),
-                &correction,
-                &tau_0,
-                &damping,
-            ),
-            (TaskLaw::Wnn3(law), TaskCoordinates::Position) => Self::step::<3>(
-                law.as_mut(),
-                &limit,
-                t,
-                period,
-                &j6,
-                &h,
-                &c,
-                &jdot_qdot,
-                errors,
-                (&rate_map, &inverse_map),
-                &correction,
-                &tau_0,
-                &damping,
-            ),
-            // Built for the task's own coordinates ([`TaskSpaceLaw::build`]).
-            _ => Err(ControlError::NominalNotPositiveDefinite),
+        let step = StepInput {
+            torque_limit: &self.law.torque_limit,
+            t: input.t,
+            period,
+            j6: &j6,
+            h: &h,
+            c: &c,
+            jdot_qdot: &jdot_qdot,
+            errors: (&e, &edot),
+            maps: (&rate_map, &inverse_map),
+            correction: &correction,
+            tau_0: &tau_0,
+            damping: &self.damping,
+        };
+        // The law's size is the task's ([`TaskSpaceLaw::build`]).
+        let (out, clips) = match &mut self.law.law {
+            TaskLaw::Nftsmc6(law) => Self::step::<6>(law.as_mut(), &step),
+            TaskLaw::Wnn6(law) => Self::step::<6>(law.as_mut(), &step),
+            TaskLaw::Nftsmc3(law) => Self::step::<3>(law.as_mut(), &step),
+            TaskLaw::Wnn3(law) => Self::step::<3>(law.as_mut(), &step),
         }?;
         self.clips += clips;
         self.previous = Some(Previous {
             jacobian: j6,
             rate_map,
             twist: twist_d,
+            drift,
         });
         *tau = out;
         Ok(())

@@ -517,14 +517,6 @@ fn check_for_robot(s: &Scenario, robot: CheckedRobot) -> Result<CheckedScenario,
                         ),
                     ));
                 }
-                if drift.is_some() {
-                    return Err(InputError::invalid(
-                        format!("{at}.follow"),
-                        value,
-                        "\"resolved-rate\" with [initial] h0 (the task-space law's twist has no \
-                         drift term yet; the resolved-rate layer has)",
-                    ));
-                }
                 Some(task.coordinates)
             }
         };

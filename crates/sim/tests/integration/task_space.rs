@@ -102,13 +102,6 @@ fn following_in_task_space_is_refused_where_it_cannot_hold() {
             "only nftsmc and nftsmc_wnn",
         ],
     );
-    // A drifting servicer: the task-space law's twist has no drift term.
-    let mut s = task_space_reach();
-    s.initial.h0 = Some(vec![0.0, 0.0, 1.0]);
-    expect(
-        refused(s),
-        &["controllers[0].follow", "task-space", "[initial] h0"],
-    );
     // The key as a file writes it reads back; an unknown value is refused naming it.
     let text = toml::to_string(&task_space_reach()).unwrap();
     assert!(text.contains("follow = \"task-space\""), "{text}");
