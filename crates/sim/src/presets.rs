@@ -86,7 +86,7 @@ pub const PRESETS: [PresetInfo; 12] = [
     },
     PresetInfo {
         name: "spatial-capture",
-        description: "The reach of spatial-reach to a grasp frame on a client that drifts at 5 mm/s and tumbles at 2 deg/s, approached in 10 s and matched in pose and twist to 20 s; NFTSMC-WNN, NFTSMC and computed-torque PD through the resolved-rate layer, and NFTSMC-WNN in task space",
+        description: "The reach of spatial-reach, by a servicer whose base drifts at 1 deg/s, to a grasp frame on a client that drifts at 5 mm/s and tumbles at 2 deg/s, approached in 10 s and matched in pose and twist to 20 s; NFTSMC-WNN, NFTSMC and computed-torque PD through the resolved-rate layer, and NFTSMC-WNN in task space",
     },
 ];
 
@@ -401,8 +401,11 @@ fn spatial_disturbance() -> DisturbanceTerm {
     }
 }
 
+/// The joints (rad) the task presets start from, at rest.
+const TASK_START: [f64; 7] = [0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2];
+
 /// An end-effector task on the 7-joint satellite arm, free floating: the tool frame starts at
-/// the pose of the joints `(0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2)` rad, (2.3981, 0.7674, -1.7887) m,
+/// the pose of the joints [`TASK_START`], `(0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2)` rad, (2.3981, 0.7674, -1.7887) m,
 /// and goes 0.39 m (by (-0.2, 0.3, 0.15) m) and 30° (about its own (1, 1, 0)/√2 axis) to a fixed
 /// target in 8 s, then holds it to 14 s. Three controllers track the joint reference of the
 /// resolved-rate layer (docs/SPEC.md §7.9) and a fourth, NFTSMC-WNN, follows the task in task
@@ -422,7 +425,7 @@ pub fn spatial_reach() -> Scenario {
         length_error: NumberOrList::Number(0.0),
     };
     s.disturbance = vec![spatial_disturbance()];
-    let q0 = [0.2, 0.4, 0.2, 1.0, 0.2, 0.3, -0.2];
+    let q0 = TASK_START;
     // The layer makes the joint reference; this one (the initial joints) is not used.
     s.reference = ReferenceSpec::Custom {
         coordinates: q0
@@ -519,8 +522,8 @@ fn shipped_efforts(name: &str) -> Vec<f64> {
 /// frame that is the same target at `t = 0` but sits on a client whose centre, 0.5 m from the
 /// grasp frame, drifts towards the servicer at 5 mm/s while the client tumbles at 2 deg/s about a
 /// tilted axis. The approach takes 10 s; from then on the tool frame matches the grasp frame's pose
-/// and twist, to 20 s. The servicer starts at rest (zero momentum; [`capture_momentum`] gives the
-/// momentum of a drifting servicer, measured in docs/SPEC.md §7.9). The loop runs at 5 kHz (`dt = Tc = 0.2 ms`,
+/// and twist, to 20 s. The servicer drifts: its joints start at rest, its base turning at
+/// [`CAPTURE_BASE_RATE`] ([`base_rate_momentum`], docs/SPEC.md §7.9). The loop runs at 5 kHz (`dt = Tc = 0.2 ms`,
 /// one row per 10 ms): the joint rates' ripple at the control rate sets the relative twist, which
 /// at 1 kHz is about 2 mm/s and 2 mrad/s (docs/SPEC.md §7.9).
 pub fn spatial_capture() -> Scenario {
@@ -534,6 +537,7 @@ pub fn spatial_capture() -> Scenario {
     s.sim.control_period = 2e-4;
     s.record.every = 50;
     s.metrics.window = Some([15.0, 20.0]);
+    s.initial.h0 = Some(base_rate_momentum(&TASK_START, CAPTURE_BASE_RATE).to_vec());
     let task = s.task.as_mut().expect("spatial-reach has a task");
     let rate = 2f64.to_radians();
     let axis = [0.3, -0.2, 1.0];
@@ -547,15 +551,19 @@ pub fn spatial_capture() -> Scenario {
     s
 }
 
-/// The base rate of a drifting servicer on `spatial-capture` at the start (rad/s, world axes:
-/// the base starts aligned with the world): 1 deg/s about z.
-pub const CAPTURE_BASE_RATE: [f64; 3] = [0.0, 0.0, core::f64::consts::PI / 180.0];
+/// The base rate of the drifting servicer of `spatial-capture` at the start (rad/s, world axes:
+/// the base starts aligned with the world): 1 deg/s about x. About z the arm's path to the
+/// grasp frame passes where the shoulder's two roll joints nearly line up, and the joint-space
+/// laws behind the layer lose their lightest joints there (docs/SPEC.md §7.9 gives the runs).
+pub const CAPTURE_BASE_RATE: [f64; 3] = [core::f64::consts::PI / 180.0, 0.0, 0.0];
 
-/// The angular momentum (kg·m²/s, world axes) that turns the shipped 7-joint arm's base at
-/// [`CAPTURE_BASE_RATE`] with the joints at rest at `q0`: `h0 = I_c(q0) w`, `I_c` the whole
-/// system's rotational inertia about its centre of mass with the joints locked (with the joints
-/// at rest the system turns as one body about its fixed centre of mass, docs/SPEC.md §7.7).
-pub fn capture_momentum(q0: &[f64]) -> [f64; 3] {
+/// The angular momentum (kg·m²/s, world axes) that turns the shipped 7-joint arm's base at `w`
+/// (rad/s, world axes, the base aligned with the world) with the joints at rest at `q0`:
+/// `h0 = I_c(q0) w`, `I_c` the whole system's rotational inertia about its centre of mass with
+/// the joints locked (with the joints at rest the system turns as one body about its fixed
+/// centre of mass, docs/SPEC.md §7.7). `spatial-capture` starts from
+/// `base_rate_momentum(q0, CAPTURE_BASE_RATE)`.
+pub fn base_rate_momentum(q0: &[f64], w: [f64; 3]) -> [f64; 3] {
     use spacearm_model::spatial::{SpatialData, Vec3, composite_inertias, kinematics};
     let robot = SpatialRobot::shipped("satellite-7dof", BaseMode::FreeFloating, "robot")
         .expect("the shipped arm loads");
@@ -563,7 +571,7 @@ pub fn capture_momentum(q0: &[f64]) -> [f64; 3] {
     let mut data = Box::new(SpatialData::new());
     kinematics(model, &mut data, q0);
     composite_inertias(model, &mut data);
-    let h = data.system_inertia().inertia_about_com() * Vec3::from(CAPTURE_BASE_RATE);
+    let h = data.system_inertia().inertia_about_com() * Vec3::from(w);
     [h.x, h.y, h.z]
 }
 

@@ -49,7 +49,7 @@ fn drifting_open_loop(duration: f64) -> (Scenario, [f64; 3]) {
     let NumberOrList::List(q0) = &scenario.initial.q else {
         panic!("the open-loop preset lists its joints")
     };
-    let h0 = presets::capture_momentum(q0).map(|h| 3.0 * h);
+    let h0 = presets::base_rate_momentum(q0, [0.0, 0.0, 3f64.to_radians()]);
     scenario.initial.h0 = Some(h0.to_vec());
     (scenario, h0)
 }

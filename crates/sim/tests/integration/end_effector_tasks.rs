@@ -356,11 +356,11 @@ fn the_reaction_null_space_keeps_the_base_stiller_on_a_position_reach() {
 
 #[test]
 fn a_tumbling_client_is_matched_in_pose_and_twist() {
-    // `spatial-capture`: the grasp frame drifts and tumbles; NFTSMC-WNN follows it within 1 mm
-    // and 1 mrad from 5.4 s on, within the arm's limits, and matches its twist over the last
-    // second to 1 mm/s and 1 mrad/s (measured, release build: 4.4e-5 m, 1.5e-5 rad, 4.4e-4 m/s,
-    // 4.7e-4 rad/s). The recorded
-    // target is where the client's motion puts the grasp frame at the end.
+    // `spatial-capture`: the servicer's base drifts at 1 deg/s, the grasp frame drifts and
+    // tumbles; NFTSMC-WNN follows it within 1 mm and 1 mrad from 4.9 s on, within the arm's
+    // limits, and matches its twist over the last second to 1 mm/s and 1 mrad/s (measured:
+    // 6.6e-4 m, 3.8e-4 rad, 4.4e-4 m/s, 4.5e-4 rad/s at the end). The recorded target is where
+    // the client's motion puts the grasp frame at the end.
     let mut scenario = presets::spatial_capture();
     scenario.controllers.truncate(1);
     let checked = scenario.validate().unwrap();
@@ -371,7 +371,9 @@ fn a_tumbling_client_is_matched_in_pose_and_twist() {
     println!("{t:?}");
     assert!(t.position_convergence_time.unwrap() <= 10.0, "{t:?}");
     assert!(t.orientation_convergence_time.unwrap() <= 10.0, "{t:?}");
-    assert!(t.final_position_error < 2e-4, "{t:?}");
+    assert!(t.final_position_error < 1e-3, "{t:?}");
+    assert!(t.final_orientation_error.unwrap() < 1e-3, "{t:?}");
+    assert!(checked.drift().is_some());
     let limits = run.limits.unwrap();
     assert!(limits.peak_rate_ratio.unwrap() <= 1.0, "{limits:?}");
     assert_eq!(limits.time_over_limits, 0.0, "{limits:?}");
