@@ -14,6 +14,7 @@ use super::aba::aba;
 use super::algebra::{Force, Mat3, Motion, Vec3};
 use super::kinematics::kinematics;
 use super::model::SpatialModel;
+use super::momentum::relative_momentum;
 use super::quaternion::{Quat, quaternion_to_rotation};
 use crate::error::ModelError;
 
@@ -29,17 +30,7 @@ pub fn drifting_base_twist(
     model: &SpatialModel, data: &mut super::data::SpatialData, rotation: &Mat3, h0: &Vec3,
     qdot: &[f64],
 ) -> Result<Motion, ModelError> {
-    let nb = model.n_bodies;
-    let mut total = data.inertia[0];
-    let mut h = Force::ZERO;
-    data.velocity[0] = Motion::ZERO;
-    for i in 1..nb {
-        let body = &model.bodies[i];
-        let v = data.velocity[body.parent] + data.axis[i] * qdot[body.coordinate];
-        data.velocity[i] = v;
-        h += data.inertia[i].mul_motion(&v);
-        total += data.inertia[i];
-    }
+    let (total, h) = relative_momentum(model, data, qdot);
     let own = Force::new(rotation.transpose() * h0, Vec3::zeros());
     total
         .solve(&(own - h))

@@ -3,7 +3,7 @@
 //! robot and the base's linear velocity at zero linear momentum.
 
 use super::MAX_DOF;
-use super::algebra::{Force, Mat3, Motion, Pose, Vec3};
+use super::algebra::{Force, Mat3, Motion, Pose, SpatialInertia, Vec3};
 use super::crba::crba;
 use super::data::SpatialData;
 use super::floating::{FloatingState, check_size};
@@ -135,22 +135,36 @@ pub fn zero_linear_momentum_velocity(
 }
 
 /// The zero-momentum base twist without the CRBA (after [`kinematics`](super::kinematics) only): the momentum of
-/// the motion relative to the base, `h = Σ_i I_i V_i^rel` with `V_i^rel = Σ_{k ≼ i} S_k q̇_k`, must
-/// be cancelled by the base: `I^c_0 V_0 = -h`, `I^c_0 = Σ_i I_i` (all in base coordinates).
-/// Leaves `V_i^rel` in the workspace's body twists.
+/// the motion relative to the base must be cancelled by the base, `I^c_0 V_0 = -h`
+/// ([`relative_momentum`] gives `h` and `I^c_0`). Leaves `V_i^rel` in the workspace's body
+/// twists.
 pub(crate) fn zero_momentum_twist_direct(
     model: &SpatialModel, data: &mut SpatialData, qdot: &[f64],
 ) -> Result<Motion, ModelError> {
-    let nb = model.n_bodies;
+    let (total, h) = relative_momentum(model, data, qdot);
+    total.solve(&(-h)).ok_or(ModelError::NotPositiveDefinite)
+}
+
+/// One pass over the bodies (after [`kinematics`](super::kinematics)) for the base motion a
+/// momentum implies (docs/SPEC.md §7.3): the twists relative to the base,
+/// `V_i^rel = Σ_{k ≼ i} S_k q̇_k`, left in the workspace's body twists (the base's zero), the
+/// momentum of that relative motion, `h = Σ_i I_i V_i^rel`, and the system inertia about the
+/// base origin, `I^c_0 = Σ_i I_i` (base coordinates). The zero-momentum base twist
+/// ([`zero_momentum_twist_direct`]) and the drifting one
+/// ([`drifting_base_twist`](super::drift::drifting_base_twist)) both solve `I^c_0 V_0 = m - h`
+/// with it, for the base-coordinate momentum `m` the system has.
+pub(crate) fn relative_momentum(
+    model: &SpatialModel, data: &mut SpatialData, qdot: &[f64],
+) -> (SpatialInertia, Force) {
     let mut total = data.inertia[0];
     let mut h = Force::ZERO;
     data.velocity[0] = Motion::ZERO;
-    for i in 1..nb {
+    for i in 1..model.n_bodies {
         let body = &model.bodies[i];
         let v = data.velocity[body.parent] + data.axis[i] * qdot[body.coordinate];
         data.velocity[i] = v;
         h += data.inertia[i].mul_motion(&v);
         total += data.inertia[i];
     }
-    total.solve(&(-h)).ok_or(ModelError::NotPositiveDefinite)
+    (total, h)
 }
