@@ -7,7 +7,7 @@ use spacearm_model::spatial::{
 };
 use spacearm_model::{ModelError, Vector};
 
-use crate::integrator::State;
+use crate::integrator::{AttitudeState, IDENTITY_ATTITUDE, State};
 use crate::plant::Plant;
 
 /// The drift of a free-floating robot: its model and momentum, with a workspace of its own.
@@ -32,9 +32,10 @@ impl Drift {
 
 /// The run's plant `P` (the joint-space plant of the scenario, with its disturbance) or, with a
 /// [`Drift`], the drifting free-floating robot under the same disturbance: the base attitude is
-/// then a state ([`State::attitude`]) integrated with the joints in every stage, the joints'
-/// accelerations and the attitude's rate from the full floating system of docs/SPEC.md §7.2 at
-/// that attitude ([`drifting_forward_dynamics`]). Without a drift it is `P`, bit for bit.
+/// then a state ([`AttitudeState::attitude`]) integrated with the joints in every stage, the
+/// joints' accelerations and the attitude's rate from the full floating system of
+/// docs/SPEC.md §7.2 at that attitude ([`drifting_forward_dynamics`]). Without a drift it is
+/// `P`, bit for bit, and its runs integrate the joints alone.
 #[derive(Clone, Debug)]
 pub struct DriftingPlant<P> {
     /// The scenario's plant (its model at zero momentum, and the disturbance).
@@ -45,11 +46,14 @@ pub struct DriftingPlant<P> {
 
 impl<P> DriftingPlant<P> {
     /// The accelerations and the attitude's rate of the drifting robot at `x` under the joint
-    /// efforts `effort` (N·m or N).
+    /// efforts `effort` (N·m or N). Out of line, so that the plant without a drift stays a
+    /// branch in front of `P`'s own, inlined, evaluation.
+    #[inline(never)]
     fn drifting_rate<const N: usize>(
-        drift: &mut Drift, x: &State<N>, effort: &Vector<N>,
-    ) -> Result<State<N>, ModelError> {
-        for v in [&x.q, &x.qdot] {
+        drift: &mut Drift, x: &AttitudeState<N>, effort: &Vector<N>,
+    ) -> Result<AttitudeState<N>, ModelError> {
+        let joints = &x.joints;
+        for v in [&joints.q, &joints.qdot] {
             if let Some(index) = v.iter().position(|x| !x.is_finite()) {
                 return Err(ModelError::NonFiniteInput {
                     index,
@@ -63,16 +67,35 @@ impl<P> DriftingPlant<P> {
             &mut drift.data,
             &x.attitude,
             &drift.h0,
-            x.q.as_slice(),
-            x.qdot.as_slice(),
+            joints.q.as_slice(),
+            joints.qdot.as_slice(),
             effort.as_slice(),
             qddot.as_mut_slice(),
         )?;
-        Ok(State {
-            q: x.qdot,
-            qdot: qddot,
+        Ok(AttitudeState {
+            joints: State::new(joints.qdot, qddot),
             attitude: quaternion_rate(&x.attitude, &twist.angular),
         })
+    }
+}
+
+impl<P> DriftingPlant<P> {
+    /// The joint accelerations of the drifting robot at the joints `(q, qdot)` and the
+    /// world-aligned attitude under the joint efforts `effort`. Out of line, as
+    /// [`drifting_rate`](Self::drifting_rate) is.
+    #[inline(never)]
+    fn drifting_acceleration<const N: usize>(
+        drift: &mut Drift, q: &Vector<N>, qdot: &Vector<N>, effort: &Vector<N>,
+        qddot: &mut Vector<N>,
+    ) -> Result<(), ModelError> {
+        let at_identity = AttitudeState {
+            joints: State::new(*q, *qdot),
+            attitude: IDENTITY_ATTITUDE,
+        };
+        *qddot = Self::drifting_rate(drift, &at_identity, effort)?
+            .joints
+            .qdot;
+        Ok(())
     }
 }
 
@@ -85,24 +108,21 @@ impl<const N: usize, P: Plant<N>> Plant<N> for DriftingPlant<P> {
     /// Without a drift, `P`'s. With one, the joint accelerations at the world-aligned attitude
     /// (a drifting robot's depend on the attitude, which only [`Plant::rate_with`] is given: the
     /// integrators call that).
+    #[inline]
     fn acceleration_with(
         &mut self, t: f64, q: &Vector<N>, qdot: &Vector<N>, tau: &Vector<N>, tau_d: &Vector<N>,
         qddot: &mut Vector<N>,
     ) -> Result<(), ModelError> {
         match &mut self.drift {
             None => self.plant.acceleration_with(t, q, qdot, tau, tau_d, qddot),
-            Some(drift) => {
-                let rate = Self::drifting_rate(drift, &State::new(*q, *qdot), &(tau + tau_d))?;
-                *qddot = rate.qdot;
-                Ok(())
-            }
+            Some(drift) => Self::drifting_acceleration(drift, q, qdot, &(tau + tau_d), qddot),
         }
     }
 
     #[inline]
     fn rate_with(
-        &mut self, t: f64, x: &State<N>, tau: &Vector<N>, tau_d: &Vector<N>,
-    ) -> Result<State<N>, ModelError> {
+        &mut self, t: f64, x: &AttitudeState<N>, tau: &Vector<N>, tau_d: &Vector<N>,
+    ) -> Result<AttitudeState<N>, ModelError> {
         match &mut self.drift {
             None => self.plant.rate_with(t, x, tau, tau_d),
             Some(drift) => Self::drifting_rate(drift, x, &(tau + tau_d)),

@@ -10,31 +10,173 @@ use serde::{Deserialize, Serialize};
 use spacearm_model::spatial::normalize_quaternion;
 use spacearm_model::{ModelError, Vector};
 
-/// The plant state `(q, qdot)` (rad, rad/s), and the base attitude of a plant that carries it.
+/// The plant state `(q, qdot)` (rad, rad/s) of a plant whose dynamics depend on its joints
+/// alone: the state every run's plant has, and the joints of an [`AttitudeState`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct State<const N: usize> {
     /// Coordinates `q` (rad).
     pub q: Vector<N>,
     /// Rates `qdot` (rad/s).
     pub qdot: Vector<N>,
-    /// The base attitude (world from base, unit quaternion `(w, x, y, z)`) of a plant whose
-    /// dynamics depend on it, a drifting free-floating robot (docs/SPEC.md §7.7), integrated
-    /// with the joints in every stage; for any other plant its rate is zero and it stays the
-    /// identity. (In a rate, [`Plant::rate_with`], it is the quaternion's rate.)
+}
+
+impl<const N: usize> State<N> {
+    /// A state from coordinates and rates.
+    pub fn new(q: Vector<N>, qdot: Vector<N>) -> Self {
+        Self { q, qdot }
+    }
+}
+
+/// The state of a plant whose dynamics also depend on the base attitude, a drifting
+/// free-floating robot (docs/SPEC.md §7.7, [`Plant::carries_attitude`]): the joints and the
+/// base attitude (world from base, unit quaternion `(w, x, y, z)`), integrated together in
+/// every stage and renormalised after each step (docs/SPEC.md §7.5). In a rate
+/// ([`Plant::rate_with`]) `attitude` is the quaternion's rate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AttitudeState<const N: usize> {
+    /// The joints `(q, qdot)`, or their rate `(qdot, qddot)`.
+    pub joints: State<N>,
+    /// The base attitude, or its rate.
     pub attitude: [f64; 4],
 }
 
-/// The identity attitude.
-const IDENTITY: [f64; 4] = [1.0, 0.0, 0.0, 0.0];
+/// The identity attitude, where a drifting base starts.
+pub const IDENTITY_ATTITUDE: [f64; 4] = [1.0, 0.0, 0.0, 0.0];
 
-impl<const N: usize> State<N> {
-    /// A state from coordinates and rates, the base attitude the identity.
-    pub fn new(q: Vector<N>, qdot: Vector<N>) -> Self {
-        Self {
-            q,
-            qdot,
-            attitude: IDENTITY,
+/// What the integrators advance: [`State`] for a plant of joints alone and [`AttitudeState`] for
+/// one that carries the base attitude. One integrator serves both; each state type brings its
+/// own rate, linear combination and end-of-step rule, so a run whose plant has joints alone
+/// never touches an attitude.
+pub trait PlantState<const N: usize>: Copy {
+    /// The joints' part `(q, qdot)` (what the runner checks and records).
+    fn joints(&self) -> &State<N>;
+
+    /// The state's rate at stage time `t` (s) under `tau` plus the disturbance `tau_d` (N·m).
+    fn rate<P: Plant<N>>(
+        plant: &mut P, t: f64, x: &Self, tau: &Vector<N>, tau_d: &Vector<N>,
+    ) -> Result<Self, ModelError>;
+
+    /// `self + Σ c k`.
+    fn axpy(&self, terms: &[(f64, &Self)]) -> Self;
+
+    /// `Σ c k` (the error estimate of an embedded pair).
+    fn combination(terms: &[(f64, &Self)]) -> Self;
+
+    /// What a completed step does to its result (an attitude is renormalised).
+    fn finish_step(&mut self);
+
+    /// The sum of `(e_i / (atol + rtol max(|a_i|, |b_i|)))²` over the components of the error
+    /// `self` and the states `a`, `b` it is scaled by, and the number of components.
+    fn scaled_error(&self, a: &Self, b: &Self, atol: f64, rtol: f64) -> (f64, usize);
+}
+
+/// One term of [`PlantState::scaled_error`] added to `sum`.
+#[inline]
+fn add_scaled(sum: &mut f64, e: f64, a: f64, b: f64, atol: f64, rtol: f64) {
+    let scale = atol + rtol * a.abs().max(b.abs());
+    *sum += (e / scale) * (e / scale);
+}
+
+impl<const N: usize> PlantState<N> for State<N> {
+    #[inline]
+    fn joints(&self) -> &State<N> {
+        self
+    }
+
+    // Always inlined: called by value at every stage, its result built in place.
+    #[inline(always)]
+    fn rate<P: Plant<N>>(
+        plant: &mut P, t: f64, x: &Self, tau: &Vector<N>, tau_d: &Vector<N>,
+    ) -> Result<Self, ModelError> {
+        let mut a = Vector::<N>::zeros();
+        plant.acceleration_with(t, &x.q, &x.qdot, tau, tau_d, &mut a)?;
+        Ok(State { q: x.qdot, qdot: a })
+    }
+
+    #[inline]
+    fn axpy(&self, terms: &[(f64, &Self)]) -> Self {
+        let mut out = *self;
+        for &(c, k) in terms {
+            out.q += c * k.q;
+            out.qdot += c * k.qdot;
         }
+        out
+    }
+
+    #[inline]
+    fn combination(terms: &[(f64, &Self)]) -> Self {
+        State::new(Vector::zeros(), Vector::zeros()).axpy(terms)
+    }
+
+    #[inline]
+    fn finish_step(&mut self) {}
+
+    #[inline]
+    fn scaled_error(&self, a: &Self, b: &Self, atol: f64, rtol: f64) -> (f64, usize) {
+        let mut sum = 0.0;
+        for (e, (a, b)) in self.q.iter().chain(self.qdot.iter()).zip(
+            a.q.iter()
+                .chain(a.qdot.iter())
+                .zip(b.q.iter().chain(b.qdot.iter())),
+        ) {
+            add_scaled(&mut sum, *e, *a, *b, atol, rtol);
+        }
+        (sum, 2 * N)
+    }
+}
+
+impl<const N: usize> PlantState<N> for AttitudeState<N> {
+    #[inline]
+    fn joints(&self) -> &State<N> {
+        &self.joints
+    }
+
+    #[inline]
+    fn rate<P: Plant<N>>(
+        plant: &mut P, t: f64, x: &Self, tau: &Vector<N>, tau_d: &Vector<N>,
+    ) -> Result<Self, ModelError> {
+        plant.rate_with(t, x, tau, tau_d)
+    }
+
+    #[inline]
+    fn axpy(&self, terms: &[(f64, &Self)]) -> Self {
+        let mut out = *self;
+        for &(c, k) in terms {
+            out.joints.q += c * k.joints.q;
+            out.joints.qdot += c * k.joints.qdot;
+            for (a, r) in out.attitude.iter_mut().zip(k.attitude) {
+                *a += c * r;
+            }
+        }
+        out
+    }
+
+    #[inline]
+    fn combination(terms: &[(f64, &Self)]) -> Self {
+        AttitudeState {
+            joints: State::new(Vector::zeros(), Vector::zeros()),
+            attitude: [0.0; 4],
+        }
+        .axpy(terms)
+    }
+
+    #[inline]
+    fn finish_step(&mut self) {
+        // The quaternion rule of docs/SPEC.md §7.5: renormalised after each full step.
+        self.attitude = normalize_quaternion(&self.attitude);
+    }
+
+    #[inline]
+    fn scaled_error(&self, a: &Self, b: &Self, atol: f64, rtol: f64) -> (f64, usize) {
+        let (mut sum, count) = self.joints.scaled_error(&a.joints, &b.joints, atol, rtol);
+        for (e, (a, b)) in self
+            .attitude
+            .iter()
+            .zip(a.attitude.iter().zip(b.attitude.iter()))
+        {
+            add_scaled(&mut sum, *e, *a, *b, atol, rtol);
+        }
+        (sum, count + 4)
     }
 }
 
@@ -128,9 +270,9 @@ pub enum StepError {
 }
 
 #[inline]
-fn rhs<const N: usize, P: Plant<N>>(
-    plant: &mut P, t: f64, x: &State<N>, tau: &Vector<N>, stats: &mut IntegratorStats,
-) -> Result<State<N>, StepError> {
+fn rhs<const N: usize, P: Plant<N>, S: PlantState<N>>(
+    plant: &mut P, t: f64, x: &S, tau: &Vector<N>, stats: &mut IntegratorStats,
+) -> Result<S, StepError> {
     let tau_d = disturbance_at(plant, t);
     rhs_with(plant, t, x, tau, &tau_d, stats)
 }
@@ -144,32 +286,12 @@ fn disturbance_at<const N: usize, P: Plant<N>>(plant: &P, t: f64) -> Vector<N> {
 }
 
 /// [`rhs`] with the disturbance torque at `t` already evaluated.
-#[inline]
-fn rhs_with<const N: usize, P: Plant<N>>(
-    plant: &mut P, t: f64, x: &State<N>, tau: &Vector<N>, tau_d: &Vector<N>,
-    stats: &mut IntegratorStats,
-) -> Result<State<N>, StepError> {
+#[inline(always)]
+fn rhs_with<const N: usize, P: Plant<N>, S: PlantState<N>>(
+    plant: &mut P, t: f64, x: &S, tau: &Vector<N>, tau_d: &Vector<N>, stats: &mut IntegratorStats,
+) -> Result<S, StepError> {
     stats.evaluations += 1;
-    plant
-        .rate_with(t, x, tau, tau_d)
-        .map_err(|source| StepError::Model { t, source })
-}
-
-/// `x + Σ c k`; the attitude only where the plant carries it (`attitude`), so that every other
-/// run's arithmetic is what it was.
-#[inline]
-fn axpy_with<const N: usize>(x: &State<N>, terms: &[(f64, &State<N>)], attitude: bool) -> State<N> {
-    let mut out = *x;
-    for &(c, k) in terms {
-        out.q += c * k.q;
-        out.qdot += c * k.qdot;
-        if attitude {
-            for (a, r) in out.attitude.iter_mut().zip(k.attitude) {
-                *a += c * r;
-            }
-        }
-    }
-    out
+    S::rate(plant, t, x, tau, tau_d).map_err(|source| StepError::Model { t, source })
 }
 
 /// The times of one RK4 step: it starts at `start`, has the size `h` and ends at `end`, which is
@@ -211,37 +333,29 @@ impl<const N: usize> DisturbanceCarry<N> {
 /// `carry`), once for the two middle stages, and at the end (kept in `carry`). So a step costs
 /// four model evaluations but only two disturbance evaluations when steps follow each other.
 #[inline]
-pub fn rk4_step<const N: usize, P: Plant<N>>(
-    plant: &mut P, times: StepTimes, tau: &Vector<N>, x: &mut State<N>,
-    stats: &mut IntegratorStats, carry: &mut DisturbanceCarry<N>,
+pub fn rk4_step<const N: usize, P: Plant<N>, S: PlantState<N>>(
+    plant: &mut P, times: StepTimes, tau: &Vector<N>, x: &mut S, stats: &mut IntegratorStats,
+    carry: &mut DisturbanceCarry<N>,
 ) -> Result<(), StepError> {
     let StepTimes { start: t, h, end } = times;
-    let carries = plant.carries_attitude();
-    let axpy = |x: &State<N>, terms: &[(f64, &State<N>)]| axpy_with(x, terms, carries);
     let half = 0.5 * h;
     let t_mid = t + half;
     let d_start = carry.at(plant, t);
     let d_mid = disturbance_at(plant, t_mid);
     let d_end = disturbance_at(plant, end);
     let k1 = rhs_with(plant, t, x, tau, &d_start, stats)?;
-    let k2 = rhs_with(plant, t_mid, &axpy(x, &[(half, &k1)]), tau, &d_mid, stats)?;
-    let k3 = rhs_with(plant, t_mid, &axpy(x, &[(half, &k2)]), tau, &d_mid, stats)?;
-    let k4 = rhs_with(plant, end, &axpy(x, &[(h, &k3)]), tau, &d_end, stats)?;
+    let k2 = rhs_with(plant, t_mid, &x.axpy(&[(half, &k1)]), tau, &d_mid, stats)?;
+    let k3 = rhs_with(plant, t_mid, &x.axpy(&[(half, &k2)]), tau, &d_mid, stats)?;
+    let k4 = rhs_with(plant, end, &x.axpy(&[(h, &k3)]), tau, &d_end, stats)?;
     carry.last = Some((end, d_end));
     let sixth = h / 6.0;
-    *x = axpy(
-        x,
-        &[
-            (sixth, &k1),
-            (2.0 * sixth, &k2),
-            (2.0 * sixth, &k3),
-            (sixth, &k4),
-        ],
-    );
-    if carries {
-        // The quaternion rule of docs/SPEC.md §7.5: renormalised after each full step.
-        x.attitude = normalize_quaternion(&x.attitude);
-    }
+    *x = x.axpy(&[
+        (sixth, &k1),
+        (2.0 * sixth, &k2),
+        (2.0 * sixth, &k3),
+        (sixth, &k4),
+    ]);
+    x.finish_step();
     stats.steps += 1;
     Ok(())
 }
@@ -273,17 +387,15 @@ use tableau::{A2, A3, A4, A5, A6, B, C2, C3, C4, C5, E};
 /// never larger than `h_max` and the last one lands exactly on `t1`. `after_step` sees every
 /// accepted state and may stop the integration.
 #[allow(clippy::too_many_arguments)]
-pub fn dopri5_interval<const N: usize, P: Plant<N>, E>(
-    plant: &mut P, t0: f64, t1: f64, tau: &Vector<N>, x: &mut State<N>, h: &mut f64, h_max: f64,
+pub fn dopri5_interval<const N: usize, P: Plant<N>, S: PlantState<N>, E>(
+    plant: &mut P, t0: f64, t1: f64, tau: &Vector<N>, x: &mut S, h: &mut f64, h_max: f64,
     settings: &DopriSettings, stats: &mut IntegratorStats,
-    mut after_step: impl FnMut(f64, &State<N>) -> Result<(), E>,
+    mut after_step: impl FnMut(f64, &S) -> Result<(), E>,
 ) -> Result<(), E>
 where
     E: From<StepError>,
 {
     let mut t = t0;
-    let carries = plant.carries_attitude();
-    let axpy = |x: &State<N>, terms: &[(f64, &State<N>)]| axpy_with(x, terms, carries);
     let mut k1 = rhs(plant, t, x, tau, stats)?;
     let mut tries = 0u32;
     let span = t1 - t0;
@@ -305,111 +417,71 @@ where
         let k2 = rhs(
             plant,
             t + C2 * hs,
-            &axpy(x, &[(hs * A2[0], &k1)]),
+            &x.axpy(&[(hs * A2[0], &k1)]),
             tau,
             stats,
         )?;
         let k3 = rhs(
             plant,
             t + C3 * hs,
-            &axpy(x, &[(hs * A3[0], &k1), (hs * A3[1], &k2)]),
+            &x.axpy(&[(hs * A3[0], &k1), (hs * A3[1], &k2)]),
             tau,
             stats,
         )?;
         let k4 = rhs(
             plant,
             t + C4 * hs,
-            &axpy(
-                x,
-                &[(hs * A4[0], &k1), (hs * A4[1], &k2), (hs * A4[2], &k3)],
-            ),
+            &x.axpy(&[(hs * A4[0], &k1), (hs * A4[1], &k2), (hs * A4[2], &k3)]),
             tau,
             stats,
         )?;
         let k5 = rhs(
             plant,
             t + C5 * hs,
-            &axpy(
-                x,
-                &[
-                    (hs * A5[0], &k1),
-                    (hs * A5[1], &k2),
-                    (hs * A5[2], &k3),
-                    (hs * A5[3], &k4),
-                ],
-            ),
+            &x.axpy(&[
+                (hs * A5[0], &k1),
+                (hs * A5[1], &k2),
+                (hs * A5[2], &k3),
+                (hs * A5[3], &k4),
+            ]),
             tau,
             stats,
         )?;
         let k6 = rhs(
             plant,
             t + hs,
-            &axpy(
-                x,
-                &[
-                    (hs * A6[0], &k1),
-                    (hs * A6[1], &k2),
-                    (hs * A6[2], &k3),
-                    (hs * A6[3], &k4),
-                    (hs * A6[4], &k5),
-                ],
-            ),
+            &x.axpy(&[
+                (hs * A6[0], &k1),
+                (hs * A6[1], &k2),
+                (hs * A6[2], &k3),
+                (hs * A6[3], &k4),
+                (hs * A6[4], &k5),
+            ]),
             tau,
             stats,
         )?;
-        let x_new = axpy(
-            x,
-            &[
-                (hs * B[0], &k1),
-                (hs * B[1], &k3),
-                (hs * B[2], &k4),
-                (hs * B[3], &k5),
-                (hs * B[4], &k6),
-            ],
-        );
+        let x_new = x.axpy(&[
+            (hs * B[0], &k1),
+            (hs * B[1], &k3),
+            (hs * B[2], &k4),
+            (hs * B[3], &k5),
+            (hs * B[4], &k6),
+        ]);
         let t_new = if last { t1 } else { t + hs };
         let k7 = rhs(plant, t_new, &x_new, tau, stats)?;
-        let err = axpy(
-            &State {
-                attitude: [0.0; 4],
-                ..State::new(Vector::zeros(), Vector::zeros())
-            },
-            &[
-                (hs * E[0], &k1),
-                (hs * E[1], &k3),
-                (hs * E[2], &k4),
-                (hs * E[3], &k5),
-                (hs * E[4], &k6),
-                (hs * E[5], &k7),
-            ],
-        );
-        let mut sum = 0.0;
-        for (e, (a, b)) in err.q.iter().chain(err.qdot.iter()).zip(
-            x.q.iter()
-                .chain(x.qdot.iter())
-                .zip(x_new.q.iter().chain(x_new.qdot.iter())),
-        ) {
-            let scale = settings.atol + settings.rtol * a.abs().max(b.abs());
-            sum += (e / scale) * (e / scale);
-        }
-        let mut count = 2 * N;
-        if carries {
-            for (e, (a, b)) in err
-                .attitude
-                .iter()
-                .zip(x.attitude.iter().zip(x_new.attitude.iter()))
-            {
-                let scale = settings.atol + settings.rtol * a.abs().max(b.abs());
-                sum += (e / scale) * (e / scale);
-            }
-            count += 4;
-        }
+        let err = S::combination(&[
+            (hs * E[0], &k1),
+            (hs * E[1], &k3),
+            (hs * E[2], &k4),
+            (hs * E[3], &k5),
+            (hs * E[4], &k6),
+            (hs * E[5], &k7),
+        ]);
+        let (sum, count) = err.scaled_error(x, &x_new, settings.atol, settings.rtol);
         let norm = (sum / count as f64).sqrt();
         if norm <= 1.0 {
             *x = x_new;
-            if carries {
-                x.attitude = normalize_quaternion(&x.attitude);
-            }
+            x.finish_step();
             t = t_new;
             k1 = k7; // first-same-as-last within the sample
             stats.steps += 1;

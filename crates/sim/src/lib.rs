@@ -78,7 +78,9 @@ pub mod values;
 pub use disturbance::{Disturbance, DisturbanceModel, DisturbanceTerm, NoDisturbance};
 pub use drift::{Drift, DriftingPlant};
 pub use error::{InputError, Problem};
-pub use integrator::{DopriSettings, Integrator, IntegratorStats, State};
+pub use integrator::{
+    AttitudeState, DopriSettings, Integrator, IntegratorStats, PlantState, State,
+};
 pub use metrics::{
     Convention, CoordinateMetrics, Improvement, Metric, MetricImprovements, MetricSettings,
     Metrics, MetricsMonitor, improvement,

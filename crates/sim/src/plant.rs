@@ -1,7 +1,7 @@
 //! The plant seen by the integrators: accelerations from state, held control torque and time.
 
 use crate::disturbance::Disturbance;
-use crate::integrator::State;
+use crate::integrator::{AttitudeState, State};
 use spacearm_model::{ChainParams, Dynamics, ModelError, PlanarChain, TwoLinkClosedForm, Vector};
 
 /// The simulated plant: `qddot = f(t, q, qdot, tau)` for the held control torque `tau` (N·m).
@@ -24,26 +24,27 @@ pub trait Plant<const N: usize> {
         qddot: &mut Vector<N>,
     ) -> Result<(), ModelError>;
 
-    /// The rate of the state `x` at stage time `t` (s) under `tau` plus `tau_d`, as the
-    /// integrators need it: `(qdot, qddot)` and, for a plant that
-    /// [carries the base attitude](Plant::carries_attitude), the quaternion's rate. By default
-    /// [`Plant::acceleration_with`] with a zero attitude rate.
+    /// The rate of the joints and base attitude `x` at stage time `t` (s) under `tau` plus
+    /// `tau_d`, for the integrators of a plant that
+    /// [carries the base attitude](Plant::carries_attitude): `(qdot, qddot)` and the
+    /// quaternion's rate. By default [`Plant::acceleration_with`] with the attitude at rest (the
+    /// dynamics of a plant that does not carry it do not depend on it).
     #[inline]
     fn rate_with(
-        &mut self, t: f64, x: &State<N>, tau: &Vector<N>, tau_d: &Vector<N>,
-    ) -> Result<State<N>, ModelError> {
+        &mut self, t: f64, x: &AttitudeState<N>, tau: &Vector<N>, tau_d: &Vector<N>,
+    ) -> Result<AttitudeState<N>, ModelError> {
         let mut a = Vector::<N>::zeros();
-        self.acceleration_with(t, &x.q, &x.qdot, tau, tau_d, &mut a)?;
-        Ok(State {
-            q: x.qdot,
-            qdot: a,
+        self.acceleration_with(t, &x.joints.q, &x.joints.qdot, tau, tau_d, &mut a)?;
+        Ok(AttitudeState {
+            joints: State::new(x.joints.qdot, a),
             attitude: [0.0; 4],
         })
     }
 
-    /// Whether the plant's dynamics depend on the base attitude in [`State::attitude`] (a
-    /// drifting free-floating robot), which the integrators then advance with the joints and
-    /// renormalise after each step (docs/SPEC.md §7.5). False by default.
+    /// Whether the plant's dynamics depend on the base attitude (a drifting free-floating
+    /// robot): its runs integrate an [`AttitudeState`], the joints and the attitude together,
+    /// renormalising the attitude after each step (docs/SPEC.md §7.5); every other plant's
+    /// integrate the joints' [`State`] alone. False by default.
     #[inline]
     fn carries_attitude(&self) -> bool {
         false
@@ -77,8 +78,8 @@ impl<const N: usize, P: Plant<N> + ?Sized> Plant<N> for &mut P {
 
     #[inline]
     fn rate_with(
-        &mut self, t: f64, x: &State<N>, tau: &Vector<N>, tau_d: &Vector<N>,
-    ) -> Result<State<N>, ModelError> {
+        &mut self, t: f64, x: &AttitudeState<N>, tau: &Vector<N>, tau_d: &Vector<N>,
+    ) -> Result<AttitudeState<N>, ModelError> {
         (**self).rate_with(t, x, tau, tau_d)
     }
 

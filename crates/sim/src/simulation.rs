@@ -11,8 +11,8 @@
 use crate::error::InputError;
 use crate::hardware::{Hardware, HardwareParams};
 use crate::integrator::{
-    DisturbanceCarry, DopriSettings, Integrator, IntegratorStats, State, StepError, StepTimes,
-    dopri5_interval, rk4_step,
+    AttitudeState, DisturbanceCarry, DopriSettings, IDENTITY_ATTITUDE, Integrator, IntegratorStats,
+    PlantState, State, StepError, StepTimes, dopri5_interval, rk4_step,
 };
 use crate::numbers::echo_number;
 use crate::plant::Plant;
@@ -349,7 +349,7 @@ pub struct Sample<const N: usize> {
     /// The plant's rates at `t_k` (rad/s), the true state like [`Sample::q`].
     pub qdot: Vector<N>,
     /// The plant's base attitude at `t_k` (world from base) if the plant carries it (a drifting
-    /// free-floating robot, [`State::attitude`]); else the identity.
+    /// free-floating robot, [`AttitudeState::attitude`]); else the identity.
     pub attitude: [f64; 4],
     /// Reference `q_d` (rad).
     pub q_d: Vector<N>,
@@ -458,6 +458,9 @@ pub struct Simulation<'a, const N: usize, P, M, C, R> {
     reference: &'a R,
     settings: SimSettings<N>,
     state: State<N>,
+    /// The base attitude of a plant that [carries it](Plant::carries_attitude), integrated with
+    /// `state`; the identity for any other plant.
+    attitude: [f64; 4],
     /// Index of the next sample to produce.
     k: u64,
     sample: Sample<N>,
@@ -493,6 +496,7 @@ where
             reference,
             settings,
             state: initial,
+            attitude: IDENTITY_ATTITUDE,
             k: 0,
             sample: Sample::default(),
             pending: false,
@@ -577,7 +581,7 @@ where
         s.period = self.settings.timing.control_period;
         s.q = self.state.q;
         s.qdot = self.state.qdot;
-        s.attitude = self.state.attitude;
+        s.attitude = self.attitude;
         s.is_final = is_final;
         self.reference
             .evaluate(t, &mut s.q_d, &mut s.qdot_d, &mut s.qddot_d);
@@ -647,17 +651,37 @@ where
         Ok(Some(&self.sample))
     }
 
-    /// Integrates the plant over `[t_k, t_k + Tc)` with the held torque.
+    /// Integrates the plant over `[t_k, t_k + Tc)` with the held torque: its joints alone, or
+    /// its joints and base attitude together if the plant carries the attitude.
     fn integrate_interval(&mut self) -> Result<(), StopError> {
         let tau = self.sample.tau;
-        integrate_hold(
+        let k = self.sample.index;
+        if !self.plant.carries_attitude() {
+            return integrate_hold(
+                &mut self.plant,
+                &self.settings,
+                k,
+                &tau,
+                &mut self.state,
+                &mut self.hold,
+            );
+        }
+        let mut x = AttitudeState {
+            joints: self.state,
+            attitude: self.attitude,
+        };
+        let result = integrate_hold(
             &mut self.plant,
             &self.settings,
-            self.sample.index,
+            k,
             &tau,
-            &mut self.state,
+            &mut x,
             &mut self.hold,
-        )
+        );
+        // Kept on failure too, as far as the integration got.
+        self.state = x.joints;
+        self.attitude = x.attitude;
+        result
     }
 
     /// Runs to the end (or the first error), handing every sample to every monitor in order.
@@ -711,9 +735,10 @@ impl<const N: usize> HoldCarry<N> {
 /// with the held torque `tau` (docs/SPEC.md §4): RK4 steps of `dt` whose times are computed from
 /// the sample time (never accumulated; the last ends at exactly the next sample time), or one
 /// DoPri interval; every state is checked against the settings' bounds where it is produced.
-/// The one integration of a hold interval: the runner and the plant FMU both call it.
-pub fn integrate_hold<const N: usize, P: Plant<N>>(
-    plant: &mut P, settings: &SimSettings<N>, k: u64, tau: &Vector<N>, state: &mut State<N>,
+/// The one integration of a hold interval: the runner and the plant FMU both call it, with the
+/// joints' [`State`] or, for a plant that carries the base attitude, an [`AttitudeState`].
+pub fn integrate_hold<const N: usize, P: Plant<N>, S: PlantState<N>>(
+    plant: &mut P, settings: &SimSettings<N>, k: u64, tau: &Vector<N>, state: &mut S,
     hold: &mut HoldCarry<N>,
 ) -> Result<(), StopError> {
     let t0 = settings.sample_time(k);
@@ -733,7 +758,7 @@ pub fn integrate_hold<const N: usize, P: Plant<N>>(
                 };
                 rk4_step(plant, times, tau, state, &mut hold.stats, &mut hold.carry)
                     .map_err(|source| StopError::Integrator { t: t0, source })?;
-                check_state(times.end, state, settings)?;
+                check_state(times.end, state.joints(), settings)?;
             }
         }
         Integrator::Dopri5(d) => {
@@ -748,7 +773,7 @@ pub fn integrate_hold<const N: usize, P: Plant<N>>(
                 settings.timing.dt,
                 &d,
                 &mut hold.stats,
-                |t, x| check_state(t, x, settings).map_err(IntervalError::Stop),
+                |t, x: &S| check_state(t, x.joints(), settings).map_err(IntervalError::Stop),
             )
             .map_err(|e: IntervalError| match e {
                 IntervalError::Step(source) => StopError::Integrator { t: t0, source },

@@ -219,6 +219,91 @@ fn rk4_evaluates_the_disturbance_once_per_distinct_stage_time_and_carries_the_la
     assert_eq!(x, fresh);
 }
 
+/// [`Pendulums`] on a base turning at the constant body rate [`SPIN`] (rad/s):
+/// `Q̇ = ½ Q ⊗ (0, ω)`, whose solution is `R(t) = R(0) exp([ω]× t)`.
+#[derive(Default)]
+struct Turning(Pendulums);
+
+const SPIN: [f64; 3] = [0.3, -0.8, 1.1];
+
+impl Plant<3> for Turning {
+    fn disturbance(&self, t: f64, out: &mut Vector<3>) {
+        self.0.disturbance(t, out);
+    }
+
+    fn acceleration_with(
+        &mut self, t: f64, q: &Vector<3>, qdot: &Vector<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+        qddot: &mut Vector<3>,
+    ) -> Result<(), ModelError> {
+        self.0.acceleration_with(t, q, qdot, tau, tau_d, qddot)
+    }
+
+    fn rate_with(
+        &mut self, t: f64, x: &AttitudeState<3>, tau: &Vector<3>, tau_d: &Vector<3>,
+    ) -> Result<AttitudeState<3>, ModelError> {
+        Ok(AttitudeState {
+            joints: State::rate(&mut self.0, t, &x.joints, tau, tau_d)?,
+            attitude: spacearm_model::spatial::quaternion_rate(&x.attitude, &SPIN.into()),
+        })
+    }
+
+    fn carries_attitude(&self) -> bool {
+        true
+    }
+}
+
+/// `n` RK4 steps of `h` from `t = 0` under [`torque`], `after` seeing each step's result.
+fn rk4_steps<S: PlantState<3>>(
+    plant: &mut impl Plant<3>, x: &mut S, h: f64, n: usize, mut after: impl FnMut(&S),
+) {
+    let (mut stats, mut carry) = (IntegratorStats::default(), DisturbanceCarry::default());
+    for k in 0..n {
+        let times = StepTimes {
+            start: k as f64 * h,
+            h,
+            end: (k + 1) as f64 * h,
+        };
+        rk4_step(plant, times, &torque(), x, &mut stats, &mut carry).unwrap();
+        after(x);
+    }
+}
+
+#[test]
+fn the_attitude_state_integrates_the_joints_as_the_joint_state_does_and_turns_the_attitude() {
+    use spacearm_model::spatial::chart::exp_so3;
+    use spacearm_model::spatial::{Vec3, quaternion_to_rotation};
+    let (h, n) = (0.01, 100);
+    let q0 = normalize_quaternion(&[0.9, 0.2, -0.3, 0.25]);
+    let mut joints = start();
+    rk4_steps(&mut Pendulums::default(), &mut joints, h, n, |_| {});
+    // A plant whose dynamics do not depend on the attitude: the joints bit for bit, the attitude
+    // at rest where it started (up to the renormalisations' round-off).
+    let mut still = AttitudeState {
+        joints: start(),
+        attitude: q0,
+    };
+    rk4_steps(&mut Pendulums::default(), &mut still, h, n, |_| {});
+    assert_eq!(still.joints, joints);
+    let moved = still.attitude.iter().zip(q0).map(|(a, b)| (a - b).abs());
+    assert!(moved.fold(0.0, f64::max) < 1e-15, "{:?}", still.attitude);
+    // A turning base: the same joints, the attitude the rotation at the constant rate to RK4's
+    // accuracy (a local error of about (h |ω|)^5 / 120), of unit norm after every step.
+    let mut spun = AttitudeState {
+        joints: start(),
+        attitude: q0,
+    };
+    rk4_steps(&mut Turning::default(), &mut spun, h, n, |x| {
+        let norm = x.attitude.iter().map(|c| c * c).sum::<f64>().sqrt();
+        assert!((norm - 1.0).abs() < 1e-15, "|Q| = {norm}");
+    });
+    assert_eq!(spun.joints, joints);
+    let exact = quaternion_to_rotation(&q0) * exp_so3(&(Vec3::from(SPIN) * (h * n as f64)));
+    let gap = (quaternion_to_rotation(&spun.attitude) - exact).amax();
+    assert!(gap < 1e-9, "attitude off by {gap:e}");
+    let turned = (quaternion_to_rotation(&q0) - exact).amax();
+    assert!(turned > 0.5, "the base turned by only {turned}");
+}
+
 #[test]
 fn a_carry_from_another_time_is_not_used() {
     let mut plant = Pendulums::default();
