@@ -89,7 +89,12 @@ fn smallest_eigenvalue<const M: usize>(a: &SMatrix<f64, M, M>) -> Option<f64> {
 pub fn smallest_singular_value_below<const M: usize, const N: usize>(
     j: &SMatrix<f64, M, N>, bound: f64,
 ) -> Option<f64> {
-    let a = j * j.transpose();
+    gram_singular_value_below(&(j * j.transpose()), bound)
+}
+
+/// [`smallest_singular_value_below`] of the `J` whose Gram matrix `J Jᵀ` is `a`.
+fn gram_singular_value_below<const M: usize>(a: &SMatrix<f64, M, M>, bound: f64) -> Option<f64> {
+    let a = *a;
     let mut shifted = a;
     for i in 0..M {
         shifted[(i, i)] -= bound * bound;
@@ -110,9 +115,9 @@ pub fn damped_inverse<const M: usize, const N: usize>(
     if !(1..=6).contains(&M) {
         return None;
     }
-    let sigma_min = smallest_singular_value_below(j, damping.threshold);
-    let lambda_squared = sigma_min.map_or(0.0, |s| damping.lambda_squared(s));
     let mut a = j * j.transpose();
+    let sigma_min = gram_singular_value_below(&a, damping.threshold);
+    let lambda_squared = sigma_min.map_or(0.0, |s| damping.lambda_squared(s));
     for i in 0..M {
         a[(i, i)] += lambda_squared;
     }
