@@ -345,7 +345,7 @@ impl<const N: usize> TaskSpaceController<N> {
 
     /// The sample's step at the task's size `M`, given the six-row quantities.
     fn step<const M: usize>(
-        law: &mut dyn HeldLaw<M>, sample: &StepInput<'_, N>,
+        law: &mut dyn HeldLaw<M>, inputs: &StepInput<'_, N>,
     ) -> Result<(Vector<N>, u64), ControlError> {
         let StepInput {
             torque_limit,
@@ -360,7 +360,7 @@ impl<const N: usize> TaskSpaceController<N> {
             correction: correction6,
             tau_0,
             damping,
-        } = *sample;
+        } = *inputs;
         let j: SMatrix<f64, M, N> = j6.fixed_rows::<M>(0).into_owned();
         let jdot_qdot: SVector<f64, M> = jdot_qdot6.fixed_rows::<M>(0).into_owned();
         let os = OperationalSpace::<M, N>::new(&j, h, c, &jdot_qdot, damping)
@@ -496,8 +496,9 @@ impl<const N: usize> Controller<N> for TaskSpaceController<N> {
         ]);
 
         // Backward differences over one control period (zero at the first sample): `J̇* qdot`
-        // from `J*` (with the drift term's rate, which the joint accelerations do not move),
-        // the reference's twist rate `xidot_d`, and the rate map's `Ṫ`.
+        // from `J*` plus, for a drifting base, the drift term's (which depends on the joints and
+        // the base attitude, not on `qddot`), the reference's twist rate `xidot_d`, and the rate
+        // map's `Ṫ`.
         let (jdot_qdot, correction) = match &self.previous {
             None => (SVector::<f64, 6>::zeros(), SVector::<f64, 6>::zeros()),
             Some(p) => {
