@@ -399,13 +399,22 @@ impl SpatialInertia {
     /// `ω = I_c⁻¹ (n - c × f)`, `v = f/m + c × ω` (`I_c` the inertia about the CoM `c`), with a
     /// 3 × 3 Cholesky; `None` when `m <= 0` or `I_c` is not positive definite.
     pub fn solve(&self, f: &Force) -> Option<Motion> {
+        Some(self.factor()?.solve(f))
+    }
+
+    /// The factor [`SpatialInertia::solve`] uses, for solves with several momenta: the centre of
+    /// mass and the Cholesky factor of `I_c`; `None` when `m <= 0` or `I_c` is not positive
+    /// definite.
+    pub fn factor(&self) -> Option<InertiaFactor> {
         if self.mass.is_nan() || self.mass <= 0.0 {
             return None;
         }
-        let c = self.first_moment / self.mass;
-        let ic = self.inertia_about_com();
-        let w = ic.cholesky()?.solve(&(f.angular - c.cross(&f.linear)));
-        Some(Motion::new(w, f.linear / self.mass + c.cross(&w)))
+        let com = self.first_moment / self.mass;
+        Some(InertiaFactor {
+            mass: self.mass,
+            com,
+            cholesky: self.inertia_about_com().cholesky()?,
+        })
     }
 
     /// The 6 × 6 matrix `[I_o [h]×; [h]×ᵀ m·1]` (angular first); for tests.
@@ -439,6 +448,25 @@ impl AddAssign for SpatialInertia {
         self.mass += o.mass;
         self.first_moment += o.first_moment;
         self.rotational += o.rotational;
+    }
+}
+
+/// A spatial inertia factored for solves ([`SpatialInertia::factor`]): `I⁻¹ f` by the
+/// centre-of-mass split, the 3 × 3 Cholesky factor of `I_c` computed once.
+#[derive(Clone, Copy, Debug)]
+pub struct InertiaFactor {
+    mass: f64,
+    com: Vec3,
+    cholesky: nalgebra::Cholesky<f64, nalgebra::Const<3>>,
+}
+
+impl InertiaFactor {
+    /// The twist `V` whose momentum is `f`: `ω = I_c⁻¹ (n - c × f)`, `v = f/m + c × ω`.
+    #[inline]
+    pub fn solve(&self, f: &Force) -> Motion {
+        let c = &self.com;
+        let w = self.cholesky.solve(&(f.angular - c.cross(&f.linear)));
+        Motion::new(w, f.linear / self.mass + c.cross(&w))
     }
 }
 

@@ -12,13 +12,6 @@ pub fn factorize(model: &SpatialModel, data: &mut SpatialData) -> Result<(), Mod
     cholesky(&data.mass, model.dof(), &mut data.factor)
 }
 
-/// The leading `k × k` block of [`factorize`]'s `L` alone, bit for bit the same numbers (each
-/// entry of `L` depends only on the rows and columns before it): enough to solve with the
-/// leading block of `H_u`, such as the base block of a floating base.
-pub(crate) fn factorize_leading(data: &mut SpatialData, k: usize) -> Result<(), ModelError> {
-    cholesky(&data.mass, k, &mut data.factor)
-}
-
 /// `L Lᵀ = a` for the leading `n × n` block.
 pub(crate) fn cholesky(a: &DofMatrix, n: usize, l: &mut DofMatrix) -> Result<(), ModelError> {
     #[inline(always)]

@@ -9,10 +9,10 @@ use nalgebra::SMatrix;
 
 use super::aba::aba;
 use super::algebra::{Force, Mat3, Motion, Vec3};
-use super::crba::crba;
-use super::data::{SpatialData, base_axis};
+use super::crba::{composite_inertias, crba};
+use super::data::SpatialData;
 use super::derivative::mass_matrix_derivative;
-use super::factorization::{factorize, factorize_leading};
+use super::factorization::factorize;
 use super::kinematics::kinematics;
 use super::model::{SpatialError, SpatialModel};
 use super::momentum::{zero_momentum_base_twist, zero_momentum_twist_direct};
@@ -126,53 +126,51 @@ impl<'a, const N: usize, W: BorrowMut<ReducedData>> FreeFloating<'a, N, W> {
         Ok(self.task_jacobians(q, rotation, frame)?.0)
     }
 
-    /// [`Self::generalized_jacobian`] of `frame` and, from the same factorisation, the base's
-    /// reaction Jacobian `J_w = -[H_b⁻¹ H_bm]_w` (3 × n, world axes): at zero momentum the base's
-    /// angular velocity is `J_w qdot`, so joint rates in its null space turn the base not at all
-    /// (the reaction null space, docs/SPEC.md §7.9).
+    /// [`Self::generalized_jacobian`] of `frame` and, from the same solves, the base's reaction
+    /// Jacobian `J_w = -[H_b⁻¹ H_bm]_w` (3 × n, world axes): at zero momentum the base's angular
+    /// velocity is `J_w qdot`, so joint rates in its null space turn the base not at all (the
+    /// reaction null space, docs/SPEC.md §7.9).
+    ///
+    /// `H_b` is the system's composite inertia `I^c_0` and column `k` of `H_bm` is
+    /// `F_k = I^c_k S_k` (the CRBA's base rows), so the base twist per unit rate of joint `k` is
+    /// `-I^c_0⁻¹ F_k`, one solve with a factor computed once, and the frame's column is the
+    /// twist of its origin under that base motion plus `S_k` where joint `k` carries the frame.
+    /// Leaves the kinematics and the composite inertias at `q` in the workspace
+    /// ([`ReducedData::spatial`]), as
+    /// [`frame_bias_acceleration`](super::frame_bias_acceleration) needs them.
     #[allow(clippy::needless_range_loop)] // matrix index notation reads as the formula
     pub fn task_jacobians(
         &mut self, q: &Vector<N>, rotation: &Mat3, frame: usize,
     ) -> Result<(SMatrix<f64, 6, N>, SMatrix<f64, 3, N>), ModelError> {
         let model = self.model;
-        // Only the base block `H_b` is inverted: its factor is the leading block of the whole
-        // inertia's, the same numbers for a fraction of the work.
         let ws = self.workspace.borrow_mut();
         kinematics(model, &mut ws.spatial, q.as_slice());
-        crba(model, &mut ws.spatial);
-        factorize_leading(&mut ws.spatial, 6)?;
+        composite_inertias(model, &mut ws.spatial);
         let data = &ws.spatial;
+        let system = data.composite[0]
+            .factor()
+            .ok_or(ModelError::NotPositiveDefinite)?;
         let f = model.frames()[frame];
         let p = data.pose[f.body].act_point(&f.placement.translation);
-        let a = &mut ws.elimination;
-        elimination_map(model, data, 6, a);
-        // The frame's twist (world-aligned base coordinates: angular, and the velocity of point
-        // p) per unit rate of velocity coordinate d.
-        let point_twist = |m: &Motion| (m.linear + m.angular.cross(&p), m.angular);
         let mut j = SMatrix::<f64, 6, N>::zeros();
         let mut base = SMatrix::<f64, 3, N>::zeros();
         for k in 0..N {
             let b = model.body_of[k];
-            let (mut lin, mut ang) = if model.is_ancestor(b, f.body) {
-                point_twist(&data.axis[b])
+            let s = data.axis[b];
+            let reaction = -system.solve(&data.composite[b].mul_motion(&s));
+            let m = if model.is_ancestor(b, f.body) {
+                reaction + s
             } else {
-                (Vec3::zeros(), Vec3::zeros())
+                reaction
             };
-            let mut reaction = Vec3::zeros();
-            for d in 0..6 {
-                let axis = base_axis(d);
-                let (l, w) = point_twist(&axis);
-                lin -= l * a[d][k];
-                ang -= w * a[d][k];
-                reaction -= axis.angular * a[d][k];
-            }
-            let lin = rotation * lin;
-            let ang = rotation * ang;
-            let reaction = rotation * reaction;
+            // The frame's twist (world axes: the velocity of point p, then the angular one).
+            let lin = rotation * (m.linear + m.angular.cross(&p));
+            let ang = rotation * m.angular;
+            let turn = rotation * reaction.angular;
             for r in 0..3 {
                 j[(r, k)] = lin[r];
                 j[(3 + r, k)] = ang[r];
-                base[(r, k)] = reaction[r];
+                base[(r, k)] = turn[r];
             }
         }
         Ok((j, base))

@@ -84,7 +84,7 @@ pub const MAX_DOF: usize = 6 + MAX_JOINTS;
 pub const MAX_FRAMES: usize = 32;
 
 pub use aba::aba;
-pub use algebra::{Force, Mat3, Motion, Pose, SpatialInertia, Vec3};
+pub use algebra::{Force, InertiaFactor, Mat3, Motion, Pose, SpatialInertia, Vec3};
 pub use attitude::{AttitudeControlled, attitude_forward_dynamics, chart_rate};
 pub use crba::{composite_inertias, crba};
 pub use data::{DofMatrix, SpatialData};
