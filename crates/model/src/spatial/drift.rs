@@ -62,8 +62,7 @@ pub fn drifting_forward_dynamics(
 /// [`kinematics`](super::kinematics) at the joints. Fails when the system inertia is not
 /// positive definite.
 pub fn drift_frame_twist(
-    model: &SpatialModel, data: &mut super::data::SpatialData, rotation: &Mat3, h0: &Vec3,
-    frame: usize,
+    model: &SpatialModel, data: &super::data::SpatialData, rotation: &Mat3, h0: &Vec3, frame: usize,
 ) -> Result<(Vec3, Vec3), ModelError> {
     let mut total = data.inertia[0];
     for i in 1..model.n_bodies {
@@ -158,7 +157,7 @@ mod tests {
         // The drift term is the frame's twist with the joints at rest: the base twist at
         // `qdot = 0` carried to the frame.
         kinematics(&model, &mut data, q.as_slice());
-        let (v, w) = drift_frame_twist(&model, &mut data, &rotation, &h0, frame).unwrap();
+        let (v, w) = drift_frame_twist(&model, &data, &rotation, &h0, frame).unwrap();
         let still = drifting_base_twist(&model, &mut data, &rotation, &h0, &[0.0; 3]).unwrap();
         let f = model.frames()[frame];
         let p = data.pose[f.body].act_point(&f.placement.translation);

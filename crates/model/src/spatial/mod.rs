@@ -25,7 +25,8 @@
 //!   generalized Jacobian ([`FreeFloating::generalized_jacobian`]);
 //! - `task.rs`: end-effector tasks: the task error ([`task_error`]), the damped-least-squares
 //!   inverse ([`damped_inverse`]), the resolved-rate command ([`task_command`]) and the
-//!   minimum-jerk reference ([`MinimumJerk`]).
+//!   minimum-jerk reference ([`MinimumJerk`]); `frame_acceleration.rs`: a frame's acceleration
+//!   at zero joint acceleration, `J̇* q̇` ([`frame_bias_acceleration`]).
 //!
 //! **Workspaces.** The algorithms are functions of `(&SpatialModel, &mut SpatialData, ...)`: the
 //! model is constant and shared, the data is what they write. A workspace is built (zeroed) once,
@@ -63,6 +64,7 @@ mod factorization;
 #[cfg(test)]
 mod fixtures;
 mod floating;
+mod frame_acceleration;
 mod free_floating;
 mod kinematics;
 mod model;
@@ -95,6 +97,7 @@ pub use floating::{
     Efforts, FloatingRate, FloatingState, advance, forward_dynamics_full, full_bias,
     full_mass_matrix, rk4_step,
 };
+pub use frame_acceleration::frame_bias_acceleration;
 pub use free_floating::{FreeFloating, free_floating_forward_dynamics};
 pub use kinematics::kinematics;
 pub use model::{Body, Frame, Joint, JointKind, SpatialError, SpatialModel, rigid_inertia};

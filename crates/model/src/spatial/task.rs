@@ -7,7 +7,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::algebra::{Mat3, Pose, Vec3};
-use super::chart::{exp_so3, log_so3, right_jacobian};
+use super::chart::{exp_so3, log_so3, right_jacobian, right_jacobian_derivative};
 use crate::math;
 
 /// The task error of a frame at pose `pose` against the desired pose `desired` (both world):
@@ -314,6 +314,63 @@ impl MinimumJerk {
             progress_angular,
         }
     }
+
+    /// The reference's acceleration (world: the origin's linear acceleration, m/s², and the
+    /// angular acceleration, rad/s²) at time `t` with the approach's clock at `clock` running at
+    /// the constant rate `rate`: the time derivative of [`MinimumJerk::at_clock`]'s twist at that
+    /// rate ([`ClockedReference::at_rate`]). With `s`, `ṡ`, `s̈` at `clock` and the target's
+    /// origin accelerating as a point of the tumbling client, `a_T = w_c × (v_T - v_c)`:
+    /// `a_d = r² s̈ (p_T - p_0) + 2 r ṡ v_T + s a_T`, and, with `g = J_r(s φ) φ̇`,
+    /// `ẇ_d = r² s̈ R_0 φ + r ṡ R_0 φ̇ + r ṡ R_d g + s w_d × (R_d g) + s R_d ġ`, where
+    /// `ġ = Σ_j ∂_j J_r(s φ) (r ṡ φ + s φ̇)_j φ̇ + J_r(s φ) φ̈` and `φ̈ = -J_r(φ)⁻¹ Σ_j ∂_j J_r(φ) φ̇_j φ̇`
+    /// (`J_r(φ) φ̇ = R_Tᵀ w_T` is constant: the client turns about a fixed axis at a fixed rate).
+    /// For a fixed target the terms in `φ̇` vanish; from `T` on it is the target's own.
+    pub fn acceleration_at_clock(&self, t: f64, clock: f64, rate: f64) -> (Vec3, Vec3) {
+        let still = self.motion == TargetMotion::STILL;
+        let (target, target_v, target_w) = if still {
+            (self.target, Vec3::zeros(), Vec3::zeros())
+        } else {
+            self.motion.at(&self.target, t)
+        };
+        let centre_v = self.motion.velocity;
+        let target_a = target_w.cross(&(target_v - centre_v));
+        if clock >= self.duration {
+            return (target_a, Vec3::zeros());
+        }
+        let (s, sd, sdd) = minimum_jerk_profile(clock, self.duration);
+        let dp = target.translation - self.start.translation;
+        let linear = dp * (rate * rate * sdd) + target_v * (2.0 * rate * sd) + target_a * s;
+        if still {
+            return (
+                linear,
+                self.start.rotation * self.turn * (rate * rate * sdd),
+            );
+        }
+        let turn = log_so3(&(self.start.rotation.transpose() * target.rotation));
+        let inverse = right_jacobian(&turn)
+            .try_inverse()
+            .unwrap_or_else(Mat3::zeros);
+        let turn_rate = inverse * (target.rotation.transpose() * target_w);
+        let turn_derivative = |theta: &Vec3, rate: &Vec3| {
+            (0..3).fold(Mat3::zeros(), |m, j| {
+                m + right_jacobian_derivative(theta, j) * rate[j]
+            })
+        };
+        let turn_acceleration = -(inverse * (turn_derivative(&turn, &turn_rate) * turn_rate));
+        let theta = turn * s;
+        let theta_rate = turn * (rate * sd) + turn_rate * s;
+        let rotation = self.start.rotation * exp_so3(&theta);
+        let g = right_jacobian(&theta) * turn_rate;
+        let g_rate = turn_derivative(&theta, &theta_rate) * turn_rate
+            + right_jacobian(&theta) * turn_acceleration;
+        let rg = rotation * g;
+        let w = self.start.rotation * turn * (rate * sd) + rg * s;
+        let angular = self.start.rotation * (turn * (rate * rate * sdd) + turn_rate * (rate * sd))
+            + rg * (rate * sd)
+            + w.cross(&rg) * s
+            + rotation * g_rate * s;
+        (linear, angular)
+    }
 }
 
 /// A reference on a path whose approach runs on its own clock ([`MinimumJerk::at_clock`]): the
@@ -615,6 +672,34 @@ mod tests {
         assert_eq!(done.at_rate(0.2), done.reference);
         for t in [0.0, 2.5, 7.99, 8.0, 10.0] {
             assert_eq!(path.at_clock(t, t).at_rate(1.0), path.at(t));
+        }
+    }
+
+    #[test]
+    fn the_stated_acceleration_is_the_rate_of_the_twist_on_a_clock_at_a_constant_rate() {
+        // Central differences of the twist `at_rate(r)` states along clock(t) = c0 + r (t - t0),
+        // to a moving and to a fixed target, before and after the approach's end.
+        let (start, target, motion) = client_approach();
+        for path in [
+            MinimumJerk::to_moving(start, target, motion, 8.0),
+            MinimumJerk::new(start, target, 8.0),
+        ] {
+            let h = 1e-5;
+            for (t0, c0) in [(1.0, 1.0), (3.0, 2.0), (6.5, 5.9), (11.0, 8.6)] {
+                for r in [0.0, 0.3, 1.0] {
+                    let at = |t: f64| path.at_clock(t, c0 + r * (t - t0)).at_rate(r);
+                    let (a, c) = (at(t0 - h), at(t0 + h));
+                    let linear = (c.linear_velocity - a.linear_velocity) / (2.0 * h);
+                    let angular = (c.angular_velocity - a.angular_velocity) / (2.0 * h);
+                    let (gl, ga) = path.acceleration_at_clock(t0, c0, r);
+                    let what = format!("t0 = {t0}, r = {r}, moving: {}", path.motion() == &motion);
+                    assert!((gl - linear).norm() < 1e-8, "{what}: {gl} {linear}");
+                    assert!((ga - angular).norm() < 1e-8, "{what}: {ga} {angular}");
+                    if r == 1.0 && c0 < 8.0 {
+                        assert!(gl.norm() > 1e-4 && ga.norm() > 1e-5, "{what}: {gl} {ga}");
+                    }
+                }
+            }
         }
     }
 

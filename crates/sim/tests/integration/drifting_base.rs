@@ -341,7 +341,7 @@ fn oracle_drift_twist(
         let rotation = quaternion_to_rotation(&att);
         let twist = free.generalized_jacobian(&q, &rotation, tool).unwrap() * qdot;
         kinematics(model, &mut data, q.as_slice());
-        let (v, w) = drift_frame_twist(model, &mut data, &rotation, &h, tool).unwrap();
+        let (v, w) = drift_frame_twist(model, &data, &rotation, &h, tool).unwrap();
         largest_drift = largest_drift.max(v.norm());
         let base = ["base_x", "base_y", "base_z"].map(|name| column(series, name)[k]);
         input.push_str(&line(
