@@ -9,8 +9,9 @@ use spacearm_model::Vector;
 use spacearm_model::spatial::chart::log_so3;
 use spacearm_model::spatial::{
     ClockedReference, Damping, FreeFloating, Mat3, Pose, ReducedData, SpatialData, SpatialModel,
-    TaskReference, Vec3, composite_inertias, damped_inverse, drift_frame_twist, frame_pose_at,
-    kinematics, smallest_singular_value_below, task_command, task_error,
+    TaskReference, Vec3, composite_inertias, damped_inverse, drift_frame_twist,
+    frame_bias_acceleration, frame_pose_at, kinematics, smallest_singular_value_below,
+    task_command, task_error,
 };
 use std::cell::Cell;
 use std::rc::Rc;
@@ -37,16 +38,21 @@ fn frame_pose(
 }
 
 /// The drift term of the frame's twist, `J_b H_b⁻¹ h_b` (docs/SPEC.md §7.9; world axes, linear
-/// then angular), for the system momentum `h0` (world axes) at the joints `q` and base rotation
-/// `rotation`: kinematics into `data`.
+/// then angular), for the system momentum `h0` (world axes) and base rotation `rotation`, after
+/// the kinematics at the joints in `data`.
 pub(crate) fn drift_twist(
-    model: &SpatialModel, data: &mut SpatialData, q: &[f64], rotation: &Mat3, h0: &Vec3,
-    frame: usize,
+    model: &SpatialModel, data: &SpatialData, rotation: &Mat3, h0: &Vec3, frame: usize,
 ) -> Result<SVector<f64, 6>, String> {
-    kinematics(model, data, q);
     let (v, w) = drift_frame_twist(model, data, rotation, h0, frame)
         .map_err(|e| format!("the drift term failed ({e})"))?;
-    Ok(SVector::<f64, 6>::new(v.x, v.y, v.z, w.x, w.y, w.z))
+    Ok(six(&v, &w))
+}
+
+/// A linear and an angular 3-vector as one task 6-vector.
+fn six(linear: &Vec3, angular: &Vec3) -> SVector<f64, 6> {
+    SVector::<f64, 6>::new(
+        linear.x, linear.y, linear.z, angular.x, angular.y, angular.z,
+    )
 }
 
 /// The damping of the reaction null space's least squares (docs/SPEC.md §7.9). `J_w P` has no
@@ -59,10 +65,11 @@ const REACTION_DAMPING: Damping = Damping {
     max: 1e-2,
 };
 
-/// What the layer's law gives at one sample: the joint reference rates and how far the
-/// approach's clock was slowed to keep the rate limits.
+/// What the layer's law gives at one sample: the joint reference rates and accelerations and
+/// how far the approach's clock was slowed to keep the rate limits.
 struct Rates<const N: usize> {
     qdot_d: Vector<N>,
+    qddot_d: Vector<N>,
     /// `u = 1 - r`, the clock's slowdown at this sample (0: the clock runs at full rate).
     slowdown: f64,
     /// Whether the rates were scaled down uniformly, slowing alone not being enough.
@@ -70,11 +77,14 @@ struct Rates<const N: usize> {
 }
 
 /// `qdot_d = J# (xi_c - xi_drift) + (I - J# J) z` on the first `M` rows of the generalized
-/// Jacobian `j6` (`xi_drift` the drift term of a drifting base, [`drift_twist`]);
-/// `None` when a damped inverse fails. Without a reaction Jacobian `z = qdot_0`; with the base's
-/// reaction Jacobian `J_w` (the reaction null space)
-/// `z = qdot_0 + (J_w P)# (-J_w J# xi_c - J_w P qdot_0)`, `P = I - J# J`: of the null-space
-/// motions, the one closest to `qdot_0` among those that turn the base least.
+/// Jacobian `j6` (`xi_drift` the drift term of a drifting base, [`drift_twist`]), and
+/// `qddot_d = J# (xidot_c - Jdot qdot_d) + (I - J# J) zdot` by the same law, `xidot_c - Jdot
+/// qdot_d` being what `acceleration` gives for `qdot_d` and the clock's rate (docs/SPEC.md §7.9)
+/// and `zdot` the null-space term's rate, `-k_c qdot_d`. Fails when a damped inverse does, or
+/// `acceleration`. Without a reaction Jacobian `z = qdot_0`; with the base's reaction Jacobian
+/// `J_w` (the reaction null space) `z = qdot_0 + (J_w P)# (-J_w J# xi_c - J_w P qdot_0)`,
+/// `P = I - J# J`: of the null-space motions, the one closest to `qdot_0` among those that turn
+/// the base least.
 ///
 /// With rate limits `limit` (rad/s, infinite where none) the approach's clock is slowed just
 /// enough to keep every `|qdot_d_i|` within its limit ([`slowdown`]): `qdot_d` is linear in
@@ -85,18 +95,20 @@ fn resolved_rates<const M: usize, const N: usize>(
     j6: &SMatrix<f64, 6, N>, reaction: Option<&SMatrix<f64, 3, N>>, task: &CheckedTask,
     reference: &ClockedReference, pose: &Pose, qdot_0: &Vector<N>, limit: Option<&Vector<N>>,
     drift: Option<&SVector<f64, 6>>,
-) -> Option<Rates<N>> {
+    acceleration: impl FnOnce(&Vector<N>, f64) -> Result<SVector<f64, 6>, String>,
+) -> Result<Rates<N>, String> {
+    const SINGULAR: &str = "the damped least squares failed (no damping at a singularity)";
     let j: SMatrix<f64, M, N> = j6.fixed_rows::<M>(0).into_owned();
     let mut xi = task_command::<M>(&reference.reference, pose, task.gain, task.gain);
     if let Some(drift) = drift {
         xi -= drift.fixed_rows::<M>(0);
     }
-    let dls = damped_inverse(&j, &task.damping)?;
+    let dls = damped_inverse(&j, &task.damping).ok_or(SINGULAR)?;
     let reaction = match reaction {
         None => None,
         Some(j_w) => {
             let a = j_w - (j_w * dls.inverse) * j;
-            let a_inv = damped_inverse(&a, &REACTION_DAMPING)?;
+            let a_inv = damped_inverse(&a, &REACTION_DAMPING).ok_or(SINGULAR)?;
             Some((j_w, a, a_inv.inverse))
         }
     };
@@ -109,19 +121,25 @@ fn resolved_rates<const M: usize, const N: usize>(
         primary + (z - dls.inverse * (j * z))
     };
     let full = law(&xi, qdot_0);
-    let mut rates = Rates {
-        qdot_d: full,
-        slowdown: 0.0,
-        saturated: false,
-    };
+    let (mut qdot_d, mut slowdown, mut saturated) = (full, 0.0, false);
     if let Some(limit) = limit {
         let (v, w) = (reference.progress_linear, reference.progress_angular);
         let six = [v.x, v.y, v.z, w.x, w.y, w.z];
         let progress = SVector::<f64, M>::from_fn(|i, _| six.get(i).copied().unwrap_or(0.0));
         let along = law(&progress, &Vector::<N>::zeros());
-        (rates.qdot_d, rates.slowdown, rates.saturated) = slowdown(&full, &along, limit);
+        (qdot_d, slowdown, saturated) = self::slowdown(&full, &along, limit);
     }
-    Some(rates)
+    let target = acceleration(&qdot_d, 1.0 - slowdown)?;
+    let qddot_d = law(
+        &target.fixed_rows::<M>(0).into_owned(),
+        &(qdot_d * -task.centring),
+    );
+    Ok(Rates {
+        qdot_d,
+        qddot_d,
+        slowdown,
+        saturated,
+    })
 }
 
 /// How far below 1 the uniform scale of the rates must be to count as a saturation.
@@ -409,41 +427,59 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
             .map_err(|e| format!("the generalized Jacobian failed ({e})"))?;
         let qdot_0 = (desired - self.centre) * (-self.task.centring);
         let reaction = (self.task.null_space == NullSpace::Reaction).then_some(&j_w);
+        // The drift term from the kinematics at `q_d` that the Jacobians left in the workspace.
+        let spatial = self.workspace.spatial();
         let drift = match &self.drift {
-            Some(h0) => Some(drift_twist(
-                model,
-                &mut self.data,
-                desired.as_slice(),
-                &rotation,
-                h0,
-                frame,
-            )?),
+            Some(h0) => Some(drift_twist(model, spatial, &rotation, h0, frame)?),
             None => None,
         };
-        let (task, path, limit) = (&self.task, &reference, self.rate_limit.as_ref());
+        let momentum = self.drift.unwrap_or_else(Vec3::zeros);
+        let (path, gain) = (&self.path, self.task.gain);
+        // xidot_c - Jdot qdot_d (docs/SPEC.md §7.9): the path's acceleration at the clock's rate,
+        // less the gain times the measured task error's rate (the measured joint rates through
+        // the layer's `J*`), less the frame's acceleration at zero joint acceleration.
+        let measured_rate = measured.1;
+        let acceleration = |qdot_d: &Vector<N>, rate: f64| {
+            let (bias_v, bias_w) = frame_bias_acceleration(
+                model,
+                spatial,
+                qdot_d.as_slice(),
+                &rotation,
+                &momentum,
+                frame,
+            )
+            .map_err(|e| format!("the frame's acceleration failed ({e})"))?;
+            let (path_v, path_w) = path.acceleration_at_clock(t, t - delay, rate);
+            let desired = reference.at_rate(rate);
+            let twist = j6 * measured_rate + drift.unwrap_or_else(SVector::<f64, 6>::zeros);
+            let error_rate = twist - six(&desired.linear_velocity, &desired.angular_velocity);
+            Ok(six(&path_v, &path_w) - error_rate * gain - six(&bias_v, &bias_w))
+        };
+        let (task, limit) = (&self.task, self.rate_limit.as_ref());
         let rates = match self.task.coordinates {
             TaskCoordinates::Pose => resolved_rates::<6, N>(
                 &j6,
                 reaction,
                 task,
-                path,
+                &reference,
                 &pose,
                 &qdot_0,
                 limit,
                 drift.as_ref(),
+                acceleration,
             ),
             TaskCoordinates::Position => resolved_rates::<3, N>(
                 &j6,
                 reaction,
                 task,
-                path,
+                &reference,
                 &pose,
                 &qdot_0,
                 limit,
                 drift.as_ref(),
+                acceleration,
             ),
-        };
-        let rates = rates.ok_or("the damped least squares failed (no damping at a singularity)")?;
+        }?;
         let rate = rates.qdot_d;
         let slowed = rates.slowdown > 0.0;
         self.clock.set(PathClock {
@@ -462,10 +498,10 @@ impl<const N: usize> ReferenceLayer<N> for TaskLayer<N> {
         if let Some(i) = rate.iter().position(|v| !v.is_finite()) {
             return Err(format!("qdot_d[{i}] = {} is not finite", rate[i]));
         }
-        self.qddot_d = match self.qdot_d {
-            Some(previous) => (rate - previous) / period,
-            None => Vector::<N>::zeros(),
-        };
+        if let Some(i) = rates.qddot_d.iter().position(|v| !v.is_finite()) {
+            return Err(format!("qddot_d[{i}] = {} is not finite", rates.qddot_d[i]));
+        }
+        self.qddot_d = rates.qddot_d;
         *q_d = desired;
         *qdot_d = rate;
         *qddot_d = self.qddot_d;
@@ -580,9 +616,9 @@ pub struct TaskMonitor<const N: usize> {
     sigma_min: f64,
     clock: SharedClock,
     columns: Vec<Column>,
-    /// A drifting base's system angular momentum (kg·m²/s, world axes) and a workspace for the
-    /// frame twist's drift term.
-    drift: Option<(Vec3, Box<SpatialData>)>,
+    /// A drifting base's system angular momentum (kg·m²/s, world axes), for the frame twist's
+    /// drift term.
+    drift: Option<Vec3>,
 }
 
 impl<const N: usize> TaskMonitor<N> {
@@ -628,7 +664,7 @@ impl<const N: usize> TaskMonitor<N> {
     /// The monitor of a drifting base whose system angular momentum is `h0` (kg·m²/s, world
     /// axes): the frame's true twist is `J* qdot` plus the drift term.
     pub fn set_drift(&mut self, h0: Vec3) {
-        self.drift = Some((h0, Box::new(SpatialData::new())));
+        self.drift = Some(h0);
     }
 
     /// The metrics; `None` before the first sample.
@@ -711,8 +747,8 @@ impl<const N: usize> Monitor<N> for TaskMonitor<N> {
             if relative {
                 // The frame's twist is `J* qdot`, plus the drift term of a drifting base.
                 let mut twist = j6 * sample.qdot;
-                if let Some((h0, data)) = &mut self.drift {
-                    twist += drift_twist(model, data, sample.q.as_slice(), &rotation, h0, frame)
+                if let Some(h0) = &self.drift {
+                    twist += drift_twist(model, self.workspace.spatial(), &rotation, h0, frame)
                         .map_err(|e| MonitorError(format!("task: {e}")))?;
                 }
                 let v = (twist.fixed_rows::<3>(0) - reference.linear_velocity).norm();
@@ -844,5 +880,64 @@ mod tests {
         let (path, rate) = clock.at(2.001);
         assert!((path - 1.7505).abs() < 1e-12 && rate == 0.5, "{path}");
         assert_eq!(PathClock::default().at(3.0), (3.0, 1.0));
+    }
+
+    /// With the joints on their reference (the measured joints are the layer's own `q_d`, one
+    /// Euler step on) and the nominal model the plant's, the layer's `qddot_d` is the rate of
+    /// its `qdot_d` where the task sees it: `J qddot_d` is `J` times the central difference of
+    /// `qdot_d` over the samples on either side, along the preset reach (docs/SPEC.md §7.9;
+    /// the rates of `J#`, the damping and the null-space projection are not part of `qddot_d`,
+    /// so the joint-space difference is not compared). The error gain is small
+    /// ([`GAIN`]): the error rate `qddot_d` uses is the continuous-time one, and the Euler-stepped
+    /// loop's own differs from it by `K Tc / 2` relative (2.5e-3 at the preset's `K = 5`).
+    /// The task error gain of the `qddot_d` test (1/s).
+    const GAIN: f64 = 0.01;
+
+    #[test]
+    fn on_its_own_path_the_layers_qddot_d_is_the_rate_of_its_qdot_d_in_task_space() {
+        let scenario = crate::presets::spatial_reach().validate().unwrap();
+        let mut task = scenario.task().unwrap().clone();
+        task.gain = GAIN;
+        let robot = scenario.robot().spatial().unwrap();
+        let q0 = Vector::<7>::from_column_slice(scenario.initial().0);
+        let path = task.path(robot.model(), q0.as_slice());
+        let mut layer = TaskLayer::<7>::new(&task, path, robot, robot, q0, None, None);
+        let published = SharedTaskSample::default();
+        layer.publish_to(Rc::clone(&published));
+        let period = 1e-3;
+        let (mut q, mut qdot) = (q0, Vector::<7>::zeros());
+        let mut samples = Vec::new();
+        for k in 0..4000 {
+            let t = k as f64 * period;
+            let mut out = [Vector::<7>::zeros(); 3];
+            let [q_d, qdot_d, qddot_d] = &mut out;
+            let plant = (&q, &qdot, &[1.0, 0.0, 0.0, 0.0]);
+            layer
+                .update(t, period, (&q, &qdot), plant, q_d, qdot_d, qddot_d)
+                .unwrap();
+            let rotation = published.get().unwrap().base_rotation;
+            samples.push((out, rotation));
+            (q, qdot) = (out[0] + out[1] * period, out[1]);
+        }
+        let mut worst = 0.0f64;
+        for k in (100..3900).step_by(50) {
+            let ([q_d, _, qddot_d], rotation) = samples[k];
+            let difference = (samples[k + 1].0[1] - samples[k - 1].0[1]) / (2.0 * period);
+            let j = FreeFloating::<7>::new(robot.model())
+                .unwrap()
+                .generalized_jacobian(&q_d, &rotation, task.frame)
+                .unwrap();
+            let (analytic, numeric) = (j * qddot_d, j * difference);
+            assert!(
+                numeric.norm() > 1e-4,
+                "t = {} s: the path accelerates",
+                k as f64 * period
+            );
+            worst = worst.max((analytic - numeric).norm() / numeric.norm());
+        }
+        // Measured: 1.6e-4 (the harness's joint rates lag the attitude by one sample); 0.98
+        // without `Jdot qdot_d`, 4.8e-3 with the backward difference of `qdot_d`.
+        println!("largest relative gap in task space: {worst:e}");
+        assert!(worst < 1e-3, "{worst:e}");
     }
 }

@@ -16,8 +16,8 @@ use spacearm_control::{
 };
 use spacearm_model::spatial::chart::right_jacobian;
 use spacearm_model::spatial::{
-    Damping, FreeFloating, Mat3, ReducedData, SpatialData, Vec3, smallest_singular_value_below,
-    task_error,
+    Damping, FreeFloating, Mat3, ReducedData, Vec3, frame_bias_acceleration,
+    smallest_singular_value_below, task_error,
 };
 use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
 
@@ -282,15 +282,11 @@ struct StepInput<'a, const N: usize> {
 
 /// What the controller keeps from its previous sample for its backward differences.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Previous<const N: usize> {
-    /// `J*` (6 × n) at the measured joints and base attitude.
-    jacobian: SMatrix<f64, 6, N>,
+struct Previous {
     /// The orientation error's rate map `J_r(e_o)⁻¹ Rᵀ`.
     rate_map: Mat3,
     /// The reference twist `xi_d`.
     twist: SVector<f64, 6>,
-    /// The drift term of a drifting base.
-    drift: Option<SVector<f64, 6>>,
 }
 
 /// The task-space NFTSMC or NFTSMC-WNN of one run (docs/SPEC.md §7.9): at each control sample
@@ -311,9 +307,9 @@ pub struct TaskSpaceController<const N: usize> {
     damping: Damping,
     sample: SharedTaskSample,
     /// A drifting base's system angular momentum (kg·m²/s, world axes), known to the
-    /// controller as the scenario's `[initial] h0`, and a workspace for the drift term.
-    drift: Option<(Vec3, Box<SpatialData>)>,
-    previous: Option<Previous<N>>,
+    /// controller as the scenario's `[initial] h0`.
+    drift: Option<Vec3>,
+    previous: Option<Previous>,
     clips: u64,
 }
 
@@ -340,7 +336,7 @@ impl<const N: usize> TaskSpaceController<N> {
     /// axes): the frame's twist is `J* qdot` plus the drift term `J_b H_b⁻¹ h_b` of its own
     /// model (docs/SPEC.md §7.9), as the resolved-rate layer's.
     pub fn set_drift(&mut self, h0: Vec3) {
-        self.drift = Some((h0, Box::new(SpatialData::new())));
+        self.drift = Some(h0);
     }
 
     /// The sample's step at the task's size `M`, given the six-row quantities.
@@ -466,12 +462,12 @@ impl<const N: usize> Controller<N> for TaskSpaceController<N> {
             index: 0,
         })? * rotation.transpose();
         let inverse_map = rotation * j_r;
-        let drift = match &mut self.drift {
-            Some((h0, data)) => Some(
+        // The drift term from the kinematics at `q` that the Jacobians left in the workspace.
+        let drift = match &self.drift {
+            Some(h0) => Some(
                 drift_twist(
                     self.robot.model(),
-                    data,
-                    q.as_slice(),
+                    self.workspace.spatial(),
                     &sample.base_rotation,
                     h0,
                     self.frame,
@@ -495,18 +491,26 @@ impl<const N: usize> Controller<N> for TaskSpaceController<N> {
             slip[0], slip[1], slip[2], edot_o.x, edot_o.y, edot_o.z,
         ]);
 
-        // Backward differences over one control period (zero at the first sample): `J̇* qdot`
-        // from `J*` plus, for a drifting base, the drift term's (which depends on the joints and
-        // the base attitude, not on `qddot`), the reference's twist rate `xidot_d`, and the rate
-        // map's `Ṫ`.
-        let (jdot_qdot, correction) = match &self.previous {
-            None => (SVector::<f64, 6>::zeros(), SVector::<f64, 6>::zeros()),
+        // `J̇* qdot` (plus, for a drifting base, the drift term's rate): the frame's acceleration
+        // at the measured joint rates with no joint acceleration, on the nominal model from the
+        // kinematics the Jacobians left in the workspace.
+        let (bias_v, bias_w) = frame_bias_acceleration(
+            self.robot.model(),
+            self.workspace.spatial(),
+            qdot.as_slice(),
+            &sample.base_rotation,
+            &self.drift.unwrap_or_else(Vec3::zeros),
+            self.frame,
+        )
+        .map_err(|_| ControlError::NominalNotPositiveDefinite)?;
+        let jdot_qdot = SVector::<f64, 6>::from_column_slice(&[
+            bias_v.x, bias_v.y, bias_v.z, bias_w.x, bias_w.y, bias_w.z,
+        ]);
+        // Backward differences over one control period (zero at the first sample): the
+        // reference's twist rate `xidot_d` and the rate map's `Ṫ`.
+        let correction = match &self.previous {
+            None => SVector::<f64, 6>::zeros(),
             Some(p) => {
-                let mut jdot_qdot = (j6 - p.jacobian) * qdot;
-                if let (Some(now), Some(before)) = (&drift, &p.drift) {
-                    jdot_qdot += now - before;
-                }
-                jdot_qdot /= period;
                 let twist_rate = (twist_d - p.twist) / period;
                 let map_rate = (rate_map - p.rate_map) / period;
                 let turn = inverse_map * (map_rate * slip_w);
@@ -514,7 +518,7 @@ impl<const N: usize> Controller<N> for TaskSpaceController<N> {
                 for r in 0..3 {
                     correction[3 + r] -= turn[r];
                 }
-                (jdot_qdot, correction)
+                correction
             }
         };
         // The spare joint motion follows the layer's joint reference, which keeps to the rate
@@ -546,10 +550,8 @@ impl<const N: usize> Controller<N> for TaskSpaceController<N> {
         }?;
         self.clips += clips;
         self.previous = Some(Previous {
-            jacobian: j6,
             rate_map,
             twist: twist_d,
-            drift,
         });
         *tau = out;
         Ok(())

@@ -83,6 +83,19 @@ impl TaskPath {
         }
     }
 
+    /// The reference's acceleration (world: linear, m/s², then angular, rad/s²) at time `t` (s)
+    /// with the path's clock at `clock` running at the constant `rate`: that of the segment the
+    /// clock is in ([`MinimumJerk::acceleration_at_clock`]); zero with no waypoint.
+    pub fn acceleration_at_clock(&self, t: f64, clock: f64, rate: f64) -> (Vec3, Vec3) {
+        let k = self.segments.partition_point(|s| s.end <= clock);
+        match self.segments.get(k).or(self.segments.last()) {
+            Some(segment) => segment
+                .path
+                .acceleration_at_clock(t, clock - segment.begin, rate),
+            None => (Vec3::zeros(), Vec3::zeros()),
+        }
+    }
+
     /// The desired pose and twist at time `t` (s) on the run's clock.
     pub fn at(&self, t: f64) -> TaskReference {
         self.at_clock(t, t).reference
