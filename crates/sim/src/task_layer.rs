@@ -882,6 +882,9 @@ mod tests {
         assert_eq!(PathClock::default().at(3.0), (3.0, 1.0));
     }
 
+    /// The task error gain of the `qddot_d` test (1/s).
+    const GAIN: f64 = 0.01;
+
     /// With the joints on their reference (the measured joints are the layer's own `q_d`, one
     /// Euler step on) and the nominal model the plant's, the layer's `qddot_d` is the rate of
     /// its `qdot_d` where the task sees it: `J qddot_d` is `J` times the central difference of
@@ -890,9 +893,6 @@ mod tests {
     /// so the joint-space difference is not compared). The error gain is small
     /// ([`GAIN`]): the error rate `qddot_d` uses is the continuous-time one, and the Euler-stepped
     /// loop's own differs from it by `K Tc / 2` relative (2.5e-3 at the preset's `K = 5`).
-    /// The task error gain of the `qddot_d` test (1/s).
-    const GAIN: f64 = 0.01;
-
     #[test]
     fn on_its_own_path_the_layers_qddot_d_is_the_rate_of_its_qdot_d_in_task_space() {
         let scenario = crate::presets::spatial_reach().validate().unwrap();
