@@ -106,6 +106,21 @@ pub struct TaskView<const M: usize> {
     pub bias: Vector<M>,
 }
 
+impl<const M: usize> TaskView<M> {
+    /// The view of the operational-space model `os` with the rate map `T` (`t_map`), its
+    /// inverse `T⁻¹` (`t_inv`) and the correction `xidot_d - T⁻¹ Ṫ (xi - xi_d)`: `D0 = Λ T⁻¹`,
+    /// `D0⁻¹ = T Λ⁻¹`, `b = μ + Λ correction`.
+    pub fn new<const N: usize>(
+        os: &OperationalSpace<M, N>, t_map: &Matrix<M>, t_inv: &Matrix<M>, correction: &Vector<M>,
+    ) -> Self {
+        Self {
+            inertia: os.lambda * t_inv,
+            inertia_inverse: t_map * os.inverse,
+            bias: os.mu + os.lambda * correction,
+        }
+    }
+}
+
 impl<const M: usize> Dynamics<M> for TaskView<M> {
     fn mass_matrix(&mut self, _q: &Vector<M>, d: &mut Matrix<M>) {
         *d = self.inertia;
@@ -373,11 +388,7 @@ impl<const N: usize> TaskSpaceController<N> {
             }
         }
         let correction: SVector<f64, M> = correction6.fixed_rows::<M>(0).into_owned();
-        let mut view = TaskView::<M> {
-            inertia: os.lambda * t_inv,
-            inertia_inverse: t_map * os.inverse,
-            bias: os.mu + os.lambda * correction,
-        };
+        let mut view = TaskView::<M>::new(&os, &t_map, &t_inv, &correction);
         let input = ControlInput::<M> {
             t,
             q: errors.0.fixed_rows::<M>(0).into_owned(),
@@ -668,14 +679,13 @@ mod tests {
         let e_o = Vec3::new(0.2, -0.1, 0.05);
         let r = spacearm_model::spatial::chart::exp_so3(&Vec3::new(0.3, 0.2, -0.4));
         let inverse_map = r * right_jacobian(&e_o);
-        let mut t_inv = Matrix::<6>::identity();
+        let rate_map = right_jacobian(&e_o).try_inverse().unwrap() * r.transpose();
+        let (mut t_map, mut t_inv) = (Matrix::<6>::identity(), Matrix::<6>::identity());
+        t_map.fixed_view_mut::<3, 3>(3, 3).copy_from(&rate_map);
         t_inv.fixed_view_mut::<3, 3>(3, 3).copy_from(&inverse_map);
         let correction = SVector::<f64, 6>::new(0.1, 0.0, -0.2, 0.05, 0.0, 0.3);
-        let mut view = TaskView::<6> {
-            inertia: os.lambda * t_inv,
-            inertia_inverse: t_inv.try_inverse().unwrap() * os.inverse,
-            bias: os.mu + os.lambda * correction,
-        };
+        // The view the controller builds at each sample.
+        let mut view = TaskView::<6>::new(&os, &t_map, &t_inv, &correction);
         let v = SVector::<f64, 6>::new(1.0, -2.0, 0.5, 0.3, 0.1, -0.7);
         let (mut d, mut b) = (Matrix::<6>::zeros(), Vector::<6>::zeros());
         view.mass_and_bias(&v, &v, &mut d, &mut b);
