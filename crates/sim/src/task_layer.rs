@@ -49,7 +49,7 @@ pub(crate) fn drift_twist(
 }
 
 /// A linear and an angular 3-vector as one task 6-vector.
-fn six(linear: &Vec3, angular: &Vec3) -> SVector<f64, 6> {
+pub(crate) fn six(linear: &Vec3, angular: &Vec3) -> SVector<f64, 6> {
     SVector::<f64, 6>::new(
         linear.x, linear.y, linear.z, angular.x, angular.y, angular.z,
     )

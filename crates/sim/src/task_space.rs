@@ -24,7 +24,7 @@ use spacearm_model::{Dynamics, Matrix, ModelError, Vector};
 use crate::error::InputError;
 use crate::spatial::SpatialRobot;
 use crate::task::{CheckedTask, TaskCoordinates};
-use crate::task_layer::{SharedTaskSample, drift_twist};
+use crate::task_layer::{SharedTaskSample, drift_twist, six};
 
 /// The null-space torque's damping `k_d` (1/s):
 /// `tau_0 = -H* (k_d (qdot - qdot_d) + k_c (q - q_d))` towards the resolved-rate layer's joint
@@ -492,12 +492,11 @@ impl<const N: usize> Controller<N> for TaskSpaceController<N> {
             twist += drift;
         }
         let (v_d, w_d) = (reference.linear_velocity, reference.angular_velocity);
-        let twist_d =
-            SVector::<f64, 6>::from_column_slice(&[v_d.x, v_d.y, v_d.z, w_d.x, w_d.y, w_d.z]);
+        let twist_d = six(&v_d, &w_d);
         let slip = twist - twist_d;
         let slip_w = slip.fixed_rows::<3>(3).into_owned();
         let edot_o = rate_map * slip_w;
-        let e = SVector::<f64, 6>::from_column_slice(&[e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z]);
+        let e = six(&e_p, &e_o);
         let edot = SVector::<f64, 6>::from_column_slice(&[
             slip[0], slip[1], slip[2], edot_o.x, edot_o.y, edot_o.z,
         ]);
@@ -514,9 +513,7 @@ impl<const N: usize> Controller<N> for TaskSpaceController<N> {
             self.frame,
         )
         .map_err(|_| ControlError::NominalNotPositiveDefinite)?;
-        let jdot_qdot = SVector::<f64, 6>::from_column_slice(&[
-            bias_v.x, bias_v.y, bias_v.z, bias_w.x, bias_w.y, bias_w.z,
-        ]);
+        let jdot_qdot = six(&bias_v, &bias_w);
         // Backward differences over one control period (zero at the first sample): the
         // reference's twist rate `xidot_d` and the rate map's `Ṫ`.
         let correction = match &self.previous {

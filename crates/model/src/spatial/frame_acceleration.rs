@@ -16,6 +16,7 @@ use super::MAX_BODIES;
 use super::algebra::{Force, Mat3, Motion, Vec3};
 use super::data::SpatialData;
 use super::model::SpatialModel;
+use super::momentum::relative_twists;
 use crate::error::ModelError;
 
 /// The acceleration of frame `frame` (world axes: the classical acceleration of its origin, m/s²,
@@ -40,13 +41,7 @@ pub fn frame_bias_acceleration(
     // The twists relative to the base and their momentum, then the base twist the system's
     // momentum leaves: I^c_0 V_0 = (Rᵀ h0, 0) - Σ_i I_i V_i^rel (docs/SPEC.md §7.3).
     let mut velocity = [Motion::ZERO; MAX_BODIES];
-    let mut relative = Force::ZERO;
-    for i in 1..nb {
-        let body = &model.bodies[i];
-        let v = velocity[body.parent] + data.axis[i] * qdot[body.coordinate];
-        velocity[i] = v;
-        relative += data.inertia[i].mul_motion(&v);
-    }
+    let (_, relative) = relative_twists(model, &data.axis, &data.inertia, qdot, &mut velocity);
     let base = system.solve(&(Force::new(rotation.transpose() * h0, Vec3::zeros()) - relative));
     // The wrench of the motion with the base not accelerating, summed at the base origin.
     let mut acceleration = [Motion::ZERO; MAX_BODIES];

@@ -156,15 +156,30 @@ pub(crate) fn zero_momentum_twist_direct(
 pub(crate) fn relative_momentum(
     model: &SpatialModel, data: &mut SpatialData, qdot: &[f64],
 ) -> (SpatialInertia, Force) {
-    let mut total = data.inertia[0];
+    let SpatialData {
+        axis,
+        inertia,
+        velocity,
+        ..
+    } = data;
+    relative_twists(model, axis, inertia, qdot, velocity)
+}
+
+/// [`relative_momentum`] with the twists written into `velocity` (indexed by body), for a caller
+/// that reads the workspace without writing it.
+pub(crate) fn relative_twists(
+    model: &SpatialModel, axis: &[Motion], inertia: &[SpatialInertia], qdot: &[f64],
+    velocity: &mut [Motion],
+) -> (SpatialInertia, Force) {
+    let mut total = inertia[0];
     let mut h = Force::ZERO;
-    data.velocity[0] = Motion::ZERO;
+    velocity[0] = Motion::ZERO;
     for i in 1..model.n_bodies {
         let body = &model.bodies[i];
-        let v = data.velocity[body.parent] + data.axis[i] * qdot[body.coordinate];
-        data.velocity[i] = v;
-        h += data.inertia[i].mul_motion(&v);
-        total += data.inertia[i];
+        let v = velocity[body.parent] + axis[i] * qdot[body.coordinate];
+        velocity[i] = v;
+        h += inertia[i].mul_motion(&v);
+        total += inertia[i];
     }
     (total, h)
 }

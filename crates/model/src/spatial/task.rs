@@ -260,6 +260,26 @@ impl MinimumJerk {
         &self.motion
     }
 
+    /// The target frame at time `t` (s) with its twist ([`TargetMotion::at`]; the target
+    /// itself, at rest, when it does not move).
+    fn target_at(&self, t: f64) -> (Pose, Vec3, Vec3) {
+        if self.motion == TargetMotion::STILL {
+            (self.target, Vec3::zeros(), Vec3::zeros())
+        } else {
+            self.motion.at(&self.target, t)
+        }
+    }
+
+    /// `φ = log(R_0ᵀ R_T)` for the target frame `target` (the one computed at construction
+    /// for a target that does not move).
+    fn turn_to(&self, target: &Pose) -> Vec3 {
+        if self.motion == TargetMotion::STILL {
+            self.turn
+        } else {
+            log_so3(&(self.start.rotation.transpose() * target.rotation))
+        }
+    }
+
     /// The desired pose and twist at time `t` (s).
     pub fn at(&self, t: f64) -> TaskReference {
         self.at_clock(t, t).reference
@@ -270,11 +290,7 @@ impl MinimumJerk {
     /// motion at `t`. The twist is the one at a full clock rate; [`ClockedReference::at_rate`]
     /// gives it for a clock that runs slower.
     pub fn at_clock(&self, t: f64, clock: f64) -> ClockedReference {
-        let (target, target_v, target_w) = if self.motion == TargetMotion::STILL {
-            (self.target, Vec3::zeros(), Vec3::zeros())
-        } else {
-            self.motion.at(&self.target, t)
-        };
+        let (target, target_v, target_w) = self.target_at(t);
         if clock >= self.duration {
             return ClockedReference {
                 reference: TaskReference {
@@ -288,11 +304,7 @@ impl MinimumJerk {
         }
         let (s, sd, _) = minimum_jerk_profile(clock, self.duration);
         let dp = target.translation - self.start.translation;
-        let turn = if self.motion == TargetMotion::STILL {
-            self.turn
-        } else {
-            log_so3(&(self.start.rotation.transpose() * target.rotation))
-        };
+        let turn = self.turn_to(&target);
         let rotation = self.start.rotation * exp_so3(&(turn * s));
         let progress_linear = dp * sd;
         let progress_angular = self.start.rotation * turn * sd;
@@ -327,11 +339,7 @@ impl MinimumJerk {
     /// For a fixed target the terms in `φ̇` vanish; from `T` on it is the target's own.
     pub fn acceleration_at_clock(&self, t: f64, clock: f64, rate: f64) -> (Vec3, Vec3) {
         let still = self.motion == TargetMotion::STILL;
-        let (target, target_v, target_w) = if still {
-            (self.target, Vec3::zeros(), Vec3::zeros())
-        } else {
-            self.motion.at(&self.target, t)
-        };
+        let (target, target_v, target_w) = self.target_at(t);
         let centre_v = self.motion.velocity;
         let target_a = target_w.cross(&(target_v - centre_v));
         if clock >= self.duration {
@@ -346,7 +354,7 @@ impl MinimumJerk {
                 self.start.rotation * self.turn * (rate * rate * sdd),
             );
         }
-        let turn = log_so3(&(self.start.rotation.transpose() * target.rotation));
+        let turn = self.turn_to(&target);
         let inverse = right_jacobian(&turn)
             .try_inverse()
             .unwrap_or_else(Mat3::zeros);
