@@ -693,7 +693,7 @@ mod tests {
             MinimumJerk::new(start, target, 8.0),
         ] {
             let h = 1e-5;
-            for (t0, c0) in [(1.0, 1.0), (3.0, 2.0), (6.5, 5.9), (11.0, 8.6)] {
+            for (t0, c0) in [(0.5, 0.0), (1.0, 1.0), (3.0, 2.0), (6.5, 5.9), (11.0, 8.6)] {
                 for r in [0.0, 0.3, 1.0] {
                     let at = |t: f64| path.at_clock(t, c0 + r * (t - t0)).at_rate(r);
                     let (a, c) = (at(t0 - h), at(t0 + h));
@@ -701,9 +701,12 @@ mod tests {
                     let angular = (c.angular_velocity - a.angular_velocity) / (2.0 * h);
                     let (gl, ga) = path.acceleration_at_clock(t0, c0, r);
                     let what = format!("t0 = {t0}, r = {r}, moving: {}", path.motion() == &motion);
-                    assert!((gl - linear).norm() < 1e-8, "{what}: {gl} {linear}");
-                    assert!((ga - angular).norm() < 1e-8, "{what}: {ga} {angular}");
-                    if r == 1.0 && c0 < 8.0 {
+                    // At the start (s = 0) the difference straddles the profile's jump in jerk,
+                    // an O(h) error there.
+                    let tolerance = if c0 == 0.0 { 1e-6 } else { 1e-8 };
+                    assert!((gl - linear).norm() < tolerance, "{what}: {gl} {linear}");
+                    assert!((ga - angular).norm() < tolerance, "{what}: {ga} {angular}");
+                    if r == 1.0 && c0 > 0.0 && c0 < 8.0 {
                         assert!(gl.norm() > 1e-4 && ga.norm() > 1e-5, "{what}: {gl} {ga}");
                     }
                 }
